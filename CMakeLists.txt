@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.16)
+project(Lamina VERSION 0.1.0 DESCRIPTION "Texture-slicing volume rendering for VTK" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if (NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif ()
+
+include(GNUInstallDirs)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+include(CTest)
+
+option(LAMINA_BUILD_EXAMPLES "Build lamina-render and the embedding example" ON)
+
+# Debian's VTK 9.1 exports VTK::mpi: MPI must be found before VTK or configuration fails.
+find_package(MPI COMPONENTS C)
+set(lamina_vtk_components
+  CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms
+  RenderingCore RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2
+  IOImage IOXML IOLegacy ImagingCore ImagingSources FiltersSources opengl)
+find_package(VTK 9.1 REQUIRED COMPONENTS ${lamina_vtk_components})
+find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
+# Debian's OpenImageIOConfig.cmake names files other packages own (OpenCV headers, the
+# command-line tools); its pkg-config file is clean.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LaminaOIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.2)
+find_package(X11 REQUIRED)
+
+set(lamina_warning_flags -Wall -Wextra -Wshadow=local -Wnon-virtual-dtor)
+
+# vtk_module_build adds a module's folder relative to the top source folder, and CMake will not
+# add the root as its own subfolder: Module/vtk.module is a link to the one descriptor at the root.
+vtk_module_scan(
+  MODULE_FILES        "${CMAKE_CURRENT_SOURCE_DIR}/Module/vtk.module"
+  REQUEST_MODULES     Lamina::VolumeSlicing
+  PROVIDES_MODULES    lamina_modules
+  ENABLE_TESTS        OFF)
+
+vtk_module_build(
+  MODULES             ${lamina_modules}
+  INSTALL_EXPORT      Lamina
+  PACKAGE             Lamina
+  VERSION             "${PROJECT_VERSION}"
+  SOVERSION           0
+  # VTK 9.1 insists on relative destinations.
+  ARCHIVE_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+  LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+  RUNTIME_DESTINATION "${CMAKE_INSTALL_BINDIR}"
+  HEADERS_DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/lamina"
+  CMAKE_DESTINATION   "${CMAKE_INSTALL_LIBDIR}/cmake/Lamina"
+  HIERARCHY_DESTINATION "${CMAKE_INSTALL_LIBDIR}/vtk/hierarchy/Lamina")
+
+include(CMakePackageConfigHelpers)
+configure_package_config_file(Module/LaminaConfig.cmake.in
+  "${CMAKE_CURRENT_BINARY_DIR}/LaminaConfig.cmake"
+  INSTALL_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/Lamina")
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/LaminaConfigVersion.cmake"
+  VERSION "${PROJECT_VERSION}" COMPATIBILITY SameMinorVersion)
+install(FILES
+  "${CMAKE_CURRENT_BINARY_DIR}/LaminaConfig.cmake"
+  "${CMAKE_CURRENT_BINARY_DIR}/LaminaConfigVersion.cmake"
+  DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/Lamina")
+
+if (LAMINA_BUILD_EXAMPLES)
+  add_subdirectory(Examples)
+endif ()
+if (BUILD_TESTING)
+  add_subdirectory(Testing)
+endif ()

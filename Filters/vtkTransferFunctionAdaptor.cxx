@@ -1,0 +1,380 @@
+#include "vtkTransferFunctionAdaptor.h"
+
+#include "vtkColorTransferFunction.h"
+#include "vtkLookupTable.h"
+#include "vtkObjectFactory.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkVolumeProperty.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+vtkStandardNewMacro(vtkTransferFunctionAdaptor);
+
+namespace
+{
+constexpr int MinimumTableSize = 256;
+
+double CorrectOpacity(double alpha, double exponent)
+{
+  alpha = std::min(1.0, std::max(0.0, alpha));
+  if (alpha >= 1.0)
+  {
+    return 1.0;
+  }
+  return 1.0 - std::pow(1.0 - alpha, exponent);
+}
+}
+
+//------------------------------------------------------------------------------
+vtkTransferFunctionAdaptor::vtkTransferFunctionAdaptor() = default;
+vtkTransferFunctionAdaptor::~vtkTransferFunctionAdaptor() = default;
+
+//------------------------------------------------------------------------------
+void vtkTransferFunctionAdaptor::ClearInputs()
+{
+  this->Property = nullptr;
+  this->Color = nullptr;
+  this->Opacity = nullptr;
+  this->Table = nullptr;
+  this->Component = 0;
+}
+
+void vtkTransferFunctionAdaptor::SetVolumeProperty(vtkVolumeProperty* property, int component)
+{
+  this->ClearInputs();
+  this->Property = property;
+  this->Component = std::max(0, std::min(component, VTK_MAX_VRCOMP - 1));
+  this->Modified();
+}
+
+void vtkTransferFunctionAdaptor::SetFunctions(
+  vtkColorTransferFunction* color, vtkPiecewiseFunction* opacity)
+{
+  this->ClearInputs();
+  this->Color = color;
+  this->Opacity = opacity;
+  this->Modified();
+}
+
+void vtkTransferFunctionAdaptor::SetLookupTable(vtkLookupTable* table)
+{
+  this->ClearInputs();
+  this->Table = table;
+  this->Modified();
+}
+
+//------------------------------------------------------------------------------
+vtkMTimeType vtkTransferFunctionAdaptor::GetInputsMTime()
+{
+  vtkMTimeType t = this->GetMTime();
+  // vtkVolumeProperty's MTime includes the functions it holds.
+  if (this->Property)
+  {
+    t = std::max(t, this->Property->GetMTime());
+  }
+  if (this->Color)
+  {
+    t = std::max(t, this->Color->GetMTime());
+  }
+  if (this->Opacity)
+  {
+    t = std::max(t, this->Opacity->GetMTime());
+  }
+  if (this->Table)
+  {
+    t = std::max(t, this->Table->GetMTime());
+  }
+  return t;
+}
+
+bool vtkTransferFunctionAdaptor::NeedsUpdate()
+{
+  return this->BuildCount == 0 || this->GetInputsMTime() > this->BuildMTime;
+}
+
+//------------------------------------------------------------------------------
+bool vtkTransferFunctionAdaptor::ResolveRange(double range[2]) const
+{
+  if (this->ScalarRange[0] < this->ScalarRange[1])
+  {
+    range[0] = this->ScalarRange[0];
+    range[1] = this->ScalarRange[1];
+    return true;
+  }
+  range[0] = VTK_DOUBLE_MAX;
+  range[1] = -VTK_DOUBLE_MAX;
+  auto merge = [range](const double* r) {
+    range[0] = std::min(range[0], r[0]);
+    range[1] = std::max(range[1], r[1]);
+  };
+  if (this->Table)
+  {
+    merge(this->Table->GetTableRange());
+  }
+  vtkColorTransferFunction* color = this->Color;
+  vtkPiecewiseFunction* opacity = this->Opacity;
+  vtkPiecewiseFunction* gray = nullptr;
+  if (this->Property)
+  {
+    if (this->Property->GetColorChannels(this->Component) == 1)
+    {
+      gray = this->Property->GetGrayTransferFunction(this->Component);
+    }
+    else
+    {
+      color = this->Property->GetRGBTransferFunction(this->Component);
+    }
+    opacity = this->Property->GetScalarOpacity(this->Component);
+  }
+  if (color && color->GetSize() > 0)
+  {
+    merge(color->GetRange());
+  }
+  if (gray && gray->GetSize() > 0)
+  {
+    merge(gray->GetRange());
+  }
+  if (opacity && opacity->GetSize() > 0)
+  {
+    merge(opacity->GetRange());
+  }
+  return range[0] < range[1];
+}
+
+//------------------------------------------------------------------------------
+void vtkTransferFunctionAdaptor::EvaluateExact(double s, double rgba[4]) const
+{
+  double rgb[3] = { 1.0, 1.0, 1.0 };
+  double alpha = 1.0;
+  double unit = this->UnitDistance;
+  if (this->Property)
+  {
+    vtkVolumeProperty* p = this->Property;
+    if (p->GetColorChannels(this->Component) == 1)
+    {
+      rgb[0] = rgb[1] = rgb[2] = p->GetGrayTransferFunction(this->Component)->GetValue(s);
+    }
+    else
+    {
+      p->GetRGBTransferFunction(this->Component)->GetColor(s, rgb);
+    }
+    alpha = p->GetScalarOpacity(this->Component)->GetValue(s);
+    unit = p->GetScalarOpacityUnitDistance(this->Component);
+  }
+  else if (this->Table)
+  {
+    this->Table->GetColor(s, rgb);
+    alpha = this->Table->GetOpacity(s);
+  }
+  else
+  {
+    if (this->Color)
+    {
+      this->Color->GetColor(s, rgb);
+    }
+    if (this->Opacity)
+    {
+      alpha = this->Opacity->GetValue(s);
+    }
+  }
+  const double a = CorrectOpacity(alpha, this->SampleDistance / unit);
+  for (int c = 0; c < 3; ++c)
+  {
+    rgba[c] = std::min(1.0, std::max(0.0, rgb[c])) * a;
+  }
+  rgba[3] = a;
+}
+
+//------------------------------------------------------------------------------
+void vtkTransferFunctionAdaptor::GetTextureCoordinateTransform(double& scale, double& shift) const
+{
+  const double width = this->TableRange[1] - this->TableRange[0];
+  const double n = std::max(1, this->GetTableSize());
+  if (this->Interpolate)
+  {
+    // Nodes at texel centres: t(r0) = 0.5/n, t(r1) = (n - 0.5)/n.
+    scale = (n - 1.0) / (n * width);
+    shift = 0.5 / n - this->TableRange[0] * scale;
+  }
+  else
+  {
+    // Entries cover equal cells of the range, as vtkLookupTable indexes them.
+    scale = 1.0 / width;
+    shift = -this->TableRange[0] * scale;
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkTransferFunctionAdaptor::MapScalar(double s, double rgba[4]) const
+{
+  const int n = this->GetTableSize();
+  assert(n > 0 && "MapScalar needs a built table");
+  double scale, shift;
+  this->GetTextureCoordinateTransform(scale, shift);
+  const double t = std::min(1.0, std::max(0.0, s * scale + shift)) * n; // in texels
+  const float* v = this->Values.data();
+  if (!this->Interpolate)
+  {
+    const int i = std::min(n - 1, static_cast<int>(std::floor(t)));
+    std::copy(v + 4 * i, v + 4 * i + 4, rgba);
+    return;
+  }
+  // GL linear filtering with clamp-to-edge.
+  const double x = std::min(n - 1.0, std::max(0.0, t - 0.5));
+  const int i0 = std::min(n - 1, static_cast<int>(std::floor(x)));
+  const int i1 = std::min(n - 1, i0 + 1);
+  const double f = x - i0;
+  for (int c = 0; c < 4; ++c)
+  {
+    rgba[c] = (1.0 - f) * v[4 * i0 + c] + f * v[4 * i1 + c];
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkTransferFunctionAdaptor::SampleTable(int size, std::vector<float>& values) const
+{
+  values.resize(4 * static_cast<size_t>(size));
+  const double r0 = this->TableRange[0], width = this->TableRange[1] - this->TableRange[0];
+  for (int i = 0; i < size; ++i)
+  {
+    const double s = this->Interpolate ? r0 + width * i / (size - 1.0)
+                                       : r0 + width * (i + 0.5) / size;
+    double rgba[4];
+    this->EvaluateExact(s, rgba);
+    std::copy(rgba, rgba + 4, values.begin() + 4 * i);
+  }
+}
+
+//------------------------------------------------------------------------------
+double vtkTransferFunctionAdaptor::MeasureError(const std::vector<float>& values) const
+{
+  // Linear interpolation between nodes against the exact functions at 1/4, 1/2, 3/4 of each
+  // interval (and float rounding at the nodes themselves).
+  const int n = static_cast<int>(values.size() / 4);
+  const double r0 = this->TableRange[0], width = this->TableRange[1] - this->TableRange[0];
+  double worst = 0.0;
+  for (int i = 0; i + 1 < n; ++i)
+  {
+    for (int q = 0; q < 4; ++q)
+    {
+      const double f = 0.25 * q;
+      const double s = r0 + width * (i + f) / (n - 1.0);
+      double exact[4];
+      this->EvaluateExact(s, exact);
+      for (int c = 0; c < 4; ++c)
+      {
+        const double table = (1.0 - f) * values[4 * i + c] + f * values[4 * (i + 1) + c];
+        worst = std::max(worst, std::fabs(table - exact[c]));
+      }
+    }
+  }
+  return worst;
+}
+
+//------------------------------------------------------------------------------
+bool vtkTransferFunctionAdaptor::InternalUpdate()
+{
+  if (!this->Property && !this->Table && !this->Color && !this->Opacity)
+  {
+    vtkErrorMacro("No input: set a volume property, functions or a lookup table");
+    return false;
+  }
+  if (this->Property)
+  {
+    const bool gray = this->Property->GetColorChannels(this->Component) == 1;
+    if ((gray && !this->Property->GetGrayTransferFunction(this->Component)) ||
+      !this->Property->GetScalarOpacity(this->Component))
+    {
+      vtkErrorMacro("The volume property has no transfer function for component "
+        << this->Component);
+      return false;
+    }
+  }
+  const double unit =
+    this->Property ? this->Property->GetScalarOpacityUnitDistance(this->Component) : this->UnitDistance;
+  if (!(this->SampleDistance > 0.0) || !std::isfinite(this->SampleDistance))
+  {
+    vtkErrorMacro("SampleDistance " << this->SampleDistance << " must be finite and > 0");
+    return false;
+  }
+  if (!(unit > 0.0) || !std::isfinite(unit))
+  {
+    vtkErrorMacro("The unit distance (ScalarOpacityUnitDistance) " << unit
+                                                                    << " must be finite and > 0");
+    return false;
+  }
+  double range[2];
+  if (!this->ResolveRange(range) || !std::isfinite(range[0]) || !std::isfinite(range[1]))
+  {
+    vtkErrorMacro("The scalar range [" << range[0] << ", " << range[1]
+                                       << "] is empty: set ScalarRange or give the functions points");
+    return false;
+  }
+  this->TableRange[0] = range[0];
+  this->TableRange[1] = range[1];
+
+  std::vector<float> values;
+  if (this->Table)
+  {
+    this->Table->Build();
+    this->Interpolate = false;
+    this->SampleTable(static_cast<int>(std::max<vtkIdType>(1, this->Table->GetNumberOfTableValues())), values);
+    this->MaximumError = 0.0; // copied entry for entry: exact up to float rounding
+  }
+  else
+  {
+    this->Interpolate = true;
+    int size = std::min(MinimumTableSize, this->MaximumTableSize);
+    for (;;)
+    {
+      this->SampleTable(size, values);
+      this->MaximumError = this->MeasureError(values);
+      if (this->MaximumError <= this->Tolerance || size >= this->MaximumTableSize)
+      {
+        break;
+      }
+      size = std::min(2 * size, this->MaximumTableSize);
+    }
+  }
+  this->Values.swap(values);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkTransferFunctionAdaptor::Update()
+{
+  if (!this->NeedsUpdate())
+  {
+    return true;
+  }
+  if (!this->InternalUpdate())
+  {
+    return false;
+  }
+  this->BuildMTime = this->GetInputsMTime();
+  ++this->BuildCount;
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkTransferFunctionAdaptor::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "VolumeProperty: " << this->Property.GetPointer() << " (component "
+     << this->Component << ")\n";
+  os << indent << "Color: " << this->Color.GetPointer() << "\n";
+  os << indent << "Opacity: " << this->Opacity.GetPointer() << "\n";
+  os << indent << "LookupTable: " << this->Table.GetPointer() << "\n";
+  os << indent << "SampleDistance: " << this->SampleDistance << "\n";
+  os << indent << "UnitDistance: " << this->UnitDistance << "\n";
+  os << indent << "ScalarRange: " << this->ScalarRange[0] << ", " << this->ScalarRange[1] << "\n";
+  os << indent << "Tolerance: " << this->Tolerance << "\n";
+  os << indent << "MaximumTableSize: " << this->MaximumTableSize << "\n";
+  os << indent << "TableSize: " << this->GetTableSize() << "\n";
+  os << indent << "TableRange: " << this->TableRange[0] << ", " << this->TableRange[1] << "\n";
+  os << indent << "Interpolate: " << this->Interpolate << "\n";
+  os << indent << "MaximumError: " << this->MaximumError << "\n";
+  os << indent << "BuildCount: " << this->BuildCount << "\n";
+}

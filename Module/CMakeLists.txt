@@ -1,0 +1,35 @@
+# The one module, Lamina::VolumeSlicing, built from the sources in Filters/ (CPU only, no GL) and
+# Rendering/ (GL only). Its descriptor is ../vtk.module, linked here as vtk.module.
+
+set(lamina_filters_classes
+  vtkLaminaImageCompare
+  vtkLaminaImageIO
+  vtkTransferFunctionAdaptor)
+
+set(lamina_rendering_classes
+  vtkEGLHeadlessRenderWindow
+  vtkHeadlessRenderWindowFactory)
+
+set(lamina_sources)
+set(lamina_headers)
+foreach (class IN LISTS lamina_filters_classes)
+  list(APPEND lamina_sources "${PROJECT_SOURCE_DIR}/Filters/${class}.cxx")
+  list(APPEND lamina_headers "${PROJECT_SOURCE_DIR}/Filters/${class}.h")
+endforeach ()
+foreach (class IN LISTS lamina_rendering_classes)
+  list(APPEND lamina_sources "${PROJECT_SOURCE_DIR}/Rendering/${class}.cxx")
+  list(APPEND lamina_headers "${PROJECT_SOURCE_DIR}/Rendering/${class}.h")
+endforeach ()
+
+vtk_module_add_module(Lamina::VolumeSlicing
+  SOURCES ${lamina_sources}
+  HEADERS ${lamina_headers})
+
+vtk_module_include(Lamina::VolumeSlicing
+  PUBLIC
+    "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/Filters>"
+    "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/Rendering>")
+vtk_module_compile_options(Lamina::VolumeSlicing PRIVATE ${lamina_warning_flags})
+# EGL for the headless window; Xlib to ask whether DISPLAY answers; OpenImageIO for image files (both private: no public header
+# includes them, so consumers of the installed package need neither).
+vtk_module_link(Lamina::VolumeSlicing PRIVATE OpenGL::EGL X11::X11 PkgConfig::LaminaOIIO)

@@ -1,0 +1,124 @@
+#include "vtkHeadlessRenderWindowFactory.h"
+
+#include "vtkEGLHeadlessRenderWindow.h"
+#include "vtkObjectFactory.h"
+#include "vtkRenderWindow.h"
+
+#include <X11/Xlib.h> // to ask whether DISPLAY answers before VTK's X window aborts on it
+
+#include <cstdlib>
+#include <cstring>
+
+vtkStandardNewMacro(vtkHeadlessRenderWindowFactory);
+
+//------------------------------------------------------------------------------
+bool vtkHeadlessRenderWindowFactory::IsXDisplayAvailable()
+{
+  const char* name = std::getenv("DISPLAY");
+  if (!name || !*name)
+  {
+    return false;
+  }
+  Display* dpy = XOpenDisplay(name);
+  if (!dpy)
+  {
+    return false;
+  }
+  XCloseDisplay(dpy);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+int vtkHeadlessRenderWindowFactory::ResolveRoute()
+{
+  const char* env = std::getenv("LAMINA_WINDOW");
+  if (!env || !*env || std::strcmp(env, "auto") == 0)
+  {
+    return IsXDisplayAvailable() ? ROUTE_X : ROUTE_EGL;
+  }
+  if (std::strcmp(env, "x") == 0)
+  {
+    return ROUTE_X;
+  }
+  if (std::strcmp(env, "egl") == 0)
+  {
+    return ROUTE_EGL;
+  }
+  vtkGenericWarningMacro(
+    "LAMINA_WINDOW='" << env << "' is not one of auto, x, egl: cannot choose a render window");
+  return -1;
+}
+
+//------------------------------------------------------------------------------
+const char* vtkHeadlessRenderWindowFactory::GetRouteName(int route)
+{
+  switch (route)
+  {
+    case ROUTE_X:
+      return "x";
+    case ROUTE_EGL:
+      return "egl";
+    case ROUTE_AUTO:
+      return "auto";
+    default:
+      return "invalid";
+  }
+}
+
+//------------------------------------------------------------------------------
+vtkSmartPointer<vtkRenderWindow> vtkHeadlessRenderWindowFactory::CreateRenderWindow()
+{
+  const int route = ResolveRoute();
+  if (route == ROUTE_EGL)
+  {
+    return vtkSmartPointer<vtkEGLHeadlessRenderWindow>::New();
+  }
+  if (route == ROUTE_X)
+  {
+    if (!IsXDisplayAvailable())
+    {
+      const char* name = std::getenv("DISPLAY");
+      vtkGenericWarningMacro("LAMINA_WINDOW=x but the X display '"
+        << (name ? name : "") << "' does not accept a connection (start Xvfb, or use egl)");
+      return nullptr;
+    }
+    vtkSmartPointer<vtkRenderWindow> window = vtkSmartPointer<vtkRenderWindow>::New();
+    window->SetOffScreenRendering(1);
+    return window;
+  }
+  return nullptr;
+}
+
+//------------------------------------------------------------------------------
+const char* vtkHeadlessRenderWindowFactory::DescribeRenderWindow(vtkRenderWindow* window)
+{
+  if (!window)
+  {
+    return "none";
+  }
+  if (auto* egl = vtkEGLHeadlessRenderWindow::SafeDownCast(window))
+  {
+    const char* platform = egl->GetPlatformInUse();
+    if (std::strcmp(platform, "device") == 0)
+    {
+      return "egl-device";
+    }
+    if (std::strcmp(platform, "surfaceless") == 0)
+    {
+      return "egl-surfaceless";
+    }
+    return "egl";
+  }
+  if (window->IsA("vtkXOpenGLRenderWindow"))
+  {
+    return "x";
+  }
+  return window->GetClassName();
+}
+
+//------------------------------------------------------------------------------
+void vtkHeadlessRenderWindowFactory::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Route now: " << GetRouteName(ResolveRoute()) << "\n";
+}

@@ -1,0 +1,76 @@
+/**
+ * @class   vtkHeadlessRenderWindowFactory
+ * @brief   Makes the render window that works on this machine: X when there is a display, EGL
+ *          when there is none.
+ *
+ * Offscreen VTK programs (regression tests, batch renderers, the lamina-render CLI) call
+ * CreateRenderWindow() instead of vtkRenderWindow::New(). The route is chosen by the
+ * environment variable `LAMINA_WINDOW`:
+ *
+ * - `x`: VTK's own window from the object factory (vtkXOpenGLRenderWindow on Debian), rendering
+ *   offscreen; needs a reachable X server (a desktop or Xvfb);
+ * - `egl`: vtkEGLHeadlessRenderWindow, no X server needed;
+ * - unset or `auto`: `x` when `DISPLAY` names an X server that accepts a connection, else `egl`.
+ *
+ * Supports: the two routes above, forced or automatic. Does not support: OSMesa windows (a VTK
+ * built with OSMesa gives one from vtkRenderWindow::New(), which the `x` route returns as is).
+ */
+#ifndef vtkHeadlessRenderWindowFactory_h
+#define vtkHeadlessRenderWindowFactory_h
+
+#include "LaminaVolumeSlicingModule.h" // for export macro
+#include "vtkObject.h"
+#include "vtkSmartPointer.h" // for the return value
+
+class vtkRenderWindow;
+
+class LAMINAVOLUMESLICING_EXPORT vtkHeadlessRenderWindowFactory : public vtkObject
+{
+public:
+  static vtkHeadlessRenderWindowFactory* New();
+  vtkTypeMacro(vtkHeadlessRenderWindowFactory, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Window routes.
+  enum Route
+  {
+    ROUTE_AUTO = 0, ///< X if a display answers, else EGL
+    ROUTE_X = 1,    ///< VTK's own (X) window, offscreen
+    ROUTE_EGL = 2,  ///< vtkEGLHeadlessRenderWindow
+  };
+
+  /**
+   * The route that CreateRenderWindow() takes now: LAMINA_WINDOW forced, or ROUTE_AUTO resolved
+   * against the X server named by DISPLAY. Never returns ROUTE_AUTO. Returns -1 (with an error)
+   * for an unknown LAMINA_WINDOW value.
+   */
+  static int ResolveRoute();
+
+  /// Name of a route: "x", "egl", "auto".
+  static const char* GetRouteName(int route);
+
+  /**
+   * A new offscreen render window on the resolved route, or nullptr (with an error naming the
+   * reason) when LAMINA_WINDOW is invalid or `x` is forced with no reachable X server.
+   */
+  static vtkSmartPointer<vtkRenderWindow> CreateRenderWindow();
+
+  /**
+   * A description of the window's route: "egl-device", "egl-surfaceless", "x", or the class name
+   * for any other window. For EGL windows the platform is known once the window has rendered.
+   */
+  static const char* DescribeRenderWindow(vtkRenderWindow* window);
+
+  /// True when DISPLAY names an X server that accepts a connection.
+  static bool IsXDisplayAvailable();
+
+protected:
+  vtkHeadlessRenderWindowFactory() = default;
+  ~vtkHeadlessRenderWindowFactory() override = default;
+
+private:
+  vtkHeadlessRenderWindowFactory(const vtkHeadlessRenderWindowFactory&) = delete;
+  void operator=(const vtkHeadlessRenderWindowFactory&) = delete;
+};
+
+#endif

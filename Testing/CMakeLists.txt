@@ -1,0 +1,47 @@
+# Lamina's tests. Labels: `cpu` (no GL context needed), `gl` (renders; registered twice, once per
+# headless route: `egl` with no DISPLAY at all, `xvfb` under a private Xvfb server), `install`
+# (the installed package consumed from outside).
+find_package(GTest REQUIRED)
+find_program(LAMINA_XVFB_RUN xvfb-run REQUIRED)
+
+set(lamina_test_output "${CMAKE_CURRENT_BINARY_DIR}/Output")
+file(MAKE_DIRECTORY "${lamina_test_output}")
+
+add_library(LaminaTestUtilities STATIC Cxx/LaminaTestUtilities.cxx)
+target_link_libraries(LaminaTestUtilities PUBLIC Lamina::VolumeSlicing VTK::CommonCore
+  VTK::RenderingCore)
+target_compile_options(LaminaTestUtilities PRIVATE ${lamina_warning_flags})
+
+function (lamina_test_executable name)
+  add_executable(${name} Cxx/${name}.cxx)
+  target_link_libraries(${name} PRIVATE LaminaTestUtilities Lamina::VolumeSlicing
+    VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingVolume VTK::ImagingSources
+    VTK::FiltersSources GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${lamina_warning_flags})
+  vtk_module_autoinit(TARGETS ${name} MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
+endfunction ()
+
+# A test that needs no GL context.
+function (lamina_add_cpu_test name)
+  lamina_test_executable(${name})
+  add_test(NAME cpu.${name} COMMAND ${name})
+  set_tests_properties(cpu.${name} PROPERTIES LABELS "cpu"
+    ENVIRONMENT "LAMINA_TEST_OUTPUT=${lamina_test_output}")
+endfunction ()
+
+# A test that renders: once through EGL with DISPLAY removed, once under its own Xvfb.
+function (lamina_add_gl_test name)
+  if (NOT TARGET ${name})
+    lamina_test_executable(${name})
+  endif ()
+  add_test(NAME gl.${name}.egl
+    COMMAND env -u DISPLAY LAMINA_WINDOW=egl LAMINA_TEST_OUTPUT=${lamina_test_output}
+      $<TARGET_FILE:${name}> ${ARGN})
+  add_test(NAME gl.${name}.xvfb
+    COMMAND ${LAMINA_XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+      env LAMINA_WINDOW=x LAMINA_TEST_OUTPUT=${lamina_test_output} $<TARGET_FILE:${name}> ${ARGN})
+  set_tests_properties(gl.${name}.egl PROPERTIES LABELS "gl;egl")
+  set_tests_properties(gl.${name}.xvfb PROPERTIES LABELS "gl;xvfb")
+endfunction ()
+
+lamina_add_gl_test(TestHeadlessWindow)

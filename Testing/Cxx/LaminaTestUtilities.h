@@ -1,0 +1,38 @@
+// Shared helpers of Lamina's C++ tests: scene builders, render-and-read-back, error capture.
+#ifndef LaminaTestUtilities_h
+#define LaminaTestUtilities_h
+
+#include "vtkSmartPointer.h"
+
+#include <string>
+
+class vtkImageData;
+class vtkRenderWindow;
+class vtkRenderer;
+class vtkStringOutputWindow;
+
+namespace lamina_test
+{
+/// A dims^3 image of point scalars all equal to `value`, unit spacing, origin 0.
+vtkSmartPointer<vtkImageData> MakeConstantVolume(int dims, double value);
+
+/// The folder tests write their images into (LAMINA_TEST_OUTPUT, else the working directory).
+std::string OutputPath(const std::string& name);
+
+/// Renders the window and reads it back as a W x H x 1 float RGBA image in [0, 1].
+vtkSmartPointer<vtkImageData> RenderRGBA(vtkRenderWindow* window);
+
+/// Captures everything VTK reports (errors, warnings) while it lives; restores on destruction.
+class CaptureVTKOutput
+{
+public:
+  CaptureVTKOutput();
+  ~CaptureVTKOutput();
+  std::string Text() const;
+
+private:
+  vtkSmartPointer<vtkStringOutputWindow> Window;
+};
+}
+
+#endif

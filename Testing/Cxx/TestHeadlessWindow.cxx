@@ -1,0 +1,148 @@
+// The headless window routes: the factory picks the route LAMINA_WINDOW asks for, the window
+// renders without VTK errors (no "GLEW could not be initialized"), and what it renders is right:
+// VTK's GPU ray caster through a homogeneous box, face-on, against 1 - (1 - a)^(L/u).
+#include "LaminaTestUtilities.h"
+#include "vtkEGLHeadlessRenderWindow.h"
+#include "vtkHeadlessRenderWindowFactory.h"
+
+#include "vtkCamera.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkDataArray.h"
+#include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkImageData.h"
+#include "vtkLaminaImageIO.h"
+#include "vtkNew.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+namespace
+{
+std::string ExpectedRoute()
+{
+  const char* env = std::getenv("LAMINA_WINDOW");
+  return env ? env : "";
+}
+
+struct BoxScene
+{
+  vtkNew<vtkRenderer> Renderer;
+  vtkNew<vtkVolume> Volume;
+  vtkNew<vtkGPUVolumeRayCastMapper> Mapper;
+  vtkNew<vtkVolumeProperty> Property;
+  double Alpha = 0.1; // opacity per unit distance
+  double Length = 10.0; // 11 points with unit spacing: a box 10 units deep
+
+  explicit BoxScene(vtkRenderWindow* window)
+  {
+    auto image = lamina_test::MakeConstantVolume(11, 1.0);
+    this->Mapper->SetInputData(image);
+    this->Mapper->SetAutoAdjustSampleDistances(0);
+    this->Mapper->SetSampleDistance(0.05);
+    this->Mapper->SetUseJittering(0);
+    vtkNew<vtkColorTransferFunction> color;
+    color->AddRGBPoint(0.0, 1.0, 1.0, 1.0);
+    color->AddRGBPoint(2.0, 1.0, 1.0, 1.0);
+    vtkNew<vtkPiecewiseFunction> opacity;
+    opacity->AddPoint(0.0, this->Alpha);
+    opacity->AddPoint(2.0, this->Alpha);
+    this->Property->SetColor(color);
+    this->Property->SetScalarOpacity(opacity);
+    this->Property->SetScalarOpacityUnitDistance(1.0);
+    this->Property->SetInterpolationTypeToLinear();
+    this->Volume->SetMapper(this->Mapper);
+    this->Volume->SetProperty(this->Property);
+    this->Renderer->AddVolume(this->Volume);
+    this->Renderer->SetBackground(0, 0, 0);
+    this->Renderer->SetBackgroundAlpha(0.0);
+    window->AddRenderer(this->Renderer);
+    window->SetSize(64, 64);
+    window->SetAlphaBitPlanes(1);
+    window->SetMultiSamples(0);
+    this->Renderer->GetActiveCamera()->ParallelProjectionOn();
+    this->Renderer->ResetCamera();
+  }
+};
+}
+
+TEST(HeadlessWindow, FactoryTakesTheRouteAskedFor)
+{
+  const std::string route = ExpectedRoute();
+  ASSERT_TRUE(route == "egl" || route == "x") << "run with LAMINA_WINDOW=egl or x";
+  auto window = vtkHeadlessRenderWindowFactory::CreateRenderWindow();
+  ASSERT_NE(window, nullptr);
+  if (route == "egl")
+  {
+    EXPECT_NE(vtkEGLHeadlessRenderWindow::SafeDownCast(window), nullptr);
+    EXPECT_EQ(std::getenv("DISPLAY"), nullptr) << "the EGL route must not lean on an X server";
+  }
+  else
+  {
+    EXPECT_TRUE(window->IsA("vtkXOpenGLRenderWindow")) << window->GetClassName();
+  }
+}
+
+TEST(HeadlessWindow, RendersAHomogeneousBoxExactlyAndQuietly)
+{
+  lamina_test::CaptureVTKOutput capture;
+  auto window = vtkHeadlessRenderWindowFactory::CreateRenderWindow();
+  ASSERT_NE(window, nullptr);
+  BoxScene scene(window);
+  auto image = lamina_test::RenderRGBA(window);
+  const std::string description = vtkHeadlessRenderWindowFactory::DescribeRenderWindow(window);
+  std::cout << "window: " << description << "\n";
+  if (ExpectedRoute() == "egl")
+  {
+    EXPECT_TRUE(description == "egl-surfaceless" || description == "egl-device") << description;
+  }
+  EXPECT_EQ(capture.Text(), "") << "VTK reported errors or warnings";
+
+  vtkNew<vtkLaminaImageIO> io;
+  io->WriteImage(image, lamina_test::OutputPath("HeadlessWindow-" + ExpectedRoute() + ".png").c_str());
+
+  vtkDataArray* px = image->GetPointData()->GetScalars();
+  const double exact = 1.0 - std::pow(1.0 - scene.Alpha, scene.Length / 1.0);
+  // Centre pixel: white emission premultiplied over black is the opacity itself. Tolerance: the
+  // 8-bit framebuffer (1/255) plus VTK's sampling of a 10-unit chord at 0.05 (at most one sample
+  // more or less: 0.005 relative in optical depth).
+  const vtkIdType centre = 32 * 64 + 32;
+  for (int c = 0; c < 3; ++c)
+  {
+    EXPECT_NEAR(px->GetComponent(centre, c), exact, 0.01) << "channel " << c;
+  }
+  // Corner pixel: outside the box after ResetCamera's margin, so the background.
+  EXPECT_NEAR(px->GetComponent(0, 0), 0.0, 1.0 / 255.0);
+}
+
+TEST(HeadlessWindow, RendersRepeatedlyAndAfterResize)
+{
+  auto window = vtkHeadlessRenderWindowFactory::CreateRenderWindow();
+  ASSERT_NE(window, nullptr);
+  BoxScene scene(window);
+  auto first = lamina_test::RenderRGBA(window);
+  auto second = lamina_test::RenderRGBA(window);
+  vtkDataArray* a = first->GetPointData()->GetScalars();
+  vtkDataArray* b = second->GetPointData()->GetScalars();
+  for (vtkIdType i = 0; i < a->GetNumberOfTuples() * 4; ++i)
+  {
+    ASSERT_EQ(a->GetComponent(i / 4, i % 4), b->GetComponent(i / 4, i % 4)) << "value " << i;
+  }
+  window->SetSize(96, 80);
+  auto resized = lamina_test::RenderRGBA(window);
+  int dims[3];
+  resized->GetDimensions(dims);
+  EXPECT_EQ(dims[0], 96);
+  EXPECT_EQ(dims[1], 80);
+  const double exact = 1.0 - std::pow(1.0 - scene.Alpha, scene.Length);
+  EXPECT_NEAR(resized->GetPointData()->GetScalars()->GetComponent(40 * 96 + 48, 0), exact, 0.01);
+}
