@@ -12,6 +12,8 @@ include(GNUInstallDirs)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 include(CTest)
 
+# A shared library keeps EGL, X11 and OpenImageIO private: consumers need none of them.
+option(BUILD_SHARED_LIBS "Build shared libraries" ON)
 option(LAMINA_BUILD_EXAMPLES "Build lamina-render and the embedding example" ON)
 
 # Debian's VTK 9.1 exports VTK::mpi: MPI must be found before VTK or configuration fails.
@@ -27,6 +29,7 @@ find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LaminaOIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.2)
 find_package(X11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 set(lamina_warning_flags -Wall -Wextra -Wshadow=local -Wnon-virtual-dtor)
 

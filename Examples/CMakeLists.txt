@@ -1,1 +1,13 @@
+# lamina-render (the CLI) and the embedding example.
 
+add_executable(lamina-render
+  Render/lamina-render.cxx
+  Render/LaminaRenderOptions.cxx
+  Render/LaminaScene.cxx)
+target_link_libraries(lamina-render PRIVATE Lamina::VolumeSlicing nlohmann_json::nlohmann_json
+  VTK::CommonCore VTK::IOImage VTK::IOXML VTK::IOLegacy VTK::ImagingSources
+  VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingVolume)
+target_compile_options(lamina-render PRIVATE ${lamina_warning_flags})
+vtk_module_autoinit(TARGETS lamina-render
+  MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
+install(TARGETS lamina-render RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

@@ -65,6 +65,16 @@ void vtkTransferFunctionAdaptor::SetLookupTable(vtkLookupTable* table)
   this->Modified();
 }
 
+vtkVolumeProperty* vtkTransferFunctionAdaptor::GetVolumeProperty() const
+{
+  return this->Property;
+}
+
+vtkLookupTable* vtkTransferFunctionAdaptor::GetLookupTable() const
+{
+  return this->Table;
+}
+
 //------------------------------------------------------------------------------
 vtkMTimeType vtkTransferFunctionAdaptor::GetInputsMTime()
 {

@@ -61,8 +61,8 @@ public:
   void SetVolumeProperty(vtkVolumeProperty* property, int component = 0);
   void SetFunctions(vtkColorTransferFunction* color, vtkPiecewiseFunction* opacity);
   void SetLookupTable(vtkLookupTable* table);
-  vtkVolumeProperty* GetVolumeProperty() const { return this->Property; }
-  vtkLookupTable* GetLookupTable() const { return this->Table; }
+  vtkVolumeProperty* GetVolumeProperty() const;
+  vtkLookupTable* GetLookupTable() const;
   ///@}
 
   ///@{

@@ -4,7 +4,8 @@
 set(lamina_filters_classes
   vtkLaminaImageCompare
   vtkLaminaImageIO
-  vtkTransferFunctionAdaptor)
+  vtkTransferFunctionAdaptor
+  vtkVolumeReferenceIntegrator)
 
 set(lamina_rendering_classes
   vtkEGLHeadlessRenderWindow

@@ -41,7 +41,32 @@ function (lamina_add_gl_test name)
     COMMAND ${LAMINA_XVFB_RUN} -a -s "-screen 0 1280x1024x24"
       env LAMINA_WINDOW=x LAMINA_TEST_OUTPUT=${lamina_test_output} $<TARGET_FILE:${name}> ${ARGN})
   set_tests_properties(gl.${name}.egl PROPERTIES LABELS "gl;egl")
-  set_tests_properties(gl.${name}.xvfb PROPERTIES LABELS "gl;xvfb")
+  # xvfb-run -a races for a free display number: one Xvfb test at a time.
+  set_tests_properties(gl.${name}.xvfb PROPERTIES LABELS "gl;xvfb" RESOURCE_LOCK xvfb)
 endfunction ()
 
 lamina_add_gl_test(TestHeadlessWindow)
+
+lamina_add_cpu_test(TestTransferFunctionAdaptor)
+lamina_add_cpu_test(TestImageIO)
+
+# The installed package consumed by an out-of-tree project (Examples/Embedding).
+add_test(NAME install.EmbeddingConsumer
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/install-consumer.sh" "${PROJECT_BINARY_DIR}"
+    "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/install-consumer")
+set_tests_properties(install.EmbeddingConsumer PROPERTIES LABELS "install;gl" TIMEOUT 600)
+
+# lamina-render end to end (reference mapper: no GL context needed).
+lamina_add_cpu_test(TestRenderCLI)
+target_link_libraries(TestRenderCLI PRIVATE nlohmann_json::nlohmann_json VTK::IOImage VTK::IOXML
+  VTK::IOLegacy)
+set_property(TEST cpu.TestRenderCLI APPEND PROPERTY ENVIRONMENT
+  "LAMINA_RENDER=$<TARGET_FILE:lamina-render>")
+
+# lamina-render's GL mappers against its reference mapper, through both headless routes.
+lamina_test_executable(TestRenderPeers)
+lamina_add_gl_test(TestRenderPeers)
+foreach (route IN ITEMS egl xvfb)
+  set_property(TEST gl.TestRenderPeers.${route} APPEND PROPERTY ENVIRONMENT
+    "LAMINA_RENDER=$<TARGET_FILE:lamina-render>")
+endforeach ()

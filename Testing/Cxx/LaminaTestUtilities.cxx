@@ -9,6 +9,9 @@
 #include "vtkWindowToImageFilter.h"
 
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
 
 namespace lamina_test
 {
@@ -57,6 +60,36 @@ vtkSmartPointer<vtkImageData> RenderRGBA(vtkRenderWindow* window)
   out->SetDimensions(dims[0], dims[1], 1);
   out->GetPointData()->SetScalars(rgba);
   return out;
+}
+
+namespace
+{
+std::string Slurp(const std::string& path)
+{
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+}
+
+CommandResult RenderCLI(const std::string& args)
+{
+  const char* exe = std::getenv("LAMINA_RENDER");
+  CommandResult r;
+  if (!exe || !*exe)
+  {
+    r.Err = "LAMINA_RENDER does not name the lamina-render executable";
+    return r;
+  }
+  const std::string out = OutputPath("cli.stdout");
+  const std::string err = OutputPath("cli.stderr");
+  const std::string cmd = std::string(exe) + " " + args + " >" + out + " 2>" + err;
+  const int status = std::system(cmd.c_str());
+  r.Code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.Out = Slurp(out);
+  r.Err = Slurp(err);
+  return r;
 }
 
 CaptureVTKOutput::CaptureVTKOutput()

@@ -22,6 +22,17 @@ std::string OutputPath(const std::string& name);
 /// Renders the window and reads it back as a W x H x 1 float RGBA image in [0, 1].
 vtkSmartPointer<vtkImageData> RenderRGBA(vtkRenderWindow* window);
 
+/// What a command printed and how it ended.
+struct CommandResult
+{
+  int Code = -1; ///< exit code, -1 when killed by a signal
+  std::string Out;
+  std::string Err;
+};
+
+/// Runs lamina-render (the executable named by LAMINA_RENDER) with shell-quoted `args`.
+CommandResult RenderCLI(const std::string& args);
+
 /// Captures everything VTK reports (errors, warnings) while it lives; restores on destruction.
 class CaptureVTKOutput
 {

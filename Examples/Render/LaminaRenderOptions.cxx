@@ -1,0 +1,266 @@
+#include "LaminaRenderOptions.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <map>
+#include <sstream>
+
+namespace lamina
+{
+namespace
+{
+bool ParseDouble(const std::string& text, double& value)
+{
+  if (text.empty())
+  {
+    return false;
+  }
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtod(text.c_str(), &end);
+  return errno == 0 && end && *end == '\0' && std::isfinite(value);
+}
+
+bool ParseInteger(const std::string& text, long long& value)
+{
+  if (text.empty())
+  {
+    return false;
+  }
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtoll(text.c_str(), &end, 10);
+  return errno == 0 && end && *end == '\0';
+}
+}
+
+std::string RenderUsage()
+{
+  return R"(usage: lamina-render [options] [VOLUME]
+
+Renders a volume (.vti .mha .mhd .nii .nii.gz .nrrd .nhdr .vtk) or, with no VOLUME, the
+built-in default scene (VTK's wavelet, 64^3) to an image.
+
+  -o OUT                  output image: .png (8-bit RGB over the background), .exr/.tif/.tiff
+                          (float RGBA, premultiplied)                     [lamina.png]
+  --mapper M              slice2d | slice3d | gpu-raycast | cpu-raycast | reference
+                                                                          [gpu-raycast]
+  --size WxH              image size in pixels                           [512x512]
+  --azimuth DEG           camera azimuth after ResetCamera               [0]
+  --elevation DEG         camera elevation after the azimuth             [0]
+  --zoom F                camera zoom after the elevation                [1]
+  --parallel              parallel (orthographic) projection
+  --slices-per-voxel S    slices (or samples) per voxel spacing; 0 = the mapper chooses [1]
+  --sample-distance D     ray-caster sample distance in world units [min spacing / S]
+  --interpolation I       nearest | linear                               [linear]
+  --blend B               composite | mip | minip | average | additive | isosurface
+                                                                          [composite]
+  --iso V                 an isosurface value (repeatable; with --blend isosurface)
+  --shade                 gradient shading
+  --preintegration        pre-integrated transfer function (slicing mappers)
+  --max-memory BYTES      texture memory budget
+  --tf FILE               ParaView colour-map JSON (RGBPoints, opacity Points)
+  --opacity-unit-distance D   ScalarOpacityUnitDistance                  [1]
+  --background r,g,b      background colour, components in [0,1]         [0,0,0]
+  --frames N              render N frames (timed)                        [1]
+  --stats                 print the render statistics as JSON on stdout
+  -h, --help              this text
+
+Exit codes: 0 success, 2 bad input (the message names it), 1 a rendering failure.
+)";
+}
+
+bool ParseRenderOptions(int argc, char* argv[], RenderOptions& o, std::string& error)
+{
+  using Handler = std::function<bool(const std::string&)>;
+  auto number = [&error](const std::string& flag, double& out, double lo, bool loOpen) {
+    return Handler([&error, flag, &out, lo, loOpen](const std::string& v) {
+      double d;
+      if (!ParseDouble(v, d) || (loOpen ? !(d > lo) : !(d >= lo)))
+      {
+        error = flag + " '" + v + "': expected a number " + (loOpen ? "> " : ">= ") +
+          std::to_string(lo);
+        return false;
+      }
+      out = d;
+      return true;
+    });
+  };
+  auto angle = [&error](const std::string& flag, double& out) {
+    return Handler([&error, flag, &out](const std::string& v) {
+      if (!ParseDouble(v, out))
+      {
+        error = flag + " '" + v + "': expected a number of degrees";
+        return false;
+      }
+      return true;
+    });
+  };
+  auto choice = [&error](const std::string& flag, std::string& out,
+                  std::initializer_list<const char*> choices) {
+    std::string list;
+    for (const char* c : choices)
+    {
+      list += (list.empty() ? "" : ", ") + std::string(c);
+    }
+    std::vector<std::string> allowed(choices.begin(), choices.end());
+    return Handler([&error, flag, &out, allowed, list](const std::string& v) {
+      for (const auto& a : allowed)
+      {
+        if (v == a)
+        {
+          out = v;
+          return true;
+        }
+      }
+      error = flag + " '" + v + "': expected one of " + list;
+      return false;
+    });
+  };
+  auto text = [&error](const std::string& flag, std::string& out) {
+    return Handler([&error, flag, &out](const std::string& v) {
+      if (v.empty())
+      {
+        error = flag + ": an empty value";
+        return false;
+      }
+      out = v;
+      return true;
+    });
+  };
+
+  std::map<std::string, Handler> valued = {
+    { "-o", text("-o", o.Output) },
+    { "--mapper",
+      choice("--mapper", o.Mapper, { "slice2d", "slice3d", "gpu-raycast", "cpu-raycast", "reference" }) },
+    { "--size",
+      [&](const std::string& v) {
+        const size_t x = v.find('x');
+        long long w = 0, h = 0;
+        if (x == std::string::npos || !ParseInteger(v.substr(0, x), w) ||
+          !ParseInteger(v.substr(x + 1), h) || w < 1 || h < 1 || w > 16384 || h > 16384)
+        {
+          error = "--size '" + v + "': expected WxH with 1 <= W, H <= 16384";
+          return false;
+        }
+        o.Width = static_cast<int>(w);
+        o.Height = static_cast<int>(h);
+        return true;
+      } },
+    { "--azimuth", angle("--azimuth", o.Azimuth) },
+    { "--elevation", angle("--elevation", o.Elevation) },
+    { "--zoom", number("--zoom", o.Zoom, 0.0, true) },
+    { "--slices-per-voxel", number("--slices-per-voxel", o.SlicesPerVoxel, 0.0, false) },
+    { "--sample-distance", number("--sample-distance", o.SampleDistance, 0.0, true) },
+    { "--interpolation", choice("--interpolation", o.Interpolation, { "nearest", "linear" }) },
+    { "--blend",
+      choice("--blend", o.Blend,
+        { "composite", "mip", "minip", "average", "additive", "isosurface" }) },
+    { "--iso",
+      [&](const std::string& v) {
+        double d;
+        if (!ParseDouble(v, d))
+        {
+          error = "--iso '" + v + "': expected a number";
+          return false;
+        }
+        o.IsoValues.push_back(d);
+        return true;
+      } },
+    { "--max-memory",
+      [&](const std::string& v) {
+        long long b;
+        if (!ParseInteger(v, b) || b < 1)
+        {
+          error = "--max-memory '" + v + "': expected a positive number of bytes";
+          return false;
+        }
+        o.MaxMemory = b;
+        return true;
+      } },
+    { "--tf", text("--tf", o.TransferFunction) },
+    { "--opacity-unit-distance",
+      number("--opacity-unit-distance", o.OpacityUnitDistance, 0.0, true) },
+    { "--background",
+      [&](const std::string& v) {
+        std::stringstream in(v);
+        std::string part;
+        int n = 0;
+        while (std::getline(in, part, ','))
+        {
+          double d;
+          if (n >= 3 || !ParseDouble(part, d) || d < 0.0 || d > 1.0)
+          {
+            n = -1;
+            break;
+          }
+          o.Background[n++] = d;
+        }
+        if (n != 3)
+        {
+          error = "--background '" + v + "': expected r,g,b with each in [0,1]";
+          return false;
+        }
+        return true;
+      } },
+    { "--frames",
+      [&](const std::string& v) {
+        long long n;
+        if (!ParseInteger(v, n) || n < 1 || n > 100000)
+        {
+          error = "--frames '" + v + "': expected a whole number from 1 to 100000";
+          return false;
+        }
+        o.Frames = static_cast<int>(n);
+        return true;
+      } },
+  };
+  std::map<std::string, bool*> flags = { { "--parallel", &o.Parallel }, { "--shade", &o.Shade },
+    { "--preintegration", &o.PreIntegration }, { "--stats", &o.Stats }, { "--help", &o.Help },
+    { "-h", &o.Help } };
+
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string arg = argv[i];
+    auto f = flags.find(arg);
+    if (f != flags.end())
+    {
+      *f->second = true;
+      continue;
+    }
+    auto v = valued.find(arg);
+    if (v != valued.end())
+    {
+      if (i + 1 >= argc)
+      {
+        error = arg + ": a value is missing";
+        return false;
+      }
+      if (!v->second(argv[++i]))
+      {
+        return false;
+      }
+      continue;
+    }
+    if (arg.size() > 1 && arg[0] == '-')
+    {
+      error = "unknown option '" + arg + "' (see --help)";
+      return false;
+    }
+    if (!o.Input.empty())
+    {
+      error = "more than one input volume: '" + o.Input + "' and '" + arg + "'";
+      return false;
+    }
+    o.Input = arg;
+  }
+  if (!o.IsoValues.empty() && o.Blend != "isosurface")
+  {
+    error = "--iso is given but --blend is '" + o.Blend + "', not isosurface";
+    return false;
+  }
+  return true;
+}
+}

@@ -1,0 +1,44 @@
+// lamina-render's command line: the options of DESIGN.md, parsed strictly.
+#ifndef LaminaRenderOptions_h
+#define LaminaRenderOptions_h
+
+#include <string>
+#include <vector>
+
+namespace lamina
+{
+struct RenderOptions
+{
+  std::string Input;              // volume file; empty = the built-in default scene
+  std::string Output = "lamina.png";
+  std::string Mapper = "gpu-raycast"; // slice2d|slice3d|gpu-raycast|cpu-raycast|reference
+  int Width = 512;
+  int Height = 512;
+  double Azimuth = 0.0;
+  double Elevation = 0.0;
+  double Zoom = 1.0;
+  bool Parallel = false;
+  double SlicesPerVoxel = 1.0;    // 0 = the mapper chooses
+  double SampleDistance = 0.0;    // 0 = min spacing / slices per voxel
+  std::string Interpolation = "linear";
+  std::string Blend = "composite";
+  std::vector<double> IsoValues;
+  bool Shade = false;
+  bool PreIntegration = false;
+  long long MaxMemory = 0;        // 0 = the mapper's default
+  std::string TransferFunction;   // ParaView colour-map JSON
+  double OpacityUnitDistance = 1.0;
+  double Background[3] = { 0.0, 0.0, 0.0 };
+  int Frames = 1;
+  bool Stats = false;
+  bool Help = false;
+};
+
+/// Parses argv; on a bad argument returns false with a message naming it in `error`.
+bool ParseRenderOptions(int argc, char* argv[], RenderOptions& options, std::string& error);
+
+/// The usage text.
+std::string RenderUsage();
+}
+
+#endif

@@ -1,0 +1,364 @@
+// lamina-render: renders a volume file (or the built-in default scene) with Lamina's slicing
+// mappers, VTK's two ray casters set up for a fair comparison, or the fp64 reference
+// integrator, and writes the image. See RenderUsage() for the options.
+#include "LaminaRenderOptions.h"
+#include "LaminaScene.h"
+
+#include "vtkCamera.h"
+#include "vtkCellData.h"
+#include "vtkContourValues.h"
+#include "vtkDataArray.h"
+#include "vtkFixedPointVolumeRayCastMapper.h"
+#include "vtkFloatArray.h"
+#include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkGenericOpenGLRenderWindow.h"
+#include "vtkHeadlessRenderWindowFactory.h"
+#include "vtkImageData.h"
+#include "vtkLaminaImageIO.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+#include "vtkVolumeReferenceIntegrator.h"
+#include "vtkWindowToImageFilter.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace
+{
+constexpr int ExitBadInput = 2;
+constexpr int ExitRenderFailure = 1;
+
+int Fail(int code, const std::string& message)
+{
+  std::cerr << "lamina-render: " << message << "\n";
+  return code;
+}
+
+int BlendMode(const std::string& name)
+{
+  if (name == "mip")
+  {
+    return vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND;
+  }
+  if (name == "minip")
+  {
+    return vtkVolumeMapper::MINIMUM_INTENSITY_BLEND;
+  }
+  if (name == "average")
+  {
+    return vtkVolumeMapper::AVERAGE_INTENSITY_BLEND;
+  }
+  if (name == "additive")
+  {
+    return vtkVolumeMapper::ADDITIVE_BLEND;
+  }
+  if (name == "isosurface")
+  {
+    return vtkVolumeMapper::ISOSURFACE_BLEND;
+  }
+  return vtkVolumeMapper::COMPOSITE_BLEND;
+}
+
+bool HasImageExtension(const std::string& path)
+{
+  std::string lower(path);
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  for (const char* ext : { ".png", ".exr", ".tif", ".tiff" })
+  {
+    const std::string e(ext);
+    if (lower.size() > e.size() && lower.compare(lower.size() - e.size(), e.size(), e) == 0)
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+// The renderer's premultiplied RGBA (over a transparent black background) composited over the
+// user's background: rgb + bg * (1 - a), alpha kept.
+vtkSmartPointer<vtkImageData> Composite(
+  vtkDataArray* rgba, int width, int height, double scale, const double background[3])
+{
+  vtkNew<vtkFloatArray> out;
+  out->SetName("RGBA");
+  out->SetNumberOfComponents(4);
+  out->SetNumberOfTuples(static_cast<vtkIdType>(width) * height);
+  for (vtkIdType i = 0; i < out->GetNumberOfTuples(); ++i)
+  {
+    const double a = rgba->GetComponent(i, 3) * scale;
+    for (int c = 0; c < 3; ++c)
+    {
+      out->SetComponent(i, c, rgba->GetComponent(i, c) * scale + background[c] * (1.0 - a));
+    }
+    out->SetComponent(i, 3, a);
+  }
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(width, height, 1);
+  image->GetPointData()->SetScalars(out);
+  return image;
+}
+
+double Median(std::vector<double> v)
+{
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
+}
+}
+
+int main(int argc, char* argv[])
+{
+  lamina::RenderOptions opt;
+  std::string error;
+  if (!lamina::ParseRenderOptions(argc, argv, opt, error))
+  {
+    return Fail(ExitBadInput, error);
+  }
+  if (opt.Help)
+  {
+    std::cout << lamina::RenderUsage();
+    return 0;
+  }
+  if (!HasImageExtension(opt.Output))
+  {
+    return Fail(ExitBadInput, "-o '" + opt.Output + "': expected a .png, .exr, .tif or .tiff file");
+  }
+  if (opt.Mapper == "slice2d" || opt.Mapper == "slice3d")
+  {
+    return Fail(ExitBadInput, "--mapper " + opt.Mapper +
+        ": vtkTextureSliceVolumeMapper is not part of this build yet (use gpu-raycast, "
+        "cpu-raycast or reference)");
+  }
+  const int blend = BlendMode(opt.Blend);
+  if (opt.Mapper == "cpu-raycast" &&
+    (blend == vtkVolumeMapper::ISOSURFACE_BLEND || blend == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND))
+  {
+    return Fail(ExitBadInput, "--blend " + opt.Blend +
+        ": vtkFixedPointVolumeRayCastMapper does not support it (use gpu-raycast or reference)");
+  }
+  if (opt.Mapper == "reference" && opt.Shade)
+  {
+    return Fail(ExitBadInput, "--shade: the reference integrator does not shade yet");
+  }
+  if (opt.PreIntegration)
+  {
+    return Fail(ExitBadInput, "--preintegration: only the slicing mappers pre-integrate, and "
+                              "they are not part of this build yet");
+  }
+
+  // The volume.
+  vtkSmartPointer<vtkImageData> image;
+  std::string inputName = opt.Input;
+  if (opt.Input.empty())
+  {
+    image = lamina::MakeDefaultVolume();
+    inputName = "default:wavelet-64";
+  }
+  else if (!(image = lamina::ReadVolume(opt.Input, error)))
+  {
+    return Fail(ExitBadInput, error);
+  }
+  vtkDataArray* scalars = image->GetPointData()->GetScalars();
+  if (!scalars)
+  {
+    scalars = image->GetCellData()->GetScalars();
+  }
+  double range[2];
+  scalars->GetFiniteRange(range, 0);
+  if (!(range[0] <= range[1]))
+  {
+    return Fail(ExitBadInput, "input '" + inputName + "': no finite scalar value");
+  }
+  if (range[0] == range[1])
+  {
+    range[1] = range[0] + 1.0;
+  }
+
+  // The appearance.
+  vtkNew<vtkVolumeProperty> property;
+  if (opt.TransferFunction.empty())
+  {
+    lamina::SetDefaultTransferFunction(property, range);
+  }
+  else if (!lamina::ReadParaViewColorMap(opt.TransferFunction, property, error))
+  {
+    return Fail(ExitBadInput, error);
+  }
+  if (opt.Interpolation == "nearest")
+  {
+    property->SetInterpolationTypeToNearest();
+  }
+  else
+  {
+    property->SetInterpolationTypeToLinear();
+  }
+  property->SetShade(opt.Shade ? 1 : 0);
+  property->SetScalarOpacityUnitDistance(opt.OpacityUnitDistance);
+  for (size_t i = 0; i < opt.IsoValues.size(); ++i)
+  {
+    property->GetIsoSurfaceValues()->SetValue(static_cast<int>(i), opt.IsoValues[i]);
+  }
+
+  double spacing[3];
+  image->GetSpacing(spacing);
+  const double minSpacing =
+    std::min({ std::fabs(spacing[0]), std::fabs(spacing[1]), std::fabs(spacing[2]) });
+  const double slicesPerVoxel = opt.SlicesPerVoxel > 0.0 ? opt.SlicesPerVoxel : 1.0;
+  const double sampleDistance =
+    opt.SampleDistance > 0.0 ? opt.SampleDistance : minSpacing / slicesPerVoxel;
+
+  // The scene and its camera: VTK's ResetCamera on the volume, then azimuth, elevation, zoom.
+  const bool useGL = opt.Mapper != "reference";
+  vtkSmartPointer<vtkRenderWindow> window;
+  if (useGL)
+  {
+    window = vtkHeadlessRenderWindowFactory::CreateRenderWindow();
+    if (!window)
+    {
+      return Fail(ExitRenderFailure, "no render window could be created (see the message above)");
+    }
+  }
+  else
+  {
+    // Never rendered: it only gives the renderer the image's aspect, so that ResetCamera places
+    // the camera exactly as it does for the GL mappers.
+    window = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
+  }
+  window->SetSize(opt.Width, opt.Height);
+  window->SetAlphaBitPlanes(1);
+  window->SetMultiSamples(0);
+  vtkNew<vtkRenderer> renderer;
+  renderer->SetBackground(0.0, 0.0, 0.0);
+  renderer->SetBackgroundAlpha(0.0);
+  window->AddRenderer(renderer);
+
+  vtkNew<vtkVolume> volume;
+  volume->SetProperty(property);
+  vtkSmartPointer<vtkVolumeMapper> mapper;
+  if (opt.Mapper == "gpu-raycast")
+  {
+    auto gpu = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
+    gpu->SetAutoAdjustSampleDistances(0);
+    gpu->SetLockSampleDistanceToInputSpacing(0);
+    gpu->SetUseJittering(0);
+    gpu->SetSampleDistance(static_cast<float>(sampleDistance));
+    if (opt.MaxMemory > 0)
+    {
+      gpu->SetMaxMemoryInBytes(opt.MaxMemory);
+    }
+    mapper = gpu;
+  }
+  else if (opt.Mapper == "cpu-raycast")
+  {
+    auto cpu = vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New();
+    cpu->SetAutoAdjustSampleDistances(0);
+    cpu->SetLockSampleDistanceToInputSpacing(0);
+    cpu->SetSampleDistance(static_cast<float>(sampleDistance));
+    cpu->SetInteractiveSampleDistance(static_cast<float>(sampleDistance));
+    cpu->SetImageSampleDistance(1.0f);
+    mapper = cpu;
+  }
+  else
+  {
+    // The reference integrator is not a vtkVolumeMapper; this one only carries the bounds.
+    mapper = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
+  }
+  mapper->SetInputData(image);
+  mapper->SetBlendMode(blend);
+  volume->SetMapper(mapper);
+  renderer->AddVolume(volume);
+
+  vtkCamera* camera = renderer->GetActiveCamera();
+  camera->SetParallelProjection(opt.Parallel ? 1 : 0);
+  renderer->ResetCamera();
+  camera->Azimuth(opt.Azimuth);
+  camera->Elevation(opt.Elevation);
+  camera->OrthogonalizeViewUp();
+  camera->Zoom(opt.Zoom);
+  renderer->ResetCameraClippingRange();
+
+  std::vector<double> frameTimes;
+  vtkSmartPointer<vtkImageData> result;
+  nlohmann::json stats;
+  if (useGL)
+  {
+    for (int f = 0; f < opt.Frames; ++f)
+    {
+      const auto t0 = std::chrono::steady_clock::now();
+      window->Render();
+      window->WaitForCompletion();
+      frameTimes.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    vtkNew<vtkWindowToImageFilter> grab;
+    grab->SetInput(window);
+    grab->SetInputBufferTypeToRGBA();
+    grab->ReadFrontBufferOff();
+    grab->ShouldRerenderOff();
+    grab->Update();
+    result = Composite(grab->GetOutput()->GetPointData()->GetScalars(), opt.Width, opt.Height,
+      1.0 / 255.0, opt.Background);
+    stats["window"] = vtkHeadlessRenderWindowFactory::DescribeRenderWindow(window);
+  }
+  else
+  {
+    vtkNew<vtkVolumeReferenceIntegrator> reference;
+    reference->SetInputData(image);
+    reference->SetVolumeProperty(property);
+    reference->SetVolumeMatrix(volume->GetMatrix());
+    reference->SetCamera(camera);
+    reference->SetImageSize(opt.Width, opt.Height);
+    reference->SetBlendMode(blend);
+    for (int f = 0; f < opt.Frames; ++f)
+    {
+      const auto t0 = std::chrono::steady_clock::now();
+      if (!reference->Render())
+      {
+        return Fail(ExitRenderFailure, "the reference integrator failed (see the message above)");
+      }
+      frameTimes.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    result = Composite(reference->GetOutput()->GetPointData()->GetScalars(), opt.Width,
+      opt.Height, 1.0, opt.Background);
+    stats["reference_samples"] = reference->GetNumberOfSamples();
+    stats["window"] = "none";
+  }
+
+  vtkNew<vtkLaminaImageIO> io;
+  if (!io->WriteImage(result, opt.Output.c_str()))
+  {
+    return Fail(ExitBadInput, std::string("-o: ") + io->GetLastErrorMessage());
+  }
+
+  if (opt.Stats)
+  {
+    int dims[3];
+    image->GetDimensions(dims);
+    stats["mapper"] = opt.Mapper;
+    stats["input"] = inputName;
+    stats["output"] = opt.Output;
+    stats["dimensions"] = { dims[0], dims[1], dims[2] };
+    stats["scalar_range"] = { range[0], range[1] };
+    stats["image_size"] = { opt.Width, opt.Height };
+    stats["blend"] = opt.Blend;
+    stats["interpolation"] = opt.Interpolation;
+    stats["sample_distance"] = sampleDistance;
+    stats["frames"] = opt.Frames;
+    stats["frame_times_s"] = frameTimes;
+    stats["median_frame_time_s"] = Median(frameTimes);
+    std::cout << stats.dump(2) << "\n";
+  }
+  return 0;
+}

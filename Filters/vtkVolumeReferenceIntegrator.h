@@ -1,0 +1,276 @@
+/**
+ * @class   vtkVolumeReferenceIntegrator
+ * @brief   fp64 ground truth of the emission-absorption volume rendering integral.
+ *
+ * vtkVolumeReferenceIntegrator renders a scalar field the way vtkGPUVolumeRayCastMapper
+ * interprets a vtkVolumeProperty, but evaluates the continuous integral along each pixel's ray
+ * in double precision instead of sampling it, so that other renderers can be measured against
+ * it. The transfer functions are evaluated directly with vtkPiecewiseFunction::GetValue and
+ * vtkColorTransferFunction::GetColor (never through a lookup table); each thread works on its
+ * own deep copy of them.
+ *
+ * Rays: one per pixel centre, NDC ((i+0.5)/w*2-1, (j+0.5)/h*2-1), unprojected at NDC z = -1
+ * and z = +1 through the inverse of Camera->GetCompositeProjectionTransformMatrix(w/h, -1, 1);
+ * the ray runs from the near to the far clipping plane (parallel and perspective cameras).
+ * World coordinates go to model coordinates through the inverse of the volume matrix, and model
+ * (physical) coordinates to continuous structured indices through the image's origin, spacing
+ * and direction matrix.
+ *
+ * Field and interpolation (component 0 of the scalars only):
+ * - point data: the volume spans the point bounds; linear = trilinear between points, nearest =
+ *   the closest point.
+ * - cell data: values at cell centres, the volume spans the cell (point) bounds; nearest = the
+ *   cell containing the sample, linear = trilinear between cell centres, clamped to the border
+ *   centres (constant in the outer half cell).
+ * - an implicit function f over an axis-aligned box given in model coordinates (world
+ *   coordinates with the default identity volume matrix): scalar = f->FunctionValue(x); the
+ *   interpolation type is ignored. f must be safe to evaluate from several threads.
+ * Non-finite values (NaN, +-Inf) are transparent: a trilinear cell with a non-finite corner, a
+ * nearest sample with a non-finite value, an implicit sample that is not finite contribute
+ * nothing (and no iso crossing is detected across them). No NaN ever reaches the output.
+ *
+ * Integration. The ray is split where the interpolant changes its polynomial form: at cell
+ * boundaries (trilinear; along a ray inside one cell the field is an exact cubic polynomial,
+ * which the integrator uses in closed form) or where the nearest sample changes (nearest; the
+ * field is then constant and every piece is integrated exactly). Each cubic piece is split
+ * further at the exact parameter where the scalar crosses a transfer-function node (and the
+ * midpoint of a segment whose midpoint/sharpness is not the default, and the ends of the
+ * AverageIPScalarRange), found by safeguarded Newton on monotone intervals of the cubic, so the
+ * integrand is smooth on every sub-piece. Sub-pieces are cut into sub-steps no longer than the
+ * step size; each sub-step uses 8-point Gauss-Legendre quadrature for the optical depth
+ * (order 16) and 8-point Gauss-Legendre collocation (the exact integral of the interpolating
+ * polynomial of mu) for the optical depth at the quadrature nodes. Emission is written as
+ * cbar*(1 - exp(-tau)) + int (c - cbar) mu T, so a constant colour is integrated exactly in the
+ * transmittance; sub-steps with varying colour are halved while mu*length > 1. For an implicit
+ * field the sub-steps are uniform along the ray and transfer-function nodes are located by
+ * bisection between the sub-step ends (a node crossed twice inside one sub-step is not split).
+ * A ray stops once its transmittance is below 1e-15.
+ *
+ * Blend modes (the continuous limit of VTK 9.1's GPU ray caster, with s^ = (s - r0)/(r1 - r0)
+ * the scalar normalised over the ScalarRange [r0, r1] (by default the finite range of component
+ * 0 of the input scalars), as the GPU mapper's texture normalisation does):
+ * - COMPOSITE_BLEND: opacity alpha(s) from the scalar opacity function is per
+ *   ScalarOpacityUnitDistance u, so mu(s) = -ln(1 - alpha(s))/u, c(s) from the RGB (or, for one
+ *   colour channel, gray) function; RGB = int c mu T ds, A = 1 - T_total with
+ *   T(s) = exp(-int_0^s mu). Where alpha reaches 1 over an interval the ray becomes opaque
+ *   there: the remaining transmittance is deposited with the colour at that point.
+ * - MAXIMUM_INTENSITY_BLEND / MINIMUM_INTENSITY_BLEND: the maximum / minimum of the scalar over
+ *   the ray's interval inside the volume (exact for trilinear: cubic extrema; for an implicit
+ *   field: the best sample refined by golden-section search), output (c*alpha, alpha) with c
+ *   and alpha from the transfer functions at that scalar (no opacity correction).
+ * - AVERAGE_INTENSITY_BLEND: v = int_{s in R} alpha(s) s^ dt / int_{s in R} dt over the parts
+ *   of the ray inside the volume where s lies in R = AverageIPScalarRange (closed); output
+ *   (v, v, v, 1) with v clamped to [0, 1]; transparent when no part of the ray is in R.
+ * - ADDITIVE_BLEND: v = (1/u) int alpha(s) s^ dt over the ray inside the volume, i.e. the GPU
+ *   mapper's sum of alpha*s^ over samples spaced u apart (its opacity-corrected sum
+ *   sum alpha*(d/u)*s^ for any sample distance d); output (v, v, v, 1) with v clamped to [0, 1]
+ *   wherever the ray meets the volume, transparent elsewhere.
+ * - ISOSURFACE_BLEND: iso values from vtkVolumeProperty::GetIsoSurfaceValues() (sorted). Each
+ *   crossing of an iso value v along the ray (a change of s >= v; located by root refinement
+ *   on the cubic or by bisection, never by snapping to samples) is composited front to back
+ *   (OVER) with colour c(v) and opacity alpha(v) (no opacity correction); the ray stops when
+ *   opaque. The entry point is not a crossing.
+ * Output: ImageSize[0] x ImageSize[1] x 1 image with one 4-component vtkDoubleArray "RGBA":
+ * premultiplied RGBA over a transparent background, row 0 at the bottom.
+ *
+ * Supports: vtkImageData of any scalar type with point or cell scalars, origin, spacing and
+ * direction matrix; a volume (prop) matrix; parallel and perspective cameras; nearest and
+ * linear interpolation; the blend modes above; one component (component 0).
+ * Does not support: shading (Shade, ambient/diffuse/specular are ignored), gradient opacity,
+ * 2D transfer functions, multi-component / dependent (RGBA) data, label maps and masks,
+ * cropping and clipping planes, depth buffers or opaque geometry, jittering, SLICE_BLEND,
+ * vtkColorTransferFunction::Discretize (the result stays exact but the step-halving accuracy
+ * criterion assumes continuous transfer functions).
+ *
+ * Threads: vtkSMPTools over image rows; every pixel is computed independently in a fixed
+ * order, so results are bit-identical across runs and thread counts.
+ *
+ * @sa vtkGPUVolumeRayCastMapper vtkVolumeProperty
+ */
+
+#ifndef vtkVolumeReferenceIntegrator_h
+#define vtkVolumeReferenceIntegrator_h
+
+#include "LaminaVolumeSlicingModule.h" // For export macro
+#include "vtkNew.h"                    // For vtkNew
+#include "vtkObject.h"
+#include "vtkSmartPointer.h" // For vtkSmartPointer
+
+class vtkCamera;
+class vtkImageData;
+class vtkImplicitFunction;
+class vtkMatrix4x4;
+class vtkVolumeProperty;
+
+class LAMINAVOLUMESLICING_EXPORT vtkVolumeReferenceIntegrator : public vtkObject
+{
+public:
+  static vtkVolumeReferenceIntegrator* New();
+  vtkTypeMacro(vtkVolumeReferenceIntegrator, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /**
+   * Set/Get the image data to render. Setting an image clears the implicit field. Default:
+   * nullptr.
+   */
+  void SetInputData(vtkImageData* input);
+  vtkImageData* GetInput();
+  ///@}
+
+  ///@{
+  /**
+   * Set/Get which scalars are rendered, as vtkAbstractMapper::ScalarMode:
+   * VTK_SCALAR_MODE_DEFAULT (point scalars if there are any, else cell scalars),
+   * VTK_SCALAR_MODE_USE_POINT_DATA or VTK_SCALAR_MODE_USE_CELL_DATA (the active scalars).
+   * Other modes are reported as an error by Render(). Default: VTK_SCALAR_MODE_DEFAULT.
+   */
+  vtkSetMacro(ScalarMode, int);
+  vtkGetMacro(ScalarMode, int);
+  ///@}
+
+  ///@{
+  /**
+   * Set an analytic field instead of image data: scalar = f->FunctionValue(x) over the box
+   * bounds = (xmin, xmax, ymin, ymax, zmin, zmax) in model coordinates (world coordinates with
+   * the default identity volume matrix). Setting a field clears the image input; passing
+   * nullptr clears the field. Default: none.
+   */
+  void SetImplicitField(vtkImplicitFunction* f, const double bounds[6]);
+  vtkImplicitFunction* GetImplicitField();
+  vtkGetVector6Macro(ImplicitFieldBounds, double);
+  ///@}
+
+  ///@{
+  /**
+   * Set/Get the volume property: colour (RGB or gray), scalar opacity,
+   * ScalarOpacityUnitDistance, interpolation type (nearest / linear) and iso values, all of
+   * component 0. Default: nullptr (Render() reports an error).
+   */
+  void SetVolumeProperty(vtkVolumeProperty* property);
+  vtkVolumeProperty* GetVolumeProperty();
+  ///@}
+
+  ///@{
+  /**
+   * Set/Get the volume (prop) matrix, model -> world, e.g. vtkVolume::GetMatrix(). The matrix
+   * is referenced, not copied: later changes to it are seen by the next Render(). Default:
+   * nullptr, meaning identity.
+   */
+  void SetVolumeMatrix(vtkMatrix4x4* matrix);
+  vtkMatrix4x4* GetVolumeMatrix();
+  ///@}
+
+  ///@{
+  /**
+   * Set/Get the camera. Default: nullptr (Render() reports an error).
+   */
+  void SetCamera(vtkCamera* camera);
+  vtkCamera* GetCamera();
+  ///@}
+
+  ///@{
+  /**
+   * Set/Get the output image size in pixels (width, height). Default: 64 x 64.
+   */
+  vtkSetVector2Macro(ImageSize, int);
+  vtkGetVector2Macro(ImageSize, int);
+  void SetImageSize(int size[2]) { this->SetImageSize(size[0], size[1]); }
+  ///@}
+
+  ///@{
+  /**
+   * Set/Get the blend mode, one of vtkVolumeMapper::COMPOSITE_BLEND, MAXIMUM_INTENSITY_BLEND,
+   * MINIMUM_INTENSITY_BLEND, AVERAGE_INTENSITY_BLEND, ADDITIVE_BLEND, ISOSURFACE_BLEND.
+   * Default: COMPOSITE_BLEND.
+   */
+  vtkSetMacro(BlendMode, int);
+  vtkGetMacro(BlendMode, int);
+  ///@}
+
+  ///@{
+  /**
+   * Set/Get the world-space quadrature step: the longest sub-step of the 8-point rule along
+   * the ray. 0 selects it automatically: for image data half the shortest world-space voxel
+   * edge, for an implicit field 1/128 of the shortest world-space box edge. Negative or NaN
+   * values are reported as an error by Render(). Default: 0.
+   */
+  vtkSetMacro(StepSize, double);
+  vtkGetMacro(StepSize, double);
+  ///@}
+
+  /**
+   * The step the last successful Render() used (StepSize, or the automatic step). 0 before the
+   * first render.
+   */
+  vtkGetMacro(LastStepSize, double);
+
+  ///@{
+  /**
+   * Set/Get the scalar range counted by AVERAGE_INTENSITY_BLEND (closed interval), as
+   * vtkVolumeMapper::SetAverageIPScalarRange. Default: (VTK_FLOAT_MIN, VTK_FLOAT_MAX).
+   */
+  vtkSetVector2Macro(AverageIPScalarRange, double);
+  vtkGetVector2Macro(AverageIPScalarRange, double);
+  ///@}
+
+  ///@{
+  /**
+   * Set/Get the range [r0, r1] that normalises scalars, s^ = (s - r0)/(r1 - r0), in the
+   * AVERAGE_INTENSITY_BLEND and ADDITIVE_BLEND modes (the GPU mapper normalises over the data
+   * range). An empty range (r0 > r1) selects the finite range of component 0 of the input
+   * scalars; an implicit field has no data range, so it must be set for those modes. A range of
+   * zero width gives s^ = 0. Default: (0, -1), i.e. automatic.
+   */
+  vtkSetVector2Macro(ScalarRange, double);
+  vtkGetVector2Macro(ScalarRange, double);
+  ///@}
+
+  /**
+   * Render the image. Returns 1 on success. On bad input (no input or field, no property, no
+   * camera, image size <= 0, no scalars or a wrong number of them, an empty volume, spacing
+   * 0 / negative / NaN, a singular direction, volume or camera matrix, an unsupported blend or
+   * scalar mode, a bad step or unit distance) it reports the problem with vtkErrorMacro,
+   * returns 0 and leaves the output untouched.
+   */
+  int Render();
+
+  /**
+   * The image of the last successful Render(): ImageSize[0] x ImageSize[1] x 1, point scalars
+   * "RGBA" (vtkDoubleArray, 4 components, premultiplied, row 0 at the bottom). Empty before
+   * the first render. Owned by this object.
+   */
+  vtkImageData* GetOutput();
+
+  /**
+   * Number of scalar samples (field evaluations followed by a transfer-function
+   * classification) taken by the last successful Render().
+   */
+  vtkGetMacro(NumberOfSamples, vtkIdType);
+
+protected:
+  vtkVolumeReferenceIntegrator();
+  ~vtkVolumeReferenceIntegrator() override;
+
+  vtkSmartPointer<vtkImageData> Input;
+  vtkSmartPointer<vtkImplicitFunction> ImplicitField;
+  double ImplicitFieldBounds[6];
+  int ScalarMode;
+  vtkSmartPointer<vtkVolumeProperty> VolumeProperty;
+  vtkSmartPointer<vtkMatrix4x4> VolumeMatrix;
+  vtkSmartPointer<vtkCamera> Camera;
+  int ImageSize[2];
+  int BlendMode;
+  double StepSize;
+  double LastStepSize;
+  double AverageIPScalarRange[2];
+  double ScalarRange[2];
+  vtkIdType NumberOfSamples;
+  vtkNew<vtkImageData> Output;
+
+private:
+  vtkVolumeReferenceIntegrator(const vtkVolumeReferenceIntegrator&) = delete;
+  void operator=(const vtkVolumeReferenceIntegrator&) = delete;
+};
+
+#endif

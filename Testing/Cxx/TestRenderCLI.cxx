@@ -1,0 +1,242 @@
+// lamina-render end to end: every input format through VTK's readers, the stats JSON, and every
+// kind of bad input answered with exit code 2 and a message naming the input. Runs the real
+// executable (path in LAMINA_RENDER) with the reference mapper, which needs no GL context.
+#include "LaminaTestUtilities.h"
+#include "vtkLaminaImageIO.h"
+
+#include "vtkDataArray.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkMetaImageWriter.h"
+#include "vtkNIFTIImageWriter.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkStructuredPointsWriter.h"
+#include "vtkXMLImageDataWriter.h"
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace
+{
+using lamina_test::RenderCLI;
+using lamina_test::CommandResult;
+
+// A small ramp volume: value = x + 2y + 3z on 12 x 5 x 4 points, spacing (1, 1.5, 2). (12, not
+// fewer than 10, along x: vtkNrrdReader takes a fastest axis of 9 or less for components.)
+vtkSmartPointer<vtkImageData> MakeRamp()
+{
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(12, 5, 4);
+  image->SetSpacing(1.0, 1.5, 2.0);
+  vtkNew<vtkFloatArray> s;
+  s->SetName("ramp");
+  s->SetNumberOfTuples(image->GetNumberOfPoints());
+  for (int z = 0; z < 4; ++z)
+    for (int y = 0; y < 5; ++y)
+      for (int x = 0; x < 12; ++x)
+        s->SetValue((z * 5 + y) * 12 + x, static_cast<float>(x + 2 * y + 3 * z));
+  image->GetPointData()->SetScalars(s);
+  return image;
+}
+
+std::string WriteRampVTI(const std::string& name)
+{
+  const std::string file = lamina_test::OutputPath(name);
+  vtkNew<vtkXMLImageDataWriter> w;
+  w->SetInputData(MakeRamp());
+  w->SetFileName(file.c_str());
+  EXPECT_EQ(w->Write(), 1);
+  return file;
+}
+
+void ExpectBadInput(const std::string& args, const std::string& mustMention)
+{
+  const CommandResult r = RenderCLI(args);
+  EXPECT_EQ(r.Code, 2) << args << "\nstderr: " << r.Err;
+  EXPECT_NE(r.Err.find(mustMention), std::string::npos)
+    << "the message should name '" << mustMention << "': " << r.Err;
+  EXPECT_EQ(r.Err.find("Segmentation"), std::string::npos);
+}
+}
+
+TEST(RenderCLI, DefaultSceneWithStats)
+{
+  const std::string png = lamina_test::OutputPath("cli-default-reference.png");
+  std::remove(png.c_str());
+  const CommandResult r = RenderCLI("--mapper reference --size 96x64 --stats -o " + png);
+  ASSERT_EQ(r.Code, 0) << r.Err;
+  const auto stats = nlohmann::json::parse(r.Out);
+  EXPECT_EQ(stats["mapper"], "reference");
+  EXPECT_EQ(stats["input"], "default:wavelet-64");
+  EXPECT_EQ(stats["dimensions"], nlohmann::json({ 64, 64, 64 }));
+  EXPECT_EQ(stats["image_size"], nlohmann::json({ 96, 64 }));
+  EXPECT_EQ(stats["frames"], 1);
+  EXPECT_EQ(stats["frame_times_s"].size(), 1u);
+  EXPECT_GT(stats["reference_samples"].get<long long>(), 0);
+  // The picture: 3 channels (PNG holds RGB over the background), not black.
+  vtkNew<vtkLaminaImageIO> io;
+  auto image = io->ReadImage(png.c_str());
+  ASSERT_NE(image, nullptr);
+  int dims[3];
+  image->GetDimensions(dims);
+  EXPECT_EQ(dims[0], 96);
+  EXPECT_EQ(dims[1], 64);
+  double range[2];
+  image->GetPointData()->GetScalars()->GetRange(range, 0);
+  EXPECT_GT(range[1], 0.1) << "the default scene rendered black";
+}
+
+TEST(RenderCLI, ReadsEveryFormat)
+{
+  auto ramp = MakeRamp();
+  const std::string base = lamina_test::OutputPath("cli-ramp");
+  {
+    vtkNew<vtkXMLImageDataWriter> w;
+    w->SetInputData(ramp);
+    w->SetFileName((base + ".vti").c_str());
+    ASSERT_EQ(w->Write(), 1);
+  }
+  {
+    vtkNew<vtkMetaImageWriter> w;
+    w->SetInputData(ramp);
+    w->SetFileName((base + ".mhd").c_str());
+    w->SetCompression(false);
+    w->Write();
+    w->SetFileName((base + ".mha").c_str());
+    w->Write();
+  }
+  {
+    vtkNew<vtkNIFTIImageWriter> w;
+    w->SetInputData(ramp);
+    w->SetFileName((base + ".nii.gz").c_str());
+    w->Write();
+  }
+  {
+    vtkNew<vtkStructuredPointsWriter> w;
+    w->SetInputData(ramp);
+    w->SetFileName((base + ".vtk").c_str());
+    w->SetFileTypeToBinary();
+    ASSERT_EQ(w->Write(), 1);
+  }
+  {
+    // VTK has no NRRD writer; a detached header with raw little-endian floats is the format.
+    std::ofstream raw(base + ".raw", std::ios::binary);
+    vtkDataArray* s = ramp->GetPointData()->GetScalars();
+    for (vtkIdType i = 0; i < s->GetNumberOfTuples(); ++i)
+    {
+      const float v = static_cast<float>(s->GetTuple1(i));
+      raw.write(reinterpret_cast<const char*>(&v), sizeof v);
+    }
+    std::ofstream nhdr(base + ".nhdr");
+    nhdr << "NRRD0004\ntype: float\ndimension: 3\nsizes: 12 5 4\nspacings: 1 1.5 2\n"
+            "kinds: domain domain domain\nendian: little\nencoding: raw\ndata file: cli-ramp.raw\n\n";
+  }
+  for (const char* ext : { ".vti", ".mhd", ".mha", ".nii.gz", ".vtk", ".nhdr" })
+  {
+    const std::string file = base + ext;
+    const CommandResult r = RenderCLI("--mapper reference --size 32x32 --stats -o " +
+      lamina_test::OutputPath("cli-ramp.exr") + " " + file);
+    ASSERT_EQ(r.Code, 0) << file << ": " << r.Err;
+    const auto stats = nlohmann::json::parse(r.Out);
+    EXPECT_EQ(stats["dimensions"], nlohmann::json({ 12, 5, 4 })) << file;
+    EXPECT_DOUBLE_EQ(stats["scalar_range"][0].get<double>(), 0.0) << file;
+    EXPECT_DOUBLE_EQ(stats["scalar_range"][1].get<double>(), 11.0 + 8.0 + 9.0) << file;
+    // Sample distance = the smallest spacing (1) / slices per voxel (1).
+    EXPECT_DOUBLE_EQ(stats["sample_distance"].get<double>(), 1.0) << file;
+  }
+}
+
+TEST(RenderCLI, RealMRI)
+{
+  const std::string mri = "/usr/share/mricron/templates/ch2.nii.gz";
+  if (!std::ifstream(mri).good())
+  {
+    GTEST_SKIP() << mri << " is missing (scripts/setup.sh installs mricron-data)";
+  }
+  const CommandResult r = RenderCLI("--mapper reference --size 48x48 --stats --azimuth 30 -o " +
+    lamina_test::OutputPath("cli-ch2-reference.png") + " " + mri);
+  ASSERT_EQ(r.Code, 0) << r.Err;
+  const auto stats = nlohmann::json::parse(r.Out);
+  EXPECT_EQ(stats["dimensions"], nlohmann::json({ 181, 217, 181 }));
+}
+
+TEST(RenderCLI, ParaViewColorMap)
+{
+  const std::string tf = lamina_test::OutputPath("cli-tf.json");
+  std::ofstream(tf) << R"([{"Name": "test", "ColorSpace": "RGB",
+    "RGBPoints": [0, 1, 0, 0, 28, 0, 0, 1],
+    "Points": [0, 0, 0.5, 0, 28, 1, 0.5, 0]}])";
+  const std::string exr = lamina_test::OutputPath("cli-tf.exr");
+  const CommandResult r = RenderCLI("--mapper reference --size 16x16 --parallel -o " + exr + " --tf " + tf +
+    " " + WriteRampVTI("cli-tf-ramp.vti"));
+  ASSERT_EQ(r.Code, 0) << r.Err;
+  vtkNew<vtkLaminaImageIO> io;
+  auto image = io->ReadImage(exr.c_str());
+  ASSERT_NE(image, nullptr);
+  // Premultiplied RGBA: colour never exceeds alpha; green is never in the map.
+  vtkDataArray* px = image->GetPointData()->GetScalars();
+  ASSERT_EQ(px->GetNumberOfComponents(), 4);
+  double maxAlpha = 0.0;
+  for (vtkIdType i = 0; i < px->GetNumberOfTuples(); ++i)
+  {
+    const double a = px->GetComponent(i, 3);
+    maxAlpha = std::max(maxAlpha, a);
+    EXPECT_LE(px->GetComponent(i, 0), a + 1e-6);
+    EXPECT_LE(px->GetComponent(i, 2), a + 1e-6);
+    EXPECT_NEAR(px->GetComponent(i, 1), 0.0, 1e-6);
+  }
+  EXPECT_GT(maxAlpha, 0.5);
+}
+
+TEST(RenderCLI, BadInputExitsWithTwoAndNamesIt)
+{
+  const std::string out = " -o " + lamina_test::OutputPath("cli-bad.png");
+  const std::string ref = " --mapper reference --size 8x8";
+  ExpectBadInput(ref + out + " /no/such/volume.vti", "/no/such/volume.vti");
+  ExpectBadInput(ref + out + " --bogus", "--bogus");
+  ExpectBadInput(ref + " --size 0x10" + out, "--size '0x10'");
+  ExpectBadInput(ref + " --size -5x5" + out, "--size '-5x5'");
+  ExpectBadInput(" --size 10" + out, "--size '10'");
+  ExpectBadInput(ref + " --zoom -1" + out, "--zoom");
+  ExpectBadInput(ref + " --frames 0" + out, "--frames");
+  ExpectBadInput(ref + " --background 1,2" + out, "--background");
+  ExpectBadInput(ref + " --mapper warp" + out, "--mapper 'warp'");
+  ExpectBadInput(ref + " -o picture.gif", "picture.gif");
+  ExpectBadInput(ref + out + " --tf", "--tf");
+
+  // Corrupt files of each reader's format.
+  for (const char* ext : { ".vti", ".mha", ".nii", ".nrrd", ".vtk" })
+  {
+    const std::string junk = lamina_test::OutputPath(std::string("cli-junk") + ext);
+    std::ofstream(junk) << "this is not a volume file\n\x01\x02\x03";
+    ExpectBadInput(ref + out + " " + junk, junk);
+  }
+  // Malformed and wrong-shaped colour maps.
+  const std::string bad = lamina_test::OutputPath("cli-bad.json");
+  std::ofstream(bad) << "{ \"RGBPoints\": [0, 1, 0, ";
+  ExpectBadInput(ref + out + " --tf " + bad, "malformed JSON");
+  const std::string odd = lamina_test::OutputPath("cli-odd.json");
+  std::ofstream(odd) << R"({"RGBPoints": [0, 1, 0]})";
+  ExpectBadInput(ref + out + " --tf " + odd, "RGBPoints");
+  ExpectBadInput(ref + out + " --tf /no/such/map.json", "/no/such/map.json");
+
+  // An empty volume: a well-formed .vti with no points.
+  const std::string empty = lamina_test::OutputPath("cli-empty.vti");
+  std::ofstream(empty) << R"(<?xml version="1.0"?>
+<VTKFile type="ImageData" version="1.0" byte_order="LittleEndian" header_type="UInt64">
+  <ImageData WholeExtent="0 -1 0 -1 0 -1" Origin="0 0 0" Spacing="1 1 1">
+    <Piece Extent="0 -1 0 -1 0 -1"><PointData></PointData><CellData></CellData></Piece>
+  </ImageData>
+</VTKFile>
+)";
+  ExpectBadInput(ref + out + " " + empty, empty);
+}

@@ -1,0 +1,56 @@
+// The measuring stick holds together: lamina-render's VTK ray casters and the fp64 reference
+// integrator, given the same scene, place the same camera and agree within the ray casters'
+// known error floors (8-bit output, sampling at a finite step). A camera off by a pixel, a
+// transfer function mapped differently or an image flipped would break these bounds.
+#include "LaminaTestUtilities.h"
+#include "vtkLaminaImageCompare.h"
+#include "vtkLaminaImageIO.h"
+
+#include "vtkImageData.h"
+#include "vtkNew.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace
+{
+vtkSmartPointer<vtkImageData> Render(const std::string& mapper, const std::string& extra)
+{
+  const std::string exr = lamina_test::OutputPath("peers-" + mapper + ".exr");
+  const lamina_test::CommandResult r = lamina_test::RenderCLI(
+    "--mapper " + mapper + " --size 128x96 --azimuth 30 --elevation 20 -o " + exr + " " + extra);
+  EXPECT_EQ(r.Code, 0) << mapper << ": " << r.Err;
+  vtkNew<vtkLaminaImageIO> io;
+  return io->ReadImage(exr.c_str());
+}
+}
+
+TEST(RenderPeers, RayCastersAgreeWithTheReference)
+{
+  // Four samples per voxel: the ray casters' sampling error stays well below their 8-bit floor.
+  const std::string scene = "--slices-per-voxel 4";
+  auto reference = Render("reference", scene);
+  auto gpu = Render("gpu-raycast", scene);
+  auto cpu = Render("cpu-raycast", scene);
+  ASSERT_TRUE(reference && gpu && cpu);
+
+  vtkNew<vtkLaminaImageCompare> compare;
+  ASSERT_TRUE(compare->Compare(gpu, reference));
+  std::cout << "gpu-raycast vs reference: max " << compare->GetMaxAbsError() << " rmse "
+            << compare->GetRMSE() << " psnr " << compare->GetPSNR() << "\n";
+  // The GPU ray caster at 4 samples per voxel: 8-bit output (1/255 = 0.0039 per channel) plus
+  // its first-order sampling error. Measured here (llvmpipe, 128x96): RMSE 0.0011, max 0.0078.
+  EXPECT_LT(compare->GetRMSE(), 0.004);
+  EXPECT_LT(compare->GetMaxAbsError(), 0.02);
+
+  ASSERT_TRUE(compare->Compare(cpu, reference));
+  std::cout << "cpu-raycast vs reference: max " << compare->GetMaxAbsError() << " rmse "
+            << compare->GetRMSE() << " psnr " << compare->GetPSNR() << "\n";
+  // vtkFixedPointVolumeRayCastMapper is the coarser peer: 15-bit fixed-point colour and opacity
+  // tables, its own ray start and opacity correction, and an image drawn back through a
+  // texture. Measured here (llvmpipe, 128x96): RMSE 0.0145, max 0.143 at the volume's fringe.
+  // The bounds hold that floor with a margin; issue 5 examines the difference.
+  EXPECT_LT(compare->GetRMSE(), 0.025);
+  EXPECT_LT(compare->GetMaxAbsError(), 0.2);
+}
