@@ -19,7 +19,7 @@ option(LAMINA_BUILD_EXAMPLES "Build lamina-render and the embedding example" ON)
 # Debian's VTK 9.1 exports VTK::mpi: MPI must be found before VTK or configuration fails.
 find_package(MPI COMPONENTS C)
 set(lamina_vtk_components
-  CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms
+  CommonCore CommonDataModel CommonExecutionModel CommonMath CommonMisc CommonTransforms
   RenderingCore RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2
   IOImage IOXML IOLegacy ImagingCore ImagingSources FiltersSources opengl)
 find_package(VTK 9.1 REQUIRED COMPONENTS ${lamina_vtk_components})

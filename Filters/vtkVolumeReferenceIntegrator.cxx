@@ -176,8 +176,14 @@ struct Scene
 struct CubicSegment
 {
   double C[4]; // s(u) = C0 + C1 u + C2 u^2 + C3 u^3
-  double Eval(double u) const { return this->C[0] + u * (this->C[1] + u * (this->C[2] + u * this->C[3])); }
-  double Derivative(double u) const { return this->C[1] + u * (2.0 * this->C[2] + u * 3.0 * this->C[3]); }
+  double Eval(double u) const
+  {
+    return this->C[0] + u * (this->C[1] + u * (this->C[2] + u * this->C[3]));
+  }
+  double Derivative(double u) const
+  {
+    return this->C[1] + u * (2.0 * this->C[2] + u * 3.0 * this->C[3]);
+  }
 };
 
 struct ImplicitSegment
@@ -399,7 +405,8 @@ void RayWalker::Trace(const double origin[3], const double dir[3], double tmax, 
   double d[3];
   for (int k = 0; k < 3; ++k)
   {
-    p0[k] = m[4 * k] * origin[0] + m[4 * k + 1] * origin[1] + m[4 * k + 2] * origin[2] + m[4 * k + 3];
+    p0[k] =
+      m[4 * k] * origin[0] + m[4 * k + 1] * origin[1] + m[4 * k + 2] * origin[2] + m[4 * k + 3];
     d[k] = m[4 * k] * dir[0] + m[4 * k + 1] * dir[1] + m[4 * k + 2] * dir[2];
   }
 
@@ -529,8 +536,8 @@ void RayWalker::TraceImage(const double p0[3], const double d[3], double tin, do
   // Value strides: points, or cells (dims - 1).
   const vtkIdType sx = 1;
   const vtkIdType sy = sc.CellData ? (nx - 1) : nx;
-  const vtkIdType sz = sc.CellData ? static_cast<vtkIdType>(nx - 1) * (ny - 1)
-                                   : static_cast<vtkIdType>(nx) * ny;
+  const vtkIdType sz =
+    sc.CellData ? static_cast<vtkIdType>(nx - 1) * (ny - 1) : static_cast<vtkIdType>(nx) * ny;
   const vtkIdType stride[3] = { sx, sy, sz };
 
   const size_t npieces = cuts.size() - 1;
@@ -607,8 +614,8 @@ void RayWalker::TraceImage(const double p0[3], const double d[3], double tin, do
     bool finite = true;
     for (int c = 0; c < 8; ++c)
     {
-      const vtkIdType id = ((c & 1) ? i1[0] : i0[0]) + ((c & 2) ? i1[1] : i0[1]) +
-        ((c & 4) ? i1[2] : i0[2]);
+      const vtkIdType id =
+        ((c & 1) ? i1[0] : i0[0]) + ((c & 2) ? i1[1] : i0[1]) + ((c & 4) ? i1[2] : i0[2]);
       v[c] = sc.Values[id];
       finite = finite && IsFinite(v[c]);
     }
@@ -879,9 +886,8 @@ void RayWalker::CubicPiece(const CubicSegment& seg, double len, double t0)
       }
       // Crossings are generated in ray order; a stable sort guards against rounding.
       std::stable_sort(cr.begin(), cr.end(),
-        [](const std::pair<double, double>& x, const std::pair<double, double>& y) {
-          return x.first < y.first;
-        });
+        [](const std::pair<double, double>& x, const std::pair<double, double>& y)
+        { return x.first < y.first; });
       for (size_t i = 0; i < cr.size() && !this->Done; ++i)
       {
         this->IsoComposite(cr[i].second);
@@ -1249,7 +1255,8 @@ void RayWalker::TraceImplicit(const double p0[3], const double d[3], double tin,
             const double v = iso[i];
             if (v > sa && v <= sb)
             {
-              const double u = (v == sb) ? 1.0 : BisectRoot(seg, v, 0.0, 1.0, sa - v, this->Samples);
+              const double u =
+                (v == sb) ? 1.0 : BisectRoot(seg, v, 0.0, 1.0, sa - v, this->Samples);
               cr.emplace_back(ta + u * l, v);
             }
           }
@@ -1261,15 +1268,15 @@ void RayWalker::TraceImplicit(const double p0[3], const double d[3], double tin,
             const double v = iso[i];
             if (v > sb && v <= sa)
             {
-              const double u = (v == sa) ? 0.0 : BisectRoot(seg, v, 0.0, 1.0, sa - v, this->Samples);
+              const double u =
+                (v == sa) ? 0.0 : BisectRoot(seg, v, 0.0, 1.0, sa - v, this->Samples);
               cr.emplace_back(ta + u * l, v);
             }
           }
         }
         std::stable_sort(cr.begin(), cr.end(),
-          [](const std::pair<double, double>& x, const std::pair<double, double>& y) {
-            return x.first < y.first;
-          });
+          [](const std::pair<double, double>& x, const std::pair<double, double>& y)
+          { return x.first < y.first; });
         for (size_t i = 0; i < cr.size() && !this->Done; ++i)
         {
           this->IsoComposite(cr[i].second);
@@ -1328,7 +1335,8 @@ void RayWalker::TraceImplicit(const double p0[3], const double d[3], double tin,
     double b = ms[best + 1 < ms.size() ? best + 1 : best].first;
     double bestS = ms[best].second;
     const double sign = mip ? -1.0 : 1.0; // minimise sign * s
-    auto f = [&](double t) {
+    auto f = [&](double t)
+    {
       const double s = whole.Eval(t);
       ++this->Samples;
       if (IsFinite(s) && (mip ? s > bestS : s < bestS))
@@ -1450,7 +1458,7 @@ struct RowWorker
     for (vtkIdType j = rowBegin; j < rowEnd; ++j)
     {
       walker.Samples = 0;
-      const double y = (j + 0.5) / h * 2.0 - 1.0;
+      const double y = (static_cast<double>(j) + 0.5) / h * 2.0 - 1.0;
       for (int i = 0; i < w; ++i)
       {
         const double x = (i + 0.5) / w * 2.0 - 1.0;
@@ -1650,7 +1658,8 @@ int vtkVolumeReferenceIntegrator::Render()
     return 0;
   }
   const int mode = this->BlendMode;
-  if (mode != vtkVolumeMapper::COMPOSITE_BLEND && mode != vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND &&
+  if (mode != vtkVolumeMapper::COMPOSITE_BLEND &&
+    mode != vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND &&
     mode != vtkVolumeMapper::MINIMUM_INTENSITY_BLEND &&
     mode != vtkVolumeMapper::AVERAGE_INTENSITY_BLEND && mode != vtkVolumeMapper::ADDITIVE_BLEND &&
     mode != vtkVolumeMapper::ISOSURFACE_BLEND)
@@ -1667,8 +1676,8 @@ int vtkVolumeReferenceIntegrator::Render()
   if ((mode == vtkVolumeMapper::COMPOSITE_BLEND || mode == vtkVolumeMapper::ADDITIVE_BLEND) &&
     (!(unit > 0.0) || !IsFinite(unit)))
   {
-    vtkErrorMacro("Render: VolumeProperty ScalarOpacityUnitDistance " << unit
-                                                                     << " must be positive.");
+    vtkErrorMacro(
+      "Render: VolumeProperty ScalarOpacityUnitDistance " << unit << " must be positive.");
     return 0;
   }
 
@@ -1741,9 +1750,8 @@ int vtkVolumeReferenceIntegrator::Render()
     input->GetExtent(ext);
     if (dims[0] <= 0 || dims[1] <= 0 || dims[2] <= 0)
     {
-      vtkErrorMacro("Render: input vtkImageData is empty (dimensions " << dims[0] << " x "
-                                                                      << dims[1] << " x "
-                                                                      << dims[2] << ").");
+      vtkErrorMacro("Render: input vtkImageData is empty (dimensions "
+        << dims[0] << " x " << dims[1] << " x " << dims[2] << ").");
       return 0;
     }
     const double* sp = input->GetSpacing();
@@ -1751,9 +1759,8 @@ int vtkVolumeReferenceIntegrator::Render()
     {
       if (!(sp[k] > 0.0) || !IsFinite(sp[k]))
       {
-        vtkErrorMacro("Render: input vtkImageData spacing (" << sp[0] << ", " << sp[1] << ", "
-                                                             << sp[2]
-                                                             << ") must be positive and finite.");
+        vtkErrorMacro("Render: input vtkImageData spacing ("
+          << sp[0] << ", " << sp[1] << ", " << sp[2] << ") must be positive and finite.");
         return 0;
       }
     }
@@ -1808,7 +1815,7 @@ int vtkVolumeReferenceIntegrator::Render()
     if (scalars->GetNumberOfComponents() < 1)
     {
       vtkErrorMacro("Render: input scalars '" << (scalars->GetName() ? scalars->GetName() : "")
-                                             << "' have no components.");
+                                              << "' have no components.");
       return 0;
     }
     const vtkIdType expected = cellData ? input->GetNumberOfCells() : input->GetNumberOfPoints();
@@ -1941,8 +1948,8 @@ int vtkVolumeReferenceIntegrator::Render()
     sc.Breaks.push_back(sc.AvgRange[0]);
     sc.Breaks.push_back(sc.AvgRange[1]);
   }
-  sc.Breaks.erase(std::remove_if(sc.Breaks.begin(), sc.Breaks.end(),
-                    [](double v) { return !IsFinite(v); }),
+  sc.Breaks.erase(
+    std::remove_if(sc.Breaks.begin(), sc.Breaks.end(), [](double v) { return !IsFinite(v); }),
     sc.Breaks.end());
   std::sort(sc.Breaks.begin(), sc.Breaks.end());
   sc.Breaks.erase(std::unique(sc.Breaks.begin(), sc.Breaks.end()), sc.Breaks.end());
@@ -2015,8 +2022,7 @@ void vtkVolumeReferenceIntegrator::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Input: " << static_cast<void*>(this->Input.GetPointer()) << "\n";
   os << indent << "ScalarMode: " << this->ScalarMode << "\n";
-  os << indent << "ImplicitField: " << static_cast<void*>(this->ImplicitField.GetPointer())
-     << "\n";
+  os << indent << "ImplicitField: " << static_cast<void*>(this->ImplicitField.GetPointer()) << "\n";
   os << indent << "ImplicitFieldBounds: (" << this->ImplicitFieldBounds[0] << ", "
      << this->ImplicitFieldBounds[1] << ", " << this->ImplicitFieldBounds[2] << ", "
      << this->ImplicitFieldBounds[3] << ", " << this->ImplicitFieldBounds[4] << ", "

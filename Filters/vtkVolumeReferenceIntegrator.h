@@ -175,7 +175,6 @@ public:
    */
   vtkSetVector2Macro(ImageSize, int);
   vtkGetVector2Macro(ImageSize, int);
-  void SetImageSize(int size[2]) { this->SetImageSize(size[0], size[1]); }
   ///@}
 
   ///@{

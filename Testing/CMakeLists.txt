@@ -15,8 +15,8 @@ target_compile_options(LaminaTestUtilities PRIVATE ${lamina_warning_flags})
 function (lamina_test_executable name)
   add_executable(${name} Cxx/${name}.cxx)
   target_link_libraries(${name} PRIVATE LaminaTestUtilities Lamina::VolumeSlicing
-    VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingVolume VTK::ImagingSources
-    VTK::FiltersSources GTest::gtest_main)
+    VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingVolume VTK::ImagingCore
+    VTK::ImagingSources VTK::FiltersSources VTK::CommonMisc GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${lamina_warning_flags})
   vtk_module_autoinit(TARGETS ${name} MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
 endfunction ()
@@ -47,8 +47,11 @@ endfunction ()
 
 lamina_add_gl_test(TestHeadlessWindow)
 
+lamina_add_cpu_test(TestReferenceIntegrator)
 lamina_add_cpu_test(TestTransferFunctionAdaptor)
 lamina_add_cpu_test(TestImageIO)
+# Reads PNGs with OpenImageIO directly, to check orientation independently of vtkLaminaImageIO.
+target_link_libraries(TestImageIO PRIVATE PkgConfig::LaminaOIIO)
 
 # The installed package consumed by an out-of-tree project (Examples/Embedding).
 add_test(NAME install.EmbeddingConsumer

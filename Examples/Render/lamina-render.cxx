@@ -223,6 +223,10 @@ int main(int argc, char* argv[])
   vtkSmartPointer<vtkRenderWindow> window;
   if (useGL)
   {
+    if (vtkHeadlessRenderWindowFactory::ResolveRoute() < 0)
+    {
+      return Fail(ExitBadInput, "LAMINA_WINDOW: expected auto, x or egl");
+    }
     window = vtkHeadlessRenderWindowFactory::CreateRenderWindow();
     if (!window)
     {

@@ -146,3 +146,95 @@ TEST(HeadlessWindow, RendersRepeatedlyAndAfterResize)
   const double exact = 1.0 - std::pow(1.0 - scene.Alpha, scene.Length);
   EXPECT_NEAR(resized->GetPointData()->GetScalars()->GetComponent(40 * 96 + 48, 0), exact, 0.01);
 }
+
+namespace
+{
+// Sets an environment variable for one scope, then puts the old value back.
+class ScopedEnv
+{
+public:
+  ScopedEnv(const char* name, const char* value)
+    : Name(name)
+  {
+    const char* old = std::getenv(name);
+    this->Had = old != nullptr;
+    this->Old = old ? old : "";
+    if (value)
+    {
+      setenv(name, value, 1);
+    }
+    else
+    {
+      unsetenv(name);
+    }
+  }
+  ~ScopedEnv()
+  {
+    if (this->Had)
+    {
+      setenv(this->Name.c_str(), this->Old.c_str(), 1);
+    }
+    else
+    {
+      unsetenv(this->Name.c_str());
+    }
+  }
+
+private:
+  std::string Name, Old;
+  bool Had = false;
+};
+}
+
+TEST(HeadlessWindow, AutomaticRouteFollowsTheDisplay)
+{
+  lamina_test::CaptureVTKOutput capture; // the invalid value below warns on purpose
+  ScopedEnv route("LAMINA_WINDOW", "auto");
+  {
+    ScopedEnv display("DISPLAY", nullptr);
+    EXPECT_EQ(vtkHeadlessRenderWindowFactory::ResolveRoute(), vtkHeadlessRenderWindowFactory::ROUTE_EGL);
+  }
+  {
+    // A display no server answers: EGL, not VTK's X window (which would abort on it).
+    ScopedEnv display("DISPLAY", ":4711");
+    EXPECT_EQ(vtkHeadlessRenderWindowFactory::ResolveRoute(), vtkHeadlessRenderWindowFactory::ROUTE_EGL);
+    ScopedEnv forced("LAMINA_WINDOW", "x");
+    EXPECT_EQ(vtkHeadlessRenderWindowFactory::CreateRenderWindow(), nullptr);
+  }
+  if (ExpectedRoute() == "x")
+  {
+    // Under Xvfb the display answers, so auto picks X.
+    EXPECT_EQ(vtkHeadlessRenderWindowFactory::ResolveRoute(), vtkHeadlessRenderWindowFactory::ROUTE_X);
+  }
+  ScopedEnv bogus("LAMINA_WINDOW", "wayland");
+  EXPECT_EQ(vtkHeadlessRenderWindowFactory::ResolveRoute(), -1);
+  EXPECT_EQ(vtkHeadlessRenderWindowFactory::CreateRenderWindow(), nullptr);
+  EXPECT_NE(capture.Text().find("wayland"), std::string::npos) << "the warning names the value";
+}
+
+TEST(HeadlessWindow, EachEGLPlatformRendersTheSameImage)
+{
+  if (ExpectedRoute() != "egl")
+  {
+    GTEST_SKIP() << "EGL platforms are tested on the egl route";
+  }
+  // The device platform on Mesa's software device exercises the code path GPUs take.
+  vtkSmartPointer<vtkImageData> images[2];
+  const int platforms[2] = { vtkEGLHeadlessRenderWindow::DEVICE,
+    vtkEGLHeadlessRenderWindow::SURFACELESS };
+  const char* names[2] = { "device", "surfaceless" };
+  for (int i = 0; i < 2; ++i)
+  {
+    vtkNew<vtkEGLHeadlessRenderWindow> window;
+    window->SetPlatform(platforms[i]);
+    BoxScene scene(window);
+    images[i] = lamina_test::RenderRGBA(window);
+    EXPECT_STREQ(window->GetPlatformInUse(), names[i]);
+  }
+  vtkDataArray* a = images[0]->GetPointData()->GetScalars();
+  vtkDataArray* b = images[1]->GetPointData()->GetScalars();
+  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+  {
+    ASSERT_EQ(a->GetComponent(i, 0), b->GetComponent(i, 0)) << "pixel " << i;
+  }
+}

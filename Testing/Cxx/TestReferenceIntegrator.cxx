@@ -1,0 +1,1657 @@
+// Tests of vtkVolumeReferenceIntegrator against closed forms.
+//
+// Every expectation is computed here independently of the integrator: pixel rays from the
+// camera's own parameters (position, focal point, view up, parallel scale / view angle), chord
+// lengths by ray-box slab intersection, optical depths in closed form.
+
+#include "vtkVolumeReferenceIntegrator.h"
+
+#include "vtkAbstractMapper.h"
+#include "vtkCamera.h"
+#include "vtkCellData.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkCommand.h"
+#include "vtkContourValues.h"
+#include "vtkDoubleArray.h"
+#include "vtkImageData.h"
+#include "vtkImplicitFunction.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkRTAnalyticSource.h"
+#include "vtkSMPTools.h"
+#include "vtkSmartPointer.h"
+#include "vtkVolume.h"
+#include "vtkVolumeMapper.h"
+#include "vtkVolumeProperty.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace
+{
+const double Pi = 3.14159265358979323846;
+
+//------------------------------------------------------------------------------
+// Implicit fields used by the analytic tests.
+
+// f = 1 - exp(-K * Unit * G(x)), G a Gaussian: with the identity opacity function alpha(f) = f
+// the extinction is exactly mu = -ln(1 - alpha)/Unit = K * G(x).
+class GaussianOpticalField : public vtkImplicitFunction
+{
+public:
+  static GaussianOpticalField* New();
+  vtkTypeMacro(GaussianOpticalField, vtkImplicitFunction);
+  using vtkImplicitFunction::EvaluateFunction;
+  double EvaluateFunction(double x[3]) override
+  {
+    double r2 = 0.0;
+    for (int k = 0; k < 3; ++k)
+    {
+      r2 += (x[k] - this->Center[k]) * (x[k] - this->Center[k]);
+    }
+    return -std::expm1(-this->K * this->Unit * std::exp(-r2 / (2.0 * this->Sigma * this->Sigma)));
+  }
+  void EvaluateGradient(double*, double g[3]) override { g[0] = g[1] = g[2] = 0.0; }
+  double Center[3] = { 0.0, 0.0, 0.0 };
+  double Sigma = 1.0;
+  double K = 1.0;
+  double Unit = 1.0;
+};
+vtkStandardNewMacro(GaussianOpticalField);
+
+// f = 1 - exp(-K * Unit * rho), rho = (1 - r^2/R^2)^2 inside R, 0 outside.
+class SphereOpticalField : public vtkImplicitFunction
+{
+public:
+  static SphereOpticalField* New();
+  vtkTypeMacro(SphereOpticalField, vtkImplicitFunction);
+  using vtkImplicitFunction::EvaluateFunction;
+  double EvaluateFunction(double x[3]) override
+  {
+    const double q = 1.0 - (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) / (this->R * this->R);
+    const double rho = q > 0.0 ? q * q : 0.0;
+    return -std::expm1(-this->K * this->Unit * rho);
+  }
+  void EvaluateGradient(double*, double g[3]) override { g[0] = g[1] = g[2] = 0.0; }
+  double R = 1.0;
+  double K = 1.0;
+  double Unit = 1.0;
+};
+vtkStandardNewMacro(SphereOpticalField);
+
+// f = |x| (distance to the origin).
+class RadiusField : public vtkImplicitFunction
+{
+public:
+  static RadiusField* New();
+  vtkTypeMacro(RadiusField, vtkImplicitFunction);
+  using vtkImplicitFunction::EvaluateFunction;
+  double EvaluateFunction(double x[3]) override
+  {
+    return std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+  }
+  void EvaluateGradient(double*, double g[3]) override { g[0] = g[1] = g[2] = 0.0; }
+};
+vtkStandardNewMacro(RadiusField);
+
+//------------------------------------------------------------------------------
+class ErrorObserver : public vtkCommand
+{
+public:
+  static ErrorObserver* New() { return new ErrorObserver; }
+  void Execute(vtkObject*, unsigned long, void* callData) override
+  {
+    ++this->Count;
+    this->Message = callData ? static_cast<const char*>(callData) : "";
+  }
+  int Count = 0;
+  std::string Message;
+};
+
+//------------------------------------------------------------------------------
+void Report(const char* name, double value)
+{
+  std::cout << "[ MAXERR   ] " << name << " = " << value << std::endl;
+}
+
+void Normalize(double v[3])
+{
+  const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  v[0] /= n;
+  v[1] /= n;
+  v[2] /= n;
+}
+
+void Cross(const double a[3], const double b[3], double c[3])
+{
+  c[0] = a[1] * b[2] - a[2] * b[1];
+  c[1] = a[2] * b[0] - a[0] * b[2];
+  c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+vtkSmartPointer<vtkCamera> MakeCamera(const double focal[3], const double toCamera[3],
+  double distance, const double up[3], bool parallel, double scaleOrAngle, double nearClip,
+  double farClip)
+{
+  double dir[3] = { toCamera[0], toCamera[1], toCamera[2] };
+  Normalize(dir);
+  auto cam = vtkSmartPointer<vtkCamera>::New();
+  cam->SetFocalPoint(focal[0], focal[1], focal[2]);
+  cam->SetPosition(
+    focal[0] + distance * dir[0], focal[1] + distance * dir[1], focal[2] + distance * dir[2]);
+  cam->SetViewUp(up[0], up[1], up[2]);
+  cam->OrthogonalizeViewUp();
+  cam->SetParallelProjection(parallel ? 1 : 0);
+  if (parallel)
+  {
+    cam->SetParallelScale(scaleOrAngle);
+  }
+  else
+  {
+    cam->SetViewAngle(scaleOrAngle);
+  }
+  cam->SetClippingRange(nearClip, farClip);
+  return cam;
+}
+
+// The ray of pixel (i, j) built from the camera parameters (not from its matrices).
+struct Ray
+{
+  double O[3];
+  double D[3];
+};
+
+Ray PixelRay(vtkCamera* cam, int i, int j, int w, int h)
+{
+  double pos[3];
+  double fp[3];
+  double up[3];
+  cam->GetPosition(pos);
+  cam->GetFocalPoint(fp);
+  cam->GetViewUp(up);
+  double dop[3] = { fp[0] - pos[0], fp[1] - pos[1], fp[2] - pos[2] };
+  Normalize(dop);
+  double right[3];
+  Cross(dop, up, right);
+  Normalize(right);
+  double upn[3];
+  Cross(right, dop, upn);
+  const double x = (i + 0.5) / w * 2.0 - 1.0;
+  const double y = (j + 0.5) / h * 2.0 - 1.0;
+  const double aspect = static_cast<double>(w) / h;
+  Ray r;
+  if (cam->GetParallelProjection())
+  {
+    const double s = cam->GetParallelScale();
+    for (int k = 0; k < 3; ++k)
+    {
+      r.O[k] = pos[k] + x * s * aspect * right[k] + y * s * upn[k];
+      r.D[k] = dop[k];
+    }
+  }
+  else
+  {
+    const double t = std::tan(cam->GetViewAngle() * Pi / 360.0);
+    for (int k = 0; k < 3; ++k)
+    {
+      r.O[k] = pos[k];
+      r.D[k] = dop[k] + x * t * aspect * right[k] + y * t * upn[k];
+    }
+    Normalize(r.D);
+  }
+  return r;
+}
+
+// Chord of the (infinite) line through a box; returns false if it misses. margin grows
+// (positive) or shrinks (negative) the box.
+bool BoxChord(const Ray& r, const double b[6], double& tin, double& tout, double margin = 0.0)
+{
+  tin = -std::numeric_limits<double>::infinity();
+  tout = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k)
+  {
+    const double lo = b[2 * k] - margin;
+    const double hi = b[2 * k + 1] + margin;
+    if (r.D[k] == 0.0)
+    {
+      if (r.O[k] < lo || r.O[k] > hi)
+      {
+        return false;
+      }
+      continue;
+    }
+    double t1 = (lo - r.O[k]) / r.D[k];
+    double t2 = (hi - r.O[k]) / r.D[k];
+    if (t1 > t2)
+    {
+      std::swap(t1, t2);
+    }
+    tin = std::max(tin, t1);
+    tout = std::min(tout, t2);
+  }
+  return tin < tout;
+}
+
+// Point scalars f(x, y, z) at the physical points of an axis-aligned image.
+vtkSmartPointer<vtkImageData> MakeImage(const int dims[3], const double spacing[3],
+  const double origin[3], const std::function<double(double, double, double)>& f)
+{
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(dims[0], dims[1], dims[2]);
+  img->SetSpacing(spacing[0], spacing[1], spacing[2]);
+  img->SetOrigin(origin[0], origin[1], origin[2]);
+  vtkNew<vtkDoubleArray> a;
+  a->SetName("s");
+  a->SetNumberOfTuples(static_cast<vtkIdType>(dims[0]) * dims[1] * dims[2]);
+  vtkIdType id = 0;
+  for (int k = 0; k < dims[2]; ++k)
+  {
+    for (int j = 0; j < dims[1]; ++j)
+    {
+      for (int i = 0; i < dims[0]; ++i)
+      {
+        a->SetValue(id++,
+          f(origin[0] + i * spacing[0], origin[1] + j * spacing[1], origin[2] + k * spacing[2]));
+      }
+    }
+  }
+  img->GetPointData()->SetScalars(a);
+  return img;
+}
+
+struct RGBNode
+{
+  double X;
+  double R;
+  double G;
+  double B;
+};
+
+vtkSmartPointer<vtkVolumeProperty> MakeProperty(const std::vector<std::pair<double, double>>& alpha,
+  const std::vector<RGBNode>& rgb, double unit, bool linear)
+{
+  auto prop = vtkSmartPointer<vtkVolumeProperty>::New();
+  vtkNew<vtkPiecewiseFunction> pwf;
+  for (const auto& n : alpha)
+  {
+    pwf->AddPoint(n.first, n.second);
+  }
+  vtkNew<vtkColorTransferFunction> ctf;
+  for (const auto& n : rgb)
+  {
+    ctf->AddRGBPoint(n.X, n.R, n.G, n.B);
+  }
+  prop->SetScalarOpacity(pwf);
+  prop->SetColor(ctf);
+  prop->SetScalarOpacityUnitDistance(unit);
+  if (linear)
+  {
+    prop->SetInterpolationTypeToLinear();
+  }
+  else
+  {
+    prop->SetInterpolationTypeToNearest();
+  }
+  return prop;
+}
+
+const double* Pixel(vtkImageData* img, int i, int j)
+{
+  vtkDoubleArray* a = vtkDoubleArray::SafeDownCast(img->GetPointData()->GetArray("RGBA"));
+  const int w = img->GetDimensions()[0];
+  return a->GetPointer(4 * (static_cast<vtkIdType>(j) * w + i));
+}
+
+double MaxAbsDiff(vtkImageData* a, vtkImageData* b)
+{
+  vtkDoubleArray* x = vtkDoubleArray::SafeDownCast(a->GetPointData()->GetArray("RGBA"));
+  vtkDoubleArray* y = vtkDoubleArray::SafeDownCast(b->GetPointData()->GetArray("RGBA"));
+  EXPECT_EQ(x->GetNumberOfValues(), y->GetNumberOfValues());
+  double m = 0.0;
+  for (vtkIdType i = 0; i < x->GetNumberOfValues(); ++i)
+  {
+    m = std::max(m, std::fabs(x->GetValue(i) - y->GetValue(i)));
+  }
+  return m;
+}
+
+// A deep copy of the last output (the integrator reuses its output object).
+vtkSmartPointer<vtkImageData> Snapshot(vtkVolumeReferenceIntegrator* ri)
+{
+  auto copy = vtkSmartPointer<vtkImageData>::New();
+  copy->DeepCopy(ri->GetOutput());
+  return copy;
+}
+
+vtkSmartPointer<vtkImageData> Wavelet(int half)
+{
+  vtkNew<vtkRTAnalyticSource> src;
+  src->SetWholeExtent(-half, half, -half, half, -half, half);
+  src->Update();
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->DeepCopy(src->GetOutput());
+  return img;
+}
+
+vtkSmartPointer<vtkVolumeProperty> WaveletProperty(bool linear)
+{
+  return MakeProperty({ { 40.0, 0.0 }, { 120.0, 0.05 }, { 200.0, 0.3 }, { 280.0, 0.8 } },
+    { { 40.0, 0.1, 0.2, 0.9 }, { 160.0, 0.9, 0.9, 0.2 }, { 280.0, 0.9, 0.1, 0.1 } }, 2.0, linear);
+}
+
+vtkSmartPointer<vtkCamera> WaveletCamera(double half)
+{
+  const double focal[3] = { 0.0, 0.0, 0.0 };
+  const double toCam[3] = { 0.45, 0.35, 0.82 };
+  const double up[3] = { 0.0, 1.0, 0.0 };
+  return MakeCamera(focal, toCam, 4.0 * half, up, false, 40.0, 0.5 * half, 8.0 * half);
+}
+
+// Integrator with a property, camera and image size; the field is set by the caller.
+vtkSmartPointer<vtkVolumeReferenceIntegrator> MakeIntegrator(
+  vtkVolumeProperty* prop, vtkCamera* cam, int w, int h)
+{
+  auto ri = vtkSmartPointer<vtkVolumeReferenceIntegrator>::New();
+  ri->SetVolumeProperty(prop);
+  ri->SetCamera(cam);
+  ri->SetImageSize(w, h);
+  return ri;
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+// 1. Homogeneous box: alpha = 1 - exp(-mu L) with the exact chord length L.
+TEST(ReferenceIntegrator, HomogeneousBoxChords)
+{
+  const int dims[3] = { 6, 6, 6 };
+  const double sp[3] = { 0.2, 0.2, 0.2 };
+  const double org[3] = { 0.0, 0.0, 0.0 };
+  const double box[6] = { 0.0, 1.0, 0.0, 1.0, 0.0, 1.0 };
+  auto img = MakeImage(dims, sp, org, [](double, double, double) { return 1.0; });
+  const double color[3] = { 0.2, 0.5, 0.8 };
+  const double focal[3] = { 0.5, 0.5, 0.5 };
+  const double up[3] = { 0.0, 1.0, 0.0 };
+  const double s225 = std::sin(22.5 * Pi / 180.0);
+  const double c225 = std::cos(22.5 * Pi / 180.0);
+  const double views[4][3] = { { 0.0, 0.0, 1.0 }, { s225, 0.0, c225 },
+    { std::sqrt(0.5), 0.0, std::sqrt(0.5) }, { 1.0, 1.0, 1.0 } };
+  const int w = 48;
+  const int h = 40;
+  double maxErr = 0.0;
+  int missed = 0;
+  for (double alpha0 : { 0.05, 0.5, 0.95 })
+  {
+    const double mu = -std::log1p(-alpha0); // unit distance 1 = face-on thickness
+    for (bool linear : { true, false })
+    {
+      auto prop = MakeProperty({ { 0.0, alpha0 }, { 2.0, alpha0 } },
+        { { 0.0, color[0], color[1], color[2] }, { 2.0, color[0], color[1], color[2] } }, 1.0,
+        linear);
+      for (const auto& v : views)
+      {
+        auto cam = MakeCamera(focal, v, 3.0, up, true, 1.0, 0.5, 6.0);
+        auto ri = MakeIntegrator(prop, cam, w, h);
+        ri->SetInputData(img);
+        ASSERT_EQ(ri->Render(), 1);
+        for (int j = 0; j < h; ++j)
+        {
+          for (int i = 0; i < w; ++i)
+          {
+            const Ray r = PixelRay(cam, i, j, w, h);
+            const double* px = Pixel(ri->GetOutput(), i, j);
+            double tin;
+            double tout;
+            if (!BoxChord(r, box, tin, tout, 1e-9))
+            {
+              ++missed;
+              for (int c = 0; c < 4; ++c)
+              {
+                ASSERT_EQ(px[c], 0.0) << "pixel " << i << "," << j << " misses the box";
+              }
+              continue;
+            }
+            const double L = BoxChord(r, box, tin, tout) ? tout - tin : 0.0;
+            const double a = -std::expm1(-mu * L);
+            maxErr = std::max(maxErr, std::fabs(px[3] - a));
+            for (int c = 0; c < 3; ++c)
+            {
+              maxErr = std::max(maxErr, std::fabs(px[c] - color[c] * a));
+            }
+          }
+        }
+      }
+    }
+  }
+  Report("HomogeneousBoxChords", maxErr);
+  EXPECT_GT(missed, 0);
+  EXPECT_LE(maxErr, 1e-6);
+}
+
+//------------------------------------------------------------------------------
+// 2a. Gaussian blob, constant colour: I = c (1 - T), T = exp(-K int G) in erf form.
+TEST(ReferenceIntegrator, GaussianBlobOpticalDepth)
+{
+  vtkNew<GaussianOpticalField> field;
+  field->Center[0] = 0.1;
+  field->Center[1] = -0.05;
+  field->Center[2] = 0.0;
+  field->Sigma = 0.3;
+  field->K = 3.0;
+  field->Unit = 0.5;
+  const double box[6] = { -1.0, 1.0, -1.0, 1.0, -1.0, 1.0 };
+  const double c[3] = { 0.9, 0.6, 0.3 };
+  auto prop = MakeProperty({ { 0.0, 0.0 }, { 1.0, 1.0 } },
+    { { 0.0, c[0], c[1], c[2] }, { 1.0, c[0], c[1], c[2] } }, field->Unit, true);
+  const double focal[3] = { 0.0, 0.0, 0.0 };
+  const double toCam[3] = { 0.3, 0.4, 0.866 };
+  const double up[3] = { 0.0, 1.0, 0.0 };
+  const int w = 40;
+  const int h = 40;
+  double maxErr = 0.0;
+  for (bool parallel : { true, false })
+  {
+    auto cam = MakeCamera(focal, toCam, 4.0, up, parallel, parallel ? 1.2 : 30.0, 1.0, 8.0);
+    auto ri = MakeIntegrator(prop, cam, w, h);
+    ri->SetImplicitField(field, box);
+    ASSERT_EQ(ri->Render(), 1);
+    const double s = field->Sigma;
+    for (int j = 0; j < h; ++j)
+    {
+      for (int i = 0; i < w; ++i)
+      {
+        const Ray r = PixelRay(cam, i, j, w, h);
+        double tin;
+        double tout;
+        double tau = 0.0;
+        if (BoxChord(r, box, tin, tout))
+        {
+          double t0 = 0.0;
+          for (int k = 0; k < 3; ++k)
+          {
+            t0 += (field->Center[k] - r.O[k]) * r.D[k];
+          }
+          double b2 = 0.0;
+          for (int k = 0; k < 3; ++k)
+          {
+            const double q = r.O[k] + t0 * r.D[k] - field->Center[k];
+            b2 += q * q;
+          }
+          tau = field->K * std::exp(-b2 / (2.0 * s * s)) * s * std::sqrt(Pi / 2.0) *
+            (std::erf((tout - t0) / (s * std::sqrt(2.0))) -
+              std::erf((tin - t0) / (s * std::sqrt(2.0))));
+        }
+        const double a = -std::expm1(-tau);
+        const double* px = Pixel(ri->GetOutput(), i, j);
+        maxErr = std::max(maxErr, std::fabs(px[3] - a));
+        for (int k = 0; k < 3; ++k)
+        {
+          maxErr = std::max(maxErr, std::fabs(px[k] - c[k] * a));
+        }
+      }
+    }
+  }
+  Report("GaussianBlobOpticalDepth", maxErr);
+  EXPECT_LE(maxErr, 1e-6);
+}
+
+//------------------------------------------------------------------------------
+// 2b. Sphere with density (1 - r^2/R^2)^2: int along a chord = (16/15) a^5 / R^4.
+TEST(ReferenceIntegrator, SphereOpticalDepth)
+{
+  vtkNew<SphereOpticalField> field;
+  field->R = 0.8;
+  field->K = 2.0;
+  field->Unit = 1.0;
+  const double box[6] = { -1.0, 1.0, -1.0, 1.0, -1.0, 1.0 };
+  const double c[3] = { 0.3, 0.8, 0.5 };
+  auto prop = MakeProperty({ { 0.0, 0.0 }, { 1.0, 1.0 } },
+    { { 0.0, c[0], c[1], c[2] }, { 1.0, c[0], c[1], c[2] } }, field->Unit, true);
+  const double focal[3] = { 0.0, 0.0, 0.0 };
+  const double toCam[3] = { -0.2, 0.5, 0.7 };
+  const double up[3] = { 0.0, 0.0, 1.0 };
+  const int w = 40;
+  const int h = 32;
+  auto cam = MakeCamera(focal, toCam, 3.0, up, true, 1.0, 1.0, 6.0);
+  auto ri = MakeIntegrator(prop, cam, w, h);
+  ri->SetImplicitField(field, box);
+  ASSERT_EQ(ri->Render(), 1);
+  double maxErr = 0.0;
+  for (int j = 0; j < h; ++j)
+  {
+    for (int i = 0; i < w; ++i)
+    {
+      const Ray r = PixelRay(cam, i, j, w, h);
+      double t0 = 0.0;
+      for (int k = 0; k < 3; ++k)
+      {
+        t0 -= r.O[k] * r.D[k];
+      }
+      double b2 = 0.0;
+      for (int k = 0; k < 3; ++k)
+      {
+        b2 += (r.O[k] + t0 * r.D[k]) * (r.O[k] + t0 * r.D[k]);
+      }
+      const double R = field->R;
+      const double a2 = R * R - b2;
+      const double tau =
+        a2 > 0.0 ? field->K * 16.0 / 15.0 * std::pow(a2, 2.5) / std::pow(R, 4) : 0.0;
+      const double a = -std::expm1(-tau);
+      const double* px = Pixel(ri->GetOutput(), i, j);
+      maxErr = std::max(maxErr, std::fabs(px[3] - a));
+      for (int k = 0; k < 3; ++k)
+      {
+        maxErr = std::max(maxErr, std::fabs(px[k] - c[k] * a));
+      }
+    }
+  }
+  Report("SphereOpticalDepth", maxErr);
+  EXPECT_LE(maxErr, 1e-6);
+}
+
+//------------------------------------------------------------------------------
+// 2c. Linear ramp s = x in image data (trilinear is exact), alpha(s) = a0 + a1 s:
+// int -ln(1 - alpha(s(t))) dt = (F(w_out) - F(w_in)) / (a1 dx), F(w) = w ln w - w.
+TEST(ReferenceIntegrator, LinearRampOpticalDepth)
+{
+  const int dims[3] = { 9, 9, 9 };
+  const double sp[3] = { 0.125, 0.125, 0.125 };
+  const double org[3] = { 0.0, 0.0, 0.0 };
+  const double box[6] = { 0.0, 1.0, 0.0, 1.0, 0.0, 1.0 };
+  auto img = MakeImage(dims, sp, org, [](double x, double, double) { return x; });
+  const double a0 = 0.1;
+  const double a1 = 0.6;
+  const double unit = 0.7;
+  const double c[3] = { 0.7, 0.2, 0.4 };
+  auto prop = MakeProperty({ { 0.0, a0 }, { 1.0, a0 + a1 } },
+    { { 0.0, c[0], c[1], c[2] }, { 1.0, c[0], c[1], c[2] } }, unit, true);
+  const double focal[3] = { 0.5, 0.5, 0.5 };
+  const double views[2][3] = { { 0.5, 0.3, 0.81 }, { 0.0, 0.0, 1.0 } };
+  const double up[3] = { 0.0, 1.0, 0.0 };
+  const int w = 40;
+  const int h = 40;
+  double maxErr = 0.0;
+  for (const auto& v : views)
+  {
+    auto cam = MakeCamera(focal, v, 3.0, up, true, 0.9, 0.5, 6.0);
+    auto ri = MakeIntegrator(prop, cam, w, h);
+    ri->SetInputData(img);
+    ASSERT_EQ(ri->Render(), 1);
+    for (int j = 0; j < h; ++j)
+    {
+      for (int i = 0; i < w; ++i)
+      {
+        const Ray r = PixelRay(cam, i, j, w, h);
+        double tin;
+        double tout;
+        double tau = 0.0;
+        if (BoxChord(r, box, tin, tout))
+        {
+          const double xa = r.O[0] + tin * r.D[0];
+          const double xb = r.O[0] + tout * r.D[0];
+          const double wa = 1.0 - a0 - a1 * xa;
+          const double wb = 1.0 - a0 - a1 * xb;
+          const double L = tout - tin;
+          if (std::fabs(wb - wa) > 1e-4)
+          {
+            auto F = [](double q) { return q * std::log(q) - q; };
+            tau = (F(wb) - F(wa)) / (a1 * r.D[0]) / unit;
+          }
+          else
+          {
+            const double wm = 0.5 * (wa + wb);
+            const double d = 0.5 * (wb - wa);
+            tau = L * (-std::log(wm) + d * d / (6.0 * wm * wm)) / unit;
+          }
+        }
+        const double a = -std::expm1(-tau);
+        const double* px = Pixel(ri->GetOutput(), i, j);
+        maxErr = std::max(maxErr, std::fabs(px[3] - a));
+        for (int k = 0; k < 3; ++k)
+        {
+          maxErr = std::max(maxErr, std::fabs(px[k] - c[k] * a));
+        }
+      }
+    }
+  }
+  Report("LinearRampOpticalDepth", maxErr);
+  EXPECT_LE(maxErr, 1e-6);
+}
+
+//------------------------------------------------------------------------------
+// 3. Step halving: the automatic step and half of it agree to 1e-6.
+TEST(ReferenceIntegrator, StepHalvingWavelet)
+{
+  const int half = 8;
+  auto img = Wavelet(half);
+  auto cam = WaveletCamera(half);
+  double maxDiff = 0.0;
+  for (bool linear : { true, false })
+  {
+    auto ri = MakeIntegrator(WaveletProperty(linear), cam, 48, 48);
+    ri->SetInputData(img);
+    ASSERT_EQ(ri->Render(), 1);
+    auto full = Snapshot(ri);
+    const double hAuto = ri->GetLastStepSize();
+    EXPECT_GT(hAuto, 0.0);
+    ri->SetStepSize(0.5 * hAuto);
+    ASSERT_EQ(ri->Render(), 1);
+    EXPECT_EQ(ri->GetLastStepSize(), 0.5 * hAuto);
+    maxDiff = std::max(maxDiff, MaxAbsDiff(full, ri->GetOutput()));
+    // The image is not empty: the test has teeth.
+    double maxAlpha = 0.0;
+    for (int j = 0; j < 48; ++j)
+    {
+      for (int i = 0; i < 48; ++i)
+      {
+        maxAlpha = std::max(maxAlpha, Pixel(full, i, j)[3]);
+      }
+    }
+    EXPECT_GT(maxAlpha, 0.3);
+  }
+  Report("StepHalvingWavelet", maxDiff);
+  EXPECT_LE(maxDiff, 1e-6);
+}
+
+TEST(ReferenceIntegrator, StepHalvingGaussian)
+{
+  vtkNew<GaussianOpticalField> field;
+  field->Center[0] = 0.2;
+  field->Sigma = 0.25;
+  field->K = 5.0;
+  const double box[6] = { -1.0, 1.0, -1.0, 1.0, -1.0, 1.0 };
+  // A non-trivial transfer function on top of the field: kinks and a varying colour.
+  auto prop = MakeProperty({ { 0.0, 0.0 }, { 0.3, 0.2 }, { 0.7, 0.25 }, { 1.0, 0.9 } },
+    { { 0.0, 0.1, 0.1, 0.9 }, { 0.5, 0.9, 0.5, 0.1 }, { 1.0, 1.0, 1.0, 1.0 } }, 0.4, true);
+  const double focal[3] = { 0.0, 0.0, 0.0 };
+  const double toCam[3] = { 0.2, -0.3, 0.9 };
+  const double up[3] = { 0.0, 1.0, 0.0 };
+  auto cam = MakeCamera(focal, toCam, 4.0, up, false, 35.0, 1.0, 8.0);
+  auto ri = MakeIntegrator(prop, cam, 40, 40);
+  ri->SetImplicitField(field, box);
+  ASSERT_EQ(ri->Render(), 1);
+  auto full = Snapshot(ri);
+  ri->SetStepSize(0.5 * ri->GetLastStepSize());
+  ASSERT_EQ(ri->Render(), 1);
+  const double maxDiff = MaxAbsDiff(full, ri->GetOutput());
+  Report("StepHalvingGaussian", maxDiff);
+  EXPECT_LE(maxDiff, 1e-6);
+}
+
+//------------------------------------------------------------------------------
+// 4. MIP, MinIP, average and additive on the ramp s = x; isosurfaces on the ramp and a sphere.
+namespace
+{
+struct RampScene
+{
+  vtkSmartPointer<vtkImageData> Image;
+  vtkSmartPointer<vtkCamera> Camera;
+  double Box[6] = { 0.0, 1.0, 0.0, 1.0, 0.0, 1.0 };
+  int W = 40;
+  int H = 36;
+  RampScene(const double toCam[3])
+  {
+    const int dims[3] = { 5, 5, 5 };
+    const double sp[3] = { 0.25, 0.25, 0.25 };
+    const double org[3] = { 0.0, 0.0, 0.0 };
+    this->Image = MakeImage(dims, sp, org, [](double x, double, double) { return x; });
+    const double focal[3] = { 0.5, 0.5, 0.5 };
+    const double up[3] = { 0.0, 1.0, 0.0 };
+    this->Camera = MakeCamera(focal, toCam, 3.0, up, true, 0.9, 0.5, 6.0);
+  }
+  // Scalar (= x) at the chord ends; false when the ray misses.
+  bool Ends(int i, int j, double& xa, double& xb, double& len) const
+  {
+    const Ray r = PixelRay(this->Camera, i, j, this->W, this->H);
+    double tin;
+    double tout;
+    if (!BoxChord(r, this->Box, tin, tout))
+    {
+      return false;
+    }
+    xa = r.O[0] + tin * r.D[0];
+    xb = r.O[0] + tout * r.D[0];
+    len = tout - tin;
+    return true;
+  }
+};
+
+// alpha(s) = 0.2 + 0.6 s, c(s) = (s, 1 - s, 0.5) on [0, 1].
+vtkSmartPointer<vtkVolumeProperty> RampProperty()
+{
+  return MakeProperty(
+    { { 0.0, 0.2 }, { 1.0, 0.8 } }, { { 0.0, 0.0, 1.0, 0.5 }, { 1.0, 1.0, 0.0, 0.5 } }, 0.5, true);
+}
+
+void RampClassify(double s, double c[3], double& a)
+{
+  a = 0.2 + 0.6 * s;
+  c[0] = s;
+  c[1] = 1.0 - s;
+  c[2] = 0.5;
+}
+} // namespace
+
+TEST(ReferenceIntegrator, MaximumMinimumIntensityRamp)
+{
+  const double toCam[3] = { 0.5, 0.3, 0.81 };
+  RampScene scene(toCam);
+  auto prop = RampProperty();
+  double maxErr = 0.0;
+  for (int mode :
+    { vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, vtkVolumeMapper::MINIMUM_INTENSITY_BLEND })
+  {
+    auto ri = MakeIntegrator(prop, scene.Camera, scene.W, scene.H);
+    ri->SetInputData(scene.Image);
+    ri->SetBlendMode(mode);
+    ASSERT_EQ(ri->Render(), 1);
+    for (int j = 0; j < scene.H; ++j)
+    {
+      for (int i = 0; i < scene.W; ++i)
+      {
+        double exp[4] = { 0.0, 0.0, 0.0, 0.0 };
+        double xa;
+        double xb;
+        double len;
+        if (scene.Ends(i, j, xa, xb, len))
+        {
+          const double s =
+            mode == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND ? std::max(xa, xb) : std::min(xa, xb);
+          double c[3];
+          double a;
+          RampClassify(s, c, a);
+          exp[0] = c[0] * a;
+          exp[1] = c[1] * a;
+          exp[2] = c[2] * a;
+          exp[3] = a;
+        }
+        const double* px = Pixel(ri->GetOutput(), i, j);
+        for (int k = 0; k < 4; ++k)
+        {
+          maxErr = std::max(maxErr, std::fabs(px[k] - exp[k]));
+        }
+      }
+    }
+  }
+  Report("MaximumMinimumIntensityRamp", maxErr);
+  EXPECT_LE(maxErr, 1e-6);
+}
+
+TEST(ReferenceIntegrator, AverageAdditiveRamp)
+{
+  const double toCam[3] = { 0.5, 0.3, 0.81 };
+  RampScene scene(toCam);
+  // alpha = 0.5 everywhere; s^ = x (the data range is [0, 1]).
+  auto prop = MakeProperty(
+    { { 0.0, 0.5 }, { 1.0, 0.5 } }, { { 0.0, 1.0, 1.0, 1.0 }, { 1.0, 1.0, 1.0, 1.0 } }, 0.8, true);
+  double maxErr = 0.0;
+  int transparent = 0;
+  for (int variant = 0; variant < 3; ++variant)
+  {
+    auto ri = MakeIntegrator(prop, scene.Camera, scene.W, scene.H);
+    ri->SetInputData(scene.Image);
+    ri->SetBlendMode(
+      variant == 2 ? vtkVolumeMapper::ADDITIVE_BLEND : vtkVolumeMapper::AVERAGE_INTENSITY_BLEND);
+    if (variant == 1)
+    {
+      ri->SetAverageIPScalarRange(0.25, 0.75);
+    }
+    ASSERT_EQ(ri->Render(), 1);
+    for (int j = 0; j < scene.H; ++j)
+    {
+      for (int i = 0; i < scene.W; ++i)
+      {
+        double exp[4] = { 0.0, 0.0, 0.0, 0.0 };
+        double xa;
+        double xb;
+        double len;
+        if (scene.Ends(i, j, xa, xb, len))
+        {
+          double v = -1.0;
+          if (variant == 0)
+          {
+            v = 0.5 * 0.5 * (xa + xb);
+          }
+          else if (variant == 1)
+          {
+            // x is linear along the ray: the in-range part is the clipped x interval.
+            const double lo = std::max(std::min(xa, xb), 0.25);
+            const double hi = std::min(std::max(xa, xb), 0.75);
+            if (hi > lo)
+            {
+              v = 0.5 * 0.5 * (lo + hi);
+            }
+            else if (xa == xb && xa >= 0.25 && xa <= 0.75)
+            {
+              v = 0.5 * xa;
+            }
+          }
+          else
+          {
+            v = std::min(1.0, 0.5 * 0.5 * (xa + xb) * len / 0.8);
+          }
+          if (v >= 0.0)
+          {
+            exp[0] = exp[1] = exp[2] = v;
+            exp[3] = 1.0;
+          }
+          else
+          {
+            ++transparent;
+          }
+        }
+        const double* px = Pixel(ri->GetOutput(), i, j);
+        for (int k = 0; k < 4; ++k)
+        {
+          maxErr = std::max(maxErr, std::fabs(px[k] - exp[k]));
+        }
+      }
+    }
+  }
+  Report("AverageAdditiveRamp", maxErr);
+  EXPECT_GT(transparent, 0);
+  EXPECT_LE(maxErr, 1e-6);
+}
+
+TEST(ReferenceIntegrator, IsosurfaceRamp)
+{
+  const double toCam[3] = { 0.5, 0.3, 0.81 };
+  RampScene scene(toCam);
+  const double iso[2] = { 0.3, 0.62 };
+  double maxErr = 0.0;
+  int hits = 0;
+  for (bool linear : { true, false })
+  {
+    auto prop = RampProperty();
+    prop->SetInterpolationType(linear ? VTK_LINEAR_INTERPOLATION : VTK_NEAREST_INTERPOLATION);
+    prop->GetIsoSurfaceValues()->SetValue(0, iso[1]); // given unsorted on purpose
+    prop->GetIsoSurfaceValues()->SetValue(1, iso[0]);
+    auto ri = MakeIntegrator(prop, scene.Camera, scene.W, scene.H);
+    ri->SetInputData(scene.Image);
+    ri->SetBlendMode(vtkVolumeMapper::ISOSURFACE_BLEND);
+    ASSERT_EQ(ri->Render(), 1);
+    for (int j = 0; j < scene.H; ++j)
+    {
+      for (int i = 0; i < scene.W; ++i)
+      {
+        double exp[4] = { 0.0, 0.0, 0.0, 0.0 };
+        double xa;
+        double xb;
+        double len;
+        bool skip = false;
+        if (scene.Ends(i, j, xa, xb, len))
+        {
+          if (!linear)
+          {
+            // nearest: the field is the closest grid plane's x; crossings happen between them.
+            xa = 0.25 * std::floor(xa / 0.25 + 0.5);
+            xb = 0.25 * std::floor(xb / 0.25 + 0.5);
+          }
+          // crossings in ray order
+          std::vector<double> vs;
+          for (double v : iso)
+          {
+            if (std::min(xa, xb) < v && v < std::max(xa, xb))
+            {
+              vs.push_back(v);
+            }
+            if (std::fabs(xa - v) < 1e-9 || std::fabs(xb - v) < 1e-9)
+            {
+              skip = true;
+            }
+          }
+          if (xb < xa)
+          {
+            std::reverse(vs.begin(), vs.end());
+          }
+          for (double v : vs)
+          {
+            double c[3];
+            double a;
+            RampClassify(v, c, a);
+            const double wgt = (1.0 - exp[3]) * a;
+            for (int k = 0; k < 3; ++k)
+            {
+              exp[k] += wgt * c[k];
+            }
+            exp[3] += wgt;
+          }
+          hits += vs.empty() ? 0 : 1;
+        }
+        if (skip)
+        {
+          continue;
+        }
+        const double* px = Pixel(ri->GetOutput(), i, j);
+        for (int k = 0; k < 4; ++k)
+        {
+          maxErr = std::max(maxErr, std::fabs(px[k] - exp[k]));
+        }
+      }
+    }
+  }
+  Report("IsosurfaceRamp", maxErr);
+  EXPECT_GT(hits, 100);
+  EXPECT_LE(maxErr, 1e-6);
+}
+
+TEST(ReferenceIntegrator, IsosurfaceSphere)
+{
+  vtkNew<RadiusField> field;
+  const double box[6] = { -1.0, 1.0, -1.0, 1.0, -1.0, 1.0 };
+  const double R0 = 0.6;
+  auto prop = MakeProperty(
+    { { 0.0, 0.9 }, { 2.0, 0.1 } }, { { 0.0, 1.0, 0.2, 0.1 }, { 2.0, 0.1, 0.3, 1.0 } }, 1.0, true);
+  prop->GetIsoSurfaceValues()->SetValue(0, R0);
+  const double focal[3] = { 0.0, 0.0, 0.0 };
+  const double toCam[3] = { 0.3, -0.2, 0.9 };
+  const double up[3] = { 0.0, 1.0, 0.0 };
+  const int w = 40;
+  const int h = 40;
+  auto cam = MakeCamera(focal, toCam, 3.0, up, true, 0.9, 0.5, 6.0);
+  auto ri = MakeIntegrator(prop, cam, w, h);
+  ri->SetImplicitField(field, box);
+  ri->SetBlendMode(vtkVolumeMapper::ISOSURFACE_BLEND);
+  ASSERT_EQ(ri->Render(), 1);
+  // the TF at the iso value
+  const double a = 0.9 - 0.8 * R0 / 2.0;
+  const double cv[3] = { 1.0 - 0.9 * R0 / 2.0, 0.2 + 0.1 * R0 / 2.0, 0.1 + 0.9 * R0 / 2.0 };
+  double maxErr = 0.0;
+  int inside = 0;
+  int outside = 0;
+  for (int j = 0; j < h; ++j)
+  {
+    for (int i = 0; i < w; ++i)
+    {
+      const Ray r = PixelRay(cam, i, j, w, h);
+      double t0 = 0.0;
+      for (int k = 0; k < 3; ++k)
+      {
+        t0 -= r.O[k] * r.D[k];
+      }
+      double b2 = 0.0;
+      for (int k = 0; k < 3; ++k)
+      {
+        b2 += (r.O[k] + t0 * r.D[k]) * (r.O[k] + t0 * r.D[k]);
+      }
+      const double b = std::sqrt(b2);
+      if (std::fabs(b - R0) < 0.01)
+      {
+        continue; // grazing rays: the two crossings may fall in one sub-step
+      }
+      double exp[4] = { 0.0, 0.0, 0.0, 0.0 };
+      if (b < R0)
+      {
+        // enters (r falls through R0) and leaves (r rises through R0): two crossings
+        ++inside;
+        exp[3] = 1.0 - (1.0 - a) * (1.0 - a);
+        for (int k = 0; k < 3; ++k)
+        {
+          exp[k] = cv[k] * a * (2.0 - a);
+        }
+      }
+      else
+      {
+        ++outside;
+      }
+      const double* px = Pixel(ri->GetOutput(), i, j);
+      for (int k = 0; k < 4; ++k)
+      {
+        maxErr = std::max(maxErr, std::fabs(px[k] - exp[k]));
+      }
+    }
+  }
+  Report("IsosurfaceSphere", maxErr);
+  EXPECT_GT(inside, 100);
+  EXPECT_GT(outside, 100);
+  EXPECT_LE(maxErr, 1e-6);
+
+  // No iso values: a transparent image.
+  prop->GetIsoSurfaceValues()->SetNumberOfContours(0);
+  ASSERT_EQ(ri->Render(), 1);
+  double maxAbs = 0.0;
+  for (int j = 0; j < h; ++j)
+  {
+    for (int i = 0; i < w; ++i)
+    {
+      for (int k = 0; k < 4; ++k)
+      {
+        maxAbs = std::max(maxAbs, std::fabs(Pixel(ri->GetOutput(), i, j)[k]));
+      }
+    }
+  }
+  EXPECT_EQ(maxAbs, 0.0);
+}
+
+// Opacity reaching 1: alpha(s) = min(2 s, 1) on the ramp s = x. Rays that reach x = 0.5 become
+// opaque there (alpha exactly 1, colour c); the others follow the closed form of test 2c.
+TEST(ReferenceIntegrator, OpaqueRegion)
+{
+  const double toCam[3] = { -0.5, 0.3, 0.81 };
+  RampScene scene(toCam);
+  const double unit = 0.6;
+  const double c[3] = { 0.3, 0.6, 0.9 };
+  auto prop = MakeProperty({ { 0.0, 0.0 }, { 0.5, 1.0 }, { 1.0, 1.0 } },
+    { { 0.0, c[0], c[1], c[2] }, { 1.0, c[0], c[1], c[2] } }, unit, true);
+  auto ri = MakeIntegrator(prop, scene.Camera, scene.W, scene.H);
+  ri->SetInputData(scene.Image);
+  ASSERT_EQ(ri->Render(), 1);
+  double maxErr = 0.0;
+  int opaque = 0;
+  int partial = 0;
+  for (int j = 0; j < scene.H; ++j)
+  {
+    for (int i = 0; i < scene.W; ++i)
+    {
+      double xa;
+      double xb;
+      double len;
+      double exp[4] = { 0.0, 0.0, 0.0, 0.0 };
+      if (scene.Ends(i, j, xa, xb, len))
+      {
+        if (std::max(xa, xb) > 0.5 + 1e-9)
+        {
+          ++opaque;
+          exp[0] = c[0];
+          exp[1] = c[1];
+          exp[2] = c[2];
+          exp[3] = 1.0;
+        }
+        else if (std::max(xa, xb) < 0.5 - 1e-9)
+        {
+          ++partial;
+          // w = 1 - 2x; int -ln w dt = (F(wb) - F(wa)) / (2 dx)
+          const double wa = 1.0 - 2.0 * xa;
+          const double wb = 1.0 - 2.0 * xb;
+          auto F = [](double q) { return q * std::log(q) - q; };
+          const double tau = (F(wb) - F(wa)) / (2.0 * (xb - xa) / len) / unit;
+          const double a = -std::expm1(-tau);
+          exp[3] = a;
+          for (int k = 0; k < 3; ++k)
+          {
+            exp[k] = c[k] * a;
+          }
+        }
+        else
+        {
+          continue;
+        }
+      }
+      const double* px = Pixel(ri->GetOutput(), i, j);
+      for (int k = 0; k < 4; ++k)
+      {
+        ASSERT_TRUE(std::isfinite(px[k]));
+        maxErr = std::max(maxErr, std::fabs(px[k] - exp[k]));
+      }
+      if (exp[3] == 1.0)
+      {
+        EXPECT_EQ(px[3], 1.0);
+      }
+    }
+  }
+  Report("OpaqueRegion", maxErr);
+  EXPECT_GT(opaque, 100);
+  EXPECT_GT(partial, 100);
+  EXPECT_LE(maxErr, 1e-6);
+}
+
+// MIP / MinIP of an implicit field r = |x| over a box: the minimum is interior (closest
+// approach, found by refinement), the maximum at a chord end.
+TEST(ReferenceIntegrator, MaximumMinimumIntensityImplicit)
+{
+  vtkNew<RadiusField> field;
+  const double box[6] = { -1.0, 1.0, -0.8, 0.9, -1.0, 1.0 };
+  // alpha(s) = 0.1 + 0.4 s, c(s) = (s/2, 1 - s/2, 0.25) on [0, 2]
+  auto prop = MakeProperty({ { 0.0, 0.1 }, { 2.0, 0.9 } },
+    { { 0.0, 0.0, 1.0, 0.25 }, { 2.0, 1.0, 0.0, 0.25 } }, 1.0, true);
+  const double focal[3] = { 0.05, 0.0, 0.0 };
+  const double toCam[3] = { 0.3, -0.2, 0.9 };
+  const double up[3] = { 0.0, 1.0, 0.0 };
+  const int w = 32;
+  const int h = 32;
+  auto cam = MakeCamera(focal, toCam, 3.0, up, false, 40.0, 0.5, 6.0);
+  double maxErr = 0.0;
+  for (int mode :
+    { vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, vtkVolumeMapper::MINIMUM_INTENSITY_BLEND })
+  {
+    auto ri = MakeIntegrator(prop, cam, w, h);
+    ri->SetImplicitField(field, box);
+    ri->SetBlendMode(mode);
+    ASSERT_EQ(ri->Render(), 1);
+    for (int j = 0; j < h; ++j)
+    {
+      for (int i = 0; i < w; ++i)
+      {
+        const Ray r = PixelRay(cam, i, j, w, h);
+        double tin;
+        double tout;
+        double exp[4] = { 0.0, 0.0, 0.0, 0.0 };
+        if (BoxChord(r, box, tin, tout))
+        {
+          auto radius = [&](double t)
+          {
+            double q = 0.0;
+            for (int k = 0; k < 3; ++k)
+            {
+              q += (r.O[k] + t * r.D[k]) * (r.O[k] + t * r.D[k]);
+            }
+            return std::sqrt(q);
+          };
+          double s;
+          if (mode == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND)
+          {
+            s = std::max(radius(tin), radius(tout));
+          }
+          else
+          {
+            double t0 = 0.0;
+            for (int k = 0; k < 3; ++k)
+            {
+              t0 -= r.O[k] * r.D[k];
+            }
+            s = radius(std::min(std::max(t0, tin), tout));
+          }
+          const double a = 0.1 + 0.4 * s;
+          exp[0] = 0.5 * s * a;
+          exp[1] = (1.0 - 0.5 * s) * a;
+          exp[2] = 0.25 * a;
+          exp[3] = a;
+        }
+        const double* px = Pixel(ri->GetOutput(), i, j);
+        for (int k = 0; k < 4; ++k)
+        {
+          maxErr = std::max(maxErr, std::fabs(px[k] - exp[k]));
+        }
+      }
+    }
+  }
+  Report("MaximumMinimumIntensityImplicit", maxErr);
+  EXPECT_LE(maxErr, 1e-6);
+}
+
+//------------------------------------------------------------------------------
+// 5. Point vs cell data, nearest vs linear on a tiny volume, seen along z (s constant per ray):
+// alpha = 1 - (1 - alpha(s(x)))^(L/u).
+TEST(ReferenceIntegrator, PointCellNearestLinear)
+{
+  // 3 x 2 x 2 points: box [0,2] x [0,1] x [0,1]; 2 cells along x.
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(3, 2, 2);
+  img->SetSpacing(1.0, 1.0, 1.0);
+  img->SetOrigin(0.0, 0.0, 0.0);
+  vtkNew<vtkDoubleArray> cells;
+  cells->SetName("cells");
+  cells->SetNumberOfTuples(2);
+  cells->SetValue(0, 0.2);
+  cells->SetValue(1, 0.8);
+  img->GetCellData()->SetScalars(cells);
+  vtkNew<vtkDoubleArray> points;
+  points->SetName("points");
+  points->SetNumberOfTuples(12);
+  const double pv[3] = { 0.1, 0.9, 0.3 };
+  for (vtkIdType id = 0; id < 12; ++id)
+  {
+    points->SetValue(id, pv[id % 3]);
+  }
+  img->GetPointData()->SetScalars(points);
+
+  const double unit = 0.5;
+  const double c[3] = { 0.4, 0.9, 0.1 };
+  const double focal[3] = { 1.0, 0.5, 0.5 };
+  const double toCam[3] = { 0.0, 0.0, 1.0 };
+  const double up[3] = { 0.0, 1.0, 0.0 };
+  const int w = 48;
+  const int h = 24;
+  auto cam = MakeCamera(focal, toCam, 3.0, up, true, 0.6, 0.5, 6.0);
+  double maxErr = 0.0;
+  for (int scalarMode : { VTK_SCALAR_MODE_USE_POINT_DATA, VTK_SCALAR_MODE_USE_CELL_DATA })
+  {
+    for (bool linear : { false, true })
+    {
+      auto prop = MakeProperty({ { 0.0, 0.0 }, { 1.0, 0.8 } },
+        { { 0.0, c[0], c[1], c[2] }, { 1.0, c[0], c[1], c[2] } }, unit, linear);
+      auto ri = MakeIntegrator(prop, cam, w, h);
+      ri->SetInputData(img);
+      ri->SetScalarMode(scalarMode);
+      ASSERT_EQ(ri->Render(), 1);
+      for (int j = 0; j < h; ++j)
+      {
+        for (int i = 0; i < w; ++i)
+        {
+          const Ray r = PixelRay(cam, i, j, w, h);
+          const double x = r.O[0];
+          const double y = r.O[1];
+          double exp[4] = { 0.0, 0.0, 0.0, 0.0 };
+          if (x > 0.0 && x < 2.0 && y > 0.0 && y < 1.0)
+          {
+            double s;
+            if (scalarMode == VTK_SCALAR_MODE_USE_CELL_DATA)
+            {
+              s =
+                linear ? 0.2 + 0.6 * std::min(std::max(x - 0.5, 0.0), 1.0) : (x < 1.0 ? 0.2 : 0.8);
+            }
+            else
+            {
+              if (linear)
+              {
+                s = x < 1.0 ? pv[0] + (pv[1] - pv[0]) * x : pv[1] + (pv[2] - pv[1]) * (x - 1.0);
+              }
+              else
+              {
+                s = x < 0.5 ? pv[0] : (x < 1.5 ? pv[1] : pv[2]);
+              }
+            }
+            const double a = 1.0 - std::pow(1.0 - 0.8 * s, 1.0 / unit);
+            exp[3] = a;
+            for (int k = 0; k < 3; ++k)
+            {
+              exp[k] = c[k] * a;
+            }
+          }
+          const double* px = Pixel(ri->GetOutput(), i, j);
+          for (int k = 0; k < 4; ++k)
+          {
+            maxErr = std::max(maxErr, std::fabs(px[k] - exp[k]));
+          }
+        }
+      }
+    }
+  }
+  Report("PointCellNearestLinear", maxErr);
+  EXPECT_LE(maxErr, 1e-6);
+}
+
+// A direction matrix (90 degrees about z) with the matching origin, an origin shift with the
+// camera shifted alike, and a vtkVolume matrix with the camera moved by its inverse all give
+// the image of the plain scene.
+TEST(ReferenceIntegrator, DirectionOriginVolumeMatrix)
+{
+  vtkNew<vtkRTAnalyticSource> src;
+  src->SetWholeExtent(0, 8, 0, 6, 0, 4);
+  src->Update();
+  auto a = vtkSmartPointer<vtkImageData>::New();
+  a->DeepCopy(src->GetOutput());
+  const int nx = 9;
+  const int ny = 7;
+  const int nz = 5;
+  vtkDataArray* av = a->GetPointData()->GetScalars();
+
+  // B(i, j, k) = A(nx-1-j, i, k); physical = (nx-1-j, i, k).
+  auto b = vtkSmartPointer<vtkImageData>::New();
+  b->SetDimensions(ny, nx, nz);
+  b->SetOrigin(nx - 1.0, 0.0, 0.0);
+  b->SetDirectionMatrix(0, -1, 0, 1, 0, 0, 0, 0, 1);
+  vtkNew<vtkDoubleArray> bv;
+  bv->SetNumberOfTuples(static_cast<vtkIdType>(nx) * ny * nz);
+  for (int k = 0; k < nz; ++k)
+  {
+    for (int j = 0; j < nx; ++j)
+    {
+      for (int i = 0; i < ny; ++i)
+      {
+        bv->SetValue(i + ny * (j + nx * k), av->GetComponent((nx - 1 - j) + nx * (i + ny * k), 0));
+      }
+    }
+  }
+  b->GetPointData()->SetScalars(bv);
+
+  const double shift[3] = { 3.5, -2.25, 10.0 };
+  auto c = vtkSmartPointer<vtkImageData>::New();
+  c->DeepCopy(a);
+  c->SetOrigin(shift);
+
+  const double focal[3] = { 4.0, 3.0, 2.0 };
+  const double toCam[3] = { 0.4, -0.5, 0.75 };
+  const double up[3] = { 0.0, 0.0, 1.0 };
+  auto cam = MakeCamera(focal, toCam, 20.0, up, false, 35.0, 5.0, 40.0);
+  auto shifted = vtkSmartPointer<vtkCamera>::New();
+  shifted->DeepCopy(cam);
+  shifted->SetPosition(cam->GetPosition()[0] + shift[0], cam->GetPosition()[1] + shift[1],
+    cam->GetPosition()[2] + shift[2]);
+  shifted->SetFocalPoint(focal[0] + shift[0], focal[1] + shift[1], focal[2] + shift[2]);
+
+  vtkNew<vtkVolume> volume;
+  volume->SetPosition(1.0, 2.0, -3.0);
+  volume->SetOrigin(4.0, 3.0, 2.0);
+  volume->RotateWXYZ(30.0, 1.0, 1.0, 0.0);
+  vtkMatrix4x4* m = volume->GetMatrix();
+  // The same view of the moved volume: the camera moved by the volume matrix.
+  auto moved = vtkSmartPointer<vtkCamera>::New();
+  moved->DeepCopy(cam);
+  {
+    double p[4] = { cam->GetPosition()[0], cam->GetPosition()[1], cam->GetPosition()[2], 1.0 };
+    double f[4] = { focal[0], focal[1], focal[2], 1.0 };
+    double u[4] = { cam->GetViewUp()[0], cam->GetViewUp()[1], cam->GetViewUp()[2], 0.0 };
+    double pp[4];
+    double ff[4];
+    double uu[4];
+    m->MultiplyPoint(p, pp);
+    m->MultiplyPoint(f, ff);
+    m->MultiplyPoint(u, uu);
+    moved->SetPosition(pp);
+    moved->SetFocalPoint(ff);
+    moved->SetViewUp(uu);
+    moved->SetClippingRange(cam->GetClippingRange());
+  }
+
+  double maxDir = 0.0;
+  double maxShift = 0.0;
+  double maxMatrix = 0.0;
+  for (bool linear : { true, false })
+  {
+    auto prop = MakeProperty({ { 40.0, 0.0 }, { 150.0, 0.2 }, { 280.0, 0.7 } },
+      { { 40.0, 0.1, 0.2, 0.9 }, { 280.0, 0.9, 0.5, 0.1 } }, 1.5, linear);
+    auto ri = MakeIntegrator(prop, cam, 40, 32);
+    ri->SetInputData(a);
+    ASSERT_EQ(ri->Render(), 1);
+    auto ref = Snapshot(ri);
+    ri->SetInputData(b);
+    ASSERT_EQ(ri->Render(), 1);
+    maxDir = std::max(maxDir, MaxAbsDiff(ref, ri->GetOutput()));
+    ri->SetInputData(c);
+    ri->SetCamera(shifted);
+    ASSERT_EQ(ri->Render(), 1);
+    maxShift = std::max(maxShift, MaxAbsDiff(ref, ri->GetOutput()));
+    ri->SetInputData(a);
+    ri->SetCamera(moved);
+    ri->SetVolumeMatrix(m);
+    ASSERT_EQ(ri->Render(), 1);
+    maxMatrix = std::max(maxMatrix, MaxAbsDiff(ref, ri->GetOutput()));
+    // the matrix does matter: the moved volume under the original camera differs
+    ri->SetCamera(cam);
+    ASSERT_EQ(ri->Render(), 1);
+    EXPECT_GT(MaxAbsDiff(ref, ri->GetOutput()), 1e-2);
+  }
+  Report("DirectionMatrix", maxDir);
+  Report("OriginShift", maxShift);
+  Report("VolumeMatrix", maxMatrix);
+  EXPECT_LE(maxDir, 1e-9);
+  EXPECT_LE(maxShift, 1e-9);
+  EXPECT_LE(maxMatrix, 1e-9);
+}
+
+//------------------------------------------------------------------------------
+// 6. Perspective camera close to a slab: alpha = 1 - exp(-mu L) per pixel ray.
+TEST(ReferenceIntegrator, PerspectiveSlab)
+{
+  const int dims[3] = { 5, 5, 2 };
+  const double sp[3] = { 0.25, 0.25, 0.25 };
+  const double org[3] = { 0.0, 0.0, 0.0 };
+  const double box[6] = { 0.0, 1.0, 0.0, 1.0, 0.0, 0.25 };
+  auto img = MakeImage(dims, sp, org, [](double, double, double) { return 0.5; });
+  const double alpha0 = 0.5;
+  const double unit = 0.25; // face-on alpha of the slab = alpha0
+  const double mu = -std::log1p(-alpha0) / unit;
+  const double c[3] = { 0.6, 0.3, 0.9 };
+  auto prop = MakeProperty({ { 0.0, alpha0 }, { 1.0, alpha0 } },
+    { { 0.0, c[0], c[1], c[2] }, { 1.0, c[0], c[1], c[2] } }, unit, true);
+  const double up[3] = { 0.0, 1.0, 0.0 };
+  struct View
+  {
+    double Focal[3];
+    double ToCam[3];
+    double Dist;
+    double Angle;
+  };
+  const View views[2] = { { { 0.5, 0.5, 0.125 }, { 0.0, 0.0, 1.0 }, 0.7, 90.0 },
+    { { 0.5, 0.4, 0.1 }, { 0.8, 0.5, 0.6 }, 1.2, 70.0 } };
+  const int w = 48;
+  const int h = 40;
+  double maxErr = 0.0;
+  for (const View& v : views)
+  {
+    auto cam = MakeCamera(v.Focal, v.ToCam, v.Dist, up, false, v.Angle, 0.05, 5.0);
+    auto ri = MakeIntegrator(prop, cam, w, h);
+    ri->SetInputData(img);
+    ASSERT_EQ(ri->Render(), 1);
+    for (int j = 0; j < h; ++j)
+    {
+      for (int i = 0; i < w; ++i)
+      {
+        const Ray r = PixelRay(cam, i, j, w, h);
+        double tin;
+        double tout;
+        const double L = BoxChord(r, box, tin, tout) ? tout - tin : 0.0;
+        const double a = -std::expm1(-mu * L);
+        const double* px = Pixel(ri->GetOutput(), i, j);
+        maxErr = std::max(maxErr, std::fabs(px[3] - a));
+        for (int k = 0; k < 3; ++k)
+        {
+          maxErr = std::max(maxErr, std::fabs(px[k] - c[k] * a));
+        }
+      }
+    }
+  }
+  Report("PerspectiveSlab", maxErr);
+  EXPECT_LE(maxErr, 1e-6);
+}
+
+//------------------------------------------------------------------------------
+// 7. Determinism across runs and thread counts; bad inputs; NaN / Inf voxels.
+TEST(ReferenceIntegrator, Deterministic)
+{
+  const int half = 8;
+  auto img = Wavelet(half);
+  auto ri = MakeIntegrator(WaveletProperty(true), WaveletCamera(half), 48, 48);
+  ri->SetInputData(img);
+  ASSERT_EQ(ri->Render(), 1);
+  auto first = Snapshot(ri);
+  ASSERT_EQ(ri->Render(), 1);
+  auto second = Snapshot(ri);
+  vtkSMPTools::Initialize(1);
+  ASSERT_EQ(ri->Render(), 1);
+  auto serial = Snapshot(ri);
+  const vtkIdType serialSamples = ri->GetNumberOfSamples();
+  vtkSMPTools::Initialize(0);
+  ASSERT_EQ(ri->Render(), 1);
+  auto parallel = Snapshot(ri);
+  EXPECT_EQ(serialSamples, ri->GetNumberOfSamples());
+  EXPECT_GT(serialSamples, 0);
+  const size_t bytes = sizeof(double) * 4 * 48 * 48;
+  auto raw = [](vtkImageData* im)
+  { return vtkDoubleArray::SafeDownCast(im->GetPointData()->GetArray("RGBA"))->GetPointer(0); };
+  EXPECT_EQ(std::memcmp(raw(first), raw(second), bytes), 0);
+  EXPECT_EQ(std::memcmp(raw(first), raw(serial), bytes), 0);
+  EXPECT_EQ(std::memcmp(raw(first), raw(parallel), bytes), 0);
+}
+
+TEST(ReferenceIntegrator, BadInputs)
+{
+  const int half = 4;
+  auto good = Wavelet(half);
+  auto prop = WaveletProperty(true);
+  auto cam = WaveletCamera(half);
+  auto ri = MakeIntegrator(prop, cam, 16, 16);
+  vtkNew<ErrorObserver> obs;
+  ri->AddObserver(vtkCommand::ErrorEvent, obs);
+  ri->SetInputData(good);
+  ASSERT_EQ(ri->Render(), 1);
+  auto before = Snapshot(ri);
+  vtkMTimeType outTime = ri->GetOutput()->GetMTime();
+
+  auto expectError = [&](const char* what, const char* keyword)
+  {
+    obs->Count = 0;
+    obs->Message.clear();
+    EXPECT_EQ(ri->Render(), 0) << what;
+    EXPECT_EQ(obs->Count, 1) << what;
+    EXPECT_NE(obs->Message.find(keyword), std::string::npos)
+      << what << ": message was '" << obs->Message << "'";
+    EXPECT_EQ(ri->GetOutput()->GetMTime(), outTime) << what << ": output touched";
+    EXPECT_EQ(MaxAbsDiff(before, ri->GetOutput()), 0.0) << what;
+  };
+
+  ri->SetInputData(nullptr);
+  expectError("no input", "no input");
+  ri->SetInputData(good);
+
+  ri->SetVolumeProperty(nullptr);
+  expectError("no property", "VolumeProperty");
+  ri->SetVolumeProperty(prop);
+
+  ri->SetCamera(nullptr);
+  expectError("no camera", "Camera");
+  ri->SetCamera(cam);
+
+  ri->SetImageSize(0, 16);
+  expectError("zero width", "ImageSize");
+  ri->SetImageSize(16, -1);
+  expectError("negative height", "ImageSize");
+  ri->SetImageSize(16, 16);
+
+  vtkNew<vtkImageData> noScalars;
+  noScalars->SetDimensions(4, 4, 4);
+  ri->SetInputData(noScalars);
+  expectError("no scalars", "scalars");
+
+  vtkNew<vtkImageData> emptyImage;
+  emptyImage->SetExtent(0, -1, 0, 3, 0, 3);
+  ri->SetInputData(emptyImage);
+  expectError("empty volume", "empty");
+
+  vtkNew<vtkImageData> zeroSpacing;
+  zeroSpacing->DeepCopy(good);
+  zeroSpacing->SetSpacing(1.0, 0.0, 1.0);
+  ri->SetInputData(zeroSpacing);
+  expectError("zero spacing", "spacing");
+  zeroSpacing->SetSpacing(1.0, std::nan(""), 1.0);
+  expectError("NaN spacing", "spacing");
+
+  vtkNew<vtkImageData> wrongCount;
+  wrongCount->SetDimensions(4, 4, 4);
+  vtkNew<vtkDoubleArray> few;
+  few->SetNumberOfTuples(10);
+  few->FillValue(1.0);
+  wrongCount->GetPointData()->SetScalars(few);
+  ri->SetInputData(wrongCount);
+  expectError("wrong scalar count", "tuples");
+
+  ri->SetInputData(good);
+  ri->SetStepSize(-1.0);
+  expectError("negative step", "StepSize");
+  ri->SetStepSize(0.0);
+
+  ri->SetBlendMode(vtkVolumeMapper::SLICE_BLEND);
+  expectError("slice blend", "BlendMode");
+  ri->SetBlendMode(vtkVolumeMapper::COMPOSITE_BLEND);
+
+  vtkNew<vtkMatrix4x4> singular;
+  singular->Zero();
+  ri->SetVolumeMatrix(singular);
+  expectError("singular volume matrix", "VolumeMatrix");
+  ri->SetVolumeMatrix(nullptr);
+
+  ri->SetScalarMode(VTK_SCALAR_MODE_USE_CELL_DATA);
+  expectError("no cell scalars", "cell");
+  ri->SetScalarMode(VTK_SCALAR_MODE_DEFAULT);
+
+  vtkNew<RadiusField> field;
+  const double box[6] = { -1.0, 1.0, -1.0, 1.0, -1.0, 1.0 };
+  ri->SetImplicitField(field, box);
+  EXPECT_EQ(ri->GetInput(), nullptr);
+  ri->SetBlendMode(vtkVolumeMapper::ADDITIVE_BLEND);
+  expectError("implicit additive without a range", "ScalarRange");
+  const double badBox[6] = { 1.0, -1.0, -1.0, 1.0, -1.0, 1.0 };
+  ri->SetBlendMode(vtkVolumeMapper::COMPOSITE_BLEND);
+  ri->SetImplicitField(field, badBox);
+  expectError("inverted implicit bounds", "bounds");
+  ri->SetInputData(good);
+  EXPECT_EQ(ri->GetImplicitField(), nullptr);
+
+  // and it still works afterwards
+  ASSERT_EQ(ri->Render(), 1);
+  EXPECT_EQ(MaxAbsDiff(before, ri->GetOutput()), 0.0);
+}
+
+TEST(ReferenceIntegrator, NonFiniteVoxels)
+{
+  const int half = 6;
+  auto img = Wavelet(half);
+  vtkDataArray* s = img->GetPointData()->GetScalars();
+  for (vtkIdType i = 0; i < s->GetNumberOfTuples(); i += 7)
+  {
+    s->SetComponent(i, 0,
+      (i % 3 == 0) ? std::nan("")
+                   : ((i % 3 == 1) ? std::numeric_limits<double>::infinity()
+                                   : -std::numeric_limits<double>::infinity()));
+  }
+  auto prop = WaveletProperty(true);
+  prop->GetIsoSurfaceValues()->SetValue(0, 150.0);
+  auto ri = MakeIntegrator(prop, WaveletCamera(half), 32, 32);
+  ri->SetInputData(img);
+  for (int mode : { vtkVolumeMapper::COMPOSITE_BLEND, vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND,
+         vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, vtkVolumeMapper::AVERAGE_INTENSITY_BLEND,
+         vtkVolumeMapper::ADDITIVE_BLEND, vtkVolumeMapper::ISOSURFACE_BLEND })
+  {
+    for (bool linear : { true, false })
+    {
+      prop->SetInterpolationType(linear ? VTK_LINEAR_INTERPOLATION : VTK_NEAREST_INTERPOLATION);
+      ri->SetBlendMode(mode);
+      ASSERT_EQ(ri->Render(), 1);
+      double maxAlpha = 0.0;
+      for (int j = 0; j < 32; ++j)
+      {
+        for (int i = 0; i < 32; ++i)
+        {
+          const double* px = Pixel(ri->GetOutput(), i, j);
+          for (int k = 0; k < 4; ++k)
+          {
+            ASSERT_TRUE(std::isfinite(px[k])) << "mode " << mode << " pixel " << i << "," << j;
+            ASSERT_GE(px[k], 0.0);
+            ASSERT_LE(px[k], 1.0 + 1e-12);
+          }
+          maxAlpha = std::max(maxAlpha, px[3]);
+        }
+      }
+      EXPECT_GT(maxAlpha, 0.0) << "mode " << mode;
+    }
+  }
+
+  // An all-NaN volume is transparent in every mode but additive (opaque black, as VTK).
+  for (vtkIdType i = 0; i < s->GetNumberOfTuples(); ++i)
+  {
+    s->SetComponent(i, 0, std::nan(""));
+  }
+  s->Modified();
+  for (int mode : { vtkVolumeMapper::COMPOSITE_BLEND, vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND,
+         vtkVolumeMapper::AVERAGE_INTENSITY_BLEND, vtkVolumeMapper::ISOSURFACE_BLEND })
+  {
+    ri->SetBlendMode(mode);
+    ASSERT_EQ(ri->Render(), 1);
+    for (int j = 0; j < 32; ++j)
+    {
+      for (int i = 0; i < 32; ++i)
+      {
+        for (int k = 0; k < 4; ++k)
+        {
+          ASSERT_EQ(Pixel(ri->GetOutput(), i, j)[k], 0.0) << "mode " << mode;
+        }
+      }
+    }
+  }
+}
+
+TEST(ReferenceIntegrator, PrintSelf)
+{
+  auto ri = vtkSmartPointer<vtkVolumeReferenceIntegrator>::New();
+  std::ostringstream os;
+  ri->Print(os);
+  for (const char* key : { "Input", "ScalarMode", "ImplicitField", "ImplicitFieldBounds",
+         "VolumeProperty", "VolumeMatrix", "Camera", "ImageSize", "BlendMode", "StepSize",
+         "LastStepSize", "AverageIPScalarRange", "ScalarRange", "NumberOfSamples", "Output" })
+  {
+    EXPECT_NE(os.str().find(key), std::string::npos) << key;
+  }
+}
