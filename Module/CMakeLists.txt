@@ -4,6 +4,7 @@
 set(lamina_filters_classes
   vtkLaminaImageCompare
   vtkLaminaImageIO
+  vtkScalarTextureEncoder
   vtkTransferFunctionAdaptor
   vtkVolumeReferenceIntegrator)
 
