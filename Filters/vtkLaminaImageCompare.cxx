@@ -50,9 +50,15 @@ bool vtkLaminaImageCompare::Compare(vtkImageData* test, vtkImageData* reference,
     return false;
   }
   vtkDataArray* m = mask ? mask->GetPointData()->GetScalars() : nullptr;
-  if (mask && (!m || m->GetNumberOfTuples() != a->GetNumberOfTuples()))
+  int dm[3] = { 0, 0, 0 };
+  if (mask)
   {
-    vtkErrorMacro("Compare: the mask does not match the images' size");
+    mask->GetDimensions(dm);
+  }
+  if (mask && (!m || dm[0] != da[0] || dm[1] != da[1] || dm[2] != da[2]))
+  {
+    vtkErrorMacro("Compare: the mask (" << dm[0] << "x" << dm[1] << "x" << dm[2]
+                                        << ") does not match the images' dimensions");
     return false;
   }
   const double sa = Scale(a), sb = Scale(b);
@@ -70,8 +76,10 @@ bool vtkLaminaImageCompare::Compare(vtkImageData* test, vtkImageData* reference,
     {
       const double va = a->GetComponent(i, c) * sa;
       const double vb = b->GetComponent(i, c) * sb;
-      // A NaN on either side is the largest possible error, never a silent pass.
+      // A NaN on either side is the largest possible error, never a silent pass; the same
+      // infinity on both sides is no difference (inf - inf would be NaN).
       const double d = (std::isnan(va) || std::isnan(vb)) ? std::numeric_limits<double>::infinity()
+        : (va == vb)                                      ? 0.0
                                                           : std::fabs(va - vb);
       if (d > maxErr || (count == 0 && c == c0))
       {

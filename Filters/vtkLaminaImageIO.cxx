@@ -10,8 +10,12 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <vector>
 
 vtkStandardNewMacro(vtkLaminaImageIO);
@@ -121,14 +125,33 @@ bool vtkLaminaImageIO::WriteImage(vtkImageData* image, const char* path)
       }
     }
   }
-  const bool ok = out->open(file, spec) &&
+  // Written beside the target and renamed over it once complete and readable, so a failed
+  // write (a full disk: some of OpenImageIO's writers report success anyway) never leaves a
+  // broken file or silently loses the image.
+  const std::string tmp = file + ".tmp" + std::to_string(::getpid()) + "." + ext;
+  bool ok = out->open(tmp, spec) &&
     out->write_image(cpix.empty() ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8,
       cpix.empty() ? static_cast<const void*>(fpix.data()) : static_cast<const void*>(cpix.data())) &&
     out->close();
+  std::string why = ok ? std::string() : out->geterror();
+  if (ok)
+  {
+    auto check = OIIO::ImageInput::open(tmp);
+    ok = check && check->spec().width == w && check->spec().height == h &&
+      check->spec().nchannels == fileChannels;
+    if (!ok)
+    {
+      why = "the written file does not read back (disk full?)";
+    }
+  }
+  if (ok && std::rename(tmp.c_str(), file.c_str()) != 0)
+  {
+    ok = false;
+    why = std::string("cannot move it into place: ") + std::strerror(errno);
+  }
   if (!ok)
   {
-    const std::string why = out->geterror();
-    std::remove(file.c_str());
+    std::remove(tmp.c_str());
     this->Fail("WriteImage '" + file + "': " + (why.empty() ? "write failed" : why));
     return false;
   }
@@ -140,6 +163,13 @@ vtkSmartPointer<vtkImageData> vtkLaminaImageIO::ReadImage(const char* path)
 {
   this->LastErrorMessage.clear();
   const std::string file(path ? path : "");
+  // Only regular files: a device such as /dev/zero would make a reader read forever.
+  struct stat info;
+  if (::stat(file.c_str(), &info) != 0 || !S_ISREG(info.st_mode))
+  {
+    this->Fail("ReadImage '" + file + "': no such regular file");
+    return nullptr;
+  }
   auto in = OIIO::ImageInput::open(file);
   if (!in)
   {

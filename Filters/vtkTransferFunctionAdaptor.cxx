@@ -260,8 +260,8 @@ void vtkTransferFunctionAdaptor::SampleTable(int size, std::vector<float>& value
 //------------------------------------------------------------------------------
 double vtkTransferFunctionAdaptor::MeasureError(const std::vector<float>& values) const
 {
-  // Linear interpolation between nodes against the exact functions at 1/4, 1/2, 3/4 of each
-  // interval (and float rounding at the nodes themselves).
+  // Linear interpolation between table nodes against the exact functions at 0, 1/4, 1/2, 3/4 of
+  // each interval (float rounding at the nodes, the curvature between them).
   const int n = static_cast<int>(values.size() / 4);
   const double r0 = this->TableRange[0], width = this->TableRange[1] - this->TableRange[0];
   double worst = 0.0;
@@ -278,6 +278,69 @@ double vtkTransferFunctionAdaptor::MeasureError(const std::vector<float>& values
         const double table = (1.0 - f) * values[4 * i + c] + f * values[4 * (i + 1) + c];
         worst = std::max(worst, std::fabs(table - exact[c]));
       }
+    }
+  }
+  // The functions' kinks fall between those points: every node, and every segment's midpoint
+  // (where a midpoint/sharpness curve turns).
+  std::vector<double> kinks;
+  auto addOpacity = [&kinks](vtkPiecewiseFunction* f) {
+    for (int j = 0; f && j < f->GetSize(); ++j)
+    {
+      double v[4], w[4];
+      f->GetNodeValue(j, v);
+      kinks.push_back(v[0]);
+      if (j + 1 < f->GetSize())
+      {
+        f->GetNodeValue(j + 1, w);
+        kinks.push_back(v[0] + v[2] * (w[0] - v[0]));
+      }
+    }
+  };
+  auto addColor = [&kinks](vtkColorTransferFunction* f) {
+    for (int j = 0; f && j < f->GetSize(); ++j)
+    {
+      double v[6], w[6];
+      f->GetNodeValue(j, v);
+      kinks.push_back(v[0]);
+      if (j + 1 < f->GetSize())
+      {
+        f->GetNodeValue(j + 1, w);
+        kinks.push_back(v[0] + v[4] * (w[0] - v[0]));
+      }
+    }
+  };
+  if (this->Property)
+  {
+    if (this->Property->GetColorChannels(this->Component) == 1)
+    {
+      addOpacity(this->Property->GetGrayTransferFunction(this->Component));
+    }
+    else
+    {
+      addColor(this->Property->GetRGBTransferFunction(this->Component));
+    }
+    addOpacity(this->Property->GetScalarOpacity(this->Component));
+  }
+  else
+  {
+    addColor(this->Color);
+    addOpacity(this->Opacity);
+  }
+  for (double s : kinks)
+  {
+    if (s < r0 || s > r0 + width)
+    {
+      continue;
+    }
+    const double x = (s - r0) / width * (n - 1.0);
+    const int i = std::max(0, std::min(n - 2, static_cast<int>(std::floor(x))));
+    const double f = x - i;
+    double exact[4];
+    this->EvaluateExact(s, exact);
+    for (int c = 0; c < 4; ++c)
+    {
+      const double table = (1.0 - f) * values[4 * i + c] + f * values[4 * (i + 1) + c];
+      worst = std::max(worst, std::fabs(table - exact[c]));
     }
   }
   return worst;

@@ -31,6 +31,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -47,8 +48,8 @@ namespace
 constexpr double kByteToFloat = 1e-7;
 
 template <class ArrayT>
-vtkSmartPointer<vtkImageData> MakeImage(
-  int w, int h, int nc, const std::function<double(int, int, int)>& value)
+vtkSmartPointer<vtkImageData> MakeImage(int w, int h, int nc,
+                                        const std::function<double(int, int, int)>& value)
 {
   vtkNew<ArrayT> a;
   a->SetNumberOfComponents(nc);
@@ -95,6 +96,21 @@ double FloatPattern(int w, int h, int x, int y, int c)
   return static_cast<float>(-0.25 + 1.5 * scattered / (n - 1.0));
 }
 
+// Where the files go: lamina_test::OutputPath under ctest (LAMINA_TEST_OUTPUT). Run by hand
+// without it, a folder under the system's temporary directory rather than the working directory
+// (which may be a source tree).
+std::string Out(const std::string& name)
+{
+  const char* dir = std::getenv("LAMINA_TEST_OUTPUT");
+  if (dir && *dir)
+  {
+    return lamina_test::OutputPath(name);
+  }
+  const fs::path folder = fs::temp_directory_path() / "lamina-TestImageIO";
+  fs::create_directories(folder);
+  return (folder / name).string();
+}
+
 bool Exists(const std::string& path)
 {
   std::error_code ec;
@@ -124,11 +140,13 @@ struct ErrorObserver
   explicit ErrorObserver(vtkObject* observed)
   {
     this->Command->SetClientData(this);
-    this->Command->SetCallback([](vtkObject*, unsigned long, void* clientData, void* callData) {
-      auto* self = static_cast<ErrorObserver*>(clientData);
-      ++self->Count;
-      self->Message = callData ? static_cast<const char*>(callData) : "";
-    });
+    this->Command->SetCallback(
+      [](vtkObject*, unsigned long, void* clientData, void* callData)
+      {
+        auto* self = static_cast<ErrorObserver*>(clientData);
+        ++self->Count;
+        self->Message = callData ? static_cast<const char*>(callData) : "";
+      });
     observed->AddObserver(vtkCommand::ErrorEvent, this->Command);
   }
 };
@@ -136,8 +154,8 @@ struct ErrorObserver
 std::vector<unsigned char> ReadBytes(const std::string& path)
 {
   std::ifstream in(path, std::ios::binary);
-  return std::vector<unsigned char>(
-    (std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return std::vector<unsigned char>((std::istreambuf_iterator<char>(in)),
+                                    std::istreambuf_iterator<char>());
 }
 
 // The PNG header as stored: width, height, bit depth, colour type (0 gray, 2 RGB, 4 gray+alpha,
@@ -154,12 +172,14 @@ PNGHeader ReadPNGHeader(const std::string& path)
   PNGHeader h;
   static const unsigned char signature[8] = { 137, 80, 78, 71, 13, 10, 26, 10 };
   if (b.size() < 33 || !std::equal(signature, signature + 8, b.begin()) ||
-    std::string(b.begin() + 12, b.begin() + 16) != "IHDR")
+      std::string(b.begin() + 12, b.begin() + 16) != "IHDR")
   {
     return h;
   }
-  auto be32 = [&](size_t i) {
-    return (unsigned(b[i]) << 24) | (unsigned(b[i + 1]) << 16) | (unsigned(b[i + 2]) << 8) | b[i + 3];
+  auto be32 = [&](size_t i)
+  {
+    return (unsigned(b[i]) << 24) | (unsigned(b[i + 1]) << 16) | (unsigned(b[i + 2]) << 8) |
+      b[i + 3];
   };
   h.Valid = true;
   h.Width = be32(16);
@@ -174,7 +194,8 @@ bool ReadPNM(const std::string& path, int& w, int& h, int& nc, std::vector<unsig
 {
   const std::vector<unsigned char> b = ReadBytes(path);
   size_t i = 0;
-  auto token = [&]() {
+  auto token = [&]()
+  {
     std::string t;
     while (i < b.size())
     {
@@ -247,11 +268,11 @@ TEST(ImageIO, FloatRoundTripExactThroughEXRAndTIFF)
     w, h, 4, [&](int x, int y, int c) { return FloatPattern(w, h, x, y, c); });
   vtkDataArray* src = image->GetPointData()->GetScalars();
   vtkNew<vtkLaminaImageIO> io;
-  for (const char* name : { "TestImageIO_rgba.exr", "TestImageIO_rgba.tif",
-         "TestImageIO_rgba.tiff" })
+  for (const char* name :
+       { "TestImageIO_rgba.exr", "TestImageIO_rgba.tif", "TestImageIO_rgba.tiff" })
   {
     SCOPED_TRACE(name);
-    const std::string path = lamina_test::OutputPath(name);
+    const std::string path = Out(name);
     Remove(path);
     ASSERT_TRUE(io->WriteImage(image, path.c_str())) << io->GetLastErrorMessage();
     EXPECT_STREQ(io->GetLastErrorMessage(), "");
@@ -295,7 +316,7 @@ TEST(ImageIO, FloatRoundTripExactThroughEXRAndTIFF)
         for (int c = 0; c < 4; ++c)
         {
           EXPECT_EQ(raw[(static_cast<size_t>(fy) * w + x) * 4 + c],
-            static_cast<float>(FloatPattern(w, h, x, y, c)));
+                    static_cast<float>(FloatPattern(w, h, x, y, c)));
         }
       }
     }
@@ -310,7 +331,7 @@ TEST(ImageIO, FloatToPNGIsRGBRoundedTo8Bits)
     w, h, 4, [&](int x, int y, int c) { return FloatPattern(w, h, x, y, c); });
   vtkDataArray* src = image->GetPointData()->GetScalars();
   vtkNew<vtkLaminaImageIO> io;
-  const std::string path = lamina_test::OutputPath("TestImageIO_rgba.png");
+  const std::string path = Out("TestImageIO_rgba.png");
   Remove(path);
   ASSERT_TRUE(io->WriteImage(image, path.c_str())) << io->GetLastErrorMessage();
   auto back = io->ReadImage(path.c_str());
@@ -328,7 +349,7 @@ TEST(ImageIO, FloatToPNGIsRGBRoundedTo8Bits)
       const double k = std::round(std::min(1.0, std::max(0.0, v)) * 255.0);
       const double got = dst->GetComponent(i, c);
       if ((std::round(got * 255.0) != k || std::fabs(got - k / 255.0) > kByteToFloat) &&
-        mismatches++ < 5)
+          mismatches++ < 5)
       {
         ADD_FAILURE() << "pixel " << i % w << "," << i / w << " channel " << c << ": wrote " << v
                       << ", expected " << k << "/255, read " << got;
@@ -352,18 +373,19 @@ TEST(ImageIO, UnsignedCharThroughPNGExactlyAndUpright)
 {
   const int w = 37, h = 23;
   // Distinct in each channel along its axis, and asymmetric: R encodes x, G encodes the VTK row.
-  auto rgb = MakeImage<vtkUnsignedCharArray>(w, h, 3, [](int x, int y, int c) {
-    return c == 0 ? 6 * x : (c == 1 ? 11 * y : (x * 7 + y * 13) % 256);
-  });
-  auto gray = MakeImage<vtkUnsignedCharArray>(
-    w, h, 1, [&](int x, int y, int) { return (y * w + x) % 256; });
+  auto rgb = MakeImage<vtkUnsignedCharArray>(
+    w, h, 3,
+    [](int x, int y, int c)
+    { return c == 0 ? 6 * x : (c == 1 ? 11 * y : (x * 7 + y * 13) % 256); });
+  auto gray =
+    MakeImage<vtkUnsignedCharArray>(w, h, 1, [&](int x, int y, int) { return (y * w + x) % 256; });
   vtkNew<vtkLaminaImageIO> io;
   for (auto* image : { rgb.Get(), gray.Get() })
   {
     vtkDataArray* src = image->GetPointData()->GetScalars();
     const int nc = src->GetNumberOfComponents();
     SCOPED_TRACE(std::to_string(nc) + " channels");
-    const std::string path = lamina_test::OutputPath("TestImageIO_uchar" + std::to_string(nc) + ".png");
+    const std::string path = Out("TestImageIO_uchar" + std::to_string(nc) + ".png");
     Remove(path);
     ASSERT_TRUE(io->WriteImage(image, path.c_str())) << io->GetLastErrorMessage();
 
@@ -380,10 +402,10 @@ TEST(ImageIO, UnsignedCharThroughPNGExactlyAndUpright)
         const double k = src->GetComponent(i, c);
         const double got = dst->GetComponent(i, c);
         if ((std::round(got * 255.0) != k || std::fabs(got - k / 255.0) > kByteToFloat) &&
-          mismatches++ < 5)
+            mismatches++ < 5)
         {
-          ADD_FAILURE() << "pixel " << i % w << "," << i / w << " channel " << c << ": wrote "
-                        << k << ", read " << got * 255.0 << "/255";
+          ADD_FAILURE() << "pixel " << i % w << "," << i / w << " channel " << c << ": wrote " << k
+                        << ", read " << got * 255.0 << "/255";
         }
       }
     }
@@ -398,7 +420,8 @@ TEST(ImageIO, UnsignedCharThroughPNGExactlyAndUpright)
     EXPECT_EQ(header.ColorType, nc == 3 ? 2 : 0);
 
     // Upright files: file row fy (from the top) holds VTK row h − 1 − fy.
-    auto expectUpright = [&](const std::vector<unsigned char>& raw, const char* what) {
+    auto expectUpright = [&](const std::vector<unsigned char>& raw, const char* what)
+    {
       int wrong = 0;
       for (int fy = 0; fy < h; ++fy)
       {
@@ -408,7 +431,7 @@ TEST(ImageIO, UnsignedCharThroughPNGExactlyAndUpright)
           {
             const vtkIdType vtkIndex = static_cast<vtkIdType>(h - 1 - fy) * w + x;
             if (raw[(static_cast<size_t>(fy) * w + x) * nc + c] != src->GetComponent(vtkIndex, c) &&
-              wrong++ < 5)
+                wrong++ < 5)
             {
               ADD_FAILURE() << what << ": file row " << fy << " x " << x << " channel " << c;
             }
@@ -419,8 +442,7 @@ TEST(ImageIO, UnsignedCharThroughPNGExactlyAndUpright)
     };
     // The writer's row order is the same code for every format; a binary PNM, readable here
     // byte for byte, shows it on a real file.
-    const std::string pnm =
-      lamina_test::OutputPath(std::string("TestImageIO_uchar") + (nc == 3 ? ".ppm" : ".pgm"));
+    const std::string pnm = Out(std::string("TestImageIO_uchar") + (nc == 3 ? ".ppm" : ".pgm"));
     ASSERT_TRUE(io->WriteImage(image, pnm.c_str())) << io->GetLastErrorMessage();
     int pw = 0, ph = 0, pc = 0;
     std::vector<unsigned char> raw;
@@ -432,8 +454,8 @@ TEST(ImageIO, UnsignedCharThroughPNGExactlyAndUpright)
     if (nc == 3)
     {
       // Spelled out for the asymmetric RGB image: the top row of the file is VTK's last row.
-      EXPECT_EQ(raw[1], 11 * (h - 1));                                  // top-left G
-      EXPECT_EQ(raw[(static_cast<size_t>(h - 1) * w) * 3 + 1], 0);      // bottom-left G: row 0
+      EXPECT_EQ(raw[1], 11 * (h - 1));                                   // top-left G
+      EXPECT_EQ(raw[(static_cast<size_t>(h - 1) * w) * 3 + 1], 0);       // bottom-left G: row 0
       EXPECT_EQ(raw[(static_cast<size_t>(w) - 1) * 3 + 0], 6 * (w - 1)); // x is not mirrored
     }
 #ifdef LAMINA_TEST_WITH_OIIO
@@ -453,7 +475,8 @@ TEST(ImageIO, UnsignedCharThroughPNGExactlyAndUpright)
 // 2. Errors: false / nullptr, a message naming the file, nothing left behind.
 TEST(ImageIO, WriteErrorsLeaveNoFile)
 {
-  auto image = MakeImage<vtkFloatArray>(5, 4, 4, [](int x, int y, int c) { return 0.1 * (x + y + c); });
+  auto image =
+    MakeImage<vtkFloatArray>(5, 4, 4, [](int x, int y, int c) { return 0.1 * (x + y + c); });
   vtkNew<vtkLaminaImageIO> io;
   ErrorObserver errors(io);
 
@@ -467,15 +490,15 @@ TEST(ImageIO, WriteErrorsLeaveNoFile)
   volume->SetDimensions(3, 3, 3);
   volume->AllocateScalars(VTK_FLOAT, 1);
   auto five = MakeImage<vtkFloatArray>(5, 4, 5, [](int, int, int) { return 0.5; });
-  fs::remove_all(lamina_test::OutputPath("TestImageIO_no_such_dir"));
+  fs::remove_all(Out("TestImageIO_no_such_dir"));
   const std::vector<Case> cases = {
-    { "unknown extension", lamina_test::OutputPath("TestImageIO_bad.qqqz"), image },
-    { "no extension", lamina_test::OutputPath("TestImageIO_noext"), image },
-    { "folder that does not exist", lamina_test::OutputPath("TestImageIO_no_such_dir/x.png"), image },
-    { "folder that does not exist (exr)", lamina_test::OutputPath("TestImageIO_no_such_dir/x.exr"), image },
-    { "a 3D image", lamina_test::OutputPath("TestImageIO_volume.png"), volume },
-    { "five components", lamina_test::OutputPath("TestImageIO_five.exr"), five },
-    { "no image", lamina_test::OutputPath("TestImageIO_null.png"), nullptr },
+    { "unknown extension", Out("TestImageIO_bad.qqqz"), image },
+    { "no extension", Out("TestImageIO_noext"), image },
+    { "folder that does not exist", Out("TestImageIO_no_such_dir/x.png"), image },
+    { "folder that does not exist (exr)", Out("TestImageIO_no_such_dir/x.exr"), image },
+    { "a 3D image", Out("TestImageIO_volume.png"), volume },
+    { "five components", Out("TestImageIO_five.exr"), five },
+    { "no image", Out("TestImageIO_null.png"), nullptr },
   };
   int expectedErrors = 0;
   for (const Case& c : cases)
@@ -498,10 +521,11 @@ TEST(ImageIO, WriteErrorsLeaveNoFile)
   // renamed over the link) — never "true" with the data lost.
   if (Exists("/dev/full"))
   {
-    for (const char* name : { "TestImageIO_full.png", "TestImageIO_full.exr", "TestImageIO_full.tif" })
+    for (const char* name :
+         { "TestImageIO_full.png", "TestImageIO_full.exr", "TestImageIO_full.tif" })
     {
       SCOPED_TRACE(name);
-      const std::string path = lamina_test::OutputPath(name);
+      const std::string path = Out(name);
       Remove(path);
       std::error_code ec;
       fs::create_symlink("/dev/full", path, ec);
@@ -511,6 +535,14 @@ TEST(ImageIO, WriteErrorsLeaveNoFile)
       }
       if (io->WriteImage(image, path.c_str()))
       {
+        // (Never read the link itself: /dev/full reads as endless zeros.)
+        if (!fs::is_regular_file(fs::symlink_status(path)))
+        {
+          ADD_FAILURE() << "WriteImage returned true, but everything went to the full device: "
+                           "the image is lost and no error was reported";
+          Remove(path);
+          continue;
+        }
         vtkNew<vtkLaminaImageIO> reader;
         auto back = reader->ReadImage(path.c_str());
         EXPECT_NE(back, nullptr) << "WriteImage returned true on a full device, and the file "
@@ -533,7 +565,7 @@ TEST(ImageIO, WriteErrorsLeaveNoFile)
   }
 
   // A success clears the message.
-  const std::string ok = lamina_test::OutputPath("TestImageIO_ok.exr");
+  const std::string ok = Out("TestImageIO_ok.exr");
   EXPECT_TRUE(io->WriteImage(image, ok.c_str()));
   EXPECT_STREQ(io->GetLastErrorMessage(), "");
 }
@@ -543,7 +575,8 @@ TEST(ImageIO, ReadErrorsReturnNull)
   vtkNew<vtkLaminaImageIO> io;
   ErrorObserver errors(io);
   int expectedErrors = 0;
-  auto expectFailure = [&](const std::string& path) {
+  auto expectFailure = [&](const std::string& path)
+  {
     EXPECT_EQ(io->ReadImage(path.c_str()), nullptr);
     EXPECT_EQ(errors.Count, ++expectedErrors);
     const std::string message = io->GetLastErrorMessage();
@@ -552,14 +585,14 @@ TEST(ImageIO, ReadErrorsReturnNull)
 
   {
     SCOPED_TRACE("missing file");
-    const std::string path = lamina_test::OutputPath("TestImageIO_missing.png");
+    const std::string path = Out("TestImageIO_missing.png");
     Remove(path);
     expectFailure(path);
     EXPECT_FALSE(Exists(path));
   }
   {
     SCOPED_TRACE("garbage bytes named .png");
-    const std::string path = lamina_test::OutputPath("TestImageIO_garbage.png");
+    const std::string path = Out("TestImageIO_garbage.png");
     {
       std::ofstream f(path, std::ios::binary | std::ios::trunc);
       for (int i = 0; i < 4096; ++i)
@@ -571,14 +604,14 @@ TEST(ImageIO, ReadErrorsReturnNull)
   }
   {
     SCOPED_TRACE("a PNG cut short");
-    const std::string good = lamina_test::OutputPath("TestImageIO_tocut.png");
+    const std::string good = Out("TestImageIO_tocut.png");
     auto image = MakeImage<vtkUnsignedCharArray>(
       64, 64, 3, [](int x, int y, int c) { return (x * 97 + y * 31 + c * 53) % 256; });
     ASSERT_TRUE(io->WriteImage(image, good.c_str())) << io->GetLastErrorMessage();
     std::ifstream in(good, std::ios::binary);
     std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     ASSERT_GT(bytes.size(), 200u);
-    const std::string path = lamina_test::OutputPath("TestImageIO_truncated.png");
+    const std::string path = Out("TestImageIO_truncated.png");
     {
       std::ofstream f(path, std::ios::binary | std::ios::trunc);
       f.write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
@@ -587,7 +620,7 @@ TEST(ImageIO, ReadErrorsReturnNull)
   }
   {
     SCOPED_TRACE("a folder");
-    const std::string path = lamina_test::OutputPath("TestImageIO_folder.png");
+    const std::string path = Out("TestImageIO_folder.png");
     fs::create_directories(path);
     expectFailure(path);
   }
@@ -623,17 +656,20 @@ TEST(ImageCompare, ClosedFormMetrics)
 
   // 2×2 RGBA: the largest difference in channel 2 of pixel (1, 0), alpha differs elsewhere.
   auto a = MakeImage<vtkFloatArray>(2, 2, 4, [](int, int, int) { return 0.5; });
-  auto b = MakeImage<vtkFloatArray>(2, 2, 4, [](int x, int y, int c) {
-    if (x == 1 && y == 0 && c == 2)
+  auto b = MakeImage<vtkFloatArray>(
+    2, 2, 4,
+    [](int x, int y, int c)
     {
-      return 0.5 - 0.375;
-    }
-    if (c == 3)
-    {
-      return 0.5 + 0.0625 * (1 + x + 2 * y); // alpha off by 1/16, 2/16, 3/16, 4/16
-    }
-    return 0.5;
-  });
+      if (x == 1 && y == 0 && c == 2)
+      {
+        return 0.5 - 0.375;
+      }
+      if (c == 3)
+      {
+        return 0.5 + 0.0625 * (1 + x + 2 * y); // alpha off by 1/16, 2/16, 3/16, 4/16
+      }
+      return 0.5;
+    });
   ASSERT_TRUE(cmp->Compare(a, b));
   EXPECT_EQ(cmp->GetMaxAbsError(), 0.375);
   EXPECT_EQ(cmp->GetNumberOfValues(), 16);
@@ -689,7 +725,8 @@ TEST(ImageCompare, UnsignedCharIsScaledBy255)
     EXPECT_NEAR(cmp->GetPSNR(), 10.0 * std::log10(4.0 * 510.0 * 510.0), 1e-4); // ≈ 60.17 dB
   }
   // uchar against uchar: both on the [0, 1] scale, one step is 1/255.
-  auto test2 = MakeImage<vtkUnsignedCharArray>(4, 1, 1, [&](int x, int, int) { return u[x] + (x == 1 ? 1 : 0); });
+  auto test2 = MakeImage<vtkUnsignedCharArray>(
+    4, 1, 1, [&](int x, int, int) { return u[x] + (x == 1 ? 1 : 0); });
   ASSERT_TRUE(cmp->Compare(test, test2));
   EXPECT_NEAR(cmp->GetMaxAbsError(), 1.0 / 255.0, 1e-15); // 1e-15: double division
   EXPECT_EQ(cmp->GetMaxErrorLocation()[0], 1);
@@ -697,7 +734,8 @@ TEST(ImageCompare, UnsignedCharIsScaledBy255)
 
 TEST(ImageCompare, IdenticalAndNonFinite)
 {
-  auto a = MakeImage<vtkFloatArray>(4, 3, 4, [](int x, int y, int c) { return 0.1 * x + 0.2 * y + 0.05 * c; });
+  auto a = MakeImage<vtkFloatArray>(
+    4, 3, 4, [](int x, int y, int c) { return 0.1 * x + 0.2 * y + 0.05 * c; });
   vtkNew<vtkLaminaImageCompare> cmp;
   ASSERT_TRUE(cmp->Compare(a, a));
   EXPECT_EQ(cmp->GetMaxAbsError(), 0.0);
@@ -709,8 +747,10 @@ TEST(ImageCompare, IdenticalAndNonFinite)
   {
     for (bool inTest : { true, false })
     {
-      SCOPED_TRACE("NaN at value " + std::to_string(where) + (inTest ? " of test" : " of reference"));
-      auto b = MakeImage<vtkFloatArray>(4, 3, 4, [](int x, int y, int c) { return 0.1 * x + 0.2 * y + 0.05 * c; });
+      SCOPED_TRACE("NaN at value " + std::to_string(where) +
+                   (inTest ? " of test" : " of reference"));
+      auto b = MakeImage<vtkFloatArray>(
+        4, 3, 4, [](int x, int y, int c) { return 0.1 * x + 0.2 * y + 0.05 * c; });
       b->GetPointData()->GetScalars()->SetComponent(where / 4, where % 4, std::nan(""));
       ASSERT_TRUE(inTest ? cmp->Compare(b, a) : cmp->Compare(a, b));
       EXPECT_EQ(cmp->GetMaxAbsError(), std::numeric_limits<double>::infinity());
@@ -722,7 +762,8 @@ TEST(ImageCompare, IdenticalAndNonFinite)
     }
   }
   // +Inf against a finite value: infinite.
-  auto inf = MakeImage<vtkFloatArray>(4, 3, 4, [](int x, int y, int c) { return 0.1 * x + 0.2 * y + 0.05 * c; });
+  auto inf = MakeImage<vtkFloatArray>(
+    4, 3, 4, [](int x, int y, int c) { return 0.1 * x + 0.2 * y + 0.05 * c; });
   inf->GetPointData()->GetScalars()->SetComponent(5, 1, std::numeric_limits<double>::infinity());
   ASSERT_TRUE(cmp->Compare(inf, a));
   EXPECT_EQ(cmp->GetMaxAbsError(), std::numeric_limits<double>::infinity());
@@ -733,10 +774,14 @@ TEST(ImageCompare, IdenticalAndNonFinite)
   for (int where : { 0, 17 })
   {
     SCOPED_TRACE("+Inf on both sides at value " + std::to_string(where));
-    auto p = MakeImage<vtkFloatArray>(4, 3, 4, [](int x, int y, int c) { return 0.1 * x + 0.2 * y + 0.05 * c; });
-    auto q = MakeImage<vtkFloatArray>(4, 3, 4, [](int x, int y, int c) { return 0.1 * x + 0.2 * y + 0.05 * c; });
-    p->GetPointData()->GetScalars()->SetComponent(where / 4, where % 4, std::numeric_limits<double>::infinity());
-    q->GetPointData()->GetScalars()->SetComponent(where / 4, where % 4, std::numeric_limits<double>::infinity());
+    auto p = MakeImage<vtkFloatArray>(
+      4, 3, 4, [](int x, int y, int c) { return 0.1 * x + 0.2 * y + 0.05 * c; });
+    auto q = MakeImage<vtkFloatArray>(
+      4, 3, 4, [](int x, int y, int c) { return 0.1 * x + 0.2 * y + 0.05 * c; });
+    p->GetPointData()->GetScalars()->SetComponent(where / 4, where % 4,
+                                                  std::numeric_limits<double>::infinity());
+    q->GetPointData()->GetScalars()->SetComponent(where / 4, where % 4,
+                                                  std::numeric_limits<double>::infinity());
     ASSERT_TRUE(cmp->Compare(p, q));
     EXPECT_FALSE(std::isnan(cmp->GetMaxAbsError())) << cmp->GetMaxAbsError();
     EXPECT_FALSE(std::isnan(cmp->GetRMSE())) << cmp->GetRMSE();

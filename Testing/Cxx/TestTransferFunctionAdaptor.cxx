@@ -76,7 +76,8 @@ struct ErrorObserver
   {
     this->Command->SetClientData(this);
     this->Command->SetCallback(
-      [](vtkObject*, unsigned long, void* clientData, void* callData) {
+      [](vtkObject*, unsigned long, void* clientData, void* callData)
+      {
         auto* self = static_cast<ErrorObserver*>(clientData);
         ++self->Count;
         self->Message = callData ? static_cast<const char*>(callData) : "";
@@ -100,7 +101,7 @@ std::vector<double> RandomScalars(double lo, double hi, int count, unsigned seed
 
 // The largest deviation of the GPU-style lookup (MapScalar) from EvaluateExact over `scalars`.
 double LookupError(vtkTransferFunctionAdaptor* tf, const std::vector<double>& scalars,
-  double* worstScalar = nullptr)
+                   double* worstScalar = nullptr)
 {
   double worst = 0.0;
   for (double s : scalars)
@@ -124,7 +125,7 @@ double LookupError(vtkTransferFunctionAdaptor* tf, const std::vector<double>& sc
 // Dense probes: `perInterval` evenly spaced points inside every table interval plus the function
 // nodes themselves (where the kinks of a piecewise-linear function are), and random scalars.
 std::vector<double> DenseScalars(vtkTransferFunctionAdaptor* tf, const std::vector<double>& nodes,
-  int perInterval, int randomCount)
+                                 int perInterval, int randomCount)
 {
   const double* r = tf->GetTableRange();
   const int n = tf->GetTableSize();
@@ -379,7 +380,10 @@ TEST(TransferFunctionAdaptor, VolumePropertyInput)
   }
   EXPECT_LE(worst, kDoubleRounding);
   EXPECT_LE(tf->GetMaximumError(), kTolerance);
-  EXPECT_LE(LookupError(tf, scalars), kTolerance + kFloatStorage);
+  const double rgbError = LookupError(tf, scalars);
+  EXPECT_LE(rgbError, kTolerance + kFloatStorage);
+  std::cout << "[ measured ] RGB property: table " << tf->GetTableSize() << ", MaximumError "
+            << tf->GetMaximumError() << ", random-lookup error " << rgbError << "\n";
 
   // A change of the property's unit distance reaches the table: at s = 30 the opacity is 0.6.
   property->SetScalarOpacityUnitDistance(0.4);
@@ -522,8 +526,9 @@ TEST(TransferFunctionAdaptor, TextureCoordinateTransform)
     EXPECT_NEAR(s * scale + shift, (i + 0.5) / n, 1e-14) << "node " << i;
     double rgba[4];
     tf->MapScalar(s, rgba); // a texel centre returns the texel itself
-    EXPECT_NEAR(rgba[3], table[4 * i + 3], 1e-6) << "node " << i; // 1e-6: weight rounding
-    // (f ~ 1e-14) times a node difference ≤ 1; float storage is the same on both sides.
+    // 1e-10: the texel position is off the centre by double rounding (~1e-12 texels), times a
+    // node-to-node difference ≤ 1; the node value itself is the same float on both sides.
+    EXPECT_NEAR(rgba[3], table[4 * i + 3], 1e-10) << "node " << i;
   }
 
   // Cell layout (lookup table, nearest): r0 → 0, r1 → 1, cell k's centre → (k + 0.5)/n.
@@ -557,7 +562,8 @@ TEST(TransferFunctionAdaptor, RebuildsOnlyOnChange)
   EXPECT_EQ(tf->GetBuildCount(), 1);
 
   int expected = 1;
-  auto step = [&](const char* what) {
+  auto step = [&](const char* what)
+  {
     SCOPED_TRACE(what);
     ASSERT_TRUE(tf->Update());
     EXPECT_EQ(tf->GetBuildCount(), ++expected);
@@ -653,24 +659,30 @@ TEST(TransferFunctionAdaptor, BadInputKeepsPreviousTable)
   property->SetColor(ctf);
   property->SetScalarOpacity(pwf);
   const std::vector<Case> cases = {
-    { "SampleDistance 0", "SampleDistance", [](vtkTransferFunctionAdaptor* t) { t->SetSampleDistance(0.0); },
+    { "SampleDistance 0", "SampleDistance",
+      [](vtkTransferFunctionAdaptor* t) { t->SetSampleDistance(0.0); },
       [](vtkTransferFunctionAdaptor* t) { t->SetSampleDistance(1.0); } },
-    { "SampleDistance -1", "SampleDistance", [](vtkTransferFunctionAdaptor* t) { t->SetSampleDistance(-1.0); },
+    { "SampleDistance -1", "SampleDistance",
+      [](vtkTransferFunctionAdaptor* t) { t->SetSampleDistance(-1.0); },
       [](vtkTransferFunctionAdaptor* t) { t->SetSampleDistance(1.0); } },
     { "SampleDistance NaN", "SampleDistance",
       [](vtkTransferFunctionAdaptor* t) { t->SetSampleDistance(std::nan("")); },
       [](vtkTransferFunctionAdaptor* t) { t->SetSampleDistance(1.0); } },
     { "SampleDistance +inf", "SampleDistance",
-      [](vtkTransferFunctionAdaptor* t) { t->SetSampleDistance(std::numeric_limits<double>::infinity()); },
+      [](vtkTransferFunctionAdaptor* t)
+      { t->SetSampleDistance(std::numeric_limits<double>::infinity()); },
       [](vtkTransferFunctionAdaptor* t) { t->SetSampleDistance(1.0); } },
-    { "UnitDistance 0", "unit distance", [](vtkTransferFunctionAdaptor* t) { t->SetUnitDistance(0.0); },
+    { "UnitDistance 0", "unit distance",
+      [](vtkTransferFunctionAdaptor* t) { t->SetUnitDistance(0.0); },
       [](vtkTransferFunctionAdaptor* t) { t->SetUnitDistance(1.0); } },
     { "property ScalarOpacityUnitDistance 0", "unit distance",
-      [&](vtkTransferFunctionAdaptor* t) {
+      [&](vtkTransferFunctionAdaptor* t)
+      {
         property->SetScalarOpacityUnitDistance(0.0);
         t->SetVolumeProperty(property);
       },
-      [&](vtkTransferFunctionAdaptor* t) {
+      [&](vtkTransferFunctionAdaptor* t)
+      {
         property->SetScalarOpacityUnitDistance(1.0);
         t->SetFunctions(ctf, pwf);
       } },
@@ -841,9 +853,9 @@ TEST(TransferFunctionAdaptor, MaximumErrorIsNotUnderreported)
     tf->EvaluateExact(xk, exact);
     // 3e-8: float storage of the two nodes (values ≈ 0.2, 2^-24·0.2 ≈ 1.2e-8 each).
     EXPECT_NEAR(std::fabs(exact[3] - table[3]), e256, 3e-8);
-    std::cout << "[ measured ] kink, 256 entries: error at the kink " << std::fabs(exact[3] - table[3])
-              << " (closed form " << e256 << "), MaximumError " << tf->GetMaximumError()
-              << "\n";
+    std::cout << "[ measured ] kink, 256 entries: error at the kink "
+              << std::fabs(exact[3] - table[3]) << " (closed form " << e256 << "), MaximumError "
+              << tf->GetMaximumError() << "\n";
     EXPECT_GE(tf->GetMaximumError() + kFloatStorage, e256) << "the error is underreported";
   }
 
