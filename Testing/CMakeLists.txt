@@ -50,9 +50,11 @@ lamina_add_gl_test(TestHeadlessWindow)
 lamina_add_cpu_test(TestReferenceIntegrator)
 lamina_add_cpu_test(TestScalarTextureEncoder)
 lamina_add_cpu_test(TestTransferFunctionAdaptor)
+lamina_add_cpu_test(TestViewAlignedSliceGeometry)
 lamina_add_cpu_test(TestImageIO)
 # Reads PNGs with OpenImageIO directly, to check orientation independently of vtkLaminaImageIO.
 target_link_libraries(TestImageIO PRIVATE PkgConfig::LaminaOIIO)
+target_compile_definitions(TestImageIO PRIVATE LAMINA_TEST_WITH_OIIO)
 
 # The installed package consumed by an out-of-tree project (Examples/Embedding).
 add_test(NAME install.EmbeddingConsumer

@@ -1,0 +1,704 @@
+#include "vtkViewAlignedSliceGeometry.h"
+
+#include "vtkCamera.h"
+#include "vtkMatrix4x4.h"
+#include "vtkObjectFactory.h"
+#include "vtkPlane.h"
+#include "vtkPlaneCollection.h"
+
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <cmath>
+#include <string>
+
+vtkStandardNewMacro(vtkViewAlignedSliceGeometry);
+
+namespace
+{
+// Tolerances, all relative to S, the sum of the (cropped) box's world edge lengths. Rounding of
+// the computations below is a few 1e-16 S, so these leave three to six orders of margin.
+constexpr double kOnPlaneTolerance = 1e-12; // a corner (or vertex) this close to a plane is on it
+constexpr double kMergeTolerance = 1e-10;   // vertices this close, or this close to a line, merge
+constexpr double kFlatTolerance = 1e-12;    // a box this thin along one of its axes is flat
+// |det L| <= this * |c0| |c1| |c2| (c: the columns of L) is a singular matrix.
+constexpr double kSingularTolerance = 1e-12;
+// Lattice indices beyond 2^53 are no longer exact doubles.
+constexpr double kMaximumLatticeIndex = 9007199254740992.0;
+
+using Vec3 = std::array<double, 3>;
+
+double Dot(const Vec3& a, const Vec3& b)
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+Vec3 Cross(const Vec3& a, const Vec3& b)
+{
+  return { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
+}
+
+Vec3 Sub(const Vec3& a, const Vec3& b)
+{
+  return { a[0] - b[0], a[1] - b[1], a[2] - b[2] };
+}
+
+double Norm(const Vec3& a)
+{
+  return std::sqrt(Dot(a, a));
+}
+
+bool AllFinite(const double* v, int n)
+{
+  for (int i = 0; i < n; ++i)
+  {
+    if (!std::isfinite(v[i]))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Normalizes v, scaling first so that huge or tiny components neither overflow nor underflow.
+// False for a zero or non-finite vector.
+bool Normalize(const double in[3], Vec3& out)
+{
+  const double m = std::max({ std::fabs(in[0]), std::fabs(in[1]), std::fabs(in[2]) });
+  if (!(std::isfinite(m) && m > 0.0))
+  {
+    return false;
+  }
+  out = { in[0] / m, in[1] / m, in[2] / m };
+  const double len = Norm(out);
+  out = { out[0] / len, out[1] / len, out[2] / len };
+  return true;
+}
+
+// A vertex: its box coordinates and its world position relative to the box centre.
+struct Vertex
+{
+  Vec3 Box;
+  Vec3 Offset;
+};
+
+// The box-to-world map taken about the box centre: world = CentreWorld + L (box - CentreBox).
+struct Frame
+{
+  double L[3][3];
+  Vec3 CentreBox;
+  Vec3 CentreWorld;
+
+  Vec3 ToOffset(const Vec3& p) const
+  {
+    const Vec3 d = Sub(p, this->CentreBox);
+    Vec3 r;
+    for (int i = 0; i < 3; ++i)
+    {
+      r[i] = this->L[i][0] * d[0] + this->L[i][1] * d[1] + this->L[i][2] * d[2];
+    }
+    return r;
+  }
+};
+
+// A kept half-space Offset.Normal + Constant >= 0 (unit normal), with its on-plane tolerance.
+struct HalfSpace
+{
+  Vec3 Normal;
+  double Constant;
+  double Tolerance;
+};
+
+double Clamp(double x, double a, double b)
+{
+  return std::min(std::max(a, b), std::max(std::min(a, b), x));
+}
+
+// The point a + s (b - a), computed in box coordinates (each coordinate kept between the
+// endpoints', so a coordinate both share, a box face, is kept exactly) and mapped to world.
+Vertex Interpolate(const Vertex& a, const Vertex& b, double s, const Frame& frame)
+{
+  Vertex v;
+  for (int i = 0; i < 3; ++i)
+  {
+    v.Box[i] = Clamp(a.Box[i] + s * (b.Box[i] - a.Box[i]), a.Box[i], b.Box[i]);
+  }
+  v.Offset = frame.ToOffset(v.Box);
+  return v;
+}
+
+// Sutherland-Hodgman against one half-space. Vertices within the tolerance of the plane are
+// kept as they are and create no crossing, so no duplicate appears where the plane passes
+// through a vertex.
+void ClipPolygon(std::vector<Vertex>& polygon, const HalfSpace& h, const Frame& frame,
+  std::vector<Vertex>& scratch)
+{
+  scratch.clear();
+  const size_t n = polygon.size();
+  for (size_t i = 0; i < n; ++i)
+  {
+    const Vertex& a = polygon[i];
+    const Vertex& b = polygon[(i + 1) % n];
+    const double da = Dot(a.Offset, h.Normal) + h.Constant;
+    const double db = Dot(b.Offset, h.Normal) + h.Constant;
+    if (da >= -h.Tolerance)
+    {
+      scratch.push_back(a);
+    }
+    if ((da > h.Tolerance && db < -h.Tolerance) || (da < -h.Tolerance && db > h.Tolerance))
+    {
+      scratch.push_back(Interpolate(a, b, da / (da - db), frame));
+    }
+  }
+  polygon.swap(scratch);
+}
+
+// Removes vertices within `tolerance` of their predecessor or of the line through their two
+// neighbours (or on the wrong side of it), until none is left to remove or fewer than 3 remain.
+void RemoveDegenerateVertices(std::vector<Vertex>& polygon, const Vec3& normal, double tolerance)
+{
+  bool removed = true;
+  while (removed && polygon.size() >= 3)
+  {
+    removed = false;
+    const size_t n = polygon.size();
+    for (size_t i = 0; i < n; ++i)
+    {
+      const Vec3& a = polygon[(i + n - 1) % n].Offset;
+      const Vec3& b = polygon[i].Offset;
+      const Vec3& c = polygon[(i + 1) % n].Offset;
+      const Vec3 ab = Sub(b, a);
+      const Vec3 ac = Sub(c, a);
+      const double lac = Norm(ac);
+      if (Norm(ab) <= tolerance || lac <= tolerance ||
+        Dot(Cross(ab, ac), normal) / lac <= tolerance)
+      {
+        polygon.erase(polygon.begin() + static_cast<std::ptrdiff_t>(i));
+        removed = true;
+        break;
+      }
+    }
+  }
+  if (polygon.size() < 3)
+  {
+    polygon.clear();
+  }
+}
+
+#ifndef NDEBUG
+// Twice the signed area of a polygon about `normal` (for the winding assertion).
+double TwiceSignedArea(const std::vector<Vertex>& polygon, const Vec3& normal)
+{
+  Vec3 sum = { 0.0, 0.0, 0.0 };
+  const size_t n = polygon.size();
+  for (size_t i = 0; i < n; ++i)
+  {
+    const Vec3 c = Cross(polygon[i].Offset, polygon[(i + 1) % n].Offset);
+    sum = { sum[0] + c[0], sum[1] + c[1], sum[2] + c[2] };
+  }
+  return Dot(sum, normal);
+}
+#endif
+}
+
+//------------------------------------------------------------------------------
+vtkViewAlignedSliceGeometry::vtkViewAlignedSliceGeometry() = default;
+vtkViewAlignedSliceGeometry::~vtkViewAlignedSliceGeometry() = default;
+
+//------------------------------------------------------------------------------
+void vtkViewAlignedSliceGeometry::SetBoxToWorldMatrix(vtkMatrix4x4* matrix)
+{
+  if (this->BoxToWorldMatrix != matrix)
+  {
+    this->BoxToWorldMatrix = matrix;
+    this->Modified();
+  }
+}
+
+vtkMatrix4x4* vtkViewAlignedSliceGeometry::GetBoxToWorldMatrix() const
+{
+  return this->BoxToWorldMatrix;
+}
+
+void vtkViewAlignedSliceGeometry::SetClippingPlanes(vtkPlaneCollection* planes)
+{
+  if (this->ClippingPlanes != planes)
+  {
+    this->ClippingPlanes = planes;
+    this->Modified();
+  }
+}
+
+vtkPlaneCollection* vtkViewAlignedSliceGeometry::GetClippingPlanes() const
+{
+  return this->ClippingPlanes;
+}
+
+void vtkViewAlignedSliceGeometry::SetCamera(vtkCamera* camera)
+{
+  if (!camera)
+  {
+    vtkErrorMacro(<< "SetCamera: the camera is null");
+    return;
+  }
+  double dop[3];
+  double position[3];
+  double range[2];
+  camera->GetDirectionOfProjection(dop);
+  camera->GetPosition(position);
+  camera->GetClippingRange(range);
+  this->SetSliceNormal(-dop[0], -dop[1], -dop[2]);
+  this->SetNearPlaneOrigin(position[0] + range[0] * dop[0], position[1] + range[0] * dop[1],
+    position[2] + range[0] * dop[2]);
+  this->SetNearPlaneNormal(dop);
+  this->SetNearPlaneClipping(true);
+}
+
+//------------------------------------------------------------------------------
+vtkMTimeType vtkViewAlignedSliceGeometry::GetMTime()
+{
+  vtkMTimeType t = this->Superclass::GetMTime();
+  if (this->BoxToWorldMatrix)
+  {
+    t = std::max(t, this->BoxToWorldMatrix->GetMTime());
+  }
+  if (this->ClippingPlanes)
+  {
+    t = std::max(t, this->ClippingPlanes->GetMTime());
+    vtkCollectionSimpleIterator it;
+    this->ClippingPlanes->InitTraversal(it);
+    while (vtkPlane* plane = this->ClippingPlanes->GetNextPlane(it))
+    {
+      t = std::max(t, plane->GetMTime());
+    }
+  }
+  return t;
+}
+
+bool vtkViewAlignedSliceGeometry::NeedsUpdate()
+{
+  return this->UpdateCount == 0 || this->GetMTime() > this->UpdateMTime;
+}
+
+bool vtkViewAlignedSliceGeometry::Update()
+{
+  if (!this->NeedsUpdate())
+  {
+    return this->LastUpdateSucceeded;
+  }
+  this->UpdateMTime = this->GetMTime();
+  ++this->UpdateCount;
+  this->LastUpdateSucceeded = this->InternalUpdate();
+  if (!this->LastUpdateSucceeded)
+  {
+    this->ClearOutput();
+  }
+  return this->LastUpdateSucceeded;
+}
+
+void vtkViewAlignedSliceGeometry::ClearOutput()
+{
+  this->Slices.clear();
+  this->Positions.clear();
+  this->TextureCoordinates.clear();
+  this->TriangleIndices.clear();
+}
+
+//------------------------------------------------------------------------------
+bool vtkViewAlignedSliceGeometry::InternalUpdate()
+{
+  this->ClearOutput();
+
+  // The inputs, checked.
+  const double spacing = this->SliceSpacing;
+  if (!(std::isfinite(spacing) && spacing > 0.0))
+  {
+    vtkErrorMacro(<< "SliceSpacing must be finite and > 0, got " << spacing);
+    return false;
+  }
+  Vec3 n;
+  if (!Normalize(this->SliceNormal, n))
+  {
+    vtkErrorMacro(<< "SliceNormal must be a finite, non-zero vector, got " << this->SliceNormal[0]
+                  << " " << this->SliceNormal[1] << " " << this->SliceNormal[2]);
+    return false;
+  }
+
+  double m[16];
+  if (this->BoxToWorldMatrix)
+  {
+    std::copy(
+      &this->BoxToWorldMatrix->Element[0][0], &this->BoxToWorldMatrix->Element[0][0] + 16, m);
+  }
+  else
+  {
+    vtkMatrix4x4::Identity(m);
+  }
+  if (!AllFinite(m, 16))
+  {
+    vtkErrorMacro(<< "BoxToWorldMatrix has a non-finite element");
+    return false;
+  }
+  if (m[12] != 0.0 || m[13] != 0.0 || m[14] != 0.0 || m[15] != 1.0)
+  {
+    vtkErrorMacro(<< "BoxToWorldMatrix is not affine: its last row is " << m[12] << " " << m[13]
+                  << " " << m[14] << " " << m[15] << ", not 0 0 0 1");
+    return false;
+  }
+  Frame frame;
+  Vec3 column[3];
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      frame.L[i][j] = m[4 * i + j];
+      column[j][i] = m[4 * i + j];
+    }
+  }
+  const double det = Dot(column[0], Cross(column[1], column[2]));
+  if (!(std::fabs(det) > kSingularTolerance * Norm(column[0]) * Norm(column[1]) * Norm(column[2])))
+  {
+    vtkErrorMacro(<< "BoxToWorldMatrix is singular (determinant " << det << ")");
+    return false;
+  }
+
+  const double* bounds = this->BoxBounds;
+  if (!AllFinite(bounds, 6) || bounds[0] > bounds[1] || bounds[2] > bounds[3] ||
+    bounds[4] > bounds[5])
+  {
+    vtkErrorMacro(<< "BoxBounds must be finite with min <= max on every axis, got " << bounds[0]
+                  << " " << bounds[1] << " " << bounds[2] << " " << bounds[3] << " " << bounds[4]
+                  << " " << bounds[5]);
+    return false;
+  }
+  Vec3 lo = { bounds[0], bounds[2], bounds[4] };
+  Vec3 hi = { bounds[1], bounds[3], bounds[5] };
+  if (this->Cropping)
+  {
+    const double* crop = this->CroppingBox;
+    if (!AllFinite(crop, 6) || crop[0] > crop[1] || crop[2] > crop[3] || crop[4] > crop[5])
+    {
+      vtkErrorMacro(<< "CroppingBox must be finite with min <= max on every axis, got " << crop[0]
+                    << " " << crop[1] << " " << crop[2] << " " << crop[3] << " " << crop[4] << " "
+                    << crop[5]);
+      return false;
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = std::max(lo[a], crop[2 * a]);
+      hi[a] = std::min(hi[a], crop[2 * a + 1]);
+      if (lo[a] > hi[a])
+      {
+        return true; // the cropping box misses the volume: nothing to slice
+      }
+    }
+  }
+
+  // The box's world edges; a flat box encloses no volume and has nothing to slice.
+  Vec3 edge[3];
+  double size = 0.0; // S
+  for (int a = 0; a < 3; ++a)
+  {
+    const double length = hi[a] - lo[a];
+    edge[a] = { column[a][0] * length, column[a][1] * length, column[a][2] * length };
+    size += Norm(edge[a]);
+  }
+  if (!std::isfinite(size))
+  {
+    vtkErrorMacro(<< "BoxBounds and BoxToWorldMatrix give a box of non-finite size");
+    return false;
+  }
+  const double volume = std::fabs(Dot(edge[0], Cross(edge[1], edge[2])));
+  for (int a = 0; a < 3; ++a)
+  {
+    const double face = Norm(Cross(edge[(a + 1) % 3], edge[(a + 2) % 3]));
+    if (!(face > 0.0) || volume / face <= kFlatTolerance * size)
+    {
+      return true; // flat along axis a: no slices
+    }
+  }
+
+  frame.CentreBox = { 0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2]) };
+  for (int i = 0; i < 3; ++i)
+  {
+    frame.CentreWorld[i] = frame.L[i][0] * frame.CentreBox[0] + frame.L[i][1] * frame.CentreBox[1] +
+      frame.L[i][2] * frame.CentreBox[2] + m[4 * i + 3];
+  }
+
+  // The half-spaces to clip with: the clipping planes, then the near plane.
+  std::vector<HalfSpace> halfSpaces;
+  auto addHalfSpace = [&](const double origin[3], const double normal[3], const char* what)
+  {
+    HalfSpace h;
+    if (!AllFinite(origin, 3) || !Normalize(normal, h.Normal))
+    {
+      vtkErrorMacro(<< what << " must have a finite origin and a finite, non-zero normal, got "
+                    << "origin " << origin[0] << " " << origin[1] << " " << origin[2] << " normal "
+                    << normal[0] << " " << normal[1] << " " << normal[2]);
+      return false;
+    }
+    h.Constant = Dot(Sub(frame.CentreWorld, { origin[0], origin[1], origin[2] }), h.Normal);
+    h.Tolerance = kOnPlaneTolerance * (size + std::fabs(h.Constant));
+    halfSpaces.push_back(h);
+    return true;
+  };
+  if (this->ClippingPlanes)
+  {
+    vtkCollectionSimpleIterator it;
+    this->ClippingPlanes->InitTraversal(it);
+    int index = 0;
+    while (vtkPlane* plane = this->ClippingPlanes->GetNextPlane(it))
+    {
+      const std::string what = "ClippingPlanes plane " + std::to_string(index++);
+      if (!addHalfSpace(plane->GetOrigin(), plane->GetNormal(), what.c_str()))
+      {
+        return false;
+      }
+    }
+  }
+  if (this->NearPlaneClipping &&
+    !addHalfSpace(this->NearPlaneOrigin, this->NearPlaneNormal, "The near plane"))
+  {
+    return false;
+  }
+
+  // The lattice planes strictly inside the box's extent along n, centre.n +- h. Offsets are
+  // taken from the lattice plane k0 nearest the centre: plane k0 + j lies at
+  // Offset.n = j * spacing + r relative to the centre, r = k0 * spacing - centre.n.
+  const double centreOffset = Dot(frame.CentreWorld, n);
+  const double half =
+    0.5 * (std::fabs(Dot(edge[0], n)) + std::fabs(Dot(edge[1], n)) + std::fabs(Dot(edge[2], n)));
+  const double tolerance = kOnPlaneTolerance * size;
+  const double ratio = centreOffset / spacing;
+  if (!(std::fabs(ratio) < kMaximumLatticeIndex))
+  {
+    vtkErrorMacro(<< "SliceSpacing " << spacing << " is too small for a box at distance "
+                  << centreOffset << " from the world origin along the slice normal: the "
+                  << "lattice index exceeds 2^53");
+    return false;
+  }
+  const double k0 = std::nearbyint(ratio);
+  const double r = std::fma(k0, spacing, -centreOffset);
+  const double jFirst = std::floor((-half + tolerance - r) / spacing) + 1.0;
+  const double jLast = std::ceil((half - tolerance - r) / spacing) - 1.0;
+  const double planes = jLast - jFirst + 1.0;
+  if (!std::isfinite(planes) || planes > this->MaximumNumberOfSlices)
+  {
+    vtkErrorMacro(<< "MaximumNumberOfSlices " << this->MaximumNumberOfSlices
+                  << " exceeded: the box spans " << planes << " planes of SliceSpacing "
+                  << spacing);
+    return false;
+  }
+
+  // The corners (bit a of i: min or max along axis a) and their offsets along n.
+  Vertex corner[8];
+  double cornerOffset[8];
+  for (int i = 0; i < 8; ++i)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      corner[i].Box[a] = (i & (1 << a)) ? hi[a] : lo[a];
+    }
+    corner[i].Offset = frame.ToOffset(corner[i].Box);
+    cornerOffset[i] = Dot(corner[i].Offset, n);
+  }
+
+  // An in-plane basis with u x v = n: angles measured from u towards v run counter-clockwise
+  // seen from +n.
+  int least = 0;
+  for (int a = 1; a < 3; ++a)
+  {
+    if (std::fabs(n[a]) < std::fabs(n[least]))
+    {
+      least = a;
+    }
+  }
+  Vec3 axis = { 0.0, 0.0, 0.0 };
+  axis[least] = 1.0;
+  const Vec3 uRaw = Cross(n, axis);
+  Vec3 u;
+  Normalize(uRaw.data(), u);
+  const Vec3 v = Cross(n, u);
+
+  const double mergeTolerance = kMergeTolerance * size;
+  std::vector<Vertex> polygon;
+  std::vector<Vertex> scratch;
+  std::vector<std::pair<double, Vertex>> sorted;
+  polygon.reserve(12);
+  scratch.reserve(12);
+  sorted.reserve(12);
+  const long long first = static_cast<long long>(jFirst);
+  const long long last = static_cast<long long>(jLast);
+  for (long long j = first; j <= last; ++j)
+  {
+    const double planeOffset = static_cast<double>(j) * spacing + r;
+
+    // Rezk-Salama / SBVRGeogen3D: corners on the plane, and one point per crossed edge.
+    int side[8];
+    double distance[8];
+    polygon.clear();
+    for (int i = 0; i < 8; ++i)
+    {
+      distance[i] = cornerOffset[i] - planeOffset;
+      side[i] = distance[i] > tolerance ? 1 : (distance[i] < -tolerance ? -1 : 0);
+      if (side[i] == 0)
+      {
+        polygon.push_back(corner[i]);
+      }
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      for (int i = 0; i < 8; ++i)
+      {
+        const int k = i | (1 << a);
+        if (k != i && side[i] * side[k] < 0)
+        {
+          polygon.push_back(
+            Interpolate(corner[i], corner[k], distance[i] / (distance[i] - distance[k]), frame));
+        }
+      }
+    }
+    if (polygon.size() < 3)
+    {
+      continue;
+    }
+
+    // Sorted by angle about the centroid: counter-clockwise seen from +n.
+    Vec3 centroid = { 0.0, 0.0, 0.0 };
+    for (const Vertex& p : polygon)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        centroid[c] += p.Offset[c] / static_cast<double>(polygon.size());
+      }
+    }
+    sorted.clear();
+    for (const Vertex& p : polygon)
+    {
+      const Vec3 d = Sub(p.Offset, centroid);
+      sorted.emplace_back(std::atan2(Dot(d, v), Dot(d, u)), p);
+    }
+    std::sort(sorted.begin(), sorted.end(),
+      [](const std::pair<double, Vertex>& x, const std::pair<double, Vertex>& y)
+      { return x.first < y.first; });
+    for (size_t i = 0; i < sorted.size(); ++i)
+    {
+      polygon[i] = sorted[i].second;
+    }
+
+    for (const HalfSpace& h : halfSpaces)
+    {
+      ClipPolygon(polygon, h, frame, scratch);
+      if (polygon.empty())
+      {
+        break;
+      }
+    }
+    RemoveDegenerateVertices(polygon, n, mergeTolerance);
+    if (polygon.empty())
+    {
+      continue;
+    }
+    assert(TwiceSignedArea(polygon, n) > 0.0 && "slice polygon wound clockwise");
+
+    Slice slice;
+    slice.VertexOffset = this->GetNumberOfVertices();
+    slice.NumberOfVertices = static_cast<int>(polygon.size());
+    slice.PlaneIndex = static_cast<long long>(k0) + j;
+    slice.PlaneOffset = static_cast<double>(slice.PlaneIndex) * spacing;
+    for (const Vertex& p : polygon)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        this->Positions.push_back(frame.CentreWorld[c] + p.Offset[c]);
+        this->TextureCoordinates.push_back(
+          (p.Box[c] - bounds[2 * c]) / (bounds[2 * c + 1] - bounds[2 * c]));
+      }
+    }
+    for (int i = 1; i + 1 < slice.NumberOfVertices; ++i)
+    {
+      this->TriangleIndices.push_back(static_cast<unsigned int>(slice.VertexOffset));
+      this->TriangleIndices.push_back(static_cast<unsigned int>(slice.VertexOffset + i));
+      this->TriangleIndices.push_back(static_cast<unsigned int>(slice.VertexOffset + i + 1));
+    }
+    this->Slices.push_back(slice);
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+vtkIdType vtkViewAlignedSliceGeometry::GetSliceVertexOffset(int slice) const
+{
+  assert(slice >= 0 && slice < this->GetNumberOfSlices());
+  return this->Slices[slice].VertexOffset;
+}
+
+int vtkViewAlignedSliceGeometry::GetSliceNumberOfVertices(int slice) const
+{
+  assert(slice >= 0 && slice < this->GetNumberOfSlices());
+  return this->Slices[slice].NumberOfVertices;
+}
+
+long long vtkViewAlignedSliceGeometry::GetSlicePlaneIndex(int slice) const
+{
+  assert(slice >= 0 && slice < this->GetNumberOfSlices());
+  return this->Slices[slice].PlaneIndex;
+}
+
+double vtkViewAlignedSliceGeometry::GetSlicePlaneOffset(int slice) const
+{
+  assert(slice >= 0 && slice < this->GetNumberOfSlices());
+  return this->Slices[slice].PlaneOffset;
+}
+
+void vtkViewAlignedSliceGeometry::ExpandTriangles(std::vector<float>& positions,
+  std::vector<float>& textureCoordinates, const double origin[3]) const
+{
+  const double zero[3] = { 0.0, 0.0, 0.0 };
+  const double* shift = origin ? origin : zero;
+  positions.resize(this->TriangleIndices.size() * 3);
+  textureCoordinates.resize(this->TriangleIndices.size() * 3);
+  for (size_t i = 0; i < this->TriangleIndices.size(); ++i)
+  {
+    const size_t vertex = this->TriangleIndices[i];
+    for (int c = 0; c < 3; ++c)
+    {
+      positions[3 * i + c] = static_cast<float>(this->Positions[3 * vertex + c] - shift[c]);
+      textureCoordinates[3 * i + c] = static_cast<float>(this->TextureCoordinates[3 * vertex + c]);
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkViewAlignedSliceGeometry::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  const double* b = this->BoxBounds;
+  os << indent << "BoxBounds: " << b[0] << ", " << b[1] << ", " << b[2] << ", " << b[3] << ", "
+     << b[4] << ", " << b[5] << "\n";
+  os << indent << "BoxToWorldMatrix: " << this->BoxToWorldMatrix.GetPointer() << "\n";
+  if (this->BoxToWorldMatrix)
+  {
+    this->BoxToWorldMatrix->PrintSelf(os, indent.GetNextIndent());
+  }
+  os << indent << "SliceNormal: " << this->SliceNormal[0] << ", " << this->SliceNormal[1] << ", "
+     << this->SliceNormal[2] << "\n";
+  os << indent << "SliceSpacing: " << this->SliceSpacing << "\n";
+  os << indent << "NearPlaneClipping: " << (this->NearPlaneClipping ? "On" : "Off") << "\n";
+  os << indent << "NearPlaneOrigin: " << this->NearPlaneOrigin[0] << ", "
+     << this->NearPlaneOrigin[1] << ", " << this->NearPlaneOrigin[2] << "\n";
+  os << indent << "NearPlaneNormal: " << this->NearPlaneNormal[0] << ", "
+     << this->NearPlaneNormal[1] << ", " << this->NearPlaneNormal[2] << "\n";
+  os << indent << "ClippingPlanes: " << this->ClippingPlanes.GetPointer() << "\n";
+  os << indent << "Cropping: " << (this->Cropping ? "On" : "Off") << "\n";
+  const double* c = this->CroppingBox;
+  os << indent << "CroppingBox: " << c[0] << ", " << c[1] << ", " << c[2] << ", " << c[3] << ", "
+     << c[4] << ", " << c[5] << "\n";
+  os << indent << "MaximumNumberOfSlices: " << this->MaximumNumberOfSlices << "\n";
+  os << indent << "NumberOfSlices: " << this->GetNumberOfSlices() << "\n";
+  os << indent << "NumberOfVertices: " << this->GetNumberOfVertices() << "\n";
+  os << indent << "NumberOfTriangles: " << this->GetNumberOfTriangles() << "\n";
+  os << indent << "UpdateCount: " << this->UpdateCount << "\n";
+  os << indent << "LastUpdateSucceeded: " << this->LastUpdateSucceeded << "\n";
+  os << indent << "UpdateMTime: " << this->UpdateMTime << "\n";
+}
