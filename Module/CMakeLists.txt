@@ -6,11 +6,21 @@ set(lamina_filters_classes
   vtkLaminaImageIO
   vtkScalarTextureEncoder
   vtkTransferFunctionAdaptor
+  vtkViewAlignedSliceGeometry
   vtkVolumeReferenceIntegrator)
 
 set(lamina_rendering_classes
   vtkEGLHeadlessRenderWindow
-  vtkHeadlessRenderWindowFactory)
+  vtkHeadlessRenderWindowFactory
+  vtkTextureSliceRenderStatistics
+  vtkTextureSliceVolumeMapper)
+
+# Shaders are .glsl files embedded as C strings at build time (never GLSL built up in C++).
+set(lamina_shaders
+  vtkTextureSliceFS
+  vtkTextureSliceResolveFS
+  vtkTextureSliceResolveVS
+  vtkTextureSliceVS)
 
 set(lamina_sources)
 set(lamina_headers)
@@ -23,9 +33,21 @@ foreach (class IN LISTS lamina_rendering_classes)
   list(APPEND lamina_headers "${PROJECT_SOURCE_DIR}/Rendering/${class}.h")
 endforeach ()
 
+set(lamina_private_headers)
+foreach (shader IN LISTS lamina_shaders)
+  vtk_encode_string(
+    INPUT         "${PROJECT_SOURCE_DIR}/Rendering/shaders/${shader}.glsl"
+    NAME          "${shader}"
+    HEADER_OUTPUT shader_header
+    SOURCE_OUTPUT shader_source)
+  list(APPEND lamina_sources "${shader_source}")
+  list(APPEND lamina_private_headers "${shader_header}")
+endforeach ()
+
 vtk_module_add_module(Lamina::VolumeSlicing
   SOURCES ${lamina_sources}
-  HEADERS ${lamina_headers})
+  HEADERS ${lamina_headers}
+  PRIVATE_HEADERS ${lamina_private_headers})
 
 vtk_module_include(Lamina::VolumeSlicing
   PUBLIC

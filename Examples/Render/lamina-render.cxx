@@ -19,6 +19,8 @@
 #include "vtkPointData.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
+#include "vtkTextureSliceRenderStatistics.h"
+#include "vtkTextureSliceVolumeMapper.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
 #include "vtkVolumeReferenceIntegrator.h"
@@ -134,11 +136,10 @@ int main(int argc, char* argv[])
   {
     return Fail(ExitBadInput, "-o '" + opt.Output + "': expected a .png, .exr, .tif or .tiff file");
   }
-  if (opt.Mapper == "slice2d" || opt.Mapper == "slice3d")
+  if (opt.Mapper == "slice2d")
   {
-    return Fail(ExitBadInput, "--mapper " + opt.Mapper +
-        ": vtkTextureSliceVolumeMapper is not part of this build yet (use gpu-raycast, "
-        "cpu-raycast or reference)");
+    return Fail(ExitBadInput, "--mapper slice2d: axis-aligned slicing is not part of this build "
+                              "yet (use slice3d, gpu-raycast, cpu-raycast or reference)");
   }
   const int blend = BlendMode(opt.Blend);
   if (opt.Mapper == "cpu-raycast" &&
@@ -153,8 +154,13 @@ int main(int argc, char* argv[])
   }
   if (opt.PreIntegration)
   {
-    return Fail(ExitBadInput, "--preintegration: only the slicing mappers pre-integrate, and "
-                              "they are not part of this build yet");
+    return Fail(ExitBadInput, "--preintegration: pre-integration is not part of this build yet");
+  }
+  if (opt.Mapper == "slice3d" &&
+    (blend == vtkVolumeMapper::ISOSURFACE_BLEND || opt.Shade))
+  {
+    return Fail(ExitBadInput, std::string(opt.Shade ? "--shade" : "--blend isosurface") +
+        ": the slicing mapper does not support it yet");
   }
 
   // The volume.
@@ -263,6 +269,18 @@ int main(int argc, char* argv[])
     }
     mapper = gpu;
   }
+  else if (opt.Mapper == "slice3d")
+  {
+    auto slicer = vtkSmartPointer<vtkTextureSliceVolumeMapper>::New();
+    slicer->SetSlicingModeToViewAligned();
+    slicer->SetSlicesPerVoxel(opt.SlicesPerVoxel);
+    slicer->KeepFloatResultOn(); // the float image, before it meets the 8-bit window
+    if (opt.MaxMemory > 0)
+    {
+      slicer->SetMaxMemoryInBytes(opt.MaxMemory);
+    }
+    mapper = slicer;
+  }
   else if (opt.Mapper == "cpu-raycast")
   {
     auto cpu = vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New();
@@ -305,14 +323,47 @@ int main(int argc, char* argv[])
       frameTimes.push_back(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
-    vtkNew<vtkWindowToImageFilter> grab;
-    grab->SetInput(window);
-    grab->SetInputBufferTypeToRGBA();
-    grab->ReadFrontBufferOff();
-    grab->ShouldRerenderOff();
-    grab->Update();
-    result = Composite(grab->GetOutput()->GetPointData()->GetScalars(), opt.Width, opt.Height,
-      1.0 / 255.0, opt.Background);
+    auto* slicer = vtkTextureSliceVolumeMapper::SafeDownCast(mapper);
+    if (slicer)
+    {
+      vtkTextureSliceRenderStatistics* s = slicer->GetLastRenderStatistics();
+      vtkImageData* floatImage = slicer->GetFloatResult();
+      if (!s->GetRendered())
+      {
+        return Fail(ExitRenderFailure, "the slicing mapper did not render (see the message above)");
+      }
+      stats["slices_drawn"] = s->GetSlicesDrawn();
+      stats["slice_spacing"] = s->GetSliceSpacing();
+      stats["gpu_time_s"] = s->GetGPUTimeSeconds();
+      stats["texture_bytes_uploaded"] = s->GetTextureBytesUploaded();
+      int fd[3] = { 0, 0, 0 };
+      floatImage->GetDimensions(fd);
+      if (fd[0] == opt.Width && fd[1] == opt.Height && floatImage->GetPointData()->GetScalars())
+      {
+        result = Composite(floatImage->GetPointData()->GetScalars(), opt.Width, opt.Height, 1.0,
+          opt.Background);
+      }
+      else
+      {
+        // Nothing in view: the mapper kept no image; the picture is the background.
+        vtkNew<vtkFloatArray> empty;
+        empty->SetNumberOfComponents(4);
+        empty->SetNumberOfTuples(static_cast<vtkIdType>(opt.Width) * opt.Height);
+        empty->FillValue(0.0f);
+        result = Composite(empty, opt.Width, opt.Height, 1.0, opt.Background);
+      }
+    }
+    else
+    {
+      vtkNew<vtkWindowToImageFilter> grab;
+      grab->SetInput(window);
+      grab->SetInputBufferTypeToRGBA();
+      grab->ReadFrontBufferOff();
+      grab->ShouldRerenderOff();
+      grab->Update();
+      result = Composite(grab->GetOutput()->GetPointData()->GetScalars(), opt.Width, opt.Height,
+        1.0 / 255.0, opt.Background);
+    }
     stats["window"] = vtkHeadlessRenderWindowFactory::DescribeRenderWindow(window);
   }
   else

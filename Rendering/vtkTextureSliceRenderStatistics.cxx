@@ -1,0 +1,35 @@
+#include "vtkTextureSliceRenderStatistics.h"
+
+#include "vtkObjectFactory.h"
+
+vtkStandardNewMacro(vtkTextureSliceRenderStatistics);
+
+//------------------------------------------------------------------------------
+void vtkTextureSliceRenderStatistics::Reset()
+{
+  this->SlicesDrawn = 0;
+  this->VerticesDrawn = 0;
+  this->BricksDrawn = 0;
+  this->BricksSkipped = 0;
+  this->VolumeBytesUploaded = 0;
+  this->TransferFunctionBytesUploaded = 0;
+  this->SliceSpacing = 0.0;
+  this->GPUTimeSeconds = -1.0;
+  this->Rendered = false;
+  this->Modified();
+}
+
+//------------------------------------------------------------------------------
+void vtkTextureSliceRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "SlicesDrawn: " << this->SlicesDrawn << "\n";
+  os << indent << "VerticesDrawn: " << this->VerticesDrawn << "\n";
+  os << indent << "BricksDrawn: " << this->BricksDrawn << "\n";
+  os << indent << "BricksSkipped: " << this->BricksSkipped << "\n";
+  os << indent << "VolumeBytesUploaded: " << this->VolumeBytesUploaded << "\n";
+  os << indent << "TransferFunctionBytesUploaded: " << this->TransferFunctionBytesUploaded << "\n";
+  os << indent << "SliceSpacing: " << this->SliceSpacing << "\n";
+  os << indent << "GPUTimeSeconds: " << this->GPUTimeSeconds << "\n";
+  os << indent << "Rendered: " << this->Rendered << "\n";
+}

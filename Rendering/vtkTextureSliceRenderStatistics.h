@@ -1,0 +1,78 @@
+/**
+ * @class   vtkTextureSliceRenderStatistics
+ * @brief   What the last render of a vtkTextureSliceVolumeMapper did.
+ *
+ * Tests and benchmarks assert on these numbers: how many slices were drawn, how many bricks were
+ * drawn or skipped, how many bytes of texture were uploaded (volume and transfer function
+ * separately), the slice spacing used, and the GPU time measured with a GL_TIME_ELAPSED query
+ * around the mapper's own draw calls (negative when the driver gave none). Every render resets
+ * all of them first, so a render that draws nothing reports zeros.
+ */
+#ifndef vtkTextureSliceRenderStatistics_h
+#define vtkTextureSliceRenderStatistics_h
+
+#include "LaminaVolumeSlicingModule.h" // for export macro
+#include "vtkObject.h"
+
+class LAMINAVOLUMESLICING_EXPORT vtkTextureSliceRenderStatistics : public vtkObject
+{
+public:
+  static vtkTextureSliceRenderStatistics* New();
+  vtkTypeMacro(vtkTextureSliceRenderStatistics, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Zero every counter (GPU time to -1).
+  void Reset();
+
+  ///@{
+  /// Counters of the last render.
+  vtkGetMacro(SlicesDrawn, int);
+  vtkGetMacro(VerticesDrawn, vtkIdType);
+  vtkGetMacro(BricksDrawn, int);
+  vtkGetMacro(BricksSkipped, int);
+  vtkGetMacro(VolumeBytesUploaded, vtkIdType);
+  vtkGetMacro(TransferFunctionBytesUploaded, vtkIdType);
+  vtkGetMacro(SliceSpacing, double);
+  vtkGetMacro(GPUTimeSeconds, double);
+  vtkGetMacro(Rendered, bool); ///< false when the render drew nothing (bad input, empty scene)
+  ///@}
+
+  ///@{
+  /// Set by the mapper.
+  vtkSetMacro(SlicesDrawn, int);
+  vtkSetMacro(VerticesDrawn, vtkIdType);
+  vtkSetMacro(BricksDrawn, int);
+  vtkSetMacro(BricksSkipped, int);
+  vtkSetMacro(VolumeBytesUploaded, vtkIdType);
+  vtkSetMacro(TransferFunctionBytesUploaded, vtkIdType);
+  vtkSetMacro(SliceSpacing, double);
+  vtkSetMacro(GPUTimeSeconds, double);
+  vtkSetMacro(Rendered, bool);
+  ///@}
+
+  /// Total texture bytes uploaded by the last render.
+  vtkIdType GetTextureBytesUploaded() const
+  {
+    return this->VolumeBytesUploaded + this->TransferFunctionBytesUploaded;
+  }
+
+protected:
+  vtkTextureSliceRenderStatistics() = default;
+  ~vtkTextureSliceRenderStatistics() override = default;
+
+  int SlicesDrawn = 0;
+  vtkIdType VerticesDrawn = 0;
+  int BricksDrawn = 0;
+  int BricksSkipped = 0;
+  vtkIdType VolumeBytesUploaded = 0;
+  vtkIdType TransferFunctionBytesUploaded = 0;
+  double SliceSpacing = 0.0;
+  double GPUTimeSeconds = -1.0;
+  bool Rendered = false;
+
+private:
+  vtkTextureSliceRenderStatistics(const vtkTextureSliceRenderStatistics&) = delete;
+  void operator=(const vtkTextureSliceRenderStatistics&) = delete;
+};
+
+#endif

@@ -1,0 +1,818 @@
+#include "vtkTextureSliceVolumeMapper.h"
+
+#include "vtkCamera.h"
+#include "vtkDataArray.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkMath.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkOpenGLBufferObject.h"
+#include "vtkOpenGLCamera.h"
+#include "vtkOpenGLFramebufferObject.h"
+#include "vtkOpenGLQuadHelper.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLShaderCache.h"
+#include "vtkOpenGLState.h"
+#include "vtkOpenGLVertexArrayObject.h"
+#include "vtkPointData.h"
+#include "vtkRenderer.h"
+#include "vtkScalarTextureEncoder.h"
+#include "vtkShaderProgram.h"
+#include "vtkTextureObject.h"
+#include "vtkTextureSliceRenderStatistics.h"
+#include "vtkTransferFunctionAdaptor.h"
+#include "vtkViewAlignedSliceGeometry.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+#include "vtk_glew.h"
+
+// The shaders, embedded at build time from Rendering/shaders/*.glsl.
+#include "vtkTextureSliceFS.h"
+#include "vtkTextureSliceResolveFS.h"
+#include "vtkTextureSliceResolveVS.h"
+#include "vtkTextureSliceVS.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+vtkStandardNewMacro(vtkTextureSliceVolumeMapper);
+
+namespace
+{
+// Shader blend-mode codes (see vtkTextureSliceFS.glsl).
+enum ShaderBlend
+{
+  SB_COMPOSITE = 0,
+  SB_MIP = 1,
+  SB_MINIP = 2,
+  SB_ADDITIVE = 3,
+  SB_AVERAGE = 4,
+};
+
+double ColumnNorm(vtkMatrix4x4* m, int c)
+{
+  return std::sqrt(m->GetElement(0, c) * m->GetElement(0, c) +
+    m->GetElement(1, c) * m->GetElement(1, c) + m->GetElement(2, c) * m->GetElement(2, c));
+}
+}
+
+struct vtkTextureSliceVolumeMapper::Internals
+{
+  vtkNew<vtkTextureSliceRenderStatistics> Statistics;
+  vtkNew<vtkScalarTextureEncoder> Encoder;
+  vtkNew<vtkTransferFunctionAdaptor> Adaptor;
+  vtkNew<vtkViewAlignedSliceGeometry> Geometry;
+  vtkNew<vtkImageData> FloatResult;
+
+  vtkNew<vtkTextureObject> VolumeTexture;
+  vtkNew<vtkTextureObject> TableTexture;
+  vtkNew<vtkTextureObject> DepthTexture;
+  vtkNew<vtkOpenGLFramebufferObject> DepthFBO;
+  vtkNew<vtkTextureObject> AccumulationTexture;
+  vtkNew<vtkOpenGLFramebufferObject> AccumulationFBO;
+  vtkNew<vtkTextureObject> ResultTexture;
+  vtkNew<vtkOpenGLFramebufferObject> ResultFBO;
+  vtkNew<vtkOpenGLBufferObject> PositionVBO;
+  vtkNew<vtkOpenGLBufferObject> BoxCoordVBO;
+  vtkNew<vtkOpenGLVertexArrayObject> VAO;
+  vtkShaderProgram* LastSliceProgram = nullptr;
+  std::unique_ptr<vtkOpenGLQuadHelper> Resolve;
+  unsigned int TimerQuery = 0;
+  vtkOpenGLRenderWindow* Context = nullptr;
+
+  // What the volume texture holds, so that an unchanged input uploads nothing.
+  vtkDataArray* UploadedArray = nullptr;
+  vtkMTimeType UploadedArrayMTime = 0;
+  int UploadedInterpolation = -1;
+  int TextureDims[3] = { 0, 0, 0 };
+  bool CellData = false;
+  int UploadedTableBuild = -1;
+  bool WarnedDepth = false;
+
+  void Release(vtkWindow* window)
+  {
+    this->VolumeTexture->ReleaseGraphicsResources(window);
+    this->TableTexture->ReleaseGraphicsResources(window);
+    this->DepthTexture->ReleaseGraphicsResources(window);
+    this->DepthFBO->ReleaseGraphicsResources(window);
+    this->AccumulationTexture->ReleaseGraphicsResources(window);
+    this->AccumulationFBO->ReleaseGraphicsResources(window);
+    this->ResultTexture->ReleaseGraphicsResources(window);
+    this->ResultFBO->ReleaseGraphicsResources(window);
+    this->PositionVBO->ReleaseGraphicsResources();
+    this->BoxCoordVBO->ReleaseGraphicsResources();
+    this->VAO->ReleaseGraphicsResources();
+    if (this->Resolve)
+    {
+      this->Resolve->ReleaseGraphicsResources(window);
+      this->Resolve.reset();
+    }
+    if (this->TimerQuery)
+    {
+      glDeleteQueries(1, &this->TimerQuery);
+      this->TimerQuery = 0;
+    }
+    this->LastSliceProgram = nullptr;
+    this->UploadedArray = nullptr;
+    this->UploadedTableBuild = -1;
+    this->Context = nullptr;
+  }
+
+  // A float RGBA target of the viewport's size, cleared by the caller.
+  static bool EnsureTarget(vtkOpenGLRenderWindow* win, vtkTextureObject* tex,
+    vtkOpenGLFramebufferObject* fbo, int w, int h)
+  {
+    if (tex->GetContext() != win || static_cast<int>(tex->GetWidth()) != w ||
+      static_cast<int>(tex->GetHeight()) != h || !tex->GetHandle())
+    {
+      tex->SetContext(win);
+      tex->SetInternalFormat(GL_RGBA32F);
+      tex->SetFormat(GL_RGBA);
+      tex->SetDataType(GL_FLOAT);
+      tex->SetMinificationFilter(vtkTextureObject::Nearest);
+      tex->SetMagnificationFilter(vtkTextureObject::Nearest);
+      tex->SetWrapS(vtkTextureObject::ClampToEdge);
+      tex->SetWrapT(vtkTextureObject::ClampToEdge);
+      if (!tex->Allocate2D(w, h, 4, VTK_FLOAT))
+      {
+        return false;
+      }
+      fbo->SetContext(win);
+    }
+    fbo->Bind(GL_FRAMEBUFFER);
+    fbo->AddColorAttachment(0, tex);
+    fbo->ActivateDrawBuffer(0);
+    return fbo->CheckFrameBufferStatus(GL_FRAMEBUFFER) != 0;
+  }
+};
+
+//------------------------------------------------------------------------------
+vtkTextureSliceVolumeMapper::vtkTextureSliceVolumeMapper()
+  : Internal(new Internals)
+{
+}
+
+//------------------------------------------------------------------------------
+vtkTextureSliceVolumeMapper::~vtkTextureSliceVolumeMapper()
+{
+  if (this->Internal->Context)
+  {
+    this->ReleaseGraphicsResources(this->Internal->Context);
+  }
+}
+
+//------------------------------------------------------------------------------
+vtkTextureSliceRenderStatistics* vtkTextureSliceVolumeMapper::GetLastRenderStatistics()
+{
+  return this->Internal->Statistics;
+}
+
+//------------------------------------------------------------------------------
+vtkImageData* vtkTextureSliceVolumeMapper::GetFloatResult()
+{
+  return this->Internal->FloatResult;
+}
+
+//------------------------------------------------------------------------------
+void vtkTextureSliceVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
+{
+  if (this->Internal->Context)
+  {
+    this->Internal->Context->MakeCurrent();
+  }
+  this->Internal->Release(window);
+  this->Superclass::ReleaseGraphicsResources(window);
+}
+
+//------------------------------------------------------------------------------
+void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
+{
+  Internals& in = *this->Internal;
+  vtkTextureSliceRenderStatistics* stats = in.Statistics;
+  stats->Reset();
+  in.FloatResult->Initialize();
+
+  auto* win = ren ? vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow()) : nullptr;
+  vtkVolumeProperty* property = vol ? vol->GetProperty() : nullptr;
+  if (!win || !property)
+  {
+    vtkErrorMacro("Render needs an OpenGL render window and a volume with a property");
+    return;
+  }
+  if (this->SlicingMode != VIEW_ALIGNED)
+  {
+    vtkErrorMacro("Axis-aligned slicing is not supported yet: set the slicing mode to view-aligned");
+    return;
+  }
+  if (this->PreIntegration)
+  {
+    vtkErrorMacro("Pre-integration is not supported yet: turn PreIntegration off");
+    return;
+  }
+  int shaderBlend = SB_COMPOSITE;
+  switch (this->BlendMode)
+  {
+    case COMPOSITE_BLEND:
+      shaderBlend = SB_COMPOSITE;
+      break;
+    case MAXIMUM_INTENSITY_BLEND:
+      shaderBlend = SB_MIP;
+      break;
+    case MINIMUM_INTENSITY_BLEND:
+      shaderBlend = SB_MINIP;
+      break;
+    case ADDITIVE_BLEND:
+      shaderBlend = SB_ADDITIVE;
+      break;
+    case AVERAGE_INTENSITY_BLEND:
+      shaderBlend = SB_AVERAGE;
+      break;
+    default:
+      vtkErrorMacro("Blend mode " << this->BlendMode << " is not supported yet (isosurface "
+                                  << "and slice blends arrive later)");
+      return;
+  }
+  if (property->GetShade(0))
+  {
+    vtkWarningMacro("Shading is not supported yet: the volume is drawn unshaded");
+  }
+
+  // The input: image data with scalars, a real extent and a usable spacing.
+  if (this->GetInputAlgorithm())
+  {
+    this->GetInputAlgorithm()->Update();
+  }
+  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
+  if (!input)
+  {
+    vtkErrorMacro("The input is not vtkImageData");
+    return;
+  }
+  int dims[3];
+  input->GetDimensions(dims);
+  if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1 || input->GetNumberOfPoints() < 1)
+  {
+    vtkErrorMacro("The input volume is empty (dimensions " << dims[0] << " x " << dims[1] << " x "
+                                                          << dims[2] << ")");
+    return;
+  }
+  double spacing[3];
+  input->GetSpacing(spacing);
+  for (int a = 0; a < 3; ++a)
+  {
+    if (!std::isfinite(spacing[a]) || spacing[a] == 0.0)
+    {
+      vtkErrorMacro("The input spacing " << spacing[0] << ", " << spacing[1] << ", " << spacing[2]
+                                         << " must be finite and nonzero");
+      return;
+    }
+  }
+  int cellFlag = 0;
+  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(input, this->ScalarMode,
+    this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  if (!scalars)
+  {
+    vtkErrorMacro("The input has no scalars to render (scalar mode " << this->ScalarMode << ")");
+    return;
+  }
+  const bool cellData = cellFlag == 1;
+  int texDims[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    texDims[a] = cellData ? std::max(1, dims[a] - 1) : dims[a];
+  }
+  const vtkIdType expected = static_cast<vtkIdType>(texDims[0]) * texDims[1] * texDims[2];
+  if (scalars->GetNumberOfTuples() != expected)
+  {
+    vtkErrorMacro("The scalar array '" << (scalars->GetName() ? scalars->GetName() : "")
+                                       << "' has " << scalars->GetNumberOfTuples()
+                                       << " tuples where the volume needs " << expected);
+    return;
+  }
+  const int maxSize = vtkTextureObject::GetMaximumTextureSize3D(win);
+  if (texDims[0] > maxSize || texDims[1] > maxSize || texDims[2] > maxSize)
+  {
+    vtkErrorMacro("The volume " << texDims[0] << " x " << texDims[1] << " x " << texDims[2]
+                                << " exceeds GL_MAX_3D_TEXTURE_SIZE " << maxSize
+                                << " (bricking is not supported yet)");
+    return;
+  }
+
+  win->MakeCurrent();
+  in.Context = win;
+  vtkOpenGLState* state = win->GetState();
+
+  // Volume texture: only when the data or the interpolation changed.
+  const int interpolation = property->GetInterpolationType();
+  if (in.UploadedArray != scalars || in.UploadedArrayMTime != scalars->GetMTime() ||
+    in.CellData != cellData || !in.VolumeTexture->GetHandle() ||
+    in.VolumeTexture->GetContext() != win || texDims[0] != in.TextureDims[0] ||
+    texDims[1] != in.TextureDims[1] || texDims[2] != in.TextureDims[2])
+  {
+    if (!in.Encoder->Encode(scalars, 0))
+    {
+      vtkErrorMacro("The scalars cannot be uploaded (see the message above)");
+      return;
+    }
+    const vtkIdType bytes = expected * in.Encoder->GetBytesPerTexel();
+    if (bytes > this->MaxMemoryInBytes)
+    {
+      vtkErrorMacro("The volume needs " << bytes << " bytes of texture, above MaxMemoryInBytes "
+                                        << this->MaxMemoryInBytes
+                                        << " (bricking is not supported yet)");
+      return;
+    }
+    vtkTextureObject* tex = in.VolumeTexture;
+    tex->ReleaseGraphicsResources(win);
+    tex->SetContext(win);
+    int vtkType = VTK_FLOAT;
+    switch (in.Encoder->GetFormat())
+    {
+      case vtkScalarTextureEncoder::UNORM8:
+        tex->SetInternalFormat(GL_R8);
+        vtkType = VTK_UNSIGNED_CHAR;
+        break;
+      case vtkScalarTextureEncoder::UNORM16:
+        tex->SetInternalFormat(GL_R16);
+        vtkType = VTK_UNSIGNED_SHORT;
+        break;
+      default:
+        tex->SetInternalFormat(GL_R32F);
+        vtkType = VTK_FLOAT;
+        break;
+    }
+    tex->SetWrapS(vtkTextureObject::ClampToEdge);
+    tex->SetWrapT(vtkTextureObject::ClampToEdge);
+    tex->SetWrapR(vtkTextureObject::ClampToEdge);
+    void* data = const_cast<std::uint8_t*>(in.Encoder->GetTexels().data());
+    if (!tex->Create3DFromRaw(texDims[0], texDims[1], texDims[2], 1, vtkType, data))
+    {
+      vtkErrorMacro("Uploading the " << texDims[0] << " x " << texDims[1] << " x " << texDims[2]
+                                     << " volume texture failed");
+      in.UploadedArray = nullptr;
+      return;
+    }
+    in.UploadedArray = scalars;
+    in.UploadedArrayMTime = scalars->GetMTime();
+    in.CellData = cellData;
+    std::copy(texDims, texDims + 3, in.TextureDims);
+    in.UploadedInterpolation = -1;
+    stats->SetVolumeBytesUploaded(bytes);
+  }
+  if (in.UploadedInterpolation != interpolation)
+  {
+    const int filter =
+      interpolation == VTK_NEAREST_INTERPOLATION ? vtkTextureObject::Nearest : vtkTextureObject::Linear;
+    in.VolumeTexture->SetMinificationFilter(filter);
+    in.VolumeTexture->SetMagnificationFilter(filter);
+    in.UploadedInterpolation = interpolation;
+  }
+
+  // Transfer-function table: the opacity is for the unit distance (exponent 1); the shader
+  // corrects it per pixel for the real segment length.
+  const double unitDistance = property->GetScalarOpacityUnitDistance(0);
+  in.Adaptor->SetVolumeProperty(property, 0);
+  in.Adaptor->SetSampleDistance(unitDistance);
+  if (!in.Adaptor->Update())
+  {
+    vtkErrorMacro("The transfer function cannot be tabulated (see the message above)");
+    return;
+  }
+  if (in.UploadedTableBuild != in.Adaptor->GetBuildCount() || !in.TableTexture->GetHandle() ||
+    in.TableTexture->GetContext() != win)
+  {
+    vtkTextureObject* tex = in.TableTexture;
+    tex->ReleaseGraphicsResources(win);
+    tex->SetContext(win);
+    tex->SetInternalFormat(GL_RGBA32F);
+    tex->SetWrapS(vtkTextureObject::ClampToEdge);
+    const int filter =
+      in.Adaptor->GetInterpolate() ? vtkTextureObject::Linear : vtkTextureObject::Nearest;
+    tex->SetMinificationFilter(filter);
+    tex->SetMagnificationFilter(filter);
+    if (!tex->Create1DFromRaw(in.Adaptor->GetTableSize(), 4, VTK_FLOAT,
+          const_cast<float*>(in.Adaptor->GetTable())))
+    {
+      vtkErrorMacro("Uploading the transfer-function table failed");
+      return;
+    }
+    in.UploadedTableBuild = in.Adaptor->GetBuildCount();
+    stats->SetTransferFunctionBytesUploaded(
+      static_cast<vtkIdType>(in.Adaptor->GetTableSize()) * 4 * sizeof(float));
+  }
+
+  // Slice geometry on the world lattice.
+  vtkNew<vtkMatrix4x4> indexToWorld;
+  vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), input->GetIndexToPhysicalMatrix(), indexToWorld);
+  int extent[6];
+  input->GetExtent(extent);
+  double minEdge = std::numeric_limits<double>::max();
+  for (int a = 0; a < 3; ++a)
+  {
+    if (dims[a] > 1)
+    {
+      minEdge = std::min(minEdge, ColumnNorm(indexToWorld, a));
+    }
+  }
+  if (minEdge == std::numeric_limits<double>::max())
+  {
+    minEdge = ColumnNorm(indexToWorld, 0);
+  }
+  const double slicesPerVoxel = this->SlicesPerVoxel > 0.0 ? this->SlicesPerVoxel : 1.0;
+  const double spacingWC = minEdge / slicesPerVoxel;
+  vtkCamera* camera = ren->GetActiveCamera();
+  const double box[6] = { static_cast<double>(extent[0]), static_cast<double>(extent[1]),
+    static_cast<double>(extent[2]), static_cast<double>(extent[3]),
+    static_cast<double>(extent[4]), static_cast<double>(extent[5]) };
+  vtkViewAlignedSliceGeometry* geometry = in.Geometry;
+  geometry->SetBoxBounds(box);
+  geometry->SetBoxToWorldMatrix(indexToWorld);
+  geometry->SetCamera(camera);
+  geometry->SetSliceSpacing(spacingWC);
+  geometry->SetClippingPlanes(this->ClippingPlanes);
+  geometry->SetCropping(this->Cropping != 0);
+  if (this->Cropping)
+  {
+    // VTK's cropping planes are in the data's physical coordinates: take them to index space
+    // (exact for axis-aligned direction matrices, the bounding sub-box otherwise).
+    const double* p = this->CroppingRegionPlanes;
+    double lo[3] = { p[0], p[2], p[4] }, hi[3] = { p[1], p[3], p[5] };
+    double ilo[3], ihi[3];
+    input->TransformPhysicalPointToContinuousIndex(lo, ilo);
+    input->TransformPhysicalPointToContinuousIndex(hi, ihi);
+    const double crop[6] = { std::min(ilo[0], ihi[0]), std::max(ilo[0], ihi[0]),
+      std::min(ilo[1], ihi[1]), std::max(ilo[1], ihi[1]), std::min(ilo[2], ihi[2]),
+      std::max(ilo[2], ihi[2]) };
+    geometry->SetCroppingBox(crop);
+  }
+  if (!geometry->Update())
+  {
+    vtkErrorMacro("The slice geometry could not be built (see the message above)");
+    return;
+  }
+  stats->SetSliceSpacing(spacingWC);
+  const vtkIdType numVertices = 3 * geometry->GetNumberOfTriangles();
+  if (numVertices == 0)
+  {
+    stats->SetRendered(true); // nothing in view: a correct, empty picture
+    return;
+  }
+  // Vertices relative to the box centre keep float precision far from the world origin; the
+  // shift goes into the matrix (in double).
+  double centre[3];
+  {
+    const double mid[4] = { 0.5 * (box[0] + box[1]), 0.5 * (box[2] + box[3]),
+      0.5 * (box[4] + box[5]), 1.0 };
+    double c4[4];
+    indexToWorld->MultiplyPoint(mid, c4);
+    std::copy(c4, c4 + 3, centre);
+  }
+  std::vector<float> positions, boxCoords;
+  geometry->ExpandTriangles(positions, boxCoords, centre);
+
+  // Viewport.
+  int width = 0, height = 0, originX = 0, originY = 0;
+  ren->GetTiledSizeAndOrigin(&width, &height, &originX, &originY);
+  if (width < 1 || height < 1)
+  {
+    return;
+  }
+
+  // State we change, restored on every return path below.
+  vtkOpenGLState::ScopedglEnableDisable blendSaver(state, GL_BLEND);
+  vtkOpenGLState::ScopedglEnableDisable depthSaver(state, GL_DEPTH_TEST);
+  vtkOpenGLState::ScopedglEnableDisable cullSaver(state, GL_CULL_FACE);
+  vtkOpenGLState::ScopedglEnableDisable scissorSaver(state, GL_SCISSOR_TEST);
+  vtkOpenGLState::ScopedglBlendFuncSeparate blendFuncSaver(state);
+  vtkOpenGLState::ScopedglViewport viewportSaver(state);
+  vtkOpenGLState::ScopedglDepthMask depthMaskSaver(state);
+  vtkOpenGLState::ScopedglClearColor clearColorSaver(state);
+  GLint blendEquationRGB = GL_FUNC_ADD, blendEquationAlpha = GL_FUNC_ADD;
+  glGetIntegerv(GL_BLEND_EQUATION_RGB, &blendEquationRGB);
+  glGetIntegerv(GL_BLEND_EQUATION_ALPHA, &blendEquationAlpha);
+
+  // GPU time of our own passes (skipped when the application has a time query running).
+  GLint activeQuery = 0;
+  glGetQueryiv(GL_TIME_ELAPSED, GL_CURRENT_QUERY, &activeQuery);
+  const bool timing = activeQuery == 0;
+  if (timing)
+  {
+    if (!in.TimerQuery)
+    {
+      glGenQueries(1, &in.TimerQuery);
+    }
+    glBeginQuery(GL_TIME_ELAPSED, in.TimerQuery);
+  }
+
+  // The opaque pass's depth, for occlusion by geometry. The depth texture always exists (the
+  // shader's depth sampler must never share a unit with the volume sampler), and is filled by a
+  // copy, or by a blit where the framebuffer is multisampled.
+  bool useDepth = false;
+  {
+    vtkTextureObject* depth = in.DepthTexture;
+    if (depth->GetContext() != win || static_cast<int>(depth->GetWidth()) != width ||
+      static_cast<int>(depth->GetHeight()) != height || !depth->GetHandle())
+    {
+      depth->SetContext(win);
+      depth->AllocateDepth(width, height, vtkTextureObject::Float32);
+      depth->SetMinificationFilter(vtkTextureObject::Nearest);
+      depth->SetMagnificationFilter(vtkTextureObject::Nearest);
+    }
+    while (glGetError() != GL_NO_ERROR)
+    {
+    }
+    GLint drawFBO = 0, samples = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &drawFBO);
+    glGetIntegerv(GL_SAMPLES, &samples);
+    state->PushFramebufferBindings();
+    if (samples <= 1)
+    {
+      state->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, drawFBO);
+      depth->CopyFromFrameBuffer(originX, originY, 0, 0, width, height);
+    }
+    else
+    {
+      in.DepthFBO->SetContext(win);
+      in.DepthFBO->Bind(GL_DRAW_FRAMEBUFFER);
+      in.DepthFBO->AddDepthAttachment(depth);
+      state->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, drawFBO);
+      glBlitFramebuffer(originX, originY, originX + width, originY + height, 0, 0, width, height,
+        GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+    }
+    useDepth = glGetError() == GL_NO_ERROR;
+    state->PopFramebufferBindings();
+    if (!useDepth && !in.WarnedDepth)
+    {
+      in.WarnedDepth = true;
+      vtkWarningMacro("The framebuffer's depth could not be read: opaque geometry will not hide "
+                      "the volume");
+    }
+  }
+
+  state->PushFramebufferBindings();
+  bool ok = Internals::EnsureTarget(win, in.AccumulationTexture, in.AccumulationFBO, width, height);
+  if (ok)
+  {
+    state->vtkglViewport(0, 0, width, height);
+    state->vtkglDisable(GL_SCISSOR_TEST);
+    state->vtkglDisable(GL_DEPTH_TEST);
+    state->vtkglDisable(GL_CULL_FACE);
+    state->vtkglDepthMask(GL_FALSE);
+    const float lowest = -std::numeric_limits<float>::max();
+    if (shaderBlend == SB_MIP || shaderBlend == SB_MINIP)
+    {
+      state->vtkglClearColor(lowest, 0.0f, 0.0f, 0.0f);
+    }
+    else
+    {
+      state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+    }
+    state->vtkglClear(GL_COLOR_BUFFER_BIT);
+    state->vtkglEnable(GL_BLEND);
+    if (shaderBlend == SB_COMPOSITE)
+    {
+      state->vtkglBlendEquation(GL_FUNC_ADD);
+      state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    }
+    else if (shaderBlend == SB_MIP || shaderBlend == SB_MINIP)
+    {
+      state->vtkglBlendEquation(GL_MAX);
+      state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE, GL_ONE, GL_ONE);
+    }
+    else
+    {
+      state->vtkglBlendEquation(GL_FUNC_ADD);
+      state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE, GL_ONE, GL_ONE);
+    }
+
+    vtkShaderProgram* program =
+      win->GetShaderCache()->ReadyShaderProgram(vtkTextureSliceVS, vtkTextureSliceFS, "");
+    ok = program != nullptr;
+    if (ok)
+    {
+      // Uniforms: camera, slicing, value maps.
+      vtkMatrix4x4 *wcvc, *vcdc, *wcdc;
+      vtkMatrix3x3* norms;
+      static_cast<vtkOpenGLCamera*>(camera)->GetKeyMatrices(ren, wcvc, norms, vcdc, wcdc);
+      // GL-layout matrices are transposed: (WCDC * T)^T = T^T * WCDC^T.
+      vtkNew<vtkMatrix4x4> shiftT, mcdc;
+      shiftT->SetElement(3, 0, centre[0]);
+      shiftT->SetElement(3, 1, centre[1]);
+      shiftT->SetElement(3, 2, centre[2]);
+      vtkMatrix4x4::Multiply4x4(shiftT, wcdc, mcdc);
+      program->SetUniformMatrix("MCDCMatrix", mcdc);
+      float texScale[3], texShift[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        const int n = texDims[a];
+        // Box space [0,1] spans the point extent: point samples sit at texel centres.
+        texScale[a] = cellData ? 1.0f : static_cast<float>((n - 1.0) / n);
+        texShift[a] = cellData ? 0.0f : static_cast<float>(0.5 / n);
+      }
+      program->SetUniform3f("texScale", texScale);
+      program->SetUniform3f("texShift", texShift);
+
+      const double vScale = in.Encoder->GetValueScale(), vShift = in.Encoder->GetValueShift();
+      double tScale, tShift;
+      in.Adaptor->GetTextureCoordinateTransform(tScale, tShift);
+      const float valueToTable[2] = { static_cast<float>(vScale * tScale),
+        static_cast<float>(vShift * tScale + tShift) };
+      program->SetUniform2f("valueToTable", valueToTable);
+      const double* range = in.Encoder->GetFiniteRange();
+      const double w = range[1] > range[0] ? range[1] - range[0] : 1.0;
+      const float valueToUnit[2] = { static_cast<float>(vScale / w),
+        static_cast<float>((vShift - range[0]) / w) };
+      program->SetUniform2f("valueToUnit", valueToUnit);
+      const double* avg = this->GetAverageIPScalarRange();
+      const float averageRange[2] = { static_cast<float>(std::max(-1e30, (avg[0] - range[0]) / w)),
+        static_cast<float>(std::min(1e30, (avg[1] - range[0]) / w)) };
+      program->SetUniform2f("averageRange", averageRange);
+      double eye[3], dop[3];
+      camera->GetPosition(eye);
+      camera->GetDirectionOfProjection(dop);
+      const float eyeF[3] = { static_cast<float>(eye[0] - centre[0]),
+        static_cast<float>(eye[1] - centre[1]), static_cast<float>(eye[2] - centre[2]) };
+      const float dopF[3] = { static_cast<float>(dop[0]), static_cast<float>(dop[1]),
+        static_cast<float>(dop[2]) };
+      const double* n = geometry->GetSliceNormal();
+      const float normalF[3] = { static_cast<float>(n[0]), static_cast<float>(n[1]),
+        static_cast<float>(n[2]) };
+      program->SetUniform3f("eyeWC", eyeF);
+      program->SetUniform3f("viewDirectionWC", dopF);
+      program->SetUniform3f("sliceNormalWC", normalF);
+      program->SetUniformi("parallelProjection", camera->GetParallelProjection() ? 1 : 0);
+      program->SetUniformf("nearDistance", static_cast<float>(camera->GetClippingRange()[0]));
+      const double centreOffset = n[0] * centre[0] + n[1] * centre[1] + n[2] * centre[2];
+      program->SetUniformf("firstPlane",
+        static_cast<float>(geometry->GetSlicePlaneOffset(0) - centreOffset));
+      program->SetUniformf("lastPlane",
+        static_cast<float>(geometry->GetSlicePlaneOffset(geometry->GetNumberOfSlices() - 1) -
+          centreOffset));
+      {
+        // World directions to box coordinates: the inverse linear part of index-to-world,
+        // divided by the box's extent in index units.
+        double linear[3][3], inverse[3][3];
+        for (int r = 0; r < 3; ++r)
+        {
+          for (int c = 0; c < 3; ++c)
+          {
+            linear[r][c] = indexToWorld->GetElement(r, c);
+          }
+        }
+        vtkMath::Invert3x3(linear, inverse);
+        const char* names[3] = { "directionToBox0", "directionToBox1", "directionToBox2" };
+        for (int r = 0; r < 3; ++r)
+        {
+          const double extentWidth = box[2 * r + 1] - box[2 * r];
+          float row[3];
+          for (int c = 0; c < 3; ++c)
+          {
+            row[c] = static_cast<float>(inverse[r][c] / extentWidth);
+          }
+          program->SetUniform3f(names[r], row);
+        }
+        float low[3] = { 0.0f, 0.0f, 0.0f }, high[3] = { 1.0f, 1.0f, 1.0f };
+        if (this->Cropping)
+        {
+          const double* crop = geometry->GetCroppingBox();
+          for (int a = 0; a < 3; ++a)
+          {
+            const double extentWidth = box[2 * a + 1] - box[2 * a];
+            low[a] = static_cast<float>(std::max(0.0, (crop[2 * a] - box[2 * a]) / extentWidth));
+            high[a] = static_cast<float>(std::min(1.0, (crop[2 * a + 1] - box[2 * a]) / extentWidth));
+          }
+        }
+        program->SetUniform3f("boxLow", low);
+        program->SetUniform3f("boxHigh", high);
+      }
+      program->SetUniformf("sliceSpacing", static_cast<float>(spacingWC));
+      program->SetUniformf("unitDistance", static_cast<float>(unitDistance));
+      program->SetUniformi("blendMode", shaderBlend);
+      program->SetUniformi("useSceneDepth", useDepth ? 1 : 0);
+
+      in.VolumeTexture->Activate();
+      in.TableTexture->Activate();
+      program->SetUniformi("volumeTexture", in.VolumeTexture->GetTextureUnit());
+      program->SetUniformi("transferFunction", in.TableTexture->GetTextureUnit());
+      in.DepthTexture->Activate();
+      program->SetUniformi("sceneDepth", in.DepthTexture->GetTextureUnit());
+
+      if (program != in.LastSliceProgram)
+      {
+        in.VAO->ShaderProgramChanged(); // before Bind(): it drops the old program's bindings
+        in.LastSliceProgram = program;
+      }
+      in.VAO->Bind();
+      in.PositionVBO->Upload(positions, vtkOpenGLBufferObject::ArrayBuffer);
+      in.BoxCoordVBO->Upload(boxCoords, vtkOpenGLBufferObject::ArrayBuffer);
+      in.VAO->AddAttributeArray(
+        program, in.PositionVBO, "vertexMC", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+      in.VAO->AddAttributeArray(
+        program, in.BoxCoordVBO, "boxCoord", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(numVertices));
+      in.VAO->Release();
+
+      in.DepthTexture->Deactivate();
+      in.TableTexture->Deactivate();
+      in.VolumeTexture->Deactivate();
+      stats->SetSlicesDrawn(geometry->GetNumberOfSlices());
+      stats->SetVerticesDrawn(numVertices);
+      stats->SetBricksDrawn(1);
+    }
+  }
+
+  // Resolve: the float result (when kept) and the blend into VTK's framebuffer.
+  if (ok)
+  {
+    if (!in.Resolve)
+    {
+      in.Resolve.reset(
+        new vtkOpenGLQuadHelper(win, vtkTextureSliceResolveVS, vtkTextureSliceResolveFS, ""));
+    }
+    else
+    {
+      win->GetShaderCache()->ReadyShaderProgram(in.Resolve->Program);
+    }
+    vtkShaderProgram* resolve = in.Resolve->Program;
+    ok = resolve && resolve->GetCompiled();
+    // The float result target is made before any texture is activated: allocating a texture
+    // binds it on the active unit.
+    const bool keep = ok && this->KeepFloatResult &&
+      Internals::EnsureTarget(win, in.ResultTexture, in.ResultFBO, width, height);
+    if (ok)
+    {
+      in.AccumulationTexture->Activate();
+      in.TableTexture->Activate();
+      resolve->SetUniformi("accumulation", in.AccumulationTexture->GetTextureUnit());
+      resolve->SetUniformi("transferFunction", in.TableTexture->GetTextureUnit());
+      resolve->SetUniformi("blendMode", shaderBlend);
+      double tScale, tShift;
+      in.Adaptor->GetTextureCoordinateTransform(tScale, tShift);
+      const double vScale = in.Encoder->GetValueScale(), vShift = in.Encoder->GetValueShift();
+      const float valueToTable[2] = { static_cast<float>(vScale * tScale),
+        static_cast<float>(vShift * tScale + tShift) };
+      resolve->SetUniform2f("valueToTable", valueToTable);
+      state->vtkglBlendEquation(GL_FUNC_ADD);
+      if (keep)
+      {
+        state->vtkglViewport(0, 0, width, height);
+        state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+        state->vtkglClear(GL_COLOR_BUFFER_BIT);
+        state->vtkglDisable(GL_BLEND);
+        in.Resolve->Render();
+        vtkNew<vtkFloatArray> pixels;
+        pixels->SetName("RGBA");
+        pixels->SetNumberOfComponents(4);
+        pixels->SetNumberOfTuples(static_cast<vtkIdType>(width) * height);
+        in.ResultFBO->ActivateReadBuffer(0);
+        glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, pixels->GetPointer(0));
+        in.FloatResult->SetDimensions(width, height, 1);
+        in.FloatResult->GetPointData()->SetScalars(pixels);
+      }
+      state->PopFramebufferBindings();
+      state->PushFramebufferBindings(); // balanced by the pop below
+      state->vtkglViewport(originX, originY, width, height);
+      state->vtkglEnable(GL_BLEND);
+      state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+      state->vtkglDisable(GL_DEPTH_TEST);
+      in.Resolve->Render();
+      in.TableTexture->Deactivate();
+      in.AccumulationTexture->Deactivate();
+    }
+  }
+  state->PopFramebufferBindings();
+  state->vtkglBlendEquationSeparate(
+    static_cast<unsigned int>(blendEquationRGB), static_cast<unsigned int>(blendEquationAlpha));
+
+  if (timing)
+  {
+    glEndQuery(GL_TIME_ELAPSED);
+    GLuint64 ns = 0;
+    glGetQueryObjectui64v(in.TimerQuery, GL_QUERY_RESULT, &ns);
+    stats->SetGPUTimeSeconds(static_cast<double>(ns) * 1e-9);
+  }
+  if (!ok)
+  {
+    vtkErrorMacro("The slicing passes could not be set up (float target or shaders failed)");
+    return;
+  }
+  stats->SetRendered(true);
+}
+
+//------------------------------------------------------------------------------
+void vtkTextureSliceVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "SlicingMode: " << (this->SlicingMode == VIEW_ALIGNED ? "view-aligned" : "axis-aligned") << "\n";
+  os << indent << "SlicesPerVoxel: " << this->SlicesPerVoxel << "\n";
+  os << indent << "PreIntegration: " << this->PreIntegration << "\n";
+  os << indent << "MaxMemoryInBytes: " << this->MaxMemoryInBytes << "\n";
+  os << indent << "KeepFloatResult: " << this->KeepFloatResult << "\n";
+  os << indent << "LastRenderStatistics:\n";
+  this->Internal->Statistics->PrintSelf(os, indent.GetNextIndent());
+}

@@ -1,0 +1,133 @@
+/**
+ * @class   vtkTextureSliceVolumeMapper
+ * @brief   Direct volume rendering of vtkImageData by texture slicing, accurate to the
+ *          emission–absorption integral.
+ *
+ * A drop-in vtkVolumeMapper: put it in a vtkVolume where a vtkGPUVolumeRayCastMapper stood. The
+ * view-aligned mode cuts the volume box into polygons parallel to the viewport on a fixed world
+ * lattice (vtkViewAlignedSliceGeometry), samples one 3D texture with the volume property's
+ * interpolation, classifies each sample through the transfer-function table
+ * (vtkTransferFunctionAdaptor, premultiplied colour), corrects its opacity for the length of the
+ * pixel's own ray segment between two slices (spacing / |cos θ|, right in perspective corners),
+ * and blends the slices back to front into a 32-bit float target. The float result is composited
+ * once into VTK's framebuffer over what is there; opaque geometry drawn before the volume hides
+ * what lies behind it (the opaque pass's depth).
+ *
+ * Blend modes (vtkVolumeMapper::SetBlendMode) as vtkGPUVolumeRayCastMapper gives them:
+ * composite; maximum and minimum intensity (the extreme scalar along the ray, then classified);
+ * additive (the sum of opacity × normalized scalar × segment / unit distance, shown as gray);
+ * average (the opacity-weighted normalized scalar averaged over the ray length inside the
+ * average range). Nearest and linear interpolation follow vtkVolumeProperty.
+ *
+ * Data: point or cell scalars of every numeric type (vtkScalarTextureEncoder: 8/16-bit data stays
+ * integer-normalized, wider types are shifted and scaled into float); NaN/±Inf voxels are
+ * transparent. The volume texture is uploaded only when the data changes, the transfer-function
+ * table only when the transfer function changes; a camera move uploads nothing.
+ *
+ * Supports: view-aligned slicing, SlicesPerVoxel over- and subsampling, parallel and perspective
+ * cameras (inside the volume too), clipping planes, cropping, opaque geometry, the blend modes
+ * above, GetLastRenderStatistics(), a float copy of the last image (SetKeepFloatResult).
+ * Does not support yet: axis-aligned slicing, shading, gradient opacity, isosurfaces,
+ * pre-integration, bricking (volumes above GL_MAX_3D_TEXTURE_SIZE or the memory budget are
+ * refused with an error), multi-component data (component 0 is rendered), multisampled
+ * framebuffers for geometry occlusion.
+ */
+#ifndef vtkTextureSliceVolumeMapper_h
+#define vtkTextureSliceVolumeMapper_h
+
+#include "LaminaVolumeSlicingModule.h" // for export macro
+#include "vtkVolumeMapper.h"
+
+#include <memory> // for std::unique_ptr
+
+class vtkImageData;
+class vtkTextureSliceRenderStatistics;
+
+class LAMINAVOLUMESLICING_EXPORT vtkTextureSliceVolumeMapper : public vtkVolumeMapper
+{
+public:
+  static vtkTextureSliceVolumeMapper* New();
+  vtkTypeMacro(vtkTextureSliceVolumeMapper, vtkVolumeMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Slicing modes.
+  enum SlicingModes
+  {
+    AXIS_ALIGNED = 0, ///< three stacks of 2D-texture quads, one per volume axis
+    VIEW_ALIGNED = 1, ///< polygons parallel to the viewport, one 3D texture
+  };
+
+  ///@{
+  /// The slicing mode. Default is VIEW_ALIGNED.
+  vtkSetClampMacro(SlicingMode, int, AXIS_ALIGNED, VIEW_ALIGNED);
+  vtkGetMacro(SlicingMode, int);
+  void SetSlicingModeToAxisAligned() { this->SetSlicingMode(AXIS_ALIGNED); }
+  void SetSlicingModeToViewAligned() { this->SetSlicingMode(VIEW_ALIGNED); }
+  ///@}
+
+  ///@{
+  /**
+   * Slices per voxel spacing along the slicing direction: 1 puts one slice per voxel (the
+   * smallest world-space voxel edge), 8 oversamples, 0.5 subsamples. 0 lets the mapper choose
+   * (for now: 1). Default is 1.
+   */
+  vtkSetClampMacro(SlicesPerVoxel, double, 0.0, 1024.0);
+  vtkGetMacro(SlicesPerVoxel, double);
+  ///@}
+
+  ///@{
+  /// Pre-integrated transfer function (not supported yet: rendering reports an error). Default off.
+  vtkSetMacro(PreIntegration, bool);
+  vtkGetMacro(PreIntegration, bool);
+  vtkBooleanMacro(PreIntegration, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Texture memory budget in bytes for the volume texture. A volume that does not fit is
+   * refused with an error (bricking is not supported yet). Default is 1 GiB.
+   */
+  vtkSetMacro(MaxMemoryInBytes, vtkIdType);
+  vtkGetMacro(MaxMemoryInBytes, vtkIdType);
+  ///@}
+
+  ///@{
+  /**
+   * Keep a float copy of each rendered image (premultiplied RGBA over a transparent background,
+   * the size of the renderer's viewport, row 0 at the bottom), read back from the float target
+   * before it meets the window's 8-bit framebuffer. Costs a readback per frame. Default off.
+   */
+  vtkSetMacro(KeepFloatResult, bool);
+  vtkGetMacro(KeepFloatResult, bool);
+  vtkBooleanMacro(KeepFloatResult, bool);
+  ///@}
+
+  /// The float copy of the last image (empty unless KeepFloatResult is on and a render drew).
+  vtkImageData* GetFloatResult();
+
+  /// What the last render did.
+  vtkTextureSliceRenderStatistics* GetLastRenderStatistics();
+
+  /// vtkVolumeMapper API.
+  void Render(vtkRenderer* ren, vtkVolume* vol) override;
+  void ReleaseGraphicsResources(vtkWindow* window) override;
+
+protected:
+  vtkTextureSliceVolumeMapper();
+  ~vtkTextureSliceVolumeMapper() override;
+
+  int SlicingMode = VIEW_ALIGNED;
+  double SlicesPerVoxel = 1.0;
+  bool PreIntegration = false;
+  vtkIdType MaxMemoryInBytes = vtkIdType(1) << 30;
+  bool KeepFloatResult = false;
+
+private:
+  vtkTextureSliceVolumeMapper(const vtkTextureSliceVolumeMapper&) = delete;
+  void operator=(const vtkTextureSliceVolumeMapper&) = delete;
+
+  struct Internals;
+  std::unique_ptr<Internals> Internal;
+};
+
+#endif
