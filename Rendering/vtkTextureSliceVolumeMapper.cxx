@@ -8,6 +8,8 @@
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkPlane.h"
+#include "vtkPlaneCollection.h"
 #include "vtkOpenGLBufferObject.h"
 #include "vtkOpenGLCamera.h"
 #include "vtkOpenGLFramebufferObject.h"
@@ -93,6 +95,7 @@ struct vtkTextureSliceVolumeMapper::Internals
   bool CellData = false;
   int UploadedTableBuild = -1;
   bool WarnedDepth = false;
+  bool WarnedPlanes = false;
 
   void Release(vtkWindow* window)
   {
@@ -686,6 +689,41 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
             low[a] = static_cast<float>(std::max(0.0, (crop[2 * a] - box[2 * a]) / extentWidth));
             high[a] = static_cast<float>(std::min(1.0, (crop[2 * a + 1] - box[2 * a]) / extentWidth));
           }
+        }
+        // Clipping planes, for the per-pixel chord (the geometry clips the polygons).
+        float planes[8][4];
+        int numberOfPlanes = 0;
+        const int available = this->ClippingPlanes ? this->ClippingPlanes->GetNumberOfItems() : 0;
+        if (available > 8 && !in.WarnedPlanes)
+        {
+          in.WarnedPlanes = true;
+          vtkWarningMacro(<< available << " clipping planes: the slabs at the cut are sized for "
+                          << "the first 8 only");
+        }
+        for (int i = 0; i < available && numberOfPlanes < 8; ++i)
+        {
+          vtkPlane* plane = this->ClippingPlanes->GetItem(i);
+          double normal[3], origin[3];
+          plane->GetNormal(normal);
+          plane->GetOrigin(origin);
+          const double length = vtkMath::Norm(normal);
+          if (!(length > 0.0))
+          {
+            continue;
+          }
+          for (int c = 0; c < 3; ++c)
+          {
+            planes[numberOfPlanes][c] = static_cast<float>(normal[c] / length);
+          }
+          planes[numberOfPlanes][3] = static_cast<float>(
+            -((origin[0] - centre[0]) * normal[0] + (origin[1] - centre[1]) * normal[1] +
+               (origin[2] - centre[2]) * normal[2]) / length);
+          ++numberOfPlanes;
+        }
+        program->SetUniformi("numberOfClipPlanes", numberOfPlanes);
+        if (numberOfPlanes > 0)
+        {
+          program->SetUniform4fv("clipPlanes", numberOfPlanes, planes);
         }
         program->SetUniform3f("boxLow", low);
         program->SetUniform3f("boxHigh", high);

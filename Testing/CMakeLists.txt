@@ -76,3 +76,6 @@ foreach (route IN ITEMS egl xvfb)
   set_property(TEST gl.TestRenderPeers.${route} APPEND PROPERTY ENVIRONMENT
     "LAMINA_RENDER=$<TARGET_FILE:lamina-render>")
 endforeach ()
+lamina_test_executable(TestTextureSliceMapper)
+lamina_add_gl_test(TestTextureSliceMapper)
+target_link_libraries(TestTextureSliceMapper PRIVATE VTK::IOImage)

@@ -34,10 +34,12 @@ uniform vec3 boxHigh;
 uniform float nearDistance;     // the camera's near plane, along the direction of projection
 uniform float firstPlane;       // offsets along the normal (from the volume centre) of the
 uniform float lastPlane;        // back-most and front-most slice
+uniform int numberOfClipPlanes; // clipping planes (model coordinates): dot(xyz, x) + w >= 0 kept
+uniform vec4 clipPlanes[8];
 in vec3 boxPosition;            // this fragment in box coordinates
 
-// The part of this pixel's ray (positionMC + t * ray) inside the kept box and in front of the
-// near plane, as an interval of t.
+// The part of this pixel's ray (positionMC + t * ray) inside the kept box, on the kept side of
+// every clipping plane and in front of the near plane, as an interval of t.
 vec2 rayInterval(vec3 ray)
 {
   vec3 r = vec3(dot(directionToBox0, ray), dot(directionToBox1, ray), dot(directionToBox2, ray));
@@ -49,6 +51,19 @@ vec2 rayInterval(vec3 ray)
       float ta = (boxLow[i] - boxPosition[i]) / r[i];
       float tb = (boxHigh[i] - boxPosition[i]) / r[i];
       t = vec2(max(t.x, min(ta, tb)), min(t.y, max(ta, tb)));
+    }
+  }
+  for (int i = 0; i < numberOfClipPlanes; ++i)
+  {
+    float rate = dot(clipPlanes[i].xyz, ray);
+    float here = dot(clipPlanes[i].xyz, positionMC) + clipPlanes[i].w;
+    if (rate > 1e-12)
+    {
+      t.x = max(t.x, -here / rate);
+    }
+    else if (rate < -1e-12)
+    {
+      t.y = min(t.y, -here / rate);
     }
   }
   float toward = dot(ray, viewDirectionWC);
@@ -96,9 +111,13 @@ void main()
   float dHigh = max(dA, dB);
   // A neighbour exists when its plane is one of the slices (planes are sliceSpacing apart, so
   // the test against the first/last plane has a half-spacing margin) and the ray meets it
-  // inside the volume.
-  bool below = d - sliceSpacing > firstPlane - 0.5 * sliceSpacing && d - sliceSpacing > dLow;
-  bool above = d + sliceSpacing < lastPlane + 0.5 * sliceSpacing && d + sliceSpacing < dHigh;
+  // inside the volume. A neighbour lying on a clipping plane is kept by the slice geometry, so
+  // that test leans towards it by a small tolerance (float rounding of the plane distances).
+  float onPlane = 1e-3 * sliceSpacing;
+  bool below = d - sliceSpacing > firstPlane - 0.5 * sliceSpacing &&
+    d - sliceSpacing > dLow - onPlane;
+  bool above = d + sliceSpacing < lastPlane + 0.5 * sliceSpacing &&
+    d + sliceSpacing < dHigh + onPlane;
   float lower = below ? d - 0.5 * sliceSpacing : dLow;
   float upper = above ? d + 0.5 * sliceSpacing : dHigh;
   float segment = max(upper - lower, 0.0) / max(abs(cosine), 1e-6);
