@@ -1,13 +1,15 @@
-// The smallest VTK program that uses Lamina: a volume in a headless window, its transfer
-// function checked through Lamina's adaptor, the picture written with Lamina's image I/O.
+// The smallest VTK program that uses Lamina: vtkTextureSliceVolumeMapper where a
+// vtkGPUVolumeRayCastMapper would stand, in a headless window; the transfer function's table
+// from Lamina's adaptor, the picture written with Lamina's image I/O.
 //   lamina-embedding [OUT.png]
 #include "vtkHeadlessRenderWindowFactory.h"
 #include "vtkLaminaImageIO.h"
+#include "vtkTextureSliceRenderStatistics.h"
+#include "vtkTextureSliceVolumeMapper.h"
 #include "vtkTransferFunctionAdaptor.h"
 
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
-#include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
 #include "vtkPiecewiseFunction.h"
@@ -49,8 +51,10 @@ int main(int argc, char* argv[])
   std::cout << "transfer function table: " << adaptor->GetTableSize() << " entries, error "
             << adaptor->GetMaximumError() << "\n";
 
-  vtkNew<vtkGPUVolumeRayCastMapper> mapper;
+  vtkNew<vtkTextureSliceVolumeMapper> mapper;
   mapper->SetInputConnection(wavelet->GetOutputPort());
+  mapper->SetSlicingModeToViewAligned();
+  mapper->SetSlicesPerVoxel(2.0);
   vtkNew<vtkVolume> volume;
   volume->SetMapper(mapper);
   volume->SetProperty(property);
@@ -66,6 +70,7 @@ int main(int argc, char* argv[])
   window->AddRenderer(renderer);
   renderer->ResetCamera();
   window->Render();
+  std::cout << "slices drawn: " << mapper->GetLastRenderStatistics()->GetSlicesDrawn() << "\n";
 
   vtkNew<vtkWindowToImageFilter> grab;
   grab->SetInput(window);

@@ -46,7 +46,7 @@ built-in default scene (VTK's wavelet, 64^3) to an image.
   -o OUT                  output image: .png (8-bit RGB over the background), .exr/.tif/.tiff
                           (float RGBA, premultiplied)                     [lamina.png]
   --mapper M              slice2d | slice3d | gpu-raycast | cpu-raycast | reference
-                                                                          [gpu-raycast]
+                                                                          [slice3d]
   --size WxH              image size in pixels                           [512x512]
   --azimuth DEG           camera azimuth after ResetCamera               [0]
   --elevation DEG         camera elevation after the azimuth             [0]

@@ -11,7 +11,7 @@ struct RenderOptions
 {
   std::string Input;              // volume file; empty = the built-in default scene
   std::string Output = "lamina.png";
-  std::string Mapper = "gpu-raycast"; // slice2d|slice3d|gpu-raycast|cpu-raycast|reference
+  std::string Mapper = "slice3d"; // slice2d|slice3d|gpu-raycast|cpu-raycast|reference
   int Width = 512;
   int Height = 512;
   double Azimuth = 0.0;
