@@ -2,6 +2,9 @@
 #ifndef LaminaTestUtilities_h
 #define LaminaTestUtilities_h
 
+#include "vtkCallbackCommand.h"
+#include "vtkCommand.h"
+#include "vtkNew.h"
 #include "vtkSmartPointer.h"
 
 #include <string>
@@ -32,6 +35,26 @@ struct CommandResult
 
 /// Runs lamina-render (the executable named by LAMINA_RENDER) with shell-quoted `args`.
 CommandResult RenderCLI(const std::string& args);
+
+/// Counts vtkCommand::ErrorEvent on an object (which then prints nothing) and keeps the last
+/// message.
+struct ErrorObserver
+{
+  int Count = 0;
+  std::string Message;
+  vtkNew<vtkCallbackCommand> Command;
+
+  explicit ErrorObserver(vtkObject* observed)
+  {
+    this->Command->SetClientData(this);
+    this->Command->SetCallback([](vtkObject*, unsigned long, void* clientData, void* callData) {
+      auto* self = static_cast<ErrorObserver*>(clientData);
+      ++self->Count;
+      self->Message = callData ? static_cast<const char*>(callData) : "";
+    });
+    observed->AddObserver(vtkCommand::ErrorEvent, this->Command);
+  }
+};
 
 /// Captures everything VTK reports (errors, warnings) while it lives; restores on destruction.
 class CaptureVTKOutput

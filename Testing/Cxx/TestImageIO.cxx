@@ -130,26 +130,7 @@ int Dim(vtkImageData* image, int i)
   return d[i];
 }
 
-// Counts vtkCommand::ErrorEvent on an object and keeps the last message.
-struct ErrorObserver
-{
-  int Count = 0;
-  std::string Message;
-  vtkNew<vtkCallbackCommand> Command;
-
-  explicit ErrorObserver(vtkObject* observed)
-  {
-    this->Command->SetClientData(this);
-    this->Command->SetCallback(
-      [](vtkObject*, unsigned long, void* clientData, void* callData)
-      {
-        auto* self = static_cast<ErrorObserver*>(clientData);
-        ++self->Count;
-        self->Message = callData ? static_cast<const char*>(callData) : "";
-      });
-    observed->AddObserver(vtkCommand::ErrorEvent, this->Command);
-  }
-};
+using lamina_test::ErrorObserver;
 
 std::vector<unsigned char> ReadBytes(const std::string& path)
 {

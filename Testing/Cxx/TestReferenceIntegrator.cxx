@@ -4,6 +4,7 @@
 // camera's own parameters (position, focal point, view up, parallel scale / view angle), chord
 // lengths by ray-box slab intersection, optical depths in closed form.
 
+#include "LaminaTestUtilities.h"
 #include "vtkVolumeReferenceIntegrator.h"
 
 #include "vtkAbstractMapper.h"
@@ -107,19 +108,6 @@ public:
 };
 vtkStandardNewMacro(RadiusField);
 
-//------------------------------------------------------------------------------
-class ErrorObserver : public vtkCommand
-{
-public:
-  static ErrorObserver* New() { return new ErrorObserver; }
-  void Execute(vtkObject*, unsigned long, void* callData) override
-  {
-    ++this->Count;
-    this->Message = callData ? static_cast<const char*>(callData) : "";
-  }
-  int Count = 0;
-  std::string Message;
-};
 
 //------------------------------------------------------------------------------
 void Report(const char* name, double value)
@@ -1474,8 +1462,7 @@ TEST(ReferenceIntegrator, BadInputs)
   auto prop = WaveletProperty(true);
   auto cam = WaveletCamera(half);
   auto ri = MakeIntegrator(prop, cam, 16, 16);
-  vtkNew<ErrorObserver> obs;
-  ri->AddObserver(vtkCommand::ErrorEvent, obs);
+  lamina_test::ErrorObserver obs(ri);
   ri->SetInputData(good);
   ASSERT_EQ(ri->Render(), 1);
   auto before = Snapshot(ri);
@@ -1483,12 +1470,12 @@ TEST(ReferenceIntegrator, BadInputs)
 
   auto expectError = [&](const char* what, const char* keyword)
   {
-    obs->Count = 0;
-    obs->Message.clear();
+    obs.Count = 0;
+    obs.Message.clear();
     EXPECT_EQ(ri->Render(), 0) << what;
-    EXPECT_EQ(obs->Count, 1) << what;
-    EXPECT_NE(obs->Message.find(keyword), std::string::npos)
-      << what << ": message was '" << obs->Message << "'";
+    EXPECT_EQ(obs.Count, 1) << what;
+    EXPECT_NE(obs.Message.find(keyword), std::string::npos)
+      << what << ": message was '" << obs.Message << "'";
     EXPECT_EQ(ri->GetOutput()->GetMTime(), outTime) << what << ": output touched";
     EXPECT_EQ(MaxAbsDiff(before, ri->GetOutput()), 0.0) << what;
   };

@@ -65,26 +65,7 @@ double MaxDiff(const double a[4], const double b[4])
   return d;
 }
 
-// Counts vtkCommand::ErrorEvent on an object and keeps the last message.
-struct ErrorObserver
-{
-  int Count = 0;
-  std::string Message;
-  vtkNew<vtkCallbackCommand> Command;
-
-  explicit ErrorObserver(vtkObject* observed)
-  {
-    this->Command->SetClientData(this);
-    this->Command->SetCallback(
-      [](vtkObject*, unsigned long, void* clientData, void* callData)
-      {
-        auto* self = static_cast<ErrorObserver*>(clientData);
-        ++self->Count;
-        self->Message = callData ? static_cast<const char*>(callData) : "";
-      });
-    observed->AddObserver(vtkCommand::ErrorEvent, this->Command);
-  }
-};
+using lamina_test::ErrorObserver;
 
 // Scalars spread uniformly over [lo, hi] (a fixed seed: the run is reproducible).
 std::vector<double> RandomScalars(double lo, double hi, int count, unsigned seed = 20240611u)
