@@ -41,17 +41,28 @@ void vtkTransferFunctionAdaptor::ClearInputs()
   this->Component = 0;
 }
 
+// Setting the inputs it already has changes nothing (a mapper sets them every frame).
 void vtkTransferFunctionAdaptor::SetVolumeProperty(vtkVolumeProperty* property, int component)
 {
+  component = std::max(0, std::min(component, VTK_MAX_VRCOMP - 1));
+  if (this->Property == property && this->Component == component && !this->Color &&
+    !this->Opacity && !this->Table)
+  {
+    return;
+  }
   this->ClearInputs();
   this->Property = property;
-  this->Component = std::max(0, std::min(component, VTK_MAX_VRCOMP - 1));
+  this->Component = component;
   this->Modified();
 }
 
 void vtkTransferFunctionAdaptor::SetFunctions(
   vtkColorTransferFunction* color, vtkPiecewiseFunction* opacity)
 {
+  if (this->Color == color && this->Opacity == opacity && !this->Property && !this->Table)
+  {
+    return;
+  }
   this->ClearInputs();
   this->Color = color;
   this->Opacity = opacity;
@@ -60,6 +71,10 @@ void vtkTransferFunctionAdaptor::SetFunctions(
 
 void vtkTransferFunctionAdaptor::SetLookupTable(vtkLookupTable* table)
 {
+  if (this->Table == table && !this->Property && !this->Color && !this->Opacity)
+  {
+    return;
+  }
   this->ClearInputs();
   this->Table = table;
   this->Modified();

@@ -1,5 +1,6 @@
 #include "vtkTextureSliceVolumeMapper.h"
 
+#include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
@@ -40,6 +41,7 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 vtkStandardNewMacro(vtkTextureSliceVolumeMapper);
@@ -69,6 +71,7 @@ struct vtkTextureSliceVolumeMapper::Internals
   vtkNew<vtkScalarTextureEncoder> Encoder;
   vtkNew<vtkTransferFunctionAdaptor> Adaptor;
   vtkNew<vtkViewAlignedSliceGeometry> Geometry;
+  vtkNew<vtkPlaneCollection> GrownPlanes; // the clipping planes moved out, for the geometry
   vtkNew<vtkImageData> FloatResult;
 
   vtkNew<vtkTextureObject> VolumeTexture;
@@ -94,8 +97,44 @@ struct vtkTextureSliceVolumeMapper::Internals
   int TextureDims[3] = { 0, 0, 0 };
   bool CellData = false;
   int UploadedTableBuild = -1;
+  std::vector<float> UploadedTable; // what the table texture holds
+  bool UploadedTableInterpolate = true;
   bool WarnedDepth = false;
   bool WarnedPlanes = false;
+
+  // The encoder, adaptor and geometry report problems as ErrorEvents; the mapper catches them
+  // and reports one error of its own that says why, so an observer on the mapper sees it all.
+  vtkNew<vtkCallbackCommand> HelperErrors;
+  std::string HelperError;
+
+  Internals()
+  {
+    this->HelperErrors->SetClientData(this);
+    this->HelperErrors->SetCallback([](vtkObject*, unsigned long, void* self, void* message) {
+      static_cast<Internals*>(self)->HelperError =
+        message ? static_cast<const char*>(message) : "unknown error";
+    });
+    this->Encoder->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
+    this->Adaptor->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
+    this->Geometry->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
+  }
+
+  std::string TakeHelperError()
+  {
+    std::string message;
+    message.swap(this->HelperError);
+    // VTK's messages carry "ERROR: In file, line N\nclass (0x...): "; keep the sentence.
+    const size_t colon = message.rfind("): ");
+    if (colon != std::string::npos)
+    {
+      message = message.substr(colon + 3);
+    }
+    while (!message.empty() && (message.back() == '\n' || message.back() == ' '))
+    {
+      message.pop_back();
+    }
+    return message;
+  }
 
   void Release(vtkWindow* window)
   {
@@ -123,6 +162,7 @@ struct vtkTextureSliceVolumeMapper::Internals
     this->LastSliceProgram = nullptr;
     this->UploadedArray = nullptr;
     this->UploadedTableBuild = -1;
+    this->UploadedTable.clear();
     this->Context = nullptr;
   }
 
@@ -319,7 +359,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     if (!in.Encoder->Encode(scalars, 0))
     {
-      vtkErrorMacro("The scalars cannot be uploaded (see the message above)");
+      vtkErrorMacro("The scalars cannot be uploaded: " << in.TakeHelperError());
       return;
     }
     const vtkIdType bytes = expected * in.Encoder->GetBytesPerTexel();
@@ -383,11 +423,18 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   in.Adaptor->SetSampleDistance(unitDistance);
   if (!in.Adaptor->Update())
   {
-    vtkErrorMacro("The transfer function cannot be tabulated (see the message above)");
+    vtkErrorMacro("The transfer function cannot be tabulated: " << in.TakeHelperError());
     return;
   }
-  if (in.UploadedTableBuild != in.Adaptor->GetBuildCount() || !in.TableTexture->GetHandle() ||
-    in.TableTexture->GetContext() != win)
+  // A rebuilt table that came out the same as the one on the GPU (a property change that does
+  // not touch the functions, such as the interpolation) is not uploaded again.
+  const size_t tableFloats = static_cast<size_t>(in.Adaptor->GetTableSize()) * 4;
+  const bool tableChanged = in.UploadedTableBuild != in.Adaptor->GetBuildCount() &&
+    (in.UploadedTable.size() != tableFloats ||
+      in.UploadedTableInterpolate != in.Adaptor->GetInterpolate() ||
+      !std::equal(in.UploadedTable.begin(), in.UploadedTable.end(), in.Adaptor->GetTable()));
+  in.UploadedTableBuild = in.Adaptor->GetBuildCount();
+  if (tableChanged || !in.TableTexture->GetHandle() || in.TableTexture->GetContext() != win)
   {
     vtkTextureObject* tex = in.TableTexture;
     tex->ReleaseGraphicsResources(win);
@@ -402,9 +449,12 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
           const_cast<float*>(in.Adaptor->GetTable())))
     {
       vtkErrorMacro("Uploading the transfer-function table failed");
+      in.UploadedTable.clear();
+      in.UploadedTableBuild = -1;
       return;
     }
-    in.UploadedTableBuild = in.Adaptor->GetBuildCount();
+    in.UploadedTable.assign(in.Adaptor->GetTable(), in.Adaptor->GetTable() + tableFloats);
+    in.UploadedTableInterpolate = in.Adaptor->GetInterpolate();
     stats->SetTransferFunctionBytesUploaded(
       static_cast<vtkIdType>(in.Adaptor->GetTableSize()) * 4 * sizeof(float));
   }
@@ -432,13 +482,65 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   const double box[6] = { static_cast<double>(extent[0]), static_cast<double>(extent[1]),
     static_cast<double>(extent[2]), static_cast<double>(extent[3]),
     static_cast<double>(extent[4]), static_cast<double>(extent[5]) };
+  if (box[0] == box[1] || box[2] == box[3] || box[4] == box[5])
+  {
+    // A point-data volume one sample thick encloses nothing (as for VTK's ray casters).
+    stats->SetRendered(true);
+    return;
+  }
+  // World directions to index coordinates: the inverse of index-to-world's linear part.
+  double linear[3][3], inverse[3][3];
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      linear[r][c] = indexToWorld->GetElement(r, c);
+    }
+  }
+  vtkMath::Invert3x3(linear, inverse);
+  // The slicing box is the volume grown by one slice spacing on every side (in index units,
+  // the spacing times the length of the inverse's row): every slab that reaches into a
+  // pixel's chord then has a fragment there, and the shader clamps the slabs to the chord.
+  double grow[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    grow[a] = spacingWC * vtkMath::Norm(inverse[a]);
+  }
+  const double slicingBox[6] = { box[0] - grow[0], box[1] + grow[0], box[2] - grow[1],
+    box[3] + grow[1], box[4] - grow[2], box[5] + grow[2] };
   vtkViewAlignedSliceGeometry* geometry = in.Geometry;
-  geometry->SetBoxBounds(box);
+  geometry->SetBoxBounds(slicingBox);
   geometry->SetBoxToWorldMatrix(indexToWorld);
   geometry->SetCamera(camera);
   geometry->SetSliceSpacing(spacingWC);
-  geometry->SetClippingPlanes(this->ClippingPlanes);
+  // Clipping planes, moved out by one spacing for the polygons; the shader cuts exactly.
+  const int numberOfPlanes = this->ClippingPlanes ? this->ClippingPlanes->GetNumberOfItems() : 0;
+  while (in.GrownPlanes->GetNumberOfItems() > numberOfPlanes)
+  {
+    in.GrownPlanes->RemoveItem(in.GrownPlanes->GetNumberOfItems() - 1);
+  }
+  while (in.GrownPlanes->GetNumberOfItems() < numberOfPlanes)
+  {
+    vtkNew<vtkPlane> plane;
+    in.GrownPlanes->AddItem(plane);
+  }
+  for (int i = 0; i < numberOfPlanes; ++i)
+  {
+    vtkPlane* plane = this->ClippingPlanes->GetItem(i);
+    double normal[3], origin[3];
+    plane->GetNormal(normal);
+    plane->GetOrigin(origin);
+    const double length = vtkMath::Norm(normal);
+    for (int c = 0; c < 3 && length > 0.0; ++c)
+    {
+      origin[c] -= spacingWC * normal[c] / length;
+    }
+    in.GrownPlanes->GetItem(i)->SetNormal(normal);
+    in.GrownPlanes->GetItem(i)->SetOrigin(origin);
+  }
+  geometry->SetClippingPlanes(numberOfPlanes > 0 ? in.GrownPlanes.GetPointer() : nullptr);
   geometry->SetCropping(this->Cropping != 0);
+  double crop[6] = { box[0], box[1], box[2], box[3], box[4], box[5] };
   if (this->Cropping)
   {
     // VTK's cropping planes are in the data's physical coordinates: take them to index space
@@ -448,14 +550,18 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     double ilo[3], ihi[3];
     input->TransformPhysicalPointToContinuousIndex(lo, ilo);
     input->TransformPhysicalPointToContinuousIndex(hi, ihi);
-    const double crop[6] = { std::min(ilo[0], ihi[0]), std::max(ilo[0], ihi[0]),
-      std::min(ilo[1], ihi[1]), std::max(ilo[1], ihi[1]), std::min(ilo[2], ihi[2]),
-      std::max(ilo[2], ihi[2]) };
-    geometry->SetCroppingBox(crop);
+    for (int a = 0; a < 3; ++a)
+    {
+      crop[2 * a] = std::max(box[2 * a], std::min(ilo[a], ihi[a]));
+      crop[2 * a + 1] = std::min(box[2 * a + 1], std::max(ilo[a], ihi[a]));
+    }
+    const double grownCrop[6] = { crop[0] - grow[0], crop[1] + grow[0], crop[2] - grow[1],
+      crop[3] + grow[1], crop[4] - grow[2], crop[5] + grow[2] };
+    geometry->SetCroppingBox(grownCrop);
   }
   if (!geometry->Update())
   {
-    vtkErrorMacro("The slice geometry could not be built (see the message above)");
+    vtkErrorMacro("The slice geometry could not be built: " << in.TakeHelperError());
     return;
   }
   stats->SetSliceSpacing(spacingWC);
@@ -649,29 +755,31 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       program->SetUniform3f("viewDirectionWC", dopF);
       program->SetUniform3f("sliceNormalWC", normalF);
       program->SetUniformi("parallelProjection", camera->GetParallelProjection() ? 1 : 0);
-      program->SetUniformf("nearDistance", static_cast<float>(camera->GetClippingRange()[0]));
-      const double centreOffset = n[0] * centre[0] + n[1] * centre[1] + n[2] * centre[2];
-      program->SetUniformf("firstPlane",
-        static_cast<float>(geometry->GetSlicePlaneOffset(0) - centreOffset));
-      program->SetUniformf("lastPlane",
-        static_cast<float>(geometry->GetSlicePlaneOffset(geometry->GetNumberOfSlices() - 1) -
-          centreOffset));
       {
-        // World directions to box coordinates: the inverse linear part of index-to-world,
-        // divided by the box's extent in index units.
-        double linear[3][3], inverse[3][3];
-        for (int r = 0; r < 3; ++r)
+        // The near plane's offset along the normal, from the volume centre.
+        const double nearDistance = camera->GetClippingRange()[0];
+        double nearPoint[3];
+        for (int c = 0; c < 3; ++c)
         {
-          for (int c = 0; c < 3; ++c)
-          {
-            linear[r][c] = indexToWorld->GetElement(r, c);
-          }
+          nearPoint[c] = eye[c] + nearDistance * dop[c] - centre[c];
         }
-        vtkMath::Invert3x3(linear, inverse);
+        program->SetUniformf("nearPlane", static_cast<float>(vtkMath::Dot(n, nearPoint)));
+        vtkNew<vtkMatrix4x4> dcmc;
+        vtkMatrix4x4::Invert(mcdc, dcmc);
+        program->SetUniformMatrix("DCMCMatrix", dcmc);
+        const float viewportSize[2] = { static_cast<float>(width), static_cast<float>(height) };
+        program->SetUniform2f("viewportSize", viewportSize);
+        // Slicing box -> volume box coordinates, and world directions -> volume box.
+        float boxScale[3], boxShift[3], low[3], high[3];
         const char* names[3] = { "directionToBox0", "directionToBox1", "directionToBox2" };
         for (int r = 0; r < 3; ++r)
         {
           const double extentWidth = box[2 * r + 1] - box[2 * r];
+          boxScale[r] =
+            static_cast<float>((slicingBox[2 * r + 1] - slicingBox[2 * r]) / extentWidth);
+          boxShift[r] = static_cast<float>((slicingBox[2 * r] - box[2 * r]) / extentWidth);
+          low[r] = static_cast<float>((crop[2 * r] - box[2 * r]) / extentWidth);
+          high[r] = static_cast<float>((crop[2 * r + 1] - box[2 * r]) / extentWidth);
           float row[3];
           for (int c = 0; c < 3; ++c)
           {
@@ -679,28 +787,18 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
           }
           program->SetUniform3f(names[r], row);
         }
-        float low[3] = { 0.0f, 0.0f, 0.0f }, high[3] = { 1.0f, 1.0f, 1.0f };
-        if (this->Cropping)
-        {
-          const double* crop = geometry->GetCroppingBox();
-          for (int a = 0; a < 3; ++a)
-          {
-            const double extentWidth = box[2 * a + 1] - box[2 * a];
-            low[a] = static_cast<float>(std::max(0.0, (crop[2 * a] - box[2 * a]) / extentWidth));
-            high[a] = static_cast<float>(std::min(1.0, (crop[2 * a + 1] - box[2 * a]) / extentWidth));
-          }
-        }
+        program->SetUniform3f("boxCoordScale", boxScale);
+        program->SetUniform3f("boxCoordShift", boxShift);
         // Clipping planes, for the per-pixel chord (the geometry clips the polygons).
         float planes[8][4];
-        int numberOfPlanes = 0;
-        const int available = this->ClippingPlanes ? this->ClippingPlanes->GetNumberOfItems() : 0;
-        if (available > 8 && !in.WarnedPlanes)
+        int shaderPlanes = 0;
+        if (numberOfPlanes > 8 && !in.WarnedPlanes)
         {
           in.WarnedPlanes = true;
-          vtkWarningMacro(<< available << " clipping planes: the slabs at the cut are sized for "
-                          << "the first 8 only");
+          vtkWarningMacro(<< numberOfPlanes << " clipping planes: the slabs at the cut are sized "
+                          << "for the first 8 only");
         }
-        for (int i = 0; i < available && numberOfPlanes < 8; ++i)
+        for (int i = 0; i < numberOfPlanes && shaderPlanes < 8; ++i)
         {
           vtkPlane* plane = this->ClippingPlanes->GetItem(i);
           double normal[3], origin[3];
@@ -713,17 +811,17 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
           }
           for (int c = 0; c < 3; ++c)
           {
-            planes[numberOfPlanes][c] = static_cast<float>(normal[c] / length);
+            planes[shaderPlanes][c] = static_cast<float>(normal[c] / length);
           }
-          planes[numberOfPlanes][3] = static_cast<float>(
+          planes[shaderPlanes][3] = static_cast<float>(
             -((origin[0] - centre[0]) * normal[0] + (origin[1] - centre[1]) * normal[1] +
                (origin[2] - centre[2]) * normal[2]) / length);
-          ++numberOfPlanes;
+          ++shaderPlanes;
         }
-        program->SetUniformi("numberOfClipPlanes", numberOfPlanes);
-        if (numberOfPlanes > 0)
+        program->SetUniformi("numberOfClipPlanes", shaderPlanes);
+        if (shaderPlanes > 0)
         {
-          program->SetUniform4fv("clipPlanes", numberOfPlanes, planes);
+          program->SetUniform4fv("clipPlanes", shaderPlanes, planes);
         }
         program->SetUniform3f("boxLow", low);
         program->SetUniform3f("boxHigh", high);

@@ -29,7 +29,8 @@ function (lamina_add_cpu_test name)
     ENVIRONMENT "LAMINA_TEST_OUTPUT=${lamina_test_output}")
 endfunction ()
 
-# A test that renders: once through EGL with DISPLAY removed, once under its own Xvfb.
+# A test that renders: once through EGL with DISPLAY removed, once under its own Xvfb (which
+# must not reset when its last client leaves: the window factory's probe is a client too).
 function (lamina_add_gl_test name)
   if (NOT TARGET ${name})
     lamina_test_executable(${name})
@@ -38,7 +39,7 @@ function (lamina_add_gl_test name)
     COMMAND env -u DISPLAY LAMINA_WINDOW=egl LAMINA_TEST_OUTPUT=${lamina_test_output}
       $<TARGET_FILE:${name}> ${ARGN})
   add_test(NAME gl.${name}.xvfb
-    COMMAND ${LAMINA_XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+    COMMAND ${LAMINA_XVFB_RUN} -a -s "-screen 0 1280x1024x24 -noreset"
       env LAMINA_WINDOW=x LAMINA_TEST_OUTPUT=${lamina_test_output} $<TARGET_FILE:${name}> ${ARGN})
   set_tests_properties(gl.${name}.egl PROPERTIES LABELS "gl;egl")
   # xvfb-run -a races for a free display number: one Xvfb test at a time.
@@ -78,4 +79,4 @@ foreach (route IN ITEMS egl xvfb)
 endforeach ()
 lamina_test_executable(TestTextureSliceMapper)
 lamina_add_gl_test(TestTextureSliceMapper)
-target_link_libraries(TestTextureSliceMapper PRIVATE VTK::IOImage)
+target_link_libraries(TestTextureSliceMapper PRIVATE VTK::IOImage VTK::opengl)

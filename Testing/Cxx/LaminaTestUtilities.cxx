@@ -8,9 +8,12 @@
 #include "vtkStringOutputWindow.h"
 #include "vtkWindowToImageFilter.h"
 
+#include <cstdio>
 #include <cstdlib>
+#include <unistd.h>
 #include <fstream>
 #include <sstream>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 namespace lamina_test
@@ -29,8 +32,11 @@ vtkSmartPointer<vtkImageData> MakeConstantVolume(int dims, double value)
 
 std::string OutputPath(const std::string& name)
 {
+  // ctest sets LAMINA_TEST_OUTPUT; a test run by hand writes to /tmp, never into the source tree.
   const char* dir = std::getenv("LAMINA_TEST_OUTPUT");
-  return (dir && *dir ? std::string(dir) + "/" : std::string()) + name;
+  const std::string folder = dir && *dir ? std::string(dir) : std::string("/tmp/lamina-test-output");
+  ::mkdir(folder.c_str(), 0755);
+  return folder + "/" + name;
 }
 
 vtkSmartPointer<vtkImageData> RenderRGBA(vtkRenderWindow* window)
@@ -82,13 +88,18 @@ CommandResult RenderCLI(const std::string& args)
     r.Err = "LAMINA_RENDER does not name the lamina-render executable";
     return r;
   }
-  const std::string out = OutputPath("cli.stdout");
-  const std::string err = OutputPath("cli.stderr");
+  // Named per process and call: tests run in parallel share the output folder.
+  static int calls = 0;
+  const std::string tag = std::to_string(::getpid()) + "-" + std::to_string(++calls);
+  const std::string out = OutputPath("cli-" + tag + ".stdout");
+  const std::string err = OutputPath("cli-" + tag + ".stderr");
   const std::string cmd = std::string(exe) + " " + args + " >" + out + " 2>" + err;
   const int status = std::system(cmd.c_str());
   r.Code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.Out = Slurp(out);
   r.Err = Slurp(err);
+  std::remove(out.c_str());
+  std::remove(err.c_str());
   return r;
 }
 

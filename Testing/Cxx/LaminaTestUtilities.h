@@ -19,7 +19,7 @@ namespace lamina_test
 /// A dims^3 image of point scalars all equal to `value`, unit spacing, origin 0.
 vtkSmartPointer<vtkImageData> MakeConstantVolume(int dims, double value);
 
-/// The folder tests write their images into (LAMINA_TEST_OUTPUT, else the working directory).
+/// A path in the folder tests write into (LAMINA_TEST_OUTPUT, else /tmp/lamina-test-output).
 std::string OutputPath(const std::string& name);
 
 /// Renders the window and reads it back as a W x H x 1 float RGBA image in [0, 1].
