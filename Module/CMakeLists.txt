@@ -2,6 +2,7 @@
 # Rendering/ (GL only). Its descriptor is ../vtk.module, linked here as vtk.module.
 
 set(lamina_filters_classes
+  vtkAxisAlignedSliceGeometry
   vtkLaminaImageCompare
   vtkLaminaImageIO
   vtkScalarTextureEncoder
@@ -33,7 +34,8 @@ foreach (class IN LISTS lamina_rendering_classes)
   list(APPEND lamina_headers "${PROJECT_SOURCE_DIR}/Rendering/${class}.h")
 endforeach ()
 
-set(lamina_private_headers)
+set(lamina_private_headers
+  "${PROJECT_SOURCE_DIR}/Filters/vtkSliceGeometryPrivate.h")
 foreach (shader IN LISTS lamina_shaders)
   vtk_encode_string(
     INPUT         "${PROJECT_SOURCE_DIR}/Rendering/shaders/${shader}.glsl"

@@ -51,6 +51,7 @@ lamina_add_gl_test(TestHeadlessWindow)
 lamina_add_cpu_test(TestReferenceIntegrator)
 lamina_add_cpu_test(TestScalarTextureEncoder)
 lamina_add_cpu_test(TestTransferFunctionAdaptor)
+lamina_add_cpu_test(TestAxisAlignedSliceGeometry)
 lamina_add_cpu_test(TestViewAlignedSliceGeometry)
 lamina_add_cpu_test(TestImageIO)
 # Reads PNGs with OpenImageIO directly, to check orientation independently of vtkLaminaImageIO.
