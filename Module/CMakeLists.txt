@@ -18,6 +18,7 @@ set(lamina_rendering_classes
 
 # Shaders are .glsl files embedded as C strings at build time (never GLSL built up in C++).
 set(lamina_shaders
+  vtkTextureSliceChordFS
   vtkTextureSliceFS
   vtkTextureSliceResolveFS
   vtkTextureSliceResolveVS

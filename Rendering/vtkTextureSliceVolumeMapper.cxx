@@ -32,6 +32,7 @@
 #include "vtk_glew.h"
 
 // The shaders, embedded at build time from Rendering/shaders/*.glsl.
+#include "vtkTextureSliceChordFS.h"
 #include "vtkTextureSliceFS.h"
 #include "vtkTextureSliceResolveFS.h"
 #include "vtkTextureSliceResolveVS.h"
@@ -78,6 +79,8 @@ struct vtkTextureSliceVolumeMapper::Internals
   vtkNew<vtkTextureObject> TableTexture;
   vtkNew<vtkTextureObject> DepthTexture;
   vtkNew<vtkOpenGLFramebufferObject> DepthFBO;
+  vtkNew<vtkTextureObject> ChordTexture;
+  vtkNew<vtkOpenGLFramebufferObject> ChordFBO;
   vtkNew<vtkTextureObject> AccumulationTexture;
   vtkNew<vtkOpenGLFramebufferObject> AccumulationFBO;
   vtkNew<vtkTextureObject> ResultTexture;
@@ -86,6 +89,7 @@ struct vtkTextureSliceVolumeMapper::Internals
   vtkNew<vtkOpenGLBufferObject> BoxCoordVBO;
   vtkNew<vtkOpenGLVertexArrayObject> VAO;
   vtkShaderProgram* LastSliceProgram = nullptr;
+  std::unique_ptr<vtkOpenGLQuadHelper> Chords;
   std::unique_ptr<vtkOpenGLQuadHelper> Resolve;
   unsigned int TimerQuery = 0;
   vtkOpenGLRenderWindow* Context = nullptr;
@@ -142,6 +146,8 @@ struct vtkTextureSliceVolumeMapper::Internals
     this->TableTexture->ReleaseGraphicsResources(window);
     this->DepthTexture->ReleaseGraphicsResources(window);
     this->DepthFBO->ReleaseGraphicsResources(window);
+    this->ChordTexture->ReleaseGraphicsResources(window);
+    this->ChordFBO->ReleaseGraphicsResources(window);
     this->AccumulationTexture->ReleaseGraphicsResources(window);
     this->AccumulationFBO->ReleaseGraphicsResources(window);
     this->ResultTexture->ReleaseGraphicsResources(window);
@@ -149,10 +155,13 @@ struct vtkTextureSliceVolumeMapper::Internals
     this->PositionVBO->ReleaseGraphicsResources();
     this->BoxCoordVBO->ReleaseGraphicsResources();
     this->VAO->ReleaseGraphicsResources();
-    if (this->Resolve)
+    for (auto* quad : { &this->Chords, &this->Resolve })
     {
-      this->Resolve->ReleaseGraphicsResources(window);
-      this->Resolve.reset();
+      if (*quad)
+      {
+        (*quad)->ReleaseGraphicsResources(window);
+        quad->reset();
+      }
     }
     if (this->TimerQuery)
     {
@@ -663,15 +672,168 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
   }
 
+  // The values both passes share: camera matrices (model = world shifted to the volume centre,
+  // GL layout, so (WCDC * T)^T = T^T * WCDC^T), the slicing frame, the box maps, the planes.
+  vtkMatrix4x4 *wcvc, *vcdc, *wcdc;
+  vtkMatrix3x3* norms;
+  static_cast<vtkOpenGLCamera*>(camera)->GetKeyMatrices(ren, wcvc, norms, vcdc, wcdc);
+  vtkNew<vtkMatrix4x4> shiftT, mcdc;
+  shiftT->SetElement(3, 0, centre[0]);
+  shiftT->SetElement(3, 1, centre[1]);
+  shiftT->SetElement(3, 2, centre[2]);
+  vtkMatrix4x4::Multiply4x4(shiftT, wcdc, mcdc);
+  double eye[3], dop[3];
+  camera->GetPosition(eye);
+  camera->GetDirectionOfProjection(dop);
+  const double* n = geometry->GetSliceNormal();
+  const float eyeF[3] = { static_cast<float>(eye[0] - centre[0]),
+    static_cast<float>(eye[1] - centre[1]), static_cast<float>(eye[2] - centre[2]) };
+  const float dopF[3] = { static_cast<float>(dop[0]), static_cast<float>(dop[1]),
+    static_cast<float>(dop[2]) };
+  const float normalF[3] = { static_cast<float>(n[0]), static_cast<float>(n[1]),
+    static_cast<float>(n[2]) };
+  const double nearDistance = camera->GetClippingRange()[0];
+  const double farDistance = camera->GetClippingRange()[1];
+  float nearPlane = 0.0f;
+  {
+    // The near plane's offset along the normal, from the volume centre.
+    double nearPoint[3];
+    for (int c = 0; c < 3; ++c)
+    {
+      nearPoint[c] = eye[c] + nearDistance * dop[c] - centre[c];
+    }
+    nearPlane = static_cast<float>(vtkMath::Dot(n, nearPoint));
+  }
+  // Slicing box -> volume box coordinates, world directions -> volume box, the kept box, and
+  // volume box -> texture coordinates (point samples at texel centres).
+  float boxScale[3], boxShift[3], low[3], high[3], rows[3][3], texScale[3], texShift[3];
+  for (int r = 0; r < 3; ++r)
+  {
+    const double extentWidth = box[2 * r + 1] - box[2 * r];
+    boxScale[r] = static_cast<float>((slicingBox[2 * r + 1] - slicingBox[2 * r]) / extentWidth);
+    boxShift[r] = static_cast<float>((slicingBox[2 * r] - box[2 * r]) / extentWidth);
+    low[r] = static_cast<float>((crop[2 * r] - box[2 * r]) / extentWidth);
+    high[r] = static_cast<float>((crop[2 * r + 1] - box[2 * r]) / extentWidth);
+    for (int c = 0; c < 3; ++c)
+    {
+      rows[r][c] = static_cast<float>(inverse[r][c] / extentWidth);
+    }
+    const int texels = texDims[r];
+    texScale[r] = cellData ? 1.0f : static_cast<float>((texels - 1.0) / texels);
+    texShift[r] = cellData ? 0.0f : static_cast<float>(0.5 / texels);
+  }
+  // Clipping planes, for the per-pixel chord (the geometry clips the polygons).
+  float planes[8][4];
+  int shaderPlanes = 0;
+  if (numberOfPlanes > 8 && !in.WarnedPlanes)
+  {
+    in.WarnedPlanes = true;
+    vtkWarningMacro(<< numberOfPlanes << " clipping planes: the slabs at the cut are sized "
+                    << "for the first 8 only");
+  }
+  for (int i = 0; i < numberOfPlanes && shaderPlanes < 8; ++i)
+  {
+    vtkPlane* plane = this->ClippingPlanes->GetItem(i);
+    double normal[3], origin[3];
+    plane->GetNormal(normal);
+    plane->GetOrigin(origin);
+    const double length = vtkMath::Norm(normal);
+    if (!(length > 0.0))
+    {
+      continue;
+    }
+    for (int c = 0; c < 3; ++c)
+    {
+      planes[shaderPlanes][c] = static_cast<float>(normal[c] / length);
+    }
+    planes[shaderPlanes][3] = static_cast<float>(
+      -((origin[0] - centre[0]) * normal[0] + (origin[1] - centre[1]) * normal[1] +
+         (origin[2] - centre[2]) * normal[2]) / length);
+    ++shaderPlanes;
+  }
+  auto setFrameUniforms = [&](vtkShaderProgram* program) {
+    program->SetUniform3f("directionToBox0", rows[0]);
+    program->SetUniform3f("directionToBox1", rows[1]);
+    program->SetUniform3f("directionToBox2", rows[2]);
+    program->SetUniform3f("sliceNormalWC", normalF);
+    program->SetUniform3f("eyeWC", eyeF);
+    program->SetUniform3f("viewDirectionWC", dopF);
+    program->SetUniformi("parallelProjection", camera->GetParallelProjection() ? 1 : 0);
+  };
+
   state->PushFramebufferBindings();
-  bool ok = Internals::EnsureTarget(win, in.AccumulationTexture, in.AccumulationFBO, width, height);
+  state->vtkglDisable(GL_SCISSOR_TEST);
+  state->vtkglDisable(GL_DEPTH_TEST);
+  state->vtkglDisable(GL_CULL_FACE);
+  state->vtkglDepthMask(GL_FALSE);
+  // Both targets before any texture is activated (allocating binds on the active unit).
+  bool ok = Internals::EnsureTarget(win, in.ChordTexture, in.ChordFBO, width, height) &&
+    Internals::EnsureTarget(win, in.AccumulationTexture, in.AccumulationFBO, width, height);
+
+  // Pass 1: every pixel's chord through the volume, once per frame.
   if (ok)
   {
+    in.ChordFBO->Bind(GL_FRAMEBUFFER);
+    in.ChordFBO->ActivateDrawBuffer(0);
     state->vtkglViewport(0, 0, width, height);
-    state->vtkglDisable(GL_SCISSOR_TEST);
-    state->vtkglDisable(GL_DEPTH_TEST);
-    state->vtkglDisable(GL_CULL_FACE);
-    state->vtkglDepthMask(GL_FALSE);
+    state->vtkglDisable(GL_BLEND);
+    state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+    state->vtkglClear(GL_COLOR_BUFFER_BIT);
+    if (!in.Chords)
+    {
+      in.Chords.reset(
+        new vtkOpenGLQuadHelper(win, vtkTextureSliceResolveVS, vtkTextureSliceChordFS, ""));
+    }
+    else
+    {
+      win->GetShaderCache()->ReadyShaderProgram(in.Chords->Program);
+    }
+    vtkShaderProgram* chords = in.Chords->Program;
+    ok = chords && chords->GetCompiled();
+    if (ok)
+    {
+      in.DepthTexture->Activate();
+      chords->SetUniformi("sceneDepth", in.DepthTexture->GetTextureUnit());
+      chords->SetUniformi("useSceneDepth", useDepth ? 1 : 0);
+      setFrameUniforms(chords);
+      // The camera's own terms: its rotation (view -> world is the transpose of WCVC's
+      // rotation; the GL-layout matrix holds that transpose) and the projection's rows
+      // (P = VCDC, stored transposed).
+      const char* viewRows[3] = { "viewToWorld0", "viewToWorld1", "viewToWorld2" };
+      for (int r = 0; r < 3; ++r)
+      {
+        const float row[3] = { static_cast<float>(wcvc->GetElement(r, 0)),
+          static_cast<float>(wcvc->GetElement(r, 1)), static_cast<float>(wcvc->GetElement(r, 2)) };
+        chords->SetUniform3f(viewRows[r], row);
+      }
+      auto P = [vcdc](int r, int c) { return static_cast<float>(vcdc->GetElement(c, r)); };
+      const float projectionX[4] = { P(0, 0), P(0, 1), P(0, 2), P(0, 3) };
+      const float projectionY[4] = { P(1, 1), P(1, 2), P(1, 3), 0.0f };
+      const float depthTerms[2] = { -P(2, 2), P(2, 3) };
+      chords->SetUniform4f("projectionX", projectionX);
+      chords->SetUniform4f("projectionY", projectionY);
+      chords->SetUniform2f("depthTerms", depthTerms);
+      chords->SetUniformf("nearDistance", static_cast<float>(nearDistance));
+      chords->SetUniformf("farDistance", static_cast<float>(farDistance));
+      const float centreInBox[3] = { 0.5f, 0.5f, 0.5f }; // the model origin is the box centre
+      chords->SetUniform3f("boxOfOrigin", centreInBox);
+      chords->SetUniform3f("boxLow", low);
+      chords->SetUniform3f("boxHigh", high);
+      chords->SetUniformi("numberOfClipPlanes", shaderPlanes);
+      if (shaderPlanes > 0)
+      {
+        chords->SetUniform4fv("clipPlanes", shaderPlanes, planes);
+      }
+      in.Chords->Render();
+      in.DepthTexture->Deactivate();
+    }
+  }
+
+  // Pass 2: the slices, back to front, into the float accumulation target.
+  if (ok)
+  {
+    in.AccumulationFBO->Bind(GL_FRAMEBUFFER);
+    in.AccumulationFBO->ActivateDrawBuffer(0);
     const float lowest = -std::numeric_limits<float>::max();
     if (shaderBlend == SB_MIP || shaderBlend == SB_MINIP)
     {
@@ -704,27 +866,12 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     ok = program != nullptr;
     if (ok)
     {
-      // Uniforms: camera, slicing, value maps.
-      vtkMatrix4x4 *wcvc, *vcdc, *wcdc;
-      vtkMatrix3x3* norms;
-      static_cast<vtkOpenGLCamera*>(camera)->GetKeyMatrices(ren, wcvc, norms, vcdc, wcdc);
-      // GL-layout matrices are transposed: (WCDC * T)^T = T^T * WCDC^T.
-      vtkNew<vtkMatrix4x4> shiftT, mcdc;
-      shiftT->SetElement(3, 0, centre[0]);
-      shiftT->SetElement(3, 1, centre[1]);
-      shiftT->SetElement(3, 2, centre[2]);
-      vtkMatrix4x4::Multiply4x4(shiftT, wcdc, mcdc);
       program->SetUniformMatrix("MCDCMatrix", mcdc);
-      float texScale[3], texShift[3];
-      for (int a = 0; a < 3; ++a)
-      {
-        const int n = texDims[a];
-        // Box space [0,1] spans the point extent: point samples sit at texel centres.
-        texScale[a] = cellData ? 1.0f : static_cast<float>((n - 1.0) / n);
-        texShift[a] = cellData ? 0.0f : static_cast<float>(0.5 / n);
-      }
+      setFrameUniforms(program);
       program->SetUniform3f("texScale", texScale);
       program->SetUniform3f("texShift", texShift);
+      program->SetUniform3f("boxCoordScale", boxScale);
+      program->SetUniform3f("boxCoordShift", boxShift);
 
       const double vScale = in.Encoder->GetValueScale(), vShift = in.Encoder->GetValueShift();
       double tScale, tShift;
@@ -741,102 +888,17 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       const float averageRange[2] = { static_cast<float>(std::max(-1e30, (avg[0] - range[0]) / w)),
         static_cast<float>(std::min(1e30, (avg[1] - range[0]) / w)) };
       program->SetUniform2f("averageRange", averageRange);
-      double eye[3], dop[3];
-      camera->GetPosition(eye);
-      camera->GetDirectionOfProjection(dop);
-      const float eyeF[3] = { static_cast<float>(eye[0] - centre[0]),
-        static_cast<float>(eye[1] - centre[1]), static_cast<float>(eye[2] - centre[2]) };
-      const float dopF[3] = { static_cast<float>(dop[0]), static_cast<float>(dop[1]),
-        static_cast<float>(dop[2]) };
-      const double* n = geometry->GetSliceNormal();
-      const float normalF[3] = { static_cast<float>(n[0]), static_cast<float>(n[1]),
-        static_cast<float>(n[2]) };
-      program->SetUniform3f("eyeWC", eyeF);
-      program->SetUniform3f("viewDirectionWC", dopF);
-      program->SetUniform3f("sliceNormalWC", normalF);
-      program->SetUniformi("parallelProjection", camera->GetParallelProjection() ? 1 : 0);
-      {
-        // The near plane's offset along the normal, from the volume centre.
-        const double nearDistance = camera->GetClippingRange()[0];
-        double nearPoint[3];
-        for (int c = 0; c < 3; ++c)
-        {
-          nearPoint[c] = eye[c] + nearDistance * dop[c] - centre[c];
-        }
-        program->SetUniformf("nearPlane", static_cast<float>(vtkMath::Dot(n, nearPoint)));
-        vtkNew<vtkMatrix4x4> dcmc;
-        vtkMatrix4x4::Invert(mcdc, dcmc);
-        program->SetUniformMatrix("DCMCMatrix", dcmc);
-        const float viewportSize[2] = { static_cast<float>(width), static_cast<float>(height) };
-        program->SetUniform2f("viewportSize", viewportSize);
-        // Slicing box -> volume box coordinates, and world directions -> volume box.
-        float boxScale[3], boxShift[3], low[3], high[3];
-        const char* names[3] = { "directionToBox0", "directionToBox1", "directionToBox2" };
-        for (int r = 0; r < 3; ++r)
-        {
-          const double extentWidth = box[2 * r + 1] - box[2 * r];
-          boxScale[r] =
-            static_cast<float>((slicingBox[2 * r + 1] - slicingBox[2 * r]) / extentWidth);
-          boxShift[r] = static_cast<float>((slicingBox[2 * r] - box[2 * r]) / extentWidth);
-          low[r] = static_cast<float>((crop[2 * r] - box[2 * r]) / extentWidth);
-          high[r] = static_cast<float>((crop[2 * r + 1] - box[2 * r]) / extentWidth);
-          float row[3];
-          for (int c = 0; c < 3; ++c)
-          {
-            row[c] = static_cast<float>(inverse[r][c] / extentWidth);
-          }
-          program->SetUniform3f(names[r], row);
-        }
-        program->SetUniform3f("boxCoordScale", boxScale);
-        program->SetUniform3f("boxCoordShift", boxShift);
-        // Clipping planes, for the per-pixel chord (the geometry clips the polygons).
-        float planes[8][4];
-        int shaderPlanes = 0;
-        if (numberOfPlanes > 8 && !in.WarnedPlanes)
-        {
-          in.WarnedPlanes = true;
-          vtkWarningMacro(<< numberOfPlanes << " clipping planes: the slabs at the cut are sized "
-                          << "for the first 8 only");
-        }
-        for (int i = 0; i < numberOfPlanes && shaderPlanes < 8; ++i)
-        {
-          vtkPlane* plane = this->ClippingPlanes->GetItem(i);
-          double normal[3], origin[3];
-          plane->GetNormal(normal);
-          plane->GetOrigin(origin);
-          const double length = vtkMath::Norm(normal);
-          if (!(length > 0.0))
-          {
-            continue;
-          }
-          for (int c = 0; c < 3; ++c)
-          {
-            planes[shaderPlanes][c] = static_cast<float>(normal[c] / length);
-          }
-          planes[shaderPlanes][3] = static_cast<float>(
-            -((origin[0] - centre[0]) * normal[0] + (origin[1] - centre[1]) * normal[1] +
-               (origin[2] - centre[2]) * normal[2]) / length);
-          ++shaderPlanes;
-        }
-        program->SetUniformi("numberOfClipPlanes", shaderPlanes);
-        if (shaderPlanes > 0)
-        {
-          program->SetUniform4fv("clipPlanes", shaderPlanes, planes);
-        }
-        program->SetUniform3f("boxLow", low);
-        program->SetUniform3f("boxHigh", high);
-      }
+      program->SetUniformf("nearPlane", nearPlane);
       program->SetUniformf("sliceSpacing", static_cast<float>(spacingWC));
       program->SetUniformf("unitDistance", static_cast<float>(unitDistance));
       program->SetUniformi("blendMode", shaderBlend);
-      program->SetUniformi("useSceneDepth", useDepth ? 1 : 0);
 
       in.VolumeTexture->Activate();
       in.TableTexture->Activate();
+      in.ChordTexture->Activate();
       program->SetUniformi("volumeTexture", in.VolumeTexture->GetTextureUnit());
       program->SetUniformi("transferFunction", in.TableTexture->GetTextureUnit());
-      in.DepthTexture->Activate();
-      program->SetUniformi("sceneDepth", in.DepthTexture->GetTextureUnit());
+      program->SetUniformi("chords", in.ChordTexture->GetTextureUnit());
 
       if (program != in.LastSliceProgram)
       {
@@ -853,7 +915,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(numVertices));
       in.VAO->Release();
 
-      in.DepthTexture->Deactivate();
+      in.ChordTexture->Deactivate();
       in.TableTexture->Deactivate();
       in.VolumeTexture->Deactivate();
       stats->SetSlicesDrawn(geometry->GetNumberOfSlices());
