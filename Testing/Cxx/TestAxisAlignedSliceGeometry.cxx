@@ -17,6 +17,8 @@
 #include "vtkPlaneCollection.h"
 #include "vtkSmartPointer.h"
 
+#include "LaminaTestGeometry.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -31,86 +33,12 @@
 
 namespace
 {
-using Vec3 = std::array<double, 3>;
-using Mat4 = std::array<double, 16>; // row-major affine
+using namespace lamina_test; // Vec3, Mat4 and their algebra
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kPi = std::acos(-1.0);
 constexpr double kRelative = 1e-12;
 
-double Dot(const Vec3& a, const Vec3& b)
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-Vec3 Cross(const Vec3& a, const Vec3& b)
-{
-  return { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
-}
-Vec3 Sub(const Vec3& a, const Vec3& b)
-{
-  return { a[0] - b[0], a[1] - b[1], a[2] - b[2] };
-}
-Vec3 Add(const Vec3& a, const Vec3& b)
-{
-  return { a[0] + b[0], a[1] + b[1], a[2] + b[2] };
-}
-Vec3 Scale(const Vec3& a, double s)
-{
-  return { a[0] * s, a[1] * s, a[2] * s };
-}
-double Norm(const Vec3& a)
-{
-  return std::sqrt(Dot(a, a));
-}
-Vec3 Unit(const Vec3& a)
-{
-  return Scale(a, 1.0 / Norm(a));
-}
-
-Mat4 Identity()
-{
-  return { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
-}
-Mat4 Multiply(const Mat4& a, const Mat4& b)
-{
-  Mat4 c{};
-  for (int i = 0; i < 4; ++i)
-  {
-    for (int j = 0; j < 4; ++j)
-    {
-      for (int k = 0; k < 4; ++k)
-      {
-        c[4 * i + j] += a[4 * i + k] * b[4 * k + j];
-      }
-    }
-  }
-  return c;
-}
-Mat4 Rotation(Vec3 axis, double angle)
-{
-  axis = Unit(axis);
-  const double c = std::cos(angle), s = std::sin(angle), t = 1.0 - c;
-  const double x = axis[0], y = axis[1], z = axis[2];
-  return { t * x * x + c, t * x * y - s * z, t * x * z + s * y, 0, t * x * y + s * z, t * y * y + c,
-    t * y * z - s * x, 0, t * x * z - s * y, t * y * z + s * x, t * z * z + c, 0, 0, 0, 0, 1 };
-}
-Mat4 Diagonal(double a, double b, double c)
-{
-  return { a, 0, 0, 0, 0, b, 0, 0, 0, 0, c, 0, 0, 0, 0, 1 };
-}
-Mat4 Translation(const Vec3& t)
-{
-  return { 1, 0, 0, t[0], 0, 1, 0, t[1], 0, 0, 1, t[2], 0, 0, 0, 1 };
-}
-Vec3 Apply(const Mat4& m, const Vec3& p)
-{
-  Vec3 r;
-  for (int i = 0; i < 3; ++i)
-  {
-    r[i] = m[4 * i] * p[0] + m[4 * i + 1] * p[1] + m[4 * i + 2] * p[2] + m[4 * i + 3];
-  }
-  return r;
-}
 Vec3 Column(const Mat4& m, int a)
 {
   return { m[a], m[4 + a], m[8 + a] };
@@ -134,12 +62,6 @@ Vec3 ToBox(const Mat4& m, const Vec3& x)
   double in[4] = { x[0], x[1], x[2], 1.0 }, out[4];
   inverse->MultiplyPoint(in, out);
   return { out[0], out[1], out[2] };
-}
-vtkSmartPointer<vtkMatrix4x4> ToVTK(const Mat4& m)
-{
-  auto matrix = vtkSmartPointer<vtkMatrix4x4>::New();
-  matrix->DeepCopy(m.data());
-  return matrix;
 }
 
 void InPlane(int a, int& u, int& v)
