@@ -751,6 +751,12 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
          (origin[2] - centre[2]) * normal[2]) / length);
     ++shaderPlanes;
   }
+  // Texel value -> data value (the encoder) -> transfer-function table coordinate (adaptor).
+  const double vScale = in.Encoder->GetValueScale(), vShift = in.Encoder->GetValueShift();
+  double tScale, tShift;
+  in.Adaptor->GetTextureCoordinateTransform(tScale, tShift);
+  const float valueToTable[2] = { static_cast<float>(vScale * tScale),
+    static_cast<float>(vShift * tScale + tShift) };
   auto setFrameUniforms = [&](vtkShaderProgram* program) {
     program->SetUniform3f("directionToBox0", rows[0]);
     program->SetUniform3f("directionToBox1", rows[1]);
@@ -873,11 +879,6 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       program->SetUniform3f("boxCoordScale", boxScale);
       program->SetUniform3f("boxCoordShift", boxShift);
 
-      const double vScale = in.Encoder->GetValueScale(), vShift = in.Encoder->GetValueShift();
-      double tScale, tShift;
-      in.Adaptor->GetTextureCoordinateTransform(tScale, tShift);
-      const float valueToTable[2] = { static_cast<float>(vScale * tScale),
-        static_cast<float>(vShift * tScale + tShift) };
       program->SetUniform2f("valueToTable", valueToTable);
       const double* range = in.Encoder->GetFiniteRange();
       const double w = range[1] > range[0] ? range[1] - range[0] : 1.0;
@@ -949,11 +950,6 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       resolve->SetUniformi("accumulation", in.AccumulationTexture->GetTextureUnit());
       resolve->SetUniformi("transferFunction", in.TableTexture->GetTextureUnit());
       resolve->SetUniformi("blendMode", shaderBlend);
-      double tScale, tShift;
-      in.Adaptor->GetTextureCoordinateTransform(tScale, tShift);
-      const double vScale = in.Encoder->GetValueScale(), vShift = in.Encoder->GetValueShift();
-      const float valueToTable[2] = { static_cast<float>(vScale * tScale),
-        static_cast<float>(vShift * tScale + tShift) };
       resolve->SetUniform2f("valueToTable", valueToTable);
       state->vtkglBlendEquation(GL_FUNC_ADD);
       if (keep)
