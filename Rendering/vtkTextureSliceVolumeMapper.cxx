@@ -104,6 +104,7 @@ struct vtkTextureSliceVolumeMapper::Internals
   std::vector<float> UploadedTable; // what the table texture holds
   bool UploadedTableInterpolate = true;
   bool WarnedDepth = false;
+  int DepthFormat = -2; // what the depth texture was allocated as (see the depth capture)
   bool WarnedPlanes = false;
 
   // The encoder, adaptor and geometry report problems as ErrorEvents; the mapper catches them
@@ -633,20 +634,48 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   bool useDepth = false;
   {
     vtkTextureObject* depth = in.DepthTexture;
-    if (depth->GetContext() != win || static_cast<int>(depth->GetWidth()) != width ||
-      static_cast<int>(depth->GetHeight()) != height || !depth->GetHandle())
+    GLint drawFBO = 0, samples = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &drawFBO);
+    glGetIntegerv(GL_SAMPLES, &samples);
+    // A blit (the multisampled case) needs the source's depth format exactly: read it off the
+    // framebuffer's depth attachment. A copy converts, so float depth serves otherwise.
+    int format = vtkTextureObject::Float32; // a depth format, or -1: 24-bit depth + 8 stencil
+    if (samples > 1)
     {
+      GLint depthBits = 0, stencilBits = 0, componentType = GL_FLOAT;
+      glGetFramebufferAttachmentParameteriv(
+        GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_DEPTH_SIZE, &depthBits);
+      glGetFramebufferAttachmentParameteriv(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT,
+        GL_FRAMEBUFFER_ATTACHMENT_STENCIL_SIZE, &stencilBits);
+      glGetFramebufferAttachmentParameteriv(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT,
+        GL_FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE, &componentType);
+      format = stencilBits > 0         ? -1
+        : componentType == GL_FLOAT    ? vtkTextureObject::Float32
+        : depthBits <= 16              ? vtkTextureObject::Fixed16
+        : depthBits <= 24              ? vtkTextureObject::Fixed24
+                                       : vtkTextureObject::Fixed32;
+    }
+    if (depth->GetContext() != win || static_cast<int>(depth->GetWidth()) != width ||
+      static_cast<int>(depth->GetHeight()) != height || !depth->GetHandle() ||
+      format != in.DepthFormat)
+    {
+      depth->ReleaseGraphicsResources(win);
       depth->SetContext(win);
-      depth->AllocateDepth(width, height, vtkTextureObject::Float32);
+      if (format < 0)
+      {
+        depth->AllocateDepthStencil(width, height);
+      }
+      else
+      {
+        depth->AllocateDepth(width, height, format);
+      }
       depth->SetMinificationFilter(vtkTextureObject::Nearest);
       depth->SetMagnificationFilter(vtkTextureObject::Nearest);
+      in.DepthFormat = format;
     }
     while (glGetError() != GL_NO_ERROR)
     {
     }
-    GLint drawFBO = 0, samples = 0;
-    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &drawFBO);
-    glGetIntegerv(GL_SAMPLES, &samples);
     state->PushFramebufferBindings();
     if (samples <= 1)
     {
@@ -657,7 +686,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     {
       in.DepthFBO->SetContext(win);
       in.DepthFBO->Bind(GL_DRAW_FRAMEBUFFER);
-      in.DepthFBO->AddDepthAttachment(depth);
+      in.DepthFBO->AddDepthAttachment(depth); // a depth-stencil texture's depth, too
       state->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, drawFBO);
       glBlitFramebuffer(originX, originY, originX + width, originY + height, 0, 0, width, height,
         GL_DEPTH_BUFFER_BIT, GL_NEAREST);

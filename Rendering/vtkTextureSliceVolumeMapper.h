@@ -8,8 +8,9 @@
  * lattice (vtkViewAlignedSliceGeometry), samples one 3D texture with the volume property's
  * interpolation, classifies each sample through the transfer-function table
  * (vtkTransferFunctionAdaptor, premultiplied colour), corrects its opacity for the length of the
- * pixel's own ray segment between two slices (spacing / |cos θ|, right in perspective corners),
- * and blends the slices back to front into a 32-bit float target. The float result is composited
+ * pixel's own ray through the slice's slab (the half-way planes to its neighbours, clamped to the
+ * pixel's exact chord through the volume, computed once per frame: the slabs tile every ray), and
+ * blends the slices back to front into a 32-bit float target. The float result is composited
  * once into VTK's framebuffer over what is there; opaque geometry drawn before the volume hides
  * what lies behind it (the opaque pass's depth).
  *
@@ -25,12 +26,13 @@
  * table only when the transfer function changes; a camera move uploads nothing.
  *
  * Supports: view-aligned slicing, SlicesPerVoxel over- and subsampling, parallel and perspective
- * cameras (inside the volume too), clipping planes, cropping, opaque geometry, the blend modes
- * above, GetLastRenderStatistics(), a float copy of the last image (SetKeepFloatResult).
+ * cameras (inside the volume too), clipping planes, cropping, opaque geometry (multisampled
+ * framebuffers too), the blend modes above, GetLastRenderStatistics(), a float copy of the last
+ * image (SetKeepFloatResult).
  * Does not support yet: axis-aligned slicing, shading, gradient opacity, isosurfaces,
  * pre-integration, bricking (volumes above GL_MAX_3D_TEXTURE_SIZE or the memory budget are
- * refused with an error), multi-component data (component 0 is rendered), multisampled
- * framebuffers for geometry occlusion.
+ * refused with an error), multi-component data (component 0 is rendered), point data one
+ * sample thick along an axis (nothing is drawn).
  */
 #ifndef vtkTextureSliceVolumeMapper_h
 #define vtkTextureSliceVolumeMapper_h

@@ -1168,11 +1168,13 @@ TEST(TextureSliceMapper, BadInputIsReportedAndDrawsNothing)
 //==============================================================================
 // 8. Opaque geometry occludes: a quad in front of the box hides it, a quad through its middle
 // hides what lies behind it and leaves the volume in front composited over it.
-TEST(TextureSliceMapper, OpaqueGeometryOccludes)
+void CheckOcclusion(int multiSamples)
 {
   const int W = 64, H = 64;
   Scene scene(W, H);
   ASSERT_TRUE(scene.Window);
+  // A multisampled framebuffer's depth reaches the mapper through a blit in its own format.
+  scene.Window->SetMultiSamples(multiSamples);
   scene.SetInput(lamina_test::MakeConstantVolume(21, 1.0)); // box [0, 20]^3
   const double total = 0.8, a = 1.0 - std::pow(1.0 - total, 1.0 / 20.0), mu = -std::log1p(-a);
   scene.ConstantTF(0.0, 2.0, a);
@@ -1274,6 +1276,18 @@ TEST(TextureSliceMapper, OpaqueGeometryOccludes)
     scene.Renderer->RemoveActor(front);
     scene.Renderer->RemoveActor(middle);
   }
+}
+
+TEST(TextureSliceMapper, OpaqueGeometryOccludes)
+{
+  CheckOcclusion(0);
+}
+
+TEST(TextureSliceMapper, OpaqueGeometryOccludesWithMultisampling)
+{
+  lamina_test::CaptureVTKOutput capture; // the depth must be readable: no warning
+  CheckOcclusion(8);
+  EXPECT_EQ(capture.Text().find("depth could not be read"), std::string::npos) << capture.Text();
 }
 
 //==============================================================================
