@@ -243,6 +243,208 @@ void vtkTextureSliceVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
 }
 
 //------------------------------------------------------------------------------
+// The volume texture: uploaded only when the data changed; the filter follows the interpolation.
+bool vtkTextureSliceVolumeMapper::UploadVolume(vtkOpenGLRenderWindow* win, vtkDataArray* scalars,
+  bool cellData, const int texDims[3], int interpolation)
+{
+  Internals& in = *this->Internal;
+  if (in.UploadedArray != scalars || in.UploadedArrayMTime != scalars->GetMTime() ||
+    in.CellData != cellData || !in.VolumeTexture->GetHandle() ||
+    in.VolumeTexture->GetContext() != win || texDims[0] != in.TextureDims[0] ||
+    texDims[1] != in.TextureDims[1] || texDims[2] != in.TextureDims[2])
+  {
+    if (!in.Encoder->Encode(scalars, 0))
+    {
+      vtkErrorMacro("The scalars cannot be uploaded: " << in.TakeHelperError());
+      return false;
+    }
+    const vtkIdType bytes = scalars->GetNumberOfTuples() * in.Encoder->GetBytesPerTexel();
+    if (bytes > this->MaxMemoryInBytes)
+    {
+      vtkErrorMacro("The volume needs " << bytes << " bytes of texture, above MaxMemoryInBytes "
+                                        << this->MaxMemoryInBytes
+                                        << " (bricking is not supported yet)");
+      return false;
+    }
+    vtkTextureObject* tex = in.VolumeTexture;
+    tex->ReleaseGraphicsResources(win);
+    tex->SetContext(win);
+    int vtkType = VTK_FLOAT;
+    switch (in.Encoder->GetFormat())
+    {
+      case vtkScalarTextureEncoder::UNORM8:
+        tex->SetInternalFormat(GL_R8);
+        vtkType = VTK_UNSIGNED_CHAR;
+        break;
+      case vtkScalarTextureEncoder::UNORM16:
+        tex->SetInternalFormat(GL_R16);
+        vtkType = VTK_UNSIGNED_SHORT;
+        break;
+      default:
+        tex->SetInternalFormat(GL_R32F);
+        vtkType = VTK_FLOAT;
+        break;
+    }
+    tex->SetWrapS(vtkTextureObject::ClampToEdge);
+    tex->SetWrapT(vtkTextureObject::ClampToEdge);
+    tex->SetWrapR(vtkTextureObject::ClampToEdge);
+    void* data = const_cast<std::uint8_t*>(in.Encoder->GetTexels().data());
+    if (!tex->Create3DFromRaw(texDims[0], texDims[1], texDims[2], 1, vtkType, data))
+    {
+      vtkErrorMacro("Uploading the " << texDims[0] << " x " << texDims[1] << " x " << texDims[2]
+                                     << " volume texture failed");
+      in.UploadedArray = nullptr;
+      return false;
+    }
+    in.UploadedArray = scalars;
+    in.UploadedArrayMTime = scalars->GetMTime();
+    in.CellData = cellData;
+    std::copy(texDims, texDims + 3, in.TextureDims);
+    in.UploadedInterpolation = -1;
+    in.Statistics->SetVolumeBytesUploaded(bytes);
+  }
+  if (in.UploadedInterpolation != interpolation)
+  {
+    const int filter =
+      interpolation == VTK_NEAREST_INTERPOLATION ? vtkTextureObject::Nearest : vtkTextureObject::Linear;
+    in.VolumeTexture->SetMinificationFilter(filter);
+    in.VolumeTexture->SetMagnificationFilter(filter);
+    in.UploadedInterpolation = interpolation;
+  }
+
+  return true;
+}
+
+//------------------------------------------------------------------------------
+// The transfer-function table: the opacity is for the unit distance (exponent 1); the shader
+// corrects it per pixel for the real segment length. Uploaded only when it changed.
+bool vtkTextureSliceVolumeMapper::UploadTable(vtkOpenGLRenderWindow* win, vtkVolumeProperty* property)
+{
+  Internals& in = *this->Internal;
+  const double unitDistance = property->GetScalarOpacityUnitDistance(0);
+  in.Adaptor->SetVolumeProperty(property, 0);
+  in.Adaptor->SetSampleDistance(unitDistance);
+  if (!in.Adaptor->Update())
+  {
+    vtkErrorMacro("The transfer function cannot be tabulated: " << in.TakeHelperError());
+    return false;
+  }
+  // A rebuilt table that came out the same as the one on the GPU (a property change that does
+  // not touch the functions, such as the interpolation) is not uploaded again.
+  const size_t tableFloats = static_cast<size_t>(in.Adaptor->GetTableSize()) * 4;
+  const bool tableChanged = in.UploadedTableBuild != in.Adaptor->GetBuildCount() &&
+    (in.UploadedTable.size() != tableFloats ||
+      in.UploadedTableInterpolate != in.Adaptor->GetInterpolate() ||
+      !std::equal(in.UploadedTable.begin(), in.UploadedTable.end(), in.Adaptor->GetTable()));
+  in.UploadedTableBuild = in.Adaptor->GetBuildCount();
+  if (tableChanged || !in.TableTexture->GetHandle() || in.TableTexture->GetContext() != win)
+  {
+    vtkTextureObject* tex = in.TableTexture;
+    tex->ReleaseGraphicsResources(win);
+    tex->SetContext(win);
+    tex->SetInternalFormat(GL_RGBA32F);
+    tex->SetWrapS(vtkTextureObject::ClampToEdge);
+    const int filter =
+      in.Adaptor->GetInterpolate() ? vtkTextureObject::Linear : vtkTextureObject::Nearest;
+    tex->SetMinificationFilter(filter);
+    tex->SetMagnificationFilter(filter);
+    if (!tex->Create1DFromRaw(in.Adaptor->GetTableSize(), 4, VTK_FLOAT,
+          const_cast<float*>(in.Adaptor->GetTable())))
+    {
+      vtkErrorMacro("Uploading the transfer-function table failed");
+      in.UploadedTable.clear();
+      in.UploadedTableBuild = -1;
+      return false;
+    }
+    in.UploadedTable.assign(in.Adaptor->GetTable(), in.Adaptor->GetTable() + tableFloats);
+    in.UploadedTableInterpolate = in.Adaptor->GetInterpolate();
+    in.Statistics->SetTransferFunctionBytesUploaded(
+      static_cast<vtkIdType>(in.Adaptor->GetTableSize()) * 4 * sizeof(float));
+  }
+
+  return true;
+}
+
+//------------------------------------------------------------------------------
+// The opaque pass's depth into a texture. It always exists (the shaders' depth sampler must
+// never share a unit with the volume sampler), and is filled by a copy, or by a blit where the
+// framebuffer is multisampled. Returns whether it holds the scene's depth.
+bool vtkTextureSliceVolumeMapper::CaptureSceneDepth(
+  vtkOpenGLRenderWindow* win, int width, int height, int originX, int originY)
+{
+  Internals& in = *this->Internal;
+  vtkOpenGLState* state = win->GetState();
+  bool useDepth = false;
+  vtkTextureObject* depth = in.DepthTexture;
+  GLint drawFBO = 0, samples = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &drawFBO);
+  glGetIntegerv(GL_SAMPLES, &samples);
+  // A blit (the multisampled case) needs the source's depth format exactly: read it off the
+  // framebuffer's depth attachment. A copy converts, so float depth serves otherwise.
+  int format = vtkTextureObject::Float32; // a depth format, or -1: 24-bit depth + 8 stencil
+  if (samples > 1)
+  {
+    GLint depthBits = 0, stencilBits = 0, componentType = GL_FLOAT;
+    glGetFramebufferAttachmentParameteriv(
+      GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_DEPTH_SIZE, &depthBits);
+    glGetFramebufferAttachmentParameteriv(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT,
+      GL_FRAMEBUFFER_ATTACHMENT_STENCIL_SIZE, &stencilBits);
+    glGetFramebufferAttachmentParameteriv(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT,
+      GL_FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE, &componentType);
+    format = stencilBits > 0         ? -1
+      : componentType == GL_FLOAT    ? vtkTextureObject::Float32
+      : depthBits <= 16              ? vtkTextureObject::Fixed16
+      : depthBits <= 24              ? vtkTextureObject::Fixed24
+                                     : vtkTextureObject::Fixed32;
+  }
+  if (depth->GetContext() != win || static_cast<int>(depth->GetWidth()) != width ||
+    static_cast<int>(depth->GetHeight()) != height || !depth->GetHandle() ||
+    format != in.DepthFormat)
+  {
+    depth->ReleaseGraphicsResources(win);
+    depth->SetContext(win);
+    if (format < 0)
+    {
+      depth->AllocateDepthStencil(width, height);
+    }
+    else
+    {
+      depth->AllocateDepth(width, height, format);
+    }
+    depth->SetMinificationFilter(vtkTextureObject::Nearest);
+    depth->SetMagnificationFilter(vtkTextureObject::Nearest);
+    in.DepthFormat = format;
+  }
+  while (glGetError() != GL_NO_ERROR)
+  {
+  }
+  state->PushFramebufferBindings();
+  if (samples <= 1)
+  {
+    state->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, drawFBO);
+    depth->CopyFromFrameBuffer(originX, originY, 0, 0, width, height);
+  }
+  else
+  {
+    in.DepthFBO->SetContext(win);
+    in.DepthFBO->Bind(GL_DRAW_FRAMEBUFFER);
+    in.DepthFBO->AddDepthAttachment(depth); // a depth-stencil texture's depth, too
+    state->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, drawFBO);
+    glBlitFramebuffer(originX, originY, originX + width, originY + height, 0, 0, width, height,
+      GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+  }
+  useDepth = glGetError() == GL_NO_ERROR;
+  state->PopFramebufferBindings();
+  if (!useDepth && !in.WarnedDepth)
+  {
+    in.WarnedDepth = true;
+    vtkWarningMacro("The framebuffer's depth could not be read: opaque geometry will not hide "
+                    "the volume");
+  }
+  return useDepth;
+}
+
+//------------------------------------------------------------------------------
 void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   Internals& in = *this->Internal;
@@ -360,114 +562,12 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   in.Context = win;
   vtkOpenGLState* state = win->GetState();
 
-  // Volume texture: only when the data or the interpolation changed.
-  const int interpolation = property->GetInterpolationType();
-  if (in.UploadedArray != scalars || in.UploadedArrayMTime != scalars->GetMTime() ||
-    in.CellData != cellData || !in.VolumeTexture->GetHandle() ||
-    in.VolumeTexture->GetContext() != win || texDims[0] != in.TextureDims[0] ||
-    texDims[1] != in.TextureDims[1] || texDims[2] != in.TextureDims[2])
+  if (!this->UploadVolume(win, scalars, cellData, texDims, property->GetInterpolationType()) ||
+    !this->UploadTable(win, property))
   {
-    if (!in.Encoder->Encode(scalars, 0))
-    {
-      vtkErrorMacro("The scalars cannot be uploaded: " << in.TakeHelperError());
-      return;
-    }
-    const vtkIdType bytes = expected * in.Encoder->GetBytesPerTexel();
-    if (bytes > this->MaxMemoryInBytes)
-    {
-      vtkErrorMacro("The volume needs " << bytes << " bytes of texture, above MaxMemoryInBytes "
-                                        << this->MaxMemoryInBytes
-                                        << " (bricking is not supported yet)");
-      return;
-    }
-    vtkTextureObject* tex = in.VolumeTexture;
-    tex->ReleaseGraphicsResources(win);
-    tex->SetContext(win);
-    int vtkType = VTK_FLOAT;
-    switch (in.Encoder->GetFormat())
-    {
-      case vtkScalarTextureEncoder::UNORM8:
-        tex->SetInternalFormat(GL_R8);
-        vtkType = VTK_UNSIGNED_CHAR;
-        break;
-      case vtkScalarTextureEncoder::UNORM16:
-        tex->SetInternalFormat(GL_R16);
-        vtkType = VTK_UNSIGNED_SHORT;
-        break;
-      default:
-        tex->SetInternalFormat(GL_R32F);
-        vtkType = VTK_FLOAT;
-        break;
-    }
-    tex->SetWrapS(vtkTextureObject::ClampToEdge);
-    tex->SetWrapT(vtkTextureObject::ClampToEdge);
-    tex->SetWrapR(vtkTextureObject::ClampToEdge);
-    void* data = const_cast<std::uint8_t*>(in.Encoder->GetTexels().data());
-    if (!tex->Create3DFromRaw(texDims[0], texDims[1], texDims[2], 1, vtkType, data))
-    {
-      vtkErrorMacro("Uploading the " << texDims[0] << " x " << texDims[1] << " x " << texDims[2]
-                                     << " volume texture failed");
-      in.UploadedArray = nullptr;
-      return;
-    }
-    in.UploadedArray = scalars;
-    in.UploadedArrayMTime = scalars->GetMTime();
-    in.CellData = cellData;
-    std::copy(texDims, texDims + 3, in.TextureDims);
-    in.UploadedInterpolation = -1;
-    stats->SetVolumeBytesUploaded(bytes);
-  }
-  if (in.UploadedInterpolation != interpolation)
-  {
-    const int filter =
-      interpolation == VTK_NEAREST_INTERPOLATION ? vtkTextureObject::Nearest : vtkTextureObject::Linear;
-    in.VolumeTexture->SetMinificationFilter(filter);
-    in.VolumeTexture->SetMagnificationFilter(filter);
-    in.UploadedInterpolation = interpolation;
-  }
-
-  // Transfer-function table: the opacity is for the unit distance (exponent 1); the shader
-  // corrects it per pixel for the real segment length.
-  const double unitDistance = property->GetScalarOpacityUnitDistance(0);
-  in.Adaptor->SetVolumeProperty(property, 0);
-  in.Adaptor->SetSampleDistance(unitDistance);
-  if (!in.Adaptor->Update())
-  {
-    vtkErrorMacro("The transfer function cannot be tabulated: " << in.TakeHelperError());
     return;
   }
-  // A rebuilt table that came out the same as the one on the GPU (a property change that does
-  // not touch the functions, such as the interpolation) is not uploaded again.
-  const size_t tableFloats = static_cast<size_t>(in.Adaptor->GetTableSize()) * 4;
-  const bool tableChanged = in.UploadedTableBuild != in.Adaptor->GetBuildCount() &&
-    (in.UploadedTable.size() != tableFloats ||
-      in.UploadedTableInterpolate != in.Adaptor->GetInterpolate() ||
-      !std::equal(in.UploadedTable.begin(), in.UploadedTable.end(), in.Adaptor->GetTable()));
-  in.UploadedTableBuild = in.Adaptor->GetBuildCount();
-  if (tableChanged || !in.TableTexture->GetHandle() || in.TableTexture->GetContext() != win)
-  {
-    vtkTextureObject* tex = in.TableTexture;
-    tex->ReleaseGraphicsResources(win);
-    tex->SetContext(win);
-    tex->SetInternalFormat(GL_RGBA32F);
-    tex->SetWrapS(vtkTextureObject::ClampToEdge);
-    const int filter =
-      in.Adaptor->GetInterpolate() ? vtkTextureObject::Linear : vtkTextureObject::Nearest;
-    tex->SetMinificationFilter(filter);
-    tex->SetMagnificationFilter(filter);
-    if (!tex->Create1DFromRaw(in.Adaptor->GetTableSize(), 4, VTK_FLOAT,
-          const_cast<float*>(in.Adaptor->GetTable())))
-    {
-      vtkErrorMacro("Uploading the transfer-function table failed");
-      in.UploadedTable.clear();
-      in.UploadedTableBuild = -1;
-      return;
-    }
-    in.UploadedTable.assign(in.Adaptor->GetTable(), in.Adaptor->GetTable() + tableFloats);
-    in.UploadedTableInterpolate = in.Adaptor->GetInterpolate();
-    stats->SetTransferFunctionBytesUploaded(
-      static_cast<vtkIdType>(in.Adaptor->GetTableSize()) * 4 * sizeof(float));
-  }
+  const double unitDistance = property->GetScalarOpacityUnitDistance(0);
 
   // Slice geometry on the world lattice.
   vtkNew<vtkMatrix4x4> indexToWorld;
@@ -628,78 +728,8 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     glBeginQuery(GL_TIME_ELAPSED, in.TimerQuery);
   }
 
-  // The opaque pass's depth, for occlusion by geometry. The depth texture always exists (the
-  // shader's depth sampler must never share a unit with the volume sampler), and is filled by a
-  // copy, or by a blit where the framebuffer is multisampled.
-  bool useDepth = false;
-  {
-    vtkTextureObject* depth = in.DepthTexture;
-    GLint drawFBO = 0, samples = 0;
-    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &drawFBO);
-    glGetIntegerv(GL_SAMPLES, &samples);
-    // A blit (the multisampled case) needs the source's depth format exactly: read it off the
-    // framebuffer's depth attachment. A copy converts, so float depth serves otherwise.
-    int format = vtkTextureObject::Float32; // a depth format, or -1: 24-bit depth + 8 stencil
-    if (samples > 1)
-    {
-      GLint depthBits = 0, stencilBits = 0, componentType = GL_FLOAT;
-      glGetFramebufferAttachmentParameteriv(
-        GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_DEPTH_SIZE, &depthBits);
-      glGetFramebufferAttachmentParameteriv(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT,
-        GL_FRAMEBUFFER_ATTACHMENT_STENCIL_SIZE, &stencilBits);
-      glGetFramebufferAttachmentParameteriv(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT,
-        GL_FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE, &componentType);
-      format = stencilBits > 0         ? -1
-        : componentType == GL_FLOAT    ? vtkTextureObject::Float32
-        : depthBits <= 16              ? vtkTextureObject::Fixed16
-        : depthBits <= 24              ? vtkTextureObject::Fixed24
-                                       : vtkTextureObject::Fixed32;
-    }
-    if (depth->GetContext() != win || static_cast<int>(depth->GetWidth()) != width ||
-      static_cast<int>(depth->GetHeight()) != height || !depth->GetHandle() ||
-      format != in.DepthFormat)
-    {
-      depth->ReleaseGraphicsResources(win);
-      depth->SetContext(win);
-      if (format < 0)
-      {
-        depth->AllocateDepthStencil(width, height);
-      }
-      else
-      {
-        depth->AllocateDepth(width, height, format);
-      }
-      depth->SetMinificationFilter(vtkTextureObject::Nearest);
-      depth->SetMagnificationFilter(vtkTextureObject::Nearest);
-      in.DepthFormat = format;
-    }
-    while (glGetError() != GL_NO_ERROR)
-    {
-    }
-    state->PushFramebufferBindings();
-    if (samples <= 1)
-    {
-      state->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, drawFBO);
-      depth->CopyFromFrameBuffer(originX, originY, 0, 0, width, height);
-    }
-    else
-    {
-      in.DepthFBO->SetContext(win);
-      in.DepthFBO->Bind(GL_DRAW_FRAMEBUFFER);
-      in.DepthFBO->AddDepthAttachment(depth); // a depth-stencil texture's depth, too
-      state->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, drawFBO);
-      glBlitFramebuffer(originX, originY, originX + width, originY + height, 0, 0, width, height,
-        GL_DEPTH_BUFFER_BIT, GL_NEAREST);
-    }
-    useDepth = glGetError() == GL_NO_ERROR;
-    state->PopFramebufferBindings();
-    if (!useDepth && !in.WarnedDepth)
-    {
-      in.WarnedDepth = true;
-      vtkWarningMacro("The framebuffer's depth could not be read: opaque geometry will not hide "
-                      "the volume");
-    }
-  }
+  // The opaque pass's depth, for occlusion by geometry.
+  const bool useDepth = this->CaptureSceneDepth(win, width, height, originX, originY);
 
   // The values both passes share: camera matrices (model = world shifted to the volume centre,
   // GL layout, so (WCDC * T)^T = T^T * WCDC^T), the slicing frame, the box maps, the planes.

@@ -42,8 +42,11 @@
 
 #include <memory> // for std::unique_ptr
 
+class vtkDataArray;
 class vtkImageData;
+class vtkOpenGLRenderWindow;
 class vtkTextureSliceRenderStatistics;
+class vtkVolumeProperty;
 
 class LAMINAVOLUMESLICING_EXPORT vtkTextureSliceVolumeMapper : public vtkVolumeMapper
 {
@@ -126,6 +129,11 @@ protected:
 
 private:
   vtkTextureSliceVolumeMapper(const vtkTextureSliceVolumeMapper&) = delete;
+  bool UploadVolume(vtkOpenGLRenderWindow* window, vtkDataArray* scalars, bool cellData,
+    const int textureDimensions[3], int interpolation);
+  bool UploadTable(vtkOpenGLRenderWindow* window, vtkVolumeProperty* property);
+  bool CaptureSceneDepth(
+    vtkOpenGLRenderWindow* window, int width, int height, int originX, int originY);
   void operator=(const vtkTextureSliceVolumeMapper&) = delete;
 
   struct Internals;
