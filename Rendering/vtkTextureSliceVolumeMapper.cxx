@@ -445,6 +445,69 @@ bool vtkTextureSliceVolumeMapper::CaptureSceneDepth(
 }
 
 //------------------------------------------------------------------------------
+// The resolve pass: the accumulation target to premultiplied RGBA, written to the float result
+// target (when kept) and read back, then blended once into VTK's framebuffer. Called with the
+// mapper's own framebuffer bindings pushed over VTK's: it pops them to reach VTK's framebuffer
+// and pushes again, so the caller's final pop stays balanced.
+bool vtkTextureSliceVolumeMapper::Resolve(vtkOpenGLRenderWindow* win, int shaderBlend,
+  const float valueToTable[2], int width, int height, int originX, int originY)
+{
+  Internals& in = *this->Internal;
+  vtkOpenGLState* state = win->GetState();
+  if (!in.Resolve)
+  {
+    in.Resolve.reset(
+      new vtkOpenGLQuadHelper(win, vtkTextureSliceResolveVS, vtkTextureSliceResolveFS, ""));
+  }
+  else
+  {
+    win->GetShaderCache()->ReadyShaderProgram(in.Resolve->Program);
+  }
+  vtkShaderProgram* resolve = in.Resolve->Program;
+  const bool ok = resolve && resolve->GetCompiled();
+  // The float result target is made before any texture is activated: allocating a texture
+  // binds it on the active unit.
+  const bool keep = ok && this->KeepFloatResult &&
+    Internals::EnsureTarget(win, in.ResultTexture, in.ResultFBO, width, height);
+  if (ok)
+  {
+    in.AccumulationTexture->Activate();
+    in.TableTexture->Activate();
+    resolve->SetUniformi("accumulation", in.AccumulationTexture->GetTextureUnit());
+    resolve->SetUniformi("transferFunction", in.TableTexture->GetTextureUnit());
+    resolve->SetUniformi("blendMode", shaderBlend);
+    resolve->SetUniform2f("valueToTable", valueToTable);
+    state->vtkglBlendEquation(GL_FUNC_ADD);
+    if (keep)
+    {
+      state->vtkglViewport(0, 0, width, height);
+      state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+      state->vtkglClear(GL_COLOR_BUFFER_BIT);
+      state->vtkglDisable(GL_BLEND);
+      in.Resolve->Render();
+      vtkNew<vtkFloatArray> pixels;
+      pixels->SetName("RGBA");
+      pixels->SetNumberOfComponents(4);
+      pixels->SetNumberOfTuples(static_cast<vtkIdType>(width) * height);
+      in.ResultFBO->ActivateReadBuffer(0);
+      glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, pixels->GetPointer(0));
+      in.FloatResult->SetDimensions(width, height, 1);
+      in.FloatResult->GetPointData()->SetScalars(pixels);
+    }
+    state->PopFramebufferBindings();
+    state->PushFramebufferBindings(); // balanced by the pop below
+    state->vtkglViewport(originX, originY, width, height);
+    state->vtkglEnable(GL_BLEND);
+    state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    state->vtkglDisable(GL_DEPTH_TEST);
+    in.Resolve->Render();
+    in.TableTexture->Deactivate();
+    in.AccumulationTexture->Deactivate();
+  }
+  return ok;
+}
+
+//------------------------------------------------------------------------------
 void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   Internals& in = *this->Internal;
@@ -985,59 +1048,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
 
   // Resolve: the float result (when kept) and the blend into VTK's framebuffer.
-  if (ok)
-  {
-    if (!in.Resolve)
-    {
-      in.Resolve.reset(
-        new vtkOpenGLQuadHelper(win, vtkTextureSliceResolveVS, vtkTextureSliceResolveFS, ""));
-    }
-    else
-    {
-      win->GetShaderCache()->ReadyShaderProgram(in.Resolve->Program);
-    }
-    vtkShaderProgram* resolve = in.Resolve->Program;
-    ok = resolve && resolve->GetCompiled();
-    // The float result target is made before any texture is activated: allocating a texture
-    // binds it on the active unit.
-    const bool keep = ok && this->KeepFloatResult &&
-      Internals::EnsureTarget(win, in.ResultTexture, in.ResultFBO, width, height);
-    if (ok)
-    {
-      in.AccumulationTexture->Activate();
-      in.TableTexture->Activate();
-      resolve->SetUniformi("accumulation", in.AccumulationTexture->GetTextureUnit());
-      resolve->SetUniformi("transferFunction", in.TableTexture->GetTextureUnit());
-      resolve->SetUniformi("blendMode", shaderBlend);
-      resolve->SetUniform2f("valueToTable", valueToTable);
-      state->vtkglBlendEquation(GL_FUNC_ADD);
-      if (keep)
-      {
-        state->vtkglViewport(0, 0, width, height);
-        state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
-        state->vtkglClear(GL_COLOR_BUFFER_BIT);
-        state->vtkglDisable(GL_BLEND);
-        in.Resolve->Render();
-        vtkNew<vtkFloatArray> pixels;
-        pixels->SetName("RGBA");
-        pixels->SetNumberOfComponents(4);
-        pixels->SetNumberOfTuples(static_cast<vtkIdType>(width) * height);
-        in.ResultFBO->ActivateReadBuffer(0);
-        glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, pixels->GetPointer(0));
-        in.FloatResult->SetDimensions(width, height, 1);
-        in.FloatResult->GetPointData()->SetScalars(pixels);
-      }
-      state->PopFramebufferBindings();
-      state->PushFramebufferBindings(); // balanced by the pop below
-      state->vtkglViewport(originX, originY, width, height);
-      state->vtkglEnable(GL_BLEND);
-      state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-      state->vtkglDisable(GL_DEPTH_TEST);
-      in.Resolve->Render();
-      in.TableTexture->Deactivate();
-      in.AccumulationTexture->Deactivate();
-    }
-  }
+  ok = ok && this->Resolve(win, shaderBlend, valueToTable, width, height, originX, originY);
   state->PopFramebufferBindings();
   state->vtkglBlendEquationSeparate(
     static_cast<unsigned int>(blendEquationRGB), static_cast<unsigned int>(blendEquationAlpha));

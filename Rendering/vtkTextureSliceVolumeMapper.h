@@ -134,6 +134,8 @@ private:
   bool UploadTable(vtkOpenGLRenderWindow* window, vtkVolumeProperty* property);
   bool CaptureSceneDepth(
     vtkOpenGLRenderWindow* window, int width, int height, int originX, int originY);
+  bool Resolve(vtkOpenGLRenderWindow* window, int shaderBlend, const float valueToTable[2],
+    int width, int height, int originX, int originY);
   void operator=(const vtkTextureSliceVolumeMapper&) = delete;
 
   struct Internals;
