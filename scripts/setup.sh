@@ -15,7 +15,7 @@ packages=(
   # VTK 9.1 (Debian's build is for X; it exports VTK::mpi, so MPI comes with it)
   libvtk9-dev
   # headless OpenGL: Mesa's llvmpipe through EGL, and an X server for the X route
-  libegl-dev libegl-mesa0 libgl1-mesa-dri xvfb xauth
+  libegl-dev libegl-mesa0 libgl1-mesa-dri libx11-dev xvfb xauth
   # images, JSON, and a real MRI volume for tests and the benchmark
   libopenimageio-dev nlohmann-json3-dev mricron-data
 )
