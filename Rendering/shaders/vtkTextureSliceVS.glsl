@@ -14,12 +14,10 @@ uniform vec3 texShift;
 
 out vec3 texCoord;
 out vec3 positionMC;
-out vec3 boxPosition;
 
 void main()
 {
   positionMC = vertexMC.xyz;
-  boxPosition = boxCoord * boxCoordScale + boxCoordShift;
-  texCoord = boxPosition * texScale + texShift;
+  texCoord = (boxCoord * boxCoordScale + boxCoordShift) * texScale + texShift;
   gl_Position = MCDCMatrix * vertexMC;
 }
