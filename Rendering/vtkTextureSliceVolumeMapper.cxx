@@ -41,6 +41,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -59,6 +60,14 @@ enum ShaderBlend
   SB_AVERAGE = 4,
 };
 
+// How the components of the scalars are classified (the shader's componentMode).
+enum ComponentModes
+{
+  COMPONENTS_INDEPENDENT = 0,    ///< one, or each component with its own functions and weight
+  COMPONENTS_DEPENDENT_TWO = 1,  ///< colour of component 0, opacity of component 1
+  COMPONENTS_DEPENDENT_RGBA = 2, ///< unsigned char RGB directly, opacity of component 3
+};
+
 double ColumnNorm(vtkMatrix4x4* m, int c)
 {
   return std::sqrt(m->GetElement(0, c) * m->GetElement(0, c) +
@@ -69,14 +78,16 @@ double ColumnNorm(vtkMatrix4x4* m, int c)
 struct vtkTextureSliceVolumeMapper::Internals
 {
   vtkNew<vtkTextureSliceRenderStatistics> Statistics;
-  vtkNew<vtkScalarTextureEncoder> Encoder;
-  vtkNew<vtkTransferFunctionAdaptor> Adaptor;
+  // One encoder, adaptor and table per component (at most 4): component i is looked up through
+  // table i (see ComponentModes).
+  vtkNew<vtkScalarTextureEncoder> Encoders[4];
+  vtkNew<vtkTransferFunctionAdaptor> Adaptors[4];
   vtkNew<vtkViewAlignedSliceGeometry> Geometry;
   vtkNew<vtkPlaneCollection> GrownPlanes; // the clipping planes moved out, for the geometry
   vtkNew<vtkImageData> FloatResult;
 
   vtkNew<vtkTextureObject> VolumeTexture;
-  vtkNew<vtkTextureObject> TableTexture;
+  vtkNew<vtkTextureObject> TableTextures[4];
   vtkNew<vtkTextureObject> DepthTexture;
   vtkNew<vtkOpenGLFramebufferObject> DepthFBO;
   vtkNew<vtkTextureObject> ChordTexture;
@@ -100,9 +111,15 @@ struct vtkTextureSliceVolumeMapper::Internals
   int UploadedInterpolation = -1;
   int TextureDims[3] = { 0, 0, 0 };
   bool CellData = false;
-  int UploadedTableBuild = -1;
-  std::vector<float> UploadedTable; // what the table texture holds
-  bool UploadedTableInterpolate = true;
+  struct TableState // what a table texture holds
+  {
+    int Build = -1;
+    std::vector<float> Values;
+    bool Interpolate = true;
+  };
+  TableState Tables[4];
+  int UploadedComponents = 0;
+  std::vector<std::uint8_t> Interleaved; // the components' texels, interleaved for the upload
   bool WarnedDepth = false;
   int DepthFormat = -2; // what the depth texture was allocated as (see the depth capture)
   bool WarnedPlanes = false;
@@ -119,8 +136,11 @@ struct vtkTextureSliceVolumeMapper::Internals
       static_cast<Internals*>(self)->HelperError =
         message ? static_cast<const char*>(message) : "unknown error";
     });
-    this->Encoder->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
-    this->Adaptor->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
+    for (int i = 0; i < 4; ++i)
+    {
+      this->Encoders[i]->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
+      this->Adaptors[i]->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
+    }
     this->Geometry->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
   }
 
@@ -144,7 +164,10 @@ struct vtkTextureSliceVolumeMapper::Internals
   void Release(vtkWindow* window)
   {
     this->VolumeTexture->ReleaseGraphicsResources(window);
-    this->TableTexture->ReleaseGraphicsResources(window);
+    for (auto& table : this->TableTextures)
+    {
+      table->ReleaseGraphicsResources(window);
+    }
     this->DepthTexture->ReleaseGraphicsResources(window);
     this->DepthFBO->ReleaseGraphicsResources(window);
     this->ChordTexture->ReleaseGraphicsResources(window);
@@ -171,8 +194,10 @@ struct vtkTextureSliceVolumeMapper::Internals
     }
     this->LastSliceProgram = nullptr;
     this->UploadedArray = nullptr;
-    this->UploadedTableBuild = -1;
-    this->UploadedTable.clear();
+    for (auto& table : this->Tables)
+    {
+      table = TableState();
+    }
     this->Context = nullptr;
   }
 
@@ -248,17 +273,24 @@ bool vtkTextureSliceVolumeMapper::UploadVolume(vtkOpenGLRenderWindow* win, vtkDa
   bool cellData, const int texDims[3], int interpolation)
 {
   Internals& in = *this->Internal;
+  const int components = scalars->GetNumberOfComponents();
   if (in.UploadedArray != scalars || in.UploadedArrayMTime != scalars->GetMTime() ||
     in.CellData != cellData || !in.VolumeTexture->GetHandle() ||
     in.VolumeTexture->GetContext() != win || texDims[0] != in.TextureDims[0] ||
-    texDims[1] != in.TextureDims[1] || texDims[2] != in.TextureDims[2])
+    texDims[1] != in.TextureDims[1] || texDims[2] != in.TextureDims[2] ||
+    components != in.UploadedComponents)
   {
-    if (!in.Encoder->Encode(scalars, 0))
+    for (int i = 0; i < components; ++i)
     {
-      vtkErrorMacro("The scalars cannot be uploaded: " << in.TakeHelperError());
-      return false;
+      if (!in.Encoders[i]->Encode(scalars, i))
+      {
+        vtkErrorMacro("The scalars cannot be uploaded: " << in.TakeHelperError());
+        return false;
+      }
     }
-    const vtkIdType bytes = scalars->GetNumberOfTuples() * in.Encoder->GetBytesPerTexel();
+    const int texelBytes = in.Encoders[0]->GetBytesPerTexel();
+    const vtkIdType tuples = scalars->GetNumberOfTuples();
+    const vtkIdType bytes = tuples * components * texelBytes;
     if (bytes > this->MaxMemoryInBytes)
     {
       vtkErrorMacro("The volume needs " << bytes << " bytes of texture, above MaxMemoryInBytes "
@@ -266,38 +298,41 @@ bool vtkTextureSliceVolumeMapper::UploadVolume(vtkOpenGLRenderWindow* win, vtkDa
                                         << " (bricking is not supported yet)");
       return false;
     }
+    // Every component of one array has the same type, hence the same texel format.
+    in.Interleaved.resize(static_cast<size_t>(bytes));
+    for (int i = 0; i < components; ++i)
+    {
+      const std::uint8_t* texels = in.Encoders[i]->GetTexels().data();
+      for (vtkIdType t = 0; t < tuples; ++t)
+      {
+        std::memcpy(&in.Interleaved[static_cast<size_t>((t * components + i) * texelBytes)],
+          texels + t * texelBytes, static_cast<size_t>(texelBytes));
+      }
+    }
+    static const unsigned int formats[3][4] = { { GL_R8, GL_RG8, GL_RGB8, GL_RGBA8 },
+      { GL_R16, GL_RG16, GL_RGB16, GL_RGBA16 }, { GL_R32F, GL_RG32F, GL_RGB32F, GL_RGBA32F } };
+    static const int types[3] = { VTK_UNSIGNED_CHAR, VTK_UNSIGNED_SHORT, VTK_FLOAT };
+    const int format = in.Encoders[0]->GetFormat();
     vtkTextureObject* tex = in.VolumeTexture;
     tex->ReleaseGraphicsResources(win);
     tex->SetContext(win);
-    int vtkType = VTK_FLOAT;
-    switch (in.Encoder->GetFormat())
-    {
-      case vtkScalarTextureEncoder::UNORM8:
-        tex->SetInternalFormat(GL_R8);
-        vtkType = VTK_UNSIGNED_CHAR;
-        break;
-      case vtkScalarTextureEncoder::UNORM16:
-        tex->SetInternalFormat(GL_R16);
-        vtkType = VTK_UNSIGNED_SHORT;
-        break;
-      default:
-        tex->SetInternalFormat(GL_R32F);
-        vtkType = VTK_FLOAT;
-        break;
-    }
+    tex->SetInternalFormat(formats[format][components - 1]);
     tex->SetWrapS(vtkTextureObject::ClampToEdge);
     tex->SetWrapT(vtkTextureObject::ClampToEdge);
     tex->SetWrapR(vtkTextureObject::ClampToEdge);
-    void* data = const_cast<std::uint8_t*>(in.Encoder->GetTexels().data());
-    if (!tex->Create3DFromRaw(texDims[0], texDims[1], texDims[2], 1, vtkType, data))
+    if (!tex->Create3DFromRaw(texDims[0], texDims[1], texDims[2], components, types[format],
+          in.Interleaved.data()))
     {
       vtkErrorMacro("Uploading the " << texDims[0] << " x " << texDims[1] << " x " << texDims[2]
                                      << " volume texture failed");
       in.UploadedArray = nullptr;
       return false;
     }
+    in.Interleaved.clear();
+    in.Interleaved.shrink_to_fit();
     in.UploadedArray = scalars;
     in.UploadedArrayMTime = scalars->GetMTime();
+    in.UploadedComponents = components;
     in.CellData = cellData;
     std::copy(texDims, texDims + 3, in.TextureDims);
     in.UploadedInterpolation = -1;
@@ -311,57 +346,93 @@ bool vtkTextureSliceVolumeMapper::UploadVolume(vtkOpenGLRenderWindow* win, vtkDa
     in.VolumeTexture->SetMagnificationFilter(filter);
     in.UploadedInterpolation = interpolation;
   }
-
   return true;
 }
 
 //------------------------------------------------------------------------------
-// The transfer-function table: the opacity is for the unit distance (exponent 1); the shader
-// corrects it per pixel for the real segment length. Uploaded only when it changed.
-bool vtkTextureSliceVolumeMapper::UploadTable(vtkOpenGLRenderWindow* win, vtkVolumeProperty* property)
+// The transfer-function tables, one per component that is looked up (see ComponentModes):
+// opacity for the unit distance (exponent 1; the shader corrects it per pixel for the real
+// segment length). A rebuilt table that came out the same as the one on the GPU (a property
+// change that does not touch the functions, such as the interpolation) is not uploaded again.
+bool vtkTextureSliceVolumeMapper::UploadTables(
+  vtkOpenGLRenderWindow* win, vtkVolumeProperty* property, int components, int mode)
 {
   Internals& in = *this->Internal;
-  const double unitDistance = property->GetScalarOpacityUnitDistance(0);
-  in.Adaptor->SetVolumeProperty(property, 0);
-  in.Adaptor->SetSampleDistance(unitDistance);
-  if (!in.Adaptor->Update())
+  const double unit0 = property->GetScalarOpacityUnitDistance(0);
+  bool used[4] = { false, false, false, false };
+  if (mode == COMPONENTS_DEPENDENT_TWO)
   {
-    vtkErrorMacro("The transfer function cannot be tabulated: " << in.TakeHelperError());
-    return false;
+    // Colour of component 0 (opaque, so the table holds the colour itself), opacity of 1.
+    in.Adaptors[0]->SetFunctions(property->GetRGBTransferFunction(0), nullptr);
+    in.Adaptors[0]->SetUnitDistance(1.0);
+    in.Adaptors[0]->SetSampleDistance(1.0);
+    in.Adaptors[1]->SetFunctions(nullptr, property->GetScalarOpacity(0));
+    in.Adaptors[1]->SetUnitDistance(unit0);
+    in.Adaptors[1]->SetSampleDistance(unit0);
+    used[0] = used[1] = true;
   }
-  // A rebuilt table that came out the same as the one on the GPU (a property change that does
-  // not touch the functions, such as the interpolation) is not uploaded again.
-  const size_t tableFloats = static_cast<size_t>(in.Adaptor->GetTableSize()) * 4;
-  const bool tableChanged = in.UploadedTableBuild != in.Adaptor->GetBuildCount() &&
-    (in.UploadedTable.size() != tableFloats ||
-      in.UploadedTableInterpolate != in.Adaptor->GetInterpolate() ||
-      !std::equal(in.UploadedTable.begin(), in.UploadedTable.end(), in.Adaptor->GetTable()));
-  in.UploadedTableBuild = in.Adaptor->GetBuildCount();
-  if (tableChanged || !in.TableTexture->GetHandle() || in.TableTexture->GetContext() != win)
+  else if (mode == COMPONENTS_DEPENDENT_RGBA)
   {
-    vtkTextureObject* tex = in.TableTexture;
-    tex->ReleaseGraphicsResources(win);
-    tex->SetContext(win);
-    tex->SetInternalFormat(GL_RGBA32F);
-    tex->SetWrapS(vtkTextureObject::ClampToEdge);
-    const int filter =
-      in.Adaptor->GetInterpolate() ? vtkTextureObject::Linear : vtkTextureObject::Nearest;
-    tex->SetMinificationFilter(filter);
-    tex->SetMagnificationFilter(filter);
-    if (!tex->Create1DFromRaw(in.Adaptor->GetTableSize(), 4, VTK_FLOAT,
-          const_cast<float*>(in.Adaptor->GetTable())))
+    // Colour straight from components 0..2; opacity of component 3.
+    in.Adaptors[3]->SetFunctions(nullptr, property->GetScalarOpacity(0));
+    in.Adaptors[3]->SetUnitDistance(unit0);
+    in.Adaptors[3]->SetSampleDistance(unit0);
+    used[3] = true;
+  }
+  else
+  {
+    for (int i = 0; i < components; ++i)
     {
-      vtkErrorMacro("Uploading the transfer-function table failed");
-      in.UploadedTable.clear();
-      in.UploadedTableBuild = -1;
+      in.Adaptors[i]->SetVolumeProperty(property, i);
+      in.Adaptors[i]->SetSampleDistance(property->GetScalarOpacityUnitDistance(i));
+      used[i] = true;
+    }
+  }
+  vtkIdType bytes = 0;
+  for (int i = 0; i < 4; ++i)
+  {
+    if (!used[i])
+    {
+      continue;
+    }
+    vtkTransferFunctionAdaptor* adaptor = in.Adaptors[i];
+    Internals::TableState& table = in.Tables[i];
+    if (!adaptor->Update())
+    {
+      vtkErrorMacro("The transfer function of component " << i
+                                                           << " cannot be tabulated: "
+                                                           << in.TakeHelperError());
       return false;
     }
-    in.UploadedTable.assign(in.Adaptor->GetTable(), in.Adaptor->GetTable() + tableFloats);
-    in.UploadedTableInterpolate = in.Adaptor->GetInterpolate();
-    in.Statistics->SetTransferFunctionBytesUploaded(
-      static_cast<vtkIdType>(in.Adaptor->GetTableSize()) * 4 * sizeof(float));
+    const size_t tableFloats = static_cast<size_t>(adaptor->GetTableSize()) * 4;
+    const bool changed = table.Build != adaptor->GetBuildCount() &&
+      (table.Values.size() != tableFloats || table.Interpolate != adaptor->GetInterpolate() ||
+        !std::equal(table.Values.begin(), table.Values.end(), adaptor->GetTable()));
+    table.Build = adaptor->GetBuildCount();
+    vtkTextureObject* tex = in.TableTextures[i];
+    if (changed || !tex->GetHandle() || tex->GetContext() != win)
+    {
+      tex->ReleaseGraphicsResources(win);
+      tex->SetContext(win);
+      tex->SetInternalFormat(GL_RGBA32F);
+      tex->SetWrapS(vtkTextureObject::ClampToEdge);
+      const int filter =
+        adaptor->GetInterpolate() ? vtkTextureObject::Linear : vtkTextureObject::Nearest;
+      tex->SetMinificationFilter(filter);
+      tex->SetMagnificationFilter(filter);
+      if (!tex->Create1DFromRaw(adaptor->GetTableSize(), 4, VTK_FLOAT,
+            const_cast<float*>(adaptor->GetTable())))
+      {
+        vtkErrorMacro("Uploading the transfer-function table of component " << i << " failed");
+        table = Internals::TableState();
+        return false;
+      }
+      table.Values.assign(adaptor->GetTable(), adaptor->GetTable() + tableFloats);
+      table.Interpolate = adaptor->GetInterpolate();
+      bytes += static_cast<vtkIdType>(tableFloats * sizeof(float));
+    }
   }
-
+  in.Statistics->SetTransferFunctionBytesUploaded(bytes);
   return true;
 }
 
@@ -450,7 +521,7 @@ bool vtkTextureSliceVolumeMapper::CaptureSceneDepth(
 // mapper's own framebuffer bindings pushed over VTK's: it pops them to reach VTK's framebuffer
 // and pushes again, so the caller's final pop stays balanced.
 bool vtkTextureSliceVolumeMapper::Resolve(vtkOpenGLRenderWindow* win, int shaderBlend,
-  const float valueToTable[2], int width, int height, int originX, int originY)
+  int table, const float valueToTable[2], int width, int height, int originX, int originY)
 {
   Internals& in = *this->Internal;
   vtkOpenGLState* state = win->GetState();
@@ -472,9 +543,9 @@ bool vtkTextureSliceVolumeMapper::Resolve(vtkOpenGLRenderWindow* win, int shader
   if (ok)
   {
     in.AccumulationTexture->Activate();
-    in.TableTexture->Activate();
+    in.TableTextures[table]->Activate();
     resolve->SetUniformi("accumulation", in.AccumulationTexture->GetTextureUnit());
-    resolve->SetUniformi("transferFunction", in.TableTexture->GetTextureUnit());
+    resolve->SetUniformi("transferFunction", in.TableTextures[table]->GetTextureUnit());
     resolve->SetUniformi("blendMode", shaderBlend);
     resolve->SetUniform2f("valueToTable", valueToTable);
     state->vtkglBlendEquation(GL_FUNC_ADD);
@@ -501,7 +572,7 @@ bool vtkTextureSliceVolumeMapper::Resolve(vtkOpenGLRenderWindow* win, int shader
     state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     state->vtkglDisable(GL_DEPTH_TEST);
     in.Resolve->Render();
-    in.TableTexture->Deactivate();
+    in.TableTextures[table]->Deactivate();
     in.AccumulationTexture->Deactivate();
   }
   return ok;
@@ -612,6 +683,38 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
                                        << " tuples where the volume needs " << expected);
     return;
   }
+  // Components: one; independent (each with its own functions and weight, VTK's weighted mix);
+  // dependent two (colour of the first, opacity of the second) or four (unsigned char RGBA).
+  const int components = scalars->GetNumberOfComponents();
+  int componentMode = COMPONENTS_INDEPENDENT;
+  if (components > 4)
+  {
+    vtkErrorMacro("The scalars have " << components << " components; at most 4 are supported");
+    return;
+  }
+  if (components > 1 && !property->GetIndependentComponents())
+  {
+    if (components == 2 && property->GetColorChannels(0) == 3)
+    {
+      componentMode = COMPONENTS_DEPENDENT_TWO;
+    }
+    else if (components == 4 && scalars->GetDataType() == VTK_UNSIGNED_CHAR)
+    {
+      componentMode = COMPONENTS_DEPENDENT_RGBA;
+    }
+    else
+    {
+      vtkErrorMacro("Dependent components need 2 components and an RGB colour function, or 4 "
+                    "unsigned char components (RGBA); got "
+        << components << " " << scalars->GetDataTypeAsString() << " components");
+      return;
+    }
+  }
+  if (components > 1 && shaderBlend != SB_COMPOSITE)
+  {
+    vtkErrorMacro("Multi-component data is rendered in composite blend mode only (yet)");
+    return;
+  }
   const int maxSize = vtkTextureObject::GetMaximumTextureSize3D(win);
   if (texDims[0] > maxSize || texDims[1] > maxSize || texDims[2] > maxSize)
   {
@@ -626,10 +729,12 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   vtkOpenGLState* state = win->GetState();
 
   if (!this->UploadVolume(win, scalars, cellData, texDims, property->GetInterpolationType()) ||
-    !this->UploadTable(win, property))
+    !this->UploadTables(win, property, components, componentMode))
   {
     return;
   }
+  // The table every pass can sample (a sampler never points at an empty unit).
+  const int firstTable = componentMode == COMPONENTS_DEPENDENT_RGBA ? 3 : 0;
   const double unitDistance = property->GetScalarOpacityUnitDistance(0);
 
   // Slice geometry on the world lattice.
@@ -873,12 +978,28 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
          (origin[2] - centre[2]) * normal[2]) / length);
     ++shaderPlanes;
   }
-  // Texel value -> data value (the encoder) -> transfer-function table coordinate (adaptor).
-  const double vScale = in.Encoder->GetValueScale(), vShift = in.Encoder->GetValueShift();
-  double tScale, tShift;
-  in.Adaptor->GetTextureCoordinateTransform(tScale, tShift);
-  const float valueToTable[2] = { static_cast<float>(vScale * tScale),
-    static_cast<float>(vShift * tScale + tShift) };
+  // Texel value -> data value (the encoder) -> transfer-function table coordinate (adaptor), for
+  // every component that is looked up; per component unit distance and weight.
+  float valueToTables[4][2] = { { 0, 0 }, { 0, 0 }, { 0, 0 }, { 0, 0 } };
+  float unitDistances[4] = { 1, 1, 1, 1 }, weights[4] = { 0, 0, 0, 0 };
+  for (int i = 0; i < 4; ++i)
+  {
+    if (!in.TableTextures[i]->GetHandle() || in.TableTextures[i]->GetContext() != win ||
+      i >= components)
+    {
+      continue;
+    }
+    const double vScale = in.Encoders[i]->GetValueScale();
+    const double vShift = in.Encoders[i]->GetValueShift();
+    double tScale, tShift;
+    in.Adaptors[i]->GetTextureCoordinateTransform(tScale, tShift);
+    valueToTables[i][0] = static_cast<float>(vScale * tScale);
+    valueToTables[i][1] = static_cast<float>(vShift * tScale + tShift);
+    unitDistances[i] = static_cast<float>(property->GetScalarOpacityUnitDistance(i));
+    weights[i] = static_cast<float>(property->GetComponentWeight(i));
+  }
+  const float* valueToTable = valueToTables[0];
+  const double vScale = in.Encoders[0]->GetValueScale(), vShift = in.Encoders[0]->GetValueShift();
   auto setFrameUniforms = [&](vtkShaderProgram* program) {
     program->SetUniform3f("directionToBox0", rows[0]);
     program->SetUniform3f("directionToBox1", rows[1]);
@@ -1002,7 +1123,12 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       program->SetUniform3f("boxCoordShift", boxShift);
 
       program->SetUniform2f("valueToTable", valueToTable);
-      const double* range = in.Encoder->GetFiniteRange();
+      program->SetUniformi("numberOfComponents", components);
+      program->SetUniformi("componentMode", componentMode);
+      program->SetUniform2fv("valueToTables", 4, valueToTables);
+      program->SetUniform1fv("unitDistances", 4, unitDistances);
+      program->SetUniform1fv("componentWeights", 4, weights);
+      const double* range = in.Encoders[0]->GetFiniteRange();
       const double w = range[1] > range[0] ? range[1] - range[0] : 1.0;
       const float valueToUnit[2] = { static_cast<float>(vScale / w),
         static_cast<float>((vShift - range[0]) / w) };
@@ -1017,11 +1143,25 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       program->SetUniformi("blendMode", shaderBlend);
 
       in.VolumeTexture->Activate();
-      in.TableTexture->Activate();
       in.ChordTexture->Activate();
       program->SetUniformi("volumeTexture", in.VolumeTexture->GetTextureUnit());
-      program->SetUniformi("transferFunction", in.TableTexture->GetTextureUnit());
       program->SetUniformi("chords", in.ChordTexture->GetTextureUnit());
+      const char* samplers[4] = { "transferFunction", "transferFunction1", "transferFunction2",
+        "transferFunction3" };
+      in.TableTextures[firstTable]->Activate();
+      for (int i = 0; i < 4; ++i)
+      {
+        // Tables of this render; a sampler without one shares the first table's unit.
+        const bool own = i != firstTable && i < components && in.TableTextures[i]->GetHandle() &&
+          in.TableTextures[i]->GetContext() == win;
+        if (own)
+        {
+          in.TableTextures[i]->Activate();
+        }
+        program->SetUniformi(samplers[i],
+          (own || i == firstTable ? in.TableTextures[i] : in.TableTextures[firstTable])
+            ->GetTextureUnit());
+      }
 
       if (program != in.LastSliceProgram)
       {
@@ -1039,7 +1179,13 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       in.VAO->Release();
 
       in.ChordTexture->Deactivate();
-      in.TableTexture->Deactivate();
+      for (auto& table : in.TableTextures)
+      {
+        if (table->GetHandle() && table->GetTextureUnit() >= 0)
+        {
+          table->Deactivate();
+        }
+      }
       in.VolumeTexture->Deactivate();
       stats->SetSlicesDrawn(geometry->GetNumberOfSlices());
       stats->SetVerticesDrawn(numVertices);
@@ -1048,7 +1194,8 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
 
   // Resolve: the float result (when kept) and the blend into VTK's framebuffer.
-  ok = ok && this->Resolve(win, shaderBlend, valueToTable, width, height, originX, originY);
+  ok = ok &&
+    this->Resolve(win, shaderBlend, firstTable, valueToTable, width, height, originX, originY);
   state->PopFramebufferBindings();
   state->vtkglBlendEquationSeparate(
     static_cast<unsigned int>(blendEquationRGB), static_cast<unsigned int>(blendEquationAlpha));

@@ -131,11 +131,12 @@ private:
   vtkTextureSliceVolumeMapper(const vtkTextureSliceVolumeMapper&) = delete;
   bool UploadVolume(vtkOpenGLRenderWindow* window, vtkDataArray* scalars, bool cellData,
     const int textureDimensions[3], int interpolation);
-  bool UploadTable(vtkOpenGLRenderWindow* window, vtkVolumeProperty* property);
+  bool UploadTables(
+    vtkOpenGLRenderWindow* window, vtkVolumeProperty* property, int components, int mode);
   bool CaptureSceneDepth(
     vtkOpenGLRenderWindow* window, int width, int height, int originX, int originY);
-  bool Resolve(vtkOpenGLRenderWindow* window, int shaderBlend, const float valueToTable[2],
-    int width, int height, int originX, int originY);
+  bool Resolve(vtkOpenGLRenderWindow* window, int shaderBlend, int table,
+    const float valueToTable[2], int width, int height, int originX, int originY);
   void operator=(const vtkTextureSliceVolumeMapper&) = delete;
 
   struct Internals;

@@ -210,6 +210,11 @@ int main(int argc, char* argv[])
     property->SetInterpolationTypeToLinear();
   }
   property->SetShade(opt.Shade ? 1 : 0);
+  // The transfer function is the first component's: the others get no weight.
+  for (int c = 1; c < VTK_MAX_VRCOMP; ++c)
+  {
+    property->SetComponentWeight(c, 0.0);
+  }
   property->SetScalarOpacityUnitDistance(opt.OpacityUnitDistance);
   for (size_t i = 0; i < opt.IsoValues.size(); ++i)
   {

@@ -18,7 +18,10 @@ in vec3 texCoord;
 in vec3 positionMC;
 
 uniform sampler3D volumeTexture;
-uniform sampler1D transferFunction;
+uniform sampler1D transferFunction;  // the table of component 0 (and of single components)
+uniform sampler1D transferFunction1; // the tables of components 1..3 (multi-component data)
+uniform sampler1D transferFunction2;
+uniform sampler1D transferFunction3;
 uniform sampler2D chords;       // per pixel: (lowest, highest offset, cosine, covered)
 
 uniform int blendMode;          // 0 composite, 1 mip, 2 minip, 3 additive, 4 average
@@ -31,6 +34,11 @@ uniform int parallelProjection;
 uniform vec3 sliceNormalWC;     // unit normal of the slice planes (towards the camera)
 uniform float sliceSpacing;     // world distance between slice planes
 uniform float unitDistance;     // ScalarOpacityUnitDistance
+uniform int numberOfComponents;
+uniform int componentMode;      // 0 one or independent, 1 dependent two, 2 dependent RGBA
+uniform vec2 valueToTables[4];  // per component: texel -> its table's coordinate
+uniform float unitDistances[4]; // per component ScalarOpacityUnitDistance
+uniform float componentWeights[4];
 uniform float nearPlane;        // offset of the camera's near plane along the normal
 uniform vec3 directionToBox0;   // rows of the map from world directions to box coordinates
 uniform vec3 directionToBox1;
@@ -54,6 +62,70 @@ vec3 toBox(vec3 direction)
 {
   return vec3(dot(directionToBox0, direction), dot(directionToBox1, direction),
     dot(directionToBox2, direction));
+}
+
+// Component i's table at texel value v.
+vec4 lookup(int i, float v)
+{
+  float t = v * valueToTables[i].x + valueToTables[i].y;
+  if (i == 0)
+  {
+    return texture(transferFunction, t);
+  }
+  if (i == 1)
+  {
+    return texture(transferFunction1, t);
+  }
+  if (i == 2)
+  {
+    return texture(transferFunction2, t);
+  }
+  return texture(transferFunction3, t);
+}
+
+// Premultiplied colour and opacity of a table entry (for the unit distance) over a segment.
+vec4 overSegment(vec4 c, float e)
+{
+  float a = correctOpacity(c.a, e);
+  // The table holds premultiplied colour for the unit distance: rescale it to the new alpha.
+  float ratio = c.a > 1e-7 ? a / c.a : e;
+  return vec4(c.rgb * ratio, a);
+}
+
+// The slab of multi-component data as vtkGPUVolumeRayCastMapper classifies a sample:
+// independent components mix as A = sum w_i a_i, colour sum w_i a_i c_i, opacity
+// sum a_i^2 / A (over the components of positive weight); dependent ones take colour and
+// opacity from different components.
+vec4 classifyComponents(vec4 s, float segment)
+{
+  if (componentMode == 1)
+  {
+    vec3 colour = lookup(0, s.r).rgb;
+    float a = correctOpacity(lookup(1, s.g).a, segment / unitDistances[0]);
+    return vec4(colour * a, a);
+  }
+  if (componentMode == 2)
+  {
+    float a = correctOpacity(lookup(3, s.a).a, segment / unitDistances[0]);
+    return vec4(s.rgb * a, a);
+  }
+  float total = 0.0;
+  float squares = 0.0;
+  vec3 colour = vec3(0.0);
+  for (int i = 0; i < 4; ++i)
+  {
+    if (i < numberOfComponents)
+    {
+      vec4 c = overSegment(lookup(i, s[i]), segment / unitDistances[i]);
+      total += componentWeights[i] * c.a;
+      if (componentWeights[i] > 0.0)
+      {
+        colour += componentWeights[i] * c.rgb;
+        squares += c.a * c.a;
+      }
+    }
+  }
+  return total > 0.0 ? vec4(colour, squares / total) : vec4(0.0);
 }
 
 // Texture-space step per unit of ray parameter along this fragment's ray.
@@ -110,7 +182,17 @@ void main()
   // The sample: at the fragment when it lies inside the chord, else at the chord's nearest end
   // (the slice is outside the volume there: its slab only reaches in).
   float tHere = clamp(0.0, min(tUpper, tLower), max(tUpper, tLower));
-  float v = texture(volumeTexture, texCoord + texStep * tHere).r;
+  vec4 texel = texture(volumeTexture, texCoord + texStep * tHere);
+  float v = texel.r;
+  if (numberOfComponents > 1)
+  {
+    if (any(isnan(texel)) || any(isinf(texel)))
+    {
+      discard; // non-finite voxels are transparent
+    }
+    gl_FragData[0] = classifyComponents(texel, segment); // composite only
+    return;
+  }
   if (isnan(v) || isinf(v))
   {
     discard; // non-finite voxels are transparent
@@ -119,11 +201,7 @@ void main()
 
   if (blendMode == 0)
   {
-    float e = segment / unitDistance;
-    float a = correctOpacity(c.a, e);
-    // The table holds premultiplied colour for the unit distance: rescale it to the new alpha.
-    float ratio = c.a > 1e-7 ? a / c.a : e;
-    gl_FragData[0] = vec4(c.rgb * ratio, a);
+    gl_FragData[0] = overSegment(c, segment / unitDistance);
   }
   else
   {

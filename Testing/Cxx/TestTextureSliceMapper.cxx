@@ -1355,3 +1355,170 @@ TEST(TextureSliceMapper, CameraInsideTheVolume)
     }
   }
 }
+
+//==============================================================================
+// Multi-component data, as vtkGPUVolumeRayCastMapper classifies it: dependent RGBA (colour
+// straight from unsigned char components 0..2, opacity of component 3), dependent two
+// components (colour of the first, opacity of the second), independent components (each with
+// its own functions and weight: A = sum w_i a_i, colour sum w_i a_i c_i, opacity sum a_i^2 / A
+// per sample). Face-on through a homogeneous 11^3 box (10 units deep), parallel camera.
+namespace
+{
+// Face-on camera on the 11^3 unit box and the centre pixel of a 64^2 float result.
+vtkImageData* RenderBoxFaceOn(Scene& scene, double slicesPerVoxel)
+{
+  const double centre[3] = { 5, 5, 5 }, faceOn[3] = { 0, 0, -1 };
+  Aim(scene.Camera(), centre, faceOn, 60.0, true, 8.0);
+  scene.Mapper->SetSlicesPerVoxel(slicesPerVoxel);
+  return scene.Render();
+}
+
+vtkSmartPointer<vtkImageData> MakeComponentBox(int type, const std::vector<double>& values)
+{
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(11, 11, 11);
+  vtkSmartPointer<vtkDataArray> a;
+  a.TakeReference(vtkDataArray::CreateDataArray(type));
+  a->SetNumberOfComponents(static_cast<int>(values.size()));
+  a->SetNumberOfTuples(image->GetNumberOfPoints());
+  for (vtkIdType t = 0; t < a->GetNumberOfTuples(); ++t)
+  {
+    for (size_t c = 0; c < values.size(); ++c)
+    {
+      a->SetComponent(t, static_cast<int>(c), values[c]);
+    }
+  }
+  image->GetPointData()->SetScalars(a);
+  return image;
+}
+}
+
+TEST(TextureSliceMapper, DependentComponents)
+{
+  Scene scene(64, 64);
+  ASSERT_TRUE(scene.Window);
+  const int centre = 32 * 64 + 32;
+  // RGBA: colour (255, 128, 0)/255, opacity at 100 of a ramp 0 -> 0.2 over [0, 200]: 0.1 per
+  // unit, so alpha = 1 - 0.9^10 through the 10-unit box (exact: slabs tile the chord).
+  scene.SetInput(MakeComponentBox(VTK_UNSIGNED_CHAR, { 255, 128, 0, 100 }));
+  scene.Property->IndependentComponentsOff();
+  scene.Opacity->RemoveAllPoints();
+  scene.Opacity->AddPoint(0.0, 0.0);
+  scene.Opacity->AddPoint(200.0, 0.2);
+  vtkImageData* image = RenderBoxFaceOn(scene, 1.0);
+  ASSERT_TRUE(scene.Stats()->GetRendered());
+  const double alpha = 1.0 - std::pow(0.9, 10.0);
+  // Float rounding of the 10 blends and of the 8-bit texel (128/255 is exact as a texel).
+  EXPECT_NEAR(Pixel(image, 32, 32, 3), alpha, 1e-6);
+  EXPECT_NEAR(Pixel(image, 32, 32, 0), alpha, 1e-6);
+  EXPECT_NEAR(Pixel(image, 32, 32, 1), 128.0 / 255.0 * alpha, 1e-6);
+  EXPECT_NEAR(Pixel(image, 32, 32, 2), 0.0, 1e-7);
+  (void)centre;
+
+  // Two components: component 0 picks the colour (green at 1), component 1 the opacity (0.3
+  // per unit at 2).
+  scene.SetInput(MakeComponentBox(VTK_FLOAT, { 1.0, 2.0 }));
+  scene.Color->RemoveAllPoints();
+  scene.Color->AddRGBPoint(0.0, 1.0, 0.0, 0.0);
+  scene.Color->AddRGBPoint(1.0, 0.0, 1.0, 0.0);
+  scene.Color->AddRGBPoint(2.0, 0.0, 0.0, 1.0);
+  scene.Opacity->RemoveAllPoints();
+  scene.Opacity->AddPoint(0.0, 0.0);
+  scene.Opacity->AddPoint(2.0, 0.3);
+  image = RenderBoxFaceOn(scene, 1.0);
+  ASSERT_TRUE(scene.Stats()->GetRendered());
+  const double alpha2 = 1.0 - std::pow(0.7, 10.0);
+  EXPECT_NEAR(Pixel(image, 32, 32, 3), alpha2, 1e-6);
+  // The colour table holds the colour function within its 1e-4 tolerance.
+  EXPECT_NEAR(Pixel(image, 32, 32, 1), alpha2, 1e-4);
+  EXPECT_NEAR(Pixel(image, 32, 32, 0), 0.0, 1e-4); // the colour table's interpolation at 1
+  EXPECT_NEAR(Pixel(image, 32, 32, 2), 0.0, 1e-4);
+}
+
+TEST(TextureSliceMapper, IndependentComponents)
+{
+  Scene scene(64, 64);
+  ASSERT_TRUE(scene.Window);
+  scene.SetInput(MakeComponentBox(VTK_FLOAT, { 1.0, 1.0 }));
+  vtkNew<vtkColorTransferFunction> blue;
+  blue->AddRGBPoint(0.0, 0.0, 0.0, 1.0);
+  blue->AddRGBPoint(2.0, 0.0, 0.0, 1.0);
+  vtkNew<vtkPiecewiseFunction> opacity1;
+  opacity1->AddPoint(0.0, 0.2);
+  opacity1->AddPoint(2.0, 0.2);
+  scene.ConstantTF(0.0, 2.0, 0.1, 1.0, 0.0, 0.0); // component 0: red, 0.1 per unit
+  scene.Property->SetColor(1, blue);
+  scene.Property->SetScalarOpacity(1, opacity1);
+
+  // Weight 0 on component 1: exactly the red box alone.
+  scene.Property->SetComponentWeight(1, 0.0);
+  vtkImageData* image = RenderBoxFaceOn(scene, 1.0);
+  ASSERT_TRUE(scene.Stats()->GetRendered());
+  const double red = 1.0 - std::pow(0.9, 10.0);
+  EXPECT_NEAR(Pixel(image, 32, 32, 0), red, 1e-6);
+  EXPECT_NEAR(Pixel(image, 32, 32, 2), 0.0, 1e-7);
+  EXPECT_NEAR(Pixel(image, 32, 32, 3), red, 1e-6);
+
+  // Both weights 1. At one slice per voxel, VTK's own discrete mix per slab of length L:
+  // a_i = 1 - (1 - alpha_i)^L, A = a_0 + a_1, colour (a_0, 0, a_1), opacity (a_0^2 + a_1^2) / A.
+  // The slices at the faces stand for half slabs: L = 0.5, 1 (nine times), 0.5.
+  scene.Property->SetComponentWeight(1, 1.0);
+  image = RenderBoxFaceOn(scene, 1.0);
+  double c[3] = { 0, 0, 0 }, T = 1.0;
+  for (int k = 0; k < 11; ++k)
+  {
+    const double L = (k == 0 || k == 10) ? 0.5 : 1.0;
+    const double a0 = 1.0 - std::pow(0.9, L), a1 = 1.0 - std::pow(0.8, L);
+    const double a = (a0 * a0 + a1 * a1) / (a0 + a1);
+    c[0] += T * a0;
+    c[2] += T * a1;
+    T *= 1.0 - a;
+  }
+  // 10 fp32 blends.
+  EXPECT_NEAR(Pixel(image, 32, 32, 3), 1.0 - T, 2e-6);
+  EXPECT_NEAR(Pixel(image, 32, 32, 0), c[0], 2e-6);
+  EXPECT_NEAR(Pixel(image, 32, 32, 2), c[2], 2e-6);
+
+  // As the slabs thin, the mix converges (first order) to its continuous limit: extinction
+  // (mu0^2 + mu1^2) / (mu0 + mu1), emission c0 mu0 + c1 mu1.
+  const double m0 = -std::log(0.9), m1 = -std::log(0.8), me = (m0 * m0 + m1 * m1) / (m0 + m1);
+  const double alphaLimit = -std::expm1(-me * 10.0);
+  double previous = 1.0;
+  for (double spv : { 1.0, 2.0, 4.0, 8.0, 16.0 })
+  {
+    image = RenderBoxFaceOn(scene, spv);
+    const double err = std::abs(Pixel(image, 32, 32, 3) - alphaLimit) +
+      std::abs(Pixel(image, 32, 32, 0) - m0 / me * alphaLimit) +
+      std::abs(Pixel(image, 32, 32, 2) - m1 / me * alphaLimit);
+    std::cout << "independent components, " << spv << " slices per voxel: error " << err << "\n";
+    EXPECT_LT(err, previous) << spv;
+    previous = err;
+  }
+  EXPECT_LT(previous, 5e-3); // measured 2e-3 at 16 slices per voxel (first order)
+}
+
+TEST(TextureSliceMapper, UnsupportedComponentsAreRefused)
+{
+  Scene scene(32, 32);
+  ASSERT_TRUE(scene.Window);
+  lamina_test::ErrorObserver errors(scene.Mapper);
+  // Three dependent components: VTK has no meaning for them.
+  scene.SetInput(MakeComponentBox(VTK_FLOAT, { 1, 1, 1 }));
+  scene.Property->IndependentComponentsOff();
+  RenderBoxFaceOn(scene, 1.0);
+  EXPECT_EQ(errors.Count, 1);
+  EXPECT_NE(errors.Message.find("Dependent components"), std::string::npos) << errors.Message;
+  EXPECT_FALSE(scene.Stats()->GetRendered());
+  // Four dependent float components: RGBA must be unsigned char.
+  scene.SetInput(MakeComponentBox(VTK_FLOAT, { 1, 1, 1, 1 }));
+  RenderBoxFaceOn(scene, 1.0);
+  EXPECT_EQ(errors.Count, 2);
+  // Two independent components in MIP: composite only, for now.
+  scene.Property->IndependentComponentsOn();
+  scene.SetInput(MakeComponentBox(VTK_FLOAT, { 1, 1 }));
+  scene.Mapper->SetBlendModeToMaximumIntensity();
+  RenderBoxFaceOn(scene, 1.0);
+  EXPECT_EQ(errors.Count, 3);
+  EXPECT_NE(errors.Message.find("composite"), std::string::npos) << errors.Message;
+  EXPECT_FALSE(scene.Stats()->GetRendered());
+}
