@@ -21,8 +21,11 @@
  * average range). Nearest and linear interpolation follow vtkVolumeProperty.
  *
  * Data: point or cell scalars of every numeric type (vtkScalarTextureEncoder: 8/16-bit data stays
- * integer-normalized, wider types are shifted and scaled into float); NaN/±Inf voxels are
- * transparent. The volume texture is uploaded only when the data changes, the transfer-function
+ * integer-normalized, wider types are shifted and scaled into float), 1 to 4 components:
+ * independent components each through its own functions, unit distance and weight (mixed per
+ * sample as vtkGPUVolumeRayCastMapper mixes them), dependent two components (colour of the first,
+ * opacity of the second) and dependent unsigned char RGBA (colour direct, opacity of the
+ * fourth); NaN/±Inf voxels are transparent. The volume texture is uploaded only when the data changes, the transfer-function
  * table only when the transfer function changes; a camera move uploads nothing.
  *
  * Supports: view-aligned slicing, SlicesPerVoxel over- and subsampling, parallel and perspective
@@ -31,8 +34,8 @@
  * image (SetKeepFloatResult).
  * Does not support yet: axis-aligned slicing, shading, gradient opacity, isosurfaces,
  * pre-integration, bricking (volumes above GL_MAX_3D_TEXTURE_SIZE or the memory budget are
- * refused with an error), multi-component data (component 0 is rendered), point data one
- * sample thick along an axis (nothing is drawn).
+ * refused with an error), blend modes other than composite for multi-component data, point
+ * data one sample thick along an axis (nothing is drawn).
  */
 #ifndef vtkTextureSliceVolumeMapper_h
 #define vtkTextureSliceVolumeMapper_h
