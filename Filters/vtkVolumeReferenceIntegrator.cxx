@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -142,6 +143,181 @@ struct Classifier
 };
 
 //------------------------------------------------------------------------------
+// Classification of multi-component samples (COMPOSITE_BLEND only), as VTK 9.1's GPU ray
+// caster in the limit of a vanishing step. Classify() returns 0 (transparent), 1 (extinction
+// mu > 0 and colour c, the emission being c*mu) or 2 (opaque, only when allowOpaque).
+enum MultiKind
+{
+  MultiIndependent = 0,
+  MultiDependent2 = 1, // colour function 0 at s0, opacity function 0 at s1
+  MultiDependent4 = 2  // colour (s0, s1, s2)/255, opacity function 0 at s3
+};
+
+struct MultiClassifier
+{
+  int Kind = MultiIndependent;
+  int N = 1;
+  Classifier Comp[4];
+  double Weight[4] = { 1.0, 1.0, 1.0, 1.0 };
+  double InvUnit[4] = { 1.0, 1.0, 1.0, 1.0 };
+
+  int Classify(const double* s, bool allowOpaque, double& mu, double c[3]) const
+  {
+    mu = 0.0;
+    c[0] = c[1] = c[2] = 0.0;
+    if (this->Kind == MultiIndependent)
+    {
+      // mu_eff = sum_{w>0} mu_i^2 / sum_j w_j mu_j, emission E = sum_{w>0} w_i mu_i c_i.
+      double num = 0.0;
+      double den = 0.0;
+      double e[3] = { 0.0, 0.0, 0.0 };
+      for (int i = 0; i < this->N; ++i)
+      {
+        const double w = this->Weight[i];
+        if (!(w > 0.0) || !IsFinite(s[i]))
+        {
+          continue;
+        }
+        double a = this->Comp[i].Alpha(s[i]);
+        if (a <= 0.0)
+        {
+          continue;
+        }
+        if (a >= 1.0)
+        {
+          if (allowOpaque)
+          {
+            return 2;
+          }
+          a = AlmostOne;
+        }
+        const double mi = -std::log1p(-a) * this->InvUnit[i];
+        double ci[3];
+        this->Comp[i].Rgb(s[i], ci);
+        num += mi * mi;
+        den += w * mi;
+        for (int k = 0; k < 3; ++k)
+        {
+          e[k] += w * mi * ci[k];
+        }
+      }
+      if (!(den > 0.0) || !(num > 0.0))
+      {
+        return 0;
+      }
+      mu = num / den;
+      const double f = den / num; // c = E / mu_eff
+      for (int k = 0; k < 3; ++k)
+      {
+        c[k] = e[k] * f;
+      }
+      return 1;
+    }
+    const int ia = this->Kind == MultiDependent2 ? 1 : 3;
+    for (int i = 0; i <= ia; ++i)
+    {
+      if (!IsFinite(s[i]))
+      {
+        return 0;
+      }
+    }
+    double a = this->Comp[0].Alpha(s[ia]);
+    if (a <= 0.0)
+    {
+      return 0;
+    }
+    if (a >= 1.0)
+    {
+      if (allowOpaque)
+      {
+        return 2;
+      }
+      a = AlmostOne;
+    }
+    mu = -std::log1p(-a) * this->InvUnit[0];
+    this->Rgb(s, c);
+    return 1;
+  }
+
+  // Whether the sample makes the ray opaque (alpha reaches 1 where it counts).
+  bool Opaque(const double* s) const
+  {
+    if (this->Kind == MultiIndependent)
+    {
+      for (int i = 0; i < this->N; ++i)
+      {
+        if (this->Weight[i] > 0.0 && IsFinite(s[i]) && this->Comp[i].Alpha(s[i]) >= 1.0)
+        {
+          return true;
+        }
+      }
+      return false;
+    }
+    const int ia = this->Kind == MultiDependent2 ? 1 : 3;
+    for (int i = 0; i <= ia; ++i)
+    {
+      if (!IsFinite(s[i]))
+      {
+        return false;
+      }
+    }
+    return this->Comp[0].Alpha(s[ia]) >= 1.0;
+  }
+
+  // The colour deposited where the ray becomes opaque: the limit of E/mu_eff as the opaque
+  // components' extinctions go to infinity (c of the opacity channel for dependent data).
+  void OpaqueColor(const double* s, double c[3]) const
+  {
+    c[0] = c[1] = c[2] = 0.0;
+    if (this->Kind == MultiIndependent)
+    {
+      double wsum = 0.0;
+      int n = 0;
+      for (int i = 0; i < this->N; ++i)
+      {
+        const double w = this->Weight[i];
+        if (w > 0.0 && IsFinite(s[i]) && this->Comp[i].Alpha(s[i]) >= 1.0)
+        {
+          double ci[3];
+          this->Comp[i].Rgb(s[i], ci);
+          for (int k = 0; k < 3; ++k)
+          {
+            c[k] += w * ci[k];
+          }
+          wsum += w;
+          ++n;
+        }
+      }
+      if (n > 0)
+      {
+        for (int k = 0; k < 3; ++k)
+        {
+          c[k] *= wsum / n;
+        }
+      }
+      return;
+    }
+    this->Rgb(s, c);
+  }
+
+  // Dependent colour.
+  void Rgb(const double* s, double c[3]) const
+  {
+    if (this->Kind == MultiDependent2)
+    {
+      this->Comp[0].Rgb(s[0], c);
+    }
+    else
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        c[k] = s[k] / 255.0;
+      }
+    }
+  }
+};
+
+//------------------------------------------------------------------------------
 // Everything a ray needs, shared read-only by all threads.
 struct Scene
 {
@@ -154,8 +330,10 @@ struct Scene
   double Box[6];  // field-space box: index space (image) or model space (implicit)
   double W2F[16]; // world -> field space
 
-  const double* Values = nullptr;
-  int Dims[3] = { 0, 0, 0 }; // point dimensions
+  const double* Values = nullptr; // NComp interleaved values per point / cell
+  int NComp = 1;
+  std::vector<double> CompBreaks[4]; // multi-component: break values of each component
+  int Dims[3] = { 0, 0, 0 };         // point dimensions
   bool CellData = false;
   bool Linear = true;
 
@@ -183,6 +361,20 @@ struct CubicSegment
   double Derivative(double u) const
   {
     return this->C[1] + u * (2.0 * this->C[2] + u * 3.0 * this->C[3]);
+  }
+};
+
+// The NComp scalars along one piece of a ray (multi-component image data).
+struct MultiSegment
+{
+  int N;
+  CubicSegment S[4];
+  void Eval(double u, double s[4]) const
+  {
+    for (int c = 0; c < this->N; ++c)
+    {
+      s[c] = this->S[c].Eval(u);
+    }
   }
 };
 
@@ -324,9 +516,10 @@ int CubicCriticalPoints(const CubicSegment& seg, double cp[2])
 class RayWalker
 {
 public:
-  RayWalker(const Scene& scene, const Classifier& cl)
+  RayWalker(const Scene& scene, const Classifier& cl, const MultiClassifier* mcl)
     : Sc(scene)
     , Cl(cl)
+    , MCl(mcl)
   {
   }
 
@@ -337,6 +530,7 @@ public:
 private:
   const Scene& Sc;
   const Classifier& Cl;
+  const MultiClassifier* MCl; // multi-component data only
 
   // composite
   double I[3];
@@ -366,6 +560,13 @@ private:
   void ConstantPiece(double s, double len);
   void CubicPiece(const CubicSegment& seg, double len, double t0);
   void PieceCuts(const CubicSegment& seg);
+  void MultiConstantPiece(const double* s, double len);
+  void MultiCubicPiece(const MultiSegment& seg, double len);
+
+  template <class Seg>
+  bool OpaqueAt(const Seg& seg, double u);
+  template <class Seg>
+  void OpaqueColorAt(const Seg& seg, double u, double c[3]);
 
   template <class Seg>
   void CompositeStep(const Seg& seg, double ua, double ub, double len, int depth, bool allowOpaque);
@@ -562,7 +763,14 @@ void RayWalker::TraceImage(const double p0[3], const double d[3], double tin, do
         fi = std::min(std::max(fi, 0.0), static_cast<double>(imax));
         id += static_cast<vtkIdType>(fi) * stride[k];
       }
-      this->ConstantPiece(sc.Values[id], len);
+      if (sc.NComp > 1)
+      {
+        this->MultiConstantPiece(sc.Values + id * sc.NComp, len);
+      }
+      else
+      {
+        this->ConstantPiece(sc.Values[id], len);
+      }
       continue;
     }
 
@@ -610,6 +818,83 @@ void RayWalker::TraceImage(const double p0[3], const double d[3], double tin, do
       fa[k] = f0;
       fd[k] = f1 - f0;
     }
+    // The trilinear interpolant of the corner values v along the piece, as a cubic in u.
+    auto buildCubic = [&fa, &fd](const double v[8], CubicSegment& seg)
+    {
+      // Nested lerps as polynomials in u: x (linear), y (quadratic), z (cubic).
+      // weight of the upper sample along axis k: fa[k] + fd[k] u.
+      double ex[4][2];
+      for (int bc = 0; bc < 4; ++bc)
+      {
+        const double lo = v[2 * bc];
+        const double hi = v[2 * bc + 1];
+        ex[bc][0] = lo + (hi - lo) * fa[0];
+        ex[bc][1] = (hi - lo) * fd[0];
+      }
+      double gy[2][3];
+      for (int c = 0; c < 2; ++c)
+      {
+        const double* lo = ex[2 * c];
+        const double* hi = ex[2 * c + 1];
+        const double w0 = fa[1];
+        const double w1 = fd[1];
+        // lo + (hi - lo) * (w0 + w1 u)
+        const double d0 = hi[0] - lo[0];
+        const double d1 = hi[1] - lo[1];
+        gy[c][0] = lo[0] + d0 * w0;
+        gy[c][1] = lo[1] + d1 * w0 + d0 * w1;
+        gy[c][2] = d1 * w1;
+      }
+      {
+        const double w0 = fa[2];
+        const double w1 = fd[2];
+        const double d0 = gy[1][0] - gy[0][0];
+        const double d1 = gy[1][1] - gy[0][1];
+        const double d2 = gy[1][2] - gy[0][2];
+        seg.C[0] = gy[0][0] + d0 * w0;
+        seg.C[1] = gy[0][1] + d1 * w0 + d0 * w1;
+        seg.C[2] = gy[0][2] + d2 * w0 + d1 * w1;
+        seg.C[3] = d2 * w1;
+      }
+    };
+    if (sc.NComp > 1)
+    {
+      const int nc = sc.NComp;
+      const bool independent = this->MCl->Kind == MultiIndependent;
+      MultiSegment mseg;
+      mseg.N = nc;
+      bool any = false;
+      bool all = true;
+      for (int comp = 0; comp < nc; ++comp)
+      {
+        double v[8];
+        bool finite = true;
+        for (int c = 0; c < 8; ++c)
+        {
+          const vtkIdType id =
+            ((c & 1) ? i1[0] : i0[0]) + ((c & 2) ? i1[1] : i0[1]) + ((c & 4) ? i1[2] : i0[2]);
+          v[c] = sc.Values[id * nc + comp];
+          finite = finite && IsFinite(v[c]);
+        }
+        if (finite)
+        {
+          buildCubic(v, mseg.S[comp]);
+          any = true;
+        }
+        else
+        {
+          // A component with a non-finite corner is transparent in this cell.
+          mseg.S[comp].C[0] = std::numeric_limits<double>::quiet_NaN();
+          mseg.S[comp].C[1] = mseg.S[comp].C[2] = mseg.S[comp].C[3] = 0.0;
+          all = false;
+        }
+      }
+      if (independent ? any : all)
+      {
+        this->MultiCubicPiece(mseg, len);
+      }
+      continue;
+    }
     double v[8];
     bool finite = true;
     for (int c = 0; c < 8; ++c)
@@ -624,42 +909,8 @@ void RayWalker::TraceImage(const double p0[3], const double d[3], double tin, do
       this->PrevValid = false;
       continue;
     }
-    // Nested lerps as polynomials in u: x (linear), y (quadratic), z (cubic).
-    // weight of the upper sample along axis k: fa[k] + fd[k] u.
-    double ex[4][2];
-    for (int bc = 0; bc < 4; ++bc)
-    {
-      const double lo = v[2 * bc];
-      const double hi = v[2 * bc + 1];
-      ex[bc][0] = lo + (hi - lo) * fa[0];
-      ex[bc][1] = (hi - lo) * fd[0];
-    }
-    double gy[2][3];
-    for (int c = 0; c < 2; ++c)
-    {
-      const double* lo = ex[2 * c];
-      const double* hi = ex[2 * c + 1];
-      const double w0 = fa[1];
-      const double w1 = fd[1];
-      // lo + (hi - lo) * (w0 + w1 u)
-      const double d0 = hi[0] - lo[0];
-      const double d1 = hi[1] - lo[1];
-      gy[c][0] = lo[0] + d0 * w0;
-      gy[c][1] = lo[1] + d1 * w0 + d0 * w1;
-      gy[c][2] = d1 * w1;
-    }
     CubicSegment seg;
-    {
-      const double w0 = fa[2];
-      const double w1 = fd[2];
-      const double d0 = gy[1][0] - gy[0][0];
-      const double d1 = gy[1][1] - gy[0][1];
-      const double d2 = gy[1][2] - gy[0][2];
-      seg.C[0] = gy[0][0] + d0 * w0;
-      seg.C[1] = gy[0][1] + d1 * w0 + d0 * w1;
-      seg.C[2] = gy[0][2] + d2 * w0 + d1 * w1;
-      seg.C[3] = d2 * w1;
-    }
+    buildCubic(v, seg);
     this->CubicPiece(seg, len, t0);
   }
 }
@@ -757,13 +1008,10 @@ void RayWalker::ConstantPiece(double s, double len)
 }
 
 //------------------------------------------------------------------------------
-// Sub-piece boundaries of a cubic piece: 0, every u where s crosses a break value, 1.
-void RayWalker::PieceCuts(const CubicSegment& seg)
+// Appends to cuts every u in (0, 1) where the cubic crosses a value of br (sorted).
+void AppendBreakRoots(const CubicSegment& seg, const std::vector<double>& br,
+  std::vector<double>& cuts)
 {
-  const std::vector<double>& br = this->Sc.Breaks;
-  std::vector<double>& cuts = this->SubCuts;
-  cuts.clear();
-  cuts.push_back(0.0);
   double knots[4];
   int nk = 0;
   knots[nk++] = 0.0;
@@ -788,8 +1036,116 @@ void RayWalker::PieceCuts(const CubicSegment& seg)
       cuts.push_back(CubicRoot(seg, *it, ua, ub));
     }
   }
+}
+
+//------------------------------------------------------------------------------
+// Sub-piece boundaries of a cubic piece: 0, every u where s crosses a break value, 1.
+void RayWalker::PieceCuts(const CubicSegment& seg)
+{
+  std::vector<double>& cuts = this->SubCuts;
+  cuts.clear();
+  cuts.push_back(0.0);
+  AppendBreakRoots(seg, this->Sc.Breaks, cuts);
   std::sort(cuts.begin() + 1, cuts.end());
   cuts.push_back(1.0);
+}
+
+//------------------------------------------------------------------------------
+// Multi-component, nearest: constant classification over the piece (COMPOSITE_BLEND).
+void RayWalker::MultiConstantPiece(const double* s, double len)
+{
+  ++this->Samples;
+  double mu;
+  double c[3];
+  const int r = this->MCl->Classify(s, true, mu, c);
+  if (r == 0)
+  {
+    return;
+  }
+  if (r == 2)
+  {
+    this->MCl->OpaqueColor(s, c);
+    for (int k = 0; k < 3; ++k)
+    {
+      this->I[k] += this->T * c[k];
+    }
+    this->T = 0.0;
+    this->Done = true;
+    return;
+  }
+  const double tau = mu * len;
+  const double e = -std::expm1(-tau);
+  for (int k = 0; k < 3; ++k)
+  {
+    this->I[k] += this->T * c[k] * e;
+  }
+  this->T *= std::exp(-tau);
+  if (this->T < TransmittanceCutoff)
+  {
+    this->Done = true;
+  }
+}
+
+//------------------------------------------------------------------------------
+// Multi-component, trilinear: split where any component crosses one of its break values.
+void RayWalker::MultiCubicPiece(const MultiSegment& seg, double len)
+{
+  std::vector<double>& cuts = this->SubCuts;
+  cuts.clear();
+  cuts.push_back(0.0);
+  for (int c = 0; c < seg.N; ++c)
+  {
+    const CubicSegment& cs = seg.S[c];
+    if (!this->Sc.CompBreaks[c].empty() && IsFinite(cs.C[0]) && IsFinite(cs.C[1]) &&
+      IsFinite(cs.C[2]) && IsFinite(cs.C[3]))
+    {
+      AppendBreakRoots(cs, this->Sc.CompBreaks[c], cuts);
+    }
+  }
+  std::sort(cuts.begin() + 1, cuts.end());
+  cuts.push_back(1.0);
+  for (size_t i = 0; i + 1 < cuts.size() && !this->Done; ++i)
+  {
+    if (cuts[i + 1] > cuts[i])
+    {
+      this->SmoothSpan(seg, cuts[i], cuts[i + 1], len);
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+// Whether the ray is opaque at u, and the colour it deposits there.
+template <class Seg>
+bool RayWalker::OpaqueAt(const Seg& seg, double u)
+{
+  ++this->Samples;
+  if constexpr (std::is_same<Seg, MultiSegment>::value)
+  {
+    double s[4];
+    seg.Eval(u, s);
+    return this->MCl->Opaque(s);
+  }
+  else
+  {
+    const double s = seg.Eval(u);
+    return IsFinite(s) && this->Cl.Alpha(s) >= 1.0;
+  }
+}
+
+template <class Seg>
+void RayWalker::OpaqueColorAt(const Seg& seg, double u, double c[3])
+{
+  ++this->Samples;
+  if constexpr (std::is_same<Seg, MultiSegment>::value)
+  {
+    double s[4];
+    seg.Eval(u, s);
+    this->MCl->OpaqueColor(s, c);
+  }
+  else
+  {
+    this->Cl.Rgb(seg.Eval(u), c);
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -925,13 +1281,20 @@ void RayWalker::SmoothSpan(const Seg& seg, double ua, double ub, double len)
   {
     const double a = ua + (ub - ua) * k / m;
     const double b = (k + 1 == m) ? ub : ua + (ub - ua) * (k + 1) / m;
-    if (this->Sc.Mode == vtkVolumeMapper::COMPOSITE_BLEND)
+    if constexpr (std::is_same<Seg, MultiSegment>::value)
     {
-      this->CompositeStep(seg, a, b, len, 0, true);
+      this->CompositeStep(seg, a, b, len, 0, true); // multi-component: composite only
     }
     else
     {
-      this->IntensityStep(seg, a, b, len);
+      if (this->Sc.Mode == vtkVolumeMapper::COMPOSITE_BLEND)
+      {
+        this->CompositeStep(seg, a, b, len, 0, true);
+      }
+      else
+      {
+        this->IntensityStep(seg, a, b, len);
+      }
     }
   }
 }
@@ -954,30 +1317,44 @@ void RayWalker::CompositeStep(
   int firstOpaque = -1;
   for (int i = 0; i < NQ; ++i)
   {
-    const double s = seg.Eval(ua + du * R.X[i]);
-    ++this->Samples;
-    mu[i] = 0.0;
-    c[i][0] = c[i][1] = c[i][2] = 0.0;
-    if (!IsFinite(s))
+    if constexpr (std::is_same<Seg, MultiSegment>::value)
     {
-      continue;
-    }
-    double a = this->Cl.Alpha(s);
-    if (a <= 0.0)
-    {
-      continue;
-    }
-    if (a >= 1.0)
-    {
-      if (allowOpaque)
+      double sv[4];
+      seg.Eval(ua + du * R.X[i], sv);
+      ++this->Samples;
+      if (this->MCl->Classify(sv, allowOpaque, mu[i], c[i]) == 2)
       {
         firstOpaque = i;
         break;
       }
-      a = AlmostOne;
     }
-    mu[i] = -std::log1p(-a) * this->Sc.InvUnit;
-    this->Cl.Rgb(s, c[i]);
+    else
+    {
+      const double s = seg.Eval(ua + du * R.X[i]);
+      ++this->Samples;
+      mu[i] = 0.0;
+      c[i][0] = c[i][1] = c[i][2] = 0.0;
+      if (!IsFinite(s))
+      {
+        continue;
+      }
+      double a = this->Cl.Alpha(s);
+      if (a <= 0.0)
+      {
+        continue;
+      }
+      if (a >= 1.0)
+      {
+        if (allowOpaque)
+        {
+          firstOpaque = i;
+          break;
+        }
+        a = AlmostOne;
+      }
+      mu[i] = -std::log1p(-a) * this->Sc.InvUnit;
+      this->Cl.Rgb(s, c[i]);
+    }
   }
 
   if (firstOpaque >= 0)
@@ -985,9 +1362,7 @@ void RayWalker::CompositeStep(
     // The ray becomes opaque inside this step: find where alpha first reaches 1.
     double lo = ua;
     double hi = ua + du * R.X[firstOpaque];
-    const double sLo = seg.Eval(lo);
-    ++this->Samples;
-    if (IsFinite(sLo) && this->Cl.Alpha(sLo) >= 1.0)
+    if (this->OpaqueAt(seg, lo))
     {
       hi = lo;
     }
@@ -1000,9 +1375,7 @@ void RayWalker::CompositeStep(
         {
           break;
         }
-        const double sm = seg.Eval(mid);
-        ++this->Samples;
-        if (IsFinite(sm) && this->Cl.Alpha(sm) >= 1.0)
+        if (this->OpaqueAt(seg, mid))
         {
           hi = mid;
         }
@@ -1019,8 +1392,7 @@ void RayWalker::CompositeStep(
     if (!this->Done)
     {
       double ch[3];
-      this->Cl.Rgb(seg.Eval(hi), ch);
-      ++this->Samples;
+      this->OpaqueColorAt(seg, hi, ch);
       for (int k = 0; k < 3; ++k)
       {
         this->I[k] += this->T * ch[k];
@@ -1428,9 +1800,19 @@ struct RowWorker
   vtkColorTransferFunction* SrcColor;
   vtkPiecewiseFunction* SrcGray;
 
+  // Multi-component data (Multi.N > 1): the functions of each used component, and the
+  // kind, weights and unit distances (the classifiers' function pointers are set per thread).
+  MultiClassifier Multi;
+  vtkPiecewiseFunction* SrcOpacityM[4] = { nullptr, nullptr, nullptr, nullptr };
+  vtkColorTransferFunction* SrcColorM[4] = { nullptr, nullptr, nullptr, nullptr };
+  vtkPiecewiseFunction* SrcGrayM[4] = { nullptr, nullptr, nullptr, nullptr };
+
   vtkSMPThreadLocalObject<vtkPiecewiseFunction> LocalOpacity;
   vtkSMPThreadLocalObject<vtkColorTransferFunction> LocalColor;
   vtkSMPThreadLocalObject<vtkPiecewiseFunction> LocalGray;
+  vtkSMPThreadLocalObject<vtkPiecewiseFunction> LocalOpacityM[4];
+  vtkSMPThreadLocalObject<vtkColorTransferFunction> LocalColorM[4];
+  vtkSMPThreadLocalObject<vtkPiecewiseFunction> LocalGrayM[4];
 
   void Initialize()
   {
@@ -1443,6 +1825,21 @@ struct RowWorker
     {
       this->LocalGray.Local()->DeepCopy(this->SrcGray);
     }
+    for (int c = 0; c < 4; ++c)
+    {
+      if (this->SrcOpacityM[c])
+      {
+        this->LocalOpacityM[c].Local()->DeepCopy(this->SrcOpacityM[c]);
+      }
+      if (this->SrcColorM[c])
+      {
+        this->LocalColorM[c].Local()->DeepCopy(this->SrcColorM[c]);
+      }
+      if (this->SrcGrayM[c])
+      {
+        this->LocalGrayM[c].Local()->DeepCopy(this->SrcGrayM[c]);
+      }
+    }
   }
 
   void operator()(vtkIdType rowBegin, vtkIdType rowEnd)
@@ -1451,7 +1848,14 @@ struct RowWorker
     cl.Opacity = this->LocalOpacity.Local();
     cl.Color = this->SrcColor ? this->LocalColor.Local() : nullptr;
     cl.Gray = this->SrcColor ? nullptr : this->LocalGray.Local();
-    RayWalker walker(*this->Sc, cl);
+    MultiClassifier mcl = this->Multi;
+    for (int c = 0; c < 4; ++c)
+    {
+      mcl.Comp[c].Opacity = this->SrcOpacityM[c] ? this->LocalOpacityM[c].Local() : nullptr;
+      mcl.Comp[c].Color = this->SrcColorM[c] ? this->LocalColorM[c].Local() : nullptr;
+      mcl.Comp[c].Gray = this->SrcGrayM[c] ? this->LocalGrayM[c].Local() : nullptr;
+    }
+    RayWalker walker(*this->Sc, cl, this->Multi.N > 1 ? &mcl : nullptr);
     const int w = this->Sc->Width;
     const int h = this->Sc->Height;
     const double* m = this->Sc->InvProj;
@@ -1508,6 +1912,16 @@ struct RowWorker
 
   void Reduce() {}
 };
+
+// Finite, sorted, unique.
+void FinishBreaks(std::vector<double>& breaks)
+{
+  breaks.erase(
+    std::remove_if(breaks.begin(), breaks.end(), [](double v) { return !IsFinite(v); }),
+    breaks.end());
+  std::sort(breaks.begin(), breaks.end());
+  breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
+}
 
 bool AllFinite(const double* v, int n)
 {
@@ -1709,6 +2123,7 @@ int vtkVolumeReferenceIntegrator::Render()
   double autoStep = 0.0;
   double dataRange[2] = { 0.0, -1.0 };
   double f2w[16]; // field space -> world
+  int ncomp = 1;  // scalar components used
 
   if (this->ImplicitField)
   {
@@ -1828,13 +2243,75 @@ int vtkVolumeReferenceIntegrator::Render()
       return 0;
     }
 
+    ncomp = scalars->GetNumberOfComponents();
+    const char* sname = scalars->GetName() ? scalars->GetName() : "";
+    if (ncomp > 4)
+    {
+      vtkErrorMacro("Render: input scalars '" << sname << "' have " << ncomp
+                                              << " components; at most 4 are supported.");
+      return 0;
+    }
+    if (ncomp > 1 && mode != vtkVolumeMapper::COMPOSITE_BLEND)
+    {
+      vtkErrorMacro("Render: multi-component input (scalars '"
+        << sname << "', " << ncomp << " components) is only supported with COMPOSITE_BLEND, not "
+        << "BlendMode " << mode << ".");
+      return 0;
+    }
+    if (ncomp > 1 && !prop->GetIndependentComponents())
+    {
+      if (ncomp == 3)
+      {
+        vtkErrorMacro("Render: 3 dependent components (IndependentComponents off) are not "
+                      "supported (VTK supports 2 or 4 dependent components).");
+        return 0;
+      }
+      if (ncomp == 4 && scalars->GetDataType() != VTK_UNSIGNED_CHAR)
+      {
+        vtkErrorMacro("Render: 4 dependent components (RGBA, IndependentComponents off) require "
+                      "unsigned char scalars, got "
+          << scalars->GetDataTypeAsString() << ".");
+        return 0;
+      }
+    }
+    if (ncomp > 1 && prop->GetIndependentComponents())
+    {
+      for (int c = 1; c < ncomp; ++c)
+      {
+        const double uc = prop->GetScalarOpacityUnitDistance(c);
+        if (!(uc > 0.0) || !IsFinite(uc))
+        {
+          vtkErrorMacro("Render: VolumeProperty ScalarOpacityUnitDistance("
+            << c << ") " << uc << " must be positive.");
+          return 0;
+        }
+      }
+    }
+
     empty = dims[0] < 2 || dims[1] < 2 || dims[2] < 2;
     const vtkIdType nv = scalars->GetNumberOfTuples();
-    values.resize(static_cast<size_t>(nv));
+    if (ncomp > 1)
+    {
+      values.resize(static_cast<size_t>(nv) * ncomp);
+      for (vtkIdType i = 0; i < nv; ++i)
+      {
+        for (int c = 0; c < ncomp; ++c)
+        {
+          values[static_cast<size_t>(i) * ncomp + c] = scalars->GetComponent(i, c);
+        }
+      }
+    }
+    else
+    {
+      values.resize(static_cast<size_t>(nv));
+    }
     for (vtkIdType i = 0; i < nv; ++i)
     {
       const double v = scalars->GetComponent(i, 0);
-      values[static_cast<size_t>(i)] = v;
+      if (ncomp == 1)
+      {
+        values[static_cast<size_t>(i)] = v;
+      }
       if (IsFinite(v))
       {
         if (dataRange[0] > dataRange[1])
@@ -1849,6 +2326,7 @@ int vtkVolumeReferenceIntegrator::Render()
       }
     }
     sc.Values = values.data();
+    sc.NComp = ncomp;
     std::copy(dims, dims + 3, sc.Dims);
     sc.CellData = cellData;
     sc.Linear = prop->GetInterpolationType() != VTK_NEAREST_INTERPOLATION;
@@ -1970,6 +2448,70 @@ int vtkVolumeReferenceIntegrator::Render()
     sc.Iso.erase(std::unique(sc.Iso.begin(), sc.Iso.end()), sc.Iso.end());
   }
 
+  // Multi-component classification (COMPOSITE_BLEND only, checked above).
+  MultiClassifier multi;
+  vtkPiecewiseFunction* opacityM[4] = { nullptr, nullptr, nullptr, nullptr };
+  vtkColorTransferFunction* colorM[4] = { nullptr, nullptr, nullptr, nullptr };
+  vtkPiecewiseFunction* grayM[4] = { nullptr, nullptr, nullptr, nullptr };
+  if (ncomp > 1)
+  {
+    multi.N = ncomp;
+    if (prop->GetIndependentComponents())
+    {
+      multi.Kind = MultiIndependent;
+      for (int c = 0; c < ncomp; ++c)
+      {
+        const double wc = prop->GetComponentWeight(c);
+        multi.Weight[c] = (wc > 0.0 && IsFinite(wc)) ? wc : 0.0;
+        multi.InvUnit[c] = 1.0 / prop->GetScalarOpacityUnitDistance(c);
+        opacityM[c] = prop->GetScalarOpacity(c);
+        if (prop->GetColorChannels(c) == 1)
+        {
+          grayM[c] = prop->GetGrayTransferFunction(c);
+        }
+        else
+        {
+          colorM[c] = prop->GetRGBTransferFunction(c);
+        }
+        if (!opacityM[c] || (!colorM[c] && !grayM[c]))
+        {
+          vtkErrorMacro("Render: VolumeProperty has no scalar opacity or colour function for "
+                        "component "
+            << c << ".");
+          return 0;
+        }
+        if (multi.Weight[c] > 0.0) // a component of weight 0 is not seen at all
+        {
+          AddOpacityBreaks(opacityM[c], sc.CompBreaks[c]);
+          AddOpacityBreaks(grayM[c], sc.CompBreaks[c]);
+          AddColorBreaks(colorM[c], sc.CompBreaks[c]);
+        }
+      }
+    }
+    else
+    {
+      multi.Kind = ncomp == 2 ? MultiDependent2 : MultiDependent4;
+      multi.InvUnit[0] = sc.InvUnit;
+      opacityM[0] = opacity;
+      if (ncomp == 2)
+      {
+        colorM[0] = color;
+        grayM[0] = gray;
+        AddOpacityBreaks(gray, sc.CompBreaks[0]);
+        AddColorBreaks(color, sc.CompBreaks[0]);
+        AddOpacityBreaks(opacity, sc.CompBreaks[1]);
+      }
+      else
+      {
+        AddOpacityBreaks(opacity, sc.CompBreaks[3]);
+      }
+    }
+    for (int c = 0; c < ncomp; ++c)
+    {
+      FinishBreaks(sc.CompBreaks[c]);
+    }
+  }
+
   sc.Step = this->StepSize > 0.0 ? this->StepSize : autoStep;
   if (!(sc.Step > 0.0) || !IsFinite(sc.Step))
   {
@@ -1995,6 +2537,13 @@ int vtkVolumeReferenceIntegrator::Render()
     worker.SrcOpacity = opacity;
     worker.SrcColor = color;
     worker.SrcGray = gray;
+    worker.Multi = multi;
+    for (int c = 0; c < 4; ++c)
+    {
+      worker.SrcOpacityM[c] = opacityM[c];
+      worker.SrcColorM[c] = colorM[c];
+      worker.SrcGrayM[c] = grayM[c];
+    }
     (void)Rule(); // build the static rule before the threads start
     vtkSMPTools::For(0, h, 1, worker);
   }

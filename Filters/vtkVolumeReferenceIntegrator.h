@@ -16,7 +16,7 @@
  * (physical) coordinates to continuous structured indices through the image's origin, spacing
  * and direction matrix.
  *
- * Field and interpolation (component 0 of the scalars only):
+ * Field and interpolation (every used component is interpolated on its own):
  * - point data: the volume spans the point bounds; linear = trilinear between points, nearest =
  *   the closest point.
  * - cell data: values at cell centres, the volume spans the cell (point) bounds; nearest = the
@@ -70,14 +70,31 @@
  *   on the cubic or by bisection, never by snapping to samples) is composited front to back
  *   (OVER) with colour c(v) and opacity alpha(v) (no opacity correction); the ray stops when
  *   opaque. The entry point is not a crossing.
+ * Multi-component image data (2 to 4 components, COMPOSITE_BLEND only; any other blend mode
+ * with more than one component is an error), as VTK 9.1's GPU ray caster in its continuous
+ * limit, with the vtkVolumeProperty of the input:
+ * - independent components (GetIndependentComponents(), the default): component i has its own
+ *   colour (RGB or gray, GetColorChannels(i)), scalar opacity alpha_i, unit distance u_i and
+ *   weight w_i (GetComponentWeight(i)). With mu_i = -ln(1 - alpha_i(s_i))/u_i: emission
+ *   E = sum_{w_i>0} w_i mu_i c_i(s_i), extinction mu_eff = sum_{w_i>0} mu_i^2 / sum_j w_j mu_j
+ *   (0 where the denominator is 0); RGB = int E T ds, A = 1 - T, T = exp(-int mu_eff). A
+ *   component of weight 0 is not seen at all. Where alpha_i reaches 1 for a component of
+ *   positive weight the ray becomes opaque, depositing the limit of E/mu_eff there:
+ *   sum_opaque w_i c_i * sum_opaque w_i / (number of opaque components).
+ * - dependent components (IndependentComponents off): 2 components: colour function 0 at s0,
+ *   opacity function 0 at s1, unit distance u_0; 4 components (unsigned char only): colour
+ *   (s0, s1, s2)/255, opacity function 0 at s3, unit distance u_0. 3 dependent components, or
+ *   4 of another type, are an error. Non-finite values make a dependent sample transparent;
+ *   for independent data only the non-finite component is transparent.
  * Output: ImageSize[0] x ImageSize[1] x 1 image with one 4-component vtkDoubleArray "RGBA":
  * premultiplied RGBA over a transparent background, row 0 at the bottom.
  *
  * Supports: vtkImageData of any scalar type with point or cell scalars, origin, spacing and
  * direction matrix; a volume (prop) matrix; parallel and perspective cameras; nearest and
- * linear interpolation; the blend modes above; one component (component 0).
+ * linear interpolation; the blend modes above; one component, or 2 to 4 components (independent,
+ * or dependent 2-component / unsigned char RGBA) with COMPOSITE_BLEND.
  * Does not support: shading (Shade, ambient/diffuse/specular are ignored), gradient opacity,
- * 2D transfer functions, multi-component / dependent (RGBA) data, label maps and masks,
+ * 2D transfer functions, multi-component data in other blend modes, label maps and masks,
  * cropping and clipping planes, depth buffers or opaque geometry, jittering, SLICE_BLEND,
  * vtkColorTransferFunction::Discretize (the result stays exact but the step-halving accuracy
  * criterion assumes continuous transfer functions).
@@ -144,8 +161,10 @@ public:
   ///@{
   /**
    * Set/Get the volume property: colour (RGB or gray), scalar opacity,
-   * ScalarOpacityUnitDistance, interpolation type (nearest / linear) and iso values, all of
-   * component 0. Default: nullptr (Render() reports an error).
+   * ScalarOpacityUnitDistance, interpolation type (nearest / linear) and iso values of
+   * component 0; for multi-component data also IndependentComponents and, per component, the
+   * functions, unit distances and ComponentWeight (see the class description). Default: nullptr
+   * (Render() reports an error).
    */
   void SetVolumeProperty(vtkVolumeProperty* property);
   vtkVolumeProperty* GetVolumeProperty();
@@ -227,7 +246,9 @@ public:
 
   /**
    * Render the image. Returns 1 on success. On bad input (no input or field, no property, no
-   * camera, image size <= 0, no scalars or a wrong number of them, an empty volume, spacing
+   * camera, image size <= 0, no scalars or a wrong number of them, more than 4 components,
+   * several components with a blend mode other than COMPOSITE_BLEND, 3 dependent components or
+   * 4 dependent components that are not unsigned char, an empty volume, spacing
    * 0 / negative / NaN, a singular direction, volume or camera matrix, an unsupported blend or
    * scalar mode, a bad step or unit distance) it reports the problem with vtkErrorMacro,
    * returns 0 and leaves the output untouched.

@@ -14,6 +14,7 @@
 #include "vtkCommand.h"
 #include "vtkContourValues.h"
 #include "vtkDoubleArray.h"
+#include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkImplicitFunction.h"
 #include "vtkMatrix4x4.h"
@@ -24,6 +25,7 @@
 #include "vtkRTAnalyticSource.h"
 #include "vtkSMPTools.h"
 #include "vtkSmartPointer.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkVolume.h"
 #include "vtkVolumeMapper.h"
 #include "vtkVolumeProperty.h"
@@ -346,6 +348,55 @@ vtkSmartPointer<vtkCamera> WaveletCamera(double half)
   const double toCam[3] = { 0.45, 0.35, 0.82 };
   const double up[3] = { 0.0, 1.0, 0.0 };
   return MakeCamera(focal, toCam, 4.0 * half, up, false, 40.0, 0.5 * half, 8.0 * half);
+}
+
+// Point scalars with several components, value f(comp, x, y, z), in the given array type.
+vtkSmartPointer<vtkImageData> MakeMultiImage(const int dims[3], const double spacing[3],
+  const double origin[3], int ncomp, vtkDataArray* a,
+  const std::function<double(int, double, double, double)>& f)
+{
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(dims[0], dims[1], dims[2]);
+  img->SetSpacing(spacing[0], spacing[1], spacing[2]);
+  img->SetOrigin(origin[0], origin[1], origin[2]);
+  a->SetName("m");
+  a->SetNumberOfComponents(ncomp);
+  a->SetNumberOfTuples(static_cast<vtkIdType>(dims[0]) * dims[1] * dims[2]);
+  vtkIdType id = 0;
+  for (int k = 0; k < dims[2]; ++k)
+  {
+    for (int j = 0; j < dims[1]; ++j)
+    {
+      for (int i = 0; i < dims[0]; ++i)
+      {
+        for (int c = 0; c < ncomp; ++c)
+        {
+          a->SetComponent(id, c,
+            f(c, origin[0] + i * spacing[0], origin[1] + j * spacing[1],
+              origin[2] + k * spacing[2]));
+        }
+        ++id;
+      }
+    }
+  }
+  img->GetPointData()->SetScalars(a);
+  return img;
+}
+
+// Constant opacity / colour functions of one component of a property.
+void SetComponentFunctions(vtkVolumeProperty* prop, int comp, double alpha, const double rgb[3],
+  double unit, double weight)
+{
+  vtkNew<vtkPiecewiseFunction> pwf;
+  pwf->AddPoint(-10.0, alpha);
+  pwf->AddPoint(300.0, alpha);
+  vtkNew<vtkColorTransferFunction> ctf;
+  ctf->AddRGBPoint(-10.0, rgb[0], rgb[1], rgb[2]);
+  ctf->AddRGBPoint(300.0, rgb[0], rgb[1], rgb[2]);
+  prop->SetScalarOpacity(comp, pwf);
+  prop->SetColor(comp, ctf);
+  prop->SetScalarOpacityUnitDistance(comp, unit);
+  prop->SetComponentWeight(comp, weight);
 }
 
 // Integrator with a property, camera and image size; the field is set by the caller.
@@ -1628,6 +1679,403 @@ TEST(ReferenceIntegrator, NonFiniteVoxels)
       }
     }
   }
+}
+
+//------------------------------------------------------------------------------
+// Multi-component data (COMPOSITE_BLEND, vtkGPUVolumeRayCastMapper semantics).
+
+namespace
+{
+const double UnitBox[6] = { 0.0, 1.0, 0.0, 1.0, 0.0, 1.0 };
+
+std::vector<vtkSmartPointer<vtkCamera>> UnitBoxCameras()
+{
+  const double focal[3] = { 0.5, 0.5, 0.5 };
+  const double up[3] = { 0.0, 1.0, 0.0 };
+  const double s225 = std::sin(22.5 * Pi / 180.0);
+  const double c225 = std::cos(22.5 * Pi / 180.0);
+  const double views[4][3] = { { 0.0, 0.0, 1.0 }, { s225, 0.0, c225 },
+    { std::sqrt(0.5), 0.0, std::sqrt(0.5) }, { 1.0, 1.0, 1.0 } };
+  std::vector<vtkSmartPointer<vtkCamera>> cams;
+  for (const auto& v : views)
+  {
+    cams.push_back(MakeCamera(focal, v, 3.0, up, true, 1.0, 0.5, 6.0));
+  }
+  return cams;
+}
+
+// Face-on camera along -z over the unit box (every ray that hits has chord 1).
+vtkSmartPointer<vtkCamera> FaceOnCamera()
+{
+  const double focal[3] = { 0.5, 0.5, 0.5 };
+  const double toCam[3] = { 0.0, 0.0, 1.0 };
+  const double up[3] = { 0.0, 1.0, 0.0 };
+  return MakeCamera(focal, toCam, 3.0, up, true, 0.4, 0.5, 6.0);
+}
+} // namespace
+
+// (a) A component of weight 0 is invisible: the render equals the one-component render of
+// component 0 (constant box and the wavelet).
+TEST(ReferenceIntegrator, MultiIndependentZeroWeight)
+{
+  const int w = 40;
+  const int h = 32;
+  double maxErr = 0.0;
+  const double c0[3] = { 0.2, 0.5, 0.8 };
+  const double c1[3] = { 0.9, 0.1, 0.3 };
+  // constant box
+  {
+    const int dims[3] = { 6, 6, 6 };
+    const double sp[3] = { 0.2, 0.2, 0.2 };
+    const double org[3] = { 0.0, 0.0, 0.0 };
+    auto one = MakeImage(dims, sp, org, [](double, double, double) { return 1.0; });
+    vtkNew<vtkDoubleArray> a2;
+    auto two = MakeMultiImage(
+      dims, sp, org, 2, a2, [](int c, double, double, double) { return c == 0 ? 1.0 : 0.6; });
+    for (bool linear : { true, false })
+    {
+      auto prop1 = MakeProperty({ { -10.0, 0.5 }, { 300.0, 0.5 } },
+        { { -10.0, c0[0], c0[1], c0[2] }, { 300.0, c0[0], c0[1], c0[2] } }, 1.0, linear);
+      auto prop2 = MakeProperty({ { -10.0, 0.5 }, { 300.0, 0.5 } },
+        { { -10.0, c0[0], c0[1], c0[2] }, { 300.0, c0[0], c0[1], c0[2] } }, 1.0, linear);
+      SetComponentFunctions(prop2, 1, 0.9, c1, 0.7, 0.0);
+      for (const auto& cam : UnitBoxCameras())
+      {
+        auto r1 = MakeIntegrator(prop1, cam, w, h);
+        r1->SetInputData(one);
+        ASSERT_EQ(r1->Render(), 1);
+        auto r2 = MakeIntegrator(prop2, cam, w, h);
+        r2->SetInputData(two);
+        ASSERT_EQ(r2->Render(), 1);
+        EXPECT_GT(Pixel(r2->GetOutput(), w / 2, h / 2)[3], 0.3);
+        maxErr = std::max(maxErr, MaxAbsDiff(r1->GetOutput(), r2->GetOutput()));
+      }
+    }
+  }
+  // wavelet (varying colour and opacity, transfer-function node splitting)
+  {
+    const int half = 6;
+    auto one = Wavelet(half);
+    vtkDataArray* s = one->GetPointData()->GetScalars();
+    auto two = vtkSmartPointer<vtkImageData>::New();
+    two->CopyStructure(one);
+    vtkNew<vtkDoubleArray> a2;
+    a2->SetNumberOfComponents(2);
+    a2->SetNumberOfTuples(s->GetNumberOfTuples());
+    for (vtkIdType i = 0; i < s->GetNumberOfTuples(); ++i)
+    {
+      a2->SetComponent(i, 0, s->GetComponent(i, 0));
+      a2->SetComponent(i, 1, 300.0 - s->GetComponent(i, 0));
+    }
+    two->GetPointData()->SetScalars(a2);
+    for (bool linear : { true, false })
+    {
+      auto prop1 = WaveletProperty(linear);
+      auto prop2 = WaveletProperty(linear);
+      vtkNew<vtkPiecewiseFunction> pwf;
+      pwf->AddPoint(40.0, 0.9);
+      pwf->AddPoint(150.0, 0.0);
+      pwf->AddPoint(250.0, 1.0);
+      prop2->SetScalarOpacity(1, pwf);
+      prop2->SetColor(1, prop1->GetRGBTransferFunction(0));
+      prop2->SetScalarOpacityUnitDistance(1, 0.5);
+      prop2->SetComponentWeight(1, 0.0);
+      auto r1 = MakeIntegrator(prop1, WaveletCamera(half), w, h);
+      r1->SetInputData(one);
+      ASSERT_EQ(r1->Render(), 1);
+      auto r2 = MakeIntegrator(prop2, WaveletCamera(half), w, h);
+      r2->SetInputData(two);
+      ASSERT_EQ(r2->Render(), 1);
+      maxErr = std::max(maxErr, MaxAbsDiff(r1->GetOutput(), r2->GetOutput()));
+    }
+  }
+  Report("MultiIndependentZeroWeight", maxErr);
+  EXPECT_LE(maxErr, 1e-12);
+}
+
+// (b) Two constant components: mu_eff = sum_{w>0} mu_i^2 / sum w_j mu_j, E = sum w_i mu_i c_i,
+// colour = E/mu_eff (1 - exp(-mu_eff L)), alpha = 1 - exp(-mu_eff L) over the exact chord L.
+TEST(ReferenceIntegrator, MultiIndependentClosedForm)
+{
+  const int dims[3] = { 6, 6, 6 };
+  const double sp[3] = { 0.2, 0.2, 0.2 };
+  const double org[3] = { 0.0, 0.0, 0.0 };
+  vtkNew<vtkFloatArray> a2;
+  auto img = MakeMultiImage(
+    dims, sp, org, 2, a2, [](int c, double, double, double) { return c == 0 ? 1.0 : 2.0; });
+  const double c0[3] = { 0.2, 0.5, 0.8 };
+  const double gray1 = 0.4;
+  const double alpha0 = 0.3;
+  const double unit0 = 1.0;
+  const double alpha1 = 0.6;
+  const double unit1 = 0.5;
+  const double mu0 = -std::log1p(-alpha0) / unit0;
+  const double mu1 = -std::log1p(-alpha1) / unit1;
+  const int w = 40;
+  const int h = 32;
+  double maxErr = 0.0;
+  double faceErr = 0.0;
+  for (double w1 : { 1.0, 0.5 })
+  {
+    const double muEff = (mu0 * mu0 + mu1 * mu1) / (mu0 + w1 * mu1);
+    double E[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      E[k] = c0[k] * mu0 + w1 * gray1 * mu1;
+    }
+    for (bool linear : { true, false })
+    {
+      auto prop = vtkSmartPointer<vtkVolumeProperty>::New();
+      SetComponentFunctions(prop, 0, alpha0, c0, unit0, 1.0);
+      vtkNew<vtkPiecewiseFunction> opacity1;
+      opacity1->AddPoint(0.0, alpha1);
+      opacity1->AddPoint(5.0, alpha1);
+      vtkNew<vtkPiecewiseFunction> grayFn;
+      grayFn->AddPoint(0.0, gray1);
+      grayFn->AddPoint(5.0, gray1);
+      prop->SetScalarOpacity(1, opacity1);
+      prop->SetColor(1, grayFn); // one colour channel
+      prop->SetScalarOpacityUnitDistance(1, unit1);
+      prop->SetComponentWeight(1, w1);
+      prop->SetInterpolationType(linear ? VTK_LINEAR_INTERPOLATION : VTK_NEAREST_INTERPOLATION);
+      ASSERT_EQ(prop->GetColorChannels(1), 1);
+      auto cams = UnitBoxCameras();
+      cams.push_back(FaceOnCamera());
+      for (size_t v = 0; v < cams.size(); ++v)
+      {
+        vtkCamera* cam = cams[v];
+        auto ri = MakeIntegrator(prop, cam, w, h);
+        ri->SetInputData(img);
+        ASSERT_EQ(ri->Render(), 1);
+        int hits = 0;
+        for (int j = 0; j < h; ++j)
+        {
+          for (int i = 0; i < w; ++i)
+          {
+            const Ray r = PixelRay(cam, i, j, w, h);
+            const double* px = Pixel(ri->GetOutput(), i, j);
+            double tin;
+            double tout;
+            if (!BoxChord(r, UnitBox, tin, tout, 1e-9))
+            {
+              for (int c = 0; c < 4; ++c)
+              {
+                ASSERT_EQ(px[c], 0.0);
+              }
+              continue;
+            }
+            const double L = BoxChord(r, UnitBox, tin, tout) ? tout - tin : 0.0;
+            const double a = -std::expm1(-muEff * L);
+            double err = std::fabs(px[3] - a);
+            for (int c = 0; c < 3; ++c)
+            {
+              err = std::max(err, std::fabs(px[c] - E[c] / muEff * a));
+            }
+            maxErr = std::max(maxErr, err);
+            if (v + 1 == cams.size())
+            {
+              faceErr = std::max(faceErr, err);
+              ++hits;
+            }
+          }
+        }
+        if (v + 1 == cams.size())
+        {
+          EXPECT_EQ(hits, w * h); // the face-on view sees the box everywhere, chord 1
+        }
+      }
+    }
+  }
+  Report("MultiIndependentClosedForm", maxErr);
+  Report("MultiIndependentClosedForm (face-on)", faceErr);
+  EXPECT_LE(maxErr, 1e-9);
+}
+
+// (c) Dependent two components: colour function 0 at s0 = x, opacity function 0 at s1 = y,
+// unit distance of component 0. Face-on along z: c(x) (1 - exp(-mu(y))) per pixel.
+TEST(ReferenceIntegrator, MultiDependentTwoComponents)
+{
+  const int dims[3] = { 6, 6, 6 };
+  const double sp[3] = { 0.2, 0.2, 0.2 };
+  const double org[3] = { 0.0, 0.0, 0.0 };
+  vtkNew<vtkDoubleArray> a2;
+  auto img = MakeMultiImage(
+    dims, sp, org, 2, a2, [](int c, double x, double y, double) { return c == 0 ? x : y; });
+  const double unit0 = 0.5;
+  const int w = 40;
+  const int h = 32;
+  double maxErr = 0.0;
+  for (bool linear : { true, false })
+  {
+    auto prop = MakeProperty({ { 0.0, 0.1 }, { 1.0, 0.9 } },
+      { { 0.0, 1.0, 0.0, 0.0 }, { 1.0, 0.0, 0.0, 1.0 } }, unit0, linear);
+    prop->IndependentComponentsOff();
+    // Functions of property index 1 must not be used.
+    const double other[3] = { 0.0, 1.0, 0.0 };
+    SetComponentFunctions(prop, 1, 0.99, other, 10.0, 1.0);
+    auto cam = FaceOnCamera();
+    auto ri = MakeIntegrator(prop, cam, w, h);
+    ri->SetInputData(img);
+    ASSERT_EQ(ri->Render(), 1);
+    for (int j = 0; j < h; ++j)
+    {
+      for (int i = 0; i < w; ++i)
+      {
+        const Ray r = PixelRay(cam, i, j, w, h);
+        double x = r.O[0];
+        double y = r.O[1];
+        if (!linear)
+        {
+          x = 0.2 * std::floor(x / 0.2 + 0.5);
+          y = 0.2 * std::floor(y / 0.2 + 0.5);
+        }
+        const double c[3] = { 1.0 - x, 0.0, x };
+        const double alpha = 0.1 + 0.8 * y;
+        const double mu = -std::log1p(-alpha) / unit0;
+        const double a = -std::expm1(-mu * 1.0);
+        const double* px = Pixel(ri->GetOutput(), i, j);
+        maxErr = std::max(maxErr, std::fabs(px[3] - a));
+        for (int k = 0; k < 3; ++k)
+        {
+          maxErr = std::max(maxErr, std::fabs(px[k] - c[k] * a));
+        }
+      }
+    }
+  }
+  Report("MultiDependentTwoComponents", maxErr);
+  EXPECT_LE(maxErr, 1e-9);
+}
+
+// (d) Dependent four unsigned char components (RGBA): colour (r, g, b)/255, opacity function
+// 0 at a. r = 250 x, g = 200 y, b = 200, a = 50 + 150 y; face-on along z.
+TEST(ReferenceIntegrator, MultiDependentRGBA)
+{
+  const int dims[3] = { 6, 6, 6 };
+  const double sp[3] = { 0.2, 0.2, 0.2 };
+  const double org[3] = { 0.0, 0.0, 0.0 };
+  vtkNew<vtkUnsignedCharArray> a4;
+  auto img = MakeMultiImage(dims, sp, org, 4, a4,
+    [](int c, double x, double y, double)
+    {
+      const double v[4] = { 250.0 * x, 200.0 * y, 200.0, 50.0 + 150.0 * y };
+      return std::floor(v[c] + 0.5);
+    });
+  const double unit0 = 1.0;
+  const int w = 40;
+  const int h = 32;
+  double maxErr = 0.0;
+  for (bool linear : { true, false })
+  {
+    // The colour function must not be used.
+    auto prop = MakeProperty({ { 0.0, 0.0 }, { 255.0, 0.8 } },
+      { { 0.0, 0.0, 1.0, 0.0 }, { 255.0, 0.0, 1.0, 0.0 } }, unit0, linear);
+    prop->IndependentComponentsOff();
+    auto cam = FaceOnCamera();
+    auto ri = MakeIntegrator(prop, cam, w, h);
+    ri->SetInputData(img);
+    ASSERT_EQ(ri->Render(), 1);
+    for (int j = 0; j < h; ++j)
+    {
+      for (int i = 0; i < w; ++i)
+      {
+        const Ray r = PixelRay(cam, i, j, w, h);
+        double x = r.O[0];
+        double y = r.O[1];
+        if (!linear)
+        {
+          x = 0.2 * std::floor(x / 0.2 + 0.5);
+          y = 0.2 * std::floor(y / 0.2 + 0.5);
+        }
+        const double c[3] = { 250.0 * x / 255.0, 200.0 * y / 255.0, 200.0 / 255.0 };
+        const double alpha = 0.8 * (50.0 + 150.0 * y) / 255.0;
+        const double mu = -std::log1p(-alpha) / unit0;
+        const double a = -std::expm1(-mu * 1.0);
+        const double* px = Pixel(ri->GetOutput(), i, j);
+        maxErr = std::max(maxErr, std::fabs(px[3] - a));
+        for (int k = 0; k < 3; ++k)
+        {
+          maxErr = std::max(maxErr, std::fabs(px[k] - c[k] * a));
+        }
+      }
+    }
+  }
+  Report("MultiDependentRGBA", maxErr);
+  EXPECT_LE(maxErr, 1e-9);
+}
+
+// (e) Unsupported multi-component input is an error and leaves the output untouched.
+TEST(ReferenceIntegrator, MultiComponentErrors)
+{
+  const int dims[3] = { 4, 4, 4 };
+  const double sp[3] = { 1.0, 1.0, 1.0 };
+  const double org[3] = { 0.0, 0.0, 0.0 };
+  auto prop = WaveletProperty(true);
+  const double focal[3] = { 1.5, 1.5, 1.5 };
+  const double toCam[3] = { 0.3, 0.2, 1.0 };
+  const double up[3] = { 0.0, 1.0, 0.0 };
+  auto cam = MakeCamera(focal, toCam, 10.0, up, true, 3.0, 1.0, 20.0);
+  auto ri = MakeIntegrator(prop, cam, 16, 16);
+  lamina_test::ErrorObserver obs(ri);
+  auto value = [](int c, double x, double y, double z) { return 60.0 * (c + 1) + x + y + z; };
+  vtkNew<vtkDoubleArray> g2;
+  auto good = MakeMultiImage(dims, sp, org, 2, g2, value);
+  ri->SetInputData(good);
+  ASSERT_EQ(ri->Render(), 1);
+  auto before = Snapshot(ri);
+  EXPECT_GT(Pixel(before, 8, 8)[3], 0.0);
+  const vtkMTimeType outTime = ri->GetOutput()->GetMTime();
+  auto expectError = [&](const char* what, const char* keyword)
+  {
+    obs.Count = 0;
+    obs.Message.clear();
+    EXPECT_EQ(ri->Render(), 0) << what;
+    EXPECT_EQ(obs.Count, 1) << what;
+    EXPECT_NE(obs.Message.find(keyword), std::string::npos)
+      << what << ": message was '" << obs.Message << "'";
+    EXPECT_EQ(ri->GetOutput()->GetMTime(), outTime) << what << ": output touched";
+    EXPECT_EQ(MaxAbsDiff(before, ri->GetOutput()), 0.0) << what;
+  };
+
+  vtkNew<vtkDoubleArray> d3;
+  auto three = MakeMultiImage(dims, sp, org, 3, d3, value);
+  ri->SetInputData(three);
+  prop->IndependentComponentsOff();
+  expectError("3 dependent components", "3 dependent components");
+  prop->IndependentComponentsOn();
+
+  vtkNew<vtkFloatArray> f4;
+  auto floatRGBA = MakeMultiImage(dims, sp, org, 4, f4, value);
+  ri->SetInputData(floatRGBA);
+  prop->IndependentComponentsOff();
+  expectError("4 dependent float components", "unsigned char");
+  prop->IndependentComponentsOn();
+
+  ri->SetInputData(good);
+  for (int mode : { vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND,
+         vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, vtkVolumeMapper::AVERAGE_INTENSITY_BLEND,
+         vtkVolumeMapper::ADDITIVE_BLEND, vtkVolumeMapper::ISOSURFACE_BLEND })
+  {
+    ri->SetBlendMode(mode);
+    expectError("non-composite blend with 2 components", "only supported with COMPOSITE_BLEND");
+  }
+  ri->SetBlendMode(vtkVolumeMapper::COMPOSITE_BLEND);
+
+  vtkNew<vtkDoubleArray> d5;
+  auto five = MakeMultiImage(dims, sp, org, 5, d5, value);
+  ri->SetInputData(five);
+  expectError("5 components", "at most 4");
+
+  ri->SetInputData(good);
+  prop->SetScalarOpacityUnitDistance(1, 0.0);
+  expectError("unit distance of component 1", "ScalarOpacityUnitDistance(1)");
+  prop->SetScalarOpacityUnitDistance(1, 1.0);
+
+  ASSERT_EQ(ri->Render(), 1);
+  EXPECT_EQ(MaxAbsDiff(before, ri->GetOutput()), 0.0);
+  ri->SetInputData(three);
+  obs.Count = 0;
+  EXPECT_EQ(ri->Render(), 1); // 3 independent components are fine
+  EXPECT_EQ(obs.Count, 0);
 }
 
 TEST(ReferenceIntegrator, PrintSelf)
