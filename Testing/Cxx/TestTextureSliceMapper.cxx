@@ -1522,3 +1522,98 @@ TEST(TextureSliceMapper, UnsupportedComponentsAreRefused)
   EXPECT_NE(errors.Message.find("composite"), std::string::npos) << errors.Message;
   EXPECT_FALSE(scene.Stats()->GetRendered());
 }
+
+// Multi-component data against the fp64 reference, which integrates the continuous limit of
+// the same classification: two independent float components (a Gaussian blob and a ramp, each
+// with its own colour and opacity), and dependent unsigned char RGBA (a colour gradient, the
+// blob as opacity), 33^3, perspective.
+TEST(TextureSliceMapper, MultiComponentMatchesTheReference)
+{
+  Scene scene(64, 64);
+  ASSERT_TRUE(scene.Window);
+  const int n = 33;
+  auto blob = [](double x, double y, double z) {
+    const double dx = x - 16, dy = y - 16, dz = z - 16;
+    return std::exp(-(dx * dx + dy * dy + dz * dz) / 60.0);
+  };
+  auto two = vtkSmartPointer<vtkImageData>::New();
+  two->SetDimensions(n, n, n);
+  vtkNew<vtkFloatArray> values;
+  values->SetNumberOfComponents(2);
+  values->SetNumberOfTuples(static_cast<vtkIdType>(n) * n * n);
+  auto rgba = vtkSmartPointer<vtkImageData>::New();
+  rgba->SetDimensions(n, n, n);
+  vtkNew<vtkUnsignedCharArray> bytes;
+  bytes->SetNumberOfComponents(4);
+  bytes->SetNumberOfTuples(static_cast<vtkIdType>(n) * n * n);
+  for (int k = 0; k < n; ++k)
+  {
+    for (int j = 0; j < n; ++j)
+    {
+      for (int i = 0; i < n; ++i)
+      {
+        const vtkIdType t = (static_cast<vtkIdType>(k) * n + j) * n + i;
+        values->SetComponent(t, 0, blob(i, j, k));
+        values->SetComponent(t, 1, i / 32.0);
+        bytes->SetComponent(t, 0, std::round(255.0 * i / 32.0));
+        bytes->SetComponent(t, 1, std::round(255.0 * j / 32.0));
+        bytes->SetComponent(t, 2, 128);
+        bytes->SetComponent(t, 3, std::round(255.0 * blob(i, j, k)));
+      }
+    }
+  }
+  two->GetPointData()->SetScalars(values);
+  rgba->GetPointData()->SetScalars(bytes);
+  const double focal[3] = { 16, 16, 16 };
+  const double dir[3] = { -0.45, -0.35, -0.82 };
+
+  // Independent: component 0 orange with opacity 0.4 * s, component 1 blue with 0.1 * s.
+  scene.SetInput(two);
+  scene.Color->RemoveAllPoints();
+  scene.Color->AddRGBPoint(0.0, 1.0, 0.5, 0.0);
+  scene.Color->AddRGBPoint(1.0, 1.0, 0.5, 0.0);
+  scene.Opacity->RemoveAllPoints();
+  scene.Opacity->AddPoint(0.0, 0.0);
+  scene.Opacity->AddPoint(1.0, 0.4);
+  vtkNew<vtkColorTransferFunction> blue;
+  blue->AddRGBPoint(0.0, 0.0, 0.2, 1.0);
+  blue->AddRGBPoint(1.0, 0.0, 0.2, 1.0);
+  vtkNew<vtkPiecewiseFunction> ramp;
+  ramp->AddPoint(0.0, 0.0);
+  ramp->AddPoint(1.0, 0.1);
+  scene.Property->SetColor(1, blue);
+  scene.Property->SetScalarOpacity(1, ramp);
+  Aim(scene.Camera(), focal, dir, 90.0, false, 30.0);
+  std::vector<double> rmse;
+  for (double spv : { 1.0, 4.0 })
+  {
+    scene.Mapper->SetSlicesPerVoxel(spv);
+    vtkImageData* image = scene.Render();
+    ASSERT_TRUE(scene.Stats()->GetRendered());
+    auto ref = scene.Reference();
+    vtkNew<vtkLaminaImageCompare> cmp;
+    ASSERT_TRUE(cmp->Compare(image, ref));
+    rmse.push_back(cmp->GetRMSE());
+    std::cout << "independent two components, " << spv << " slices per voxel: rmse "
+              << cmp->GetRMSE() << " max " << cmp->GetMaxAbsError() << "\n";
+  }
+  // VTK's per-sample mix converges to its limit at first order (see IndependentComponents).
+  EXPECT_LT(rmse[1], rmse[0]);
+  EXPECT_LT(rmse[1], 2e-3);
+
+  // Dependent RGBA.
+  scene.SetInput(rgba);
+  scene.Property->IndependentComponentsOff();
+  scene.Opacity->RemoveAllPoints();
+  scene.Opacity->AddPoint(0.0, 0.0);
+  scene.Opacity->AddPoint(255.0, 0.3);
+  scene.Mapper->SetSlicesPerVoxel(2.0);
+  vtkImageData* image = scene.Render();
+  ASSERT_TRUE(scene.Stats()->GetRendered());
+  auto ref = scene.Reference();
+  vtkNew<vtkLaminaImageCompare> cmp;
+  ASSERT_TRUE(cmp->Compare(image, ref));
+  std::cout << "dependent RGBA, 2 slices per voxel: rmse " << cmp->GetRMSE() << " max "
+            << cmp->GetMaxAbsError() << "\n";
+  EXPECT_LT(cmp->GetRMSE(), 2e-3); // the bound for one component at 2 slices per voxel
+}
