@@ -18,6 +18,7 @@
 #include "vtkActor.h"
 #include "vtkBitArray.h"
 #include "vtkCamera.h"
+#include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
@@ -1616,4 +1617,61 @@ TEST(TextureSliceMapper, MultiComponentMatchesTheReference)
   std::cout << "dependent RGBA, 2 slices per voxel: rmse " << cmp->GetRMSE() << " max "
             << cmp->GetMaxAbsError() << "\n";
   EXPECT_LT(cmp->GetRMSE(), 2e-3); // the bound for one component at 2 slices per voxel
+}
+
+// Cell data: values at cell centres, the volume spanning the point bounds; nearest takes the
+// containing cell, linear interpolates between cell centres (clamped at the border) — as the
+// reference integrator does.
+TEST(TextureSliceMapper, CellDataMatchesTheReference)
+{
+  Scene scene(64, 64);
+  ASSERT_TRUE(scene.Window);
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(17, 17, 17); // 16^3 cells
+  vtkNew<vtkFloatArray> cells;
+  cells->SetNumberOfTuples(16 * 16 * 16);
+  for (int k = 0; k < 16; ++k)
+  {
+    for (int j = 0; j < 16; ++j)
+    {
+      for (int i = 0; i < 16; ++i)
+      {
+        const double dx = i - 7.5, dy = j - 7.5, dz = k - 7.5;
+        cells->SetValue((k * 16 + j) * 16 + i,
+          static_cast<float>(std::exp(-(dx * dx + dy * dy + dz * dz) / 30.0)));
+      }
+    }
+  }
+  image->GetCellData()->SetScalars(cells);
+  scene.SetInput(image);
+  scene.Color->RemoveAllPoints();
+  scene.Color->AddRGBPoint(0.0, 0.2, 0.4, 1.0);
+  scene.Color->AddRGBPoint(1.0, 1.0, 0.6, 0.2);
+  scene.Opacity->RemoveAllPoints();
+  scene.Opacity->AddPoint(0.0, 0.0);
+  scene.Opacity->AddPoint(1.0, 0.5);
+  const double focal[3] = { 8, 8, 8 }, dir[3] = { -0.3, -0.5, -0.81 };
+  Aim(scene.Camera(), focal, dir, 50.0, false, 30.0);
+  for (bool linear : { true, false })
+  {
+    if (linear)
+    {
+      scene.Property->SetInterpolationTypeToLinear();
+    }
+    else
+    {
+      scene.Property->SetInterpolationTypeToNearest();
+    }
+    scene.Mapper->SetSlicesPerVoxel(4.0);
+    vtkImageData* result = scene.Render();
+    ASSERT_TRUE(scene.Stats()->GetRendered());
+    auto ref = scene.Reference();
+    vtkNew<vtkLaminaImageCompare> cmp;
+    ASSERT_TRUE(cmp->Compare(result, ref));
+    std::cout << "cell data, " << (linear ? "linear" : "nearest") << ", 4 slices per voxel: rmse "
+              << cmp->GetRMSE() << " max " << cmp->GetMaxAbsError() << "\n";
+    // Linear: second order in the slab length (measured 1.7e-5). Nearest: the field jumps at
+    // cell faces, which sampling at slices meets to first order only (measured 9.5e-4).
+    EXPECT_LT(cmp->GetRMSE(), linear ? 1e-4 : 2e-3);
+  }
 }
