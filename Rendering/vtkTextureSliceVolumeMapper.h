@@ -25,7 +25,8 @@
  * independent components each through its own functions, unit distance and weight (mixed per
  * sample as vtkGPUVolumeRayCastMapper mixes them), dependent two components (colour of the first,
  * opacity of the second) and dependent unsigned char RGBA (colour direct, opacity of the
- * fourth); NaN/±Inf voxels are transparent. The volume texture is uploaded only when the data changes, the transfer-function
+ * fourth); NaN/±Inf voxels are transparent (with linear interpolation, the slab of every sample
+ * whose filter touches one). The volume texture is uploaded only when the data changes, the transfer-function
  * table only when the transfer function changes; a camera move uploads nothing.
  *
  * Supports: view-aligned slicing, SlicesPerVoxel over- and subsampling, parallel and perspective

@@ -1675,3 +1675,60 @@ TEST(TextureSliceMapper, CellDataMatchesTheReference)
     EXPECT_LT(cmp->GetRMSE(), linear ? 1e-4 : 2e-3);
   }
 }
+
+// NaN and ±Inf voxels are transparent: an all-NaN volume draws nothing, and a volume with a
+// plane of non-finite voxels stays finite everywhere. With nearest interpolation the mapper and
+// the reference agree exactly (the region nearest a bad voxel is transparent). With linear
+// interpolation a sample whose filter footprint touches a bad voxel is transparent for the whole
+// slab it stands for (GL filters NaN into every sample that weighs it, even with weight 0 on a
+// texel centre); the reference leaves each cell touching one transparent instead.
+TEST(TextureSliceMapper, NonFiniteVoxelsAreTransparent)
+{
+  Scene scene(48, 48);
+  ASSERT_TRUE(scene.Window);
+  auto image = lamina_test::MakeConstantVolume(11, 1.0);
+  vtkDataArray* s = image->GetPointData()->GetScalars();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (vtkIdType t = 0; t < s->GetNumberOfTuples(); ++t)
+  {
+    if (t / 121 == 5) // the plane z = 5
+    {
+      s->SetTuple1(t, (t % 3 == 0) ? std::nan("") : ((t % 3 == 1) ? inf : -inf));
+    }
+  }
+  scene.SetInput(image);
+  scene.ConstantTF(0.0, 2.0, 0.2);
+  const double centre[3] = { 5, 5, 5 }, faceOn[3] = { 0, 0, -1 };
+  Aim(scene.Camera(), centre, faceOn, 60.0, true, 8.0);
+
+  scene.Property->SetInterpolationTypeToNearest();
+  vtkImageData* result = scene.Render();
+  ASSERT_TRUE(scene.Stats()->GetRendered());
+  ASSERT_TRUE(AllFinite(result));
+  // Face-on, the slab [4.5, 5.5] nearest the bad plane is missing: 9 of the 10 units are seen.
+  EXPECT_NEAR(Pixel(result, 24, 24, 3), 1.0 - std::pow(0.8, 9.0), 1e-5);
+  auto ref = scene.Reference();
+  vtkNew<vtkLaminaImageCompare> cmp;
+  ASSERT_TRUE(cmp->Compare(result, ref));
+  EXPECT_LT(cmp->GetMaxAbsError(), 1e-5) << "against the reference";
+
+  scene.Property->SetInterpolationTypeToLinear();
+  result = scene.Render();
+  ASSERT_TRUE(AllFinite(result));
+  // The samples at z = 4, 5, 6 weigh the bad plane: their slabs [3.5, 6.5] are missing, 7 units
+  // are seen (the reference: cells [4, 6] missing, 8 units).
+  EXPECT_NEAR(Pixel(result, 24, 24, 3), 1.0 - std::pow(0.8, 7.0), 1e-5);
+
+  // All NaN: nothing drawn, nothing non-finite.
+  for (vtkIdType t = 0; t < s->GetNumberOfTuples(); ++t)
+  {
+    s->SetTuple1(t, std::nan(""));
+  }
+  s->Modified();
+  result = scene.Render();
+  ASSERT_TRUE(scene.Stats()->GetRendered());
+  ASSERT_TRUE(AllFinite(result));
+  double range[2];
+  result->GetPointData()->GetScalars()->GetRange(range, 3);
+  EXPECT_EQ(range[1], 0.0);
+}
