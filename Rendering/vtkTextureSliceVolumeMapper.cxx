@@ -100,6 +100,12 @@ struct vtkTextureSliceVolumeMapper::Internals
   vtkNew<vtkOpenGLBufferObject> BoxCoordVBO;
   vtkNew<vtkOpenGLVertexArrayObject> VAO;
   vtkShaderProgram* LastSliceProgram = nullptr;
+  // The slice shader's variant for multi-component data.
+  const std::string MultiComponentFS = [] {
+    std::string fs = vtkTextureSliceFS;
+    vtkShaderProgram::Substitute(fs, "//LAMINA::Defines", "#define LAMINA_MULTI_COMPONENT");
+    return fs;
+  }();
   std::unique_ptr<vtkOpenGLQuadHelper> Chords;
   std::unique_ptr<vtkOpenGLQuadHelper> Resolve;
   unsigned int TimerQuery = 0;
@@ -1111,7 +1117,8 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
 
     vtkShaderProgram* program =
-      win->GetShaderCache()->ReadyShaderProgram(vtkTextureSliceVS, vtkTextureSliceFS, "");
+      win->GetShaderCache()->ReadyShaderProgram(vtkTextureSliceVS,
+        components > 1 ? in.MultiComponentFS.c_str() : vtkTextureSliceFS, "");
     ok = program != nullptr;
     if (ok)
     {

@@ -1,6 +1,9 @@
 //VTK::System::Dec
 // VTK declares the fragment output here and turns gl_FragData[0] into it.
 //VTK::Output::Dec
+// The mapper defines LAMINA_MULTI_COMPONENT here for data of 2 to 4 components (a variant of
+// its own: llvmpipe runs untaken branches too, so one-component data must not carry them).
+//LAMINA::Defines
 
 // One slab of the emission-absorption integral per slice, post-classified, for
 // vtkTextureSliceVolumeMapper. Blended back to front into a float target.
@@ -64,6 +67,16 @@ vec3 toBox(vec3 direction)
     dot(directionToBox2, direction));
 }
 
+// Premultiplied colour and opacity of a table entry (for the unit distance) over a segment.
+vec4 overSegment(vec4 c, float e)
+{
+  float a = correctOpacity(c.a, e);
+  // The table holds premultiplied colour for the unit distance: rescale it to the new alpha.
+  float ratio = c.a > 1e-7 ? a / c.a : e;
+  return vec4(c.rgb * ratio, a);
+}
+
+#ifdef LAMINA_MULTI_COMPONENT
 // Component i's table at texel value v.
 vec4 lookup(int i, float v)
 {
@@ -81,15 +94,6 @@ vec4 lookup(int i, float v)
     return texture(transferFunction2, t);
   }
   return texture(transferFunction3, t);
-}
-
-// Premultiplied colour and opacity of a table entry (for the unit distance) over a segment.
-vec4 overSegment(vec4 c, float e)
-{
-  float a = correctOpacity(c.a, e);
-  // The table holds premultiplied colour for the unit distance: rescale it to the new alpha.
-  float ratio = c.a > 1e-7 ? a / c.a : e;
-  return vec4(c.rgb * ratio, a);
 }
 
 // The slab of multi-component data as vtkGPUVolumeRayCastMapper classifies a sample:
@@ -127,6 +131,8 @@ vec4 classifyComponents(vec4 s, float segment)
   }
   return total > 0.0 ? vec4(colour, squares / total) : vec4(0.0);
 }
+
+#endif
 
 // Texture-space step per unit of ray parameter along this fragment's ray.
 vec3 textureStep(vec3 ray)
@@ -184,15 +190,14 @@ void main()
   float tHere = clamp(0.0, min(tUpper, tLower), max(tUpper, tLower));
   vec4 texel = texture(volumeTexture, texCoord + texStep * tHere);
   float v = texel.r;
-  if (numberOfComponents > 1)
+#ifdef LAMINA_MULTI_COMPONENT
+  if (any(isnan(texel)) || any(isinf(texel)))
   {
-    if (any(isnan(texel)) || any(isinf(texel)))
-    {
-      discard; // non-finite voxels are transparent
-    }
-    gl_FragData[0] = classifyComponents(texel, segment); // composite only
-    return;
+    discard; // non-finite voxels are transparent
   }
+  gl_FragData[0] = classifyComponents(texel, segment); // composite only
+  return;
+#endif
   if (isnan(v) || isinf(v))
   {
     discard; // non-finite voxels are transparent
