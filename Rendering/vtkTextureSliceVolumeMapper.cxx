@@ -60,6 +60,14 @@ enum ShaderBlend
   SB_AVERAGE = 4,
 };
 
+// BuildSlices() results.
+enum SliceResults
+{
+  SLICES_FAILED = 0, ///< bad input or geometry: an error was reported
+  SLICES_NONE = 1,   ///< nothing to draw: the picture is correct and empty
+  SLICES_READY = 2,  ///< slices to draw
+};
+
 // How the components of the scalars are classified (the shader's componentMode).
 enum ComponentModes
 {
@@ -233,6 +241,21 @@ struct vtkTextureSliceVolumeMapper::Internals
     fbo->ActivateDrawBuffer(0);
     return fbo->CheckFrameBufferStatus(GL_FRAMEBUFFER) != 0;
   }
+};
+
+// What BuildSlices() hands to the passes.
+struct vtkTextureSliceVolumeMapper::SliceFrame
+{
+  vtkNew<vtkMatrix4x4> IndexToWorld; // index -> world: the image's geometry and the prop matrix
+  double Spacing = 1.0;              // world distance between slices
+  double Box[6];                     // the volume in index coordinates (the point extent)
+  double SlicingBox[6];              // the volume grown by one spacing
+  double Crop[6];                    // the kept box (cropping) in index coordinates
+  double Inverse[3][3];              // world directions -> index directions
+  double Centre[3];                  // the volume centre (world): the model origin
+  int NumberOfPlanes = 0;            // clipping planes
+  std::vector<float> Positions;      // triangle vertices relative to the centre
+  std::vector<float> BoxCoords;      // and their positions in the slicing box
 };
 
 //------------------------------------------------------------------------------
@@ -585,6 +608,143 @@ bool vtkTextureSliceVolumeMapper::Resolve(vtkOpenGLRenderWindow* win, int shader
 }
 
 //------------------------------------------------------------------------------
+// The slice polygons of this render, on the world lattice, cut from the volume grown by one
+// slice spacing (clipping planes and cropping grown alike: the shaders cut exactly).
+int vtkTextureSliceVolumeMapper::BuildSlices(
+  vtkRenderer* ren, vtkVolume* vol, vtkImageData* input, const int dims[3], SliceFrame& f)
+{
+  Internals& in = *this->Internal;
+  vtkMatrix4x4* indexToWorld = f.IndexToWorld;
+  vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), input->GetIndexToPhysicalMatrix(), indexToWorld);
+  int extent[6];
+  input->GetExtent(extent);
+  double minEdge = std::numeric_limits<double>::max();
+  for (int a = 0; a < 3; ++a)
+  {
+    if (dims[a] > 1)
+    {
+      minEdge = std::min(minEdge, ColumnNorm(indexToWorld, a));
+    }
+  }
+  if (minEdge == std::numeric_limits<double>::max())
+  {
+    minEdge = ColumnNorm(indexToWorld, 0);
+  }
+  const double slicesPerVoxel = this->SlicesPerVoxel > 0.0 ? this->SlicesPerVoxel : 1.0;
+  const double spacingWC = f.Spacing = minEdge / slicesPerVoxel;
+  vtkCamera* camera = ren->GetActiveCamera();
+  double* box = f.Box;
+  const double extentBox[6] = { static_cast<double>(extent[0]), static_cast<double>(extent[1]),
+    static_cast<double>(extent[2]), static_cast<double>(extent[3]),
+    static_cast<double>(extent[4]), static_cast<double>(extent[5]) };
+  std::copy(extentBox, extentBox + 6, box);
+  if (box[0] == box[1] || box[2] == box[3] || box[4] == box[5])
+  {
+    // A point-data volume one sample thick encloses nothing (as for VTK's ray casters).
+    return SLICES_NONE;
+  }
+  // World directions to index coordinates: the inverse of index-to-world's linear part.
+  double linear[3][3];
+  double(&inverse)[3][3] = f.Inverse;
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      linear[r][c] = indexToWorld->GetElement(r, c);
+    }
+  }
+  vtkMath::Invert3x3(linear, inverse);
+  // The slicing box is the volume grown by one slice spacing on every side (in index units,
+  // the spacing times the length of the inverse's row): every slab that reaches into a
+  // pixel's chord then has a fragment there, and the shader clamps the slabs to the chord.
+  double grow[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    grow[a] = spacingWC * vtkMath::Norm(inverse[a]);
+  }
+  double* slicingBox = f.SlicingBox;
+  const double grown[6] = { box[0] - grow[0], box[1] + grow[0], box[2] - grow[1],
+    box[3] + grow[1], box[4] - grow[2], box[5] + grow[2] };
+  std::copy(grown, grown + 6, slicingBox);
+  vtkViewAlignedSliceGeometry* geometry = in.Geometry;
+  geometry->SetBoxBounds(slicingBox);
+  geometry->SetBoxToWorldMatrix(indexToWorld);
+  geometry->SetCamera(camera);
+  geometry->SetSliceSpacing(spacingWC);
+  // Clipping planes, moved out by one spacing for the polygons; the shader cuts exactly.
+  const int numberOfPlanes = f.NumberOfPlanes =
+    this->ClippingPlanes ? this->ClippingPlanes->GetNumberOfItems() : 0;
+  while (in.GrownPlanes->GetNumberOfItems() > numberOfPlanes)
+  {
+    in.GrownPlanes->RemoveItem(in.GrownPlanes->GetNumberOfItems() - 1);
+  }
+  while (in.GrownPlanes->GetNumberOfItems() < numberOfPlanes)
+  {
+    vtkNew<vtkPlane> plane;
+    in.GrownPlanes->AddItem(plane);
+  }
+  for (int i = 0; i < numberOfPlanes; ++i)
+  {
+    vtkPlane* plane = this->ClippingPlanes->GetItem(i);
+    double normal[3], origin[3];
+    plane->GetNormal(normal);
+    plane->GetOrigin(origin);
+    const double length = vtkMath::Norm(normal);
+    for (int c = 0; c < 3 && length > 0.0; ++c)
+    {
+      origin[c] -= spacingWC * normal[c] / length;
+    }
+    in.GrownPlanes->GetItem(i)->SetNormal(normal);
+    in.GrownPlanes->GetItem(i)->SetOrigin(origin);
+  }
+  geometry->SetClippingPlanes(numberOfPlanes > 0 ? in.GrownPlanes.GetPointer() : nullptr);
+  geometry->SetCropping(this->Cropping != 0);
+  double* crop = f.Crop;
+  std::copy(box, box + 6, crop);
+  if (this->Cropping)
+  {
+    // VTK's cropping planes are in the data's physical coordinates: take them to index space
+    // (exact for axis-aligned direction matrices, the bounding sub-box otherwise).
+    const double* p = this->CroppingRegionPlanes;
+    double lo[3] = { p[0], p[2], p[4] }, hi[3] = { p[1], p[3], p[5] };
+    double ilo[3], ihi[3];
+    input->TransformPhysicalPointToContinuousIndex(lo, ilo);
+    input->TransformPhysicalPointToContinuousIndex(hi, ihi);
+    for (int a = 0; a < 3; ++a)
+    {
+      crop[2 * a] = std::max(box[2 * a], std::min(ilo[a], ihi[a]));
+      crop[2 * a + 1] = std::min(box[2 * a + 1], std::max(ilo[a], ihi[a]));
+    }
+    const double grownCrop[6] = { crop[0] - grow[0], crop[1] + grow[0], crop[2] - grow[1],
+      crop[3] + grow[1], crop[4] - grow[2], crop[5] + grow[2] };
+    geometry->SetCroppingBox(grownCrop);
+  }
+  if (!geometry->Update())
+  {
+    vtkErrorMacro("The slice geometry could not be built: " << in.TakeHelperError());
+    return SLICES_FAILED;
+  }
+  in.Statistics->SetSliceSpacing(spacingWC);
+  if (geometry->GetNumberOfTriangles() == 0)
+  {
+    return SLICES_NONE; // nothing in view: a correct, empty picture
+  }
+  // Vertices relative to the box centre keep float precision far from the world origin; the
+  // shift goes into the matrix (in double).
+  double* centre = f.Centre;
+  {
+    const double mid[4] = { 0.5 * (box[0] + box[1]), 0.5 * (box[2] + box[3]),
+      0.5 * (box[4] + box[5]), 1.0 };
+    double c4[4];
+    indexToWorld->MultiplyPoint(mid, c4);
+    std::copy(c4, c4 + 3, centre);
+  }
+  geometry->ExpandTriangles(f.Positions, f.BoxCoords, centre);
+  return SLICES_READY;
+
+}
+
+//------------------------------------------------------------------------------
 void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   Internals& in = *this->Internal;
@@ -744,129 +904,25 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   const double unitDistance = property->GetScalarOpacityUnitDistance(0);
 
   // Slice geometry on the world lattice.
-  vtkNew<vtkMatrix4x4> indexToWorld;
-  vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), input->GetIndexToPhysicalMatrix(), indexToWorld);
-  int extent[6];
-  input->GetExtent(extent);
-  double minEdge = std::numeric_limits<double>::max();
-  for (int a = 0; a < 3; ++a)
+  SliceFrame frame;
+  const int slices = this->BuildSlices(ren, vol, input, dims, frame);
+  if (slices != SLICES_READY)
   {
-    if (dims[a] > 1)
-    {
-      minEdge = std::min(minEdge, ColumnNorm(indexToWorld, a));
-    }
+    stats->SetRendered(slices == SLICES_NONE);
+    return;
   }
-  if (minEdge == std::numeric_limits<double>::max())
-  {
-    minEdge = ColumnNorm(indexToWorld, 0);
-  }
-  const double slicesPerVoxel = this->SlicesPerVoxel > 0.0 ? this->SlicesPerVoxel : 1.0;
-  const double spacingWC = minEdge / slicesPerVoxel;
   vtkCamera* camera = ren->GetActiveCamera();
-  const double box[6] = { static_cast<double>(extent[0]), static_cast<double>(extent[1]),
-    static_cast<double>(extent[2]), static_cast<double>(extent[3]),
-    static_cast<double>(extent[4]), static_cast<double>(extent[5]) };
-  if (box[0] == box[1] || box[2] == box[3] || box[4] == box[5])
-  {
-    // A point-data volume one sample thick encloses nothing (as for VTK's ray casters).
-    stats->SetRendered(true);
-    return;
-  }
-  // World directions to index coordinates: the inverse of index-to-world's linear part.
-  double linear[3][3], inverse[3][3];
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      linear[r][c] = indexToWorld->GetElement(r, c);
-    }
-  }
-  vtkMath::Invert3x3(linear, inverse);
-  // The slicing box is the volume grown by one slice spacing on every side (in index units,
-  // the spacing times the length of the inverse's row): every slab that reaches into a
-  // pixel's chord then has a fragment there, and the shader clamps the slabs to the chord.
-  double grow[3];
-  for (int a = 0; a < 3; ++a)
-  {
-    grow[a] = spacingWC * vtkMath::Norm(inverse[a]);
-  }
-  const double slicingBox[6] = { box[0] - grow[0], box[1] + grow[0], box[2] - grow[1],
-    box[3] + grow[1], box[4] - grow[2], box[5] + grow[2] };
   vtkViewAlignedSliceGeometry* geometry = in.Geometry;
-  geometry->SetBoxBounds(slicingBox);
-  geometry->SetBoxToWorldMatrix(indexToWorld);
-  geometry->SetCamera(camera);
-  geometry->SetSliceSpacing(spacingWC);
-  // Clipping planes, moved out by one spacing for the polygons; the shader cuts exactly.
-  const int numberOfPlanes = this->ClippingPlanes ? this->ClippingPlanes->GetNumberOfItems() : 0;
-  while (in.GrownPlanes->GetNumberOfItems() > numberOfPlanes)
-  {
-    in.GrownPlanes->RemoveItem(in.GrownPlanes->GetNumberOfItems() - 1);
-  }
-  while (in.GrownPlanes->GetNumberOfItems() < numberOfPlanes)
-  {
-    vtkNew<vtkPlane> plane;
-    in.GrownPlanes->AddItem(plane);
-  }
-  for (int i = 0; i < numberOfPlanes; ++i)
-  {
-    vtkPlane* plane = this->ClippingPlanes->GetItem(i);
-    double normal[3], origin[3];
-    plane->GetNormal(normal);
-    plane->GetOrigin(origin);
-    const double length = vtkMath::Norm(normal);
-    for (int c = 0; c < 3 && length > 0.0; ++c)
-    {
-      origin[c] -= spacingWC * normal[c] / length;
-    }
-    in.GrownPlanes->GetItem(i)->SetNormal(normal);
-    in.GrownPlanes->GetItem(i)->SetOrigin(origin);
-  }
-  geometry->SetClippingPlanes(numberOfPlanes > 0 ? in.GrownPlanes.GetPointer() : nullptr);
-  geometry->SetCropping(this->Cropping != 0);
-  double crop[6] = { box[0], box[1], box[2], box[3], box[4], box[5] };
-  if (this->Cropping)
-  {
-    // VTK's cropping planes are in the data's physical coordinates: take them to index space
-    // (exact for axis-aligned direction matrices, the bounding sub-box otherwise).
-    const double* p = this->CroppingRegionPlanes;
-    double lo[3] = { p[0], p[2], p[4] }, hi[3] = { p[1], p[3], p[5] };
-    double ilo[3], ihi[3];
-    input->TransformPhysicalPointToContinuousIndex(lo, ilo);
-    input->TransformPhysicalPointToContinuousIndex(hi, ihi);
-    for (int a = 0; a < 3; ++a)
-    {
-      crop[2 * a] = std::max(box[2 * a], std::min(ilo[a], ihi[a]));
-      crop[2 * a + 1] = std::min(box[2 * a + 1], std::max(ilo[a], ihi[a]));
-    }
-    const double grownCrop[6] = { crop[0] - grow[0], crop[1] + grow[0], crop[2] - grow[1],
-      crop[3] + grow[1], crop[4] - grow[2], crop[5] + grow[2] };
-    geometry->SetCroppingBox(grownCrop);
-  }
-  if (!geometry->Update())
-  {
-    vtkErrorMacro("The slice geometry could not be built: " << in.TakeHelperError());
-    return;
-  }
-  stats->SetSliceSpacing(spacingWC);
-  const vtkIdType numVertices = 3 * geometry->GetNumberOfTriangles();
-  if (numVertices == 0)
-  {
-    stats->SetRendered(true); // nothing in view: a correct, empty picture
-    return;
-  }
-  // Vertices relative to the box centre keep float precision far from the world origin; the
-  // shift goes into the matrix (in double).
-  double centre[3];
-  {
-    const double mid[4] = { 0.5 * (box[0] + box[1]), 0.5 * (box[2] + box[3]),
-      0.5 * (box[4] + box[5]), 1.0 };
-    double c4[4];
-    indexToWorld->MultiplyPoint(mid, c4);
-    std::copy(c4, c4 + 3, centre);
-  }
-  std::vector<float> positions, boxCoords;
-  geometry->ExpandTriangles(positions, boxCoords, centre);
+  const double spacingWC = frame.Spacing;
+  const double* box = frame.Box;
+  const double* slicingBox = frame.SlicingBox;
+  const double* crop = frame.Crop;
+  const double(&inverse)[3][3] = frame.Inverse;
+  const double* centre = frame.Centre;
+  const int numberOfPlanes = frame.NumberOfPlanes;
+  const std::vector<float>& positions = frame.Positions;
+  const std::vector<float>& boxCoords = frame.BoxCoords;
+  const vtkIdType numVertices = static_cast<vtkIdType>(positions.size() / 3);
 
   // Viewport.
   int width = 0, height = 0, originX = 0, originY = 0;

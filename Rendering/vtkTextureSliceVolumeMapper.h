@@ -133,6 +133,9 @@ protected:
 
 private:
   vtkTextureSliceVolumeMapper(const vtkTextureSliceVolumeMapper&) = delete;
+  struct SliceFrame;
+  int BuildSlices(
+    vtkRenderer* ren, vtkVolume* vol, vtkImageData* input, const int dims[3], SliceFrame& frame);
   bool UploadVolume(vtkOpenGLRenderWindow* window, vtkDataArray* scalars, bool cellData,
     const int textureDimensions[3], int interpolation);
   bool UploadTables(
