@@ -1891,6 +1891,41 @@ TEST(ReferenceIntegrator, MultiIndependentClosedForm)
   EXPECT_LE(maxErr, 1e-9);
 }
 
+// Max error of a face-on render through a unit-thick slab of the 6^3 volume with spacing 0.2
+// whose colour c and opacity alpha (per unit distance) depend on the pixel's (x, y) only: the
+// closed form is alpha' = 1 - exp(-mu), mu = -ln(1 - alpha) / unit, colour c alpha'. Nearest
+// interpolation takes (x, y) at the closest voxel.
+double FaceOnUnitSlabError(vtkVolumeReferenceIntegrator* ri, vtkCamera* cam, int w, int h,
+  bool linear, double unit, const std::function<void(double, double, double[3], double&)>& expect)
+{
+  double maxErr = 0.0;
+  for (int j = 0; j < h; ++j)
+  {
+    for (int i = 0; i < w; ++i)
+    {
+      const Ray r = PixelRay(cam, i, j, w, h);
+      double x = r.O[0];
+      double y = r.O[1];
+      if (!linear)
+      {
+        x = 0.2 * std::floor(x / 0.2 + 0.5);
+        y = 0.2 * std::floor(y / 0.2 + 0.5);
+      }
+      double c[3], alpha;
+      expect(x, y, c, alpha);
+      const double mu = -std::log1p(-alpha) / unit;
+      const double a = -std::expm1(-mu * 1.0);
+      const double* px = Pixel(ri->GetOutput(), i, j);
+      maxErr = std::max(maxErr, std::fabs(px[3] - a));
+      for (int k = 0; k < 3; ++k)
+      {
+        maxErr = std::max(maxErr, std::fabs(px[k] - c[k] * a));
+      }
+    }
+  }
+  return maxErr;
+}
+
 // (c) Dependent two components: colour function 0 at s0 = x, opacity function 0 at s1 = y,
 // unit distance of component 0. Face-on along z: c(x) (1 - exp(-mu(y))) per pixel.
 TEST(ReferenceIntegrator, MultiDependentTwoComponents)
@@ -1917,30 +1952,15 @@ TEST(ReferenceIntegrator, MultiDependentTwoComponents)
     auto ri = MakeIntegrator(prop, cam, w, h);
     ri->SetInputData(img);
     ASSERT_EQ(ri->Render(), 1);
-    for (int j = 0; j < h; ++j)
-    {
-      for (int i = 0; i < w; ++i)
-      {
-        const Ray r = PixelRay(cam, i, j, w, h);
-        double x = r.O[0];
-        double y = r.O[1];
-        if (!linear)
+    maxErr = std::max(maxErr,
+      FaceOnUnitSlabError(ri, cam, w, h, linear, unit0,
+        [](double x, double y, double c[3], double& alpha)
         {
-          x = 0.2 * std::floor(x / 0.2 + 0.5);
-          y = 0.2 * std::floor(y / 0.2 + 0.5);
-        }
-        const double c[3] = { 1.0 - x, 0.0, x };
-        const double alpha = 0.1 + 0.8 * y;
-        const double mu = -std::log1p(-alpha) / unit0;
-        const double a = -std::expm1(-mu * 1.0);
-        const double* px = Pixel(ri->GetOutput(), i, j);
-        maxErr = std::max(maxErr, std::fabs(px[3] - a));
-        for (int k = 0; k < 3; ++k)
-        {
-          maxErr = std::max(maxErr, std::fabs(px[k] - c[k] * a));
-        }
-      }
-    }
+          c[0] = 1.0 - x;
+          c[1] = 0.0;
+          c[2] = x;
+          alpha = 0.1 + 0.8 * y;
+        }));
   }
   Report("MultiDependentTwoComponents", maxErr);
   EXPECT_LE(maxErr, 1e-9);
@@ -1974,30 +1994,15 @@ TEST(ReferenceIntegrator, MultiDependentRGBA)
     auto ri = MakeIntegrator(prop, cam, w, h);
     ri->SetInputData(img);
     ASSERT_EQ(ri->Render(), 1);
-    for (int j = 0; j < h; ++j)
-    {
-      for (int i = 0; i < w; ++i)
-      {
-        const Ray r = PixelRay(cam, i, j, w, h);
-        double x = r.O[0];
-        double y = r.O[1];
-        if (!linear)
+    maxErr = std::max(maxErr,
+      FaceOnUnitSlabError(ri, cam, w, h, linear, unit0,
+        [](double x, double y, double c[3], double& alpha)
         {
-          x = 0.2 * std::floor(x / 0.2 + 0.5);
-          y = 0.2 * std::floor(y / 0.2 + 0.5);
-        }
-        const double c[3] = { 250.0 * x / 255.0, 200.0 * y / 255.0, 200.0 / 255.0 };
-        const double alpha = 0.8 * (50.0 + 150.0 * y) / 255.0;
-        const double mu = -std::log1p(-alpha) / unit0;
-        const double a = -std::expm1(-mu * 1.0);
-        const double* px = Pixel(ri->GetOutput(), i, j);
-        maxErr = std::max(maxErr, std::fabs(px[3] - a));
-        for (int k = 0; k < 3; ++k)
-        {
-          maxErr = std::max(maxErr, std::fabs(px[k] - c[k] * a));
-        }
-      }
-    }
+          c[0] = 250.0 * x / 255.0;
+          c[1] = 200.0 * y / 255.0;
+          c[2] = 200.0 / 255.0;
+          alpha = 0.8 * (50.0 + 150.0 * y) / 255.0;
+        }));
   }
   Report("MultiDependentRGBA", maxErr);
   EXPECT_LE(maxErr, 1e-9);
