@@ -282,12 +282,22 @@ bool vtkAxisAlignedSliceGeometry::InternalUpdate()
     vtkErrorMacro(<< "BlendBand must be in [0, 45] degrees, got " << this->BlendBand);
     return false;
   }
+  for (int a = 0; a < 3; ++a)
+  {
+    if (!(this->QuadMargin[a] >= 0.0 && std::isfinite(this->QuadMargin[a])))
+    {
+      vtkErrorMacro(<< "QuadMargin must be finite and >= 0 on every axis, got "
+                    << this->QuadMargin[0] << " " << this->QuadMargin[1] << " "
+                    << this->QuadMargin[2]);
+      return false;
+    }
+  }
 
   double m[16];
   if (this->BoxToWorldMatrix)
   {
-    std::copy(&this->BoxToWorldMatrix->Element[0][0], &this->BoxToWorldMatrix->Element[0][0] + 16,
-      m);
+    std::copy(
+      &this->BoxToWorldMatrix->Element[0][0], &this->BoxToWorldMatrix->Element[0][0] + 16, m);
   }
   else
   {
@@ -448,6 +458,7 @@ bool vtkAxisAlignedSliceGeometry::InternalUpdate()
     static_cast<double>(this->MaximumNumberOfSlices) };
   inputs.insert(inputs.end(), m, m + 16);
   inputs.insert(inputs.end(), this->CroppingBox, this->CroppingBox + 6);
+  inputs.insert(inputs.end(), this->QuadMargin, this->QuadMargin + 3);
   auto makeHalfSpace = [&](const double origin[3], const Vec3& unit)
   {
     HalfSpace h;
@@ -656,8 +667,9 @@ bool vtkAxisAlignedSliceGeometry::InternalUpdate()
   {
     const double t = lat.Position(index);
     const double b = t + offset;
-    const double us[4] = { lo[u], hi[u], hi[u], lo[u] };
-    const double vs[4] = { lo[v], lo[v], hi[v], hi[v] };
+    const double* g = this->QuadMargin;
+    const double us[4] = { lo[u] - g[u], hi[u] + g[u], hi[u] + g[u], lo[u] - g[u] };
+    const double vs[4] = { lo[v] - g[v], lo[v] - g[v], hi[v] + g[v], hi[v] + g[v] };
     polygon.resize(4);
     for (int i = 0; i < 4; ++i)
     {
@@ -847,6 +859,8 @@ void vtkAxisAlignedSliceGeometry::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "CroppingBox: " << c[0] << ", " << c[1] << ", " << c[2] << ", " << c[3] << ", "
      << c[4] << ", " << c[5] << "\n";
   os << indent << "MaximumNumberOfSlices: " << this->MaximumNumberOfSlices << "\n";
+  os << indent << "QuadMargin: " << this->QuadMargin[0] << ", " << this->QuadMargin[1] << ", "
+     << this->QuadMargin[2] << "\n";
   os << indent << "MajorAxis: " << this->MajorAxis << "\n";
   os << indent << "SecondAxis: " << this->SecondAxis << "\n";
   os << indent << "BlendWeight: " << this->BlendWeight << "\n";

@@ -115,10 +115,11 @@
  * (camera inside or next to the volume) rebuilds on every camera change.
  *
  * Bad input (Dimensions < 1, SlicesPerVoxel <= 0 or not finite, BlendBand outside [0, 45] or
- * NaN, a singular, non-affine or non-finite matrix, no camera, a non-finite camera, an inverted
- * CroppingBox, a clipping plane with a zero normal, more quads on any stack with area than
- * MaximumNumberOfSlices) is reported with vtkErrorMacro naming it; Update() then returns false
- * and the output is empty (no quads, major and second axes -1, no stacks required).
+ * NaN, a negative or non-finite QuadMargin, a singular, non-affine or non-finite matrix, no
+ * camera, a non-finite camera, an inverted CroppingBox, a clipping plane with a zero normal,
+ * more quads on any stack with area than MaximumNumberOfSlices) is reported with vtkErrorMacro
+ * naming it; Update() then returns false and the output is empty (no quads, major and second axes
+ * -1, no stacks required).
  *
  * Supports: point and cell data, any affine box-to-world matrix (anisotropic, rotated, sheared,
  * reflecting), parallel and perspective cameras, a camera inside the volume, over- and
@@ -259,6 +260,19 @@ public:
   vtkGetMacro(MaximumNumberOfSlices, int);
   ///@}
 
+  ///@{
+  /**
+   * How far each quad reaches beyond the (cropped) box along its two in-plane axes, in box
+   * coordinates per axis, finite and >= 0: QuadMargin[u] on both sides along u, QuadMargin[v]
+   * along v (the slicing axis's own value is unused; the lattice is never extended). Texture
+   * coordinates follow the vertices (outside [0, 1] on the margin). A mapper that clamps each
+   * quad's slab to the pixel's chord through the box grows the quads so that a ray entering
+   * through a side face still meets the quad of every slab it crosses. Default is 0, 0, 0.
+   */
+  vtkSetVector3Macro(QuadMargin, double);
+  vtkGetVector3Macro(QuadMargin, double);
+  ///@}
+
   /// Includes the MTime of the matrix, the plane collection and each of its planes.
   vtkMTimeType GetMTime() override;
 
@@ -379,6 +393,7 @@ protected:
   bool Cropping = false;
   double CroppingBox[6] = { 0.0, 1.0, 0.0, 1.0, 0.0, 1.0 };
   int MaximumNumberOfSlices = 16384;
+  double QuadMargin[3] = { 0.0, 0.0, 0.0 };
 
   // View outputs.
   int MajorAxis = -1;

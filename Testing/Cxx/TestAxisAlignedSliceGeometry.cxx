@@ -71,8 +71,8 @@ void InPlane(int a, int& u, int& v)
 }
 
 // A camera at `position` looking at `focal` (view up chosen away from the view direction).
-vtkSmartPointer<vtkCamera> MakeCamera(const Vec3& position, const Vec3& focal, bool parallel,
-  double nearDistance = 0.01)
+vtkSmartPointer<vtkCamera> MakeCamera(
+  const Vec3& position, const Vec3& focal, bool parallel, double nearDistance = 0.01)
 {
   auto camera = vtkSmartPointer<vtkCamera>::New();
   camera->SetPosition(position.data());
@@ -86,11 +86,11 @@ vtkSmartPointer<vtkCamera> MakeCamera(const Vec3& position, const Vec3& focal, b
 }
 
 // A camera at distance `distance` from `centre`, looking along `direction`.
-vtkSmartPointer<vtkCamera> LookAlong(const Vec3& centre, const Vec3& direction, bool parallel,
-  double distance = 100.0)
+vtkSmartPointer<vtkCamera> LookAlong(
+  const Vec3& centre, const Vec3& direction, bool parallel, double distance = 100.0)
 {
-  return MakeCamera(Sub(centre, Scale(Unit(direction), distance)), centre, parallel,
-    1e-4 * distance);
+  return MakeCamera(
+    Sub(centre, Scale(Unit(direction), distance)), centre, parallel, 1e-4 * distance);
 }
 
 // The scene the checks compare against.
@@ -110,8 +110,8 @@ struct Scene
   double Offset() const { return this->Cell ? 0.5 : 0.0; }
   Vec3 Centre() const
   {
-    return ::Apply(this->Matrix,
-      { 0.5 * this->Width(0), 0.5 * this->Width(1), 0.5 * this->Width(2) });
+    return ::Apply(
+      this->Matrix, { 0.5 * this->Width(0), 0.5 * this->Width(1), 0.5 * this->Width(2) });
   }
   double Size() const
   {
@@ -436,8 +436,8 @@ const Vec3 kAxis[3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
 
 Mat4 Oblique()
 {
-  return Multiply(Translation({ 3, -7, 11 }),
-    Multiply(Rotation({ 1, 2, 3 }, 0.7), Diagonal(0.5, 2.0, 3.0)));
+  return Multiply(
+    Translation({ 3, -7, 11 }), Multiply(Rotation({ 1, 2, 3 }, 0.7), Diagonal(0.5, 2.0, 3.0)));
 }
 }
 
@@ -664,10 +664,7 @@ TEST(AxisAlignedSliceGeometry, BlendWeight)
 {
   Scene scene;
   scene.Dims[0] = scene.Dims[1] = scene.Dims[2] = 9;
-  auto smoothstep = [](double x)
-  {
-    return x * x * (3 - 2 * x);
-  };
+  auto smoothstep = [](double x) { return x * x * (3 - 2 * x); };
   vtkNew<vtkAxisAlignedSliceGeometry> g;
   scene.Apply(g);
   auto at = [&](double degrees)
@@ -1264,6 +1261,53 @@ TEST(AxisAlignedSliceGeometry, Cropping)
 }
 
 //------------------------------------------------------------------------------
+// 13b. QuadMargin grows each rectangle along its in-plane axes only (cropped box first), with
+// texture coordinates following the vertices past [0, 1]; the lattice is unchanged.
+TEST(AxisAlignedSliceGeometry, QuadMargin)
+{
+  Scene scene;
+  scene.Dims[0] = scene.Dims[1] = scene.Dims[2] = 11;
+  scene.Crop = true;
+  const double crop[6] = { 2, 8, 1, 9, 3, 7 };
+  std::copy(crop, crop + 6, scene.CropBox);
+  auto camera = LookAlong(scene.Centre(), { 0.1, 0.1, 1 }, true);
+  auto plain = Make(scene, camera);
+  vtkNew<vtkAxisAlignedSliceGeometry> g;
+  scene.Apply(g);
+  g->SetCamera(camera);
+  g->SetQuadMargin(0.5, 1.25, 3.0); // the slicing axis's 3 is unused
+  ASSERT_TRUE(g->Update());
+  ASSERT_EQ(g->GetSlicingAxis(), 2);
+  ASSERT_EQ(g->GetNumberOfQuads(), plain->GetNumberOfQuads());
+  std::vector<QuadData> q = Quads(g), p = Quads(plain);
+  ASSERT_EQ(q.size(), 5u); // z = 7, 6, 5, 4, 3
+  for (size_t i = 0; i < q.size(); ++i)
+  {
+    EXPECT_EQ(q[i].T, p[i].T);
+    EXPECT_EQ(q[i].P0, p[i].P0);
+    ASSERT_EQ(q[i].X.size(), 4u);
+    for (size_t k = 0; k < q[i].X.size(); ++k)
+    {
+      const Vec3& x = q[i].X[k];
+      EXPECT_TRUE(x[0] == 1.5 || x[0] == 8.5) << x[0];
+      EXPECT_TRUE(x[1] == -0.25 || x[1] == 10.25) << x[1];
+      EXPECT_EQ(x[2], q[i].T);
+      EXPECT_NEAR(q[i].Tex[k][0], x[0] / 10, 1e-15);
+      EXPECT_NEAR(q[i].Tex[k][1], x[1] / 10, 1e-15);
+    }
+  }
+  // A margin change rebuilds the quads; the same margin again does not.
+  const int rebuilds = g->GetQuadUpdateCount();
+  g->SetQuadMargin(0.5, 1.25, 3.0);
+  ASSERT_TRUE(g->Update());
+  EXPECT_EQ(g->GetQuadUpdateCount(), rebuilds);
+  g->SetQuadMargin(0.0, 0.0, 0.0);
+  ASSERT_TRUE(g->Update());
+  EXPECT_EQ(g->GetQuadUpdateCount(), rebuilds + 1);
+  EXPECT_EQ(g->GetNumberOfVertices(), plain->GetNumberOfVertices());
+}
+
+//------------------------------------------------------------------------------
 // 14. Clipping planes cut the quads with Sutherland-Hodgman: a plane x >= 5 halves each
 // rectangle; an oblique one leaves triangles and pentagons on its kept side.
 TEST(AxisAlignedSliceGeometry, ClippingPlanes)
@@ -1378,41 +1422,16 @@ TEST(AxisAlignedSliceGeometry, BadInputs)
     std::function<void(vtkAxisAlignedSliceGeometry*, vtkMatrix4x4*, vtkPlaneCollection*)> Spoil;
   };
   const Case cases[] = {
+    { "SlicesPerVoxel", [](auto g, auto, auto) { g->SetSlicesPerVoxel(0.0); } },
+    { "SlicesPerVoxel", [](auto g, auto, auto) { g->SetSlicesPerVoxel(-1.0); } },
+    { "SlicesPerVoxel", [](auto g, auto, auto) { g->SetSlicesPerVoxel(kNaN); } },
     { "SlicesPerVoxel",
-      [](auto g, auto, auto)
-      {
-        g->SetSlicesPerVoxel(0.0);
-      } },
-    { "SlicesPerVoxel",
-      [](auto g, auto, auto)
-      {
-        g->SetSlicesPerVoxel(-1.0);
-      } },
-    { "SlicesPerVoxel",
-      [](auto g, auto, auto)
-      {
-        g->SetSlicesPerVoxel(kNaN);
-      } },
-    { "SlicesPerVoxel",
-      [](auto g, auto, auto)
-      {
-        g->SetSlicesPerVoxel(std::numeric_limits<double>::infinity());
-      } },
-    { "Dimensions",
-      [](auto g, auto, auto)
-      {
-        g->SetDimensions(10, 0, 10);
-      } },
-    { "Dimensions",
-      [](auto g, auto, auto)
-      {
-        g->SetDimensions(-3, 10, 10);
-      } },
-    { "BoxToWorldMatrix",
-      [](auto, auto m, auto)
-      {
-        m->SetElement(2, 2, 0.0);
-      } },
+      [](auto g, auto, auto) { g->SetSlicesPerVoxel(std::numeric_limits<double>::infinity()); } },
+    { "Dimensions", [](auto g, auto, auto) { g->SetDimensions(10, 0, 10); } },
+    { "QuadMargin", [](auto g, auto, auto) { g->SetQuadMargin(0.0, -0.5, 0.0); } },
+    { "QuadMargin", [](auto g, auto, auto) { g->SetQuadMargin(kNaN, 0.0, 0.0); } },
+    { "Dimensions", [](auto g, auto, auto) { g->SetDimensions(-3, 10, 10); } },
+    { "BoxToWorldMatrix", [](auto, auto m, auto) { m->SetElement(2, 2, 0.0); } },
     { "BoxToWorldMatrix",
       [](auto, auto m, auto)
       {
@@ -1420,36 +1439,12 @@ TEST(AxisAlignedSliceGeometry, BadInputs)
         m->SetElement(1, 2, 1.0);
         m->SetElement(2, 2, 0.0);
       } },
-    { "BoxToWorldMatrix",
-      [](auto, auto m, auto)
-      {
-        m->SetElement(3, 0, 0.1);
-      } },
-    { "BoxToWorldMatrix",
-      [](auto, auto m, auto)
-      {
-        m->SetElement(0, 3, kNaN);
-      } },
-    { "BlendBand",
-      [](auto g, auto, auto)
-      {
-        g->SetBlendBand(-1.0);
-      } },
-    { "BlendBand",
-      [](auto g, auto, auto)
-      {
-        g->SetBlendBand(46.0);
-      } },
-    { "BlendBand",
-      [](auto g, auto, auto)
-      {
-        g->SetBlendBand(kNaN);
-      } },
-    { "camera",
-      [](auto g, auto, auto)
-      {
-        g->SetCamera(nullptr);
-      } },
+    { "BoxToWorldMatrix", [](auto, auto m, auto) { m->SetElement(3, 0, 0.1); } },
+    { "BoxToWorldMatrix", [](auto, auto m, auto) { m->SetElement(0, 3, kNaN); } },
+    { "BlendBand", [](auto g, auto, auto) { g->SetBlendBand(-1.0); } },
+    { "BlendBand", [](auto g, auto, auto) { g->SetBlendBand(46.0); } },
+    { "BlendBand", [](auto g, auto, auto) { g->SetBlendBand(kNaN); } },
+    { "camera", [](auto g, auto, auto) { g->SetCamera(nullptr); } },
     { "camera",
       [](auto g, auto, auto)
       {
@@ -1470,21 +1465,9 @@ TEST(AxisAlignedSliceGeometry, BadInputs)
         bad->SetNormal(0, 0, 0);
         planes->AddItem(bad);
       } },
-    { "MaximumNumberOfSlices",
-      [](auto g, auto, auto)
-      {
-        g->SetSlicesPerVoxel(1e4);
-      } },
-    { "MaximumNumberOfSlices",
-      [](auto g, auto, auto)
-      {
-        g->SetMaximumNumberOfSlices(5);
-      } },
-    { "MaximumNumberOfSlices",
-      [](auto g, auto, auto)
-      {
-        g->SetSlicesPerVoxel(1e300);
-      } },
+    { "MaximumNumberOfSlices", [](auto g, auto, auto) { g->SetSlicesPerVoxel(1e4); } },
+    { "MaximumNumberOfSlices", [](auto g, auto, auto) { g->SetMaximumNumberOfSlices(5); } },
+    { "MaximumNumberOfSlices", [](auto g, auto, auto) { g->SetSlicesPerVoxel(1e300); } },
   };
   for (const Case& c : cases)
   {
@@ -1677,8 +1660,8 @@ TEST(AxisAlignedSliceGeometry, HugeAndSmallCoordinates)
     for (int parallel = 0; parallel < 2; ++parallel)
     {
       const Vec3 n = StackNormal(scene.Matrix, 1);
-      auto camera = LookAlong(scene.Centre(), Unit(Add(n, { 0.1, 0.05, -0.1 })), parallel != 0,
-        200 * c.Spacing);
+      auto camera = LookAlong(
+        scene.Centre(), Unit(Add(n, { 0.1, 0.05, -0.1 })), parallel != 0, 200 * c.Spacing);
       auto g = Make(scene, camera);
       ASSERT_EQ(g->GetSlicingAxis(), 1);
       EXPECT_EQ(g->GetNumberOfQuads(), PointCount(40, 2, 1));
