@@ -16,6 +16,11 @@ void vtkTextureSliceRenderStatistics::Reset()
   this->SliceSpacing = 0.0;
   this->GPUTimeSeconds = -1.0;
   this->Rendered = false;
+  this->VolumeTextureBytes = 0;
+  this->StacksUploaded = 0;
+  this->StacksDrawn = 0;
+  this->MajorAxis = -1;
+  this->SecondStackWeight = 0.0;
   this->Modified();
 }
 
@@ -32,4 +37,9 @@ void vtkTextureSliceRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SliceSpacing: " << this->SliceSpacing << "\n";
   os << indent << "GPUTimeSeconds: " << this->GPUTimeSeconds << "\n";
   os << indent << "Rendered: " << this->Rendered << "\n";
+  os << indent << "VolumeTextureBytes: " << this->VolumeTextureBytes << "\n";
+  os << indent << "StacksUploaded: " << this->StacksUploaded << "\n";
+  os << indent << "StacksDrawn: " << this->StacksDrawn << "\n";
+  os << indent << "MajorAxis: " << this->MajorAxis << "\n";
+  os << indent << "SecondStackWeight: " << this->SecondStackWeight << "\n";
 }

@@ -38,6 +38,25 @@ public:
   ///@}
 
   ///@{
+  /**
+   * The volume's textures: the bytes resident after the render (the 3D texture, or the
+   * axis-aligned stacks), and in the axis-aligned mode the stacks uploaded and drawn (bit a:
+   * stack a), the major axis (-1 in the view-aligned mode) and the second stack's mix weight
+   * (0 when one stack was drawn).
+   */
+  vtkGetMacro(VolumeTextureBytes, vtkIdType);
+  vtkGetMacro(StacksUploaded, int);
+  vtkGetMacro(StacksDrawn, int);
+  vtkGetMacro(MajorAxis, int);
+  vtkGetMacro(SecondStackWeight, double);
+  vtkSetMacro(VolumeTextureBytes, vtkIdType);
+  vtkSetMacro(StacksUploaded, int);
+  vtkSetMacro(StacksDrawn, int);
+  vtkSetMacro(MajorAxis, int);
+  vtkSetMacro(SecondStackWeight, double);
+  ///@}
+
+  ///@{
   /// Set by the mapper.
   vtkSetMacro(SlicesDrawn, int);
   vtkSetMacro(VerticesDrawn, vtkIdType);
@@ -69,6 +88,11 @@ protected:
   double SliceSpacing = 0.0;
   double GPUTimeSeconds = -1.0;
   bool Rendered = false;
+  vtkIdType VolumeTextureBytes = 0;
+  int StacksUploaded = 0;
+  int StacksDrawn = 0;
+  int MajorAxis = -1;
+  double SecondStackWeight = 0.0;
 
 private:
   vtkTextureSliceRenderStatistics(const vtkTextureSliceRenderStatistics&) = delete;

@@ -1,5 +1,6 @@
 #include "vtkTextureSliceVolumeMapper.h"
 
+#include "vtkAxisAlignedSliceGeometry.h"
 #include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
 #include "vtkDataArray.h"
@@ -9,8 +10,6 @@
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
-#include "vtkPlane.h"
-#include "vtkPlaneCollection.h"
 #include "vtkOpenGLBufferObject.h"
 #include "vtkOpenGLCamera.h"
 #include "vtkOpenGLFramebufferObject.h"
@@ -19,12 +18,15 @@
 #include "vtkOpenGLShaderCache.h"
 #include "vtkOpenGLState.h"
 #include "vtkOpenGLVertexArrayObject.h"
+#include "vtkPlane.h"
+#include "vtkPlaneCollection.h"
 #include "vtkPointData.h"
 #include "vtkRenderer.h"
 #include "vtkScalarTextureEncoder.h"
 #include "vtkShaderProgram.h"
 #include "vtkTextureObject.h"
 #include "vtkTextureSliceRenderStatistics.h"
+#include "vtkTextureUnitManager.h"
 #include "vtkTransferFunctionAdaptor.h"
 #include "vtkViewAlignedSliceGeometry.h"
 #include "vtkVolume.h"
@@ -81,6 +83,29 @@ double ColumnNorm(vtkMatrix4x4* m, int c)
   return std::sqrt(m->GetElement(0, c) * m->GetElement(0, c) +
     m->GetElement(1, c) * m->GetElement(1, c) + m->GetElement(2, c) * m->GetElement(2, c));
 }
+
+// The texture formats of the encoder's texel formats (8-bit, 16-bit, float), by component count.
+const unsigned int kInternalFormats[3][4] = { { GL_R8, GL_RG8, GL_RGB8, GL_RGBA8 },
+  { GL_R16, GL_RG16, GL_RGB16, GL_RGBA16 }, { GL_R32F, GL_RG32F, GL_RGB32F, GL_RGBA32F } };
+const unsigned int kPixelFormats[4] = { GL_RED, GL_RG, GL_RGB, GL_RGBA };
+const unsigned int kPixelTypes[3] = { GL_UNSIGNED_BYTE, GL_UNSIGNED_SHORT, GL_FLOAT };
+
+// A shader with "//LAMINA::Defines" replaced by the given #defines.
+std::string WithDefines(const char* source, bool multiComponent, bool axisAligned)
+{
+  std::string defines;
+  if (multiComponent)
+  {
+    defines += "#define LAMINA_MULTI_COMPONENT\n";
+  }
+  if (axisAligned)
+  {
+    defines += "#define LAMINA_AXIS_ALIGNED\n";
+  }
+  std::string shader = source;
+  vtkShaderProgram::Substitute(shader, "//LAMINA::Defines", defines);
+  return shader;
+}
 }
 
 struct vtkTextureSliceVolumeMapper::Internals
@@ -91,6 +116,8 @@ struct vtkTextureSliceVolumeMapper::Internals
   vtkNew<vtkScalarTextureEncoder> Encoders[4];
   vtkNew<vtkTransferFunctionAdaptor> Adaptors[4];
   vtkNew<vtkViewAlignedSliceGeometry> Geometry;
+  // The axis-aligned mode's quads: the major axis's stack, and the second stack near a switch.
+  vtkNew<vtkAxisAlignedSliceGeometry> StackGeometry[2];
   vtkNew<vtkPlaneCollection> GrownPlanes; // the clipping planes moved out, for the geometry
   vtkNew<vtkImageData> FloatResult;
 
@@ -102,18 +129,21 @@ struct vtkTextureSliceVolumeMapper::Internals
   vtkNew<vtkOpenGLFramebufferObject> ChordFBO;
   vtkNew<vtkTextureObject> AccumulationTexture;
   vtkNew<vtkOpenGLFramebufferObject> AccumulationFBO;
+  vtkNew<vtkTextureObject> AccumulationTexture2; // the second stack's, near a stack switch
+  vtkNew<vtkOpenGLFramebufferObject> AccumulationFBO2;
   vtkNew<vtkTextureObject> ResultTexture;
   vtkNew<vtkOpenGLFramebufferObject> ResultFBO;
   vtkNew<vtkOpenGLBufferObject> PositionVBO;
   vtkNew<vtkOpenGLBufferObject> BoxCoordVBO;
+  vtkNew<vtkOpenGLBufferObject> PlanesVBO;
   vtkNew<vtkOpenGLVertexArrayObject> VAO;
   vtkShaderProgram* LastSliceProgram = nullptr;
-  // The slice shader's variant for multi-component data.
-  const std::string MultiComponentFS = [] {
-    std::string fs = vtkTextureSliceFS;
-    vtkShaderProgram::Substitute(fs, "//LAMINA::Defines", "#define LAMINA_MULTI_COMPONENT");
-    return fs;
-  }();
+  // The slice shaders' variants: [multi-component][axis-aligned] fragment, [axis-aligned] vertex.
+  const std::string SliceFS[2][2] = { { WithDefines(vtkTextureSliceFS, false, false),
+                                        WithDefines(vtkTextureSliceFS, false, true) },
+    { WithDefines(vtkTextureSliceFS, true, false), WithDefines(vtkTextureSliceFS, true, true) } };
+  const std::string SliceVS[2] = { WithDefines(vtkTextureSliceVS, false, false),
+    WithDefines(vtkTextureSliceVS, false, true) };
   std::unique_ptr<vtkOpenGLQuadHelper> Chords;
   std::unique_ptr<vtkOpenGLQuadHelper> Resolve;
   unsigned int TimerQuery = 0;
@@ -133,6 +163,20 @@ struct vtkTextureSliceVolumeMapper::Internals
   };
   TableState Tables[4];
   int UploadedComponents = 0;
+  // The axis-aligned mode's stacks: stack a is a 2D texture array with one layer per voxel plane
+  // along axis a, uploaded when a view first needs it (see EnsureStacks()).
+  struct Stack
+  {
+    unsigned int Handle = 0;
+    vtkIdType Bytes = 0;
+  };
+  Stack Stacks[3];
+  vtkDataArray* StackArray = nullptr; // what the stacks (and the encoders' texels) were made from
+  vtkMTimeType StackArrayMTime = 0;
+  bool StackCellData = false;
+  int StackDims[3] = { 0, 0, 0 };
+  int StackComponents = 0;
+  bool StackTexelsReady = false;         // the encoders hold this data's texels
   std::vector<std::uint8_t> Interleaved; // the components' texels, interleaved for the upload
   bool WarnedDepth = false;
   int DepthFormat = -2; // what the depth texture was allocated as (see the depth capture)
@@ -146,16 +190,51 @@ struct vtkTextureSliceVolumeMapper::Internals
   Internals()
   {
     this->HelperErrors->SetClientData(this);
-    this->HelperErrors->SetCallback([](vtkObject*, unsigned long, void* self, void* message) {
-      static_cast<Internals*>(self)->HelperError =
-        message ? static_cast<const char*>(message) : "unknown error";
-    });
+    this->HelperErrors->SetCallback(
+      [](vtkObject*, unsigned long, void* self, void* message)
+      {
+        static_cast<Internals*>(self)->HelperError =
+          message ? static_cast<const char*>(message) : "unknown error";
+      });
     for (int i = 0; i < 4; ++i)
     {
       this->Encoders[i]->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
       this->Adaptors[i]->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
     }
     this->Geometry->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
+    for (auto& geometry : this->StackGeometry)
+    {
+      geometry->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
+    }
+  }
+
+  // The clipping planes moved out by `distance` along their normals, for the slice geometry
+  // (the shaders cut exactly at the planes themselves).
+  void GrowPlanes(vtkPlaneCollection* planes, int count, double distance)
+  {
+    while (this->GrownPlanes->GetNumberOfItems() > count)
+    {
+      this->GrownPlanes->RemoveItem(this->GrownPlanes->GetNumberOfItems() - 1);
+    }
+    while (this->GrownPlanes->GetNumberOfItems() < count)
+    {
+      vtkNew<vtkPlane> plane;
+      this->GrownPlanes->AddItem(plane);
+    }
+    for (int i = 0; i < count; ++i)
+    {
+      vtkPlane* plane = planes->GetItem(i);
+      double normal[3], origin[3];
+      plane->GetNormal(normal);
+      plane->GetOrigin(origin);
+      const double length = vtkMath::Norm(normal);
+      for (int c = 0; c < 3 && length > 0.0; ++c)
+      {
+        origin[c] -= distance * normal[c] / length;
+      }
+      this->GrownPlanes->GetItem(i)->SetNormal(normal);
+      this->GrownPlanes->GetItem(i)->SetOrigin(origin);
+    }
   }
 
   std::string TakeHelperError()
@@ -175,8 +254,36 @@ struct vtkTextureSliceVolumeMapper::Internals
     return message;
   }
 
+  // The stacks' textures (the context must be current).
+  void ReleaseStacks()
+  {
+    for (Stack& stack : this->Stacks)
+    {
+      if (stack.Handle)
+      {
+        glDeleteTextures(1, &stack.Handle);
+      }
+      stack = Stack();
+    }
+  }
+
+  vtkIdType ResidentStackBytes() const
+  {
+    return this->Stacks[0].Bytes + this->Stacks[1].Bytes + this->Stacks[2].Bytes;
+  }
+
   void Release(vtkWindow* window)
   {
+    if (this->Context)
+    {
+      this->ReleaseStacks();
+    }
+    for (Stack& stack : this->Stacks)
+    {
+      stack = Stack();
+    }
+    this->StackArray = nullptr;
+    this->StackTexelsReady = false;
     this->VolumeTexture->ReleaseGraphicsResources(window);
     for (auto& table : this->TableTextures)
     {
@@ -188,10 +295,13 @@ struct vtkTextureSliceVolumeMapper::Internals
     this->ChordFBO->ReleaseGraphicsResources(window);
     this->AccumulationTexture->ReleaseGraphicsResources(window);
     this->AccumulationFBO->ReleaseGraphicsResources(window);
+    this->AccumulationTexture2->ReleaseGraphicsResources(window);
+    this->AccumulationFBO2->ReleaseGraphicsResources(window);
     this->ResultTexture->ReleaseGraphicsResources(window);
     this->ResultFBO->ReleaseGraphicsResources(window);
     this->PositionVBO->ReleaseGraphicsResources();
     this->BoxCoordVBO->ReleaseGraphicsResources();
+    this->PlanesVBO->ReleaseGraphicsResources();
     this->VAO->ReleaseGraphicsResources();
     for (auto* quad : { &this->Chords, &this->Resolve })
     {
@@ -243,19 +353,34 @@ struct vtkTextureSliceVolumeMapper::Internals
   }
 };
 
-// What BuildSlices() hands to the passes.
+// What PrepareFrame() and BuildSlices() or BuildStacks() hand to the passes.
 struct vtkTextureSliceVolumeMapper::SliceFrame
 {
   vtkNew<vtkMatrix4x4> IndexToWorld; // index -> world: the image's geometry and the prop matrix
-  double Spacing = 1.0;              // world distance between slices
+  double Spacing = 1.0;              // view-aligned: world distance between slices
   double Box[6];                     // the volume in index coordinates (the point extent)
-  double SlicingBox[6];              // the volume grown by one spacing
+  double SlicingBox[6];              // view-aligned: the volume grown by one spacing
   double Crop[6];                    // the kept box (cropping) in index coordinates
   double Inverse[3][3];              // world directions -> index directions
   double Centre[3];                  // the volume centre (world): the model origin
   int NumberOfPlanes = 0;            // clipping planes
-  std::vector<float> Positions;      // triangle vertices relative to the centre
-  std::vector<float> BoxCoords;      // and their positions in the slicing box
+  // One pass per stack drawn (axis-aligned: the major axis's, and the second one's near a
+  // switch, mixed with weight SecondWeight), or the one pass of the view-aligned slices.
+  struct Pass
+  {
+    int Axis = -1;                  // the stack (axis-aligned) or -1 (view-aligned)
+    double Normal[3] = { 0, 0, 1 }; // unit normal of the slices
+    double Spacing = 1.0;           // world distance between slices
+    int Slices = 0;
+    std::vector<float> Positions;  // triangle vertices relative to the centre
+    std::vector<float> BoxCoords;  // their positions in the slicing box (view-aligned) or the
+                                   // box, in-plane axes first (axis-aligned)
+    std::vector<float> Planes;     // axis-aligned: each quad's planes p0, p1 and weight
+    float QuadRange[2] = { 0, 0 }; // axis-aligned: offsets of the first and last quad
+  };
+  Pass Passes[2];
+  int NumberOfPasses = 0;
+  double SecondWeight = 0.0;
 };
 
 //------------------------------------------------------------------------------
@@ -349,8 +474,8 @@ bool vtkTextureSliceVolumeMapper::UploadVolume(vtkOpenGLRenderWindow* win, vtkDa
     tex->SetWrapS(vtkTextureObject::ClampToEdge);
     tex->SetWrapT(vtkTextureObject::ClampToEdge);
     tex->SetWrapR(vtkTextureObject::ClampToEdge);
-    if (!tex->Create3DFromRaw(texDims[0], texDims[1], texDims[2], components, types[format],
-          in.Interleaved.data()))
+    if (!tex->Create3DFromRaw(
+          texDims[0], texDims[1], texDims[2], components, types[format], in.Interleaved.data()))
     {
       vtkErrorMacro("Uploading the " << texDims[0] << " x " << texDims[1] << " x " << texDims[2]
                                      << " volume texture failed");
@@ -369,8 +494,8 @@ bool vtkTextureSliceVolumeMapper::UploadVolume(vtkOpenGLRenderWindow* win, vtkDa
   }
   if (in.UploadedInterpolation != interpolation)
   {
-    const int filter =
-      interpolation == VTK_NEAREST_INTERPOLATION ? vtkTextureObject::Nearest : vtkTextureObject::Linear;
+    const int filter = interpolation == VTK_NEAREST_INTERPOLATION ? vtkTextureObject::Nearest
+                                                                  : vtkTextureObject::Linear;
     in.VolumeTexture->SetMinificationFilter(filter);
     in.VolumeTexture->SetMagnificationFilter(filter);
     in.UploadedInterpolation = interpolation;
@@ -428,9 +553,8 @@ bool vtkTextureSliceVolumeMapper::UploadTables(
     Internals::TableState& table = in.Tables[i];
     if (!adaptor->Update())
     {
-      vtkErrorMacro("The transfer function of component " << i
-                                                           << " cannot be tabulated: "
-                                                           << in.TakeHelperError());
+      vtkErrorMacro("The transfer function of component "
+        << i << " cannot be tabulated: " << in.TakeHelperError());
       return false;
     }
     const size_t tableFloats = static_cast<size_t>(adaptor->GetTableSize()) * 4;
@@ -449,8 +573,8 @@ bool vtkTextureSliceVolumeMapper::UploadTables(
         adaptor->GetInterpolate() ? vtkTextureObject::Linear : vtkTextureObject::Nearest;
       tex->SetMinificationFilter(filter);
       tex->SetMagnificationFilter(filter);
-      if (!tex->Create1DFromRaw(adaptor->GetTableSize(), 4, VTK_FLOAT,
-            const_cast<float*>(adaptor->GetTable())))
+      if (!tex->Create1DFromRaw(
+            adaptor->GetTableSize(), 4, VTK_FLOAT, const_cast<float*>(adaptor->GetTable())))
       {
         vtkErrorMacro("Uploading the transfer-function table of component " << i << " failed");
         table = Internals::TableState();
@@ -491,11 +615,11 @@ bool vtkTextureSliceVolumeMapper::CaptureSceneDepth(
       GL_FRAMEBUFFER_ATTACHMENT_STENCIL_SIZE, &stencilBits);
     glGetFramebufferAttachmentParameteriv(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT,
       GL_FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE, &componentType);
-    format = stencilBits > 0         ? -1
-      : componentType == GL_FLOAT    ? vtkTextureObject::Float32
-      : depthBits <= 16              ? vtkTextureObject::Fixed16
-      : depthBits <= 24              ? vtkTextureObject::Fixed24
-                                     : vtkTextureObject::Fixed32;
+    format = stencilBits > 0      ? -1
+      : componentType == GL_FLOAT ? vtkTextureObject::Float32
+      : depthBits <= 16           ? vtkTextureObject::Fixed16
+      : depthBits <= 24           ? vtkTextureObject::Fixed24
+                                  : vtkTextureObject::Fixed32;
   }
   if (depth->GetContext() != win || static_cast<int>(depth->GetWidth()) != width ||
     static_cast<int>(depth->GetHeight()) != height || !depth->GetHandle() ||
@@ -549,8 +673,8 @@ bool vtkTextureSliceVolumeMapper::CaptureSceneDepth(
 // target (when kept) and read back, then blended once into VTK's framebuffer. Called with the
 // mapper's own framebuffer bindings pushed over VTK's: it pops them to reach VTK's framebuffer
 // and pushes again, so the caller's final pop stays balanced.
-bool vtkTextureSliceVolumeMapper::Resolve(vtkOpenGLRenderWindow* win, int shaderBlend,
-  int table, const float valueToTable[2], int width, int height, int originX, int originY)
+bool vtkTextureSliceVolumeMapper::Resolve(vtkOpenGLRenderWindow* win, int shaderBlend, int table,
+  const float valueToTable[2], double secondWeight, int width, int height, int originX, int originY)
 {
   Internals& in = *this->Internal;
   vtkOpenGLState* state = win->GetState();
@@ -572,8 +696,16 @@ bool vtkTextureSliceVolumeMapper::Resolve(vtkOpenGLRenderWindow* win, int shader
   if (ok)
   {
     in.AccumulationTexture->Activate();
+    vtkTextureObject* second = secondWeight > 0.0 ? in.AccumulationTexture2.GetPointer()
+                                                  : in.AccumulationTexture.GetPointer();
+    if (secondWeight > 0.0)
+    {
+      second->Activate();
+    }
     in.TableTextures[table]->Activate();
     resolve->SetUniformi("accumulation", in.AccumulationTexture->GetTextureUnit());
+    resolve->SetUniformi("accumulation2", second->GetTextureUnit());
+    resolve->SetUniformf("secondWeight", static_cast<float>(secondWeight));
     resolve->SetUniformi("transferFunction", in.TableTextures[table]->GetTextureUnit());
     resolve->SetUniformi("blendMode", shaderBlend);
     resolve->SetUniform2f("valueToTable", valueToTable);
@@ -602,18 +734,22 @@ bool vtkTextureSliceVolumeMapper::Resolve(vtkOpenGLRenderWindow* win, int shader
     state->vtkglDisable(GL_DEPTH_TEST);
     in.Resolve->Render();
     in.TableTextures[table]->Deactivate();
+    if (secondWeight > 0.0)
+    {
+      second->Deactivate();
+    }
     in.AccumulationTexture->Deactivate();
   }
   return ok;
 }
 
 //------------------------------------------------------------------------------
-// The slice polygons of this render, on the world lattice, cut from the volume grown by one
-// slice spacing (clipping planes and cropping grown alike: the shaders cut exactly).
-int vtkTextureSliceVolumeMapper::BuildSlices(
-  vtkRenderer* ren, vtkVolume* vol, vtkImageData* input, const int dims[3], SliceFrame& f)
+// What both modes share: the index-to-world matrix, the box in index coordinates, the inverse
+// directions, the kept (cropped) box and the model origin. Returns false for a point-data volume
+// one sample thick (it encloses nothing, as for VTK's ray casters).
+bool vtkTextureSliceVolumeMapper::PrepareFrame(
+  vtkVolume* vol, vtkImageData* input, const int dims[3], SliceFrame& f)
 {
-  Internals& in = *this->Internal;
   vtkMatrix4x4* indexToWorld = f.IndexToWorld;
   vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), input->GetIndexToPhysicalMatrix(), indexToWorld);
   int extent[6];
@@ -631,21 +767,18 @@ int vtkTextureSliceVolumeMapper::BuildSlices(
     minEdge = ColumnNorm(indexToWorld, 0);
   }
   const double slicesPerVoxel = this->SlicesPerVoxel > 0.0 ? this->SlicesPerVoxel : 1.0;
-  const double spacingWC = f.Spacing = minEdge / slicesPerVoxel;
-  vtkCamera* camera = ren->GetActiveCamera();
+  f.Spacing = minEdge / slicesPerVoxel;
   double* box = f.Box;
-  const double extentBox[6] = { static_cast<double>(extent[0]), static_cast<double>(extent[1]),
-    static_cast<double>(extent[2]), static_cast<double>(extent[3]),
-    static_cast<double>(extent[4]), static_cast<double>(extent[5]) };
-  std::copy(extentBox, extentBox + 6, box);
+  for (int i = 0; i < 6; ++i)
+  {
+    box[i] = static_cast<double>(extent[i]);
+  }
   if (box[0] == box[1] || box[2] == box[3] || box[4] == box[5])
   {
-    // A point-data volume one sample thick encloses nothing (as for VTK's ray casters).
-    return SLICES_NONE;
+    return false;
   }
   // World directions to index coordinates: the inverse of index-to-world's linear part.
   double linear[3][3];
-  double(&inverse)[3][3] = f.Inverse;
   for (int r = 0; r < 3; ++r)
   {
     for (int c = 0; c < 3; ++c)
@@ -653,52 +786,8 @@ int vtkTextureSliceVolumeMapper::BuildSlices(
       linear[r][c] = indexToWorld->GetElement(r, c);
     }
   }
-  vtkMath::Invert3x3(linear, inverse);
-  // The slicing box is the volume grown by one slice spacing on every side (in index units,
-  // the spacing times the length of the inverse's row): every slab that reaches into a
-  // pixel's chord then has a fragment there, and the shader clamps the slabs to the chord.
-  double grow[3];
-  for (int a = 0; a < 3; ++a)
-  {
-    grow[a] = spacingWC * vtkMath::Norm(inverse[a]);
-  }
-  double* slicingBox = f.SlicingBox;
-  const double grown[6] = { box[0] - grow[0], box[1] + grow[0], box[2] - grow[1],
-    box[3] + grow[1], box[4] - grow[2], box[5] + grow[2] };
-  std::copy(grown, grown + 6, slicingBox);
-  vtkViewAlignedSliceGeometry* geometry = in.Geometry;
-  geometry->SetBoxBounds(slicingBox);
-  geometry->SetBoxToWorldMatrix(indexToWorld);
-  geometry->SetCamera(camera);
-  geometry->SetSliceSpacing(spacingWC);
-  // Clipping planes, moved out by one spacing for the polygons; the shader cuts exactly.
-  const int numberOfPlanes = f.NumberOfPlanes =
-    this->ClippingPlanes ? this->ClippingPlanes->GetNumberOfItems() : 0;
-  while (in.GrownPlanes->GetNumberOfItems() > numberOfPlanes)
-  {
-    in.GrownPlanes->RemoveItem(in.GrownPlanes->GetNumberOfItems() - 1);
-  }
-  while (in.GrownPlanes->GetNumberOfItems() < numberOfPlanes)
-  {
-    vtkNew<vtkPlane> plane;
-    in.GrownPlanes->AddItem(plane);
-  }
-  for (int i = 0; i < numberOfPlanes; ++i)
-  {
-    vtkPlane* plane = this->ClippingPlanes->GetItem(i);
-    double normal[3], origin[3];
-    plane->GetNormal(normal);
-    plane->GetOrigin(origin);
-    const double length = vtkMath::Norm(normal);
-    for (int c = 0; c < 3 && length > 0.0; ++c)
-    {
-      origin[c] -= spacingWC * normal[c] / length;
-    }
-    in.GrownPlanes->GetItem(i)->SetNormal(normal);
-    in.GrownPlanes->GetItem(i)->SetOrigin(origin);
-  }
-  geometry->SetClippingPlanes(numberOfPlanes > 0 ? in.GrownPlanes.GetPointer() : nullptr);
-  geometry->SetCropping(this->Cropping != 0);
+  vtkMath::Invert3x3(linear, f.Inverse);
+  f.NumberOfPlanes = this->ClippingPlanes ? this->ClippingPlanes->GetNumberOfItems() : 0;
   double* crop = f.Crop;
   std::copy(box, box + 6, crop);
   if (this->Cropping)
@@ -715,6 +804,50 @@ int vtkTextureSliceVolumeMapper::BuildSlices(
       crop[2 * a] = std::max(box[2 * a], std::min(ilo[a], ihi[a]));
       crop[2 * a + 1] = std::min(box[2 * a + 1], std::max(ilo[a], ihi[a]));
     }
+  }
+  // Vertices relative to the box centre keep float precision far from the world origin; the
+  // shift goes into the matrix (in double).
+  const double mid[4] = { 0.5 * (box[0] + box[1]), 0.5 * (box[2] + box[3]), 0.5 * (box[4] + box[5]),
+    1.0 };
+  double c4[4];
+  indexToWorld->MultiplyPoint(mid, c4);
+  std::copy(c4, c4 + 3, f.Centre);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+// The view-aligned slice polygons of this render, on the world lattice, cut from the volume
+// grown by one slice spacing (clipping planes and cropping grown alike: the shaders cut exactly).
+int vtkTextureSliceVolumeMapper::BuildSlices(vtkRenderer* ren, SliceFrame& f)
+{
+  Internals& in = *this->Internal;
+  const double spacingWC = f.Spacing;
+  const double* box = f.Box;
+  // The slicing box is the volume grown by one slice spacing on every side (in index units,
+  // the spacing times the length of the inverse's row): every slab that reaches into a
+  // pixel's chord then has a fragment there, and the shader clamps the slabs to the chord.
+  double grow[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    grow[a] = spacingWC * vtkMath::Norm(f.Inverse[a]);
+  }
+  double* slicingBox = f.SlicingBox;
+  for (int a = 0; a < 3; ++a)
+  {
+    slicingBox[2 * a] = box[2 * a] - grow[a];
+    slicingBox[2 * a + 1] = box[2 * a + 1] + grow[a];
+  }
+  vtkViewAlignedSliceGeometry* geometry = in.Geometry;
+  geometry->SetBoxBounds(slicingBox);
+  geometry->SetBoxToWorldMatrix(f.IndexToWorld);
+  geometry->SetCamera(ren->GetActiveCamera());
+  geometry->SetSliceSpacing(spacingWC);
+  in.GrowPlanes(this->ClippingPlanes, f.NumberOfPlanes, spacingWC);
+  geometry->SetClippingPlanes(f.NumberOfPlanes > 0 ? in.GrownPlanes.GetPointer() : nullptr);
+  geometry->SetCropping(this->Cropping != 0);
+  if (this->Cropping)
+  {
+    const double* crop = f.Crop;
     const double grownCrop[6] = { crop[0] - grow[0], crop[1] + grow[0], crop[2] - grow[1],
       crop[3] + grow[1], crop[4] - grow[2], crop[5] + grow[2] };
     geometry->SetCroppingBox(grownCrop);
@@ -729,19 +862,322 @@ int vtkTextureSliceVolumeMapper::BuildSlices(
   {
     return SLICES_NONE; // nothing in view: a correct, empty picture
   }
-  // Vertices relative to the box centre keep float precision far from the world origin; the
-  // shift goes into the matrix (in double).
-  double* centre = f.Centre;
-  {
-    const double mid[4] = { 0.5 * (box[0] + box[1]), 0.5 * (box[2] + box[3]),
-      0.5 * (box[4] + box[5]), 1.0 };
-    double c4[4];
-    indexToWorld->MultiplyPoint(mid, c4);
-    std::copy(c4, c4 + 3, centre);
-  }
-  geometry->ExpandTriangles(f.Positions, f.BoxCoords, centre);
+  SliceFrame::Pass& pass = f.Passes[0];
+  f.NumberOfPasses = 1;
+  pass.Axis = -1;
+  geometry->GetSliceNormal(pass.Normal);
+  pass.Spacing = spacingWC;
+  pass.Slices = geometry->GetNumberOfSlices();
+  geometry->ExpandTriangles(pass.Positions, pass.BoxCoords, f.Centre);
   return SLICES_READY;
+}
 
+//------------------------------------------------------------------------------
+// The axis-aligned quads of this render: the major axis's stack, and near a stack switch the
+// second stack too (mixed in the resolve). Each quad reaches beyond the box by the margin a ray
+// of this view needs to meet it within its slab, and the clipping planes are grown by a quad
+// spacing: the shader clamps every slab to the pixel's chord.
+int vtkTextureSliceVolumeMapper::BuildStacks(vtkRenderer* ren, vtkImageData* input,
+  const int texDims[3], bool cellData, int interpolation, SliceFrame& f)
+{
+  Internals& in = *this->Internal;
+  vtkCamera* camera = ren->GetActiveCamera();
+  const double S = this->SlicesPerVoxel > 0.0 ? this->SlicesPerVoxel : 1.0;
+  // Box coordinates count from the first point of the extent.
+  int extent[6];
+  input->GetExtent(extent);
+  vtkNew<vtkMatrix4x4> shift, boxToWorld;
+  for (int a = 0; a < 3; ++a)
+  {
+    shift->SetElement(a, 3, extent[2 * a]);
+  }
+  vtkMatrix4x4::Multiply4x4(f.IndexToWorld, shift, boxToWorld);
+  // World distance between voxel planes, and the stacks' quad spacings.
+  double quadSpacing[3], largest = 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    quadSpacing[a] = 1.0 / (vtkMath::Norm(f.Inverse[a]) * S);
+    largest = std::max(largest, quadSpacing[a]);
+  }
+  in.GrowPlanes(this->ClippingPlanes, f.NumberOfPlanes, largest);
+  const double cropBox[6] = { f.Crop[0] - extent[0], f.Crop[1] - extent[0], f.Crop[2] - extent[2],
+    f.Crop[3] - extent[2], f.Crop[4] - extent[4], f.Crop[5] - extent[4] };
+  // The margin stack a needs: half a quad spacing times the steepest ray's tangent against the
+  // stack normal, plus half a spacing (parallel: the one direction; perspective: the rays to the
+  // kept box's corners, the extremes of the tangent over the box), capped at a tangent of 16.
+  double eye[3], dop[3];
+  camera->GetPosition(eye);
+  camera->GetDirectionOfProjection(dop);
+  auto margin = [&](int axis, double out[3])
+  {
+    double n[3] = { f.Inverse[axis][0], f.Inverse[axis][1], f.Inverse[axis][2] };
+    vtkMath::Normalize(n);
+    double tangent = 0.0;
+    auto steepest = [&tangent](const double d[3], const double normal[3])
+    {
+      const double length = vtkMath::Norm(d);
+      const double c = length > 0.0 ? std::fabs(vtkMath::Dot(d, normal)) / length : 1.0;
+      tangent =
+        std::max(tangent, c > 1.0 / 16.0 ? std::sqrt(std::max(0.0, 1.0 - c * c)) / c : 16.0);
+    };
+    if (camera->GetParallelProjection())
+    {
+      steepest(dop, n);
+    }
+    else
+    {
+      for (int i = 0; i < 8; ++i)
+      {
+        const double corner[4] = { f.Crop[(i & 1) ? 1 : 0], f.Crop[(i & 2) ? 3 : 2],
+          f.Crop[(i & 4) ? 5 : 4], 1.0 };
+        double w[4];
+        f.IndexToWorld->MultiplyPoint(corner, w);
+        const double d[3] = { w[0] - eye[0], w[1] - eye[1], w[2] - eye[2] };
+        steepest(d, n);
+      }
+    }
+    const double world = quadSpacing[axis] * (0.5 * tangent + 0.5);
+    for (int c = 0; c < 3; ++c)
+    {
+      out[c] = c == axis ? 0.0 : world * vtkMath::Norm(f.Inverse[c]);
+    }
+  };
+  for (auto& geometry : in.StackGeometry)
+  {
+    geometry->SetDimensions(const_cast<int*>(texDims));
+    geometry->SetCellData(cellData);
+    geometry->SetBoxToWorldMatrix(boxToWorld);
+    geometry->SetSlicesPerVoxel(S);
+    geometry->SetInterpolationType(interpolation);
+    geometry->SetBlendBand(this->StackBlendBand);
+    geometry->SetCamera(camera);
+    geometry->SetClippingPlanes(f.NumberOfPlanes > 0 ? in.GrownPlanes.GetPointer() : nullptr);
+    geometry->SetCropping(this->Cropping != 0);
+    geometry->SetCroppingBox(const_cast<double*>(cropBox));
+  }
+  vtkAxisAlignedSliceGeometry* major = in.StackGeometry[0];
+  vtkAxisAlignedSliceGeometry* second = in.StackGeometry[1];
+  major->SetForcedAxis(-1);
+  bool ok = major->Update();
+  if (ok && major->GetSlicingAxis() >= 0)
+  {
+    double m[3];
+    margin(major->GetSlicingAxis(), m);
+    major->SetQuadMargin(m);
+    ok = major->Update();
+  }
+  const double weight = ok ? major->GetBlendWeight() : 0.0;
+  const int secondAxis = ok ? major->GetSecondAxis() : -1;
+  if (ok && weight > 0.0 && secondAxis >= 0)
+  {
+    double m[3];
+    margin(secondAxis, m);
+    second->SetForcedAxis(secondAxis);
+    second->SetQuadMargin(m);
+    ok = second->Update();
+  }
+  if (!ok)
+  {
+    vtkErrorMacro("The stack geometry could not be built: " << in.TakeHelperError());
+    return SLICES_FAILED;
+  }
+  in.Statistics->SetMajorAxis(major->GetMajorAxis());
+  in.Statistics->SetSecondStackWeight(weight > 0.0 && secondAxis >= 0 ? weight : 0.0);
+  f.NumberOfPasses = 0;
+  f.SecondWeight = 0.0;
+  vtkAxisAlignedSliceGeometry* drawn[2] = { major,
+    weight > 0.0 && secondAxis >= 0 ? second : nullptr };
+  int triangles = 0;
+  for (vtkAxisAlignedSliceGeometry* geometry : drawn)
+  {
+    if (!geometry || geometry->GetSlicingAxis() < 0)
+    {
+      continue;
+    }
+    SliceFrame::Pass& pass = f.Passes[f.NumberOfPasses++];
+    pass.Axis = geometry->GetSlicingAxis();
+    geometry->GetStackNormal(pass.Axis, pass.Normal);
+    pass.Spacing = geometry->GetQuadSpacing();
+    pass.Slices = geometry->GetNumberOfQuads();
+    geometry->ExpandTriangles(pass.Positions, pass.BoxCoords, pass.Planes, f.Centre);
+    triangles += static_cast<int>(geometry->GetNumberOfTriangles());
+    double low = std::numeric_limits<double>::max(), high = -low;
+    for (int q = 0; q < geometry->GetNumberOfQuads(); ++q)
+    {
+      const double* x = geometry->GetPositions() + 3 * geometry->GetQuadVertexOffset(q);
+      const double d = (x[0] - f.Centre[0]) * pass.Normal[0] +
+        (x[1] - f.Centre[1]) * pass.Normal[1] + (x[2] - f.Centre[2]) * pass.Normal[2];
+      low = std::min(low, d);
+      high = std::max(high, d);
+    }
+    pass.QuadRange[0] = static_cast<float>(low);
+    pass.QuadRange[1] = static_cast<float>(high);
+  }
+  if (f.NumberOfPasses == 2)
+  {
+    f.SecondWeight = weight;
+  }
+  else if (f.NumberOfPasses == 1 && drawn[0]->GetSlicingAxis() < 0)
+  {
+    f.SecondWeight = 0.0;
+  }
+  in.Statistics->SetSliceSpacing(f.NumberOfPasses > 0 ? f.Passes[0].Spacing : 0.0);
+  return triangles > 0 ? SLICES_READY : SLICES_NONE;
+}
+
+//------------------------------------------------------------------------------
+// The stacks a view needs, each uploaded once: stack a is a 2D texture array, one layer per
+// voxel plane along axis a, texels along its in-plane axes (lower index first). All stacks
+// resident count against MaxMemoryInBytes; a stack this view does not need is evicted to make
+// room. Sets unit filters for the interpolation.
+bool vtkTextureSliceVolumeMapper::EnsureStacks(
+  vtkDataArray* scalars, bool cellData, const int texDims[3], int required)
+{
+  Internals& in = *this->Internal;
+  const int components = scalars->GetNumberOfComponents();
+  if (in.StackArray != scalars || in.StackArrayMTime != scalars->GetMTime() ||
+    in.StackCellData != cellData || in.StackComponents != components ||
+    !std::equal(texDims, texDims + 3, in.StackDims))
+  {
+    in.ReleaseStacks();
+    in.StackTexelsReady = false;
+    in.StackArray = scalars;
+    in.StackArrayMTime = scalars->GetMTime();
+    in.StackCellData = cellData;
+    in.StackComponents = components;
+    std::copy(texDims, texDims + 3, in.StackDims);
+  }
+  int missing = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (((required >> a) & 1) && !in.Stacks[a].Handle)
+    {
+      missing |= 1 << a;
+    }
+  }
+  if (!missing)
+  {
+    return true;
+  }
+  if (!in.StackTexelsReady)
+  {
+    for (int i = 0; i < components; ++i)
+    {
+      if (!in.Encoders[i]->Encode(scalars, i))
+      {
+        in.StackArray = nullptr;
+        vtkErrorMacro("The scalars cannot be uploaded: " << in.TakeHelperError());
+        return false;
+      }
+    }
+    in.StackTexelsReady = true;
+  }
+  const int texelBytes = in.Encoders[0]->GetBytesPerTexel();
+  const vtkIdType tuples = scalars->GetNumberOfTuples();
+  const vtkIdType stackBytes = tuples * components * texelBytes;
+  int needed = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    needed += (required >> a) & 1;
+  }
+  if (needed * stackBytes > this->MaxMemoryInBytes)
+  {
+    vtkErrorMacro("The " << needed << " stack" << (needed > 1 ? "s" : "")
+                         << " this view needs take " << needed * stackBytes
+                         << " bytes of texture, above MaxMemoryInBytes " << this->MaxMemoryInBytes
+                         << " (bricking is not supported yet)");
+    return false;
+  }
+  GLint maxSize = 0, maxLayers = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSize);
+  glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
+  const int format = in.Encoders[0]->GetFormat();
+  GLint previousBinding = 0, previousAlignment = 4;
+  glGetIntegerv(GL_TEXTURE_BINDING_2D_ARRAY, &previousBinding);
+  glGetIntegerv(GL_UNPACK_ALIGNMENT, &previousAlignment);
+  bool ok = true;
+  for (int a = 0; a < 3 && ok; ++a)
+  {
+    if (!((missing >> a) & 1))
+    {
+      continue;
+    }
+    int u, v;
+    vtkAxisAlignedSliceGeometry::GetInPlaneAxes(a, u, v);
+    if (texDims[u] > maxSize || texDims[v] > maxSize || texDims[a] > maxLayers)
+    {
+      vtkErrorMacro("Stack " << a << " needs " << texDims[a] << " layers of " << texDims[u] << " x "
+                             << texDims[v] << " texels, above GL_MAX_ARRAY_TEXTURE_LAYERS "
+                             << maxLayers << " or GL_MAX_TEXTURE_SIZE " << maxSize
+                             << " (bricking is not supported yet)");
+      ok = false;
+      break;
+    }
+    // Room: evict the stacks this view does not need.
+    for (int b = 0; b < 3 && in.ResidentStackBytes() + stackBytes > this->MaxMemoryInBytes; ++b)
+    {
+      if (!((required >> b) & 1) && in.Stacks[b].Handle)
+      {
+        glDeleteTextures(1, &in.Stacks[b].Handle);
+        in.Stacks[b] = Internals::Stack();
+      }
+    }
+    // The planes normal to axis a, texels along u then v, components interleaved.
+    in.Interleaved.resize(static_cast<size_t>(stackBytes));
+    const vtkIdType stride[3] = { 1, texDims[0], static_cast<vtkIdType>(texDims[0]) * texDims[1] };
+    std::uint8_t* out = in.Interleaved.data();
+    for (int p = 0; p < texDims[a]; ++p)
+    {
+      for (int j = 0; j < texDims[v]; ++j)
+      {
+        const vtkIdType row = p * stride[a] + j * stride[v];
+        for (int i = 0; i < texDims[u]; ++i)
+        {
+          const vtkIdType id = row + i * stride[u];
+          for (int c = 0; c < components; ++c)
+          {
+            std::memcpy(out, in.Encoders[c]->GetTexels().data() + id * texelBytes,
+              static_cast<size_t>(texelBytes));
+            out += texelBytes;
+          }
+        }
+      }
+    }
+    while (glGetError() != GL_NO_ERROR)
+    {
+    }
+    GLuint handle = 0;
+    glGenTextures(1, &handle);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, handle);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage3D(GL_TEXTURE_2D_ARRAY, 0,
+      static_cast<GLint>(kInternalFormats[format][components - 1]), texDims[u], texDims[v],
+      texDims[a], 0, kPixelFormats[components - 1], kPixelTypes[format], in.Interleaved.data());
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_BASE_LEVEL, 0);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_LEVEL, 0);
+    const GLenum error = glGetError();
+    if (error != GL_NO_ERROR)
+    {
+      glDeleteTextures(1, &handle);
+      vtkErrorMacro("Uploading stack " << a << " (" << texDims[a] << " layers of " << texDims[u]
+                                       << " x " << texDims[v] << ") failed: GL error " << error);
+      ok = false;
+      break;
+    }
+    in.Stacks[a].Handle = handle;
+    in.Stacks[a].Bytes = stackBytes;
+    in.Statistics->SetStacksUploaded(in.Statistics->GetStacksUploaded() | (1 << a));
+    in.Statistics->SetVolumeBytesUploaded(in.Statistics->GetVolumeBytesUploaded() + stackBytes);
+  }
+  in.Interleaved.clear();
+  in.Interleaved.shrink_to_fit();
+  glPixelStorei(GL_UNPACK_ALIGNMENT, previousAlignment);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, static_cast<GLuint>(previousBinding));
+  return ok;
 }
 
 //------------------------------------------------------------------------------
@@ -757,11 +1193,6 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   if (!win || !property)
   {
     vtkErrorMacro("Render needs an OpenGL render window and a volume with a property");
-    return;
-  }
-  if (this->SlicingMode != VIEW_ALIGNED)
-  {
-    vtkErrorMacro("Axis-aligned slicing is not supported yet: set the slicing mode to view-aligned");
     return;
   }
   if (this->PreIntegration)
@@ -813,7 +1244,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1 || input->GetNumberOfPoints() < 1)
   {
     vtkErrorMacro("The input volume is empty (dimensions " << dims[0] << " x " << dims[1] << " x "
-                                                          << dims[2] << ")");
+                                                           << dims[2] << ")");
     return;
   }
   double spacing[3];
@@ -828,8 +1259,8 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
   }
   int cellFlag = 0;
-  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(input, this->ScalarMode,
-    this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(
+    input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
   if (!scalars)
   {
     vtkErrorMacro("The input has no scalars to render (scalar mode " << this->ScalarMode << ")");
@@ -844,8 +1275,8 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   const vtkIdType expected = static_cast<vtkIdType>(texDims[0]) * texDims[1] * texDims[2];
   if (scalars->GetNumberOfTuples() != expected)
   {
-    vtkErrorMacro("The scalar array '" << (scalars->GetName() ? scalars->GetName() : "")
-                                       << "' has " << scalars->GetNumberOfTuples()
+    vtkErrorMacro("The scalar array '" << (scalars->GetName() ? scalars->GetName() : "") << "' has "
+                                       << scalars->GetNumberOfTuples()
                                        << " tuples where the volume needs " << expected);
     return;
   }
@@ -881,8 +1312,9 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     vtkErrorMacro("Multi-component data is rendered in composite blend mode only (yet)");
     return;
   }
+  const bool axisAligned = this->SlicingMode == AXIS_ALIGNED;
   const int maxSize = vtkTextureObject::GetMaximumTextureSize3D(win);
-  if (texDims[0] > maxSize || texDims[1] > maxSize || texDims[2] > maxSize)
+  if (!axisAligned && (texDims[0] > maxSize || texDims[1] > maxSize || texDims[2] > maxSize))
   {
     vtkErrorMacro("The volume " << texDims[0] << " x " << texDims[1] << " x " << texDims[2]
                                 << " exceeds GL_MAX_3D_TEXTURE_SIZE " << maxSize
@@ -893,8 +1325,22 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   win->MakeCurrent();
   in.Context = win;
   vtkOpenGLState* state = win->GetState();
+  const int interpolation = property->GetInterpolationType();
 
-  if (!this->UploadVolume(win, scalars, cellData, texDims, property->GetInterpolationType()) ||
+  // Each mode holds only its own volume textures: the 3D texture or the stacks.
+  if (axisAligned)
+  {
+    if (in.VolumeTexture->GetHandle())
+    {
+      in.VolumeTexture->ReleaseGraphicsResources(win);
+      in.UploadedArray = nullptr;
+    }
+  }
+  else
+  {
+    in.ReleaseStacks();
+  }
+  if ((!axisAligned && !this->UploadVolume(win, scalars, cellData, texDims, interpolation)) ||
     !this->UploadTables(win, property, components, componentMode))
   {
     return;
@@ -903,26 +1349,43 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   const int firstTable = componentMode == COMPONENTS_DEPENDENT_RGBA ? 3 : 0;
   const double unitDistance = property->GetScalarOpacityUnitDistance(0);
 
-  // Slice geometry on the world lattice.
+  // Slice geometry: view-aligned slices on the world lattice, or the stacks' quads.
   SliceFrame frame;
-  const int slices = this->BuildSlices(ren, vol, input, dims, frame);
+  int slices = SLICES_NONE;
+  if (this->PrepareFrame(vol, input, dims, frame))
+  {
+    slices = axisAligned ? this->BuildStacks(ren, input, texDims, cellData, interpolation, frame)
+                         : this->BuildSlices(ren, frame);
+  }
+  if (slices == SLICES_READY && axisAligned)
+  {
+    int required = 0;
+    for (int p = 0; p < frame.NumberOfPasses; ++p)
+    {
+      required |= 1 << frame.Passes[p].Axis;
+    }
+    if (!this->EnsureStacks(scalars, cellData, texDims, required))
+    {
+      slices = SLICES_FAILED;
+    }
+  }
+  stats->SetVolumeTextureBytes(axisAligned
+      ? in.ResidentStackBytes()
+      : (in.VolumeTexture->GetHandle() ? static_cast<vtkIdType>(texDims[0]) * texDims[1] *
+              texDims[2] * components * in.Encoders[0]->GetBytesPerTexel()
+                                       : 0));
   if (slices != SLICES_READY)
   {
     stats->SetRendered(slices == SLICES_NONE);
     return;
   }
   vtkCamera* camera = ren->GetActiveCamera();
-  vtkViewAlignedSliceGeometry* geometry = in.Geometry;
-  const double spacingWC = frame.Spacing;
   const double* box = frame.Box;
   const double* slicingBox = frame.SlicingBox;
   const double* crop = frame.Crop;
   const double(&inverse)[3][3] = frame.Inverse;
   const double* centre = frame.Centre;
   const int numberOfPlanes = frame.NumberOfPlanes;
-  const std::vector<float>& positions = frame.Positions;
-  const std::vector<float>& boxCoords = frame.BoxCoords;
-  const vtkIdType numVertices = static_cast<vtkIdType>(positions.size() / 3);
 
   // Viewport.
   int width = 0, height = 0, originX = 0, originY = 0;
@@ -961,8 +1424,8 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   // The opaque pass's depth, for occlusion by geometry.
   const bool useDepth = this->CaptureSceneDepth(win, width, height, originX, originY);
 
-  // The values both passes share: camera matrices (model = world shifted to the volume centre,
-  // GL layout, so (WCDC * T)^T = T^T * WCDC^T), the slicing frame, the box maps, the planes.
+  // The values every pass shares: camera matrices (model = world shifted to the volume centre,
+  // GL layout, so (WCDC * T)^T = T^T * WCDC^T), the box maps, the planes.
   vtkMatrix4x4 *wcvc, *vcdc, *wcdc;
   vtkMatrix3x3* norms;
   static_cast<vtkOpenGLCamera*>(camera)->GetKeyMatrices(ren, wcvc, norms, vcdc, wcdc);
@@ -974,33 +1437,24 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   double eye[3], dop[3];
   camera->GetPosition(eye);
   camera->GetDirectionOfProjection(dop);
-  const double* n = geometry->GetSliceNormal();
   const float eyeF[3] = { static_cast<float>(eye[0] - centre[0]),
     static_cast<float>(eye[1] - centre[1]), static_cast<float>(eye[2] - centre[2]) };
   const float dopF[3] = { static_cast<float>(dop[0]), static_cast<float>(dop[1]),
     static_cast<float>(dop[2]) };
-  const float normalF[3] = { static_cast<float>(n[0]), static_cast<float>(n[1]),
-    static_cast<float>(n[2]) };
   const double nearDistance = camera->GetClippingRange()[0];
   const double farDistance = camera->GetClippingRange()[1];
-  float nearPlane = 0.0f;
-  {
-    // The near plane's offset along the normal, from the volume centre.
-    double nearPoint[3];
-    for (int c = 0; c < 3; ++c)
-    {
-      nearPoint[c] = eye[c] + nearDistance * dop[c] - centre[c];
-    }
-    nearPlane = static_cast<float>(vtkMath::Dot(n, nearPoint));
-  }
-  // Slicing box -> volume box coordinates, world directions -> volume box, the kept box, and
-  // volume box -> texture coordinates (point samples at texel centres).
-  float boxScale[3], boxShift[3], low[3], high[3], rows[3][3], texScale[3], texShift[3];
+  // Volume box -> world directions, the kept box, volume box -> texture coordinates (point
+  // samples at texel centres), slicing box -> volume box (view-aligned).
+  float boxScale[3] = { 1, 1, 1 }, boxShift[3] = { 0, 0, 0 }, low[3], high[3], rows[3][3],
+        texScale[3], texShift[3];
   for (int r = 0; r < 3; ++r)
   {
     const double extentWidth = box[2 * r + 1] - box[2 * r];
-    boxScale[r] = static_cast<float>((slicingBox[2 * r + 1] - slicingBox[2 * r]) / extentWidth);
-    boxShift[r] = static_cast<float>((slicingBox[2 * r] - box[2 * r]) / extentWidth);
+    if (!axisAligned)
+    {
+      boxScale[r] = static_cast<float>((slicingBox[2 * r + 1] - slicingBox[2 * r]) / extentWidth);
+      boxShift[r] = static_cast<float>((slicingBox[2 * r] - box[2 * r]) / extentWidth);
+    }
     low[r] = static_cast<float>((crop[2 * r] - box[2 * r]) / extentWidth);
     high[r] = static_cast<float>((crop[2 * r + 1] - box[2 * r]) / extentWidth);
     for (int c = 0; c < 3; ++c)
@@ -1037,7 +1491,8 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
     planes[shaderPlanes][3] = static_cast<float>(
       -((origin[0] - centre[0]) * normal[0] + (origin[1] - centre[1]) * normal[1] +
-         (origin[2] - centre[2]) * normal[2]) / length);
+        (origin[2] - centre[2]) * normal[2]) /
+      length);
     ++shaderPlanes;
   }
   // Texel value -> data value (the encoder) -> transfer-function table coordinate (adaptor), for
@@ -1062,89 +1517,102 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   const float* valueToTable = valueToTables[0];
   const double vScale = in.Encoders[0]->GetValueScale(), vShift = in.Encoders[0]->GetValueShift();
-  auto setFrameUniforms = [&](vtkShaderProgram* program) {
-    program->SetUniform3f("directionToBox0", rows[0]);
-    program->SetUniform3f("directionToBox1", rows[1]);
-    program->SetUniform3f("directionToBox2", rows[2]);
-    program->SetUniform3f("sliceNormalWC", normalF);
-    program->SetUniform3f("eyeWC", eyeF);
-    program->SetUniform3f("viewDirectionWC", dopF);
-    program->SetUniformi("parallelProjection", camera->GetParallelProjection() ? 1 : 0);
-  };
 
   state->PushFramebufferBindings();
   state->vtkglDisable(GL_SCISSOR_TEST);
   state->vtkglDisable(GL_DEPTH_TEST);
   state->vtkglDisable(GL_CULL_FACE);
   state->vtkglDepthMask(GL_FALSE);
-  // Both targets before any texture is activated (allocating binds on the active unit).
+  // Every target before any texture is activated (allocating binds on the active unit).
+  const bool twoStacks = frame.NumberOfPasses == 2;
   bool ok = Internals::EnsureTarget(win, in.ChordTexture, in.ChordFBO, width, height) &&
-    Internals::EnsureTarget(win, in.AccumulationTexture, in.AccumulationFBO, width, height);
-
-  // Pass 1: every pixel's chord through the volume, once per frame.
-  if (ok)
+    Internals::EnsureTarget(win, in.AccumulationTexture, in.AccumulationFBO, width, height) &&
+    (!twoStacks ||
+      Internals::EnsureTarget(win, in.AccumulationTexture2, in.AccumulationFBO2, width, height));
+  if (ok && !in.Chords)
   {
+    in.Chords.reset(
+      new vtkOpenGLQuadHelper(win, vtkTextureSliceResolveVS, vtkTextureSliceChordFS, ""));
+  }
+  int slicesDrawn = 0, stacksDrawn = 0;
+  vtkIdType verticesDrawn = 0;
+  for (int p = 0; p < frame.NumberOfPasses && ok; ++p)
+  {
+    const SliceFrame::Pass& pass = frame.Passes[p];
+    const float normalF[3] = { static_cast<float>(pass.Normal[0]),
+      static_cast<float>(pass.Normal[1]), static_cast<float>(pass.Normal[2]) };
+    auto setFrameUniforms = [&](vtkShaderProgram* program, bool inPlaneOrder)
+    {
+      // The slice shader of a stack takes box coordinates in its texture order: in-plane axes
+      // first, then the slicing axis.
+      int order[3] = { 0, 1, 2 };
+      if (inPlaneOrder)
+      {
+        vtkAxisAlignedSliceGeometry::GetInPlaneAxes(pass.Axis, order[0], order[1]);
+        order[2] = pass.Axis;
+      }
+      program->SetUniform3f("directionToBox0", rows[order[0]]);
+      program->SetUniform3f("directionToBox1", rows[order[1]]);
+      program->SetUniform3f("directionToBox2", rows[order[2]]);
+      program->SetUniform3f("sliceNormalWC", normalF);
+      program->SetUniform3f("eyeWC", eyeF);
+      program->SetUniform3f("viewDirectionWC", dopF);
+      program->SetUniformi("parallelProjection", camera->GetParallelProjection() ? 1 : 0);
+    };
+
+    // Pass 1: every pixel's chord through the volume, along this pass's slice normal.
     in.ChordFBO->Bind(GL_FRAMEBUFFER);
     in.ChordFBO->ActivateDrawBuffer(0);
     state->vtkglViewport(0, 0, width, height);
     state->vtkglDisable(GL_BLEND);
     state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
     state->vtkglClear(GL_COLOR_BUFFER_BIT);
-    if (!in.Chords)
-    {
-      in.Chords.reset(
-        new vtkOpenGLQuadHelper(win, vtkTextureSliceResolveVS, vtkTextureSliceChordFS, ""));
-    }
-    else
-    {
-      win->GetShaderCache()->ReadyShaderProgram(in.Chords->Program);
-    }
+    win->GetShaderCache()->ReadyShaderProgram(in.Chords->Program);
     vtkShaderProgram* chords = in.Chords->Program;
     ok = chords && chords->GetCompiled();
-    if (ok)
+    if (!ok)
     {
-      in.DepthTexture->Activate();
-      chords->SetUniformi("sceneDepth", in.DepthTexture->GetTextureUnit());
-      chords->SetUniformi("useSceneDepth", useDepth ? 1 : 0);
-      setFrameUniforms(chords);
-      // The camera's own terms: its rotation (view -> world is the transpose of WCVC's
-      // rotation; the GL-layout matrix holds that transpose) and the projection's rows
-      // (P = VCDC, stored transposed).
-      const char* viewRows[3] = { "viewToWorld0", "viewToWorld1", "viewToWorld2" };
-      for (int r = 0; r < 3; ++r)
-      {
-        const float row[3] = { static_cast<float>(wcvc->GetElement(r, 0)),
-          static_cast<float>(wcvc->GetElement(r, 1)), static_cast<float>(wcvc->GetElement(r, 2)) };
-        chords->SetUniform3f(viewRows[r], row);
-      }
-      auto P = [vcdc](int r, int c) { return static_cast<float>(vcdc->GetElement(c, r)); };
-      const float projectionX[4] = { P(0, 0), P(0, 1), P(0, 2), P(0, 3) };
-      const float projectionY[4] = { P(1, 1), P(1, 2), P(1, 3), 0.0f };
-      const float depthTerms[2] = { -P(2, 2), P(2, 3) };
-      chords->SetUniform4f("projectionX", projectionX);
-      chords->SetUniform4f("projectionY", projectionY);
-      chords->SetUniform2f("depthTerms", depthTerms);
-      chords->SetUniformf("nearDistance", static_cast<float>(nearDistance));
-      chords->SetUniformf("farDistance", static_cast<float>(farDistance));
-      const float centreInBox[3] = { 0.5f, 0.5f, 0.5f }; // the model origin is the box centre
-      chords->SetUniform3f("boxOfOrigin", centreInBox);
-      chords->SetUniform3f("boxLow", low);
-      chords->SetUniform3f("boxHigh", high);
-      chords->SetUniformi("numberOfClipPlanes", shaderPlanes);
-      if (shaderPlanes > 0)
-      {
-        chords->SetUniform4fv("clipPlanes", shaderPlanes, planes);
-      }
-      in.Chords->Render();
-      in.DepthTexture->Deactivate();
+      break;
     }
-  }
+    in.DepthTexture->Activate();
+    chords->SetUniformi("sceneDepth", in.DepthTexture->GetTextureUnit());
+    chords->SetUniformi("useSceneDepth", useDepth ? 1 : 0);
+    setFrameUniforms(chords, false);
+    // The camera's own terms: its rotation (view -> world is the transpose of WCVC's rotation;
+    // the GL-layout matrix holds that transpose) and the projection's rows (P = VCDC, stored
+    // transposed).
+    const char* viewRows[3] = { "viewToWorld0", "viewToWorld1", "viewToWorld2" };
+    for (int r = 0; r < 3; ++r)
+    {
+      const float row[3] = { static_cast<float>(wcvc->GetElement(r, 0)),
+        static_cast<float>(wcvc->GetElement(r, 1)), static_cast<float>(wcvc->GetElement(r, 2)) };
+      chords->SetUniform3f(viewRows[r], row);
+    }
+    auto P = [vcdc](int r, int c) { return static_cast<float>(vcdc->GetElement(c, r)); };
+    const float projectionX[4] = { P(0, 0), P(0, 1), P(0, 2), P(0, 3) };
+    const float projectionY[4] = { P(1, 1), P(1, 2), P(1, 3), 0.0f };
+    const float depthTerms[2] = { -P(2, 2), P(2, 3) };
+    chords->SetUniform4f("projectionX", projectionX);
+    chords->SetUniform4f("projectionY", projectionY);
+    chords->SetUniform2f("depthTerms", depthTerms);
+    chords->SetUniformf("nearDistance", static_cast<float>(nearDistance));
+    chords->SetUniformf("farDistance", static_cast<float>(farDistance));
+    const float centreInBox[3] = { 0.5f, 0.5f, 0.5f }; // the model origin is the box centre
+    chords->SetUniform3f("boxOfOrigin", centreInBox);
+    chords->SetUniform3f("boxLow", low);
+    chords->SetUniform3f("boxHigh", high);
+    chords->SetUniformi("numberOfClipPlanes", shaderPlanes);
+    if (shaderPlanes > 0)
+    {
+      chords->SetUniform4fv("clipPlanes", shaderPlanes, planes);
+    }
+    in.Chords->Render();
+    in.DepthTexture->Deactivate();
 
-  // Pass 2: the slices, back to front, into the float accumulation target.
-  if (ok)
-  {
-    in.AccumulationFBO->Bind(GL_FRAMEBUFFER);
-    in.AccumulationFBO->ActivateDrawBuffer(0);
+    // Pass 2: the slices, back to front, into this pass's float accumulation target.
+    vtkOpenGLFramebufferObject* target = p == 0 ? in.AccumulationFBO : in.AccumulationFBO2;
+    target->Bind(GL_FRAMEBUFFER);
+    target->ActivateDrawBuffer(0);
     const float lowest = -std::numeric_limits<float>::max();
     if (shaderBlend == SB_MIP || shaderBlend == SB_MINIP)
     {
@@ -1172,93 +1640,164 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE, GL_ONE, GL_ONE);
     }
 
-    vtkShaderProgram* program =
-      win->GetShaderCache()->ReadyShaderProgram(vtkTextureSliceVS,
-        components > 1 ? in.MultiComponentFS.c_str() : vtkTextureSliceFS, "");
+    vtkShaderProgram* program = win->GetShaderCache()->ReadyShaderProgram(
+      in.SliceVS[axisAligned].c_str(), in.SliceFS[components > 1][axisAligned].c_str(), "");
     ok = program != nullptr;
-    if (ok)
+    if (!ok)
     {
-      program->SetUniformMatrix("MCDCMatrix", mcdc);
-      setFrameUniforms(program);
+      break;
+    }
+    program->SetUniformMatrix("MCDCMatrix", mcdc);
+    setFrameUniforms(program, axisAligned);
+    if (axisAligned)
+    {
+      int u, v;
+      vtkAxisAlignedSliceGeometry::GetInPlaneAxes(pass.Axis, u, v);
+      const float stackScale[3] = { texScale[u], texScale[v], 1.0f };
+      const float stackShift[3] = { texShift[u], texShift[v], 0.0f };
+      program->SetUniform3f("texScale", stackScale);
+      program->SetUniform3f("texShift", stackShift);
+      const int a = pass.Axis;
+      const float layerMap[2] = { static_cast<float>(cellData ? texDims[a] : texDims[a] - 1),
+        cellData ? -0.5f : 0.0f };
+      program->SetUniform2f("layerMap", layerMap);
+      program->SetUniformf("layerCount", static_cast<float>(texDims[a]));
+      program->SetUniformi("nearestPlanes", interpolation == VTK_NEAREST_INTERPOLATION ? 1 : 0);
+      program->SetUniform2f("quadRange", pass.QuadRange);
+      program->SetUniformf("nearDistance", static_cast<float>(nearDistance));
+    }
+    else
+    {
       program->SetUniform3f("texScale", texScale);
       program->SetUniform3f("texShift", texShift);
-      program->SetUniform3f("boxCoordScale", boxScale);
-      program->SetUniform3f("boxCoordShift", boxShift);
-
-      program->SetUniform2f("valueToTable", valueToTable);
-      program->SetUniformi("numberOfComponents", components);
-      program->SetUniformi("componentMode", componentMode);
-      program->SetUniform2fv("valueToTables", 4, valueToTables);
-      program->SetUniform1fv("unitDistances", 4, unitDistances);
-      program->SetUniform1fv("componentWeights", 4, weights);
-      const double* range = in.Encoders[0]->GetFiniteRange();
-      const double w = range[1] > range[0] ? range[1] - range[0] : 1.0;
-      const float valueToUnit[2] = { static_cast<float>(vScale / w),
-        static_cast<float>((vShift - range[0]) / w) };
-      program->SetUniform2f("valueToUnit", valueToUnit);
-      const double* avg = this->GetAverageIPScalarRange();
-      const float averageRange[2] = { static_cast<float>(std::max(-1e30, (avg[0] - range[0]) / w)),
-        static_cast<float>(std::min(1e30, (avg[1] - range[0]) / w)) };
-      program->SetUniform2f("averageRange", averageRange);
-      program->SetUniformf("nearPlane", nearPlane);
-      program->SetUniformf("sliceSpacing", static_cast<float>(spacingWC));
-      program->SetUniformf("unitDistance", static_cast<float>(unitDistance));
-      program->SetUniformi("blendMode", shaderBlend);
-
-      in.VolumeTexture->Activate();
-      in.ChordTexture->Activate();
-      program->SetUniformi("volumeTexture", in.VolumeTexture->GetTextureUnit());
-      program->SetUniformi("chords", in.ChordTexture->GetTextureUnit());
-      const char* samplers[4] = { "transferFunction", "transferFunction1", "transferFunction2",
-        "transferFunction3" };
-      in.TableTextures[firstTable]->Activate();
-      for (int i = 0; i < 4; ++i)
+      // The near plane's offset along the normal, from the volume centre.
+      double nearPoint[3];
+      for (int c = 0; c < 3; ++c)
       {
-        // Tables of this render; a sampler without one shares the first table's unit.
-        const bool own = i != firstTable && i < components && in.TableTextures[i]->GetHandle() &&
-          in.TableTextures[i]->GetContext() == win;
-        if (own)
-        {
-          in.TableTextures[i]->Activate();
-        }
-        program->SetUniformi(samplers[i],
-          (own || i == firstTable ? in.TableTextures[i] : in.TableTextures[firstTable])
-            ->GetTextureUnit());
+        nearPoint[c] = eye[c] + nearDistance * dop[c] - centre[c];
       }
-
-      if (program != in.LastSliceProgram)
-      {
-        in.VAO->ShaderProgramChanged(); // before Bind(): it drops the old program's bindings
-        in.LastSliceProgram = program;
-      }
-      in.VAO->Bind();
-      in.PositionVBO->Upload(positions, vtkOpenGLBufferObject::ArrayBuffer);
-      in.BoxCoordVBO->Upload(boxCoords, vtkOpenGLBufferObject::ArrayBuffer);
-      in.VAO->AddAttributeArray(
-        program, in.PositionVBO, "vertexMC", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
-      in.VAO->AddAttributeArray(
-        program, in.BoxCoordVBO, "boxCoord", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
-      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(numVertices));
-      in.VAO->Release();
-
-      in.ChordTexture->Deactivate();
-      for (auto& table : in.TableTextures)
-      {
-        if (table->GetHandle() && table->GetTextureUnit() >= 0)
-        {
-          table->Deactivate();
-        }
-      }
-      in.VolumeTexture->Deactivate();
-      stats->SetSlicesDrawn(geometry->GetNumberOfSlices());
-      stats->SetVerticesDrawn(numVertices);
-      stats->SetBricksDrawn(1);
+      program->SetUniformf("nearPlane", static_cast<float>(vtkMath::Dot(pass.Normal, nearPoint)));
     }
+    program->SetUniform3f("boxCoordScale", boxScale);
+    program->SetUniform3f("boxCoordShift", boxShift);
+    program->SetUniform2f("valueToTable", valueToTable);
+    program->SetUniformi("numberOfComponents", components);
+    program->SetUniformi("componentMode", componentMode);
+    program->SetUniform2fv("valueToTables", 4, valueToTables);
+    program->SetUniform1fv("unitDistances", 4, unitDistances);
+    program->SetUniform1fv("componentWeights", 4, weights);
+    const double* range = in.Encoders[0]->GetFiniteRange();
+    const double w = range[1] > range[0] ? range[1] - range[0] : 1.0;
+    const float valueToUnit[2] = { static_cast<float>(vScale / w),
+      static_cast<float>((vShift - range[0]) / w) };
+    program->SetUniform2f("valueToUnit", valueToUnit);
+    const double* avg = this->GetAverageIPScalarRange();
+    const float averageRange[2] = { static_cast<float>(std::max(-1e30, (avg[0] - range[0]) / w)),
+      static_cast<float>(std::min(1e30, (avg[1] - range[0]) / w)) };
+    program->SetUniform2f("averageRange", averageRange);
+    program->SetUniformf("sliceSpacing", static_cast<float>(pass.Spacing));
+    program->SetUniformf("unitDistance", static_cast<float>(unitDistance));
+    program->SetUniformi("blendMode", shaderBlend);
+
+    // The volume: the 3D texture, or this pass's stack on a unit of its own.
+    int stackUnit = -1;
+    GLint previousStack = 0;
+    if (axisAligned)
+    {
+      stackUnit = state->GetTextureUnitManager()->Allocate();
+      ok = stackUnit >= 0;
+      if (!ok)
+      {
+        break;
+      }
+      state->vtkglActiveTexture(GL_TEXTURE0 + stackUnit);
+      glGetIntegerv(GL_TEXTURE_BINDING_2D_ARRAY, &previousStack);
+      glBindTexture(GL_TEXTURE_2D_ARRAY, in.Stacks[pass.Axis].Handle);
+      const GLint filter = interpolation == VTK_NEAREST_INTERPOLATION ? GL_NEAREST : GL_LINEAR;
+      glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, filter);
+      glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, filter);
+      program->SetUniformi("stackTexture", stackUnit);
+    }
+    else
+    {
+      in.VolumeTexture->Activate();
+      program->SetUniformi("volumeTexture", in.VolumeTexture->GetTextureUnit());
+    }
+    in.ChordTexture->Activate();
+    program->SetUniformi("chords", in.ChordTexture->GetTextureUnit());
+    const char* samplers[4] = { "transferFunction", "transferFunction1", "transferFunction2",
+      "transferFunction3" };
+    in.TableTextures[firstTable]->Activate();
+    for (int i = 0; i < 4; ++i)
+    {
+      // Tables of this render; a sampler without one shares the first table's unit.
+      const bool own = i != firstTable && i < components && in.TableTextures[i]->GetHandle() &&
+        in.TableTextures[i]->GetContext() == win;
+      if (own)
+      {
+        in.TableTextures[i]->Activate();
+      }
+      program->SetUniformi(samplers[i],
+        (own || i == firstTable ? in.TableTextures[i] : in.TableTextures[firstTable])
+          ->GetTextureUnit());
+    }
+
+    if (program != in.LastSliceProgram)
+    {
+      in.VAO->ShaderProgramChanged(); // before Bind(): it drops the old program's bindings
+      in.LastSliceProgram = program;
+    }
+    in.VAO->Bind();
+    in.PositionVBO->Upload(pass.Positions, vtkOpenGLBufferObject::ArrayBuffer);
+    in.BoxCoordVBO->Upload(pass.BoxCoords, vtkOpenGLBufferObject::ArrayBuffer);
+    in.VAO->AddAttributeArray(
+      program, in.PositionVBO, "vertexMC", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+    in.VAO->AddAttributeArray(
+      program, in.BoxCoordVBO, "boxCoord", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+    if (axisAligned)
+    {
+      in.PlanesVBO->Upload(pass.Planes, vtkOpenGLBufferObject::ArrayBuffer);
+      in.VAO->AddAttributeArray(
+        program, in.PlanesVBO, "planes", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+    }
+    const vtkIdType numVertices = static_cast<vtkIdType>(pass.Positions.size() / 3);
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(numVertices));
+    in.VAO->Release();
+
+    in.ChordTexture->Deactivate();
+    for (auto& table : in.TableTextures)
+    {
+      if (table->GetHandle() && table->GetTextureUnit() >= 0)
+      {
+        table->Deactivate();
+      }
+    }
+    if (axisAligned)
+    {
+      state->vtkglActiveTexture(GL_TEXTURE0 + stackUnit);
+      glBindTexture(GL_TEXTURE_2D_ARRAY, static_cast<GLuint>(previousStack));
+      state->GetTextureUnitManager()->Free(stackUnit);
+      stacksDrawn |= 1 << pass.Axis;
+    }
+    else
+    {
+      in.VolumeTexture->Deactivate();
+    }
+    slicesDrawn += pass.Slices;
+    verticesDrawn += numVertices;
+  }
+  if (ok)
+  {
+    stats->SetSlicesDrawn(slicesDrawn);
+    stats->SetVerticesDrawn(verticesDrawn);
+    stats->SetStacksDrawn(stacksDrawn);
+    stats->SetBricksDrawn(1);
   }
 
   // Resolve: the float result (when kept) and the blend into VTK's framebuffer.
   ok = ok &&
-    this->Resolve(win, shaderBlend, firstTable, valueToTable, width, height, originX, originY);
+    this->Resolve(win, shaderBlend, firstTable, valueToTable, twoStacks ? frame.SecondWeight : 0.0,
+      width, height, originX, originY);
   state->PopFramebufferBindings();
   state->vtkglBlendEquationSeparate(
     static_cast<unsigned int>(blendEquationRGB), static_cast<unsigned int>(blendEquationAlpha));
@@ -1282,8 +1821,11 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 void vtkTextureSliceVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "SlicingMode: " << (this->SlicingMode == VIEW_ALIGNED ? "view-aligned" : "axis-aligned") << "\n";
+  os << indent
+     << "SlicingMode: " << (this->SlicingMode == VIEW_ALIGNED ? "view-aligned" : "axis-aligned")
+     << "\n";
   os << indent << "SlicesPerVoxel: " << this->SlicesPerVoxel << "\n";
+  os << indent << "StackBlendBand: " << this->StackBlendBand << "\n";
   os << indent << "PreIntegration: " << this->PreIntegration << "\n";
   os << indent << "MaxMemoryInBytes: " << this->MaxMemoryInBytes << "\n";
   os << indent << "KeepFloatResult: " << this->KeepFloatResult << "\n";

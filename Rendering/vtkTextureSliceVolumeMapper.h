@@ -26,8 +26,8 @@
  * sample as vtkGPUVolumeRayCastMapper mixes them), dependent two components (colour of the first,
  * opacity of the second) and dependent unsigned char RGBA (colour direct, opacity of the
  * fourth); NaN/±Inf voxels are transparent (with linear interpolation, the slab of every sample
- * whose filter touches one). The volume texture is uploaded only when the data changes, the transfer-function
- * table only when the transfer function changes; a camera move uploads nothing.
+ * whose filter touches one). The volume texture is uploaded only when the data changes, the
+ * transfer-function table only when the transfer function changes; a camera move uploads nothing.
  *
  * Supports: view-aligned slicing, SlicesPerVoxel over- and subsampling, parallel and perspective
  * cameras (inside the volume too), clipping planes, cropping, opaque geometry (multisampled
@@ -85,6 +85,18 @@ public:
   ///@}
 
   ///@{
+  /**
+   * Axis-aligned mode: the half-width, in degrees, of the band around a major-axis switch (45
+   * degrees between two stack normals) where the two candidate stacks are both drawn and their
+   * pictures mixed, the second with weight 0.5 at the switch falling smoothly to 0 at the band's
+   * edge (vtkAxisAlignedSliceGeometry::GetBlendWeight()), so the image does not jump where the
+   * stack changes. 0 turns the blend off (one stack, a jump at the switch). Default is 2.
+   */
+  vtkSetClampMacro(StackBlendBand, double, 0.0, 45.0);
+  vtkGetMacro(StackBlendBand, double);
+  ///@}
+
+  ///@{
   /// Pre-integrated transfer function (not supported yet: rendering reports an error). Default off.
   vtkSetMacro(PreIntegration, bool);
   vtkGetMacro(PreIntegration, bool);
@@ -127,6 +139,7 @@ protected:
 
   int SlicingMode = VIEW_ALIGNED;
   double SlicesPerVoxel = 1.0;
+  double StackBlendBand = 2.0;
   bool PreIntegration = false;
   vtkIdType MaxMemoryInBytes = vtkIdType(1) << 30;
   bool KeepFloatResult = false;
@@ -134,8 +147,12 @@ protected:
 private:
   vtkTextureSliceVolumeMapper(const vtkTextureSliceVolumeMapper&) = delete;
   struct SliceFrame;
-  int BuildSlices(
-    vtkRenderer* ren, vtkVolume* vol, vtkImageData* input, const int dims[3], SliceFrame& frame);
+  bool PrepareFrame(vtkVolume* vol, vtkImageData* input, const int dims[3], SliceFrame& frame);
+  int BuildSlices(vtkRenderer* ren, SliceFrame& frame);
+  int BuildStacks(vtkRenderer* ren, vtkImageData* input, const int textureDimensions[3],
+    bool cellData, int interpolation, SliceFrame& frame);
+  bool EnsureStacks(
+    vtkDataArray* scalars, bool cellData, const int textureDimensions[3], int requiredStacks);
   bool UploadVolume(vtkOpenGLRenderWindow* window, vtkDataArray* scalars, bool cellData,
     const int textureDimensions[3], int interpolation);
   bool UploadTables(
@@ -143,7 +160,8 @@ private:
   bool CaptureSceneDepth(
     vtkOpenGLRenderWindow* window, int width, int height, int originX, int originY);
   bool Resolve(vtkOpenGLRenderWindow* window, int shaderBlend, int table,
-    const float valueToTable[2], int width, int height, int originX, int originY);
+    const float valueToTable[2], double secondWeight, int width, int height, int originX,
+    int originY);
   void operator=(const vtkTextureSliceVolumeMapper&) = delete;
 
   struct Internals;

@@ -55,6 +55,8 @@ built-in default scene (VTK's wavelet, 64^3) to an image.
   --slices-per-voxel S    slices (or samples) per voxel spacing; 0 = the mapper chooses [1]
   --sample-distance D     ray-caster sample distance in world units [min spacing / S]
   --interpolation I       nearest | linear                               [linear]
+  --stack-blend DEG       slice2d: half-width of the band around a stack switch where
+                          two stacks are mixed, 0..45 (0 = off)         [2]
   --blend B               composite | mip | minip | average | additive | isosurface
                                                                           [composite]
   --iso V                 an isosurface value (repeatable; with --blend isosurface)
@@ -75,68 +77,82 @@ Exit codes: 0 success, 2 bad input (the message names it), 1 a rendering failure
 bool ParseRenderOptions(int argc, char* argv[], RenderOptions& o, std::string& error)
 {
   using Handler = std::function<bool(const std::string&)>;
-  auto number = [&error](const std::string& flag, double& out, double lo, bool loOpen) {
-    return Handler([&error, flag, &out, lo, loOpen](const std::string& v) {
-      double d;
-      if (!ParseDouble(v, d) || (loOpen ? !(d > lo) : !(d >= lo)))
+  auto number = [&error](const std::string& flag, double& out, double lo, bool loOpen)
+  {
+    return Handler(
+      [&error, flag, &out, lo, loOpen](const std::string& v)
       {
-        error = flag + " '" + v + "': expected a number " + (loOpen ? "> " : ">= ") +
-          std::to_string(lo);
-        return false;
-      }
-      out = d;
-      return true;
-    });
+        double d;
+        if (!ParseDouble(v, d) || (loOpen ? !(d > lo) : !(d >= lo)))
+        {
+          error = flag + " '" + v + "': expected a number " + (loOpen ? "> " : ">= ") +
+            std::to_string(lo);
+          return false;
+        }
+        out = d;
+        return true;
+      });
   };
-  auto angle = [&error](const std::string& flag, double& out) {
-    return Handler([&error, flag, &out](const std::string& v) {
-      if (!ParseDouble(v, out))
+  auto angle = [&error](const std::string& flag, double& out)
+  {
+    return Handler(
+      [&error, flag, &out](const std::string& v)
       {
-        error = flag + " '" + v + "': expected a number of degrees";
-        return false;
-      }
-      return true;
-    });
+        if (!ParseDouble(v, out))
+        {
+          error = flag + " '" + v + "': expected a number of degrees";
+          return false;
+        }
+        return true;
+      });
   };
-  auto choice = [&error](const std::string& flag, std::string& out,
-                  std::initializer_list<const char*> choices) {
+  auto choice =
+    [&error](const std::string& flag, std::string& out, std::initializer_list<const char*> choices)
+  {
     std::string list;
     for (const char* c : choices)
     {
       list += (list.empty() ? "" : ", ") + std::string(c);
     }
     std::vector<std::string> allowed(choices.begin(), choices.end());
-    return Handler([&error, flag, &out, allowed, list](const std::string& v) {
-      for (const auto& a : allowed)
+    return Handler(
+      [&error, flag, &out, allowed, list](const std::string& v)
       {
-        if (v == a)
+        for (const auto& a : allowed)
         {
-          out = v;
-          return true;
+          if (v == a)
+          {
+            out = v;
+            return true;
+          }
         }
-      }
-      error = flag + " '" + v + "': expected one of " + list;
-      return false;
-    });
-  };
-  auto text = [&error](const std::string& flag, std::string& out) {
-    return Handler([&error, flag, &out](const std::string& v) {
-      if (v.empty())
-      {
-        error = flag + ": an empty value";
+        error = flag + " '" + v + "': expected one of " + list;
         return false;
-      }
-      out = v;
-      return true;
-    });
+      });
+  };
+  auto text = [&error](const std::string& flag, std::string& out)
+  {
+    return Handler(
+      [&error, flag, &out](const std::string& v)
+      {
+        if (v.empty())
+        {
+          error = flag + ": an empty value";
+          return false;
+        }
+        out = v;
+        return true;
+      });
   };
 
   std::map<std::string, Handler> valued = {
     { "-o", text("-o", o.Output) },
     { "--mapper",
-      choice("--mapper", o.Mapper, { "slice2d", "slice3d", "gpu-raycast", "cpu-raycast", "reference" }) },
+      choice("--mapper", o.Mapper,
+        { "slice2d", "slice3d", "gpu-raycast", "cpu-raycast", "reference" }) },
     { "--size",
-      [&](const std::string& v) {
+      [&](const std::string& v)
+      {
         const size_t x = v.find('x');
         long long w = 0, h = 0;
         if (x == std::string::npos || !ParseInteger(v.substr(0, x), w) ||
@@ -154,12 +170,25 @@ bool ParseRenderOptions(int argc, char* argv[], RenderOptions& o, std::string& e
     { "--zoom", number("--zoom", o.Zoom, 0.0, true) },
     { "--slices-per-voxel", number("--slices-per-voxel", o.SlicesPerVoxel, 0.0, false) },
     { "--sample-distance", number("--sample-distance", o.SampleDistance, 0.0, true) },
+    { "--stack-blend",
+      [&](const std::string& v)
+      {
+        double d;
+        if (!ParseDouble(v, d) || !(d >= 0.0 && d <= 45.0))
+        {
+          error = "--stack-blend '" + v + "': expected degrees in [0, 45]";
+          return false;
+        }
+        o.StackBlendBand = d;
+        return true;
+      } },
     { "--interpolation", choice("--interpolation", o.Interpolation, { "nearest", "linear" }) },
     { "--blend",
-      choice("--blend", o.Blend,
-        { "composite", "mip", "minip", "average", "additive", "isosurface" }) },
+      choice(
+        "--blend", o.Blend, { "composite", "mip", "minip", "average", "additive", "isosurface" }) },
     { "--iso",
-      [&](const std::string& v) {
+      [&](const std::string& v)
+      {
         double d;
         if (!ParseDouble(v, d))
         {
@@ -170,7 +199,8 @@ bool ParseRenderOptions(int argc, char* argv[], RenderOptions& o, std::string& e
         return true;
       } },
     { "--max-memory",
-      [&](const std::string& v) {
+      [&](const std::string& v)
+      {
         long long b;
         if (!ParseInteger(v, b) || b < 1)
         {
@@ -184,7 +214,8 @@ bool ParseRenderOptions(int argc, char* argv[], RenderOptions& o, std::string& e
     { "--opacity-unit-distance",
       number("--opacity-unit-distance", o.OpacityUnitDistance, 0.0, true) },
     { "--background",
-      [&](const std::string& v) {
+      [&](const std::string& v)
+      {
         std::stringstream in(v);
         std::string part;
         int n = 0;
@@ -206,7 +237,8 @@ bool ParseRenderOptions(int argc, char* argv[], RenderOptions& o, std::string& e
         return true;
       } },
     { "--frames",
-      [&](const std::string& v) {
+      [&](const std::string& v)
+      {
         long long n;
         if (!ParseInteger(v, n) || n < 1 || n > 100000)
         {

@@ -21,6 +21,7 @@ struct RenderOptions
   double SlicesPerVoxel = 1.0;    // 0 = the mapper chooses
   double SampleDistance = 0.0;    // 0 = min spacing / slices per voxel
   std::string Interpolation = "linear";
+  double StackBlendBand = 2.0;    // slice2d: degrees around a stack switch (0 = off)
   std::string Blend = "composite";
   std::vector<double> IsoValues;
   bool Shade = false;

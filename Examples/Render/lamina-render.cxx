@@ -136,16 +136,13 @@ int main(int argc, char* argv[])
   {
     return Fail(ExitBadInput, "-o '" + opt.Output + "': expected a .png, .exr, .tif or .tiff file");
   }
-  if (opt.Mapper == "slice2d")
-  {
-    return Fail(ExitBadInput, "--mapper slice2d: axis-aligned slicing is not part of this build "
-                              "yet (use slice3d, gpu-raycast, cpu-raycast or reference)");
-  }
   const int blend = BlendMode(opt.Blend);
   if (opt.Mapper == "cpu-raycast" &&
-    (blend == vtkVolumeMapper::ISOSURFACE_BLEND || blend == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND))
+    (blend == vtkVolumeMapper::ISOSURFACE_BLEND ||
+      blend == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND))
   {
-    return Fail(ExitBadInput, "--blend " + opt.Blend +
+    return Fail(ExitBadInput,
+      "--blend " + opt.Blend +
         ": vtkFixedPointVolumeRayCastMapper does not support it (use gpu-raycast or reference)");
   }
   if (opt.Mapper == "reference" && opt.Shade)
@@ -156,10 +153,11 @@ int main(int argc, char* argv[])
   {
     return Fail(ExitBadInput, "--preintegration: pre-integration is not part of this build yet");
   }
-  if (opt.Mapper == "slice3d" &&
+  if ((opt.Mapper == "slice3d" || opt.Mapper == "slice2d") &&
     (blend == vtkVolumeMapper::ISOSURFACE_BLEND || opt.Shade))
   {
-    return Fail(ExitBadInput, std::string(opt.Shade ? "--shade" : "--blend isosurface") +
+    return Fail(ExitBadInput,
+      std::string(opt.Shade ? "--shade" : "--blend isosurface") +
         ": the slicing mapper does not support it yet");
   }
 
@@ -274,10 +272,18 @@ int main(int argc, char* argv[])
     }
     mapper = gpu;
   }
-  else if (opt.Mapper == "slice3d")
+  else if (opt.Mapper == "slice3d" || opt.Mapper == "slice2d")
   {
     auto slicer = vtkSmartPointer<vtkTextureSliceVolumeMapper>::New();
-    slicer->SetSlicingModeToViewAligned();
+    if (opt.Mapper == "slice2d")
+    {
+      slicer->SetSlicingModeToAxisAligned();
+      slicer->SetStackBlendBand(opt.StackBlendBand);
+    }
+    else
+    {
+      slicer->SetSlicingModeToViewAligned();
+    }
     slicer->SetSlicesPerVoxel(opt.SlicesPerVoxel);
     slicer->KeepFloatResultOn(); // the float image, before it meets the 8-bit window
     if (opt.MaxMemory > 0)
@@ -341,12 +347,20 @@ int main(int argc, char* argv[])
       stats["slice_spacing"] = s->GetSliceSpacing();
       stats["gpu_time_s"] = s->GetGPUTimeSeconds();
       stats["texture_bytes_uploaded"] = s->GetTextureBytesUploaded();
+      stats["volume_texture_bytes"] = s->GetVolumeTextureBytes();
+      if (opt.Mapper == "slice2d")
+      {
+        stats["major_axis"] = s->GetMajorAxis();
+        stats["stacks_drawn"] = s->GetStacksDrawn();
+        stats["stacks_uploaded"] = s->GetStacksUploaded();
+        stats["second_stack_weight"] = s->GetSecondStackWeight();
+      }
       int fd[3] = { 0, 0, 0 };
       floatImage->GetDimensions(fd);
       if (fd[0] == opt.Width && fd[1] == opt.Height && floatImage->GetPointData()->GetScalars())
       {
-        result = Composite(floatImage->GetPointData()->GetScalars(), opt.Width, opt.Height, 1.0,
-          opt.Background);
+        result = Composite(
+          floatImage->GetPointData()->GetScalars(), opt.Width, opt.Height, 1.0, opt.Background);
       }
       else
       {
@@ -390,8 +404,8 @@ int main(int argc, char* argv[])
       frameTimes.push_back(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
-    result = Composite(reference->GetOutput()->GetPointData()->GetScalars(), opt.Width,
-      opt.Height, 1.0, opt.Background);
+    result = Composite(reference->GetOutput()->GetPointData()->GetScalars(), opt.Width, opt.Height,
+      1.0, opt.Background);
     stats["reference_samples"] = reference->GetNumberOfSamples();
     stats["window"] = "none";
   }

@@ -2,7 +2,9 @@
 // VTK declares the fragment output here and turns gl_FragData[0] into it.
 //VTK::Output::Dec
 // The mapper defines LAMINA_MULTI_COMPONENT here for data of 2 to 4 components (a variant of
-// its own: llvmpipe runs untaken branches too, so one-component data must not carry them).
+// its own: llvmpipe runs untaken branches too, so one-component data must not carry them), and
+// LAMINA_AXIS_ALIGNED for the axis-aligned mode (quads of one stack, sampled from a 2D texture
+// array with one layer per voxel plane: no 3D texture).
 //LAMINA::Defines
 
 // One slab of the emission-absorption integral per slice, post-classified, for
@@ -20,7 +22,39 @@
 in vec3 texCoord;
 in vec3 positionMC;
 
+#ifdef LAMINA_AXIS_ALIGNED
+// The stack: layer p is voxel plane p along the slicing axis, texels along its in-plane axes.
+// texCoord is (s, t) in texel space and r, the box coordinate along the slicing axis (0..1).
+uniform sampler2DArray stackTexture;
+uniform vec2 layerMap;          // plane coordinate = r * x + y
+uniform float layerCount;       // voxel planes in the stack
+uniform int nearestPlanes;      // 1: nearest interpolation (one plane), 0: linear (two)
+uniform vec2 quadRange;         // offsets along the normal of the first and last quad drawn
+uniform float nearDistance;     // the camera's near distance
+flat in vec3 quadPlanes;        // this quad's planes p0, p1 and weight w (from the geometry)
+
+// The volume at a texture position: bilinear in the plane, linear (or nearest) across planes,
+// from one or two layers (Rezk-Salama et al. 2000). On the quad itself its own planes are taken.
+vec4 sampleVolume(vec3 coord, bool onQuad)
+{
+  vec3 p = quadPlanes;
+  if (!onQuad)
+  {
+    float pc = clamp(coord.z * layerMap.x + layerMap.y, 0.0, layerCount - 1.0);
+    float p0 = nearestPlanes != 0 ? floor(pc + 0.5) : floor(pc);
+    p = vec3(p0, min(p0 + 1.0, layerCount - 1.0), nearestPlanes != 0 ? 0.0 : pc - p0);
+  }
+  vec4 a = texture(stackTexture, vec3(coord.xy, p.x));
+  return p.z > 0.0 ? mix(a, texture(stackTexture, vec3(coord.xy, p.y)), p.z) : a;
+}
+#else
 uniform sampler3D volumeTexture;
+
+vec4 sampleVolume(vec3 coord, bool onQuad)
+{
+  return texture(volumeTexture, coord);
+}
+#endif
 uniform sampler1D transferFunction;  // the table of component 0 (and of single components)
 uniform sampler1D transferFunction1; // the tables of components 1..3 (multi-component data)
 uniform sampler1D transferFunction2;
@@ -150,15 +184,48 @@ void main()
   // This slice's slab clamped to the chord. The front-most slice a ray meets before the near
   // plane stands for the rest of the chord up to it (the slice beyond cannot be drawn).
   float d = dot(positionMC, sliceNormalWC);
+  float cosine = chord.z; // < 0: the ray goes against the normal
+  vec3 ray = parallelProjection != 0 ? viewDirectionWC : normalize(positionMC - eyeWC);
+#ifdef LAMINA_AXIS_ALIGNED
+  // The quad's slab, extended to the chord's end where no quad lies beyond it on this ray: past
+  // the first or last quad of the stack, or where the neighbour towards the eye is cut away by
+  // the near plane (the slabs then still tile the chord).
+  float lower = max(d - 0.5 * sliceSpacing, chord.x);
+  float upper = min(d + 0.5 * sliceSpacing, chord.y);
+  if (d < quadRange.x + 0.5 * sliceSpacing)
+  {
+    lower = chord.x;
+  }
+  if (d > quadRange.y - 0.5 * sliceSpacing)
+  {
+    upper = chord.y;
+  }
+  if (abs(cosine) > 1e-6)
+  {
+    float towardsEye = cosine > 0.0 ? -1.0 : 1.0;
+    float depth = dot(positionMC - eyeWC, viewDirectionWC) +
+      towardsEye * sliceSpacing / cosine * dot(ray, viewDirectionWC);
+    if (depth < nearDistance)
+    {
+      if (towardsEye > 0.0)
+      {
+        upper = chord.y;
+      }
+      else
+      {
+        lower = chord.x;
+      }
+    }
+  }
+#else
   float lower = max(d - 0.5 * sliceSpacing, chord.x);
   float upper = d + sliceSpacing >= nearPlane ? chord.y : min(d + 0.5 * sliceSpacing, chord.y);
+#endif
   if (!(lower < upper))
   {
     discard;
   }
-  float cosine = chord.z; // < 0: the ray goes against the normal
   float segment = (upper - lower) / max(abs(cosine), 1e-6);
-  vec3 ray = parallelProjection != 0 ? viewDirectionWC : normalize(positionMC - eyeWC);
   float tUpper = (upper - d) / cosine;
   float tLower = (lower - d) / cosine;
 
@@ -171,8 +238,9 @@ void main()
     float best = -1e30;
     for (int i = 0; i < extremeSamples; ++i)
     {
-      float s = texture(volumeTexture,
-        texCoord + texStep * mix(tUpper, tLower, (float(i) + 0.5) / float(extremeSamples))).r;
+      float s = sampleVolume(
+        texCoord + texStep * mix(tUpper, tLower, (float(i) + 0.5) / float(extremeSamples)), false)
+                  .r;
       if (!(isnan(s) || isinf(s)))
       {
         best = max(best, sign * s);
@@ -188,7 +256,7 @@ void main()
   // The sample: at the fragment when it lies inside the chord, else at the chord's nearest end
   // (the slice is outside the volume there: its slab only reaches in).
   float tHere = clamp(0.0, min(tUpper, tLower), max(tUpper, tLower));
-  vec4 texel = texture(volumeTexture, texCoord + texStep * tHere);
+  vec4 texel = sampleVolume(texCoord + texStep * tHere, tHere == 0.0);
   float v = texel.r;
 #ifdef LAMINA_MULTI_COMPONENT
   if (any(isnan(texel)) || any(isinf(texel)))

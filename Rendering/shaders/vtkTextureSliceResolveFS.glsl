@@ -4,46 +4,61 @@
 
 // Resolves vtkTextureSliceVolumeMapper's float accumulation into premultiplied RGBA: written to
 // the float result target and blended once into VTK's framebuffer (ONE, ONE_MINUS_SRC_ALPHA).
+// The axis-aligned mode near a stack switch accumulates two stacks; their pictures are mixed here,
+// (1 - w) first + w second, so the image is continuous where the major axis changes.
 in vec2 texCoord;
 
 uniform sampler2D accumulation;
+uniform sampler2D accumulation2; // the second stack's (the first's own when secondWeight is 0)
+uniform float secondWeight;
 uniform sampler1D transferFunction;
 uniform int blendMode;       // 0 composite, 1 mip, 2 minip, 3 additive, 4 average
 uniform vec2 valueToTable;
 
-void main()
+// One accumulation's premultiplied picture; a pixel no slice covered is transparent.
+vec4 resolve(vec4 acc)
 {
-  vec4 acc = texture(accumulation, texCoord);
   if (blendMode == 0)
   {
-    gl_FragData[0] = acc;
+    return acc;
   }
-  else if (blendMode == 1 || blendMode == 2)
+  if (blendMode == 1 || blendMode == 2)
   {
     if (acc.a <= 0.0)
     {
-      discard; // no slice covered this pixel
+      return vec4(0.0);
     }
     float v = blendMode == 1 ? acc.r : -acc.r;
-    vec4 c = texture(transferFunction, v * valueToTable.x + valueToTable.y);
-    gl_FragData[0] = c; // premultiplied colour and opacity of the extreme value, uncorrected
+    // premultiplied colour and opacity of the extreme value, uncorrected
+    return texture(transferFunction, v * valueToTable.x + valueToTable.y);
   }
-  else if (blendMode == 3)
+  if (blendMode == 3)
   {
     if (acc.a <= 0.0)
     {
-      discard;
+      return vec4(0.0);
     }
     float v = clamp(acc.r, 0.0, 1.0);
-    gl_FragData[0] = vec4(v, v, v, 1.0);
+    return vec4(v, v, v, 1.0);
   }
-  else
+  if (acc.g <= 0.0)
   {
-    if (acc.g <= 0.0)
-    {
-      discard;
-    }
-    float v = clamp(acc.r / acc.g, 0.0, 1.0);
-    gl_FragData[0] = vec4(v, v, v, 1.0);
+    return vec4(0.0);
   }
+  float v = clamp(acc.r / acc.g, 0.0, 1.0);
+  return vec4(v, v, v, 1.0);
+}
+
+void main()
+{
+  vec4 c = resolve(texture(accumulation, texCoord));
+  if (secondWeight > 0.0)
+  {
+    c = mix(c, resolve(texture(accumulation2, texCoord)), secondWeight);
+  }
+  if (c == vec4(0.0))
+  {
+    discard; // nothing here: VTK's framebuffer keeps its pixel
+  }
+  gl_FragData[0] = c;
 }

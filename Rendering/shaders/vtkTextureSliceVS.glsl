@@ -1,4 +1,6 @@
 //VTK::System::Dec
+// The mapper defines LAMINA_AXIS_ALIGNED here for the axis-aligned mode's variant.
+//LAMINA::Defines
 
 // Slice polygons of vtkTextureSliceVolumeMapper: vertices in world orientation relative to the
 // volume's centre ("model" coordinates), with their position in the slicing box (the volume
@@ -14,10 +16,19 @@ uniform vec3 texShift;
 
 out vec3 texCoord;
 out vec3 positionMC;
+#ifdef LAMINA_AXIS_ALIGNED
+// Axis-aligned quads: boxCoord is (s, t, r) over the box, s and t along the stack's in-plane
+// axes, r along its slicing axis; planes are the quad's two voxel planes and their weight.
+in vec3 planes;
+flat out vec3 quadPlanes;
+#endif
 
 void main()
 {
   positionMC = vertexMC.xyz;
+#ifdef LAMINA_AXIS_ALIGNED
+  quadPlanes = planes;
+#endif
   texCoord = (boxCoord * boxCoordScale + boxCoordShift) * texScale + texShift;
   gl_Position = MCDCMatrix * vertexMC;
 }
