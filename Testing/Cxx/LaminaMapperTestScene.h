@@ -1,0 +1,507 @@
+// The scene, closed forms and comparisons the mapper tests share (TestTextureSliceMapper for the
+// view-aligned mode, TestAxisAlignedMapper for the axis-aligned one). Included once per test
+// executable, after defining LAMINA_TEST_PREFIX (the output images' name prefix).
+#ifndef LaminaMapperTestScene_h
+#define LaminaMapperTestScene_h
+
+#ifndef LAMINA_TEST_PREFIX
+#error "define LAMINA_TEST_PREFIX before including LaminaMapperTestScene.h"
+#endif
+
+#include "LaminaTestUtilities.h"
+#include "vtkHeadlessRenderWindowFactory.h"
+#include "vtkLaminaImageCompare.h"
+#include "vtkLaminaImageIO.h"
+#include "vtkTextureSliceRenderStatistics.h"
+#include "vtkTextureSliceVolumeMapper.h"
+#include "vtkVolumeReferenceIntegrator.h"
+
+#include "vtkActor.h"
+#include "vtkBitArray.h"
+#include "vtkCamera.h"
+#include "vtkCellData.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkCommand.h"
+#include "vtkDataArray.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkImageResample.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNIFTIImageReader.h"
+#include "vtkNew.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPlaneSource.h"
+#include "vtkPointData.h"
+#include "vtkPolyDataMapper.h"
+#include "vtkProperty.h"
+#include "vtkRTAnalyticSource.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkSmartPointer.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+#include "vtk_glew.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace
+{
+const double Pi = 3.14159265358979323846;
+
+std::string Route()
+{
+  const char* env = std::getenv("LAMINA_WINDOW");
+  return env && *env ? env : "auto";
+}
+
+std::string Out(const std::string& name)
+{
+  return lamina_test::OutputPath(LAMINA_TEST_PREFIX "-" + name + "-" + Route() + ".png");
+}
+
+void WritePNG(vtkImageData* image, const std::string& name)
+{
+  vtkNew<vtkLaminaImageIO> io;
+  EXPECT_TRUE(io->WriteImage(image, Out(name).c_str())) << io->GetLastErrorMessage();
+}
+
+double Seconds(std::chrono::steady_clock::time_point since)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// A W x H x 1 mask (unsigned char) from a predicate on pixel (i, j), row 0 at the bottom.
+vtkSmartPointer<vtkImageData> MakeMask(
+  int w, int h, const std::function<bool(int, int)>& keep, int* kept = nullptr)
+{
+  auto mask = vtkSmartPointer<vtkImageData>::New();
+  mask->SetDimensions(w, h, 1);
+  vtkNew<vtkUnsignedCharArray> m;
+  m->SetNumberOfTuples(static_cast<vtkIdType>(w) * h);
+  int n = 0;
+  for (int j = 0; j < h; ++j)
+  {
+    for (int i = 0; i < w; ++i)
+    {
+      const bool k = keep(i, j);
+      n += k ? 1 : 0;
+      m->SetValue(static_cast<vtkIdType>(j) * w + i, k ? 1 : 0);
+    }
+  }
+  mask->GetPointData()->SetScalars(m);
+  if (kept)
+  {
+    *kept = n;
+  }
+  return mask;
+}
+
+double Pixel(vtkImageData* image, int i, int j, int c)
+{
+  int dims[3];
+  image->GetDimensions(dims);
+  return image->GetPointData()->GetScalars()->GetComponent(
+    static_cast<vtkIdType>(j) * dims[0] + i, c);
+}
+
+bool AllFinite(vtkImageData* image)
+{
+  vtkDataArray* a = image->GetPointData()->GetScalars();
+  for (vtkIdType t = 0; t < a->GetNumberOfTuples(); ++t)
+  {
+    for (int c = 0; c < a->GetNumberOfComponents(); ++c)
+    {
+      if (!std::isfinite(a->GetComponent(t, c)))
+      {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+// Places a camera looking along `direction` at `focal` from `distance` away.
+void Aim(vtkCamera* camera, const double focal[3], const double direction[3], double distance,
+  bool parallel, double scaleOrAngle)
+{
+  const double len = std::sqrt(
+    direction[0] * direction[0] + direction[1] * direction[1] + direction[2] * direction[2]);
+  camera->SetFocalPoint(focal[0], focal[1], focal[2]);
+  camera->SetPosition(focal[0] - direction[0] / len * distance,
+    focal[1] - direction[1] / len * distance, focal[2] - direction[2] / len * distance);
+  const bool vertical = std::abs(direction[1] / len) > 0.99;
+  camera->SetViewUp(0.0, vertical ? 0.0 : 1.0, vertical ? 1.0 : 0.0);
+  camera->SetParallelProjection(parallel);
+  if (parallel)
+  {
+    camera->SetParallelScale(scaleOrAngle);
+  }
+  else
+  {
+    camera->SetViewAngle(scaleOrAngle);
+  }
+}
+
+// One window, renderer and volume with the slice mapper keeping its float result.
+struct Scene
+{
+  vtkSmartPointer<vtkRenderWindow> Window;
+  vtkNew<vtkRenderer> Renderer;
+  vtkNew<vtkVolume> Volume;
+  vtkNew<vtkTextureSliceVolumeMapper> Mapper;
+  vtkNew<vtkVolumeProperty> Property;
+  vtkNew<vtkColorTransferFunction> Color;
+  vtkNew<vtkPiecewiseFunction> Opacity;
+  vtkSmartPointer<vtkImageData> Image;
+  int W, H;
+
+  Scene(int w, int h)
+    : W(w)
+    , H(h)
+  {
+    this->Window = vtkHeadlessRenderWindowFactory::CreateRenderWindow();
+    if (!this->Window)
+    {
+      return;
+    }
+    this->Window->SetSize(w, h);
+    this->Window->SetMultiSamples(0);
+    this->Window->SetAlphaBitPlanes(1);
+    this->Window->AddRenderer(this->Renderer);
+    this->Renderer->SetBackground(0.0, 0.0, 0.0);
+    this->Renderer->SetBackgroundAlpha(0.0);
+    this->Mapper->KeepFloatResultOn();
+    this->Property->SetColor(this->Color);
+    this->Property->SetScalarOpacity(this->Opacity);
+    this->Property->SetInterpolationTypeToLinear();
+    this->Property->SetScalarOpacityUnitDistance(1.0);
+    this->Volume->SetMapper(this->Mapper);
+    this->Volume->SetProperty(this->Property);
+    this->Renderer->AddVolume(this->Volume);
+  }
+
+  void SetInput(vtkImageData* image)
+  {
+    this->Image = image;
+    this->Mapper->SetInputData(image);
+  }
+
+  // A constant opacity `alpha` per unit distance and a constant colour over [lo, hi].
+  void ConstantTF(
+    double lo, double hi, double alpha, double r = 1.0, double g = 1.0, double b = 1.0)
+  {
+    this->Color->RemoveAllPoints();
+    this->Color->AddRGBPoint(lo, r, g, b);
+    this->Color->AddRGBPoint(hi, r, g, b);
+    this->Opacity->RemoveAllPoints();
+    this->Opacity->AddPoint(lo, alpha);
+    this->Opacity->AddPoint(hi, alpha);
+  }
+
+  vtkCamera* Camera() { return this->Renderer->GetActiveCamera(); }
+
+  // Renders and returns the mapper's float result (owned by the mapper).
+  vtkImageData* Render()
+  {
+    this->Window->Render();
+    return this->Mapper->GetFloatResult();
+  }
+
+  vtkTextureSliceRenderStatistics* Stats() { return this->Mapper->GetLastRenderStatistics(); }
+
+  // The fp64 reference of the scene as the camera stands now (call after Render()).
+  vtkSmartPointer<vtkImageData> Reference()
+  {
+    vtkNew<vtkVolumeReferenceIntegrator> ref;
+    ref->SetInputData(this->Image);
+    ref->SetVolumeProperty(this->Property);
+    ref->SetCamera(this->Camera());
+    ref->SetImageSize(this->W, this->H);
+    ref->SetBlendMode(this->Mapper->GetBlendMode());
+    ref->SetAverageIPScalarRange(this->Mapper->GetAverageIPScalarRange());
+    ref->SetVolumeMatrix(this->Volume->GetMatrix());
+    EXPECT_EQ(ref->Render(), 1);
+    auto out = vtkSmartPointer<vtkImageData>::New();
+    out->DeepCopy(ref->GetOutput());
+    return out;
+  }
+
+  // A deep copy of the float result.
+  vtkSmartPointer<vtkImageData> RenderCopy()
+  {
+    auto out = vtkSmartPointer<vtkImageData>::New();
+    out->DeepCopy(this->Render());
+    return out;
+  }
+};
+
+// The exact chord of pixel (i, j)'s ray through the world box [lo, hi]^3 between the near and
+// far planes, rays as the reference integrator defines them: NDC pixel centres unprojected at
+// z = -1 and +1 through the inverse composite projection. Entry and exit points on request.
+double Chord(vtkCamera* camera, int w, int h, int i, int j, const double lo[3], const double hi[3],
+  double entry[3] = nullptr, double exit[3] = nullptr)
+{
+  vtkNew<vtkMatrix4x4> inverse;
+  inverse->DeepCopy(camera->GetCompositeProjectionTransformMatrix(double(w) / h, -1.0, 1.0));
+  inverse->Invert();
+  const double x = (i + 0.5) / w * 2.0 - 1.0, y = (j + 0.5) / h * 2.0 - 1.0;
+  double a[4] = { x, y, -1.0, 1.0 }, b[4] = { x, y, 1.0, 1.0 };
+  inverse->MultiplyPoint(a, a);
+  inverse->MultiplyPoint(b, b);
+  double p[3], d[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    p[k] = a[k] / a[3];
+    d[k] = b[k] / b[3] - p[k];
+  }
+  double t0 = 0.0, t1 = 1.0;
+  for (int k = 0; k < 3; ++k)
+  {
+    if (std::abs(d[k]) < 1e-300)
+    {
+      if (p[k] < lo[k] || p[k] > hi[k])
+      {
+        return 0.0;
+      }
+      continue;
+    }
+    double ta = (lo[k] - p[k]) / d[k], tb = (hi[k] - p[k]) / d[k];
+    t0 = std::max(t0, std::min(ta, tb));
+    t1 = std::min(t1, std::max(ta, tb));
+  }
+  if (!(t1 > t0))
+  {
+    return 0.0;
+  }
+  for (int k = 0; k < 3 && entry && exit; ++k)
+  {
+    entry[k] = p[k] + t0 * d[k];
+    exit[k] = p[k] + t1 * d[k];
+  }
+  return (t1 - t0) * std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+}
+
+// Distance (world units, along the unit normal n) from x to the nearest plane of the mapper's
+// slice lattice { x.n = k * spacing } (documented in vtkViewAlignedSliceGeometry).
+inline double LatticeDistance(const double x[3], const double n[3], double spacing)
+{
+  const double q = (x[0] * n[0] + x[1] * n[1] + x[2] * n[2]) / spacing;
+  return std::abs(q - std::round(q)) * spacing;
+}
+
+// Pixels at least `band` pixels inside the silhouette of the reference (every pixel within
+// the (2 band + 1)^2 neighbourhood has reference alpha > 0).
+vtkSmartPointer<vtkImageData> InteriorMask(
+  vtkImageData* reference, int band, int* kept, int* covered)
+{
+  int dims[3];
+  reference->GetDimensions(dims);
+  int n = 0;
+  MakeMask(
+    dims[0], dims[1], [&](int i, int j) { return Pixel(reference, i, j, 3) > 0.0; }, &n);
+  if (covered)
+  {
+    *covered = n;
+  }
+  return MakeMask(
+    dims[0], dims[1],
+    [&](int i, int j)
+    {
+      for (int dj = -band; dj <= band; ++dj)
+      {
+        for (int di = -band; di <= band; ++di)
+        {
+          const int x = i + di, y = j + dj;
+          if (x < 0 || y < 0 || x >= dims[0] || y >= dims[1] || !(Pixel(reference, x, y, 3) > 0.0))
+          {
+            return false;
+          }
+        }
+      }
+      return true;
+    },
+    kept);
+}
+
+// Pixels the reference covers (alpha > 0).
+inline vtkSmartPointer<vtkImageData> CoverageMask(vtkImageData* reference, int* kept = nullptr)
+{
+  int dims[3];
+  reference->GetDimensions(dims);
+  return MakeMask(
+    dims[0], dims[1], [&](int i, int j) { return Pixel(reference, i, j, 3) > 0.0; }, kept);
+}
+
+vtkSmartPointer<vtkImageData> Wavelet()
+{
+  vtkNew<vtkRTAnalyticSource> source;
+  source->SetWholeExtent(-15, 16, -15, 16, -15, 16);
+  source->Update();
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->DeepCopy(source->GetOutput());
+  return image;
+}
+
+// A dims^3 field of point scalars f(x, y, z) (float), unit spacing, origin 0.
+vtkSmartPointer<vtkImageData> Field(
+  int dims, const std::function<double(double, double, double)>& f)
+{
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(dims, dims, dims);
+  vtkNew<vtkFloatArray> s;
+  s->SetName("field");
+  s->SetNumberOfTuples(static_cast<vtkIdType>(dims) * dims * dims);
+  for (int k = 0; k < dims; ++k)
+  {
+    for (int j = 0; j < dims; ++j)
+    {
+      for (int i = 0; i < dims; ++i)
+      {
+        s->SetValue(
+          (static_cast<vtkIdType>(k) * dims + j) * dims + i, static_cast<float>(f(i, j, k)));
+      }
+    }
+  }
+  image->GetPointData()->SetScalars(s);
+  return image;
+}
+}
+
+//==============================================================================
+// Under Xvfb the X server resets when its last client disconnects, and a window that connects
+// during the reset aborts ("bad X server connection"): the factory's probe connection and each
+// test's window come and go. One small window kept open for the whole run holds a connection.
+namespace
+{
+class KeepDisplayOpen : public ::testing::Environment
+{
+public:
+  void SetUp() override
+  {
+    this->Window = vtkHeadlessRenderWindowFactory::CreateRenderWindow();
+    if (this->Window)
+    {
+      this->Window->SetSize(8, 8);
+      this->Window->Render();
+    }
+  }
+  void TearDown() override { this->Window = nullptr; }
+
+private:
+  vtkSmartPointer<vtkRenderWindow> Window;
+};
+const auto* const KeepDisplay = ::testing::AddGlobalTestEnvironment(new KeepDisplayOpen);
+
+// Composite and MIP, perspective and parallel, 2 slices per voxel, seen from azimuth 30,
+// elevation 20: the whole image's RMSE against the reference within `bound`.
+void CompareWithReference(Scene& scene, const std::string& name, const double focal[3],
+  double distance, double parallelScale, double angle, double bound)
+{
+  const double dir[3] = { -std::sin(30 * Pi / 180) * std::cos(20 * Pi / 180),
+    -std::sin(20 * Pi / 180), -std::cos(30 * Pi / 180) * std::cos(20 * Pi / 180) };
+  scene.Mapper->SetSlicesPerVoxel(2.0);
+  for (int blend : { vtkVolumeMapper::COMPOSITE_BLEND, vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND })
+  {
+    for (bool parallel : { false, true })
+    {
+      scene.Mapper->SetBlendMode(blend);
+      Aim(scene.Camera(), focal, dir, distance, parallel, parallel ? parallelScale : angle);
+      const auto t0 = std::chrono::steady_clock::now();
+      vtkImageData* image = scene.Render();
+      const double renderSeconds = Seconds(t0);
+      ASSERT_TRUE(scene.Stats()->GetRendered());
+      ASSERT_TRUE(AllFinite(image));
+      const auto t1 = std::chrono::steady_clock::now();
+      auto ref = scene.Reference();
+      const double refSeconds = Seconds(t1);
+      vtkNew<vtkLaminaImageCompare> cmp;
+      ASSERT_TRUE(cmp->Compare(image, ref));
+      const double rmse = cmp->GetRMSE(), maxErr = cmp->GetMaxAbsError();
+      const int* where = cmp->GetMaxErrorLocation();
+      const int at[3] = { where[0], where[1], where[2] };
+      int kept = 0;
+      auto interior = InteriorMask(ref, 2, &kept, nullptr);
+      ASSERT_TRUE(cmp->Compare(image, ref, interior));
+      const char* mode = blend == vtkVolumeMapper::COMPOSITE_BLEND ? "composite" : "mip";
+      const std::string label = name + " " + mode + (parallel ? " parallel" : " perspective");
+      std::cout << label << ": rmse " << rmse << " (" << kept
+                << " pixels 2 inside the silhouette: " << cmp->GetRMSE() << ") max " << maxErr
+                << " at " << at[0] << "," << at[1] << " c" << at[2] << "; slices "
+                << scene.Stats()->GetSlicesDrawn() << ", render " << renderSeconds
+                << " s, reference " << refSeconds << " s\n";
+      EXPECT_LE(rmse, bound) << label;
+      const std::string file = name + "-" + mode + (parallel ? "-parallel" : "-perspective");
+      WritePNG(image, file);
+      WritePNG(ref, file + "-ref");
+    }
+  }
+}
+
+// The wavelet with a blue-yellow-red colour map and a faint-to-moderate opacity ramp.
+void SetUpWavelet(Scene& scene)
+{
+  auto wavelet = Wavelet();
+  scene.SetInput(wavelet);
+  double range[2];
+  wavelet->GetPointData()->GetScalars()->GetRange(range);
+  scene.Color->AddRGBPoint(range[0], 0.1, 0.2, 0.9);
+  scene.Color->AddRGBPoint(0.5 * (range[0] + range[1]), 0.9, 0.9, 0.3);
+  scene.Color->AddRGBPoint(range[1], 0.9, 0.1, 0.1);
+  scene.Opacity->AddPoint(range[0], 0.0);
+  scene.Opacity->AddPoint(range[0] + 0.3 * (range[1] - range[0]), 0.01);
+  scene.Opacity->AddPoint(range[1], 0.15);
+}
+
+const char* const MRIPath = "/usr/share/mricron/templates/ch2.nii.gz";
+
+// ch2.nii.gz (181 x 217 x 181 at 1 mm) resampled to a quarter (46 x 55 x 46 at 4 mm, linear,
+// still unsigned char), which keeps the fp64 reference fast, with a skin-to-bone colour map.
+// Returns the focal point (the volume centre) in `focal`.
+void SetUpMRI(Scene& scene, double focal[3])
+{
+  vtkNew<vtkNIFTIImageReader> reader;
+  reader->SetFileName(MRIPath);
+  vtkNew<vtkImageResample> resample;
+  resample->SetInputConnection(reader->GetOutputPort());
+  resample->SetMagnificationFactors(0.25, 0.25, 0.25);
+  resample->Update();
+  auto mri = vtkSmartPointer<vtkImageData>::New();
+  mri->DeepCopy(resample->GetOutput());
+  int dims[3];
+  mri->GetDimensions(dims);
+  double range[2], bounds[6];
+  mri->GetPointData()->GetScalars()->GetRange(range);
+  mri->GetBounds(bounds);
+  std::cout << "MRI " << dims[0] << " x " << dims[1] << " x " << dims[2] << " "
+            << mri->GetPointData()->GetScalars()->GetDataTypeAsString() << " range " << range[0]
+            << ".." << range[1] << " spacing " << mri->GetSpacing()[0] << "\n";
+  scene.SetInput(mri);
+  scene.Property->SetScalarOpacityUnitDistance(4.0); // one (resampled) voxel
+  const double r0 = range[0], w = range[1] - range[0];
+  scene.Color->AddRGBPoint(r0, 0.0, 0.0, 0.0);
+  scene.Color->AddRGBPoint(r0 + 0.3 * w, 0.8, 0.5, 0.4);
+  scene.Color->AddRGBPoint(r0 + w, 1.0, 1.0, 0.9);
+  scene.Opacity->AddPoint(r0, 0.0);
+  scene.Opacity->AddPoint(r0 + 0.15 * w, 0.0);
+  scene.Opacity->AddPoint(r0 + 0.5 * w, 0.1);
+  scene.Opacity->AddPoint(r0 + w, 0.4);
+  for (int a = 0; a < 3; ++a)
+  {
+    focal[a] = 0.5 * (bounds[2 * a] + bounds[2 * a + 1]);
+  }
+}
+}
+
+#endif

@@ -1,0 +1,381 @@
+// vtkTextureSliceVolumeMapper, axis-aligned mode (three stacks of 2D-texture quads), measured
+// against the exact integral: the slab's closed form at every angle, the fp64 reference on the
+// wavelet and an MRI, the image's continuity through a stack switch, and what the mode puts on
+// the GPU (no 3D texture; only the stacks a view needs, within the memory budget).
+#define LAMINA_TEST_PREFIX "AxisAlignedMapper"
+#include "LaminaMapperTestScene.h"
+
+namespace
+{
+// The GL textures of the current context whose target is `target` (names 1..4096: a test's
+// context holds far fewer). Asks GL itself, not the mapper.
+int CountTextures(GLenum target)
+{
+  int count = 0;
+  for (GLuint name = 1; name <= 4096; ++name)
+  {
+    if (glIsTexture(name))
+    {
+      GLint t = 0;
+      glGetTextureParameteriv(name, GL_TEXTURE_TARGET, &t);
+      count += static_cast<GLenum>(t) == target ? 1 : 0;
+    }
+  }
+  while (glGetError() != GL_NO_ERROR)
+  {
+  }
+  return count;
+}
+
+// The root mean square difference of two float results (every channel of every pixel).
+double RMSDifference(vtkImageData* a, vtkImageData* b)
+{
+  vtkDataArray* x = a->GetPointData()->GetScalars();
+  vtkDataArray* y = b->GetPointData()->GetScalars();
+  EXPECT_EQ(x->GetNumberOfValues(), y->GetNumberOfValues());
+  double sum = 0.0;
+  const vtkIdType n = std::min(x->GetNumberOfValues(), y->GetNumberOfValues());
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    const double d = x->GetVariantValue(i).ToDouble() - y->GetVariantValue(i).ToDouble();
+    sum += d * d;
+  }
+  return n > 0 ? std::sqrt(sum / n) : 0.0;
+}
+
+void AxisAligned(Scene& scene)
+{
+  scene.Mapper->SetSlicingModeToAxisAligned();
+}
+}
+
+//==============================================================================
+// 1. Slab, exact (ACCURACY.md #1, axis-aligned): a homogeneous box, face-on opacity 0.05 / 0.5 /
+// 0.95, orthographic at 0, 22.5, 45 degrees azimuth and along the cube diagonal, one quad per
+// voxel plane, linear interpolation: every channel of every pixel inside the silhouette within
+// 2e-3 of 1 - exp(-mu L), L the exact chord. At 45 degrees and on the diagonal (all three axes
+// tied) two stacks are mixed half and half (x and z, then x and y, the two lowest tied axes):
+// each must be exact on its own.
+TEST(AxisAlignedMapper, SlabIsExactAtEveryAngle)
+{
+  const auto start = std::chrono::steady_clock::now();
+  const int W = 96, H = 96;
+  Scene scene(W, H);
+  ASSERT_TRUE(scene.Window);
+  AxisAligned(scene);
+  scene.SetInput(lamina_test::MakeConstantVolume(21, 1.0)); // box [0, 20]^3
+  scene.Mapper->SetSlicesPerVoxel(1.0);
+  const double lo[3] = { 0, 0, 0 }, hi[3] = { 20, 20, 20 }, centre[3] = { 10, 10, 10 };
+  const double s = std::sqrt(0.5);
+  struct View
+  {
+    const char* Name;
+    double Direction[3];
+    int Stacks; // the stacks drawn (bit a: stack a)
+  } views[] = {
+    { "0", { 0.0, 0.0, -1.0 }, 4 },
+    { "22.5", { -std::sin(22.5 * Pi / 180), 0.0, -std::cos(22.5 * Pi / 180) }, 4 },
+    { "45", { -s, 0.0, -s }, 5 },
+    { "diagonal", { -1.0, -1.0, -1.0 }, 3 },
+  };
+  for (const View& v : views)
+  {
+    Aim(scene.Camera(), centre, v.Direction, 100.0, true, 20.0);
+    std::vector<double> chords(W * H);
+    for (int j = 0; j < H; ++j)
+    {
+      for (int i = 0; i < W; ++i)
+      {
+        chords[j * W + i] = Chord(scene.Camera(), W, H, i, j, lo, hi);
+      }
+    }
+    // As in the view-aligned test: the two-pixel silhouette band is left out (rays there
+    // graze an edge and can fall between quads of the stack).
+    const int band = 2;
+    auto interior = [&](int i, int j)
+    {
+      for (int dj = -band; dj <= band; ++dj)
+      {
+        for (int di = -band; di <= band; ++di)
+        {
+          const int x = i + di, y = j + dj;
+          if (x < 0 || y < 0 || x >= W || y >= H || !(chords[y * W + x] > 0.0))
+          {
+            return false;
+          }
+        }
+      }
+      return true;
+    };
+    for (double faceOn : { 0.05, 0.5, 0.95 })
+    {
+      const double a = 1.0 - std::pow(1.0 - faceOn, 1.0 / 20.0);
+      const double mu = -std::log1p(-a);
+      scene.ConstantTF(0.0, 2.0, a);
+      vtkImageData* image = scene.Render();
+      ASSERT_TRUE(scene.Stats()->GetRendered());
+      ASSERT_TRUE(AllFinite(image));
+      EXPECT_EQ(scene.Stats()->GetStacksDrawn(), v.Stacks) << v.Name;
+      double maxErr = 0.0;
+      int kept = 0, worst[2] = { 0, 0 };
+      for (int j = 0; j < H; ++j)
+      {
+        for (int i = 0; i < W; ++i)
+        {
+          const double L = chords[j * W + i];
+          if (L <= 0.0 || !interior(i, j))
+          {
+            continue;
+          }
+          ++kept;
+          const double exact = -std::expm1(-mu * L);
+          for (int c = 0; c < 4; ++c)
+          {
+            const double e = std::abs(Pixel(image, i, j, c) - exact);
+            if (e > maxErr)
+            {
+              maxErr = e;
+              worst[0] = i;
+              worst[1] = j;
+            }
+          }
+        }
+      }
+      std::cout << "slab alpha " << faceOn << " view " << v.Name << ": max error " << maxErr
+                << " at " << worst[0] << "," << worst[1] << " over " << kept
+                << " interior pixels; stacks " << scene.Stats()->GetStacksDrawn() << " (second "
+                << scene.Stats()->GetSecondStackWeight() << "), quads "
+                << scene.Stats()->GetSlicesDrawn() << "\n";
+      EXPECT_GT(kept, W * H / 6) << v.Name; // the face-on box covers 48 x 48 pixels
+      // ACCURACY.md: max error <= 2e-3 at one slice per voxel, every angle.
+      EXPECT_LE(maxErr, 2e-3) << "alpha " << faceOn << " view " << v.Name << " at pixel "
+                              << worst[0] << ", " << worst[1];
+      if (faceOn == 0.5)
+      {
+        WritePNG(image, std::string("slab-") + v.Name);
+      }
+    }
+  }
+  std::cout << "SlabIsExactAtEveryAngle: " << Seconds(start) << " s\n";
+}
+
+//==============================================================================
+// 2. The stack switch (ACCURACY.md #7): the camera orbits the wavelet from 44 to 46 degrees
+// azimuth in 0.25-degree steps; the major axis changes from z to x at 45. The frame-to-frame
+// change (RMS over the image) at the switch must stay within twice the median change. The
+// same orbit with the blend band off shows the jump the blend removes.
+TEST(AxisAlignedMapper, StackSwitchDoesNotPop)
+{
+  const auto start = std::chrono::steady_clock::now();
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  AxisAligned(scene);
+  SetUpWavelet(scene);
+  scene.Mapper->SetSlicesPerVoxel(1.0);
+  const double focal[3] = { 0.5, 0.5, 0.5 };
+  double ratios[2] = { 0.0, 0.0 };
+  for (double bandDegrees : { 2.0, 0.0 })
+  {
+    scene.Mapper->SetStackBlendBand(bandDegrees);
+    std::vector<vtkSmartPointer<vtkImageData>> frames;
+    std::vector<int> axes;
+    for (int step = 0; step <= 8; ++step)
+    {
+      const double azimuth = (44.0 + 0.25 * step) * Pi / 180;
+      const double dir[3] = { -std::sin(azimuth) * std::cos(0.2), -std::sin(0.2),
+        -std::cos(azimuth) * std::cos(0.2) };
+      Aim(scene.Camera(), focal, dir, 90.0, false, 30.0);
+      frames.push_back(scene.RenderCopy());
+      ASSERT_TRUE(scene.Stats()->GetRendered());
+      axes.push_back(scene.Stats()->GetMajorAxis());
+    }
+    std::vector<double> changes;
+    int switchAt = -1;
+    for (size_t f = 1; f < frames.size(); ++f)
+    {
+      changes.push_back(RMSDifference(frames[f - 1], frames[f]));
+      if (axes[f] != axes[f - 1])
+      {
+        switchAt = static_cast<int>(f) - 1;
+      }
+    }
+    ASSERT_GE(switchAt, 0) << "the major axis never changed between 44 and 46 degrees";
+    std::vector<double> sorted = changes;
+    std::sort(sorted.begin(), sorted.end());
+    const double median = 0.5 * (sorted[3] + sorted[4]);
+    const double ratio = changes[switchAt] / median;
+    ratios[bandDegrees > 0.0 ? 0 : 1] = ratio;
+    std::cout << "blend band " << bandDegrees << ": changes";
+    for (double c : changes)
+    {
+      std::cout << " " << c;
+    }
+    std::cout << "; at the switch (frame " << switchAt << " -> " << switchAt + 1 << ") "
+              << changes[switchAt] << " = " << ratio << " x the median " << median << "\n";
+    if (bandDegrees > 0.0)
+    {
+      EXPECT_LE(changes[switchAt], 2.0 * median);
+      WritePNG(frames[4], "switch-45");
+    }
+  }
+  // The measurement can see a jump: without the blend the switch stands out.
+  EXPECT_GT(ratios[1], ratios[0]);
+  std::cout << "StackSwitchDoesNotPop: " << Seconds(start) << " s\n";
+}
+
+//==============================================================================
+// 3. Peers of the ground truth (ACCURACY.md #9's reference half): the wavelet and ch2.nii.gz,
+// composite and MIP, perspective and parallel, 2 quads per voxel plane: RMSE <= 4e-3.
+TEST(AxisAlignedMapper, WaveletMatchesTheReference)
+{
+  const auto start = std::chrono::steady_clock::now();
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  AxisAligned(scene);
+  SetUpWavelet(scene);
+  const double focal[3] = { 0.5, 0.5, 0.5 };
+  CompareWithReference(scene, "wavelet", focal, 90.0, 28.0, 30.0, 4e-3);
+  std::cout << "WaveletMatchesTheReference: " << Seconds(start) << " s\n";
+}
+
+TEST(AxisAlignedMapper, MRIMatchesTheReference)
+{
+  if (!std::ifstream(MRIPath).good())
+  {
+    GTEST_SKIP() << MRIPath << " is missing (install mricron-data)";
+  }
+  const auto start = std::chrono::steady_clock::now();
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  AxisAligned(scene);
+  double focal[3];
+  SetUpMRI(scene, focal);
+  CompareWithReference(scene, "mri", focal, 500.0, 120.0, 30.0, 4e-3);
+  std::cout << "MRIMatchesTheReference: " << Seconds(start) << " s\n";
+}
+
+//==============================================================================
+// 4. What the mode puts on the GPU. GL itself is asked for the context's 3D textures: none in
+// the axis-aligned mode (and one as soon as the same mapper renders view-aligned, which shows
+// the count sees them). A view along one axis uploads that axis's stack only; turning to another
+// axis uploads that one and nothing else; a render that changes nothing uploads nothing; the
+// stacks resident stay within MaxMemoryInBytes, evicting those the view does not need.
+TEST(AxisAlignedMapper, UploadsOnlyTheStacksAViewNeeds)
+{
+  Scene scene(64, 64);
+  ASSERT_TRUE(scene.Window);
+  AxisAligned(scene);
+  auto image = lamina_test::MakeConstantVolume(17, 1.0); // float: 4 bytes a voxel
+  scene.SetInput(image);
+  scene.ConstantTF(0.0, 2.0, 0.05);
+  const vtkIdType volumeBytes = 17 * 17 * 17 * 4;
+  const double centre[3] = { 8, 8, 8 };
+  const double alongZ[3] = { 0, 0, -1 }, alongX[3] = { -1, 0, 0 }, alongY[3] = { 0, -1, 0 };
+
+  Aim(scene.Camera(), centre, alongZ, 60.0, true, 12.0);
+  scene.Render();
+  ASSERT_TRUE(scene.Stats()->GetRendered());
+  EXPECT_EQ(scene.Stats()->GetMajorAxis(), 2);
+  EXPECT_EQ(scene.Stats()->GetStacksUploaded(), 4);
+  EXPECT_EQ(scene.Stats()->GetStacksDrawn(), 4);
+  EXPECT_EQ(scene.Stats()->GetVolumeBytesUploaded(), volumeBytes);
+  EXPECT_EQ(scene.Stats()->GetVolumeTextureBytes(), volumeBytes);
+  EXPECT_EQ(scene.Stats()->GetSlicesDrawn(), 17);
+  scene.Window->MakeCurrent();
+  EXPECT_EQ(CountTextures(GL_TEXTURE_3D), 0);
+  EXPECT_EQ(CountTextures(GL_TEXTURE_2D_ARRAY), 1);
+
+  scene.Render(); // nothing changed: nothing uploaded
+  EXPECT_EQ(scene.Stats()->GetStacksUploaded(), 0);
+  EXPECT_EQ(scene.Stats()->GetVolumeBytesUploaded(), 0);
+
+  Aim(scene.Camera(), centre, alongX, 60.0, true, 12.0);
+  scene.Render();
+  EXPECT_EQ(scene.Stats()->GetMajorAxis(), 0);
+  EXPECT_EQ(scene.Stats()->GetStacksUploaded(), 1);
+  EXPECT_EQ(scene.Stats()->GetVolumeTextureBytes(), 2 * volumeBytes);
+  scene.Window->MakeCurrent();
+  EXPECT_EQ(CountTextures(GL_TEXTURE_3D), 0);
+  EXPECT_EQ(CountTextures(GL_TEXTURE_2D_ARRAY), 2);
+
+  // A budget of one and a half volumes: the y stack evicts the two the view no longer needs.
+  scene.Mapper->SetMaxMemoryInBytes(volumeBytes * 3 / 2);
+  Aim(scene.Camera(), centre, alongY, 60.0, true, 12.0);
+  scene.Render();
+  ASSERT_TRUE(scene.Stats()->GetRendered());
+  EXPECT_EQ(scene.Stats()->GetStacksUploaded(), 2);
+  EXPECT_EQ(scene.Stats()->GetVolumeTextureBytes(), volumeBytes);
+  scene.Window->MakeCurrent();
+  EXPECT_EQ(CountTextures(GL_TEXTURE_2D_ARRAY), 1);
+
+  // Below one volume: refused with an error naming the budget, nothing drawn.
+  scene.Mapper->SetMaxMemoryInBytes(volumeBytes - 1);
+  Aim(scene.Camera(), centre, alongZ, 60.0, true, 12.0);
+  lamina_test::ErrorObserver errors(scene.Mapper); // for the rest of the test
+  scene.Render();
+  EXPECT_EQ(errors.Count, 1);
+  EXPECT_NE(errors.Message.find("MaxMemoryInBytes"), std::string::npos) << errors.Message;
+  EXPECT_FALSE(scene.Stats()->GetRendered());
+
+  // The control: the same mapper, view-aligned, holds one 3D texture and no stacks.
+  scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
+  scene.Mapper->SetSlicingModeToViewAligned();
+  scene.Render();
+  ASSERT_TRUE(scene.Stats()->GetRendered());
+  scene.Window->MakeCurrent();
+  EXPECT_EQ(CountTextures(GL_TEXTURE_3D), 1);
+  EXPECT_EQ(CountTextures(GL_TEXTURE_2D_ARRAY), 0);
+  EXPECT_EQ(errors.Count, 1);
+}
+
+//==============================================================================
+// 5. Over- and subsampling, nearest and linear: the four cases of the seed's figure on a coarse
+// field (not interpolated / interpolated, 1 / 8 quads per voxel), and what tells them apart.
+// With nearest interpolation, 8 quads per plane take the planes' values (each plane 8 times):
+// the image differs from the linear one, which converges on the reference as quads are added.
+TEST(AxisAlignedMapper, OversamplingAndInterpolation)
+{
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  AxisAligned(scene);
+  // A Gaussian blob sampled coarsely (9^3): the planes show.
+  auto blob = Field(9,
+    [](double x, double y, double z)
+    {
+      const double r2 = (x - 4) * (x - 4) + (y - 4) * (y - 4) + (z - 4) * (z - 4);
+      return std::exp(-r2 / 8.0);
+    });
+  scene.SetInput(blob);
+  scene.Color->AddRGBPoint(0.0, 0.2, 0.3, 1.0);
+  scene.Color->AddRGBPoint(1.0, 1.0, 0.8, 0.2);
+  scene.Opacity->AddPoint(0.0, 0.0);
+  scene.Opacity->AddPoint(1.0, 0.6);
+  const double focal[3] = { 4, 4, 4 }, dir[3] = { -0.5, -0.35, -1.0 };
+  Aim(scene.Camera(), focal, dir, 40.0, false, 25.0);
+  double errors[2][2]; // [nearest/linear][1/8 quads per voxel]
+  for (int linear = 0; linear < 2; ++linear)
+  {
+    scene.Property->SetInterpolationType(
+      linear ? VTK_LINEAR_INTERPOLATION : VTK_NEAREST_INTERPOLATION);
+    for (int k = 0; k < 2; ++k)
+    {
+      const double spv = k ? 8.0 : 1.0;
+      scene.Mapper->SetSlicesPerVoxel(spv);
+      vtkImageData* image = scene.Render();
+      ASSERT_TRUE(scene.Stats()->GetRendered());
+      EXPECT_EQ(scene.Stats()->GetSlicesDrawn(), k ? 65 : 9);
+      auto ref = scene.Reference();
+      vtkNew<vtkLaminaImageCompare> cmp;
+      ASSERT_TRUE(cmp->Compare(image, ref));
+      errors[linear][k] = cmp->GetRMSE();
+      std::cout << (linear ? "linear" : "nearest") << " " << spv
+                << " quads per voxel: rmse vs reference " << cmp->GetRMSE() << "\n";
+      WritePNG(image, std::string(linear ? "linear" : "nearest") + "-" + (k ? "8" : "1"));
+    }
+  }
+  // Linear interpolation converges with oversampling; nearest interpolation is a different
+  // (blockier) picture whatever the rate, and the reference integrator agrees with each.
+  EXPECT_LT(errors[1][1], 0.5 * errors[1][0]);
+  EXPECT_LT(errors[1][1], 4e-3);
+  EXPECT_LT(errors[0][1], 4e-3);
+}
