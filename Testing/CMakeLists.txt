@@ -74,6 +74,7 @@ set_property(TEST cpu.TestRenderCLI APPEND PROPERTY ENVIRONMENT
 # lamina-render's GL mappers against its reference mapper, through both headless routes.
 lamina_test_executable(TestRenderPeers)
 lamina_add_gl_test(TestRenderPeers)
+target_link_libraries(TestRenderPeers PRIVATE nlohmann_json::nlohmann_json)
 foreach (route IN ITEMS egl xvfb)
   set_property(TEST gl.TestRenderPeers.${route} APPEND PROPERTY ENVIRONMENT
     "LAMINA_RENDER=$<TARGET_FILE:lamina-render>")

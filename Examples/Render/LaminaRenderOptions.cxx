@@ -67,6 +67,9 @@ built-in default scene (VTK's wavelet, 64^3) to an image.
   --opacity-unit-distance D   ScalarOpacityUnitDistance                  [1]
   --background r,g,b      background colour, components in [0,1]         [0,0,0]
   --frames N              render N frames (timed)                        [1]
+  --shrink N              subsample the volume N-fold on each axis (averaging)  [1]
+  --compare REF           compare the picture (float, before a .png's rounding) with the
+                          image REF: RMSE and max error, printed or in --stats
   --stats                 print the render statistics as JSON on stdout
   -h, --help              this text
 
@@ -248,6 +251,19 @@ bool ParseRenderOptions(int argc, char* argv[], RenderOptions& o, std::string& e
         o.Frames = static_cast<int>(n);
         return true;
       } },
+    { "--shrink",
+      [&](const std::string& v)
+      {
+        long long n;
+        if (!ParseInteger(v, n) || n < 1 || n > 1024)
+        {
+          error = "--shrink '" + v + "': expected a whole number from 1 to 1024";
+          return false;
+        }
+        o.Shrink = static_cast<int>(n);
+        return true;
+      } },
+    { "--compare", text("--compare", o.Compare) },
   };
   std::map<std::string, bool*> flags = { { "--parallel", &o.Parallel }, { "--shade", &o.Shade },
     { "--preintegration", &o.PreIntegration }, { "--stats", &o.Stats }, { "--help", &o.Help },

@@ -31,6 +31,8 @@ struct RenderOptions
   double OpacityUnitDistance = 1.0;
   double Background[3] = { 0.0, 0.0, 0.0 };
   int Frames = 1;
+  int Shrink = 1;                 // subsample the volume by this factor (averaging)
+  std::string Compare;            // a reference image to compare the output with
   bool Stats = false;
   bool Help = false;
 };

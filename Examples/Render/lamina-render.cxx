@@ -20,6 +20,8 @@
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkTextureSliceRenderStatistics.h"
+#include "vtkImageShrink3D.h"
+#include "vtkLaminaImageCompare.h"
 #include "vtkTextureSliceVolumeMapper.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
@@ -172,6 +174,24 @@ int main(int argc, char* argv[])
   else if (!(image = lamina::ReadVolume(opt.Input, error)))
   {
     return Fail(ExitBadInput, error);
+  }
+  if (opt.Shrink > 1)
+  {
+    int before[3];
+    image->GetDimensions(before);
+    const int smallest = std::min(before[0], std::min(before[1], before[2]));
+    if (opt.Shrink > smallest)
+    {
+      return Fail(ExitBadInput, "--shrink " + std::to_string(opt.Shrink) + ": input '" +
+          inputName + "' has only " + std::to_string(smallest) + " points along an axis");
+    }
+    vtkNew<vtkImageShrink3D> shrink;
+    shrink->SetInputData(image);
+    shrink->SetShrinkFactors(opt.Shrink, opt.Shrink, opt.Shrink);
+    shrink->AveragingOn();
+    shrink->Update();
+    image = vtkSmartPointer<vtkImageData>::New();
+    image->ShallowCopy(shrink->GetOutput());
   }
   vtkDataArray* scalars = image->GetPointData()->GetScalars();
   if (!scalars)
@@ -414,6 +434,43 @@ int main(int argc, char* argv[])
   if (!io->WriteImage(result, opt.Output.c_str()))
   {
     return Fail(ExitBadInput, std::string("-o: ") + io->GetLastErrorMessage());
+  }
+
+  if (!opt.Compare.empty())
+  {
+    // The written picture against a reference image (e.g. --mapper reference -o ref.exr).
+    vtkSmartPointer<vtkImageData> reference = io->ReadImage(opt.Compare.c_str());
+    if (!reference)
+    {
+      return Fail(ExitBadInput, "--compare '" + opt.Compare + "': " + io->GetLastErrorMessage());
+    }
+    vtkNew<vtkLaminaImageCompare> compare;
+    compare->GlobalWarningDisplayOff();
+    // The float picture as written to a .exr/.tif (before a .png's 8-bit rounding).
+    vtkImageData* picture = result;
+    int a[3] = { 0, 0, 0 }, b[3] = { 0, 0, 0 };
+    if (picture)
+    {
+      picture->GetDimensions(a);
+    }
+    reference->GetDimensions(b);
+    const int components = picture && picture->GetPointData()->GetScalars()
+      ? std::min(picture->GetPointData()->GetScalars()->GetNumberOfComponents(),
+          reference->GetPointData()->GetScalars()->GetNumberOfComponents())
+      : 0;
+    if (!picture || a[0] != b[0] || a[1] != b[1] || components < 1 ||
+      !compare->Compare(picture, reference, nullptr, 0, components - 1))
+    {
+      return Fail(ExitBadInput, "--compare '" + opt.Compare + "': a " + std::to_string(b[0]) +
+          "x" + std::to_string(b[1]) + " image that cannot be compared with the " +
+          std::to_string(opt.Width) + "x" + std::to_string(opt.Height) + " output");
+    }
+    stats["compare"] = { { "file", opt.Compare }, { "rmse", compare->GetRMSE() },
+      { "max_abs_error", compare->GetMaxAbsError() }, { "components", components } };
+    if (!opt.Stats)
+    {
+      std::cout << "rmse " << compare->GetRMSE() << " max " << compare->GetMaxAbsError() << "\n";
+    }
   }
 
   if (opt.Stats)

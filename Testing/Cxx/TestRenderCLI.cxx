@@ -212,6 +212,10 @@ TEST(RenderCLI, BadInputExitsWithTwoAndNamesIt)
   ExpectBadInput(ref + " --mapper warp" + out, "--mapper 'warp'");
   ExpectBadInput(ref + " -o picture.gif", "picture.gif");
   ExpectBadInput(ref + out + " --tf", "--tf");
+  ExpectBadInput(ref + out + " --shrink 0", "--shrink '0'");
+  ExpectBadInput(ref + out + " --stack-blend 60", "--stack-blend '60'");
+  ExpectBadInput(ref + out + " --compare /no/such/reference.exr", "/no/such/reference.exr");
+  ExpectBadInput(ref + out + " --shrink 200", "--shrink 200");
 
   // Corrupt files of each reader's format.
   for (const char* ext : { ".vti", ".mha", ".nii", ".nrrd", ".vtk" })

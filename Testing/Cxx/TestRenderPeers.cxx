@@ -9,6 +9,8 @@
 #include "vtkImageData.h"
 #include "vtkNew.h"
 
+#include <nlohmann/json.hpp>
+
 #include <gtest/gtest.h>
 
 #include <string>
@@ -53,4 +55,41 @@ TEST(RenderPeers, RayCastersAgreeWithTheReference)
   // The bounds hold that floor with a margin; issue 5 examines the difference.
   EXPECT_LT(compare->GetRMSE(), 0.025);
   EXPECT_LT(compare->GetMaxAbsError(), 0.2);
+}
+
+// lamina-render --mapper slice2d (the axis-aligned mode) and slice3d against the reference through
+// the CLI's own --compare, with the stats a user reads: the stack drawn, the texture bytes.
+TEST(RenderPeers, SlicingMappersThroughTheCLI)
+{
+  const std::string view = " --size 128x96 --azimuth 30 --elevation 20 --slices-per-voxel 2";
+  const std::string ref = lamina_test::OutputPath("peers-slicing-reference.exr");
+  ASSERT_EQ(lamina_test::RenderCLI("--mapper reference" + view + " -o " + ref).Code, 0);
+  for (const std::string mapper : { "slice2d", "slice3d" })
+  {
+    const std::string out = lamina_test::OutputPath("peers-" + mapper + ".png");
+    const lamina_test::CommandResult r = lamina_test::RenderCLI(
+      "--mapper " + mapper + view + " --stats --compare " + ref + " -o " + out);
+    ASSERT_EQ(r.Code, 0) << r.Err;
+    const auto stats = nlohmann::json::parse(r.Out);
+    const double rmse = stats["compare"]["rmse"];
+    std::cout << mapper << " vs reference: rmse " << rmse << " max "
+              << stats["compare"]["max_abs_error"] << "\n";
+    // ACCURACY.md: slice2d RMSE <= 4e-3, slice3d <= 2e-3 at 2 slices per voxel.
+    EXPECT_LT(rmse, mapper == "slice2d" ? 4e-3 : 2e-3);
+    EXPECT_EQ(stats["compare"]["components"], 4);
+    // The default scene, float scalars: 64^3 x 4 bytes on the GPU (one stack, or the 3D texture).
+    EXPECT_EQ(stats["volume_texture_bytes"], 64 * 64 * 64 * 4);
+    if (mapper == "slice2d")
+    {
+      EXPECT_EQ(stats["major_axis"], 2); // azimuth 30, elevation 20: closest to z
+      EXPECT_EQ(stats["stacks_drawn"], 4);
+      EXPECT_EQ(stats["stacks_uploaded"], 4);
+      EXPECT_EQ(stats["second_stack_weight"], 0.0);
+    }
+  }
+  // A reference of another size cannot be compared: exit code 2, the file named.
+  const lamina_test::CommandResult r = lamina_test::RenderCLI("--mapper slice2d --size 64x64 -o " +
+    lamina_test::OutputPath("peers-mismatch.png") + " --compare " + ref);
+  EXPECT_EQ(r.Code, 2);
+  EXPECT_NE(r.Err.find(ref), std::string::npos) << r.Err;
 }
