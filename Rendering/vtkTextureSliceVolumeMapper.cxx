@@ -434,6 +434,7 @@ bool vtkTextureSliceVolumeMapper::UploadVolume(vtkOpenGLRenderWindow* win, vtkDa
     texDims[1] != in.TextureDims[1] || texDims[2] != in.TextureDims[2] ||
     components != in.UploadedComponents)
   {
+    in.StackTexelsReady = false; // the encoders now hold this array's texels
     for (int i = 0; i < components; ++i)
     {
       if (!in.Encoders[i]->Encode(scalars, i))
@@ -1047,19 +1048,18 @@ bool vtkTextureSliceVolumeMapper::EnsureStacks(
     in.StackComponents = components;
     std::copy(texDims, texDims + 3, in.StackDims);
   }
-  int missing = 0;
+  int missing = 0, needed = 0;
+  vtkIdType stackBytes = 0; // every stack holds the whole volume
   for (int a = 0; a < 3; ++a)
   {
+    needed += (required >> a) & 1;
     if (((required >> a) & 1) && !in.Stacks[a].Handle)
     {
       missing |= 1 << a;
     }
+    stackBytes = in.Stacks[a].Handle ? in.Stacks[a].Bytes : stackBytes;
   }
-  if (!missing)
-  {
-    return true;
-  }
-  if (!in.StackTexelsReady)
+  if (missing && !in.StackTexelsReady)
   {
     for (int i = 0; i < components; ++i)
     {
@@ -1073,13 +1073,11 @@ bool vtkTextureSliceVolumeMapper::EnsureStacks(
     in.StackTexelsReady = true;
   }
   const int texelBytes = in.Encoders[0]->GetBytesPerTexel();
-  const vtkIdType tuples = scalars->GetNumberOfTuples();
-  const vtkIdType stackBytes = tuples * components * texelBytes;
-  int needed = 0;
-  for (int a = 0; a < 3; ++a)
+  if (!stackBytes)
   {
-    needed += (required >> a) & 1;
+    stackBytes = scalars->GetNumberOfTuples() * components * texelBytes;
   }
+  // The budget, also when the stacks are already resident (it may have been lowered).
   if (needed * stackBytes > this->MaxMemoryInBytes)
   {
     vtkErrorMacro("The " << needed << " stack" << (needed > 1 ? "s" : "")
@@ -1087,6 +1085,21 @@ bool vtkTextureSliceVolumeMapper::EnsureStacks(
                          << " bytes of texture, above MaxMemoryInBytes " << this->MaxMemoryInBytes
                          << " (bricking is not supported yet)");
     return false;
+  }
+  // Room: evict the stacks this view does not need, first-come first-out by axis.
+  for (int b = 0; b < 3; ++b)
+  {
+    const vtkIdType incoming = missing ? stackBytes : 0;
+    if (in.ResidentStackBytes() + incoming > this->MaxMemoryInBytes && !((required >> b) & 1) &&
+      in.Stacks[b].Handle)
+    {
+      glDeleteTextures(1, &in.Stacks[b].Handle);
+      in.Stacks[b] = Internals::Stack();
+    }
+  }
+  if (!missing)
+  {
+    return true;
   }
   GLint maxSize = 0, maxLayers = 0;
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSize);
@@ -1114,9 +1127,10 @@ bool vtkTextureSliceVolumeMapper::EnsureStacks(
       break;
     }
     // Room: evict the stacks this view does not need.
-    for (int b = 0; b < 3 && in.ResidentStackBytes() + stackBytes > this->MaxMemoryInBytes; ++b)
+    for (int b = 0; b < 3; ++b)
     {
-      if (!((required >> b) & 1) && in.Stacks[b].Handle)
+      if (in.ResidentStackBytes() + stackBytes > this->MaxMemoryInBytes && !((required >> b) & 1) &&
+        in.Stacks[b].Handle)
       {
         glDeleteTextures(1, &in.Stacks[b].Handle);
         in.Stacks[b] = Internals::Stack();
@@ -1325,6 +1339,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   win->MakeCurrent();
   in.Context = win;
   vtkOpenGLState* state = win->GetState();
+  vtkOpenGLState::ScopedglActiveTexture activeTextureSaver(state);
   const int interpolation = property->GetInterpolationType();
 
   // Each mode holds only its own volume textures: the 3D texture or the stacks.

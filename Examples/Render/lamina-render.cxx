@@ -14,14 +14,14 @@
 #include "vtkGenericOpenGLRenderWindow.h"
 #include "vtkHeadlessRenderWindowFactory.h"
 #include "vtkImageData.h"
+#include "vtkImageShrink3D.h"
+#include "vtkLaminaImageCompare.h"
 #include "vtkLaminaImageIO.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkTextureSliceRenderStatistics.h"
-#include "vtkImageShrink3D.h"
-#include "vtkLaminaImageCompare.h"
 #include "vtkTextureSliceVolumeMapper.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
@@ -182,8 +182,9 @@ int main(int argc, char* argv[])
     const int smallest = std::min(before[0], std::min(before[1], before[2]));
     if (opt.Shrink > smallest)
     {
-      return Fail(ExitBadInput, "--shrink " + std::to_string(opt.Shrink) + ": input '" +
-          inputName + "' has only " + std::to_string(smallest) + " points along an axis");
+      return Fail(ExitBadInput,
+        "--shrink " + std::to_string(opt.Shrink) + ": input '" + inputName + "' has only " +
+          std::to_string(smallest) + " points along an axis");
     }
     vtkNew<vtkImageShrink3D> shrink;
     shrink->SetInputData(image);
@@ -461,9 +462,10 @@ int main(int argc, char* argv[])
     if (!picture || a[0] != b[0] || a[1] != b[1] || components < 1 ||
       !compare->Compare(picture, reference, nullptr, 0, components - 1))
     {
-      return Fail(ExitBadInput, "--compare '" + opt.Compare + "': a " + std::to_string(b[0]) +
-          "x" + std::to_string(b[1]) + " image that cannot be compared with the " +
-          std::to_string(opt.Width) + "x" + std::to_string(opt.Height) + " output");
+      return Fail(ExitBadInput,
+        "--compare '" + opt.Compare + "': a " + std::to_string(b[0]) + "x" + std::to_string(b[1]) +
+          " image that cannot be compared with the " + std::to_string(opt.Width) + "x" +
+          std::to_string(opt.Height) + " output");
     }
     stats["compare"] = { { "file", opt.Compare }, { "rmse", compare->GetRMSE() },
       { "max_abs_error", compare->GetMaxAbsError() }, { "components", components } };

@@ -5,6 +5,10 @@
 #define LAMINA_TEST_PREFIX "AxisAlignedMapper"
 #include "LaminaMapperTestScene.h"
 
+#include "vtkOpenGLFramebufferObject.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLState.h"
+
 namespace
 {
 // The GL textures of the current context whose target is `target` (names 1..4096: a test's
@@ -378,4 +382,108 @@ TEST(AxisAlignedMapper, OversamplingAndInterpolation)
   EXPECT_LT(errors[1][1], 0.5 * errors[1][0]);
   EXPECT_LT(errors[1][1], 4e-3);
   EXPECT_LT(errors[0][1], 4e-3);
+}
+
+//==============================================================================
+// 6. GL state is left as found, on every path of both modes: the mapper is rendered directly
+// (inside a frame the window has set up) and the state GL reports before and after must match:
+// capabilities, blend function and equations, depth mask, viewport, clear colour, the active
+// unit and every unit's 1D/2D/3D/2D-array bindings, framebuffer bindings, unpack alignment.
+namespace
+{
+std::vector<GLint> GLStateNow()
+{
+  std::vector<GLint> s;
+  for (GLenum cap : { GL_BLEND, GL_DEPTH_TEST, GL_CULL_FACE, GL_SCISSOR_TEST })
+  {
+    s.push_back(glIsEnabled(cap));
+  }
+  for (GLenum q : { GL_BLEND_SRC_RGB, GL_BLEND_DST_RGB, GL_BLEND_SRC_ALPHA, GL_BLEND_DST_ALPHA,
+         GL_BLEND_EQUATION_RGB, GL_BLEND_EQUATION_ALPHA, GL_DEPTH_WRITEMASK, GL_ACTIVE_TEXTURE,
+         GL_DRAW_FRAMEBUFFER_BINDING, GL_READ_FRAMEBUFFER_BINDING, GL_UNPACK_ALIGNMENT })
+  {
+    GLint v = 0;
+    glGetIntegerv(q, &v);
+    s.push_back(v);
+  }
+  GLint viewport[4];
+  glGetIntegerv(GL_VIEWPORT, viewport);
+  s.insert(s.end(), viewport, viewport + 4);
+  GLfloat clear[4];
+  glGetFloatv(GL_COLOR_CLEAR_VALUE, clear);
+  for (GLfloat c : clear)
+  {
+    s.push_back(static_cast<GLint>(c * 1e6f));
+  }
+  GLint active = 0;
+  glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
+  for (int unit = 0; unit < 16; ++unit)
+  {
+    glActiveTexture(GL_TEXTURE0 + unit);
+    for (GLenum b : { GL_TEXTURE_BINDING_1D, GL_TEXTURE_BINDING_2D, GL_TEXTURE_BINDING_3D,
+           GL_TEXTURE_BINDING_2D_ARRAY })
+    {
+      GLint v = 0;
+      glGetIntegerv(b, &v);
+      s.push_back(v);
+    }
+  }
+  glActiveTexture(static_cast<GLenum>(active));
+  return s;
+}
+}
+
+TEST(AxisAlignedMapper, LeavesGLStateAsFound)
+{
+  Scene scene(64, 64);
+  ASSERT_TRUE(scene.Window);
+  SetUpWavelet(scene);
+  const double focal[3] = { 0.5, 0.5, 0.5 };
+  struct Path
+  {
+    const char* Name;
+    int Mode;
+    double Azimuth; // degrees about y
+    vtkIdType Budget;
+    bool Renders;
+  } paths[] = {
+    { "view-aligned", vtkTextureSliceVolumeMapper::VIEW_ALIGNED, 30, vtkIdType(1) << 30, true },
+    { "one stack", vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 30, vtkIdType(1) << 30, true },
+    { "two stacks", vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 44.5, vtkIdType(1) << 30, true },
+    { "over budget", vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 30, 1000, false },
+  };
+  lamina_test::ErrorObserver errors(scene.Mapper);
+  lamina_test::CaptureVTKOutput output;
+  for (const Path& p : paths)
+  {
+    scene.Mapper->SetSlicingMode(p.Mode);
+    scene.Mapper->SetMaxMemoryInBytes(p.Budget);
+    const double a = p.Azimuth * Pi / 180;
+    const double dir[3] = { -std::sin(a), -0.2, -std::cos(a) };
+    Aim(scene.Camera(), focal, dir, 90.0, false, 30.0);
+    scene.Render(); // sets the window up (and uploads)
+    scene.Window->MakeCurrent();
+    // Where a render draws the volume: the window's render framebuffer (with depth).
+    auto* window = vtkOpenGLRenderWindow::SafeDownCast(scene.Window);
+    ASSERT_TRUE(window && window->GetRenderFramebuffer());
+    window->GetState()->PushFramebufferBindings();
+    window->GetRenderFramebuffer()->Bind();
+    const std::vector<GLint> before = GLStateNow();
+    scene.Mapper->Render(scene.Renderer, scene.Volume);
+    EXPECT_EQ(scene.Stats()->GetRendered(), p.Renders) << p.Name;
+    if (std::string(p.Name) == "two stacks")
+    {
+      EXPECT_EQ(scene.Stats()->GetStacksDrawn(), 5) << p.Name;
+    }
+    const std::vector<GLint> after = GLStateNow();
+    ASSERT_EQ(before.size(), after.size());
+    for (size_t i = 0; i < before.size(); ++i)
+    {
+      EXPECT_EQ(before[i], after[i]) << p.Name << ": GL state value " << i << " changed";
+    }
+    window->GetState()->PopFramebufferBindings();
+  }
+  EXPECT_EQ(errors.Count, 2); // the over-budget path: the window's render and the direct one
+  // Nothing else was reported (a warning, e.g. of an unreadable depth buffer, fails the test).
+  EXPECT_EQ(output.Text(), "");
 }
