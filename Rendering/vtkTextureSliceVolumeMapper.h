@@ -14,6 +14,16 @@
  * once into VTK's framebuffer over what is there; opaque geometry drawn before the volume hides
  * what lies behind it (the opaque pass's depth).
  *
+ * The axis-aligned mode (SetSlicingModeToAxisAligned()) uses no 3D texture: stack a is a 2D
+ * texture array with one layer per voxel plane along index axis a, uploaded the first time a
+ * view needs it and kept while MaxMemoryInBytes allows (a stack the view does not need is
+ * evicted to make room). Each frame draws the quads of the stack most parallel to the view
+ * (vtkAxisAlignedSliceGeometry: SlicesPerVoxel quads per voxel plane; linear interpolation
+ * blends a quad's two planes, nearest takes the closest), each standing for its slab clamped to
+ * the pixel's chord with the opacity corrected per pixel for the ray's own length through it
+ * (spacing / |cos theta|). Within StackBlendBand degrees of a major-axis switch the two candidate
+ * stacks are both drawn and their pictures mixed, so the image does not jump.
+ *
  * Blend modes (vtkVolumeMapper::SetBlendMode) as vtkGPUVolumeRayCastMapper gives them:
  * composite; maximum and minimum intensity (the extreme scalar along the ray, then classified);
  * additive (the sum of opacity × normalized scalar × segment / unit distance, shown as gray);
@@ -29,11 +39,11 @@
  * whose filter touches one). The volume texture is uploaded only when the data changes, the
  * transfer-function table only when the transfer function changes; a camera move uploads nothing.
  *
- * Supports: view-aligned slicing, SlicesPerVoxel over- and subsampling, parallel and perspective
+ * Supports: view-aligned and axis-aligned slicing, SlicesPerVoxel over- and subsampling, parallel and perspective
  * cameras (inside the volume too), clipping planes, cropping, opaque geometry (multisampled
  * framebuffers too), the blend modes above, GetLastRenderStatistics(), a float copy of the last
  * image (SetKeepFloatResult).
- * Does not support yet: axis-aligned slicing, shading, gradient opacity, isosurfaces,
+ * Does not support yet: shading, gradient opacity, isosurfaces,
  * pre-integration, bricking (volumes above GL_MAX_3D_TEXTURE_SIZE or the memory budget are
  * refused with an error), blend modes other than composite for multi-component data, point
  * data one sample thick along an axis (nothing is drawn).
@@ -105,8 +115,10 @@ public:
 
   ///@{
   /**
-   * Texture memory budget in bytes for the volume texture. A volume that does not fit is
-   * refused with an error (bricking is not supported yet). Default is 1 GiB.
+   * Texture memory budget in bytes for the volume: the 3D texture (view-aligned), or all the
+   * stacks resident at once (axis-aligned: up to three times the volume). A volume, or the
+   * stacks one view needs, that does not fit is refused with an error (bricking is not
+   * supported yet). Default is 1 GiB.
    */
   vtkSetMacro(MaxMemoryInBytes, vtkIdType);
   vtkGetMacro(MaxMemoryInBytes, vtkIdType);
