@@ -3,6 +3,7 @@
 #include "vtkAxisAlignedSliceGeometry.h"
 #include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
+#include "vtkContourValues.h"
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
@@ -45,6 +46,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -60,6 +62,7 @@ enum ShaderBlend
   SB_MINIP = 2,
   SB_ADDITIVE = 3,
   SB_AVERAGE = 4,
+  SB_ISOSURFACE = 5,
 };
 
 // BuildSlices() results.
@@ -90,17 +93,29 @@ const unsigned int kInternalFormats[3][4] = { { GL_R8, GL_RG8, GL_RGB8, GL_RGBA8
 const unsigned int kPixelFormats[4] = { GL_RED, GL_RG, GL_RGB, GL_RGBA };
 const unsigned int kPixelTypes[3] = { GL_UNSIGNED_BYTE, GL_UNSIGNED_SHORT, GL_FLOAT };
 
-// A shader with "//LAMINA::Defines" replaced by the given #defines.
-std::string WithDefines(const char* source, bool multiComponent, bool axisAligned)
+// Shader variants (#defines at "//LAMINA::Defines").
+enum ShaderVariant
+{
+  VARIANT_MULTI_COMPONENT = 1,
+  VARIANT_AXIS_ALIGNED = 2,
+  VARIANT_ISOSURFACE = 4,
+};
+
+// A shader with "//LAMINA::Defines" replaced by the #defines of a variant.
+std::string WithDefines(const char* source, int variant)
 {
   std::string defines;
-  if (multiComponent)
+  if (variant & VARIANT_MULTI_COMPONENT)
   {
     defines += "#define LAMINA_MULTI_COMPONENT\n";
   }
-  if (axisAligned)
+  if (variant & VARIANT_AXIS_ALIGNED)
   {
     defines += "#define LAMINA_AXIS_ALIGNED\n";
+  }
+  if (variant & VARIANT_ISOSURFACE)
+  {
+    defines += "#define LAMINA_ISOSURFACE\n";
   }
   std::string shader = source;
   vtkShaderProgram::Substitute(shader, "//LAMINA::Defines", defines);
@@ -120,6 +135,8 @@ struct vtkTextureSliceVolumeMapper::Internals
   vtkNew<vtkAxisAlignedSliceGeometry> StackGeometry[2];
   vtkNew<vtkPlaneCollection> GrownPlanes; // the clipping planes moved out, for the geometry
   vtkNew<vtkImageData> FloatResult;
+  vtkNew<vtkImageData> DepthResult;
+  vtkNew<vtkTextureObject> IsoDepthTexture; // the accumulation's second target (isosurfaces)
 
   vtkNew<vtkTextureObject> VolumeTexture;
   vtkNew<vtkTextureObject> TableTextures[4];
@@ -139,11 +156,16 @@ struct vtkTextureSliceVolumeMapper::Internals
   vtkNew<vtkOpenGLVertexArrayObject> VAO;
   vtkShaderProgram* LastSliceProgram = nullptr;
   // The slice shaders' variants: [multi-component][axis-aligned] fragment, [axis-aligned] vertex.
-  const std::string SliceFS[2][2] = { { WithDefines(vtkTextureSliceFS, false, false),
-                                        WithDefines(vtkTextureSliceFS, false, true) },
-    { WithDefines(vtkTextureSliceFS, true, false), WithDefines(vtkTextureSliceFS, true, true) } };
-  const std::string SliceVS[2] = { WithDefines(vtkTextureSliceVS, false, false),
-    WithDefines(vtkTextureSliceVS, false, true) };
+  std::map<int, std::string> SliceFS, SliceVS; // by variant, made on first use
+  const std::string& Shader(std::map<int, std::string>& cache, const char* source, int variant)
+  {
+    auto it = cache.find(variant);
+    if (it == cache.end())
+    {
+      it = cache.emplace(variant, WithDefines(source, variant)).first;
+    }
+    return it->second;
+  }
   std::unique_ptr<vtkOpenGLQuadHelper> Chords;
   std::unique_ptr<vtkOpenGLQuadHelper> Resolve;
   unsigned int TimerQuery = 0;
@@ -290,6 +312,7 @@ struct vtkTextureSliceVolumeMapper::Internals
       table->ReleaseGraphicsResources(window);
     }
     this->DepthTexture->ReleaseGraphicsResources(window);
+    this->IsoDepthTexture->ReleaseGraphicsResources(window);
     this->DepthFBO->ReleaseGraphicsResources(window);
     this->ChordTexture->ReleaseGraphicsResources(window);
     this->ChordFBO->ReleaseGraphicsResources(window);
@@ -325,9 +348,8 @@ struct vtkTextureSliceVolumeMapper::Internals
     this->Context = nullptr;
   }
 
-  // A float RGBA target of the viewport's size, cleared by the caller.
-  static bool EnsureTarget(vtkOpenGLRenderWindow* win, vtkTextureObject* tex,
-    vtkOpenGLFramebufferObject* fbo, int w, int h)
+  // A float RGBA texture of the viewport's size (kept while the size holds).
+  static bool AllocateTarget(vtkOpenGLRenderWindow* win, vtkTextureObject* tex, int w, int h)
   {
     if (tex->GetContext() != win || static_cast<int>(tex->GetWidth()) != w ||
       static_cast<int>(tex->GetHeight()) != h || !tex->GetHandle())
@@ -340,12 +362,20 @@ struct vtkTextureSliceVolumeMapper::Internals
       tex->SetMagnificationFilter(vtkTextureObject::Nearest);
       tex->SetWrapS(vtkTextureObject::ClampToEdge);
       tex->SetWrapT(vtkTextureObject::ClampToEdge);
-      if (!tex->Allocate2D(w, h, 4, VTK_FLOAT))
-      {
-        return false;
-      }
-      fbo->SetContext(win);
+      return tex->Allocate2D(w, h, 4, VTK_FLOAT);
     }
+    return true;
+  }
+
+  // A float RGBA target of the viewport's size, cleared by the caller.
+  static bool EnsureTarget(vtkOpenGLRenderWindow* win, vtkTextureObject* tex,
+    vtkOpenGLFramebufferObject* fbo, int w, int h)
+  {
+    if (!AllocateTarget(win, tex, w, h))
+    {
+      return false;
+    }
+    fbo->SetContext(win);
     fbo->Bind(GL_FRAMEBUFFER);
     fbo->AddColorAttachment(0, tex);
     fbo->ActivateDrawBuffer(0);
@@ -408,6 +438,12 @@ vtkTextureSliceRenderStatistics* vtkTextureSliceVolumeMapper::GetLastRenderStati
 vtkImageData* vtkTextureSliceVolumeMapper::GetFloatResult()
 {
   return this->Internal->FloatResult;
+}
+
+//------------------------------------------------------------------------------
+vtkImageData* vtkTextureSliceVolumeMapper::GetDepthResult()
+{
+  return this->Internal->DepthResult;
 }
 
 //------------------------------------------------------------------------------
@@ -1201,6 +1237,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   vtkTextureSliceRenderStatistics* stats = in.Statistics;
   stats->Reset();
   in.FloatResult->Initialize();
+  in.DepthResult->Initialize();
 
   auto* win = ren ? vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow()) : nullptr;
   vtkVolumeProperty* property = vol ? vol->GetProperty() : nullptr;
@@ -1232,9 +1269,12 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     case AVERAGE_INTENSITY_BLEND:
       shaderBlend = SB_AVERAGE;
       break;
+    case ISOSURFACE_BLEND:
+      shaderBlend = SB_ISOSURFACE;
+      break;
     default:
-      vtkErrorMacro("Blend mode " << this->BlendMode << " is not supported yet (isosurface "
-                                  << "and slice blends arrive later)");
+      vtkErrorMacro("Blend mode " << this->BlendMode << " is not supported yet (the slice blend "
+                                  << "arrives later)");
       return;
   }
   if (property->GetShade(0))
@@ -1325,6 +1365,31 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     vtkErrorMacro("Multi-component data is rendered in composite blend mode only (yet)");
     return;
+  }
+  // Isosurfaces: the property's iso values, ascending (at most 8); none draws nothing, uploads
+  // nothing.
+  std::vector<double> isoValues;
+  if (shaderBlend == SB_ISOSURFACE)
+  {
+    vtkContourValues* contours = property->GetIsoSurfaceValues();
+    for (int i = 0; contours && i < contours->GetNumberOfContours(); ++i)
+    {
+      if (std::isfinite(contours->GetValue(i)))
+      {
+        isoValues.push_back(contours->GetValue(i));
+      }
+    }
+    std::sort(isoValues.begin(), isoValues.end());
+    if (isoValues.empty())
+    {
+      stats->SetRendered(true); // an isosurface with no values: a correct, empty picture
+      return;
+    }
+    if (isoValues.size() > 8)
+    {
+      vtkWarningMacro(<< isoValues.size() << " iso values: the first 8 (ascending) are drawn");
+      isoValues.resize(8);
+    }
   }
   const bool axisAligned = this->SlicingMode == AXIS_ALIGNED;
   const int maxSize = vtkTextureObject::GetMaximumTextureSize3D(win);
@@ -1544,6 +1609,9 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     Internals::EnsureTarget(win, in.AccumulationTexture, in.AccumulationFBO, width, height) &&
     (!twoStacks ||
       Internals::EnsureTarget(win, in.AccumulationTexture2, in.AccumulationFBO2, width, height));
+  // Isosurfaces kept as float results also keep the front-most crossing's depth.
+  const bool keepDepth = shaderBlend == SB_ISOSURFACE && this->KeepFloatResult;
+  ok = ok && (!keepDepth || Internals::AllocateTarget(win, in.IsoDepthTexture, width, height));
   if (ok && !in.Chords)
   {
     in.Chords.reset(
@@ -1639,7 +1707,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
     state->vtkglClear(GL_COLOR_BUFFER_BIT);
     state->vtkglEnable(GL_BLEND);
-    if (shaderBlend == SB_COMPOSITE)
+    if (shaderBlend == SB_COMPOSITE || shaderBlend == SB_ISOSURFACE)
     {
       state->vtkglBlendEquation(GL_FUNC_ADD);
       state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
@@ -1654,9 +1722,27 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       state->vtkglBlendEquation(GL_FUNC_ADD);
       state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE, GL_ONE, GL_ONE);
     }
+    const bool depthTarget = keepDepth && p == 0;
+    if (depthTarget)
+    {
+      // The second target: the front-most crossing's view depth, MIN-blended (GL 4.0's
+      // per-buffer blending; buffer 1 is set back to buffer 0's state after the draw).
+      target->AddColorAttachment(1, in.IsoDepthTexture);
+      target->ActivateDrawBuffers(2);
+      const float far[4] = { 1e30f, 0.0f, 0.0f, 0.0f };
+      glClearBufferfv(GL_COLOR, 1, far);
+      glBlendEquationi(1, GL_MIN);
+      glBlendFunci(1, GL_ONE, GL_ONE);
+    }
 
     vtkShaderProgram* program = win->GetShaderCache()->ReadyShaderProgram(
-      in.SliceVS[axisAligned].c_str(), in.SliceFS[components > 1][axisAligned].c_str(), "");
+      in.Shader(in.SliceVS, vtkTextureSliceVS, axisAligned ? VARIANT_AXIS_ALIGNED : 0).c_str(),
+      in.Shader(in.SliceFS, vtkTextureSliceFS,
+          (components > 1 ? VARIANT_MULTI_COMPONENT : 0) |
+            (axisAligned ? VARIANT_AXIS_ALIGNED : 0) |
+            (shaderBlend == SB_ISOSURFACE ? VARIANT_ISOSURFACE : 0))
+        .c_str(),
+      "");
     ok = program != nullptr;
     if (!ok)
     {
@@ -1710,6 +1796,16 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     const float averageRange[2] = { static_cast<float>(std::max(-1e30, (avg[0] - range[0]) / w)),
       static_cast<float>(std::min(1e30, (avg[1] - range[0]) / w)) };
     program->SetUniform2f("averageRange", averageRange);
+    if (shaderBlend == SB_ISOSURFACE)
+    {
+      float isoTexels[8] = { 0, 0, 0, 0, 0, 0, 0, 0 };
+      for (size_t i = 0; i < isoValues.size(); ++i)
+      {
+        isoTexels[i] = static_cast<float>((isoValues[i] - vShift) / vScale);
+      }
+      program->SetUniformi("numberOfIsoValues", static_cast<int>(isoValues.size()));
+      program->SetUniform1fv("isoValues", 8, isoTexels);
+    }
     program->SetUniformf("sliceSpacing", static_cast<float>(pass.Spacing));
     program->SetUniformf("unitDistance", static_cast<float>(unitDistance));
     program->SetUniformi("blendMode", shaderBlend);
@@ -1769,7 +1865,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       program, in.PositionVBO, "vertexMC", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
     in.VAO->AddAttributeArray(
       program, in.BoxCoordVBO, "boxCoord", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
-    if (axisAligned)
+    if (axisAligned && shaderBlend != SB_ISOSURFACE) // isosurfaces do not use the planes
     {
       in.PlanesVBO->Upload(pass.Planes, vtkOpenGLBufferObject::ArrayBuffer);
       in.VAO->AddAttributeArray(
@@ -1778,6 +1874,28 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     const vtkIdType numVertices = static_cast<vtkIdType>(pass.Positions.size() / 3);
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(numVertices));
     in.VAO->Release();
+    if (depthTarget)
+    {
+      vtkNew<vtkFloatArray> depths;
+      depths->SetName("Depth");
+      depths->SetNumberOfTuples(static_cast<vtkIdType>(width) * height);
+      target->ActivateReadBuffer(1);
+      glReadPixels(0, 0, width, height, GL_RED, GL_FLOAT, depths->GetPointer(0));
+      for (vtkIdType i = 0; i < depths->GetNumberOfTuples(); ++i)
+      {
+        if (!(depths->GetValue(i) < 1e29f))
+        {
+          depths->SetValue(i, std::numeric_limits<float>::infinity()); // no crossing here
+        }
+      }
+      in.DepthResult->SetDimensions(width, height, 1);
+      in.DepthResult->GetPointData()->SetScalars(depths);
+      glBlendEquationi(1, GL_FUNC_ADD);
+      glBlendFunci(1, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+      target->ActivateReadBuffer(0);
+      target->ActivateDrawBuffer(0);
+      target->RemoveColorAttachment(1);
+    }
 
     in.ChordTexture->Deactivate();
     for (auto& table : in.TableTextures)
@@ -1811,7 +1929,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
   // Resolve: the float result (when kept) and the blend into VTK's framebuffer.
   ok = ok &&
-    this->Resolve(win, shaderBlend, firstTable, valueToTable, twoStacks ? frame.SecondWeight : 0.0,
+    this->Resolve(win, shaderBlend == SB_ISOSURFACE ? SB_COMPOSITE : shaderBlend, firstTable, valueToTable, twoStacks ? frame.SecondWeight : 0.0,
       width, height, originX, originY);
   state->PopFramebufferBindings();
   state->vtkglBlendEquationSeparate(

@@ -138,6 +138,15 @@ public:
   /// The float copy of the last image (empty unless KeepFloatResult is on and a render drew).
   vtkImageData* GetFloatResult();
 
+  /**
+   * ISOSURFACE_BLEND with KeepFloatResult on: per pixel (the float result's layout, one float
+   * "Depth") the view depth of the front-most iso crossing drawn, i.e. its distance from the
+   * camera position along the direction of projection in world units; +inf where the ray
+   * crosses no iso value. In the axis-aligned mode near a stack switch, the major stack's.
+   * Empty otherwise.
+   */
+  vtkImageData* GetDepthResult();
+
   /// What the last render did.
   vtkTextureSliceRenderStatistics* GetLastRenderStatistics();
 

@@ -155,12 +155,9 @@ int main(int argc, char* argv[])
   {
     return Fail(ExitBadInput, "--preintegration: pre-integration is not part of this build yet");
   }
-  if ((opt.Mapper == "slice3d" || opt.Mapper == "slice2d") &&
-    (blend == vtkVolumeMapper::ISOSURFACE_BLEND || opt.Shade))
+  if ((opt.Mapper == "slice3d" || opt.Mapper == "slice2d") && opt.Shade)
   {
-    return Fail(ExitBadInput,
-      std::string(opt.Shade ? "--shade" : "--blend isosurface") +
-        ": the slicing mapper does not support it yet");
+    return Fail(ExitBadInput, "--shade: the slicing mapper does not support it yet");
   }
 
   // The volume.

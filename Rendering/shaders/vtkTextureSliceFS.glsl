@@ -4,7 +4,8 @@
 // The mapper defines LAMINA_MULTI_COMPONENT here for data of 2 to 4 components (a variant of
 // its own: llvmpipe runs untaken branches too, so one-component data must not carry them), and
 // LAMINA_AXIS_ALIGNED for the axis-aligned mode (quads of one stack, sampled from a 2D texture
-// array with one layer per voxel plane: no 3D texture).
+// array with one layer per voxel plane: no 3D texture), LAMINA_ISOSURFACE for the isosurface
+// blend mode.
 //LAMINA::Defines
 
 // One slab of the emission-absorption integral per slice, post-classified, for
@@ -81,6 +82,11 @@ uniform vec3 directionToBox0;   // rows of the map from world directions to box 
 uniform vec3 directionToBox1;
 uniform vec3 directionToBox2;
 uniform vec3 texScale;          // box coordinates -> texture coordinates
+#ifdef LAMINA_ISOSURFACE
+uniform int numberOfIsoValues;  // at most 8
+uniform float isoValues[8];     // in texel units, ascending
+const int isoRefinements = 6;   // regula falsi (Illinois) steps per crossing
+#endif
 
 const int extremeSamples = 8;   // samples per slab for mip/minip
 
@@ -230,6 +236,75 @@ void main()
   float tLower = (lower - d) / cosine;
 
   vec3 texStep = textureStep(ray);
+
+#ifdef LAMINA_ISOSURFACE
+  // Every crossing of an iso value inside this slab, located by root refinement between the
+  // slab's ends (never snapped to a slice), composited front to back with the iso value's colour
+  // and opacity (VTK's isosurface blend: no opacity correction). The slabs tile the chord, so
+  // each crossing along the ray is found once; the entry point is not a crossing. The second
+  // output holds the view depth of the front-most crossing (blended with MIN).
+  float tFront = min(tUpper, tLower);
+  float tBack = max(tUpper, tLower);
+  float sFront = sampleVolume(texCoord + texStep * tFront, false).r;
+  float sBack = sampleVolume(texCoord + texStep * tBack, false).r;
+  if (isnan(sFront) || isinf(sFront) || isnan(sBack) || isinf(sBack))
+  {
+    discard;
+  }
+  float tCross[8];
+  int crossings = 0;
+  for (int i = 0; i < 8; ++i)
+  {
+    tCross[i] = 1e30;
+    float v = i < numberOfIsoValues ? isoValues[i] : 0.0;
+    if (i < numberOfIsoValues && (sFront >= v) != (sBack >= v))
+    {
+      float a = tFront, b = tBack, fa = sFront - v, fb = sBack - v;
+      for (int k = 0; k < isoRefinements; ++k)
+      {
+        float t = (a * fb - b * fa) / (fb - fa);
+        float ft = sampleVolume(texCoord + texStep * t, false).r - v;
+        if ((ft >= 0.0) == (fa >= 0.0))
+        {
+          a = t;
+          fa = ft;
+          fb *= 0.5;
+        }
+        else
+        {
+          b = t;
+          fb = ft;
+          fa *= 0.5;
+        }
+      }
+      tCross[i] = clamp((a * fb - b * fa) / (fb - fa), tFront, tBack);
+      ++crossings;
+    }
+  }
+  if (crossings == 0)
+  {
+    discard;
+  }
+  vec4 surfaces = vec4(0.0);
+  float firstCrossing = 1e30;
+  for (int n = 0; n < 8 && n < crossings; ++n)
+  {
+    // The nearest crossing not yet composited.
+    int best = 0;
+    for (int i = 1; i < 8; ++i)
+    {
+      best = tCross[i] < tCross[best] ? i : best;
+    }
+    float t = tCross[best];
+    tCross[best] = 1e30;
+    vec4 c = texture(transferFunction, isoValues[best] * valueToTable.x + valueToTable.y);
+    surfaces += (1.0 - surfaces.a) * c;
+    firstCrossing = min(firstCrossing, t);
+  }
+  gl_FragData[0] = surfaces;
+  gl_FragData[1] = vec4(dot(positionMC + ray * firstCrossing - eyeWC, viewDirectionWC), 0.0, 0.0, 1.0);
+  return;
+#endif
 
   if (blendMode == 1 || blendMode == 2)
   {

@@ -599,11 +599,11 @@ TEST(TextureSliceMapper, BadInputIsReportedAndDrawsNothing)
     { "empty volume", "empty", [&] { scene.SetInput(emptyImage); } },
     { "zero spacing", "spacing", [&] { scene.SetInput(zeroSpacing); } },
     { "no scalars", "scalars", [&] { scene.SetInput(noScalars); } },
-    { "isosurface blend", "isosurface",
+    { "slice blend", "blend mode",
       [&]
       {
         scene.SetInput(good);
-        scene.Mapper->SetBlendMode(vtkVolumeMapper::ISOSURFACE_BLEND);
+        scene.Mapper->SetBlendMode(vtkVolumeMapper::SLICE_BLEND);
       } },
   };
   lamina_test::ErrorObserver errors(scene.Mapper); // for the scene's lifetime
