@@ -7,6 +7,8 @@
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
+#include "vtkLight.h"
+#include "vtkLightCollection.h"
 #include "vtkMath.h"
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
@@ -19,6 +21,7 @@
 #include "vtkOpenGLShaderCache.h"
 #include "vtkOpenGLState.h"
 #include "vtkOpenGLVertexArrayObject.h"
+#include "vtkPiecewiseFunction.h"
 #include "vtkPlane.h"
 #include "vtkPlaneCollection.h"
 #include "vtkPointData.h"
@@ -99,6 +102,7 @@ enum ShaderVariant
   VARIANT_MULTI_COMPONENT = 1,
   VARIANT_AXIS_ALIGNED = 2,
   VARIANT_ISOSURFACE = 4,
+  VARIANT_GRADIENTS = 8,
 };
 
 // A shader with "//LAMINA::Defines" replaced by the #defines of a variant.
@@ -116,6 +120,10 @@ std::string WithDefines(const char* source, int variant)
   if (variant & VARIANT_ISOSURFACE)
   {
     defines += "#define LAMINA_ISOSURFACE\n";
+  }
+  if (variant & VARIANT_GRADIENTS)
+  {
+    defines += "#define LAMINA_GRADIENTS\n";
   }
   std::string shader = source;
   vtkShaderProgram::Substitute(shader, "//LAMINA::Defines", defines);
@@ -203,6 +211,10 @@ struct vtkTextureSliceVolumeMapper::Internals
   bool WarnedDepth = false;
   int DepthFormat = -2; // what the depth texture was allocated as (see the depth capture)
   bool WarnedPlanes = false;
+  bool WarnedGradients = false;
+  vtkNew<vtkTextureObject> GradientTable; // gradient opacity over [0, a quarter of the range]
+  std::vector<float> GradientTableValues;
+  static constexpr int GradientTableSize = 1024;
 
   // The encoder, adaptor and geometry report problems as ErrorEvents; the mapper catches them
   // and reports one error of its own that says why, so an observer on the mapper sees it all.
@@ -313,6 +325,8 @@ struct vtkTextureSliceVolumeMapper::Internals
     }
     this->DepthTexture->ReleaseGraphicsResources(window);
     this->IsoDepthTexture->ReleaseGraphicsResources(window);
+    this->GradientTable->ReleaseGraphicsResources(window);
+    this->GradientTableValues.clear();
     this->DepthFBO->ReleaseGraphicsResources(window);
     this->ChordTexture->ReleaseGraphicsResources(window);
     this->ChordFBO->ReleaseGraphicsResources(window);
@@ -1231,6 +1245,149 @@ bool vtkTextureSliceVolumeMapper::EnsureStacks(
 }
 
 //------------------------------------------------------------------------------
+// The gradient-opacity table: the property's gradient opacity function over gradient magnitudes
+// [0, a quarter of the scalar range] (VTK's ray caster's table range; larger magnitudes take the
+// last entry), uploaded when it changes. Without gradient opacity it is one entry of 1 (the
+// shader's sampler must still point at a 1D texture).
+bool vtkTextureSliceVolumeMapper::UploadGradientTable(
+  vtkOpenGLRenderWindow* win, vtkVolumeProperty* property, bool gradientOpacity)
+{
+  Internals& in = *this->Internal;
+  std::vector<float> values(gradientOpacity ? Internals::GradientTableSize : 1, 1.0f);
+  if (gradientOpacity)
+  {
+    const double* range = in.Encoders[0]->GetFiniteRange();
+    const double width = range[1] > range[0] ? range[1] - range[0] : 1.0;
+    property->GetGradientOpacity(0)->GetTable(
+      0.0, 0.25 * width, Internals::GradientTableSize, values.data());
+  }
+  vtkTextureObject* tex = in.GradientTable;
+  if (values == in.GradientTableValues && tex->GetHandle() && tex->GetContext() == win)
+  {
+    return true;
+  }
+  tex->ReleaseGraphicsResources(win);
+  tex->SetContext(win);
+  tex->SetInternalFormat(GL_R32F);
+  tex->SetWrapS(vtkTextureObject::ClampToEdge);
+  tex->SetMinificationFilter(vtkTextureObject::Linear);
+  tex->SetMagnificationFilter(vtkTextureObject::Linear);
+  if (!tex->Create1DFromRaw(static_cast<unsigned int>(values.size()), 1, VTK_FLOAT, values.data()))
+  {
+    vtkErrorMacro("Uploading the gradient-opacity table failed");
+    in.GradientTableValues.clear();
+    return false;
+  }
+  in.GradientTableValues = values;
+  in.Statistics->SetTransferFunctionBytesUploaded(
+    in.Statistics->GetTransferFunctionBytesUploaded() +
+    static_cast<vtkIdType>(values.size() * sizeof(float)));
+  return true;
+}
+
+//------------------------------------------------------------------------------
+// The slice shader's gradient uniforms for one pass: one-voxel steps and the map from index
+// differences to world gradients (in the pass's texture order: in-plane axes, then the slicing
+// axis, for a stack), the gradient-opacity table's scale, the property's Phong coefficients and
+// the renderer's lights that are on (at most 6).
+void vtkTextureSliceVolumeMapper::SetGradientUniforms(vtkShaderProgram* program, vtkRenderer* ren,
+  vtkVolumeProperty* property, const SliceFrame& f, int axis, const int texDims[3], bool cellData,
+  bool gradientOpacity, bool shading)
+{
+  Internals& in = *this->Internal;
+  int order[3] = { 0, 1, 2 };
+  if (axis >= 0)
+  {
+    vtkAxisAlignedSliceGeometry::GetInPlaneAxes(axis, order[0], order[1]);
+    order[2] = axis;
+  }
+  float step[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    const int a = order[k];
+    // Texel space (3D texture, a stack's in-plane axes): 1/N; a stack's r: one plane of the box.
+    const bool planeAxis = axis >= 0 && k == 2;
+    const double planes = planeAxis ? (cellData ? texDims[a] : texDims[a] - 1.0) : texDims[a];
+    step[k] = static_cast<float>(1.0 / std::max(1.0, planes));
+  }
+  program->SetUniform3f("gradientStep", step);
+  const char* rows[3] = { "gradientToWorld0", "gradientToWorld1", "gradientToWorld2" };
+  for (int c = 0; c < 3; ++c)
+  {
+    const float row[3] = { static_cast<float>(f.Inverse[order[0]][c]),
+      static_cast<float>(f.Inverse[order[1]][c]), static_cast<float>(f.Inverse[order[2]][c]) };
+    program->SetUniform3f(rows[c], row);
+  }
+  program->SetUniformf("texelToValue", static_cast<float>(in.Encoders[0]->GetValueScale()));
+  program->SetUniformi("gradientOpacity", gradientOpacity ? 1 : 0);
+  {
+    // VTK's ray caster looks the table up at |gradient| times the mean voxel spacing.
+    const double* range = in.Encoders[0]->GetFiniteRange();
+    const double width = range[1] > range[0] ? range[1] - range[0] : 1.0;
+    const double meanSpacing = (ColumnNorm(f.IndexToWorld, 0) + ColumnNorm(f.IndexToWorld, 1) +
+                                 ColumnNorm(f.IndexToWorld, 2)) /
+      3.0;
+    const double n = Internals::GradientTableSize;
+    const float toTable[2] = { static_cast<float>(meanSpacing / (0.25 * width) * (n - 1) / n),
+      static_cast<float>(0.5 / n) };
+    program->SetUniform2f("gradientToTable", toTable);
+  }
+  program->SetUniformi("shade", shading ? 1 : 0);
+  program->SetUniformf("ambient", static_cast<float>(property->GetAmbient(0)));
+  program->SetUniformf("diffuse", static_cast<float>(property->GetDiffuse(0)));
+  program->SetUniformf("specular", static_cast<float>(property->GetSpecular(0)));
+  program->SetUniformf("specularPower", static_cast<float>(property->GetSpecularPower(0)));
+  program->SetUniformi("twoSidedLighting", ren->GetTwoSidedLighting() ? 1 : 0);
+  int kinds[6] = { 0, 0, 0, 0, 0, 0 };
+  float diffuseColours[6][3], specularColours[6][3], directions[6][3], positions[6][3],
+    attenuations[6][3], cones[6], exponents[6];
+  int count = 0;
+  vtkCollectionSimpleIterator it;
+  vtkLightCollection* lights = ren->GetLights();
+  lights->InitTraversal(it);
+  while (vtkLight* light = lights->GetNextLight(it))
+  {
+    if (!light->GetSwitch() || count == 6)
+    {
+      continue;
+    }
+    const double intensity = light->GetIntensity();
+    double position[3], focal[3];
+    light->GetTransformedPosition(position);
+    light->GetTransformedFocalPoint(focal);
+    double direction[3] = { focal[0] - position[0], focal[1] - position[1],
+      focal[2] - position[2] };
+    vtkMath::Normalize(direction);
+    for (int c = 0; c < 3; ++c)
+    {
+      diffuseColours[count][c] = static_cast<float>(light->GetDiffuseColor()[c] * intensity);
+      specularColours[count][c] = static_cast<float>(light->GetSpecularColor()[c] * intensity);
+      directions[count][c] = static_cast<float>(direction[c]);
+      positions[count][c] = static_cast<float>(position[c] - f.Centre[c]);
+      attenuations[count][c] = static_cast<float>(light->GetAttenuationValues()[c]);
+    }
+    kinds[count] = light->LightTypeIsHeadlight() ? 0 : (light->GetPositional() ? 2 : 1);
+    cones[count] = light->GetPositional() && light->GetConeAngle() < 90.0
+      ? static_cast<float>(std::cos(vtkMath::RadiansFromDegrees(light->GetConeAngle())))
+      : -2.0f;
+    exponents[count] = static_cast<float>(light->GetExponent());
+    ++count;
+  }
+  program->SetUniformi("numberOfLights", count);
+  if (count > 0)
+  {
+    program->SetUniform1iv("lightKind", count, kinds);
+    program->SetUniform3fv("lightDiffuseColour", count, diffuseColours);
+    program->SetUniform3fv("lightSpecularColour", count, specularColours);
+    program->SetUniform3fv("lightDirection", count, directions);
+    program->SetUniform3fv("lightPosition", count, positions);
+    program->SetUniform3fv("lightAttenuation", count, attenuations);
+    program->SetUniform1fv("lightConeCosine", count, cones);
+    program->SetUniform1fv("lightExponent", count, exponents);
+  }
+}
+
+//------------------------------------------------------------------------------
 void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   Internals& in = *this->Internal;
@@ -1276,10 +1433,6 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       vtkErrorMacro("Blend mode " << this->BlendMode << " is not supported yet (the slice blend "
                                   << "arrives later)");
       return;
-  }
-  if (property->GetShade(0))
-  {
-    vtkWarningMacro("Shading is not supported yet: the volume is drawn unshaded");
   }
 
   // The input: image data with scalars, a real extent and a usable spacing.
@@ -1361,6 +1514,22 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       return;
     }
   }
+  // Gradients: shading (composite and isosurfaces, as VTK's ray caster) and gradient opacity.
+  const bool surfaceBlend = shaderBlend == SB_COMPOSITE || shaderBlend == SB_ISOSURFACE;
+  const bool shading = property->GetShade(0) && surfaceBlend;
+  const bool gradientOpacity =
+    property->HasGradientOpacity(0) && !property->GetDisableGradientOpacity(0) && surfaceBlend;
+  bool gradients = shading || gradientOpacity;
+  if (gradients && components > 1)
+  {
+    if (!in.WarnedGradients)
+    {
+      in.WarnedGradients = true;
+      vtkWarningMacro("Shading and gradient opacity of multi-component data are not supported "
+                      "yet: the volume is drawn without them");
+    }
+    gradients = false;
+  }
   if (components > 1 && shaderBlend != SB_COMPOSITE)
   {
     vtkErrorMacro("Multi-component data is rendered in composite blend mode only (yet)");
@@ -1422,6 +1591,10 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   if ((!axisAligned && !this->UploadVolume(win, scalars, cellData, texDims, interpolation)) ||
     !this->UploadTables(win, property, components, componentMode))
+  {
+    return;
+  }
+  if (gradients && !this->UploadGradientTable(win, property, gradientOpacity))
   {
     return;
   }
@@ -1740,7 +1913,8 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       in.Shader(in.SliceFS, vtkTextureSliceFS,
           (components > 1 ? VARIANT_MULTI_COMPONENT : 0) |
             (axisAligned ? VARIANT_AXIS_ALIGNED : 0) |
-            (shaderBlend == SB_ISOSURFACE ? VARIANT_ISOSURFACE : 0))
+            (shaderBlend == SB_ISOSURFACE ? VARIANT_ISOSURFACE : 0) |
+            (gradients ? VARIANT_GRADIENTS : 0))
         .c_str(),
       "");
     ok = program != nullptr;
@@ -1809,6 +1983,11 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     program->SetUniformf("sliceSpacing", static_cast<float>(pass.Spacing));
     program->SetUniformf("unitDistance", static_cast<float>(unitDistance));
     program->SetUniformi("blendMode", shaderBlend);
+    if (gradients)
+    {
+      this->SetGradientUniforms(
+        program, ren, property, frame, pass.Axis, texDims, cellData, gradientOpacity, shading);
+    }
 
     // The volume: the 3D texture, or this pass's stack on a unit of its own.
     int stackUnit = -1;
@@ -1836,6 +2015,11 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
     in.ChordTexture->Activate();
     program->SetUniformi("chords", in.ChordTexture->GetTextureUnit());
+    if (gradients)
+    {
+      in.GradientTable->Activate();
+      program->SetUniformi("gradientOpacityTable", in.GradientTable->GetTextureUnit());
+    }
     const char* samplers[4] = { "transferFunction", "transferFunction1", "transferFunction2",
       "transferFunction3" };
     in.TableTextures[firstTable]->Activate();
@@ -1898,6 +2082,10 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
 
     in.ChordTexture->Deactivate();
+    if (gradients)
+    {
+      in.GradientTable->Deactivate();
+    }
     for (auto& table : in.TableTextures)
     {
       if (table->GetHandle() && table->GetTextureUnit() >= 0)
@@ -1929,8 +2117,8 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
   // Resolve: the float result (when kept) and the blend into VTK's framebuffer.
   ok = ok &&
-    this->Resolve(win, shaderBlend == SB_ISOSURFACE ? SB_COMPOSITE : shaderBlend, firstTable, valueToTable, twoStacks ? frame.SecondWeight : 0.0,
-      width, height, originX, originY);
+    this->Resolve(win, shaderBlend == SB_ISOSURFACE ? SB_COMPOSITE : shaderBlend, firstTable,
+      valueToTable, twoStacks ? frame.SecondWeight : 0.0, width, height, originX, originY);
   state->PopFramebufferBindings();
   state->vtkglBlendEquationSeparate(
     static_cast<unsigned int>(blendEquationRGB), static_cast<unsigned int>(blendEquationAlpha));

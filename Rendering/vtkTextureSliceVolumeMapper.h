@@ -39,14 +39,13 @@
  * whose filter touches one). The volume texture is uploaded only when the data changes, the
  * transfer-function table only when the transfer function changes; a camera move uploads nothing.
  *
- * Supports: view-aligned and axis-aligned slicing, SlicesPerVoxel over- and subsampling, parallel and perspective
- * cameras (inside the volume too), clipping planes, cropping, opaque geometry (multisampled
- * framebuffers too), the blend modes above, GetLastRenderStatistics(), a float copy of the last
- * image (SetKeepFloatResult).
- * Does not support yet: shading, gradient opacity, isosurfaces,
- * pre-integration, bricking (volumes above GL_MAX_3D_TEXTURE_SIZE or the memory budget are
- * refused with an error), blend modes other than composite for multi-component data, point
- * data one sample thick along an axis (nothing is drawn).
+ * Supports: view-aligned and axis-aligned slicing, SlicesPerVoxel over- and subsampling, parallel
+ * and perspective cameras (inside the volume too), clipping planes, cropping, opaque geometry
+ * (multisampled framebuffers too), the blend modes above, GetLastRenderStatistics(), a float copy
+ * of the last image (SetKeepFloatResult). Does not support yet: shading, gradient opacity,
+ * isosurfaces, pre-integration, bricking (volumes above GL_MAX_3D_TEXTURE_SIZE or the memory budget
+ * are refused with an error), blend modes other than composite for multi-component data, point data
+ * one sample thick along an axis (nothing is drawn).
  */
 #ifndef vtkTextureSliceVolumeMapper_h
 #define vtkTextureSliceVolumeMapper_h
@@ -59,6 +58,7 @@
 class vtkDataArray;
 class vtkImageData;
 class vtkOpenGLRenderWindow;
+class vtkShaderProgram;
 class vtkTextureSliceRenderStatistics;
 class vtkVolumeProperty;
 
@@ -178,6 +178,11 @@ private:
     const int textureDimensions[3], int interpolation);
   bool UploadTables(
     vtkOpenGLRenderWindow* window, vtkVolumeProperty* property, int components, int mode);
+  bool UploadGradientTable(
+    vtkOpenGLRenderWindow* window, vtkVolumeProperty* property, bool gradientOpacity);
+  void SetGradientUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeProperty* property,
+    const SliceFrame& frame, int axis, const int textureDimensions[3], bool cellData,
+    bool gradientOpacity, bool shading);
   bool CaptureSceneDepth(
     vtkOpenGLRenderWindow* window, int width, int height, int originX, int originY);
   bool Resolve(vtkOpenGLRenderWindow* window, int shaderBlend, int table,

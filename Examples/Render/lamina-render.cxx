@@ -155,10 +155,6 @@ int main(int argc, char* argv[])
   {
     return Fail(ExitBadInput, "--preintegration: pre-integration is not part of this build yet");
   }
-  if ((opt.Mapper == "slice3d" || opt.Mapper == "slice2d") && opt.Shade)
-  {
-    return Fail(ExitBadInput, "--shade: the slicing mapper does not support it yet");
-  }
 
   // The volume.
   vtkSmartPointer<vtkImageData> image;

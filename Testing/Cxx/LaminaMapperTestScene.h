@@ -60,30 +60,30 @@ namespace
 {
 const double Pi = 3.14159265358979323846;
 
-std::string Route()
+inline std::string Route()
 {
   const char* env = std::getenv("LAMINA_WINDOW");
   return env && *env ? env : "auto";
 }
 
-std::string Out(const std::string& name)
+inline std::string Out(const std::string& name)
 {
   return lamina_test::OutputPath(LAMINA_TEST_PREFIX "-" + name + "-" + Route() + ".png");
 }
 
-void WritePNG(vtkImageData* image, const std::string& name)
+inline void WritePNG(vtkImageData* image, const std::string& name)
 {
   vtkNew<vtkLaminaImageIO> io;
   EXPECT_TRUE(io->WriteImage(image, Out(name).c_str())) << io->GetLastErrorMessage();
 }
 
-double Seconds(std::chrono::steady_clock::time_point since)
+inline double Seconds(std::chrono::steady_clock::time_point since)
 {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
 // A W x H x 1 mask (unsigned char) from a predicate on pixel (i, j), row 0 at the bottom.
-vtkSmartPointer<vtkImageData> MakeMask(
+inline vtkSmartPointer<vtkImageData> MakeMask(
   int w, int h, const std::function<bool(int, int)>& keep, int* kept = nullptr)
 {
   auto mask = vtkSmartPointer<vtkImageData>::New();
@@ -108,7 +108,7 @@ vtkSmartPointer<vtkImageData> MakeMask(
   return mask;
 }
 
-double Pixel(vtkImageData* image, int i, int j, int c)
+inline double Pixel(vtkImageData* image, int i, int j, int c)
 {
   int dims[3];
   image->GetDimensions(dims);
@@ -116,7 +116,7 @@ double Pixel(vtkImageData* image, int i, int j, int c)
     static_cast<vtkIdType>(j) * dims[0] + i, c);
 }
 
-bool AllFinite(vtkImageData* image)
+inline bool AllFinite(vtkImageData* image)
 {
   vtkDataArray* a = image->GetPointData()->GetScalars();
   for (vtkIdType t = 0; t < a->GetNumberOfTuples(); ++t)
@@ -133,8 +133,8 @@ bool AllFinite(vtkImageData* image)
 }
 
 // Places a camera looking along `direction` at `focal` from `distance` away.
-void Aim(vtkCamera* camera, const double focal[3], const double direction[3], double distance,
-  bool parallel, double scaleOrAngle)
+inline void Aim(vtkCamera* camera, const double focal[3], const double direction[3],
+  double distance, bool parallel, double scaleOrAngle)
 {
   const double len = std::sqrt(
     direction[0] * direction[0] + direction[1] * direction[1] + direction[2] * direction[2]);
@@ -250,8 +250,8 @@ struct Scene
 // The exact chord of pixel (i, j)'s ray through the world box [lo, hi]^3 between the near and
 // far planes, rays as the reference integrator defines them: NDC pixel centres unprojected at
 // z = -1 and +1 through the inverse composite projection. Entry and exit points on request.
-double Chord(vtkCamera* camera, int w, int h, int i, int j, const double lo[3], const double hi[3],
-  double entry[3] = nullptr, double exit[3] = nullptr)
+inline double Chord(vtkCamera* camera, int w, int h, int i, int j, const double lo[3],
+  const double hi[3], double entry[3] = nullptr, double exit[3] = nullptr)
 {
   vtkNew<vtkMatrix4x4> inverse;
   inverse->DeepCopy(camera->GetCompositeProjectionTransformMatrix(double(w) / h, -1.0, 1.0));
@@ -303,7 +303,7 @@ inline double LatticeDistance(const double x[3], const double n[3], double spaci
 
 // Pixels at least `band` pixels inside the silhouette of the reference (every pixel within
 // the (2 band + 1)^2 neighbourhood has reference alpha > 0).
-vtkSmartPointer<vtkImageData> InteriorMask(
+inline vtkSmartPointer<vtkImageData> InteriorMask(
   vtkImageData* reference, int band, int* kept, int* covered)
 {
   int dims[3];
@@ -344,7 +344,7 @@ inline vtkSmartPointer<vtkImageData> CoverageMask(vtkImageData* reference, int* 
     dims[0], dims[1], [&](int i, int j) { return Pixel(reference, i, j, 3) > 0.0; }, kept);
 }
 
-vtkSmartPointer<vtkImageData> Wavelet()
+inline vtkSmartPointer<vtkImageData> Wavelet()
 {
   vtkNew<vtkRTAnalyticSource> source;
   source->SetWholeExtent(-15, 16, -15, 16, -15, 16);
@@ -355,7 +355,7 @@ vtkSmartPointer<vtkImageData> Wavelet()
 }
 
 // A dims^3 field of point scalars f(x, y, z) (float), unit spacing, origin 0.
-vtkSmartPointer<vtkImageData> Field(
+inline vtkSmartPointer<vtkImageData> Field(
   int dims, const std::function<double(double, double, double)>& f)
 {
   auto image = vtkSmartPointer<vtkImageData>::New();
@@ -406,7 +406,7 @@ const auto* const KeepDisplay = ::testing::AddGlobalTestEnvironment(new KeepDisp
 
 // Composite and MIP, perspective and parallel, 2 slices per voxel, seen from azimuth 30,
 // elevation 20: the whole image's RMSE against the reference within `bound`.
-void CompareWithReference(Scene& scene, const std::string& name, const double focal[3],
+inline void CompareWithReference(Scene& scene, const std::string& name, const double focal[3],
   double distance, double parallelScale, double angle, double bound)
 {
   const double dir[3] = { -std::sin(30 * Pi / 180) * std::cos(20 * Pi / 180),
@@ -450,7 +450,7 @@ void CompareWithReference(Scene& scene, const std::string& name, const double fo
 }
 
 // The wavelet with a blue-yellow-red colour map and a faint-to-moderate opacity ramp.
-void SetUpWavelet(Scene& scene)
+inline void SetUpWavelet(Scene& scene)
 {
   auto wavelet = Wavelet();
   scene.SetInput(wavelet);
@@ -469,7 +469,7 @@ const char* const MRIPath = "/usr/share/mricron/templates/ch2.nii.gz";
 // ch2.nii.gz (181 x 217 x 181 at 1 mm) resampled to a quarter (46 x 55 x 46 at 4 mm, linear,
 // still unsigned char), which keeps the fp64 reference fast, with a skin-to-bone colour map.
 // Returns the focal point (the volume centre) in `focal`.
-void SetUpMRI(Scene& scene, double focal[3])
+inline void SetUpMRI(Scene& scene, double focal[3])
 {
   vtkNew<vtkNIFTIImageReader> reader;
   reader->SetFileName(MRIPath);
