@@ -1594,10 +1594,6 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     return;
   }
-  if (gradients && !this->UploadGradientTable(win, property, gradientOpacity))
-  {
-    return;
-  }
   // The table every pass can sample (a sampler never points at an empty unit).
   const int firstTable = componentMode == COMPONENTS_DEPENDENT_RGBA ? 3 : 0;
   const double unitDistance = property->GetScalarOpacityUnitDistance(0);
@@ -1621,6 +1617,12 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     {
       slices = SLICES_FAILED;
     }
+  }
+  // The gradient-opacity table spans the encoded data's range: made once the encoders hold it.
+  if (slices == SLICES_READY && gradients &&
+    !this->UploadGradientTable(win, property, gradientOpacity))
+  {
+    slices = SLICES_FAILED;
   }
   stats->SetVolumeTextureBytes(axisAligned
       ? in.ResidentStackBytes()

@@ -14,6 +14,7 @@
 #include "vtkFlyingEdges3D.h"
 #include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkImplicitFunction.h"
+#include "vtkLight.h"
 #include "vtkMath.h"
 
 #include <map>
@@ -576,5 +577,75 @@ TEST(AgainstVTK, Isosurfaces)
       EXPECT_LT(e3, eG);
       EXPECT_LT(e2, eG);
     }
+  }
+}
+
+//==============================================================================
+// Gradient-magnitude opacity (unshaded and shaded) and lights other than the headlight (a
+// directional scene light, then a positional spot light beside it): ours against VTK's GPU ray
+// caster, composite, on the wavelet and Marschner-Lobb, within the composite bound 4/255. (The
+// reference integrator has neither.) Ambient is 0 here: with scene lights VTK's ray caster adds
+// the lights' ambient colours without the sample colour, a quirk of its own.
+TEST(AgainstVTK, GradientOpacityAndLights)
+{
+  for (const std::string scene : { "wavelet", "marschner-lobb" })
+  {
+    Peers p(96, 96);
+    ASSERT_TRUE(p.Window);
+    const SceneSetup s = SetUpScene(p, scene);
+    double range[2];
+    p.Image->GetPointData()->GetScalars()->GetRange(range);
+    const double w = range[1] - range[0];
+    vtkNew<vtkPiecewiseFunction> gradientOpacity;
+    gradientOpacity->AddPoint(0.0, 0.0);
+    gradientOpacity->AddPoint(0.05 * w, 0.3);
+    gradientOpacity->AddPoint(0.2 * w, 1.0);
+    p.Property->SetAmbient(0.0);
+    p.Property->SetDiffuse(0.8);
+    p.Property->SetSpecular(0.3);
+    p.Property->SetSpecularPower(20.0);
+    p.SetBlendMode(vtkVolumeMapper::COMPOSITE_BLEND);
+    Look(p, s, false);
+    auto compare = [&](const std::string& what)
+    {
+      auto gpu = p.RenderWith("gpu");
+      auto ours3d = p.RenderWith("3d");
+      auto ours2d = p.RenderWith("2d");
+      const double e3 = RMSE(ours3d, gpu), e2 = RMSE(ours2d, gpu);
+      std::cout << scene << " " << what << ": RMSE vs GPU ray caster: slice3d " << e3
+                << ", slice2d " << e2 << "\n";
+      EXPECT_LE(e3, 4.0 / 255) << scene << " " << what;
+      EXPECT_LE(e2, 4.0 / 255) << scene << " " << what;
+      WritePNG(ours3d, scene + "-" + what + "-slice3d");
+      WritePNG(ours2d, scene + "-" + what + "-slice2d");
+      WritePNG(gpu, scene + "-" + what + "-gpu");
+    };
+    p.Property->SetGradientOpacity(gradientOpacity);
+    compare("gradient-opacity");
+    p.Property->ShadeOn();
+    compare("gradient-opacity-shaded");
+    p.Property->DisableGradientOpacityOn();
+    // A directional scene light from the upper left, instead of the headlight.
+    vtkNew<vtkLight> sun;
+    sun->SetLightTypeToSceneLight();
+    double position[3];
+    p.Camera()->GetPosition(position);
+    sun->SetPosition(position[0] - 2.0 * s.Distance, position[1] + s.Distance, position[2]);
+    sun->SetFocalPoint(s.Focal[0], s.Focal[1], s.Focal[2]);
+    sun->PositionalOff();
+    p.Renderer->AutomaticLightCreationOff();
+    p.Renderer->RemoveAllLights();
+    p.Renderer->AddLight(sun);
+    compare("scene-light");
+    // Beside it, a positional spot light at the camera, aimed at the centre.
+    vtkNew<vtkLight> spot;
+    spot->SetLightTypeToSceneLight();
+    spot->SetPosition(position);
+    spot->SetFocalPoint(s.Focal[0], s.Focal[1], s.Focal[2]);
+    spot->PositionalOn();
+    spot->SetConeAngle(60.0);
+    spot->SetIntensity(0.6);
+    p.Renderer->AddLight(spot);
+    compare("spot-light");
   }
 }
