@@ -88,3 +88,8 @@ target_link_libraries(TestAxisAlignedMapper PRIVATE VTK::IOImage VTK::opengl)
 lamina_test_executable(TestAgainstVTK)
 lamina_add_gl_test(TestAgainstVTK)
 target_link_libraries(TestAgainstVTK PRIVATE VTK::IOImage VTK::opengl VTK::FiltersCore)
+lamina_test_executable(TestBaselines)
+lamina_add_gl_test(TestBaselines)
+target_link_libraries(TestBaselines PRIVATE VTK::IOImage VTK::opengl)
+target_compile_definitions(TestBaselines PRIVATE
+  "LAMINA_BASELINE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/Baseline\"")
