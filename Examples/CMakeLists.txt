@@ -11,3 +11,11 @@ target_compile_options(lamina-render PRIVATE ${lamina_warning_flags})
 vtk_module_autoinit(TARGETS lamina-render
   MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
 install(TARGETS lamina-render RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+
+# One picture of the same scene through every mapper (the README's side-by-side figure).
+add_executable(lamina-side-by-side Render/lamina-side-by-side.cxx)
+target_link_libraries(lamina-side-by-side PRIVATE Lamina::VolumeSlicing VTK::CommonCore
+  VTK::FiltersCore VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingVolume)
+target_compile_options(lamina-side-by-side PRIVATE ${lamina_warning_flags})
+vtk_module_autoinit(TARGETS lamina-side-by-side
+  MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)

@@ -93,3 +93,8 @@ lamina_add_gl_test(TestBaselines)
 target_link_libraries(TestBaselines PRIVATE VTK::IOImage VTK::opengl)
 target_compile_definitions(TestBaselines PRIVATE
   "LAMINA_BASELINE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/Baseline\"")
+# The side-by-side example renders every mapper in one window (exit code 1 if one fails).
+add_test(NAME gl.example.SideBySide.egl
+  COMMAND env -u DISPLAY LAMINA_WINDOW=egl $<TARGET_FILE:lamina-side-by-side>
+    -o ${lamina_test_output}/side-by-side.png --size 128)
+set_tests_properties(gl.example.SideBySide.egl PROPERTIES LABELS "gl;egl")

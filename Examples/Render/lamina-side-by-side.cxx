@@ -1,0 +1,274 @@
+// lamina-side-by-side: one picture of the same scene through every mapper, for the eye.
+//
+// Marschner-Lobb (41^3, f_M = 6, alpha = 0.25 on [-1, 1]^3), one camera, one headlight, in a
+// 4 x 2 grid of viewports of one window:
+//   top row, shaded composite:  slice2d (ours, axis-aligned) | slice3d (ours, view-aligned) |
+//                               vtkGPUVolumeRayCastMapper | vtkFixedPointVolumeRayCastMapper
+//   bottom row, isosurface 0.5: slice2d | slice3d | vtkGPUVolumeRayCastMapper |
+//                               vtkFlyingEdges3D -> vtkPolyDataMapper (polygonal)
+// Each at 2 slices (samples) per voxel, VTK's ray casters without automatic sample distances or
+// jittering. Usage: lamina-side-by-side [-o OUT.png] [--size PANE] (default side-by-side.png,
+// 256-pixel panes). Exit code 2 on a bad argument, 1 when a mapper fails to render.
+#include "vtkHeadlessRenderWindowFactory.h"
+#include "vtkLaminaImageIO.h"
+#include "vtkTextureSliceRenderStatistics.h"
+#include "vtkTextureSliceVolumeMapper.h"
+
+#include "vtkActor.h"
+#include "vtkCamera.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkContourValues.h"
+#include "vtkFixedPointVolumeRayCastMapper.h"
+#include "vtkFlyingEdges3D.h"
+#include "vtkFloatArray.h"
+#include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkImageData.h"
+#include "vtkNew.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkPolyDataMapper.h"
+#include "vtkProperty.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkSmartPointer.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+#include "vtkWindowToImageFilter.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace
+{
+const double Pi = 3.14159265358979323846;
+
+vtkSmartPointer<vtkImageData> MarschnerLobb()
+{
+  const int n = 41;
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(n, n, n);
+  image->SetOrigin(-1.0, -1.0, -1.0);
+  image->SetSpacing(0.05, 0.05, 0.05);
+  vtkNew<vtkFloatArray> s;
+  s->SetName("rho");
+  s->SetNumberOfTuples(static_cast<vtkIdType>(n) * n * n);
+  for (int k = 0; k < n; ++k)
+  {
+    for (int j = 0; j < n; ++j)
+    {
+      for (int i = 0; i < n; ++i)
+      {
+        const double x = -1.0 + 0.05 * i, y = -1.0 + 0.05 * j, z = -1.0 + 0.05 * k;
+        const double r = std::sqrt(x * x + y * y);
+        const double v = ((1.0 - std::sin(Pi * z / 2.0)) +
+                           0.25 * (1.0 + std::cos(2.0 * Pi * 6.0 * std::cos(Pi * r / 2.0)))) /
+          2.5;
+        s->SetValue((static_cast<vtkIdType>(k) * n + j) * n + i, static_cast<float>(v));
+      }
+    }
+  }
+  image->GetPointData()->SetScalars(s);
+  return image;
+}
+
+int Usage(const std::string& message)
+{
+  std::cerr << "lamina-side-by-side: " << message
+            << "\nusage: lamina-side-by-side [-o OUT.png] [--size PANE]\n";
+  return 2;
+}
+}
+
+int main(int argc, char* argv[])
+{
+  std::string output = "side-by-side.png";
+  int pane = 256;
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    if (a == "-o" && i + 1 < argc)
+    {
+      output = argv[++i];
+    }
+    else if (a == "--size" && i + 1 < argc)
+    {
+      char* end = nullptr;
+      const long v = std::strtol(argv[++i], &end, 10);
+      if (!end || *end || v < 16 || v > 4096)
+      {
+        return Usage(std::string("--size '") + argv[i] + "': expected 16..4096 pixels");
+      }
+      pane = static_cast<int>(v);
+    }
+    else
+    {
+      return Usage("unknown argument '" + a + "'");
+    }
+  }
+
+  vtkSmartPointer<vtkImageData> image = MarschnerLobb();
+  vtkNew<vtkColorTransferFunction> colour;
+  colour->AddRGBPoint(0.0, 0.1, 0.3, 0.9);
+  colour->AddRGBPoint(0.5, 0.9, 0.8, 0.3);
+  colour->AddRGBPoint(1.0, 0.9, 0.2, 0.1);
+  vtkNew<vtkPiecewiseFunction> volumeOpacity, surfaceOpacity;
+  volumeOpacity->AddPoint(0.0, 0.0);
+  volumeOpacity->AddPoint(0.45, 0.0);
+  volumeOpacity->AddPoint(1.0, 0.5);
+  surfaceOpacity->AddPoint(0.0, 1.0);
+  surfaceOpacity->AddPoint(1.0, 1.0);
+  auto makeProperty = [&](vtkPiecewiseFunction* opacity, bool iso) {
+    auto p = vtkSmartPointer<vtkVolumeProperty>::New();
+    p->SetColor(colour);
+    p->SetScalarOpacity(opacity);
+    p->SetInterpolationTypeToLinear();
+    p->SetScalarOpacityUnitDistance(0.05);
+    p->ShadeOn();
+    p->SetAmbient(0.15);
+    p->SetDiffuse(0.7);
+    p->SetSpecular(0.3);
+    p->SetSpecularPower(15.0);
+    if (iso)
+    {
+      p->GetIsoSurfaceValues()->SetValue(0, 0.5);
+    }
+    return p;
+  };
+  vtkSmartPointer<vtkVolumeProperty> volumeProperty = makeProperty(volumeOpacity, false);
+  vtkSmartPointer<vtkVolumeProperty> surfaceProperty = makeProperty(surfaceOpacity, true);
+
+  vtkSmartPointer<vtkRenderWindow> window = vtkHeadlessRenderWindowFactory::CreateRenderWindow();
+  if (!window)
+  {
+    std::cerr << "lamina-side-by-side: no render window could be created\n";
+    return 1;
+  }
+  window->SetSize(4 * pane, 2 * pane);
+  window->SetMultiSamples(0);
+  vtkNew<vtkCamera> camera;
+  camera->SetFocalPoint(0.0, 0.0, 0.0);
+  camera->SetPosition(0.0, 0.0, 6.0);
+  camera->SetViewUp(0.0, 1.0, 0.0);
+  camera->Azimuth(30.0);
+  camera->Elevation(25.0);
+  camera->OrthogonalizeViewUp();
+  camera->SetViewAngle(30.0);
+
+  std::vector<vtkSmartPointer<vtkTextureSliceVolumeMapper>> ours;
+  for (int row = 0; row < 2; ++row)
+  {
+    const bool iso = row == 1;
+    for (int column = 0; column < 4; ++column)
+    {
+      vtkNew<vtkRenderer> renderer;
+      renderer->SetViewport(column / 4.0, (1 - row) / 2.0, (column + 1) / 4.0, (2 - row) / 2.0);
+      renderer->SetBackground(0.08, 0.08, 0.1);
+      renderer->SetActiveCamera(camera);
+      window->AddRenderer(renderer);
+      if (iso && column == 3)
+      {
+        vtkNew<vtkFlyingEdges3D> contour;
+        contour->SetInputData(image);
+        contour->SetValue(0, 0.5);
+        contour->ComputeNormalsOn();
+        vtkNew<vtkPolyDataMapper> mapper;
+        mapper->SetInputConnection(contour->GetOutputPort());
+        mapper->ScalarVisibilityOff();
+        vtkNew<vtkActor> actor;
+        actor->SetMapper(mapper);
+        double rgb[3];
+        colour->GetColor(0.5, rgb);
+        actor->GetProperty()->SetColor(rgb);
+        actor->GetProperty()->SetAmbient(0.15);
+        actor->GetProperty()->SetDiffuse(0.7);
+        actor->GetProperty()->SetSpecular(0.3);
+        actor->GetProperty()->SetSpecularPower(15.0);
+        renderer->AddActor(actor);
+        continue;
+      }
+      vtkSmartPointer<vtkVolumeMapper> mapper;
+      if (column < 2)
+      {
+        auto slicer = vtkSmartPointer<vtkTextureSliceVolumeMapper>::New();
+        if (column == 0)
+        {
+          slicer->SetSlicingModeToAxisAligned();
+        }
+        slicer->SetSlicesPerVoxel(2.0);
+        ours.push_back(slicer);
+        mapper = slicer;
+      }
+      else if (column == 2)
+      {
+        auto gpu = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
+        gpu->SetAutoAdjustSampleDistances(0);
+        gpu->SetLockSampleDistanceToInputSpacing(0);
+        gpu->SetUseJittering(0);
+        gpu->SetSampleDistance(0.025f);
+        mapper = gpu;
+      }
+      else
+      {
+        auto cpu = vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New();
+        cpu->SetAutoAdjustSampleDistances(0);
+        cpu->SetLockSampleDistanceToInputSpacing(0);
+        cpu->SetSampleDistance(0.025f);
+        cpu->SetInteractiveSampleDistance(0.025f);
+        cpu->SetImageSampleDistance(1.0f);
+        mapper = cpu;
+      }
+      mapper->SetInputData(image);
+      mapper->SetBlendMode(
+        iso ? vtkVolumeMapper::ISOSURFACE_BLEND : vtkVolumeMapper::COMPOSITE_BLEND);
+      vtkNew<vtkVolume> volume;
+      volume->SetMapper(mapper);
+      volume->SetProperty(iso ? surfaceProperty : volumeProperty);
+      renderer->AddVolume(volume);
+    }
+  }
+  window->Render();
+  for (auto& slicer : ours)
+  {
+    if (!slicer->GetLastRenderStatistics()->GetRendered())
+    {
+      std::cerr << "lamina-side-by-side: a slicing mapper did not render (see above)\n";
+      return 1;
+    }
+  }
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(window);
+  grab->SetInputBufferTypeToRGB();
+  grab->ReadFrontBufferOff();
+  grab->ShouldRerenderOff();
+  grab->Update();
+  // The window's 8-bit RGB as float RGBA for vtkLaminaImageIO (PNG, EXR or TIFF).
+  vtkImageData* raw = grab->GetOutput();
+  int dims[3];
+  raw->GetDimensions(dims);
+  vtkNew<vtkFloatArray> rgba;
+  rgba->SetNumberOfComponents(4);
+  rgba->SetNumberOfTuples(raw->GetNumberOfPoints());
+  vtkDataArray* in = raw->GetPointData()->GetScalars();
+  for (vtkIdType t = 0; t < rgba->GetNumberOfTuples(); ++t)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      rgba->SetComponent(t, c, in->GetComponent(t, c) / 255.0);
+    }
+    rgba->SetComponent(t, 3, 1.0);
+  }
+  vtkNew<vtkImageData> picture;
+  picture->SetDimensions(dims[0], dims[1], 1);
+  picture->GetPointData()->SetScalars(rgba);
+  vtkNew<vtkLaminaImageIO> io;
+  if (!io->WriteImage(picture, output.c_str()))
+  {
+    return Usage("-o '" + output + "': " + io->GetLastErrorMessage());
+  }
+  std::cout << output << "\n";
+  return 0;
+}
