@@ -28,7 +28,22 @@
  * composite; maximum and minimum intensity (the extreme scalar along the ray, then classified);
  * additive (the sum of opacity × normalized scalar × segment / unit distance, shown as gray);
  * average (the opacity-weighted normalized scalar averaged over the ray length inside the
- * average range). Nearest and linear interpolation follow vtkVolumeProperty.
+ * average range); isosurface (the property's iso values, at most 8: every crossing inside a slab
+ * is located by root refinement between the slab's ends, never snapped to a slice, and
+ * composited front to back with the iso value's colour and opacity, uncorrected; with
+ * KeepFloatResult, GetDepthResult() holds the front-most crossing's depth). Nearest and linear
+ * interpolation follow vtkVolumeProperty.
+ *
+ * Shading (vtkVolumeProperty::ShadeOn(), composite and isosurfaces, one-component data): Phong
+ * with the property's ambient, diffuse, specular and specular power and the renderer's lights
+ * (up to 6 that are on: the headlight as VTK's ray caster lights it, from the eye; directional
+ * and positional lights with attenuation and cone), two-sided when the renderer is; the normal
+ * is the gradient by central differences one voxel either side along each index axis, taken to
+ * world space with the spacing, direction matrix and prop matrix (in the axis-aligned mode from
+ * the 2D texture stack alone); the ambient term is the coefficient times the colour, as in VTK's
+ * mappers. Gradient opacity multiplies a sample's opacity by the gradient opacity function at
+ * |gradient| times the mean voxel spacing, over [0, a quarter of the scalar range] as VTK's ray
+ * caster tabulates it.
  *
  * Data: point or cell scalars of every numeric type (vtkScalarTextureEncoder: 8/16-bit data stays
  * integer-normalized, wider types are shifted and scaled into float), 1 to 4 components:
@@ -42,10 +57,11 @@
  * Supports: view-aligned and axis-aligned slicing, SlicesPerVoxel over- and subsampling, parallel
  * and perspective cameras (inside the volume too), clipping planes, cropping, opaque geometry
  * (multisampled framebuffers too), the blend modes above, GetLastRenderStatistics(), a float copy
- * of the last image (SetKeepFloatResult). Does not support yet: shading, gradient opacity,
- * isosurfaces, pre-integration, bricking (volumes above GL_MAX_3D_TEXTURE_SIZE or the memory budget
- * are refused with an error), blend modes other than composite for multi-component data, point data
- * one sample thick along an axis (nothing is drawn).
+ * of the last image (SetKeepFloatResult), shading, gradient opacity, isosurfaces. Does not
+ * support yet: pre-integration, bricking (volumes above GL_MAX_3D_TEXTURE_SIZE or the memory
+ * budget are refused with an error), blend modes other than composite, and shading and gradient
+ * opacity, for multi-component data, more than 8 iso values, the slice blend mode, point data one
+ * sample thick along an axis (nothing is drawn).
  */
 #ifndef vtkTextureSliceVolumeMapper_h
 #define vtkTextureSliceVolumeMapper_h

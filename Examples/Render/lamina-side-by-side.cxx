@@ -19,8 +19,8 @@
 #include "vtkColorTransferFunction.h"
 #include "vtkContourValues.h"
 #include "vtkFixedPointVolumeRayCastMapper.h"
-#include "vtkFlyingEdges3D.h"
 #include "vtkFloatArray.h"
+#include "vtkFlyingEdges3D.h"
 #include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
@@ -121,7 +121,8 @@ int main(int argc, char* argv[])
   volumeOpacity->AddPoint(1.0, 0.5);
   surfaceOpacity->AddPoint(0.0, 1.0);
   surfaceOpacity->AddPoint(1.0, 1.0);
-  auto makeProperty = [&](vtkPiecewiseFunction* opacity, bool iso) {
+  auto makeProperty = [&](vtkPiecewiseFunction* opacity, bool iso)
+  {
     auto p = vtkSmartPointer<vtkVolumeProperty>::New();
     p->SetColor(colour);
     p->SetScalarOpacity(opacity);

@@ -649,3 +649,79 @@ TEST(AgainstVTK, GradientOpacityAndLights)
     compare("spot-light");
   }
 }
+
+//==============================================================================
+// ch2.nii.gz itself (181 x 217 x 181 at 1 mm, unsigned char; the tests above use it resampled to
+// 4 mm so that the fp64 reference stays fast): composite, shaded composite and MIP, perspective
+// and parallel, ours (both modes) against VTK's GPU ray caster at the same sample distance
+// (0.5 mm): the bounds, composite 4/255 and MIP 2/255.
+TEST(AgainstVTK, FullResolutionMRI)
+{
+  if (!std::ifstream(MRIPath).good())
+  {
+    GTEST_SKIP() << MRIPath << " is missing (install mricron-data)";
+  }
+  vtkNew<vtkNIFTIImageReader> reader;
+  reader->SetFileName(MRIPath);
+  reader->Update();
+  auto mri = vtkSmartPointer<vtkImageData>::New();
+  mri->DeepCopy(reader->GetOutput());
+  Peers p(128, 128);
+  ASSERT_TRUE(p.Window);
+  p.SetInput(mri);
+  double range[2], bounds[6];
+  mri->GetPointData()->GetScalars()->GetRange(range);
+  mri->GetBounds(bounds);
+  const double r0 = range[0], w = range[1] - range[0];
+  p.Color->AddRGBPoint(r0, 0.0, 0.0, 0.0);
+  p.Color->AddRGBPoint(r0 + 0.3 * w, 0.8, 0.5, 0.4);
+  p.Color->AddRGBPoint(r0 + w, 1.0, 1.0, 0.9);
+  p.Opacity->AddPoint(r0, 0.0);
+  p.Opacity->AddPoint(r0 + 0.15 * w, 0.0);
+  p.Opacity->AddPoint(r0 + 0.5 * w, 0.05);
+  p.Opacity->AddPoint(r0 + w, 0.2);
+  p.Property->SetScalarOpacityUnitDistance(1.0);
+  p.Property->SetAmbient(0.1);
+  p.Property->SetDiffuse(0.7);
+  p.Property->SetSpecular(0.2);
+  SceneSetup s{ "mri-full", { 0, 0, 0 }, 500.0, 120.0, 0.0 };
+  for (int a = 0; a < 3; ++a)
+  {
+    s.Focal[a] = 0.5 * (bounds[2 * a] + bounds[2 * a + 1]);
+  }
+  struct Mode
+  {
+    const char* Name;
+    int Blend;
+    bool Shade;
+    double Bound;
+  } modes[] = {
+    { "composite", vtkVolumeMapper::COMPOSITE_BLEND, false, 4.0 / 255 },
+    { "shaded", vtkVolumeMapper::COMPOSITE_BLEND, true, 4.0 / 255 },
+    { "mip", vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, false, 2.0 / 255 },
+  };
+  for (const Mode& m : modes)
+  {
+    p.SetBlendMode(m.Blend);
+    p.Property->SetShade(m.Shade ? 1 : 0);
+    for (bool parallel : { false, true })
+    {
+      Look(p, s, parallel);
+      auto gpu = p.RenderWith("gpu");
+      auto ours3d = p.RenderWith("3d");
+      auto ours2d = p.RenderWith("2d");
+      const double e3 = RMSE(ours3d, gpu), e2 = RMSE(ours2d, gpu);
+      const std::string label =
+        std::string("ch2 full resolution ") + m.Name + (parallel ? " parallel" : " perspective");
+      std::cout << label << ": RMSE vs GPU ray caster: slice3d " << e3 << ", slice2d " << e2
+                << "\n";
+      EXPECT_LE(e3, m.Bound) << label;
+      EXPECT_LE(e2, m.Bound) << label;
+      if (!parallel)
+      {
+        WritePNG(ours3d, std::string("mri-full-") + m.Name + "-slice3d");
+        WritePNG(gpu, std::string("mri-full-") + m.Name + "-gpu");
+      }
+    }
+  }
+}

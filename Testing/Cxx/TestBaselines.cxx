@@ -63,7 +63,8 @@ TEST(Baselines, MainScenes)
   for (const char* mode : { "slice3d", "slice2d" })
   {
     const std::string m = mode;
-    auto setMode = [&](Scene& scene) {
+    auto setMode = [&](Scene& scene)
+    {
       if (m == "slice2d")
       {
         scene.Mapper->SetSlicingModeToAxisAligned();
