@@ -21,7 +21,9 @@ find_package(MPI COMPONENTS C)
 set(lamina_vtk_components
   CommonCore CommonDataModel CommonExecutionModel CommonMath CommonMisc CommonTransforms
   RenderingCore RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2
-  IOImage IOXML IOLegacy ImagingCore ImagingSources FiltersCore FiltersSources opengl)
+  IOImage IOXML IOLegacy ImagingCore ImagingSources FiltersCore FiltersSources opengl
+  ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2 RenderingFreeType
+  InteractionStyle)
 find_package(VTK 9.1 REQUIRED COMPONENTS ${lamina_vtk_components})
 find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
 # Debian's OpenImageIOConfig.cmake names files other packages own (OpenCV headers, the

@@ -19,3 +19,17 @@ target_link_libraries(lamina-side-by-side PRIVATE Lamina::VolumeSlicing VTK::Com
 target_compile_options(lamina-side-by-side PRIVATE ${lamina_warning_flags})
 vtk_module_autoinit(TARGETS lamina-side-by-side
   MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
+
+# lamina-bench: run time against error beside VTK's ray casters (run on demand, never timed in
+# ctest; a smoke test runs --tiny).
+add_executable(lamina-bench Bench/lamina-bench.cxx)
+target_link_libraries(lamina-bench PRIVATE Lamina::VolumeSlicing nlohmann_json::nlohmann_json
+  VTK::CommonCore VTK::IOImage VTK::ImagingSources VTK::ChartsCore VTK::ViewsContext2D
+  VTK::RenderingContext2D VTK::RenderingContextOpenGL2 VTK::RenderingFreeType
+  VTK::InteractionStyle VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingVolume
+  VTK::opengl)
+target_compile_options(lamina-bench PRIVATE ${lamina_warning_flags})
+vtk_module_autoinit(TARGETS lamina-bench
+  MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingContextOpenGL2
+    VTK::RenderingFreeType VTK::InteractionStyle)
+install(TARGETS lamina-bench RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

@@ -98,3 +98,9 @@ add_test(NAME gl.example.SideBySide.egl
   COMMAND env -u DISPLAY LAMINA_WINDOW=egl $<TARGET_FILE:lamina-side-by-side>
     -o ${lamina_test_output}/side-by-side.png --size 128)
 set_tests_properties(gl.example.SideBySide.egl PROPERTIES LABELS "gl;egl")
+lamina_test_executable(TestBenchOutputs)
+target_link_libraries(TestBenchOutputs PRIVATE nlohmann_json::nlohmann_json)
+add_test(NAME gl.TestBenchOutputs.egl
+  COMMAND env -u DISPLAY LAMINA_WINDOW=egl LAMINA_TEST_OUTPUT=${lamina_test_output}
+    LAMINA_BENCH=$<TARGET_FILE:lamina-bench> $<TARGET_FILE:TestBenchOutputs>)
+set_tests_properties(gl.TestBenchOutputs.egl PROPERTIES LABELS "gl;egl")
