@@ -5,6 +5,7 @@ set(lamina_filters_classes
   vtkAxisAlignedSliceGeometry
   vtkLaminaImageCompare
   vtkLaminaImageIO
+  vtkMarschnerLobbSource
   vtkScalarTextureEncoder
   vtkTransferFunctionAdaptor
   vtkViewAlignedSliceGeometry

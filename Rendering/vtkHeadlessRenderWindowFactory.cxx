@@ -1,8 +1,14 @@
 #include "vtkHeadlessRenderWindowFactory.h"
 
+#include "vtkDataArray.h"
 #include "vtkEGLHeadlessRenderWindow.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkPointData.h"
 #include "vtkRenderWindow.h"
+#include "vtkWindowToImageFilter.h"
 
 #include <X11/Xlib.h> // to ask whether DISPLAY answers before VTK's X window aborts on it
 
@@ -121,4 +127,36 @@ void vtkHeadlessRenderWindowFactory::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Route now: " << GetRouteName(ResolveRoute()) << "\n";
+}
+
+//------------------------------------------------------------------------------
+vtkSmartPointer<vtkImageData> vtkHeadlessRenderWindowFactory::CaptureRGBA(
+  vtkRenderWindow* window, bool alpha)
+{
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(window);
+  grab->SetInputBufferTypeToRGBA();
+  grab->ReadFrontBufferOff();
+  grab->ShouldRerenderOff();
+  grab->Update();
+  vtkImageData* raw = grab->GetOutput();
+  int dims[3];
+  raw->GetDimensions(dims);
+  vtkDataArray* in = raw->GetPointData()->GetScalars();
+  vtkNew<vtkFloatArray> rgba;
+  rgba->SetName("RGBA");
+  rgba->SetNumberOfComponents(4);
+  rgba->SetNumberOfTuples(in->GetNumberOfTuples());
+  for (vtkIdType i = 0; i < in->GetNumberOfTuples(); ++i)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      rgba->SetComponent(i, c, in->GetComponent(i, c) / 255.0);
+    }
+    rgba->SetComponent(i, 3, alpha ? in->GetComponent(i, 3) / 255.0 : 1.0);
+  }
+  auto out = vtkSmartPointer<vtkImageData>::New();
+  out->SetDimensions(dims[0], dims[1], 1);
+  out->GetPointData()->SetScalars(rgba);
+  return out;
 }

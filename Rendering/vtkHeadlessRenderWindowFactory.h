@@ -22,6 +22,7 @@
 #include "vtkObject.h"
 #include "vtkSmartPointer.h" // for the return value
 
+class vtkImageData;
 class vtkRenderWindow;
 
 class LAMINAVOLUMESLICING_EXPORT vtkHeadlessRenderWindowFactory : public vtkObject
@@ -63,6 +64,13 @@ public:
 
   /// True when DISPLAY names an X server that accepts a connection.
   static bool IsXDisplayAvailable();
+
+  /**
+   * The window's current back-buffer pixels (no re-render) as a float RGBA image in [0, 1], row
+   * 0 at the bottom: RGB as drawn (premultiplied over the background), A the window's alpha as
+   * read back (ask for alpha bit planes for a meaningful one), or 1 when `alpha` is false.
+   */
+  static vtkSmartPointer<vtkImageData> CaptureRGBA(vtkRenderWindow* window, bool alpha = true);
 
 protected:
   vtkHeadlessRenderWindowFactory() = default;

@@ -50,6 +50,7 @@ lamina_add_gl_test(TestHeadlessWindow)
 
 lamina_add_cpu_test(TestReferenceIntegrator)
 lamina_add_cpu_test(TestScalarTextureEncoder)
+lamina_add_cpu_test(TestMarschnerLobbSource)
 lamina_add_cpu_test(TestTransferFunctionAdaptor)
 lamina_add_cpu_test(TestAxisAlignedSliceGeometry)
 lamina_add_cpu_test(TestViewAlignedSliceGeometry)

@@ -11,6 +11,7 @@
 // 256-pixel panes). Exit code 2 on a bad argument, 1 when a mapper fails to render.
 #include "vtkHeadlessRenderWindowFactory.h"
 #include "vtkLaminaImageIO.h"
+#include "vtkMarschnerLobbSource.h"
 #include "vtkTextureSliceRenderStatistics.h"
 #include "vtkTextureSliceVolumeMapper.h"
 
@@ -44,36 +45,6 @@
 
 namespace
 {
-const double Pi = 3.14159265358979323846;
-
-vtkSmartPointer<vtkImageData> MarschnerLobb()
-{
-  const int n = 41;
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->SetDimensions(n, n, n);
-  image->SetOrigin(-1.0, -1.0, -1.0);
-  image->SetSpacing(0.05, 0.05, 0.05);
-  vtkNew<vtkFloatArray> s;
-  s->SetName("rho");
-  s->SetNumberOfTuples(static_cast<vtkIdType>(n) * n * n);
-  for (int k = 0; k < n; ++k)
-  {
-    for (int j = 0; j < n; ++j)
-    {
-      for (int i = 0; i < n; ++i)
-      {
-        const double x = -1.0 + 0.05 * i, y = -1.0 + 0.05 * j, z = -1.0 + 0.05 * k;
-        const double r = std::sqrt(x * x + y * y);
-        const double v = ((1.0 - std::sin(Pi * z / 2.0)) +
-                           0.25 * (1.0 + std::cos(2.0 * Pi * 6.0 * std::cos(Pi * r / 2.0)))) /
-          2.5;
-        s->SetValue((static_cast<vtkIdType>(k) * n + j) * n + i, static_cast<float>(v));
-      }
-    }
-  }
-  image->GetPointData()->SetScalars(s);
-  return image;
-}
 
 int Usage(const std::string& message)
 {
@@ -110,7 +81,9 @@ int main(int argc, char* argv[])
     }
   }
 
-  vtkSmartPointer<vtkImageData> image = MarschnerLobb();
+  vtkNew<vtkMarschnerLobbSource> source; // 41^3, f_M = 6, alpha = 0.25
+  source->Update();
+  vtkImageData* image = source->GetOutput();
   vtkNew<vtkColorTransferFunction> colour;
   colour->AddRGBPoint(0.0, 0.1, 0.3, 0.9);
   colour->AddRGBPoint(0.5, 0.9, 0.8, 0.3);
@@ -240,31 +213,8 @@ int main(int argc, char* argv[])
       return 1;
     }
   }
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(window);
-  grab->SetInputBufferTypeToRGB();
-  grab->ReadFrontBufferOff();
-  grab->ShouldRerenderOff();
-  grab->Update();
-  // The window's 8-bit RGB as float RGBA for vtkLaminaImageIO (PNG, EXR or TIFF).
-  vtkImageData* raw = grab->GetOutput();
-  int dims[3];
-  raw->GetDimensions(dims);
-  vtkNew<vtkFloatArray> rgba;
-  rgba->SetNumberOfComponents(4);
-  rgba->SetNumberOfTuples(raw->GetNumberOfPoints());
-  vtkDataArray* in = raw->GetPointData()->GetScalars();
-  for (vtkIdType t = 0; t < rgba->GetNumberOfTuples(); ++t)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      rgba->SetComponent(t, c, in->GetComponent(t, c) / 255.0);
-    }
-    rgba->SetComponent(t, 3, 1.0);
-  }
-  vtkNew<vtkImageData> picture;
-  picture->SetDimensions(dims[0], dims[1], 1);
-  picture->GetPointData()->SetScalars(rgba);
+  vtkSmartPointer<vtkImageData> picture =
+    vtkHeadlessRenderWindowFactory::CaptureRGBA(window, false); // opaque over the background
   vtkNew<vtkLaminaImageIO> io;
   if (!io->WriteImage(picture, output.c_str()))
   {

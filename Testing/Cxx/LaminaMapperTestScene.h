@@ -466,16 +466,17 @@ inline void SetUpWavelet(Scene& scene)
 
 const char* const MRIPath = "/usr/share/mricron/templates/ch2.nii.gz";
 
-// ch2.nii.gz (181 x 217 x 181 at 1 mm) resampled to a quarter (46 x 55 x 46 at 4 mm, linear,
-// still unsigned char), which keeps the fp64 reference fast, with a skin-to-bone colour map.
+// ch2.nii.gz (181 x 217 x 181 at 1 mm) resampled by `factor` (by default to a quarter: 46 x 55 x
+// 46 at 4 mm, linear, still unsigned char, which keeps the fp64 reference fast), with a
+// skin-to-bone colour map and an opacity per voxel spacing (the same look at every factor).
 // Returns the focal point (the volume centre) in `focal`.
-inline void SetUpMRI(Scene& scene, double focal[3])
+inline void SetUpMRI(Scene& scene, double focal[3], double factor = 0.25)
 {
   vtkNew<vtkNIFTIImageReader> reader;
   reader->SetFileName(MRIPath);
   vtkNew<vtkImageResample> resample;
   resample->SetInputConnection(reader->GetOutputPort());
-  resample->SetMagnificationFactors(0.25, 0.25, 0.25);
+  resample->SetMagnificationFactors(factor, factor, factor);
   resample->Update();
   auto mri = vtkSmartPointer<vtkImageData>::New();
   mri->DeepCopy(resample->GetOutput());
@@ -488,7 +489,7 @@ inline void SetUpMRI(Scene& scene, double focal[3])
             << mri->GetPointData()->GetScalars()->GetDataTypeAsString() << " range " << range[0]
             << ".." << range[1] << " spacing " << mri->GetSpacing()[0] << "\n";
   scene.SetInput(mri);
-  scene.Property->SetScalarOpacityUnitDistance(4.0); // one (resampled) voxel
+  scene.Property->SetScalarOpacityUnitDistance(mri->GetSpacing()[0]); // one (resampled) voxel
   const double r0 = range[0], w = range[1] - range[0];
   scene.Color->AddRGBPoint(r0, 0.0, 0.0, 0.0);
   scene.Color->AddRGBPoint(r0 + 0.3 * w, 0.8, 0.5, 0.4);
@@ -501,6 +502,36 @@ inline void SetUpMRI(Scene& scene, double focal[3])
   {
     focal[a] = 0.5 * (bounds[2 * a] + bounds[2 * a + 1]);
   }
+}
+
+// The wavelet against the reference (CompareWithReference) in the scene's mapper's `mode`.
+inline void WaveletAgainstTheReference(int mode, double bound)
+{
+  const auto start = std::chrono::steady_clock::now();
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  scene.Mapper->SetSlicingMode(mode);
+  SetUpWavelet(scene);
+  const double focal[3] = { 0.5, 0.5, 0.5 };
+  CompareWithReference(scene, "wavelet", focal, 90.0, 28.0, 30.0, bound);
+  std::cout << "wavelet against the reference: " << Seconds(start) << " s\n";
+}
+
+// The MRI (resampled to 4 mm) against the reference in the scene's mapper's `mode`.
+inline void MRIAgainstTheReference(int mode, double bound)
+{
+  if (!std::ifstream(MRIPath).good())
+  {
+    GTEST_SKIP() << MRIPath << " is missing (install mricron-data)";
+  }
+  const auto start = std::chrono::steady_clock::now();
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  scene.Mapper->SetSlicingMode(mode);
+  double focal[3];
+  SetUpMRI(scene, focal);
+  CompareWithReference(scene, "mri", focal, 500.0, 120.0, 30.0, bound);
+  std::cout << "MRI against the reference: " << Seconds(start) << " s\n";
 }
 }
 

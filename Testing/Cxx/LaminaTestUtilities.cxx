@@ -1,4 +1,5 @@
 #include "LaminaTestUtilities.h"
+#include "vtkHeadlessRenderWindowFactory.h"
 
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
@@ -10,11 +11,11 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <unistd.h>
 #include <fstream>
 #include <sstream>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace lamina_test
 {
@@ -34,7 +35,8 @@ std::string OutputPath(const std::string& name)
 {
   // ctest sets LAMINA_TEST_OUTPUT; a test run by hand writes to /tmp, never into the source tree.
   const char* dir = std::getenv("LAMINA_TEST_OUTPUT");
-  const std::string folder = dir && *dir ? std::string(dir) : std::string("/tmp/lamina-test-output");
+  const std::string folder =
+    dir && *dir ? std::string(dir) : std::string("/tmp/lamina-test-output");
   ::mkdir(folder.c_str(), 0755);
   return folder + "/" + name;
 }
@@ -42,30 +44,7 @@ std::string OutputPath(const std::string& name)
 vtkSmartPointer<vtkImageData> RenderRGBA(vtkRenderWindow* window)
 {
   window->Render();
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(window);
-  grab->SetInputBufferTypeToRGBA();
-  grab->ReadFrontBufferOff();
-  grab->ShouldRerenderOff();
-  grab->Update();
-  vtkImageData* raw = grab->GetOutput();
-  int dims[3];
-  raw->GetDimensions(dims);
-  vtkDataArray* in = raw->GetPointData()->GetScalars();
-  vtkNew<vtkFloatArray> rgba;
-  rgba->SetNumberOfComponents(4);
-  rgba->SetNumberOfTuples(in->GetNumberOfTuples());
-  for (vtkIdType i = 0; i < in->GetNumberOfTuples(); ++i)
-  {
-    for (int c = 0; c < 4; ++c)
-    {
-      rgba->SetComponent(i, c, in->GetComponent(i, c) / 255.0);
-    }
-  }
-  auto out = vtkSmartPointer<vtkImageData>::New();
-  out->SetDimensions(dims[0], dims[1], 1);
-  out->GetPointData()->SetScalars(rgba);
-  return out;
+  return vtkHeadlessRenderWindowFactory::CaptureRGBA(window);
 }
 
 namespace

@@ -15,30 +15,25 @@
 #include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkImplicitFunction.h"
 #include "vtkLight.h"
+#include "vtkMarschnerLobbSource.h"
 #include "vtkMath.h"
 
 #include <map>
 
 namespace
 {
-// Marschner-Lobb (ACCURACY.md): rho on [-1, 1]^3, f_M = 6, alpha = 0.25.
+// Marschner-Lobb (ACCURACY.md): rho on [-1, 1]^3, f_M = 6, alpha = 0.25, sampled 41^3.
 double MarschnerLobb(double x, double y, double z)
 {
-  const double r = std::sqrt(x * x + y * y);
-  const double fM = 6.0, a = 0.25;
-  return ((1.0 - std::sin(Pi * z / 2.0)) +
-           a * (1.0 + std::cos(2.0 * Pi * fM * std::cos(Pi * r / 2.0)))) /
-    (2.0 * (1.0 + a));
+  return vtkMarschnerLobbSource::Evaluate(x, y, z);
 }
 
-// The signal sampled 41^3 on [-1, 1]^3 (spacing 0.05, origin -1).
 vtkSmartPointer<vtkImageData> MarschnerLobbImage()
 {
-  auto image = Field(41,
-    [](double i, double j, double k)
-    { return MarschnerLobb(-1.0 + 0.05 * i, -1.0 + 0.05 * j, -1.0 + 0.05 * k); });
-  image->SetOrigin(-1.0, -1.0, -1.0);
-  image->SetSpacing(0.05, 0.05, 0.05);
+  vtkNew<vtkMarschnerLobbSource> source;
+  source->Update();
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->DeepCopy(source->GetOutput());
   return image;
 }
 
@@ -115,6 +110,24 @@ double RMSE(vtkImageData* a, vtkImageData* b)
   vtkNew<vtkLaminaImageCompare> cmp;
   EXPECT_TRUE(cmp->Compare(a, b));
   return cmp->GetRMSE();
+}
+
+// The scene as it stands through VTK's GPU ray caster and ours in both modes, and our RMSE to it.
+struct Comparison
+{
+  vtkSmartPointer<vtkImageData> GPU, Ours3D, Ours2D;
+  double E3 = 0.0, E2 = 0.0;
+};
+
+Comparison CompareWithGPU(Peers& p)
+{
+  Comparison c;
+  c.GPU = p.RenderWith("gpu");
+  c.Ours3D = p.RenderWith("3d");
+  c.Ours2D = p.RenderWith("2d");
+  c.E3 = RMSE(c.Ours3D, c.GPU);
+  c.E2 = RMSE(c.Ours2D, c.GPU);
+  return c;
 }
 
 }
@@ -229,10 +242,9 @@ TEST(AgainstVTK, VolumeOutput)
       for (bool parallel : { false, true })
       {
         Look(p, s, parallel);
-        auto gpu = p.RenderWith("gpu");
-        auto ours3d = p.RenderWith("3d");
-        auto ours2d = p.RenderWith("2d");
-        const double e3 = RMSE(ours3d, gpu), e2 = RMSE(ours2d, gpu);
+        const Comparison c = CompareWithGPU(p);
+        const vtkSmartPointer<vtkImageData>&gpu = c.GPU, &ours3d = c.Ours3D, &ours2d = c.Ours2D;
+        const double e3 = c.E3, e2 = c.E2;
         const std::string label = scene + " " + m.Name + (parallel ? " parallel" : " perspective");
         std::cout << label << ": RMSE vs GPU ray caster: slice3d " << e3 << ", slice2d " << e2;
         const bool cpuMode = !m.Shade &&
@@ -608,10 +620,9 @@ TEST(AgainstVTK, GradientOpacityAndLights)
     Look(p, s, false);
     auto compare = [&](const std::string& what)
     {
-      auto gpu = p.RenderWith("gpu");
-      auto ours3d = p.RenderWith("3d");
-      auto ours2d = p.RenderWith("2d");
-      const double e3 = RMSE(ours3d, gpu), e2 = RMSE(ours2d, gpu);
+      const Comparison c = CompareWithGPU(p);
+      const vtkSmartPointer<vtkImageData>&gpu = c.GPU, &ours3d = c.Ours3D, &ours2d = c.Ours2D;
+      const double e3 = c.E3, e2 = c.E2;
       std::cout << scene << " " << what << ": RMSE vs GPU ray caster: slice3d " << e3
                 << ", slice2d " << e2 << "\n";
       EXPECT_LE(e3, 4.0 / 255) << scene << " " << what;
@@ -661,34 +672,14 @@ TEST(AgainstVTK, FullResolutionMRI)
   {
     GTEST_SKIP() << MRIPath << " is missing (install mricron-data)";
   }
-  vtkNew<vtkNIFTIImageReader> reader;
-  reader->SetFileName(MRIPath);
-  reader->Update();
-  auto mri = vtkSmartPointer<vtkImageData>::New();
-  mri->DeepCopy(reader->GetOutput());
   Peers p(128, 128);
   ASSERT_TRUE(p.Window);
-  p.SetInput(mri);
-  double range[2], bounds[6];
-  mri->GetPointData()->GetScalars()->GetRange(range);
-  mri->GetBounds(bounds);
-  const double r0 = range[0], w = range[1] - range[0];
-  p.Color->AddRGBPoint(r0, 0.0, 0.0, 0.0);
-  p.Color->AddRGBPoint(r0 + 0.3 * w, 0.8, 0.5, 0.4);
-  p.Color->AddRGBPoint(r0 + w, 1.0, 1.0, 0.9);
-  p.Opacity->AddPoint(r0, 0.0);
-  p.Opacity->AddPoint(r0 + 0.15 * w, 0.0);
-  p.Opacity->AddPoint(r0 + 0.5 * w, 0.05);
-  p.Opacity->AddPoint(r0 + w, 0.2);
-  p.Property->SetScalarOpacityUnitDistance(1.0);
+  SceneSetup s{ "mri-full", { 0, 0, 0 }, 500.0, 120.0, 0.0 };
+  SetUpMRI(p, s.Focal, 1.0); // the file's own 1 mm
+  p.SetInput(p.Image);
   p.Property->SetAmbient(0.1);
   p.Property->SetDiffuse(0.7);
   p.Property->SetSpecular(0.2);
-  SceneSetup s{ "mri-full", { 0, 0, 0 }, 500.0, 120.0, 0.0 };
-  for (int a = 0; a < 3; ++a)
-  {
-    s.Focal[a] = 0.5 * (bounds[2 * a] + bounds[2 * a + 1]);
-  }
   struct Mode
   {
     const char* Name;
@@ -707,10 +698,8 @@ TEST(AgainstVTK, FullResolutionMRI)
     for (bool parallel : { false, true })
     {
       Look(p, s, parallel);
-      auto gpu = p.RenderWith("gpu");
-      auto ours3d = p.RenderWith("3d");
-      auto ours2d = p.RenderWith("2d");
-      const double e3 = RMSE(ours3d, gpu), e2 = RMSE(ours2d, gpu);
+      const Comparison c = CompareWithGPU(p);
+      const double e3 = c.E3, e2 = c.E2;
       const std::string label =
         std::string("ch2 full resolution ") + m.Name + (parallel ? " parallel" : " perspective");
       std::cout << label << ": RMSE vs GPU ray caster: slice3d " << e3 << ", slice2d " << e2
@@ -719,8 +708,8 @@ TEST(AgainstVTK, FullResolutionMRI)
       EXPECT_LE(e2, m.Bound) << label;
       if (!parallel)
       {
-        WritePNG(ours3d, std::string("mri-full-") + m.Name + "-slice3d");
-        WritePNG(gpu, std::string("mri-full-") + m.Name + "-gpu");
+        WritePNG(c.Ours3D, std::string("mri-full-") + m.Name + "-slice3d");
+        WritePNG(c.GPU, std::string("mri-full-") + m.Name + "-gpu");
       }
     }
   }

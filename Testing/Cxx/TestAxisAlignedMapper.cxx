@@ -232,30 +232,12 @@ TEST(AxisAlignedMapper, StackSwitchDoesNotPop)
 // composite and MIP, perspective and parallel, 2 quads per voxel plane: RMSE <= 4e-3.
 TEST(AxisAlignedMapper, WaveletMatchesTheReference)
 {
-  const auto start = std::chrono::steady_clock::now();
-  Scene scene(96, 96);
-  ASSERT_TRUE(scene.Window);
-  AxisAligned(scene);
-  SetUpWavelet(scene);
-  const double focal[3] = { 0.5, 0.5, 0.5 };
-  CompareWithReference(scene, "wavelet", focal, 90.0, 28.0, 30.0, 4e-3);
-  std::cout << "WaveletMatchesTheReference: " << Seconds(start) << " s\n";
+  WaveletAgainstTheReference(vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 4e-3);
 }
 
 TEST(AxisAlignedMapper, MRIMatchesTheReference)
 {
-  if (!std::ifstream(MRIPath).good())
-  {
-    GTEST_SKIP() << MRIPath << " is missing (install mricron-data)";
-  }
-  const auto start = std::chrono::steady_clock::now();
-  Scene scene(96, 96);
-  ASSERT_TRUE(scene.Window);
-  AxisAligned(scene);
-  double focal[3];
-  SetUpMRI(scene, focal);
-  CompareWithReference(scene, "mri", focal, 500.0, 120.0, 30.0, 4e-3);
-  std::cout << "MRIMatchesTheReference: " << Seconds(start) << " s\n";
+  MRIAgainstTheReference(vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 4e-3);
 }
 
 //==============================================================================

@@ -339,29 +339,12 @@ TEST(TextureSliceMapper, ThousandsOfSlicesStayExact)
 // ch2.nii.gz, composite and MIP, perspective and parallel: RMSE <= 2e-3 over the whole image.
 TEST(TextureSliceMapper, WaveletMatchesTheReference)
 {
-  const auto start = std::chrono::steady_clock::now();
-  Scene scene(96, 96);
-  ASSERT_TRUE(scene.Window);
-  SetUpWavelet(scene);
-  const double focal[3] = { 0.5, 0.5, 0.5 };
-  // ACCURACY.md / the issue: RMSE <= 2e-3 at 2 slices per voxel (whole image).
-  CompareWithReference(scene, "wavelet", focal, 90.0, 28.0, 30.0, 2e-3);
-  std::cout << "WaveletMatchesTheReference: " << Seconds(start) << " s\n";
+  WaveletAgainstTheReference(vtkTextureSliceVolumeMapper::VIEW_ALIGNED, 2e-3);
 }
 
 TEST(TextureSliceMapper, MRIMatchesTheReference)
 {
-  if (!std::ifstream(MRIPath).good())
-  {
-    GTEST_SKIP() << MRIPath << " is missing (install mricron-data)";
-  }
-  const auto start = std::chrono::steady_clock::now();
-  Scene scene(96, 96);
-  ASSERT_TRUE(scene.Window);
-  double focal[3];
-  SetUpMRI(scene, focal);
-  CompareWithReference(scene, "mri", focal, 500.0, 120.0, 30.0, 2e-3);
-  std::cout << "MRIMatchesTheReference: " << Seconds(start) << " s\n";
+  MRIAgainstTheReference(vtkTextureSliceVolumeMapper::VIEW_ALIGNED, 2e-3);
 }
 
 //==============================================================================
