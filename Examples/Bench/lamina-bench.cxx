@@ -16,11 +16,13 @@
 // a picture plot-<scene>-<size>.png: error against time, log-log, one mark per setting, the
 // Pareto front of each mapper as a line, drawn with VTK's own charts (vtkChartXY) offscreen.
 //
-// Usage: lamina-bench [--quick | --tiny] [--out DIR] [--frames N]
+// Usage: lamina-bench [--quick | --tiny] [--out DIR] [--frames N] [--scene NAME]...
+//                     [--size N]... [--interpolation nearest|linear]
 //   (default: the full sweep, hours on a CPU renderer; --quick: a few minutes; --tiny: seconds,
 //   for the smoke test). Exit code 2 on a bad argument, 1 on a rendering failure.
 #include "vtkHeadlessRenderWindowFactory.h"
 #include "vtkLaminaImageCompare.h"
+#include "vtkMarschnerLobbSource.h"
 #include "vtkTextureSliceRenderStatistics.h"
 #include "vtkTextureSliceVolumeMapper.h"
 #include "vtkVolumeReferenceIntegrator.h"
@@ -91,7 +93,10 @@ struct Options
 {
   std::string Level = "full"; // full | quick | tiny
   std::string Out = "bench-out";
-  int Frames = 0; // orbit frames after the warm-up (0: the level's default)
+  int Frames = 0;                  // orbit frames after the warm-up (0: the level's default)
+  std::vector<std::string> Scenes; // only these scenes (of the full set)
+  std::vector<int> Sizes;          // only these window sizes
+  std::vector<std::string> Interpolations; // only these interpolations
 };
 
 struct Setting
@@ -156,8 +161,8 @@ vtkSmartPointer<vtkImageData> Wavelet(int n)
   return image;
 }
 
-vtkSmartPointer<vtkImageData> Field(int n, double lo, double hi,
-  const std::function<double(double, double, double)>& f)
+vtkSmartPointer<vtkImageData> Field(
+  int n, double lo, double hi, const std::function<double(double, double, double)>& f)
 {
   auto image = vtkSmartPointer<vtkImageData>::New();
   image->SetDimensions(n, n, n);
@@ -212,7 +217,8 @@ std::vector<Scene> MakeScenes(const std::string& level)
 {
   std::vector<Scene> scenes;
   auto add = [&](const std::string& name, vtkSmartPointer<vtkImageData> image, double lowAt,
-               double maxOpacity) {
+               double maxOpacity)
+  {
     Scene s;
     s.Name = name;
     s.Image = image;
@@ -225,17 +231,9 @@ std::vector<Scene> MakeScenes(const std::string& level)
     return scenes;
   }
   add("wavelet-128", Wavelet(128), 0.3, 0.08);
-  add("marschner-lobb", Field(41, -1.0, 1.0, [](double x, double y, double z) {
-    const double r = std::sqrt(x * x + y * y);
-    return ((1.0 - std::sin(Pi * z / 2.0)) +
-             0.25 * (1.0 + std::cos(2.0 * Pi * 6.0 * std::cos(Pi * r / 2.0)))) /
-      2.5;
-  }), 0.45, 0.5);
-  if (level == "quick")
-  {
-    return scenes;
-  }
-  add("wavelet-256", Wavelet(256), 0.3, 0.05);
+  vtkNew<vtkMarschnerLobbSource> marschnerLobb; // 41^3, f_M = 6, alpha = 0.25
+  marschnerLobb->Update();
+  add("marschner-lobb", marschnerLobb->GetOutput(), 0.45, 0.5);
   const char* mri = "/usr/share/mricron/templates/ch2.nii.gz";
   if (std::ifstream(mri).good())
   {
@@ -246,29 +244,39 @@ std::vector<Scene> MakeScenes(const std::string& level)
     image->DeepCopy(reader->GetOutput());
     add("mri-ch2", image, 0.15, 0.2);
   }
+  if (level == "quick")
+  {
+    return scenes;
+  }
+  add("wavelet-256", Wavelet(256), 0.3, 0.05);
   // Sparse: six small Gaussian blobs in an empty 128^3 box (under 10% non-empty).
-  add("sparse-128", Field(128, 0.0, 127.0, [](double x, double y, double z) {
-    const double c[6][3] = { { 20, 30, 40 }, { 100, 25, 60 }, { 64, 64, 64 }, { 30, 100, 90 },
-      { 95, 95, 20 }, { 70, 20, 110 } };
-    double v = 0.0;
-    for (const auto& p : c)
-    {
-      const double r2 = (x - p[0]) * (x - p[0]) + (y - p[1]) * (y - p[1]) + (z - p[2]) * (z - p[2]);
-      v += std::exp(-r2 / 50.0);
-    }
-    return v;
-  }), 0.05, 0.6);
+  add("sparse-128",
+    Field(128, 0.0, 127.0,
+      [](double x, double y, double z)
+      {
+        const double c[6][3] = { { 20, 30, 40 }, { 100, 25, 60 }, { 64, 64, 64 }, { 30, 100, 90 },
+          { 95, 95, 20 }, { 70, 20, 110 } };
+        double v = 0.0;
+        for (const auto& p : c)
+        {
+          const double r2 =
+            (x - p[0]) * (x - p[0]) + (y - p[1]) * (y - p[1]) + (z - p[2]) * (z - p[2]);
+          v += std::exp(-r2 / 50.0);
+        }
+        return v;
+      }),
+    0.05, 0.6);
   return scenes;
 }
 
 std::vector<Setting> MakeSettings(const std::string& level)
 {
-  std::vector<double> rates = { 0.5, 1, 2, 4, 8 };
+  std::vector<double> rates = { 0.125, 0.25, 0.5, 1, 2, 4, 8 };
   std::vector<std::string> interpolations = { "nearest", "linear" };
   std::vector<double> cpuRates = { 1, 2 };
   if (level == "quick")
   {
-    rates = { 0.5, 1, 2, 4 };
+    rates = { 0.125, 0.25, 0.5, 1, 2, 4 };
     interpolations = { "linear" };
     cpuRates = { 1 };
   }
@@ -303,8 +311,9 @@ void Place(vtkCamera* camera, vtkImageData* image, int step)
   double b[6];
   image->GetBounds(b);
   const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
-  const double r = 0.5 * std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
-                          (b[5] - b[4]) * (b[5] - b[4]));
+  const double r = 0.5 *
+    std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
+      (b[5] - b[4]) * (b[5] - b[4]));
   const double az = (30.0 + 10.0 * step) * Pi / 180.0, el = 20.0 * Pi / 180.0;
   const double d = 2.5 * r / std::sin(15.0 * Pi / 180.0) * 0.5;
   camera->SetFocalPoint(c);
@@ -313,35 +322,6 @@ void Place(vtkCamera* camera, vtkImageData* image, int step)
   camera->SetViewUp(0.0, 1.0, 0.0);
   camera->SetViewAngle(30.0);
   camera->SetClippingRange(0.5 * (d - r), d + 2.0 * r);
-}
-
-// The window's pixels as premultiplied float RGBA over transparent black (row 0 at the bottom).
-vtkSmartPointer<vtkImageData> GrabRGBA(vtkRenderWindow* window)
-{
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(window);
-  grab->SetInputBufferTypeToRGBA();
-  grab->ReadFrontBufferOff();
-  grab->ShouldRerenderOff();
-  grab->Update();
-  vtkImageData* raw = grab->GetOutput();
-  int dims[3];
-  raw->GetDimensions(dims);
-  vtkDataArray* in = raw->GetPointData()->GetScalars();
-  vtkNew<vtkFloatArray> rgba;
-  rgba->SetNumberOfComponents(4);
-  rgba->SetNumberOfTuples(in->GetNumberOfTuples());
-  for (vtkIdType i = 0; i < in->GetNumberOfTuples(); ++i)
-  {
-    for (int c = 0; c < 4; ++c)
-    {
-      rgba->SetComponent(i, c, in->GetComponent(i, c) / 255.0);
-    }
-  }
-  auto out = vtkSmartPointer<vtkImageData>::New();
-  out->SetDimensions(dims[0], dims[1], 1);
-  out->GetPointData()->SetScalars(rgba);
-  return out;
 }
 
 vtkSmartPointer<vtkVolumeMapper> MakeMapper(const Setting& s, vtkImageData* image)
@@ -434,7 +414,8 @@ double Roofline(vtkOpenGLRenderWindow* window, int size, bool array)
     (array ? "sampler2DArray" : "sampler3D") +
     " volume;\nuniform float r;\nvoid main(){ float s = texture(volume, vec3(uv, " +
     (array ? "r * 64.0" : "r") + ")).r; colour = vec4(s, s, s, s) * 0.01; }\n";
-  auto compile = [](GLenum type, const char* source) {
+  auto compile = [](GLenum type, const char* source)
+  {
     GLuint shader = glCreateShader(type);
     glShaderSource(shader, 1, &source, nullptr);
     glCompileShader(shader);
@@ -463,7 +444,8 @@ double Roofline(vtkOpenGLRenderWindow* window, int size, bool array)
     glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
   }
   glFinish();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   glDisable(GL_BLEND);
   glBindVertexArray(0);
   glDeleteVertexArrays(1, &vao);
@@ -525,10 +507,10 @@ bool Plot(const std::vector<Point>& points, const std::string& title, const std:
   chart->GetAxis(vtkAxis::LEFT)->SetTitle("RMSE against the fp64 reference");
   chart->GetAxis(vtkAxis::BOTTOM)->SetLogScale(true);
   chart->GetAxis(vtkAxis::LEFT)->SetLogScale(true);
-  const std::map<std::string, std::array<unsigned char, 3>> colours = { { "slice2d",
-                                                                            { 0, 114, 178 } },
-    { "slice3d", { 213, 94, 0 } }, { "gpu-raycast", { 0, 158, 115 } },
-    { "cpu-raycast", { 120, 120, 120 } } };
+  const std::map<std::string, std::array<unsigned char, 3>> colours = {
+    { "slice2d", { 0, 114, 178 } }, { "slice3d", { 213, 94, 0 } },
+    { "gpu-raycast", { 0, 158, 115 } }, { "cpu-raycast", { 120, 120, 120 } }
+  };
   for (const auto& entry : colours)
   {
     std::vector<const Point*> mine;
@@ -544,7 +526,8 @@ bool Plot(const std::vector<Point>& points, const std::string& title, const std:
       continue;
     }
     const auto& c = entry.second;
-    auto table = [](const std::vector<const Point*>& ps) {
+    auto table = [](const std::vector<const Point*>& ps)
+    {
       vtkNew<vtkTable> t;
       vtkNew<vtkDoubleArray> x, y;
       x->SetName("time");
@@ -593,7 +576,9 @@ bool Plot(const std::vector<Point>& points, const std::string& title, const std:
 int Usage(const std::string& message)
 {
   std::cerr << "lamina-bench: " << message
-            << "\nusage: lamina-bench [--quick | --tiny] [--out DIR] [--frames N]\n";
+            << "\nusage: lamina-bench [--quick | --tiny] [--out DIR] [--frames N] [--scene NAME]..."
+               " [--size N]... [--interpolation nearest|linear]\n"
+               "scenes: wavelet-128 marschner-lobb mri-ch2 wavelet-256 sparse-128\n";
   return 2;
 }
 }
@@ -622,6 +607,29 @@ int main(int argc, char* argv[])
       }
       o.Frames = static_cast<int>(n);
     }
+    else if (a == "--scene" && i + 1 < argc)
+    {
+      o.Scenes.push_back(argv[++i]);
+    }
+    else if (a == "--size" && i + 1 < argc)
+    {
+      char* end = nullptr;
+      const long n = std::strtol(argv[++i], &end, 10);
+      if (!end || *end || n < 16 || n > 8192)
+      {
+        return Usage(std::string("--size '") + argv[i] + "': expected 16..8192 pixels");
+      }
+      o.Sizes.push_back(static_cast<int>(n));
+    }
+    else if (a == "--interpolation" && i + 1 < argc)
+    {
+      const std::string v = argv[++i];
+      if (v != "nearest" && v != "linear")
+      {
+        return Usage("--interpolation '" + v + "': expected nearest or linear");
+      }
+      o.Interpolations.push_back(v);
+    }
     else
     {
       return Usage("unknown argument '" + a + "'");
@@ -631,14 +639,46 @@ int main(int argc, char* argv[])
   {
     return Usage("--out '" + o.Out + "': cannot create the folder");
   }
-  const int frames = o.Frames > 0 ? o.Frames : (o.Level == "full" ? 8 : (o.Level == "quick" ? 3 : 1));
-  const std::vector<int> sizes =
-    o.Level == "full" ? std::vector<int>{ 512, 1024 } : (o.Level == "quick" ? std::vector<int>{ 512 } : std::vector<int>{ 64 });
-  const std::vector<Scene> scenes = MakeScenes(o.Level);
-  const std::vector<Setting> settings = MakeSettings(o.Level);
+  nlohmann::json meta;
+  const int frames =
+    o.Frames > 0 ? o.Frames : (o.Level == "full" ? 8 : (o.Level == "quick" ? 3 : 1));
+  const std::vector<int> sizes = !o.Sizes.empty() ? o.Sizes
+    : o.Level == "full"                           ? std::vector<int>{ 512, 1024 }
+    : o.Level == "quick"                          ? std::vector<int>{ 512 }
+                                                  : std::vector<int>{ 64 };
+  std::vector<Scene> scenes;
+  for (const Scene& s : MakeScenes(o.Level))
+  {
+    if (o.Scenes.empty() || std::find(o.Scenes.begin(), o.Scenes.end(), s.Name) != o.Scenes.end())
+    {
+      scenes.push_back(s);
+    }
+  }
+  if (scenes.empty())
+  {
+    return Usage("--scene: none of the named scenes is in this level's set");
+  }
+  std::vector<Setting> settings;
+  for (const Setting& s : MakeSettings(o.Level))
+  {
+    if (o.Interpolations.empty() ||
+      std::find(o.Interpolations.begin(), o.Interpolations.end(), s.Interpolation) !=
+        o.Interpolations.end())
+    {
+      settings.push_back(s);
+    }
+  }
+  if (settings.empty())
+  {
+    return Usage("--interpolation: no setting of this level uses it");
+  }
+  meta["settings"] = nlohmann::json::array();
+  for (const Setting& s : settings)
+  {
+    meta["settings"].push_back(s.Label());
+  }
 
   std::vector<Point> points;
-  nlohmann::json meta;
   {
     utsname u{};
     uname(&u);
@@ -670,7 +710,8 @@ int main(int argc, char* argv[])
   {
     for (int size : sizes)
     {
-      vtkSmartPointer<vtkRenderWindow> window = vtkHeadlessRenderWindowFactory::CreateRenderWindow();
+      vtkSmartPointer<vtkRenderWindow> window =
+        vtkHeadlessRenderWindowFactory::CreateRenderWindow();
       if (!window)
       {
         std::cerr << "lamina-bench: no render window could be created\n";
@@ -696,8 +737,7 @@ int main(int argc, char* argv[])
         roofline3D[size] = Roofline(gl, size, false);
         roofline2D[size] = Roofline(gl, size, true);
         std::cerr << "roofline " << size << "^2: " << roofline3D[size] * 1e9
-                  << " ns per fragment (3D texture), " << roofline2D[size] * 1e9
-                  << " (2D array)\n";
+                  << " ns per fragment (3D texture), " << roofline2D[size] * 1e9 << " (2D array)\n";
       }
       unsigned int query = 0;
       window->MakeCurrent();
@@ -727,8 +767,8 @@ int main(int argc, char* argv[])
           std::cerr << "lamina-bench: the reference integrator failed on " << scene.Name << "\n";
           return 1;
         }
-        std::cerr << scene.Name << " " << size << "^2: reference ("
-                  << (k ? "linear" : "nearest") << ") in "
+        std::cerr << scene.Name << " " << size << "^2: reference (" << (k ? "linear" : "nearest")
+                  << ") in "
                   << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
                   << " s\n";
         reference[k] = vtkSmartPointer<vtkImageData>::New();
@@ -785,7 +825,7 @@ int main(int argc, char* argv[])
         else
         {
           window->Render();
-          picture = GrabRGBA(window);
+          picture = vtkHeadlessRenderWindowFactory::CaptureRGBA(window);
         }
         vtkNew<vtkLaminaImageCompare> cmp;
         if (!reference[k] || !cmp->Compare(picture, reference[k]))
@@ -913,7 +953,8 @@ int main(int argc, char* argv[])
       {
         if (l.Slices > 0 && l.CoveredPixels > 0 && l.MedianGPU > 0)
         {
-          const double perFragment = l.MedianGPU / (static_cast<double>(l.Slices) * l.CoveredPixels);
+          const double perFragment =
+            l.MedianGPU / (static_cast<double>(l.Slices) * l.CoveredPixels);
           const double ratio =
             perFragment / (l.S.Mapper == "slice2d" ? roofline2D[size] : roofline3D[size]);
           if (bestLabel.empty() || ratio < bestRatio)
