@@ -26,7 +26,6 @@
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
 #include "vtkVolumeReferenceIntegrator.h"
-#include "vtkWindowToImageFilter.h"
 
 #include <nlohmann/json.hpp>
 
@@ -388,14 +387,9 @@ int main(int argc, char* argv[])
     }
     else
     {
-      vtkNew<vtkWindowToImageFilter> grab;
-      grab->SetInput(window);
-      grab->SetInputBufferTypeToRGBA();
-      grab->ReadFrontBufferOff();
-      grab->ShouldRerenderOff();
-      grab->Update();
-      result = Composite(grab->GetOutput()->GetPointData()->GetScalars(), opt.Width, opt.Height,
-        1.0 / 255.0, opt.Background);
+      vtkSmartPointer<vtkImageData> window8 = vtkHeadlessRenderWindowFactory::CaptureRGBA(window);
+      result = Composite(
+        window8->GetPointData()->GetScalars(), opt.Width, opt.Height, 1.0, opt.Background);
     }
     stats["window"] = vtkHeadlessRenderWindowFactory::DescribeRenderWindow(window);
   }
