@@ -943,14 +943,30 @@ int vtkTextureSliceVolumeMapper::BuildStacks(vtkRenderer* ren, vtkImageData* inp
     shift->SetElement(a, 3, extent[2 * a]);
   }
   vtkMatrix4x4::Multiply4x4(f.IndexToWorld, shift, boxToWorld);
-  // World distance between voxel planes, and the stacks' quad spacings.
-  double quadSpacing[3], largest = 0.0;
+  // World distance between voxel planes. SlicesPerVoxel counts per smallest voxel spacing, as in
+  // the view-aligned mode: stack a gets S * (its plane distance / the smallest) quads per voxel
+  // plane, so every stack's quads are the same world distance apart (with anisotropic voxels a
+  // stack of sparse planes is not sampled more coarsely along the ray).
+  double planeDistance[3], smallest = std::numeric_limits<double>::max();
   for (int a = 0; a < 3; ++a)
   {
-    quadSpacing[a] = 1.0 / (vtkMath::Norm(f.Inverse[a]) * S);
-    largest = std::max(largest, quadSpacing[a]);
+    planeDistance[a] = 1.0 / vtkMath::Norm(f.Inverse[a]);
+    if (texDims[a] > 1 || cellData)
+    {
+      smallest = std::min(smallest, planeDistance[a]);
+    }
   }
-  in.GrowPlanes(this->ClippingPlanes, f.NumberOfPlanes, largest);
+  if (smallest == std::numeric_limits<double>::max())
+  {
+    smallest = planeDistance[0];
+  }
+  double rate[3], quadSpacing[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    rate[a] = S * planeDistance[a] / smallest;
+    quadSpacing[a] = smallest / S;
+  }
+  in.GrowPlanes(this->ClippingPlanes, f.NumberOfPlanes, smallest / S);
   const double cropBox[6] = { f.Crop[0] - extent[0], f.Crop[1] - extent[0], f.Crop[2] - extent[2],
     f.Crop[3] - extent[2], f.Crop[4] - extent[4], f.Crop[5] - extent[4] };
   // The margin stack a needs: half a quad spacing times the steepest ray's tangent against the
@@ -999,6 +1015,9 @@ int vtkTextureSliceVolumeMapper::BuildStacks(vtkRenderer* ren, vtkImageData* inp
     geometry->SetCellData(cellData);
     geometry->SetBoxToWorldMatrix(boxToWorld);
     geometry->SetSlicesPerVoxel(S);
+    // The stack's count is checked against the rate of its own axis (set below); the other
+    // axes are counted at that rate too, so the geometry's own limit is widened.
+    geometry->SetMaximumNumberOfSlices(1 << 20);
     geometry->SetInterpolationType(interpolation);
     geometry->SetBlendBand(this->StackBlendBand);
     geometry->SetCamera(camera);
@@ -1015,6 +1034,8 @@ int vtkTextureSliceVolumeMapper::BuildStacks(vtkRenderer* ren, vtkImageData* inp
     double m[3];
     margin(major->GetSlicingAxis(), m);
     major->SetQuadMargin(m);
+    major->SetSlicesPerVoxel(rate[major->GetSlicingAxis()]);
+    major->SetForcedAxis(major->GetSlicingAxis()); // the rate is that axis's
     ok = major->Update();
   }
   const double weight = ok ? major->GetBlendWeight() : 0.0;
@@ -1025,6 +1046,7 @@ int vtkTextureSliceVolumeMapper::BuildStacks(vtkRenderer* ren, vtkImageData* inp
     margin(secondAxis, m);
     second->SetForcedAxis(secondAxis);
     second->SetQuadMargin(m);
+    second->SetSlicesPerVoxel(rate[secondAxis]);
     ok = second->Update();
   }
   if (!ok)

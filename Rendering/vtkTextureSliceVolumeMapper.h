@@ -18,7 +18,8 @@
  * texture array with one layer per voxel plane along index axis a, uploaded the first time a
  * view needs it and kept while MaxMemoryInBytes allows (a stack the view does not need is
  * evicted to make room). Each frame draws the quads of the stack most parallel to the view
- * (vtkAxisAlignedSliceGeometry: SlicesPerVoxel quads per voxel plane; linear interpolation
+ * (vtkAxisAlignedSliceGeometry: SlicesPerVoxel quads per smallest voxel spacing, so that every
+ * stack's quads lie the same world distance apart; linear interpolation
  * blends a quad's two planes, nearest takes the closest), each standing for its slab clamped to
  * the pixel's chord with the opacity corrected per pixel for the ray's own length through it
  * (spacing / |cos theta|). Within StackBlendBand degrees of a major-axis switch the two candidate

@@ -105,3 +105,7 @@ add_test(NAME gl.TestBenchOutputs.egl
   COMMAND env -u DISPLAY LAMINA_WINDOW=egl LAMINA_TEST_OUTPUT=${lamina_test_output}
     LAMINA_BENCH=$<TARGET_FILE:lamina-bench> $<TARGET_FILE:TestBenchOutputs>)
 set_tests_properties(gl.TestBenchOutputs.egl PROPERTIES LABELS "gl;egl")
+# The stress suite (ACCURACY.md 15-23): its own label, run in CI with the rest.
+lamina_add_gl_test(TestStress)
+target_link_libraries(TestStress PRIVATE VTK::IOImage VTK::opengl)
+set_property(TEST gl.TestStress.egl gl.TestStress.xvfb APPEND PROPERTY LABELS stress)
