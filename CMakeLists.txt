@@ -15,6 +15,22 @@ include(CTest)
 # A shared library keeps EGL, X11 and OpenImageIO private: consumers need none of them.
 option(BUILD_SHARED_LIBS "Build shared libraries" ON)
 option(LAMINA_BUILD_EXAMPLES "Build lamina-render and the embedding example" ON)
+# AddressSanitizer and UndefinedBehaviorSanitizer for the library, the examples and the tests
+# (scripts/sanitize.sh builds with it and runs the CPU and EGL tests).
+option(LAMINA_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(LAMINA_FUZZ "Build the libFuzzer harness (clang; implies the sanitizers)" OFF)
+if (LAMINA_FUZZ)
+  if (NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LAMINA_FUZZ needs clang (CXX=clang++)")
+  endif ()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  set(LAMINA_SANITIZE ON)
+endif ()
+if (LAMINA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif ()
 
 # Debian's VTK 9.1 exports VTK::mpi: MPI must be found before VTK or configuration fails.
 find_package(MPI COMPONENTS C)
@@ -33,7 +49,7 @@ pkg_check_modules(LaminaOIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.2)
 find_package(X11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-set(lamina_warning_flags -Wall -Wextra -Wshadow=local -Wnon-virtual-dtor)
+set(lamina_warning_flags -Wall -Wextra -Wnon-virtual-dtor $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>)
 
 # vtk_module_build adds a module's folder relative to the top source folder, and CMake will not
 # add the root as its own subfolder: Module/vtk.module is a link to the one descriptor at the root.
@@ -73,4 +89,8 @@ if (LAMINA_BUILD_EXAMPLES)
 endif ()
 if (BUILD_TESTING)
   add_subdirectory(Testing)
+endif ()
+# The libFuzzer harness (clang only; scripts/fuzz.sh builds and runs it).
+if (LAMINA_FUZZ)
+  add_subdirectory(Testing/Fuzz)
 endif ()

@@ -30,6 +30,12 @@ vtkStandardNewMacro(vtkVolumeReferenceIntegrator);
 
 namespace
 {
+// v clamped to [0, hi] for an index; a NaN (a ray parameter that overflowed) gives 0.
+inline double FiniteClamp(double v, double hi)
+{
+  return v >= 0.0 ? (v <= hi ? v : hi) : 0.0;
+}
+
 //------------------------------------------------------------------------------
 // Gauss-Legendre rule on [0, 1] with its collocation (spectral integration) matrix:
 // S[i][j] = int_0^X[i] L_j(x) dx, L_j the Lagrange basis polynomial of node j, so that
@@ -760,7 +766,7 @@ void RayWalker::TraceImage(const double p0[3], const double d[3], double tin, do
         const double pm = p0[k] + d[k] * tm;
         const int imax = sc.CellData ? n[k] - 2 : n[k] - 1;
         double fi = sc.CellData ? std::floor(pm) : std::floor(pm + 0.5);
-        fi = std::min(std::max(fi, 0.0), static_cast<double>(imax));
+        fi = FiniteClamp(fi, static_cast<double>(imax));
         id += static_cast<vtkIdType>(fi) * stride[k];
       }
       if (sc.NComp > 1)
@@ -787,7 +793,7 @@ void RayWalker::TraceImage(const double p0[3], const double d[3], double tin, do
       int c1;
       if (!sc.CellData)
       {
-        c0 = static_cast<int>(std::min(std::max(std::floor(pm), 0.0), n[k] - 2.0));
+        c0 = static_cast<int>(FiniteClamp(std::floor(pm), n[k] - 2.0));
         c1 = c0 + 1;
         base = c0;
       }
@@ -796,7 +802,7 @@ void RayWalker::TraceImage(const double p0[3], const double d[3], double tin, do
         const int nc = n[k] - 1;
         if (nc >= 2)
         {
-          c0 = static_cast<int>(std::min(std::max(std::floor(pm - 0.5), 0.0), nc - 2.0));
+          c0 = static_cast<int>(FiniteClamp(std::floor(pm - 0.5), nc - 2.0));
           c1 = c0 + 1;
         }
         else
@@ -1009,8 +1015,8 @@ void RayWalker::ConstantPiece(double s, double len)
 
 //------------------------------------------------------------------------------
 // Appends to cuts every u in (0, 1) where the cubic crosses a value of br (sorted).
-void AppendBreakRoots(const CubicSegment& seg, const std::vector<double>& br,
-  std::vector<double>& cuts)
+void AppendBreakRoots(
+  const CubicSegment& seg, const std::vector<double>& br, std::vector<double>& cuts)
 {
   double knots[4];
   int nk = 0;
@@ -1916,8 +1922,7 @@ struct RowWorker
 // Finite, sorted, unique.
 void FinishBreaks(std::vector<double>& breaks)
 {
-  breaks.erase(
-    std::remove_if(breaks.begin(), breaks.end(), [](double v) { return !IsFinite(v); }),
+  breaks.erase(std::remove_if(breaks.begin(), breaks.end(), [](double v) { return !IsFinite(v); }),
     breaks.end());
   std::sort(breaks.begin(), breaks.end());
   breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
@@ -2191,6 +2196,19 @@ int vtkVolumeReferenceIntegrator::Render()
     {
       vtkErrorMacro("Render: input vtkImageData direction matrix is singular or not finite.");
       return 0;
+    }
+    // The volume's extent in world units must itself be finite (a finite spacing times a large
+    // extent can overflow): every ray parameter is computed from it.
+    for (int k = 0; k < 3; ++k)
+    {
+      const double lo = origin[k] + ext[2 * k] * sp[k], hi = origin[k] + ext[2 * k + 1] * sp[k];
+      if (!IsFinite(lo) || !IsFinite(hi) || !IsFinite(hi - lo) || std::fabs(hi) > 1e150 ||
+        std::fabs(lo) > 1e150)
+      {
+        vtkErrorMacro("Render: input vtkImageData bounds along axis "
+          << k << " (" << lo << ", " << hi << ") are not finite or beyond 1e150.");
+        return 0;
+      }
     }
 
     vtkDataArray* scalars = nullptr;

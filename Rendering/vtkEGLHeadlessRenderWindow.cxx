@@ -12,6 +12,7 @@
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -22,8 +23,18 @@ namespace
 std::mutex DisplayMutex;
 std::map<EGLDisplay, int>& DisplayUsers()
 {
-  static std::map<EGLDisplay, int> users;
-  return users;
+  // Never destroyed: a window that is itself a static (an application's, a fuzz harness's)
+  // releases its display during static destruction, after a plain static map would be gone.
+  static auto* users = new std::map<EGLDisplay, int>;
+  return *users;
+}
+
+// An EGL error code as 0x...: VTK's message streams take no manipulators.
+std::string HexCode(EGLint code)
+{
+  std::ostringstream s;
+  s << "0x" << std::hex << code;
+  return s.str();
 }
 
 int PlatformFromEnvironment()
@@ -165,9 +176,9 @@ vtkStandardNewMacro(vtkEGLHeadlessRenderWindow);
 //------------------------------------------------------------------------------
 vtkEGLHeadlessRenderWindow::vtkEGLHeadlessRenderWindow()
   : Platform(PlatformFromEnvironment())
-  , DeviceIndex(DeviceFromEnvironment())
   , Internal(new Internals)
 {
+  this->DeviceIndex = DeviceFromEnvironment(); // vtkRenderWindow's member, our default
   // There is no screen: the image stays in VTK's display framebuffer.
   this->FrameBlitMode = NoBlit;
   this->ShowWindow = false;
@@ -205,8 +216,8 @@ bool vtkEGLHeadlessRenderWindow::InitializeContext()
     eglGetProcAddress("eglGetPlatformDisplayEXT"));
   auto queryDevices =
     reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
-  auto queryDeviceString = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(
-    eglGetProcAddress("eglQueryDeviceStringEXT"));
+  auto queryDeviceString =
+    reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(eglGetProcAddress("eglQueryDeviceStringEXT"));
   if (!getPlatformDisplay)
   {
     vtkErrorMacro("EGL has no eglGetPlatformDisplayEXT: cannot create a headless context");
@@ -229,8 +240,8 @@ bool vtkEGLHeadlessRenderWindow::InitializeContext()
           continue;
         }
         // On AUTO, Mesa's software device is left to the surfaceless platform below.
-        const char* devExts = queryDeviceString ? queryDeviceString(devices[i], EGL_EXTENSIONS)
-                                                : nullptr;
+        const char* devExts =
+          queryDeviceString ? queryDeviceString(devices[i], EGL_EXTENSIONS) : nullptr;
         if (this->Platform == AUTO && this->DeviceIndex < 0 &&
           HasExtension(devExts, "EGL_MESA_device_software"))
         {
@@ -316,7 +327,7 @@ void vtkEGLHeadlessRenderWindow::MakeCurrent()
   {
     if (!eglMakeCurrent(in.Display, EGL_NO_SURFACE, EGL_NO_SURFACE, in.Context))
     {
-      vtkErrorMacro("eglMakeCurrent failed (EGL error 0x" << std::hex << eglGetError() << ")");
+      vtkErrorMacro("eglMakeCurrent failed (EGL error " << HexCode(eglGetError()) << ")");
     }
   }
 }

@@ -61,10 +61,9 @@ public:
   ///@{
   /**
    * Index of the EGL device to use on the device platform; -1 picks the first hardware device
-   * that initializes. Default is -1, or the environment variable LAMINA_EGL_DEVICE.
+   * that initializes. Default is -1, or the environment variable LAMINA_EGL_DEVICE. (The
+   * accessors are vtkRenderWindow's SetDeviceIndex()/GetDeviceIndex().)
    */
-  vtkSetMacro(DeviceIndex, int);
-  vtkGetMacro(DeviceIndex, int);
   ///@}
 
   /**
@@ -100,7 +99,6 @@ protected:
   void OpenGLInitContext() override;
 
   int Platform;
-  int DeviceIndex;
 
 private:
   vtkEGLHeadlessRenderWindow(const vtkEGLHeadlessRenderWindow&) = delete;

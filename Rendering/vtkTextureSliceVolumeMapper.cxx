@@ -1470,7 +1470,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   int dims[3];
   input->GetDimensions(dims);
-  if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1 || input->GetNumberOfPoints() < 1)
+  if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1)
   {
     vtkErrorMacro("The input volume is empty (dimensions " << dims[0] << " x " << dims[1] << " x "
                                                            << dims[2] << ")");
@@ -1501,7 +1501,15 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     texDims[a] = cellData ? std::max(1, dims[a] - 1) : dims[a];
   }
-  const vtkIdType expected = static_cast<vtkIdType>(texDims[0]) * texDims[1] * texDims[2];
+  // The voxel count in 64 bits, checked: dimensions up to 2^31 - 1 each must not overflow.
+  long long expected = 0;
+  if (__builtin_mul_overflow(static_cast<long long>(texDims[0]), texDims[1], &expected) ||
+    __builtin_mul_overflow(expected, static_cast<long long>(texDims[2]), &expected))
+  {
+    vtkErrorMacro("The input volume " << dims[0] << " x " << dims[1] << " x " << dims[2]
+                                      << " has more voxels than a 64-bit count holds");
+    return;
+  }
   if (scalars->GetNumberOfTuples() != expected)
   {
     vtkErrorMacro("The scalar array '" << (scalars->GetName() ? scalars->GetName() : "") << "' has "

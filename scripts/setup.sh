@@ -4,6 +4,7 @@
 # packages (a few dpkg queries) and lets ninja find nothing to do.
 #   LAMINA_BUILD_DIR  build folder (default: build, beside this script's parent)
 #   LAMINA_BUILD_TYPE CMake build type (default: Release)
+#   LAMINA_SETUP_BUILD 0: install the packages only (the sanitizer and fuzz scripts' use)
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -12,6 +13,8 @@ build="${LAMINA_BUILD_DIR:-$root/build}"
 packages=(
   # toolchain
   cmake ninja-build g++ pkg-config libgtest-dev
+  # the fuzz harness: clang with libFuzzer and the sanitizer runtimes
+  clang
   # VTK 9.1 (Debian's build is for X; it exports VTK::mpi, so MPI comes with it)
   libvtk9-dev
   # headless OpenGL: Mesa's llvmpipe through EGL, and an X server for the X route
@@ -35,6 +38,9 @@ if [ ${#missing[@]} -gt 0 ]; then
     "${missing[@]}" >/dev/null
 fi
 
+if [ "${LAMINA_SETUP_BUILD:-1}" = 0 ]; then
+  exit 0
+fi
 if [ ! -f "$build/build.ninja" ]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE="${LAMINA_BUILD_TYPE:-Release}"
 fi

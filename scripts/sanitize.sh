@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# AddressSanitizer + UndefinedBehaviorSanitizer: builds build-sanitize (LAMINA_SANITIZE=ON) and
+# runs the CPU tests and the GL tests through EGL under them; any report fails the run (UBSan
+# halts on the first). LeakSanitizer's suppressions (Testing/Sanitizers/lsan.supp) name the
+# libraries that are not ours and why. Extra arguments go to ctest.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+LAMINA_SETUP_BUILD=0 "$root/scripts/setup.sh" # the packages only
+build="${LAMINA_SANITIZE_BUILD_DIR:-$root/build-sanitize}"
+if [ ! -f "$build/build.ninja" ]; then
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLAMINA_SANITIZE=ON
+fi
+cmake --build "$build" -j "$(nproc)"
+export LSAN_OPTIONS="suppressions=$root/Testing/Sanitizers/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+# The CPU tests with leak detection. (The installed-package test builds an uninstrumented
+# consumer: left to the plain run.)
+ASAN_OPTIONS="detect_leaks=1:halt_on_error=1" \
+  ctest --test-dir "$build" --output-on-failure -j 2 -L cpu -E "install|ImageIO" "$@"
+# The image tests with the slow unwinder: LSan must see through OpenImageIO and libpng (built
+# without frame pointers) to match the PNG reader's suppression.
+ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:fast_unwind_on_malloc=0" \
+  ctest --test-dir "$build" --output-on-failure -R "cpu.TestImageIO" "$@"
+# The GL tests (EGL) without leak detection: Mesa unloads its driver at exit, so the driver's
+# process-lifetime allocations are reported from an "unknown module" no suppression can name.
+# Memory errors (overflows, use after free) and undefined behaviour are still reports. The
+# bench smoke test runs in the plain suite.
+ASAN_OPTIONS="detect_leaks=0:halt_on_error=1" \
+  ctest --test-dir "$build" --output-on-failure -j 2 -L egl -E "Bench" "$@"
