@@ -247,11 +247,10 @@ struct Scene
   }
 };
 
-// The exact chord of pixel (i, j)'s ray through the world box [lo, hi]^3 between the near and
-// far planes, rays as the reference integrator defines them: NDC pixel centres unprojected at
-// z = -1 and +1 through the inverse composite projection. Entry and exit points on request.
-inline double Chord(vtkCamera* camera, int w, int h, int i, int j, const double lo[3],
-  const double hi[3], double entry[3] = nullptr, double exit[3] = nullptr)
+// Pixel (i, j)'s ray as the reference integrator defines it: the NDC pixel centre unprojected
+// at z = -1 (p, on the near plane) and +1 (p + d, on the far plane) through the inverse
+// composite projection.
+inline void PixelRay(vtkCamera* camera, int w, int h, int i, int j, double p[3], double d[3])
 {
   vtkNew<vtkMatrix4x4> inverse;
   inverse->DeepCopy(camera->GetCompositeProjectionTransformMatrix(double(w) / h, -1.0, 1.0));
@@ -260,12 +259,20 @@ inline double Chord(vtkCamera* camera, int w, int h, int i, int j, const double 
   double a[4] = { x, y, -1.0, 1.0 }, b[4] = { x, y, 1.0, 1.0 };
   inverse->MultiplyPoint(a, a);
   inverse->MultiplyPoint(b, b);
-  double p[3], d[3];
   for (int k = 0; k < 3; ++k)
   {
     p[k] = a[k] / a[3];
     d[k] = b[k] / b[3] - p[k];
   }
+}
+
+// The exact chord of pixel (i, j)'s ray (PixelRay) through the world box [lo, hi]^3 between the
+// near and far planes. Entry and exit points on request.
+inline double Chord(vtkCamera* camera, int w, int h, int i, int j, const double lo[3],
+  const double hi[3], double entry[3] = nullptr, double exit[3] = nullptr)
+{
+  double p[3], d[3];
+  PixelRay(camera, w, h, i, j, p, d);
   double t0 = 0.0, t1 = 1.0;
   for (int k = 0; k < 3; ++k)
   {

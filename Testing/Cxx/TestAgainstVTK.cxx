@@ -319,30 +319,13 @@ double ViewDepth(vtkCamera* camera, double z)
   return 2.0 * n * f / ((f + n) - ndc * (f - n));
 }
 
-// Pixel (i, j)'s ray as the reference integrator defines it: origin p, direction d (unit).
-void PixelRay(vtkCamera* camera, int w, int h, int i, int j, double p[3], double d[3])
-{
-  vtkNew<vtkMatrix4x4> inverse;
-  inverse->DeepCopy(camera->GetCompositeProjectionTransformMatrix(double(w) / h, -1.0, 1.0));
-  inverse->Invert();
-  const double x = (i + 0.5) / w * 2.0 - 1.0, y = (j + 0.5) / h * 2.0 - 1.0;
-  double a[4] = { x, y, -1.0, 1.0 }, b[4] = { x, y, 1.0, 1.0 };
-  inverse->MultiplyPoint(a, a);
-  inverse->MultiplyPoint(b, b);
-  for (int k = 0; k < 3; ++k)
-  {
-    p[k] = a[k] / a[3];
-    d[k] = b[k] / b[3] - p[k];
-  }
-  vtkMath::Normalize(d);
-}
-
 // The view depth of the first crossing of rho = iso along pixel (i, j)'s ray inside [-1, 1]^3
 // (the entry point is not a crossing), or +inf: marched in 4000 steps, then bisected.
 double AnalyticDepth(vtkCamera* camera, int w, int h, int i, int j, double iso)
 {
   double p[3], d[3];
   PixelRay(camera, w, h, i, j, p, d);
+  vtkMath::Normalize(d);
   double t0 = 0.0, t1 = 1e30;
   for (int k = 0; k < 3; ++k)
   {
