@@ -21,6 +21,7 @@ void vtkTextureSliceRenderStatistics::Reset()
   this->StacksDrawn = 0;
   this->MajorAxis = -1;
   this->SecondStackWeight = 0.0;
+  this->DownsampleFactor = 1.0;
   this->Modified();
 }
 
@@ -42,4 +43,5 @@ void vtkTextureSliceRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "StacksDrawn: " << this->StacksDrawn << "\n";
   os << indent << "MajorAxis: " << this->MajorAxis << "\n";
   os << indent << "SecondStackWeight: " << this->SecondStackWeight << "\n";
+  os << indent << "DownsampleFactor: " << this->DownsampleFactor << "\n";
 }

@@ -49,6 +49,10 @@ public:
   vtkGetMacro(StacksDrawn, int);
   vtkGetMacro(MajorAxis, int);
   vtkGetMacro(SecondStackWeight, double);
+  /// The largest factor a volume above the texture limits was downsampled by on an axis (1: not
+  /// at all).
+  vtkGetMacro(DownsampleFactor, double);
+  vtkSetMacro(DownsampleFactor, double);
   vtkSetMacro(VolumeTextureBytes, vtkIdType);
   vtkSetMacro(StacksUploaded, int);
   vtkSetMacro(StacksDrawn, int);
@@ -93,6 +97,7 @@ protected:
   int StacksDrawn = 0;
   int MajorAxis = -1;
   double SecondStackWeight = 0.0;
+  double DownsampleFactor = 1.0;
 
 private:
   vtkTextureSliceRenderStatistics(const vtkTextureSliceRenderStatistics&) = delete;

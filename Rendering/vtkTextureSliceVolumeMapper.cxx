@@ -7,6 +7,7 @@
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
+#include "vtkImageResample.h"
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
 #include "vtkMath.h"
@@ -96,6 +97,14 @@ const unsigned int kInternalFormats[3][4] = { { GL_R8, GL_RG8, GL_RGB8, GL_RGBA8
 const unsigned int kPixelFormats[4] = { GL_RED, GL_RG, GL_RGB, GL_RGBA };
 const unsigned int kPixelTypes[3] = { GL_UNSIGNED_BYTE, GL_UNSIGNED_SHORT, GL_FLOAT };
 
+// Bytes per component texel vtkScalarTextureEncoder makes of a scalar type.
+int TexelBytes(int type)
+{
+  return (type == VTK_CHAR || type == VTK_SIGNED_CHAR || type == VTK_UNSIGNED_CHAR) ? 1
+    : (type == VTK_SHORT || type == VTK_UNSIGNED_SHORT)                             ? 2
+                                                                                    : 4;
+}
+
 // Shader variants (#defines at "//LAMINA::Defines").
 enum ShaderVariant
 {
@@ -144,6 +153,14 @@ struct vtkTextureSliceVolumeMapper::Internals
   vtkNew<vtkPlaneCollection> GrownPlanes; // the clipping planes moved out, for the geometry
   vtkNew<vtkImageData> FloatResult;
   vtkNew<vtkImageData> DepthResult;
+  // The downsampled copy of a volume above the limits (FitToLimits), and what it was made from.
+  vtkSmartPointer<vtkImageData> Downsampled;
+  vtkImageData* DownsampledFrom = nullptr;
+  vtkMTimeType DownsampledMTime = 0;
+  vtkDataArray* DownsampledArray = nullptr;
+  vtkMTimeType DownsampledArrayMTime = 0;
+  double DownsampledFactor = 1.0;
+  int DownsampledLimit = 0;
   vtkNew<vtkTextureObject> IsoDepthTexture; // the accumulation's second target (isosurfaces)
 
   vtkNew<vtkTextureObject> VolumeTexture;
@@ -212,6 +229,7 @@ struct vtkTextureSliceVolumeMapper::Internals
   int DepthFormat = -2; // what the depth texture was allocated as (see the depth capture)
   bool WarnedPlanes = false;
   bool WarnedGradients = false;
+  bool WarnedStackBudget = false;
   vtkNew<vtkTextureObject> GradientTable; // gradient opacity over [0, a quarter of the range]
   std::vector<float> GradientTableValues;
   static constexpr int GradientTableSize = 1024;
@@ -1410,6 +1428,109 @@ void vtkTextureSliceVolumeMapper::SetGradientUniforms(vtkShaderProgram* program,
 }
 
 //------------------------------------------------------------------------------
+// A volume above GL's texture limits (GL_MAX_3D_TEXTURE_SIZE, or GL_MAX_TEXTURE_SIZE and
+// GL_MAX_ARRAY_TEXTURE_LAYERS for the stacks) or above MaxMemoryInBytes (the 3D texture, or two
+// stacks) is resampled (trilinear, vtkImageResample) by the largest uniform factor that fits,
+// with a warning saying by how much, once per change. `input` and `scalars` then name the
+// downsampled copy (kept until the input or the limits change). Cell data cannot be resampled
+// this way: it is refused. Returns false with an error on failure.
+bool vtkTextureSliceVolumeMapper::FitToLimits(vtkOpenGLRenderWindow* win, vtkImageData*& input,
+  vtkDataArray*& scalars, bool cellData, long long voxels)
+{
+  Internals& in = *this->Internal;
+  const bool axis = this->SlicingMode == AXIS_ALIGNED;
+  win->MakeCurrent();
+  GLint max2D = 0, maxLayers = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max2D);
+  glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
+  const int limit =
+    axis ? std::min<int>(max2D, maxLayers) : vtkTextureObject::GetMaximumTextureSize3D(win);
+  // One copy of the volume (the 3D texture, or the one stack a view needs at the least; near a
+  // stack switch the second stack is dropped when it does not fit, see Render).
+  const double bytes = static_cast<double>(voxels) * scalars->GetNumberOfComponents() *
+    TexelBytes(scalars->GetDataType());
+  int dims[3];
+  input->GetDimensions(dims);
+  // Per axis: the memory budget's uniform factor, and on an axis above the texture limit the
+  // factor that brings it to the limit.
+  double factors[3] = { 1.0, 1.0, 1.0 };
+  const double memory = bytes > static_cast<double>(this->MaxMemoryInBytes)
+    ? 0.99 * std::cbrt(static_cast<double>(this->MaxMemoryInBytes) / bytes)
+    : 1.0;
+  double m = 1.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    factors[a] = memory;
+    const int n = cellData ? dims[a] - 1 : dims[a];
+    if (n > limit)
+    {
+      factors[a] = std::min(factors[a], (limit - 1.0) / std::max(1.0, dims[a] - 1.0));
+    }
+    m = std::min(m, factors[a]);
+  }
+  if (m >= 1.0)
+  {
+    in.Downsampled = nullptr;
+    return true;
+  }
+  if (cellData)
+  {
+    vtkErrorMacro("The cell-data volume " << dims[0] - 1 << " x " << dims[1] - 1 << " x "
+                                          << dims[2] - 1 << " exceeds the texture limit " << limit
+                                          << " or MaxMemoryInBytes " << this->MaxMemoryInBytes
+                                          << " and cannot be downsampled (bricking is not "
+                                             "supported yet)");
+    return false;
+  }
+  if (!in.Downsampled || in.DownsampledFrom != input || in.DownsampledMTime != input->GetMTime() ||
+    in.DownsampledArray != scalars || in.DownsampledArrayMTime != scalars->GetMTime() ||
+    in.DownsampledFactor != m || in.DownsampledLimit != limit)
+  {
+    // A light copy of the input's geometry with only the scalars being rendered.
+    vtkNew<vtkImageData> source;
+    source->SetExtent(input->GetExtent());
+    source->SetOrigin(input->GetOrigin());
+    source->SetSpacing(input->GetSpacing());
+    source->SetDirectionMatrix(input->GetDirectionMatrix());
+    source->GetPointData()->SetScalars(scalars);
+    vtkNew<vtkImageResample> resample;
+    resample->SetInputData(source);
+    resample->SetMagnificationFactors(factors);
+    resample->SetInterpolationModeToLinear();
+    resample->Update();
+    in.Downsampled = vtkSmartPointer<vtkImageData>::New();
+    in.Downsampled->ShallowCopy(resample->GetOutput());
+    in.Downsampled->SetDirectionMatrix(input->GetDirectionMatrix());
+    in.DownsampledFrom = input;
+    in.DownsampledMTime = input->GetMTime();
+    in.DownsampledArray = scalars;
+    in.DownsampledArrayMTime = scalars->GetMTime();
+    in.DownsampledFactor = m;
+    in.DownsampledLimit = limit;
+    int out[3];
+    in.Downsampled->GetDimensions(out);
+    vtkWarningMacro("The volume " << dims[0] << " x " << dims[1] << " x " << dims[2] << " ("
+                                  << static_cast<long long>(bytes) << " bytes of texture for this "
+                                  << "mode; texture limit " << limit << ", MaxMemoryInBytes "
+                                  << this->MaxMemoryInBytes << ") is rendered downsampled by "
+                                  << 1.0 / factors[0] << ", " << 1.0 / factors[1] << ", "
+                                  << 1.0 / factors[2] << " per axis, to " << out[0] << " x "
+                                  << out[1] << " x " << out[2]
+                                  << " (bricking is not supported yet)");
+  }
+  vtkDataArray* resampled = in.Downsampled->GetPointData()->GetScalars();
+  if (!resampled)
+  {
+    vtkErrorMacro("Downsampling the volume to fit the texture limits failed");
+    return false;
+  }
+  input = in.Downsampled;
+  scalars = resampled;
+  in.Statistics->SetDownsampleFactor(1.0 / m); // the largest of the three
+  return true;
+}
+
+//------------------------------------------------------------------------------
 void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   Internals& in = *this->Internal;
@@ -1516,6 +1637,21 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
                                        << scalars->GetNumberOfTuples()
                                        << " tuples where the volume needs " << expected);
     return;
+  }
+  // Too large for the texture limits or the memory budget: render a downsampled copy, with a
+  // warning saying by how much (bricking is not supported yet).
+  if (!this->FitToLimits(win, input, scalars, cellData, expected))
+  {
+    return;
+  }
+  if (input != this->GetInput())
+  {
+    input->GetDimensions(dims);
+    for (int a = 0; a < 3; ++a)
+    {
+      texDims[a] = dims[a];
+    }
+    expected = input->GetNumberOfPoints();
   }
   // Components: one; independent (each with its own functions and weight, VTK's weighted mix);
   // dependent two (colour of the first, opacity of the second) or four (unsigned char RGBA).
@@ -1635,6 +1771,26 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     slices = axisAligned ? this->BuildStacks(ren, input, texDims, cellData, interpolation, frame)
                          : this->BuildSlices(ren, frame);
+  }
+  if (slices == SLICES_READY && axisAligned && frame.NumberOfPasses == 2)
+  {
+    // Two stacks near a switch that the budget cannot hold together: the major one alone.
+    const double stackBytes = static_cast<double>(scalars->GetNumberOfTuples()) * components *
+      TexelBytes(scalars->GetDataType());
+    if (2.0 * stackBytes > static_cast<double>(this->MaxMemoryInBytes))
+    {
+      if (!in.WarnedStackBudget)
+      {
+        in.WarnedStackBudget = true;
+        vtkWarningMacro("MaxMemoryInBytes " << this->MaxMemoryInBytes << " holds one stack of "
+                                            << static_cast<long long>(stackBytes)
+                                            << " bytes, not two: near a stack switch only the "
+                                               "major stack is drawn (the image may jump there)");
+      }
+      frame.NumberOfPasses = 1;
+      frame.SecondWeight = 0.0;
+      stats->SetSecondStackWeight(0.0);
+    }
   }
   if (slices == SLICES_READY && axisAligned)
   {

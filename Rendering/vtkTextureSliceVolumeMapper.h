@@ -59,8 +59,9 @@
  * and perspective cameras (inside the volume too), clipping planes, cropping, opaque geometry
  * (multisampled framebuffers too), the blend modes above, GetLastRenderStatistics(), a float copy
  * of the last image (SetKeepFloatResult), shading, gradient opacity, isosurfaces. Does not
- * support yet: pre-integration, bricking (volumes above GL_MAX_3D_TEXTURE_SIZE or the memory
- * budget are refused with an error), blend modes other than composite, and shading and gradient
+ * support yet: pre-integration, bricking (a point-data volume above GL's texture limits or the
+ * memory budget is rendered downsampled, with a warning saying by how much; cell data is
+ * refused), blend modes other than composite, and shading and gradient
  * opacity, for multi-component data, more than 8 iso values, the slice blend mode, point data one
  * sample thick along an axis (nothing is drawn).
  */
@@ -133,9 +134,10 @@ public:
   ///@{
   /**
    * Texture memory budget in bytes for the volume: the 3D texture (view-aligned), or all the
-   * stacks resident at once (axis-aligned: up to three times the volume). A volume, or the
-   * stacks one view needs, that does not fit is refused with an error (bricking is not
-   * supported yet). Default is 1 GiB.
+   * stacks resident at once (axis-aligned: up to three times the volume). A point-data volume
+   * whose one copy does not fit (or that exceeds GL's texture size limits) is rendered
+   * downsampled, with a warning saying by how much (bricking is not supported yet); cell data is
+   * refused with an error. Default is 1 GiB.
    */
   vtkSetMacro(MaxMemoryInBytes, vtkIdType);
   vtkGetMacro(MaxMemoryInBytes, vtkIdType);
@@ -195,6 +197,8 @@ private:
     const int textureDimensions[3], int interpolation);
   bool UploadTables(
     vtkOpenGLRenderWindow* window, vtkVolumeProperty* property, int components, int mode);
+  bool FitToLimits(vtkOpenGLRenderWindow* window, vtkImageData*& input, vtkDataArray*& scalars,
+    bool cellData, long long voxels);
   bool UploadGradientTable(
     vtkOpenGLRenderWindow* window, vtkVolumeProperty* property, bool gradientOpacity);
   void SetGradientUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeProperty* property,

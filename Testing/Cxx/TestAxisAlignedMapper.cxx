@@ -5,6 +5,7 @@
 #define LAMINA_TEST_PREFIX "AxisAlignedMapper"
 #include "LaminaMapperTestScene.h"
 
+#include "vtkContourValues.h"
 #include "vtkOpenGLFramebufferObject.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkOpenGLState.h"
@@ -294,14 +295,20 @@ TEST(AxisAlignedMapper, UploadsOnlyTheStacksAViewNeeds)
   scene.Window->MakeCurrent();
   EXPECT_EQ(CountTextures(GL_TEXTURE_2D_ARRAY), 1);
 
-  // Below one volume: refused with an error naming the budget, nothing drawn.
+  // Below one volume: the volume is downsampled to fit (TestStress measures the picture), and
+  // what is resident stays within the budget.
   scene.Mapper->SetMaxMemoryInBytes(volumeBytes - 1);
   Aim(scene.Camera(), centre, alongZ, 60.0, true, 12.0);
   lamina_test::ErrorObserver errors(scene.Mapper); // for the rest of the test
-  scene.Render();
-  EXPECT_EQ(errors.Count, 1);
-  EXPECT_NE(errors.Message.find("MaxMemoryInBytes"), std::string::npos) << errors.Message;
-  EXPECT_FALSE(scene.Stats()->GetRendered());
+  {
+    lamina_test::CaptureVTKOutput output; // the downsampling warning
+    scene.Render();
+    EXPECT_NE(output.Text().find("downsampled"), std::string::npos) << output.Text();
+  }
+  EXPECT_EQ(errors.Count, 0);
+  EXPECT_TRUE(scene.Stats()->GetRendered());
+  EXPECT_GT(scene.Stats()->GetDownsampleFactor(), 1.0);
+  EXPECT_LE(scene.Stats()->GetVolumeTextureBytes(), volumeBytes - 1);
 
   // The control: the same mapper, view-aligned, holds one 3D texture and no stacks.
   scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
@@ -311,7 +318,7 @@ TEST(AxisAlignedMapper, UploadsOnlyTheStacksAViewNeeds)
   scene.Window->MakeCurrent();
   EXPECT_EQ(CountTextures(GL_TEXTURE_3D), 1);
   EXPECT_EQ(CountTextures(GL_TEXTURE_2D_ARRAY), 0);
-  EXPECT_EQ(errors.Count, 1);
+  EXPECT_EQ(errors.Count, 0);
 }
 
 //==============================================================================
@@ -427,19 +434,30 @@ TEST(AxisAlignedMapper, LeavesGLStateAsFound)
     int Mode;
     double Azimuth; // degrees about y
     vtkIdType Budget;
+    int Blend;
     bool Renders;
   } paths[] = {
-    { "view-aligned", vtkTextureSliceVolumeMapper::VIEW_ALIGNED, 30, vtkIdType(1) << 30, true },
-    { "one stack", vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 30, vtkIdType(1) << 30, true },
-    { "two stacks", vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 44.5, vtkIdType(1) << 30, true },
-    { "over budget", vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 30, 1000, false },
+    { "view-aligned", vtkTextureSliceVolumeMapper::VIEW_ALIGNED, 30, vtkIdType(1) << 30,
+      vtkVolumeMapper::COMPOSITE_BLEND, true },
+    { "one stack", vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 30, vtkIdType(1) << 30,
+      vtkVolumeMapper::COMPOSITE_BLEND, true },
+    { "two stacks", vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 44.5, vtkIdType(1) << 30,
+      vtkVolumeMapper::COMPOSITE_BLEND, true },
+    { "over budget (downsampled)", vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 30, 1000,
+      vtkVolumeMapper::COMPOSITE_BLEND, true },
+    { "isosurface with depth", vtkTextureSliceVolumeMapper::VIEW_ALIGNED, 30, vtkIdType(1) << 30,
+      vtkVolumeMapper::ISOSURFACE_BLEND, true },
+    { "refused (slice blend)", vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 30, vtkIdType(1) << 30,
+      vtkVolumeMapper::SLICE_BLEND, false },
   };
+  scene.Property->GetIsoSurfaceValues()->SetValue(0, 150.0);
   lamina_test::ErrorObserver errors(scene.Mapper);
   lamina_test::CaptureVTKOutput output;
   for (const Path& p : paths)
   {
     scene.Mapper->SetSlicingMode(p.Mode);
     scene.Mapper->SetMaxMemoryInBytes(p.Budget);
+    scene.Mapper->SetBlendMode(p.Blend);
     const double a = p.Azimuth * Pi / 180;
     const double dir[3] = { -std::sin(a), -0.2, -std::cos(a) };
     Aim(scene.Camera(), focal, dir, 90.0, false, 30.0);
@@ -465,7 +483,11 @@ TEST(AxisAlignedMapper, LeavesGLStateAsFound)
     }
     window->GetState()->PopFramebufferBindings();
   }
-  EXPECT_EQ(errors.Count, 2); // the over-budget path: the window's render and the direct one
-  // Nothing else was reported (a warning, e.g. of an unreadable depth buffer, fails the test).
-  EXPECT_EQ(output.Text(), "");
+  EXPECT_EQ(errors.Count, 2); // the slice blend: the window's render and the direct one
+  // Nothing else was reported but the downsampling (a warning, e.g. of an unreadable depth
+  // buffer, fails the test).
+  std::string text = output.Text();
+  const size_t warning = text.find("is rendered downsampled");
+  EXPECT_NE(warning, std::string::npos) << text;
+  EXPECT_EQ(text.find("Warning", text.find("Warning") + 1), std::string::npos) << text;
 }

@@ -574,3 +574,69 @@ TEST(Stress, NoLeakedGLObjects)
   }
   EXPECT_GT(during["textures"], before.at("textures")); // the count sees the mapper's
 }
+
+//==============================================================================
+// 21. Resource limits: a volume above MaxMemoryInBytes, and one longer than
+// GL_MAX_3D_TEXTURE_SIZE (and the stacks' GL_MAX_ARRAY_TEXTURE_LAYERS), still render —
+// downsampled, with one warning saying by how much — close to the reference of the full
+// volume; with the limit lifted the next render is the full volume again, silently.
+TEST(Stress, ResourceLimitsDownsample)
+{
+  for (int mode : Modes)
+  {
+    const std::string m = ModeName(mode);
+    Scene scene(48, 48);
+    ASSERT_TRUE(scene.Window);
+    scene.Mapper->SetSlicingMode(mode);
+    scene.SetInput(TypedBlob(VTK_FLOAT, 65, 0.0, 1.0)); // 1.1 MB of float texels
+    RampTF(scene, 0.0, 1.0, 0.05);
+    LookAtImage(scene, false);
+    scene.Mapper->SetMaxMemoryInBytes(300000);
+    {
+      lamina_test::CaptureVTKOutput output;
+      AgainstReference(scene, m + " above MaxMemoryInBytes", 1e-2);
+      EXPECT_NE(output.Text().find("downsampled by"), std::string::npos) << output.Text();
+    }
+    EXPECT_GT(scene.Stats()->GetDownsampleFactor(), 1.0);
+    EXPECT_LE(scene.Stats()->GetVolumeTextureBytes(), 300000);
+    std::cout << "  downsampled by " << scene.Stats()->GetDownsampleFactor() << ", "
+              << scene.Stats()->GetVolumeTextureBytes() << " bytes of texture\n";
+    {
+      lamina_test::CaptureVTKOutput output;
+      RenderChecked(scene, m + " again"); // the copy is kept: no second warning
+      EXPECT_EQ(output.Text(), "");
+    }
+    scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
+    {
+      lamina_test::CaptureVTKOutput output;
+      AgainstReference(scene, m + " the limit lifted", 2e-3);
+      EXPECT_EQ(output.Text(), "");
+      EXPECT_EQ(scene.Stats()->GetDownsampleFactor(), 1.0);
+    }
+    // Longer than any texture dimension llvmpipe (and most GPUs) allows for 3D textures and
+    // array layers: GL_MAX_3D_TEXTURE_SIZE + 1 points along x.
+    scene.Window->MakeCurrent();
+    GLint max3D = 0, maxLayers = 0;
+    glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3D);
+    glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
+    const int n = std::max(max3D, maxLayers) + 1;
+    auto longVolume = vtkSmartPointer<vtkImageData>::New();
+    longVolume->SetDimensions(n, 4, 4);
+    longVolume->SetSpacing(64.0 / n, 1.0, 1.0);
+    vtkNew<vtkFloatArray> a;
+    a->SetName("ramp");
+    a->SetNumberOfTuples(longVolume->GetNumberOfPoints());
+    for (vtkIdType t = 0; t < a->GetNumberOfTuples(); ++t)
+    {
+      a->SetValue(t, static_cast<float>((t % n) / (n - 1.0)));
+    }
+    longVolume->GetPointData()->SetScalars(a);
+    scene.SetInput(longVolume);
+    LookAtImage(scene, false);
+    {
+      lamina_test::CaptureVTKOutput output;
+      AgainstReference(scene, m + " " + std::to_string(n) + " points long", 1e-2);
+      EXPECT_NE(output.Text().find("downsampled by"), std::string::npos) << output.Text();
+    }
+  }
+}
