@@ -1033,15 +1033,28 @@ int vtkTextureSliceVolumeMapper::BuildStacks(vtkRenderer* ren, vtkImageData* inp
     geometry->SetCellData(cellData);
     geometry->SetBoxToWorldMatrix(boxToWorld);
     geometry->SetSlicesPerVoxel(S);
-    // The stack's count is checked against the rate of its own axis (set below); the other
-    // axes are counted at that rate too, so the geometry's own limit is widened.
-    geometry->SetMaximumNumberOfSlices(1 << 20);
+    // The geometry counts every axis at the one rate it is given: the mapper checks the slicing
+    // axis's own count instead (below), against the view-aligned mode's limit.
+    geometry->SetMaximumNumberOfSlices(1 << 24);
     geometry->SetInterpolationType(interpolation);
     geometry->SetBlendBand(this->StackBlendBand);
     geometry->SetCamera(camera);
     geometry->SetClippingPlanes(f.NumberOfPlanes > 0 ? in.GrownPlanes.GetPointer() : nullptr);
     geometry->SetCropping(this->Cropping != 0);
     geometry->SetCroppingBox(const_cast<double*>(cropBox));
+  }
+  // At most as many quads per stack as the view-aligned mode allows slices.
+  const double maximumQuads = in.Geometry->GetMaximumNumberOfSlices();
+  for (int a = 0; a < 3; ++a)
+  {
+    const double planes = cellData ? texDims[a] : texDims[a] - 1.0;
+    if (planes * rate[a] + 1.0 > maximumQuads)
+    {
+      vtkErrorMacro("Stack " << a << " would have " << planes * rate[a] + 1.0 << " quads at "
+                             << this->SlicesPerVoxel << " slices per smallest voxel spacing, above "
+                             << maximumQuads << " (lower SlicesPerVoxel)");
+      return SLICES_FAILED;
+    }
   }
   vtkAxisAlignedSliceGeometry* major = in.StackGeometry[0];
   vtkAxisAlignedSliceGeometry* second = in.StackGeometry[1];

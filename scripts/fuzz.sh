@@ -21,5 +21,5 @@ export ASAN_OPTIONS="detect_leaks=0:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$root/Testing/Sanitizers/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 env -u DISPLAY LAMINA_WINDOW=egl "$build/bin/lamina-fuzz-volume" \
-  -max_total_time="${LAMINA_FUZZ_SECONDS:-60}" -max_len=65536 -rss_limit_mb=4096 \
+  -max_total_time="${LAMINA_FUZZ_SECONDS:-60}" -timeout=30 -max_len=65536 -rss_limit_mb=4096 \
   -artifact_prefix="$build/artifacts/" "$corpus"

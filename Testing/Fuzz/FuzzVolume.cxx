@@ -27,6 +27,8 @@
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -143,9 +145,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   encoder->GlobalWarningDisplayOff();
   encoder->Encode(scalars, 0);
 
-  // The reference integrator on an 8 x 8 image (small volumes only: it is exact, hence slow).
+  // The reference integrator on an 8 x 8 image, for small volumes of moderate anisotropy only:
+  // it is exact, and its automatic step follows the smallest spacing, so its cost grows with
+  // the volume's size and with the ratio of its largest to its smallest spacing.
   Fixture& f = TheFixture();
-  if (tuples <= 4096)
+  double smallest = 1e300, largest = 0.0;
+  for (double sp : spacing)
+  {
+    smallest = std::min(smallest, std::fabs(sp));
+    largest = std::max(largest, std::fabs(sp));
+  }
+  if (tuples <= 4096 && largest <= 1e3 * smallest)
   {
     vtkNew<vtkCamera> camera;
     camera->SetPosition(0.0, 0.0, 50.0);
