@@ -109,9 +109,8 @@ bool ValidateVolume(vtkImageData* image, const std::string& what, std::string& e
   {
     if (!std::isfinite(s) || s == 0.0)
     {
-      error = what + ": spacing " + std::to_string(spacing[0]) + ", " +
-        std::to_string(spacing[1]) + ", " + std::to_string(spacing[2]) +
-        " is not finite and nonzero";
+      error = what + ": spacing " + std::to_string(spacing[0]) + ", " + std::to_string(spacing[1]) +
+        ", " + std::to_string(spacing[2]) + " is not finite and nonzero";
       return false;
     }
   }
@@ -198,6 +197,24 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& path, std::string& e
       error = what + ": not a NRRD file (bad header)";
       return nullptr;
     }
+    // VTK 9.1's vtkNrrdReader loops forever on a header without an end of line (found by the
+    // fuzz harness): the header must be lines, ended by a blank line (or, in a detached .nhdr
+    // header, by the end of the file).
+    {
+      std::ifstream file(path, std::ios::binary);
+      std::string head(65536, '\0');
+      file.read(&head[0], static_cast<std::streamsize>(head.size()));
+      head.resize(static_cast<size_t>(file.gcount()));
+      const bool attached = EndsWith(path, ".nrrd");
+      const bool lines = head.find('\n') != std::string::npos;
+      const bool ended = head.find("\n\n") != std::string::npos ||
+        head.find("\r\n\r\n") != std::string::npos || (!attached && !file.good());
+      if (!lines || !ended)
+      {
+        error = what + ": not a NRRD file (the header has no end)";
+        return nullptr;
+      }
+    }
     r->SetFileName(path.c_str());
     reader = r;
   }
@@ -209,7 +226,8 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& path, std::string& e
   }
   else
   {
-    error = what + ": unknown volume format (expected .vti .mha .mhd .nii .nii.gz .nrrd .nhdr .vtk)";
+    error =
+      what + ": unknown volume format (expected .vti .mha .mhd .nii .nii.gz .nrrd .nhdr .vtk)";
     return nullptr;
   }
 
@@ -273,8 +291,7 @@ void SetDefaultTransferFunction(vtkVolumeProperty* property, const double range[
 }
 
 //------------------------------------------------------------------------------
-bool ReadParaViewColorMap(
-  const std::string& path, vtkVolumeProperty* property, std::string& error)
+bool ReadParaViewColorMap(const std::string& path, vtkVolumeProperty* property, std::string& error)
 {
   const std::string what = "--tf '" + path + "'";
   std::ifstream in(path);
@@ -307,7 +324,8 @@ bool ReadParaViewColorMap(
     error = what + ": expected a JSON object with \"RGBPoints\"";
     return false;
   }
-  auto numbers = [&](const char* key, size_t stride, std::vector<double>& out) {
+  auto numbers = [&](const char* key, size_t stride, std::vector<double>& out)
+  {
     const auto it = doc.find(key);
     if (it == doc.end())
     {

@@ -224,6 +224,11 @@ TEST(RenderCLI, BadInputExitsWithTwoAndNamesIt)
     std::ofstream(junk) << "this is not a volume file\n\x01\x02\x03";
     ExpectBadInput(ref + out + " " + junk, junk);
   }
+  // A NRRD header with no end of line (VTK's reader would loop forever on it; the fuzz harness
+  // found it): refused, promptly.
+  const std::string endless = lamina_test::OutputPath("cli-endless.nrrd");
+  std::ofstream(endless, std::ios::binary) << "NRRD0004\x01\x02 no end of line";
+  ExpectBadInput(ref + out + " " + endless, "the header has no end");
   // Malformed and wrong-shaped colour maps.
   const std::string bad = lamina_test::OutputPath("cli-bad.json");
   std::ofstream(bad) << "{ \"RGBPoints\": [0, 1, 0, ";
