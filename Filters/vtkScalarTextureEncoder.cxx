@@ -13,9 +13,42 @@
 vtkStandardNewMacro(vtkScalarTextureEncoder);
 
 //------------------------------------------------------------------------------
+namespace
+{
+int BytesOfFormat(int format)
+{
+  return format == vtkScalarTextureEncoder::UNORM8
+    ? 1
+    : (format == vtkScalarTextureEncoder::UNORM16 ? 2 : 4);
+}
+}
+
 int vtkScalarTextureEncoder::GetBytesPerTexel() const
 {
-  return this->TexelFormat == UNORM8 ? 1 : (this->TexelFormat == UNORM16 ? 2 : 4);
+  return BytesOfFormat(this->TexelFormat);
+}
+
+//------------------------------------------------------------------------------
+int vtkScalarTextureEncoder::FormatForType(int dataType)
+{
+  switch (dataType)
+  {
+    case VTK_UNSIGNED_CHAR:
+    case VTK_SIGNED_CHAR:
+    case VTK_CHAR:
+      return UNORM8;
+    case VTK_UNSIGNED_SHORT:
+    case VTK_SHORT:
+      return UNORM16;
+    default:
+      return FLOAT32;
+  }
+}
+
+//------------------------------------------------------------------------------
+int vtkScalarTextureEncoder::BytesPerTexelForType(int dataType)
+{
+  return BytesOfFormat(FormatForType(dataType));
 }
 
 //------------------------------------------------------------------------------
@@ -57,7 +90,7 @@ bool vtkScalarTextureEncoder::Encode(vtkDataArray* array, int component)
         type == VTK_SHORT || type == VTK_SIGNED_CHAR || (type == VTK_CHAR && CHAR_MIN < 0);
       const double offset = isSigned ? (wide ? 32768.0 : 128.0) : 0.0;
       const double full = wide ? 65535.0 : 255.0;
-      this->TexelFormat = wide ? UNORM16 : UNORM8;
+      this->TexelFormat = FormatForType(type);
       this->Texels.resize(static_cast<size_t>(n) * (wide ? 2 : 1));
       double lo = std::numeric_limits<double>::max(), hi = -lo;
       for (vtkIdType i = 0; i < n; ++i)
@@ -110,7 +143,7 @@ bool vtkScalarTextureEncoder::Encode(vtkDataArray* array, int component)
       const double shift = any ? lo : 0.0;
       const double width = any ? hi - lo : 0.0;
       const double scale = width > 0.0 ? 1.0 / width : 1.0;
-      this->TexelFormat = FLOAT32;
+      this->TexelFormat = FormatForType(type);
       this->Texels.resize(static_cast<size_t>(n) * 4);
       const float nan = std::numeric_limits<float>::quiet_NaN();
       for (vtkIdType i = 0; i < n; ++i)

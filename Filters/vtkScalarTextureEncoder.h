@@ -58,6 +58,13 @@ public:
   /// The result of the last successful Encode().
   int GetFormat() const { return this->TexelFormat; }
   int GetBytesPerTexel() const;
+  ///@}
+
+  ///@{
+  /// The texel format and its size that Encode() chooses for a VTK scalar type, before encoding
+  /// (for budgets computed ahead of an upload).
+  static int FormatForType(int dataType);
+  static int BytesPerTexelForType(int dataType);
   const std::vector<std::uint8_t>& GetTexels() const { return this->Texels; }
   vtkGetMacro(ValueScale, double);
   vtkGetMacro(ValueShift, double);

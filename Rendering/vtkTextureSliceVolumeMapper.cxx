@@ -97,14 +97,6 @@ const unsigned int kInternalFormats[3][4] = { { GL_R8, GL_RG8, GL_RGB8, GL_RGBA8
 const unsigned int kPixelFormats[4] = { GL_RED, GL_RG, GL_RGB, GL_RGBA };
 const unsigned int kPixelTypes[3] = { GL_UNSIGNED_BYTE, GL_UNSIGNED_SHORT, GL_FLOAT };
 
-// Bytes per component texel vtkScalarTextureEncoder makes of a scalar type.
-int TexelBytes(int type)
-{
-  return (type == VTK_CHAR || type == VTK_SIGNED_CHAR || type == VTK_UNSIGNED_CHAR) ? 1
-    : (type == VTK_SHORT || type == VTK_UNSIGNED_SHORT)                             ? 2
-                                                                                    : 4;
-}
-
 // Shader variants (#defines at "//LAMINA::Defines").
 enum ShaderVariant
 {
@@ -1461,7 +1453,7 @@ bool vtkTextureSliceVolumeMapper::FitToLimits(vtkOpenGLRenderWindow* win, vtkIma
   // One copy of the volume (the 3D texture, or the one stack a view needs at the least; near a
   // stack switch the second stack is dropped when it does not fit, see Render).
   const double bytes = static_cast<double>(voxels) * scalars->GetNumberOfComponents() *
-    TexelBytes(scalars->GetDataType());
+    vtkScalarTextureEncoder::BytesPerTexelForType(scalars->GetDataType());
   int dims[3];
   input->GetDimensions(dims);
   // Per axis: the memory budget's uniform factor, and on an axis above the texture limit the
@@ -1740,14 +1732,10 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
   }
   const bool axisAligned = this->SlicingMode == AXIS_ALIGNED;
-  const int maxSize = vtkTextureObject::GetMaximumTextureSize3D(win);
-  if (!axisAligned && (texDims[0] > maxSize || texDims[1] > maxSize || texDims[2] > maxSize))
-  {
-    vtkErrorMacro("The volume " << texDims[0] << " x " << texDims[1] << " x " << texDims[2]
-                                << " exceeds GL_MAX_3D_TEXTURE_SIZE " << maxSize
-                                << " (bricking is not supported yet)");
-    return;
-  }
+  // FitToLimits() has brought the texture within GL_MAX_3D_TEXTURE_SIZE (or refused it).
+  assert(axisAligned ||
+    std::max({ texDims[0], texDims[1], texDims[2] }) <=
+      vtkTextureObject::GetMaximumTextureSize3D(win));
 
   win->MakeCurrent();
   in.Context = win;
@@ -1789,7 +1777,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     // Two stacks near a switch that the budget cannot hold together: the major one alone.
     const double stackBytes = static_cast<double>(scalars->GetNumberOfTuples()) * components *
-      TexelBytes(scalars->GetDataType());
+      vtkScalarTextureEncoder::BytesPerTexelForType(scalars->GetDataType());
     if (2.0 * stackBytes > static_cast<double>(this->MaxMemoryInBytes))
     {
       if (!in.WarnedStackBudget)
