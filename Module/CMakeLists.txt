@@ -9,6 +9,7 @@ set(lamina_filters_classes
   vtkScalarTextureEncoder
   vtkTransferFunctionAdaptor
   vtkViewAlignedSliceGeometry
+  vtkVolumeBrickLayout
   vtkVolumeReferenceIntegrator)
 
 set(lamina_rendering_classes
