@@ -188,8 +188,8 @@ bool vtkVolumeBrickLayout::ComputeRanges(vtkDataArray* scalars, int component)
     for (int b = 0; b < this->Blocks[a]; ++b)
     {
       int first, last;
-      Support(this->CellData, texels[a], this->BlockEdge(a, b), this->BlockEdge(a, b + 1), first,
-        last);
+      Support(
+        this->CellData, texels[a], this->BlockEdge(a, b), this->BlockEdge(a, b + 1), first, last);
       for (int t = first; t <= last; ++t)
       {
         blockLo[a][t] = std::min(blockLo[a][t], b);
@@ -264,7 +264,8 @@ int vtkVolumeBrickLayout::Build(const int lo[3], const int hi[3])
       {
         for (int i = 1; i < nx; ++i)
         {
-          auto idx = [&](int a, int b, int c) { return static_cast<size_t>(a + nx * (b + ny * c)); };
+          auto idx = [&](int a, int b, int c)
+          { return static_cast<size_t>(a + nx * (b + ny * c)); };
           this->VisiblePrefix[idx(i, j, k)] = this->Visible[this->BlockIndex(i - 1, j - 1, k - 1)] +
             this->VisiblePrefix[idx(i - 1, j, k)] + this->VisiblePrefix[idx(i, j - 1, k)] +
             this->VisiblePrefix[idx(i, j, k - 1)] - this->VisiblePrefix[idx(i - 1, j - 1, k)] -
@@ -299,8 +300,7 @@ int vtkVolumeBrickLayout::Build(const int lo[3], const int hi[3])
       brickAxis = a;
     }
   }
-  const long long cells =
-    static_cast<long long>(hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+  const long long cells = static_cast<long long>(hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
   if (brickAxis < 0 && visible == cells)
   {
     node.Brick = brick[0] + this->Bricks[0] * (brick[1] + this->Bricks[1] * brick[2]);
@@ -385,8 +385,8 @@ void vtkVolumeBrickLayout::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Blocks: " << this->Blocks[0] << " " << this->Blocks[1] << " " << this->Blocks[2]
      << "\n";
   os << indent << "Bricks: " << this->Bricks[0] << " " << this->Bricks[1] << " " << this->Bricks[2]
-     << " of " << this->BrickBlocks[0] << " " << this->BrickBlocks[1] << " "
-     << this->BrickBlocks[2] << " blocks\n";
+     << " of " << this->BrickBlocks[0] << " " << this->BrickBlocks[1] << " " << this->BrickBlocks[2]
+     << " blocks\n";
   os << indent << "VisibleBlocks: " << this->VisibleCount << "\n";
   os << indent << "Regions: " << this->RegionCount << "\n";
 }

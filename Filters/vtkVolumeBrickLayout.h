@@ -134,11 +134,14 @@ private:
     int Axis = -1;    // split axis; -1: a leaf (a region)
     int Split = 0;    // split position in blocks
     int Children[2] = { -1, -1 };
-    int Brick = -1;   // leaves: their brick
+    int Brick = -1; // leaves: their brick
   };
   int Build(const int lo[3], const int hi[3]);
   int VisibleIn(const int lo[3], const int hi[3]) const;
-  int BlockIndex(int i, int j, int k) const { return i + this->Blocks[0] * (j + this->Blocks[1] * k); }
+  int BlockIndex(int i, int j, int k) const
+  {
+    return i + this->Blocks[0] * (j + this->Blocks[1] * k);
+  }
   void Walk(int node, bool parallel, const double eye[3], std::vector<Region>& out) const;
   int BlockEdge(int axis, int b) const;
 
@@ -148,9 +151,9 @@ private:
   int Blocks[3] = { 1, 1, 1 };
   int BrickBlocks[3] = { 1, 1, 1 };
   int Bricks[3] = { 1, 1, 1 };
-  std::vector<double> Ranges;       // 2 per block
-  std::vector<char> Visible;        // per block
-  std::vector<int> VisiblePrefix;   // 3D prefix sums of Visible, (B+1)^3
+  std::vector<double> Ranges;     // 2 per block
+  std::vector<char> Visible;      // per block
+  std::vector<int> VisiblePrefix; // 3D prefix sums of Visible, (B+1)^3
   int VisibleCount = 0;
   std::vector<Node> Nodes;
   int Root = -1;

@@ -15,6 +15,7 @@ set(lamina_filters_classes
 set(lamina_rendering_classes
   vtkEGLHeadlessRenderWindow
   vtkHeadlessRenderWindowFactory
+  vtkTextureSliceBrickCache
   vtkTextureSliceRenderStatistics
   vtkTextureSliceVolumeMapper)
 

@@ -22,6 +22,13 @@ void vtkTextureSliceRenderStatistics::Reset()
   this->MajorAxis = -1;
   this->SecondStackWeight = 0.0;
   this->DownsampleFactor = 1.0;
+  this->NumberOfBricks = 0;
+  this->BricksUploaded = 0;
+  this->BricksEvicted = 0;
+  this->RegionsDrawn = 0;
+  this->NumberOfBlocks = 0;
+  this->VisibleBlocks = 0;
+  this->SliceReduction = 1.0;
   this->Modified();
 }
 
@@ -44,4 +51,11 @@ void vtkTextureSliceRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MajorAxis: " << this->MajorAxis << "\n";
   os << indent << "SecondStackWeight: " << this->SecondStackWeight << "\n";
   os << indent << "DownsampleFactor: " << this->DownsampleFactor << "\n";
+  os << indent << "NumberOfBricks: " << this->NumberOfBricks << "\n";
+  os << indent << "BricksUploaded: " << this->BricksUploaded << "\n";
+  os << indent << "BricksEvicted: " << this->BricksEvicted << "\n";
+  os << indent << "RegionsDrawn: " << this->RegionsDrawn << "\n";
+  os << indent << "NumberOfBlocks: " << this->NumberOfBlocks << "\n";
+  os << indent << "VisibleBlocks: " << this->VisibleBlocks << "\n";
+  os << indent << "SliceReduction: " << this->SliceReduction << "\n";
 }

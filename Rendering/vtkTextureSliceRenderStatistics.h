@@ -61,6 +61,31 @@ public:
   ///@}
 
   ///@{
+  /**
+   * Bricking and empty-space skipping (view-aligned mode): the bricks the volume is split into
+   * (1 when it fits one texture), those uploaded and evicted by this render, the regions of
+   * visible blocks drawn, and the blocks and the visible ones (classified against the transfer
+   * function). BricksDrawn + BricksSkipped = NumberOfBricks.
+   * SliceReduction: the factor the slice count was multiplied by for an interactive frame (1 for
+   * a still frame, see vtkTextureSliceVolumeMapper::SetAutoAdjustSlices()).
+   */
+  vtkGetMacro(NumberOfBricks, int);
+  vtkGetMacro(BricksUploaded, int);
+  vtkGetMacro(BricksEvicted, int);
+  vtkGetMacro(RegionsDrawn, int);
+  vtkGetMacro(NumberOfBlocks, int);
+  vtkGetMacro(VisibleBlocks, int);
+  vtkGetMacro(SliceReduction, double);
+  vtkSetMacro(NumberOfBricks, int);
+  vtkSetMacro(BricksUploaded, int);
+  vtkSetMacro(BricksEvicted, int);
+  vtkSetMacro(RegionsDrawn, int);
+  vtkSetMacro(NumberOfBlocks, int);
+  vtkSetMacro(VisibleBlocks, int);
+  vtkSetMacro(SliceReduction, double);
+  ///@}
+
+  ///@{
   /// Set by the mapper.
   vtkSetMacro(SlicesDrawn, int);
   vtkSetMacro(VerticesDrawn, vtkIdType);
@@ -98,6 +123,13 @@ protected:
   int MajorAxis = -1;
   double SecondStackWeight = 0.0;
   double DownsampleFactor = 1.0;
+  int NumberOfBricks = 0;
+  int BricksUploaded = 0;
+  int BricksEvicted = 0;
+  int RegionsDrawn = 0;
+  int NumberOfBlocks = 0;
+  int VisibleBlocks = 0;
+  double SliceReduction = 1.0;
 
 private:
   vtkTextureSliceRenderStatistics(const vtkTextureSliceRenderStatistics&) = delete;

@@ -30,11 +30,13 @@
 #include "vtkScalarTextureEncoder.h"
 #include "vtkShaderProgram.h"
 #include "vtkTextureObject.h"
+#include "vtkTextureSliceBrickCache.h"
 #include "vtkTextureSliceRenderStatistics.h"
 #include "vtkTextureUnitManager.h"
 #include "vtkTransferFunctionAdaptor.h"
 #include "vtkViewAlignedSliceGeometry.h"
 #include "vtkVolume.h"
+#include "vtkVolumeBrickLayout.h"
 #include "vtkVolumeProperty.h"
 #include "vtk_glew.h"
 
@@ -155,7 +157,16 @@ struct vtkTextureSliceVolumeMapper::Internals
   int DownsampledLimit = 0;
   vtkNew<vtkTextureObject> IsoDepthTexture; // the accumulation's second target (isosurfaces)
 
-  vtkNew<vtkTextureObject> VolumeTexture;
+  // The view-aligned mode's volume: bricks (one when the volume fits) cut from the encoders'
+  // texels, resident in a least-recently-used cache bounded by MaxMemoryInBytes, and blocks with
+  // their scalar ranges for empty-space skipping (see PrepareBricks(), ClassifyBlocks()).
+  vtkNew<vtkTextureSliceBrickCache> BrickCache;
+  vtkNew<vtkVolumeBrickLayout> Layout;
+  unsigned long LayoutGeneration = 0;
+  long long LayoutBudget = -1;
+  int LayoutTextureLimit = 0;
+  int LayoutGhost = 1;
+  std::vector<double> ClassifiedFor; // what the blocks were last classified for
   vtkNew<vtkTextureObject> TableTextures[4];
   vtkNew<vtkTextureObject> DepthTexture;
   vtkNew<vtkOpenGLFramebufferObject> DepthFBO;
@@ -170,6 +181,8 @@ struct vtkTextureSliceVolumeMapper::Internals
   vtkNew<vtkOpenGLBufferObject> PositionVBO;
   vtkNew<vtkOpenGLBufferObject> BoxCoordVBO;
   vtkNew<vtkOpenGLBufferObject> PlanesVBO;
+  vtkNew<vtkOpenGLBufferObject> RegionLowVBO;  // view-aligned: each vertex's region, low and
+  vtkNew<vtkOpenGLBufferObject> RegionHighVBO; // high corners in box coordinates
   vtkNew<vtkOpenGLVertexArrayObject> VAO;
   vtkShaderProgram* LastSliceProgram = nullptr;
   // The slice shaders' variants: [multi-component][axis-aligned] fragment, [axis-aligned] vertex.
@@ -188,10 +201,10 @@ struct vtkTextureSliceVolumeMapper::Internals
   unsigned int TimerQuery = 0;
   vtkOpenGLRenderWindow* Context = nullptr;
 
-  // What the volume texture holds, so that an unchanged input uploads nothing.
+  // What the encoders' texels and the bricks were made from, so that an unchanged input
+  // encodes and uploads nothing.
   vtkDataArray* UploadedArray = nullptr;
   vtkMTimeType UploadedArrayMTime = 0;
-  int UploadedInterpolation = -1;
   int TextureDims[3] = { 0, 0, 0 };
   bool CellData = false;
   struct TableState // what a table texture holds
@@ -222,6 +235,7 @@ struct vtkTextureSliceVolumeMapper::Internals
   bool WarnedPlanes = false;
   bool WarnedGradients = false;
   bool WarnedStackBudget = false;
+  bool WarnedBricks = false;
   vtkNew<vtkTextureObject> GradientTable; // gradient opacity over [0, a quarter of the range]
   std::vector<float> GradientTableValues;
   static constexpr int GradientTableSize = 1024;
@@ -328,7 +342,7 @@ struct vtkTextureSliceVolumeMapper::Internals
     }
     this->StackArray = nullptr;
     this->StackTexelsReady = false;
-    this->VolumeTexture->ReleaseGraphicsResources(window);
+    this->BrickCache->ReleaseGraphicsResources(window);
     for (auto& table : this->TableTextures)
     {
       table->ReleaseGraphicsResources(window);
@@ -349,6 +363,8 @@ struct vtkTextureSliceVolumeMapper::Internals
     this->PositionVBO->ReleaseGraphicsResources();
     this->BoxCoordVBO->ReleaseGraphicsResources();
     this->PlanesVBO->ReleaseGraphicsResources();
+    this->RegionLowVBO->ReleaseGraphicsResources();
+    this->RegionHighVBO->ReleaseGraphicsResources();
     this->VAO->ReleaseGraphicsResources();
     for (auto* quad : { &this->Chords, &this->Resolve })
     {
@@ -430,6 +446,15 @@ struct vtkTextureSliceVolumeMapper::SliceFrame
     std::vector<float> BoxCoords;  // their positions in the slicing box (view-aligned) or the
                                    // box, in-plane axes first (axis-aligned)
     std::vector<float> Planes;     // axis-aligned: each quad's planes p0, p1 and weight
+    std::vector<float> RegionLow;  // view-aligned: each vertex's region in box coordinates
+    std::vector<float> RegionHigh; // (a sample counts where low <= p < high)
+    struct Draw                    // view-aligned: consecutive vertices of one brick
+    {
+      int Brick = 0;
+      vtkIdType First = 0;
+      vtkIdType Count = 0;
+    };
+    std::vector<Draw> Draws;
     float QuadRange[2] = { 0, 0 }; // axis-aligned: offsets of the first and last quad
   };
   Pass Passes[2];
@@ -482,19 +507,23 @@ void vtkTextureSliceVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
 }
 
 //------------------------------------------------------------------------------
-// The volume texture: uploaded only when the data changed; the filter follows the interpolation.
-bool vtkTextureSliceVolumeMapper::UploadVolume(vtkOpenGLRenderWindow* win, vtkDataArray* scalars,
-  bool cellData, const int texDims[3], int interpolation)
+// The view-aligned mode's volume in main memory: the encoders' texels (made only when the data
+// changed), its layout in bricks and blocks (one brick when the volume fits GL's 3D texture size
+// and MaxMemoryInBytes; otherwise bricks of at most a quarter of the budget, so that several stay
+// resident) and the blocks' scalar ranges. Bricks are uploaded later, when a frame draws them.
+bool vtkTextureSliceVolumeMapper::PrepareBricks(
+  vtkOpenGLRenderWindow* win, vtkDataArray* scalars, bool cellData, const int texDims[3])
 {
   Internals& in = *this->Internal;
   const int components = scalars->GetNumberOfComponents();
+  const int limit = vtkTextureObject::GetMaximumTextureSize3D(win);
+  bool newData = false;
   if (in.UploadedArray != scalars || in.UploadedArrayMTime != scalars->GetMTime() ||
-    in.CellData != cellData || !in.VolumeTexture->GetHandle() ||
-    in.VolumeTexture->GetContext() != win || texDims[0] != in.TextureDims[0] ||
-    texDims[1] != in.TextureDims[1] || texDims[2] != in.TextureDims[2] ||
+    in.CellData != cellData || !std::equal(texDims, texDims + 3, in.TextureDims) ||
     components != in.UploadedComponents)
   {
     in.StackTexelsReady = false; // the encoders now hold this array's texels
+    in.UploadedArray = nullptr;
     for (int i = 0; i < components; ++i)
     {
       if (!in.Encoders[i]->Encode(scalars, i))
@@ -503,65 +532,170 @@ bool vtkTextureSliceVolumeMapper::UploadVolume(vtkOpenGLRenderWindow* win, vtkDa
         return false;
       }
     }
-    const int texelBytes = in.Encoders[0]->GetBytesPerTexel();
-    const vtkIdType tuples = scalars->GetNumberOfTuples();
-    const vtkIdType bytes = tuples * components * texelBytes;
-    if (bytes > this->MaxMemoryInBytes)
-    {
-      vtkErrorMacro("The volume needs " << bytes << " bytes of texture, above MaxMemoryInBytes "
-                                        << this->MaxMemoryInBytes
-                                        << " (bricking is not supported yet)");
-      return false;
-    }
-    // Every component of one array has the same type, hence the same texel format.
-    in.Interleaved.resize(static_cast<size_t>(bytes));
-    for (int i = 0; i < components; ++i)
-    {
-      const std::uint8_t* texels = in.Encoders[i]->GetTexels().data();
-      for (vtkIdType t = 0; t < tuples; ++t)
-      {
-        std::memcpy(&in.Interleaved[static_cast<size_t>((t * components + i) * texelBytes)],
-          texels + t * texelBytes, static_cast<size_t>(texelBytes));
-      }
-    }
-    static const unsigned int formats[3][4] = { { GL_R8, GL_RG8, GL_RGB8, GL_RGBA8 },
-      { GL_R16, GL_RG16, GL_RGB16, GL_RGBA16 }, { GL_R32F, GL_RG32F, GL_RGB32F, GL_RGBA32F } };
-    static const int types[3] = { VTK_UNSIGNED_CHAR, VTK_UNSIGNED_SHORT, VTK_FLOAT };
-    const int format = in.Encoders[0]->GetFormat();
-    vtkTextureObject* tex = in.VolumeTexture;
-    tex->ReleaseGraphicsResources(win);
-    tex->SetContext(win);
-    tex->SetInternalFormat(formats[format][components - 1]);
-    tex->SetWrapS(vtkTextureObject::ClampToEdge);
-    tex->SetWrapT(vtkTextureObject::ClampToEdge);
-    tex->SetWrapR(vtkTextureObject::ClampToEdge);
-    if (!tex->Create3DFromRaw(
-          texDims[0], texDims[1], texDims[2], components, types[format], in.Interleaved.data()))
-    {
-      vtkErrorMacro("Uploading the " << texDims[0] << " x " << texDims[1] << " x " << texDims[2]
-                                     << " volume texture failed");
-      in.UploadedArray = nullptr;
-      return false;
-    }
-    in.Interleaved.clear();
-    in.Interleaved.shrink_to_fit();
     in.UploadedArray = scalars;
     in.UploadedArrayMTime = scalars->GetMTime();
     in.UploadedComponents = components;
     in.CellData = cellData;
     std::copy(texDims, texDims + 3, in.TextureDims);
-    in.UploadedInterpolation = -1;
-    in.Statistics->SetVolumeBytesUploaded(bytes);
+    newData = true;
   }
-  if (in.UploadedInterpolation != interpolation)
+  if (newData || in.LayoutBudget != this->MaxMemoryInBytes || in.LayoutTextureLimit != limit)
   {
-    const int filter = interpolation == VTK_NEAREST_INTERPOLATION ? vtkTextureObject::Nearest
-                                                                  : vtkTextureObject::Linear;
-    in.VolumeTexture->SetMinificationFilter(filter);
-    in.VolumeTexture->SetMagnificationFilter(filter);
-    in.UploadedInterpolation = interpolation;
+    const long long texelBytes =
+      static_cast<long long>(components) * in.Encoders[0]->GetBytesPerTexel();
+    const long long budget = this->MaxMemoryInBytes;
+    int points[3], brick[3];
+    long long whole = texelBytes;
+    bool fits = true;
+    for (int a = 0; a < 3; ++a)
+    {
+      points[a] = cellData ? texDims[a] + 1 : texDims[a];
+      brick[a] = std::max(1, points[a] - 1);
+      whole *= texDims[a];
+      fits = fits && texDims[a] <= limit;
+    }
+    // Blocks: 8 index units, doubled until there are at most 4096 of them (the regions' slice
+    // geometry is built on the CPU each frame).
+    int block = 8;
+    while (static_cast<long long>((points[0] + block - 2) / block + 1) *
+        ((points[1] + block - 2) / block + 1) * ((points[2] + block - 2) / block + 1) >
+      4096)
+    {
+      block *= 2;
+    }
+    if (!fits || whole > budget)
+    {
+      // Halve the longest brick edge (in whole blocks) until a brick with its ghost texels takes
+      // at most a quarter of the budget and fits the texture size.
+      auto brickTexels = [&](int a) { return static_cast<long long>(brick[a]) + 3; };
+      auto brickBytes = [&]()
+      { return brickTexels(0) * brickTexels(1) * brickTexels(2) * texelBytes; };
+      while (brickBytes() > budget / 4 || brickTexels(0) > limit || brickTexels(1) > limit ||
+        brickTexels(2) > limit)
+      {
+        int a = 0;
+        for (int c = 1; c < 3; ++c)
+        {
+          a = brick[c] > brick[a] ? c : a;
+        }
+        if (brick[a] <= block)
+        {
+          vtkErrorMacro("MaxMemoryInBytes " << budget << " cannot hold even one brick of " << block
+                                            << "^3 voxels (" << brickBytes()
+                                            << " bytes with its ghost texels): raise it");
+          return false;
+        }
+        brick[a] = std::max(block, ((brick[a] + 1) / 2 + block - 1) / block * block);
+      }
+    }
+    if (!in.Layout->Configure(points, cellData, block, brick) ||
+      !in.Layout->ComputeRanges(scalars, 0))
+    {
+      vtkErrorMacro("The volume cannot be split into bricks: " << in.TakeHelperError());
+      return false;
+    }
+    in.LayoutBudget = budget;
+    in.LayoutTextureLimit = limit;
+    in.ClassifiedFor.clear();
+    ++in.LayoutGeneration;
+    if (in.Layout->GetNumberOfBricks() > 1 && !in.WarnedBricks)
+    {
+      in.WarnedBricks = true;
+      vtkDebugMacro(<< "The volume is drawn in " << in.Layout->GetNumberOfBricks() << " bricks");
+    }
   }
+  vtkScalarTextureEncoder* encoders[4] = { in.Encoders[0], in.Encoders[1], in.Encoders[2],
+    in.Encoders[3] };
+  in.BrickCache->SetSource(encoders, components, texDims, in.LayoutGeneration);
+  in.BrickCache->SetBudget(this->MaxMemoryInBytes);
   return true;
+}
+
+//------------------------------------------------------------------------------
+// Which blocks the frame must draw, from their scalar ranges and what the blend mode makes of
+// them: composite, a block whose range meets a nonzero opacity in the table (entries around the
+// range's ends included: the table is interpolated); maximum intensity, a block whose maximum
+// reaches the lowest scalar of nonzero opacity (a ray's maximum below it is transparent either
+// way); minimum intensity alike from above; isosurfaces, a block whose range holds an iso value.
+// Additive and average intensity (every pixel the volume covers is opaque in them, drawn or
+// not) and multi-component data are not classified: every block is drawn. Re-classified only when
+// the table, the blend mode or the iso values change.
+void vtkTextureSliceVolumeMapper::ClassifyBlocks(
+  int shaderBlend, const double* isoValues, int numberOfIsoValues, int components)
+{
+  Internals& in = *this->Internal;
+  vtkTransferFunctionAdaptor* adaptor = in.Adaptors[0];
+  std::vector<double> key = { static_cast<double>(shaderBlend), static_cast<double>(components),
+    static_cast<double>(adaptor->GetBuildCount()), static_cast<double>(in.LayoutGeneration),
+    this->EmptySpaceSkipping ? 1.0 : 0.0 };
+  key.insert(key.end(), isoValues, isoValues + numberOfIsoValues);
+  if (key == in.ClassifiedFor)
+  {
+    return;
+  }
+  in.ClassifiedFor = key;
+  if (!this->EmptySpaceSkipping || components > 1 || shaderBlend == SB_AVERAGE ||
+    shaderBlend == SB_ADDITIVE)
+  {
+    in.Layout->ClassifyAllVisible();
+    return;
+  }
+  if (shaderBlend == SB_ISOSURFACE)
+  {
+    // The encoder may round the data (to float): a margin of a millionth of the range.
+    const double* range = in.Encoders[0]->GetFiniteRange();
+    const double margin = 1e-6 * std::max(std::abs(range[0]), std::abs(range[1]));
+    in.Layout->Classify(
+      [&](double lo, double hi)
+      {
+        for (int i = 0; i < numberOfIsoValues; ++i)
+        {
+          if (isoValues[i] >= lo - margin && isoValues[i] <= hi + margin)
+          {
+            return true;
+          }
+        }
+        return false;
+      });
+    return;
+  }
+  // Table entries with nonzero opacity, counted up to each entry.
+  const int n = adaptor->GetTableSize();
+  const float* table = adaptor->GetTable();
+  std::vector<int> opaque(static_cast<size_t>(n) + 1, 0);
+  int firstOpaque = n, lastOpaque = -1;
+  for (int i = 0; i < n; ++i)
+  {
+    const bool o = table[4 * i + 3] > 0.0f;
+    opaque[i + 1] = opaque[i] + (o ? 1 : 0);
+    firstOpaque = o ? std::min(firstOpaque, i) : firstOpaque;
+    lastOpaque = o ? i : lastOpaque;
+  }
+  double tScale, tShift;
+  adaptor->GetTextureCoordinateTransform(tScale, tShift);
+  // The entries a value's lookup can touch: the two nearest texel centres, and one more each
+  // side for rounding.
+  auto entry = [&](double v, bool upper)
+  {
+    const double x = (v * tScale + tShift) * n - 0.5;
+    const double e = upper ? std::ceil(x) + 1.0 : std::floor(x) - 1.0;
+    return static_cast<int>(std::max(0.0, std::min(n - 1.0, std::isfinite(e) ? e : 0.0)));
+  };
+  const bool ascending = tScale >= 0.0;
+  in.Layout->Classify(
+    [&](double lo, double hi)
+    {
+      int a = entry(ascending ? lo : hi, false), b = entry(ascending ? hi : lo, true);
+      if (shaderBlend == SB_MIP)
+      {
+        return ascending ? b >= firstOpaque : a <= lastOpaque;
+      }
+      if (shaderBlend == SB_MINIP)
+      {
+        return ascending ? a <= lastOpaque : b >= firstOpaque;
+      }
+      return opaque[b + 1] - opaque[a] > 0;
+    });
 }
 
 //------------------------------------------------------------------------------
@@ -877,11 +1011,17 @@ bool vtkTextureSliceVolumeMapper::PrepareFrame(
 }
 
 //------------------------------------------------------------------------------
-// The view-aligned slice polygons of this render, on the world lattice, cut from the volume
-// grown by one slice spacing (clipping planes and cropping grown alike: the shaders cut exactly).
+// The view-aligned slice polygons of this render, on the world lattice: for every region of
+// visible blocks (vtkVolumeBrickLayout, back to front), in view and inside the cropping box, its
+// slices cut from the region grown by one slice spacing (clipping planes and cropping grown
+// alike: the shaders cut exactly). A fragment's slab counts only where its sample lies in the
+// fragment's region (each vertex carries it), so the slabs still tile every ray exactly once,
+// drawn by the region that holds the sample; a sample in a hidden block has zero opacity, so the
+// image is the one the whole volume gives.
 int vtkTextureSliceVolumeMapper::BuildSlices(vtkRenderer* ren, SliceFrame& f)
 {
   Internals& in = *this->Internal;
+  vtkTextureSliceRenderStatistics* stats = in.Statistics;
   const double spacingWC = f.Spacing;
   const double* box = f.Box;
   // The slicing box is the volume grown by one slice spacing on every side (in index units,
@@ -898,38 +1038,155 @@ int vtkTextureSliceVolumeMapper::BuildSlices(vtkRenderer* ren, SliceFrame& f)
     slicingBox[2 * a] = box[2 * a] - grow[a];
     slicingBox[2 * a + 1] = box[2 * a + 1] + grow[a];
   }
+  stats->SetSliceSpacing(spacingWC);
+  vtkCamera* camera = ren->GetActiveCamera();
+  // The eye (perspective) or the direction of projection (parallel) in the layout's index
+  // coordinates, for the regions' order.
+  double eye[3], view[3];
+  camera->GetPosition(eye);
+  camera->GetDirectionOfProjection(view);
+  const bool parallel = camera->GetParallelProjection() != 0;
+  double eyeIndex[3];
+  for (int r = 0; r < 3; ++r)
+  {
+    const double* v = parallel ? view : eye;
+    eyeIndex[r] = 0.0;
+    for (int c = 0; c < 3; ++c)
+    {
+      const double d = parallel ? v[c] : v[c] - f.IndexToWorld->GetElement(c, 3);
+      eyeIndex[r] += f.Inverse[r][c] * d;
+    }
+    eyeIndex[r] -= parallel ? 0.0 : box[2 * r];
+  }
+  std::vector<vtkVolumeBrickLayout::Region> regions;
+  in.Layout->GetOrderedRegions(parallel, eyeIndex, regions);
+  // The view frustum (planes facing inwards) culls whole regions.
+  double frustum[24];
+  camera->GetFrustumPlanes(ren->GetTiledAspectRatio(), frustum);
   vtkViewAlignedSliceGeometry* geometry = in.Geometry;
-  geometry->SetBoxBounds(slicingBox);
   geometry->SetBoxToWorldMatrix(f.IndexToWorld);
-  geometry->SetCamera(ren->GetActiveCamera());
+  geometry->SetCamera(camera);
   geometry->SetSliceSpacing(spacingWC);
   in.GrowPlanes(this->ClippingPlanes, f.NumberOfPlanes, spacingWC);
   geometry->SetClippingPlanes(f.NumberOfPlanes > 0 ? in.GrownPlanes.GetPointer() : nullptr);
   geometry->SetCropping(this->Cropping != 0);
+  const double* crop = f.Crop;
   if (this->Cropping)
   {
-    const double* crop = f.Crop;
     const double grownCrop[6] = { crop[0] - grow[0], crop[1] + grow[0], crop[2] - grow[1],
       crop[3] + grow[1], crop[4] - grow[2], crop[5] + grow[2] };
     geometry->SetCroppingBox(grownCrop);
   }
-  if (!geometry->Update())
-  {
-    vtkErrorMacro("The slice geometry could not be built: " << in.TakeHelperError());
-    return SLICES_FAILED;
-  }
-  in.Statistics->SetSliceSpacing(spacingWC);
-  if (geometry->GetNumberOfTriangles() == 0)
-  {
-    return SLICES_NONE; // nothing in view: a correct, empty picture
-  }
   SliceFrame::Pass& pass = f.Passes[0];
-  f.NumberOfPasses = 1;
+  pass = SliceFrame::Pass();
   pass.Axis = -1;
-  geometry->GetSliceNormal(pass.Normal);
   pass.Spacing = spacingWC;
-  pass.Slices = geometry->GetNumberOfSlices();
-  geometry->ExpandTriangles(pass.Positions, pass.BoxCoords, f.Centre);
+  f.NumberOfPasses = 0;
+  std::vector<float> positions, boxCoords;
+  int regionsDrawn = 0, bricksDrawn = 0;
+  std::vector<char> brickDrawn(static_cast<size_t>(in.Layout->GetNumberOfBricks()), 0);
+  for (const vtkVolumeBrickLayout::Region& region : regions)
+  {
+    double lo[3], hi[3];
+    bool empty = false;
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = box[2 * a] + region.Bounds.Lo[a];
+      hi[a] = box[2 * a] + region.Bounds.Hi[a];
+      empty = empty || std::min(hi[a], crop[2 * a + 1]) < std::max(lo[a], crop[2 * a]);
+    }
+    // Outside the frustum: all eight corners behind one of its planes.
+    for (int plane = 0; plane < 6 && !empty; ++plane)
+    {
+      const double* e = frustum + 4 * plane;
+      bool outside = true;
+      for (int corner = 0; corner < 8 && outside; ++corner)
+      {
+        const double p[4] = { corner & 1 ? hi[0] : lo[0], corner & 2 ? hi[1] : lo[1],
+          corner & 4 ? hi[2] : lo[2], 1.0 };
+        double w[4];
+        f.IndexToWorld->MultiplyPoint(p, w);
+        // The region's corner grown by a slice spacing still counts (its slabs reach out).
+        outside = e[0] * w[0] + e[1] * w[1] + e[2] * w[2] + e[3] <
+          -spacingWC * std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+      }
+      empty = outside;
+    }
+    if (empty)
+    {
+      continue;
+    }
+    const double regionBox[6] = { lo[0] - grow[0], hi[0] + grow[0], lo[1] - grow[1],
+      hi[1] + grow[1], lo[2] - grow[2], hi[2] + grow[2] };
+    geometry->SetBoxBounds(regionBox);
+    if (!geometry->Update())
+    {
+      vtkErrorMacro("The slice geometry could not be built: " << in.TakeHelperError());
+      return SLICES_FAILED;
+    }
+    if (geometry->GetNumberOfTriangles() == 0)
+    {
+      continue;
+    }
+    geometry->GetSliceNormal(pass.Normal);
+    geometry->ExpandTriangles(positions, boxCoords, f.Centre);
+    // Region box coordinates -> the slicing box's; the region in the volume's box coordinates,
+    // its inner faces a ten-thousandth of a voxel up (so that a sample exactly on a face, as
+    // axis views give, belongs to one side however it is rounded), its outer faces open.
+    const size_t vertices = positions.size() / 3;
+    float low[3], high[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      const double extent = box[2 * a + 1] - box[2 * a];
+      const double epsilon = 1e-4;
+      low[a] = region.Bounds.Lo[a] == 0
+        ? -1e30f
+        : static_cast<float>((region.Bounds.Lo[a] + epsilon) / extent);
+      high[a] = region.Bounds.Hi[a] >= extent
+        ? 1e30f
+        : static_cast<float>((region.Bounds.Hi[a] + epsilon) / extent);
+    }
+    for (size_t v = 0; v < vertices; ++v)
+    {
+      for (int a = 0; a < 3; ++a)
+      {
+        const double b =
+          regionBox[2 * a] + boxCoords[3 * v + a] * (regionBox[2 * a + 1] - regionBox[2 * a]);
+        boxCoords[3 * v + a] =
+          static_cast<float>((b - slicingBox[2 * a]) / (slicingBox[2 * a + 1] - slicingBox[2 * a]));
+      }
+    }
+    const vtkIdType first = static_cast<vtkIdType>(pass.Positions.size() / 3);
+    pass.Positions.insert(pass.Positions.end(), positions.begin(), positions.end());
+    pass.BoxCoords.insert(pass.BoxCoords.end(), boxCoords.begin(), boxCoords.end());
+    for (size_t v = 0; v < vertices; ++v)
+    {
+      pass.RegionLow.insert(pass.RegionLow.end(), low, low + 3);
+      pass.RegionHigh.insert(pass.RegionHigh.end(), high, high + 3);
+    }
+    if (pass.Draws.empty() || pass.Draws.back().Brick != region.Brick)
+    {
+      SliceFrame::Pass::Draw draw;
+      draw.Brick = region.Brick;
+      draw.First = first;
+      pass.Draws.push_back(draw);
+    }
+    pass.Draws.back().Count += static_cast<vtkIdType>(vertices);
+    pass.Slices += geometry->GetNumberOfSlices();
+    ++regionsDrawn;
+    bricksDrawn += brickDrawn[region.Brick] ? 0 : 1;
+    brickDrawn[region.Brick] = 1;
+  }
+  stats->SetRegionsDrawn(regionsDrawn);
+  stats->SetBricksSkipped(in.Layout->GetNumberOfBricks() - bricksDrawn);
+  stats->SetNumberOfBricks(in.Layout->GetNumberOfBricks());
+  stats->SetVisibleBlocks(in.Layout->GetNumberOfVisibleBlocks());
+  stats->SetNumberOfBlocks(in.Layout->GetNumberOfBlocks());
+  if (pass.Draws.empty())
+  {
+    return SLICES_NONE; // nothing in view or nothing visible: a correct, empty picture
+  }
+  f.NumberOfPasses = 1;
   return SLICES_READY;
 }
 
@@ -1536,6 +1793,36 @@ bool vtkTextureSliceVolumeMapper::FitToLimits(vtkOpenGLRenderWindow* win, vtkIma
 }
 
 //------------------------------------------------------------------------------
+// A frame with nothing to draw: with KeepFloatResult, a transparent float result of the
+// viewport's size (and, for isosurfaces, a depth result of +inf), made on the CPU.
+void vtkTextureSliceVolumeMapper::EmptyResults(vtkRenderer* ren, bool isosurface)
+{
+  Internals& in = *this->Internal;
+  int width = 0, height = 0, originX = 0, originY = 0;
+  ren->GetTiledSizeAndOrigin(&width, &height, &originX, &originY);
+  if (!this->KeepFloatResult || width < 1 || height < 1)
+  {
+    return;
+  }
+  vtkNew<vtkFloatArray> pixels;
+  pixels->SetName("RGBA");
+  pixels->SetNumberOfComponents(4);
+  pixels->SetNumberOfTuples(static_cast<vtkIdType>(width) * height);
+  pixels->Fill(0.0);
+  in.FloatResult->SetDimensions(width, height, 1);
+  in.FloatResult->GetPointData()->SetScalars(pixels);
+  if (isosurface)
+  {
+    vtkNew<vtkFloatArray> depths;
+    depths->SetName("Depth");
+    depths->SetNumberOfTuples(static_cast<vtkIdType>(width) * height);
+    depths->Fill(std::numeric_limits<float>::infinity());
+    in.DepthResult->SetDimensions(width, height, 1);
+    in.DepthResult->GetPointData()->SetScalars(depths);
+  }
+}
+
+//------------------------------------------------------------------------------
 void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   Internals& in = *this->Internal;
@@ -1643,9 +1930,11 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
                                        << " tuples where the volume needs " << expected);
     return;
   }
-  // Too large for the texture limits or the memory budget: render a downsampled copy, with a
-  // warning saying by how much (bricking is not supported yet).
-  if (!this->FitToLimits(win, input, scalars, cellData, expected))
+  // Axis-aligned stacks too large for the texture limits or the memory budget: render a
+  // downsampled copy, with a warning saying by how much (the stacks are not bricked yet). The
+  // view-aligned mode bricks instead.
+  const bool axisAligned = this->SlicingMode == AXIS_ALIGNED;
+  if (axisAligned && !this->FitToLimits(win, input, scalars, cellData, expected))
   {
     return;
   }
@@ -1723,6 +2012,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     if (isoValues.empty())
     {
       stats->SetRendered(true); // an isosurface with no values: a correct, empty picture
+      this->EmptyResults(ren, true);
       return;
     }
     if (isoValues.size() > 8)
@@ -1731,11 +2021,6 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       isoValues.resize(8);
     }
   }
-  const bool axisAligned = this->SlicingMode == AXIS_ALIGNED;
-  // FitToLimits() has brought the texture within GL_MAX_3D_TEXTURE_SIZE (or refused it).
-  assert(axisAligned ||
-    std::max({ texDims[0], texDims[1], texDims[2] }) <=
-      vtkTextureObject::GetMaximumTextureSize3D(win));
 
   win->MakeCurrent();
   in.Context = win;
@@ -1746,9 +2031,9 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   // Each mode holds only its own volume textures: the 3D texture or the stacks.
   if (axisAligned)
   {
-    if (in.VolumeTexture->GetHandle())
+    if (in.BrickCache->GetNumberOfResidentBricks() > 0)
     {
-      in.VolumeTexture->ReleaseGraphicsResources(win);
+      in.BrickCache->ReleaseGraphicsResources(win);
       in.UploadedArray = nullptr;
     }
   }
@@ -1756,10 +2041,15 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     in.ReleaseStacks();
   }
-  if ((!axisAligned && !this->UploadVolume(win, scalars, cellData, texDims, interpolation)) ||
+  if ((!axisAligned && !this->PrepareBricks(win, scalars, cellData, texDims)) ||
     !this->UploadTables(win, property, components, componentMode))
   {
     return;
+  }
+  if (!axisAligned)
+  {
+    this->ClassifyBlocks(shaderBlend, isoValues.data(), static_cast<int>(isoValues.size()),
+      componentMode == COMPONENTS_INDEPENDENT ? components : 2);
   }
   // The table every pass can sample (a sampler never points at an empty unit).
   const int firstTable = componentMode == COMPONENTS_DEPENDENT_RGBA ? 3 : 0;
@@ -1811,14 +2101,15 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     slices = SLICES_FAILED;
   }
-  stats->SetVolumeTextureBytes(axisAligned
-      ? in.ResidentStackBytes()
-      : (in.VolumeTexture->GetHandle() ? static_cast<vtkIdType>(texDims[0]) * texDims[1] *
-              texDims[2] * components * in.Encoders[0]->GetBytesPerTexel()
-                                       : 0));
+  stats->SetVolumeTextureBytes(
+    axisAligned ? in.ResidentStackBytes() : in.BrickCache->GetResidentBytes());
   if (slices != SLICES_READY)
   {
     stats->SetRendered(slices == SLICES_NONE);
+    if (slices == SLICES_NONE)
+    {
+      this->EmptyResults(ren, shaderBlend == SB_ISOSURFACE);
+    }
     return;
   }
   vtkCamera* camera = ren->GetActiveCamera();
@@ -2141,6 +2432,21 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         nearPoint[c] = eye[c] + nearDistance * dop[c] - centre[c];
       }
       program->SetUniformf("nearPlane", static_cast<float>(vtkMath::Dot(pass.Normal, nearPoint)));
+      // The pixel's ray from the camera's own terms (as the chord pass), and the lattice's phase
+      // relative to the volume centre, for the regions' membership test.
+      for (int r = 0; r < 3; ++r)
+      {
+        const float row[3] = { static_cast<float>(wcvc->GetElement(r, 0)),
+          static_cast<float>(wcvc->GetElement(r, 1)),
+          static_cast<float>(wcvc->GetElement(r, 2)) };
+        program->SetUniform3f(viewRows[r], row);
+      }
+      program->SetUniform4f("projectionX", projectionX);
+      program->SetUniform4f("projectionY", projectionY);
+      const float viewportSize[2] = { static_cast<float>(width), static_cast<float>(height) };
+      program->SetUniform2f("viewportSize", viewportSize);
+      const double phase = -std::fmod(vtkMath::Dot(pass.Normal, centre), pass.Spacing);
+      program->SetUniformf("latticePhase", static_cast<float>(phase));
     }
     program->SetUniform3f("boxCoordScale", boxScale);
     program->SetUniform3f("boxCoordShift", boxShift);
@@ -2172,13 +2478,14 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     program->SetUniformf("sliceSpacing", static_cast<float>(pass.Spacing));
     program->SetUniformf("unitDistance", static_cast<float>(unitDistance));
     program->SetUniformi("blendMode", shaderBlend);
-    if (gradients)
+    if (gradients && axisAligned) // view-aligned: per brick, below
     {
       this->SetGradientUniforms(
         program, ren, property, frame, pass.Axis, texDims, cellData, gradientOpacity, shading);
     }
 
-    // The volume: the 3D texture, or this pass's stack on a unit of its own.
+    // The volume: this pass's stack on a unit of its own (the view-aligned bricks are bound one
+    // after the other below).
     int stackUnit = -1;
     GLint previousStack = 0;
     if (axisAligned)
@@ -2196,11 +2503,6 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, filter);
       glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, filter);
       program->SetUniformi("stackTexture", stackUnit);
-    }
-    else
-    {
-      in.VolumeTexture->Activate();
-      program->SetUniformi("volumeTexture", in.VolumeTexture->GetTextureUnit());
     }
     in.ChordTexture->Activate();
     program->SetUniformi("chords", in.ChordTexture->GetTextureUnit());
@@ -2245,7 +2547,63 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         program, in.PlanesVBO, "planes", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
     }
     const vtkIdType numVertices = static_cast<vtkIdType>(pass.Positions.size() / 3);
-    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(numVertices));
+    if (axisAligned)
+    {
+      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(numVertices));
+    }
+    else
+    {
+      in.RegionLowVBO->Upload(pass.RegionLow, vtkOpenGLBufferObject::ArrayBuffer);
+      in.RegionHighVBO->Upload(pass.RegionHigh, vtkOpenGLBufferObject::ArrayBuffer);
+      in.VAO->AddAttributeArray(
+        program, in.RegionLowVBO, "regionLow", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+      in.VAO->AddAttributeArray(
+        program, in.RegionHighVBO, "regionHigh", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+      // Brick by brick, back to front: each brick's texture (uploaded now if it is not
+      // resident; the cache may evict bricks drawn before) and its map from box to texture
+      // coordinates.
+      long long uploaded = 0;
+      int evicted = 0, uploads = 0;
+      for (const SliceFrame::Pass::Draw& draw : pass.Draws)
+      {
+        int first[3], last[3];
+        in.Layout->GetBrickTexels(draw.Brick, in.LayoutGhost, first, last);
+        const bool resident = in.BrickCache->IsResident(draw.Brick);
+        vtkTextureObject* brick =
+          in.BrickCache->Acquire(win, draw.Brick, first, last, interpolation, uploaded, evicted);
+        if (!brick)
+        {
+          ok = false;
+          break;
+        }
+        uploads += resident ? 0 : 1;
+        int brickDims[3];
+        float brickScale[3], brickShift[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          brickDims[a] = last[a] - first[a] + 1;
+          brickScale[a] = static_cast<float>((box[2 * a + 1] - box[2 * a]) / brickDims[a]);
+          brickShift[a] = static_cast<float>(((cellData ? 0.0 : 0.5) - first[a]) / brickDims[a]);
+        }
+        program->SetUniform3f("texScale", brickScale);
+        program->SetUniform3f("texShift", brickShift);
+        if (gradients)
+        {
+          this->SetGradientUniforms(
+            program, ren, property, frame, -1, brickDims, cellData, gradientOpacity, shading);
+        }
+        brick->Activate();
+        program->SetUniformi("volumeTexture", brick->GetTextureUnit());
+        glDrawArrays(
+          GL_TRIANGLES, static_cast<GLint>(draw.First), static_cast<GLsizei>(draw.Count));
+        brick->Deactivate();
+      }
+      stats->SetVolumeBytesUploaded(uploaded);
+      stats->SetBricksUploaded(uploads);
+      stats->SetBricksEvicted(evicted);
+      stats->SetBricksDrawn(static_cast<int>(pass.Draws.size()));
+      stats->SetVolumeTextureBytes(in.BrickCache->GetResidentBytes());
+    }
     in.VAO->Release();
     if (depthTarget)
     {
@@ -2289,10 +2647,6 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       state->GetTextureUnitManager()->Free(stackUnit);
       stacksDrawn |= 1 << pass.Axis;
     }
-    else
-    {
-      in.VolumeTexture->Deactivate();
-    }
     slicesDrawn += pass.Slices;
     verticesDrawn += numVertices;
   }
@@ -2301,7 +2655,11 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     stats->SetSlicesDrawn(slicesDrawn);
     stats->SetVerticesDrawn(verticesDrawn);
     stats->SetStacksDrawn(stacksDrawn);
-    stats->SetBricksDrawn(1);
+    if (axisAligned)
+    {
+      stats->SetBricksDrawn(1);
+      stats->SetNumberOfBricks(1);
+    }
   }
 
   // Resolve: the float result (when kept) and the blend into VTK's framebuffer.
@@ -2339,6 +2697,7 @@ void vtkTextureSliceVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "PreIntegration: " << this->PreIntegration << "\n";
   os << indent << "MaxMemoryInBytes: " << this->MaxMemoryInBytes << "\n";
   os << indent << "KeepFloatResult: " << this->KeepFloatResult << "\n";
+  os << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n";
   os << indent << "LastRenderStatistics:\n";
   this->Internal->Statistics->PrintSelf(os, indent.GetNextIndent());
 }

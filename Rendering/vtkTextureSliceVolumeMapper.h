@@ -145,6 +145,18 @@ public:
 
   ///@{
   /**
+   * Empty-space skipping (view-aligned mode): blocks whose scalar range the transfer function
+   * (and the blend mode, see the class comment) leaves transparent are not drawn, and bricks with
+   * no visible block are neither drawn nor uploaded. The image is the same either way; off draws
+   * every block (for comparisons). Default on.
+   */
+  vtkSetMacro(EmptySpaceSkipping, bool);
+  vtkGetMacro(EmptySpaceSkipping, bool);
+  vtkBooleanMacro(EmptySpaceSkipping, bool);
+  ///@}
+
+  ///@{
+  /**
    * Keep a float copy of each rendered image (premultiplied RGBA over a transparent background,
    * the size of the renderer's viewport, row 0 at the bottom), read back from the float target
    * before it meets the window's 8-bit framebuffer. Costs a readback per frame. Default off.
@@ -183,6 +195,7 @@ protected:
   bool PreIntegration = false;
   vtkIdType MaxMemoryInBytes = vtkIdType(1) << 30;
   bool KeepFloatResult = false;
+  bool EmptySpaceSkipping = true;
 
 private:
   vtkTextureSliceVolumeMapper(const vtkTextureSliceVolumeMapper&) = delete;
@@ -193,8 +206,10 @@ private:
     bool cellData, int interpolation, SliceFrame& frame);
   bool EnsureStacks(
     vtkDataArray* scalars, bool cellData, const int textureDimensions[3], int requiredStacks);
-  bool UploadVolume(vtkOpenGLRenderWindow* window, vtkDataArray* scalars, bool cellData,
-    const int textureDimensions[3], int interpolation);
+  bool PrepareBricks(vtkOpenGLRenderWindow* window, vtkDataArray* scalars, bool cellData,
+    const int textureDimensions[3]);
+  void ClassifyBlocks(
+    int shaderBlend, const double* isoValues, int numberOfIsoValues, int components);
   bool UploadTables(
     vtkOpenGLRenderWindow* window, vtkVolumeProperty* property, int components, int mode);
   bool FitToLimits(vtkOpenGLRenderWindow* window, vtkImageData*& input, vtkDataArray*& scalars,
@@ -204,6 +219,7 @@ private:
   void SetGradientUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeProperty* property,
     const SliceFrame& frame, int axis, const int textureDimensions[3], bool cellData,
     bool gradientOpacity, bool shading);
+  void EmptyResults(vtkRenderer* ren, bool isosurface);
   bool CaptureSceneDepth(
     vtkOpenGLRenderWindow* window, int width, int height, int originX, int originY);
   bool Resolve(vtkOpenGLRenderWindow* window, int shaderBlend, int table,

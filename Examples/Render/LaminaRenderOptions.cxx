@@ -62,7 +62,9 @@ built-in default scene (VTK's wavelet, 64^3) to an image.
   --iso V                 an isosurface value (repeatable; with --blend isosurface)
   --shade                 gradient shading
   --preintegration        pre-integrated transfer function (slicing mappers)
-  --max-memory BYTES      texture memory budget
+  --max-memory BYTES      texture memory budget (slicing mappers: bricks above it)
+  --no-skipping           slice3d: draw every block, transparent ones too (no
+                          empty-space skipping; the same image, for comparisons)
   --tf FILE               ParaView colour-map JSON (RGBPoints, opacity Points)
   --opacity-unit-distance D   ScalarOpacityUnitDistance                  [1]
   --background r,g,b      background colour, components in [0,1]         [0,0,0]
@@ -267,7 +269,7 @@ bool ParseRenderOptions(int argc, char* argv[], RenderOptions& o, std::string& e
   };
   std::map<std::string, bool*> flags = { { "--parallel", &o.Parallel }, { "--shade", &o.Shade },
     { "--preintegration", &o.PreIntegration }, { "--stats", &o.Stats }, { "--help", &o.Help },
-    { "-h", &o.Help } };
+    { "--no-skipping", &o.NoSkipping }, { "-h", &o.Help } };
 
   for (int i = 1; i < argc; ++i)
   {

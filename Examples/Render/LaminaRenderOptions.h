@@ -9,7 +9,7 @@ namespace lamina
 {
 struct RenderOptions
 {
-  std::string Input;              // volume file; empty = the built-in default scene
+  std::string Input; // volume file; empty = the built-in default scene
   std::string Output = "lamina.png";
   std::string Mapper = "slice3d"; // slice2d|slice3d|gpu-raycast|cpu-raycast|reference
   int Width = 512;
@@ -18,21 +18,22 @@ struct RenderOptions
   double Elevation = 0.0;
   double Zoom = 1.0;
   bool Parallel = false;
-  double SlicesPerVoxel = 1.0;    // 0 = the mapper chooses
-  double SampleDistance = 0.0;    // 0 = min spacing / slices per voxel
+  double SlicesPerVoxel = 1.0; // 0 = the mapper chooses
+  double SampleDistance = 0.0; // 0 = min spacing / slices per voxel
   std::string Interpolation = "linear";
-  double StackBlendBand = 2.0;    // slice2d: degrees around a stack switch (0 = off)
+  double StackBlendBand = 2.0; // slice2d: degrees around a stack switch (0 = off)
   std::string Blend = "composite";
   std::vector<double> IsoValues;
   bool Shade = false;
   bool PreIntegration = false;
-  long long MaxMemory = 0;        // 0 = the mapper's default
-  std::string TransferFunction;   // ParaView colour-map JSON
+  bool NoSkipping = false;      // slicing: no empty-space skipping
+  long long MaxMemory = 0;      // 0 = the mapper's default
+  std::string TransferFunction; // ParaView colour-map JSON
   double OpacityUnitDistance = 1.0;
   double Background[3] = { 0.0, 0.0, 0.0 };
   int Frames = 1;
-  int Shrink = 1;                 // subsample the volume by this factor (averaging)
-  std::string Compare;            // a reference image to compare the output with
+  int Shrink = 1;      // subsample the volume by this factor (averaging)
+  std::string Compare; // a reference image to compare the output with
   bool Stats = false;
   bool Help = false;
 };

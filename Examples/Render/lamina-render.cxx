@@ -299,6 +299,7 @@ int main(int argc, char* argv[])
     }
     slicer->SetSlicesPerVoxel(opt.SlicesPerVoxel);
     slicer->KeepFloatResultOn(); // the float image, before it meets the 8-bit window
+    slicer->SetEmptySpaceSkipping(!opt.NoSkipping);
     if (opt.MaxMemory > 0)
     {
       slicer->SetMaxMemoryInBytes(opt.MaxMemory);
@@ -367,6 +368,16 @@ int main(int argc, char* argv[])
         stats["stacks_drawn"] = s->GetStacksDrawn();
         stats["stacks_uploaded"] = s->GetStacksUploaded();
         stats["second_stack_weight"] = s->GetSecondStackWeight();
+      }
+      else
+      {
+        stats["bricks"] = s->GetNumberOfBricks();
+        stats["bricks_drawn"] = s->GetBricksDrawn();
+        stats["bricks_uploaded"] = s->GetBricksUploaded();
+        stats["bricks_evicted"] = s->GetBricksEvicted();
+        stats["regions_drawn"] = s->GetRegionsDrawn();
+        stats["blocks"] = s->GetNumberOfBlocks();
+        stats["visible_blocks"] = s->GetVisibleBlocks();
       }
       int fd[3] = { 0, 0, 0 };
       floatImage->GetDimensions(fd);

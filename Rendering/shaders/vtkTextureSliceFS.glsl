@@ -50,12 +50,19 @@ vec4 sampleVolume(vec3 coord, bool onQuad)
   return p.z > 0.0 ? mix(a, texture(stackTexture, vec3(coord.xy, p.y)), p.z) : a;
 }
 #else
-uniform sampler3D volumeTexture;
+uniform sampler3D volumeTexture; // this brick's texels (the whole volume when it fits)
 
 vec4 sampleVolume(vec3 coord, bool onQuad)
 {
   return texture(volumeTexture, coord);
 }
+
+// The fragment's region of visible blocks, in the volume's box coordinates. A slab counts in
+// the region that holds its sample (so each slab is drawn once along a ray, by one region, and a
+// sample in a hidden block, which has zero opacity, is dropped with its region).
+flat in vec3 regionLowBox;
+flat in vec3 regionHighBox;
+
 #endif
 uniform sampler1D transferFunction;  // the table of component 0 (and of single components)
 uniform sampler1D transferFunction1; // the tables of components 1..3 (multi-component data)
@@ -233,6 +240,61 @@ vec3 toBox(vec3 direction)
     dot(directionToBox2, direction));
 }
 
+#ifndef LAMINA_AXIS_ALIGNED
+// Which region a sample belongs to is decided from the pixel's own ray and the slice's lattice
+// plane alone, never from a triangle's interpolated attributes: the fragments that regions side
+// by side draw for one slice at one pixel then all find the very same point, and exactly one of
+// them keeps it (interpolation over different triangles differs in the last bits, enough to
+// count a sample near a face twice or not at all).
+uniform vec3 viewToWorld0;      // rows of the camera's rotation, view -> world directions
+uniform vec3 viewToWorld1;
+uniform vec3 viewToWorld2;
+uniform vec4 projectionX;       // the projection's first row (P00, P01, P02, P03)
+uniform vec4 projectionY;       // (P11, P12, P13, unused)
+uniform vec2 viewportSize;
+uniform float latticePhase;     // slice planes at offsets k * sliceSpacing + latticePhase
+vec3 pixelOrigin;
+vec3 pixelRay;
+
+void findPixelRay()
+{
+  vec2 ndc = 2.0 * gl_FragCoord.xy / viewportSize - 1.0;
+  vec3 step;
+  if (parallelProjection != 0)
+  {
+    float Y = (ndc.y - projectionY.z) / projectionY.x;
+    float X = (ndc.x - projectionX.w - projectionX.y * Y) / projectionX.x;
+    pixelOrigin = eyeWC + vec3(dot(viewToWorld0, vec3(X, Y, 0.0)),
+      dot(viewToWorld1, vec3(X, Y, 0.0)), dot(viewToWorld2, vec3(X, Y, 0.0)));
+    pixelRay = viewDirectionWC;
+  }
+  else
+  {
+    float Y = (ndc.y + projectionY.y) / projectionY.x;
+    float X = (ndc.x + projectionX.z - projectionX.y * Y) / projectionX.x;
+    pixelOrigin = eyeWC;
+    pixelRay = vec3(dot(viewToWorld0, vec3(X, Y, -1.0)), dot(viewToWorld1, vec3(X, Y, -1.0)),
+      dot(viewToWorld2, vec3(X, Y, -1.0)));
+  }
+}
+
+// The lattice plane nearest to offset d (the slice this fragment belongs to).
+float latticePlane(float d)
+{
+  return floor((d - latticePhase) / sliceSpacing + 0.5) * sliceSpacing + latticePhase;
+}
+
+// Whether the point of the pixel's ray at offset `offset` along the slice normal lies in this
+// fragment's region (box coordinates; the model origin is the box centre).
+bool inRegion(float offset)
+{
+  float rate = dot(pixelRay, sliceNormalWC);
+  float t = (offset - dot(pixelOrigin, sliceNormalWC)) / rate;
+  vec3 p = toBox(pixelOrigin + pixelRay * t) + vec3(0.5);
+  return all(greaterThanEqual(p, regionLowBox)) && all(lessThan(p, regionHighBox));
+}
+#endif
+
 // Premultiplied colour and opacity of a table entry (for the unit distance) over a segment.
 vec4 overSegment(vec4 c, float e)
 {
@@ -350,6 +412,8 @@ void main()
     }
   }
 #else
+  findPixelRay();
+  d = latticePlane(d); // the same plane, whatever the triangle's rounding
   float lower = max(d - 0.5 * sliceSpacing, chord.x);
   float upper = d + sliceSpacing >= nearPlane ? chord.y : min(d + 0.5 * sliceSpacing, chord.y);
 #endif
@@ -371,6 +435,43 @@ void main()
   // output holds the view depth of the front-most crossing (blended with MIN).
   float tFront = min(tUpper, tLower);
   float tBack = max(tUpper, tLower);
+#ifndef LAMINA_AXIS_ALIGNED
+  // Only the part of the slab inside this fragment's region: the brick's texture holds the
+  // field there, and the other parts are searched by their own regions' fragments. The region's
+  // interval along the pixel's ray, as offsets along the normal (see inRegion()).
+  {
+    vec3 p = toBox(pixelOrigin) + vec3(0.5);
+    vec3 r = toBox(pixelRay);
+    float t0 = -1e30, t1 = 1e30;
+    for (int i = 0; i < 3; ++i)
+    {
+      if (abs(r[i]) > 1e-12)
+      {
+        float ta = (regionLowBox[i] - p[i]) / r[i];
+        float tb = (regionHighBox[i] - p[i]) / r[i];
+        t0 = max(t0, min(ta, tb));
+        t1 = min(t1, max(ta, tb));
+      }
+      else if (p[i] < regionLowBox[i] || p[i] >= regionHighBox[i])
+      {
+        discard;
+      }
+    }
+    float dOrigin = dot(pixelOrigin, sliceNormalWC);
+    float rate = dot(pixelRay, sliceNormalWC);
+    float o0 = dOrigin + t0 * rate, o1 = dOrigin + t1 * rate;
+    float regionLower = max(lower, min(o0, o1));
+    float regionUpper = min(upper, max(o0, o1));
+    if (!(regionLower < regionUpper))
+    {
+      discard;
+    }
+    tUpper = (regionUpper - d) / cosine;
+    tLower = (regionLower - d) / cosine;
+    tFront = min(tUpper, tLower);
+    tBack = max(tUpper, tLower);
+  }
+#endif
   float sFront = sampleVolume(texCoord + texStep * tFront, false).r;
   float sBack = sampleVolume(texCoord + texStep * tBack, false).r;
   if (isnan(sFront) || isinf(sFront) || isnan(sBack) || isinf(sBack))
@@ -445,9 +546,14 @@ void main()
     float best = -1e30;
     for (int i = 0; i < extremeSamples; ++i)
     {
-      float s = sampleVolume(
-        texCoord + texStep * mix(tUpper, tLower, (float(i) + 0.5) / float(extremeSamples)), false)
-                  .r;
+      float t = mix(tUpper, tLower, (float(i) + 0.5) / float(extremeSamples));
+#ifndef LAMINA_AXIS_ALIGNED
+      if (!inRegion(mix(upper, lower, (float(i) + 0.5) / float(extremeSamples))))
+      {
+        continue;
+      }
+#endif
+      float s = sampleVolume(texCoord + texStep * t, false).r;
       if (!(isnan(s) || isinf(s)))
       {
         best = max(best, sign * s);
@@ -463,6 +569,12 @@ void main()
   // The sample: at the fragment when it lies inside the chord, else at the chord's nearest end
   // (the slice is outside the volume there: its slab only reaches in).
   float tHere = clamp(0.0, min(tUpper, tLower), max(tUpper, tLower));
+#ifndef LAMINA_AXIS_ALIGNED
+  if (!inRegion(clamp(d, lower, upper)))
+  {
+    discard; // another region's sample
+  }
+#endif
   vec4 texel = sampleVolume(texCoord + texStep * tHere, tHere == 0.0);
   float v = texel.r;
 #ifdef LAMINA_MULTI_COMPONENT

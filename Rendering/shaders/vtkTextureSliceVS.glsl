@@ -16,6 +16,14 @@ uniform vec3 texShift;
 
 out vec3 texCoord;
 out vec3 positionMC;
+#ifndef LAMINA_AXIS_ALIGNED
+// View-aligned slices: the vertex's region of visible blocks (box coordinates; a sample counts
+// where low <= p < high).
+in vec3 regionLow;
+in vec3 regionHigh;
+flat out vec3 regionLowBox;
+flat out vec3 regionHighBox;
+#endif
 #ifdef LAMINA_AXIS_ALIGNED
 // Axis-aligned quads: boxCoord is (s, t, r) over the box, s and t along the stack's in-plane
 // axes, r along its slicing axis; planes are the quad's two voxel planes and their weight.
@@ -29,6 +37,11 @@ void main()
 #ifdef LAMINA_AXIS_ALIGNED
   quadPlanes = planes;
 #endif
-  texCoord = (boxCoord * boxCoordScale + boxCoordShift) * texScale + texShift;
+  vec3 box = boxCoord * boxCoordScale + boxCoordShift;
+  texCoord = box * texScale + texShift;
+#ifndef LAMINA_AXIS_ALIGNED
+  regionLowBox = regionLow;
+  regionHighBox = regionHigh;
+#endif
   gl_Position = MCDCMatrix * vertexMC;
 }

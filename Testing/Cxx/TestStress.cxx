@@ -580,24 +580,45 @@ TEST(Stress, NoLeakedGLObjects)
 // GL_MAX_3D_TEXTURE_SIZE (and the stacks' GL_MAX_ARRAY_TEXTURE_LAYERS), still render —
 // downsampled, with one warning saying by how much — close to the reference of the full
 // volume; with the limit lifted the next render is the full volume again, silently.
-TEST(Stress, ResourceLimitsDownsample)
+// Above the budget or GL's 3D texture size: the view-aligned mode bricks (the image is the
+// unbricked one, no warning), the axis-aligned mode renders a downsampled copy with a warning.
+TEST(Stress, ResourceLimitsBrickOrDownsample)
 {
   for (int mode : Modes)
   {
     const std::string m = ModeName(mode);
+    const bool bricks = mode == vtkTextureSliceVolumeMapper::VIEW_ALIGNED;
     Scene scene(48, 48);
     ASSERT_TRUE(scene.Window);
     scene.Mapper->SetSlicingMode(mode);
     scene.SetInput(TypedBlob(VTK_FLOAT, 65, 0.0, 1.0)); // 1.1 MB of float texels
     RampTF(scene, 0.0, 1.0, 0.05);
     LookAtImage(scene, false);
+    auto whole = scene.RenderCopy();
+    ASSERT_EQ(scene.Stats()->GetNumberOfBricks(), 1);
     scene.Mapper->SetMaxMemoryInBytes(300000);
     {
       lamina_test::CaptureVTKOutput output;
-      AgainstReference(scene, m + " above MaxMemoryInBytes", 1e-2);
-      EXPECT_NE(output.Text().find("downsampled by"), std::string::npos) << output.Text();
+      AgainstReference(scene, m + " above MaxMemoryInBytes", bricks ? 2e-3 : 1e-2);
+      if (bricks)
+      {
+        EXPECT_EQ(output.Text(), "");
+        EXPECT_GT(scene.Stats()->GetNumberOfBricks(), 4);
+        EXPECT_EQ(scene.Stats()->GetDownsampleFactor(), 1.0);
+        EXPECT_GT(scene.Stats()->GetBricksEvicted(), 0); // the cache swapped within the frame
+        vtkNew<vtkLaminaImageCompare> cmp;
+        ASSERT_TRUE(cmp->Compare(scene.Mapper->GetFloatResult(), whole));
+        std::cout << "  " << scene.Stats()->GetNumberOfBricks() << " bricks, "
+                  << scene.Stats()->GetBricksEvicted() << " evicted: against the unbricked "
+                  << "image RMSE " << cmp->GetRMSE() << ", max " << cmp->GetMaxAbsError() << "\n";
+        EXPECT_LE(cmp->GetMaxAbsError(), 1e-4);
+      }
+      else
+      {
+        EXPECT_NE(output.Text().find("downsampled by"), std::string::npos) << output.Text();
+        EXPECT_GT(scene.Stats()->GetDownsampleFactor(), 1.0);
+      }
     }
-    EXPECT_GT(scene.Stats()->GetDownsampleFactor(), 1.0);
     EXPECT_LE(scene.Stats()->GetVolumeTextureBytes(), 300000);
     std::cout << "  downsampled by " << scene.Stats()->GetDownsampleFactor() << ", "
               << scene.Stats()->GetVolumeTextureBytes() << " bytes of texture\n";
@@ -612,6 +633,18 @@ TEST(Stress, ResourceLimitsDownsample)
       AgainstReference(scene, m + " the limit lifted", 2e-3);
       EXPECT_EQ(output.Text(), "");
       EXPECT_EQ(scene.Stats()->GetDownsampleFactor(), 1.0);
+      EXPECT_EQ(scene.Stats()->GetNumberOfBricks(), 1);
+    }
+    // A budget too small for even one brick is refused, drawing nothing.
+    if (bricks)
+    {
+      scene.Mapper->SetMaxMemoryInBytes(1000);
+      lamina_test::CaptureVTKOutput output;
+      scene.Render();
+      EXPECT_FALSE(scene.Stats()->GetRendered());
+      EXPECT_NE(output.Text().find("cannot hold even one brick"), std::string::npos)
+        << output.Text();
+      scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
     }
     // Longer than any texture dimension llvmpipe (and most GPUs) allows for 3D textures and
     // array layers: GL_MAX_3D_TEXTURE_SIZE + 1 points along x.
@@ -635,8 +668,16 @@ TEST(Stress, ResourceLimitsDownsample)
     LookAtImage(scene, false);
     {
       lamina_test::CaptureVTKOutput output;
-      AgainstReference(scene, m + " " + std::to_string(n) + " points long", 1e-2);
-      EXPECT_NE(output.Text().find("downsampled by"), std::string::npos) << output.Text();
+      AgainstReference(scene, m + " " + std::to_string(n) + " points long", bricks ? 2e-3 : 1e-2);
+      if (bricks)
+      {
+        EXPECT_EQ(output.Text(), "");
+        EXPECT_GE(scene.Stats()->GetNumberOfBricks(), 2);
+      }
+      else
+      {
+        EXPECT_NE(output.Text().find("downsampled by"), std::string::npos) << output.Text();
+      }
     }
   }
 }

@@ -191,8 +191,8 @@ TEST(VolumeBrickLayout, RegionsCoverTheVisibleBlocksInVisibilityOrder)
     for (int j = 0; j < points[1]; ++j)
       for (int i = 0; i < points[0]; ++i)
       {
-        const double r = std::sqrt((i - 48.0) * (i - 48.0) + (j - 40.0) * (j - 40.0) +
-          (k - 30.0) * (k - 30.0));
+        const double r =
+          std::sqrt((i - 48.0) * (i - 48.0) + (j - 40.0) * (j - 40.0) + (k - 30.0) * (k - 30.0));
         values->SetValue(i + points[0] * (j + points[1] * k), r > 20 && r < 26 ? 1000 : 10);
       }
   vtkNew<vtkVolumeBrickLayout> layout;
