@@ -29,6 +29,7 @@ void vtkTextureSliceRenderStatistics::Reset()
   this->NumberOfBlocks = 0;
   this->VisibleBlocks = 0;
   this->SliceReduction = 1.0;
+  this->GradientsUsed = false;
   this->Modified();
 }
 
@@ -58,4 +59,5 @@ void vtkTextureSliceRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfBlocks: " << this->NumberOfBlocks << "\n";
   os << indent << "VisibleBlocks: " << this->VisibleBlocks << "\n";
   os << indent << "SliceReduction: " << this->SliceReduction << "\n";
+  os << indent << "GradientsUsed: " << this->GradientsUsed << "\n";
 }

@@ -68,6 +68,7 @@ public:
    * function). BricksDrawn + BricksSkipped = NumberOfBricks.
    * SliceReduction: the factor the slice count was multiplied by for an interactive frame (1 for
    * a still frame, see vtkTextureSliceVolumeMapper::SetAutoAdjustSlices()).
+   * GradientsUsed: whether the frame's shader computed gradients (shading or gradient opacity).
    */
   vtkGetMacro(NumberOfBricks, int);
   vtkGetMacro(BricksUploaded, int);
@@ -76,6 +77,8 @@ public:
   vtkGetMacro(NumberOfBlocks, int);
   vtkGetMacro(VisibleBlocks, int);
   vtkGetMacro(SliceReduction, double);
+  vtkGetMacro(GradientsUsed, bool);
+  vtkSetMacro(GradientsUsed, bool);
   vtkSetMacro(NumberOfBricks, int);
   vtkSetMacro(BricksUploaded, int);
   vtkSetMacro(BricksEvicted, int);
@@ -130,6 +133,7 @@ protected:
   int NumberOfBlocks = 0;
   int VisibleBlocks = 0;
   double SliceReduction = 1.0;
+  bool GradientsUsed = false;
 
 private:
   vtkTextureSliceRenderStatistics(const vtkTextureSliceRenderStatistics&) = delete;

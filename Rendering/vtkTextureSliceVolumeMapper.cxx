@@ -165,7 +165,6 @@ struct vtkTextureSliceVolumeMapper::Internals
   unsigned long LayoutGeneration = 0;
   long long LayoutBudget = -1;
   int LayoutTextureLimit = 0;
-  int LayoutGhost = 1;
   std::vector<double> ClassifiedFor; // what the blocks were last classified for
   vtkNew<vtkTextureObject> TableTextures[4];
   vtkNew<vtkTextureObject> DepthTexture;
@@ -236,6 +235,10 @@ struct vtkTextureSliceVolumeMapper::Internals
   bool WarnedGradients = false;
   bool WarnedStackBudget = false;
   bool WarnedBricks = false;
+  // Interaction: this frame's slice-count factor, and the GPU time a full-quality frame took
+  // (estimated from the last measured frame, time proportional to the slices).
+  double Reduction = 1.0;
+  double FullFrameSeconds = -1.0;
   vtkNew<vtkTextureObject> GradientTable; // gradient opacity over [0, a quarter of the range]
   std::vector<float> GradientTableValues;
   static constexpr int GradientTableSize = 1024;
@@ -509,7 +512,7 @@ void vtkTextureSliceVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
 //------------------------------------------------------------------------------
 // The view-aligned mode's volume in main memory: the encoders' texels (made only when the data
 // changed), its layout in bricks and blocks (one brick when the volume fits GL's 3D texture size
-// and MaxMemoryInBytes; otherwise bricks of at most a quarter of the budget, so that several stay
+// and MaxMemoryInBytes; otherwise bricks of at most an eighth of the budget, so that several stay
 // resident) and the blocks' scalar ranges. Bricks are uploaded later, when a frame draws them.
 bool vtkTextureSliceVolumeMapper::PrepareBricks(
   vtkOpenGLRenderWindow* win, vtkDataArray* scalars, bool cellData, const int texDims[3])
@@ -566,11 +569,11 @@ bool vtkTextureSliceVolumeMapper::PrepareBricks(
     if (!fits || whole > budget)
     {
       // Halve the longest brick edge (in whole blocks) until a brick with its ghost texels takes
-      // at most a quarter of the budget and fits the texture size.
-      auto brickTexels = [&](int a) { return static_cast<long long>(brick[a]) + 3; };
+      // at most an eighth of the budget and fits the texture size.
+      auto brickTexels = [&](int a) { return static_cast<long long>(brick[a]) + 8; };
       auto brickBytes = [&]()
       { return brickTexels(0) * brickTexels(1) * brickTexels(2) * texelBytes; };
-      while (brickBytes() > budget / 4 || brickTexels(0) > limit || brickTexels(1) > limit ||
+      while (brickBytes() > budget / 8 || brickTexels(0) > limit || brickTexels(1) > limit ||
         brickTexels(2) > limit)
       {
         int a = 0;
@@ -961,7 +964,8 @@ bool vtkTextureSliceVolumeMapper::PrepareFrame(
   {
     minEdge = ColumnNorm(indexToWorld, 0);
   }
-  const double slicesPerVoxel = this->SlicesPerVoxel > 0.0 ? this->SlicesPerVoxel : 1.0;
+  const double slicesPerVoxel =
+    (this->SlicesPerVoxel > 0.0 ? this->SlicesPerVoxel : 1.0) * this->Internal->Reduction;
   f.Spacing = minEdge / slicesPerVoxel;
   double* box = f.Box;
   for (int i = 0; i < 6; ++i)
@@ -1200,7 +1204,7 @@ int vtkTextureSliceVolumeMapper::BuildStacks(vtkRenderer* ren, vtkImageData* inp
 {
   Internals& in = *this->Internal;
   vtkCamera* camera = ren->GetActiveCamera();
-  const double S = this->SlicesPerVoxel > 0.0 ? this->SlicesPerVoxel : 1.0;
+  const double S = (this->SlicesPerVoxel > 0.0 ? this->SlicesPerVoxel : 1.0) * in.Reduction;
   // Box coordinates count from the first point of the extent.
   int extent[6];
   input->GetExtent(extent);
@@ -1793,6 +1797,24 @@ bool vtkTextureSliceVolumeMapper::FitToLimits(vtkOpenGLRenderWindow* win, vtkIma
 }
 
 //------------------------------------------------------------------------------
+// The factor this frame's slice count is multiplied by. VTK's interactors raise the window's
+// DesiredUpdateRate while the user interacts (vtkRenderWindowInteractor: 15 frames a second) and
+// drop it to the StillUpdateRate when done; the renderer allocates each prop its share of
+// 1 / rate. An interactive frame (under a second allocated) draws fewer slices: the allocation
+// over the GPU time a full-quality frame took (measured by the GL_TIME_ELAPSED query, scaled to
+// full quality), at least 1/16. A still frame draws every slice.
+double vtkTextureSliceVolumeMapper::InteractiveReduction(vtkVolume* vol)
+{
+  Internals& in = *this->Internal;
+  const double allocated = vol->GetAllocatedRenderTime();
+  if (!this->AutoAdjustSlices || !(allocated < 1.0) || !(in.FullFrameSeconds > 0.0))
+  {
+    return 1.0;
+  }
+  return std::max(1.0 / 16.0, std::min(1.0, allocated / in.FullFrameSeconds));
+}
+
+//------------------------------------------------------------------------------
 // A frame with nothing to draw: with KeepFloatResult, a transparent float result of the
 // viewport's size (and, for isosurfaces, a depth result of +inf), made on the CPU.
 void vtkTextureSliceVolumeMapper::EmptyResults(vtkRenderer* ren, bool isosurface)
@@ -2058,6 +2080,8 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   // Slice geometry: view-aligned slices on the world lattice, or the stacks' quads.
   SliceFrame frame;
   int slices = SLICES_NONE;
+  in.Reduction = this->InteractiveReduction(vol);
+  stats->SetSliceReduction(in.Reduction);
   if (this->PrepareFrame(vol, input, dims, frame))
   {
     slices = axisAligned ? this->BuildStacks(ren, input, texDims, cellData, interpolation, frame)
@@ -2437,8 +2461,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       for (int r = 0; r < 3; ++r)
       {
         const float row[3] = { static_cast<float>(wcvc->GetElement(r, 0)),
-          static_cast<float>(wcvc->GetElement(r, 1)),
-          static_cast<float>(wcvc->GetElement(r, 2)) };
+          static_cast<float>(wcvc->GetElement(r, 1)), static_cast<float>(wcvc->GetElement(r, 2)) };
         program->SetUniform3f(viewRows[r], row);
       }
       program->SetUniform4f("projectionX", projectionX);
@@ -2567,7 +2590,9 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       for (const SliceFrame::Pass::Draw& draw : pass.Draws)
       {
         int first[3], last[3];
-        in.Layout->GetBrickTexels(draw.Brick, in.LayoutGhost, first, last);
+        // Ghost texels beyond the samples' support: one for gradients; three for isosurfaces,
+        // whose crossing search spans a slab that may reach past the brick.
+        in.Layout->GetBrickTexels(draw.Brick, shaderBlend == SB_ISOSURFACE ? 3 : 1, first, last);
         const bool resident = in.BrickCache->IsResident(draw.Brick);
         vtkTextureObject* brick =
           in.BrickCache->Acquire(win, draw.Brick, first, last, interpolation, uploaded, evicted);
@@ -2587,6 +2612,19 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         }
         program->SetUniform3f("texScale", brickScale);
         program->SetUniform3f("texShift", brickShift);
+        // Where this brick's texture holds the field (box coordinates; open at the volume's
+        // faces, where the volume itself ends).
+        float validLow[3], validHigh[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          const double extent = box[2 * a + 1] - box[2 * a];
+          const double lowIndex = first[a] + (cellData ? 0.5 : 0.0);
+          const double highIndex = last[a] + (cellData ? 0.5 : 0.0);
+          validLow[a] = first[a] == 0 ? -1e30f : static_cast<float>(lowIndex / extent);
+          validHigh[a] = last[a] == texDims[a] - 1 ? 1e30f : static_cast<float>(highIndex / extent);
+        }
+        program->SetUniform3f("brickLow", validLow);
+        program->SetUniform3f("brickHigh", validHigh);
         if (gradients)
         {
           this->SetGradientUniforms(
@@ -2652,6 +2690,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   if (ok)
   {
+    stats->SetGradientsUsed(gradients);
     stats->SetSlicesDrawn(slicesDrawn);
     stats->SetVerticesDrawn(verticesDrawn);
     stats->SetStacksDrawn(stacksDrawn);
@@ -2676,6 +2715,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     GLuint64 ns = 0;
     glGetQueryObjectui64v(in.TimerQuery, GL_QUERY_RESULT, &ns);
     stats->SetGPUTimeSeconds(static_cast<double>(ns) * 1e-9);
+    in.FullFrameSeconds = stats->GetGPUTimeSeconds() / in.Reduction;
   }
   if (!ok)
   {
@@ -2698,6 +2738,7 @@ void vtkTextureSliceVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MaxMemoryInBytes: " << this->MaxMemoryInBytes << "\n";
   os << indent << "KeepFloatResult: " << this->KeepFloatResult << "\n";
   os << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n";
+  os << indent << "AutoAdjustSlices: " << this->AutoAdjustSlices << "\n";
   os << indent << "LastRenderStatistics:\n";
   this->Internal->Statistics->PrintSelf(os, indent.GetNextIndent());
 }

@@ -145,6 +145,20 @@ public:
 
   ///@{
   /**
+   * Fewer slices while the user interacts: when the renderer allocates this volume less than a
+   * second (VTK's interactors raise the window's DesiredUpdateRate during interaction), the slice
+   * count is scaled by the allocated time over the GPU time a full-quality frame took (measured,
+   * GL_TIME_ELAPSED), down to 1/16; the still frame (StillUpdateRate) restores full quality. The
+   * factor used is GetLastRenderStatistics()->GetSliceReduction(). Default on, as
+   * vtkGPUVolumeRayCastMapper's AutoAdjustSampleDistances.
+   */
+  vtkSetMacro(AutoAdjustSlices, bool);
+  vtkGetMacro(AutoAdjustSlices, bool);
+  vtkBooleanMacro(AutoAdjustSlices, bool);
+  ///@}
+
+  ///@{
+  /**
    * Empty-space skipping (view-aligned mode): blocks whose scalar range the transfer function
    * (and the blend mode, see the class comment) leaves transparent are not drawn, and bricks with
    * no visible block are neither drawn nor uploaded. The image is the same either way; off draws
@@ -196,6 +210,7 @@ protected:
   vtkIdType MaxMemoryInBytes = vtkIdType(1) << 30;
   bool KeepFloatResult = false;
   bool EmptySpaceSkipping = true;
+  bool AutoAdjustSlices = true;
 
 private:
   vtkTextureSliceVolumeMapper(const vtkTextureSliceVolumeMapper&) = delete;
@@ -220,6 +235,7 @@ private:
     const SliceFrame& frame, int axis, const int textureDimensions[3], bool cellData,
     bool gradientOpacity, bool shading);
   void EmptyResults(vtkRenderer* ren, bool isosurface);
+  double InteractiveReduction(vtkVolume* vol);
   bool CaptureSceneDepth(
     vtkOpenGLRenderWindow* window, int width, int height, int originX, int originY);
   bool Resolve(vtkOpenGLRenderWindow* window, int shaderBlend, int table,

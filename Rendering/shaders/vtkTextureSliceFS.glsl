@@ -62,6 +62,8 @@ vec4 sampleVolume(vec3 coord, bool onQuad)
 // sample in a hidden block, which has zero opacity, is dropped with its region).
 flat in vec3 regionLowBox;
 flat in vec3 regionHighBox;
+uniform vec3 brickLow;          // where this brick's texture holds the field (box coordinates)
+uniform vec3 brickHigh;
 
 #endif
 uniform sampler1D transferFunction;  // the table of component 0 (and of single components)
@@ -436,9 +438,9 @@ void main()
   float tFront = min(tUpper, tLower);
   float tBack = max(tUpper, tLower);
 #ifndef LAMINA_AXIS_ALIGNED
-  // Only the part of the slab inside this fragment's region: the brick's texture holds the
-  // field there, and the other parts are searched by their own regions' fragments. The region's
-  // interval along the pixel's ray, as offsets along the normal (see inRegion()).
+  // The slab (as in one texture) clamped to where this brick's texture holds the field (the
+  // whole chord when the volume is one brick); below, only crossings inside this fragment's
+  // region count, so each is composited once, by the region that holds it.
   {
     vec3 p = toBox(pixelOrigin) + vec3(0.5);
     vec3 r = toBox(pixelRay);
@@ -447,27 +449,23 @@ void main()
     {
       if (abs(r[i]) > 1e-12)
       {
-        float ta = (regionLowBox[i] - p[i]) / r[i];
-        float tb = (regionHighBox[i] - p[i]) / r[i];
+        float ta = (brickLow[i] - p[i]) / r[i];
+        float tb = (brickHigh[i] - p[i]) / r[i];
         t0 = max(t0, min(ta, tb));
         t1 = min(t1, max(ta, tb));
-      }
-      else if (p[i] < regionLowBox[i] || p[i] >= regionHighBox[i])
-      {
-        discard;
       }
     }
     float dOrigin = dot(pixelOrigin, sliceNormalWC);
     float rate = dot(pixelRay, sliceNormalWC);
     float o0 = dOrigin + t0 * rate, o1 = dOrigin + t1 * rate;
-    float regionLower = max(lower, min(o0, o1));
-    float regionUpper = min(upper, max(o0, o1));
-    if (!(regionLower < regionUpper))
+    float validLower = max(lower, min(o0, o1));
+    float validUpper = min(upper, max(o0, o1));
+    if (!(validLower < validUpper))
     {
       discard;
     }
-    tUpper = (regionUpper - d) / cosine;
-    tLower = (regionLower - d) / cosine;
+    tUpper = (validUpper - d) / cosine;
+    tLower = (validLower - d) / cosine;
     tFront = min(tUpper, tLower);
     tBack = max(tUpper, tLower);
   }
@@ -504,7 +502,14 @@ void main()
           fa *= 0.5;
         }
       }
-      tCross[i] = clamp((a * fb - b * fa) / (fb - fa), tFront, tBack);
+      float t = clamp((a * fb - b * fa) / (fb - fa), tFront, tBack);
+#ifndef LAMINA_AXIS_ALIGNED
+      if (!inRegion(d + t * cosine))
+      {
+        continue; // another region's crossing
+      }
+#endif
+      tCross[i] = t;
       ++crossings;
     }
   }

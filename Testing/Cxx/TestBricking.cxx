@@ -1,0 +1,382 @@
+// Bricking, empty-space skipping and the work a frame does not do (issue 8), view-aligned mode:
+// - a volume above the texture budget, drawn in bricks through the LRU cache, against the same
+//   volume in one texture (composite, shaded, MIP, isosurfaces; perspective and parallel);
+// - sparse data: the image with empty-space skipping against the image without it, and the
+//   work skipped (blocks, regions, vertices, bricks, bytes) from the render statistics;
+// - nothing to draw (a transparent transfer function, a volume behind the camera or beside the
+//   frustum, an isosurface without values): nothing drawn, nothing uploaded, a transparent image;
+// - a camera move uploads nothing; a transfer-function edit uploads its table only (and a brick
+//   that becomes visible); shading off computes no gradients;
+// - interaction: a high DesiredUpdateRate draws fewer slices, the still frame all of them.
+#define LAMINA_TEST_PREFIX "Bricking"
+#include "LaminaMapperTestScene.h"
+
+#include "vtkContourValues.h"
+#include "vtkCullerCollection.h"
+#include "vtkVolumeBrickLayout.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+namespace
+{
+// A float field with `count` (up to six) Gaussian blobs (radius ~ 4 voxels) in an n^3 box: a few
+// percent of the blocks are not transparent under an opacity that starts at 0.05.
+vtkSmartPointer<vtkImageData> Blobs(int n, int count = 6)
+{
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(n, n, n);
+  vtkNew<vtkFloatArray> s;
+  s->SetName("blobs");
+  s->SetNumberOfTuples(static_cast<vtkIdType>(n) * n * n);
+  const double c[6][3] = { { 0.15, 0.25, 0.3 }, { 0.8, 0.2, 0.5 }, { 0.5, 0.5, 0.5 },
+    { 0.25, 0.8, 0.7 }, { 0.75, 0.75, 0.15 }, { 0.55, 0.15, 0.85 } };
+  for (int k = 0; k < n; ++k)
+  {
+    for (int j = 0; j < n; ++j)
+    {
+      for (int i = 0; i < n; ++i)
+      {
+        double v = 0.0;
+        for (int b = 0; b < count; ++b)
+        {
+          const double* p = c[b];
+          const double dx = i - p[0] * (n - 1), dy = j - p[1] * (n - 1), dz = k - p[2] * (n - 1);
+          v += std::exp(-(dx * dx + dy * dy + dz * dz) / 16.0);
+        }
+        s->SetValue((static_cast<vtkIdType>(k) * n + j) * n + i, static_cast<float>(v));
+      }
+    }
+  }
+  image->GetPointData()->SetScalars(s);
+  return image;
+}
+
+void BlobTF(Scene& scene)
+{
+  scene.Color->RemoveAllPoints();
+  scene.Color->AddRGBPoint(0.0, 0.2, 0.3, 0.9);
+  scene.Color->AddRGBPoint(1.0, 0.9, 0.4, 0.1);
+  scene.Opacity->RemoveAllPoints();
+  scene.Opacity->AddPoint(0.0, 0.0);
+  scene.Opacity->AddPoint(0.05, 0.0);
+  scene.Opacity->AddPoint(1.0, 0.4);
+}
+
+// The view: the volume centre from azimuth 30, elevation 20 (perspective) or along a diagonal
+// (parallel).
+void Look(Scene& scene, bool parallel)
+{
+  double b[6];
+  scene.Image->GetBounds(b);
+  const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
+  const double r = 0.5 *
+    std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
+      (b[5] - b[4]) * (b[5] - b[4]));
+  const double direction[3] = { parallel ? -0.6 : -0.47, parallel ? -0.5 : -0.34,
+    parallel ? -0.62 : -0.81 };
+  Aim(scene.Camera(), c, direction, 3.0 * r, parallel, parallel ? 1.05 * r : 40.0);
+}
+
+struct Difference
+{
+  double RMSE, Max;
+};
+
+Difference Compare(vtkImageData* a, vtkImageData* b)
+{
+  vtkNew<vtkLaminaImageCompare> cmp;
+  EXPECT_TRUE(cmp->Compare(a, b));
+  return { cmp->GetRMSE(), cmp->GetMaxAbsError() };
+}
+
+bool AllZero(vtkImageData* image)
+{
+  vtkDataArray* s = image ? image->GetPointData()->GetScalars() : nullptr;
+  if (!s)
+  {
+    return false;
+  }
+  for (int c = 0; c < s->GetNumberOfComponents(); ++c)
+  {
+    double range[2];
+    s->GetRange(range, c);
+    if (range[0] != 0.0 || range[1] != 0.0)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+}
+
+// A volume of 8.3 MB of float texels under a 1 MB budget: many bricks, swapped through the
+// cache within each frame, and the image of the whole volume in one texture.
+TEST(Bricking, BrickedMatchesUnbricked)
+{
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  vtkNew<vtkRTAnalyticSource> source;
+  source->SetWholeExtent(0, 143, 0, 127, 0, 111);
+  source->SetCenter(72, 64, 56);
+  source->SetStandardDeviation(0.3);
+  source->Update();
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->DeepCopy(source->GetOutput());
+  scene.SetInput(image);
+  double range[2];
+  image->GetPointData()->GetScalars()->GetRange(range);
+  scene.Color->AddRGBPoint(range[0], 0.1, 0.2, 0.9);
+  scene.Color->AddRGBPoint(0.5 * (range[0] + range[1]), 0.9, 0.9, 0.3);
+  scene.Color->AddRGBPoint(range[1], 0.9, 0.1, 0.1);
+  scene.Opacity->AddPoint(range[0], 0.0);
+  scene.Opacity->AddPoint(range[0] + 0.3 * (range[1] - range[0]), 0.0);
+  scene.Opacity->AddPoint(range[1], 0.05);
+  scene.Property->SetAmbient(0.2);
+  scene.Property->SetDiffuse(0.7);
+  scene.Property->SetSpecular(0.2);
+  const double iso = range[0] + 0.6 * (range[1] - range[0]);
+  const vtkIdType budget = 1 << 20;
+  struct Case
+  {
+    const char* Name;
+    int Blend;
+    bool Shade;
+  };
+  const Case cases[] = { { "composite", vtkVolumeMapper::COMPOSITE_BLEND, false },
+    { "shaded", vtkVolumeMapper::COMPOSITE_BLEND, true },
+    { "mip", vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, false },
+    { "isosurface", vtkVolumeMapper::ISOSURFACE_BLEND, true } };
+  for (const Case& c : cases)
+  {
+    scene.Mapper->SetBlendMode(c.Blend);
+    scene.Property->SetShade(c.Shade ? 1 : 0);
+    scene.Property->GetIsoSurfaceValues()->SetNumberOfContours(0);
+    if (c.Blend == vtkVolumeMapper::ISOSURFACE_BLEND)
+    {
+      scene.Property->GetIsoSurfaceValues()->SetValue(0, iso);
+    }
+    for (bool parallel : { false, true })
+    {
+      Look(scene, parallel);
+      scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
+      auto whole = scene.RenderCopy();
+      ASSERT_TRUE(scene.Stats()->GetRendered());
+      ASSERT_EQ(scene.Stats()->GetNumberOfBricks(), 1);
+      scene.Mapper->SetMaxMemoryInBytes(budget);
+      lamina_test::CaptureVTKOutput output;
+      vtkImageData* bricked = scene.Render();
+      ASSERT_TRUE(scene.Stats()->GetRendered()) << output.Text();
+      EXPECT_EQ(output.Text(), "");
+      vtkTextureSliceRenderStatistics* s = scene.Stats();
+      EXPECT_GT(s->GetNumberOfBricks(), 16);
+      EXPECT_LE(s->GetVolumeTextureBytes(), budget);
+      EXPECT_GT(s->GetBricksEvicted(), 0);
+      const Difference d = Compare(bricked, whole);
+      std::cout << c.Name << (parallel ? " parallel" : " perspective") << ": "
+                << s->GetNumberOfBricks() << " bricks (" << s->GetBricksDrawn() << " drawn, "
+                << s->GetBricksUploaded() << " uploaded, " << s->GetBricksEvicted() << " evicted, "
+                << s->GetVolumeTextureBytes() << " bytes resident of " << budget
+                << "); against one texture: RMSE " << d.RMSE << ", max " << d.Max << "\n";
+      EXPECT_LE(d.Max, 1e-5) << c.Name;
+    }
+  }
+}
+
+// Sparse data: empty-space skipping leaves the image as it is and skips most of the work; with
+// a budget that bricks the volume, bricks with nothing visible are neither drawn nor uploaded.
+TEST(Bricking, SparseSkippingIsExactAndSkipsWork)
+{
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  scene.SetInput(Blobs(112));
+  BlobTF(scene);
+  scene.Property->SetScalarOpacityUnitDistance(1.0);
+  for (vtkIdType budget : { vtkIdType(1) << 30, vtkIdType(1) << 20 })
+  {
+    scene.Mapper->SetMaxMemoryInBytes(budget);
+    for (int blend : { vtkVolumeMapper::COMPOSITE_BLEND, vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND,
+           vtkVolumeMapper::ISOSURFACE_BLEND })
+    {
+      scene.Mapper->SetBlendMode(blend);
+      scene.Property->GetIsoSurfaceValues()->SetNumberOfContours(0);
+      scene.Property->GetIsoSurfaceValues()->SetValue(0, 0.5);
+      for (bool parallel : { false, true })
+      {
+        Look(scene, parallel);
+        scene.Mapper->EmptySpaceSkippingOff();
+        auto all = scene.RenderCopy();
+        const vtkIdType allVertices = scene.Stats()->GetVerticesDrawn();
+        const int bricks = scene.Stats()->GetNumberOfBricks();
+        // A new mapper state for the upload count: release and render again with skipping.
+        scene.Mapper->ReleaseGraphicsResources(scene.Window);
+        scene.Mapper->EmptySpaceSkippingOn();
+        vtkImageData* skipped = scene.Render();
+        vtkTextureSliceRenderStatistics* s = scene.Stats();
+        ASSERT_TRUE(s->GetRendered());
+        const Difference d = Compare(skipped, all);
+        std::cout << "blend " << blend << (parallel ? " parallel" : " perspective") << " budget "
+                  << budget << ": " << s->GetVisibleBlocks() << " of " << s->GetNumberOfBlocks()
+                  << " blocks visible, " << s->GetRegionsDrawn() << " regions, "
+                  << s->GetVerticesDrawn() << " vertices (" << allVertices << " unskipped), "
+                  << s->GetBricksDrawn() << " of " << bricks << " bricks drawn, "
+                  << s->GetVolumeBytesUploaded() << " bytes uploaded; against no skipping: RMSE "
+                  << d.RMSE << ", max " << d.Max << "\n";
+        EXPECT_LE(d.Max, 1e-5);
+        EXPECT_LE(s->GetVisibleBlocks(), s->GetNumberOfBlocks() / 10);
+        if (bricks > 1)
+        {
+          EXPECT_GT(s->GetBricksSkipped(), 0);
+          EXPECT_EQ(s->GetBricksUploaded(), s->GetBricksDrawn()); // nothing else uploaded
+        }
+      }
+    }
+  }
+}
+
+// Nothing to draw: no slices, no volume bytes uploaded, a transparent float result, a render
+// that still counts as done.
+TEST(Bricking, NothingToDrawDrawsAndUploadsNothing)
+{
+  struct Case
+  {
+    const char* Name;
+    std::function<void(Scene&)> Set;
+  };
+  double centre[3];
+  const Case cases[] = {
+    { "a transparent transfer function",
+      [](Scene& s)
+      {
+        s.Opacity->RemoveAllPoints();
+        s.Opacity->AddPoint(0.0, 0.0);
+        s.Opacity->AddPoint(2.0, 0.0);
+      } },
+    { "the volume behind the camera",
+      [&](Scene& s)
+      {
+        vtkCamera* camera = s.Camera();
+        double p[3], f[3];
+        camera->GetPosition(p);
+        camera->GetFocalPoint(f);
+        camera->SetFocalPoint(2 * p[0] - f[0], 2 * p[1] - f[1], 2 * p[2] - f[2]);
+      } },
+    { "the volume beside the frustum",
+      [&](Scene& s)
+      {
+        vtkCamera* camera = s.Camera();
+        camera->SetViewAngle(10.0);
+        camera->Yaw(60.0); // the volume's angular radius is under 20 degrees
+      } },
+    { "an isosurface without values",
+      [](Scene& s)
+      {
+        s.Mapper->SetBlendModeToIsoSurface();
+        s.Property->GetIsoSurfaceValues()->SetNumberOfContours(0);
+      } },
+  };
+  for (const Case& c : cases)
+  {
+    Scene scene(64, 64);
+    ASSERT_TRUE(scene.Window);
+    // VTK's own frustum culler would not even call the mapper for a volume out of view; without
+    // it (as an application may run) the mapper must see that itself.
+    scene.Renderer->GetCullers()->RemoveAllItems();
+    scene.SetInput(Blobs(64));
+    BlobTF(scene);
+    Look(scene, false);
+    scene.Image->GetCenter(centre);
+    c.Set(scene);
+    vtkImageData* image = scene.Render();
+    vtkTextureSliceRenderStatistics* s = scene.Stats();
+    EXPECT_TRUE(s->GetRendered()) << c.Name;
+    EXPECT_EQ(s->GetSlicesDrawn(), 0) << c.Name;
+    EXPECT_EQ(s->GetVolumeBytesUploaded(), 0) << c.Name;
+    EXPECT_EQ(s->GetVolumeTextureBytes(), 0) << c.Name;
+    EXPECT_TRUE(AllZero(image)) << c.Name;
+    std::cout << c.Name << ": " << s->GetSlicesDrawn() << " slices, " << s->GetVolumeBytesUploaded()
+              << " volume bytes uploaded\n";
+  }
+}
+
+// What a frame does not redo: a camera move uploads nothing; an opacity edit that keeps every
+// brick's visibility uploads the table alone; one that makes more of the volume visible uploads
+// the bricks that became visible and no others; shading off computes no gradients.
+TEST(Bricking, NoRedundantWork)
+{
+  Scene scene(64, 64);
+  ASSERT_TRUE(scene.Window);
+  scene.SetInput(Blobs(96, 1)); // one blob: its bricks fit the budget together
+  BlobTF(scene);
+  scene.Mapper->SetMaxMemoryInBytes(2 << 20); // 3.5 MB of texels: bricks
+  Look(scene, false);
+  auto first = scene.RenderCopy();
+  vtkTextureSliceRenderStatistics* s = scene.Stats();
+  ASSERT_TRUE(s->GetRendered());
+  ASSERT_GT(s->GetNumberOfBricks(), 1);
+  ASSERT_EQ(s->GetBricksEvicted(), 0); // the visible bricks fit the budget together
+  EXPECT_GT(s->GetVolumeBytesUploaded(), 0);
+  EXPECT_GT(s->GetTransferFunctionBytesUploaded(), 0);
+  EXPECT_FALSE(s->GetGradientsUsed());
+  const int drawn = s->GetBricksDrawn();
+  scene.Camera()->Azimuth(10.0);
+  scene.Render();
+  EXPECT_EQ(s->GetTextureBytesUploaded(), 0) << "a camera move";
+  EXPECT_EQ(s->GetBricksUploaded(), 0);
+  // More opacity where it already was: the same blocks are visible.
+  scene.Opacity->AddPoint(1.0, 0.8);
+  auto brighter = scene.RenderCopy();
+  EXPECT_GT(s->GetTransferFunctionBytesUploaded(), 0);
+  EXPECT_EQ(s->GetVolumeBytesUploaded(), 0) << "an opacity edit";
+  EXPECT_GT(Compare(brighter, first).Max, 1e-2); // the edit shows
+  // Opacity down to a lower value: more blocks (and bricks) visible, those bricks uploaded.
+  scene.Opacity->RemovePoint(0.05);
+  scene.Opacity->AddPoint(0.001, 0.0);
+  scene.Opacity->AddPoint(0.002, 0.01);
+  scene.Render();
+  std::cout << "lower threshold: " << s->GetBricksDrawn() << " bricks drawn (" << drawn
+            << " before), " << s->GetBricksUploaded() << " uploaded\n";
+  EXPECT_GT(s->GetBricksDrawn(), drawn);
+  EXPECT_EQ(s->GetBricksUploaded(), s->GetBricksDrawn() - drawn);
+  // Shading on: gradients; off again: none.
+  scene.Property->ShadeOn();
+  scene.Render();
+  EXPECT_TRUE(s->GetGradientsUsed());
+  scene.Property->ShadeOff();
+  scene.Render();
+  EXPECT_FALSE(s->GetGradientsUsed());
+  EXPECT_EQ(s->GetVolumeBytesUploaded(), 0);
+}
+
+// Interaction: with the window asking for 1000 frames a second, the slice count falls (by the
+// measured GPU time of a full frame); the still frame draws every slice again.
+TEST(Bricking, InteractionDrawsFewerSlices)
+{
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  SetUpWavelet(scene);
+  Look(scene, false);
+  scene.Mapper->SetSlicesPerVoxel(2.0);
+  scene.Render();
+  vtkTextureSliceRenderStatistics* s = scene.Stats();
+  const int full = s->GetSlicesDrawn();
+  ASSERT_GT(s->GetGPUTimeSeconds(), 0.0);
+  EXPECT_EQ(s->GetSliceReduction(), 1.0);
+  scene.Window->SetDesiredUpdateRate(1000.0);
+  scene.Render();
+  std::cout << "interactive: " << s->GetSlicesDrawn() << " slices of " << full << ", factor "
+            << s->GetSliceReduction() << ", GPU " << s->GetGPUTimeSeconds() << " s\n";
+  EXPECT_LT(s->GetSliceReduction(), 1.0);
+  EXPECT_LT(s->GetSlicesDrawn(), full);
+  scene.Window->SetDesiredUpdateRate(0.0001);
+  scene.Render();
+  EXPECT_EQ(s->GetSliceReduction(), 1.0);
+  EXPECT_EQ(s->GetSlicesDrawn(), full);
+  // Off: never reduced.
+  scene.Mapper->AutoAdjustSlicesOff();
+  scene.Window->SetDesiredUpdateRate(1000.0);
+  scene.Render();
+  EXPECT_EQ(s->GetSlicesDrawn(), full);
+}
