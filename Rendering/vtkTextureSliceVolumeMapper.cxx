@@ -106,6 +106,7 @@ enum ShaderVariant
   VARIANT_AXIS_ALIGNED = 2,
   VARIANT_ISOSURFACE = 4,
   VARIANT_GRADIENTS = 8,
+  VARIANT_REGIONS = 16,
 };
 
 // A shader with "//LAMINA::Defines" replaced by the #defines of a variant.
@@ -127,6 +128,10 @@ std::string WithDefines(const char* source, int variant)
   if (variant & VARIANT_GRADIENTS)
   {
     defines += "#define LAMINA_GRADIENTS\n";
+  }
+  if (variant & VARIANT_REGIONS)
+  {
+    defines += "#define LAMINA_REGIONS\n";
   }
   std::string shader = source;
   vtkShaderProgram::Substitute(shader, "//LAMINA::Defines", defines);
@@ -458,6 +463,7 @@ struct vtkTextureSliceVolumeMapper::SliceFrame
       vtkIdType Count = 0;
     };
     std::vector<Draw> Draws;
+    bool UseRegions = false;       // view-aligned: several regions or bricks (the membership test)
     float QuadRange[2] = { 0, 0 }; // axis-aligned: offsets of the first and last quad
   };
   Pass Passes[2];
@@ -560,9 +566,8 @@ bool vtkTextureSliceVolumeMapper::PrepareBricks(
     // Blocks: 8 index units, doubled until there are at most 4096 of them (the regions' slice
     // geometry is built on the CPU each frame).
     int block = 8;
-    while (static_cast<long long>((points[0] + block - 2) / block + 1) *
-        ((points[1] + block - 2) / block + 1) * ((points[2] + block - 2) / block + 1) >
-      4096)
+    auto blocks = [&](int a) { return std::max(1LL, (points[a] + block - 2LL) / block); };
+    while (blocks(0) * blocks(1) * blocks(2) > 4096)
     {
       block *= 2;
     }
@@ -1064,6 +1069,41 @@ int vtkTextureSliceVolumeMapper::BuildSlices(vtkRenderer* ren, SliceFrame& f)
   }
   std::vector<vtkVolumeBrickLayout::Region> regions;
   in.Layout->GetOrderedRegions(parallel, eyeIndex, regions);
+  // A brick whose regions fill most of their bounding box draws the box as one region instead:
+  // the few hidden blocks inside cost less than the margins of many regions (their samples have
+  // zero opacity, so the image is the same).
+  {
+    std::vector<vtkVolumeBrickLayout::Region> merged;
+    for (size_t first = 0; first < regions.size();)
+    {
+      size_t last = first;
+      vtkVolumeBrickLayout::Region hull = regions[first];
+      double filled = 0.0;
+      while (last < regions.size() && regions[last].Brick == regions[first].Brick)
+      {
+        const vtkVolumeBrickLayout::Box& b = regions[last].Bounds;
+        filled += double(b.Hi[0] - b.Lo[0]) * (b.Hi[1] - b.Lo[1]) * (b.Hi[2] - b.Lo[2]);
+        for (int a = 0; a < 3; ++a)
+        {
+          hull.Bounds.Lo[a] = std::min(hull.Bounds.Lo[a], b.Lo[a]);
+          hull.Bounds.Hi[a] = std::max(hull.Bounds.Hi[a], b.Hi[a]);
+        }
+        ++last;
+      }
+      const vtkVolumeBrickLayout::Box& b = hull.Bounds;
+      const double volume = double(b.Hi[0] - b.Lo[0]) * (b.Hi[1] - b.Lo[1]) * (b.Hi[2] - b.Lo[2]);
+      if (last - first > 1 && filled > 0.75 * volume)
+      {
+        merged.push_back(hull);
+      }
+      else
+      {
+        merged.insert(merged.end(), regions.begin() + first, regions.begin() + last);
+      }
+      first = last;
+    }
+    regions.swap(merged);
+  }
   // The view frustum (planes facing inwards) culls whole regions.
   double frustum[24];
   camera->GetFrustumPlanes(ren->GetTiledAspectRatio(), frustum);
@@ -1181,6 +1221,7 @@ int vtkTextureSliceVolumeMapper::BuildSlices(vtkRenderer* ren, SliceFrame& f)
     bricksDrawn += brickDrawn[region.Brick] ? 0 : 1;
     brickDrawn[region.Brick] = 1;
   }
+  pass.UseRegions = regionsDrawn > 1 || in.Layout->GetNumberOfBricks() > 1;
   stats->SetRegionsDrawn(regionsDrawn);
   stats->SetBricksSkipped(in.Layout->GetNumberOfBricks() - bricksDrawn);
   stats->SetNumberOfBricks(in.Layout->GetNumberOfBricks());
@@ -2418,7 +2459,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
           (components > 1 ? VARIANT_MULTI_COMPONENT : 0) |
             (axisAligned ? VARIANT_AXIS_ALIGNED : 0) |
             (shaderBlend == SB_ISOSURFACE ? VARIANT_ISOSURFACE : 0) |
-            (gradients ? VARIANT_GRADIENTS : 0))
+            (gradients ? VARIANT_GRADIENTS : 0) | (pass.UseRegions ? VARIANT_REGIONS : 0))
         .c_str(),
       "");
     ok = program != nullptr;
@@ -2576,12 +2617,15 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
     else
     {
-      in.RegionLowVBO->Upload(pass.RegionLow, vtkOpenGLBufferObject::ArrayBuffer);
-      in.RegionHighVBO->Upload(pass.RegionHigh, vtkOpenGLBufferObject::ArrayBuffer);
-      in.VAO->AddAttributeArray(
-        program, in.RegionLowVBO, "regionLow", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
-      in.VAO->AddAttributeArray(
-        program, in.RegionHighVBO, "regionHigh", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+      if (pass.UseRegions)
+      {
+        in.RegionLowVBO->Upload(pass.RegionLow, vtkOpenGLBufferObject::ArrayBuffer);
+        in.RegionHighVBO->Upload(pass.RegionHigh, vtkOpenGLBufferObject::ArrayBuffer);
+        in.VAO->AddAttributeArray(
+          program, in.RegionLowVBO, "regionLow", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+        in.VAO->AddAttributeArray(
+          program, in.RegionHighVBO, "regionHigh", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+      }
       // Brick by brick, back to front: each brick's texture (uploaded now if it is not
       // resident; the cache may evict bricks drawn before) and its map from box to texture
       // coordinates.

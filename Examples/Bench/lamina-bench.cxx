@@ -34,6 +34,8 @@
 #include "vtkColorTransferFunction.h"
 #include "vtkContextScene.h"
 #include "vtkContextView.h"
+#include "vtkContourValues.h"
+#include "vtkCullerCollection.h"
 #include "vtkDoubleArray.h"
 #include "vtkFixedPointVolumeRayCastMapper.h"
 #include "vtkFloatArray.h"
@@ -97,6 +99,7 @@ struct Options
   std::vector<std::string> Scenes; // only these scenes (of the full set)
   std::vector<int> Sizes;          // only these window sizes
   std::vector<std::string> Interpolations; // only these interpolations
+  bool Skipping = false;                   // the work-skipping experiment instead of the sweep
 };
 
 struct Setting
@@ -187,6 +190,25 @@ vtkSmartPointer<vtkImageData> Field(
   return image;
 }
 
+// Six small Gaussian blobs in an empty 128^3 box.
+vtkSmartPointer<vtkImageData> Sparse128()
+{
+  return Field(128, 0.0, 127.0,
+    [](double x, double y, double z)
+    {
+      const double c[6][3] = { { 20, 30, 40 }, { 100, 25, 60 }, { 64, 64, 64 }, { 30, 100, 90 },
+        { 95, 95, 20 }, { 70, 20, 110 } };
+      double v = 0.0;
+      for (const auto& p : c)
+      {
+        const double r2 =
+          (x - p[0]) * (x - p[0]) + (y - p[1]) * (y - p[1]) + (z - p[2]) * (z - p[2]);
+        v += std::exp(-r2 / 50.0);
+      }
+      return v;
+    });
+}
+
 // A colour ramp and an opacity ramp over the scene's range (opacity per voxel spacing).
 void MakeProperties(Scene& scene, double lowOpacityAt, double maxOpacity)
 {
@@ -250,22 +272,7 @@ std::vector<Scene> MakeScenes(const std::string& level)
   }
   add("wavelet-256", Wavelet(256), 0.3, 0.05);
   // Sparse: six small Gaussian blobs in an empty 128^3 box (under 10% non-empty).
-  add("sparse-128",
-    Field(128, 0.0, 127.0,
-      [](double x, double y, double z)
-      {
-        const double c[6][3] = { { 20, 30, 40 }, { 100, 25, 60 }, { 64, 64, 64 }, { 30, 100, 90 },
-          { 95, 95, 20 }, { 70, 20, 110 } };
-        double v = 0.0;
-        for (const auto& p : c)
-        {
-          const double r2 =
-            (x - p[0]) * (x - p[0]) + (y - p[1]) * (y - p[1]) + (z - p[2]) * (z - p[2]);
-          v += std::exp(-r2 / 50.0);
-        }
-        return v;
-      }),
-    0.05, 0.6);
+  add("sparse-128", Sparse128(), 0.05, 0.6);
   return scenes;
 }
 
@@ -573,11 +580,226 @@ bool Plot(const std::vector<Point>& points, const std::string& title, const std:
   return writer->GetErrorCode() == 0;
 }
 
+// The work-skipping experiment (issue 8): for a sparse scene and dense ones, the slicing mapper
+// (view-aligned, 1 slice per voxel, linear) with empty-space skipping on and off: median wall
+// and GPU time over a camera orbit, the image difference between the two, the visible blocks and
+// regions; the sparse scene also bricked under a budget (non-empty bricks); the frames that have
+// nothing to draw (a transparent transfer function, the camera turned away from the volume, an
+// isosurface without values) against a normal frame; and the volume bytes the orbit's camera
+// moves uploaded. Writes skipping.csv and skipping.md.
+int RunSkipping(const Options& o)
+{
+  const int size = o.Sizes.empty() ? 512 : o.Sizes[0];
+  const int frames = o.Frames > 0 ? o.Frames : 5;
+  struct Case
+  {
+    std::string Name;
+    vtkSmartPointer<vtkImageData> Image;
+    double LowAt, MaxOpacity;
+    vtkIdType Budget;
+  };
+  std::vector<Case> cases;
+  cases.push_back({ "sparse-128", Sparse128(), 0.05, 0.6, vtkIdType(1) << 30 });
+  cases.push_back({ "sparse-128 bricked", cases.back().Image, 0.05, 0.6, vtkIdType(2) << 20 });
+  cases.push_back({ "wavelet-128", Wavelet(128), 0.3, 0.08, vtkIdType(1) << 30 });
+  const char* mri = "/usr/share/mricron/templates/ch2.nii.gz";
+  if (std::ifstream(mri).good())
+  {
+    vtkNew<vtkNIFTIImageReader> reader;
+    reader->SetFileName(mri);
+    reader->Update();
+    auto image = vtkSmartPointer<vtkImageData>::New();
+    image->DeepCopy(reader->GetOutput());
+    cases.push_back({ "mri-ch2", image, 0.15, 0.2, vtkIdType(1) << 30 });
+  }
+  vtkSmartPointer<vtkRenderWindow> window = vtkHeadlessRenderWindowFactory::CreateRenderWindow();
+  if (!window)
+  {
+    std::cerr << "lamina-bench: no render window could be created\n";
+    return 1;
+  }
+  window->SetSize(size, size);
+  window->SetMultiSamples(0);
+  window->SetAlphaBitPlanes(1);
+  vtkNew<vtkRenderer> renderer;
+  renderer->SetBackground(0.0, 0.0, 0.0);
+  renderer->SetBackgroundAlpha(0.0);
+  renderer->GetCullers()->RemoveAllItems(); // the mapper's own culling is measured
+  window->AddRenderer(renderer);
+  window->Render();
+  window->MakeCurrent();
+  const std::string glRenderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  unsigned int query = 0;
+  glGenQueries(1, &query);
+  std::ofstream csv(o.Out + "/skipping.csv");
+  csv << "scene,case,median_wall_s,median_gpu_s,visible_blocks,blocks,regions,bricks_drawn,"
+         "bricks,volume_bytes_uploaded_after_first,rmse_vs_unskipped,max_vs_unskipped\n";
+  std::ostringstream md;
+  md << "# Work skipped (lamina-bench --skipping)\n\nMachine: " << glRenderer << ", " << size
+     << "^2, perspective orbit of " << frames
+     << " frames after a warm-up (10 degrees apart), slice3d, 1 slice per voxel, linear. Times "
+        "are medians.\n\n"
+     << "| scene | visible blocks | regions | bricks drawn | skipping off: wall / GPU s | on: "
+        "wall / GPU s | speed-up (wall) | image on vs off: RMSE / max | bytes uploaded by camera "
+        "moves |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  struct Run
+  {
+    double Wall = 0, GPU = 0;
+    vtkSmartPointer<vtkImageData> First;
+    int Visible = 0, Blocks = 0, Regions = 0, BricksDrawn = 0, Bricks = 0;
+    long long UploadedAfterFirst = 0;
+  };
+  auto run = [&](const Case& c, vtkVolumeProperty* property, bool skipping,
+               const std::function<void(vtkTextureSliceVolumeMapper*, vtkVolumeProperty*)>& tweak)
+  {
+    Run r;
+    auto mapper = vtkSmartPointer<vtkTextureSliceVolumeMapper>::New();
+    mapper->SetInputData(c.Image);
+    mapper->SetEmptySpaceSkipping(skipping);
+    mapper->SetMaxMemoryInBytes(c.Budget);
+    mapper->AutoAdjustSlicesOff();
+    mapper->KeepFloatResultOn();
+    vtkNew<vtkVolumeProperty> p;
+    p->DeepCopy(property);
+    if (tweak)
+    {
+      tweak(mapper, p);
+    }
+    vtkNew<vtkVolume> volume;
+    volume->SetMapper(mapper);
+    volume->SetProperty(p);
+    renderer->AddVolume(volume);
+    std::vector<double> walls, gpus;
+    for (int f = 0; f <= frames; ++f)
+    {
+      Place(renderer->GetActiveCamera(), c.Image, f);
+      if (tweak)
+      {
+        tweak(mapper, nullptr); // a camera change, where the case asks for one
+      }
+      double wall = 0, gpu = 0;
+      TimedFrame(window, query, wall, gpu);
+      vtkTextureSliceRenderStatistics* s = mapper->GetLastRenderStatistics();
+      if (f == 0)
+      {
+        r.First = vtkSmartPointer<vtkImageData>::New();
+        r.First->DeepCopy(mapper->GetFloatResult());
+        r.Visible = s->GetVisibleBlocks();
+        r.Blocks = s->GetNumberOfBlocks();
+        r.Regions = s->GetRegionsDrawn();
+        r.BricksDrawn = s->GetBricksDrawn();
+        r.Bricks = s->GetNumberOfBricks();
+        continue;
+      }
+      r.UploadedAfterFirst += s->GetVolumeBytesUploaded();
+      walls.push_back(wall);
+      gpus.push_back(gpu);
+    }
+    renderer->RemoveVolume(volume);
+    mapper->ReleaseGraphicsResources(window);
+    r.Wall = Median(walls);
+    r.GPU = Median(gpus);
+    return r;
+  };
+  double normalFrame = -1.0, normalGPU = -1.0;
+  for (const Case& c : cases)
+  {
+    Scene scene;
+    scene.Name = c.Name;
+    scene.Image = c.Image;
+    MakeProperties(scene, c.LowAt, c.MaxOpacity);
+    const Run off = run(c, scene.Property[1], false, nullptr);
+    const Run on = run(c, scene.Property[1], true, nullptr);
+    vtkNew<vtkLaminaImageCompare> cmp;
+    cmp->Compare(on.First, off.First);
+    std::cerr << c.Name << ": off " << off.Wall << " s, on " << on.Wall << " s ("
+              << off.Wall / on.Wall << "x), " << on.Visible << " of " << on.Blocks
+              << " blocks visible, image RMSE " << cmp->GetRMSE() << " max "
+              << cmp->GetMaxAbsError() << "\n";
+    for (const auto& entry : { std::make_pair("off", &off), std::make_pair("on", &on) })
+    {
+      const Run& r = *entry.second;
+      csv << c.Name << ",skipping " << entry.first << "," << r.Wall << "," << r.GPU << ","
+          << r.Visible << "," << r.Blocks << "," << r.Regions << "," << r.BricksDrawn << ","
+          << r.Bricks << "," << r.UploadedAfterFirst << ","
+          << (entry.second == &on ? cmp->GetRMSE() : 0.0) << ","
+          << (entry.second == &on ? cmp->GetMaxAbsError() : 0.0) << "\n";
+    }
+    md << "| " << c.Name << " | " << on.Visible << " of " << on.Blocks << " | " << on.Regions
+       << " | " << on.BricksDrawn << " of " << on.Bricks << " | " << off.Wall << " / " << off.GPU
+       << " | " << on.Wall << " / " << on.GPU << " | " << off.Wall / on.Wall << "x | "
+       << cmp->GetRMSE() << " / " << cmp->GetMaxAbsError() << " | " << on.UploadedAfterFirst
+       << " |\n";
+    if (c.Name == "wavelet-128")
+    {
+      normalFrame = on.Wall;
+      normalGPU = on.GPU;
+    }
+  }
+  // Nothing to draw, on the wavelet.
+  const Case& wavelet = cases[2];
+  Scene scene;
+  scene.Image = wavelet.Image;
+  MakeProperties(scene, wavelet.LowAt, wavelet.MaxOpacity);
+  md << "\n| nothing to draw (wavelet-128) | wall s | GPU s | of a normal frame (wall) |\n"
+        "| --- | --- | --- | --- |\n| a normal frame | "
+     << normalFrame << " | " << normalGPU << " | 1 |\n";
+  const std::pair<const char*,
+    std::function<void(vtkTextureSliceVolumeMapper*, vtkVolumeProperty*)>>
+    nothing[] = {
+      { "a transparent transfer function",
+        [](vtkTextureSliceVolumeMapper*, vtkVolumeProperty* p)
+        {
+          if (p)
+          {
+            vtkNew<vtkPiecewiseFunction> none;
+            none->AddPoint(-1e30, 0.0);
+            none->AddPoint(1e30, 0.0);
+            p->SetScalarOpacity(none);
+          }
+        } },
+      { "the camera turned away",
+        [&](vtkTextureSliceVolumeMapper*, vtkVolumeProperty* p)
+        {
+          if (!p)
+          {
+            renderer->GetActiveCamera()->Yaw(180.0);
+          }
+        } },
+      { "an isosurface without values",
+        [](vtkTextureSliceVolumeMapper* m, vtkVolumeProperty* p)
+        {
+          if (p)
+          {
+            m->SetBlendModeToIsoSurface();
+            p->GetIsoSurfaceValues()->SetNumberOfContours(0);
+          }
+        } },
+    };
+  for (const auto& n : nothing)
+  {
+    const Run r = run(wavelet, scene.Property[1], true, n.second);
+    std::cerr << n.first << ": " << r.Wall << " s (" << r.Wall / normalFrame
+              << " of a normal frame)\n";
+    csv << wavelet.Name << "," << n.first << "," << r.Wall << "," << r.GPU << "," << r.Visible
+        << "," << r.Blocks << "," << r.Regions << "," << r.BricksDrawn << "," << r.Bricks << ","
+        << r.UploadedAfterFirst << ",0,0\n";
+    md << "| " << n.first << " | " << r.Wall << " | " << r.GPU << " | " << r.Wall / normalFrame
+       << " |\n";
+  }
+  window->MakeCurrent();
+  glDeleteQueries(1, &query);
+  std::ofstream(o.Out + "/skipping.md") << md.str();
+  std::cerr << "lamina-bench: wrote " << o.Out << "/skipping.csv and skipping.md\n";
+  return 0;
+}
+
 int Usage(const std::string& message)
 {
   std::cerr << "lamina-bench: " << message
             << "\nusage: lamina-bench [--quick | --tiny] [--out DIR] [--frames N] [--scene NAME]..."
                " [--size N]... [--interpolation nearest|linear]\n"
+               "       lamina-bench --skipping [--out DIR] [--frames N] [--size N]\n"
                "scenes: wavelet-128 marschner-lobb mri-ch2 wavelet-256 sparse-128\n";
   return 2;
 }
@@ -592,6 +814,10 @@ int main(int argc, char* argv[])
     if (a == "--quick" || a == "--tiny")
     {
       o.Level = a.substr(2);
+    }
+    else if (a == "--skipping")
+    {
+      o.Skipping = true;
     }
     else if (a == "--out" && i + 1 < argc)
     {
@@ -638,6 +864,10 @@ int main(int argc, char* argv[])
   if (mkdir(o.Out.c_str(), 0755) != 0 && errno != EEXIST)
   {
     return Usage("--out '" + o.Out + "': cannot create the folder");
+  }
+  if (o.Skipping)
+  {
+    return RunSkipping(o);
   }
   nlohmann::json meta;
   const int frames =

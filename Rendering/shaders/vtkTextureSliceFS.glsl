@@ -4,7 +4,9 @@
 // The mapper defines LAMINA_MULTI_COMPONENT here for data of 2 to 4 components (a variant of
 // its own: llvmpipe runs untaken branches too, so one-component data must not carry them), and
 // LAMINA_AXIS_ALIGNED for the axis-aligned mode (quads of one stack, sampled from a 2D texture
-// array with one layer per voxel plane: no 3D texture), LAMINA_ISOSURFACE for the isosurface
+// array with one layer per voxel plane: no 3D texture), LAMINA_REGIONS for view-aligned slices
+// of several regions or bricks (each slab counted by the region that holds its sample),
+// LAMINA_ISOSURFACE for the isosurface
 // blend mode, LAMINA_GRADIENTS where the samples need the field's gradient (shading, gradient
 // opacity).
 //LAMINA::Defines
@@ -242,7 +244,7 @@ vec3 toBox(vec3 direction)
     dot(directionToBox2, direction));
 }
 
-#ifndef LAMINA_AXIS_ALIGNED
+#ifdef LAMINA_REGIONS
 // Which region a sample belongs to is decided from the pixel's own ray and the slice's lattice
 // plane alone, never from a triangle's interpolated attributes: the fragments that regions side
 // by side draw for one slice at one pixel then all find the very same point, and exactly one of
@@ -414,8 +416,10 @@ void main()
     }
   }
 #else
+#ifdef LAMINA_REGIONS
   findPixelRay();
   d = latticePlane(d); // the same plane, whatever the triangle's rounding
+#endif
   float lower = max(d - 0.5 * sliceSpacing, chord.x);
   float upper = d + sliceSpacing >= nearPlane ? chord.y : min(d + 0.5 * sliceSpacing, chord.y);
 #endif
@@ -437,7 +441,7 @@ void main()
   // output holds the view depth of the front-most crossing (blended with MIN).
   float tFront = min(tUpper, tLower);
   float tBack = max(tUpper, tLower);
-#ifndef LAMINA_AXIS_ALIGNED
+#ifdef LAMINA_REGIONS
   // The slab (as in one texture) clamped to where this brick's texture holds the field (the
   // whole chord when the volume is one brick); below, only crossings inside this fragment's
   // region count, so each is composited once, by the region that holds it.
@@ -503,7 +507,7 @@ void main()
         }
       }
       float t = clamp((a * fb - b * fa) / (fb - fa), tFront, tBack);
-#ifndef LAMINA_AXIS_ALIGNED
+#ifdef LAMINA_REGIONS
       if (!inRegion(d + t * cosine))
       {
         continue; // another region's crossing
@@ -552,7 +556,7 @@ void main()
     for (int i = 0; i < extremeSamples; ++i)
     {
       float t = mix(tUpper, tLower, (float(i) + 0.5) / float(extremeSamples));
-#ifndef LAMINA_AXIS_ALIGNED
+#ifdef LAMINA_REGIONS
       if (!inRegion(mix(upper, lower, (float(i) + 0.5) / float(extremeSamples))))
       {
         continue;
@@ -574,7 +578,7 @@ void main()
   // The sample: at the fragment when it lies inside the chord, else at the chord's nearest end
   // (the slice is outside the volume there: its slab only reaches in).
   float tHere = clamp(0.0, min(tUpper, tLower), max(tUpper, tLower));
-#ifndef LAMINA_AXIS_ALIGNED
+#ifdef LAMINA_REGIONS
   if (!inRegion(clamp(d, lower, upper)))
   {
     discard; // another region's sample
