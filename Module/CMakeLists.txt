@@ -25,6 +25,7 @@ set(lamina_shaders
   vtkTextureSliceFS
   vtkTextureSliceResolveFS
   vtkTextureSliceResolveVS
+  vtkTextureSliceTerminateFS
   vtkTextureSliceVS)
 
 set(lamina_sources)

@@ -69,6 +69,8 @@ public:
    * SliceReduction: the factor the slice count was multiplied by for an interactive frame (1 for
    * a still frame, see vtkTextureSliceVolumeMapper::SetAutoAdjustSlices()).
    * GradientsUsed: whether the frame's shader computed gradients (shading or gradient opacity).
+   * TerminatedPixels: pixels whose opacity reached the early-termination threshold (composited
+   * front to back; 0 when early termination was not used).
    */
   vtkGetMacro(NumberOfBricks, int);
   vtkGetMacro(BricksUploaded, int);
@@ -79,6 +81,8 @@ public:
   vtkGetMacro(SliceReduction, double);
   vtkGetMacro(GradientsUsed, bool);
   vtkSetMacro(GradientsUsed, bool);
+  vtkGetMacro(TerminatedPixels, vtkIdType);
+  vtkSetMacro(TerminatedPixels, vtkIdType);
   vtkSetMacro(NumberOfBricks, int);
   vtkSetMacro(BricksUploaded, int);
   vtkSetMacro(BricksEvicted, int);
@@ -134,6 +138,7 @@ protected:
   int VisibleBlocks = 0;
   double SliceReduction = 1.0;
   bool GradientsUsed = false;
+  vtkIdType TerminatedPixels = 0;
 
 private:
   vtkTextureSliceRenderStatistics(const vtkTextureSliceRenderStatistics&) = delete;

@@ -45,6 +45,7 @@
 #include "vtkTextureSliceFS.h"
 #include "vtkTextureSliceResolveFS.h"
 #include "vtkTextureSliceResolveVS.h"
+#include "vtkTextureSliceTerminateFS.h"
 #include "vtkTextureSliceVS.h"
 
 #include <algorithm>
@@ -240,6 +241,13 @@ struct vtkTextureSliceVolumeMapper::Internals
   bool WarnedGradients = false;
   bool WarnedStackBudget = false;
   bool WarnedBricks = false;
+  // Early termination (front-to-back composite): pixels whose opacity reached VTK's threshold get
+  // depth 0 in a depth target the slices are tested against (drawn at depth 0.5).
+  static constexpr int TerminationInterval = 16; // slices between termination tests
+  vtkNew<vtkTextureObject> TerminationDepth;
+  vtkNew<vtkOpenGLFramebufferObject> TerminationFBO;
+  std::unique_ptr<vtkOpenGLQuadHelper> Terminate;
+  unsigned int SamplesQuery = 0;
   // Interaction: this frame's slice-count factor, and the GPU time a full-quality frame took
   // (estimated from the last measured frame, time proportional to the slices).
   double Reduction = 1.0;
@@ -367,6 +375,8 @@ struct vtkTextureSliceVolumeMapper::Internals
     this->AccumulationTexture2->ReleaseGraphicsResources(window);
     this->AccumulationFBO2->ReleaseGraphicsResources(window);
     this->ResultTexture->ReleaseGraphicsResources(window);
+    this->TerminationDepth->ReleaseGraphicsResources(window);
+    this->TerminationFBO->ReleaseGraphicsResources(window);
     this->ResultFBO->ReleaseGraphicsResources(window);
     this->PositionVBO->ReleaseGraphicsResources();
     this->BoxCoordVBO->ReleaseGraphicsResources();
@@ -374,7 +384,7 @@ struct vtkTextureSliceVolumeMapper::Internals
     this->RegionLowVBO->ReleaseGraphicsResources();
     this->RegionHighVBO->ReleaseGraphicsResources();
     this->VAO->ReleaseGraphicsResources();
-    for (auto* quad : { &this->Chords, &this->Resolve })
+    for (auto* quad : { &this->Chords, &this->Resolve, &this->Terminate })
     {
       if (*quad)
       {
@@ -386,6 +396,11 @@ struct vtkTextureSliceVolumeMapper::Internals
     {
       glDeleteQueries(1, &this->TimerQuery);
       this->TimerQuery = 0;
+    }
+    if (this->SamplesQuery)
+    {
+      glDeleteQueries(1, &this->SamplesQuery);
+      this->SamplesQuery = 0;
     }
     this->LastSliceProgram = nullptr;
     this->UploadedArray = nullptr;
@@ -468,6 +483,7 @@ struct vtkTextureSliceVolumeMapper::SliceFrame
   };
   Pass Passes[2];
   int NumberOfPasses = 0;
+  bool FrontToBack = false; // view-aligned composite: front to back, with early termination
   double SecondWeight = 0.0;
 };
 
@@ -1129,6 +1145,10 @@ int vtkTextureSliceVolumeMapper::BuildSlices(vtkRenderer* ren, SliceFrame& f)
   std::vector<float> positions, boxCoords;
   int regionsDrawn = 0, bricksDrawn = 0;
   std::vector<char> brickDrawn(static_cast<size_t>(in.Layout->GetNumberOfBricks()), 0);
+  if (f.FrontToBack)
+  {
+    std::reverse(regions.begin(), regions.end());
+  }
   for (const vtkVolumeBrickLayout::Region& region : regions)
   {
     double lo[3], hi[3];
@@ -1200,22 +1220,45 @@ int vtkTextureSliceVolumeMapper::BuildSlices(vtkRenderer* ren, SliceFrame& f)
           static_cast<float>((b - slicingBox[2 * a]) / (slicingBox[2 * a + 1] - slicingBox[2 * a]));
       }
     }
-    const vtkIdType first = static_cast<vtkIdType>(pass.Positions.size() / 3);
-    pass.Positions.insert(pass.Positions.end(), positions.begin(), positions.end());
-    pass.BoxCoords.insert(pass.BoxCoords.end(), boxCoords.begin(), boxCoords.end());
-    for (size_t v = 0; v < vertices; ++v)
+    // The slices' vertex ranges (a slice of n vertices is n - 2 triangles), in drawing order:
+    // back to front, or front to back in draws of at most TerminationInterval slices (the
+    // termination test runs between draws).
+    std::vector<std::pair<size_t, size_t>> ranges;
+    for (int slice = 0, at = 0; slice < geometry->GetNumberOfSlices(); ++slice)
     {
-      pass.RegionLow.insert(pass.RegionLow.end(), low, low + 3);
-      pass.RegionHigh.insert(pass.RegionHigh.end(), high, high + 3);
+      const int n = 3 * (geometry->GetSliceNumberOfVertices(slice) - 2);
+      ranges.emplace_back(at, at + n);
+      at += n;
     }
-    if (pass.Draws.empty() || pass.Draws.back().Brick != region.Brick)
+    if (f.FrontToBack)
     {
-      SliceFrame::Pass::Draw draw;
-      draw.Brick = region.Brick;
-      draw.First = first;
-      pass.Draws.push_back(draw);
+      std::reverse(ranges.begin(), ranges.end());
     }
-    pass.Draws.back().Count += static_cast<vtkIdType>(vertices);
+    int inDraw = 0;
+    for (const auto& range : ranges)
+    {
+      const vtkIdType first = static_cast<vtkIdType>(pass.Positions.size() / 3);
+      pass.Positions.insert(pass.Positions.end(), positions.begin() + 3 * range.first,
+        positions.begin() + 3 * range.second);
+      pass.BoxCoords.insert(pass.BoxCoords.end(), boxCoords.begin() + 3 * range.first,
+        boxCoords.begin() + 3 * range.second);
+      for (size_t v = range.first; v < range.second; ++v)
+      {
+        pass.RegionLow.insert(pass.RegionLow.end(), low, low + 3);
+        pass.RegionHigh.insert(pass.RegionHigh.end(), high, high + 3);
+      }
+      if (pass.Draws.empty() || pass.Draws.back().Brick != region.Brick ||
+        (f.FrontToBack && inDraw == Internals::TerminationInterval))
+      {
+        SliceFrame::Pass::Draw draw;
+        draw.Brick = region.Brick;
+        draw.First = first;
+        pass.Draws.push_back(draw);
+        inDraw = 0;
+      }
+      pass.Draws.back().Count += static_cast<vtkIdType>(range.second - range.first);
+      ++inDraw;
+    }
     pass.Slices += geometry->GetNumberOfSlices();
     ++regionsDrawn;
     bricksDrawn += brickDrawn[region.Brick] ? 0 : 1;
@@ -1223,6 +1266,7 @@ int vtkTextureSliceVolumeMapper::BuildSlices(vtkRenderer* ren, SliceFrame& f)
   }
   pass.UseRegions = regionsDrawn > 1 || in.Layout->GetNumberOfBricks() > 1;
   stats->SetRegionsDrawn(regionsDrawn);
+  stats->SetBricksDrawn(bricksDrawn);
   stats->SetBricksSkipped(in.Layout->GetNumberOfBricks() - bricksDrawn);
   stats->SetNumberOfBricks(in.Layout->GetNumberOfBricks());
   stats->SetVisibleBlocks(in.Layout->GetNumberOfVisibleBlocks());
@@ -2121,6 +2165,8 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   // Slice geometry: view-aligned slices on the world lattice, or the stacks' quads.
   SliceFrame frame;
   int slices = SLICES_NONE;
+  frame.FrontToBack = !axisAligned && this->EarlyTermination &&
+    (shaderBlend == SB_COMPOSITE || shaderBlend == SB_ISOSURFACE);
   in.Reduction = this->InteractiveReduction(vol);
   stats->SetSliceReduction(in.Reduction);
   if (this->PrepareFrame(vol, input, dims, frame))
@@ -2205,6 +2251,10 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   GLint blendEquationRGB = GL_FUNC_ADD, blendEquationAlpha = GL_FUNC_ADD;
   glGetIntegerv(GL_BLEND_EQUATION_RGB, &blendEquationRGB);
   glGetIntegerv(GL_BLEND_EQUATION_ALPHA, &blendEquationAlpha);
+  GLint depthFunc = GL_LESS;
+  glGetIntegerv(GL_DEPTH_FUNC, &depthFunc);
+  GLdouble clearDepth = 1.0;
+  glGetDoublev(GL_DEPTH_CLEAR_VALUE, &clearDepth);
 
   // GPU time of our own passes (skipped when the application has a time query running).
   GLint activeQuery = 0;
@@ -2330,6 +2380,34 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   // Isosurfaces kept as float results also keep the front-most crossing's depth.
   const bool keepDepth = shaderBlend == SB_ISOSURFACE && this->KeepFloatResult;
   ok = ok && (!keepDepth || Internals::AllocateTarget(win, in.IsoDepthTexture, width, height));
+  const bool terminate = frame.FrontToBack;
+  if (ok && terminate)
+  {
+    vtkTextureObject* depth = in.TerminationDepth;
+    if (depth->GetContext() != win || static_cast<int>(depth->GetWidth()) != width ||
+      static_cast<int>(depth->GetHeight()) != height || !depth->GetHandle())
+    {
+      depth->ReleaseGraphicsResources(win);
+      depth->SetContext(win);
+      depth->SetWrapS(vtkTextureObject::ClampToEdge);
+      depth->SetWrapT(vtkTextureObject::ClampToEdge);
+      ok = depth->AllocateDepth(width, height, vtkTextureObject::Float32);
+    }
+    if (ok)
+    {
+      in.TerminationFBO->SetContext(win);
+      in.TerminationFBO->Bind(GL_FRAMEBUFFER);
+      in.TerminationFBO->AddDepthAttachment(depth);
+      in.TerminationFBO->DeactivateDrawBuffers();
+      ok = in.TerminationFBO->CheckFrameBufferStatus(GL_FRAMEBUFFER) != 0;
+    }
+    if (ok && !in.Terminate)
+    {
+      in.Terminate.reset(
+        new vtkOpenGLQuadHelper(win, vtkTextureSliceResolveVS, vtkTextureSliceTerminateFS, ""));
+    }
+    ok = ok && in.Terminate->Program && in.Terminate->Program->GetCompiled();
+  }
   if (ok && !in.Chords)
   {
     in.Chords.reset(
@@ -2425,7 +2503,21 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
     state->vtkglClear(GL_COLOR_BUFFER_BIT);
     state->vtkglEnable(GL_BLEND);
-    if (shaderBlend == SB_COMPOSITE || shaderBlend == SB_ISOSURFACE)
+    if (terminate)
+    {
+      // Front to back: premultiplied UNDER (the same picture as OVER back to front), tested
+      // against the termination depth (cleared to far; the slices lie at 0.5).
+      state->vtkglBlendEquation(GL_FUNC_ADD);
+      state->vtkglBlendFuncSeparate(GL_ONE_MINUS_DST_ALPHA, GL_ONE, GL_ONE_MINUS_DST_ALPHA, GL_ONE);
+      target->AddDepthAttachment(in.TerminationDepth);
+      state->vtkglDepthMask(GL_TRUE);
+      state->vtkglClearDepth(1.0);
+      state->vtkglClear(GL_DEPTH_BUFFER_BIT);
+      state->vtkglDepthMask(GL_FALSE);
+      state->vtkglEnable(GL_DEPTH_TEST);
+      state->vtkglDepthFunc(GL_LESS);
+    }
+    else if (shaderBlend == SB_COMPOSITE || shaderBlend == SB_ISOSURFACE)
     {
       state->vtkglBlendEquation(GL_FUNC_ADD);
       state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
@@ -2468,6 +2560,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       break;
     }
     program->SetUniformMatrix("MCDCMatrix", mcdc);
+    program->SetUniformi("constantDepth", terminate ? 1 : 0);
     setFrameUniforms(program, axisAligned);
     if (axisAligned)
     {
@@ -2679,12 +2772,64 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         glDrawArrays(
           GL_TRIANGLES, static_cast<GLint>(draw.First), static_cast<GLsizei>(draw.Count));
         brick->Deactivate();
+        if (terminate)
+        {
+          // The termination test: pixels that reached the threshold get depth 0 (after the last
+          // draw too, counted: the statistics' TerminatedPixels).
+          const bool lastDraw = &draw == &pass.Draws.back();
+          if (lastDraw)
+          {
+            if (!in.SamplesQuery)
+            {
+              glGenQueries(1, &in.SamplesQuery);
+            }
+            glBeginQuery(GL_SAMPLES_PASSED, in.SamplesQuery);
+          }
+          in.VAO->Release();
+          in.TerminationFBO->Bind(GL_FRAMEBUFFER);
+          state->vtkglDisable(GL_BLEND);
+          state->vtkglDepthFunc(GL_ALWAYS);
+          state->vtkglDepthMask(GL_TRUE);
+          win->GetShaderCache()->ReadyShaderProgram(in.Terminate->Program);
+          in.AccumulationTexture->Activate();
+          in.Terminate->Program->SetUniformi(
+            "accumulation", in.AccumulationTexture->GetTextureUnit());
+          in.Terminate->Program->SetUniformf(
+            "threshold", static_cast<float>(this->EarlyTerminationOpacity));
+          in.Terminate->Render();
+          in.AccumulationTexture->Deactivate();
+          if (lastDraw)
+          {
+            glEndQuery(GL_SAMPLES_PASSED);
+            GLuint samples = 0;
+            glGetQueryObjectuiv(in.SamplesQuery, GL_QUERY_RESULT, &samples);
+            stats->SetTerminatedPixels(static_cast<vtkIdType>(samples));
+          }
+          state->vtkglDepthMask(GL_FALSE);
+          state->vtkglDepthFunc(GL_LESS);
+          state->vtkglEnable(GL_BLEND);
+          target->Bind(GL_FRAMEBUFFER);
+          if (depthTarget)
+          {
+            target->ActivateDrawBuffers(2);
+          }
+          else
+          {
+            target->ActivateDrawBuffer(0);
+          }
+          win->GetShaderCache()->ReadyShaderProgram(program);
+          in.VAO->Bind();
+        }
       }
       stats->SetVolumeBytesUploaded(uploaded);
       stats->SetBricksUploaded(uploads);
       stats->SetBricksEvicted(evicted);
-      stats->SetBricksDrawn(static_cast<int>(pass.Draws.size()));
       stats->SetVolumeTextureBytes(in.BrickCache->GetResidentBytes());
+      if (terminate)
+      {
+        state->vtkglDisable(GL_DEPTH_TEST);
+        target->RemoveDepthAttachment();
+      }
     }
     in.VAO->Release();
     if (depthTarget)
@@ -2704,7 +2849,14 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       in.DepthResult->SetDimensions(width, height, 1);
       in.DepthResult->GetPointData()->SetScalars(depths);
       glBlendEquationi(1, GL_FUNC_ADD);
-      glBlendFunci(1, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+      if (terminate)
+      {
+        glBlendFuncSeparatei(1, GL_ONE_MINUS_DST_ALPHA, GL_ONE, GL_ONE_MINUS_DST_ALPHA, GL_ONE);
+      }
+      else
+      {
+        glBlendFunci(1, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+      }
       target->ActivateReadBuffer(0);
       target->ActivateDrawBuffer(0);
       target->RemoveColorAttachment(1);
@@ -2752,6 +2904,8 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   state->PopFramebufferBindings();
   state->vtkglBlendEquationSeparate(
     static_cast<unsigned int>(blendEquationRGB), static_cast<unsigned int>(blendEquationAlpha));
+  state->vtkglDepthFunc(static_cast<unsigned int>(depthFunc));
+  state->vtkglClearDepth(clearDepth);
 
   if (timing)
   {
@@ -2783,6 +2937,8 @@ void vtkTextureSliceVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "KeepFloatResult: " << this->KeepFloatResult << "\n";
   os << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n";
   os << indent << "AutoAdjustSlices: " << this->AutoAdjustSlices << "\n";
+  os << indent << "EarlyTermination: " << this->EarlyTermination << " at opacity "
+     << this->EarlyTerminationOpacity << "\n";
   os << indent << "LastRenderStatistics:\n";
   this->Internal->Statistics->PrintSelf(os, indent.GetNextIndent());
 }

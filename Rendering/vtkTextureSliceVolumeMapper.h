@@ -159,6 +159,23 @@ public:
 
   ///@{
   /**
+   * Early termination (view-aligned composite and isosurfaces): the slices are composited front
+   * to back (premultiplied UNDER, the same picture as OVER back to front), and every 16 slices
+   * the pixels whose opacity has reached EarlyTerminationOpacity are closed to the slices behind
+   * (a depth test, so their fragments are not shaded). What is left out changes a pixel by at
+   * most 1 - EarlyTerminationOpacity: by default 1e-4, well inside VTK's ray casters' own
+   * threshold (they stop at 1 - 1/255, an error of up to 3.9e-3), so the accuracy against the
+   * exact integral holds. Off: back to front, every slice. Default on, opacity 0.9999.
+   */
+  vtkSetMacro(EarlyTermination, bool);
+  vtkGetMacro(EarlyTermination, bool);
+  vtkBooleanMacro(EarlyTermination, bool);
+  vtkSetClampMacro(EarlyTerminationOpacity, double, 0.5, 1.0);
+  vtkGetMacro(EarlyTerminationOpacity, double);
+  ///@}
+
+  ///@{
+  /**
    * Empty-space skipping (view-aligned mode): blocks whose scalar range the transfer function
    * (and the blend mode, see the class comment) leaves transparent are not drawn, and bricks with
    * no visible block are neither drawn nor uploaded. The image is the same either way; off draws
@@ -211,6 +228,8 @@ protected:
   bool KeepFloatResult = false;
   bool EmptySpaceSkipping = true;
   bool AutoAdjustSlices = true;
+  bool EarlyTermination = true;
+  double EarlyTerminationOpacity = 0.9999;
 
 private:
   vtkTextureSliceVolumeMapper(const vtkTextureSliceVolumeMapper&) = delete;

@@ -736,6 +736,56 @@ int RunSkipping(const Options& o)
       normalGPU = on.GPU;
     }
   }
+  // Early termination off and on: the dense scenes, and the MRI with an opaque skin.
+  md
+    << "\n| early termination | off: wall / GPU s | on: wall / GPU s | speed-up (wall) | "
+       "pixels terminated | image on vs off: RMSE / max |\n| --- | --- | --- | --- | --- | --- |\n";
+  for (const Case& c : cases)
+  {
+    if (c.Name != "wavelet-128" && c.Name != "mri-ch2")
+    {
+      continue;
+    }
+    for (double maxOpacity : { c.MaxOpacity, 1.0 })
+    {
+      if (c.Name == "wavelet-128" && maxOpacity == 1.0)
+      {
+        continue;
+      }
+      Scene scene;
+      scene.Image = c.Image;
+      MakeProperties(scene, c.LowAt, maxOpacity);
+      long long terminated = 0;
+      const Run off = run(c, scene.Property[1], true,
+        [](vtkTextureSliceVolumeMapper* m, vtkVolumeProperty* p)
+        {
+          if (p)
+          {
+            m->EarlyTerminationOff();
+          }
+        });
+      const Run on = run(c, scene.Property[1], true,
+        [&](vtkTextureSliceVolumeMapper* m, vtkVolumeProperty* p)
+        {
+          if (!p)
+          {
+            terminated =
+              std::max<long long>(terminated, m->GetLastRenderStatistics()->GetTerminatedPixels());
+          }
+        });
+      vtkNew<vtkLaminaImageCompare> cmp;
+      cmp->Compare(on.First, off.First);
+      const std::string label = c.Name + (maxOpacity == 1.0 ? " opaque" : "");
+      std::cerr << label << " early termination: off " << off.Wall << " s, on " << on.Wall << " s ("
+                << off.Wall / on.Wall << "x), max " << cmp->GetMaxAbsError() << "\n";
+      md << "| " << label << " | " << off.Wall << " / " << off.GPU << " | " << on.Wall << " / "
+         << on.GPU << " | " << off.Wall / on.Wall << "x | " << terminated << " | " << cmp->GetRMSE()
+         << " / " << cmp->GetMaxAbsError() << " |\n";
+      csv << label << ",termination off," << off.Wall << "," << off.GPU << ",,,,,,,0,0\n";
+      csv << label << ",termination on," << on.Wall << "," << on.GPU << ",,,,,,," << cmp->GetRMSE()
+          << "," << cmp->GetMaxAbsError() << "\n";
+    }
+  }
   // Nothing to draw, on the wavelet.
   const Case& wavelet = cases[2];
   Scene scene;

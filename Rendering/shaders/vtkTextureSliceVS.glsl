@@ -13,6 +13,7 @@ uniform vec3 boxCoordScale;  // slicing box -> volume box coordinates
 uniform vec3 boxCoordShift;
 uniform vec3 texScale;       // volume box -> texture coordinates (point samples at texel centres)
 uniform vec3 texShift;
+uniform int constantDepth;   // 1: every vertex at depth 0.5 (the early-termination test)
 
 out vec3 texCoord;
 out vec3 positionMC;
@@ -44,4 +45,8 @@ void main()
   regionHighBox = regionHigh;
 #endif
   gl_Position = MCDCMatrix * vertexMC;
+  if (constantDepth != 0)
+  {
+    gl_Position.z = 0.0;
+  }
 }

@@ -380,3 +380,49 @@ TEST(Bricking, InteractionDrawsFewerSlices)
   scene.Render();
   EXPECT_EQ(s->GetSlicesDrawn(), full);
 }
+
+// Early termination: front to back, the pixels that reached the threshold closed to what lies
+// behind. On an opaque scene the image changes by at most 1 - threshold (1e-4 by default; VTK's
+// 1 - 1/255 when asked), pixels do terminate, and with termination off none do.
+TEST(Bricking, EarlyTerminationChangesLittle)
+{
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  scene.SetInput(Blobs(64));
+  scene.Color->AddRGBPoint(0.0, 0.2, 0.3, 0.9);
+  scene.Color->AddRGBPoint(1.0, 0.9, 0.4, 0.1);
+  scene.Opacity->AddPoint(0.0, 0.02);
+  scene.Opacity->AddPoint(0.3, 0.6);
+  scene.Opacity->AddPoint(1.0, 1.0);
+  scene.Property->SetScalarOpacityUnitDistance(1.0);
+  for (int blend : { vtkVolumeMapper::COMPOSITE_BLEND, vtkVolumeMapper::ISOSURFACE_BLEND })
+  {
+    scene.Mapper->SetBlendMode(blend);
+    scene.Property->GetIsoSurfaceValues()->SetNumberOfContours(0);
+    scene.Property->GetIsoSurfaceValues()->SetValue(0, 0.2);
+    scene.Property->GetIsoSurfaceValues()->SetValue(1, 0.6);
+    for (bool parallel : { false, true })
+    {
+      Look(scene, parallel);
+      scene.Mapper->EarlyTerminationOff();
+      auto all = scene.RenderCopy();
+      EXPECT_EQ(scene.Stats()->GetTerminatedPixels(), 0);
+      for (double threshold : { 0.9999, 1.0 - 1.0 / 255.0 })
+      {
+        scene.Mapper->EarlyTerminationOn();
+        scene.Mapper->SetEarlyTerminationOpacity(threshold);
+        vtkImageData* early = scene.Render();
+        const Difference d = Compare(early, all);
+        std::cout << "blend " << blend << (parallel ? " parallel" : " perspective")
+                  << ", threshold " << threshold << ": " << scene.Stats()->GetTerminatedPixels()
+                  << " pixels terminated; against no termination: RMSE " << d.RMSE << ", max "
+                  << d.Max << "\n";
+        if (blend == vtkVolumeMapper::COMPOSITE_BLEND)
+        {
+          EXPECT_GT(scene.Stats()->GetTerminatedPixels(), 100);
+        }
+        EXPECT_LE(d.Max, (1.0 - threshold) + 2e-5);
+      }
+    }
+  }
+}
