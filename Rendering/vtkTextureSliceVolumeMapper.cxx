@@ -248,6 +248,7 @@ struct vtkTextureSliceVolumeMapper::Internals
   vtkNew<vtkOpenGLFramebufferObject> TerminationFBO;
   std::unique_ptr<vtkOpenGLQuadHelper> Terminate;
   unsigned int SamplesQuery = 0;
+  vtkIdType LastTerminatedPixels = -1; // the last front-to-back frame's count (-1: none yet)
   // Interaction: this frame's slice-count factor, and the GPU time a full-quality frame took
   // (estimated from the last measured frame, time proportional to the slices).
   double Reduction = 1.0;
@@ -2719,6 +2720,11 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         in.VAO->AddAttributeArray(
           program, in.RegionHighVBO, "regionHigh", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
       }
+      // Termination tests between draws pay where pixels do terminate: when the last frame had
+      // at least 1% of the viewport's pixels terminate (or this is the first such frame).
+      const bool testTermination = terminate &&
+        (in.LastTerminatedPixels < 0 ||
+          in.LastTerminatedPixels * 100 >= static_cast<vtkIdType>(width) * height);
       // Brick by brick, back to front: each brick's texture (uploaded now if it is not
       // resident; the cache may evict bricks drawn before) and its map from box to texture
       // coordinates.
@@ -2772,11 +2778,11 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         glDrawArrays(
           GL_TRIANGLES, static_cast<GLint>(draw.First), static_cast<GLsizei>(draw.Count));
         brick->Deactivate();
-        if (terminate)
+        const bool lastDraw = &draw == &pass.Draws.back();
+        if (terminate && (lastDraw || testTermination))
         {
           // The termination test: pixels that reached the threshold get depth 0 (after the last
           // draw too, counted: the statistics' TerminatedPixels).
-          const bool lastDraw = &draw == &pass.Draws.back();
           if (lastDraw)
           {
             if (!in.SamplesQuery)
@@ -2804,6 +2810,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
             GLuint samples = 0;
             glGetQueryObjectuiv(in.SamplesQuery, GL_QUERY_RESULT, &samples);
             stats->SetTerminatedPixels(static_cast<vtkIdType>(samples));
+            in.LastTerminatedPixels = static_cast<vtkIdType>(samples);
           }
           state->vtkglDepthMask(GL_FALSE);
           state->vtkglDepthFunc(GL_LESS);

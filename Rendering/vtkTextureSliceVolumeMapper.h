@@ -162,10 +162,12 @@ public:
    * Early termination (view-aligned composite and isosurfaces): the slices are composited front
    * to back (premultiplied UNDER, the same picture as OVER back to front), and every 16 slices
    * the pixels whose opacity has reached EarlyTerminationOpacity are closed to the slices behind
-   * (a depth test, so their fragments are not shaded). What is left out changes a pixel by at
-   * most 1 - EarlyTerminationOpacity: by default 1e-4, well inside VTK's ray casters' own
-   * threshold (they stop at 1 - 1/255, an error of up to 3.9e-3), so the accuracy against the
-   * exact integral holds. Off: back to front, every slice. Default on, opacity 0.9999.
+   * (a depth test, so their fragments are not shaded; the test between slices runs while the
+   * last frame saw at least 1% of the viewport terminate, the final count every frame). What is
+   * left out changes a pixel by at most 1 - EarlyTerminationOpacity: by default 1e-4, well inside
+   * VTK's ray casters' own threshold (they stop at 1 - 1/255, an error of up to 3.9e-3), so the
+   * accuracy against the exact integral holds. Off: back to front, every slice. Default on, opacity
+   * 0.9999.
    */
   vtkSetMacro(EarlyTermination, bool);
   vtkGetMacro(EarlyTermination, bool);
