@@ -55,13 +55,22 @@
  * whose filter touches one). The volume texture is uploaded only when the data changes, the
  * transfer-function table only when the transfer function changes; a camera move uploads nothing.
  *
+ * View-aligned mode, work skipped: a volume above MaxMemoryInBytes or GL_MAX_3D_TEXTURE_SIZE is
+ * drawn in bricks (vtkVolumeBrickLayout) resident in an LRU texture cache
+ * (vtkTextureSliceBrickCache); blocks the transfer function leaves transparent are not drawn and
+ * bricks without a visible block not uploaded (SetEmptySpaceSkipping()); composite and
+ * isosurfaces go front to back and stop where a pixel is opaque (SetEarlyTermination()); a
+ * volume out of view or with nothing visible draws nothing; interactive frames draw fewer slices
+ * (SetAutoAdjustSlices()). Each slab is counted by the region that holds its sample, so bricks
+ * and skipping leave the image as one texture gives it.
+ *
  * Supports: view-aligned and axis-aligned slicing, SlicesPerVoxel over- and subsampling, parallel
  * and perspective cameras (inside the volume too), clipping planes, cropping, opaque geometry
  * (multisampled framebuffers too), the blend modes above, GetLastRenderStatistics(), a float copy
  * of the last image (SetKeepFloatResult), shading, gradient opacity, isosurfaces. Does not
- * support yet: pre-integration, bricking (a point-data volume above GL's texture limits or the
- * memory budget is rendered downsampled, with a warning saying by how much; cell data is
- * refused), blend modes other than composite, and shading and gradient
+ * support yet: pre-integration, bricking in the axis-aligned mode (a point-data volume above
+ * GL's texture limits or the memory budget is rendered downsampled there, with a warning saying
+ * by how much; cell data is refused), blend modes other than composite, and shading and gradient
  * opacity, for multi-component data, more than 8 iso values, the slice blend mode, point data one
  * sample thick along an axis (nothing is drawn).
  */

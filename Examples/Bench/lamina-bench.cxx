@@ -368,6 +368,25 @@ vtkSmartPointer<vtkVolumeMapper> MakeMapper(const Setting& s, vtkImageData* imag
   return mapper;
 }
 
+// A headless size x size window (no multisampling, alpha planes) showing `renderer` over a
+// transparent black background, or nullptr (with a message) where none can be made.
+vtkSmartPointer<vtkRenderWindow> MakeWindow(int size, vtkRenderer* renderer)
+{
+  vtkSmartPointer<vtkRenderWindow> window = vtkHeadlessRenderWindowFactory::CreateRenderWindow();
+  if (!window)
+  {
+    std::cerr << "lamina-bench: no render window could be created\n";
+    return nullptr;
+  }
+  window->SetSize(size, size);
+  window->SetMultiSamples(0);
+  window->SetAlphaBitPlanes(1);
+  renderer->SetBackground(0.0, 0.0, 0.0);
+  renderer->SetBackgroundAlpha(0.0);
+  window->AddRenderer(renderer);
+  return window;
+}
+
 // One frame, timed: wall time to completion and GPU time from a GL_TIME_ELAPSED query around it.
 void TimedFrame(vtkRenderWindow* window, unsigned int query, double& wall, double& gpu)
 {
@@ -612,20 +631,13 @@ int RunSkipping(const Options& o)
     image->DeepCopy(reader->GetOutput());
     cases.push_back({ "mri-ch2", image, 0.15, 0.2, vtkIdType(1) << 30 });
   }
-  vtkSmartPointer<vtkRenderWindow> window = vtkHeadlessRenderWindowFactory::CreateRenderWindow();
+  vtkNew<vtkRenderer> renderer;
+  renderer->GetCullers()->RemoveAllItems(); // the mapper's own culling is measured
+  vtkSmartPointer<vtkRenderWindow> window = MakeWindow(size, renderer);
   if (!window)
   {
-    std::cerr << "lamina-bench: no render window could be created\n";
     return 1;
   }
-  window->SetSize(size, size);
-  window->SetMultiSamples(0);
-  window->SetAlphaBitPlanes(1);
-  vtkNew<vtkRenderer> renderer;
-  renderer->SetBackground(0.0, 0.0, 0.0);
-  renderer->SetBackgroundAlpha(0.0);
-  renderer->GetCullers()->RemoveAllItems(); // the mapper's own culling is measured
-  window->AddRenderer(renderer);
   window->Render();
   window->MakeCurrent();
   const std::string glRenderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
@@ -990,20 +1002,12 @@ int main(int argc, char* argv[])
   {
     for (int size : sizes)
     {
-      vtkSmartPointer<vtkRenderWindow> window =
-        vtkHeadlessRenderWindowFactory::CreateRenderWindow();
+      vtkNew<vtkRenderer> renderer;
+      vtkSmartPointer<vtkRenderWindow> window = MakeWindow(size, renderer);
       if (!window)
       {
-        std::cerr << "lamina-bench: no render window could be created\n";
         return 1;
       }
-      window->SetSize(size, size);
-      window->SetMultiSamples(0);
-      window->SetAlphaBitPlanes(1);
-      vtkNew<vtkRenderer> renderer;
-      renderer->SetBackground(0.0, 0.0, 0.0);
-      renderer->SetBackgroundAlpha(0.0);
-      window->AddRenderer(renderer);
       window->Render();
       auto* gl = vtkOpenGLRenderWindow::SafeDownCast(window);
       if (!meta.contains("gl_renderer"))

@@ -154,6 +154,20 @@ inline void Aim(vtkCamera* camera, const double focal[3], const double direction
   }
 }
 
+// The centre of an image's bounds (in `centre`) and the radius of the sphere through its corners.
+inline double BoundingSphere(vtkImageData* image, double centre[3])
+{
+  double b[6];
+  image->GetBounds(b);
+  for (int a = 0; a < 3; ++a)
+  {
+    centre[a] = 0.5 * (b[2 * a] + b[2 * a + 1]);
+  }
+  return 0.5 *
+    std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
+      (b[5] - b[4]) * (b[5] - b[4]));
+}
+
 // One window, renderer and volume with the slice mapper keeping its float result.
 struct Scene
 {

@@ -69,12 +69,8 @@ void BlobTF(Scene& scene)
 // (parallel).
 void Look(Scene& scene, bool parallel)
 {
-  double b[6];
-  scene.Image->GetBounds(b);
-  const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
-  const double r = 0.5 *
-    std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
-      (b[5] - b[4]) * (b[5] - b[4]));
+  double c[3];
+  const double r = BoundingSphere(scene.Image, c);
   const double direction[3] = { parallel ? -0.6 : -0.47, parallel ? -0.5 : -0.34,
     parallel ? -0.62 : -0.81 };
   Aim(scene.Camera(), c, direction, 3.0 * r, parallel, parallel ? 1.05 * r : 40.0);

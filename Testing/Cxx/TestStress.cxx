@@ -79,12 +79,8 @@ void RampTF(Scene& scene, double lo, double hi, double alpha = 0.2)
 // Looks at the image's centre from azimuth 30, elevation 20, at `distance` radii.
 void LookAtImage(Scene& scene, bool parallel, double distance = 3.0, double angle = 30.0)
 {
-  double b[6];
-  scene.Image->GetBounds(b);
-  const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
-  const double r = 0.5 *
-    std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
-      (b[5] - b[4]) * (b[5] - b[4]));
+  double c[3];
+  const double r = BoundingSphere(scene.Image, c);
   const double dir[3] = { -std::sin(30 * Pi / 180) * std::cos(20 * Pi / 180),
     -std::sin(20 * Pi / 180), -std::cos(30 * Pi / 180) * std::cos(20 * Pi / 180) };
   Aim(scene.Camera(), c, dir, distance * r, parallel, parallel ? 1.1 * r : angle);
