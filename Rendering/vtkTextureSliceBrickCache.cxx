@@ -134,8 +134,15 @@ vtkTextureObject* vtkTextureSliceBrickCache::Acquire(vtkOpenGLRenderWindow* wind
     tex->SetWrapS(vtkTextureObject::ClampToEdge);
     tex->SetWrapT(vtkTextureObject::ClampToEdge);
     tex->SetWrapR(vtkTextureObject::ClampToEdge);
+    // vtkTextureObject sets the unpack alignment for its upload and binds the texture: the
+    // caller's alignment and the unit's 3D binding are put back.
+    GLint alignment = 4, binding = 0;
+    glGetIntegerv(GL_UNPACK_ALIGNMENT, &alignment);
+    glGetIntegerv(GL_TEXTURE_BINDING_3D, &binding);
     const bool ok = tex->Create3DFromRaw(
       dims[0], dims[1], dims[2], this->Components, types[format], const_cast<unsigned char*>(data));
+    glPixelStorei(GL_UNPACK_ALIGNMENT, alignment);
+    glBindTexture(GL_TEXTURE_3D, static_cast<GLuint>(binding));
     if (!whole)
     {
       this->Staging.clear();

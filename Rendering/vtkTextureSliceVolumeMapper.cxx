@@ -592,7 +592,8 @@ bool vtkTextureSliceVolumeMapper::PrepareBricks(
     {
       // Halve the longest brick edge (in whole blocks) until a brick with its ghost texels takes
       // at most an eighth of the budget and fits the texture size.
-      auto brickTexels = [&](int a) { return static_cast<long long>(brick[a]) + 8; };
+      // Ghost texels: the support's one plus three on each side (isosurfaces need three).
+      auto brickTexels = [&](int a) { return static_cast<long long>(brick[a]) + 7; };
       auto brickBytes = [&]()
       { return brickTexels(0) * brickTexels(1) * brickTexels(2) * texelBytes; };
       while (brickBytes() > budget / 8 || brickTexels(0) > limit || brickTexels(1) > limit ||
@@ -605,12 +606,16 @@ bool vtkTextureSliceVolumeMapper::PrepareBricks(
         }
         if (brick[a] <= block)
         {
-          vtkErrorMacro("MaxMemoryInBytes " << budget << " cannot hold even one brick of " << block
-                                            << "^3 voxels (" << brickBytes()
-                                            << " bytes with its ghost texels): raise it");
-          return false;
+          break; // the smallest brick: it must fit the budget itself (below)
         }
         brick[a] = std::max(block, ((brick[a] + 1) / 2 + block - 1) / block * block);
+      }
+      if (brickBytes() > budget)
+      {
+        vtkErrorMacro("MaxMemoryInBytes " << budget << " cannot hold even one brick of " << block
+                                          << "^3 voxels (" << brickBytes()
+                                          << " bytes with its ghost texels): raise it");
+        return false;
       }
     }
     if (!in.Layout->Configure(points, cellData, block, brick) ||
@@ -2773,11 +2778,26 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
           this->SetGradientUniforms(
             program, ren, property, frame, -1, brickDims, cellData, gradientOpacity, shading);
         }
-        brick->Activate();
-        program->SetUniformi("volumeTexture", brick->GetTextureUnit());
+        // The brick on a unit of its own, that unit's binding put back after the draw.
+        const int brickUnit = state->GetTextureUnitManager()->Allocate();
+        if (brickUnit < 0)
+        {
+          ok = false;
+          break;
+        }
+        state->vtkglActiveTexture(GL_TEXTURE0 + brickUnit);
+        GLint previousBrick = 0;
+        glGetIntegerv(GL_TEXTURE_BINDING_3D, &previousBrick);
+        glBindTexture(GL_TEXTURE_3D, brick->GetHandle());
+        const GLint filter = interpolation == VTK_NEAREST_INTERPOLATION ? GL_NEAREST : GL_LINEAR;
+        glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, filter);
+        glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, filter);
+        program->SetUniformi("volumeTexture", brickUnit);
         glDrawArrays(
           GL_TRIANGLES, static_cast<GLint>(draw.First), static_cast<GLsizei>(draw.Count));
-        brick->Deactivate();
+        state->vtkglActiveTexture(GL_TEXTURE0 + brickUnit);
+        glBindTexture(GL_TEXTURE_3D, static_cast<GLuint>(previousBrick));
+        state->GetTextureUnitManager()->Free(brickUnit);
         const bool lastDraw = &draw == &pass.Draws.back();
         if (terminate && (lastDraw || testTermination))
         {

@@ -388,8 +388,9 @@ std::vector<GLint> GLStateNow()
     s.push_back(glIsEnabled(cap));
   }
   for (GLenum q : { GL_BLEND_SRC_RGB, GL_BLEND_DST_RGB, GL_BLEND_SRC_ALPHA, GL_BLEND_DST_ALPHA,
-         GL_BLEND_EQUATION_RGB, GL_BLEND_EQUATION_ALPHA, GL_DEPTH_WRITEMASK, GL_ACTIVE_TEXTURE,
-         GL_DRAW_FRAMEBUFFER_BINDING, GL_READ_FRAMEBUFFER_BINDING, GL_UNPACK_ALIGNMENT })
+         GL_BLEND_EQUATION_RGB, GL_BLEND_EQUATION_ALPHA, GL_DEPTH_WRITEMASK, GL_DEPTH_FUNC,
+         GL_ACTIVE_TEXTURE, GL_DRAW_FRAMEBUFFER_BINDING, GL_READ_FRAMEBUFFER_BINDING,
+         GL_UNPACK_ALIGNMENT })
   {
     GLint v = 0;
     glGetIntegerv(q, &v);
@@ -398,8 +399,9 @@ std::vector<GLint> GLStateNow()
   GLint viewport[4];
   glGetIntegerv(GL_VIEWPORT, viewport);
   s.insert(s.end(), viewport, viewport + 4);
-  GLfloat clear[4];
+  GLfloat clear[5];
   glGetFloatv(GL_COLOR_CLEAR_VALUE, clear);
+  glGetFloatv(GL_DEPTH_CLEAR_VALUE, clear + 4);
   for (GLfloat c : clear)
   {
     s.push_back(static_cast<GLint>(c * 1e6f));
@@ -447,6 +449,12 @@ TEST(AxisAlignedMapper, LeavesGLStateAsFound)
       vtkVolumeMapper::COMPOSITE_BLEND, true },
     { "isosurface with depth", vtkTextureSliceVolumeMapper::VIEW_ALIGNED, 30, vtkIdType(1) << 30,
       vtkVolumeMapper::ISOSURFACE_BLEND, true },
+    { "view-aligned bricked", vtkTextureSliceVolumeMapper::VIEW_ALIGNED, 30, 20000,
+      vtkVolumeMapper::COMPOSITE_BLEND, true },
+    { "view-aligned MIP bricked", vtkTextureSliceVolumeMapper::VIEW_ALIGNED, 30, 20000,
+      vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, true },
+    { "isosurface bricked", vtkTextureSliceVolumeMapper::VIEW_ALIGNED, 30, 20000,
+      vtkVolumeMapper::ISOSURFACE_BLEND, true },
     { "refused (slice blend)", vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 30, vtkIdType(1) << 30,
       vtkVolumeMapper::SLICE_BLEND, false },
   };
@@ -471,6 +479,10 @@ TEST(AxisAlignedMapper, LeavesGLStateAsFound)
     const std::vector<GLint> before = GLStateNow();
     scene.Mapper->Render(scene.Renderer, scene.Volume);
     EXPECT_EQ(scene.Stats()->GetRendered(), p.Renders) << p.Name;
+    if (std::string(p.Name).find("bricked") != std::string::npos)
+    {
+      EXPECT_GT(scene.Stats()->GetNumberOfBricks(), 1) << p.Name;
+    }
     if (std::string(p.Name) == "two stacks")
     {
       EXPECT_EQ(scene.Stats()->GetStacksDrawn(), 5) << p.Name;
