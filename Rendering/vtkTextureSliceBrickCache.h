@@ -62,6 +62,15 @@ public:
   vtkTextureObject* Acquire(vtkOpenGLRenderWindow* window, int key, const int first[3],
     const int last[3], int interpolation, long long& uploaded, int& evicted);
 
+  /**
+   * The axis-aligned mode's brick: stack `axis` of brick `key` (texels first..last inclusive) as
+   * a 2D texture array, one layer per texel plane along `axis`, texels along the other two axes
+   * (lower index first), components interleaved; uploaded when not resident, as Acquire(). The
+   * key must differ from every 3D brick's. Returns the texture name, or 0 (with an error).
+   */
+  unsigned int AcquireStack(vtkOpenGLRenderWindow* window, int key, int axis, const int first[3],
+    const int last[3], long long& uploaded, int& evicted);
+
   /// Whether brick `key` is resident now.
   bool IsResident(int key) const { return this->Resident.count(key) != 0; }
   long long GetResidentBytes() const { return this->ResidentBytes; }
@@ -80,13 +89,16 @@ private:
 
   struct Brick
   {
-    vtkSmartPointer<vtkTextureObject> Texture;
+    vtkSmartPointer<vtkTextureObject> Texture; // a 3D brick
+    unsigned int Array = 0;                    // or a stack (GL_TEXTURE_2D_ARRAY)
+    vtkOpenGLRenderWindow* Context = nullptr;
     int First[3] = { 0, 0, 0 };
     int Last[3] = { 0, 0, 0 };
     long long Bytes = 0;
     unsigned long long LastUse = 0;
   };
   void Evict(int key);
+  bool MakeRoom(long long bytes, int& evicted);
 
   vtkScalarTextureEncoder* Encoders[4] = { nullptr, nullptr, nullptr, nullptr };
   int Components = 0;

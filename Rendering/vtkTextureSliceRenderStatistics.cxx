@@ -21,7 +21,6 @@ void vtkTextureSliceRenderStatistics::Reset()
   this->StacksDrawn = 0;
   this->MajorAxis = -1;
   this->SecondStackWeight = 0.0;
-  this->DownsampleFactor = 1.0;
   this->NumberOfBricks = 0;
   this->BricksUploaded = 0;
   this->BricksEvicted = 0;
@@ -52,7 +51,6 @@ void vtkTextureSliceRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "StacksDrawn: " << this->StacksDrawn << "\n";
   os << indent << "MajorAxis: " << this->MajorAxis << "\n";
   os << indent << "SecondStackWeight: " << this->SecondStackWeight << "\n";
-  os << indent << "DownsampleFactor: " << this->DownsampleFactor << "\n";
   os << indent << "NumberOfBricks: " << this->NumberOfBricks << "\n";
   os << indent << "BricksUploaded: " << this->BricksUploaded << "\n";
   os << indent << "BricksEvicted: " << this->BricksEvicted << "\n";

@@ -49,10 +49,6 @@ public:
   vtkGetMacro(StacksDrawn, int);
   vtkGetMacro(MajorAxis, int);
   vtkGetMacro(SecondStackWeight, double);
-  /// The largest factor a volume above the texture limits was downsampled by on an axis (1: not
-  /// at all).
-  vtkGetMacro(DownsampleFactor, double);
-  vtkSetMacro(DownsampleFactor, double);
   vtkSetMacro(VolumeTextureBytes, vtkIdType);
   vtkSetMacro(StacksUploaded, int);
   vtkSetMacro(StacksDrawn, int);
@@ -129,7 +125,6 @@ protected:
   int StacksDrawn = 0;
   int MajorAxis = -1;
   double SecondStackWeight = 0.0;
-  double DownsampleFactor = 1.0;
   int NumberOfBricks = 0;
   int BricksUploaded = 0;
   int BricksEvicted = 0;

@@ -7,7 +7,6 @@
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
-#include "vtkImageResample.h"
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
 #include "vtkMath.h"
@@ -110,6 +109,27 @@ enum ShaderVariant
   VARIANT_REGIONS = 16,
 };
 
+// The eye (perspective) or the direction of projection (parallel) in a volume's index coordinates
+// counted from the first point of its extent `box`, for vtkVolumeBrickLayout's region order.
+void EyeInIndex(vtkCamera* camera, vtkMatrix4x4* indexToWorld, const double (&inverse)[3][3],
+  const double* box, double eyeIndex[3])
+{
+  double eye[3], view[3];
+  camera->GetPosition(eye);
+  camera->GetDirectionOfProjection(view);
+  const bool parallel = camera->GetParallelProjection() != 0;
+  for (int r = 0; r < 3; ++r)
+  {
+    eyeIndex[r] = 0.0;
+    for (int c = 0; c < 3; ++c)
+    {
+      const double d = parallel ? view[c] : eye[c] - indexToWorld->GetElement(c, 3);
+      eyeIndex[r] += inverse[r][c] * d;
+    }
+    eyeIndex[r] -= parallel ? 0.0 : box[2 * r];
+  }
+}
+
 // A shader with "//LAMINA::Defines" replaced by the #defines of a variant.
 std::string WithDefines(const char* source, int variant)
 {
@@ -153,14 +173,6 @@ struct vtkTextureSliceVolumeMapper::Internals
   vtkNew<vtkPlaneCollection> GrownPlanes; // the clipping planes moved out, for the geometry
   vtkNew<vtkImageData> FloatResult;
   vtkNew<vtkImageData> DepthResult;
-  // The downsampled copy of a volume above the limits (FitToLimits), and what it was made from.
-  vtkSmartPointer<vtkImageData> Downsampled;
-  vtkImageData* DownsampledFrom = nullptr;
-  vtkMTimeType DownsampledMTime = 0;
-  vtkDataArray* DownsampledArray = nullptr;
-  vtkMTimeType DownsampledArrayMTime = 0;
-  double DownsampledFactor = 1.0;
-  int DownsampledLimit = 0;
   vtkNew<vtkTextureObject> IsoDepthTexture; // the accumulation's second target (isosurfaces)
 
   // The view-aligned mode's volume: bricks (one when the volume fits) cut from the encoders'
@@ -241,6 +253,7 @@ struct vtkTextureSliceVolumeMapper::Internals
   bool WarnedGradients = false;
   bool WarnedStackBudget = false;
   bool WarnedBricks = false;
+  bool LayoutForStacks = false; // the layout's limits are the stacks' (axis-aligned mode)
   // Early termination (front-to-back composite): pixels whose opacity reached VTK's threshold get
   // depth 0 in a depth target the slices are tested against (drawn at depth 0.5).
   static constexpr int TerminationInterval = 16; // slices between termination tests
@@ -537,12 +550,20 @@ void vtkTextureSliceVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
 // changed), its layout in bricks and blocks (one brick when the volume fits GL's 3D texture size
 // and MaxMemoryInBytes; otherwise bricks of at most an eighth of the budget, so that several stay
 // resident) and the blocks' scalar ranges. Bricks are uploaded later, when a frame draws them.
-bool vtkTextureSliceVolumeMapper::PrepareBricks(
-  vtkOpenGLRenderWindow* win, vtkDataArray* scalars, bool cellData, const int texDims[3])
+bool vtkTextureSliceVolumeMapper::PrepareBricks(vtkOpenGLRenderWindow* win, vtkDataArray* scalars,
+  bool cellData, const int texDims[3], bool stacks)
 {
   Internals& in = *this->Internal;
   const int components = scalars->GetNumberOfComponents();
-  const int limit = vtkTextureObject::GetMaximumTextureSize3D(win);
+  // The largest brick edge: a 3D texture's, or (stacks) a 2D array's size and layer count.
+  int limit = vtkTextureObject::GetMaximumTextureSize3D(win);
+  if (stacks)
+  {
+    GLint size = 0, layers = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &size);
+    glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &layers);
+    limit = std::min(size, layers);
+  }
   bool newData = false;
   if (in.UploadedArray != scalars || in.UploadedArrayMTime != scalars->GetMTime() ||
     in.CellData != cellData || !std::equal(texDims, texDims + 3, in.TextureDims) ||
@@ -1071,24 +1092,9 @@ int vtkTextureSliceVolumeMapper::BuildSlices(vtkRenderer* ren, SliceFrame& f)
   }
   stats->SetSliceSpacing(spacingWC);
   vtkCamera* camera = ren->GetActiveCamera();
-  // The eye (perspective) or the direction of projection (parallel) in the layout's index
-  // coordinates, for the regions' order.
-  double eye[3], view[3];
-  camera->GetPosition(eye);
-  camera->GetDirectionOfProjection(view);
   const bool parallel = camera->GetParallelProjection() != 0;
   double eyeIndex[3];
-  for (int r = 0; r < 3; ++r)
-  {
-    const double* v = parallel ? view : eye;
-    eyeIndex[r] = 0.0;
-    for (int c = 0; c < 3; ++c)
-    {
-      const double d = parallel ? v[c] : v[c] - f.IndexToWorld->GetElement(c, 3);
-      eyeIndex[r] += f.Inverse[r][c] * d;
-    }
-    eyeIndex[r] -= parallel ? 0.0 : box[2 * r];
-  }
+  EyeInIndex(camera, f.IndexToWorld, f.Inverse, box, eyeIndex);
   std::vector<vtkVolumeBrickLayout::Region> regions;
   in.Layout->GetOrderedRegions(parallel, eyeIndex, regions);
   // A brick whose regions fill most of their bounding box draws the box as one region instead:
@@ -1474,6 +1480,112 @@ int vtkTextureSliceVolumeMapper::BuildStacks(vtkRenderer* ren, vtkImageData* inp
 }
 
 //------------------------------------------------------------------------------
+// The axis-aligned mode above the stacks' limits or the budget: each pass's quads drawn brick by
+// brick (bricks with a visible block, back to front), a brick taking the quads whose plane lies
+// within a quad spacing (and the interpolation's reach) of its extent along the stack axis. A
+// slab counts in the brick that holds its sample (each vertex carries the brick's box, in the
+// stack's texture order), so the slabs tile every ray as with whole stacks.
+int vtkTextureSliceVolumeMapper::SplitStacksIntoBricks(
+  vtkRenderer* ren, vtkImageData* input, bool cellData, const int texDims[3], SliceFrame& f)
+{
+  Internals& in = *this->Internal;
+  vtkTextureSliceRenderStatistics* stats = in.Statistics;
+  (void)input;
+  const double* box = f.Box;
+  vtkCamera* camera = ren->GetActiveCamera();
+  double eyeIndex[3];
+  EyeInIndex(camera, f.IndexToWorld, f.Inverse, box, eyeIndex);
+  std::vector<vtkVolumeBrickLayout::Region> regions;
+  in.Layout->GetOrderedRegions(camera->GetParallelProjection() != 0, eyeIndex, regions);
+  std::vector<int> bricks; // with a visible block, back to front
+  for (const vtkVolumeBrickLayout::Region& region : regions)
+  {
+    if (bricks.empty() || bricks.back() != region.Brick)
+    {
+      bricks.push_back(region.Brick);
+    }
+  }
+  vtkAxisAlignedSliceGeometry* geometries[2] = { in.StackGeometry[0], in.StackGeometry[1] };
+  int slices = 0;
+  for (int p = 0; p < f.NumberOfPasses; ++p)
+  {
+    SliceFrame::Pass& pass = f.Passes[p];
+    const int a = pass.Axis;
+    int u, v;
+    vtkAxisAlignedSliceGeometry::GetInPlaneAxes(a, u, v);
+    vtkAxisAlignedSliceGeometry* geometry =
+      geometries[0]->GetSlicingAxis() == a ? geometries[0] : geometries[1];
+    // Each quad's expanded vertices.
+    std::vector<size_t> quadStart(static_cast<size_t>(geometry->GetNumberOfQuads()) + 1, 0);
+    for (int q = 0; q < geometry->GetNumberOfQuads(); ++q)
+    {
+      quadStart[q + 1] =
+        quadStart[q] + 3 * static_cast<size_t>(geometry->GetQuadNumberOfVertices(q) - 2);
+    }
+    std::vector<float> positions, boxCoords, planes, low, high;
+    pass.Draws.clear();
+    const double reach = geometry->GetQuadSpacing() * vtkMath::Norm(f.Inverse[a]) + 2.0;
+    const int order[3] = { u, v, a };
+    for (int brick : bricks)
+    {
+      const vtkVolumeBrickLayout::Box b = in.Layout->GetBrickBox(brick);
+      float lo[3], hi[3];
+      for (int k = 0; k < 3; ++k)
+      {
+        const int c = order[k];
+        const double extent = box[2 * c + 1] - box[2 * c];
+        lo[k] = b.Lo[c] == 0 ? -1e30f : static_cast<float>((b.Lo[c] + 1e-4) / extent);
+        hi[k] = b.Hi[c] >= extent ? 1e30f : static_cast<float>((b.Hi[c] + 1e-4) / extent);
+      }
+      SliceFrame::Pass::Draw draw;
+      draw.Brick = brick;
+      draw.First = static_cast<vtkIdType>(positions.size() / 3);
+      for (int q = 0; q < geometry->GetNumberOfQuads(); ++q)
+      {
+        // The quad's plane in index units along the axis (cell planes sit at cell centres).
+        const double plane = geometry->GetQuadPosition(q) + (cellData ? 0.5 : 0.0);
+        if (plane < b.Lo[a] - reach || plane > b.Hi[a] + reach)
+        {
+          continue;
+        }
+        const size_t first = quadStart[q], last = quadStart[q + 1];
+        positions.insert(
+          positions.end(), pass.Positions.begin() + 3 * first, pass.Positions.begin() + 3 * last);
+        boxCoords.insert(
+          boxCoords.end(), pass.BoxCoords.begin() + 3 * first, pass.BoxCoords.begin() + 3 * last);
+        planes.insert(
+          planes.end(), pass.Planes.begin() + 3 * first, pass.Planes.begin() + 3 * last);
+        for (size_t i = first; i < last; ++i)
+        {
+          low.insert(low.end(), lo, lo + 3);
+          high.insert(high.end(), hi, hi + 3);
+        }
+        ++slices;
+      }
+      draw.Count = static_cast<vtkIdType>(positions.size() / 3) - draw.First;
+      if (draw.Count > 0)
+      {
+        pass.Draws.push_back(draw);
+      }
+    }
+    pass.Positions.swap(positions);
+    pass.BoxCoords.swap(boxCoords);
+    pass.Planes.swap(planes);
+    pass.RegionLow.swap(low);
+    pass.RegionHigh.swap(high);
+    pass.UseRegions = true;
+  }
+  (void)texDims;
+  stats->SetNumberOfBricks(in.Layout->GetNumberOfBricks());
+  stats->SetBricksDrawn(static_cast<int>(bricks.size()));
+  stats->SetBricksSkipped(in.Layout->GetNumberOfBricks() - static_cast<int>(bricks.size()));
+  stats->SetVisibleBlocks(in.Layout->GetNumberOfVisibleBlocks());
+  stats->SetNumberOfBlocks(in.Layout->GetNumberOfBlocks());
+  stats->SetRegionsDrawn(static_cast<int>(bricks.size()));
+  return f.Passes[0].Draws.empty() ? SLICES_NONE : SLICES_READY;
+}
+
+//------------------------------------------------------------------------------
 // The stacks a view needs, each uploaded once: stack a is a 2D texture array, one layer per
 // voxel plane along axis a, texels along its in-plane axes (lower index first). All stacks
 // resident count against MaxMemoryInBytes; a stack this view does not need is evicted to make
@@ -1785,109 +1897,6 @@ void vtkTextureSliceVolumeMapper::SetGradientUniforms(vtkShaderProgram* program,
 }
 
 //------------------------------------------------------------------------------
-// A volume above GL's texture limits (GL_MAX_3D_TEXTURE_SIZE, or GL_MAX_TEXTURE_SIZE and
-// GL_MAX_ARRAY_TEXTURE_LAYERS for the stacks) or above MaxMemoryInBytes (the 3D texture, or two
-// stacks) is resampled (trilinear, vtkImageResample) by the largest uniform factor that fits,
-// with a warning saying by how much, once per change. `input` and `scalars` then name the
-// downsampled copy (kept until the input or the limits change). Cell data cannot be resampled
-// this way: it is refused. Returns false with an error on failure.
-bool vtkTextureSliceVolumeMapper::FitToLimits(vtkOpenGLRenderWindow* win, vtkImageData*& input,
-  vtkDataArray*& scalars, bool cellData, long long voxels)
-{
-  Internals& in = *this->Internal;
-  const bool axis = this->SlicingMode == AXIS_ALIGNED;
-  win->MakeCurrent();
-  GLint max2D = 0, maxLayers = 0;
-  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max2D);
-  glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
-  const int limit =
-    axis ? std::min<int>(max2D, maxLayers) : vtkTextureObject::GetMaximumTextureSize3D(win);
-  // One copy of the volume (the 3D texture, or the one stack a view needs at the least; near a
-  // stack switch the second stack is dropped when it does not fit, see Render).
-  const double bytes = static_cast<double>(voxels) * scalars->GetNumberOfComponents() *
-    vtkScalarTextureEncoder::BytesPerTexelForType(scalars->GetDataType());
-  int dims[3];
-  input->GetDimensions(dims);
-  // Per axis: the memory budget's uniform factor, and on an axis above the texture limit the
-  // factor that brings it to the limit.
-  double factors[3] = { 1.0, 1.0, 1.0 };
-  const double memory = bytes > static_cast<double>(this->MaxMemoryInBytes)
-    ? 0.99 * std::cbrt(static_cast<double>(this->MaxMemoryInBytes) / bytes)
-    : 1.0;
-  double m = 1.0;
-  for (int a = 0; a < 3; ++a)
-  {
-    factors[a] = memory;
-    const int n = cellData ? dims[a] - 1 : dims[a];
-    if (n > limit)
-    {
-      factors[a] = std::min(factors[a], (limit - 1.0) / std::max(1.0, dims[a] - 1.0));
-    }
-    m = std::min(m, factors[a]);
-  }
-  if (m >= 1.0)
-  {
-    in.Downsampled = nullptr;
-    return true;
-  }
-  if (cellData)
-  {
-    vtkErrorMacro("The cell-data volume " << dims[0] - 1 << " x " << dims[1] - 1 << " x "
-                                          << dims[2] - 1 << " exceeds the texture limit " << limit
-                                          << " or MaxMemoryInBytes " << this->MaxMemoryInBytes
-                                          << " and cannot be downsampled (bricking is not "
-                                             "supported yet)");
-    return false;
-  }
-  if (!in.Downsampled || in.DownsampledFrom != input || in.DownsampledMTime != input->GetMTime() ||
-    in.DownsampledArray != scalars || in.DownsampledArrayMTime != scalars->GetMTime() ||
-    in.DownsampledFactor != m || in.DownsampledLimit != limit)
-  {
-    // A light copy of the input's geometry with only the scalars being rendered.
-    vtkNew<vtkImageData> source;
-    source->SetExtent(input->GetExtent());
-    source->SetOrigin(input->GetOrigin());
-    source->SetSpacing(input->GetSpacing());
-    source->SetDirectionMatrix(input->GetDirectionMatrix());
-    source->GetPointData()->SetScalars(scalars);
-    vtkNew<vtkImageResample> resample;
-    resample->SetInputData(source);
-    resample->SetMagnificationFactors(factors);
-    resample->SetInterpolationModeToLinear();
-    resample->Update();
-    in.Downsampled = vtkSmartPointer<vtkImageData>::New();
-    in.Downsampled->ShallowCopy(resample->GetOutput());
-    in.Downsampled->SetDirectionMatrix(input->GetDirectionMatrix());
-    in.DownsampledFrom = input;
-    in.DownsampledMTime = input->GetMTime();
-    in.DownsampledArray = scalars;
-    in.DownsampledArrayMTime = scalars->GetMTime();
-    in.DownsampledFactor = m;
-    in.DownsampledLimit = limit;
-    int out[3];
-    in.Downsampled->GetDimensions(out);
-    vtkWarningMacro("The volume " << dims[0] << " x " << dims[1] << " x " << dims[2] << " ("
-                                  << static_cast<long long>(bytes) << " bytes of texture for this "
-                                  << "mode; texture limit " << limit << ", MaxMemoryInBytes "
-                                  << this->MaxMemoryInBytes << ") is rendered downsampled by "
-                                  << 1.0 / factors[0] << ", " << 1.0 / factors[1] << ", "
-                                  << 1.0 / factors[2] << " per axis, to " << out[0] << " x "
-                                  << out[1] << " x " << out[2]
-                                  << " (bricking is not supported yet)");
-  }
-  vtkDataArray* resampled = in.Downsampled->GetPointData()->GetScalars();
-  if (!resampled)
-  {
-    vtkErrorMacro("Downsampling the volume to fit the texture limits failed");
-    return false;
-  }
-  input = in.Downsampled;
-  scalars = resampled;
-  in.Statistics->SetDownsampleFactor(1.0 / m); // the largest of the three
-  return true;
-}
-
-//------------------------------------------------------------------------------
 // The factor this frame's slice count is multiplied by. VTK's interactors raise the window's
 // DesiredUpdateRate while the user interacts (vtkRenderWindowInteractor: 15 frames a second) and
 // drop it to the StillUpdateRate when done; the renderer allocates each prop its share of
@@ -2043,23 +2052,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
                                        << " tuples where the volume needs " << expected);
     return;
   }
-  // Axis-aligned stacks too large for the texture limits or the memory budget: render a
-  // downsampled copy, with a warning saying by how much (the stacks are not bricked yet). The
-  // view-aligned mode bricks instead.
   const bool axisAligned = this->SlicingMode == AXIS_ALIGNED;
-  if (axisAligned && !this->FitToLimits(win, input, scalars, cellData, expected))
-  {
-    return;
-  }
-  if (input != this->GetInput())
-  {
-    input->GetDimensions(dims);
-    for (int a = 0; a < 3; ++a)
-    {
-      texDims[a] = dims[a];
-    }
-    expected = input->GetNumberOfPoints();
-  }
   // Components: one; independent (each with its own functions and weight, VTK's weighted mix);
   // dependent two (colour of the first, opacity of the second) or four (unsigned char RGBA).
   const int components = scalars->GetNumberOfComponents();
@@ -2141,29 +2134,31 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   vtkOpenGLState::ScopedglActiveTexture activeTextureSaver(state);
   const int interpolation = property->GetInterpolationType();
 
-  // Each mode holds only its own volume textures: the 3D texture or the stacks.
-  if (axisAligned)
+  // The volume's layout in bricks (one when it fits; in the axis-aligned mode bricks of stacks
+  // are only used above the stacks' limits or the budget). Each mode holds only its own volume
+  // textures: the 3D bricks, the whole stacks, or the stack bricks.
+  if (in.LayoutForStacks != axisAligned)
   {
-    if (in.BrickCache->GetNumberOfResidentBricks() > 0)
-    {
-      in.BrickCache->ReleaseGraphicsResources(win);
-      in.UploadedArray = nullptr;
-    }
+    in.BrickCache->ReleaseGraphicsResources(win);
+    in.LayoutForStacks = axisAligned;
+    in.LayoutBudget = -1; // lay out again for this mode's limits
   }
-  else
-  {
-    in.ReleaseStacks();
-  }
-  if ((!axisAligned && !this->PrepareBricks(win, scalars, cellData, texDims)) ||
+  if (!this->PrepareBricks(win, scalars, cellData, texDims, axisAligned) ||
     !this->UploadTables(win, property, components, componentMode))
   {
     return;
   }
-  if (!axisAligned)
+  const bool stackBricks = axisAligned && in.Layout->GetNumberOfBricks() > 1;
+  if (!axisAligned || stackBricks)
   {
-    this->ClassifyBlocks(shaderBlend, isoValues.data(), static_cast<int>(isoValues.size()),
-      componentMode == COMPONENTS_INDEPENDENT ? components : 2);
+    in.ReleaseStacks();
   }
+  else if (in.BrickCache->GetNumberOfResidentBricks() > 0)
+  {
+    in.BrickCache->ReleaseGraphicsResources(win);
+  }
+  this->ClassifyBlocks(shaderBlend, isoValues.data(), static_cast<int>(isoValues.size()),
+    componentMode == COMPONENTS_INDEPENDENT ? components : 2);
   // The table every pass can sample (a sampler never points at an empty unit).
   const int firstTable = componentMode == COMPONENTS_DEPENDENT_RGBA ? 3 : 0;
   const double unitDistance = property->GetScalarOpacityUnitDistance(0);
@@ -2180,7 +2175,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     slices = axisAligned ? this->BuildStacks(ren, input, texDims, cellData, interpolation, frame)
                          : this->BuildSlices(ren, frame);
   }
-  if (slices == SLICES_READY && axisAligned && frame.NumberOfPasses == 2)
+  if (slices == SLICES_READY && axisAligned && !stackBricks && frame.NumberOfPasses == 2)
   {
     // Two stacks near a switch that the budget cannot hold together: the major one alone.
     const double stackBytes = static_cast<double>(scalars->GetNumberOfTuples()) * components *
@@ -2200,7 +2195,11 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       stats->SetSecondStackWeight(0.0);
     }
   }
-  if (slices == SLICES_READY && axisAligned)
+  if (slices == SLICES_READY && stackBricks)
+  {
+    slices = this->SplitStacksIntoBricks(ren, input, cellData, texDims, frame);
+  }
+  if (slices == SLICES_READY && axisAligned && !stackBricks)
   {
     int required = 0;
     for (int p = 0; p < frame.NumberOfPasses; ++p)
@@ -2219,7 +2218,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     slices = SLICES_FAILED;
   }
   stats->SetVolumeTextureBytes(
-    axisAligned ? in.ResidentStackBytes() : in.BrickCache->GetResidentBytes());
+    axisAligned && !stackBricks ? in.ResidentStackBytes() : in.BrickCache->GetResidentBytes());
   if (slices != SLICES_READY)
   {
     stats->SetRendered(slices == SLICES_NONE);
@@ -2581,6 +2580,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         cellData ? -0.5f : 0.0f };
       program->SetUniform2f("layerMap", layerMap);
       program->SetUniformf("layerCount", static_cast<float>(texDims[a]));
+      program->SetUniformf("layerBase", 0.0f);
       program->SetUniformi("nearestPlanes", interpolation == VTK_NEAREST_INTERPOLATION ? 1 : 0);
       program->SetUniform2f("quadRange", pass.QuadRange);
       program->SetUniformf("nearDistance", static_cast<float>(nearDistance));
@@ -2596,8 +2596,13 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         nearPoint[c] = eye[c] + nearDistance * dop[c] - centre[c];
       }
       program->SetUniformf("nearPlane", static_cast<float>(vtkMath::Dot(pass.Normal, nearPoint)));
-      // The pixel's ray from the camera's own terms (as the chord pass), and the lattice's phase
-      // relative to the volume centre, for the regions' membership test.
+      // The slice lattice's phase relative to the volume centre, for the membership test.
+      const double phase = -std::fmod(vtkMath::Dot(pass.Normal, centre), pass.Spacing);
+      program->SetUniformf("latticePhase", static_cast<float>(phase));
+    }
+    if (pass.UseRegions)
+    {
+      // The pixel's ray from the camera's own terms (as the chord pass), for the membership test.
       for (int r = 0; r < 3; ++r)
       {
         const float row[3] = { static_cast<float>(wcvc->GetElement(r, 0)),
@@ -2608,8 +2613,6 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       program->SetUniform4f("projectionY", projectionY);
       const float viewportSize[2] = { static_cast<float>(width), static_cast<float>(height) };
       program->SetUniform2f("viewportSize", viewportSize);
-      const double phase = -std::fmod(vtkMath::Dot(pass.Normal, centre), pass.Spacing);
-      program->SetUniformf("latticePhase", static_cast<float>(phase));
     }
     program->SetUniform3f("boxCoordScale", boxScale);
     program->SetUniform3f("boxCoordShift", boxShift);
@@ -2661,10 +2664,13 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       }
       state->vtkglActiveTexture(GL_TEXTURE0 + stackUnit);
       glGetIntegerv(GL_TEXTURE_BINDING_2D_ARRAY, &previousStack);
-      glBindTexture(GL_TEXTURE_2D_ARRAY, in.Stacks[pass.Axis].Handle);
-      const GLint filter = interpolation == VTK_NEAREST_INTERPOLATION ? GL_NEAREST : GL_LINEAR;
-      glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, filter);
-      glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, filter);
+      if (!stackBricks)
+      {
+        glBindTexture(GL_TEXTURE_2D_ARRAY, in.Stacks[pass.Axis].Handle);
+        const GLint filter = interpolation == VTK_NEAREST_INTERPOLATION ? GL_NEAREST : GL_LINEAR;
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, filter);
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, filter);
+      }
       program->SetUniformi("stackTexture", stackUnit);
     }
     in.ChordTexture->Activate();
@@ -2710,9 +2716,92 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         program, in.PlanesVBO, "planes", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
     }
     const vtkIdType numVertices = static_cast<vtkIdType>(pass.Positions.size() / 3);
-    if (axisAligned)
+    if (axisAligned && !stackBricks)
     {
       glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(numVertices));
+    }
+    else if (axisAligned)
+    {
+      // Stack bricks, back to front: each brick's stack for this axis on the pass's unit, its
+      // in-plane texture map, its layers and its box for the membership test.
+      in.RegionLowVBO->Upload(pass.RegionLow, vtkOpenGLBufferObject::ArrayBuffer);
+      in.RegionHighVBO->Upload(pass.RegionHigh, vtkOpenGLBufferObject::ArrayBuffer);
+      in.VAO->AddAttributeArray(
+        program, in.RegionLowVBO, "regionLow", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+      in.VAO->AddAttributeArray(
+        program, in.RegionHighVBO, "regionHigh", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+      const int a = pass.Axis;
+      int u, v;
+      vtkAxisAlignedSliceGeometry::GetInPlaneAxes(a, u, v);
+      const int order[3] = { u, v, a };
+      long long uploaded = 0;
+      int evicted = 0, uploads = 0;
+      const double phase = std::fmod(static_cast<double>(pass.QuadRange[0]), pass.Spacing);
+      program->SetUniformf("latticePhase", static_cast<float>(phase));
+      for (const SliceFrame::Pass::Draw& draw : pass.Draws)
+      {
+        int first[3], last[3];
+        in.Layout->GetBrickTexels(draw.Brick, shaderBlend == SB_ISOSURFACE ? 3 : 1, first, last);
+        const int key = 4 * draw.Brick + a;
+        const bool resident = in.BrickCache->IsResident(key);
+        const unsigned int handle =
+          in.BrickCache->AcquireStack(win, key, a, first, last, uploaded, evicted);
+        if (!handle)
+        {
+          ok = false;
+          break;
+        }
+        uploads += resident ? 0 : 1;
+        state->vtkglActiveTexture(GL_TEXTURE0 + stackUnit);
+        glBindTexture(GL_TEXTURE_2D_ARRAY, handle);
+        const GLint filter = interpolation == VTK_NEAREST_INTERPOLATION ? GL_NEAREST : GL_LINEAR;
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, filter);
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, filter);
+        int brickDims[3], gradientDims[3];
+        float validLow[3], validHigh[3];
+        for (int c = 0; c < 3; ++c)
+        {
+          brickDims[c] = last[c] - first[c] + 1;
+          gradientDims[c] = c == a ? texDims[c] : brickDims[c];
+        }
+        for (int k = 0; k < 3; ++k)
+        {
+          const int c = order[k];
+          const double extent = box[2 * c + 1] - box[2 * c];
+          validLow[k] = first[c] == 0
+            ? -1e30f
+            : static_cast<float>((first[c] + (cellData ? 0.5 : 0.0)) / extent);
+          validHigh[k] = last[c] == texDims[c] - 1
+            ? 1e30f
+            : static_cast<float>((last[c] + (cellData ? 0.5 : 0.0)) / extent);
+        }
+        const float stackScale[3] = { static_cast<float>(
+                                        (box[2 * u + 1] - box[2 * u]) / brickDims[u]),
+          static_cast<float>((box[2 * v + 1] - box[2 * v]) / brickDims[v]), 1.0f };
+        const float stackShift[3] = { static_cast<float>(
+                                        ((cellData ? 0.0 : 0.5) - first[u]) / brickDims[u]),
+          static_cast<float>(((cellData ? 0.0 : 0.5) - first[v]) / brickDims[v]), 0.0f };
+        program->SetUniform3f("texScale", stackScale);
+        program->SetUniform3f("texShift", stackShift);
+        const float layerMap[2] = { static_cast<float>(cellData ? texDims[a] : texDims[a] - 1),
+          static_cast<float>((cellData ? -0.5 : 0.0) - first[a]) };
+        program->SetUniform2f("layerMap", layerMap);
+        program->SetUniformf("layerCount", static_cast<float>(brickDims[a]));
+        program->SetUniformf("layerBase", static_cast<float>(first[a]));
+        program->SetUniform3f("brickLow", validLow);
+        program->SetUniform3f("brickHigh", validHigh);
+        if (gradients)
+        {
+          this->SetGradientUniforms(
+            program, ren, property, frame, a, gradientDims, cellData, gradientOpacity, shading);
+        }
+        glDrawArrays(
+          GL_TRIANGLES, static_cast<GLint>(draw.First), static_cast<GLsizei>(draw.Count));
+      }
+      stats->SetVolumeBytesUploaded(stats->GetVolumeBytesUploaded() + uploaded);
+      stats->SetBricksUploaded(stats->GetBricksUploaded() + uploads);
+      stats->SetBricksEvicted(stats->GetBricksEvicted() + evicted);
+      stats->SetVolumeTextureBytes(in.BrickCache->GetResidentBytes());
     }
     else
     {
@@ -2741,9 +2830,10 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         // Ghost texels beyond the samples' support: one for gradients; three for isosurfaces,
         // whose crossing search spans a slab that may reach past the brick.
         in.Layout->GetBrickTexels(draw.Brick, shaderBlend == SB_ISOSURFACE ? 3 : 1, first, last);
-        const bool resident = in.BrickCache->IsResident(draw.Brick);
+        const int key = 4 * draw.Brick + 3; // (stack bricks use 4 * brick + axis)
+        const bool resident = in.BrickCache->IsResident(key);
         vtkTextureObject* brick =
-          in.BrickCache->Acquire(win, draw.Brick, first, last, interpolation, uploaded, evicted);
+          in.BrickCache->Acquire(win, key, first, last, interpolation, uploaded, evicted);
         if (!brick)
         {
           ok = false;
@@ -2917,7 +3007,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     stats->SetSlicesDrawn(slicesDrawn);
     stats->SetVerticesDrawn(verticesDrawn);
     stats->SetStacksDrawn(stacksDrawn);
-    if (axisAligned)
+    if (axisAligned && !stackBricks)
     {
       stats->SetBricksDrawn(1);
       stats->SetNumberOfBricks(1);

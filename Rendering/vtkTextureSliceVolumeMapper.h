@@ -17,13 +17,14 @@
  * The axis-aligned mode (SetSlicingModeToAxisAligned()) uses no 3D texture: stack a is a 2D
  * texture array with one layer per voxel plane along index axis a, uploaded the first time a
  * view needs it and kept while MaxMemoryInBytes allows (a stack the view does not need is
- * evicted to make room). Each frame draws the quads of the stack most parallel to the view
- * (vtkAxisAlignedSliceGeometry: SlicesPerVoxel quads per smallest voxel spacing, so that every
- * stack's quads lie the same world distance apart; linear interpolation
- * blends a quad's two planes, nearest takes the closest), each standing for its slab clamped to
- * the pixel's chord with the opacity corrected per pixel for the ray's own length through it
- * (spacing / |cos theta|). Within StackBlendBand degrees of a major-axis switch the two candidate
- * stacks are both drawn and their pictures mixed, so the image does not jump.
+ * evicted to make room; a volume above the budget or the 2D texture limits is drawn brick by
+ * brick, each brick with its own stacks, bricks without a visible block skipped). Each frame draws
+ * the quads of the stack most parallel to the view (vtkAxisAlignedSliceGeometry: SlicesPerVoxel
+ * quads per smallest voxel spacing, so that every stack's quads lie the same world distance apart;
+ * linear interpolation blends a quad's two planes, nearest takes the closest), each standing for
+ * its slab clamped to the pixel's chord with the opacity corrected per pixel for the ray's own
+ * length through it (spacing / |cos theta|). Within StackBlendBand degrees of a major-axis switch
+ * the two candidate stacks are both drawn and their pictures mixed, so the image does not jump.
  *
  * Blend modes (vtkVolumeMapper::SetBlendMode) as vtkGPUVolumeRayCastMapper gives them:
  * composite; maximum and minimum intensity (the extreme scalar along the ray, then classified);
@@ -68,9 +69,7 @@
  * and perspective cameras (inside the volume too), clipping planes, cropping, opaque geometry
  * (multisampled framebuffers too), the blend modes above, GetLastRenderStatistics(), a float copy
  * of the last image (SetKeepFloatResult), shading, gradient opacity, isosurfaces. Does not
- * support yet: pre-integration, bricking in the axis-aligned mode (a point-data volume above
- * GL's texture limits or the memory budget is rendered downsampled there, with a warning saying
- * by how much; cell data is refused), blend modes other than composite, and shading and gradient
+ * support yet: pre-integration, blend modes other than composite, and shading and gradient
  * opacity, for multi-component data, more than 8 iso values, the slice blend mode, point data one
  * sample thick along an axis (nothing is drawn).
  */
@@ -142,11 +141,12 @@ public:
 
   ///@{
   /**
-   * Texture memory budget in bytes for the volume: the 3D texture (view-aligned), or all the
-   * stacks resident at once (axis-aligned: up to three times the volume). A point-data volume
-   * whose one copy does not fit (or that exceeds GL's texture size limits) is rendered
-   * downsampled, with a warning saying by how much (bricking is not supported yet); cell data is
-   * refused with an error. Default is 1 GiB.
+   * Texture memory budget in bytes for the volume: the 3D texture or the resident 3D bricks
+   * (view-aligned), or all the stacks resident at once (axis-aligned: up to three times the
+   * volume) or the resident stack bricks. A volume whose one copy does not fit (or that exceeds
+   * GL's texture size limits) is drawn in bricks of at most an eighth of the budget, swapped
+   * through a least-recently-used cache (vtkTextureSliceBrickCache); a budget that cannot hold one
+   * brick is refused with an error. Default is 1 GiB.
    */
   vtkSetMacro(MaxMemoryInBytes, vtkIdType);
   vtkGetMacro(MaxMemoryInBytes, vtkIdType);
@@ -252,13 +252,13 @@ private:
   bool EnsureStacks(
     vtkDataArray* scalars, bool cellData, const int textureDimensions[3], int requiredStacks);
   bool PrepareBricks(vtkOpenGLRenderWindow* window, vtkDataArray* scalars, bool cellData,
-    const int textureDimensions[3]);
+    const int textureDimensions[3], bool stacks);
+  int SplitStacksIntoBricks(vtkRenderer* ren, vtkImageData* input, bool cellData,
+    const int textureDimensions[3], SliceFrame& frame);
   void ClassifyBlocks(
     int shaderBlend, const double* isoValues, int numberOfIsoValues, int components);
   bool UploadTables(
     vtkOpenGLRenderWindow* window, vtkVolumeProperty* property, int components, int mode);
-  bool FitToLimits(vtkOpenGLRenderWindow* window, vtkImageData*& input, vtkDataArray*& scalars,
-    bool cellData, long long voxels);
   bool UploadGradientTable(
     vtkOpenGLRenderWindow* window, vtkVolumeProperty* property, bool gradientOpacity);
   void SetGradientUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeProperty* property,

@@ -33,6 +33,7 @@ uniform sampler2DArray stackTexture;
 uniform vec2 layerMap;          // plane coordinate = r * x + y
 uniform float layerCount;       // voxel planes in the stack
 uniform int nearestPlanes;      // 1: nearest interpolation (one plane), 0: linear (two)
+uniform float layerBase;        // the first plane this texture holds (a stack brick's)
 uniform vec2 quadRange;         // offsets along the normal of the first and last quad drawn
 uniform float nearDistance;     // the camera's near distance
 flat in vec3 quadPlanes;        // this quad's planes p0, p1 and weight w (from the geometry)
@@ -41,7 +42,7 @@ flat in vec3 quadPlanes;        // this quad's planes p0, p1 and weight w (from 
 // from one or two layers (Rezk-Salama et al. 2000). On the quad itself its own planes are taken.
 vec4 sampleVolume(vec3 coord, bool onQuad)
 {
-  vec3 p = quadPlanes;
+  vec3 p = vec3(quadPlanes.xy - layerBase, quadPlanes.z);
   if (!onQuad)
   {
     float pc = clamp(coord.z * layerMap.x + layerMap.y, 0.0, layerCount - 1.0);
@@ -62,10 +63,6 @@ vec4 sampleVolume(vec3 coord, bool onQuad)
 // The fragment's region of visible blocks, in the volume's box coordinates. A slab counts in
 // the region that holds its sample (so each slab is drawn once along a ray, by one region, and a
 // sample in a hidden block, which has zero opacity, is dropped with its region).
-flat in vec3 regionLowBox;
-flat in vec3 regionHighBox;
-uniform vec3 brickLow;          // where this brick's texture holds the field (box coordinates)
-uniform vec3 brickHigh;
 
 #endif
 uniform sampler1D transferFunction;  // the table of component 0 (and of single components)
@@ -245,6 +242,13 @@ vec3 toBox(vec3 direction)
 }
 
 #ifdef LAMINA_REGIONS
+// The fragment's region (or brick) in box coordinates (in the stack's texture order in the
+// axis-aligned mode), and where this brick's texture holds the field.
+flat in vec3 regionLowBox;
+flat in vec3 regionHighBox;
+uniform vec3 brickLow;
+uniform vec3 brickHigh;
+
 // Which region a sample belongs to is decided from the pixel's own ray and the slice's lattice
 // plane alone, never from a triangle's interpolated attributes: the fragments that regions side
 // by side draw for one slice at one pixel then all find the very same point, and exactly one of
@@ -388,6 +392,10 @@ void main()
   // The quad's slab, extended to the chord's end where no quad lies beyond it on this ray: past
   // the first or last quad of the stack, or where the neighbour towards the eye is cut away by
   // the near plane (the slabs then still tile the chord).
+#ifdef LAMINA_REGIONS
+  findPixelRay();
+  d = latticePlane(d); // the same plane, whatever the triangle's rounding
+#endif
   float lower = max(d - 0.5 * sliceSpacing, chord.x);
   float upper = min(d + 0.5 * sliceSpacing, chord.y);
   if (d < quadRange.x + 0.5 * sliceSpacing)

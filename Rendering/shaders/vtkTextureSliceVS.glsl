@@ -17,14 +17,12 @@ uniform int constantDepth;   // 1: every vertex at depth 0.5 (the early-terminat
 
 out vec3 texCoord;
 out vec3 positionMC;
-#ifndef LAMINA_AXIS_ALIGNED
-// View-aligned slices: the vertex's region of visible blocks (box coordinates; a sample counts
-// where low <= p < high).
+// The vertex's region of visible blocks or brick (box coordinates, in the stack's texture order
+// in the axis-aligned mode; a sample counts where low <= p < high), used with several regions.
 in vec3 regionLow;
 in vec3 regionHigh;
 flat out vec3 regionLowBox;
 flat out vec3 regionHighBox;
-#endif
 #ifdef LAMINA_AXIS_ALIGNED
 // Axis-aligned quads: boxCoord is (s, t, r) over the box, s and t along the stack's in-plane
 // axes, r along its slicing axis; planes are the quad's two voxel planes and their weight.
@@ -40,10 +38,8 @@ void main()
 #endif
   vec3 box = boxCoord * boxCoordScale + boxCoordShift;
   texCoord = box * texScale + texShift;
-#ifndef LAMINA_AXIS_ALIGNED
   regionLowBox = regionLow;
   regionHighBox = regionHigh;
-#endif
   gl_Position = MCDCMatrix * vertexMC;
   if (constantDepth != 0)
   {

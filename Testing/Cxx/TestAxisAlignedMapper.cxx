@@ -295,20 +295,23 @@ TEST(AxisAlignedMapper, UploadsOnlyTheStacksAViewNeeds)
   scene.Window->MakeCurrent();
   EXPECT_EQ(CountTextures(GL_TEXTURE_2D_ARRAY), 1);
 
-  // Below one volume: the volume is downsampled to fit (TestStress measures the picture), and
-  // what is resident stays within the budget.
+  // Below one volume: stacks of bricks (TestStress and TestBricking measure the picture), still
+  // no 3D texture, and what is resident stays within the budget.
   scene.Mapper->SetMaxMemoryInBytes(volumeBytes - 1);
   Aim(scene.Camera(), centre, alongZ, 60.0, true, 12.0);
   lamina_test::ErrorObserver errors(scene.Mapper); // for the rest of the test
   {
-    lamina_test::CaptureVTKOutput output; // the downsampling warning
+    lamina_test::CaptureVTKOutput output;
     scene.Render();
-    EXPECT_NE(output.Text().find("downsampled"), std::string::npos) << output.Text();
+    EXPECT_EQ(output.Text(), "");
   }
   EXPECT_EQ(errors.Count, 0);
   EXPECT_TRUE(scene.Stats()->GetRendered());
-  EXPECT_GT(scene.Stats()->GetDownsampleFactor(), 1.0);
+  EXPECT_GT(scene.Stats()->GetNumberOfBricks(), 1);
   EXPECT_LE(scene.Stats()->GetVolumeTextureBytes(), volumeBytes - 1);
+  scene.Window->MakeCurrent();
+  EXPECT_EQ(CountTextures(GL_TEXTURE_3D), 0);
+  EXPECT_GT(CountTextures(GL_TEXTURE_2D_ARRAY), 1);
 
   // The control: the same mapper, view-aligned, holds one 3D texture and no stacks.
   scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
@@ -445,7 +448,7 @@ TEST(AxisAlignedMapper, LeavesGLStateAsFound)
       vtkVolumeMapper::COMPOSITE_BLEND, true },
     { "two stacks", vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 44.5, vtkIdType(1) << 30,
       vtkVolumeMapper::COMPOSITE_BLEND, true },
-    { "over budget (downsampled)", vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 30, 1000,
+    { "axis-aligned bricked", vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 30, 20000,
       vtkVolumeMapper::COMPOSITE_BLEND, true },
     { "isosurface with depth", vtkTextureSliceVolumeMapper::VIEW_ALIGNED, 30, vtkIdType(1) << 30,
       vtkVolumeMapper::ISOSURFACE_BLEND, true },
@@ -496,10 +499,6 @@ TEST(AxisAlignedMapper, LeavesGLStateAsFound)
     window->GetState()->PopFramebufferBindings();
   }
   EXPECT_EQ(errors.Count, 2); // the slice blend: the window's render and the direct one
-  // Nothing else was reported but the downsampling (a warning, e.g. of an unreadable depth
-  // buffer, fails the test).
-  std::string text = output.Text();
-  const size_t warning = text.find("is rendered downsampled");
-  EXPECT_NE(warning, std::string::npos) << text;
-  EXPECT_EQ(text.find("Warning", text.find("Warning") + 1), std::string::npos) << text;
+  // Nothing else was reported (a warning, e.g. of an unreadable depth buffer, fails the test).
+  EXPECT_EQ(output.Text().find("Warning"), std::string::npos) << output.Text();
 }

@@ -145,40 +145,44 @@ TEST(Bricking, BrickedMatchesUnbricked)
     { "shaded", vtkVolumeMapper::COMPOSITE_BLEND, true },
     { "mip", vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, false },
     { "isosurface", vtkVolumeMapper::ISOSURFACE_BLEND, true } };
-  for (const Case& c : cases)
-  {
-    scene.Mapper->SetBlendMode(c.Blend);
-    scene.Property->SetShade(c.Shade ? 1 : 0);
-    scene.Property->GetIsoSurfaceValues()->SetNumberOfContours(0);
-    if (c.Blend == vtkVolumeMapper::ISOSURFACE_BLEND)
+  for (int mode :
+    { vtkTextureSliceVolumeMapper::VIEW_ALIGNED, vtkTextureSliceVolumeMapper::AXIS_ALIGNED })
+    for (const Case& c : cases)
     {
-      scene.Property->GetIsoSurfaceValues()->SetValue(0, iso);
+      scene.Mapper->SetSlicingMode(mode);
+      scene.Mapper->SetBlendMode(c.Blend);
+      scene.Property->SetShade(c.Shade ? 1 : 0);
+      scene.Property->GetIsoSurfaceValues()->SetNumberOfContours(0);
+      if (c.Blend == vtkVolumeMapper::ISOSURFACE_BLEND)
+      {
+        scene.Property->GetIsoSurfaceValues()->SetValue(0, iso);
+      }
+      for (bool parallel : { false, true })
+      {
+        Look(scene, parallel);
+        scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
+        auto whole = scene.RenderCopy();
+        ASSERT_TRUE(scene.Stats()->GetRendered());
+        ASSERT_EQ(scene.Stats()->GetNumberOfBricks(), 1);
+        scene.Mapper->SetMaxMemoryInBytes(budget);
+        lamina_test::CaptureVTKOutput output;
+        vtkImageData* bricked = scene.Render();
+        ASSERT_TRUE(scene.Stats()->GetRendered()) << output.Text();
+        EXPECT_EQ(output.Text(), "");
+        vtkTextureSliceRenderStatistics* s = scene.Stats();
+        EXPECT_GT(s->GetNumberOfBricks(), 16);
+        EXPECT_LE(s->GetVolumeTextureBytes(), budget);
+        EXPECT_GT(s->GetBricksEvicted(), 0);
+        const Difference d = Compare(bricked, whole);
+        std::cout << (mode == vtkTextureSliceVolumeMapper::AXIS_ALIGNED ? "slice2d " : "slice3d ")
+                  << c.Name << (parallel ? " parallel" : " perspective") << ": "
+                  << s->GetNumberOfBricks() << " bricks (" << s->GetBricksDrawn() << " drawn, "
+                  << s->GetBricksUploaded() << " uploaded, " << s->GetBricksEvicted()
+                  << " evicted, " << s->GetVolumeTextureBytes() << " bytes resident of " << budget
+                  << "); against one texture: RMSE " << d.RMSE << ", max " << d.Max << "\n";
+        EXPECT_LE(d.Max, 1e-5) << c.Name;
+      }
     }
-    for (bool parallel : { false, true })
-    {
-      Look(scene, parallel);
-      scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
-      auto whole = scene.RenderCopy();
-      ASSERT_TRUE(scene.Stats()->GetRendered());
-      ASSERT_EQ(scene.Stats()->GetNumberOfBricks(), 1);
-      scene.Mapper->SetMaxMemoryInBytes(budget);
-      lamina_test::CaptureVTKOutput output;
-      vtkImageData* bricked = scene.Render();
-      ASSERT_TRUE(scene.Stats()->GetRendered()) << output.Text();
-      EXPECT_EQ(output.Text(), "");
-      vtkTextureSliceRenderStatistics* s = scene.Stats();
-      EXPECT_GT(s->GetNumberOfBricks(), 16);
-      EXPECT_LE(s->GetVolumeTextureBytes(), budget);
-      EXPECT_GT(s->GetBricksEvicted(), 0);
-      const Difference d = Compare(bricked, whole);
-      std::cout << c.Name << (parallel ? " parallel" : " perspective") << ": "
-                << s->GetNumberOfBricks() << " bricks (" << s->GetBricksDrawn() << " drawn, "
-                << s->GetBricksUploaded() << " uploaded, " << s->GetBricksEvicted() << " evicted, "
-                << s->GetVolumeTextureBytes() << " bytes resident of " << budget
-                << "); against one texture: RMSE " << d.RMSE << ", max " << d.Max << "\n";
-      EXPECT_LE(d.Max, 1e-5) << c.Name;
-    }
-  }
 }
 
 // Sparse data: empty-space skipping leaves the image as it is and skips most of the work; with
@@ -430,78 +434,82 @@ TEST(Bricking, CellDataAndComponentsBricked)
   Scene scene(80, 80);
   ASSERT_TRUE(scene.Window);
   const int n = 72; // points per axis: 71^3 cells
-  for (bool cells : { true, false })
-  {
-    auto image = vtkSmartPointer<vtkImageData>::New();
-    image->SetDimensions(n, n, n);
-    const int m = cells ? n - 1 : n;
-    vtkNew<vtkFloatArray> values;
-    values->SetName("field");
-    values->SetNumberOfComponents(cells ? 1 : 2);
-    values->SetNumberOfTuples(static_cast<vtkIdType>(m) * m * m);
-    for (int k = 0; k < m; ++k)
+  for (int mode :
+    { vtkTextureSliceVolumeMapper::VIEW_ALIGNED, vtkTextureSliceVolumeMapper::AXIS_ALIGNED })
+    for (bool cells : { true, false })
     {
-      for (int j = 0; j < m; ++j)
+      scene.Mapper->SetSlicingMode(mode);
+      auto image = vtkSmartPointer<vtkImageData>::New();
+      image->SetDimensions(n, n, n);
+      const int m = cells ? n - 1 : n;
+      vtkNew<vtkFloatArray> values;
+      values->SetName("field");
+      values->SetNumberOfComponents(cells ? 1 : 2);
+      values->SetNumberOfTuples(static_cast<vtkIdType>(m) * m * m);
+      for (int k = 0; k < m; ++k)
       {
-        for (int i = 0; i < m; ++i)
+        for (int j = 0; j < m; ++j)
         {
-          const vtkIdType t = (static_cast<vtkIdType>(k) * m + j) * m + i;
-          const double r =
-            std::sqrt((i - 35.0) * (i - 35.0) + (j - 30.0) * (j - 30.0) + (k - 40.0) * (k - 40.0));
-          values->SetComponent(t, 0, 0.5 + 0.5 * std::cos(r / 4.0));
-          if (!cells)
+          for (int i = 0; i < m; ++i)
           {
-            values->SetComponent(t, 1, (i + j) / (2.0 * m));
+            const vtkIdType t = (static_cast<vtkIdType>(k) * m + j) * m + i;
+            const double r = std::sqrt(
+              (i - 35.0) * (i - 35.0) + (j - 30.0) * (j - 30.0) + (k - 40.0) * (k - 40.0));
+            values->SetComponent(t, 0, 0.5 + 0.5 * std::cos(r / 4.0));
+            if (!cells)
+            {
+              values->SetComponent(t, 1, (i + j) / (2.0 * m));
+            }
           }
         }
       }
+      if (cells)
+      {
+        image->GetCellData()->SetScalars(values);
+      }
+      else
+      {
+        image->GetPointData()->SetScalars(values);
+      }
+      scene.SetInput(image);
+      scene.ConstantTF(0.0, 1.0, 0.03, 0.8, 0.6, 0.3);
+      scene.Opacity->RemoveAllPoints();
+      scene.Opacity->AddPoint(0.0, 0.0);
+      scene.Opacity->AddPoint(0.5, 0.0);
+      scene.Opacity->AddPoint(1.0, 0.06);
+      if (!cells)
+      {
+        scene.Property->IndependentComponentsOn();
+        vtkNew<vtkColorTransferFunction> colour;
+        colour->AddRGBPoint(0.0, 0.1, 0.3, 0.9);
+        colour->AddRGBPoint(1.0, 0.1, 0.9, 0.3);
+        vtkNew<vtkPiecewiseFunction> opacity;
+        opacity->AddPoint(0.0, 0.0);
+        opacity->AddPoint(1.0, 0.02);
+        scene.Property->SetColor(1, colour);
+        scene.Property->SetScalarOpacity(1, opacity);
+        scene.Property->SetComponentWeight(1, 1.0);
+      }
+      for (bool parallel : { false, true })
+      {
+        Look(scene, parallel);
+        scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
+        auto whole = scene.RenderCopy();
+        ASSERT_TRUE(scene.Stats()->GetRendered());
+        double alpha[2];
+        whole->GetPointData()->GetScalars()->GetRange(alpha, 3);
+        EXPECT_GT(alpha[1], 0.2); // a picture, not an empty frame
+        scene.Mapper->SetMaxMemoryInBytes(512 << 10);
+        vtkImageData* bricked = scene.Render();
+        ASSERT_TRUE(scene.Stats()->GetRendered());
+        EXPECT_GT(scene.Stats()->GetNumberOfBricks(), 8);
+        const Difference d = Compare(bricked, whole);
+        std::cout << (mode == vtkTextureSliceVolumeMapper::AXIS_ALIGNED ? "slice2d " : "slice3d ")
+                  << (cells ? "cell data" : "two components")
+                  << (parallel ? " parallel" : " perspective") << ": "
+                  << scene.Stats()->GetNumberOfBricks() << " bricks; against one texture: RMSE "
+                  << d.RMSE << ", max " << d.Max << "\n";
+        EXPECT_LE(d.Max, 1e-5);
+      }
     }
-    if (cells)
-    {
-      image->GetCellData()->SetScalars(values);
-    }
-    else
-    {
-      image->GetPointData()->SetScalars(values);
-    }
-    scene.SetInput(image);
-    scene.ConstantTF(0.0, 1.0, 0.03, 0.8, 0.6, 0.3);
-    scene.Opacity->RemoveAllPoints();
-    scene.Opacity->AddPoint(0.0, 0.0);
-    scene.Opacity->AddPoint(0.5, 0.0);
-    scene.Opacity->AddPoint(1.0, 0.06);
-    if (!cells)
-    {
-      scene.Property->IndependentComponentsOn();
-      vtkNew<vtkColorTransferFunction> colour;
-      colour->AddRGBPoint(0.0, 0.1, 0.3, 0.9);
-      colour->AddRGBPoint(1.0, 0.1, 0.9, 0.3);
-      vtkNew<vtkPiecewiseFunction> opacity;
-      opacity->AddPoint(0.0, 0.0);
-      opacity->AddPoint(1.0, 0.02);
-      scene.Property->SetColor(1, colour);
-      scene.Property->SetScalarOpacity(1, opacity);
-      scene.Property->SetComponentWeight(1, 1.0);
-    }
-    for (bool parallel : { false, true })
-    {
-      Look(scene, parallel);
-      scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
-      auto whole = scene.RenderCopy();
-      ASSERT_TRUE(scene.Stats()->GetRendered());
-      double alpha[2];
-      whole->GetPointData()->GetScalars()->GetRange(alpha, 3);
-      EXPECT_GT(alpha[1], 0.2); // a picture, not an empty frame
-      scene.Mapper->SetMaxMemoryInBytes(512 << 10);
-      vtkImageData* bricked = scene.Render();
-      ASSERT_TRUE(scene.Stats()->GetRendered());
-      EXPECT_GT(scene.Stats()->GetNumberOfBricks(), 8);
-      const Difference d = Compare(bricked, whole);
-      std::cout << (cells ? "cell data" : "two components")
-                << (parallel ? " parallel" : " perspective") << ": "
-                << scene.Stats()->GetNumberOfBricks() << " bricks; against one texture: RMSE "
-                << d.RMSE << ", max " << d.Max << "\n";
-      EXPECT_LE(d.Max, 1e-5);
-    }
-  }
 }

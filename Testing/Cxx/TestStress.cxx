@@ -573,17 +573,14 @@ TEST(Stress, NoLeakedGLObjects)
 
 //==============================================================================
 // 21. Resource limits: a volume above MaxMemoryInBytes, and one longer than
-// GL_MAX_3D_TEXTURE_SIZE (and the stacks' GL_MAX_ARRAY_TEXTURE_LAYERS), still render —
-// downsampled, with one warning saying by how much — close to the reference of the full
-// volume; with the limit lifted the next render is the full volume again, silently.
-// Above the budget or GL's 3D texture size: the view-aligned mode bricks (the image is the
-// unbricked one, no warning), the axis-aligned mode renders a downsampled copy with a warning.
-TEST(Stress, ResourceLimitsBrickOrDownsample)
+// GL_MAX_3D_TEXTURE_SIZE (and the stacks' GL_MAX_ARRAY_TEXTURE_LAYERS), still render, in both
+// modes bricked (3D bricks, or per-brick stacks of 2D arrays): the image is the unbricked one,
+// close to the reference, and nothing is reported; with the limit lifted, one brick again.
+TEST(Stress, ResourceLimitsBrick)
 {
   for (int mode : Modes)
   {
     const std::string m = ModeName(mode);
-    const bool bricks = mode == vtkTextureSliceVolumeMapper::VIEW_ALIGNED;
     Scene scene(48, 48);
     ASSERT_TRUE(scene.Window);
     scene.Mapper->SetSlicingMode(mode);
@@ -595,12 +592,10 @@ TEST(Stress, ResourceLimitsBrickOrDownsample)
     scene.Mapper->SetMaxMemoryInBytes(300000);
     {
       lamina_test::CaptureVTKOutput output;
-      AgainstReference(scene, m + " above MaxMemoryInBytes", bricks ? 2e-3 : 1e-2);
-      if (bricks)
+      AgainstReference(scene, m + " above MaxMemoryInBytes", 2e-3);
       {
         EXPECT_EQ(output.Text(), "");
         EXPECT_GT(scene.Stats()->GetNumberOfBricks(), 4);
-        EXPECT_EQ(scene.Stats()->GetDownsampleFactor(), 1.0);
         EXPECT_GT(scene.Stats()->GetBricksEvicted(), 0); // the cache swapped within the frame
         vtkNew<vtkLaminaImageCompare> cmp;
         ASSERT_TRUE(cmp->Compare(scene.Mapper->GetFloatResult(), whole));
@@ -609,18 +604,11 @@ TEST(Stress, ResourceLimitsBrickOrDownsample)
                   << "image RMSE " << cmp->GetRMSE() << ", max " << cmp->GetMaxAbsError() << "\n";
         EXPECT_LE(cmp->GetMaxAbsError(), 1e-4);
       }
-      else
-      {
-        EXPECT_NE(output.Text().find("downsampled by"), std::string::npos) << output.Text();
-        EXPECT_GT(scene.Stats()->GetDownsampleFactor(), 1.0);
-      }
     }
     EXPECT_LE(scene.Stats()->GetVolumeTextureBytes(), 300000);
-    std::cout << "  downsampled by " << scene.Stats()->GetDownsampleFactor() << ", "
-              << scene.Stats()->GetVolumeTextureBytes() << " bytes of texture\n";
     {
       lamina_test::CaptureVTKOutput output;
-      RenderChecked(scene, m + " again"); // the copy is kept: no second warning
+      RenderChecked(scene, m + " again");
       EXPECT_EQ(output.Text(), "");
     }
     scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
@@ -628,11 +616,9 @@ TEST(Stress, ResourceLimitsBrickOrDownsample)
       lamina_test::CaptureVTKOutput output;
       AgainstReference(scene, m + " the limit lifted", 2e-3);
       EXPECT_EQ(output.Text(), "");
-      EXPECT_EQ(scene.Stats()->GetDownsampleFactor(), 1.0);
       EXPECT_EQ(scene.Stats()->GetNumberOfBricks(), 1);
     }
     // A budget too small for even one brick is refused, drawing nothing.
-    if (bricks)
     {
       scene.Mapper->SetMaxMemoryInBytes(1000);
       lamina_test::CaptureVTKOutput output;
@@ -664,16 +650,9 @@ TEST(Stress, ResourceLimitsBrickOrDownsample)
     LookAtImage(scene, false);
     {
       lamina_test::CaptureVTKOutput output;
-      AgainstReference(scene, m + " " + std::to_string(n) + " points long", bricks ? 2e-3 : 1e-2);
-      if (bricks)
-      {
-        EXPECT_EQ(output.Text(), "");
-        EXPECT_GE(scene.Stats()->GetNumberOfBricks(), 2);
-      }
-      else
-      {
-        EXPECT_NE(output.Text().find("downsampled by"), std::string::npos) << output.Text();
-      }
+      AgainstReference(scene, m + " " + std::to_string(n) + " points long", 2e-3);
+      EXPECT_EQ(output.Text(), "");
+      EXPECT_GE(scene.Stats()->GetNumberOfBricks(), 2);
     }
   }
 }
