@@ -2715,6 +2715,15 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       in.VAO->AddAttributeArray(
         program, in.PlanesVBO, "planes", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
     }
+    if (pass.UseRegions) // each vertex's region (or brick), for the membership test
+    {
+      in.RegionLowVBO->Upload(pass.RegionLow, vtkOpenGLBufferObject::ArrayBuffer);
+      in.RegionHighVBO->Upload(pass.RegionHigh, vtkOpenGLBufferObject::ArrayBuffer);
+      in.VAO->AddAttributeArray(
+        program, in.RegionLowVBO, "regionLow", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+      in.VAO->AddAttributeArray(
+        program, in.RegionHighVBO, "regionHigh", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+    }
     const vtkIdType numVertices = static_cast<vtkIdType>(pass.Positions.size() / 3);
     if (axisAligned && !stackBricks)
     {
@@ -2724,12 +2733,6 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     {
       // Stack bricks, back to front: each brick's stack for this axis on the pass's unit, its
       // in-plane texture map, its layers and its box for the membership test.
-      in.RegionLowVBO->Upload(pass.RegionLow, vtkOpenGLBufferObject::ArrayBuffer);
-      in.RegionHighVBO->Upload(pass.RegionHigh, vtkOpenGLBufferObject::ArrayBuffer);
-      in.VAO->AddAttributeArray(
-        program, in.RegionLowVBO, "regionLow", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
-      in.VAO->AddAttributeArray(
-        program, in.RegionHighVBO, "regionHigh", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
       const int a = pass.Axis;
       int u, v;
       vtkAxisAlignedSliceGeometry::GetInPlaneAxes(a, u, v);
@@ -2805,15 +2808,6 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
     else
     {
-      if (pass.UseRegions)
-      {
-        in.RegionLowVBO->Upload(pass.RegionLow, vtkOpenGLBufferObject::ArrayBuffer);
-        in.RegionHighVBO->Upload(pass.RegionHigh, vtkOpenGLBufferObject::ArrayBuffer);
-        in.VAO->AddAttributeArray(
-          program, in.RegionLowVBO, "regionLow", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
-        in.VAO->AddAttributeArray(
-          program, in.RegionHighVBO, "regionHigh", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
-      }
       // Termination tests between draws pay where pixels do terminate: when the last frame had
       // at least 1% of the viewport's pixels terminate (or this is the first such frame).
       const bool testTermination = terminate &&
