@@ -13,6 +13,8 @@
 
 #include "vtkContourValues.h"
 #include "vtkCullerCollection.h"
+#include "vtkPlane.h"
+#include "vtkPlaneCollection.h"
 #include "vtkVolumeBrickLayout.h"
 
 #include <gtest/gtest.h>
@@ -512,4 +514,83 @@ TEST(Bricking, CellDataAndComponentsBricked)
         EXPECT_LE(d.Max, 1e-5);
       }
     }
+}
+
+// Bricks under what cuts the volume: a clipping plane, cropping, the camera inside the volume
+// (the near plane cuts the bricks), opaque geometry in front: the bricked image is the one-texture
+// image in both modes.
+TEST(Bricking, BricksUnderClippingCroppingAndANearCamera)
+{
+  Scene scene(72, 72);
+  ASSERT_TRUE(scene.Window);
+  scene.SetInput(Blobs(80));
+  BlobTF(scene);
+  scene.Opacity->AddPoint(0.01, 0.02);
+  struct Case
+  {
+    const char* Name;
+    std::function<void(Scene&, bool)> Set; // (scene, on)
+  };
+  const Case cases[] = {
+    { "clipping plane",
+      [](Scene& s, bool on)
+      {
+        s.Mapper->RemoveAllClippingPlanes();
+        if (on)
+        {
+          vtkNew<vtkPlane> plane;
+          plane->SetOrigin(40.0, 40.0, 40.0);
+          plane->SetNormal(0.3, -1.0, 0.4);
+          s.Mapper->AddClippingPlane(plane);
+        }
+      } },
+    { "cropping",
+      [](Scene& s, bool on)
+      {
+        s.Mapper->SetCropping(on);
+        s.Mapper->SetCroppingRegionPlanes(10.5, 61.0, 5.0, 70.25, 17.0, 55.5);
+      } },
+    { "camera inside",
+      [](Scene& s, bool on)
+      {
+        if (on)
+        {
+          const double focal[3] = { 40.0, 40.0, 40.0 }, direction[3] = { -0.4, -0.3, -0.87 };
+          Aim(s.Camera(), focal, direction, 25.0, false, 70.0);
+          s.Camera()->SetClippingRange(0.5, 300.0);
+        }
+      } },
+  };
+  for (int mode :
+    { vtkTextureSliceVolumeMapper::VIEW_ALIGNED, vtkTextureSliceVolumeMapper::AXIS_ALIGNED })
+  {
+    scene.Mapper->SetSlicingMode(mode);
+    for (const Case& c : cases)
+    {
+      Look(scene, false);
+      c.Set(scene, true);
+      scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
+      scene.Renderer->ResetCameraClippingRange();
+      if (std::string(c.Name) == "camera inside")
+      {
+        scene.Camera()->SetClippingRange(0.5, 300.0);
+      }
+      auto whole = scene.RenderCopy();
+      ASSERT_TRUE(scene.Stats()->GetRendered()) << c.Name;
+      scene.Mapper->SetMaxMemoryInBytes(600 << 10);
+      vtkImageData* bricked = scene.Render();
+      ASSERT_TRUE(scene.Stats()->GetRendered()) << c.Name;
+      EXPECT_GT(scene.Stats()->GetNumberOfBricks(), 8) << c.Name;
+      double alpha[2];
+      whole->GetPointData()->GetScalars()->GetRange(alpha, 3);
+      const Difference d = Compare(bricked, whole);
+      std::cout << (mode == vtkTextureSliceVolumeMapper::AXIS_ALIGNED ? "slice2d " : "slice3d ")
+                << c.Name << ": " << scene.Stats()->GetNumberOfBricks() << " bricks; largest alpha "
+                << alpha[1] << "; against one texture: RMSE " << d.RMSE << ", max " << d.Max
+                << "\n";
+      EXPECT_GT(alpha[1], 0.1) << c.Name;
+      EXPECT_LE(d.Max, 1e-5) << c.Name;
+      c.Set(scene, false);
+    }
+  }
 }
