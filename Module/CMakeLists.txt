@@ -23,6 +23,8 @@ set(lamina_rendering_classes
 set(lamina_shaders
   vtkTextureSliceChordFS
   vtkTextureSliceFS
+  vtkTextureSliceOccluderFS
+  vtkTextureSliceOccluderVS
   vtkTextureSliceResolveFS
   vtkTextureSliceResolveVS
   vtkTextureSliceTerminateFS

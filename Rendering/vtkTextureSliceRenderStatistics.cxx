@@ -30,6 +30,7 @@ void vtkTextureSliceRenderStatistics::Reset()
   this->SliceReduction = 1.0;
   this->GradientsUsed = false;
   this->TerminatedPixels = 0;
+  this->BricksOccluded = 0;
   this->Modified();
 }
 
@@ -60,4 +61,5 @@ void vtkTextureSliceRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SliceReduction: " << this->SliceReduction << "\n";
   os << indent << "GradientsUsed: " << this->GradientsUsed << "\n";
   os << indent << "TerminatedPixels: " << this->TerminatedPixels << "\n";
+  os << indent << "BricksOccluded: " << this->BricksOccluded << "\n";
 }

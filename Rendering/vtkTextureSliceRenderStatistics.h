@@ -66,7 +66,8 @@ public:
    * a still frame, see vtkTextureSliceVolumeMapper::SetAutoAdjustSlices()).
    * GradientsUsed: whether the frame's shader computed gradients (shading or gradient opacity).
    * TerminatedPixels: pixels whose opacity reached the early-termination threshold (composited
-   * front to back; 0 when early termination was not used).
+   * front to back; 0 when early termination was not used). BricksOccluded: bricks skipped (not
+   * uploaded, not drawn) because every pixel they cover had terminated (an occlusion query).
    */
   vtkGetMacro(NumberOfBricks, int);
   vtkGetMacro(BricksUploaded, int);
@@ -79,6 +80,8 @@ public:
   vtkSetMacro(GradientsUsed, bool);
   vtkGetMacro(TerminatedPixels, vtkIdType);
   vtkSetMacro(TerminatedPixels, vtkIdType);
+  vtkGetMacro(BricksOccluded, int);
+  vtkSetMacro(BricksOccluded, int);
   vtkSetMacro(NumberOfBricks, int);
   vtkSetMacro(BricksUploaded, int);
   vtkSetMacro(BricksEvicted, int);
@@ -134,6 +137,7 @@ protected:
   double SliceReduction = 1.0;
   bool GradientsUsed = false;
   vtkIdType TerminatedPixels = 0;
+  int BricksOccluded = 0;
 
 private:
   vtkTextureSliceRenderStatistics(const vtkTextureSliceRenderStatistics&) = delete;

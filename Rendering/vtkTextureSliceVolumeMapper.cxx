@@ -42,6 +42,8 @@
 // The shaders, embedded at build time from Rendering/shaders/*.glsl.
 #include "vtkTextureSliceChordFS.h"
 #include "vtkTextureSliceFS.h"
+#include "vtkTextureSliceOccluderFS.h"
+#include "vtkTextureSliceOccluderVS.h"
 #include "vtkTextureSliceResolveFS.h"
 #include "vtkTextureSliceResolveVS.h"
 #include "vtkTextureSliceTerminateFS.h"
@@ -261,6 +263,10 @@ struct vtkTextureSliceVolumeMapper::Internals
   vtkNew<vtkOpenGLFramebufferObject> TerminationFBO;
   std::unique_ptr<vtkOpenGLQuadHelper> Terminate;
   unsigned int SamplesQuery = 0;
+  // Occlusion queries per brick (front to back): the brick's box against the termination depth.
+  unsigned int OcclusionQuery = 0;
+  vtkNew<vtkOpenGLBufferObject> OccluderVBO;
+  vtkNew<vtkOpenGLVertexArrayObject> OccluderVAO;
   vtkIdType LastTerminatedPixels = -1; // the last front-to-back frame's count (-1: none yet)
   // Interaction: this frame's slice-count factor, and the GPU time a full-quality frame took
   // (estimated from the last measured frame, time proportional to the slices).
@@ -416,6 +422,13 @@ struct vtkTextureSliceVolumeMapper::Internals
       glDeleteQueries(1, &this->SamplesQuery);
       this->SamplesQuery = 0;
     }
+    if (this->OcclusionQuery)
+    {
+      glDeleteQueries(1, &this->OcclusionQuery);
+      this->OcclusionQuery = 0;
+    }
+    this->OccluderVBO->ReleaseGraphicsResources();
+    this->OccluderVAO->ReleaseGraphicsResources();
     this->LastSliceProgram = nullptr;
     this->UploadedArray = nullptr;
     for (auto& table : this->Tables)
@@ -1915,6 +1928,79 @@ double vtkTextureSliceVolumeMapper::InteractiveReduction(vtkVolume* vol)
 }
 
 //------------------------------------------------------------------------------
+// The occlusion query of one brick (front-to-back composite, the accumulation target bound with
+// the termination depth): its box grown by a slice spacing, drawn at the slices' depth with
+// colour writes off. Returns whether any sample passed (the brick may still show). Leaves the
+// slice program and its vertex array unbound: the caller binds them again.
+bool vtkTextureSliceVolumeMapper::BrickVisible(
+  vtkOpenGLRenderWindow* win, int brick, const SliceFrame& f, vtkMatrix4x4* mcdc)
+{
+  Internals& in = *this->Internal;
+  vtkOpenGLState* state = win->GetState();
+  in.VAO->Release();
+  vtkShaderProgram* occluder = win->GetShaderCache()->ReadyShaderProgram(
+    vtkTextureSliceOccluderVS, vtkTextureSliceOccluderFS, "");
+  if (!occluder)
+  {
+    return true; // no query: draw the brick
+  }
+  const vtkVolumeBrickLayout::Box b = in.Layout->GetBrickBox(brick);
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    const double grow = f.Spacing * vtkMath::Norm(f.Inverse[a]);
+    lo[a] = f.Box[2 * a] + b.Lo[a] - grow;
+    hi[a] = f.Box[2 * a] + b.Hi[a] + grow;
+  }
+  // The 12 triangles of the box's faces, model coordinates (world relative to the centre).
+  static const int faces[6][4] = { { 0, 2, 6, 4 }, { 1, 5, 7, 3 }, { 0, 4, 5, 1 }, { 2, 3, 7, 6 },
+    { 0, 1, 3, 2 }, { 4, 6, 7, 5 } };
+  double corners[8][3];
+  for (int c = 0; c < 8; ++c)
+  {
+    const double p[4] = { c & 1 ? hi[0] : lo[0], c & 2 ? hi[1] : lo[1], c & 4 ? hi[2] : lo[2],
+      1.0 };
+    double w[4];
+    f.IndexToWorld->MultiplyPoint(p, w);
+    for (int k = 0; k < 3; ++k)
+    {
+      corners[c][k] = w[k] - f.Centre[k];
+    }
+  }
+  std::vector<float> vertices;
+  for (const auto& face : faces)
+  {
+    for (int corner : { face[0], face[1], face[2], face[0], face[2], face[3] })
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        vertices.push_back(static_cast<float>(corners[corner][k]));
+      }
+    }
+  }
+  occluder->SetUniformMatrix("MCDCMatrix", mcdc);
+  in.OccluderVAO->Bind();
+  in.OccluderVBO->Upload(vertices, vtkOpenGLBufferObject::ArrayBuffer);
+  in.OccluderVAO->AddAttributeArray(
+    occluder, in.OccluderVBO, "vertexMC", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+  if (!in.OcclusionQuery)
+  {
+    glGenQueries(1, &in.OcclusionQuery);
+  }
+  GLboolean mask[4] = { GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE };
+  glGetBooleanv(GL_COLOR_WRITEMASK, mask);
+  state->vtkglColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  glBeginQuery(GL_ANY_SAMPLES_PASSED, in.OcclusionQuery);
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices.size() / 3));
+  glEndQuery(GL_ANY_SAMPLES_PASSED);
+  state->vtkglColorMask(mask[0], mask[1], mask[2], mask[3]);
+  in.OccluderVAO->Release();
+  GLuint any = 1;
+  glGetQueryObjectuiv(in.OcclusionQuery, GL_QUERY_RESULT, &any);
+  return any != 0;
+}
+
+//------------------------------------------------------------------------------
 // A frame with nothing to draw: with KeepFloatResult, a transparent float result of the
 // viewport's size (and, for isosurfaces, a depth result of +inf), made on the CPU.
 void vtkTextureSliceVolumeMapper::EmptyResults(vtkRenderer* ren, bool isosurface)
@@ -2816,10 +2902,77 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       // Brick by brick, back to front: each brick's texture (uploaded now if it is not
       // resident; the cache may evict bricks drawn before) and its map from box to texture
       // coordinates.
+      // The termination test: pixels that reached the threshold get depth 0 (after the last
+      // draw counted: the statistics' TerminatedPixels).
+      bool counted = false;
+      auto runTermination = [&](bool count)
+      {
+        if (count)
+        {
+          if (!in.SamplesQuery)
+          {
+            glGenQueries(1, &in.SamplesQuery);
+          }
+          glBeginQuery(GL_SAMPLES_PASSED, in.SamplesQuery);
+        }
+        in.VAO->Release();
+        in.TerminationFBO->Bind(GL_FRAMEBUFFER);
+        state->vtkglDisable(GL_BLEND);
+        state->vtkglDepthFunc(GL_ALWAYS);
+        state->vtkglDepthMask(GL_TRUE);
+        win->GetShaderCache()->ReadyShaderProgram(in.Terminate->Program);
+        in.AccumulationTexture->Activate();
+        in.Terminate->Program->SetUniformi(
+          "accumulation", in.AccumulationTexture->GetTextureUnit());
+        in.Terminate->Program->SetUniformf(
+          "threshold", static_cast<float>(this->EarlyTerminationOpacity));
+        in.Terminate->Render();
+        in.AccumulationTexture->Deactivate();
+        if (count)
+        {
+          glEndQuery(GL_SAMPLES_PASSED);
+          GLuint samples = 0;
+          glGetQueryObjectuiv(in.SamplesQuery, GL_QUERY_RESULT, &samples);
+          stats->SetTerminatedPixels(static_cast<vtkIdType>(samples));
+          in.LastTerminatedPixels = static_cast<vtkIdType>(samples);
+        }
+        state->vtkglDepthMask(GL_FALSE);
+        state->vtkglDepthFunc(GL_LESS);
+        state->vtkglEnable(GL_BLEND);
+        target->Bind(GL_FRAMEBUFFER);
+        if (depthTarget)
+        {
+          target->ActivateDrawBuffers(2);
+        }
+        else
+        {
+          target->ActivateDrawBuffer(0);
+        }
+        win->GetShaderCache()->ReadyShaderProgram(program);
+        in.VAO->Bind();
+      };
       long long uploaded = 0;
-      int evicted = 0, uploads = 0;
+      int evicted = 0, uploads = 0, occluded = 0, skippedBrick = -1;
       for (const SliceFrame::Pass::Draw& draw : pass.Draws)
       {
+        if (draw.Brick == skippedBrick)
+        {
+          continue;
+        }
+        // A later brick, front to back, with the termination depth up to date: its box is
+        // queried first, and a brick whose every pixel has terminated is skipped whole.
+        if (testTermination && &draw != &pass.Draws.front() && draw.Brick != (&draw - 1)->Brick)
+        {
+          const bool visible = this->BrickVisible(win, draw.Brick, frame, mcdc);
+          win->GetShaderCache()->ReadyShaderProgram(program);
+          in.VAO->Bind();
+          if (!visible)
+          {
+            skippedBrick = draw.Brick;
+            ++occluded;
+            continue;
+          }
+        }
         int first[3], last[3];
         // Ghost texels beyond the samples' support: one for gradients; three for isosurfaces,
         // whose crossing search spans a slab that may reach past the brick.
@@ -2885,56 +3038,20 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         const bool lastDraw = &draw == &pass.Draws.back();
         if (terminate && (lastDraw || testTermination))
         {
-          // The termination test: pixels that reached the threshold get depth 0 (after the last
-          // draw too, counted: the statistics' TerminatedPixels).
-          if (lastDraw)
-          {
-            if (!in.SamplesQuery)
-            {
-              glGenQueries(1, &in.SamplesQuery);
-            }
-            glBeginQuery(GL_SAMPLES_PASSED, in.SamplesQuery);
-          }
-          in.VAO->Release();
-          in.TerminationFBO->Bind(GL_FRAMEBUFFER);
-          state->vtkglDisable(GL_BLEND);
-          state->vtkglDepthFunc(GL_ALWAYS);
-          state->vtkglDepthMask(GL_TRUE);
-          win->GetShaderCache()->ReadyShaderProgram(in.Terminate->Program);
-          in.AccumulationTexture->Activate();
-          in.Terminate->Program->SetUniformi(
-            "accumulation", in.AccumulationTexture->GetTextureUnit());
-          in.Terminate->Program->SetUniformf(
-            "threshold", static_cast<float>(this->EarlyTerminationOpacity));
-          in.Terminate->Render();
-          in.AccumulationTexture->Deactivate();
-          if (lastDraw)
-          {
-            glEndQuery(GL_SAMPLES_PASSED);
-            GLuint samples = 0;
-            glGetQueryObjectuiv(in.SamplesQuery, GL_QUERY_RESULT, &samples);
-            stats->SetTerminatedPixels(static_cast<vtkIdType>(samples));
-            in.LastTerminatedPixels = static_cast<vtkIdType>(samples);
-          }
-          state->vtkglDepthMask(GL_FALSE);
-          state->vtkglDepthFunc(GL_LESS);
-          state->vtkglEnable(GL_BLEND);
-          target->Bind(GL_FRAMEBUFFER);
-          if (depthTarget)
-          {
-            target->ActivateDrawBuffers(2);
-          }
-          else
-          {
-            target->ActivateDrawBuffer(0);
-          }
-          win->GetShaderCache()->ReadyShaderProgram(program);
-          in.VAO->Bind();
+          runTermination(lastDraw);
+          counted = counted || lastDraw;
         }
+      }
+      if (terminate && !counted)
+      {
+        runTermination(true); // the last brick was occluded: count all the same
       }
       stats->SetVolumeBytesUploaded(uploaded);
       stats->SetBricksUploaded(uploads);
       stats->SetBricksEvicted(evicted);
+      stats->SetBricksOccluded(occluded);
+      stats->SetBricksDrawn(stats->GetBricksDrawn() - occluded);
+      stats->SetBricksSkipped(stats->GetBricksSkipped() + occluded);
       stats->SetVolumeTextureBytes(in.BrickCache->GetResidentBytes());
       if (terminate)
       {

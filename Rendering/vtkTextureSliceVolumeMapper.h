@@ -266,6 +266,8 @@ private:
     bool gradientOpacity, bool shading);
   void EmptyResults(vtkRenderer* ren, bool isosurface);
   double InteractiveReduction(vtkVolume* vol);
+  bool BrickVisible(
+    vtkOpenGLRenderWindow* window, int brick, const SliceFrame& frame, vtkMatrix4x4* mcdc);
   bool CaptureSceneDepth(
     vtkOpenGLRenderWindow* window, int width, int height, int originX, int originY);
   bool Resolve(vtkOpenGLRenderWindow* window, int shaderBlend, int table,

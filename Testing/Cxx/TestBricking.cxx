@@ -594,3 +594,58 @@ TEST(Bricking, BricksUnderClippingCroppingAndANearCamera)
     }
   }
 }
+
+// Occlusion queries per brick: behind an opaque front the bricks whose every pixel has
+// terminated are neither uploaded nor drawn, and the image is within the threshold of the image
+// drawn without early termination.
+TEST(Bricking, OccludedBricksAreSkipped)
+{
+  Scene scene(64, 64);
+  ASSERT_TRUE(scene.Window);
+  // A field that is opaque in its front half (z high, towards the camera) and translucent behind.
+  const int n = 64;
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(n, n, n);
+  vtkNew<vtkFloatArray> values;
+  values->SetName("front");
+  values->SetNumberOfTuples(static_cast<vtkIdType>(n) * n * n);
+  for (int k = 0; k < n; ++k)
+  {
+    for (int j = 0; j < n; ++j)
+    {
+      for (int i = 0; i < n; ++i)
+      {
+        values->SetValue((static_cast<vtkIdType>(k) * n + j) * n + i,
+          k > n / 2 ? 1.0f : static_cast<float>(0.3 + 0.2 * std::sin(0.3 * i + 0.2 * j)));
+      }
+    }
+  }
+  image->GetPointData()->SetScalars(values);
+  scene.SetInput(image);
+  scene.Color->AddRGBPoint(0.0, 0.9, 0.5, 0.2);
+  scene.Color->AddRGBPoint(1.0, 0.2, 0.5, 0.9);
+  scene.Opacity->AddPoint(0.0, 0.05);
+  scene.Opacity->AddPoint(1.0, 0.9);
+  // Face-on from +z, parallel: every ray crosses the opaque half first.
+  const double focal[3] = { 31.5, 31.5, 31.5 }, direction[3] = { 0.05, 0.04, -1.0 };
+  Aim(scene.Camera(), focal, direction, 200.0, true, 30.0);
+  scene.Mapper->SetMaxMemoryInBytes(300 << 10); // 1 MB of texels: bricks
+  scene.Mapper->EarlyTerminationOff();
+  auto all = scene.RenderCopy();
+  vtkTextureSliceRenderStatistics* s = scene.Stats();
+  const int bricks = s->GetBricksDrawn();
+  EXPECT_EQ(s->GetBricksOccluded(), 0);
+  scene.Mapper->EarlyTerminationOn();
+  scene.Render();                       // counts the terminated pixels
+  vtkImageData* early = scene.Render(); // tests between draws now
+  std::cout << s->GetNumberOfBricks() << " bricks, " << bricks << " drawn without termination; "
+            << s->GetBricksOccluded() << " occluded, " << s->GetBricksDrawn() << " drawn, "
+            << s->GetTerminatedPixels() << " pixels terminated\n";
+  EXPECT_GT(s->GetTerminatedPixels(), 64 * 64 / 2);
+  EXPECT_GT(s->GetBricksOccluded(), 0);
+  EXPECT_EQ(s->GetBricksDrawn() + s->GetBricksOccluded(), bricks);
+  EXPECT_LE(s->GetBricksUploaded(), s->GetBricksDrawn()); // no occluded brick is uploaded
+  const Difference d = Compare(early, all);
+  std::cout << "against no termination: RMSE " << d.RMSE << ", max " << d.Max << "\n";
+  EXPECT_LE(d.Max, 1e-4 + 2e-5);
+}
