@@ -64,116 +64,157 @@ void vtkTextureSliceBrickCache::Evict(int key)
 }
 
 //------------------------------------------------------------------------------
-vtkTextureObject* vtkTextureSliceBrickCache::Acquire(vtkOpenGLRenderWindow* window, int key,
-  const int first[3], const int last[3], int interpolation, long long& uploaded, int& evicted)
+vtkTextureSliceBrickCache::Brick* vtkTextureSliceBrickCache::Find(
+  int key, vtkOpenGLRenderWindow* window, bool array, const int first[3], const int last[3])
 {
-  assert(this->Components > 0 && this->Encoders[0]);
   auto it = this->Resident.find(key);
-  if (it != this->Resident.end() &&
-    (!it->second.Texture || it->second.Texture->GetContext() != window ||
-      !it->second.Texture->GetHandle() || !std::equal(first, first + 3, it->second.First) ||
-      !std::equal(last, last + 3, it->second.Last)))
-  {
-    this->Evict(key);
-    it = this->Resident.end();
-  }
   if (it == this->Resident.end())
   {
-    const long long bytes = this->BrickBytes(first, last);
-    if (bytes > this->Budget)
-    {
-      vtkErrorMacro("A brick of " << (last[0] - first[0] + 1) << " x " << (last[1] - first[1] + 1)
-                                  << " x " << (last[2] - first[2] + 1) << " texels needs " << bytes
-                                  << " bytes, above the texture budget of " << this->Budget);
-      return nullptr;
-    }
-    this->MakeRoom(bytes, evicted);
-    // The brick's texels, components interleaved, x fastest.
-    const int dims[3] = { last[0] - first[0] + 1, last[1] - first[1] + 1, last[2] - first[2] + 1 };
-    const int texelBytes = this->Encoders[0]->GetBytesPerTexel();
-    const size_t pixel = static_cast<size_t>(texelBytes) * this->Components;
-    const bool whole = this->Components == 1 && std::equal(dims, dims + 3, this->Texels);
-    const unsigned char* data = this->Encoders[0]->GetTexels().data();
-    if (!whole)
-    {
-      this->Staging.resize(static_cast<size_t>(bytes));
-      unsigned char* out = this->Staging.data();
-      for (int k = first[2]; k <= last[2]; ++k)
-      {
-        for (int j = first[1]; j <= last[1]; ++j)
-        {
-          const size_t row =
-            (static_cast<size_t>(k) * this->Texels[1] + static_cast<size_t>(j)) * this->Texels[0] +
-            static_cast<size_t>(first[0]);
-          for (int c = 0; c < this->Components; ++c)
-          {
-            const unsigned char* in = this->Encoders[c]->GetTexels().data() + row * texelBytes;
-            if (this->Components == 1)
-            {
-              std::memcpy(out, in, static_cast<size_t>(dims[0]) * texelBytes);
-              continue;
-            }
-            for (int i = 0; i < dims[0]; ++i)
-            {
-              std::memcpy(out + i * pixel + c * texelBytes,
-                in + static_cast<size_t>(i) * texelBytes, static_cast<size_t>(texelBytes));
-            }
-          }
-          out += static_cast<size_t>(dims[0]) * pixel;
-        }
-      }
-      data = this->Staging.data();
-    }
-    static const unsigned int formats[3][4] = { { GL_R8, GL_RG8, GL_RGB8, GL_RGBA8 },
-      { GL_R16, GL_RG16, GL_RGB16, GL_RGBA16 }, { GL_R32F, GL_RG32F, GL_RGB32F, GL_RGBA32F } };
-    static const int types[3] = { VTK_UNSIGNED_CHAR, VTK_UNSIGNED_SHORT, VTK_FLOAT };
-    const int format = this->Encoders[0]->GetFormat();
-    Brick brick;
-    brick.Texture = vtkSmartPointer<vtkTextureObject>::New();
-    vtkTextureObject* tex = brick.Texture;
-    tex->SetContext(window);
-    tex->SetInternalFormat(formats[format][this->Components - 1]);
-    tex->SetWrapS(vtkTextureObject::ClampToEdge);
-    tex->SetWrapT(vtkTextureObject::ClampToEdge);
-    tex->SetWrapR(vtkTextureObject::ClampToEdge);
-    // vtkTextureObject sets the unpack alignment for its upload and binds the texture: the
-    // caller's alignment and the unit's 3D binding are put back.
-    GLint alignment = 4, binding = 0;
-    glGetIntegerv(GL_UNPACK_ALIGNMENT, &alignment);
-    glGetIntegerv(GL_TEXTURE_BINDING_3D, &binding);
-    const bool ok = tex->Create3DFromRaw(
-      dims[0], dims[1], dims[2], this->Components, types[format], const_cast<unsigned char*>(data));
-    glPixelStorei(GL_UNPACK_ALIGNMENT, alignment);
-    glBindTexture(GL_TEXTURE_3D, static_cast<GLuint>(binding));
-    if (!whole)
-    {
-      this->Staging.clear();
-      this->Staging.shrink_to_fit();
-    }
-    if (!ok)
-    {
-      vtkErrorMacro("Uploading a brick of " << dims[0] << " x " << dims[1] << " x " << dims[2]
-                                            << " texels failed");
-      tex->ReleaseGraphicsResources(window);
-      return nullptr;
-    }
-    std::copy(first, first + 3, brick.First);
-    std::copy(last, last + 3, brick.Last);
-    brick.Bytes = bytes;
-    this->ResidentBytes += bytes;
-    uploaded += bytes;
-    it = this->Resident.emplace(key, brick).first;
+    return nullptr;
   }
-  it->second.LastUse = ++this->Clock;
-  const int filter = interpolation == VTK_NEAREST_INTERPOLATION ? vtkTextureObject::Nearest
-                                                                : vtkTextureObject::Linear;
-  it->second.Texture->SetMinificationFilter(filter);
-  it->second.Texture->SetMagnificationFilter(filter);
-  return it->second.Texture;
+  const Brick& b = it->second;
+  const bool valid =
+    array ? b.Array != 0 : b.Texture && b.Texture->GetHandle() && b.Texture->GetContext() == window;
+  if (valid && b.Context == window && std::equal(first, first + 3, b.First) &&
+    std::equal(last, last + 3, b.Last))
+  {
+    it->second.LastUse = ++this->Clock;
+    return &it->second;
+  }
+  this->Evict(key); // stale: another context, kind or box
+  return nullptr;
 }
 
 //------------------------------------------------------------------------------
-bool vtkTextureSliceBrickCache::MakeRoom(long long bytes, int& evicted)
+bool vtkTextureSliceBrickCache::Reserve(
+  const int first[3], const int last[3], long long& bytes, int& evicted)
+{
+  bytes = this->BrickBytes(first, last);
+  if (bytes > this->Budget)
+  {
+    vtkErrorMacro("A brick of " << (last[0] - first[0] + 1) << " x " << (last[1] - first[1] + 1)
+                                << " x " << (last[2] - first[2] + 1) << " texels needs " << bytes
+                                << " bytes, above the texture budget of " << this->Budget);
+    return false;
+  }
+  this->MakeRoom(bytes, evicted);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+const unsigned char* vtkTextureSliceBrickCache::Gather(
+  int axis, const int first[3], const int last[3], long long bytes)
+{
+  const int u = axis == 0 ? 1 : 0, v = axis == 2 ? 1 : 2;
+  const int texelBytes = this->Encoders[0]->GetBytesPerTexel();
+  const bool whole = this->Components == 1 && axis == 2 && first[0] == 0 && first[1] == 0 &&
+    first[2] == 0 && last[0] == this->Texels[0] - 1 && last[1] == this->Texels[1] - 1 &&
+    last[2] == this->Texels[2] - 1;
+  if (whole)
+  {
+    return this->Encoders[0]->GetTexels().data(); // the encoder's own texels, in this order
+  }
+  this->Staging.resize(static_cast<size_t>(bytes));
+  unsigned char* out = this->Staging.data();
+  const size_t stride[3] = { 1, static_cast<size_t>(this->Texels[0]),
+    static_cast<size_t>(this->Texels[0]) * this->Texels[1] };
+  const size_t rowTexels = static_cast<size_t>(last[u] - first[u] + 1);
+  for (int p = first[axis]; p <= last[axis]; ++p)
+  {
+    for (int j = first[v]; j <= last[v]; ++j)
+    {
+      const size_t row = p * stride[axis] + j * stride[v] + first[u] * stride[u];
+      if (this->Components == 1 && u == 0)
+      {
+        // One component along x: the row is contiguous.
+        std::memcpy(
+          out, this->Encoders[0]->GetTexels().data() + row * texelBytes, rowTexels * texelBytes);
+        out += rowTexels * texelBytes;
+        continue;
+      }
+      for (size_t i = 0; i < rowTexels; ++i)
+      {
+        const size_t id = row + i * stride[u];
+        for (int c = 0; c < this->Components; ++c)
+        {
+          std::memcpy(out, this->Encoders[c]->GetTexels().data() + id * texelBytes,
+            static_cast<size_t>(texelBytes));
+          out += texelBytes;
+        }
+      }
+    }
+  }
+  return this->Staging.data();
+}
+
+//------------------------------------------------------------------------------
+void vtkTextureSliceBrickCache::Insert(int key, Brick brick, vtkOpenGLRenderWindow* window,
+  const int first[3], const int last[3], long long bytes, long long& uploaded)
+{
+  this->Staging.clear();
+  this->Staging.shrink_to_fit();
+  brick.Context = window;
+  std::copy(first, first + 3, brick.First);
+  std::copy(last, last + 3, brick.Last);
+  brick.Bytes = bytes;
+  brick.LastUse = ++this->Clock;
+  this->ResidentBytes += bytes;
+  uploaded += bytes;
+  this->Resident.emplace(key, brick);
+}
+
+//------------------------------------------------------------------------------
+vtkTextureObject* vtkTextureSliceBrickCache::Acquire(vtkOpenGLRenderWindow* window, int key,
+  const int first[3], const int last[3], long long& uploaded, int& evicted)
+{
+  assert(this->Components > 0 && this->Encoders[0]);
+  if (Brick* resident = this->Find(key, window, false, first, last))
+  {
+    return resident->Texture;
+  }
+  long long bytes = 0;
+  if (!this->Reserve(first, last, bytes, evicted))
+  {
+    return nullptr;
+  }
+  // The brick's texels, components interleaved, x fastest.
+  const unsigned char* data = this->Gather(2, first, last, bytes);
+  const int dims[3] = { last[0] - first[0] + 1, last[1] - first[1] + 1, last[2] - first[2] + 1 };
+  static const unsigned int formats[3][4] = { { GL_R8, GL_RG8, GL_RGB8, GL_RGBA8 },
+    { GL_R16, GL_RG16, GL_RGB16, GL_RGBA16 }, { GL_R32F, GL_RG32F, GL_RGB32F, GL_RGBA32F } };
+  static const int types[3] = { VTK_UNSIGNED_CHAR, VTK_UNSIGNED_SHORT, VTK_FLOAT };
+  const int format = this->Encoders[0]->GetFormat();
+  Brick brick;
+  brick.Texture = vtkSmartPointer<vtkTextureObject>::New();
+  vtkTextureObject* tex = brick.Texture;
+  tex->SetContext(window);
+  tex->SetInternalFormat(formats[format][this->Components - 1]);
+  tex->SetWrapS(vtkTextureObject::ClampToEdge);
+  tex->SetWrapT(vtkTextureObject::ClampToEdge);
+  tex->SetWrapR(vtkTextureObject::ClampToEdge);
+  // vtkTextureObject sets the unpack alignment for its upload and binds the texture: the
+  // caller's alignment and the unit's 3D binding are put back.
+  GLint alignment = 4, binding = 0;
+  glGetIntegerv(GL_UNPACK_ALIGNMENT, &alignment);
+  glGetIntegerv(GL_TEXTURE_BINDING_3D, &binding);
+  const bool ok = tex->Create3DFromRaw(
+    dims[0], dims[1], dims[2], this->Components, types[format], const_cast<unsigned char*>(data));
+  glPixelStorei(GL_UNPACK_ALIGNMENT, alignment);
+  glBindTexture(GL_TEXTURE_3D, static_cast<GLuint>(binding));
+  if (!ok)
+  {
+    this->Staging.clear();
+    vtkErrorMacro("Uploading a brick of " << dims[0] << " x " << dims[1] << " x " << dims[2]
+                                          << " texels failed");
+    tex->ReleaseGraphicsResources(window);
+    return nullptr;
+  }
+  this->Insert(key, brick, window, first, last, bytes, uploaded);
+  return tex;
+}
+
+//------------------------------------------------------------------------------
+void vtkTextureSliceBrickCache::MakeRoom(long long bytes, int& evicted)
 {
   while (this->ResidentBytes + bytes > this->Budget && !this->Resident.empty())
   {
@@ -182,7 +223,6 @@ bool vtkTextureSliceBrickCache::MakeRoom(long long bytes, int& evicted)
     this->Evict(oldest->first);
     ++evicted;
   }
-  return this->ResidentBytes + bytes <= this->Budget;
 }
 
 //------------------------------------------------------------------------------
@@ -190,95 +230,55 @@ unsigned int vtkTextureSliceBrickCache::AcquireStack(vtkOpenGLRenderWindow* wind
   int axis, const int first[3], const int last[3], long long& uploaded, int& evicted)
 {
   assert(this->Components > 0 && this->Encoders[0] && axis >= 0 && axis < 3);
-  auto it = this->Resident.find(key);
-  if (it != this->Resident.end() &&
-    (it->second.Context != window || !it->second.Array ||
-      !std::equal(first, first + 3, it->second.First) ||
-      !std::equal(last, last + 3, it->second.Last)))
+  if (Brick* resident = this->Find(key, window, true, first, last))
   {
-    this->Evict(key);
-    it = this->Resident.end();
+    return resident->Array;
   }
-  if (it == this->Resident.end())
+  long long bytes = 0;
+  if (!this->Reserve(first, last, bytes, evicted))
   {
-    const long long bytes = this->BrickBytes(first, last);
-    if (bytes > this->Budget)
-    {
-      vtkErrorMacro(
-        "A stack brick of " << bytes << " bytes is above the texture budget of " << this->Budget);
-      return 0;
-    }
-    this->MakeRoom(bytes, evicted);
-    const int u = axis == 0 ? 1 : 0, v = axis == 2 ? 1 : 2;
-    const int dims[3] = { last[0] - first[0] + 1, last[1] - first[1] + 1, last[2] - first[2] + 1 };
-    const int texelBytes = this->Encoders[0]->GetBytesPerTexel();
-    // Planes along the axis, rows along v, texels along u, components interleaved.
-    this->Staging.resize(static_cast<size_t>(bytes));
-    unsigned char* out = this->Staging.data();
-    const size_t stride[3] = { 1, static_cast<size_t>(this->Texels[0]),
-      static_cast<size_t>(this->Texels[0]) * this->Texels[1] };
-    for (int p = first[axis]; p <= last[axis]; ++p)
-    {
-      for (int j = first[v]; j <= last[v]; ++j)
-      {
-        for (int i = first[u]; i <= last[u]; ++i)
-        {
-          const size_t id = p * stride[axis] + j * stride[v] + i * stride[u];
-          for (int c = 0; c < this->Components; ++c)
-          {
-            std::memcpy(out, this->Encoders[c]->GetTexels().data() + id * texelBytes,
-              static_cast<size_t>(texelBytes));
-            out += texelBytes;
-          }
-        }
-      }
-    }
-    static const unsigned int formats[3][4] = { { GL_R8, GL_RG8, GL_RGB8, GL_RGBA8 },
-      { GL_R16, GL_RG16, GL_RGB16, GL_RGBA16 }, { GL_R32F, GL_RG32F, GL_RGB32F, GL_RGBA32F } };
-    static const unsigned int pixelFormats[4] = { GL_RED, GL_RG, GL_RGB, GL_RGBA };
-    static const unsigned int pixelTypes[3] = { GL_UNSIGNED_BYTE, GL_UNSIGNED_SHORT, GL_FLOAT };
-    const int format = this->Encoders[0]->GetFormat();
-    GLint alignment = 4, binding = 0;
-    glGetIntegerv(GL_UNPACK_ALIGNMENT, &alignment);
-    glGetIntegerv(GL_TEXTURE_BINDING_2D_ARRAY, &binding);
-    while (glGetError() != GL_NO_ERROR)
-    {
-    }
-    GLuint handle = 0;
-    glGenTextures(1, &handle);
-    glBindTexture(GL_TEXTURE_2D_ARRAY, handle);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, static_cast<GLint>(formats[format][this->Components - 1]),
-      dims[u], dims[v], dims[axis], 0, pixelFormats[this->Components - 1], pixelTypes[format],
-      this->Staging.data());
-    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    const bool ok = glGetError() == GL_NO_ERROR;
-    glPixelStorei(GL_UNPACK_ALIGNMENT, alignment);
-    glBindTexture(GL_TEXTURE_2D_ARRAY, static_cast<GLuint>(binding));
+    return 0;
+  }
+  // Planes along the axis, rows along v, texels along u, components interleaved.
+  const unsigned char* data = this->Gather(axis, first, last, bytes);
+  const int u = axis == 0 ? 1 : 0, v = axis == 2 ? 1 : 2;
+  const int dims[3] = { last[0] - first[0] + 1, last[1] - first[1] + 1, last[2] - first[2] + 1 };
+  static const unsigned int formats[3][4] = { { GL_R8, GL_RG8, GL_RGB8, GL_RGBA8 },
+    { GL_R16, GL_RG16, GL_RGB16, GL_RGBA16 }, { GL_R32F, GL_RG32F, GL_RGB32F, GL_RGBA32F } };
+  static const unsigned int pixelFormats[4] = { GL_RED, GL_RG, GL_RGB, GL_RGBA };
+  static const unsigned int pixelTypes[3] = { GL_UNSIGNED_BYTE, GL_UNSIGNED_SHORT, GL_FLOAT };
+  const int format = this->Encoders[0]->GetFormat();
+  GLint alignment = 4, binding = 0;
+  glGetIntegerv(GL_UNPACK_ALIGNMENT, &alignment);
+  glGetIntegerv(GL_TEXTURE_BINDING_2D_ARRAY, &binding);
+  while (glGetError() != GL_NO_ERROR)
+  {
+  }
+  GLuint handle = 0;
+  glGenTextures(1, &handle);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, handle);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, static_cast<GLint>(formats[format][this->Components - 1]),
+    dims[u], dims[v], dims[axis], 0, pixelFormats[this->Components - 1], pixelTypes[format], data);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  const bool ok = glGetError() == GL_NO_ERROR;
+  glPixelStorei(GL_UNPACK_ALIGNMENT, alignment);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, static_cast<GLuint>(binding));
+  if (!ok)
+  {
     this->Staging.clear();
-    this->Staging.shrink_to_fit();
-    if (!ok)
-    {
-      glDeleteTextures(1, &handle);
-      vtkErrorMacro("Uploading a stack brick of " << dims[u] << " x " << dims[v] << " x "
-                                                  << dims[axis] << " texels failed");
-      return 0;
-    }
-    Brick brick;
-    brick.Array = handle;
-    brick.Context = window;
-    std::copy(first, first + 3, brick.First);
-    std::copy(last, last + 3, brick.Last);
-    brick.Bytes = bytes;
-    this->ResidentBytes += bytes;
-    uploaded += bytes;
-    it = this->Resident.emplace(key, brick).first;
+    glDeleteTextures(1, &handle);
+    vtkErrorMacro("Uploading a stack brick of " << dims[u] << " x " << dims[v] << " x "
+                                                << dims[axis] << " texels failed");
+    return 0;
   }
-  it->second.LastUse = ++this->Clock;
-  return it->second.Array;
+  Brick brick;
+  brick.Array = handle;
+  this->Insert(key, brick, window, first, last, bytes, uploaded);
+  return handle;
 }
 
 //------------------------------------------------------------------------------

@@ -13,7 +13,7 @@
  * layout) drops every brick.
  *
  * Supports: 1..4 components of 8-bit, 16-bit normalized or 32-bit float texels, clamp-to-edge
- * textures, nearest or linear filtering (SetInterpolation()).
+ * textures (the caller sets the filter when it binds one).
  * Does not support: sharing bricks between contexts (one context per cache), compressed or
  * sparse textures.
  */
@@ -55,12 +55,12 @@ public:
 
   /**
    * The texture of brick `key` (texels first..last inclusive), uploaded (and room made for it)
-   * when not resident, with the filter of `interpolation` (VTK_NEAREST/LINEAR_INTERPOLATION).
-   * The context must be current. Adds the bytes uploaded and the bricks evicted. Returns nullptr
-   * (with an error) when the brick alone exceeds the budget or the upload fails.
+   * when not resident. The context must be current; the caller binds the texture and sets its
+   * filter. Adds the bytes uploaded and the bricks evicted. Returns nullptr (with an error) when
+   * the brick alone exceeds the budget or the upload fails.
    */
   vtkTextureObject* Acquire(vtkOpenGLRenderWindow* window, int key, const int first[3],
-    const int last[3], int interpolation, long long& uploaded, int& evicted);
+    const int last[3], long long& uploaded, int& evicted);
 
   /**
    * The axis-aligned mode's brick: stack `axis` of brick `key` (texels first..last inclusive) as
@@ -98,7 +98,20 @@ private:
     unsigned long long LastUse = 0;
   };
   void Evict(int key);
-  bool MakeRoom(long long bytes, int& evicted);
+  void MakeRoom(long long bytes, int& evicted);
+  // The resident brick `key` if it still holds these texels in this context (a 2D array or a 3D
+  // texture as `array` says), marked used; a stale one is evicted and nullptr returned.
+  Brick* Find(
+    int key, vtkOpenGLRenderWindow* window, bool array, const int first[3], const int last[3]);
+  // The brick's bytes, and room for them; false (with an error) when it alone exceeds the budget.
+  bool Reserve(const int first[3], const int last[3], long long& bytes, int& evicted);
+  // The texels first..last in a 2D array's order for stack `axis`: planes along the axis, rows
+  // along the higher other axis, texels along the lower (axis 2: a 3D texture's order),
+  // components interleaved; the encoder's own texels where they already are in that order.
+  const unsigned char* Gather(int axis, const int first[3], const int last[3], long long bytes);
+  // Records an uploaded brick: its texels, bytes, context and use.
+  void Insert(int key, Brick brick, vtkOpenGLRenderWindow* window, const int first[3],
+    const int last[3], long long bytes, long long& uploaded);
 
   vtkScalarTextureEncoder* Encoders[4] = { nullptr, nullptr, nullptr, nullptr };
   int Components = 0;

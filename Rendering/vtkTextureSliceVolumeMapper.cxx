@@ -2979,8 +2979,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         in.Layout->GetBrickTexels(draw.Brick, shaderBlend == SB_ISOSURFACE ? 3 : 1, first, last);
         const int key = 4 * draw.Brick + 3; // (stack bricks use 4 * brick + axis)
         const bool resident = in.BrickCache->IsResident(key);
-        vtkTextureObject* brick =
-          in.BrickCache->Acquire(win, key, first, last, interpolation, uploaded, evicted);
+        vtkTextureObject* brick = in.BrickCache->Acquire(win, key, first, last, uploaded, evicted);
         if (!brick)
         {
           ok = false;
