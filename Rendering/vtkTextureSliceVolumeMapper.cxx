@@ -132,6 +132,38 @@ void EyeInIndex(vtkCamera* camera, vtkMatrix4x4* indexToWorld, const double (&in
   }
 }
 
+// A region's (or brick's) box for the shaders' membership test, in box coordinates (0..1 over
+// the volume `box`) with its axes in the order `order`: the inner faces a ten-thousandth of a voxel
+// up (a sample exactly on a face, as axis views give, belongs to one side however it is rounded),
+// the faces on the volume's own faces open.
+void MembershipBox(const vtkVolumeBrickLayout::Box& b, const double* box, const int order[3],
+  float low[3], float high[3])
+{
+  for (int k = 0; k < 3; ++k)
+  {
+    const int c = order[k];
+    const double extent = box[2 * c + 1] - box[2 * c];
+    low[k] = b.Lo[c] == 0 ? -1e30f : static_cast<float>((b.Lo[c] + 1e-4) / extent);
+    high[k] = b.Hi[c] >= extent ? 1e30f : static_cast<float>((b.Hi[c] + 1e-4) / extent);
+  }
+}
+
+// Where a brick of texels first..last holds the field (point samples at texel centres; cell
+// texels centred half a cell in), box coordinates with axes in the order `order`, open at the
+// volume's faces where the volume itself ends.
+void TexelBox(const int first[3], const int last[3], const int texDims[3], bool cellData,
+  const double* box, const int order[3], float low[3], float high[3])
+{
+  for (int k = 0; k < 3; ++k)
+  {
+    const int c = order[k];
+    const double extent = box[2 * c + 1] - box[2 * c];
+    const double shift = cellData ? 0.5 : 0.0;
+    low[k] = first[c] == 0 ? -1e30f : static_cast<float>((first[c] + shift) / extent);
+    high[k] = last[c] == texDims[c] - 1 ? 1e30f : static_cast<float>((last[c] + shift) / extent);
+  }
+}
+
 // A shader with "//LAMINA::Defines" replaced by the #defines of a variant.
 std::string WithDefines(const char* source, int variant)
 {
@@ -254,7 +286,6 @@ struct vtkTextureSliceVolumeMapper::Internals
   bool WarnedPlanes = false;
   bool WarnedGradients = false;
   bool WarnedStackBudget = false;
-  bool WarnedBricks = false;
   bool LayoutForStacks = false; // the layout's limits are the stacks' (axis-aligned mode)
   // Early termination (front-to-back composite): pixels whose opacity reached VTK's threshold get
   // depth 0 in a depth target the slices are tested against (drawn at depth 0.5).
@@ -662,11 +693,6 @@ bool vtkTextureSliceVolumeMapper::PrepareBricks(vtkOpenGLRenderWindow* win, vtkD
     in.LayoutTextureLimit = limit;
     in.ClassifiedFor.clear();
     ++in.LayoutGeneration;
-    if (in.Layout->GetNumberOfBricks() > 1 && !in.WarnedBricks)
-    {
-      in.WarnedBricks = true;
-      vtkDebugMacro(<< "The volume is drawn in " << in.Layout->GetNumberOfBricks() << " bricks");
-    }
   }
   vtkScalarTextureEncoder* encoders[4] = { in.Encoders[0], in.Encoders[1], in.Encoders[2],
     in.Encoders[3] };
@@ -1184,17 +1210,21 @@ int vtkTextureSliceVolumeMapper::BuildSlices(vtkRenderer* ren, SliceFrame& f)
       hi[a] = box[2 * a] + region.Bounds.Hi[a];
       empty = empty || std::min(hi[a], crop[2 * a + 1]) < std::max(lo[a], crop[2 * a]);
     }
-    // Outside the frustum: all eight corners behind one of its planes.
+    // Outside the frustum: all eight corners (world) behind one of its planes.
+    double corners[8][4];
+    for (int corner = 0; corner < 8 && !empty; ++corner)
+    {
+      const double p[4] = { corner & 1 ? hi[0] : lo[0], corner & 2 ? hi[1] : lo[1],
+        corner & 4 ? hi[2] : lo[2], 1.0 };
+      f.IndexToWorld->MultiplyPoint(p, corners[corner]);
+    }
     for (int plane = 0; plane < 6 && !empty; ++plane)
     {
       const double* e = frustum + 4 * plane;
       bool outside = true;
       for (int corner = 0; corner < 8 && outside; ++corner)
       {
-        const double p[4] = { corner & 1 ? hi[0] : lo[0], corner & 2 ? hi[1] : lo[1],
-          corner & 4 ? hi[2] : lo[2], 1.0 };
-        double w[4];
-        f.IndexToWorld->MultiplyPoint(p, w);
+        const double* w = corners[corner];
         // The region's corner grown by a slice spacing still counts (its slabs reach out).
         outside = e[0] * w[0] + e[1] * w[1] + e[2] * w[2] + e[3] <
           -spacingWC * std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -1219,22 +1249,11 @@ int vtkTextureSliceVolumeMapper::BuildSlices(vtkRenderer* ren, SliceFrame& f)
     }
     geometry->GetSliceNormal(pass.Normal);
     geometry->ExpandTriangles(positions, boxCoords, f.Centre);
-    // Region box coordinates -> the slicing box's; the region in the volume's box coordinates,
-    // its inner faces a ten-thousandth of a voxel up (so that a sample exactly on a face, as
-    // axis views give, belongs to one side however it is rounded), its outer faces open.
+    // Region box coordinates -> the slicing box's; the region for the membership test.
     const size_t vertices = positions.size() / 3;
     float low[3], high[3];
-    for (int a = 0; a < 3; ++a)
-    {
-      const double extent = box[2 * a + 1] - box[2 * a];
-      const double epsilon = 1e-4;
-      low[a] = region.Bounds.Lo[a] == 0
-        ? -1e30f
-        : static_cast<float>((region.Bounds.Lo[a] + epsilon) / extent);
-      high[a] = region.Bounds.Hi[a] >= extent
-        ? 1e30f
-        : static_cast<float>((region.Bounds.Hi[a] + epsilon) / extent);
-    }
+    const int xyz[3] = { 0, 1, 2 };
+    MembershipBox(region.Bounds, box, xyz, low, high);
     for (size_t v = 0; v < vertices; ++v)
     {
       for (int a = 0; a < 3; ++a)
@@ -1499,11 +1518,10 @@ int vtkTextureSliceVolumeMapper::BuildStacks(vtkRenderer* ren, vtkImageData* inp
 // slab counts in the brick that holds its sample (each vertex carries the brick's box, in the
 // stack's texture order), so the slabs tile every ray as with whole stacks.
 int vtkTextureSliceVolumeMapper::SplitStacksIntoBricks(
-  vtkRenderer* ren, vtkImageData* input, bool cellData, const int texDims[3], SliceFrame& f)
+  vtkRenderer* ren, bool cellData, SliceFrame& f)
 {
   Internals& in = *this->Internal;
   vtkTextureSliceRenderStatistics* stats = in.Statistics;
-  (void)input;
   const double* box = f.Box;
   vtkCamera* camera = ren->GetActiveCamera();
   double eyeIndex[3];
@@ -1543,13 +1561,7 @@ int vtkTextureSliceVolumeMapper::SplitStacksIntoBricks(
     {
       const vtkVolumeBrickLayout::Box b = in.Layout->GetBrickBox(brick);
       float lo[3], hi[3];
-      for (int k = 0; k < 3; ++k)
-      {
-        const int c = order[k];
-        const double extent = box[2 * c + 1] - box[2 * c];
-        lo[k] = b.Lo[c] == 0 ? -1e30f : static_cast<float>((b.Lo[c] + 1e-4) / extent);
-        hi[k] = b.Hi[c] >= extent ? 1e30f : static_cast<float>((b.Hi[c] + 1e-4) / extent);
-      }
+      MembershipBox(b, box, order, lo, hi);
       SliceFrame::Pass::Draw draw;
       draw.Brick = brick;
       draw.First = static_cast<vtkIdType>(positions.size() / 3);
@@ -1588,7 +1600,6 @@ int vtkTextureSliceVolumeMapper::SplitStacksIntoBricks(
     pass.RegionHigh.swap(high);
     pass.UseRegions = true;
   }
-  (void)texDims;
   stats->SetNumberOfBricks(in.Layout->GetNumberOfBricks());
   stats->SetBricksDrawn(static_cast<int>(bricks.size()));
   stats->SetBricksSkipped(in.Layout->GetNumberOfBricks() - static_cast<int>(bricks.size()));
@@ -2283,7 +2294,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   if (slices == SLICES_READY && stackBricks)
   {
-    slices = this->SplitStacksIntoBricks(ren, input, cellData, texDims, frame);
+    slices = this->SplitStacksIntoBricks(ren, cellData, frame);
   }
   if (slices == SLICES_READY && axisAligned && !stackBricks)
   {
@@ -2789,26 +2800,23 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       in.LastSliceProgram = program;
     }
     in.VAO->Bind();
-    in.PositionVBO->Upload(pass.Positions, vtkOpenGLBufferObject::ArrayBuffer);
-    in.BoxCoordVBO->Upload(pass.BoxCoords, vtkOpenGLBufferObject::ArrayBuffer);
-    in.VAO->AddAttributeArray(
-      program, in.PositionVBO, "vertexMC", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
-    in.VAO->AddAttributeArray(
-      program, in.BoxCoordVBO, "boxCoord", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+    // A vec3 per vertex.
+    auto attribute =
+      [&](vtkOpenGLBufferObject* vbo, const std::vector<float>& values, const char* name)
+    {
+      vbo->Upload(values, vtkOpenGLBufferObject::ArrayBuffer);
+      in.VAO->AddAttributeArray(program, vbo, name, 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+    };
+    attribute(in.PositionVBO, pass.Positions, "vertexMC");
+    attribute(in.BoxCoordVBO, pass.BoxCoords, "boxCoord");
     if (axisAligned && shaderBlend != SB_ISOSURFACE) // isosurfaces do not use the planes
     {
-      in.PlanesVBO->Upload(pass.Planes, vtkOpenGLBufferObject::ArrayBuffer);
-      in.VAO->AddAttributeArray(
-        program, in.PlanesVBO, "planes", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+      attribute(in.PlanesVBO, pass.Planes, "planes");
     }
     if (pass.UseRegions) // each vertex's region (or brick), for the membership test
     {
-      in.RegionLowVBO->Upload(pass.RegionLow, vtkOpenGLBufferObject::ArrayBuffer);
-      in.RegionHighVBO->Upload(pass.RegionHigh, vtkOpenGLBufferObject::ArrayBuffer);
-      in.VAO->AddAttributeArray(
-        program, in.RegionLowVBO, "regionLow", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
-      in.VAO->AddAttributeArray(
-        program, in.RegionHighVBO, "regionHigh", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+      attribute(in.RegionLowVBO, pass.RegionLow, "regionLow");
+      attribute(in.RegionHighVBO, pass.RegionHigh, "regionHigh");
     }
     const vtkIdType numVertices = static_cast<vtkIdType>(pass.Positions.size() / 3);
     if (axisAligned && !stackBricks)
@@ -2847,23 +2855,13 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, filter);
         glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, filter);
         int brickDims[3], gradientDims[3];
-        float validLow[3], validHigh[3];
         for (int c = 0; c < 3; ++c)
         {
           brickDims[c] = last[c] - first[c] + 1;
           gradientDims[c] = c == a ? texDims[c] : brickDims[c];
         }
-        for (int k = 0; k < 3; ++k)
-        {
-          const int c = order[k];
-          const double extent = box[2 * c + 1] - box[2 * c];
-          validLow[k] = first[c] == 0
-            ? -1e30f
-            : static_cast<float>((first[c] + (cellData ? 0.5 : 0.0)) / extent);
-          validHigh[k] = last[c] == texDims[c] - 1
-            ? 1e30f
-            : static_cast<float>((last[c] + (cellData ? 0.5 : 0.0)) / extent);
-        }
+        float validLow[3], validHigh[3];
+        TexelBox(first, last, texDims, cellData, box, order, validLow, validHigh);
         const float stackScale[3] = { static_cast<float>(
                                         (box[2 * u + 1] - box[2 * u]) / brickDims[u]),
           static_cast<float>((box[2 * v + 1] - box[2 * v]) / brickDims[v]), 1.0f };
@@ -2996,17 +2994,10 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         }
         program->SetUniform3f("texScale", brickScale);
         program->SetUniform3f("texShift", brickShift);
-        // Where this brick's texture holds the field (box coordinates; open at the volume's
-        // faces, where the volume itself ends).
+        // Where this brick's texture holds the field.
+        const int xyz[3] = { 0, 1, 2 };
         float validLow[3], validHigh[3];
-        for (int a = 0; a < 3; ++a)
-        {
-          const double extent = box[2 * a + 1] - box[2 * a];
-          const double lowIndex = first[a] + (cellData ? 0.5 : 0.0);
-          const double highIndex = last[a] + (cellData ? 0.5 : 0.0);
-          validLow[a] = first[a] == 0 ? -1e30f : static_cast<float>(lowIndex / extent);
-          validHigh[a] = last[a] == texDims[a] - 1 ? 1e30f : static_cast<float>(highIndex / extent);
-        }
+        TexelBox(first, last, texDims, cellData, box, xyz, validLow, validHigh);
         program->SetUniform3f("brickLow", validLow);
         program->SetUniform3f("brickHigh", validHigh);
         if (gradients)

@@ -253,8 +253,7 @@ private:
     vtkDataArray* scalars, bool cellData, const int textureDimensions[3], int requiredStacks);
   bool PrepareBricks(vtkOpenGLRenderWindow* window, vtkDataArray* scalars, bool cellData,
     const int textureDimensions[3], bool stacks);
-  int SplitStacksIntoBricks(vtkRenderer* ren, vtkImageData* input, bool cellData,
-    const int textureDimensions[3], SliceFrame& frame);
+  int SplitStacksIntoBricks(vtkRenderer* ren, bool cellData, SliceFrame& frame);
   void ClassifyBlocks(
     int shaderBlend, const double* isoValues, int numberOfIsoValues, int components);
   bool UploadTables(
