@@ -190,6 +190,22 @@ vtkSmartPointer<vtkImageData> Field(
   return image;
 }
 
+// mricron-data's ch2.nii.gz (a T1 MRI, 181 x 217 x 181), or nullptr where it is not installed.
+vtkSmartPointer<vtkImageData> ReadMRI()
+{
+  const char* mri = "/usr/share/mricron/templates/ch2.nii.gz";
+  if (!std::ifstream(mri).good())
+  {
+    return nullptr;
+  }
+  vtkNew<vtkNIFTIImageReader> reader;
+  reader->SetFileName(mri);
+  reader->Update();
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->DeepCopy(reader->GetOutput());
+  return image;
+}
+
 // Six small Gaussian blobs in an empty 128^3 box.
 vtkSmartPointer<vtkImageData> Sparse128()
 {
@@ -256,14 +272,8 @@ std::vector<Scene> MakeScenes(const std::string& level)
   vtkNew<vtkMarschnerLobbSource> marschnerLobb; // 41^3, f_M = 6, alpha = 0.25
   marschnerLobb->Update();
   add("marschner-lobb", marschnerLobb->GetOutput(), 0.45, 0.5);
-  const char* mri = "/usr/share/mricron/templates/ch2.nii.gz";
-  if (std::ifstream(mri).good())
+  if (auto image = ReadMRI())
   {
-    vtkNew<vtkNIFTIImageReader> reader;
-    reader->SetFileName(mri);
-    reader->Update();
-    auto image = vtkSmartPointer<vtkImageData>::New();
-    image->DeepCopy(reader->GetOutput());
     add("mri-ch2", image, 0.15, 0.2);
   }
   if (level == "quick")
@@ -621,14 +631,8 @@ int RunSkipping(const Options& o)
   cases.push_back({ "sparse-128", Sparse128(), 0.05, 0.6, vtkIdType(1) << 30 });
   cases.push_back({ "sparse-128 bricked", cases.back().Image, 0.05, 0.6, vtkIdType(2) << 20 });
   cases.push_back({ "wavelet-128", Wavelet(128), 0.3, 0.08, vtkIdType(1) << 30 });
-  const char* mri = "/usr/share/mricron/templates/ch2.nii.gz";
-  if (std::ifstream(mri).good())
+  if (auto image = ReadMRI())
   {
-    vtkNew<vtkNIFTIImageReader> reader;
-    reader->SetFileName(mri);
-    reader->Update();
-    auto image = vtkSmartPointer<vtkImageData>::New();
-    image->DeepCopy(reader->GetOutput());
     cases.push_back({ "mri-ch2", image, 0.15, 0.2, vtkIdType(1) << 30 });
   }
   vtkNew<vtkRenderer> renderer;
