@@ -20,40 +20,52 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <iostream>
 
 namespace
 {
-// A float field with `count` (up to six) Gaussian blobs (radius ~ 4 voxels) in an n^3 box: a few
-// percent of the blocks are not transparent under an opacity that starts at 0.05.
-vtkSmartPointer<vtkImageData> Blobs(int n, int count = 6)
+// An n^3 float field (point data named `name`) of value f(i, j, k) at point (i, j, k).
+vtkSmartPointer<vtkImageData> FloatField(
+  int n, const char* name, const std::function<double(int, int, int)>& f)
 {
   auto image = vtkSmartPointer<vtkImageData>::New();
   image->SetDimensions(n, n, n);
   vtkNew<vtkFloatArray> s;
-  s->SetName("blobs");
+  s->SetName(name);
   s->SetNumberOfTuples(static_cast<vtkIdType>(n) * n * n);
-  const double c[6][3] = { { 0.15, 0.25, 0.3 }, { 0.8, 0.2, 0.5 }, { 0.5, 0.5, 0.5 },
-    { 0.25, 0.8, 0.7 }, { 0.75, 0.75, 0.15 }, { 0.55, 0.15, 0.85 } };
   for (int k = 0; k < n; ++k)
   {
     for (int j = 0; j < n; ++j)
     {
       for (int i = 0; i < n; ++i)
       {
-        double v = 0.0;
-        for (int b = 0; b < count; ++b)
-        {
-          const double* p = c[b];
-          const double dx = i - p[0] * (n - 1), dy = j - p[1] * (n - 1), dz = k - p[2] * (n - 1);
-          v += std::exp(-(dx * dx + dy * dy + dz * dz) / 16.0);
-        }
-        s->SetValue((static_cast<vtkIdType>(k) * n + j) * n + i, static_cast<float>(v));
+        s->SetValue((static_cast<vtkIdType>(k) * n + j) * n + i, static_cast<float>(f(i, j, k)));
       }
     }
   }
   image->GetPointData()->SetScalars(s);
   return image;
+}
+
+// A float field with `count` (up to six) Gaussian blobs (radius ~ 4 voxels) in an n^3 box: a few
+// percent of the blocks are not transparent under an opacity that starts at 0.05.
+vtkSmartPointer<vtkImageData> Blobs(int n, int count = 6)
+{
+  const double c[6][3] = { { 0.15, 0.25, 0.3 }, { 0.8, 0.2, 0.5 }, { 0.5, 0.5, 0.5 },
+    { 0.25, 0.8, 0.7 }, { 0.75, 0.75, 0.15 }, { 0.55, 0.15, 0.85 } };
+  return FloatField(n, "blobs",
+    [&](int i, int j, int k)
+    {
+      double v = 0.0;
+      for (int b = 0; b < count; ++b)
+      {
+        const double* p = c[b];
+        const double dx = i - p[0] * (n - 1), dy = j - p[1] * (n - 1), dz = k - p[2] * (n - 1);
+        v += std::exp(-(dx * dx + dy * dy + dz * dz) / 16.0);
+      }
+      return v;
+    });
 }
 
 void BlobTF(Scene& scene)
@@ -604,23 +616,9 @@ TEST(Bricking, OccludedBricksAreSkipped)
   ASSERT_TRUE(scene.Window);
   // A field that is opaque in its front half (z high, towards the camera) and translucent behind.
   const int n = 64;
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->SetDimensions(n, n, n);
-  vtkNew<vtkFloatArray> values;
-  values->SetName("front");
-  values->SetNumberOfTuples(static_cast<vtkIdType>(n) * n * n);
-  for (int k = 0; k < n; ++k)
-  {
-    for (int j = 0; j < n; ++j)
-    {
-      for (int i = 0; i < n; ++i)
-      {
-        values->SetValue((static_cast<vtkIdType>(k) * n + j) * n + i,
-          k > n / 2 ? 1.0f : static_cast<float>(0.3 + 0.2 * std::sin(0.3 * i + 0.2 * j)));
-      }
-    }
-  }
-  image->GetPointData()->SetScalars(values);
+  auto image = FloatField(n, "front",
+    [](int i, int j, int k)
+    { return k > n / 2 ? 1.0f : static_cast<float>(0.3 + 0.2 * std::sin(0.3 * i + 0.2 * j)); });
   scene.SetInput(image);
   scene.Color->AddRGBPoint(0.0, 0.9, 0.5, 0.2);
   scene.Color->AddRGBPoint(1.0, 0.2, 0.5, 0.9);
