@@ -25,6 +25,7 @@ set(lamina_shaders
   vtkTextureSliceFS
   vtkTextureSliceOccluderFS
   vtkTextureSliceOccluderVS
+  vtkTextureSlicePixelRay
   vtkTextureSliceResolveFS
   vtkTextureSliceResolveVS
   vtkTextureSliceTerminateFS

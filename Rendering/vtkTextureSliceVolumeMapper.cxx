@@ -44,6 +44,7 @@
 #include "vtkTextureSliceFS.h"
 #include "vtkTextureSliceOccluderFS.h"
 #include "vtkTextureSliceOccluderVS.h"
+#include "vtkTextureSlicePixelRay.h"
 #include "vtkTextureSliceResolveFS.h"
 #include "vtkTextureSliceResolveVS.h"
 #include "vtkTextureSliceTerminateFS.h"
@@ -190,6 +191,7 @@ std::string WithDefines(const char* source, int variant)
   }
   std::string shader = source;
   vtkShaderProgram::Substitute(shader, "//LAMINA::Defines", defines);
+  vtkShaderProgram::Substitute(shader, "//LAMINA::PixelRay", vtkTextureSlicePixelRay);
   return shader;
 }
 }
@@ -2512,8 +2514,8 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   if (ok && !in.Chords)
   {
-    in.Chords.reset(
-      new vtkOpenGLQuadHelper(win, vtkTextureSliceResolveVS, vtkTextureSliceChordFS, ""));
+    in.Chords.reset(new vtkOpenGLQuadHelper(
+      win, vtkTextureSliceResolveVS, WithDefines(vtkTextureSliceChordFS, 0).c_str(), ""));
   }
   int slicesDrawn = 0, stacksDrawn = 0;
   vtkIdType verticesDrawn = 0;

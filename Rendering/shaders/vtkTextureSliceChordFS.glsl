@@ -11,11 +11,6 @@ in vec2 texCoord; // [0,1]^2 over the viewport
 
 uniform sampler2D sceneDepth;
 uniform int useSceneDepth;
-uniform vec3 viewToWorld0;      // rows of the camera's rotation, view -> world directions
-uniform vec3 viewToWorld1;
-uniform vec3 viewToWorld2;
-uniform vec4 projectionX;       // the projection's first row (P00, P01, P02, P03)
-uniform vec4 projectionY;       // (P11, P12, P13, unused)
 uniform vec2 depthTerms;        // z_ndc of a view distance s: see main()
 uniform vec3 sliceNormalWC;
 uniform vec3 eyeWC;             // camera position relative to the volume centre
@@ -32,10 +27,7 @@ uniform vec3 boxHigh;
 uniform int numberOfClipPlanes; // clipping planes (model coordinates): dot(xyz, x) + w >= 0 kept
 uniform vec4 clipPlanes[8];
 
-vec3 toWorld(vec3 v)
-{
-  return vec3(dot(viewToWorld0, v), dot(viewToWorld1, v), dot(viewToWorld2, v));
-}
+//LAMINA::PixelRay
 
 vec3 toBox(vec3 direction)
 {
@@ -45,27 +37,10 @@ vec3 toBox(vec3 direction)
 
 void main()
 {
-  // The pixel's ray from the camera's own terms (no inverse projection: with a near plane very
-  // close to the eye and a far one very far, unprojecting loses float precision): in view
-  // coordinates a point of the ray is (X, Y, -s) (perspective, through the eye) or (X, Y, 0) +
-  // s (0, 0, -1) (parallel), s the distance along the view direction, near <= s <= far.
-  vec2 ndc = 2.0 * texCoord - 1.0;
+  // The pixel's ray; t below is the distance along it, near <= s <= far.
   vec3 origin;
   vec3 step;
-  if (parallelProjection != 0)
-  {
-    float Y = (ndc.y - projectionY.z) / projectionY.x;
-    float X = (ndc.x - projectionX.w - projectionX.y * Y) / projectionX.x;
-    origin = eyeWC + toWorld(vec3(X, Y, 0.0));
-    step = viewDirectionWC;
-  }
-  else
-  {
-    float Y = (ndc.y + projectionY.y) / projectionY.x;
-    float X = (ndc.x + projectionX.z - projectionX.y * Y) / projectionX.x;
-    origin = eyeWC;
-    step = toWorld(vec3(X, Y, -1.0));
-  }
+  pixelRayAt(2.0 * texCoord - 1.0, origin, step);
   float stepLength = length(step);
   vec3 ray = step / stepLength;
   float cosine = dot(ray, sliceNormalWC);

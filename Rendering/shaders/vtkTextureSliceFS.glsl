@@ -254,11 +254,7 @@ uniform vec3 brickHigh;
 // by side draw for one slice at one pixel then all find the very same point, and exactly one of
 // them keeps it (interpolation over different triangles differs in the last bits, enough to
 // count a sample near a face twice or not at all).
-uniform vec3 viewToWorld0;      // rows of the camera's rotation, view -> world directions
-uniform vec3 viewToWorld1;
-uniform vec3 viewToWorld2;
-uniform vec4 projectionX;       // the projection's first row (P00, P01, P02, P03)
-uniform vec4 projectionY;       // (P11, P12, P13, unused)
+//LAMINA::PixelRay
 uniform vec2 viewportSize;
 uniform float latticePhase;     // slice planes at offsets k * sliceSpacing + latticePhase
 vec3 pixelOrigin;
@@ -266,24 +262,7 @@ vec3 pixelRay;
 
 void findPixelRay()
 {
-  vec2 ndc = 2.0 * gl_FragCoord.xy / viewportSize - 1.0;
-  vec3 step;
-  if (parallelProjection != 0)
-  {
-    float Y = (ndc.y - projectionY.z) / projectionY.x;
-    float X = (ndc.x - projectionX.w - projectionX.y * Y) / projectionX.x;
-    pixelOrigin = eyeWC + vec3(dot(viewToWorld0, vec3(X, Y, 0.0)),
-      dot(viewToWorld1, vec3(X, Y, 0.0)), dot(viewToWorld2, vec3(X, Y, 0.0)));
-    pixelRay = viewDirectionWC;
-  }
-  else
-  {
-    float Y = (ndc.y + projectionY.y) / projectionY.x;
-    float X = (ndc.x + projectionX.z - projectionX.y * Y) / projectionX.x;
-    pixelOrigin = eyeWC;
-    pixelRay = vec3(dot(viewToWorld0, vec3(X, Y, -1.0)), dot(viewToWorld1, vec3(X, Y, -1.0)),
-      dot(viewToWorld2, vec3(X, Y, -1.0)));
-  }
+  pixelRayAt(2.0 * gl_FragCoord.xy / viewportSize - 1.0, pixelOrigin, pixelRay);
 }
 
 // The lattice plane nearest to offset d (the slice this fragment belongs to).
