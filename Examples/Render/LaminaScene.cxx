@@ -174,6 +174,43 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& path, std::string& e
   }
   else if (EndsWith(path, ".mha") || EndsWith(path, ".mhd"))
   {
+    // VTK 9.1's MetaIO copies every header key into a 255-character buffer without a bound, and
+    // overflows it on a longer key (found by the fuzz harness): keys (the text before each '=',
+    // across line ends) must be short. The header ends with the ElementDataFile line.
+    {
+      std::ifstream file(path, std::ios::binary);
+      std::string head(65536, '\0');
+      file.read(&head[0], static_cast<std::streamsize>(head.size()));
+      head.resize(static_cast<size_t>(file.gcount()));
+      bool inKey = true;
+      std::string key;
+      for (char c : head)
+      {
+        if (inKey && c == '=')
+        {
+          inKey = false;
+          const size_t a = key.find_first_not_of(" \t\r\n"), b = key.find_last_not_of(" \t\r\n");
+          if (a != std::string::npos && key.substr(a, b - a + 1) == "ElementDataFile")
+          {
+            break; // the data (or its file name) follows
+          }
+        }
+        else if (inKey)
+        {
+          key += c;
+          if (key.size() > 200)
+          {
+            error = what + ": not a MetaImage file (a header key is longer than 200 characters)";
+            return nullptr;
+          }
+        }
+        else if (c == '\n')
+        {
+          inKey = true;
+          key.clear();
+        }
+      }
+    }
     auto r = vtkSmartPointer<vtkMetaImageReader>::New();
     r->SetFileName(path.c_str());
     reader = r;

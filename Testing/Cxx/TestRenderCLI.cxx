@@ -229,6 +229,11 @@ TEST(RenderCLI, BadInputExitsWithTwoAndNamesIt)
   const std::string endless = lamina_test::OutputPath("cli-endless.nrrd");
   std::ofstream(endless, std::ios::binary) << "NRRD0004\x01\x02 no end of line";
   ExpectBadInput(ref + out + " " + endless, "the header has no end");
+  // A MetaImage header key longer than MetaIO's 255-character buffer (VTK's reader would overflow
+  // it; the fuzz harness found it): refused.
+  const std::string longKey = lamina_test::OutputPath("cli-long-key.mha");
+  std::ofstream(longKey, std::ios::binary) << std::string(300, 'K') << " = 1\nNDims = 3\n";
+  ExpectBadInput(ref + out + " " + longKey, "header key is longer than 200");
   // Malformed and wrong-shaped colour maps.
   const std::string bad = lamina_test::OutputPath("cli-bad.json");
   std::ofstream(bad) << "{ \"RGBPoints\": [0, 1, 0, ";
