@@ -112,6 +112,30 @@ vtkSmartPointer<vtkImageData> Composite(
   return image;
 }
 
+// The first n components of an image's scalars (an RGBA picture against an RGB reference).
+vtkSmartPointer<vtkImageData> FirstComponents(vtkImageData* image, int n)
+{
+  vtkDataArray* in = image->GetPointData()->GetScalars();
+  if (in->GetNumberOfComponents() == n)
+  {
+    return image;
+  }
+  vtkNew<vtkFloatArray> out;
+  out->SetNumberOfComponents(n);
+  out->SetNumberOfTuples(in->GetNumberOfTuples());
+  for (vtkIdType i = 0; i < in->GetNumberOfTuples(); ++i)
+  {
+    for (int c = 0; c < n; ++c)
+    {
+      out->SetComponent(i, c, in->GetComponent(i, c));
+    }
+  }
+  auto copy = vtkSmartPointer<vtkImageData>::New();
+  copy->CopyStructure(image);
+  copy->GetPointData()->SetScalars(out);
+  return copy;
+}
+
 double Median(std::vector<double> v)
 {
   std::sort(v.begin(), v.end());
@@ -457,8 +481,11 @@ int main(int argc, char* argv[])
       ? std::min(picture->GetPointData()->GetScalars()->GetNumberOfComponents(),
           reference->GetPointData()->GetScalars()->GetNumberOfComponents())
       : 0;
+    // The components both have: an 8-bit RGB reference (a .png written over the same
+    // background) against the picture's colour over the background.
     if (!picture || a[0] != b[0] || a[1] != b[1] || components < 1 ||
-      !compare->Compare(picture, reference, nullptr, 0, components - 1))
+      !compare->Compare(FirstComponents(picture, components),
+        FirstComponents(reference, components), nullptr, 0, components - 1))
     {
       return Fail(ExitBadInput,
         "--compare '" + opt.Compare + "': a " + std::to_string(b[0]) + "x" + std::to_string(b[1]) +

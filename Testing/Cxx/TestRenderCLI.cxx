@@ -27,8 +27,8 @@
 
 namespace
 {
-using lamina_test::RenderCLI;
 using lamina_test::CommandResult;
+using lamina_test::RenderCLI;
 
 // A small ramp volume: value = x + 2y + 3z on 12 x 5 x 4 points, spacing (1, 1.5, 2). (12, not
 // fewer than 10, along x: vtkNrrdReader takes a fastest axis of 9 or less for components.)
@@ -95,6 +95,26 @@ TEST(RenderCLI, DefaultSceneWithStats)
   EXPECT_GT(range[1], 0.1) << "the default scene rendered black";
 }
 
+// --compare against an 8-bit RGB .png (what lamina-render, ParaView or VTK write over a
+// background): the picture's colour over the same background, so the same scene compares within
+// the PNG's rounding and another background does not.
+TEST(RenderCLI, CompareWithRGBPNG)
+{
+  const std::string png = lamina_test::OutputPath("cli-compare-reference.png");
+  const std::string base = "--mapper reference --size 48x40 ";
+  ASSERT_EQ(RenderCLI(base + "-o " + png).Code, 0);
+  const std::string out = " -o " + lamina_test::OutputPath("cli-compare-test.png");
+  const CommandResult same = RenderCLI(base + "--stats --compare " + png + out);
+  ASSERT_EQ(same.Code, 0) << same.Err;
+  const auto s = nlohmann::json::parse(same.Out)["compare"];
+  EXPECT_EQ(s["components"], 3);
+  EXPECT_LE(s["max_abs_error"].get<double>(), 0.5 / 255.0 + 1e-6) << "more than the rounding";
+  EXPECT_GT(s["max_abs_error"].get<double>(), 0.0) << "the float picture is not the PNG's bytes";
+  const CommandResult white = RenderCLI(base + "--stats --background 1,1,1 --compare " + png + out);
+  ASSERT_EQ(white.Code, 0) << white.Err;
+  EXPECT_GT(nlohmann::json::parse(white.Out)["compare"]["rmse"].get<double>(), 0.5);
+}
+
 TEST(RenderCLI, ReadsEveryFormat)
 {
   auto ramp = MakeRamp();
@@ -137,8 +157,9 @@ TEST(RenderCLI, ReadsEveryFormat)
       raw.write(reinterpret_cast<const char*>(&v), sizeof v);
     }
     std::ofstream nhdr(base + ".nhdr");
-    nhdr << "NRRD0004\ntype: float\ndimension: 3\nsizes: 12 5 4\nspacings: 1 1.5 2\n"
-            "kinds: domain domain domain\nendian: little\nencoding: raw\ndata file: cli-ramp.raw\n\n";
+    nhdr
+      << "NRRD0004\ntype: float\ndimension: 3\nsizes: 12 5 4\nspacings: 1 1.5 2\n"
+         "kinds: domain domain domain\nendian: little\nencoding: raw\ndata file: cli-ramp.raw\n\n";
   }
   for (const char* ext : { ".vti", ".mhd", ".mha", ".nii.gz", ".vtk", ".nhdr" })
   {
@@ -176,8 +197,8 @@ TEST(RenderCLI, ParaViewColorMap)
     "RGBPoints": [0, 1, 0, 0, 28, 0, 0, 1],
     "Points": [0, 0, 0.5, 0, 28, 1, 0.5, 0]}])";
   const std::string exr = lamina_test::OutputPath("cli-tf.exr");
-  const CommandResult r = RenderCLI("--mapper reference --size 16x16 --parallel -o " + exr + " --tf " + tf +
-    " " + WriteRampVTI("cli-tf-ramp.vti"));
+  const CommandResult r = RenderCLI("--mapper reference --size 16x16 --parallel -o " + exr +
+    " --tf " + tf + " " + WriteRampVTI("cli-tf-ramp.vti"));
   ASSERT_EQ(r.Code, 0) << r.Err;
   vtkNew<vtkLaminaImageIO> io;
   auto image = io->ReadImage(exr.c_str());
