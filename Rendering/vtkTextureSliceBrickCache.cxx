@@ -54,7 +54,7 @@ void vtkTextureSliceBrickCache::Evict(int key)
   {
     it->second.Texture->ReleaseGraphicsResources(it->second.Texture->GetContext());
   }
-  if (it->second.Array)
+  if (it->second.Array && it->second.Context)
   {
     it->second.Context->MakeCurrent();
     glDeleteTextures(1, &it->second.Array);

@@ -23,6 +23,7 @@
 #include "LaminaVolumeSlicingModule.h" // for export macro
 #include "vtkObject.h"
 #include "vtkSmartPointer.h" // for the textures
+#include "vtkWeakPointer.h"  // for the bricks' context
 
 #include <map>    // for the resident bricks
 #include <vector> // for the staging buffer
@@ -91,7 +92,8 @@ private:
   {
     vtkSmartPointer<vtkTextureObject> Texture; // a 3D brick
     unsigned int Array = 0;                    // or a stack (GL_TEXTURE_2D_ARRAY)
-    vtkOpenGLRenderWindow* Context = nullptr;
+    // The window the brick lives in; null once that window is deleted (its textures went with it).
+    vtkWeakPointer<vtkOpenGLRenderWindow> Context;
     int First[3] = { 0, 0, 0 };
     int Last[3] = { 0, 0, 0 };
     long long Bytes = 0;

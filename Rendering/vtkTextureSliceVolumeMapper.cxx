@@ -37,6 +37,7 @@
 #include "vtkVolume.h"
 #include "vtkVolumeBrickLayout.h"
 #include "vtkVolumeProperty.h"
+#include "vtkWeakPointer.h"
 #include "vtk_glew.h"
 
 // The shaders, embedded at build time from Rendering/shaders/*.glsl.
@@ -252,7 +253,10 @@ struct vtkTextureSliceVolumeMapper::Internals
   std::unique_ptr<vtkOpenGLQuadHelper> Chords;
   std::unique_ptr<vtkOpenGLQuadHelper> Resolve;
   unsigned int TimerQuery = 0;
-  vtkOpenGLRenderWindow* Context = nullptr;
+  // The window the GL objects above live in. Weak: a window deleted before the mapper (ParaView
+  // deletes its views before their representations) takes its objects with it, and the mapper
+  // must not make a dead context current.
+  vtkWeakPointer<vtkOpenGLRenderWindow> Context;
 
   // What the encoders' texels and the bricks were made from, so that an unchanged input
   // encodes and uploads nothing.
