@@ -1208,3 +1208,58 @@ TEST(TextureSliceMapper, NonFiniteVoxelsAreTransparent)
   result->GetPointData()->GetScalars()->GetRange(range, 3);
   EXPECT_EQ(range[1], 0.0);
 }
+
+//==============================================================================
+// A mapper outlives its window: rendered in one window, taken out, that window deleted, then
+// rendered in a new one (an application closing a view and opening another). The second picture
+// is the first: nothing the deleted window held is taken for resident in the new one (the
+// sanitizer job runs this too, so a touch of the deleted window would be reported).
+TEST(TextureSliceMapper, MapperOutlivesItsWindow)
+{
+  vtkNew<vtkTextureSliceVolumeMapper> mapper;
+  mapper->KeepFloatResultOn();
+  vtkNew<vtkVolume> volume;
+  vtkNew<vtkVolumeProperty> property;
+  vtkNew<vtkColorTransferFunction> color;
+  vtkNew<vtkPiecewiseFunction> opacity;
+  color->AddRGBPoint(0.0, 1.0, 0.5, 0.2);
+  color->AddRGBPoint(2.0, 0.2, 0.5, 1.0);
+  opacity->AddPoint(0.0, 0.0);
+  opacity->AddPoint(2.0, 0.2);
+  property->SetColor(color);
+  property->SetScalarOpacity(opacity);
+  property->SetInterpolationTypeToLinear();
+  volume->SetMapper(mapper);
+  volume->SetProperty(property);
+  mapper->SetInputData(lamina_test::MakeConstantVolume(17, 1.5));
+
+  auto renderIn = [&](vtkSmartPointer<vtkImageData>& out)
+  {
+    vtkSmartPointer<vtkRenderWindow> window = vtkHeadlessRenderWindowFactory::CreateRenderWindow();
+    ASSERT_TRUE(window);
+    window->SetSize(40, 40);
+    window->SetAlphaBitPlanes(1);
+    vtkNew<vtkRenderer> renderer;
+    window->AddRenderer(renderer);
+    renderer->AddVolume(volume);
+    const double centre[3] = { 8, 8, 8 }, direction[3] = { 0.3, -0.2, -1.0 };
+    Aim(renderer->GetActiveCamera(), centre, direction, 60.0, false, 30.0);
+    window->Render();
+    ASSERT_TRUE(mapper->GetLastRenderStatistics()->GetRendered());
+    out = vtkSmartPointer<vtkImageData>::New();
+    out->DeepCopy(mapper->GetFloatResult());
+    renderer->RemoveVolume(volume);
+  }; // the window and renderer are deleted here; the mapper and volume live on
+
+  vtkSmartPointer<vtkImageData> first, second;
+  renderIn(first);
+  renderIn(second);
+  ASSERT_TRUE(first && second);
+  vtkNew<vtkLaminaImageCompare> cmp;
+  ASSERT_TRUE(cmp->Compare(second, first, nullptr, 0, 3));
+  EXPECT_LE(cmp->GetMaxAbsError(), 1e-6);
+  double range[2];
+  first->GetPointData()->GetScalars()->GetRange(range, 3);
+  EXPECT_GT(range[1], 0.1) << "the volume should be visible";
+  // The mapper is deleted last, its first window long gone.
+}
