@@ -32,15 +32,12 @@ if (LAMINA_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif ()
 
-# Debian's VTK 9.1 exports VTK::mpi: MPI must be found before VTK or configuration fails.
-find_package(MPI COMPONENTS C)
-set(lamina_vtk_components
-  CommonCore CommonDataModel CommonExecutionModel CommonMath CommonMisc CommonTransforms
-  RenderingCore RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2
-  IOImage IOXML IOLegacy ImagingCore ImagingSources FiltersCore FiltersSources opengl
-  ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2 RenderingFreeType
-  InteractionStyle)
-find_package(VTK 9.1 REQUIRED COMPONENTS ${lamina_vtk_components})
+# The flavour (the VTK 9.1 module, or the ParaView plugin against ParaView 5.11's own VTK 9.2) is
+# chosen here and every difference between the two is settled in cmake/LaminaFlavour.cmake.
+option(LAMINA_PARAVIEW
+  "Build the ParaView plugin flavour: the same module, against ParaView 5.11's own VTK 9.2, with the Slice Volume representation"
+  OFF)
+include(cmake/LaminaFlavour.cmake)
 find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
 # Debian's OpenImageIOConfig.cmake names files other packages own (OpenCV headers, the
 # command-line tools); its pkg-config file is clean.
@@ -50,6 +47,27 @@ find_package(X11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 set(lamina_warning_flags -Wall -Wextra -Wnon-virtual-dtor $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>)
+
+if (LAMINA_PARAVIEW)
+  # paraview_add_plugin (Module/ParaView/CMakeLists.txt) scans and builds Lamina::VolumeSlicing
+  # from the same vtk.module, beside the representation's module, and wraps both for ParaView's
+  # client-server layer.
+  paraview_plugin_scan(
+    PLUGIN_FILES      "${CMAKE_CURRENT_SOURCE_DIR}/Module/ParaView/paraview.plugin"
+    PROVIDES_PLUGINS  lamina_plugins
+    ENABLE_BY_DEFAULT ON)
+  paraview_plugin_build(
+    PLUGINS              ${lamina_plugins}
+    TARGET               lamina_paraview_plugins
+    RUNTIME_DESTINATION  "${CMAKE_INSTALL_BINDIR}"
+    LIBRARY_DESTINATION  "${CMAKE_INSTALL_LIBDIR}"
+    LIBRARY_SUBDIRECTORY "${PARAVIEW_PLUGIN_SUBDIR}"
+    PLUGINS_FILE_NAME    "lamina.plugins.xml")
+  if (BUILD_TESTING)
+    add_subdirectory(Testing/ParaView)
+  endif ()
+  return()
+endif ()
 
 # vtk_module_build adds a module's folder relative to the top source folder, and CMake will not
 # add the root as its own subfolder: Module/vtk.module is a link to the one descriptor at the root.

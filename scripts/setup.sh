@@ -5,6 +5,8 @@
 #   LAMINA_BUILD_DIR  build folder (default: build, beside this script's parent)
 #   LAMINA_BUILD_TYPE CMake build type (default: Release)
 #   LAMINA_SETUP_BUILD 0: install the packages only (the sanitizer and fuzz scripts' use)
+#   LAMINA_PARAVIEW   0: skip the ParaView plugin flavour (scripts/setup-paraview.sh, which
+#                     unpacks ParaView 5.11 into a private prefix and builds build-paraview/)
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -45,3 +47,6 @@ if [ ! -f "$build/build.ninja" ]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE="${LAMINA_BUILD_TYPE:-Release}"
 fi
 cmake --build "$build" -j "$(nproc)"
+if [ "${LAMINA_PARAVIEW:-1}" != 0 ]; then
+  "$root/scripts/setup-paraview.sh"
+fi

@@ -1,0 +1,59 @@
+/**
+ * @class   vtkTextureSliceVolumeRepresentation
+ * @brief   ParaView's image volume representation, drawn by Lamina's texture-slicing mapper.
+ *
+ * The "Slice Volume" representation of image data (LaminaSliceVolume.xml): everything
+ * vtkImageVolumeRepresentation does — the transfer functions, shading, cropping, isosurface
+ * values, the outline where a rank has no data, the partition bounds ParaView's ordered
+ * compositing sorts the ranks by — with a vtkTextureSliceVolumeMapper in place of ParaView's
+ * ray-casting mapper, and the mapper's own settings: slicing mode, slices per voxel, the stack
+ * blend band, the texture-memory budget, empty-space skipping, early termination, interactive
+ * slice reduction, and all of its blend modes (ParaView's own volume representation offers
+ * composite, isosurface and slice only; this one adds maximum and minimum intensity, average and
+ * additive, and has no slice mode).
+ *
+ * Under ParaView's MPI engine (pvbatch, pvserver) each rank renders the piece of the image it
+ * holds and ParaView composites the ranks' pictures in visibility order (IceT, ordered
+ * compositing by the pieces' bounds). The view-aligned slices lie on one world-anchored lattice,
+ * so the pieces' slices continue one another across their shared faces.
+ */
+#ifndef vtkTextureSliceVolumeRepresentation_h
+#define vtkTextureSliceVolumeRepresentation_h
+
+#include "LaminaSliceRepresentationModule.h" // for export macro
+#include "vtkImageVolumeRepresentation.h"
+
+class vtkTextureSliceVolumeMapper;
+
+class LAMINASLICEREPRESENTATION_EXPORT vtkTextureSliceVolumeRepresentation
+  : public vtkImageVolumeRepresentation
+{
+public:
+  static vtkTextureSliceVolumeRepresentation* New();
+  vtkTypeMacro(vtkTextureSliceVolumeRepresentation, vtkImageVolumeRepresentation);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// Forwarded to the mapper (vtkTextureSliceVolumeMapper's documentation says what each does).
+  void SetSlicingMode(int mode);
+  void SetSlicesPerVoxel(double slicesPerVoxel);
+  void SetStackBlendBand(double degrees);
+  void SetMaxTextureMemoryMB(int megabytes);
+  void SetEmptySpaceSkipping(bool on);
+  void SetEarlyTermination(bool on);
+  void SetAutoAdjustSlices(bool on);
+  ///@}
+
+  /// The mapper this representation renders with.
+  vtkTextureSliceVolumeMapper* GetSliceMapper();
+
+protected:
+  vtkTextureSliceVolumeRepresentation();
+  ~vtkTextureSliceVolumeRepresentation() override;
+
+private:
+  vtkTextureSliceVolumeRepresentation(const vtkTextureSliceVolumeRepresentation&) = delete;
+  void operator=(const vtkTextureSliceVolumeRepresentation&) = delete;
+};
+
+#endif

@@ -1,0 +1,60 @@
+# The plugin flavour's tests: pvbatch (ParaView's own, from ParaView_DIR's prefix) loads the
+# plugin built here and renders with the "Slice Volume" representation; lamina_pv_test.py
+# (Debian's /usr/bin/python3, standard library only) runs it and checks the numbers.
+#   paraview.standalone.*  one pvbatch process against the standalone flavour's lamina-render
+#                          (VTK 9.1) on the same scene
+#   paraview.mpi.*         mpiexec -n 2 and -n 3 pvbatch --symmetric against one process
+
+# The prefix ParaView was found in (ParaView_DIR is <prefix>/<libdir>/cmake/paraview-5.11).
+get_filename_component(lamina_pv_libdir "${ParaView_DIR}/../.." ABSOLUTE)
+get_filename_component(lamina_pv_prefix "${ParaView_PREFIX_PATH}" ABSOLUTE)
+find_program(LAMINA_PVBATCH pvbatch HINTS "${lamina_pv_prefix}/bin" NO_DEFAULT_PATH)
+if (NOT LAMINA_PVBATCH)
+  message(FATAL_ERROR "pvbatch not found in ${lamina_pv_prefix}/bin (ParaView_DIR=${ParaView_DIR})")
+endif ()
+find_program(LAMINA_PV_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+set(LAMINA_STANDALONE_RENDER "${PROJECT_SOURCE_DIR}/build/bin/lamina-render" CACHE FILEPATH
+  "The standalone flavour's lamina-render (VTK 9.1), for the standalone-comparison tests")
+if (NOT MPIEXEC_EXECUTABLE)
+  message(FATAL_ERROR "the MPI tests need mpiexec (Debian: openmpi-bin)")
+endif ()
+
+set(lamina_pv_plugin "$<TARGET_FILE:LaminaSlicing>")
+set(lamina_pv_env
+  "LD_LIBRARY_PATH=${lamina_pv_libdir}"
+  "PYTHONPATH=${lamina_pv_prefix}/${PARAVIEW_PYTHONPATH}"
+  # Open MPI refuses to start as root unless told (CI runs as root).
+  "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+  # One process per rank on 2 cores: Open MPI's busy-polling would starve the renderers.
+  "OMPI_MCA_mpi_yield_when_idle=1")
+
+function (lamina_add_pv_test name)
+  add_test(NAME paraview.${name}
+    COMMAND "${LAMINA_PV_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/lamina_pv_test.py" ${ARGN}
+      --pvbatch "${LAMINA_PVBATCH}" --mpiexec "${MPIEXEC_EXECUTABLE}" --plugin "${lamina_pv_plugin}"
+      --work "${CMAKE_CURRENT_BINARY_DIR}/output/${name}")
+  set_tests_properties(paraview.${name} PROPERTIES
+    ENVIRONMENT "${lamina_pv_env}" LABELS "paraview" TIMEOUT 300)
+endfunction ()
+
+# Same scene, same sampling, two VTKs: the pictures differ by the PNGs' 8-bit rounding (both
+# sides round, so up to one step) and nothing else.
+foreach (mode IN ITEMS view axis)
+  foreach (blend IN ITEMS composite mip minip)
+    lamina_add_pv_test(standalone.${mode}.${blend} standalone --mode ${mode} --blend ${blend}
+      --lamina-render "${LAMINA_STANDALONE_RENDER}" --rmse 1.5e-3 --max 0.0079)
+  endforeach ()
+endforeach ()
+
+# Several ranks, each drawing its own piece, composited by ParaView (IceT, ordered compositing):
+# besides the 8-bit compositing of each rank's picture, the slab at a piece's face is cut at that
+# face (a piece knows only its own box), which moves samples by less than a slice near the faces.
+# Bounds: RMSE 2.5e-3 and largest difference 12/255 (measured: 1.3e-3 and 9/255).
+foreach (ranks IN ITEMS 2 3)
+  foreach (mode IN ITEMS view axis)
+    lamina_add_pv_test(mpi.${ranks}ranks.${mode} mpi --ranks ${ranks} --mode ${mode}
+      --rmse 2.5e-3 --max 0.047)
+    # Two ranks on two cores; the 3-rank tests oversubscribe and run alone.
+    set_tests_properties(paraview.mpi.${ranks}ranks.${mode} PROPERTIES PROCESSORS ${ranks})
+  endforeach ()
+endforeach ()

@@ -1,0 +1,195 @@
+#!/usr/bin/env python3
+"""The ParaView flavour's tests, run by ctest with Debian's /usr/bin/python3 (standard library only).
+
+  standalone  pvbatch (one process) renders the wavelet with the "Slice Volume" representation;
+              the standalone flavour's lamina-render (VTK 9.1, no ParaView) draws the same scene
+              from the same wavelet.vti and tf.json; the two pictures must agree.
+  mpi         the same scene under `mpiexec -n N pvbatch --symmetric` against the one-process
+              picture; every rank must have rendered its own piece (extents logged and checked:
+              N different pieces that tile the whole extent) and the composited picture must
+              agree with the one-process picture.
+
+Each test starts its own Xvfb (Debian's ParaView renders through GLX; -displayfd picks a free
+display, so tests can run in parallel) and prints the numbers it asserts.
+"""
+import argparse
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+RENDER_SCRIPT = os.path.join(HERE, "lamina_pv_render.py")
+
+
+class Xvfb:
+    """An Xvfb server on a display of its own choosing, for the duration of a with-block."""
+
+    def __enter__(self):
+        read_fd, write_fd = os.pipe()
+        self.process = subprocess.Popen(
+            ["Xvfb", "-displayfd", str(write_fd), "-screen", "0", "1024x768x24", "-nolisten", "tcp",
+             # without -noreset the server resets when its last client leaves, and a client
+             # that connects during the reset is refused
+             "-noreset"],
+            pass_fds=(write_fd,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        os.close(write_fd)
+        with os.fdopen(read_fd) as f:
+            number = f.readline().strip()
+        if not number:
+            raise RuntimeError("Xvfb did not report a display")
+        self.display = ":" + number
+        return self
+
+    def __exit__(self, *exc):
+        self.process.send_signal(signal.SIGTERM)
+        self.process.wait(timeout=30)
+
+
+def run(cmd, env, timeout=300):
+    print("+ " + " ".join(cmd), flush=True)
+    proc = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                          text=True, timeout=timeout)
+    return proc.returncode, proc.stdout
+
+
+def pvbatch(args, ranks, out, extra, env):
+    """Runs the render script in pvbatch on `ranks` processes; returns (rank lines, summary)."""
+    cmd = [args.pvbatch]
+    if ranks > 1:
+        cmd = [args.mpiexec, "-n", str(ranks), "--oversubscribe", args.pvbatch, "--symmetric"]
+    log_dir = tempfile.mkdtemp(prefix="ranks-", dir=os.path.dirname(out))
+    summary_file = os.path.join(log_dir, "summary.json")
+    cmd += [RENDER_SCRIPT, "--plugin", args.plugin, "--out", out, "--mode", args.mode,
+            "--blend", args.blend, "--log-dir", log_dir, "--json", summary_file] + extra
+    code, output = run(cmd, env)
+    rank_lines, summary = [], None
+    for name in sorted(os.listdir(log_dir)):
+        with open(os.path.join(log_dir, name)) as f:
+            if name == "summary.json":
+                summary = json.load(f)
+            else:
+                rank_lines.append(json.load(f))
+    if code != 0 or summary is None:
+        print(output)
+        raise SystemExit("pvbatch on %d rank(s) failed (exit code %d)" % (ranks, code))
+    for line in sorted(rank_lines, key=lambda r: r["rank"]):
+        print("rank %d of %d renders extent %s with %s in %s" % (
+            line["rank"], line["ranks"], line["extent"], line["mapper"], line["representation"]))
+    return rank_lines, summary
+
+
+def check(name, value, bound, failures):
+    ok = value <= bound
+    print("%-34s %.6g (bound %.6g) %s" % (name, value, bound, "ok" if ok else "FAILED"))
+    if not ok:
+        failures.append(name)
+
+
+def check_mapper(rank_lines, ranks, failures):
+    if len(rank_lines) != ranks:
+        failures.append("expected %d rank lines, got %d" % (ranks, len(rank_lines)))
+    for line in rank_lines:
+        if line["mapper"] != "vtkTextureSliceVolumeMapper" or \
+                line["representation"] != "vtkTextureSliceVolumeRepresentation":
+            failures.append("rank %d rendered with %s / %s" % (
+                line["rank"], line["representation"], line["mapper"]))
+
+
+def test_standalone(args, env, work):
+    failures = []
+    pv_png = os.path.join(work, "pvbatch-1.png")
+    scene = os.path.join(work, "scene")
+    rank_lines, _ = pvbatch(args, 1, pv_png, ["--scene-dir", scene], env)
+    check_mapper(rank_lines, 1, failures)
+    mapper = {"view": "slice3d", "axis": "slice2d"}[args.mode]
+    blend = {"composite": "composite", "mip": "mip", "minip": "minip"}[args.blend]
+    cmd = [args.lamina_render, os.path.join(scene, "wavelet.vti"), "-o",
+           os.path.join(work, "standalone.png"), "--mapper", mapper, "--blend", blend,
+           "--size", "256x256", "--azimuth", "30", "--elevation", "20",
+           "--tf", os.path.join(scene, "tf.json"), "--opacity-unit-distance", "1",
+           "--compare", pv_png, "--stats"]
+    # lamina-render through Lamina's own headless route (EGL, no X server).
+    egl_env = {k: v for k, v in env.items() if k != "DISPLAY"}
+    egl_env["LAMINA_WINDOW"] = "egl"
+    code, output = run(cmd, egl_env)
+    if code != 0:
+        print(output)
+        raise SystemExit("lamina-render failed (exit code %d)" % code)
+    stats = json.loads(output[output.index("{"):])
+    compare = stats["compare"]
+    print("standalone lamina-render (VTK 9.1) against pvbatch's Slice Volume (ParaView 5.11, VTK 9.2):")
+    check("RMSE", compare["rmse"], args.rmse, failures)
+    check("largest difference", compare["max_abs_error"], args.max, failures)
+    return failures
+
+
+def test_mpi(args, env, work):
+    failures = []
+    one = os.path.join(work, "pvbatch-1.png")
+    many = os.path.join(work, "pvbatch-%d.png" % args.ranks)
+    lines_one, _ = pvbatch(args, 1, one, [], env)
+    check_mapper(lines_one, 1, failures)
+    lines, summary = pvbatch(args, args.ranks, many, ["--compare", one], env)
+    check_mapper(lines, args.ranks, failures)
+    # The pieces: as many different extents as ranks, none of them the whole extent, together
+    # covering every point of it (pieces share their boundary points).
+    whole = lines_one[0]["extent"]
+    extents = [tuple(l["extent"]) for l in lines if l["extent"] is not None]
+    if len(set(extents)) != args.ranks or tuple(whole) in extents:
+        failures.append("the volume was not split across the ranks: %s" % extents)
+    count = lambda e: (e[1] - e[0] + 1) * (e[3] - e[2] + 1) * (e[5] - e[4] + 1)
+    covered = set()
+    for e in extents:
+        for k in range(e[4], e[5] + 1):
+            for j in range(e[2], e[3] + 1):
+                covered.update((i, j, k) for i in range(e[0], e[1] + 1))
+    if len(covered) != count(whole):
+        failures.append("the pieces cover %d of the %d points" % (len(covered), count(whole)))
+    print("pieces: %s; together %d of the whole extent's %d points" % (
+        extents, len(covered), count(whole)))
+    compare = summary["compare"]
+    if "error" in compare:
+        raise SystemExit(compare["error"])
+    print("%d ranks against one process (%d lit pixels):" % (args.ranks, compare["lit_pixels"]))
+    check("RMSE", compare["rmse"], args.rmse, failures)
+    check("largest difference", compare["max_abs_error"], args.max, failures)
+    return failures
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("test", choices=["standalone", "mpi"])
+    parser.add_argument("--pvbatch", required=True)
+    parser.add_argument("--mpiexec", default="mpiexec")
+    parser.add_argument("--plugin", required=True)
+    parser.add_argument("--lamina-render", help="the standalone flavour's lamina-render")
+    parser.add_argument("--mode", choices=["view", "axis"], default="view")
+    parser.add_argument("--blend", choices=["composite", "mip", "minip"], default="composite")
+    parser.add_argument("--ranks", type=int, default=2)
+    parser.add_argument("--rmse", type=float, required=True, help="bound on the RMSE")
+    parser.add_argument("--max", type=float, required=True, help="bound on the largest difference")
+    parser.add_argument("--work", help="folder for the images (default: a temporary one)")
+    args = parser.parse_args()
+
+    env = dict(os.environ)
+    # Open MPI refuses to start as root unless told; CI machines run as root.
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+    work = args.work or tempfile.mkdtemp(prefix="lamina-pv-")
+    os.makedirs(work, exist_ok=True)
+    with Xvfb() as x:
+        env["DISPLAY"] = x.display
+        failures = (test_standalone if args.test == "standalone" else test_mpi)(args, env, work)
+    print("images in " + work)
+    if failures:
+        print("FAILED: " + "; ".join(failures))
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

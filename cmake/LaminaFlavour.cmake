@@ -1,0 +1,43 @@
+# The one place where Lamina's two flavours differ.
+#
+#   standalone (default)      Debian's VTK 9.1 (libvtk9-dev): the module, lamina-render, the
+#                             benchmark, the C++ tests and the installed package.
+#   LAMINA_PARAVIEW=ON        ParaView 5.11 (found through ParaView_DIR) and the VTK 9.2 it bundles:
+#                             the same module from the same vtk.module and sources, in a plugin
+#                             with the vtkTextureSliceVolumeRepresentation; pvbatch tests.
+#
+# Both VTKs take the same vtk.module keys and the module's sources compile unchanged against
+# both, so what differs is only which packages are found and which components are asked for.
+# Sets lamina_vtk_components (the components find_package(VTK) was asked for).
+
+# Debian's VTK 9.1 and ParaView's VTK both export VTK::mpi: MPI must be found before VTK or
+# configuration fails.
+find_package(MPI COMPONENTS C)
+
+# What the module itself links (vtk.module's DEPENDS and PRIVATE_DEPENDS).
+set(lamina_module_vtk_components
+  CommonCore CommonDataModel CommonExecutionModel CommonMath CommonMisc CommonTransforms
+  RenderingCore RenderingOpenGL2 RenderingVolume ImagingCore opengl glew)
+
+if (LAMINA_PARAVIEW)
+  # Only the components the plugin needs: asking for all of ParaView would also ask for its Qt
+  # client's development packages.
+  find_package(ParaView 5.11 REQUIRED COMPONENTS RemotingViews RemotingServerManager)
+  if (NOT ParaView_VERSION VERSION_LESS 5.12)
+    message(WARNING "Lamina's plugin flavour is built and tested against ParaView 5.11; found ${ParaView_VERSION}")
+  endif ()
+  set(lamina_vtk_components ${lamina_module_vtk_components} RenderingVolumeOpenGL2)
+  find_package(VTK 9.2 REQUIRED COMPONENTS ${lamina_vtk_components})
+  if (NOT DEFINED PARAVIEW_PLUGIN_SUBDIR)
+    set(PARAVIEW_PLUGIN_SUBDIR "paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins")
+  endif ()
+  message(STATUS "Lamina: ParaView plugin flavour, ParaView ${ParaView_VERSION}, VTK ${VTK_VERSION}")
+else ()
+  # The examples and tests need readers, sources and the context-2D stack besides.
+  set(lamina_vtk_components ${lamina_module_vtk_components}
+    RenderingVolumeOpenGL2 IOImage IOXML IOLegacy ImagingSources FiltersCore FiltersSources
+    ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2 RenderingFreeType
+    InteractionStyle)
+  find_package(VTK 9.1 REQUIRED COMPONENTS ${lamina_vtk_components})
+  message(STATUS "Lamina: VTK module flavour, VTK ${VTK_VERSION}")
+endif ()
