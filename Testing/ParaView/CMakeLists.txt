@@ -4,14 +4,18 @@
 #   paraview.standalone.*  one pvbatch process against the standalone flavour's lamina-render
 #                          (VTK 9.1) on the same scene
 #   paraview.mpi.*         mpiexec -n 2 and -n 3 pvbatch --symmetric against one process
+#   paraview.pvserver.*    mpiexec -n 2 pvserver with a pvpython client against one process
 
 # The prefix ParaView was found in (ParaView_DIR is <prefix>/<libdir>/cmake/paraview-5.11).
 get_filename_component(lamina_pv_libdir "${ParaView_DIR}/../.." ABSOLUTE)
 get_filename_component(lamina_pv_prefix "${ParaView_PREFIX_PATH}" ABSOLUTE)
-find_program(LAMINA_PVBATCH pvbatch HINTS "${lamina_pv_prefix}/bin" NO_DEFAULT_PATH)
-if (NOT LAMINA_PVBATCH)
-  message(FATAL_ERROR "pvbatch not found in ${lamina_pv_prefix}/bin (ParaView_DIR=${ParaView_DIR})")
-endif ()
+foreach (tool IN ITEMS pvbatch pvserver pvpython)
+  string(TOUPPER "${tool}" var)
+  find_program(LAMINA_${var} ${tool} HINTS "${lamina_pv_prefix}/bin" NO_DEFAULT_PATH)
+  if (NOT LAMINA_${var})
+    message(FATAL_ERROR "${tool} not found in ${lamina_pv_prefix}/bin (ParaView_DIR=${ParaView_DIR})")
+  endif ()
+endforeach ()
 find_program(LAMINA_PV_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 set(LAMINA_STANDALONE_RENDER "${PROJECT_SOURCE_DIR}/build/bin/lamina-render" CACHE FILEPATH
   "The standalone flavour's lamina-render (VTK 9.1), for the standalone-comparison tests")
@@ -31,7 +35,8 @@ set(lamina_pv_env
 function (lamina_add_pv_test name)
   add_test(NAME paraview.${name}
     COMMAND "${LAMINA_PV_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/lamina_pv_test.py" ${ARGN}
-      --pvbatch "${LAMINA_PVBATCH}" --mpiexec "${MPIEXEC_EXECUTABLE}" --plugin "${lamina_pv_plugin}"
+      --pvbatch "${LAMINA_PVBATCH}" --pvserver "${LAMINA_PVSERVER}" --pvpython "${LAMINA_PVPYTHON}"
+      --mpiexec "${MPIEXEC_EXECUTABLE}" --plugin "${lamina_pv_plugin}"
       --work "${CMAKE_CURRENT_BINARY_DIR}/output/${name}")
   set_tests_properties(paraview.${name} PROPERTIES
     ENVIRONMENT "${lamina_pv_env}" LABELS "paraview" TIMEOUT 300)
@@ -58,3 +63,8 @@ foreach (ranks IN ITEMS 2 3)
     set_tests_properties(paraview.mpi.${ranks}ranks.${mode} PROPERTIES PROCESSORS ${ranks})
   endforeach ()
 endforeach ()
+
+# The client-server route: pvserver's two ranks render and composite, the client gets the
+# picture; the same bounds as pvbatch on two ranks (it is the same rendering).
+lamina_add_pv_test(pvserver.2ranks.view pvserver --ranks 2 --mode view --rmse 2.5e-3 --max 0.047)
+set_tests_properties(paraview.pvserver.2ranks.view PROPERTIES PROCESSORS 2)

@@ -1,8 +1,9 @@
 """Renders VTK's wavelet with Lamina's "Slice Volume" representation in pvbatch.
 
-Run by lamina_pv_test.py, in one process or under ``mpiexec -n N pvbatch --symmetric`` (every
+Run by lamina_pv_test.py, in one process, under ``mpiexec -n N pvbatch --symmetric`` (every
 rank runs this script; ParaView splits the wavelet into one piece per rank and composites the
-ranks' pictures in visibility order). Each rank prints one line
+ranks' pictures in visibility order), or in pvpython as the client of ``mpiexec -n N pvserver``
+(--connect). Each rank prints one line
 
     LAMINA-RANK {"rank": r, "ranks": n, "extent": [...], "mapper": "..."}
 
@@ -48,14 +49,24 @@ def main():
     parser.add_argument("--compare", help="PNG to compare the screenshot with (rank 0)")
     parser.add_argument("--json", help="summary JSON (rank 0)")
     parser.add_argument("--log-dir", help="each rank writes rank-<r>.json (what it rendered) here")
+    parser.add_argument("--connect", metavar="HOST:PORT",
+                        help="run as a pvpython client of a pvserver (its ranks render)")
     parser.add_argument("--representation", default="Slice Volume",
                         help="'Volume' draws ParaView's own volume representation instead")
     args = parser.parse_args()
 
-    pm = servermanager.vtkProcessModule.GetProcessModule()
-    rank, ranks = pm.GetPartitionId(), pm.GetNumberOfLocalPartitions()
-
-    LoadPlugin(args.plugin, remote=False, ns=globals())
+    if args.connect:
+        # Client of a pvserver: the plugin is loaded on both sides (the client needs its XML,
+        # the server ranks its classes); the data and the rendering stay on the server's ranks.
+        host, port = args.connect.rsplit(":", 1)
+        Connect(host, int(port))
+        LoadPlugin(args.plugin, remote=False, ns=globals())
+        LoadPlugin(args.plugin, remote=True, ns=globals())
+        rank, ranks = 0, servermanager.ActiveConnection.GetNumberOfDataPartitions()
+    else:
+        pm = servermanager.vtkProcessModule.GetProcessModule()
+        rank, ranks = pm.GetPartitionId(), pm.GetNumberOfLocalPartitions()
+        LoadPlugin(args.plugin, remote=False, ns=globals())
 
     r = args.half_width
     wavelet = Wavelet()
@@ -94,20 +105,10 @@ def main():
     Render(view)
 
     # What this rank's mapper drew: the representation is the composite representation's
-    # active one ("Slice Volume"); its actor's mapper holds the piece this rank renders.
-    rep = display.GetClientSideObject().GetActiveRepresentation()
-    mapper = rep.GetActor().GetMapper()
-    piece = mapper.GetInputDataObject(0, 0) if mapper is not None else None
-    line = {"rank": rank, "ranks": ranks,
-            "extent": list(piece.GetExtent()) if piece is not None else None,
-            "bounds": list(piece.GetBounds()) if piece is not None else None,
-            "mapper": mapper.GetClassName() if mapper is not None else None,
-            "representation": rep.GetClassName()}
-    print("LAMINA-RANK " + json.dumps(line), flush=True)
-    if args.log_dir:
-        # One file per rank: the ranks' stdout lines may interleave.
-        with open(os.path.join(args.log_dir, "rank-%d.json" % rank), "w") as f:
-            json.dump(line, f)
+    # active one ("Slice Volume"); its actor's mapper holds the piece this rank renders. (A
+    # client has no data: the server's ranks hold it.)
+    if not args.connect:
+        log_rank(args, display, rank, ranks)
 
     SaveScreenshot(args.out, view, ImageResolution=[args.size, args.size],
                    TransparentBackground=0)
@@ -131,10 +132,27 @@ def main():
     # Proxies made inside a function outlive the session at interpreter exit unless deleted
     # here, and the render view's destructor then makes a dead GLX context current (an X error
     # that exits pvbatch with 1).
-    del rep, mapper, piece
     Delete(display)
     Delete(view)
     Delete(wavelet)
+    if args.connect:
+        Disconnect()
+
+
+def log_rank(args, display, rank, ranks):
+    rep = display.GetClientSideObject().GetActiveRepresentation()
+    mapper = rep.GetActor().GetMapper()
+    piece = mapper.GetInputDataObject(0, 0) if mapper is not None else None
+    line = {"rank": rank, "ranks": ranks,
+            "extent": list(piece.GetExtent()) if piece is not None else None,
+            "bounds": list(piece.GetBounds()) if piece is not None else None,
+            "mapper": mapper.GetClassName() if mapper is not None else None,
+            "representation": rep.GetClassName()}
+    print("LAMINA-RANK " + json.dumps(line), flush=True)
+    if args.log_dir:
+        # One file per rank: the ranks' stdout lines may interleave.
+        with open(os.path.join(args.log_dir, "rank-%d.json" % rank), "w") as f:
+            json.dump(line, f)
 
 
 def compare_png(path_a, path_b):

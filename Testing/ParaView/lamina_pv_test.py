@@ -8,6 +8,8 @@
               picture; every rank must have rendered its own piece (extents logged and checked:
               N different pieces that tile the whole extent) and the composited picture must
               agree with the one-process picture.
+  pvserver    `mpiexec -n N pvserver` and a pvpython client that connects, loads the plugin on
+              both sides and renders remotely: the client's picture against the one-process one.
 
 Each test starts its own Xvfb (Debian's ParaView renders through GLX; -displayfd picks a free
 display, so tests can run in parallel) and prints the numbers it asserts.
@@ -159,12 +161,72 @@ def test_mpi(args, env, work):
     return failures
 
 
+def free_port():
+    import socket
+    with socket.socket() as s:
+        s.bind(("localhost", 0))
+        return s.getsockname()[1]
+
+
+def test_pvserver(args, env, work):
+    import threading
+    failures = []
+    one = os.path.join(work, "pvbatch-1.png")
+    lines_one, _ = pvbatch(args, 1, one, [], env)
+    check_mapper(lines_one, 1, failures)
+    port = free_port()
+    server_cmd = [args.mpiexec, "-n", str(args.ranks), "--oversubscribe", args.pvserver,
+                  "--server-port=%d" % port]
+    print("+ " + " ".join(server_cmd), flush=True)
+    server = subprocess.Popen(server_cmd, env=env, stdout=subprocess.PIPE,
+                              stderr=subprocess.STDOUT, text=True)
+    server_output, ready = [], threading.Event()
+
+    def read_server():
+        for line in server.stdout:
+            server_output.append(line)
+            if "Accepting connection" in line:
+                ready.set()
+        ready.set()
+    threading.Thread(target=read_server, daemon=True).start()
+    try:
+        if not ready.wait(120) or server.poll() is not None:
+            print("".join(server_output))
+            raise SystemExit("pvserver did not start")
+        client_png = os.path.join(work, "pvserver-%d.png" % args.ranks)
+        summary_file = os.path.join(work, "client-summary.json")
+        cmd = [args.pvpython, RENDER_SCRIPT, "--connect", "localhost:%d" % port, "--plugin",
+               args.plugin, "--out", client_png, "--mode", args.mode, "--blend", args.blend,
+               "--compare", one, "--json", summary_file]
+        code, output = run(cmd, env)
+        if code != 0 or not os.path.exists(summary_file):
+            print(output)
+            raise SystemExit("the pvpython client failed (exit code %d)" % code)
+        with open(summary_file) as f:
+            summary = json.load(f)
+    finally:
+        try:
+            server.wait(timeout=60)  # a pvserver without --multi-clients exits with its client
+        except subprocess.TimeoutExpired:
+            server.kill()
+    if summary["ranks"] != args.ranks:
+        failures.append("the server reports %d data partitions, not %d" % (summary["ranks"], args.ranks))
+    compare = summary["compare"]
+    print("pvserver on %d ranks (%d data partitions) + pvpython client against one pvbatch process:"
+          % (args.ranks, summary["ranks"]))
+    check("RMSE", compare["rmse"], args.rmse, failures)
+    check("largest difference", compare["max_abs_error"], args.max, failures)
+    return failures
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("test", choices=["standalone", "mpi"])
+    parser.add_argument("test", choices=["standalone", "mpi", "pvserver"])
     parser.add_argument("--pvbatch", required=True)
     parser.add_argument("--mpiexec", default="mpiexec")
+    parser.add_argument("--pvserver", help="pvserver (the pvserver test)")
+    parser.add_argument("--pvpython", help="pvpython (the pvserver test's client)")
     parser.add_argument("--plugin", required=True)
     parser.add_argument("--lamina-render", help="the standalone flavour's lamina-render")
     parser.add_argument("--mode", choices=["view", "axis"], default="view")
@@ -183,7 +245,8 @@ def main():
     os.makedirs(work, exist_ok=True)
     with Xvfb() as x:
         env["DISPLAY"] = x.display
-        failures = (test_standalone if args.test == "standalone" else test_mpi)(args, env, work)
+        test = {"standalone": test_standalone, "mpi": test_mpi, "pvserver": test_pvserver}
+        failures = test[args.test](args, env, work)
     print("images in " + work)
     if failures:
         print("FAILED: " + "; ".join(failures))
