@@ -5,14 +5,16 @@
 #                          (VTK 9.1) on the same scene
 #   paraview.mpi.*         mpiexec -n 2 and -n 3 pvbatch --symmetric against one process
 #   paraview.pvserver.*    mpiexec -n 2 pvserver with a pvpython client against one process
+#   paraview.gui           ParaView's GUI runs a script that loads the plugin and shows the
+#                          wavelet as "Slice Volume"
 
 # The prefix ParaView was found in (ParaView_DIR is <prefix>/<libdir>/cmake/paraview-5.11).
 get_filename_component(lamina_pv_libdir "${ParaView_DIR}/../.." ABSOLUTE)
 get_filename_component(lamina_pv_prefix "${ParaView_PREFIX_PATH}" ABSOLUTE)
-foreach (tool IN ITEMS pvbatch pvserver pvpython)
+foreach (tool IN ITEMS pvbatch pvserver pvpython paraview)
   string(TOUPPER "${tool}" var)
-  find_program(LAMINA_${var} ${tool} HINTS "${lamina_pv_prefix}/bin" NO_DEFAULT_PATH)
-  if (NOT LAMINA_${var})
+  find_program(LAMINA_PV_${var} ${tool} HINTS "${lamina_pv_prefix}/bin" NO_DEFAULT_PATH)
+  if (NOT LAMINA_PV_${var})
     message(FATAL_ERROR "${tool} not found in ${lamina_pv_prefix}/bin (ParaView_DIR=${ParaView_DIR})")
   endif ()
 endforeach ()
@@ -35,7 +37,8 @@ set(lamina_pv_env
 function (lamina_add_pv_test name)
   add_test(NAME paraview.${name}
     COMMAND "${LAMINA_PV_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/lamina_pv_test.py" ${ARGN}
-      --pvbatch "${LAMINA_PVBATCH}" --pvserver "${LAMINA_PVSERVER}" --pvpython "${LAMINA_PVPYTHON}"
+      --pvbatch "${LAMINA_PV_PVBATCH}" --pvserver "${LAMINA_PV_PVSERVER}" --pvpython "${LAMINA_PV_PVPYTHON}"
+      --paraview "${LAMINA_PV_PARAVIEW}"
       --mpiexec "${MPIEXEC_EXECUTABLE}" --plugin "${lamina_pv_plugin}"
       --work "${CMAKE_CURRENT_BINARY_DIR}/output/${name}")
   set_tests_properties(paraview.${name} PROPERTIES
@@ -64,7 +67,16 @@ foreach (ranks IN ITEMS 2 3)
   endforeach ()
 endforeach ()
 
+# Maximum intensity on several ranks: OVER-compositing the ranks' pictures is not a maximum, and
+# the representation says so.
+lamina_add_pv_test(mpi.2ranks.mip.warns mpi --ranks 2 --mode view --blend mip
+  --expect-warning "ParaView composites the ranks' pictures OVER one another" --rmse 1 --max 1)
+set_tests_properties(paraview.mpi.2ranks.mip.warns PROPERTIES PROCESSORS 2)
+
 # The client-server route: pvserver's two ranks render and composite, the client gets the
 # picture; the same bounds as pvbatch on two ranks (it is the same rendering).
 lamina_add_pv_test(pvserver.2ranks.view pvserver --ranks 2 --mode view --rmse 2.5e-3 --max 0.047)
 set_tests_properties(paraview.pvserver.2ranks.view PROPERTIES PROCESSORS 2)
+
+# The GUI: the plugin loads there and its representation type is offered and draws.
+lamina_add_pv_test(gui gui --rmse 1 --max 1)

@@ -8,6 +8,9 @@
               picture; every rank must have rendered its own piece (extents logged and checked:
               N different pieces that tile the whole extent) and the composited picture must
               agree with the one-process picture.
+  gui         ParaView's GUI (`paraview --script --exit` under Xvfb): its Python loads the plugin,
+              the GUI offers "Slice Volume" among image data's representations, and the view
+              draws the wavelet with it (the mapper checked, the picture not blank).
   pvserver    `mpiexec -n N pvserver` and a pvpython client that connects, loads the plugin on
               both sides and renders remotely: the client's picture against the one-process one.
 
@@ -67,6 +70,7 @@ def pvbatch(args, ranks, out, extra, env):
     cmd += [RENDER_SCRIPT, "--plugin", args.plugin, "--out", out, "--mode", args.mode,
             "--blend", args.blend, "--log-dir", log_dir, "--json", summary_file] + extra
     code, output = run(cmd, env)
+    pvbatch.last_output = output
     rank_lines, summary = [], None
     for name in sorted(os.listdir(log_dir)):
         with open(os.path.join(log_dir, name)) as f:
@@ -152,6 +156,13 @@ def test_mpi(args, env, work):
         failures.append("the pieces cover %d of the %d points" % (len(covered), count(whole)))
     print("pieces: %s; together %d of the whole extent's %d points" % (
         extents, len(covered), count(whole)))
+    if args.expect_warning:
+        # A blend mode OVER-compositing cannot give across ranks: the warning, not the picture.
+        warned = args.expect_warning in pvbatch.last_output
+        print("warning '%s' printed: %s" % (args.expect_warning, "yes" if warned else "NO"))
+        if not warned:
+            failures.append("no warning '%s'" % args.expect_warning)
+        return failures
     compare = summary["compare"]
     if "error" in compare:
         raise SystemExit(compare["error"])
@@ -219,14 +230,49 @@ def test_pvserver(args, env, work):
     return failures
 
 
+def test_gui(args, env, work):
+    failures = []
+    out = os.path.join(work, "gui.json")
+    if os.path.exists(out):
+        os.remove(out)
+    # A home of its own and --dr: no user settings, no crash-recovery or welcome dialog that
+    # would wait for a click.
+    home = tempfile.mkdtemp(prefix="gui-home-", dir=work)
+    gui_env = dict(env, LAMINA_PV_GUI_OUT=out, LAMINA_PV_PLUGIN=args.plugin, HOME=home,
+                   XDG_CONFIG_HOME=os.path.join(home, ".config"), XDG_RUNTIME_DIR=home)
+    try:
+        code, output = run([args.paraview, "--dr", "--script=" +
+                            os.path.join(HERE, "lamina_pv_gui.py"), "--exit"], gui_env,
+                           timeout=180)
+    except subprocess.TimeoutExpired:
+        raise SystemExit("the GUI did not exit within 180 s")
+    if not os.path.exists(out):
+        print(output)
+        raise SystemExit("the GUI did not run the script (exit code %d)" % code)
+    with open(out) as f:
+        seen = json.load(f)
+    print("the GUI offers: %s" % ", ".join(seen["types"]))
+    print("drawn with %s / %s, blend %s; %d of %d pixels differ from the background" % (
+        seen["class"], seen["mapper"], seen["blend"], seen["changed_pixels"], seen["pixels"]))
+    if "Slice Volume" not in seen["types"] or seen["representation"] != "Slice Volume":
+        failures.append("the GUI does not offer Slice Volume")
+    if seen["class"] != "vtkTextureSliceVolumeRepresentation" or \
+            seen["mapper"] != "vtkTextureSliceVolumeMapper":
+        failures.append("drawn with %s / %s" % (seen["class"], seen["mapper"]))
+    if seen["changed_pixels"] < seen["pixels"] // 10:
+        failures.append("the view shows almost nothing")
+    return failures
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("test", choices=["standalone", "mpi", "pvserver"])
+    parser.add_argument("test", choices=["standalone", "mpi", "pvserver", "gui"])
     parser.add_argument("--pvbatch", required=True)
     parser.add_argument("--mpiexec", default="mpiexec")
     parser.add_argument("--pvserver", help="pvserver (the pvserver test)")
     parser.add_argument("--pvpython", help="pvpython (the pvserver test's client)")
+    parser.add_argument("--paraview", help="the GUI (the gui test)")
     parser.add_argument("--plugin", required=True)
     parser.add_argument("--lamina-render", help="the standalone flavour's lamina-render")
     parser.add_argument("--mode", choices=["view", "axis"], default="view")
@@ -234,6 +280,8 @@ def main():
     parser.add_argument("--ranks", type=int, default=2)
     parser.add_argument("--rmse", type=float, required=True, help="bound on the RMSE")
     parser.add_argument("--max", type=float, required=True, help="bound on the largest difference")
+    parser.add_argument("--expect-warning", metavar="TEXT",
+                        help="mpi: expect this warning instead of comparing the pictures")
     parser.add_argument("--work", help="folder for the images (default: a temporary one)")
     args = parser.parse_args()
 
@@ -245,7 +293,8 @@ def main():
     os.makedirs(work, exist_ok=True)
     with Xvfb() as x:
         env["DISPLAY"] = x.display
-        test = {"standalone": test_standalone, "mpi": test_mpi, "pvserver": test_pvserver}
+        test = {"standalone": test_standalone, "mpi": test_mpi, "pvserver": test_pvserver,
+                "gui": test_gui}
         failures = test[args.test](args, env, work)
     print("images in " + work)
     if failures:

@@ -1,5 +1,6 @@
 #include "vtkTextureSliceVolumeRepresentation.h"
 
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkTextureSliceVolumeMapper.h"
 
@@ -33,6 +34,28 @@ void vtkTextureSliceVolumeRepresentation::SetSlicingMode(int mode)
     return;
   }
   this->GetSliceMapper()->SetSlicingMode(mode);
+}
+
+void vtkTextureSliceVolumeRepresentation::SetBlendMode(int mode)
+{
+  if (mode < vtkVolumeMapper::COMPOSITE_BLEND || mode > vtkVolumeMapper::ISOSURFACE_BLEND)
+  {
+    vtkErrorMacro("BlendMode " << mode
+                               << " is not one of this representation's blend modes (0 composite, "
+                                  "1 maximum, 2 minimum, 3 average, 4 additive, 5 isosurface)");
+    return;
+  }
+  this->Superclass::SetBlendMode(mode);
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  const int ranks = controller ? controller->GetNumberOfProcesses() : 1;
+  if (ranks > 1 && mode != vtkVolumeMapper::COMPOSITE_BLEND &&
+    mode != vtkVolumeMapper::ISOSURFACE_BLEND)
+  {
+    vtkWarningMacro("BlendMode " << mode << " on " << ranks
+                                 << " ranks: ParaView composites the ranks' pictures OVER one "
+                                    "another, so maximum, minimum, average and additive blending "
+                                    "are right only where one rank's piece covers a pixel");
+  }
 }
 
 void vtkTextureSliceVolumeRepresentation::SetSlicesPerVoxel(double slicesPerVoxel)

@@ -44,6 +44,15 @@ public:
   void SetAutoAdjustSlices(bool on);
   ///@}
 
+  /**
+   * The blend mode (vtkVolumeMapper::BlendModes: composite, maximum and minimum intensity,
+   * average, additive, isosurface). With several ranks, ParaView composites the ranks' pictures
+   * OVER one another in visibility order: right for composite and isosurfaces, not for the
+   * others (a maximum over ranks is not an OVER of their maxima); choosing one of those with
+   * more than one rank warns.
+   */
+  void SetBlendMode(int mode);
+
   /// The mapper this representation renders with.
   vtkTextureSliceVolumeMapper* GetSliceMapper();
 
