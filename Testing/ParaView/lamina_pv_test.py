@@ -94,6 +94,16 @@ def check(name, value, bound, failures):
         failures.append(name)
 
 
+def check_pictures(title, compare, args, failures):
+    """The RMSE and largest difference of two pictures (compare), against the test's bounds."""
+    if "error" in compare:
+        raise SystemExit(compare["error"])
+    print(title)
+    check("RMSE", compare["rmse"], args.rmse, failures)
+    check("largest difference", compare["max_abs_error"], args.max, failures)
+    return failures
+
+
 def check_mapper(rank_lines, ranks, failures):
     if len(rank_lines) != ranks:
         failures.append("expected %d rank lines, got %d" % (ranks, len(rank_lines)))
@@ -125,11 +135,8 @@ def test_standalone(args, env, work):
         print(output)
         raise SystemExit("lamina-render failed (exit code %d)" % code)
     stats = json.loads(output[output.index("{"):])
-    compare = stats["compare"]
-    print("standalone lamina-render (VTK 9.1) against pvbatch's Slice Volume (ParaView 5.11, VTK 9.2):")
-    check("RMSE", compare["rmse"], args.rmse, failures)
-    check("largest difference", compare["max_abs_error"], args.max, failures)
-    return failures
+    return check_pictures("standalone lamina-render (VTK 9.1) against pvbatch's Slice Volume "
+                          "(ParaView 5.11, VTK 9.2):", stats["compare"], args, failures)
 
 
 def test_mpi(args, env, work):
@@ -163,13 +170,8 @@ def test_mpi(args, env, work):
         if not warned:
             failures.append("no warning '%s'" % args.expect_warning)
         return failures
-    compare = summary["compare"]
-    if "error" in compare:
-        raise SystemExit(compare["error"])
-    print("%d ranks against one process (%d lit pixels):" % (args.ranks, compare["lit_pixels"]))
-    check("RMSE", compare["rmse"], args.rmse, failures)
-    check("largest difference", compare["max_abs_error"], args.max, failures)
-    return failures
+    return check_pictures("%d ranks against one process (%d lit pixels):" % (
+        args.ranks, summary["compare"].get("lit_pixels", 0)), summary["compare"], args, failures)
 
 
 def free_port():
@@ -222,12 +224,9 @@ def test_pvserver(args, env, work):
             server.kill()
     if summary["ranks"] != args.ranks:
         failures.append("the server reports %d data partitions, not %d" % (summary["ranks"], args.ranks))
-    compare = summary["compare"]
-    print("pvserver on %d ranks (%d data partitions) + pvpython client against one pvbatch process:"
-          % (args.ranks, summary["ranks"]))
-    check("RMSE", compare["rmse"], args.rmse, failures)
-    check("largest difference", compare["max_abs_error"], args.max, failures)
-    return failures
+    return check_pictures("pvserver on %d ranks (%d data partitions) + pvpython client against "
+                          "one pvbatch process:" % (args.ranks, summary["ranks"]),
+                          summary["compare"], args, failures)
 
 
 def test_gui(args, env, work):
