@@ -130,7 +130,8 @@ bool vtkTransferFunctionAdaptor::ResolveRange(double range[2]) const
   }
   range[0] = VTK_DOUBLE_MAX;
   range[1] = -VTK_DOUBLE_MAX;
-  auto merge = [range](const double* r) {
+  auto merge = [range](const double* r)
+  {
     range[0] = std::min(range[0], r[0]);
     range[1] = std::max(range[1], r[1]);
   };
@@ -169,11 +170,12 @@ bool vtkTransferFunctionAdaptor::ResolveRange(double range[2]) const
 }
 
 //------------------------------------------------------------------------------
-void vtkTransferFunctionAdaptor::EvaluateExact(double s, double rgba[4]) const
+void vtkTransferFunctionAdaptor::EvaluateFunctions(
+  double s, double rgb[3], double& alpha, double& unit) const
 {
-  double rgb[3] = { 1.0, 1.0, 1.0 };
-  double alpha = 1.0;
-  double unit = this->UnitDistance;
+  rgb[0] = rgb[1] = rgb[2] = 1.0;
+  alpha = 1.0;
+  unit = this->UnitDistance;
   if (this->Property)
   {
     vtkVolumeProperty* p = this->Property;
@@ -204,12 +206,211 @@ void vtkTransferFunctionAdaptor::EvaluateExact(double s, double rgba[4]) const
       alpha = this->Opacity->GetValue(s);
     }
   }
+  for (int c = 0; c < 3; ++c)
+  {
+    rgb[c] = std::min(1.0, std::max(0.0, rgb[c]));
+  }
+  alpha = std::min(1.0, std::max(0.0, alpha));
+}
+
+void vtkTransferFunctionAdaptor::EvaluateExact(double s, double rgba[4]) const
+{
+  double rgb[3], alpha, unit;
+  this->EvaluateFunctions(s, rgb, alpha, unit);
   const double a = CorrectOpacity(alpha, this->SampleDistance / unit);
   for (int c = 0; c < 3; ++c)
   {
-    rgba[c] = std::min(1.0, std::max(0.0, rgb[c])) * a;
+    rgba[c] = rgb[c] * a;
   }
   rgba[3] = a;
+}
+
+//------------------------------------------------------------------------------
+// Pre-integration. Along a segment of length L the scalar runs linearly from s_f to s_b; the
+// emission-absorption integral over it, front to back, is
+//   alpha = 1 - exp(-int_0^L tau), C = int_0^L c tau exp(-int_0^t tau) dt,
+// with the extinction tau(s) = -ln(1 - alpha_TF(s)) / unit distance (so that a constant scalar
+// gives VTK's 1 - (1 - alpha_TF)^(L / unit)). Between two table nodes the segment spends
+// k = L / |j - i| per node interval, so entry (i, j) is the front-to-back composite of the |j - i|
+// node-interval steps from node i to node j, each of length k. For one k (one |j - i|) the
+// entries are the windows of |j - i| consecutive steps: prefix and suffix composites over blocks
+// of that length give every window with two OVER operations (van Herk / Gil-Werman), O(N) per
+// |j - i| and O(N^2) for the table, every operation a sum of non-negative terms (stable).
+namespace
+{
+// Premultiplied RGBA, front to back: a OVER b.
+struct Segment
+{
+  double C[3] = { 0.0, 0.0, 0.0 };
+  double A = 0.0;
+};
+
+inline Segment Over(const Segment& front, const Segment& back)
+{
+  Segment out;
+  const double t = 1.0 - front.A;
+  for (int c = 0; c < 3; ++c)
+  {
+    out.C[c] = front.C[c] + t * back.C[c];
+  }
+  out.A = front.A + t * back.A;
+  return out;
+}
+
+// A piece of constant colour and extinction of length `length`.
+inline Segment Constant(const double rgb[3], double tau, double length)
+{
+  Segment s;
+  s.A = -std::expm1(-tau * length);
+  for (int c = 0; c < 3; ++c)
+  {
+    s.C[c] = rgb[c] * s.A;
+  }
+  return s;
+}
+
+// Every window of `d` consecutive steps (front to back): out[a] = steps[a] o ... o steps[a+d-1].
+void SlidingComposites(const std::vector<Segment>& steps, int d, std::vector<Segment>& out)
+{
+  const int n = static_cast<int>(steps.size());
+  assert(d >= 1 && d <= n);
+  std::vector<Segment> prefix(n), suffix(n);
+  for (int m = 0; m < n; ++m)
+  {
+    prefix[m] = (m % d == 0) ? steps[m] : Over(prefix[m - 1], steps[m]);
+  }
+  for (int m = n - 1; m >= 0; --m)
+  {
+    suffix[m] = (m % d == d - 1 || m == n - 1) ? steps[m] : Over(steps[m], suffix[m + 1]);
+  }
+  out.resize(n - d + 1);
+  for (int a = 0; a + d <= n; ++a)
+  {
+    out[a] = (a % d == 0) ? suffix[a] : Over(suffix[a], prefix[a + d - 1]);
+  }
+}
+}
+
+void vtkTransferFunctionAdaptor::BuildPreIntegratedTable(int n, std::vector<float>& table) const
+{
+  assert(n >= 2);
+  const double r0 = this->TableRange[0], h = (this->TableRange[1] - r0) / (n - 1.0);
+  const double length = this->SampleDistance;
+  constexpr int q = 16; // sub-samples per node interval (midpoints) for the steps
+  // The functions at the nodes and at q midpoints of every node interval.
+  struct Sample
+  {
+    double Rgb[3];
+    double Tau;
+  };
+  auto sample = [this](double s)
+  {
+    Sample out;
+    double alpha, unit;
+    this->EvaluateFunctions(s, out.Rgb, alpha, unit);
+    out.Tau = alpha >= 1.0 ? 1e30 : -std::log1p(-alpha) / unit;
+    return out;
+  };
+  std::vector<Sample> nodes(n), mids(static_cast<size_t>(n - 1) * q);
+  for (int i = 0; i < n; ++i)
+  {
+    nodes[i] = sample(r0 + h * i);
+  }
+  for (int m = 0; m + 1 < n; ++m)
+  {
+    for (int r = 0; r < q; ++r)
+    {
+      mids[static_cast<size_t>(m) * q + r] = sample(r0 + h * (m + (r + 0.5) / q));
+    }
+  }
+
+  table.assign(4 * static_cast<size_t>(n) * n, 0.0f);
+  auto store = [&table, n](int front, int back, const Segment& seg)
+  {
+    float* t = table.data() + 4 * (static_cast<size_t>(back) * n + front);
+    for (int c = 0; c < 3; ++c)
+    {
+      t[c] = static_cast<float>(seg.C[c]);
+    }
+    t[3] = static_cast<float>(seg.A);
+  };
+  for (int i = 0; i < n; ++i)
+  {
+    store(i, i, Constant(nodes[i].Rgb, nodes[i].Tau, length));
+  }
+  std::vector<Segment> up(n - 1), down(n - 1), windows;
+  for (int d = 1; d < n; ++d)
+  {
+    const double k = length / d / q; // the length of one sub-sample
+    for (int m = 0; m + 1 < n; ++m)
+    {
+      // Node m to m+1 (scalar rising), and node m+1 to m (falling), q pieces each.
+      Segment rising, falling;
+      for (int r = 0; r < q; ++r)
+      {
+        const Sample& a = mids[static_cast<size_t>(m) * q + r];
+        const Sample& b = mids[static_cast<size_t>(m) * q + (q - 1 - r)];
+        rising = Over(rising, Constant(a.Rgb, a.Tau, k));
+        falling = Over(falling, Constant(b.Rgb, b.Tau, k));
+      }
+      up[m] = rising;
+      // Front to back from the top node down: step t leaves node n-1-t.
+      down[n - 2 - m] = falling;
+    }
+    SlidingComposites(up, d, windows);
+    for (int i = 0; i + d < n; ++i)
+    {
+      store(i, i + d, windows[i]);
+    }
+    SlidingComposites(down, d, windows);
+    for (int t = 0; t + d < n; ++t)
+    {
+      const int front = n - 1 - t;
+      store(front, front - d, windows[t]);
+    }
+  }
+}
+
+void vtkTransferFunctionAdaptor::EvaluateSegmentExact(
+  double front, double back, double length, int steps, double rgba[4]) const
+{
+  // Midpoint pieces of constant colour and extinction, front to back.
+  Segment total;
+  for (int i = 0; i < steps; ++i)
+  {
+    const double s = front + (back - front) * (i + 0.5) / steps;
+    double rgb[3], alpha, unit;
+    this->EvaluateFunctions(s, rgb, alpha, unit);
+    const double tau = alpha >= 1.0 ? 1e30 : -std::log1p(-alpha) / unit;
+    total = Over(total, Constant(rgb, tau, length / steps));
+  }
+  std::copy(total.C, total.C + 3, rgba);
+  rgba[3] = total.A;
+}
+
+void vtkTransferFunctionAdaptor::MapSegment(double front, double back, double rgba[4]) const
+{
+  // Bilinear between the table's nodes, as a GL_LINEAR 2D texture samples it.
+  const int n = this->GetPreIntegratedTableSize();
+  assert(n >= 2);
+  const double w = this->TableRange[1] - this->TableRange[0];
+  auto coordinate = [&](double s, int& i0, double& f)
+  {
+    const double x = std::min(n - 1.0, std::max(0.0, (s - this->TableRange[0]) / w * (n - 1.0)));
+    i0 = std::min(n - 2, static_cast<int>(x));
+    f = x - i0;
+  };
+  int i, j;
+  double fi, fj;
+  coordinate(front, i, fi);
+  coordinate(back, j, fj);
+  const float* t = this->PreIntegrated.data();
+  for (int c = 0; c < 4; ++c)
+  {
+    auto at = [&](int a, int b) { return t[4 * (static_cast<size_t>(b) * n + a) + c]; };
+    rgba[c] = (1 - fj) * ((1 - fi) * at(i, j) + fi * at(i + 1, j)) +
+      fj * ((1 - fi) * at(i, j + 1) + fi * at(i + 1, j + 1));
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -264,8 +465,8 @@ void vtkTransferFunctionAdaptor::SampleTable(int size, std::vector<float>& value
   const double r0 = this->TableRange[0], width = this->TableRange[1] - this->TableRange[0];
   for (int i = 0; i < size; ++i)
   {
-    const double s = this->Interpolate ? r0 + width * i / (size - 1.0)
-                                       : r0 + width * (i + 0.5) / size;
+    const double s =
+      this->Interpolate ? r0 + width * i / (size - 1.0) : r0 + width * (i + 0.5) / size;
     double rgba[4];
     this->EvaluateExact(s, rgba);
     std::copy(rgba, rgba + 4, values.begin() + 4 * i);
@@ -298,7 +499,8 @@ double vtkTransferFunctionAdaptor::MeasureError(const std::vector<float>& values
   // The functions' kinks fall between those points: every node, and every segment's midpoint
   // (where a midpoint/sharpness curve turns).
   std::vector<double> kinks;
-  auto addOpacity = [&kinks](vtkPiecewiseFunction* f) {
+  auto addOpacity = [&kinks](vtkPiecewiseFunction* f)
+  {
     for (int j = 0; f && j < f->GetSize(); ++j)
     {
       double v[4], w[4];
@@ -311,7 +513,8 @@ double vtkTransferFunctionAdaptor::MeasureError(const std::vector<float>& values
       }
     }
   };
-  auto addColor = [&kinks](vtkColorTransferFunction* f) {
+  auto addColor = [&kinks](vtkColorTransferFunction* f)
+  {
     for (int j = 0; f && j < f->GetSize(); ++j)
     {
       double v[6], w[6];
@@ -375,13 +578,13 @@ bool vtkTransferFunctionAdaptor::InternalUpdate()
     if ((gray && !this->Property->GetGrayTransferFunction(this->Component)) ||
       !this->Property->GetScalarOpacity(this->Component))
     {
-      vtkErrorMacro("The volume property has no transfer function for component "
-        << this->Component);
+      vtkErrorMacro(
+        "The volume property has no transfer function for component " << this->Component);
       return false;
     }
   }
-  const double unit =
-    this->Property ? this->Property->GetScalarOpacityUnitDistance(this->Component) : this->UnitDistance;
+  const double unit = this->Property ? this->Property->GetScalarOpacityUnitDistance(this->Component)
+                                     : this->UnitDistance;
   if (!(this->SampleDistance > 0.0) || !std::isfinite(this->SampleDistance))
   {
     vtkErrorMacro("SampleDistance " << this->SampleDistance << " must be finite and > 0");
@@ -389,15 +592,16 @@ bool vtkTransferFunctionAdaptor::InternalUpdate()
   }
   if (!(unit > 0.0) || !std::isfinite(unit))
   {
-    vtkErrorMacro("The unit distance (ScalarOpacityUnitDistance) " << unit
-                                                                    << " must be finite and > 0");
+    vtkErrorMacro(
+      "The unit distance (ScalarOpacityUnitDistance) " << unit << " must be finite and > 0");
     return false;
   }
   double range[2];
   if (!this->ResolveRange(range) || !std::isfinite(range[0]) || !std::isfinite(range[1]))
   {
-    vtkErrorMacro("The scalar range [" << range[0] << ", " << range[1]
-                                       << "] is empty: set ScalarRange or give the functions points");
+    vtkErrorMacro("The scalar range ["
+      << range[0] << ", " << range[1]
+      << "] is empty: set ScalarRange or give the functions points");
     return false;
   }
   this->TableRange[0] = range[0];
@@ -408,7 +612,8 @@ bool vtkTransferFunctionAdaptor::InternalUpdate()
   {
     this->Table->Build();
     this->Interpolate = false;
-    this->SampleTable(static_cast<int>(std::max<vtkIdType>(1, this->Table->GetNumberOfTableValues())), values);
+    this->SampleTable(
+      static_cast<int>(std::max<vtkIdType>(1, this->Table->GetNumberOfTableValues())), values);
     this->MaximumError = 0.0; // copied entry for entry: exact up to float rounding
   }
   else
@@ -427,6 +632,14 @@ bool vtkTransferFunctionAdaptor::InternalUpdate()
     }
   }
   this->Values.swap(values);
+  if (this->PreIntegration)
+  {
+    this->BuildPreIntegratedTable(this->PreIntegrationTableSize, this->PreIntegrated);
+  }
+  else
+  {
+    this->PreIntegrated.clear();
+  }
   return true;
 }
 

@@ -26,9 +26,20 @@
  * VTK's vtkOpenGLVolumeLookupTable: NeedsUpdate() before InternalUpdate()); GetBuildCount()
  * counts the rebuilds, so tests and the mapper can tell a table upload is due.
  *
+ * Pre-integration (SetPreIntegration(), Engel, Kraus & Ertl 2001): a second, 2D table of the
+ * premultiplied colour and opacity of a whole segment of length SampleDistance along which the
+ * scalar runs linearly from s_front to s_back, GetPreIntegrationTableSize() nodes spanning the
+ * same range on each axis (x the front scalar, y the back), meant for bilinear filtering. Each
+ * entry is the emission-absorption integral over the segment with the attenuation inside it
+ * (not Engel's approximation that drops it): the extinction is tau = -ln(1 - alpha_TF) / unit
+ * distance, the integral is composited from node-interval steps (8 midpoint pieces each) and
+ * every entry of one |back - front| is a window of equal steps, so the table costs O(N^2)
+ * composites (see BuildPreIntegratedTable in the source). It is rebuilt with the 1D table, i.e.
+ * only when a function or the sample distance changes.
+ *
  * Supports: the three inputs above, 1-component gray or RGB colour, clamping outside the range,
- * any sample distance > 0 (also below and above the unit distance).
- * Does not support yet: pre-integrated 2D tables, gradient-opacity tables, log-scale lookup
+ * any sample distance > 0 (also below and above the unit distance), pre-integrated tables.
+ * Does not support yet: gradient-opacity tables, log-scale lookup
  * tables, below/above-range colours of a vtkLookupTable, independent components (one adaptor
  * per component).
  */
@@ -39,6 +50,7 @@
 #include "vtkObject.h"
 #include "vtkSmartPointer.h" // for the inputs
 
+#include <cmath>  // for the table size
 #include <vector> // for the table
 
 class vtkColorTransferFunction;
@@ -133,6 +145,41 @@ public:
   /// The exact premultiplied, opacity-corrected RGBA of scalar s from the inputs (no table).
   void EvaluateExact(double s, double rgba[4]) const;
 
+  ///@{
+  /**
+   * Also build the pre-integrated table (see the class comment) for segments of length
+   * SampleDistance, of PreIntegrationTableSize^2 entries (default 256). Default off.
+   */
+  vtkSetMacro(PreIntegration, bool);
+  vtkGetMacro(PreIntegration, bool);
+  vtkBooleanMacro(PreIntegration, bool);
+  vtkSetClampMacro(PreIntegrationTableSize, int, 2, 4096);
+  vtkGetMacro(PreIntegrationTableSize, int);
+  ///@}
+
+  ///@{
+  /**
+   * The pre-integrated table of the last successful Update() with PreIntegration on: size^2 RGBA
+   * float quadruples, entry (front i, back j) at 4 * (j * size + i), node i at scalar
+   * r0 + (r1 - r0) * i / (size - 1). Empty when PreIntegration is off.
+   */
+  const float* GetPreIntegratedTable() const { return this->PreIntegrated.data(); }
+  int GetPreIntegratedTableSize() const
+  {
+    return static_cast<int>(std::lround(std::sqrt(this->PreIntegrated.size() / 4.0)));
+  }
+  ///@}
+
+  /// Look a segment up as the GPU would: the pre-integrated table, bilinearly interpolated.
+  void MapSegment(double front, double back, double rgba[4]) const;
+
+  /**
+   * The segment's integral from the functions themselves (no table): `steps` midpoint pieces,
+   * front to back, of length `length` / `steps` each. The reference the table is checked against.
+   */
+  void EvaluateSegmentExact(
+    double front, double back, double length, int steps, double rgba[4]) const;
+
   /// The largest deviation found when checking the last build against the exact functions.
   vtkGetMacro(MaximumError, double);
 
@@ -150,6 +197,8 @@ protected:
   bool ResolveRange(double range[2]) const;
   void SampleTable(int size, std::vector<float>& values) const;
   double MeasureError(const std::vector<float>& values) const;
+  void EvaluateFunctions(double s, double rgb[3], double& alpha, double& unit) const;
+  void BuildPreIntegratedTable(int size, std::vector<float>& table) const;
 
   vtkSmartPointer<vtkVolumeProperty> Property;
   int Component = 0;
@@ -162,8 +211,11 @@ protected:
   double ScalarRange[2] = { 0.0, 0.0 };
   double Tolerance = 1e-4;
   int MaximumTableSize = 16384;
+  bool PreIntegration = false;
+  int PreIntegrationTableSize = 256;
 
   std::vector<float> Values;
+  std::vector<float> PreIntegrated;
   double TableRange[2] = { 0.0, 1.0 };
   bool Interpolate = true;
   double MaximumError = 0.0;

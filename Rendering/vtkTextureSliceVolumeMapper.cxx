@@ -111,6 +111,7 @@ enum ShaderVariant
   VARIANT_ISOSURFACE = 4,
   VARIANT_GRADIENTS = 8,
   VARIANT_REGIONS = 16,
+  VARIANT_PREINTEGRATION = 32,
 };
 
 // The eye (perspective) or the direction of projection (parallel) in a volume's index coordinates
@@ -189,6 +190,10 @@ std::string WithDefines(const char* source, int variant)
   if (variant & VARIANT_REGIONS)
   {
     defines += "#define LAMINA_REGIONS\n";
+  }
+  if (variant & VARIANT_PREINTEGRATION)
+  {
+    defines += "#define LAMINA_PREINTEGRATION\n";
   }
   std::string shader = source;
   vtkShaderProgram::Substitute(shader, "//LAMINA::Defines", defines);
@@ -310,6 +315,12 @@ struct vtkTextureSliceVolumeMapper::Internals
   double Reduction = 1.0;
   double FullFrameSeconds = -1.0;
   vtkNew<vtkTextureObject> GradientTable; // gradient opacity over [0, a quarter of the range]
+  // Pre-integration: the adaptor of component 0 for segments of the full-quality slice spacing,
+  // its 2D table on the GPU and the build that table was uploaded from.
+  vtkNew<vtkTransferFunctionAdaptor> PreAdaptor;
+  vtkNew<vtkTextureObject> PreIntegratedTexture;
+  int PreIntegratedBuild = -1;
+  bool WarnedPreIntegration = false;
   std::vector<float> GradientTableValues;
   static constexpr int GradientTableSize = 1024;
 
@@ -333,6 +344,7 @@ struct vtkTextureSliceVolumeMapper::Internals
       this->Adaptors[i]->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
     }
     this->Geometry->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
+    this->PreAdaptor->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
     for (auto& geometry : this->StackGeometry)
     {
       geometry->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
@@ -424,6 +436,8 @@ struct vtkTextureSliceVolumeMapper::Internals
     this->IsoDepthTexture->ReleaseGraphicsResources(window);
     this->GradientTable->ReleaseGraphicsResources(window);
     this->GradientTableValues.clear();
+    this->PreIntegratedTexture->ReleaseGraphicsResources(window);
+    this->PreIntegratedBuild = -1;
     this->DepthFBO->ReleaseGraphicsResources(window);
     this->ChordTexture->ReleaseGraphicsResources(window);
     this->ChordFBO->ReleaseGraphicsResources(window);
@@ -716,22 +730,24 @@ bool vtkTextureSliceVolumeMapper::PrepareBricks(vtkOpenGLRenderWindow* win, vtkD
 // Additive and average intensity (every pixel the volume covers is opaque in them, drawn or
 // not) and multi-component data are not classified: every block is drawn. Re-classified only when
 // the table, the blend mode or the iso values change.
-void vtkTextureSliceVolumeMapper::ClassifyBlocks(
-  int shaderBlend, const double* isoValues, int numberOfIsoValues, int components)
+void vtkTextureSliceVolumeMapper::ClassifyBlocks(int shaderBlend, const double* isoValues,
+  int numberOfIsoValues, int components, bool preIntegration)
 {
   Internals& in = *this->Internal;
   vtkTransferFunctionAdaptor* adaptor = in.Adaptors[0];
   std::vector<double> key = { static_cast<double>(shaderBlend), static_cast<double>(components),
     static_cast<double>(adaptor->GetBuildCount()), static_cast<double>(in.LayoutGeneration),
-    this->EmptySpaceSkipping ? 1.0 : 0.0 };
+    this->EmptySpaceSkipping ? 1.0 : 0.0, preIntegration ? 1.0 : 0.0 };
   key.insert(key.end(), isoValues, isoValues + numberOfIsoValues);
   if (key == in.ClassifiedFor)
   {
     return;
   }
   in.ClassifiedFor = key;
+  // A pre-integrated slab integrates the field between its two ends, half a slice either side
+  // of its sample: its block's range does not bound it (not classified yet: every block drawn).
   if (!this->EmptySpaceSkipping || components > 1 || shaderBlend == SB_AVERAGE ||
-    shaderBlend == SB_ADDITIVE)
+    shaderBlend == SB_ADDITIVE || preIntegration)
   {
     in.Layout->ClassifyAllVisible();
     return;
@@ -1784,6 +1800,50 @@ bool vtkTextureSliceVolumeMapper::EnsureStacks(
 }
 
 //------------------------------------------------------------------------------
+// The pre-integrated table of component 0 for slabs of `segmentLength` (world units), uploaded as
+// a 2D float texture (bilinear, clamped) when the transfer function or the length changed.
+bool vtkTextureSliceVolumeMapper::UploadPreIntegratedTable(
+  vtkOpenGLRenderWindow* win, vtkVolumeProperty* property, double segmentLength)
+{
+  Internals& in = *this->Internal;
+  vtkTransferFunctionAdaptor* adaptor = in.PreAdaptor;
+  adaptor->SetVolumeProperty(property, 0);
+  adaptor->SetSampleDistance(segmentLength);
+  adaptor->PreIntegrationOn();
+  if (!adaptor->Update())
+  {
+    vtkErrorMacro("The transfer function cannot be pre-integrated: " << in.TakeHelperError());
+    return false;
+  }
+  vtkTextureObject* tex = in.PreIntegratedTexture;
+  if (in.PreIntegratedBuild == adaptor->GetBuildCount() && tex->GetHandle() &&
+    tex->GetContext() == win)
+  {
+    return true;
+  }
+  const int n = adaptor->GetPreIntegratedTableSize();
+  tex->ReleaseGraphicsResources(win);
+  tex->SetContext(win);
+  tex->SetInternalFormat(GL_RGBA32F);
+  tex->SetWrapS(vtkTextureObject::ClampToEdge);
+  tex->SetWrapT(vtkTextureObject::ClampToEdge);
+  tex->SetMinificationFilter(vtkTextureObject::Linear);
+  tex->SetMagnificationFilter(vtkTextureObject::Linear);
+  if (!tex->Create2DFromRaw(
+        n, n, 4, VTK_FLOAT, const_cast<float*>(adaptor->GetPreIntegratedTable())))
+  {
+    vtkErrorMacro("Uploading the pre-integrated table (" << n << "x" << n << ") failed");
+    in.PreIntegratedBuild = -1;
+    return false;
+  }
+  in.PreIntegratedBuild = adaptor->GetBuildCount();
+  in.Statistics->SetTransferFunctionBytesUploaded(
+    in.Statistics->GetTransferFunctionBytesUploaded() +
+    static_cast<vtkIdType>(n) * n * 4 * static_cast<vtkIdType>(sizeof(float)));
+  return true;
+}
+
+//------------------------------------------------------------------------------
 // The gradient-opacity table: the property's gradient opacity function over gradient magnitudes
 // [0, a quarter of the scalar range] (VTK's ray caster's table range; larger magnitudes take the
 // last entry), uploaded when it changes. Without gradient opacity it is one entry of 1 (the
@@ -2063,11 +2123,6 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     vtkErrorMacro("Render needs an OpenGL render window and a volume with a property");
     return;
   }
-  if (this->PreIntegration)
-  {
-    vtkErrorMacro("Pre-integration is not supported yet: turn PreIntegration off");
-    return;
-  }
   int shaderBlend = SB_COMPOSITE;
   switch (this->BlendMode)
   {
@@ -2204,6 +2259,18 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     vtkErrorMacro("Multi-component data is rendered in composite blend mode only (yet)");
     return;
   }
+  // Pre-integration: composite blending of one-component data in the view-aligned mode (the
+  // other blend modes do not integrate the transfer function along the ray).
+  const bool preIntegrate =
+    this->PreIntegration && shaderBlend == SB_COMPOSITE && components == 1 && !axisAligned;
+  if (this->PreIntegration && !preIntegrate && shaderBlend == SB_COMPOSITE &&
+    !in.WarnedPreIntegration)
+  {
+    in.WarnedPreIntegration = true;
+    vtkWarningMacro("Pre-integration is not supported yet "
+      << (axisAligned ? "in the axis-aligned mode" : "for multi-component data")
+      << ": the volume is drawn post-classified");
+  }
   // Isosurfaces: the property's iso values, ascending (at most 8); none draws nothing, uploads
   // nothing.
   std::vector<double> isoValues;
@@ -2261,7 +2328,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     in.BrickCache->ReleaseGraphicsResources(win);
   }
   this->ClassifyBlocks(shaderBlend, isoValues.data(), static_cast<int>(isoValues.size()),
-    componentMode == COMPONENTS_INDEPENDENT ? components : 2);
+    componentMode == COMPONENTS_INDEPENDENT ? components : 2, preIntegrate);
   // The table every pass can sample (a sampler never points at an empty unit).
   const int firstTable = componentMode == COMPONENTS_DEPENDENT_RGBA ? 3 : 0;
   const double unitDistance = property->GetScalarOpacityUnitDistance(0);
@@ -2277,6 +2344,14 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     slices = axisAligned ? this->BuildStacks(ren, input, texDims, cellData, interpolation, frame)
                          : this->BuildSlices(ren, frame);
+  }
+  // The pre-integrated table holds segments of the full-quality slice spacing (interactive
+  // frames with fewer slices correct its entries for their longer slabs, as for every slab
+  // whose length is not the table's): a camera move or an interaction rebuilds nothing.
+  if (slices == SLICES_READY && preIntegrate &&
+    !this->UploadPreIntegratedTable(win, property, frame.Spacing / in.Reduction))
+  {
+    return;
   }
   if (slices == SLICES_READY && axisAligned && !stackBricks && frame.NumberOfPasses == 2)
   {
@@ -2659,7 +2734,8 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
           (components > 1 ? VARIANT_MULTI_COMPONENT : 0) |
             (axisAligned ? VARIANT_AXIS_ALIGNED : 0) |
             (shaderBlend == SB_ISOSURFACE ? VARIANT_ISOSURFACE : 0) |
-            (gradients ? VARIANT_GRADIENTS : 0) | (pass.UseRegions ? VARIANT_REGIONS : 0))
+            (gradients ? VARIANT_GRADIENTS : 0) | (pass.UseRegions ? VARIANT_REGIONS : 0) |
+            (preIntegrate ? VARIANT_PREINTEGRATION : 0))
         .c_str(),
       "");
     ok = program != nullptr;
@@ -2745,6 +2821,20 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       program->SetUniform1fv("isoValues", 8, isoTexels);
     }
     program->SetUniformf("sliceSpacing", static_cast<float>(pass.Spacing));
+    if (preIntegrate)
+    {
+      // Texel value -> data value -> the pre-integrated table's coordinate (nodes at texel
+      // centres, as the 1D table's).
+      const double* r = in.PreAdaptor->GetTableRange();
+      const int n = in.PreAdaptor->GetPreIntegratedTableSize();
+      const double scale = (n - 1.0) / (n * (r[1] - r[0]));
+      const double shift = 0.5 / n - r[0] * scale;
+      const float valueToPreTable[2] = { static_cast<float>(vScale * scale),
+        static_cast<float>(vShift * scale + shift) };
+      program->SetUniform2f("valueToPreTable", valueToPreTable);
+      program->SetUniformf(
+        "preIntegrationLength", static_cast<float>(in.PreAdaptor->GetSampleDistance()));
+    }
     program->SetUniformf("unitDistance", static_cast<float>(unitDistance));
     program->SetUniformi("blendMode", shaderBlend);
     if (gradients && axisAligned) // view-aligned: per brick, below
@@ -2782,6 +2872,11 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     {
       in.GradientTable->Activate();
       program->SetUniformi("gradientOpacityTable", in.GradientTable->GetTextureUnit());
+    }
+    if (preIntegrate)
+    {
+      in.PreIntegratedTexture->Activate();
+      program->SetUniformi("preIntegratedTable", in.PreIntegratedTexture->GetTextureUnit());
     }
     const char* samplers[4] = { "transferFunction", "transferFunction1", "transferFunction2",
       "transferFunction3" };
@@ -3090,6 +3185,10 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     if (gradients)
     {
       in.GradientTable->Deactivate();
+    }
+    if (preIntegrate)
+    {
+      in.PreIntegratedTexture->Deactivate();
     }
     for (auto& table : in.TableTextures)
     {

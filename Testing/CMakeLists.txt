@@ -110,6 +110,9 @@ set_tests_properties(gl.TestBenchOutputs.egl PROPERTIES LABELS "gl;egl")
 lamina_add_gl_test(TestStress)
 target_link_libraries(TestStress PRIVATE VTK::IOImage VTK::opengl)
 set_property(TEST gl.TestStress.egl gl.TestStress.xvfb APPEND PROPERTY LABELS stress)
+# Pre-integration: order of convergence, Marschner-Lobb with a narrow peak.
+lamina_add_gl_test(TestPreIntegration)
+target_link_libraries(TestPreIntegration PRIVATE VTK::IOImage VTK::opengl)
 # Bricking, empty-space skipping, nothing-to-draw frames, no redundant uploads, interaction.
 lamina_add_gl_test(TestBricking)
 target_link_libraries(TestBricking PRIVATE VTK::IOImage)

@@ -174,9 +174,11 @@ int main(int argc, char* argv[])
   {
     return Fail(ExitBadInput, "--shade: the reference integrator does not shade yet");
   }
-  if (opt.PreIntegration)
+  if (opt.PreIntegration && opt.Mapper != "slice3d" && opt.Mapper != "slice2d")
   {
-    return Fail(ExitBadInput, "--preintegration: pre-integration is not part of this build yet");
+    return Fail(ExitBadInput,
+      "--preintegration: only the slicing mappers (slice3d, slice2d) pre-integrate, not " +
+        opt.Mapper);
   }
 
   // The volume.
@@ -322,6 +324,7 @@ int main(int argc, char* argv[])
       slicer->SetSlicingModeToViewAligned();
     }
     slicer->SetSlicesPerVoxel(opt.SlicesPerVoxel);
+    slicer->SetPreIntegration(opt.PreIntegration);
     slicer->KeepFloatResultOn(); // the float image, before it meets the 8-bit window
     slicer->SetEmptySpaceSkipping(!opt.NoSkipping);
     if (opt.MaxMemory > 0)

@@ -8,11 +8,12 @@
 // of several regions or bricks (each slab counted by the region that holds its sample),
 // LAMINA_ISOSURFACE for the isosurface
 // blend mode, LAMINA_GRADIENTS where the samples need the field's gradient (shading, gradient
-// opacity).
+// opacity), LAMINA_PREINTEGRATION for pre-integrated composite slabs.
 //LAMINA::Defines
 
-// One slab of the emission-absorption integral per slice, post-classified, for
-// vtkTextureSliceVolumeMapper. Blended back to front into a float target.
+// One slab of the emission-absorption integral per slice, post-classified (or, composite,
+// pre-integrated between the slab's two ends), for vtkTextureSliceVolumeMapper. Blended back to
+// front (or front to back, UNDER) into a float target.
 //   composite: premultiplied OVER (glBlendFunc ONE, ONE_MINUS_SRC_ALPHA);
 //   mip/minip: the scalar (negated for minip) in .r, coverage in .a, glBlendEquation MAX;
 //   additive:  alpha * normalized scalar * segment / unit distance in .r, coverage in .a, summed;
@@ -214,6 +215,15 @@ vec4 shadeSample(vec4 c, vec3 coord, vec3 p, vec3 ray, out float opacityFactor)
   }
   return vec4(shadeColour(c.rgb / c.a, g, p, ray) * c.a, c.a);
 }
+#endif
+
+#ifdef LAMINA_PREINTEGRATION
+// The pre-integrated table (vtkTransferFunctionAdaptor): the premultiplied colour and opacity of
+// a segment of length preIntegrationLength along which the scalar runs linearly from the front
+// value (x) to the back value (y), with the attenuation inside it.
+uniform sampler2D preIntegratedTable;
+uniform vec2 valueToPreTable;      // table coordinate = texel * x + y (both axes)
+uniform float preIntegrationLength; // the segment length the table holds
 #endif
 
 #ifdef LAMINA_ISOSURFACE
@@ -589,13 +599,28 @@ void main()
 
   if (blendMode == 0)
   {
+#ifdef LAMINA_PREINTEGRATION
+    // The slab as one segment between the scalars at its two ends (sampled on the pixel's ray,
+    // so neighbouring slabs share them), looked up in the pre-integrated table and taken from
+    // the table's segment length to this slab's (exact for a constant scalar).
+    float sFront = sampleVolume(texCoord + texStep * min(tUpper, tLower), false).r;
+    float sBack = sampleVolume(texCoord + texStep * max(tUpper, tLower), false).r;
+    if (isnan(sFront) || isinf(sFront) || isnan(sBack) || isinf(sBack))
+    {
+      discard; // non-finite voxels are transparent
+    }
+    c = texture(preIntegratedTable, vec2(sFront, sBack) * valueToPreTable.x + valueToPreTable.y);
+    float e = segment / preIntegrationLength;
+#else
+    float e = segment / unitDistance;
+#endif
 #ifdef LAMINA_GRADIENTS
     float goFactor;
     c = shadeSample(c, texCoord + texStep * tHere, positionMC + ray * tHere, ray, goFactor);
-    vec4 slab = overSegment(c, segment / unitDistance);
+    vec4 slab = overSegment(c, e);
     gl_FragData[0] = slab * goFactor;
 #else
-    gl_FragData[0] = overSegment(c, segment / unitDistance);
+    gl_FragData[0] = overSegment(c, e);
 #endif
   }
   else

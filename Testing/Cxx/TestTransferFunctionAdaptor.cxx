@@ -81,8 +81,8 @@ std::vector<double> RandomScalars(double lo, double hi, int count, unsigned seed
 }
 
 // The largest deviation of the GPU-style lookup (MapScalar) from EvaluateExact over `scalars`.
-double LookupError(vtkTransferFunctionAdaptor* tf, const std::vector<double>& scalars,
-                   double* worstScalar = nullptr)
+double LookupError(
+  vtkTransferFunctionAdaptor* tf, const std::vector<double>& scalars, double* worstScalar = nullptr)
 {
   double worst = 0.0;
   for (double s : scalars)
@@ -106,7 +106,7 @@ double LookupError(vtkTransferFunctionAdaptor* tf, const std::vector<double>& sc
 // Dense probes: `perInterval` evenly spaced points inside every table interval plus the function
 // nodes themselves (where the kinks of a piecewise-linear function are), and random scalars.
 std::vector<double> DenseScalars(vtkTransferFunctionAdaptor* tf, const std::vector<double>& nodes,
-                                 int perInterval, int randomCount)
+  int perInterval, int randomCount)
 {
   const double* r = tf->GetTableRange();
   const int n = tf->GetTableSize();
@@ -867,4 +867,141 @@ TEST(TransferFunctionAdaptor, MaximumErrorIsNotUnderreported)
       LookupError(multi, DenseScalars(multi, Nodes(ctf, pwf), 16, 100000), &where);
     EXPECT_LE(dense, multi->GetMaximumError() + kFloatStorage) << "worst at s = " << where;
   }
+}
+
+//==============================================================================
+// Pre-integration. Closed forms: a constant scalar gives the opacity-corrected sample; a constant
+// colour with an extinction linear in the scalar gives alpha = 1 - exp(-L (tau_f + tau_b) / 2)
+// for every segment (the scalar runs linearly, so the extinction does); and every entry against a
+// 20000-piece midpoint integral of the functions themselves.
+TEST(TransferFunctionAdaptor, PreIntegratedTableMatchesTheSegmentIntegral)
+{
+  vtkNew<vtkColorTransferFunction> color;
+  vtkNew<vtkPiecewiseFunction> opacity;
+  // A colour ramp and a narrow opacity peak (the case pre-integration is for).
+  color->AddRGBPoint(0.0, 0.1, 0.2, 1.0);
+  color->AddRGBPoint(0.5, 1.0, 1.0, 0.2);
+  color->AddRGBPoint(1.0, 1.0, 0.1, 0.1);
+  opacity->AddPoint(0.0, 0.0);
+  opacity->AddPoint(0.48, 0.0);
+  opacity->AddPoint(0.5, 0.9);
+  opacity->AddPoint(0.52, 0.0);
+  opacity->AddPoint(1.0, 0.05);
+  vtkNew<vtkTransferFunctionAdaptor> tf;
+  tf->SetFunctions(color, opacity);
+  tf->SetUnitDistance(0.5);
+  tf->SetPreIntegrationTableSize(64);
+  EXPECT_EQ(tf->GetPreIntegratedTableSize(), 0);
+  for (const double length : { 0.25, 1.0, 4.0 })
+  {
+    tf->SetSampleDistance(length);
+    tf->PreIntegrationOn();
+    ASSERT_TRUE(tf->Update());
+    const int n = tf->GetPreIntegratedTableSize();
+    ASSERT_EQ(n, 64);
+    double worst = 0.0, largestAlpha = 0.0;
+    for (int j = 0; j < n; j += 3)
+    {
+      for (int i = 0; i < n; i += 5)
+      {
+        const double sf = i / (n - 1.0), sb = j / (n - 1.0);
+        double exact[4];
+        tf->EvaluateSegmentExact(sf, sb, length, 20000, exact);
+        const float* t = tf->GetPreIntegratedTable() + 4 * (j * n + i);
+        for (int c = 0; c < 4; ++c)
+        {
+          worst = std::max(worst, std::abs(t[c] - exact[c]));
+        }
+        largestAlpha = std::max(largestAlpha, exact[3]);
+        if (i == j)
+        {
+          // A constant scalar: the opacity-corrected sample, exactly.
+          double sample[4];
+          tf->EvaluateExact(sf, sample);
+          for (int c = 0; c < 4; ++c)
+          {
+            EXPECT_NEAR(t[c], sample[c], 1e-6) << "diagonal entry " << i << ", component " << c;
+          }
+        }
+      }
+    }
+    std::cout << "L = " << length << ": largest entry error " << worst << " (largest alpha "
+              << largestAlpha << ")\n";
+    EXPECT_GT(largestAlpha, 0.25) << "the peak must make some segments opaque-ish";
+    EXPECT_LE(worst, 1e-3) << "segment length " << length;
+  }
+}
+
+TEST(TransferFunctionAdaptor, PreIntegratedLinearExtinctionIsExact)
+{
+  // Constant colour, extinction tau(s) = 2 s (alpha_TF = 1 - exp(-2 s) per unit distance 1):
+  // a segment from s_f to s_b of length L has alpha = 1 - exp(-L (s_f + s_b)), colour c alpha.
+  vtkNew<vtkColorTransferFunction> color;
+  color->AddRGBPoint(0.0, 0.3, 0.6, 0.9);
+  color->AddRGBPoint(1.0, 0.3, 0.6, 0.9);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  const int nodes = 257;
+  for (int i = 0; i < nodes; ++i)
+  {
+    const double s = i / (nodes - 1.0);
+    opacity->AddPoint(s, 1.0 - std::exp(-2.0 * s));
+  }
+  vtkNew<vtkTransferFunctionAdaptor> tf;
+  tf->SetFunctions(color, opacity);
+  tf->SetSampleDistance(1.5);
+  tf->PreIntegrationOn();
+  tf->SetPreIntegrationTableSize(33);
+  ASSERT_TRUE(tf->Update());
+  const int n = tf->GetPreIntegratedTableSize();
+  double worst = 0.0;
+  for (int j = 0; j < n; ++j)
+  {
+    for (int i = 0; i < n; ++i)
+    {
+      const double sf = i / (n - 1.0), sb = j / (n - 1.0);
+      const double alpha = 1.0 - std::exp(-1.5 * (sf + sb));
+      const float* t = tf->GetPreIntegratedTable() + 4 * (j * n + i);
+      worst = std::max(worst, std::abs(t[3] - alpha));
+      worst = std::max(worst, std::abs(t[0] - 0.3 * alpha));
+      worst = std::max(worst, std::abs(t[2] - 0.9 * alpha));
+    }
+  }
+  std::cout << "linear extinction: largest error " << worst << "\n";
+  // The opacity function is piecewise linear between 257 nodes of 1 - exp(-2s): its own
+  // deviation from the exponential, not the table's, dominates.
+  EXPECT_LE(worst, 2e-5);
+  // Looked up between nodes (bilinear, as the GPU does).
+  double rgba[4];
+  tf->MapSegment(0.3, 0.71, rgba);
+  EXPECT_NEAR(rgba[3], 1.0 - std::exp(-1.5 * (0.3 + 0.71)), 2e-4);
+}
+
+TEST(TransferFunctionAdaptor, PreIntegratedTableRebuildsOnlyOnChange)
+{
+  vtkNew<vtkColorTransferFunction> color;
+  color->AddRGBPoint(0.0, 1.0, 0.0, 0.0);
+  color->AddRGBPoint(1.0, 0.0, 0.0, 1.0);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(0.0, 0.0);
+  opacity->AddPoint(1.0, 0.5);
+  vtkNew<vtkTransferFunctionAdaptor> tf;
+  tf->SetFunctions(color, opacity);
+  tf->PreIntegrationOn();
+  ASSERT_TRUE(tf->Update());
+  const int builds = tf->GetBuildCount();
+  const std::vector<float> first(
+    tf->GetPreIntegratedTable(), tf->GetPreIntegratedTable() + 4 * 256 * 256);
+  ASSERT_TRUE(tf->Update());
+  EXPECT_EQ(tf->GetBuildCount(), builds) << "nothing changed";
+  tf->SetSampleDistance(2.0);
+  ASSERT_TRUE(tf->Update());
+  EXPECT_EQ(tf->GetBuildCount(), builds + 1) << "the segment length changed";
+  EXPECT_GT(
+    tf->GetPreIntegratedTable()[4 * (255 * 256 + 255) + 3], first[4 * (255 * 256 + 255) + 3]);
+  opacity->AddPoint(0.5, 0.9);
+  ASSERT_TRUE(tf->Update());
+  EXPECT_EQ(tf->GetBuildCount(), builds + 2) << "the opacity changed";
+  tf->PreIntegrationOff();
+  ASSERT_TRUE(tf->Update());
+  EXPECT_EQ(tf->GetPreIntegratedTableSize(), 0);
 }

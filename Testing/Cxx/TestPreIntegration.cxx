@@ -1,0 +1,172 @@
+// Pre-integration (vtkTextureSliceVolumeMapper::SetPreIntegration, view-aligned mode) against the
+// fp64 reference integrator: the order of convergence on a scene built so that the two schemes
+// differ in order (a step in the opacity, crossed once by every ray, where the field bends), and
+// Marschner-Lobb with a narrow-peak transfer function.
+#define LAMINA_TEST_PREFIX "preintegration"
+#include "LaminaMapperTestScene.h"
+#include "vtkMarschnerLobbSource.h"
+
+namespace
+{
+// Least-squares slope of log(error) against log(segment length).
+double LogLogSlope(const std::vector<double>& lengths, const std::vector<double>& errors)
+{
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = static_cast<double>(lengths.size());
+  for (size_t k = 0; k < lengths.size(); ++k)
+  {
+    const double x = std::log(lengths[k]), y = std::log(errors[k]);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+// Mean absolute difference over all four channels.
+double MeanAbsError(vtkImageData* a, vtkImageData* b)
+{
+  vtkDataArray* x = a->GetPointData()->GetScalars();
+  vtkDataArray* y = b->GetPointData()->GetScalars();
+  double sum = 0.0;
+  for (vtkIdType t = 0; t < x->GetNumberOfTuples(); ++t)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      sum += std::abs(x->GetComponent(t, c) - y->GetComponent(t, c));
+    }
+  }
+  return sum / (4.0 * x->GetNumberOfTuples());
+}
+}
+
+// A column of 9 x 5 x 1025 points looked at face-on along z, one ray per pixel. The field bends
+// along the ray and shifts across x, s = (z / 1024)^2 + 0.08 x / 8, so each pixel's ray crosses
+// the opacity step at s = 0.45 at its own depth (the errors average over where the step falls in
+// its slab). Post-classified slabs take the opacity of their sample: the slab holding the step is
+// wrong by up to its length, an error of first order. Pre-integration integrates the table along
+// the slab's linear scalar: the step is placed exactly but for the field's curvature, second
+// order. Segment lengths 128 .. 16 voxels (below, the 256-node table's resolution of the step sets
+// a floor near 1.3e-5).
+TEST(PreIntegration, ConvergenceOrder)
+{
+  const int W = 32, H = 8;
+  Scene scene(W, H);
+  ASSERT_TRUE(scene.Window);
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  const int nx = 9, ny = 5, nz = 1025;
+  image->SetDimensions(nx, ny, nz);
+  vtkNew<vtkFloatArray> s;
+  s->SetNumberOfTuples(static_cast<vtkIdType>(nx) * ny * nz);
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+      {
+        const double z = k / (nz - 1.0);
+        s->SetValue((static_cast<vtkIdType>(k) * ny + j) * nx + i,
+          static_cast<float>(z * z + 0.08 * i / (nx - 1.0)));
+      }
+  image->GetPointData()->SetScalars(s);
+  scene.SetInput(image);
+  scene.Color->AddRGBPoint(0.0, 0.2, 0.4, 1.0);
+  scene.Color->AddRGBPoint(1.1, 1.0, 0.6, 0.2);
+  scene.Opacity->AddPoint(0.0, 0.0);
+  scene.Opacity->AddPoint(0.45, 0.0);
+  scene.Opacity->AddPoint(0.451, 0.004);
+  scene.Opacity->AddPoint(1.1, 0.004);
+  scene.Property->SetScalarOpacityUnitDistance(1.0);
+  // Face-on from +z (the front is the far end of the column, z = 1024), the column filling the
+  // image: x across the 32 pixels, y across 8.
+  const double focal[3] = { 4.0, 2.0, 512.0 }, faceOn[3] = { 0, 0, -1 };
+  Aim(scene.Camera(), focal, faceOn, 2000.0, true, 2.0);
+  scene.Window->SetSize(W, H);
+  scene.Renderer->ResetCameraClippingRange();
+  scene.Camera()->SetParallelScale(2.0);
+  scene.Render();
+  auto ref = scene.Reference();
+  const double lengths[] = { 128, 64, 32, 16 };
+  for (const bool pre : { false, true })
+  {
+    scene.Mapper->SetPreIntegration(pre);
+    std::vector<double> h, err;
+    std::cout << (pre ? "pre-integrated" : "post-classified") << ":";
+    for (double length : lengths)
+    {
+      scene.Mapper->SetSlicesPerVoxel(1.0 / length);
+      vtkImageData* result = scene.Render();
+      ASSERT_TRUE(scene.Stats()->GetRendered());
+      const double e = MeanAbsError(result, ref);
+      h.push_back(length);
+      err.push_back(e);
+      std::cout << " h=" << length << " " << e;
+    }
+    const double slope = LogLogSlope(h, err);
+    std::cout << "  slope " << slope << "\n";
+    if (pre)
+    {
+      EXPECT_NEAR(slope, 2.0, 0.3) << "pre-integration is second order";
+    }
+    else
+    {
+      EXPECT_NEAR(slope, 1.0, 0.3) << "post-classification is first order at a step";
+    }
+  }
+}
+
+// Marschner-Lobb (41^3 on [-1, 1]^3) with a narrow opacity peak around 0.5: pre-integrated at one
+// slice per voxel against post-classified at four, both against the reference integrator.
+TEST(PreIntegration, MarschnerLobbNarrowPeak)
+{
+  const int W = 96, H = 96;
+  Scene scene(W, H);
+  ASSERT_TRUE(scene.Window);
+  vtkNew<vtkMarschnerLobbSource> source;
+  source->Update();
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->DeepCopy(source->GetOutput());
+  scene.SetInput(image);
+  scene.Color->AddRGBPoint(0.0, 0.1, 0.3, 0.9);
+  scene.Color->AddRGBPoint(0.5, 0.9, 0.8, 0.3);
+  scene.Color->AddRGBPoint(1.0, 0.9, 0.2, 0.1);
+  scene.Opacity->AddPoint(0.0, 0.0);
+  scene.Opacity->AddPoint(0.47, 0.0);
+  scene.Opacity->AddPoint(0.5, 0.6);
+  scene.Opacity->AddPoint(0.53, 0.0);
+  scene.Opacity->AddPoint(1.0, 0.0);
+  scene.Property->SetScalarOpacityUnitDistance(0.05); // one voxel
+  double centre[3];
+  const double radius = BoundingSphere(image, centre);
+  const double dir[3] = { -0.5, -0.35, -0.8 };
+  Aim(scene.Camera(), centre, dir, 6.0 * radius, false, 30.0);
+  scene.Render();
+  auto ref = scene.Reference();
+  auto error = [&](bool pre, double spv)
+  {
+    scene.Mapper->SetPreIntegration(pre);
+    scene.Mapper->SetSlicesPerVoxel(spv);
+    vtkImageData* result = scene.Render();
+    EXPECT_TRUE(scene.Stats()->GetRendered());
+    vtkNew<vtkLaminaImageCompare> cmp;
+    EXPECT_TRUE(cmp->Compare(result, ref, nullptr));
+    if (pre && spv == 1.0)
+    {
+      WritePNG(result, "ml-narrow-pre-1");
+    }
+    return cmp->GetRMSE();
+  };
+  const double post1 = error(false, 1.0), post4 = error(false, 4.0), pre1 = error(true, 1.0),
+               pre4 = error(true, 4.0);
+  std::cout << "Marschner-Lobb, narrow peak, RMSE against the reference: post-classified 1x "
+            << post1 << ", 4x " << post4 << "; pre-integrated 1x " << pre1 << ", 4x " << pre4
+            << "\n";
+  WritePNG(ref, "ml-narrow-reference");
+  // Measured here: post-classified 1x 0.038, 4x 0.0029; pre-integrated 1x 0.019, 4x 0.0017.
+  // Pre-integration halves the error at equal slices, but at one slice per voxel it does not
+  // reach post-classification at four: a slab one voxel long crosses cell faces, where the
+  // trilinear field bends, and the slab's linear scalar misses the bend (issue 10 leaves this
+  // open). What holds is asserted.
+  EXPECT_LT(pre1, 0.6 * post1) << "pre-integration must beat post-classification at 1x";
+  EXPECT_LT(pre4, post4) << "and at 4x";
+  EXPECT_LT(pre4, 0.2 * pre1) << "and converge";
+}
