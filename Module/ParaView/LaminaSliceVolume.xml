@@ -66,6 +66,19 @@
           IsosurfaceValues, shaded when Shade is on).
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="PreIntegration"
+                         command="SetPreIntegration"
+                         number_of_elements="1"
+                         default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Pre-integrated transfer function (Composite, View-aligned 3D, one-component data): each
+          slab between two slices is integrated exactly along the scalar's linear run between
+          its two ends, from a 2D table rebuilt when the transfer function changes. Sharp
+          transfer functions need fewer slices for the same accuracy. In the axis-aligned mode
+          the volume is drawn post-classified (with a warning).
+        </Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="StackBlendBand"
                             command="SetStackBlendBand"
                             number_of_elements="1"
@@ -147,6 +160,7 @@
             <Property name="SlicingMode" />
             <Property name="SlicesPerVoxel" />
             <Property name="BlendMode" exposed_name="SliceBlendMode" />
+            <Property name="PreIntegration" />
             <Property name="StackBlendBand" panel_visibility="advanced" />
             <Property name="MaxTextureMemoryMB" panel_visibility="advanced" />
             <Property name="EmptySpaceSkipping" panel_visibility="advanced" />

@@ -54,6 +54,14 @@ foreach (mode IN ITEMS view axis)
   endforeach ()
 endforeach ()
 
+# Pre-integration through the representation's PreIntegration property, against the standalone
+# mapper with --preintegration. The largest difference is bounded just above the PNG's rounding
+# (measured 0.5/255): the post-classified picture differs from this one by 1.5/255, so a
+# property that did not reach the mapper fails here.
+lamina_add_pv_test(standalone.view.composite.preintegrated standalone --mode view
+  --blend composite --preintegration --lamina-render "${LAMINA_STANDALONE_RENDER}"
+  --rmse 1.5e-3 --max 0.003)
+
 # Several ranks, each drawing its own piece, composited by ParaView (IceT, ordered compositing):
 # besides the 8-bit compositing of each rank's picture, the slab at a piece's face is cut at that
 # face (a piece knows only its own box), which moves samples by less than a slice near the faces.

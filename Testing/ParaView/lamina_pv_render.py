@@ -41,6 +41,7 @@ def main():
     parser.add_argument("--out", required=True, help="screenshot (.png)")
     parser.add_argument("--mode", choices=sorted(MODES), default="view")
     parser.add_argument("--blend", choices=sorted(BLENDS), default="composite")
+    parser.add_argument("--preintegration", action="store_true", help="PreIntegration on")
     parser.add_argument("--size", type=int, default=256)
     parser.add_argument("--half-width", type=int, default=32, help="wavelet extent [-R, R-1]")
     parser.add_argument("--azimuth", type=float, default=30.0)
@@ -84,6 +85,7 @@ def main():
     if args.representation == "Slice Volume":
         display.SlicingMode = MODES[args.mode]
         display.SliceBlendMode = BLENDS[args.blend]
+        display.PreIntegration = 1 if args.preintegration else 0
     display.SlicesPerVoxel = 1.0
     display.ScalarOpacityUnitDistance = 1.0
     display.InterpolationType = "Linear"

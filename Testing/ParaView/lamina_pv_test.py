@@ -69,6 +69,8 @@ def pvbatch(args, ranks, out, extra, env):
     summary_file = os.path.join(log_dir, "summary.json")
     cmd += [RENDER_SCRIPT, "--plugin", args.plugin, "--out", out, "--mode", args.mode,
             "--blend", args.blend, "--log-dir", log_dir, "--json", summary_file] + extra
+    if args.preintegration:
+        cmd.append("--preintegration")
     code, output = run(cmd, env)
     pvbatch.last_output = output
     rank_lines, summary = [], None
@@ -126,7 +128,7 @@ def test_standalone(args, env, work):
            os.path.join(work, "standalone.png"), "--mapper", mapper, "--blend", blend,
            "--size", "256x256", "--azimuth", "30", "--elevation", "20",
            "--tf", os.path.join(scene, "tf.json"), "--opacity-unit-distance", "1",
-           "--compare", pv_png, "--stats"]
+           "--compare", pv_png, "--stats"] + (["--preintegration"] if args.preintegration else [])
     # lamina-render through Lamina's own headless route (EGL, no X server).
     egl_env = {k: v for k, v in env.items() if k != "DISPLAY"}
     egl_env["LAMINA_WINDOW"] = "egl"
@@ -276,6 +278,8 @@ def main():
     parser.add_argument("--lamina-render", help="the standalone flavour's lamina-render")
     parser.add_argument("--mode", choices=["view", "axis"], default="view")
     parser.add_argument("--blend", choices=["composite", "mip", "minip"], default="composite")
+    parser.add_argument("--preintegration", action="store_true",
+                        help="pre-integrated transfer function on both sides")
     parser.add_argument("--ranks", type=int, default=2)
     parser.add_argument("--rmse", type=float, required=True, help="bound on the RMSE")
     parser.add_argument("--max", type=float, required=True, help="bound on the largest difference")

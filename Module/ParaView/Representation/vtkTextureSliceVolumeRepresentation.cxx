@@ -103,6 +103,11 @@ void vtkTextureSliceVolumeRepresentation::SetAutoAdjustSlices(bool on)
   this->GetSliceMapper()->SetAutoAdjustSlices(on);
 }
 
+void vtkTextureSliceVolumeRepresentation::SetPreIntegration(bool on)
+{
+  this->GetSliceMapper()->SetPreIntegration(on);
+}
+
 void vtkTextureSliceVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);

@@ -42,6 +42,7 @@ public:
   void SetEmptySpaceSkipping(bool on);
   void SetEarlyTermination(bool on);
   void SetAutoAdjustSlices(bool on);
+  void SetPreIntegration(bool on);
   ///@}
 
   /**
