@@ -2259,17 +2259,15 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     vtkErrorMacro("Multi-component data is rendered in composite blend mode only (yet)");
     return;
   }
-  // Pre-integration: composite blending of one-component data in the view-aligned mode (the
-  // other blend modes do not integrate the transfer function along the ray).
-  const bool preIntegrate =
-    this->PreIntegration && shaderBlend == SB_COMPOSITE && components == 1 && !axisAligned;
+  // Pre-integration: composite blending of one-component data, both modes (the other blend
+  // modes do not integrate the transfer function along the ray).
+  const bool preIntegrate = this->PreIntegration && shaderBlend == SB_COMPOSITE && components == 1;
   if (this->PreIntegration && !preIntegrate && shaderBlend == SB_COMPOSITE &&
     !in.WarnedPreIntegration)
   {
     in.WarnedPreIntegration = true;
-    vtkWarningMacro("Pre-integration is not supported yet "
-      << (axisAligned ? "in the axis-aligned mode" : "for multi-component data")
-      << ": the volume is drawn post-classified");
+    vtkWarningMacro("Pre-integration is not supported yet for multi-component data: the volume "
+                    "is drawn post-classified");
   }
   // Isosurfaces: the property's iso values, ascending (at most 8); none draws nothing, uploads
   // nothing.
@@ -2939,7 +2937,8 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       for (const SliceFrame::Pass::Draw& draw : pass.Draws)
       {
         int first[3], last[3];
-        in.Layout->GetBrickTexels(draw.Brick, shaderBlend == SB_ISOSURFACE ? 3 : 1, first, last);
+        in.Layout->GetBrickTexels(
+          draw.Brick, shaderBlend == SB_ISOSURFACE || preIntegrate ? 3 : 1, first, last);
         const int key = 4 * draw.Brick + a;
         const bool resident = in.BrickCache->IsResident(key);
         const unsigned int handle =
@@ -3074,8 +3073,10 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         }
         int first[3], last[3];
         // Ghost texels beyond the samples' support: one for gradients; three for isosurfaces,
-        // whose crossing search spans a slab that may reach past the brick.
-        in.Layout->GetBrickTexels(draw.Brick, shaderBlend == SB_ISOSURFACE ? 3 : 1, first, last);
+        // whose crossing search spans a slab that may reach past the brick, and for
+        // pre-integration, which samples the slab's two ends.
+        in.Layout->GetBrickTexels(
+          draw.Brick, shaderBlend == SB_ISOSURFACE || preIntegrate ? 3 : 1, first, last);
         const int key = 4 * draw.Brick + 3; // (stack bricks use 4 * brick + axis)
         const bool resident = in.BrickCache->IsResident(key);
         vtkTextureObject* brick = in.BrickCache->Acquire(win, key, first, last, uploaded, evicted);

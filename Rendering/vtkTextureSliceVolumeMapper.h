@@ -69,10 +69,9 @@
  * and perspective cameras (inside the volume too), clipping planes, cropping, opaque geometry
  * (multisampled framebuffers too), the blend modes above, GetLastRenderStatistics(), a float copy
  * of the last image (SetKeepFloatResult), shading, gradient opacity, isosurfaces, pre-integration
- * (view-aligned, composite). Does not support yet: pre-integration in the axis-aligned mode; blend
- * modes other than composite, shading, gradient opacity and pre-integration for multi-component
- * data; more than 8 iso values; the slice blend mode; point data one sample thick along an axis
- * (nothing is drawn).
+ * (composite, both modes). Does not support yet: blend modes other than composite, shading,
+ * gradient opacity and pre-integration for multi-component data; more than 8 iso values; the slice
+ * blend mode; point data one sample thick along an axis (nothing is drawn).
  */
 #ifndef vtkTextureSliceVolumeMapper_h
 #define vtkTextureSliceVolumeMapper_h
@@ -136,14 +135,15 @@ public:
   ///@{
   /**
    * Pre-integrated transfer function (Engel, Kraus & Ertl 2001), composite blending of
-   * one-component data in the view-aligned mode: each slab is integrated as one segment along
+   * one-component data in both modes: each slab is integrated as one segment along
    * which the scalar runs linearly between the values at the slab's two ends (sampled on the
    * pixel's ray), looked up in vtkTransferFunctionAdaptor's 2D table (attenuation inside the
    * segment included) built for the full-quality slice spacing and corrected per pixel for the
    * slab's own length (exact for a constant scalar). Second-order accurate where the
    * post-classified slab is first order (a step in the transfer function); empty-space skipping
-   * is off while it is on (a slab reaches half a slice beyond its block). The axis-aligned mode
-   * and multi-component data are drawn post-classified, with a warning. Default off.
+   * is off while it is on (a slab reaches half a slice beyond its block); bricks carry three ghost
+   * texels, as for isosurfaces. Multi-component data is drawn post-classified, with a warning.
+   * Default off.
    */
   vtkSetMacro(PreIntegration, bool);
   vtkGetMacro(PreIntegration, bool);

@@ -72,11 +72,11 @@
                          default_values="0">
         <BooleanDomain name="bool" />
         <Documentation>
-          Pre-integrated transfer function (Composite, View-aligned 3D, one-component data): each
-          slab between two slices is integrated exactly along the scalar's linear run between
-          its two ends, from a 2D table rebuilt when the transfer function changes. Sharp
-          transfer functions need fewer slices for the same accuracy. In the axis-aligned mode
-          the volume is drawn post-classified (with a warning).
+          Pre-integrated transfer function (Composite blending of one-component data, both
+          slicing modes): each slab is integrated along the scalar's linear run between its two
+          ends, with the attenuation inside it, from a 2D table rebuilt only when the transfer
+          function changes. Sharp transfer functions need fewer slices for the same accuracy.
+          Empty-space skipping is off while it is on.
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="StackBlendBand"

@@ -49,7 +49,7 @@ double MeanAbsError(vtkImageData* a, vtkImageData* b)
 // the slab's linear scalar: the step is placed exactly but for the field's curvature, second
 // order. Segment lengths 128 .. 16 voxels (below, the 256-node table's resolution of the step sets
 // a floor near 1.3e-5).
-TEST(PreIntegration, ConvergenceOrder)
+void CheckConvergenceOrder(bool axisAligned)
 {
   const int W = 32, H = 8;
   Scene scene(W, H);
@@ -69,6 +69,10 @@ TEST(PreIntegration, ConvergenceOrder)
       }
   image->GetPointData()->SetScalars(s);
   scene.SetInput(image);
+  if (axisAligned)
+  {
+    scene.Mapper->SetSlicingModeToAxisAligned();
+  }
   scene.Color->AddRGBPoint(0.0, 0.2, 0.4, 1.0);
   scene.Color->AddRGBPoint(1.1, 1.0, 0.6, 0.2);
   scene.Opacity->AddPoint(0.0, 0.0);
@@ -90,7 +94,8 @@ TEST(PreIntegration, ConvergenceOrder)
   {
     scene.Mapper->SetPreIntegration(pre);
     std::vector<double> h, err;
-    std::cout << (pre ? "pre-integrated" : "post-classified") << ":";
+    std::cout << (axisAligned ? "axis-aligned, " : "view-aligned, ")
+              << (pre ? "pre-integrated" : "post-classified") << ":";
     for (double length : lengths)
     {
       scene.Mapper->SetSlicesPerVoxel(1.0 / length);
@@ -114,9 +119,19 @@ TEST(PreIntegration, ConvergenceOrder)
   }
 }
 
+TEST(PreIntegration, ConvergenceOrderViewAligned)
+{
+  CheckConvergenceOrder(false);
+}
+
+TEST(PreIntegration, ConvergenceOrderAxisAligned)
+{
+  CheckConvergenceOrder(true);
+}
+
 // Marschner-Lobb (41^3 on [-1, 1]^3) with a narrow opacity peak around 0.5: pre-integrated at one
 // slice per voxel against post-classified at four, both against the reference integrator.
-TEST(PreIntegration, MarschnerLobbNarrowPeak)
+void CheckMarschnerLobb(bool axisAligned)
 {
   const int W = 96, H = 96;
   Scene scene(W, H);
@@ -126,6 +141,10 @@ TEST(PreIntegration, MarschnerLobbNarrowPeak)
   auto image = vtkSmartPointer<vtkImageData>::New();
   image->DeepCopy(source->GetOutput());
   scene.SetInput(image);
+  if (axisAligned)
+  {
+    scene.Mapper->SetSlicingModeToAxisAligned();
+  }
   scene.Color->AddRGBPoint(0.0, 0.1, 0.3, 0.9);
   scene.Color->AddRGBPoint(0.5, 0.9, 0.8, 0.3);
   scene.Color->AddRGBPoint(1.0, 0.9, 0.2, 0.1);
@@ -151,17 +170,19 @@ TEST(PreIntegration, MarschnerLobbNarrowPeak)
     EXPECT_TRUE(cmp->Compare(result, ref, nullptr));
     if (pre && spv == 1.0)
     {
-      WritePNG(result, "ml-narrow-pre-1");
+      WritePNG(result, axisAligned ? "ml-narrow-pre-1-axis" : "ml-narrow-pre-1");
     }
     return cmp->GetRMSE();
   };
   const double post1 = error(false, 1.0), post4 = error(false, 4.0), pre1 = error(true, 1.0),
                pre4 = error(true, 4.0);
-  std::cout << "Marschner-Lobb, narrow peak, RMSE against the reference: post-classified 1x "
+  std::cout << (axisAligned ? "axis-aligned" : "view-aligned")
+            << " Marschner-Lobb, narrow peak, RMSE against the reference: post-classified 1x "
             << post1 << ", 4x " << post4 << "; pre-integrated 1x " << pre1 << ", 4x " << pre4
             << "\n";
   WritePNG(ref, "ml-narrow-reference");
-  // Measured here: post-classified 1x 0.038, 4x 0.0029; pre-integrated 1x 0.019, 4x 0.0017.
+  // Measured here (view-aligned): post-classified 1x 0.038, 4x 0.0029; pre-integrated 1x 0.019,
+  // 4x 0.0017.
   // Pre-integration halves the error at equal slices, but at one slice per voxel it does not
   // reach post-classification at four: a slab one voxel long crosses cell faces, where the
   // trilinear field bends, and the slab's linear scalar misses the bend (issue 10 leaves this
@@ -169,4 +190,59 @@ TEST(PreIntegration, MarschnerLobbNarrowPeak)
   EXPECT_LT(pre1, 0.6 * post1) << "pre-integration must beat post-classification at 1x";
   EXPECT_LT(pre4, post4) << "and at 4x";
   EXPECT_LT(pre4, 0.2 * pre1) << "and converge";
+}
+
+TEST(PreIntegration, MarschnerLobbNarrowPeakViewAligned)
+{
+  CheckMarschnerLobb(false);
+}
+
+TEST(PreIntegration, MarschnerLobbNarrowPeakAxisAligned)
+{
+  CheckMarschnerLobb(true);
+}
+
+// Bricks and empty space: the wavelet pre-integrated under a budget that bricks it (3D bricks,
+// stack bricks) is the one-texture picture; the slabs' two ends are sampled inside each brick's
+// ghost texels. Pre-integration draws every block (a slab reaches half a slice past its block).
+TEST(PreIntegration, BrickedMatchesOneTexture)
+{
+  Scene scene(80, 80);
+  ASSERT_TRUE(scene.Window);
+  SetUpWavelet(scene);
+  double centre[3];
+  const double radius = BoundingSphere(scene.Image, centre);
+  const double dir[3] = { 0.4, -0.3, -0.85 };
+  Aim(scene.Camera(), centre, dir, 4.0 * radius, false, 30.0);
+  scene.Mapper->SetPreIntegration(true);
+  for (const bool axisAligned : { false, true })
+  {
+    if (axisAligned)
+    {
+      scene.Mapper->SetSlicingModeToAxisAligned();
+    }
+    else
+    {
+      scene.Mapper->SetSlicingModeToViewAligned();
+    }
+    scene.Mapper->SetMaxMemoryInBytes(1 << 30);
+    auto whole = scene.RenderCopy();
+    EXPECT_EQ(scene.Stats()->GetNumberOfBricks(), 1);
+    const vtkIdType blocks = scene.Stats()->GetNumberOfBlocks();
+    EXPECT_EQ(scene.Stats()->GetVisibleBlocks(), blocks) << "every block is drawn";
+    // A quarter of the volume's float texels.
+    scene.Mapper->SetMaxMemoryInBytes(scene.Image->GetNumberOfPoints());
+    vtkImageData* bricked = scene.Render();
+    ASSERT_TRUE(scene.Stats()->GetRendered());
+    EXPECT_GT(scene.Stats()->GetNumberOfBricks(), 4);
+    vtkNew<vtkLaminaImageCompare> cmp;
+    ASSERT_TRUE(cmp->Compare(bricked, whole, nullptr));
+    std::cout << (axisAligned ? "axis-aligned" : "view-aligned") << ": "
+              << scene.Stats()->GetNumberOfBricks() << " bricks, largest difference "
+              << cmp->GetMaxAbsError() << "\n";
+    EXPECT_LE(cmp->GetMaxAbsError(), 1e-5);
+    double range[2];
+    whole->GetPointData()->GetScalars()->GetRange(range, 3);
+    EXPECT_GT(range[1], 0.2) << "the wavelet should be visible";
+  }
 }
