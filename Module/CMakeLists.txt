@@ -7,6 +7,7 @@ set(lamina_filters_classes
   vtkLaminaImageIO
   vtkMarschnerLobbSource
   vtkScalarTextureEncoder
+  vtkSliceCountEstimator
   vtkTransferFunctionAdaptor
   vtkViewAlignedSliceGeometry
   vtkVolumeBrickLayout

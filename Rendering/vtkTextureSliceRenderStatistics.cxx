@@ -28,6 +28,10 @@ void vtkTextureSliceRenderStatistics::Reset()
   this->NumberOfBlocks = 0;
   this->VisibleBlocks = 0;
   this->SliceReduction = 1.0;
+  this->SlicesPerVoxel = 0.0;
+  this->SlicesChosen = false;
+  this->EstimatedError = -1.0;
+  this->AccumulationBits = 32;
   this->GradientsUsed = false;
   this->TerminatedPixels = 0;
   this->BricksOccluded = 0;
@@ -59,6 +63,9 @@ void vtkTextureSliceRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfBlocks: " << this->NumberOfBlocks << "\n";
   os << indent << "VisibleBlocks: " << this->VisibleBlocks << "\n";
   os << indent << "SliceReduction: " << this->SliceReduction << "\n";
+  os << indent << "SlicesPerVoxel: " << this->SlicesPerVoxel
+     << (this->SlicesChosen ? " (chosen)" : "") << ", estimated error " << this->EstimatedError
+     << ", accumulation bits " << this->AccumulationBits << "\n";
   os << indent << "GradientsUsed: " << this->GradientsUsed << "\n";
   os << indent << "TerminatedPixels: " << this->TerminatedPixels << "\n";
   os << indent << "BricksOccluded: " << this->BricksOccluded << "\n";

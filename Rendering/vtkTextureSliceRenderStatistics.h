@@ -92,6 +92,23 @@ public:
   ///@}
 
   ///@{
+  /**
+   * The slices per voxel of the still frame (SetSlicesPerVoxel(), or the mapper's choice when
+   * that is 0), whether the mapper chose it, the RMSE its estimate expected
+   * (vtkSliceCountEstimator; -1 when it did not choose) and the accumulation's bits per channel
+   * (32: float at every choice).
+   */
+  vtkGetMacro(SlicesPerVoxel, double);
+  vtkSetMacro(SlicesPerVoxel, double);
+  vtkGetMacro(SlicesChosen, bool);
+  vtkSetMacro(SlicesChosen, bool);
+  vtkGetMacro(EstimatedError, double);
+  vtkSetMacro(EstimatedError, double);
+  vtkGetMacro(AccumulationBits, int);
+  vtkSetMacro(AccumulationBits, int);
+  ///@}
+
+  ///@{
   /// Set by the mapper.
   vtkSetMacro(SlicesDrawn, int);
   vtkSetMacro(VerticesDrawn, vtkIdType);
@@ -135,6 +152,10 @@ protected:
   int NumberOfBlocks = 0;
   int VisibleBlocks = 0;
   double SliceReduction = 1.0;
+  double SlicesPerVoxel = 0.0;
+  bool SlicesChosen = false;
+  double EstimatedError = -1.0;
+  int AccumulationBits = 32;
   bool GradientsUsed = false;
   vtkIdType TerminatedPixels = 0;
   int BricksOccluded = 0;

@@ -28,6 +28,7 @@
 #include "vtkRenderer.h"
 #include "vtkScalarTextureEncoder.h"
 #include "vtkShaderProgram.h"
+#include "vtkSliceCountEstimator.h"
 #include "vtkTextureObject.h"
 #include "vtkTextureSliceBrickCache.h"
 #include "vtkTextureSliceRenderStatistics.h"
@@ -318,6 +319,9 @@ struct vtkTextureSliceVolumeMapper::Internals
   // Pre-integration: the adaptor of component 0 for segments of the full-quality slice spacing,
   // its 2D table on the GPU and the build that table was uploaded from.
   vtkNew<vtkTransferFunctionAdaptor> PreAdaptor;
+  // SetSlicesPerVoxel(0): the estimator's choice; the still frame's slices per voxel either way.
+  vtkNew<vtkSliceCountEstimator> SliceCount;
+  double StillSlicesPerVoxel = 1.0;
   vtkNew<vtkTextureObject> PreIntegratedTexture;
   int PreIntegratedBuild = -1;
   bool WarnedPreIntegration = false;
@@ -345,6 +349,7 @@ struct vtkTextureSliceVolumeMapper::Internals
     }
     this->Geometry->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
     this->PreAdaptor->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
+    this->SliceCount->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
     for (auto& geometry : this->StackGeometry)
     {
       geometry->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
@@ -1073,8 +1078,7 @@ bool vtkTextureSliceVolumeMapper::PrepareFrame(
   {
     minEdge = ColumnNorm(indexToWorld, 0);
   }
-  const double slicesPerVoxel =
-    (this->SlicesPerVoxel > 0.0 ? this->SlicesPerVoxel : 1.0) * this->Internal->Reduction;
+  const double slicesPerVoxel = this->Internal->StillSlicesPerVoxel * this->Internal->Reduction;
   f.Spacing = minEdge / slicesPerVoxel;
   double* box = f.Box;
   for (int i = 0; i < 6; ++i)
@@ -2338,6 +2342,24 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     (shaderBlend == SB_COMPOSITE || shaderBlend == SB_ISOSURFACE);
   in.Reduction = this->InteractiveReduction(vol);
   stats->SetSliceReduction(in.Reduction);
+  in.StillSlicesPerVoxel = this->SlicesPerVoxel > 0.0 ? this->SlicesPerVoxel : 1.0;
+  if (this->SlicesPerVoxel <= 0.0 && shaderBlend == SB_COMPOSITE && components == 1)
+  {
+    // The fewest slices that meet the target error for this data and transfer function.
+    in.SliceCount->SetInput(input, scalars, cellData);
+    in.SliceCount->SetVolumeProperty(property);
+    in.SliceCount->SetTargetError(this->TargetError);
+    in.SliceCount->SetPreIntegration(preIntegrate);
+    if (!in.SliceCount->Update())
+    {
+      vtkErrorMacro("The slice count cannot be chosen: " << in.TakeHelperError());
+      return;
+    }
+    in.StillSlicesPerVoxel = in.SliceCount->GetSlicesPerVoxel();
+    stats->SetSlicesChosen(true);
+    stats->SetEstimatedError(in.SliceCount->GetEstimatedError());
+  }
+  stats->SetSlicesPerVoxel(in.StillSlicesPerVoxel);
   if (this->PrepareFrame(vol, input, dims, frame))
   {
     slices = axisAligned ? this->BuildStacks(ren, input, texDims, cellData, interpolation, frame)
@@ -3257,6 +3279,7 @@ void vtkTextureSliceVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SlicesPerVoxel: " << this->SlicesPerVoxel << "\n";
   os << indent << "StackBlendBand: " << this->StackBlendBand << "\n";
   os << indent << "PreIntegration: " << this->PreIntegration << "\n";
+  os << indent << "TargetError: " << this->TargetError << "\n";
   os << indent << "MaxMemoryInBytes: " << this->MaxMemoryInBytes << "\n";
   os << indent << "KeepFloatResult: " << this->KeepFloatResult << "\n";
   os << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n";

@@ -113,11 +113,17 @@ public:
   ///@{
   /**
    * Slices per voxel spacing along the slicing direction: 1 puts one slice per voxel (the
-   * smallest world-space voxel edge), 8 oversamples, 0.5 subsamples. 0 lets the mapper choose
-   * (for now: 1). Default is 1.
+   * smallest world-space voxel edge), 8 oversamples, 0.5 subsamples. 0 lets the mapper choose,
+   * for composite blending, the fewest that meet TargetError (vtkSliceCountEstimator simulates
+   * the slabs along rays through the data and the transfer function, post-classified or
+   * pre-integrated; recomputed only when they change); the other blend modes then take 1. The
+   * choice and its estimated error are in GetLastRenderStatistics(). Default is 1.
    */
   vtkSetClampMacro(SlicesPerVoxel, double, 0.0, 1024.0);
   vtkGetMacro(SlicesPerVoxel, double);
+  /// The RMSE (premultiplied RGBA) the automatic slice count aims at. Default 2e-3.
+  vtkSetClampMacro(TargetError, double, 1e-6, 0.5);
+  vtkGetMacro(TargetError, double);
   ///@}
 
   ///@{
@@ -249,6 +255,7 @@ protected:
   vtkIdType MaxMemoryInBytes = vtkIdType(1) << 30;
   bool KeepFloatResult = false;
   bool EmptySpaceSkipping = true;
+  double TargetError = 2e-3;
   bool AutoAdjustSlices = true;
   bool EarlyTermination = true;
   double EarlyTerminationOpacity = 0.9999;

@@ -386,6 +386,10 @@ int main(int argc, char* argv[])
       }
       stats["slices_drawn"] = s->GetSlicesDrawn();
       stats["slice_spacing"] = s->GetSliceSpacing();
+      stats["slices_per_voxel"] = s->GetSlicesPerVoxel();
+      stats["slices_chosen"] = s->GetSlicesChosen();
+      stats["estimated_error"] = s->GetEstimatedError();
+      stats["accumulation_bits"] = s->GetAccumulationBits();
       stats["gpu_time_s"] = s->GetGPUTimeSeconds();
       stats["texture_bytes_uploaded"] = s->GetTextureBytesUploaded();
       stats["volume_texture_bytes"] = s->GetVolumeTextureBytes();

@@ -37,12 +37,14 @@
                             command="SetSlicesPerVoxel"
                             number_of_elements="1"
                             default_values="1">
-        <DoubleRangeDomain name="range" min="0.0625" max="64" />
+        <DoubleRangeDomain name="range" min="0" max="64" />
         <Documentation>
           Slices per voxel spacing along the slicing direction: 1 puts one slice per voxel (the
           smallest voxel edge), larger values oversample (more accurate, slower), smaller values
           subsample. The opacity of each slice is corrected for the length of its slab, so the
-          overall opacity does not change with this setting.
+          overall opacity does not change with this setting. 0 lets the mapper choose, for
+          Composite blending, the fewest slices that keep the estimated error (RMSE over the
+          volume's pixels) below 2e-3; the other blend modes then take 1.
         </Documentation>
       </DoubleVectorProperty>
       <!-- Replaces the inherited BlendMode (composite, isosurface, slice) by the mapper's. -->

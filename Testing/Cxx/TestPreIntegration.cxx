@@ -246,3 +246,86 @@ TEST(PreIntegration, BrickedMatchesOneTexture)
     EXPECT_GT(range[1], 0.2) << "the wavelet should be visible";
   }
 }
+
+// SetSlicesPerVoxel(0): the mapper's choice meets TargetError (the RMSE over the covered pixels
+// against the reference; within 1.25x, the estimate's own accuracy) and is at most 1.5x the
+// fewest slices of the estimator's ladder that meet it (found here by rendering each), both
+// post-classified and pre-integrated, on the wavelet, the MRI and Marschner-Lobb with a peak.
+TEST(PreIntegration, AutomaticSliceCountMeetsItsTarget)
+{
+  const double ladder[] = { 0.25, 0.5, 1, 1.5, 2, 3, 4, 6, 8, 12, 16 };
+  for (const std::string name : { "wavelet", "mri", "marschner-lobb" })
+  {
+    Scene scene(96, 96);
+    ASSERT_TRUE(scene.Window);
+    double focal[3];
+    if (name == "wavelet")
+    {
+      SetUpWavelet(scene);
+    }
+    else if (name == "mri")
+    {
+      SetUpMRI(scene, focal);
+    }
+    else
+    {
+      vtkNew<vtkMarschnerLobbSource> source;
+      source->Update();
+      auto image = vtkSmartPointer<vtkImageData>::New();
+      image->DeepCopy(source->GetOutput());
+      scene.SetInput(image);
+      scene.Color->AddRGBPoint(0.0, 0.1, 0.3, 0.9);
+      scene.Color->AddRGBPoint(1.0, 0.9, 0.2, 0.1);
+      scene.Opacity->AddPoint(0.0, 0.0);
+      scene.Opacity->AddPoint(0.45, 0.0);
+      scene.Opacity->AddPoint(0.5, 0.3);
+      scene.Opacity->AddPoint(0.55, 0.0);
+      scene.Opacity->AddPoint(1.0, 0.0);
+      scene.Property->SetScalarOpacityUnitDistance(0.05);
+    }
+    const double radius = BoundingSphere(scene.Image, focal);
+    const double dir[3] = { -0.45, -0.35, -0.82 };
+    Aim(scene.Camera(), focal, dir, 4.0 * radius, false, 30.0);
+    scene.Render();
+    auto ref = scene.Reference();
+    // TargetError is the RMSE over the pixels the volume covers (as the estimator's rays).
+    int covered = 0;
+    auto mask = CoverageMask(ref, &covered);
+    const double target = 2e-3;
+    scene.Mapper->SetTargetError(target);
+    for (const bool pre : { false, true })
+    {
+      scene.Mapper->SetPreIntegration(pre);
+      auto rmse = [&](double spv)
+      {
+        scene.Mapper->SetSlicesPerVoxel(spv);
+        vtkImageData* image = scene.Render();
+        EXPECT_TRUE(scene.Stats()->GetRendered());
+        vtkNew<vtkLaminaImageCompare> cmp;
+        EXPECT_TRUE(cmp->Compare(image, ref, mask));
+        return cmp->GetRMSE();
+      };
+      const double autoError = rmse(0.0);
+      const double chosen = scene.Stats()->GetSlicesPerVoxel();
+      EXPECT_TRUE(scene.Stats()->GetSlicesChosen());
+      EXPECT_EQ(scene.Stats()->GetAccumulationBits(), 32);
+      const double estimate = scene.Stats()->GetEstimatedError();
+      double fewest = -1.0;
+      for (double spv : ladder)
+      {
+        if (rmse(spv) <= target)
+        {
+          fewest = spv;
+          break;
+        }
+      }
+      std::cout << name << (pre ? ", pre-integrated" : ", post-classified") << ": chose " << chosen
+                << " slices per voxel (estimated RMSE " << estimate << ", measured " << autoError
+                << "); the fewest of the ladder meeting " << target << ": " << fewest << "\n";
+      // The estimate simulates other rays than the camera's: within a quarter of the target.
+      EXPECT_LE(autoError, 1.25 * target) << name << ": the choice must meet its target";
+      ASSERT_GT(fewest, 0.0) << name << ": no setting of the ladder meets the target";
+      EXPECT_LE(chosen, 1.5 * fewest) << name << ": the choice is wasteful";
+    }
+  }
+}
