@@ -1359,7 +1359,7 @@ int vtkTextureSliceVolumeMapper::BuildStacks(vtkRenderer* ren, vtkImageData* inp
 {
   Internals& in = *this->Internal;
   vtkCamera* camera = ren->GetActiveCamera();
-  const double S = (this->SlicesPerVoxel > 0.0 ? this->SlicesPerVoxel : 1.0) * in.Reduction;
+  const double S = in.StillSlicesPerVoxel * in.Reduction;
   // Box coordinates count from the first point of the extent.
   int extent[6];
   input->GetExtent(extent);
@@ -1459,8 +1459,9 @@ int vtkTextureSliceVolumeMapper::BuildStacks(vtkRenderer* ren, vtkImageData* inp
     if (planes * rate[a] + 1.0 > maximumQuads)
     {
       vtkErrorMacro("Stack " << a << " would have " << planes * rate[a] + 1.0 << " quads at "
-                             << this->SlicesPerVoxel << " slices per smallest voxel spacing, above "
-                             << maximumQuads << " (lower SlicesPerVoxel)");
+                             << in.StillSlicesPerVoxel
+                             << " slices per smallest voxel spacing, above " << maximumQuads
+                             << " (lower SlicesPerVoxel)");
       return SLICES_FAILED;
     }
   }

@@ -104,15 +104,28 @@ struct Options
 
 struct Setting
 {
-  std::string Mapper; // slice2d | slice3d | gpu-raycast | cpu-raycast
-  double PerVoxel;    // slices (samples) per voxel spacing
+  // slice2d | slice3d | gpu-raycast | cpu-raycast; slice2d-pre | slice3d-pre: pre-integrated
+  std::string Mapper;
+  double PerVoxel; // slices (samples) per voxel spacing; 0: the slicing mapper chooses
   std::string Interpolation;
   std::string Label() const
   {
     std::ostringstream s;
-    s << this->Mapper << " " << this->PerVoxel << "/voxel " << this->Interpolation;
+    s << this->Mapper << " ";
+    if (this->PerVoxel > 0.0)
+    {
+      s << this->PerVoxel << "/voxel ";
+    }
+    else
+    {
+      s << "auto ";
+    }
+    s << this->Interpolation;
     return s.str();
   }
+  bool Slicing() const { return this->Mapper.rfind("slice", 0) == 0; }
+  bool AxisAligned() const { return this->Mapper.rfind("slice2d", 0) == 0; }
+  bool PreIntegrated() const { return this->Slicing() && this->Mapper.size() > 7; }
 };
 
 struct Scene
@@ -132,6 +145,14 @@ struct Point
   double PeakRSSMiB = 0, TextureMiB = -1;
   int Slices = -1;
   double CoveredPixels = 0;
+  double ChosenPerVoxel = 0, EstimatedError = -1; // slicing: the still frame's, the estimate's
+  // The RMSE over the pixels the reference covers (the automatic slice count's target metric).
+  double CoveredRMSE(int size) const
+  {
+    return this->CoveredPixels > 0
+      ? this->RMSE * std::sqrt(static_cast<double>(size) * size / this->CoveredPixels)
+      : this->RMSE;
+  }
 };
 
 double Median(std::vector<double> v)
@@ -306,12 +327,36 @@ std::vector<Setting> MakeSettings(const std::string& level)
   std::vector<Setting> settings;
   for (const std::string& interpolation : interpolations)
   {
-    for (const char* mapper : { "slice2d", "slice3d", "gpu-raycast" })
+    // Every slicing setting before VTK's ray casters: frames drawn after those were seen to run
+    // slower in the same window, whatever the setting.
+    for (const char* mapper : { "slice2d", "slice3d" })
     {
       for (double r : rates)
       {
         settings.push_back({ mapper, r, interpolation });
       }
+    }
+    if (level != "tiny" && interpolation == "linear")
+    {
+      // Pre-integrated, and the mapper's own choice (SetSlicesPerVoxel(0), both schemes).
+      for (const char* mapper : { "slice2d-pre", "slice3d-pre" })
+      {
+        for (double r : rates)
+        {
+          if (r >= 0.25 && r <= 4)
+          {
+            settings.push_back({ mapper, r, interpolation });
+          }
+        }
+      }
+      for (const char* mapper : { "slice2d", "slice3d", "slice2d-pre", "slice3d-pre" })
+      {
+        settings.push_back({ mapper, 0.0, interpolation });
+      }
+    }
+    for (double r : rates)
+    {
+      settings.push_back({ "gpu-raycast", r, interpolation });
     }
     for (double r : cpuRates)
     {
@@ -347,12 +392,13 @@ vtkSmartPointer<vtkVolumeMapper> MakeMapper(const Setting& s, vtkImageData* imag
   const double minSpacing = std::min(spacing[0], std::min(spacing[1], spacing[2]));
   const float distance = static_cast<float>(minSpacing / s.PerVoxel);
   vtkSmartPointer<vtkVolumeMapper> mapper;
-  if (s.Mapper == "slice2d" || s.Mapper == "slice3d")
+  if (s.Slicing())
   {
     auto m = vtkSmartPointer<vtkTextureSliceVolumeMapper>::New();
-    m->SetSlicingMode(s.Mapper == "slice2d" ? vtkTextureSliceVolumeMapper::AXIS_ALIGNED
-                                            : vtkTextureSliceVolumeMapper::VIEW_ALIGNED);
+    m->SetSlicingMode(s.AxisAligned() ? vtkTextureSliceVolumeMapper::AXIS_ALIGNED
+                                      : vtkTextureSliceVolumeMapper::VIEW_ALIGNED);
     m->SetSlicesPerVoxel(s.PerVoxel);
+    m->SetPreIntegration(s.PreIntegrated());
     mapper = m;
   }
   else if (s.Mapper == "gpu-raycast")
@@ -545,6 +591,7 @@ bool Plot(const std::vector<Point>& points, const std::string& title, const std:
   chart->GetAxis(vtkAxis::LEFT)->SetLogScale(true);
   const std::map<std::string, std::array<unsigned char, 3>> colours = {
     { "slice2d", { 0, 114, 178 } }, { "slice3d", { 213, 94, 0 } },
+    { "slice2d-pre", { 86, 180, 233 } }, { "slice3d-pre", { 230, 159, 0 } },
     { "gpu-raycast", { 0, 158, 115 } }, { "cpu-raycast", { 120, 120, 120 } }
   };
   for (const auto& entry : colours)
@@ -1106,8 +1153,10 @@ int main(int argc, char* argv[])
           picture = vtkSmartPointer<vtkImageData>::New();
           picture->DeepCopy(ours->GetFloatResult());
           p.Slices = ours->GetLastRenderStatistics()->GetSlicesDrawn();
+          p.ChosenPerVoxel = ours->GetLastRenderStatistics()->GetSlicesPerVoxel();
+          p.EstimatedError = ours->GetLastRenderStatistics()->GetEstimatedError();
           p.TextureMiB = (ours->GetLastRenderStatistics()->GetVolumeTextureBytes() +
-                           (s.Mapper == "slice2d" ? 4.0 : 3.0) * 16.0 * size * size) /
+                           (s.AxisAligned() ? 4.0 : 3.0) * 16.0 * size * size) /
             (1024.0 * 1024.0);
         }
         else
@@ -1175,7 +1224,8 @@ int main(int argc, char* argv[])
       { "median_wall_s", p.MedianWall }, { "min_wall_s", p.MinWall }, { "max_wall_s", p.MaxWall },
       { "median_gpu_s", p.MedianGPU }, { "rmse", p.RMSE }, { "max_abs_error", p.MaxError },
       { "peak_rss_mib", p.PeakRSSMiB }, { "texture_mib", p.TextureMiB }, { "slices", p.Slices },
-      { "covered_pixels", p.CoveredPixels }, { "seconds_per_fragment", perFragment } });
+      { "covered_pixels", p.CoveredPixels }, { "seconds_per_fragment", perFragment },
+      { "chosen_per_voxel", p.ChosenPerVoxel }, { "estimated_error", p.EstimatedError } });
   }
   std::ofstream(o.Out + "/bench.json") << json.dump(2) << "\n";
 
@@ -1244,7 +1294,7 @@ int main(int argc, char* argv[])
           const double perFragment =
             l.MedianGPU / (static_cast<double>(l.Slices) * l.CoveredPixels);
           const double ratio =
-            perFragment / (l.S.Mapper == "slice2d" ? roofline2D[size] : roofline3D[size]);
+            perFragment / (l.S.AxisAligned() ? roofline2D[size] : roofline3D[size]);
           if (bestLabel.empty() || ratio < bestRatio)
           {
             bestRatio = ratio;
@@ -1257,6 +1307,50 @@ int main(int argc, char* argv[])
          << " ns a 2D array; Lamina's best time per fragment (GPU time / (slices × covered "
             "pixels)) is "
          << bestRatio << "× it (" << bestLabel << ").\n\n";
+      // Where the automatic slice count lands: against the fastest fixed setting of the same
+      // mapper whose error over the covered pixels meets the same target.
+      const double target = vtkNew<vtkTextureSliceVolumeMapper>()->GetTargetError();
+      bool header = false;
+      for (const Point& a : mine)
+      {
+        if (!a.S.Slicing() || a.S.PerVoxel > 0.0)
+        {
+          continue;
+        }
+        if (!header)
+        {
+          md << "Automatic slice count (target RMSE " << target
+             << " over the covered pixels):\n\n| mapper | chose /voxel | estimate | its RMSE "
+                "(covered) | its time s | fastest fixed setting meeting the target | its time "
+                "s | time ratio |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+          header = true;
+        }
+        const Point* best = nullptr;
+        for (const Point& l : mine)
+        {
+          if (l.S.Mapper == a.S.Mapper && l.S.PerVoxel > 0.0 &&
+            l.S.Interpolation == a.S.Interpolation && l.CoveredRMSE(size) <= target &&
+            (!best || l.MedianWall < best->MedianWall))
+          {
+            best = &l;
+          }
+        }
+        md << "| " << a.S.Mapper << " | " << a.ChosenPerVoxel << " | " << a.EstimatedError << " | "
+           << a.CoveredRMSE(size) << " | " << a.MedianWall << " | ";
+        if (best)
+        {
+          md << best->S.Label() << " | " << best->MedianWall << " | "
+             << a.MedianWall / best->MedianWall << " |\n";
+        }
+        else
+        {
+          md << "none in the sweep | | |\n";
+        }
+      }
+      if (header)
+      {
+        md << "\n";
+      }
     }
   }
   std::cerr << "lamina-bench: wrote " << o.Out << "/bench.csv, bench.json, summary.md and "

@@ -329,3 +329,35 @@ TEST(PreIntegration, AutomaticSliceCountMeetsItsTarget)
     }
   }
 }
+
+// The choice is what is drawn, in both modes: the automatic frame draws as many slices as a
+// frame at the chosen slices per voxel.
+TEST(PreIntegration, AutomaticSliceCountIsWhatIsDrawn)
+{
+  Scene scene(64, 64);
+  ASSERT_TRUE(scene.Window);
+  SetUpWavelet(scene);
+  double centre[3];
+  const double radius = BoundingSphere(scene.Image, centre);
+  const double dir[3] = { 0.3, -0.4, -0.86 };
+  Aim(scene.Camera(), centre, dir, 4.0 * radius, false, 30.0);
+  scene.Mapper->SetTargetError(2e-4); // more than one slice per voxel
+  for (const bool axisAligned : { false, true })
+  {
+    if (axisAligned)
+    {
+      scene.Mapper->SetSlicingModeToAxisAligned();
+    }
+    scene.Mapper->SetSlicesPerVoxel(0.0);
+    scene.Render();
+    const double chosen = scene.Stats()->GetSlicesPerVoxel();
+    const int slices = scene.Stats()->GetSlicesDrawn();
+    scene.Mapper->SetSlicesPerVoxel(chosen);
+    scene.Render();
+    std::cout << (axisAligned ? "axis-aligned" : "view-aligned") << ": chose " << chosen << ", "
+              << slices << " slices drawn; " << scene.Stats()->GetSlicesDrawn()
+              << " at that fixed rate\n";
+    EXPECT_GT(chosen, 1.0);
+    EXPECT_EQ(slices, scene.Stats()->GetSlicesDrawn());
+  }
+}
