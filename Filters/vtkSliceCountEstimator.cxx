@@ -1,6 +1,7 @@
 #include "vtkSliceCountEstimator.h"
 
 #include "vtkDataArray.h"
+#include "vtkEmissionAbsorptionPrivate.h"
 #include "vtkImageData.h"
 #include "vtkMath.h"
 #include "vtkNew.h"
@@ -25,27 +26,17 @@ constexpr int kFineStepsPerVoxel = 16;
 constexpr int kPreIntegrationPieces = 8;
 constexpr double kLatticePhase = 0.37; // where the slice planes fall along a ray, in slabs
 
-struct Optics
-{
-  double Colour[3];
-  double Tau; // extinction per world unit
-};
+using vtkEmissionAbsorptionPrivate::Constant;
+using vtkEmissionAbsorptionPrivate::Extinction;
+using vtkEmissionAbsorptionPrivate::Optics;
+using vtkEmissionAbsorptionPrivate::Over;
+using vtkEmissionAbsorptionPrivate::Segment;
 
-// Front-to-back accumulation of premultiplied RGBA.
-struct Accumulator
+// Front to back: the ray so far, then a piece of constant optics behind it.
+inline void Add(Segment& ray, const Optics& o, double length)
 {
-  double C[4] = { 0.0, 0.0, 0.0, 0.0 };
-  void Add(const Optics& o, double length)
-  {
-    const double a = -std::expm1(-o.Tau * length);
-    const double w = (1.0 - this->C[3]) * a;
-    for (int c = 0; c < 3; ++c)
-    {
-      this->C[c] += w * o.Colour[c];
-    }
-    this->C[3] += w;
-  }
-};
+  ray = Over(ray, Constant(o, length));
+}
 }
 
 vtkSliceCountEstimator::vtkSliceCountEstimator() = default;
@@ -162,7 +153,7 @@ bool vtkSliceCountEstimator::Update()
     {
       o.Colour[c] = a > 0.0 ? rgba[c] / a : 0.0;
     }
-    o.Tau = -std::log1p(-a) / unit;
+    o.Tau = Extinction(a, unit);
     return o;
   };
 
@@ -238,19 +229,19 @@ bool vtkSliceCountEstimator::Update()
           return field(p);
         };
         // The integral, finely.
-        Accumulator exact;
+        Segment exact;
         const int fine =
           std::max(1, static_cast<int>(std::ceil((t1 - t0) / minEdge * kFineStepsPerVoxel)));
         const double dt = (t1 - t0) / fine;
         for (int k = 0; k < fine; ++k)
         {
-          exact.Add(optics(scalarAt(t0 + (k + 0.5) * dt)), dt);
+          Add(exact, optics(scalarAt(t0 + (k + 0.5) * dt)), dt);
         }
         // The mapper's slabs at each candidate spacing.
         for (int c = 0; c < kNumberOfCandidates; ++c)
         {
           const double h = minEdge / kCandidates[c];
-          Accumulator slabs;
+          Segment slabs;
           const int kFirst = static_cast<int>(std::floor(t0 / h - kLatticePhase - 0.5));
           for (int k = kFirst;; ++k)
           {
@@ -270,16 +261,16 @@ bool vtkSliceCountEstimator::Update()
               for (int q = 0; q < kPreIntegrationPieces; ++q)
               {
                 const double f = (q + 0.5) / kPreIntegrationPieces;
-                slabs.Add(optics(sf + f * (sb - sf)), (hi - lo) / kPreIntegrationPieces);
+                Add(slabs, optics(sf + f * (sb - sf)), (hi - lo) / kPreIntegrationPieces);
               }
             }
             else
             {
-              slabs.Add(optics(scalarAt(std::min(hi, std::max(lo, plane)))), hi - lo);
+              Add(slabs, optics(scalarAt(std::min(hi, std::max(lo, plane)))), hi - lo);
             }
           }
-          double e2 = 0.0;
-          for (int ch = 0; ch < 4; ++ch)
+          double e2 = (slabs.A - exact.A) * (slabs.A - exact.A);
+          for (int ch = 0; ch < 3; ++ch)
           {
             e2 += (slabs.C[ch] - exact.C[ch]) * (slabs.C[ch] - exact.C[ch]);
           }

@@ -1,5 +1,7 @@
 #include "vtkTransferFunctionAdaptor.h"
 
+#include "vtkEmissionAbsorptionPrivate.h"
+
 #include "vtkColorTransferFunction.h"
 #include "vtkLookupTable.h"
 #include "vtkObjectFactory.h"
@@ -14,6 +16,12 @@ vtkStandardNewMacro(vtkTransferFunctionAdaptor);
 
 namespace
 {
+using vtkEmissionAbsorptionPrivate::Constant;
+using vtkEmissionAbsorptionPrivate::Extinction;
+using vtkEmissionAbsorptionPrivate::Optics;
+using vtkEmissionAbsorptionPrivate::Over;
+using vtkEmissionAbsorptionPrivate::Segment;
+
 constexpr int MinimumTableSize = 256;
 
 double CorrectOpacity(double alpha, double exponent)
@@ -213,6 +221,13 @@ void vtkTransferFunctionAdaptor::EvaluateFunctions(
   alpha = std::min(1.0, std::max(0.0, alpha));
 }
 
+void vtkTransferFunctionAdaptor::EvaluateOptics(double s, double colour[3], double& tau) const
+{
+  double alpha, unit;
+  this->EvaluateFunctions(s, colour, alpha, unit);
+  tau = Extinction(alpha, unit);
+}
+
 void vtkTransferFunctionAdaptor::EvaluateExact(double s, double rgba[4]) const
 {
   double rgb[3], alpha, unit;
@@ -238,37 +253,6 @@ void vtkTransferFunctionAdaptor::EvaluateExact(double s, double rgba[4]) const
 // |j - i| and O(N^2) for the table, every operation a sum of non-negative terms (stable).
 namespace
 {
-// Premultiplied RGBA, front to back: a OVER b.
-struct Segment
-{
-  double C[3] = { 0.0, 0.0, 0.0 };
-  double A = 0.0;
-};
-
-inline Segment Over(const Segment& front, const Segment& back)
-{
-  Segment out;
-  const double t = 1.0 - front.A;
-  for (int c = 0; c < 3; ++c)
-  {
-    out.C[c] = front.C[c] + t * back.C[c];
-  }
-  out.A = front.A + t * back.A;
-  return out;
-}
-
-// A piece of constant colour and extinction of length `length`.
-inline Segment Constant(const double rgb[3], double tau, double length)
-{
-  Segment s;
-  s.A = -std::expm1(-tau * length);
-  for (int c = 0; c < 3; ++c)
-  {
-    s.C[c] = rgb[c] * s.A;
-  }
-  return s;
-}
-
 // Every window of `d` consecutive steps (front to back): out[a] = steps[a] o ... o steps[a+d-1].
 void SlidingComposites(const std::vector<Segment>& steps, int d, std::vector<Segment>& out)
 {
@@ -298,20 +282,13 @@ void vtkTransferFunctionAdaptor::BuildPreIntegratedTable(int n, std::vector<floa
   const double length = this->SampleDistance;
   constexpr int q = 16; // sub-samples per node interval (midpoints) for the steps
   // The functions at the nodes and at q midpoints of every node interval.
-  struct Sample
-  {
-    double Rgb[3];
-    double Tau;
-  };
   auto sample = [this](double s)
   {
-    Sample out;
-    double alpha, unit;
-    this->EvaluateFunctions(s, out.Rgb, alpha, unit);
-    out.Tau = alpha >= 1.0 ? 1e30 : -std::log1p(-alpha) / unit;
+    Optics out;
+    this->EvaluateOptics(s, out.Colour, out.Tau);
     return out;
   };
-  std::vector<Sample> nodes(n), mids(static_cast<size_t>(n - 1) * q);
+  std::vector<Optics> nodes(n), mids(static_cast<size_t>(n - 1) * q);
   for (int i = 0; i < n; ++i)
   {
     nodes[i] = sample(r0 + h * i);
@@ -336,7 +313,7 @@ void vtkTransferFunctionAdaptor::BuildPreIntegratedTable(int n, std::vector<floa
   };
   for (int i = 0; i < n; ++i)
   {
-    store(i, i, Constant(nodes[i].Rgb, nodes[i].Tau, length));
+    store(i, i, Constant(nodes[i], length));
   }
   std::vector<Segment> up(n - 1), down(n - 1), windows;
   for (int d = 1; d < n; ++d)
@@ -348,10 +325,8 @@ void vtkTransferFunctionAdaptor::BuildPreIntegratedTable(int n, std::vector<floa
       Segment rising, falling;
       for (int r = 0; r < q; ++r)
       {
-        const Sample& a = mids[static_cast<size_t>(m) * q + r];
-        const Sample& b = mids[static_cast<size_t>(m) * q + (q - 1 - r)];
-        rising = Over(rising, Constant(a.Rgb, a.Tau, k));
-        falling = Over(falling, Constant(b.Rgb, b.Tau, k));
+        rising = Over(rising, Constant(mids[static_cast<size_t>(m) * q + r], k));
+        falling = Over(falling, Constant(mids[static_cast<size_t>(m) * q + (q - 1 - r)], k));
       }
       up[m] = rising;
       // Front to back from the top node down: step t leaves node n-1-t.
@@ -378,11 +353,9 @@ void vtkTransferFunctionAdaptor::EvaluateSegmentExact(
   Segment total;
   for (int i = 0; i < steps; ++i)
   {
-    const double s = front + (back - front) * (i + 0.5) / steps;
-    double rgb[3], alpha, unit;
-    this->EvaluateFunctions(s, rgb, alpha, unit);
-    const double tau = alpha >= 1.0 ? 1e30 : -std::log1p(-alpha) / unit;
-    total = Over(total, Constant(rgb, tau, length / steps));
+    Optics o;
+    this->EvaluateOptics(front + (back - front) * (i + 0.5) / steps, o.Colour, o.Tau);
+    total = Over(total, Constant(o, length / steps));
   }
   std::copy(total.C, total.C + 3, rgba);
   rgba[3] = total.A;
@@ -414,15 +387,23 @@ void vtkTransferFunctionAdaptor::MapSegment(double front, double back, double rg
 }
 
 //------------------------------------------------------------------------------
+namespace
+{
+// n nodes spanning `range` at the centres of n texels: t(r0) = 0.5/n, t(r1) = (n - 0.5)/n.
+void NodesAtTexelCentres(const double range[2], double n, double& scale, double& shift)
+{
+  scale = (n - 1.0) / (n * (range[1] - range[0]));
+  shift = 0.5 / n - range[0] * scale;
+}
+}
+
 void vtkTransferFunctionAdaptor::GetTextureCoordinateTransform(double& scale, double& shift) const
 {
   const double width = this->TableRange[1] - this->TableRange[0];
   const double n = std::max(1, this->GetTableSize());
   if (this->Interpolate)
   {
-    // Nodes at texel centres: t(r0) = 0.5/n, t(r1) = (n - 0.5)/n.
-    scale = (n - 1.0) / (n * width);
-    shift = 0.5 / n - this->TableRange[0] * scale;
+    NodesAtTexelCentres(this->TableRange, n, scale, shift);
   }
   else
   {
@@ -430,6 +411,13 @@ void vtkTransferFunctionAdaptor::GetTextureCoordinateTransform(double& scale, do
     scale = 1.0 / width;
     shift = -this->TableRange[0] * scale;
   }
+}
+
+void vtkTransferFunctionAdaptor::GetPreIntegratedCoordinateTransform(
+  double& scale, double& shift) const
+{
+  NodesAtTexelCentres(
+    this->TableRange, std::max(2, this->GetPreIntegratedTableSize()), scale, shift);
 }
 
 //------------------------------------------------------------------------------

@@ -170,6 +170,9 @@ public:
   }
   ///@}
 
+  /// t = s * scale + shift maps a scalar to the pre-integrated table's coordinate (either axis).
+  void GetPreIntegratedCoordinateTransform(double& scale, double& shift) const;
+
   /// Look a segment up as the GPU would: the pre-integrated table, bilinearly interpolated.
   void MapSegment(double front, double back, double rgba[4]) const;
 
@@ -198,6 +201,8 @@ protected:
   void SampleTable(int size, std::vector<float>& values) const;
   double MeasureError(const std::vector<float>& values) const;
   void EvaluateFunctions(double s, double rgb[3], double& alpha, double& unit) const;
+  // The colour and the extinction per world unit of scalar s (pre-integration's integrand).
+  void EvaluateOptics(double s, double colour[3], double& tau) const;
   void BuildPreIntegratedTable(int size, std::vector<float>& table) const;
 
   vtkSmartPointer<vtkVolumeProperty> Property;

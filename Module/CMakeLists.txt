@@ -44,6 +44,7 @@ foreach (class IN LISTS lamina_rendering_classes)
 endforeach ()
 
 set(lamina_private_headers
+  "${PROJECT_SOURCE_DIR}/Filters/vtkEmissionAbsorptionPrivate.h"
   "${PROJECT_SOURCE_DIR}/Filters/vtkSliceGeometryPrivate.h")
 foreach (shader IN LISTS lamina_shaders)
   vtk_encode_string(

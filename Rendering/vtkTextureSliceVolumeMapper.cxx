@@ -2274,6 +2274,10 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     vtkWarningMacro("Pre-integration is not supported yet for multi-component data: the volume "
                     "is drawn post-classified");
   }
+  // Ghost texels of a brick beyond the samples' support: one for gradients; three for
+  // isosurfaces, whose crossing search spans a slab that may reach past the brick, and for
+  // pre-integration, which samples the slab's two ends.
+  const int ghostTexels = shaderBlend == SB_ISOSURFACE || preIntegrate ? 3 : 1;
   // Isosurfaces: the property's iso values, ascending (at most 8); none draws nothing, uploads
   // nothing.
   std::vector<double> isoValues;
@@ -2844,12 +2848,9 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     program->SetUniformf("sliceSpacing", static_cast<float>(pass.Spacing));
     if (preIntegrate)
     {
-      // Texel value -> data value -> the pre-integrated table's coordinate (nodes at texel
-      // centres, as the 1D table's).
-      const double* r = in.PreAdaptor->GetTableRange();
-      const int n = in.PreAdaptor->GetPreIntegratedTableSize();
-      const double scale = (n - 1.0) / (n * (r[1] - r[0]));
-      const double shift = 0.5 / n - r[0] * scale;
+      // Texel value -> data value -> the pre-integrated table's coordinate.
+      double scale, shift;
+      in.PreAdaptor->GetPreIntegratedCoordinateTransform(scale, shift);
       const float valueToPreTable[2] = { static_cast<float>(vScale * scale),
         static_cast<float>(vShift * scale + shift) };
       program->SetUniform2f("valueToPreTable", valueToPreTable);
@@ -2960,8 +2961,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       for (const SliceFrame::Pass::Draw& draw : pass.Draws)
       {
         int first[3], last[3];
-        in.Layout->GetBrickTexels(
-          draw.Brick, shaderBlend == SB_ISOSURFACE || preIntegrate ? 3 : 1, first, last);
+        in.Layout->GetBrickTexels(draw.Brick, ghostTexels, first, last);
         const int key = 4 * draw.Brick + a;
         const bool resident = in.BrickCache->IsResident(key);
         const unsigned int handle =
@@ -3095,11 +3095,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
           }
         }
         int first[3], last[3];
-        // Ghost texels beyond the samples' support: one for gradients; three for isosurfaces,
-        // whose crossing search spans a slab that may reach past the brick, and for
-        // pre-integration, which samples the slab's two ends.
-        in.Layout->GetBrickTexels(
-          draw.Brick, shaderBlend == SB_ISOSURFACE || preIntegrate ? 3 : 1, first, last);
+        in.Layout->GetBrickTexels(draw.Brick, ghostTexels, first, last);
         const int key = 4 * draw.Brick + 3; // (stack bricks use 4 * brick + axis)
         const bool resident = in.BrickCache->IsResident(key);
         vtkTextureObject* brick = in.BrickCache->Acquire(win, key, first, last, uploaded, evicted);
