@@ -379,24 +379,7 @@ inline vtkSmartPointer<vtkImageData> Wavelet()
 inline vtkSmartPointer<vtkImageData> Field(
   int dims, const std::function<double(double, double, double)>& f)
 {
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->SetDimensions(dims, dims, dims);
-  vtkNew<vtkFloatArray> s;
-  s->SetName("field");
-  s->SetNumberOfTuples(static_cast<vtkIdType>(dims) * dims * dims);
-  for (int k = 0; k < dims; ++k)
-  {
-    for (int j = 0; j < dims; ++j)
-    {
-      for (int i = 0; i < dims; ++i)
-      {
-        s->SetValue(
-          (static_cast<vtkIdType>(k) * dims + j) * dims + i, static_cast<float>(f(i, j, k)));
-      }
-    }
-  }
-  image->GetPointData()->SetScalars(s);
-  return image;
+  return lamina_test::MakeField(dims, "field", [&](int i, int j, int k) { return f(i, j, k); });
 }
 }
 

@@ -31,6 +31,29 @@ vtkSmartPointer<vtkImageData> MakeConstantVolume(int dims, double value)
   return image;
 }
 
+vtkSmartPointer<vtkImageData> MakeField(
+  int dims, const char* name, const std::function<double(int, int, int)>& f)
+{
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(dims, dims, dims);
+  vtkNew<vtkFloatArray> s;
+  s->SetName(name);
+  s->SetNumberOfTuples(static_cast<vtkIdType>(dims) * dims * dims);
+  for (int k = 0; k < dims; ++k)
+  {
+    for (int j = 0; j < dims; ++j)
+    {
+      for (int i = 0; i < dims; ++i)
+      {
+        s->SetValue(
+          (static_cast<vtkIdType>(k) * dims + j) * dims + i, static_cast<float>(f(i, j, k)));
+      }
+    }
+  }
+  image->GetPointData()->SetScalars(s);
+  return image;
+}
+
 std::string OutputPath(const std::string& name)
 {
   // ctest sets LAMINA_TEST_OUTPUT; a test run by hand writes to /tmp, never into the source tree.

@@ -7,6 +7,7 @@
 #include "vtkNew.h"
 #include "vtkSmartPointer.h"
 
+#include <functional>
 #include <string>
 
 class vtkImageData;
@@ -18,6 +19,11 @@ namespace lamina_test
 {
 /// A dims^3 image of point scalars all equal to `value`, unit spacing, origin 0.
 vtkSmartPointer<vtkImageData> MakeConstantVolume(int dims, double value);
+
+/// A dims^3 image of float point scalars named `name`, f(i, j, k) at point (i, j, k), unit
+/// spacing, origin 0.
+vtkSmartPointer<vtkImageData> MakeField(
+  int dims, const char* name, const std::function<double(int, int, int)>& f);
 
 /// A path in the folder tests write into (LAMINA_TEST_OUTPUT, else /tmp/lamina-test-output).
 std::string OutputPath(const std::string& name);
@@ -47,11 +53,13 @@ struct ErrorObserver
   explicit ErrorObserver(vtkObject* observed)
   {
     this->Command->SetClientData(this);
-    this->Command->SetCallback([](vtkObject*, unsigned long, void* clientData, void* callData) {
-      auto* self = static_cast<ErrorObserver*>(clientData);
-      ++self->Count;
-      self->Message = callData ? static_cast<const char*>(callData) : "";
-    });
+    this->Command->SetCallback(
+      [](vtkObject*, unsigned long, void* clientData, void* callData)
+      {
+        auto* self = static_cast<ErrorObserver*>(clientData);
+        ++self->Count;
+        self->Message = callData ? static_cast<const char*>(callData) : "";
+      });
     observed->AddObserver(vtkCommand::ErrorEvent, this->Command);
   }
 };

@@ -25,36 +25,13 @@
 
 namespace
 {
-// An n^3 float field (point data named `name`) of value f(i, j, k) at point (i, j, k).
-vtkSmartPointer<vtkImageData> FloatField(
-  int n, const char* name, const std::function<double(int, int, int)>& f)
-{
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->SetDimensions(n, n, n);
-  vtkNew<vtkFloatArray> s;
-  s->SetName(name);
-  s->SetNumberOfTuples(static_cast<vtkIdType>(n) * n * n);
-  for (int k = 0; k < n; ++k)
-  {
-    for (int j = 0; j < n; ++j)
-    {
-      for (int i = 0; i < n; ++i)
-      {
-        s->SetValue((static_cast<vtkIdType>(k) * n + j) * n + i, static_cast<float>(f(i, j, k)));
-      }
-    }
-  }
-  image->GetPointData()->SetScalars(s);
-  return image;
-}
-
 // A float field with `count` (up to six) Gaussian blobs (radius ~ 4 voxels) in an n^3 box: a few
 // percent of the blocks are not transparent under an opacity that starts at 0.05.
 vtkSmartPointer<vtkImageData> Blobs(int n, int count = 6)
 {
   const double c[6][3] = { { 0.15, 0.25, 0.3 }, { 0.8, 0.2, 0.5 }, { 0.5, 0.5, 0.5 },
     { 0.25, 0.8, 0.7 }, { 0.75, 0.75, 0.15 }, { 0.55, 0.15, 0.85 } };
-  return FloatField(n, "blobs",
+  return lamina_test::MakeField(n, "blobs",
     [&](int i, int j, int k)
     {
       double v = 0.0;
@@ -616,7 +593,7 @@ TEST(Bricking, OccludedBricksAreSkipped)
   ASSERT_TRUE(scene.Window);
   // A field that is opaque in its front half (z high, towards the camera) and translucent behind.
   const int n = 64;
-  auto image = FloatField(n, "front",
+  auto image = lamina_test::MakeField(n, "front",
     [](int i, int j, int k)
     { return k > n / 2 ? 1.0f : static_cast<float>(0.3 + 0.2 * std::sin(0.3 * i + 0.2 * j)); });
   scene.SetInput(image);

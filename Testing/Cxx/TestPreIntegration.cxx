@@ -24,6 +24,15 @@ double LogLogSlope(const std::vector<double>& lengths, const std::vector<double>
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
+// The wavelet, seen in perspective (30 degrees) along `dir` from four bounding radii.
+void SetUpAimedWavelet(Scene& scene, const double dir[3])
+{
+  SetUpWavelet(scene);
+  double centre[3];
+  const double radius = BoundingSphere(scene.Image, centre);
+  Aim(scene.Camera(), centre, dir, 4.0 * radius, false, 30.0);
+}
+
 // Mean absolute difference over all four channels.
 double MeanAbsError(vtkImageData* a, vtkImageData* b)
 {
@@ -209,11 +218,8 @@ TEST(PreIntegration, BrickedMatchesOneTexture)
 {
   Scene scene(80, 80);
   ASSERT_TRUE(scene.Window);
-  SetUpWavelet(scene);
-  double centre[3];
-  const double radius = BoundingSphere(scene.Image, centre);
   const double dir[3] = { 0.4, -0.3, -0.85 };
-  Aim(scene.Camera(), centre, dir, 4.0 * radius, false, 30.0);
+  SetUpAimedWavelet(scene, dir);
   scene.Mapper->SetPreIntegration(true);
   for (const bool axisAligned : { false, true })
   {
@@ -336,11 +342,8 @@ TEST(PreIntegration, AutomaticSliceCountIsWhatIsDrawn)
 {
   Scene scene(64, 64);
   ASSERT_TRUE(scene.Window);
-  SetUpWavelet(scene);
-  double centre[3];
-  const double radius = BoundingSphere(scene.Image, centre);
   const double dir[3] = { 0.3, -0.4, -0.86 };
-  Aim(scene.Camera(), centre, dir, 4.0 * radius, false, 30.0);
+  SetUpAimedWavelet(scene, dir);
   scene.Mapper->SetTargetError(2e-4); // more than one slice per voxel
   for (const bool axisAligned : { false, true })
   {

@@ -1,8 +1,9 @@
 // vtkSliceCountEstimator on the CPU: what it chooses for fields whose error behaviour is known.
 #include "vtkSliceCountEstimator.h"
 
+#include "LaminaTestUtilities.h"
+
 #include "vtkColorTransferFunction.h"
-#include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
 #include "vtkPiecewiseFunction.h"
@@ -12,24 +13,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <functional>
-
-namespace
-{
-vtkSmartPointer<vtkImageData> MakeField(int n, const std::function<double(int, int, int)>& f)
-{
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->SetDimensions(n, n, n);
-  vtkNew<vtkFloatArray> s;
-  s->SetNumberOfTuples(static_cast<vtkIdType>(n) * n * n);
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i)
-        s->SetValue((static_cast<vtkIdType>(k) * n + j) * n + i, static_cast<float>(f(i, j, k)));
-  image->GetPointData()->SetScalars(s);
-  return image;
-}
-}
 
 TEST(SliceCountEstimator, ChoosesFromTheDataAndTheTransferFunction)
 {
@@ -45,7 +28,7 @@ TEST(SliceCountEstimator, ChoosesFromTheDataAndTheTransferFunction)
   property->SetScalarOpacityUnitDistance(1.0);
 
   // A constant field: every slab is exact, the fewest slices of the ladder do.
-  auto constant = MakeField(17, [](int, int, int) { return 0.5; });
+  auto constant = lamina_test::MakeField(17, "constant", [](int, int, int) { return 0.5; });
   vtkNew<vtkSliceCountEstimator> estimator;
   estimator->SetInput(constant, constant->GetPointData()->GetScalars(), false);
   estimator->SetVolumeProperty(property);
@@ -59,7 +42,8 @@ TEST(SliceCountEstimator, ChoosesFromTheDataAndTheTransferFunction)
 
   // A field whose rays cross a sharp opacity step: the post-classified choice grows as the
   // target tightens, and pre-integration needs fewer slices for the same target.
-  auto ramp = MakeField(33, [](int i, int j, int k) { return (i + 0.7 * j + 0.4 * k) / 67.0; });
+  auto ramp = lamina_test::MakeField(
+    33, "ramp", [](int i, int j, int k) { return (i + 0.7 * j + 0.4 * k) / 67.0; });
   opacity->RemoveAllPoints();
   opacity->AddPoint(0.0, 0.0);
   opacity->AddPoint(0.5, 0.0);
