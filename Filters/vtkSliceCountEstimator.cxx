@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <vector>
 
 vtkStandardNewMacro(vtkSliceCountEstimator);
@@ -23,7 +24,15 @@ constexpr double kCandidates[] = { 0.25, 0.5, 1, 1.5, 2, 3, 4, 6, 8, 12, 16 };
 constexpr int kNumberOfCandidates = sizeof(kCandidates) / sizeof(kCandidates[0]);
 constexpr int kRaysPerSide = 10;
 constexpr int kFineStepsPerVoxel = 16;
-constexpr int kPreIntegrationPieces = 8;
+// With a view direction: one grid of kViewRaysPerSide^2 parallel rays along the centre of the
+// direction's cell, kViewBins^2 cells on each of the three cube faces (about 18 degrees wide).
+constexpr int kViewRaysPerSide = 20;
+constexpr int kViewBins = 5;
+// The estimate runs below the error rendered (TestPreIntegration: 1.1-1.25x through a parallel
+// camera, 1.25-1.4x through a perspective one, whose rays fan out from the one direction
+// simulated): a choice must meet this fraction of the target.
+constexpr double kParallelMargin = 0.9;
+constexpr double kPerspectiveMargin = 0.75;
 constexpr double kLatticePhase = 0.37; // where the slice planes fall along a ray, in slabs
 
 using vtkEmissionAbsorptionPrivate::Constant;
@@ -37,10 +46,22 @@ inline void Add(Segment& ray, const Optics& o, double length)
 {
   ray = Over(ray, Constant(o, length));
 }
-}
 
-vtkSliceCountEstimator::vtkSliceCountEstimator() = default;
-vtkSliceCountEstimator::~vtkSliceCountEstimator() = default;
+// A pre-integrated table entry (premultiplied, for the table's segment length) stretched to
+// `ratio` times that length, as the mapper's shader does: 1 - (1 - a)^ratio, colour rescaled.
+inline Segment Stretched(const double rgba[4], double ratio)
+{
+  Segment s;
+  const double a = std::min(rgba[3], 1.0);
+  s.A = a < 1.0 ? -std::expm1(ratio * std::log1p(-a)) : 1.0;
+  const double scale = a > 1e-7 ? s.A / a : ratio;
+  for (int c = 0; c < 3; ++c)
+  {
+    s.C[c] = rgba[c] * scale;
+  }
+  return s;
+}
+}
 
 void vtkSliceCountEstimator::SetInput(vtkImageData* image, vtkDataArray* scalars, bool cellData)
 {
@@ -62,56 +83,37 @@ void vtkSliceCountEstimator::SetVolumeProperty(vtkVolumeProperty* property)
   }
 }
 
-bool vtkSliceCountEstimator::Update()
+// What stays valid while the data and the property do: the field, the tables, and the choice
+// for each view cell already estimated.
+struct vtkSliceCountEstimator::Internals
 {
-  vtkMTimeType inputsTime = this->GetMTime();
-  for (vtkObject* o : { static_cast<vtkObject*>(this->Image.GetPointer()),
-         static_cast<vtkObject*>(this->Scalars.GetPointer()),
-         static_cast<vtkObject*>(this->Property.GetPointer()) })
+  int N[3] = { 0, 0, 0 };
+  double Shift = 0.0;
+  double Spacing[3] = { 1.0, 1.0, 1.0 };
+  double Box[3] = { 0.0, 0.0, 0.0 };
+  double MinEdge = 1.0;
+  std::vector<float> Values;
+  vtkNew<vtkTransferFunctionAdaptor> Table; // the 1D table for the unit distance
+  double Unit = 1.0;
+  // Pre-integrated tables, one per candidate spacing (built when a candidate is first tried).
+  std::array<vtkSmartPointer<vtkTransferFunctionAdaptor>, kNumberOfCandidates> Segments;
+  struct Choice
   {
-    inputsTime = o ? std::max(inputsTime, o->GetMTime()) : inputsTime;
-  }
-  if (this->BuildCount > 0 && inputsTime <= this->BuildMTime)
-  {
-    return true;
-  }
-  if (!this->Image || !this->Scalars || !this->Property)
-  {
-    vtkErrorMacro("Update needs an image, its scalars and a volume property");
-    return false;
-  }
+    double SlicesPerVoxel;
+    double Error;
+    int Rays;
+  };
+  std::map<int, Choice> Choices; // by view cell (-1: the four fixed directions)
 
-  // The field on its grid: point values at the points, cell values at the cell centres (half a
-  // point spacing in); positions below are in point-index units.
-  int dims[3];
-  this->Image->GetDimensions(dims);
-  int n[3];
-  for (int a = 0; a < 3; ++a)
-  {
-    n[a] = this->CellData ? std::max(1, dims[a] - 1) : dims[a];
-  }
-  const double shift = this->CellData ? 0.5 : 0.0;
-  const vtkIdType count = static_cast<vtkIdType>(n[0]) * n[1] * n[2];
-  if (this->Scalars->GetNumberOfTuples() < count)
-  {
-    vtkErrorMacro(
-      "The scalars hold " << this->Scalars->GetNumberOfTuples() << " tuples, not " << count);
-    return false;
-  }
-  std::vector<float> values(static_cast<size_t>(count));
-  for (vtkIdType i = 0; i < count; ++i)
-  {
-    values[i] = static_cast<float>(this->Scalars->GetComponent(i, 0));
-  }
-  auto field = [&](const double p[3])
+  double Field(const double p[3]) const
   {
     int i0[3];
     double f[3];
     for (int a = 0; a < 3; ++a)
     {
-      const double q = std::min(n[a] - 1.0, std::max(0.0, p[a] - shift));
-      i0[a] = std::min(std::max(n[a] - 2, 0), static_cast<int>(q));
-      f[a] = n[a] > 1 ? q - i0[a] : 0.0;
+      const double q = std::min(this->N[a] - 1.0, std::max(0.0, p[a] - this->Shift));
+      i0[a] = std::min(std::max(this->N[a] - 2, 0), static_cast<int>(q));
+      f[a] = this->N[a] > 1 ? q - i0[a] : 0.0;
     }
     double v = 0.0;
     for (int c = 0; c < 8; ++c)
@@ -122,82 +124,241 @@ bool vtkSliceCountEstimator::Update()
       for (int a = 0; a < 3; ++a)
       {
         w *= d[a] ? f[a] : 1.0 - f[a];
-        index += std::min(i0[a] + d[a], n[a] - 1) * stride;
-        stride *= n[a];
+        index += std::min(i0[a] + d[a], this->N[a] - 1) * stride;
+        stride *= this->N[a];
       }
       if (w > 0.0)
       {
-        v += w * values[index];
+        v += w * this->Values[index];
       }
     }
     return v;
-  };
-
-  // The transfer function for the unit distance (VTK's ScalarOpacityUnitDistance).
-  vtkNew<vtkTransferFunctionAdaptor> tf;
-  tf->SetVolumeProperty(this->Property, 0);
-  const double unit = this->Property->GetScalarOpacityUnitDistance(0);
-  tf->SetSampleDistance(unit);
-  if (!tf->Update())
-  {
-    vtkErrorMacro("The transfer function cannot be tabulated");
-    return false;
   }
-  auto optics = [&](double s)
+
+  Optics Classify(double s) const
   {
     double rgba[4];
-    tf->MapScalar(s, rgba);
+    this->Table->MapScalar(s, rgba);
     Optics o;
     const double a = std::min(rgba[3], 1.0 - 1e-12);
     for (int c = 0; c < 3; ++c)
     {
       o.Colour[c] = a > 0.0 ? rgba[c] / a : 0.0;
     }
-    o.Tau = Extinction(a, unit);
+    o.Tau = Extinction(a, this->Unit);
     return o;
-  };
+  }
+};
 
-  // World geometry (axis-aligned box from the spacing; the direction matrix and the prop's
-  // matrix change where rays go, not how finely they must be sampled).
-  double spacing[3];
-  this->Image->GetSpacing(spacing);
-  double box[3], minEdge = VTK_DOUBLE_MAX;
-  for (int a = 0; a < 3; ++a)
+vtkSliceCountEstimator::vtkSliceCountEstimator()
+  : Internal(new Internals)
+{
+}
+
+vtkSliceCountEstimator::~vtkSliceCountEstimator() = default;
+
+void vtkSliceCountEstimator::SetViewDirection(const double direction[3])
+{
+  const double length = vtkMath::Norm(direction);
+  if (!(length > 0.0) || !std::isfinite(length))
   {
-    box[a] = (dims[a] - 1) * std::abs(spacing[a]);
-    if (dims[a] > 1)
+    vtkErrorMacro("SetViewDirection: the direction (" << direction[0] << ", " << direction[1]
+                                                      << ", " << direction[2]
+                                                      << ") has no length; ignored");
+    return;
+  }
+  for (int c = 0; c < 3; ++c)
+  {
+    this->ViewDirection[c] = direction[c] / length;
+  }
+  this->UseViewDirection = true;
+}
+
+void vtkSliceCountEstimator::ClearViewDirection()
+{
+  this->UseViewDirection = false;
+}
+
+int vtkSliceCountEstimator::GetViewCell(const double direction[3], double centre[3])
+{
+  // The direction and its opposite share a cell: the cube face of the largest component, and a
+  // kViewBins x kViewBins grid on that face.
+  int major = 0;
+  for (int c = 1; c < 3; ++c)
+  {
+    if (std::abs(direction[c]) > std::abs(direction[major]))
     {
-      minEdge = std::min(minEdge, std::abs(spacing[a]));
+      major = c;
     }
   }
-  if (!(minEdge > 0.0) || minEdge == VTK_DOUBLE_MAX)
+  const double sign = direction[major] < 0.0 ? -1.0 : 1.0;
+  const int u = (major + 1) % 3, v = (major + 2) % 3;
+  auto bin = [](double x)
+  { return std::min(kViewBins - 1, std::max(0, static_cast<int>((x + 1.0) * 0.5 * kViewBins))); };
+  const int bu = bin(sign * direction[u] / std::abs(direction[major]));
+  const int bv = bin(sign * direction[v] / std::abs(direction[major]));
+  centre[major] = 1.0;
+  centre[u] = 2.0 * (bu + 0.5) / kViewBins - 1.0;
+  centre[v] = 2.0 * (bv + 0.5) / kViewBins - 1.0;
+  vtkMath::Normalize(centre);
+  return (major * kViewBins + bu) * kViewBins + bv;
+}
+
+bool vtkSliceCountEstimator::Update()
+{
+  Internals& in = *this->Internal;
+  vtkMTimeType inputsTime = this->GetMTime();
+  for (vtkObject* o : { static_cast<vtkObject*>(this->Image.GetPointer()),
+         static_cast<vtkObject*>(this->Scalars.GetPointer()),
+         static_cast<vtkObject*>(this->Property.GetPointer()) })
   {
-    vtkErrorMacro("The volume encloses nothing (dimensions " << dims[0] << " x " << dims[1] << " x "
-                                                             << dims[2] << ")");
+    inputsTime = o ? std::max(inputsTime, o->GetMTime()) : inputsTime;
+  }
+  double cellDirection[3] = { 0.0, 0.0, 1.0 };
+  const int cell = this->UseViewDirection ? GetViewCell(this->ViewDirection, cellDirection) : -1;
+  if (this->BuildCount > 0 && inputsTime <= this->BuildMTime)
+  {
+    auto found = in.Choices.find(cell);
+    if (found != in.Choices.end())
+    {
+      this->SlicesPerVoxel = found->second.SlicesPerVoxel;
+      this->EstimatedError = found->second.Error;
+      this->NumberOfRays = found->second.Rays;
+      return true;
+    }
+  }
+  else
+  {
+    // The inputs changed: everything cached goes.
+    in.Choices.clear();
+    in.Values.clear();
+    for (auto& table : in.Segments)
+    {
+      table = nullptr;
+    }
+  }
+  if (!this->Image || !this->Scalars || !this->Property)
+  {
+    vtkErrorMacro("Update needs an image, its scalars and a volume property");
     return false;
   }
+
+  if (in.Values.empty())
+  {
+    // The field on its grid: point values at the points, cell values at the cell centres (half a
+    // point spacing in); positions below are in point-index units.
+    int dims[3];
+    this->Image->GetDimensions(dims);
+    for (int a = 0; a < 3; ++a)
+    {
+      in.N[a] = this->CellData ? std::max(1, dims[a] - 1) : dims[a];
+    }
+    in.Shift = this->CellData ? 0.5 : 0.0;
+    const vtkIdType count = static_cast<vtkIdType>(in.N[0]) * in.N[1] * in.N[2];
+    if (this->Scalars->GetNumberOfTuples() < count)
+    {
+      vtkErrorMacro(
+        "The scalars hold " << this->Scalars->GetNumberOfTuples() << " tuples, not " << count);
+      return false;
+    }
+    // World geometry (axis-aligned box from the spacing; the direction matrix and the prop's
+    // matrix change where rays go, not how finely they must be sampled).
+    double spacing[3];
+    this->Image->GetSpacing(spacing);
+    double minEdge = VTK_DOUBLE_MAX;
+    for (int a = 0; a < 3; ++a)
+    {
+      in.Spacing[a] = std::abs(spacing[a]);
+      in.Box[a] = (dims[a] - 1) * in.Spacing[a];
+      if (dims[a] > 1)
+      {
+        minEdge = std::min(minEdge, in.Spacing[a]);
+      }
+    }
+    if (!(minEdge > 0.0) || minEdge == VTK_DOUBLE_MAX)
+    {
+      vtkErrorMacro("The volume encloses nothing (dimensions " << dims[0] << " x " << dims[1]
+                                                               << " x " << dims[2] << ")");
+      return false;
+    }
+    in.MinEdge = minEdge;
+    // The transfer function for the unit distance (VTK's ScalarOpacityUnitDistance).
+    in.Table->SetVolumeProperty(this->Property, 0);
+    in.Unit = this->Property->GetScalarOpacityUnitDistance(0);
+    in.Table->SetSampleDistance(in.Unit);
+    if (!in.Table->Update())
+    {
+      vtkErrorMacro("The transfer function cannot be tabulated");
+      return false;
+    }
+    in.Values.resize(static_cast<size_t>(count));
+    for (vtkIdType i = 0; i < count; ++i)
+    {
+      in.Values[i] = static_cast<float>(this->Scalars->GetComponent(i, 0));
+    }
+  }
+
+  const double* box = in.Box;
+  const double minEdge = in.MinEdge;
   const double centre[3] = { 0.5 * box[0], 0.5 * box[1], 0.5 * box[2] };
   const double radius = 0.5 * vtkMath::Norm(box);
-  const std::array<std::array<double, 3>, 4> directions = { { { 1.0, 0.13, 0.07 },
-    { 0.11, 1.0, 0.05 }, { 0.06, 0.12, 1.0 }, { 1.0, 1.0, 1.0 } } };
+  std::vector<std::array<double, 3>> directions;
+  int raysPerSide = kRaysPerSide;
+  if (cell >= 0)
+  {
+    directions.push_back({ cellDirection[0], cellDirection[1], cellDirection[2] });
+    raysPerSide = kViewRaysPerSide;
+  }
+  else
+  {
+    directions = { { 1.0, 0.13, 0.07 }, { 0.11, 1.0, 0.05 }, { 0.06, 0.12, 1.0 },
+      { 1.0, 1.0, 1.0 } };
+  }
 
-  std::vector<double> squaredErrors(kNumberOfCandidates, 0.0);
-  int rays = 0;
+  // The rays, each integrated finely once; only those the fine integral sees something along
+  // count (the pixels the volume covers: the error the target is stated for).
+  struct Ray
+  {
+    double Origin[3];
+    double Direction[3];
+    double T0, T1;
+    double LatticeStep; // the distance along the ray between slice planes, per unit spacing
+    Segment Exact;
+  };
+  auto scalarAt = [&](const Ray& ray, double t)
+  {
+    double p[3];
+    for (int c = 0; c < 3; ++c)
+    {
+      p[c] = (ray.Origin[c] + t * ray.Direction[c]) / in.Spacing[c];
+    }
+    return in.Field(p);
+  };
+  std::vector<Ray> rays;
   for (auto dir : directions)
   {
     vtkMath::Normalize(dir.data());
     double u[3], v[3];
     vtkMath::Perpendiculars(dir.data(), u, v, 0.0);
-    for (int i = 0; i < kRaysPerSide; ++i)
+    // View-aligned slices are normal to the ray; axis-aligned ones to the axis nearest it, so the
+    // ray crosses them 1/|cos| as far apart.
+    double largest = 0.0;
+    for (int c = 0; c < 3; ++c)
     {
-      for (int j = 0; j < kRaysPerSide; ++j)
+      largest = std::max(largest, std::abs(dir[c]));
+    }
+    const double latticeStep = this->AxisAligned ? 1.0 / largest : 1.0;
+    for (int i = 0; i < raysPerSide; ++i)
+    {
+      for (int j = 0; j < raysPerSide; ++j)
       {
-        const double a = radius * (2.0 * (i + 0.5) / kRaysPerSide - 1.0);
-        const double b = radius * (2.0 * (j + 0.5) / kRaysPerSide - 1.0);
-        double origin[3];
+        Ray ray;
+        const double a = radius * (2.0 * (i + 0.5) / raysPerSide - 1.0);
+        const double b = radius * (2.0 * (j + 0.5) / raysPerSide - 1.0);
         for (int c = 0; c < 3; ++c)
         {
-          origin[c] = centre[c] + a * u[c] + b * v[c] - radius * dir[c];
+          ray.Origin[c] = centre[c] + a * u[c] + b * v[c] - radius * dir[c];
+          ray.Direction[c] = dir[c];
         }
         // The chord through the box [0, box].
         double t0 = 0.0, t1 = 2.0 * radius;
@@ -205,13 +366,13 @@ bool vtkSliceCountEstimator::Update()
         {
           if (std::abs(dir[c]) < 1e-12)
           {
-            if (origin[c] < 0.0 || origin[c] > box[c])
+            if (ray.Origin[c] < 0.0 || ray.Origin[c] > box[c])
             {
               t1 = -1.0;
             }
             continue;
           }
-          double ta = (0.0 - origin[c]) / dir[c], tb = (box[c] - origin[c]) / dir[c];
+          double ta = (0.0 - ray.Origin[c]) / dir[c], tb = (box[c] - ray.Origin[c]) / dir[c];
           t0 = std::max(t0, std::min(ta, tb));
           t1 = std::min(t1, std::max(ta, tb));
         }
@@ -219,80 +380,99 @@ bool vtkSliceCountEstimator::Update()
         {
           continue;
         }
-        auto scalarAt = [&](double t)
-        {
-          double p[3];
-          for (int c = 0; c < 3; ++c)
-          {
-            p[c] = (origin[c] + t * dir[c]) / std::abs(spacing[c]);
-          }
-          return field(p);
-        };
-        // The integral, finely.
-        Segment exact;
+        ray.T0 = t0;
+        ray.T1 = t1;
+        ray.LatticeStep = latticeStep;
         const int fine =
           std::max(1, static_cast<int>(std::ceil((t1 - t0) / minEdge * kFineStepsPerVoxel)));
         const double dt = (t1 - t0) / fine;
         for (int k = 0; k < fine; ++k)
         {
-          Add(exact, optics(scalarAt(t0 + (k + 0.5) * dt)), dt);
+          Add(ray.Exact, in.Classify(scalarAt(ray, t0 + (k + 0.5) * dt)), dt);
         }
-        // The mapper's slabs at each candidate spacing.
-        for (int c = 0; c < kNumberOfCandidates; ++c)
+        if (ray.Exact.A > 0.0)
         {
-          const double h = minEdge / kCandidates[c];
-          Segment slabs;
-          const int kFirst = static_cast<int>(std::floor(t0 / h - kLatticePhase - 0.5));
-          for (int k = kFirst;; ++k)
-          {
-            const double plane = (k + kLatticePhase) * h;
-            const double lo = std::max(t0, plane - 0.5 * h), hi = std::min(t1, plane + 0.5 * h);
-            if (lo >= t1)
-            {
-              break;
-            }
-            if (!(hi > lo))
-            {
-              continue;
-            }
-            if (this->PreIntegration)
-            {
-              const double sf = scalarAt(lo), sb = scalarAt(hi);
-              for (int q = 0; q < kPreIntegrationPieces; ++q)
-              {
-                const double f = (q + 0.5) / kPreIntegrationPieces;
-                Add(slabs, optics(sf + f * (sb - sf)), (hi - lo) / kPreIntegrationPieces);
-              }
-            }
-            else
-            {
-              Add(slabs, optics(scalarAt(std::min(hi, std::max(lo, plane)))), hi - lo);
-            }
-          }
-          double e2 = (slabs.A - exact.A) * (slabs.A - exact.A);
-          for (int ch = 0; ch < 3; ++ch)
-          {
-            e2 += (slabs.C[ch] - exact.C[ch]) * (slabs.C[ch] - exact.C[ch]);
-          }
-          squaredErrors[c] += 0.25 * e2;
+          rays.push_back(ray);
         }
-        ++rays;
       }
     }
   }
-  this->NumberOfRays = rays;
-  this->SlicesPerVoxel = kCandidates[kNumberOfCandidates - 1];
-  this->EstimatedError = 0.0;
+
+  // The candidates from the fewest slices up; the first whose RMSE meets the target is chosen.
+  // Pre-integrated, a candidate's slabs are looked up in the table the mapper builds for that
+  // spacing, segments of other lengths corrected as the mapper corrects them.
+  Internals::Choice choice = { kCandidates[kNumberOfCandidates - 1], 0.0,
+    static_cast<int>(rays.size()) };
   for (int c = 0; c < kNumberOfCandidates; ++c)
   {
-    const double rmse = rays > 0 ? std::sqrt(squaredErrors[c] / rays) : 0.0;
-    this->SlicesPerVoxel = kCandidates[c];
-    this->EstimatedError = rmse;
-    if (rmse <= this->TargetError)
+    const double spacing0 = minEdge / kCandidates[c];
+    vtkTransferFunctionAdaptor* segments = nullptr;
+    if (this->PreIntegration)
+    {
+      if (!in.Segments[c])
+      {
+        in.Segments[c] = vtkSmartPointer<vtkTransferFunctionAdaptor>::New();
+        in.Segments[c]->SetVolumeProperty(this->Property, 0);
+        in.Segments[c]->SetPreIntegration(true);
+        in.Segments[c]->SetSampleDistance(spacing0);
+        if (!in.Segments[c]->Update())
+        {
+          in.Segments[c] = nullptr;
+          vtkErrorMacro("The pre-integrated table cannot be built");
+          return false;
+        }
+      }
+      segments = in.Segments[c];
+    }
+    double squaredError = 0.0;
+    for (const Ray& ray : rays)
+    {
+      const double h = spacing0 * ray.LatticeStep;
+      Segment slabs;
+      const int kFirst = static_cast<int>(std::floor(ray.T0 / h - kLatticePhase - 0.5));
+      for (int k = kFirst;; ++k)
+      {
+        const double plane = (k + kLatticePhase) * h;
+        const double lo = std::max(ray.T0, plane - 0.5 * h);
+        const double hi = std::min(ray.T1, plane + 0.5 * h);
+        if (lo >= ray.T1)
+        {
+          break;
+        }
+        if (!(hi > lo))
+        {
+          continue;
+        }
+        if (segments)
+        {
+          double rgba[4];
+          segments->MapSegment(scalarAt(ray, lo), scalarAt(ray, hi), rgba);
+          slabs = Over(slabs, Stretched(rgba, (hi - lo) / spacing0));
+        }
+        else
+        {
+          Add(slabs, in.Classify(scalarAt(ray, std::min(hi, std::max(lo, plane)))), hi - lo);
+        }
+      }
+      double e2 = (slabs.A - ray.Exact.A) * (slabs.A - ray.Exact.A);
+      for (int ch = 0; ch < 3; ++ch)
+      {
+        e2 += (slabs.C[ch] - ray.Exact.C[ch]) * (slabs.C[ch] - ray.Exact.C[ch]);
+      }
+      squaredError += 0.25 * e2;
+    }
+    const double rmse = rays.empty() ? 0.0 : std::sqrt(squaredError / rays.size());
+    choice.SlicesPerVoxel = kCandidates[c];
+    choice.Error = rmse;
+    if (rmse <= (this->Perspective ? kPerspectiveMargin : kParallelMargin) * this->TargetError)
     {
       break;
     }
   }
+  in.Choices[cell] = choice;
+  this->SlicesPerVoxel = choice.SlicesPerVoxel;
+  this->EstimatedError = choice.Error;
+  this->NumberOfRays = choice.Rays;
   this->BuildMTime = inputsTime;
   ++this->BuildCount;
   return true;
@@ -303,6 +483,9 @@ void vtkSliceCountEstimator::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "TargetError: " << this->TargetError << "\n";
   os << indent << "PreIntegration: " << this->PreIntegration << "\n";
+  os << indent << "AxisAligned: " << this->AxisAligned << "\n";
+  os << indent << "UseViewDirection: " << this->UseViewDirection << "\n";
+  os << indent << "Perspective: " << this->Perspective << "\n";
   os << indent << "SlicesPerVoxel: " << this->SlicesPerVoxel << " (estimated RMSE "
      << this->EstimatedError << " over " << this->NumberOfRays << " rays)\n";
 }

@@ -4,19 +4,29 @@
  *          data and the transfer function.
  *
  * vtkTextureSliceVolumeMapper::SetSlicesPerVoxel(0) asks for it. The estimate simulates the
- * mapper's own scheme on the CPU along a fixed set of rays through the volume (10 x 10 parallel
- * rays along each of four directions: near each index axis and the diagonal), with the volume's
- * trilinear field and the transfer-function table: each ray's emission-absorption integral once
- * finely (16 steps per voxel) and then as the mapper composites it — slabs of 1/S voxel, each
- * classified at its centre sample (post-classified) or integrated along the linear run between
- * its two ends (pre-integrated) — for S in a ladder of 0.25, 0.5, 1, 1.5, 2, 3, 4, 6, 8, 12, 16
- * slices per voxel (neighbours at most 1.5x apart). The choice is the smallest S whose RMSE over
- * the rays that meet the volume (premultiplied RGBA) is at most the target; the data's and the
+ * mapper's own scheme on the CPU along parallel rays through the volume — with a view direction
+ * (SetViewDirection; the mapper gives the camera's), 20 x 20 rays along the centre of the
+ * direction's cell (a 5 x 5 grid on each cube face, about 18 degrees wide; a direction and its
+ * opposite share one), else 10 x 10 rays along each of four fixed directions (near each index
+ * axis, and the diagonal) — with the volume's trilinear field and the transfer-function table:
+ * each ray's emission-absorption integral once finely (16 steps per voxel) and then as the mapper
+ * composites it — slabs between slice planes 1/S of the smallest voxel spacing apart (view-aligned:
+ * normal to the ray; AxisAligned: normal to the index axis nearest the ray, which the ray crosses
+ * 1/|cos| apart), each classified at its centre sample (post-classified), or looked up by its two
+ * end scalars in the pre-integrated table the mapper builds for that spacing and stretched to the
+ * slab's length as the mapper does (pre-integrated) — for S in a ladder of 0.25, 0.5, 1, 1.5, 2,
+ * 3, 4, 6, 8, 12, 16 slices per voxel (neighbours at most 1.5x apart), from the fewest up. The
+ * choice is the smallest S whose RMSE (premultiplied RGBA) over the rays the fine integral sees
+ * anything along — the pixels the volume covers — is at most 0.9 of the target (Perspective:
+ * 0.75), margins measured, not derived: the errors rendered in TestPreIntegration ran 1.1-1.25x
+ * above the estimate through a parallel camera and 1.25-1.4x through a perspective one, whose
+ * rays fan out from the one direction simulated; the data's and the
  * transfer function's frequencies (a sharp opacity needs more slices than the data's Nyquist
  * rate) enter through the simulation itself. GetEstimatedError() is that RMSE. Accumulation is
  * float (32-bit) at every choice: the estimate does not model rounding, which stays below 1e-5.
  *
- * Update() recomputes only when the data, the property or a parameter changed.
+ * Update() recomputes only when the data, the property or a parameter changed, or the view
+ * direction entered a cell not estimated since; the choices of the cells seen are kept.
  */
 #ifndef vtkSliceCountEstimator_h
 #define vtkSliceCountEstimator_h
@@ -24,6 +34,8 @@
 #include "LaminaVolumeSlicingModule.h" // for export macro
 #include "vtkObject.h"
 #include "vtkSmartPointer.h" // for the inputs
+
+#include <memory> // for the internals
 
 class vtkDataArray;
 class vtkImageData;
@@ -51,6 +63,27 @@ public:
   /// Simulate pre-integrated slabs instead of post-classified ones. Default off.
   vtkSetMacro(PreIntegration, bool);
   vtkGetMacro(PreIntegration, bool);
+
+  ///@{
+  /**
+   * The direction the rays run, in the image's axes scaled by its spacing (index axes, lengths
+   * in world units: the direction matrix and the prop's matrix removed); any length but zero.
+   * Without one (ClearViewDirection, the default) four fixed directions are simulated.
+   */
+  void SetViewDirection(const double direction[3]);
+  void ClearViewDirection();
+  ///@}
+
+  /// The cell of a direction (unit or not) and the unit direction at the cell's centre.
+  static int GetViewCell(const double direction[3], double centre[3]);
+
+  /// The view is a perspective one: the choice must meet 0.75 of the target, not 0.9 (default off).
+  vtkSetMacro(Perspective, bool);
+  vtkGetMacro(Perspective, bool);
+
+  /// Simulate the axis-aligned mode's slabs (default off: the view-aligned mode's).
+  vtkSetMacro(AxisAligned, bool);
+  vtkGetMacro(AxisAligned, bool);
   ///@}
 
   /// Recompute if an input or parameter changed; false (with an error) on bad input.
@@ -76,11 +109,18 @@ protected:
   bool CellData = false;
   double TargetError = 2e-3;
   bool PreIntegration = false;
+  bool AxisAligned = false;
+  bool Perspective = false;
   double SlicesPerVoxel = 1.0;
   double EstimatedError = 0.0;
   int NumberOfRays = 0;
   int BuildCount = 0;
   vtkMTimeType BuildMTime = 0;
+  bool UseViewDirection = false;
+  double ViewDirection[3] = { 0.0, 0.0, 1.0 };
+
+  struct Internals;
+  std::unique_ptr<Internals> Internal;
 
 private:
   vtkSliceCountEstimator(const vtkSliceCountEstimator&) = delete;

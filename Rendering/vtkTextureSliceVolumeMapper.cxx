@@ -136,6 +136,43 @@ void EyeInIndex(vtkCamera* camera, vtkMatrix4x4* indexToWorld, const double (&in
   }
 }
 
+// The camera's direction through the volume's centre (parallel: the direction of projection) in
+// vtkSliceCountEstimator's frame: the index axes, scaled by the spacing.
+void EstimatorViewDirection(
+  vtkCamera* camera, vtkVolume* vol, vtkImageData* input, double direction[3])
+{
+  vtkNew<vtkMatrix4x4> indexToWorld, worldToIndex;
+  vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), input->GetIndexToPhysicalMatrix(), indexToWorld);
+  vtkMatrix4x4::Invert(indexToWorld, worldToIndex);
+  double world[3];
+  if (camera->GetParallelProjection())
+  {
+    camera->GetDirectionOfProjection(world);
+  }
+  else
+  {
+    double eye[3], centre[3];
+    camera->GetPosition(eye);
+    const double* volumeCentre = vol->GetCenter();
+    std::copy(volumeCentre, volumeCentre + 3, centre);
+    for (int c = 0; c < 3; ++c)
+    {
+      world[c] = centre[c] - eye[c];
+    }
+  }
+  double spacing[3];
+  input->GetSpacing(spacing);
+  for (int r = 0; r < 3; ++r)
+  {
+    direction[r] = 0.0;
+    for (int c = 0; c < 3; ++c)
+    {
+      direction[r] += worldToIndex->GetElement(r, c) * world[c];
+    }
+    direction[r] *= std::abs(spacing[r]);
+  }
+}
+
 // A region's (or brick's) box for the shaders' membership test, in box coordinates (0..1 over
 // the volume `box`) with its axes in the order `order`: the inner faces a ten-thousandth of a voxel
 // up (a sample exactly on a face, as axis views give, belongs to one side however it is rounded),
@@ -2355,6 +2392,18 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     in.SliceCount->SetVolumeProperty(property);
     in.SliceCount->SetTargetError(this->TargetError);
     in.SliceCount->SetPreIntegration(preIntegrate);
+    in.SliceCount->SetAxisAligned(axisAligned);
+    double view[3];
+    EstimatorViewDirection(ren->GetActiveCamera(), vol, input, view);
+    in.SliceCount->SetPerspective(ren->GetActiveCamera()->GetParallelProjection() == 0);
+    if (vtkMath::Norm(view) > 0.0)
+    {
+      in.SliceCount->SetViewDirection(view);
+    }
+    else
+    {
+      in.SliceCount->ClearViewDirection(); // the eye at the volume's centre
+    }
     if (!in.SliceCount->Update())
     {
       vtkErrorMacro("The slice count cannot be chosen: " << in.TakeHelperError());

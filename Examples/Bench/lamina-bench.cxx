@@ -19,7 +19,8 @@
 // Usage: lamina-bench [--quick | --tiny] [--out DIR] [--frames N] [--scene NAME]...
 //                     [--size N]... [--interpolation nearest|linear]
 //   (default: the full sweep, hours on a CPU renderer; --quick: a few minutes; --tiny: seconds,
-//   for the smoke test). Exit code 2 on a bad argument, 1 on a rendering failure.
+//   for the smoke test; --quick sweeps wavelet-128, marschner-lobb and mri-ch2 unless --scene
+//   names others). Exit code 2 on a bad argument, 1 on a rendering failure.
 #include "vtkHeadlessRenderWindowFactory.h"
 #include "vtkLaminaImageCompare.h"
 #include "vtkMarschnerLobbSource.h"
@@ -272,7 +273,7 @@ void MakeProperties(Scene& scene, double lowOpacityAt, double maxOpacity)
   }
 }
 
-std::vector<Scene> MakeScenes(const std::string& level)
+std::vector<Scene> MakeScenes(const std::string& level, bool named)
 {
   std::vector<Scene> scenes;
   auto add = [&](const std::string& name, vtkSmartPointer<vtkImageData> image, double lowAt,
@@ -297,7 +298,7 @@ std::vector<Scene> MakeScenes(const std::string& level)
   {
     add("mri-ch2", image, 0.15, 0.2);
   }
-  if (level == "quick")
+  if (level == "quick" && !named)
   {
     return scenes;
   }
@@ -990,7 +991,7 @@ int main(int argc, char* argv[])
     : o.Level == "quick"                          ? std::vector<int>{ 512 }
                                                   : std::vector<int>{ 64 };
   std::vector<Scene> scenes;
-  for (const Scene& s : MakeScenes(o.Level))
+  for (const Scene& s : MakeScenes(o.Level, !o.Scenes.empty()))
   {
     if (o.Scenes.empty() || std::find(o.Scenes.begin(), o.Scenes.end(), s.Name) != o.Scenes.end())
     {

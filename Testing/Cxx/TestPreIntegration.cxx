@@ -253,13 +253,60 @@ TEST(PreIntegration, BrickedMatchesOneTexture)
   }
 }
 
+// Renders `scene` automatically and at each fixed setting of the ladder, post-classified and
+// pre-integrated, and checks the choice against the fewest slices that meet the target.
+void CheckAutomaticChoice(Scene& scene, const std::string& name)
+{
+  const double ladder[] = { 0.25, 0.5, 1, 1.5, 2, 3, 4, 6, 8, 12, 16 };
+  scene.Render();
+  auto ref = scene.Reference();
+  // TargetError is the RMSE over the pixels the volume covers (as the estimator's rays).
+  int covered = 0;
+  auto mask = CoverageMask(ref, &covered);
+  const double target = 2e-3;
+  scene.Mapper->SetTargetError(target);
+  for (const bool pre : { false, true })
+  {
+    scene.Mapper->SetPreIntegration(pre);
+    auto rmse = [&](double spv)
+    {
+      scene.Mapper->SetSlicesPerVoxel(spv);
+      vtkImageData* image = scene.Render();
+      EXPECT_TRUE(scene.Stats()->GetRendered());
+      vtkNew<vtkLaminaImageCompare> cmp;
+      EXPECT_TRUE(cmp->Compare(image, ref, mask));
+      return cmp->GetRMSE();
+    };
+    const double autoError = rmse(0.0);
+    const double chosen = scene.Stats()->GetSlicesPerVoxel();
+    EXPECT_TRUE(scene.Stats()->GetSlicesChosen());
+    EXPECT_EQ(scene.Stats()->GetAccumulationBits(), 32);
+    const double estimate = scene.Stats()->GetEstimatedError();
+    double fewest = -1.0;
+    for (double spv : ladder)
+    {
+      if (rmse(spv) <= target)
+      {
+        fewest = spv;
+        break;
+      }
+    }
+    std::cout << name << (pre ? ", pre-integrated" : ", post-classified") << ": chose " << chosen
+              << " slices per voxel (estimated RMSE " << estimate << ", measured " << autoError
+              << "); the fewest of the ladder meeting " << target << ": " << fewest << "\n";
+    // The estimate simulates other rays than the camera's: within a quarter of the target.
+    EXPECT_LE(autoError, 1.25 * target) << name << ": the choice must meet its target";
+    ASSERT_GT(fewest, 0.0) << name << ": no setting of the ladder meets the target";
+    EXPECT_LE(chosen, 1.5 * fewest) << name << ": the choice is wasteful";
+  }
+}
+
 // SetSlicesPerVoxel(0): the mapper's choice meets TargetError (the RMSE over the covered pixels
 // against the reference; within 1.25x, the estimate's own accuracy) and is at most 1.5x the
 // fewest slices of the estimator's ladder that meet it (found here by rendering each), both
 // post-classified and pre-integrated, on the wavelet, the MRI and Marschner-Lobb with a peak.
 TEST(PreIntegration, AutomaticSliceCountMeetsItsTarget)
 {
-  const double ladder[] = { 0.25, 0.5, 1, 1.5, 2, 3, 4, 6, 8, 12, 16 };
   for (const std::string name : { "wavelet", "mri", "marschner-lobb" })
   {
     Scene scene(96, 96);
@@ -291,47 +338,10 @@ TEST(PreIntegration, AutomaticSliceCountMeetsItsTarget)
     }
     const double radius = BoundingSphere(scene.Image, focal);
     const double dir[3] = { -0.45, -0.35, -0.82 };
-    Aim(scene.Camera(), focal, dir, 4.0 * radius, false, 30.0);
-    scene.Render();
-    auto ref = scene.Reference();
-    // TargetError is the RMSE over the pixels the volume covers (as the estimator's rays).
-    int covered = 0;
-    auto mask = CoverageMask(ref, &covered);
-    const double target = 2e-3;
-    scene.Mapper->SetTargetError(target);
-    for (const bool pre : { false, true })
+    for (const bool parallel : { false, true })
     {
-      scene.Mapper->SetPreIntegration(pre);
-      auto rmse = [&](double spv)
-      {
-        scene.Mapper->SetSlicesPerVoxel(spv);
-        vtkImageData* image = scene.Render();
-        EXPECT_TRUE(scene.Stats()->GetRendered());
-        vtkNew<vtkLaminaImageCompare> cmp;
-        EXPECT_TRUE(cmp->Compare(image, ref, mask));
-        return cmp->GetRMSE();
-      };
-      const double autoError = rmse(0.0);
-      const double chosen = scene.Stats()->GetSlicesPerVoxel();
-      EXPECT_TRUE(scene.Stats()->GetSlicesChosen());
-      EXPECT_EQ(scene.Stats()->GetAccumulationBits(), 32);
-      const double estimate = scene.Stats()->GetEstimatedError();
-      double fewest = -1.0;
-      for (double spv : ladder)
-      {
-        if (rmse(spv) <= target)
-        {
-          fewest = spv;
-          break;
-        }
-      }
-      std::cout << name << (pre ? ", pre-integrated" : ", post-classified") << ": chose " << chosen
-                << " slices per voxel (estimated RMSE " << estimate << ", measured " << autoError
-                << "); the fewest of the ladder meeting " << target << ": " << fewest << "\n";
-      // The estimate simulates other rays than the camera's: within a quarter of the target.
-      EXPECT_LE(autoError, 1.25 * target) << name << ": the choice must meet its target";
-      ASSERT_GT(fewest, 0.0) << name << ": no setting of the ladder meets the target";
-      EXPECT_LE(chosen, 1.5 * fewest) << name << ": the choice is wasteful";
+      Aim(scene.Camera(), focal, dir, 4.0 * radius, parallel, parallel ? radius : 30.0);
+      CheckAutomaticChoice(scene, name + (parallel ? " parallel" : " perspective"));
     }
   }
 }

@@ -72,6 +72,73 @@ TEST(SliceCountEstimator, ChoosesFromTheDataAndTheTransferFunction)
   EXPECT_GT(previous, 1.0) << "the step must need more than one slice per voxel at 1e-3";
 }
 
+// With a view direction the rays run along its cell; each cell's choice is kept until the
+// inputs change, and the axis-aligned mode's slabs, crossed 1/|cos| apart, need more slices.
+TEST(SliceCountEstimator, EstimatesAlongTheView)
+{
+  double a[3], b[3];
+  const double d[3] = { 0.3, -0.2, 0.9 }, opposite[3] = { -0.3, 0.2, -0.9 };
+  EXPECT_EQ(
+    vtkSliceCountEstimator::GetViewCell(d, a), vtkSliceCountEstimator::GetViewCell(opposite, b));
+  EXPECT_NEAR(a[2], b[2], 1e-12);
+  const double x[3] = { 1.0, 0.01, 0.0 }, y[3] = { 0.0, 1.0, 0.01 };
+  EXPECT_NE(vtkSliceCountEstimator::GetViewCell(x, a), vtkSliceCountEstimator::GetViewCell(y, b));
+
+  vtkNew<vtkColorTransferFunction> color;
+  color->AddRGBPoint(0.0, 0.2, 0.4, 1.0);
+  color->AddRGBPoint(1.0, 1.0, 0.5, 0.1);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(0.0, 0.0);
+  opacity->AddPoint(0.5, 0.0);
+  opacity->AddPoint(0.505, 0.3);
+  opacity->AddPoint(1.0, 0.3);
+  vtkNew<vtkVolumeProperty> property;
+  property->SetColor(color);
+  property->SetScalarOpacity(opacity);
+  property->SetScalarOpacityUnitDistance(1.0);
+  auto ramp = lamina_test::MakeField(
+    33, "ramp", [](int i, int j, int k) { return (i + 0.7 * j + 0.4 * k) / 67.0; });
+  vtkNew<vtkSliceCountEstimator> estimator;
+  estimator->SetInput(ramp, ramp->GetPointData()->GetScalars(), false);
+  estimator->SetVolumeProperty(property);
+  estimator->SetTargetError(1e-3);
+  const double diagonal[3] = { 1.0, 0.9, 0.8 };
+  estimator->SetViewDirection(diagonal);
+  ASSERT_TRUE(estimator->Update());
+  const double viewAligned = estimator->GetSlicesPerVoxel();
+  // Of the 20 x 20 rays over the bounding sphere, those that meet the step (half the ramp is
+  // transparent) count.
+  EXPECT_GT(estimator->GetNumberOfRays(), 100);
+  EXPECT_LT(estimator->GetNumberOfRays(), 400);
+  EXPECT_LE(estimator->GetEstimatedError(), 0.9e-3) << "the parallel margin";
+  const int builds = estimator->GetBuildCount();
+  const double sameCell[3] = { 1.0, 0.92, 0.81 };
+  estimator->SetViewDirection(sameCell);
+  ASSERT_TRUE(estimator->Update());
+  EXPECT_EQ(estimator->GetBuildCount(), builds) << "the same cell: nothing recomputed";
+  estimator->SetViewDirection(x);
+  ASSERT_TRUE(estimator->Update());
+  EXPECT_EQ(estimator->GetBuildCount(), builds + 1) << "a new cell is estimated";
+  estimator->SetViewDirection(diagonal);
+  ASSERT_TRUE(estimator->Update());
+  EXPECT_EQ(estimator->GetBuildCount(), builds + 1) << "a cell seen before is kept";
+  EXPECT_EQ(estimator->GetSlicesPerVoxel(), viewAligned);
+
+  estimator->SetAxisAligned(true);
+  ASSERT_TRUE(estimator->Update());
+  EXPECT_EQ(estimator->GetBuildCount(), builds + 2) << "a parameter changed";
+  std::cout << "diagonal view, target 1e-3: view-aligned " << viewAligned << ", axis-aligned "
+            << estimator->GetSlicesPerVoxel() << " slices per voxel\n";
+  EXPECT_GT(estimator->GetSlicesPerVoxel(), viewAligned)
+    << "slabs crossed 1.6x as long need more slices";
+
+  estimator->GlobalWarningDisplayOff();
+  const double none[3] = { 0.0, 0.0, 0.0 };
+  estimator->SetViewDirection(none); // reported, ignored
+  ASSERT_TRUE(estimator->Update());
+  EXPECT_EQ(estimator->GetBuildCount(), builds + 2);
+}
+
 TEST(SliceCountEstimator, BadInputIsReported)
 {
   vtkNew<vtkSliceCountEstimator> estimator;
