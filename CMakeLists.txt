@@ -37,6 +37,8 @@ endif ()
 option(LAMINA_PARAVIEW
   "Build the ParaView plugin flavour: the same module, against ParaView 5.11's own VTK 9.2, with the Slice Volume representation"
   OFF)
+# Python: the module wrapped by VTK's own wrapper as the package `lamina` (Wrapping/Python).
+option(LAMINA_WRAP_PYTHON "Wrap the module for the VTK's Python (import lamina)" ON)
 include(cmake/LaminaFlavour.cmake)
 find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
 # Debian's OpenImageIOConfig.cmake names files other packages own (OpenCV headers, the
@@ -63,6 +65,9 @@ if (LAMINA_PARAVIEW)
     LIBRARY_DESTINATION  "${CMAKE_INSTALL_LIBDIR}"
     LIBRARY_SUBDIRECTORY "${PARAVIEW_PLUGIN_SUBDIR}"
     PLUGINS_FILE_NAME    "lamina.plugins.xml")
+  if (LAMINA_WRAP_PYTHON)
+    add_subdirectory(Wrapping/Python)
+  endif ()
   if (BUILD_TESTING)
     add_subdirectory(Testing/ParaView)
   endif ()
@@ -102,6 +107,9 @@ install(FILES
   "${CMAKE_CURRENT_BINARY_DIR}/LaminaConfigVersion.cmake"
   DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/Lamina")
 
+if (LAMINA_WRAP_PYTHON)
+  add_subdirectory(Wrapping/Python)
+endif ()
 if (LAMINA_BUILD_EXAMPLES)
   add_subdirectory(Examples)
 endif ()

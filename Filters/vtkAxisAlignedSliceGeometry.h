@@ -136,7 +136,8 @@
 
 #include "LaminaVolumeSlicingModule.h" // for export macro
 #include "vtkObject.h"
-#include "vtkSmartPointer.h" // for the inputs
+#include "vtkSmartPointer.h"  // for the inputs
+#include "vtkWrappingHints.h" // for VTK_SIZEHINT
 
 #include <vector> // for the output arrays
 
@@ -301,9 +302,9 @@ public:
   int GetMajorAxis() const { return this->MajorAxis; }
   int GetSecondAxis() const { return this->SecondAxis; }
   double GetBlendWeight() const { return this->BlendWeight; }
-  const double* GetAxisCosines() const { return this->AxisCosines; }
+  const double* GetAxisCosines() const VTK_SIZEHINT(3) { return this->AxisCosines; }
   double GetAxisCosine(int axis) const;
-  const double* GetSelectionDirection() const { return this->SelectionDirection; }
+  const double* GetSelectionDirection() const VTK_SIZEHINT(3) { return this->SelectionDirection; }
   int GetRequiredStacks() const { return this->RequiredStacks; }
   bool IsStackRequired(int axis) const { return (this->RequiredStacks >> axis) & 1; }
   ///@}
@@ -343,8 +344,14 @@ public:
   {
     return static_cast<vtkIdType>(this->Positions.size() / 3);
   }
-  const double* GetPositions() const { return this->Positions.data(); }
-  const double* GetTextureCoordinates() const { return this->TextureCoordinates.data(); }
+  const double* GetPositions() const VTK_SIZEHINT(3 * GetNumberOfVertices())
+  {
+    return this->Positions.data();
+  }
+  const double* GetTextureCoordinates() const VTK_SIZEHINT(3 * GetNumberOfVertices())
+  {
+    return this->TextureCoordinates.data();
+  }
   ///@}
 
   ///@{
@@ -356,7 +363,10 @@ public:
   {
     return static_cast<vtkIdType>(this->TriangleIndices.size() / 3);
   }
-  const unsigned int* GetTriangleIndices() const { return this->TriangleIndices.data(); }
+  const unsigned int* GetTriangleIndices() const VTK_SIZEHINT(3 * GetNumberOfTriangles())
+  {
+    return this->TriangleIndices.data();
+  }
   ///@}
 
   /**

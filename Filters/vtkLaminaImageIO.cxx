@@ -30,7 +30,8 @@ std::string Extension(const std::string& path)
     return std::string();
   }
   std::string ext = path.substr(dot + 1);
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(
+    ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 }
@@ -66,8 +67,8 @@ bool vtkLaminaImageIO::WriteImage(vtkImageData* image, const char* path)
   const int nc = scalars->GetNumberOfComponents();
   if (nc < 1 || nc > 4)
   {
-    this->Fail("WriteImage '" + file + "': " + std::to_string(nc) +
-      " components; 1 to 4 are supported");
+    this->Fail(
+      "WriteImage '" + file + "': " + std::to_string(nc) + " components; 1 to 4 are supported");
     return false;
   }
   const std::string ext = Extension(file);
@@ -131,7 +132,8 @@ bool vtkLaminaImageIO::WriteImage(vtkImageData* image, const char* path)
   const std::string tmp = file + ".tmp" + std::to_string(::getpid()) + "." + ext;
   bool ok = out->open(tmp, spec) &&
     out->write_image(cpix.empty() ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8,
-      cpix.empty() ? static_cast<const void*>(fpix.data()) : static_cast<const void*>(cpix.data())) &&
+      cpix.empty() ? static_cast<const void*>(fpix.data())
+                   : static_cast<const void*>(cpix.data())) &&
     out->close();
   std::string why = ok ? std::string() : out->geterror();
   if (ok)
@@ -159,6 +161,22 @@ bool vtkLaminaImageIO::WriteImage(vtkImageData* image, const char* path)
 }
 
 //------------------------------------------------------------------------------
+bool vtkLaminaImageIO::ReadImageInto(const char* path, vtkImageData* image)
+{
+  if (!image)
+  {
+    this->Fail("ReadImageInto needs an image to read into");
+    return false;
+  }
+  vtkSmartPointer<vtkImageData> read = this->ReadImage(path);
+  if (!read)
+  {
+    return false;
+  }
+  image->ShallowCopy(read);
+  return true;
+}
+
 vtkSmartPointer<vtkImageData> vtkLaminaImageIO::ReadImage(const char* path)
 {
   this->LastErrorMessage.clear();

@@ -24,7 +24,8 @@
 
 #include "LaminaVolumeSlicingModule.h" // for export macro
 #include "vtkObject.h"
-#include "vtkSmartPointer.h" // for the return value
+#include "vtkSmartPointer.h"  // for the return value
+#include "vtkWrappingHints.h" // for VTK_WRAPEXCLUDE
 
 #include <string> // for the error message
 
@@ -47,7 +48,13 @@ public:
    * Read an image file into a new float vtkImageData (row 0 at the bottom), or nullptr on
    * failure with the reason in GetLastErrorMessage().
    */
-  vtkSmartPointer<vtkImageData> ReadImage(const char* path);
+  VTK_WRAPEXCLUDE vtkSmartPointer<vtkImageData> ReadImage(const char* path);
+
+  /**
+   * ReadImage() into the caller's `image` (what Python calls: VTK's wrappers cannot return a
+   * vtkSmartPointer). Returns false, with `image` untouched, on failure.
+   */
+  bool ReadImageInto(const char* path, vtkImageData* image);
 
   /// The reason the last call failed; empty after a success.
   const char* GetLastErrorMessage() const { return this->LastErrorMessage.c_str(); }

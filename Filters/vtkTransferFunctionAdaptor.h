@@ -48,7 +48,8 @@
 
 #include "LaminaVolumeSlicingModule.h" // for export macro
 #include "vtkObject.h"
-#include "vtkSmartPointer.h" // for the inputs
+#include "vtkSmartPointer.h"  // for the inputs
+#include "vtkWrappingHints.h" // for VTK_SIZEHINT
 
 #include <cmath>  // for the table size
 #include <vector> // for the table
@@ -128,7 +129,7 @@ public:
 
   ///@{
   /// The table of the last successful Update(): GetTableSize() RGBA float quadruples.
-  const float* GetTable() const { return this->Values.data(); }
+  const float* GetTable() const VTK_SIZEHINT(4 * GetTableSize()) { return this->Values.data(); }
   int GetTableSize() const { return static_cast<int>(this->Values.size() / 4); }
   vtkGetVector2Macro(TableRange, double);
   ///@}
@@ -163,7 +164,11 @@ public:
    * float quadruples, entry (front i, back j) at 4 * (j * size + i), node i at scalar
    * r0 + (r1 - r0) * i / (size - 1). Empty when PreIntegration is off.
    */
-  const float* GetPreIntegratedTable() const { return this->PreIntegrated.data(); }
+  const float* GetPreIntegratedTable() const
+    VTK_SIZEHINT(4 * GetPreIntegratedTableSize() * GetPreIntegratedTableSize())
+  {
+    return this->PreIntegrated.data();
+  }
   int GetPreIntegratedTableSize() const
   {
     return static_cast<int>(std::lround(std::sqrt(this->PreIntegrated.size() / 4.0)));

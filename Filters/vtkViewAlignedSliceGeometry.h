@@ -65,7 +65,8 @@
 
 #include "LaminaVolumeSlicingModule.h" // for export macro
 #include "vtkObject.h"
-#include "vtkSmartPointer.h" // for the inputs
+#include "vtkSmartPointer.h"  // for the inputs
+#include "vtkWrappingHints.h" // for VTK_SIZEHINT
 
 #include <vector> // for the output arrays
 
@@ -205,8 +206,14 @@ public:
   {
     return static_cast<vtkIdType>(this->Positions.size() / 3);
   }
-  const double* GetPositions() const { return this->Positions.data(); }
-  const double* GetTextureCoordinates() const { return this->TextureCoordinates.data(); }
+  const double* GetPositions() const VTK_SIZEHINT(3 * GetNumberOfVertices())
+  {
+    return this->Positions.data();
+  }
+  const double* GetTextureCoordinates() const VTK_SIZEHINT(3 * GetNumberOfVertices())
+  {
+    return this->TextureCoordinates.data();
+  }
   ///@}
 
   ///@{
@@ -218,7 +225,10 @@ public:
   {
     return static_cast<vtkIdType>(this->TriangleIndices.size() / 3);
   }
-  const unsigned int* GetTriangleIndices() const { return this->TriangleIndices.data(); }
+  const unsigned int* GetTriangleIndices() const VTK_SIZEHINT(3 * GetNumberOfTriangles())
+  {
+    return this->TriangleIndices.data();
+  }
   ///@}
 
   /**

@@ -39,6 +39,7 @@
 
 #include "LaminaVolumeSlicingModule.h" // for export macro
 #include "vtkObject.h"
+#include "vtkWrappingHints.h" // for VTK_SIZEHINT
 
 #include <functional> // for the classification predicate
 #include <vector>     // for the block tables
@@ -76,9 +77,9 @@ public:
   ///@{
   /// The layout (after Configure()).
   int GetBlockSize() const { return this->BlockSize; }
-  const int* GetBlocks() const { return this->Blocks; }
-  const int* GetBricks() const { return this->Bricks; }
-  const int* GetBrickBlocks() const { return this->BrickBlocks; }
+  const int* GetBlocks() const VTK_SIZEHINT(3) { return this->Blocks; }
+  const int* GetBricks() const VTK_SIZEHINT(3) { return this->Bricks; }
+  const int* GetBrickBlocks() const VTK_SIZEHINT(3) { return this->BrickBlocks; }
   int GetNumberOfBlocks() const { return this->Blocks[0] * this->Blocks[1] * this->Blocks[2]; }
   int GetNumberOfBricks() const { return this->Bricks[0] * this->Bricks[1] * this->Bricks[2]; }
   Box GetBlockBox(int block) const;
@@ -99,7 +100,7 @@ public:
   bool ComputeRanges(vtkDataArray* scalars, int component);
   bool HasRanges() const { return !this->Ranges.empty(); }
   /// Block `block`'s min and max (min > max: no finite value).
-  const double* GetBlockRange(int block) const { return &this->Ranges[2 * block]; }
+  const double* GetBlockRange(int block) const VTK_SIZEHINT(2) { return &this->Ranges[2 * block]; }
 
   /**
    * Marks every block visible where `visible(min, max)` is true, and rebuilds the regions. A

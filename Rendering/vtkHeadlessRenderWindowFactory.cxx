@@ -130,6 +130,30 @@ void vtkHeadlessRenderWindowFactory::PrintSelf(ostream& os, vtkIndent indent)
 }
 
 //------------------------------------------------------------------------------
+vtkRenderWindow* vtkHeadlessRenderWindowFactory::NewRenderWindow()
+{
+  vtkSmartPointer<vtkRenderWindow> window = CreateRenderWindow();
+  if (window)
+  {
+    window->Register(nullptr); // the caller's reference
+  }
+  return window;
+}
+
+bool vtkHeadlessRenderWindowFactory::CaptureRGBAInto(
+  vtkRenderWindow* window, vtkImageData* image, bool alpha)
+{
+  if (!window || !image)
+  {
+    vtkGenericWarningMacro("CaptureRGBAInto needs a window and an image (given "
+      << (window ? "a window" : "no window") << " and " << (image ? "an image" : "no image")
+      << ")");
+    return false;
+  }
+  image->ShallowCopy(CaptureRGBA(window, alpha));
+  return true;
+}
+
 vtkSmartPointer<vtkImageData> vtkHeadlessRenderWindowFactory::CaptureRGBA(
   vtkRenderWindow* window, bool alpha)
 {

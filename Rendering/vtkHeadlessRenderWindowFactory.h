@@ -20,7 +20,8 @@
 
 #include "LaminaVolumeSlicingModule.h" // for export macro
 #include "vtkObject.h"
-#include "vtkSmartPointer.h" // for the return value
+#include "vtkSmartPointer.h"  // for the return value
+#include "vtkWrappingHints.h" // for VTK_WRAPEXCLUDE
 
 class vtkImageData;
 class vtkRenderWindow;
@@ -54,7 +55,13 @@ public:
    * A new offscreen render window on the resolved route, or nullptr (with an error naming the
    * reason) when LAMINA_WINDOW is invalid or `x` is forced with no reachable X server.
    */
-  static vtkSmartPointer<vtkRenderWindow> CreateRenderWindow();
+  VTK_WRAPEXCLUDE static vtkSmartPointer<vtkRenderWindow> CreateRenderWindow();
+
+  /**
+   * CreateRenderWindow() as a new reference the caller owns (Delete() it): what Python calls
+   * (VTK's wrappers cannot return a vtkSmartPointer; Python owns the window it gets).
+   */
+  VTK_NEWINSTANCE static vtkRenderWindow* NewRenderWindow();
 
   /**
    * A description of the window's route: "egl-device", "egl-surfaceless", "x", or the class name
@@ -70,7 +77,11 @@ public:
    * 0 at the bottom: RGB as drawn (premultiplied over the background), A the window's alpha as
    * read back (ask for alpha bit planes for a meaningful one), or 1 when `alpha` is false.
    */
-  static vtkSmartPointer<vtkImageData> CaptureRGBA(vtkRenderWindow* window, bool alpha = true);
+  VTK_WRAPEXCLUDE static vtkSmartPointer<vtkImageData> CaptureRGBA(
+    vtkRenderWindow* window, bool alpha = true);
+
+  /// CaptureRGBA() into the caller's `image` (what Python calls). False if there is no window.
+  static bool CaptureRGBAInto(vtkRenderWindow* window, vtkImageData* image, bool alpha = true);
 
 protected:
   vtkHeadlessRenderWindowFactory() = default;

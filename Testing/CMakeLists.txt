@@ -67,6 +67,11 @@ add_test(NAME install.EmbeddingConsumer
     "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/install-consumer")
 set_tests_properties(install.EmbeddingConsumer PROPERTIES LABELS "install;gl" TIMEOUT 600)
 
+# The Python package (Wrapping/Python), tested from Debian's python3 with unittest.
+if (LAMINA_WRAP_PYTHON)
+  add_subdirectory(Python)
+endif ()
+
 # lamina-render end to end (reference mapper: no GL context needed).
 lamina_add_cpu_test(TestRenderCLI)
 target_link_libraries(TestRenderCLI PRIVATE nlohmann_json::nlohmann_json VTK::IOImage VTK::IOXML

@@ -14,6 +14,15 @@
 # configuration fails.
 find_package(MPI COMPONENTS C)
 
+# Python wrapping (LAMINA_WRAP_PYTHON): VTK's imported Python targets link Python3::Module, which
+# must be found in this (the top) directory's scope, before VTK; Python3_EXECUTABLE must be the
+# interpreter the VTK's Python modules were built for (Debian's /usr/bin/python3).
+set(lamina_python_vtk_components)
+if (LAMINA_WRAP_PYTHON)
+  find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  set(lamina_python_vtk_components WrappingPythonCore)
+endif ()
+
 # What the module itself links (vtk.module's DEPENDS and PRIVATE_DEPENDS).
 set(lamina_module_vtk_components
   CommonCore CommonDataModel CommonExecutionModel CommonMath CommonMisc CommonTransforms
@@ -26,7 +35,8 @@ if (LAMINA_PARAVIEW)
   if (NOT ParaView_VERSION VERSION_LESS 5.12)
     message(WARNING "Lamina's plugin flavour is built and tested against ParaView 5.11; found ${ParaView_VERSION}")
   endif ()
-  set(lamina_vtk_components ${lamina_module_vtk_components} RenderingVolumeOpenGL2)
+  set(lamina_vtk_components ${lamina_module_vtk_components} RenderingVolumeOpenGL2
+    ${lamina_python_vtk_components})
   find_package(VTK 9.2 REQUIRED COMPONENTS ${lamina_vtk_components})
   if (NOT DEFINED PARAVIEW_PLUGIN_SUBDIR)
     set(PARAVIEW_PLUGIN_SUBDIR "paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins")
@@ -37,7 +47,7 @@ else ()
   set(lamina_vtk_components ${lamina_module_vtk_components}
     RenderingVolumeOpenGL2 IOImage IOXML IOLegacy ImagingSources FiltersCore FiltersSources
     ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2 RenderingFreeType
-    InteractionStyle)
+    InteractionStyle ${lamina_python_vtk_components})
   find_package(VTK 9.1 REQUIRED COMPONENTS ${lamina_vtk_components})
   message(STATUS "Lamina: VTK module flavour, VTK ${VTK_VERSION}")
 endif ()

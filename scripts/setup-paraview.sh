@@ -62,7 +62,7 @@ fi
 pv_dir="$(dirname "$(find "$prefix/usr/lib" -name paraview-config.cmake -print -quit)")"
 if [ ! -f "$pv_build/build.ninja" ]; then
   cmake -S "$root" -B "$pv_build" -G Ninja -DCMAKE_BUILD_TYPE="${LAMINA_BUILD_TYPE:-Release}" \
-    -DLAMINA_PARAVIEW=ON -DParaView_DIR="$pv_dir" \
+    -DLAMINA_PARAVIEW=ON -DParaView_DIR="$pv_dir" -DPython3_EXECUTABLE=/usr/bin/python3 \
     -DLAMINA_STANDALONE_RENDER="$build/bin/lamina-render"
 fi
 cmake --build "$pv_build" -j "$(nproc)"

@@ -23,6 +23,8 @@ packages=(
   libegl-dev libegl-mesa0 libgl1-mesa-dri libx11-dev xvfb xauth
   # images, JSON, and a real MRI volume for tests and the benchmark
   libopenimageio-dev nlohmann-json3-dev mricron-data
+  # the Python package: VTK's Python (python3-vtk9 comes with libvtk9-dev) and Python's headers
+  python3-dev python3-vtk9
 )
 
 missing=()
@@ -44,7 +46,10 @@ if [ "${LAMINA_SETUP_BUILD:-1}" = 0 ]; then
   exit 0
 fi
 if [ ! -f "$build/build.ninja" ]; then
-  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE="${LAMINA_BUILD_TYPE:-Release}"
+  # Debian's python3, whose dist-packages hold VTK's vtkmodules (a pyenv python3 may come first
+  # on PATH and has no VTK).
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE="${LAMINA_BUILD_TYPE:-Release}" \
+    -DPython3_EXECUTABLE=/usr/bin/python3
 fi
 cmake --build "$build" -j "$(nproc)"
 if [ "${LAMINA_PARAVIEW:-1}" != 0 ]; then

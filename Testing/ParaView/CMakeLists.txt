@@ -88,3 +88,10 @@ set_tests_properties(paraview.pvserver.2ranks.view PROPERTIES PROCESSORS 2)
 
 # The GUI: the plugin loads there and its representation type is offered and draws.
 lamina_add_pv_test(gui gui --rmse 1 --max 1)
+
+# Python: pvpython and pvbatch import the plugin flavour's lamina package (Wrapping/Python,
+# against ParaView's VTK) and use it in a VTK pipeline and on the representation's mapper.
+if (LAMINA_WRAP_PYTHON)
+  lamina_add_pv_test(python python --python-site "${LAMINA_PYTHON_BUILD_SITE}")
+  set_property(TEST paraview.python APPEND PROPERTY LABELS python)
+endif ()

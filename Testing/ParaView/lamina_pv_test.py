@@ -13,6 +13,9 @@
               draws the wavelet with it (the mapper checked, the picture not blank).
   pvserver    `mpiexec -n N pvserver` and a pvpython client that connects, loads the plugin on
               both sides and renders remotely: the client's picture against the one-process one.
+  python      pvpython and pvbatch import Lamina's Python package (the plugin flavour's
+              wrapping): a plain VTK pipeline with the mapper renders, and the "Slice Volume"
+              representation's mapper is Lamina's Python class, its settings and statistics read.
 
 Each test starts its own Xvfb (Debian's ParaView renders through GLX; -displayfd picks a free
 display, so tests can run in parallel) and prints the numbers it asserts.
@@ -265,10 +268,53 @@ def test_gui(args, env, work):
     return failures
 
 
+def test_python(args, env, work):
+    failures = []
+    if not args.python_site:
+        raise SystemExit("the python test needs --python-site")
+    for tool in (args.pvpython, args.pvbatch):
+        name = os.path.basename(tool)
+        out = os.path.join(work, name + ".json")
+        if os.path.exists(out):
+            os.remove(out)
+        py_env = dict(env, LAMINA_PV_PYTHON_OUT=out, LAMINA_PV_PLUGIN=args.plugin,
+                      LAMINA_PV_EXECUTABLE=tool,
+                      PYTHONPATH=os.pathsep.join([args.python_site, env.get("PYTHONPATH", "")]))
+        code, output = run([tool, os.path.join(HERE, "lamina_pv_python.py")], py_env, timeout=180)
+        if not os.path.exists(out):
+            print(output)
+            failures.append("%s did not finish the script (exit code %d)" % (name, code))
+            continue
+        with open(out) as f:
+            seen = json.load(f)
+        print("%s: lamina from %s, %d classes" % (name, seen["lamina_file"], len(seen["classes"])))
+        print("  VTK pipeline: rendered %s, %d slices, largest alpha %.3f" % (
+            seen["vtk"]["rendered"], seen["vtk"]["slices"], seen["vtk"]["alpha_max"]))
+        plugin = seen["plugin"]
+        print("  Slice Volume: %s, mapper as Python type %s, %g slices per voxel, rendered %s, "
+              "%d slices" % (plugin["representation"], plugin["python_type"],
+                             plugin["slices_per_voxel"], plugin["rendered"], plugin["slices"]))
+        if not seen["lamina_file"].startswith(os.path.abspath(args.python_site)):
+            failures.append("%s imported lamina from %s" % (name, seen["lamina_file"]))
+        for cls in ("vtkTextureSliceVolumeMapper", "vtkTransferFunctionAdaptor",
+                    "vtkTextureSliceRenderStatistics"):
+            if cls not in seen["classes"]:
+                failures.append("%s: lamina lacks %s" % (name, cls))
+        if not seen["vtk"]["rendered"] or seen["vtk"]["slices"] < 32 or \
+                seen["vtk"]["alpha_max"] < 0.2:
+            failures.append("%s: the VTK pipeline drew nothing" % name)
+        if not plugin["is_lamina"] or plugin["python_type"] != "vtkTextureSliceVolumeMapper":
+            failures.append("%s: the representation's mapper is %s in Python" % (
+                name, plugin["python_type"]))
+        if plugin["slices_per_voxel"] != 3.0 or not plugin["rendered"] or plugin["slices"] < 32:
+            failures.append("%s: the representation's settings or statistics are wrong" % name)
+    return failures
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("test", choices=["standalone", "mpi", "pvserver", "gui"])
+    parser.add_argument("test", choices=["standalone", "mpi", "pvserver", "gui", "python"])
     parser.add_argument("--pvbatch", required=True)
     parser.add_argument("--mpiexec", default="mpiexec")
     parser.add_argument("--pvserver", help="pvserver (the pvserver test)")
@@ -281,10 +327,11 @@ def main():
     parser.add_argument("--preintegration", action="store_true",
                         help="pre-integrated transfer function on both sides")
     parser.add_argument("--ranks", type=int, default=2)
-    parser.add_argument("--rmse", type=float, required=True, help="bound on the RMSE")
-    parser.add_argument("--max", type=float, required=True, help="bound on the largest difference")
+    parser.add_argument("--rmse", type=float, default=0.0, help="bound on the RMSE")
+    parser.add_argument("--max", type=float, default=0.0, help="bound on the largest difference")
     parser.add_argument("--expect-warning", metavar="TEXT",
                         help="mpi: expect this warning instead of comparing the pictures")
+    parser.add_argument("--python-site", help="where the plugin flavour's lamina package is")
     parser.add_argument("--work", help="folder for the images (default: a temporary one)")
     args = parser.parse_args()
 
@@ -297,7 +344,7 @@ def main():
     with Xvfb() as x:
         env["DISPLAY"] = x.display
         test = {"standalone": test_standalone, "mpi": test_mpi, "pvserver": test_pvserver,
-                "gui": test_gui}
+                "gui": test_gui, "python": test_python}
         failures = test[args.test](args, env, work)
     print("images in " + work)
     if failures:
