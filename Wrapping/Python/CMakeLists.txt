@@ -19,8 +19,14 @@ endif ()
 set(LAMINA_PYTHON_SITE "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE STRING
   "Where the lamina package goes, relative to the build folder and the install prefix")
 
+# The plugin flavour also wraps the representation's module, so that ParaView's Python types the
+# client-side object of a "Slice Volume" display as vtkTextureSliceVolumeRepresentation.
+set(lamina_python_modules Lamina::VolumeSlicing)
+if (LAMINA_PARAVIEW)
+  list(APPEND lamina_python_modules Lamina::SliceRepresentation)
+endif ()
 vtk_module_wrap_python(
-  MODULES             Lamina::VolumeSlicing
+  MODULES             ${lamina_python_modules}
   TARGET              Lamina::Python
   WRAPPED_MODULES     lamina_python_wrapped
   PYTHON_PACKAGE      lamina
@@ -29,9 +35,11 @@ vtk_module_wrap_python(
   CMAKE_DESTINATION   "${CMAKE_INSTALL_LIBDIR}/cmake/Lamina"
   INSTALL_HEADERS     OFF
   BUILD_STATIC        OFF)
-if (NOT lamina_python_wrapped)
-  message(FATAL_ERROR "vtk_module_wrap_python wrapped nothing of Lamina::VolumeSlicing")
-endif ()
+foreach (module IN LISTS lamina_python_modules)
+  if (NOT module IN_LIST lamina_python_wrapped)
+    message(FATAL_ERROR "vtk_module_wrap_python did not wrap ${module}")
+  endif ()
+endforeach ()
 
 # The package's own file beside the wrapped module (its version filled in).
 set(LAMINA_VERSION "${PROJECT_VERSION}")

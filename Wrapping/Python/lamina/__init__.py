@@ -14,6 +14,14 @@ from .LaminaVolumeSlicing import *  # noqa: F401,F403  (every wrapped class)
 from . import LaminaVolumeSlicing as _wrapped
 
 __all__ = sorted(name for name in dir(_wrapped) if name.startswith("vtk"))
+
+try:  # the plugin flavour: the "Slice Volume" representation (needs ParaView's Python)
+    from .LaminaSliceRepresentation import *  # noqa: F401,F403
+    from . import LaminaSliceRepresentation as _representation
+    __all__ += sorted(name for name in dir(_representation) if name.startswith("vtk"))
+except ImportError as error:
+    if "LaminaSliceRepresentation" not in str(error):
+        raise  # it is there but cannot load: say why
 __version__ = "@LAMINA_VERSION@"
 
 
