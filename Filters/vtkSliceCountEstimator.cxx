@@ -20,19 +20,32 @@ vtkStandardNewMacro(vtkSliceCountEstimator);
 namespace
 {
 // The ladder of candidates (slices per voxel), neighbours at most 1.5x apart.
-constexpr double kCandidates[] = { 0.25, 0.5, 1, 1.5, 2, 3, 4, 6, 8, 12, 16 };
+constexpr double kCandidates[] = { 0.125, 0.25, 0.5, 1, 1.5, 2, 3, 4, 6, 8, 12, 16 };
 constexpr int kNumberOfCandidates = sizeof(kCandidates) / sizeof(kCandidates[0]);
 constexpr int kRaysPerSide = 10;
-constexpr int kFineStepsPerVoxel = 16;
+// The fine integral's midpoint steps per voxel: 8, and at least twice the candidate's slices
+// (16 changed no estimate of TestPreIntegration by more than 3%; 4 was off on Marschner-Lobb).
+constexpr int kFineStepsPerVoxel = 8;
 // With a view direction: one grid of kViewRaysPerSide^2 parallel rays along the centre of the
 // direction's cell, kViewBins^2 cells on each of the three cube faces (about 18 degrees wide).
 constexpr int kViewRaysPerSide = 20;
 constexpr int kViewBins = 5;
-// The estimate runs below the error rendered (TestPreIntegration: 1.1-1.25x through a parallel
-// camera, 1.25-1.4x through a perspective one, whose rays fan out from the one direction
-// simulated): a choice must meet this fraction of the target.
-constexpr double kParallelMargin = 0.9;
-constexpr double kPerspectiveMargin = 0.75;
+// Half the spread of the rays' directions about the cell's centre, in tangent units (a cell is
+// 90 / kViewBins degrees wide: 18 degrees, tan 9 degrees = 0.16).
+constexpr double kViewSpread = 0.16;
+
+// The radical inverse of k in `base` (a Halton sequence's coordinate), in [0, 1).
+double Halton(int k, int base)
+{
+  double result = 0.0, f = 1.0;
+  for (; k > 0; k /= base)
+  {
+    f /= base;
+    result += f * (k % base);
+  }
+  return result;
+}
+
 constexpr double kLatticePhase = 0.37; // where the slice planes fall along a ray, in slabs
 
 using vtkEmissionAbsorptionPrivate::Constant;
@@ -182,7 +195,8 @@ void vtkSliceCountEstimator::ClearViewDirection()
 int vtkSliceCountEstimator::GetViewCell(const double direction[3], double centre[3])
 {
   // The direction and its opposite share a cell: the cube face of the largest component, and a
-  // kViewBins x kViewBins grid on that face.
+  // kViewBins x kViewBins grid on that face, even in angle (each cell 90 / kViewBins degrees
+  // wide about each of the face's two axes).
   int major = 0;
   for (int c = 1; c < 3; ++c)
   {
@@ -193,13 +207,17 @@ int vtkSliceCountEstimator::GetViewCell(const double direction[3], double centre
   }
   const double sign = direction[major] < 0.0 ? -1.0 : 1.0;
   const int u = (major + 1) % 3, v = (major + 2) % 3;
-  auto bin = [](double x)
-  { return std::min(kViewBins - 1, std::max(0, static_cast<int>((x + 1.0) * 0.5 * kViewBins))); };
+  const double quarter = 0.25 * vtkMath::Pi();
+  auto bin = [quarter](double x)
+  {
+    const double angle = std::atan(x) / quarter; // -1..1 over the face
+    return std::min(kViewBins - 1, std::max(0, static_cast<int>((angle + 1.0) * 0.5 * kViewBins)));
+  };
   const int bu = bin(sign * direction[u] / std::abs(direction[major]));
   const int bv = bin(sign * direction[v] / std::abs(direction[major]));
   centre[major] = 1.0;
-  centre[u] = 2.0 * (bu + 0.5) / kViewBins - 1.0;
-  centre[v] = 2.0 * (bv + 0.5) / kViewBins - 1.0;
+  centre[u] = std::tan(quarter * (2.0 * (bu + 0.5) / kViewBins - 1.0));
+  centre[v] = std::tan(quarter * (2.0 * (bv + 0.5) / kViewBins - 1.0));
   vtkMath::Normalize(centre);
   return (major * kViewBins + bu) * kViewBins + bv;
 }
@@ -323,6 +341,8 @@ bool vtkSliceCountEstimator::Update()
     double Direction[3];
     double T0, T1;
     double LatticeStep; // the distance along the ray between slice planes, per unit spacing
+    int Major;          // axis-aligned: the stack's axis (its quads' lattice); else -1
+    int Second;         // axis-aligned: the stack blended with it near a switch
     Segment Exact;
   };
   auto scalarAt = [&](const Ray& ray, double t)
@@ -334,37 +354,88 @@ bool vtkSliceCountEstimator::Update()
     }
     return in.Field(p);
   };
+  auto integrateFinely = [&](Ray& ray, int stepsPerVoxel)
+  {
+    const int fine =
+      std::max(1, static_cast<int>(std::ceil((ray.T1 - ray.T0) / minEdge * stepsPerVoxel)));
+    const double dt = (ray.T1 - ray.T0) / fine;
+    ray.Exact = Segment();
+    for (int k = 0; k < fine; ++k)
+    {
+      Add(ray.Exact, in.Classify(scalarAt(ray, ray.T0 + (k + 0.5) * dt)), dt);
+    }
+  };
   std::vector<Ray> rays;
+  double secondWeight = 0.0; // axis-aligned, with a view: the second stack's share
   for (auto dir : directions)
   {
     vtkMath::Normalize(dir.data());
-    double u[3], v[3];
-    vtkMath::Perpendiculars(dir.data(), u, v, 0.0);
-    // View-aligned slices are normal to the ray; axis-aligned ones to the axis nearest it, so the
-    // ray crosses them 1/|cos| as far apart.
-    double largest = 0.0;
-    for (int c = 0; c < 3; ++c)
+    // Slices: view-aligned, normal to the view direction; axis-aligned, normal to the index axis
+    // nearest it. A ray crosses them 1/|cos| of the spacing apart (cos with that normal).
+    double normal[3] = { dir[0], dir[1], dir[2] };
+    int major = -1, second = -1;
+    if (this->AxisAligned)
     {
-      largest = std::max(largest, std::abs(dir[c]));
+      major = 0;
+      for (int c = 1; c < 3; ++c)
+      {
+        major = std::abs(dir[c]) > std::abs(dir[major]) ? c : major;
+      }
+      for (int c = 0; c < 3; ++c)
+      {
+        second =
+          c != major && (second < 0 || std::abs(dir[c]) > std::abs(dir[second])) ? c : second;
+      }
+      // vtkAxisAlignedSliceGeometry's blend weight: x = |theta_major - theta_second| / 2 from the
+      // switch, w = 0.5 (1 - smoothstep(x / band)) inside the band.
+      const double x = 0.5 *
+        std::abs(std::acos(std::min(1.0, std::abs(dir[major]))) -
+          std::acos(std::min(1.0, std::abs(dir[second])))) *
+        180.0 / vtkMath::Pi();
+      const double u = this->StackBlendBand > 0.0 ? x / this->StackBlendBand : 1.0;
+      secondWeight = u < 1.0 ? 0.5 * (1.0 - u * u * (3.0 - 2.0 * u)) : 0.0;
+      for (int c = 0; c < 3; ++c)
+      {
+        normal[c] = c == major ? 1.0 : 0.0;
+      }
     }
-    const double latticeStep = this->AxisAligned ? 1.0 / largest : 1.0;
+    double du[3], dv[3];
+    vtkMath::Perpendiculars(dir.data(), du, dv, 0.0);
     for (int i = 0; i < raysPerSide; ++i)
     {
       for (int j = 0; j < raysPerSide; ++j)
       {
+        // Along a view cell, each ray's direction is spread over the cell (a Halton point in
+        // +-kViewSpread of the centre): a perspective view's rays fan out, and a ray exactly
+        // along a column of voxels (the centre of a face's middle cell) is not typical.
+        double rd[3] = { dir[0], dir[1], dir[2] };
+        if (cell >= 0)
+        {
+          const int k = i * raysPerSide + j + 1;
+          const double su = kViewSpread * (2.0 * Halton(k, 2) - 1.0);
+          const double sv = kViewSpread * (2.0 * Halton(k, 3) - 1.0);
+          for (int c = 0; c < 3; ++c)
+          {
+            rd[c] = dir[c] + su * du[c] + sv * dv[c];
+          }
+          vtkMath::Normalize(rd);
+        }
+        double u[3], v[3];
+        vtkMath::Perpendiculars(rd, u, v, 0.0);
         Ray ray;
         const double a = radius * (2.0 * (i + 0.5) / raysPerSide - 1.0);
         const double b = radius * (2.0 * (j + 0.5) / raysPerSide - 1.0);
         for (int c = 0; c < 3; ++c)
         {
-          ray.Origin[c] = centre[c] + a * u[c] + b * v[c] - radius * dir[c];
-          ray.Direction[c] = dir[c];
+          ray.Origin[c] = centre[c] + a * u[c] + b * v[c] - radius * rd[c];
+          ray.Direction[c] = rd[c];
         }
+        const double latticeStep = 1.0 / std::max(1e-3, std::abs(vtkMath::Dot(rd, normal)));
         // The chord through the box [0, box].
         double t0 = 0.0, t1 = 2.0 * radius;
         for (int c = 0; c < 3; ++c)
         {
-          if (std::abs(dir[c]) < 1e-12)
+          if (std::abs(rd[c]) < 1e-12)
           {
             if (ray.Origin[c] < 0.0 || ray.Origin[c] > box[c])
             {
@@ -372,7 +443,7 @@ bool vtkSliceCountEstimator::Update()
             }
             continue;
           }
-          double ta = (0.0 - ray.Origin[c]) / dir[c], tb = (box[c] - ray.Origin[c]) / dir[c];
+          double ta = (0.0 - ray.Origin[c]) / rd[c], tb = (box[c] - ray.Origin[c]) / rd[c];
           t0 = std::max(t0, std::min(ta, tb));
           t1 = std::min(t1, std::max(ta, tb));
         }
@@ -383,13 +454,9 @@ bool vtkSliceCountEstimator::Update()
         ray.T0 = t0;
         ray.T1 = t1;
         ray.LatticeStep = latticeStep;
-        const int fine =
-          std::max(1, static_cast<int>(std::ceil((t1 - t0) / minEdge * kFineStepsPerVoxel)));
-        const double dt = (t1 - t0) / fine;
-        for (int k = 0; k < fine; ++k)
-        {
-          Add(ray.Exact, in.Classify(scalarAt(ray, t0 + (k + 0.5) * dt)), dt);
-        }
+        ray.Major = major;
+        ray.Second = second;
+        integrateFinely(ray, kFineStepsPerVoxel);
         if (ray.Exact.A > 0.0)
         {
           rays.push_back(ray);
@@ -403,9 +470,18 @@ bool vtkSliceCountEstimator::Update()
   // spacing, segments of other lengths corrected as the mapper corrects them.
   Internals::Choice choice = { kCandidates[kNumberOfCandidates - 1], 0.0,
     static_cast<int>(rays.size()) };
+  int fineSteps = kFineStepsPerVoxel;
   for (int c = 0; c < kNumberOfCandidates; ++c)
   {
     const double spacing0 = minEdge / kCandidates[c];
+    if (fineSteps < 2.0 * kCandidates[c])
+    {
+      fineSteps = static_cast<int>(std::ceil(2.0 * kCandidates[c]));
+      for (Ray& ray : rays)
+      {
+        integrateFinely(ray, fineSteps);
+      }
+    }
     vtkTransferFunctionAdaptor* segments = nullptr;
     if (this->PreIntegration)
     {
@@ -424,15 +500,27 @@ bool vtkSliceCountEstimator::Update()
       }
       segments = in.Segments[c];
     }
-    double squaredError = 0.0;
-    for (const Ray& ray : rays)
+    // One ray through the slabs of the view-aligned lattice (axis < 0) or of stack `axis`:
+    // its quads spacing0 apart along the axis and symmetric about the box centre
+    // (vtkAxisAlignedSliceGeometry's lattice), so at one slice per voxel on the voxel planes.
+    auto composite = [&](const Ray& ray, int axis)
     {
-      const double h = spacing0 * ray.LatticeStep;
+      double h = spacing0 * ray.LatticeStep;
+      double planeZero = kLatticePhase * h; // the view's lattice phase: a fixed one here
+      if (axis >= 0)
+      {
+        h = spacing0 / std::max(1e-3, std::abs(ray.Direction[axis]));
+        const double length = this->CellData ? box[axis] + in.Spacing[axis] : box[axis];
+        const double quads = this->CellData ? std::max(1.0, std::floor(length / spacing0 + 1e-9))
+                                            : std::floor(length / spacing0 + 1e-9) + 1.0;
+        const double base = 0.5 * box[axis] - 0.5 * (quads - 1.0) * spacing0;
+        planeZero = (base - ray.Origin[axis]) / ray.Direction[axis];
+      }
       Segment slabs;
-      const int kFirst = static_cast<int>(std::floor(ray.T0 / h - kLatticePhase - 0.5));
+      const int kFirst = static_cast<int>(std::floor((ray.T0 - planeZero) / h - 0.5));
       for (int k = kFirst;; ++k)
       {
-        const double plane = (k + kLatticePhase) * h;
+        const double plane = planeZero + k * h;
         const double lo = std::max(ray.T0, plane - 0.5 * h);
         const double hi = std::min(ray.T1, plane + 0.5 * h);
         if (lo >= ray.T1)
@@ -454,6 +542,22 @@ bool vtkSliceCountEstimator::Update()
           Add(slabs, in.Classify(scalarAt(ray, std::min(hi, std::max(lo, plane)))), hi - lo);
         }
       }
+      return slabs;
+    };
+    double squaredError = 0.0;
+    for (const Ray& ray : rays)
+    {
+      Segment slabs = composite(ray, ray.Major);
+      if (ray.Major >= 0 && secondWeight > 0.0)
+      {
+        // Near a stack switch the mapper draws (1 - w) major + w second stack.
+        const Segment second = composite(ray, ray.Second);
+        for (int ch = 0; ch < 3; ++ch)
+        {
+          slabs.C[ch] = (1.0 - secondWeight) * slabs.C[ch] + secondWeight * second.C[ch];
+        }
+        slabs.A = (1.0 - secondWeight) * slabs.A + secondWeight * second.A;
+      }
       double e2 = (slabs.A - ray.Exact.A) * (slabs.A - ray.Exact.A);
       for (int ch = 0; ch < 3; ++ch)
       {
@@ -464,7 +568,7 @@ bool vtkSliceCountEstimator::Update()
     const double rmse = rays.empty() ? 0.0 : std::sqrt(squaredError / rays.size());
     choice.SlicesPerVoxel = kCandidates[c];
     choice.Error = rmse;
-    if (rmse <= (this->Perspective ? kPerspectiveMargin : kParallelMargin) * this->TargetError)
+    if (rmse <= this->TargetError)
     {
       break;
     }
@@ -484,8 +588,8 @@ void vtkSliceCountEstimator::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TargetError: " << this->TargetError << "\n";
   os << indent << "PreIntegration: " << this->PreIntegration << "\n";
   os << indent << "AxisAligned: " << this->AxisAligned << "\n";
+  os << indent << "StackBlendBand: " << this->StackBlendBand << "\n";
   os << indent << "UseViewDirection: " << this->UseViewDirection << "\n";
-  os << indent << "Perspective: " << this->Perspective << "\n";
   os << indent << "SlicesPerVoxel: " << this->SlicesPerVoxel << " (estimated RMSE "
      << this->EstimatedError << " over " << this->NumberOfRays << " rays)\n";
 }

@@ -5,25 +5,27 @@
  *
  * vtkTextureSliceVolumeMapper::SetSlicesPerVoxel(0) asks for it. The estimate simulates the
  * mapper's own scheme on the CPU along parallel rays through the volume — with a view direction
- * (SetViewDirection; the mapper gives the camera's), 20 x 20 rays along the centre of the
- * direction's cell (a 5 x 5 grid on each cube face, about 18 degrees wide; a direction and its
- * opposite share one), else 10 x 10 rays along each of four fixed directions (near each index
+ * (SetViewDirection; the mapper gives the camera's), 20 x 20 rays about the centre of the
+ * direction's cell (a 5 x 5 grid on each cube face, 18 degrees wide each way; a direction and its
+ * opposite share one), their directions spread over the cell (Halton points) as a perspective
+ * view's rays fan out, else 10 x 10 rays along each of four fixed directions (near each index
  * axis, and the diagonal) — with the volume's trilinear field and the transfer-function table:
- * each ray's emission-absorption integral once finely (16 steps per voxel) and then as the mapper
- * composites it — slabs between slice planes 1/S of the smallest voxel spacing apart (view-aligned:
- * normal to the ray; AxisAligned: normal to the index axis nearest the ray, which the ray crosses
- * 1/|cos| apart), each classified at its centre sample (post-classified), or looked up by its two
- * end scalars in the pre-integrated table the mapper builds for that spacing and stretched to the
- * slab's length as the mapper does (pre-integrated) — for S in a ladder of 0.25, 0.5, 1, 1.5, 2,
- * 3, 4, 6, 8, 12, 16 slices per voxel (neighbours at most 1.5x apart), from the fewest up. The
- * choice is the smallest S whose RMSE (premultiplied RGBA) over the rays the fine integral sees
- * anything along — the pixels the volume covers — is at most 0.9 of the target (Perspective:
- * 0.75), margins measured, not derived: the errors rendered in TestPreIntegration ran 1.1-1.25x
- * above the estimate through a parallel camera and 1.25-1.4x through a perspective one, whose
- * rays fan out from the one direction simulated; the data's and the
- * transfer function's frequencies (a sharp opacity needs more slices than the data's Nyquist
- * rate) enter through the simulation itself. GetEstimatedError() is that RMSE. Accumulation is
- * float (32-bit) at every choice: the estimate does not model rounding, which stays below 1e-5.
+ * each ray's emission-absorption integral once finely (8 midpoint steps per voxel, at least twice a
+ * candidate's rate) and then as the mapper composites it — slabs between slice planes 1/S of the
+ * smallest voxel spacing apart (view-aligned: normal to the view direction; AxisAligned: normal to
+ * the index axis nearest it; a ray crosses them 1/|cos| apart), each classified at its centre
+ * sample (post-classified), or looked up by its two end scalars in the pre-integrated table the
+ * mapper builds for that spacing and stretched to the slab's length as the mapper does
+ * (pre-integrated) — for S in a ladder of 0.125, 0.25, 0.5, 1, 1.5, 2, 3, 4, 6, 8, 12, 16 slices
+ * per voxel (2x apart below 1, 1.5x above), from the fewest up. The choice is the smallest S whose
+ * RMSE (premultiplied RGBA) over the rays the fine integral sees anything along — the pixels the
+ * volume covers — is at most the target. Its accuracy, measured in TestPreIntegration (the
+ * wavelet, the MRI and Marschner-Lobb, parallel and perspective cameras): the rendered error is
+ * 0.8-1.55x the estimate; on a face-on perspective view of the wavelet 21^3, whose slices fall on
+ * the voxel planes, 2x. The data's and the transfer function's frequencies (a sharp opacity needs
+ * more slices than the data's Nyquist rate) enter through the simulation itself.
+ * GetEstimatedError() is that RMSE. Accumulation is float (32-bit) at every choice: the estimate
+ * does not model rounding, which stays below 1e-5.
  *
  * Update() recomputes only when the data, the property or a parameter changed, or the view
  * direction entered a cell not estimated since; the choices of the cells seen are kept.
@@ -77,13 +79,14 @@ public:
   /// The cell of a direction (unit or not) and the unit direction at the cell's centre.
   static int GetViewCell(const double direction[3], double centre[3]);
 
-  /// The view is a perspective one: the choice must meet 0.75 of the target, not 0.9 (default off).
-  vtkSetMacro(Perspective, bool);
-  vtkGetMacro(Perspective, bool);
-
   /// Simulate the axis-aligned mode's slabs (default off: the view-aligned mode's).
   vtkSetMacro(AxisAligned, bool);
   vtkGetMacro(AxisAligned, bool);
+
+  /// Axis-aligned: the mapper's StackBlendBand (degrees; default 2), the mix of two stacks near a
+  /// switch that the estimate simulates too.
+  vtkSetClampMacro(StackBlendBand, double, 0.0, 45.0);
+  vtkGetMacro(StackBlendBand, double);
   ///@}
 
   /// Recompute if an input or parameter changed; false (with an error) on bad input.
@@ -110,7 +113,7 @@ protected:
   double TargetError = 2e-3;
   bool PreIntegration = false;
   bool AxisAligned = false;
-  bool Perspective = false;
+  double StackBlendBand = 2.0;
   double SlicesPerVoxel = 1.0;
   double EstimatedError = 0.0;
   int NumberOfRays = 0;

@@ -2393,9 +2393,9 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     in.SliceCount->SetTargetError(this->TargetError);
     in.SliceCount->SetPreIntegration(preIntegrate);
     in.SliceCount->SetAxisAligned(axisAligned);
+    in.SliceCount->SetStackBlendBand(this->StackBlendBand);
     double view[3];
     EstimatorViewDirection(ren->GetActiveCamera(), vol, input, view);
-    in.SliceCount->SetPerspective(ren->GetActiveCamera()->GetParallelProjection() == 0);
     if (vtkMath::Norm(view) > 0.0)
     {
       in.SliceCount->SetViewDirection(view);

@@ -1323,7 +1323,9 @@ int main(int argc, char* argv[])
           md << "Automatic slice count (target RMSE " << target
              << " over the covered pixels):\n\n| mapper | chose /voxel | estimate | its RMSE "
                 "(covered) | its time s | fastest fixed setting meeting the target | its time "
-                "s | time ratio |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+                "s | time ratio | slices ratio |\n| --- | --- | --- | --- | --- | --- | --- | --- "
+                "| --- "
+                "|\n";
           header = true;
         }
         const Point* best = nullptr;
@@ -1340,12 +1342,15 @@ int main(int argc, char* argv[])
            << a.CoveredRMSE(size) << " | " << a.MedianWall << " | ";
         if (best)
         {
+          // The time ratio includes the estimator's work on the orbit's frames (a new view cell
+          // every 18 degrees); the slices ratio is the choice against that setting's rate.
           md << best->S.Label() << " | " << best->MedianWall << " | "
-             << a.MedianWall / best->MedianWall << " |\n";
+             << a.MedianWall / best->MedianWall << " | " << a.ChosenPerVoxel / best->S.PerVoxel
+             << " |\n";
         }
         else
         {
-          md << "none in the sweep | | |\n";
+          md << "none in the sweep | | | |\n";
         }
       }
       if (header)

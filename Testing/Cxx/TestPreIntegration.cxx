@@ -4,7 +4,10 @@
 // Marschner-Lobb with a narrow-peak transfer function.
 #define LAMINA_TEST_PREFIX "preintegration"
 #include "LaminaMapperTestScene.h"
+#include "vtkImplicitFunction.h"
 #include "vtkMarschnerLobbSource.h"
+#include "vtkObjectFactory.h"
+#include "vtkVolumeReferenceIntegrator.h"
 
 namespace
 {
@@ -138,8 +141,24 @@ TEST(PreIntegration, ConvergenceOrderAxisAligned)
   CheckConvergenceOrder(true);
 }
 
+// The analytic Marschner-Lobb signal (ACCURACY.md: "the analytic rho is the reference").
+class MarschnerLobbField : public vtkImplicitFunction
+{
+public:
+  static MarschnerLobbField* New();
+  vtkTypeMacro(MarschnerLobbField, vtkImplicitFunction);
+  using vtkImplicitFunction::EvaluateFunction;
+  double EvaluateFunction(double x[3]) override
+  {
+    return vtkMarschnerLobbSource::Evaluate(x[0], x[1], x[2]);
+  }
+  void EvaluateGradient(double*, double g[3]) override { g[0] = g[1] = g[2] = 0.0; }
+};
+vtkStandardNewMacro(MarschnerLobbField);
+
 // Marschner-Lobb (41^3 on [-1, 1]^3) with a narrow opacity peak around 0.5: pre-integrated at one
-// slice per voxel against post-classified at four, both against the reference integrator.
+// slice per voxel against post-classified at four, against the reference integrator of the same
+// trilinear field and against the analytic signal's.
 void CheckMarschnerLobb(bool axisAligned)
 {
   const int W = 96, H = 96;
@@ -185,6 +204,30 @@ void CheckMarschnerLobb(bool axisAligned)
   };
   const double post1 = error(false, 1.0), post4 = error(false, 4.0), pre1 = error(true, 1.0),
                pre4 = error(true, 4.0);
+  // The analytic signal's integral (what ACCURACY.md names the reference for Marschner-Lobb):
+  // the sampled field's reconstruction error enters both.
+  vtkNew<MarschnerLobbField> analytic;
+  vtkNew<vtkVolumeReferenceIntegrator> exact;
+  const double bounds[6] = { -1.0, 1.0, -1.0, 1.0, -1.0, 1.0 };
+  exact->SetImplicitField(analytic, bounds);
+  exact->SetVolumeProperty(scene.Property);
+  exact->SetCamera(scene.Camera());
+  exact->SetImageSize(W, H);
+  ASSERT_EQ(exact->Render(), 1);
+  auto analyticError = [&](bool pre, double spv)
+  {
+    scene.Mapper->SetPreIntegration(pre);
+    scene.Mapper->SetSlicesPerVoxel(spv);
+    vtkNew<vtkLaminaImageCompare> cmp;
+    EXPECT_TRUE(cmp->Compare(scene.Render(), exact->GetOutput(), nullptr));
+    return cmp->GetRMSE();
+  };
+  vtkNew<vtkLaminaImageCompare> sampledVsAnalytic;
+  EXPECT_TRUE(sampledVsAnalytic->Compare(ref, exact->GetOutput(), nullptr));
+  const double aPost4 = analyticError(false, 4.0), aPre1 = analyticError(true, 1.0);
+  std::cout << "  against the analytic signal: post-classified 4x " << aPost4
+            << ", pre-integrated 1x " << aPre1 << " (the trilinear field's own integral "
+            << sampledVsAnalytic->GetRMSE() << ")\n";
   std::cout << (axisAligned ? "axis-aligned" : "view-aligned")
             << " Marschner-Lobb, narrow peak, RMSE against the reference: post-classified 1x "
             << post1 << ", 4x " << post4 << "; pre-integrated 1x " << pre1 << ", 4x " << pre4
@@ -257,7 +300,7 @@ TEST(PreIntegration, BrickedMatchesOneTexture)
 // pre-integrated, and checks the choice against the fewest slices that meet the target.
 void CheckAutomaticChoice(Scene& scene, const std::string& name)
 {
-  const double ladder[] = { 0.25, 0.5, 1, 1.5, 2, 3, 4, 6, 8, 12, 16 };
+  const double ladder[] = { 0.125, 0.25, 0.5, 1, 1.5, 2, 3, 4, 6, 8, 12, 16 };
   scene.Render();
   auto ref = scene.Reference();
   // TargetError is the RMSE over the pixels the volume covers (as the estimator's rays).
@@ -282,22 +325,28 @@ void CheckAutomaticChoice(Scene& scene, const std::string& name)
     EXPECT_TRUE(scene.Stats()->GetSlicesChosen());
     EXPECT_EQ(scene.Stats()->GetAccumulationBits(), 32);
     const double estimate = scene.Stats()->GetEstimatedError();
-    double fewest = -1.0;
+    double fewest = -1.0, fewestError = 0.0;
     for (double spv : ladder)
     {
-      if (rmse(spv) <= target)
+      const double e = rmse(spv);
+      if (e <= target)
       {
         fewest = spv;
+        fewestError = e;
         break;
       }
     }
     std::cout << name << (pre ? ", pre-integrated" : ", post-classified") << ": chose " << chosen
               << " slices per voxel (estimated RMSE " << estimate << ", measured " << autoError
-              << "); the fewest of the ladder meeting " << target << ": " << fewest << "\n";
+              << "); the fewest of the ladder meeting " << target << ": " << fewest << " ("
+              << fewestError << ")\n";
     // The estimate simulates other rays than the camera's: within a quarter of the target.
     EXPECT_LE(autoError, 1.25 * target) << name << ": the choice must meet its target";
     ASSERT_GT(fewest, 0.0) << name << ": no setting of the ladder meets the target";
-    EXPECT_LE(chosen, 1.5 * fewest) << name << ": the choice is wasteful";
+    // At most 1.5x the fewest; a rung more where the fewest meets the target by less than the
+    // estimate's own accuracy (its error above 0.8 of the target): no estimate tells it apart.
+    const double allowed = fewestError > 0.8 * target ? 2.0 * fewest : 1.5 * fewest;
+    EXPECT_LE(chosen, allowed) << name << ": the choice is wasteful";
   }
 }
 
@@ -338,10 +387,17 @@ TEST(PreIntegration, AutomaticSliceCountMeetsItsTarget)
     }
     const double radius = BoundingSphere(scene.Image, focal);
     const double dir[3] = { -0.45, -0.35, -0.82 };
-    for (const bool parallel : { false, true })
+    // Both projections in the view-aligned mode; the axis-aligned mode in perspective.
+    for (const int variant : { 0, 1, 2 })
     {
+      const bool parallel = variant == 1, axis = variant == 2;
+      if (axis)
+      {
+        scene.Mapper->SetSlicingModeToAxisAligned();
+      }
       Aim(scene.Camera(), focal, dir, 4.0 * radius, parallel, parallel ? radius : 30.0);
-      CheckAutomaticChoice(scene, name + (parallel ? " parallel" : " perspective"));
+      CheckAutomaticChoice(
+        scene, name + (parallel ? " parallel" : " perspective") + (axis ? " axis-aligned" : ""));
     }
   }
 }

@@ -33,7 +33,7 @@ TEST(SliceCountEstimator, ChoosesFromTheDataAndTheTransferFunction)
   estimator->SetInput(constant, constant->GetPointData()->GetScalars(), false);
   estimator->SetVolumeProperty(property);
   ASSERT_TRUE(estimator->Update());
-  EXPECT_EQ(estimator->GetSlicesPerVoxel(), 0.25);
+  EXPECT_EQ(estimator->GetSlicesPerVoxel(), 0.125);
   EXPECT_LT(estimator->GetEstimatedError(), 1e-6);
   EXPECT_GT(estimator->GetNumberOfRays(), 100); // of 400: the grids span the bounding sphere
   const int builds = estimator->GetBuildCount();
@@ -110,7 +110,7 @@ TEST(SliceCountEstimator, EstimatesAlongTheView)
   // transparent) count.
   EXPECT_GT(estimator->GetNumberOfRays(), 100);
   EXPECT_LT(estimator->GetNumberOfRays(), 400);
-  EXPECT_LE(estimator->GetEstimatedError(), 0.9e-3) << "the parallel margin";
+  EXPECT_LE(estimator->GetEstimatedError(), 1e-3);
   const int builds = estimator->GetBuildCount();
   const double sameCell[3] = { 1.0, 0.92, 0.81 };
   estimator->SetViewDirection(sameCell);

@@ -9,6 +9,9 @@ LAMINA_PV_PYTHON_OUT (the caller checks it).
 """
 import json
 import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "Python"))
 
 out = os.environ["LAMINA_PV_PYTHON_OUT"]
 seen = {"executable": os.path.basename(os.environ.get("LAMINA_PV_EXECUTABLE", "?"))}
@@ -19,23 +22,14 @@ seen["lamina_file"] = lamina.__file__
 seen["classes"] = list(lamina.__all__)
 
 # 1. A plain VTK pipeline in ParaView's VTK.
-from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction  # noqa: E402
 from vtkmodules.vtkImagingCore import vtkRTAnalyticSource  # noqa: E402
-from vtkmodules.vtkRenderingCore import (vtkColorTransferFunction, vtkRenderWindow,  # noqa: E402
-                                         vtkRenderer, vtkVolume, vtkVolumeProperty)
+from vtkmodules.vtkRenderingCore import vtkRenderWindow, vtkRenderer, vtkVolume  # noqa: E402
 import vtkmodules.vtkRenderingOpenGL2  # noqa: E402,F401
+from lamina_test_support import ramp_property  # noqa: E402
 
 source = vtkRTAnalyticSource()
 source.SetWholeExtent(-15, 16, -15, 16, -15, 16)
-color = vtkColorTransferFunction()
-color.AddRGBPoint(40.0, 0.2, 0.3, 0.8)
-color.AddRGBPoint(280.0, 0.9, 0.2, 0.1)
-opacity = vtkPiecewiseFunction()
-opacity.AddPoint(40.0, 0.0)
-opacity.AddPoint(280.0, 0.3)
-prop = vtkVolumeProperty()
-prop.SetColor(color)
-prop.SetScalarOpacity(opacity)
+prop = ramp_property()
 mapper = lamina.vtkTextureSliceVolumeMapper()
 mapper.SetInputConnection(source.GetOutputPort())
 mapper.SetSlicesPerVoxel(2.0)

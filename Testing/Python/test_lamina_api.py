@@ -192,17 +192,8 @@ class ApiTest(unittest.TestCase):
 
     def test_arrays_come_back_whole(self):
         """Pointer returns carry their sizes (VTK_SIZEHINT): tuples of the C++ lengths."""
-        from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
-        from vtkmodules.vtkRenderingCore import vtkColorTransferFunction, vtkVolumeProperty
-        color = vtkColorTransferFunction()
-        color.AddRGBPoint(0.0, 1.0, 0.0, 0.0)
-        color.AddRGBPoint(1.0, 0.0, 1.0, 0.0)
-        opacity = vtkPiecewiseFunction()
-        opacity.AddPoint(0.0, 0.0)
-        opacity.AddPoint(1.0, 0.5)
-        prop = vtkVolumeProperty()
-        prop.SetColor(color)
-        prop.SetScalarOpacity(opacity)
+        from lamina_test_support import ramp_property
+        prop = ramp_property(0.0, 1.0, 0.5)
         adaptor = lamina.vtkTransferFunctionAdaptor()
         adaptor.SetVolumeProperty(prop)
         adaptor.SetPreIntegration(True)

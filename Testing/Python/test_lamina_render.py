@@ -6,10 +6,8 @@ PYTHONPATH; LAMINA_TEST_OUTPUT names where the pictures go.
 import os
 import unittest
 
-from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
 from vtkmodules.vtkImagingCore import vtkRTAnalyticSource
-from vtkmodules.vtkRenderingCore import (vtkColorTransferFunction, vtkRenderer, vtkVolume,
-                                         vtkVolumeProperty)
+from vtkmodules.vtkRenderingCore import vtkRenderer, vtkVolume
 from vtkmodules.vtkRenderingVolume import vtkGPUVolumeRayCastMapper, vtkVolumeMapper
 import vtkmodules.vtkRenderingVolumeOpenGL2  # noqa: F401  (the GPU ray caster's implementation)
 import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
@@ -17,6 +15,7 @@ from vtkmodules.util.misc import calldata_type
 from vtkmodules.util.vtkConstants import VTK_STRING
 
 import lamina
+from lamina_test_support import ramp_property
 
 SIZE = 96
 OUTPUT = os.environ.get("LAMINA_TEST_OUTPUT", ".")
@@ -30,18 +29,7 @@ class Scene:
         source.SetWholeExtent(-15, 16, -15, 16, -15, 16)
         source.Update()
         self.image = source.GetOutput()
-        color = vtkColorTransferFunction()
-        color.AddRGBPoint(40.0, 0.2, 0.3, 0.8)
-        color.AddRGBPoint(280.0, 0.9, 0.2, 0.1)
-        opacity = vtkPiecewiseFunction()
-        opacity.AddPoint(40.0, 0.0)
-        opacity.AddPoint(280.0, 0.3)
-        self.prop = vtkVolumeProperty()
-        self.prop.SetColor(color)
-        self.prop.SetScalarOpacity(opacity)
-        self.prop.SetInterpolationTypeToLinear()
-        self.prop.SetScalarOpacityUnitDistance(1.0)
-        self._keep = (color, opacity)
+        self.prop = ramp_property()
 
         self.mapper = lamina.vtkTextureSliceVolumeMapper()
         self.mapper.SetInputData(self.image)
