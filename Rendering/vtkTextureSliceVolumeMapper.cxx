@@ -353,9 +353,13 @@ struct vtkTextureSliceVolumeMapper::Internals
   double Reduction = 1.0;
   double FullFrameSeconds = -1.0;
   vtkNew<vtkTextureObject> GradientTable; // gradient opacity over [0, a quarter of the range]
-  // Pre-integration: the adaptor of component 0 for segments of the full-quality slice spacing,
-  // its 2D table on the GPU and the build that table was uploaded from.
-  vtkNew<vtkTransferFunctionAdaptor> PreAdaptor;
+  // Pre-integration: the adaptors of component 0 for segments of the full-quality slice spacing
+  // (the last few spacings, so that an automatic slice count changing with the view does not
+  // rebuild its tables), the one in use, its 2D table on the GPU and the build and adaptor that
+  // table was uploaded from.
+  std::vector<vtkSmartPointer<vtkTransferFunctionAdaptor>> PreAdaptors;
+  vtkTransferFunctionAdaptor* PreAdaptor = nullptr;
+  vtkTransferFunctionAdaptor* PreIntegratedResident = nullptr;
   // SetSlicesPerVoxel(0): the estimator's choice; the still frame's slices per voxel either way.
   vtkNew<vtkSliceCountEstimator> SliceCount;
   double StillSlicesPerVoxel = 1.0;
@@ -385,7 +389,6 @@ struct vtkTextureSliceVolumeMapper::Internals
       this->Adaptors[i]->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
     }
     this->Geometry->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
-    this->PreAdaptor->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
     this->SliceCount->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
     for (auto& geometry : this->StackGeometry)
     {
@@ -480,6 +483,7 @@ struct vtkTextureSliceVolumeMapper::Internals
     this->GradientTableValues.clear();
     this->PreIntegratedTexture->ReleaseGraphicsResources(window);
     this->PreIntegratedBuild = -1;
+    this->PreIntegratedResident = nullptr;
     this->DepthFBO->ReleaseGraphicsResources(window);
     this->ChordTexture->ReleaseGraphicsResources(window);
     this->ChordFBO->ReleaseGraphicsResources(window);
@@ -1848,18 +1852,40 @@ bool vtkTextureSliceVolumeMapper::UploadPreIntegratedTable(
   vtkOpenGLRenderWindow* win, vtkVolumeProperty* property, double segmentLength)
 {
   Internals& in = *this->Internal;
-  vtkTransferFunctionAdaptor* adaptor = in.PreAdaptor;
+  // The cached adaptor for this length (most recently used first), or a new one in place of the
+  // least recently used.
+  constexpr size_t kCachedLengths = 4;
+  auto& cache = in.PreAdaptors;
+  auto found = std::find_if(cache.begin(), cache.end(),
+    [segmentLength](const vtkSmartPointer<vtkTransferFunctionAdaptor>& a)
+    { return a->GetSampleDistance() == segmentLength; });
+  if (found == cache.end())
+  {
+    if (cache.size() >= kCachedLengths)
+    {
+      cache.pop_back();
+    }
+    auto created = vtkSmartPointer<vtkTransferFunctionAdaptor>::New();
+    created->AddObserver(vtkCommand::ErrorEvent, in.HelperErrors);
+    created->SetSampleDistance(segmentLength);
+    created->PreIntegrationOn();
+    cache.insert(cache.begin(), created);
+  }
+  else
+  {
+    std::rotate(cache.begin(), found, found + 1);
+  }
+  vtkTransferFunctionAdaptor* adaptor = cache.front();
+  in.PreAdaptor = adaptor;
   adaptor->SetVolumeProperty(property, 0);
-  adaptor->SetSampleDistance(segmentLength);
-  adaptor->PreIntegrationOn();
   if (!adaptor->Update())
   {
     vtkErrorMacro("The transfer function cannot be pre-integrated: " << in.TakeHelperError());
     return false;
   }
   vtkTextureObject* tex = in.PreIntegratedTexture;
-  if (in.PreIntegratedBuild == adaptor->GetBuildCount() && tex->GetHandle() &&
-    tex->GetContext() == win)
+  if (in.PreIntegratedResident == adaptor && in.PreIntegratedBuild == adaptor->GetBuildCount() &&
+    tex->GetHandle() && tex->GetContext() == win)
   {
     return true;
   }
@@ -1876,9 +1902,11 @@ bool vtkTextureSliceVolumeMapper::UploadPreIntegratedTable(
   {
     vtkErrorMacro("Uploading the pre-integrated table (" << n << "x" << n << ") failed");
     in.PreIntegratedBuild = -1;
+    in.PreIntegratedResident = nullptr;
     return false;
   }
   in.PreIntegratedBuild = adaptor->GetBuildCount();
+  in.PreIntegratedResident = adaptor;
   in.Statistics->SetTransferFunctionBytesUploaded(
     in.Statistics->GetTransferFunctionBytesUploaded() +
     static_cast<vtkIdType>(n) * n * 4 * static_cast<vtkIdType>(sizeof(float)));
@@ -2899,6 +2927,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     {
       // Texel value -> data value -> the pre-integrated table's coordinate.
       double scale, shift;
+      assert(in.PreAdaptor && "the pre-integrated table is uploaded before the draw");
       in.PreAdaptor->GetPreIntegratedCoordinateTransform(scale, shift);
       const float valueToPreTable[2] = { static_cast<float>(vScale * scale),
         static_cast<float>(vShift * scale + shift) };
