@@ -9,7 +9,7 @@ LAMINA_SETUP_BUILD=0 "$root/scripts/setup.sh" # the packages only (clang among t
 build="${LAMINA_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 if [ ! -f "$build/build.ninja" ]; then
   CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DLAMINA_FUZZ=ON -DBUILD_TESTING=OFF -DLAMINA_BUILD_EXAMPLES=OFF
+    -DLAMINA_FUZZ=ON -DBUILD_TESTING=OFF -DLAMINA_BUILD_EXAMPLES=OFF -DLAMINA_WRAP_PYTHON=OFF
 fi
 cmake --build "$build" -j "$(nproc)" --target lamina-fuzz-volume
 corpus="$build/corpus"

@@ -8,7 +8,10 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 LAMINA_SETUP_BUILD=0 "$root/scripts/setup.sh" # the packages only
 build="${LAMINA_SANITIZE_BUILD_DIR:-$root/build-sanitize}"
 if [ ! -f "$build/build.ninja" ]; then
-  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLAMINA_SANITIZE=ON
+  # No Python wrapping: a sanitized extension module cannot load into Debian's (unsanitized)
+  # python3; the Python suites run in the normal build.
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLAMINA_SANITIZE=ON \
+    -DLAMINA_WRAP_PYTHON=OFF
 fi
 cmake --build "$build" -j "$(nproc)"
 export LSAN_OPTIONS="suppressions=$root/Testing/Sanitizers/lsan.supp:print_suppressions=0"
