@@ -8,6 +8,7 @@ set(lamina_filters_classes
   vtkMarschnerLobbSource
   vtkScalarTextureEncoder
   vtkSliceCountEstimator
+  vtkTetrahedralSliceGeometry
   vtkTransferFunctionAdaptor
   vtkViewAlignedSliceGeometry
   vtkVolumeBrickLayout

@@ -56,6 +56,7 @@ lamina_add_cpu_test(TestAxisAlignedSliceGeometry)
 lamina_add_cpu_test(TestViewAlignedSliceGeometry)
 lamina_add_cpu_test(TestVolumeBrickLayout)
 lamina_add_cpu_test(TestSliceCountEstimator)
+lamina_add_cpu_test(TestTetrahedralSliceGeometry)
 lamina_add_cpu_test(TestImageIO)
 # Reads PNGs with OpenImageIO directly, to check orientation independently of vtkLaminaImageIO.
 target_link_libraries(TestImageIO PRIVATE PkgConfig::LaminaOIIO)

@@ -1,0 +1,369 @@
+#include "vtkTetrahedralSliceGeometry.h"
+
+#include "vtkCellType.h"
+#include "vtkMath.h"
+#include "vtkMatrix4x4.h"
+#include "vtkObjectFactory.h"
+#include "vtkPoints.h"
+#include "vtkUnstructuredGrid.h"
+
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <cmath>
+
+vtkStandardNewMacro(vtkTetrahedralSliceGeometry);
+
+namespace
+{
+using Vec3 = std::array<double, 3>;
+
+Vec3 Sub(const Vec3& a, const Vec3& b)
+{
+  return { a[0] - b[0], a[1] - b[1], a[2] - b[2] };
+}
+
+Vec3 Cross(const Vec3& a, const Vec3& b)
+{
+  return { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
+}
+
+double Dot(const Vec3& a, const Vec3& b)
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+}
+
+vtkTetrahedralSliceGeometry::vtkTetrahedralSliceGeometry() = default;
+vtkTetrahedralSliceGeometry::~vtkTetrahedralSliceGeometry() = default;
+
+void vtkTetrahedralSliceGeometry::SetInputData(vtkUnstructuredGrid* grid)
+{
+  if (this->Input != grid)
+  {
+    this->Input = grid;
+    this->Modified();
+  }
+}
+
+vtkUnstructuredGrid* vtkTetrahedralSliceGeometry::GetInput() const
+{
+  return this->Input;
+}
+
+void vtkTetrahedralSliceGeometry::SetBoxToWorldMatrix(vtkMatrix4x4* matrix)
+{
+  if (this->BoxToWorldMatrix != matrix)
+  {
+    this->BoxToWorldMatrix = matrix;
+    this->Modified();
+  }
+}
+
+vtkMatrix4x4* vtkTetrahedralSliceGeometry::GetBoxToWorldMatrix() const
+{
+  return this->BoxToWorldMatrix;
+}
+
+vtkMTimeType vtkTetrahedralSliceGeometry::GetMTime()
+{
+  vtkMTimeType t = this->Superclass::GetMTime();
+  if (this->Input)
+  {
+    t = std::max(t, this->Input->GetMTime());
+  }
+  if (this->BoxToWorldMatrix)
+  {
+    t = std::max(t, this->BoxToWorldMatrix->GetMTime());
+  }
+  return t;
+}
+
+double vtkTetrahedralSliceGeometry::GetSliceOffset(int slice) const
+{
+  assert(slice >= 0 && slice < this->GetNumberOfSlices() && "slice out of range");
+  return this->Slices[slice].Offset;
+}
+
+vtkIdType vtkTetrahedralSliceGeometry::GetSliceFirstTriangle(int slice) const
+{
+  assert(slice >= 0 && slice < this->GetNumberOfSlices() && "slice out of range");
+  return this->Slices[slice].FirstTriangle;
+}
+
+vtkIdType vtkTetrahedralSliceGeometry::GetSliceNumberOfTriangles(int slice) const
+{
+  assert(slice >= 0 && slice < this->GetNumberOfSlices() && "slice out of range");
+  return this->Slices[slice].NumberOfTriangles;
+}
+
+double vtkTetrahedralSliceGeometry::GetSliceArea(int slice) const
+{
+  assert(slice >= 0 && slice < this->GetNumberOfSlices() && "slice out of range");
+  return this->Slices[slice].Area;
+}
+
+void vtkTetrahedralSliceGeometry::Clear()
+{
+  this->Slices.clear();
+  this->Positions.clear();
+  this->TextureCoordinates.clear();
+  this->TriangleIndices.clear();
+  this->NumberOfPolygons = 0;
+}
+
+bool vtkTetrahedralSliceGeometry::Update()
+{
+  const vtkMTimeType t = this->GetMTime();
+  if (this->UpdateCount > 0 && t <= this->ComputeTime)
+  {
+    return true;
+  }
+  ++this->UpdateCount;
+  this->ComputeTime = t;
+  this->Clear();
+  if (!this->Compute())
+  {
+    this->Clear();
+    this->ComputeTime = 0; // a failed computation is retried
+    return false;
+  }
+  return true;
+}
+
+bool vtkTetrahedralSliceGeometry::Compute()
+{
+  if (!this->Input)
+  {
+    vtkErrorMacro("No input: SetInputData() a grid of tetrahedra");
+    return false;
+  }
+  const double h = this->SliceSpacing;
+  if (!(h > 0.0) || !std::isfinite(h))
+  {
+    vtkErrorMacro("SliceSpacing must be > 0 (it is " << h << ")");
+    return false;
+  }
+  Vec3 n = { this->SliceNormal[0], this->SliceNormal[1], this->SliceNormal[2] };
+  const double length = std::sqrt(Dot(n, n));
+  if (!(length > 0.0) || !std::isfinite(length))
+  {
+    vtkErrorMacro("SliceNormal (" << n[0] << ", " << n[1] << ", " << n[2] << ") has no direction");
+    return false;
+  }
+  for (double& c : n)
+  {
+    c /= length;
+  }
+  // World to normalized box coordinates, for the texture coordinates.
+  double worldToBox[16];
+  vtkMatrix4x4::Identity(worldToBox);
+  if (this->BoxToWorldMatrix)
+  {
+    if (std::abs(this->BoxToWorldMatrix->Determinant()) < 1e-300)
+    {
+      vtkErrorMacro("BoxToWorldMatrix is singular");
+      return false;
+    }
+    vtkMatrix4x4::Invert(*this->BoxToWorldMatrix->Element, worldToBox);
+  }
+  const double* b = this->BoxBounds;
+  double boxScale[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    const double extent = b[2 * a + 1] - b[2 * a];
+    boxScale[a] = extent > 0.0 ? 1.0 / extent : 0.0;
+  }
+
+  vtkUnstructuredGrid* grid = this->Input;
+  const vtkIdType cells = grid->GetNumberOfCells();
+  vtkPoints* points = grid->GetPoints();
+  for (vtkIdType c = 0; c < cells; ++c)
+  {
+    if (grid->GetCellType(c) != VTK_TETRA)
+    {
+      vtkErrorMacro("Cell " << c << " of the region has type " << grid->GetCellType(c)
+                            << ", not VTK_TETRA (" << VTK_TETRA
+                            << "): tetrahedralize it first (vtkDataSetTriangleFilter)");
+      return false;
+    }
+  }
+  if (cells == 0 || !points)
+  {
+    return true; // an empty region: no slices
+  }
+
+  // Each tetrahedron's vertices and their offsets along n; the planes strictly inside the
+  // region's range of offsets.
+  struct Tet
+  {
+    Vec3 P[4];
+    double S[4];
+    long long First, Last; // lattice indices of the planes that may cut it
+  };
+  std::vector<Tet> tets(static_cast<size_t>(cells));
+  long long kMin = 0, kMax = -1;
+  for (vtkIdType c = 0; c < cells; ++c)
+  {
+    const vtkIdType* ids = nullptr;
+    vtkIdType count = 0;
+    grid->GetCellPoints(c, count, ids);
+    assert(count == 4 && "a VTK_TETRA has four points");
+    Tet& tet = tets[c];
+    double lo = VTK_DOUBLE_MAX, hi = -VTK_DOUBLE_MAX;
+    for (int v = 0; v < 4; ++v)
+    {
+      points->GetPoint(ids[v], tet.P[v].data());
+      tet.S[v] = Dot(tet.P[v], n);
+      lo = std::min(lo, tet.S[v]);
+      hi = std::max(hi, tet.S[v]);
+    }
+    // Plane k cuts where some vertex is behind it (s < k h) and some in front (s >= k h):
+    // lo < k h <= hi.
+    tet.First = static_cast<long long>(std::floor(lo / h)) + 1;
+    tet.Last = static_cast<long long>(std::floor(hi / h));
+    if (tet.First <= tet.Last)
+    {
+      kMin = kMax < kMin ? tet.First : std::min(kMin, tet.First);
+      kMax = std::max(kMax, tet.Last);
+    }
+  }
+  if (kMax < kMin)
+  {
+    return true; // flat tetrahedra only
+  }
+  if (kMax - kMin + 1 > this->MaximumNumberOfSlices)
+  {
+    vtkErrorMacro("The region would have " << (kMax - kMin + 1) << " slices at spacing " << h
+                                           << ", above MaximumNumberOfSlices ("
+                                           << this->MaximumNumberOfSlices << ")");
+    return false;
+  }
+
+  // Bucket the (tetrahedron, plane) pairs by plane, back to front.
+  const size_t planes = static_cast<size_t>(kMax - kMin + 1);
+  std::vector<std::vector<vtkIdType>> byPlane(planes);
+  for (vtkIdType c = 0; c < cells; ++c)
+  {
+    for (long long k = tets[c].First; k <= tets[c].Last; ++k)
+    {
+      byPlane[static_cast<size_t>(k - kMin)].push_back(c);
+    }
+  }
+  // The polygon's area below which it is dropped: relative to the region's size.
+  double scale = 0.0;
+  for (const Tet& tet : tets)
+  {
+    for (int v = 1; v < 4; ++v)
+    {
+      const Vec3 e = Sub(tet.P[v], tet.P[0]);
+      scale = std::max(scale, Dot(e, e));
+    }
+  }
+  const double minimumArea = 1e-24 * scale;
+
+  for (size_t p = 0; p < planes; ++p)
+  {
+    const double d = static_cast<double>(kMin + static_cast<long long>(p)) * h;
+    Slice slice{ d, this->GetNumberOfTriangles(), 0, 0.0 };
+    for (vtkIdType c : byPlane[p])
+    {
+      const Tet& tet = tets[c];
+      int behind[4], front[4], nb = 0, nf = 0;
+      for (int v = 0; v < 4; ++v)
+      {
+        if (tet.S[v] < d)
+        {
+          behind[nb++] = v;
+        }
+        else
+        {
+          front[nf++] = v;
+        }
+      }
+      if (nb == 0 || nf == 0)
+      {
+        continue;
+      }
+      auto cut = [&](int i, int j)
+      {
+        const double f = (d - tet.S[i]) / (tet.S[j] - tet.S[i]);
+        const Vec3& a = tet.P[i];
+        const Vec3& e = tet.P[j];
+        return Vec3{ a[0] + f * (e[0] - a[0]), a[1] + f * (e[1] - a[1]), a[2] + f * (e[2] - a[2]) };
+      };
+      Vec3 poly[4];
+      int size = 0;
+      if (nb == 1 || nf == 1)
+      {
+        // A triangle: the lone vertex's three edges.
+        const int lone = nb == 1 ? behind[0] : front[0];
+        const int* others = nb == 1 ? front : behind;
+        for (int k = 0; k < 3; ++k)
+        {
+          poly[size++] = cut(lone, others[k]);
+        }
+      }
+      else
+      {
+        // A quadrilateral: the edges b0-f0, b0-f1, b1-f1, b1-f0 in cycle order.
+        poly[size++] = cut(behind[0], front[0]);
+        poly[size++] = cut(behind[0], front[1]);
+        poly[size++] = cut(behind[1], front[1]);
+        poly[size++] = cut(behind[1], front[0]);
+      }
+      // Area (and winding) from the polygon's normal: counter-clockwise seen from +n.
+      Vec3 normal = { 0.0, 0.0, 0.0 };
+      for (int k = 1; k + 1 < size; ++k)
+      {
+        const Vec3 t = Cross(Sub(poly[k], poly[0]), Sub(poly[k + 1], poly[0]));
+        normal = { normal[0] + t[0], normal[1] + t[1], normal[2] + t[2] };
+      }
+      const double twiceArea = Dot(normal, n);
+      if (std::abs(twiceArea) <= 2.0 * minimumArea)
+      {
+        continue;
+      }
+      if (twiceArea < 0.0)
+      {
+        std::reverse(poly, poly + size);
+      }
+      slice.Area += 0.5 * std::abs(twiceArea);
+      const vtkIdType first = this->GetNumberOfVertices();
+      for (int k = 0; k < size; ++k)
+      {
+        double world[4] = { poly[k][0], poly[k][1], poly[k][2], 1.0 }, box[4];
+        vtkMatrix4x4::MultiplyPoint(worldToBox, world, box);
+        for (int a = 0; a < 3; ++a)
+        {
+          this->Positions.push_back(poly[k][a]);
+          this->TextureCoordinates.push_back((box[a] - b[2 * a]) * boxScale[a]);
+        }
+      }
+      for (int k = 1; k + 1 < size; ++k)
+      {
+        this->TriangleIndices.insert(
+          this->TriangleIndices.end(), { first, first + k, first + k + 1 });
+      }
+      ++this->NumberOfPolygons;
+    }
+    slice.NumberOfTriangles = this->GetNumberOfTriangles() - slice.FirstTriangle;
+    if (slice.NumberOfTriangles > 0)
+    {
+      this->Slices.push_back(slice);
+    }
+  }
+  return true;
+}
+
+void vtkTetrahedralSliceGeometry::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Input: " << this->Input.GetPointer() << "\n";
+  os << indent << "SliceNormal: " << this->SliceNormal[0] << ", " << this->SliceNormal[1] << ", "
+     << this->SliceNormal[2] << "\n";
+  os << indent << "SliceSpacing: " << this->SliceSpacing << "\n";
+  os << indent << "MaximumNumberOfSlices: " << this->MaximumNumberOfSlices << "\n";
+  os << indent << "Slices: " << this->Slices.size() << ", polygons " << this->NumberOfPolygons
+     << "\n";
+}

@@ -1,0 +1,177 @@
+/**
+ * @class   vtkTetrahedralSliceGeometry
+ * @brief   The ordered slice polygons of a tetrahedral region of interest: every tetrahedron of a
+ *          vtkUnstructuredGrid cut by planes perpendicular to the view, back to front, on the CPU.
+ *
+ * The first piece of a volume's *geometry* in OpenGL Volumizer's sense (where the volume is drawn,
+ * apart from its appearance): a texture-slicing renderer that draws these polygons, textured from
+ * the volume's 3D texture, renders only the inside of the region. The tetrahedra are in world
+ * coordinates (the grid's points). Slices lie on the same world-anchored lattice as
+ * vtkViewAlignedSliceGeometry's, { x : x.n = k * SliceSpacing } with n the normalized SliceNormal
+ * (pointing towards the camera), so a region's slices are coplanar with the box's. Each plane cuts
+ * each tetrahedron it crosses in a triangle (one vertex on one side) or a quadrilateral (two and
+ * two); as the tetrahedra tile the region without overlap, a slice's polygons tile the plane's
+ * section of the region exactly. A vertex on a plane counts as in front of it (the side n points
+ * to), so a plane through a face shared by two tetrahedra yields it once (from the one behind),
+ * a face of the region's boundary yields it when the region lies behind the face and nothing when
+ * it lies in front, and polygons of zero area (a plane through an edge or a vertex) are dropped. Slices come back to
+ * front (increasing k); each polygon is wound counter-clockwise seen from +n. Texture coordinates
+ * are box coordinates normalized over BoxBounds, through the inverse of BoxToWorldMatrix, as the
+ * view-aligned geometry's.
+ *
+ * Update() recomputes only when an input changed (this object's MTime, the grid's and the
+ * matrix's). Bad input — a cell that is not a VTK_TETRA (reported with its id and type), a slice
+ * spacing <= 0 or NaN, a zero normal, a singular matrix, more slices than MaximumNumberOfSlices —
+ * is reported with vtkErrorMacro naming it; Update() then returns false and the output is empty.
+ *
+ * Supports: any tetrahedral grid (disconnected, concave regions), any affine box matrix. Does not
+ * support yet: other cell types (tetrahedralize them first, e.g. vtkDataSetTriangleFilter),
+ * closed surfaces (vtkDelaunay3D or TetGen to tetrahedralize), near-plane and clipping-plane
+ * clipping of the polygons, the mapper drawing them.
+ */
+#ifndef vtkTetrahedralSliceGeometry_h
+#define vtkTetrahedralSliceGeometry_h
+
+#include "LaminaVolumeSlicingModule.h" // for export macro
+#include "vtkObject.h"
+#include "vtkSmartPointer.h"  // for the inputs
+#include "vtkWrappingHints.h" // for VTK_SIZEHINT
+
+#include <vector> // for the output arrays
+
+class vtkMatrix4x4;
+class vtkUnstructuredGrid;
+
+class LAMINAVOLUMESLICING_EXPORT vtkTetrahedralSliceGeometry : public vtkObject
+{
+public:
+  static vtkTetrahedralSliceGeometry* New();
+  vtkTypeMacro(vtkTetrahedralSliceGeometry, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// The region: a grid of VTK_TETRA cells in world coordinates. Held, not copied.
+  void SetInputData(vtkUnstructuredGrid* grid);
+  vtkUnstructuredGrid* GetInput() const;
+  ///@}
+
+  ///@{
+  /// The volume box in box coordinates (texture coordinates are normalized over it). Default is
+  /// 0, 1, 0, 1, 0, 1.
+  vtkSetVector6Macro(BoxBounds, double);
+  vtkGetVector6Macro(BoxBounds, double);
+  ///@}
+
+  ///@{
+  /// The affine map from box to world coordinates. Held, not copied. Default nullptr (identity).
+  void SetBoxToWorldMatrix(vtkMatrix4x4* matrix);
+  vtkMatrix4x4* GetBoxToWorldMatrix() const;
+  ///@}
+
+  ///@{
+  /// The slicing normal in world coordinates, towards the camera; normalized by Update().
+  /// Default is 0, 0, 1.
+  vtkSetVector3Macro(SliceNormal, double);
+  vtkGetVector3Macro(SliceNormal, double);
+  ///@}
+
+  ///@{
+  /// The distance between slice planes in world units, > 0. Default is 1.
+  vtkSetMacro(SliceSpacing, double);
+  vtkGetMacro(SliceSpacing, double);
+  ///@}
+
+  ///@{
+  /// The most slice planes Update() will cut. Default is 16384.
+  vtkSetClampMacro(MaximumNumberOfSlices, int, 1, 1 << 24);
+  vtkGetMacro(MaximumNumberOfSlices, int);
+  ///@}
+
+  /// Includes the grid's and the matrix's MTime.
+  vtkMTimeType GetMTime() override;
+
+  /// Recompute if an input changed. Returns false (with an error) on bad input.
+  bool Update();
+
+  ///@{
+  /**
+   * The slices of the last Update(), back to front: slice i lies on the plane x.n =
+   * GetSliceOffset(i) and holds the triangles [GetSliceFirstTriangle(i), GetSliceFirstTriangle(i)
+   * + GetSliceNumberOfTriangles(i)) of GetTriangleIndices(); GetSliceArea(i) is the area of its
+   * polygons (the plane's section of the region).
+   */
+  int GetNumberOfSlices() const { return static_cast<int>(this->Slices.size()); }
+  double GetSliceOffset(int slice) const;
+  vtkIdType GetSliceFirstTriangle(int slice) const;
+  vtkIdType GetSliceNumberOfTriangles(int slice) const;
+  double GetSliceArea(int slice) const;
+  ///@}
+
+  ///@{
+  /**
+   * All vertices of all polygons: world positions (x, y, z) and texture coordinates (s, t, r),
+   * and the triangles (a fan per polygon), three vertex indices each.
+   */
+  vtkIdType GetNumberOfVertices() const
+  {
+    return static_cast<vtkIdType>(this->Positions.size() / 3);
+  }
+  const double* GetPositions() const VTK_SIZEHINT(3 * GetNumberOfVertices())
+  {
+    return this->Positions.data();
+  }
+  const double* GetTextureCoordinates() const VTK_SIZEHINT(3 * GetNumberOfVertices())
+  {
+    return this->TextureCoordinates.data();
+  }
+  vtkIdType GetNumberOfTriangles() const
+  {
+    return static_cast<vtkIdType>(this->TriangleIndices.size() / 3);
+  }
+  const vtkIdType* GetTriangleIndices() const VTK_SIZEHINT(3 * GetNumberOfTriangles())
+  {
+    return this->TriangleIndices.data();
+  }
+  ///@}
+
+  /// The number of polygons of the last Update() (triangles and quadrilaterals).
+  vtkIdType GetNumberOfPolygons() const { return this->NumberOfPolygons; }
+
+  /// How many times Update() computed.
+  vtkGetMacro(UpdateCount, int);
+
+protected:
+  vtkTetrahedralSliceGeometry();
+  ~vtkTetrahedralSliceGeometry() override;
+
+  bool Compute();
+  void Clear();
+
+  vtkSmartPointer<vtkUnstructuredGrid> Input;
+  vtkSmartPointer<vtkMatrix4x4> BoxToWorldMatrix;
+  double BoxBounds[6] = { 0.0, 1.0, 0.0, 1.0, 0.0, 1.0 };
+  double SliceNormal[3] = { 0.0, 0.0, 1.0 };
+  double SliceSpacing = 1.0;
+  int MaximumNumberOfSlices = 16384;
+
+  struct Slice
+  {
+    double Offset;
+    vtkIdType FirstTriangle;
+    vtkIdType NumberOfTriangles;
+    double Area;
+  };
+  std::vector<Slice> Slices;
+  std::vector<double> Positions;
+  std::vector<double> TextureCoordinates;
+  std::vector<vtkIdType> TriangleIndices;
+  vtkIdType NumberOfPolygons = 0;
+  int UpdateCount = 0;
+  vtkMTimeType ComputeTime = 0;
+
+private:
+  vtkTetrahedralSliceGeometry(const vtkTetrahedralSliceGeometry&) = delete;
+  void operator=(const vtkTetrahedralSliceGeometry&) = delete;
+};
+
+#endif
