@@ -102,6 +102,7 @@ struct vtkSliceCountEstimator::Internals
 {
   int N[3] = { 0, 0, 0 };
   double Shift = 0.0;
+  bool Nearest = false; // the property's interpolation: nearest, else trilinear
   double Spacing[3] = { 1.0, 1.0, 1.0 };
   double Box[3] = { 0.0, 0.0, 0.0 };
   double MinEdge = 1.0;
@@ -120,6 +121,19 @@ struct vtkSliceCountEstimator::Internals
 
   double Field(const double p[3]) const
   {
+    if (this->Nearest)
+    {
+      // The texel whose cell holds the point (GL's nearest filtering of the texture).
+      vtkIdType index = 0, stride = 1;
+      for (int a = 0; a < 3; ++a)
+      {
+        const double q = p[a] - this->Shift;
+        const int i = std::min(this->N[a] - 1, std::max(0, static_cast<int>(std::floor(q + 0.5))));
+        index += i * stride;
+        stride *= this->N[a];
+      }
+      return this->Values[index];
+    }
     int i0[3];
     double f[3];
     for (int a = 0; a < 3; ++a)
@@ -272,6 +286,7 @@ bool vtkSliceCountEstimator::Update()
       in.N[a] = this->CellData ? std::max(1, dims[a] - 1) : dims[a];
     }
     in.Shift = this->CellData ? 0.5 : 0.0;
+    in.Nearest = this->Property->GetInterpolationType() == VTK_NEAREST_INTERPOLATION;
     const vtkIdType count = static_cast<vtkIdType>(in.N[0]) * in.N[1] * in.N[2];
     if (this->Scalars->GetNumberOfTuples() < count)
     {

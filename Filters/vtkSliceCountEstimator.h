@@ -9,7 +9,8 @@
  * direction's cell (a 5 x 5 grid on each cube face, 18 degrees wide each way; a direction and its
  * opposite share one), their directions spread over the cell (Halton points) as a perspective
  * view's rays fan out, else 10 x 10 rays along each of four fixed directions (near each index
- * axis, and the diagonal) — with the volume's trilinear field and the transfer-function table:
+ * axis, and the diagonal) — with the volume's field as its texture gives it (trilinear, or
+ * nearest where the property asks for it) and the transfer-function table:
  * each ray's emission-absorption integral once finely (8 midpoint steps per voxel, at least twice a
  * candidate's rate) and then as the mapper composites it — slabs between slice planes 1/S of the
  * smallest voxel spacing apart (view-aligned: normal to the view direction; AxisAligned: normal to
@@ -21,8 +22,7 @@
  * RMSE (premultiplied RGBA) over the rays the fine integral sees anything along — the pixels the
  * volume covers — is at most the target. Its accuracy, measured in TestPreIntegration (the
  * wavelet, the MRI and Marschner-Lobb, parallel and perspective cameras): the rendered error is
- * 0.8-1.55x the estimate; on a face-on perspective view of the wavelet 21^3, whose slices fall on
- * the voxel planes, 2x. The data's and the transfer function's frequencies (a sharp opacity needs
+ * 0.8-1.55x the estimate. The data's and the transfer function's frequencies (a sharp opacity needs
  * more slices than the data's Nyquist rate) enter through the simulation itself.
  * GetEstimatedError() is that RMSE. Accumulation is float (32-bit) at every choice: the estimate
  * does not model rounding, which stays below 1e-5.

@@ -26,6 +26,7 @@ TEST(SliceCountEstimator, ChoosesFromTheDataAndTheTransferFunction)
   property->SetColor(color);
   property->SetScalarOpacity(opacity);
   property->SetScalarOpacityUnitDistance(1.0);
+  property->SetInterpolationTypeToLinear();
 
   // A constant field: every slab is exact, the fewest slices of the ladder do.
   auto constant = lamina_test::MakeField(17, "constant", [](int, int, int) { return 0.5; });
@@ -96,6 +97,7 @@ TEST(SliceCountEstimator, EstimatesAlongTheView)
   property->SetColor(color);
   property->SetScalarOpacity(opacity);
   property->SetScalarOpacityUnitDistance(1.0);
+  property->SetInterpolationTypeToLinear();
   auto ramp = lamina_test::MakeField(
     33, "ramp", [](int i, int j, int k) { return (i + 0.7 * j + 0.4 * k) / 67.0; });
   vtkNew<vtkSliceCountEstimator> estimator;
@@ -132,11 +134,25 @@ TEST(SliceCountEstimator, EstimatesAlongTheView)
   EXPECT_GT(estimator->GetSlicesPerVoxel(), viewAligned)
     << "slabs crossed 1.6x as long need more slices";
 
+  // Nearest interpolation: the field the texture gives is a staircase, whose steps along the
+  // rays need more slices than the ramp's straight line.
+  estimator->SetAxisAligned(false);
+  estimator->SetViewDirection(diagonal);
+  ASSERT_TRUE(estimator->Update());
+  const double linear = estimator->GetSlicesPerVoxel();
+  property->SetInterpolationTypeToNearest();
+  ASSERT_TRUE(estimator->Update());
+  std::cout << "nearest interpolation: " << estimator->GetSlicesPerVoxel() << " slices per voxel ("
+            << "linear " << linear << ")\n";
+  EXPECT_GT(estimator->GetSlicesPerVoxel(), linear);
+  property->SetInterpolationTypeToLinear();
+  const int rebuilt = estimator->GetBuildCount();
+
   estimator->GlobalWarningDisplayOff();
   const double none[3] = { 0.0, 0.0, 0.0 };
   estimator->SetViewDirection(none); // reported, ignored
   ASSERT_TRUE(estimator->Update());
-  EXPECT_EQ(estimator->GetBuildCount(), builds + 2);
+  EXPECT_EQ(estimator->GetBuildCount(), rebuilt + 1) << "the property changed back";
 }
 
 TEST(SliceCountEstimator, BadInputIsReported)
