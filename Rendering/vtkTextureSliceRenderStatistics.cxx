@@ -31,6 +31,7 @@ void vtkTextureSliceRenderStatistics::Reset()
   this->SlicesPerVoxel = 0.0;
   this->SlicesChosen = false;
   this->EstimatedError = -1.0;
+  this->SlicesEstimated = false;
   this->AccumulationBits = 32;
   this->GradientsUsed = false;
   this->TerminatedPixels = 0;
@@ -64,8 +65,9 @@ void vtkTextureSliceRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "VisibleBlocks: " << this->VisibleBlocks << "\n";
   os << indent << "SliceReduction: " << this->SliceReduction << "\n";
   os << indent << "SlicesPerVoxel: " << this->SlicesPerVoxel
-     << (this->SlicesChosen ? " (chosen)" : "") << ", estimated error " << this->EstimatedError
-     << ", accumulation bits " << this->AccumulationBits << "\n";
+     << (this->SlicesChosen ? " (chosen)" : "") << (this->SlicesEstimated ? " (estimated now)" : "")
+     << ", estimated error " << this->EstimatedError << ", accumulation bits "
+     << this->AccumulationBits << "\n";
   os << indent << "GradientsUsed: " << this->GradientsUsed << "\n";
   os << indent << "TerminatedPixels: " << this->TerminatedPixels << "\n";
   os << indent << "BricksOccluded: " << this->BricksOccluded << "\n";

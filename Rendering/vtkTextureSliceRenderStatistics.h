@@ -95,8 +95,10 @@ public:
   /**
    * The slices per voxel of the still frame (SetSlicesPerVoxel(), or the mapper's choice when
    * that is 0), whether the mapper chose it, the RMSE its estimate expected
-   * (vtkSliceCountEstimator; -1 when it did not choose) and the accumulation's bits per channel
-   * (32: float at every choice).
+   * (vtkSliceCountEstimator; -1 when it did not choose), whether this frame ran the estimator
+   * (new data, property or target, or a still frame whose view entered a cell not estimated
+   * before; an interactive frame keeps the last cell's choice) and the accumulation's bits per
+   * channel (32: float at every choice).
    */
   vtkGetMacro(SlicesPerVoxel, double);
   vtkSetMacro(SlicesPerVoxel, double);
@@ -104,6 +106,8 @@ public:
   vtkSetMacro(SlicesChosen, bool);
   vtkGetMacro(EstimatedError, double);
   vtkSetMacro(EstimatedError, double);
+  vtkGetMacro(SlicesEstimated, bool);
+  vtkSetMacro(SlicesEstimated, bool);
   vtkGetMacro(AccumulationBits, int);
   vtkSetMacro(AccumulationBits, int);
   ///@}
@@ -155,6 +159,7 @@ protected:
   double SlicesPerVoxel = 0.0;
   bool SlicesChosen = false;
   double EstimatedError = -1.0;
+  bool SlicesEstimated = false;
   int AccumulationBits = 32;
   bool GradientsUsed = false;
   vtkIdType TerminatedPixels = 0;

@@ -2422,16 +2422,23 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     in.SliceCount->SetPreIntegration(preIntegrate);
     in.SliceCount->SetAxisAligned(axisAligned);
     in.SliceCount->SetStackBlendBand(this->StackBlendBand);
-    double view[3];
-    EstimatorViewDirection(ren->GetActiveCamera(), vol, input, view);
-    if (vtkMath::Norm(view) > 0.0)
+    // An interactive frame (fewer slices for the allocated time) keeps the view of the last
+    // estimate: a view moving into new cells is estimated when the motion stops.
+    const bool interactive = in.Reduction < 1.0;
+    if (!interactive || in.SliceCount->GetBuildCount() == 0)
     {
-      in.SliceCount->SetViewDirection(view);
+      double view[3];
+      EstimatorViewDirection(ren->GetActiveCamera(), vol, input, view);
+      if (vtkMath::Norm(view) > 0.0)
+      {
+        in.SliceCount->SetViewDirection(view);
+      }
+      else
+      {
+        in.SliceCount->ClearViewDirection(); // the eye at the volume's centre
+      }
     }
-    else
-    {
-      in.SliceCount->ClearViewDirection(); // the eye at the volume's centre
-    }
+    const int estimates = in.SliceCount->GetBuildCount();
     if (!in.SliceCount->Update())
     {
       vtkErrorMacro("The slice count cannot be chosen: " << in.TakeHelperError());
@@ -2439,6 +2446,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
     in.StillSlicesPerVoxel = in.SliceCount->GetSlicesPerVoxel();
     stats->SetSlicesChosen(true);
+    stats->SetSlicesEstimated(in.SliceCount->GetBuildCount() != estimates);
     stats->SetEstimatedError(in.SliceCount->GetEstimatedError());
   }
   stats->SetSlicesPerVoxel(in.StillSlicesPerVoxel);

@@ -388,6 +388,7 @@ int main(int argc, char* argv[])
       stats["slice_spacing"] = s->GetSliceSpacing();
       stats["slices_per_voxel"] = s->GetSlicesPerVoxel();
       stats["slices_chosen"] = s->GetSlicesChosen();
+      stats["slices_estimated"] = s->GetSlicesEstimated();
       stats["estimated_error"] = s->GetEstimatedError();
       stats["accumulation_bits"] = s->GetAccumulationBits();
       stats["gpu_time_s"] = s->GetGPUTimeSeconds();

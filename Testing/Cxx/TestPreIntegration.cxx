@@ -430,3 +430,37 @@ TEST(PreIntegration, AutomaticSliceCountIsWhatIsDrawn)
     EXPECT_EQ(slices, scene.Stats()->GetSlicesDrawn());
   }
 }
+
+// The estimator runs once per view cell and inputs, and only in still frames: an interactive
+// frame (the renderer's allocated time below the last full frame's) keeps the last choice while
+// the view moves into a new cell; the still frame after it estimates that cell.
+TEST(PreIntegration, AutomaticSliceCountEstimatesStillFrames)
+{
+  Scene scene(64, 64);
+  ASSERT_TRUE(scene.Window);
+  const double dir[3] = { 0.3, -0.4, -0.86 };
+  SetUpAimedWavelet(scene, dir);
+  scene.Mapper->SetSlicesPerVoxel(0.0);
+  scene.Window->SetDesiredUpdateRate(1e-4); // still
+  scene.Render();
+  EXPECT_TRUE(scene.Stats()->GetSlicesEstimated()) << "the first frame estimates";
+  const double first = scene.Stats()->GetSlicesPerVoxel();
+  scene.Render();
+  EXPECT_FALSE(scene.Stats()->GetSlicesEstimated()) << "the same view: the cell's choice is kept";
+  // Turn 60 degrees: another cell. Interactive first, then still.
+  scene.Camera()->Azimuth(60.0);
+  scene.Window->SetDesiredUpdateRate(1e4);
+  scene.Render();
+  EXPECT_LT(scene.Stats()->GetSliceReduction(), 1.0) << "an interactive frame";
+  EXPECT_FALSE(scene.Stats()->GetSlicesEstimated()) << "interactive frames keep the last choice";
+  EXPECT_EQ(scene.Stats()->GetSlicesPerVoxel(), first);
+  scene.Window->SetDesiredUpdateRate(1e-4);
+  scene.Render();
+  EXPECT_EQ(scene.Stats()->GetSliceReduction(), 1.0);
+  EXPECT_TRUE(scene.Stats()->GetSlicesEstimated()) << "the still frame estimates the new cell";
+  // New inputs are estimated even while interacting.
+  scene.Opacity->AddPoint(200.0, 0.5);
+  scene.Window->SetDesiredUpdateRate(1e4);
+  scene.Render();
+  EXPECT_TRUE(scene.Stats()->GetSlicesEstimated()) << "the transfer function changed";
+}
