@@ -196,6 +196,19 @@ void vtkAxisAlignedSliceGeometry::GetStackNormal(int axis, double normal[3]) con
   std::copy(this->StackNormals[axis], this->StackNormals[axis] + 3, normal);
 }
 
+double vtkAxisAlignedSliceGeometry::GetLatticeCount(
+  int planes, bool cellData, double slicesPerVoxel)
+{
+  return MakeLattice(planes, cellData, slicesPerVoxel).Count;
+}
+
+double vtkAxisAlignedSliceGeometry::ComputeBlendWeight(
+  double majorAngle, double secondAngle, double blendBand)
+{
+  const double x = 0.5 * std::fabs(secondAngle - majorAngle);
+  return (blendBand > 0.0 && x < blendBand) ? 0.5 * (1.0 - Smoothstep(x / blendBand)) : 0.0;
+}
+
 void vtkAxisAlignedSliceGeometry::GetInPlaneAxes(int axis, int& u, int& v)
 {
   assert(axis >= 0 && axis < 3);
@@ -571,10 +584,8 @@ bool vtkAxisAlignedSliceGeometry::InternalUpdate()
     this->MajorAxis = best({ 0, 1, 2 });
     const int o1 = (this->MajorAxis + 1) % 3, o2 = (this->MajorAxis + 2) % 3;
     this->SecondAxis = best({ std::min(o1, o2), std::max(o1, o2) });
-    const double x = 0.5 * std::fabs(angle[this->SecondAxis] - angle[this->MajorAxis]);
-    this->BlendWeight = (this->BlendBand > 0.0 && x < this->BlendBand)
-      ? 0.5 * (1.0 - Smoothstep(x / this->BlendBand))
-      : 0.0;
+    this->BlendWeight =
+      ComputeBlendWeight(angle[this->MajorAxis], angle[this->SecondAxis], this->BlendBand);
   }
   this->RequiredStacks = (1 << this->MajorAxis) |
     (this->BlendWeight > 0.0 && this->SecondAxis >= 0 ? (1 << this->SecondAxis) : 0);

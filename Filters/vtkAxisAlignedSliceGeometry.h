@@ -315,6 +315,19 @@ public:
   /// The two in-plane axes of stack `axis`, lower index first (s along u, t along v).
   static void GetInPlaneAxes(int axis, int& u, int& v);
 
+  /**
+   * The lattice's quad count K along an axis of `planes` texture planes at `slicesPerVoxel`
+   * (see the class description: point data floor((planes - 1) S) + 1, cell data
+   * max(1, floor(planes S)), within a relative 1e-9 of an integer counting up).
+   */
+  static double GetLatticeCount(int planes, bool cellData, double slicesPerVoxel);
+
+  /**
+   * The second stack's mix weight for a view `majorAngle` and `secondAngle` degrees from the two
+   * stacks' normals and a blend band of `blendBand` degrees (the class description's w).
+   */
+  static double ComputeBlendWeight(double majorAngle, double secondAngle, double blendBand);
+
   ///@{
   /**
    * The quads of the last Update(), for stack GetSlicingAxis() (-1 when there are none to

@@ -5,6 +5,7 @@
 #ifndef vtkEmissionAbsorptionPrivate_h
 #define vtkEmissionAbsorptionPrivate_h
 
+#include <algorithm>
 #include <cmath>
 
 namespace vtkEmissionAbsorptionPrivate
@@ -21,6 +22,18 @@ struct Optics
 inline double Extinction(double alpha, double unitDistance)
 {
   return alpha >= 1.0 ? 1e30 : -std::log1p(-alpha) / unitDistance;
+}
+
+/// An opacity for one length stretched to `exponent` times it: 1 - (1 - alpha)^exponent, alpha
+/// clamped to [0, 1] (VTK's opacity correction; the shader's correctOpacity()).
+inline double CorrectOpacity(double alpha, double exponent)
+{
+  alpha = std::min(1.0, std::max(0.0, alpha));
+  if (alpha >= 1.0)
+  {
+    return 1.0;
+  }
+  return 1.0 - std::pow(1.0 - alpha, exponent);
 }
 
 /// Premultiplied colour and opacity of a stretch of a ray.

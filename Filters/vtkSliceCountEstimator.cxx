@@ -1,5 +1,6 @@
 #include "vtkSliceCountEstimator.h"
 
+#include "vtkAxisAlignedSliceGeometry.h"
 #include "vtkDataArray.h"
 #include "vtkEmissionAbsorptionPrivate.h"
 #include "vtkImageData.h"
@@ -19,15 +20,15 @@ vtkStandardNewMacro(vtkSliceCountEstimator);
 
 namespace
 {
-// The ladder of candidates (slices per voxel), neighbours at most 1.5x apart.
+// The ladder of candidates (slices per voxel): 2x apart below 1, 1.5x above.
 constexpr double kCandidates[] = { 0.125, 0.25, 0.5, 1, 1.5, 2, 3, 4, 6, 8, 12, 16 };
 constexpr int kNumberOfCandidates = sizeof(kCandidates) / sizeof(kCandidates[0]);
 constexpr int kRaysPerSide = 10;
 // The fine integral's midpoint steps per voxel: 8, and at least twice the candidate's slices
 // (16 changed no estimate of TestPreIntegration by more than 3%; 4 was off on Marschner-Lobb).
 constexpr int kFineStepsPerVoxel = 8;
-// With a view direction: one grid of kViewRaysPerSide^2 parallel rays along the centre of the
-// direction's cell, kViewBins^2 cells on each of the three cube faces (about 18 degrees wide).
+// With a view direction: one grid of kViewRaysPerSide^2 rays about the centre of the direction's
+// cell, kViewBins^2 cells on each of the three cube faces (18 degrees wide each way).
 constexpr int kViewRaysPerSide = 20;
 constexpr int kViewBins = 5;
 // Half the spread of the rays' directions about the cell's centre, in tangent units (a cell is
@@ -49,6 +50,7 @@ double Halton(int k, int base)
 constexpr double kLatticePhase = 0.37; // where the slice planes fall along a ray, in slabs
 
 using vtkEmissionAbsorptionPrivate::Constant;
+using vtkEmissionAbsorptionPrivate::CorrectOpacity;
 using vtkEmissionAbsorptionPrivate::Extinction;
 using vtkEmissionAbsorptionPrivate::Optics;
 using vtkEmissionAbsorptionPrivate::Over;
@@ -65,8 +67,8 @@ inline void Add(Segment& ray, const Optics& o, double length)
 inline Segment Stretched(const double rgba[4], double ratio)
 {
   Segment s;
-  const double a = std::min(rgba[3], 1.0);
-  s.A = a < 1.0 ? -std::expm1(ratio * std::log1p(-a)) : 1.0;
+  const double a = rgba[3];
+  s.A = CorrectOpacity(a, ratio);
   const double scale = a > 1e-7 ? s.A / a : ratio;
   for (int c = 0; c < 3; ++c)
   {
@@ -355,7 +357,7 @@ bool vtkSliceCountEstimator::Update()
     double Origin[3];
     double Direction[3];
     double T0, T1;
-    double LatticeStep; // the distance along the ray between slice planes, per unit spacing
+    double LatticeStep; // view-aligned: the distance between slice planes per unit spacing
     int Major;          // axis-aligned: the stack's axis (its quads' lattice); else -1
     int Second;         // axis-aligned: the stack blended with it near a switch
     Segment Exact;
@@ -387,7 +389,6 @@ bool vtkSliceCountEstimator::Update()
     vtkMath::Normalize(dir.data());
     // Slices: view-aligned, normal to the view direction; axis-aligned, normal to the index axis
     // nearest it. A ray crosses them 1/|cos| of the spacing apart (cos with that normal).
-    double normal[3] = { dir[0], dir[1], dir[2] };
     int major = -1, second = -1;
     if (this->AxisAligned)
     {
@@ -401,18 +402,10 @@ bool vtkSliceCountEstimator::Update()
         second =
           c != major && (second < 0 || std::abs(dir[c]) > std::abs(dir[second])) ? c : second;
       }
-      // vtkAxisAlignedSliceGeometry's blend weight: x = |theta_major - theta_second| / 2 from the
-      // switch, w = 0.5 (1 - smoothstep(x / band)) inside the band.
-      const double x = 0.5 *
-        std::abs(std::acos(std::min(1.0, std::abs(dir[major]))) -
-          std::acos(std::min(1.0, std::abs(dir[second])))) *
-        180.0 / vtkMath::Pi();
-      const double u = this->StackBlendBand > 0.0 ? x / this->StackBlendBand : 1.0;
-      secondWeight = u < 1.0 ? 0.5 * (1.0 - u * u * (3.0 - 2.0 * u)) : 0.0;
-      for (int c = 0; c < 3; ++c)
-      {
-        normal[c] = c == major ? 1.0 : 0.0;
-      }
+      auto degrees = [](double cosine)
+      { return std::acos(std::min(1.0, std::abs(cosine))) * 180.0 / vtkMath::Pi(); };
+      secondWeight = vtkAxisAlignedSliceGeometry::ComputeBlendWeight(
+        degrees(dir[major]), degrees(dir[second]), this->StackBlendBand);
     }
     double du[3], dv[3];
     vtkMath::Perpendiculars(dir.data(), du, dv, 0.0);
@@ -445,7 +438,8 @@ bool vtkSliceCountEstimator::Update()
           ray.Origin[c] = centre[c] + a * u[c] + b * v[c] - radius * rd[c];
           ray.Direction[c] = rd[c];
         }
-        const double latticeStep = 1.0 / std::max(1e-3, std::abs(vtkMath::Dot(rd, normal)));
+        const double latticeStep =
+          1.0 / std::max(1e-3, std::abs(vtkMath::Dot(rd, dir.data()))); // view-aligned planes
         // The chord through the box [0, box].
         double t0 = 0.0, t1 = 2.0 * radius;
         for (int c = 0; c < 3; ++c)
@@ -525,9 +519,9 @@ bool vtkSliceCountEstimator::Update()
       if (axis >= 0)
       {
         h = spacing0 / std::max(1e-3, std::abs(ray.Direction[axis]));
-        const double length = this->CellData ? box[axis] + in.Spacing[axis] : box[axis];
-        const double quads = this->CellData ? std::max(1.0, std::floor(length / spacing0 + 1e-9))
-                                            : std::floor(length / spacing0 + 1e-9) + 1.0;
+        // The stack's own rate per plane: spacing0 apart in world units.
+        const double quads = vtkAxisAlignedSliceGeometry::GetLatticeCount(
+          in.N[axis], this->CellData, in.Spacing[axis] / spacing0);
         const double base = 0.5 * box[axis] - 0.5 * (quads - 1.0) * spacing0;
         planeZero = (base - ray.Origin[axis]) / ray.Direction[axis];
       }

@@ -1,7 +1,8 @@
-// Geometry kernels shared by vtkViewAlignedSliceGeometry and vtkAxisAlignedSliceGeometry:
-// small vector algebra, polygon vertices that carry their box coordinates, Sutherland-Hodgman
-// clipping against half-spaces and the removal of duplicate and collinear vertices. A private
-// header of the module (not installed); everything is inline in its own namespace.
+// Geometry kernels shared by vtkViewAlignedSliceGeometry, vtkAxisAlignedSliceGeometry and
+// vtkTetrahedralSliceGeometry: small vector algebra, polygon vertices that carry their box
+// coordinates, Sutherland-Hodgman clipping against half-spaces and the removal of duplicate and
+// collinear vertices. A private header of the module (not installed); everything is inline in its
+// own namespace.
 #ifndef vtkSliceGeometryPrivate_h
 #define vtkSliceGeometryPrivate_h
 

@@ -1,14 +1,13 @@
 #include "vtkTetrahedralSliceGeometry.h"
 
 #include "vtkCellType.h"
-#include "vtkMath.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
 #include "vtkPoints.h"
+#include "vtkSliceGeometryPrivate.h"
 #include "vtkUnstructuredGrid.h"
 
 #include <algorithm>
-#include <array>
 #include <cassert>
 #include <cmath>
 
@@ -16,22 +15,11 @@ vtkStandardNewMacro(vtkTetrahedralSliceGeometry);
 
 namespace
 {
-using Vec3 = std::array<double, 3>;
-
-Vec3 Sub(const Vec3& a, const Vec3& b)
-{
-  return { a[0] - b[0], a[1] - b[1], a[2] - b[2] };
-}
-
-Vec3 Cross(const Vec3& a, const Vec3& b)
-{
-  return { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
-}
-
-double Dot(const Vec3& a, const Vec3& b)
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
+using vtkSliceGeometryPrivate::Cross;
+using vtkSliceGeometryPrivate::Dot;
+using vtkSliceGeometryPrivate::Normalize;
+using vtkSliceGeometryPrivate::Sub;
+using vtkSliceGeometryPrivate::Vec3;
 }
 
 vtkTetrahedralSliceGeometry::vtkTetrahedralSliceGeometry() = default;
@@ -144,16 +132,12 @@ bool vtkTetrahedralSliceGeometry::Compute()
     vtkErrorMacro("SliceSpacing must be > 0 (it is " << h << ")");
     return false;
   }
-  Vec3 n = { this->SliceNormal[0], this->SliceNormal[1], this->SliceNormal[2] };
-  const double length = std::sqrt(Dot(n, n));
-  if (!(length > 0.0) || !std::isfinite(length))
+  Vec3 n;
+  if (!Normalize(this->SliceNormal, n))
   {
-    vtkErrorMacro("SliceNormal (" << n[0] << ", " << n[1] << ", " << n[2] << ") has no direction");
+    vtkErrorMacro("SliceNormal (" << this->SliceNormal[0] << ", " << this->SliceNormal[1] << ", "
+                                  << this->SliceNormal[2] << ") has no direction");
     return false;
-  }
-  for (double& c : n)
-  {
-    c /= length;
   }
   // World to normalized box coordinates, for the texture coordinates.
   double worldToBox[16];

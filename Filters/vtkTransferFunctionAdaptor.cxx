@@ -17,22 +17,13 @@ vtkStandardNewMacro(vtkTransferFunctionAdaptor);
 namespace
 {
 using vtkEmissionAbsorptionPrivate::Constant;
+using vtkEmissionAbsorptionPrivate::CorrectOpacity;
 using vtkEmissionAbsorptionPrivate::Extinction;
 using vtkEmissionAbsorptionPrivate::Optics;
 using vtkEmissionAbsorptionPrivate::Over;
 using vtkEmissionAbsorptionPrivate::Segment;
 
 constexpr int MinimumTableSize = 256;
-
-double CorrectOpacity(double alpha, double exponent)
-{
-  alpha = std::min(1.0, std::max(0.0, alpha));
-  if (alpha >= 1.0)
-  {
-    return 1.0;
-  }
-  return 1.0 - std::pow(1.0 - alpha, exponent);
-}
 }
 
 //------------------------------------------------------------------------------
