@@ -395,12 +395,19 @@ void main()
   {
     upper = chord.y;
   }
+  // A quad within a ten-thousandth of a spacing of the near plane counts as clipped whether
+  // or not GL clipped it, so that exactly one quad stands for the chord up to the near plane.
+  float nearLimit = nearDistance + 1e-4 * sliceSpacing;
+  if (dot(positionMC - eyeWC, viewDirectionWC) < nearLimit)
+  {
+    discard;
+  }
   if (abs(cosine) > 1e-6)
   {
     float towardsEye = cosine > 0.0 ? -1.0 : 1.0;
     float depth = dot(positionMC - eyeWC, viewDirectionWC) +
       towardsEye * sliceSpacing / cosine * dot(ray, viewDirectionWC);
-    if (depth < nearDistance)
+    if (depth < nearLimit)
     {
       if (towardsEye > 0.0)
       {
@@ -417,8 +424,16 @@ void main()
   findPixelRay();
   d = latticePlane(d); // the same plane, whatever the triangle's rounding
 #endif
+  // A slice within a ten-thousandth of a spacing of the near plane counts as clipped whether or
+  // not GL clipped it (a slice can lie on the near plane), so that exactly one slice, the
+  // front-most one behind it, stands for the chord up to the near plane.
+  float nearLimit = nearPlane - 1e-4 * sliceSpacing;
+  if (d > nearLimit)
+  {
+    discard;
+  }
   float lower = max(d - 0.5 * sliceSpacing, chord.x);
-  float upper = d + sliceSpacing >= nearPlane ? chord.y : min(d + 0.5 * sliceSpacing, chord.y);
+  float upper = d + sliceSpacing > nearLimit ? chord.y : min(d + 0.5 * sliceSpacing, chord.y);
 #endif
   if (!(lower < upper))
   {

@@ -1263,3 +1263,41 @@ TEST(TextureSliceMapper, MapperOutlivesItsWindow)
   EXPECT_GT(range[1], 0.1) << "the volume should be visible";
   // The mapper is deleted last, its first window long gone.
 }
+
+// The camera inside the volume with its near plane on a slice plane (near = one or two slice
+// spacings from an eye on the lattice): that slice counts as clipped whether or not GL clipped
+// it, and the one behind stands for the chord up to the near plane. Before, both did, and the
+// chord's first half slab was counted twice (RMSE 2.9e-3 at near 0.5, 3.1e-3 at 1).
+TEST(TextureSliceMapper, NearPlaneOnASlicePlane)
+{
+  for (const bool axisAligned : { false, true })
+  {
+    Scene scene(96, 96);
+    ASSERT_TRUE(scene.Window);
+    scene.SetInput(Wavelet());
+    scene.Color->AddRGBPoint(37.0, 0.2, 0.3, 1.0);
+    scene.Color->AddRGBPoint(277.0, 1.0, 0.2, 0.1);
+    scene.Opacity->AddPoint(37.0, 0.0);
+    scene.Opacity->AddPoint(277.0, 0.1);
+    scene.Mapper->SetSlicesPerVoxel(2.0);
+    if (axisAligned)
+    {
+      scene.Mapper->SetSlicingModeToAxisAligned();
+    }
+    scene.Camera()->SetPosition(0.5, 0.5, -6.0);
+    scene.Camera()->SetFocalPoint(0.5, 0.5, 10.0);
+    scene.Camera()->SetViewUp(0.0, 1.0, 0.0);
+    scene.Camera()->SetViewAngle(60.0);
+    for (const double nearDistance : { 0.25, 0.5, 1.0 })
+    {
+      scene.Camera()->SetClippingRange(nearDistance, 100.0);
+      auto result = scene.RenderCopy();
+      auto ref = scene.Reference();
+      vtkNew<vtkLaminaImageCompare> cmp;
+      ASSERT_TRUE(cmp->Compare(result, ref, nullptr));
+      std::cout << (axisAligned ? "axis-aligned" : "view-aligned") << ", near " << nearDistance
+                << ": RMSE " << cmp->GetRMSE() << "\n";
+      EXPECT_LT(cmp->GetRMSE(), 1e-3) << "near " << nearDistance;
+    }
+  }
+}
