@@ -14,6 +14,7 @@
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
+#include "vtkRegionOfInterestSurface.h"
 #include "vtkSMPThreadLocalObject.h"
 #include "vtkSMPTools.h"
 #include "vtkVolumeMapper.h"
@@ -335,6 +336,8 @@ struct Scene
   vtkImplicitFunction* Field = nullptr;
   double Box[6];  // field-space box: index space (image) or model space (implicit)
   double W2F[16]; // world -> field space
+  const vtkRegionOfInterestSurface* Region = nullptr; // the region of interest, or none
+  double W2M[16];                                     // world -> model (the region's space)
 
   const double* Values = nullptr; // NComp interleaved values per point / cell
   int NComp = 1;
@@ -552,6 +555,7 @@ private:
   double A;
   double C[3];
   bool PrevValid;
+  std::vector<double> Parts; // the ray's parts inside the region of interest
   double PrevS;
 
   std::vector<double> Cuts;    // piece ends along the ray (TraceImage)
@@ -646,13 +650,33 @@ void RayWalker::Trace(const double origin[3], const double dir[3], double tmax, 
     return;
   }
 
-  if (this->Sc.Implicit)
+  // The parts of [tin, tout] inside the region of interest (model coordinates: the ray's
+  // parameter is the same through the affine map), front to back; the whole chord without one.
+  std::vector<double>& parts = this->Parts;
+  parts.assign({ tin, tout });
+  if (this->Sc.Region)
   {
-    this->TraceImplicit(p0, d, tin, tout);
+    const double* w = this->Sc.W2M;
+    double om[3], dm[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      om[k] =
+        w[4 * k] * origin[0] + w[4 * k + 1] * origin[1] + w[4 * k + 2] * origin[2] + w[4 * k + 3];
+      dm[k] = w[4 * k] * dir[0] + w[4 * k + 1] * dir[1] + w[4 * k + 2] * dir[2];
+    }
+    this->Sc.Region->GetIntervals(om, dm, tin, tout, parts);
   }
-  else
+  for (size_t k = 0; k + 1 < parts.size() && !this->Done; k += 2)
   {
-    this->TraceImage(p0, d, tin, tout);
+    this->PrevValid = false; // entering a part is not an iso crossing
+    if (this->Sc.Implicit)
+    {
+      this->TraceImplicit(p0, d, parts[k], parts[k + 1]);
+    }
+    else
+    {
+      this->TraceImage(p0, d, parts[k], parts[k + 1]);
+    }
   }
 
   switch (this->Sc.Mode)
@@ -2034,6 +2058,21 @@ vtkMatrix4x4* vtkVolumeReferenceIntegrator::GetVolumeMatrix()
 }
 
 //------------------------------------------------------------------------------
+void vtkVolumeReferenceIntegrator::SetRegionOfInterest(vtkDataSet* region)
+{
+  if (this->RegionOfInterest != region)
+  {
+    this->RegionOfInterest = region;
+    this->Modified();
+  }
+}
+
+vtkDataSet* vtkVolumeReferenceIntegrator::GetRegionOfInterest()
+{
+  return this->RegionOfInterest;
+}
+
+//------------------------------------------------------------------------------
 void vtkVolumeReferenceIntegrator::SetCamera(vtkCamera* camera)
 {
   if (this->Camera != camera)
@@ -2383,6 +2422,21 @@ int vtkVolumeReferenceIntegrator::Render()
     return 0;
   }
   vtkMatrix4x4::Invert(f2w, sc.W2F);
+  vtkMatrix4x4::Invert(mv, sc.W2M);
+  if (this->RegionOfInterest)
+  {
+    if (!this->RegionSurface)
+    {
+      this->RegionSurface = vtkSmartPointer<vtkRegionOfInterestSurface>::New();
+    }
+    this->RegionSurface->SetRegion(this->RegionOfInterest);
+    if (!this->RegionSurface->Update())
+    {
+      vtkErrorMacro("Render: the region of interest cannot be used (see the error above).");
+      return 0;
+    }
+    sc.Region = this->RegionSurface;
+  }
 
   // Normalisation for the average and additive modes.
   if (mode == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND || mode == vtkVolumeMapper::ADDITIVE_BLEND)

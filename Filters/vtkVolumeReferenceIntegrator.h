@@ -114,6 +114,8 @@
 #include "vtkSmartPointer.h" // For vtkSmartPointer
 
 class vtkCamera;
+class vtkDataSet;
+class vtkRegionOfInterestSurface;
 class vtkImageData;
 class vtkImplicitFunction;
 class vtkMatrix4x4;
@@ -178,6 +180,18 @@ public:
    */
   void SetVolumeMatrix(vtkMatrix4x4* matrix);
   vtkMatrix4x4* GetVolumeMatrix();
+  ///@}
+
+  ///@{
+  /**
+   * Set/Get a region of interest (vtkRegionOfInterestSurface's input: a vtkUnstructuredGrid of
+   * tetrahedra or a closed vtkPolyData, in model coordinates): each ray is integrated over the
+   * parts of it inside the region only, one after the other in depth (the iso blend finds no
+   * crossing where a ray enters a part). Default: nullptr (the whole volume). A region
+   * vtkRegionOfInterestSurface rejects is an error of Render().
+   */
+  void SetRegionOfInterest(vtkDataSet* region);
+  vtkDataSet* GetRegionOfInterest();
   ///@}
 
   ///@{
@@ -279,6 +293,8 @@ protected:
   vtkSmartPointer<vtkVolumeProperty> VolumeProperty;
   vtkSmartPointer<vtkMatrix4x4> VolumeMatrix;
   vtkSmartPointer<vtkCamera> Camera;
+  vtkSmartPointer<vtkDataSet> RegionOfInterest;
+  vtkSmartPointer<vtkRegionOfInterestSurface> RegionSurface;
   int ImageSize[2];
   int BlendMode;
   double StepSize;

@@ -6,6 +6,7 @@ set(lamina_filters_classes
   vtkLaminaImageCompare
   vtkLaminaImageIO
   vtkMarschnerLobbSource
+  vtkRegionOfInterestSurface
   vtkScalarTextureEncoder
   vtkSliceCountEstimator
   vtkTetrahedralSliceGeometry
@@ -28,6 +29,8 @@ set(lamina_shaders
   vtkTextureSliceOccluderFS
   vtkTextureSliceOccluderVS
   vtkTextureSlicePixelRay
+  vtkTextureSliceRegionFS
+  vtkTextureSliceRegionVS
   vtkTextureSliceResolveFS
   vtkTextureSliceResolveVS
   vtkTextureSliceTerminateFS

@@ -25,6 +25,7 @@ void vtkTextureSliceRenderStatistics::Reset()
   this->BricksUploaded = 0;
   this->BricksEvicted = 0;
   this->RegionsDrawn = 0;
+  this->RegionLayers = 0;
   this->NumberOfBlocks = 0;
   this->VisibleBlocks = 0;
   this->SliceReduction = 1.0;
@@ -61,6 +62,7 @@ void vtkTextureSliceRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "BricksUploaded: " << this->BricksUploaded << "\n";
   os << indent << "BricksEvicted: " << this->BricksEvicted << "\n";
   os << indent << "RegionsDrawn: " << this->RegionsDrawn << "\n";
+  os << indent << "RegionLayers: " << this->RegionLayers << "\n";
   os << indent << "NumberOfBlocks: " << this->NumberOfBlocks << "\n";
   os << indent << "VisibleBlocks: " << this->VisibleBlocks << "\n";
   os << indent << "SliceReduction: " << this->SliceReduction << "\n";

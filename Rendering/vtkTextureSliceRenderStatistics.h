@@ -93,6 +93,16 @@ public:
 
   ///@{
   /**
+   * The region of interest (vtkTextureSliceVolumeMapper::SetRegionOfInterest): the most
+   * crossings of its boundary any pixel's ray has (the depth-peeling passes that found them;
+   * at most 8), 0 without a region.
+   */
+  vtkGetMacro(RegionLayers, int);
+  vtkSetMacro(RegionLayers, int);
+  ///@}
+
+  ///@{
+  /**
    * The slices per voxel of the still frame (SetSlicesPerVoxel(), or the mapper's choice when
    * that is 0), whether the mapper chose it, the RMSE its estimate expected
    * (vtkSliceCountEstimator; -1 when it did not choose), whether this frame ran the estimator
@@ -153,6 +163,7 @@ protected:
   int BricksUploaded = 0;
   int BricksEvicted = 0;
   int RegionsDrawn = 0;
+  int RegionLayers = 0;
   int NumberOfBlocks = 0;
   int VisibleBlocks = 0;
   double SliceReduction = 1.0;

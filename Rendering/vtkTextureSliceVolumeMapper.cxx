@@ -5,6 +5,7 @@
 #include "vtkCamera.h"
 #include "vtkContourValues.h"
 #include "vtkDataArray.h"
+#include "vtkDataSet.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkLight.h"
@@ -25,6 +26,7 @@
 #include "vtkPlane.h"
 #include "vtkPlaneCollection.h"
 #include "vtkPointData.h"
+#include "vtkRegionOfInterestSurface.h"
 #include "vtkRenderer.h"
 #include "vtkScalarTextureEncoder.h"
 #include "vtkShaderProgram.h"
@@ -47,6 +49,8 @@
 #include "vtkTextureSliceOccluderFS.h"
 #include "vtkTextureSliceOccluderVS.h"
 #include "vtkTextureSlicePixelRay.h"
+#include "vtkTextureSliceRegionFS.h"
+#include "vtkTextureSliceRegionVS.h"
 #include "vtkTextureSliceResolveFS.h"
 #include "vtkTextureSliceResolveVS.h"
 #include "vtkTextureSliceTerminateFS.h"
@@ -113,6 +117,7 @@ enum ShaderVariant
   VARIANT_GRADIENTS = 8,
   VARIANT_REGIONS = 16,
   VARIANT_PREINTEGRATION = 32,
+  VARIANT_REGION_OF_INTEREST = 64,
 };
 
 // The eye (perspective) or the direction of projection (parallel) in a volume's index coordinates
@@ -233,6 +238,10 @@ std::string WithDefines(const char* source, int variant)
   {
     defines += "#define LAMINA_PREINTEGRATION\n";
   }
+  if (variant & VARIANT_REGION_OF_INTEREST)
+  {
+    defines += "#define LAMINA_REGION_OF_INTEREST\n";
+  }
   std::string shader = source;
   vtkShaderProgram::Substitute(shader, "//LAMINA::Defines", defines);
   vtkShaderProgram::Substitute(shader, "//LAMINA::PixelRay", vtkTextureSlicePixelRay);
@@ -348,6 +357,21 @@ struct vtkTextureSliceVolumeMapper::Internals
   vtkNew<vtkOpenGLBufferObject> OccluderVBO;
   vtkNew<vtkOpenGLVertexArrayObject> OccluderVAO;
   vtkIdType LastTerminatedPixels = -1; // the last front-to-back frame's count (-1: none yet)
+  // The region of interest: its boundary (data coordinates), uploaded relative to its bounds'
+  // centre; per pixel its crossings (up to 8, four to a float texture), peeled with two depth
+  // textures in turn.
+  vtkSmartPointer<vtkDataSet> Region;
+  vtkNew<vtkRegionOfInterestSurface> RegionSurface;
+  vtkNew<vtkTextureObject> RegionLayers[2];
+  vtkNew<vtkTextureObject> RegionDepth[2];
+  vtkNew<vtkOpenGLFramebufferObject> RegionFBO;
+  vtkNew<vtkOpenGLBufferObject> RegionVBO;
+  vtkNew<vtkOpenGLVertexArrayObject> RegionVAO;
+  int RegionUploadedBuild = -1;        // the surface build whose boundary RegionVBO holds
+  double RegionShift[3] = { 0, 0, 0 }; // the uploaded corners are relative to this point
+  unsigned int RegionQuery = 0;
+  bool WarnedRegionLayers = false;
+  static constexpr int MaxRegionLayers = 8;
   // Interaction: this frame's slice-count factor, and the GPU time a full-quality frame took
   // (estimated from the last measured frame, time proportional to the slices).
   double Reduction = 1.0;
@@ -390,6 +414,7 @@ struct vtkTextureSliceVolumeMapper::Internals
     }
     this->Geometry->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
     this->SliceCount->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
+    this->RegionSurface->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
     for (auto& geometry : this->StackGeometry)
     {
       geometry->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
@@ -526,6 +551,20 @@ struct vtkTextureSliceVolumeMapper::Internals
     }
     this->OccluderVBO->ReleaseGraphicsResources();
     this->OccluderVAO->ReleaseGraphicsResources();
+    for (int i = 0; i < 2; ++i)
+    {
+      this->RegionLayers[i]->ReleaseGraphicsResources(window);
+      this->RegionDepth[i]->ReleaseGraphicsResources(window);
+    }
+    this->RegionFBO->ReleaseGraphicsResources(window);
+    this->RegionVBO->ReleaseGraphicsResources();
+    this->RegionVAO->ReleaseGraphicsResources();
+    this->RegionUploadedBuild = -1;
+    if (this->RegionQuery)
+    {
+      glDeleteQueries(1, &this->RegionQuery);
+      this->RegionQuery = 0;
+    }
     this->LastSliceProgram = nullptr;
     this->UploadedArray = nullptr;
     for (auto& table : this->Tables)
@@ -574,10 +613,13 @@ struct vtkTextureSliceVolumeMapper::Internals
 struct vtkTextureSliceVolumeMapper::SliceFrame
 {
   vtkNew<vtkMatrix4x4> IndexToWorld; // index -> world: the image's geometry and the prop matrix
+  vtkNew<vtkMatrix4x4> PropMatrix;   // data -> world: the vtkVolume's matrix
   double Spacing = 1.0;              // view-aligned: world distance between slices
   double Box[6];                     // the volume in index coordinates (the point extent)
   double SlicingBox[6];              // view-aligned: the volume grown by one spacing
   double Crop[6];                    // the kept box (cropping) in index coordinates
+  bool Cropped = false;              // Crop is smaller than Box (cropping, a region's bounds)
+  bool Region = false;               // a region of interest is drawn
   double Inverse[3][3];              // world directions -> index directions
   double Centre[3];                  // the volume centre (world): the model origin
   int NumberOfPlanes = 0;            // clipping planes
@@ -633,6 +675,27 @@ vtkTextureSliceRenderStatistics* vtkTextureSliceVolumeMapper::GetLastRenderStati
 }
 
 //------------------------------------------------------------------------------
+void vtkTextureSliceVolumeMapper::SetRegionOfInterest(vtkDataSet* region)
+{
+  if (this->Internal->Region != region)
+  {
+    this->Internal->Region = region;
+    this->Modified();
+  }
+}
+
+vtkDataSet* vtkTextureSliceVolumeMapper::GetRegionOfInterest()
+{
+  return this->Internal->Region;
+}
+
+vtkMTimeType vtkTextureSliceVolumeMapper::GetMTime()
+{
+  const vtkMTimeType own = this->Superclass::GetMTime();
+  vtkDataSet* region = this->Internal->Region;
+  return region ? std::max(own, region->GetMTime()) : own;
+}
+
 vtkImageData* vtkTextureSliceVolumeMapper::GetFloatResult()
 {
   return this->Internal->FloatResult;
@@ -1105,6 +1168,7 @@ bool vtkTextureSliceVolumeMapper::PrepareFrame(
 {
   vtkMatrix4x4* indexToWorld = f.IndexToWorld;
   vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), input->GetIndexToPhysicalMatrix(), indexToWorld);
+  f.PropMatrix->DeepCopy(vol->GetMatrix());
   int extent[6];
   input->GetExtent(extent);
   double minEdge = std::numeric_limits<double>::max();
@@ -1157,6 +1221,36 @@ bool vtkTextureSliceVolumeMapper::PrepareFrame(
       crop[2 * a] = std::max(box[2 * a], std::min(ilo[a], ihi[a]));
       crop[2 * a + 1] = std::min(box[2 * a + 1], std::max(ilo[a], ihi[a]));
     }
+  }
+  f.Cropped = this->Cropping != 0;
+  f.Region = this->Internal->Region != nullptr;
+  if (f.Region)
+  {
+    // Only the region's bounds are sliced (its corners in index space; the shaders clamp every
+    // slab to the region itself). A region beside the volume draws nothing.
+    const double* b = this->Internal->RegionSurface->GetBounds();
+    double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+    double hi[3] = { -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
+    for (int corner = 0; corner < 8; ++corner)
+    {
+      double p[3] = { b[corner & 1 ? 1 : 0], b[corner & 2 ? 3 : 2], b[corner & 4 ? 5 : 4] }, ip[3];
+      input->TransformPhysicalPointToContinuousIndex(p, ip);
+      for (int a = 0; a < 3; ++a)
+      {
+        lo[a] = std::min(lo[a], ip[a]);
+        hi[a] = std::max(hi[a], ip[a]);
+      }
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      crop[2 * a] = std::max(crop[2 * a], lo[a]);
+      crop[2 * a + 1] = std::min(crop[2 * a + 1], hi[a]);
+      if (!(crop[2 * a] < crop[2 * a + 1]))
+      {
+        return false;
+      }
+    }
+    f.Cropped = true;
   }
   // Vertices relative to the box centre keep float precision far from the world origin; the
   // shift goes into the matrix (in double).
@@ -1247,9 +1341,9 @@ int vtkTextureSliceVolumeMapper::BuildSlices(vtkRenderer* ren, SliceFrame& f)
   geometry->SetSliceSpacing(spacingWC);
   in.GrowPlanes(this->ClippingPlanes, f.NumberOfPlanes, spacingWC);
   geometry->SetClippingPlanes(f.NumberOfPlanes > 0 ? in.GrownPlanes.GetPointer() : nullptr);
-  geometry->SetCropping(this->Cropping != 0);
+  geometry->SetCropping(f.Cropped);
   const double* crop = f.Crop;
-  if (this->Cropping)
+  if (f.Cropped)
   {
     const double grownCrop[6] = { crop[0] - grow[0], crop[1] + grow[0], crop[2] - grow[1],
       crop[3] + grow[1], crop[4] - grow[2], crop[5] + grow[2] };
@@ -1489,7 +1583,7 @@ int vtkTextureSliceVolumeMapper::BuildStacks(vtkRenderer* ren, vtkImageData* inp
     geometry->SetBlendBand(this->StackBlendBand);
     geometry->SetCamera(camera);
     geometry->SetClippingPlanes(f.NumberOfPlanes > 0 ? in.GrownPlanes.GetPointer() : nullptr);
-    geometry->SetCropping(this->Cropping != 0);
+    geometry->SetCropping(f.Cropped);
     geometry->SetCroppingBox(const_cast<double*>(cropBox));
   }
   // At most as many quads per stack as the view-aligned mode allows slices.
@@ -2148,6 +2242,198 @@ bool vtkTextureSliceVolumeMapper::BrickVisible(
 }
 
 //------------------------------------------------------------------------------
+// The region of interest's crossings at every pixel: its boundary depth-peeled (each pass keeps
+// the nearest crossing behind the last pass's), layer i into channel i % 4 of RegionLayers[i / 4]
+// as an offset along `normal` (3e38 where a pixel has fewer). Depth clamping keeps the crossings
+// between the eye and the near plane, so along a perspective ray the crossings start at the eye
+// (the caller adds the eye when it lies inside the region); a parallel view rasterizes the
+// whole line. A pass that draws nothing ends the peeling. Returns the number of layers, or -1
+// when the targets cannot be made. Leaves the mapper's framebuffer bindings to the caller and
+// restores the colour mask and depth clamping; the caller restores depth test, mask and func.
+int vtkTextureSliceVolumeMapper::PeelRegion(vtkOpenGLRenderWindow* win, const SliceFrame& f,
+  vtkMatrix4x4* mcdc, const double normal[3], const double eye[3], const double viewDirection[3],
+  bool parallel, int width, int height)
+{
+  Internals& in = *this->Internal;
+  vtkOpenGLState* state = win->GetState();
+  vtkRegionOfInterestSurface* surface = in.RegionSurface;
+  for (int i = 0; i < 2; ++i)
+  {
+    if (!Internals::AllocateTarget(win, in.RegionLayers[i], width, height))
+    {
+      return -1;
+    }
+    vtkTextureObject* depth = in.RegionDepth[i];
+    if (depth->GetContext() != win || static_cast<int>(depth->GetWidth()) != width ||
+      static_cast<int>(depth->GetHeight()) != height || !depth->GetHandle())
+    {
+      depth->ReleaseGraphicsResources(win);
+      depth->SetContext(win);
+      depth->SetWrapS(vtkTextureObject::ClampToEdge);
+      depth->SetWrapT(vtkTextureObject::ClampToEdge);
+      if (!depth->AllocateDepth(width, height, vtkTextureObject::Float32))
+      {
+        return -1;
+      }
+    }
+  }
+  vtkOpenGLFramebufferObject* fbo = in.RegionFBO;
+  fbo->SetContext(win);
+  fbo->Bind(GL_FRAMEBUFFER);
+  const float none[4] = { 3e38f, 3e38f, 3e38f, 3e38f };
+  for (int i = 0; i < 2; ++i)
+  {
+    fbo->AddColorAttachment(0, in.RegionLayers[i]);
+    fbo->ActivateDrawBuffer(0);
+    glClearBufferfv(GL_COLOR, 0, none);
+  }
+  vtkShaderProgram* program =
+    win->GetShaderCache()->ReadyShaderProgram(vtkTextureSliceRegionVS, vtkTextureSliceRegionFS, "");
+  if (!program)
+  {
+    return -1;
+  }
+  in.VAO->Release();
+  in.RegionVAO->Bind();
+  // The boundary relative to its bounds' centre (float precision far from the origin).
+  const double* b = surface->GetBounds();
+  const double shift[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
+  const vtkIdType corners = 3 * surface->GetNumberOfTriangles();
+  if (in.RegionUploadedBuild != surface->GetBuildCount() || in.RegionShift[0] != shift[0] ||
+    in.RegionShift[1] != shift[1] || in.RegionShift[2] != shift[2])
+  {
+    std::vector<float> vertices(static_cast<size_t>(3 * corners));
+    const double* c = surface->GetTriangleCorners();
+    for (vtkIdType i = 0; i < 3 * corners; ++i)
+    {
+      vertices[static_cast<size_t>(i)] = static_cast<float>(c[i] - shift[i % 3]);
+    }
+    in.RegionVBO->Upload(vertices, vtkOpenGLBufferObject::ArrayBuffer);
+    in.RegionUploadedBuild = surface->GetBuildCount();
+    std::copy(shift, shift + 3, in.RegionShift);
+  }
+  in.RegionVAO->AddAttributeArray(
+    program, in.RegionVBO, "vertexDC", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+  // Data -> model: the prop matrix, shifted to the volume centre, from the corners' shift; GL
+  // layout (transposed).
+  vtkNew<vtkMatrix4x4> dataToModel;
+  dataToModel->DeepCopy(f.PropMatrix);
+  for (int r = 0; r < 3; ++r)
+  {
+    double t = dataToModel->GetElement(r, 3) - f.Centre[r];
+    for (int c = 0; c < 3; ++c)
+    {
+      t += dataToModel->GetElement(r, c) * shift[c];
+    }
+    dataToModel->SetElement(r, 3, t);
+  }
+  // The region's view distances over its bounds (corners through the same map), for the depth.
+  double sLow = VTK_DOUBLE_MAX, sHigh = -VTK_DOUBLE_MAX;
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    const double p[4] = { b[corner & 1 ? 1 : 0] - shift[0], b[corner & 2 ? 3 : 2] - shift[1],
+      b[corner & 4 ? 5 : 4] - shift[2], 1.0 };
+    double m[4];
+    dataToModel->MultiplyPoint(p, m);
+    const double sv = (m[0] - eye[0]) * viewDirection[0] + (m[1] - eye[1]) * viewDirection[1] +
+      (m[2] - eye[2]) * viewDirection[2];
+    sLow = std::min(sLow, sv);
+    sHigh = std::max(sHigh, sv);
+  }
+  if (!parallel)
+  {
+    sLow = std::max(sLow, 0.0);
+  }
+  const double margin = 1e-3 * (sHigh - sLow) + 1e-12;
+  sLow -= margin;
+  sHigh += margin;
+  dataToModel->Transpose();
+  program->SetUniformMatrix("dataToModel", dataToModel);
+  program->SetUniformMatrix("MCDCMatrix", mcdc);
+  const float normalF[3] = { static_cast<float>(normal[0]), static_cast<float>(normal[1]),
+    static_cast<float>(normal[2]) };
+  const float eyeF[3] = { static_cast<float>(eye[0]), static_cast<float>(eye[1]),
+    static_cast<float>(eye[2]) };
+  const float dopF[3] = { static_cast<float>(viewDirection[0]),
+    static_cast<float>(viewDirection[1]), static_cast<float>(viewDirection[2]) };
+  program->SetUniform3f("sliceNormalWC", normalF);
+  program->SetUniform3f("eyeWC", eyeF);
+  program->SetUniform3f("viewDirectionWC", dopF);
+  const float depthMap[2] = { static_cast<float>(sLow), static_cast<float>(1.0 / (sHigh - sLow)) };
+  program->SetUniform2f("depthMap", depthMap);
+
+  GLboolean mask[4] = { GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE };
+  glGetBooleanv(GL_COLOR_WRITEMASK, mask);
+  const GLboolean depthClamp = glIsEnabled(GL_DEPTH_CLAMP);
+  glEnable(GL_DEPTH_CLAMP);
+  state->vtkglDisable(GL_BLEND);
+  state->vtkglEnable(GL_DEPTH_TEST);
+  state->vtkglDepthFunc(GL_LESS);
+  state->vtkglDepthMask(GL_TRUE);
+  state->vtkglClearDepth(1.0);
+  if (!in.RegionQuery)
+  {
+    glGenQueries(1, &in.RegionQuery);
+  }
+  int layers = 0;
+  const int maxLayers = Internals::MaxRegionLayers;
+  for (int i = 0; i <= maxLayers; ++i)
+  {
+    // Pass maxLayers only asks whether a pixel has more crossings (colour writes off).
+    const bool probe = i == maxLayers;
+    fbo->AddColorAttachment(0, in.RegionLayers[std::min(i, maxLayers - 1) / 4]);
+    fbo->AddDepthAttachment(in.RegionDepth[i % 2]);
+    fbo->ActivateDrawBuffer(0);
+    state->vtkglClear(GL_DEPTH_BUFFER_BIT);
+    const int channel = i % 4;
+    state->vtkglColorMask(!probe && channel == 0, !probe && channel == 1, !probe && channel == 2,
+      !probe && channel == 3);
+    program->SetUniformi("firstLayer", i == 0 ? 1 : 0);
+    vtkTextureObject* previous = in.RegionDepth[(i + 1) % 2];
+    if (i > 0)
+    {
+      previous->Activate();
+      program->SetUniformi("previousDepth", previous->GetTextureUnit());
+    }
+    glBeginQuery(GL_ANY_SAMPLES_PASSED, in.RegionQuery);
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(corners));
+    glEndQuery(GL_ANY_SAMPLES_PASSED);
+    if (i > 0)
+    {
+      previous->Deactivate();
+    }
+    GLuint any = 0;
+    glGetQueryObjectuiv(in.RegionQuery, GL_QUERY_RESULT, &any);
+    if (!any)
+    {
+      break;
+    }
+    if (probe)
+    {
+      if (!in.WarnedRegionLayers)
+      {
+        in.WarnedRegionLayers = true;
+        vtkWarningMacro("The region of interest's boundary crosses some pixels' rays more than "
+          << maxLayers << " times: the parts beyond the " << maxLayers
+          << "th crossing are not drawn");
+      }
+      break;
+    }
+    layers = i + 1;
+  }
+  fbo->RemoveDepthAttachment();
+  state->vtkglColorMask(mask[0], mask[1], mask[2], mask[3]);
+  if (!depthClamp)
+  {
+    glDisable(GL_DEPTH_CLAMP);
+  }
+  state->vtkglDisable(GL_DEPTH_TEST);
+  state->vtkglDepthMask(GL_FALSE);
+  in.RegionVAO->Release();
+  return layers;
+}
+
+//------------------------------------------------------------------------------
 // A frame with nothing to draw: with KeepFloatResult, a transparent float result of the
 // viewport's size (and, for isosurfaces, a depth result of +inf), made on the CPU.
 void vtkTextureSliceVolumeMapper::EmptyResults(vtkRenderer* ren, bool isosurface)
@@ -2385,6 +2671,13 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     in.LayoutForStacks = axisAligned;
     in.LayoutBudget = -1; // lay out again for this mode's limits
   }
+  // The region of interest's boundary (rebuilt when the region changed).
+  in.RegionSurface->SetRegion(in.Region);
+  if (in.Region && !in.RegionSurface->Update())
+  {
+    vtkErrorMacro("The region of interest cannot be used: " << in.TakeHelperError());
+    return;
+  }
   if (!this->PrepareBricks(win, scalars, cellData, texDims, axisAligned) ||
     !this->UploadTables(win, property, components, componentMode))
   {
@@ -2584,6 +2877,19 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     static_cast<float>(dop[2]) };
   const double nearDistance = camera->GetClippingRange()[0];
   const double farDistance = camera->GetClippingRange()[1];
+  const double eyeModel[3] = { eye[0] - centre[0], eye[1] - centre[1], eye[2] - centre[2] };
+  // A perspective eye inside the region of interest starts its rays' first part (the peeled
+  // crossings begin at the eye; a parallel view has the whole line).
+  bool eyeInRegion = false;
+  if (frame.Region && !camera->GetParallelProjection())
+  {
+    vtkNew<vtkMatrix4x4> worldToData;
+    vtkMatrix4x4::Invert(frame.PropMatrix, worldToData);
+    const double eye4[4] = { eye[0], eye[1], eye[2], 1.0 };
+    double eyeData[4];
+    worldToData->MultiplyPoint(eye4, eyeData);
+    eyeInRegion = in.RegionSurface->IsInside(eyeData);
+  }
   // Volume box -> world directions, the kept box, volume box -> texture coordinates (point
   // samples at texel centres), slicing box -> volume box (view-aligned).
   float boxScale[3] = { 1, 1, 1 }, boxShift[3] = { 0, 0, 0 }, low[3], high[3], rows[3][3],
@@ -2781,6 +3087,20 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     in.Chords->Render();
     in.DepthTexture->Deactivate();
 
+    // Pass 1b: the region of interest's crossings at every pixel, along this pass's normal.
+    int regionLayers = 0;
+    if (frame.Region)
+    {
+      regionLayers = this->PeelRegion(win, frame, mcdc, pass.Normal, eyeModel, dop,
+        camera->GetParallelProjection() != 0, width, height);
+      ok = regionLayers >= 0;
+      if (!ok)
+      {
+        break;
+      }
+      stats->SetRegionLayers(std::max(stats->GetRegionLayers(), regionLayers));
+    }
+
     // Pass 2: the slices, back to front, into this pass's float accumulation target.
     vtkOpenGLFramebufferObject* target = p == 0 ? in.AccumulationFBO : in.AccumulationFBO2;
     target->Bind(GL_FRAMEBUFFER);
@@ -2845,7 +3165,8 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
             (axisAligned ? VARIANT_AXIS_ALIGNED : 0) |
             (shaderBlend == SB_ISOSURFACE ? VARIANT_ISOSURFACE : 0) |
             (gradients ? VARIANT_GRADIENTS : 0) | (pass.UseRegions ? VARIANT_REGIONS : 0) |
-            (preIntegrate ? VARIANT_PREINTEGRATION : 0))
+            (preIntegrate ? VARIANT_PREINTEGRATION : 0) |
+            (frame.Region ? VARIANT_REGION_OF_INTEREST : 0))
         .c_str(),
       "");
     ok = program != nullptr;
@@ -2976,6 +3297,17 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
     in.ChordTexture->Activate();
     program->SetUniformi("chords", in.ChordTexture->GetTextureUnit());
+    if (frame.Region)
+    {
+      in.RegionLayers[0]->Activate();
+      program->SetUniformi("regionLayers0", in.RegionLayers[0]->GetTextureUnit());
+      in.RegionLayers[1]->Activate();
+      program->SetUniformi("regionLayers1", in.RegionLayers[1]->GetTextureUnit());
+      program->SetUniformi("regionLayerCount", regionLayers);
+      program->SetUniformi("regionEyeInside", eyeInRegion ? 1 : 0);
+      program->SetUniformf(
+        "regionEyeOffset", static_cast<float>(vtkMath::Dot(eyeModel, pass.Normal)));
+    }
     if (gradients)
     {
       in.GradientTable->Activate();
@@ -3288,6 +3620,11 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
 
     in.ChordTexture->Deactivate();
+    if (frame.Region)
+    {
+      in.RegionLayers[0]->Deactivate();
+      in.RegionLayers[1]->Deactivate();
+    }
     if (gradients)
     {
       in.GradientTable->Deactivate();

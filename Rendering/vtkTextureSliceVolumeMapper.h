@@ -82,6 +82,7 @@
 #include <memory> // for std::unique_ptr
 
 class vtkDataArray;
+class vtkDataSet;
 class vtkImageData;
 class vtkOpenGLRenderWindow;
 class vtkShaderProgram;
@@ -225,6 +226,24 @@ public:
   vtkBooleanMacro(KeepFloatResult, bool);
   ///@}
 
+  ///@{
+  /**
+   * A region of interest: only the part of the volume inside it is drawn (OpenGL Volumizer's
+   * volume *geometry*). A vtkUnstructuredGrid of VTK_TETRA cells (their union) or a closed
+   * vtkPolyData surface (what it encloses), in the coordinates of the input's points (the
+   * image's physical coordinates: the region moves with the data and the vtkVolume's matrix);
+   * see vtkRegionOfInterestSurface. Every slab is clamped per pixel to the parts of the pixel's
+   * ray inside the region, found by depth-peeling the region's boundary (up to 8 crossings
+   * per pixel; a warning names a region with more), so the image is the region's exact
+   * restriction; the slices are cut only within the region's bounds, so a smaller region draws
+   * fewer of them. Both slicing modes, every blend mode, bricks. A region the surface class
+   * rejects is reported and nothing is drawn. Held, not copied; its changes are seen. Default
+   * nullptr: the whole volume.
+   */
+  void SetRegionOfInterest(vtkDataSet* region);
+  vtkDataSet* GetRegionOfInterest();
+  ///@}
+
   /// The float copy of the last image (empty unless KeepFloatResult is on and a render drew).
   vtkImageData* GetFloatResult();
 
@@ -243,6 +262,7 @@ public:
   /// vtkVolumeMapper API.
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
   void ReleaseGraphicsResources(vtkWindow* window) override;
+  vtkMTimeType GetMTime() override;
 
 protected:
   vtkTextureSliceVolumeMapper();
@@ -287,6 +307,9 @@ private:
   double InteractiveReduction(vtkVolume* vol);
   bool BrickVisible(
     vtkOpenGLRenderWindow* window, int brick, const SliceFrame& frame, vtkMatrix4x4* mcdc);
+  int PeelRegion(vtkOpenGLRenderWindow* window, const SliceFrame& frame, vtkMatrix4x4* mcdc,
+    const double normal[3], const double eye[3], const double viewDirection[3], bool parallel,
+    int width, int height);
   bool CaptureSceneDepth(
     vtkOpenGLRenderWindow* window, int width, int height, int originX, int originY);
   bool Resolve(vtkOpenGLRenderWindow* window, int shaderBlend, int table,

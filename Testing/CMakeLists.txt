@@ -57,6 +57,8 @@ lamina_add_cpu_test(TestViewAlignedSliceGeometry)
 lamina_add_cpu_test(TestVolumeBrickLayout)
 lamina_add_cpu_test(TestSliceCountEstimator)
 lamina_add_cpu_test(TestTetrahedralSliceGeometry)
+lamina_add_cpu_test(TestRegionOfInterestSurface)
+target_link_libraries(TestRegionOfInterestSurface PRIVATE VTK::FiltersCore)
 lamina_add_cpu_test(TestImageIO)
 # Reads PNGs with OpenImageIO directly, to check orientation independently of vtkLaminaImageIO.
 target_link_libraries(TestImageIO PRIVATE PkgConfig::LaminaOIIO)
@@ -120,6 +122,9 @@ set_property(TEST gl.TestStress.egl gl.TestStress.xvfb APPEND PROPERTY LABELS st
 # Pre-integration: order of convergence, Marschner-Lobb with a narrow peak.
 lamina_add_gl_test(TestPreIntegration)
 target_link_libraries(TestPreIntegration PRIVATE VTK::IOImage VTK::opengl)
+# Regions of interest against the reference integrator restricted to the region (issue 11).
+lamina_add_gl_test(TestRegionOfInterest)
+target_link_libraries(TestRegionOfInterest PRIVATE VTK::IOImage VTK::FiltersCore)
 # Bricking, empty-space skipping, nothing-to-draw frames, no redundant uploads, interaction.
 lamina_add_gl_test(TestBricking)
 target_link_libraries(TestBricking PRIVATE VTK::IOImage)

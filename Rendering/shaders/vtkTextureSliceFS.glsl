@@ -8,7 +8,8 @@
 // of several regions or bricks (each slab counted by the region that holds its sample),
 // LAMINA_ISOSURFACE for the isosurface
 // blend mode, LAMINA_GRADIENTS where the samples need the field's gradient (shading, gradient
-// opacity), LAMINA_PREINTEGRATION for pre-integrated composite slabs.
+// opacity), LAMINA_PREINTEGRATION for pre-integrated composite slabs, LAMINA_REGION_OF_INTEREST
+// when only a region's inside is drawn.
 //LAMINA::Defines
 
 // One slab of the emission-absorption integral per slice, post-classified (or, composite,
@@ -292,6 +293,63 @@ bool inRegion(float offset)
 }
 #endif
 
+#ifdef LAMINA_REGION_OF_INTEREST
+// The region of interest at this pixel: its boundary's crossings along the ray in depth order
+// (peeled by vtkTextureSliceRegionFS.glsl: offsets along the slice normal, 3e38 past the
+// pixel's last), preceded by the eye's own offset where the eye lies inside the region; the
+// region is the parts between crossings 1-2, 3-4, ...
+uniform sampler2D regionLayers0; // crossings 1-4
+uniform sampler2D regionLayers1; // crossings 5-8
+uniform int regionLayerCount;    // the passes that found any
+uniform int regionEyeInside;
+uniform float regionEyeOffset;
+
+// The slab [lower, upper] clamped to the part of the region it overlaps most (a slab reaching
+// over a gap in the region keeps its larger piece: the other is lost, less than a slab long);
+// false where it meets none.
+bool clampToRegion(inout float lower, inout float upper)
+{
+  ivec2 pixel = ivec2(gl_FragCoord.xy);
+  vec4 first = texelFetch(regionLayers0, pixel, 0);
+  vec4 second = texelFetch(regionLayers1, pixel, 0);
+  float crossings[9];
+  int n = 0;
+  if (regionEyeInside != 0)
+  {
+    crossings[n++] = regionEyeOffset;
+  }
+  for (int i = 0; i < 8; ++i)
+  {
+    float c = i < 4 ? first[i] : second[i - 4];
+    if (i < regionLayerCount && c < 1e38)
+    {
+      crossings[n++] = c;
+    }
+  }
+  float best = 0.0;
+  float bestLower = 0.0;
+  float bestUpper = 0.0;
+  for (int k = 0; k + 1 < n; k += 2)
+  {
+    float lo = max(lower, min(crossings[k], crossings[k + 1]));
+    float hi = min(upper, max(crossings[k], crossings[k + 1]));
+    if (hi - lo > best)
+    {
+      best = hi - lo;
+      bestLower = lo;
+      bestUpper = hi;
+    }
+  }
+  if (!(best > 0.0))
+  {
+    return false;
+  }
+  lower = bestLower;
+  upper = bestUpper;
+  return true;
+}
+#endif
+
 // Premultiplied colour and opacity of a table entry (for the unit distance) over a segment.
 vec4 overSegment(vec4 c, float e)
 {
@@ -434,6 +492,12 @@ void main()
   }
   float lower = max(d - 0.5 * sliceSpacing, chord.x);
   float upper = d + sliceSpacing > nearLimit ? chord.y : min(d + 0.5 * sliceSpacing, chord.y);
+#endif
+#ifdef LAMINA_REGION_OF_INTEREST
+  if (!clampToRegion(lower, upper))
+  {
+    discard; // outside the region of interest
+  }
 #endif
   if (!(lower < upper))
   {

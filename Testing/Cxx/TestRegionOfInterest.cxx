@@ -1,0 +1,198 @@
+// Regions of interest (vtkTextureSliceVolumeMapper::SetRegionOfInterest) against the fp64
+// reference integrator restricted to the same region: a tetrahedral cylinder and a cut-away box
+// (concave: up to four crossings a ray) in both slicing modes, a closed polydata sphere
+// pre-integrated in parallel projection, the eye inside a region, maximum intensity, fewer
+// slices for a smaller region, a region that changes, and bad regions.
+#define LAMINA_TEST_PREFIX "region"
+#include "LaminaMapperTestScene.h"
+#include "LaminaTestRegions.h"
+#include "vtkRegionOfInterestSurface.h"
+
+namespace
+{
+// The wavelet 32^3 (bounds -15..16) with a ramp of colour and a moderate opacity.
+void WaveletScene(Scene& scene)
+{
+  scene.SetInput(Wavelet());
+  scene.Color->AddRGBPoint(37.0, 0.2, 0.3, 1.0);
+  scene.Color->AddRGBPoint(150.0, 0.9, 0.9, 0.4);
+  scene.Color->AddRGBPoint(277.0, 1.0, 0.2, 0.1);
+  scene.Opacity->AddPoint(37.0, 0.0);
+  scene.Opacity->AddPoint(120.0, 0.05);
+  scene.Opacity->AddPoint(277.0, 0.3);
+  scene.Property->SetScalarOpacityUnitDistance(1.0);
+  scene.Mapper->SetSlicesPerVoxel(2.0);
+}
+
+vtkSmartPointer<vtkImageData> RegionReference(Scene& scene, vtkDataSet* region)
+{
+  vtkNew<vtkVolumeReferenceIntegrator> ref;
+  ref->SetInputData(scene.Image);
+  ref->SetVolumeProperty(scene.Property);
+  ref->SetCamera(scene.Camera());
+  ref->SetImageSize(scene.W, scene.H);
+  ref->SetBlendMode(scene.Mapper->GetBlendMode());
+  ref->SetVolumeMatrix(scene.Volume->GetMatrix());
+  ref->SetRegionOfInterest(region);
+  EXPECT_EQ(ref->Render(), 1);
+  auto out = vtkSmartPointer<vtkImageData>::New();
+  out->DeepCopy(ref->GetOutput());
+  return out;
+}
+
+// Renders with `region`, compares with the restricted reference; returns the RMSE.
+double RenderAgainstReference(Scene& scene, vtkDataSet* region, const std::string& name)
+{
+  scene.Mapper->SetRegionOfInterest(region);
+  auto result = scene.RenderCopy();
+  EXPECT_TRUE(scene.Stats()->GetRendered()) << name;
+  auto ref = RegionReference(scene, region);
+  vtkNew<vtkLaminaImageCompare> cmp;
+  EXPECT_TRUE(cmp->Compare(result, ref, nullptr));
+  WritePNG(result, name);
+  WritePNG(ref, name + "-ref");
+  // The region matters: the whole volume's picture is far from the restricted one.
+  vtkNew<vtkVolumeReferenceIntegrator> whole;
+  auto full = scene.Reference();
+  vtkNew<vtkLaminaImageCompare> apart;
+  EXPECT_TRUE(apart->Compare(full, ref, nullptr));
+  std::cout << name << ": RMSE " << cmp->GetRMSE() << " (max " << cmp->GetMaxAbsError()
+            << "), whole volume vs region " << apart->GetRMSE() << ", crossings per pixel "
+            << scene.Stats()->GetRegionLayers() << ", slices " << scene.Stats()->GetSlicesDrawn()
+            << ", vertices " << scene.Stats()->GetVerticesDrawn() << "\n";
+  EXPECT_GT(apart->GetRMSE(), 10.0 * cmp->GetRMSE()) << name;
+  return cmp->GetRMSE();
+}
+
+const double kBound = 2e-3; // issue 11: RMSE <= 2e-3 at 2 slices per voxel
+}
+
+TEST(RegionOfInterest, TetrahedralCylinderViewAligned)
+{
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  WaveletScene(scene);
+  const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { -0.5, -0.35, -0.8 };
+  Aim(scene.Camera(), centre, dir, 70.0, false, 30.0);
+  auto cylinder = lamina_test::CylinderTets(0.5, 0.5, 9.0, -12.0, 12.0, 24);
+  scene.Mapper->SetRegionOfInterest(nullptr);
+  scene.Render();
+  const vtkIdType wholeVertices = scene.Stats()->GetVerticesDrawn();
+  EXPECT_LE(RenderAgainstReference(scene, cylinder, "cylinder"), kBound);
+  EXPECT_EQ(scene.Stats()->GetRegionLayers(), 2) << "a convex region: two crossings a ray";
+  EXPECT_LT(scene.Stats()->GetVerticesDrawn(), 0.75 * wholeVertices)
+    << "only the region's bounds are sliced";
+  // The region changes (its points move): the next frame sees it.
+  vtkPoints* points = cylinder->GetPoints();
+  for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i)
+  {
+    double p[3];
+    points->GetPoint(i, p);
+    points->SetPoint(i, 0.5 + 0.6 * (p[0] - 0.5), 0.5 + 0.6 * (p[1] - 0.5), p[2]);
+  }
+  points->Modified();
+  EXPECT_LE(RenderAgainstReference(scene, cylinder, "cylinder-narrow"), kBound);
+  // Maximum intensity inside the region.
+  scene.Mapper->SetBlendModeToMaximumIntensity();
+  EXPECT_LE(RenderAgainstReference(scene, cylinder, "cylinder-mip"), kBound);
+}
+
+TEST(RegionOfInterest, CutAwayBothModes)
+{
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  WaveletScene(scene);
+  const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { -0.68, 0.68, -0.27 };
+  Aim(scene.Camera(), centre, dir, 70.0, false, 30.0);
+  // The volume less its high octant, seen across the notch: rays through the top layer pass
+  // from one arm through the notch into the other, crossing the boundary four times.
+  const double lo[3] = { -13.0, -13.0, -13.0 }, hi[3] = { 14.0, 14.0, 14.0 };
+  auto cutAway = lamina_test::CutAwayTets(lo, hi);
+  EXPECT_LE(RenderAgainstReference(scene, cutAway, "cutaway"), kBound);
+  EXPECT_EQ(scene.Stats()->GetRegionLayers(), 4);
+  scene.Mapper->SetSlicingModeToAxisAligned();
+  EXPECT_LE(RenderAgainstReference(scene, cutAway, "cutaway-axis"), kBound);
+  EXPECT_EQ(scene.Stats()->GetRegionLayers(), 4);
+}
+
+TEST(RegionOfInterest, PolyDataSpherePreIntegratedParallel)
+{
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  WaveletScene(scene);
+  const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { 0.3, -0.5, -0.8 };
+  Aim(scene.Camera(), centre, dir, 70.0, true, 20.0);
+  const double c[3] = { 3.0, -2.0, 1.0 };
+  auto sphere = lamina_test::SpherePolyData(c, 11.0, 32);
+  scene.Mapper->SetPreIntegration(true);
+  EXPECT_LE(RenderAgainstReference(scene, sphere, "sphere-pre"), kBound);
+  EXPECT_EQ(scene.Stats()->GetRegionLayers(), 2);
+}
+
+TEST(RegionOfInterest, EyeInsideTheRegion)
+{
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  WaveletScene(scene);
+  // The camera inside the volume and inside the sphere, looking across it.
+  scene.Camera()->SetPosition(0.5, 0.5, -6.0);
+  scene.Camera()->SetFocalPoint(0.5, 0.5, 10.0);
+  scene.Camera()->SetViewUp(0.0, 1.0, 0.0);
+  scene.Camera()->SetViewAngle(60.0);
+  scene.Camera()->SetClippingRange(0.5, 100.0);
+  // Fainter, so that the rays see through the region to its far side.
+  scene.Opacity->RemoveAllPoints();
+  scene.Opacity->AddPoint(37.0, 0.0);
+  scene.Opacity->AddPoint(277.0, 0.1);
+  const double c[3] = { 0.5, 1.5, -3.0 };
+  auto sphere = lamina_test::SpherePolyData(c, 8.0, 32);
+  EXPECT_LE(RenderAgainstReference(scene, sphere, "eye-inside"), kBound);
+  EXPECT_EQ(scene.Stats()->GetRegionLayers(), 1) << "the eye starts the only part";
+}
+
+TEST(RegionOfInterest, BadRegionDrawsNothing)
+{
+  Scene scene(64, 64);
+  ASSERT_TRUE(scene.Window);
+  WaveletScene(scene);
+  const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { -0.5, -0.35, -0.8 };
+  Aim(scene.Camera(), centre, dir, 70.0, false, 30.0);
+  lamina_test::ErrorObserver errors(scene.Mapper);
+  vtkNew<vtkPolyData> open;
+  {
+    vtkNew<vtkPoints> points;
+    points->InsertNextPoint(0, 0, 0);
+    points->InsertNextPoint(5, 0, 0);
+    points->InsertNextPoint(0, 5, 0);
+    open->SetPoints(points);
+    vtkNew<vtkCellArray> polys;
+    const vtkIdType tri[3] = { 0, 1, 2 };
+    polys->InsertNextCell(3, tri);
+    open->SetPolys(polys);
+  }
+  scene.Mapper->SetRegionOfInterest(open);
+  scene.Render();
+  EXPECT_EQ(errors.Count, 1);
+  EXPECT_NE(errors.Message.find("The region of interest cannot be used: The region's boundary "
+                                "is not closed"),
+    std::string::npos)
+    << errors.Message;
+  EXPECT_FALSE(scene.Stats()->GetRendered());
+  // A region beside the volume: a correct, empty picture.
+  const double far[3] = { 100.0, 0.0, 0.0 };
+  scene.Mapper->SetRegionOfInterest(lamina_test::SpherePolyData(far, 5.0, 16));
+  vtkImageData* empty = scene.Render();
+  EXPECT_TRUE(scene.Stats()->GetRendered());
+  EXPECT_EQ(scene.Stats()->GetSlicesDrawn(), 0);
+  ASSERT_TRUE(empty && empty->GetPointData()->GetScalars());
+  double alpha[2];
+  empty->GetPointData()->GetScalars()->GetRange(alpha, 3);
+  EXPECT_EQ(alpha[1], 0.0);
+  // No region again: the whole volume.
+  scene.Mapper->SetRegionOfInterest(nullptr);
+  scene.Render();
+  EXPECT_TRUE(scene.Stats()->GetRendered());
+  EXPECT_GT(scene.Stats()->GetSlicesDrawn(), 0);
+  EXPECT_EQ(scene.Stats()->GetRegionLayers(), 0);
+  EXPECT_EQ(errors.Count, 1);
+}
