@@ -24,7 +24,8 @@ vtk_module_autoinit(TARGETS lamina-side-by-side
 # ctest; a smoke test runs --tiny).
 add_executable(lamina-bench Bench/lamina-bench.cxx)
 target_link_libraries(lamina-bench PRIVATE Lamina::VolumeSlicing nlohmann_json::nlohmann_json
-  VTK::CommonCore VTK::IOImage VTK::ImagingSources VTK::ChartsCore VTK::ViewsContext2D
+  VTK::CommonCore VTK::IOImage VTK::ImagingSources VTK::FiltersSources VTK::ChartsCore
+  VTK::ViewsContext2D
   VTK::RenderingContext2D VTK::RenderingContextOpenGL2 VTK::RenderingFreeType
   VTK::InteractionStyle VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingVolume
   VTK::opengl)

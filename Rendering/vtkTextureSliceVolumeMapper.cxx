@@ -2245,14 +2245,15 @@ bool vtkTextureSliceVolumeMapper::BrickVisible(
 // The region of interest's crossings at every pixel: its boundary depth-peeled (each pass keeps
 // the nearest crossing behind the last pass's), layer i into channel i % 4 of RegionLayers[i / 4]
 // as an offset along `normal` (3e38 where a pixel has fewer). Depth clamping keeps the crossings
-// between the eye and the near plane, so along a perspective ray the crossings start at the eye
-// (the caller adds the eye when it lies inside the region); a parallel view rasterizes the
-// whole line. A pass that draws nothing ends the peeling. Returns the number of layers, or -1
-// when the targets cannot be made. Leaves the mapper's framebuffer bindings to the caller and
+// between the eye and the near plane, so along a perspective ray the crossings start at the eye:
+// where the eye lies inside the region, layer 0 is the eye's own offset (the same at every
+// pixel) and peeling starts at layer 1; a parallel view rasterizes the whole line. A pass that
+// draws nothing ends the peeling. Returns the number of layers, or -1 when the targets cannot
+// be made. Leaves the mapper's framebuffer bindings to the caller and
 // restores the colour mask and depth clamping; the caller restores depth test, mask and func.
 int vtkTextureSliceVolumeMapper::PeelRegion(vtkOpenGLRenderWindow* win, const SliceFrame& f,
   vtkMatrix4x4* mcdc, const double normal[3], const double eye[3], const double viewDirection[3],
-  bool parallel, int width, int height)
+  bool parallel, bool eyeInside, int width, int height)
 {
   Internals& in = *this->Internal;
   vtkOpenGLState* state = win->GetState();
@@ -2280,9 +2281,10 @@ int vtkTextureSliceVolumeMapper::PeelRegion(vtkOpenGLRenderWindow* win, const Sl
   vtkOpenGLFramebufferObject* fbo = in.RegionFBO;
   fbo->SetContext(win);
   fbo->Bind(GL_FRAMEBUFFER);
-  const float none[4] = { 3e38f, 3e38f, 3e38f, 3e38f };
+  const float eyeOffset = static_cast<float>(vtkMath::Dot(eye, normal));
   for (int i = 0; i < 2; ++i)
   {
+    const float none[4] = { i == 0 && eyeInside ? eyeOffset : 3e38f, 3e38f, 3e38f, 3e38f };
     fbo->AddColorAttachment(0, in.RegionLayers[i]);
     fbo->ActivateDrawBuffer(0);
     glClearBufferfv(GL_COLOR, 0, none);
@@ -2375,9 +2377,10 @@ int vtkTextureSliceVolumeMapper::PeelRegion(vtkOpenGLRenderWindow* win, const Sl
   {
     glGenQueries(1, &in.RegionQuery);
   }
-  int layers = 0;
+  const int firstPeeled = eyeInside ? 1 : 0;
+  int layers = firstPeeled;
   const int maxLayers = Internals::MaxRegionLayers;
-  for (int i = 0; i <= maxLayers; ++i)
+  for (int i = firstPeeled; i <= maxLayers; ++i)
   {
     // Pass maxLayers only asks whether a pixel has more crossings (colour writes off).
     const bool probe = i == maxLayers;
@@ -2388,9 +2391,9 @@ int vtkTextureSliceVolumeMapper::PeelRegion(vtkOpenGLRenderWindow* win, const Sl
     const int channel = i % 4;
     state->vtkglColorMask(!probe && channel == 0, !probe && channel == 1, !probe && channel == 2,
       !probe && channel == 3);
-    program->SetUniformi("firstLayer", i == 0 ? 1 : 0);
+    program->SetUniformi("firstLayer", i == firstPeeled ? 1 : 0);
     vtkTextureObject* previous = in.RegionDepth[(i + 1) % 2];
-    if (i > 0)
+    if (i > firstPeeled)
     {
       previous->Activate();
       program->SetUniformi("previousDepth", previous->GetTextureUnit());
@@ -2398,7 +2401,7 @@ int vtkTextureSliceVolumeMapper::PeelRegion(vtkOpenGLRenderWindow* win, const Sl
     glBeginQuery(GL_ANY_SAMPLES_PASSED, in.RegionQuery);
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(corners));
     glEndQuery(GL_ANY_SAMPLES_PASSED);
-    if (i > 0)
+    if (i > firstPeeled)
     {
       previous->Deactivate();
     }
@@ -3092,7 +3095,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     if (frame.Region)
     {
       regionLayers = this->PeelRegion(win, frame, mcdc, pass.Normal, eyeModel, dop,
-        camera->GetParallelProjection() != 0, width, height);
+        camera->GetParallelProjection() != 0, eyeInRegion, width, height);
       ok = regionLayers >= 0;
       if (!ok)
       {
@@ -3304,9 +3307,6 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       in.RegionLayers[1]->Activate();
       program->SetUniformi("regionLayers1", in.RegionLayers[1]->GetTextureUnit());
       program->SetUniformi("regionLayerCount", regionLayers);
-      program->SetUniformi("regionEyeInside", eyeInRegion ? 1 : 0);
-      program->SetUniformf(
-        "regionEyeOffset", static_cast<float>(vtkMath::Dot(eyeModel, pass.Normal)));
     }
     if (gradients)
     {

@@ -309,7 +309,7 @@ private:
     vtkOpenGLRenderWindow* window, int brick, const SliceFrame& frame, vtkMatrix4x4* mcdc);
   int PeelRegion(vtkOpenGLRenderWindow* window, const SliceFrame& frame, vtkMatrix4x4* mcdc,
     const double normal[3], const double eye[3], const double viewDirection[3], bool parallel,
-    int width, int height);
+    bool eyeInside, int width, int height);
   bool CaptureSceneDepth(
     vtkOpenGLRenderWindow* window, int width, int height, int originX, int originY);
   bool Resolve(vtkOpenGLRenderWindow* window, int shaderBlend, int table,

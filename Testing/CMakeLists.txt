@@ -124,7 +124,7 @@ lamina_add_gl_test(TestPreIntegration)
 target_link_libraries(TestPreIntegration PRIVATE VTK::IOImage VTK::opengl)
 # Regions of interest against the reference integrator restricted to the region (issue 11).
 lamina_add_gl_test(TestRegionOfInterest)
-target_link_libraries(TestRegionOfInterest PRIVATE VTK::IOImage VTK::FiltersCore)
+target_link_libraries(TestRegionOfInterest PRIVATE VTK::IOImage VTK::FiltersCore VTK::FiltersGeneral)
 # Bricking, empty-space skipping, nothing-to-draw frames, no redundant uploads, interaction.
 lamina_add_gl_test(TestBricking)
 target_link_libraries(TestBricking PRIVATE VTK::IOImage)

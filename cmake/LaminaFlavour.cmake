@@ -45,7 +45,8 @@ if (LAMINA_PARAVIEW)
 else ()
   # The examples and tests need readers, sources and the context-2D stack besides.
   set(lamina_vtk_components ${lamina_module_vtk_components}
-    RenderingVolumeOpenGL2 IOImage IOXML IOLegacy ImagingSources FiltersCore FiltersSources
+    RenderingVolumeOpenGL2 IOImage IOXML IOLegacy ImagingSources FiltersCore FiltersGeneral
+    FiltersSources
     ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2 RenderingFreeType
     InteractionStyle ${lamina_python_vtk_components})
   find_package(VTK 9.1 REQUIRED COMPONENTS ${lamina_vtk_components})

@@ -18,6 +18,7 @@
 //
 // Usage: lamina-bench [--quick | --tiny] [--out DIR] [--frames N] [--scene NAME]...
 //                     [--size N]... [--interpolation nearest|linear]
+//        lamina-bench --skipping | --regions [--out DIR] [--frames N] [--size N]
 //   (default: the full sweep, hours on a CPU renderer; --quick: a few minutes; --tiny: seconds,
 //   for the smoke test; --quick sweeps wavelet-128, marschner-lobb and mri-ch2 unless --scene
 //   names others). Exit code 2 on a bad argument, 1 on a rendering failure.
@@ -52,11 +53,14 @@
 #include "vtkPlot.h"
 #include "vtkPlotPoints.h"
 #include "vtkPointData.h"
+#include "vtkPolyData.h"
 #include "vtkRTAnalyticSource.h"
+#include "vtkRegionOfInterestSurface.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkShaderProgram.h"
 #include "vtkSmartPointer.h"
+#include "vtkSphereSource.h"
 #include "vtkStringArray.h"
 #include "vtkTable.h"
 #include "vtkTextProperty.h"
@@ -101,6 +105,7 @@ struct Options
   std::vector<int> Sizes;          // only these window sizes
   std::vector<std::string> Interpolations; // only these interpolations
   bool Skipping = false;                   // the work-skipping experiment instead of the sweep
+  bool Regions = false;                    // the region-of-interest experiment instead
 };
 
 struct Setting
@@ -908,12 +913,134 @@ int RunSkipping(const Options& o)
   return 0;
 }
 
+// The region-of-interest experiment (issue 11): the wavelet 128^3 (slice3d, 2 slices per voxel,
+// linear, dense: every block visible) drawn whole and inside spheres of shrinking radius about
+// its centre (closed vtkPolyData regions): median wall and GPU time over a camera orbit, slices
+// and vertices drawn, the crossings peeled, against the region's share of the volume. Writes
+// regions.csv and regions.md.
+int RunRegions(const Options& o)
+{
+  const int size = o.Sizes.empty() ? 512 : o.Sizes[0];
+  const int frames = o.Frames > 0 ? o.Frames : 5;
+  Scene scene;
+  scene.Name = "wavelet-128";
+  scene.Image = Wavelet(128);
+  MakeProperties(scene, 0.3, 0.08);
+  double b[6];
+  scene.Image->GetBounds(b);
+  const double centre[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
+  const double half = 0.5 * (b[1] - b[0]);
+  const double boxVolume = (b[1] - b[0]) * (b[3] - b[2]) * (b[5] - b[4]);
+  vtkNew<vtkRenderer> renderer;
+  renderer->GetCullers()->RemoveAllItems();
+  vtkSmartPointer<vtkRenderWindow> window = MakeWindow(size, renderer);
+  if (!window)
+  {
+    return 1;
+  }
+  window->Render();
+  window->MakeCurrent();
+  const std::string glRenderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  unsigned int query = 0;
+  glGenQueries(1, &query);
+  std::ofstream csv(o.Out + "/regions.csv");
+  csv << "region,volume_fraction,median_wall_s,median_gpu_s,slices,vertices,crossings\n";
+  std::ostringstream md;
+  md << "# Cost against the region of interest's volume (lamina-bench --regions)\n\nMachine: "
+     << glRenderer << ", " << size << "^2, wavelet 128^3, slice3d, 2 slices per voxel, linear, "
+     << "perspective orbit of " << frames
+     << " frames after a warm-up (10 degrees apart); regions: spheres (vtkSphereSource, 64 x 64) "
+        "about the volume centre. Times are medians.\n\n"
+     << "| region | share of the volume | wall s | GPU s | wall / whole | slices | vertices | "
+        "crossings a pixel |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  double whole = -1.0;
+  for (const double fraction : { 0.0, 1.0, 0.8, 0.6, 0.4, 0.2 })
+  {
+    vtkSmartPointer<vtkPolyData> region;
+    double share = 1.0;
+    std::string name = "none (whole volume)";
+    if (fraction > 0.0)
+    {
+      vtkNew<vtkSphereSource> sphere;
+      sphere->SetCenter(centre[0], centre[1], centre[2]);
+      sphere->SetRadius(fraction * half);
+      sphere->SetThetaResolution(64);
+      sphere->SetPhiResolution(64);
+      sphere->Update();
+      region = sphere->GetOutput();
+      vtkNew<vtkRegionOfInterestSurface> surface;
+      surface->SetRegion(region);
+      if (!surface->Update())
+      {
+        return 1;
+      }
+      share = surface->GetEnclosedVolume() / boxVolume;
+      std::ostringstream n;
+      n << "sphere, radius " << fraction << " x half the box";
+      name = n.str();
+    }
+    auto mapper = vtkSmartPointer<vtkTextureSliceVolumeMapper>::New();
+    mapper->SetInputData(scene.Image);
+    mapper->SetSlicesPerVoxel(2.0);
+    mapper->AutoAdjustSlicesOff();
+    mapper->SetRegionOfInterest(region);
+    vtkNew<vtkVolume> volume;
+    volume->SetMapper(mapper);
+    volume->SetProperty(scene.Property[1]);
+    renderer->AddVolume(volume);
+    std::vector<double> walls, gpus;
+    int slices = 0, crossings = 0;
+    vtkIdType vertices = 0;
+    for (int f = 0; f <= frames; ++f)
+    {
+      Place(renderer->GetActiveCamera(), scene.Image, f);
+      double wall = 0, gpu = 0;
+      TimedFrame(window, query, wall, gpu);
+      vtkTextureSliceRenderStatistics* st = mapper->GetLastRenderStatistics();
+      if (!st->GetRendered())
+      {
+        std::cerr << "lamina-bench: the " << name << " frame failed\n";
+        return 1;
+      }
+      if (f == 0)
+      {
+        slices = st->GetSlicesDrawn();
+        vertices = st->GetVerticesDrawn();
+        crossings = st->GetRegionLayers();
+        continue;
+      }
+      walls.push_back(wall);
+      gpus.push_back(gpu);
+    }
+    renderer->RemoveVolume(volume);
+    mapper->ReleaseGraphicsResources(window);
+    const double wall = Median(walls), gpu = Median(gpus);
+    if (whole < 0.0)
+    {
+      whole = wall;
+    }
+    std::cerr << name << ": share " << share << ", " << wall << " s (" << wall / whole
+              << " of the whole), " << slices << " slices\n";
+    csv << '"' << name << "\"," << share << "," << wall << "," << gpu << "," << slices << ","
+        << vertices << "," << crossings << "\n";
+    md << "| " << name << " | " << std::setprecision(3) << share << " | " << wall << " | " << gpu
+       << " | " << wall / whole << " | " << slices << " | " << vertices << " | " << crossings
+       << " |\n";
+  }
+  window->MakeCurrent();
+  glDeleteQueries(1, &query);
+  std::ofstream(o.Out + "/regions.md") << md.str();
+  std::cerr << "lamina-bench: wrote " << o.Out << "/regions.csv and regions.md\n";
+  return 0;
+}
+
 int Usage(const std::string& message)
 {
   std::cerr << "lamina-bench: " << message
             << "\nusage: lamina-bench [--quick | --tiny] [--out DIR] [--frames N] [--scene NAME]..."
                " [--size N]... [--interpolation nearest|linear]\n"
                "       lamina-bench --skipping [--out DIR] [--frames N] [--size N]\n"
+               "       lamina-bench --regions [--out DIR] [--frames N] [--size N]\n"
                "scenes: wavelet-128 marschner-lobb mri-ch2 wavelet-256 sparse-128\n";
   return 2;
 }
@@ -932,6 +1059,10 @@ int main(int argc, char* argv[])
     else if (a == "--skipping")
     {
       o.Skipping = true;
+    }
+    else if (a == "--regions")
+    {
+      o.Regions = true;
     }
     else if (a == "--out" && i + 1 < argc)
     {
@@ -982,6 +1113,10 @@ int main(int argc, char* argv[])
   if (o.Skipping)
   {
     return RunSkipping(o);
+  }
+  if (o.Regions)
+  {
+    return RunRegions(o);
   }
   nlohmann::json meta;
   const int frames =

@@ -1,7 +1,7 @@
 // lamina-bench's smoke test: a tiny sweep (the executable named by LAMINA_BENCH, --tiny) writes
 // a well-formed CSV (the header and one row per setting, every number finite), a JSON with the
 // machine, GL renderer, date and the same points, a summary table naming each VTK setting, and
-// a readable 900 x 600 plot. Timings are not checked.
+// a readable 900 x 600 plot; the --regions experiment's table. Timings are not checked.
 #include "LaminaTestUtilities.h"
 #include "vtkLaminaImageIO.h"
 
@@ -84,4 +84,50 @@ TEST(BenchOutputs, TinySweepIsWellFormed)
   plot->GetDimensions(dims);
   EXPECT_EQ(dims[0], 900);
   EXPECT_EQ(dims[1], 600);
+}
+
+// The region-of-interest experiment at a tiny size: one row per region, the regions' shares of
+// the volume falling from 1 (no region) and the slices drawn never rising with them (the bounds
+// sliced shrink); the markdown table has the same rows. Timings are not checked.
+TEST(BenchOutputs, RegionsExperimentIsWellFormed)
+{
+  const char* bench = std::getenv("LAMINA_BENCH");
+  ASSERT_TRUE(bench && *bench) << "LAMINA_BENCH must name lamina-bench";
+  const std::string out = lamina_test::OutputPath("bench-regions");
+  const std::string command = std::string("rm -rf '") + out + "' && '" + bench +
+    "' --regions --size 48 --frames 1 --out '" + out + "' 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  std::ifstream csv(out + "/regions.csv");
+  ASSERT_TRUE(csv.good());
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "region,volume_fraction,median_wall_s,median_gpu_s,slices,vertices,crossings");
+  double lastShare = 2.0, lastSlices = 1e30;
+  int rows = 0;
+  while (std::getline(csv, line))
+  {
+    // "name",share,wall,gpu,slices,vertices,crossings
+    const size_t quote = line.find("\",");
+    ASSERT_NE(quote, std::string::npos) << line;
+    std::vector<double> v;
+    std::stringstream ss(line.substr(quote + 2));
+    std::string f;
+    while (std::getline(ss, f, ','))
+    {
+      v.push_back(std::stod(f));
+    }
+    ASSERT_EQ(v.size(), 6u) << line;
+    EXPECT_LT(v[0], lastShare) << line;
+    EXPECT_LE(v[3], lastSlices) << line;
+    EXPECT_GT(v[1], 0.0) << line;
+    EXPECT_EQ(v[5], rows == 0 ? 0.0 : 2.0) << line; // a sphere: two crossings a pixel
+    lastShare = v[0];
+    lastSlices = v[3];
+    ++rows;
+  }
+  EXPECT_EQ(rows, 6);
+  std::ifstream md(out + "/regions.md");
+  std::stringstream text;
+  text << md.rdbuf();
+  EXPECT_NE(text.str().find("| sphere, radius 0.2 x half the box |"), std::string::npos);
 }

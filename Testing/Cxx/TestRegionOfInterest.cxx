@@ -1,11 +1,12 @@
 // Regions of interest (vtkTextureSliceVolumeMapper::SetRegionOfInterest) against the fp64
 // reference integrator restricted to the same region: a tetrahedral cylinder and a cut-away box
 // (concave: up to four crossings a ray) in both slicing modes, a closed polydata sphere
-// pre-integrated in parallel projection, the eye inside a region, maximum intensity, fewer
-// slices for a smaller region, a region that changes, and bad regions.
+// pre-integrated in parallel projection, the eye inside a region, a label map's surface, maximum
+// intensity, fewer slices for a smaller region, a region that changes, and bad regions.
 #define LAMINA_TEST_PREFIX "region"
 #include "LaminaMapperTestScene.h"
 #include "LaminaTestRegions.h"
+#include "vtkDiscreteFlyingEdges3D.h"
 #include "vtkRegionOfInterestSurface.h"
 
 namespace
@@ -147,7 +148,7 @@ TEST(RegionOfInterest, EyeInsideTheRegion)
   const double c[3] = { 0.5, 1.5, -3.0 };
   auto sphere = lamina_test::SpherePolyData(c, 8.0, 32);
   EXPECT_LE(RenderAgainstReference(scene, sphere, "eye-inside"), kBound);
-  EXPECT_EQ(scene.Stats()->GetRegionLayers(), 1) << "the eye starts the only part";
+  EXPECT_EQ(scene.Stats()->GetRegionLayers(), 2) << "the eye (counted as a layer) and the exit";
 }
 
 TEST(RegionOfInterest, BadRegionDrawsNothing)
@@ -195,4 +196,35 @@ TEST(RegionOfInterest, BadRegionDrawsNothing)
   EXPECT_GT(scene.Stats()->GetSlicesDrawn(), 0);
   EXPECT_EQ(scene.Stats()->GetRegionLayers(), 0);
   EXPECT_EQ(errors.Count, 1);
+}
+
+// An organ-mask route: a label map's surface (vtkDiscreteFlyingEdges3D around label 1, two
+// overlapping balls) as the region.
+TEST(RegionOfInterest, LabelMapSurface)
+{
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  WaveletScene(scene);
+  const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { -0.4, -0.5, -0.75 };
+  Aim(scene.Camera(), centre, dir, 70.0, false, 30.0);
+  auto labels = lamina_test::MakeField(32, "label",
+    [](int i, int j, int k)
+    {
+      const double x = i - 15.0, y = j - 15.0, z = k - 15.0;
+      const bool a = (x - 5) * (x - 5) + y * y + z * z < 64.0;
+      const bool b = (x + 5) * (x + 5) + (y - 3) * (y - 3) + z * z < 49.0;
+      return a || b ? 1.0 : 0.0;
+    });
+  labels->SetOrigin(-15.0, -15.0, -15.0);
+  vtkNew<vtkDiscreteFlyingEdges3D> surface;
+  surface->SetInputData(labels);
+  surface->SetValue(0, 1.0);
+  surface->ComputeNormalsOff();
+  surface->ComputeGradientsOff();
+  surface->Update();
+  auto mask = vtkSmartPointer<vtkPolyData>::New();
+  mask->DeepCopy(surface->GetOutput());
+  ASSERT_GT(mask->GetNumberOfPolys(), 100);
+  EXPECT_LE(RenderAgainstReference(scene, mask, "labelmap"), kBound);
+  EXPECT_GE(scene.Stats()->GetRegionLayers(), 2);
 }
