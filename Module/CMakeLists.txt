@@ -6,6 +6,7 @@ set(lamina_filters_classes
   vtkLaminaImageCompare
   vtkLaminaImageIO
   vtkMarschnerLobbSource
+  vtkMultiVolumeReferenceIntegrator
   vtkRegionOfInterestSurface
   vtkScalarTextureEncoder
   vtkSliceCountEstimator
@@ -19,6 +20,7 @@ set(lamina_rendering_classes
   vtkEGLHeadlessRenderWindow
   vtkHeadlessRenderWindowFactory
   vtkTextureSliceBrickCache
+  vtkTextureSliceMultiVolume
   vtkTextureSliceRenderStatistics
   vtkTextureSliceVolumeMapper)
 
@@ -26,6 +28,7 @@ set(lamina_rendering_classes
 set(lamina_shaders
   vtkTextureSliceChordFS
   vtkTextureSliceFS
+  vtkTextureSliceMultiFS
   vtkTextureSliceOccluderFS
   vtkTextureSliceOccluderVS
   vtkTextureSlicePixelRay

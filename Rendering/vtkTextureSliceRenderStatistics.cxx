@@ -26,6 +26,7 @@ void vtkTextureSliceRenderStatistics::Reset()
   this->BricksEvicted = 0;
   this->RegionsDrawn = 0;
   this->RegionLayers = 0;
+  this->NumberOfVolumes = 1;
   this->NumberOfBlocks = 0;
   this->VisibleBlocks = 0;
   this->SliceReduction = 1.0;
@@ -63,6 +64,7 @@ void vtkTextureSliceRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "BricksEvicted: " << this->BricksEvicted << "\n";
   os << indent << "RegionsDrawn: " << this->RegionsDrawn << "\n";
   os << indent << "RegionLayers: " << this->RegionLayers << "\n";
+  os << indent << "NumberOfVolumes: " << this->NumberOfVolumes << "\n";
   os << indent << "NumberOfBlocks: " << this->NumberOfBlocks << "\n";
   os << indent << "VisibleBlocks: " << this->VisibleBlocks << "\n";
   os << indent << "SliceReduction: " << this->SliceReduction << "\n";

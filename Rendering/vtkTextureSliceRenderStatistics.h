@@ -102,6 +102,12 @@ public:
   ///@}
 
   ///@{
+  /// The volumes drawn together (a vtkMultiVolume's inputs; 1 for one vtkVolume).
+  vtkGetMacro(NumberOfVolumes, int);
+  vtkSetMacro(NumberOfVolumes, int);
+  ///@}
+
+  ///@{
   /**
    * The slices per voxel of the still frame (SetSlicesPerVoxel(), or the mapper's choice when
    * that is 0), whether the mapper chose it, the RMSE its estimate expected
@@ -164,6 +170,7 @@ protected:
   int BricksEvicted = 0;
   int RegionsDrawn = 0;
   int RegionLayers = 0;
+  int NumberOfVolumes = 1;
   int NumberOfBlocks = 0;
   int VisibleBlocks = 0;
   double SliceReduction = 1.0;

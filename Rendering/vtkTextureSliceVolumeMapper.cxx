@@ -8,10 +8,12 @@
 #include "vtkDataSet.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
+#include "vtkInformation.h"
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
 #include "vtkMath.h"
 #include "vtkMatrix4x4.h"
+#include "vtkMultiVolume.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLBufferObject.h"
@@ -46,6 +48,7 @@
 // The shaders, embedded at build time from Rendering/shaders/*.glsl.
 #include "vtkTextureSliceChordFS.h"
 #include "vtkTextureSliceFS.h"
+#include "vtkTextureSliceMultiFS.h"
 #include "vtkTextureSliceOccluderFS.h"
 #include "vtkTextureSliceOccluderVS.h"
 #include "vtkTextureSlicePixelRay.h"
@@ -210,6 +213,38 @@ void TexelBox(const int first[3], const int last[3], const int texDims[3], bool 
   }
 }
 
+// The camera's own terms of vtkTextureSlicePixelRay.glsl: its rotation (view -> world is the
+// transpose of WCVC's rotation; the GL-layout matrix holds that transpose) and the projection's
+// rows (P = VCDC, stored transposed).
+void SetPixelRayUniforms(vtkShaderProgram* program, vtkMatrix4x4* wcvc, vtkMatrix4x4* vcdc)
+{
+  const char* viewRows[3] = { "viewToWorld0", "viewToWorld1", "viewToWorld2" };
+  for (int r = 0; r < 3; ++r)
+  {
+    const float row[3] = { static_cast<float>(wcvc->GetElement(r, 0)),
+      static_cast<float>(wcvc->GetElement(r, 1)), static_cast<float>(wcvc->GetElement(r, 2)) };
+    program->SetUniform3f(viewRows[r], row);
+  }
+  auto P = [vcdc](int r, int c) { return static_cast<float>(vcdc->GetElement(c, r)); };
+  const float projectionX[4] = { P(0, 0), P(0, 1), P(0, 2), P(0, 3) };
+  const float projectionY[4] = { P(1, 1), P(1, 2), P(1, 3), 0.0f };
+  program->SetUniform4f("projectionX", projectionX);
+  program->SetUniform4f("projectionY", projectionY);
+}
+
+// The chord pass's camera terms: the pixel ray's, the depth terms (z_ndc of a view distance)
+// and the clipping range.
+void SetChordCameraUniforms(vtkShaderProgram* chords, vtkMatrix4x4* wcvc, vtkMatrix4x4* vcdc,
+  double nearDistance, double farDistance)
+{
+  SetPixelRayUniforms(chords, wcvc, vcdc);
+  auto P = [vcdc](int r, int c) { return static_cast<float>(vcdc->GetElement(c, r)); };
+  const float depthTerms[2] = { -P(2, 2), P(2, 3) };
+  chords->SetUniform2f("depthTerms", depthTerms);
+  chords->SetUniformf("nearDistance", static_cast<float>(nearDistance));
+  chords->SetUniformf("farDistance", static_cast<float>(farDistance));
+}
+
 // A shader with "//LAMINA::Defines" replaced by the #defines of a variant.
 std::string WithDefines(const char* source, int variant)
 {
@@ -372,6 +407,23 @@ struct vtkTextureSliceVolumeMapper::Internals
   unsigned int RegionQuery = 0;
   bool WarnedRegionLayers = false;
   static constexpr int MaxRegionLayers = 8;
+  // Several volumes (vtkMultiVolume): per input port its encoder, adaptor (its table goes into
+  // TableTextures[port]), 3D texture and chord target.
+  struct MultiSlot
+  {
+    vtkNew<vtkScalarTextureEncoder> Encoder;
+    vtkNew<vtkTransferFunctionAdaptor> Adaptor;
+    vtkNew<vtkTextureObject> Texture;
+    vtkNew<vtkTextureObject> Chord;
+    vtkDataArray* Array = nullptr; // what Texture was made from
+    vtkMTimeType ArrayMTime = 0;
+    int TableBuild = -1; // the adaptor build TableTextures[port] holds
+  };
+  static constexpr int MaxVolumes = 4;
+  MultiSlot Multi[MaxVolumes];
+  vtkNew<vtkOpenGLFramebufferObject> MultiChordFBO;
+  bool WarnedMultiVolumeClass = false;
+  bool WarnedMultiUnsupported = false;
   // Interaction: this frame's slice-count factor, and the GPU time a full-quality frame took
   // (estimated from the last measured frame, time proportional to the slices).
   double Reduction = 1.0;
@@ -415,6 +467,11 @@ struct vtkTextureSliceVolumeMapper::Internals
     this->Geometry->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
     this->SliceCount->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
     this->RegionSurface->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
+    for (MultiSlot& slot : this->Multi)
+    {
+      slot.Encoder->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
+      slot.Adaptor->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
+    }
     for (auto& geometry : this->StackGeometry)
     {
       geometry->AddObserver(vtkCommand::ErrorEvent, this->HelperErrors);
@@ -560,6 +617,14 @@ struct vtkTextureSliceVolumeMapper::Internals
     this->RegionVBO->ReleaseGraphicsResources();
     this->RegionVAO->ReleaseGraphicsResources();
     this->RegionUploadedBuild = -1;
+    for (MultiSlot& slot : this->Multi)
+    {
+      slot.Texture->ReleaseGraphicsResources(window);
+      slot.Chord->ReleaseGraphicsResources(window);
+      slot.Array = nullptr;
+      slot.TableBuild = -1;
+    }
+    this->MultiChordFBO->ReleaseGraphicsResources(window);
     if (this->RegionQuery)
     {
       glDeleteQueries(1, &this->RegionQuery);
@@ -657,6 +722,24 @@ struct vtkTextureSliceVolumeMapper::SliceFrame
 vtkTextureSliceVolumeMapper::vtkTextureSliceVolumeMapper()
   : Internal(new Internals)
 {
+  // Port 0 is the volume; ports 1..3 the further volumes of a vtkMultiVolume (VTK's convention,
+  // as vtkGPUVolumeRayCastMapper's).
+  this->SetNumberOfInputPorts(Internals::MaxVolumes);
+}
+
+void vtkTextureSliceVolumeMapper::SetInputData(int port, vtkImageData* image)
+{
+  this->SetInputDataObject(port, image);
+}
+
+int vtkTextureSliceVolumeMapper::FillInputPortInformation(int port, vtkInformation* info)
+{
+  const int ok = this->Superclass::FillInputPortInformation(port, info);
+  if (port > 0)
+  {
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  }
+  return ok;
 }
 
 //------------------------------------------------------------------------------
@@ -2475,6 +2558,11 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   in.FloatResult->Initialize();
   in.DepthResult->Initialize();
 
+  if (auto* multi = vtkMultiVolume::SafeDownCast(vol))
+  {
+    this->RenderMultiVolume(ren, multi);
+    return;
+  }
   auto* win = ren ? vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow()) : nullptr;
   vtkVolumeProperty* property = vol ? vol->GetProperty() : nullptr;
   if (!win || !property)
@@ -3059,25 +3147,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     chords->SetUniformi("sceneDepth", in.DepthTexture->GetTextureUnit());
     chords->SetUniformi("useSceneDepth", useDepth ? 1 : 0);
     setFrameUniforms(chords, false);
-    // The camera's own terms: its rotation (view -> world is the transpose of WCVC's rotation;
-    // the GL-layout matrix holds that transpose) and the projection's rows (P = VCDC, stored
-    // transposed).
-    const char* viewRows[3] = { "viewToWorld0", "viewToWorld1", "viewToWorld2" };
-    for (int r = 0; r < 3; ++r)
-    {
-      const float row[3] = { static_cast<float>(wcvc->GetElement(r, 0)),
-        static_cast<float>(wcvc->GetElement(r, 1)), static_cast<float>(wcvc->GetElement(r, 2)) };
-      chords->SetUniform3f(viewRows[r], row);
-    }
-    auto P = [vcdc](int r, int c) { return static_cast<float>(vcdc->GetElement(c, r)); };
-    const float projectionX[4] = { P(0, 0), P(0, 1), P(0, 2), P(0, 3) };
-    const float projectionY[4] = { P(1, 1), P(1, 2), P(1, 3), 0.0f };
-    const float depthTerms[2] = { -P(2, 2), P(2, 3) };
-    chords->SetUniform4f("projectionX", projectionX);
-    chords->SetUniform4f("projectionY", projectionY);
-    chords->SetUniform2f("depthTerms", depthTerms);
-    chords->SetUniformf("nearDistance", static_cast<float>(nearDistance));
-    chords->SetUniformf("farDistance", static_cast<float>(farDistance));
+    SetChordCameraUniforms(chords, wcvc, vcdc, nearDistance, farDistance);
     const float centreInBox[3] = { 0.5f, 0.5f, 0.5f }; // the model origin is the box centre
     chords->SetUniform3f("boxOfOrigin", centreInBox);
     chords->SetUniform3f("boxLow", low);
@@ -3216,14 +3286,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     if (pass.UseRegions)
     {
       // The pixel's ray from the camera's own terms (as the chord pass), for the membership test.
-      for (int r = 0; r < 3; ++r)
-      {
-        const float row[3] = { static_cast<float>(wcvc->GetElement(r, 0)),
-          static_cast<float>(wcvc->GetElement(r, 1)), static_cast<float>(wcvc->GetElement(r, 2)) };
-        program->SetUniform3f(viewRows[r], row);
-      }
-      program->SetUniform4f("projectionX", projectionX);
-      program->SetUniform4f("projectionY", projectionY);
+      SetPixelRayUniforms(program, wcvc, vcdc);
       const float viewportSize[2] = { static_cast<float>(width), static_cast<float>(height) };
       program->SetUniform2f("viewportSize", viewportSize);
     }
@@ -3684,6 +3747,527 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   if (!ok)
   {
     vtkErrorMacro("The slicing passes could not be set up (float target or shaders failed)");
+    return;
+  }
+  stats->SetRendered(true);
+}
+
+//------------------------------------------------------------------------------
+// Several volumes in one scene (a vtkMultiVolume: input port i drawn with the vtkVolume of port
+// i, its property and its matrix). One set of view-aligned slices through the world box around
+// them all, on the world lattice at the finest volume's spacing; every slab holds each volume
+// that reaches into it, clamped to that volume's own chord, and the media add up in it
+// (vtkTextureSliceMultiFS.glsl), so overlapping volumes interleave exactly in depth. Composite,
+// one-component point data, each volume in one 3D texture.
+void vtkTextureSliceVolumeMapper::RenderMultiVolume(vtkRenderer* ren, vtkMultiVolume* multi)
+{
+  Internals& in = *this->Internal;
+  vtkTextureSliceRenderStatistics* stats = in.Statistics;
+  auto* win = ren ? vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow()) : nullptr;
+  if (!win)
+  {
+    vtkErrorMacro("Render needs an OpenGL render window");
+    return;
+  }
+  if (!multi->IsA("vtkTextureSliceMultiVolume") && !in.WarnedMultiVolumeClass)
+  {
+    in.WarnedMultiVolumeClass = true;
+    vtkWarningMacro("A plain vtkMultiVolume asks vtkGPUVolumeRayCastMapper for its bounds; use "
+                    "vtkTextureSliceMultiVolume with this mapper (same API)");
+  }
+  if (this->BlendMode != COMPOSITE_BLEND)
+  {
+    vtkErrorMacro("Several volumes are drawn in composite blend mode only (blend mode "
+      << this->BlendMode << ")");
+    return;
+  }
+  if (this->SlicingMode != VIEW_ALIGNED)
+  {
+    vtkErrorMacro("Several volumes need the view-aligned slicing mode");
+    return;
+  }
+  if ((this->Cropping || (this->ClippingPlanes && this->ClippingPlanes->GetNumberOfItems() > 0) ||
+        in.Region || this->PreIntegration) &&
+    !in.WarnedMultiUnsupported)
+  {
+    in.WarnedMultiUnsupported = true;
+    vtkWarningMacro("Cropping, clipping planes, a region of interest and pre-integration are not "
+                    "applied to several volumes yet: they are drawn whole, post-classified");
+  }
+  struct Item
+  {
+    int Port;
+    vtkImageData* Image;
+    vtkVolume* Volume;
+    vtkDataArray* Scalars;
+    int Dims[3];
+    vtkNew<vtkMatrix4x4> IndexToWorld;
+    double Inverse[3][3];
+  };
+  std::vector<std::unique_ptr<Item>> items;
+  for (int port = 0; port < this->GetNumberOfInputPorts(); ++port)
+  {
+    if (this->GetNumberOfInputConnections(port) == 0)
+    {
+      continue;
+    }
+    if (vtkAlgorithm* source = this->GetInputAlgorithm(port, 0))
+    {
+      source->Update();
+    }
+    auto* image = vtkImageData::SafeDownCast(this->GetInputDataObject(port, 0));
+    if (!image)
+    {
+      vtkErrorMacro("Input port " << port << " is not vtkImageData");
+      return;
+    }
+    vtkVolume* volume = multi->GetVolume(port);
+    if (!volume || !volume->GetProperty())
+    {
+      vtkErrorMacro("Input port " << port << " has no vtkVolume with a property in the "
+                                  << "vtkMultiVolume (SetVolume(volume, " << port << "))");
+      return;
+    }
+    auto item = std::unique_ptr<Item>(new Item);
+    item->Port = port;
+    item->Image = image;
+    item->Volume = volume;
+    image->GetDimensions(item->Dims);
+    if (item->Dims[0] < 2 || item->Dims[1] < 2 || item->Dims[2] < 2)
+    {
+      vtkErrorMacro("Input port " << port << " (" << item->Dims[0] << " x " << item->Dims[1]
+                                  << " x " << item->Dims[2]
+                                  << ") needs at least 2 points along every axis");
+      return;
+    }
+    int cellFlag = 0;
+    item->Scalars = vtkAbstractMapper::GetScalars(
+      image, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+    const vtkIdType points = static_cast<vtkIdType>(item->Dims[0]) * item->Dims[1] * item->Dims[2];
+    if (!item->Scalars || cellFlag == 1 || item->Scalars->GetNumberOfComponents() != 1 ||
+      item->Scalars->GetNumberOfTuples() != points)
+    {
+      vtkErrorMacro("Input port " << port << " needs one-component point scalars, one per point"
+                                  << " (several volumes take no cell data or components yet)");
+      return;
+    }
+    vtkMatrix4x4::Multiply4x4(
+      volume->GetMatrix(), image->GetIndexToPhysicalMatrix(), item->IndexToWorld);
+    double linear[3][3];
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        linear[r][c] = item->IndexToWorld->GetElement(r, c);
+      }
+    }
+    vtkMath::Invert3x3(linear, item->Inverse);
+    items.push_back(std::move(item));
+  }
+  if (items.empty())
+  {
+    vtkErrorMacro("The vtkMultiVolume's mapper has no input");
+    return;
+  }
+
+  // Textures and tables (uploaded when the data or the transfer function changed).
+  GLint maxSize = 0;
+  glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &maxSize);
+  long long textureBytes = 0;
+  vtkIdType uploaded = 0;
+  double minEdge = VTK_DOUBLE_MAX;
+  for (const auto& item : items)
+  {
+    Internals::MultiSlot& slot = in.Multi[item->Port];
+    textureBytes += static_cast<long long>(item->Scalars->GetNumberOfTuples()) *
+      vtkScalarTextureEncoder::BytesPerTexelForType(item->Scalars->GetDataType());
+    if (item->Dims[0] > maxSize || item->Dims[1] > maxSize || item->Dims[2] > maxSize ||
+      textureBytes > this->MaxMemoryInBytes)
+    {
+      vtkErrorMacro("Input port " << item->Port << " (" << item->Dims[0] << " x " << item->Dims[1]
+                                  << " x " << item->Dims[2] << ") does not fit "
+                                  << (textureBytes > this->MaxMemoryInBytes
+                                         ? "MaxMemoryInBytes beside the other volumes"
+                                         : "one 3D texture")
+                                  << " (several volumes are not bricked yet)");
+      return;
+    }
+    if (slot.Array != item->Scalars || slot.ArrayMTime != item->Scalars->GetMTime() ||
+      !slot.Texture->GetHandle() || slot.Texture->GetContext() != win)
+    {
+      slot.Array = nullptr;
+      if (!slot.Encoder->Encode(item->Scalars, 0))
+      {
+        vtkErrorMacro("The scalars of input port "
+          << item->Port << " cannot be uploaded: " << in.TakeHelperError());
+        return;
+      }
+      static const int types[3] = { VTK_UNSIGNED_CHAR, VTK_UNSIGNED_SHORT, VTK_FLOAT };
+      const int format = slot.Encoder->GetFormat();
+      vtkTextureObject* tex = slot.Texture;
+      tex->ReleaseGraphicsResources(win);
+      tex->SetContext(win);
+      tex->SetInternalFormat(kInternalFormats[format][0]);
+      tex->SetWrapS(vtkTextureObject::ClampToEdge);
+      tex->SetWrapT(vtkTextureObject::ClampToEdge);
+      tex->SetWrapR(vtkTextureObject::ClampToEdge);
+      GLint alignment = 4, binding = 0;
+      glGetIntegerv(GL_UNPACK_ALIGNMENT, &alignment);
+      glGetIntegerv(GL_TEXTURE_BINDING_3D, &binding);
+      const bool ok = tex->Create3DFromRaw(item->Dims[0], item->Dims[1], item->Dims[2], 1,
+        types[format], const_cast<std::uint8_t*>(slot.Encoder->GetTexels().data()));
+      glPixelStorei(GL_UNPACK_ALIGNMENT, alignment);
+      glBindTexture(GL_TEXTURE_3D, static_cast<GLuint>(binding));
+      if (!ok)
+      {
+        vtkErrorMacro("Uploading the volume of input port " << item->Port << " failed");
+        return;
+      }
+      slot.Array = item->Scalars;
+      slot.ArrayMTime = item->Scalars->GetMTime();
+      uploaded += static_cast<vtkIdType>(slot.Encoder->GetTexels().size());
+    }
+    vtkVolumeProperty* property = item->Volume->GetProperty();
+    vtkTransferFunctionAdaptor* adaptor = slot.Adaptor;
+    adaptor->SetVolumeProperty(property, 0);
+    adaptor->SetSampleDistance(property->GetScalarOpacityUnitDistance(0));
+    if (!adaptor->Update())
+    {
+      vtkErrorMacro("The transfer function of input port "
+        << item->Port << " cannot be tabulated: " << in.TakeHelperError());
+      return;
+    }
+    vtkTextureObject* table = in.TableTextures[item->Port];
+    if (slot.TableBuild != adaptor->GetBuildCount() || !table->GetHandle() ||
+      table->GetContext() != win)
+    {
+      table->ReleaseGraphicsResources(win);
+      table->SetContext(win);
+      table->SetInternalFormat(GL_RGBA32F);
+      table->SetWrapS(vtkTextureObject::ClampToEdge);
+      const int filter =
+        adaptor->GetInterpolate() ? vtkTextureObject::Linear : vtkTextureObject::Nearest;
+      table->SetMinificationFilter(filter);
+      table->SetMagnificationFilter(filter);
+      if (!table->Create1DFromRaw(
+            adaptor->GetTableSize(), 4, VTK_FLOAT, const_cast<float*>(adaptor->GetTable())))
+      {
+        vtkErrorMacro(
+          "Uploading the transfer-function table of input port " << item->Port << " failed");
+        return;
+      }
+      slot.TableBuild = adaptor->GetBuildCount();
+      in.Tables[item->Port] = Internals::TableState(); // the one-volume path uploads its own again
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      minEdge = std::min(minEdge, ColumnNorm(item->IndexToWorld, a));
+    }
+  }
+  in.UploadedArray = nullptr; // the one-volume path's tables and textures are not these
+  stats->SetVolumeBytesUploaded(uploaded);
+  stats->SetVolumeTextureBytes(textureBytes);
+
+  // The world box around every volume, its centre the model origin; the slices.
+  double world[6] = { VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX,
+    VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
+  for (const auto& item : items)
+  {
+    int extent[6];
+    item->Image->GetExtent(extent);
+    for (int corner = 0; corner < 8; ++corner)
+    {
+      const double p[4] = { static_cast<double>(extent[corner & 1 ? 1 : 0]),
+        static_cast<double>(extent[corner & 2 ? 3 : 2]),
+        static_cast<double>(extent[corner & 4 ? 5 : 4]), 1.0 };
+      double w[4];
+      item->IndexToWorld->MultiplyPoint(p, w);
+      for (int a = 0; a < 3; ++a)
+      {
+        world[2 * a] = std::min(world[2 * a], w[a]);
+        world[2 * a + 1] = std::max(world[2 * a + 1], w[a]);
+      }
+    }
+  }
+  if (this->SlicesPerVoxel <= 0.0 && !in.WarnedMultiUnsupported)
+  {
+    in.WarnedMultiUnsupported = true;
+    vtkWarningMacro("The automatic slice count is for one volume: several are drawn at one slice "
+                    "per voxel");
+  }
+  const double slicesPerVoxel = this->SlicesPerVoxel > 0.0 ? this->SlicesPerVoxel : 1.0;
+  const double spacing = minEdge / slicesPerVoxel;
+  const double centre[3] = { 0.5 * (world[0] + world[1]), 0.5 * (world[2] + world[3]),
+    0.5 * (world[4] + world[5]) };
+  vtkCamera* camera = ren->GetActiveCamera();
+  vtkViewAlignedSliceGeometry* geometry = in.Geometry;
+  vtkNew<vtkMatrix4x4> identity;
+  geometry->SetBoxToWorldMatrix(identity);
+  geometry->SetCamera(camera);
+  geometry->SetSliceSpacing(spacing);
+  geometry->SetClippingPlanes(nullptr);
+  geometry->SetCropping(false);
+  const double grown[6] = { world[0] - spacing, world[1] + spacing, world[2] - spacing,
+    world[3] + spacing, world[4] - spacing, world[5] + spacing };
+  geometry->SetBoxBounds(grown);
+  if (!geometry->Update())
+  {
+    vtkErrorMacro("The slice geometry could not be built: " << in.TakeHelperError());
+    return;
+  }
+  stats->SetSliceSpacing(spacing);
+  stats->SetSlicesPerVoxel(slicesPerVoxel);
+  stats->SetNumberOfVolumes(static_cast<int>(items.size()));
+  if (geometry->GetNumberOfTriangles() == 0)
+  {
+    stats->SetRendered(true);
+    this->EmptyResults(ren, false);
+    return;
+  }
+  std::vector<float> positions, boxCoords; // each volume maps positions to its own texture
+  geometry->ExpandTriangles(positions, boxCoords, centre);
+  double normal[3];
+  geometry->GetSliceNormal(normal);
+
+  int width = 0, height = 0, originX = 0, originY = 0;
+  ren->GetTiledSizeAndOrigin(&width, &height, &originX, &originY);
+  if (width < 1 || height < 1)
+  {
+    return;
+  }
+  vtkOpenGLState* state = win->GetState();
+  vtkOpenGLState::ScopedglEnableDisable blendSaver(state, GL_BLEND);
+  vtkOpenGLState::ScopedglEnableDisable depthSaver(state, GL_DEPTH_TEST);
+  vtkOpenGLState::ScopedglEnableDisable cullSaver(state, GL_CULL_FACE);
+  vtkOpenGLState::ScopedglEnableDisable scissorSaver(state, GL_SCISSOR_TEST);
+  vtkOpenGLState::ScopedglBlendFuncSeparate blendFuncSaver(state);
+  vtkOpenGLState::ScopedglViewport viewportSaver(state);
+  vtkOpenGLState::ScopedglDepthMask depthMaskSaver(state);
+  vtkOpenGLState::ScopedglClearColor clearColorSaver(state);
+  GLint blendEquationRGB = GL_FUNC_ADD, blendEquationAlpha = GL_FUNC_ADD;
+  glGetIntegerv(GL_BLEND_EQUATION_RGB, &blendEquationRGB);
+  glGetIntegerv(GL_BLEND_EQUATION_ALPHA, &blendEquationAlpha);
+
+  const bool useDepth = this->CaptureSceneDepth(win, width, height, originX, originY);
+  vtkMatrix4x4 *wcvc, *vcdc, *wcdc;
+  vtkMatrix3x3* norms;
+  static_cast<vtkOpenGLCamera*>(camera)->GetKeyMatrices(ren, wcvc, norms, vcdc, wcdc);
+  vtkNew<vtkMatrix4x4> shiftT, mcdc;
+  shiftT->SetElement(3, 0, centre[0]);
+  shiftT->SetElement(3, 1, centre[1]);
+  shiftT->SetElement(3, 2, centre[2]);
+  vtkMatrix4x4::Multiply4x4(shiftT, wcdc, mcdc);
+  double eye[3], dop[3];
+  camera->GetPosition(eye);
+  camera->GetDirectionOfProjection(dop);
+  const float eyeF[3] = { static_cast<float>(eye[0] - centre[0]),
+    static_cast<float>(eye[1] - centre[1]), static_cast<float>(eye[2] - centre[2]) };
+  const float dopF[3] = { static_cast<float>(dop[0]), static_cast<float>(dop[1]),
+    static_cast<float>(dop[2]) };
+  const float normalF[3] = { static_cast<float>(normal[0]), static_cast<float>(normal[1]),
+    static_cast<float>(normal[2]) };
+  const double nearDistance = camera->GetClippingRange()[0];
+  const double farDistance = camera->GetClippingRange()[1];
+  const int parallel = camera->GetParallelProjection() ? 1 : 0;
+
+  state->PushFramebufferBindings();
+  state->vtkglDisable(GL_SCISSOR_TEST);
+  state->vtkglDisable(GL_DEPTH_TEST);
+  state->vtkglDisable(GL_CULL_FACE);
+  state->vtkglDepthMask(GL_FALSE);
+  bool ok = Internals::EnsureTarget(win, in.AccumulationTexture, in.AccumulationFBO, width, height);
+  for (const auto& item : items)
+  {
+    ok = ok && Internals::AllocateTarget(win, in.Multi[item->Port].Chord, width, height);
+  }
+  if (ok && !in.Chords)
+  {
+    in.Chords.reset(new vtkOpenGLQuadHelper(
+      win, vtkTextureSliceResolveVS, WithDefines(vtkTextureSliceChordFS, 0).c_str(), ""));
+  }
+  // Each volume's chord: its box through its own matrix.
+  float rows[Internals::MaxVolumes][3][3];
+  float textureRows[4 * Internals::MaxVolumes * 3] = {};
+  for (size_t v = 0; v < items.size() && ok; ++v)
+  {
+    const Item& item = *items[v];
+    int extent[6];
+    item.Image->GetExtent(extent);
+    double width3[3], origin[3];
+    {
+      // The model origin (the world centre) in this volume's index coordinates.
+      vtkNew<vtkMatrix4x4> worldToIndex;
+      vtkMatrix4x4::Invert(item.IndexToWorld, worldToIndex);
+      const double c4[4] = { centre[0], centre[1], centre[2], 1.0 };
+      double i4[4];
+      worldToIndex->MultiplyPoint(c4, i4);
+      std::copy(i4, i4 + 3, origin);
+    }
+    float boxOfOrigin[3];
+    for (int r = 0; r < 3; ++r)
+    {
+      width3[r] = extent[2 * r + 1] - extent[2 * r];
+      boxOfOrigin[r] = static_cast<float>((origin[r] - extent[2 * r]) / width3[r]);
+      for (int c = 0; c < 3; ++c)
+      {
+        rows[v][r][c] = static_cast<float>(item.Inverse[r][c] / width3[r]);
+      }
+      // Texture coordinate r = (index - extent low + 1/2) / points: index = origin + inverse * p.
+      const double points = item.Dims[r];
+      float* row = textureRows + 4 * (3 * v + r);
+      for (int c = 0; c < 3; ++c)
+      {
+        row[c] = static_cast<float>(item.Inverse[r][c] / points);
+      }
+      row[3] = static_cast<float>((origin[r] - extent[2 * r] + 0.5) / points);
+    }
+    in.MultiChordFBO->SetContext(win);
+    in.MultiChordFBO->Bind(GL_FRAMEBUFFER);
+    in.MultiChordFBO->AddColorAttachment(0, in.Multi[item.Port].Chord);
+    in.MultiChordFBO->ActivateDrawBuffer(0);
+    ok = in.MultiChordFBO->CheckFrameBufferStatus(GL_FRAMEBUFFER) != 0;
+    if (!ok)
+    {
+      break;
+    }
+    state->vtkglViewport(0, 0, width, height);
+    state->vtkglDisable(GL_BLEND);
+    state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+    state->vtkglClear(GL_COLOR_BUFFER_BIT);
+    win->GetShaderCache()->ReadyShaderProgram(in.Chords->Program);
+    vtkShaderProgram* chords = in.Chords->Program;
+    ok = chords && chords->GetCompiled();
+    if (!ok)
+    {
+      break;
+    }
+    in.DepthTexture->Activate();
+    chords->SetUniformi("sceneDepth", in.DepthTexture->GetTextureUnit());
+    chords->SetUniformi("useSceneDepth", useDepth ? 1 : 0);
+    chords->SetUniform3f("directionToBox0", rows[v][0]);
+    chords->SetUniform3f("directionToBox1", rows[v][1]);
+    chords->SetUniform3f("directionToBox2", rows[v][2]);
+    chords->SetUniform3f("sliceNormalWC", normalF);
+    chords->SetUniform3f("eyeWC", eyeF);
+    chords->SetUniform3f("viewDirectionWC", dopF);
+    chords->SetUniformi("parallelProjection", parallel);
+    SetChordCameraUniforms(chords, wcvc, vcdc, nearDistance, farDistance);
+    const float low[3] = { 0.0f, 0.0f, 0.0f }, high[3] = { 1.0f, 1.0f, 1.0f };
+    chords->SetUniform3f("boxOfOrigin", boxOfOrigin);
+    chords->SetUniform3f("boxLow", low);
+    chords->SetUniform3f("boxHigh", high);
+    chords->SetUniformi("numberOfClipPlanes", 0);
+    in.Chords->Render();
+    in.DepthTexture->Deactivate();
+  }
+
+  // The slices, back to front, OVER into the accumulation target.
+  vtkShaderProgram* program = nullptr;
+  if (ok)
+  {
+    in.AccumulationFBO->Bind(GL_FRAMEBUFFER);
+    in.AccumulationFBO->ActivateDrawBuffer(0);
+    state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+    state->vtkglClear(GL_COLOR_BUFFER_BIT);
+    state->vtkglEnable(GL_BLEND);
+    state->vtkglBlendEquation(GL_FUNC_ADD);
+    state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    program = win->GetShaderCache()->ReadyShaderProgram(
+      in.Shader(in.SliceVS, vtkTextureSliceVS, 0).c_str(), vtkTextureSliceMultiFS, "");
+    ok = program != nullptr;
+  }
+  if (ok)
+  {
+    program->SetUniformMatrix("MCDCMatrix", mcdc);
+    program->SetUniformi("constantDepth", 0);
+    const float one[3] = { 1.0f, 1.0f, 1.0f }, zero[3] = { 0.0f, 0.0f, 0.0f };
+    program->SetUniform3f("boxCoordScale", one);
+    program->SetUniform3f("boxCoordShift", zero);
+    program->SetUniform3f("texScale", one);
+    program->SetUniform3f("texShift", zero);
+    program->SetUniformi("numberOfVolumes", static_cast<int>(items.size()));
+    program->SetUniform4fv(
+      "textureRows", 3 * Internals::MaxVolumes, reinterpret_cast<float(*)[4]>(textureRows));
+    float valueToTables[Internals::MaxVolumes][2] = {};
+    float units[Internals::MaxVolumes] = { 1, 1, 1, 1 };
+    for (size_t v = 0; v < items.size(); ++v)
+    {
+      const Internals::MultiSlot& slot = in.Multi[items[v]->Port];
+      double tScale, tShift;
+      slot.Adaptor->GetTextureCoordinateTransform(tScale, tShift);
+      valueToTables[v][0] = static_cast<float>(slot.Encoder->GetValueScale() * tScale);
+      valueToTables[v][1] = static_cast<float>(slot.Encoder->GetValueShift() * tScale + tShift);
+      units[v] =
+        static_cast<float>(items[v]->Volume->GetProperty()->GetScalarOpacityUnitDistance(0));
+    }
+    program->SetUniform2fv("valueToTable", Internals::MaxVolumes, valueToTables);
+    program->SetUniform1fv("unitDistance", Internals::MaxVolumes, units);
+    program->SetUniform3f("eyeWC", eyeF);
+    program->SetUniform3f("viewDirectionWC", dopF);
+    program->SetUniformi("parallelProjection", parallel);
+    program->SetUniform3f("sliceNormalWC", normalF);
+    program->SetUniformf("sliceSpacing", static_cast<float>(spacing));
+    double nearPoint[3];
+    for (int c = 0; c < 3; ++c)
+    {
+      nearPoint[c] = eye[c] + nearDistance * dop[c] - centre[c];
+    }
+    program->SetUniformf("nearPlane", static_cast<float>(vtkMath::Dot(normal, nearPoint)));
+    // Volume v on its own units; the samplers of absent volumes share volume 0's.
+    const char* volumes[4] = { "volume0", "volume1", "volume2", "volume3" };
+    const char* tables[4] = { "table0", "table1", "table2", "table3" };
+    const char* chordNames[4] = { "chords0", "chords1", "chords2", "chords3" };
+    for (size_t v = 0; v < items.size(); ++v)
+    {
+      const int port = items[v]->Port;
+      in.Multi[port].Texture->Activate();
+      const GLint filter =
+        items[v]->Volume->GetProperty()->GetInterpolationType() == VTK_NEAREST_INTERPOLATION
+        ? GL_NEAREST
+        : GL_LINEAR;
+      glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, filter);
+      glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, filter);
+      in.TableTextures[port]->Activate();
+      in.Multi[port].Chord->Activate();
+    }
+    for (int v = 0; v < Internals::MaxVolumes; ++v)
+    {
+      const int port = items[static_cast<size_t>(v) < items.size() ? v : 0]->Port;
+      program->SetUniformi(volumes[v], in.Multi[port].Texture->GetTextureUnit());
+      program->SetUniformi(tables[v], in.TableTextures[port]->GetTextureUnit());
+      program->SetUniformi(chordNames[v], in.Multi[port].Chord->GetTextureUnit());
+    }
+    if (program != in.LastSliceProgram)
+    {
+      in.VAO->ShaderProgramChanged();
+      in.LastSliceProgram = program;
+    }
+    in.VAO->Bind();
+    in.PositionVBO->Upload(positions, vtkOpenGLBufferObject::ArrayBuffer);
+    in.VAO->AddAttributeArray(
+      program, in.PositionVBO, "vertexMC", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(positions.size() / 3));
+    in.VAO->Release();
+    for (const auto& item : items)
+    {
+      in.Multi[item->Port].Texture->Deactivate();
+      in.TableTextures[item->Port]->Deactivate();
+      in.Multi[item->Port].Chord->Deactivate();
+    }
+    stats->SetSlicesDrawn(geometry->GetNumberOfSlices());
+    stats->SetVerticesDrawn(static_cast<vtkIdType>(positions.size() / 3));
+  }
+  const float valueToTable0[2] = { 0.0f, 0.0f };
+  ok = ok &&
+    this->Resolve(
+      win, SB_COMPOSITE, items[0]->Port, valueToTable0, 0.0, width, height, originX, originY);
+  state->PopFramebufferBindings();
+  state->vtkglBlendEquationSeparate(
+    static_cast<unsigned int>(blendEquationRGB), static_cast<unsigned int>(blendEquationAlpha));
+  if (!ok)
+  {
+    vtkErrorMacro("The slicing passes of several volumes could not be set up (float target or "
+                  "shaders failed)");
     return;
   }
   stats->SetRendered(true);

@@ -83,6 +83,8 @@
 
 class vtkDataArray;
 class vtkDataSet;
+class vtkInformation;
+class vtkMultiVolume;
 class vtkImageData;
 class vtkOpenGLRenderWindow;
 class vtkShaderProgram;
@@ -228,6 +230,21 @@ public:
 
   ///@{
   /**
+   * The image of input port `port` (0 to 3): several volumes in one scene, each drawn with the
+   * vtkVolume a vtkTextureSliceMultiVolume holds for that port (VTK's vtkMultiVolume
+   * convention; SetInputConnection(port, output) works as well). Port 0 is SetInputData(image)'s.
+   * Several volumes are composited together, each clamped to its own box and sampled through
+   * its own matrix and property, their media adding up where they overlap: view-aligned
+   * composite, one-component point data, each volume in one 3D texture (not bricked); cropping,
+   * clipping planes, a region of interest and pre-integration are not applied to them yet (a
+   * warning says so).
+   */
+  using vtkVolumeMapper::SetInputData;
+  void SetInputData(int port, vtkImageData* image);
+  ///@}
+
+  ///@{
+  /**
    * A region of interest: only the part of the volume inside it is drawn (OpenGL Volumizer's
    * volume *geometry*). A vtkUnstructuredGrid of VTK_TETRA cells (their union) or a closed
    * vtkPolyData surface (what it encloses), in the coordinates of the input's points (the
@@ -267,6 +284,7 @@ public:
 protected:
   vtkTextureSliceVolumeMapper();
   ~vtkTextureSliceVolumeMapper() override;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
 
   int SlicingMode = VIEW_ALIGNED;
   double SlicesPerVoxel = 1.0;
@@ -307,6 +325,7 @@ private:
   double InteractiveReduction(vtkVolume* vol);
   bool BrickVisible(
     vtkOpenGLRenderWindow* window, int brick, const SliceFrame& frame, vtkMatrix4x4* mcdc);
+  void RenderMultiVolume(vtkRenderer* ren, vtkMultiVolume* multi);
   int PeelRegion(vtkOpenGLRenderWindow* window, const SliceFrame& frame, vtkMatrix4x4* mcdc,
     const double normal[3], const double eye[3], const double viewDirection[3], bool parallel,
     bool eyeInside, int width, int height);

@@ -1,0 +1,445 @@
+#include "vtkMultiVolumeReferenceIntegrator.h"
+
+#include "vtkAbstractMapper.h"
+#include "vtkCamera.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkImageData.h"
+#include "vtkMatrix4x4.h"
+#include "vtkObjectFactory.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkSMPThreadLocalObject.h"
+#include "vtkSMPTools.h"
+#include "vtkVolumeProperty.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+vtkStandardNewMacro(vtkMultiVolumeReferenceIntegrator);
+
+namespace
+{
+// One volume as the rays read it.
+struct Field
+{
+  double W2I[12];             // world -> continuous index (from the extent's first point)
+  double Hi[3];               // the box in those indices: [0, Hi]
+  int Dims[3];                // points
+  std::vector<double> Values; // point values, x fastest
+  bool Linear = true;
+  double Unit = 1.0;
+  vtkPiecewiseFunction* Opacity = nullptr; // the property's (copied per thread)
+  vtkColorTransferFunction* Color = nullptr;
+  vtkPiecewiseFunction* Gray = nullptr;
+
+  double Sample(const double p[3]) const
+  {
+    if (!this->Linear)
+    {
+      vtkIdType idx[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        idx[a] = std::min<vtkIdType>(this->Dims[a] - 1,
+          std::max<vtkIdType>(0, static_cast<vtkIdType>(std::floor(p[a] + 0.5))));
+      }
+      return this
+        ->Values[static_cast<size_t>((idx[2] * this->Dims[1] + idx[1]) * this->Dims[0] + idx[0])];
+    }
+    vtkIdType i0[3];
+    double f[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      const double c = std::min(std::max(p[a], 0.0), this->Hi[a]);
+      i0[a] = std::min<vtkIdType>(this->Dims[a] - 2, static_cast<vtkIdType>(std::floor(c)));
+      f[a] = c - static_cast<double>(i0[a]);
+    }
+    const vtkIdType sx = 1, sy = this->Dims[0],
+                    sz = static_cast<vtkIdType>(this->Dims[0]) * this->Dims[1];
+    const double* v = this->Values.data() + i0[2] * sz + i0[1] * sy + i0[0];
+    auto lerp = [](double a, double b, double t) { return a + (b - a) * t; };
+    const double c00 = lerp(v[0], v[sx], f[0]), c10 = lerp(v[sy], v[sy + sx], f[0]);
+    const double c01 = lerp(v[sz], v[sz + sx], f[0]), c11 = lerp(v[sz + sy], v[sz + sy + sx], f[0]);
+    return lerp(lerp(c00, c10, f[1]), lerp(c01, c11, f[1]), f[2]);
+  }
+};
+
+struct RowWorker
+{
+  const std::vector<Field>* Fields;
+  double InvProj[16];
+  int W, H;
+  double Step;
+  double* Out;
+  vtkSMPThreadLocalObject<vtkPiecewiseFunction> LocalOpacity[8];
+  vtkSMPThreadLocalObject<vtkColorTransferFunction> LocalColor[8];
+  vtkSMPThreadLocalObject<vtkPiecewiseFunction> LocalGray[8];
+
+  void Initialize()
+  {
+    for (size_t i = 0; i < this->Fields->size(); ++i)
+    {
+      const Field& f = (*this->Fields)[i];
+      this->LocalOpacity[i].Local()->DeepCopy(f.Opacity);
+      if (f.Color)
+      {
+        this->LocalColor[i].Local()->DeepCopy(f.Color);
+      }
+      else
+      {
+        this->LocalGray[i].Local()->DeepCopy(f.Gray);
+      }
+    }
+  }
+
+  void operator()(vtkIdType rowBegin, vtkIdType rowEnd)
+  {
+    const std::vector<Field>& fields = *this->Fields;
+    const size_t n = fields.size();
+    std::vector<double> cuts, tin(n), tout(n), o(3 * n), d(3 * n);
+    for (vtkIdType j = rowBegin; j < rowEnd; ++j)
+    {
+      for (int i = 0; i < this->W; ++i)
+      {
+        double* out = this->Out + 4 * (j * this->W + i);
+        out[0] = out[1] = out[2] = out[3] = 0.0;
+        const double x = (i + 0.5) / this->W * 2.0 - 1.0, y = (j + 0.5) / this->H * 2.0 - 1.0;
+        double ends[2][3];
+        bool ok = true;
+        for (int e = 0; e < 2 && ok; ++e)
+        {
+          const double ndc[4] = { x, y, e == 0 ? -1.0 : 1.0, 1.0 };
+          double p[4];
+          for (int r = 0; r < 4; ++r)
+          {
+            p[r] = this->InvProj[4 * r] * ndc[0] + this->InvProj[4 * r + 1] * ndc[1] +
+              this->InvProj[4 * r + 2] * ndc[2] + this->InvProj[4 * r + 3] * ndc[3];
+          }
+          ok = p[3] != 0.0 && std::isfinite(p[3]);
+          for (int k = 0; k < 3 && ok; ++k)
+          {
+            ends[e][k] = p[k] / p[3];
+          }
+        }
+        if (!ok)
+        {
+          continue;
+        }
+        double dir[3] = { ends[1][0] - ends[0][0], ends[1][1] - ends[0][1],
+          ends[1][2] - ends[0][2] };
+        const double tmax = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+        if (!(tmax > 0.0))
+        {
+          continue;
+        }
+        for (double& c : dir)
+        {
+          c /= tmax;
+        }
+        // Each volume's chord and cell faces along the ray.
+        cuts.clear();
+        for (size_t v = 0; v < n; ++v)
+        {
+          const Field& f = fields[v];
+          double a = 0.0, b = tmax;
+          for (int k = 0; k < 3; ++k)
+          {
+            const double* r = f.W2I + 4 * k;
+            o[3 * v + k] = r[0] * ends[0][0] + r[1] * ends[0][1] + r[2] * ends[0][2] + r[3];
+            d[3 * v + k] = r[0] * dir[0] + r[1] * dir[1] + r[2] * dir[2];
+            const double ok0 = o[3 * v + k], dk = d[3 * v + k];
+            if (dk == 0.0)
+            {
+              if (ok0 < 0.0 || ok0 > f.Hi[k])
+              {
+                b = -1.0;
+              }
+              continue;
+            }
+            double t1 = (0.0 - ok0) / dk, t2 = (f.Hi[k] - ok0) / dk;
+            if (t1 > t2)
+            {
+              std::swap(t1, t2);
+            }
+            a = std::max(a, t1);
+            b = std::min(b, t2);
+          }
+          tin[v] = a;
+          tout[v] = b;
+          if (!(a < b))
+          {
+            continue;
+          }
+          cuts.push_back(a);
+          cuts.push_back(b);
+          const double offset = f.Linear ? 0.0 : 0.5;
+          for (int k = 0; k < 3; ++k)
+          {
+            const double dk = d[3 * v + k];
+            if (dk == 0.0)
+            {
+              continue;
+            }
+            const double pa = o[3 * v + k] + dk * a, pb = o[3 * v + k] + dk * b;
+            for (double m = std::floor(std::min(pa, pb) - offset) + 1.0;
+                 m + offset < std::max(pa, pb); m += 1.0)
+            {
+              cuts.push_back((m + offset - o[3 * v + k]) / dk);
+            }
+          }
+        }
+        if (cuts.empty())
+        {
+          continue;
+        }
+        std::sort(cuts.begin(), cuts.end());
+        double I[3] = { 0.0, 0.0, 0.0 }, T = 1.0;
+        bool done = false;
+        for (size_t c = 0; c + 1 < cuts.size() && !done; ++c)
+        {
+          const double a = cuts[c], b = cuts[c + 1];
+          if (!(b > a))
+          {
+            continue;
+          }
+          const int steps = std::max(1, static_cast<int>(std::ceil((b - a) / this->Step)));
+          const double h = (b - a) / steps;
+          for (int s = 0; s < steps && !done; ++s)
+          {
+            const double t = a + (s + 0.5) * h;
+            double mu = 0.0, E[3] = { 0.0, 0.0, 0.0 };
+            for (size_t v = 0; v < n && !done; ++v)
+            {
+              if (!(t >= tin[v] && t <= tout[v]))
+              {
+                continue;
+              }
+              const Field& f = fields[v];
+              const double p[3] = { o[3 * v] + t * d[3 * v], o[3 * v + 1] + t * d[3 * v + 1],
+                o[3 * v + 2] + t * d[3 * v + 2] };
+              const double value = f.Sample(p);
+              if (!std::isfinite(value))
+              {
+                continue;
+              }
+              const double alpha = this->LocalOpacity[v].Local()->GetValue(value);
+              double rgb[3];
+              if (f.Color)
+              {
+                this->LocalColor[v].Local()->GetColor(value, rgb);
+              }
+              else
+              {
+                rgb[0] = rgb[1] = rgb[2] = this->LocalGray[v].Local()->GetValue(value);
+              }
+              if (alpha >= 1.0)
+              {
+                // Opaque here: the rest of the light comes from this point.
+                for (int k = 0; k < 3; ++k)
+                {
+                  I[k] += T * rgb[k];
+                }
+                T = 0.0;
+                done = true;
+                break;
+              }
+              if (alpha <= 0.0)
+              {
+                continue;
+              }
+              const double m = -std::log1p(-alpha) / f.Unit;
+              mu += m;
+              for (int k = 0; k < 3; ++k)
+              {
+                E[k] += m * rgb[k];
+              }
+            }
+            if (done || !(mu > 0.0))
+            {
+              continue;
+            }
+            const double absorbed = -std::expm1(-mu * h);
+            for (int k = 0; k < 3; ++k)
+            {
+              I[k] += T * absorbed * E[k] / mu;
+            }
+            T *= 1.0 - absorbed;
+            done = T < 1e-12;
+          }
+        }
+        out[0] = I[0];
+        out[1] = I[1];
+        out[2] = I[2];
+        out[3] = 1.0 - T;
+      }
+    }
+  }
+
+  void Reduce() {}
+};
+}
+
+//------------------------------------------------------------------------------
+vtkMultiVolumeReferenceIntegrator::vtkMultiVolumeReferenceIntegrator() = default;
+vtkMultiVolumeReferenceIntegrator::~vtkMultiVolumeReferenceIntegrator() = default;
+
+void vtkMultiVolumeReferenceIntegrator::AddVolume(
+  vtkImageData* image, vtkVolumeProperty* property, vtkMatrix4x4* matrix)
+{
+  this->Volumes.push_back({ image, property, matrix });
+  this->Modified();
+}
+
+void vtkMultiVolumeReferenceIntegrator::RemoveAllVolumes()
+{
+  this->Volumes.clear();
+  this->Modified();
+}
+
+void vtkMultiVolumeReferenceIntegrator::SetCamera(vtkCamera* camera)
+{
+  if (this->Camera != camera)
+  {
+    this->Camera = camera;
+    this->Modified();
+  }
+}
+
+vtkCamera* vtkMultiVolumeReferenceIntegrator::GetCamera()
+{
+  return this->Camera;
+}
+
+vtkImageData* vtkMultiVolumeReferenceIntegrator::GetOutput()
+{
+  return this->Output;
+}
+
+//------------------------------------------------------------------------------
+int vtkMultiVolumeReferenceIntegrator::Render()
+{
+  if (this->Volumes.empty() || this->Volumes.size() > 8)
+  {
+    vtkErrorMacro("Render: add 1 to 8 volumes (there are " << this->Volumes.size() << ")");
+    return 0;
+  }
+  if (!this->Camera)
+  {
+    vtkErrorMacro("Render: no camera");
+    return 0;
+  }
+  const int w = this->ImageSize[0], h = this->ImageSize[1];
+  if (w < 1 || h < 1)
+  {
+    vtkErrorMacro("Render: ImageSize " << w << " x " << h << " must be positive");
+    return 0;
+  }
+  std::vector<Field> fields(this->Volumes.size());
+  double finest = std::numeric_limits<double>::max();
+  for (size_t v = 0; v < this->Volumes.size(); ++v)
+  {
+    const Input& in = this->Volumes[v];
+    Field& f = fields[v];
+    if (!in.Image || !in.Property)
+    {
+      vtkErrorMacro("Render: volume " << v << " has no image or no property");
+      return 0;
+    }
+    vtkDataArray* scalars = in.Image->GetPointData()->GetScalars();
+    in.Image->GetDimensions(f.Dims);
+    const vtkIdType points = static_cast<vtkIdType>(f.Dims[0]) * f.Dims[1] * f.Dims[2];
+    if (!scalars || scalars->GetNumberOfComponents() != 1 ||
+      scalars->GetNumberOfTuples() != points || f.Dims[0] < 2 || f.Dims[1] < 2 || f.Dims[2] < 2)
+    {
+      vtkErrorMacro("Render: volume " << v
+                                      << " needs one-component point scalars on at least 2 points "
+                                         "along every axis");
+      return 0;
+    }
+    f.Values.resize(static_cast<size_t>(points));
+    for (vtkIdType p = 0; p < points; ++p)
+    {
+      f.Values[static_cast<size_t>(p)] = scalars->GetComponent(p, 0);
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      f.Hi[a] = f.Dims[a] - 1.0;
+    }
+    // World -> index from the extent's first point: (volume matrix * index-to-physical)^-1.
+    vtkNew<vtkMatrix4x4> toWorld, toIndex;
+    if (in.Matrix)
+    {
+      vtkMatrix4x4::Multiply4x4(in.Matrix, in.Image->GetIndexToPhysicalMatrix(), toWorld);
+    }
+    else
+    {
+      toWorld->DeepCopy(in.Image->GetIndexToPhysicalMatrix());
+    }
+    if (toWorld->Determinant() == 0.0)
+    {
+      vtkErrorMacro("Render: volume " << v << "'s index-to-world transform is singular");
+      return 0;
+    }
+    vtkMatrix4x4::Invert(toWorld, toIndex);
+    int extent[6];
+    in.Image->GetExtent(extent);
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        f.W2I[4 * r + c] = toIndex->GetElement(r, c);
+      }
+      f.W2I[4 * r + 3] -= extent[2 * r];
+      const double edge = std::sqrt(toWorld->GetElement(0, r) * toWorld->GetElement(0, r) +
+        toWorld->GetElement(1, r) * toWorld->GetElement(1, r) +
+        toWorld->GetElement(2, r) * toWorld->GetElement(2, r));
+      finest = std::min(finest, edge);
+    }
+    f.Linear = in.Property->GetInterpolationType() != VTK_NEAREST_INTERPOLATION;
+    f.Unit = in.Property->GetScalarOpacityUnitDistance(0);
+    if (!(f.Unit > 0.0))
+    {
+      vtkErrorMacro(
+        "Render: volume " << v << "'s ScalarOpacityUnitDistance " << f.Unit << " must be positive");
+      return 0;
+    }
+    f.Opacity = in.Property->GetScalarOpacity(0);
+    if (in.Property->GetColorChannels(0) == 1)
+    {
+      f.Gray = in.Property->GetGrayTransferFunction(0);
+    }
+    else
+    {
+      f.Color = in.Property->GetRGBTransferFunction(0);
+    }
+  }
+  RowWorker worker;
+  worker.Fields = &fields;
+  vtkMatrix4x4::DeepCopy(worker.InvProj,
+    this->Camera->GetCompositeProjectionTransformMatrix(static_cast<double>(w) / h, -1, 1));
+  vtkMatrix4x4::Invert(worker.InvProj, worker.InvProj);
+  worker.W = w;
+  worker.H = h;
+  worker.Step = finest / this->StepsPerVoxel;
+  vtkNew<vtkDoubleArray> rgba;
+  rgba->SetName("RGBA");
+  rgba->SetNumberOfComponents(4);
+  rgba->SetNumberOfTuples(static_cast<vtkIdType>(w) * h);
+  worker.Out = rgba->GetPointer(0);
+  vtkSMPTools::For(0, h, worker);
+  this->Output->Initialize();
+  this->Output->SetDimensions(w, h, 1);
+  this->Output->GetPointData()->SetScalars(rgba);
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkMultiVolumeReferenceIntegrator::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Volumes: " << this->Volumes.size() << "\n";
+  os << indent << "ImageSize: " << this->ImageSize[0] << " x " << this->ImageSize[1] << "\n";
+  os << indent << "StepsPerVoxel: " << this->StepsPerVoxel << "\n";
+}

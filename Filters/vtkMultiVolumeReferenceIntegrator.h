@@ -1,0 +1,97 @@
+/**
+ * @class   vtkMultiVolumeReferenceIntegrator
+ * @brief   fp64 emission-absorption integral of several overlapping volumes together: the ground
+ *          truth for vtkMultiVolume scenes.
+ *
+ * Where volumes overlap their media add up: extinction mu = sum_i mu_i(s_i), emission
+ * sum_i mu_i c_i, with mu_i = -ln(1 - alpha_i(s_i)) / u_i from volume i's scalar opacity per
+ * ScalarOpacityUnitDistance u_i and c_i its colour, each evaluated directly from volume i's
+ * vtkVolumeProperty (component 0) at its own field s_i (trilinear or nearest, as the property
+ * says) through its own volume matrix. One ray per pixel centre from the near to the far plane
+ * (as vtkVolumeReferenceIntegrator's rays). The ray is cut at every volume's box faces and cell
+ * faces (where a trilinear field changes its polynomial form), each piece in equal sub-steps of at
+ * most 1/StepsPerVoxel of the finest voxel spacing, integrated by the midpoint rule with the exact
+ * exponential of each sub-step (second order: at the default 32 steps per voxel within 1e-5 of
+ * vtkVolumeReferenceIntegrator's closed form for one volume, see the tests). Composite only;
+ * one-component point data. Output: ImageSize[0] x ImageSize[1] x 1, "RGBA" doubles,
+ * premultiplied, row 0 at the bottom. Threads over rows (vtkSMPTools; each thread copies the
+ * transfer functions); results do not depend on the thread count.
+ *
+ * Bad input (no volume, an image without one-component point scalars, no camera, a singular
+ * matrix, a unit distance <= 0) is reported with vtkErrorMacro; Render() then returns 0.
+ *
+ * @sa vtkVolumeReferenceIntegrator vtkTextureSliceMultiVolume
+ */
+#ifndef vtkMultiVolumeReferenceIntegrator_h
+#define vtkMultiVolumeReferenceIntegrator_h
+
+#include "LaminaVolumeSlicingModule.h" // for export macro
+#include "vtkNew.h"                    // for the output
+#include "vtkObject.h"
+#include "vtkSmartPointer.h" // for the inputs
+
+#include <vector> // for the inputs
+
+class vtkCamera;
+class vtkImageData;
+class vtkMatrix4x4;
+class vtkVolumeProperty;
+
+class LAMINAVOLUMESLICING_EXPORT vtkMultiVolumeReferenceIntegrator : public vtkObject
+{
+public:
+  static vtkMultiVolumeReferenceIntegrator* New();
+  vtkTypeMacro(vtkMultiVolumeReferenceIntegrator, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Adds a volume: its image, property and volume (prop) matrix (nullptr: identity). Held.
+  void AddVolume(vtkImageData* image, vtkVolumeProperty* property, vtkMatrix4x4* matrix);
+  void RemoveAllVolumes();
+  int GetNumberOfVolumes() const { return static_cast<int>(this->Volumes.size()); }
+
+  ///@{
+  /// The camera. Default nullptr (Render() reports an error).
+  void SetCamera(vtkCamera* camera);
+  vtkCamera* GetCamera();
+  ///@}
+
+  ///@{
+  /// The output size in pixels. Default 64 x 64.
+  vtkSetVector2Macro(ImageSize, int);
+  vtkGetVector2Macro(ImageSize, int);
+  ///@}
+
+  ///@{
+  /// Sub-steps per finest voxel spacing (at least). Default 32.
+  vtkSetClampMacro(StepsPerVoxel, int, 1, 4096);
+  vtkGetMacro(StepsPerVoxel, int);
+  ///@}
+
+  /// Integrates every pixel's ray. Returns 1 on success, 0 (with an error) on bad input.
+  int Render();
+
+  /// The last successful Render()'s image (owned by this object).
+  vtkImageData* GetOutput();
+
+protected:
+  vtkMultiVolumeReferenceIntegrator();
+  ~vtkMultiVolumeReferenceIntegrator() override;
+
+  struct Input
+  {
+    vtkSmartPointer<vtkImageData> Image;
+    vtkSmartPointer<vtkVolumeProperty> Property;
+    vtkSmartPointer<vtkMatrix4x4> Matrix;
+  };
+  std::vector<Input> Volumes;
+  vtkSmartPointer<vtkCamera> Camera;
+  int ImageSize[2] = { 64, 64 };
+  int StepsPerVoxel = 32;
+  vtkNew<vtkImageData> Output;
+
+private:
+  vtkMultiVolumeReferenceIntegrator(const vtkMultiVolumeReferenceIntegrator&) = delete;
+  void operator=(const vtkMultiVolumeReferenceIntegrator&) = delete;
+};
+
+#endif

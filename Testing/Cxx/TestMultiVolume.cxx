@@ -1,0 +1,235 @@
+// Several volumes in one scene (vtkTextureSliceMultiVolume, the mapper's input ports) against
+// vtkMultiVolumeReferenceIntegrator, the integral of both media together; the reference itself
+// against vtkVolumeReferenceIntegrator's closed form for one volume; what two separate vtkVolumes
+// give (VTK's GPU ray caster, and this mapper twice): one volume pasted over the other; the
+// bounds; bad input.
+#define LAMINA_TEST_PREFIX "multivolume"
+#include "LaminaMapperTestScene.h"
+#include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkMultiVolumeReferenceIntegrator.h"
+#include "vtkTextureSliceMultiVolume.h"
+#include "vtkTransform.h"
+
+namespace
+{
+// A Gaussian blob, 24^3 points, spacing 1.2, its own origin.
+vtkSmartPointer<vtkImageData> Blob()
+{
+  auto image = lamina_test::MakeField(24, "blob",
+    [](int i, int j, int k)
+    {
+      const double x = i - 11.5, y = j - 11.5, z = k - 11.5;
+      return std::exp(-(x * x + y * y + z * z) / 40.0);
+    });
+  image->SetSpacing(1.2, 1.2, 1.2);
+  image->SetOrigin(-13.8, -13.8, -13.8);
+  return image;
+}
+
+struct TwoVolumes
+{
+  vtkSmartPointer<vtkImageData> Wave = Wavelet();
+  vtkSmartPointer<vtkImageData> Blob = ::Blob();
+  vtkNew<vtkVolumeProperty> WaveProperty, BlobProperty;
+  vtkNew<vtkVolume> WaveVolume, BlobVolume;
+  vtkNew<vtkTransform> BlobPlace;
+
+  TwoVolumes()
+  {
+    vtkNew<vtkColorTransferFunction> c0, c1;
+    vtkNew<vtkPiecewiseFunction> o0, o1;
+    c0->AddRGBPoint(37.0, 0.2, 0.3, 1.0);
+    c0->AddRGBPoint(277.0, 0.3, 0.9, 1.0);
+    o0->AddPoint(37.0, 0.0);
+    o0->AddPoint(277.0, 0.12);
+    c1->AddRGBPoint(0.0, 1.0, 0.6, 0.1);
+    c1->AddRGBPoint(1.0, 1.0, 0.1, 0.0);
+    o1->AddPoint(0.0, 0.0);
+    o1->AddPoint(0.2, 0.0);
+    o1->AddPoint(1.0, 0.5);
+    for (auto* p : { WaveProperty.GetPointer(), BlobProperty.GetPointer() })
+    {
+      p->SetInterpolationTypeToLinear();
+      p->SetScalarOpacityUnitDistance(1.0);
+    }
+    WaveProperty->SetColor(c0);
+    WaveProperty->SetScalarOpacity(o0);
+    BlobProperty->SetColor(c1);
+    BlobProperty->SetScalarOpacity(o1);
+    WaveVolume->SetProperty(WaveProperty);
+    BlobVolume->SetProperty(BlobProperty);
+    // The blob turned and moved so that it overlaps the wavelet's upper corner.
+    BlobPlace->Translate(6.0, 4.0, 3.0);
+    BlobPlace->RotateZ(25.0);
+    BlobPlace->RotateX(-15.0);
+    BlobVolume->SetUserTransform(BlobPlace);
+  }
+
+  vtkSmartPointer<vtkImageData> Reference(vtkCamera* camera, int w, int h)
+  {
+    vtkNew<vtkMultiVolumeReferenceIntegrator> ref;
+    ref->AddVolume(Wave, WaveProperty, WaveVolume->GetMatrix());
+    ref->AddVolume(Blob, BlobProperty, BlobVolume->GetMatrix());
+    ref->SetCamera(camera);
+    ref->SetImageSize(w, h);
+    EXPECT_EQ(ref->Render(), 1);
+    auto out = vtkSmartPointer<vtkImageData>::New();
+    out->DeepCopy(ref->GetOutput());
+    return out;
+  }
+};
+
+double Rmse(vtkImageData* a, vtkImageData* b)
+{
+  vtkNew<vtkLaminaImageCompare> cmp;
+  EXPECT_TRUE(cmp->Compare(a, b, nullptr));
+  return cmp->GetRMSE();
+}
+}
+
+// The quadrature reference against the closed form on one volume.
+TEST(MultiVolume, ReferenceMatchesTheClosedFormForOneVolume)
+{
+  Scene scene(64, 64);
+  ASSERT_TRUE(scene.Window);
+  TwoVolumes two;
+  scene.SetInput(two.Wave);
+  scene.Volume->SetProperty(two.WaveProperty);
+  const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { -0.5, -0.35, -0.8 };
+  Aim(scene.Camera(), centre, dir, 70.0, false, 30.0);
+  scene.Renderer->ResetCameraClippingRange();
+  vtkNew<vtkVolumeReferenceIntegrator> exact;
+  exact->SetInputData(two.Wave);
+  exact->SetVolumeProperty(two.WaveProperty);
+  exact->SetCamera(scene.Camera());
+  exact->SetImageSize(64, 64);
+  ASSERT_EQ(exact->Render(), 1);
+  vtkNew<vtkMultiVolumeReferenceIntegrator> quadrature;
+  quadrature->AddVolume(two.Wave, two.WaveProperty, nullptr);
+  quadrature->SetCamera(scene.Camera());
+  quadrature->SetImageSize(64, 64);
+  ASSERT_EQ(quadrature->Render(), 1);
+  vtkNew<vtkLaminaImageCompare> cmp;
+  ASSERT_TRUE(cmp->Compare(quadrature->GetOutput(), exact->GetOutput(), nullptr));
+  std::cout << "quadrature vs closed form: RMSE " << cmp->GetRMSE() << ", max "
+            << cmp->GetMaxAbsError() << "\n";
+  EXPECT_LT(cmp->GetRMSE(), 2e-5);
+  EXPECT_LT(cmp->GetMaxAbsError(), 2e-4);
+}
+
+TEST(MultiVolume, TwoOverlappingVolumesMatchTheReference)
+{
+  const int W = 96, H = 96;
+  Scene scene(W, H);
+  ASSERT_TRUE(scene.Window);
+  TwoVolumes two;
+  scene.Renderer->RemoveVolume(scene.Volume);
+  vtkNew<vtkTextureSliceMultiVolume> multi;
+  scene.Mapper->SetInputData(0, two.Wave);
+  scene.Mapper->SetInputData(1, two.Blob);
+  scene.Mapper->SetSlicesPerVoxel(2.0);
+  multi->SetMapper(scene.Mapper);
+  multi->SetVolume(two.WaveVolume, 0);
+  multi->SetVolume(two.BlobVolume, 1);
+  scene.Renderer->AddVolume(multi);
+  // The bounds: both volumes' boxes in the world.
+  const double* b = multi->GetBounds();
+  EXPECT_NEAR(b[0], -15.0, 1e-9);
+  EXPECT_GT(b[1], 16.0) << "the moved blob reaches past the wavelet";
+  const double centre[3] = { 2.0, 1.5, 1.0 }, dir[3] = { -0.5, -0.35, -0.8 };
+  Aim(scene.Camera(), centre, dir, 80.0, false, 30.0);
+  scene.Renderer->ResetCameraClippingRange();
+  auto ours = scene.RenderCopy();
+  ASSERT_TRUE(scene.Stats()->GetRendered());
+  EXPECT_EQ(scene.Stats()->GetNumberOfVolumes(), 2);
+  auto ref = two.Reference(scene.Camera(), W, H);
+  WritePNG(ours, "two");
+  WritePNG(ref, "two-ref");
+  const double error = Rmse(ours, ref);
+
+  // Each volume alone against the reference of both: the overlap matters.
+  vtkNew<vtkMultiVolumeReferenceIntegrator> waveOnly;
+  waveOnly->AddVolume(two.Wave, two.WaveProperty, nullptr);
+  waveOnly->SetCamera(scene.Camera());
+  waveOnly->SetImageSize(W, H);
+  ASSERT_EQ(waveOnly->Render(), 1);
+  const double withoutBlob = Rmse(waveOnly->GetOutput(), ref);
+
+  // Two separate vtkVolumes in VTK's GPU ray caster (and in this mapper): each drawn whole, one
+  // over the other.
+  scene.Renderer->RemoveVolume(multi);
+  vtkNew<vtkGPUVolumeRayCastMapper> gpu0, gpu1;
+  vtkNew<vtkTextureSliceVolumeMapper> own0, own1;
+  for (auto* g : { gpu0.GetPointer(), gpu1.GetPointer() })
+  {
+    g->SetAutoAdjustSampleDistances(0);
+    g->SetLockSampleDistanceToInputSpacing(0);
+    g->SetUseJittering(0);
+    g->SetSampleDistance(0.5f);
+  }
+  gpu0->SetInputData(two.Wave);
+  gpu1->SetInputData(two.Blob);
+  own0->SetInputData(two.Wave);
+  own1->SetInputData(two.Blob);
+  own0->SetSlicesPerVoxel(2.0);
+  own1->SetSlicesPerVoxel(2.0);
+  vtkNew<vtkVolume> v0, v1;
+  v0->SetProperty(two.WaveProperty);
+  v1->SetProperty(two.BlobProperty);
+  v1->SetUserTransform(two.BlobPlace);
+  scene.Renderer->AddVolume(v0);
+  scene.Renderer->AddVolume(v1);
+  auto separately = [&](vtkVolumeMapper* m0, vtkVolumeMapper* m1, const std::string& name)
+  {
+    v0->SetMapper(m0);
+    v1->SetMapper(m1);
+    auto image = lamina_test::RenderRGBA(scene.Window);
+    WritePNG(image, name);
+    return Rmse(image, ref);
+  };
+  const double gpuSeparate = separately(gpu0, gpu1, "two-gpu-separate");
+  const double ownSeparate = separately(own0, own1, "two-slices-separate");
+  std::cout << "two overlapping volumes, RMSE against the reference of both: vtkMultiVolume "
+            << "with this mapper " << error << "; two separate vtkVolumes: VTK's GPU ray caster "
+            << gpuSeparate << ", this mapper " << ownSeparate << "; the wavelet alone "
+            << withoutBlob << "\n";
+  EXPECT_LE(error, 3e-3) << "issue 11: within 3e-3 of the reference of both";
+  EXPECT_GT(withoutBlob, 10.0 * error);
+  EXPECT_GT(gpuSeparate, 3.0 * error) << "separate volumes paste one over the other";
+  EXPECT_GT(ownSeparate, 3.0 * error);
+}
+
+TEST(MultiVolume, BadInput)
+{
+  Scene scene(48, 48);
+  ASSERT_TRUE(scene.Window);
+  TwoVolumes two;
+  scene.Renderer->RemoveVolume(scene.Volume);
+  vtkNew<vtkTextureSliceMultiVolume> multi;
+  scene.Mapper->SetInputData(0, two.Wave);
+  scene.Mapper->SetInputData(1, two.Blob);
+  multi->SetMapper(scene.Mapper);
+  multi->SetVolume(two.WaveVolume, 0);
+  scene.Renderer->AddVolume(multi);
+  const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { -0.5, -0.35, -0.8 };
+  Aim(scene.Camera(), centre, dir, 80.0, false, 30.0);
+  lamina_test::ErrorObserver errors(scene.Mapper);
+  lamina_test::ErrorObserver multiErrors(multi);
+  scene.Render();
+  EXPECT_NE(errors.Message.find("Input port 1 has no vtkVolume"), std::string::npos)
+    << errors.Message;
+  EXPECT_FALSE(scene.Stats()->GetRendered());
+  multi->SetVolume(two.BlobVolume, 1);
+  scene.Mapper->SetBlendModeToMaximumIntensity();
+  scene.Render();
+  EXPECT_NE(errors.Message.find("composite blend mode only"), std::string::npos) << errors.Message;
+  scene.Mapper->SetBlendModeToComposite();
+  scene.Mapper->SetSlicingModeToAxisAligned();
+  scene.Render();
+  EXPECT_NE(errors.Message.find("view-aligned"), std::string::npos) << errors.Message;
+  scene.Mapper->SetSlicingModeToViewAligned();
+  const int before = errors.Count;
+  scene.Render();
+  EXPECT_TRUE(scene.Stats()->GetRendered());
+  EXPECT_EQ(errors.Count, before);
+}
