@@ -10,6 +10,7 @@
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
+#include "vtkRegionOfInterestSurface.h"
 #include "vtkSMPThreadLocalObject.h"
 #include "vtkSMPTools.h"
 #include "vtkVolumeProperty.h"
@@ -34,6 +35,8 @@ struct Field
   vtkPiecewiseFunction* Opacity = nullptr; // the property's (copied per thread)
   vtkColorTransferFunction* Color = nullptr;
   vtkPiecewiseFunction* Gray = nullptr;
+  vtkSmartPointer<vtkRegionOfInterestSurface> Region; // or none
+  double W2D[12];                                     // world -> data (the region's space)
 
   double Sample(const double p[3]) const
   {
@@ -99,6 +102,7 @@ struct RowWorker
     const std::vector<Field>& fields = *this->Fields;
     const size_t n = fields.size();
     std::vector<double> cuts, tin(n), tout(n), o(3 * n), d(3 * n);
+    std::vector<std::vector<double>> parts(n); // each volume's parts of the ray (regions)
     for (vtkIdType j = rowBegin; j < rowEnd; ++j)
     {
       for (int i = 0; i < this->W; ++i)
@@ -172,8 +176,19 @@ struct RowWorker
           {
             continue;
           }
-          cuts.push_back(a);
-          cuts.push_back(b);
+          parts[v].assign({ a, b });
+          if (f.Region)
+          {
+            double od[3], dd[3];
+            for (int k = 0; k < 3; ++k)
+            {
+              const double* r = f.W2D + 4 * k;
+              od[k] = r[0] * ends[0][0] + r[1] * ends[0][1] + r[2] * ends[0][2] + r[3];
+              dd[k] = r[0] * dir[0] + r[1] * dir[1] + r[2] * dir[2];
+            }
+            f.Region->GetIntervals(od, dd, a, b, parts[v]);
+          }
+          cuts.insert(cuts.end(), parts[v].begin(), parts[v].end());
           const double offset = f.Linear ? 0.0 : 0.5;
           for (int k = 0; k < 3; ++k)
           {
@@ -213,6 +228,15 @@ struct RowWorker
             for (size_t v = 0; v < n && !done; ++v)
             {
               if (!(t >= tin[v] && t <= tout[v]))
+              {
+                continue;
+              }
+              bool inside = false;
+              for (size_t q = 0; q + 1 < parts[v].size() && !inside; q += 2)
+              {
+                inside = t >= parts[v][q] && t <= parts[v][q + 1];
+              }
+              if (!inside)
               {
                 continue;
               }
@@ -289,6 +313,18 @@ void vtkMultiVolumeReferenceIntegrator::AddVolume(
   vtkImageData* image, vtkVolumeProperty* property, vtkMatrix4x4* matrix)
 {
   this->Volumes.push_back({ image, property, matrix });
+  this->Modified();
+}
+
+void vtkMultiVolumeReferenceIntegrator::SetRegionOfInterest(int index, vtkDataSet* region)
+{
+  if (index < 0 || index >= static_cast<int>(this->Volumes.size()))
+  {
+    vtkErrorMacro(
+      "SetRegionOfInterest: no volume " << index << " (there are " << this->Volumes.size() << ")");
+    return;
+  }
+  this->Volumes[static_cast<size_t>(index)].Region = region;
   this->Modified();
 }
 
@@ -404,6 +440,28 @@ int vtkMultiVolumeReferenceIntegrator::Render()
       vtkErrorMacro(
         "Render: volume " << v << "'s ScalarOpacityUnitDistance " << f.Unit << " must be positive");
       return 0;
+    }
+    if (in.Region)
+    {
+      f.Region = vtkSmartPointer<vtkRegionOfInterestSurface>::New();
+      f.Region->SetRegion(in.Region);
+      if (!f.Region->Update())
+      {
+        vtkErrorMacro("Render: volume " << v << "'s region of interest cannot be used");
+        return 0;
+      }
+      vtkNew<vtkMatrix4x4> toData;
+      if (in.Matrix)
+      {
+        vtkMatrix4x4::Invert(in.Matrix, toData);
+      }
+      for (int r = 0; r < 3; ++r)
+      {
+        for (int c = 0; c < 4; ++c)
+        {
+          f.W2D[4 * r + c] = toData->GetElement(r, c);
+        }
+      }
     }
     f.Opacity = in.Property->GetScalarOpacity(0);
     if (in.Property->GetColorChannels(0) == 1)

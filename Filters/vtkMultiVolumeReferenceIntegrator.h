@@ -13,9 +13,11 @@
  * most 1/StepsPerVoxel of the finest voxel spacing, integrated by the midpoint rule with the exact
  * exponential of each sub-step (second order: at the default 32 steps per voxel within 1e-5 of
  * vtkVolumeReferenceIntegrator's closed form for one volume, see the tests). Composite only;
- * one-component point data. Output: ImageSize[0] x ImageSize[1] x 1, "RGBA" doubles,
- * premultiplied, row 0 at the bottom. Threads over rows (vtkSMPTools; each thread copies the
- * transfer functions); results do not depend on the thread count.
+ * one-component point data; a volume may be restricted to a region of interest (its parts of each
+ * ray, vtkRegionOfInterestSurface::GetIntervals, cut the ray too). Output: ImageSize[0] x
+ * ImageSize[1] x 1, "RGBA" doubles, premultiplied, row 0 at the bottom. Threads over rows
+ * (vtkSMPTools; each thread copies the transfer functions); results do not depend on the thread
+ * count.
  *
  * Bad input (no volume, an image without one-component point scalars, no camera, a singular
  * matrix, a unit distance <= 0) is reported with vtkErrorMacro; Render() then returns 0.
@@ -33,6 +35,7 @@
 #include <vector> // for the inputs
 
 class vtkCamera;
+class vtkDataSet;
 class vtkImageData;
 class vtkMatrix4x4;
 class vtkVolumeProperty;
@@ -47,6 +50,11 @@ public:
   /// Adds a volume: its image, property and volume (prop) matrix (nullptr: identity). Held.
   void AddVolume(vtkImageData* image, vtkVolumeProperty* property, vtkMatrix4x4* matrix);
   void RemoveAllVolumes();
+
+  /// A region of interest for volume `index` (in order of AddVolume(), from 0; a
+  /// vtkRegionOfInterestSurface input in that volume's data coordinates): the volume contributes
+  /// only inside it. nullptr: everywhere. Held.
+  void SetRegionOfInterest(int index, vtkDataSet* region);
   int GetNumberOfVolumes() const { return static_cast<int>(this->Volumes.size()); }
 
   ///@{
@@ -82,6 +90,7 @@ protected:
     vtkSmartPointer<vtkImageData> Image;
     vtkSmartPointer<vtkVolumeProperty> Property;
     vtkSmartPointer<vtkMatrix4x4> Matrix;
+    vtkSmartPointer<vtkDataSet> Region;
   };
   std::vector<Input> Volumes;
   vtkSmartPointer<vtkCamera> Camera;

@@ -32,6 +32,7 @@ set(lamina_shaders
   vtkTextureSliceOccluderFS
   vtkTextureSliceOccluderVS
   vtkTextureSlicePixelRay
+  vtkTextureSliceRegionClamp
   vtkTextureSliceRegionFS
   vtkTextureSliceRegionVS
   vtkTextureSliceResolveFS

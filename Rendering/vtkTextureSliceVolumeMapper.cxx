@@ -52,6 +52,7 @@
 #include "vtkTextureSliceOccluderFS.h"
 #include "vtkTextureSliceOccluderVS.h"
 #include "vtkTextureSlicePixelRay.h"
+#include "vtkTextureSliceRegionClamp.h"
 #include "vtkTextureSliceRegionFS.h"
 #include "vtkTextureSliceRegionVS.h"
 #include "vtkTextureSliceResolveFS.h"
@@ -280,6 +281,7 @@ std::string WithDefines(const char* source, int variant)
   std::string shader = source;
   vtkShaderProgram::Substitute(shader, "//LAMINA::Defines", defines);
   vtkShaderProgram::Substitute(shader, "//LAMINA::PixelRay", vtkTextureSlicePixelRay);
+  vtkShaderProgram::Substitute(shader, "//LAMINA::RegionClamp", vtkTextureSliceRegionClamp);
   return shader;
 }
 }
@@ -327,7 +329,7 @@ struct vtkTextureSliceVolumeMapper::Internals
   vtkNew<vtkOpenGLVertexArrayObject> VAO;
   vtkShaderProgram* LastSliceProgram = nullptr;
   // The slice shaders' variants: [multi-component][axis-aligned] fragment, [axis-aligned] vertex.
-  std::map<int, std::string> SliceFS, SliceVS; // by variant, made on first use
+  std::map<int, std::string> SliceFS, SliceVS, MultiFS; // by variant, made on first use
   const std::string& Shader(std::map<int, std::string>& cache, const char* source, int variant)
   {
     auto it = cache.find(variant);
@@ -3787,12 +3789,19 @@ void vtkTextureSliceVolumeMapper::RenderMultiVolume(vtkRenderer* ren, vtkMultiVo
     return;
   }
   if ((this->Cropping || (this->ClippingPlanes && this->ClippingPlanes->GetNumberOfItems() > 0) ||
-        in.Region || this->PreIntegration) &&
+        this->PreIntegration) &&
     !in.WarnedMultiUnsupported)
   {
     in.WarnedMultiUnsupported = true;
-    vtkWarningMacro("Cropping, clipping planes, a region of interest and pre-integration are not "
-                    "applied to several volumes yet: they are drawn whole, post-classified");
+    vtkWarningMacro("Cropping, clipping planes and pre-integration are not applied to several "
+                    "volumes yet: they are drawn whole, post-classified");
+  }
+  // A region of interest cuts the volume of port 0.
+  in.RegionSurface->SetRegion(in.Region);
+  if (in.Region && !in.RegionSurface->Update())
+  {
+    vtkErrorMacro("The region of interest cannot be used: " << in.TakeHelperError());
+    return;
   }
   struct Item
   {
@@ -4161,6 +4170,31 @@ void vtkTextureSliceVolumeMapper::RenderMultiVolume(vtkRenderer* ren, vtkMultiVo
     in.DepthTexture->Deactivate();
   }
 
+  // The region of interest's crossings (volume 0's), as in one volume's frames.
+  int regionLayers = 0;
+  const bool region = in.Region != nullptr && items[0]->Port == 0;
+  if (ok && region)
+  {
+    SliceFrame f;
+    f.PropMatrix->DeepCopy(items[0]->Volume->GetMatrix());
+    std::copy(centre, centre + 3, f.Centre);
+    bool eyeInside = false;
+    if (!parallel)
+    {
+      vtkNew<vtkMatrix4x4> worldToData;
+      vtkMatrix4x4::Invert(f.PropMatrix, worldToData);
+      const double eye4[4] = { eye[0], eye[1], eye[2], 1.0 };
+      double eyeData[4];
+      worldToData->MultiplyPoint(eye4, eyeData);
+      eyeInside = in.RegionSurface->IsInside(eyeData);
+    }
+    const double eyeModel[3] = { eye[0] - centre[0], eye[1] - centre[1], eye[2] - centre[2] };
+    regionLayers = this->PeelRegion(
+      win, f, mcdc, normal, eyeModel, dop, parallel != 0, eyeInside, width, height);
+    ok = regionLayers >= 0;
+    stats->SetRegionLayers(std::max(regionLayers, 0));
+  }
+
   // The slices, back to front, OVER into the accumulation target.
   vtkShaderProgram* program = nullptr;
   if (ok)
@@ -4172,8 +4206,11 @@ void vtkTextureSliceVolumeMapper::RenderMultiVolume(vtkRenderer* ren, vtkMultiVo
     state->vtkglEnable(GL_BLEND);
     state->vtkglBlendEquation(GL_FUNC_ADD);
     state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    program = win->GetShaderCache()->ReadyShaderProgram(
-      in.Shader(in.SliceVS, vtkTextureSliceVS, 0).c_str(), vtkTextureSliceMultiFS, "");
+    program =
+      win->GetShaderCache()->ReadyShaderProgram(in.Shader(in.SliceVS, vtkTextureSliceVS, 0).c_str(),
+        in.Shader(in.MultiFS, vtkTextureSliceMultiFS, region ? VARIANT_REGION_OF_INTEREST : 0)
+          .c_str(),
+        "");
     ok = program != nullptr;
   }
   if (ok)
@@ -4237,6 +4274,14 @@ void vtkTextureSliceVolumeMapper::RenderMultiVolume(vtkRenderer* ren, vtkMultiVo
       program->SetUniformi(tables[v], in.TableTextures[port]->GetTextureUnit());
       program->SetUniformi(chordNames[v], in.Multi[port].Chord->GetTextureUnit());
     }
+    if (region)
+    {
+      in.RegionLayers[0]->Activate();
+      program->SetUniformi("regionLayers0", in.RegionLayers[0]->GetTextureUnit());
+      in.RegionLayers[1]->Activate();
+      program->SetUniformi("regionLayers1", in.RegionLayers[1]->GetTextureUnit());
+      program->SetUniformi("regionLayerCount", regionLayers);
+    }
     if (program != in.LastSliceProgram)
     {
       in.VAO->ShaderProgramChanged();
@@ -4253,6 +4298,11 @@ void vtkTextureSliceVolumeMapper::RenderMultiVolume(vtkRenderer* ren, vtkMultiVo
       in.Multi[item->Port].Texture->Deactivate();
       in.TableTextures[item->Port]->Deactivate();
       in.Multi[item->Port].Chord->Deactivate();
+    }
+    if (region)
+    {
+      in.RegionLayers[0]->Deactivate();
+      in.RegionLayers[1]->Deactivate();
     }
     stats->SetSlicesDrawn(geometry->GetNumberOfSlices());
     stats->SetVerticesDrawn(static_cast<vtkIdType>(positions.size() / 3));

@@ -236,8 +236,8 @@ public:
    * Several volumes are composited together, each clamped to its own box and sampled through
    * its own matrix and property, their media adding up where they overlap: view-aligned
    * composite, one-component point data, each volume in one 3D texture (not bricked); cropping,
-   * clipping planes, a region of interest and pre-integration are not applied to them yet (a
-   * warning says so).
+   * clipping planes and pre-integration are not applied to them yet (a warning says so); a
+   * region of interest (SetRegionOfInterest) cuts the volume of port 0.
    */
   using vtkVolumeMapper::SetInputData;
   void SetInputData(int port, vtkImageData* image);
@@ -253,7 +253,8 @@ public:
    * ray inside the region, found by depth-peeling the region's boundary (up to 8 crossings
    * per pixel; a warning names a region with more), so the image is the region's exact
    * restriction; the slices are cut only within the region's bounds, so a smaller region draws
-   * fewer of them. Both slicing modes, every blend mode, bricks. A region the surface class
+   * fewer of them. Both slicing modes, every blend mode, bricks; with several volumes
+   * (SetInputData(port, image)) it cuts the volume of port 0. A region the surface class
    * rejects is reported and nothing is drawn. Held, not copied; its changes are seen. Default
    * nullptr: the whole volume.
    */

@@ -2,6 +2,9 @@
 // VTK declares the fragment output here and turns gl_FragData[0] into it.
 //VTK::Output::Dec
 
+// The mapper defines LAMINA_REGION_OF_INTEREST here when a region of interest cuts volume 0.
+//LAMINA::Defines
+
 // Several volumes in one scene (vtkMultiVolume), for vtkTextureSliceVolumeMapper: one set of
 // view-aligned slices through the box around them all, on the world lattice; each fragment's slab
 // (the half-way planes to its neighbours) holds every volume that reaches into it, each clamped
@@ -36,6 +39,10 @@ uniform int parallelProjection;
 uniform vec3 sliceNormalWC;     // towards the camera
 uniform float sliceSpacing;
 uniform float nearPlane;        // offset of the near plane along the normal
+
+#ifdef LAMINA_REGION_OF_INTEREST
+//LAMINA::RegionClamp
+#endif
 
 vec4 chordOf(int i)
 {
@@ -120,6 +127,12 @@ void main()
     }
     float lower = max(d - 0.5 * sliceSpacing, chord.x);
     float upper = d + sliceSpacing > nearLimit ? chord.y : min(d + 0.5 * sliceSpacing, chord.y);
+#ifdef LAMINA_REGION_OF_INTEREST
+    if (i == 0 && !clampToRegion(lower, upper))
+    {
+      continue; // volume 0 is drawn inside the region only
+    }
+#endif
     if (!(lower < upper))
     {
       continue;

@@ -5,6 +5,7 @@
 // bounds; bad input.
 #define LAMINA_TEST_PREFIX "multivolume"
 #include "LaminaMapperTestScene.h"
+#include "LaminaTestRegions.h"
 #include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkMultiVolumeReferenceIntegrator.h"
 #include "vtkTextureSliceMultiVolume.h"
@@ -197,6 +198,49 @@ TEST(MultiVolume, TwoOverlappingVolumesMatchTheReference)
   EXPECT_GT(withoutBlob, 10.0 * error);
   EXPECT_GT(gpuSeparate, 3.0 * error) << "separate volumes paste one over the other";
   EXPECT_GT(ownSeparate, 3.0 * error);
+}
+
+// A region of interest cuts the volume of port 0 (the wavelet, less the octant towards the
+// camera); the blob stays whole and shows through the cut.
+TEST(MultiVolume, RegionCutsTheFirstVolume)
+{
+  const int W = 96, H = 96;
+  Scene scene(W, H);
+  ASSERT_TRUE(scene.Window);
+  TwoVolumes two;
+  scene.Renderer->RemoveVolume(scene.Volume);
+  vtkNew<vtkTextureSliceMultiVolume> multi;
+  scene.Mapper->SetInputData(0, two.Wave);
+  scene.Mapper->SetInputData(1, two.Blob);
+  scene.Mapper->SetSlicesPerVoxel(2.0);
+  const double lo[3] = { -15.0, -15.0, -15.0 }, hi[3] = { 17.0, 17.0, 17.0 };
+  auto cutAway = lamina_test::CutAwayTets(lo, hi);
+  scene.Mapper->SetRegionOfInterest(cutAway);
+  multi->SetMapper(scene.Mapper);
+  multi->SetVolume(two.WaveVolume, 0);
+  multi->SetVolume(two.BlobVolume, 1);
+  scene.Renderer->AddVolume(multi);
+  const double centre[3] = { 2.0, 1.5, 1.0 }, dir[3] = { -0.5, -0.35, -0.8 };
+  Aim(scene.Camera(), centre, dir, 80.0, false, 30.0);
+  scene.Renderer->ResetCameraClippingRange();
+  auto ours = scene.RenderCopy();
+  ASSERT_TRUE(scene.Stats()->GetRendered());
+  EXPECT_GE(scene.Stats()->GetRegionLayers(), 2);
+  vtkNew<vtkMultiVolumeReferenceIntegrator> ref;
+  ref->AddVolume(two.Wave, two.WaveProperty, two.WaveVolume->GetMatrix());
+  ref->AddVolume(two.Blob, two.BlobProperty, two.BlobVolume->GetMatrix());
+  ref->SetRegionOfInterest(0, cutAway);
+  ref->SetCamera(scene.Camera());
+  ref->SetImageSize(W, H);
+  ASSERT_EQ(ref->Render(), 1);
+  WritePNG(ours, "two-cut");
+  WritePNG(ref->GetOutput(), "two-cut-ref");
+  const double error = Rmse(ours, ref->GetOutput());
+  const double uncut = Rmse(two.Reference(scene.Camera(), W, H), ref->GetOutput());
+  std::cout << "two volumes, the first cut by a region: RMSE " << error
+            << " (the uncut scene differs by " << uncut << ")\n";
+  EXPECT_LE(error, 3e-3);
+  EXPECT_GT(uncut, 10.0 * error);
 }
 
 TEST(MultiVolume, BadInput)
