@@ -109,6 +109,11 @@ add_test(NAME gl.example.SideBySide.egl
   COMMAND env -u DISPLAY LAMINA_WINDOW=egl $<TARGET_FILE:lamina-side-by-side>
     -o ${lamina_test_output}/side-by-side.png --size 128)
 set_tests_properties(gl.example.SideBySide.egl PROPERTIES LABELS "gl;egl")
+# Volumizer's scene (issue 11): the MRI cut by a tetrahedral region with a second volume.
+add_test(NAME gl.example.Scene.egl
+  COMMAND env -u DISPLAY LAMINA_WINDOW=egl $<TARGET_FILE:lamina-scene>
+    -o ${lamina_test_output}/scene.png --size 128)
+set_tests_properties(gl.example.Scene.egl PROPERTIES LABELS "gl;egl")
 lamina_test_executable(TestBenchOutputs)
 target_link_libraries(TestBenchOutputs PRIVATE nlohmann_json::nlohmann_json)
 add_test(NAME gl.TestBenchOutputs.egl

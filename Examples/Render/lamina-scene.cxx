@@ -1,0 +1,252 @@
+// lamina-scene: OpenGL Volumizer's scene model in VTK (issue 11): a volume's geometry apart from
+// its appearance, and several volumes in one scene, through one vtkTextureSliceVolumeMapper.
+//
+// The T1 MRI ch2 (mricron-data, 181 x 217 x 181) cut by a tetrahedral region of interest: its box
+// as 2 x 2 x 2 hexahedra less the one towards the camera, tetrahedralized by VTK's
+// vtkDataSetTriangleFilter; and a second, overlapping volume, a synthetic lesion (a Gaussian
+// blob, 48^3, its own spacing and a rotation) half inside the cut, composited with the head in
+// depth (a vtkTextureSliceMultiVolume). View-aligned, 2 slices per voxel, perspective.
+// Usage: lamina-scene [-o OUT.png] [--size N] (default scene.png, 512 pixels). Exit code 2 on a
+// bad argument, 1 when the MRI is missing or a frame fails.
+#include "vtkHeadlessRenderWindowFactory.h"
+#include "vtkLaminaImageIO.h"
+#include "vtkRegionOfInterestSurface.h"
+#include "vtkTextureSliceMultiVolume.h"
+#include "vtkTextureSliceRenderStatistics.h"
+#include "vtkTextureSliceVolumeMapper.h"
+
+#include "vtkCamera.h"
+#include "vtkCellData.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkDataSetTriangleFilter.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkNIFTIImageReader.h"
+#include "vtkNew.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkSmartPointer.h"
+#include "vtkThreshold.h"
+#include "vtkTransform.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+namespace
+{
+int Usage(const std::string& message)
+{
+  std::cerr << "lamina-scene: " << message << "\nusage: lamina-scene [-o OUT.png] [--size N]\n";
+  return 2;
+}
+
+// The box `b` as 2 x 2 x 2 hexahedra less the high corner's, as tetrahedra.
+vtkSmartPointer<vtkUnstructuredGrid> CutAway(const double b[6])
+{
+  vtkNew<vtkImageData> cells;
+  cells->SetDimensions(3, 3, 3);
+  cells->SetOrigin(b[0], b[2], b[4]);
+  cells->SetSpacing(0.5 * (b[1] - b[0]), 0.5 * (b[3] - b[2]), 0.5 * (b[5] - b[4]));
+  vtkNew<vtkUnsignedCharArray> keep;
+  keep->SetName("keep");
+  keep->SetNumberOfTuples(8);
+  for (vtkIdType c = 0; c < 8; ++c)
+  {
+    keep->SetValue(c, c == 7 ? 0 : 1);
+  }
+  cells->GetCellData()->SetScalars(keep);
+  vtkNew<vtkThreshold> threshold;
+  threshold->SetInputData(cells);
+  threshold->SetLowerThreshold(0.5);
+  threshold->SetUpperThreshold(1.5);
+  threshold->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_CELLS, "keep");
+  vtkNew<vtkDataSetTriangleFilter> tetrahedra;
+  tetrahedra->SetInputConnection(threshold->GetOutputPort());
+  tetrahedra->Update();
+  auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  grid->DeepCopy(tetrahedra->GetOutput());
+  return grid;
+}
+
+// A Gaussian blob of n^3 points over [-1, 1]^3 (the lesion).
+vtkSmartPointer<vtkImageData> Lesion(int n)
+{
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(n, n, n);
+  const double h = 2.0 / (n - 1);
+  image->SetOrigin(-1.0, -1.0, -1.0);
+  image->SetSpacing(h, h, h);
+  vtkNew<vtkFloatArray> values;
+  values->SetName("lesion");
+  values->SetNumberOfTuples(static_cast<vtkIdType>(n) * n * n);
+  for (int k = 0; k < n; ++k)
+  {
+    for (int j = 0; j < n; ++j)
+    {
+      for (int i = 0; i < n; ++i)
+      {
+        const double x = -1.0 + h * i, y = -1.0 + h * j, z = -1.0 + h * k;
+        const double r2 = x * x / 0.5 + y * y / 0.3 + z * z / 0.4;
+        values->SetValue(
+          (static_cast<vtkIdType>(k) * n + j) * n + i, static_cast<float>(std::exp(-3.0 * r2)));
+      }
+    }
+  }
+  image->GetPointData()->SetScalars(values);
+  return image;
+}
+}
+
+int main(int argc, char* argv[])
+{
+  std::string output = "scene.png";
+  int size = 512;
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    if (a == "-o" && i + 1 < argc)
+    {
+      output = argv[++i];
+    }
+    else if (a == "--size" && i + 1 < argc)
+    {
+      char* end = nullptr;
+      const long v = std::strtol(argv[++i], &end, 10);
+      if (!end || *end || v < 16 || v > 4096)
+      {
+        return Usage(std::string("--size '") + argv[i] + "': expected 16..4096 pixels");
+      }
+      size = static_cast<int>(v);
+    }
+    else
+    {
+      return Usage("unknown argument '" + a + "'");
+    }
+  }
+  const char* path = "/usr/share/mricron/templates/ch2.nii.gz";
+  if (!std::ifstream(path).good())
+  {
+    std::cerr << "lamina-scene: " << path << " is missing (install mricron-data)\n";
+    return 1;
+  }
+  vtkNew<vtkNIFTIImageReader> reader;
+  reader->SetFileName(path);
+  reader->Update();
+  vtkImageData* head = reader->GetOutput();
+  double bounds[6];
+  head->GetBounds(bounds);
+  double range[2];
+  head->GetScalarRange(range);
+
+  // The head: skin and grey matter fairly opaque (the cut shows the brain's sections), the rest
+  // faint; the lesion hot.
+  vtkNew<vtkColorTransferFunction> headColour;
+  headColour->AddRGBPoint(range[0], 0.25, 0.2, 0.15);
+  headColour->AddRGBPoint(range[0] + 0.35 * (range[1] - range[0]), 0.8, 0.6, 0.5);
+  headColour->AddRGBPoint(range[1], 1.0, 0.95, 0.9);
+  vtkNew<vtkPiecewiseFunction> headOpacity;
+  headOpacity->AddPoint(range[0], 0.0);
+  headOpacity->AddPoint(range[0] + 0.12 * (range[1] - range[0]), 0.0);
+  headOpacity->AddPoint(range[0] + 0.3 * (range[1] - range[0]), 0.4);
+  headOpacity->AddPoint(range[0] + 0.5 * (range[1] - range[0]), 0.05);
+  headOpacity->AddPoint(range[1], 0.3);
+  vtkNew<vtkVolumeProperty> headProperty;
+  headProperty->SetColor(headColour);
+  headProperty->SetScalarOpacity(headOpacity);
+  headProperty->SetInterpolationTypeToLinear();
+  headProperty->SetScalarOpacityUnitDistance(1.0);
+  vtkNew<vtkColorTransferFunction> lesionColour;
+  lesionColour->AddRGBPoint(0.0, 1.0, 0.5, 0.0);
+  lesionColour->AddRGBPoint(1.0, 1.0, 0.1, 0.05);
+  vtkNew<vtkPiecewiseFunction> lesionOpacity;
+  lesionOpacity->AddPoint(0.0, 0.0);
+  lesionOpacity->AddPoint(0.3, 0.0);
+  lesionOpacity->AddPoint(1.0, 0.35);
+  vtkNew<vtkVolumeProperty> lesionProperty;
+  lesionProperty->SetColor(lesionColour);
+  lesionProperty->SetScalarOpacity(lesionOpacity);
+  lesionProperty->SetInterpolationTypeToLinear();
+  lesionProperty->SetScalarOpacityUnitDistance(1.0);
+
+  // The region: the head's box less the octant towards the camera, as tetrahedra.
+  vtkSmartPointer<vtkUnstructuredGrid> region = CutAway(bounds);
+  vtkNew<vtkRegionOfInterestSurface> surface;
+  surface->SetRegion(region);
+  if (!surface->Update())
+  {
+    std::cerr << "lamina-scene: the region of interest is not usable\n";
+    return 1;
+  }
+
+  vtkNew<vtkTextureSliceVolumeMapper> mapper;
+  mapper->SetInputData(0, head);
+  auto lesion = Lesion(48);
+  mapper->SetInputData(1, lesion);
+  mapper->SetSlicesPerVoxel(2.0);
+  mapper->SetRegionOfInterest(region);
+  vtkNew<vtkVolume> headVolume, lesionVolume;
+  headVolume->SetProperty(headProperty);
+  lesionVolume->SetProperty(lesionProperty);
+  // The lesion: about 40 mm across, turned, straddling the cut's inner corner.
+  const double c[3] = { 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
+    0.5 * (bounds[4] + bounds[5]) };
+  vtkNew<vtkTransform> place;
+  place->Translate(c[0] + 4.0, c[1] + 6.0, c[2] + 4.0);
+  place->RotateZ(30.0);
+  place->RotateY(20.0);
+  place->Scale(34.0, 34.0, 34.0);
+  lesionVolume->SetUserTransform(place);
+  vtkNew<vtkTextureSliceMultiVolume> scene;
+  scene->SetMapper(mapper);
+  scene->SetVolume(headVolume, 0);
+  scene->SetVolume(lesionVolume, 1);
+
+  vtkSmartPointer<vtkRenderWindow> window = vtkHeadlessRenderWindowFactory::CreateRenderWindow();
+  if (!window)
+  {
+    std::cerr << "lamina-scene: no render window could be created\n";
+    return 1;
+  }
+  vtkNew<vtkRenderer> renderer;
+  renderer->SetBackground(0.08, 0.09, 0.12);
+  window->SetSize(size, size);
+  window->SetMultiSamples(0);
+  window->AddRenderer(renderer);
+  renderer->AddVolume(scene);
+  vtkCamera* camera = renderer->GetActiveCamera();
+  camera->SetFocalPoint(c);
+  camera->SetPosition(c[0] + 380.0, c[1] + 150.0, c[2] + 260.0);
+  camera->SetViewUp(0.0, 0.0, 1.0);
+  camera->SetViewAngle(30.0);
+  renderer->ResetCameraClippingRange();
+  window->Render();
+  vtkTextureSliceRenderStatistics* stats = mapper->GetLastRenderStatistics();
+  if (!stats->GetRendered())
+  {
+    std::cerr << "lamina-scene: the frame was not drawn\n";
+    return 1;
+  }
+  std::cout << "lamina-scene: " << stats->GetNumberOfVolumes() << " volumes, "
+            << stats->GetSlicesDrawn() << " slices, region of " << region->GetNumberOfCells()
+            << " tetrahedra (" << surface->GetNumberOfTriangles() << " boundary triangles, up to "
+            << stats->GetRegionLayers() << " crossings a pixel)\n";
+  vtkSmartPointer<vtkImageData> picture =
+    vtkHeadlessRenderWindowFactory::CaptureRGBA(window, false);
+  vtkNew<vtkLaminaImageIO> io;
+  if (!picture || !io->WriteImage(picture, output.c_str()))
+  {
+    std::cerr << "lamina-scene: cannot write " << output << "\n";
+    return 1;
+  }
+  std::cout << "lamina-scene: wrote " << output << "\n";
+  return 0;
+}
