@@ -214,6 +214,80 @@ void TexelBox(const int first[3], const int last[3], const int texDims[3], bool 
   }
 }
 
+// What every pass takes from the camera for a model origin at `centre` (world): VTK's key
+// matrices, model -> clip (world shifted to the centre, GL layout, so (WCDC * T)^T = T^T *
+// WCDC^T), the eye and the direction of projection (and their float forms relative to the
+// centre), the clipping range.
+struct CameraTerms
+{
+  vtkMatrix4x4 *WCVC = nullptr, *VCDC = nullptr, *WCDC = nullptr;
+  vtkNew<vtkMatrix4x4> MCDC;
+  double Eye[3], Dop[3], EyeModel[3];
+  float EyeF[3], DopF[3];
+  double Near, Far;
+
+  CameraTerms(vtkRenderer* ren, vtkCamera* camera, const double centre[3])
+  {
+    vtkMatrix3x3* norms;
+    static_cast<vtkOpenGLCamera*>(camera)->GetKeyMatrices(
+      ren, this->WCVC, norms, this->VCDC, this->WCDC);
+    vtkNew<vtkMatrix4x4> shiftT;
+    for (int c = 0; c < 3; ++c)
+    {
+      shiftT->SetElement(3, c, centre[c]);
+    }
+    vtkMatrix4x4::Multiply4x4(shiftT, this->WCDC, this->MCDC);
+    camera->GetPosition(this->Eye);
+    camera->GetDirectionOfProjection(this->Dop);
+    for (int c = 0; c < 3; ++c)
+    {
+      this->EyeModel[c] = this->Eye[c] - centre[c];
+      this->EyeF[c] = static_cast<float>(this->EyeModel[c]);
+      this->DopF[c] = static_cast<float>(this->Dop[c]);
+    }
+    this->Near = camera->GetClippingRange()[0];
+    this->Far = camera->GetClippingRange()[1];
+  }
+};
+
+// The GL state a frame changes, restored when it goes out of scope (every return path).
+struct FrameStateGuard
+{
+  vtkOpenGLState* State;
+  vtkOpenGLState::ScopedglEnableDisable Blend, Depth, Cull, Scissor;
+  vtkOpenGLState::ScopedglBlendFuncSeparate BlendFunc;
+  vtkOpenGLState::ScopedglViewport Viewport;
+  vtkOpenGLState::ScopedglDepthMask DepthMask;
+  vtkOpenGLState::ScopedglClearColor ClearColor;
+  GLint BlendEquationRGB = GL_FUNC_ADD, BlendEquationAlpha = GL_FUNC_ADD, DepthFunc = GL_LESS;
+  GLdouble ClearDepth = 1.0;
+
+  explicit FrameStateGuard(vtkOpenGLState* state)
+    : State(state)
+    , Blend(state, GL_BLEND)
+    , Depth(state, GL_DEPTH_TEST)
+    , Cull(state, GL_CULL_FACE)
+    , Scissor(state, GL_SCISSOR_TEST)
+    , BlendFunc(state)
+    , Viewport(state)
+    , DepthMask(state)
+    , ClearColor(state)
+  {
+    glGetIntegerv(GL_BLEND_EQUATION_RGB, &this->BlendEquationRGB);
+    glGetIntegerv(GL_BLEND_EQUATION_ALPHA, &this->BlendEquationAlpha);
+    glGetIntegerv(GL_DEPTH_FUNC, &this->DepthFunc);
+    glGetDoublev(GL_DEPTH_CLEAR_VALUE, &this->ClearDepth);
+  }
+
+  ~FrameStateGuard()
+  {
+    this->State->vtkglBlendEquationSeparate(static_cast<unsigned int>(this->BlendEquationRGB),
+      static_cast<unsigned int>(this->BlendEquationAlpha));
+    this->State->vtkglDepthFunc(static_cast<unsigned int>(this->DepthFunc));
+    this->State->vtkglClearDepth(this->ClearDepth);
+  }
+};
+
 // The camera's own terms of vtkTextureSlicePixelRay.glsl: its rotation (view -> world is the
 // transpose of WCVC's rotation; the GL-layout matrix holds that transpose) and the projection's
 // rows (P = VCDC, stored transposed).
@@ -2919,21 +2993,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
 
   // State we change, restored on every return path below.
-  vtkOpenGLState::ScopedglEnableDisable blendSaver(state, GL_BLEND);
-  vtkOpenGLState::ScopedglEnableDisable depthSaver(state, GL_DEPTH_TEST);
-  vtkOpenGLState::ScopedglEnableDisable cullSaver(state, GL_CULL_FACE);
-  vtkOpenGLState::ScopedglEnableDisable scissorSaver(state, GL_SCISSOR_TEST);
-  vtkOpenGLState::ScopedglBlendFuncSeparate blendFuncSaver(state);
-  vtkOpenGLState::ScopedglViewport viewportSaver(state);
-  vtkOpenGLState::ScopedglDepthMask depthMaskSaver(state);
-  vtkOpenGLState::ScopedglClearColor clearColorSaver(state);
-  GLint blendEquationRGB = GL_FUNC_ADD, blendEquationAlpha = GL_FUNC_ADD;
-  glGetIntegerv(GL_BLEND_EQUATION_RGB, &blendEquationRGB);
-  glGetIntegerv(GL_BLEND_EQUATION_ALPHA, &blendEquationAlpha);
-  GLint depthFunc = GL_LESS;
-  glGetIntegerv(GL_DEPTH_FUNC, &depthFunc);
-  GLdouble clearDepth = 1.0;
-  glGetDoublev(GL_DEPTH_CLEAR_VALUE, &clearDepth);
+  FrameStateGuard stateGuard(state);
 
   // GPU time of our own passes (skipped when the application has a time query running).
   GLint activeQuery = 0;
@@ -2951,26 +3011,13 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   // The opaque pass's depth, for occlusion by geometry.
   const bool useDepth = this->CaptureSceneDepth(win, width, height, originX, originY);
 
-  // The values every pass shares: camera matrices (model = world shifted to the volume centre,
-  // GL layout, so (WCDC * T)^T = T^T * WCDC^T), the box maps, the planes.
-  vtkMatrix4x4 *wcvc, *vcdc, *wcdc;
-  vtkMatrix3x3* norms;
-  static_cast<vtkOpenGLCamera*>(camera)->GetKeyMatrices(ren, wcvc, norms, vcdc, wcdc);
-  vtkNew<vtkMatrix4x4> shiftT, mcdc;
-  shiftT->SetElement(3, 0, centre[0]);
-  shiftT->SetElement(3, 1, centre[1]);
-  shiftT->SetElement(3, 2, centre[2]);
-  vtkMatrix4x4::Multiply4x4(shiftT, wcdc, mcdc);
-  double eye[3], dop[3];
-  camera->GetPosition(eye);
-  camera->GetDirectionOfProjection(dop);
-  const float eyeF[3] = { static_cast<float>(eye[0] - centre[0]),
-    static_cast<float>(eye[1] - centre[1]), static_cast<float>(eye[2] - centre[2]) };
-  const float dopF[3] = { static_cast<float>(dop[0]), static_cast<float>(dop[1]),
-    static_cast<float>(dop[2]) };
-  const double nearDistance = camera->GetClippingRange()[0];
-  const double farDistance = camera->GetClippingRange()[1];
-  const double eyeModel[3] = { eye[0] - centre[0], eye[1] - centre[1], eye[2] - centre[2] };
+  // The values every pass shares: camera terms, the box maps, the planes.
+  const CameraTerms cam(ren, camera, centre);
+  vtkMatrix4x4 *wcvc = cam.WCVC, *vcdc = cam.VCDC;
+  vtkMatrix4x4* mcdc = cam.MCDC;
+  const double *eye = cam.Eye, *dop = cam.Dop, *eyeModel = cam.EyeModel;
+  const float *eyeF = cam.EyeF, *dopF = cam.DopF;
+  const double nearDistance = cam.Near, farDistance = cam.Far;
   // A perspective eye inside the region of interest starts its rays' first part (the peeled
   // crossings begin at the eye; a parallel view has the whole line).
   bool eyeInRegion = false;
@@ -3733,10 +3780,6 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     this->Resolve(win, shaderBlend == SB_ISOSURFACE ? SB_COMPOSITE : shaderBlend, firstTable,
       valueToTable, twoStacks ? frame.SecondWeight : 0.0, width, height, originX, originY);
   state->PopFramebufferBindings();
-  state->vtkglBlendEquationSeparate(
-    static_cast<unsigned int>(blendEquationRGB), static_cast<unsigned int>(blendEquationAlpha));
-  state->vtkglDepthFunc(static_cast<unsigned int>(depthFunc));
-  state->vtkglClearDepth(clearDepth);
 
   if (timing)
   {
@@ -4045,38 +4088,16 @@ void vtkTextureSliceVolumeMapper::RenderMultiVolume(vtkRenderer* ren, vtkMultiVo
     return;
   }
   vtkOpenGLState* state = win->GetState();
-  vtkOpenGLState::ScopedglEnableDisable blendSaver(state, GL_BLEND);
-  vtkOpenGLState::ScopedglEnableDisable depthSaver(state, GL_DEPTH_TEST);
-  vtkOpenGLState::ScopedglEnableDisable cullSaver(state, GL_CULL_FACE);
-  vtkOpenGLState::ScopedglEnableDisable scissorSaver(state, GL_SCISSOR_TEST);
-  vtkOpenGLState::ScopedglBlendFuncSeparate blendFuncSaver(state);
-  vtkOpenGLState::ScopedglViewport viewportSaver(state);
-  vtkOpenGLState::ScopedglDepthMask depthMaskSaver(state);
-  vtkOpenGLState::ScopedglClearColor clearColorSaver(state);
-  GLint blendEquationRGB = GL_FUNC_ADD, blendEquationAlpha = GL_FUNC_ADD;
-  glGetIntegerv(GL_BLEND_EQUATION_RGB, &blendEquationRGB);
-  glGetIntegerv(GL_BLEND_EQUATION_ALPHA, &blendEquationAlpha);
-
+  FrameStateGuard stateGuard(state);
   const bool useDepth = this->CaptureSceneDepth(win, width, height, originX, originY);
-  vtkMatrix4x4 *wcvc, *vcdc, *wcdc;
-  vtkMatrix3x3* norms;
-  static_cast<vtkOpenGLCamera*>(camera)->GetKeyMatrices(ren, wcvc, norms, vcdc, wcdc);
-  vtkNew<vtkMatrix4x4> shiftT, mcdc;
-  shiftT->SetElement(3, 0, centre[0]);
-  shiftT->SetElement(3, 1, centre[1]);
-  shiftT->SetElement(3, 2, centre[2]);
-  vtkMatrix4x4::Multiply4x4(shiftT, wcdc, mcdc);
-  double eye[3], dop[3];
-  camera->GetPosition(eye);
-  camera->GetDirectionOfProjection(dop);
-  const float eyeF[3] = { static_cast<float>(eye[0] - centre[0]),
-    static_cast<float>(eye[1] - centre[1]), static_cast<float>(eye[2] - centre[2]) };
-  const float dopF[3] = { static_cast<float>(dop[0]), static_cast<float>(dop[1]),
-    static_cast<float>(dop[2]) };
+  const CameraTerms cam(ren, camera, centre);
+  vtkMatrix4x4 *wcvc = cam.WCVC, *vcdc = cam.VCDC;
+  vtkMatrix4x4* mcdc = cam.MCDC;
+  const double *eye = cam.Eye, *dop = cam.Dop;
+  const float *eyeF = cam.EyeF, *dopF = cam.DopF;
   const float normalF[3] = { static_cast<float>(normal[0]), static_cast<float>(normal[1]),
     static_cast<float>(normal[2]) };
-  const double nearDistance = camera->GetClippingRange()[0];
-  const double farDistance = camera->GetClippingRange()[1];
+  const double nearDistance = cam.Near, farDistance = cam.Far;
   const int parallel = camera->GetParallelProjection() ? 1 : 0;
 
   state->PushFramebufferBindings();
@@ -4188,9 +4209,8 @@ void vtkTextureSliceVolumeMapper::RenderMultiVolume(vtkRenderer* ren, vtkMultiVo
       worldToData->MultiplyPoint(eye4, eyeData);
       eyeInside = in.RegionSurface->IsInside(eyeData);
     }
-    const double eyeModel[3] = { eye[0] - centre[0], eye[1] - centre[1], eye[2] - centre[2] };
     regionLayers = this->PeelRegion(
-      win, f, mcdc, normal, eyeModel, dop, parallel != 0, eyeInside, width, height);
+      win, f, mcdc, normal, cam.EyeModel, dop, parallel != 0, eyeInside, width, height);
     ok = regionLayers >= 0;
     stats->SetRegionLayers(std::max(regionLayers, 0));
   }
@@ -4312,8 +4332,6 @@ void vtkTextureSliceVolumeMapper::RenderMultiVolume(vtkRenderer* ren, vtkMultiVo
     this->Resolve(
       win, SB_COMPOSITE, items[0]->Port, valueToTable0, 0.0, width, height, originX, originY);
   state->PopFramebufferBindings();
-  state->vtkglBlendEquationSeparate(
-    static_cast<unsigned int>(blendEquationRGB), static_cast<unsigned int>(blendEquationAlpha));
   if (!ok)
   {
     vtkErrorMacro("The slicing passes of several volumes could not be set up (float target or "

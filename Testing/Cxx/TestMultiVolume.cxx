@@ -66,6 +66,22 @@ struct TwoVolumes
     BlobVolume->SetUserTransform(BlobPlace);
   }
 
+  // The scene's mapper on both images in `multi` (with the blob's volume or without it).
+  void Show(Scene& scene, vtkTextureSliceMultiVolume* multi, bool withBlob)
+  {
+    scene.Renderer->RemoveVolume(scene.Volume);
+    scene.Mapper->SetInputData(0, Wave);
+    scene.Mapper->SetInputData(1, Blob);
+    scene.Mapper->SetSlicesPerVoxel(2.0);
+    multi->SetMapper(scene.Mapper);
+    multi->SetVolume(WaveVolume, 0);
+    if (withBlob)
+    {
+      multi->SetVolume(BlobVolume, 1);
+    }
+    scene.Renderer->AddVolume(multi);
+  }
+
   vtkSmartPointer<vtkImageData> Reference(vtkCamera* camera, int w, int h)
   {
     vtkNew<vtkMultiVolumeReferenceIntegrator> ref;
@@ -124,15 +140,8 @@ TEST(MultiVolume, TwoOverlappingVolumesMatchTheReference)
   Scene scene(W, H);
   ASSERT_TRUE(scene.Window);
   TwoVolumes two;
-  scene.Renderer->RemoveVolume(scene.Volume);
   vtkNew<vtkTextureSliceMultiVolume> multi;
-  scene.Mapper->SetInputData(0, two.Wave);
-  scene.Mapper->SetInputData(1, two.Blob);
-  scene.Mapper->SetSlicesPerVoxel(2.0);
-  multi->SetMapper(scene.Mapper);
-  multi->SetVolume(two.WaveVolume, 0);
-  multi->SetVolume(two.BlobVolume, 1);
-  scene.Renderer->AddVolume(multi);
+  two.Show(scene, multi, true);
   // The bounds: both volumes' boxes in the world.
   const double* b = multi->GetBounds();
   EXPECT_NEAR(b[0], -15.0, 1e-9);
@@ -208,18 +217,11 @@ TEST(MultiVolume, RegionCutsTheFirstVolume)
   Scene scene(W, H);
   ASSERT_TRUE(scene.Window);
   TwoVolumes two;
-  scene.Renderer->RemoveVolume(scene.Volume);
   vtkNew<vtkTextureSliceMultiVolume> multi;
-  scene.Mapper->SetInputData(0, two.Wave);
-  scene.Mapper->SetInputData(1, two.Blob);
-  scene.Mapper->SetSlicesPerVoxel(2.0);
+  two.Show(scene, multi, true);
   const double lo[3] = { -15.0, -15.0, -15.0 }, hi[3] = { 17.0, 17.0, 17.0 };
   auto cutAway = lamina_test::CutAwayTets(lo, hi);
   scene.Mapper->SetRegionOfInterest(cutAway);
-  multi->SetMapper(scene.Mapper);
-  multi->SetVolume(two.WaveVolume, 0);
-  multi->SetVolume(two.BlobVolume, 1);
-  scene.Renderer->AddVolume(multi);
   const double centre[3] = { 2.0, 1.5, 1.0 }, dir[3] = { -0.5, -0.35, -0.8 };
   Aim(scene.Camera(), centre, dir, 80.0, false, 30.0);
   scene.Renderer->ResetCameraClippingRange();
@@ -248,13 +250,8 @@ TEST(MultiVolume, BadInput)
   Scene scene(48, 48);
   ASSERT_TRUE(scene.Window);
   TwoVolumes two;
-  scene.Renderer->RemoveVolume(scene.Volume);
   vtkNew<vtkTextureSliceMultiVolume> multi;
-  scene.Mapper->SetInputData(0, two.Wave);
-  scene.Mapper->SetInputData(1, two.Blob);
-  multi->SetMapper(scene.Mapper);
-  multi->SetVolume(two.WaveVolume, 0);
-  scene.Renderer->AddVolume(multi);
+  two.Show(scene, multi, false);
   const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { -0.5, -0.35, -0.8 };
   Aim(scene.Camera(), centre, dir, 80.0, false, 30.0);
   lamina_test::ErrorObserver errors(scene.Mapper);
