@@ -31,6 +31,7 @@ set(lamina_shaders
   vtkTextureSliceMultiFS
   vtkTextureSliceOccluderFS
   vtkTextureSliceOccluderVS
+  vtkTextureSlicePeelFS
   vtkTextureSlicePixelRay
   vtkTextureSliceRegionClamp
   vtkTextureSliceRegionFS

@@ -27,6 +27,7 @@ void vtkTextureSliceRenderStatistics::Reset()
   this->RegionsDrawn = 0;
   this->RegionLayers = 0;
   this->NumberOfVolumes = 1;
+  this->PeelingStage = 0;
   this->NumberOfBlocks = 0;
   this->VisibleBlocks = 0;
   this->SliceReduction = 1.0;
@@ -65,6 +66,7 @@ void vtkTextureSliceRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "RegionsDrawn: " << this->RegionsDrawn << "\n";
   os << indent << "RegionLayers: " << this->RegionLayers << "\n";
   os << indent << "NumberOfVolumes: " << this->NumberOfVolumes << "\n";
+  os << indent << "PeelingStage: " << this->PeelingStage << "\n";
   os << indent << "NumberOfBlocks: " << this->NumberOfBlocks << "\n";
   os << indent << "VisibleBlocks: " << this->VisibleBlocks << "\n";
   os << indent << "SliceReduction: " << this->SliceReduction << "\n";

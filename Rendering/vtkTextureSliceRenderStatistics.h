@@ -102,6 +102,15 @@ public:
   ///@}
 
   ///@{
+  /**
+   * VTK's dual depth peeling (translucent geometry with vtkRenderer::UseDepthPeelingForVolumes):
+   * the stage this call drew, 1 initializing depth, 2 peeling, 3 alpha blending, 0 none.
+   */
+  vtkGetMacro(PeelingStage, int);
+  vtkSetMacro(PeelingStage, int);
+  ///@}
+
+  ///@{
   /// The volumes drawn together (a vtkMultiVolume's inputs; 1 for one vtkVolume).
   vtkGetMacro(NumberOfVolumes, int);
   vtkSetMacro(NumberOfVolumes, int);
@@ -171,6 +180,7 @@ protected:
   int RegionsDrawn = 0;
   int RegionLayers = 0;
   int NumberOfVolumes = 1;
+  int PeelingStage = 0;
   int NumberOfBlocks = 0;
   int VisibleBlocks = 0;
   double SliceReduction = 1.0;

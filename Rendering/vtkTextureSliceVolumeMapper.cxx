@@ -6,6 +6,7 @@
 #include "vtkContourValues.h"
 #include "vtkDataArray.h"
 #include "vtkDataSet.h"
+#include "vtkDualDepthPeelingPass.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
@@ -20,6 +21,7 @@
 #include "vtkOpenGLCamera.h"
 #include "vtkOpenGLFramebufferObject.h"
 #include "vtkOpenGLQuadHelper.h"
+#include "vtkOpenGLRenderPass.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkOpenGLShaderCache.h"
 #include "vtkOpenGLState.h"
@@ -51,6 +53,7 @@
 #include "vtkTextureSliceMultiFS.h"
 #include "vtkTextureSliceOccluderFS.h"
 #include "vtkTextureSliceOccluderVS.h"
+#include "vtkTextureSlicePeelFS.h"
 #include "vtkTextureSlicePixelRay.h"
 #include "vtkTextureSliceRegionClamp.h"
 #include "vtkTextureSliceRegionFS.h"
@@ -212,6 +215,48 @@ void TexelBox(const int first[3], const int last[3], const int texDims[3], bool 
     low[k] = first[c] == 0 ? -1e30f : static_cast<float>((first[c] + shift) / extent);
     high[k] = last[c] == texDims[c] - 1 ? 1e30f : static_cast<float>((last[c] + shift) / extent);
   }
+}
+
+// VTK's dual depth peeling with volumes (vtkRenderer::UseDepthPeelingForVolumes and translucent
+// geometry in the scene) calls the mapper once per stage and peel with a part of every ray to
+// draw: the pass in the volume's property keys (vtkOpenGLRenderPass::RenderPasses()), and its
+// stage (protected in VTK 9.1, read through a member pointer a subclass may take): 1
+// initializing depth, 2 peeling, 3 alpha blending, 0 not peeling.
+struct PeelingPassStage : public vtkDualDepthPeelingPass
+{
+  static int Of(vtkDualDepthPeelingPass* pass)
+  {
+    switch (pass->*(&PeelingPassStage::CurrentStage))
+    {
+      case InitializingDepth:
+        return 1;
+      case Peeling:
+        return 2;
+      case AlphaBlending:
+        return 3;
+      default:
+        return 0;
+    }
+  }
+};
+
+vtkDualDepthPeelingPass* FindPeelingPass(vtkProp* prop)
+{
+  vtkInformation* keys = prop ? prop->GetPropertyKeys() : nullptr;
+  if (!keys || !keys->Has(vtkOpenGLRenderPass::RenderPasses()))
+  {
+    return nullptr;
+  }
+  for (int i = 0; i < keys->Length(vtkOpenGLRenderPass::RenderPasses()); ++i)
+  {
+    auto* pass =
+      vtkDualDepthPeelingPass::SafeDownCast(keys->Get(vtkOpenGLRenderPass::RenderPasses(), i));
+    if (pass && PeelingPassStage::Of(pass) != 0)
+    {
+      return pass;
+    }
+  }
+  return nullptr;
 }
 
 // What every pass takes from the camera for a model origin at `centre` (world): VTK's key
@@ -499,6 +544,10 @@ struct vtkTextureSliceVolumeMapper::Internals
   MultiSlot Multi[MaxVolumes];
   vtkNew<vtkOpenGLFramebufferObject> MultiChordFBO;
   bool WarnedMultiVolumeClass = false;
+  // Dual depth peeling: the segments of a call, resolved, and the pass that writes them out.
+  vtkNew<vtkTextureObject> SegmentTextures[2];
+  vtkNew<vtkOpenGLFramebufferObject> SegmentFBOs[2];
+  std::unique_ptr<vtkOpenGLQuadHelper> Peel;
   bool WarnedMultiUnsupported = false;
   // Interaction: this frame's slice-count factor, and the GPU time a full-quality frame took
   // (estimated from the last measured frame, time proportional to the slices).
@@ -659,7 +708,7 @@ struct vtkTextureSliceVolumeMapper::Internals
     this->RegionLowVBO->ReleaseGraphicsResources();
     this->RegionHighVBO->ReleaseGraphicsResources();
     this->VAO->ReleaseGraphicsResources();
-    for (auto* quad : { &this->Chords, &this->Resolve, &this->Terminate })
+    for (auto* quad : { &this->Chords, &this->Resolve, &this->Terminate, &this->Peel })
     {
       if (*quad)
       {
@@ -701,6 +750,11 @@ struct vtkTextureSliceVolumeMapper::Internals
       slot.TableBuild = -1;
     }
     this->MultiChordFBO->ReleaseGraphicsResources(window);
+    for (int i = 0; i < 2; ++i)
+    {
+      this->SegmentTextures[i]->ReleaseGraphicsResources(window);
+      this->SegmentFBOs[i]->ReleaseGraphicsResources(window);
+    }
     if (this->RegionQuery)
     {
       glDeleteQueries(1, &this->RegionQuery);
@@ -1169,7 +1223,7 @@ bool vtkTextureSliceVolumeMapper::UploadTables(
 // never share a unit with the volume sampler), and is filled by a copy, or by a blit where the
 // framebuffer is multisampled. Returns whether it holds the scene's depth.
 bool vtkTextureSliceVolumeMapper::CaptureSceneDepth(
-  vtkOpenGLRenderWindow* win, int width, int height, int originX, int originY)
+  vtkOpenGLRenderWindow* win, int width, int height, int originX, int originY, bool allocateOnly)
 {
   Internals& in = *this->Internal;
   vtkOpenGLState* state = win->GetState();
@@ -1214,6 +1268,10 @@ bool vtkTextureSliceVolumeMapper::CaptureSceneDepth(
     depth->SetMagnificationFilter(vtkTextureObject::Nearest);
     in.DepthFormat = format;
   }
+  if (allocateOnly)
+  {
+    return false; // the texture exists for the samplers; it holds no depth
+  }
   while (glGetError() != GL_NO_ERROR)
   {
   }
@@ -1249,7 +1307,8 @@ bool vtkTextureSliceVolumeMapper::CaptureSceneDepth(
 // mapper's own framebuffer bindings pushed over VTK's: it pops them to reach VTK's framebuffer
 // and pushes again, so the caller's final pop stays balanced.
 bool vtkTextureSliceVolumeMapper::Resolve(vtkOpenGLRenderWindow* win, int shaderBlend, int table,
-  const float valueToTable[2], double secondWeight, int width, int height, int originX, int originY)
+  const float valueToTable[2], double secondWeight, int width, int height, int originX, int originY,
+  vtkTextureObject* intoTexture, vtkOpenGLFramebufferObject* intoFBO)
 {
   Internals& in = *this->Internal;
   vtkOpenGLState* state = win->GetState();
@@ -1266,8 +1325,11 @@ bool vtkTextureSliceVolumeMapper::Resolve(vtkOpenGLRenderWindow* win, int shader
   const bool ok = resolve && resolve->GetCompiled();
   // The float result target is made before any texture is activated: allocating a texture
   // binds it on the active unit.
-  const bool keep = ok && this->KeepFloatResult &&
-    Internals::EnsureTarget(win, in.ResultTexture, in.ResultFBO, width, height);
+  // Into a target of the caller's (a depth-peeling segment): resolved there only.
+  const bool into = intoTexture != nullptr;
+  const bool keep = ok && (into || this->KeepFloatResult) &&
+    (into ? Internals::EnsureTarget(win, intoTexture, intoFBO, width, height)
+          : Internals::EnsureTarget(win, in.ResultTexture, in.ResultFBO, width, height));
   if (ok)
   {
     in.AccumulationTexture->Activate();
@@ -1292,6 +1354,9 @@ bool vtkTextureSliceVolumeMapper::Resolve(vtkOpenGLRenderWindow* win, int shader
       state->vtkglClear(GL_COLOR_BUFFER_BIT);
       state->vtkglDisable(GL_BLEND);
       in.Resolve->Render();
+    }
+    if (keep && !into)
+    {
       vtkNew<vtkFloatArray> pixels;
       pixels->SetName("RGBA");
       pixels->SetNumberOfComponents(4);
@@ -1301,13 +1366,16 @@ bool vtkTextureSliceVolumeMapper::Resolve(vtkOpenGLRenderWindow* win, int shader
       in.FloatResult->SetDimensions(width, height, 1);
       in.FloatResult->GetPointData()->SetScalars(pixels);
     }
-    state->PopFramebufferBindings();
-    state->PushFramebufferBindings(); // balanced by the pop below
-    state->vtkglViewport(originX, originY, width, height);
-    state->vtkglEnable(GL_BLEND);
-    state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    state->vtkglDisable(GL_DEPTH_TEST);
-    in.Resolve->Render();
+    if (!into)
+    {
+      state->PopFramebufferBindings();
+      state->PushFramebufferBindings(); // balanced by the pop below
+      state->vtkglViewport(originX, originY, width, height);
+      state->vtkglEnable(GL_BLEND);
+      state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+      state->vtkglDisable(GL_DEPTH_TEST);
+      in.Resolve->Render();
+    }
     in.TableTextures[table]->Deactivate();
     if (secondWeight > 0.0)
     {
@@ -2401,6 +2469,62 @@ bool vtkTextureSliceVolumeMapper::BrickVisible(
 }
 
 //------------------------------------------------------------------------------
+// Under dual depth peeling: the call's resolved segments written into the pass's targets, with
+// the pass's blending (maximum while initializing and peeling, OVER while alpha blending: the
+// outputs are final values, see vtkTextureSlicePeelFS.glsl). Called with VTK's (the pass's)
+// framebuffer bound.
+bool vtkTextureSliceVolumeMapper::WritePeelSegments(vtkOpenGLRenderWindow* win,
+  vtkDualDepthPeelingPass* peeling, vtkVolume* vol, int stage, int segments, int width, int height)
+{
+  Internals& in = *this->Internal;
+  vtkOpenGLState* state = win->GetState();
+  if (!in.Peel)
+  {
+    in.Peel.reset(
+      new vtkOpenGLQuadHelper(win, vtkTextureSliceResolveVS, vtkTextureSlicePeelFS, ""));
+  }
+  else
+  {
+    win->GetShaderCache()->ReadyShaderProgram(in.Peel->Program);
+  }
+  vtkShaderProgram* program = in.Peel->Program;
+  if (!program || !program->GetCompiled())
+  {
+    return false;
+  }
+  vtkTextureObject* front = in.SegmentTextures[0];
+  vtkTextureObject* back = segments == 2 ? in.SegmentTextures[1].GetPointer() : front;
+  front->Activate();
+  if (back != front)
+  {
+    back->Activate();
+  }
+  program->SetUniformi("segment0", front->GetTextureUnit());
+  program->SetUniformi("segment1", back->GetTextureUnit());
+  program->SetUniformi("ddpStage", stage);
+  peeling->SetShaderParameters(program, this, vol);
+  state->vtkglViewport(0, 0, width, height);
+  state->vtkglDisable(GL_DEPTH_TEST);
+  state->vtkglEnable(GL_BLEND);
+  if (stage == 3)
+  {
+    state->vtkglBlendEquation(GL_FUNC_ADD);
+    state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  }
+  else
+  {
+    state->vtkglBlendEquation(GL_MAX);
+  }
+  in.Peel->Render();
+  if (back != front)
+  {
+    back->Deactivate();
+  }
+  front->Deactivate();
+  return true;
+}
+
+//------------------------------------------------------------------------------
 // The region of interest's crossings at every pixel: its boundary depth-peeled (each pass keeps
 // the nearest crossing behind the last pass's), layer i into channel i % 4 of RegionLayers[i / 4]
 // as an offset along `normal` (3e38 where a pixel has fewer). Depth clamping keeps the crossings
@@ -3009,7 +3133,14 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
 
   // The opaque pass's depth, for occlusion by geometry.
-  const bool useDepth = this->CaptureSceneDepth(win, width, height, originX, originY);
+  // Under dual depth peeling the pass's depths bound every ray (opaque geometry included); each
+  // segment a call draws is sliced and resolved into a target of its own, then written the way
+  // the pass takes it.
+  vtkDualDepthPeelingPass* peeling = FindPeelingPass(vol);
+  const int peelStage = peeling ? PeelingPassStage::Of(peeling) : 0;
+  const int segments = peelStage == 1 || peelStage == 2 ? 2 : 1;
+  const bool useDepth =
+    this->CaptureSceneDepth(win, width, height, originX, originY, peelStage != 0);
 
   // The values every pass shares: camera terms, the box maps, the planes.
   const CameraTerms cam(ren, camera, centre);
@@ -3154,8 +3285,11 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   int slicesDrawn = 0, stacksDrawn = 0;
   vtkIdType verticesDrawn = 0;
-  for (int p = 0; p < frame.NumberOfPasses && ok; ++p)
+  // Every pass (stack) of every segment of the rays (one, or under depth peeling two).
+  for (int run = 0; run < segments * frame.NumberOfPasses && ok; ++run)
   {
+    const int segment = run / frame.NumberOfPasses;
+    const int p = run % frame.NumberOfPasses;
     const SliceFrame::Pass& pass = frame.Passes[p];
     const float normalF[3] = { static_cast<float>(pass.Normal[0]),
       static_cast<float>(pass.Normal[1]), static_cast<float>(pass.Normal[2]) };
@@ -3195,6 +3329,12 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     in.DepthTexture->Activate();
     chords->SetUniformi("sceneDepth", in.DepthTexture->GetTextureUnit());
     chords->SetUniformi("useSceneDepth", useDepth ? 1 : 0);
+    chords->SetUniformi("ddpStage", peelStage);
+    chords->SetUniformi("ddpSegment", segments == 2 ? segment : 0);
+    if (peeling)
+    {
+      peeling->SetShaderParameters(chords, this, vol);
+    }
     setFrameUniforms(chords, false);
     SetChordCameraUniforms(chords, wcvc, vcdc, nearDistance, farDistance);
     const float centreInBox[3] = { 0.5f, 0.5f, 0.5f }; // the model origin is the box centre
@@ -3761,6 +3901,13 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
     slicesDrawn += pass.Slices;
     verticesDrawn += numVertices;
+    if (peeling && p == frame.NumberOfPasses - 1)
+    {
+      ok = ok &&
+        this->Resolve(win, shaderBlend == SB_ISOSURFACE ? SB_COMPOSITE : shaderBlend, firstTable,
+          valueToTable, twoStacks ? frame.SecondWeight : 0.0, width, height, 0, 0,
+          in.SegmentTextures[segment], in.SegmentFBOs[segment]);
+    }
   }
   if (ok)
   {
@@ -3775,11 +3922,21 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
   }
 
-  // Resolve: the float result (when kept) and the blend into VTK's framebuffer.
-  ok = ok &&
-    this->Resolve(win, shaderBlend == SB_ISOSURFACE ? SB_COMPOSITE : shaderBlend, firstTable,
-      valueToTable, twoStacks ? frame.SecondWeight : 0.0, width, height, originX, originY);
-  state->PopFramebufferBindings();
+  // Resolve: the float result (when kept) and the blend into VTK's framebuffer; under depth
+  // peeling, the segments into the pass's targets.
+  if (peeling)
+  {
+    state->PopFramebufferBindings();
+    ok = ok && this->WritePeelSegments(win, peeling, vol, peelStage, segments, width, height);
+  }
+  else
+  {
+    ok = ok &&
+      this->Resolve(win, shaderBlend == SB_ISOSURFACE ? SB_COMPOSITE : shaderBlend, firstTable,
+        valueToTable, twoStacks ? frame.SecondWeight : 0.0, width, height, originX, originY);
+    state->PopFramebufferBindings();
+  }
+  stats->SetPeelingStage(peelStage);
 
   if (timing)
   {
@@ -4089,7 +4246,12 @@ void vtkTextureSliceVolumeMapper::RenderMultiVolume(vtkRenderer* ren, vtkMultiVo
   }
   vtkOpenGLState* state = win->GetState();
   FrameStateGuard stateGuard(state);
-  const bool useDepth = this->CaptureSceneDepth(win, width, height, originX, originY);
+  // Under dual depth peeling, as for one volume (see Render()).
+  vtkDualDepthPeelingPass* peeling = FindPeelingPass(multi);
+  const int peelStage = peeling ? PeelingPassStage::Of(peeling) : 0;
+  const int segments = peelStage == 1 || peelStage == 2 ? 2 : 1;
+  const bool useDepth =
+    this->CaptureSceneDepth(win, width, height, originX, originY, peelStage != 0);
   const CameraTerms cam(ren, camera, centre);
   vtkMatrix4x4 *wcvc = cam.WCVC, *vcdc = cam.VCDC;
   vtkMatrix4x4* mcdc = cam.MCDC;
@@ -4115,223 +4277,250 @@ void vtkTextureSliceVolumeMapper::RenderMultiVolume(vtkRenderer* ren, vtkMultiVo
     in.Chords.reset(new vtkOpenGLQuadHelper(
       win, vtkTextureSliceResolveVS, WithDefines(vtkTextureSliceChordFS, 0).c_str(), ""));
   }
-  // Each volume's chord: its box through its own matrix.
-  float rows[Internals::MaxVolumes][3][3];
-  float textureRows[4 * Internals::MaxVolumes * 3] = {};
-  for (size_t v = 0; v < items.size() && ok; ++v)
+  // Every segment of the rays (one, or under depth peeling two): each volume's chord, the
+  // region's crossings, the slices.
+  for (int segment = 0; segment < segments && ok; ++segment)
   {
-    const Item& item = *items[v];
-    int extent[6];
-    item.Image->GetExtent(extent);
-    double width3[3], origin[3];
+    // Each volume's chord: its box through its own matrix.
+    float rows[Internals::MaxVolumes][3][3];
+    float textureRows[4 * Internals::MaxVolumes * 3] = {};
+    for (size_t v = 0; v < items.size() && ok; ++v)
     {
-      // The model origin (the world centre) in this volume's index coordinates.
-      vtkNew<vtkMatrix4x4> worldToIndex;
-      vtkMatrix4x4::Invert(item.IndexToWorld, worldToIndex);
-      const double c4[4] = { centre[0], centre[1], centre[2], 1.0 };
-      double i4[4];
-      worldToIndex->MultiplyPoint(c4, i4);
-      std::copy(i4, i4 + 3, origin);
-    }
-    float boxOfOrigin[3];
-    for (int r = 0; r < 3; ++r)
-    {
-      width3[r] = extent[2 * r + 1] - extent[2 * r];
-      boxOfOrigin[r] = static_cast<float>((origin[r] - extent[2 * r]) / width3[r]);
-      for (int c = 0; c < 3; ++c)
+      const Item& item = *items[v];
+      int extent[6];
+      item.Image->GetExtent(extent);
+      double width3[3], origin[3];
       {
-        rows[v][r][c] = static_cast<float>(item.Inverse[r][c] / width3[r]);
+        // The model origin (the world centre) in this volume's index coordinates.
+        vtkNew<vtkMatrix4x4> worldToIndex;
+        vtkMatrix4x4::Invert(item.IndexToWorld, worldToIndex);
+        const double c4[4] = { centre[0], centre[1], centre[2], 1.0 };
+        double i4[4];
+        worldToIndex->MultiplyPoint(c4, i4);
+        std::copy(i4, i4 + 3, origin);
       }
-      // Texture coordinate r = (index - extent low + 1/2) / points: index = origin + inverse * p.
-      const double points = item.Dims[r];
-      float* row = textureRows + 4 * (3 * v + r);
-      for (int c = 0; c < 3; ++c)
+      float boxOfOrigin[3];
+      for (int r = 0; r < 3; ++r)
       {
-        row[c] = static_cast<float>(item.Inverse[r][c] / points);
+        width3[r] = extent[2 * r + 1] - extent[2 * r];
+        boxOfOrigin[r] = static_cast<float>((origin[r] - extent[2 * r]) / width3[r]);
+        for (int c = 0; c < 3; ++c)
+        {
+          rows[v][r][c] = static_cast<float>(item.Inverse[r][c] / width3[r]);
+        }
+        // Texture coordinate r = (index - extent low + 1/2) / points: index = origin + inverse * p.
+        const double points = item.Dims[r];
+        float* row = textureRows + 4 * (3 * v + r);
+        for (int c = 0; c < 3; ++c)
+        {
+          row[c] = static_cast<float>(item.Inverse[r][c] / points);
+        }
+        row[3] = static_cast<float>((origin[r] - extent[2 * r] + 0.5) / points);
       }
-      row[3] = static_cast<float>((origin[r] - extent[2 * r] + 0.5) / points);
+      in.MultiChordFBO->SetContext(win);
+      in.MultiChordFBO->Bind(GL_FRAMEBUFFER);
+      in.MultiChordFBO->AddColorAttachment(0, in.Multi[item.Port].Chord);
+      in.MultiChordFBO->ActivateDrawBuffer(0);
+      ok = in.MultiChordFBO->CheckFrameBufferStatus(GL_FRAMEBUFFER) != 0;
+      if (!ok)
+      {
+        break;
+      }
+      state->vtkglViewport(0, 0, width, height);
+      state->vtkglDisable(GL_BLEND);
+      state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+      state->vtkglClear(GL_COLOR_BUFFER_BIT);
+      win->GetShaderCache()->ReadyShaderProgram(in.Chords->Program);
+      vtkShaderProgram* chords = in.Chords->Program;
+      ok = chords && chords->GetCompiled();
+      if (!ok)
+      {
+        break;
+      }
+      in.DepthTexture->Activate();
+      chords->SetUniformi("sceneDepth", in.DepthTexture->GetTextureUnit());
+      chords->SetUniformi("useSceneDepth", useDepth ? 1 : 0);
+      chords->SetUniformi("ddpStage", peelStage);
+      chords->SetUniformi("ddpSegment", segments == 2 ? segment : 0);
+      if (peeling)
+      {
+        peeling->SetShaderParameters(chords, this, multi);
+      }
+      chords->SetUniform3f("directionToBox0", rows[v][0]);
+      chords->SetUniform3f("directionToBox1", rows[v][1]);
+      chords->SetUniform3f("directionToBox2", rows[v][2]);
+      chords->SetUniform3f("sliceNormalWC", normalF);
+      chords->SetUniform3f("eyeWC", eyeF);
+      chords->SetUniform3f("viewDirectionWC", dopF);
+      chords->SetUniformi("parallelProjection", parallel);
+      SetChordCameraUniforms(chords, wcvc, vcdc, nearDistance, farDistance);
+      const float low[3] = { 0.0f, 0.0f, 0.0f }, high[3] = { 1.0f, 1.0f, 1.0f };
+      chords->SetUniform3f("boxOfOrigin", boxOfOrigin);
+      chords->SetUniform3f("boxLow", low);
+      chords->SetUniform3f("boxHigh", high);
+      chords->SetUniformi("numberOfClipPlanes", 0);
+      in.Chords->Render();
+      in.DepthTexture->Deactivate();
     }
-    in.MultiChordFBO->SetContext(win);
-    in.MultiChordFBO->Bind(GL_FRAMEBUFFER);
-    in.MultiChordFBO->AddColorAttachment(0, in.Multi[item.Port].Chord);
-    in.MultiChordFBO->ActivateDrawBuffer(0);
-    ok = in.MultiChordFBO->CheckFrameBufferStatus(GL_FRAMEBUFFER) != 0;
-    if (!ok)
-    {
-      break;
-    }
-    state->vtkglViewport(0, 0, width, height);
-    state->vtkglDisable(GL_BLEND);
-    state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
-    state->vtkglClear(GL_COLOR_BUFFER_BIT);
-    win->GetShaderCache()->ReadyShaderProgram(in.Chords->Program);
-    vtkShaderProgram* chords = in.Chords->Program;
-    ok = chords && chords->GetCompiled();
-    if (!ok)
-    {
-      break;
-    }
-    in.DepthTexture->Activate();
-    chords->SetUniformi("sceneDepth", in.DepthTexture->GetTextureUnit());
-    chords->SetUniformi("useSceneDepth", useDepth ? 1 : 0);
-    chords->SetUniform3f("directionToBox0", rows[v][0]);
-    chords->SetUniform3f("directionToBox1", rows[v][1]);
-    chords->SetUniform3f("directionToBox2", rows[v][2]);
-    chords->SetUniform3f("sliceNormalWC", normalF);
-    chords->SetUniform3f("eyeWC", eyeF);
-    chords->SetUniform3f("viewDirectionWC", dopF);
-    chords->SetUniformi("parallelProjection", parallel);
-    SetChordCameraUniforms(chords, wcvc, vcdc, nearDistance, farDistance);
-    const float low[3] = { 0.0f, 0.0f, 0.0f }, high[3] = { 1.0f, 1.0f, 1.0f };
-    chords->SetUniform3f("boxOfOrigin", boxOfOrigin);
-    chords->SetUniform3f("boxLow", low);
-    chords->SetUniform3f("boxHigh", high);
-    chords->SetUniformi("numberOfClipPlanes", 0);
-    in.Chords->Render();
-    in.DepthTexture->Deactivate();
-  }
 
-  // The region of interest's crossings (volume 0's), as in one volume's frames.
-  int regionLayers = 0;
-  const bool region = in.Region != nullptr && items[0]->Port == 0;
-  if (ok && region)
-  {
-    SliceFrame f;
-    f.PropMatrix->DeepCopy(items[0]->Volume->GetMatrix());
-    std::copy(centre, centre + 3, f.Centre);
-    bool eyeInside = false;
-    if (!parallel)
+    // The region of interest's crossings (volume 0's), as in one volume's frames.
+    int regionLayers = 0;
+    const bool region = in.Region != nullptr && items[0]->Port == 0;
+    if (ok && region)
     {
-      vtkNew<vtkMatrix4x4> worldToData;
-      vtkMatrix4x4::Invert(f.PropMatrix, worldToData);
-      const double eye4[4] = { eye[0], eye[1], eye[2], 1.0 };
-      double eyeData[4];
-      worldToData->MultiplyPoint(eye4, eyeData);
-      eyeInside = in.RegionSurface->IsInside(eyeData);
+      SliceFrame f;
+      f.PropMatrix->DeepCopy(items[0]->Volume->GetMatrix());
+      std::copy(centre, centre + 3, f.Centre);
+      bool eyeInside = false;
+      if (!parallel)
+      {
+        vtkNew<vtkMatrix4x4> worldToData;
+        vtkMatrix4x4::Invert(f.PropMatrix, worldToData);
+        const double eye4[4] = { eye[0], eye[1], eye[2], 1.0 };
+        double eyeData[4];
+        worldToData->MultiplyPoint(eye4, eyeData);
+        eyeInside = in.RegionSurface->IsInside(eyeData);
+      }
+      regionLayers = this->PeelRegion(
+        win, f, mcdc, normal, cam.EyeModel, dop, parallel != 0, eyeInside, width, height);
+      ok = regionLayers >= 0;
+      stats->SetRegionLayers(std::max(regionLayers, 0));
     }
-    regionLayers = this->PeelRegion(
-      win, f, mcdc, normal, cam.EyeModel, dop, parallel != 0, eyeInside, width, height);
-    ok = regionLayers >= 0;
-    stats->SetRegionLayers(std::max(regionLayers, 0));
-  }
 
-  // The slices, back to front, OVER into the accumulation target.
-  vtkShaderProgram* program = nullptr;
-  if (ok)
-  {
-    in.AccumulationFBO->Bind(GL_FRAMEBUFFER);
-    in.AccumulationFBO->ActivateDrawBuffer(0);
-    state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
-    state->vtkglClear(GL_COLOR_BUFFER_BIT);
-    state->vtkglEnable(GL_BLEND);
-    state->vtkglBlendEquation(GL_FUNC_ADD);
-    state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    program =
-      win->GetShaderCache()->ReadyShaderProgram(in.Shader(in.SliceVS, vtkTextureSliceVS, 0).c_str(),
+    // The slices, back to front, OVER into the accumulation target.
+    vtkShaderProgram* program = nullptr;
+    if (ok)
+    {
+      in.AccumulationFBO->Bind(GL_FRAMEBUFFER);
+      in.AccumulationFBO->ActivateDrawBuffer(0);
+      state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+      state->vtkglClear(GL_COLOR_BUFFER_BIT);
+      state->vtkglEnable(GL_BLEND);
+      state->vtkglBlendEquation(GL_FUNC_ADD);
+      state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+      program = win->GetShaderCache()->ReadyShaderProgram(
+        in.Shader(in.SliceVS, vtkTextureSliceVS, 0).c_str(),
         in.Shader(in.MultiFS, vtkTextureSliceMultiFS, region ? VARIANT_REGION_OF_INTEREST : 0)
           .c_str(),
         "");
-    ok = program != nullptr;
+      ok = program != nullptr;
+    }
+    if (ok)
+    {
+      program->SetUniformMatrix("MCDCMatrix", mcdc);
+      program->SetUniformi("constantDepth", 0);
+      const float one[3] = { 1.0f, 1.0f, 1.0f }, zero[3] = { 0.0f, 0.0f, 0.0f };
+      program->SetUniform3f("boxCoordScale", one);
+      program->SetUniform3f("boxCoordShift", zero);
+      program->SetUniform3f("texScale", one);
+      program->SetUniform3f("texShift", zero);
+      program->SetUniformi("numberOfVolumes", static_cast<int>(items.size()));
+      program->SetUniform4fv(
+        "textureRows", 3 * Internals::MaxVolumes, reinterpret_cast<float(*)[4]>(textureRows));
+      float valueToTables[Internals::MaxVolumes][2] = {};
+      float units[Internals::MaxVolumes] = { 1, 1, 1, 1 };
+      for (size_t v = 0; v < items.size(); ++v)
+      {
+        const Internals::MultiSlot& slot = in.Multi[items[v]->Port];
+        double tScale, tShift;
+        slot.Adaptor->GetTextureCoordinateTransform(tScale, tShift);
+        valueToTables[v][0] = static_cast<float>(slot.Encoder->GetValueScale() * tScale);
+        valueToTables[v][1] = static_cast<float>(slot.Encoder->GetValueShift() * tScale + tShift);
+        units[v] =
+          static_cast<float>(items[v]->Volume->GetProperty()->GetScalarOpacityUnitDistance(0));
+      }
+      program->SetUniform2fv("valueToTable", Internals::MaxVolumes, valueToTables);
+      program->SetUniform1fv("unitDistance", Internals::MaxVolumes, units);
+      program->SetUniform3f("eyeWC", eyeF);
+      program->SetUniform3f("viewDirectionWC", dopF);
+      program->SetUniformi("parallelProjection", parallel);
+      program->SetUniform3f("sliceNormalWC", normalF);
+      program->SetUniformf("sliceSpacing", static_cast<float>(spacing));
+      double nearPoint[3];
+      for (int c = 0; c < 3; ++c)
+      {
+        nearPoint[c] = eye[c] + nearDistance * dop[c] - centre[c];
+      }
+      program->SetUniformf("nearPlane", static_cast<float>(vtkMath::Dot(normal, nearPoint)));
+      // Volume v on its own units; the samplers of absent volumes share volume 0's.
+      const char* volumes[4] = { "volume0", "volume1", "volume2", "volume3" };
+      const char* tables[4] = { "table0", "table1", "table2", "table3" };
+      const char* chordNames[4] = { "chords0", "chords1", "chords2", "chords3" };
+      for (size_t v = 0; v < items.size(); ++v)
+      {
+        const int port = items[v]->Port;
+        in.Multi[port].Texture->Activate();
+        const GLint filter =
+          items[v]->Volume->GetProperty()->GetInterpolationType() == VTK_NEAREST_INTERPOLATION
+          ? GL_NEAREST
+          : GL_LINEAR;
+        glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, filter);
+        glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, filter);
+        in.TableTextures[port]->Activate();
+        in.Multi[port].Chord->Activate();
+      }
+      for (int v = 0; v < Internals::MaxVolumes; ++v)
+      {
+        const int port = items[static_cast<size_t>(v) < items.size() ? v : 0]->Port;
+        program->SetUniformi(volumes[v], in.Multi[port].Texture->GetTextureUnit());
+        program->SetUniformi(tables[v], in.TableTextures[port]->GetTextureUnit());
+        program->SetUniformi(chordNames[v], in.Multi[port].Chord->GetTextureUnit());
+      }
+      if (region)
+      {
+        in.RegionLayers[0]->Activate();
+        program->SetUniformi("regionLayers0", in.RegionLayers[0]->GetTextureUnit());
+        in.RegionLayers[1]->Activate();
+        program->SetUniformi("regionLayers1", in.RegionLayers[1]->GetTextureUnit());
+        program->SetUniformi("regionLayerCount", regionLayers);
+      }
+      if (program != in.LastSliceProgram)
+      {
+        in.VAO->ShaderProgramChanged();
+        in.LastSliceProgram = program;
+      }
+      in.VAO->Bind();
+      in.PositionVBO->Upload(positions, vtkOpenGLBufferObject::ArrayBuffer);
+      in.VAO->AddAttributeArray(
+        program, in.PositionVBO, "vertexMC", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(positions.size() / 3));
+      in.VAO->Release();
+      for (const auto& item : items)
+      {
+        in.Multi[item->Port].Texture->Deactivate();
+        in.TableTextures[item->Port]->Deactivate();
+        in.Multi[item->Port].Chord->Deactivate();
+      }
+      if (region)
+      {
+        in.RegionLayers[0]->Deactivate();
+        in.RegionLayers[1]->Deactivate();
+      }
+      stats->SetSlicesDrawn(geometry->GetNumberOfSlices());
+      stats->SetVerticesDrawn(static_cast<vtkIdType>(positions.size() / 3));
+    }
+    if (peeling)
+    {
+      const float none[2] = { 0.0f, 0.0f };
+      ok = ok &&
+        this->Resolve(win, SB_COMPOSITE, items[0]->Port, none, 0.0, width, height, 0, 0,
+          in.SegmentTextures[segment], in.SegmentFBOs[segment]);
+    }
   }
-  if (ok)
+  if (peeling)
   {
-    program->SetUniformMatrix("MCDCMatrix", mcdc);
-    program->SetUniformi("constantDepth", 0);
-    const float one[3] = { 1.0f, 1.0f, 1.0f }, zero[3] = { 0.0f, 0.0f, 0.0f };
-    program->SetUniform3f("boxCoordScale", one);
-    program->SetUniform3f("boxCoordShift", zero);
-    program->SetUniform3f("texScale", one);
-    program->SetUniform3f("texShift", zero);
-    program->SetUniformi("numberOfVolumes", static_cast<int>(items.size()));
-    program->SetUniform4fv(
-      "textureRows", 3 * Internals::MaxVolumes, reinterpret_cast<float(*)[4]>(textureRows));
-    float valueToTables[Internals::MaxVolumes][2] = {};
-    float units[Internals::MaxVolumes] = { 1, 1, 1, 1 };
-    for (size_t v = 0; v < items.size(); ++v)
-    {
-      const Internals::MultiSlot& slot = in.Multi[items[v]->Port];
-      double tScale, tShift;
-      slot.Adaptor->GetTextureCoordinateTransform(tScale, tShift);
-      valueToTables[v][0] = static_cast<float>(slot.Encoder->GetValueScale() * tScale);
-      valueToTables[v][1] = static_cast<float>(slot.Encoder->GetValueShift() * tScale + tShift);
-      units[v] =
-        static_cast<float>(items[v]->Volume->GetProperty()->GetScalarOpacityUnitDistance(0));
-    }
-    program->SetUniform2fv("valueToTable", Internals::MaxVolumes, valueToTables);
-    program->SetUniform1fv("unitDistance", Internals::MaxVolumes, units);
-    program->SetUniform3f("eyeWC", eyeF);
-    program->SetUniform3f("viewDirectionWC", dopF);
-    program->SetUniformi("parallelProjection", parallel);
-    program->SetUniform3f("sliceNormalWC", normalF);
-    program->SetUniformf("sliceSpacing", static_cast<float>(spacing));
-    double nearPoint[3];
-    for (int c = 0; c < 3; ++c)
-    {
-      nearPoint[c] = eye[c] + nearDistance * dop[c] - centre[c];
-    }
-    program->SetUniformf("nearPlane", static_cast<float>(vtkMath::Dot(normal, nearPoint)));
-    // Volume v on its own units; the samplers of absent volumes share volume 0's.
-    const char* volumes[4] = { "volume0", "volume1", "volume2", "volume3" };
-    const char* tables[4] = { "table0", "table1", "table2", "table3" };
-    const char* chordNames[4] = { "chords0", "chords1", "chords2", "chords3" };
-    for (size_t v = 0; v < items.size(); ++v)
-    {
-      const int port = items[v]->Port;
-      in.Multi[port].Texture->Activate();
-      const GLint filter =
-        items[v]->Volume->GetProperty()->GetInterpolationType() == VTK_NEAREST_INTERPOLATION
-        ? GL_NEAREST
-        : GL_LINEAR;
-      glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, filter);
-      glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, filter);
-      in.TableTextures[port]->Activate();
-      in.Multi[port].Chord->Activate();
-    }
-    for (int v = 0; v < Internals::MaxVolumes; ++v)
-    {
-      const int port = items[static_cast<size_t>(v) < items.size() ? v : 0]->Port;
-      program->SetUniformi(volumes[v], in.Multi[port].Texture->GetTextureUnit());
-      program->SetUniformi(tables[v], in.TableTextures[port]->GetTextureUnit());
-      program->SetUniformi(chordNames[v], in.Multi[port].Chord->GetTextureUnit());
-    }
-    if (region)
-    {
-      in.RegionLayers[0]->Activate();
-      program->SetUniformi("regionLayers0", in.RegionLayers[0]->GetTextureUnit());
-      in.RegionLayers[1]->Activate();
-      program->SetUniformi("regionLayers1", in.RegionLayers[1]->GetTextureUnit());
-      program->SetUniformi("regionLayerCount", regionLayers);
-    }
-    if (program != in.LastSliceProgram)
-    {
-      in.VAO->ShaderProgramChanged();
-      in.LastSliceProgram = program;
-    }
-    in.VAO->Bind();
-    in.PositionVBO->Upload(positions, vtkOpenGLBufferObject::ArrayBuffer);
-    in.VAO->AddAttributeArray(
-      program, in.PositionVBO, "vertexMC", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
-    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(positions.size() / 3));
-    in.VAO->Release();
-    for (const auto& item : items)
-    {
-      in.Multi[item->Port].Texture->Deactivate();
-      in.TableTextures[item->Port]->Deactivate();
-      in.Multi[item->Port].Chord->Deactivate();
-    }
-    if (region)
-    {
-      in.RegionLayers[0]->Deactivate();
-      in.RegionLayers[1]->Deactivate();
-    }
-    stats->SetSlicesDrawn(geometry->GetNumberOfSlices());
-    stats->SetVerticesDrawn(static_cast<vtkIdType>(positions.size() / 3));
+    state->PopFramebufferBindings();
+    ok = ok && this->WritePeelSegments(win, peeling, multi, peelStage, segments, width, height);
   }
-  const float valueToTable0[2] = { 0.0f, 0.0f };
-  ok = ok &&
-    this->Resolve(
-      win, SB_COMPOSITE, items[0]->Port, valueToTable0, 0.0, width, height, originX, originY);
-  state->PopFramebufferBindings();
+  else
+  {
+    const float valueToTable0[2] = { 0.0f, 0.0f };
+    ok = ok &&
+      this->Resolve(
+        win, SB_COMPOSITE, items[0]->Port, valueToTable0, 0.0, width, height, originX, originY);
+    state->PopFramebufferBindings();
+  }
+  stats->SetPeelingStage(peelStage);
   if (!ok)
   {
     vtkErrorMacro("The slicing passes of several volumes could not be set up (float target or "

@@ -83,6 +83,9 @@
 
 class vtkDataArray;
 class vtkDataSet;
+class vtkDualDepthPeelingPass;
+class vtkOpenGLFramebufferObject;
+class vtkTextureObject;
 class vtkInformation;
 class vtkMultiVolume;
 class vtkImageData;
@@ -330,11 +333,14 @@ private:
   int PeelRegion(vtkOpenGLRenderWindow* window, const SliceFrame& frame, vtkMatrix4x4* mcdc,
     const double normal[3], const double eye[3], const double viewDirection[3], bool parallel,
     bool eyeInside, int width, int height);
-  bool CaptureSceneDepth(
-    vtkOpenGLRenderWindow* window, int width, int height, int originX, int originY);
+  bool CaptureSceneDepth(vtkOpenGLRenderWindow* window, int width, int height, int originX,
+    int originY, bool allocateOnly = false);
   bool Resolve(vtkOpenGLRenderWindow* window, int shaderBlend, int table,
     const float valueToTable[2], double secondWeight, int width, int height, int originX,
-    int originY);
+    int originY, vtkTextureObject* intoTexture = nullptr,
+    vtkOpenGLFramebufferObject* intoFBO = nullptr);
+  bool WritePeelSegments(vtkOpenGLRenderWindow* window, vtkDualDepthPeelingPass* peeling,
+    vtkVolume* vol, int stage, int segments, int width, int height);
   void operator=(const vtkTextureSliceVolumeMapper&) = delete;
 
   struct Internals;

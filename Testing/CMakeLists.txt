@@ -127,9 +127,13 @@ set_property(TEST gl.TestStress.egl gl.TestStress.xvfb APPEND PROPERTY LABELS st
 # Pre-integration: order of convergence, Marschner-Lobb with a narrow peak.
 lamina_add_gl_test(TestPreIntegration)
 target_link_libraries(TestPreIntegration PRIVATE VTK::IOImage VTK::opengl)
+# Translucent geometry inside a volume through VTK's dual depth peeling (issue 11).
+lamina_add_gl_test(TestTranslucentGeometry)
+target_link_libraries(TestTranslucentGeometry PRIVATE VTK::IOImage VTK::FiltersSources)
 # Several volumes in one scene against the reference of both media together (issue 11).
 lamina_add_gl_test(TestMultiVolume)
-target_link_libraries(TestMultiVolume PRIVATE VTK::IOImage VTK::CommonTransforms)
+target_link_libraries(TestMultiVolume PRIVATE VTK::IOImage VTK::CommonTransforms VTK::FiltersGeneral
+  VTK::FiltersSources)
 # Regions of interest against the reference integrator restricted to the region (issue 11).
 lamina_add_gl_test(TestRegionOfInterest)
 target_link_libraries(TestRegionOfInterest PRIVATE VTK::IOImage VTK::FiltersCore VTK::FiltersGeneral)

@@ -27,7 +27,90 @@ uniform vec3 boxHigh;
 uniform int numberOfClipPlanes; // clipping planes (model coordinates): dot(xyz, x) + w >= 0 kept
 uniform vec4 clipPlanes[8];
 
+// VTK's dual depth peeling with volumes (translucent geometry in the scene): the part of the ray
+// this call draws, from the pass's textures (bound by vtkDualDepthPeelingPass::
+// SetShaderParameters): window depths, half-open [z0, z1), so the calls tile every ray.
+uniform int ddpStage;   // 0 no peeling, 1 initializing depth, 2 peeling, 3 alpha blending
+uniform int ddpSegment; // 0 the front segment, 1 the back one
+uniform sampler2D outerDepthTex; // (-near, far) window depths, -1 where empty
+uniform sampler2D innerDepthTex;
+uniform sampler2D opaqueDepthTex;
+uniform sampler2D depthRangeTex;
+
+// This call's segment of the pixel's ray in window depth; false where it has none.
+bool peelSegment(out float z0, out float z1)
+{
+  ivec2 pixel = ivec2(gl_FragCoord.xy);
+  z0 = 0.0;
+  z1 = 1.0;
+  if (ddpStage == 3)
+  {
+    vec2 d = texelFetch(depthRangeTex, pixel, 0).xy;
+    z0 = -d.x;
+    z1 = d.y;
+    return d.x != -1.0;
+  }
+  vec2 o = texelFetch(outerDepthTex, pixel, 0).xy;
+  vec2 i = texelFetch(innerDepthTex, pixel, 0).xy;
+  if (ddpStage == 1)
+  {
+    if (i.x != -1.0)
+    {
+      // Translucent geometry here: in front of its nearest layer, behind its farthest.
+      if (ddpSegment == 0)
+      {
+        z1 = -i.x;
+      }
+      else
+      {
+        z0 = i.y;
+        z1 = o.y >= 0.0 ? o.y : 1.0;
+      }
+      return true;
+    }
+    // No translucent geometry: all of the ray up to opaque geometry, as the back segment.
+    z1 = i.y >= 0.0 ? i.y : 1.0;
+    return ddpSegment == 1;
+  }
+  // Peeling: between the layers peeled now (outer) and the next ones (inner).
+  if (o.x == -1.0)
+  {
+    return false;
+  }
+  float fs = -o.x, fe = -i.x, bs = i.y, be = o.y;
+  bool back = true;
+  if (i.x == -1.0)
+  {
+    fe = o.y;
+    back = false;
+  }
+  float opaque = texelFetch(opaqueDepthTex, pixel, 0).x;
+  if (fe >= opaque)
+  {
+    fe = opaque;
+    back = false;
+  }
+  if (ddpSegment == 0)
+  {
+    z0 = fs;
+    z1 = fe;
+    return !(back && fs == bs && fe == be);
+  }
+  z0 = bs;
+  z1 = be;
+  return back;
+}
+
 //LAMINA::PixelRay
+
+// The view distance of window depth `depth`: z_ndc = (A s + B) / s for perspective, A s + B for
+// parallel, with A, B from the projection (s = -Z_view).
+float viewDistance(float depth)
+{
+  float z = 2.0 * depth - 1.0;
+  return parallelProjection != 0 ? (z - depthTerms.y) / depthTerms.x
+                                 : depthTerms.y / (z - depthTerms.x);
+}
 
 vec3 toBox(vec3 direction)
 {
@@ -79,17 +162,25 @@ void main()
       t = vec2(1.0, -1.0);
     }
   }
+  if (ddpStage != 0)
+  {
+    float z0, z1;
+    if (!peelSegment(z0, z1) || !(z0 < z1))
+    {
+      t = vec2(1.0, -1.0);
+    }
+    else
+    {
+      t.x = max(t.x, viewDistance(z0) * stepLength);
+      t.y = min(t.y, viewDistance(z1) * stepLength);
+    }
+  }
   if (useSceneDepth != 0)
   {
     float depth = texelFetch(sceneDepth, ivec2(gl_FragCoord.xy), 0).r;
     if (depth < 1.0)
     {
-      // The view distance of that depth: z_ndc = (A s + B) / s for perspective, A s + B for
-      // parallel, with A, B from the projection (s = -Z_view).
-      float z = 2.0 * depth - 1.0;
-      float s = parallelProjection != 0 ? (z - depthTerms.y) / depthTerms.x
-                                        : depthTerms.y / (z - depthTerms.x);
-      t.y = min(t.y, s * stepLength);
+      t.y = min(t.y, viewDistance(depth) * stepLength);
     }
   }
   if (t.x < t.y)

@@ -365,6 +365,46 @@ inline vtkSmartPointer<vtkImageData> CoverageMask(vtkImageData* reference, int* 
     dims[0], dims[1], [&](int i, int j) { return Pixel(reference, i, j, 3) > 0.0; }, kept);
 }
 
+// A flat (unlit) translucent plane z = z0, larger than any test's view, and the composite of
+// the restricted references around it: front OVER (plane OVER back), premultiplied.
+inline vtkSmartPointer<vtkActor> FlatPlane(double z0, double alpha, const double rgb[3])
+{
+  vtkNew<vtkPlaneSource> plane;
+  plane->SetOrigin(-80.0, -80.0, z0);
+  plane->SetPoint1(80.0, -80.0, z0);
+  plane->SetPoint2(-80.0, 80.0, z0);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputConnection(plane->GetOutputPort());
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
+  actor->GetProperty()->SetOpacity(alpha);
+  actor->GetProperty()->LightingOff();
+  actor->GetProperty()->SetAmbient(0.0);
+  actor->GetProperty()->SetDiffuse(1.0);
+  return actor;
+}
+
+inline vtkSmartPointer<vtkImageData> OverPlane(
+  vtkImageData* front, vtkImageData* back, double alpha, const double rgb[3])
+{
+  auto out = vtkSmartPointer<vtkImageData>::New();
+  out->DeepCopy(front);
+  vtkDataArray* r = out->GetPointData()->GetScalars();
+  vtkDataArray* f = back->GetPointData()->GetScalars();
+  for (vtkIdType i = 0; i < r->GetNumberOfTuples(); ++i)
+  {
+    const double a = r->GetComponent(i, 3);
+    for (int c = 0; c < 3; ++c)
+    {
+      const double under = rgb[c] * alpha + (1.0 - alpha) * f->GetComponent(i, c);
+      r->SetComponent(i, c, r->GetComponent(i, c) + (1.0 - a) * under);
+    }
+    r->SetComponent(i, 3, a + (1.0 - a) * (alpha + (1.0 - alpha) * f->GetComponent(i, 3)));
+  }
+  return out;
+}
+
 inline vtkSmartPointer<vtkImageData> Wavelet()
 {
   vtkNew<vtkRTAnalyticSource> source;

@@ -6,10 +6,12 @@
 #define LAMINA_TEST_PREFIX "multivolume"
 #include "LaminaMapperTestScene.h"
 #include "LaminaTestRegions.h"
+#include "vtkCubeSource.h"
 #include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkMultiVolumeReferenceIntegrator.h"
 #include "vtkTextureSliceMultiVolume.h"
 #include "vtkTransform.h"
+#include "vtkTransformPolyDataFilter.h"
 
 namespace
 {
@@ -243,6 +245,65 @@ TEST(MultiVolume, RegionCutsTheFirstVolume)
             << " (the uncut scene differs by " << uncut << ")\n";
   EXPECT_LE(error, 3e-3);
   EXPECT_GT(uncut, 10.0 * error);
+}
+
+// A translucent plane through both volumes, with VTK's dual depth peeling for volumes: the
+// reference of both media in front of the plane, the plane, the reference behind it.
+TEST(MultiVolume, TranslucentPlaneBetweenThem)
+{
+  const int W = 96, H = 96;
+  Scene scene(W, H);
+  ASSERT_TRUE(scene.Window);
+  TwoVolumes two;
+  vtkNew<vtkTextureSliceMultiVolume> multi;
+  two.Show(scene, multi, true);
+  const double z0 = 4.0, alpha = 0.35, green[3] = { 0.2, 0.9, 0.3 };
+  scene.Renderer->AddActor(FlatPlane(z0, alpha, green));
+  const double centre[3] = { 2.0, 1.5, 1.0 }, dir[3] = { -0.35, -0.3, -0.9 };
+  Aim(scene.Camera(), centre, dir, 80.0, false, 30.0);
+  scene.Renderer->ResetCameraClippingRange();
+  auto half = [&](double zLow, double zHigh)
+  {
+    vtkNew<vtkCubeSource> box;
+    box->SetBounds(-100, 100, -100, 100, zLow, zHigh);
+    box->Update();
+    vtkNew<vtkMultiVolumeReferenceIntegrator> ref;
+    ref->AddVolume(two.Wave, two.WaveProperty, two.WaveVolume->GetMatrix());
+    ref->AddVolume(two.Blob, two.BlobProperty, two.BlobVolume->GetMatrix());
+    ref->SetRegionOfInterest(0, box->GetOutput());
+    // The blob's region in its own data coordinates: the world box through its inverse matrix.
+    vtkNew<vtkTransformPolyDataFilter> toBlob;
+    vtkNew<vtkTransform> inverse;
+    inverse->SetMatrix(two.BlobVolume->GetMatrix());
+    inverse->Inverse();
+    toBlob->SetTransform(inverse);
+    toBlob->SetInputConnection(box->GetOutputPort());
+    toBlob->Update();
+    ref->SetRegionOfInterest(1, toBlob->GetOutput());
+    ref->SetCamera(scene.Camera());
+    ref->SetImageSize(W, H);
+    EXPECT_EQ(ref->Render(), 1);
+    auto out = vtkSmartPointer<vtkImageData>::New();
+    out->DeepCopy(ref->GetOutput());
+    return out;
+  };
+  auto ref = OverPlane(half(z0, 100.0), half(-100.0, z0), alpha, green);
+  scene.Renderer->SetUseDepthPeeling(1);
+  scene.Renderer->SetUseDepthPeelingForVolumes(1);
+  scene.Renderer->SetMaximumNumberOfPeels(8);
+  scene.Renderer->SetOcclusionRatio(0.0);
+  auto peeled = lamina_test::RenderRGBA(scene.Window);
+  EXPECT_NE(scene.Stats()->GetPeelingStage(), 0);
+  EXPECT_EQ(scene.Stats()->GetNumberOfVolumes(), 2);
+  WritePNG(peeled, "two-plane");
+  WritePNG(ref, "two-plane-ref");
+  scene.Renderer->SetUseDepthPeeling(0);
+  auto pasted = lamina_test::RenderRGBA(scene.Window);
+  const double error = Rmse(peeled, ref), wrong = Rmse(pasted, ref);
+  std::cout << "two volumes and a translucent plane: depth peeling " << error << ", without "
+            << wrong << "\n";
+  EXPECT_LT(error, 6e-3);
+  EXPECT_GT(wrong, 3.0 * error);
 }
 
 TEST(MultiVolume, BadInput)
