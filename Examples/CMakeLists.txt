@@ -38,7 +38,8 @@ install(TARGETS lamina-bench RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 # Volumizer's scene model: a volume cut by a tetrahedral region, a second overlapping volume.
 add_executable(lamina-scene Render/lamina-scene.cxx)
 target_link_libraries(lamina-scene PRIVATE Lamina::VolumeSlicing VTK::CommonCore
-  VTK::CommonTransforms VTK::FiltersCore VTK::FiltersGeneral VTK::IOImage VTK::RenderingOpenGL2
+  VTK::CommonTransforms VTK::FiltersCore VTK::FiltersGeneral VTK::IOImage VTK::RenderingCore
+  VTK::RenderingOpenGL2
   VTK::RenderingVolumeOpenGL2 VTK::RenderingVolume)
 target_compile_options(lamina-scene PRIVATE ${lamina_warning_flags})
 vtk_module_autoinit(TARGETS lamina-scene MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)

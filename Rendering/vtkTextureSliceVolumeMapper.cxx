@@ -2469,6 +2469,38 @@ bool vtkTextureSliceVolumeMapper::BrickVisible(
 }
 
 //------------------------------------------------------------------------------
+// The chord pass's start, into the bound chord target: cleared, the program ready with the scene
+// depth (activated: the caller deactivates it after the draw) and, under dual depth peeling, the
+// pass's stage, the call's segment and the pass's textures. nullptr when the program failed.
+vtkShaderProgram* vtkTextureSliceVolumeMapper::BeginChordPass(vtkOpenGLRenderWindow* win,
+  bool useDepth, vtkDualDepthPeelingPass* peeling, int stage, int segment, vtkVolume* vol,
+  int width, int height)
+{
+  Internals& in = *this->Internal;
+  vtkOpenGLState* state = win->GetState();
+  state->vtkglViewport(0, 0, width, height);
+  state->vtkglDisable(GL_BLEND);
+  state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+  state->vtkglClear(GL_COLOR_BUFFER_BIT);
+  win->GetShaderCache()->ReadyShaderProgram(in.Chords->Program);
+  vtkShaderProgram* chords = in.Chords->Program;
+  if (!chords || !chords->GetCompiled())
+  {
+    return nullptr;
+  }
+  in.DepthTexture->Activate();
+  chords->SetUniformi("sceneDepth", in.DepthTexture->GetTextureUnit());
+  chords->SetUniformi("useSceneDepth", useDepth ? 1 : 0);
+  chords->SetUniformi("ddpStage", stage);
+  chords->SetUniformi("ddpSegment", segment);
+  if (peeling)
+  {
+    peeling->SetShaderParameters(chords, this, vol);
+  }
+  return chords;
+}
+
+//------------------------------------------------------------------------------
 // Under dual depth peeling: the call's resolved segments written into the pass's targets, with
 // the pass's blending (maximum while initializing and peeling, OVER while alpha blending: the
 // outputs are final values, see vtkTextureSlicePeelFS.glsl). Called with VTK's (the pass's)
@@ -3315,25 +3347,12 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     // Pass 1: every pixel's chord through the volume, along this pass's slice normal.
     in.ChordFBO->Bind(GL_FRAMEBUFFER);
     in.ChordFBO->ActivateDrawBuffer(0);
-    state->vtkglViewport(0, 0, width, height);
-    state->vtkglDisable(GL_BLEND);
-    state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
-    state->vtkglClear(GL_COLOR_BUFFER_BIT);
-    win->GetShaderCache()->ReadyShaderProgram(in.Chords->Program);
-    vtkShaderProgram* chords = in.Chords->Program;
-    ok = chords && chords->GetCompiled();
+    vtkShaderProgram* chords = this->BeginChordPass(
+      win, useDepth, peeling, peelStage, segments == 2 ? segment : 0, vol, width, height);
+    ok = chords != nullptr;
     if (!ok)
     {
       break;
-    }
-    in.DepthTexture->Activate();
-    chords->SetUniformi("sceneDepth", in.DepthTexture->GetTextureUnit());
-    chords->SetUniformi("useSceneDepth", useDepth ? 1 : 0);
-    chords->SetUniformi("ddpStage", peelStage);
-    chords->SetUniformi("ddpSegment", segments == 2 ? segment : 0);
-    if (peeling)
-    {
-      peeling->SetShaderParameters(chords, this, vol);
     }
     setFrameUniforms(chords, false);
     SetChordCameraUniforms(chords, wcvc, vcdc, nearDistance, farDistance);
@@ -4326,25 +4345,12 @@ void vtkTextureSliceVolumeMapper::RenderMultiVolume(vtkRenderer* ren, vtkMultiVo
       {
         break;
       }
-      state->vtkglViewport(0, 0, width, height);
-      state->vtkglDisable(GL_BLEND);
-      state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
-      state->vtkglClear(GL_COLOR_BUFFER_BIT);
-      win->GetShaderCache()->ReadyShaderProgram(in.Chords->Program);
-      vtkShaderProgram* chords = in.Chords->Program;
-      ok = chords && chords->GetCompiled();
+      vtkShaderProgram* chords = this->BeginChordPass(
+        win, useDepth, peeling, peelStage, segments == 2 ? segment : 0, multi, width, height);
+      ok = chords != nullptr;
       if (!ok)
       {
         break;
-      }
-      in.DepthTexture->Activate();
-      chords->SetUniformi("sceneDepth", in.DepthTexture->GetTextureUnit());
-      chords->SetUniformi("useSceneDepth", useDepth ? 1 : 0);
-      chords->SetUniformi("ddpStage", peelStage);
-      chords->SetUniformi("ddpSegment", segments == 2 ? segment : 0);
-      if (peeling)
-      {
-        peeling->SetShaderParameters(chords, this, multi);
       }
       chords->SetUniform3f("directionToBox0", rows[v][0]);
       chords->SetUniform3f("directionToBox1", rows[v][1]);

@@ -69,9 +69,13 @@
  * and perspective cameras (inside the volume too), clipping planes, cropping, opaque geometry
  * (multisampled framebuffers too), the blend modes above, GetLastRenderStatistics(), a float copy
  * of the last image (SetKeepFloatResult), shading, gradient opacity, isosurfaces, pre-integration
- * (composite, both modes). Does not support yet: blend modes other than composite, shading,
- * gradient opacity and pre-integration for multi-component data; more than 8 iso values; the slice
- * blend mode; point data one sample thick along an axis (nothing is drawn).
+ * (composite, both modes), regions of interest (SetRegionOfInterest), several volumes in one scene
+ * (SetInputData(port, image) with a vtkTextureSliceMultiVolume), translucent geometry composited
+ * in depth through VTK's dual depth peeling for volumes (vtkRenderer::UseDepthPeelingForVolumes:
+ * each call draws the parts of the rays the pass's stage asks for). Does not support yet: blend
+ * modes other than composite, shading, gradient opacity and pre-integration for multi-component
+ * data; more than 8 iso values; the slice blend mode; point data one sample thick along an axis
+ * (nothing is drawn).
  */
 #ifndef vtkTextureSliceVolumeMapper_h
 #define vtkTextureSliceVolumeMapper_h
@@ -339,6 +343,9 @@ private:
     const float valueToTable[2], double secondWeight, int width, int height, int originX,
     int originY, vtkTextureObject* intoTexture = nullptr,
     vtkOpenGLFramebufferObject* intoFBO = nullptr);
+  vtkShaderProgram* BeginChordPass(vtkOpenGLRenderWindow* window, bool useDepth,
+    vtkDualDepthPeelingPass* peeling, int stage, int segment, vtkVolume* vol, int width,
+    int height);
   bool WritePeelSegments(vtkOpenGLRenderWindow* window, vtkDualDepthPeelingPass* peeling,
     vtkVolume* vol, int stage, int segments, int width, int height);
   void operator=(const vtkTextureSliceVolumeMapper&) = delete;

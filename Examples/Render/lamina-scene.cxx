@@ -5,7 +5,9 @@
 // as 2 x 2 x 2 hexahedra less the one towards the camera, tetrahedralized by VTK's
 // vtkDataSetTriangleFilter; and a second, overlapping volume, a synthetic lesion (a Gaussian
 // blob, 48^3, its own spacing and a rotation) half inside the cut, composited with the head in
-// depth (a vtkTextureSliceMultiVolume). View-aligned, 2 slices per voxel, perspective.
+// depth (a vtkTextureSliceMultiVolume); and a translucent surface, the lesion's outer isosurface
+// (vtkFlyingEdges3D, opacity 0.3), composited in depth with both volumes by VTK's dual depth
+// peeling for volumes. View-aligned, 2 slices per voxel, perspective.
 // Usage: lamina-scene [-o OUT.png] [--size N] (default scene.png, 512 pixels). Exit code 2 on a
 // bad argument, 1 when the MRI is missing or a frame fails.
 #include "vtkHeadlessRenderWindowFactory.h"
@@ -18,13 +20,17 @@
 #include "vtkCamera.h"
 #include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
+#include "vtkActor.h"
 #include "vtkDataSetTriangleFilter.h"
+#include "vtkFlyingEdges3D.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkNIFTIImageReader.h"
 #include "vtkNew.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
+#include "vtkPolyDataMapper.h"
+#include "vtkProperty.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
@@ -205,6 +211,19 @@ int main(int argc, char* argv[])
   place->RotateY(20.0);
   place->Scale(34.0, 34.0, 34.0);
   lesionVolume->SetUserTransform(place);
+  // The translucent surface: the lesion's outer shell, placed as the lesion is.
+  vtkNew<vtkFlyingEdges3D> shell;
+  shell->SetInputData(lesion);
+  shell->SetValue(0, 0.12);
+  vtkNew<vtkPolyDataMapper> shellMapper;
+  shellMapper->SetInputConnection(shell->GetOutputPort());
+  shellMapper->ScalarVisibilityOff();
+  vtkNew<vtkActor> shellActor;
+  shellActor->SetMapper(shellMapper);
+  shellActor->SetUserTransform(place);
+  shellActor->GetProperty()->SetColor(0.35, 0.75, 1.0);
+  shellActor->GetProperty()->SetOpacity(0.3);
+  shellActor->GetProperty()->SetSpecular(0.4);
   vtkNew<vtkTextureSliceMultiVolume> scene;
   scene->SetMapper(mapper);
   scene->SetVolume(headVolume, 0);
@@ -222,6 +241,11 @@ int main(int argc, char* argv[])
   window->SetMultiSamples(0);
   window->AddRenderer(renderer);
   renderer->AddVolume(scene);
+  renderer->AddActor(shellActor);
+  renderer->SetUseDepthPeeling(1);
+  renderer->SetUseDepthPeelingForVolumes(1);
+  renderer->SetMaximumNumberOfPeels(4);
+  renderer->SetOcclusionRatio(0.0);
   vtkCamera* camera = renderer->GetActiveCamera();
   camera->SetFocalPoint(c);
   camera->SetPosition(c[0] + 380.0, c[1] + 150.0, c[2] + 260.0);
@@ -233,6 +257,11 @@ int main(int argc, char* argv[])
   if (!stats->GetRendered())
   {
     std::cerr << "lamina-scene: the frame was not drawn\n";
+    return 1;
+  }
+  if (stats->GetPeelingStage() == 0)
+  {
+    std::cerr << "lamina-scene: the volumes were not drawn inside VTK's depth peeling\n";
     return 1;
   }
   std::cout << "lamina-scene: " << stats->GetNumberOfVolumes() << " volumes, "
