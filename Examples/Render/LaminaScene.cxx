@@ -234,19 +234,25 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& path, std::string& e
       error = what + ": not a NRRD file (bad header)";
       return nullptr;
     }
-    // VTK 9.1's vtkNrrdReader loops forever on a header without an end of line (found by the
-    // fuzz harness): the header must be lines, ended by a blank line (or, in a detached .nhdr
-    // header, by the end of the file).
+    // VTK 9.1's vtkNrrdReader loops forever unless every getline() of its header loop can end:
+    // the header it parses (the file's first 4 MB up to the first NUL byte, cut after the first
+    // blank line, "\n\n" or "\n\r\n") must end with a line end, or its last line repeats
+    // forever (found by the fuzz harness: a NUL in the first line; a header ending without one).
     {
       std::ifstream file(path, std::ios::binary);
-      std::string head(65536, '\0');
+      std::string head(0x400000 - 1, '\0');
       file.read(&head[0], static_cast<std::streamsize>(head.size()));
       head.resize(static_cast<size_t>(file.gcount()));
-      const bool attached = EndsWith(path, ".nrrd");
-      const bool lines = head.find('\n') != std::string::npos;
-      const bool ended = head.find("\n\n") != std::string::npos ||
-        head.find("\r\n\r\n") != std::string::npos || (!attached && !file.good());
-      if (!lines || !ended)
+      head.resize(std::min(head.size(), head.find('\0')));
+      for (size_t at = head.find('\n', 1); at != std::string::npos; at = head.find('\n', at + 1))
+      {
+        if (head.compare(at, 2, "\n\n") == 0 || head.compare(at, 3, "\n\r\n") == 0)
+        {
+          head.resize(at + (head[at + 1] == '\n' ? 2 : 3));
+          break;
+        }
+      }
+      if (head.empty() || head.back() != '\n')
       {
         error = what + ": not a NRRD file (the header has no end)";
         return nullptr;

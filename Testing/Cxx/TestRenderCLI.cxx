@@ -250,6 +250,32 @@ TEST(RenderCLI, BadInputExitsWithTwoAndNamesIt)
   const std::string endless = lamina_test::OutputPath("cli-endless.nrrd");
   std::ofstream(endless, std::ios::binary) << "NRRD0004\x01\x02 no end of line";
   ExpectBadInput(ref + out + " " + endless, "the header has no end");
+  // A NUL inside the first line (VTK's reader parses the header only up to it, then repeats that
+  // line forever, though a blank line follows in the file; the fuzz harness found it), and a
+  // detached header whose last line has no line end: refused. A header with CRLF line ends and a
+  // blank line ends is read.
+  const std::string nul = lamina_test::OutputPath("cli-nul.nrrd");
+  {
+    std::ofstream file(nul, std::ios::binary);
+    file << "NRRD0004 ";
+    file.put('\0');
+    file << "x\ntype: float\n\n";
+  }
+  ExpectBadInput(ref + out + " " + nul, "the header has no end");
+  const std::string open = lamina_test::OutputPath("cli-open.nhdr");
+  std::ofstream(open, std::ios::binary) << "NRRD0004\ntype: float\ndimension: 3";
+  ExpectBadInput(ref + out + " " + open, "the header has no end");
+  const std::string crlf = lamina_test::OutputPath("cli-crlf.nrrd");
+  {
+    std::ofstream file(crlf, std::ios::binary);
+    file << "NRRD0004\r\ntype: unsigned char\r\ndimension: 3\r\nsizes: 12 12 12\r\n"
+            "encoding: raw\r\n\r\n";
+    for (int i = 0; i < 12 * 12 * 12; ++i)
+    {
+      file.put(static_cast<char>(i % 251));
+    }
+  }
+  EXPECT_EQ(RenderCLI(ref + out + " " + crlf).Code, 0) << "a CRLF header is read";
   // A MetaImage header key longer than MetaIO's 255-character buffer (VTK's reader would overflow
   // it; the fuzz harness found it): refused.
   const std::string longKey = lamina_test::OutputPath("cli-long-key.mha");
