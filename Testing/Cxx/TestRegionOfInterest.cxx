@@ -6,6 +6,7 @@
 #define LAMINA_TEST_PREFIX "region"
 #include "LaminaMapperTestScene.h"
 #include "LaminaTestRegions.h"
+#include "vtkContourValues.h"
 #include "vtkDiscreteFlyingEdges3D.h"
 #include "vtkRegionOfInterestSurface.h"
 
@@ -227,4 +228,75 @@ TEST(RegionOfInterest, LabelMapSurface)
   ASSERT_GT(mask->GetNumberOfPolys(), 100);
   EXPECT_LE(RenderAgainstReference(scene, mask, "labelmap"), kBound);
   EXPECT_GE(scene.Stats()->GetRegionLayers(), 2);
+}
+
+// The region with bricks: a budget that splits the wavelet into bricks gives the picture one
+// texture gives.
+TEST(RegionOfInterest, Bricks)
+{
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  WaveletScene(scene);
+  const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { -0.68, 0.68, -0.27 };
+  Aim(scene.Camera(), centre, dir, 70.0, false, 30.0);
+  const double lo[3] = { -13.0, -13.0, -13.0 }, hi[3] = { 14.0, 14.0, 14.0 };
+  scene.Mapper->SetRegionOfInterest(lamina_test::CutAwayTets(lo, hi));
+  auto whole = scene.RenderCopy();
+  scene.Mapper->SetMaxMemoryInBytes(32 * 1024);
+  auto bricked = scene.RenderCopy();
+  EXPECT_GT(scene.Stats()->GetNumberOfBricks(), 1);
+  vtkNew<vtkLaminaImageCompare> same;
+  ASSERT_TRUE(same->Compare(bricked, whole, nullptr));
+  std::cout << "cut-away in " << scene.Stats()->GetNumberOfBricks()
+            << " bricks against one texture: max " << same->GetMaxAbsError() << "\n";
+  EXPECT_LT(same->GetMaxAbsError(), 1e-5);
+}
+
+// An isosurface (a sphere of a radial field) inside the cut-away region, against the restricted
+// reference: where a ray enters the region inside the sphere, the entry is not a crossing; the
+// far side of the sphere is.
+TEST(RegionOfInterest, Isosurface)
+{
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  auto field = lamina_test::MakeField(32, "radius",
+    [](int i, int j, int k)
+    {
+      const double x = i - 15.5, y = j - 15.5, z = k - 15.5;
+      return std::sqrt(x * x + y * y + z * z);
+    });
+  field->SetOrigin(-15.0, -15.0, -15.0);
+  scene.SetInput(field);
+  scene.Color->AddRGBPoint(0.0, 0.9, 0.8, 0.3);
+  scene.Color->AddRGBPoint(30.0, 0.9, 0.8, 0.3);
+  scene.Opacity->AddPoint(0.0, 0.7);
+  scene.Opacity->AddPoint(30.0, 0.7);
+  scene.Mapper->SetSlicesPerVoxel(2.0);
+  scene.Mapper->SetBlendModeToIsoSurface();
+  scene.Property->GetIsoSurfaceValues()->SetValue(0, 11.0);
+  const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { -0.68, -0.55, -0.5 };
+  Aim(scene.Camera(), centre, dir, 70.0, false, 30.0);
+  const double lo[3] = { -13.0, -13.0, -13.0 }, hi[3] = { 14.0, 14.0, 14.0 };
+  auto region = lamina_test::CutAwayTets(lo, hi);
+  scene.Mapper->SetRegionOfInterest(region);
+  auto result = scene.RenderCopy();
+  ASSERT_TRUE(scene.Stats()->GetRendered());
+  auto ref = RegionReference(scene, region);
+  WritePNG(result, "cutaway-iso");
+  WritePNG(ref, "cutaway-iso-ref");
+  // A ray grazing the sphere crosses it twice inside one slab, where the slab's ends see no
+  // crossing (any isosurface, with or without a region): the silhouette's pixels are left out.
+  int kept = 0, covered = 0;
+  auto interior = InteriorMask(ref, 1, &kept, &covered);
+  vtkNew<vtkLaminaImageCompare> cmp;
+  ASSERT_TRUE(cmp->Compare(result, ref, interior));
+  std::cout << "isosurface inside the cut-away: RMSE " << cmp->GetRMSE() << " over " << kept
+            << " of " << covered << " covered pixels (max " << cmp->GetMaxAbsError() << ")\n";
+  EXPECT_LE(cmp->GetRMSE(), kBound);
+  EXPECT_GT(kept, covered / 2);
+  // The region shows the sphere's far side through the notch: the whole sphere looks otherwise.
+  scene.Mapper->SetRegionOfInterest(nullptr);
+  vtkNew<vtkLaminaImageCompare> whole;
+  ASSERT_TRUE(whole->Compare(scene.RenderCopy(), ref, interior));
+  EXPECT_GT(whole->GetRMSE(), 0.01);
 }
