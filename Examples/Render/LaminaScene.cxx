@@ -22,6 +22,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <sstream>
 
 namespace lamina
 {
@@ -256,6 +258,62 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& path, std::string& e
       {
         error = what + ": not a NRRD file (the header has no end)";
         return nullptr;
+      }
+      // The fields VTK's reader needs and does not check (without them it reads from no file:
+      // found by the fuzz harness): a dimension of 1 to 4, that many positive sizes, a type and
+      // an encoding; data in the file itself (a detached "data file" is not read here).
+      std::map<std::string, std::string> fields;
+      std::istringstream lines(head);
+      std::string line;
+      std::getline(lines, line); // the magic line
+      while (std::getline(lines, line))
+      {
+        if (!line.empty() && line.back() == '\r')
+        {
+          line.pop_back();
+        }
+        const size_t colon = line.find(": ");
+        if (!line.empty() && line[0] != '#' && colon != std::string::npos)
+        {
+          fields[line.substr(0, colon)] = line.substr(colon + 2);
+        }
+      }
+      const int dimension = std::atoi(fields["dimension"].c_str());
+      std::istringstream sizeList(fields["sizes"]);
+      int sizes = 0;
+      bool positive = true;
+      for (long long n = 0; sizeList >> n;)
+      {
+        positive = positive && n > 0;
+        ++sizes;
+      }
+      if (dimension < 1 || dimension > 4 || sizes != dimension || !positive ||
+        fields["type"].empty() || fields["encoding"].empty())
+      {
+        error = what + ": not a NRRD file lamina-render reads (it needs a dimension of 1 to 4, " +
+          "as many positive sizes, a type and an encoding)";
+        return nullptr;
+      }
+      // A detached data file must be one file that exists (VTK's reader reads a missing one
+      // from no stream); its lists and patterns are not read here.
+      const std::string dataFile =
+        fields.count("data file") ? fields["data file"] : fields["datafile"];
+      if (!dataFile.empty())
+      {
+        const size_t slash = path.find_last_of('/');
+        const std::string full = dataFile[0] == '/' || slash == std::string::npos
+          ? dataFile
+          : path.substr(0, slash + 1) + dataFile;
+        if (dataFile.find(' ') != std::string::npos || dataFile.rfind("LIST", 0) == 0)
+        {
+          error = what + ": a NRRD data file list or pattern is not read (one data file only)";
+          return nullptr;
+        }
+        if (!std::ifstream(full).good())
+        {
+          error = what + ": its NRRD data file '" + full + "' cannot be read";
+          return nullptr;
+        }
       }
     }
     r->SetFileName(path.c_str());

@@ -265,6 +265,16 @@ TEST(RenderCLI, BadInputExitsWithTwoAndNamesIt)
   const std::string open = lamina_test::OutputPath("cli-open.nhdr");
   std::ofstream(open, std::ios::binary) << "NRRD0004\ntype: float\ndimension: 3";
   ExpectBadInput(ref + out + " " + open, "the header has no end");
+  // A header that ends but names no sizes or type (VTK's reader then reads from no file; the
+  // fuzz harness found it), and one naming a detached data file that is missing: refused.
+  const std::string bare = lamina_test::OutputPath("cli-bare.nrrd");
+  std::ofstream(bare, std::ios::binary) << "NRRD0004\n# nothing else\n\n";
+  ExpectBadInput(ref + out + " " + bare, "it needs a dimension");
+  const std::string detached = lamina_test::OutputPath("cli-detached.nhdr");
+  std::ofstream(detached, std::ios::binary)
+    << "NRRD0004\ntype: float\ndimension: 3\nsizes: 12 12 12\nencoding: raw\n"
+       "data file: missing.raw\n\n";
+  ExpectBadInput(ref + out + " " + detached, "missing.raw' cannot be read");
   const std::string crlf = lamina_test::OutputPath("cli-crlf.nrrd");
   {
     std::ofstream file(crlf, std::ios::binary);
