@@ -528,6 +528,25 @@ struct vtkTextureSliceVolumeMapper::Internals
   unsigned int RegionQuery = 0;
   bool WarnedRegionLayers = false;
   static constexpr int MaxRegionLayers = 8;
+
+  // The region's boundary for this frame (rebuilt when the region changed); false, with the
+  // helper's error to take, when the region cannot be used.
+  bool UpdateRegion()
+  {
+    this->RegionSurface->SetRegion(this->Region);
+    return !this->Region || this->RegionSurface->Update();
+  }
+
+  // Whether the eye (world) lies inside the region, whose data the prop matrix places.
+  bool EyeInRegion(vtkMatrix4x4* propMatrix, const double eye[3])
+  {
+    vtkNew<vtkMatrix4x4> worldToData;
+    vtkMatrix4x4::Invert(propMatrix, worldToData);
+    const double eye4[4] = { eye[0], eye[1], eye[2], 1.0 };
+    double eyeData[4];
+    worldToData->MultiplyPoint(eye4, eyeData);
+    return this->RegionSurface->IsInside(eyeData);
+  }
   // Several volumes (vtkMultiVolume): per input port its encoder, adaptor (its table goes into
   // TableTextures[port]), 3D texture and chord target.
   struct MultiSlot
@@ -549,6 +568,7 @@ struct vtkTextureSliceVolumeMapper::Internals
   vtkNew<vtkOpenGLFramebufferObject> SegmentFBOs[2];
   std::unique_ptr<vtkOpenGLQuadHelper> Peel;
   bool WarnedMultiUnsupported = false;
+  bool WarnedMultiSliceCount = false;
   // Interaction: this frame's slice-count factor, and the GPU time a full-quality frame took
   // (estimated from the last measured frame, time proportional to the slices).
   double Reduction = 1.0;
@@ -2995,8 +3015,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     in.LayoutBudget = -1; // lay out again for this mode's limits
   }
   // The region of interest's boundary (rebuilt when the region changed).
-  in.RegionSurface->SetRegion(in.Region);
-  if (in.Region && !in.RegionSurface->Update())
+  if (!in.UpdateRegion())
   {
     vtkErrorMacro("The region of interest cannot be used: " << in.TakeHelperError());
     return;
@@ -3183,16 +3202,8 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   const double nearDistance = cam.Near, farDistance = cam.Far;
   // A perspective eye inside the region of interest starts its rays' first part (the peeled
   // crossings begin at the eye; a parallel view has the whole line).
-  bool eyeInRegion = false;
-  if (frame.Region && !camera->GetParallelProjection())
-  {
-    vtkNew<vtkMatrix4x4> worldToData;
-    vtkMatrix4x4::Invert(frame.PropMatrix, worldToData);
-    const double eye4[4] = { eye[0], eye[1], eye[2], 1.0 };
-    double eyeData[4];
-    worldToData->MultiplyPoint(eye4, eyeData);
-    eyeInRegion = in.RegionSurface->IsInside(eyeData);
-  }
+  const bool eyeInRegion =
+    frame.Region && !camera->GetParallelProjection() && in.EyeInRegion(frame.PropMatrix, eye);
   // Volume box -> world directions, the kept box, volume box -> texture coordinates (point
   // samples at texel centres), slicing box -> volume box (view-aligned).
   float boxScale[3] = { 1, 1, 1 }, boxShift[3] = { 0, 0, 0 }, low[3], high[3], rows[3][3],
@@ -4016,8 +4027,7 @@ void vtkTextureSliceVolumeMapper::RenderMultiVolume(vtkRenderer* ren, vtkMultiVo
                     "volumes yet: they are drawn whole, post-classified");
   }
   // A region of interest cuts the volume of port 0.
-  in.RegionSurface->SetRegion(in.Region);
-  if (in.Region && !in.RegionSurface->Update())
+  if (!in.UpdateRegion())
   {
     vtkErrorMacro("The region of interest cannot be used: " << in.TakeHelperError());
     return;
@@ -4217,9 +4227,9 @@ void vtkTextureSliceVolumeMapper::RenderMultiVolume(vtkRenderer* ren, vtkMultiVo
       }
     }
   }
-  if (this->SlicesPerVoxel <= 0.0 && !in.WarnedMultiUnsupported)
+  if (this->SlicesPerVoxel <= 0.0 && !in.WarnedMultiSliceCount)
   {
-    in.WarnedMultiUnsupported = true;
+    in.WarnedMultiSliceCount = true;
     vtkWarningMacro("The automatic slice count is for one volume: several are drawn at one slice "
                     "per voxel");
   }
@@ -4296,8 +4306,23 @@ void vtkTextureSliceVolumeMapper::RenderMultiVolume(vtkRenderer* ren, vtkMultiVo
     in.Chords.reset(new vtkOpenGLQuadHelper(
       win, vtkTextureSliceResolveVS, WithDefines(vtkTextureSliceChordFS, 0).c_str(), ""));
   }
+  // The region of interest's crossings (volume 0's), as in one volume's frames: once, whatever
+  // the segments (the chord passes do not touch them).
+  int regionLayers = 0;
+  const bool region = in.Region != nullptr && items[0]->Port == 0;
+  if (ok && region)
+  {
+    SliceFrame f;
+    f.PropMatrix->DeepCopy(items[0]->Volume->GetMatrix());
+    std::copy(centre, centre + 3, f.Centre);
+    const bool eyeInside = !parallel && in.EyeInRegion(f.PropMatrix, eye);
+    regionLayers = this->PeelRegion(
+      win, f, mcdc, normal, cam.EyeModel, dop, parallel != 0, eyeInside, width, height);
+    ok = regionLayers >= 0;
+    stats->SetRegionLayers(std::max(regionLayers, 0));
+  }
   // Every segment of the rays (one, or under depth peeling two): each volume's chord, the
-  // region's crossings, the slices.
+  // slices.
   for (int segment = 0; segment < segments && ok; ++segment)
   {
     // Each volume's chord: its box through its own matrix.
@@ -4367,30 +4392,6 @@ void vtkTextureSliceVolumeMapper::RenderMultiVolume(vtkRenderer* ren, vtkMultiVo
       chords->SetUniformi("numberOfClipPlanes", 0);
       in.Chords->Render();
       in.DepthTexture->Deactivate();
-    }
-
-    // The region of interest's crossings (volume 0's), as in one volume's frames.
-    int regionLayers = 0;
-    const bool region = in.Region != nullptr && items[0]->Port == 0;
-    if (ok && region)
-    {
-      SliceFrame f;
-      f.PropMatrix->DeepCopy(items[0]->Volume->GetMatrix());
-      std::copy(centre, centre + 3, f.Centre);
-      bool eyeInside = false;
-      if (!parallel)
-      {
-        vtkNew<vtkMatrix4x4> worldToData;
-        vtkMatrix4x4::Invert(f.PropMatrix, worldToData);
-        const double eye4[4] = { eye[0], eye[1], eye[2], 1.0 };
-        double eyeData[4];
-        worldToData->MultiplyPoint(eye4, eyeData);
-        eyeInside = in.RegionSurface->IsInside(eyeData);
-      }
-      regionLayers = this->PeelRegion(
-        win, f, mcdc, normal, cam.EyeModel, dop, parallel != 0, eyeInside, width, height);
-      ok = regionLayers >= 0;
-      stats->SetRegionLayers(std::max(regionLayers, 0));
     }
 
     // The slices, back to front, OVER into the accumulation target.
