@@ -542,9 +542,14 @@ bool vtkSliceCountEstimator::Update()
         }
         if (segments)
         {
-          double rgba[4];
-          segments->MapSegment(scalarAt(ray, lo), scalarAt(ray, hi), rgba);
-          slabs = Over(slabs, Stretched(rgba, (hi - lo) / spacing0));
+          // Two segments through the slice's own sample, as the mapper's slab.
+          const double middle = std::min(hi, std::max(lo, plane));
+          const double sMiddle = scalarAt(ray, middle);
+          double front[4], back[4];
+          segments->MapSegment(scalarAt(ray, lo), sMiddle, front);
+          segments->MapSegment(sMiddle, scalarAt(ray, hi), back);
+          slabs = Over(slabs, Stretched(front, (middle - lo) / spacing0));
+          slabs = Over(slabs, Stretched(back, (hi - middle) / spacing0));
         }
         else
         {

@@ -15,17 +15,17 @@
  * candidate's rate) and then as the mapper composites it — slabs between slice planes 1/S of the
  * smallest voxel spacing apart (view-aligned: normal to the view direction; AxisAligned: normal to
  * the index axis nearest it; a ray crosses them 1/|cos| apart), each classified at its centre
- * sample (post-classified), or looked up by its two end scalars in the pre-integrated table the
- * mapper builds for that spacing and stretched to the slab's length as the mapper does
- * (pre-integrated) — for S in a ladder of 0.125, 0.25, 0.5, 1, 1.5, 2, 3, 4, 6, 8, 12, 16 slices
- * per voxel (2x apart below 1, 1.5x above), from the fewest up. The choice is the smallest S whose
- * RMSE (premultiplied RGBA) over the rays the fine integral sees anything along — the pixels the
- * volume covers — is at most the target. Its accuracy, measured in TestPreIntegration (the
- * wavelet, the MRI and Marschner-Lobb, parallel and perspective cameras): the rendered error is
- * 0.8-1.55x the estimate. The data's and the transfer function's frequencies (a sharp opacity needs
- * more slices than the data's Nyquist rate) enter through the simulation itself.
- * GetEstimatedError() is that RMSE. Accumulation is float (32-bit) at every choice: the estimate
- * does not model rounding, which stays below 1e-5.
+ * sample (post-classified), or as two segments, front to centre sample and centre sample to back,
+ * each looked up by its end scalars in the pre-integrated table the mapper builds for that
+ * spacing and stretched to its length as the mapper does (pre-integrated) — for S in a ladder of
+ * 0.125, 0.25, 0.5, 1, 1.5, 2, 3, 4, 6, 8, 12, 16 slices per voxel (2x apart below 1, 1.5x above),
+ * from the fewest up. The choice is the smallest S whose RMSE (premultiplied RGBA) over the rays
+ * the fine integral sees anything along — the pixels the volume covers — is at most the target. Its
+ * accuracy, measured in TestPreIntegration (the wavelet, the MRI and Marschner-Lobb, parallel and
+ * perspective cameras): the rendered error is 0.8-1.55x the estimate. The data's and the transfer
+ * function's frequencies (a sharp opacity needs more slices than the data's Nyquist rate) enter
+ * through the simulation itself. GetEstimatedError() is that RMSE. Accumulation is float (32-bit)
+ * at every choice: the estimate does not model rounding, which stays below 1e-5.
  *
  * Update() recomputes only when the data, the property or a parameter changed, or the view
  * direction entered a cell not estimated since; the choices of the cells seen are kept.

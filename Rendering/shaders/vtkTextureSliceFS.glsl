@@ -626,27 +626,36 @@ void main()
   if (blendMode == 0)
   {
 #ifdef LAMINA_PREINTEGRATION
-    // The slab as one segment between the scalars at its two ends (sampled on the pixel's ray,
-    // so neighbouring slabs share them), looked up in the pre-integrated table and taken from
-    // the table's segment length to this slab's (exact for a constant scalar).
-    float sFront = sampleVolume(texCoord + texStep * min(tUpper, tLower), false).r;
-    float sBack = sampleVolume(texCoord + texStep * max(tUpper, tLower), false).r;
+    // The slab as two segments along which the scalar runs linearly: from its front to the
+    // slice's own sample and from there to its back (the ends sampled on the pixel's ray, so
+    // neighbouring slabs share them), each looked up in the pre-integrated table, taken from the
+    // table's segment length to its own (exact for a constant scalar) and composited front to
+    // back. The middle sample costs no fetch (the slice reads it anyway) and finds the bends
+    // of the field inside the slab one segment would miss (a peak crossed and left).
+    float tF = min(tUpper, tLower), tB = max(tUpper, tLower);
+    float sFront = sampleVolume(texCoord + texStep * tF, false).r;
+    float sBack = sampleVolume(texCoord + texStep * tB, false).r;
     if (isnan(sFront) || isinf(sFront) || isnan(sBack) || isinf(sBack))
     {
       discard; // non-finite voxels are transparent
     }
-    c = texture(preIntegratedTable, vec2(sFront, sBack) * valueToPreTable.x + valueToPreTable.y);
-    float e = segment / preIntegrationLength;
+    float w = tB > tF ? (tHere - tF) / (tB - tF) : 0.5; // the front segment's share
+    vec4 front = overSegment(
+      texture(preIntegratedTable, vec2(sFront, v) * valueToPreTable.x + valueToPreTable.y),
+      w * segment / preIntegrationLength);
+    vec4 back = overSegment(
+      texture(preIntegratedTable, vec2(v, sBack) * valueToPreTable.x + valueToPreTable.y),
+      (1.0 - w) * segment / preIntegrationLength);
+    vec4 slab = front + (1.0 - front.a) * back;
 #else
-    float e = segment / unitDistance;
+    vec4 slab = overSegment(c, segment / unitDistance);
 #endif
 #ifdef LAMINA_GRADIENTS
     float goFactor;
-    c = shadeSample(c, texCoord + texStep * tHere, positionMC + ray * tHere, ray, goFactor);
-    vec4 slab = overSegment(c, e);
+    slab = shadeSample(slab, texCoord + texStep * tHere, positionMC + ray * tHere, ray, goFactor);
     gl_FragData[0] = slab * goFactor;
 #else
-    gl_FragData[0] = overSegment(c, e);
+    gl_FragData[0] = slab;
 #endif
   }
   else
