@@ -28,8 +28,15 @@ constexpr int kRaysPerSide = 10;
 // (16 changed no estimate of TestPreIntegration by more than 3%; 4 was off on Marschner-Lobb).
 constexpr int kFineStepsPerVoxel = 8;
 // With a view direction: one grid of kViewRaysPerSide^2 rays about the centre of the direction's
-// cell, kViewBins^2 cells on each of the three cube faces (18 degrees wide each way).
+// cell, kViewBins^2 cells on each of the six cube faces (18 degrees wide each way).
 constexpr int kViewRaysPerSide = 20;
+// Fewer rays than this seeing anything (a small or sparse volume on its grid) and the grid is made
+// finer, up to kMaxRaysPerSide a side: an RMSE from a few dozen rays is mostly chance (six small
+// blobs: 25 rays of 400, the estimate 0.37x the rendered error).
+constexpr int kMinSeeingRays = 256;
+constexpr int kMaxRaysPerSide = 64;
+// Blocks of the occupancy grid that lets rays through nothing visible go unintegrated.
+constexpr int kBlock = 8;
 constexpr int kViewBins = 5;
 // Half the spread of the rays' directions about the cell's centre, in tangent units (a cell is
 // 90 / kViewBins degrees wide: 18 degrees, tan 9 degrees = 0.16).
@@ -110,6 +117,11 @@ struct vtkSliceCountEstimator::Internals
   double MinEdge = 1.0;
   std::vector<float> Values;
   vtkNew<vtkTransferFunctionAdaptor> Table; // the 1D table for the unit distance
+  // Occupancy: blocks of kBlock cells (kBlock + 1 nodes a side, so every sample's interpolation
+  // footprint lies in the block holding it), visible where the table's opacity is above zero
+  // anywhere over the block's range of values.
+  int Blocks[3] = { 1, 1, 1 };
+  std::vector<char> BlockVisible;
   double Unit = 1.0;
   // Pre-integrated tables, one per candidate spacing (built when a candidate is first tried).
   std::array<vtkSmartPointer<vtkTransferFunctionAdaptor>, kNumberOfCandidates> Segments;
@@ -177,6 +189,120 @@ struct vtkSliceCountEstimator::Internals
     o.Tau = Extinction(a, this->Unit);
     return o;
   }
+
+  // The largest opacity the table gives a scalar in [lo, hi] (its entries that linear or nearest
+  // filtering can reach from there).
+  double MaxOpacity(double lo, double hi) const
+  {
+    const int n = this->Table->GetTableSize();
+    double scale, shift;
+    this->Table->GetTextureCoordinateTransform(scale, shift);
+    const double t0 = std::min(1.0, std::max(0.0, lo * scale + shift)) * n - 0.5;
+    const double t1 = std::min(1.0, std::max(0.0, hi * scale + shift)) * n - 0.5;
+    const int i0 = std::max(0, static_cast<int>(std::floor(std::min(t0, t1))));
+    const int i1 = std::min(n - 1, static_cast<int>(std::ceil(std::max(t0, t1))));
+    const float* v = this->Table->GetTable();
+    double best = 0.0;
+    for (int i = i0; i <= i1; ++i)
+    {
+      best = std::max(best, static_cast<double>(v[4 * i + 3]));
+    }
+    return best;
+  }
+
+  void BuildOccupancy()
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      this->Blocks[a] = std::max(1, (this->N[a] - 2) / kBlock + 1);
+    }
+    this->BlockVisible.assign(
+      static_cast<size_t>(this->Blocks[0]) * this->Blocks[1] * this->Blocks[2], 0);
+    for (int bz = 0; bz < this->Blocks[2]; ++bz)
+      for (int by = 0; by < this->Blocks[1]; ++by)
+        for (int bx = 0; bx < this->Blocks[0]; ++bx)
+        {
+          const int b[3] = { bx, by, bz };
+          int lo[3], hi[3];
+          for (int a = 0; a < 3; ++a)
+          {
+            lo[a] = std::min(this->N[a] - 1, b[a] * kBlock);
+            hi[a] = std::min(this->N[a] - 1, (b[a] + 1) * kBlock);
+          }
+          double vmin = VTK_DOUBLE_MAX, vmax = -VTK_DOUBLE_MAX;
+          for (int k = lo[2]; k <= hi[2]; ++k)
+            for (int j = lo[1]; j <= hi[1]; ++j)
+            {
+              const float* row =
+                &this->Values[(static_cast<size_t>(k) * this->N[1] + j) * this->N[0]];
+              for (int i = lo[0]; i <= hi[0]; ++i)
+              {
+                vmin = std::min(vmin, static_cast<double>(row[i]));
+                vmax = std::max(vmax, static_cast<double>(row[i]));
+              }
+            }
+          this->BlockVisible[(static_cast<size_t>(bz) * this->Blocks[1] + by) * this->Blocks[0] +
+            bx] = vmin <= vmax && this->MaxOpacity(vmin, vmax) > 0.0;
+        }
+  }
+
+  // Whether the chord [t0, t1] of the ray origin + t direction (box coordinates, world units)
+  // passes through a visible block (a 3D digital differential analyser over the blocks). False
+  // means the ray sees nothing at all: every sample along it is transparent.
+  bool MaySee(const double origin[3], const double direction[3], double t0, double t1) const
+  {
+    double q0[3], dq[3], tMax[3], tDelta[3];
+    int b[3], step[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      q0[a] = (origin[a] + t0 * direction[a]) / this->Spacing[a] - this->Shift;
+      dq[a] = direction[a] / this->Spacing[a];
+      b[a] =
+        std::min(this->Blocks[a] - 1, std::max(0, static_cast<int>(std::floor(q0[a] / kBlock))));
+      if (dq[a] > 0.0)
+      {
+        step[a] = 1;
+        tMax[a] = t0 + ((b[a] + 1) * kBlock - q0[a]) / dq[a];
+        tDelta[a] = kBlock / dq[a];
+      }
+      else if (dq[a] < 0.0)
+      {
+        step[a] = -1;
+        tMax[a] = t0 + (b[a] * kBlock - q0[a]) / dq[a];
+        tDelta[a] = -kBlock / dq[a];
+      }
+      else
+      {
+        step[a] = 0;
+        tMax[a] = VTK_DOUBLE_MAX;
+        tDelta[a] = VTK_DOUBLE_MAX;
+      }
+    }
+    for (;;)
+    {
+      if (this
+            ->BlockVisible[(static_cast<size_t>(b[2]) * this->Blocks[1] + b[1]) * this->Blocks[0] +
+              b[0]])
+      {
+        return true;
+      }
+      int a = 0;
+      for (int c = 1; c < 3; ++c)
+      {
+        a = tMax[c] < tMax[a] ? c : a;
+      }
+      if (tMax[a] > t1)
+      {
+        return false;
+      }
+      b[a] += step[a];
+      if (b[a] < 0 || b[a] >= this->Blocks[a])
+      {
+        return false;
+      }
+      tMax[a] += tDelta[a];
+    }
+  }
 };
 
 vtkSliceCountEstimator::vtkSliceCountEstimator()
@@ -210,9 +336,10 @@ void vtkSliceCountEstimator::ClearViewDirection()
 
 int vtkSliceCountEstimator::GetViewCell(const double direction[3], double centre[3])
 {
-  // The direction and its opposite share a cell: the cube face of the largest component, and a
-  // kViewBins x kViewBins grid on that face, even in angle (each cell 90 / kViewBins degrees
-  // wide about each of the face's two axes).
+  // The cube face the direction points through (the largest component and its sign: a volume
+  // seen from the opposite side shows other features in front, and front to back they do not
+  // composite alike), and a kViewBins x kViewBins grid on that face, even in angle (each cell
+  // 90 / kViewBins degrees wide about each of the face's two axes).
   int major = 0;
   for (int c = 1; c < 3; ++c)
   {
@@ -221,7 +348,7 @@ int vtkSliceCountEstimator::GetViewCell(const double direction[3], double centre
       major = c;
     }
   }
-  const double sign = direction[major] < 0.0 ? -1.0 : 1.0;
+  const int negative = direction[major] < 0.0 ? 1 : 0;
   const int u = (major + 1) % 3, v = (major + 2) % 3;
   const double quarter = 0.25 * vtkMath::Pi();
   auto bin = [quarter](double x)
@@ -229,13 +356,13 @@ int vtkSliceCountEstimator::GetViewCell(const double direction[3], double centre
     const double angle = std::atan(x) / quarter; // -1..1 over the face
     return std::min(kViewBins - 1, std::max(0, static_cast<int>((angle + 1.0) * 0.5 * kViewBins)));
   };
-  const int bu = bin(sign * direction[u] / std::abs(direction[major]));
-  const int bv = bin(sign * direction[v] / std::abs(direction[major]));
-  centre[major] = 1.0;
+  const int bu = bin(direction[u] / std::abs(direction[major]));
+  const int bv = bin(direction[v] / std::abs(direction[major]));
+  centre[major] = negative ? -1.0 : 1.0;
   centre[u] = std::tan(quarter * (2.0 * (bu + 0.5) / kViewBins - 1.0));
   centre[v] = std::tan(quarter * (2.0 * (bv + 0.5) / kViewBins - 1.0));
   vtkMath::Normalize(centre);
-  return (major * kViewBins + bu) * kViewBins + bv;
+  return ((2 * major + negative) * kViewBins + bu) * kViewBins + bv;
 }
 
 bool vtkSliceCountEstimator::Update()
@@ -331,6 +458,7 @@ bool vtkSliceCountEstimator::Update()
     {
       in.Values[i] = static_cast<float>(this->Scalars->GetComponent(i, 0));
     }
+    in.BuildOccupancy();
   }
 
   const double* box = in.Box;
@@ -341,7 +469,9 @@ bool vtkSliceCountEstimator::Update()
   int raysPerSide = kRaysPerSide;
   if (cell >= 0)
   {
-    directions.push_back({ cellDirection[0], cellDirection[1], cellDirection[2] });
+    // About the direction itself (the first view of its cell), whose choice the cell keeps.
+    directions.push_back(
+      { this->ViewDirection[0], this->ViewDirection[1], this->ViewDirection[2] });
     raysPerSide = kViewRaysPerSide;
   }
   else
@@ -384,94 +514,111 @@ bool vtkSliceCountEstimator::Update()
   };
   std::vector<Ray> rays;
   double secondWeight = 0.0; // axis-aligned, with a view: the second stack's share
-  for (auto dir : directions)
+  // The rays of a grid of perSide x perSide across the bounding sphere, for each direction.
+  auto castRays = [&](int perSide)
   {
-    vtkMath::Normalize(dir.data());
-    // Slices: view-aligned, normal to the view direction; axis-aligned, normal to the index axis
-    // nearest it. A ray crosses them 1/|cos| of the spacing apart (cos with that normal).
-    int major = -1, second = -1;
-    if (this->AxisAligned)
+    rays.clear();
+    for (auto dir : directions)
     {
-      major = 0;
-      for (int c = 1; c < 3; ++c)
+      vtkMath::Normalize(dir.data());
+      // Slices: view-aligned, normal to the view direction; axis-aligned, normal to the index axis
+      // nearest it. A ray crosses them 1/|cos| of the spacing apart (cos with that normal).
+      int major = -1, second = -1;
+      if (this->AxisAligned)
       {
-        major = std::abs(dir[c]) > std::abs(dir[major]) ? c : major;
-      }
-      for (int c = 0; c < 3; ++c)
-      {
-        second =
-          c != major && (second < 0 || std::abs(dir[c]) > std::abs(dir[second])) ? c : second;
-      }
-      auto degrees = [](double cosine)
-      { return std::acos(std::min(1.0, std::abs(cosine))) * 180.0 / vtkMath::Pi(); };
-      secondWeight = vtkAxisAlignedSliceGeometry::ComputeBlendWeight(
-        degrees(dir[major]), degrees(dir[second]), this->StackBlendBand);
-    }
-    double du[3], dv[3];
-    vtkMath::Perpendiculars(dir.data(), du, dv, 0.0);
-    for (int i = 0; i < raysPerSide; ++i)
-    {
-      for (int j = 0; j < raysPerSide; ++j)
-      {
-        // Along a view cell, each ray's direction is spread over the cell (a Halton point in
-        // +-kViewSpread of the centre): a perspective view's rays fan out, and a ray exactly
-        // along a column of voxels (the centre of a face's middle cell) is not typical.
-        double rd[3] = { dir[0], dir[1], dir[2] };
-        if (cell >= 0)
+        major = 0;
+        for (int c = 1; c < 3; ++c)
         {
-          const int k = i * raysPerSide + j + 1;
-          const double su = kViewSpread * (2.0 * Halton(k, 2) - 1.0);
-          const double sv = kViewSpread * (2.0 * Halton(k, 3) - 1.0);
+          major = std::abs(dir[c]) > std::abs(dir[major]) ? c : major;
+        }
+        for (int c = 0; c < 3; ++c)
+        {
+          second =
+            c != major && (second < 0 || std::abs(dir[c]) > std::abs(dir[second])) ? c : second;
+        }
+        auto degrees = [](double cosine)
+        { return std::acos(std::min(1.0, std::abs(cosine))) * 180.0 / vtkMath::Pi(); };
+        secondWeight = vtkAxisAlignedSliceGeometry::ComputeBlendWeight(
+          degrees(dir[major]), degrees(dir[second]), this->StackBlendBand);
+      }
+      double du[3], dv[3];
+      vtkMath::Perpendiculars(dir.data(), du, dv, 0.0);
+      for (int i = 0; i < perSide; ++i)
+      {
+        for (int j = 0; j < perSide; ++j)
+        {
+          // Along a view cell, each ray's direction is spread over the cell (a Halton point in
+          // +-kViewSpread of the centre): a perspective view's rays fan out, and a ray exactly
+          // along a column of voxels (the centre of a face's middle cell) is not typical.
+          double rd[3] = { dir[0], dir[1], dir[2] };
+          if (cell >= 0)
+          {
+            const int k = i * perSide + j + 1;
+            const double su = kViewSpread * (2.0 * Halton(k, 2) - 1.0);
+            const double sv = kViewSpread * (2.0 * Halton(k, 3) - 1.0);
+            for (int c = 0; c < 3; ++c)
+            {
+              rd[c] = dir[c] + su * du[c] + sv * dv[c];
+            }
+            vtkMath::Normalize(rd);
+          }
+          double u[3], v[3];
+          vtkMath::Perpendiculars(rd, u, v, 0.0);
+          Ray ray;
+          const double a = radius * (2.0 * (i + 0.5) / perSide - 1.0);
+          const double b = radius * (2.0 * (j + 0.5) / perSide - 1.0);
           for (int c = 0; c < 3; ++c)
           {
-            rd[c] = dir[c] + su * du[c] + sv * dv[c];
+            ray.Origin[c] = centre[c] + a * u[c] + b * v[c] - radius * rd[c];
+            ray.Direction[c] = rd[c];
           }
-          vtkMath::Normalize(rd);
-        }
-        double u[3], v[3];
-        vtkMath::Perpendiculars(rd, u, v, 0.0);
-        Ray ray;
-        const double a = radius * (2.0 * (i + 0.5) / raysPerSide - 1.0);
-        const double b = radius * (2.0 * (j + 0.5) / raysPerSide - 1.0);
-        for (int c = 0; c < 3; ++c)
-        {
-          ray.Origin[c] = centre[c] + a * u[c] + b * v[c] - radius * rd[c];
-          ray.Direction[c] = rd[c];
-        }
-        const double latticeStep =
-          1.0 / std::max(1e-3, std::abs(vtkMath::Dot(rd, dir.data()))); // view-aligned planes
-        // The chord through the box [0, box].
-        double t0 = 0.0, t1 = 2.0 * radius;
-        for (int c = 0; c < 3; ++c)
-        {
-          if (std::abs(rd[c]) < 1e-12)
+          const double latticeStep =
+            1.0 / std::max(1e-3, std::abs(vtkMath::Dot(rd, dir.data()))); // view-aligned planes
+          // The chord through the box [0, box].
+          double t0 = 0.0, t1 = 2.0 * radius;
+          for (int c = 0; c < 3; ++c)
           {
-            if (ray.Origin[c] < 0.0 || ray.Origin[c] > box[c])
+            if (std::abs(rd[c]) < 1e-12)
             {
-              t1 = -1.0;
+              if (ray.Origin[c] < 0.0 || ray.Origin[c] > box[c])
+              {
+                t1 = -1.0;
+              }
+              continue;
             }
+            double ta = (0.0 - ray.Origin[c]) / rd[c], tb = (box[c] - ray.Origin[c]) / rd[c];
+            t0 = std::max(t0, std::min(ta, tb));
+            t1 = std::min(t1, std::max(ta, tb));
+          }
+          if (!(t1 - t0 > 1e-6 * minEdge))
+          {
             continue;
           }
-          double ta = (0.0 - ray.Origin[c]) / rd[c], tb = (box[c] - ray.Origin[c]) / rd[c];
-          t0 = std::max(t0, std::min(ta, tb));
-          t1 = std::min(t1, std::max(ta, tb));
-        }
-        if (!(t1 - t0 > 1e-6 * minEdge))
-        {
-          continue;
-        }
-        ray.T0 = t0;
-        ray.T1 = t1;
-        ray.LatticeStep = latticeStep;
-        ray.Major = major;
-        ray.Second = second;
-        integrateFinely(ray, kFineStepsPerVoxel);
-        if (ray.Exact.A > 0.0)
-        {
-          rays.push_back(ray);
+          ray.T0 = t0;
+          ray.T1 = t1;
+          ray.LatticeStep = latticeStep;
+          ray.Major = major;
+          ray.Second = second;
+          if (!in.MaySee(ray.Origin, ray.Direction, t0, t1))
+          {
+            continue; // nothing visible along it: it would not count
+          }
+          integrateFinely(ray, kFineStepsPerVoxel);
+          if (ray.Exact.A > 0.0)
+          {
+            rays.push_back(ray);
+          }
         }
       }
     }
+  };
+  castRays(raysPerSide);
+  if (static_cast<int>(rays.size()) < kMinSeeingRays && raysPerSide < kMaxRaysPerSide)
+  {
+    // Too few rays see anything for a steady RMSE: a grid fine enough for about kMinSeeingRays.
+    const double finer = raysPerSide *
+      std::sqrt(static_cast<double>(kMinSeeingRays) / std::max<size_t>(rays.size(), 4));
+    castRays(std::min(kMaxRaysPerSide, static_cast<int>(std::ceil(finer))));
   }
 
   // The candidates from the fewest slices up; the first whose RMSE meets the target is chosen.

@@ -5,12 +5,16 @@
  *
  * vtkTextureSliceVolumeMapper::SetSlicesPerVoxel(0) asks for it. The estimate simulates the
  * mapper's own scheme on the CPU along parallel rays through the volume — with a view direction
- * (SetViewDirection; the mapper gives the camera's), 20 x 20 rays about the centre of the
- * direction's cell (a 5 x 5 grid on each cube face, 18 degrees wide each way; a direction and its
- * opposite share one), their directions spread over the cell (Halton points) as a perspective
- * view's rays fan out, else 10 x 10 rays along each of four fixed directions (near each index
- * axis, and the diagonal) — with the volume's field as its texture gives it (trilinear, or
- * nearest where the property asks for it) and the transfer-function table:
+ * (SetViewDirection; the mapper gives the camera's), 20 x 20 rays about the direction, the first
+ * seen in its cell (a 5 x 5 grid on each of the six cube faces, 18 degrees wide each way, keeps
+ * that choice; the rays run along the direction, so front to back as the camera sees the volume:
+ * a direction and its opposite are two cells), their directions spread over a cell's width
+ * (Halton points) as a perspective view's rays fan out, else 10 x 10 rays along each of four
+ * fixed directions (near each index axis, and the diagonal). Where fewer than 256 of them see
+ * anything (a small or sparse volume) the grid is made finer, to about 256 that do (at most
+ * 64 x 64 a direction); rays through no block of an 8^3-cell occupancy grid with a visible value
+ * are not integrated (they see nothing). The field is the volume's as its texture gives it
+ * (trilinear, or nearest where the property asks for it), classified through the transfer-function table:
  * each ray's emission-absorption integral once finely (8 midpoint steps per voxel, at least twice a
  * candidate's rate) and then as the mapper composites it — slabs between slice planes 1/S of the
  * smallest voxel spacing apart (view-aligned: normal to the view direction; AxisAligned: normal to
@@ -22,7 +26,7 @@
  * from the fewest up. The choice is the smallest S whose RMSE (premultiplied RGBA) over the rays
  * the fine integral sees anything along — the pixels the volume covers — is at most the target. Its
  * accuracy, measured in TestPreIntegration (the wavelet, the MRI and Marschner-Lobb, parallel and
- * perspective cameras): the rendered error is 0.8-1.55x the estimate. The data's and the transfer
+ * perspective cameras, both modes): the rendered error is 0.9-1.25x the estimate. The data's and the transfer
  * function's frequencies (a sharp opacity needs more slices than the data's Nyquist rate) enter
  * through the simulation itself. GetEstimatedError() is that RMSE. Accumulation is float (32-bit)
  * at every choice: the estimate does not model rounding, which stays below 1e-5.

@@ -5,6 +5,7 @@
 
 #include "vtkColorTransferFunction.h"
 #include "vtkImageData.h"
+#include "vtkMath.h"
 #include "vtkNew.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
@@ -13,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 TEST(SliceCountEstimator, ChoosesFromTheDataAndTheTransferFunction)
 {
@@ -78,10 +80,38 @@ TEST(SliceCountEstimator, ChoosesFromTheDataAndTheTransferFunction)
 TEST(SliceCountEstimator, EstimatesAlongTheView)
 {
   double a[3], b[3];
+  // A direction and its opposite are two cells whose centres are opposite too (the rays run
+  // front to back along the view: seen from behind, other features lie in front).
   const double d[3] = { 0.3, -0.2, 0.9 }, opposite[3] = { -0.3, 0.2, -0.9 };
-  EXPECT_EQ(
+  EXPECT_NE(
     vtkSliceCountEstimator::GetViewCell(d, a), vtkSliceCountEstimator::GetViewCell(opposite, b));
-  EXPECT_NEAR(a[2], b[2], 1e-12);
+  for (int c = 0; c < 3; ++c)
+  {
+    EXPECT_NEAR(a[c], -b[c], 1e-12);
+  }
+  EXPECT_GT(vtkMath::Dot(a, d) / vtkMath::Norm(d), std::cos(vtkMath::RadiansFromDegrees(13.0)))
+    << "the centre lies within the cell's half-diagonal of the direction";
+  // Every cell of the 6 x 5 x 5 has its own id.
+  std::set<int> cells;
+  for (int face = 0; face < 6; ++face)
+  {
+    for (int i = 0; i < 5; ++i)
+    {
+      for (int j = 0; j < 5; ++j)
+      {
+        double dir[3];
+        const int major = face / 2, u = (major + 1) % 3, v = (major + 2) % 3;
+        dir[major] = face % 2 ? -1.0 : 1.0;
+        dir[u] = std::tan(vtkMath::Pi() / 4.0 * ((2.0 * i + 1.0) / 5.0 - 1.0));
+        dir[v] = std::tan(vtkMath::Pi() / 4.0 * ((2.0 * j + 1.0) / 5.0 - 1.0));
+        double centre[3];
+        cells.insert(vtkSliceCountEstimator::GetViewCell(dir, centre));
+        vtkMath::Normalize(dir);
+        EXPECT_NEAR(vtkMath::Dot(dir, centre), 1.0, 1e-12) << "a cell's centre is its own centre";
+      }
+    }
+  }
+  EXPECT_EQ(cells.size(), 150u);
   const double x[3] = { 1.0, 0.01, 0.0 }, y[3] = { 0.0, 1.0, 0.01 };
   EXPECT_NE(vtkSliceCountEstimator::GetViewCell(x, a), vtkSliceCountEstimator::GetViewCell(y, b));
 
@@ -153,6 +183,90 @@ TEST(SliceCountEstimator, EstimatesAlongTheView)
   estimator->SetViewDirection(none); // reported, ignored
   ASSERT_TRUE(estimator->Update());
   EXPECT_EQ(estimator->GetBuildCount(), rebuilt + 1) << "the property changed back";
+}
+
+namespace
+{
+// Colour and opacity ramps over [0, 1]: opacity 0 below `from`, `top` at 1, per unit distance 1.
+vtkSmartPointer<vtkVolumeProperty> RampProperty(double from, double top)
+{
+  vtkNew<vtkColorTransferFunction> color;
+  color->AddRGBPoint(0.0, 0.2, 0.4, 1.0);
+  color->AddRGBPoint(1.0, 1.0, 0.5, 0.1);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(0.0, 0.0);
+  opacity->AddPoint(from, 0.0);
+  opacity->AddPoint(1.0, top);
+  auto property = vtkSmartPointer<vtkVolumeProperty>::New();
+  property->SetColor(color);
+  property->SetScalarOpacity(opacity);
+  property->SetScalarOpacityUnitDistance(1.0);
+  property->SetInterpolationTypeToLinear();
+  return property;
+}
+}
+
+// The rays run front to back along the view: a volume whose one half hides the other estimates
+// differently from its two sides. Here the field is a uniform, nearly opaque medium but for a
+// ripple three voxels long along z in the middle of the upper half, which only a camera above
+// sees (from below, 32 voxels of the medium leave a transmittance of 1e-9).
+TEST(SliceCountEstimator, TheNearSideIsWhatCounts)
+{
+  auto field = lamina_test::MakeField(64, "halves",
+    [](int i, int j, int k)
+    {
+      const bool ripple = k >= 32 && i >= 16 && i <= 48 && j >= 16 && j <= 48;
+      return ripple ? 0.5 + 0.45 * std::sin(2.0 * vtkMath::Pi() * k / 3.0) : 0.8;
+    });
+  auto property = RampProperty(0.1, 0.6);
+  vtkNew<vtkSliceCountEstimator> estimator;
+  estimator->SetInput(field, field->GetPointData()->GetScalars(), false);
+  estimator->SetVolumeProperty(property);
+  estimator->SetTargetError(1e-3);
+  const double fromAbove[3] = { 0.05, 0.08, -1.0 }, fromBelow[3] = { -0.05, -0.08, 1.0 };
+  estimator->SetViewDirection(fromAbove);
+  ASSERT_TRUE(estimator->Update());
+  const double above = estimator->GetSlicesPerVoxel();
+  estimator->SetViewDirection(fromBelow);
+  ASSERT_TRUE(estimator->Update());
+  const double below = estimator->GetSlicesPerVoxel();
+  std::cout << "seen from above (the ripple in front): " << above
+            << " slices per voxel; from below (the uniform medium in front): " << below << "\n";
+  EXPECT_GT(above, 2.0 * below) << "the ripple in front needs the slices";
+}
+
+// Six small blobs in an empty box: of the 20 x 20 rays over its bounding sphere only a few meet
+// them, and the grid is made finer until about 256 do (at most 64 x 64); rays through no block
+// with a visible value are not integrated (they would not count).
+TEST(SliceCountEstimator, SparseVolumesGetEnoughRays)
+{
+  const double centres[6][3] = { { 10, 15, 20 }, { 50, 12, 30 }, { 32, 32, 32 }, { 15, 50, 45 },
+    { 48, 48, 10 }, { 35, 10, 55 } };
+  auto blobs = lamina_test::MakeField(64, "blobs",
+    [&](int i, int j, int k)
+    {
+      double v = 0.0;
+      for (const auto& c : centres)
+      {
+        const double r2 =
+          (i - c[0]) * (i - c[0]) + (j - c[1]) * (j - c[1]) + (k - c[2]) * (k - c[2]);
+        v += std::exp(-r2 / 12.0);
+      }
+      return v;
+    });
+  auto property = RampProperty(0.05, 0.6);
+  vtkNew<vtkSliceCountEstimator> estimator;
+  estimator->SetInput(blobs, blobs->GetPointData()->GetScalars(), false);
+  estimator->SetVolumeProperty(property);
+  const double view[3] = { 0.3, 0.2, 0.9 };
+  estimator->SetViewDirection(view);
+  ASSERT_TRUE(estimator->Update());
+  std::cout << "six blobs: " << estimator->GetNumberOfRays() << " rays see them; chose "
+            << estimator->GetSlicesPerVoxel() << " (estimate " << estimator->GetEstimatedError()
+            << ")\n";
+  // Each blob shows a disc about 7 voxels across; the 20 x 20 grid's rays are 5.5 voxels apart.
+  EXPECT_GE(estimator->GetNumberOfRays(), 200);
+  EXPECT_LE(estimator->GetEstimatedError(), 2e-3);
 }
 
 TEST(SliceCountEstimator, BadInputIsReported)
