@@ -7,6 +7,7 @@
 #include "vtkMath.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkSMPTools.h"
 #include "vtkTransferFunctionAdaptor.h"
 #include "vtkVolumeProperty.h"
 
@@ -218,32 +219,38 @@ struct vtkSliceCountEstimator::Internals
     }
     this->BlockVisible.assign(
       static_cast<size_t>(this->Blocks[0]) * this->Blocks[1] * this->Blocks[2], 0);
-    for (int bz = 0; bz < this->Blocks[2]; ++bz)
-      for (int by = 0; by < this->Blocks[1]; ++by)
-        for (int bx = 0; bx < this->Blocks[0]; ++bx)
-        {
-          const int b[3] = { bx, by, bz };
-          int lo[3], hi[3];
-          for (int a = 0; a < 3; ++a)
-          {
-            lo[a] = std::min(this->N[a] - 1, b[a] * kBlock);
-            hi[a] = std::min(this->N[a] - 1, (b[a] + 1) * kBlock);
-          }
-          double vmin = VTK_DOUBLE_MAX, vmax = -VTK_DOUBLE_MAX;
-          for (int k = lo[2]; k <= hi[2]; ++k)
-            for (int j = lo[1]; j <= hi[1]; ++j)
+    // Slabs of blocks in parallel (each block written by one thread).
+    vtkSMPTools::For(0, this->Blocks[2],
+      [this](vtkIdType zFirst, vtkIdType zLast)
+      {
+        for (int bz = static_cast<int>(zFirst); bz < static_cast<int>(zLast); ++bz)
+          for (int by = 0; by < this->Blocks[1]; ++by)
+            for (int bx = 0; bx < this->Blocks[0]; ++bx)
             {
-              const float* row =
-                &this->Values[(static_cast<size_t>(k) * this->N[1] + j) * this->N[0]];
-              for (int i = lo[0]; i <= hi[0]; ++i)
+              const int b[3] = { bx, by, bz };
+              int lo[3], hi[3];
+              for (int a = 0; a < 3; ++a)
               {
-                vmin = std::min(vmin, static_cast<double>(row[i]));
-                vmax = std::max(vmax, static_cast<double>(row[i]));
+                lo[a] = std::min(this->N[a] - 1, b[a] * kBlock);
+                hi[a] = std::min(this->N[a] - 1, (b[a] + 1) * kBlock);
               }
+              double vmin = VTK_DOUBLE_MAX, vmax = -VTK_DOUBLE_MAX;
+              for (int k = lo[2]; k <= hi[2]; ++k)
+                for (int j = lo[1]; j <= hi[1]; ++j)
+                {
+                  const float* row =
+                    &this->Values[(static_cast<size_t>(k) * this->N[1] + j) * this->N[0]];
+                  for (int i = lo[0]; i <= hi[0]; ++i)
+                  {
+                    vmin = std::min(vmin, static_cast<double>(row[i]));
+                    vmax = std::max(vmax, static_cast<double>(row[i]));
+                  }
+                }
+              this
+                ->BlockVisible[(static_cast<size_t>(bz) * this->Blocks[1] + by) * this->Blocks[0] +
+                  bx] = vmin <= vmax && this->MaxOpacity(vmin, vmax) > 0.0;
             }
-          this->BlockVisible[(static_cast<size_t>(bz) * this->Blocks[1] + by) * this->Blocks[0] +
-            bx] = vmin <= vmax && this->MaxOpacity(vmin, vmax) > 0.0;
-        }
+      });
   }
 
   // Whether the chord [t0, t1] of the ray origin + t direction (box coordinates, world units)
@@ -469,7 +476,8 @@ bool vtkSliceCountEstimator::Update()
   int raysPerSide = kRaysPerSide;
   if (cell >= 0)
   {
-    // About the direction itself (the first view of its cell), whose choice the cell keeps.
+    // About the direction itself (the first view of its cell, usually the still frame after a
+    // motion), whose choice the cell keeps for the views after it.
     directions.push_back(
       { this->ViewDirection[0], this->ViewDirection[1], this->ViewDirection[2] });
     raysPerSide = kViewRaysPerSide;
@@ -543,71 +551,81 @@ bool vtkSliceCountEstimator::Update()
       }
       double du[3], dv[3];
       vtkMath::Perpendiculars(dir.data(), du, dv, 0.0);
-      for (int i = 0; i < perSide; ++i)
-      {
-        for (int j = 0; j < perSide; ++j)
+      // The grid's rays in parallel (each ray on its own: its chord, whether it may see
+      // anything, its fine integral), kept in grid order.
+      std::vector<Ray> grid(static_cast<size_t>(perSide) * perSide);
+      std::vector<char> sees(grid.size(), 0);
+      vtkSMPTools::For(0, static_cast<vtkIdType>(grid.size()),
+        [&](vtkIdType first, vtkIdType last)
         {
-          // Along a view cell, each ray's direction is spread over the cell (a Halton point in
-          // +-kViewSpread of the centre): a perspective view's rays fan out, and a ray exactly
-          // along a column of voxels (the centre of a face's middle cell) is not typical.
-          double rd[3] = { dir[0], dir[1], dir[2] };
-          if (cell >= 0)
+          for (vtkIdType n = first; n < last; ++n)
           {
-            const int k = i * perSide + j + 1;
-            const double su = kViewSpread * (2.0 * Halton(k, 2) - 1.0);
-            const double sv = kViewSpread * (2.0 * Halton(k, 3) - 1.0);
+            const int i = static_cast<int>(n / perSide), j = static_cast<int>(n % perSide);
+            // Along a view cell, each ray's direction is spread over the cell (a Halton point in
+            // +-kViewSpread of the centre): a perspective view's rays fan out, and a ray exactly
+            // along a column of voxels (the centre of a face's middle cell) is not typical.
+            double rd[3] = { dir[0], dir[1], dir[2] };
+            if (cell >= 0)
+            {
+              const int k = i * perSide + j + 1;
+              const double su = kViewSpread * (2.0 * Halton(k, 2) - 1.0);
+              const double sv = kViewSpread * (2.0 * Halton(k, 3) - 1.0);
+              for (int c = 0; c < 3; ++c)
+              {
+                rd[c] = dir[c] + su * du[c] + sv * dv[c];
+              }
+              vtkMath::Normalize(rd);
+            }
+            double u[3], v[3];
+            vtkMath::Perpendiculars(rd, u, v, 0.0);
+            Ray& ray = grid[n];
+            const double a = radius * (2.0 * (i + 0.5) / perSide - 1.0);
+            const double b = radius * (2.0 * (j + 0.5) / perSide - 1.0);
             for (int c = 0; c < 3; ++c)
             {
-              rd[c] = dir[c] + su * du[c] + sv * dv[c];
+              ray.Origin[c] = centre[c] + a * u[c] + b * v[c] - radius * rd[c];
+              ray.Direction[c] = rd[c];
             }
-            vtkMath::Normalize(rd);
-          }
-          double u[3], v[3];
-          vtkMath::Perpendiculars(rd, u, v, 0.0);
-          Ray ray;
-          const double a = radius * (2.0 * (i + 0.5) / perSide - 1.0);
-          const double b = radius * (2.0 * (j + 0.5) / perSide - 1.0);
-          for (int c = 0; c < 3; ++c)
-          {
-            ray.Origin[c] = centre[c] + a * u[c] + b * v[c] - radius * rd[c];
-            ray.Direction[c] = rd[c];
-          }
-          const double latticeStep =
-            1.0 / std::max(1e-3, std::abs(vtkMath::Dot(rd, dir.data()))); // view-aligned planes
-          // The chord through the box [0, box].
-          double t0 = 0.0, t1 = 2.0 * radius;
-          for (int c = 0; c < 3; ++c)
-          {
-            if (std::abs(rd[c]) < 1e-12)
+            const double latticeStep =
+              1.0 / std::max(1e-3, std::abs(vtkMath::Dot(rd, dir.data()))); // view-aligned planes
+            // The chord through the box [0, box].
+            double t0 = 0.0, t1 = 2.0 * radius;
+            for (int c = 0; c < 3; ++c)
             {
-              if (ray.Origin[c] < 0.0 || ray.Origin[c] > box[c])
+              if (std::abs(rd[c]) < 1e-12)
               {
-                t1 = -1.0;
+                if (ray.Origin[c] < 0.0 || ray.Origin[c] > box[c])
+                {
+                  t1 = -1.0;
+                }
+                continue;
               }
+              double ta = (0.0 - ray.Origin[c]) / rd[c], tb = (box[c] - ray.Origin[c]) / rd[c];
+              t0 = std::max(t0, std::min(ta, tb));
+              t1 = std::min(t1, std::max(ta, tb));
+            }
+            if (!(t1 - t0 > 1e-6 * minEdge))
+            {
               continue;
             }
-            double ta = (0.0 - ray.Origin[c]) / rd[c], tb = (box[c] - ray.Origin[c]) / rd[c];
-            t0 = std::max(t0, std::min(ta, tb));
-            t1 = std::min(t1, std::max(ta, tb));
+            ray.T0 = t0;
+            ray.T1 = t1;
+            ray.LatticeStep = latticeStep;
+            ray.Major = major;
+            ray.Second = second;
+            if (!in.MaySee(ray.Origin, ray.Direction, t0, t1))
+            {
+              continue; // nothing visible along it: it would not count
+            }
+            integrateFinely(ray, kFineStepsPerVoxel);
+            sees[n] = ray.Exact.A > 0.0;
           }
-          if (!(t1 - t0 > 1e-6 * minEdge))
-          {
-            continue;
-          }
-          ray.T0 = t0;
-          ray.T1 = t1;
-          ray.LatticeStep = latticeStep;
-          ray.Major = major;
-          ray.Second = second;
-          if (!in.MaySee(ray.Origin, ray.Direction, t0, t1))
-          {
-            continue; // nothing visible along it: it would not count
-          }
-          integrateFinely(ray, kFineStepsPerVoxel);
-          if (ray.Exact.A > 0.0)
-          {
-            rays.push_back(ray);
-          }
+        });
+      for (size_t n = 0; n < grid.size(); ++n)
+      {
+        if (sees[n])
+        {
+          rays.push_back(grid[n]);
         }
       }
     }
@@ -633,10 +651,14 @@ bool vtkSliceCountEstimator::Update()
     if (fineSteps < 2.0 * kCandidates[c])
     {
       fineSteps = static_cast<int>(std::ceil(2.0 * kCandidates[c]));
-      for (Ray& ray : rays)
-      {
-        integrateFinely(ray, fineSteps);
-      }
+      vtkSMPTools::For(0, static_cast<vtkIdType>(rays.size()),
+        [&](vtkIdType first, vtkIdType last)
+        {
+          for (vtkIdType n = first; n < last; ++n)
+          {
+            integrateFinely(rays[n], fineSteps);
+          }
+        });
     }
     vtkTransferFunctionAdaptor* segments = nullptr;
     if (this->PreIntegration)
@@ -705,26 +727,38 @@ bool vtkSliceCountEstimator::Update()
       }
       return slabs;
     };
-    double squaredError = 0.0;
-    for (const Ray& ray : rays)
-    {
-      Segment slabs = composite(ray, ray.Major);
-      if (ray.Major >= 0 && secondWeight > 0.0)
+    // Each ray's squared error in parallel, summed in ray order (the same estimate on any
+    // number of threads).
+    std::vector<double> squared(rays.size(), 0.0);
+    vtkSMPTools::For(0, static_cast<vtkIdType>(rays.size()),
+      [&](vtkIdType first, vtkIdType last)
       {
-        // Near a stack switch the mapper draws (1 - w) major + w second stack.
-        const Segment second = composite(ray, ray.Second);
-        for (int ch = 0; ch < 3; ++ch)
+        for (vtkIdType n = first; n < last; ++n)
         {
-          slabs.C[ch] = (1.0 - secondWeight) * slabs.C[ch] + secondWeight * second.C[ch];
+          const Ray& ray = rays[n];
+          Segment slabs = composite(ray, ray.Major);
+          if (ray.Major >= 0 && secondWeight > 0.0)
+          {
+            // Near a stack switch the mapper draws (1 - w) major + w second stack.
+            const Segment second = composite(ray, ray.Second);
+            for (int ch = 0; ch < 3; ++ch)
+            {
+              slabs.C[ch] = (1.0 - secondWeight) * slabs.C[ch] + secondWeight * second.C[ch];
+            }
+            slabs.A = (1.0 - secondWeight) * slabs.A + secondWeight * second.A;
+          }
+          double e2 = (slabs.A - ray.Exact.A) * (slabs.A - ray.Exact.A);
+          for (int ch = 0; ch < 3; ++ch)
+          {
+            e2 += (slabs.C[ch] - ray.Exact.C[ch]) * (slabs.C[ch] - ray.Exact.C[ch]);
+          }
+          squared[n] = 0.25 * e2;
         }
-        slabs.A = (1.0 - secondWeight) * slabs.A + secondWeight * second.A;
-      }
-      double e2 = (slabs.A - ray.Exact.A) * (slabs.A - ray.Exact.A);
-      for (int ch = 0; ch < 3; ++ch)
-      {
-        e2 += (slabs.C[ch] - ray.Exact.C[ch]) * (slabs.C[ch] - ray.Exact.C[ch]);
-      }
-      squaredError += 0.25 * e2;
+      });
+    double squaredError = 0.0;
+    for (double e2 : squared)
+    {
+      squaredError += e2;
     }
     const double rmse = rays.empty() ? 0.0 : std::sqrt(squaredError / rays.size());
     choice.SlicesPerVoxel = kCandidates[c];

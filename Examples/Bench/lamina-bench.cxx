@@ -152,6 +152,10 @@ struct Point
   int Slices = -1;
   double CoveredPixels = 0;
   double ChosenPerVoxel = 0, EstimatedError = -1; // slicing: the still frame's, the estimate's
+  // Slicing, linear interpolation: each orbit frame's time, covered RMSE against that frame's
+  // own reference, and (automatic count) its choice, estimate and whether it estimated.
+  std::vector<double> FrameWall, FrameCoveredRMSE, FrameChosen, FrameEstimate;
+  std::vector<int> FrameEstimated;
   // The RMSE over the pixels the reference covers (the automatic slice count's target metric).
   double CoveredRMSE(int size) const
   {
@@ -1245,6 +1249,36 @@ int main(int argc, char* argv[])
         reference[k] = vtkSmartPointer<vtkImageData>::New();
         reference[k]->DeepCopy(ref->GetOutput());
       }
+      // With an automatic slice count in the sweep, the references of every orbit frame too
+      // (linear interpolation): where the count lands is judged frame by frame, each frame
+      // against the fixed settings' errors on that same frame.
+      std::vector<vtkSmartPointer<vtkImageData>> frameReference;
+      bool automatic = false;
+      for (const Setting& s : settings)
+      {
+        automatic = automatic || (s.Slicing() && s.PerVoxel == 0.0 && s.Interpolation == "linear");
+      }
+      for (int f = 1; automatic && f <= frames; ++f)
+      {
+        Place(renderer->GetActiveCamera(), scene.Image, f);
+        vtkNew<vtkVolumeReferenceIntegrator> ref;
+        ref->SetInputData(scene.Image);
+        ref->SetVolumeProperty(scene.Property[1]);
+        ref->SetCamera(renderer->GetActiveCamera());
+        ref->SetImageSize(size, size);
+        if (!ref->Render())
+        {
+          std::cerr << "lamina-bench: the reference integrator failed on " << scene.Name << "\n";
+          return 1;
+        }
+        frameReference.push_back(vtkSmartPointer<vtkImageData>::New());
+        frameReference.back()->DeepCopy(ref->GetOutput());
+      }
+      if (automatic)
+      {
+        std::cerr << scene.Name << " " << size << "^2: references of the " << frames
+                  << " orbit frames\n";
+      }
       for (const Setting& s : settings)
       {
         const int k = s.Interpolation == "linear" ? 1 : 0;
@@ -1269,6 +1303,42 @@ int main(int argc, char* argv[])
           TimedFrame(window, query, wall, gpu);
           walls.push_back(wall);
           gpus.push_back(gpu);
+          if (ours)
+          {
+            vtkTextureSliceRenderStatistics* st = ours->GetLastRenderStatistics();
+            p.FrameChosen.push_back(st->GetSlicesPerVoxel());
+            p.FrameEstimate.push_back(st->GetEstimatedError());
+            p.FrameEstimated.push_back(st->GetSlicesEstimated() ? 1 : 0);
+          }
+        }
+        p.FrameWall = walls;
+        if (ours && k == 1 && !frameReference.empty())
+        {
+          // Each orbit frame's error, rendered again after the timing (the automatic count's
+          // view cells are known by now: the same choices, nothing estimated).
+          ours->KeepFloatResultOn();
+          for (int f = 1; f <= frames; ++f)
+          {
+            Place(renderer->GetActiveCamera(), scene.Image, f);
+            window->Render();
+            vtkNew<vtkLaminaImageCompare> cmp;
+            double covered = 0.0;
+            vtkDataArray* ra = frameReference[f - 1]->GetPointData()->GetScalars();
+            for (vtkIdType t = 0; t < ra->GetNumberOfTuples(); ++t)
+            {
+              covered += ra->GetComponent(t, 3) > 0.0 ? 1.0 : 0.0;
+            }
+            if (!cmp->Compare(ours->GetFloatResult(), frameReference[f - 1]))
+            {
+              std::cerr << "lamina-bench: " << s.Label() << ": frame " << f
+                        << " cannot be compared\n";
+              return 1;
+            }
+            p.FrameCoveredRMSE.push_back(covered > 0
+                ? cmp->GetRMSE() * std::sqrt(static_cast<double>(size) * size / covered)
+                : cmp->GetRMSE());
+          }
+          ours->KeepFloatResultOff();
         }
         p.MedianWall = Median(walls);
         p.MinWall = *std::min_element(walls.begin(), walls.end());
@@ -1486,6 +1556,57 @@ int main(int argc, char* argv[])
         else
         {
           md << "none in the sweep | | | |\n";
+        }
+      }
+      if (header)
+      {
+        md << "\n";
+      }
+      // Frame by frame: each orbit frame's choice against the fastest fixed setting of the same
+      // mapper whose error on that frame meets the target, both timed on that frame.
+      header = false;
+      for (const Point& a : mine)
+      {
+        if (!a.S.Slicing() || a.S.PerVoxel > 0.0 || a.FrameCoveredRMSE.empty())
+        {
+          continue;
+        }
+        if (!header)
+        {
+          md << "Frame by frame (each orbit frame against its own reference; the time includes "
+                "the estimator's work where the frame entered a new view cell):\n\n| mapper | "
+                "frame (azimuth) | chose /voxel | estimated | estimate | its RMSE (covered) | its "
+                "time s | fastest fixed setting meeting the target there | its time s | time "
+                "ratio | slices ratio |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | "
+                "--- | --- |\n";
+          header = true;
+        }
+        for (size_t f = 0; f < a.FrameCoveredRMSE.size(); ++f)
+        {
+          const Point* best = nullptr;
+          for (const Point& l : mine)
+          {
+            if (l.S.Mapper == a.S.Mapper && l.S.PerVoxel > 0.0 &&
+              l.S.Interpolation == a.S.Interpolation && f < l.FrameCoveredRMSE.size() &&
+              l.FrameCoveredRMSE[f] <= target && (!best || l.FrameWall[f] < best->FrameWall[f]))
+            {
+              best = &l;
+            }
+          }
+          md << "| " << a.S.Mapper << " | " << f + 1 << " (" << 30 + 10 * (f + 1) << "°) | "
+             << a.FrameChosen[f] << " | " << (a.FrameEstimated[f] ? "yes" : "no") << " | "
+             << a.FrameEstimate[f] << " | " << a.FrameCoveredRMSE[f] << " | " << a.FrameWall[f]
+             << " | ";
+          if (best)
+          {
+            md << best->S.Label() << " | " << best->FrameWall[f] << " | "
+               << a.FrameWall[f] / best->FrameWall[f] << " | "
+               << a.FrameChosen[f] / best->S.PerVoxel << " |\n";
+          }
+          else
+          {
+            md << "none in the sweep | | | |\n";
+          }
         }
       }
       if (header)
