@@ -22,7 +22,8 @@ vtkStandardNewMacro(vtkSliceCountEstimator);
 namespace
 {
 // The ladder of candidates (slices per voxel): 2x apart below 1, 1.5x above.
-constexpr double kCandidates[] = { 0.125, 0.25, 0.5, 1, 1.5, 2, 3, 4, 6, 8, 12, 16 };
+constexpr double kCandidates[] = { 0.125, 0.1875, 0.25, 0.375, 0.5, 0.75, 1, 1.5, 2, 3, 4, 6, 8, 12,
+  16 };
 constexpr int kNumberOfCandidates = sizeof(kCandidates) / sizeof(kCandidates[0]);
 constexpr int kRaysPerSide = 10;
 // The fine integral's midpoint steps per voxel: 8, and at least twice the candidate's slices

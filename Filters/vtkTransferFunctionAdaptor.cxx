@@ -6,6 +6,7 @@
 #include "vtkLookupTable.h"
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
+#include "vtkSMPTools.h"
 #include "vtkVolumeProperty.h"
 
 #include <algorithm>
@@ -306,35 +307,40 @@ void vtkTransferFunctionAdaptor::BuildPreIntegratedTable(int n, std::vector<floa
   {
     store(i, i, Constant(nodes[i], length));
   }
-  std::vector<Segment> up(n - 1), down(n - 1), windows;
-  for (int d = 1; d < n; ++d)
-  {
-    const double k = length / d / q; // the length of one sub-sample
-    for (int m = 0; m + 1 < n; ++m)
+  // Every |back - front| = d on its own (in parallel; each writes its own entries).
+  vtkSMPTools::For(1, n,
+    [&](vtkIdType dFirst, vtkIdType dLast)
     {
-      // Node m to m+1 (scalar rising), and node m+1 to m (falling), q pieces each.
-      Segment rising, falling;
-      for (int r = 0; r < q; ++r)
+      std::vector<Segment> up(n - 1), down(n - 1), windows;
+      for (int d = static_cast<int>(dFirst); d < static_cast<int>(dLast); ++d)
       {
-        rising = Over(rising, Constant(mids[static_cast<size_t>(m) * q + r], k));
-        falling = Over(falling, Constant(mids[static_cast<size_t>(m) * q + (q - 1 - r)], k));
+        const double k = length / d / q; // the length of one sub-sample
+        for (int m = 0; m + 1 < n; ++m)
+        {
+          // Node m to m+1 (scalar rising), and node m+1 to m (falling), q pieces each.
+          Segment rising, falling;
+          for (int r = 0; r < q; ++r)
+          {
+            rising = Over(rising, Constant(mids[static_cast<size_t>(m) * q + r], k));
+            falling = Over(falling, Constant(mids[static_cast<size_t>(m) * q + (q - 1 - r)], k));
+          }
+          up[m] = rising;
+          // Front to back from the top node down: step t leaves node n-1-t.
+          down[n - 2 - m] = falling;
+        }
+        SlidingComposites(up, d, windows);
+        for (int i = 0; i + d < n; ++i)
+        {
+          store(i, i + d, windows[i]);
+        }
+        SlidingComposites(down, d, windows);
+        for (int t = 0; t + d < n; ++t)
+        {
+          const int front = n - 1 - t;
+          store(front, front - d, windows[t]);
+        }
       }
-      up[m] = rising;
-      // Front to back from the top node down: step t leaves node n-1-t.
-      down[n - 2 - m] = falling;
-    }
-    SlidingComposites(up, d, windows);
-    for (int i = 0; i + d < n; ++i)
-    {
-      store(i, i + d, windows[i]);
-    }
-    SlidingComposites(down, d, windows);
-    for (int t = 0; t + d < n; ++t)
-    {
-      const int front = n - 1 - t;
-      store(front, front - d, windows[t]);
-    }
-  }
+    });
 }
 
 void vtkTransferFunctionAdaptor::EvaluateSegmentExact(

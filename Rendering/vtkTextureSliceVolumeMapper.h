@@ -151,17 +151,17 @@ public:
   ///@{
   /**
    * Pre-integrated transfer function (Engel, Kraus & Ertl 2001), composite blending of
-   * one-component data in both modes: each slab is integrated as two segments along each of
-   * which the scalar runs linearly, from the value at the slab's front to the slice's own sample
-   * and from there to the value at its back (the ends sampled on the pixel's ray), each looked up
-   * in vtkTransferFunctionAdaptor's 2D table (attenuation inside the segment included) built for
-   * the full-quality slice spacing, corrected per pixel for its own length (exact for a constant
+   * one-component data in both modes: each slab is integrated as two segments along each of which
+   * the scalar runs linearly, from the value at the slab's front to the slice's own sample and from
+   * there to the value at its back (the ends sampled on the pixel's ray), each looked up in
+   * vtkTransferFunctionAdaptor's 2D table (attenuation inside the segment included) built for the
+   * full-quality slice spacing, corrected per pixel for its own length (exact for a constant
    * scalar) and composited front to back. The middle sample is the one the slice reads anyway; it
-   * finds the field's bends inside the slab (a narrow peak crossed and left between the ends). Second-order accurate where the
-   * post-classified slab is first order (a step in the transfer function); empty-space skipping
-   * is off while it is on (a slab reaches half a slice beyond its block); bricks carry three ghost
-   * texels, as for isosurfaces. Multi-component data is drawn post-classified, with a warning.
-   * Default off.
+   * finds the field's bends inside the slab (a narrow peak crossed and left between the ends).
+   * Second-order accurate where the post-classified slab is first order (a step in the transfer
+   * function); empty-space skipping is off while it is on (a slab reaches half a slice beyond its
+   * block); bricks carry three ghost texels, as for isosurfaces. Multi-component data is drawn
+   * post-classified, with a warning. Default off.
    */
   vtkSetMacro(PreIntegration, bool);
   vtkGetMacro(PreIntegration, bool);

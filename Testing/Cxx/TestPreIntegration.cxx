@@ -344,7 +344,7 @@ TEST(PreIntegration, BrickedMatchesOneTexture)
 // pre-integrated, and checks the choice against the fewest slices that meet the target.
 void CheckAutomaticChoice(Scene& scene, const std::string& name)
 {
-  const double ladder[] = { 0.125, 0.25, 0.5, 1, 1.5, 2, 3, 4, 6, 8, 12, 16 };
+  const double ladder[] = { 0.125, 0.1875, 0.25, 0.375, 0.5, 0.75, 1, 1.5, 2, 3, 4, 6, 8, 12, 16 };
   scene.Render();
   auto ref = scene.Reference();
   // TargetError is the RMSE over the pixels the volume covers (as the estimator's rays).
