@@ -21,7 +21,7 @@ vtkStandardNewMacro(vtkSliceCountEstimator);
 
 namespace
 {
-// The ladder of candidates (slices per voxel): 2x apart below 1, 1.5x above.
+// The ladder of candidates (slices per voxel): 1.33x or 1.5x apart.
 constexpr double kCandidates[] = { 0.125, 0.1875, 0.25, 0.375, 0.5, 0.75, 1, 1.5, 2, 3, 4, 6, 8, 12,
   16 };
 constexpr int kNumberOfCandidates = sizeof(kCandidates) / sizeof(kCandidates[0]);
@@ -29,8 +29,8 @@ constexpr int kRaysPerSide = 10;
 // The fine integral's midpoint steps per voxel: 8, and at least twice the candidate's slices
 // (16 changed no estimate of TestPreIntegration by more than 3%; 4 was off on Marschner-Lobb).
 constexpr int kFineStepsPerVoxel = 8;
-// With a view direction: one grid of kViewRaysPerSide^2 rays about the centre of the direction's
-// cell, kViewBins^2 cells on each of the six cube faces (18 degrees wide each way).
+// With a view direction: one grid of kViewRaysPerSide^2 rays about the direction; its cell (of
+// kViewBins^2 on each of the six cube faces, 18 degrees wide each way) keeps the choice.
 constexpr int kViewRaysPerSide = 20;
 // Fewer rays than this seeing anything (a small or sparse volume on its grid) and the grid is made
 // finer, up to kMaxRaysPerSide a side: an RMSE from a few dozen rays is mostly chance (six small
@@ -40,8 +40,8 @@ constexpr int kMaxRaysPerSide = 64;
 // Blocks of the occupancy grid that lets rays through nothing visible go unintegrated.
 constexpr int kBlock = 8;
 constexpr int kViewBins = 5;
-// Half the spread of the rays' directions about the cell's centre, in tangent units (a cell is
-// 90 / kViewBins degrees wide: 18 degrees, tan 9 degrees = 0.16).
+// Half the spread of the rays' directions about the view direction, in tangent units: a cell's
+// width (90 / kViewBins degrees: 18 degrees, tan 9 degrees = 0.16).
 constexpr double kViewSpread = 0.16;
 
 // The radical inverse of k in `base` (a Halton sequence's coordinate), in [0, 1).
@@ -562,9 +562,9 @@ bool vtkSliceCountEstimator::Update()
           for (vtkIdType n = first; n < last; ++n)
           {
             const int i = static_cast<int>(n / perSide), j = static_cast<int>(n % perSide);
-            // Along a view cell, each ray's direction is spread over the cell (a Halton point in
-            // +-kViewSpread of the centre): a perspective view's rays fan out, and a ray exactly
-            // along a column of voxels (the centre of a face's middle cell) is not typical.
+            // With a view, each ray's direction is spread over a cell's width (a Halton point in
+            // +-kViewSpread of the direction): a perspective view's rays fan out, and a ray
+            // exactly along a column of voxels is not typical.
             double rd[3] = { dir[0], dir[1], dir[2] };
             if (cell >= 0)
             {

@@ -365,6 +365,23 @@ void SetChordCameraUniforms(vtkShaderProgram* chords, vtkMatrix4x4* wcvc, vtkMat
   chords->SetUniformf("farDistance", static_cast<float>(farDistance));
 }
 
+// A full-screen quad program (the resolve vertex shader, fragment shader `fs`): made on first use,
+// else made current again; null when it does not compile.
+vtkShaderProgram* ReadyQuad(
+  std::unique_ptr<vtkOpenGLQuadHelper>& quad, vtkOpenGLRenderWindow* win, const char* fs)
+{
+  if (!quad)
+  {
+    quad.reset(new vtkOpenGLQuadHelper(win, vtkTextureSliceResolveVS, fs, ""));
+  }
+  else
+  {
+    win->GetShaderCache()->ReadyShaderProgram(quad->Program);
+  }
+  vtkShaderProgram* program = quad->Program;
+  return program && program->GetCompiled() ? program : nullptr;
+}
+
 // A shader with "//LAMINA::Defines" replaced by the #defines of a variant.
 std::string WithDefines(const char* source, int variant)
 {
@@ -1332,17 +1349,8 @@ bool vtkTextureSliceVolumeMapper::Resolve(vtkOpenGLRenderWindow* win, int shader
 {
   Internals& in = *this->Internal;
   vtkOpenGLState* state = win->GetState();
-  if (!in.Resolve)
-  {
-    in.Resolve.reset(
-      new vtkOpenGLQuadHelper(win, vtkTextureSliceResolveVS, vtkTextureSliceResolveFS, ""));
-  }
-  else
-  {
-    win->GetShaderCache()->ReadyShaderProgram(in.Resolve->Program);
-  }
-  vtkShaderProgram* resolve = in.Resolve->Program;
-  const bool ok = resolve && resolve->GetCompiled();
+  vtkShaderProgram* resolve = ReadyQuad(in.Resolve, win, vtkTextureSliceResolveFS);
+  const bool ok = resolve != nullptr;
   // The float result target is made before any texture is activated: allocating a texture
   // binds it on the active unit.
   // Into a target of the caller's (a depth-peeling segment): resolved there only.
@@ -2530,17 +2538,8 @@ bool vtkTextureSliceVolumeMapper::WritePeelSegments(vtkOpenGLRenderWindow* win,
 {
   Internals& in = *this->Internal;
   vtkOpenGLState* state = win->GetState();
-  if (!in.Peel)
-  {
-    in.Peel.reset(
-      new vtkOpenGLQuadHelper(win, vtkTextureSliceResolveVS, vtkTextureSlicePeelFS, ""));
-  }
-  else
-  {
-    win->GetShaderCache()->ReadyShaderProgram(in.Peel->Program);
-  }
-  vtkShaderProgram* program = in.Peel->Program;
-  if (!program || !program->GetCompiled())
+  vtkShaderProgram* program = ReadyQuad(in.Peel, win, vtkTextureSlicePeelFS);
+  if (!program)
   {
     return false;
   }

@@ -157,13 +157,32 @@ struct Point
   std::vector<double> FrameWall, FrameCoveredRMSE, FrameChosen, FrameEstimate;
   std::vector<int> FrameEstimated;
   // The RMSE over the pixels the reference covers (the automatic slice count's target metric).
-  double CoveredRMSE(int size) const
-  {
-    return this->CoveredPixels > 0
-      ? this->RMSE * std::sqrt(static_cast<double>(size) * size / this->CoveredPixels)
-      : this->RMSE;
-  }
+  double CoveredRMSE(int size) const;
 };
+
+// An RMSE over a size x size picture taken over the `covered` pixels only (all of them when none
+// is covered).
+double CoveredRMSE(double rmse, int size, double covered)
+{
+  return covered > 0 ? rmse * std::sqrt(static_cast<double>(size) * size / covered) : rmse;
+}
+
+double Point::CoveredRMSE(int size) const
+{
+  return ::CoveredRMSE(this->RMSE, size, this->CoveredPixels);
+}
+
+// The pixels a reference covers (alpha above zero).
+double CountCovered(vtkImageData* reference)
+{
+  double covered = 0.0;
+  vtkDataArray* ra = reference->GetPointData()->GetScalars();
+  for (vtkIdType t = 0; t < ra->GetNumberOfTuples(); ++t)
+  {
+    covered += ra->GetComponent(t, 3) > 0.0 ? 1.0 : 0.0;
+  }
+  return covered;
+}
 
 double Median(std::vector<double> v)
 {
@@ -376,7 +395,13 @@ std::vector<Setting> MakeSettings(const std::string& level)
   return settings;
 }
 
-// Camera on an orbit around the volume: azimuth 30 + 10 step degrees, elevation 20, perspective,
+// The orbit's azimuth at `step`, degrees.
+double OrbitAzimuth(int step)
+{
+  return 30.0 + 10.0 * step;
+}
+
+// Camera on an orbit around the volume: azimuth OrbitAzimuth(step), elevation 20, perspective,
 // at 2.5 bounding radii.
 void Place(vtkCamera* camera, vtkImageData* image, int step)
 {
@@ -386,7 +411,7 @@ void Place(vtkCamera* camera, vtkImageData* image, int step)
   const double r = 0.5 *
     std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
       (b[5] - b[4]) * (b[5] - b[4]));
-  const double az = (30.0 + 10.0 * step) * Pi / 180.0, el = 20.0 * Pi / 180.0;
+  const double az = OrbitAzimuth(step) * Pi / 180.0, el = 20.0 * Pi / 180.0;
   const double d = 2.5 * r / std::sin(15.0 * Pi / 180.0) * 0.5;
   camera->SetFocalPoint(c);
   camera->SetPosition(c[0] + d * std::sin(az) * std::cos(el), c[1] + d * std::sin(el),
@@ -1217,8 +1242,27 @@ int main(int argc, char* argv[])
       unsigned int query = 0;
       window->MakeCurrent();
       glGenQueries(1, &query);
-      // The references of the orbit's first frame, per interpolation.
+      // The reference of orbit frame `step` with property k (null when the integrator fails).
+      auto renderReference = [&](int step, int k) -> vtkSmartPointer<vtkImageData>
+      {
+        Place(renderer->GetActiveCamera(), scene.Image, step);
+        vtkNew<vtkVolumeReferenceIntegrator> ref;
+        ref->SetInputData(scene.Image);
+        ref->SetVolumeProperty(scene.Property[k]);
+        ref->SetCamera(renderer->GetActiveCamera());
+        ref->SetImageSize(size, size);
+        if (!ref->Render())
+        {
+          std::cerr << "lamina-bench: the reference integrator failed on " << scene.Name << "\n";
+          return nullptr;
+        }
+        auto image = vtkSmartPointer<vtkImageData>::New();
+        image->DeepCopy(ref->GetOutput());
+        return image;
+      };
+      // The references of the orbit's first frame, per interpolation, and the pixels they cover.
       vtkSmartPointer<vtkImageData> reference[2];
+      double referenceCovered[2] = { 0.0, 0.0 };
       for (int k = 0; k < 2; ++k)
       {
         bool needed = false;
@@ -1230,29 +1274,23 @@ int main(int argc, char* argv[])
         {
           continue;
         }
-        Place(renderer->GetActiveCamera(), scene.Image, 0);
-        vtkNew<vtkVolumeReferenceIntegrator> ref;
-        ref->SetInputData(scene.Image);
-        ref->SetVolumeProperty(scene.Property[k]);
-        ref->SetCamera(renderer->GetActiveCamera());
-        ref->SetImageSize(size, size);
         const auto t0 = std::chrono::steady_clock::now();
-        if (!ref->Render())
+        reference[k] = renderReference(0, k);
+        if (!reference[k])
         {
-          std::cerr << "lamina-bench: the reference integrator failed on " << scene.Name << "\n";
           return 1;
         }
+        referenceCovered[k] = CountCovered(reference[k]);
         std::cerr << scene.Name << " " << size << "^2: reference (" << (k ? "linear" : "nearest")
                   << ") in "
                   << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
                   << " s\n";
-        reference[k] = vtkSmartPointer<vtkImageData>::New();
-        reference[k]->DeepCopy(ref->GetOutput());
       }
       // With an automatic slice count in the sweep, the references of every orbit frame too
       // (linear interpolation): where the count lands is judged frame by frame, each frame
       // against the fixed settings' errors on that same frame.
       std::vector<vtkSmartPointer<vtkImageData>> frameReference;
+      std::vector<double> frameCovered;
       bool automatic = false;
       for (const Setting& s : settings)
       {
@@ -1260,19 +1298,12 @@ int main(int argc, char* argv[])
       }
       for (int f = 1; automatic && f <= frames; ++f)
       {
-        Place(renderer->GetActiveCamera(), scene.Image, f);
-        vtkNew<vtkVolumeReferenceIntegrator> ref;
-        ref->SetInputData(scene.Image);
-        ref->SetVolumeProperty(scene.Property[1]);
-        ref->SetCamera(renderer->GetActiveCamera());
-        ref->SetImageSize(size, size);
-        if (!ref->Render())
+        frameReference.push_back(renderReference(f, 1));
+        if (!frameReference.back())
         {
-          std::cerr << "lamina-bench: the reference integrator failed on " << scene.Name << "\n";
           return 1;
         }
-        frameReference.push_back(vtkSmartPointer<vtkImageData>::New());
-        frameReference.back()->DeepCopy(ref->GetOutput());
+        frameCovered.push_back(CountCovered(frameReference.back()));
       }
       if (automatic)
       {
@@ -1322,21 +1353,13 @@ int main(int argc, char* argv[])
             Place(renderer->GetActiveCamera(), scene.Image, f);
             window->Render();
             vtkNew<vtkLaminaImageCompare> cmp;
-            double covered = 0.0;
-            vtkDataArray* ra = frameReference[f - 1]->GetPointData()->GetScalars();
-            for (vtkIdType t = 0; t < ra->GetNumberOfTuples(); ++t)
-            {
-              covered += ra->GetComponent(t, 3) > 0.0 ? 1.0 : 0.0;
-            }
             if (!cmp->Compare(ours->GetFloatResult(), frameReference[f - 1]))
             {
               std::cerr << "lamina-bench: " << s.Label() << ": frame " << f
                         << " cannot be compared\n";
               return 1;
             }
-            p.FrameCoveredRMSE.push_back(covered > 0
-                ? cmp->GetRMSE() * std::sqrt(static_cast<double>(size) * size / covered)
-                : cmp->GetRMSE());
+            p.FrameCoveredRMSE.push_back(CoveredRMSE(cmp->GetRMSE(), size, frameCovered[f - 1]));
           }
           ours->KeepFloatResultOff();
         }
@@ -1378,11 +1401,7 @@ int main(int argc, char* argv[])
         }
         p.RMSE = cmp->GetRMSE();
         p.MaxError = cmp->GetMaxAbsError();
-        vtkDataArray* ra = reference[k]->GetPointData()->GetScalars();
-        for (vtkIdType t = 0; t < ra->GetNumberOfTuples(); ++t)
-        {
-          p.CoveredPixels += ra->GetComponent(t, 3) > 0.0 ? 1.0 : 0.0;
-        }
+        p.CoveredPixels = referenceCovered[k];
         p.PeakRSSMiB = PeakRSSMiB();
         renderer->RemoveVolume(volume);
         mapper->ReleaseGraphicsResources(window);
@@ -1593,10 +1612,10 @@ int main(int argc, char* argv[])
               best = &l;
             }
           }
-          md << "| " << a.S.Mapper << " | " << f + 1 << " (" << 30 + 10 * (f + 1) << "°) | "
-             << a.FrameChosen[f] << " | " << (a.FrameEstimated[f] ? "yes" : "no") << " | "
-             << a.FrameEstimate[f] << " | " << a.FrameCoveredRMSE[f] << " | " << a.FrameWall[f]
-             << " | ";
+          md << "| " << a.S.Mapper << " | " << f + 1 << " ("
+             << OrbitAzimuth(static_cast<int>(f) + 1) << "°) | " << a.FrameChosen[f] << " | "
+             << (a.FrameEstimated[f] ? "yes" : "no") << " | " << a.FrameEstimate[f] << " | "
+             << a.FrameCoveredRMSE[f] << " | " << a.FrameWall[f] << " | ";
           if (best)
           {
             md << best->S.Label() << " | " << best->FrameWall[f] << " | "
