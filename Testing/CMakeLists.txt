@@ -9,7 +9,7 @@ file(MAKE_DIRECTORY "${lamina_test_output}")
 
 add_library(LaminaTestUtilities STATIC Cxx/LaminaTestUtilities.cxx)
 target_link_libraries(LaminaTestUtilities PUBLIC Lamina::VolumeSlicing VTK::CommonCore
-  VTK::RenderingCore)
+  VTK::RenderingCore VTK::RenderingOpenGL2)
 target_compile_options(LaminaTestUtilities PRIVATE ${lamina_warning_flags})
 
 function (lamina_test_executable name)
@@ -104,6 +104,11 @@ lamina_add_gl_test(TestBaselines)
 target_link_libraries(TestBaselines PRIVATE VTK::IOImage VTK::opengl)
 target_compile_definitions(TestBaselines PRIVATE
   "LAMINA_BASELINE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/Baseline\"")
+# Rewrites Testing/Baseline from this build (EGL): an explicit command, never part of a test run.
+add_custom_target(lamina-update-baselines
+  COMMAND env -u DISPLAY LAMINA_WINDOW=egl LAMINA_TEST_OUTPUT=${lamina_test_output}
+    $<TARGET_FILE:TestBaselines> --update-baselines
+  DEPENDS TestBaselines USES_TERMINAL)
 # The side-by-side example renders every mapper in one window (exit code 1 if one fails).
 add_test(NAME gl.example.SideBySide.egl
   COMMAND env -u DISPLAY LAMINA_WINDOW=egl $<TARGET_FILE:lamina-side-by-side>

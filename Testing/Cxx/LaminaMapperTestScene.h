@@ -510,6 +510,15 @@ inline void SetUpWavelet(Scene& scene)
 
 const char* const MRIPath = "/usr/share/mricron/templates/ch2.nii.gz";
 
+// Whether the MRI is there; a failure naming the package when it is not (scripts/setup.sh
+// installs it, so a missing file is a broken set-up, never a reason to skip).
+inline bool HaveMRI()
+{
+  const bool there = std::ifstream(MRIPath).good();
+  EXPECT_TRUE(there) << MRIPath << " is missing: install mricron-data (scripts/setup.sh does)";
+  return there;
+}
+
 // ch2.nii.gz (181 x 217 x 181 at 1 mm) resampled by `factor` (by default to a quarter: 46 x 55 x
 // 46 at 4 mm, linear, still unsigned char, which keeps the fp64 reference fast), with a
 // skin-to-bone colour map and an opacity per voxel spacing (the same look at every factor).
@@ -564,10 +573,7 @@ inline void WaveletAgainstTheReference(int mode, double bound)
 // The MRI (resampled to 4 mm) against the reference in the scene's mapper's `mode`.
 inline void MRIAgainstTheReference(int mode, double bound)
 {
-  if (!std::ifstream(MRIPath).good())
-  {
-    GTEST_SKIP() << MRIPath << " is missing (install mricron-data)";
-  }
+  ASSERT_TRUE(HaveMRI());
   const auto start = std::chrono::steady_clock::now();
   Scene scene(96, 96);
   ASSERT_TRUE(scene.Window);

@@ -4,6 +4,7 @@
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
+#include "vtkOpenGLRenderWindow.h"
 #include "vtkPointData.h"
 #include "vtkRenderWindow.h"
 #include "vtkStringOutputWindow.h"
@@ -68,6 +69,43 @@ vtkSmartPointer<vtkImageData> RenderRGBA(vtkRenderWindow* window)
 {
   window->Render();
   return vtkHeadlessRenderWindowFactory::CaptureRGBA(window);
+}
+
+const std::string& RendererName()
+{
+  static const std::string name = []
+  {
+    vtkSmartPointer<vtkRenderWindow> window = vtkHeadlessRenderWindowFactory::CreateRenderWindow();
+    auto* gl = vtkOpenGLRenderWindow::SafeDownCast(window);
+    if (!gl)
+    {
+      return std::string();
+    }
+    gl->SetSize(8, 8);
+    gl->Render();
+    // "OpenGL renderer string:  llvmpipe (LLVM 15.0.6, 256 bits)" and the rest of the report.
+    const std::string report = gl->ReportCapabilities();
+    const std::string key = "OpenGL renderer string:";
+    const std::size_t at = report.find(key);
+    if (at == std::string::npos)
+    {
+      return std::string();
+    }
+    std::size_t begin = report.find_first_not_of(' ', at + key.size());
+    std::size_t end = report.find('\n', begin);
+    return report.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+  }();
+  return name;
+}
+
+bool OnLlvmpipe()
+{
+  return RendererName().find("llvmpipe") != std::string::npos;
+}
+
+double Bound(double llvmpipe, double other)
+{
+  return OnLlvmpipe() ? llvmpipe : other;
 }
 
 namespace

@@ -31,6 +31,20 @@ std::string OutputPath(const std::string& name);
 /// Renders the window and reads it back as a W x H x 1 float RGBA image in [0, 1].
 vtkSmartPointer<vtkImageData> RenderRGBA(vtkRenderWindow* window);
 
+/// The GL renderer string of the headless route the tests render through (one small headless
+/// window asked once per process; empty when no window can be made).
+const std::string& RendererName();
+
+/// Whether that renderer is Mesa's llvmpipe, where every image bound of the suite was measured.
+bool OnLlvmpipe();
+
+/// The bound of an image test: `llvmpipe` (a small, stated factor over what llvmpipe measures,
+/// the factor's reason beside each call) there; `other` on any other renderer, where a GPU's
+/// texture filtering (weights rounded to 8 bits), its fp32 blending order and its rasterisation
+/// rules legitimately move pixels: that bound is the generic ACCURACY.md figure the test asked
+/// before it was tightened (or the value stated beside the call).
+double Bound(double llvmpipe, double other);
+
 /// What a command printed and how it ended.
 struct CommandResult
 {

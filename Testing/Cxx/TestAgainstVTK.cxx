@@ -220,14 +220,9 @@ TEST(AgainstVTK, VolumeOutput)
     { "additive", vtkVolumeMapper::ADDITIVE_BLEND, false, 4.0 / 255 },
     { "average", vtkVolumeMapper::AVERAGE_INTENSITY_BLEND, false, 4.0 / 255 },
   };
-  const bool haveMRI = std::ifstream(MRIPath).good();
+  ASSERT_TRUE(HaveMRI());
   for (const std::string scene : { "wavelet", "marschner-lobb", "mri" })
   {
-    if (scene == "mri" && !haveMRI)
-    {
-      std::cout << "ch2.nii.gz is missing: the MRI scene is skipped\n";
-      continue;
-    }
     Peers p(96, 96);
     ASSERT_TRUE(p.Window);
     const SceneSetup s = SetUpScene(p, scene);
@@ -651,10 +646,7 @@ TEST(AgainstVTK, GradientOpacityAndLights)
 // (0.5 mm): the bounds, composite 4/255 and MIP 2/255.
 TEST(AgainstVTK, FullResolutionMRI)
 {
-  if (!std::ifstream(MRIPath).good())
-  {
-    GTEST_SKIP() << MRIPath << " is missing (install mricron-data)";
-  }
+  ASSERT_TRUE(HaveMRI());
   Peers p(128, 128);
   ASSERT_TRUE(p.Window);
   SceneSetup s{ "mri-full", { 0, 0, 0 }, 500.0, 120.0, 0.0 };

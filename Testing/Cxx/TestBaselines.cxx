@@ -1,15 +1,21 @@
 // Our own baselines: the mapper's float output for the main scenes, both slicing modes, against
 // images stored in Testing/Baseline (EXR, premultiplied RGBA), so that any change in our output
-// shows. The baselines come from Mesa's llvmpipe, where a rerun is bit-identical: there the bound
-// is RMSE 1e-5 and max 1e-3 per channel, ten times below the smallest real change seen (the
-// axis-aligned and view-aligned pictures of the wavelet differ by RMSE 2.5e-5 in MIP, 1.8e-4 in
-// composite). On other GL implementations (a GPU's texture filtering rounds its weights to a
-// few bits) the bound is RMSE 2e-4, max 1e-2: it still sees a change of the sampling,
-// compositing, classification or shading.
+// shows. On Mesa's llvmpipe the comparison is as tight as llvmpipe itself is deterministic: a
+// rerun on one machine is bit-identical (max difference 0; Stress.RatesOpacitiesAndRepeatability
+// holds that), but llvmpipe's generated code follows the CPU's features, and the baselines
+// (written on one AMD EPYC) differ on another EPYC (AVX-512) by at most 7.2e-7 (12 float ulps
+// near 1; RMSE 6.7e-8; 0 on 4 of the 10 scenes). The bound there is max 1e-6 and RMSE 2e-7: a
+// thousand times below the smallest real change seen. (GALLIUM_OVERRIDE_CPU_CAPS=sse4.1 moves the
+// MRI by 5.6e-4: the bound sees llvmpipe's own code paths apart.) On other GL implementations (a
+// GPU's texture filtering rounds its weights to a few bits) the bound is RMSE 2e-4, max 1e-2: it
+// still sees a change of the sampling, compositing, classification or shading (the axis-aligned
+// and view-aligned pictures of the wavelet differ by RMSE 2.5e-5 in MIP, 1.8e-4 in composite).
 //
 // Regenerate after an intended change, and look at the new images before committing them:
-//   LAMINA_UPDATE_BASELINES=1 ctest --test-dir build -R Baselines.egl
-// (writes Testing/Baseline/<scene>.exr in the source tree; then git diff --stat shows which).
+//   cmake --build build --target lamina-update-baselines
+// (runs this test with --update-baselines, which ctest never passes: it writes
+// Testing/Baseline/<scene>.exr in the source tree and compares nothing; git diff --stat then
+// shows which changed).
 #define LAMINA_TEST_PREFIX "Baseline"
 #include "LaminaMapperTestScene.h"
 
@@ -21,15 +27,18 @@
 
 namespace
 {
+// Set by --update-baselines on the command line (the lamina-update-baselines target).
+bool UpdateBaselines = false;
+
 // Renders the scene with our mapper in `mode` and checks it against Testing/Baseline/name.exr
-// (or writes it there when LAMINA_UPDATE_BASELINES is set).
+// (or writes it there in update mode).
 void CheckBaseline(Scene& scene, const std::string& name)
 {
   vtkImageData* image = scene.Render();
   ASSERT_TRUE(scene.Stats()->GetRendered()) << name;
   const std::string path = std::string(LAMINA_BASELINE_DIR) + "/" + name + ".exr";
   vtkNew<vtkLaminaImageIO> io;
-  if (std::getenv("LAMINA_UPDATE_BASELINES"))
+  if (UpdateBaselines)
   {
     ASSERT_TRUE(io->WriteImage(image, path.c_str())) << io->GetLastErrorMessage();
     std::cout << "wrote " << path << "\n";
@@ -37,16 +46,14 @@ void CheckBaseline(Scene& scene, const std::string& name)
   }
   vtkSmartPointer<vtkImageData> baseline = io->ReadImage(path.c_str());
   ASSERT_TRUE(baseline) << path << " is missing or unreadable (" << io->GetLastErrorMessage()
-                        << "); regenerate with LAMINA_UPDATE_BASELINES=1";
+                        << "); regenerate with the lamina-update-baselines target";
   vtkNew<vtkLaminaImageCompare> cmp;
   ASSERT_TRUE(cmp->Compare(image, baseline)) << name;
   std::cout << name << ": RMSE " << cmp->GetRMSE() << ", max " << cmp->GetMaxAbsError()
             << " against the baseline\n";
-  scene.Window->MakeCurrent();
-  const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-  const bool llvmpipe = renderer && std::string(renderer).find("llvmpipe") != std::string::npos;
-  EXPECT_LE(cmp->GetRMSE(), llvmpipe ? 1e-5 : 2e-4) << name << " on " << renderer;
-  EXPECT_LE(cmp->GetMaxAbsError(), llvmpipe ? 1e-3 : 1e-2) << name << " on " << renderer;
+  const std::string& renderer = lamina_test::RendererName();
+  EXPECT_LE(cmp->GetRMSE(), lamina_test::Bound(2e-7, 2e-4)) << name << " on " << renderer;
+  EXPECT_LE(cmp->GetMaxAbsError(), lamina_test::Bound(1e-6, 1e-2)) << name << " on " << renderer;
   WritePNG(image, name);
 }
 
@@ -101,7 +108,7 @@ TEST(Baselines, MainScenes)
       scene.Property->GetIsoSurfaceValues()->SetValue(1, 220.0);
       CheckBaseline(scene, m + "-wavelet-isosurfaces");
     }
-    if (std::ifstream(MRIPath).good())
+    if (HaveMRI())
     {
       Scene scene(96, 96);
       ASSERT_TRUE(scene.Window);
@@ -112,4 +119,14 @@ TEST(Baselines, MainScenes)
       CheckBaseline(scene, m + "-mri-composite");
     }
   }
+}
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  for (int i = 1; i < argc; ++i)
+  {
+    UpdateBaselines = UpdateBaselines || std::string(argv[i]) == "--update-baselines";
+  }
+  return RUN_ALL_TESTS();
 }

@@ -341,8 +341,9 @@ TEST(Bricking, NoRedundantWork)
   EXPECT_EQ(s->GetVolumeBytesUploaded(), 0);
 }
 
-// Interaction: with the window asking for 1000 frames a second, the slice count falls (by the
-// measured GPU time of a full frame); the still frame draws every slice again.
+// Interaction: with the window asking for four times the frame rate a full frame reaches (its
+// measured GPU time, so the test means the same on any renderer, however fast), the slice count
+// falls to a quarter; the still frame draws every slice again.
 TEST(Bricking, InteractionDrawsFewerSlices)
 {
   Scene scene(96, 96);
@@ -353,21 +354,24 @@ TEST(Bricking, InteractionDrawsFewerSlices)
   scene.Render();
   vtkTextureSliceRenderStatistics* s = scene.Stats();
   const int full = s->GetSlicesDrawn();
-  ASSERT_GT(s->GetGPUTimeSeconds(), 0.0);
+  const double fullSeconds = s->GetGPUTimeSeconds();
+  ASSERT_GT(fullSeconds, 0.0);
   EXPECT_EQ(s->GetSliceReduction(), 1.0);
-  scene.Window->SetDesiredUpdateRate(1000.0);
+  scene.Window->SetDesiredUpdateRate(4.0 / fullSeconds);
   scene.Render();
   std::cout << "interactive: " << s->GetSlicesDrawn() << " slices of " << full << ", factor "
-            << s->GetSliceReduction() << ", GPU " << s->GetGPUTimeSeconds() << " s\n";
-  EXPECT_LT(s->GetSliceReduction(), 1.0);
-  EXPECT_LT(s->GetSlicesDrawn(), full);
+            << s->GetSliceReduction() << ", GPU " << s->GetGPUTimeSeconds() << " s (full "
+            << fullSeconds << " s)\n";
+  // The allocation over the full frame's time: 1/4 (up to the renderer's time bookkeeping).
+  EXPECT_NEAR(s->GetSliceReduction(), 0.25, 0.01);
+  EXPECT_LT(s->GetSlicesDrawn(), full / 2);
   scene.Window->SetDesiredUpdateRate(0.0001);
   scene.Render();
   EXPECT_EQ(s->GetSliceReduction(), 1.0);
   EXPECT_EQ(s->GetSlicesDrawn(), full);
   // Off: never reduced.
   scene.Mapper->AutoAdjustSlicesOff();
-  scene.Window->SetDesiredUpdateRate(1000.0);
+  scene.Window->SetDesiredUpdateRate(4.0 / fullSeconds);
   scene.Render();
   EXPECT_EQ(s->GetSlicesDrawn(), full);
 }

@@ -491,9 +491,14 @@ TEST(PreIntegration, AutomaticSliceCountEstimatesStillFrames)
   const double first = scene.Stats()->GetSlicesPerVoxel();
   scene.Render();
   EXPECT_FALSE(scene.Stats()->GetSlicesEstimated()) << "the same view: the cell's choice is kept";
+  // An interactive rate: four times what a full frame reaches (the GPU time of the frame just
+  // drawn, which the mapper scales by), so the next frame is interactive on any renderer.
+  ASSERT_GT(scene.Stats()->GetGPUTimeSeconds(), 0.0);
+  const double interactive = 4.0 / scene.Stats()->GetGPUTimeSeconds();
+  std::cout << "full frame " << scene.Stats()->GetGPUTimeSeconds() << " s\n";
   // Turn 60 degrees: another cell. Interactive first, then still.
   scene.Camera()->Azimuth(60.0);
-  scene.Window->SetDesiredUpdateRate(1e4);
+  scene.Window->SetDesiredUpdateRate(interactive);
   scene.Render();
   EXPECT_LT(scene.Stats()->GetSliceReduction(), 1.0) << "an interactive frame";
   EXPECT_FALSE(scene.Stats()->GetSlicesEstimated()) << "interactive frames keep the last choice";
@@ -504,7 +509,7 @@ TEST(PreIntegration, AutomaticSliceCountEstimatesStillFrames)
   EXPECT_TRUE(scene.Stats()->GetSlicesEstimated()) << "the still frame estimates the new cell";
   // New inputs are estimated even while interacting.
   scene.Opacity->AddPoint(200.0, 0.5);
-  scene.Window->SetDesiredUpdateRate(1e4);
+  scene.Window->SetDesiredUpdateRate(interactive);
   scene.Render();
   EXPECT_TRUE(scene.Stats()->GetSlicesEstimated()) << "the transfer function changed";
 }

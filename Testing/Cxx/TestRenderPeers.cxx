@@ -13,13 +13,23 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <string>
 
 namespace
 {
+// An output file of this ctest entry: its EGL and Xvfb entries run side by side under
+// `ctest -j 2` and share the output folder, so each name carries the route.
+std::string Out(const std::string& name)
+{
+  const char* route = std::getenv("LAMINA_WINDOW");
+  return lamina_test::OutputPath(
+    "peers-" + std::string(route && *route ? route : "auto") + "-" + name);
+}
+
 vtkSmartPointer<vtkImageData> Render(const std::string& mapper, const std::string& extra)
 {
-  const std::string exr = lamina_test::OutputPath("peers-" + mapper + ".exr");
+  const std::string exr = Out(mapper + ".exr");
   const lamina_test::CommandResult r = lamina_test::RenderCLI(
     "--mapper " + mapper + " --size 128x96 --azimuth 30 --elevation 20 -o " + exr + " " + extra);
   EXPECT_EQ(r.Code, 0) << mapper << ": " << r.Err;
@@ -62,11 +72,11 @@ TEST(RenderPeers, RayCastersAgreeWithTheReference)
 TEST(RenderPeers, SlicingMappersThroughTheCLI)
 {
   const std::string view = " --size 128x96 --azimuth 30 --elevation 20 --slices-per-voxel 2";
-  const std::string ref = lamina_test::OutputPath("peers-slicing-reference.exr");
+  const std::string ref = Out("slicing-reference.exr");
   ASSERT_EQ(lamina_test::RenderCLI("--mapper reference" + view + " -o " + ref).Code, 0);
   for (const std::string mapper : { "slice2d", "slice3d" })
   {
-    const std::string out = lamina_test::OutputPath("peers-" + mapper + ".png");
+    const std::string out = Out(mapper + ".png");
     const lamina_test::CommandResult r = lamina_test::RenderCLI(
       "--mapper " + mapper + view + " --stats --compare " + ref + " -o " + out);
     ASSERT_EQ(r.Code, 0) << r.Err;
@@ -89,7 +99,7 @@ TEST(RenderPeers, SlicingMappersThroughTheCLI)
   }
   // A reference of another size cannot be compared: exit code 2, the file named.
   const lamina_test::CommandResult r = lamina_test::RenderCLI("--mapper slice2d --size 64x64 -o " +
-    lamina_test::OutputPath("peers-mismatch.png") + " --compare " + ref);
+    Out("mismatch.png") + " --compare " + ref);
   EXPECT_EQ(r.Code, 2);
   EXPECT_NE(r.Err.find(ref), std::string::npos) << r.Err;
 }
