@@ -365,6 +365,32 @@ inline vtkSmartPointer<vtkImageData> CoverageMask(vtkImageData* reference, int* 
     dims[0], dims[1], [&](int i, int j) { return Pixel(reference, i, j, 3) > 0.0; }, kept);
 }
 
+// The silhouette band of the reference: pixels within `band` pixels of its edge, on either side
+// (some pixel of the (2 band + 1)^2 neighbourhood covered, alpha > 0, and some not).
+inline vtkSmartPointer<vtkImageData> BandMask(vtkImageData* reference, int band, int* kept)
+{
+  int dims[3];
+  reference->GetDimensions(dims);
+  return MakeMask(
+    dims[0], dims[1],
+    [&](int i, int j)
+    {
+      bool in = false, out = false;
+      for (int dj = -band; dj <= band; ++dj)
+      {
+        for (int di = -band; di <= band; ++di)
+        {
+          const int x = i + di, y = j + dj;
+          const bool covered =
+            x >= 0 && y >= 0 && x < dims[0] && y < dims[1] && Pixel(reference, x, y, 3) > 0.0;
+          (covered ? in : out) = true;
+        }
+      }
+      return in && out;
+    },
+    kept);
+}
+
 // A flat (unlit) translucent plane z = z0, larger than any test's view, and the composite of
 // the restricted references around it: front OVER (plane OVER back), premultiplied.
 inline vtkSmartPointer<vtkActor> FlatPlane(double z0, double alpha, const double rgb[3])
@@ -448,18 +474,43 @@ private:
 };
 const auto* const KeepDisplay = ::testing::AddGlobalTestEnvironment(new KeepDisplayOpen);
 
+// What CompareWithReference measured on llvmpipe for one view: the RMSE over the pixels at least
+// 2 inside the reference's silhouette, and over its silhouette band (2 pixels either side of the
+// edge, where a ray's chord is shorter than a slab and the slices' placement, not the
+// integration, decides the pixel).
+struct ReferenceRMSE
+{
+  double Interior, Band;
+};
+
+// The four views CompareWithReference renders, in its order.
+struct ReferenceBounds
+{
+  ReferenceRMSE CompositePerspective, CompositeParallel, MIPPerspective, MIPParallel;
+  double Other; // on any other renderer: the whole image's RMSE (ACCURACY.md's figure)
+};
+
 // Composite and MIP, perspective and parallel, 2 slices per voxel, seen from azimuth 30,
-// elevation 20: the whole image's RMSE against the reference within `bound`.
+// elevation 20, against the reference: inside the silhouette and in its band, each within 1.1x
+// of what llvmpipe measured (`bounds`). A rerun there is bit-identical and llvmpipe's code for
+// another CPU (GALLIUM_OVERRIDE_CPU_CAPS=sse4.1) moves these RMSEs by under 0.1%, so 10% is
+// head-room that still sees a regression of a tenth (a MIP sampled 6 times a slab instead of 8
+// raises the MRI's by a fifth). On another renderer the whole image within `bounds.Other`.
 inline void CompareWithReference(Scene& scene, const std::string& name, const double focal[3],
-  double distance, double parallelScale, double angle, double bound)
+  double distance, double parallelScale, double angle, const ReferenceBounds& bounds)
 {
   const double dir[3] = { -std::sin(30 * Pi / 180) * std::cos(20 * Pi / 180),
     -std::sin(20 * Pi / 180), -std::cos(30 * Pi / 180) * std::cos(20 * Pi / 180) };
+  const ReferenceRMSE* measured[4] = { &bounds.CompositePerspective, &bounds.CompositeParallel,
+    &bounds.MIPPerspective, &bounds.MIPParallel };
+  const double margin = 1.1;
   scene.Mapper->SetSlicesPerVoxel(2.0);
+  int view = 0;
   for (int blend : { vtkVolumeMapper::COMPOSITE_BLEND, vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND })
   {
     for (bool parallel : { false, true })
     {
+      const ReferenceRMSE& m = *measured[view++];
       scene.Mapper->SetBlendMode(blend);
       Aim(scene.Camera(), focal, dir, distance, parallel, parallel ? parallelScale : angle);
       const auto t0 = std::chrono::steady_clock::now();
@@ -475,22 +526,229 @@ inline void CompareWithReference(Scene& scene, const std::string& name, const do
       const double rmse = cmp->GetRMSE(), maxErr = cmp->GetMaxAbsError();
       const int* where = cmp->GetMaxErrorLocation();
       const int at[3] = { where[0], where[1], where[2] };
-      int kept = 0;
-      auto interior = InteriorMask(ref, 2, &kept, nullptr);
+      int kept = 0, covered = 0, banded = 0;
+      auto interior = InteriorMask(ref, 2, &kept, &covered);
+      auto band = BandMask(ref, 2, &banded);
       ASSERT_TRUE(cmp->Compare(image, ref, interior));
+      const double interiorRMSE = cmp->GetRMSE();
+      ASSERT_TRUE(cmp->Compare(image, ref, band));
+      const double bandRMSE = cmp->GetRMSE();
       const char* mode = blend == vtkVolumeMapper::COMPOSITE_BLEND ? "composite" : "mip";
       const std::string label = name + " " + mode + (parallel ? " parallel" : " perspective");
       std::cout << label << ": rmse " << rmse << " (" << kept
-                << " pixels 2 inside the silhouette: " << cmp->GetRMSE() << ") max " << maxErr
-                << " at " << at[0] << "," << at[1] << " c" << at[2] << "; slices "
-                << scene.Stats()->GetSlicesDrawn() << ", render " << renderSeconds
-                << " s, reference " << refSeconds << " s\n";
-      EXPECT_LE(rmse, bound) << label;
+                << " pixels 2 inside the silhouette: " << interiorRMSE << "; " << banded
+                << " in its band: " << bandRMSE << ") max " << maxErr << " at " << at[0] << ","
+                << at[1] << " c" << at[2] << "; slices " << scene.Stats()->GetSlicesDrawn()
+                << ", render " << renderSeconds << " s, reference " << refSeconds << " s\n";
+      // The picture is there: most of the window's pixels are the volume's.
+      EXPECT_GT(kept, scene.W * scene.H / 4) << label;
+      if (lamina_test::OnLlvmpipe())
+      {
+        EXPECT_LE(interiorRMSE, margin * m.Interior) << label << " inside the silhouette";
+        EXPECT_LE(bandRMSE, margin * m.Band) << label << " in the silhouette band";
+      }
+      else
+      {
+        EXPECT_LE(rmse, bounds.Other) << label;
+      }
       const std::string file = name + "-" + mode + (parallel ? "-parallel" : "-perspective");
       WritePNG(image, file);
       WritePNG(ref, file + "-ref");
     }
   }
+}
+
+// The least-squares slope of log error against log spacing (spacing = 1 / rate).
+inline double LogLogSlopeOverRates(const std::vector<double>& rates, const std::vector<double>& err)
+{
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const int n = static_cast<int>(rates.size());
+  for (int k = 0; k < n; ++k)
+  {
+    const double x = std::log(1.0 / rates[k]), y = std::log(err[k]);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  return n >= 2 ? (n * sxy - sx * sy) / (n * sxx - sx * sx) : 0.0;
+}
+
+// What OpticalDepthConverges samples: a smooth trilinear field post-classified (second order:
+// slabs centred on their slice make the interior a midpoint rule), the same pre-integrated
+// (second order), or the field nearest-interpolated, which jumps at every voxel face (first
+// order: the slab holding a face takes one side's value for all of it).
+enum class ConvergenceKind
+{
+  Smooth,
+  PreIntegrated,
+  Nearest
+};
+
+// The RMSE OpticalDepthConverges measures on llvmpipe at one slice per voxel (over the covered
+// pixels; egl and xvfb alike): { gaussian, sphere, ramp } per mode and kind.
+inline double MeasuredOpticalDepthRMSE(int mode, ConvergenceKind kind, const std::string& field)
+{
+  const bool axis = mode == vtkTextureSliceVolumeMapper::AXIS_ALIGNED;
+  const double view[3][3] = { { 4.463e-5, 1.0552e-4, 1.1296e-4 },
+    { 1.3783e-5, 2.1872e-5, 3.8133e-7 }, { 2.3655e-3, 4.2316e-3, 1.3218e-3 } };
+  const double stacks[3][3] = { { 2.8984e-4, 8.6648e-4, 2.7437e-4 },
+    { 7.1278e-5, 2.1596e-4, 3.4746e-7 }, { 2.9460e-3, 5.1821e-3, 2.4870e-3 } };
+  const int k = static_cast<int>(kind);
+  const int f = field == "gaussian" ? 0 : (field == "sphere" ? 1 : 2);
+  return axis ? stacks[k][f] : view[k][f];
+}
+
+// 2. Analytic optical depth (ACCURACY.md #2): smooth fields in a 33^3 volume (Gaussian blob,
+// sphere density, linear ramp), opacity linear in the scalar (0.3 per unit distance: the table
+// holds it exactly) and a constant colour, against the fp64 reference, perspective and oblique,
+// in the slicing `mode`. The slices double from 0.5 to 32 per voxel (about 26 .. 1664 through
+// the volume, spanning the catalog's 64 -> 1024): over the pixels the volume covers the RMSE
+// falls with every doubling while it is above the float floor, at the order `kind` has (the
+// log-log slope over the rates above the floor), and each rate's RMSE stays within 1.1x of what
+// llvmpipe measured (printed; the table below).
+inline void OpticalDepthConverges(int mode, ConvergenceKind kind)
+{
+  const auto start = std::chrono::steady_clock::now();
+  const int W = 64, H = 64;
+  Scene scene(W, H);
+  ASSERT_TRUE(scene.Window);
+  scene.Mapper->SetSlicingMode(mode);
+  scene.Mapper->SetPreIntegration(kind == ConvergenceKind::PreIntegrated);
+  if (kind == ConvergenceKind::Nearest)
+  {
+    scene.Property->SetInterpolationTypeToNearest();
+  }
+  struct Case
+  {
+    const char* Name;
+    std::function<double(double, double, double)> F;
+  } cases[] = {
+    { "gaussian",
+      [](double x, double y, double z)
+      {
+        const double r2 = (x - 16) * (x - 16) + (y - 16) * (y - 16) + (z - 16) * (z - 16);
+        return std::exp(-r2 / (2.0 * 3.0 * 3.0));
+      } },
+    { "sphere",
+      [](double x, double y, double z)
+      {
+        const double q =
+          1.0 - ((x - 16) * (x - 16) + (y - 16) * (y - 16) + (z - 16) * (z - 16)) / (12.0 * 12.0);
+        return q > 0.0 ? q * q : 0.0;
+      } },
+    { "ramp", [](double x, double, double) { return x / 32.0; } },
+  };
+  scene.Color->AddRGBPoint(0.0, 1.0, 0.5, 0.25);
+  scene.Color->AddRGBPoint(1.0, 1.0, 0.5, 0.25);
+  scene.Opacity->AddPoint(0.0, 0.0);
+  scene.Opacity->AddPoint(1.0, 0.3);
+  const std::vector<double> rates = { 0.5, 1, 2, 4, 8, 16, 32 };
+  // The float floor: measured on llvmpipe at >= 8 slices per voxel for the Gaussian and the
+  // sphere, RMSE 4e-7 .. 1.5e-6 (fp32 positions, texture filtering and blending; pre-integrated:
+  // the 256-node table). Below 1e-5 (about 10x that) a doubling need not lower the error, and
+  // such points do not enter the slope.
+  const double floorRMSE = 1e-5;
+  const double focal[3] = { 16, 16, 16 };
+  const double dir[3] = { -std::sin(30 * Pi / 180) * std::cos(20 * Pi / 180),
+    -std::sin(20 * Pi / 180), -std::cos(30 * Pi / 180) * std::cos(20 * Pi / 180) };
+  const char* kindName = kind == ConvergenceKind::Smooth
+    ? "post-classified"
+    : (kind == ConvergenceKind::PreIntegrated ? "pre-integrated" : "nearest");
+  for (const Case& c : cases)
+  {
+    scene.SetInput(Field(33, c.F));
+    Aim(scene.Camera(), focal, dir, 90.0, false, 30.0);
+    scene.Mapper->SetSlicesPerVoxel(1.0);
+    scene.Render();
+    auto ref = scene.Reference();
+    int covered = 0, kept = 0;
+    auto mask = CoverageMask(ref, &covered);
+    auto interior = InteriorMask(ref, 2, &kept, nullptr);
+    EXPECT_GT(covered, W * H / 5) << c.Name << ": the volume is there";
+    std::vector<double> rmse;
+    std::cout << (mode == vtkTextureSliceVolumeMapper::AXIS_ALIGNED ? "axis-aligned "
+                                                                    : "view-aligned ")
+              << kindName << " " << c.Name << " (rmse over " << covered << " covered pixels / over "
+              << kept << " pixels 2 inside the silhouette; max):";
+    for (double spv : rates)
+    {
+      scene.Mapper->SetSlicesPerVoxel(spv);
+      vtkImageData* image = scene.Render();
+      ASSERT_TRUE(scene.Stats()->GetRendered());
+      ASSERT_TRUE(AllFinite(image));
+      vtkNew<vtkLaminaImageCompare> cmp;
+      ASSERT_TRUE(cmp->Compare(image, ref, mask));
+      rmse.push_back(cmp->GetRMSE());
+      const double maxErr = cmp->GetMaxAbsError();
+      ASSERT_TRUE(cmp->Compare(image, ref, interior));
+      std::cout << "\n  spv " << spv << " (" << scene.Stats()->GetSlicesDrawn()
+                << " slices): " << rmse.back() << " / " << cmp->GetRMSE() << "; " << maxErr;
+    }
+    // Where the asymptotic order shows: from the coarsest rate in the view-aligned mode; in the
+    // axis-aligned mode from 1 quad per voxel plane (at 0.5 the error is not yet asymptotic:
+    // 0.5 -> 1 falls 1.4x, each doubling after it 3.9-4.4x), and nearest from 2 (at 1 the quads
+    // lie on the voxel planes, so each slab [k - 1/2, k + 1/2] takes the nearest field exactly
+    // along the stack's axis, an error below the first-order trend).
+    const double firstRate = mode == vtkTextureSliceVolumeMapper::VIEW_ALIGNED
+      ? 0.5
+      : (kind == ConvergenceKind::Nearest ? 2.0 : 1.0);
+    std::vector<double> x, y;
+    for (std::size_t k = 0; k < rates.size(); ++k)
+    {
+      if (rates[k] >= firstRate && rmse[k] >= floorRMSE)
+      {
+        x.push_back(rates[k]);
+        y.push_back(rmse[k]);
+      }
+      if (k > 0 && rates[k - 1] >= firstRate && rmse[k - 1] >= floorRMSE)
+      {
+        // Each doubling lowers the error while it is above the float floor.
+        EXPECT_LT(rmse[k], rmse[k - 1]) << c.Name << " at " << rates[k] << " slices per voxel";
+      }
+    }
+    const double slope = LogLogSlopeOverRates(x, y);
+    std::cout << "\n  slope " << slope << " over " << x.size() << " rates from " << firstRate
+              << " above " << floorRMSE << "\n";
+    if (kind == ConvergenceKind::Nearest)
+    {
+      ASSERT_GE(x.size(), 3u) << c.Name << ": too few rates above the floor for a slope";
+      EXPECT_GE(slope, 0.8) << c.Name << ": first order where the field jumps";
+      EXPECT_LE(slope, 1.3) << c.Name << ": first order where the field jumps";
+    }
+    else if (kind == ConvergenceKind::Smooth)
+    {
+      ASSERT_GE(x.size(), 3u) << c.Name << ": too few rates above the floor for a slope";
+      EXPECT_GE(slope, 1.8) << c.Name << ": second order on a smooth field";
+      EXPECT_LE(slope, 2.5) << c.Name;
+    }
+    else
+    {
+      // Pre-integrated errors reach the floor (the 256-node table, 1.5e-6 .. 2.5e-6 here) by 4
+      // slices per voxel, leaving two or three rates above it, where the view-aligned lattice's
+      // placement makes single doublings uneven (sphere: 5.1x, 2.1x, 4.1x): the slope shown is
+      // printed, and TestPreIntegration's ConvergenceOrder asserts the order (>= 1.8, both
+      // modes) on a field whose errors stay above the floor. A linear field is integrated
+      // exactly: only float noise at every rate.
+      if (std::string(c.Name) == "ramp")
+      {
+        // Measured up to 5.2e-6 (fp32 blending over 1,668 slices).
+        EXPECT_LE(*std::max_element(rmse.begin(), rmse.end()), 1e-5) << "a linear field";
+      }
+    }
+    if (kind != ConvergenceKind::Nearest)
+    {
+      // The catalog: down to <= 1e-4 at the finest rate (here about 1664 slices).
+      EXPECT_LE(rmse.back(), 1e-4) << c.Name;
+    }
+    // The absolute error at one slice per voxel against the fp64 reference: within 1.1x of
+    // llvmpipe's measurement (below); ACCURACY's 2e-3 elsewhere.
+    const double measured = MeasuredOpticalDepthRMSE(mode, kind, c.Name);
+    // (2e-6 where the measurement is float noise itself.)
+    EXPECT_LE(rmse[1], lamina_test::Bound(std::max(1.1 * measured, 2e-6), 2e-3))
+      << c.Name << " at one slice per voxel (measured " << measured << ")";
+  }
+  std::cout << "OpticalDepthConverges: " << Seconds(start) << " s\n";
 }
 
 // The wavelet with a blue-yellow-red colour map and a faint-to-moderate opacity ramp.
@@ -558,7 +816,7 @@ inline void SetUpMRI(Scene& scene, double focal[3], double factor = 0.25)
 }
 
 // The wavelet against the reference (CompareWithReference) in the scene's mapper's `mode`.
-inline void WaveletAgainstTheReference(int mode, double bound)
+inline void WaveletAgainstTheReference(int mode, const ReferenceBounds& bounds)
 {
   const auto start = std::chrono::steady_clock::now();
   Scene scene(96, 96);
@@ -566,12 +824,12 @@ inline void WaveletAgainstTheReference(int mode, double bound)
   scene.Mapper->SetSlicingMode(mode);
   SetUpWavelet(scene);
   const double focal[3] = { 0.5, 0.5, 0.5 };
-  CompareWithReference(scene, "wavelet", focal, 90.0, 28.0, 30.0, bound);
+  CompareWithReference(scene, "wavelet", focal, 90.0, 28.0, 30.0, bounds);
   std::cout << "wavelet against the reference: " << Seconds(start) << " s\n";
 }
 
 // The MRI (resampled to 4 mm) against the reference in the scene's mapper's `mode`.
-inline void MRIAgainstTheReference(int mode, double bound)
+inline void MRIAgainstTheReference(int mode, const ReferenceBounds& bounds)
 {
   ASSERT_TRUE(HaveMRI());
   const auto start = std::chrono::steady_clock::now();
@@ -580,7 +838,7 @@ inline void MRIAgainstTheReference(int mode, double bound)
   scene.Mapper->SetSlicingMode(mode);
   double focal[3];
   SetUpMRI(scene, focal);
-  CompareWithReference(scene, "mri", focal, 500.0, 120.0, 30.0, bound);
+  CompareWithReference(scene, "mri", focal, 500.0, 120.0, 30.0, bounds);
   std::cout << "MRI against the reference: " << Seconds(start) << " s\n";
 }
 }

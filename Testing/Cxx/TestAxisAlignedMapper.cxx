@@ -123,17 +123,22 @@ TEST(AxisAlignedMapper, SlabIsExactAtEveryAngle)
       EXPECT_EQ(scene.Stats()->GetStacksDrawn(), v.Stacks) << v.Name;
       double maxErr = 0.0;
       int kept = 0, worst[2] = { 0, 0 };
+      double maxErrAll = 0.0; // every pixel, the silhouette band and the background included
       for (int j = 0; j < H; ++j)
       {
         for (int i = 0; i < W; ++i)
         {
           const double L = chords[j * W + i];
+          const double exact = L > 0.0 ? -std::expm1(-mu * L) : 0.0;
+          for (int c = 0; c < 4; ++c)
+          {
+            maxErrAll = std::max(maxErrAll, std::abs(Pixel(image, i, j, c) - exact));
+          }
           if (L <= 0.0 || !interior(i, j))
           {
             continue;
           }
           ++kept;
-          const double exact = -std::expm1(-mu * L);
           for (int c = 0; c < 4; ++c)
           {
             const double e = std::abs(Pixel(image, i, j, c) - exact);
@@ -148,13 +153,18 @@ TEST(AxisAlignedMapper, SlabIsExactAtEveryAngle)
       }
       std::cout << "slab alpha " << faceOn << " view " << v.Name << ": max error " << maxErr
                 << " at " << worst[0] << "," << worst[1] << " over " << kept
-                << " interior pixels; stacks " << scene.Stats()->GetStacksDrawn() << " (second "
+                << " interior pixels (with the rest " << maxErrAll << "); stacks "
+                << scene.Stats()->GetStacksDrawn() << " (second "
                 << scene.Stats()->GetSecondStackWeight() << "), quads "
                 << scene.Stats()->GetSlicesDrawn() << "\n";
       EXPECT_GT(kept, W * H / 6) << v.Name; // the face-on box covers 48 x 48 pixels
-      // ACCURACY.md: max error <= 2e-3 at one slice per voxel, every angle.
-      EXPECT_LE(maxErr, 2e-3) << "alpha " << faceOn << " view " << v.Name << " at pixel "
-                              << worst[0] << ", " << worst[1];
+      // ACCURACY.md asks max error <= 2e-3 at one quad per voxel plane, every angle (the
+      // bound on other renderers). llvmpipe measures at most 1.4e-6 inside the silhouette (every
+      // view, every opacity, one stack or two mixed): fp32 float noise; the bound is 1e-5.
+      EXPECT_LE(maxErr, lamina_test::Bound(1e-5, 2e-3))
+        << "alpha " << faceOn << " view " << v.Name << " at pixel " << worst[0] << ", " << worst[1];
+      // The band and the background: on another renderer a grazing ray may miss its quad.
+      EXPECT_LE(maxErrAll, lamina_test::Bound(1e-5, 0.12)) << "alpha " << faceOn << " " << v.Name;
       if (faceOn == 0.5)
       {
         WritePNG(image, std::string("slab-") + v.Name);
@@ -162,6 +172,24 @@ TEST(AxisAlignedMapper, SlabIsExactAtEveryAngle)
     }
   }
   std::cout << "SlabIsExactAtEveryAngle: " << Seconds(start) << " s\n";
+}
+
+//==============================================================================
+// Analytic optical depth (ACCURACY.md #2) in the axis-aligned mode: OpticalDepthConverges in
+// LaminaMapperTestScene.h (quads interpolating between planes: the trilinear field).
+TEST(AxisAlignedMapper, OpticalDepthConverges)
+{
+  OpticalDepthConverges(vtkTextureSliceVolumeMapper::AXIS_ALIGNED, ConvergenceKind::Smooth);
+}
+
+TEST(AxisAlignedMapper, OpticalDepthConvergesPreIntegrated)
+{
+  OpticalDepthConverges(vtkTextureSliceVolumeMapper::AXIS_ALIGNED, ConvergenceKind::PreIntegrated);
+}
+
+TEST(AxisAlignedMapper, OpticalDepthConvergesFirstOrderWhereTheFieldJumps)
+{
+  OpticalDepthConverges(vtkTextureSliceVolumeMapper::AXIS_ALIGNED, ConvergenceKind::Nearest);
 }
 
 //==============================================================================
@@ -230,15 +258,21 @@ TEST(AxisAlignedMapper, StackSwitchDoesNotPop)
 
 //==============================================================================
 // 3. Peers of the ground truth (ACCURACY.md #9's reference half): the wavelet and ch2.nii.gz,
-// composite and MIP, perspective and parallel, 2 quads per voxel plane: RMSE <= 4e-3.
+// composite and MIP, perspective and parallel, 2 quads per voxel plane: inside the silhouette and
+// in its band within 1.1x of llvmpipe's measured RMSE ({ interior, band } per view below); on
+// other renderers RMSE <= 4e-3 over the whole image.
 TEST(AxisAlignedMapper, WaveletMatchesTheReference)
 {
-  WaveletAgainstTheReference(vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 4e-3);
+  WaveletAgainstTheReference(vtkTextureSliceVolumeMapper::AXIS_ALIGNED,
+    { { 2.07e-4, 7.67e-5 }, { 1.60e-4, 6.27e-5 }, { 6.01e-5, 3.49e-5 }, { 5.60e-5, 2.51e-5 },
+      4e-3 });
 }
 
 TEST(AxisAlignedMapper, MRIMatchesTheReference)
 {
-  MRIAgainstTheReference(vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 4e-3);
+  MRIAgainstTheReference(vtkTextureSliceVolumeMapper::AXIS_ALIGNED,
+    { { 3.936e-3, 1.617e-3 }, { 3.277e-3, 1.650e-3 }, { 2.579e-3, 6.54e-4 }, { 2.301e-3, 7.39e-4 },
+      4e-3 });
 }
 
 //==============================================================================

@@ -125,13 +125,26 @@ void CheckConvergenceOrder(bool axisAligned)
     }
     const double slope = LogLogSlope(h, err);
     std::cout << "  slope " << slope << "\n";
+    // Measured on llvmpipe (both modes): slope 1.944 pre-integrated, 1.136 post-classified.
     if (pre)
     {
-      EXPECT_NEAR(slope, 2.0, 0.3) << "pre-integration is second order";
+      EXPECT_GE(slope, 1.8) << "pre-integration is second order";
+      EXPECT_LE(slope, 2.3) << "pre-integration is second order";
     }
     else
     {
-      EXPECT_NEAR(slope, 1.0, 0.3) << "post-classification is first order at a step";
+      EXPECT_GE(slope, 0.8) << "post-classification is first order at a step";
+      EXPECT_LE(slope, 1.3) << "post-classification is first order at a step";
+    }
+    // The absolute error against the fp64 reference at each length, within 1.1x of llvmpipe's
+    // measurement (the same in both modes to 1e-9); elsewhere 2x, for a GPU's 8-bit filtering
+    // weights and table reads.
+    const std::vector<double> measured = pre
+      ? std::vector<double>{ 2.00005e-3, 5.38217e-4, 1.36093e-4, 3.54523e-5 }
+      : std::vector<double>{ 1.36594e-2, 4.73317e-3, 2.47286e-3, 1.22966e-3 };
+    for (std::size_t k = 0; k < err.size(); ++k)
+    {
+      EXPECT_LE(err[k], lamina_test::Bound(1.1, 2.0) * measured[k]) << "segment " << h[k];
     }
   }
 }

@@ -98,8 +98,8 @@ TEST(RenderPeers, SlicingMappersThroughTheCLI)
     }
   }
   // A reference of another size cannot be compared: exit code 2, the file named.
-  const lamina_test::CommandResult r = lamina_test::RenderCLI("--mapper slice2d --size 64x64 -o " +
-    Out("mismatch.png") + " --compare " + ref);
+  const lamina_test::CommandResult r = lamina_test::RenderCLI(
+    "--mapper slice2d --size 64x64 -o " + Out("mismatch.png") + " --compare " + ref);
   EXPECT_EQ(r.Code, 2);
   EXPECT_NE(r.Err.find(ref), std::string::npos) << r.Err;
 }

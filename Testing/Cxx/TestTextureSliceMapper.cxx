@@ -13,7 +13,8 @@
 //==============================================================================
 // 1. Slab, exact: a homogeneous box, face-on opacity 0.05 / 0.5 / 0.95, orthographic at 0°,
 // 22.5°, 45° azimuth and along the cube diagonal, one slice per voxel: every RGBA channel of
-// every pixel inside the silhouette within 2e-3 of 1 - exp(-mu L), L the exact chord.
+// every pixel, the silhouette band included, within 1e-5 of 1 - exp(-mu L), L the exact chord
+// (2e-3 inside the silhouette on renderers other than llvmpipe).
 TEST(TextureSliceMapper, SlabIsExactAtEveryAngle)
 {
   const auto start = std::chrono::steady_clock::now();
@@ -135,16 +136,24 @@ TEST(TextureSliceMapper, SlabIsExactAtEveryAngle)
                 << maxErrAll << "); " << bad << " interior pixels above 2e-3, " << badNearPlane
                 << " of them with a chord end within 2e-3 of a slice plane; slices "
                 << scene.Stats()->GetSlicesDrawn() << "\n";
-      // ACCURACY.md: max error <= 2e-3 at one slice per voxel, every angle.
-      EXPECT_LE(maxErr, 2e-3) << "alpha " << faceOn << " view " << v.Name << " at pixel "
-                              << worst[0] << ", " << worst[1];
+      // ACCURACY.md asks max error <= 2e-3 at one slice per voxel, every angle (the bound on
+      // other renderers). llvmpipe measures at most 2.2e-6 inside the silhouette and 2.5e-6 with
+      // the silhouette band (every view, every opacity): fp32 positions and exp2 in the shader;
+      // the bound is 1e-5, 4x that float noise, three decades below a sampling error.
+      EXPECT_GT(kept, W * H / 6) << v.Name; // the face-on box covers 48 x 48 pixels
+      EXPECT_LE(maxErr, lamina_test::Bound(1e-5, 2e-3))
+        << "alpha " << faceOn << " view " << v.Name << " at pixel " << worst[0] << ", " << worst[1];
+      // The band too (chords under 2 pixels): on another renderer a ray grazing the box may
+      // miss the slab that would reach it, 1 - exp(-mu 0.8) = 0.11 at the densest box.
+      EXPECT_LE(maxErrAll, lamina_test::Bound(1e-5, 0.12)) << "alpha " << faceOn << " " << v.Name;
       // The closed form against the reference integrator (exact for a constant box): the same
       // pixels, the same bound.
       auto ref = scene.Reference();
       vtkNew<vtkLaminaImageCompare> cmp;
       auto mask = MakeMask(W, H, interior);
       ASSERT_TRUE(cmp->Compare(image, ref, mask));
-      EXPECT_LE(cmp->GetMaxAbsError(), 2e-3) << "vs reference, alpha " << faceOn << " " << v.Name;
+      EXPECT_LE(cmp->GetMaxAbsError(), lamina_test::Bound(1e-5, 2e-3))
+        << "vs reference, alpha " << faceOn << " " << v.Name;
       if (faceOn == 0.5)
       {
         WritePNG(image, std::string("slab-") + v.Name);
@@ -155,132 +164,20 @@ TEST(TextureSliceMapper, SlabIsExactAtEveryAngle)
 }
 
 //==============================================================================
-// 2. Analytic optical depth: smooth fields in a 33^3 volume (Gaussian blob, sphere density,
-// linear ramp), opacity linear in the scalar (0.3 s per unit distance: the table holds it
-// exactly) and a constant colour, against the fp64 reference, perspective and oblique. Slices
-// double from 26 to 1664 through the volume (0.5 .. 32 slices per voxel, which spans the
-// issue's 64 -> 1024): the RMSE over the pixels the volume covers falls monotonically (down to
-// the float floor), with a log-log slope about 1 or more, down to <= 1e-4.
+// 2. Analytic optical depth (ACCURACY.md #2): OpticalDepthConverges in LaminaMapperTestScene.h.
 TEST(TextureSliceMapper, OpticalDepthConverges)
 {
-  const auto start = std::chrono::steady_clock::now();
-  const int W = 64, H = 64;
-  Scene scene(W, H);
-  ASSERT_TRUE(scene.Window);
-  struct Case
-  {
-    const char* Name;
-    std::function<double(double, double, double)> F;
-  } cases[] = {
-    { "gaussian",
-      [](double x, double y, double z)
-      {
-        const double r2 = (x - 16) * (x - 16) + (y - 16) * (y - 16) + (z - 16) * (z - 16);
-        return std::exp(-r2 / (2.0 * 3.0 * 3.0));
-      } },
-    { "sphere",
-      [](double x, double y, double z)
-      {
-        const double q =
-          1.0 - ((x - 16) * (x - 16) + (y - 16) * (y - 16) + (z - 16) * (z - 16)) / (12.0 * 12.0);
-        return q > 0.0 ? q * q : 0.0;
-      } },
-    { "ramp", [](double x, double, double) { return x / 32.0; } },
-  };
-  scene.Color->AddRGBPoint(0.0, 1.0, 0.5, 0.25);
-  scene.Color->AddRGBPoint(1.0, 1.0, 0.5, 0.25);
-  scene.Opacity->AddPoint(0.0, 0.0);
-  scene.Opacity->AddPoint(1.0, 0.3);
-  const double rates[] = { 0.5, 1, 2, 4, 8, 16, 32 };
-  const int numRates = 7;
-  // The float floor: measured here at >= 8 slices per voxel for the Gaussian and the sphere,
-  // RMSE 4e-7 .. 1.5e-6 (fp32 positions, texture filtering and blending). Below 1e-5 (about
-  // 10x that) a doubling need not lower the error, and such points do not enter the slope.
-  const double floorRMSE = 1e-5;
-  const double focal[3] = { 16, 16, 16 };
-  const double dir[3] = { -std::sin(30 * Pi / 180) * std::cos(20 * Pi / 180),
-    -std::sin(20 * Pi / 180), -std::cos(30 * Pi / 180) * std::cos(20 * Pi / 180) };
-  for (const Case& c : cases)
-  {
-    scene.SetInput(Field(33, c.F));
-    Aim(scene.Camera(), focal, dir, 90.0, false, 30.0);
-    scene.Mapper->SetSlicesPerVoxel(1.0);
-    scene.Render();
-    auto ref = scene.Reference();
-    int covered = 0, kept = 0;
-    auto mask = CoverageMask(ref, &covered);
-    auto interior = InteriorMask(ref, 2, &kept, nullptr);
-    std::vector<double> rmse;
-    std::cout << c.Name << " (rmse over " << covered << " covered pixels / over " << kept
-              << " pixels 2 inside the silhouette; max):";
-    for (double spv : rates)
-    {
-      scene.Mapper->SetSlicesPerVoxel(spv);
-      vtkImageData* image = scene.Render();
-      ASSERT_TRUE(scene.Stats()->GetRendered());
-      ASSERT_TRUE(AllFinite(image));
-      vtkNew<vtkLaminaImageCompare> cmp;
-      ASSERT_TRUE(cmp->Compare(image, ref, mask));
-      rmse.push_back(cmp->GetRMSE());
-      const double maxErr = cmp->GetMaxAbsError();
-      ASSERT_TRUE(cmp->Compare(image, ref, interior));
-      // Diagnostic: pixels off by more than 1e-3, in the silhouette band and inside it.
-      int offBand = 0, offInside = 0;
-      for (int j = 0; j < H; ++j)
-      {
-        for (int i = 0; i < W; ++i)
-        {
-          if (Pixel(ref, i, j, 3) > 0.0 &&
-            std::abs(Pixel(image, i, j, 3) - Pixel(ref, i, j, 3)) > 1e-3)
-          {
-            (Pixel(interior, i, j, 0) != 0.0 ? offInside : offBand) += 1;
-          }
-        }
-      }
-      std::cout << "\n  spv " << spv << " (" << scene.Stats()->GetSlicesDrawn()
-                << " slices): " << rmse.back() << " / " << cmp->GetRMSE() << "; " << maxErr
-                << "; alpha off by > 1e-3: " << offBand << " band, " << offInside << " inside";
-      if (spv == 1.0 && std::string(c.Name) == "gaussian")
-      {
-        WritePNG(image, "gaussian");
-      }
-    }
-    // Least-squares slope of log RMSE against log spacing, over the points above the floor.
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    int n = 0;
-    for (int k = 0; k < numRates; ++k)
-    {
-      if (rmse[k] < floorRMSE)
-      {
-        continue;
-      }
-      const double x = std::log(1.0 / rates[k]), y = std::log(rmse[k]);
-      sx += x;
-      sy += y;
-      sxx += x * x;
-      sxy += x * y;
-      ++n;
-    }
-    const double slope = n >= 2 ? (n * sxy - sx * sy) / (n * sxx - sx * sx) : 0.0;
-    std::cout << "\n  slope " << slope << " over " << n << " rates above " << floorRMSE << "\n";
-    for (int k = 1; k < numRates; ++k)
-    {
-      if (rmse[k - 1] >= floorRMSE)
-      {
-        // Each doubling lowers the error while it is above the float floor.
-        EXPECT_LT(rmse[k], rmse[k - 1]) << c.Name << " at " << rates[k] << " slices per voxel";
-      }
-    }
-    ASSERT_GE(n, 3) << c.Name << ": too few rates above the floor for a slope";
-    // ACCURACY.md: slope ~1 for post-classified sampling. Slabs centred on their slice make
-    // the interior a midpoint rule (second order; measured ~2 for the Gaussian and the
-    // sphere), so the bound is "at least first order, at most second": [0.7, 2.5].
-    EXPECT_GE(slope, 0.7) << c.Name;
-    EXPECT_LE(slope, 2.5) << c.Name;
-    // The issue: down to <= 1e-4 at the finest rate (here 1664 slices).
-    EXPECT_LE(rmse.back(), 1e-4) << c.Name;
-  }
-  std::cout << "OpticalDepthConverges: " << Seconds(start) << " s\n";
+  OpticalDepthConverges(vtkTextureSliceVolumeMapper::VIEW_ALIGNED, ConvergenceKind::Smooth);
+}
+
+TEST(TextureSliceMapper, OpticalDepthConvergesPreIntegrated)
+{
+  OpticalDepthConverges(vtkTextureSliceVolumeMapper::VIEW_ALIGNED, ConvergenceKind::PreIntegrated);
+}
+
+TEST(TextureSliceMapper, OpticalDepthConvergesFirstOrderWhereTheFieldJumps)
+{
+  OpticalDepthConverges(vtkTextureSliceVolumeMapper::VIEW_ALIGNED, ConvergenceKind::Nearest);
 }
 
 //==============================================================================
@@ -336,15 +233,21 @@ TEST(TextureSliceMapper, ThousandsOfSlicesStayExact)
 
 //==============================================================================
 // 4. Real data against the reference at 2 slices per voxel: the VTK wavelet and the MRI
-// ch2.nii.gz, composite and MIP, perspective and parallel: RMSE <= 2e-3 over the whole image.
+// ch2.nii.gz, composite and MIP, perspective and parallel: inside the silhouette and in its band
+// within 1.1x of llvmpipe's measured RMSE ({ interior, band } per view below, measured on the
+// egl and xvfb routes alike); on other renderers RMSE <= 2e-3 over the whole image (ACCURACY.md).
 TEST(TextureSliceMapper, WaveletMatchesTheReference)
 {
-  WaveletAgainstTheReference(vtkTextureSliceVolumeMapper::VIEW_ALIGNED, 2e-3);
+  WaveletAgainstTheReference(vtkTextureSliceVolumeMapper::VIEW_ALIGNED,
+    { { 1.13e-4, 3.47e-5 }, { 1.05e-4, 3.31e-5 }, { 4.57e-5, 2.49e-5 }, { 4.58e-5, 1.97e-5 },
+      2e-3 });
 }
 
 TEST(TextureSliceMapper, MRIMatchesTheReference)
 {
-  MRIAgainstTheReference(vtkTextureSliceVolumeMapper::VIEW_ALIGNED, 2e-3);
+  MRIAgainstTheReference(vtkTextureSliceVolumeMapper::VIEW_ALIGNED,
+    { { 1.116e-3, 5.98e-4 }, { 1.042e-3, 6.83e-4 }, { 1.648e-3, 6.03e-4 }, { 1.535e-3, 7.29e-4 },
+      2e-3 });
 }
 
 //==============================================================================
@@ -371,20 +274,24 @@ TEST(TextureSliceMapper, OtherBlendModesMatchTheReference)
   const double focal[3] = { 0.5, 0.5, 0.5 };
   const double dir[3] = { -std::sin(30 * Pi / 180) * std::cos(20 * Pi / 180),
     -std::sin(20 * Pi / 180), -std::cos(30 * Pi / 180) * std::cos(20 * Pi / 180) };
+  // What llvmpipe measures (perspective, parallel), the whole image and 2 pixels inside the
+  // silhouette; asserted within 1.1x there (a rerun is bit-identical; llvmpipe's code for another
+  // CPU moves them under 0.1%). On other renderers, inside the silhouette, ACCURACY's 2e-3 (as
+  // for composite and MIP).
   struct Mode
   {
     const char* Name;
     int Blend;
-    double InteriorBound;
+    double Whole[2], Interior[2];
   } modes[] = {
     // MinIP: the smallest sampled scalar misses the exact minimum of the trilinear field by
-    // O(spacing) at cell-face kinks (first order, as MIP; see test 4). ACCURACY's 2e-3 (as
-    // for MIP).
-    { "minip", vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, 2e-3 },
-    // Additive and average: sums of slabs (midpoint rule) of the smooth alpha(s) s^. 2e-3 as
-    // for composite.
-    { "additive", vtkVolumeMapper::ADDITIVE_BLEND, 2e-3 },
-    { "average", vtkVolumeMapper::AVERAGE_INTENSITY_BLEND, 2e-3 },
+    // O(spacing) at cell-face kinks (first order, as MIP; see test 4).
+    { "minip", vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, { 9.66e-5, 7.54e-5 },
+      { 1.178e-4, 1.082e-4 } },
+    // Additive and average: sums of slabs (midpoint rule) of the smooth alpha(s) s.
+    { "additive", vtkVolumeMapper::ADDITIVE_BLEND, { 5.67e-5, 4.58e-5 }, { 6.74e-5, 6.37e-5 } },
+    { "average", vtkVolumeMapper::AVERAGE_INTENSITY_BLEND, { 2.245e-5, 2.161e-5 },
+      { 1.036e-5, 8.39e-6 } },
   };
   for (const Mode& m : modes)
   {
@@ -421,7 +328,9 @@ TEST(TextureSliceMapper, OtherBlendModesMatchTheReference)
                 << " pixels 2 inside the silhouette: rmse " << cmp->GetRMSE() << " max "
                 << cmp->GetMaxAbsError() << "; covered by the reference but empty: " << missedBand
                 << " in the band, " << missedInside << " inside (of " << covered << ")\n";
-      EXPECT_LE(cmp->GetRMSE(), m.InteriorBound) << label;
+      EXPECT_LE(cmp->GetRMSE(), lamina_test::Bound(1.1 * m.Interior[parallel], 2e-3)) << label;
+      EXPECT_LE(rmse, lamina_test::Bound(1.1 * m.Whole[parallel], 1.0)) << label << " (whole)";
+      EXPECT_GT(kept, W * H / 3) << label << ": the volume is there";
       // No holes inside the silhouette.
       EXPECT_EQ(missedInside, 0) << label;
       if (!parallel)
@@ -742,12 +651,14 @@ void CheckOcclusion(int multiSamples)
     EXPECT_EQ(frontWindow, 0.0);
     // The 8-bit window: the rounding of the quad's colour and of the blend (1/255 each).
     EXPECT_LE(overWindow, 2.0 / 255.0);
-    // Unoccluded pixels: the slab closed form (ACCURACY's 2e-3).
-    EXPECT_LE(openErr, 2e-3);
+    // Unoccluded pixels: the slab closed form (ACCURACY's 2e-3 on other renderers; llvmpipe
+    // measures 4.1e-7, fp32 noise: 1e-5).
+    EXPECT_LE(openErr, lamina_test::Bound(1e-5, 2e-3));
     // In front of the middle quad: the closed form with the chord cut at the quad's depth,
-    // wherever the quad lies: ACCURACY's slab bound, 2e-3. (A mapper that hides or shows whole
-    // slabs is off by up to half a slab's optical depth where the cut falls inside a slab.)
-    EXPECT_LE(cutErr, 2e-3) << "quad at z = " << zCut;
+    // wherever the quad lies (ACCURACY's slab bound, 2e-3, on other renderers). llvmpipe
+    // measures at most 3.5e-6 (the cut read back from the 24-bit depth buffer): 1e-5. (A mapper
+    // that hides or shows whole slabs is off by up to half a slab's optical depth, 0.02 here.)
+    EXPECT_LE(cutErr, lamina_test::Bound(1e-5, 2e-3)) << "quad at z = " << zCut;
 
     scene.Renderer->RemoveActor(front);
     scene.Renderer->RemoveActor(middle);
@@ -817,11 +728,17 @@ TEST(TextureSliceMapper, CameraInsideTheVolume)
       EXPECT_GT(minAlpha, 0.0);
       // Tolerances: the sampling error of this field (nonzero up to the near plane, where the
       // first slab's sample sits up to one spacing away from the slab's front end), measured
-      // here (llvmpipe): 1 slice per voxel RMSE 1.7e-3 (60 deg) / 1.9e-3 (120 deg), max 3.5e-3
-      // / 8.0e-3 in a corner; 4 slices per voxel RMSE 9.7e-5 / 2.2e-4, max 1.9e-4 / 2.3e-3.
-      // Bounds: about 1.3x the RMSE and 1.5x the max measured.
-      const double rmseBound = spv == 1.0 ? 2.5e-3 : 3e-4;
-      const double maxBound = spv == 1.0 ? 1.2e-2 : 3.5e-3;
+      // on llvmpipe: 1 slice per voxel RMSE 1.13e-3 (60 deg) / 1.81e-3 (120 deg), max 2.70e-3
+      // / 8.01e-3 in a corner; 4 slices per voxel RMSE 6.50e-5 / 1.01e-4, max 1.45e-4 /
+      // 4.11e-4. Bounds there: 1.1x each (a rerun is bit-identical); on other renderers the
+      // bounds this test had before (about 1.3x and 1.5x an older, larger measurement).
+      const bool wide = angle == 120.0, fine = spv == 4.0;
+      const double rmseBound = lamina_test::Bound(
+        1.1 * (fine ? (wide ? 1.014e-4 : 6.50e-5) : (wide ? 1.812e-3 : 1.133e-3)),
+        fine ? 3e-4 : 2.5e-3);
+      const double maxBound = lamina_test::Bound(
+        1.1 * (fine ? (wide ? 4.115e-4 : 1.449e-4) : (wide ? 8.007e-3 : 2.704e-3)),
+        fine ? 3.5e-3 : 1.2e-2);
       EXPECT_LE(cmp->GetRMSE(), rmseBound) << angle << " " << spv;
       EXPECT_LE(cmp->GetMaxAbsError(), maxBound) << angle << " " << spv;
       if (spv == 1.0 && angle == 120.0)
@@ -968,9 +885,16 @@ TEST(TextureSliceMapper, IndependentComponents)
       std::abs(Pixel(image, 32, 32, 2) - m1 / me * alphaLimit);
     std::cout << "independent components, " << spv << " slices per voxel: error " << err << "\n";
     EXPECT_LT(err, previous) << spv;
+    if (spv > 1.0)
+    {
+      // First order: each doubling halves the error (measured 1.95 .. 1.99).
+      EXPECT_NEAR(previous / err, 2.0, 0.15) << spv;
+    }
     previous = err;
   }
-  EXPECT_LT(previous, 5e-3); // measured 2e-3 at 16 slices per voxel (first order)
+  // Measured 2.333e-3 at 16 slices per voxel on llvmpipe (the closed form's own limit error:
+  // any renderer); 1.1x, and 5e-3 elsewhere as before.
+  EXPECT_LT(previous, lamina_test::Bound(1.1 * 2.333e-3, 5e-3));
 }
 
 TEST(TextureSliceMapper, UnsupportedComponentsAreRefused)
@@ -1074,9 +998,12 @@ TEST(TextureSliceMapper, MultiComponentMatchesTheReference)
     std::cout << "independent two components, " << spv << " slices per voxel: rmse "
               << cmp->GetRMSE() << " max " << cmp->GetMaxAbsError() << "\n";
   }
-  // VTK's per-sample mix converges to its limit at first order (see IndependentComponents).
+  // VTK's per-sample mix converges to its limit at first order (see IndependentComponents):
+  // measured 1.789e-3 at 1 and 4.487e-4 at 4 slices per voxel on llvmpipe (1.1x each there; the
+  // issue's 2e-3 at 4 elsewhere).
   EXPECT_LT(rmse[1], rmse[0]);
-  EXPECT_LT(rmse[1], 2e-3);
+  EXPECT_LT(rmse[0], lamina_test::Bound(1.1 * 1.789e-3, 1.0));
+  EXPECT_LT(rmse[1], lamina_test::Bound(1.1 * 4.487e-4, 2e-3));
 
   // Dependent RGBA.
   scene.SetInput(rgba);
@@ -1092,7 +1019,9 @@ TEST(TextureSliceMapper, MultiComponentMatchesTheReference)
   ASSERT_TRUE(cmp->Compare(image, ref));
   std::cout << "dependent RGBA, 2 slices per voxel: rmse " << cmp->GetRMSE() << " max "
             << cmp->GetMaxAbsError() << "\n";
-  EXPECT_LT(cmp->GetRMSE(), 2e-3); // the issue's bound for one component at 2 slices per voxel
+  // Measured 4.358e-4 on llvmpipe (1.1x); elsewhere the issue's bound for one component at 2
+  // slices per voxel.
+  EXPECT_LT(cmp->GetRMSE(), lamina_test::Bound(1.1 * 4.358e-4, 2e-3));
 }
 
 // Cell data: values at cell centres, the volume spanning the point bounds; nearest takes the
@@ -1146,9 +1075,11 @@ TEST(TextureSliceMapper, CellDataMatchesTheReference)
     ASSERT_TRUE(cmp->Compare(result, ref));
     std::cout << "cell data, " << (linear ? "linear" : "nearest") << ", 4 slices per voxel: rmse "
               << cmp->GetRMSE() << " max " << cmp->GetMaxAbsError() << "\n";
-    // Linear: second order in the slab length (measured 1.7e-5). Nearest: the field jumps at
-    // cell faces, which sampling at slices meets to first order only (measured 9.5e-4).
-    EXPECT_LT(cmp->GetRMSE(), linear ? 1e-4 : 2e-3);
+    // Linear: second order in the slab length (measured 1.659e-5 on llvmpipe). Nearest: the
+    // field jumps at cell faces, which sampling at slices meets to first order only (measured
+    // 9.489e-4). 1.1x each there; elsewhere the bounds as before.
+    EXPECT_LT(cmp->GetRMSE(),
+      lamina_test::Bound(1.1 * (linear ? 1.659e-5 : 9.489e-4), linear ? 1e-4 : 2e-3));
   }
 }
 
@@ -1297,7 +1228,13 @@ TEST(TextureSliceMapper, NearPlaneOnASlicePlane)
       ASSERT_TRUE(cmp->Compare(result, ref, nullptr));
       std::cout << (axisAligned ? "axis-aligned" : "view-aligned") << ", near " << nearDistance
                 << ": RMSE " << cmp->GetRMSE() << "\n";
-      EXPECT_LT(cmp->GetRMSE(), 1e-3) << "near " << nearDistance;
+      // Measured on llvmpipe (both modes: the view is along z, where the stack is the
+      // lattice): 1.004e-4 at near 0.25, 3.796e-4 at 0.5, 2.202e-4 at 1; 1.1x each there, 1e-3
+      // elsewhere as before.
+      const double measured =
+        nearDistance == 0.25 ? 1.004e-4 : (nearDistance == 0.5 ? 3.796e-4 : 2.202e-4);
+      EXPECT_LT(cmp->GetRMSE(), lamina_test::Bound(1.1 * measured, 1e-3))
+        << "near " << nearDistance;
     }
   }
 }
