@@ -112,6 +112,82 @@ double RMSE(vtkImageData* a, vtkImageData* b)
   return cmp->GetRMSE();
 }
 
+// What llvmpipe measures for each comparison (egl and xvfb alike; a rerun is bit-identical, and
+// llvmpipe's code for another CPU moves these RMSEs by under 0.1%): ours in both modes against
+// VTK's GPU ray caster (E3, E2), and in the unshaded modes against the fp64 reference (R3, R2;
+// 0 where not measured). On llvmpipe each is asserted within 1.1x: a tenth more is a regression,
+// of ours or of VTK's picture of the scene.
+struct Measured
+{
+  double E3, E2, R3, R2;
+};
+
+const Measured& LlvmpipeMeasured(const std::string& label)
+{
+  static const std::map<std::string, Measured> table = {
+    { "wavelet composite perspective", { 0.002362, 0.002373, 8.907e-05, 0.0001638 } },
+    { "wavelet composite parallel", { 0.001989, 0.001998, 6.975e-05, 0.0001076 } },
+    { "wavelet shaded perspective", { 0.002264, 0.002442, 0, 0 } },
+    { "wavelet shaded parallel", { 0.001933, 0.002115, 0, 0 } },
+    { "wavelet mip perspective", { 0.001044, 0.001042, 3.686e-05, 4.868e-05 } },
+    { "wavelet mip parallel", { 0.0008806, 0.0008789, 3.089e-05, 3.795e-05 } },
+    { "wavelet minip perspective", { 0.001639, 0.001627, 6.059e-05, 7.496e-05 } },
+    { "wavelet minip parallel", { 0.001331, 0.001327, 4.782e-05, 5.131e-05 } },
+    { "wavelet additive perspective", { 0.001925, 0.001951, 0.0001006, 0.0001615 } },
+    { "wavelet additive parallel", { 0.001634, 0.001657, 8.19e-05, 9.443e-05 } },
+    { "wavelet average perspective", { 0.0008495, 0.0008493, 8.161e-06, 1.681e-05 } },
+    { "wavelet average parallel", { 0.0007237, 0.000724, 7.63e-06, 1.049e-05 } },
+    { "marschner-lobb composite perspective", { 0.005132, 0.005145, 0.0002151, 0.0004056 } },
+    { "marschner-lobb composite parallel", { 0.005177, 0.005177, 0.0001285, 0.0002122 } },
+    { "marschner-lobb shaded perspective", { 0.004885, 0.00508, 0, 0 } },
+    { "marschner-lobb shaded parallel", { 0.005293, 0.005405, 0, 0 } },
+    { "marschner-lobb mip perspective", { 0.002654, 0.00262, 0.0002001, 0.0002477 } },
+    { "marschner-lobb mip parallel", { 0.002203, 0.00221, 0.0001612, 0.0001572 } },
+    { "marschner-lobb minip perspective", { 0.001875, 0.001865, 7.94e-05, 9.088e-05 } },
+    { "marschner-lobb minip parallel", { 0.002358, 0.002368, 0.0001079, 9.469e-05 } },
+    { "marschner-lobb additive perspective", { 0.007834, 0.007847, 0.0002435, 0.0003991 } },
+    { "marschner-lobb additive parallel", { 0.008088, 0.008098, 0.0001446, 0.0002663 } },
+    { "marschner-lobb average perspective", { 0.000925, 0.0009092, 5.012e-05, 8.027e-05 } },
+    { "marschner-lobb average parallel", { 0.0009471, 0.0009297, 6.433e-05, 0.0001052 } },
+    { "mri composite perspective", { 0.002863, 0.003067, 0.0007343, 0.002544 } },
+    { "mri composite parallel", { 0.003441, 0.003507, 0.0007988, 0.002461 } },
+    { "mri shaded perspective", { 0.005119, 0.006033, 0, 0 } },
+    { "mri shaded parallel", { 0.005836, 0.006687, 0, 0 } },
+    { "mri mip perspective", { 0.007802, 0.007233, 0.001059, 0.00164 } },
+    { "mri mip parallel", { 0.008269, 0.007694, 0.001149, 0.001698 } },
+    { "mri minip perspective", { 0.0005153, 0.0005085, 2.351e-05, 2.392e-05 } },
+    { "mri minip parallel", { 0.0006692, 0.000664, 2.384e-05, 2.569e-05 } },
+    { "mri additive perspective", { 0.00482, 0.004628, 0.001231, 0.004549 } },
+    { "mri additive parallel", { 0.00551, 0.004967, 0.001338, 0.00434 } },
+    { "mri average perspective", { 0.0007149, 0.000706, 3.977e-05, 0.0001293 } },
+    { "mri average parallel", { 0.0008853, 0.0008736, 5.071e-05, 0.0001333 } },
+    { "wavelet gradient-opacity", { 0.002186, 0.002323, 0, 0 } },
+    { "wavelet gradient-opacity-shaded", { 0.001787, 0.001859, 0, 0 } },
+    { "wavelet scene-light", { 0.003095, 0.003181, 0, 0 } },
+    { "wavelet spot-light", { 0.007369, 0.007412, 0, 0 } },
+    { "marschner-lobb gradient-opacity", { 0.004284, 0.004204, 0, 0 } },
+    { "marschner-lobb gradient-opacity-shaded", { 0.003509, 0.003559, 0, 0 } },
+    { "marschner-lobb scene-light", { 0.007024, 0.007098, 0, 0 } },
+    { "marschner-lobb spot-light", { 0.0138, 0.01384, 0, 0 } },
+    { "ch2 full resolution composite perspective", { 0.001691, 0.001732, 0, 0 } },
+    { "ch2 full resolution composite parallel", { 0.002028, 0.00208, 0, 0 } },
+    { "ch2 full resolution shaded perspective", { 0.00538, 0.005902, 0, 0 } },
+    { "ch2 full resolution shaded parallel", { 0.006225, 0.006952, 0, 0 } },
+    { "ch2 full resolution mip perspective", { 0.001978, 0.001831, 0, 0 } },
+    { "ch2 full resolution mip parallel", { 0.002325, 0.002161, 0, 0 } },
+  };
+  static const Measured none = { 0.0, 0.0, 0.0, 0.0 };
+  const auto it = table.find(label);
+  EXPECT_NE(it, table.end()) << label << ": no llvmpipe measurement to bound it by";
+  return it == table.end() ? none : it->second;
+}
+
+// The llvmpipe bound of a measured RMSE (1.1x), `other` on any other renderer.
+double MeasuredBound(double measured, double other)
+{
+  return lamina_test::Bound(1.1 * measured, other);
+}
+
 // The scene as it stands through VTK's GPU ray caster and ours in both modes, and our RMSE to it.
 struct Comparison
 {
@@ -254,28 +330,34 @@ TEST(AgainstVTK, VolumeOutput)
           std::cout << "; slice3d vs CPU ray caster " << cpuError << " (GPU vs CPU "
                     << RMSE(gpu, cpu) << ")";
         }
+        const Measured& measured = LlvmpipeMeasured(label);
         double bound = m.GPUBound;
         if (!m.Shade)
         {
-          // The reference integrator (unshaded modes): who is closer to the exact integral.
+          // The reference integrator (unshaded modes): ours against the exact integral, within
+          // 1.1x of what llvmpipe measures (3-30x closer than VTK's picture for slice3d, 1.06-15x
+          // for slice2d); on other renderers at least closer than VTK's.
           p.Volume->SetMapper(p.Mapper);
           auto ref = p.Reference();
           const double r3 = RMSE(ours3d, ref), r2 = RMSE(ours2d, ref), rg = RMSE(gpu, ref);
           std::cout << "; vs the reference: slice3d " << r3 << ", slice2d " << r2 << ", GPU " << rg;
-          EXPECT_LT(r3, rg) << label << ": ours should be closer to the exact integral";
-          EXPECT_LT(r2, rg) << label << ": ours should be closer to the exact integral";
+          EXPECT_LE(r3, MeasuredBound(measured.R3, rg))
+            << label << ": slice3d vs the exact integral";
+          EXPECT_LE(r2, MeasuredBound(measured.R2, rg))
+            << label << ": slice2d vs the exact integral";
           if (scene == "mri" && m.Blend == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND)
           {
             // The MRI's MIP is the one case where VTK's own error (its samples 2 per voxel miss
             // the peaks of the sharp 4 mm volume: 8.3e-3..8.9e-3 from the exact MIP, ours 1.1e-3)
-            // exceeds the 2/255 = 7.8e-3 the issue allows: the bound here is VTK's distance to
-            // the exact integral plus ours (the triangle inequality). Reported in the notes.
-            bound = std::max(bound, rg + std::max(r3, r2));
+            // exceeds the 2/255 = 7.8e-3 the issue allows. On llvmpipe the measured difference
+            // bounds it (below); elsewhere 1.25x VTK's own distance to the exact integral, which
+            // ours, 8x closer to it, stays within unless it errs in a direction of its own.
+            bound = std::max(bound, 1.25 * rg);
           }
         }
         std::cout << "\n";
-        EXPECT_LE(e3, bound) << label;
-        EXPECT_LE(e2, bound) << label;
+        EXPECT_LE(e3, MeasuredBound(measured.E3, bound)) << label;
+        EXPECT_LE(e2, MeasuredBound(measured.E2, bound)) << label;
         if (cpuMode)
         {
           // vtkFixedPointVolumeRayCastMapper: 15-bit fixed-point tables, its own ray start and
@@ -603,8 +685,9 @@ TEST(AgainstVTK, GradientOpacityAndLights)
       const double e3 = c.E3, e2 = c.E2;
       std::cout << scene << " " << what << ": RMSE vs GPU ray caster: slice3d " << e3
                 << ", slice2d " << e2 << "\n";
-      EXPECT_LE(e3, 4.0 / 255) << scene << " " << what;
-      EXPECT_LE(e2, 4.0 / 255) << scene << " " << what;
+      const Measured& measured = LlvmpipeMeasured(scene + " " + what);
+      EXPECT_LE(e3, MeasuredBound(measured.E3, 4.0 / 255)) << scene << " " << what;
+      EXPECT_LE(e2, MeasuredBound(measured.E2, 4.0 / 255)) << scene << " " << what;
       WritePNG(ours3d, scene + "-" + what + "-slice3d");
       WritePNG(ours2d, scene + "-" + what + "-slice2d");
       WritePNG(gpu, scene + "-" + what + "-gpu");
@@ -679,8 +762,9 @@ TEST(AgainstVTK, FullResolutionMRI)
         std::string("ch2 full resolution ") + m.Name + (parallel ? " parallel" : " perspective");
       std::cout << label << ": RMSE vs GPU ray caster: slice3d " << e3 << ", slice2d " << e2
                 << "\n";
-      EXPECT_LE(e3, m.Bound) << label;
-      EXPECT_LE(e2, m.Bound) << label;
+      const Measured& measured = LlvmpipeMeasured(label);
+      EXPECT_LE(e3, MeasuredBound(measured.E3, m.Bound)) << label;
+      EXPECT_LE(e2, MeasuredBound(measured.E2, m.Bound)) << label;
       if (!parallel)
       {
         WritePNG(c.Ours3D, std::string("mri-full-") + m.Name + "-slice3d");
