@@ -79,6 +79,18 @@ Difference Compare(vtkImageData* a, vtkImageData* b)
   return { cmp->GetRMSE(), cmp->GetMaxAbsError() };
 }
 
+// The largest difference between two pictures of the same samples (bricked against one texture,
+// skipped against drawn in full): llvmpipe measures at most 2.7e-6 in every case here (fp32
+// texture coordinates through another brick's matrix, and another blend order where regions
+// meet), so 1e-5 is float noise with a margin, while a ghost texel off by one or a brick's
+// samples moved by a tenth of a voxel is above 1e-3. On other renderers the filtering weights
+// are rounded to 8 bits (a GPU's), which moves a sample by up to 1/256 of a texel's difference:
+// 1e-3 there.
+double SameSamplesMax()
+{
+  return lamina_test::Bound(1e-5, 1e-3);
+}
+
 bool AllZero(vtkImageData* image)
 {
   vtkDataArray* s = image ? image->GetPointData()->GetScalars() : nullptr;
@@ -171,7 +183,7 @@ TEST(Bricking, BrickedMatchesUnbricked)
                   << s->GetBricksUploaded() << " uploaded, " << s->GetBricksEvicted()
                   << " evicted, " << s->GetVolumeTextureBytes() << " bytes resident of " << budget
                   << "); against one texture: RMSE " << d.RMSE << ", max " << d.Max << "\n";
-        EXPECT_LE(d.Max, 1e-5) << c.Name;
+        EXPECT_LE(d.Max, SameSamplesMax()) << c.Name;
       }
     }
 }
@@ -215,7 +227,7 @@ TEST(Bricking, SparseSkippingIsExactAndSkipsWork)
                   << s->GetBricksDrawn() << " of " << bricks << " bricks drawn, "
                   << s->GetVolumeBytesUploaded() << " bytes uploaded; against no skipping: RMSE "
                   << d.RMSE << ", max " << d.Max << "\n";
-        EXPECT_LE(d.Max, 1e-5);
+        EXPECT_LE(d.Max, SameSamplesMax());
         EXPECT_LE(s->GetVisibleBlocks(), s->GetNumberOfBlocks() / 10);
         if (bricks > 1)
         {
@@ -280,13 +292,29 @@ TEST(Bricking, NothingToDrawDrawsAndUploadsNothing)
     Look(scene, false);
     scene.Image->GetCenter(centre);
     c.Set(scene);
+    // A background of its own colour, so that the window itself can show that nothing was
+    // drawn over it: the window with the volume is the window without it, bit for bit.
+    scene.Renderer->SetBackground(0.2, 0.3, 0.4);
+    scene.Renderer->SetBackgroundAlpha(1.0);
     vtkImageData* image = scene.Render();
     vtkTextureSliceRenderStatistics* s = scene.Stats();
     EXPECT_TRUE(s->GetRendered()) << c.Name;
     EXPECT_EQ(s->GetSlicesDrawn(), 0) << c.Name;
     EXPECT_EQ(s->GetVolumeBytesUploaded(), 0) << c.Name;
     EXPECT_EQ(s->GetVolumeTextureBytes(), 0) << c.Name;
+    ASSERT_TRUE(image) << c.Name;
+    int dims[3];
+    image->GetDimensions(dims);
+    EXPECT_EQ(dims[0] * dims[1], 64 * 64) << c.Name << ": the float result is the window's size";
     EXPECT_TRUE(AllZero(image)) << c.Name;
+    auto window = vtkHeadlessRenderWindowFactory::CaptureRGBA(scene.Window);
+    scene.Volume->VisibilityOff();
+    auto without = lamina_test::RenderRGBA(scene.Window);
+    scene.Volume->VisibilityOn();
+    vtkNew<vtkLaminaImageCompare> cmp;
+    ASSERT_TRUE(cmp->Compare(window, without)) << c.Name;
+    EXPECT_EQ(cmp->GetMaxAbsError(), 0.0) << c.Name << ": the window shows only the background";
+    EXPECT_NEAR(Pixel(window, 32, 32, 2), 0.4, 1.0 / 255) << c.Name << ": the background is there";
     std::cout << c.Name << ": " << s->GetSlicesDrawn() << " slices, " << s->GetVolumeBytesUploaded()
               << " volume bytes uploaded\n";
   }
@@ -504,7 +532,7 @@ TEST(Bricking, CellDataAndComponentsBricked)
                   << (parallel ? " parallel" : " perspective") << ": "
                   << scene.Stats()->GetNumberOfBricks() << " bricks; against one texture: RMSE "
                   << d.RMSE << ", max " << d.Max << "\n";
-        EXPECT_LE(d.Max, 1e-5);
+        EXPECT_LE(d.Max, SameSamplesMax());
       }
     }
 }
@@ -582,7 +610,7 @@ TEST(Bricking, BricksUnderClippingCroppingAndANearCamera)
                 << alpha[1] << "; against one texture: RMSE " << d.RMSE << ", max " << d.Max
                 << "\n";
       EXPECT_GT(alpha[1], 0.1) << c.Name;
-      EXPECT_LE(d.Max, 1e-5) << c.Name;
+      EXPECT_LE(d.Max, SameSamplesMax()) << c.Name;
       c.Set(scene, false);
     }
   }
