@@ -870,6 +870,38 @@ TEST(TransferFunctionAdaptor, MaximumErrorIsNotUnderreported)
 }
 
 //==============================================================================
+// A segment's emission-absorption integral computed here, independently of the adaptor: VTK's
+// own functions (vtkColorTransferFunction::GetColor, vtkPiecewiseFunction::GetValue) at the
+// midpoints of `steps` equal pieces along which the scalar runs linearly from `front` to `back`,
+// the extinction of a piece tau = -ln(1 - alpha_TF) / unit distance, composited front to back
+// in premultiplied colour.
+void SegmentByQuadrature(vtkColorTransferFunction* color, vtkPiecewiseFunction* opacity,
+  double unit, double front, double back, double length, int steps, double rgba[4])
+{
+  double c[3] = { 0, 0, 0 }, transmittance = 1.0;
+  const double dl = length / steps;
+  for (int m = 0; m < steps; ++m)
+  {
+    const double s = front + (back - front) * (m + 0.5) / steps;
+    const double alphaTF = std::min(std::max(opacity->GetValue(s), 0.0), 1.0);
+    const double tau = alphaTF >= 1.0 ? 1e300 : -std::log1p(-alphaTF) / unit;
+    const double a = -std::expm1(-tau * dl);
+    double rgb[3];
+    color->GetColor(s, rgb);
+    for (int k = 0; k < 3; ++k)
+    {
+      c[k] += transmittance * a * rgb[k];
+    }
+    transmittance *= 1.0 - a;
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    rgba[k] = c[k];
+  }
+  rgba[3] = 1.0 - transmittance;
+}
+
+//==============================================================================
 // Pre-integration. Closed forms: a constant scalar gives the opacity-corrected sample; a constant
 // colour with an extinction linear in the scalar gives alpha = 1 - exp(-L (tau_f + tau_b) / 2)
 // for every segment (the scalar runs linearly, so the extinction does); and every entry against a
@@ -899,18 +931,22 @@ TEST(TransferFunctionAdaptor, PreIntegratedTableMatchesTheSegmentIntegral)
     ASSERT_TRUE(tf->Update());
     const int n = tf->GetPreIntegratedTableSize();
     ASSERT_EQ(n, 64);
-    double worst = 0.0, largestAlpha = 0.0;
+    double worst = 0.0, worstIndependent = 0.0, largestAlpha = 0.0;
     for (int j = 0; j < n; j += 3)
     {
       for (int i = 0; i < n; i += 5)
       {
         const double sf = i / (n - 1.0), sb = j / (n - 1.0);
-        double exact[4];
+        double exact[4], independent[4];
         tf->EvaluateSegmentExact(sf, sb, length, 20000, exact);
+        SegmentByQuadrature(color, opacity, 0.5, sf, sb, length, 20000, independent);
         const float* t = tf->GetPreIntegratedTable() + 4 * (j * n + i);
         for (int c = 0; c < 4; ++c)
         {
           worst = std::max(worst, std::abs(t[c] - exact[c]));
+          worstIndependent = std::max(worstIndependent, std::abs(t[c] - independent[c]));
+          // The adaptor's own integral of the functions agrees with the one written here.
+          EXPECT_NEAR(exact[c], independent[c], 1e-7) << sf << " -> " << sb << ", " << c;
         }
         largestAlpha = std::max(largestAlpha, exact[3]);
         if (i == j)
@@ -925,10 +961,15 @@ TEST(TransferFunctionAdaptor, PreIntegratedTableMatchesTheSegmentIntegral)
         }
       }
     }
-    std::cout << "L = " << length << ": largest entry error " << worst << " (largest alpha "
-              << largestAlpha << ")\n";
+    std::cout << "L = " << length << ": largest entry error " << worst << " (against the "
+              << "independent quadrature " << worstIndependent << "; largest alpha " << largestAlpha
+              << ")\n";
     EXPECT_GT(largestAlpha, 0.25) << "the peak must make some segments opaque-ish";
-    EXPECT_LE(worst, 1e-3) << "segment length " << length;
+    // Measured 2.65e-4 (L = 0.25), 4.20e-4 (1), 4.28e-4 (4): the table's 8 midpoint pieces per
+    // node interval across the narrow peak. 1.2x each (CPU double arithmetic: any machine).
+    const double measured = length == 0.25 ? 2.647e-4 : (length == 1.0 ? 4.204e-4 : 4.280e-4);
+    EXPECT_LE(worst, 1.2 * measured) << "segment length " << length;
+    EXPECT_LE(worstIndependent, 1.2 * measured) << "segment length " << length;
   }
 }
 
@@ -968,8 +1009,8 @@ TEST(TransferFunctionAdaptor, PreIntegratedLinearExtinctionIsExact)
   }
   std::cout << "linear extinction: largest error " << worst << "\n";
   // The opacity function is piecewise linear between 257 nodes of 1 - exp(-2s): its own
-  // deviation from the exponential, not the table's, dominates.
-  EXPECT_LE(worst, 2e-5);
+  // deviation from the exponential, not the table's, dominates (measured 8.19e-6).
+  EXPECT_LE(worst, 1e-5);
   // Looked up between nodes (bilinear, as the GPU does).
   double rgba[4];
   tf->MapSegment(0.3, 0.71, rgba);
