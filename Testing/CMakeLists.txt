@@ -96,6 +96,10 @@ target_link_libraries(TestTextureSliceMapper PRIVATE VTK::IOImage VTK::opengl)
 lamina_test_executable(TestAxisAlignedMapper)
 lamina_add_gl_test(TestAxisAlignedMapper)
 target_link_libraries(TestAxisAlignedMapper PRIVATE VTK::IOImage VTK::opengl)
+# ACCURACY.md's catalog items 3, 6 and 8 (opacity-correction invariance, associated colour,
+# perspective), both slicing modes.
+lamina_add_gl_test(TestAccuracyCatalog)
+target_link_libraries(TestAccuracyCatalog PRIVATE VTK::IOImage VTK::opengl)
 lamina_test_executable(TestAgainstVTK)
 lamina_add_gl_test(TestAgainstVTK)
 target_link_libraries(TestAgainstVTK PRIVATE VTK::IOImage VTK::opengl VTK::FiltersCore)
