@@ -466,6 +466,9 @@ public:
       this->Window->SetSize(8, 8);
       this->Window->Render();
     }
+    // lamina_test::Bound asks the GL renderer once, from a window of its own: ask it here,
+    // before any test's window exists, so that no test's context is disturbed by it.
+    std::cout << "GL renderer: " << lamina_test::RendererName() << "\n";
   }
   void TearDown() override { this->Window = nullptr; }
 

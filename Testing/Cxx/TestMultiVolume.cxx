@@ -104,6 +104,7 @@ double Rmse(vtkImageData* a, vtkImageData* b)
   EXPECT_TRUE(cmp->Compare(a, b, nullptr));
   return cmp->GetRMSE();
 }
+
 }
 
 // The quadrature reference against the closed form on one volume.
@@ -132,8 +133,11 @@ TEST(MultiVolume, ReferenceMatchesTheClosedFormForOneVolume)
   ASSERT_TRUE(cmp->Compare(quadrature->GetOutput(), exact->GetOutput(), nullptr));
   std::cout << "quadrature vs closed form: RMSE " << cmp->GetRMSE() << ", max "
             << cmp->GetMaxAbsError() << "\n";
-  EXPECT_LT(cmp->GetRMSE(), 2e-5);
-  EXPECT_LT(cmp->GetMaxAbsError(), 2e-4);
+  // Two CPU integrators in double (no GL: one bound on every machine), their outputs in float:
+  // measured RMSE 4.7e-8 and max 2.5e-7 (egl and xvfb alike), the quadrature's step and the
+  // float rounding of the outputs; 3.2x (were 2e-5 and 2e-4).
+  EXPECT_LT(cmp->GetRMSE(), 1.5e-7);
+  EXPECT_LT(cmp->GetMaxAbsError(), 8e-7);
 }
 
 TEST(MultiVolume, TwoOverlappingVolumesMatchTheReference)
@@ -205,7 +209,9 @@ TEST(MultiVolume, TwoOverlappingVolumesMatchTheReference)
             << "with this mapper " << error << "; two separate vtkVolumes: VTK's GPU ray caster "
             << gpuSeparate << ", this mapper " << ownSeparate << "; the wavelet alone "
             << withoutBlob << "\n";
-  EXPECT_LE(error, 3e-3) << "issue 11: within 3e-3 of the reference of both";
+  // Issue 11: within 3e-3 of the reference of both. Measured 6.7e-5 (egl and xvfb alike): the
+  // view-aligned mode's own error at 2 slices per voxel; 3x.
+  EXPECT_LE(error, lamina_test::Bound(2e-4, 3e-3)) << "the reference of both";
   EXPECT_GT(withoutBlob, 10.0 * error);
   EXPECT_GT(gpuSeparate, 3.0 * error) << "separate volumes paste one over the other";
   EXPECT_GT(ownSeparate, 3.0 * error);
@@ -243,7 +249,8 @@ TEST(MultiVolume, RegionCutsTheFirstVolume)
   const double uncut = Rmse(two.Reference(scene.Camera(), W, H), ref->GetOutput());
   std::cout << "two volumes, the first cut by a region: RMSE " << error
             << " (the uncut scene differs by " << uncut << ")\n";
-  EXPECT_LE(error, 3e-3);
+  // Measured 7.0e-5 (egl and xvfb alike), as without the region; 2.9x.
+  EXPECT_LE(error, lamina_test::Bound(2e-4, 3e-3));
   EXPECT_GT(uncut, 10.0 * error);
 }
 
@@ -302,7 +309,9 @@ TEST(MultiVolume, TranslucentPlaneBetweenThem)
   const double error = Rmse(peeled, ref), wrong = Rmse(pasted, ref);
   std::cout << "two volumes and a translucent plane: depth peeling " << error << ", without "
             << wrong << "\n";
-  EXPECT_LT(error, 6e-3);
+  // Dual depth peeling composites through 8-bit targets: measured 1.63e-3 (egl and xvfb alike),
+  // a few 1/255 steps; 2.5x.
+  EXPECT_LT(error, lamina_test::Bound(4e-3, 6e-3));
   EXPECT_GT(wrong, 3.0 * error);
 }
 

@@ -66,7 +66,15 @@ double RenderAgainstReference(Scene& scene, vtkDataSet* region, const std::strin
   return cmp->GetRMSE();
 }
 
-const double kBound = 2e-3; // issue 11: RMSE <= 2e-3 at 2 slices per voxel
+// Issue 11: RMSE <= 2e-3 at 2 slices per voxel, the bound on renderers other than llvmpipe.
+// On llvmpipe each region asks about 3x what it measures there (egl and xvfb alike), the margin
+// for another CPU's llvmpipe code; what each measures is beside each call.
+const double kBound = 2e-3;
+double RegionBound(double llvmpipe)
+{
+  return lamina_test::Bound(llvmpipe, kBound);
+}
+
 }
 
 TEST(RegionOfInterest, TetrahedralCylinderViewAligned)
@@ -80,7 +88,8 @@ TEST(RegionOfInterest, TetrahedralCylinderViewAligned)
   scene.Mapper->SetRegionOfInterest(nullptr);
   scene.Render();
   const vtkIdType wholeVertices = scene.Stats()->GetVerticesDrawn();
-  EXPECT_LE(RenderAgainstReference(scene, cylinder, "cylinder"), kBound);
+  // Measured 7.7e-5; 3.2x.
+  EXPECT_LE(RenderAgainstReference(scene, cylinder, "cylinder"), RegionBound(2.5e-4));
   EXPECT_EQ(scene.Stats()->GetRegionLayers(), 2) << "a convex region: two crossings a ray";
   EXPECT_LT(scene.Stats()->GetVerticesDrawn(), 0.75 * wholeVertices)
     << "only the region's bounds are sliced";
@@ -93,10 +102,12 @@ TEST(RegionOfInterest, TetrahedralCylinderViewAligned)
     points->SetPoint(i, 0.5 + 0.6 * (p[0] - 0.5), 0.5 + 0.6 * (p[1] - 0.5), p[2]);
   }
   points->Modified();
-  EXPECT_LE(RenderAgainstReference(scene, cylinder, "cylinder-narrow"), kBound);
+  // Measured 5.3e-5; 2.8x.
+  EXPECT_LE(RenderAgainstReference(scene, cylinder, "cylinder-narrow"), RegionBound(1.5e-4));
   // Maximum intensity inside the region.
   scene.Mapper->SetBlendModeToMaximumIntensity();
-  EXPECT_LE(RenderAgainstReference(scene, cylinder, "cylinder-mip"), kBound);
+  // Measured 4.9e-5; 3.1x.
+  EXPECT_LE(RenderAgainstReference(scene, cylinder, "cylinder-mip"), RegionBound(1.5e-4));
 }
 
 TEST(RegionOfInterest, CutAwayBothModes)
@@ -110,10 +121,11 @@ TEST(RegionOfInterest, CutAwayBothModes)
   // from one arm through the notch into the other, crossing the boundary four times.
   const double lo[3] = { -13.0, -13.0, -13.0 }, hi[3] = { 14.0, 14.0, 14.0 };
   auto cutAway = lamina_test::CutAwayTets(lo, hi);
-  EXPECT_LE(RenderAgainstReference(scene, cutAway, "cutaway"), kBound);
+  // Measured 1.87e-4 (view-aligned; 2.7x) and 4.2e-4 (axis-aligned; 2.4x).
+  EXPECT_LE(RenderAgainstReference(scene, cutAway, "cutaway"), RegionBound(5e-4));
   EXPECT_EQ(scene.Stats()->GetRegionLayers(), 4);
   scene.Mapper->SetSlicingModeToAxisAligned();
-  EXPECT_LE(RenderAgainstReference(scene, cutAway, "cutaway-axis"), kBound);
+  EXPECT_LE(RenderAgainstReference(scene, cutAway, "cutaway-axis"), RegionBound(1e-3));
   EXPECT_EQ(scene.Stats()->GetRegionLayers(), 4);
 }
 
@@ -127,7 +139,8 @@ TEST(RegionOfInterest, PolyDataSpherePreIntegratedParallel)
   const double c[3] = { 3.0, -2.0, 1.0 };
   auto sphere = lamina_test::SpherePolyData(c, 11.0, 32);
   scene.Mapper->SetPreIntegration(true);
-  EXPECT_LE(RenderAgainstReference(scene, sphere, "sphere-pre"), kBound);
+  // Measured 2.5e-5; 3.2x.
+  EXPECT_LE(RenderAgainstReference(scene, sphere, "sphere-pre"), RegionBound(8e-5));
   EXPECT_EQ(scene.Stats()->GetRegionLayers(), 2);
 }
 
@@ -148,7 +161,8 @@ TEST(RegionOfInterest, EyeInsideTheRegion)
   scene.Opacity->AddPoint(277.0, 0.1);
   const double c[3] = { 0.5, 1.5, -3.0 };
   auto sphere = lamina_test::SpherePolyData(c, 8.0, 32);
-  EXPECT_LE(RenderAgainstReference(scene, sphere, "eye-inside"), kBound);
+  // Measured 3.9e-4; 2.5x.
+  EXPECT_LE(RenderAgainstReference(scene, sphere, "eye-inside"), RegionBound(1e-3));
   EXPECT_EQ(scene.Stats()->GetRegionLayers(), 2) << "the eye (counted as a layer) and the exit";
 }
 
@@ -187,6 +201,13 @@ TEST(RegionOfInterest, BadRegionDrawsNothing)
   EXPECT_TRUE(scene.Stats()->GetRendered());
   EXPECT_EQ(scene.Stats()->GetSlicesDrawn(), 0);
   ASSERT_TRUE(empty && empty->GetPointData()->GetScalars());
+  // Nothing drawn is only the answer when the picture is there: the window's 64 x 64 pixels.
+  int dims[3] = { 0, 0, 0 };
+  empty->GetDimensions(dims);
+  EXPECT_EQ(dims[0], 64);
+  EXPECT_EQ(dims[1], 64);
+  EXPECT_EQ(empty->GetPointData()->GetScalars()->GetNumberOfTuples(), 64 * 64);
+  EXPECT_EQ(empty->GetPointData()->GetScalars()->GetNumberOfComponents(), 4);
   double alpha[2];
   empty->GetPointData()->GetScalars()->GetRange(alpha, 3);
   EXPECT_EQ(alpha[1], 0.0);
@@ -226,7 +247,8 @@ TEST(RegionOfInterest, LabelMapSurface)
   auto mask = vtkSmartPointer<vtkPolyData>::New();
   mask->DeepCopy(surface->GetOutput());
   ASSERT_GT(mask->GetNumberOfPolys(), 100);
-  EXPECT_LE(RenderAgainstReference(scene, mask, "labelmap"), kBound);
+  // Measured 3.0e-4; 2.7x.
+  EXPECT_LE(RenderAgainstReference(scene, mask, "labelmap"), RegionBound(8e-4));
   EXPECT_GE(scene.Stats()->GetRegionLayers(), 2);
 }
 
@@ -240,8 +262,17 @@ TEST(RegionOfInterest, Bricks)
   const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { -0.68, 0.68, -0.27 };
   Aim(scene.Camera(), centre, dir, 70.0, false, 30.0);
   const double lo[3] = { -13.0, -13.0, -13.0 }, hi[3] = { 14.0, 14.0, 14.0 };
-  scene.Mapper->SetRegionOfInterest(lamina_test::CutAwayTets(lo, hi));
+  auto cutAway = lamina_test::CutAwayTets(lo, hi);
+  scene.Mapper->SetRegionOfInterest(cutAway);
   auto whole = scene.RenderCopy();
+  // The one-texture picture is the restricted reference's (the scene of CutAwayBothModes), so
+  // that the two cannot agree on nothing: measured 1.87e-4 there; 2.7x.
+  {
+    vtkNew<vtkLaminaImageCompare> cmp;
+    ASSERT_TRUE(cmp->Compare(whole, RegionReference(scene, cutAway), nullptr));
+    std::cout << "cut-away in one texture against the reference: RMSE " << cmp->GetRMSE() << "\n";
+    EXPECT_LE(cmp->GetRMSE(), RegionBound(5e-4));
+  }
   scene.Mapper->SetMaxMemoryInBytes(32 * 1024);
   auto bricked = scene.RenderCopy();
   EXPECT_GT(scene.Stats()->GetNumberOfBricks(), 1);
@@ -249,7 +280,8 @@ TEST(RegionOfInterest, Bricks)
   ASSERT_TRUE(same->Compare(bricked, whole, nullptr));
   std::cout << "cut-away in " << scene.Stats()->GetNumberOfBricks()
             << " bricks against one texture: max " << same->GetMaxAbsError() << "\n";
-  EXPECT_LT(same->GetMaxAbsError(), 1e-5);
+  // Measured 8.3e-7 (egl and xvfb alike): float rounding where bricks meet; 3.6x.
+  EXPECT_LT(same->GetMaxAbsError(), lamina_test::Bound(3e-6, 1e-5));
 }
 
 // An isosurface (a sphere of a radial field) inside the cut-away region, against the restricted
@@ -292,11 +324,14 @@ TEST(RegionOfInterest, Isosurface)
   ASSERT_TRUE(cmp->Compare(result, ref, interior));
   std::cout << "isosurface inside the cut-away: RMSE " << cmp->GetRMSE() << " over " << kept
             << " of " << covered << " covered pixels (max " << cmp->GetMaxAbsError() << ")\n";
-  EXPECT_LE(cmp->GetRMSE(), kBound);
+  // Measured 1.9e-8 (egl and xvfb alike): the interior's pixels are the constant colour at the
+  // exact crossing, up to float rounding; 3.2x.
+  EXPECT_LE(cmp->GetRMSE(), RegionBound(6e-8));
   EXPECT_GT(kept, covered / 2);
   // The region shows the sphere's far side through the notch: the whole sphere looks otherwise.
   scene.Mapper->SetRegionOfInterest(nullptr);
   vtkNew<vtkLaminaImageCompare> whole;
   ASSERT_TRUE(whole->Compare(scene.RenderCopy(), ref, interior));
+  std::cout << "the whole sphere against the region's reference: RMSE " << whole->GetRMSE() << "\n";
   EXPECT_GT(whole->GetRMSE(), 0.01);
 }

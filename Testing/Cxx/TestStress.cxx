@@ -86,15 +86,21 @@ void LookAtImage(Scene& scene, bool parallel, double distance = 3.0, double angl
   Aim(scene.Camera(), c, dir, distance * r, parallel, parallel ? 1.1 * r : angle);
 }
 
-// Renders, checks what every stress render must hold (rendered, finite, no GL error left), and
-// returns a copy of the float result.
+// Renders, checks what every stress render must hold (rendered, the window's W x H pixels, all
+// finite, no GL error left), and returns a copy of the float result.
 vtkSmartPointer<vtkImageData> RenderChecked(Scene& scene, const std::string& label)
 {
   auto image = scene.RenderCopy();
   EXPECT_TRUE(scene.Stats()->GetRendered()) << label;
   int dims[3] = { 0, 0, 0 };
   image->GetDimensions(dims);
-  if (dims[0] == scene.W && dims[1] == scene.H)
+  const bool windowSized = dims[0] == scene.W && dims[1] == scene.H && dims[2] == 1 &&
+    image->GetPointData()->GetScalars() &&
+    image->GetPointData()->GetScalars()->GetNumberOfTuples() ==
+      static_cast<vtkIdType>(scene.W) * scene.H;
+  EXPECT_TRUE(windowSized) << label << ": the result is " << dims[0] << " x " << dims[1] << " x "
+                           << dims[2] << ", not the window's " << scene.W << " x " << scene.H;
+  if (windowSized)
   {
     EXPECT_TRUE(AllFinite(image)) << label << ": a NaN or Inf pixel";
   }
@@ -103,15 +109,18 @@ vtkSmartPointer<vtkImageData> RenderChecked(Scene& scene, const std::string& lab
   return image;
 }
 
-// The render against the reference integrator: RMSE within `bound`; returns the RMSE.
-double AgainstReference(Scene& scene, const std::string& label, double bound)
+// The render against the reference integrator: RMSE within `bound`; returns the RMSE (and, on
+// request, the render and the reference).
+double AgainstReference(Scene& scene, const std::string& label, double bound,
+  vtkSmartPointer<vtkImageData>* rendered = nullptr,
+  vtkSmartPointer<vtkImageData>* reference = nullptr)
 {
   auto image = RenderChecked(scene, label);
   auto ref = scene.Reference();
   vtkNew<vtkLaminaImageCompare> cmp;
   EXPECT_TRUE(cmp->Compare(image, ref)) << label;
   std::cout << label << ": RMSE against the reference " << cmp->GetRMSE() << ", max "
-            << cmp->GetMaxAbsError() << "\n";
+            << cmp->GetMaxAbsError() << " (bound " << bound << ")\n";
   EXPECT_LE(cmp->GetRMSE(), bound) << label;
   if (cmp->GetRMSE() > bound)
   {
@@ -120,7 +129,23 @@ double AgainstReference(Scene& scene, const std::string& label, double bound)
     WritePNG(image, file);
     WritePNG(ref, file + "-reference");
   }
+  if (rendered)
+  {
+    *rendered = image;
+  }
+  if (reference)
+  {
+    *reference = ref;
+  }
   return cmp->GetRMSE();
+}
+
+// lamina_test::Bound, by slicing mode: the llvmpipe bound of the view-aligned mode or of the
+// axis-aligned one (the two slice differently, so they measure differently); `other` elsewhere.
+double ModeBound(int mode, double viewAligned, double axisAligned, double other)
+{
+  return lamina_test::Bound(
+    mode == vtkTextureSliceVolumeMapper::AXIS_ALIGNED ? axisAligned : viewAligned, other);
 }
 
 double Difference(vtkImageData* a, vtkImageData* b)
@@ -128,6 +153,52 @@ double Difference(vtkImageData* a, vtkImageData* b)
   vtkNew<vtkLaminaImageCompare> cmp;
   EXPECT_TRUE(cmp->Compare(a, b));
   return cmp->GetRMSE();
+}
+
+// A faint picture (opacity 1e-6 per unit distance: alpha 2.1e-5 at most) is there, not merely
+// close to nothing: its largest alpha that of the reference, its error small against the
+// reference's own magnitude, and every pixel the reference covers covered. Measured (egl and
+// xvfb alike): the largest alphas' ratio within 3.1e-7 of 1 (1e-6 here, 3.2x; elsewhere 3%);
+// RMSE 1.9e-4 (slice3d) and 5.2e-4 (slice2d) of the reference's largest alpha (6e-4 and 1.5e-3,
+// 3.2x and 2.9x; elsewhere 5%), the largest pixel error 3.3e-3 and 6.6e-3 of it (1e-2 and 2e-2,
+// 3x; elsewhere 10%); none of the 1876 covered pixels transparent (elsewhere up to 2% of them,
+// for pixel centres on the silhouette where another rasteriser's rules differ).
+void FaintPictureIsThere(vtkImageData* image, vtkImageData* ref, int mode, const std::string& label)
+{
+  int dims[3] = { 0, 0, 0 };
+  image->GetDimensions(dims);
+  vtkDataArray* a = image->GetPointData()->GetScalars();
+  vtkDataArray* r = ref->GetPointData()->GetScalars();
+  ASSERT_TRUE(a && r) << label;
+  ASSERT_EQ(a->GetNumberOfTuples(), r->GetNumberOfTuples()) << label;
+  double imageMax = 0.0, refMax = 0.0;
+  vtkIdType covered = 0, missing = 0;
+  for (vtkIdType t = 0; t < r->GetNumberOfTuples(); ++t)
+  {
+    imageMax = std::max(imageMax, a->GetComponent(t, 3));
+    refMax = std::max(refMax, r->GetComponent(t, 3));
+    if (r->GetComponent(t, 3) > 0.0)
+    {
+      ++covered;
+      missing += a->GetComponent(t, 3) > 0.0 ? 0 : 1;
+    }
+  }
+  vtkNew<vtkLaminaImageCompare> cmp;
+  ASSERT_TRUE(cmp->Compare(image, ref)) << label;
+  const double relRMSE = refMax > 0.0 ? cmp->GetRMSE() / refMax : 1.0;
+  const double relMax = refMax > 0.0 ? cmp->GetMaxAbsError() / refMax : 1.0;
+  const double ratio = refMax > 0.0 ? imageMax / refMax : 0.0;
+  std::cout << label << ": largest alpha " << imageMax << ", the reference's " << refMax
+            << " (ratio - 1: " << ratio - 1.0 << "); RMSE " << relRMSE << " and max " << relMax
+            << " of the reference's largest alpha; " << missing << " of the reference's " << covered
+            << " covered pixels left transparent\n";
+  // The scene: opacity 1e-6 along chords of up to ~21 units, over most of the window.
+  EXPECT_GT(refMax, 1e-5) << label << ": the reference itself is a picture";
+  EXPECT_GT(covered, dims[0] * dims[1] / 4) << label;
+  EXPECT_NEAR(ratio, 1.0, lamina_test::Bound(1e-6, 0.03)) << label;
+  EXPECT_LE(relRMSE, ModeBound(mode, 6e-4, 1.5e-3, 0.05)) << label;
+  EXPECT_LE(relMax, ModeBound(mode, 1e-2, 2e-2, 0.1)) << label;
+  EXPECT_LE(static_cast<double>(missing), lamina_test::Bound(0.0, 0.02 * covered)) << label;
 }
 
 // Live GL objects of the current context by kind (names 1..4096: a test context has fewer).
@@ -144,6 +215,7 @@ std::map<std::string, int> CountGLObjects()
   }
   return n;
 }
+
 }
 
 //==============================================================================
@@ -152,22 +224,28 @@ std::map<std::string, int> CountGLObjects()
 // types' rounding).
 TEST(Stress, EveryScalarTypeShiftedAndScaled)
 {
+  // Unit: the llvmpipe bound of the RMSE against the unit float scene, about 3x what each type
+  // measures there (egl and xvfb alike, both modes' largest): the 8-bit types' rounding of the
+  // blob to 1/200 of the range 5.5e-4; the 16-bit types' 1/60000 1.13e-6; the 32- and 64-bit
+  // integers 1.08e-8 (float rounding of the normalised values); float 1e6 + [0, 1e3] 6.0e-6 and
+  // double 1e9 + [0, 1e-3] 1.24e-5 (the shift and scale applied in float). The margin absorbs
+  // another CPU's llvmpipe code (vector width, fused multiply-adds).
   struct Type
   {
     int Id;
-    double Offset, Scale;
+    double Offset, Scale, Unit;
   } types[] = {
-    { VTK_CHAR, -100, 200 },
-    { VTK_SIGNED_CHAR, -120, 240 },
-    { VTK_UNSIGNED_CHAR, 20, 220 },
-    { VTK_SHORT, -30000, 60000 },
-    { VTK_UNSIGNED_SHORT, 1000, 60000 },
-    { VTK_INT, -2e9, 4e9 },
-    { VTK_UNSIGNED_INT, 1e9, 3e9 },
-    { VTK_LONG_LONG, -4e15, 8e15 },
-    { VTK_UNSIGNED_LONG_LONG, 1e18, 8e18 },
-    { VTK_FLOAT, 1e6, 1e3 },
-    { VTK_DOUBLE, 1e9, 1e-3 },
+    { VTK_CHAR, -100, 200, 1.5e-3 },
+    { VTK_SIGNED_CHAR, -120, 240, 1.5e-3 },
+    { VTK_UNSIGNED_CHAR, 20, 220, 1.5e-3 },
+    { VTK_SHORT, -30000, 60000, 4e-6 },
+    { VTK_UNSIGNED_SHORT, 1000, 60000, 4e-6 },
+    { VTK_INT, -2e9, 4e9, 4e-8 },
+    { VTK_UNSIGNED_INT, 1e9, 3e9, 4e-8 },
+    { VTK_LONG_LONG, -4e15, 8e15, 4e-8 },
+    { VTK_UNSIGNED_LONG_LONG, 1e18, 8e18, 4e-8 },
+    { VTK_FLOAT, 1e6, 1e3, 2e-5 },
+    { VTK_DOUBLE, 1e9, 1e-3, 4e-5 },
   };
   const int n = 17;
   for (int mode : Modes)
@@ -179,7 +257,12 @@ TEST(Stress, EveryScalarTypeShiftedAndScaled)
     scene.SetInput(TypedBlob(VTK_FLOAT, n, 0.0, 1.0));
     RampTF(scene, 0.0, 1.0);
     LookAtImage(scene, false);
-    auto unit = RenderChecked(scene, "unit float");
+    // The unit scene is itself the reference's picture (so that the comparisons below cannot
+    // pass on two empty pictures): measured slice3d 6.2e-5, slice2d 2.0e-4 (the float types'
+    // figures below); 3x, 2.5x.
+    vtkSmartPointer<vtkImageData> unit;
+    AgainstReference(
+      scene, std::string(ModeName(mode)) + " unit float", ModeBound(mode, 2e-4, 5e-4, 2e-3), &unit);
     for (const Type& t : types)
     {
       scene.SetInput(TypedBlob(t.Id, n, t.Offset, t.Scale));
@@ -187,12 +270,17 @@ TEST(Stress, EveryScalarTypeShiftedAndScaled)
       const std::string label = std::string(ModeName(mode)) + " " +
         vtkImageScalarTypeNameMacro(t.Id) + " [" + std::to_string(t.Offset) + ", +" +
         std::to_string(t.Scale) + "]";
-      AgainstReference(scene, label, 2e-3);
+      // By the type (the range's width alone would count double 1e9 + [0, 1e-3] as 8-bit).
+      const bool eightBit = vtkAbstractArray::GetDataTypeSize(t.Id) == 1;
+      // Measured: the 8-bit types 4.25e-4 (slice3d) and 4.05e-4 (slice2d), 2.4x; the others
+      // 6.4e-5 (slice3d, 3.1x) and 2.0e-4 (slice2d, 2.5x): the modes' own sampling error.
+      AgainstReference(scene, label,
+        eightBit ? lamina_test::Bound(1e-3, 2e-3) : ModeBound(mode, 2e-4, 5e-4, 2e-3));
       auto image = RenderChecked(scene, label);
       const double d = Difference(image, unit);
       std::cout << label << ": RMSE against the unit float scene " << d << "\n";
-      // 8-bit data rounds the blob to 1/200 of the range: up to 3e-3 in the picture.
-      EXPECT_LE(d, t.Scale <= 255 ? 4e-3 : 2e-4) << label;
+      // Elsewhere: 8-bit data rounds the blob to 1/200 of the range: up to 3e-3 in the picture.
+      EXPECT_LE(d, lamina_test::Bound(t.Unit, eightBit ? 4e-3 : 2e-4)) << label;
     }
   }
 }
@@ -222,20 +310,33 @@ TEST(Stress, NonFiniteVoxels)
     LookAtImage(scene, false);
     // Linear interpolation makes every sample whose filter touches a non-finite voxel
     // transparent; the reference leaves the cells touching one transparent: the same cells, up
-    // to where each samples inside them.
-    AgainstReference(scene, std::string(ModeName(mode)) + " NaN/Inf voxels", 1e-2);
+    // to where each samples inside them. Measured 2.30e-3 (slice3d; 2.2x) and 5.43e-3 (slice2d;
+    // the old 1e-2 kept, 1.8x: its 2D stacks sample the cells at other depths than the
+    // reference).
+    AgainstReference(
+      scene, std::string(ModeName(mode)) + " NaN/Inf voxels", ModeBound(mode, 5e-3, 1e-2, 1e-2));
     auto nan = TypedBlob(VTK_FLOAT, n, 0.0, 1.0);
     nan->GetPointData()->GetScalars()->Fill(std::numeric_limits<double>::quiet_NaN());
     scene.SetInput(nan);
     auto empty = RenderChecked(scene, std::string(ModeName(mode)) + " all NaN");
+    // Nothing drawn is only the answer when the picture is there: the window's 48 x 48 pixels,
+    // every one of them transparent.
+    int dims[3] = { 0, 0, 0 };
+    empty->GetDimensions(dims);
+    ASSERT_EQ(dims[0], 48) << ModeName(mode) << " all NaN";
+    ASSERT_EQ(dims[1], 48) << ModeName(mode) << " all NaN";
+    ASSERT_TRUE(empty->GetPointData()->GetScalars()) << ModeName(mode) << " all NaN";
+    ASSERT_EQ(empty->GetPointData()->GetScalars()->GetNumberOfTuples(), 48 * 48);
+    ASSERT_EQ(empty->GetPointData()->GetScalars()->GetNumberOfComponents(), 4);
     double maxAlpha = 0.0;
-    for (int j = 0; j < 48 && empty->GetNumberOfPoints() > 0; ++j)
+    for (int j = 0; j < 48; ++j)
     {
       for (int i = 0; i < 48; ++i)
       {
         maxAlpha = std::max(maxAlpha, Pixel(empty, i, j, 3));
       }
     }
+    std::cout << ModeName(mode) << " all NaN: largest alpha " << maxAlpha << "\n";
     EXPECT_EQ(maxAlpha, 0.0) << ModeName(mode) << " all NaN draws nothing";
   }
 }
@@ -256,10 +357,15 @@ TEST(Stress, DegenerateRanges)
     scene.SetInput(lamina_test::MakeConstantVolume(n, 5.0));
     scene.ConstantTF(4.0, 6.0, 0.05);
     LookAtImage(scene, false);
-    AgainstReference(scene, m + " constant field", 1e-4);
+    // Measured 7.6e-7 (slice3d) and 6.8e-7 (slice2d): fp32 accumulation of a constant medium;
+    // 2.6x.
+    AgainstReference(scene, m + " constant field", lamina_test::Bound(2e-6, 1e-4));
     scene.SetInput(TypedBlob(VTK_FLOAT, n, 0.0, 1.0));
     RampTF(scene, 0.0, 1.0);
-    auto unit = RenderChecked(scene, m + " unit");
+    // The unit scene against the reference, so that the comparisons below cannot pass on two
+    // empty pictures: measured 6.2e-5 (slice3d, 3x) and 2.0e-4 (slice2d, 2.5x), as in 15.
+    vtkSmartPointer<vtkImageData> unit;
+    AgainstReference(scene, m + " unit", ModeBound(mode, 2e-4, 5e-4, 2e-3), &unit);
     for (double offset : { 1.0, 1e9 })
     {
       const double width = offset == 1.0 ? 1e-12 : 1e-3;
@@ -270,7 +376,9 @@ TEST(Stress, DegenerateRanges)
       auto image = RenderChecked(scene, label);
       const double d = Difference(image, unit);
       std::cout << label << ": RMSE against the unit scene " << d << "\n";
-      EXPECT_LE(d, 2e-4) << label;
+      // Measured, both modes: width 1e-12 2.3e-5, 1e9 + [0, 1e-3] 1.24e-5 (the range's shift
+      // and scale in float); 2.6x, 3.2x.
+      EXPECT_LE(d, lamina_test::Bound(offset == 1.0 ? 6e-5 : 4e-5, 2e-4)) << label;
     }
   }
 }
@@ -292,7 +400,10 @@ TEST(Stress, ExtremeGeometry)
     scene.SetInput(image);
     RampTF(scene, 0.0, 1.0);
     LookAtImage(scene, false);
-    auto unit = RenderChecked(scene, m + " unit");
+    // The unit scene against the reference, so that the comparisons below cannot pass on two
+    // empty pictures: measured 6.2e-5 (slice3d, 3x) and 2.0e-4 (slice2d, 2.5x), as in 15.
+    vtkSmartPointer<vtkImageData> unit;
+    AgainstReference(scene, m + " unit", ModeBound(mode, 2e-4, 5e-4, 2e-3), &unit);
     for (double s : { 1e-6, 1e-3, 1e3, 1e6 })
     {
       image->SetSpacing(s, s, s);
@@ -301,7 +412,9 @@ TEST(Stress, ExtremeGeometry)
       const std::string label = m + " spacing " + std::to_string(s);
       const double d = Difference(RenderChecked(scene, label), unit);
       std::cout << label << ": RMSE against the unit scene " << d << "\n";
-      EXPECT_LE(d, 2e-4) << label;
+      // Measured at most 6.2e-8 (slice3d) and 5.9e-8 (slice2d; 0 at 1e-6): a few float
+      // roundings of the scaled geometry; 3.2x.
+      EXPECT_LE(d, lamina_test::Bound(2e-7, 2e-4)) << label;
     }
     image->SetSpacing(1, 1, 1);
     scene.Property->SetScalarOpacityUnitDistance(1.0);
@@ -313,18 +426,24 @@ TEST(Stress, ExtremeGeometry)
       const double d = Difference(RenderChecked(scene, label), unit);
       std::cout << label << ": RMSE against the unit scene " << d << "\n";
       // Far from the origin the camera itself is in float on the GPU (VTK's matrices): a
-      // fraction of a pixel of shift at 1e9 shows at the blob's edges.
-      EXPECT_LE(d, o < 1e7 ? 2e-4 : 5e-3) << label;
+      // fraction of a pixel of shift shows at the blob's edges. Measured slice3d 9.9e-5 at 1e6
+      // (the old 2e-4 kept: 2x) and 9.9e-6 at 1e9 (3x); slice2d 0 at 1e6 and 2.2e-8 at 1e9,
+      // bounded as the spacings above (2e-7: float rounding). Elsewhere 2e-4 and 5e-3.
+      const bool nearOrigin = o < 1e7;
+      EXPECT_LE(d, ModeBound(mode, nearOrigin ? 2e-4 : 3e-5, 2e-7, nearOrigin ? 2e-4 : 5e-3))
+        << label;
     }
     image->SetOrigin(0, 0, 0);
     image->SetSpacing(1.0, 1.0, 20.0);
     LookAtImage(scene, false);
-    AgainstReference(scene, m + " anisotropic 1:1:20", 2e-3);
+    // Measured 8.1e-6 (slice3d, 3.1x) and 1.5e-5 (slice2d, 2.6x).
+    AgainstReference(scene, m + " anisotropic 1:1:20", ModeBound(mode, 2.5e-5, 4e-5, 2e-3));
     image->SetSpacing(1, 1, 1);
     const double flip[9] = { -1, 0, 0, 0, 1, 0, 0, 0, -1 };
     image->SetDirectionMatrix(flip);
     LookAtImage(scene, false);
-    AgainstReference(scene, m + " flipped direction matrix", 2e-3);
+    // Measured 6.1e-5 (slice3d, 3.3x) and 2.0e-4 (slice2d, 2.5x): the unit scene's own error.
+    AgainstReference(scene, m + " flipped direction matrix", ModeBound(mode, 2e-4, 5e-4, 2e-3));
     const double identity[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
     image->SetDirectionMatrix(identity);
   }
@@ -382,7 +501,10 @@ TEST(Stress, ThinVolumes)
           const std::string label = m + " " + std::to_string(thick) + " voxel" +
             (thick > 1 ? "s" : "") + " thick along " + "xyz"[axis] +
             (faceOn ? ", face-on" : ", edge-on");
-          AgainstReference(scene, label, 2e-3);
+          // Measured face-on at most 7.9e-9 (slice3d) and 3.2e-8 (slice2d), edge-on 3.0e-7 and
+          // 3.2e-7: float rounding of a constant medium (edge-on: of the chords through the
+          // slab's edge); 3.1x.
+          AgainstReference(scene, label, lamina_test::Bound(faceOn ? 1e-7 : 1e-6, 2e-3));
           if (faceOn)
           {
             // The centre pixel: thickness (1 for one cell, thick - 1 for points) at alpha 0.3
@@ -390,7 +512,11 @@ TEST(Stress, ThinVolumes)
             auto img = RenderChecked(scene, label);
             const double L = thick == 1 ? 1.0 : thick - 1.0;
             const double exact = 1.0 - std::pow(0.7, L);
-            EXPECT_NEAR(Pixel(img, 24, 24, 3), exact, 2e-3) << label;
+            std::cout << label << ": centre alpha " << Pixel(img, 24, 24, 3) << ", exact " << exact
+                      << ", error " << std::abs(Pixel(img, 24, 24, 3) - exact) << "\n";
+            // Measured at most 4.8e-8 (slice2d, one cell; slice3d 1.2e-8): the float rounding
+            // of 0.3 and 0.51; 3.1x.
+            EXPECT_NEAR(Pixel(img, 24, 24, 3), exact, lamina_test::Bound(1.5e-7, 2e-3)) << label;
           }
         }
       }
@@ -417,17 +543,21 @@ TEST(Stress, ExtremeCamerasAndWindows)
       RampTF(scene, 0.0, 1.0);
       const double centre[3] = { 8, 8, 8 }, dir[3] = { -0.3, -0.2, -1.0 };
       Aim(scene.Camera(), centre, dir, 3.0, false, 60.0); // the eye inside the volume
-      AgainstReference(scene, m + " camera inside", 3e-3);
+      // Measured 4.2e-4 (slice3d, 2.4x) and 1.28e-3 (slice2d: the old 3e-3 kept, 2.3x).
+      AgainstReference(scene, m + " camera inside", ModeBound(mode, 1e-3, 3e-3, 3e-3));
       // The near plane 4 units in front of the eye, inside the volume (these tests never reset
       // the clipping range: the camera keeps it).
       scene.Camera()->SetClippingRange(4.0, 100.0);
-      AgainstReference(scene, m + " near plane cutting", 3e-3);
+      // Measured 5.9e-4 (slice3d, 2.5x) and 1.23e-3 (slice2d: the old 3e-3 kept, 2.4x).
+      AgainstReference(scene, m + " near plane cutting", ModeBound(mode, 1.5e-3, 3e-3, 3e-3));
       EXPECT_EQ(scene.Camera()->GetClippingRange()[0], 4.0);
       scene.Camera()->SetClippingRange(0.01, 1000.01);
       Aim(scene.Camera(), centre, dir, 40.0, true, 0.5); // a window's width: one voxel
-      AgainstReference(scene, m + " extreme zoom", 3e-3);
+      // Measured 3.1e-4 (slice3d, 2.5x) and 8.6e-4 (slice2d, 2.3x).
+      AgainstReference(scene, m + " extreme zoom", ModeBound(mode, 8e-4, 2e-3, 3e-3));
       Aim(scene.Camera(), centre, dir, 12.0, false, 160.0);
-      AgainstReference(scene, m + " 160-degree view angle", 3e-3);
+      // Measured 2.2e-5 (slice3d, 2.8x) and 4.8e-5 (slice2d, 3.1x).
+      AgainstReference(scene, m + " 160-degree view angle", ModeBound(mode, 6e-5, 1.5e-4, 3e-3));
     }
     {
       Scene one(1, 1);
@@ -437,7 +567,8 @@ TEST(Stress, ExtremeCamerasAndWindows)
       RampTF(one, 0.0, 1.0);
       LookAtImage(one, false);
       // One pixel: the modes' own accuracy at one slice per voxel (issue 3: 2e-3, issue 4:
-      // 4e-3).
+      // 4e-3). Not tightened: measured 1.50e-3 (slice3d) and 3.36e-3 (slice2d), 1.3x and 1.2x
+      // under these already.
       AgainstReference(one, m + " 1x1 window", mode == Modes[0] ? 2e-3 : 4e-3);
     }
   }
@@ -451,7 +582,12 @@ TEST(Stress, ExtremeCamerasAndWindows)
     LookAtImage(*s, true);
   }
   auto b = RenderChecked(big, "4096x4096");
-  auto sm = RenderChecked(small, "256x256");
+  // The 256^2 picture is the reference's (so that the two cannot agree on nothing): measured
+  // 6.5e-4 (view-aligned, one slice per voxel); the generic 2e-3 there, 3.1x, on any renderer.
+  vtkSmartPointer<vtkImageData> sm;
+  AgainstReference(small, "256x256", 2e-3, &sm);
+  ASSERT_EQ(b->GetNumberOfPoints(), 4096 * 4096);
+  ASSERT_EQ(sm->GetNumberOfPoints(), 256 * 256);
   double sum = 0.0;
   for (int j = 0; j < 256; ++j)
   {
@@ -471,7 +607,8 @@ TEST(Stress, ExtremeCamerasAndWindows)
   }
   const double rmse = std::sqrt(sum / (256.0 * 256.0));
   std::cout << "4096x4096 averaged 16x16 against 256x256: alpha RMSE " << rmse << "\n";
-  EXPECT_LE(rmse, 5e-3);
+  // Measured 1.45e-5 (egl and xvfb alike): the two resolutions' edge pixels; 3.4x.
+  EXPECT_LE(rmse, lamina_test::Bound(5e-5, 5e-3));
 }
 
 //==============================================================================
@@ -492,9 +629,17 @@ TEST(Stress, RatesOpacitiesAndRepeatability)
     {
       scene.Mapper->SetSlicesPerVoxel(spv);
       // 0.01 per voxel: two to five slices for 129 planes, each standing for a slab of 100
-      // voxels sampled once (first order): a coarse but finite picture.
-      AgainstReference(scene, m + " " + std::to_string(spv) + " slices per voxel",
-        spv < 0.05 ? 0.2 : (spv < 1.0 ? 1e-2 : 2e-3));
+      // voxels sampled once (first order): a coarse but finite picture; measured 0.070
+      // (slice3d) and 0.168 (slice2d), the old 0.2 kept (2.9x, 1.2x: first order, where
+      // another machine's slice positions move the picture most). 0.1 per voxel: measured
+      // 6.3e-4 (slice3d, 3.2x) and 9.0e-4 (slice2d, 2.8x); 16 per voxel (thousands of slices in
+      // float): 9.8e-6 in both modes, 3.1x.
+      double bound = lamina_test::Bound(3e-5, 2e-3);
+      if (spv < 1.0)
+      {
+        bound = spv < 0.05 ? 0.2 : ModeBound(mode, 2e-3, 2.5e-3, 1e-2);
+      }
+      AgainstReference(scene, m + " " + std::to_string(spv) + " slices per voxel", bound);
       std::cout << "  slices drawn " << scene.Stats()->GetSlicesDrawn() << "\n";
     }
     scene.Mapper->SetSlicesPerVoxel(1.0);
@@ -506,12 +651,29 @@ TEST(Stress, RatesOpacitiesAndRepeatability)
       scene.Opacity->RemoveAllPoints();
       scene.Opacity->AddPoint(0.0, alpha);
       scene.Opacity->AddPoint(1.0, alpha);
-      // Opacity 1: the ray is opaque at its entry; a slab's one sample lies up to half a slab
-      // inside, so the colour there differs from the entry's by the colour gradient (5e-3).
-      AgainstReference(scene, m + " opacity " + std::to_string(alpha), alpha < 1.0 ? 2e-3 : 5e-3);
+      const std::string label = m + " opacity " + std::to_string(alpha);
+      if (alpha < 1.0)
+      {
+        // Opacity 1e-6: the whole picture is about 2e-5, so an RMSE bound on its own would
+        // pass an empty one. Measured RMSE 3.9e-9 (slice3d, 3.1x) and 1.08e-8 (slice2d, 2.8x);
+        // and the picture must be there (FaintPictureIsThere).
+        vtkSmartPointer<vtkImageData> image, ref;
+        AgainstReference(scene, label, ModeBound(mode, 1.2e-8, 3e-8, 2e-3), &image, &ref);
+        FaintPictureIsThere(image, ref, mode, label);
+      }
+      else
+      {
+        // Opacity 1: the ray is opaque at its entry; a slab's one sample lies up to half a slab
+        // inside, so the colour there differs from the entry's by the colour gradient (5e-3).
+        // Measured 3.13e-3 (slice3d: the old 5e-3 kept, 1.6x) and 1.38e-3 (slice2d, 2.5x).
+        AgainstReference(scene, label, ModeBound(mode, 5e-3, 3.5e-3, 5e-3));
+      }
     }
     RampTF(scene, 0.0, 1.0);
-    auto first = RenderChecked(scene, m + " repeat");
+    // The first of the repeated frames is the reference's picture (bit-identical frames of
+    // nothing would pass otherwise): measured 2.5e-4 (slice3d, 3.2x) and 7.8e-4 (slice2d, 2.5x).
+    vtkSmartPointer<vtkImageData> first;
+    AgainstReference(scene, m + " repeat", ModeBound(mode, 8e-4, 2e-3, 2e-3), &first);
     for (int r = 0; r < 4; ++r)
     {
       auto again = RenderChecked(scene, m + " repeat");
@@ -592,7 +754,8 @@ TEST(Stress, ResourceLimitsBrick)
     scene.Mapper->SetMaxMemoryInBytes(300000);
     {
       lamina_test::CaptureVTKOutput output;
-      AgainstReference(scene, m + " above MaxMemoryInBytes", 2e-3);
+      // Measured 1.43e-5 (slice3d, 2.8x) and 4.8e-5 (slice2d, 3.1x), bricked or not (below).
+      AgainstReference(scene, m + " above MaxMemoryInBytes", ModeBound(mode, 4e-5, 1.5e-4, 2e-3));
       {
         EXPECT_EQ(output.Text(), "");
         EXPECT_GT(scene.Stats()->GetNumberOfBricks(), 4);
@@ -602,7 +765,9 @@ TEST(Stress, ResourceLimitsBrick)
         std::cout << "  " << scene.Stats()->GetNumberOfBricks() << " bricks, "
                   << scene.Stats()->GetBricksEvicted() << " evicted: against the unbricked "
                   << "image RMSE " << cmp->GetRMSE() << ", max " << cmp->GetMaxAbsError() << "\n";
-        EXPECT_LE(cmp->GetMaxAbsError(), 1e-4);
+        // Measured max 4.8e-7 (slice3d) and 6.3e-7 (slice2d): the bricks' ghost texels
+        // interpolate as the whole texture does, up to float rounding at brick faces; 3.2x.
+        EXPECT_LE(cmp->GetMaxAbsError(), lamina_test::Bound(2e-6, 1e-4));
       }
     }
     EXPECT_LE(scene.Stats()->GetVolumeTextureBytes(), 300000);
@@ -614,7 +779,8 @@ TEST(Stress, ResourceLimitsBrick)
     scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
     {
       lamina_test::CaptureVTKOutput output;
-      AgainstReference(scene, m + " the limit lifted", 2e-3);
+      // Measured as above: 1.43e-5 (slice3d, 2.8x), 4.8e-5 (slice2d, 3.1x).
+      AgainstReference(scene, m + " the limit lifted", ModeBound(mode, 4e-5, 1.5e-4, 2e-3));
       EXPECT_EQ(output.Text(), "");
       EXPECT_EQ(scene.Stats()->GetNumberOfBricks(), 1);
     }
@@ -650,7 +816,10 @@ TEST(Stress, ResourceLimitsBrick)
     LookAtImage(scene, false);
     {
       lamina_test::CaptureVTKOutput output;
-      AgainstReference(scene, m + " " + std::to_string(n) + " points long", 2e-3);
+      // Measured (2049 points on llvmpipe) 6.3e-7 (slice3d) and 6.2e-7 (slice2d): a smooth
+      // ramp seen through 4 x 4 points; 3.2x.
+      AgainstReference(
+        scene, m + " " + std::to_string(n) + " points long", lamina_test::Bound(2e-6, 2e-3));
       EXPECT_EQ(output.Text(), "");
       EXPECT_GE(scene.Stats()->GetNumberOfBricks(), 2);
     }

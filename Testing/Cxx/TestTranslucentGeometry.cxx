@@ -79,8 +79,9 @@ void CheckTranslucentPlane(bool axisAligned)
             << "reference: depth peeling for volumes " << cmp->GetRMSE() << " (max "
             << cmp->GetMaxAbsError() << "); without (the plane under the volume) "
             << wrong->GetRMSE() << "\n";
-  // DDP composites through 8-bit targets: a few 1/255 steps.
-  EXPECT_LT(cmp->GetRMSE(), 6e-3);
+  // DDP composites through 8-bit targets: a few 1/255 steps. Measured 1.79e-3 in both modes
+  // (egl and xvfb alike); 2.2x. Elsewhere the old 6e-3.
+  EXPECT_LT(cmp->GetRMSE(), lamina_test::Bound(4e-3, 6e-3));
   EXPECT_GT(wrong->GetRMSE(), 3.0 * cmp->GetRMSE());
 }
 }
