@@ -75,6 +75,62 @@ seen["plugin"] = {
     "rendered": bool(rep_stats.GetRendered()),
     "slices": rep_stats.GetSlicesDrawn(),
 }
+
+# 3. Every property of the representation set away from its default: each must reach the
+# mapper (or the volume's vtkVolumeProperty), and the frame must be drawn with it. A property
+# the representation drops would otherwise go unseen: the pictures of the other tests leave
+# most of them at their defaults. Each entry: the display property, the value set, and what the
+# client-side object reports after the render, against what it must report.
+settings = [
+    ("SlicingMode", 0),  # axis-aligned (default view-aligned)
+    ("SlicesPerVoxel", 1.5),
+    ("SliceBlendMode", "Maximum Intensity"),
+    ("PreIntegration", 1),
+    ("StackBlendBand", 7.5),
+    ("MaxTextureMemoryMB", 64),
+    ("EmptySpaceSkipping", 0),
+    ("EarlyTermination", 0),
+    ("AutoAdjustSlices", 0),
+    ("Shade", 1),
+    ("Ambient", 0.25),
+    ("Diffuse", 0.6),
+    ("Specular", 0.35),
+    ("SpecularPower", 17.0),
+    ("ScalarOpacityUnitDistance", 2.5),
+    ("InterpolationType", "Nearest"),
+]
+for name, value in settings:
+    setattr(display, name, value)
+Render(view)
+volume_property = rep.GetActor().GetProperty()  # the representation's vtkVolume
+M = lamina.vtkTextureSliceVolumeMapper
+reached = {
+    "SlicingMode": (slice_mapper.GetSlicingMode(), M.AXIS_ALIGNED),
+    "SlicesPerVoxel": (slice_mapper.GetSlicesPerVoxel(), 1.5),
+    "SliceBlendMode": (slice_mapper.GetBlendMode(), M.MAXIMUM_INTENSITY_BLEND),
+    "PreIntegration": (int(slice_mapper.GetPreIntegration()), 1),
+    "StackBlendBand": (slice_mapper.GetStackBlendBand(), 7.5),
+    "MaxTextureMemoryMB": (slice_mapper.GetMaxMemoryInBytes(), 64 << 20),
+    "EmptySpaceSkipping": (int(slice_mapper.GetEmptySpaceSkipping()), 0),
+    "EarlyTermination": (int(slice_mapper.GetEarlyTermination()), 0),
+    "AutoAdjustSlices": (int(slice_mapper.GetAutoAdjustSlices()), 0),
+    "Shade": (volume_property.GetShade(), 1),
+    "Ambient": (volume_property.GetAmbient(), 0.25),
+    "Diffuse": (volume_property.GetDiffuse(), 0.6),
+    "Specular": (volume_property.GetSpecular(), 0.35),
+    "SpecularPower": (volume_property.GetSpecularPower(), 17.0),
+    "ScalarOpacityUnitDistance": (volume_property.GetScalarOpacityUnitDistance(), 2.5),
+    "InterpolationType": (volume_property.GetInterpolationType(), 0),  # VTK_NEAREST_INTERPOLATION
+}
+rep_stats = slice_mapper.GetLastRenderStatistics()
+seen["settings"] = {
+    "set": [name for name, _ in settings],
+    "reached": {name: {"seen": got, "expected": want} for name, (got, want) in reached.items()},
+    # The frame drawn with them: axis-aligned stacks, no skipping, every slice (no reduction).
+    "rendered": bool(rep_stats.GetRendered()),
+    "stacks_drawn": rep_stats.GetStacksDrawn(),
+    "slice_reduction": rep_stats.GetSliceReduction(),
+}
 with open(out + ".part", "w") as f:
     json.dump(seen, f, indent=1)
 os.replace(out + ".part", out)  # the caller sees the whole file or none

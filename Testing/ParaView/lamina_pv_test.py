@@ -308,6 +308,26 @@ def test_python(args, env, work):
                 name, plugin["python_type"]))
         if plugin["slices_per_voxel"] != 3.0 or not plugin["rendered"] or plugin["slices"] < 32:
             failures.append("%s: the representation's settings or statistics are wrong" % name)
+        settings = seen.get("settings")
+        if not settings:
+            failures.append("%s: the settings check did not run" % name)
+            continue
+        missing = set(settings["set"]) - set(settings["reached"])
+        if missing:
+            failures.append("%s: no check of %s" % (name, ", ".join(sorted(missing))))
+        for prop, r in sorted(settings["reached"].items()):
+            ok = abs(r["seen"] - r["expected"]) <= 1e-9 * max(1.0, abs(r["expected"]))
+            print("  %s: %s %s (set %s)" % (prop, "reached" if ok else "LOST", r["seen"],
+                                            r["expected"]))
+            if not ok:
+                failures.append("%s: %s did not reach the mapper (%s, not %s)" % (
+                    name, prop, r["seen"], r["expected"]))
+        if not settings["rendered"] or settings["stacks_drawn"] < 1 or \
+                settings["slice_reduction"] != 1.0:
+            failures.append("%s: the frame with every setting changed was not drawn with them "
+                            "(rendered %s, %d stacks, slice reduction %g)" % (
+                                name, settings["rendered"], settings["stacks_drawn"],
+                                settings["slice_reduction"]))
     return failures
 
 
