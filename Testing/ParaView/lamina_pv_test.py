@@ -179,38 +179,35 @@ def test_mpi(args, env, work):
         args.ranks, summary["compare"].get("lit_pixels", 0)), summary["compare"], args, failures)
 
 
-def free_port():
-    import socket
-    with socket.socket() as s:
-        s.bind(("localhost", 0))
-        return s.getsockname()[1]
-
-
 def test_pvserver(args, env, work):
     import threading
     failures = []
     one = os.path.join(work, "pvbatch-1.png")
     lines_one, _ = pvbatch(args, 1, one, [], env)
     check_mapper(lines_one, 1, failures)
-    port = free_port()
+    # Port 0: pvserver binds a free port itself and keeps it bound until the client comes
+    # ("Accepting connection(s): host:port" names it), so no other process can take it between
+    # a choice made here and pvserver's bind.
     server_cmd = [args.mpiexec, "-n", str(args.ranks), "--oversubscribe", args.pvserver,
-                  "--server-port=%d" % port]
+                  "--server-port=0"]
     print("+ " + " ".join(server_cmd), flush=True)
     server = subprocess.Popen(server_cmd, env=env, stdout=subprocess.PIPE,
                               stderr=subprocess.STDOUT, text=True)
-    server_output, ready = [], threading.Event()
+    server_output, ready, bound = [], threading.Event(), []
 
     def read_server():
         for line in server.stdout:
             server_output.append(line)
             if "Accepting connection" in line:
+                bound.append(int(line.strip().rsplit(":", 1)[1]))
                 ready.set()
         ready.set()
     threading.Thread(target=read_server, daemon=True).start()
     try:
-        if not ready.wait(120) or server.poll() is not None:
+        if not ready.wait(120) or server.poll() is not None or not bound:
             print("".join(server_output))
             raise SystemExit("pvserver did not start")
+        port = bound[0]
         client_png = os.path.join(work, "pvserver-%d.png" % args.ranks)
         summary_file = os.path.join(work, "client-summary.json")
         cmd = [args.pvpython, RENDER_SCRIPT, "--connect", "localhost:%d" % port, "--plugin",
