@@ -18,3 +18,14 @@ def ramp_property(low=40.0, high=280.0, opacity_at_high=0.3):
     prop.SetInterpolationTypeToLinear()
     prop.SetScalarOpacityUnitDistance(1.0)
     return prop
+
+
+def on_llvmpipe(window):
+    """Whether `window` (rendered once) draws through Mesa's llvmpipe, where the suite's bounds
+    were measured; on any other renderer the tests take the earlier, generic bounds."""
+    return "llvmpipe" in window.ReportCapabilities()
+
+
+def bound(window, llvmpipe, other):
+    """`llvmpipe` (a stated factor over what llvmpipe measures) there, `other` elsewhere."""
+    return llvmpipe if on_llvmpipe(window) else other

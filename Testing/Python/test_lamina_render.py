@@ -15,7 +15,7 @@ from vtkmodules.util.misc import calldata_type
 from vtkmodules.util.vtkConstants import VTK_STRING
 
 import lamina
-from lamina_test_support import ramp_property
+from lamina_test_support import bound, ramp_property
 
 SIZE = 96
 OUTPUT = os.environ.get("LAMINA_TEST_OUTPUT", ".")
@@ -106,6 +106,7 @@ class RenderTest(unittest.TestCase):
 
     def check_mode(self, name, set_mode):
         scene = self.scene
+        measured = {"view-aligned": (5.96e-5, 4.26e-3), "axis-aligned": (1.15e-4, 4.24e-3)}
         set_mode(scene.mapper)
         scene.mapper.SetSlicesPerVoxel(2.0)
         scene.mapper.SetBlendModeToComposite()
@@ -124,10 +125,13 @@ class RenderTest(unittest.TestCase):
         print(f"{name}: RMSE against vtkGPUVolumeRayCastMapper {e_vtk:.3g}; against the "
               f"reference: ours {e_ours:.3g}, VTK's {e_theirs:.3g}; "
               f"{stats.GetSlicesDrawn()} slices")
-        # The C++ suite's bound against VTK's 8-bit picture (TestAgainstVTK), and ours is the
-        # nearer to the exact integral.
-        self.assertLessEqual(e_vtk, 4.0 / 255, name)
-        self.assertLess(e_ours, e_theirs, name)
+        # Measured on llvmpipe: ours against the reference 5.96e-5 (view-aligned) / 1.15e-4
+        # (axis-aligned), against VTK's 8-bit picture 4.26e-3 / 4.24e-3: 1.1x each there (a rerun
+        # is bit-identical). Elsewhere the C++ suite's bound against VTK's picture
+        # (TestAgainstVTK), and ours the nearer to the exact integral.
+        measured_ours, measured_vtk = measured[name]
+        self.assertLessEqual(e_ours, bound(scene.window, 1.1 * measured_ours, e_theirs), name)
+        self.assertLessEqual(e_vtk, bound(scene.window, 1.1 * measured_vtk, 4.0 / 255), name)
         io = lamina.vtkLaminaImageIO()
         self.assertTrue(io.WriteImage(ours, os.path.join(OUTPUT, f"python-{name}.png")))
         return stats
@@ -160,7 +164,9 @@ class RenderTest(unittest.TestCase):
         e = rmse(ours, scene.reference())
         print(f"automatic: {stats.GetSlicesPerVoxel()} slices per voxel, estimate "
               f"{stats.GetEstimatedError():.3g}, RMSE against the reference {e:.3g}")
-        self.assertLess(e, 4e-3)
+        # The target met within the estimator's accuracy (TestPreIntegration: 1.25x); measured
+        # 9.52e-4 on llvmpipe (1.1x there).
+        self.assertLess(e, bound(scene.window, 1.1 * 9.52e-4, 1.25 * 2e-3))
         scene.mapper.SetSlicesPerVoxel(1.0)
 
     def test_maximum_intensity(self):
@@ -174,7 +180,8 @@ class RenderTest(unittest.TestCase):
         finally:
             scene.mapper.SetBlendModeToComposite()
         print(f"maximum intensity: RMSE against the reference {e:.3g}")
-        self.assertLess(e, 4e-3)
+        # Measured 4.95e-5 on llvmpipe (1.1x there); elsewhere the earlier 4e-3.
+        self.assertLess(e, bound(scene.window, 1.1 * 4.95e-5, 4e-3))
 
     def test_bad_input_is_reported(self):
         """An input without scalars: an error naming it, nothing drawn, the next frame fine."""
