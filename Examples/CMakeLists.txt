@@ -3,9 +3,13 @@
 add_executable(lamina-render
   Render/lamina-render.cxx
   Render/LaminaRenderOptions.cxx
-  Render/LaminaScene.cxx)
+  Render/LaminaScene.cxx
+  Render/LaminaVolumeChecks.cxx
+  Render/LaminaVolumeHeaders.cxx
+  Render/LaminaVolumeXML.cxx)
 target_link_libraries(lamina-render PRIVATE Lamina::VolumeSlicing nlohmann_json::nlohmann_json
-  VTK::CommonCore VTK::IOImage VTK::IOXML VTK::IOLegacy VTK::ImagingSources
+  VTK::CommonCore VTK::IOImage VTK::IOXML VTK::IOXMLParser VTK::IOLegacy VTK::ImagingSources
+  VTK::zlib
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingVolume)
 target_compile_options(lamina-render PRIVATE ${lamina_warning_flags})
 vtk_module_autoinit(TARGETS lamina-render

@@ -43,9 +43,11 @@ if (LAMINA_PARAVIEW)
   endif ()
   message(STATUS "Lamina: ParaView plugin flavour, ParaView ${ParaView_VERSION}, VTK ${VTK_VERSION}")
 else ()
-  # The examples and tests need readers, sources and the context-2D stack besides.
+  # The examples and tests need readers, sources and the context-2D stack besides (zlib and
+  # IOXMLParser: lamina-render checks compressed data and XML headers itself).
   set(lamina_vtk_components ${lamina_module_vtk_components}
-    RenderingVolumeOpenGL2 IOImage IOXML IOLegacy ImagingSources FiltersCore FiltersGeneral
+    RenderingVolumeOpenGL2 IOImage IOXML IOXMLParser IOLegacy zlib ImagingSources FiltersCore
+    FiltersGeneral
     FiltersSources
     ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2 RenderingFreeType
     InteractionStyle ${lamina_python_vtk_components})

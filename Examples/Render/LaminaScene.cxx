@@ -1,10 +1,12 @@
 #include "LaminaScene.h"
+#include "LaminaVolumeChecks.h"
 
 #include "vtkAlgorithm.h"
 #include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
 #include "vtkDataSetReader.h"
+#include "vtkErrorCode.h"
 #include "vtkImageData.h"
 #include "vtkMetaImageReader.h"
 #include "vtkNIFTIImageReader.h"
@@ -22,7 +24,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <map>
+#include <iostream>
 #include <sstream>
 
 namespace lamina
@@ -61,9 +63,28 @@ private:
   vtkOutputWindow* Previous = nullptr;
 };
 
+// Captures what MetaIO prints to std::cerr while reading ("data not read completely").
+class CaptureStandardError
+{
+public:
+  CaptureStandardError()
+    : Previous(std::cerr.rdbuf(this->Buffer.rdbuf()))
+  {
+  }
+  ~CaptureStandardError() { std::cerr.rdbuf(this->Previous); }
+  CaptureStandardError(const CaptureStandardError&) = delete;
+  CaptureStandardError& operator=(const CaptureStandardError&) = delete;
+  std::string Text() const { return this->Buffer.str(); }
+
+private:
+  std::ostringstream Buffer;
+  std::streambuf* Previous;
+};
+
 std::string FirstLine(const std::string& text)
 {
-  // VTK messages look like "ERROR: In file, line N\nclass (0x..): message"; keep the message.
+  // VTK messages look like "ERROR: In file, line N\nclass (0x..): message", or without the
+  // class for a generic warning; keep the message.
   std::string best;
   size_t start = 0;
   while (start < text.size())
@@ -75,7 +96,7 @@ std::string FirstLine(const std::string& text)
     {
       return line.substr(colon + 3);
     }
-    if (best.empty() && !line.empty())
+    if (best.empty() && !line.empty() && line.find(", line ") == std::string::npos)
     {
       best = line;
     }
@@ -159,65 +180,30 @@ bool ValidateVolume(vtkImageData* image, const std::string& what, std::string& e
 }
 
 //------------------------------------------------------------------------------
-vtkSmartPointer<vtkImageData> ReadVolume(const std::string& path, std::string& error)
+namespace
 {
-  const std::string what = "input '" + path + "'";
-  if (!std::ifstream(path, std::ios::binary).good())
-  {
-    error = what + ": no such file, or it cannot be read";
-    return nullptr;
-  }
-  vtkSmartPointer<vtkAlgorithm> reader;
+// The reader for the file's format, made after the header checks that need no reader (see
+// LaminaVolumeChecks.h), which append what the header promises.
+vtkSmartPointer<vtkAlgorithm> MakeReader(const std::string& path, const std::string& what,
+  std::vector<DataPromise>& promises, std::string& error)
+{
   if (EndsWith(path, ".vti"))
   {
     auto r = vtkSmartPointer<vtkXMLImageDataReader>::New();
     r->SetFileName(path.c_str());
-    reader = r;
+    return r;
   }
-  else if (EndsWith(path, ".mha") || EndsWith(path, ".mhd"))
+  if (EndsWith(path, ".mha") || EndsWith(path, ".mhd"))
   {
-    // VTK 9.1's MetaIO copies every header key into a 255-character buffer without a bound, and
-    // overflows it on a longer key (found by the fuzz harness): keys (the text before each '=',
-    // across line ends) must be short. The header ends with the ElementDataFile line.
+    if (!ReadMetaImageHeader(path, what, promises, error))
     {
-      std::ifstream file(path, std::ios::binary);
-      std::string head(65536, '\0');
-      file.read(&head[0], static_cast<std::streamsize>(head.size()));
-      head.resize(static_cast<size_t>(file.gcount()));
-      bool inKey = true;
-      std::string key;
-      for (char c : head)
-      {
-        if (inKey && c == '=')
-        {
-          inKey = false;
-          const size_t a = key.find_first_not_of(" \t\r\n"), b = key.find_last_not_of(" \t\r\n");
-          if (a != std::string::npos && key.substr(a, b - a + 1) == "ElementDataFile")
-          {
-            break; // the data (or its file name) follows
-          }
-        }
-        else if (inKey)
-        {
-          key += c;
-          if (key.size() > 200)
-          {
-            error = what + ": not a MetaImage file (a header key is longer than 200 characters)";
-            return nullptr;
-          }
-        }
-        else if (c == '\n')
-        {
-          inKey = true;
-          key.clear();
-        }
-      }
+      return nullptr;
     }
     auto r = vtkSmartPointer<vtkMetaImageReader>::New();
     r->SetFileName(path.c_str());
-    reader = r;
+    return r;
   }
-  else if (EndsWith(path, ".nii") || EndsWith(path, ".nii.gz"))
+  if (EndsWith(path, ".nii") || EndsWith(path, ".nii.gz"))
   {
     auto r = vtkSmartPointer<vtkNIFTIImageReader>::New();
     if (!r->CanReadFile(path.c_str()))
@@ -225,10 +211,14 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& path, std::string& e
       error = what + ": not a NIfTI file (bad header)";
       return nullptr;
     }
+    if (!CheckNIFTIDataType(path, what, error))
+    {
+      return nullptr;
+    }
     r->SetFileName(path.c_str());
-    reader = r;
+    return r;
   }
-  else if (EndsWith(path, ".nrrd") || EndsWith(path, ".nhdr"))
+  if (EndsWith(path, ".nrrd") || EndsWith(path, ".nhdr"))
   {
     auto r = vtkSmartPointer<vtkNrrdReader>::New();
     if (!r->CanReadFile(path.c_str()))
@@ -236,108 +226,108 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& path, std::string& e
       error = what + ": not a NRRD file (bad header)";
       return nullptr;
     }
-    // VTK 9.1's vtkNrrdReader loops forever unless every getline() of its header loop can end:
-    // the header it parses (the file's first 4 MB up to the first NUL byte, cut after the first
-    // blank line, "\n\n" or "\n\r\n") must end with a line end, or its last line repeats
-    // forever (found by the fuzz harness: a NUL in the first line; a header ending without one).
+    if (!ReadNrrdHeader(path, what, promises, error))
     {
-      std::ifstream file(path, std::ios::binary);
-      std::string head(0x400000 - 1, '\0');
-      file.read(&head[0], static_cast<std::streamsize>(head.size()));
-      head.resize(static_cast<size_t>(file.gcount()));
-      head.resize(std::min(head.size(), head.find('\0')));
-      for (size_t at = head.find('\n', 1); at != std::string::npos; at = head.find('\n', at + 1))
-      {
-        if (head.compare(at, 2, "\n\n") == 0 || head.compare(at, 3, "\n\r\n") == 0)
-        {
-          head.resize(at + (head[at + 1] == '\n' ? 2 : 3));
-          break;
-        }
-      }
-      if (head.empty() || head.back() != '\n')
-      {
-        error = what + ": not a NRRD file (the header has no end)";
-        return nullptr;
-      }
-      // The fields VTK's reader needs and does not check (without them it reads from no file:
-      // found by the fuzz harness): a dimension of 1 to 4, that many positive sizes, a type and
-      // an encoding; data in the file itself (a detached "data file" is not read here).
-      std::map<std::string, std::string> fields;
-      std::istringstream lines(head);
-      std::string line;
-      std::getline(lines, line); // the magic line
-      while (std::getline(lines, line))
-      {
-        if (!line.empty() && line.back() == '\r')
-        {
-          line.pop_back();
-        }
-        const size_t colon = line.find(": ");
-        if (!line.empty() && line[0] != '#' && colon != std::string::npos)
-        {
-          fields[line.substr(0, colon)] = line.substr(colon + 2);
-        }
-      }
-      const int dimension = std::atoi(fields["dimension"].c_str());
-      std::istringstream sizeList(fields["sizes"]);
-      int sizes = 0;
-      bool positive = true;
-      for (long long n = 0; sizeList >> n;)
-      {
-        positive = positive && n > 0;
-        ++sizes;
-      }
-      if (dimension < 1 || dimension > 4 || sizes != dimension || !positive ||
-        fields["type"].empty() || fields["encoding"].empty())
-      {
-        error = what + ": not a NRRD file lamina-render reads (it needs a dimension of 1 to 4, " +
-          "as many positive sizes, a type and an encoding)";
-        return nullptr;
-      }
-      // A detached data file must be one file that exists (VTK's reader reads a missing one
-      // from no stream); its lists and patterns are not read here.
-      const std::string dataFile =
-        fields.count("data file") ? fields["data file"] : fields["datafile"];
-      if (!dataFile.empty())
-      {
-        const size_t slash = path.find_last_of('/');
-        const std::string full = dataFile[0] == '/' || slash == std::string::npos
-          ? dataFile
-          : path.substr(0, slash + 1) + dataFile;
-        if (dataFile.find(' ') != std::string::npos || dataFile.rfind("LIST", 0) == 0)
-        {
-          error = what + ": a NRRD data file list or pattern is not read (one data file only)";
-          return nullptr;
-        }
-        if (!std::ifstream(full).good())
-        {
-          error = what + ": its NRRD data file '" + full + "' cannot be read";
-          return nullptr;
-        }
-      }
+      return nullptr;
     }
     r->SetFileName(path.c_str());
-    reader = r;
+    return r;
   }
-  else if (EndsWith(path, ".vtk"))
+  if (EndsWith(path, ".vtk"))
   {
+    if (!ReadLegacyHeader(path, what, promises, error))
+    {
+      return nullptr;
+    }
     auto r = vtkSmartPointer<vtkDataSetReader>::New();
     r->SetFileName(path.c_str());
-    reader = r;
+    return r;
   }
-  else
+  error = what + ": unknown volume format (expected .vti .mha .mhd .nii .nii.gz .nrrd .nhdr .vtk)";
+  return nullptr;
+}
+
+// The reader's own header pass (no voxel data read), and the checks that need what it parsed.
+bool ReadInformation(vtkAlgorithm* reader, const std::string& path, const std::string& what,
+  std::vector<DataPromise>& promises, std::string& error)
+{
+  std::string messages;
   {
-    error =
-      what + ": unknown volume format (expected .vti .mha .mhd .nii .nii.gz .nrrd .nhdr .vtk)";
+    CaptureOutput capture;
+    reader->UpdateInformation();
+    messages = capture.Text();
+  }
+  if (messages.find("ERROR") != std::string::npos)
+  {
+    error = what + ": the file is corrupt or truncated: " + FirstLine(messages);
+    return false;
+  }
+  if (auto* nifti = vtkNIFTIImageReader::SafeDownCast(reader))
+  {
+    return ReadNIFTIHeader(nifti, path, what, promises, error);
+  }
+  if (auto* xml = vtkXMLImageDataReader::SafeDownCast(reader))
+  {
+    return ReadXMLImageHeader(xml, path, what, promises, error);
+  }
+  return true;
+}
+
+// What tells of a failed read that the reader let pass: an error printed, an error code, the
+// legacy reader's and vtkImageReader's warnings of short reads, MetaIO's on std::cerr.
+std::string ReadFailure(vtkAlgorithm* reader, const std::string& messages, const std::string& cerr)
+{
+  for (const char* sign : { "ERROR", "Error reading", "File operation failed" })
+  {
+    if (messages.find(sign) != std::string::npos)
+    {
+      return FirstLine(messages);
+    }
+  }
+  if (cerr.find("not read completely") != std::string::npos)
+  {
+    return FirstLine(cerr);
+  }
+  if (reader->GetErrorCode() != vtkErrorCode::NoError)
+  {
+    return vtkErrorCode::GetStringFromErrorCode(reader->GetErrorCode());
+  }
+  return std::string();
+}
+}
+
+//------------------------------------------------------------------------------
+vtkSmartPointer<vtkImageData> ReadVolume(
+  const std::string& path, std::string& error, std::vector<DataPromise>* promised)
+{
+  const std::string what = "input '" + path + "'";
+  if (!std::ifstream(path, std::ios::binary).good())
+  {
+    error = what + ": no such file, or it cannot be read";
+    return nullptr;
+  }
+  // Every header promise checked against the file and the memory limit before the reader
+  // allocates for it.
+  std::vector<DataPromise> promises;
+  vtkSmartPointer<vtkAlgorithm> reader = MakeReader(path, what, promises, error);
+  const bool promising = reader && ReadInformation(reader, path, what, promises, error);
+  if (promised)
+  {
+    *promised = promises;
+  }
+  if (!promising || !CheckPromises(promises, what, error))
+  {
     return nullptr;
   }
 
-  std::string messages;
+  std::string messages, printed;
   vtkSmartPointer<vtkImageData> image;
   {
     CaptureOutput capture;
+    CaptureStandardError cerr;
     reader->Update();
     messages = capture.Text();
+    printed = cerr.Text();
     image = vtkImageData::SafeDownCast(reader->GetOutputDataObject(0));
   }
   if (!image)
@@ -349,14 +339,17 @@ vtkSmartPointer<vtkImageData> ReadVolume(const std::string& path, std::string& e
     }
     return nullptr;
   }
-  if (messages.find("ERROR") != std::string::npos)
+  const std::string failure = ReadFailure(reader, messages, printed);
+  if (!failure.empty())
   {
-    error = what + ": the file is corrupt or truncated: " + FirstLine(messages);
+    error = what + ": the file is corrupt or truncated: " + failure +
+      (promises.empty() ? std::string()
+                        : " (" + Promised(promises) + "; " + HeldBy(promises.front()) + ")");
     return nullptr;
   }
   auto copy = vtkSmartPointer<vtkImageData>::New();
   copy->ShallowCopy(image);
-  if (!ValidateVolume(copy, what, error))
+  if (!ValidateVolume(copy, what, error) || !CheckReadVolume(copy, promises, what, error))
   {
     return nullptr;
   }

@@ -3,9 +3,11 @@
 #ifndef LaminaScene_h
 #define LaminaScene_h
 
+#include "LaminaVolumeChecks.h"
 #include "vtkSmartPointer.h"
 
 #include <string>
+#include <vector>
 
 class vtkImageData;
 class vtkVolumeProperty;
@@ -15,8 +17,14 @@ namespace lamina
 /**
  * Reads .vti .mha .mhd .nii .nii.gz .nrrd .nhdr .vtk through VTK's readers. Returns nullptr with
  * a message naming the file and the problem (missing, unreadable, corrupt, no scalars, empty).
+ * Before the reader allocates, what the header promises (sizes x components x type size) is
+ * checked against the data the file holds and against VolumeByteLimit(); after it reads, every
+ * array against its extent (LaminaVolumeChecks.h): a truncated file, or one promising more than
+ * memory holds, is refused, naming the promise and what the file holds. `promised`, when given,
+ * receives the header's promises (as far as they were read).
  */
-vtkSmartPointer<vtkImageData> ReadVolume(const std::string& path, std::string& error);
+vtkSmartPointer<vtkImageData> ReadVolume(
+  const std::string& path, std::string& error, std::vector<DataPromise>* promised = nullptr);
 
 /// The default scene's volume: VTK's wavelet (vtkRTAnalyticSource) on 64^3 points, spacing 1.
 vtkSmartPointer<vtkImageData> MakeDefaultVolume();
@@ -35,8 +43,7 @@ void SetDefaultTransferFunction(vtkVolumeProperty* property, const double range[
  * colour and scalar-opacity functions. Without "Points" the opacity is the default ramp over
  * the RGBPoints range. Returns false with a message naming the file and the problem.
  */
-bool ReadParaViewColorMap(
-  const std::string& path, vtkVolumeProperty* property, std::string& error);
+bool ReadParaViewColorMap(const std::string& path, vtkVolumeProperty* property, std::string& error);
 }
 
 #endif

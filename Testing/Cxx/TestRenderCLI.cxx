@@ -311,3 +311,286 @@ TEST(RenderCLI, BadInputExitsWithTwoAndNamesIt)
 )";
   ExpectBadInput(ref + out + " " + empty, empty);
 }
+
+namespace
+{
+std::string FileText(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void WriteText(const std::string& path, const std::string& bytes)
+{
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+// A copy of `from` keeping its first `keep` bytes.
+std::string Cut(const std::string& from, const std::string& to, size_t keep)
+{
+  WriteText(to, FileText(from).substr(0, keep));
+  return to;
+}
+
+// Every refusal: exit code 2, no crash, a message naming the file and each of `mentions` (the
+// promise, and what the file holds).
+void ExpectRefused(const std::string& file, const std::vector<std::string>& mentions)
+{
+  const CommandResult r = RenderCLI(
+    "--mapper reference --size 8x8 -o " + lamina_test::OutputPath("cli-hostile.png") + " " + file);
+  EXPECT_EQ(r.Code, 2) << file << "\nstderr: " << r.Err;
+  EXPECT_NE(r.Err.find("input '" + file + "'"), std::string::npos) << r.Err;
+  for (const std::string& m : mentions)
+  {
+    EXPECT_NE(r.Err.find(m), std::string::npos)
+      << "the message should name '" << m << "': " << r.Err;
+  }
+  EXPECT_EQ(r.Err.find("bad_alloc"), std::string::npos) << r.Err;
+}
+
+void ExpectRendered(const std::string& file)
+{
+  const CommandResult r = RenderCLI(
+    "--mapper reference --size 8x8 -o " + lamina_test::OutputPath("cli-intact.png") + " " + file);
+  EXPECT_EQ(r.Code, 0) << file << " (intact) should render: " << r.Err;
+}
+
+std::string MetaImageHeader(const std::string& dims, const std::string& type, bool compressed)
+{
+  return "ObjectType = Image\nNDims = 3\nBinaryData = True\nBinaryDataByteOrderMSB = False\n" +
+    std::string(compressed ? "CompressedData = True\n" : "") + "DimSize = " + dims +
+    "\nElementType = " + type + "\nElementDataFile = LOCAL\n";
+}
+
+// The ramp's 960 bytes of little-endian floats.
+std::string RampBytes()
+{
+  auto ramp = MakeRamp();
+  vtkDataArray* s = ramp->GetPointData()->GetScalars();
+  std::string bytes;
+  for (vtkIdType i = 0; i < s->GetNumberOfTuples(); ++i)
+  {
+    const float v = static_cast<float>(s->GetTuple1(i));
+    bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  return bytes;
+}
+
+const char* const RampFloat32 = "12 x 5 x 4 points x 1 component x 4 bytes (Float32) = 960 bytes";
+const char* const RampFloat = "12 x 5 x 4 points x 1 component x 4 bytes (float) = 960 bytes";
+const char* const RampValues = "12 x 5 x 4 values x 1 component x 4 bytes (float) = 960 bytes";
+}
+
+// Headers promising more data than the file holds (MetaIO read garbage, the XML and legacy
+// readers half-filled arrays, all exiting 0) or more than memory holds (std::bad_alloc, exit
+// 134): refused before the reader allocates, with the promise and what the file holds.
+TEST(RenderCLI, TruncatedOrOversizedMetaImageIsRefused)
+{
+  const std::string base = lamina_test::OutputPath("cli-hostile");
+  // 64^3 floats promised, 1,000 bytes there; 3000^3 and 100000^3 bytes, 100 there.
+  WriteText(
+    base + "-64.mha", MetaImageHeader("64 64 64", "MET_FLOAT", false) + std::string(1000, 'x'));
+  ExpectRefused(base + "-64.mha",
+    { "64 x 64 x 64 points x 1 component x 4 bytes (MET_FLOAT) = 1048576 bytes",
+      "holds 1000 bytes after its" });
+  WriteText(base + "-3000.mha",
+    MetaImageHeader("3000 3000 3000", "MET_UCHAR", false) + std::string(100, 'x'));
+  ExpectRefused(base + "-3000.mha",
+    { "3000 x 3000 x 3000 points x 1 component x 1 byte (MET_UCHAR) = 27000000000 bytes",
+      "holds 100 bytes" });
+  WriteText(base + "-100000.mha",
+    MetaImageHeader("100000 100000 100000", "MET_UCHAR", false) + std::string(100, 'x'));
+  ExpectRefused(base + "-100000.mha", { "= 1000000000000000 bytes", "holds 100 bytes" });
+  // Compressed: bounded by the memory limit before inflating, then by what the data inflate to.
+  WriteText(base + "-100000z.mha",
+    MetaImageHeader("100000 100000 100000", "MET_UCHAR", true) + std::string(100, 'x'));
+  ExpectRefused(base + "-100000z.mha",
+    { "too large", "= 1000000000000000 bytes", "more than lamina-render reads",
+      "holds 100 bytes" });
+  vtkNew<vtkMetaImageWriter> w;
+  w->SetInputData(MakeRamp());
+  w->SetFileName((base + "-z.mha").c_str());
+  w->SetCompression(true);
+  w->Write();
+  ExpectRendered(base + "-z.mha");
+  // Cut in half: shorter than its CompressedDataSize; without it, inflating short.
+  const std::string z = FileText(base + "-z.mha");
+  const std::string halfZ =
+    Cut(base + "-z.mha", base + "-z-half.mha", z.size() - (z.size() - z.find("LOCAL\n") - 6) / 2);
+  ExpectRefused(
+    halfZ, { "CompressedDataSize promises", "bytes of compressed data, but the file holds" });
+  std::string unsized = FileText(halfZ);
+  unsized.erase(unsized.find("CompressedDataSize"),
+    unsized.find('\n', unsized.find("CompressedDataSize")) + 1 -
+      unsized.find("CompressedDataSize"));
+  WriteText(base + "-z-unsized.mha", unsized);
+  ExpectRefused(base + "-z-unsized.mha",
+    { "the header promises 12 x 5 x 4 points x 1 component x 4 bytes (MET_FLOAT) = 960 bytes",
+      "of compressed data after its", "which inflate to" });
+  // A detached raw file too short, and the intact pair.
+  w->SetCompression(false);
+  w->SetFileName((base + "-detached.mhd").c_str());
+  w->SetRAWFileName((base + "-detached.raw").c_str());
+  w->Write();
+  ExpectRendered(base + "-detached.mhd");
+  Cut(base + "-detached.raw", base + "-detached.raw", 100);
+  ExpectRefused(base + "-detached.mhd",
+    { "12 x 5 x 4 points x 1 component x 4 bytes (MET_FLOAT) = 960 bytes",
+      "its data file '" + base + "-detached.raw' holds 100 bytes" });
+}
+
+TEST(RenderCLI, TruncatedXMLImageDataIsRefused)
+{
+  const std::string base = lamina_test::OutputPath("cli-hostile");
+  // Appended raw data, uncompressed (VTK's reader read half an array, silently) and compressed.
+  for (const bool compressed : { false, true })
+  {
+    const std::string file = base + (compressed ? "-z.vti" : "-raw.vti");
+    vtkNew<vtkXMLImageDataWriter> w;
+    w->SetInputData(MakeRamp());
+    w->SetFileName(file.c_str());
+    w->SetDataModeToAppended();
+    w->EncodeAppendedDataOff();
+    w->SetHeaderTypeToUInt64();
+    if (!compressed)
+    {
+      w->SetCompressorTypeToNone();
+    }
+    ASSERT_EQ(w->Write(), 1);
+    ExpectRendered(file);
+    const std::string text = FileText(file);
+    const size_t data = text.find('_', text.find("<AppendedData")) + 1; // the block header
+    const std::string half =
+      Cut(file, base + (compressed ? "-z-half.vti" : "-raw-half.vti"), (data + text.size()) / 2);
+    if (compressed)
+    {
+      ExpectRefused(half,
+        { std::string("the array 'ramp' of piece 0 promises ") + RampFloat32, "compressed block",
+          "where the file holds" });
+    }
+    else
+    {
+      const size_t held = (data + text.size()) / 2 - (data + 8);
+      ExpectRefused(half,
+        { std::string("the array 'ramp' of piece 0 promises ") + RampFloat32,
+          "the file holds " + std::to_string(held) + " bytes from byte " +
+            std::to_string(data + 8) });
+    }
+  }
+  // Appended base64 data cut short, and inline base64 data cut short in well-formed XML.
+  vtkNew<vtkXMLImageDataWriter> w;
+  w->SetInputData(MakeRamp());
+  w->SetCompressorTypeToNone();
+  w->SetFileName((base + "-base64.vti").c_str());
+  w->SetDataModeToAppended();
+  ASSERT_EQ(w->Write(), 1);
+  ExpectRendered(base + "-base64.vti");
+  const std::string appended = FileText(base + "-base64.vti");
+  Cut(base + "-base64.vti", base + "-base64-half.vti", appended.size() - 700);
+  ExpectRefused(base + "-base64-half.vti", { RampFloat32, "base64 characters" });
+  w->SetFileName((base + "-inline.vti").c_str());
+  w->SetDataModeToBinary();
+  ASSERT_EQ(w->Write(), 1);
+  ExpectRendered(base + "-inline.vti");
+  std::string inlined = FileText(base + "-inline.vti");
+  const size_t from = inlined.find('>', inlined.find("<DataArray")) + 1;
+  const size_t to = inlined.find("</DataArray>");
+  inlined.erase(from + (to - from) / 2, (to - from) / 2 / 4 * 4);
+  WriteText(base + "-inline-short.vti", inlined);
+  ExpectRefused(base + "-inline-short.vti", { RampFloat32, "base64 characters in its element" });
+}
+
+TEST(RenderCLI, TruncatedNIfTIIsRefused)
+{
+  const std::string base = lamina_test::OutputPath("cli-hostile");
+  vtkNew<vtkNIFTIImageWriter> w;
+  w->SetInputData(MakeRamp());
+  w->SetFileName((base + ".nii").c_str());
+  w->Write();
+  w->SetFileName((base + ".nii.gz").c_str());
+  w->Write();
+  ExpectRendered(base + ".nii");
+  ExpectRendered(base + ".nii.gz");
+  // 352 bytes of header, 960 of data: 480 of them kept.
+  Cut(base + ".nii", base + "-half.nii", 352 + 480);
+  ExpectRefused(
+    base + "-half.nii", { RampFloat, "the file holds 480 bytes after its 352-byte header" });
+  const size_t gz = FileText(base + ".nii.gz").size();
+  Cut(base + ".nii.gz", base + "-half.nii.gz", gz / 2);
+  ExpectRefused(base + "-half.nii.gz",
+    { RampFloat,
+      "the file holds " + std::to_string(gz / 2) + " bytes of compressed data, which inflate to" });
+  // A datatype VTK's reader does not know (it read past its type table: a crash, found by the
+  // fuzz harness).
+  std::string unknown = FileText(base + ".nii");
+  unknown[70] = '\xcb';
+  unknown[71] = '\xcb';
+  WriteText(base + "-datatype.nii", unknown);
+  ExpectRefused(base + "-datatype.nii", { "datatype -13365 is not one VTK's reader knows" });
+}
+
+TEST(RenderCLI, TruncatedNrrdIsRefused)
+{
+  const std::string base = lamina_test::OutputPath("cli-hostile");
+  const std::string header =
+    "NRRD0004\ntype: float\ndimension: 3\nsizes: 12 5 4\nendian: little\nencoding: raw\n";
+  const std::string bytes = RampBytes();
+  WriteText(base + ".nrrd", header + "\n" + bytes);
+  ExpectRendered(base + ".nrrd");
+  WriteText(base + "-short.nrrd", header + "\n" + bytes.substr(0, 100));
+  ExpectRefused(base + "-short.nrrd",
+    { RampValues,
+      "the file holds 100 bytes after its " + std::to_string(header.size() + 1) + "-byte header" });
+  // A detached header whose data file is short.
+  WriteText(base + "-detached.raw", bytes);
+  WriteText(base + "-detached.nhdr", header + "data file: cli-hostile-detached.raw\n\n");
+  ExpectRendered(base + "-detached.nhdr");
+  WriteText(base + "-detached.raw", bytes.substr(0, 100));
+  ExpectRefused(base + "-detached.nhdr",
+    { RampValues, "its data file '" + base + "-detached.raw' holds 100 bytes" });
+}
+
+TEST(RenderCLI, TruncatedLegacyVTKIsRefused)
+{
+  const std::string base = lamina_test::OutputPath("cli-hostile");
+  vtkNew<vtkStructuredPointsWriter> w;
+  w->SetInputData(MakeRamp());
+  w->SetFileName((base + ".vtk").c_str());
+  w->SetFileTypeToBinary();
+  ASSERT_EQ(w->Write(), 1);
+  ExpectRendered(base + ".vtk");
+  // Binary scalars cut short: 480 of the 960 bytes.
+  const std::string text = FileText(base + ".vtk");
+  const size_t data = text.find('\n', text.find("LOOKUP_TABLE")) + 1;
+  Cut(base + ".vtk", base + "-half.vtk", data + 480);
+  ExpectRefused(base + "-half.vtk",
+    { RampFloat, "the file holds 480 bytes after its " + std::to_string(data) + "-byte header" });
+  // Text: too few numbers for their bytes to hold them all, and too few in as many bytes (which
+  // the reader finds, with a warning only).
+  const std::string header = "# vtk DataFile Version 3.0\nramp\nASCII\nDATASET STRUCTURED_POINTS\n"
+                             "DIMENSIONS 12 5 4\nSPACING 1 1 1\nORIGIN 0 0 0\nPOINT_DATA 240\n"
+                             "SCALARS ramp float 1\nLOOKUP_TABLE default\n";
+  std::string full, few;
+  for (int i = 0; i < 240; ++i)
+  {
+    full += std::to_string(i % 29) + ".25 ";
+    few += i < 200 ? std::to_string(i % 29) + ".25 " : "";
+  }
+  WriteText(base + "-ascii.vtk", header + full);
+  ExpectRendered(base + "-ascii.vtk");
+  WriteText(base + "-ascii-short.vtk", header + "1 2 3\n");
+  ExpectRefused(base + "-ascii-short.vtk",
+    { RampFloat, "as 240 numbers in text, which take 479 bytes or more", "holds 6 bytes" });
+  WriteText(base + "-ascii-few.vtk", header + few);
+  ExpectRefused(base + "-ascii-few.vtk",
+    { "corrupt or truncated", RampFloat,
+      "the file holds " + std::to_string(few.size()) + " bytes" });
+  // POINT_DATA promising other than DIMENSIONS does.
+  std::string mismatch = header;
+  mismatch.replace(mismatch.find("POINT_DATA 240"), 14, "POINT_DATA 100000000000");
+  WriteText(base + "-mismatch.vtk", mismatch + full);
+  ExpectRefused(base + "-mismatch.vtk",
+    { "POINT_DATA 100000000000 is not the 240 points of its DIMENSIONS 12 5 4" });
+}

@@ -4,9 +4,12 @@
 // not match — and feeds it to vtkScalarTextureEncoder, the reference integrator and the slicing
 // mapper in both modes (a 16 x 16 EGL window made once), then writes the bytes as a volume file
 // of a chosen format and reads it through lamina-render's readers. Bad input must be reported,
-// never crash or overflow. Built with clang (-DLAMINA_FUZZ=ON, scripts/fuzz.sh), run for a
-// bounded time in CI on the seed corpus in Testing/Fuzz/corpus.
+// never crash or overflow; a file read must yield only data it holds (CheckRead aborts, so that
+// libFuzzer reports the input, when a read array is not its extent's size, or a promise of raw
+// data is more than the file's bytes). Built with clang (-DLAMINA_FUZZ=ON, scripts/fuzz.sh), run
+// for a bounded time in CI on the seed corpus in Testing/Fuzz/corpus.
 #include "LaminaScene.h"
+#include "LaminaVolumeChecks.h"
 #include "vtkHeadlessRenderWindowFactory.h"
 #include "vtkScalarTextureEncoder.h"
 #include "vtkTextureSliceVolumeMapper.h"
@@ -17,6 +20,7 @@
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
+#include "vtkLogger.h"
 #include "vtkNew.h"
 #include "vtkObject.h"
 #include "vtkPiecewiseFunction.h"
@@ -31,10 +35,12 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <string>
 #include <unistd.h>
+#include <vector>
 
 namespace
 {
@@ -68,6 +74,7 @@ struct Fixture
   Fixture()
   {
     vtkObject::GlobalWarningDisplayOff(); // bad input is reported: silence the reports
+    vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF); // ReadVolume's, which it captures
     this->Window = vtkHeadlessRenderWindowFactory::CreateRenderWindow();
     this->Window->SetSize(16, 16);
     this->Window->AddRenderer(this->Renderer);
@@ -87,6 +94,82 @@ Fixture& TheFixture()
 {
   static Fixture f;
   return f;
+}
+
+// A broken promise of the readers' checks: print it and abort, for libFuzzer to report.
+void Broken(const std::string& path, const std::string& what)
+{
+  std::fprintf(stderr, "FuzzVolume: %s: %s\n", path.c_str(), what.c_str());
+  std::abort();
+}
+
+uint64_t BytesFrom(const std::string& file, uint64_t offset, bool atEnd)
+{
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
+  const std::streamoff size = in.good() ? static_cast<std::streamoff>(in.tellg()) : 0;
+  const uint64_t bytes = size > 0 ? static_cast<uint64_t>(size) : 0;
+  return atEnd ? bytes : bytes - std::min(bytes, offset);
+}
+
+// What lamina-render does with a file: refuses it (exit 2) with a message naming it, or reads
+// a volume holding only data the file holds: every array its extent's size, every raw promise
+// within the file's bytes, no more values than bytes in a file of raw data, and a promise (a
+// header check) for each format whose reader lamina-render checks first.
+void CheckRead(const std::string& path, size_t size, vtkImageData* read,
+  const std::vector<lamina::DataPromise>& promises, const std::string& error)
+{
+  if (!read)
+  {
+    if (error.find(path) == std::string::npos)
+    {
+      Broken(path, "refused without naming the file: " + error);
+    }
+    return;
+  }
+  struct Side
+  {
+    vtkDataSetAttributes* Data;
+    vtkIdType Count;
+  };
+  for (const Side& side : { Side{ read->GetPointData(), read->GetNumberOfPoints() },
+         Side{ read->GetCellData(), read->GetNumberOfCells() } })
+  {
+    for (int i = 0; i < side.Data->GetNumberOfArrays(); ++i)
+    {
+      if (side.Data->GetAbstractArray(i)->GetNumberOfTuples() != side.Count)
+      {
+        Broken(path,
+          "an array of " + std::to_string(side.Data->GetAbstractArray(i)->GetNumberOfTuples()) +
+            " tuples for an extent of " + std::to_string(side.Count));
+      }
+    }
+  }
+  bool raw = !promises.empty();
+  for (const lamina::DataPromise& p : promises)
+  {
+    raw = raw && p.Encoding == lamina::DataPromise::Raw && p.DataFile == path;
+    if (p.Encoding == lamina::DataPromise::Raw &&
+      p.Bytes() > BytesFrom(p.DataFile, p.Offset, p.AtEnd))
+    {
+      Broken(path,
+        "read, though " + p.Subject + " promises " + p.Describe() + " and " + p.DataFile +
+          " holds " + std::to_string(BytesFrom(p.DataFile, p.Offset, p.AtEnd)));
+    }
+  }
+  vtkDataArray* scalars = read->GetPointData()->GetScalars();
+  scalars = scalars ? scalars : read->GetCellData()->GetScalars();
+  const uint64_t values = scalars ? static_cast<uint64_t>(scalars->GetNumberOfValues()) : 0;
+  if (raw && values > size)
+  {
+    Broken(path,
+      std::to_string(values) + " values read from a file of " + std::to_string(size) +
+        " bytes of raw data");
+  }
+  const std::string ext = path.substr(path.find_last_of('.'));
+  if (promises.empty() && (ext == ".mha" || ext == ".nii" || ext == ".nrrd"))
+  {
+    Broken(path, "read with no promise from its header");
+  }
 }
 
 const int Types[] = { VTK_CHAR, VTK_SIGNED_CHAR, VTK_UNSIGNED_CHAR, VTK_SHORT, VTK_UNSIGNED_SHORT,
@@ -185,8 +268,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     std::ofstream file(path, std::ios::binary);
     file.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   }
+  // As lamina-render reads it: the readers' reports shown (to ReadVolume, which captures them).
   std::string error;
-  vtkSmartPointer<vtkImageData> read = lamina::ReadVolume(path, error);
+  std::vector<lamina::DataPromise> promises;
+  vtkObject::GlobalWarningDisplayOn();
+  vtkSmartPointer<vtkImageData> read = lamina::ReadVolume(path, error, &promises);
+  vtkObject::GlobalWarningDisplayOff();
+  CheckRead(path, size, read, promises, error);
   std::remove(path.c_str());
   if (read)
   {
