@@ -179,10 +179,8 @@ TEST(RenderCLI, ReadsEveryFormat)
 TEST(RenderCLI, RealMRI)
 {
   const std::string mri = "/usr/share/mricron/templates/ch2.nii.gz";
-  if (!std::ifstream(mri).good())
-  {
-    GTEST_SKIP() << mri << " is missing (scripts/setup.sh installs mricron-data)";
-  }
+  // scripts/setup.sh installs mricron-data: a missing file is a broken set-up, not a skip.
+  ASSERT_TRUE(std::ifstream(mri).good()) << mri << " is missing: install mricron-data";
   const CommandResult r = RenderCLI("--mapper reference --size 48x48 --stats --azimuth 30 -o " +
     lamina_test::OutputPath("cli-ch2-reference.png") + " " + mri);
   ASSERT_EQ(r.Code, 0) << r.Err;
