@@ -9,6 +9,9 @@
 #include "vtkDoubleArray.h"
 #include "vtkImageData.h"
 #include "vtkImplicitFunction.h"
+#include "vtkLight.h"
+#include "vtkLightCollection.h"
+#include "vtkMath.h"
 #include "vtkMatrix3x3.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
@@ -23,6 +26,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -114,6 +118,10 @@ const GaussRule& Rule()
 
 // Transmittance below which a composite ray stops.
 constexpr double TransmittanceCutoff = 1e-15;
+// How far the shading may turn over one shaded sub-step (ShadingTurn) before it is halved.
+constexpr double ShadingTurnLimit = 0.5;
+// Points per shaded sub-step where the kinks that are not located exactly are looked for.
+constexpr int KinkScan = 8;
 // Largest opacity below 1 (used where an opaque node must not stop the ray).
 constexpr double AlmostOne = 1.0 - std::numeric_limits<double>::epsilon() / 2.0;
 
@@ -325,6 +333,38 @@ struct MultiClassifier
 };
 
 //------------------------------------------------------------------------------
+// One light as the shading sees it: world space, colours times the intensity.
+struct ShadeLight
+{
+  int Kind = 0; // 0 headlight (L = V), 1 directional, 2 positional
+  double Diffuse[3] = { 0.0, 0.0, 0.0 };
+  double Specular[3] = { 0.0, 0.0, 0.0 };
+  double ToLight[3] = { 0.0, 0.0, 0.0 };  // directional: unit vector towards the light
+  double Position[3] = { 0.0, 0.0, 0.0 }; // positional
+  double Spot[3] = { 0.0, 0.0, 0.0 };     // positional: unit direction it points in
+  double Atten[3] = { 1.0, 0.0, 0.0 };
+  bool Cone = false;
+  double ConeCos = -1.0;
+  double Exponent = 1.0;
+};
+
+// Blinn-Phong shading of composite / iso samples (see the class description).
+struct Shading
+{
+  bool On = false;
+  double Ka = 0.0;
+  double Kd = 0.0;
+  double Ks = 0.0;
+  double Power = 1.0;
+  bool TwoSided = true;
+  std::vector<ShadeLight> Lights;
+  double H[3] = { 1.0, 1.0, 1.0 }; // central-difference half-widths, index units
+  double G2W[9];                   // world gradient = G2W (row-major) * index gradient
+  bool MayClamp = false;           // whether the shaded colour can exceed 1
+  bool Positional = false;         // whether a light is positional
+};
+
+//------------------------------------------------------------------------------
 // Everything a ray needs, shared read-only by all threads.
 struct Scene
 {
@@ -354,6 +394,7 @@ struct Scene
   double NormLo = 0.0;
   double NormScale = 0.0;
   double AvgRange[2] = { 0.0, 0.0 };
+  Shading Sh;
 
   double Norm(double s) const { return (s - this->NormLo) * this->NormScale; }
 };
@@ -399,6 +440,237 @@ struct ImplicitSegment
     return this->Field->FunctionValue(x);
   }
 };
+
+//------------------------------------------------------------------------------
+// Value strides of the scene's field: points, or cells (dims - 1).
+void ValueStrides(const Scene& sc, vtkIdType stride[3])
+{
+  const int nx = sc.Dims[0];
+  const int ny = sc.Dims[1];
+  stride[0] = 1;
+  stride[1] = sc.CellData ? (nx - 1) : nx;
+  stride[2] =
+    sc.CellData ? static_cast<vtkIdType>(nx - 1) * (ny - 1) : static_cast<vtkIdType>(nx) * ny;
+}
+
+//------------------------------------------------------------------------------
+// A piece of a shaded ray: the scalar, and where the piece lies in field and world space.
+struct ShadedSegment
+{
+  CubicSegment S;
+  const Scene* Sc;
+  double Q0[3]; // field space: q(u) = Q0 + u DQ
+  double DQ[3];
+  double X0[3]; // world: x(u) = X0 + u DX
+  double DX[3];
+  double V[3]; // unit vector back along the ray (towards the eye)
+  // Nearest interpolation: the gradient is constant on the piece (taken at its middle, away
+  // from the planes where a central-difference point changes sample).
+  bool Fixed = false;
+  bool FixedValid = false;
+  double FixedG[3] = { 0.0, 0.0, 0.0 };
+  double Eval(double u) const { return this->S.Eval(u); }
+  double Derivative(double u) const { return this->S.Derivative(u); }
+  void At(double u, double q[3], double x[3]) const
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      q[k] = this->Q0[k] + u * this->DQ[k];
+      x[k] = this->X0[k] + u * this->DX[k];
+    }
+  }
+};
+
+//------------------------------------------------------------------------------
+// The interpolated field of one-component image data at field-space point q (point-index
+// coordinates), clamped to the volume as a clamp-to-edge texture, with the ray walker's
+// interpolation (trilinear between points or cell centres, or nearest). NaN where a sample it
+// uses is not finite.
+double FieldAt(const Scene& sc, const double q[3])
+{
+  const int* n = sc.Dims;
+  vtkIdType stride[3];
+  ValueStrides(sc, stride);
+  vtkIdType i0[3];
+  vtkIdType i1[3];
+  double f[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    const double x = FiniteClamp(q[k], n[k] - 1.0);
+    int c0;
+    int c1;
+    f[k] = 0.0;
+    if (!sc.Linear)
+    {
+      const double fi = sc.CellData ? std::floor(x) : std::floor(x + 0.5);
+      c0 = c1 = static_cast<int>(FiniteClamp(fi, sc.CellData ? n[k] - 2.0 : n[k] - 1.0));
+    }
+    else if (!sc.CellData)
+    {
+      c0 = static_cast<int>(FiniteClamp(std::floor(x), n[k] - 2.0));
+      c1 = c0 + 1;
+      f[k] = std::min(std::max(x - c0, 0.0), 1.0);
+    }
+    else if (n[k] - 1 >= 2)
+    {
+      c0 = static_cast<int>(FiniteClamp(std::floor(x - 0.5), n[k] - 3.0));
+      c1 = c0 + 1;
+      f[k] = std::min(std::max(x - (c0 + 0.5), 0.0), 1.0);
+    }
+    else
+    {
+      c0 = c1 = 0;
+    }
+    i0[k] = c0 * stride[k];
+    i1[k] = c1 * stride[k];
+  }
+  double v[8];
+  for (int c = 0; c < 8; ++c)
+  {
+    v[c] =
+      sc.Values[((c & 1) ? i1[0] : i0[0]) + ((c & 2) ? i1[1] : i0[1]) + ((c & 4) ? i1[2] : i0[2])];
+    if (!IsFinite(v[c]))
+    {
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  double e[4];
+  for (int c = 0; c < 4; ++c)
+  {
+    e[c] = v[2 * c] + (v[2 * c + 1] - v[2 * c]) * f[0];
+  }
+  const double y0 = e[0] + (e[1] - e[0]) * f[1];
+  const double y1 = e[2] + (e[3] - e[2]) * f[1];
+  return y0 + (y1 - y0) * f[2];
+}
+
+// The world gradient at field-space point q by central differences of half-width H[i] along
+// each index axis (VTK's ray caster's gradient); false where it is 0 or not finite.
+bool WorldGradient(const Scene& sc, const double q[3], double g[3])
+{
+  const Shading& sh = sc.Sh;
+  double gi[3];
+  for (int i = 0; i < 3; ++i)
+  {
+    double p[3] = { q[0], q[1], q[2] };
+    p[i] = q[i] + sh.H[i];
+    const double up = FieldAt(sc, p);
+    p[i] = q[i] - sh.H[i];
+    const double down = FieldAt(sc, p);
+    gi[i] = (up - down) / (2.0 * sh.H[i]);
+  }
+  for (int j = 0; j < 3; ++j)
+  {
+    g[j] = sh.G2W[3 * j] * gi[0] + sh.G2W[3 * j + 1] * gi[1] + sh.G2W[3 * j + 2] * gi[2];
+  }
+  const double g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+  return g2 > 0.0 && IsFinite(g2);
+}
+
+// The world gradient along a shaded piece at u (q = its field-space point).
+bool PieceGradient(const ShadedSegment& seg, const double q[3], double g[3])
+{
+  if (seg.Fixed)
+  {
+    std::copy(seg.FixedG, seg.FixedG + 3, g);
+    return seg.FixedValid;
+  }
+  return WorldGradient(*seg.Sc, q, g);
+}
+
+// The unit vector from world point x towards light l (v: towards the eye) and the light's
+// attenuation there (distance and spot cone; 1 for headlights and directional lights).
+void LightVector(const ShadeLight& l, const double x[3], const double v[3], double L[3], double& a)
+{
+  a = 1.0;
+  if (l.Kind == 0)
+  {
+    std::copy(v, v + 3, L);
+    return;
+  }
+  if (l.Kind == 1)
+  {
+    std::copy(l.ToLight, l.ToLight + 3, L);
+    return;
+  }
+  double d[3] = { l.Position[0] - x[0], l.Position[1] - x[1], l.Position[2] - x[2] };
+  const double dist = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  for (int k = 0; k < 3; ++k)
+  {
+    L[k] = dist > 0.0 ? d[k] / dist : v[k];
+  }
+  a = 1.0 / std::max(l.Atten[0] + l.Atten[1] * dist + l.Atten[2] * dist * dist, 1e-30);
+  if (l.Cone)
+  {
+    const double cd = -(L[0] * l.Spot[0] + L[1] * l.Spot[1] + L[2] * l.Spot[2]);
+    a = cd >= l.ConeCos ? a * std::pow(std::max(cd, 0.0), l.Exponent) : 0.0;
+  }
+}
+
+// The shaded colour before the clamp, for colour c at world point x, world gradient g
+// (hasG false: no normal, ambient only), view vector v.
+void ShadeRaw(const Shading& sh, bool hasG, const double g[3], const double x[3], const double v[3],
+  const double c[3], double out[3])
+{
+  double n[3] = { 0.0, 0.0, 0.0 };
+  if (hasG)
+  {
+    const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    for (int k = 0; k < 3; ++k)
+    {
+      n[k] = g[k] / len;
+    }
+  }
+  double diff[3] = { 0.0, 0.0, 0.0 };
+  double spec[3] = { 0.0, 0.0, 0.0 };
+  for (const ShadeLight& l : sh.Lights)
+  {
+    double L[3];
+    double a;
+    LightVector(l, x, v, L, a);
+    double h[3] = { L[0] + v[0], L[1] + v[1], L[2] + v[2] };
+    const double hl = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+    double nl = n[0] * L[0] + n[1] * L[1] + n[2] * L[2];
+    double nh = hl > 0.0 ? (n[0] * h[0] + n[1] * h[1] + n[2] * h[2]) / hl : 0.0;
+    if (sh.TwoSided)
+    {
+      nl = std::fabs(nl);
+      nh = std::fabs(nh);
+    }
+    const double fd = nl > 0.0 ? a * nl : 0.0;
+    const double fs = nh > 0.0 ? a * std::pow(nh, sh.Power) : 0.0;
+    for (int k = 0; k < 3; ++k)
+    {
+      diff[k] += fd * l.Diffuse[k];
+      spec[k] += fs * l.Specular[k];
+    }
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    out[k] = sh.Ka * c[k] + sh.Kd * c[k] * diff[k] + sh.Ks * spec[k];
+  }
+}
+
+// c shaded at u along a shaded piece (in place); unshaded pieces keep their colour.
+template <class Seg>
+inline void ShadeNode(const Seg&, double, double[3])
+{
+}
+
+inline void ShadeNode(const ShadedSegment& seg, double u, double c[3])
+{
+  double q[3];
+  double x[3];
+  double g[3];
+  seg.At(u, q, x);
+  const bool hasG = PieceGradient(seg, q, g);
+  double raw[3];
+  ShadeRaw(seg.Sc->Sh, hasG, g, x, seg.V, c, raw);
+  for (int k = 0; k < 3; ++k)
+  {
+    c[k] = raw[k] > 0.0 ? (raw[k] < 1.0 ? raw[k] : 1.0) : 0.0;
+  }
+}
 
 //------------------------------------------------------------------------------
 // Root of s(u) = v on [a, b] where s(a) - v and s(b) - v have opposite signs and s is monotone:
@@ -567,11 +839,13 @@ private:
   void TraceImage(const double p0[3], const double d[3], double tin, double tout);
   void TraceImplicit(const double p0[3], const double d[3], double tin, double tout);
 
-  void ConstantPiece(double s, double len);
+  void ConstantPiece(double s, double len, double t0);
   void CubicPiece(const CubicSegment& seg, double len, double t0);
   void PieceCuts(const CubicSegment& seg);
   void MultiConstantPiece(const double* s, double len);
   void MultiCubicPiece(const MultiSegment& seg, double len);
+  void MultiTrilinearPiece(const vtkIdType i0[3], const vtkIdType i1[3], const double fa[3],
+    const double fd[3], double len);
 
   template <class Seg>
   bool OpaqueAt(const Seg& seg, double u);
@@ -581,12 +855,34 @@ private:
   template <class Seg>
   void CompositeStep(const Seg& seg, double ua, double ub, double len, int depth, bool allowOpaque);
   template <class Seg>
+  int ClassifyNodes(
+    const Seg& seg, double ua, double du, bool allowOpaque, double mu[NQ], double c[NQ][3]);
+  template <class Seg>
+  void OpaqueInStep(const Seg& seg, double ua, double du, int firstOpaque, double len, int depth);
+  template <class Seg>
   void IntensityStep(const Seg& seg, double ua, double ub, double len);
   template <class Seg>
   void SmoothSpan(const Seg& seg, double ua, double ub, double len);
 
-  void IsoComposite(double v);
+  void IsoComposite(double v, double t = 0.0);
   void UpdateExtremum(double s);
+
+  // shading (image data): the ray in world and field space, as Trace / TraceImage see it
+  double RayW0[3];
+  double RayWD[3];
+  double RayF0[3];
+  double RayFD[3];
+  std::vector<double> KinkA; // sampled kink functions at a sub-step's start (ShadedSpan)
+  std::vector<double> KinkCuts;
+  void ShadedPiece(const CubicSegment& seg, double t0, double t1);
+  void ShadedSpan(const ShadedSegment& seg, double ua, double ub, double len);
+  void ShadedStep(const ShadedSegment& seg, double ua, double ub, double len, int depth);
+  void KinkValues(const ShadedSegment& seg, double u, std::vector<double>& k) const;
+  double KinkRoot(const ShadedSegment& seg, size_t i, double lo, double hi, bool negativeLo) const;
+  void KinkPair(const ShadedSegment& seg, size_t i, double lo, double hi, double y0, double y1,
+    double y2, std::vector<double>& roots) const;
+  std::vector<std::vector<double>> KinkScanValues;
+  void ShadeAt(double t, double c[3]) const;
 };
 
 //------------------------------------------------------------------------------
@@ -620,6 +916,10 @@ void RayWalker::Trace(const double origin[3], const double dir[3], double tmax, 
       m[4 * k] * origin[0] + m[4 * k + 1] * origin[1] + m[4 * k + 2] * origin[2] + m[4 * k + 3];
     d[k] = m[4 * k] * dir[0] + m[4 * k + 1] * dir[1] + m[4 * k + 2] * dir[2];
   }
+  std::copy(origin, origin + 3, this->RayW0);
+  std::copy(dir, dir + 3, this->RayWD);
+  std::copy(p0, p0 + 3, this->RayF0);
+  std::copy(d, d + 3, this->RayFD);
 
   // Clip [0, tmax] to the field-space box (slab method).
   double tin = 0.0;
@@ -728,6 +1028,113 @@ void RayWalker::Trace(const double origin[3], const double dir[3], double tmax, 
 }
 
 //------------------------------------------------------------------------------
+// Appends to cuts the ray parameters t in (tin, tout) where p0[k] + d[k] t = m + shift for an
+// integer m (d[k] != 0): the planes of one axis where the interpolant changes form.
+void AppendPlaneCuts(const double p0[3], const double d[3], double tin, double tout, int k,
+  double shift, std::vector<double>& cuts)
+{
+  const double pa = p0[k] + d[k] * tin;
+  const double pb = p0[k] + d[k] * tout;
+  const double lo = std::min(pa, pb) - shift;
+  const double hi = std::max(pa, pb) - shift;
+  for (double mm = std::floor(lo) + 1.0; mm < hi; mm += 1.0)
+  {
+    const double t = (mm + shift - p0[k]) / d[k];
+    if (t > tin && t < tout)
+    {
+      cuts.push_back(t);
+    }
+  }
+}
+
+// The trilinear cell of a piece [t0, t1] of the field-space ray p0 + d t (tm its midpoint):
+// per axis the two sample offsets (i0, i1: index times stride) and the weight of the second,
+// fa + fd u for u in [0, 1].
+void TrilinearCell(const Scene& sc, const vtkIdType stride[3], const double p0[3],
+  const double d[3], double t0, double t1, double tm, vtkIdType i0[3], vtkIdType i1[3],
+  double fa[3], double fd[3])
+{
+  const int* n = sc.Dims;
+  for (int k = 0; k < 3; ++k)
+  {
+    const double pm = p0[k] + d[k] * tm;
+    double base;
+    int c0;
+    int c1;
+    if (!sc.CellData)
+    {
+      c0 = static_cast<int>(FiniteClamp(std::floor(pm), n[k] - 2.0));
+      c1 = c0 + 1;
+      base = c0;
+    }
+    else
+    {
+      const int nc = n[k] - 1;
+      if (nc >= 2)
+      {
+        c0 = static_cast<int>(FiniteClamp(std::floor(pm - 0.5), nc - 2.0));
+        c1 = c0 + 1;
+      }
+      else
+      {
+        c0 = c1 = 0;
+      }
+      base = c0 + 0.5;
+    }
+    double f0 = p0[k] + d[k] * t0 - base;
+    double f1 = p0[k] + d[k] * t1 - base;
+    f0 = std::min(std::max(f0, 0.0), 1.0);
+    f1 = std::min(std::max(f1, 0.0), 1.0);
+    if (c0 == c1)
+    {
+      f0 = f1 = 0.0;
+    }
+    i0[k] = c0 * stride[k];
+    i1[k] = c1 * stride[k];
+    fa[k] = f0;
+    fd[k] = f1 - f0;
+  }
+}
+
+// The trilinear interpolant of the corner values v along a piece, as a cubic in u: nested
+// lerps as polynomials in u, x (linear), y (quadratic), z (cubic); the weight of the upper
+// sample along axis k is fa[k] + fd[k] u.
+void BuildCubic(const double fa[3], const double fd[3], const double v[8], CubicSegment& seg)
+{
+  double ex[4][2];
+  for (int bc = 0; bc < 4; ++bc)
+  {
+    const double lo = v[2 * bc];
+    const double hi = v[2 * bc + 1];
+    ex[bc][0] = lo + (hi - lo) * fa[0];
+    ex[bc][1] = (hi - lo) * fd[0];
+  }
+  double gy[2][3];
+  for (int c = 0; c < 2; ++c)
+  {
+    const double* lo = ex[2 * c];
+    const double* hi = ex[2 * c + 1];
+    const double w0 = fa[1];
+    const double w1 = fd[1];
+    // lo + (hi - lo) * (w0 + w1 u)
+    const double d0 = hi[0] - lo[0];
+    const double d1 = hi[1] - lo[1];
+    gy[c][0] = lo[0] + d0 * w0;
+    gy[c][1] = lo[1] + d1 * w0 + d0 * w1;
+    gy[c][2] = d1 * w1;
+  }
+  const double w0 = fa[2];
+  const double w1 = fd[2];
+  const double d0 = gy[1][0] - gy[0][0];
+  const double d1 = gy[1][1] - gy[0][1];
+  const double d2 = gy[1][2] - gy[0][2];
+  seg.C[0] = gy[0][0] + d0 * w0;
+  seg.C[1] = gy[0][1] + d1 * w0 + d0 * w1;
+  seg.C[2] = gy[0][2] + d2 * w0 + d1 * w1;
+  seg.C[3] = d2 * w1;
+}
+
+//------------------------------------------------------------------------------
 // Image data: split the ray where the interpolant changes form, one piece per cell (trilinear)
 // or per nearest sample, and integrate each piece.
 void RayWalker::TraceImage(const double p0[3], const double d[3], double tin, double tout)
@@ -738,38 +1145,26 @@ void RayWalker::TraceImage(const double p0[3], const double d[3], double tin, do
   std::vector<double>& cuts = this->Cuts;
   cuts.clear();
   cuts.push_back(tin);
+  // Shaded composite: also where a central-difference point x +- H_k e_k crosses such a plane.
+  const bool shaded = sc.Sh.On && sc.Mode == vtkVolumeMapper::COMPOSITE_BLEND;
   for (int k = 0; k < 3; ++k)
   {
-    if (d[k] == 0.0)
+    if (d[k] != 0.0)
     {
-      continue;
-    }
-    const double pa = p0[k] + d[k] * tin;
-    const double pb = p0[k] + d[k] * tout;
-    const double lo = std::min(pa, pb) - offset;
-    const double hi = std::max(pa, pb) - offset;
-    for (double mm = std::floor(lo) + 1.0; mm < hi; mm += 1.0)
-    {
-      const double t = (mm + offset - p0[k]) / d[k];
-      if (t > tin && t < tout)
+      AppendPlaneCuts(p0, d, tin, tout, k, offset, cuts);
+      if (shaded)
       {
-        cuts.push_back(t);
+        AppendPlaneCuts(p0, d, tin, tout, k, offset + sc.Sh.H[k], cuts);
+        AppendPlaneCuts(p0, d, tin, tout, k, offset - sc.Sh.H[k], cuts);
       }
     }
   }
   std::sort(cuts.begin() + 1, cuts.end());
   cuts.push_back(tout);
 
-  const int nx = sc.Dims[0];
-  const int ny = sc.Dims[1];
-  const int nz = sc.Dims[2];
-  const int n[3] = { nx, ny, nz };
-  // Value strides: points, or cells (dims - 1).
-  const vtkIdType sx = 1;
-  const vtkIdType sy = sc.CellData ? (nx - 1) : nx;
-  const vtkIdType sz =
-    sc.CellData ? static_cast<vtkIdType>(nx - 1) * (ny - 1) : static_cast<vtkIdType>(nx) * ny;
-  const vtkIdType stride[3] = { sx, sy, sz };
+  const int n[3] = { sc.Dims[0], sc.Dims[1], sc.Dims[2] };
+  vtkIdType stride[3];
+  ValueStrides(sc, stride);
 
   const size_t npieces = cuts.size() - 1;
   for (size_t q = 0; q < npieces && !this->Done; ++q)
@@ -797,9 +1192,13 @@ void RayWalker::TraceImage(const double p0[3], const double d[3], double tin, do
       {
         this->MultiConstantPiece(sc.Values + id * sc.NComp, len);
       }
+      else if (shaded)
+      {
+        this->ShadedPiece(CubicSegment{ { sc.Values[id], 0.0, 0.0, 0.0 } }, t0, t1);
+      }
       else
       {
-        this->ConstantPiece(sc.Values[id], len);
+        this->ConstantPiece(sc.Values[id], len, t0);
       }
       continue;
     }
@@ -809,120 +1208,10 @@ void RayWalker::TraceImage(const double p0[3], const double d[3], double tin, do
     vtkIdType i1[3];
     double fa[3];
     double fd[3];
-    for (int k = 0; k < 3; ++k)
-    {
-      const double pm = p0[k] + d[k] * tm;
-      double base;
-      int c0;
-      int c1;
-      if (!sc.CellData)
-      {
-        c0 = static_cast<int>(FiniteClamp(std::floor(pm), n[k] - 2.0));
-        c1 = c0 + 1;
-        base = c0;
-      }
-      else
-      {
-        const int nc = n[k] - 1;
-        if (nc >= 2)
-        {
-          c0 = static_cast<int>(FiniteClamp(std::floor(pm - 0.5), nc - 2.0));
-          c1 = c0 + 1;
-        }
-        else
-        {
-          c0 = c1 = 0;
-        }
-        base = c0 + 0.5;
-      }
-      double f0 = p0[k] + d[k] * t0 - base;
-      double f1 = p0[k] + d[k] * t1 - base;
-      f0 = std::min(std::max(f0, 0.0), 1.0);
-      f1 = std::min(std::max(f1, 0.0), 1.0);
-      if (c0 == c1)
-      {
-        f0 = f1 = 0.0;
-      }
-      i0[k] = c0 * stride[k];
-      i1[k] = c1 * stride[k];
-      fa[k] = f0;
-      fd[k] = f1 - f0;
-    }
-    // The trilinear interpolant of the corner values v along the piece, as a cubic in u.
-    auto buildCubic = [&fa, &fd](const double v[8], CubicSegment& seg)
-    {
-      // Nested lerps as polynomials in u: x (linear), y (quadratic), z (cubic).
-      // weight of the upper sample along axis k: fa[k] + fd[k] u.
-      double ex[4][2];
-      for (int bc = 0; bc < 4; ++bc)
-      {
-        const double lo = v[2 * bc];
-        const double hi = v[2 * bc + 1];
-        ex[bc][0] = lo + (hi - lo) * fa[0];
-        ex[bc][1] = (hi - lo) * fd[0];
-      }
-      double gy[2][3];
-      for (int c = 0; c < 2; ++c)
-      {
-        const double* lo = ex[2 * c];
-        const double* hi = ex[2 * c + 1];
-        const double w0 = fa[1];
-        const double w1 = fd[1];
-        // lo + (hi - lo) * (w0 + w1 u)
-        const double d0 = hi[0] - lo[0];
-        const double d1 = hi[1] - lo[1];
-        gy[c][0] = lo[0] + d0 * w0;
-        gy[c][1] = lo[1] + d1 * w0 + d0 * w1;
-        gy[c][2] = d1 * w1;
-      }
-      {
-        const double w0 = fa[2];
-        const double w1 = fd[2];
-        const double d0 = gy[1][0] - gy[0][0];
-        const double d1 = gy[1][1] - gy[0][1];
-        const double d2 = gy[1][2] - gy[0][2];
-        seg.C[0] = gy[0][0] + d0 * w0;
-        seg.C[1] = gy[0][1] + d1 * w0 + d0 * w1;
-        seg.C[2] = gy[0][2] + d2 * w0 + d1 * w1;
-        seg.C[3] = d2 * w1;
-      }
-    };
+    TrilinearCell(sc, stride, p0, d, t0, t1, tm, i0, i1, fa, fd);
     if (sc.NComp > 1)
     {
-      const int nc = sc.NComp;
-      const bool independent = this->MCl->Kind == MultiIndependent;
-      MultiSegment mseg;
-      mseg.N = nc;
-      bool any = false;
-      bool all = true;
-      for (int comp = 0; comp < nc; ++comp)
-      {
-        double v[8];
-        bool finite = true;
-        for (int c = 0; c < 8; ++c)
-        {
-          const vtkIdType id =
-            ((c & 1) ? i1[0] : i0[0]) + ((c & 2) ? i1[1] : i0[1]) + ((c & 4) ? i1[2] : i0[2]);
-          v[c] = sc.Values[id * nc + comp];
-          finite = finite && IsFinite(v[c]);
-        }
-        if (finite)
-        {
-          buildCubic(v, mseg.S[comp]);
-          any = true;
-        }
-        else
-        {
-          // A component with a non-finite corner is transparent in this cell.
-          mseg.S[comp].C[0] = std::numeric_limits<double>::quiet_NaN();
-          mseg.S[comp].C[1] = mseg.S[comp].C[2] = mseg.S[comp].C[3] = 0.0;
-          all = false;
-        }
-      }
-      if (independent ? any : all)
-      {
-        this->MultiCubicPiece(mseg, len);
-      }
+      this->MultiTrilinearPiece(i0, i1, fa, fd, len);
       continue;
     }
     double v[8];
@@ -940,14 +1229,63 @@ void RayWalker::TraceImage(const double p0[3], const double d[3], double tin, do
       continue;
     }
     CubicSegment seg;
-    buildCubic(v, seg);
-    this->CubicPiece(seg, len, t0);
+    BuildCubic(fa, fd, v, seg);
+    if (shaded)
+    {
+      this->ShadedPiece(seg, t0, t1);
+    }
+    else
+    {
+      this->CubicPiece(seg, len, t0);
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+// Multi-component, trilinear: the cubic of every component along the piece (a component with a
+// non-finite corner is transparent in this cell), integrated by MultiCubicPiece.
+void RayWalker::MultiTrilinearPiece(
+  const vtkIdType i0[3], const vtkIdType i1[3], const double fa[3], const double fd[3], double len)
+{
+  const Scene& sc = this->Sc;
+  const int nc = sc.NComp;
+  const bool independent = this->MCl->Kind == MultiIndependent;
+  MultiSegment mseg;
+  mseg.N = nc;
+  bool any = false;
+  bool all = true;
+  for (int comp = 0; comp < nc; ++comp)
+  {
+    double v[8];
+    bool finite = true;
+    for (int c = 0; c < 8; ++c)
+    {
+      const vtkIdType id =
+        ((c & 1) ? i1[0] : i0[0]) + ((c & 2) ? i1[1] : i0[1]) + ((c & 4) ? i1[2] : i0[2]);
+      v[c] = sc.Values[id * nc + comp];
+      finite = finite && IsFinite(v[c]);
+    }
+    if (finite)
+    {
+      BuildCubic(fa, fd, v, mseg.S[comp]);
+      any = true;
+    }
+    else
+    {
+      mseg.S[comp].C[0] = std::numeric_limits<double>::quiet_NaN();
+      mseg.S[comp].C[1] = mseg.S[comp].C[2] = mseg.S[comp].C[3] = 0.0;
+      all = false;
+    }
+  }
+  if (independent ? any : all)
+  {
+    this->MultiCubicPiece(mseg, len);
   }
 }
 
 //------------------------------------------------------------------------------
 // A piece where the scalar is constant (nearest interpolation): exact in every mode.
-void RayWalker::ConstantPiece(double s, double len)
+void RayWalker::ConstantPiece(double s, double len, double t0)
 {
   const Scene& sc = this->Sc;
   if (!IsFinite(s))
@@ -983,7 +1321,7 @@ void RayWalker::ConstantPiece(double s, double len)
           {
             if (iso[i] > this->PrevS && iso[i] <= s)
             {
-              this->IsoComposite(iso[i]);
+              this->IsoComposite(iso[i], t0);
             }
           }
         }
@@ -993,7 +1331,7 @@ void RayWalker::ConstantPiece(double s, double len)
           {
             if (iso[i] > s && iso[i] <= this->PrevS)
             {
-              this->IsoComposite(iso[i]);
+              this->IsoComposite(iso[i], t0);
             }
           }
         }
@@ -1175,6 +1513,7 @@ void RayWalker::OpaqueColorAt(const Seg& seg, double u, double c[3])
   else
   {
     this->Cl.Rgb(seg.Eval(u), c);
+    ShadeNode(seg, u, c);
   }
 }
 
@@ -1276,7 +1615,7 @@ void RayWalker::CubicPiece(const CubicSegment& seg, double len, double t0)
         { return x.first < y.first; });
       for (size_t i = 0; i < cr.size() && !this->Done; ++i)
       {
-        this->IsoComposite(cr[i].second);
+        this->IsoComposite(cr[i].second, cr[i].first);
       }
       this->PrevValid = true;
       this->PrevS = seg.Eval(1.0);
@@ -1330,21 +1669,13 @@ void RayWalker::SmoothSpan(const Seg& seg, double ua, double ub, double len)
 }
 
 //------------------------------------------------------------------------------
-// Emission-absorption over [ua, ub] (u of a piece of world length len) with the 8-point rule.
+// The extinction and colour at the 8 nodes of [ua, ua + du]; returns the first node where the
+// ray is opaque (allowOpaque), else -1 (mu and c are then set at every node).
 template <class Seg>
-void RayWalker::CompositeStep(
-  const Seg& seg, double ua, double ub, double len, int depth, bool allowOpaque)
+int RayWalker::ClassifyNodes(
+  const Seg& seg, double ua, double du, bool allowOpaque, double mu[NQ], double c[NQ][3])
 {
-  if (this->Done || !(ub > ua))
-  {
-    return;
-  }
   const GaussRule& R = Rule();
-  const double du = ub - ua;
-  const double l = du * len;
-  double mu[NQ];
-  double c[NQ][3];
-  int firstOpaque = -1;
   for (int i = 0; i < NQ; ++i)
   {
     if constexpr (std::is_same<Seg, MultiSegment>::value)
@@ -1354,8 +1685,7 @@ void RayWalker::CompositeStep(
       ++this->Samples;
       if (this->MCl->Classify(sv, allowOpaque, mu[i], c[i]) == 2)
       {
-        firstOpaque = i;
-        break;
+        return i;
       }
     }
     else
@@ -1377,59 +1707,86 @@ void RayWalker::CompositeStep(
       {
         if (allowOpaque)
         {
-          firstOpaque = i;
-          break;
+          return i;
         }
         a = AlmostOne;
       }
       mu[i] = -std::log1p(-a) * this->Sc.InvUnit;
       this->Cl.Rgb(s, c[i]);
+      ShadeNode(seg, ua + du * R.X[i], c[i]);
     }
   }
+  return -1;
+}
 
+// The ray becomes opaque inside [ua, ub] (first at node firstOpaque): find where alpha first
+// reaches 1, integrate up to there and deposit the remaining transmittance.
+template <class Seg>
+void RayWalker::OpaqueInStep(
+  const Seg& seg, double ua, double du, int firstOpaque, double len, int depth)
+{
+  const GaussRule& R = Rule();
+  double lo = ua;
+  double hi = ua + du * R.X[firstOpaque];
+  if (this->OpaqueAt(seg, lo))
+  {
+    hi = lo;
+  }
+  else
+  {
+    for (int iter = 0; iter < 64; ++iter)
+    {
+      const double mid = 0.5 * (lo + hi);
+      if (mid <= lo || mid >= hi)
+      {
+        break;
+      }
+      if (this->OpaqueAt(seg, mid))
+      {
+        hi = mid;
+      }
+      else
+      {
+        lo = mid;
+      }
+    }
+  }
+  if (hi > ua)
+  {
+    this->CompositeStep(seg, ua, hi, len, depth, false);
+  }
+  if (!this->Done)
+  {
+    double ch[3];
+    this->OpaqueColorAt(seg, hi, ch);
+    for (int k = 0; k < 3; ++k)
+    {
+      this->I[k] += this->T * ch[k];
+    }
+    this->T = 0.0;
+    this->Done = true;
+  }
+}
+
+//------------------------------------------------------------------------------
+// Emission-absorption over [ua, ub] (u of a piece of world length len) with the 8-point rule.
+template <class Seg>
+void RayWalker::CompositeStep(
+  const Seg& seg, double ua, double ub, double len, int depth, bool allowOpaque)
+{
+  if (this->Done || !(ub > ua))
+  {
+    return;
+  }
+  const GaussRule& R = Rule();
+  const double du = ub - ua;
+  const double l = du * len;
+  double mu[NQ];
+  double c[NQ][3];
+  const int firstOpaque = this->ClassifyNodes(seg, ua, du, allowOpaque, mu, c);
   if (firstOpaque >= 0)
   {
-    // The ray becomes opaque inside this step: find where alpha first reaches 1.
-    double lo = ua;
-    double hi = ua + du * R.X[firstOpaque];
-    if (this->OpaqueAt(seg, lo))
-    {
-      hi = lo;
-    }
-    else
-    {
-      for (int iter = 0; iter < 64; ++iter)
-      {
-        const double mid = 0.5 * (lo + hi);
-        if (mid <= lo || mid >= hi)
-        {
-          break;
-        }
-        if (this->OpaqueAt(seg, mid))
-        {
-          hi = mid;
-        }
-        else
-        {
-          lo = mid;
-        }
-      }
-    }
-    if (hi > ua)
-    {
-      this->CompositeStep(seg, ua, hi, len, depth, false);
-    }
-    if (!this->Done)
-    {
-      double ch[3];
-      this->OpaqueColorAt(seg, hi, ch);
-      for (int k = 0; k < 3; ++k)
-      {
-        this->I[k] += this->T * ch[k];
-      }
-      this->T = 0.0;
-      this->Done = true;
-    }
+    this->OpaqueInStep(seg, ua, du, firstOpaque, len, depth);
     return;
   }
 
@@ -1554,7 +1911,7 @@ void RayWalker::IntensityStep(const Seg& seg, double ua, double ub, double len)
 }
 
 //------------------------------------------------------------------------------
-void RayWalker::IsoComposite(double v)
+void RayWalker::IsoComposite(double v, double t)
 {
   const double a = this->Cl.Alpha(v);
   ++this->Samples;
@@ -1564,6 +1921,10 @@ void RayWalker::IsoComposite(double v)
   }
   double c[3];
   this->Cl.Rgb(v, c);
+  if (this->Sc.Sh.On)
+  {
+    this->ShadeAt(t, c); // lit at the crossing itself
+  }
   const double w = (1.0 - this->A) * a;
   for (int k = 0; k < 3; ++k)
   {
@@ -1575,6 +1936,394 @@ void RayWalker::IsoComposite(double v)
     this->A = 1.0;
     this->Done = true;
   }
+}
+
+//------------------------------------------------------------------------------
+// The cubic through (u[j], y[j]), j = 0..3 (distinct u), as monomial coefficients.
+void FitCubic(const double u[4], const double y[4], double c[4])
+{
+  // Newton's divided differences, then expanded.
+  double a[4] = { y[0], y[1], y[2], y[3] };
+  for (int level = 1; level < 4; ++level)
+  {
+    for (int j = 3; j >= level; --j)
+    {
+      a[j] = (a[j] - a[j - 1]) / (u[j] - u[j - level]);
+    }
+  }
+  c[0] = a[3];
+  c[1] = c[2] = c[3] = 0.0;
+  int degree = 0;
+  for (int j = 2; j >= 0; --j)
+  {
+    // c = c * (x - u[j]) + a[j]
+    for (int k = degree + 1; k > 0; --k)
+    {
+      c[k] = c[k - 1] - u[j] * c[k];
+    }
+    c[0] = -u[j] * c[0] + a[j];
+    ++degree;
+  }
+}
+
+// Appends to cuts the u in (0, 1) where N.L or N.H changes sign along the shaded piece for the
+// lights whose L and H are constant along the ray (headlights, directional lights): the world
+// gradient is a cubic vector on the piece (every central-difference point stays in one cell),
+// found from four samples, so each of these is a cubic.
+void AppendLightRoots(const ShadedSegment& seg, std::vector<double>& cuts)
+{
+  static const std::vector<double> zero{ 0.0 };
+  const double u[4] = { 0.125, 0.375, 0.625, 0.875 };
+  double g[3][4];
+  for (int j = 0; j < 4; ++j)
+  {
+    double q[3];
+    double x[3];
+    double gj[3];
+    seg.At(u[j], q, x);
+    PieceGradient(seg, q, gj);
+    for (int k = 0; k < 3; ++k)
+    {
+      if (!IsFinite(gj[k]))
+      {
+        return; // a stencil value is not finite: no normal to follow
+      }
+      g[k][j] = gj[k];
+    }
+  }
+  double gc[3][4];
+  for (int k = 0; k < 3; ++k)
+  {
+    FitCubic(u, g[k], gc[k]);
+  }
+  for (const ShadeLight& l : seg.Sc->Sh.Lights)
+  {
+    if (l.Kind == 2)
+    {
+      continue;
+    }
+    const double* L = l.Kind == 0 ? seg.V : l.ToLight;
+    const double lv[3] = { L[0] + seg.V[0], L[1] + seg.V[1], L[2] + seg.V[2] };
+    for (const double* w : { L, lv })
+    {
+      CubicSegment kink;
+      for (int i = 0; i < 4; ++i)
+      {
+        kink.C[i] = w[0] * gc[0][i] + w[1] * gc[1][i] + w[2] * gc[2][i];
+      }
+      AppendBreakRoots(kink, zero, cuts);
+      if (l.Kind == 0)
+      {
+        break; // H = L
+      }
+    }
+  }
+}
+
+// The functions whose sign changes are the shaded colour's kinks that are not located exactly
+// (AppendLightRoots): N.L and N.H of the positional lights and the edges of their cones, and
+// c' - 1 per channel where the clamp may act.
+void RayWalker::KinkValues(const ShadedSegment& seg, double u, std::vector<double>& k) const
+{
+  const Shading& sh = this->Sc.Sh;
+  k.clear();
+  double q[3];
+  double x[3];
+  double g[3];
+  seg.At(u, q, x);
+  if (!PieceGradient(seg, q, g))
+  {
+    g[0] = g[1] = g[2] = 0.0;
+  }
+  for (const ShadeLight& l : sh.Lights)
+  {
+    if (l.Kind == 2)
+    {
+      double L[3];
+      double a;
+      LightVector(l, x, seg.V, L, a);
+      k.push_back(g[0] * L[0] + g[1] * L[1] + g[2] * L[2]);
+      k.push_back(g[0] * (L[0] + seg.V[0]) + g[1] * (L[1] + seg.V[1]) + g[2] * (L[2] + seg.V[2]));
+      if (l.Cone) // the spot factor jumps to 0 at the cone's edge
+      {
+        k.push_back(-(L[0] * l.Spot[0] + L[1] * l.Spot[1] + L[2] * l.Spot[2]) - l.ConeCos);
+      }
+    }
+  }
+  if (sh.MayClamp)
+  {
+    const double s = seg.Eval(u);
+    double c[3] = { 0.0, 0.0, 0.0 };
+    if (IsFinite(s))
+    {
+      this->Cl.Rgb(s, c);
+    }
+    const bool hasG = g[0] != 0.0 || g[1] != 0.0 || g[2] != 0.0;
+    double raw[3];
+    ShadeRaw(sh, hasG, g, x, seg.V, c, raw);
+    for (int i = 0; i < 3; ++i)
+    {
+      k.push_back(raw[i] - 1.0);
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+// A composite piece [t0, t1] of a shaded ray (image data; TraceImage has cut it where a
+// central-difference point changes cell): split where the scalar crosses a transfer-function
+// node and where N.L or N.H of a headlight or directional light changes sign, then integrated.
+void RayWalker::ShadedPiece(const CubicSegment& seg, double t0, double t1)
+{
+  const double len = t1 - t0;
+  ShadedSegment ss;
+  ss.S = seg;
+  ss.Sc = &this->Sc;
+  for (int k = 0; k < 3; ++k)
+  {
+    ss.Q0[k] = this->RayF0[k] + this->RayFD[k] * t0;
+    ss.DQ[k] = this->RayFD[k] * len;
+    ss.X0[k] = this->RayW0[k] + this->RayWD[k] * t0;
+    ss.DX[k] = this->RayWD[k] * len;
+    ss.V[k] = -this->RayWD[k];
+  }
+  if (!this->Sc.Linear)
+  {
+    double q[3];
+    double x[3];
+    ss.At(0.5, q, x);
+    ss.FixedValid = WorldGradient(this->Sc, q, ss.FixedG);
+    ss.Fixed = true;
+  }
+  this->PieceCuts(seg);
+  std::vector<double>& cuts = this->SubCuts;
+  AppendLightRoots(ss, cuts);
+  std::sort(cuts.begin(), cuts.end());
+  for (size_t i = 0; i + 1 < cuts.size() && !this->Done; ++i)
+  {
+    if (cuts[i + 1] > cuts[i])
+    {
+      this->ShadedSpan(ss, cuts[i], cuts[i + 1], len);
+    }
+  }
+}
+
+// A sub-piece of a shaded piece: sub-steps no longer than Step (as SmoothSpan), each cut where
+// a kink function of KinkValues changes sign (bisection).
+void RayWalker::ShadedSpan(const ShadedSegment& seg, double ua, double ub, double len)
+{
+  const Shading& sh = this->Sc.Sh;
+  const double length = (ub - ua) * len;
+  double steps = std::ceil(length / this->Sc.Step - 1e-9);
+  steps = std::max(1.0, std::min(steps, 1e6));
+  const int m = static_cast<int>(steps);
+  const bool sampled = sh.Positional || sh.MayClamp;
+  std::vector<double>& ka = this->KinkA;
+  std::vector<double>& r = this->KinkCuts;
+  if (sampled)
+  {
+    this->KinkValues(seg, ua, ka);
+  }
+  for (int k = 0; k < m && !this->Done; ++k)
+  {
+    const double a = ua + (ub - ua) * k / m;
+    const double b = (k + 1 == m) ? ub : ua + (ub - ua) * (k + 1) / m;
+    if (!sampled)
+    {
+      this->ShadedStep(seg, a, b, len, 0);
+      continue;
+    }
+    // The kink functions on KinkScan + 1 points of the sub-step: a root between two of them is
+    // bisected; a pair of roots between three of them (a thin clamped highlight) is found from
+    // the maximum of |f| near the middle one when its parabola says the sign may flip there.
+    auto at = [&](int j) { return j == KinkScan ? b : a + (b - a) * j / KinkScan; };
+    std::vector<std::vector<double>>& scan = this->KinkScanValues;
+    scan.resize(KinkScan + 1);
+    scan[0] = ka;
+    for (int j = 1; j <= KinkScan; ++j)
+    {
+      this->KinkValues(seg, at(j), scan[j]);
+    }
+    ka = scan[KinkScan];
+    r.assign({ a });
+    for (size_t i = 0; i < ka.size(); ++i)
+    {
+      for (int j = 1; j <= KinkScan; ++j)
+      {
+        const double y0 = scan[j - 1][i];
+        const double y1 = scan[j][i];
+        if (!IsFinite(y0) || !IsFinite(y1))
+        {
+          continue;
+        }
+        if ((y0 < 0.0) != (y1 < 0.0))
+        {
+          r.push_back(this->KinkRoot(seg, i, at(j - 1), at(j), y0 < 0.0));
+        }
+        else if (j < KinkScan && IsFinite(scan[j + 1][i]) && (scan[j + 1][i] < 0.0) == (y1 < 0.0))
+        {
+          this->KinkPair(seg, i, at(j - 1), at(j + 1), y0, y1, scan[j + 1][i], r);
+        }
+      }
+    }
+    std::sort(r.begin() + 1, r.end());
+    r.push_back(b);
+    for (size_t i = 0; i + 1 < r.size() && !this->Done; ++i)
+    {
+      if (r[i + 1] > r[i])
+      {
+        this->ShadedStep(seg, r[i], r[i + 1], len, 0);
+      }
+    }
+  }
+}
+
+// Kink function i has the same sign s at three equally spaced points lo, mid, hi (values y0, y1,
+// y2): if |f| dips in the middle and its parabola comes near 0, the extremum is found
+// (golden section) and, if f changes sign there, the two roots either side are appended.
+void RayWalker::KinkPair(const ShadedSegment& seg, size_t i, double lo, double hi, double y0,
+  double y1, double y2, std::vector<double>& roots) const
+{
+  const double sgn = y1 < 0.0 ? -1.0 : 1.0;
+  const double z0 = sgn * y0, z1 = sgn * y1, z2 = sgn * y2; // all >= 0: look for a dip below 0
+  const double curve = z0 + z2 - 2.0 * z1;
+  if (!(z1 < z0 && z1 < z2 && curve > 0.0))
+  {
+    return;
+  }
+  const double vertex = z1 - (z2 - z0) * (z2 - z0) / (8.0 * curve);
+  if (vertex > 0.5 * z1)
+  {
+    return; // the parabola stays well away from 0
+  }
+  std::vector<double> km;
+  auto f = [&](double u)
+  {
+    this->KinkValues(seg, u, km);
+    return sgn * km[i];
+  };
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double a = lo, b = hi;
+  double x1 = b - g * (b - a), x2 = a + g * (b - a);
+  double f1 = f(x1), f2 = f(x2);
+  for (int iter = 0; iter < 60 && b - a > 1e-14 * (hi - lo); ++iter)
+  {
+    if (f1 < f2)
+    {
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - g * (b - a);
+      f1 = f(x1);
+    }
+    else
+    {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + g * (b - a);
+      f2 = f(x2);
+    }
+  }
+  const double xm = f1 < f2 ? x1 : x2;
+  if (std::min(f1, f2) < 0.0)
+  {
+    roots.push_back(this->KinkRoot(seg, i, lo, xm, sgn < 0.0));
+    roots.push_back(this->KinkRoot(seg, i, xm, hi, sgn > 0.0));
+  }
+}
+
+// The root of kink function i of KinkValues in [lo, hi] (its sign at lo: negativeLo).
+double RayWalker::KinkRoot(
+  const ShadedSegment& seg, size_t i, double lo, double hi, bool negativeLo) const
+{
+  std::vector<double> km;
+  for (int iter = 0; iter < 60; ++iter)
+  {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi)
+    {
+      break;
+    }
+    this->KinkValues(seg, mid, km);
+    ((km[i] < 0.0) == negativeLo ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// How far the shaded colour's directions turn over [ua, ub]: the largest change of the unit
+// normal and of the unit vectors to positional lights between its ends and middle (a normal
+// that is 0 is left out), times sqrt(specular power) (the highlight's angular scale).
+double ShadingTurn(const ShadedSegment& seg, double ua, double ub)
+{
+  const Shading& sh = seg.Sc->Sh;
+  double n[3][3];
+  bool has[3];
+  double L[3][3];
+  double turn = 0.0;
+  for (int i = 0; i < 3; ++i)
+  {
+    const double u = i == 0 ? ua : (i == 1 ? 0.5 * (ua + ub) : ub);
+    double q[3];
+    double x[3];
+    seg.At(u, q, x);
+    has[i] = PieceGradient(seg, q, n[i]);
+    const double len = has[i] ? std::sqrt(vtkMath::Dot(n[i], n[i])) : 0.0;
+    for (int k = 0; k < 3; ++k)
+    {
+      n[i][k] = has[i] ? n[i][k] / len : 0.0;
+    }
+    for (const ShadeLight& l : sh.Lights)
+    {
+      if (l.Kind == 2)
+      {
+        double a;
+        LightVector(l, x, seg.V, L[i], a);
+        if (i > 0)
+        {
+          turn = std::max(turn, std::sqrt(vtkMath::Distance2BetweenPoints(L[i], L[i - 1])));
+        }
+      }
+    }
+  }
+  for (int i = 1; i < 3; ++i)
+  {
+    if (has[i] && has[i - 1])
+    {
+      turn = std::max(turn, std::sqrt(vtkMath::Distance2BetweenPoints(n[i], n[i - 1])));
+    }
+  }
+  return turn * std::sqrt(std::max(1.0, sh.Power));
+}
+
+// One sub-step of a shaded piece, halved while the lighting turns too fast for the 8-point
+// rule (near a critical point of the field the normal swings round over a short distance).
+void RayWalker::ShadedStep(const ShadedSegment& seg, double ua, double ub, double len, int depth)
+{
+  if (depth < 24 && (!seg.Fixed || seg.Sc->Sh.Positional) &&
+    ShadingTurn(seg, ua, ub) > ShadingTurnLimit)
+  {
+    const double mid = 0.5 * (ua + ub);
+    this->ShadedStep(seg, ua, mid, len, depth + 1);
+    this->ShadedStep(seg, mid, ub, len, depth + 1);
+    return;
+  }
+  this->CompositeStep(seg, ua, ub, len, 0, true);
+}
+
+// Colour c shaded at ray parameter t (an iso crossing).
+void RayWalker::ShadeAt(double t, double c[3]) const
+{
+  ShadedSegment ss;
+  ss.S = CubicSegment{ { 0.0, 0.0, 0.0, 0.0 } };
+  ss.Sc = &this->Sc;
+  for (int k = 0; k < 3; ++k)
+  {
+    ss.Q0[k] = this->RayF0[k] + this->RayFD[k] * t;
+    ss.X0[k] = this->RayW0[k] + this->RayWD[k] * t;
+    ss.DQ[k] = ss.DX[k] = 0.0;
+    ss.V[k] = -this->RayWD[k];
+  }
+  ShadeNode(ss, 0.0, c);
 }
 
 //------------------------------------------------------------------------------
@@ -1943,15 +2692,6 @@ struct RowWorker
   void Reduce() {}
 };
 
-// Finite, sorted, unique.
-void FinishBreaks(std::vector<double>& breaks)
-{
-  breaks.erase(std::remove_if(breaks.begin(), breaks.end(), [](double v) { return !IsFinite(v); }),
-    breaks.end());
-  std::sort(breaks.begin(), breaks.end());
-  breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
-}
-
 bool AllFinite(const double* v, int n)
 {
   for (int i = 0; i < n; ++i)
@@ -1963,6 +2703,236 @@ bool AllFinite(const double* v, int n)
   }
   return true;
 }
+
+//------------------------------------------------------------------------------
+// Finite, sorted, unique.
+void FinishBreaks(std::vector<double>& breaks)
+{
+  breaks.erase(std::remove_if(breaks.begin(), breaks.end(), [](double v) { return !IsFinite(v); }),
+    breaks.end());
+  std::sort(breaks.begin(), breaks.end());
+  breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
+}
+
+// The multi-component classification (ncomp > 1, COMPOSITE_BLEND): kind, weights, unit distances
+// and the functions of each used component, their break values in sc.CompBreaks. False, with
+// the component in `bad`, when one has no scalar opacity or colour function.
+bool SetUpMulti(Scene& sc, vtkVolumeProperty* prop, int ncomp, vtkPiecewiseFunction* opacity,
+  vtkColorTransferFunction* color, vtkPiecewiseFunction* gray, MultiClassifier& multi,
+  vtkPiecewiseFunction* opacityM[4], vtkColorTransferFunction* colorM[4],
+  vtkPiecewiseFunction* grayM[4], int& bad)
+{
+  multi.N = ncomp;
+  if (prop->GetIndependentComponents())
+  {
+    multi.Kind = MultiIndependent;
+    for (int c = 0; c < ncomp; ++c)
+    {
+      const double wc = prop->GetComponentWeight(c);
+      multi.Weight[c] = (wc > 0.0 && IsFinite(wc)) ? wc : 0.0;
+      multi.InvUnit[c] = 1.0 / prop->GetScalarOpacityUnitDistance(c);
+      opacityM[c] = prop->GetScalarOpacity(c);
+      if (prop->GetColorChannels(c) == 1)
+      {
+        grayM[c] = prop->GetGrayTransferFunction(c);
+      }
+      else
+      {
+        colorM[c] = prop->GetRGBTransferFunction(c);
+      }
+      if (!opacityM[c] || (!colorM[c] && !grayM[c]))
+      {
+        bad = c;
+        return false;
+      }
+      if (multi.Weight[c] > 0.0) // a component of weight 0 is not seen at all
+      {
+        AddOpacityBreaks(opacityM[c], sc.CompBreaks[c]);
+        AddOpacityBreaks(grayM[c], sc.CompBreaks[c]);
+        AddColorBreaks(colorM[c], sc.CompBreaks[c]);
+      }
+    }
+  }
+  else
+  {
+    multi.Kind = ncomp == 2 ? MultiDependent2 : MultiDependent4;
+    multi.InvUnit[0] = sc.InvUnit;
+    opacityM[0] = opacity;
+    if (ncomp == 2)
+    {
+      colorM[0] = color;
+      grayM[0] = gray;
+      AddOpacityBreaks(gray, sc.CompBreaks[0]);
+      AddColorBreaks(color, sc.CompBreaks[0]);
+      AddOpacityBreaks(opacity, sc.CompBreaks[1]);
+    }
+    else
+    {
+      AddOpacityBreaks(opacity, sc.CompBreaks[3]);
+    }
+  }
+  for (int c = 0; c < ncomp; ++c)
+  {
+    FinishBreaks(sc.CompBreaks[c]);
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+// The lights that are on, in world space for `camera` (see SetLights): none given, the white
+// headlight of intensity 1 a vtkRenderer creates.
+void GatherLights(vtkLightCollection* lights, vtkCamera* camera, std::vector<ShadeLight>& out)
+{
+  out.clear();
+  if (!lights)
+  {
+    ShadeLight l;
+    std::fill(l.Diffuse, l.Diffuse + 3, 1.0);
+    std::fill(l.Specular, l.Specular + 3, 1.0);
+    out.push_back(l);
+    return;
+  }
+  vtkCollectionSimpleIterator it;
+  lights->InitTraversal(it);
+  while (vtkLight* light = lights->GetNextLight(it))
+  {
+    if (!light->GetSwitch())
+    {
+      continue;
+    }
+    ShadeLight l;
+    const double intensity = light->GetIntensity();
+    for (int k = 0; k < 3; ++k)
+    {
+      l.Diffuse[k] = light->GetDiffuseColor()[k] * intensity;
+      l.Specular[k] = light->GetSpecularColor()[k] * intensity;
+    }
+    bool ok = AllFinite(l.Diffuse, 3) && AllFinite(l.Specular, 3);
+    if (!light->LightTypeIsHeadlight())
+    {
+      double pos[4] = { 0.0, 0.0, 0.0, 1.0 };
+      double fp[4] = { 0.0, 0.0, 0.0, 1.0 };
+      if (light->LightTypeIsCameraLight())
+      {
+        vtkMatrix4x4* m = camera->GetCameraLightTransformMatrix();
+        light->GetPosition(pos);
+        light->GetFocalPoint(fp);
+        m->MultiplyPoint(pos, pos);
+        m->MultiplyPoint(fp, fp);
+        for (int k = 0; k < 3; ++k)
+        {
+          pos[k] /= pos[3];
+          fp[k] /= fp[3];
+        }
+      }
+      else
+      {
+        light->GetTransformedPosition(pos);
+        light->GetTransformedFocalPoint(fp);
+      }
+      double dir[3] = { fp[0] - pos[0], fp[1] - pos[1], fp[2] - pos[2] };
+      const double norm = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+      for (int k = 0; k < 3; ++k)
+      {
+        dir[k] = norm > 0.0 ? dir[k] / norm : 0.0;
+      }
+      ok = ok && AllFinite(pos, 3) && AllFinite(dir, 3);
+      if (light->GetPositional())
+      {
+        l.Kind = 2;
+        std::copy(pos, pos + 3, l.Position);
+        std::copy(dir, dir + 3, l.Spot);
+        light->GetAttenuationValues(l.Atten);
+        l.Cone = light->GetConeAngle() <= 90.0; // VTK 9.1's ray caster: a spot light
+        l.ConeCos = std::cos(vtkMath::RadiansFromDegrees(light->GetConeAngle()));
+        l.Exponent = light->GetExponent();
+        ok = ok && AllFinite(l.Atten, 3) && IsFinite(l.ConeCos) && IsFinite(l.Exponent);
+      }
+      else
+      {
+        l.Kind = 1;
+        for (int k = 0; k < 3; ++k)
+        {
+          l.ToLight[k] = -dir[k];
+        }
+        ok = ok && norm > 0.0;
+      }
+    }
+    if (ok)
+    {
+      out.push_back(l);
+    }
+  }
+}
+
+// sc.Sh for a property that shades (composite or iso): coefficients, lights, the gradient's
+// stencil and its map to world space (sc.W2F and the field must be set). False, with the
+// reason, on input that cannot be shaded.
+bool SetUpShading(Scene& sc, vtkVolumeProperty* prop, vtkLightCollection* lights, vtkCamera* camera,
+  bool twoSided, double gradientStep, int ncomp, vtkColorTransferFunction* color,
+  vtkPiecewiseFunction* gray, std::string& error)
+{
+  if (sc.Implicit || ncomp > 1)
+  {
+    error = sc.Implicit ? "an ImplicitField" : "multi-component data";
+    error = "shading (vtkVolumeProperty::ShadeOn) is not supported with " + error + ".";
+    return false;
+  }
+  if (!(gradientStep >= 0.0) || !IsFinite(gradientStep))
+  {
+    error = "GradientStep " + std::to_string(gradientStep) + " must be >= 0 (0 = VTK's).";
+    return false;
+  }
+  Shading& sh = sc.Sh;
+  sh.On = true;
+  sh.Ka = prop->GetAmbient(0);
+  sh.Kd = prop->GetDiffuse(0);
+  sh.Ks = prop->GetSpecular(0);
+  sh.Power = prop->GetSpecularPower(0);
+  sh.TwoSided = twoSided;
+  for (int i = 0; i < 3; ++i)
+  {
+    // VTK 9.1: in_cellStep = 1 / (n - 1) texture units for n samples, i.e. n / (n - 1) samples.
+    const int n = sc.CellData ? sc.Dims[i] - 1 : sc.Dims[i];
+    sh.H[i] = gradientStep > 0.0 ? gradientStep : (n > 1 ? n / (n - 1.0) : 1.0);
+    for (int j = 0; j < 3; ++j)
+    {
+      sh.G2W[3 * j + i] = sc.W2F[4 * i + j]; // the inverse transpose of index -> world
+    }
+  }
+  GatherLights(lights, camera, sh.Lights);
+  // Whether c' can exceed 1 (then ShadedSpan locates where it does).
+  double cmax = 1.0;
+  const int nodes = color ? color->GetSize() : gray->GetSize();
+  for (int i = 0; i < nodes; ++i)
+  {
+    double v[6];
+    if (color)
+    {
+      color->GetNodeValue(i, v);
+      cmax = std::max({ cmax, v[1], v[2], v[3] });
+    }
+    else
+    {
+      gray->GetNodeValue(i, v);
+      cmax = std::max(cmax, v[1]);
+    }
+  }
+  double bound = std::fabs(sh.Ka) * cmax;
+  for (const ShadeLight& l : sh.Lights)
+  {
+    sh.Positional = sh.Positional || l.Kind == 2;
+    const double a = l.Kind == 2
+      ? (l.Atten[0] >= 1.0 && l.Atten[1] >= 0.0 && l.Atten[2] >= 0.0 ? 1.0 / l.Atten[0] : 1e30)
+      : 1.0;
+    bound += a *
+      (std::fabs(sh.Kd) * cmax * std::max({ l.Diffuse[0], l.Diffuse[1], l.Diffuse[2] }) +
+        std::fabs(sh.Ks) * std::max({ l.Specular[0], l.Specular[1], l.Specular[2] }));
+  }
+  sh.MayClamp = !(bound <= 1.0);
+  return true;
+}
+
 } // anonymous namespace
 
 //------------------------------------------------------------------------------
@@ -1973,6 +2943,8 @@ vtkVolumeReferenceIntegrator::vtkVolumeReferenceIntegrator()
     this->ImplicitFieldBounds[i] = 0.0;
   }
   this->ScalarMode = VTK_SCALAR_MODE_DEFAULT;
+  this->TwoSidedLighting = 1;
+  this->GradientStep = 0.0;
   this->ImageSize[0] = 64;
   this->ImageSize[1] = 64;
   this->BlendMode = vtkVolumeMapper::COMPOSITE_BLEND;
@@ -2085,6 +3057,21 @@ void vtkVolumeReferenceIntegrator::SetCamera(vtkCamera* camera)
 vtkCamera* vtkVolumeReferenceIntegrator::GetCamera()
 {
   return this->Camera;
+}
+
+//------------------------------------------------------------------------------
+void vtkVolumeReferenceIntegrator::SetLights(vtkLightCollection* lights)
+{
+  if (this->Lights != lights)
+  {
+    this->Lights = lights;
+    this->Modified();
+  }
+}
+
+vtkLightCollection* vtkVolumeReferenceIntegrator::GetLights()
+{
+  return this->Lights;
 }
 
 //------------------------------------------------------------------------------
@@ -2489,6 +3476,17 @@ int vtkVolumeReferenceIntegrator::Render()
     vtkErrorMacro("Render: VolumeProperty has no scalar opacity or colour function.");
     return 0;
   }
+  if (prop->GetShade() &&
+    (mode == vtkVolumeMapper::COMPOSITE_BLEND || mode == vtkVolumeMapper::ISOSURFACE_BLEND))
+  {
+    std::string error;
+    if (!SetUpShading(sc, prop, this->Lights, this->Camera, this->TwoSidedLighting != 0,
+          this->GradientStep, ncomp, color, gray, error))
+    {
+      vtkErrorMacro("Render: " << error);
+      return 0;
+    }
+  }
 
   AddOpacityBreaks(opacity, sc.Breaks);
   AddOpacityBreaks(gray, sc.Breaks);
@@ -2525,63 +3523,14 @@ int vtkVolumeReferenceIntegrator::Render()
   vtkPiecewiseFunction* opacityM[4] = { nullptr, nullptr, nullptr, nullptr };
   vtkColorTransferFunction* colorM[4] = { nullptr, nullptr, nullptr, nullptr };
   vtkPiecewiseFunction* grayM[4] = { nullptr, nullptr, nullptr, nullptr };
-  if (ncomp > 1)
+  int bad = -1;
+  if (ncomp > 1 &&
+    !SetUpMulti(sc, prop, ncomp, opacity, color, gray, multi, opacityM, colorM, grayM, bad))
   {
-    multi.N = ncomp;
-    if (prop->GetIndependentComponents())
-    {
-      multi.Kind = MultiIndependent;
-      for (int c = 0; c < ncomp; ++c)
-      {
-        const double wc = prop->GetComponentWeight(c);
-        multi.Weight[c] = (wc > 0.0 && IsFinite(wc)) ? wc : 0.0;
-        multi.InvUnit[c] = 1.0 / prop->GetScalarOpacityUnitDistance(c);
-        opacityM[c] = prop->GetScalarOpacity(c);
-        if (prop->GetColorChannels(c) == 1)
-        {
-          grayM[c] = prop->GetGrayTransferFunction(c);
-        }
-        else
-        {
-          colorM[c] = prop->GetRGBTransferFunction(c);
-        }
-        if (!opacityM[c] || (!colorM[c] && !grayM[c]))
-        {
-          vtkErrorMacro("Render: VolumeProperty has no scalar opacity or colour function for "
-                        "component "
-            << c << ".");
-          return 0;
-        }
-        if (multi.Weight[c] > 0.0) // a component of weight 0 is not seen at all
-        {
-          AddOpacityBreaks(opacityM[c], sc.CompBreaks[c]);
-          AddOpacityBreaks(grayM[c], sc.CompBreaks[c]);
-          AddColorBreaks(colorM[c], sc.CompBreaks[c]);
-        }
-      }
-    }
-    else
-    {
-      multi.Kind = ncomp == 2 ? MultiDependent2 : MultiDependent4;
-      multi.InvUnit[0] = sc.InvUnit;
-      opacityM[0] = opacity;
-      if (ncomp == 2)
-      {
-        colorM[0] = color;
-        grayM[0] = gray;
-        AddOpacityBreaks(gray, sc.CompBreaks[0]);
-        AddColorBreaks(color, sc.CompBreaks[0]);
-        AddOpacityBreaks(opacity, sc.CompBreaks[1]);
-      }
-      else
-      {
-        AddOpacityBreaks(opacity, sc.CompBreaks[3]);
-      }
-    }
-    for (int c = 0; c < ncomp; ++c)
-    {
-      FinishBreaks(sc.CompBreaks[c]);
-    }
+    vtkErrorMacro("Render: VolumeProperty has no scalar opacity or colour function for "
+                  "component "
+      << bad << ".");
+    return 0;
   }
 
   sc.Step = this->StepSize > 0.0 ? this->StepSize : autoStep;
@@ -2661,6 +3610,11 @@ void vtkVolumeReferenceIntegrator::PrintSelf(ostream& os, vtkIndent indent)
     os << "(none: identity)\n";
   }
   os << indent << "Camera: " << static_cast<void*>(this->Camera.GetPointer()) << "\n";
+  os << indent << "Lights: " << static_cast<void*>(this->Lights.GetPointer())
+     << (this->Lights ? "" : " (none: a white headlight)") << "\n";
+  os << indent << "TwoSidedLighting: " << this->TwoSidedLighting << "\n";
+  os << indent << "GradientStep: " << this->GradientStep
+     << (this->GradientStep == 0.0 ? " (VTK's: n / (n - 1) samples)" : "") << "\n";
   os << indent << "ImageSize: " << this->ImageSize[0] << " x " << this->ImageSize[1] << "\n";
   os << indent << "BlendMode: " << this->BlendMode << "\n";
   os << indent << "StepSize: " << this->StepSize << (this->StepSize == 0.0 ? " (automatic)" : "")

@@ -86,15 +86,56 @@
  *   (s0, s1, s2)/255, opacity function 0 at s3, unit distance u_0. 3 dependent components, or
  *   4 of another type, are an error. Non-finite values make a dependent sample transparent;
  *   for independent data only the non-finite component is transparent.
+ * Shading (vtkVolumeProperty::ShadeOn, COMPOSITE_BLEND and ISOSURFACE_BLEND, one-component image
+ * data; VTK 9.1's GPU ray caster shades no other blend mode and neither does this class):
+ * Blinn-Phong in world space with the lights of SetLights(), applied per sample to the colour
+ * c(s) of the transfer function before it is weighted by opacity (the opacity is unchanged):
+ *   c' = clamp(ka c + kd c sum_l a_l Id_l (N.L_l)+ + ks sum_l a_l Is_l ((N.H_l)+)^p, 0, 1)
+ * with ka, kd, ks, p = GetAmbient/Diffuse/Specular/SpecularPower(0), Id_l and Is_l the light's
+ * diffuse and specular colours times its intensity, H_l = normalize(L_l + V), V the unit vector
+ * from the sample back along the ray (towards the eye), L_l the unit vector towards the light:
+ * V itself for a headlight (a light at the eye), (position - focal point) normalised for a
+ * directional light (camera lights are placed with the camera's light transform, scene lights
+ * with their own transform), normalize(position - x) for a positional light, which also has
+ * a_l = 1 / (k0 + k1 d + k2 d^2) and, if its cone angle is <= 90 degrees, a spot factor
+ * (D.(-L_l))^exponent inside the cone and 0 outside (a_l = 1 for the others; D below). (z)+ is |z|
+ * with TwoSidedLighting on, max(z, 0) with it off. N is the unit gradient of the field as VTK's ray
+ * caster takes it, by central differences of the interpolated field (trilinear or nearest, as
+ * the property says; positions outside the volume clamped to it, as a clamp-to-edge texture):
+ * g_i = (f(x + h_i e_i) - f(x - h_i e_i)) / (2 h_i) along each index axis i, with half-width
+ * h_i = n_i / (n_i - 1) samples for n_i samples (points, or cells for cell data) along the axis
+ * (VTK 9.1's in_cellStep of 1 / (n_i - 1) texture units) unless GradientStep says otherwise;
+ * the world gradient is M^-T g, M the index-to-world matrix (spacing, direction, volume
+ * matrix). Where it is 0 (or a stencil value is not finite) N = 0: only the ambient term
+ * remains. The ray is split where the shaded colour has a kink: at the planes where a stencil
+ * point crosses a cell (or nearest-sample) boundary, exactly where N.L or N.H changes sign for a
+ * headlight or directional light (a cubic along each piece), and, by bisection between sign
+ * changes on 9 points of each sub-step (and around the extrema between them), where N.L or N.H
+ * changes sign for a positional light, at its cone's edge and where c' reaches the clamp.
+ * Sub-steps are halved while the normal (or the direction to a positional light) turns by more
+ * than 0.5 / sqrt(max(1, p)) over them (near a critical point of the field the normal swings
+ * round over a short distance). ISOSURFACE_BLEND shades c(v) at each crossing.
+ * Where VTK 9.1's ray caster departs from this (vtkVolumeShaderComposer.h, ComputeLighting-
+ * Declaration), the reference keeps the reading of its single-headlight path (one headlight of
+ * intensity 1) for every light: its other paths (any other set of lights) drop the colour from
+ * the ambient term (ka times the sum of the lights' ambient colours, black by default), keep
+ * only the last light's specular term, and build H from a mirrored sample position (directional
+ * lights) or from the direction the light travels (positional lights); the single-headlight path
+ * evaluates L = V once per ray at the volume's entry point, towards the camera's position, which
+ * is the ray's direction only for a perspective camera (the reference: -ray direction for both
+ * projections). D above is the light's unit direction (focal point - position).
  * Output: ImageSize[0] x ImageSize[1] x 1 image with one 4-component vtkDoubleArray "RGBA":
  * premultiplied RGBA over a transparent background, row 0 at the bottom.
  *
  * Supports: vtkImageData of any scalar type with point or cell scalars, origin, spacing and
  * direction matrix; a volume (prop) matrix; parallel and perspective cameras; nearest and
  * linear interpolation; the blend modes above; one component, or 2 to 4 components (independent,
- * or dependent 2-component / unsigned char RGBA) with COMPOSITE_BLEND.
- * Does not support: shading (Shade, ambient/diffuse/specular are ignored), gradient opacity,
- * 2D transfer functions, multi-component data in other blend modes, label maps and masks,
+ * or dependent 2-component / unsigned char RGBA) with COMPOSITE_BLEND; shading of one-component
+ * image data (COMPOSITE_BLEND, ISOSURFACE_BLEND) with headlights, camera lights and scene
+ * lights, directional or positional (spot).
+ * Does not support: shading of multi-component data or of an implicit field (an error),
+ * gradient opacity, 2D transfer functions, multi-component data in other blend modes, label
+ * maps and masks,
  * cropping and clipping planes, depth buffers or opaque geometry, jittering, SLICE_BLEND,
  * vtkColorTransferFunction::Discretize (the result stays exact but the step-halving accuracy
  * criterion assumes continuous transfer functions).
@@ -118,6 +159,7 @@ class vtkDataSet;
 class vtkRegionOfInterestSurface;
 class vtkImageData;
 class vtkImplicitFunction;
+class vtkLightCollection;
 class vtkMatrix4x4;
 class vtkVolumeProperty;
 
@@ -204,6 +246,41 @@ public:
 
   ///@{
   /**
+   * Set/Get the lights that shade the volume when its property has Shade on (see the class
+   * description), e.g. vtkRenderer::GetLights() after the renderer has rendered once (it makes
+   * its headlight then). The collection is referenced, not copied, and read by Render() with
+   * this object's Camera: headlights sit at the camera, camera lights follow it, lights that are
+   * switched off are skipped. Default: nullptr, meaning the light a vtkRenderer creates when it
+   * has none: one white headlight of intensity 1. An empty collection leaves only the ambient
+   * term.
+   */
+  void SetLights(vtkLightCollection* lights);
+  vtkLightCollection* GetLights();
+  ///@}
+
+  ///@{
+  /**
+   * Set/Get two-sided lighting, as vtkRenderer::SetTwoSidedLighting: on, a gradient facing
+   * away from a light is lit as if it faced it (|N.L| and |N.H|). Default: 1 (as vtkRenderer).
+   */
+  vtkSetMacro(TwoSidedLighting, vtkTypeBool);
+  vtkGetMacro(TwoSidedLighting, vtkTypeBool);
+  vtkBooleanMacro(TwoSidedLighting, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * Set/Get the half-width of the gradient's central differences, in samples (voxels) along
+   * each index axis. 0 selects VTK 9.1's GPU ray caster's: n / (n - 1) samples for n samples
+   * along the axis; 1 is one voxel (vtkTextureSliceVolumeMapper's). Negative or NaN values
+   * are reported as an error by Render() when shading. Default: 0.
+   */
+  vtkSetMacro(GradientStep, double);
+  vtkGetMacro(GradientStep, double);
+  ///@}
+
+  ///@{
+  /**
    * Set/Get the output image size in pixels (width, height). Default: 64 x 64.
    */
   vtkSetVector2Macro(ImageSize, int);
@@ -264,7 +341,8 @@ public:
    * several components with a blend mode other than COMPOSITE_BLEND, 3 dependent components or
    * 4 dependent components that are not unsigned char, an empty volume, spacing
    * 0 / negative / NaN, a singular direction, volume or camera matrix, an unsupported blend or
-   * scalar mode, a bad step or unit distance) it reports the problem with vtkErrorMacro,
+   * scalar mode, a bad step or unit distance; when shading: multi-component data, an implicit
+   * field, a bad GradientStep) it reports the problem with vtkErrorMacro,
    * returns 0 and leaves the output untouched.
    */
   int Render();
@@ -295,6 +373,9 @@ protected:
   vtkSmartPointer<vtkCamera> Camera;
   vtkSmartPointer<vtkDataSet> RegionOfInterest;
   vtkSmartPointer<vtkRegionOfInterestSurface> RegionSurface;
+  vtkSmartPointer<vtkLightCollection> Lights;
+  vtkTypeBool TwoSidedLighting;
+  double GradientStep;
   int ImageSize[2];
   int BlendMode;
   double StepSize;

@@ -149,3 +149,6 @@ target_link_libraries(TestRegionOfInterest PRIVATE VTK::IOImage VTK::FiltersCore
 # Bricking, empty-space skipping, nothing-to-draw frames, no redundant uploads, interaction.
 lamina_add_gl_test(TestBricking)
 target_link_libraries(TestBricking PRIVATE VTK::IOImage)
+# Shaded pictures against the fp64 reference's shading, both modes (issue 21).
+lamina_add_gl_test(TestShadedReference)
+target_link_libraries(TestShadedReference PRIVATE VTK::IOImage)

@@ -17,6 +17,8 @@
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkImplicitFunction.h"
+#include "vtkLight.h"
+#include "vtkLightCollection.h"
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
@@ -25,6 +27,7 @@
 #include "vtkRTAnalyticSource.h"
 #include "vtkSMPTools.h"
 #include "vtkSmartPointer.h"
+#include "vtkSphere.h"
 #include "vtkUnsignedCharArray.h"
 #include "vtkVolume.h"
 #include "vtkVolumeMapper.h"
@@ -2083,6 +2086,738 @@ TEST(ReferenceIntegrator, MultiComponentErrors)
   EXPECT_EQ(obs.Count, 0);
 }
 
+//------------------------------------------------------------------------------
+// 5. Shading: Blinn-Phong with VTK's gradient, against closed forms where the normal is known.
+namespace
+{
+// A light as the expectations below compute it (world space).
+struct TestLight
+{
+  int Kind = 0;                    // 0 headlight (L = V), 1 directional, 2 positional
+  double ToLight[3] = { 0, 0, 0 }; // directional
+  double Pos[3] = { 0, 0, 0 };     // positional
+  double Spot[3] = { 0, 0, 0 };    // positional: unit direction it points in
+  double Att[3] = { 1, 0, 0 };
+  double ConeCos = -2.0; // <= -1: no cone
+  double Exponent = 1.0;
+  double Id[3] = { 1, 1, 1 }; // colour times intensity
+  double Is[3] = { 1, 1, 1 };
+};
+
+struct Phong
+{
+  double Ka = 0.15, Kd = 0.6, Ks = 0.35, Power = 12.0;
+  bool TwoSided = true;
+};
+
+// The positional light's unit vector towards it and its attenuation at x.
+void TestLightAt(const TestLight& l, const double x[3], const double v[3], double L[3], double& a)
+{
+  a = 1.0;
+  if (l.Kind != 2)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      L[k] = l.Kind == 0 ? v[k] : l.ToLight[k];
+    }
+    return;
+  }
+  double d = 0.0;
+  for (int k = 0; k < 3; ++k)
+  {
+    L[k] = l.Pos[k] - x[k];
+    d += L[k] * L[k];
+  }
+  d = std::sqrt(d);
+  for (int k = 0; k < 3; ++k)
+  {
+    L[k] /= d;
+  }
+  a = 1.0 / (l.Att[0] + l.Att[1] * d + l.Att[2] * d * d);
+  if (l.ConeCos > -1.0)
+  {
+    const double cd = -(L[0] * l.Spot[0] + L[1] * l.Spot[1] + L[2] * l.Spot[2]);
+    a = cd >= l.ConeCos ? a * std::pow(cd, l.Exponent) : 0.0;
+  }
+}
+
+// c' = clamp(ka c + kd c sum a Id (N.L)+ + ks sum a Is ((N.H)+)^p), H = (L + V) / |L + V|.
+void ExpectedShade(const Phong& ph, const std::vector<TestLight>& lights, const double n[3],
+  const double v[3], const double x[3], const double c[3], double out[3])
+{
+  double raw[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    raw[k] = ph.Ka * c[k];
+  }
+  for (const TestLight& l : lights)
+  {
+    double L[3];
+    double a;
+    TestLightAt(l, x, v, L, a);
+    double h[3] = { L[0] + v[0], L[1] + v[1], L[2] + v[2] };
+    Normalize(h);
+    double nl = n[0] * L[0] + n[1] * L[1] + n[2] * L[2];
+    double nh = n[0] * h[0] + n[1] * h[1] + n[2] * h[2];
+    nl = ph.TwoSided ? std::fabs(nl) : std::max(nl, 0.0);
+    nh = ph.TwoSided ? std::fabs(nh) : std::max(nh, 0.0);
+    for (int k = 0; k < 3; ++k)
+    {
+      raw[k] += a * (ph.Kd * c[k] * l.Id[k] * nl + ph.Ks * l.Is[k] * std::pow(nh, ph.Power));
+    }
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    out[k] = std::min(std::max(raw[k], 0.0), 1.0);
+  }
+}
+
+// The vtkLight of a TestLight (a scene light unless a headlight), and its collection.
+vtkSmartPointer<vtkLightCollection> MakeLights(const std::vector<TestLight>& lights)
+{
+  auto lc = vtkSmartPointer<vtkLightCollection>::New();
+  for (const TestLight& t : lights)
+  {
+    vtkNew<vtkLight> l;
+    // Colours times intensity: colour / 2 at intensity 2 checks both are used.
+    l->SetIntensity(2.0);
+    l->SetDiffuseColor(0.5 * t.Id[0], 0.5 * t.Id[1], 0.5 * t.Id[2]);
+    l->SetSpecularColor(0.5 * t.Is[0], 0.5 * t.Is[1], 0.5 * t.Is[2]);
+    if (t.Kind == 0)
+    {
+      l->SetLightTypeToHeadlight();
+    }
+    else if (t.Kind == 1)
+    {
+      l->SetFocalPoint(1.0, 2.0, 3.0);
+      l->SetPosition(1.0 + t.ToLight[0], 2.0 + t.ToLight[1], 3.0 + t.ToLight[2]);
+    }
+    else
+    {
+      l->PositionalOn();
+      l->SetPosition(t.Pos);
+      l->SetFocalPoint(t.Pos[0] + t.Spot[0], t.Pos[1] + t.Spot[1], t.Pos[2] + t.Spot[2]);
+      l->SetAttenuationValues(t.Att[0], t.Att[1], t.Att[2]);
+      l->SetConeAngle(t.ConeCos > -1.0 ? std::acos(t.ConeCos) * 180.0 / Pi : 180.0);
+      l->SetExponent(t.Exponent);
+    }
+    lc->AddItem(l);
+  }
+  // A light that is off is not seen.
+  vtkNew<vtkLight> off;
+  off->SwitchOff();
+  lc->AddItem(off);
+  return lc;
+}
+
+// The ramp s = x (model) in an anisotropic image, turned and moved by a volume matrix: its
+// world gradient is the matrix's rotation of e_x everywhere (VTK's central differences of a
+// linear field, shortened but not turned where they are clamped at the volume's faces).
+struct ShadedRamp
+{
+  vtkSmartPointer<vtkImageData> Image;
+  vtkNew<vtkMatrix4x4> Matrix;
+  double Box[6] = { 0.0, 1.0, 0.0, 1.2, 0.0, 1.25 };
+  double N[3];
+  const double C[3] = { 0.7, 0.4, 0.2 };
+  const double Alpha = 0.3;
+  const double Unit = 0.5;
+  int W = 36;
+  int H = 32;
+
+  explicit ShadedRamp(bool constant = false)
+  {
+    const int dims[3] = { 9, 7, 6 };
+    const double sp[3] = { 0.125, 0.2, 0.25 };
+    const double org[3] = { 0.0, 0.0, 0.0 };
+    this->Image =
+      MakeImage(dims, sp, org, [constant](double x, double, double) { return constant ? 0.5 : x; });
+    // Rz(30 degrees) Rx(20 degrees), then a translation.
+    const double a = 30.0 * Pi / 180.0, b = 20.0 * Pi / 180.0;
+    const double r[3][3] = { { std::cos(a), -std::sin(a) * std::cos(b), std::sin(a) * std::sin(b) },
+      { std::sin(a), std::cos(a) * std::cos(b), -std::cos(a) * std::sin(b) },
+      { 0.0, std::sin(b), std::cos(b) } };
+    const double t[3] = { 0.3, -0.2, 0.1 };
+    for (int i = 0; i < 3; ++i)
+    {
+      for (int j = 0; j < 3; ++j)
+      {
+        this->Matrix->SetElement(i, j, r[i][j]);
+      }
+      this->Matrix->SetElement(i, 3, t[i]);
+      this->N[i] = r[i][0];
+    }
+  }
+
+  vtkSmartPointer<vtkVolumeProperty> Property(const Phong& ph) const
+  {
+    auto prop = MakeProperty({ { -1.0, this->Alpha }, { 3.0, this->Alpha } },
+      { { -1.0, C[0], C[1], C[2] }, { 3.0, C[0], C[1], C[2] } }, this->Unit, true);
+    prop->ShadeOn();
+    prop->SetAmbient(ph.Ka);
+    prop->SetDiffuse(ph.Kd);
+    prop->SetSpecular(ph.Ks);
+    prop->SetSpecularPower(ph.Power);
+    return prop;
+  }
+
+  vtkSmartPointer<vtkCamera> Camera(bool parallel) const
+  {
+    double centre[4] = { 0.5, 0.6, 0.625, 1.0 };
+    this->Matrix->MultiplyPoint(centre, centre);
+    const double toCam[3] = { 0.5, 0.3, 0.81 };
+    const double up[3] = { 0.0, 1.0, 0.0 };
+    return MakeCamera(centre, toCam, 3.0, up, parallel, parallel ? 0.9 : 40.0, 0.5, 6.0);
+  }
+
+  // The pixel's ray chord in model space (rigid matrix: the same parameter as in world).
+  bool Chord(vtkCamera* cam, int i, int j, Ray& r, double& tin, double& tout) const
+  {
+    r = PixelRay(cam, i, j, this->W, this->H);
+    vtkNew<vtkMatrix4x4> inv;
+    vtkMatrix4x4::Invert(this->Matrix, inv);
+    Ray m;
+    double o[4] = { r.O[0], r.O[1], r.O[2], 1.0 };
+    double d[4] = { r.D[0], r.D[1], r.D[2], 0.0 };
+    inv->MultiplyPoint(o, o);
+    inv->MultiplyPoint(d, d);
+    std::copy(o, o + 3, m.O);
+    std::copy(d, d + 3, m.D);
+    return BoxChord(m, this->Box, tin, tout);
+  }
+};
+
+// Max error of the integrator's picture against the constant-normal closed form: every sample of
+// a pixel has the same shaded colour c' (directional lights and headlights), so the picture is
+// c' (1 - T), A = 1 - T with T = exp(-mu L).
+double RampShadingError(const ShadedRamp& ramp, vtkVolumeReferenceIntegrator* ri, vtkCamera* cam,
+  const Phong& ph, const std::vector<TestLight>& lights, const double n[3], int* lit = nullptr)
+{
+  const double mu = -std::log1p(-ramp.Alpha) / ramp.Unit;
+  double maxErr = 0.0;
+  for (int j = 0; j < ramp.H; ++j)
+  {
+    for (int i = 0; i < ramp.W; ++i)
+    {
+      Ray r;
+      double tin, tout;
+      double e[4] = { 0.0, 0.0, 0.0, 0.0 };
+      if (ramp.Chord(cam, i, j, r, tin, tout))
+      {
+        const double a = -std::expm1(-mu * (tout - tin));
+        const double v[3] = { -r.D[0], -r.D[1], -r.D[2] };
+        double cs[3];
+        ExpectedShade(ph, lights, n, v, r.O, ramp.C, cs);
+        for (int k = 0; k < 3; ++k)
+        {
+          e[k] = cs[k] * a;
+        }
+        e[3] = a;
+        if (lit && cs[0] > ph.Ka * ramp.C[0] + 1e-3)
+        {
+          ++*lit;
+        }
+      }
+      const double* px = Pixel(ri->GetOutput(), i, j);
+      for (int k = 0; k < 4; ++k)
+      {
+        maxErr = std::max(maxErr, std::fabs(px[k] - e[k]));
+      }
+    }
+  }
+  return maxErr;
+}
+
+std::vector<TestLight> RampLights(double scale)
+{
+  TestLight head;
+  head.Kind = 0;
+  for (int k = 0; k < 3; ++k)
+  {
+    head.Id[k] = scale * 0.5;
+    head.Is[k] = scale * 0.4;
+  }
+  TestLight dir;
+  dir.Kind = 1;
+  const double to[3] = { -0.3, 0.8, 0.52 };
+  std::copy(to, to + 3, dir.ToLight);
+  Normalize(dir.ToLight);
+  const double id[3] = { 0.9, 0.7, 0.5 }, is[3] = { 0.3, 0.5, 0.8 };
+  for (int k = 0; k < 3; ++k)
+  {
+    dir.Id[k] = scale * id[k];
+    dir.Is[k] = scale * is[k];
+  }
+  return { head, dir };
+}
+} // namespace
+
+// A constant gradient: the picture is the unshaded one's colour times the shading factor, to
+// 1e-9, for a headlight and a directional scene light (two-sided or not, perspective and
+// parallel, trilinear and nearest) and with the colour clamped at 1 (brighter lights).
+TEST(ReferenceIntegrator, ShadedRampClosedForm)
+{
+  ShadedRamp ramp;
+  double maxErr = 0.0;
+  int lit = 0;
+  for (double scale : { 1.0, 3.0 })
+  {
+    const std::vector<TestLight> lights = RampLights(scale);
+    auto lc = MakeLights(lights);
+    for (bool twoSided : { true, false })
+    {
+      Phong ph;
+      ph.TwoSided = twoSided;
+      for (bool linear : { true, false })
+      {
+        auto prop = ramp.Property(ph);
+        prop->SetInterpolationType(linear ? VTK_LINEAR_INTERPOLATION : VTK_NEAREST_INTERPOLATION);
+        for (bool parallel : { false, true })
+        {
+          auto cam = ramp.Camera(parallel);
+          auto ri = MakeIntegrator(prop, cam, ramp.W, ramp.H);
+          ri->SetInputData(ramp.Image);
+          ri->SetVolumeMatrix(ramp.Matrix);
+          ri->SetLights(lc);
+          ri->SetTwoSidedLighting(twoSided);
+          ASSERT_EQ(ri->Render(), 1);
+          maxErr = std::max(maxErr, RampShadingError(ramp, ri, cam, ph, lights, ramp.N, &lit));
+        }
+      }
+    }
+  }
+  Report("ShadedRampClosedForm", maxErr);
+  EXPECT_GT(lit, 1000); // the lights are seen
+  EXPECT_LE(maxErr, 1e-9);
+}
+
+// No lights given: the headlight vtkRenderer makes (white, intensity 1) at the camera. The same
+// picture as that light given explicitly, and its closed form; an empty collection leaves
+// only the ambient term.
+TEST(ReferenceIntegrator, ShadedDefaultHeadlight)
+{
+  ShadedRamp ramp;
+  Phong ph;
+  auto prop = ramp.Property(ph);
+  auto cam = ramp.Camera(false);
+  auto ri = MakeIntegrator(prop, cam, ramp.W, ramp.H);
+  ri->SetInputData(ramp.Image);
+  ri->SetVolumeMatrix(ramp.Matrix);
+  ASSERT_EQ(ri->GetLights(), nullptr);
+  ASSERT_EQ(ri->Render(), 1);
+  auto byDefault = Snapshot(ri);
+  std::vector<TestLight> head(1); // Kind 0, white
+  const double err = RampShadingError(ramp, ri, cam, ph, head, ramp.N);
+  vtkNew<vtkLightCollection> lc;
+  vtkNew<vtkLight> light; // as vtkRenderer::CreateLight makes it
+  light->SetLightTypeToHeadlight();
+  light->SetPosition(cam->GetPosition());
+  light->SetFocalPoint(cam->GetFocalPoint());
+  lc->AddItem(light);
+  ri->SetLights(lc);
+  ASSERT_EQ(ri->Render(), 1);
+  EXPECT_EQ(MaxAbsDiff(byDefault, ri->GetOutput()), 0.0);
+  vtkNew<vtkLightCollection> none;
+  ri->SetLights(none);
+  ASSERT_EQ(ri->Render(), 1);
+  const double ambientErr = RampShadingError(ramp, ri, cam, ph, {}, ramp.N);
+  Report("ShadedDefaultHeadlight", std::max(err, ambientErr));
+  EXPECT_LE(err, 1e-9);
+  EXPECT_LE(ambientErr, 1e-9);
+}
+
+// A camera light follows the camera: at (1, 0.5, 1) in the camera's light frame (the camera at
+// (0, 0, 1), the focal point at the origin) it shines from right + up / 2 + back, a directional
+// light in world space.
+TEST(ReferenceIntegrator, ShadedCameraLight)
+{
+  ShadedRamp ramp;
+  Phong ph;
+  auto prop = ramp.Property(ph);
+  double maxErr = 0.0;
+  for (bool parallel : { false, true })
+  {
+    auto cam = ramp.Camera(parallel);
+    vtkNew<vtkLight> light;
+    light->SetLightTypeToCameraLight();
+    light->SetPosition(1.0, 0.5, 1.0);
+    light->SetFocalPoint(0.0, 0.0, 0.0);
+    light->SetColor(0.8, 0.9, 1.0);
+    vtkNew<vtkLightCollection> lc;
+    lc->AddItem(light);
+    auto ri = MakeIntegrator(prop, cam, ramp.W, ramp.H);
+    ri->SetInputData(ramp.Image);
+    ri->SetVolumeMatrix(ramp.Matrix);
+    ri->SetLights(lc);
+    ASSERT_EQ(ri->Render(), 1);
+    double pos[3], fp[3], up[3];
+    cam->GetPosition(pos);
+    cam->GetFocalPoint(fp);
+    cam->GetViewUp(up);
+    double back[3] = { pos[0] - fp[0], pos[1] - fp[1], pos[2] - fp[2] };
+    Normalize(back);
+    double right[3], upn[3];
+    Cross(up, back, right);
+    Normalize(right);
+    Cross(back, right, upn);
+    TestLight t;
+    t.Kind = 1;
+    for (int k = 0; k < 3; ++k)
+    {
+      t.ToLight[k] = right[k] + 0.5 * upn[k] + back[k];
+    }
+    Normalize(t.ToLight);
+    const double c[3] = { 0.8, 0.9, 1.0 };
+    std::copy(c, c + 3, t.Id);
+    std::copy(c, c + 3, t.Is);
+    maxErr = std::max(maxErr, RampShadingError(ramp, ri, cam, ph, { t }, ramp.N));
+  }
+  Report("ShadedCameraLight", maxErr);
+  EXPECT_LE(maxErr, 1e-9);
+}
+
+// Where the gradient is 0 (a constant field: every central difference vanishes) there is no
+// normal: N.L = N.H = 0 and only the ambient term is left, c' = ka c (VTK 9.1's ray caster: a
+// zero normal, no diffuse term, pow(0, p) = 0 specular).
+TEST(ReferenceIntegrator, ShadedZeroGradient)
+{
+  ShadedRamp ramp(true);
+  const std::vector<TestLight> lights = RampLights(1.0);
+  auto lc = MakeLights(lights);
+  double maxErr = 0.0;
+  for (bool linear : { true, false })
+  {
+    Phong ph;
+    auto prop = ramp.Property(ph);
+    prop->SetInterpolationType(linear ? VTK_LINEAR_INTERPOLATION : VTK_NEAREST_INTERPOLATION);
+    auto cam = ramp.Camera(false);
+    auto ri = MakeIntegrator(prop, cam, ramp.W, ramp.H);
+    ri->SetInputData(ramp.Image);
+    ri->SetVolumeMatrix(ramp.Matrix);
+    ri->SetLights(lc);
+    ASSERT_EQ(ri->Render(), 1);
+    const double zero[3] = { 0.0, 0.0, 0.0 };
+    maxErr = std::max(maxErr, RampShadingError(ramp, ri, cam, ph, lights, zero));
+  }
+  Report("ShadedZeroGradient", maxErr);
+  EXPECT_LE(maxErr, 1e-9);
+}
+
+// Isosurfaces are lit where they are crossed: the ramp's plane x = v has the colour c(v)
+// shaded with N, opacity alpha(v).
+TEST(ReferenceIntegrator, ShadedIsosurfaceRamp)
+{
+  ShadedRamp ramp;
+  Phong ph;
+  const std::vector<TestLight> lights = RampLights(1.0);
+  auto lc = MakeLights(lights);
+  auto prop = ramp.Property(ph);
+  prop->GetIsoSurfaceValues()->SetValue(0, 0.45);
+  auto cam = ramp.Camera(false);
+  auto ri = MakeIntegrator(prop, cam, ramp.W, ramp.H);
+  ri->SetInputData(ramp.Image);
+  ri->SetVolumeMatrix(ramp.Matrix);
+  ri->SetLights(lc);
+  ri->SetBlendMode(vtkVolumeMapper::ISOSURFACE_BLEND);
+  ASSERT_EQ(ri->Render(), 1);
+  double maxErr = 0.0;
+  int hits = 0;
+  for (int j = 0; j < ramp.H; ++j)
+  {
+    for (int i = 0; i < ramp.W; ++i)
+    {
+      Ray r;
+      double tin, tout;
+      double e[4] = { 0.0, 0.0, 0.0, 0.0 };
+      if (ramp.Chord(cam, i, j, r, tin, tout))
+      {
+        // x (model) along the chord, from the model-space ray.
+        vtkNew<vtkMatrix4x4> inv;
+        vtkMatrix4x4::Invert(ramp.Matrix, inv);
+        double o[4] = { r.O[0], r.O[1], r.O[2], 1.0 }, d[4] = { r.D[0], r.D[1], r.D[2], 0.0 };
+        inv->MultiplyPoint(o, o);
+        inv->MultiplyPoint(d, d);
+        const double xa = o[0] + tin * d[0], xb = o[0] + tout * d[0];
+        if (std::fabs(xa - 0.45) < 1e-9 || std::fabs(xb - 0.45) < 1e-9)
+        {
+          continue;
+        }
+        if (std::min(xa, xb) < 0.45 && 0.45 < std::max(xa, xb))
+        {
+          const double v[3] = { -r.D[0], -r.D[1], -r.D[2] };
+          const double t = (0.45 - o[0]) / d[0];
+          const double x[3] = { r.O[0] + t * r.D[0], r.O[1] + t * r.D[1], r.O[2] + t * r.D[2] };
+          double cs[3];
+          ExpectedShade(ph, lights, ramp.N, v, x, ramp.C, cs);
+          for (int k = 0; k < 3; ++k)
+          {
+            e[k] = cs[k] * ramp.Alpha;
+          }
+          e[3] = ramp.Alpha;
+          ++hits;
+        }
+      }
+      const double* px = Pixel(ri->GetOutput(), i, j);
+      for (int k = 0; k < 4; ++k)
+      {
+        maxErr = std::max(maxErr, std::fabs(px[k] - e[k]));
+      }
+    }
+  }
+  Report("ShadedIsosurfaceRamp", maxErr);
+  EXPECT_GT(hits, 150);
+  EXPECT_LE(maxErr, 1e-9);
+}
+
+// A positional spot light (attenuation, cone, exponent) inside the ramp's x range, so that N.L
+// changes sign inside the volume and the cone's edge crosses it: the colour varies along each
+// ray, I = int c'(x(t)) mu exp(-mu (t - tin)) dt, computed here by 24-point Gauss-Legendre on
+// 256 pieces between the kinks (N.L = 0 at x = the light's x; the cone's edge by bisection).
+TEST(ReferenceIntegrator, ShadedPositionalLight)
+{
+  ShadedRamp ramp;
+  Phong ph;
+  ph.Power = 6.0;
+  TestLight spot;
+  spot.Kind = 2;
+  double pos[4] = { 0.4, 1.6, 0.7, 1.0 }; // model coordinates, above the volume
+  ramp.Matrix->MultiplyPoint(pos, pos);
+  std::copy(pos, pos + 3, spot.Pos);
+  double aim[4] = { 0.5, -1.0, -0.05, 0.0 };
+  ramp.Matrix->MultiplyPoint(aim, aim);
+  std::copy(aim, aim + 3, spot.Spot);
+  Normalize(spot.Spot);
+  spot.Att[0] = 1.0;
+  spot.Att[1] = 0.3;
+  spot.Att[2] = 0.2;
+  spot.ConeCos = std::cos(25.0 * Pi / 180.0);
+  spot.Exponent = 2.0;
+  const double id[3] = { 1.0, 0.8, 0.6 }, is[3] = { 0.5, 0.6, 0.9 };
+  std::copy(id, id + 3, spot.Id);
+  std::copy(is, is + 3, spot.Is);
+  const std::vector<TestLight> lights = { spot };
+  auto prop = ramp.Property(ph);
+  auto cam = ramp.Camera(false);
+  auto ri = MakeIntegrator(prop, cam, ramp.W, ramp.H);
+  ri->SetInputData(ramp.Image);
+  ri->SetVolumeMatrix(ramp.Matrix);
+  ri->SetLights(MakeLights(lights));
+  ASSERT_EQ(ri->Render(), 1);
+  vtkNew<vtkMatrix4x4> inv;
+  vtkMatrix4x4::Invert(ramp.Matrix, inv);
+  double xl[4] = { pos[0], pos[1], pos[2], 1.0 };
+  inv->MultiplyPoint(xl, xl); // the light in model coordinates: N.L = 0 where x = xl[0]
+  const double mu = -std::log1p(-ramp.Alpha) / ramp.Unit;
+  // 24-point Gauss-Legendre on [0, 1].
+  std::vector<double> gx, gw;
+  for (int i = 0; i < 24; ++i)
+  {
+    double x = std::cos(Pi * (i + 0.75) / 24.5), dp = 1.0;
+    for (int it = 0; it < 100; ++it)
+    {
+      double p0 = 1.0, p1 = x;
+      for (int k = 2; k <= 24; ++k)
+      {
+        const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      dp = 24 * (x * p1 - p0) / (x * x - 1.0);
+      const double dx = p1 / dp;
+      x -= dx;
+      if (std::fabs(dx) < 1e-16)
+      {
+        break;
+      }
+    }
+    gx.push_back(0.5 * (1.0 - x));
+    gw.push_back(1.0 / ((1.0 - x * x) * dp * dp));
+  }
+  double maxErr = 0.0;
+  int lit = 0;
+  for (int j = 0; j < ramp.H; ++j)
+  {
+    for (int i = 0; i < ramp.W; ++i)
+    {
+      Ray r;
+      double tin, tout;
+      double e[4] = { 0.0, 0.0, 0.0, 0.0 };
+      if (ramp.Chord(cam, i, j, r, tin, tout))
+      {
+        const double v[3] = { -r.D[0], -r.D[1], -r.D[2] };
+        auto at = [&](double t, double x[3])
+        {
+          for (int k = 0; k < 3; ++k)
+          {
+            x[k] = r.O[k] + t * r.D[k];
+          }
+        };
+        auto coneEdge = [&](double t)
+        {
+          double x[3], L[3], a;
+          at(t, x);
+          TestLight open = spot;
+          open.ConeCos = -2.0;
+          TestLightAt(open, x, v, L, a);
+          return -(L[0] * spot.Spot[0] + L[1] * spot.Spot[1] + L[2] * spot.Spot[2]) - spot.ConeCos;
+        };
+        std::vector<double> cuts = { tin, tout };
+        double o[4] = { r.O[0], r.O[1], r.O[2], 1.0 }, d[4] = { r.D[0], r.D[1], r.D[2], 0.0 };
+        inv->MultiplyPoint(o, o);
+        inv->MultiplyPoint(d, d);
+        const double tl = (xl[0] - o[0]) / d[0];
+        if (tl > tin && tl < tout)
+        {
+          cuts.push_back(tl);
+        }
+        const int scan = 2000;
+        for (int s = 0; s < scan; ++s)
+        {
+          double a = tin + (tout - tin) * s / scan, b = tin + (tout - tin) * (s + 1) / scan;
+          const bool negA = coneEdge(a) < 0.0;
+          if (negA == (coneEdge(b) < 0.0))
+          {
+            continue;
+          }
+          for (int it = 0; it < 200 && b - a > 1e-15; ++it)
+          {
+            const double m = 0.5 * (a + b);
+            ((coneEdge(m) < 0.0) == negA ? a : b) = m;
+          }
+          cuts.push_back(0.5 * (a + b));
+        }
+        std::sort(cuts.begin(), cuts.end());
+        for (size_t q = 0; q + 1 < cuts.size(); ++q)
+        {
+          const int pieces = 256;
+          for (int p = 0; p < pieces; ++p)
+          {
+            const double a = cuts[q] + (cuts[q + 1] - cuts[q]) * p / pieces;
+            const double b = cuts[q] + (cuts[q + 1] - cuts[q]) * (p + 1) / pieces;
+            for (size_t g = 0; g < gx.size(); ++g)
+            {
+              const double t = a + (b - a) * gx[g];
+              double x[3], cs[3];
+              at(t, x);
+              ExpectedShade(ph, lights, ramp.N, v, x, ramp.C, cs);
+              const double f = (b - a) * gw[g] * mu * std::exp(-mu * (t - tin));
+              for (int k = 0; k < 3; ++k)
+              {
+                e[k] += f * cs[k];
+              }
+            }
+          }
+        }
+        e[3] = -std::expm1(-mu * (tout - tin));
+        lit += e[0] > 1.2 * ph.Ka * ramp.C[0] * e[3] ? 1 : 0;
+      }
+      const double* px = Pixel(ri->GetOutput(), i, j);
+      for (int k = 0; k < 4; ++k)
+      {
+        maxErr = std::max(maxErr, std::fabs(px[k] - e[k]));
+      }
+    }
+  }
+  Report("ShadedPositionalLight", maxErr);
+  EXPECT_GT(lit, 100);
+  EXPECT_LT(lit, ramp.W * ramp.H / 2); // the cone's edge is in the picture
+  EXPECT_LE(maxErr, 1e-7);
+}
+
+// Step halving with shading (headlight, directional and positional lights): the automatic
+// step and half of it agree to 1e-6, trilinear and nearest; a one-voxel GradientStep (the
+// slice mapper's) moves the picture, a bad one is an error.
+TEST(ReferenceIntegrator, StepHalvingShadedWavelet)
+{
+  const int half = 8;
+  auto img = Wavelet(half);
+  auto cam = WaveletCamera(half);
+  std::vector<TestLight> lights = RampLights(1.0);
+  TestLight spot;
+  spot.Kind = 2;
+  const double pos[3] = { 3.0, 12.0, 6.0 };
+  std::copy(pos, pos + 3, spot.Pos);
+  const double aim[3] = { -0.2, -1.0, -0.5 };
+  std::copy(aim, aim + 3, spot.Spot);
+  Normalize(spot.Spot);
+  spot.Att[1] = 0.02;
+  spot.ConeCos = std::cos(35.0 * Pi / 180.0);
+  lights.push_back(spot);
+  auto lc = MakeLights(lights);
+  double maxDiff = 0.0;
+  for (bool linear : { true, false })
+  {
+    auto prop = WaveletProperty(linear);
+    prop->ShadeOn();
+    prop->SetAmbient(0.2);
+    prop->SetDiffuse(0.7);
+    prop->SetSpecular(0.3);
+    prop->SetSpecularPower(10.0);
+    auto ri = MakeIntegrator(prop, cam, 48, 48);
+    ri->SetInputData(img);
+    ri->SetLights(lc);
+    ASSERT_EQ(ri->Render(), 1);
+    auto full = Snapshot(ri);
+    ri->SetStepSize(0.5 * ri->GetLastStepSize());
+    ASSERT_EQ(ri->Render(), 1);
+    maxDiff = std::max(maxDiff, MaxAbsDiff(full, ri->GetOutput()));
+    std::cout << (linear ? "trilinear" : "nearest") << ": step halving moves "
+              << MaxAbsDiff(full, ri->GetOutput()) << "\n";
+    if (linear)
+    {
+      ri->SetStepSize(0.0);
+      ri->SetGradientStep(1.0);
+      ASSERT_EQ(ri->Render(), 1);
+      const double moved = MaxAbsDiff(full, ri->GetOutput());
+      std::cout << "one-voxel central differences against VTK's 17/16: max " << moved << "\n";
+      EXPECT_GT(moved, 1e-4);
+      lamina_test::ErrorObserver obs(ri);
+      ri->SetGradientStep(-1.0);
+      EXPECT_EQ(ri->Render(), 0);
+      EXPECT_NE(obs.Message.find("GradientStep"), std::string::npos) << obs.Message;
+    }
+    // Not black, not unshaded.
+    prop->ShadeOff();
+    ri->SetGradientStep(0.0);
+    ASSERT_EQ(ri->Render(), 1);
+    EXPECT_GT(MaxAbsDiff(full, ri->GetOutput()), 1e-2);
+  }
+  Report("StepHalvingShadedWavelet", maxDiff);
+  EXPECT_LE(maxDiff, 1e-6);
+}
+
+// Shade is ignored where VTK does not shade (MIP: the same picture, bit for bit), and an error
+// where this class cannot shade (an implicit field, several components).
+TEST(ReferenceIntegrator, ShadedUnsupported)
+{
+  const int half = 4;
+  auto img = Wavelet(half);
+  auto prop = WaveletProperty(true);
+  auto cam = WaveletCamera(half);
+  auto ri = MakeIntegrator(prop, cam, 16, 16);
+  ri->SetInputData(img);
+  ri->SetBlendMode(vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND);
+  ASSERT_EQ(ri->Render(), 1);
+  auto unshaded = Snapshot(ri);
+  prop->ShadeOn();
+  ASSERT_EQ(ri->Render(), 1);
+  EXPECT_EQ(MaxAbsDiff(unshaded, ri->GetOutput()), 0.0);
+  ri->SetBlendMode(vtkVolumeMapper::COMPOSITE_BLEND);
+  lamina_test::ErrorObserver obs(ri);
+  vtkNew<vtkSphere> sphere;
+  const double box[6] = { -1, 1, -1, 1, -1, 1 };
+  ri->SetImplicitField(sphere, box);
+  EXPECT_EQ(ri->Render(), 0);
+  EXPECT_NE(obs.Message.find("ImplicitField"), std::string::npos) << obs.Message;
+  const int dims[3] = { 4, 4, 4 };
+  const double sp[3] = { 1, 1, 1 }, org[3] = { 0, 0, 0 };
+  vtkNew<vtkFloatArray> a;
+  ri->SetInputData(
+    MakeMultiImage(dims, sp, org, 2, a, [](int c, double x, double, double) { return c + x; }));
+  EXPECT_EQ(ri->Render(), 0);
+  EXPECT_NE(obs.Message.find("multi-component"), std::string::npos) << obs.Message;
+}
+
 TEST(ReferenceIntegrator, PrintSelf)
 {
   auto ri = vtkSmartPointer<vtkVolumeReferenceIntegrator>::New();
@@ -2090,7 +2825,8 @@ TEST(ReferenceIntegrator, PrintSelf)
   ri->Print(os);
   for (const char* key : { "Input", "ScalarMode", "ImplicitField", "ImplicitFieldBounds",
          "VolumeProperty", "VolumeMatrix", "Camera", "ImageSize", "BlendMode", "StepSize",
-         "LastStepSize", "AverageIPScalarRange", "ScalarRange", "NumberOfSamples", "Output" })
+         "LastStepSize", "AverageIPScalarRange", "ScalarRange", "NumberOfSamples", "Output",
+         "Lights", "TwoSidedLighting", "GradientStep" })
   {
     EXPECT_NE(os.str().find(key), std::string::npos) << key;
   }

@@ -1,0 +1,218 @@
+// Shaded pictures (vtkVolumeProperty::ShadeOn) against the fp64 reference's shading (issue 21,
+// item 3): the wavelet and the Marschner-Lobb signal, lit by the renderer's own headlight (made
+// at the first render) or by one directional scene light, drawn by vtkTextureSliceVolumeMapper in
+// both slicing modes at 2 and 4 slices per voxel, against vtkVolumeReferenceIntegrator given the
+// same property, camera and lights (VTK 9.1's gradient: central differences n / (n - 1) voxels
+// either side). The RMSE inside the silhouette stays within 1.1x of what llvmpipe measures and
+// falls as the slices double. Printed beside it, for the record: the distance to a reference
+// with the mapper's own one-voxel central differences, and how far VTK 9.1's scene-light path
+// (which drops the ambient term) would move the picture.
+#define LAMINA_TEST_PREFIX "shaded"
+#include "LaminaMapperTestScene.h"
+#include "vtkLight.h"
+#include "vtkLightCollection.h"
+#include "vtkMarschnerLobbSource.h"
+
+#include <map>
+
+namespace
+{
+// The scene's field, transfer functions and Phong coefficients (those of TestAgainstVTK's
+// shaded peers); the camera's focal point and distance.
+void SetUpShadedScene(Scene& scene, const std::string& name, double focal[3], double& distance)
+{
+  if (name == "wavelet")
+  {
+    SetUpWavelet(scene);
+    scene.Property->SetScalarOpacityUnitDistance(1.0);
+    std::fill(focal, focal + 3, 0.5);
+    distance = 90.0;
+  }
+  else
+  {
+    vtkNew<vtkMarschnerLobbSource> source; // 41^3 on [-1, 1]^3
+    source->Update();
+    auto image = vtkSmartPointer<vtkImageData>::New();
+    image->DeepCopy(source->GetOutput());
+    scene.SetInput(image);
+    scene.Color->AddRGBPoint(0.0, 0.1, 0.3, 0.9);
+    scene.Color->AddRGBPoint(0.5, 0.9, 0.8, 0.3);
+    scene.Color->AddRGBPoint(1.0, 0.9, 0.2, 0.1);
+    scene.Opacity->AddPoint(0.0, 0.0);
+    scene.Opacity->AddPoint(0.3, 0.0);
+    scene.Opacity->AddPoint(1.0, 0.25);
+    scene.Property->SetScalarOpacityUnitDistance(0.05); // one voxel
+    std::fill(focal, focal + 3, 0.0);
+    distance = 6.0;
+  }
+  scene.Property->ShadeOn();
+  scene.Property->SetAmbient(0.1);
+  scene.Property->SetDiffuse(0.7);
+  scene.Property->SetSpecular(0.2);
+  scene.Property->SetSpecularPower(10.0);
+}
+
+// "headlight": the renderer's own, which it makes at the next render (it has no light then);
+// "scene light": one directional light from the upper left, slightly warm.
+void UseLights(Scene& scene, const std::string& light, const double focal[3])
+{
+  scene.Renderer->RemoveAllLights();
+  if (light == "scene light")
+  {
+    vtkNew<vtkLight> l;
+    l->SetLightTypeToSceneLight();
+    l->SetFocalPoint(focal[0], focal[1], focal[2]);
+    l->SetPosition(focal[0] - 60.0, focal[1] + 70.0, focal[2] + 40.0);
+    l->SetColor(1.0, 0.95, 0.85);
+    l->SetIntensity(0.9);
+    scene.Renderer->AddLight(l);
+  }
+}
+
+// The shaded reference of the scene as its camera and its renderer's lights stand now (call
+// after a render: the renderer makes its headlight then).
+vtkSmartPointer<vtkImageData> ShadedReference(Scene& scene, double gradientStep = 0.0)
+{
+  vtkNew<vtkVolumeReferenceIntegrator> ref;
+  ref->SetInputData(scene.Image);
+  ref->SetVolumeProperty(scene.Property);
+  ref->SetCamera(scene.Camera());
+  ref->SetImageSize(scene.W, scene.H);
+  ref->SetBlendMode(scene.Mapper->GetBlendMode());
+  ref->SetVolumeMatrix(scene.Volume->GetMatrix());
+  ref->SetLights(scene.Renderer->GetLights());
+  ref->SetTwoSidedLighting(scene.Renderer->GetTwoSidedLighting());
+  ref->SetGradientStep(gradientStep);
+  EXPECT_EQ(ref->Render(), 1);
+  auto out = vtkSmartPointer<vtkImageData>::New();
+  out->DeepCopy(ref->GetOutput());
+  return out;
+}
+
+double InteriorRMSE(vtkImageData* image, vtkImageData* reference, vtkImageData* mask)
+{
+  vtkNew<vtkLaminaImageCompare> cmp;
+  EXPECT_TRUE(cmp->Compare(image, reference, mask));
+  return cmp->GetRMSE();
+}
+
+// What llvmpipe measured (RMSE over the pixels 2 inside the reference's silhouette), by
+// "scene light mode slices-per-voxel". A rerun there is bit-identical; 1.1x is head-room that
+// still sees a regression of a tenth. Most of it is the two definitions of the gradient: the
+// mapper's central differences reach one voxel either side, VTK 9.1's n / (n - 1) (32/31 for
+// the wavelet, 41/40 for Marschner-Lobb); against a reference with one-voxel differences the
+// same pictures are 1.8-12x closer and converge at second order (0.53e-3 -> 0.14e-3 for the
+// wavelet's headlight, view-aligned).
+const std::map<std::string, double> Measured = {
+  { "wavelet headlight view-aligned 2", 1.351e-3 },
+  { "wavelet headlight view-aligned 4", 1.258e-3 },
+  { "wavelet headlight axis-aligned 2", 1.682e-3 },
+  { "wavelet headlight axis-aligned 4", 1.314e-3 },
+  { "wavelet scene light view-aligned 2", 0.871e-3 },
+  { "wavelet scene light view-aligned 4", 0.740e-3 },
+  { "wavelet scene light axis-aligned 2", 1.100e-3 },
+  { "wavelet scene light axis-aligned 4", 0.771e-3 },
+  { "marschner-lobb headlight view-aligned 2", 3.717e-3 },
+  { "marschner-lobb headlight view-aligned 4", 3.475e-3 },
+  { "marschner-lobb headlight axis-aligned 2", 4.230e-3 },
+  { "marschner-lobb headlight axis-aligned 4", 3.485e-3 },
+  { "marschner-lobb scene light view-aligned 2", 3.712e-3 },
+  { "marschner-lobb scene light view-aligned 4", 3.595e-3 },
+  { "marschner-lobb scene light axis-aligned 2", 3.877e-3 },
+  { "marschner-lobb scene light axis-aligned 4", 3.608e-3 },
+};
+
+void AgainstTheShadedReference(const std::string& name)
+{
+  const auto start = std::chrono::steady_clock::now();
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  double focal[3], distance;
+  SetUpShadedScene(scene, name, focal, distance);
+  const double dir[3] = { -std::sin(30 * Pi / 180) * std::cos(20 * Pi / 180),
+    -std::sin(20 * Pi / 180), -std::cos(30 * Pi / 180) * std::cos(20 * Pi / 180) };
+  for (const std::string light : { "headlight", "scene light" })
+  {
+    UseLights(scene, light, focal);
+    Aim(scene.Camera(), focal, dir, distance, false, 30.0);
+    scene.Mapper->SetBlendMode(vtkVolumeMapper::COMPOSITE_BLEND);
+    scene.Mapper->SetSlicesPerVoxel(2.0);
+    scene.Render(); // the renderer makes its headlight now, if it has no light
+    ASSERT_EQ(scene.Renderer->GetLights()->GetNumberOfItems(), 1);
+    EXPECT_EQ(vtkLight::SafeDownCast(scene.Renderer->GetLights()->GetItemAsObject(0))
+                ->LightTypeIsHeadlight(),
+      light == "headlight");
+    const auto t0 = std::chrono::steady_clock::now();
+    auto ref = ShadedReference(scene);
+    const double refSeconds = Seconds(t0);
+    auto oneVoxel = ShadedReference(scene, 1.0); // the mapper's own central differences
+    int kept = 0, covered = 0;
+    auto interior = InteriorMask(ref, 2, &kept, &covered);
+    EXPECT_GT(kept, scene.W * scene.H / 8) << name << ": the volume is there";
+    const std::string file = light == "headlight" ? "headlight" : "scenelight";
+    WritePNG(ref, name + "-" + file + "-reference");
+    // VTK 9.1's ray caster lights one scene light through its multi-light path, whose ambient
+    // term is ka times the lights' ambient colours (black by default): the same picture with
+    // ambient 0, against the reference.
+    double vtkAmbientShift = 0.0;
+    if (light == "scene light")
+    {
+      const double ka = scene.Property->GetAmbient();
+      scene.Property->SetAmbient(0.0);
+      vtkAmbientShift = InteriorRMSE(ShadedReference(scene), ref, interior);
+      scene.Property->SetAmbient(ka);
+    }
+    std::cout << name << ", " << light << ": reference " << refSeconds << " s, " << kept
+              << " pixels 2 inside its silhouette (of " << covered << ")";
+    if (light == "scene light")
+    {
+      std::cout << "; VTK 9.1's dropped ambient term would move it by " << vtkAmbientShift;
+    }
+    std::cout << "\n";
+    for (int mode :
+      { vtkTextureSliceVolumeMapper::VIEW_ALIGNED, vtkTextureSliceVolumeMapper::AXIS_ALIGNED })
+    {
+      const std::string m =
+        mode == vtkTextureSliceVolumeMapper::VIEW_ALIGNED ? "view-aligned" : "axis-aligned";
+      scene.Mapper->SetSlicingMode(mode);
+      double previous = 0.0, previousOneVoxel = 0.0;
+      for (double spv : { 2.0, 4.0 })
+      {
+        scene.Mapper->SetSlicesPerVoxel(spv);
+        vtkImageData* image = scene.Render();
+        ASSERT_TRUE(scene.Stats()->GetRendered());
+        ASSERT_TRUE(AllFinite(image));
+        EXPECT_TRUE(scene.Stats()->GetGradientsUsed());
+        const std::string label = name + " " + light + " " + m + " " + std::to_string(int(spv));
+        const double e = InteriorRMSE(image, ref, interior);
+        const double e1 = InteriorRMSE(image, oneVoxel, interior);
+        std::cout << "  " << m << " " << spv << " slices per voxel: RMSE " << e
+                  << " (against one-voxel central differences: " << e1 << ")\n";
+        if (spv == 4.0)
+        {
+          WritePNG(image, name + "-" + file + "-" + m);
+          EXPECT_LT(e, previous) << label << ": the error falls as the slices double";
+          // With the mapper's own gradient the shading's own error shows: second order.
+          EXPECT_LT(e1, 0.5 * previousOneVoxel) << label << ": against one-voxel differences";
+        }
+        previous = e;
+        previousOneVoxel = e1;
+        const double measured = Measured.at(label);
+        EXPECT_LE(e, lamina_test::Bound(1.1 * measured, 4.0 / 255))
+          << label << " (measured " << measured << ")";
+      }
+    }
+  }
+  std::cout << name << " shaded against the reference: " << Seconds(start) << " s\n";
+}
+} // namespace
+
+TEST(ShadedReference, Wavelet)
+{
+  AgainstTheShadedReference("wavelet");
+}
+
+TEST(ShadedReference, MarschnerLobb)
+{
+  AgainstTheShadedReference("marschner-lobb");
+}
