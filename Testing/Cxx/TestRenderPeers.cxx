@@ -52,19 +52,20 @@ TEST(RenderPeers, RayCastersAgreeWithTheReference)
   std::cout << "gpu-raycast vs reference: max " << compare->GetMaxAbsError() << " rmse "
             << compare->GetRMSE() << " psnr " << compare->GetPSNR() << "\n";
   // The GPU ray caster at 4 samples per voxel: 8-bit output (1/255 = 0.0039 per channel) plus
-  // its first-order sampling error. Measured here (llvmpipe, 128x96): RMSE 0.0011, max 0.0078.
-  EXPECT_LT(compare->GetRMSE(), 0.004);
-  EXPECT_LT(compare->GetMaxAbsError(), 0.02);
+  // its first-order sampling error. Measured on llvmpipe (128x96): RMSE 1.149e-3, max 7.81e-3;
+  // 1.1x there (a rerun is bit-identical), the earlier 0.004 and 0.02 elsewhere.
+  EXPECT_LT(compare->GetRMSE(), lamina_test::Bound(1.1 * 1.149e-3, 0.004));
+  EXPECT_LT(compare->GetMaxAbsError(), lamina_test::Bound(1.1 * 7.810e-3, 0.02));
 
   ASSERT_TRUE(compare->Compare(cpu, reference));
   std::cout << "cpu-raycast vs reference: max " << compare->GetMaxAbsError() << " rmse "
             << compare->GetRMSE() << " psnr " << compare->GetPSNR() << "\n";
   // vtkFixedPointVolumeRayCastMapper is the coarser peer: 15-bit fixed-point colour and opacity
   // tables, its own ray start and opacity correction, and an image drawn back through a
-  // texture. Measured here (llvmpipe, 128x96): RMSE 0.0145, max 0.143 at the volume's fringe.
-  // The bounds hold that floor with a margin; issue 5 examines the difference.
-  EXPECT_LT(compare->GetRMSE(), 0.025);
-  EXPECT_LT(compare->GetMaxAbsError(), 0.2);
+  // texture. Measured on llvmpipe (128x96): RMSE 1.453e-2, max 0.1433 at the volume's fringe;
+  // 1.1x there, the earlier 0.025 and 0.2 elsewhere (issue 5 examined the difference).
+  EXPECT_LT(compare->GetRMSE(), lamina_test::Bound(1.1 * 1.453e-2, 0.025));
+  EXPECT_LT(compare->GetMaxAbsError(), lamina_test::Bound(1.1 * 0.1433, 0.2));
 }
 
 // lamina-render --mapper slice2d (the axis-aligned mode) and slice3d against the reference through
@@ -84,8 +85,11 @@ TEST(RenderPeers, SlicingMappersThroughTheCLI)
     const double rmse = stats["compare"]["rmse"];
     std::cout << mapper << " vs reference: rmse " << rmse << " max "
               << stats["compare"]["max_abs_error"] << "\n";
-    // ACCURACY.md: slice2d RMSE <= 4e-3, slice3d <= 2e-3 at 2 slices per voxel.
-    EXPECT_LT(rmse, mapper == "slice2d" ? 4e-3 : 2e-3);
+    // Measured on llvmpipe: slice2d 7.965e-5, slice3d 3.933e-5 (the CLI's float result against
+    // its reference mapper's EXR); 1.1x there. Elsewhere ACCURACY.md's slice2d 4e-3, slice3d 2e-3
+    // at 2 slices per voxel.
+    const bool stacks = mapper == "slice2d";
+    EXPECT_LT(rmse, lamina_test::Bound(1.1 * (stacks ? 7.965e-5 : 3.933e-5), stacks ? 4e-3 : 2e-3));
     EXPECT_EQ(stats["compare"]["components"], 4);
     // The default scene, float scalars: 64^3 x 4 bytes on the GPU (one stack, or the 3D texture).
     EXPECT_EQ(stats["volume_texture_bytes"], 64 * 64 * 64 * 4);
