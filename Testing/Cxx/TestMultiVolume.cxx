@@ -8,6 +8,7 @@
 #include "LaminaTestRegions.h"
 #include "vtkCubeSource.h"
 #include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkMultiVolume.h"
 #include "vtkMultiVolumeReferenceIntegrator.h"
 #include "vtkTextureSliceMultiVolume.h"
 #include "vtkTransform.h"
@@ -205,6 +206,44 @@ TEST(MultiVolume, TwoOverlappingVolumesMatchTheReference)
   };
   const double gpuSeparate = separately(gpu0, gpu1, "two-gpu-separate");
   const double ownSeparate = separately(own0, own1, "two-slices-separate");
+
+  // VTK's own several-volume path, an independent peer: a vtkMultiVolume with the GPU ray
+  // caster on both inputs (ports 0 and 1), which composites overlapping volumes sample by
+  // sample as the reference does, at 2 samples per voxel (8-bit window, its own sampling).
+  scene.Renderer->RemoveVolume(v0);
+  scene.Renderer->RemoveVolume(v1);
+  vtkNew<vtkGPUVolumeRayCastMapper> gpuMulti;
+  gpuMulti->SetAutoAdjustSampleDistances(0);
+  gpuMulti->SetLockSampleDistanceToInputSpacing(0);
+  gpuMulti->SetUseJittering(0);
+  gpuMulti->SetSampleDistance(0.5f);
+  gpuMulti->SetInputDataObject(0, two.Wave);
+  gpuMulti->SetInputDataObject(1, two.Blob);
+  vtkNew<vtkMultiVolume> vtkMulti;
+  vtkMulti->SetMapper(gpuMulti);
+  vtkNew<vtkVolume> m0, m1;
+  m0->SetProperty(two.WaveProperty);
+  m1->SetProperty(two.BlobProperty);
+  m1->SetUserTransform(two.BlobPlace);
+  vtkMulti->SetVolume(m0, 0);
+  vtkMulti->SetVolume(m1, 1);
+  scene.Renderer->AddVolume(vtkMulti);
+  auto vtkPicture = lamina_test::RenderRGBA(scene.Window);
+  WritePNG(vtkPicture, "two-gpu-multivolume");
+  const double gpuMultiError = Rmse(vtkPicture, ref), oursVsVTK = Rmse(ours, vtkPicture);
+  scene.Renderer->RemoveVolume(vtkMulti);
+  std::cout << "vtkMultiVolume with VTK's GPU ray caster: RMSE against the reference "
+            << gpuMultiError << ", against this mapper's picture " << oursVsVTK << "\n";
+  // Measured on llvmpipe: VTK's several-volume picture is 0.0252 from the reference of both and
+  // 0.0252 from ours, far more than its 8-bit floor: it is denser than the exact integral along
+  // the wavelet's upper edge (alpha 0.235 against 0.109 at pixel 61, 84), whatever its sample
+  // distance (0.0248 at 0.1, 0.0258 at 1), while its single-volume pictures agree with ours to
+  // 2e-3 (TestAgainstVTK). The difference is VTK 9.1's several-volume path; asserted as measured
+  // (1.1x on llvmpipe, 0.04 elsewhere) so that a change of ours or of it shows, and still far
+  // closer than two separate volumes pasted one over the other.
+  EXPECT_LE(gpuMultiError, lamina_test::Bound(1.1 * 0.02518, 0.04));
+  EXPECT_LE(oursVsVTK, lamina_test::Bound(1.1 * 0.02519, 0.04));
+  EXPECT_GT(gpuSeparate, 3.0 * oursVsVTK) << "VTK's own several-volume picture is nearer ours";
   std::cout << "two overlapping volumes, RMSE against the reference of both: vtkMultiVolume "
             << "with this mapper " << error << "; two separate vtkVolumes: VTK's GPU ray caster "
             << gpuSeparate << ", this mapper " << ownSeparate << "; the wavelet alone "
