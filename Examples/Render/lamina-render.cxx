@@ -170,10 +170,6 @@ int main(int argc, char* argv[])
       "--blend " + opt.Blend +
         ": vtkFixedPointVolumeRayCastMapper does not support it (use gpu-raycast or reference)");
   }
-  if (opt.Mapper == "reference" && opt.Shade)
-  {
-    return Fail(ExitBadInput, "--shade: the reference integrator does not shade yet");
-  }
   if (opt.PreIntegration && opt.Mapper != "slice3d" && opt.Mapper != "slice2d")
   {
     return Fail(ExitBadInput,

@@ -101,6 +101,20 @@ TEST(RenderPeers, SlicingMappersThroughTheCLI)
       EXPECT_EQ(stats["second_stack_weight"], 0.0);
     }
   }
+  // Shaded: the reference integrator shades as VTK's ray caster defines it (the default
+  // headlight, central differences n/(n-1) voxels apart); slice3d against it through the CLI.
+  const std::string shadedRef = Out("shaded-reference.exr");
+  ASSERT_EQ(
+    lamina_test::RenderCLI("--mapper reference --shade" + view + " -o " + shadedRef).Code, 0);
+  const lamina_test::CommandResult shaded = lamina_test::RenderCLI("--mapper slice3d --shade" +
+    view + " --stats --compare " + shadedRef + " -o " + Out("shaded-slice3d.png"));
+  ASSERT_EQ(shaded.Code, 0) << shaded.Err;
+  const double shadedRMSE = nlohmann::json::parse(shaded.Out)["compare"]["rmse"];
+  std::cout << "slice3d --shade vs the shaded reference: rmse " << shadedRMSE << "\n";
+  // Measured 2.421e-4 on llvmpipe (Lamina's one-voxel gradient stencil against VTK's
+  // n/(n-1)): 1.1x there, 4/255 elsewhere.
+  EXPECT_LT(shadedRMSE, lamina_test::Bound(1.1 * 2.421e-4, 4.0 / 255));
+
   // A reference of another size cannot be compared: exit code 2, the file named.
   const lamina_test::CommandResult r = lamina_test::RenderCLI(
     "--mapper slice2d --size 64x64 -o " + Out("mismatch.png") + " --compare " + ref);
