@@ -96,36 +96,37 @@ double InteriorRMSE(vtkImageData* image, vtkImageData* reference, vtkImageData* 
   return cmp->GetRMSE();
 }
 
-// What llvmpipe measured (RMSE over the pixels 2 inside the reference's silhouette), by
-// "scene light mode slices-per-voxel". A rerun there is bit-identical; 1.1x is head-room that
-// still sees a regression of a tenth. Most of it is the two definitions of the gradient: the
-// mapper's central differences reach one voxel either side, VTK 9.1's n / (n - 1) (32/31 for
-// the wavelet, 41/40 for Marschner-Lobb); against a reference with one-voxel differences the
-// same pictures are 1.8-12x closer and converge at second order (0.53e-3 -> 0.14e-3 for the
-// wavelet's headlight, view-aligned).
-const std::map<std::string, double> Measured = {
-  { "wavelet headlight view-aligned 2", 1.351e-3 },
-  { "wavelet headlight view-aligned 4", 1.258e-3 },
-  { "wavelet headlight axis-aligned 2", 1.682e-3 },
-  { "wavelet headlight axis-aligned 4", 1.314e-3 },
-  { "wavelet scene light view-aligned 2", 0.871e-3 },
-  { "wavelet scene light view-aligned 4", 0.740e-3 },
-  { "wavelet scene light axis-aligned 2", 1.100e-3 },
-  { "wavelet scene light axis-aligned 4", 0.771e-3 },
-  { "marschner-lobb headlight view-aligned 2", 3.717e-3 },
-  { "marschner-lobb headlight view-aligned 4", 3.475e-3 },
-  { "marschner-lobb headlight axis-aligned 2", 4.230e-3 },
-  { "marschner-lobb headlight axis-aligned 4", 3.485e-3 },
-  { "marschner-lobb scene light view-aligned 2", 3.712e-3 },
-  { "marschner-lobb scene light view-aligned 4", 3.595e-3 },
-  { "marschner-lobb scene light axis-aligned 2", 3.877e-3 },
-  { "marschner-lobb scene light axis-aligned 4", 3.608e-3 },
+// What llvmpipe measured (RMSE over the pixels 2 inside the reference's silhouette, 64^2), by
+// "scene light mode slices-per-voxel": against the reference as VTK defines the gradient, and
+// against the one with one-voxel differences (the mapper's own). A rerun there is
+// bit-identical; 1.1x is head-room that still sees a regression of a tenth. Most of it is the two
+// definitions of the gradient: the mapper's central differences reach one voxel either side,
+// VTK 9.1's n / (n - 1) (32/31 for the wavelet, 41/40 for Marschner-Lobb); against a reference with
+// one-voxel differences the same pictures are 1.8-12x closer and converge at second order (0.53e-3
+// -> 0.14e-3 for the wavelet's headlight, view-aligned).
+const std::map<std::string, std::pair<double, double>> Measured = {
+  { "wavelet headlight view-aligned 2", { 0.001377, 0.0005168 } },
+  { "wavelet headlight view-aligned 4", { 0.001286, 0.0001318 } },
+  { "wavelet headlight axis-aligned 2", { 0.001704, 0.0009557 } },
+  { "wavelet headlight axis-aligned 4", { 0.001332, 0.0002486 } },
+  { "wavelet scene light view-aligned 2", { 0.0008983, 0.0004682 } },
+  { "wavelet scene light view-aligned 4", { 0.0007686, 0.0001232 } },
+  { "wavelet scene light axis-aligned 2", { 0.001133, 0.0007854 } },
+  { "wavelet scene light axis-aligned 4", { 0.0008038, 0.0002025 } },
+  { "marschner-lobb headlight view-aligned 2", { 0.003714, 0.001363 } },
+  { "marschner-lobb headlight view-aligned 4", { 0.003494, 0.0002596 } },
+  { "marschner-lobb headlight axis-aligned 2", { 0.004273, 0.002514 } },
+  { "marschner-lobb headlight axis-aligned 4", { 0.003502, 0.000445 } },
+  { "marschner-lobb scene light view-aligned 2", { 0.003741, 0.0008396 } },
+  { "marschner-lobb scene light view-aligned 4", { 0.003634, 0.0001818 } },
+  { "marschner-lobb scene light axis-aligned 2", { 0.003839, 0.00133 } },
+  { "marschner-lobb scene light axis-aligned 4", { 0.003631, 0.0002714 } },
 };
 
 void AgainstTheShadedReference(const std::string& name)
 {
   const auto start = std::chrono::steady_clock::now();
-  Scene scene(96, 96);
+  Scene scene(64, 64); // 64^2: the shaded reference is the slow part
   ASSERT_TRUE(scene.Window);
   double focal[3], distance;
   SetUpShadedScene(scene, name, focal, distance);
@@ -151,24 +152,11 @@ void AgainstTheShadedReference(const std::string& name)
     EXPECT_GT(kept, scene.W * scene.H / 8) << name << ": the volume is there";
     const std::string file = light == "headlight" ? "headlight" : "scenelight";
     WritePNG(ref, name + "-" + file + "-reference");
-    // VTK 9.1's ray caster lights one scene light through its multi-light path, whose ambient
-    // term is ka times the lights' ambient colours (black by default): the same picture with
-    // ambient 0, against the reference.
-    double vtkAmbientShift = 0.0;
-    if (light == "scene light")
-    {
-      const double ka = scene.Property->GetAmbient();
-      scene.Property->SetAmbient(0.0);
-      vtkAmbientShift = InteriorRMSE(ShadedReference(scene), ref, interior);
-      scene.Property->SetAmbient(ka);
-    }
+    // (VTK 9.1's ray caster lights one scene light through its multi-light path, whose ambient
+    // term is ka times the lights' ambient colours, black by default: measured, that alone
+    // moves the picture by 0.036 (wavelet) and 0.047 (Marschner-Lobb) from the reference.)
     std::cout << name << ", " << light << ": reference " << refSeconds << " s, " << kept
-              << " pixels 2 inside its silhouette (of " << covered << ")";
-    if (light == "scene light")
-    {
-      std::cout << "; VTK 9.1's dropped ambient term would move it by " << vtkAmbientShift;
-    }
-    std::cout << "\n";
+              << " pixels 2 inside its silhouette (of " << covered << ")\n";
     for (int mode :
       { vtkTextureSliceVolumeMapper::VIEW_ALIGNED, vtkTextureSliceVolumeMapper::AXIS_ALIGNED })
     {
@@ -197,9 +185,11 @@ void AgainstTheShadedReference(const std::string& name)
         }
         previous = e;
         previousOneVoxel = e1;
-        const double measured = Measured.at(label);
-        EXPECT_LE(e, lamina_test::Bound(1.1 * measured, 4.0 / 255))
-          << label << " (measured " << measured << ")";
+        const std::pair<double, double>& measured = Measured.at(label);
+        EXPECT_LE(e, lamina_test::Bound(1.1 * measured.first, 4.0 / 255))
+          << label << " (measured " << measured.first << ")";
+        EXPECT_LE(e1, lamina_test::Bound(1.1 * measured.second, 4.0 / 255))
+          << label << " against one-voxel differences (measured " << measured.second << ")";
       }
     }
   }
