@@ -35,6 +35,40 @@ vtkStandardNewMacro(vtkVolumeReferenceIntegrator);
 
 namespace
 {
+// The minimum of f on [a, b] by golden-section search: at most `iterations` steps, while the
+// bracket is wider than max(absWidth, relWidth (|a| + |b|)). Returns where it is, its value in fm.
+template <typename F>
+double GoldenSectionMinimum(
+  const F& f, double a, double b, int iterations, double absWidth, double relWidth, double& fm)
+{
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double x1 = b - g * (b - a), x2 = a + g * (b - a);
+  double f1 = f(x1), f2 = f(x2);
+  for (int iter = 0;
+       iter < iterations && b - a > std::max(absWidth, relWidth * (std::fabs(a) + std::fabs(b)));
+       ++iter)
+  {
+    if (f1 < f2)
+    {
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - g * (b - a);
+      f1 = f(x1);
+    }
+    else
+    {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + g * (b - a);
+      f2 = f(x2);
+    }
+  }
+  fm = std::min(f1, f2);
+  return f1 < f2 ? x1 : x2;
+}
+
 // v clamped to [0, hi] for an index; a NaN (a ray parameter that overflowed) gives 0.
 inline double FiniteClamp(double v, double hi)
 {
@@ -2201,31 +2235,9 @@ void RayWalker::KinkPair(const ShadedSegment& seg, size_t i, double lo, double h
     this->KinkValues(seg, u, km);
     return sgn * km[i];
   };
-  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-  double a = lo, b = hi;
-  double x1 = b - g * (b - a), x2 = a + g * (b - a);
-  double f1 = f(x1), f2 = f(x2);
-  for (int iter = 0; iter < 60 && b - a > 1e-14 * (hi - lo); ++iter)
-  {
-    if (f1 < f2)
-    {
-      b = x2;
-      x2 = x1;
-      f2 = f1;
-      x1 = b - g * (b - a);
-      f1 = f(x1);
-    }
-    else
-    {
-      a = x1;
-      x1 = x2;
-      f1 = f2;
-      x2 = a + g * (b - a);
-      f2 = f(x2);
-    }
-  }
-  const double xm = f1 < f2 ? x1 : x2;
-  if (std::min(f1, f2) < 0.0)
+  double fm = 0.0;
+  const double xm = GoldenSectionMinimum(f, lo, hi, 60, 1e-14 * (hi - lo), 0.0, fm);
+  if (fm < 0.0)
   {
     roots.push_back(this->KinkRoot(seg, i, lo, xm, sgn < 0.0));
     roots.push_back(this->KinkRoot(seg, i, xm, hi, sgn > 0.0));
@@ -2496,30 +2508,8 @@ void RayWalker::TraceImplicit(const double p0[3], const double d[3], double tin,
       }
       return IsFinite(s) ? sign * s : std::numeric_limits<double>::infinity();
     };
-    const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-    double x1 = b - g * (b - a);
-    double x2 = a + g * (b - a);
-    double f1 = f(x1);
-    double f2 = f(x2);
-    for (int iter = 0; iter < 100 && b - a > 1e-15 * (std::fabs(a) + std::fabs(b)); ++iter)
-    {
-      if (f1 < f2)
-      {
-        b = x2;
-        x2 = x1;
-        f2 = f1;
-        x1 = b - g * (b - a);
-        f1 = f(x1);
-      }
-      else
-      {
-        a = x1;
-        x1 = x2;
-        f1 = f2;
-        x2 = a + g * (b - a);
-        f2 = f(x2);
-      }
-    }
+    double unused = 0.0; // f keeps the extremum itself (bestS)
+    GoldenSectionMinimum(f, a, b, 100, 0.0, 1e-15, unused);
     this->UpdateExtremum(bestS);
   }
 }
