@@ -60,6 +60,15 @@ namespace
 {
 const double Pi = 3.14159265358979323846;
 
+// Both slicing modes, in the order the tests loop over them, and their lamina-render names.
+const int Modes[2] = { vtkTextureSliceVolumeMapper::VIEW_ALIGNED,
+  vtkTextureSliceVolumeMapper::AXIS_ALIGNED };
+
+inline const char* ModeName(int mode)
+{
+  return mode == vtkTextureSliceVolumeMapper::AXIS_ALIGNED ? "slice2d" : "slice3d";
+}
+
 inline std::string Route()
 {
   const char* env = std::getenv("LAMINA_WINDOW");

@@ -11,14 +11,6 @@
 
 namespace
 {
-const int Modes[2] = { vtkTextureSliceVolumeMapper::VIEW_ALIGNED,
-  vtkTextureSliceVolumeMapper::AXIS_ALIGNED };
-
-const char* ModeName(int mode)
-{
-  return mode == vtkTextureSliceVolumeMapper::AXIS_ALIGNED ? "slice2d" : "slice3d";
-}
-
 double RMS(vtkImageData* a, vtkImageData* b)
 {
   vtkNew<vtkLaminaImageCompare> cmp;

@@ -24,13 +24,6 @@
 
 namespace
 {
-const int Modes[2] = { vtkTextureSliceVolumeMapper::VIEW_ALIGNED,
-  vtkTextureSliceVolumeMapper::AXIS_ALIGNED };
-const char* ModeName(int mode)
-{
-  return mode == vtkTextureSliceVolumeMapper::AXIS_ALIGNED ? "slice2d" : "slice3d";
-}
-
 // A smooth blob in [0, 1] on n^3 points (unit spacing, origin 0).
 double Blob(double x, double y, double z, int n)
 {
