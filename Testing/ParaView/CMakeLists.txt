@@ -45,12 +45,14 @@ function (lamina_add_pv_test name)
     ENVIRONMENT "${lamina_pv_env}" LABELS "paraview" TIMEOUT 300)
 endfunction ()
 
-# Same scene, same sampling, two VTKs: the pictures differ by the PNGs' 8-bit rounding (both
-# sides round, so up to one step) and nothing else.
+# Same scene, same sampling, two VTKs: the pictures differ by the PNGs' 8-bit rounding and
+# nothing else. Measured on llvmpipe: RMSE 6.6e-4 .. 7.3e-4, largest difference 0.5/255 (values
+# that round either way) in every mode and blend; bounds 1e-3 and 0.003 (0.77/255), below the
+# 1.5/255 a pre-integrated or post-classified picture differ by.
 foreach (mode IN ITEMS view axis)
   foreach (blend IN ITEMS composite mip minip)
     lamina_add_pv_test(standalone.${mode}.${blend} standalone --mode ${mode} --blend ${blend}
-      --lamina-render "${LAMINA_STANDALONE_RENDER}" --rmse 1.5e-3 --max 0.0079)
+      --lamina-render "${LAMINA_STANDALONE_RENDER}" --rmse 1e-3 --max 0.003)
   endforeach ()
 endforeach ()
 
@@ -60,12 +62,13 @@ endforeach ()
 # property that did not reach the mapper fails here.
 lamina_add_pv_test(standalone.view.composite.preintegrated standalone --mode view
   --blend composite --preintegration --lamina-render "${LAMINA_STANDALONE_RENDER}"
-  --rmse 1.5e-3 --max 0.003)
+  --rmse 1e-3 --max 0.003)
 
 # Several ranks, each drawing its own piece, composited by ParaView (IceT, ordered compositing):
 # besides the 8-bit compositing of each rank's picture, the slab at a piece's face is cut at that
 # face (a piece knows only its own box), which moves samples by less than a slice near the faces.
-# Bounds: RMSE 2.5e-3 and largest difference 12/255 (measured: 1.3e-3 and 9/255).
+# Bounds: RMSE 2.5e-3 and largest difference 12/255 (measured on two ranks: 1.27e-3 / 1.28e-3 and
+# 9/255, 8/255; 2x and 1.3x, for the ranks' compositing order, which IceT may change).
 foreach (ranks IN ITEMS 2 3)
   foreach (mode IN ITEMS view axis)
     lamina_add_pv_test(mpi.${ranks}ranks.${mode} mpi --ranks ${ranks} --mode ${mode}
