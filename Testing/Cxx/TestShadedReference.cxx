@@ -53,11 +53,14 @@ void SetUpShadedScene(Scene& scene, const std::string& name, double focal[3], do
 }
 
 // "headlight": the renderer's own, which it makes at the next render (it has no light then);
-// "scene light": one directional light from the upper left, slightly warm.
+// "scene light": one directional light from the upper left, slightly warm; "one-sided scene
+// light": the same with the renderer's two-sided lighting off, where the gradient's sign shows
+// (two-sided lighting takes |N.L| and |N.H|: a normal pointing the wrong way looks the same).
 void UseLights(Scene& scene, const std::string& light, const double focal[3])
 {
   scene.Renderer->RemoveAllLights();
-  if (light == "scene light")
+  scene.Renderer->SetTwoSidedLighting(light == "one-sided scene light" ? 0 : 1);
+  if (light != "headlight")
   {
     vtkNew<vtkLight> l;
     l->SetLightTypeToSceneLight();
@@ -113,6 +116,10 @@ const std::map<std::string, std::pair<double, double>> Measured = {
   { "wavelet scene light view-aligned 4", { 0.0007686, 0.0001232 } },
   { "wavelet scene light axis-aligned 2", { 0.001133, 0.0007854 } },
   { "wavelet scene light axis-aligned 4", { 0.0008038, 0.0002025 } },
+  { "wavelet one-sided scene light view-aligned 2", { 0.0006984, 0.0002899 } },
+  { "wavelet one-sided scene light view-aligned 4", { 0.000646, 7.773e-05 } },
+  { "wavelet one-sided scene light axis-aligned 2", { 0.0008752, 0.0004678 } },
+  { "wavelet one-sided scene light axis-aligned 4", { 0.0006728, 0.000121 } },
   { "marschner-lobb headlight view-aligned 2", { 0.003714, 0.001363 } },
   { "marschner-lobb headlight view-aligned 4", { 0.003494, 0.0002596 } },
   { "marschner-lobb headlight axis-aligned 2", { 0.004273, 0.002514 } },
@@ -121,6 +128,10 @@ const std::map<std::string, std::pair<double, double>> Measured = {
   { "marschner-lobb scene light view-aligned 4", { 0.003634, 0.0001818 } },
   { "marschner-lobb scene light axis-aligned 2", { 0.003839, 0.00133 } },
   { "marschner-lobb scene light axis-aligned 4", { 0.003631, 0.0002714 } },
+  { "marschner-lobb one-sided scene light view-aligned 2", { 0.001748, 0.0003678 } },
+  { "marschner-lobb one-sided scene light view-aligned 4", { 0.001688, 9.338e-05 } },
+  { "marschner-lobb one-sided scene light axis-aligned 2", { 0.001776, 0.0005706 } },
+  { "marschner-lobb one-sided scene light axis-aligned 4", { 0.00169, 0.0001427 } },
 };
 
 void AgainstTheShadedReference(const std::string& name)
@@ -132,7 +143,7 @@ void AgainstTheShadedReference(const std::string& name)
   SetUpShadedScene(scene, name, focal, distance);
   const double dir[3] = { -std::sin(30 * Pi / 180) * std::cos(20 * Pi / 180),
     -std::sin(20 * Pi / 180), -std::cos(30 * Pi / 180) * std::cos(20 * Pi / 180) };
-  for (const std::string light : { "headlight", "scene light" })
+  for (const std::string light : { "headlight", "scene light", "one-sided scene light" })
   {
     UseLights(scene, light, focal);
     Aim(scene.Camera(), focal, dir, distance, false, 30.0);
@@ -150,7 +161,8 @@ void AgainstTheShadedReference(const std::string& name)
     int kept = 0, covered = 0;
     auto interior = InteriorMask(ref, 2, &kept, &covered);
     EXPECT_GT(kept, scene.W * scene.H / 8) << name << ": the volume is there";
-    const std::string file = light == "headlight" ? "headlight" : "scenelight";
+    const std::string file =
+      light == "headlight" ? "headlight" : (light == "scene light" ? "scenelight" : "onesided");
     WritePNG(ref, name + "-" + file + "-reference");
     // (VTK 9.1's ray caster lights one scene light through its multi-light path, whose ambient
     // term is ka times the lights' ambient colours, black by default: measured, that alone
@@ -185,7 +197,10 @@ void AgainstTheShadedReference(const std::string& name)
         }
         previous = e;
         previousOneVoxel = e1;
-        const std::pair<double, double>& measured = Measured.at(label);
+        const auto found = Measured.find(label);
+        EXPECT_NE(found, Measured.end()) << label << ": no llvmpipe measurement to bound it by";
+        const std::pair<double, double> measured =
+          found == Measured.end() ? std::make_pair(0.0, 0.0) : found->second;
         EXPECT_LE(e, lamina_test::Bound(1.1 * measured.first, 4.0 / 255))
           << label << " (measured " << measured.first << ")";
         EXPECT_LE(e1, lamina_test::Bound(1.1 * measured.second, 4.0 / 255))
