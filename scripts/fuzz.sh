@@ -2,9 +2,12 @@
 # The fuzz harness (Testing/Fuzz/FuzzVolume.cxx): builds build-fuzz with clang, libFuzzer,
 # ASan and UBSan, and runs it for LAMINA_FUZZ_SECONDS (default 60) on a copy of the seed corpus
 # Testing/Fuzz/corpus, through EGL. A crash, a sanitizer report or a leak fails the run and
-# leaves the input in build-fuzz/artifacts/.
+# leaves the input in build-fuzz/artifacts/; so does a read that renders data the file does not
+# hold (the harness's CheckRead).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# shellcheck source=scripts/mesa-driver.sh
+. "$root/scripts/mesa-driver.sh"
 LAMINA_SETUP_BUILD=0 "$root/scripts/setup.sh" # the packages only (clang among them)
 build="${LAMINA_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 if [ ! -f "$build/build.ninja" ]; then
@@ -15,10 +18,13 @@ cmake --build "$build" -j "$(nproc)" --target lamina-fuzz-volume
 corpus="$build/corpus"
 mkdir -p "$corpus" "$build/artifacts"
 cp -n "$root"/Testing/Fuzz/corpus/* "$corpus"/ 2>/dev/null || true
-# Leak detection off, as for the GL tests in scripts/sanitize.sh: Mesa's driver allocations
-# are reported from an unloaded "unknown module" no suppression can name.
-export ASAN_OPTIONS="detect_leaks=0:halt_on_error=1"
+# Leak detection on (libFuzzer checks every input that allocated more than it freed), with
+# Mesa's driver preloaded as in scripts/sanitize.sh: kept mapped, its process-lifetime
+# allocations stay reachable instead of leaking from an unloaded "unknown module".
+export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:verify_asan_link_order=0"
 export LSAN_OPTIONS="suppressions=$root/Testing/Sanitizers/lsan.supp:print_suppressions=0"
+driver="$(lamina_mesa_driver)"
+export LD_PRELOAD="$driver"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 env -u DISPLAY LAMINA_WINDOW=egl "$build/bin/lamina-fuzz-volume" \
   -max_total_time="${LAMINA_FUZZ_SECONDS:-60}" -timeout=30 -max_len=65536 -rss_limit_mb=4096 \
