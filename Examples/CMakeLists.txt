@@ -16,7 +16,7 @@ vtk_module_autoinit(TARGETS lamina-render
   MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
 install(TARGETS lamina-render RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 
-# One picture of the same scene through every mapper (the README's side-by-side figure).
+# One picture of the same scene through every mapper (docs/validation.md's side-by-side figure).
 add_executable(lamina-side-by-side Render/lamina-side-by-side.cxx)
 target_link_libraries(lamina-side-by-side PRIVATE Lamina::VolumeSlicing VTK::CommonCore
   VTK::FiltersCore VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingVolume)

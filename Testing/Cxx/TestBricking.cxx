@@ -649,7 +649,7 @@ TEST(Bricking, OccludedBricksAreSkipped)
             << s->GetBricksOccluded() << " occluded, " << s->GetBricksDrawn() << " drawn, "
             << s->GetTerminatedPixels() << " pixels terminated\n";
   EXPECT_GT(s->GetTerminatedPixels(), 64 * 64 / 2);
-  // Measured on llvmpipe: 77 of the 128 bricks occluded (the README's figure), all of them
+  // Measured on llvmpipe: 77 of the 128 bricks occluded (docs/performance.md's figure), all of them
   // there; on other renderers (another rasteriser's coverage of a brick's box) at least one.
   EXPECT_GE(s->GetBricksOccluded(), lamina_test::Bound(77, 1));
   EXPECT_EQ(s->GetBricksDrawn() + s->GetBricksOccluded(), bricks);

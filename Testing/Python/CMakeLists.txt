@@ -23,10 +23,10 @@ add_test(NAME python.example.embedding
 set_tests_properties(python.example.embedding PROPERTIES
   ENVIRONMENT "${lamina_python_env}" LABELS "python;egl")
 
-# The README's Python block, as it stands there.
+# The Python block of docs/python.md (the README's Python page), as it stands there.
 add_test(NAME python.readme
   COMMAND env -u DISPLAY "${LAMINA_PYTHON_EXECUTABLE}"
-    "${CMAKE_CURRENT_SOURCE_DIR}/run_readme_python.py" "${PROJECT_SOURCE_DIR}/README.md"
+    "${CMAKE_CURRENT_SOURCE_DIR}/run_readme_python.py" "${PROJECT_SOURCE_DIR}/docs/python.md"
     "${lamina_test_output}/python-readme")
 set_tests_properties(python.readme PROPERTIES
   ENVIRONMENT "${lamina_python_env}" LABELS "python;egl")
