@@ -24,6 +24,21 @@ set(lamina_rendering_classes
   vtkTextureSliceRenderStatistics
   vtkTextureSliceVolumeMapper)
 
+# The mapper's private parts (Rendering/, not installed, not wrapped): a header and a source each.
+set(lamina_rendering_private_classes
+  vtkTextureSliceChordPass
+  vtkTextureSliceFrame
+  vtkTextureSliceGL
+  vtkTextureSliceHelperErrors
+  vtkTextureSliceOutputPass
+  vtkTextureSliceProxyGeometry
+  vtkTextureSliceRegionPass
+  vtkTextureSliceShaders
+  vtkTextureSliceShading
+  vtkTextureSliceTables
+  vtkTextureSliceTerminationPass
+  vtkTextureSliceVolumeInput)
+
 # Shaders are .glsl files embedded as C strings at build time (never GLSL built up in C++).
 set(lamina_shaders
   vtkTextureSliceChordFS
@@ -55,6 +70,10 @@ endforeach ()
 set(lamina_private_headers
   "${PROJECT_SOURCE_DIR}/Filters/vtkEmissionAbsorptionPrivate.h"
   "${PROJECT_SOURCE_DIR}/Filters/vtkSliceGeometryPrivate.h")
+foreach (class IN LISTS lamina_rendering_private_classes)
+  list(APPEND lamina_sources "${PROJECT_SOURCE_DIR}/Rendering/${class}.cxx")
+  list(APPEND lamina_private_headers "${PROJECT_SOURCE_DIR}/Rendering/${class}.h")
+endforeach ()
 foreach (shader IN LISTS lamina_shaders)
   vtk_encode_string(
     INPUT         "${PROJECT_SOURCE_DIR}/Rendering/shaders/${shader}.glsl"

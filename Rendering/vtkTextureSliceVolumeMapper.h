@@ -97,6 +97,10 @@ class vtkOpenGLRenderWindow;
 class vtkShaderProgram;
 class vtkTextureSliceRenderStatistics;
 class vtkVolumeProperty;
+namespace lamina
+{
+struct SliceFrame;
+}
 
 class LAMINAVOLUMESLICING_EXPORT vtkTextureSliceVolumeMapper : public vtkVolumeMapper
 {
@@ -310,46 +314,10 @@ protected:
 
 private:
   vtkTextureSliceVolumeMapper(const vtkTextureSliceVolumeMapper&) = delete;
-  struct SliceFrame;
+  using SliceFrame = lamina::SliceFrame;
   bool PrepareFrame(vtkVolume* vol, vtkImageData* input, const int dims[3], SliceFrame& frame);
-  int BuildSlices(vtkRenderer* ren, SliceFrame& frame);
-  int BuildStacks(vtkRenderer* ren, vtkImageData* input, const int textureDimensions[3],
-    bool cellData, int interpolation, SliceFrame& frame);
-  bool EnsureStacks(
-    vtkDataArray* scalars, bool cellData, const int textureDimensions[3], int requiredStacks);
-  bool PrepareBricks(vtkOpenGLRenderWindow* window, vtkDataArray* scalars, bool cellData,
-    const int textureDimensions[3], bool stacks);
-  int SplitStacksIntoBricks(vtkRenderer* ren, bool cellData, SliceFrame& frame);
-  void ClassifyBlocks(int shaderBlend, const double* isoValues, int numberOfIsoValues,
-    int components, bool preIntegration);
-  bool UploadPreIntegratedTable(
-    vtkOpenGLRenderWindow* window, vtkVolumeProperty* property, double segmentLength);
-  bool UploadTables(
-    vtkOpenGLRenderWindow* window, vtkVolumeProperty* property, int components, int mode);
-  bool UploadGradientTable(
-    vtkOpenGLRenderWindow* window, vtkVolumeProperty* property, bool gradientOpacity);
-  void SetGradientUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeProperty* property,
-    const SliceFrame& frame, int axis, const int textureDimensions[3], bool cellData,
-    bool gradientOpacity, bool shading);
-  void EmptyResults(vtkRenderer* ren, bool isosurface);
   double InteractiveReduction(vtkVolume* vol);
-  bool BrickVisible(
-    vtkOpenGLRenderWindow* window, int brick, const SliceFrame& frame, vtkMatrix4x4* mcdc);
   void RenderMultiVolume(vtkRenderer* ren, vtkMultiVolume* multi);
-  int PeelRegion(vtkOpenGLRenderWindow* window, const SliceFrame& frame, vtkMatrix4x4* mcdc,
-    const double normal[3], const double eye[3], const double viewDirection[3], bool parallel,
-    bool eyeInside, int width, int height);
-  bool CaptureSceneDepth(vtkOpenGLRenderWindow* window, int width, int height, int originX,
-    int originY, bool allocateOnly = false);
-  bool Resolve(vtkOpenGLRenderWindow* window, int shaderBlend, int table,
-    const float valueToTable[2], double secondWeight, int width, int height, int originX,
-    int originY, vtkTextureObject* intoTexture = nullptr,
-    vtkOpenGLFramebufferObject* intoFBO = nullptr);
-  vtkShaderProgram* BeginChordPass(vtkOpenGLRenderWindow* window, bool useDepth,
-    vtkDualDepthPeelingPass* peeling, int stage, int segment, vtkVolume* vol, int width,
-    int height);
-  bool WritePeelSegments(vtkOpenGLRenderWindow* window, vtkDualDepthPeelingPass* peeling,
-    vtkVolume* vol, int stage, int segments, int width, int height);
   void operator=(const vtkTextureSliceVolumeMapper&) = delete;
 
   struct Internals;

@@ -1,0 +1,212 @@
+#include "vtkTextureSliceGL.h"
+
+#include "vtkCamera.h"
+#include "vtkDualDepthPeelingPass.h"
+#include "vtkInformation.h"
+#include "vtkMatrix3x3.h"
+#include "vtkOpenGLCamera.h"
+#include "vtkOpenGLFramebufferObject.h"
+#include "vtkOpenGLQuadHelper.h"
+#include "vtkOpenGLRenderPass.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLShaderCache.h"
+#include "vtkProp.h"
+#include "vtkRenderer.h"
+#include "vtkShaderProgram.h"
+#include "vtkTextureObject.h"
+#include "vtk_glew.h"
+
+#include "vtkTextureSliceResolveVS.h"
+
+namespace lamina
+{
+const unsigned int kInternalFormats[3][4] = { { GL_R8, GL_RG8, GL_RGB8, GL_RGBA8 },
+  { GL_R16, GL_RG16, GL_RGB16, GL_RGBA16 }, { GL_R32F, GL_RG32F, GL_RGB32F, GL_RGBA32F } };
+const unsigned int kPixelFormats[4] = { GL_RED, GL_RG, GL_RGB, GL_RGBA };
+const unsigned int kPixelTypes[3] = { GL_UNSIGNED_BYTE, GL_UNSIGNED_SHORT, GL_FLOAT };
+
+namespace
+{
+// The pass's stage is protected in VTK 9.1: read through a member pointer a subclass may take.
+struct PeelingPassStage : public vtkDualDepthPeelingPass
+{
+  static int Of(vtkDualDepthPeelingPass* pass)
+  {
+    switch (pass->*(&PeelingPassStage::CurrentStage))
+    {
+      case InitializingDepth:
+        return 1;
+      case Peeling:
+        return 2;
+      case AlphaBlending:
+        return 3;
+      default:
+        return 0;
+    }
+  }
+};
+}
+
+int PeelingStage(vtkDualDepthPeelingPass* pass)
+{
+  return pass ? PeelingPassStage::Of(pass) : 0;
+}
+
+vtkDualDepthPeelingPass* FindPeelingPass(vtkProp* prop)
+{
+  vtkInformation* keys = prop ? prop->GetPropertyKeys() : nullptr;
+  if (!keys || !keys->Has(vtkOpenGLRenderPass::RenderPasses()))
+  {
+    return nullptr;
+  }
+  for (int i = 0; i < keys->Length(vtkOpenGLRenderPass::RenderPasses()); ++i)
+  {
+    auto* pass =
+      vtkDualDepthPeelingPass::SafeDownCast(keys->Get(vtkOpenGLRenderPass::RenderPasses(), i));
+    if (pass && PeelingPassStage::Of(pass) != 0)
+    {
+      return pass;
+    }
+  }
+  return nullptr;
+}
+
+CameraTerms::CameraTerms(vtkRenderer* ren, vtkCamera* camera, const double centre[3])
+{
+  vtkMatrix3x3* norms;
+  static_cast<vtkOpenGLCamera*>(camera)->GetKeyMatrices(
+    ren, this->WCVC, norms, this->VCDC, this->WCDC);
+  vtkNew<vtkMatrix4x4> shiftT;
+  for (int c = 0; c < 3; ++c)
+  {
+    shiftT->SetElement(3, c, centre[c]);
+  }
+  vtkMatrix4x4::Multiply4x4(shiftT, this->WCDC, this->MCDC);
+  camera->GetPosition(this->Eye);
+  camera->GetDirectionOfProjection(this->Dop);
+  for (int c = 0; c < 3; ++c)
+  {
+    this->EyeModel[c] = this->Eye[c] - centre[c];
+    this->EyeF[c] = static_cast<float>(this->EyeModel[c]);
+    this->DopF[c] = static_cast<float>(this->Dop[c]);
+  }
+  this->Near = camera->GetClippingRange()[0];
+  this->Far = camera->GetClippingRange()[1];
+}
+
+FrameStateGuard::FrameStateGuard(vtkOpenGLState* state)
+  : State(state)
+  , Blend(state, GL_BLEND)
+  , Depth(state, GL_DEPTH_TEST)
+  , Cull(state, GL_CULL_FACE)
+  , Scissor(state, GL_SCISSOR_TEST)
+  , BlendFunc(state)
+  , Viewport(state)
+  , DepthMask(state)
+  , ClearColor(state)
+  , BlendEquationRGB(GL_FUNC_ADD)
+  , BlendEquationAlpha(GL_FUNC_ADD)
+  , DepthFunc(GL_LESS)
+{
+  glGetIntegerv(GL_BLEND_EQUATION_RGB, &this->BlendEquationRGB);
+  glGetIntegerv(GL_BLEND_EQUATION_ALPHA, &this->BlendEquationAlpha);
+  glGetIntegerv(GL_DEPTH_FUNC, &this->DepthFunc);
+  glGetDoublev(GL_DEPTH_CLEAR_VALUE, &this->ClearDepth);
+}
+
+FrameStateGuard::~FrameStateGuard()
+{
+  this->State->vtkglBlendEquationSeparate(static_cast<unsigned int>(this->BlendEquationRGB),
+    static_cast<unsigned int>(this->BlendEquationAlpha));
+  this->State->vtkglDepthFunc(static_cast<unsigned int>(this->DepthFunc));
+  this->State->vtkglClearDepth(this->ClearDepth);
+}
+
+void SetPixelRayUniforms(vtkShaderProgram* program, vtkMatrix4x4* wcvc, vtkMatrix4x4* vcdc)
+{
+  const char* viewRows[3] = { "viewToWorld0", "viewToWorld1", "viewToWorld2" };
+  for (int r = 0; r < 3; ++r)
+  {
+    const float row[3] = { static_cast<float>(wcvc->GetElement(r, 0)),
+      static_cast<float>(wcvc->GetElement(r, 1)), static_cast<float>(wcvc->GetElement(r, 2)) };
+    program->SetUniform3f(viewRows[r], row);
+  }
+  auto P = [vcdc](int r, int c) { return static_cast<float>(vcdc->GetElement(c, r)); };
+  const float projectionX[4] = { P(0, 0), P(0, 1), P(0, 2), P(0, 3) };
+  const float projectionY[4] = { P(1, 1), P(1, 2), P(1, 3), 0.0f };
+  program->SetUniform4f("projectionX", projectionX);
+  program->SetUniform4f("projectionY", projectionY);
+}
+
+void SetChordCameraUniforms(vtkShaderProgram* chords, vtkMatrix4x4* wcvc, vtkMatrix4x4* vcdc,
+  double nearDistance, double farDistance)
+{
+  SetPixelRayUniforms(chords, wcvc, vcdc);
+  auto P = [vcdc](int r, int c) { return static_cast<float>(vcdc->GetElement(c, r)); };
+  const float depthTerms[2] = { -P(2, 2), P(2, 3) };
+  chords->SetUniform2f("depthTerms", depthTerms);
+  chords->SetUniformf("nearDistance", static_cast<float>(nearDistance));
+  chords->SetUniformf("farDistance", static_cast<float>(farDistance));
+}
+
+vtkShaderProgram* ReadyQuad(
+  std::unique_ptr<vtkOpenGLQuadHelper>& quad, vtkOpenGLRenderWindow* win, const char* fs)
+{
+  if (!quad)
+  {
+    quad.reset(new vtkOpenGLQuadHelper(win, vtkTextureSliceResolveVS, fs, ""));
+  }
+  else
+  {
+    win->GetShaderCache()->ReadyShaderProgram(quad->Program);
+  }
+  vtkShaderProgram* program = quad->Program;
+  return program && program->GetCompiled() ? program : nullptr;
+}
+
+bool AllocateTarget(vtkOpenGLRenderWindow* win, vtkTextureObject* tex, int w, int h)
+{
+  if (tex->GetContext() != win || static_cast<int>(tex->GetWidth()) != w ||
+    static_cast<int>(tex->GetHeight()) != h || !tex->GetHandle())
+  {
+    tex->SetContext(win);
+    tex->SetInternalFormat(GL_RGBA32F);
+    tex->SetFormat(GL_RGBA);
+    tex->SetDataType(GL_FLOAT);
+    tex->SetMinificationFilter(vtkTextureObject::Nearest);
+    tex->SetMagnificationFilter(vtkTextureObject::Nearest);
+    tex->SetWrapS(vtkTextureObject::ClampToEdge);
+    tex->SetWrapT(vtkTextureObject::ClampToEdge);
+    return tex->Allocate2D(w, h, 4, VTK_FLOAT);
+  }
+  return true;
+}
+
+bool EnsureTarget(
+  vtkOpenGLRenderWindow* win, vtkTextureObject* tex, vtkOpenGLFramebufferObject* fbo, int w, int h)
+{
+  if (!AllocateTarget(win, tex, w, h))
+  {
+    return false;
+  }
+  fbo->SetContext(win);
+  fbo->Bind(GL_FRAMEBUFFER);
+  fbo->AddColorAttachment(0, tex);
+  fbo->ActivateDrawBuffer(0);
+  return fbo->CheckFrameBufferStatus(GL_FRAMEBUFFER) != 0;
+}
+
+bool AllocateDepthTarget(vtkOpenGLRenderWindow* win, vtkTextureObject* depth, int w, int h)
+{
+  if (depth->GetContext() != win || static_cast<int>(depth->GetWidth()) != w ||
+    static_cast<int>(depth->GetHeight()) != h || !depth->GetHandle())
+  {
+    depth->ReleaseGraphicsResources(win);
+    depth->SetContext(win);
+    depth->SetWrapS(vtkTextureObject::ClampToEdge);
+    depth->SetWrapT(vtkTextureObject::ClampToEdge);
+    return depth->AllocateDepth(w, h, vtkTextureObject::Float32);
+  }
+  return true;
+}
+}

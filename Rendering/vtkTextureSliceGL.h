@@ -1,0 +1,98 @@
+// Private to Lamina (not installed, not wrapped).
+// The GL pieces every pass of vtkTextureSliceVolumeMapper shares: the camera's terms, the frame's
+// GL state saved and restored, the pixel-ray and chord uniforms, full-screen quads, float
+// render targets, the volume texture formats and VTK's dual depth peeling stage.
+#ifndef vtkTextureSliceGL_h
+#define vtkTextureSliceGL_h
+
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+#include "vtkOpenGLState.h"
+
+#include <memory>
+
+class vtkCamera;
+class vtkDualDepthPeelingPass;
+class vtkOpenGLFramebufferObject;
+class vtkOpenGLQuadHelper;
+class vtkOpenGLRenderWindow;
+class vtkProp;
+class vtkRenderer;
+class vtkShaderProgram;
+class vtkTextureObject;
+
+namespace lamina
+{
+// The texture formats of the encoder's texel formats (8-bit, 16-bit, float), by component count.
+extern const unsigned int kInternalFormats[3][4];
+extern const unsigned int kPixelFormats[4];
+extern const unsigned int kPixelTypes[3];
+
+// VTK's dual depth peeling with volumes (vtkRenderer::UseDepthPeelingForVolumes and translucent
+// geometry in the scene) calls the mapper once per stage and peel with a part of every ray to
+// draw: the pass in the prop's property keys (vtkOpenGLRenderPass::RenderPasses()), or nullptr,
+// and its stage: 1 initializing depth, 2 peeling, 3 alpha blending, 0 not peeling.
+vtkDualDepthPeelingPass* FindPeelingPass(vtkProp* prop);
+int PeelingStage(vtkDualDepthPeelingPass* pass);
+
+// What every pass takes from the camera for a model origin at `centre` (world): VTK's key
+// matrices, model -> clip (world shifted to the centre, GL layout, so (WCDC * T)^T = T^T *
+// WCDC^T), the eye and the direction of projection (and their float forms relative to the
+// centre), the clipping range.
+struct CameraTerms
+{
+  vtkMatrix4x4 *WCVC = nullptr, *VCDC = nullptr, *WCDC = nullptr;
+  vtkNew<vtkMatrix4x4> MCDC;
+  double Eye[3], Dop[3], EyeModel[3];
+  float EyeF[3], DopF[3];
+  double Near, Far;
+
+  CameraTerms(vtkRenderer* ren, vtkCamera* camera, const double centre[3]);
+};
+
+// The GL state a frame changes, restored when it goes out of scope (every return path).
+struct FrameStateGuard
+{
+  vtkOpenGLState* State;
+  vtkOpenGLState::ScopedglEnableDisable Blend, Depth, Cull, Scissor;
+  vtkOpenGLState::ScopedglBlendFuncSeparate BlendFunc;
+  vtkOpenGLState::ScopedglViewport Viewport;
+  vtkOpenGLState::ScopedglDepthMask DepthMask;
+  vtkOpenGLState::ScopedglClearColor ClearColor;
+  int BlendEquationRGB, BlendEquationAlpha, DepthFunc;
+  double ClearDepth = 1.0;
+
+  explicit FrameStateGuard(vtkOpenGLState* state);
+  ~FrameStateGuard();
+  FrameStateGuard(const FrameStateGuard&) = delete;
+  FrameStateGuard& operator=(const FrameStateGuard&) = delete;
+};
+
+// The camera's own terms of vtkTextureSlicePixelRay.glsl: its rotation (view -> world is the
+// transpose of WCVC's rotation; the GL-layout matrix holds that transpose) and the projection's
+// rows (P = VCDC, stored transposed).
+void SetPixelRayUniforms(vtkShaderProgram* program, vtkMatrix4x4* wcvc, vtkMatrix4x4* vcdc);
+
+// The chord pass's camera terms: the pixel ray's, the depth terms (z_ndc of a view distance)
+// and the clipping range.
+void SetChordCameraUniforms(vtkShaderProgram* chords, vtkMatrix4x4* wcvc, vtkMatrix4x4* vcdc,
+  double nearDistance, double farDistance);
+
+// A full-screen quad program (the resolve vertex shader, fragment shader `fs`): made on first use,
+// else made current again; null when it does not compile.
+vtkShaderProgram* ReadyQuad(
+  std::unique_ptr<vtkOpenGLQuadHelper>& quad, vtkOpenGLRenderWindow* win, const char* fs);
+
+// A float RGBA texture of the viewport's size (kept while the size holds).
+bool AllocateTarget(vtkOpenGLRenderWindow* win, vtkTextureObject* tex, int w, int h);
+
+// A float RGBA target of the viewport's size, cleared by the caller.
+bool EnsureTarget(
+  vtkOpenGLRenderWindow* win, vtkTextureObject* tex, vtkOpenGLFramebufferObject* fbo, int w, int h);
+
+// A 32-bit float depth texture of the viewport's size, clamped at its edges (kept while the size
+// holds).
+bool AllocateDepthTarget(vtkOpenGLRenderWindow* win, vtkTextureObject* depth, int w, int h);
+}
+
+#endif

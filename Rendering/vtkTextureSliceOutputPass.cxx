@@ -1,0 +1,191 @@
+#include "vtkTextureSliceOutputPass.h"
+
+#include "vtkDualDepthPeelingPass.h"
+#include "vtkFloatArray.h"
+#include "vtkOpenGLQuadHelper.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLState.h"
+#include "vtkPointData.h"
+#include "vtkRenderer.h"
+#include "vtkShaderProgram.h"
+#include "vtkTextureSliceGL.h"
+#include "vtkVolume.h"
+#include "vtkVolumeMapper.h"
+#include "vtk_glew.h"
+
+#include "vtkTextureSlicePeelFS.h"
+#include "vtkTextureSliceResolveFS.h"
+
+#include <limits>
+
+namespace lamina
+{
+OutputPass::OutputPass(vtkVolumeMapper* owner)
+  : Owner(owner)
+{
+}
+
+OutputPass::~OutputPass() = default;
+
+void OutputPass::ClearResults()
+{
+  this->FloatResult->Initialize();
+  this->DepthResult->Initialize();
+}
+
+bool OutputPass::Resolve(vtkOpenGLRenderWindow* win, int shaderBlend, vtkTextureObject* table,
+  const float valueToTable[2], vtkTextureObject* accumulation, vtkTextureObject* accumulation2,
+  double secondWeight, int width, int height, int originX, int originY, bool keepFloat, int segment)
+{
+  vtkOpenGLState* state = win->GetState();
+  vtkShaderProgram* resolve = ReadyQuad(this->ResolveQuad, win, vtkTextureSliceResolveFS);
+  const bool ok = resolve != nullptr;
+  // The float result target is made before any texture is activated: allocating a texture
+  // binds it on the active unit.
+  // Into a target of the caller's (a depth-peeling segment): resolved there only.
+  const bool into = segment >= 0;
+  const bool keep = ok && (into || keepFloat) &&
+    (into ? EnsureTarget(
+              win, this->SegmentTextures[segment], this->SegmentFBOs[segment], width, height)
+          : EnsureTarget(win, this->ResultTexture, this->ResultFBO, width, height));
+  if (ok)
+  {
+    accumulation->Activate();
+    vtkTextureObject* second = secondWeight > 0.0 ? accumulation2 : accumulation;
+    if (secondWeight > 0.0)
+    {
+      second->Activate();
+    }
+    table->Activate();
+    resolve->SetUniformi("accumulation", accumulation->GetTextureUnit());
+    resolve->SetUniformi("accumulation2", second->GetTextureUnit());
+    resolve->SetUniformf("secondWeight", static_cast<float>(secondWeight));
+    resolve->SetUniformi("transferFunction", table->GetTextureUnit());
+    resolve->SetUniformi("blendMode", shaderBlend);
+    resolve->SetUniform2f("valueToTable", valueToTable);
+    state->vtkglBlendEquation(GL_FUNC_ADD);
+    if (keep)
+    {
+      state->vtkglViewport(0, 0, width, height);
+      state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+      state->vtkglClear(GL_COLOR_BUFFER_BIT);
+      state->vtkglDisable(GL_BLEND);
+      this->ResolveQuad->Render();
+    }
+    if (keep && !into)
+    {
+      vtkNew<vtkFloatArray> pixels;
+      pixels->SetName("RGBA");
+      pixels->SetNumberOfComponents(4);
+      pixels->SetNumberOfTuples(static_cast<vtkIdType>(width) * height);
+      this->ResultFBO->ActivateReadBuffer(0);
+      glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, pixels->GetPointer(0));
+      this->FloatResult->SetDimensions(width, height, 1);
+      this->FloatResult->GetPointData()->SetScalars(pixels);
+    }
+    if (!into)
+    {
+      state->PopFramebufferBindings();
+      state->PushFramebufferBindings(); // balanced by the pop below
+      state->vtkglViewport(originX, originY, width, height);
+      state->vtkglEnable(GL_BLEND);
+      state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+      state->vtkglDisable(GL_DEPTH_TEST);
+      this->ResolveQuad->Render();
+    }
+    table->Deactivate();
+    if (secondWeight > 0.0)
+    {
+      second->Deactivate();
+    }
+    accumulation->Deactivate();
+  }
+  return ok;
+}
+
+bool OutputPass::WritePeelSegments(vtkOpenGLRenderWindow* win, vtkDualDepthPeelingPass* peeling,
+  vtkVolume* vol, int stage, int segments, int width, int height)
+{
+  vtkOpenGLState* state = win->GetState();
+  vtkShaderProgram* program = ReadyQuad(this->PeelQuad, win, vtkTextureSlicePeelFS);
+  if (!program)
+  {
+    return false;
+  }
+  vtkTextureObject* front = this->SegmentTextures[0];
+  vtkTextureObject* back = segments == 2 ? this->SegmentTextures[1].GetPointer() : front;
+  front->Activate();
+  if (back != front)
+  {
+    back->Activate();
+  }
+  program->SetUniformi("segment0", front->GetTextureUnit());
+  program->SetUniformi("segment1", back->GetTextureUnit());
+  program->SetUniformi("ddpStage", stage);
+  peeling->SetShaderParameters(program, this->Owner, vol);
+  state->vtkglViewport(0, 0, width, height);
+  state->vtkglDisable(GL_DEPTH_TEST);
+  state->vtkglEnable(GL_BLEND);
+  if (stage == 3)
+  {
+    state->vtkglBlendEquation(GL_FUNC_ADD);
+    state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  }
+  else
+  {
+    state->vtkglBlendEquation(GL_MAX);
+  }
+  this->PeelQuad->Render();
+  if (back != front)
+  {
+    back->Deactivate();
+  }
+  front->Deactivate();
+  return true;
+}
+
+void OutputPass::EmptyResults(vtkRenderer* ren, bool isosurface, bool keepFloat)
+{
+  int width = 0, height = 0, originX = 0, originY = 0;
+  ren->GetTiledSizeAndOrigin(&width, &height, &originX, &originY);
+  if (!keepFloat || width < 1 || height < 1)
+  {
+    return;
+  }
+  vtkNew<vtkFloatArray> pixels;
+  pixels->SetName("RGBA");
+  pixels->SetNumberOfComponents(4);
+  pixels->SetNumberOfTuples(static_cast<vtkIdType>(width) * height);
+  pixels->Fill(0.0);
+  this->FloatResult->SetDimensions(width, height, 1);
+  this->FloatResult->GetPointData()->SetScalars(pixels);
+  if (isosurface)
+  {
+    vtkNew<vtkFloatArray> depths;
+    depths->SetName("Depth");
+    depths->SetNumberOfTuples(static_cast<vtkIdType>(width) * height);
+    depths->Fill(std::numeric_limits<float>::infinity());
+    this->DepthResult->SetDimensions(width, height, 1);
+    this->DepthResult->GetPointData()->SetScalars(depths);
+  }
+}
+
+void OutputPass::Release(vtkWindow* window)
+{
+  this->ResultTexture->ReleaseGraphicsResources(window);
+  this->ResultFBO->ReleaseGraphicsResources(window);
+  for (int i = 0; i < 2; ++i)
+  {
+    this->SegmentTextures[i]->ReleaseGraphicsResources(window);
+    this->SegmentFBOs[i]->ReleaseGraphicsResources(window);
+  }
+  for (auto* quad : { &this->ResolveQuad, &this->PeelQuad })
+  {
+    if (*quad)
+    {
+      (*quad)->ReleaseGraphicsResources(window);
+      quad->reset();
+    }
+  }
+}
+}

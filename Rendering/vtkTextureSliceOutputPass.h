@@ -1,0 +1,79 @@
+// Private to Lamina (not installed, not wrapped).
+// The last pass of a frame: the accumulation resolved to premultiplied RGBA and blended once into
+// VTK's framebuffer, the float result (and an isosurface's depth result) kept for the caller,
+// empty results for a frame with nothing to draw, and under VTK's dual depth peeling the resolved
+// segments written into the pass's targets. Owns its targets and quads.
+#ifndef vtkTextureSliceOutputPass_h
+#define vtkTextureSliceOutputPass_h
+
+#include "vtkImageData.h"
+#include "vtkNew.h"
+#include "vtkOpenGLFramebufferObject.h"
+#include "vtkTextureObject.h"
+
+#include <memory>
+
+class vtkDualDepthPeelingPass;
+class vtkOpenGLQuadHelper;
+class vtkOpenGLRenderWindow;
+class vtkRenderer;
+class vtkVolume;
+class vtkVolumeMapper;
+class vtkWindow;
+
+namespace lamina
+{
+class OutputPass
+{
+public:
+  /// `owner`: the mapper, for the depth-peeling pass's shader parameters.
+  explicit OutputPass(vtkVolumeMapper* owner);
+  ~OutputPass();
+  OutputPass(const OutputPass&) = delete;
+  OutputPass& operator=(const OutputPass&) = delete;
+
+  /// The float result and the depth result (empty until a frame keeps them).
+  vtkImageData* GetFloatResult() { return this->FloatResult; }
+  vtkImageData* GetDepthResult() { return this->DepthResult; }
+  /// Both results emptied (at the start of every frame).
+  void ClearResults();
+
+  /// The resolve pass: `accumulation` (mixed with `accumulation2` at `secondWeight` > 0) to
+  /// premultiplied RGBA through `table` (MIP and MinIP look their value up there), written to the
+  /// float result target (when `keepFloat`) and read back, then blended once into VTK's
+  /// framebuffer. Called with the mapper's own framebuffer bindings pushed over VTK's: it pops
+  /// them to reach VTK's framebuffer and pushes again, so the caller's final pop stays balanced.
+  /// With `segment` 0 or 1 (dual depth peeling) it resolves into that segment's target only.
+  bool Resolve(vtkOpenGLRenderWindow* win, int shaderBlend, vtkTextureObject* table,
+    const float valueToTable[2], vtkTextureObject* accumulation, vtkTextureObject* accumulation2,
+    double secondWeight, int width, int height, int originX, int originY, bool keepFloat,
+    int segment = -1);
+
+  /// Under dual depth peeling: the call's resolved segments written into the pass's targets,
+  /// with the pass's blending (maximum while initializing and peeling, OVER while alpha
+  /// blending: the outputs are final values, see vtkTextureSlicePeelFS.glsl). Called with
+  /// VTK's (the pass's) framebuffer bound.
+  bool WritePeelSegments(vtkOpenGLRenderWindow* win, vtkDualDepthPeelingPass* peeling,
+    vtkVolume* vol, int stage, int segments, int width, int height);
+
+  /// A frame with nothing to draw: with `keepFloat`, a transparent float result of the
+  /// viewport's size (and, for isosurfaces, a depth result of +inf), made on the CPU.
+  void EmptyResults(vtkRenderer* ren, bool isosurface, bool keepFloat);
+
+  void Release(vtkWindow* window);
+
+private:
+  vtkVolumeMapper* Owner;
+  vtkNew<vtkImageData> FloatResult;
+  vtkNew<vtkImageData> DepthResult;
+  vtkNew<vtkTextureObject> ResultTexture;
+  vtkNew<vtkOpenGLFramebufferObject> ResultFBO;
+  // Dual depth peeling: the segments of a call, resolved, and the pass that writes them out.
+  vtkNew<vtkTextureObject> SegmentTextures[2];
+  vtkNew<vtkOpenGLFramebufferObject> SegmentFBOs[2];
+  std::unique_ptr<vtkOpenGLQuadHelper> ResolveQuad;
+  std::unique_ptr<vtkOpenGLQuadHelper> PeelQuad;
+};
+}
+
+#endif

@@ -1,0 +1,49 @@
+#include "vtkTextureSliceShaders.h"
+
+#include "vtkShaderProgram.h"
+
+#include "vtkTextureSlicePixelRay.h"
+#include "vtkTextureSliceRegionClamp.h"
+
+namespace lamina
+{
+std::string WithDefines(const char* source, int variant)
+{
+  static const struct
+  {
+    int Flag;
+    const char* Define;
+  } defines[] = {
+    { VARIANT_MULTI_COMPONENT, "#define LAMINA_MULTI_COMPONENT\n" },
+    { VARIANT_AXIS_ALIGNED, "#define LAMINA_AXIS_ALIGNED\n" },
+    { VARIANT_ISOSURFACE, "#define LAMINA_ISOSURFACE\n" },
+    { VARIANT_GRADIENTS, "#define LAMINA_GRADIENTS\n" },
+    { VARIANT_REGIONS, "#define LAMINA_REGIONS\n" },
+    { VARIANT_PREINTEGRATION, "#define LAMINA_PREINTEGRATION\n" },
+    { VARIANT_REGION_OF_INTEREST, "#define LAMINA_REGION_OF_INTEREST\n" },
+  };
+  std::string text;
+  for (const auto& d : defines)
+  {
+    if (variant & d.Flag)
+    {
+      text += d.Define;
+    }
+  }
+  std::string shader = source;
+  vtkShaderProgram::Substitute(shader, "//LAMINA::Defines", text);
+  vtkShaderProgram::Substitute(shader, "//LAMINA::PixelRay", vtkTextureSlicePixelRay);
+  vtkShaderProgram::Substitute(shader, "//LAMINA::RegionClamp", vtkTextureSliceRegionClamp);
+  return shader;
+}
+
+const std::string& ShaderSources::Get(int variant)
+{
+  auto it = this->Variants.find(variant);
+  if (it == this->Variants.end())
+  {
+    it = this->Variants.emplace(variant, WithDefines(this->Source, variant)).first;
+  }
+  return it->second;
+}
+}

@@ -1,0 +1,55 @@
+// Private to Lamina (not installed, not wrapped).
+// The slicing shaders' variants: the blend-mode codes they take, the #defines of a variant, and
+// the sources with their defines, made once per variant.
+#ifndef vtkTextureSliceShaders_h
+#define vtkTextureSliceShaders_h
+
+#include <map>
+#include <string>
+
+namespace lamina
+{
+// Shader blend-mode codes (see vtkTextureSliceFS.glsl).
+enum ShaderBlend
+{
+  SB_COMPOSITE = 0,
+  SB_MIP = 1,
+  SB_MINIP = 2,
+  SB_ADDITIVE = 3,
+  SB_AVERAGE = 4,
+  SB_ISOSURFACE = 5,
+};
+
+// Shader variants (#defines at "//LAMINA::Defines").
+enum ShaderVariant
+{
+  VARIANT_MULTI_COMPONENT = 1,
+  VARIANT_AXIS_ALIGNED = 2,
+  VARIANT_ISOSURFACE = 4,
+  VARIANT_GRADIENTS = 8,
+  VARIANT_REGIONS = 16,
+  VARIANT_PREINTEGRATION = 32,
+  VARIANT_REGION_OF_INTEREST = 64,
+};
+
+// A shader with "//LAMINA::Defines" replaced by the #defines of a variant (and the shared GLSL
+// segments at "//LAMINA::PixelRay" and "//LAMINA::RegionClamp").
+std::string WithDefines(const char* source, int variant);
+
+// The variants of one shader source, made on first use.
+class ShaderSources
+{
+public:
+  explicit ShaderSources(const char* source)
+    : Source(source)
+  {
+  }
+  const std::string& Get(int variant);
+
+private:
+  const char* Source;
+  std::map<int, std::string> Variants;
+};
+}
+
+#endif

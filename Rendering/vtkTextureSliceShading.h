@@ -1,0 +1,31 @@
+// Private to Lamina (not installed, not wrapped).
+// The slice shader's gradient terms (one-voxel steps, index differences to world gradients, the
+// gradient-opacity table's scale) and its Phong shading: the property's coefficients and the
+// renderer's lights that are on (at most 6), as VTK's ray caster lights a volume.
+#ifndef vtkTextureSliceShading_h
+#define vtkTextureSliceShading_h
+
+class vtkRenderer;
+class vtkScalarTextureEncoder;
+class vtkShaderProgram;
+class vtkVolumeProperty;
+
+namespace lamina
+{
+struct SliceFrame;
+
+/// The gradient uniforms for one pass (or brick) of `texDims` texels: one-voxel steps and the
+/// map from index differences to world gradients (in the pass's texture order: in-plane axes,
+/// then the slicing axis, for stack `axis`; -1: a 3D texture), the gradient-opacity table's
+/// scale, then the shading uniforms (SetShadingUniforms()). `encoder`: component 0's.
+void SetGradientUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeProperty* property,
+  const SliceFrame& f, int axis, const int texDims[3], bool cellData, bool gradientOpacity,
+  bool shading, vtkScalarTextureEncoder* encoder);
+
+/// Whether to shade, the property's Phong coefficients, two-sided lighting and the renderer's
+/// lights that are on (at most 6; positions relative to the model origin `centre`).
+void SetShadingUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeProperty* property,
+  const double centre[3], bool shading);
+}
+
+#endif

@@ -1,0 +1,106 @@
+// Private to Lamina (not installed, not wrapped).
+// One volume's transfer-function tables on the GPU: a 1D table per component that is looked up,
+// the pre-integrated 2D table of component 0 (adaptors for the last few slab lengths) and the
+// gradient-opacity table. Each is uploaded only when what it holds changed; the class owns its
+// textures and writes the statistic TransferFunctionBytesUploaded.
+#ifndef vtkTextureSliceTables_h
+#define vtkTextureSliceTables_h
+
+#include "vtkNew.h"
+#include "vtkSmartPointer.h"
+#include "vtkTextureObject.h"
+#include "vtkTransferFunctionAdaptor.h"
+
+#include <vector>
+
+class vtkObject;
+class vtkOpenGLRenderWindow;
+class vtkShaderProgram;
+class vtkTextureSliceRenderStatistics;
+class vtkVolumeProperty;
+class vtkWindow;
+
+namespace lamina
+{
+class HelperErrors;
+
+// The 1D table of `adaptor` (RGBA float, clamped, interpolated as the adaptor says) into `tex`.
+bool UploadTable1D(
+  vtkOpenGLRenderWindow* win, vtkTextureObject* tex, vtkTransferFunctionAdaptor* adaptor);
+
+class TransferTables
+{
+public:
+  /// Errors are reported on `owner` (the mapper), its helpers' through `errors`.
+  TransferTables(vtkObject* owner, HelperErrors& errors);
+  TransferTables(const TransferTables&) = delete;
+  TransferTables& operator=(const TransferTables&) = delete;
+
+  /// The tables of the components `mode` (a ComponentModes) looks up: opacity for the unit
+  /// distance (exponent 1; the shader corrects it per pixel for the real segment length). A
+  /// rebuilt table that came out the same as the one on the GPU (a property change that does
+  /// not touch the functions, such as the interpolation) is not uploaded again. Sets the
+  /// statistic to the bytes uploaded.
+  bool Upload(vtkOpenGLRenderWindow* win, vtkVolumeProperty* property, int components, int mode,
+    vtkTextureSliceRenderStatistics* stats);
+
+  /// The pre-integrated table of component 0 for slabs of `segmentLength` (world units), a 2D
+  /// float texture (bilinear, clamped), uploaded when the transfer function or the length
+  /// changed. Adds its bytes to the statistic.
+  bool UploadPreIntegrated(vtkOpenGLRenderWindow* win, vtkVolumeProperty* property,
+    double segmentLength, vtkTextureSliceRenderStatistics* stats);
+
+  /// The gradient-opacity table: the property's gradient opacity function over gradient
+  /// magnitudes [0, a quarter of the scalar `range`] (VTK's ray caster's table range; larger
+  /// magnitudes take the last entry), uploaded when it changes. Without gradient opacity it is
+  /// one entry of 1 (the shader's sampler must still point at a 1D texture). Adds its bytes.
+  bool UploadGradient(vtkOpenGLRenderWindow* win, vtkVolumeProperty* property, bool gradientOpacity,
+    const double range[2], vtkTextureSliceRenderStatistics* stats);
+
+  /// Component i's adaptor and table texture (i < 4).
+  vtkTransferFunctionAdaptor* GetAdaptor(int i) { return this->Adaptors[i]; }
+  vtkTextureObject* GetTable(int i) { return this->Textures[i]; }
+  /// Whether component i's table is on the GPU of `win`.
+  bool HasTable(int i, vtkOpenGLRenderWindow* win);
+
+  /// The slice program's samplers "transferFunction", "transferFunction1..3": the tables of this
+  /// render, activated; a sampler without one shares table `first`'s unit. Deactivate() after.
+  void Activate(vtkShaderProgram* program, vtkOpenGLRenderWindow* win, int first, int components);
+  void Deactivate();
+
+  vtkTextureObject* GetGradientTable() { return this->GradientTexture; }
+  vtkTextureObject* GetPreIntegratedTable() { return this->PreIntegratedTexture; }
+  /// The adaptor of the pre-integrated table uploaded last (nullptr before the first).
+  vtkTransferFunctionAdaptor* GetPreIntegratedAdaptor() { return this->PreAdaptor; }
+
+  static constexpr int GradientTableSize = 1024;
+
+  void Release(vtkWindow* window);
+
+private:
+  vtkObject* Owner;
+  HelperErrors& Errors;
+  vtkNew<vtkTransferFunctionAdaptor> Adaptors[4];
+  vtkNew<vtkTextureObject> Textures[4];
+  struct TableState // what a table texture holds
+  {
+    int Build = -1;
+    std::vector<float> Values;
+    bool Interpolate = true;
+  };
+  TableState States[4];
+  vtkNew<vtkTextureObject> GradientTexture;
+  std::vector<float> GradientValues;
+  // Pre-integration: the adaptors of component 0 for segments of the full-quality slice spacing
+  // (the last few spacings, so that an automatic slice count changing with the view does not
+  // rebuild its tables), the one in use, its 2D table on the GPU and the build and adaptor that
+  // table was uploaded from.
+  std::vector<vtkSmartPointer<vtkTransferFunctionAdaptor>> PreAdaptors;
+  vtkTransferFunctionAdaptor* PreAdaptor = nullptr;
+  vtkTransferFunctionAdaptor* PreIntegratedResident = nullptr;
+  vtkNew<vtkTextureObject> PreIntegratedTexture;
+  int PreIntegratedBuild = -1;
+};
+}
+
+#endif
