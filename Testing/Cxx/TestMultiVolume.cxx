@@ -256,6 +256,55 @@ TEST(MultiVolume, TwoOverlappingVolumesMatchTheReference)
   EXPECT_GT(ownSeparate, 3.0 * error);
 }
 
+// The one-volume and the several-volume paths share no state: a mapper that draws one volume,
+// then both volumes through a vtkTextureSliceMultiVolume, then the one volume again, uploads
+// neither volume bytes nor tables for that last frame, and draws it bit for bit as the first.
+TEST(MultiVolume, OneVolumeFrameAfterSeveralUploadsNothing)
+{
+  const int W = 64, H = 64;
+  Scene scene(W, H);
+  ASSERT_TRUE(scene.Window);
+  TwoVolumes two;
+  scene.Volume->SetProperty(two.WaveProperty);
+  scene.SetInput(two.Wave);
+  scene.Mapper->SetSlicesPerVoxel(2.0);
+  const double centre[3] = { 2.0, 1.5, 1.0 }, dir[3] = { -0.5, -0.35, -0.8 };
+  Aim(scene.Camera(), centre, dir, 80.0, false, 30.0);
+  scene.Renderer->ResetCameraClippingRange();
+  auto first = scene.RenderCopy();
+  ASSERT_TRUE(scene.Stats()->GetRendered());
+  ASSERT_GT(scene.Stats()->GetVolumeBytesUploaded(), 0) << "the first frame uploads the volume";
+  ASSERT_GT(scene.Stats()->GetTransferFunctionBytesUploaded(), 0);
+
+  // The props are hidden and shown, not removed: a prop removed from a renderer releases its
+  // mapper's graphics resources (vtkViewport::RemoveViewProp), which would upload again anyway.
+  vtkNew<vtkTextureSliceMultiVolume> multi;
+  scene.Mapper->SetInputData(1, two.Blob);
+  multi->SetMapper(scene.Mapper);
+  multi->SetVolume(two.WaveVolume, 0);
+  multi->SetVolume(two.BlobVolume, 1);
+  scene.Volume->VisibilityOff();
+  scene.Renderer->AddVolume(multi);
+  scene.Render();
+  ASSERT_TRUE(scene.Stats()->GetRendered());
+  ASSERT_EQ(scene.Stats()->GetNumberOfVolumes(), 2);
+  ASSERT_GT(scene.Stats()->GetVolumeBytesUploaded(), 0) << "the several-volume frame uploads";
+
+  multi->VisibilityOff();
+  scene.Mapper->RemoveAllInputConnections(1);
+  scene.Volume->VisibilityOn();
+  auto again = scene.RenderCopy();
+  ASSERT_TRUE(scene.Stats()->GetRendered());
+  EXPECT_EQ(scene.Stats()->GetNumberOfVolumes(), 1);
+  EXPECT_EQ(scene.Stats()->GetVolumeBytesUploaded(), 0)
+    << "the several-volume frame left the one-volume path's textures as they were";
+  EXPECT_EQ(scene.Stats()->GetBricksUploaded(), 0);
+  EXPECT_EQ(scene.Stats()->GetTransferFunctionBytesUploaded(), 0) << "and its tables";
+  vtkNew<vtkLaminaImageCompare> cmp;
+  ASSERT_TRUE(cmp->Compare(again, first, nullptr));
+  EXPECT_EQ(cmp->GetMaxAbsError(), 0.0) << "the same picture, bit for bit";
+}
+
 // A region of interest cuts the volume of port 0 (the wavelet, less the octant towards the
 // camera); the blob stays whole and shows through the cut.
 TEST(MultiVolume, RegionCutsTheFirstVolume)
