@@ -17,11 +17,18 @@ struct Optics
   double Tau;
 };
 
+/// -ln(1 - alpha): the optical depth of an opacity alpha < 1 over the unit distance it is given
+/// for (the reference integrators multiply it by 1 / unitDistance).
+inline double OpticalDepth(double alpha)
+{
+  return -std::log1p(-alpha);
+}
+
 /// The extinction of a transfer-function opacity given for `unitDistance` (VTK's
 /// ScalarOpacityUnitDistance): 1 - exp(-tau * unitDistance) = alpha; opaque is 1e30.
 inline double Extinction(double alpha, double unitDistance)
 {
-  return alpha >= 1.0 ? 1e30 : -std::log1p(-alpha) / unitDistance;
+  return alpha >= 1.0 ? 1e30 : OpticalDepth(alpha) / unitDistance;
 }
 
 /// An opacity for one length stretched to `exponent` times it: 1 - (1 - alpha)^exponent, alpha

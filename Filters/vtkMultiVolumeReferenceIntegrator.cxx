@@ -5,6 +5,7 @@
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
+#include "vtkEmissionAbsorptionPrivate.h" // For Extinction
 #include "vtkImageData.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
@@ -23,6 +24,8 @@ vtkStandardNewMacro(vtkMultiVolumeReferenceIntegrator);
 
 namespace
 {
+using vtkEmissionAbsorptionPrivate::Extinction;
+
 // One volume as the rays read it.
 struct Field
 {
@@ -273,7 +276,7 @@ struct RowWorker
               {
                 continue;
               }
-              const double m = -std::log1p(-alpha) / f.Unit;
+              const double m = Extinction(alpha, f.Unit);
               mu += m;
               for (int k = 0; k < 3; ++k)
               {

@@ -7,6 +7,7 @@
 #include "vtkContourValues.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
+#include "vtkEmissionAbsorptionPrivate.h" // For OpticalDepth
 #include "vtkImageData.h"
 #include "vtkImplicitFunction.h"
 #include "vtkLight.h"
@@ -35,6 +36,8 @@ vtkStandardNewMacro(vtkVolumeReferenceIntegrator);
 
 namespace
 {
+using vtkEmissionAbsorptionPrivate::OpticalDepth;
+
 // The minimum of f on [a, b] by golden-section search: at most `iterations` steps, while the
 // bracket is wider than max(absWidth, relWidth (|a| + |b|)). Returns where it is, its value in fm.
 template <typename F>
@@ -240,7 +243,7 @@ struct MultiClassifier
           }
           a = AlmostOne;
         }
-        const double mi = -std::log1p(-a) * this->InvUnit[i];
+        const double mi = OpticalDepth(a) * this->InvUnit[i];
         double ci[3];
         this->Comp[i].Rgb(s[i], ci);
         num += mi * mi;
@@ -283,7 +286,7 @@ struct MultiClassifier
       }
       a = AlmostOne;
     }
-    mu = -std::log1p(-a) * this->InvUnit[0];
+    mu = OpticalDepth(a) * this->InvUnit[0];
     this->Rgb(s, c);
     return 1;
   }
@@ -1393,7 +1396,7 @@ void RayWalker::ConstantPiece(double s, double len, double t0)
         this->Done = true;
         break;
       }
-      const double tau = -std::log1p(-a) * sc.InvUnit * len;
+      const double tau = OpticalDepth(a) * sc.InvUnit * len;
       const double e = -std::expm1(-tau);
       for (int k = 0; k < 3; ++k)
       {
@@ -1745,7 +1748,7 @@ int RayWalker::ClassifyNodes(
         }
         a = AlmostOne;
       }
-      mu[i] = -std::log1p(-a) * this->Sc.InvUnit;
+      mu[i] = OpticalDepth(a) * this->Sc.InvUnit;
       this->Cl.Rgb(s, c[i]);
       ShadeNode(seg, ua + du * R.X[i], c[i]);
     }
