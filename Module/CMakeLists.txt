@@ -67,8 +67,29 @@ foreach (class IN LISTS lamina_rendering_classes)
   list(APPEND lamina_headers "${PROJECT_SOURCE_DIR}/Rendering/${class}.h")
 endforeach ()
 
+# Private parts of the classes above (no class to wrap, nothing installed): the reference
+# integrators' pieces.
+list(APPEND lamina_sources
+  "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceClassifier.cxx"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkReferencePixelRays.cxx"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceQuadrature.cxx"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceRayWalker.cxx"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceRayWalkerImplicit.cxx"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceRayWalkerShaded.cxx"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceRayWalkerSteps.cxx"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceScene.cxx"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceSetUp.cxx"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceShading.cxx")
+
 set(lamina_private_headers
   "${PROJECT_SOURCE_DIR}/Filters/vtkEmissionAbsorptionPrivate.h"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceClassifierPrivate.h"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkReferencePixelRaysPrivate.h"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceQuadraturePrivate.h"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceRayWalkerPrivate.h"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceScenePrivate.h"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceSetUpPrivate.h"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceShadingPrivate.h"
   "${PROJECT_SOURCE_DIR}/Filters/vtkSliceGeometryPrivate.h")
 foreach (class IN LISTS lamina_rendering_private_classes)
   list(APPEND lamina_sources "${PROJECT_SOURCE_DIR}/Rendering/${class}.cxx")
