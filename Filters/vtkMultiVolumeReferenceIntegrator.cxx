@@ -11,20 +11,22 @@
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
+#include "vtkReferencePixelRaysPrivate.h" // For TraceRows, Classifier
 #include "vtkRegionOfInterestSurface.h"
-#include "vtkSMPThreadLocalObject.h"
-#include "vtkSMPTools.h"
 #include "vtkVolumeProperty.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 vtkStandardNewMacro(vtkMultiVolumeReferenceIntegrator);
 
 namespace
 {
 using vtkEmissionAbsorptionPrivate::Extinction;
+using vtkReferenceIntegratorPrivate::Classifier;
+using vtkReferenceIntegratorPrivate::ClassifierCopy;
 
 // One volume as the rays read it.
 struct Field
@@ -72,240 +74,327 @@ struct Field
   }
 };
 
-struct RowWorker
+// One thread's tracer of the volumes' rays (TraceRows): every volume's chord and parts of the ray
+// and the cell faces along it cut the ray; between the cuts the midpoint rule of Step, every
+// volume classified with the thread's copies of its transfer functions.
+class MultiTracer
 {
-  const std::vector<Field>* Fields;
-  double InvProj[16];
-  int W, H;
-  double Step;
-  double* Out;
-  vtkSMPThreadLocalObject<vtkPiecewiseFunction> LocalOpacity[8];
-  vtkSMPThreadLocalObject<vtkColorTransferFunction> LocalColor[8];
-  vtkSMPThreadLocalObject<vtkPiecewiseFunction> LocalGray[8];
-
-  void Initialize()
+public:
+  struct Shared
   {
-    for (size_t i = 0; i < this->Fields->size(); ++i)
+    const std::vector<Field>* Fields;
+    double Step;
+  };
+
+  MultiTracer(const Shared& shared, const Classifier* cl)
+    : Fields(*shared.Fields)
+    , Step(shared.Step)
+    , Cl(cl)
+    , Tin(this->Fields.size())
+    , Tout(this->Fields.size())
+    , O(3 * this->Fields.size())
+    , D(3 * this->Fields.size())
+    , Parts(this->Fields.size())
+  {
+  }
+
+  void BeginRow(vtkIdType) {}
+  void EndRow(vtkIdType) {}
+  void Trace(const double origin[3], const double dir[3], double tmax, double rgba[4])
+  {
+    if (this->Cut(origin, dir, tmax))
     {
-      const Field& f = (*this->Fields)[i];
-      this->LocalOpacity[i].Local()->DeepCopy(f.Opacity);
-      if (f.Color)
-      {
-        this->LocalColor[i].Local()->DeepCopy(f.Color);
-      }
-      else
-      {
-        this->LocalGray[i].Local()->DeepCopy(f.Gray);
-      }
+      this->Integrate(rgba);
     }
   }
 
-  void operator()(vtkIdType rowBegin, vtkIdType rowEnd)
-  {
-    const std::vector<Field>& fields = *this->Fields;
-    const size_t n = fields.size();
-    std::vector<double> cuts, tin(n), tout(n), o(3 * n), d(3 * n);
-    std::vector<std::vector<double>> parts(n); // each volume's parts of the ray (regions)
-    for (vtkIdType j = rowBegin; j < rowEnd; ++j)
-    {
-      for (int i = 0; i < this->W; ++i)
-      {
-        double* out = this->Out + 4 * (j * this->W + i);
-        out[0] = out[1] = out[2] = out[3] = 0.0;
-        const double x = (i + 0.5) / this->W * 2.0 - 1.0, y = (j + 0.5) / this->H * 2.0 - 1.0;
-        double ends[2][3];
-        bool ok = true;
-        for (int e = 0; e < 2 && ok; ++e)
-        {
-          const double ndc[4] = { x, y, e == 0 ? -1.0 : 1.0, 1.0 };
-          double p[4];
-          for (int r = 0; r < 4; ++r)
-          {
-            p[r] = this->InvProj[4 * r] * ndc[0] + this->InvProj[4 * r + 1] * ndc[1] +
-              this->InvProj[4 * r + 2] * ndc[2] + this->InvProj[4 * r + 3] * ndc[3];
-          }
-          ok = p[3] != 0.0 && std::isfinite(p[3]);
-          for (int k = 0; k < 3 && ok; ++k)
-          {
-            ends[e][k] = p[k] / p[3];
-          }
-        }
-        if (!ok)
-        {
-          continue;
-        }
-        double dir[3] = { ends[1][0] - ends[0][0], ends[1][1] - ends[0][1],
-          ends[1][2] - ends[0][2] };
-        const double tmax = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
-        if (!(tmax > 0.0))
-        {
-          continue;
-        }
-        for (double& c : dir)
-        {
-          c /= tmax;
-        }
-        // Each volume's chord and cell faces along the ray.
-        cuts.clear();
-        for (size_t v = 0; v < n; ++v)
-        {
-          const Field& f = fields[v];
-          double a = 0.0, b = tmax;
-          for (int k = 0; k < 3; ++k)
-          {
-            const double* r = f.W2I + 4 * k;
-            o[3 * v + k] = r[0] * ends[0][0] + r[1] * ends[0][1] + r[2] * ends[0][2] + r[3];
-            d[3 * v + k] = r[0] * dir[0] + r[1] * dir[1] + r[2] * dir[2];
-            const double ok0 = o[3 * v + k], dk = d[3 * v + k];
-            if (dk == 0.0)
-            {
-              if (ok0 < 0.0 || ok0 > f.Hi[k])
-              {
-                b = -1.0;
-              }
-              continue;
-            }
-            double t1 = (0.0 - ok0) / dk, t2 = (f.Hi[k] - ok0) / dk;
-            if (t1 > t2)
-            {
-              std::swap(t1, t2);
-            }
-            a = std::max(a, t1);
-            b = std::min(b, t2);
-          }
-          tin[v] = a;
-          tout[v] = b;
-          if (!(a < b))
-          {
-            continue;
-          }
-          parts[v].assign({ a, b });
-          if (f.Region)
-          {
-            double od[3], dd[3];
-            for (int k = 0; k < 3; ++k)
-            {
-              const double* r = f.W2D + 4 * k;
-              od[k] = r[0] * ends[0][0] + r[1] * ends[0][1] + r[2] * ends[0][2] + r[3];
-              dd[k] = r[0] * dir[0] + r[1] * dir[1] + r[2] * dir[2];
-            }
-            f.Region->GetIntervals(od, dd, a, b, parts[v]);
-          }
-          cuts.insert(cuts.end(), parts[v].begin(), parts[v].end());
-          const double offset = f.Linear ? 0.0 : 0.5;
-          for (int k = 0; k < 3; ++k)
-          {
-            const double dk = d[3 * v + k];
-            if (dk == 0.0)
-            {
-              continue;
-            }
-            const double pa = o[3 * v + k] + dk * a, pb = o[3 * v + k] + dk * b;
-            for (double m = std::floor(std::min(pa, pb) - offset) + 1.0;
-                 m + offset < std::max(pa, pb); m += 1.0)
-            {
-              cuts.push_back((m + offset - o[3 * v + k]) / dk);
-            }
-          }
-        }
-        if (cuts.empty())
-        {
-          continue;
-        }
-        std::sort(cuts.begin(), cuts.end());
-        double I[3] = { 0.0, 0.0, 0.0 }, T = 1.0;
-        bool done = false;
-        for (size_t c = 0; c + 1 < cuts.size() && !done; ++c)
-        {
-          const double a = cuts[c], b = cuts[c + 1];
-          if (!(b > a))
-          {
-            continue;
-          }
-          const int steps = std::max(1, static_cast<int>(std::ceil((b - a) / this->Step)));
-          const double h = (b - a) / steps;
-          for (int s = 0; s < steps && !done; ++s)
-          {
-            const double t = a + (s + 0.5) * h;
-            double mu = 0.0, E[3] = { 0.0, 0.0, 0.0 };
-            for (size_t v = 0; v < n && !done; ++v)
-            {
-              if (!(t >= tin[v] && t <= tout[v]))
-              {
-                continue;
-              }
-              bool inside = false;
-              for (size_t q = 0; q + 1 < parts[v].size() && !inside; q += 2)
-              {
-                inside = t >= parts[v][q] && t <= parts[v][q + 1];
-              }
-              if (!inside)
-              {
-                continue;
-              }
-              const Field& f = fields[v];
-              const double p[3] = { o[3 * v] + t * d[3 * v], o[3 * v + 1] + t * d[3 * v + 1],
-                o[3 * v + 2] + t * d[3 * v + 2] };
-              const double value = f.Sample(p);
-              if (!std::isfinite(value))
-              {
-                continue;
-              }
-              const double alpha = this->LocalOpacity[v].Local()->GetValue(value);
-              double rgb[3];
-              if (f.Color)
-              {
-                this->LocalColor[v].Local()->GetColor(value, rgb);
-              }
-              else
-              {
-                rgb[0] = rgb[1] = rgb[2] = this->LocalGray[v].Local()->GetValue(value);
-              }
-              if (alpha >= 1.0)
-              {
-                // Opaque here: the rest of the light comes from this point.
-                for (int k = 0; k < 3; ++k)
-                {
-                  I[k] += T * rgb[k];
-                }
-                T = 0.0;
-                done = true;
-                break;
-              }
-              if (alpha <= 0.0)
-              {
-                continue;
-              }
-              const double m = Extinction(alpha, f.Unit);
-              mu += m;
-              for (int k = 0; k < 3; ++k)
-              {
-                E[k] += m * rgb[k];
-              }
-            }
-            if (done || !(mu > 0.0))
-            {
-              continue;
-            }
-            const double absorbed = -std::expm1(-mu * h);
-            for (int k = 0; k < 3; ++k)
-            {
-              I[k] += T * absorbed * E[k] / mu;
-            }
-            T *= 1.0 - absorbed;
-            done = T < 1e-12;
-          }
-        }
-        out[0] = I[0];
-        out[1] = I[1];
-        out[2] = I[2];
-        out[3] = 1.0 - T;
-      }
-    }
-  }
+private:
+  bool Cut(const double origin[3], const double dir[3], double tmax);
+  void Integrate(double rgba[4]);
 
-  void Reduce() {}
+  const std::vector<Field>& Fields;
+  const double Step;
+  const Classifier* Cl; // one a volume
+  std::vector<double> Cuts, Tin, Tout, O, D;
+  std::vector<std::vector<double>> Parts; // each volume's parts of the ray (regions)
 };
+
+// Each volume's chord and cell faces along the ray, sorted in Cuts; false where there are none.
+bool MultiTracer::Cut(const double origin[3], const double dir[3], double tmax)
+{
+  const std::vector<Field>& fields = this->Fields;
+  const size_t n = fields.size();
+  std::vector<double>& cuts = this->Cuts;
+  std::vector<double>& tin = this->Tin;
+  std::vector<double>& tout = this->Tout;
+  std::vector<double>& o = this->O;
+  std::vector<double>& d = this->D;
+  std::vector<std::vector<double>>& parts = this->Parts;
+  cuts.clear();
+  for (size_t v = 0; v < n; ++v)
+  {
+    const Field& f = fields[v];
+    double a = 0.0, b = tmax;
+    for (int k = 0; k < 3; ++k)
+    {
+      const double* r = f.W2I + 4 * k;
+      o[3 * v + k] = r[0] * origin[0] + r[1] * origin[1] + r[2] * origin[2] + r[3];
+      d[3 * v + k] = r[0] * dir[0] + r[1] * dir[1] + r[2] * dir[2];
+      const double ok0 = o[3 * v + k], dk = d[3 * v + k];
+      if (dk == 0.0)
+      {
+        if (ok0 < 0.0 || ok0 > f.Hi[k])
+        {
+          b = -1.0;
+        }
+        continue;
+      }
+      double t1 = (0.0 - ok0) / dk, t2 = (f.Hi[k] - ok0) / dk;
+      if (t1 > t2)
+      {
+        std::swap(t1, t2);
+      }
+      a = std::max(a, t1);
+      b = std::min(b, t2);
+    }
+    tin[v] = a;
+    tout[v] = b;
+    if (!(a < b))
+    {
+      continue;
+    }
+    parts[v].assign({ a, b });
+    if (f.Region)
+    {
+      double od[3], dd[3];
+      for (int k = 0; k < 3; ++k)
+      {
+        const double* r = f.W2D + 4 * k;
+        od[k] = r[0] * origin[0] + r[1] * origin[1] + r[2] * origin[2] + r[3];
+        dd[k] = r[0] * dir[0] + r[1] * dir[1] + r[2] * dir[2];
+      }
+      f.Region->GetIntervals(od, dd, a, b, parts[v]);
+    }
+    cuts.insert(cuts.end(), parts[v].begin(), parts[v].end());
+    const double offset = f.Linear ? 0.0 : 0.5;
+    for (int k = 0; k < 3; ++k)
+    {
+      const double dk = d[3 * v + k];
+      if (dk == 0.0)
+      {
+        continue;
+      }
+      const double pa = o[3 * v + k] + dk * a, pb = o[3 * v + k] + dk * b;
+      for (double m = std::floor(std::min(pa, pb) - offset) + 1.0; m + offset < std::max(pa, pb);
+           m += 1.0)
+      {
+        cuts.push_back((m + offset - o[3 * v + k]) / dk);
+      }
+    }
+  }
+  if (cuts.empty())
+  {
+    return false;
+  }
+  std::sort(cuts.begin(), cuts.end());
+  return true;
+}
+
+// The midpoint rule between the cuts, front to back, every volume's extinction and emission
+// summed at each sample point.
+void MultiTracer::Integrate(double rgba[4])
+{
+  const std::vector<Field>& fields = this->Fields;
+  const size_t n = fields.size();
+  const std::vector<double>& cuts = this->Cuts;
+  const std::vector<double>& tin = this->Tin;
+  const std::vector<double>& tout = this->Tout;
+  const std::vector<double>& o = this->O;
+  const std::vector<double>& d = this->D;
+  const std::vector<std::vector<double>>& parts = this->Parts;
+  double I[3] = { 0.0, 0.0, 0.0 }, T = 1.0;
+  bool done = false;
+  for (size_t c = 0; c + 1 < cuts.size() && !done; ++c)
+  {
+    const double a = cuts[c], b = cuts[c + 1];
+    if (!(b > a))
+    {
+      continue;
+    }
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a) / this->Step)));
+    const double h = (b - a) / steps;
+    for (int s = 0; s < steps && !done; ++s)
+    {
+      const double t = a + (s + 0.5) * h;
+      double mu = 0.0, E[3] = { 0.0, 0.0, 0.0 };
+      for (size_t v = 0; v < n && !done; ++v)
+      {
+        if (!(t >= tin[v] && t <= tout[v]))
+        {
+          continue;
+        }
+        bool inside = false;
+        for (size_t q = 0; q + 1 < parts[v].size() && !inside; q += 2)
+        {
+          inside = t >= parts[v][q] && t <= parts[v][q + 1];
+        }
+        if (!inside)
+        {
+          continue;
+        }
+        const Field& f = fields[v];
+        const double p[3] = { o[3 * v] + t * d[3 * v], o[3 * v + 1] + t * d[3 * v + 1],
+          o[3 * v + 2] + t * d[3 * v + 2] };
+        const double value = f.Sample(p);
+        if (!std::isfinite(value))
+        {
+          continue;
+        }
+        const double alpha = this->Cl[v].Alpha(value);
+        double rgb[3];
+        this->Cl[v].Rgb(value, rgb);
+        if (alpha >= 1.0)
+        {
+          // Opaque here: the rest of the light comes from this point.
+          for (int k = 0; k < 3; ++k)
+          {
+            I[k] += T * rgb[k];
+          }
+          T = 0.0;
+          done = true;
+          break;
+        }
+        if (alpha <= 0.0)
+        {
+          continue;
+        }
+        const double m = Extinction(alpha, f.Unit);
+        mu += m;
+        for (int k = 0; k < 3; ++k)
+        {
+          E[k] += m * rgb[k];
+        }
+      }
+      if (done || !(mu > 0.0))
+      {
+        continue;
+      }
+      const double absorbed = -std::expm1(-mu * h);
+      for (int k = 0; k < 3; ++k)
+      {
+        I[k] += T * absorbed * E[k] / mu;
+      }
+      T *= 1.0 - absorbed;
+      done = T < 1e-12;
+    }
+  }
+  rgba[0] = I[0];
+  rgba[1] = I[1];
+  rgba[2] = I[2];
+  rgba[3] = 1.0 - T;
+}
+
+// Volume v of the integrator's inputs (`in`, its Input) made into a Field: its values, world ->
+// index and world -> data transforms, interpolation, unit distance, region and transfer
+// functions; finest becomes the shortest index edge in world units so far. False, with the
+// reason in `error`, on input that cannot be rendered.
+template <class In>
+bool SetUpField(const In& in, size_t v, Field& f, double& finest, std::ostream& error)
+{
+  if (!in.Image || !in.Property)
+  {
+    error << "volume " << v << " has no image or no property";
+    return false;
+  }
+  vtkDataArray* scalars = in.Image->GetPointData()->GetScalars();
+  in.Image->GetDimensions(f.Dims);
+  const vtkIdType points = static_cast<vtkIdType>(f.Dims[0]) * f.Dims[1] * f.Dims[2];
+  if (!scalars || scalars->GetNumberOfComponents() != 1 || scalars->GetNumberOfTuples() != points ||
+    f.Dims[0] < 2 || f.Dims[1] < 2 || f.Dims[2] < 2)
+  {
+    error << "volume " << v
+          << " needs one-component point scalars on at least 2 points along every axis";
+    return false;
+  }
+  f.Values.resize(static_cast<size_t>(points));
+  for (vtkIdType p = 0; p < points; ++p)
+  {
+    f.Values[static_cast<size_t>(p)] = scalars->GetComponent(p, 0);
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    f.Hi[a] = f.Dims[a] - 1.0;
+  }
+  // World -> index from the extent's first point: (volume matrix * index-to-physical)^-1.
+  vtkNew<vtkMatrix4x4> toWorld, toIndex;
+  if (in.Matrix)
+  {
+    vtkMatrix4x4::Multiply4x4(in.Matrix, in.Image->GetIndexToPhysicalMatrix(), toWorld);
+  }
+  else
+  {
+    toWorld->DeepCopy(in.Image->GetIndexToPhysicalMatrix());
+  }
+  if (toWorld->Determinant() == 0.0)
+  {
+    error << "volume " << v << "'s index-to-world transform is singular";
+    return false;
+  }
+  vtkMatrix4x4::Invert(toWorld, toIndex);
+  int extent[6];
+  in.Image->GetExtent(extent);
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      f.W2I[4 * r + c] = toIndex->GetElement(r, c);
+    }
+    f.W2I[4 * r + 3] -= extent[2 * r];
+    const double edge = std::sqrt(toWorld->GetElement(0, r) * toWorld->GetElement(0, r) +
+      toWorld->GetElement(1, r) * toWorld->GetElement(1, r) +
+      toWorld->GetElement(2, r) * toWorld->GetElement(2, r));
+    finest = std::min(finest, edge);
+  }
+  f.Linear = in.Property->GetInterpolationType() != VTK_NEAREST_INTERPOLATION;
+  f.Unit = in.Property->GetScalarOpacityUnitDistance(0);
+  if (!(f.Unit > 0.0))
+  {
+    error << "volume " << v << "'s ScalarOpacityUnitDistance " << f.Unit << " must be positive";
+    return false;
+  }
+  if (in.Region)
+  {
+    f.Region = vtkSmartPointer<vtkRegionOfInterestSurface>::New();
+    f.Region->SetRegion(in.Region);
+    if (!f.Region->Update())
+    {
+      error << "volume " << v << "'s region of interest cannot be used";
+      return false;
+    }
+    vtkNew<vtkMatrix4x4> toData;
+    if (in.Matrix)
+    {
+      vtkMatrix4x4::Invert(in.Matrix, toData);
+    }
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        f.W2D[4 * r + c] = toData->GetElement(r, c);
+      }
+    }
+  }
+  f.Opacity = in.Property->GetScalarOpacity(0);
+  if (in.Property->GetColorChannels(0) == 1)
+  {
+    f.Gray = in.Property->GetGrayTransferFunction(0);
+  }
+  else
+  {
+    f.Color = in.Property->GetRGBTransferFunction(0);
+  }
+  return true;
+}
 }
 
 //------------------------------------------------------------------------------
@@ -379,117 +468,33 @@ int vtkMultiVolumeReferenceIntegrator::Render()
   double finest = std::numeric_limits<double>::max();
   for (size_t v = 0; v < this->Volumes.size(); ++v)
   {
-    const Input& in = this->Volumes[v];
-    Field& f = fields[v];
-    if (!in.Image || !in.Property)
+    std::ostringstream error;
+    if (!SetUpField(this->Volumes[v], v, fields[v], finest, error))
     {
-      vtkErrorMacro("Render: volume " << v << " has no image or no property");
+      vtkErrorMacro("Render: " << error.str());
       return 0;
-    }
-    vtkDataArray* scalars = in.Image->GetPointData()->GetScalars();
-    in.Image->GetDimensions(f.Dims);
-    const vtkIdType points = static_cast<vtkIdType>(f.Dims[0]) * f.Dims[1] * f.Dims[2];
-    if (!scalars || scalars->GetNumberOfComponents() != 1 ||
-      scalars->GetNumberOfTuples() != points || f.Dims[0] < 2 || f.Dims[1] < 2 || f.Dims[2] < 2)
-    {
-      vtkErrorMacro("Render: volume " << v
-                                      << " needs one-component point scalars on at least 2 points "
-                                         "along every axis");
-      return 0;
-    }
-    f.Values.resize(static_cast<size_t>(points));
-    for (vtkIdType p = 0; p < points; ++p)
-    {
-      f.Values[static_cast<size_t>(p)] = scalars->GetComponent(p, 0);
-    }
-    for (int a = 0; a < 3; ++a)
-    {
-      f.Hi[a] = f.Dims[a] - 1.0;
-    }
-    // World -> index from the extent's first point: (volume matrix * index-to-physical)^-1.
-    vtkNew<vtkMatrix4x4> toWorld, toIndex;
-    if (in.Matrix)
-    {
-      vtkMatrix4x4::Multiply4x4(in.Matrix, in.Image->GetIndexToPhysicalMatrix(), toWorld);
-    }
-    else
-    {
-      toWorld->DeepCopy(in.Image->GetIndexToPhysicalMatrix());
-    }
-    if (toWorld->Determinant() == 0.0)
-    {
-      vtkErrorMacro("Render: volume " << v << "'s index-to-world transform is singular");
-      return 0;
-    }
-    vtkMatrix4x4::Invert(toWorld, toIndex);
-    int extent[6];
-    in.Image->GetExtent(extent);
-    for (int r = 0; r < 3; ++r)
-    {
-      for (int c = 0; c < 4; ++c)
-      {
-        f.W2I[4 * r + c] = toIndex->GetElement(r, c);
-      }
-      f.W2I[4 * r + 3] -= extent[2 * r];
-      const double edge = std::sqrt(toWorld->GetElement(0, r) * toWorld->GetElement(0, r) +
-        toWorld->GetElement(1, r) * toWorld->GetElement(1, r) +
-        toWorld->GetElement(2, r) * toWorld->GetElement(2, r));
-      finest = std::min(finest, edge);
-    }
-    f.Linear = in.Property->GetInterpolationType() != VTK_NEAREST_INTERPOLATION;
-    f.Unit = in.Property->GetScalarOpacityUnitDistance(0);
-    if (!(f.Unit > 0.0))
-    {
-      vtkErrorMacro(
-        "Render: volume " << v << "'s ScalarOpacityUnitDistance " << f.Unit << " must be positive");
-      return 0;
-    }
-    if (in.Region)
-    {
-      f.Region = vtkSmartPointer<vtkRegionOfInterestSurface>::New();
-      f.Region->SetRegion(in.Region);
-      if (!f.Region->Update())
-      {
-        vtkErrorMacro("Render: volume " << v << "'s region of interest cannot be used");
-        return 0;
-      }
-      vtkNew<vtkMatrix4x4> toData;
-      if (in.Matrix)
-      {
-        vtkMatrix4x4::Invert(in.Matrix, toData);
-      }
-      for (int r = 0; r < 3; ++r)
-      {
-        for (int c = 0; c < 4; ++c)
-        {
-          f.W2D[4 * r + c] = toData->GetElement(r, c);
-        }
-      }
-    }
-    f.Opacity = in.Property->GetScalarOpacity(0);
-    if (in.Property->GetColorChannels(0) == 1)
-    {
-      f.Gray = in.Property->GetGrayTransferFunction(0);
-    }
-    else
-    {
-      f.Color = in.Property->GetRGBTransferFunction(0);
     }
   }
-  RowWorker worker;
-  worker.Fields = &fields;
-  vtkMatrix4x4::DeepCopy(worker.InvProj,
+  vtkReferenceIntegratorPrivate::PixelGrid grid;
+  vtkMatrix4x4::DeepCopy(grid.InvProj,
     this->Camera->GetCompositeProjectionTransformMatrix(static_cast<double>(w) / h, -1, 1));
-  vtkMatrix4x4::Invert(worker.InvProj, worker.InvProj);
-  worker.W = w;
-  worker.H = h;
-  worker.Step = finest / this->StepsPerVoxel;
+  vtkMatrix4x4::Invert(grid.InvProj, grid.InvProj);
+  grid.Width = w;
+  grid.Height = h;
+  const MultiTracer::Shared shared{ &fields, finest / this->StepsPerVoxel };
+  ClassifierCopy functions[vtkReferenceIntegratorPrivate::MaxCopies];
+  for (size_t v = 0; v < fields.size(); ++v)
+  {
+    functions[v].Opacity = fields[v].Opacity;
+    functions[v].Color = fields[v].Color;
+    functions[v].Gray = fields[v].Gray;
+  }
   vtkNew<vtkDoubleArray> rgba;
   rgba->SetName("RGBA");
   rgba->SetNumberOfComponents(4);
   rgba->SetNumberOfTuples(static_cast<vtkIdType>(w) * h);
-  worker.Out = rgba->GetPointer(0);
-  vtkSMPTools::For(0, h, worker);
+  vtkReferenceIntegratorPrivate::TraceRows<MultiTracer>(
+    grid, rgba->GetPointer(0), shared, functions, static_cast<int>(fields.size()));
   this->Output->Initialize();
   this->Output->SetDimensions(w, h, 1);
   this->Output->GetPointData()->SetScalars(rgba);
