@@ -27,9 +27,12 @@ set(lamina_rendering_classes
 # The mapper's private parts (Rendering/, not installed, not wrapped): a header and a source each.
 set(lamina_rendering_private_classes
   vtkTextureSliceChordPass
+  vtkTextureSliceCompositePass
   vtkTextureSliceFrame
+  vtkTextureSliceFramePlan
   vtkTextureSliceGL
   vtkTextureSliceHelperErrors
+  vtkTextureSliceMultiVolumePass
   vtkTextureSliceOutputPass
   vtkTextureSliceProxyGeometry
   vtkTextureSliceRegionPass
@@ -95,6 +98,8 @@ foreach (class IN LISTS lamina_rendering_private_classes)
   list(APPEND lamina_sources "${PROJECT_SOURCE_DIR}/Rendering/${class}.cxx")
   list(APPEND lamina_private_headers "${PROJECT_SOURCE_DIR}/Rendering/${class}.h")
 endforeach ()
+# The composite pass's brick loops (vtkTextureSliceCompositePass.h declares them).
+list(APPEND lamina_sources "${PROJECT_SOURCE_DIR}/Rendering/vtkTextureSliceCompositeBricks.cxx")
 foreach (shader IN LISTS lamina_shaders)
   vtk_encode_string(
     INPUT         "${PROJECT_SOURCE_DIR}/Rendering/shaders/${shader}.glsl"

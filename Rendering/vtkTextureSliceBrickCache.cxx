@@ -4,6 +4,7 @@
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkScalarTextureEncoder.h"
 #include "vtkTextureObject.h"
+#include "vtkTextureSliceGL.h"
 #include "vtk_glew.h"
 
 #include <algorithm>
@@ -180,27 +181,11 @@ vtkTextureObject* vtkTextureSliceBrickCache::Acquire(vtkOpenGLRenderWindow* wind
   // The brick's texels, components interleaved, x fastest.
   const unsigned char* data = this->Gather(2, first, last, bytes);
   const int dims[3] = { last[0] - first[0] + 1, last[1] - first[1] + 1, last[2] - first[2] + 1 };
-  static const unsigned int formats[3][4] = { { GL_R8, GL_RG8, GL_RGB8, GL_RGBA8 },
-    { GL_R16, GL_RG16, GL_RGB16, GL_RGBA16 }, { GL_R32F, GL_RG32F, GL_RGB32F, GL_RGBA32F } };
-  static const int types[3] = { VTK_UNSIGNED_CHAR, VTK_UNSIGNED_SHORT, VTK_FLOAT };
-  const int format = this->Encoders[0]->GetFormat();
   Brick brick;
   brick.Texture = vtkSmartPointer<vtkTextureObject>::New();
   vtkTextureObject* tex = brick.Texture;
-  tex->SetContext(window);
-  tex->SetInternalFormat(formats[format][this->Components - 1]);
-  tex->SetWrapS(vtkTextureObject::ClampToEdge);
-  tex->SetWrapT(vtkTextureObject::ClampToEdge);
-  tex->SetWrapR(vtkTextureObject::ClampToEdge);
-  // vtkTextureObject sets the unpack alignment for its upload and binds the texture: the
-  // caller's alignment and the unit's 3D binding are put back.
-  GLint alignment = 4, binding = 0;
-  glGetIntegerv(GL_UNPACK_ALIGNMENT, &alignment);
-  glGetIntegerv(GL_TEXTURE_BINDING_3D, &binding);
-  const bool ok = tex->Create3DFromRaw(
-    dims[0], dims[1], dims[2], this->Components, types[format], const_cast<unsigned char*>(data));
-  glPixelStorei(GL_UNPACK_ALIGNMENT, alignment);
-  glBindTexture(GL_TEXTURE_3D, static_cast<GLuint>(binding));
+  const bool ok =
+    lamina::Upload3D(window, tex, this->Encoders[0]->GetFormat(), this->Components, dims, data);
   if (!ok)
   {
     this->Staging.clear();
@@ -243,10 +228,6 @@ unsigned int vtkTextureSliceBrickCache::AcquireStack(vtkOpenGLRenderWindow* wind
   const unsigned char* data = this->Gather(axis, first, last, bytes);
   const int u = axis == 0 ? 1 : 0, v = axis == 2 ? 1 : 2;
   const int dims[3] = { last[0] - first[0] + 1, last[1] - first[1] + 1, last[2] - first[2] + 1 };
-  static const unsigned int formats[3][4] = { { GL_R8, GL_RG8, GL_RGB8, GL_RGBA8 },
-    { GL_R16, GL_RG16, GL_RGB16, GL_RGBA16 }, { GL_R32F, GL_RG32F, GL_RGB32F, GL_RGBA32F } };
-  static const unsigned int pixelFormats[4] = { GL_RED, GL_RG, GL_RGB, GL_RGBA };
-  static const unsigned int pixelTypes[3] = { GL_UNSIGNED_BYTE, GL_UNSIGNED_SHORT, GL_FLOAT };
   const int format = this->Encoders[0]->GetFormat();
   GLint alignment = 4, binding = 0;
   glGetIntegerv(GL_UNPACK_ALIGNMENT, &alignment);
@@ -258,8 +239,9 @@ unsigned int vtkTextureSliceBrickCache::AcquireStack(vtkOpenGLRenderWindow* wind
   glGenTextures(1, &handle);
   glBindTexture(GL_TEXTURE_2D_ARRAY, handle);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, static_cast<GLint>(formats[format][this->Components - 1]),
-    dims[u], dims[v], dims[axis], 0, pixelFormats[this->Components - 1], pixelTypes[format], data);
+  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0,
+    static_cast<GLint>(lamina::kInternalFormats[format][this->Components - 1]), dims[u], dims[v],
+    dims[axis], 0, lamina::kPixelFormats[this->Components - 1], lamina::kPixelTypes[format], data);
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);

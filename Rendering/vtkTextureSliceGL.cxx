@@ -3,6 +3,7 @@
 #include "vtkCamera.h"
 #include "vtkDualDepthPeelingPass.h"
 #include "vtkInformation.h"
+#include "vtkMath.h"
 #include "vtkMatrix3x3.h"
 #include "vtkOpenGLCamera.h"
 #include "vtkOpenGLFramebufferObject.h"
@@ -147,6 +148,69 @@ void SetChordCameraUniforms(vtkShaderProgram* chords, vtkMatrix4x4* wcvc, vtkMat
   chords->SetUniform2f("depthTerms", depthTerms);
   chords->SetUniformf("nearDistance", static_cast<float>(nearDistance));
   chords->SetUniformf("farDistance", static_cast<float>(farDistance));
+}
+
+void BeginSlicingState(vtkOpenGLState* state)
+{
+  state->PushFramebufferBindings();
+  state->vtkglDisable(GL_SCISSOR_TEST);
+  state->vtkglDisable(GL_DEPTH_TEST);
+  state->vtkglDisable(GL_CULL_FACE);
+  state->vtkglDepthMask(GL_FALSE);
+}
+
+void SetSliceFrameUniforms(vtkShaderProgram* program, const float rows[3][3], const int order[3],
+  const float normal[3], const float eye[3], const float dop[3], int parallel)
+{
+  program->SetUniform3f("directionToBox0", rows[order[0]]);
+  program->SetUniform3f("directionToBox1", rows[order[1]]);
+  program->SetUniform3f("directionToBox2", rows[order[2]]);
+  program->SetUniform3f("sliceNormalWC", normal);
+  program->SetUniform3f("eyeWC", eye);
+  program->SetUniform3f("viewDirectionWC", dop);
+  program->SetUniformi("parallelProjection", parallel);
+}
+
+void SetChordBoxUniforms(vtkShaderProgram* chords, const float boxOfOrigin[3], const float low[3],
+  const float high[3], int planes, const float (*clipPlanes)[4])
+{
+  chords->SetUniform3f("boxOfOrigin", boxOfOrigin);
+  chords->SetUniform3f("boxLow", low);
+  chords->SetUniform3f("boxHigh", high);
+  chords->SetUniformi("numberOfClipPlanes", planes);
+  if (planes > 0)
+  {
+    chords->SetUniform4fv("clipPlanes", planes, clipPlanes);
+  }
+}
+
+float NearPlaneOffset(const CameraTerms& cam, const double normal[3], const double centre[3])
+{
+  double nearPoint[3];
+  for (int c = 0; c < 3; ++c)
+  {
+    nearPoint[c] = cam.Eye[c] + cam.Near * cam.Dop[c] - centre[c];
+  }
+  return static_cast<float>(vtkMath::Dot(normal, nearPoint));
+}
+
+bool Upload3D(vtkOpenGLRenderWindow* win, vtkTextureObject* tex, int format, int components,
+  const int dims[3], const void* texels)
+{
+  static const int types[3] = { VTK_UNSIGNED_CHAR, VTK_UNSIGNED_SHORT, VTK_FLOAT };
+  tex->SetContext(win);
+  tex->SetInternalFormat(kInternalFormats[format][components - 1]);
+  tex->SetWrapS(vtkTextureObject::ClampToEdge);
+  tex->SetWrapT(vtkTextureObject::ClampToEdge);
+  tex->SetWrapR(vtkTextureObject::ClampToEdge);
+  GLint alignment = 4, binding = 0;
+  glGetIntegerv(GL_UNPACK_ALIGNMENT, &alignment);
+  glGetIntegerv(GL_TEXTURE_BINDING_3D, &binding);
+  const bool ok = tex->Create3DFromRaw(
+    dims[0], dims[1], dims[2], components, types[format], const_cast<void*>(texels));
+  glPixelStorei(GL_UNPACK_ALIGNMENT, alignment);
+  glBindTexture(GL_TEXTURE_3D, static_cast<GLuint>(binding));
+  return ok;
 }
 
 vtkShaderProgram* ReadyQuad(

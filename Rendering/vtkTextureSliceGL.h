@@ -68,6 +68,10 @@ struct FrameStateGuard
   FrameStateGuard& operator=(const FrameStateGuard&) = delete;
 };
 
+// The slicing passes' GL state: the framebuffer bindings pushed (OutputPass::Finish() pops them),
+// no scissor test, depth test, culling or depth writes (a FrameStateGuard puts them back).
+void BeginSlicingState(vtkOpenGLState* state);
+
 // The camera's own terms of vtkTextureSlicePixelRay.glsl: its rotation (view -> world is the
 // transpose of WCVC's rotation; the GL-layout matrix holds that transpose) and the projection's
 // rows (P = VCDC, stored transposed).
@@ -78,10 +82,30 @@ void SetPixelRayUniforms(vtkShaderProgram* program, vtkMatrix4x4* wcvc, vtkMatri
 void SetChordCameraUniforms(vtkShaderProgram* chords, vtkMatrix4x4* wcvc, vtkMatrix4x4* vcdc,
   double nearDistance, double farDistance);
 
+// The slice frame's uniforms of the chord and slice shaders: box -> world directions (`rows` in
+// the order `order`), the slice normal, the eye and the direction of projection (relative to
+// the model origin), whether the projection is parallel.
+void SetSliceFrameUniforms(vtkShaderProgram* program, const float rows[3][3], const int order[3],
+  const float normal[3], const float eye[3], const float dop[3], int parallel);
+
+// The chord shader's box: the model origin in box coordinates, the kept box in box coordinates,
+// the clipping planes (`planes` of them).
+void SetChordBoxUniforms(vtkShaderProgram* chords, const float boxOfOrigin[3], const float low[3],
+  const float high[3], int planes, const float (*clipPlanes)[4]);
+
+// The near plane's offset along a slice normal from the model origin `centre`.
+float NearPlaneOffset(const CameraTerms& cam, const double normal[3], const double centre[3]);
+
 // A full-screen quad program (the resolve vertex shader, fragment shader `fs`): made on first use,
 // else made current again; null when it does not compile.
 vtkShaderProgram* ReadyQuad(
   std::unique_ptr<vtkOpenGLQuadHelper>& quad, vtkOpenGLRenderWindow* win, const char* fs);
+
+// A 3D texture of `dims` texels in the encoder's `format` (a row of kInternalFormats) with
+// `components`, clamped at its edges. vtkTextureObject sets the unpack alignment for its upload
+// and binds the texture: the caller's alignment and the active unit's 3D binding are put back.
+bool Upload3D(vtkOpenGLRenderWindow* win, vtkTextureObject* tex, int format, int components,
+  const int dims[3], const void* texels);
 
 // A float RGBA texture of the viewport's size (kept while the size holds).
 bool AllocateTarget(vtkOpenGLRenderWindow* win, vtkTextureObject* tex, int w, int h);

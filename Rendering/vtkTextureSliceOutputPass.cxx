@@ -103,6 +103,31 @@ bool OutputPass::Resolve(vtkOpenGLRenderWindow* win, int shaderBlend, vtkTexture
   return ok;
 }
 
+bool OutputPass::ResolveSegment(vtkOpenGLRenderWindow* win, const ResolveTerms& t, int segment)
+{
+  return this->Resolve(win, t.ShaderBlend, t.Table, t.ValueToTable, t.Accumulation, t.Accumulation2,
+    t.SecondWeight, t.Width, t.Height, 0, 0, t.KeepFloat, segment);
+}
+
+//------------------------------------------------------------------------------
+bool OutputPass::Finish(vtkOpenGLRenderWindow* win, const ResolveTerms& t,
+  vtkDualDepthPeelingPass* peeling, vtkVolume* vol, int stage, int segments, int originX,
+  int originY, bool ok)
+{
+  vtkOpenGLState* state = win->GetState();
+  if (peeling)
+  {
+    state->PopFramebufferBindings();
+    return ok && this->WritePeelSegments(win, peeling, vol, stage, segments, t.Width, t.Height);
+  }
+  ok = ok &&
+    this->Resolve(win, t.ShaderBlend, t.Table, t.ValueToTable, t.Accumulation, t.Accumulation2,
+      t.SecondWeight, t.Width, t.Height, originX, originY, t.KeepFloat);
+  state->PopFramebufferBindings();
+  return ok;
+}
+
+//------------------------------------------------------------------------------
 bool OutputPass::WritePeelSegments(vtkOpenGLRenderWindow* win, vtkDualDepthPeelingPass* peeling,
   vtkVolume* vol, int stage, int segments, int width, int height)
 {

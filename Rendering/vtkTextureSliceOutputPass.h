@@ -23,6 +23,19 @@ class vtkWindow;
 
 namespace lamina
 {
+// What a frame's resolve reads (see OutputPass::Resolve).
+struct ResolveTerms
+{
+  int ShaderBlend = 0;
+  vtkTextureObject* Table = nullptr;
+  const float* ValueToTable = nullptr; // two values
+  vtkTextureObject* Accumulation = nullptr;
+  vtkTextureObject* Accumulation2 = nullptr;
+  double SecondWeight = 0.0;
+  int Width = 0, Height = 0;
+  bool KeepFloat = false;
+};
+
 class OutputPass
 {
 public:
@@ -55,6 +68,16 @@ public:
   /// VTK's (the pass's) framebuffer bound.
   bool WritePeelSegments(vtkOpenGLRenderWindow* win, vtkDualDepthPeelingPass* peeling,
     vtkVolume* vol, int stage, int segments, int width, int height);
+
+  /// Under dual depth peeling, the resolve of one segment of the rays (0 or 1).
+  bool ResolveSegment(vtkOpenGLRenderWindow* win, const ResolveTerms& t, int segment);
+
+  /// The frame's end, after its slicing passes (BeginSlicingState()): the accumulation resolved
+  /// into VTK's framebuffer, or under depth peeling the call's segments written into the pass's
+  /// targets; the framebuffer bindings the frame pushed popped on every path. Returns `ok` and
+  /// whether that worked.
+  bool Finish(vtkOpenGLRenderWindow* win, const ResolveTerms& t, vtkDualDepthPeelingPass* peeling,
+    vtkVolume* vol, int stage, int segments, int originX, int originY, bool ok);
 
   /// A frame with nothing to draw: with `keepFloat`, a transparent float result of the
   /// viewport's size (and, for isosurfaces, a depth result of +inf), made on the CPU.

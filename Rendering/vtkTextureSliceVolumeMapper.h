@@ -99,6 +99,7 @@ class vtkTextureSliceRenderStatistics;
 class vtkVolumeProperty;
 namespace lamina
 {
+struct FramePlan;
 struct SliceFrame;
 }
 
@@ -317,6 +318,15 @@ private:
   using SliceFrame = lamina::SliceFrame;
   bool PrepareFrame(vtkVolume* vol, vtkImageData* input, const int dims[3], SliceFrame& frame);
   double InteractiveReduction(vtkVolume* vol);
+  bool PrepareVolume(
+    vtkOpenGLRenderWindow* win, vtkVolumeProperty* property, const lamina::FramePlan& plan);
+  bool ChooseSliceCount(
+    vtkRenderer* ren, vtkVolume* vol, vtkVolumeProperty* property, const lamina::FramePlan& plan);
+  int BuildFrame(vtkRenderer* ren, vtkVolume* vol, vtkVolumeProperty* property,
+    const lamina::FramePlan& plan, SliceFrame& frame);
+  void FitStacksInBudget(const lamina::FramePlan& plan, SliceFrame& frame);
+  void DrawFrame(vtkRenderer* ren, vtkVolume* vol, vtkVolumeProperty* property,
+    const lamina::FramePlan& plan, SliceFrame& frame);
   void RenderMultiVolume(vtkRenderer* ren, vtkMultiVolume* multi);
   void operator=(const vtkTextureSliceVolumeMapper&) = delete;
 

@@ -126,10 +126,10 @@ m_M5a()
     'last[a] = std::min(texels - 1, last[a] + ghost - 1); // MUTATION'
 }
 
-add M5b "Brick texture coordinates offset by one texel (view-aligned texShift per brick; every view-aligned draw, one brick or many)" Rendering/vtkTextureSliceVolumeMapper.cxx
+add M5b "Brick texture coordinates offset by one texel (view-aligned texShift per brick; every view-aligned draw, one brick or many)" Rendering/vtkTextureSliceCompositeBricks.cxx
 m_M5b()
 {
-  mutate Rendering/vtkTextureSliceVolumeMapper.cxx \
+  mutate Rendering/vtkTextureSliceCompositeBricks.cxx \
     'brickShift[a] = static_cast<float>(((cellData ? 0.0 : 0.5) - first[a]) / brickDims[a]);' \
     'brickShift[a] = static_cast<float>(((cellData ? 0.0 : 0.5) - first[a] + 1.0) / brickDims[a]); // MUTATION'
 }

@@ -1,0 +1,238 @@
+#include "vtkTextureSliceFramePlan.h"
+
+#include "vtkAlgorithm.h"
+#include "vtkContourValues.h"
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkTextureSliceFrame.h"
+#include "vtkTextureSliceShaders.h"
+#include "vtkTextureSliceVolumeMapper.h"
+#include "vtkVolumeProperty.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lamina
+{
+namespace
+{
+// The shader's blend of the mapper's blend mode, or -1 (with an error) for one not supported.
+int ShaderBlendOf(vtkTextureSliceVolumeMapper* mapper)
+{
+  switch (mapper->GetBlendMode())
+  {
+    case vtkVolumeMapper::COMPOSITE_BLEND:
+      return SB_COMPOSITE;
+    case vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND:
+      return SB_MIP;
+    case vtkVolumeMapper::MINIMUM_INTENSITY_BLEND:
+      return SB_MINIP;
+    case vtkVolumeMapper::ADDITIVE_BLEND:
+      return SB_ADDITIVE;
+    case vtkVolumeMapper::AVERAGE_INTENSITY_BLEND:
+      return SB_AVERAGE;
+    case vtkVolumeMapper::ISOSURFACE_BLEND:
+      return SB_ISOSURFACE;
+    default:
+      vtkErrorWithObjectMacro(mapper,
+        "Blend mode " << mapper->GetBlendMode()
+                      << " is not supported yet (the slice blend arrives later)");
+      return -1;
+  }
+}
+
+// The input: image data with scalars, a real extent and a usable spacing.
+bool PlanInput(vtkTextureSliceVolumeMapper* mapper, FramePlan& plan)
+{
+  if (mapper->GetInputAlgorithm())
+  {
+    mapper->GetInputAlgorithm()->Update();
+  }
+  vtkImageData* input = vtkImageData::SafeDownCast(mapper->GetInput());
+  if (!input)
+  {
+    vtkErrorWithObjectMacro(mapper, "The input is not vtkImageData");
+    return false;
+  }
+  plan.Input = input;
+  int* dims = plan.Dims;
+  input->GetDimensions(dims);
+  if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1)
+  {
+    vtkErrorWithObjectMacro(mapper,
+      "The input volume is empty (dimensions " << dims[0] << " x " << dims[1] << " x " << dims[2]
+                                               << ")");
+    return false;
+  }
+  double spacing[3];
+  input->GetSpacing(spacing);
+  for (int a = 0; a < 3; ++a)
+  {
+    if (!std::isfinite(spacing[a]) || spacing[a] == 0.0)
+    {
+      vtkErrorWithObjectMacro(mapper,
+        "The input spacing " << spacing[0] << ", " << spacing[1] << ", " << spacing[2]
+                             << " must be finite and nonzero");
+      return false;
+    }
+  }
+  int cellFlag = 0;
+  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(input, mapper->GetScalarMode(),
+    mapper->GetArrayAccessMode(), mapper->GetArrayId(), mapper->GetArrayName(), cellFlag);
+  if (!scalars)
+  {
+    vtkErrorWithObjectMacro(
+      mapper, "The input has no scalars to render (scalar mode " << mapper->GetScalarMode() << ")");
+    return false;
+  }
+  plan.Scalars = scalars;
+  plan.CellData = cellFlag == 1;
+  for (int a = 0; a < 3; ++a)
+  {
+    plan.TexDims[a] = plan.CellData ? std::max(1, dims[a] - 1) : dims[a];
+  }
+  // The voxel count in 64 bits, checked: dimensions up to 2^31 - 1 each must not overflow.
+  long long expected = 0;
+  if (__builtin_mul_overflow(static_cast<long long>(plan.TexDims[0]), plan.TexDims[1], &expected) ||
+    __builtin_mul_overflow(expected, static_cast<long long>(plan.TexDims[2]), &expected))
+  {
+    vtkErrorWithObjectMacro(mapper,
+      "The input volume " << dims[0] << " x " << dims[1] << " x " << dims[2]
+                          << " has more voxels than a 64-bit count holds");
+    return false;
+  }
+  if (scalars->GetNumberOfTuples() != expected)
+  {
+    vtkErrorWithObjectMacro(mapper,
+      "The scalar array '" << (scalars->GetName() ? scalars->GetName() : "") << "' has "
+                           << scalars->GetNumberOfTuples() << " tuples where the volume needs "
+                           << expected);
+    return false;
+  }
+  return true;
+}
+
+// Components: one; independent (each with its own functions and weight, VTK's weighted mix);
+// dependent two (colour of the first, opacity of the second) or four (unsigned char RGBA).
+// Gradients, shading and pre-integration follow from them and the blend.
+bool PlanComponents(vtkTextureSliceVolumeMapper* mapper, vtkVolumeProperty* property,
+  PlanWarnings& warned, FramePlan& plan)
+{
+  vtkDataArray* scalars = plan.Scalars;
+  const int components = scalars->GetNumberOfComponents();
+  plan.Components = components;
+  plan.ComponentMode = COMPONENTS_INDEPENDENT;
+  if (components > 4)
+  {
+    vtkErrorWithObjectMacro(
+      mapper, "The scalars have " << components << " components; at most 4 are supported");
+    return false;
+  }
+  if (components > 1 && !property->GetIndependentComponents())
+  {
+    if (components == 2 && property->GetColorChannels(0) == 3)
+    {
+      plan.ComponentMode = COMPONENTS_DEPENDENT_TWO;
+    }
+    else if (components == 4 && scalars->GetDataType() == VTK_UNSIGNED_CHAR)
+    {
+      plan.ComponentMode = COMPONENTS_DEPENDENT_RGBA;
+    }
+    else
+    {
+      vtkErrorWithObjectMacro(mapper,
+        "Dependent components need 2 components and an RGB colour function, or 4 "
+        "unsigned char components (RGBA); got "
+          << components << " " << scalars->GetDataTypeAsString() << " components");
+      return false;
+    }
+  }
+  // Gradients: shading (composite and isosurfaces, as VTK's ray caster) and gradient opacity.
+  const int shaderBlend = plan.ShaderBlend;
+  const bool surfaceBlend = shaderBlend == SB_COMPOSITE || shaderBlend == SB_ISOSURFACE;
+  plan.Shading = property->GetShade(0) && surfaceBlend;
+  plan.GradientOpacity =
+    property->HasGradientOpacity(0) && !property->GetDisableGradientOpacity(0) && surfaceBlend;
+  plan.Gradients = plan.Shading || plan.GradientOpacity;
+  if (plan.Gradients && components > 1)
+  {
+    if (!warned.Gradients)
+    {
+      warned.Gradients = true;
+      vtkWarningWithObjectMacro(mapper,
+        "Shading and gradient opacity of multi-component data are not supported "
+        "yet: the volume is drawn without them");
+    }
+    plan.Gradients = false;
+  }
+  if (components > 1 && shaderBlend != SB_COMPOSITE)
+  {
+    vtkErrorWithObjectMacro(
+      mapper, "Multi-component data is rendered in composite blend mode only (yet)");
+    return false;
+  }
+  // Pre-integration: composite blending of one-component data, both modes (the other blend
+  // modes do not integrate the transfer function along the ray).
+  plan.PreIntegrate = mapper->GetPreIntegration() && shaderBlend == SB_COMPOSITE && components == 1;
+  if (mapper->GetPreIntegration() && !plan.PreIntegrate && shaderBlend == SB_COMPOSITE &&
+    !warned.PreIntegration)
+  {
+    warned.PreIntegration = true;
+    vtkWarningWithObjectMacro(mapper,
+      "Pre-integration is not supported yet for multi-component data: the volume "
+      "is drawn post-classified");
+  }
+  plan.GhostTexels = shaderBlend == SB_ISOSURFACE || plan.PreIntegrate ? 3 : 1;
+  return true;
+}
+
+// Isosurfaces: the property's iso values, ascending (at most 8). Returns false for none.
+bool PlanIsoValues(
+  vtkTextureSliceVolumeMapper* mapper, vtkVolumeProperty* property, FramePlan& plan)
+{
+  std::vector<double>& isoValues = plan.IsoValues;
+  vtkContourValues* contours = property->GetIsoSurfaceValues();
+  for (int i = 0; contours && i < contours->GetNumberOfContours(); ++i)
+  {
+    if (std::isfinite(contours->GetValue(i)))
+    {
+      isoValues.push_back(contours->GetValue(i));
+    }
+  }
+  std::sort(isoValues.begin(), isoValues.end());
+  if (isoValues.empty())
+  {
+    return false;
+  }
+  if (isoValues.size() > 8)
+  {
+    vtkWarningWithObjectMacro(
+      mapper, << isoValues.size() << " iso values: the first 8 (ascending) are drawn");
+    isoValues.resize(8);
+  }
+  return true;
+}
+}
+
+//------------------------------------------------------------------------------
+int MakeFramePlan(vtkTextureSliceVolumeMapper* mapper, vtkVolumeProperty* property,
+  PlanWarnings& warned, FramePlan& plan)
+{
+  plan.ShaderBlend = ShaderBlendOf(mapper);
+  if (plan.ShaderBlend < 0 || !PlanInput(mapper, plan))
+  {
+    return PLAN_FAILED;
+  }
+  plan.AxisAligned = mapper->GetSlicingMode() == vtkTextureSliceVolumeMapper::AXIS_ALIGNED;
+  if (!PlanComponents(mapper, property, warned, plan))
+  {
+    return PLAN_FAILED;
+  }
+  // None draws nothing, uploads nothing.
+  if (plan.ShaderBlend == SB_ISOSURFACE && !PlanIsoValues(mapper, property, plan))
+  {
+    return PLAN_EMPTY;
+  }
+  return PLAN_READY;
+}
+}

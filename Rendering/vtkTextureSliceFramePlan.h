@@ -1,0 +1,60 @@
+// Private to Lamina (not installed, not wrapped).
+// What the input and the volume property make of a one-volume frame, free of GL: the blend mode's
+// shader code, the scalars and their texture dimensions, how the components are classified,
+// gradients, shading and pre-integration, the iso values; checked, with an error naming what is
+// wrong (reported on the mapper).
+#ifndef vtkTextureSliceFramePlan_h
+#define vtkTextureSliceFramePlan_h
+
+#include <vector>
+
+class vtkDataArray;
+class vtkImageData;
+class vtkTextureSliceVolumeMapper;
+class vtkVolumeProperty;
+
+namespace lamina
+{
+struct FramePlan
+{
+  int ShaderBlend = 0; // a ShaderBlend
+  vtkImageData* Input = nullptr;
+  vtkDataArray* Scalars = nullptr;
+  int Dims[3] = { 0, 0, 0 };    // the image's point dimensions
+  int TexDims[3] = { 0, 0, 0 }; // texels per axis (points, or cells for cell data)
+  bool CellData = false;
+  bool AxisAligned = false;
+  int Components = 1;
+  int ComponentMode = 0; // a ComponentModes
+  bool Shading = false;
+  bool GradientOpacity = false;
+  bool Gradients = false; // shading or gradient opacity, drawn
+  bool PreIntegrate = false;
+  // Ghost texels of a brick beyond the samples' support: one for gradients; three for
+  // isosurfaces, whose crossing search spans a slab that may reach past the brick, and for
+  // pre-integration, which samples the slab's two ends.
+  int GhostTexels = 1;
+  std::vector<double> IsoValues; // ascending, at most 8
+};
+
+// Warnings given once per mapper.
+struct PlanWarnings
+{
+  bool Gradients = false;
+  bool PreIntegration = false;
+};
+
+enum PlanResults
+{
+  PLAN_FAILED = 0, ///< bad input: an error was reported on the mapper
+  PLAN_EMPTY = 1,  ///< nothing to draw (isosurfaces without values): a correct, empty picture
+  PLAN_READY = 2,
+};
+
+/// The plan of the mapper's next frame of its input with `property` (the input's pipeline is
+/// updated first). Returns a PlanResults.
+int MakeFramePlan(vtkTextureSliceVolumeMapper* mapper, vtkVolumeProperty* property,
+  PlanWarnings& warned, FramePlan& plan);
+}
+
+#endif

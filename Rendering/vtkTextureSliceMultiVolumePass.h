@@ -1,0 +1,141 @@
+// Private to Lamina (not installed, not wrapped).
+// Several volumes in one scene (a vtkMultiVolume: input port i drawn with the vtkVolume of port
+// i, its property and its matrix). One set of view-aligned slices through the world box around
+// them all, on the world lattice at the finest volume's spacing; every slab holds each volume
+// that reaches into it, clamped to that volume's own chord, and the media add up in it
+// (vtkTextureSliceMultiFS.glsl), so overlapping volumes interleave exactly in depth. Composite,
+// one-component point data, each volume in one 3D texture.
+// Owns each port's encoder, adaptor, 3D texture, table and chord target (none shared with the
+// one-volume path); draws with the one-volume path's chord program, region of interest,
+// accumulation target, vertex array and resolve.
+#ifndef vtkTextureSliceMultiVolumePass_h
+#define vtkTextureSliceMultiVolumePass_h
+
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+#include "vtkOpenGLFramebufferObject.h"
+#include "vtkTextureObject.h"
+#include "vtkTextureSliceShaders.h"
+#include "vtkType.h"
+
+#include <memory>
+#include <vector>
+
+class vtkDataArray;
+class vtkDualDepthPeelingPass;
+class vtkImageData;
+class vtkMultiVolume;
+class vtkOpenGLRenderWindow;
+class vtkRenderer;
+class vtkScalarTextureEncoder;
+class vtkShaderProgram;
+class vtkTextureSliceRenderStatistics;
+class vtkTextureSliceVolumeMapper;
+class vtkTransferFunctionAdaptor;
+class vtkVolume;
+class vtkWindow;
+
+namespace lamina
+{
+struct CameraTerms;
+class ChordPass;
+class CompositePass;
+class HelperErrors;
+class OutputPass;
+class ProxyGeometry;
+class RegionPass;
+
+class MultiVolumePass
+{
+public:
+  static constexpr int MaxVolumes = 4;
+
+  MultiVolumePass(vtkTextureSliceVolumeMapper* owner, HelperErrors& errors,
+    CompositePass& composite, ChordPass& chords, RegionPass& region, OutputPass& output,
+    ProxyGeometry& proxy);
+  ~MultiVolumePass();
+  MultiVolumePass(const MultiVolumePass&) = delete;
+  MultiVolumePass& operator=(const MultiVolumePass&) = delete;
+
+  /// Draws `multi`'s volumes (the mapper's input ports) into `ren`, counting into `stats`.
+  void Render(vtkRenderer* ren, vtkMultiVolume* multi, vtkTextureSliceRenderStatistics* stats);
+
+  void Release(vtkWindow* window);
+
+private:
+  // Per input port: its encoder, adaptor, 3D texture, table and chord target.
+  struct Slot
+  {
+    Slot();
+    ~Slot();
+    vtkNew<vtkScalarTextureEncoder> Encoder;
+    vtkNew<vtkTransferFunctionAdaptor> Adaptor;
+    vtkNew<vtkTextureObject> Texture;
+    vtkNew<vtkTextureObject> Table;
+    vtkNew<vtkTextureObject> Chord;
+    vtkDataArray* Array = nullptr; // what Texture was made from
+    vtkMTimeType ArrayMTime = 0;
+    int TableBuild = -1; // the adaptor build Table holds
+  };
+  // A volume of the frame.
+  struct Item
+  {
+    int Port;
+    vtkImageData* Image;
+    vtkVolume* Volume;
+    vtkDataArray* Scalars;
+    int Dims[3];
+    vtkNew<vtkMatrix4x4> IndexToWorld;
+    double Inverse[3][3];
+  };
+  using Items = std::vector<std::unique_ptr<Item>>;
+  // What the frame's passes share.
+  struct Frame
+  {
+    vtkOpenGLRenderWindow* Window = nullptr;
+    vtkMultiVolume* Multi = nullptr;
+    vtkTextureSliceRenderStatistics* Stats = nullptr;
+    Items Volumes;
+    double Spacing = 1.0;
+    double Centre[3];
+    double Normal[3];
+    float NormalF[3];
+    std::vector<float> Positions;
+    const CameraTerms* Camera = nullptr;
+    int Parallel = 0;
+    int Width = 0, Height = 0;
+    bool UseDepth = false;
+    vtkDualDepthPeelingPass* Peeling = nullptr;
+    int PeelStage = 0, Segments = 1;
+    bool Region = false;
+    int RegionLayers = 0;
+    float TextureRows[4 * MaxVolumes * 3] = {};
+  };
+
+  bool CheckSettings(vtkMultiVolume* multi);
+  bool CollectInputs(vtkMultiVolume* multi, Items& items);
+  bool Upload(vtkOpenGLRenderWindow* win, const Items& items,
+    vtkTextureSliceRenderStatistics* stats, double& minEdge);
+  bool UploadVolume(vtkOpenGLRenderWindow* win, const Item& item, vtkIdType& uploaded);
+  int Slice(vtkRenderer* ren, double minEdge, Frame& f);
+  bool DrawChords(Frame& f, int segment);
+  bool DrawSlices(Frame& f);
+  void SetSliceUniforms(Frame& f, vtkShaderProgram* program);
+
+  vtkTextureSliceVolumeMapper* Owner;
+  HelperErrors& Errors;
+  CompositePass& Composite;
+  ChordPass& Chords;
+  RegionPass& RegionOfInterest;
+  OutputPass& Output;
+  ProxyGeometry& Proxy;
+  Slot Slots[MaxVolumes];
+  vtkNew<vtkOpenGLFramebufferObject> ChordFBO;
+  ShaderSources MultiFS;
+  bool WarnedClass = false;
+  bool WarnedUnsupported = false;
+  bool WarnedSliceCount = false;
+};
+}
+
+#endif
