@@ -26,7 +26,17 @@ vtk_module_autoinit(TARGETS lamina-side-by-side
 
 # lamina-bench: run time against error beside VTK's ray casters (run on demand, never timed in
 # ctest; a smoke test runs --tiny).
-add_executable(lamina-bench Bench/lamina-bench.cxx)
+add_executable(lamina-bench
+  Bench/lamina-bench.cxx
+  Bench/BenchCommon.cxx
+  Bench/BenchOptions.cxx
+  Bench/BenchPlot.cxx
+  Bench/BenchRegions.cxx
+  Bench/BenchReport.cxx
+  Bench/BenchRoofline.cxx
+  Bench/BenchScenes.cxx
+  Bench/BenchSkipping.cxx
+  Bench/BenchSweep.cxx)
 target_link_libraries(lamina-bench PRIVATE Lamina::VolumeSlicing nlohmann_json::nlohmann_json
   VTK::CommonCore VTK::IOImage VTK::ImagingSources VTK::FiltersSources VTK::ChartsCore
   VTK::ViewsContext2D
