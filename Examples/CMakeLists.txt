@@ -36,13 +36,15 @@ add_executable(lamina-bench
   Bench/BenchRoofline.cxx
   Bench/BenchScenes.cxx
   Bench/BenchSkipping.cxx
-  Bench/BenchSweep.cxx)
+  Bench/BenchSweep.cxx
+  Render/LaminaVolumes.cxx)
 target_link_libraries(lamina-bench PRIVATE Lamina::VolumeSlicing nlohmann_json::nlohmann_json
   VTK::CommonCore VTK::IOImage VTK::ImagingSources VTK::FiltersSources VTK::ChartsCore
   VTK::ViewsContext2D
   VTK::RenderingContext2D VTK::RenderingContextOpenGL2 VTK::RenderingFreeType
   VTK::InteractionStyle VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingVolume
   VTK::opengl)
+target_include_directories(lamina-bench PRIVATE Render)
 target_compile_options(lamina-bench PRIVATE ${lamina_warning_flags})
 vtk_module_autoinit(TARGETS lamina-bench
   MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingContextOpenGL2
@@ -50,7 +52,7 @@ vtk_module_autoinit(TARGETS lamina-bench
 install(TARGETS lamina-bench RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 
 # Volumizer's scene model: a volume cut by a tetrahedral region, a second overlapping volume.
-add_executable(lamina-scene Render/lamina-scene.cxx)
+add_executable(lamina-scene Render/lamina-scene.cxx Render/LaminaVolumes.cxx)
 target_link_libraries(lamina-scene PRIVATE Lamina::VolumeSlicing VTK::CommonCore
   VTK::CommonTransforms VTK::FiltersCore VTK::FiltersGeneral VTK::IOImage VTK::RenderingCore
   VTK::RenderingOpenGL2

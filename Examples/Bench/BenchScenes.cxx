@@ -1,4 +1,5 @@
 #include "BenchScenes.h"
+#include "LaminaVolumes.h"
 
 #include "vtkMarschnerLobbSource.h"
 #include "vtkTextureSliceVolumeMapper.h"
@@ -6,10 +7,8 @@
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
 #include "vtkFixedPointVolumeRayCastMapper.h"
-#include "vtkFloatArray.h"
 #include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkImageData.h"
-#include "vtkNIFTIImageReader.h"
 #include "vtkNew.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
@@ -18,39 +17,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 
 namespace lamina_bench
 {
-namespace
-{
-vtkSmartPointer<vtkImageData> Field(
-  int n, double lo, double hi, const std::function<double(double, double, double)>& f)
-{
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->SetDimensions(n, n, n);
-  const double h = (hi - lo) / (n - 1);
-  image->SetOrigin(lo, lo, lo);
-  image->SetSpacing(h, h, h);
-  vtkNew<vtkFloatArray> s;
-  s->SetName("f");
-  s->SetNumberOfTuples(static_cast<vtkIdType>(n) * n * n);
-  for (int k = 0; k < n; ++k)
-  {
-    for (int j = 0; j < n; ++j)
-    {
-      for (int i = 0; i < n; ++i)
-      {
-        s->SetValue((static_cast<vtkIdType>(k) * n + j) * n + i,
-          static_cast<float>(f(lo + h * i, lo + h * j, lo + h * k)));
-      }
-    }
-  }
-  image->GetPointData()->SetScalars(s);
-  return image;
-}
-}
-
 vtkSmartPointer<vtkImageData> Wavelet(int n)
 {
   vtkNew<vtkRTAnalyticSource> source;
@@ -63,26 +32,10 @@ vtkSmartPointer<vtkImageData> Wavelet(int n)
   return image;
 }
 
-// mricron-data's ch2.nii.gz (a T1 MRI, 181 x 217 x 181), or nullptr where it is not installed.
-vtkSmartPointer<vtkImageData> ReadMRI()
-{
-  const char* mri = "/usr/share/mricron/templates/ch2.nii.gz";
-  if (!std::ifstream(mri).good())
-  {
-    return nullptr;
-  }
-  vtkNew<vtkNIFTIImageReader> reader;
-  reader->SetFileName(mri);
-  reader->Update();
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->DeepCopy(reader->GetOutput());
-  return image;
-}
-
 // Six small Gaussian blobs in an empty 128^3 box.
 vtkSmartPointer<vtkImageData> Sparse128()
 {
-  return Field(128, 0.0, 127.0,
+  return lamina::MakeField(128, 0.0, 127.0, "f",
     [](double x, double y, double z)
     {
       const double c[6][3] = { { 20, 30, 40 }, { 100, 25, 60 }, { 64, 64, 64 }, { 30, 100, 90 },
@@ -145,7 +98,7 @@ std::vector<Scene> MakeScenes(const std::string& level, bool named)
   vtkNew<vtkMarschnerLobbSource> marschnerLobb; // 41^3, f_M = 6, alpha = 0.25
   marschnerLobb->Update();
   add("marschner-lobb", marschnerLobb->GetOutput(), 0.45, 0.5);
-  if (auto image = ReadMRI())
+  if (auto image = lamina::ReadMRI())
   {
     add("mri-ch2", image, 0.15, 0.2);
   }

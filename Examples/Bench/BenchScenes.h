@@ -15,9 +15,6 @@ namespace lamina_bench
 // VTK's wavelet (vtkRTAnalyticSource) on n^3 points, spacing 1.
 vtkSmartPointer<vtkImageData> Wavelet(int n);
 
-// mricron-data's ch2.nii.gz (a T1 MRI, 181 x 217 x 181), or nullptr where it is not installed.
-vtkSmartPointer<vtkImageData> ReadMRI();
-
 // Six small Gaussian blobs in an empty 128^3 box.
 vtkSmartPointer<vtkImageData> Sparse128();
 

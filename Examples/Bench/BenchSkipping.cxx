@@ -1,6 +1,7 @@
 // lamina-bench --skipping: the work the slicing mapper skips (BenchExperiments.h).
 #include "BenchExperiments.h"
 #include "BenchScenes.h"
+#include "LaminaVolumes.h"
 
 #include "vtkLaminaImageCompare.h"
 #include "vtkTextureSliceRenderStatistics.h"
@@ -55,7 +56,7 @@ std::vector<Case> SkippingCases()
   cases.push_back({ "sparse-128", Sparse128(), 0.05, 0.6, vtkIdType(1) << 30 });
   cases.push_back({ "sparse-128 bricked", cases.back().Image, 0.05, 0.6, vtkIdType(2) << 20 });
   cases.push_back({ "wavelet-128", Wavelet(128), 0.3, 0.08, vtkIdType(1) << 30 });
-  if (auto image = ReadMRI())
+  if (auto image = lamina::ReadMRI())
   {
     cases.push_back({ "mri-ch2", image, 0.15, 0.2, vtkIdType(1) << 30 });
   }

@@ -10,6 +10,8 @@
 // peeling for volumes. View-aligned, 2 slices per voxel, perspective.
 // Usage: lamina-scene [-o OUT.png] [--size N] (default scene.png, 512 pixels). Exit code 2 on a
 // bad argument, 1 when the MRI is missing or a frame fails.
+#include "LaminaVolumes.h"
+
 #include "vtkHeadlessRenderWindowFactory.h"
 #include "vtkLaminaImageIO.h"
 #include "vtkRegionOfInterestSurface.h"
@@ -17,18 +19,15 @@
 #include "vtkTextureSliceRenderStatistics.h"
 #include "vtkTextureSliceVolumeMapper.h"
 
+#include "vtkActor.h"
 #include "vtkCamera.h"
 #include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
-#include "vtkActor.h"
 #include "vtkDataSetTriangleFilter.h"
 #include "vtkFlyingEdges3D.h"
-#include "vtkFloatArray.h"
 #include "vtkImageData.h"
-#include "vtkNIFTIImageReader.h"
 #include "vtkNew.h"
 #include "vtkPiecewiseFunction.h"
-#include "vtkPointData.h"
 #include "vtkPolyDataMapper.h"
 #include "vtkProperty.h"
 #include "vtkRenderWindow.h"
@@ -43,7 +42,6 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <iostream>
 #include <string>
 
@@ -86,29 +84,12 @@ vtkSmartPointer<vtkUnstructuredGrid> CutAway(const double b[6])
 // A Gaussian blob of n^3 points over [-1, 1]^3 (the lesion).
 vtkSmartPointer<vtkImageData> Lesion(int n)
 {
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->SetDimensions(n, n, n);
-  const double h = 2.0 / (n - 1);
-  image->SetOrigin(-1.0, -1.0, -1.0);
-  image->SetSpacing(h, h, h);
-  vtkNew<vtkFloatArray> values;
-  values->SetName("lesion");
-  values->SetNumberOfTuples(static_cast<vtkIdType>(n) * n * n);
-  for (int k = 0; k < n; ++k)
-  {
-    for (int j = 0; j < n; ++j)
+  return lamina::MakeField(n, -1.0, 1.0, "lesion",
+    [](double x, double y, double z)
     {
-      for (int i = 0; i < n; ++i)
-      {
-        const double x = -1.0 + h * i, y = -1.0 + h * j, z = -1.0 + h * k;
-        const double r2 = x * x / 0.5 + y * y / 0.3 + z * z / 0.4;
-        values->SetValue(
-          (static_cast<vtkIdType>(k) * n + j) * n + i, static_cast<float>(std::exp(-3.0 * r2)));
-      }
-    }
-  }
-  image->GetPointData()->SetScalars(values);
-  return image;
+      const double r2 = x * x / 0.5 + y * y / 0.3 + z * z / 0.4;
+      return std::exp(-3.0 * r2);
+    });
 }
 }
 
@@ -138,16 +119,12 @@ int main(int argc, char* argv[])
       return Usage("unknown argument '" + a + "'");
     }
   }
-  const char* path = "/usr/share/mricron/templates/ch2.nii.gz";
-  if (!std::ifstream(path).good())
+  vtkSmartPointer<vtkImageData> head = lamina::ReadMRI();
+  if (!head)
   {
-    std::cerr << "lamina-scene: " << path << " is missing (install mricron-data)\n";
+    std::cerr << "lamina-scene: " << lamina::MRIPath << " is missing (install mricron-data)\n";
     return 1;
   }
-  vtkNew<vtkNIFTIImageReader> reader;
-  reader->SetFileName(path);
-  reader->Update();
-  vtkImageData* head = reader->GetOutput();
   double bounds[6];
   head->GetBounds(bounds);
   double range[2];
