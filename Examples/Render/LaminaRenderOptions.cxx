@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -11,7 +12,7 @@ namespace lamina
 {
 namespace
 {
-bool ParseDouble(const std::string& text, double& value)
+bool Parse(const std::string& text, double& value)
 {
   if (text.empty())
   {
@@ -23,7 +24,7 @@ bool ParseDouble(const std::string& text, double& value)
   return errno == 0 && end && *end == '\0' && std::isfinite(value);
 }
 
-bool ParseInteger(const std::string& text, long long& value)
+bool Parse(const std::string& text, long long& value)
 {
   if (text.empty())
   {
@@ -79,197 +80,192 @@ Exit codes: 0 success, 2 bad input (the message names it), 1 a rendering failure
 )";
 }
 
-bool ParseRenderOptions(int argc, char* argv[], RenderOptions& o, std::string& error)
+namespace
 {
-  using Handler = std::function<bool(const std::string&)>;
-  auto number = [&error](const std::string& flag, double& out, double lo, bool loOpen)
+using Handler = std::function<bool(const std::string&)>;
+
+// A number above `lo` (loOpen) or from `lo` on.
+Handler Number(std::string& error, const std::string& flag, double& out, double lo, bool loOpen)
+{
+  return [&error, flag, &out, lo, loOpen](const std::string& v)
   {
-    return Handler(
-      [&error, flag, &out, lo, loOpen](const std::string& v)
-      {
-        double d;
-        if (!ParseDouble(v, d) || (loOpen ? !(d > lo) : !(d >= lo)))
-        {
-          error = flag + " '" + v + "': expected a number " + (loOpen ? "> " : ">= ") +
-            std::to_string(lo);
-          return false;
-        }
-        out = d;
-        return true;
-      });
-  };
-  auto angle = [&error](const std::string& flag, double& out)
-  {
-    return Handler(
-      [&error, flag, &out](const std::string& v)
-      {
-        if (!ParseDouble(v, out))
-        {
-          error = flag + " '" + v + "': expected a number of degrees";
-          return false;
-        }
-        return true;
-      });
-  };
-  auto choice =
-    [&error](const std::string& flag, std::string& out, std::initializer_list<const char*> choices)
-  {
-    std::string list;
-    for (const char* c : choices)
+    double d;
+    if (!Parse(v, d) || (loOpen ? !(d > lo) : !(d >= lo)))
     {
-      list += (list.empty() ? "" : ", ") + std::string(c);
+      error =
+        flag + " '" + v + "': expected a number " + (loOpen ? "> " : ">= ") + std::to_string(lo);
+      return false;
     }
-    std::vector<std::string> allowed(choices.begin(), choices.end());
-    return Handler(
-      [&error, flag, &out, allowed, list](const std::string& v)
-      {
-        for (const auto& a : allowed)
-        {
-          if (v == a)
-          {
-            out = v;
-            return true;
-          }
-        }
-        error = flag + " '" + v + "': expected one of " + list;
-        return false;
-      });
+    out = d;
+    return true;
   };
-  auto text = [&error](const std::string& flag, std::string& out)
+}
+
+// A number (T double) or whole number (T long long) in [lo, hi], given to `store`; otherwise
+// the message "FLAG 'V': expected EXPECTED".
+template <typename T, typename Store>
+Handler Ranged(
+  std::string& error, const std::string& flag, T lo, T hi, const std::string& expected, Store store)
+{
+  return [&error, flag, lo, hi, expected, store](const std::string& v)
   {
-    return Handler(
-      [&error, flag, &out](const std::string& v)
+    T n;
+    if (!Parse(v, n) || !(n >= lo && n <= hi))
+    {
+      error = flag + " '" + v + "': expected " + expected;
+      return false;
+    }
+    store(n);
+    return true;
+  };
+}
+
+Handler Angle(std::string& error, const std::string& flag, double& out)
+{
+  return [&error, flag, &out](const std::string& v)
+  {
+    if (!Parse(v, out))
+    {
+      error = flag + " '" + v + "': expected a number of degrees";
+      return false;
+    }
+    return true;
+  };
+}
+
+Handler Choice(std::string& error, const std::string& flag, std::string& out,
+  std::initializer_list<const char*> choices)
+{
+  std::string list;
+  for (const char* c : choices)
+  {
+    list += (list.empty() ? "" : ", ") + std::string(c);
+  }
+  std::vector<std::string> allowed(choices.begin(), choices.end());
+  return [&error, flag, &out, allowed, list](const std::string& v)
+  {
+    for (const auto& a : allowed)
+    {
+      if (v == a)
       {
-        if (v.empty())
-        {
-          error = flag + ": an empty value";
-          return false;
-        }
         out = v;
         return true;
-      });
+      }
+    }
+    error = flag + " '" + v + "': expected one of " + list;
+    return false;
   };
+}
 
-  std::map<std::string, Handler> valued = {
-    { "-o", text("-o", o.Output) },
-    { "--mapper",
-      choice("--mapper", o.Mapper,
-        { "slice2d", "slice3d", "gpu-raycast", "cpu-raycast", "reference" }) },
-    { "--size",
-      [&](const std::string& v)
-      {
-        const size_t x = v.find('x');
-        long long w = 0, h = 0;
-        if (x == std::string::npos || !ParseInteger(v.substr(0, x), w) ||
-          !ParseInteger(v.substr(x + 1), h) || w < 1 || h < 1 || w > 16384 || h > 16384)
-        {
-          error = "--size '" + v + "': expected WxH with 1 <= W, H <= 16384";
-          return false;
-        }
-        o.Width = static_cast<int>(w);
-        o.Height = static_cast<int>(h);
-        return true;
-      } },
-    { "--azimuth", angle("--azimuth", o.Azimuth) },
-    { "--elevation", angle("--elevation", o.Elevation) },
-    { "--zoom", number("--zoom", o.Zoom, 0.0, true) },
-    { "--slices-per-voxel", number("--slices-per-voxel", o.SlicesPerVoxel, 0.0, false) },
-    { "--sample-distance", number("--sample-distance", o.SampleDistance, 0.0, true) },
-    { "--stack-blend",
-      [&](const std::string& v)
-      {
-        double d;
-        if (!ParseDouble(v, d) || !(d >= 0.0 && d <= 45.0))
-        {
-          error = "--stack-blend '" + v + "': expected degrees in [0, 45]";
-          return false;
-        }
-        o.StackBlendBand = d;
-        return true;
-      } },
-    { "--interpolation", choice("--interpolation", o.Interpolation, { "nearest", "linear" }) },
-    { "--blend",
-      choice(
-        "--blend", o.Blend, { "composite", "mip", "minip", "average", "additive", "isosurface" }) },
-    { "--iso",
-      [&](const std::string& v)
-      {
-        double d;
-        if (!ParseDouble(v, d))
-        {
-          error = "--iso '" + v + "': expected a number";
-          return false;
-        }
-        o.IsoValues.push_back(d);
-        return true;
-      } },
-    { "--max-memory",
-      [&](const std::string& v)
-      {
-        long long b;
-        if (!ParseInteger(v, b) || b < 1)
-        {
-          error = "--max-memory '" + v + "': expected a positive number of bytes";
-          return false;
-        }
-        o.MaxMemory = b;
-        return true;
-      } },
-    { "--tf", text("--tf", o.TransferFunction) },
-    { "--opacity-unit-distance",
-      number("--opacity-unit-distance", o.OpacityUnitDistance, 0.0, true) },
-    { "--background",
-      [&](const std::string& v)
-      {
-        std::stringstream in(v);
-        std::string part;
-        int n = 0;
-        while (std::getline(in, part, ','))
-        {
-          double d;
-          if (n >= 3 || !ParseDouble(part, d) || d < 0.0 || d > 1.0)
-          {
-            n = -1;
-            break;
-          }
-          o.Background[n++] = d;
-        }
-        if (n != 3)
-        {
-          error = "--background '" + v + "': expected r,g,b with each in [0,1]";
-          return false;
-        }
-        return true;
-      } },
-    { "--frames",
-      [&](const std::string& v)
-      {
-        long long n;
-        if (!ParseInteger(v, n) || n < 1 || n > 100000)
-        {
-          error = "--frames '" + v + "': expected a whole number from 1 to 100000";
-          return false;
-        }
-        o.Frames = static_cast<int>(n);
-        return true;
-      } },
-    { "--shrink",
-      [&](const std::string& v)
-      {
-        long long n;
-        if (!ParseInteger(v, n) || n < 1 || n > 1024)
-        {
-          error = "--shrink '" + v + "': expected a whole number from 1 to 1024";
-          return false;
-        }
-        o.Shrink = static_cast<int>(n);
-        return true;
-      } },
-    { "--compare", text("--compare", o.Compare) },
+Handler Text(std::string& error, const std::string& flag, std::string& out)
+{
+  return [&error, flag, &out](const std::string& v)
+  {
+    if (v.empty())
+    {
+      error = flag + ": an empty value";
+      return false;
+    }
+    out = v;
+    return true;
   };
-  std::map<std::string, bool*> flags = { { "--parallel", &o.Parallel }, { "--shade", &o.Shade },
-    { "--preintegration", &o.PreIntegration }, { "--stats", &o.Stats }, { "--help", &o.Help },
-    { "--no-skipping", &o.NoSkipping }, { "-h", &o.Help } };
+}
+
+// --size WxH.
+Handler Size(std::string& error, RenderOptions& o)
+{
+  return [&error, &o](const std::string& v)
+  {
+    const size_t x = v.find('x');
+    long long w = 0, h = 0;
+    if (x == std::string::npos || !Parse(v.substr(0, x), w) || !Parse(v.substr(x + 1), h) ||
+      w < 1 || h < 1 || w > 16384 || h > 16384)
+    {
+      error = "--size '" + v + "': expected WxH with 1 <= W, H <= 16384";
+      return false;
+    }
+    o.Width = static_cast<int>(w);
+    o.Height = static_cast<int>(h);
+    return true;
+  };
+}
+
+// --background r,g,b.
+Handler Background(std::string& error, RenderOptions& o)
+{
+  return [&error, &o](const std::string& v)
+  {
+    std::stringstream in(v);
+    std::string part;
+    int n = 0;
+    while (std::getline(in, part, ','))
+    {
+      double d;
+      if (n >= 3 || !Parse(part, d) || d < 0.0 || d > 1.0)
+      {
+        n = -1;
+        break;
+      }
+      o.Background[n++] = d;
+    }
+    if (n != 3)
+    {
+      error = "--background '" + v + "': expected r,g,b with each in [0,1]";
+      return false;
+    }
+    return true;
+  };
+}
+
+// The options that take a value, each with its parser (which writes into `o`).
+std::map<std::string, Handler> ValuedOptions(RenderOptions& o, std::string& error)
+{
+  const double any = std::numeric_limits<double>::infinity();
+  return {
+    { "-o", Text(error, "-o", o.Output) },
+    { "--mapper",
+      Choice(error, "--mapper", o.Mapper,
+        { "slice2d", "slice3d", "gpu-raycast", "cpu-raycast", "reference" }) },
+    { "--size", Size(error, o) },
+    { "--azimuth", Angle(error, "--azimuth", o.Azimuth) },
+    { "--elevation", Angle(error, "--elevation", o.Elevation) },
+    { "--zoom", Number(error, "--zoom", o.Zoom, 0.0, true) },
+    { "--slices-per-voxel", Number(error, "--slices-per-voxel", o.SlicesPerVoxel, 0.0, false) },
+    { "--sample-distance", Number(error, "--sample-distance", o.SampleDistance, 0.0, true) },
+    { "--stack-blend",
+      Ranged(error, "--stack-blend", 0.0, 45.0, "degrees in [0, 45]",
+        [&o](double d) { o.StackBlendBand = d; }) },
+    { "--interpolation",
+      Choice(error, "--interpolation", o.Interpolation, { "nearest", "linear" }) },
+    { "--blend",
+      Choice(error, "--blend", o.Blend,
+        { "composite", "mip", "minip", "average", "additive", "isosurface" }) },
+    { "--iso",
+      Ranged(error, "--iso", -any, any, "a number", [&o](double d) { o.IsoValues.push_back(d); }) },
+    { "--max-memory",
+      Ranged(error, "--max-memory", 1LL, std::numeric_limits<long long>::max(),
+        "a positive number of bytes", [&o](long long b) { o.MaxMemory = b; }) },
+    { "--tf", Text(error, "--tf", o.TransferFunction) },
+    { "--opacity-unit-distance",
+      Number(error, "--opacity-unit-distance", o.OpacityUnitDistance, 0.0, true) },
+    { "--background", Background(error, o) },
+    { "--frames",
+      Ranged(error, "--frames", 1LL, 100000LL, "a whole number from 1 to 100000",
+        [&o](long long n) { o.Frames = static_cast<int>(n); }) },
+    { "--shrink",
+      Ranged(error, "--shrink", 1LL, 1024LL, "a whole number from 1 to 1024",
+        [&o](long long n) { o.Shrink = static_cast<int>(n); }) },
+    { "--compare", Text(error, "--compare", o.Compare) },
+  };
+}
+}
+
+bool ParseRenderOptions(int argc, char* argv[], RenderOptions& o, std::string& error)
+{
+  const std::map<std::string, Handler> valued = ValuedOptions(o, error);
+  const std::map<std::string, bool*> flags = { { "--parallel", &o.Parallel },
+    { "--shade", &o.Shade }, { "--preintegration", &o.PreIntegration }, { "--stats", &o.Stats },
+    { "--help", &o.Help }, { "--no-skipping", &o.NoSkipping }, { "-h", &o.Help } };
 
   for (int i = 1; i < argc; ++i)
   {
