@@ -142,26 +142,14 @@ double Median(std::vector<double> v)
   const size_t n = v.size();
   return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
 }
-}
 
-int main(int argc, char* argv[])
+// The options that only conflict with each other (before anything is read).
+int CheckOptions(const lamina::RenderOptions& opt, int blend)
 {
-  lamina::RenderOptions opt;
-  std::string error;
-  if (!lamina::ParseRenderOptions(argc, argv, opt, error))
-  {
-    return Fail(ExitBadInput, error);
-  }
-  if (opt.Help)
-  {
-    std::cout << lamina::RenderUsage();
-    return 0;
-  }
   if (!HasImageExtension(opt.Output))
   {
     return Fail(ExitBadInput, "-o '" + opt.Output + "': expected a .png, .exr, .tif or .tiff file");
   }
-  const int blend = BlendMode(opt.Blend);
   if (opt.Mapper == "cpu-raycast" &&
     (blend == vtkVolumeMapper::ISOSURFACE_BLEND ||
       blend == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND))
@@ -176,56 +164,80 @@ int main(int argc, char* argv[])
       "--preintegration: only the slicing mappers (slice3d, slice2d) pre-integrate, not " +
         opt.Mapper);
   }
+  return 0;
+}
 
-  // The volume.
-  vtkSmartPointer<vtkImageData> image;
-  std::string inputName = opt.Input;
+// The volume to render: the file (or the default scene), shrunk, and its finite scalar range.
+struct InputVolume
+{
+  vtkSmartPointer<vtkImageData> Image;
+  std::string Name;
+  double Range[2];
+};
+
+int ShrinkVolume(const lamina::RenderOptions& opt, InputVolume& in)
+{
+  int before[3];
+  in.Image->GetDimensions(before);
+  const int smallest = std::min(before[0], std::min(before[1], before[2]));
+  if (opt.Shrink > smallest)
+  {
+    return Fail(ExitBadInput,
+      "--shrink " + std::to_string(opt.Shrink) + ": input '" + in.Name + "' has only " +
+        std::to_string(smallest) + " points along an axis");
+  }
+  vtkNew<vtkImageShrink3D> shrink;
+  shrink->SetInputData(in.Image);
+  shrink->SetShrinkFactors(opt.Shrink, opt.Shrink, opt.Shrink);
+  shrink->AveragingOn();
+  shrink->Update();
+  in.Image = vtkSmartPointer<vtkImageData>::New();
+  in.Image->ShallowCopy(shrink->GetOutput());
+  return 0;
+}
+
+int ReadInput(const lamina::RenderOptions& opt, InputVolume& in)
+{
+  std::string error;
+  in.Name = opt.Input;
   if (opt.Input.empty())
   {
-    image = lamina::MakeDefaultVolume();
-    inputName = "default:wavelet-64";
+    in.Image = lamina::MakeDefaultVolume();
+    in.Name = "default:wavelet-64";
   }
-  else if (!(image = lamina::ReadVolume(opt.Input, error)))
+  else if (!(in.Image = lamina::ReadVolume(opt.Input, error)))
   {
     return Fail(ExitBadInput, error);
   }
   if (opt.Shrink > 1)
   {
-    int before[3];
-    image->GetDimensions(before);
-    const int smallest = std::min(before[0], std::min(before[1], before[2]));
-    if (opt.Shrink > smallest)
+    if (const int code = ShrinkVolume(opt, in))
     {
-      return Fail(ExitBadInput,
-        "--shrink " + std::to_string(opt.Shrink) + ": input '" + inputName + "' has only " +
-          std::to_string(smallest) + " points along an axis");
+      return code;
     }
-    vtkNew<vtkImageShrink3D> shrink;
-    shrink->SetInputData(image);
-    shrink->SetShrinkFactors(opt.Shrink, opt.Shrink, opt.Shrink);
-    shrink->AveragingOn();
-    shrink->Update();
-    image = vtkSmartPointer<vtkImageData>::New();
-    image->ShallowCopy(shrink->GetOutput());
   }
-  vtkDataArray* scalars = image->GetPointData()->GetScalars();
+  vtkDataArray* scalars = in.Image->GetPointData()->GetScalars();
   if (!scalars)
   {
-    scalars = image->GetCellData()->GetScalars();
+    scalars = in.Image->GetCellData()->GetScalars();
   }
-  double range[2];
-  scalars->GetFiniteRange(range, 0);
-  if (!(range[0] <= range[1]))
+  scalars->GetFiniteRange(in.Range, 0);
+  if (!(in.Range[0] <= in.Range[1]))
   {
-    return Fail(ExitBadInput, "input '" + inputName + "': no finite scalar value");
+    return Fail(ExitBadInput, "input '" + in.Name + "': no finite scalar value");
   }
-  if (range[0] == range[1])
+  if (in.Range[0] == in.Range[1])
   {
-    range[1] = range[0] + 1.0;
+    in.Range[1] = in.Range[0] + 1.0;
   }
+  return 0;
+}
 
-  // The appearance.
-  vtkNew<vtkVolumeProperty> property;
+// The appearance: the transfer function (--tf or the default), interpolation, shading, iso values.
+int SetUpProperty(
+  const lamina::RenderOptions& opt, const double range[2], vtkVolumeProperty* property)
+{
+  std::string error;
   if (opt.TransferFunction.empty())
   {
     lamina::SetDefaultTransferFunction(property, range);
@@ -253,18 +265,26 @@ int main(int argc, char* argv[])
   {
     property->GetIsoSurfaceValues()->SetValue(static_cast<int>(i), opt.IsoValues[i]);
   }
+  return 0;
+}
 
+// The ray casters' sample distance: --sample-distance, or the smallest spacing over the slices
+// per voxel.
+double SampleDistance(const lamina::RenderOptions& opt, vtkImageData* image)
+{
   double spacing[3];
   image->GetSpacing(spacing);
   const double minSpacing =
     std::min({ std::fabs(spacing[0]), std::fabs(spacing[1]), std::fabs(spacing[2]) });
   const double slicesPerVoxel = opt.SlicesPerVoxel > 0.0 ? opt.SlicesPerVoxel : 1.0;
-  const double sampleDistance =
-    opt.SampleDistance > 0.0 ? opt.SampleDistance : minSpacing / slicesPerVoxel;
+  return opt.SampleDistance > 0.0 ? opt.SampleDistance : minSpacing / slicesPerVoxel;
+}
 
-  // The scene and its camera: VTK's ResetCamera on the volume, then azimuth, elevation, zoom.
-  const bool useGL = opt.Mapper != "reference";
-  vtkSmartPointer<vtkRenderWindow> window;
+// The window at the image size with one renderer over a transparent black background: a headless
+// one for the GL mappers, an unrendered one for the reference integrator.
+int MakeWindow(const lamina::RenderOptions& opt, bool useGL,
+  vtkSmartPointer<vtkRenderWindow>& window, vtkSmartPointer<vtkRenderer>& renderer)
+{
   if (useGL)
   {
     if (vtkHeadlessRenderWindowFactory::ResolveRoute() < 0)
@@ -286,14 +306,16 @@ int main(int argc, char* argv[])
   window->SetSize(opt.Width, opt.Height);
   window->SetAlphaBitPlanes(1);
   window->SetMultiSamples(0);
-  vtkNew<vtkRenderer> renderer;
+  renderer = vtkSmartPointer<vtkRenderer>::New();
   renderer->SetBackground(0.0, 0.0, 0.0);
   renderer->SetBackgroundAlpha(0.0);
   window->AddRenderer(renderer);
+  return 0;
+}
 
-  vtkNew<vtkVolume> volume;
-  volume->SetProperty(property);
-  vtkSmartPointer<vtkVolumeMapper> mapper;
+// --mapper's mapper, set up for a fair comparison (fixed sample distances, no jittering).
+vtkSmartPointer<vtkVolumeMapper> MakeMapper(const lamina::RenderOptions& opt, double sampleDistance)
+{
   if (opt.Mapper == "gpu-raycast")
   {
     auto gpu = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
@@ -305,9 +327,9 @@ int main(int argc, char* argv[])
     {
       gpu->SetMaxMemoryInBytes(opt.MaxMemory);
     }
-    mapper = gpu;
+    return gpu;
   }
-  else if (opt.Mapper == "slice3d" || opt.Mapper == "slice2d")
+  if (opt.Mapper == "slice3d" || opt.Mapper == "slice2d")
   {
     auto slicer = vtkSmartPointer<vtkTextureSliceVolumeMapper>::New();
     if (opt.Mapper == "slice2d")
@@ -327,9 +349,9 @@ int main(int argc, char* argv[])
     {
       slicer->SetMaxMemoryInBytes(opt.MaxMemory);
     }
-    mapper = slicer;
+    return slicer;
   }
-  else if (opt.Mapper == "cpu-raycast")
+  if (opt.Mapper == "cpu-raycast")
   {
     auto cpu = vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New();
     cpu->SetAutoAdjustSampleDistances(0);
@@ -337,18 +359,15 @@ int main(int argc, char* argv[])
     cpu->SetSampleDistance(static_cast<float>(sampleDistance));
     cpu->SetInteractiveSampleDistance(static_cast<float>(sampleDistance));
     cpu->SetImageSampleDistance(1.0f);
-    mapper = cpu;
+    return cpu;
   }
-  else
-  {
-    // The reference integrator is not a vtkVolumeMapper; this one only carries the bounds.
-    mapper = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
-  }
-  mapper->SetInputData(image);
-  mapper->SetBlendMode(blend);
-  volume->SetMapper(mapper);
-  renderer->AddVolume(volume);
+  // The reference integrator is not a vtkVolumeMapper; this one only carries the bounds.
+  return vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
+}
 
+// VTK's ResetCamera on the volume, then azimuth, elevation, zoom.
+void PlaceCamera(const lamina::RenderOptions& opt, vtkRenderer* renderer)
+{
   vtkCamera* camera = renderer->GetActiveCamera();
   camera->SetParallelProjection(opt.Parallel ? 1 : 0);
   renderer->ResetCamera();
@@ -357,170 +376,257 @@ int main(int argc, char* argv[])
   camera->OrthogonalizeViewUp();
   camera->Zoom(opt.Zoom);
   renderer->ResetCameraClippingRange();
+}
 
-  std::vector<double> frameTimes;
-  vtkSmartPointer<vtkImageData> result;
-  nlohmann::json stats;
-  if (useGL)
+// What a render gives: the picture over the background, the frame times and the statistics.
+struct RenderResult
+{
+  vtkSmartPointer<vtkImageData> Picture;
+  std::vector<double> FrameTimes;
+  nlohmann::json Stats;
+};
+
+// The slicing mapper's statistics of its last render (those of its slicing mode).
+void SlicerStatistics(vtkTextureSliceRenderStatistics* s, bool axisAligned, nlohmann::json& stats)
+{
+  stats.update(nlohmann::json{ { "slices_drawn", s->GetSlicesDrawn() },
+    { "slice_spacing", s->GetSliceSpacing() }, { "slices_per_voxel", s->GetSlicesPerVoxel() },
+    { "slices_chosen", s->GetSlicesChosen() }, { "slices_estimated", s->GetSlicesEstimated() },
+    { "estimated_error", s->GetEstimatedError() },
+    { "accumulation_bits", s->GetAccumulationBits() }, { "gpu_time_s", s->GetGPUTimeSeconds() },
+    { "texture_bytes_uploaded", s->GetTextureBytesUploaded() },
+    { "volume_texture_bytes", s->GetVolumeTextureBytes() } });
+  if (axisAligned)
   {
-    for (int f = 0; f < opt.Frames; ++f)
-    {
-      const auto t0 = std::chrono::steady_clock::now();
-      window->Render();
-      window->WaitForCompletion();
-      frameTimes.push_back(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
-    auto* slicer = vtkTextureSliceVolumeMapper::SafeDownCast(mapper);
-    if (slicer)
-    {
-      vtkTextureSliceRenderStatistics* s = slicer->GetLastRenderStatistics();
-      vtkImageData* floatImage = slicer->GetFloatResult();
-      if (!s->GetRendered())
-      {
-        return Fail(ExitRenderFailure, "the slicing mapper did not render (see the message above)");
-      }
-      stats["slices_drawn"] = s->GetSlicesDrawn();
-      stats["slice_spacing"] = s->GetSliceSpacing();
-      stats["slices_per_voxel"] = s->GetSlicesPerVoxel();
-      stats["slices_chosen"] = s->GetSlicesChosen();
-      stats["slices_estimated"] = s->GetSlicesEstimated();
-      stats["estimated_error"] = s->GetEstimatedError();
-      stats["accumulation_bits"] = s->GetAccumulationBits();
-      stats["gpu_time_s"] = s->GetGPUTimeSeconds();
-      stats["texture_bytes_uploaded"] = s->GetTextureBytesUploaded();
-      stats["volume_texture_bytes"] = s->GetVolumeTextureBytes();
-      if (opt.Mapper == "slice2d")
-      {
-        stats["major_axis"] = s->GetMajorAxis();
-        stats["stacks_drawn"] = s->GetStacksDrawn();
-        stats["stacks_uploaded"] = s->GetStacksUploaded();
-        stats["second_stack_weight"] = s->GetSecondStackWeight();
-      }
-      else
-      {
-        stats["bricks"] = s->GetNumberOfBricks();
-        stats["bricks_drawn"] = s->GetBricksDrawn();
-        stats["bricks_uploaded"] = s->GetBricksUploaded();
-        stats["bricks_evicted"] = s->GetBricksEvicted();
-        stats["regions_drawn"] = s->GetRegionsDrawn();
-        stats["blocks"] = s->GetNumberOfBlocks();
-        stats["visible_blocks"] = s->GetVisibleBlocks();
-      }
-      int fd[3] = { 0, 0, 0 };
-      floatImage->GetDimensions(fd);
-      if (fd[0] == opt.Width && fd[1] == opt.Height && floatImage->GetPointData()->GetScalars())
-      {
-        result = Composite(
-          floatImage->GetPointData()->GetScalars(), opt.Width, opt.Height, 1.0, opt.Background);
-      }
-      else
-      {
-        // Nothing in view: the mapper kept no image; the picture is the background.
-        vtkNew<vtkFloatArray> empty;
-        empty->SetNumberOfComponents(4);
-        empty->SetNumberOfTuples(static_cast<vtkIdType>(opt.Width) * opt.Height);
-        empty->FillValue(0.0f);
-        result = Composite(empty, opt.Width, opt.Height, 1.0, opt.Background);
-      }
-    }
-    else
-    {
-      vtkSmartPointer<vtkImageData> window8 = vtkHeadlessRenderWindowFactory::CaptureRGBA(window);
-      result = Composite(
-        window8->GetPointData()->GetScalars(), opt.Width, opt.Height, 1.0, opt.Background);
-    }
-    stats["window"] = vtkHeadlessRenderWindowFactory::DescribeRenderWindow(window);
+    stats.update(nlohmann::json{ { "major_axis", s->GetMajorAxis() },
+      { "stacks_drawn", s->GetStacksDrawn() }, { "stacks_uploaded", s->GetStacksUploaded() },
+      { "second_stack_weight", s->GetSecondStackWeight() } });
   }
   else
   {
-    vtkNew<vtkVolumeReferenceIntegrator> reference;
-    reference->SetInputData(image);
-    reference->SetVolumeProperty(property);
-    reference->SetVolumeMatrix(volume->GetMatrix());
-    reference->SetCamera(camera);
-    reference->SetImageSize(opt.Width, opt.Height);
-    reference->SetBlendMode(blend);
-    for (int f = 0; f < opt.Frames; ++f)
-    {
-      const auto t0 = std::chrono::steady_clock::now();
-      if (!reference->Render())
-      {
-        return Fail(ExitRenderFailure, "the reference integrator failed (see the message above)");
-      }
-      frameTimes.push_back(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
-    result = Composite(reference->GetOutput()->GetPointData()->GetScalars(), opt.Width, opt.Height,
-      1.0, opt.Background);
-    stats["reference_samples"] = reference->GetNumberOfSamples();
-    stats["window"] = "none";
+    stats.update(nlohmann::json{ { "bricks", s->GetNumberOfBricks() },
+      { "bricks_drawn", s->GetBricksDrawn() }, { "bricks_uploaded", s->GetBricksUploaded() },
+      { "bricks_evicted", s->GetBricksEvicted() }, { "regions_drawn", s->GetRegionsDrawn() },
+      { "blocks", s->GetNumberOfBlocks() }, { "visible_blocks", s->GetVisibleBlocks() } });
   }
+}
 
+// The slicing mapper's float image over the background (the background alone when nothing was in
+// view and the mapper kept no image).
+vtkSmartPointer<vtkImageData> SlicerPicture(
+  const lamina::RenderOptions& opt, vtkImageData* floatImage)
+{
+  int fd[3] = { 0, 0, 0 };
+  floatImage->GetDimensions(fd);
+  if (fd[0] == opt.Width && fd[1] == opt.Height && floatImage->GetPointData()->GetScalars())
+  {
+    return Composite(
+      floatImage->GetPointData()->GetScalars(), opt.Width, opt.Height, 1.0, opt.Background);
+  }
+  vtkNew<vtkFloatArray> empty;
+  empty->SetNumberOfComponents(4);
+  empty->SetNumberOfTuples(static_cast<vtkIdType>(opt.Width) * opt.Height);
+  empty->FillValue(0.0f);
+  return Composite(empty, opt.Width, opt.Height, 1.0, opt.Background);
+}
+
+// --frames renders through the window; the picture from the slicing mapper's float image or the
+// window's pixels.
+int RenderGL(const lamina::RenderOptions& opt, vtkRenderWindow* window, vtkVolumeMapper* mapper,
+  RenderResult& out)
+{
+  for (int f = 0; f < opt.Frames; ++f)
+  {
+    const auto t0 = std::chrono::steady_clock::now();
+    window->Render();
+    window->WaitForCompletion();
+    out.FrameTimes.push_back(
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  if (auto* slicer = vtkTextureSliceVolumeMapper::SafeDownCast(mapper))
+  {
+    vtkTextureSliceRenderStatistics* s = slicer->GetLastRenderStatistics();
+    if (!s->GetRendered())
+    {
+      return Fail(ExitRenderFailure, "the slicing mapper did not render (see the message above)");
+    }
+    SlicerStatistics(s, opt.Mapper == "slice2d", out.Stats);
+    out.Picture = SlicerPicture(opt, slicer->GetFloatResult());
+  }
+  else
+  {
+    vtkSmartPointer<vtkImageData> window8 = vtkHeadlessRenderWindowFactory::CaptureRGBA(window);
+    out.Picture =
+      Composite(window8->GetPointData()->GetScalars(), opt.Width, opt.Height, 1.0, opt.Background);
+  }
+  out.Stats["window"] = vtkHeadlessRenderWindowFactory::DescribeRenderWindow(window);
+  return 0;
+}
+
+// --frames renders of the fp64 reference integrator from the renderer's camera.
+int RenderReference(const lamina::RenderOptions& opt, vtkImageData* image,
+  vtkVolumeProperty* property, vtkVolume* volume, vtkCamera* camera, int blend, RenderResult& out)
+{
+  vtkNew<vtkVolumeReferenceIntegrator> reference;
+  reference->SetInputData(image);
+  reference->SetVolumeProperty(property);
+  reference->SetVolumeMatrix(volume->GetMatrix());
+  reference->SetCamera(camera);
+  reference->SetImageSize(opt.Width, opt.Height);
+  reference->SetBlendMode(blend);
+  for (int f = 0; f < opt.Frames; ++f)
+  {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!reference->Render())
+    {
+      return Fail(ExitRenderFailure, "the reference integrator failed (see the message above)");
+    }
+    out.FrameTimes.push_back(
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  out.Picture = Composite(reference->GetOutput()->GetPointData()->GetScalars(), opt.Width,
+    opt.Height, 1.0, opt.Background);
+  out.Stats["reference_samples"] = reference->GetNumberOfSamples();
+  out.Stats["window"] = "none";
+  return 0;
+}
+
+// The written picture against --compare's image (e.g. --mapper reference -o ref.exr): RMSE and
+// the largest error into the statistics, and on stdout without --stats.
+int CompareWithReference(const lamina::RenderOptions& opt, vtkLaminaImageIO* io,
+  vtkImageData* picture, nlohmann::json& stats)
+{
+  vtkSmartPointer<vtkImageData> reference = io->ReadImage(opt.Compare.c_str());
+  if (!reference)
+  {
+    return Fail(ExitBadInput, "--compare '" + opt.Compare + "': " + io->GetLastErrorMessage());
+  }
+  vtkNew<vtkLaminaImageCompare> compare;
+  compare->GlobalWarningDisplayOff();
+  // The float picture as written to a .exr/.tif (before a .png's 8-bit rounding).
+  int a[3] = { 0, 0, 0 }, b[3] = { 0, 0, 0 };
+  if (picture)
+  {
+    picture->GetDimensions(a);
+  }
+  reference->GetDimensions(b);
+  const int components = picture && picture->GetPointData()->GetScalars()
+    ? std::min(picture->GetPointData()->GetScalars()->GetNumberOfComponents(),
+        reference->GetPointData()->GetScalars()->GetNumberOfComponents())
+    : 0;
+  // The components both have: an 8-bit RGB reference (a .png written over the same
+  // background) against the picture's colour over the background.
+  if (!picture || a[0] != b[0] || a[1] != b[1] || components < 1 ||
+    !compare->Compare(FirstComponents(picture, components), FirstComponents(reference, components),
+      nullptr, 0, components - 1))
+  {
+    return Fail(ExitBadInput,
+      "--compare '" + opt.Compare + "': a " + std::to_string(b[0]) + "x" + std::to_string(b[1]) +
+        " image that cannot be compared with the " + std::to_string(opt.Width) + "x" +
+        std::to_string(opt.Height) + " output");
+  }
+  stats["compare"] = { { "file", opt.Compare }, { "rmse", compare->GetRMSE() },
+    { "max_abs_error", compare->GetMaxAbsError() }, { "components", components } };
+  if (!opt.Stats)
+  {
+    std::cout << "rmse " << compare->GetRMSE() << " max " << compare->GetMaxAbsError() << "\n";
+  }
+  return 0;
+}
+
+// --stats: the render's statistics with the scene's description, as JSON on stdout.
+void PrintStatistics(const lamina::RenderOptions& opt, const InputVolume& in, double sampleDistance,
+  RenderResult& result)
+{
+  int dims[3];
+  in.Image->GetDimensions(dims);
+  nlohmann::json& stats = result.Stats;
+  stats["mapper"] = opt.Mapper;
+  stats["input"] = in.Name;
+  stats["output"] = opt.Output;
+  stats["dimensions"] = { dims[0], dims[1], dims[2] };
+  stats["scalar_range"] = { in.Range[0], in.Range[1] };
+  stats["image_size"] = { opt.Width, opt.Height };
+  stats["blend"] = opt.Blend;
+  stats["interpolation"] = opt.Interpolation;
+  stats["sample_distance"] = sampleDistance;
+  stats["frames"] = opt.Frames;
+  stats["frame_times_s"] = result.FrameTimes;
+  stats["median_frame_time_s"] = Median(result.FrameTimes);
+  std::cout << stats.dump(2) << "\n";
+}
+}
+
+int main(int argc, char* argv[])
+{
+  lamina::RenderOptions opt;
+  std::string error;
+  if (!lamina::ParseRenderOptions(argc, argv, opt, error))
+  {
+    return Fail(ExitBadInput, error);
+  }
+  if (opt.Help)
+  {
+    std::cout << lamina::RenderUsage();
+    return 0;
+  }
+  const int blend = BlendMode(opt.Blend);
+  if (const int code = CheckOptions(opt, blend))
+  {
+    return code;
+  }
+  InputVolume in;
+  if (const int code = ReadInput(opt, in))
+  {
+    return code;
+  }
+  vtkNew<vtkVolumeProperty> property;
+  if (const int code = SetUpProperty(opt, in.Range, property))
+  {
+    return code;
+  }
+  const double sampleDistance = SampleDistance(opt, in.Image);
+
+  // The scene and its camera.
+  const bool useGL = opt.Mapper != "reference";
+  vtkSmartPointer<vtkRenderWindow> window;
+  vtkSmartPointer<vtkRenderer> renderer;
+  if (const int code = MakeWindow(opt, useGL, window, renderer))
+  {
+    return code;
+  }
+  vtkNew<vtkVolume> volume;
+  volume->SetProperty(property);
+  vtkSmartPointer<vtkVolumeMapper> mapper = MakeMapper(opt, sampleDistance);
+  mapper->SetInputData(in.Image);
+  mapper->SetBlendMode(blend);
+  volume->SetMapper(mapper);
+  renderer->AddVolume(volume);
+  PlaceCamera(opt, renderer);
+
+  RenderResult result;
+  const int rendered = useGL
+    ? RenderGL(opt, window, mapper, result)
+    : RenderReference(opt, in.Image, property, volume, renderer->GetActiveCamera(), blend, result);
+  if (rendered != 0)
+  {
+    return rendered;
+  }
   vtkNew<vtkLaminaImageIO> io;
-  if (!io->WriteImage(result, opt.Output.c_str()))
+  if (!io->WriteImage(result.Picture, opt.Output.c_str()))
   {
     return Fail(ExitBadInput, std::string("-o: ") + io->GetLastErrorMessage());
   }
-
   if (!opt.Compare.empty())
   {
-    // The written picture against a reference image (e.g. --mapper reference -o ref.exr).
-    vtkSmartPointer<vtkImageData> reference = io->ReadImage(opt.Compare.c_str());
-    if (!reference)
+    if (const int code = CompareWithReference(opt, io, result.Picture, result.Stats))
     {
-      return Fail(ExitBadInput, "--compare '" + opt.Compare + "': " + io->GetLastErrorMessage());
-    }
-    vtkNew<vtkLaminaImageCompare> compare;
-    compare->GlobalWarningDisplayOff();
-    // The float picture as written to a .exr/.tif (before a .png's 8-bit rounding).
-    vtkImageData* picture = result;
-    int a[3] = { 0, 0, 0 }, b[3] = { 0, 0, 0 };
-    if (picture)
-    {
-      picture->GetDimensions(a);
-    }
-    reference->GetDimensions(b);
-    const int components = picture && picture->GetPointData()->GetScalars()
-      ? std::min(picture->GetPointData()->GetScalars()->GetNumberOfComponents(),
-          reference->GetPointData()->GetScalars()->GetNumberOfComponents())
-      : 0;
-    // The components both have: an 8-bit RGB reference (a .png written over the same
-    // background) against the picture's colour over the background.
-    if (!picture || a[0] != b[0] || a[1] != b[1] || components < 1 ||
-      !compare->Compare(FirstComponents(picture, components),
-        FirstComponents(reference, components), nullptr, 0, components - 1))
-    {
-      return Fail(ExitBadInput,
-        "--compare '" + opt.Compare + "': a " + std::to_string(b[0]) + "x" + std::to_string(b[1]) +
-          " image that cannot be compared with the " + std::to_string(opt.Width) + "x" +
-          std::to_string(opt.Height) + " output");
-    }
-    stats["compare"] = { { "file", opt.Compare }, { "rmse", compare->GetRMSE() },
-      { "max_abs_error", compare->GetMaxAbsError() }, { "components", components } };
-    if (!opt.Stats)
-    {
-      std::cout << "rmse " << compare->GetRMSE() << " max " << compare->GetMaxAbsError() << "\n";
+      return code;
     }
   }
-
   if (opt.Stats)
   {
-    int dims[3];
-    image->GetDimensions(dims);
-    stats["mapper"] = opt.Mapper;
-    stats["input"] = inputName;
-    stats["output"] = opt.Output;
-    stats["dimensions"] = { dims[0], dims[1], dims[2] };
-    stats["scalar_range"] = { range[0], range[1] };
-    stats["image_size"] = { opt.Width, opt.Height };
-    stats["blend"] = opt.Blend;
-    stats["interpolation"] = opt.Interpolation;
-    stats["sample_distance"] = sampleDistance;
-    stats["frames"] = opt.Frames;
-    stats["frame_times_s"] = frameTimes;
-    stats["median_frame_time_s"] = Median(frameTimes);
-    std::cout << stats.dump(2) << "\n";
+    PrintStatistics(opt, in, sampleDistance, result);
   }
   return 0;
 }
