@@ -17,7 +17,8 @@ vtk_module_autoinit(TARGETS lamina-render
 install(TARGETS lamina-render RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 
 # One picture of the same scene through every mapper (docs/validation.md's side-by-side figure).
-add_executable(lamina-side-by-side Render/lamina-side-by-side.cxx)
+add_executable(lamina-side-by-side Render/lamina-side-by-side.cxx
+  Render/LaminaExampleArguments.cxx)
 target_link_libraries(lamina-side-by-side PRIVATE Lamina::VolumeSlicing VTK::CommonCore
   VTK::FiltersCore VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingVolume)
 target_compile_options(lamina-side-by-side PRIVATE ${lamina_warning_flags})

@@ -9,6 +9,7 @@
 // Each at 2 slices (samples) per voxel, VTK's ray casters without automatic sample distances or
 // jittering. Usage: lamina-side-by-side [-o OUT.png] [--size PANE] (default side-by-side.png,
 // 256-pixel panes). Exit code 2 on a bad argument, 1 when a mapper fails to render.
+#include "LaminaExampleArguments.h"
 #include "vtkHeadlessRenderWindowFactory.h"
 #include "vtkLaminaImageIO.h"
 #include "vtkMarschnerLobbSource.h"
@@ -38,7 +39,6 @@
 #include "vtkWindowToImageFilter.h"
 
 #include <cmath>
-#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -52,78 +52,54 @@ int Usage(const std::string& message)
             << "\nusage: lamina-side-by-side [-o OUT.png] [--size PANE]\n";
   return 2;
 }
+
+// The colour map, and the two volume properties: the composite one's opacity ramp, the
+// isosurface one's opaque surface at 0.5; both shaded.
+struct Appearance
+{
+  vtkNew<vtkColorTransferFunction> Colour;
+  vtkSmartPointer<vtkVolumeProperty> Volume;
+  vtkSmartPointer<vtkVolumeProperty> Surface;
+};
+
+vtkSmartPointer<vtkVolumeProperty> MakeProperty(
+  vtkColorTransferFunction* colour, vtkPiecewiseFunction* opacity, bool iso)
+{
+  auto p = vtkSmartPointer<vtkVolumeProperty>::New();
+  p->SetColor(colour);
+  p->SetScalarOpacity(opacity);
+  p->SetInterpolationTypeToLinear();
+  p->SetScalarOpacityUnitDistance(0.05);
+  p->ShadeOn();
+  p->SetAmbient(0.15);
+  p->SetDiffuse(0.7);
+  p->SetSpecular(0.3);
+  p->SetSpecularPower(15.0);
+  if (iso)
+  {
+    p->GetIsoSurfaceValues()->SetValue(0, 0.5);
+  }
+  return p;
 }
 
-int main(int argc, char* argv[])
+void SetUpAppearance(Appearance& look)
 {
-  std::string output = "side-by-side.png";
-  int pane = 256;
-  for (int i = 1; i < argc; ++i)
-  {
-    const std::string a = argv[i];
-    if (a == "-o" && i + 1 < argc)
-    {
-      output = argv[++i];
-    }
-    else if (a == "--size" && i + 1 < argc)
-    {
-      char* end = nullptr;
-      const long v = std::strtol(argv[++i], &end, 10);
-      if (!end || *end || v < 16 || v > 4096)
-      {
-        return Usage(std::string("--size '") + argv[i] + "': expected 16..4096 pixels");
-      }
-      pane = static_cast<int>(v);
-    }
-    else
-    {
-      return Usage("unknown argument '" + a + "'");
-    }
-  }
-
-  vtkNew<vtkMarschnerLobbSource> source; // 41^3, f_M = 6, alpha = 0.25
-  source->Update();
-  vtkImageData* image = source->GetOutput();
-  vtkNew<vtkColorTransferFunction> colour;
-  colour->AddRGBPoint(0.0, 0.1, 0.3, 0.9);
-  colour->AddRGBPoint(0.5, 0.9, 0.8, 0.3);
-  colour->AddRGBPoint(1.0, 0.9, 0.2, 0.1);
+  look.Colour->AddRGBPoint(0.0, 0.1, 0.3, 0.9);
+  look.Colour->AddRGBPoint(0.5, 0.9, 0.8, 0.3);
+  look.Colour->AddRGBPoint(1.0, 0.9, 0.2, 0.1);
   vtkNew<vtkPiecewiseFunction> volumeOpacity, surfaceOpacity;
   volumeOpacity->AddPoint(0.0, 0.0);
   volumeOpacity->AddPoint(0.45, 0.0);
   volumeOpacity->AddPoint(1.0, 0.5);
   surfaceOpacity->AddPoint(0.0, 1.0);
   surfaceOpacity->AddPoint(1.0, 1.0);
-  auto makeProperty = [&](vtkPiecewiseFunction* opacity, bool iso)
-  {
-    auto p = vtkSmartPointer<vtkVolumeProperty>::New();
-    p->SetColor(colour);
-    p->SetScalarOpacity(opacity);
-    p->SetInterpolationTypeToLinear();
-    p->SetScalarOpacityUnitDistance(0.05);
-    p->ShadeOn();
-    p->SetAmbient(0.15);
-    p->SetDiffuse(0.7);
-    p->SetSpecular(0.3);
-    p->SetSpecularPower(15.0);
-    if (iso)
-    {
-      p->GetIsoSurfaceValues()->SetValue(0, 0.5);
-    }
-    return p;
-  };
-  vtkSmartPointer<vtkVolumeProperty> volumeProperty = makeProperty(volumeOpacity, false);
-  vtkSmartPointer<vtkVolumeProperty> surfaceProperty = makeProperty(surfaceOpacity, true);
+  look.Volume = MakeProperty(look.Colour, volumeOpacity, false);
+  look.Surface = MakeProperty(look.Colour, surfaceOpacity, true);
+}
 
-  vtkSmartPointer<vtkRenderWindow> window = vtkHeadlessRenderWindowFactory::CreateRenderWindow();
-  if (!window)
-  {
-    std::cerr << "lamina-side-by-side: no render window could be created\n";
-    return 1;
-  }
-  window->SetSize(4 * pane, 2 * pane);
-  window->SetMultiSamples(0);
-  vtkNew<vtkCamera> camera;
+// The camera all panes share: 6 units out, turned 30 degrees and raised 25.
+void SetUpCamera(vtkCamera* camera)
+{
   camera->SetFocalPoint(0.0, 0.0, 0.0);
   camera->SetPosition(0.0, 0.0, 6.0);
   camera->SetViewUp(0.0, 1.0, 0.0);
@@ -131,8 +107,68 @@ int main(int argc, char* argv[])
   camera->Elevation(25.0);
   camera->OrthogonalizeViewUp();
   camera->SetViewAngle(30.0);
+}
 
-  std::vector<vtkSmartPointer<vtkTextureSliceVolumeMapper>> ours;
+// The polygonal pane: vtkFlyingEdges3D's isosurface at 0.5 in the colour map's colour there.
+void AddContour(vtkRenderer* renderer, vtkImageData* image, vtkColorTransferFunction* colour)
+{
+  vtkNew<vtkFlyingEdges3D> contour;
+  contour->SetInputData(image);
+  contour->SetValue(0, 0.5);
+  contour->ComputeNormalsOn();
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputConnection(contour->GetOutputPort());
+  mapper->ScalarVisibilityOff();
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(mapper);
+  double rgb[3];
+  colour->GetColor(0.5, rgb);
+  actor->GetProperty()->SetColor(rgb);
+  actor->GetProperty()->SetAmbient(0.15);
+  actor->GetProperty()->SetDiffuse(0.7);
+  actor->GetProperty()->SetSpecular(0.3);
+  actor->GetProperty()->SetSpecularPower(15.0);
+  renderer->AddActor(actor);
+}
+
+// A column's volume mapper: 0 slice2d, 1 slice3d (both kept in `ours`), 2 VTK's GPU ray caster,
+// 3 its fixed-point one; 2 samples per voxel.
+vtkSmartPointer<vtkVolumeMapper> MakeMapper(
+  int column, std::vector<vtkSmartPointer<vtkTextureSliceVolumeMapper>>& ours)
+{
+  if (column < 2)
+  {
+    auto slicer = vtkSmartPointer<vtkTextureSliceVolumeMapper>::New();
+    if (column == 0)
+    {
+      slicer->SetSlicingModeToAxisAligned();
+    }
+    slicer->SetSlicesPerVoxel(2.0);
+    ours.push_back(slicer);
+    return slicer;
+  }
+  if (column == 2)
+  {
+    auto gpu = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
+    gpu->SetAutoAdjustSampleDistances(0);
+    gpu->SetLockSampleDistanceToInputSpacing(0);
+    gpu->SetUseJittering(0);
+    gpu->SetSampleDistance(0.025f);
+    return gpu;
+  }
+  auto cpu = vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New();
+  cpu->SetAutoAdjustSampleDistances(0);
+  cpu->SetLockSampleDistanceToInputSpacing(0);
+  cpu->SetSampleDistance(0.025f);
+  cpu->SetInteractiveSampleDistance(0.025f);
+  cpu->SetImageSampleDistance(1.0f);
+  return cpu;
+}
+
+// The 4 x 2 panes, each a renderer with the shared camera; the slicing mappers into `ours`.
+void AddPanes(vtkRenderWindow* window, vtkImageData* image, const Appearance& look,
+  vtkCamera* camera, std::vector<vtkSmartPointer<vtkTextureSliceVolumeMapper>>& ours)
+{
   for (int row = 0; row < 2; ++row)
   {
     const bool iso = row == 1;
@@ -145,65 +181,51 @@ int main(int argc, char* argv[])
       window->AddRenderer(renderer);
       if (iso && column == 3)
       {
-        vtkNew<vtkFlyingEdges3D> contour;
-        contour->SetInputData(image);
-        contour->SetValue(0, 0.5);
-        contour->ComputeNormalsOn();
-        vtkNew<vtkPolyDataMapper> mapper;
-        mapper->SetInputConnection(contour->GetOutputPort());
-        mapper->ScalarVisibilityOff();
-        vtkNew<vtkActor> actor;
-        actor->SetMapper(mapper);
-        double rgb[3];
-        colour->GetColor(0.5, rgb);
-        actor->GetProperty()->SetColor(rgb);
-        actor->GetProperty()->SetAmbient(0.15);
-        actor->GetProperty()->SetDiffuse(0.7);
-        actor->GetProperty()->SetSpecular(0.3);
-        actor->GetProperty()->SetSpecularPower(15.0);
-        renderer->AddActor(actor);
+        AddContour(renderer, image, look.Colour);
         continue;
       }
-      vtkSmartPointer<vtkVolumeMapper> mapper;
-      if (column < 2)
-      {
-        auto slicer = vtkSmartPointer<vtkTextureSliceVolumeMapper>::New();
-        if (column == 0)
-        {
-          slicer->SetSlicingModeToAxisAligned();
-        }
-        slicer->SetSlicesPerVoxel(2.0);
-        ours.push_back(slicer);
-        mapper = slicer;
-      }
-      else if (column == 2)
-      {
-        auto gpu = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
-        gpu->SetAutoAdjustSampleDistances(0);
-        gpu->SetLockSampleDistanceToInputSpacing(0);
-        gpu->SetUseJittering(0);
-        gpu->SetSampleDistance(0.025f);
-        mapper = gpu;
-      }
-      else
-      {
-        auto cpu = vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New();
-        cpu->SetAutoAdjustSampleDistances(0);
-        cpu->SetLockSampleDistanceToInputSpacing(0);
-        cpu->SetSampleDistance(0.025f);
-        cpu->SetInteractiveSampleDistance(0.025f);
-        cpu->SetImageSampleDistance(1.0f);
-        mapper = cpu;
-      }
+      vtkSmartPointer<vtkVolumeMapper> mapper = MakeMapper(column, ours);
       mapper->SetInputData(image);
       mapper->SetBlendMode(
         iso ? vtkVolumeMapper::ISOSURFACE_BLEND : vtkVolumeMapper::COMPOSITE_BLEND);
       vtkNew<vtkVolume> volume;
       volume->SetMapper(mapper);
-      volume->SetProperty(iso ? surfaceProperty : volumeProperty);
+      volume->SetProperty(iso ? look.Surface : look.Volume);
       renderer->AddVolume(volume);
     }
   }
+}
+}
+
+int main(int argc, char* argv[])
+{
+  std::string output = "side-by-side.png";
+  int pane = 256;
+  std::string error;
+  if (!lamina::ParseOutputAndSize(argc, argv, output, pane, error))
+  {
+    return Usage(error);
+  }
+
+  vtkNew<vtkMarschnerLobbSource> source; // 41^3, f_M = 6, alpha = 0.25
+  source->Update();
+  vtkImageData* image = source->GetOutput();
+  Appearance look;
+  SetUpAppearance(look);
+
+  vtkSmartPointer<vtkRenderWindow> window = vtkHeadlessRenderWindowFactory::CreateRenderWindow();
+  if (!window)
+  {
+    std::cerr << "lamina-side-by-side: no render window could be created\n";
+    return 1;
+  }
+  window->SetSize(4 * pane, 2 * pane);
+  window->SetMultiSamples(0);
+  vtkNew<vtkCamera> camera;
+  SetUpCamera(camera);
+
+  std::vector<vtkSmartPointer<vtkTextureSliceVolumeMapper>> ours;
+  AddPanes(window, image, look, camera, ours);
   window->Render();
   for (auto& slicer : ours)
   {

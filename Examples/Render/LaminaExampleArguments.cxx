@@ -1,0 +1,35 @@
+#include "LaminaExampleArguments.h"
+
+#include <cstdlib>
+
+namespace lamina
+{
+bool ParseOutputAndSize(int argc, char* argv[], std::string& output, int& size, std::string& error)
+{
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    if (a == "-o" && i + 1 < argc)
+    {
+      output = argv[++i];
+    }
+    else if (a == "--size" && i + 1 < argc)
+    {
+      char* end = nullptr;
+      const long v = std::strtol(argv[++i], &end, 10);
+      if (!end || *end || v < 16 || v > 4096)
+      {
+        error = std::string("--size '") + argv[i] + "': expected 16..4096 pixels";
+        return false;
+      }
+      size = static_cast<int>(v);
+    }
+    else
+    {
+      error = "unknown argument '" + a + "'";
+      return false;
+    }
+  }
+  return true;
+}
+}
