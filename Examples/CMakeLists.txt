@@ -53,7 +53,8 @@ vtk_module_autoinit(TARGETS lamina-bench
 install(TARGETS lamina-bench RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 
 # Volumizer's scene model: a volume cut by a tetrahedral region, a second overlapping volume.
-add_executable(lamina-scene Render/lamina-scene.cxx Render/LaminaVolumes.cxx)
+add_executable(lamina-scene Render/lamina-scene.cxx Render/LaminaVolumes.cxx
+  Render/LaminaExampleArguments.cxx)
 target_link_libraries(lamina-scene PRIVATE Lamina::VolumeSlicing VTK::CommonCore
   VTK::CommonTransforms VTK::FiltersCore VTK::FiltersGeneral VTK::IOImage VTK::RenderingCore
   VTK::RenderingOpenGL2

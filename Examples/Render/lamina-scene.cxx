@@ -10,6 +10,7 @@
 // peeling for volumes. View-aligned, 2 slices per voxel, perspective.
 // Usage: lamina-scene [-o OUT.png] [--size N] (default scene.png, 512 pixels). Exit code 2 on a
 // bad argument, 1 when the MRI is missing or a frame fails.
+#include "LaminaExampleArguments.h"
 #include "LaminaVolumes.h"
 
 #include "vtkHeadlessRenderWindowFactory.h"
@@ -97,27 +98,10 @@ int main(int argc, char* argv[])
 {
   std::string output = "scene.png";
   int size = 512;
-  for (int i = 1; i < argc; ++i)
+  std::string error;
+  if (!lamina::ParseOutputAndSize(argc, argv, output, size, error))
   {
-    const std::string a = argv[i];
-    if (a == "-o" && i + 1 < argc)
-    {
-      output = argv[++i];
-    }
-    else if (a == "--size" && i + 1 < argc)
-    {
-      char* end = nullptr;
-      const long v = std::strtol(argv[++i], &end, 10);
-      if (!end || *end || v < 16 || v > 4096)
-      {
-        return Usage(std::string("--size '") + argv[i] + "': expected 16..4096 pixels");
-      }
-      size = static_cast<int>(v);
-    }
-    else
-    {
-      return Usage("unknown argument '" + a + "'");
-    }
+    return Usage(error);
   }
   vtkSmartPointer<vtkImageData> head = lamina::ReadMRI();
   if (!head)
