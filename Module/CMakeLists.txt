@@ -71,7 +71,7 @@ foreach (class IN LISTS lamina_rendering_classes)
 endforeach ()
 
 # Private parts of the classes above (no class to wrap, nothing installed): the reference
-# integrators' pieces.
+# integrators' pieces and the slice-count estimator's rays.
 list(APPEND lamina_sources
   "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceClassifier.cxx"
   "${PROJECT_SOURCE_DIR}/Filters/vtkReferencePixelRays.cxx"
@@ -82,7 +82,8 @@ list(APPEND lamina_sources
   "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceRayWalkerSteps.cxx"
   "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceScene.cxx"
   "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceSetUp.cxx"
-  "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceShading.cxx")
+  "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceShading.cxx"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkSliceCountEstimatorRays.cxx")
 
 set(lamina_private_headers
   "${PROJECT_SOURCE_DIR}/Filters/vtkEmissionAbsorptionPrivate.h"
@@ -93,6 +94,7 @@ set(lamina_private_headers
   "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceScenePrivate.h"
   "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceSetUpPrivate.h"
   "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceShadingPrivate.h"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkSliceCountEstimatorPrivate.h"
   "${PROJECT_SOURCE_DIR}/Filters/vtkSliceGeometryPrivate.h")
 foreach (class IN LISTS lamina_rendering_private_classes)
   list(APPEND lamina_sources "${PROJECT_SOURCE_DIR}/Rendering/${class}.cxx")
