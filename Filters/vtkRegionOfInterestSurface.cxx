@@ -28,6 +28,173 @@ double Det3(const double a[3], const double b[3], const double c[3])
   return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
     a[2] * (b[0] * c[1] - b[1] * c[0]);
 }
+
+// Points that coincide exactly become one (separate tetrahedra, a surface's seams): each
+// point's index in `unique`. False (with an error on `self`) at a point that is not finite.
+bool MergePoints(vtkObject* self, vtkPoints* points, vtkIdType numberOfPoints,
+  std::vector<vtkIdType>& merged, std::vector<std::array<double, 3>>& unique)
+{
+  std::map<std::array<double, 3>, vtkIdType> index;
+  for (vtkIdType i = 0; i < numberOfPoints; ++i)
+  {
+    std::array<double, 3> p;
+    points->GetPoint(i, p.data());
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+    {
+      vtkErrorWithObjectMacro(self,
+        "Point " << i << " of the region is not finite (" << p[0] << ", " << p[1] << ", " << p[2]
+                 << ")");
+      return false;
+    }
+    auto it = index.emplace(p, static_cast<vtkIdType>(unique.size())).first;
+    if (it->second == static_cast<vtkIdType>(unique.size()))
+    {
+      unique.push_back(p);
+    }
+    merged[static_cast<size_t>(i)] = it->second;
+  }
+  return true;
+}
+
+// A grid of tetrahedra's boundary: its faces used once (wound outwards), and the tetrahedra's
+// volume added to `volume`. False (with an error on `self`) at a cell that is not a tetrahedron.
+bool TetrahedraBoundary(vtkObject* self, vtkUnstructuredGrid* grid,
+  const std::vector<vtkIdType>& merged, const std::vector<std::array<double, 3>>& unique,
+  std::vector<std::array<vtkIdType, 3>>& triangles, double& volume)
+{
+  vtkNew<vtkIdList> ids;
+  // Faces by their sorted corners: used once, a boundary face (wound outwards).
+  std::map<std::array<vtkIdType, 3>, std::pair<int, std::array<vtkIdType, 3>>> faces;
+  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
+  {
+    if (grid->GetCellType(c) != VTK_TETRA)
+    {
+      vtkErrorWithObjectMacro(self,
+        "Cell " << c << " of the region has type " << grid->GetCellType(c) << ", not VTK_TETRA ("
+                << VTK_TETRA << "): tetrahedralize it first (vtkDataSetTriangleFilter)");
+      return false;
+    }
+    grid->GetCellPoints(c, ids);
+    assert(ids->GetNumberOfIds() == 4 && "a VTK_TETRA has four points");
+    vtkIdType v[4];
+    for (int k = 0; k < 4; ++k)
+    {
+      v[k] = merged[static_cast<size_t>(ids->GetId(k))];
+    }
+    const double* p[4] = { unique[v[0]].data(), unique[v[1]].data(), unique[v[2]].data(),
+      unique[v[3]].data() };
+    double e[3][3];
+    for (int k = 0; k < 3; ++k)
+    {
+      for (int a = 0; a < 3; ++a)
+      {
+        e[k][a] = p[k + 1][a] - p[0][a];
+      }
+    }
+    const double det = Det3(e[0], e[1], e[2]);
+    volume += std::abs(det) / 6.0;
+    // Face opposite corner k, wound so that its normal points away from corner k.
+    static const int opposite[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
+    for (const auto& o : opposite)
+    {
+      std::array<vtkIdType, 3> face = { v[o[0]], v[o[1]], v[o[2]] };
+      if (det < 0.0)
+      {
+        std::swap(face[1], face[2]);
+      }
+      std::array<vtkIdType, 3> key = face;
+      std::sort(key.begin(), key.end());
+      auto& entry = faces[key];
+      ++entry.first;
+      entry.second = face;
+    }
+  }
+  for (const auto& f : faces)
+  {
+    if (f.second.first == 1)
+    {
+      triangles.push_back(f.second.second);
+    }
+  }
+  return true;
+}
+
+// A surface's polygons fanned and strips split (alternate windings kept consistent), and the
+// volume they enclose into `volume`. False (with an error on `self`) when it has none.
+bool SurfaceTriangles(vtkObject* self, vtkPolyData* surface, const std::vector<vtkIdType>& merged,
+  const std::vector<std::array<double, 3>>& unique,
+  std::vector<std::array<vtkIdType, 3>>& triangles, double& volume)
+{
+  // Polygons fanned, strips split (alternate windings kept consistent).
+  auto addCells = [&](vtkCellArray* cells, bool strips)
+  {
+    if (!cells)
+    {
+      return;
+    }
+    vtkIdType n = 0;
+    const vtkIdType* pts = nullptr;
+    for (cells->InitTraversal(); cells->GetNextCell(n, pts);)
+    {
+      for (vtkIdType k = 2; k < n; ++k)
+      {
+        std::array<vtkIdType, 3> t = { merged[static_cast<size_t>(pts[strips ? k - 2 : 0])],
+          merged[static_cast<size_t>(pts[k - 1])], merged[static_cast<size_t>(pts[k])] };
+        if (strips && (k % 2) == 1)
+        {
+          std::swap(t[1], t[2]);
+        }
+        triangles.push_back(t);
+      }
+    }
+  };
+  addCells(surface->GetPolys(), false);
+  addCells(surface->GetStrips(), true);
+  if (triangles.empty())
+  {
+    vtkErrorWithObjectMacro(self,
+      "The region's surface has no polygons (" << surface->GetNumberOfCells()
+                                               << " cells, none a polygon or strip)");
+    return false;
+  }
+  double signedVolume = 0.0;
+  for (const auto& t : triangles)
+  {
+    signedVolume += Det3(unique[t[0]].data(), unique[t[1]].data(), unique[t[2]].data()) / 6.0;
+  }
+  volume = std::abs(signedVolume);
+  return true;
+}
+
+// Closed: every edge used an even number of times (zero-area triangles take part too). False
+// (with an error on `self`) at the first edge that is not.
+bool IsClosed(vtkObject* self, const std::vector<std::array<vtkIdType, 3>>& triangles,
+  const std::vector<std::array<double, 3>>& unique)
+{
+  std::map<std::pair<vtkIdType, vtkIdType>, int> edges;
+  for (const auto& t : triangles)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const vtkIdType a = t[k], b = t[(k + 1) % 3];
+      ++edges[std::make_pair(std::min(a, b), std::max(a, b))];
+    }
+  }
+  for (const auto& e : edges)
+  {
+    if (e.second % 2 != 0)
+    {
+      const auto& a = unique[e.first.first];
+      const auto& b = unique[e.first.second];
+      vtkErrorWithObjectMacro(self,
+        "The region's boundary is not closed: the edge from ("
+          << a[0] << ", " << a[1] << ", " << a[2] << ") to (" << b[0] << ", " << b[1] << ", "
+          << b[2] << ") is used by " << e.second << " triangle" << (e.second == 1 ? "" : "s"));
+      return false;
+    }
+  }
+  return true;
+}
 }
 
 //------------------------------------------------------------------------------
@@ -126,148 +293,20 @@ bool vtkRegionOfInterestSurface::Build()
   // Points that coincide exactly become one (separate tetrahedra, a surface's seams).
   std::vector<vtkIdType> merged(static_cast<size_t>(numberOfPoints));
   std::vector<std::array<double, 3>> unique;
+  if (!MergePoints(this, points, numberOfPoints, merged, unique))
   {
-    std::map<std::array<double, 3>, vtkIdType> index;
-    for (vtkIdType i = 0; i < numberOfPoints; ++i)
-    {
-      std::array<double, 3> p;
-      points->GetPoint(i, p.data());
-      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-      {
-        vtkErrorMacro("Point " << i << " of the region is not finite (" << p[0] << ", " << p[1]
-                               << ", " << p[2] << ")");
-        return false;
-      }
-      auto it = index.emplace(p, static_cast<vtkIdType>(unique.size())).first;
-      if (it->second == static_cast<vtkIdType>(unique.size()))
-      {
-        unique.push_back(p);
-      }
-      merged[static_cast<size_t>(i)] = it->second;
-    }
+    return false;
   }
   std::vector<std::array<vtkIdType, 3>> triangles;
   double volume = 0.0;
-  vtkNew<vtkIdList> ids;
-  if (grid)
+  if (grid ? !TetrahedraBoundary(this, grid, merged, unique, triangles, volume)
+           : !SurfaceTriangles(this, surface, merged, unique, triangles, volume))
   {
-    // Faces by their sorted corners: used once, a boundary face (wound outwards).
-    std::map<std::array<vtkIdType, 3>, std::pair<int, std::array<vtkIdType, 3>>> faces;
-    for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
-    {
-      if (grid->GetCellType(c) != VTK_TETRA)
-      {
-        vtkErrorMacro("Cell " << c << " of the region has type " << grid->GetCellType(c)
-                              << ", not VTK_TETRA (" << VTK_TETRA
-                              << "): tetrahedralize it first (vtkDataSetTriangleFilter)");
-        return false;
-      }
-      grid->GetCellPoints(c, ids);
-      assert(ids->GetNumberOfIds() == 4 && "a VTK_TETRA has four points");
-      vtkIdType v[4];
-      for (int k = 0; k < 4; ++k)
-      {
-        v[k] = merged[static_cast<size_t>(ids->GetId(k))];
-      }
-      const double* p[4] = { unique[v[0]].data(), unique[v[1]].data(), unique[v[2]].data(),
-        unique[v[3]].data() };
-      double e[3][3];
-      for (int k = 0; k < 3; ++k)
-      {
-        for (int a = 0; a < 3; ++a)
-        {
-          e[k][a] = p[k + 1][a] - p[0][a];
-        }
-      }
-      const double det = Det3(e[0], e[1], e[2]);
-      volume += std::abs(det) / 6.0;
-      // Face opposite corner k, wound so that its normal points away from corner k.
-      static const int opposite[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
-      for (const auto& o : opposite)
-      {
-        std::array<vtkIdType, 3> face = { v[o[0]], v[o[1]], v[o[2]] };
-        if (det < 0.0)
-        {
-          std::swap(face[1], face[2]);
-        }
-        std::array<vtkIdType, 3> key = face;
-        std::sort(key.begin(), key.end());
-        auto& entry = faces[key];
-        ++entry.first;
-        entry.second = face;
-      }
-    }
-    for (const auto& f : faces)
-    {
-      if (f.second.first == 1)
-      {
-        triangles.push_back(f.second.second);
-      }
-    }
+    return false;
   }
-  else
+  if (!IsClosed(this, triangles, unique))
   {
-    // Polygons fanned, strips split (alternate windings kept consistent).
-    auto addCells = [&](vtkCellArray* cells, bool strips)
-    {
-      if (!cells)
-      {
-        return;
-      }
-      vtkIdType n = 0;
-      const vtkIdType* pts = nullptr;
-      for (cells->InitTraversal(); cells->GetNextCell(n, pts);)
-      {
-        for (vtkIdType k = 2; k < n; ++k)
-        {
-          std::array<vtkIdType, 3> t = { merged[static_cast<size_t>(pts[strips ? k - 2 : 0])],
-            merged[static_cast<size_t>(pts[k - 1])], merged[static_cast<size_t>(pts[k])] };
-          if (strips && (k % 2) == 1)
-          {
-            std::swap(t[1], t[2]);
-          }
-          triangles.push_back(t);
-        }
-      }
-    };
-    addCells(surface->GetPolys(), false);
-    addCells(surface->GetStrips(), true);
-    if (triangles.empty())
-    {
-      vtkErrorMacro("The region's surface has no polygons (" << surface->GetNumberOfCells()
-                                                             << " cells, none a polygon or strip)");
-      return false;
-    }
-    double signedVolume = 0.0;
-    for (const auto& t : triangles)
-    {
-      signedVolume += Det3(unique[t[0]].data(), unique[t[1]].data(), unique[t[2]].data()) / 6.0;
-    }
-    volume = std::abs(signedVolume);
-  }
-  // Closed: every edge used an even number of times (zero-area triangles take part too).
-  {
-    std::map<std::pair<vtkIdType, vtkIdType>, int> edges;
-    for (const auto& t : triangles)
-    {
-      for (int k = 0; k < 3; ++k)
-      {
-        const vtkIdType a = t[k], b = t[(k + 1) % 3];
-        ++edges[std::make_pair(std::min(a, b), std::max(a, b))];
-      }
-    }
-    for (const auto& e : edges)
-    {
-      if (e.second % 2 != 0)
-      {
-        const auto& a = unique[e.first.first];
-        const auto& b = unique[e.first.second];
-        vtkErrorMacro("The region's boundary is not closed: the edge from ("
-          << a[0] << ", " << a[1] << ", " << a[2] << ") to (" << b[0] << ", " << b[1] << ", "
-          << b[2] << ") is used by " << e.second << " triangle" << (e.second == 1 ? "" : "s"));
-        return false;
-      }
-    }
+    return false;
   }
   if (triangles.empty())
   {
