@@ -308,84 +308,97 @@ bool VolumeInput::EnsureStacks(vtkDataArray* scalars, bool cellData, const int t
     {
       continue;
     }
-    int u, v;
-    vtkAxisAlignedSliceGeometry::GetInPlaneAxes(a, u, v);
-    if (texDims[u] > maxSize || texDims[v] > maxSize || texDims[a] > maxLayers)
-    {
-      vtkErrorWithObjectMacro(this->Owner,
-        "Stack " << a << " needs " << texDims[a] << " layers of " << texDims[u] << " x "
-                 << texDims[v] << " texels, above GL_MAX_ARRAY_TEXTURE_LAYERS " << maxLayers
-                 << " or GL_MAX_TEXTURE_SIZE " << maxSize << " (bricking is not supported yet)");
-      ok = false;
-      break;
-    }
-    // Room: evict the stacks this view does not need.
-    for (int b = 0; b < 3; ++b)
-    {
-      if (this->ResidentStackBytes() + stackBytes > budget && !((required >> b) & 1) &&
-        this->Stacks[b].Handle)
-      {
-        glDeleteTextures(1, &this->Stacks[b].Handle);
-        this->Stacks[b] = Stack();
-      }
-    }
-    // The planes normal to axis a, texels along u then v, components interleaved.
-    this->Interleaved.resize(static_cast<size_t>(stackBytes));
-    const vtkIdType stride[3] = { 1, texDims[0], static_cast<vtkIdType>(texDims[0]) * texDims[1] };
-    std::uint8_t* out = this->Interleaved.data();
-    for (int p = 0; p < texDims[a]; ++p)
-    {
-      for (int j = 0; j < texDims[v]; ++j)
-      {
-        const vtkIdType row = p * stride[a] + j * stride[v];
-        for (int i = 0; i < texDims[u]; ++i)
-        {
-          const vtkIdType id = row + i * stride[u];
-          for (int c = 0; c < components; ++c)
-          {
-            std::memcpy(out, this->Encoders[c]->GetTexels().data() + id * texelBytes,
-              static_cast<size_t>(texelBytes));
-            out += texelBytes;
-          }
-        }
-      }
-    }
-    while (glGetError() != GL_NO_ERROR)
-    {
-    }
-    GLuint handle = 0;
-    glGenTextures(1, &handle);
-    glBindTexture(GL_TEXTURE_2D_ARRAY, handle);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage3D(GL_TEXTURE_2D_ARRAY, 0,
-      static_cast<GLint>(kInternalFormats[format][components - 1]), texDims[u], texDims[v],
-      texDims[a], 0, kPixelFormats[components - 1], kPixelTypes[format], this->Interleaved.data());
-    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_BASE_LEVEL, 0);
-    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_LEVEL, 0);
-    const GLenum error = glGetError();
-    if (error != GL_NO_ERROR)
-    {
-      glDeleteTextures(1, &handle);
-      vtkErrorWithObjectMacro(this->Owner,
-        "Uploading stack " << a << " (" << texDims[a] << " layers of " << texDims[u] << " x "
-                           << texDims[v] << ") failed: GL error " << error);
-      ok = false;
-      break;
-    }
-    this->Stacks[a].Handle = handle;
-    this->Stacks[a].Bytes = stackBytes;
-    stats->SetStacksUploaded(stats->GetStacksUploaded() | (1 << a));
-    stats->SetVolumeBytesUploaded(stats->GetVolumeBytesUploaded() + stackBytes);
+    ok = this->UploadStack(a, texDims, components, texelBytes, format, stackBytes, required, budget,
+      maxSize, maxLayers, stats);
   }
   this->Interleaved.clear();
   this->Interleaved.shrink_to_fit();
   glPixelStorei(GL_UNPACK_ALIGNMENT, previousAlignment);
   glBindTexture(GL_TEXTURE_2D_ARRAY, static_cast<GLuint>(previousBinding));
   return ok;
+}
+
+bool VolumeInput::UploadStack(int a, const int texDims[3], int components, int texelBytes,
+  int format, vtkIdType stackBytes, int required, vtkIdType budget, int maxSize, int maxLayers,
+  vtkTextureSliceRenderStatistics* stats)
+{
+  int u, v;
+  vtkAxisAlignedSliceGeometry::GetInPlaneAxes(a, u, v);
+  if (texDims[u] > maxSize || texDims[v] > maxSize || texDims[a] > maxLayers)
+  {
+    vtkErrorWithObjectMacro(this->Owner,
+      "Stack " << a << " needs " << texDims[a] << " layers of " << texDims[u] << " x " << texDims[v]
+               << " texels, above GL_MAX_ARRAY_TEXTURE_LAYERS " << maxLayers
+               << " or GL_MAX_TEXTURE_SIZE " << maxSize << " (bricking is not supported yet)");
+    return false;
+  }
+  // Room: evict the stacks this view does not need.
+  for (int b = 0; b < 3; ++b)
+  {
+    if (this->ResidentStackBytes() + stackBytes > budget && !((required >> b) & 1) &&
+      this->Stacks[b].Handle)
+    {
+      glDeleteTextures(1, &this->Stacks[b].Handle);
+      this->Stacks[b] = Stack();
+    }
+  }
+  this->InterleaveStack(a, u, v, texDims, components, texelBytes, stackBytes);
+  while (glGetError() != GL_NO_ERROR)
+  {
+  }
+  GLuint handle = 0;
+  glGenTextures(1, &handle);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, handle);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, static_cast<GLint>(kInternalFormats[format][components - 1]),
+    texDims[u], texDims[v], texDims[a], 0, kPixelFormats[components - 1], kPixelTypes[format],
+    this->Interleaved.data());
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_BASE_LEVEL, 0);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_LEVEL, 0);
+  const GLenum error = glGetError();
+  if (error != GL_NO_ERROR)
+  {
+    glDeleteTextures(1, &handle);
+    vtkErrorWithObjectMacro(this->Owner,
+      "Uploading stack " << a << " (" << texDims[a] << " layers of " << texDims[u] << " x "
+                         << texDims[v] << ") failed: GL error " << error);
+    return false;
+  }
+  this->Stacks[a].Handle = handle;
+  this->Stacks[a].Bytes = stackBytes;
+  stats->SetStacksUploaded(stats->GetStacksUploaded() | (1 << a));
+  stats->SetVolumeBytesUploaded(stats->GetVolumeBytesUploaded() + stackBytes);
+  return true;
+}
+
+void VolumeInput::InterleaveStack(
+  int a, int u, int v, const int texDims[3], int components, int texelBytes, vtkIdType stackBytes)
+{
+  // The planes normal to axis a, texels along u then v, components interleaved.
+  this->Interleaved.resize(static_cast<size_t>(stackBytes));
+  const vtkIdType stride[3] = { 1, texDims[0], static_cast<vtkIdType>(texDims[0]) * texDims[1] };
+  std::uint8_t* out = this->Interleaved.data();
+  for (int p = 0; p < texDims[a]; ++p)
+  {
+    for (int j = 0; j < texDims[v]; ++j)
+    {
+      const vtkIdType row = p * stride[a] + j * stride[v];
+      for (int i = 0; i < texDims[u]; ++i)
+      {
+        const vtkIdType id = row + i * stride[u];
+        for (int c = 0; c < components; ++c)
+        {
+          std::memcpy(out, this->Encoders[c]->GetTexels().data() + id * texelBytes,
+            static_cast<size_t>(texelBytes));
+          out += texelBytes;
+        }
+      }
+    }
+  }
 }
 
 vtkIdType VolumeInput::ResidentStackBytes() const

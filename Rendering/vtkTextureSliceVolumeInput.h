@@ -82,6 +82,15 @@ public:
   void Release(vtkWindow* window, bool current);
 
 private:
+  /// Stack a (in EnsureStacks(): missing, the encoders holding its texels) uploaded after
+  /// evicting the stacks this view does not need; false (with an error) when GL cannot hold it.
+  bool UploadStack(int a, const int texDims[3], int components, int texelBytes, int format,
+    vtkIdType stackBytes, int required, vtkIdType budget, int maxSize, int maxLayers,
+    vtkTextureSliceRenderStatistics* stats);
+  /// Stack a's planes into Interleaved: texels along u then v, components interleaved.
+  void InterleaveStack(int a, int u, int v, const int texDims[3], int components, int texelBytes,
+    vtkIdType stackBytes);
+
   vtkObject* Owner;
   HelperErrors& Errors;
   // One encoder per component (at most 4).
