@@ -18,6 +18,65 @@
 #include <algorithm>
 #include <vector>
 
+namespace
+{
+// The program's uniforms for the boundary: its data -> model map (the prop matrix, shifted to the
+// volume centre, from the corners' shift `shift`), MCDC, and the view's normal, eye and
+// direction with the depth map over the region's view distances (`b`: its bounds).
+void SetBoundaryUniforms(vtkShaderProgram* program, vtkMatrix4x4* propMatrix,
+  const double centre[3], vtkMatrix4x4* mcdc, const double normal[3], const double eye[3],
+  const double viewDirection[3], bool parallel, const double* b, const double shift[3])
+{
+  // Data -> model: the prop matrix, shifted to the volume centre, from the corners' shift; GL
+  // layout (transposed).
+  vtkNew<vtkMatrix4x4> dataToModel;
+  dataToModel->DeepCopy(propMatrix);
+  for (int r = 0; r < 3; ++r)
+  {
+    double t = dataToModel->GetElement(r, 3) - centre[r];
+    for (int c = 0; c < 3; ++c)
+    {
+      t += dataToModel->GetElement(r, c) * shift[c];
+    }
+    dataToModel->SetElement(r, 3, t);
+  }
+  // The region's view distances over its bounds (corners through the same map), for the depth.
+  double sLow = VTK_DOUBLE_MAX, sHigh = -VTK_DOUBLE_MAX;
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    const double p[4] = { b[corner & 1 ? 1 : 0] - shift[0], b[corner & 2 ? 3 : 2] - shift[1],
+      b[corner & 4 ? 5 : 4] - shift[2], 1.0 };
+    double m[4];
+    dataToModel->MultiplyPoint(p, m);
+    const double sv = (m[0] - eye[0]) * viewDirection[0] + (m[1] - eye[1]) * viewDirection[1] +
+      (m[2] - eye[2]) * viewDirection[2];
+    sLow = std::min(sLow, sv);
+    sHigh = std::max(sHigh, sv);
+  }
+  if (!parallel)
+  {
+    sLow = std::max(sLow, 0.0);
+  }
+  const double margin = 1e-3 * (sHigh - sLow) + 1e-12;
+  sLow -= margin;
+  sHigh += margin;
+  dataToModel->Transpose();
+  program->SetUniformMatrix("dataToModel", dataToModel);
+  program->SetUniformMatrix("MCDCMatrix", mcdc);
+  const float normalF[3] = { static_cast<float>(normal[0]), static_cast<float>(normal[1]),
+    static_cast<float>(normal[2]) };
+  const float eyeF[3] = { static_cast<float>(eye[0]), static_cast<float>(eye[1]),
+    static_cast<float>(eye[2]) };
+  const float dopF[3] = { static_cast<float>(viewDirection[0]),
+    static_cast<float>(viewDirection[1]), static_cast<float>(viewDirection[2]) };
+  program->SetUniform3f("sliceNormalWC", normalF);
+  program->SetUniform3f("eyeWC", eyeF);
+  program->SetUniform3f("viewDirectionWC", dopF);
+  const float depthMap[2] = { static_cast<float>(sLow), static_cast<float>(1.0 / (sHigh - sLow)) };
+  program->SetUniform2f("depthMap", depthMap);
+}
+}
+
 namespace lamina
 {
 RegionPass::RegionPass(vtkObject* owner, HelperErrors& errors)
@@ -93,53 +152,8 @@ int RegionPass::Peel(vtkOpenGLRenderWindow* win, vtkMatrix4x4* propMatrix, const
   }
   this->VAO->AddAttributeArray(
     program, this->VBO, "vertexDC", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
-  // Data -> model: the prop matrix, shifted to the volume centre, from the corners' shift; GL
-  // layout (transposed).
-  vtkNew<vtkMatrix4x4> dataToModel;
-  dataToModel->DeepCopy(propMatrix);
-  for (int r = 0; r < 3; ++r)
-  {
-    double t = dataToModel->GetElement(r, 3) - centre[r];
-    for (int c = 0; c < 3; ++c)
-    {
-      t += dataToModel->GetElement(r, c) * shift[c];
-    }
-    dataToModel->SetElement(r, 3, t);
-  }
-  // The region's view distances over its bounds (corners through the same map), for the depth.
-  double sLow = VTK_DOUBLE_MAX, sHigh = -VTK_DOUBLE_MAX;
-  for (int corner = 0; corner < 8; ++corner)
-  {
-    const double p[4] = { b[corner & 1 ? 1 : 0] - shift[0], b[corner & 2 ? 3 : 2] - shift[1],
-      b[corner & 4 ? 5 : 4] - shift[2], 1.0 };
-    double m[4];
-    dataToModel->MultiplyPoint(p, m);
-    const double sv = (m[0] - eye[0]) * viewDirection[0] + (m[1] - eye[1]) * viewDirection[1] +
-      (m[2] - eye[2]) * viewDirection[2];
-    sLow = std::min(sLow, sv);
-    sHigh = std::max(sHigh, sv);
-  }
-  if (!parallel)
-  {
-    sLow = std::max(sLow, 0.0);
-  }
-  const double margin = 1e-3 * (sHigh - sLow) + 1e-12;
-  sLow -= margin;
-  sHigh += margin;
-  dataToModel->Transpose();
-  program->SetUniformMatrix("dataToModel", dataToModel);
-  program->SetUniformMatrix("MCDCMatrix", mcdc);
-  const float normalF[3] = { static_cast<float>(normal[0]), static_cast<float>(normal[1]),
-    static_cast<float>(normal[2]) };
-  const float eyeF[3] = { static_cast<float>(eye[0]), static_cast<float>(eye[1]),
-    static_cast<float>(eye[2]) };
-  const float dopF[3] = { static_cast<float>(viewDirection[0]),
-    static_cast<float>(viewDirection[1]), static_cast<float>(viewDirection[2]) };
-  program->SetUniform3f("sliceNormalWC", normalF);
-  program->SetUniform3f("eyeWC", eyeF);
-  program->SetUniform3f("viewDirectionWC", dopF);
-  const float depthMap[2] = { static_cast<float>(sLow), static_cast<float>(1.0 / (sHigh - sLow)) };
-  program->SetUniform2f("depthMap", depthMap);
+  SetBoundaryUniforms(
+    program, propMatrix, centre, mcdc, normal, eye, viewDirection, parallel, b, shift);
 
   GLboolean mask[4] = { GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE };
   glGetBooleanv(GL_COLOR_WRITEMASK, mask);
@@ -150,6 +164,23 @@ int RegionPass::Peel(vtkOpenGLRenderWindow* win, vtkMatrix4x4* propMatrix, const
   state->vtkglDepthFunc(GL_LESS);
   state->vtkglDepthMask(GL_TRUE);
   state->vtkglClearDepth(1.0);
+  const int layers = this->PeelLayers(program, state, corners, eyeInside);
+  fbo->RemoveDepthAttachment();
+  state->vtkglColorMask(mask[0], mask[1], mask[2], mask[3]);
+  if (!depthClamp)
+  {
+    glDisable(GL_DEPTH_CLAMP);
+  }
+  state->vtkglDisable(GL_DEPTH_TEST);
+  state->vtkglDepthMask(GL_FALSE);
+  this->VAO->Release();
+  return layers;
+}
+
+int RegionPass::PeelLayers(
+  vtkShaderProgram* program, vtkOpenGLState* state, vtkIdType corners, bool eyeInside)
+{
+  vtkOpenGLFramebufferObject* fbo = this->FBO;
   if (!this->Query)
   {
     glGenQueries(1, &this->Query);
@@ -202,15 +233,6 @@ int RegionPass::Peel(vtkOpenGLRenderWindow* win, vtkMatrix4x4* propMatrix, const
     }
     layers = i + 1;
   }
-  fbo->RemoveDepthAttachment();
-  state->vtkglColorMask(mask[0], mask[1], mask[2], mask[3]);
-  if (!depthClamp)
-  {
-    glDisable(GL_DEPTH_CLAMP);
-  }
-  state->vtkglDisable(GL_DEPTH_TEST);
-  state->vtkglDepthMask(GL_FALSE);
-  this->VAO->Release();
   return layers;
 }
 

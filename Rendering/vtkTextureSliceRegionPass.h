@@ -18,6 +18,7 @@ class vtkDataSet;
 class vtkMatrix4x4;
 class vtkObject;
 class vtkOpenGLRenderWindow;
+class vtkOpenGLState;
 class vtkShaderProgram;
 class vtkWindow;
 
@@ -72,6 +73,12 @@ public:
   void Release(vtkWindow* window);
 
 private:
+  /// Peel()'s passes: the boundary drawn (`corners` corners) once per layer into its channel,
+  /// after the eye's layer when `eyeInside`, until a pass draws nothing or MaxLayers are peeled;
+  /// returns the number of layers.
+  int PeelLayers(
+    vtkShaderProgram* program, vtkOpenGLState* state, vtkIdType corners, bool eyeInside);
+
   vtkObject* Owner;
   vtkSmartPointer<vtkDataSet> Region;
   // Its boundary (data coordinates), uploaded relative to its bounds' centre; per pixel its
