@@ -399,6 +399,21 @@ protected:
   bool InternalUpdate();
   void ClearOutput();
 
+  // InternalUpdate()'s steps, in its order, on the state of one computation (defined in
+  // vtkAxisAlignedSliceGeometryPrivate.h): the settings, matrix and camera checked; the (cropped)
+  // box, its centre and stack normals; the lattices; the clipping planes' half-spaces; the
+  // selection direction and the axes; which quads the view keeps (false: the cached quads stand);
+  // the quads built (vtkAxisAlignedSliceQuads.cxx), one EmitQuad() each.
+  struct Setup;
+  bool CheckInputs(Setup& s);
+  bool SetUpBox(Setup& s);
+  bool SetUpLattices(Setup& s);
+  bool SetUpHalfSpaces(Setup& s);
+  void SelectAxes(Setup& s);
+  bool PlaceQuads(Setup& s);
+  void BuildQuads(Setup& s);
+  void EmitQuad(Setup& s, long long index, double facing);
+
   // Inputs.
   int Dimensions[3] = { 2, 2, 2 };
   bool CellData = false;

@@ -1,15 +1,23 @@
 // Geometry kernels shared by vtkViewAlignedSliceGeometry, vtkAxisAlignedSliceGeometry and
 // vtkTetrahedralSliceGeometry: small vector algebra, polygon vertices that carry their box
 // coordinates, Sutherland-Hodgman clipping against half-spaces and the removal of duplicate and
-// collinear vertices. A private header of the module (not installed); everything is inline in its
-// own namespace.
+// collinear vertices (inline, here), and the checks and bookkeeping the filters share: the
+// box-to-world matrix, the cropping box, the clipping planes, the MTime and the triangle fans
+// (vtkSliceGeometryPrivate.cxx). A private header of the module (not installed), in its own
+// namespace.
 #ifndef vtkSliceGeometryPrivate_h
 #define vtkSliceGeometryPrivate_h
+
+#include "vtkType.h" // For vtkIdType, vtkMTimeType
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
+
+class vtkMatrix4x4;
+class vtkObject;
+class vtkPlaneCollection;
 
 namespace vtkSliceGeometryPrivate
 {
@@ -142,7 +150,8 @@ inline void ClipPolygon(std::vector<Vertex>& polygon, const HalfSpace& h, const 
 
 // Removes vertices within `tolerance` of their predecessor or of the line through their two
 // neighbours (or on the wrong side of it), until none is left to remove or fewer than 3 remain.
-inline void RemoveDegenerateVertices(std::vector<Vertex>& polygon, const Vec3& normal, double tolerance)
+inline void RemoveDegenerateVertices(
+  std::vector<Vertex>& polygon, const Vec3& normal, double tolerance)
 {
   bool removed = true;
   while (removed && polygon.size() >= 3)
@@ -171,6 +180,55 @@ inline void RemoveDegenerateVertices(std::vector<Vertex>& polygon, const Vec3& n
     polygon.clear();
   }
 }
+
+// The half-space Offset.Normal + Constant >= 0 through `origin` with unit normal `unit`, its
+// on-plane tolerance `onPlaneTolerance` (size + |Constant|).
+inline HalfSpace MakeHalfSpace(const Frame& frame, const double origin[3], const Vec3& unit,
+  double size, double onPlaneTolerance)
+{
+  HalfSpace h;
+  h.Normal = unit;
+  h.Constant = Dot(Sub(frame.CentreWorld, { origin[0], origin[1], origin[2] }), h.Normal);
+  h.Tolerance = onPlaneTolerance * (size + std::fabs(h.Constant));
+  return h;
+}
+
+// Appends the fan of a polygon of `count` vertices from vertex `first`: (first, first + i,
+// first + i + 1), i = 1..count-2.
+template <class Index>
+void AppendFan(std::vector<Index>& indices, vtkIdType first, int count)
+{
+  for (int i = 1; i + 1 < count; ++i)
+  {
+    indices.push_back(static_cast<Index>(first));
+    indices.push_back(static_cast<Index>(first + i));
+    indices.push_back(static_cast<Index>(first + i + 1));
+  }
+}
+
+#pragma GCC visibility push(hidden) // private to the library: none of it exported
+// The box-to-world matrix `matrix` (the identity when null) copied to m, checked finite, affine
+// and not singular (|det L| > singularTolerance |c0| |c1| |c2|), with frame.L, the columns of L
+// and det L filled in. False, with an error reported on `self`, otherwise.
+bool ReadBoxToWorldMatrix(vtkObject* self, vtkMatrix4x4* matrix, double singularTolerance,
+  double m[16], Frame& frame, Vec3 column[3], double& det);
+
+// frame.CentreWorld from frame.CentreBox: L CentreBox plus the translation of m.
+void SetCentreWorld(Frame& frame, const double m[16]);
+
+// False, with an error reported on `self`, unless the cropping box is finite with min <= max on
+// every axis.
+bool CheckCroppingBox(vtkObject* self, const double crop[6]);
+
+// The half-space through a clipping plane, `what` naming it in the error (reported on `self`,
+// returning false) when its origin is not finite or its normal not a finite, non-zero vector.
+bool MakeCheckedHalfSpace(vtkObject* self, const Frame& frame, const double origin[3],
+  const double normal[3], double size, double onPlaneTolerance, const char* what, HalfSpace& h);
+
+// t, raised to the MTime of the matrix, the plane collection and each of its planes (either may
+// be null).
+vtkMTimeType GetInputsMTime(vtkMTimeType t, vtkMatrix4x4* matrix, vtkPlaneCollection* planes);
+#pragma GCC visibility pop
 } // namespace vtkSliceGeometryPrivate
 
 #endif

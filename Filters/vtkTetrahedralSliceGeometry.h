@@ -14,10 +14,10 @@
  * section of the region exactly. A vertex on a plane counts as in front of it (the side n points
  * to), so a plane through a face shared by two tetrahedra yields it once (from the one behind),
  * a face of the region's boundary yields it when the region lies behind the face and nothing when
- * it lies in front, and polygons of zero area (a plane through an edge or a vertex) are dropped. Slices come back to
- * front (increasing k); each polygon is wound counter-clockwise seen from +n. Texture coordinates
- * are box coordinates normalized over BoxBounds, through the inverse of BoxToWorldMatrix, as the
- * view-aligned geometry's.
+ * it lies in front, and polygons of zero area (a plane through an edge or a vertex) are dropped.
+ * Slices come back to front (increasing k); each polygon is wound counter-clockwise seen from +n.
+ * Texture coordinates are box coordinates normalized over BoxBounds, through the inverse of
+ * BoxToWorldMatrix, as the view-aligned geometry's.
  *
  * Update() recomputes only when an input changed (this object's MTime, the grid's and the
  * matrix's). Bad input — a cell that is not a VTK_TETRA (reported with its id and type), a slice
@@ -146,6 +146,13 @@ protected:
 
   bool Compute();
   void Clear();
+
+  // Compute()'s steps on the state of one computation (defined in the .cxx): the settings and
+  // cell types checked, the tetrahedra's offsets and planes collected, then each plane cut.
+  struct Setup;
+  bool CheckInputs(Setup& s);
+  bool CollectTetrahedra(Setup& s);
+  void CutPlane(Setup& s, size_t p);
 
   vtkSmartPointer<vtkUnstructuredGrid> Input;
   vtkSmartPointer<vtkMatrix4x4> BoxToWorldMatrix;

@@ -45,32 +45,42 @@ double TwiceSignedArea(const std::vector<Vertex>& polygon, const Vec3& normal)
 #endif
 }
 
+// The state of one InternalUpdate(): the checked inputs, the lattice and the scratch polygons.
+struct vtkViewAlignedSliceGeometry::Setup
+{
+  bool Empty = false; // nothing to slice (cropped away, flat): a success with no slices
+  double Spacing = 0.0;
+  Vec3 N;
+  double M[16];
+  Frame Map;
+  Vec3 Column[3];
+  double Det = 0.0;
+  Vec3 Lo, Hi;
+  Vec3 Edge[3];
+  double Size = 0.0; // S
+  std::vector<HalfSpace> HalfSpaces;
+  double Tolerance = 0.0;
+  double K0 = 0.0, R = 0.0, JFirst = 0.0, JLast = 0.0;
+  Vertex Corner[8];
+  double CornerOffset[8];
+  Vec3 U, V;
+  double MergeTolerance = 0.0;
+  std::vector<Vertex> Polygon;
+  std::vector<Vertex> Scratch;
+  std::vector<std::pair<double, Vertex>> Sorted;
+};
+
 //------------------------------------------------------------------------------
 vtkViewAlignedSliceGeometry::vtkViewAlignedSliceGeometry() = default;
 vtkViewAlignedSliceGeometry::~vtkViewAlignedSliceGeometry() = default;
 
 //------------------------------------------------------------------------------
-void vtkViewAlignedSliceGeometry::SetBoxToWorldMatrix(vtkMatrix4x4* matrix)
-{
-  if (this->BoxToWorldMatrix != matrix)
-  {
-    this->BoxToWorldMatrix = matrix;
-    this->Modified();
-  }
-}
+vtkCxxSetSmartPointerMacro(vtkViewAlignedSliceGeometry, BoxToWorldMatrix, vtkMatrix4x4);
+vtkCxxSetSmartPointerMacro(vtkViewAlignedSliceGeometry, ClippingPlanes, vtkPlaneCollection);
 
 vtkMatrix4x4* vtkViewAlignedSliceGeometry::GetBoxToWorldMatrix() const
 {
   return this->BoxToWorldMatrix;
-}
-
-void vtkViewAlignedSliceGeometry::SetClippingPlanes(vtkPlaneCollection* planes)
-{
-  if (this->ClippingPlanes != planes)
-  {
-    this->ClippingPlanes = planes;
-    this->Modified();
-  }
 }
 
 vtkPlaneCollection* vtkViewAlignedSliceGeometry::GetClippingPlanes() const
@@ -101,22 +111,7 @@ void vtkViewAlignedSliceGeometry::SetCamera(vtkCamera* camera)
 //------------------------------------------------------------------------------
 vtkMTimeType vtkViewAlignedSliceGeometry::GetMTime()
 {
-  vtkMTimeType t = this->Superclass::GetMTime();
-  if (this->BoxToWorldMatrix)
-  {
-    t = std::max(t, this->BoxToWorldMatrix->GetMTime());
-  }
-  if (this->ClippingPlanes)
-  {
-    t = std::max(t, this->ClippingPlanes->GetMTime());
-    vtkCollectionSimpleIterator it;
-    this->ClippingPlanes->InitTraversal(it);
-    while (vtkPlane* plane = this->ClippingPlanes->GetNextPlane(it))
-    {
-      t = std::max(t, plane->GetMTime());
-    }
-  }
-  return t;
+  return GetInputsMTime(this->Superclass::GetMTime(), this->BoxToWorldMatrix, this->ClippingPlanes);
 }
 
 bool vtkViewAlignedSliceGeometry::NeedsUpdate()
@@ -152,7 +147,31 @@ void vtkViewAlignedSliceGeometry::ClearOutput()
 bool vtkViewAlignedSliceGeometry::InternalUpdate()
 {
   this->ClearOutput();
+  Setup s;
+  if (!this->SetUpBox(s))
+  {
+    return false;
+  }
+  if (s.Empty)
+  {
+    return true;
+  }
+  if (!this->SetUpHalfSpaces(s) || !this->SetUpLattice(s))
+  {
+    return false;
+  }
+  const long long first = static_cast<long long>(s.JFirst);
+  const long long last = static_cast<long long>(s.JLast);
+  for (long long j = first; j <= last; ++j)
+  {
+    this->CutSlice(s, j);
+  }
+  return true;
+}
 
+//------------------------------------------------------------------------------
+bool vtkViewAlignedSliceGeometry::SetUpBox(Setup& s)
+{
   // The inputs, checked.
   const double spacing = this->SliceSpacing;
   if (!(std::isfinite(spacing) && spacing > 0.0))
@@ -160,51 +179,20 @@ bool vtkViewAlignedSliceGeometry::InternalUpdate()
     vtkErrorMacro(<< "SliceSpacing must be finite and > 0, got " << spacing);
     return false;
   }
-  Vec3 n;
+  s.Spacing = spacing;
+  Vec3& n = s.N;
   if (!Normalize(this->SliceNormal, n))
   {
     vtkErrorMacro(<< "SliceNormal must be a finite, non-zero vector, got " << this->SliceNormal[0]
                   << " " << this->SliceNormal[1] << " " << this->SliceNormal[2]);
     return false;
   }
-
-  double m[16];
-  if (this->BoxToWorldMatrix)
+  if (!ReadBoxToWorldMatrix(
+        this, this->BoxToWorldMatrix, kSingularTolerance, s.M, s.Map, s.Column, s.Det))
   {
-    std::copy(
-      &this->BoxToWorldMatrix->Element[0][0], &this->BoxToWorldMatrix->Element[0][0] + 16, m);
-  }
-  else
-  {
-    vtkMatrix4x4::Identity(m);
-  }
-  if (!AllFinite(m, 16))
-  {
-    vtkErrorMacro(<< "BoxToWorldMatrix has a non-finite element");
     return false;
   }
-  if (m[12] != 0.0 || m[13] != 0.0 || m[14] != 0.0 || m[15] != 1.0)
-  {
-    vtkErrorMacro(<< "BoxToWorldMatrix is not affine: its last row is " << m[12] << " " << m[13]
-                  << " " << m[14] << " " << m[15] << ", not 0 0 0 1");
-    return false;
-  }
-  Frame frame;
-  Vec3 column[3];
-  for (int i = 0; i < 3; ++i)
-  {
-    for (int j = 0; j < 3; ++j)
-    {
-      frame.L[i][j] = m[4 * i + j];
-      column[j][i] = m[4 * i + j];
-    }
-  }
-  const double det = Dot(column[0], Cross(column[1], column[2]));
-  if (!(std::fabs(det) > kSingularTolerance * Norm(column[0]) * Norm(column[1]) * Norm(column[2])))
-  {
-    vtkErrorMacro(<< "BoxToWorldMatrix is singular (determinant " << det << ")");
-    return false;
-  }
+  const Vec3* column = s.Column;
 
   const double* bounds = this->BoxBounds;
   if (!AllFinite(bounds, 6) || bounds[0] > bounds[1] || bounds[2] > bounds[3] ||
@@ -215,16 +203,15 @@ bool vtkViewAlignedSliceGeometry::InternalUpdate()
                   << " " << bounds[5]);
     return false;
   }
-  Vec3 lo = { bounds[0], bounds[2], bounds[4] };
-  Vec3 hi = { bounds[1], bounds[3], bounds[5] };
+  Vec3& lo = s.Lo;
+  Vec3& hi = s.Hi;
+  lo = { bounds[0], bounds[2], bounds[4] };
+  hi = { bounds[1], bounds[3], bounds[5] };
   if (this->Cropping)
   {
     const double* crop = this->CroppingBox;
-    if (!AllFinite(crop, 6) || crop[0] > crop[1] || crop[2] > crop[3] || crop[4] > crop[5])
+    if (!CheckCroppingBox(this, crop))
     {
-      vtkErrorMacro(<< "CroppingBox must be finite with min <= max on every axis, got " << crop[0]
-                    << " " << crop[1] << " " << crop[2] << " " << crop[3] << " " << crop[4] << " "
-                    << crop[5]);
       return false;
     }
     for (int a = 0; a < 3; ++a)
@@ -233,14 +220,15 @@ bool vtkViewAlignedSliceGeometry::InternalUpdate()
       hi[a] = std::min(hi[a], crop[2 * a + 1]);
       if (lo[a] > hi[a])
       {
+        s.Empty = true;
         return true; // the cropping box misses the volume: nothing to slice
       }
     }
   }
 
   // The box's world edges; a flat box encloses no volume and has nothing to slice.
-  Vec3 edge[3];
-  double size = 0.0; // S
+  Vec3* edge = s.Edge;
+  double& size = s.Size; // S
   for (int a = 0; a < 3; ++a)
   {
     const double length = hi[a] - lo[a];
@@ -258,32 +246,30 @@ bool vtkViewAlignedSliceGeometry::InternalUpdate()
     const double face = Norm(Cross(edge[(a + 1) % 3], edge[(a + 2) % 3]));
     if (!(face > 0.0) || volume / face <= kFlatTolerance * size)
     {
+      s.Empty = true;
       return true; // flat along axis a: no slices
     }
   }
+  return true;
+}
 
+bool vtkViewAlignedSliceGeometry::SetUpHalfSpaces(Setup& s)
+{
+  Frame& frame = s.Map;
+  const Vec3& lo = s.Lo;
+  const Vec3& hi = s.Hi;
   frame.CentreBox = { 0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2]) };
-  for (int i = 0; i < 3; ++i)
-  {
-    frame.CentreWorld[i] = frame.L[i][0] * frame.CentreBox[0] + frame.L[i][1] * frame.CentreBox[1] +
-      frame.L[i][2] * frame.CentreBox[2] + m[4 * i + 3];
-  }
+  SetCentreWorld(frame, s.M);
 
   // The half-spaces to clip with: the clipping planes, then the near plane.
-  std::vector<HalfSpace> halfSpaces;
   auto addHalfSpace = [&](const double origin[3], const double normal[3], const char* what)
   {
     HalfSpace h;
-    if (!AllFinite(origin, 3) || !Normalize(normal, h.Normal))
+    if (!MakeCheckedHalfSpace(this, frame, origin, normal, s.Size, kOnPlaneTolerance, what, h))
     {
-      vtkErrorMacro(<< what << " must have a finite origin and a finite, non-zero normal, got "
-                    << "origin " << origin[0] << " " << origin[1] << " " << origin[2] << " normal "
-                    << normal[0] << " " << normal[1] << " " << normal[2]);
       return false;
     }
-    h.Constant = Dot(Sub(frame.CentreWorld, { origin[0], origin[1], origin[2] }), h.Normal);
-    h.Tolerance = kOnPlaneTolerance * (size + std::fabs(h.Constant));
-    halfSpaces.push_back(h);
+    s.HalfSpaces.push_back(h);
     return true;
   };
   if (this->ClippingPlanes)
@@ -305,7 +291,16 @@ bool vtkViewAlignedSliceGeometry::InternalUpdate()
   {
     return false;
   }
+  return true;
+}
 
+bool vtkViewAlignedSliceGeometry::SetUpLattice(Setup& s)
+{
+  const Frame& frame = s.Map;
+  const Vec3& n = s.N;
+  const Vec3* edge = s.Edge;
+  const double spacing = s.Spacing;
+  const double size = s.Size;
   // The lattice planes strictly inside the box's extent along n, centre.n +- h. Offsets are
   // taken from the lattice plane k0 nearest the centre: plane k0 + j lies at
   // Offset.n = j * spacing + r relative to the centre, r = k0 * spacing - centre.n.
@@ -313,6 +308,7 @@ bool vtkViewAlignedSliceGeometry::InternalUpdate()
   const double half =
     0.5 * (std::fabs(Dot(edge[0], n)) + std::fabs(Dot(edge[1], n)) + std::fabs(Dot(edge[2], n)));
   const double tolerance = kOnPlaneTolerance * size;
+  s.Tolerance = tolerance;
   const double ratio = centreOffset / spacing;
   if (!(std::fabs(ratio) < kMaximumLatticeIndex))
   {
@@ -333,18 +329,20 @@ bool vtkViewAlignedSliceGeometry::InternalUpdate()
                   << spacing);
     return false;
   }
+  s.K0 = k0;
+  s.R = r;
+  s.JFirst = jFirst;
+  s.JLast = jLast;
 
   // The corners (bit a of i: min or max along axis a) and their offsets along n.
-  Vertex corner[8];
-  double cornerOffset[8];
   for (int i = 0; i < 8; ++i)
   {
     for (int a = 0; a < 3; ++a)
     {
-      corner[i].Box[a] = (i & (1 << a)) ? hi[a] : lo[a];
+      s.Corner[i].Box[a] = (i & (1 << a)) ? s.Hi[a] : s.Lo[a];
     }
-    corner[i].Offset = frame.ToOffset(corner[i].Box);
-    cornerOffset[i] = Dot(corner[i].Offset, n);
+    s.Corner[i].Offset = frame.ToOffset(s.Corner[i].Box);
+    s.CornerOffset[i] = Dot(s.Corner[i].Offset, n);
   }
 
   // An in-plane basis with u x v = n: angles measured from u towards v run counter-clockwise
@@ -360,114 +358,115 @@ bool vtkViewAlignedSliceGeometry::InternalUpdate()
   Vec3 axis = { 0.0, 0.0, 0.0 };
   axis[least] = 1.0;
   const Vec3 uRaw = Cross(n, axis);
-  Vec3 u = { 0.0, 0.0, 0.0 };
-  Normalize(uRaw.data(), u);
-  const Vec3 v = Cross(n, u);
+  s.U = { 0.0, 0.0, 0.0 };
+  Normalize(uRaw.data(), s.U);
+  s.V = Cross(n, s.U);
 
-  const double mergeTolerance = kMergeTolerance * size;
-  std::vector<Vertex> polygon;
-  std::vector<Vertex> scratch;
-  std::vector<std::pair<double, Vertex>> sorted;
-  polygon.reserve(12);
-  scratch.reserve(12);
-  sorted.reserve(12);
-  const long long first = static_cast<long long>(jFirst);
-  const long long last = static_cast<long long>(jLast);
-  for (long long j = first; j <= last; ++j)
+  s.MergeTolerance = kMergeTolerance * size;
+  s.Polygon.reserve(12);
+  s.Scratch.reserve(12);
+  s.Sorted.reserve(12);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkViewAlignedSliceGeometry::CutSlice(Setup& s, long long j)
+{
+  const Frame& frame = s.Map;
+  const Vec3& n = s.N;
+  const Vec3& u = s.U;
+  const Vec3& v = s.V;
+  const Vertex* corner = s.Corner;
+  const double tolerance = s.Tolerance;
+  std::vector<Vertex>& polygon = s.Polygon;
+  std::vector<std::pair<double, Vertex>>& sorted = s.Sorted;
+  const double planeOffset = static_cast<double>(j) * s.Spacing + s.R;
+
+  // Rezk-Salama / SBVRGeogen3D: corners on the plane, and one point per crossed edge.
+  int side[8];
+  double distance[8];
+  polygon.clear();
+  for (int i = 0; i < 8; ++i)
   {
-    const double planeOffset = static_cast<double>(j) * spacing + r;
-
-    // Rezk-Salama / SBVRGeogen3D: corners on the plane, and one point per crossed edge.
-    int side[8];
-    double distance[8];
-    polygon.clear();
+    distance[i] = s.CornerOffset[i] - planeOffset;
+    side[i] = distance[i] > tolerance ? 1 : (distance[i] < -tolerance ? -1 : 0);
+    if (side[i] == 0)
+    {
+      polygon.push_back(corner[i]);
+    }
+  }
+  for (int a = 0; a < 3; ++a)
+  {
     for (int i = 0; i < 8; ++i)
     {
-      distance[i] = cornerOffset[i] - planeOffset;
-      side[i] = distance[i] > tolerance ? 1 : (distance[i] < -tolerance ? -1 : 0);
-      if (side[i] == 0)
+      const int k = i | (1 << a);
+      if (k != i && side[i] * side[k] < 0)
       {
-        polygon.push_back(corner[i]);
+        polygon.push_back(
+          Interpolate(corner[i], corner[k], distance[i] / (distance[i] - distance[k]), frame));
       }
     }
-    for (int a = 0; a < 3; ++a)
-    {
-      for (int i = 0; i < 8; ++i)
-      {
-        const int k = i | (1 << a);
-        if (k != i && side[i] * side[k] < 0)
-        {
-          polygon.push_back(
-            Interpolate(corner[i], corner[k], distance[i] / (distance[i] - distance[k]), frame));
-        }
-      }
-    }
-    if (polygon.size() < 3)
-    {
-      continue;
-    }
+  }
+  if (polygon.size() < 3)
+  {
+    return;
+  }
 
-    // Sorted by angle about the centroid: counter-clockwise seen from +n.
-    Vec3 centroid = { 0.0, 0.0, 0.0 };
-    for (const Vertex& p : polygon)
+  // Sorted by angle about the centroid: counter-clockwise seen from +n.
+  Vec3 centroid = { 0.0, 0.0, 0.0 };
+  for (const Vertex& p : polygon)
+  {
+    for (int c = 0; c < 3; ++c)
     {
-      for (int c = 0; c < 3; ++c)
-      {
-        centroid[c] += p.Offset[c] / static_cast<double>(polygon.size());
-      }
+      centroid[c] += p.Offset[c] / static_cast<double>(polygon.size());
     }
-    sorted.clear();
-    for (const Vertex& p : polygon)
-    {
-      const Vec3 d = Sub(p.Offset, centroid);
-      sorted.emplace_back(std::atan2(Dot(d, v), Dot(d, u)), p);
-    }
-    std::sort(sorted.begin(), sorted.end(),
-      [](const std::pair<double, Vertex>& x, const std::pair<double, Vertex>& y)
-      { return x.first < y.first; });
-    for (size_t i = 0; i < sorted.size(); ++i)
-    {
-      polygon[i] = sorted[i].second;
-    }
+  }
+  sorted.clear();
+  for (const Vertex& p : polygon)
+  {
+    const Vec3 d = Sub(p.Offset, centroid);
+    sorted.emplace_back(std::atan2(Dot(d, v), Dot(d, u)), p);
+  }
+  std::sort(sorted.begin(), sorted.end(),
+    [](const std::pair<double, Vertex>& x, const std::pair<double, Vertex>& y)
+    { return x.first < y.first; });
+  for (size_t i = 0; i < sorted.size(); ++i)
+  {
+    polygon[i] = sorted[i].second;
+  }
 
-    for (const HalfSpace& h : halfSpaces)
-    {
-      ClipPolygon(polygon, h, frame, scratch);
-      if (polygon.empty())
-      {
-        break;
-      }
-    }
-    RemoveDegenerateVertices(polygon, n, mergeTolerance);
+  for (const HalfSpace& h : s.HalfSpaces)
+  {
+    ClipPolygon(polygon, h, frame, s.Scratch);
     if (polygon.empty())
     {
-      continue;
+      break;
     }
-    assert(TwiceSignedArea(polygon, n) > 0.0 && "slice polygon wound clockwise");
-
-    Slice slice;
-    slice.VertexOffset = this->GetNumberOfVertices();
-    slice.NumberOfVertices = static_cast<int>(polygon.size());
-    slice.PlaneIndex = static_cast<long long>(k0) + j;
-    slice.PlaneOffset = static_cast<double>(slice.PlaneIndex) * spacing;
-    for (const Vertex& p : polygon)
-    {
-      for (int c = 0; c < 3; ++c)
-      {
-        this->Positions.push_back(frame.CentreWorld[c] + p.Offset[c]);
-        this->TextureCoordinates.push_back(
-          (p.Box[c] - bounds[2 * c]) / (bounds[2 * c + 1] - bounds[2 * c]));
-      }
-    }
-    for (int i = 1; i + 1 < slice.NumberOfVertices; ++i)
-    {
-      this->TriangleIndices.push_back(static_cast<unsigned int>(slice.VertexOffset));
-      this->TriangleIndices.push_back(static_cast<unsigned int>(slice.VertexOffset + i));
-      this->TriangleIndices.push_back(static_cast<unsigned int>(slice.VertexOffset + i + 1));
-    }
-    this->Slices.push_back(slice);
   }
-  return true;
+  RemoveDegenerateVertices(polygon, n, s.MergeTolerance);
+  if (polygon.empty())
+  {
+    return;
+  }
+  assert(TwiceSignedArea(polygon, n) > 0.0 && "slice polygon wound clockwise");
+
+  const double* bounds = this->BoxBounds;
+  Slice slice;
+  slice.VertexOffset = this->GetNumberOfVertices();
+  slice.NumberOfVertices = static_cast<int>(polygon.size());
+  slice.PlaneIndex = static_cast<long long>(s.K0) + j;
+  slice.PlaneOffset = static_cast<double>(slice.PlaneIndex) * s.Spacing;
+  for (const Vertex& p : polygon)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      this->Positions.push_back(frame.CentreWorld[c] + p.Offset[c]);
+      this->TextureCoordinates.push_back(
+        (p.Box[c] - bounds[2 * c]) / (bounds[2 * c + 1] - bounds[2 * c]));
+    }
+  }
+  AppendFan(this->TriangleIndices, slice.VertexOffset, slice.NumberOfVertices);
+  this->Slices.push_back(slice);
 }
 
 //------------------------------------------------------------------------------

@@ -248,6 +248,15 @@ protected:
   bool InternalUpdate();
   void ClearOutput();
 
+  // InternalUpdate()'s steps, in its order, on the state of one computation (defined in the
+  // .cxx): the inputs checked and the (cropped) box, the centre and the half-spaces, the lattice
+  // planes, corners and in-plane basis, then each plane's polygon cut, clipped and appended.
+  struct Setup;
+  bool SetUpBox(Setup& s);
+  bool SetUpHalfSpaces(Setup& s);
+  bool SetUpLattice(Setup& s);
+  void CutSlice(Setup& s, long long j);
+
   double BoxBounds[6] = { 0.0, 1.0, 0.0, 1.0, 0.0, 1.0 };
   vtkSmartPointer<vtkMatrix4x4> BoxToWorldMatrix;
   double SliceNormal[3] = { 0.0, 0.0, 1.0 };

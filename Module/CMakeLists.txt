@@ -70,9 +70,12 @@ foreach (class IN LISTS lamina_rendering_classes)
   list(APPEND lamina_headers "${PROJECT_SOURCE_DIR}/Rendering/${class}.h")
 endforeach ()
 
-# Private parts of the classes above (no class to wrap, nothing installed): the reference
-# integrators' pieces and the slice-count estimator's rays.
+# Private parts of the classes above (no class to wrap, nothing installed): the slice
+# geometries' shared checks and the axis-aligned one's quads, the reference integrators' pieces,
+# the slice-count estimator's rays.
 list(APPEND lamina_sources
+  "${PROJECT_SOURCE_DIR}/Filters/vtkAxisAlignedSliceQuads.cxx"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkSliceGeometryPrivate.cxx"
   "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceClassifier.cxx"
   "${PROJECT_SOURCE_DIR}/Filters/vtkReferencePixelRays.cxx"
   "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceQuadrature.cxx"
@@ -86,6 +89,7 @@ list(APPEND lamina_sources
   "${PROJECT_SOURCE_DIR}/Filters/vtkSliceCountEstimatorRays.cxx")
 
 set(lamina_private_headers
+  "${PROJECT_SOURCE_DIR}/Filters/vtkAxisAlignedSliceGeometryPrivate.h"
   "${PROJECT_SOURCE_DIR}/Filters/vtkEmissionAbsorptionPrivate.h"
   "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceClassifierPrivate.h"
   "${PROJECT_SOURCE_DIR}/Filters/vtkReferencePixelRaysPrivate.h"
