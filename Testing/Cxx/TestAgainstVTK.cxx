@@ -454,6 +454,109 @@ double AnalyticDepth(vtkCamera* camera, int w, int h, int i, int j, double iso)
   return std::numeric_limits<double>::infinity();
 }
 
+// The view depth of the first crossing of the image's own trilinear interpolant (point data, no
+// direction matrix, the volume's matrix the identity) with `iso` along pixel (i, j)'s ray, or
+// +inf: marched at a twentieth of a voxel from the box's entry, then bisected to 1e-12. This is
+// the surface the mapper finds (its slabs bracket the crossing, then refine it), free of the
+// sampling's own error, which AnalyticDepth's comparison adds.
+double TrilinearDepth(
+  vtkCamera* camera, vtkImageData* image, int w, int h, int i, int j, double iso)
+{
+  double sp[3], bounds[6], lo[3], hi[3];
+  int dims[3];
+  image->GetSpacing(sp);
+  image->GetDimensions(dims);
+  image->GetBounds(bounds);
+  for (int k = 0; k < 3; ++k)
+  {
+    lo[k] = bounds[2 * k];
+    hi[k] = bounds[2 * k + 1];
+  }
+  double entry[3], exit[3];
+  if (!(Chord(camera, w, h, i, j, lo, hi, entry, exit) > 0.0))
+  {
+    return std::numeric_limits<double>::infinity();
+  }
+  vtkDataArray* values = image->GetPointData()->GetScalars();
+  auto field = [&](const double x[3])
+  {
+    int c[3];
+    double f[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      const double u = std::min(std::max((x[k] - lo[k]) / sp[k], 0.0), dims[k] - 1.0);
+      c[k] = std::min(static_cast<int>(u), dims[k] - 2);
+      f[k] = u - c[k];
+    }
+    double v = 0.0;
+    for (int corner = 0; corner < 8; ++corner)
+    {
+      const int a = corner & 1, b = (corner >> 1) & 1, e = (corner >> 2) & 1;
+      const double weight = (a ? f[0] : 1 - f[0]) * (b ? f[1] : 1 - f[1]) * (e ? f[2] : 1 - f[2]);
+      v += weight *
+        values->GetComponent(
+          (c[0] + a) + dims[0] * ((c[1] + b) + static_cast<vtkIdType>(dims[1]) * (c[2] + e)), 0);
+    }
+    return v - iso;
+  };
+  const double length = std::sqrt(vtkMath::Distance2BetweenPoints(entry, exit));
+  const int steps = std::max(1, static_cast<int>(std::ceil(20.0 * length / sp[0])));
+  auto at = [&](double t, double x[3])
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      x[k] = entry[k] + t * (exit[k] - entry[k]);
+    }
+  };
+  double x[3];
+  at(0.0, x);
+  double ta = 0.0, fa = field(x);
+  for (int s = 1; s <= steps; ++s)
+  {
+    const double tb = static_cast<double>(s) / steps;
+    at(tb, x);
+    const double fb = field(x);
+    if ((fa >= 0.0) != (fb >= 0.0))
+    {
+      double a = ta, b = tb;
+      while (b - a > 1e-12)
+      {
+        const double mid = 0.5 * (a + b);
+        at(mid, x);
+        ((field(x) >= 0.0) == (fa >= 0.0) ? a : b) = mid;
+      }
+      at(0.5 * (a + b), x);
+      double dop[3], eye[3];
+      camera->GetDirectionOfProjection(dop);
+      camera->GetPosition(eye);
+      return (x[0] - eye[0]) * dop[0] + (x[1] - eye[1]) * dop[1] + (x[2] - eye[2]) * dop[2];
+    }
+    ta = tb;
+    fa = fb;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+// The median of |a - b| over the pixels where both are finite (and how many).
+double MedianDepthDifference(const std::vector<double>& a, const std::vector<double>& b, int* count)
+{
+  std::vector<double> d;
+  for (size_t i = 0; i < a.size(); ++i)
+  {
+    if (std::isfinite(a[i]) && std::isfinite(b[i]))
+    {
+      d.push_back(std::abs(a[i] - b[i]));
+    }
+  }
+  *count = static_cast<int>(d.size());
+  if (d.empty())
+  {
+    return std::numeric_limits<double>::infinity();
+  }
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2];
+}
+
 double IoU(vtkImageData* a, vtkImageData* b)
 {
   int dims[3];
@@ -614,6 +717,38 @@ TEST(AgainstVTK, Isosurfaces)
     WritePNG(ours2d, scene + "-iso-slice2d");
     WritePNG(gpu, scene + "-iso-gpu");
     WritePNG(poly, scene + "-iso-polygonal");
+
+    // Against the surface the slabs bracket, the trilinear interpolant's own: the median depth
+    // error (a crossing a slab misses, where the ray enters and leaves the surface inside one
+    // slab, is the sampling's; the median is the refinement's).
+    {
+      std::vector<double> exact(static_cast<size_t>(p.W * p.H));
+      for (int j = 0; j < p.H; ++j)
+      {
+        for (int i = 0; i < p.W; ++i)
+        {
+          exact[j * p.W + i] = TrilinearDepth(p.Camera(), p.Image, p.W, p.H, i, j, s.Iso);
+        }
+      }
+      int c3 = 0, c2 = 0;
+      const double m3 = MedianDepthDifference(depth3d, exact, &c3);
+      const double m2 = MedianDepthDifference(depth2d, exact, &c2);
+      std::cout << scene << ": median depth error against the trilinear surface: slice3d " << m3
+                << " (" << c3 << " px), slice2d " << m2 << " (" << c2 << " px); a voxel is "
+                << voxel << "\n";
+      EXPECT_GT(c3, p.W * p.H / 8) << scene;
+      EXPECT_GT(c2, p.W * p.H / 8) << scene;
+      // What llvmpipe measures (world units; reruns bit-identical): wavelet 4.69e-5 / 1.61e-4,
+      // Marschner-Lobb 7.45e-6 / 1.11e-5 (slice3d / slice2d), 1.5e-4 .. 2.2e-4 voxels, the
+      // refinement's float noise. 2x leaves room for another CPU's llvmpipe code; crossings left
+      // unrefined (one secant step, mutation X4) measure 50x these (2.5e-3 / 9.2e-3, 3.7e-4 /
+      // 5.7e-4). Another renderer's texture filtering (8-bit sub-texel weights) gets 1/100 voxel.
+      const bool wavelet = scene == "wavelet";
+      EXPECT_LE(m3, lamina_test::Bound(2.0 * (wavelet ? 4.69e-5 : 7.45e-6), 0.01 * voxel))
+        << scene << ": slice3d";
+      EXPECT_LE(m2, lamina_test::Bound(2.0 * (wavelet ? 1.61e-4 : 1.11e-5), 0.01 * voxel))
+        << scene << ": slice2d";
+    }
 
     if (scene == "marschner-lobb")
     {
