@@ -61,7 +61,7 @@ bool CompositePass::DrawStackBricks(CompositeFrame& c, PassState& s)
     uploads += resident ? 0 : 1;
     state->vtkglActiveTexture(GL_TEXTURE0 + s.StackUnit);
     glBindTexture(GL_TEXTURE_2D_ARRAY, handle);
-    const GLint filter = TextureFilter(c);
+    const GLint filter = TextureFilter(c.Property);
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, filter);
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, filter);
     int brickDims[3], gradientDims[3];
@@ -243,7 +243,7 @@ bool CompositePass::DrawBrick(CompositeFrame& c, PassState& s, int brickIndex,
   GLint previousBrick = 0;
   glGetIntegerv(GL_TEXTURE_BINDING_3D, &previousBrick);
   glBindTexture(GL_TEXTURE_3D, brick->GetHandle());
-  const GLint filter = TextureFilter(c);
+  const GLint filter = TextureFilter(c.Property);
   glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, filter);
   glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, filter);
   program->SetUniformi("volumeTexture", brickUnit);

@@ -64,12 +64,6 @@ void SetPassFrameUniforms(vtkShaderProgram* program, const CompositeFrame& c,
 }
 
 //------------------------------------------------------------------------------
-int TextureFilter(const CompositeFrame& c)
-{
-  return c.Property->GetInterpolationType() == VTK_NEAREST_INTERPOLATION ? GL_NEAREST : GL_LINEAR;
-}
-
-//------------------------------------------------------------------------------
 void ComputeSliceTerms(vtkTextureSliceVolumeMapper* owner, vtkPlaneCollection* clippingPlanes,
   bool& warnedPlanes, CompositeFrame& c)
 {
@@ -501,7 +495,7 @@ bool CompositePass::BindTextures(CompositeFrame& c, PassState& s)
     if (!c.StackBricks)
     {
       glBindTexture(GL_TEXTURE_2D_ARRAY, c.Input->GetStack(s.Pass->Axis));
-      const GLint filter = TextureFilter(c);
+      const GLint filter = TextureFilter(c.Property);
       glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, filter);
       glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, filter);
     }

@@ -97,9 +97,6 @@ struct CompositeFrame
 void ComputeSliceTerms(vtkTextureSliceVolumeMapper* owner, vtkPlaneCollection* clippingPlanes,
   bool& warnedPlanes, CompositeFrame& c);
 
-/// The texture filter of the volume property's interpolation.
-int TextureFilter(const CompositeFrame& c);
-
 class CompositePass
 {
 public:

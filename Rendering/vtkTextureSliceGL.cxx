@@ -15,6 +15,7 @@
 #include "vtkRenderer.h"
 #include "vtkShaderProgram.h"
 #include "vtkTextureObject.h"
+#include "vtkVolumeProperty.h"
 #include "vtk_glew.h"
 
 #include "vtkTextureSliceResolveVS.h"
@@ -192,6 +193,11 @@ float NearPlaneOffset(const CameraTerms& cam, const double normal[3], const doub
     nearPoint[c] = cam.Eye[c] + cam.Near * cam.Dop[c] - centre[c];
   }
   return static_cast<float>(vtkMath::Dot(normal, nearPoint));
+}
+
+int TextureFilter(vtkVolumeProperty* property)
+{
+  return property->GetInterpolationType() == VTK_NEAREST_INTERPOLATION ? GL_NEAREST : GL_LINEAR;
 }
 
 bool Upload3D(vtkOpenGLRenderWindow* win, vtkTextureObject* tex, int format, int components,

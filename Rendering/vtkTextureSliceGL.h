@@ -20,6 +20,7 @@ class vtkProp;
 class vtkRenderer;
 class vtkShaderProgram;
 class vtkTextureObject;
+class vtkVolumeProperty;
 
 namespace lamina
 {
@@ -100,6 +101,9 @@ float NearPlaneOffset(const CameraTerms& cam, const double normal[3], const doub
 // else made current again; null when it does not compile.
 vtkShaderProgram* ReadyQuad(
   std::unique_ptr<vtkOpenGLQuadHelper>& quad, vtkOpenGLRenderWindow* win, const char* fs);
+
+// The volume textures' filter for the property's interpolation (GL_NEAREST or GL_LINEAR).
+int TextureFilter(vtkVolumeProperty* property);
 
 // A 3D texture of `dims` texels in the encoder's `format` (a row of kInternalFormats) with
 // `components`, clamped at its edges. vtkTextureObject sets the unpack alignment for its upload

@@ -491,9 +491,7 @@ bool MultiVolumePass::DrawSlices(Frame& f)
   {
     Slot& slot = this->Slots[item->Port];
     slot.Texture->Activate();
-    const GLint filter =
-      item->Volume->GetProperty()->GetInterpolationType() == VTK_NEAREST_INTERPOLATION ? GL_NEAREST
-                                                                                       : GL_LINEAR;
+    const GLint filter = TextureFilter(item->Volume->GetProperty());
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, filter);
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, filter);
     slot.Table->Activate();

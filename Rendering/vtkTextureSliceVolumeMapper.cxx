@@ -47,6 +47,16 @@ vtkStandardNewMacro(vtkTextureSliceVolumeMapper);
 
 using namespace lamina;
 
+namespace
+{
+// The axis-aligned mode draws stack bricks when the volume is laid out in more than one brick
+// (above the stacks' limits or the budget); else whole stacks.
+bool UsesStackBricks(VolumeInput& volume, const FramePlan& plan)
+{
+  return plan.AxisAligned && volume.GetLayout()->GetNumberOfBricks() > 1;
+}
+}
+
 struct vtkTextureSliceVolumeMapper::Internals
 {
   static constexpr int MaxVolumes = MultiVolumePass::MaxVolumes;
@@ -392,7 +402,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     return;
   }
   SliceFrame frame;
-  const int slices = this->BuildFrame(ren, vol, property, plan, frame);
+  const int slices = this->BuildFrame(win, ren, vol, property, plan, frame);
   if (slices != SLICES_READY)
   {
     stats->SetRendered(slices == SLICES_NONE);
@@ -402,7 +412,7 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
     return;
   }
-  this->DrawFrame(ren, vol, property, plan, frame);
+  this->DrawFrame(win, ren, vol, property, plan, frame);
 }
 
 //------------------------------------------------------------------------------
@@ -428,7 +438,7 @@ bool vtkTextureSliceVolumeMapper::PrepareVolume(
   {
     return false;
   }
-  const bool stackBricks = axisAligned && in.Volume.GetLayout()->GetNumberOfBricks() > 1;
+  const bool stackBricks = UsesStackBricks(in.Volume, plan);
   if (!axisAligned || stackBricks)
   {
     in.Volume.ReleaseStacks();
@@ -499,14 +509,13 @@ bool vtkTextureSliceVolumeMapper::ChooseSliceCount(
 // Slice geometry: view-aligned slices on the world lattice, or the stacks' quads (split into
 // stack bricks, or the stacks they need made resident); the pre-integrated and gradient-opacity
 // tables. Returns a SliceResults.
-int vtkTextureSliceVolumeMapper::BuildFrame(vtkRenderer* ren, vtkVolume* vol,
-  vtkVolumeProperty* property, const FramePlan& plan, SliceFrame& frame)
+int vtkTextureSliceVolumeMapper::BuildFrame(vtkOpenGLRenderWindow* win, vtkRenderer* ren,
+  vtkVolume* vol, vtkVolumeProperty* property, const FramePlan& plan, SliceFrame& frame)
 {
   Internals& in = *this->Internal;
   vtkTextureSliceRenderStatistics* stats = in.Statistics;
-  auto* win = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
   const bool axisAligned = plan.AxisAligned;
-  const bool stackBricks = axisAligned && in.Volume.GetLayout()->GetNumberOfBricks() > 1;
+  const bool stackBricks = UsesStackBricks(in.Volume, plan);
   int slices = SLICES_NONE;
   // (An error that ends the frame at once returns SLICES_FAILED before the statistics' volume
   // texture bytes are counted.)
@@ -594,12 +603,11 @@ void vtkTextureSliceVolumeMapper::FitStacksInBudget(const FramePlan& plan, Slice
 // The frame's passes: the scene depth, then for every pass (stack) of every segment of the rays
 // the chords, the region's crossings and the slices (vtkTextureSliceCompositePass), then the
 // resolve into VTK's framebuffer (or the depth-peeling segments into the pass's targets).
-void vtkTextureSliceVolumeMapper::DrawFrame(vtkRenderer* ren, vtkVolume* vol,
-  vtkVolumeProperty* property, const FramePlan& plan, SliceFrame& frame)
+void vtkTextureSliceVolumeMapper::DrawFrame(vtkOpenGLRenderWindow* win, vtkRenderer* ren,
+  vtkVolume* vol, vtkVolumeProperty* property, const FramePlan& plan, SliceFrame& frame)
 {
   Internals& in = *this->Internal;
   vtkTextureSliceRenderStatistics* stats = in.Statistics;
-  auto* win = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
   CompositeFrame c;
   c.Mapper = this;
   c.Window = win;
@@ -634,7 +642,7 @@ void vtkTextureSliceVolumeMapper::DrawFrame(vtkRenderer* ren, vtkVolume* vol,
   // crossings begin at the eye; a parallel view has the whole line).
   c.EyeInRegion = frame.Region && !c.Camera->GetParallelProjection() &&
     in.RegionOfInterest.EyeInside(frame.PropMatrix, cam.Eye);
-  c.StackBricks = plan.AxisAligned && in.Volume.GetLayout()->GetNumberOfBricks() > 1;
+  c.StackBricks = UsesStackBricks(in.Volume, plan);
   c.KeepDepth = plan.ShaderBlend == SB_ISOSURFACE && this->KeepFloatResult;
   c.Terminate = frame.FrontToBack;
   c.FirstTable = plan.ComponentMode == COMPONENTS_DEPENDENT_RGBA ? 3 : 0;

@@ -322,11 +322,11 @@ private:
     vtkOpenGLRenderWindow* win, vtkVolumeProperty* property, const lamina::FramePlan& plan);
   bool ChooseSliceCount(
     vtkRenderer* ren, vtkVolume* vol, vtkVolumeProperty* property, const lamina::FramePlan& plan);
-  int BuildFrame(vtkRenderer* ren, vtkVolume* vol, vtkVolumeProperty* property,
-    const lamina::FramePlan& plan, SliceFrame& frame);
+  int BuildFrame(vtkOpenGLRenderWindow* win, vtkRenderer* ren, vtkVolume* vol,
+    vtkVolumeProperty* property, const lamina::FramePlan& plan, SliceFrame& frame);
   void FitStacksInBudget(const lamina::FramePlan& plan, SliceFrame& frame);
-  void DrawFrame(vtkRenderer* ren, vtkVolume* vol, vtkVolumeProperty* property,
-    const lamina::FramePlan& plan, SliceFrame& frame);
+  void DrawFrame(vtkOpenGLRenderWindow* win, vtkRenderer* ren, vtkVolume* vol,
+    vtkVolumeProperty* property, const lamina::FramePlan& plan, SliceFrame& frame);
   void RenderMultiVolume(vtkRenderer* ren, vtkMultiVolume* multi);
   void operator=(const vtkTextureSliceVolumeMapper&) = delete;
 
