@@ -23,19 +23,6 @@ vtkAxisAlignedSliceGeometry::vtkAxisAlignedSliceGeometry() = default;
 vtkAxisAlignedSliceGeometry::~vtkAxisAlignedSliceGeometry() = default;
 
 //------------------------------------------------------------------------------
-vtkCxxSetSmartPointerMacro(vtkAxisAlignedSliceGeometry, BoxToWorldMatrix, vtkMatrix4x4);
-vtkCxxSetSmartPointerMacro(vtkAxisAlignedSliceGeometry, ClippingPlanes, vtkPlaneCollection);
-
-vtkMatrix4x4* vtkAxisAlignedSliceGeometry::GetBoxToWorldMatrix() const
-{
-  return this->BoxToWorldMatrix;
-}
-
-vtkPlaneCollection* vtkAxisAlignedSliceGeometry::GetClippingPlanes() const
-{
-  return this->ClippingPlanes;
-}
-
 void vtkAxisAlignedSliceGeometry::SetCamera(vtkCamera* camera)
 {
   if (!camera)
@@ -105,27 +92,6 @@ void vtkAxisAlignedSliceGeometry::GetInPlaneAxes(int axis, int& u, int& v)
 }
 
 //------------------------------------------------------------------------------
-vtkMTimeType vtkAxisAlignedSliceGeometry::GetMTime()
-{
-  return GetInputsMTime(this->Superclass::GetMTime(), this->BoxToWorldMatrix, this->ClippingPlanes);
-}
-
-bool vtkAxisAlignedSliceGeometry::Update()
-{
-  if (this->UpdateCount > 0 && this->GetMTime() <= this->UpdateMTime)
-  {
-    return this->LastUpdateSucceeded;
-  }
-  this->UpdateMTime = this->GetMTime();
-  ++this->UpdateCount;
-  this->LastUpdateSucceeded = this->InternalUpdate();
-  if (!this->LastUpdateSucceeded)
-  {
-    this->ClearOutput();
-  }
-  return this->LastUpdateSucceeded;
-}
-
 void vtkAxisAlignedSliceGeometry::ClearOutput()
 {
   this->MajorAxis = -1;
@@ -141,14 +107,12 @@ void vtkAxisAlignedSliceGeometry::ClearOutput()
   this->SlicingAxis = -1;
   this->QuadSpacing = 0.0;
   this->Quads.clear();
-  this->Positions.clear();
-  this->TextureCoordinates.clear();
-  this->TriangleIndices.clear();
   this->QuadsValid = false;
+  this->Superclass::ClearOutput();
 }
 
 //------------------------------------------------------------------------------
-bool vtkAxisAlignedSliceGeometry::InternalUpdate()
+bool vtkAxisAlignedSliceGeometry::Compute()
 {
   Setup s;
   if (!this->CheckInputs(s) || !this->SetUpBox(s) || !this->SetUpLattices(s) ||
@@ -237,19 +201,9 @@ bool vtkAxisAlignedSliceGeometry::SetUpBox(Setup& s)
     lo[a] = 0.0;
     hi[a] = width[a];
   }
-  if (this->Cropping)
+  if (!this->CropBox(lo, hi, empty))
   {
-    const double* crop = this->CroppingBox;
-    if (!CheckCroppingBox(this, crop))
-    {
-      return false;
-    }
-    for (int a = 0; a < 3; ++a)
-    {
-      lo[a] = std::max(lo[a], crop[2 * a]);
-      hi[a] = std::min(hi[a], crop[2 * a + 1]);
-      empty = empty || lo[a] > hi[a];
-    }
+    return false;
   }
   // A stack has area when neither of its in-plane axes is flat (zero width after cropping).
   bool flat[3];
@@ -354,28 +308,8 @@ bool vtkAxisAlignedSliceGeometry::SetUpHalfSpaces(Setup& s)
   inputs.insert(inputs.end(), m, m + 16);
   inputs.insert(inputs.end(), this->CroppingBox, this->CroppingBox + 6);
   inputs.insert(inputs.end(), this->QuadMargin, this->QuadMargin + 3);
-  if (this->ClippingPlanes)
-  {
-    vtkCollectionSimpleIterator it;
-    this->ClippingPlanes->InitTraversal(it);
-    int index = 0;
-    while (vtkPlane* plane = this->ClippingPlanes->GetNextPlane(it))
-    {
-      const double* origin = plane->GetOrigin();
-      const double* n = plane->GetNormal();
-      const std::string what = "ClippingPlanes plane " + std::to_string(index);
-      HalfSpace h;
-      if (!MakeCheckedHalfSpace(this, s.Map, origin, n, s.Size, kOnPlaneTolerance, what.c_str(), h))
-      {
-        return false;
-      }
-      s.HalfSpaces.push_back(h);
-      inputs.insert(inputs.end(), origin, origin + 3);
-      inputs.insert(inputs.end(), n, n + 3);
-      ++index;
-    }
-  }
-  return true;
+  return AppendClippingHalfSpaces(
+    this, this->ClippingPlanes, s.Map, s.Size, kOnPlaneTolerance, s.HalfSpaces, &inputs);
 }
 
 //------------------------------------------------------------------------------
@@ -385,11 +319,6 @@ void vtkAxisAlignedSliceGeometry::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Dimensions: " << this->Dimensions[0] << ", " << this->Dimensions[1] << ", "
      << this->Dimensions[2] << "\n";
   os << indent << "CellData: " << (this->CellData ? "On" : "Off") << "\n";
-  os << indent << "BoxToWorldMatrix: " << this->BoxToWorldMatrix.GetPointer() << "\n";
-  if (this->BoxToWorldMatrix)
-  {
-    this->BoxToWorldMatrix->PrintSelf(os, indent.GetNextIndent());
-  }
   os << indent << "SlicesPerVoxel: " << this->SlicesPerVoxel << "\n";
   os << indent << "InterpolationType: "
      << (this->InterpolationType == VTK_LINEAR_INTERPOLATION ? "Linear" : "Nearest") << "\n";
@@ -405,12 +334,6 @@ void vtkAxisAlignedSliceGeometry::PrintSelf(ostream& os, vtkIndent indent)
        << this->EyePosition[2] << "\n";
     os << indent << "NearDistance: " << this->NearDistance << "\n";
   }
-  os << indent << "ClippingPlanes: " << this->ClippingPlanes.GetPointer() << "\n";
-  os << indent << "Cropping: " << (this->Cropping ? "On" : "Off") << "\n";
-  const double* c = this->CroppingBox;
-  os << indent << "CroppingBox: " << c[0] << ", " << c[1] << ", " << c[2] << ", " << c[3] << ", "
-     << c[4] << ", " << c[5] << "\n";
-  os << indent << "MaximumNumberOfSlices: " << this->MaximumNumberOfSlices << "\n";
   os << indent << "QuadMargin: " << this->QuadMargin[0] << ", " << this->QuadMargin[1] << ", "
      << this->QuadMargin[2] << "\n";
   os << indent << "MajorAxis: " << this->MajorAxis << "\n";
@@ -422,10 +345,5 @@ void vtkAxisAlignedSliceGeometry::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SlicingAxis: " << this->SlicingAxis << "\n";
   os << indent << "QuadSpacing: " << this->QuadSpacing << "\n";
   os << indent << "NumberOfQuads: " << this->GetNumberOfQuads() << "\n";
-  os << indent << "NumberOfVertices: " << this->GetNumberOfVertices() << "\n";
-  os << indent << "NumberOfTriangles: " << this->GetNumberOfTriangles() << "\n";
-  os << indent << "UpdateCount: " << this->UpdateCount << "\n";
   os << indent << "QuadUpdateCount: " << this->QuadUpdateCount << "\n";
-  os << indent << "LastUpdateSucceeded: " << this->LastUpdateSucceeded << "\n";
-  os << indent << "UpdateMTime: " << this->UpdateMTime << "\n";
 }

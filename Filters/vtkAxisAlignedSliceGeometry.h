@@ -130,26 +130,26 @@
  * Does not support: a three-stack blend at the cube diagonal, hysteresis, per-quad slab
  * thickness at the ends of the stack (the quads are equally spaced; a mapper that tiles each
  * ray's chord handles the ends), VTK's 27-region cropping (only the central sub-box), GL.
+ *
+ * The matrix, the clipping planes, cropping, the vertex and triangle outputs and Update()'s
+ * caching are vtkBoxSliceGeometry's and vtkSliceGeometry's; MaximumNumberOfSlices counts the
+ * quads (after cropping) of every stack with area, so that the check does not depend on the view.
  */
 #ifndef vtkAxisAlignedSliceGeometry_h
 #define vtkAxisAlignedSliceGeometry_h
 
 #include "LaminaVolumeSlicingModule.h" // for export macro
-#include "vtkObject.h"
-#include "vtkSmartPointer.h"  // for the inputs
-#include "vtkWrappingHints.h" // for VTK_SIZEHINT
+#include "vtkBoxSliceGeometry.h"
 
 #include <vector> // for the output arrays
 
 class vtkCamera;
-class vtkMatrix4x4;
-class vtkPlaneCollection;
 
-class LAMINAVOLUMESLICING_EXPORT vtkAxisAlignedSliceGeometry : public vtkObject
+class LAMINAVOLUMESLICING_EXPORT vtkAxisAlignedSliceGeometry : public vtkBoxSliceGeometry
 {
 public:
   static vtkAxisAlignedSliceGeometry* New();
-  vtkTypeMacro(vtkAxisAlignedSliceGeometry, vtkObject);
+  vtkTypeMacro(vtkAxisAlignedSliceGeometry, vtkBoxSliceGeometry);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
@@ -169,15 +169,6 @@ public:
   vtkSetMacro(CellData, bool);
   vtkGetMacro(CellData, bool);
   vtkBooleanMacro(CellData, bool);
-  ///@}
-
-  ///@{
-  /**
-   * The affine map from box coordinates to world (last row 0 0 0 1, non-singular). Held, not
-   * copied: changing the matrix later is seen by Update(). Default is nullptr (the identity).
-   */
-  void SetBoxToWorldMatrix(vtkMatrix4x4* matrix);
-  vtkMatrix4x4* GetBoxToWorldMatrix() const;
   ///@}
 
   ///@{
@@ -230,39 +221,6 @@ public:
 
   ///@{
   /**
-   * World-space clipping planes (VTK's convention: (x - origin).normal >= 0 is kept). Held, not
-   * copied; the planes' own changes are seen by Update(). Default is nullptr (none).
-   */
-  void SetClippingPlanes(vtkPlaneCollection* planes);
-  vtkPlaneCollection* GetClippingPlanes() const;
-  ///@}
-
-  ///@{
-  /**
-   * Cropping: when on, the quads cover only the box ∩ CroppingBox (box coordinates: xmin, xmax,
-   * ymin, ymax, zmin, zmax); texture coordinates stay normalized over the whole box and quads
-   * stay on the lattice. An empty intersection yields no quads. Default is off and 0, 1, 0, 1,
-   * 0, 1.
-   */
-  vtkSetMacro(Cropping, bool);
-  vtkGetMacro(Cropping, bool);
-  vtkBooleanMacro(Cropping, bool);
-  vtkSetVector6Macro(CroppingBox, double);
-  vtkGetVector6Macro(CroppingBox, double);
-  ///@}
-
-  ///@{
-  /**
-   * The most quads any one stack may have, counted (after cropping) on every axis whose stack
-   * has area, so that the check does not depend on the view; more is reported as an error
-   * instead of being allocated. Default is 16384.
-   */
-  vtkSetClampMacro(MaximumNumberOfSlices, int, 1, 1 << 24);
-  vtkGetMacro(MaximumNumberOfSlices, int);
-  ///@}
-
-  ///@{
-  /**
    * How far each quad reaches beyond the (cropped) box along its two in-plane axes, in box
    * coordinates per axis, finite and >= 0: QuadMargin[u] on both sides along u, QuadMargin[v]
    * along v (the slicing axis's own value is unused; the lattice is never extended). Texture
@@ -274,20 +232,8 @@ public:
   vtkGetVector3Macro(QuadMargin, double);
   ///@}
 
-  /// Includes the MTime of the matrix, the plane collection and each of its planes.
-  vtkMTimeType GetMTime() override;
-
-  /**
-   * Recompute if an input changed since the last computation. Returns true on success (also
-   * when there is nothing to draw); false with an error naming the input on bad input, with the
-   * output emptied. When nothing changed it returns the last result without computing (nor
-   * reporting) again.
-   */
-  bool Update();
-
   ///@{
-  /// How many times Update() computed (failures included), and how many times it rebuilt quads.
-  vtkGetMacro(UpdateCount, int);
+  /// How many times Update() rebuilt the quads (GetUpdateCount(): how many times it computed).
   vtkGetMacro(QuadUpdateCount, int);
   ///@}
 
@@ -348,40 +294,6 @@ public:
   double GetQuadPlaneWeight(int quad) const;
   ///@}
 
-  ///@{
-  /**
-   * All vertices of all quads: GetNumberOfVertices() world positions (x, y, z) and texture
-   * coordinates (s, t, r), flat, in quad order and counter-clockwise seen from the camera.
-   */
-  vtkIdType GetNumberOfVertices() const
-  {
-    return static_cast<vtkIdType>(this->Positions.size() / 3);
-  }
-  const double* GetPositions() const VTK_SIZEHINT(3 * GetNumberOfVertices())
-  {
-    return this->Positions.data();
-  }
-  const double* GetTextureCoordinates() const VTK_SIZEHINT(3 * GetNumberOfVertices())
-  {
-    return this->TextureCoordinates.data();
-  }
-  ///@}
-
-  ///@{
-  /**
-   * The quads as a flat triangle list, back to front: each polygon fanned from its first vertex,
-   * 3 vertex indices per triangle, counter-clockwise seen from the camera.
-   */
-  vtkIdType GetNumberOfTriangles() const
-  {
-    return static_cast<vtkIdType>(this->TriangleIndices.size() / 3);
-  }
-  const unsigned int* GetTriangleIndices() const VTK_SIZEHINT(3 * GetNumberOfTriangles())
-  {
-    return this->TriangleIndices.data();
-  }
-  ///@}
-
   /**
    * The triangle list expanded for a vertex buffer without an index buffer, 9 floats per
    * triangle in each array: positions relative to `origin` (nullptr: the world origin; a caller
@@ -396,10 +308,10 @@ protected:
   vtkAxisAlignedSliceGeometry();
   ~vtkAxisAlignedSliceGeometry() override;
 
-  bool InternalUpdate();
-  void ClearOutput();
+  bool Compute() override;
+  void ClearOutput() override;
 
-  // InternalUpdate()'s steps, in its order, on the state of one computation (defined in
+  // Compute()'s steps, in its order, on the state of one computation (defined in
   // vtkAxisAlignedSliceGeometryPrivate.h): the settings, matrix and camera checked; the (cropped)
   // box, its centre and stack normals; the lattices; the clipping planes' half-spaces; the
   // selection direction and the axes; which quads the view keeps (false: the cached quads stand);
@@ -417,7 +329,6 @@ protected:
   // Inputs.
   int Dimensions[3] = { 2, 2, 2 };
   bool CellData = false;
-  vtkSmartPointer<vtkMatrix4x4> BoxToWorldMatrix;
   double SlicesPerVoxel = 1.0;
   int InterpolationType = VTK_LINEAR_INTERPOLATION;
   double BlendBand = 2.0;
@@ -427,10 +338,6 @@ protected:
   double DirectionOfProjection[3] = { 0.0, 0.0, -1.0 };
   double EyePosition[3] = { 0.0, 0.0, 1.0 };
   double NearDistance = 0.0;
-  vtkSmartPointer<vtkPlaneCollection> ClippingPlanes;
-  bool Cropping = false;
-  double CroppingBox[6] = { 0.0, 1.0, 0.0, 1.0, 0.0, 1.0 };
-  int MaximumNumberOfSlices = 16384;
   double QuadMargin[3] = { 0.0, 0.0, 0.0 };
 
   // View outputs.
@@ -456,15 +363,9 @@ protected:
   int SlicingAxis = -1;
   double QuadSpacing = 0.0;
   std::vector<Quad> Quads;
-  std::vector<double> Positions;
-  std::vector<double> TextureCoordinates;
-  std::vector<unsigned int> TriangleIndices;
 
   // Caching.
-  int UpdateCount = 0;
   int QuadUpdateCount = 0;
-  bool LastUpdateSucceeded = false;
-  vtkMTimeType UpdateMTime = 0;   // the inputs' MTime the output was computed from
   std::vector<double> QuadInputs; // the non-camera inputs the quads were built from
   long long QuadViewKey[5] = { -1, -1, -1, -1, -1 }; // what of the view the quads depend on
   bool QuadsValid = false;

@@ -1,5 +1,5 @@
 // vtkAxisAlignedSliceGeometry's private parts: its tolerances, the quad lattice of an axis, and
-// the state one InternalUpdate() passes between its steps (vtkAxisAlignedSliceGeometry.cxx checks
+// the state one Compute() passes between its steps (vtkAxisAlignedSliceGeometry.cxx checks
 // the inputs and sets up the box, lattices and half-spaces; vtkAxisAlignedSliceQuads.cxx selects
 // the axes and builds the quads). Private to the module (not installed).
 #ifndef vtkAxisAlignedSliceGeometryPrivate_h
@@ -109,7 +109,7 @@ inline void InPlaneAxes(int axis, int& u, int& v)
 }
 } // namespace vtkAxisAlignedSlicePrivate
 
-// The state of one InternalUpdate(): the checked inputs, the box and its lattices, the
+// The state of one Compute(): the checked inputs, the box and its lattices, the
 // half-spaces, the view's choice of quads and the scratch polygons.
 struct vtkAxisAlignedSliceGeometry::Setup
 {

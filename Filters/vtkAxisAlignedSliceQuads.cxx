@@ -1,6 +1,6 @@
 // vtkAxisAlignedSliceGeometry's view and quads: the selection direction, the major and second
 // axes and the blend weight, which quads of the slicing axis the view keeps, and the quads built,
-// clipped and appended (InternalUpdate()'s last steps; vtkAxisAlignedSliceGeometry.cxx sets them
+// clipped and appended (Compute()'s last steps; vtkAxisAlignedSliceGeometry.cxx sets them
 // up), with the quads' accessors and the expanded triangle list.
 #include "vtkAxisAlignedSliceGeometry.h"
 
@@ -362,29 +362,18 @@ double vtkAxisAlignedSliceGeometry::GetQuadPlaneWeight(int quad) const
 void vtkAxisAlignedSliceGeometry::ExpandTriangles(std::vector<float>& positions,
   std::vector<float>& textureCoordinates, std::vector<float>& planes, const double origin[3]) const
 {
-  const double zero[3] = { 0.0, 0.0, 0.0 };
-  const double* shift = origin ? origin : zero;
+  this->ExpandVertices(positions, textureCoordinates, origin);
   const size_t count = this->TriangleIndices.size();
-  positions.resize(count * 3);
-  textureCoordinates.resize(count * 3);
   planes.resize(count * 3);
-  size_t written = 0;
   size_t index = 0;
   for (const Quad& quad : this->Quads)
   {
     const size_t corners = 3 * static_cast<size_t>(quad.NumberOfVertices - 2);
-    for (size_t k = 0; k < corners; ++k, ++index, written += 3)
+    for (size_t k = 0; k < corners; ++k, ++index)
     {
-      const size_t vertex = this->TriangleIndices[index];
-      for (int c = 0; c < 3; ++c)
-      {
-        positions[written + c] = static_cast<float>(this->Positions[3 * vertex + c] - shift[c]);
-        textureCoordinates[written + c] =
-          static_cast<float>(this->TextureCoordinates[3 * vertex + c]);
-      }
-      planes[written] = static_cast<float>(quad.Plane0);
-      planes[written + 1] = static_cast<float>(quad.Plane1);
-      planes[written + 2] = static_cast<float>(quad.Weight);
+      planes[3 * index] = static_cast<float>(quad.Plane0);
+      planes[3 * index + 1] = static_cast<float>(quad.Plane1);
+      planes[3 * index + 2] = static_cast<float>(quad.Weight);
     }
   }
   assert(index == count);

@@ -7,6 +7,8 @@
 #include "vtkPlane.h"
 #include "vtkPlaneCollection.h"
 
+#include <string>
+
 namespace vtkSliceGeometryPrivate
 {
 bool ReadBoxToWorldMatrix(vtkObject* self, vtkMatrix4x4* matrix, double singularTolerance,
@@ -83,6 +85,37 @@ bool MakeCheckedHalfSpace(vtkObject* self, const Frame& frame, const double orig
     return false;
   }
   h = MakeHalfSpace(frame, origin, unit, size, onPlaneTolerance);
+  return true;
+}
+
+bool AppendClippingHalfSpaces(vtkObject* self, vtkPlaneCollection* planes, const Frame& frame,
+  double size, double onPlaneTolerance, std::vector<HalfSpace>& halfSpaces,
+  std::vector<double>* inputs)
+{
+  if (!planes)
+  {
+    return true;
+  }
+  vtkCollectionSimpleIterator it;
+  planes->InitTraversal(it);
+  int index = 0;
+  while (vtkPlane* plane = planes->GetNextPlane(it))
+  {
+    const double* origin = plane->GetOrigin();
+    const double* normal = plane->GetNormal();
+    const std::string what = "ClippingPlanes plane " + std::to_string(index++);
+    HalfSpace h;
+    if (!MakeCheckedHalfSpace(self, frame, origin, normal, size, onPlaneTolerance, what.c_str(), h))
+    {
+      return false;
+    }
+    halfSpaces.push_back(h);
+    if (inputs)
+    {
+      inputs->insert(inputs->end(), origin, origin + 3);
+      inputs->insert(inputs->end(), normal, normal + 3);
+    }
+  }
   return true;
 }
 

@@ -225,6 +225,13 @@ bool CheckCroppingBox(vtkObject* self, const double crop[6]);
 bool MakeCheckedHalfSpace(vtkObject* self, const Frame& frame, const double origin[3],
   const double normal[3], double size, double onPlaneTolerance, const char* what, HalfSpace& h);
 
+// The half-spaces through each of `planes` (may be null), checked as MakeCheckedHalfSpace()
+// does ("ClippingPlanes plane <index>" naming a bad one), appended to `halfSpaces`; with
+// `inputs`, each plane's origin and normal appended to it too.
+bool AppendClippingHalfSpaces(vtkObject* self, vtkPlaneCollection* planes, const Frame& frame,
+  double size, double onPlaneTolerance, std::vector<HalfSpace>& halfSpaces,
+  std::vector<double>* inputs);
+
 // t, raised to the MTime of the matrix, the plane collection and each of its planes (either may
 // be null).
 vtkMTimeType GetInputsMTime(vtkMTimeType t, vtkMatrix4x4* matrix, vtkPlaneCollection* planes);

@@ -40,13 +40,6 @@ vtkUnstructuredGrid* vtkTetrahedralSliceGeometry::GetInput() const
   return this->Input;
 }
 
-vtkCxxSetSmartPointerMacro(vtkTetrahedralSliceGeometry, BoxToWorldMatrix, vtkMatrix4x4);
-
-vtkMatrix4x4* vtkTetrahedralSliceGeometry::GetBoxToWorldMatrix() const
-{
-  return this->BoxToWorldMatrix;
-}
-
 vtkMTimeType vtkTetrahedralSliceGeometry::GetMTime()
 {
   vtkMTimeType t = this->Superclass::GetMTime();
@@ -54,7 +47,7 @@ vtkMTimeType vtkTetrahedralSliceGeometry::GetMTime()
   {
     t = std::max(t, this->Input->GetMTime());
   }
-  return vtkSliceGeometryPrivate::GetInputsMTime(t, this->BoxToWorldMatrix, nullptr);
+  return t;
 }
 
 double vtkTetrahedralSliceGeometry::GetSliceOffset(int slice) const
@@ -81,32 +74,12 @@ double vtkTetrahedralSliceGeometry::GetSliceArea(int slice) const
   return this->Slices[slice].Area;
 }
 
-void vtkTetrahedralSliceGeometry::Clear()
+void vtkTetrahedralSliceGeometry::ClearOutput()
 {
+  this->Superclass::ClearOutput();
   this->Slices.clear();
-  this->Positions.clear();
-  this->TextureCoordinates.clear();
   this->TriangleIndices.clear();
   this->NumberOfPolygons = 0;
-}
-
-bool vtkTetrahedralSliceGeometry::Update()
-{
-  const vtkMTimeType t = this->GetMTime();
-  if (this->UpdateCount > 0 && t <= this->ComputeTime)
-  {
-    return true;
-  }
-  ++this->UpdateCount;
-  this->ComputeTime = t;
-  this->Clear();
-  if (!this->Compute())
-  {
-    this->Clear();
-    this->ComputeTime = 0; // a failed computation is retried
-    return false;
-  }
-  return true;
 }
 
 // The state of one Compute(): the checked settings, each tetrahedron's vertices and offsets
@@ -132,6 +105,7 @@ struct vtkTetrahedralSliceGeometry::Setup
 
 bool vtkTetrahedralSliceGeometry::Compute()
 {
+  this->ClearOutput();
   Setup s;
   if (!this->CheckInputs(s))
   {
@@ -380,7 +354,6 @@ void vtkTetrahedralSliceGeometry::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SliceNormal: " << this->SliceNormal[0] << ", " << this->SliceNormal[1] << ", "
      << this->SliceNormal[2] << "\n";
   os << indent << "SliceSpacing: " << this->SliceSpacing << "\n";
-  os << indent << "MaximumNumberOfSlices: " << this->MaximumNumberOfSlices << "\n";
   os << indent << "Slices: " << this->Slices.size() << ", polygons " << this->NumberOfPolygons
      << "\n";
 }

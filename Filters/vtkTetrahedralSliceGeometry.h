@@ -33,20 +33,17 @@
 #define vtkTetrahedralSliceGeometry_h
 
 #include "LaminaVolumeSlicingModule.h" // for export macro
-#include "vtkObject.h"
-#include "vtkSmartPointer.h"  // for the inputs
-#include "vtkWrappingHints.h" // for VTK_SIZEHINT
+#include "vtkSliceGeometry.h"
 
 #include <vector> // for the output arrays
 
-class vtkMatrix4x4;
 class vtkUnstructuredGrid;
 
-class LAMINAVOLUMESLICING_EXPORT vtkTetrahedralSliceGeometry : public vtkObject
+class LAMINAVOLUMESLICING_EXPORT vtkTetrahedralSliceGeometry : public vtkSliceGeometry
 {
 public:
   static vtkTetrahedralSliceGeometry* New();
-  vtkTypeMacro(vtkTetrahedralSliceGeometry, vtkObject);
+  vtkTypeMacro(vtkTetrahedralSliceGeometry, vtkSliceGeometry);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
@@ -63,12 +60,6 @@ public:
   ///@}
 
   ///@{
-  /// The affine map from box to world coordinates. Held, not copied. Default nullptr (identity).
-  void SetBoxToWorldMatrix(vtkMatrix4x4* matrix);
-  vtkMatrix4x4* GetBoxToWorldMatrix() const;
-  ///@}
-
-  ///@{
   /// The slicing normal in world coordinates, towards the camera; normalized by Update().
   /// Default is 0, 0, 1.
   vtkSetVector3Macro(SliceNormal, double);
@@ -81,17 +72,8 @@ public:
   vtkGetMacro(SliceSpacing, double);
   ///@}
 
-  ///@{
-  /// The most slice planes Update() will cut. Default is 16384.
-  vtkSetClampMacro(MaximumNumberOfSlices, int, 1, 1 << 24);
-  vtkGetMacro(MaximumNumberOfSlices, int);
-  ///@}
-
   /// Includes the grid's and the matrix's MTime.
   vtkMTimeType GetMTime() override;
-
-  /// Recompute if an input changed. Returns false (with an error) on bad input.
-  bool Update();
 
   ///@{
   /**
@@ -108,22 +90,7 @@ public:
   ///@}
 
   ///@{
-  /**
-   * All vertices of all polygons: world positions (x, y, z) and texture coordinates (s, t, r),
-   * and the triangles (a fan per polygon), three vertex indices each.
-   */
-  vtkIdType GetNumberOfVertices() const
-  {
-    return static_cast<vtkIdType>(this->Positions.size() / 3);
-  }
-  const double* GetPositions() const VTK_SIZEHINT(3 * GetNumberOfVertices())
-  {
-    return this->Positions.data();
-  }
-  const double* GetTextureCoordinates() const VTK_SIZEHINT(3 * GetNumberOfVertices())
-  {
-    return this->TextureCoordinates.data();
-  }
+  /// The triangles of all polygons (a fan per polygon), three vertex indices each.
   vtkIdType GetNumberOfTriangles() const
   {
     return static_cast<vtkIdType>(this->TriangleIndices.size() / 3);
@@ -137,15 +104,12 @@ public:
   /// The number of polygons of the last Update() (triangles and quadrilaterals).
   vtkIdType GetNumberOfPolygons() const { return this->NumberOfPolygons; }
 
-  /// How many times Update() computed.
-  vtkGetMacro(UpdateCount, int);
-
 protected:
   vtkTetrahedralSliceGeometry();
   ~vtkTetrahedralSliceGeometry() override;
 
-  bool Compute();
-  void Clear();
+  bool Compute() override;
+  void ClearOutput() override;
 
   // Compute()'s steps on the state of one computation (defined in the .cxx): the settings and
   // cell types checked, the tetrahedra's offsets and planes collected, then each plane cut.
@@ -155,11 +119,9 @@ protected:
   void CutPlane(Setup& s, size_t p);
 
   vtkSmartPointer<vtkUnstructuredGrid> Input;
-  vtkSmartPointer<vtkMatrix4x4> BoxToWorldMatrix;
   double BoxBounds[6] = { 0.0, 1.0, 0.0, 1.0, 0.0, 1.0 };
   double SliceNormal[3] = { 0.0, 0.0, 1.0 };
   double SliceSpacing = 1.0;
-  int MaximumNumberOfSlices = 16384;
 
   struct Slice
   {
@@ -169,12 +131,8 @@ protected:
     double Area;
   };
   std::vector<Slice> Slices;
-  std::vector<double> Positions;
-  std::vector<double> TextureCoordinates;
   std::vector<vtkIdType> TriangleIndices;
   vtkIdType NumberOfPolygons = 0;
-  int UpdateCount = 0;
-  vtkMTimeType ComputeTime = 0;
 
 private:
   vtkTetrahedralSliceGeometry(const vtkTetrahedralSliceGeometry&) = delete;

@@ -45,7 +45,7 @@ double TwiceSignedArea(const std::vector<Vertex>& polygon, const Vec3& normal)
 #endif
 }
 
-// The state of one InternalUpdate(): the checked inputs, the lattice and the scratch polygons.
+// The state of one Compute(): the checked inputs, the lattice and the scratch polygons.
 struct vtkViewAlignedSliceGeometry::Setup
 {
   bool Empty = false; // nothing to slice (cropped away, flat): a success with no slices
@@ -75,19 +75,6 @@ vtkViewAlignedSliceGeometry::vtkViewAlignedSliceGeometry() = default;
 vtkViewAlignedSliceGeometry::~vtkViewAlignedSliceGeometry() = default;
 
 //------------------------------------------------------------------------------
-vtkCxxSetSmartPointerMacro(vtkViewAlignedSliceGeometry, BoxToWorldMatrix, vtkMatrix4x4);
-vtkCxxSetSmartPointerMacro(vtkViewAlignedSliceGeometry, ClippingPlanes, vtkPlaneCollection);
-
-vtkMatrix4x4* vtkViewAlignedSliceGeometry::GetBoxToWorldMatrix() const
-{
-  return this->BoxToWorldMatrix;
-}
-
-vtkPlaneCollection* vtkViewAlignedSliceGeometry::GetClippingPlanes() const
-{
-  return this->ClippingPlanes;
-}
-
 void vtkViewAlignedSliceGeometry::SetCamera(vtkCamera* camera)
 {
   if (!camera)
@@ -109,42 +96,14 @@ void vtkViewAlignedSliceGeometry::SetCamera(vtkCamera* camera)
 }
 
 //------------------------------------------------------------------------------
-vtkMTimeType vtkViewAlignedSliceGeometry::GetMTime()
-{
-  return GetInputsMTime(this->Superclass::GetMTime(), this->BoxToWorldMatrix, this->ClippingPlanes);
-}
-
-bool vtkViewAlignedSliceGeometry::NeedsUpdate()
-{
-  return this->UpdateCount == 0 || this->GetMTime() > this->UpdateMTime;
-}
-
-bool vtkViewAlignedSliceGeometry::Update()
-{
-  if (!this->NeedsUpdate())
-  {
-    return this->LastUpdateSucceeded;
-  }
-  this->UpdateMTime = this->GetMTime();
-  ++this->UpdateCount;
-  this->LastUpdateSucceeded = this->InternalUpdate();
-  if (!this->LastUpdateSucceeded)
-  {
-    this->ClearOutput();
-  }
-  return this->LastUpdateSucceeded;
-}
-
 void vtkViewAlignedSliceGeometry::ClearOutput()
 {
+  this->Superclass::ClearOutput();
   this->Slices.clear();
-  this->Positions.clear();
-  this->TextureCoordinates.clear();
-  this->TriangleIndices.clear();
 }
 
 //------------------------------------------------------------------------------
-bool vtkViewAlignedSliceGeometry::InternalUpdate()
+bool vtkViewAlignedSliceGeometry::Compute()
 {
   this->ClearOutput();
   Setup s;
@@ -207,23 +166,13 @@ bool vtkViewAlignedSliceGeometry::SetUpBox(Setup& s)
   Vec3& hi = s.Hi;
   lo = { bounds[0], bounds[2], bounds[4] };
   hi = { bounds[1], bounds[3], bounds[5] };
-  if (this->Cropping)
+  if (!this->CropBox(lo.data(), hi.data(), s.Empty))
   {
-    const double* crop = this->CroppingBox;
-    if (!CheckCroppingBox(this, crop))
-    {
-      return false;
-    }
-    for (int a = 0; a < 3; ++a)
-    {
-      lo[a] = std::max(lo[a], crop[2 * a]);
-      hi[a] = std::min(hi[a], crop[2 * a + 1]);
-      if (lo[a] > hi[a])
-      {
-        s.Empty = true;
-        return true; // the cropping box misses the volume: nothing to slice
-      }
-    }
+    return false;
+  }
+  if (s.Empty)
+  {
+    return true; // the cropping box misses the volume: nothing to slice
   }
 
   // The box's world edges; a flat box encloses no volume and has nothing to slice.
@@ -262,34 +211,20 @@ bool vtkViewAlignedSliceGeometry::SetUpHalfSpaces(Setup& s)
   SetCentreWorld(frame, s.M);
 
   // The half-spaces to clip with: the clipping planes, then the near plane.
-  auto addHalfSpace = [&](const double origin[3], const double normal[3], const char* what)
+  if (!AppendClippingHalfSpaces(
+        this, this->ClippingPlanes, frame, s.Size, kOnPlaneTolerance, s.HalfSpaces, nullptr))
+  {
+    return false;
+  }
+  if (this->NearPlaneClipping)
   {
     HalfSpace h;
-    if (!MakeCheckedHalfSpace(this, frame, origin, normal, s.Size, kOnPlaneTolerance, what, h))
+    if (!MakeCheckedHalfSpace(this, frame, this->NearPlaneOrigin, this->NearPlaneNormal, s.Size,
+          kOnPlaneTolerance, "The near plane", h))
     {
       return false;
     }
     s.HalfSpaces.push_back(h);
-    return true;
-  };
-  if (this->ClippingPlanes)
-  {
-    vtkCollectionSimpleIterator it;
-    this->ClippingPlanes->InitTraversal(it);
-    int index = 0;
-    while (vtkPlane* plane = this->ClippingPlanes->GetNextPlane(it))
-    {
-      const std::string what = "ClippingPlanes plane " + std::to_string(index++);
-      if (!addHalfSpace(plane->GetOrigin(), plane->GetNormal(), what.c_str()))
-      {
-        return false;
-      }
-    }
-  }
-  if (this->NearPlaneClipping &&
-    !addHalfSpace(this->NearPlaneOrigin, this->NearPlaneNormal, "The near plane"))
-  {
-    return false;
   }
   return true;
 }
@@ -497,19 +432,7 @@ double vtkViewAlignedSliceGeometry::GetSlicePlaneOffset(int slice) const
 void vtkViewAlignedSliceGeometry::ExpandTriangles(std::vector<float>& positions,
   std::vector<float>& textureCoordinates, const double origin[3]) const
 {
-  const double zero[3] = { 0.0, 0.0, 0.0 };
-  const double* shift = origin ? origin : zero;
-  positions.resize(this->TriangleIndices.size() * 3);
-  textureCoordinates.resize(this->TriangleIndices.size() * 3);
-  for (size_t i = 0; i < this->TriangleIndices.size(); ++i)
-  {
-    const size_t vertex = this->TriangleIndices[i];
-    for (int c = 0; c < 3; ++c)
-    {
-      positions[3 * i + c] = static_cast<float>(this->Positions[3 * vertex + c] - shift[c]);
-      textureCoordinates[3 * i + c] = static_cast<float>(this->TextureCoordinates[3 * vertex + c]);
-    }
-  }
+  this->ExpandVertices(positions, textureCoordinates, origin);
 }
 
 //------------------------------------------------------------------------------
@@ -519,11 +442,6 @@ void vtkViewAlignedSliceGeometry::PrintSelf(ostream& os, vtkIndent indent)
   const double* b = this->BoxBounds;
   os << indent << "BoxBounds: " << b[0] << ", " << b[1] << ", " << b[2] << ", " << b[3] << ", "
      << b[4] << ", " << b[5] << "\n";
-  os << indent << "BoxToWorldMatrix: " << this->BoxToWorldMatrix.GetPointer() << "\n";
-  if (this->BoxToWorldMatrix)
-  {
-    this->BoxToWorldMatrix->PrintSelf(os, indent.GetNextIndent());
-  }
   os << indent << "SliceNormal: " << this->SliceNormal[0] << ", " << this->SliceNormal[1] << ", "
      << this->SliceNormal[2] << "\n";
   os << indent << "SliceSpacing: " << this->SliceSpacing << "\n";
@@ -532,16 +450,5 @@ void vtkViewAlignedSliceGeometry::PrintSelf(ostream& os, vtkIndent indent)
      << this->NearPlaneOrigin[1] << ", " << this->NearPlaneOrigin[2] << "\n";
   os << indent << "NearPlaneNormal: " << this->NearPlaneNormal[0] << ", "
      << this->NearPlaneNormal[1] << ", " << this->NearPlaneNormal[2] << "\n";
-  os << indent << "ClippingPlanes: " << this->ClippingPlanes.GetPointer() << "\n";
-  os << indent << "Cropping: " << (this->Cropping ? "On" : "Off") << "\n";
-  const double* c = this->CroppingBox;
-  os << indent << "CroppingBox: " << c[0] << ", " << c[1] << ", " << c[2] << ", " << c[3] << ", "
-     << c[4] << ", " << c[5] << "\n";
-  os << indent << "MaximumNumberOfSlices: " << this->MaximumNumberOfSlices << "\n";
   os << indent << "NumberOfSlices: " << this->GetNumberOfSlices() << "\n";
-  os << indent << "NumberOfVertices: " << this->GetNumberOfVertices() << "\n";
-  os << indent << "NumberOfTriangles: " << this->GetNumberOfTriangles() << "\n";
-  os << indent << "UpdateCount: " << this->UpdateCount << "\n";
-  os << indent << "LastUpdateSucceeded: " << this->LastUpdateSucceeded << "\n";
-  os << indent << "UpdateMTime: " << this->UpdateMTime << "\n";
 }

@@ -59,26 +59,25 @@
  * varies with depth, bricking (one instance per brick, each with its brick's box and the same
  * lattice, keeps the slices of neighbouring bricks coplanar), VTK's 27-region cropping (only
  * the central sub-box).
+ *
+ * The matrix, the slice limit, the clipping planes, cropping, the vertex and triangle outputs and
+ * Update()'s caching are vtkBoxSliceGeometry's and vtkSliceGeometry's.
  */
 #ifndef vtkViewAlignedSliceGeometry_h
 #define vtkViewAlignedSliceGeometry_h
 
 #include "LaminaVolumeSlicingModule.h" // for export macro
-#include "vtkObject.h"
-#include "vtkSmartPointer.h"  // for the inputs
-#include "vtkWrappingHints.h" // for VTK_SIZEHINT
+#include "vtkBoxSliceGeometry.h"
 
 #include <vector> // for the output arrays
 
 class vtkCamera;
-class vtkMatrix4x4;
-class vtkPlaneCollection;
 
-class LAMINAVOLUMESLICING_EXPORT vtkViewAlignedSliceGeometry : public vtkObject
+class LAMINAVOLUMESLICING_EXPORT vtkViewAlignedSliceGeometry : public vtkBoxSliceGeometry
 {
 public:
   static vtkViewAlignedSliceGeometry* New();
-  vtkTypeMacro(vtkViewAlignedSliceGeometry, vtkObject);
+  vtkTypeMacro(vtkViewAlignedSliceGeometry, vtkBoxSliceGeometry);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
@@ -88,15 +87,6 @@ public:
    */
   vtkSetVector6Macro(BoxBounds, double);
   vtkGetVector6Macro(BoxBounds, double);
-  ///@}
-
-  ///@{
-  /**
-   * The affine map from box to world coordinates (last row 0 0 0 1, non-singular). Held, not
-   * copied: changing the matrix later is seen by Update(). Default is nullptr (the identity).
-   */
-  void SetBoxToWorldMatrix(vtkMatrix4x4* matrix);
-  vtkMatrix4x4* GetBoxToWorldMatrix() const;
   ///@}
 
   ///@{
@@ -139,51 +129,6 @@ public:
 
   ///@{
   /**
-   * World-space clipping planes (VTK's convention: (x - origin).normal >= 0 is kept). Held, not
-   * copied; the planes' own changes are seen by Update(). Default is nullptr (none).
-   */
-  void SetClippingPlanes(vtkPlaneCollection* planes);
-  vtkPlaneCollection* GetClippingPlanes() const;
-  ///@}
-
-  ///@{
-  /**
-   * Cropping: when on, the slices cover only BoxBounds ∩ CroppingBox (box coordinates, same
-   * layout as BoxBounds); texture coordinates stay normalized over BoxBounds. An empty
-   * intersection yields no slices. Default is off and 0, 1, 0, 1, 0, 1.
-   */
-  vtkSetMacro(Cropping, bool);
-  vtkGetMacro(Cropping, bool);
-  vtkBooleanMacro(Cropping, bool);
-  vtkSetVector6Macro(CroppingBox, double);
-  vtkGetVector6Macro(CroppingBox, double);
-  ///@}
-
-  ///@{
-  /**
-   * The most slice planes Update() will cut; more is reported as an error instead of being
-   * allocated. Default is 16384.
-   */
-  vtkSetClampMacro(MaximumNumberOfSlices, int, 1, 1 << 24);
-  vtkGetMacro(MaximumNumberOfSlices, int);
-  ///@}
-
-  /// Includes the MTime of the matrix, the plane collection and each of its planes.
-  vtkMTimeType GetMTime() override;
-
-  /**
-   * Recompute the slices if an input changed since the last computation. Returns true on
-   * success (also when there is nothing to slice: a flat box, everything clipped away); false
-   * with an error naming the input on bad input, with the output emptied. When nothing changed
-   * it returns the last computation's result without computing (nor reporting) again.
-   */
-  bool Update();
-
-  /// How many times Update() computed the slices (failed computations included).
-  vtkGetMacro(UpdateCount, int);
-
-  ///@{
-  /**
    * The slices of the last Update(), back to front. Slice i has GetSliceNumberOfVertices(i)
    * vertices starting at vertex GetSliceVertexOffset(i), lies on lattice plane
    * k = GetSlicePlaneIndex(i) and at plane offset x.n = GetSlicePlaneOffset(i) = k * spacing.
@@ -195,40 +140,6 @@ public:
   int GetSliceNumberOfVertices(int slice) const;
   long long GetSlicePlaneIndex(int slice) const;
   double GetSlicePlaneOffset(int slice) const;
-  ///@}
-
-  ///@{
-  /**
-   * All vertices of all slices: GetNumberOfVertices() world positions (x, y, z) and texture
-   * coordinates (s, t, r), flat, in slice order and counter-clockwise within a slice.
-   */
-  vtkIdType GetNumberOfVertices() const
-  {
-    return static_cast<vtkIdType>(this->Positions.size() / 3);
-  }
-  const double* GetPositions() const VTK_SIZEHINT(3 * GetNumberOfVertices())
-  {
-    return this->Positions.data();
-  }
-  const double* GetTextureCoordinates() const VTK_SIZEHINT(3 * GetNumberOfVertices())
-  {
-    return this->TextureCoordinates.data();
-  }
-  ///@}
-
-  ///@{
-  /**
-   * The slices as a flat triangle list, back to front: each polygon fanned from its first
-   * vertex, 3 vertex indices per triangle, counter-clockwise seen from the camera.
-   */
-  vtkIdType GetNumberOfTriangles() const
-  {
-    return static_cast<vtkIdType>(this->TriangleIndices.size() / 3);
-  }
-  const unsigned int* GetTriangleIndices() const VTK_SIZEHINT(3 * GetNumberOfTriangles())
-  {
-    return this->TriangleIndices.data();
-  }
   ///@}
 
   /**
@@ -244,11 +155,10 @@ protected:
   vtkViewAlignedSliceGeometry();
   ~vtkViewAlignedSliceGeometry() override;
 
-  bool NeedsUpdate();
-  bool InternalUpdate();
-  void ClearOutput();
+  bool Compute() override;
+  void ClearOutput() override;
 
-  // InternalUpdate()'s steps, in its order, on the state of one computation (defined in the
+  // Compute()'s steps, in its order, on the state of one computation (defined in the
   // .cxx): the inputs checked and the (cropped) box, the centre and the half-spaces, the lattice
   // planes, corners and in-plane basis, then each plane's polygon cut, clipped and appended.
   struct Setup;
@@ -258,16 +168,11 @@ protected:
   void CutSlice(Setup& s, long long j);
 
   double BoxBounds[6] = { 0.0, 1.0, 0.0, 1.0, 0.0, 1.0 };
-  vtkSmartPointer<vtkMatrix4x4> BoxToWorldMatrix;
   double SliceNormal[3] = { 0.0, 0.0, 1.0 };
   double SliceSpacing = 1.0;
   bool NearPlaneClipping = false;
   double NearPlaneOrigin[3] = { 0.0, 0.0, 0.0 };
   double NearPlaneNormal[3] = { 0.0, 0.0, -1.0 };
-  vtkSmartPointer<vtkPlaneCollection> ClippingPlanes;
-  bool Cropping = false;
-  double CroppingBox[6] = { 0.0, 1.0, 0.0, 1.0, 0.0, 1.0 };
-  int MaximumNumberOfSlices = 16384;
 
   struct Slice
   {
@@ -277,12 +182,6 @@ protected:
     double PlaneOffset;
   };
   std::vector<Slice> Slices;
-  std::vector<double> Positions;
-  std::vector<double> TextureCoordinates;
-  std::vector<unsigned int> TriangleIndices;
-  int UpdateCount = 0;
-  bool LastUpdateSucceeded = false;
-  vtkMTimeType UpdateMTime = 0; // the inputs' MTime the output was computed from
 
 private:
   vtkViewAlignedSliceGeometry(const vtkViewAlignedSliceGeometry&) = delete;

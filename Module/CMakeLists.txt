@@ -3,6 +3,7 @@
 
 set(lamina_filters_classes
   vtkAxisAlignedSliceGeometry
+  vtkBoxSliceGeometry
   vtkLaminaImageCompare
   vtkLaminaImageIO
   vtkMarschnerLobbSource
@@ -10,6 +11,7 @@ set(lamina_filters_classes
   vtkRegionOfInterestSurface
   vtkScalarTextureEncoder
   vtkSliceCountEstimator
+  vtkSliceGeometry
   vtkTetrahedralSliceGeometry
   vtkTransferFunctionAdaptor
   vtkViewAlignedSliceGeometry
