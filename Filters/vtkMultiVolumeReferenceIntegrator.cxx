@@ -404,7 +404,7 @@ vtkMultiVolumeReferenceIntegrator::~vtkMultiVolumeReferenceIntegrator() = defaul
 void vtkMultiVolumeReferenceIntegrator::AddVolume(
   vtkImageData* image, vtkVolumeProperty* property, vtkMatrix4x4* matrix)
 {
-  this->Volumes.push_back({ image, property, matrix });
+  this->Volumes.push_back({ image, property, matrix, nullptr });
   this->Modified();
 }
 
@@ -424,20 +424,6 @@ void vtkMultiVolumeReferenceIntegrator::RemoveAllVolumes()
 {
   this->Volumes.clear();
   this->Modified();
-}
-
-void vtkMultiVolumeReferenceIntegrator::SetCamera(vtkCamera* camera)
-{
-  if (this->Camera != camera)
-  {
-    this->Camera = camera;
-    this->Modified();
-  }
-}
-
-vtkCamera* vtkMultiVolumeReferenceIntegrator::GetCamera()
-{
-  return this->Camera;
 }
 
 vtkImageData* vtkMultiVolumeReferenceIntegrator::GetOutput()

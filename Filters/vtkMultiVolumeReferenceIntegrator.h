@@ -28,13 +28,13 @@
 #define vtkMultiVolumeReferenceIntegrator_h
 
 #include "LaminaVolumeSlicingModule.h" // for export macro
+#include "vtkCamera.h"                 // for the smart-pointer Set/Get macros
 #include "vtkNew.h"                    // for the output
 #include "vtkObject.h"
 #include "vtkSmartPointer.h" // for the inputs
 
 #include <vector> // for the inputs
 
-class vtkCamera;
 class vtkDataSet;
 class vtkImageData;
 class vtkMatrix4x4;
@@ -59,8 +59,8 @@ public:
 
   ///@{
   /// The camera. Default nullptr (Render() reports an error).
-  void SetCamera(vtkCamera* camera);
-  vtkCamera* GetCamera();
+  vtkSetSmartPointerMacro(Camera, vtkCamera);
+  vtkGetSmartPointerMacro(Camera, vtkCamera);
   ///@}
 
   ///@{

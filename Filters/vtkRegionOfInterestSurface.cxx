@@ -202,14 +202,7 @@ vtkRegionOfInterestSurface::vtkRegionOfInterestSurface() = default;
 vtkRegionOfInterestSurface::~vtkRegionOfInterestSurface() = default;
 
 //------------------------------------------------------------------------------
-void vtkRegionOfInterestSurface::SetRegion(vtkDataSet* region)
-{
-  if (this->Region != region)
-  {
-    this->Region = region;
-    this->Modified();
-  }
-}
+vtkCxxSetSmartPointerMacro(vtkRegionOfInterestSurface, Region, vtkDataSet);
 
 vtkDataSet* vtkRegionOfInterestSurface::GetRegion() const
 {

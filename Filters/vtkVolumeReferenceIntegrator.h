@@ -150,18 +150,18 @@
 #define vtkVolumeReferenceIntegrator_h
 
 #include "LaminaVolumeSlicingModule.h" // For export macro
+#include "vtkCamera.h"                 // for the smart-pointer Set/Get macros
+#include "vtkDataSet.h"                // for the smart-pointer Set/Get macros
+#include "vtkLightCollection.h"        // for the smart-pointer Set/Get macros
+#include "vtkMatrix4x4.h"              // for the smart-pointer Set/Get macros
 #include "vtkNew.h"                    // For vtkNew
 #include "vtkObject.h"
-#include "vtkSmartPointer.h" // For vtkSmartPointer
+#include "vtkSmartPointer.h"   // For vtkSmartPointer
+#include "vtkVolumeProperty.h" // for the smart-pointer Set/Get macros
 
-class vtkCamera;
-class vtkDataSet;
 class vtkRegionOfInterestSurface;
 class vtkImageData;
 class vtkImplicitFunction;
-class vtkLightCollection;
-class vtkMatrix4x4;
-class vtkVolumeProperty;
 
 class LAMINAVOLUMESLICING_EXPORT vtkVolumeReferenceIntegrator : public vtkObject
 {
@@ -210,8 +210,8 @@ public:
    * functions, unit distances and ComponentWeight (see the class description). Default: nullptr
    * (Render() reports an error).
    */
-  void SetVolumeProperty(vtkVolumeProperty* property);
-  vtkVolumeProperty* GetVolumeProperty();
+  vtkSetSmartPointerMacro(VolumeProperty, vtkVolumeProperty);
+  vtkGetSmartPointerMacro(VolumeProperty, vtkVolumeProperty);
   ///@}
 
   ///@{
@@ -220,8 +220,8 @@ public:
    * is referenced, not copied: later changes to it are seen by the next Render(). Default:
    * nullptr, meaning identity.
    */
-  void SetVolumeMatrix(vtkMatrix4x4* matrix);
-  vtkMatrix4x4* GetVolumeMatrix();
+  vtkSetSmartPointerMacro(VolumeMatrix, vtkMatrix4x4);
+  vtkGetSmartPointerMacro(VolumeMatrix, vtkMatrix4x4);
   ///@}
 
   ///@{
@@ -232,16 +232,16 @@ public:
    * crossing where a ray enters a part). Default: nullptr (the whole volume). A region
    * vtkRegionOfInterestSurface rejects is an error of Render().
    */
-  void SetRegionOfInterest(vtkDataSet* region);
-  vtkDataSet* GetRegionOfInterest();
+  vtkSetSmartPointerMacro(RegionOfInterest, vtkDataSet);
+  vtkGetSmartPointerMacro(RegionOfInterest, vtkDataSet);
   ///@}
 
   ///@{
   /**
    * Set/Get the camera. Default: nullptr (Render() reports an error).
    */
-  void SetCamera(vtkCamera* camera);
-  vtkCamera* GetCamera();
+  vtkSetSmartPointerMacro(Camera, vtkCamera);
+  vtkGetSmartPointerMacro(Camera, vtkCamera);
   ///@}
 
   ///@{
@@ -254,8 +254,8 @@ public:
    * has none: one white headlight of intensity 1. An empty collection leaves only the ambient
    * term.
    */
-  void SetLights(vtkLightCollection* lights);
-  vtkLightCollection* GetLights();
+  vtkSetSmartPointerMacro(Lights, vtkLightCollection);
+  vtkGetSmartPointerMacro(Lights, vtkLightCollection);
   ///@}
 
   ///@{
