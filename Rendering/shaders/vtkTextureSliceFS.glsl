@@ -370,18 +370,14 @@ vec3 textureStep(vec3 ray)
   return texScale * toBox(ray);
 }
 
-void main()
+// This fragment's slab along the slice normal: the half-way planes to the slice's neighbours,
+// clamped to the pixel's chord, [lower, upper] (d: the slice's own offset, snapped to its lattice
+// plane with several regions). The front-most slice a ray meets before the near plane stands
+// for the rest of the chord up to it (the slice beyond cannot be drawn). Discards a fragment
+// whose slab is empty or which the near plane clips.
+void clampSlab(vec4 chord, vec3 ray, inout float d, out float lower, out float upper)
 {
-  vec4 chord = texelFetch(chords, ivec2(gl_FragCoord.xy), 0);
-  if (chord.a == 0.0)
-  {
-    discard; // the ray misses the volume here, or geometry hides it
-  }
-  // This slice's slab clamped to the chord. The front-most slice a ray meets before the near
-  // plane stands for the rest of the chord up to it (the slice beyond cannot be drawn).
-  float d = dot(positionMC, sliceNormalWC);
   float cosine = chord.z; // < 0: the ray goes against the normal
-  vec3 ray = parallelProjection != 0 ? viewDirectionWC : normalize(positionMC - eyeWC);
 #ifdef LAMINA_AXIS_ALIGNED
   // The quad's slab, extended to the chord's end where no quad lies beyond it on this ray: past
   // the first or last quad of the stack, or where the neighbour towards the eye is cut away by
@@ -390,8 +386,8 @@ void main()
   findPixelRay();
   d = latticePlane(d); // the same plane, whatever the triangle's rounding
 #endif
-  float lower = max(d - 0.5 * sliceSpacing, chord.x);
-  float upper = min(d + 0.5 * sliceSpacing, chord.y);
+  lower = max(d - 0.5 * sliceSpacing, chord.x);
+  upper = min(d + 0.5 * sliceSpacing, chord.y);
   if (d < quadRange.x + 0.5 * sliceSpacing)
   {
     lower = chord.x;
@@ -437,8 +433,8 @@ void main()
   {
     discard;
   }
-  float lower = max(d - 0.5 * sliceSpacing, chord.x);
-  float upper = d + sliceSpacing > nearLimit ? chord.y : min(d + 0.5 * sliceSpacing, chord.y);
+  lower = max(d - 0.5 * sliceSpacing, chord.x);
+  upper = d + sliceSpacing > nearLimit ? chord.y : min(d + 0.5 * sliceSpacing, chord.y);
 #endif
 #ifdef LAMINA_REGION_OF_INTEREST
   if (!clampToRegion(lower, upper))
@@ -450,52 +446,82 @@ void main()
   {
     discard;
   }
-  float segment = (upper - lower) / max(abs(cosine), 1e-6);
-  float tUpper = (upper - d) / cosine;
-  float tLower = (lower - d) / cosine;
-
-  vec3 texStep = textureStep(ray);
+}
 
 #ifdef LAMINA_ISOSURFACE
-  // Every crossing of an iso value inside this slab, located by root refinement between the
-  // slab's ends (never snapped to a slice), composited front to back with the iso value's colour
-  // and opacity (VTK's isosurface blend: no opacity correction). The slabs tile the chord, so
-  // each crossing along the ray is found once; the entry point is not a crossing. The second
-  // output holds the view depth of the front-most crossing (blended with MIN).
+#ifdef LAMINA_REGIONS
+// The slab [tFront, tBack] (as in one texture) clamped to where this brick's texture holds the
+// field (the whole chord when the volume is one brick); the caller counts only crossings inside
+// this fragment's region, so each is composited once, by the region that holds it.
+void clampToBrick(float d, float cosine, float lower, float upper, out float tFront, out float tBack)
+{
+  vec3 p = toBox(pixelOrigin) + vec3(0.5);
+  vec3 r = toBox(pixelRay);
+  float t0 = -1e30, t1 = 1e30;
+  for (int i = 0; i < 3; ++i)
+  {
+    if (abs(r[i]) > 1e-12)
+    {
+      float ta = (brickLow[i] - p[i]) / r[i];
+      float tb = (brickHigh[i] - p[i]) / r[i];
+      t0 = max(t0, min(ta, tb));
+      t1 = min(t1, max(ta, tb));
+    }
+  }
+  float dOrigin = dot(pixelOrigin, sliceNormalWC);
+  float rate = dot(pixelRay, sliceNormalWC);
+  float o0 = dOrigin + t0 * rate, o1 = dOrigin + t1 * rate;
+  float validLower = max(lower, min(o0, o1));
+  float validUpper = min(upper, max(o0, o1));
+  if (!(validLower < validUpper))
+  {
+    discard;
+  }
+  float tUpper = (validUpper - d) / cosine;
+  float tLower = (validLower - d) / cosine;
+  tFront = min(tUpper, tLower);
+  tBack = max(tUpper, tLower);
+}
+#endif
+
+// The ray parameter of iso value v's crossing between tFront and tBack (fa, fb: the field minus v
+// there, of opposite signs), by isoRefinements steps of the Illinois method.
+float refineCrossing(vec3 texStep, float v, float tFront, float tBack, float fa, float fb)
+{
+  float a = tFront, b = tBack;
+  for (int k = 0; k < isoRefinements; ++k)
+  {
+    float t = (a * fb - b * fa) / (fb - fa);
+    float ft = sampleVolume(texCoord + texStep * t, false).r - v;
+    if ((ft >= 0.0) == (fa >= 0.0))
+    {
+      a = t;
+      fa = ft;
+      fb *= 0.5;
+    }
+    else
+    {
+      b = t;
+      fb = ft;
+      fa *= 0.5;
+    }
+  }
+  return clamp((a * fb - b * fa) / (fb - fa), tFront, tBack);
+}
+
+// Every crossing of an iso value inside this slab, located by root refinement between the slab's
+// ends (never snapped to a slice), composited front to back with the iso value's colour and
+// opacity (VTK's isosurface blend: no opacity correction). The slabs tile the chord, so each
+// crossing along the ray is found once; the entry point is not a crossing. The second output
+// holds the view depth of the front-most crossing (blended with MIN).
+void isosurfaceSlab(float d, float cosine, float lower, float upper, vec3 ray, vec3 texStep)
+{
+  float tUpper = (upper - d) / cosine;
+  float tLower = (lower - d) / cosine;
   float tFront = min(tUpper, tLower);
   float tBack = max(tUpper, tLower);
 #ifdef LAMINA_REGIONS
-  // The slab (as in one texture) clamped to where this brick's texture holds the field (the
-  // whole chord when the volume is one brick); below, only crossings inside this fragment's
-  // region count, so each is composited once, by the region that holds it.
-  {
-    vec3 p = toBox(pixelOrigin) + vec3(0.5);
-    vec3 r = toBox(pixelRay);
-    float t0 = -1e30, t1 = 1e30;
-    for (int i = 0; i < 3; ++i)
-    {
-      if (abs(r[i]) > 1e-12)
-      {
-        float ta = (brickLow[i] - p[i]) / r[i];
-        float tb = (brickHigh[i] - p[i]) / r[i];
-        t0 = max(t0, min(ta, tb));
-        t1 = min(t1, max(ta, tb));
-      }
-    }
-    float dOrigin = dot(pixelOrigin, sliceNormalWC);
-    float rate = dot(pixelRay, sliceNormalWC);
-    float o0 = dOrigin + t0 * rate, o1 = dOrigin + t1 * rate;
-    float validLower = max(lower, min(o0, o1));
-    float validUpper = min(upper, max(o0, o1));
-    if (!(validLower < validUpper))
-    {
-      discard;
-    }
-    tUpper = (validUpper - d) / cosine;
-    tLower = (validLower - d) / cosine;
-    tFront = min(tUpper, tLower);
-    tBack = max(tUpper, tLower);
-  }
+  clampToBrick(d, cosine, lower, upper, tFront, tBack);
 #endif
   float sFront = sampleVolume(texCoord + texStep * tFront, false).r;
   float sBack = sampleVolume(texCoord + texStep * tBack, false).r;
@@ -511,25 +537,7 @@ void main()
     float v = i < numberOfIsoValues ? isoValues[i] : 0.0;
     if (i < numberOfIsoValues && (sFront >= v) != (sBack >= v))
     {
-      float a = tFront, b = tBack, fa = sFront - v, fb = sBack - v;
-      for (int k = 0; k < isoRefinements; ++k)
-      {
-        float t = (a * fb - b * fa) / (fb - fa);
-        float ft = sampleVolume(texCoord + texStep * t, false).r - v;
-        if ((ft >= 0.0) == (fa >= 0.0))
-        {
-          a = t;
-          fa = ft;
-          fb *= 0.5;
-        }
-        else
-        {
-          b = t;
-          fb = ft;
-          fa *= 0.5;
-        }
-      }
-      float t = clamp((a * fb - b * fa) / (fb - fa), tFront, tBack);
+      float t = refineCrossing(texStep, v, tFront, tBack, sFront - v, sBack - v);
 #ifdef LAMINA_REGIONS
       if (!inRegion(d + t * cosine))
       {
@@ -568,34 +576,93 @@ void main()
   }
   gl_FragData[0] = surfaces;
   gl_FragData[1] = vec4(dot(positionMC + ray * firstCrossing - eyeWC, viewDirectionWC), 0.0, 0.0, 1.0);
+}
+#endif
+
+// Maximum (sign 1) or minimum (sign -1) intensity: the extreme along the slab, from several
+// samples across it, in .r (negated for the minimum).
+void extremeSlab(float sign, float tUpper, float tLower, float upper, float lower, vec3 texStep)
+{
+  float best = -1e30;
+  for (int i = 0; i < extremeSamples; ++i)
+  {
+    float t = mix(tUpper, tLower, (float(i) + 0.5) / float(extremeSamples));
+#ifdef LAMINA_REGIONS
+    if (!inRegion(mix(upper, lower, (float(i) + 0.5) / float(extremeSamples))))
+    {
+      continue;
+    }
+#endif
+    float s = sampleVolume(texCoord + texStep * t, false).r;
+    if (!(isnan(s) || isinf(s)))
+    {
+      best = max(best, sign * s);
+    }
+  }
+  if (best <= -1e30)
+  {
+    discard;
+  }
+  gl_FragData[0] = vec4(best, 0.0, 0.0, 1.0);
+}
+
+// The composite slab of colour c (the sample v's, at tHere) over its segment (world length),
+// premultiplied.
+vec4 compositeSlab(vec4 c, float v, float tHere, float tUpper, float tLower, float segment, vec3 texStep)
+{
+#ifdef LAMINA_PREINTEGRATION
+  // The slab as two segments along which the scalar runs linearly: from its front to the
+  // slice's own sample and from there to its back (the ends sampled on the pixel's ray, so
+  // neighbouring slabs share them), each looked up in the pre-integrated table, taken from the
+  // table's segment length to its own (exact for a constant scalar) and composited front to
+  // back. The middle sample costs no fetch (the slice reads it anyway) and finds the bends
+  // of the field inside the slab one segment would miss (a peak crossed and left).
+  float tF = min(tUpper, tLower), tB = max(tUpper, tLower);
+  float sFront = sampleVolume(texCoord + texStep * tF, false).r;
+  float sBack = sampleVolume(texCoord + texStep * tB, false).r;
+  if (isnan(sFront) || isinf(sFront) || isnan(sBack) || isinf(sBack))
+  {
+    discard; // non-finite voxels are transparent
+  }
+  float w = tB > tF ? (tHere - tF) / (tB - tF) : 0.5; // the front segment's share
+  vec4 front = overSegment(
+    texture(preIntegratedTable, vec2(sFront, v) * valueToPreTable.x + valueToPreTable.y),
+    w * segment / preIntegrationLength);
+  vec4 back = overSegment(
+    texture(preIntegratedTable, vec2(v, sBack) * valueToPreTable.x + valueToPreTable.y),
+    (1.0 - w) * segment / preIntegrationLength);
+  return front + (1.0 - front.a) * back;
+#else
+  return overSegment(c, segment / unitDistance);
+#endif
+}
+
+void main()
+{
+  vec4 chord = texelFetch(chords, ivec2(gl_FragCoord.xy), 0);
+  if (chord.a == 0.0)
+  {
+    discard; // the ray misses the volume here, or geometry hides it
+  }
+  float d = dot(positionMC, sliceNormalWC);
+  float cosine = chord.z; // < 0: the ray goes against the normal
+  vec3 ray = parallelProjection != 0 ? viewDirectionWC : normalize(positionMC - eyeWC);
+  float lower, upper;
+  clampSlab(chord, ray, d, lower, upper);
+  float segment = (upper - lower) / max(abs(cosine), 1e-6);
+  float tUpper = (upper - d) / cosine;
+  float tLower = (lower - d) / cosine;
+
+  vec3 texStep = textureStep(ray);
+
+#ifdef LAMINA_ISOSURFACE
+  isosurfaceSlab(d, cosine, lower, upper, ray, texStep);
   return;
 #endif
 
   if (blendMode == 1 || blendMode == 2)
   {
-    // The extreme along the slab, from several samples across it.
-    float sign = blendMode == 1 ? 1.0 : -1.0;
-    float best = -1e30;
-    for (int i = 0; i < extremeSamples; ++i)
-    {
-      float t = mix(tUpper, tLower, (float(i) + 0.5) / float(extremeSamples));
-#ifdef LAMINA_REGIONS
-      if (!inRegion(mix(upper, lower, (float(i) + 0.5) / float(extremeSamples))))
-      {
-        continue;
-      }
-#endif
-      float s = sampleVolume(texCoord + texStep * t, false).r;
-      if (!(isnan(s) || isinf(s)))
-      {
-        best = max(best, sign * s);
-      }
-    }
-    if (best <= -1e30)
-    {
-      discard;
-    }
-    gl_FragData[0] = vec4(best, 0.0, 0.0, 1.0);
+    extremeSlab(blendMode == 1 ? 1.0 : -1.0, tUpper, tLower, upper, lower, texStep);
     return;
   }
   // The sample: at the fragment when it lies inside the chord, else at the chord's nearest end
@@ -625,31 +692,7 @@ void main()
 
   if (blendMode == 0)
   {
-#ifdef LAMINA_PREINTEGRATION
-    // The slab as two segments along which the scalar runs linearly: from its front to the
-    // slice's own sample and from there to its back (the ends sampled on the pixel's ray, so
-    // neighbouring slabs share them), each looked up in the pre-integrated table, taken from the
-    // table's segment length to its own (exact for a constant scalar) and composited front to
-    // back. The middle sample costs no fetch (the slice reads it anyway) and finds the bends
-    // of the field inside the slab one segment would miss (a peak crossed and left).
-    float tF = min(tUpper, tLower), tB = max(tUpper, tLower);
-    float sFront = sampleVolume(texCoord + texStep * tF, false).r;
-    float sBack = sampleVolume(texCoord + texStep * tB, false).r;
-    if (isnan(sFront) || isinf(sFront) || isnan(sBack) || isinf(sBack))
-    {
-      discard; // non-finite voxels are transparent
-    }
-    float w = tB > tF ? (tHere - tF) / (tB - tF) : 0.5; // the front segment's share
-    vec4 front = overSegment(
-      texture(preIntegratedTable, vec2(sFront, v) * valueToPreTable.x + valueToPreTable.y),
-      w * segment / preIntegrationLength);
-    vec4 back = overSegment(
-      texture(preIntegratedTable, vec2(v, sBack) * valueToPreTable.x + valueToPreTable.y),
-      (1.0 - w) * segment / preIntegrationLength);
-    vec4 slab = front + (1.0 - front.a) * back;
-#else
-    vec4 slab = overSegment(c, segment / unitDistance);
-#endif
+    vec4 slab = compositeSlab(c, v, tHere, tUpper, tLower, segment, texStep);
 #ifdef LAMINA_GRADIENTS
     float goFactor;
     slab = shadeSample(slab, texCoord + texStep * tHere, positionMC + ray * tHere, ray, goFactor);
