@@ -113,7 +113,6 @@ public:
 };
 vtkStandardNewMacro(RadiusField);
 
-
 //------------------------------------------------------------------------------
 void Report(const char* name, double value)
 {
@@ -387,8 +386,8 @@ vtkSmartPointer<vtkImageData> MakeMultiImage(const int dims[3], const double spa
 }
 
 // Constant opacity / colour functions of one component of a property.
-void SetComponentFunctions(vtkVolumeProperty* prop, int comp, double alpha, const double rgb[3],
-  double unit, double weight)
+void SetComponentFunctions(
+  vtkVolumeProperty* prop, int comp, double alpha, const double rgb[3], double unit, double weight)
 {
   vtkNew<vtkPiecewiseFunction> pwf;
   pwf->AddPoint(-10.0, alpha);
@@ -412,24 +411,198 @@ vtkSmartPointer<vtkVolumeReferenceIntegrator> MakeIntegrator(
   ri->SetImageSize(w, h);
   return ri;
 }
-} // namespace
 
-//------------------------------------------------------------------------------
-// 1. Homogeneous box: alpha = 1 - exp(-mu L) with the exact chord length L.
-TEST(ReferenceIntegrator, HomogeneousBoxChords)
+// The same with the image as its input.
+vtkSmartPointer<vtkVolumeReferenceIntegrator> MakeIntegrator(
+  vtkVolumeProperty* prop, vtkCamera* cam, int w, int h, vtkImageData* input)
 {
-  const int dims[3] = { 6, 6, 6 };
-  const double sp[3] = { 0.2, 0.2, 0.2 };
-  const double org[3] = { 0.0, 0.0, 0.0 };
-  const double box[6] = { 0.0, 1.0, 0.0, 1.0, 0.0, 1.0 };
-  auto img = MakeImage(dims, sp, org, [](double, double, double) { return 1.0; });
-  const double color[3] = { 0.2, 0.5, 0.8 };
+  auto ri = MakeIntegrator(prop, cam, w, h);
+  ri->SetInputData(input);
+  return ri;
+}
+
+// A property of constant colour c: the opacity nodes `alpha`, the colour given at the first and
+// the last of their scalars.
+vtkSmartPointer<vtkVolumeProperty> ConstantColourProperty(
+  const std::vector<std::pair<double, double>>& alpha, const double c[3], double unit, bool linear)
+{
+  const double lo = alpha.front().first;
+  const double hi = alpha.back().first;
+  return MakeProperty(alpha, { { lo, c[0], c[1], c[2] }, { hi, c[0], c[1], c[2] } }, unit, linear);
+}
+
+// e = (c a, a): the premultiplied colour of opacity a.
+void Premultiply(const double c[3], double a, double e[4])
+{
+  for (int k = 0; k < 3; ++k)
+  {
+    e[k] = c[k] * a;
+  }
+  e[3] = a;
+}
+
+// The largest |px[k] - e[k]| over the four components.
+double PixelError(const double* px, const double e[4])
+{
+  double err = 0.0;
+  for (int k = 0; k < 4; ++k)
+  {
+    err = std::max(err, std::fabs(px[k] - e[k]));
+  }
+  return err;
+}
+
+// The largest error of a w x h picture against its expectation: expected(i, j, e) fills e
+// (zero on entry) with pixel (i, j)'s expected RGBA, or returns false where the pixel is not
+// compared.
+double PictureError(
+  vtkImageData* out, int w, int h, const std::function<bool(int, int, double[4])>& expected)
+{
+  double maxErr = 0.0;
+  for (int j = 0; j < h; ++j)
+  {
+    for (int i = 0; i < w; ++i)
+    {
+      double e[4] = { 0.0, 0.0, 0.0, 0.0 };
+      if (expected(i, j, e))
+      {
+        maxErr = std::max(maxErr, PixelError(Pixel(out, i, j), e));
+      }
+    }
+  }
+  return maxErr;
+}
+
+// PictureError of cam's picture of a box: a pixel whose ray misses the box is expected
+// transparent; for the others expected(ray, tin, tout, e) fills e (zero on entry) from the chord.
+double ChordPictureError(vtkImageData* out, vtkCamera* cam, int w, int h, const double box[6],
+  const std::function<void(const Ray&, double, double, double[4])>& expected)
+{
+  return PictureError(out, w, h,
+    [&](int i, int j, double e[4])
+    {
+      const Ray r = PixelRay(cam, i, j, w, h);
+      double tin;
+      double tout;
+      if (BoxChord(r, box, tin, tout))
+      {
+        expected(r, tin, tout, e);
+      }
+      return true;
+    });
+}
+
+// The length of the ray's chord through the box, 0 where it misses.
+double ChordLength(const Ray& r, const double box[6])
+{
+  double tin;
+  double tout;
+  return BoxChord(r, box, tin, tout) ? tout - tin : 0.0;
+}
+
+// The ray's closest approach to `centre`: its parameter t0 and the squared distance b2 there.
+void ClosestApproach(const Ray& r, const double centre[3], double& t0, double& b2)
+{
+  t0 = 0.0;
+  for (int k = 0; k < 3; ++k)
+  {
+    t0 += (centre[k] - r.O[k]) * r.D[k];
+  }
+  b2 = 0.0;
+  for (int k = 0; k < 3; ++k)
+  {
+    const double q = r.O[k] + t0 * r.D[k] - centre[k];
+    b2 += q * q;
+  }
+}
+
+// Checks a picture of the box with alpha = 1 - exp(-mu L) over the exact chord L and colour
+// c alpha: the pixels whose ray misses the box (grown by 1e-9) must be exactly 0 (asserted;
+// call inside ASSERT_NO_FATAL_FAILURE) and are counted in `missed`; for the others hit(err) is
+// given the pixel's largest error.
+void CheckBoxChordPicture(vtkImageData* out, vtkCamera* cam, int w, int h, const double box[6],
+  double mu, const double c[3], int& missed, const std::function<void(double)>& hit)
+{
+  for (int j = 0; j < h; ++j)
+  {
+    for (int i = 0; i < w; ++i)
+    {
+      const Ray r = PixelRay(cam, i, j, w, h);
+      const double* px = Pixel(out, i, j);
+      double tin;
+      double tout;
+      if (!BoxChord(r, box, tin, tout, 1e-9))
+      {
+        ++missed;
+        for (int k = 0; k < 4; ++k)
+        {
+          ASSERT_EQ(px[k], 0.0) << "pixel " << i << "," << j << " misses the box";
+        }
+        continue;
+      }
+      double e[4];
+      Premultiply(c, -std::expm1(-mu * ChordLength(r, box)), e);
+      hit(PixelError(px, e));
+    }
+  }
+}
+
+// What Render() must do with a bad input: fail with one error naming `keyword`, leaving the
+// output (its time and its pixels, `before`) untouched.
+void ExpectRenderError(vtkVolumeReferenceIntegrator* ri, lamina_test::ErrorObserver& obs,
+  vtkImageData* before, vtkMTimeType outTime, const char* what, const char* keyword)
+{
+  obs.Count = 0;
+  obs.Message.clear();
+  EXPECT_EQ(ri->Render(), 0) << what;
+  EXPECT_EQ(obs.Count, 1) << what;
+  EXPECT_NE(obs.Message.find(keyword), std::string::npos)
+    << what << ": message was '" << obs.Message << "'";
+  EXPECT_EQ(ri->GetOutput()->GetMTime(), outTime) << what << ": output touched";
+  EXPECT_EQ(MaxAbsDiff(before, ri->GetOutput()), 0.0) << what;
+}
+
+const double UnitBox[6] = { 0.0, 1.0, 0.0, 1.0, 0.0, 1.0 };
+
+// Four parallel views of the unit box: face-on, 22.5 and 45 degrees about y, and diagonal.
+std::vector<vtkSmartPointer<vtkCamera>> UnitBoxCameras()
+{
   const double focal[3] = { 0.5, 0.5, 0.5 };
   const double up[3] = { 0.0, 1.0, 0.0 };
   const double s225 = std::sin(22.5 * Pi / 180.0);
   const double c225 = std::cos(22.5 * Pi / 180.0);
   const double views[4][3] = { { 0.0, 0.0, 1.0 }, { s225, 0.0, c225 },
     { std::sqrt(0.5), 0.0, std::sqrt(0.5) }, { 1.0, 1.0, 1.0 } };
+  std::vector<vtkSmartPointer<vtkCamera>> cams;
+  for (const auto& v : views)
+  {
+    cams.push_back(MakeCamera(focal, v, 3.0, up, true, 1.0, 0.5, 6.0));
+  }
+  return cams;
+}
+
+// Face-on camera along -z over the unit box (every ray that hits has chord 1).
+vtkSmartPointer<vtkCamera> FaceOnCamera()
+{
+  const double focal[3] = { 0.5, 0.5, 0.5 };
+  const double toCam[3] = { 0.0, 0.0, 1.0 };
+  const double up[3] = { 0.0, 1.0, 0.0 };
+  return MakeCamera(focal, toCam, 3.0, up, true, 0.4, 0.5, 6.0);
+}
+
+// The 6^3 grid of spacing 0.2 over the unit box.
+const int UnitGridDims[3] = { 6, 6, 6 };
+const double UnitGridSpacing[3] = { 0.2, 0.2, 0.2 };
+const double ZeroOrigin[3] = { 0.0, 0.0, 0.0 };
+} // namespace
+
+//------------------------------------------------------------------------------
+// 1. Homogeneous box: alpha = 1 - exp(-mu L) with the exact chord length L.
+TEST(ReferenceIntegrator, HomogeneousBoxChords)
+{
+  auto img = MakeImage(
+    UnitGridDims, UnitGridSpacing, ZeroOrigin, [](double, double, double) { return 1.0; });
+  const double color[3] = { 0.2, 0.5, 0.8 };
   const int w = 48;
   const int h = 40;
   double maxErr = 0.0;
@@ -439,41 +612,13 @@ TEST(ReferenceIntegrator, HomogeneousBoxChords)
     const double mu = -std::log1p(-alpha0); // unit distance 1 = face-on thickness
     for (bool linear : { true, false })
     {
-      auto prop = MakeProperty({ { 0.0, alpha0 }, { 2.0, alpha0 } },
-        { { 0.0, color[0], color[1], color[2] }, { 2.0, color[0], color[1], color[2] } }, 1.0,
-        linear);
-      for (const auto& v : views)
+      auto prop = ConstantColourProperty({ { 0.0, alpha0 }, { 2.0, alpha0 } }, color, 1.0, linear);
+      for (const auto& cam : UnitBoxCameras())
       {
-        auto cam = MakeCamera(focal, v, 3.0, up, true, 1.0, 0.5, 6.0);
-        auto ri = MakeIntegrator(prop, cam, w, h);
-        ri->SetInputData(img);
+        auto ri = MakeIntegrator(prop, cam, w, h, img);
         ASSERT_EQ(ri->Render(), 1);
-        for (int j = 0; j < h; ++j)
-        {
-          for (int i = 0; i < w; ++i)
-          {
-            const Ray r = PixelRay(cam, i, j, w, h);
-            const double* px = Pixel(ri->GetOutput(), i, j);
-            double tin;
-            double tout;
-            if (!BoxChord(r, box, tin, tout, 1e-9))
-            {
-              ++missed;
-              for (int c = 0; c < 4; ++c)
-              {
-                ASSERT_EQ(px[c], 0.0) << "pixel " << i << "," << j << " misses the box";
-              }
-              continue;
-            }
-            const double L = BoxChord(r, box, tin, tout) ? tout - tin : 0.0;
-            const double a = -std::expm1(-mu * L);
-            maxErr = std::max(maxErr, std::fabs(px[3] - a));
-            for (int c = 0; c < 3; ++c)
-            {
-              maxErr = std::max(maxErr, std::fabs(px[c] - color[c] * a));
-            }
-          }
-        }
+        ASSERT_NO_FATAL_FAILURE(CheckBoxChordPicture(ri->GetOutput(), cam, w, h, UnitBox, mu, color,
+          missed, [&](double err) { maxErr = std::max(maxErr, err); }));
       }
     }
   }
@@ -495,8 +640,7 @@ TEST(ReferenceIntegrator, GaussianBlobOpticalDepth)
   field->Unit = 0.5;
   const double box[6] = { -1.0, 1.0, -1.0, 1.0, -1.0, 1.0 };
   const double c[3] = { 0.9, 0.6, 0.3 };
-  auto prop = MakeProperty({ { 0.0, 0.0 }, { 1.0, 1.0 } },
-    { { 0.0, c[0], c[1], c[2] }, { 1.0, c[0], c[1], c[2] } }, field->Unit, true);
+  auto prop = ConstantColourProperty({ { 0.0, 0.0 }, { 1.0, 1.0 } }, c, field->Unit, true);
   const double focal[3] = { 0.0, 0.0, 0.0 };
   const double toCam[3] = { 0.3, 0.4, 0.866 };
   const double up[3] = { 0.0, 1.0, 0.0 };
@@ -510,40 +654,18 @@ TEST(ReferenceIntegrator, GaussianBlobOpticalDepth)
     ri->SetImplicitField(field, box);
     ASSERT_EQ(ri->Render(), 1);
     const double s = field->Sigma;
-    for (int j = 0; j < h; ++j)
-    {
-      for (int i = 0; i < w; ++i)
-      {
-        const Ray r = PixelRay(cam, i, j, w, h);
-        double tin;
-        double tout;
-        double tau = 0.0;
-        if (BoxChord(r, box, tin, tout))
+    maxErr = std::max(maxErr,
+      ChordPictureError(ri->GetOutput(), cam, w, h, box,
+        [&](const Ray& r, double tin, double tout, double e[4])
         {
-          double t0 = 0.0;
-          for (int k = 0; k < 3; ++k)
-          {
-            t0 += (field->Center[k] - r.O[k]) * r.D[k];
-          }
-          double b2 = 0.0;
-          for (int k = 0; k < 3; ++k)
-          {
-            const double q = r.O[k] + t0 * r.D[k] - field->Center[k];
-            b2 += q * q;
-          }
-          tau = field->K * std::exp(-b2 / (2.0 * s * s)) * s * std::sqrt(Pi / 2.0) *
+          double t0;
+          double b2;
+          ClosestApproach(r, field->Center, t0, b2);
+          const double tau = field->K * std::exp(-b2 / (2.0 * s * s)) * s * std::sqrt(Pi / 2.0) *
             (std::erf((tout - t0) / (s * std::sqrt(2.0))) -
               std::erf((tin - t0) / (s * std::sqrt(2.0))));
-        }
-        const double a = -std::expm1(-tau);
-        const double* px = Pixel(ri->GetOutput(), i, j);
-        maxErr = std::max(maxErr, std::fabs(px[3] - a));
-        for (int k = 0; k < 3; ++k)
-        {
-          maxErr = std::max(maxErr, std::fabs(px[k] - c[k] * a));
-        }
-      }
-    }
+          Premultiply(c, -std::expm1(-tau), e);
+        }));
   }
   Report("GaussianBlobOpticalDepth", maxErr);
   EXPECT_LE(maxErr, 1e-6);
@@ -559,8 +681,7 @@ TEST(ReferenceIntegrator, SphereOpticalDepth)
   field->Unit = 1.0;
   const double box[6] = { -1.0, 1.0, -1.0, 1.0, -1.0, 1.0 };
   const double c[3] = { 0.3, 0.8, 0.5 };
-  auto prop = MakeProperty({ { 0.0, 0.0 }, { 1.0, 1.0 } },
-    { { 0.0, c[0], c[1], c[2] }, { 1.0, c[0], c[1], c[2] } }, field->Unit, true);
+  auto prop = ConstantColourProperty({ { 0.0, 0.0 }, { 1.0, 1.0 } }, c, field->Unit, true);
   const double focal[3] = { 0.0, 0.0, 0.0 };
   const double toCam[3] = { -0.2, 0.5, 0.7 };
   const double up[3] = { 0.0, 0.0, 1.0 };
@@ -570,35 +691,19 @@ TEST(ReferenceIntegrator, SphereOpticalDepth)
   auto ri = MakeIntegrator(prop, cam, w, h);
   ri->SetImplicitField(field, box);
   ASSERT_EQ(ri->Render(), 1);
-  double maxErr = 0.0;
-  for (int j = 0; j < h; ++j)
-  {
-    for (int i = 0; i < w; ++i)
+  const double maxErr = PictureError(ri->GetOutput(), w, h,
+    [&](int i, int j, double e[4])
     {
-      const Ray r = PixelRay(cam, i, j, w, h);
-      double t0 = 0.0;
-      for (int k = 0; k < 3; ++k)
-      {
-        t0 -= r.O[k] * r.D[k];
-      }
-      double b2 = 0.0;
-      for (int k = 0; k < 3; ++k)
-      {
-        b2 += (r.O[k] + t0 * r.D[k]) * (r.O[k] + t0 * r.D[k]);
-      }
+      double t0;
+      double b2;
+      ClosestApproach(PixelRay(cam, i, j, w, h), ZeroOrigin, t0, b2);
       const double R = field->R;
       const double a2 = R * R - b2;
       const double tau =
         a2 > 0.0 ? field->K * 16.0 / 15.0 * std::pow(a2, 2.5) / std::pow(R, 4) : 0.0;
-      const double a = -std::expm1(-tau);
-      const double* px = Pixel(ri->GetOutput(), i, j);
-      maxErr = std::max(maxErr, std::fabs(px[3] - a));
-      for (int k = 0; k < 3; ++k)
-      {
-        maxErr = std::max(maxErr, std::fabs(px[k] - c[k] * a));
-      }
-    }
-  }
+      Premultiply(c, -std::expm1(-tau), e);
+      return true;
+    });
   Report("SphereOpticalDepth", maxErr);
   EXPECT_LE(maxErr, 1e-6);
 }
@@ -617,8 +722,7 @@ TEST(ReferenceIntegrator, LinearRampOpticalDepth)
   const double a1 = 0.6;
   const double unit = 0.7;
   const double c[3] = { 0.7, 0.2, 0.4 };
-  auto prop = MakeProperty({ { 0.0, a0 }, { 1.0, a0 + a1 } },
-    { { 0.0, c[0], c[1], c[2] }, { 1.0, c[0], c[1], c[2] } }, unit, true);
+  auto prop = ConstantColourProperty({ { 0.0, a0 }, { 1.0, a0 + a1 } }, c, unit, true);
   const double focal[3] = { 0.5, 0.5, 0.5 };
   const double views[2][3] = { { 0.5, 0.3, 0.81 }, { 0.0, 0.0, 1.0 } };
   const double up[3] = { 0.0, 1.0, 0.0 };
@@ -628,19 +732,13 @@ TEST(ReferenceIntegrator, LinearRampOpticalDepth)
   for (const auto& v : views)
   {
     auto cam = MakeCamera(focal, v, 3.0, up, true, 0.9, 0.5, 6.0);
-    auto ri = MakeIntegrator(prop, cam, w, h);
-    ri->SetInputData(img);
+    auto ri = MakeIntegrator(prop, cam, w, h, img);
     ASSERT_EQ(ri->Render(), 1);
-    for (int j = 0; j < h; ++j)
-    {
-      for (int i = 0; i < w; ++i)
-      {
-        const Ray r = PixelRay(cam, i, j, w, h);
-        double tin;
-        double tout;
-        double tau = 0.0;
-        if (BoxChord(r, box, tin, tout))
+    maxErr = std::max(maxErr,
+      ChordPictureError(ri->GetOutput(), cam, w, h, box,
+        [&](const Ray& r, double tin, double tout, double e[4])
         {
+          double tau = 0.0;
           const double xa = r.O[0] + tin * r.D[0];
           const double xb = r.O[0] + tout * r.D[0];
           const double wa = 1.0 - a0 - a1 * xa;
@@ -657,16 +755,8 @@ TEST(ReferenceIntegrator, LinearRampOpticalDepth)
             const double d = 0.5 * (wb - wa);
             tau = L * (-std::log(wm) + d * d / (6.0 * wm * wm)) / unit;
           }
-        }
-        const double a = -std::expm1(-tau);
-        const double* px = Pixel(ri->GetOutput(), i, j);
-        maxErr = std::max(maxErr, std::fabs(px[3] - a));
-        for (int k = 0; k < 3; ++k)
-        {
-          maxErr = std::max(maxErr, std::fabs(px[k] - c[k] * a));
-        }
-      }
-    }
+          Premultiply(c, -std::expm1(-tau), e);
+        }));
   }
   Report("LinearRampOpticalDepth", maxErr);
   EXPECT_LE(maxErr, 1e-6);
@@ -753,6 +843,26 @@ struct RampScene
     const double up[3] = { 0.0, 1.0, 0.0 };
     this->Camera = MakeCamera(focal, toCam, 3.0, up, true, 0.9, 0.5, 6.0);
   }
+  // An integrator of the scene (image, camera, size) with `prop`.
+  vtkSmartPointer<vtkVolumeReferenceIntegrator> Integrator(vtkVolumeProperty* prop) const
+  {
+    return MakeIntegrator(prop, this->Camera, this->W, this->H, this->Image);
+  }
+  // PictureError of the scene's picture: a pixel whose ray misses is expected transparent; for
+  // the others expected(xa, xb, len, e) fills e (zero on entry) from the chord's ends, or
+  // returns false where the pixel is not compared.
+  double Error(vtkImageData* out,
+    const std::function<bool(double&, double&, double, double[4])>& expected) const
+  {
+    return PictureError(out, this->W, this->H,
+      [&](int i, int j, double e[4])
+      {
+        double xa;
+        double xb;
+        double len;
+        return !this->Ends(i, j, xa, xb, len) || expected(xa, xb, len, e);
+      });
+  }
   // Scalar (= x) at the chord ends; false when the ray misses.
   bool Ends(int i, int j, double& xa, double& xb, double& len) const
   {
@@ -795,37 +905,21 @@ TEST(ReferenceIntegrator, MaximumMinimumIntensityRamp)
   for (int mode :
     { vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, vtkVolumeMapper::MINIMUM_INTENSITY_BLEND })
   {
-    auto ri = MakeIntegrator(prop, scene.Camera, scene.W, scene.H);
-    ri->SetInputData(scene.Image);
+    auto ri = scene.Integrator(prop);
     ri->SetBlendMode(mode);
     ASSERT_EQ(ri->Render(), 1);
-    for (int j = 0; j < scene.H; ++j)
-    {
-      for (int i = 0; i < scene.W; ++i)
-      {
-        double exp[4] = { 0.0, 0.0, 0.0, 0.0 };
-        double xa;
-        double xb;
-        double len;
-        if (scene.Ends(i, j, xa, xb, len))
+    maxErr = std::max(maxErr,
+      scene.Error(ri->GetOutput(),
+        [&](double& xa, double& xb, double, double e[4])
         {
           const double s =
             mode == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND ? std::max(xa, xb) : std::min(xa, xb);
           double c[3];
           double a;
           RampClassify(s, c, a);
-          exp[0] = c[0] * a;
-          exp[1] = c[1] * a;
-          exp[2] = c[2] * a;
-          exp[3] = a;
-        }
-        const double* px = Pixel(ri->GetOutput(), i, j);
-        for (int k = 0; k < 4; ++k)
-        {
-          maxErr = std::max(maxErr, std::fabs(px[k] - exp[k]));
-        }
-      }
-    }
+          Premultiply(c, a, e);
+          return true;
+        }));
   }
   Report("MaximumMinimumIntensityRamp", maxErr);
   EXPECT_LE(maxErr, 1e-6);
@@ -842,8 +936,7 @@ TEST(ReferenceIntegrator, AverageAdditiveRamp)
   int transparent = 0;
   for (int variant = 0; variant < 3; ++variant)
   {
-    auto ri = MakeIntegrator(prop, scene.Camera, scene.W, scene.H);
-    ri->SetInputData(scene.Image);
+    auto ri = scene.Integrator(prop);
     ri->SetBlendMode(
       variant == 2 ? vtkVolumeMapper::ADDITIVE_BLEND : vtkVolumeMapper::AVERAGE_INTENSITY_BLEND);
     if (variant == 1)
@@ -851,15 +944,9 @@ TEST(ReferenceIntegrator, AverageAdditiveRamp)
       ri->SetAverageIPScalarRange(0.25, 0.75);
     }
     ASSERT_EQ(ri->Render(), 1);
-    for (int j = 0; j < scene.H; ++j)
-    {
-      for (int i = 0; i < scene.W; ++i)
-      {
-        double exp[4] = { 0.0, 0.0, 0.0, 0.0 };
-        double xa;
-        double xb;
-        double len;
-        if (scene.Ends(i, j, xa, xb, len))
+    maxErr = std::max(maxErr,
+      scene.Error(ri->GetOutput(),
+        [&](double& xa, double& xb, double len, double e[4])
         {
           double v = -1.0;
           if (variant == 0)
@@ -886,21 +973,15 @@ TEST(ReferenceIntegrator, AverageAdditiveRamp)
           }
           if (v >= 0.0)
           {
-            exp[0] = exp[1] = exp[2] = v;
-            exp[3] = 1.0;
+            e[0] = e[1] = e[2] = v;
+            e[3] = 1.0;
           }
           else
           {
             ++transparent;
           }
-        }
-        const double* px = Pixel(ri->GetOutput(), i, j);
-        for (int k = 0; k < 4; ++k)
-        {
-          maxErr = std::max(maxErr, std::fabs(px[k] - exp[k]));
-        }
-      }
-    }
+          return true;
+        }));
   }
   Report("AverageAdditiveRamp", maxErr);
   EXPECT_GT(transparent, 0);
@@ -920,21 +1001,14 @@ TEST(ReferenceIntegrator, IsosurfaceRamp)
     prop->SetInterpolationType(linear ? VTK_LINEAR_INTERPOLATION : VTK_NEAREST_INTERPOLATION);
     prop->GetIsoSurfaceValues()->SetValue(0, iso[1]); // given unsorted on purpose
     prop->GetIsoSurfaceValues()->SetValue(1, iso[0]);
-    auto ri = MakeIntegrator(prop, scene.Camera, scene.W, scene.H);
-    ri->SetInputData(scene.Image);
+    auto ri = scene.Integrator(prop);
     ri->SetBlendMode(vtkVolumeMapper::ISOSURFACE_BLEND);
     ASSERT_EQ(ri->Render(), 1);
-    for (int j = 0; j < scene.H; ++j)
-    {
-      for (int i = 0; i < scene.W; ++i)
-      {
-        double exp[4] = { 0.0, 0.0, 0.0, 0.0 };
-        double xa;
-        double xb;
-        double len;
-        bool skip = false;
-        if (scene.Ends(i, j, xa, xb, len))
+    maxErr = std::max(maxErr,
+      scene.Error(ri->GetOutput(),
+        [&](double& xa, double& xb, double, double e[4])
         {
+          bool skip = false;
           if (!linear)
           {
             // nearest: the field is the closest grid plane's x; crossings happen between them.
@@ -963,26 +1037,16 @@ TEST(ReferenceIntegrator, IsosurfaceRamp)
             double c[3];
             double a;
             RampClassify(v, c, a);
-            const double wgt = (1.0 - exp[3]) * a;
+            const double wgt = (1.0 - e[3]) * a;
             for (int k = 0; k < 3; ++k)
             {
-              exp[k] += wgt * c[k];
+              e[k] += wgt * c[k];
             }
-            exp[3] += wgt;
+            e[3] += wgt;
           }
           hits += vs.empty() ? 0 : 1;
-        }
-        if (skip)
-        {
-          continue;
-        }
-        const double* px = Pixel(ri->GetOutput(), i, j);
-        for (int k = 0; k < 4; ++k)
-        {
-          maxErr = std::max(maxErr, std::fabs(px[k] - exp[k]));
-        }
-      }
-    }
+          return !skip;
+        }));
   }
   Report("IsosurfaceRamp", maxErr);
   EXPECT_GT(hits, 100);
@@ -1010,70 +1074,45 @@ TEST(ReferenceIntegrator, IsosurfaceSphere)
   // the TF at the iso value
   const double a = 0.9 - 0.8 * R0 / 2.0;
   const double cv[3] = { 1.0 - 0.9 * R0 / 2.0, 0.2 + 0.1 * R0 / 2.0, 0.1 + 0.9 * R0 / 2.0 };
-  double maxErr = 0.0;
   int inside = 0;
   int outside = 0;
-  for (int j = 0; j < h; ++j)
-  {
-    for (int i = 0; i < w; ++i)
+  const double maxErr = PictureError(ri->GetOutput(), w, h,
+    [&](int i, int j, double e[4])
     {
-      const Ray r = PixelRay(cam, i, j, w, h);
-      double t0 = 0.0;
-      for (int k = 0; k < 3; ++k)
-      {
-        t0 -= r.O[k] * r.D[k];
-      }
-      double b2 = 0.0;
-      for (int k = 0; k < 3; ++k)
-      {
-        b2 += (r.O[k] + t0 * r.D[k]) * (r.O[k] + t0 * r.D[k]);
-      }
+      double t0;
+      double b2;
+      ClosestApproach(PixelRay(cam, i, j, w, h), ZeroOrigin, t0, b2);
       const double b = std::sqrt(b2);
       if (std::fabs(b - R0) < 0.01)
       {
-        continue; // grazing rays: the two crossings may fall in one sub-step
+        return false; // grazing rays: the two crossings may fall in one sub-step
       }
-      double exp[4] = { 0.0, 0.0, 0.0, 0.0 };
       if (b < R0)
       {
         // enters (r falls through R0) and leaves (r rises through R0): two crossings
         ++inside;
-        exp[3] = 1.0 - (1.0 - a) * (1.0 - a);
+        e[3] = 1.0 - (1.0 - a) * (1.0 - a);
         for (int k = 0; k < 3; ++k)
         {
-          exp[k] = cv[k] * a * (2.0 - a);
+          e[k] = cv[k] * a * (2.0 - a);
         }
       }
       else
       {
         ++outside;
       }
-      const double* px = Pixel(ri->GetOutput(), i, j);
-      for (int k = 0; k < 4; ++k)
-      {
-        maxErr = std::max(maxErr, std::fabs(px[k] - exp[k]));
-      }
-    }
-  }
+      return true;
+    });
   Report("IsosurfaceSphere", maxErr);
   EXPECT_GT(inside, 100);
   EXPECT_GT(outside, 100);
   EXPECT_LE(maxErr, 1e-6);
 
-  // No iso values: a transparent image.
+  // No iso values: a transparent image (the largest |pixel - 0| is 0).
   prop->GetIsoSurfaceValues()->SetNumberOfContours(0);
   ASSERT_EQ(ri->Render(), 1);
-  double maxAbs = 0.0;
-  for (int j = 0; j < h; ++j)
-  {
-    for (int i = 0; i < w; ++i)
-    {
-      for (int k = 0; k < 4; ++k)
-      {
-        maxAbs = std::max(maxAbs, std::fabs(Pixel(ri->GetOutput(), i, j)[k]));
-      }
-    }
-  }
+  const double maxAbs =
+    PictureError(ri->GetOutput(), w, h, [](int, int, double[4]) { return true; });
   EXPECT_EQ(maxAbs, 0.0);
 }
 
@@ -1085,10 +1124,8 @@ TEST(ReferenceIntegrator, OpaqueRegion)
   RampScene scene(toCam);
   const double unit = 0.6;
   const double c[3] = { 0.3, 0.6, 0.9 };
-  auto prop = MakeProperty({ { 0.0, 0.0 }, { 0.5, 1.0 }, { 1.0, 1.0 } },
-    { { 0.0, c[0], c[1], c[2] }, { 1.0, c[0], c[1], c[2] } }, unit, true);
-  auto ri = MakeIntegrator(prop, scene.Camera, scene.W, scene.H);
-  ri->SetInputData(scene.Image);
+  auto prop = ConstantColourProperty({ { 0.0, 0.0 }, { 0.5, 1.0 }, { 1.0, 1.0 } }, c, unit, true);
+  auto ri = scene.Integrator(prop);
   ASSERT_EQ(ri->Render(), 1);
   double maxErr = 0.0;
   int opaque = 0;
@@ -1106,10 +1143,7 @@ TEST(ReferenceIntegrator, OpaqueRegion)
         if (std::max(xa, xb) > 0.5 + 1e-9)
         {
           ++opaque;
-          exp[0] = c[0];
-          exp[1] = c[1];
-          exp[2] = c[2];
-          exp[3] = 1.0;
+          Premultiply(c, 1.0, exp);
         }
         else if (std::max(xa, xb) < 0.5 - 1e-9)
         {
@@ -1119,12 +1153,7 @@ TEST(ReferenceIntegrator, OpaqueRegion)
           const double wb = 1.0 - 2.0 * xb;
           auto F = [](double q) { return q * std::log(q) - q; };
           const double tau = (F(wb) - F(wa)) / (2.0 * (xb - xa) / len) / unit;
-          const double a = -std::expm1(-tau);
-          exp[3] = a;
-          for (int k = 0; k < 3; ++k)
-          {
-            exp[k] = c[k] * a;
-          }
+          Premultiply(c, -std::expm1(-tau), exp);
         }
         else
         {
@@ -1172,15 +1201,9 @@ TEST(ReferenceIntegrator, MaximumMinimumIntensityImplicit)
     ri->SetImplicitField(field, box);
     ri->SetBlendMode(mode);
     ASSERT_EQ(ri->Render(), 1);
-    for (int j = 0; j < h; ++j)
-    {
-      for (int i = 0; i < w; ++i)
-      {
-        const Ray r = PixelRay(cam, i, j, w, h);
-        double tin;
-        double tout;
-        double exp[4] = { 0.0, 0.0, 0.0, 0.0 };
-        if (BoxChord(r, box, tin, tout))
+    maxErr = std::max(maxErr,
+      ChordPictureError(ri->GetOutput(), cam, w, h, box,
+        [&](const Ray& r, double tin, double tout, double e[4])
         {
           auto radius = [&](double t)
           {
@@ -1198,26 +1221,17 @@ TEST(ReferenceIntegrator, MaximumMinimumIntensityImplicit)
           }
           else
           {
-            double t0 = 0.0;
-            for (int k = 0; k < 3; ++k)
-            {
-              t0 -= r.O[k] * r.D[k];
-            }
+            double t0;
+            double b2;
+            ClosestApproach(r, ZeroOrigin, t0, b2);
             s = radius(std::min(std::max(t0, tin), tout));
           }
           const double a = 0.1 + 0.4 * s;
-          exp[0] = 0.5 * s * a;
-          exp[1] = (1.0 - 0.5 * s) * a;
-          exp[2] = 0.25 * a;
-          exp[3] = a;
-        }
-        const double* px = Pixel(ri->GetOutput(), i, j);
-        for (int k = 0; k < 4; ++k)
-        {
-          maxErr = std::max(maxErr, std::fabs(px[k] - exp[k]));
-        }
-      }
-    }
+          e[0] = 0.5 * s * a;
+          e[1] = (1.0 - 0.5 * s) * a;
+          e[2] = 0.25 * a;
+          e[3] = a;
+        }));
   }
   Report("MaximumMinimumIntensityImplicit", maxErr);
   EXPECT_LE(maxErr, 1e-6);
@@ -1262,53 +1276,40 @@ TEST(ReferenceIntegrator, PointCellNearestLinear)
   {
     for (bool linear : { false, true })
     {
-      auto prop = MakeProperty({ { 0.0, 0.0 }, { 1.0, 0.8 } },
-        { { 0.0, c[0], c[1], c[2] }, { 1.0, c[0], c[1], c[2] } }, unit, linear);
-      auto ri = MakeIntegrator(prop, cam, w, h);
-      ri->SetInputData(img);
+      auto prop = ConstantColourProperty({ { 0.0, 0.0 }, { 1.0, 0.8 } }, c, unit, linear);
+      auto ri = MakeIntegrator(prop, cam, w, h, img);
       ri->SetScalarMode(scalarMode);
       ASSERT_EQ(ri->Render(), 1);
-      for (int j = 0; j < h; ++j)
-      {
-        for (int i = 0; i < w; ++i)
-        {
-          const Ray r = PixelRay(cam, i, j, w, h);
-          const double x = r.O[0];
-          const double y = r.O[1];
-          double exp[4] = { 0.0, 0.0, 0.0, 0.0 };
-          if (x > 0.0 && x < 2.0 && y > 0.0 && y < 1.0)
+      maxErr = std::max(maxErr,
+        PictureError(ri->GetOutput(), w, h,
+          [&](int i, int j, double e[4])
           {
-            double s;
-            if (scalarMode == VTK_SCALAR_MODE_USE_CELL_DATA)
+            const Ray r = PixelRay(cam, i, j, w, h);
+            const double x = r.O[0];
+            const double y = r.O[1];
+            if (x > 0.0 && x < 2.0 && y > 0.0 && y < 1.0)
             {
-              s =
-                linear ? 0.2 + 0.6 * std::min(std::max(x - 0.5, 0.0), 1.0) : (x < 1.0 ? 0.2 : 0.8);
-            }
-            else
-            {
-              if (linear)
+              double s;
+              if (scalarMode == VTK_SCALAR_MODE_USE_CELL_DATA)
               {
-                s = x < 1.0 ? pv[0] + (pv[1] - pv[0]) * x : pv[1] + (pv[2] - pv[1]) * (x - 1.0);
+                s = linear ? 0.2 + 0.6 * std::min(std::max(x - 0.5, 0.0), 1.0)
+                           : (x < 1.0 ? 0.2 : 0.8);
               }
               else
               {
-                s = x < 0.5 ? pv[0] : (x < 1.5 ? pv[1] : pv[2]);
+                if (linear)
+                {
+                  s = x < 1.0 ? pv[0] + (pv[1] - pv[0]) * x : pv[1] + (pv[2] - pv[1]) * (x - 1.0);
+                }
+                else
+                {
+                  s = x < 0.5 ? pv[0] : (x < 1.5 ? pv[1] : pv[2]);
+                }
               }
+              Premultiply(c, 1.0 - std::pow(1.0 - 0.8 * s, 1.0 / unit), e);
             }
-            const double a = 1.0 - std::pow(1.0 - 0.8 * s, 1.0 / unit);
-            exp[3] = a;
-            for (int k = 0; k < 3; ++k)
-            {
-              exp[k] = c[k] * a;
-            }
-          }
-          const double* px = Pixel(ri->GetOutput(), i, j);
-          for (int k = 0; k < 4; ++k)
-          {
-            maxErr = std::max(maxErr, std::fabs(px[k] - exp[k]));
-          }
-        }
-      }
+            return true;
+          }));
     }
   }
   Report("PointCellNearestLinear", maxErr);
@@ -1437,8 +1438,7 @@ TEST(ReferenceIntegrator, PerspectiveSlab)
   const double unit = 0.25; // face-on alpha of the slab = alpha0
   const double mu = -std::log1p(-alpha0) / unit;
   const double c[3] = { 0.6, 0.3, 0.9 };
-  auto prop = MakeProperty({ { 0.0, alpha0 }, { 1.0, alpha0 } },
-    { { 0.0, c[0], c[1], c[2] }, { 1.0, c[0], c[1], c[2] } }, unit, true);
+  auto prop = ConstantColourProperty({ { 0.0, alpha0 }, { 1.0, alpha0 } }, c, unit, true);
   const double up[3] = { 0.0, 1.0, 0.0 };
   struct View
   {
@@ -1455,26 +1455,16 @@ TEST(ReferenceIntegrator, PerspectiveSlab)
   for (const View& v : views)
   {
     auto cam = MakeCamera(v.Focal, v.ToCam, v.Dist, up, false, v.Angle, 0.05, 5.0);
-    auto ri = MakeIntegrator(prop, cam, w, h);
-    ri->SetInputData(img);
+    auto ri = MakeIntegrator(prop, cam, w, h, img);
     ASSERT_EQ(ri->Render(), 1);
-    for (int j = 0; j < h; ++j)
-    {
-      for (int i = 0; i < w; ++i)
-      {
-        const Ray r = PixelRay(cam, i, j, w, h);
-        double tin;
-        double tout;
-        const double L = BoxChord(r, box, tin, tout) ? tout - tin : 0.0;
-        const double a = -std::expm1(-mu * L);
-        const double* px = Pixel(ri->GetOutput(), i, j);
-        maxErr = std::max(maxErr, std::fabs(px[3] - a));
-        for (int k = 0; k < 3; ++k)
+    maxErr = std::max(maxErr,
+      PictureError(ri->GetOutput(), w, h,
+        [&](int i, int j, double e[4])
         {
-          maxErr = std::max(maxErr, std::fabs(px[k] - c[k] * a));
-        }
-      }
-    }
+          const double L = ChordLength(PixelRay(cam, i, j, w, h), box);
+          Premultiply(c, -std::expm1(-mu * L), e);
+          return true;
+        }));
   }
   Report("PerspectiveSlab", maxErr);
   EXPECT_LE(maxErr, 1e-6);
@@ -1523,16 +1513,7 @@ TEST(ReferenceIntegrator, BadInputs)
   vtkMTimeType outTime = ri->GetOutput()->GetMTime();
 
   auto expectError = [&](const char* what, const char* keyword)
-  {
-    obs.Count = 0;
-    obs.Message.clear();
-    EXPECT_EQ(ri->Render(), 0) << what;
-    EXPECT_EQ(obs.Count, 1) << what;
-    EXPECT_NE(obs.Message.find(keyword), std::string::npos)
-      << what << ": message was '" << obs.Message << "'";
-    EXPECT_EQ(ri->GetOutput()->GetMTime(), outTime) << what << ": output touched";
-    EXPECT_EQ(MaxAbsDiff(before, ri->GetOutput()), 0.0) << what;
-  };
+  { ExpectRenderError(ri, obs, before, outTime, what, keyword); };
 
   ri->SetInputData(nullptr);
   expectError("no input", "no input");
@@ -1687,36 +1668,6 @@ TEST(ReferenceIntegrator, NonFiniteVoxels)
 //------------------------------------------------------------------------------
 // Multi-component data (COMPOSITE_BLEND, vtkGPUVolumeRayCastMapper semantics).
 
-namespace
-{
-const double UnitBox[6] = { 0.0, 1.0, 0.0, 1.0, 0.0, 1.0 };
-
-std::vector<vtkSmartPointer<vtkCamera>> UnitBoxCameras()
-{
-  const double focal[3] = { 0.5, 0.5, 0.5 };
-  const double up[3] = { 0.0, 1.0, 0.0 };
-  const double s225 = std::sin(22.5 * Pi / 180.0);
-  const double c225 = std::cos(22.5 * Pi / 180.0);
-  const double views[4][3] = { { 0.0, 0.0, 1.0 }, { s225, 0.0, c225 },
-    { std::sqrt(0.5), 0.0, std::sqrt(0.5) }, { 1.0, 1.0, 1.0 } };
-  std::vector<vtkSmartPointer<vtkCamera>> cams;
-  for (const auto& v : views)
-  {
-    cams.push_back(MakeCamera(focal, v, 3.0, up, true, 1.0, 0.5, 6.0));
-  }
-  return cams;
-}
-
-// Face-on camera along -z over the unit box (every ray that hits has chord 1).
-vtkSmartPointer<vtkCamera> FaceOnCamera()
-{
-  const double focal[3] = { 0.5, 0.5, 0.5 };
-  const double toCam[3] = { 0.0, 0.0, 1.0 };
-  const double up[3] = { 0.0, 1.0, 0.0 };
-  return MakeCamera(focal, toCam, 3.0, up, true, 0.4, 0.5, 6.0);
-}
-} // namespace
-
 // (a) A component of weight 0 is invisible: the render equals the one-component render of
 // component 0 (constant box and the wavelet).
 TEST(ReferenceIntegrator, MultiIndependentZeroWeight)
@@ -1728,27 +1679,21 @@ TEST(ReferenceIntegrator, MultiIndependentZeroWeight)
   const double c1[3] = { 0.9, 0.1, 0.3 };
   // constant box
   {
-    const int dims[3] = { 6, 6, 6 };
-    const double sp[3] = { 0.2, 0.2, 0.2 };
-    const double org[3] = { 0.0, 0.0, 0.0 };
-    auto one = MakeImage(dims, sp, org, [](double, double, double) { return 1.0; });
+    auto one = MakeImage(
+      UnitGridDims, UnitGridSpacing, ZeroOrigin, [](double, double, double) { return 1.0; });
     vtkNew<vtkDoubleArray> a2;
-    auto two = MakeMultiImage(
-      dims, sp, org, 2, a2, [](int c, double, double, double) { return c == 0 ? 1.0 : 0.6; });
+    auto two = MakeMultiImage(UnitGridDims, UnitGridSpacing, ZeroOrigin, 2, a2,
+      [](int c, double, double, double) { return c == 0 ? 1.0 : 0.6; });
     for (bool linear : { true, false })
     {
-      auto prop1 = MakeProperty({ { -10.0, 0.5 }, { 300.0, 0.5 } },
-        { { -10.0, c0[0], c0[1], c0[2] }, { 300.0, c0[0], c0[1], c0[2] } }, 1.0, linear);
-      auto prop2 = MakeProperty({ { -10.0, 0.5 }, { 300.0, 0.5 } },
-        { { -10.0, c0[0], c0[1], c0[2] }, { 300.0, c0[0], c0[1], c0[2] } }, 1.0, linear);
+      auto prop1 = ConstantColourProperty({ { -10.0, 0.5 }, { 300.0, 0.5 } }, c0, 1.0, linear);
+      auto prop2 = ConstantColourProperty({ { -10.0, 0.5 }, { 300.0, 0.5 } }, c0, 1.0, linear);
       SetComponentFunctions(prop2, 1, 0.9, c1, 0.7, 0.0);
       for (const auto& cam : UnitBoxCameras())
       {
-        auto r1 = MakeIntegrator(prop1, cam, w, h);
-        r1->SetInputData(one);
+        auto r1 = MakeIntegrator(prop1, cam, w, h, one);
         ASSERT_EQ(r1->Render(), 1);
-        auto r2 = MakeIntegrator(prop2, cam, w, h);
-        r2->SetInputData(two);
+        auto r2 = MakeIntegrator(prop2, cam, w, h, two);
         ASSERT_EQ(r2->Render(), 1);
         EXPECT_GT(Pixel(r2->GetOutput(), w / 2, h / 2)[3], 0.3);
         maxErr = std::max(maxErr, MaxAbsDiff(r1->GetOutput(), r2->GetOutput()));
@@ -1783,11 +1728,9 @@ TEST(ReferenceIntegrator, MultiIndependentZeroWeight)
       prop2->SetColor(1, prop1->GetRGBTransferFunction(0));
       prop2->SetScalarOpacityUnitDistance(1, 0.5);
       prop2->SetComponentWeight(1, 0.0);
-      auto r1 = MakeIntegrator(prop1, WaveletCamera(half), w, h);
-      r1->SetInputData(one);
+      auto r1 = MakeIntegrator(prop1, WaveletCamera(half), w, h, one);
       ASSERT_EQ(r1->Render(), 1);
-      auto r2 = MakeIntegrator(prop2, WaveletCamera(half), w, h);
-      r2->SetInputData(two);
+      auto r2 = MakeIntegrator(prop2, WaveletCamera(half), w, h, two);
       ASSERT_EQ(r2->Render(), 1);
       maxErr = std::max(maxErr, MaxAbsDiff(r1->GetOutput(), r2->GetOutput()));
     }
@@ -1800,12 +1743,9 @@ TEST(ReferenceIntegrator, MultiIndependentZeroWeight)
 // colour = E/mu_eff (1 - exp(-mu_eff L)), alpha = 1 - exp(-mu_eff L) over the exact chord L.
 TEST(ReferenceIntegrator, MultiIndependentClosedForm)
 {
-  const int dims[3] = { 6, 6, 6 };
-  const double sp[3] = { 0.2, 0.2, 0.2 };
-  const double org[3] = { 0.0, 0.0, 0.0 };
   vtkNew<vtkFloatArray> a2;
-  auto img = MakeMultiImage(
-    dims, sp, org, 2, a2, [](int c, double, double, double) { return c == 0 ? 1.0 : 2.0; });
+  auto img = MakeMultiImage(UnitGridDims, UnitGridSpacing, ZeroOrigin, 2, a2,
+    [](int c, double, double, double) { return c == 0 ? 1.0 : 2.0; });
   const double c0[3] = { 0.2, 0.5, 0.8 };
   const double gray1 = 0.4;
   const double alpha0 = 0.3;
@@ -1822,9 +1762,11 @@ TEST(ReferenceIntegrator, MultiIndependentClosedForm)
   {
     const double muEff = (mu0 * mu0 + mu1 * mu1) / (mu0 + w1 * mu1);
     double E[3];
+    double colour[3]; // E / mu_eff
     for (int k = 0; k < 3; ++k)
     {
       E[k] = c0[k] * mu0 + w1 * gray1 * mu1;
+      colour[k] = E[k] / muEff;
     }
     for (bool linear : { true, false })
     {
@@ -1847,41 +1789,21 @@ TEST(ReferenceIntegrator, MultiIndependentClosedForm)
       for (size_t v = 0; v < cams.size(); ++v)
       {
         vtkCamera* cam = cams[v];
-        auto ri = MakeIntegrator(prop, cam, w, h);
-        ri->SetInputData(img);
+        auto ri = MakeIntegrator(prop, cam, w, h, img);
         ASSERT_EQ(ri->Render(), 1);
         int hits = 0;
-        for (int j = 0; j < h; ++j)
-        {
-          for (int i = 0; i < w; ++i)
-          {
-            const Ray r = PixelRay(cam, i, j, w, h);
-            const double* px = Pixel(ri->GetOutput(), i, j);
-            double tin;
-            double tout;
-            if (!BoxChord(r, UnitBox, tin, tout, 1e-9))
+        int missed = 0;
+        ASSERT_NO_FATAL_FAILURE(
+          CheckBoxChordPicture(ri->GetOutput(), cam, w, h, UnitBox, muEff, colour, missed,
+            [&](double err)
             {
-              for (int c = 0; c < 4; ++c)
+              maxErr = std::max(maxErr, err);
+              if (v + 1 == cams.size())
               {
-                ASSERT_EQ(px[c], 0.0);
+                faceErr = std::max(faceErr, err);
+                ++hits;
               }
-              continue;
-            }
-            const double L = BoxChord(r, UnitBox, tin, tout) ? tout - tin : 0.0;
-            const double a = -std::expm1(-muEff * L);
-            double err = std::fabs(px[3] - a);
-            for (int c = 0; c < 3; ++c)
-            {
-              err = std::max(err, std::fabs(px[c] - E[c] / muEff * a));
-            }
-            maxErr = std::max(maxErr, err);
-            if (v + 1 == cams.size())
-            {
-              faceErr = std::max(faceErr, err);
-              ++hits;
-            }
-          }
-        }
+            }));
         if (v + 1 == cams.size())
         {
           EXPECT_EQ(hits, w * h); // the face-on view sees the box everywhere, chord 1
@@ -1901,10 +1823,8 @@ TEST(ReferenceIntegrator, MultiIndependentClosedForm)
 double FaceOnUnitSlabError(vtkVolumeReferenceIntegrator* ri, vtkCamera* cam, int w, int h,
   bool linear, double unit, const std::function<void(double, double, double[3], double&)>& expect)
 {
-  double maxErr = 0.0;
-  for (int j = 0; j < h; ++j)
-  {
-    for (int i = 0; i < w; ++i)
+  return PictureError(ri->GetOutput(), w, h,
+    [&](int i, int j, double e[4])
     {
       const Ray r = PixelRay(cam, i, j, w, h);
       double x = r.O[0];
@@ -1917,54 +1837,62 @@ double FaceOnUnitSlabError(vtkVolumeReferenceIntegrator* ri, vtkCamera* cam, int
       double c[3], alpha;
       expect(x, y, c, alpha);
       const double mu = -std::log1p(-alpha) / unit;
-      const double a = -std::expm1(-mu * 1.0);
-      const double* px = Pixel(ri->GetOutput(), i, j);
-      maxErr = std::max(maxErr, std::fabs(px[3] - a));
-      for (int k = 0; k < 3; ++k)
-      {
-        maxErr = std::max(maxErr, std::fabs(px[k] - c[k] * a));
-      }
-    }
+      Premultiply(c, -std::expm1(-mu * 1.0), e);
+      return true;
+    });
+}
+
+// The dependent-components test of `img`: for trilinear and nearest interpolation, the property
+// makeProperty(linear) (whose component 0 has unit distance `unit`), a 40 x 32 face-on render
+// and its FaceOnUnitSlabError against `expect`, the largest returned in maxErr (call inside
+// ASSERT_NO_FATAL_FAILURE).
+void FaceOnDependentError(vtkImageData* img,
+  const std::function<vtkSmartPointer<vtkVolumeProperty>(bool)>& makeProperty, double unit,
+  const std::function<void(double, double, double[3], double&)>& expect, double& maxErr)
+{
+  const int w = 40;
+  const int h = 32;
+  maxErr = 0.0;
+  for (bool linear : { true, false })
+  {
+    auto prop = makeProperty(linear);
+    auto cam = FaceOnCamera();
+    auto ri = MakeIntegrator(prop, cam, w, h, img);
+    ASSERT_EQ(ri->Render(), 1);
+    maxErr = std::max(maxErr, FaceOnUnitSlabError(ri, cam, w, h, linear, unit, expect));
   }
-  return maxErr;
 }
 
 // (c) Dependent two components: colour function 0 at s0 = x, opacity function 0 at s1 = y,
 // unit distance of component 0. Face-on along z: c(x) (1 - exp(-mu(y))) per pixel.
 TEST(ReferenceIntegrator, MultiDependentTwoComponents)
 {
-  const int dims[3] = { 6, 6, 6 };
-  const double sp[3] = { 0.2, 0.2, 0.2 };
-  const double org[3] = { 0.0, 0.0, 0.0 };
   vtkNew<vtkDoubleArray> a2;
-  auto img = MakeMultiImage(
-    dims, sp, org, 2, a2, [](int c, double x, double y, double) { return c == 0 ? x : y; });
+  auto img = MakeMultiImage(UnitGridDims, UnitGridSpacing, ZeroOrigin, 2, a2,
+    [](int c, double x, double y, double) { return c == 0 ? x : y; });
   const double unit0 = 0.5;
-  const int w = 40;
-  const int h = 32;
   double maxErr = 0.0;
-  for (bool linear : { true, false })
-  {
-    auto prop = MakeProperty({ { 0.0, 0.1 }, { 1.0, 0.9 } },
-      { { 0.0, 1.0, 0.0, 0.0 }, { 1.0, 0.0, 0.0, 1.0 } }, unit0, linear);
-    prop->IndependentComponentsOff();
-    // Functions of property index 1 must not be used.
-    const double other[3] = { 0.0, 1.0, 0.0 };
-    SetComponentFunctions(prop, 1, 0.99, other, 10.0, 1.0);
-    auto cam = FaceOnCamera();
-    auto ri = MakeIntegrator(prop, cam, w, h);
-    ri->SetInputData(img);
-    ASSERT_EQ(ri->Render(), 1);
-    maxErr = std::max(maxErr,
-      FaceOnUnitSlabError(ri, cam, w, h, linear, unit0,
-        [](double x, double y, double c[3], double& alpha)
-        {
-          c[0] = 1.0 - x;
-          c[1] = 0.0;
-          c[2] = x;
-          alpha = 0.1 + 0.8 * y;
-        }));
-  }
+  ASSERT_NO_FATAL_FAILURE(FaceOnDependentError(
+    img,
+    [&](bool linear)
+    {
+      auto prop = MakeProperty({ { 0.0, 0.1 }, { 1.0, 0.9 } },
+        { { 0.0, 1.0, 0.0, 0.0 }, { 1.0, 0.0, 0.0, 1.0 } }, unit0, linear);
+      prop->IndependentComponentsOff();
+      // Functions of property index 1 must not be used.
+      const double other[3] = { 0.0, 1.0, 0.0 };
+      SetComponentFunctions(prop, 1, 0.99, other, 10.0, 1.0);
+      return prop;
+    },
+    unit0,
+    [](double x, double y, double c[3], double& alpha)
+    {
+      c[0] = 1.0 - x;
+      c[1] = 0.0;
+      c[2] = x;
+      alpha = 0.1 + 0.8 * y;
+    },
+    maxErr));
   Report("MultiDependentTwoComponents", maxErr);
   EXPECT_LE(maxErr, 1e-9);
 }
@@ -1973,40 +1901,34 @@ TEST(ReferenceIntegrator, MultiDependentTwoComponents)
 // 0 at a. r = 250 x, g = 200 y, b = 200, a = 50 + 150 y; face-on along z.
 TEST(ReferenceIntegrator, MultiDependentRGBA)
 {
-  const int dims[3] = { 6, 6, 6 };
-  const double sp[3] = { 0.2, 0.2, 0.2 };
-  const double org[3] = { 0.0, 0.0, 0.0 };
   vtkNew<vtkUnsignedCharArray> a4;
-  auto img = MakeMultiImage(dims, sp, org, 4, a4,
+  auto img = MakeMultiImage(UnitGridDims, UnitGridSpacing, ZeroOrigin, 4, a4,
     [](int c, double x, double y, double)
     {
       const double v[4] = { 250.0 * x, 200.0 * y, 200.0, 50.0 + 150.0 * y };
       return std::floor(v[c] + 0.5);
     });
   const double unit0 = 1.0;
-  const int w = 40;
-  const int h = 32;
   double maxErr = 0.0;
-  for (bool linear : { true, false })
-  {
-    // The colour function must not be used.
-    auto prop = MakeProperty({ { 0.0, 0.0 }, { 255.0, 0.8 } },
-      { { 0.0, 0.0, 1.0, 0.0 }, { 255.0, 0.0, 1.0, 0.0 } }, unit0, linear);
-    prop->IndependentComponentsOff();
-    auto cam = FaceOnCamera();
-    auto ri = MakeIntegrator(prop, cam, w, h);
-    ri->SetInputData(img);
-    ASSERT_EQ(ri->Render(), 1);
-    maxErr = std::max(maxErr,
-      FaceOnUnitSlabError(ri, cam, w, h, linear, unit0,
-        [](double x, double y, double c[3], double& alpha)
-        {
-          c[0] = 250.0 * x / 255.0;
-          c[1] = 200.0 * y / 255.0;
-          c[2] = 200.0 / 255.0;
-          alpha = 0.8 * (50.0 + 150.0 * y) / 255.0;
-        }));
-  }
+  ASSERT_NO_FATAL_FAILURE(FaceOnDependentError(
+    img,
+    [&](bool linear)
+    {
+      // The colour function must not be used.
+      auto prop = MakeProperty({ { 0.0, 0.0 }, { 255.0, 0.8 } },
+        { { 0.0, 0.0, 1.0, 0.0 }, { 255.0, 0.0, 1.0, 0.0 } }, unit0, linear);
+      prop->IndependentComponentsOff();
+      return prop;
+    },
+    unit0,
+    [](double x, double y, double c[3], double& alpha)
+    {
+      c[0] = 250.0 * x / 255.0;
+      c[1] = 200.0 * y / 255.0;
+      c[2] = 200.0 / 255.0;
+      alpha = 0.8 * (50.0 + 150.0 * y) / 255.0;
+    },
+    maxErr));
   Report("MultiDependentRGBA", maxErr);
   EXPECT_LE(maxErr, 1e-9);
 }
@@ -2033,16 +1955,7 @@ TEST(ReferenceIntegrator, MultiComponentErrors)
   EXPECT_GT(Pixel(before, 8, 8)[3], 0.0);
   const vtkMTimeType outTime = ri->GetOutput()->GetMTime();
   auto expectError = [&](const char* what, const char* keyword)
-  {
-    obs.Count = 0;
-    obs.Message.clear();
-    EXPECT_EQ(ri->Render(), 0) << what;
-    EXPECT_EQ(obs.Count, 1) << what;
-    EXPECT_NE(obs.Message.find(keyword), std::string::npos)
-      << what << ": message was '" << obs.Message << "'";
-    EXPECT_EQ(ri->GetOutput()->GetMTime(), outTime) << what << ": output touched";
-    EXPECT_EQ(MaxAbsDiff(before, ri->GetOutput()), 0.0) << what;
-  };
+  { ExpectRenderError(ri, obs, before, outTime, what, keyword); };
 
   vtkNew<vtkDoubleArray> d3;
   auto three = MakeMultiImage(dims, sp, org, 3, d3, value);
@@ -2251,8 +2164,8 @@ struct ShadedRamp
 
   vtkSmartPointer<vtkVolumeProperty> Property(const Phong& ph) const
   {
-    auto prop = MakeProperty({ { -1.0, this->Alpha }, { 3.0, this->Alpha } },
-      { { -1.0, C[0], C[1], C[2] }, { 3.0, C[0], C[1], C[2] } }, this->Unit, true);
+    auto prop =
+      ConstantColourProperty({ { -1.0, this->Alpha }, { 3.0, this->Alpha } }, C, this->Unit, true);
     prop->ShadeOn();
     prop->SetAmbient(ph.Ka);
     prop->SetDiffuse(ph.Kd);
@@ -2270,10 +2183,18 @@ struct ShadedRamp
     return MakeCamera(centre, toCam, 3.0, up, parallel, parallel ? 0.9 : 40.0, 0.5, 6.0);
   }
 
-  // The pixel's ray chord in model space (rigid matrix: the same parameter as in world).
-  bool Chord(vtkCamera* cam, int i, int j, Ray& r, double& tin, double& tout) const
+  // An integrator of the ramp (image, volume matrix, size) with `prop` and `cam`.
+  vtkSmartPointer<vtkVolumeReferenceIntegrator> Integrator(
+    vtkVolumeProperty* prop, vtkCamera* cam) const
   {
-    r = PixelRay(cam, i, j, this->W, this->H);
+    auto ri = MakeIntegrator(prop, cam, this->W, this->H, this->Image);
+    ri->SetVolumeMatrix(this->Matrix);
+    return ri;
+  }
+
+  // A world ray in model space (rigid matrix: the same parameter as in world).
+  Ray ModelRay(const Ray& r) const
+  {
     vtkNew<vtkMatrix4x4> inv;
     vtkMatrix4x4::Invert(this->Matrix, inv);
     Ray m;
@@ -2283,7 +2204,29 @@ struct ShadedRamp
     inv->MultiplyPoint(d, d);
     std::copy(o, o + 3, m.O);
     std::copy(d, d + 3, m.D);
-    return BoxChord(m, this->Box, tin, tout);
+    return m;
+  }
+
+  // The pixel's ray chord in model space.
+  bool Chord(vtkCamera* cam, int i, int j, Ray& r, double& tin, double& tout) const
+  {
+    r = PixelRay(cam, i, j, this->W, this->H);
+    return BoxChord(this->ModelRay(r), this->Box, tin, tout);
+  }
+
+  // PictureError of cam's picture of the ramp: a pixel whose ray misses is expected transparent;
+  // for the others expected(world ray, tin, tout, e) fills e (zero on entry) from the chord, or
+  // returns false where the pixel is not compared.
+  double Error(vtkImageData* out, vtkCamera* cam,
+    const std::function<bool(const Ray&, double, double, double[4])>& expected) const
+  {
+    return PictureError(out, this->W, this->H,
+      [&](int i, int j, double e[4])
+      {
+        Ray r;
+        double tin, tout;
+        return !this->Chord(cam, i, j, r, tin, tout) || expected(r, tin, tout, e);
+      });
   }
 };
 
@@ -2294,38 +2237,19 @@ double RampShadingError(const ShadedRamp& ramp, vtkVolumeReferenceIntegrator* ri
   const Phong& ph, const std::vector<TestLight>& lights, const double n[3], int* lit = nullptr)
 {
   const double mu = -std::log1p(-ramp.Alpha) / ramp.Unit;
-  double maxErr = 0.0;
-  for (int j = 0; j < ramp.H; ++j)
-  {
-    for (int i = 0; i < ramp.W; ++i)
+  return ramp.Error(ri->GetOutput(), cam,
+    [&](const Ray& r, double tin, double tout, double e[4])
     {
-      Ray r;
-      double tin, tout;
-      double e[4] = { 0.0, 0.0, 0.0, 0.0 };
-      if (ramp.Chord(cam, i, j, r, tin, tout))
+      const double v[3] = { -r.D[0], -r.D[1], -r.D[2] };
+      double cs[3];
+      ExpectedShade(ph, lights, n, v, r.O, ramp.C, cs);
+      Premultiply(cs, -std::expm1(-mu * (tout - tin)), e);
+      if (lit && cs[0] > ph.Ka * ramp.C[0] + 1e-3)
       {
-        const double a = -std::expm1(-mu * (tout - tin));
-        const double v[3] = { -r.D[0], -r.D[1], -r.D[2] };
-        double cs[3];
-        ExpectedShade(ph, lights, n, v, r.O, ramp.C, cs);
-        for (int k = 0; k < 3; ++k)
-        {
-          e[k] = cs[k] * a;
-        }
-        e[3] = a;
-        if (lit && cs[0] > ph.Ka * ramp.C[0] + 1e-3)
-        {
-          ++*lit;
-        }
+        ++*lit;
       }
-      const double* px = Pixel(ri->GetOutput(), i, j);
-      for (int k = 0; k < 4; ++k)
-      {
-        maxErr = std::max(maxErr, std::fabs(px[k] - e[k]));
-      }
-    }
-  }
-  return maxErr;
+      return true;
+    });
 }
 
 std::vector<TestLight> RampLights(double scale)
@@ -2375,9 +2299,7 @@ TEST(ReferenceIntegrator, ShadedRampClosedForm)
         for (bool parallel : { false, true })
         {
           auto cam = ramp.Camera(parallel);
-          auto ri = MakeIntegrator(prop, cam, ramp.W, ramp.H);
-          ri->SetInputData(ramp.Image);
-          ri->SetVolumeMatrix(ramp.Matrix);
+          auto ri = ramp.Integrator(prop, cam);
           ri->SetLights(lc);
           ri->SetTwoSidedLighting(twoSided);
           ASSERT_EQ(ri->Render(), 1);
@@ -2400,9 +2322,7 @@ TEST(ReferenceIntegrator, ShadedDefaultHeadlight)
   Phong ph;
   auto prop = ramp.Property(ph);
   auto cam = ramp.Camera(false);
-  auto ri = MakeIntegrator(prop, cam, ramp.W, ramp.H);
-  ri->SetInputData(ramp.Image);
-  ri->SetVolumeMatrix(ramp.Matrix);
+  auto ri = ramp.Integrator(prop, cam);
   ASSERT_EQ(ri->GetLights(), nullptr);
   ASSERT_EQ(ri->Render(), 1);
   auto byDefault = Snapshot(ri);
@@ -2445,9 +2365,7 @@ TEST(ReferenceIntegrator, ShadedCameraLight)
     light->SetColor(0.8, 0.9, 1.0);
     vtkNew<vtkLightCollection> lc;
     lc->AddItem(light);
-    auto ri = MakeIntegrator(prop, cam, ramp.W, ramp.H);
-    ri->SetInputData(ramp.Image);
-    ri->SetVolumeMatrix(ramp.Matrix);
+    auto ri = ramp.Integrator(prop, cam);
     ri->SetLights(lc);
     ASSERT_EQ(ri->Render(), 1);
     double pos[3], fp[3], up[3];
@@ -2491,9 +2409,7 @@ TEST(ReferenceIntegrator, ShadedZeroGradient)
     auto prop = ramp.Property(ph);
     prop->SetInterpolationType(linear ? VTK_LINEAR_INTERPOLATION : VTK_NEAREST_INTERPOLATION);
     auto cam = ramp.Camera(false);
-    auto ri = MakeIntegrator(prop, cam, ramp.W, ramp.H);
-    ri->SetInputData(ramp.Image);
-    ri->SetVolumeMatrix(ramp.Matrix);
+    auto ri = ramp.Integrator(prop, cam);
     ri->SetLights(lc);
     ASSERT_EQ(ri->Render(), 1);
     const double zero[3] = { 0.0, 0.0, 0.0 };
@@ -2514,56 +2430,33 @@ TEST(ReferenceIntegrator, ShadedIsosurfaceRamp)
   auto prop = ramp.Property(ph);
   prop->GetIsoSurfaceValues()->SetValue(0, 0.45);
   auto cam = ramp.Camera(false);
-  auto ri = MakeIntegrator(prop, cam, ramp.W, ramp.H);
-  ri->SetInputData(ramp.Image);
-  ri->SetVolumeMatrix(ramp.Matrix);
+  auto ri = ramp.Integrator(prop, cam);
   ri->SetLights(lc);
   ri->SetBlendMode(vtkVolumeMapper::ISOSURFACE_BLEND);
   ASSERT_EQ(ri->Render(), 1);
-  double maxErr = 0.0;
   int hits = 0;
-  for (int j = 0; j < ramp.H; ++j)
-  {
-    for (int i = 0; i < ramp.W; ++i)
+  const double maxErr = ramp.Error(ri->GetOutput(), cam,
+    [&](const Ray& r, double tin, double tout, double e[4])
     {
-      Ray r;
-      double tin, tout;
-      double e[4] = { 0.0, 0.0, 0.0, 0.0 };
-      if (ramp.Chord(cam, i, j, r, tin, tout))
+      // x (model) along the chord, from the model-space ray.
+      const Ray m = ramp.ModelRay(r);
+      const double xa = m.O[0] + tin * m.D[0], xb = m.O[0] + tout * m.D[0];
+      if (std::fabs(xa - 0.45) < 1e-9 || std::fabs(xb - 0.45) < 1e-9)
       {
-        // x (model) along the chord, from the model-space ray.
-        vtkNew<vtkMatrix4x4> inv;
-        vtkMatrix4x4::Invert(ramp.Matrix, inv);
-        double o[4] = { r.O[0], r.O[1], r.O[2], 1.0 }, d[4] = { r.D[0], r.D[1], r.D[2], 0.0 };
-        inv->MultiplyPoint(o, o);
-        inv->MultiplyPoint(d, d);
-        const double xa = o[0] + tin * d[0], xb = o[0] + tout * d[0];
-        if (std::fabs(xa - 0.45) < 1e-9 || std::fabs(xb - 0.45) < 1e-9)
-        {
-          continue;
-        }
-        if (std::min(xa, xb) < 0.45 && 0.45 < std::max(xa, xb))
-        {
-          const double v[3] = { -r.D[0], -r.D[1], -r.D[2] };
-          const double t = (0.45 - o[0]) / d[0];
-          const double x[3] = { r.O[0] + t * r.D[0], r.O[1] + t * r.D[1], r.O[2] + t * r.D[2] };
-          double cs[3];
-          ExpectedShade(ph, lights, ramp.N, v, x, ramp.C, cs);
-          for (int k = 0; k < 3; ++k)
-          {
-            e[k] = cs[k] * ramp.Alpha;
-          }
-          e[3] = ramp.Alpha;
-          ++hits;
-        }
+        return false;
       }
-      const double* px = Pixel(ri->GetOutput(), i, j);
-      for (int k = 0; k < 4; ++k)
+      if (std::min(xa, xb) < 0.45 && 0.45 < std::max(xa, xb))
       {
-        maxErr = std::max(maxErr, std::fabs(px[k] - e[k]));
+        const double v[3] = { -r.D[0], -r.D[1], -r.D[2] };
+        const double t = (0.45 - m.O[0]) / m.D[0];
+        const double x[3] = { r.O[0] + t * r.D[0], r.O[1] + t * r.D[1], r.O[2] + t * r.D[2] };
+        double cs[3];
+        ExpectedShade(ph, lights, ramp.N, v, x, ramp.C, cs);
+        Premultiply(cs, ramp.Alpha, e);
+        ++hits;
       }
-    }
-  }
+      return true;
+    });
   Report("ShadedIsosurfaceRamp", maxErr);
   EXPECT_GT(hits, 150);
   EXPECT_LE(maxErr, 1e-9);
@@ -2598,9 +2491,7 @@ TEST(ReferenceIntegrator, ShadedPositionalLight)
   const std::vector<TestLight> lights = { spot };
   auto prop = ramp.Property(ph);
   auto cam = ramp.Camera(false);
-  auto ri = MakeIntegrator(prop, cam, ramp.W, ramp.H);
-  ri->SetInputData(ramp.Image);
-  ri->SetVolumeMatrix(ramp.Matrix);
+  auto ri = ramp.Integrator(prop, cam);
   ri->SetLights(MakeLights(lights));
   ASSERT_EQ(ri->Render(), 1);
   vtkNew<vtkMatrix4x4> inv;
@@ -2633,91 +2524,76 @@ TEST(ReferenceIntegrator, ShadedPositionalLight)
     gx.push_back(0.5 * (1.0 - x));
     gw.push_back(1.0 / ((1.0 - x * x) * dp * dp));
   }
-  double maxErr = 0.0;
   int lit = 0;
-  for (int j = 0; j < ramp.H; ++j)
-  {
-    for (int i = 0; i < ramp.W; ++i)
+  const double maxErr = ramp.Error(ri->GetOutput(), cam,
+    [&](const Ray& r, double tin, double tout, double e[4])
     {
-      Ray r;
-      double tin, tout;
-      double e[4] = { 0.0, 0.0, 0.0, 0.0 };
-      if (ramp.Chord(cam, i, j, r, tin, tout))
+      const double v[3] = { -r.D[0], -r.D[1], -r.D[2] };
+      auto at = [&](double t, double x[3])
       {
-        const double v[3] = { -r.D[0], -r.D[1], -r.D[2] };
-        auto at = [&](double t, double x[3])
+        for (int k = 0; k < 3; ++k)
         {
-          for (int k = 0; k < 3; ++k)
-          {
-            x[k] = r.O[k] + t * r.D[k];
-          }
-        };
-        auto coneEdge = [&](double t)
-        {
-          double x[3], L[3], a;
-          at(t, x);
-          TestLight open = spot;
-          open.ConeCos = -2.0;
-          TestLightAt(open, x, v, L, a);
-          return -(L[0] * spot.Spot[0] + L[1] * spot.Spot[1] + L[2] * spot.Spot[2]) - spot.ConeCos;
-        };
-        std::vector<double> cuts = { tin, tout };
-        double o[4] = { r.O[0], r.O[1], r.O[2], 1.0 }, d[4] = { r.D[0], r.D[1], r.D[2], 0.0 };
-        inv->MultiplyPoint(o, o);
-        inv->MultiplyPoint(d, d);
-        const double tl = (xl[0] - o[0]) / d[0];
-        if (tl > tin && tl < tout)
-        {
-          cuts.push_back(tl);
+          x[k] = r.O[k] + t * r.D[k];
         }
-        const int scan = 2000;
-        for (int s = 0; s < scan; ++s)
+      };
+      auto coneEdge = [&](double t)
+      {
+        double x[3], L[3], a;
+        at(t, x);
+        TestLight open = spot;
+        open.ConeCos = -2.0;
+        TestLightAt(open, x, v, L, a);
+        return -(L[0] * spot.Spot[0] + L[1] * spot.Spot[1] + L[2] * spot.Spot[2]) - spot.ConeCos;
+      };
+      std::vector<double> cuts = { tin, tout };
+      const Ray model = ramp.ModelRay(r);
+      const double tl = (xl[0] - model.O[0]) / model.D[0];
+      if (tl > tin && tl < tout)
+      {
+        cuts.push_back(tl);
+      }
+      const int scan = 2000;
+      for (int s = 0; s < scan; ++s)
+      {
+        double a = tin + (tout - tin) * s / scan, b = tin + (tout - tin) * (s + 1) / scan;
+        const bool negA = coneEdge(a) < 0.0;
+        if (negA == (coneEdge(b) < 0.0))
         {
-          double a = tin + (tout - tin) * s / scan, b = tin + (tout - tin) * (s + 1) / scan;
-          const bool negA = coneEdge(a) < 0.0;
-          if (negA == (coneEdge(b) < 0.0))
-          {
-            continue;
-          }
-          for (int it = 0; it < 200 && b - a > 1e-15; ++it)
-          {
-            const double m = 0.5 * (a + b);
-            ((coneEdge(m) < 0.0) == negA ? a : b) = m;
-          }
-          cuts.push_back(0.5 * (a + b));
+          continue;
         }
-        std::sort(cuts.begin(), cuts.end());
-        for (size_t q = 0; q + 1 < cuts.size(); ++q)
+        for (int it = 0; it < 200 && b - a > 1e-15; ++it)
         {
-          const int pieces = 256;
-          for (int p = 0; p < pieces; ++p)
+          const double m = 0.5 * (a + b);
+          ((coneEdge(m) < 0.0) == negA ? a : b) = m;
+        }
+        cuts.push_back(0.5 * (a + b));
+      }
+      std::sort(cuts.begin(), cuts.end());
+      for (size_t q = 0; q + 1 < cuts.size(); ++q)
+      {
+        const int pieces = 256;
+        for (int p = 0; p < pieces; ++p)
+        {
+          const double a = cuts[q] + (cuts[q + 1] - cuts[q]) * p / pieces;
+          const double b = cuts[q] + (cuts[q + 1] - cuts[q]) * (p + 1) / pieces;
+          for (size_t g = 0; g < gx.size(); ++g)
           {
-            const double a = cuts[q] + (cuts[q + 1] - cuts[q]) * p / pieces;
-            const double b = cuts[q] + (cuts[q + 1] - cuts[q]) * (p + 1) / pieces;
-            for (size_t g = 0; g < gx.size(); ++g)
+            const double t = a + (b - a) * gx[g];
+            double x[3], cs[3];
+            at(t, x);
+            ExpectedShade(ph, lights, ramp.N, v, x, ramp.C, cs);
+            const double f = (b - a) * gw[g] * mu * std::exp(-mu * (t - tin));
+            for (int k = 0; k < 3; ++k)
             {
-              const double t = a + (b - a) * gx[g];
-              double x[3], cs[3];
-              at(t, x);
-              ExpectedShade(ph, lights, ramp.N, v, x, ramp.C, cs);
-              const double f = (b - a) * gw[g] * mu * std::exp(-mu * (t - tin));
-              for (int k = 0; k < 3; ++k)
-              {
-                e[k] += f * cs[k];
-              }
+              e[k] += f * cs[k];
             }
           }
         }
-        e[3] = -std::expm1(-mu * (tout - tin));
-        lit += e[0] > 1.2 * ph.Ka * ramp.C[0] * e[3] ? 1 : 0;
       }
-      const double* px = Pixel(ri->GetOutput(), i, j);
-      for (int k = 0; k < 4; ++k)
-      {
-        maxErr = std::max(maxErr, std::fabs(px[k] - e[k]));
-      }
-    }
-  }
+      e[3] = -std::expm1(-mu * (tout - tin));
+      lit += e[0] > 1.2 * ph.Ka * ramp.C[0] * e[3] ? 1 : 0;
+      return true;
+    });
   Report("ShadedPositionalLight", maxErr);
   EXPECT_GT(lit, 100);
   EXPECT_LT(lit, ramp.W * ramp.H / 2); // the cone's edge is in the picture
