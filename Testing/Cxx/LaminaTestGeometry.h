@@ -1,5 +1,8 @@
 // Small exact vector and matrix algebra shared by the slice-geometry tests: 3-vectors, row-major
 // 4x4 affine matrices, and their conversion to vtkMatrix4x4.
+// Written here on purpose rather than taken from Filters/vtkSliceGeometryPrivate.h (whose Dot,
+// Cross, Sub and Norm read the same): the tests compute their expectations independently of the
+// classes under test, so a fault in the filters' kernels cannot reach the expectations too.
 #ifndef LaminaTestGeometry_h
 #define LaminaTestGeometry_h
 

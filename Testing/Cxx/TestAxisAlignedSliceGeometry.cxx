@@ -18,6 +18,7 @@
 #include "vtkSmartPointer.h"
 
 #include "LaminaTestGeometry.h"
+#include "LaminaTestSliceGeometry.h"
 
 #include <gtest/gtest.h>
 
@@ -194,12 +195,7 @@ std::vector<QuadData> Quads(vtkAxisAlignedSliceGeometry* g)
     q.P0 = g->GetQuadPlane0(i);
     q.P1 = g->GetQuadPlane1(i);
     q.W = g->GetQuadPlaneWeight(i);
-    for (int v = 0; v < g->GetQuadNumberOfVertices(i); ++v)
-    {
-      const vtkIdType id = g->GetQuadVertexOffset(i) + v;
-      q.X.push_back({ x[3 * id], x[3 * id + 1], x[3 * id + 2] });
-      q.Tex.push_back({ t[3 * id], t[3 * id + 1], t[3 * id + 2] });
-    }
+    AppendVertices(x, t, g->GetQuadVertexOffset(i), g->GetQuadNumberOfVertices(i), q.X, q.Tex);
     out.push_back(q);
   }
   return out;
@@ -406,28 +402,27 @@ void CheckQuads(vtkAxisAlignedSliceGeometry* g, const Scene& scene, vtkCamera* c
   }
   EXPECT_EQ(g->GetNumberOfVertices(), vertices);
   ASSERT_EQ(g->GetNumberOfTriangles(), triangles);
-  const unsigned int* index = g->GetTriangleIndices();
-  vtkIdType tri = 0;
-  for (int i = 0; i < g->GetNumberOfQuads(); ++i)
-  {
-    const unsigned int first = static_cast<unsigned int>(g->GetQuadVertexOffset(i));
-    for (int k = 1; k + 1 < g->GetQuadNumberOfVertices(i); ++k, ++tri)
-    {
-      EXPECT_EQ(index[3 * tri], first);
-      EXPECT_EQ(index[3 * tri + 1], first + static_cast<unsigned int>(k));
-      EXPECT_EQ(index[3 * tri + 2], first + static_cast<unsigned int>(k) + 1);
-    }
-  }
+  ExpectTriangleFans(
+    g->GetTriangleIndices(), g->GetNumberOfQuads(),
+    [g](int i) { return g->GetQuadVertexOffset(i); },
+    [g](int i) { return g->GetQuadNumberOfVertices(i); });
 }
 
 using lamina_test::ErrorObserver;
 
-// A geometry for `scene` seen by `camera`, updated.
-vtkSmartPointer<vtkAxisAlignedSliceGeometry> Make(const Scene& scene, vtkCamera* camera)
+// A geometry for `scene` seen by `camera`, not updated yet.
+vtkSmartPointer<vtkAxisAlignedSliceGeometry> Prepare(const Scene& scene, vtkCamera* camera)
 {
   auto g = vtkSmartPointer<vtkAxisAlignedSliceGeometry>::New();
   scene.Apply(g);
   g->SetCamera(camera);
+  return g;
+}
+
+// The same, updated.
+vtkSmartPointer<vtkAxisAlignedSliceGeometry> Make(const Scene& scene, vtkCamera* camera)
+{
+  auto g = Prepare(scene, camera);
   EXPECT_TRUE(g->Update());
   return g;
 }
@@ -1252,7 +1247,7 @@ TEST(AxisAlignedSliceGeometry, Cropping)
   scene.CropBox[4] = 20;
   scene.CropBox[5] = 30;
   vtkNew<vtkAxisAlignedSliceGeometry> missing;
-  ErrorObserver errors(missing);
+  ErrorObserver errors(missing); // from the first setter on
   scene.Apply(missing);
   missing->SetCamera(camera);
   EXPECT_TRUE(missing->Update());
@@ -1272,9 +1267,7 @@ TEST(AxisAlignedSliceGeometry, QuadMargin)
   std::copy(crop, crop + 6, scene.CropBox);
   auto camera = LookAlong(scene.Centre(), { 0.1, 0.1, 1 }, true);
   auto plain = Make(scene, camera);
-  vtkNew<vtkAxisAlignedSliceGeometry> g;
-  scene.Apply(g);
-  g->SetCamera(camera);
+  auto g = Prepare(scene, camera);
   g->SetQuadMargin(0.5, 1.25, 3.0); // the slicing axis's 3 is unused
   ASSERT_TRUE(g->Update());
   ASSERT_EQ(g->GetSlicingAxis(), 2);
@@ -1416,12 +1409,7 @@ TEST(AxisAlignedSliceGeometry, AxesWithOnePlane)
 // reports) nothing new.
 TEST(AxisAlignedSliceGeometry, BadInputs)
 {
-  struct Case
-  {
-    const char* Name;
-    std::function<void(vtkAxisAlignedSliceGeometry*, vtkMatrix4x4*, vtkPlaneCollection*)> Spoil;
-  };
-  const Case cases[] = {
+  std::vector<BadInputCase<vtkAxisAlignedSliceGeometry>> cases = {
     { "SlicesPerVoxel", [](auto g, auto, auto) { g->SetSlicesPerVoxel(0.0); } },
     { "SlicesPerVoxel", [](auto g, auto, auto) { g->SetSlicesPerVoxel(-1.0); } },
     { "SlicesPerVoxel", [](auto g, auto, auto) { g->SetSlicesPerVoxel(kNaN); } },
@@ -1431,16 +1419,6 @@ TEST(AxisAlignedSliceGeometry, BadInputs)
     { "QuadMargin", [](auto g, auto, auto) { g->SetQuadMargin(0.0, -0.5, 0.0); } },
     { "QuadMargin", [](auto g, auto, auto) { g->SetQuadMargin(kNaN, 0.0, 0.0); } },
     { "Dimensions", [](auto g, auto, auto) { g->SetDimensions(-3, 10, 10); } },
-    { "BoxToWorldMatrix", [](auto, auto m, auto) { m->SetElement(2, 2, 0.0); } },
-    { "BoxToWorldMatrix",
-      [](auto, auto m, auto)
-      {
-        m->SetElement(0, 2, 1.0); // rank 2: the third column is the sum of the first two
-        m->SetElement(1, 2, 1.0);
-        m->SetElement(2, 2, 0.0);
-      } },
-    { "BoxToWorldMatrix", [](auto, auto m, auto) { m->SetElement(3, 0, 0.1); } },
-    { "BoxToWorldMatrix", [](auto, auto m, auto) { m->SetElement(0, 3, kNaN); } },
     { "BlendBand", [](auto g, auto, auto) { g->SetBlendBand(-1.0); } },
     { "BlendBand", [](auto g, auto, auto) { g->SetBlendBand(46.0); } },
     { "BlendBand", [](auto g, auto, auto) { g->SetBlendBand(kNaN); } },
@@ -1458,51 +1436,30 @@ TEST(AxisAlignedSliceGeometry, BadInputs)
         g->CroppingOn();
         g->SetCroppingBox(0, 9, 0, 9, 8, 2);
       } },
-    { "ClippingPlanes plane 1",
-      [](auto, auto, auto planes)
-      {
-        vtkNew<vtkPlane> bad;
-        bad->SetNormal(0, 0, 0);
-        planes->AddItem(bad);
-      } },
     { "MaximumNumberOfSlices", [](auto g, auto, auto) { g->SetSlicesPerVoxel(1e4); } },
     { "MaximumNumberOfSlices", [](auto g, auto, auto) { g->SetMaximumNumberOfSlices(5); } },
     { "MaximumNumberOfSlices", [](auto g, auto, auto) { g->SetSlicesPerVoxel(1e300); } },
   };
-  for (const Case& c : cases)
+  for (const auto& c : SharedBadInputs<vtkAxisAlignedSliceGeometry>())
   {
-    vtkNew<vtkAxisAlignedSliceGeometry> g;
-    vtkNew<vtkMatrix4x4> matrix;
-    vtkNew<vtkPlaneCollection> planes;
-    vtkNew<vtkPlane> fine;
-    fine->SetOrigin(0, 0, 0);
-    fine->SetNormal(0, 0, 1);
-    planes->AddItem(fine);
-    g->SetDimensions(10, 10, 10);
-    g->SetBoxToWorldMatrix(matrix);
-    g->SetClippingPlanes(planes);
-    g->SetCamera(LookAlong({ 4.5, 4.5, 4.5 }, { 0.1, 0.2, 1 }, true));
-    ErrorObserver errors(g);
-    ASSERT_TRUE(g->Update());
-    ASSERT_EQ(g->GetNumberOfQuads(), 10);
-
-    c.Spoil(g, matrix, planes);
-    EXPECT_FALSE(g->Update()) << c.Name;
-    EXPECT_EQ(errors.Count, 1) << c.Name;
-    EXPECT_NE(errors.Message.find(c.Name), std::string::npos) << c.Name << ": " << errors.Message;
-    EXPECT_EQ(g->GetNumberOfQuads(), 0) << c.Name;
-    EXPECT_EQ(g->GetNumberOfVertices(), 0) << c.Name;
-    EXPECT_EQ(g->GetNumberOfTriangles(), 0) << c.Name;
-    EXPECT_EQ(g->GetMajorAxis(), -1) << c.Name;
-    EXPECT_EQ(g->GetSecondAxis(), -1) << c.Name;
-    EXPECT_EQ(g->GetRequiredStacks(), 0) << c.Name;
-    EXPECT_EQ(g->GetSlicingAxis(), -1) << c.Name;
-    EXPECT_EQ(g->GetUpdateCount(), 2);
-
-    EXPECT_FALSE(g->Update()) << c.Name; // unchanged: the same answer, not computed again
-    EXPECT_EQ(errors.Count, 1) << c.Name;
-    EXPECT_EQ(g->GetUpdateCount(), 2);
+    cases.push_back(c);
   }
+  ASSERT_NO_FATAL_FAILURE(CheckBadInputs<vtkAxisAlignedSliceGeometry>(
+    cases,
+    [](vtkAxisAlignedSliceGeometry* g)
+    {
+      g->SetDimensions(10, 10, 10);
+      g->SetCamera(LookAlong({ 4.5, 4.5, 4.5 }, { 0.1, 0.2, 1 }, true));
+    },
+    [](vtkAxisAlignedSliceGeometry* g) { return g->GetNumberOfQuads(); }, 10,
+    [](vtkAxisAlignedSliceGeometry* g, const char* name)
+    {
+      EXPECT_EQ(g->GetNumberOfQuads(), 0) << name;
+      EXPECT_EQ(g->GetMajorAxis(), -1) << name;
+      EXPECT_EQ(g->GetSecondAxis(), -1) << name;
+      EXPECT_EQ(g->GetRequiredStacks(), 0) << name;
+      EXPECT_EQ(g->GetSlicingAxis(), -1) << name;
+    }));
 
   // No camera ever set.
   vtkNew<vtkAxisAlignedSliceGeometry> g;

@@ -9,9 +9,7 @@
 //   at both ends errs by at most one step times its maximum).
 #include "vtkViewAlignedSliceGeometry.h"
 
-#include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
-#include "vtkCommand.h"
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkPlane.h"
@@ -19,6 +17,8 @@
 #include "vtkSmartPointer.h"
 
 #include "LaminaTestGeometry.h"
+#include "LaminaTestSliceGeometry.h"
+#include "LaminaTestUtilities.h"
 
 #include <gtest/gtest.h>
 
@@ -49,7 +49,6 @@ double Positive(double x)
 {
   return x > 0.0 ? x : 0.0;
 }
-
 
 // The world-space description of a box: its 8 corners, edge-length sum S and volume.
 struct WorldBox
@@ -93,13 +92,7 @@ std::vector<SliceData> Slices(vtkViewAlignedSliceGeometry* g)
     SliceData s;
     s.K = g->GetSlicePlaneIndex(i);
     s.Offset = g->GetSlicePlaneOffset(i);
-    const vtkIdType first = g->GetSliceVertexOffset(i);
-    for (int v = 0; v < g->GetSliceNumberOfVertices(i); ++v)
-    {
-      const vtkIdType id = first + v;
-      s.X.push_back({ x[3 * id], x[3 * id + 1], x[3 * id + 2] });
-      s.T.push_back({ t[3 * id], t[3 * id + 1], t[3 * id + 2] });
-    }
+    AppendVertices(x, t, g->GetSliceVertexOffset(i), g->GetSliceNumberOfVertices(i), s.X, s.T);
     out.push_back(s);
   }
   return out;
@@ -252,40 +245,11 @@ void CheckInvariants(vtkViewAlignedSliceGeometry* g, const Scene& scene)
   ASSERT_EQ(g->GetNumberOfTriangles(), triangles);
 
   // The triangle list: fans of each slice, in slice order.
-  const unsigned int* index = g->GetTriangleIndices();
-  vtkIdType tri = 0;
-  for (int i = 0; i < g->GetNumberOfSlices(); ++i)
-  {
-    const unsigned int first = static_cast<unsigned int>(g->GetSliceVertexOffset(i));
-    for (int v = 1; v + 1 < g->GetSliceNumberOfVertices(i); ++v, ++tri)
-    {
-      EXPECT_EQ(index[3 * tri], first);
-      EXPECT_EQ(index[3 * tri + 1], first + static_cast<unsigned int>(v));
-      EXPECT_EQ(index[3 * tri + 2], first + static_cast<unsigned int>(v) + 1);
-    }
-  }
+  ExpectTriangleFans(
+    g->GetTriangleIndices(), g->GetNumberOfSlices(),
+    [g](int i) { return g->GetSliceVertexOffset(i); },
+    [g](int i) { return g->GetSliceNumberOfVertices(i); });
 }
-
-// Counts error events of one object, keeping the last message.
-struct ErrorObserver
-{
-  int Count = 0;
-  std::string Last;
-  vtkNew<vtkCallbackCommand> Command;
-
-  explicit ErrorObserver(vtkObject* object)
-  {
-    this->Command->SetClientData(this);
-    this->Command->SetCallback(
-      [](vtkObject*, unsigned long, void* client, void* call)
-      {
-        auto* self = static_cast<ErrorObserver*>(client);
-        ++self->Count;
-        self->Last = call ? static_cast<const char*>(call) : "";
-      });
-    object->AddObserver(vtkCommand::ErrorEvent, this->Command);
-  }
-};
 
 // Cross-section area of the unit cube by x + y + z = s.
 double DiagonalArea(double s)
@@ -987,7 +951,7 @@ TEST(ViewAlignedSliceGeometry, FlatAndDegenerateBoxes)
       EXPECT_TRUE(g->Update());
       EXPECT_EQ(g->GetNumberOfSlices(), 0);
       EXPECT_EQ(g->GetNumberOfVertices(), 0);
-      EXPECT_EQ(errors.Count, 0) << errors.Last;
+      EXPECT_EQ(errors.Count, 0) << errors.Message;
     }
   }
 
@@ -1107,12 +1071,7 @@ TEST(ViewAlignedSliceGeometry, HugeAndSmallCoordinates)
 // a change computes (and reports) nothing new.
 TEST(ViewAlignedSliceGeometry, BadInputs)
 {
-  struct Case
-  {
-    const char* Name;
-    std::function<void(vtkViewAlignedSliceGeometry*, vtkMatrix4x4*, vtkPlaneCollection*)> Spoil;
-  };
-  const Case cases[] = {
+  std::vector<BadInputCase<vtkViewAlignedSliceGeometry>> cases = {
     { "SliceSpacing", [](auto g, auto, auto) { g->SetSliceSpacing(0.0); } },
     { "SliceSpacing", [](auto g, auto, auto) { g->SetSliceSpacing(-0.1); } },
     { "SliceSpacing", [](auto g, auto, auto) { g->SetSliceSpacing(kNaN); } },
@@ -1120,17 +1079,6 @@ TEST(ViewAlignedSliceGeometry, BadInputs)
       [](auto g, auto, auto) { g->SetSliceSpacing(std::numeric_limits<double>::infinity()); } },
     { "SliceNormal", [](auto g, auto, auto) { g->SetSliceNormal(0, 0, 0); } },
     { "SliceNormal", [](auto g, auto, auto) { g->SetSliceNormal(kNaN, 0, 1); } },
-    { "BoxToWorldMatrix", [](auto, auto m, auto) { m->SetElement(2, 2, 0.0); } },
-    { "BoxToWorldMatrix",
-      [](auto, auto m, auto)
-      {
-        // Rank 2: the third column is the sum of the first two.
-        m->SetElement(0, 2, 1.0);
-        m->SetElement(1, 2, 1.0);
-        m->SetElement(2, 2, 0.0);
-      } },
-    { "BoxToWorldMatrix", [](auto, auto m, auto) { m->SetElement(3, 0, 0.1); } },
-    { "BoxToWorldMatrix", [](auto, auto m, auto) { m->SetElement(0, 3, kNaN); } },
     { "BoxBounds", [](auto g, auto, auto) { g->SetBoxBounds(0, 1, 1, 0, 0, 1); } },
     { "BoxBounds", [](auto g, auto, auto) { g->SetBoxBounds(0, 1, 0, kNaN, 0, 1); } },
     { "CroppingBox",
@@ -1138,13 +1086,6 @@ TEST(ViewAlignedSliceGeometry, BadInputs)
       {
         g->CroppingOn();
         g->SetCroppingBox(0, 1, 0, 1, 0.8, 0.2);
-      } },
-    { "ClippingPlanes plane 1",
-      [](auto, auto, auto planes)
-      {
-        vtkNew<vtkPlane> bad;
-        bad->SetNormal(0, 0, 0);
-        planes->AddItem(bad);
       } },
     { "near plane",
       [](auto g, auto, auto)
@@ -1165,41 +1106,21 @@ TEST(ViewAlignedSliceGeometry, BadInputs)
         g->SetSliceSpacing(1e-9);
       } },
   };
-  for (const Case& c : cases)
+  for (const auto& c : SharedBadInputs<vtkViewAlignedSliceGeometry>())
   {
-    vtkNew<vtkViewAlignedSliceGeometry> g;
-    vtkNew<vtkMatrix4x4> matrix;
-    vtkNew<vtkPlaneCollection> planes;
-    vtkNew<vtkPlane> fine;
-    fine->SetOrigin(0, 0, 0);
-    fine->SetNormal(0, 0, 1);
-    planes->AddItem(fine);
-    g->SetBoxToWorldMatrix(matrix);
-    g->SetClippingPlanes(planes);
-    g->SetSliceSpacing(0.1);
-    ErrorObserver errors(g);
-    ASSERT_TRUE(g->Update());
-    ASSERT_EQ(g->GetNumberOfSlices(), 9);
-
-    c.Spoil(g, matrix, planes);
-    EXPECT_FALSE(g->Update()) << c.Name;
-    EXPECT_EQ(errors.Count, 1) << c.Name;
-    EXPECT_NE(errors.Last.find(c.Name), std::string::npos) << c.Name << ": " << errors.Last;
-    EXPECT_EQ(g->GetNumberOfSlices(), 0) << c.Name;
-    EXPECT_EQ(g->GetNumberOfVertices(), 0) << c.Name;
-    EXPECT_EQ(g->GetNumberOfTriangles(), 0) << c.Name;
-    EXPECT_EQ(g->GetUpdateCount(), 2);
-
-    EXPECT_FALSE(g->Update()) << c.Name; // unchanged: the same answer, not computed again
-    EXPECT_EQ(errors.Count, 1) << c.Name;
-    EXPECT_EQ(g->GetUpdateCount(), 2);
+    cases.push_back(c);
   }
+  ASSERT_NO_FATAL_FAILURE(CheckBadInputs<vtkViewAlignedSliceGeometry>(
+    cases, [](vtkViewAlignedSliceGeometry* g) { g->SetSliceSpacing(0.1); },
+    [](vtkViewAlignedSliceGeometry* g) { return g->GetNumberOfSlices(); }, 9,
+    [](vtkViewAlignedSliceGeometry* g, const char* name)
+    { EXPECT_EQ(g->GetNumberOfSlices(), 0) << name; }));
 
   vtkNew<vtkViewAlignedSliceGeometry> g;
   ErrorObserver errors(g);
   g->SetCamera(nullptr);
   EXPECT_EQ(errors.Count, 1);
-  EXPECT_NE(errors.Last.find("camera"), std::string::npos) << errors.Last;
+  EXPECT_NE(errors.Message.find("camera"), std::string::npos) << errors.Message;
 }
 
 //------------------------------------------------------------------------------
@@ -1217,47 +1138,61 @@ TEST(ViewAlignedSliceGeometry, Caching)
   ASSERT_TRUE(g->Update());
   EXPECT_EQ(g->GetUpdateCount(), 1);
 
-  g->SetSliceSpacing(1.0); // the default: no change
-  ASSERT_TRUE(g->Update());
-  EXPECT_EQ(g->GetUpdateCount(), 1);
-
-  g->SetSliceSpacing(0.1);
-  ASSERT_TRUE(g->Update());
-  EXPECT_EQ(g->GetUpdateCount(), 2);
-  EXPECT_EQ(g->GetNumberOfSlices(), 9);
-
-  matrix->SetElement(0, 0, 2.0);
-  ASSERT_TRUE(g->Update());
-  EXPECT_EQ(g->GetUpdateCount(), 3);
-  EXPECT_NEAR(TotalArea(g, { 0, 0, 1 }), 18.0, 1e-13);
-
   vtkNew<vtkPlane> plane;
-  plane->SetOrigin(1, 0, 0);
-  plane->SetNormal(1, 0, 0);
-  planes->AddItem(plane);
-  ASSERT_TRUE(g->Update());
-  EXPECT_EQ(g->GetUpdateCount(), 4);
-  EXPECT_NEAR(TotalArea(g, { 0, 0, 1 }), 9.0, 1e-13);
-
-  plane->SetOrigin(1.5, 0, 0);
-  ASSERT_TRUE(g->Update());
-  EXPECT_EQ(g->GetUpdateCount(), 5);
-  EXPECT_NEAR(TotalArea(g, { 0, 0, 1 }), 4.5, 1e-13);
-
   vtkNew<vtkCamera> camera;
-  camera->SetPosition(0.5, 0.5, 10);
-  camera->SetFocalPoint(0.5, 0.5, 0.5);
-  camera->SetClippingRange(1, 20);
-  g->SetCamera(camera);
-  ASSERT_TRUE(g->Update());
-  EXPECT_EQ(g->GetUpdateCount(), 6);
-  g->SetCamera(camera); // the same view again
-  ASSERT_TRUE(g->Update());
-  EXPECT_EQ(g->GetUpdateCount(), 6);
-  camera->Azimuth(10);
-  g->SetCamera(camera);
-  ASSERT_TRUE(g->Update());
-  EXPECT_EQ(g->GetUpdateCount(), 7);
+  // Each change in turn, the update count after Update() and what else holds then.
+  struct Step
+  {
+    const char* What;
+    std::function<void()> Change;
+    int UpdateCount;
+    std::function<void()> Check; // or empty
+  };
+  auto area = [&](double expected) {
+    return [&, expected]() { EXPECT_NEAR(TotalArea(g, { 0, 0, 1 }), expected, 1e-13); };
+  };
+  const Step steps[] = {
+    { "the default spacing: no change", [&]() { g->SetSliceSpacing(1.0); }, 1, nullptr },
+    { "spacing 0.1", [&]() { g->SetSliceSpacing(0.1); }, 2,
+      [&]() { EXPECT_EQ(g->GetNumberOfSlices(), 9); } },
+    { "the held matrix", [&]() { matrix->SetElement(0, 0, 2.0); }, 3, area(18.0) },
+    { "a plane added",
+      [&]()
+      {
+        plane->SetOrigin(1, 0, 0);
+        plane->SetNormal(1, 0, 0);
+        planes->AddItem(plane);
+      },
+      4, area(9.0) },
+    { "the plane moved", [&]() { plane->SetOrigin(1.5, 0, 0); }, 5, area(4.5) },
+    { "a camera",
+      [&]()
+      {
+        camera->SetPosition(0.5, 0.5, 10);
+        camera->SetFocalPoint(0.5, 0.5, 0.5);
+        camera->SetClippingRange(1, 20);
+        g->SetCamera(camera);
+      },
+      6, nullptr },
+    { "the same view again", [&]() { g->SetCamera(camera); }, 6, nullptr },
+    { "the camera turned",
+      [&]()
+      {
+        camera->Azimuth(10);
+        g->SetCamera(camera);
+      },
+      7, nullptr },
+  };
+  for (const Step& step : steps)
+  {
+    step.Change();
+    ASSERT_TRUE(g->Update()) << step.What;
+    EXPECT_EQ(g->GetUpdateCount(), step.UpdateCount) << step.What;
+    if (step.Check)
+    {
+      step.Check();
+    }
+  }
 }
 
 //------------------------------------------------------------------------------
