@@ -34,15 +34,11 @@ void vtkAxisAlignedSliceGeometry::SetCamera(vtkCamera* camera)
     }
     return;
   }
-  double dop[3];
-  double position[3];
-  double range[2];
-  camera->GetDirectionOfProjection(dop);
-  camera->GetPosition(position);
-  camera->GetClippingRange(range);
+  double dop[3], position[3], nearDistance;
+  ReadCamera(camera, dop, position, nearDistance);
   const bool parallel = camera->GetParallelProjection() != 0;
   bool changed =
-    !this->HasCamera || parallel != this->ParallelProjection || range[0] != this->NearDistance;
+    !this->HasCamera || parallel != this->ParallelProjection || nearDistance != this->NearDistance;
   for (int c = 0; c < 3; ++c)
   {
     changed =
@@ -52,7 +48,7 @@ void vtkAxisAlignedSliceGeometry::SetCamera(vtkCamera* camera)
   {
     this->HasCamera = true;
     this->ParallelProjection = parallel;
-    this->NearDistance = range[0];
+    this->NearDistance = nearDistance;
     std::copy(dop, dop + 3, this->DirectionOfProjection);
     std::copy(position, position + 3, this->EyePosition);
     this->Modified();

@@ -59,12 +59,7 @@ inline double Halton(int k, int base)
 
 constexpr double kLatticePhase = 0.37; // where the slice planes fall along a ray, in slabs
 
-using vtkEmissionAbsorptionPrivate::Constant;
-using vtkEmissionAbsorptionPrivate::CorrectOpacity;
-using vtkEmissionAbsorptionPrivate::Extinction;
-using vtkEmissionAbsorptionPrivate::Optics;
-using vtkEmissionAbsorptionPrivate::Over;
-using vtkEmissionAbsorptionPrivate::Segment;
+using namespace vtkEmissionAbsorptionPrivate; // the one definition of the optics
 
 // Front to back: the ray so far, then a piece of constant optics behind it.
 inline void Add(Segment& ray, const Optics& o, double length)

@@ -2,6 +2,7 @@
 // vtkTetrahedralSliceGeometry share (declared in vtkSliceGeometryPrivate.h).
 #include "vtkSliceGeometryPrivate.h"
 
+#include "vtkCamera.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObject.h"
 #include "vtkPlane.h"
@@ -117,6 +118,13 @@ bool AppendClippingHalfSpaces(vtkObject* self, vtkPlaneCollection* planes, const
     }
   }
   return true;
+}
+
+void ReadCamera(vtkCamera* camera, double dop[3], double position[3], double& nearDistance)
+{
+  camera->GetDirectionOfProjection(dop);
+  camera->GetPosition(position);
+  nearDistance = camera->GetClippingRange()[0];
 }
 
 vtkMTimeType GetInputsMTime(vtkMTimeType t, vtkMatrix4x4* matrix, vtkPlaneCollection* planes)

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <vector>
 
+class vtkCamera;
 class vtkMatrix4x4;
 class vtkObject;
 class vtkPlaneCollection;
@@ -231,6 +232,10 @@ bool MakeCheckedHalfSpace(vtkObject* self, const Frame& frame, const double orig
 bool AppendClippingHalfSpaces(vtkObject* self, vtkPlaneCollection* planes, const Frame& frame,
   double size, double onPlaneTolerance, std::vector<HalfSpace>& halfSpaces,
   std::vector<double>* inputs);
+
+// The camera's direction of projection, position and near distance (the first value of its
+// clipping range).
+void ReadCamera(vtkCamera* camera, double dop[3], double position[3], double& nearDistance);
 
 // t, raised to the MTime of the matrix, the plane collection and each of its planes (either may
 // be null).

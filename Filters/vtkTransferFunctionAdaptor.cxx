@@ -17,14 +17,28 @@ vtkStandardNewMacro(vtkTransferFunctionAdaptor);
 
 namespace
 {
-using vtkEmissionAbsorptionPrivate::Constant;
-using vtkEmissionAbsorptionPrivate::CorrectOpacity;
-using vtkEmissionAbsorptionPrivate::Extinction;
-using vtkEmissionAbsorptionPrivate::Optics;
-using vtkEmissionAbsorptionPrivate::Over;
-using vtkEmissionAbsorptionPrivate::Segment;
+using namespace vtkEmissionAbsorptionPrivate; // the one definition of the optics
 
 constexpr int MinimumTableSize = 256;
+
+// Appends where a function's pieces meet: every node, and every segment's midpoint (where a
+// midpoint/sharpness curve turns). A node of a vtkPiecewiseFunction is (x, y, midpoint,
+// sharpness), NodeSize 4; of a vtkColorTransferFunction (x, r, g, b, midpoint, sharpness), 6.
+template <int NodeSize, class Function>
+void AddKinks(Function* f, std::vector<double>& kinks)
+{
+  for (int j = 0; f && j < f->GetSize(); ++j)
+  {
+    double v[NodeSize], w[NodeSize];
+    f->GetNodeValue(j, v);
+    kinks.push_back(v[0]);
+    if (j + 1 < f->GetSize())
+    {
+      f->GetNodeValue(j + 1, w);
+      kinks.push_back(v[0] + v[NodeSize - 2] * (w[0] - v[0]));
+    }
+  }
+}
 }
 
 //------------------------------------------------------------------------------
@@ -484,50 +498,22 @@ double vtkTransferFunctionAdaptor::MeasureError(const std::vector<float>& values
   // The functions' kinks fall between those points: every node, and every segment's midpoint
   // (where a midpoint/sharpness curve turns).
   std::vector<double> kinks;
-  auto addOpacity = [&kinks](vtkPiecewiseFunction* f)
-  {
-    for (int j = 0; f && j < f->GetSize(); ++j)
-    {
-      double v[4], w[4];
-      f->GetNodeValue(j, v);
-      kinks.push_back(v[0]);
-      if (j + 1 < f->GetSize())
-      {
-        f->GetNodeValue(j + 1, w);
-        kinks.push_back(v[0] + v[2] * (w[0] - v[0]));
-      }
-    }
-  };
-  auto addColor = [&kinks](vtkColorTransferFunction* f)
-  {
-    for (int j = 0; f && j < f->GetSize(); ++j)
-    {
-      double v[6], w[6];
-      f->GetNodeValue(j, v);
-      kinks.push_back(v[0]);
-      if (j + 1 < f->GetSize())
-      {
-        f->GetNodeValue(j + 1, w);
-        kinks.push_back(v[0] + v[4] * (w[0] - v[0]));
-      }
-    }
-  };
   if (this->Property)
   {
     if (this->Property->GetColorChannels(this->Component) == 1)
     {
-      addOpacity(this->Property->GetGrayTransferFunction(this->Component));
+      AddKinks<4>(this->Property->GetGrayTransferFunction(this->Component), kinks);
     }
     else
     {
-      addColor(this->Property->GetRGBTransferFunction(this->Component));
+      AddKinks<6>(this->Property->GetRGBTransferFunction(this->Component), kinks);
     }
-    addOpacity(this->Property->GetScalarOpacity(this->Component));
+    AddKinks<4>(this->Property->GetScalarOpacity(this->Component), kinks);
   }
   else
   {
-    addColor(this->Color);
-    addOpacity(this->Opacity);
+    AddKinks<6>(this->Color.GetPointer(), kinks);
+    AddKinks<4>(this->Opacity.GetPointer(), kinks);
   }
   for (double s : kinks)
   {

@@ -82,15 +82,11 @@ void vtkViewAlignedSliceGeometry::SetCamera(vtkCamera* camera)
     vtkErrorMacro(<< "SetCamera: the camera is null");
     return;
   }
-  double dop[3];
-  double position[3];
-  double range[2];
-  camera->GetDirectionOfProjection(dop);
-  camera->GetPosition(position);
-  camera->GetClippingRange(range);
+  double dop[3], position[3], nearDistance;
+  ReadCamera(camera, dop, position, nearDistance);
   this->SetSliceNormal(-dop[0], -dop[1], -dop[2]);
-  this->SetNearPlaneOrigin(position[0] + range[0] * dop[0], position[1] + range[0] * dop[1],
-    position[2] + range[0] * dop[2]);
+  this->SetNearPlaneOrigin(position[0] + nearDistance * dop[0], position[1] + nearDistance * dop[1],
+    position[2] + nearDistance * dop[2]);
   this->SetNearPlaneNormal(dop);
   this->SetNearPlaneClipping(true);
 }

@@ -162,11 +162,7 @@ void ChordPass::Release(vtkWindow* window)
 {
   this->SceneDepth->ReleaseGraphicsResources(window);
   this->SceneDepthFBO->ReleaseGraphicsResources(window);
-  if (this->Quad)
-  {
-    this->Quad->ReleaseGraphicsResources(window);
-    this->Quad.reset();
-  }
+  ReleaseQuad(this->Quad, window);
   this->Target->ReleaseGraphicsResources(window);
   this->TargetFBO->ReleaseGraphicsResources(window);
 }

@@ -234,6 +234,15 @@ vtkShaderProgram* ReadyQuad(
   return program && program->GetCompiled() ? program : nullptr;
 }
 
+void ReleaseQuad(std::unique_ptr<vtkOpenGLQuadHelper>& quad, vtkWindow* window)
+{
+  if (quad)
+  {
+    quad->ReleaseGraphicsResources(window);
+    quad.reset();
+  }
+}
+
 bool AllocateTarget(vtkOpenGLRenderWindow* win, vtkTextureObject* tex, int w, int h)
 {
   if (tex->GetContext() != win || static_cast<int>(tex->GetWidth()) != w ||

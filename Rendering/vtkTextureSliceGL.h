@@ -21,6 +21,7 @@ class vtkRenderer;
 class vtkShaderProgram;
 class vtkTextureObject;
 class vtkVolumeProperty;
+class vtkWindow;
 
 namespace lamina
 {
@@ -101,6 +102,9 @@ float NearPlaneOffset(const CameraTerms& cam, const double normal[3], const doub
 // else made current again; null when it does not compile.
 vtkShaderProgram* ReadyQuad(
   std::unique_ptr<vtkOpenGLQuadHelper>& quad, vtkOpenGLRenderWindow* win, const char* fs);
+
+// A full-screen quad's GL resources released (when there is one) and the quad dropped.
+void ReleaseQuad(std::unique_ptr<vtkOpenGLQuadHelper>& quad, vtkWindow* window);
 
 // The volume textures' filter for the property's interpolation (GL_NEAREST or GL_LINEAR).
 int TextureFilter(vtkVolumeProperty* property);

@@ -204,13 +204,7 @@ void OutputPass::Release(vtkWindow* window)
     this->SegmentTextures[i]->ReleaseGraphicsResources(window);
     this->SegmentFBOs[i]->ReleaseGraphicsResources(window);
   }
-  for (auto* quad : { &this->ResolveQuad, &this->PeelQuad })
-  {
-    if (*quad)
-    {
-      (*quad)->ReleaseGraphicsResources(window);
-      quad->reset();
-    }
-  }
+  ReleaseQuad(this->ResolveQuad, window);
+  ReleaseQuad(this->PeelQuad, window);
 }
 }

@@ -153,11 +153,7 @@ void TerminationPass::Release(vtkWindow* window)
 {
   this->Depth->ReleaseGraphicsResources(window);
   this->FBO->ReleaseGraphicsResources(window);
-  if (this->Quad)
-  {
-    this->Quad->ReleaseGraphicsResources(window);
-    this->Quad.reset();
-  }
+  ReleaseQuad(this->Quad, window);
   if (this->SamplesQuery)
   {
     glDeleteQueries(1, &this->SamplesQuery);
