@@ -79,6 +79,25 @@ void LookAtImage(Scene& scene, bool parallel, double distance = 3.0, double angl
   Aim(scene.Camera(), c, dir, distance * r, parallel, parallel ? 1.1 * r : angle);
 }
 
+// The mapper in slicing `mode` at `slicesPerVoxel`.
+void SliceAt(Scene& scene, int mode, double slicesPerVoxel)
+{
+  scene.Mapper->SetSlicingMode(mode);
+  scene.Mapper->SetSlicesPerVoxel(slicesPerVoxel);
+}
+
+// The float blob on n^3 points, [0, 1], under RampTF (opacity up to `alpha`), looked at by
+// LookAtImage; returns the blob.
+vtkSmartPointer<vtkImageData> ShowBlob(
+  Scene& scene, int n, double alpha = 0.2, bool parallel = false)
+{
+  auto blob = TypedBlob(VTK_FLOAT, n, 0.0, 1.0);
+  scene.SetInput(blob);
+  RampTF(scene, 0.0, 1.0, alpha);
+  LookAtImage(scene, parallel);
+  return blob;
+}
+
 // Renders, checks what every stress render must hold (rendered, the window's W x H pixels, all
 // finite, no GL error left), and returns a copy of the float result.
 vtkSmartPointer<vtkImageData> RenderChecked(Scene& scene, const std::string& label)
@@ -139,6 +158,16 @@ double ModeBound(int mode, double viewAligned, double axisAligned, double other)
 {
   return lamina_test::Bound(
     mode == vtkTextureSliceVolumeMapper::AXIS_ALIGNED ? axisAligned : viewAligned, other);
+}
+
+// The unit scene (the float 17^3 blob on [0, 1] under RampTF, two slices per voxel) against the
+// reference, so that the comparisons against it cannot pass on two empty pictures: measured
+// slice3d 6.2e-5 and slice2d 2.0e-4 (as the float types of 15); 3x, 2.5x. Returns its render.
+vtkSmartPointer<vtkImageData> UnitAgainstReference(Scene& scene, int mode, const std::string& label)
+{
+  vtkSmartPointer<vtkImageData> unit;
+  AgainstReference(scene, label, ModeBound(mode, 2e-4, 5e-4, 2e-3), &unit);
+  return unit;
 }
 
 double Difference(vtkImageData* a, vtkImageData* b)
@@ -245,17 +274,11 @@ TEST(Stress, EveryScalarTypeShiftedAndScaled)
   {
     Scene scene(48, 48);
     ASSERT_TRUE(scene.Window);
-    scene.Mapper->SetSlicingMode(mode);
-    scene.Mapper->SetSlicesPerVoxel(2.0);
-    scene.SetInput(TypedBlob(VTK_FLOAT, n, 0.0, 1.0));
-    RampTF(scene, 0.0, 1.0);
-    LookAtImage(scene, false);
-    // The unit scene is itself the reference's picture (so that the comparisons below cannot
-    // pass on two empty pictures): measured slice3d 6.2e-5, slice2d 2.0e-4 (the float types'
-    // figures below); 3x, 2.5x.
-    vtkSmartPointer<vtkImageData> unit;
-    AgainstReference(
-      scene, std::string(ModeName(mode)) + " unit float", ModeBound(mode, 2e-4, 5e-4, 2e-3), &unit);
+    SliceAt(scene, mode, 2.0);
+    ShowBlob(scene, n);
+    // The unit scene is itself the reference's picture (UnitAgainstReference; the float types'
+    // figures below).
+    auto unit = UnitAgainstReference(scene, mode, std::string(ModeName(mode)) + " unit float");
     for (const Type& t : types)
     {
       scene.SetInput(TypedBlob(t.Id, n, t.Offset, t.Scale));
@@ -288,8 +311,7 @@ TEST(Stress, NonFiniteVoxels)
   {
     Scene scene(48, 48);
     ASSERT_TRUE(scene.Window);
-    scene.Mapper->SetSlicingMode(mode);
-    scene.Mapper->SetSlicesPerVoxel(2.0);
+    SliceAt(scene, mode, 2.0);
     auto image = TypedBlob(VTK_FLOAT, n, 0.0, 1.0);
     vtkDataArray* a = image->GetPointData()->GetScalars();
     const double specials[3] = { std::numeric_limits<double>::quiet_NaN(),
@@ -344,8 +366,7 @@ TEST(Stress, DegenerateRanges)
   {
     Scene scene(48, 48);
     ASSERT_TRUE(scene.Window);
-    scene.Mapper->SetSlicingMode(mode);
-    scene.Mapper->SetSlicesPerVoxel(2.0);
+    SliceAt(scene, mode, 2.0);
     const std::string m = ModeName(mode);
     scene.SetInput(lamina_test::MakeConstantVolume(n, 5.0));
     scene.ConstantTF(4.0, 6.0, 0.05);
@@ -355,10 +376,7 @@ TEST(Stress, DegenerateRanges)
     AgainstReference(scene, m + " constant field", lamina_test::Bound(2e-6, 1e-4));
     scene.SetInput(TypedBlob(VTK_FLOAT, n, 0.0, 1.0));
     RampTF(scene, 0.0, 1.0);
-    // The unit scene against the reference, so that the comparisons below cannot pass on two
-    // empty pictures: measured 6.2e-5 (slice3d, 3x) and 2.0e-4 (slice2d, 2.5x), as in 15.
-    vtkSmartPointer<vtkImageData> unit;
-    AgainstReference(scene, m + " unit", ModeBound(mode, 2e-4, 5e-4, 2e-3), &unit);
+    const auto unit = UnitAgainstReference(scene, mode, m + " unit");
     for (double offset : { 1.0, 1e9 })
     {
       const double width = offset == 1.0 ? 1e-12 : 1e-3;
@@ -386,17 +404,10 @@ TEST(Stress, ExtremeGeometry)
   {
     Scene scene(48, 48);
     ASSERT_TRUE(scene.Window);
-    scene.Mapper->SetSlicingMode(mode);
-    scene.Mapper->SetSlicesPerVoxel(2.0);
+    SliceAt(scene, mode, 2.0);
     const std::string m = ModeName(mode);
-    auto image = TypedBlob(VTK_FLOAT, n, 0.0, 1.0);
-    scene.SetInput(image);
-    RampTF(scene, 0.0, 1.0);
-    LookAtImage(scene, false);
-    // The unit scene against the reference, so that the comparisons below cannot pass on two
-    // empty pictures: measured 6.2e-5 (slice3d, 3x) and 2.0e-4 (slice2d, 2.5x), as in 15.
-    vtkSmartPointer<vtkImageData> unit;
-    AgainstReference(scene, m + " unit", ModeBound(mode, 2e-4, 5e-4, 2e-3), &unit);
+    auto image = ShowBlob(scene, n);
+    const auto unit = UnitAgainstReference(scene, mode, m + " unit");
     for (double s : { 1e-6, 1e-3, 1e3, 1e6 })
     {
       image->SetSpacing(s, s, s);
@@ -530,8 +541,7 @@ TEST(Stress, ExtremeCamerasAndWindows)
     {
       Scene scene(48, 48);
       ASSERT_TRUE(scene.Window);
-      scene.Mapper->SetSlicingMode(mode);
-      scene.Mapper->SetSlicesPerVoxel(2.0);
+      SliceAt(scene, mode, 2.0);
       scene.SetInput(TypedBlob(VTK_FLOAT, n, 0.0, 1.0));
       RampTF(scene, 0.0, 1.0);
       const double centre[3] = { 8, 8, 8 }, dir[3] = { -0.3, -0.2, -1.0 };
@@ -556,9 +566,7 @@ TEST(Stress, ExtremeCamerasAndWindows)
       Scene one(1, 1);
       ASSERT_TRUE(one.Window);
       one.Mapper->SetSlicingMode(mode);
-      one.SetInput(TypedBlob(VTK_FLOAT, n, 0.0, 1.0));
-      RampTF(one, 0.0, 1.0);
-      LookAtImage(one, false);
+      ShowBlob(one, n);
       // One pixel: the modes' own accuracy at one slice per voxel (issue 3: 2e-3, issue 4:
       // 4e-3). Not tightened: measured 1.50e-3 (slice3d) and 3.36e-3 (slice2d), 1.3x and 1.2x
       // under these already.
@@ -570,9 +578,7 @@ TEST(Stress, ExtremeCamerasAndWindows)
   ASSERT_TRUE(big.Window && small.Window);
   for (Scene* s : { &big, &small })
   {
-    s->SetInput(TypedBlob(VTK_FLOAT, 9, 0.0, 1.0));
-    RampTF(*s, 0.0, 1.0);
-    LookAtImage(*s, true);
+    ShowBlob(*s, 9, 0.2, true);
   }
   auto b = RenderChecked(big, "4096x4096");
   // The 256^2 picture is the reference's (so that the two cannot agree on nothing): measured
@@ -615,9 +621,7 @@ TEST(Stress, RatesOpacitiesAndRepeatability)
     Scene scene(48, 48);
     ASSERT_TRUE(scene.Window);
     scene.Mapper->SetSlicingMode(mode);
-    scene.SetInput(TypedBlob(VTK_FLOAT, 129, 0.0, 1.0));
-    RampTF(scene, 0.0, 1.0, 0.05);
-    LookAtImage(scene, false);
+    ShowBlob(scene, 129, 0.05);
     for (double spv : { 0.01, 0.1, 16.0 })
     {
       scene.Mapper->SetSlicesPerVoxel(spv);
@@ -684,9 +688,7 @@ TEST(Stress, NoLeakedGLObjects)
 {
   Scene scene(48, 48);
   ASSERT_TRUE(scene.Window);
-  scene.SetInput(TypedBlob(VTK_FLOAT, 17, 0.0, 1.0));
-  RampTF(scene, 0.0, 1.0);
-  LookAtImage(scene, false);
+  ShowBlob(scene, 17);
   scene.Volume->VisibilityOff();
   scene.Window->Render(); // VTK's own objects for an empty frame
   scene.Window->MakeCurrent();
@@ -739,9 +741,7 @@ TEST(Stress, ResourceLimitsBrick)
     Scene scene(48, 48);
     ASSERT_TRUE(scene.Window);
     scene.Mapper->SetSlicingMode(mode);
-    scene.SetInput(TypedBlob(VTK_FLOAT, 65, 0.0, 1.0)); // 1.1 MB of float texels
-    RampTF(scene, 0.0, 1.0, 0.05);
-    LookAtImage(scene, false);
+    ShowBlob(scene, 65, 0.05); // 1.1 MB of float texels
     auto whole = scene.RenderCopy();
     ASSERT_EQ(scene.Stats()->GetNumberOfBricks(), 1);
     scene.Mapper->SetMaxMemoryInBytes(300000);
