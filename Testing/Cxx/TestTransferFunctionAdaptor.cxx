@@ -65,6 +65,26 @@ double MaxDiff(const double a[4], const double b[4])
   return d;
 }
 
+// The largest channel difference between the adaptor's exact evaluation and the premultiplied
+// closed form of colour(s) and opacity(s) (sample distance sd, unit distance ud), over every
+// 101st of `scalars`.
+double WorstExactError(vtkTransferFunctionAdaptor* tf, const std::vector<double>& scalars,
+  const std::function<void(double, double[3])>& colour, vtkPiecewiseFunction* opacity, double sd,
+  double ud)
+{
+  double worst = 0.0;
+  for (size_t i = 0; i < scalars.size(); i += 101)
+  {
+    const double s = scalars[i];
+    double rgb[3], expected[4], got[4];
+    colour(s, rgb);
+    Premultiplied(rgb, opacity->GetValue(s), sd, ud, expected);
+    tf->EvaluateExact(s, got);
+    worst = std::max(worst, MaxDiff(got, expected));
+  }
+  return worst;
+}
+
 using lamina_test::ErrorObserver;
 
 // Scalars spread uniformly over [lo, hi] (a fixed seed: the run is reproducible).
@@ -325,18 +345,8 @@ TEST(TransferFunctionAdaptor, VolumePropertyInput)
   ASSERT_TRUE(tf->Update());
   EXPECT_DOUBLE_EQ(tf->GetTableRange()[0], -50.0); // union of gray [-50,100], opacity [-40,120]
   EXPECT_DOUBLE_EQ(tf->GetTableRange()[1], 120.0);
-  double worst = 0.0;
-  for (size_t i = 0; i < scalars.size(); i += 101)
-  {
-    const double s = scalars[i];
-    const double g = gray->GetValue(s);
-    const double rgb[3] = { g, g, g };
-    double expected[4], got[4];
-    Premultiplied(rgb, opacity->GetValue(s), 0.8, 2.5, expected);
-    tf->EvaluateExact(s, got);
-    worst = std::max(worst, MaxDiff(got, expected));
-  }
-  EXPECT_LE(worst, kDoubleRounding);
+  auto grayColour = [&](double s, double rgb[3]) { std::fill(rgb, rgb + 3, gray->GetValue(s)); };
+  EXPECT_LE(WorstExactError(tf, scalars, grayColour, opacity, 0.8, 2.5), kDoubleRounding);
   EXPECT_LE(tf->GetMaximumError(), kTolerance);
   EXPECT_LE(LookupError(tf, scalars), kTolerance + kFloatStorage);
   std::cout << "[ measured ] gray property: table " << tf->GetTableSize() << ", MaximumError "
@@ -349,17 +359,8 @@ TEST(TransferFunctionAdaptor, VolumePropertyInput)
   ASSERT_TRUE(tf->Update());
   EXPECT_DOUBLE_EQ(tf->GetTableRange()[0], -40.0); // union of CTF [10,250], opacity [-40,120]
   EXPECT_DOUBLE_EQ(tf->GetTableRange()[1], 250.0);
-  worst = 0.0;
-  for (size_t i = 0; i < scalars.size(); i += 101)
-  {
-    const double s = scalars[i];
-    double rgb[3], expected[4], got[4];
-    ctf->GetColor(s, rgb);
-    Premultiplied(rgb, opacity->GetValue(s), 0.8, 2.5, expected);
-    tf->EvaluateExact(s, got);
-    worst = std::max(worst, MaxDiff(got, expected));
-  }
-  EXPECT_LE(worst, kDoubleRounding);
+  auto rgbColour = [&](double s, double rgb[3]) { ctf->GetColor(s, rgb); };
+  EXPECT_LE(WorstExactError(tf, scalars, rgbColour, opacity, 0.8, 2.5), kDoubleRounding);
   EXPECT_LE(tf->GetMaximumError(), kTolerance);
   const double rgbError = LookupError(tf, scalars);
   EXPECT_LE(rgbError, kTolerance + kFloatStorage);
@@ -389,17 +390,8 @@ TEST(TransferFunctionAdaptor, VolumePropertyInput)
   EXPECT_DOUBLE_EQ(tf->GetTableRange()[0], 400.0);
   EXPECT_DOUBLE_EQ(tf->GetTableRange()[1], 900.0);
   const std::vector<double> scalars1 = RandomScalars(380.0, 920.0, 100000);
-  worst = 0.0;
-  for (size_t i = 0; i < scalars1.size(); i += 101)
-  {
-    const double s = scalars1[i];
-    double rgb[3], expected[4], got[4];
-    ctf1->GetColor(s, rgb);
-    Premultiplied(rgb, opacity1->GetValue(s), 0.8, 0.5, expected);
-    tf->EvaluateExact(s, got);
-    worst = std::max(worst, MaxDiff(got, expected));
-  }
-  EXPECT_LE(worst, kDoubleRounding);
+  auto rgbColour1 = [&](double s, double rgb[3]) { ctf1->GetColor(s, rgb); };
+  EXPECT_LE(WorstExactError(tf, scalars1, rgbColour1, opacity1, 0.8, 0.5), kDoubleRounding);
   EXPECT_LE(LookupError(tf, scalars1), kTolerance + kFloatStorage);
   // Closed form at s = 650: colour (0.625, 0, 0.375), α = 0.9 − 0.85·0.5 = 0.475, α′ for Δs/Δs₀
   // = 0.8/0.5 — the component-0 functions would give something else entirely.
