@@ -12,6 +12,7 @@
 #include "vtkHeadlessRenderWindowFactory.h"
 #include "vtkLaminaImageCompare.h"
 #include "vtkLaminaImageIO.h"
+#include "vtkMarschnerLobbSource.h"
 #include "vtkTextureSliceRenderStatistics.h"
 #include "vtkTextureSliceVolumeMapper.h"
 #include "vtkVolumeReferenceIntegrator.h"
@@ -177,6 +178,17 @@ inline double BoundingSphere(vtkImageData* image, double centre[3])
       (b[5] - b[4]) * (b[5] - b[4]));
 }
 
+// Renders a reference integrator (vtkVolumeReferenceIntegrator, vtkMultiVolumeReferenceIntegrator)
+// expecting success and returns a copy of its picture.
+template <class Integrator>
+inline vtkSmartPointer<vtkImageData> RenderedReference(Integrator* ref)
+{
+  EXPECT_EQ(ref->Render(), 1);
+  auto out = vtkSmartPointer<vtkImageData>::New();
+  out->DeepCopy(ref->GetOutput());
+  return out;
+}
+
 // One window, renderer and volume with the slice mapper keeping its float result.
 struct Scene
 {
@@ -244,10 +256,12 @@ struct Scene
 
   vtkTextureSliceRenderStatistics* Stats() { return this->Mapper->GetLastRenderStatistics(); }
 
-  // The fp64 reference of the scene as the camera stands now (call after Render()).
-  vtkSmartPointer<vtkImageData> Reference()
+  // The fp64 reference integrator given the scene as the camera stands now: its image,
+  // property, camera, image size, blend mode, average-intensity range and volume matrix (the
+  // tests add a region of interest or lights to it).
+  vtkSmartPointer<vtkVolumeReferenceIntegrator> ReferenceIntegrator()
   {
-    vtkNew<vtkVolumeReferenceIntegrator> ref;
+    auto ref = vtkSmartPointer<vtkVolumeReferenceIntegrator>::New();
     ref->SetInputData(this->Image);
     ref->SetVolumeProperty(this->Property);
     ref->SetCamera(this->Camera());
@@ -255,10 +269,13 @@ struct Scene
     ref->SetBlendMode(this->Mapper->GetBlendMode());
     ref->SetAverageIPScalarRange(this->Mapper->GetAverageIPScalarRange());
     ref->SetVolumeMatrix(this->Volume->GetMatrix());
-    EXPECT_EQ(ref->Render(), 1);
-    auto out = vtkSmartPointer<vtkImageData>::New();
-    out->DeepCopy(ref->GetOutput());
-    return out;
+    return ref;
+  }
+
+  // The fp64 reference of the scene as the camera stands now (call after Render()).
+  vtkSmartPointer<vtkImageData> Reference()
+  {
+    return RenderedReference(this->ReferenceIntegrator().GetPointer());
   }
 
   // A deep copy of the float result.
@@ -329,6 +346,68 @@ inline double LatticeDistance(const double x[3], const double n[3], double spaci
 {
   const double q = (x[0] * n[0] + x[1] * n[1] + x[2] * n[2]) / spacing;
   return std::abs(q - std::round(q)) * spacing;
+}
+
+// The slab tests' views of the box [0, 20]^3 (SlabIsExactAtEveryAngle, both modes): orthographic
+// at 0, 22.5 and 45 degrees azimuth and along the cube diagonal. Stacks: the stacks the
+// axis-aligned mode draws for the view (bit a: stack a).
+struct SlabView
+{
+  const char* Name;
+  double Direction[3];
+  int Stacks;
+};
+
+inline std::vector<SlabView> SlabViews()
+{
+  const double s = std::sqrt(0.5);
+  return {
+    { "0", { 0.0, 0.0, -1.0 }, 4 },
+    { "22.5", { -std::sin(22.5 * Pi / 180), 0.0, -std::cos(22.5 * Pi / 180) }, 4 },
+    { "45", { -s, 0.0, -s }, 5 },
+    { "diagonal", { -1.0, -1.0, -1.0 }, 3 },
+  };
+}
+
+// The exact chord (Chord) of every pixel's ray through the box [lo, hi]^3, row by row; `hit`
+// (where given) sees each pixel whose ray meets the box, with its entry and exit points.
+inline std::vector<double> PixelChords(vtkCamera* camera, int w, int h, const double lo[3],
+  const double hi[3],
+  const std::function<void(int, const double[3], const double[3])>& hit = nullptr)
+{
+  std::vector<double> chords(static_cast<size_t>(w) * h);
+  for (int j = 0; j < h; ++j)
+  {
+    for (int i = 0; i < w; ++i)
+    {
+      double entry[3], exit[3];
+      chords[j * w + i] = Chord(camera, w, h, i, j, lo, hi, entry, exit);
+      if (hit && chords[j * w + i] > 0.0)
+      {
+        hit(j * w + i, entry, exit);
+      }
+    }
+  }
+  return chords;
+}
+
+// Whether every pixel of the (2 band + 1)^2 neighbourhood of (i, j) has a ray through the box
+// (chords from PixelChords): (i, j) lies outside the silhouette band.
+inline bool InsideTheChordBand(
+  const std::vector<double>& chords, int w, int h, int band, int i, int j)
+{
+  for (int dj = -band; dj <= band; ++dj)
+  {
+    for (int di = -band; di <= band; ++di)
+    {
+      const int x = i + di, y = j + dj;
+      if (x < 0 || y < 0 || x >= w || y >= h || !(chords[y * w + x] > 0.0))
+      {
+        return false;
+      }
+    }
+  }
+  return true;
 }
 
 // Pixels at least `band` pixels inside the silhouette of the reference (every pixel within
@@ -444,6 +523,16 @@ inline vtkSmartPointer<vtkImageData> Wavelet()
 {
   vtkNew<vtkRTAnalyticSource> source;
   source->SetWholeExtent(-15, 16, -15, 16, -15, 16);
+  source->Update();
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->DeepCopy(source->GetOutput());
+  return image;
+}
+
+// Marschner-Lobb (ACCURACY.md): rho on [-1, 1]^3, f_M = 6, alpha = 0.25, sampled 41^3.
+inline vtkSmartPointer<vtkImageData> MarschnerLobbImage()
+{
+  vtkNew<vtkMarschnerLobbSource> source;
   source->Update();
   auto image = vtkSmartPointer<vtkImageData>::New();
   image->DeepCopy(source->GetOutput());
@@ -763,19 +852,44 @@ inline void OpticalDepthConverges(int mode, ConvergenceKind kind)
   std::cout << "OpticalDepthConverges: " << Seconds(start) << " s\n";
 }
 
-// The wavelet with a blue-yellow-red colour map and a faint-to-moderate opacity ramp.
-inline void SetUpWavelet(Scene& scene)
+// The Phong coefficients of the shaded scenes (TestAgainstVTK's shaded peers and polygonal
+// isosurface, TestShadedReference): ambient 0.1, diffuse 0.7, specular 0.2 at power 10, on a
+// vtkVolumeProperty or an actor's vtkProperty.
+template <class Property>
+inline void SetPeersPhong(Property* property)
+{
+  property->SetAmbient(0.1);
+  property->SetDiffuse(0.7);
+  property->SetSpecular(0.2);
+  property->SetSpecularPower(10.0);
+}
+
+// The wavelet (Wavelet) as the scene's input, its scalar range in `range`.
+inline void WaveletInput(Scene& scene, double range[2])
 {
   auto wavelet = Wavelet();
   scene.SetInput(wavelet);
-  double range[2];
   wavelet->GetPointData()->GetScalars()->GetRange(range);
+}
+
+// A blue-yellow-red colour map over `range` and an opacity ramp: 0 at the bottom, `knee` at 30%
+// of the range, `top` at the top.
+inline void BlueYellowRed(Scene& scene, const double range[2], double knee, double top)
+{
   scene.Color->AddRGBPoint(range[0], 0.1, 0.2, 0.9);
   scene.Color->AddRGBPoint(0.5 * (range[0] + range[1]), 0.9, 0.9, 0.3);
   scene.Color->AddRGBPoint(range[1], 0.9, 0.1, 0.1);
   scene.Opacity->AddPoint(range[0], 0.0);
-  scene.Opacity->AddPoint(range[0] + 0.3 * (range[1] - range[0]), 0.01);
-  scene.Opacity->AddPoint(range[1], 0.15);
+  scene.Opacity->AddPoint(range[0] + 0.3 * (range[1] - range[0]), knee);
+  scene.Opacity->AddPoint(range[1], top);
+}
+
+// The wavelet with a blue-yellow-red colour map and a faint-to-moderate opacity ramp.
+inline void SetUpWavelet(Scene& scene)
+{
+  double range[2];
+  WaveletInput(scene, range);
+  BlueYellowRed(scene, range, 0.01, 0.15);
 }
 
 const char* const MRIPath = "/usr/share/mricron/templates/ch2.nii.gz";

@@ -75,10 +75,8 @@ TEST(AccuracyCatalog, AdditiveScalesLinearly)
     Scene scene(64, 64);
     ASSERT_TRUE(scene.Window);
     scene.Mapper->SetSlicingMode(mode);
-    auto wavelet = Wavelet();
-    scene.SetInput(wavelet);
     double range[2];
-    wavelet->GetPointData()->GetScalars()->GetRange(range);
+    WaveletInput(scene, range);
     scene.Color->AddRGBPoint(range[0], 1.0, 1.0, 1.0);
     scene.Color->AddRGBPoint(range[1], 1.0, 1.0, 1.0);
     auto opacity = [&](double scale)

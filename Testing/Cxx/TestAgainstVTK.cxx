@@ -22,19 +22,10 @@
 
 namespace
 {
-// Marschner-Lobb (ACCURACY.md): rho on [-1, 1]^3, f_M = 6, alpha = 0.25, sampled 41^3.
+// Marschner-Lobb's signal itself (MarschnerLobbImage samples it).
 double MarschnerLobb(double x, double y, double z)
 {
   return vtkMarschnerLobbSource::Evaluate(x, y, z);
-}
-
-vtkSmartPointer<vtkImageData> MarschnerLobbImage()
-{
-  vtkNew<vtkMarschnerLobbSource> source;
-  source->Update();
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->DeepCopy(source->GetOutput());
-  return image;
 }
 
 // One scene, four volume mappers: ours in both modes and VTK's two ray casters, each set up for
@@ -302,10 +293,7 @@ TEST(AgainstVTK, VolumeOutput)
     Peers p(96, 96);
     ASSERT_TRUE(p.Window);
     const SceneSetup s = SetUpScene(p, scene);
-    p.Property->SetAmbient(0.1);
-    p.Property->SetDiffuse(0.7);
-    p.Property->SetSpecular(0.2);
-    p.Property->SetSpecularPower(10.0);
+    SetPeersPhong(p.Property.GetPointer());
     for (const Mode& m : modes)
     {
       p.SetBlendMode(m.Blend);
@@ -396,6 +384,43 @@ double ViewDepth(vtkCamera* camera, double z)
   return 2.0 * n * f / ((f + n) - ndc * (f - n));
 }
 
+// The view depth of the first crossing of f = 0 along the points at(t), t0 <= t <= t1 (the start
+// is not a crossing), or +inf where there is none: marched in `steps` equal steps to the first
+// change of sign, then bisected `halvings` times or until the bracket is `width` wide.
+double FirstCrossingDepth(vtkCamera* camera, const std::function<void(double, double[3])>& at,
+  const std::function<double(const double[3])>& f, double t0, double t1, int steps, int halvings,
+  double width)
+{
+  double x[3];
+  auto g = [&](double t)
+  {
+    at(t, x);
+    return f(x);
+  };
+  double ta = t0, fa = g(t0);
+  for (int s = 1; s <= steps; ++s)
+  {
+    const double tb = t0 + (t1 - t0) * s / steps, fb = g(tb);
+    if ((fa >= 0.0) != (fb >= 0.0))
+    {
+      double lo = ta, hi = tb;
+      for (int it = 0; it < halvings && hi - lo > width; ++it)
+      {
+        const double mid = 0.5 * (lo + hi);
+        ((g(mid) >= 0.0) == (fa >= 0.0) ? lo : hi) = mid;
+      }
+      at(0.5 * (lo + hi), x);
+      double dop[3], eye[3];
+      camera->GetDirectionOfProjection(dop);
+      camera->GetPosition(eye);
+      return (x[0] - eye[0]) * dop[0] + (x[1] - eye[1]) * dop[1] + (x[2] - eye[2]) * dop[2];
+    }
+    ta = tb;
+    fa = fb;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
 // The view depth of the first crossing of rho = iso along pixel (i, j)'s ray inside [-1, 1]^3
 // (the entry point is not a crossing), or +inf: marched in 4000 steps, then bisected.
 double AnalyticDepth(vtkCamera* camera, int w, int h, int i, int j, double iso)
@@ -422,36 +447,17 @@ double AnalyticDepth(vtkCamera* camera, int w, int h, int i, int j, double iso)
   {
     return std::numeric_limits<double>::infinity();
   }
-  auto f = [&](double t)
-  { return MarschnerLobb(p[0] + t * d[0], p[1] + t * d[1], p[2] + t * d[2]) - iso; };
-  const int steps = 4000;
-  double ta = t0, fa = f(t0);
-  for (int s = 1; s <= steps; ++s)
+  auto at = [&](double t, double x[3])
   {
-    const double tb = t0 + (t1 - t0) * s / steps, fb = f(tb);
-    if ((fa >= 0.0) != (fb >= 0.0))
+    for (int k = 0; k < 3; ++k)
     {
-      double lo = ta, hi = tb;
-      for (int it = 0; it < 60; ++it)
-      {
-        const double mid = 0.5 * (lo + hi);
-        ((f(mid) >= 0.0) == (fa >= 0.0) ? lo : hi) = mid;
-      }
-      const double t = 0.5 * (lo + hi);
-      double dop[3], eye[3];
-      camera->GetDirectionOfProjection(dop);
-      camera->GetPosition(eye);
-      double depth = 0.0;
-      for (int k = 0; k < 3; ++k)
-      {
-        depth += (p[k] + t * d[k] - eye[k]) * dop[k];
-      }
-      return depth;
+      x[k] = p[k] + t * d[k];
     }
-    ta = tb;
-    fa = fb;
-  }
-  return std::numeric_limits<double>::infinity();
+  };
+  // 60 halvings (a bracket already of zero width stays as it is).
+  return FirstCrossingDepth(
+    camera, at, [&](const double x[3]) { return MarschnerLobb(x[0], x[1], x[2]) - iso; }, t0, t1,
+    4000, 60, 0.0);
 }
 
 // The view depth of the first crossing of the image's own trilinear interpolant (point data, no
@@ -478,7 +484,7 @@ double TrilinearDepth(
     return std::numeric_limits<double>::infinity();
   }
   vtkDataArray* values = image->GetPointData()->GetScalars();
-  auto field = [&](const double x[3])
+  auto field = [&](const double x[3]) -> double
   {
     int c[3];
     double f[3];
@@ -508,33 +514,8 @@ double TrilinearDepth(
       x[k] = entry[k] + t * (exit[k] - entry[k]);
     }
   };
-  double x[3];
-  at(0.0, x);
-  double ta = 0.0, fa = field(x);
-  for (int s = 1; s <= steps; ++s)
-  {
-    const double tb = static_cast<double>(s) / steps;
-    at(tb, x);
-    const double fb = field(x);
-    if ((fa >= 0.0) != (fb >= 0.0))
-    {
-      double a = ta, b = tb;
-      while (b - a > 1e-12)
-      {
-        const double mid = 0.5 * (a + b);
-        at(mid, x);
-        ((field(x) >= 0.0) == (fa >= 0.0) ? a : b) = mid;
-      }
-      at(0.5 * (a + b), x);
-      double dop[3], eye[3];
-      camera->GetDirectionOfProjection(dop);
-      camera->GetPosition(eye);
-      return (x[0] - eye[0]) * dop[0] + (x[1] - eye[1]) * dop[1] + (x[2] - eye[2]) * dop[2];
-    }
-    ta = tb;
-    fa = fb;
-  }
-  return std::numeric_limits<double>::infinity();
+  return FirstCrossingDepth(
+    camera, at, field, 0.0, 1.0, steps, std::numeric_limits<int>::max(), 1e-12);
 }
 
 // The median of |a - b| over the pixels where both are finite (and how many).
@@ -633,10 +614,7 @@ TEST(AgainstVTK, Isosurfaces)
     p.Opacity->AddPoint(range[1], 1.0);
     p.Property->GetIsoSurfaceValues()->SetValue(0, s.Iso);
     p.Property->ShadeOn();
-    p.Property->SetAmbient(0.1);
-    p.Property->SetDiffuse(0.7);
-    p.Property->SetSpecular(0.2);
-    p.Property->SetSpecularPower(10.0);
+    SetPeersPhong(p.Property.GetPointer());
     p.SetBlendMode(vtkVolumeMapper::ISOSURFACE_BLEND);
     Look(p, s, false);
 
@@ -674,10 +652,7 @@ TEST(AgainstVTK, Isosurfaces)
     double rgb[3];
     p.Color->GetColor(s.Iso, rgb);
     actor->GetProperty()->SetColor(rgb);
-    actor->GetProperty()->SetAmbient(0.1);
-    actor->GetProperty()->SetDiffuse(0.7);
-    actor->GetProperty()->SetSpecular(0.2);
-    actor->GetProperty()->SetSpecularPower(10.0);
+    SetPeersPhong(actor->GetProperty());
     p.Renderer->RemoveVolume(p.Volume);
     p.Renderer->AddActor(actor);
     auto poly = lamina_test::RenderRGBA(p.Window);

@@ -71,47 +71,14 @@ TEST(AxisAlignedMapper, SlabIsExactAtEveryAngle)
   scene.SetInput(lamina_test::MakeConstantVolume(21, 1.0)); // box [0, 20]^3
   scene.Mapper->SetSlicesPerVoxel(1.0);
   const double lo[3] = { 0, 0, 0 }, hi[3] = { 20, 20, 20 }, centre[3] = { 10, 10, 10 };
-  const double s = std::sqrt(0.5);
-  struct View
-  {
-    const char* Name;
-    double Direction[3];
-    int Stacks; // the stacks drawn (bit a: stack a)
-  } views[] = {
-    { "0", { 0.0, 0.0, -1.0 }, 4 },
-    { "22.5", { -std::sin(22.5 * Pi / 180), 0.0, -std::cos(22.5 * Pi / 180) }, 4 },
-    { "45", { -s, 0.0, -s }, 5 },
-    { "diagonal", { -1.0, -1.0, -1.0 }, 3 },
-  };
-  for (const View& v : views)
+  for (const SlabView& v : SlabViews())
   {
     Aim(scene.Camera(), centre, v.Direction, 100.0, true, 20.0);
-    std::vector<double> chords(W * H);
-    for (int j = 0; j < H; ++j)
-    {
-      for (int i = 0; i < W; ++i)
-      {
-        chords[j * W + i] = Chord(scene.Camera(), W, H, i, j, lo, hi);
-      }
-    }
+    const std::vector<double> chords = PixelChords(scene.Camera(), W, H, lo, hi);
     // As in the view-aligned test: the two-pixel silhouette band is left out (rays there
     // graze an edge and can fall between quads of the stack).
     const int band = 2;
-    auto interior = [&](int i, int j)
-    {
-      for (int dj = -band; dj <= band; ++dj)
-      {
-        for (int di = -band; di <= band; ++di)
-        {
-          const int x = i + di, y = j + dj;
-          if (x < 0 || y < 0 || x >= W || y >= H || !(chords[y * W + x] > 0.0))
-          {
-            return false;
-          }
-        }
-      }
-      return true;
-    };
+    auto interior = [&](int i, int j) { return InsideTheChordBand(chords, W, H, band, i, j); };
     for (double faceOn : { 0.05, 0.5, 0.95 })
     {
       const double a = 1.0 - std::pow(1.0 - faceOn, 1.0 / 20.0);

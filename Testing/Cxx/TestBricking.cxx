@@ -127,12 +127,7 @@ TEST(Bricking, BrickedMatchesUnbricked)
   scene.SetInput(image);
   double range[2];
   image->GetPointData()->GetScalars()->GetRange(range);
-  scene.Color->AddRGBPoint(range[0], 0.1, 0.2, 0.9);
-  scene.Color->AddRGBPoint(0.5 * (range[0] + range[1]), 0.9, 0.9, 0.3);
-  scene.Color->AddRGBPoint(range[1], 0.9, 0.1, 0.1);
-  scene.Opacity->AddPoint(range[0], 0.0);
-  scene.Opacity->AddPoint(range[0] + 0.3 * (range[1] - range[0]), 0.0);
-  scene.Opacity->AddPoint(range[1], 0.05);
+  BlueYellowRed(scene, range, 0.0, 0.05);
   scene.Property->SetAmbient(0.2);
   scene.Property->SetDiffuse(0.7);
   scene.Property->SetSpecular(0.2);

@@ -85,19 +85,41 @@ struct TwoVolumes
     scene.Renderer->AddVolume(multi);
   }
 
-  vtkSmartPointer<vtkImageData> Reference(vtkCamera* camera, int w, int h)
+  // The reference integrator of both media as the volumes stand, for `camera` and a w x h image
+  // (the tests add regions of interest to it).
+  vtkSmartPointer<vtkMultiVolumeReferenceIntegrator> Integrator(vtkCamera* camera, int w, int h)
   {
-    vtkNew<vtkMultiVolumeReferenceIntegrator> ref;
+    auto ref = vtkSmartPointer<vtkMultiVolumeReferenceIntegrator>::New();
     ref->AddVolume(Wave, WaveProperty, WaveVolume->GetMatrix());
     ref->AddVolume(Blob, BlobProperty, BlobVolume->GetMatrix());
     ref->SetCamera(camera);
     ref->SetImageSize(w, h);
-    EXPECT_EQ(ref->Render(), 1);
-    auto out = vtkSmartPointer<vtkImageData>::New();
-    out->DeepCopy(ref->GetOutput());
-    return out;
+    return ref;
+  }
+
+  vtkSmartPointer<vtkImageData> Reference(vtkCamera* camera, int w, int h)
+  {
+    return RenderedReference(this->Integrator(camera, w, h).GetPointer());
+  }
+
+  // The scene's camera looking along `dir` at both volumes (centre (2, 1.5, 1), 80 units away,
+  // 30 degrees), its clipping range reset to them.
+  static void Look(Scene& scene, const double dir[3])
+  {
+    const double centre[3] = { 2.0, 1.5, 1.0 };
+    Aim(scene.Camera(), centre, dir, 80.0, false, 30.0);
+    scene.Renderer->ResetCameraClippingRange();
   }
 };
+
+// VTK's GPU ray caster at a fixed half-voxel sample distance, unjittered.
+void FixedSampling(vtkGPUVolumeRayCastMapper* g)
+{
+  g->SetAutoAdjustSampleDistances(0);
+  g->SetLockSampleDistanceToInputSpacing(0);
+  g->SetUseJittering(0);
+  g->SetSampleDistance(0.5f);
+}
 
 double Rmse(vtkImageData* a, vtkImageData* b)
 {
@@ -153,9 +175,8 @@ TEST(MultiVolume, TwoOverlappingVolumesMatchTheReference)
   const double* b = multi->GetBounds();
   EXPECT_NEAR(b[0], -15.0, 1e-9);
   EXPECT_GT(b[1], 16.0) << "the moved blob reaches past the wavelet";
-  const double centre[3] = { 2.0, 1.5, 1.0 }, dir[3] = { -0.5, -0.35, -0.8 };
-  Aim(scene.Camera(), centre, dir, 80.0, false, 30.0);
-  scene.Renderer->ResetCameraClippingRange();
+  const double dir[3] = { -0.5, -0.35, -0.8 };
+  TwoVolumes::Look(scene, dir);
   auto ours = scene.RenderCopy();
   ASSERT_TRUE(scene.Stats()->GetRendered());
   EXPECT_EQ(scene.Stats()->GetNumberOfVolumes(), 2);
@@ -177,13 +198,8 @@ TEST(MultiVolume, TwoOverlappingVolumesMatchTheReference)
   scene.Renderer->RemoveVolume(multi);
   vtkNew<vtkGPUVolumeRayCastMapper> gpu0, gpu1;
   vtkNew<vtkTextureSliceVolumeMapper> own0, own1;
-  for (auto* g : { gpu0.GetPointer(), gpu1.GetPointer() })
-  {
-    g->SetAutoAdjustSampleDistances(0);
-    g->SetLockSampleDistanceToInputSpacing(0);
-    g->SetUseJittering(0);
-    g->SetSampleDistance(0.5f);
-  }
+  FixedSampling(gpu0);
+  FixedSampling(gpu1);
   gpu0->SetInputData(two.Wave);
   gpu1->SetInputData(two.Blob);
   own0->SetInputData(two.Wave);
@@ -213,10 +229,7 @@ TEST(MultiVolume, TwoOverlappingVolumesMatchTheReference)
   scene.Renderer->RemoveVolume(v0);
   scene.Renderer->RemoveVolume(v1);
   vtkNew<vtkGPUVolumeRayCastMapper> gpuMulti;
-  gpuMulti->SetAutoAdjustSampleDistances(0);
-  gpuMulti->SetLockSampleDistanceToInputSpacing(0);
-  gpuMulti->SetUseJittering(0);
-  gpuMulti->SetSampleDistance(0.5f);
+  FixedSampling(gpuMulti);
   gpuMulti->SetInputDataObject(0, two.Wave);
   gpuMulti->SetInputDataObject(1, two.Blob);
   vtkNew<vtkMultiVolume> vtkMulti;
@@ -268,9 +281,8 @@ TEST(MultiVolume, OneVolumeFrameAfterSeveralUploadsNothing)
   scene.Volume->SetProperty(two.WaveProperty);
   scene.SetInput(two.Wave);
   scene.Mapper->SetSlicesPerVoxel(2.0);
-  const double centre[3] = { 2.0, 1.5, 1.0 }, dir[3] = { -0.5, -0.35, -0.8 };
-  Aim(scene.Camera(), centre, dir, 80.0, false, 30.0);
-  scene.Renderer->ResetCameraClippingRange();
+  const double dir[3] = { -0.5, -0.35, -0.8 };
+  TwoVolumes::Look(scene, dir);
   auto first = scene.RenderCopy();
   ASSERT_TRUE(scene.Stats()->GetRendered());
   ASSERT_GT(scene.Stats()->GetVolumeBytesUploaded(), 0) << "the first frame uploads the volume";
@@ -318,18 +330,13 @@ TEST(MultiVolume, RegionCutsTheFirstVolume)
   const double lo[3] = { -15.0, -15.0, -15.0 }, hi[3] = { 17.0, 17.0, 17.0 };
   auto cutAway = lamina_test::CutAwayTets(lo, hi);
   scene.Mapper->SetRegionOfInterest(cutAway);
-  const double centre[3] = { 2.0, 1.5, 1.0 }, dir[3] = { -0.5, -0.35, -0.8 };
-  Aim(scene.Camera(), centre, dir, 80.0, false, 30.0);
-  scene.Renderer->ResetCameraClippingRange();
+  const double dir[3] = { -0.5, -0.35, -0.8 };
+  TwoVolumes::Look(scene, dir);
   auto ours = scene.RenderCopy();
   ASSERT_TRUE(scene.Stats()->GetRendered());
   EXPECT_GE(scene.Stats()->GetRegionLayers(), 2);
-  vtkNew<vtkMultiVolumeReferenceIntegrator> ref;
-  ref->AddVolume(two.Wave, two.WaveProperty, two.WaveVolume->GetMatrix());
-  ref->AddVolume(two.Blob, two.BlobProperty, two.BlobVolume->GetMatrix());
+  auto ref = two.Integrator(scene.Camera(), W, H);
   ref->SetRegionOfInterest(0, cutAway);
-  ref->SetCamera(scene.Camera());
-  ref->SetImageSize(W, H);
   ASSERT_EQ(ref->Render(), 1);
   WritePNG(ours, "two-cut");
   WritePNG(ref->GetOutput(), "two-cut-ref");
@@ -354,17 +361,14 @@ TEST(MultiVolume, TranslucentPlaneBetweenThem)
   two.Show(scene, multi, true);
   const double z0 = 4.0, alpha = 0.35, green[3] = { 0.2, 0.9, 0.3 };
   scene.Renderer->AddActor(FlatPlane(z0, alpha, green));
-  const double centre[3] = { 2.0, 1.5, 1.0 }, dir[3] = { -0.35, -0.3, -0.9 };
-  Aim(scene.Camera(), centre, dir, 80.0, false, 30.0);
-  scene.Renderer->ResetCameraClippingRange();
+  const double dir[3] = { -0.35, -0.3, -0.9 };
+  TwoVolumes::Look(scene, dir);
   auto half = [&](double zLow, double zHigh)
   {
     vtkNew<vtkCubeSource> box;
     box->SetBounds(-100, 100, -100, 100, zLow, zHigh);
     box->Update();
-    vtkNew<vtkMultiVolumeReferenceIntegrator> ref;
-    ref->AddVolume(two.Wave, two.WaveProperty, two.WaveVolume->GetMatrix());
-    ref->AddVolume(two.Blob, two.BlobProperty, two.BlobVolume->GetMatrix());
+    auto ref = two.Integrator(scene.Camera(), W, H);
     ref->SetRegionOfInterest(0, box->GetOutput());
     // The blob's region in its own data coordinates: the world box through its inverse matrix.
     vtkNew<vtkTransformPolyDataFilter> toBlob;
@@ -375,12 +379,7 @@ TEST(MultiVolume, TranslucentPlaneBetweenThem)
     toBlob->SetInputConnection(box->GetOutputPort());
     toBlob->Update();
     ref->SetRegionOfInterest(1, toBlob->GetOutput());
-    ref->SetCamera(scene.Camera());
-    ref->SetImageSize(W, H);
-    EXPECT_EQ(ref->Render(), 1);
-    auto out = vtkSmartPointer<vtkImageData>::New();
-    out->DeepCopy(ref->GetOutput());
-    return out;
+    return RenderedReference(ref.GetPointer());
   };
   auto ref = OverPlane(half(z0, 100.0), half(-100.0, z0), alpha, green);
   scene.Renderer->SetUseDepthPeeling(1);

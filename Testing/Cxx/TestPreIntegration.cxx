@@ -195,11 +195,7 @@ MarschnerLobbErrors MeasureMarschnerLobb(bool axisAligned, double halfWidth)
   {
     return r;
   }
-  vtkNew<vtkMarschnerLobbSource> source;
-  source->Update();
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->DeepCopy(source->GetOutput());
-  scene.SetInput(image);
+  scene.SetInput(MarschnerLobbImage());
   if (axisAligned)
   {
     scene.Mapper->SetSlicingModeToAxisAligned();
@@ -214,7 +210,7 @@ MarschnerLobbErrors MeasureMarschnerLobb(bool axisAligned, double halfWidth)
   scene.Opacity->AddPoint(1.0, 0.0);
   scene.Property->SetScalarOpacityUnitDistance(0.05); // one voxel
   double centre[3];
-  const double radius = BoundingSphere(image, centre);
+  const double radius = BoundingSphere(scene.Image, centre);
   const double dir[3] = { -0.5, -0.35, -0.8 };
   Aim(scene.Camera(), centre, dir, 6.0 * radius, false, 30.0);
   scene.Render();
@@ -428,11 +424,7 @@ TEST(PreIntegration, AutomaticSliceCountMeetsItsTarget)
     }
     else
     {
-      vtkNew<vtkMarschnerLobbSource> source;
-      source->Update();
-      auto image = vtkSmartPointer<vtkImageData>::New();
-      image->DeepCopy(source->GetOutput());
-      scene.SetInput(image);
+      scene.SetInput(MarschnerLobbImage());
       scene.Color->AddRGBPoint(0.0, 0.1, 0.3, 0.9);
       scene.Color->AddRGBPoint(1.0, 0.9, 0.2, 0.1);
       scene.Opacity->AddPoint(0.0, 0.0);

@@ -26,20 +26,40 @@ void WaveletScene(Scene& scene)
   scene.Mapper->SetSlicesPerVoxel(2.0);
 }
 
+// The same, looked at along `dir` from 70 units away (perspective at `scaleOrAngle` degrees, or
+// parallel at that scale).
+void WaveletScene(
+  Scene& scene, const double dir[3], bool parallel = false, double scaleOrAngle = 30.0)
+{
+  WaveletScene(scene);
+  const double centre[3] = { 0.5, 0.5, 0.5 };
+  Aim(scene.Camera(), centre, dir, 70.0, parallel, scaleOrAngle);
+}
+
+// The wavelet's box less its high octant (CutAwayTets; concave: up to four crossings a ray).
+vtkSmartPointer<vtkUnstructuredGrid> CutAway()
+{
+  const double lo[3] = { -13.0, -13.0, -13.0 }, hi[3] = { 14.0, 14.0, 14.0 };
+  return lamina_test::CutAwayTets(lo, hi);
+}
+
+// The scene of CutAwayBothModes and Bricks: the wavelet with the cut-away region (returned, not
+// yet the mapper's), seen across the notch: rays through the top layer pass from one arm through
+// the notch into the other, crossing the boundary four times.
+vtkSmartPointer<vtkUnstructuredGrid> CutAwayScene(Scene& scene)
+{
+  const double dir[3] = { -0.68, 0.68, -0.27 };
+  WaveletScene(scene, dir);
+  return CutAway();
+}
+
+// The reference restricted to `region` (the average-intensity range Scene::ReferenceIntegrator
+// sets is read in that blend mode only, which no region test uses).
 vtkSmartPointer<vtkImageData> RegionReference(Scene& scene, vtkDataSet* region)
 {
-  vtkNew<vtkVolumeReferenceIntegrator> ref;
-  ref->SetInputData(scene.Image);
-  ref->SetVolumeProperty(scene.Property);
-  ref->SetCamera(scene.Camera());
-  ref->SetImageSize(scene.W, scene.H);
-  ref->SetBlendMode(scene.Mapper->GetBlendMode());
-  ref->SetVolumeMatrix(scene.Volume->GetMatrix());
+  auto ref = scene.ReferenceIntegrator();
   ref->SetRegionOfInterest(region);
-  EXPECT_EQ(ref->Render(), 1);
-  auto out = vtkSmartPointer<vtkImageData>::New();
-  out->DeepCopy(ref->GetOutput());
-  return out;
+  return RenderedReference(ref.GetPointer());
 }
 
 // Renders with `region`, compares with the restricted reference; returns the RMSE.
@@ -54,7 +74,6 @@ double RenderAgainstReference(Scene& scene, vtkDataSet* region, const std::strin
   WritePNG(result, name);
   WritePNG(ref, name + "-ref");
   // The region matters: the whole volume's picture is far from the restricted one.
-  vtkNew<vtkVolumeReferenceIntegrator> whole;
   auto full = scene.Reference();
   vtkNew<vtkLaminaImageCompare> apart;
   EXPECT_TRUE(apart->Compare(full, ref, nullptr));
@@ -81,9 +100,8 @@ TEST(RegionOfInterest, TetrahedralCylinderViewAligned)
 {
   Scene scene(96, 96);
   ASSERT_TRUE(scene.Window);
-  WaveletScene(scene);
-  const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { -0.5, -0.35, -0.8 };
-  Aim(scene.Camera(), centre, dir, 70.0, false, 30.0);
+  const double dir[3] = { -0.5, -0.35, -0.8 };
+  WaveletScene(scene, dir);
   auto cylinder = lamina_test::CylinderTets(0.5, 0.5, 9.0, -12.0, 12.0, 24);
   scene.Mapper->SetRegionOfInterest(nullptr);
   scene.Render();
@@ -114,13 +132,7 @@ TEST(RegionOfInterest, CutAwayBothModes)
 {
   Scene scene(96, 96);
   ASSERT_TRUE(scene.Window);
-  WaveletScene(scene);
-  const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { -0.68, 0.68, -0.27 };
-  Aim(scene.Camera(), centre, dir, 70.0, false, 30.0);
-  // The volume less its high octant, seen across the notch: rays through the top layer pass
-  // from one arm through the notch into the other, crossing the boundary four times.
-  const double lo[3] = { -13.0, -13.0, -13.0 }, hi[3] = { 14.0, 14.0, 14.0 };
-  auto cutAway = lamina_test::CutAwayTets(lo, hi);
+  auto cutAway = CutAwayScene(scene);
   // Measured 1.87e-4 (view-aligned; 2.7x) and 4.2e-4 (axis-aligned; 2.4x).
   EXPECT_LE(RenderAgainstReference(scene, cutAway, "cutaway"), RegionBound(5e-4));
   EXPECT_EQ(scene.Stats()->GetRegionLayers(), 4);
@@ -133,9 +145,8 @@ TEST(RegionOfInterest, PolyDataSpherePreIntegratedParallel)
 {
   Scene scene(96, 96);
   ASSERT_TRUE(scene.Window);
-  WaveletScene(scene);
-  const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { 0.3, -0.5, -0.8 };
-  Aim(scene.Camera(), centre, dir, 70.0, true, 20.0);
+  const double dir[3] = { 0.3, -0.5, -0.8 };
+  WaveletScene(scene, dir, true, 20.0);
   const double c[3] = { 3.0, -2.0, 1.0 };
   auto sphere = lamina_test::SpherePolyData(c, 11.0, 32);
   scene.Mapper->SetPreIntegration(true);
@@ -170,9 +181,8 @@ TEST(RegionOfInterest, BadRegionDrawsNothing)
 {
   Scene scene(64, 64);
   ASSERT_TRUE(scene.Window);
-  WaveletScene(scene);
-  const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { -0.5, -0.35, -0.8 };
-  Aim(scene.Camera(), centre, dir, 70.0, false, 30.0);
+  const double dir[3] = { -0.5, -0.35, -0.8 };
+  WaveletScene(scene, dir);
   lamina_test::ErrorObserver errors(scene.Mapper);
   vtkNew<vtkPolyData> open;
   {
@@ -226,9 +236,8 @@ TEST(RegionOfInterest, LabelMapSurface)
 {
   Scene scene(96, 96);
   ASSERT_TRUE(scene.Window);
-  WaveletScene(scene);
-  const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { -0.4, -0.5, -0.75 };
-  Aim(scene.Camera(), centre, dir, 70.0, false, 30.0);
+  const double dir[3] = { -0.4, -0.5, -0.75 };
+  WaveletScene(scene, dir);
   auto labels = lamina_test::MakeField(32, "label",
     [](int i, int j, int k)
     {
@@ -258,11 +267,7 @@ TEST(RegionOfInterest, Bricks)
 {
   Scene scene(96, 96);
   ASSERT_TRUE(scene.Window);
-  WaveletScene(scene);
-  const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { -0.68, 0.68, -0.27 };
-  Aim(scene.Camera(), centre, dir, 70.0, false, 30.0);
-  const double lo[3] = { -13.0, -13.0, -13.0 }, hi[3] = { 14.0, 14.0, 14.0 };
-  auto cutAway = lamina_test::CutAwayTets(lo, hi);
+  auto cutAway = CutAwayScene(scene);
   scene.Mapper->SetRegionOfInterest(cutAway);
   auto whole = scene.RenderCopy();
   // The one-texture picture is the restricted reference's (the scene of CutAwayBothModes), so
@@ -308,8 +313,7 @@ TEST(RegionOfInterest, Isosurface)
   scene.Property->GetIsoSurfaceValues()->SetValue(0, 11.0);
   const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { -0.68, -0.55, -0.5 };
   Aim(scene.Camera(), centre, dir, 70.0, false, 30.0);
-  const double lo[3] = { -13.0, -13.0, -13.0 }, hi[3] = { 14.0, 14.0, 14.0 };
-  auto region = lamina_test::CutAwayTets(lo, hi);
+  auto region = CutAway();
   scene.Mapper->SetRegionOfInterest(region);
   auto result = scene.RenderCopy();
   ASSERT_TRUE(scene.Stats()->GetRendered());

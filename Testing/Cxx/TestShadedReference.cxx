@@ -30,11 +30,7 @@ void SetUpShadedScene(Scene& scene, const std::string& name, double focal[3], do
   }
   else
   {
-    vtkNew<vtkMarschnerLobbSource> source; // 41^3 on [-1, 1]^3
-    source->Update();
-    auto image = vtkSmartPointer<vtkImageData>::New();
-    image->DeepCopy(source->GetOutput());
-    scene.SetInput(image);
+    scene.SetInput(MarschnerLobbImage()); // 41^3 on [-1, 1]^3
     scene.Color->AddRGBPoint(0.0, 0.1, 0.3, 0.9);
     scene.Color->AddRGBPoint(0.5, 0.9, 0.8, 0.3);
     scene.Color->AddRGBPoint(1.0, 0.9, 0.2, 0.1);
@@ -46,10 +42,7 @@ void SetUpShadedScene(Scene& scene, const std::string& name, double focal[3], do
     distance = 6.0;
   }
   scene.Property->ShadeOn();
-  scene.Property->SetAmbient(0.1);
-  scene.Property->SetDiffuse(0.7);
-  scene.Property->SetSpecular(0.2);
-  scene.Property->SetSpecularPower(10.0);
+  SetPeersPhong(scene.Property.GetPointer());
 }
 
 // "headlight": the renderer's own, which it makes at the next render (it has no light then);
@@ -76,20 +69,11 @@ void UseLights(Scene& scene, const std::string& light, const double focal[3])
 // after a render: the renderer makes its headlight then).
 vtkSmartPointer<vtkImageData> ShadedReference(Scene& scene, double gradientStep = 0.0)
 {
-  vtkNew<vtkVolumeReferenceIntegrator> ref;
-  ref->SetInputData(scene.Image);
-  ref->SetVolumeProperty(scene.Property);
-  ref->SetCamera(scene.Camera());
-  ref->SetImageSize(scene.W, scene.H);
-  ref->SetBlendMode(scene.Mapper->GetBlendMode());
-  ref->SetVolumeMatrix(scene.Volume->GetMatrix());
+  auto ref = scene.ReferenceIntegrator();
   ref->SetLights(scene.Renderer->GetLights());
   ref->SetTwoSidedLighting(scene.Renderer->GetTwoSidedLighting());
   ref->SetGradientStep(gradientStep);
-  EXPECT_EQ(ref->Render(), 1);
-  auto out = vtkSmartPointer<vtkImageData>::New();
-  out->DeepCopy(ref->GetOutput());
-  return out;
+  return RenderedReference(ref.GetPointer());
 }
 
 double InteriorRMSE(vtkImageData* image, vtkImageData* reference, vtkImageData* mask)

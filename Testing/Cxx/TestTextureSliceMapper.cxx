@@ -24,19 +24,8 @@ TEST(TextureSliceMapper, SlabIsExactAtEveryAngle)
   scene.SetInput(lamina_test::MakeConstantVolume(21, 1.0)); // box [0, 20]^3
   scene.Mapper->SetSlicesPerVoxel(1.0);
   const double lo[3] = { 0, 0, 0 }, hi[3] = { 20, 20, 20 }, centre[3] = { 10, 10, 10 };
-  const double s = std::sqrt(0.5);
-  struct View
-  {
-    const char* Name;
-    double Direction[3];
-  } views[] = {
-    { "0", { 0.0, 0.0, -1.0 } },
-    { "22.5", { -std::sin(22.5 * Pi / 180), 0.0, -std::cos(22.5 * Pi / 180) } },
-    { "45", { -s, 0.0, -s } },
-    { "diagonal", { -1.0, -1.0, -1.0 } },
-  };
   const int band = 2;
-  for (const View& v : views)
+  for (const SlabView& v : SlabViews())
   {
     // Parallel scale 20 over 96 pixels: 0.417 units a pixel.
     Aim(scene.Camera(), centre, v.Direction, 100.0, true, 20.0);
@@ -46,39 +35,16 @@ TEST(TextureSliceMapper, SlabIsExactAtEveryAngle)
     {
       c = -c;
     }
-    std::vector<double> chords(W * H), ends(W * H, 1e9);
-    for (int j = 0; j < H; ++j)
-    {
-      for (int i = 0; i < W; ++i)
-      {
-        double entry[3], exit[3];
-        chords[j * W + i] = Chord(scene.Camera(), W, H, i, j, lo, hi, entry, exit);
-        if (chords[j * W + i] > 0.0)
-        {
-          ends[j * W + i] = std::min(LatticeDistance(entry, n, 1.0), LatticeDistance(exit, n, 1.0));
-        }
-      }
-    }
+    std::vector<double> ends(W * H, 1e9);
+    const std::vector<double> chords = PixelChords(scene.Camera(), W, H, lo, hi,
+      [&](int p, const double entry[3], const double exit[3])
+      { ends[p] = std::min(LatticeDistance(entry, n, 1.0), LatticeDistance(exit, n, 1.0)); });
     // The silhouette band: pixels with a pixel within `band` (5 x 5 neighbourhood) whose ray
     // misses the box. Their chords are shorter than about 2 pixels (0.8 units face-on, up to
     // ~0.7 on the diagonal view's slanted edges) and can lie between two slice planes, so no
     // slice reaches them: the mapper draws only planes strictly inside the box. (A 1-pixel
     // band is not enough on the diagonal view: chords of 0.73 remain next to it.)
-    auto interior = [&](int i, int j)
-    {
-      for (int dj = -band; dj <= band; ++dj)
-      {
-        for (int di = -band; di <= band; ++di)
-        {
-          const int x = i + di, y = j + dj;
-          if (x < 0 || y < 0 || x >= W || y >= H || !(chords[y * W + x] > 0.0))
-          {
-            return false;
-          }
-        }
-      }
-      return true;
-    };
+    auto interior = [&](int i, int j) { return InsideTheChordBand(chords, W, H, band, i, j); };
     for (double faceOn : { 0.05, 0.5, 0.95 })
     {
       // Per unit distance (u = 1): (1 - a)^20 = 1 - faceOn over the 20-unit face-on depth.
@@ -261,10 +227,8 @@ TEST(TextureSliceMapper, OtherBlendModesMatchTheReference)
   const int W = 96, H = 96;
   Scene scene(W, H);
   ASSERT_TRUE(scene.Window);
-  auto wavelet = Wavelet();
-  scene.SetInput(wavelet);
   double range[2];
-  wavelet->GetPointData()->GetScalars()->GetRange(range);
+  WaveletInput(scene, range);
   scene.Color->AddRGBPoint(range[0], 0.1, 0.2, 0.9);
   scene.Color->AddRGBPoint(range[1], 0.9, 0.1, 0.1);
   // Opacity 0.2 .. 0.05 per unit: the additive sum stays below its clamp at 1 on most rays.
