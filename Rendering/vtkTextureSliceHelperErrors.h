@@ -31,6 +31,24 @@ private:
   vtkNew<vtkCallbackCommand> Callback;
   std::string Message;
 };
+
+// A piece of the mapper that reports its own problems on `owner` (the mapper) and catches its
+// helpers' errors through `errors`; the mapper holds it, nothing copies it.
+class MapperPart
+{
+public:
+  MapperPart(vtkObject* owner, HelperErrors& errors)
+    : Owner(owner)
+    , Errors(errors)
+  {
+  }
+  MapperPart(const MapperPart&) = delete;
+  MapperPart& operator=(const MapperPart&) = delete;
+
+protected:
+  vtkObject* Owner;
+  HelperErrors& Errors;
+};
 }
 
 #endif

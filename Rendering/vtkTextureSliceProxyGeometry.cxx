@@ -181,8 +181,7 @@ void StackMargin(
 }
 
 ProxyGeometry::ProxyGeometry(vtkObject* owner, HelperErrors& errors)
-  : Owner(owner)
-  , Errors(errors)
+  : MapperPart(owner, errors)
 {
   errors.Watch(this->ViewAligned);
   for (auto& geometry : this->Stacks)

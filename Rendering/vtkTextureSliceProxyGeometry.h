@@ -9,6 +9,7 @@
 #include "vtkAxisAlignedSliceGeometry.h"
 #include "vtkNew.h"
 #include "vtkPlaneCollection.h"
+#include "vtkTextureSliceHelperErrors.h" // for MapperPart
 #include "vtkViewAlignedSliceGeometry.h"
 
 class vtkImageData;
@@ -19,16 +20,13 @@ class vtkVolumeBrickLayout;
 
 namespace lamina
 {
-class HelperErrors;
 struct SliceFrame;
 
-class ProxyGeometry
+class ProxyGeometry : public MapperPart
 {
 public:
   /// Errors are reported on `owner` (the mapper), the geometry's through `errors`.
   ProxyGeometry(vtkObject* owner, HelperErrors& errors);
-  ProxyGeometry(const ProxyGeometry&) = delete;
-  ProxyGeometry& operator=(const ProxyGeometry&) = delete;
 
   /// The view-aligned slice polygons of this render, on the world lattice: for every region of
   /// visible blocks of `layout` (back to front), in view and inside the cropping box, its slices
@@ -65,8 +63,6 @@ private:
   // (the shaders cut exactly at the planes themselves).
   void GrowPlanes(vtkPlaneCollection* planes, int count, double distance);
 
-  vtkObject* Owner;
-  HelperErrors& Errors;
   vtkNew<vtkViewAlignedSliceGeometry> ViewAligned;
   // The axis-aligned mode's quads: the major axis's stack, and the second stack near a switch.
   vtkNew<vtkAxisAlignedSliceGeometry> Stacks[2];

@@ -80,7 +80,7 @@ void SetBoundaryUniforms(vtkShaderProgram* program, vtkMatrix4x4* propMatrix,
 namespace lamina
 {
 RegionPass::RegionPass(vtkObject* owner, HelperErrors& errors)
-  : Owner(owner)
+  : MapperPart(owner, errors)
 {
   errors.Watch(this->Surface);
 }

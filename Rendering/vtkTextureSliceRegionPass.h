@@ -13,6 +13,7 @@
 #include "vtkRegionOfInterestSurface.h"
 #include "vtkSmartPointer.h"
 #include "vtkTextureObject.h"
+#include "vtkTextureSliceHelperErrors.h" // for MapperPart
 
 class vtkDataSet;
 class vtkMatrix4x4;
@@ -24,15 +25,11 @@ class vtkWindow;
 
 namespace lamina
 {
-class HelperErrors;
-
-class RegionPass
+class RegionPass : public MapperPart
 {
 public:
   /// Warnings are reported on `owner` (the mapper), the surface's errors caught by `errors`.
   RegionPass(vtkObject* owner, HelperErrors& errors);
-  RegionPass(const RegionPass&) = delete;
-  RegionPass& operator=(const RegionPass&) = delete;
 
   /// The region (held, not copied), or nullptr.
   void SetRegion(vtkDataSet* region) { this->Region = region; }
@@ -79,7 +76,6 @@ private:
   int PeelLayers(
     vtkShaderProgram* program, vtkOpenGLState* state, vtkIdType corners, bool eyeInside);
 
-  vtkObject* Owner;
   vtkSmartPointer<vtkDataSet> Region;
   // Its boundary (data coordinates), uploaded relative to its bounds' centre; per pixel its
   // crossings (up to 8, four to a float texture), peeled with two depth textures in turn.

@@ -30,8 +30,7 @@ bool UploadTable1D(
 }
 
 TransferTables::TransferTables(vtkObject* owner, HelperErrors& errors)
-  : Owner(owner)
-  , Errors(errors)
+  : MapperPart(owner, errors)
 {
   for (auto& adaptor : this->Adaptors)
   {

@@ -9,6 +9,7 @@
 #include "vtkNew.h"
 #include "vtkSmartPointer.h"
 #include "vtkTextureObject.h"
+#include "vtkTextureSliceHelperErrors.h" // for MapperPart
 #include "vtkTransferFunctionAdaptor.h"
 
 #include <vector>
@@ -22,19 +23,15 @@ class vtkWindow;
 
 namespace lamina
 {
-class HelperErrors;
-
 // The 1D table of `adaptor` (RGBA float, clamped, interpolated as the adaptor says) into `tex`.
 bool UploadTable1D(
   vtkOpenGLRenderWindow* win, vtkTextureObject* tex, vtkTransferFunctionAdaptor* adaptor);
 
-class TransferTables
+class TransferTables : public MapperPart
 {
 public:
   /// Errors are reported on `owner` (the mapper), its helpers' through `errors`.
   TransferTables(vtkObject* owner, HelperErrors& errors);
-  TransferTables(const TransferTables&) = delete;
-  TransferTables& operator=(const TransferTables&) = delete;
 
   /// The tables of the components `mode` (a ComponentModes) looks up: opacity for the unit
   /// distance (exponent 1; the shader corrects it per pixel for the real segment length). A
@@ -78,8 +75,6 @@ public:
   void Release(vtkWindow* window);
 
 private:
-  vtkObject* Owner;
-  HelperErrors& Errors;
   vtkNew<vtkTransferFunctionAdaptor> Adaptors[4];
   vtkNew<vtkTextureObject> Textures[4];
   struct TableState // what a table texture holds

@@ -19,8 +19,7 @@
 namespace lamina
 {
 VolumeInput::VolumeInput(vtkObject* owner, HelperErrors& errors)
-  : Owner(owner)
-  , Errors(errors)
+  : MapperPart(owner, errors)
 {
   for (auto& encoder : this->Encoders)
   {

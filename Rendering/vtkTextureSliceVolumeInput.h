@@ -10,6 +10,7 @@
 #include "vtkNew.h"
 #include "vtkScalarTextureEncoder.h"
 #include "vtkTextureSliceBrickCache.h"
+#include "vtkTextureSliceHelperErrors.h" // for MapperPart
 #include "vtkType.h"
 #include "vtkVolumeBrickLayout.h"
 
@@ -25,15 +26,11 @@ class vtkWindow;
 
 namespace lamina
 {
-class HelperErrors;
-
-class VolumeInput
+class VolumeInput : public MapperPart
 {
 public:
   /// Errors are reported on `owner` (the mapper), the encoders' through `errors`.
   VolumeInput(vtkObject* owner, HelperErrors& errors);
-  VolumeInput(const VolumeInput&) = delete;
-  VolumeInput& operator=(const VolumeInput&) = delete;
 
   /// Component i's encoder (i < 4).
   vtkScalarTextureEncoder* GetEncoder(int i) { return this->Encoders[i]; }
@@ -91,8 +88,6 @@ private:
   void InterleaveStack(int a, int u, int v, const int texDims[3], int components, int texelBytes,
     vtkIdType stackBytes);
 
-  vtkObject* Owner;
-  HelperErrors& Errors;
   // One encoder per component (at most 4).
   vtkNew<vtkScalarTextureEncoder> Encoders[4];
   // Bricks (one when the volume fits) cut from the encoders' texels, resident in a
