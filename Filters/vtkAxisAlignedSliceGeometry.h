@@ -285,13 +285,13 @@ public:
   int GetSlicingAxis() const { return this->SlicingAxis; }
   double GetQuadSpacing() const { return this->QuadSpacing; }
   int GetNumberOfQuads() const { return static_cast<int>(this->Quads.size()); }
-  vtkIdType GetQuadVertexOffset(int quad) const;
-  int GetQuadNumberOfVertices(int quad) const;
-  double GetQuadPosition(int quad) const;
-  long long GetQuadLatticeIndex(int quad) const;
-  int GetQuadPlane0(int quad) const;
-  int GetQuadPlane1(int quad) const;
-  double GetQuadPlaneWeight(int quad) const;
+  vtkIdType GetQuadVertexOffset(int quad) const { return this->QuadAt(quad).VertexOffset; }
+  int GetQuadNumberOfVertices(int quad) const { return this->QuadAt(quad).NumberOfVertices; }
+  double GetQuadPosition(int quad) const { return this->QuadAt(quad).Position; }
+  long long GetQuadLatticeIndex(int quad) const { return this->QuadAt(quad).LatticeIndex; }
+  int GetQuadPlane0(int quad) const { return this->QuadAt(quad).Plane0; }
+  int GetQuadPlane1(int quad) const { return this->QuadAt(quad).Plane1; }
+  double GetQuadPlaneWeight(int quad) const { return this->QuadAt(quad).Weight; }
   ///@}
 
   /**
@@ -363,6 +363,7 @@ protected:
   int SlicingAxis = -1;
   double QuadSpacing = 0.0;
   std::vector<Quad> Quads;
+  const Quad& QuadAt(int quad) const; // asserted in range
 
   // Caching.
   int QuadUpdateCount = 0;

@@ -317,48 +317,6 @@ void vtkAxisAlignedSliceGeometry::EmitQuad(Setup& s, long long index, double fac
 }
 
 //------------------------------------------------------------------------------
-vtkIdType vtkAxisAlignedSliceGeometry::GetQuadVertexOffset(int quad) const
-{
-  assert(quad >= 0 && quad < this->GetNumberOfQuads());
-  return this->Quads[quad].VertexOffset;
-}
-
-int vtkAxisAlignedSliceGeometry::GetQuadNumberOfVertices(int quad) const
-{
-  assert(quad >= 0 && quad < this->GetNumberOfQuads());
-  return this->Quads[quad].NumberOfVertices;
-}
-
-double vtkAxisAlignedSliceGeometry::GetQuadPosition(int quad) const
-{
-  assert(quad >= 0 && quad < this->GetNumberOfQuads());
-  return this->Quads[quad].Position;
-}
-
-long long vtkAxisAlignedSliceGeometry::GetQuadLatticeIndex(int quad) const
-{
-  assert(quad >= 0 && quad < this->GetNumberOfQuads());
-  return this->Quads[quad].LatticeIndex;
-}
-
-int vtkAxisAlignedSliceGeometry::GetQuadPlane0(int quad) const
-{
-  assert(quad >= 0 && quad < this->GetNumberOfQuads());
-  return this->Quads[quad].Plane0;
-}
-
-int vtkAxisAlignedSliceGeometry::GetQuadPlane1(int quad) const
-{
-  assert(quad >= 0 && quad < this->GetNumberOfQuads());
-  return this->Quads[quad].Plane1;
-}
-
-double vtkAxisAlignedSliceGeometry::GetQuadPlaneWeight(int quad) const
-{
-  assert(quad >= 0 && quad < this->GetNumberOfQuads());
-  return this->Quads[quad].Weight;
-}
-
 void vtkAxisAlignedSliceGeometry::ExpandTriangles(std::vector<float>& positions,
   std::vector<float>& textureCoordinates, std::vector<float>& planes, const double origin[3]) const
 {
@@ -377,4 +335,9 @@ void vtkAxisAlignedSliceGeometry::ExpandTriangles(std::vector<float>& positions,
     }
   }
   assert(index == count);
+}
+const vtkAxisAlignedSliceGeometry::Quad& vtkAxisAlignedSliceGeometry::QuadAt(int quad) const
+{
+  assert(quad >= 0 && quad < static_cast<int>(this->Quads.size()));
+  return this->Quads[quad];
 }

@@ -50,30 +50,6 @@ vtkMTimeType vtkTetrahedralSliceGeometry::GetMTime()
   return t;
 }
 
-double vtkTetrahedralSliceGeometry::GetSliceOffset(int slice) const
-{
-  assert(slice >= 0 && slice < this->GetNumberOfSlices() && "slice out of range");
-  return this->Slices[slice].Offset;
-}
-
-vtkIdType vtkTetrahedralSliceGeometry::GetSliceFirstTriangle(int slice) const
-{
-  assert(slice >= 0 && slice < this->GetNumberOfSlices() && "slice out of range");
-  return this->Slices[slice].FirstTriangle;
-}
-
-vtkIdType vtkTetrahedralSliceGeometry::GetSliceNumberOfTriangles(int slice) const
-{
-  assert(slice >= 0 && slice < this->GetNumberOfSlices() && "slice out of range");
-  return this->Slices[slice].NumberOfTriangles;
-}
-
-double vtkTetrahedralSliceGeometry::GetSliceArea(int slice) const
-{
-  assert(slice >= 0 && slice < this->GetNumberOfSlices() && "slice out of range");
-  return this->Slices[slice].Area;
-}
-
 void vtkTetrahedralSliceGeometry::ClearOutput()
 {
   this->Superclass::ClearOutput();
@@ -345,6 +321,12 @@ void vtkTetrahedralSliceGeometry::CutPlane(Setup& s, size_t p)
   {
     this->Slices.push_back(slice);
   }
+}
+
+const vtkTetrahedralSliceGeometry::Slice& vtkTetrahedralSliceGeometry::SliceAt(int slice) const
+{
+  assert(slice >= 0 && slice < static_cast<int>(this->Slices.size()));
+  return this->Slices[slice];
 }
 
 void vtkTetrahedralSliceGeometry::PrintSelf(ostream& os, vtkIndent indent)

@@ -83,10 +83,13 @@ public:
    * polygons (the plane's section of the region).
    */
   int GetNumberOfSlices() const { return static_cast<int>(this->Slices.size()); }
-  double GetSliceOffset(int slice) const;
-  vtkIdType GetSliceFirstTriangle(int slice) const;
-  vtkIdType GetSliceNumberOfTriangles(int slice) const;
-  double GetSliceArea(int slice) const;
+  double GetSliceOffset(int slice) const { return this->SliceAt(slice).Offset; }
+  vtkIdType GetSliceFirstTriangle(int slice) const { return this->SliceAt(slice).FirstTriangle; }
+  vtkIdType GetSliceNumberOfTriangles(int slice) const
+  {
+    return this->SliceAt(slice).NumberOfTriangles;
+  }
+  double GetSliceArea(int slice) const { return this->SliceAt(slice).Area; }
   ///@}
 
   ///@{
@@ -131,6 +134,7 @@ protected:
     double Area;
   };
   std::vector<Slice> Slices;
+  const Slice& SliceAt(int slice) const; // asserted in range
   std::vector<vtkIdType> TriangleIndices;
   vtkIdType NumberOfPolygons = 0;
 

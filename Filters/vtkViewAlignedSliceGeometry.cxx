@@ -401,34 +401,16 @@ void vtkViewAlignedSliceGeometry::CutSlice(Setup& s, long long j)
 }
 
 //------------------------------------------------------------------------------
-vtkIdType vtkViewAlignedSliceGeometry::GetSliceVertexOffset(int slice) const
-{
-  assert(slice >= 0 && slice < this->GetNumberOfSlices());
-  return this->Slices[slice].VertexOffset;
-}
-
-int vtkViewAlignedSliceGeometry::GetSliceNumberOfVertices(int slice) const
-{
-  assert(slice >= 0 && slice < this->GetNumberOfSlices());
-  return this->Slices[slice].NumberOfVertices;
-}
-
-long long vtkViewAlignedSliceGeometry::GetSlicePlaneIndex(int slice) const
-{
-  assert(slice >= 0 && slice < this->GetNumberOfSlices());
-  return this->Slices[slice].PlaneIndex;
-}
-
-double vtkViewAlignedSliceGeometry::GetSlicePlaneOffset(int slice) const
-{
-  assert(slice >= 0 && slice < this->GetNumberOfSlices());
-  return this->Slices[slice].PlaneOffset;
-}
-
 void vtkViewAlignedSliceGeometry::ExpandTriangles(std::vector<float>& positions,
   std::vector<float>& textureCoordinates, const double origin[3]) const
 {
   this->ExpandVertices(positions, textureCoordinates, origin);
+}
+
+const vtkViewAlignedSliceGeometry::Slice& vtkViewAlignedSliceGeometry::SliceAt(int slice) const
+{
+  assert(slice >= 0 && slice < static_cast<int>(this->Slices.size()));
+  return this->Slices[slice];
 }
 
 //------------------------------------------------------------------------------

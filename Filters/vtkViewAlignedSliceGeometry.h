@@ -136,10 +136,10 @@ public:
    * or degenerate). i must be in [0, GetNumberOfSlices()) (asserted).
    */
   int GetNumberOfSlices() const { return static_cast<int>(this->Slices.size()); }
-  vtkIdType GetSliceVertexOffset(int slice) const;
-  int GetSliceNumberOfVertices(int slice) const;
-  long long GetSlicePlaneIndex(int slice) const;
-  double GetSlicePlaneOffset(int slice) const;
+  vtkIdType GetSliceVertexOffset(int slice) const { return this->SliceAt(slice).VertexOffset; }
+  int GetSliceNumberOfVertices(int slice) const { return this->SliceAt(slice).NumberOfVertices; }
+  long long GetSlicePlaneIndex(int slice) const { return this->SliceAt(slice).PlaneIndex; }
+  double GetSlicePlaneOffset(int slice) const { return this->SliceAt(slice).PlaneOffset; }
   ///@}
 
   /**
@@ -182,6 +182,7 @@ protected:
     double PlaneOffset;
   };
   std::vector<Slice> Slices;
+  const Slice& SliceAt(int slice) const; // asserted in range
 
 private:
   vtkViewAlignedSliceGeometry(const vtkViewAlignedSliceGeometry&) = delete;
