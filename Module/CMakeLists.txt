@@ -58,6 +58,7 @@ set(lamina_shaders
   vtkTextureSliceRegionVS
   vtkTextureSliceResolveFS
   vtkTextureSliceResolveVS
+  vtkTextureSliceTableLookup
   vtkTextureSliceTerminateFS
   vtkTextureSliceVS)
 

@@ -485,7 +485,8 @@ bool MultiVolumePass::DrawSlices(Frame& f)
   }
   this->SetSliceUniforms(f, program);
   const char* volumes[4] = { "volume0", "volume1", "volume2", "volume3" };
-  const char* tables[4] = { "table0", "table1", "table2", "table3" };
+  const char* tables[4] = { "transferFunction", "transferFunction1", "transferFunction2",
+    "transferFunction3" };
   const char* chordNames[4] = { "chords0", "chords1", "chords2", "chords3" };
   for (const auto& item : f.Volumes)
   {

@@ -4,6 +4,7 @@
 
 #include "vtkTextureSlicePixelRay.h"
 #include "vtkTextureSliceRegionClamp.h"
+#include "vtkTextureSliceTableLookup.h"
 
 namespace lamina
 {
@@ -34,6 +35,7 @@ std::string WithDefines(const char* source, int variant)
   vtkShaderProgram::Substitute(shader, "//LAMINA::Defines", text);
   vtkShaderProgram::Substitute(shader, "//LAMINA::PixelRay", vtkTextureSlicePixelRay);
   vtkShaderProgram::Substitute(shader, "//LAMINA::RegionClamp", vtkTextureSliceRegionClamp);
+  vtkShaderProgram::Substitute(shader, "//LAMINA::TableLookup", vtkTextureSliceTableLookup);
   return shader;
 }
 

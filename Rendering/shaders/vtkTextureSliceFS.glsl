@@ -307,23 +307,12 @@ vec4 overSegment(vec4 c, float e)
 }
 
 #ifdef LAMINA_MULTI_COMPONENT
+//LAMINA::TableLookup
+
 // Component i's table at texel value v.
 vec4 lookup(int i, float v)
 {
-  float t = v * valueToTables[i].x + valueToTables[i].y;
-  if (i == 0)
-  {
-    return texture(transferFunction, t);
-  }
-  if (i == 1)
-  {
-    return texture(transferFunction1, t);
-  }
-  if (i == 2)
-  {
-    return texture(transferFunction2, t);
-  }
-  return texture(transferFunction3, t);
+  return lookupTable(i, v * valueToTables[i].x + valueToTables[i].y);
 }
 
 // The slab of multi-component data as vtkGPUVolumeRayCastMapper classifies a sample:

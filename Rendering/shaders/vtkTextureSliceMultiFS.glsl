@@ -21,10 +21,10 @@ uniform sampler3D volume0;
 uniform sampler3D volume1;
 uniform sampler3D volume2;
 uniform sampler3D volume3;
-uniform sampler1D table0;       // premultiplied colour and opacity per unit distance
-uniform sampler1D table1;
-uniform sampler1D table2;
-uniform sampler1D table3;
+uniform sampler1D transferFunction;  // volume i's table: premultiplied colour and opacity per
+uniform sampler1D transferFunction1; // unit distance
+uniform sampler1D transferFunction2;
+uniform sampler1D transferFunction3;
 uniform sampler2D chords0;      // per pixel: (lowest, highest offset, cosine, covered)
 uniform sampler2D chords1;
 uniform sampler2D chords2;
@@ -43,6 +43,8 @@ uniform float nearPlane;        // offset of the near plane along the normal
 #ifdef LAMINA_REGION_OF_INTEREST
 //LAMINA::RegionClamp
 #endif
+
+//LAMINA::TableLookup
 
 vec4 chordOf(int i)
 {
@@ -85,20 +87,7 @@ vec4 classify(int i, vec3 coord)
   {
     return vec4(0.0); // non-finite voxels are transparent
   }
-  float t = v * valueToTable[i].x + valueToTable[i].y;
-  if (i == 0)
-  {
-    return texture(table0, t);
-  }
-  if (i == 1)
-  {
-    return texture(table1, t);
-  }
-  if (i == 2)
-  {
-    return texture(table2, t);
-  }
-  return texture(table3, t);
+  return lookupTable(i, v * valueToTable[i].x + valueToTable[i].y);
 }
 
 void main()
