@@ -361,7 +361,7 @@ bool CompositePass::ReadyProgram(CompositeFrame& c, PassState& s)
         (plan.ShaderBlend == SB_ISOSURFACE ? VARIANT_ISOSURFACE : 0) |
         (plan.Gradients ? VARIANT_GRADIENTS : 0) | (s.Pass->UseRegions ? VARIANT_REGIONS : 0) |
         (plan.PreIntegrate ? VARIANT_PREINTEGRATION : 0) |
-        (c.Frame->Region ? VARIANT_REGION_OF_INTEREST : 0))
+        (c.Frame->Region ? VARIANT_REGION_OF_INTEREST : 0) | BlendVariant(plan.ShaderBlend))
       .c_str(),
     "");
   return s.Program != nullptr;
@@ -467,7 +467,6 @@ void CompositePass::SetValueUniforms(CompositeFrame& c, PassState& s)
       "preIntegrationLength", static_cast<float>(preAdaptor->GetSampleDistance()));
   }
   program->SetUniformf("unitDistance", static_cast<float>(c.UnitDistance));
-  program->SetUniformi("blendMode", plan.ShaderBlend);
   if (plan.Gradients && plan.AxisAligned) // view-aligned: per brick
   {
     SetGradientUniforms(program, c.Renderer, c.Property, *c.Frame, s.Pass->Axis, plan.TexDims,

@@ -31,6 +31,10 @@ std::string WithDefines(const char* source, int variant)
       text += d.Define;
     }
   }
+  if (const int blend = (variant >> 8) & 15)
+  {
+    text += "#define LAMINA_BLEND " + std::to_string(blend - 1) + "\n";
+  }
   std::string shader = source;
   vtkShaderProgram::Substitute(shader, "//LAMINA::Defines", text);
   vtkShaderProgram::Substitute(shader, "//LAMINA::PixelRay", vtkTextureSlicePixelRay);

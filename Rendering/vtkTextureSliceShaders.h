@@ -32,8 +32,15 @@ enum ShaderVariant
   VARIANT_REGION_OF_INTEREST = 64,
 };
 
+// The variant bits of a blend mode (a ShaderBlend), compiled in as LAMINA_BLEND: llvmpipe runs
+// the untaken side of a branch on a uniform too, so each blend mode is a program of its own.
+inline int BlendVariant(int shaderBlend)
+{
+  return (shaderBlend + 1) << 8;
+}
+
 // A shader with "//LAMINA::Defines" replaced by the #defines of a variant (and the shared GLSL
-// segments at "//LAMINA::PixelRay" and "//LAMINA::RegionClamp").
+// segments at "//LAMINA::PixelRay", "//LAMINA::RegionClamp" and "//LAMINA::TableLookup").
 std::string WithDefines(const char* source, int variant);
 
 // The variants of one shader source, made on first use.

@@ -7,7 +7,7 @@
 // array with one layer per voxel plane: no 3D texture), LAMINA_REGIONS for view-aligned slices
 // of several regions or bricks (each slab counted by the region that holds its sample),
 // LAMINA_ISOSURFACE for the isosurface
-// blend mode, LAMINA_GRADIENTS where the samples need the field's gradient (shading, gradient
+// blend mode (and LAMINA_BLEND, the blend mode's code, always), LAMINA_GRADIENTS where the samples need the field's gradient (shading, gradient
 // opacity), LAMINA_PREINTEGRATION for pre-integrated composite slabs, LAMINA_REGION_OF_INTEREST
 // when only a region's inside is drawn.
 //LAMINA::Defines
@@ -73,7 +73,9 @@ uniform sampler1D transferFunction2;
 uniform sampler1D transferFunction3;
 uniform sampler2D chords;       // per pixel: (lowest, highest offset, cosine, covered)
 
-uniform int blendMode;          // 0 composite, 1 mip, 2 minip, 3 additive, 4 average
+// 0 composite, 1 mip, 2 minip, 3 additive, 4 average (5 isosurface): compiled in, so that a
+// program carries no other blend mode's code (llvmpipe runs untaken branches on a uniform).
+const int blendMode = LAMINA_BLEND;
 uniform vec2 valueToTable;      // table coordinate = texel * x + y
 uniform vec2 valueToUnit;       // normalized scalar (0..1 over the data range) = texel * x + y
 uniform vec2 averageRange;      // average mode: normalized scalar range that counts
