@@ -357,11 +357,12 @@ bool CompositePass::ReadyProgram(CompositeFrame& c, PassState& s)
     this->SliceVS.Get(axisAligned ? VARIANT_AXIS_ALIGNED : 0).c_str(),
     this->SliceFS
       .Get((plan.Components > 1 ? VARIANT_MULTI_COMPONENT : 0) |
-        (axisAligned ? VARIANT_AXIS_ALIGNED : 0) |
-        (plan.ShaderBlend == SB_ISOSURFACE ? VARIANT_ISOSURFACE : 0) |
-        (plan.Gradients ? VARIANT_GRADIENTS : 0) | (s.Pass->UseRegions ? VARIANT_REGIONS : 0) |
-        (plan.PreIntegrate ? VARIANT_PREINTEGRATION : 0) |
-        (c.Frame->Region ? VARIANT_REGION_OF_INTEREST : 0) | BlendVariant(plan.ShaderBlend))
+          (axisAligned ? VARIANT_AXIS_ALIGNED : 0) |
+          (plan.ShaderBlend == SB_ISOSURFACE ? VARIANT_ISOSURFACE : 0) |
+          (plan.Gradients ? VARIANT_GRADIENTS : 0) | (s.Pass->UseRegions ? VARIANT_REGIONS : 0) |
+          (plan.PreIntegrate ? VARIANT_PREINTEGRATION : 0) |
+          (c.Frame->Region ? VARIANT_REGION_OF_INTEREST : 0) | BlendVariant(plan.ShaderBlend),
+        plan.Gradients ? ShadingDefines(c.Renderer, plan.Shading, plan.GradientOpacity) : "")
       .c_str(),
     "");
   return s.Program != nullptr;
@@ -470,7 +471,7 @@ void CompositePass::SetValueUniforms(CompositeFrame& c, PassState& s)
   if (plan.Gradients && plan.AxisAligned) // view-aligned: per brick
   {
     SetGradientUniforms(program, c.Renderer, c.Property, *c.Frame, s.Pass->Axis, plan.TexDims,
-      plan.CellData, plan.GradientOpacity, plan.Shading, c.Input->GetEncoder(0));
+      plan.CellData, plan.Shading, c.Input->GetEncoder(0));
   }
 }
 
@@ -536,7 +537,9 @@ void CompositePass::BindAttributes(CompositeFrame& c, PassState& s)
   };
   attribute(this->PositionVBO, pass.Positions, "vertexMC");
   attribute(this->BoxCoordVBO, pass.BoxCoords, "boxCoord");
-  if (c.Plan->AxisAligned && c.Plan->ShaderBlend != SB_ISOSURFACE) // isosurfaces: no planes
+  // A quad's own planes, where its program samples on the quad (the composite, additive and
+  // average blends; MIP, MinIP and isosurfaces sample across the slab only).
+  if (c.Plan->AxisAligned && program->IsAttributeUsed("planes"))
   {
     attribute(this->PlanesVBO, pass.Planes, "planes");
   }

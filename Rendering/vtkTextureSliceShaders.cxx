@@ -8,7 +8,7 @@
 
 namespace lamina
 {
-std::string WithDefines(const char* source, int variant)
+std::string WithDefines(const char* source, int variant, const std::string& constants)
 {
   static const struct
   {
@@ -36,19 +36,20 @@ std::string WithDefines(const char* source, int variant)
     text += "#define LAMINA_BLEND " + std::to_string(blend - 1) + "\n";
   }
   std::string shader = source;
-  vtkShaderProgram::Substitute(shader, "//LAMINA::Defines", text);
+  vtkShaderProgram::Substitute(shader, "//LAMINA::Defines", text + constants);
   vtkShaderProgram::Substitute(shader, "//LAMINA::PixelRay", vtkTextureSlicePixelRay);
   vtkShaderProgram::Substitute(shader, "//LAMINA::RegionClamp", vtkTextureSliceRegionClamp);
   vtkShaderProgram::Substitute(shader, "//LAMINA::TableLookup", vtkTextureSliceTableLookup);
   return shader;
 }
 
-const std::string& ShaderSources::Get(int variant)
+const std::string& ShaderSources::Get(int variant, const std::string& constants)
 {
-  auto it = this->Variants.find(variant);
+  const auto key = std::make_pair(variant, constants);
+  auto it = this->Variants.find(key);
   if (it == this->Variants.end())
   {
-    it = this->Variants.emplace(variant, WithDefines(this->Source, variant)).first;
+    it = this->Variants.emplace(key, WithDefines(this->Source, variant, constants)).first;
   }
   return it->second;
 }

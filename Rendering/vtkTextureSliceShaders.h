@@ -6,6 +6,7 @@
 
 #include <map>
 #include <string>
+#include <utility>
 
 namespace lamina
 {
@@ -41,7 +42,8 @@ inline int BlendVariant(int shaderBlend)
 
 // A shader with "//LAMINA::Defines" replaced by the #defines of a variant (and the shared GLSL
 // segments at "//LAMINA::PixelRay", "//LAMINA::RegionClamp" and "//LAMINA::TableLookup").
-std::string WithDefines(const char* source, int variant);
+// `constants`: more #define lines (a program's compiled-in constants) after the variant's.
+std::string WithDefines(const char* source, int variant, const std::string& constants = {});
 
 // The variants of one shader source, made on first use.
 class ShaderSources
@@ -51,11 +53,11 @@ public:
     : Source(source)
   {
   }
-  const std::string& Get(int variant);
+  const std::string& Get(int variant, const std::string& constants = {});
 
 private:
   const char* Source;
-  std::map<int, std::string> Variants;
+  std::map<std::pair<int, std::string>, std::string> Variants;
 };
 }
 

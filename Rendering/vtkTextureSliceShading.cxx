@@ -13,12 +13,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace lamina
 {
 void SetGradientUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeProperty* property,
-  const SliceFrame& f, int axis, const int texDims[3], bool cellData, bool gradientOpacity,
-  bool shading, vtkScalarTextureEncoder* encoder)
+  const SliceFrame& f, int axis, const int texDims[3], bool cellData, bool shading,
+  vtkScalarTextureEncoder* encoder)
 {
   int order[3] = { 0, 1, 2 };
   if (axis >= 0)
@@ -44,7 +45,6 @@ void SetGradientUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeP
     program->SetUniform3f(rows[c], row);
   }
   program->SetUniformf("texelToValue", static_cast<float>(encoder->GetValueScale()));
-  program->SetUniformi("gradientOpacity", gradientOpacity ? 1 : 0);
   {
     // VTK's ray caster looks the table up at |gradient| times the mean voxel spacing.
     const double* range = encoder->GetFiniteRange();
@@ -60,28 +60,30 @@ void SetGradientUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeP
   SetShadingUniforms(program, ren, property, f.Centre, shading);
 }
 
-void SetShadingUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeProperty* property,
-  const double centre[3], bool shading)
+namespace
 {
-  program->SetUniformi("shade", shading ? 1 : 0);
-  program->SetUniformf("ambient", static_cast<float>(property->GetAmbient(0)));
-  program->SetUniformf("diffuse", static_cast<float>(property->GetDiffuse(0)));
-  program->SetUniformf("specular", static_cast<float>(property->GetSpecular(0)));
-  program->SetUniformf("specularPower", static_cast<float>(property->GetSpecularPower(0)));
-  program->SetUniformi("twoSidedLighting", ren->GetTwoSidedLighting() ? 1 : 0);
-  int kinds[6] = { 0, 0, 0, 0, 0, 0 };
-  float diffuseColours[6][3], specularColours[6][3], directions[6][3], positions[6][3],
-    attenuations[6][3], cones[6], exponents[6];
-  int count = 0;
+// The renderer's lights that are on (the first 6), as the shader takes them.
+struct Lights
+{
+  int Count = 0;
+  int Kinds[6] = { 0, 0, 0, 0, 0, 0 }; // 0 headlight, 1 directional, 2 positional
+  float DiffuseColours[6][3], SpecularColours[6][3], Directions[6][3], Positions[6][3],
+    Attenuations[6][3], Cones[6], Exponents[6];
+};
+
+// Positions relative to the model origin `centre`.
+void CollectLights(vtkRenderer* ren, const double centre[3], Lights& l)
+{
   vtkCollectionSimpleIterator it;
   vtkLightCollection* lights = ren->GetLights();
   lights->InitTraversal(it);
   while (vtkLight* light = lights->GetNextLight(it))
   {
-    if (!light->GetSwitch() || count == 6)
+    if (!light->GetSwitch() || l.Count == 6)
     {
       continue;
     }
+    const int i = l.Count++;
     const double intensity = light->GetIntensity();
     double position[3], focal[3];
     light->GetTransformedPosition(position);
@@ -91,30 +93,62 @@ void SetShadingUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumePr
     vtkMath::Normalize(direction);
     for (int c = 0; c < 3; ++c)
     {
-      diffuseColours[count][c] = static_cast<float>(light->GetDiffuseColor()[c] * intensity);
-      specularColours[count][c] = static_cast<float>(light->GetSpecularColor()[c] * intensity);
-      directions[count][c] = static_cast<float>(direction[c]);
-      positions[count][c] = static_cast<float>(position[c] - centre[c]);
-      attenuations[count][c] = static_cast<float>(light->GetAttenuationValues()[c]);
+      l.DiffuseColours[i][c] = static_cast<float>(light->GetDiffuseColor()[c] * intensity);
+      l.SpecularColours[i][c] = static_cast<float>(light->GetSpecularColor()[c] * intensity);
+      l.Directions[i][c] = static_cast<float>(direction[c]);
+      l.Positions[i][c] = static_cast<float>(position[c] - centre[c]);
+      l.Attenuations[i][c] = static_cast<float>(light->GetAttenuationValues()[c]);
     }
-    kinds[count] = light->LightTypeIsHeadlight() ? 0 : (light->GetPositional() ? 2 : 1);
-    cones[count] = light->GetPositional() && light->GetConeAngle() < 90.0
+    l.Kinds[i] = light->LightTypeIsHeadlight() ? 0 : (light->GetPositional() ? 2 : 1);
+    l.Cones[i] = light->GetPositional() && light->GetConeAngle() < 90.0
       ? static_cast<float>(std::cos(vtkMath::RadiansFromDegrees(light->GetConeAngle())))
       : -2.0f;
-    exponents[count] = static_cast<float>(light->GetExponent());
-    ++count;
+    l.Exponents[i] = static_cast<float>(light->GetExponent());
   }
-  program->SetUniformi("numberOfLights", count);
-  if (count > 0)
+}
+}
+
+std::string ShadingDefines(vtkRenderer* ren, bool shading, bool gradientOpacity)
+{
+  const double origin[3] = { 0.0, 0.0, 0.0 };
+  Lights l;
+  if (shading)
   {
-    program->SetUniform1iv("lightKind", count, kinds);
-    program->SetUniform3fv("lightDiffuseColour", count, diffuseColours);
-    program->SetUniform3fv("lightSpecularColour", count, specularColours);
-    program->SetUniform3fv("lightDirection", count, directions);
-    program->SetUniform3fv("lightPosition", count, positions);
-    program->SetUniform3fv("lightAttenuation", count, attenuations);
-    program->SetUniform1fv("lightConeCosine", count, cones);
-    program->SetUniform1fv("lightExponent", count, exponents);
+    CollectLights(ren, origin, l);
+  }
+  std::string text = std::string("#define LAMINA_SHADE ") + (shading ? "1" : "0") +
+    "\n#define LAMINA_GRADIENT_OPACITY " + (gradientOpacity ? "1" : "0") +
+    "\n#define LAMINA_LIGHTS " + std::to_string(l.Count) + "\n#define LAMINA_LIGHT_KINDS ";
+  for (int i = 0; i < 6; ++i)
+  {
+    text += std::to_string(l.Kinds[i]) + (i < 5 ? ", " : "\n");
+  }
+  return text;
+}
+
+void SetShadingUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeProperty* property,
+  const double centre[3], bool shading)
+{
+  program->SetUniformf("ambient", static_cast<float>(property->GetAmbient(0)));
+  program->SetUniformf("diffuse", static_cast<float>(property->GetDiffuse(0)));
+  program->SetUniformf("specular", static_cast<float>(property->GetSpecular(0)));
+  program->SetUniformf("specularPower", static_cast<float>(property->GetSpecularPower(0)));
+  program->SetUniformi("twoSidedLighting", ren->GetTwoSidedLighting() ? 1 : 0);
+  if (!shading)
+  {
+    return;
+  }
+  Lights l;
+  CollectLights(ren, centre, l);
+  if (l.Count > 0)
+  {
+    program->SetUniform3fv("lightDiffuseColour", l.Count, l.DiffuseColours);
+    program->SetUniform3fv("lightSpecularColour", l.Count, l.SpecularColours);
+    program->SetUniform3fv("lightDirection", l.Count, l.Directions);
+    program->SetUniform3fv("lightPosition", l.Count, l.Positions);
+    program->SetUniform3fv("lightAttenuation", l.Count, l.Attenuations);
+    program->SetUniform1fv("lightConeCosine", l.Count, l.Cones);
+    program->SetUniform1fv("lightExponent", l.Count, l.Exponents);
   }
 }
 }

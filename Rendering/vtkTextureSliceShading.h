@@ -5,6 +5,8 @@
 #ifndef vtkTextureSliceShading_h
 #define vtkTextureSliceShading_h
 
+#include <string>
+
 class vtkRenderer;
 class vtkScalarTextureEncoder;
 class vtkShaderProgram;
@@ -19,10 +21,15 @@ struct SliceFrame;
 /// then the slicing axis, for stack `axis`; -1: a 3D texture), the gradient-opacity table's
 /// scale, then the shading uniforms (SetShadingUniforms()). `encoder`: component 0's.
 void SetGradientUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeProperty* property,
-  const SliceFrame& f, int axis, const int texDims[3], bool cellData, bool gradientOpacity,
-  bool shading, vtkScalarTextureEncoder* encoder);
+  const SliceFrame& f, int axis, const int texDims[3], bool cellData, bool shading,
+  vtkScalarTextureEncoder* encoder);
 
-/// Whether to shade, the property's Phong coefficients, two-sided lighting and the renderer's
+/// The #defines the slice shader compiles in for shading: whether it shades and weights by
+/// gradient opacity, and how many lights of which kinds (the renderer's that are on, at most 6),
+/// so that a program carries the code of those lights only.
+std::string ShadingDefines(vtkRenderer* ren, bool shading, bool gradientOpacity);
+
+/// The property's Phong coefficients, two-sided lighting and the renderer's
 /// lights that are on (at most 6; positions relative to the model origin `centre`).
 void SetShadingUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeProperty* property,
   const double centre[3], bool shading);

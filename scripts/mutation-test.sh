@@ -73,11 +73,11 @@ add M2a "View-aligned slices at their slab's front, not its centre (slab [d - s,
 m_M2a()
 {
   mutate "$FS" \
-'  float lower = max(d - 0.5 * sliceSpacing, chord.x);
-  float upper = d + sliceSpacing > nearLimit ? chord.y : min(d + 0.5 * sliceSpacing, chord.y);
+'  lower = max(d - 0.5 * sliceSpacing, chord.x);
+  upper = d + sliceSpacing > nearLimit ? chord.y : min(d + 0.5 * sliceSpacing, chord.y);
 ' \
-'  float lower = max(d - sliceSpacing, chord.x); // MUTATION: the slab behind the slice
-  float upper = d + sliceSpacing > nearLimit ? chord.y : min(d, chord.y);
+'  lower = max(d - sliceSpacing, chord.x); // MUTATION: the slab behind the slice
+  upper = d + sliceSpacing > nearLimit ? chord.y : min(d, chord.y);
 '
 }
 
@@ -85,12 +85,12 @@ add M2b "Axis-aligned quads at their slab's front, not its centre (slab moved ha
 m_M2b()
 {
   mutate "$FS" \
-'  float lower = max(d - 0.5 * sliceSpacing, chord.x);
-  float upper = min(d + 0.5 * sliceSpacing, chord.y);
+'  lower = max(d - 0.5 * sliceSpacing, chord.x);
+  upper = min(d + 0.5 * sliceSpacing, chord.y);
 ' \
 '  float frontShift = cosine < 0.0 ? -0.5 * sliceSpacing : 0.5 * sliceSpacing; // MUTATION
-  float lower = max(d - 0.5 * sliceSpacing + frontShift, chord.x);
-  float upper = min(d + 0.5 * sliceSpacing + frontShift, chord.y);
+  lower = max(d - 0.5 * sliceSpacing + frontShift, chord.x);
+  upper = min(d + 0.5 * sliceSpacing + frontShift, chord.y);
 '
 }
 
@@ -102,7 +102,8 @@ m_M3()
   {
     discard;
   }
-  float segment' \
+}
+' \
 '  if (!(lower < upper))
   {
     discard;
@@ -111,7 +112,8 @@ m_M3()
   {
     discard; // MUTATION: the slab nearest the chord exit contributes nothing
   }
-  float segment'
+}
+'
 }
 
 add M4 "Gradient sign flipped (gradientAt: g *= -0.5 * texelToValue)" "$FS"

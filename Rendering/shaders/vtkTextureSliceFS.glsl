@@ -105,14 +105,15 @@ uniform vec3 gradientToWorld0;  // rows of the map from (d/di, d/dj, d/dk) to th
 uniform vec3 gradientToWorld1;
 uniform vec3 gradientToWorld2;
 uniform float texelToValue;     // data value per texel unit (the encoder's scale)
-uniform int shade;
+const int shade = LAMINA_SHADE; // compiled in, as the lights below
 uniform float ambient;
 uniform float diffuse;
 uniform float specular;
 uniform float specularPower;
 uniform int twoSidedLighting;
-uniform int numberOfLights;     // at most 6
-uniform int lightKind[6];       // 0 headlight (at the eye), 1 directional, 2 positional
+const int numberOfLights = LAMINA_LIGHTS; // at most 6
+// 0 headlight (at the eye), 1 directional, 2 positional
+const int lightKind[6] = int[6](LAMINA_LIGHT_KINDS);
 uniform vec3 lightDiffuseColour[6];
 uniform vec3 lightSpecularColour[6];
 uniform vec3 lightDirection[6]; // the direction the light travels (world)
@@ -120,7 +121,7 @@ uniform vec3 lightPosition[6];  // model coordinates (relative to the volume cen
 uniform vec3 lightAttenuation[6];
 uniform float lightConeCosine[6]; // <= -1: no cone
 uniform float lightExponent[6];
-uniform int gradientOpacity;
+const int gradientOpacity = LAMINA_GRADIENT_OPACITY;
 uniform sampler1D gradientOpacityTable;
 uniform vec2 gradientToTable;   // table coordinate = |gradient| (data units per world unit) * x + y
 
