@@ -14,9 +14,11 @@ target_compile_options(LaminaTestUtilities PRIVATE ${lamina_warning_flags})
 
 function (lamina_test_executable name)
   add_executable(${name} Cxx/${name}.cxx)
-  target_link_libraries(${name} PRIVATE LaminaTestUtilities Lamina::VolumeSlicing
-    VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingVolume VTK::ImagingCore
-    VTK::ImagingSources VTK::FiltersSources VTK::CommonMisc GTest::gtest_main)
+  # LaminaExampleVolumes: the examples' volumes (Examples/Render/LaminaVolumes.h), which the
+  # tests' scenes share.
+  target_link_libraries(${name} PRIVATE LaminaTestUtilities LaminaExampleVolumes
+    Lamina::VolumeSlicing VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingVolume
+    VTK::ImagingCore VTK::ImagingSources VTK::FiltersSources VTK::CommonMisc GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${lamina_warning_flags})
   vtk_module_autoinit(TARGETS ${name} MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
 endfunction ()

@@ -12,24 +12,16 @@
 #include "vtkNew.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
-#include "vtkRTAnalyticSource.h"
 #include "vtkVolumeProperty.h"
 
 #include <algorithm>
-#include <cmath>
 
 namespace lamina_bench
 {
 vtkSmartPointer<vtkImageData> Wavelet(int n)
 {
-  vtkNew<vtkRTAnalyticSource> source;
-  source->SetWholeExtent(-n / 2 + 1, n / 2, -n / 2 + 1, n / 2, -n / 2 + 1, n / 2);
-  source->SetCenter(0.5, 0.5, 0.5);
-  source->Update();
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->DeepCopy(source->GetOutput());
   // The wavelet's features scale with its extent: keep them per voxel.
-  return image;
+  return lamina::Wavelet(n, 0.5);
 }
 
 // Six small Gaussian blobs in an empty 128^3 box.
@@ -40,14 +32,7 @@ vtkSmartPointer<vtkImageData> Sparse128()
     {
       const double c[6][3] = { { 20, 30, 40 }, { 100, 25, 60 }, { 64, 64, 64 }, { 30, 100, 90 },
         { 95, 95, 20 }, { 70, 20, 110 } };
-      double v = 0.0;
-      for (const auto& p : c)
-      {
-        const double r2 =
-          (x - p[0]) * (x - p[0]) + (y - p[1]) * (y - p[1]) + (z - p[2]) * (z - p[2]);
-        v += std::exp(-r2 / 50.0);
-      }
-      return v;
+      return lamina::GaussianBlobs(x, y, z, c, 50.0);
     });
 }
 

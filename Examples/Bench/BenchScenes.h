@@ -12,7 +12,7 @@ class vtkVolumeMapper;
 
 namespace lamina_bench
 {
-// VTK's wavelet (vtkRTAnalyticSource) on n^3 points, spacing 1.
+// VTK's wavelet (vtkRTAnalyticSource) on n^3 points, spacing 1, centred at (0.5, 0.5, 0.5).
 vtkSmartPointer<vtkImageData> Wavelet(int n);
 
 // Six small Gaussian blobs in an empty 128^3 box.

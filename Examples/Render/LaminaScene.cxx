@@ -1,5 +1,6 @@
 #include "LaminaScene.h"
 #include "LaminaVolumeChecks.h"
+#include "LaminaVolumes.h"
 
 #include "vtkAlgorithm.h"
 #include "vtkCellData.h"
@@ -14,7 +15,6 @@
 #include "vtkNrrdReader.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
-#include "vtkRTAnalyticSource.h"
 #include "vtkStringOutputWindow.h"
 #include "vtkVolumeProperty.h"
 #include "vtkXMLImageDataReader.h"
@@ -359,12 +359,7 @@ vtkSmartPointer<vtkImageData> ReadVolume(
 //------------------------------------------------------------------------------
 vtkSmartPointer<vtkImageData> MakeDefaultVolume()
 {
-  vtkNew<vtkRTAnalyticSource> wavelet;
-  wavelet->SetWholeExtent(-31, 32, -31, 32, -31, 32);
-  wavelet->Update();
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->ShallowCopy(wavelet->GetOutput());
-  return image;
+  return Wavelet(64);
 }
 
 //------------------------------------------------------------------------------

@@ -5,6 +5,7 @@
 #include "vtkNIFTIImageReader.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
+#include "vtkRTAnalyticSource.h"
 
 #include <fstream>
 
@@ -40,6 +41,15 @@ vtkSmartPointer<vtkImageData> MakeField(int n, double lo, double hi, const std::
 }
 
 //------------------------------------------------------------------------------
+vtkSmartPointer<vtkImageData> Wavelet(int n, double centre)
+{
+  vtkNew<vtkRTAnalyticSource> source;
+  source->SetWholeExtent(-n / 2 + 1, n / 2, -n / 2 + 1, n / 2, -n / 2 + 1, n / 2);
+  source->SetCenter(centre, centre, centre);
+  return UpdatedCopy<vtkImageData>(source);
+}
+
+//------------------------------------------------------------------------------
 vtkSmartPointer<vtkImageData> ReadMRI()
 {
   if (!std::ifstream(MRIPath).good())
@@ -48,9 +58,6 @@ vtkSmartPointer<vtkImageData> ReadMRI()
   }
   vtkNew<vtkNIFTIImageReader> reader;
   reader->SetFileName(MRIPath);
-  reader->Update();
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->DeepCopy(reader->GetOutput());
-  return image;
+  return UpdatedCopy<vtkImageData>(reader);
 }
 }

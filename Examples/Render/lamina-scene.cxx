@@ -76,10 +76,7 @@ vtkSmartPointer<vtkUnstructuredGrid> CutAway(const double b[6])
   threshold->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_CELLS, "keep");
   vtkNew<vtkDataSetTriangleFilter> tetrahedra;
   tetrahedra->SetInputConnection(threshold->GetOutputPort());
-  tetrahedra->Update();
-  auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
-  grid->DeepCopy(tetrahedra->GetOutput());
-  return grid;
+  return lamina::UpdatedCopy<vtkUnstructuredGrid>(tetrahedra);
 }
 
 // A Gaussian blob of n^3 points over [-1, 1]^3 (the lesion).

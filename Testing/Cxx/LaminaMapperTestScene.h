@@ -9,6 +9,7 @@
 #endif
 
 #include "LaminaTestUtilities.h"
+#include "LaminaVolumes.h"
 #include "vtkHeadlessRenderWindowFactory.h"
 #include "vtkLaminaImageCompare.h"
 #include "vtkLaminaImageIO.h"
@@ -521,12 +522,7 @@ inline vtkSmartPointer<vtkImageData> OverPlane(
 
 inline vtkSmartPointer<vtkImageData> Wavelet()
 {
-  vtkNew<vtkRTAnalyticSource> source;
-  source->SetWholeExtent(-15, 16, -15, 16, -15, 16);
-  source->Update();
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->DeepCopy(source->GetOutput());
-  return image;
+  return lamina::Wavelet(32);
 }
 
 // Marschner-Lobb (ACCURACY.md): rho on [-1, 1]^3, f_M = 6, alpha = 0.25, sampled 41^3.

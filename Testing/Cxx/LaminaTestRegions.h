@@ -3,6 +3,8 @@
 #ifndef LaminaTestRegions_h
 #define LaminaTestRegions_h
 
+#include "LaminaVolumes.h"
+
 #include "vtkCellType.h"
 #include "vtkDelaunay3D.h"
 #include "vtkNew.h"
@@ -36,10 +38,7 @@ inline vtkSmartPointer<vtkUnstructuredGrid> CylinderTets(
   cloud->SetPoints(points);
   vtkNew<vtkDelaunay3D> delaunay;
   delaunay->SetInputData(cloud);
-  delaunay->Update();
-  auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
-  grid->DeepCopy(delaunay->GetOutput());
-  return grid;
+  return lamina::UpdatedCopy<vtkUnstructuredGrid>(delaunay);
 }
 
 /// The box [lo, hi] as 2 x 2 x 2 cubes, less the cube at the high corner, each cube split into
@@ -90,10 +89,7 @@ inline vtkSmartPointer<vtkPolyData> SpherePolyData(const double centre[3], doubl
   sphere->SetRadius(radius);
   sphere->SetThetaResolution(res);
   sphere->SetPhiResolution(res);
-  sphere->Update();
-  auto out = vtkSmartPointer<vtkPolyData>::New();
-  out->DeepCopy(sphere->GetOutput());
-  return out;
+  return lamina::UpdatedCopy<vtkPolyData>(sphere);
 }
 }
 

@@ -2,6 +2,7 @@
 #include "vtkSliceCountEstimator.h"
 
 #include "LaminaTestUtilities.h"
+#include "LaminaVolumes.h"
 
 #include "vtkColorTransferFunction.h"
 #include "vtkImageData.h"
@@ -243,17 +244,7 @@ TEST(SliceCountEstimator, SparseVolumesGetEnoughRays)
   const double centres[6][3] = { { 10, 15, 20 }, { 50, 12, 30 }, { 32, 32, 32 }, { 15, 50, 45 },
     { 48, 48, 10 }, { 35, 10, 55 } };
   auto blobs = lamina_test::MakeField(64, "blobs",
-    [&](int i, int j, int k)
-    {
-      double v = 0.0;
-      for (const auto& c : centres)
-      {
-        const double r2 =
-          (i - c[0]) * (i - c[0]) + (j - c[1]) * (j - c[1]) + (k - c[2]) * (k - c[2]);
-        v += std::exp(-r2 / 12.0);
-      }
-      return v;
-    });
+    [&](int i, int j, int k) { return lamina::GaussianBlobs(i, j, k, centres, 12.0); });
   auto property = RampProperty(0.05, 0.6);
   vtkNew<vtkSliceCountEstimator> estimator;
   estimator->SetInput(blobs, blobs->GetPointData()->GetScalars(), false);
