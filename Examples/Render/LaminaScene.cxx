@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <sstream>
 
@@ -108,6 +109,22 @@ std::string FirstLine(const std::string& text)
   }
   return best;
 }
+
+// The attributes' scalars; without them, their first array, made the scalars (nullptr when they
+// hold no array, or the first is not a data array).
+vtkDataArray* ScalarsOrFirstArray(vtkDataSetAttributes* attributes)
+{
+  vtkDataArray* scalars = attributes->GetScalars();
+  if (!scalars && attributes->GetNumberOfArrays() > 0)
+  {
+    scalars = attributes->GetArray(0);
+    if (scalars)
+    {
+      attributes->SetScalars(scalars);
+    }
+  }
+  return scalars;
+}
 }
 
 //------------------------------------------------------------------------------
@@ -137,15 +154,7 @@ bool ValidateVolume(vtkImageData* image, const std::string& what, std::string& e
       return false;
     }
   }
-  vtkDataArray* scalars = image->GetPointData()->GetScalars();
-  if (!scalars && image->GetPointData()->GetNumberOfArrays() > 0)
-  {
-    scalars = image->GetPointData()->GetArray(0);
-    if (scalars)
-    {
-      image->GetPointData()->SetScalars(scalars);
-    }
-  }
+  vtkDataArray* scalars = ScalarsOrFirstArray(image->GetPointData());
   if (scalars)
   {
     if (scalars->GetNumberOfTuples() != image->GetNumberOfPoints())
@@ -156,15 +165,7 @@ bool ValidateVolume(vtkImageData* image, const std::string& what, std::string& e
     }
     return true;
   }
-  vtkDataArray* cells = image->GetCellData()->GetScalars();
-  if (!cells && image->GetCellData()->GetNumberOfArrays() > 0)
-  {
-    cells = image->GetCellData()->GetArray(0);
-    if (cells)
-    {
-      image->GetCellData()->SetScalars(cells);
-    }
-  }
+  vtkDataArray* cells = ScalarsOrFirstArray(image->GetCellData());
   if (!cells)
   {
     error = what + ": no numeric scalar array on points or cells";
@@ -182,6 +183,26 @@ bool ValidateVolume(vtkImageData* image, const std::string& what, std::string& e
 //------------------------------------------------------------------------------
 namespace
 {
+// A reader R of `path`, once it says it can read the file (else "not a FORMAT file (bad header)")
+// and `checkHeader` (a header check of LaminaVolumeChecks.h, which sets `error`) passes.
+template <typename R>
+vtkSmartPointer<vtkAlgorithm> CheckedReader(const std::string& path, const std::string& what,
+  const char* format, std::string& error, const std::function<bool()>& checkHeader)
+{
+  auto r = vtkSmartPointer<R>::New();
+  if (!r->CanReadFile(path.c_str()))
+  {
+    error = what + ": not a " + format + " file (bad header)";
+    return nullptr;
+  }
+  if (!checkHeader())
+  {
+    return nullptr;
+  }
+  r->SetFileName(path.c_str());
+  return r;
+}
+
 // The reader for the file's format, made after the header checks that need no reader (see
 // LaminaVolumeChecks.h), which append what the header promises.
 vtkSmartPointer<vtkAlgorithm> MakeReader(const std::string& path, const std::string& what,
@@ -205,33 +226,13 @@ vtkSmartPointer<vtkAlgorithm> MakeReader(const std::string& path, const std::str
   }
   if (EndsWith(path, ".nii") || EndsWith(path, ".nii.gz"))
   {
-    auto r = vtkSmartPointer<vtkNIFTIImageReader>::New();
-    if (!r->CanReadFile(path.c_str()))
-    {
-      error = what + ": not a NIfTI file (bad header)";
-      return nullptr;
-    }
-    if (!CheckNIFTIDataType(path, what, error))
-    {
-      return nullptr;
-    }
-    r->SetFileName(path.c_str());
-    return r;
+    return CheckedReader<vtkNIFTIImageReader>(
+      path, what, "NIfTI", error, [&] { return CheckNIFTIDataType(path, what, error); });
   }
   if (EndsWith(path, ".nrrd") || EndsWith(path, ".nhdr"))
   {
-    auto r = vtkSmartPointer<vtkNrrdReader>::New();
-    if (!r->CanReadFile(path.c_str()))
-    {
-      error = what + ": not a NRRD file (bad header)";
-      return nullptr;
-    }
-    if (!ReadNrrdHeader(path, what, promises, error))
-    {
-      return nullptr;
-    }
-    r->SetFileName(path.c_str());
-    return r;
+    return CheckedReader<vtkNrrdReader>(
+      path, what, "NRRD", error, [&] { return ReadNrrdHeader(path, what, promises, error); });
   }
   if (EndsWith(path, ".vtk"))
   {
