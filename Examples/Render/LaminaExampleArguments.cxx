@@ -1,6 +1,7 @@
 #include "LaminaExampleArguments.h"
 
 #include <cstdlib>
+#include <iostream>
 
 namespace lamina
 {
@@ -31,5 +32,23 @@ bool ParseOutputAndSize(int argc, char* argv[], std::string& output, int& size, 
     }
   }
   return true;
+}
+
+int Usage(const ExampleCommandLine& line, const std::string& message)
+{
+  std::cerr << line.Program << ": " << message << "\nusage: " << line.Program << " " << line.Options
+            << "\n";
+  return 2;
+}
+
+int RunExample(int argc, char* argv[], ExampleCommandLine line,
+  const std::function<int(const ExampleCommandLine&)>& draw)
+{
+  std::string error;
+  if (!ParseOutputAndSize(argc, argv, line.Output, line.Size, error))
+  {
+    return Usage(line, error);
+  }
+  return draw(line);
 }
 }

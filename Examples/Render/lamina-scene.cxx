@@ -48,12 +48,6 @@
 
 namespace
 {
-int Usage(const std::string& message)
-{
-  std::cerr << "lamina-scene: " << message << "\nusage: lamina-scene [-o OUT.png] [--size N]\n";
-  return 2;
-}
-
 // The box `b` as 2 x 2 x 2 hexahedra less the high corner's, as tetrahedra.
 vtkSmartPointer<vtkUnstructuredGrid> CutAway(const double b[6])
 {
@@ -89,17 +83,12 @@ vtkSmartPointer<vtkImageData> Lesion(int n)
       return std::exp(-3.0 * r2);
     });
 }
-}
 
-int main(int argc, char* argv[])
+// The scene, drawn at line.Size pixels into line.Output.
+int Draw(const lamina::ExampleCommandLine& line)
 {
-  std::string output = "scene.png";
-  int size = 512;
-  std::string error;
-  if (!lamina::ParseOutputAndSize(argc, argv, output, size, error))
-  {
-    return Usage(error);
-  }
+  const std::string& output = line.Output;
+  const int size = line.Size;
   vtkSmartPointer<vtkImageData> head = lamina::ReadMRI();
   if (!head)
   {
@@ -236,4 +225,11 @@ int main(int argc, char* argv[])
   }
   std::cout << "lamina-scene: wrote " << output << "\n";
   return 0;
+}
+}
+
+int main(int argc, char* argv[])
+{
+  return lamina::RunExample(
+    argc, argv, { "lamina-scene", "[-o OUT.png] [--size N]", "scene.png", 512 }, Draw);
 }

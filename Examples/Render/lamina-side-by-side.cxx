@@ -45,14 +45,6 @@
 
 namespace
 {
-
-int Usage(const std::string& message)
-{
-  std::cerr << "lamina-side-by-side: " << message
-            << "\nusage: lamina-side-by-side [-o OUT.png] [--size PANE]\n";
-  return 2;
-}
-
 // The colour map, and the two volume properties: the composite one's opacity ramp, the
 // isosurface one's opaque surface at 0.5; both shaded.
 struct Appearance
@@ -195,18 +187,12 @@ void AddPanes(vtkRenderWindow* window, vtkImageData* image, const Appearance& lo
     }
   }
 }
-}
 
-int main(int argc, char* argv[])
+// The 4 x 2 panes, each line.Size pixels square, drawn into line.Output.
+int Draw(const lamina::ExampleCommandLine& line)
 {
-  std::string output = "side-by-side.png";
-  int pane = 256;
-  std::string error;
-  if (!lamina::ParseOutputAndSize(argc, argv, output, pane, error))
-  {
-    return Usage(error);
-  }
-
+  const std::string& output = line.Output;
+  const int pane = line.Size;
   vtkNew<vtkMarschnerLobbSource> source; // 41^3, f_M = 6, alpha = 0.25
   source->Update();
   vtkImageData* image = source->GetOutput();
@@ -240,8 +226,15 @@ int main(int argc, char* argv[])
   vtkNew<vtkLaminaImageIO> io;
   if (!io->WriteImage(picture, output.c_str()))
   {
-    return Usage("-o '" + output + "': " + io->GetLastErrorMessage());
+    return lamina::Usage(line, "-o '" + output + "': " + io->GetLastErrorMessage());
   }
   std::cout << output << "\n";
   return 0;
+}
+}
+
+int main(int argc, char* argv[])
+{
+  return lamina::RunExample(argc, argv,
+    { "lamina-side-by-side", "[-o OUT.png] [--size PANE]", "side-by-side.png", 256 }, Draw);
 }
