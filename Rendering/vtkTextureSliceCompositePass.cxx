@@ -349,6 +349,24 @@ void CompositePass::BeginTarget(CompositeFrame& c, PassState& s)
 }
 
 //------------------------------------------------------------------------------
+// What a program compiles in beyond its variant: the shading and its lights, the iso values'
+// count (llvmpipe runs the untaken side of a branch on a uniform, and whole loops up to a
+// uniform bound).
+namespace
+{
+std::string ProgramConstants(const CompositeFrame& c)
+{
+  const FramePlan& plan = *c.Plan;
+  std::string constants =
+    plan.Gradients ? ShadingDefines(c.Renderer, plan.Shading, plan.GradientOpacity) : "";
+  if (plan.ShaderBlend == SB_ISOSURFACE)
+  {
+    constants += "#define LAMINA_ISO_VALUES " + std::to_string(plan.IsoValues.size()) + "\n";
+  }
+  return constants;
+}
+}
+
 bool CompositePass::ReadyProgram(CompositeFrame& c, PassState& s)
 {
   const FramePlan& plan = *c.Plan;
@@ -362,7 +380,7 @@ bool CompositePass::ReadyProgram(CompositeFrame& c, PassState& s)
           (plan.Gradients ? VARIANT_GRADIENTS : 0) | (s.Pass->UseRegions ? VARIANT_REGIONS : 0) |
           (plan.PreIntegrate ? VARIANT_PREINTEGRATION : 0) |
           (c.Frame->Region ? VARIANT_REGION_OF_INTEREST : 0) | BlendVariant(plan.ShaderBlend),
-        plan.Gradients ? ShadingDefines(c.Renderer, plan.Shading, plan.GradientOpacity) : "")
+        ProgramConstants(c))
       .c_str(),
     "");
   return s.Program != nullptr;
@@ -450,7 +468,6 @@ void CompositePass::SetValueUniforms(CompositeFrame& c, PassState& s)
     {
       isoTexels[i] = static_cast<float>((plan.IsoValues[i] - vShift) / vScale);
     }
-    program->SetUniformi("numberOfIsoValues", static_cast<int>(plan.IsoValues.size()));
     program->SetUniform1fv("isoValues", 8, isoTexels);
   }
   program->SetUniformf("sliceSpacing", static_cast<float>(s.Pass->Spacing));

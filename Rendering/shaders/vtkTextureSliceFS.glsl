@@ -231,7 +231,7 @@ uniform float preIntegrationLength; // the segment length the table holds
 #endif
 
 #ifdef LAMINA_ISOSURFACE
-uniform int numberOfIsoValues;  // at most 8
+const int numberOfIsoValues = LAMINA_ISO_VALUES; // 1 to 8, compiled in
 uniform float isoValues[8];     // in texel units, ascending
 const int isoRefinements = 6;   // regula falsi (Illinois) steps per crossing
 #endif
