@@ -22,6 +22,7 @@ namespace lamina
 {
 OutputPass::OutputPass(vtkVolumeMapper* owner)
   : Owner(owner)
+  , ResolveFS(vtkTextureSliceResolveFS)
 {
 }
 
@@ -38,7 +39,9 @@ bool OutputPass::Resolve(vtkOpenGLRenderWindow* win, int shaderBlend, vtkTexture
   double secondWeight, int width, int height, int originX, int originY, bool keepFloat, int segment)
 {
   vtkOpenGLState* state = win->GetState();
-  vtkShaderProgram* resolve = ReadyQuad(this->ResolveQuad, win, vtkTextureSliceResolveFS);
+  const int variant = BlendVariant(shaderBlend) | (secondWeight > 0.0 ? VARIANT_TWO_STACKS : 0);
+  std::unique_ptr<vtkOpenGLQuadHelper>& quad = this->ResolveQuads[variant];
+  vtkShaderProgram* resolve = ReadyQuad(quad, win, this->ResolveFS.Get(variant).c_str());
   const bool ok = resolve != nullptr;
   // The float result target is made before any texture is activated: allocating a texture
   // binds it on the active unit.
@@ -51,17 +54,15 @@ bool OutputPass::Resolve(vtkOpenGLRenderWindow* win, int shaderBlend, vtkTexture
   if (ok)
   {
     accumulation->Activate();
-    vtkTextureObject* second = secondWeight > 0.0 ? accumulation2 : accumulation;
     if (secondWeight > 0.0)
     {
-      second->Activate();
+      accumulation2->Activate();
+      resolve->SetUniformi("accumulation2", accumulation2->GetTextureUnit());
+      resolve->SetUniformf("secondWeight", static_cast<float>(secondWeight));
     }
     table->Activate();
     resolve->SetUniformi("accumulation", accumulation->GetTextureUnit());
-    resolve->SetUniformi("accumulation2", second->GetTextureUnit());
-    resolve->SetUniformf("secondWeight", static_cast<float>(secondWeight));
     resolve->SetUniformi("transferFunction", table->GetTextureUnit());
-    resolve->SetUniformi("blendMode", shaderBlend);
     resolve->SetUniform2f("valueToTable", valueToTable);
     state->vtkglBlendEquation(GL_FUNC_ADD);
     if (keep)
@@ -70,7 +71,7 @@ bool OutputPass::Resolve(vtkOpenGLRenderWindow* win, int shaderBlend, vtkTexture
       state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
       state->vtkglClear(GL_COLOR_BUFFER_BIT);
       state->vtkglDisable(GL_BLEND);
-      this->ResolveQuad->Render();
+      quad->Render();
     }
     if (keep && !into)
     {
@@ -91,12 +92,12 @@ bool OutputPass::Resolve(vtkOpenGLRenderWindow* win, int shaderBlend, vtkTexture
       state->vtkglEnable(GL_BLEND);
       state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
       state->vtkglDisable(GL_DEPTH_TEST);
-      this->ResolveQuad->Render();
+      quad->Render();
     }
     table->Deactivate();
     if (secondWeight > 0.0)
     {
-      second->Deactivate();
+      accumulation2->Deactivate();
     }
     accumulation->Deactivate();
   }
@@ -204,7 +205,11 @@ void OutputPass::Release(vtkWindow* window)
     this->SegmentTextures[i]->ReleaseGraphicsResources(window);
     this->SegmentFBOs[i]->ReleaseGraphicsResources(window);
   }
-  ReleaseQuad(this->ResolveQuad, window);
+  for (auto& quad : this->ResolveQuads)
+  {
+    ReleaseQuad(quad.second, window);
+  }
+  this->ResolveQuads.clear();
   ReleaseQuad(this->PeelQuad, window);
 }
 }

@@ -10,7 +10,9 @@
 #include "vtkNew.h"
 #include "vtkOpenGLFramebufferObject.h"
 #include "vtkTextureObject.h"
+#include "vtkTextureSliceShaders.h"
 
+#include <map>
 #include <memory>
 
 class vtkDualDepthPeelingPass;
@@ -94,7 +96,10 @@ private:
   // Dual depth peeling: the segments of a call, resolved, and the pass that writes them out.
   vtkNew<vtkTextureObject> SegmentTextures[2];
   vtkNew<vtkOpenGLFramebufferObject> SegmentFBOs[2];
-  std::unique_ptr<vtkOpenGLQuadHelper> ResolveQuad;
+  // The resolve programs, one per blend mode and stack count (compiled in: llvmpipe runs the
+  // untaken side of a branch on a uniform too).
+  ShaderSources ResolveFS;
+  std::map<int, std::unique_ptr<vtkOpenGLQuadHelper>> ResolveQuads;
   std::unique_ptr<vtkOpenGLQuadHelper> PeelQuad;
 };
 }

@@ -22,6 +22,7 @@ std::string WithDefines(const char* source, int variant, const std::string& cons
     { VARIANT_REGIONS, "#define LAMINA_REGIONS\n" },
     { VARIANT_PREINTEGRATION, "#define LAMINA_PREINTEGRATION\n" },
     { VARIANT_REGION_OF_INTEREST, "#define LAMINA_REGION_OF_INTEREST\n" },
+    { VARIANT_TWO_STACKS, "#define LAMINA_TWO_STACKS\n" },
   };
   std::string text;
   for (const auto& d : defines)

@@ -31,6 +31,7 @@ enum ShaderVariant
   VARIANT_REGIONS = 16,
   VARIANT_PREINTEGRATION = 32,
   VARIANT_REGION_OF_INTEREST = 64,
+  VARIANT_TWO_STACKS = 128, // the resolve: two stacks' accumulations mixed
 };
 
 // The variant bits of a blend mode (a ShaderBlend), compiled in as LAMINA_BLEND: llvmpipe runs

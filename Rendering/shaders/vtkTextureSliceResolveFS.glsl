@@ -1,6 +1,9 @@
 //VTK::System::Dec
 // VTK declares the fragment output here and turns gl_FragData[0] into it.
 //VTK::Output::Dec
+// The mapper defines LAMINA_BLEND (the blend mode's code) here, and LAMINA_TWO_STACKS when the
+// axis-aligned mode mixes two stacks.
+//LAMINA::Defines
 
 // Resolves vtkTextureSliceVolumeMapper's float accumulation into premultiplied RGBA: written to
 // the float result target and blended once into VTK's framebuffer (ONE, ONE_MINUS_SRC_ALPHA).
@@ -9,10 +12,12 @@
 in vec2 texCoord;
 
 uniform sampler2D accumulation;
-uniform sampler2D accumulation2; // the second stack's (the first's own when secondWeight is 0)
+#ifdef LAMINA_TWO_STACKS
+uniform sampler2D accumulation2; // the second stack's
 uniform float secondWeight;
+#endif
 uniform sampler1D transferFunction;
-uniform int blendMode;       // 0 composite, 1 mip, 2 minip, 3 additive, 4 average
+const int blendMode = LAMINA_BLEND; // 0 composite, 1 mip, 2 minip, 3 additive, 4 average
 uniform vec2 valueToTable;
 
 // One accumulation's premultiplied picture; a pixel no slice covered is transparent.
@@ -52,10 +57,9 @@ vec4 resolve(vec4 acc)
 void main()
 {
   vec4 c = resolve(texture(accumulation, texCoord));
-  if (secondWeight > 0.0)
-  {
-    c = mix(c, resolve(texture(accumulation2, texCoord)), secondWeight);
-  }
+#ifdef LAMINA_TWO_STACKS
+  c = mix(c, resolve(texture(accumulation2, texCoord)), secondWeight);
+#endif
   if (c == vec4(0.0))
   {
     discard; // nothing here: VTK's framebuffer keeps its pixel
