@@ -55,6 +55,7 @@
 #include <functional>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -409,6 +410,98 @@ inline bool InsideTheChordBand(
     }
   }
   return true;
+}
+
+// The slab tests' scene (SlabIsExactAtEveryAngle in both modes, ThousandsOfSlicesStayExact): the
+// homogeneous box [0, 20]^3 (21^3 points of 1.0) in a w x h window.
+struct BoxScene : Scene
+{
+  BoxScene(int w, int h)
+    : Scene(w, h)
+  {
+    this->SetInput(lamina_test::MakeConstantVolume(21, 1.0));
+  }
+
+  // A constant transfer function of total face-on opacity `faceOn` over the box's 20-unit depth:
+  // per unit distance (u = 1) alpha a with (1 - a)^20 = 1 - faceOn. Returns the extinction
+  // mu = -ln(1 - a).
+  double FaceOn(double faceOn)
+  {
+    const double a = 1.0 - std::pow(1.0 - faceOn, 1.0 / 20.0);
+    this->ConstantTF(0.0, 2.0, a);
+    return -std::log1p(-a);
+  }
+};
+
+// What SlabIsExactAtEveryAngle (both modes) measures of one picture of the box: each pixel's
+// largest channel error against 1 - exp(-mu L), L its exact chord (`chords`, from PixelChords).
+// Max (at pixel Worst) over the Kept pixels: those of the Covered pixels (ray through the box)
+// outside the `band`-pixel silhouette band (InsideTheChordBand); MaxAll over every pixel, the
+// band and the background included. Bad: the kept pixels above 2e-3; BadNearPlane: those of them
+// with a chord end within 2e-3 of a slice plane (`ends`, each pixel's distance, where given).
+struct SlabErrors
+{
+  double Max = 0.0, MaxAll = 0.0;
+  int Covered = 0, Kept = 0, Bad = 0, BadNearPlane = 0, Worst[2] = { 0, 0 };
+};
+
+inline SlabErrors MeasureSlab(vtkImageData* image, const std::vector<double>& chords, int w, int h,
+  int band, double mu, const std::vector<double>* ends = nullptr)
+{
+  SlabErrors s;
+  for (int j = 0; j < h; ++j)
+  {
+    for (int i = 0; i < w; ++i)
+    {
+      const double L = chords[j * w + i];
+      const double exact = L > 0.0 ? -std::expm1(-mu * L) : 0.0;
+      double e = 0.0;
+      for (int c = 0; c < 4; ++c)
+      {
+        e = std::max(e, std::abs(Pixel(image, i, j, c) - exact));
+      }
+      s.MaxAll = std::max(s.MaxAll, e);
+      if (L <= 0.0)
+      {
+        continue;
+      }
+      ++s.Covered;
+      if (!InsideTheChordBand(chords, w, h, band, i, j))
+      {
+        continue;
+      }
+      ++s.Kept;
+      if (e > 2e-3)
+      {
+        ++s.Bad;
+        // Diagnostic: a chord end within 2e-3 units (1/200 pixel) of a slice plane.
+        s.BadNearPlane += ends && (*ends)[j * w + i] < 2e-3 ? 1 : 0;
+      }
+      if (e > s.Max)
+      {
+        s.Max = e;
+        s.Worst[0] = i;
+        s.Worst[1] = j;
+      }
+    }
+  }
+  return s;
+}
+
+// SlabIsExactAtEveryAngle's checks (both modes) of a w x h picture of the box (MeasureSlab's `s`)
+// at face-on opacity `faceOn` from view `v`: the kept pixels within `bound`, every pixel within
+// `bandBound`. The picture at faceOn 0.5 is written.
+inline void CheckSlab(vtkImageData* image, const SlabErrors& s, int w, int h, double faceOn,
+  const SlabView& v, double bound, double bandBound)
+{
+  EXPECT_GT(s.Kept, w * h / 6) << v.Name; // the face-on box covers 48 x 48 pixels
+  EXPECT_LE(s.Max, bound) << "alpha " << faceOn << " view " << v.Name << " at pixel " << s.Worst[0]
+                          << ", " << s.Worst[1];
+  EXPECT_LE(s.MaxAll, bandBound) << "alpha " << faceOn << " " << v.Name;
+  if (faceOn == 0.5)
+  {
+    WritePNG(image, std::string("slab-") + v.Name);
+  }
 }
 
 // Pixels at least `band` pixels inside the silhouette of the reference (every pixel within
@@ -962,6 +1055,67 @@ inline void MRIAgainstTheReference(int mode, const ReferenceBounds& bounds)
   SetUpMRI(scene, focal);
   CompareWithReference(scene, "mri", focal, 500.0, 120.0, 30.0, bounds);
   std::cout << "MRI against the reference: " << Seconds(start) << " s\n";
+}
+
+//==============================================================================
+// The tests both mapper test executables run, each in its own mode (the parameter):
+// TestTextureSliceMapper instantiates MapperMode for the view-aligned mode, TestAxisAlignedMapper
+// for the axis-aligned one; the other executables that include this header, for neither.
+class MapperMode : public ::testing::TestWithParam<int>
+{
+};
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(MapperMode);
+
+// Analytic optical depth (ACCURACY.md #2): OpticalDepthConverges (in the axis-aligned mode, quads
+// interpolating between planes: the trilinear field).
+TEST_P(MapperMode, OpticalDepthConverges)
+{
+  OpticalDepthConverges(GetParam(), ConvergenceKind::Smooth);
+}
+
+TEST_P(MapperMode, OpticalDepthConvergesPreIntegrated)
+{
+  OpticalDepthConverges(GetParam(), ConvergenceKind::PreIntegrated);
+}
+
+TEST_P(MapperMode, OpticalDepthConvergesFirstOrderWhereTheFieldJumps)
+{
+  OpticalDepthConverges(GetParam(), ConvergenceKind::Nearest);
+}
+
+// Real data against the reference at 2 slices per voxel (the axis-aligned mode: 2 quads per voxel
+// plane): the VTK wavelet and the MRI ch2.nii.gz, composite and MIP, perspective and parallel:
+// inside the silhouette and in its band within 1.1x of llvmpipe's measured RMSE ({ interior,
+// band } per view below, by mode, measured on the egl and xvfb routes alike); on other renderers
+// RMSE <= 2e-3 over the whole image (ACCURACY.md; the axis-aligned mode, ACCURACY.md #9's
+// reference half: 4e-3).
+inline const ReferenceBounds& RealDataBounds(int mode, const std::string& data)
+{
+  static const std::map<std::string, ReferenceBounds> measured = {
+    { "slice3d wavelet",
+      { { 1.13e-4, 3.47e-5 }, { 1.05e-4, 3.31e-5 }, { 4.57e-5, 2.49e-5 }, { 4.58e-5, 1.97e-5 },
+        2e-3 } },
+    { "slice3d mri",
+      { { 1.116e-3, 5.98e-4 }, { 1.042e-3, 6.83e-4 }, { 1.648e-3, 6.03e-4 }, { 1.535e-3, 7.29e-4 },
+        2e-3 } },
+    { "slice2d wavelet",
+      { { 2.07e-4, 7.67e-5 }, { 1.60e-4, 6.27e-5 }, { 6.01e-5, 3.49e-5 }, { 5.60e-5, 2.51e-5 },
+        4e-3 } },
+    { "slice2d mri",
+      { { 3.936e-3, 1.617e-3 }, { 3.277e-3, 1.650e-3 }, { 2.579e-3, 6.54e-4 },
+        { 2.301e-3, 7.39e-4 }, 4e-3 } },
+  };
+  return measured.at(ModeName(mode) + (" " + data));
+}
+
+TEST_P(MapperMode, WaveletMatchesTheReference)
+{
+  WaveletAgainstTheReference(GetParam(), RealDataBounds(GetParam(), "wavelet"));
+}
+
+TEST_P(MapperMode, MRIMatchesTheReference)
+{
+  MRIAgainstTheReference(GetParam(), RealDataBounds(GetParam(), "mri"));
 }
 }
 

@@ -65,10 +65,9 @@ TEST(AxisAlignedMapper, SlabIsExactAtEveryAngle)
 {
   const auto start = std::chrono::steady_clock::now();
   const int W = 96, H = 96;
-  Scene scene(W, H);
+  BoxScene scene(W, H);
   ASSERT_TRUE(scene.Window);
   AxisAligned(scene);
-  scene.SetInput(lamina_test::MakeConstantVolume(21, 1.0)); // box [0, 20]^3
   scene.Mapper->SetSlicesPerVoxel(1.0);
   const double lo[3] = { 0, 0, 0 }, hi[3] = { 20, 20, 20 }, centre[3] = { 10, 10, 10 };
   for (const SlabView& v : SlabViews())
@@ -78,86 +77,38 @@ TEST(AxisAlignedMapper, SlabIsExactAtEveryAngle)
     // As in the view-aligned test: the two-pixel silhouette band is left out (rays there
     // graze an edge and can fall between quads of the stack).
     const int band = 2;
-    auto interior = [&](int i, int j) { return InsideTheChordBand(chords, W, H, band, i, j); };
     for (double faceOn : { 0.05, 0.5, 0.95 })
     {
-      const double a = 1.0 - std::pow(1.0 - faceOn, 1.0 / 20.0);
-      const double mu = -std::log1p(-a);
-      scene.ConstantTF(0.0, 2.0, a);
+      const double mu = scene.FaceOn(faceOn);
       vtkImageData* image = scene.Render();
       ASSERT_TRUE(scene.Stats()->GetRendered());
       ASSERT_TRUE(AllFinite(image));
       EXPECT_EQ(scene.Stats()->GetStacksDrawn(), v.Stacks) << v.Name;
-      double maxErr = 0.0;
-      int kept = 0, worst[2] = { 0, 0 };
-      double maxErrAll = 0.0; // every pixel, the silhouette band and the background included
-      for (int j = 0; j < H; ++j)
-      {
-        for (int i = 0; i < W; ++i)
-        {
-          const double L = chords[j * W + i];
-          const double exact = L > 0.0 ? -std::expm1(-mu * L) : 0.0;
-          for (int c = 0; c < 4; ++c)
-          {
-            maxErrAll = std::max(maxErrAll, std::abs(Pixel(image, i, j, c) - exact));
-          }
-          if (L <= 0.0 || !interior(i, j))
-          {
-            continue;
-          }
-          ++kept;
-          for (int c = 0; c < 4; ++c)
-          {
-            const double e = std::abs(Pixel(image, i, j, c) - exact);
-            if (e > maxErr)
-            {
-              maxErr = e;
-              worst[0] = i;
-              worst[1] = j;
-            }
-          }
-        }
-      }
-      std::cout << "slab alpha " << faceOn << " view " << v.Name << ": max error " << maxErr
-                << " at " << worst[0] << "," << worst[1] << " over " << kept
-                << " interior pixels (with the rest " << maxErrAll << "); stacks "
+      const SlabErrors s = MeasureSlab(image, chords, W, H, band, mu);
+      std::cout << "slab alpha " << faceOn << " view " << v.Name << ": max error " << s.Max
+                << " at " << s.Worst[0] << "," << s.Worst[1] << " over " << s.Kept
+                << " interior pixels (with the rest " << s.MaxAll << "); stacks "
                 << scene.Stats()->GetStacksDrawn() << " (second "
                 << scene.Stats()->GetSecondStackWeight() << "), quads "
                 << scene.Stats()->GetSlicesDrawn() << "\n";
-      EXPECT_GT(kept, W * H / 6) << v.Name; // the face-on box covers 48 x 48 pixels
       // ACCURACY.md asks max error <= 2e-3 at one quad per voxel plane, every angle (the
       // bound on other renderers). llvmpipe measures at most 1.4e-6 inside the silhouette (every
       // view, every opacity, one stack or two mixed): fp32 float noise; the bound is 1e-5.
-      EXPECT_LE(maxErr, lamina_test::Bound(1e-5, 2e-3))
-        << "alpha " << faceOn << " view " << v.Name << " at pixel " << worst[0] << ", " << worst[1];
-      // The band and the background: on another renderer a grazing ray may miss its quad.
-      EXPECT_LE(maxErrAll, lamina_test::Bound(1e-5, 0.12)) << "alpha " << faceOn << " " << v.Name;
-      if (faceOn == 0.5)
-      {
-        WritePNG(image, std::string("slab-") + v.Name);
-      }
+      // The band and the background (the second bound): on another renderer a grazing ray may
+      // miss its quad.
+      CheckSlab(
+        image, s, W, H, faceOn, v, lamina_test::Bound(1e-5, 2e-3), lamina_test::Bound(1e-5, 0.12));
     }
   }
   std::cout << "SlabIsExactAtEveryAngle: " << Seconds(start) << " s\n";
 }
 
 //==============================================================================
-// Analytic optical depth (ACCURACY.md #2) in the axis-aligned mode: OpticalDepthConverges in
-// LaminaMapperTestScene.h (quads interpolating between planes: the trilinear field).
-TEST(AxisAlignedMapper, OpticalDepthConverges)
-{
-  OpticalDepthConverges(vtkTextureSliceVolumeMapper::AXIS_ALIGNED, ConvergenceKind::Smooth);
-}
-
-TEST(AxisAlignedMapper, OpticalDepthConvergesPreIntegrated)
-{
-  OpticalDepthConverges(vtkTextureSliceVolumeMapper::AXIS_ALIGNED, ConvergenceKind::PreIntegrated);
-}
-
-TEST(AxisAlignedMapper, OpticalDepthConvergesFirstOrderWhereTheFieldJumps)
-{
-  OpticalDepthConverges(vtkTextureSliceVolumeMapper::AXIS_ALIGNED, ConvergenceKind::Nearest);
-}
+// Analytic optical depth (ACCURACY.md #2) and 3. peers of the ground truth (ACCURACY.md #9's
+// reference half: the real data against the reference): MapperMode's tests in
+// LaminaMapperTestScene.h (the bounds measured in this mode there), in the axis-aligned mode.
+INSTANTIATE_TEST_SUITE_P(
+  AxisAlignedMapper, MapperMode, ::testing::Values(vtkTextureSliceVolumeMapper::AXIS_ALIGNED));
 
 //==============================================================================
 // 2. The stack switch (ACCURACY.md #7): the camera orbits the wavelet from 44 to 46 degrees
@@ -221,25 +172,6 @@ TEST(AxisAlignedMapper, StackSwitchDoesNotPop)
   // The measurement can see a jump: without the blend the switch stands out.
   EXPECT_GT(ratios[1], ratios[0]);
   std::cout << "StackSwitchDoesNotPop: " << Seconds(start) << " s\n";
-}
-
-//==============================================================================
-// 3. Peers of the ground truth (ACCURACY.md #9's reference half): the wavelet and ch2.nii.gz,
-// composite and MIP, perspective and parallel, 2 quads per voxel plane: inside the silhouette and
-// in its band within 1.1x of llvmpipe's measured RMSE ({ interior, band } per view below); on
-// other renderers RMSE <= 4e-3 over the whole image.
-TEST(AxisAlignedMapper, WaveletMatchesTheReference)
-{
-  WaveletAgainstTheReference(vtkTextureSliceVolumeMapper::AXIS_ALIGNED,
-    { { 2.07e-4, 7.67e-5 }, { 1.60e-4, 6.27e-5 }, { 6.01e-5, 3.49e-5 }, { 5.60e-5, 2.51e-5 },
-      4e-3 });
-}
-
-TEST(AxisAlignedMapper, MRIMatchesTheReference)
-{
-  MRIAgainstTheReference(vtkTextureSliceVolumeMapper::AXIS_ALIGNED,
-    { { 3.936e-3, 1.617e-3 }, { 3.277e-3, 1.650e-3 }, { 2.579e-3, 6.54e-4 }, { 2.301e-3, 7.39e-4 },
-      4e-3 });
 }
 
 //==============================================================================

@@ -19,9 +19,8 @@ TEST(TextureSliceMapper, SlabIsExactAtEveryAngle)
 {
   const auto start = std::chrono::steady_clock::now();
   const int W = 96, H = 96;
-  Scene scene(W, H);
+  BoxScene scene(W, H);
   ASSERT_TRUE(scene.Window);
-  scene.SetInput(lamina_test::MakeConstantVolume(21, 1.0)); // box [0, 20]^3
   scene.Mapper->SetSlicesPerVoxel(1.0);
   const double lo[3] = { 0, 0, 0 }, hi[3] = { 20, 20, 20 }, centre[3] = { 10, 10, 10 };
   const int band = 2;
@@ -47,10 +46,7 @@ TEST(TextureSliceMapper, SlabIsExactAtEveryAngle)
     auto interior = [&](int i, int j) { return InsideTheChordBand(chords, W, H, band, i, j); };
     for (double faceOn : { 0.05, 0.5, 0.95 })
     {
-      // Per unit distance (u = 1): (1 - a)^20 = 1 - faceOn over the 20-unit face-on depth.
-      const double a = 1.0 - std::pow(1.0 - faceOn, 1.0 / 20.0);
-      const double mu = -std::log1p(-a);
-      scene.ConstantTF(0.0, 2.0, a);
+      const double mu = scene.FaceOn(faceOn);
       vtkImageData* image = scene.Render();
       ASSERT_TRUE(scene.Stats()->GetRendered());
       int dims[3];
@@ -58,60 +54,23 @@ TEST(TextureSliceMapper, SlabIsExactAtEveryAngle)
       ASSERT_EQ(dims[0], W);
       ASSERT_EQ(dims[1], H);
       ASSERT_TRUE(AllFinite(image));
-      double maxErr = 0.0, maxErrAll = 0.0;
-      int covered = 0, kept = 0, bad = 0, badNearPlane = 0, worst[2] = { 0, 0 };
-      for (int j = 0; j < H; ++j)
-      {
-        for (int i = 0; i < W; ++i)
-        {
-          const double L = chords[j * W + i];
-          const double exact = -std::expm1(-mu * L);
-          double e = 0.0;
-          for (int c = 0; c < 4; ++c)
-          {
-            e = std::max(e, std::abs(Pixel(image, i, j, c) - exact));
-          }
-          maxErrAll = std::max(maxErrAll, e);
-          if (L <= 0.0)
-          {
-            continue;
-          }
-          ++covered;
-          if (!interior(i, j))
-          {
-            continue;
-          }
-          ++kept;
-          if (e > 2e-3)
-          {
-            ++bad;
-            // Diagnostic: a chord end within 2e-3 units (1/200 pixel) of a slice plane.
-            badNearPlane += ends[j * W + i] < 2e-3 ? 1 : 0;
-          }
-          if (e > maxErr)
-          {
-            maxErr = e;
-            worst[0] = i;
-            worst[1] = j;
-          }
-        }
-      }
-      std::cout << "slab alpha " << faceOn << " view " << v.Name << ": max error " << maxErr
-                << " at " << worst[0] << "," << worst[1] << " over " << kept << " interior pixels ("
-                << covered - kept << " silhouette pixels masked of " << covered << "; with them "
-                << maxErrAll << "); " << bad << " interior pixels above 2e-3, " << badNearPlane
+      const SlabErrors s = MeasureSlab(image, chords, W, H, band, mu, &ends);
+      std::cout << "slab alpha " << faceOn << " view " << v.Name << ": max error " << s.Max
+                << " at " << s.Worst[0] << "," << s.Worst[1] << " over " << s.Kept
+                << " interior pixels (" << s.Covered - s.Kept << " silhouette pixels masked of "
+                << s.Covered << "; with them " << s.MaxAll << "); " << s.Bad
+                << " interior pixels above 2e-3, " << s.BadNearPlane
                 << " of them with a chord end within 2e-3 of a slice plane; slices "
                 << scene.Stats()->GetSlicesDrawn() << "\n";
       // ACCURACY.md asks max error <= 2e-3 at one slice per voxel, every angle (the bound on
       // other renderers). llvmpipe measures at most 2.2e-6 inside the silhouette and 2.5e-6 with
       // the silhouette band (every view, every opacity): fp32 positions and exp2 in the shader;
       // the bound is 1e-5, 4x that float noise, three decades below a sampling error.
-      EXPECT_GT(kept, W * H / 6) << v.Name; // the face-on box covers 48 x 48 pixels
-      EXPECT_LE(maxErr, lamina_test::Bound(1e-5, 2e-3))
-        << "alpha " << faceOn << " view " << v.Name << " at pixel " << worst[0] << ", " << worst[1];
-      // The band too (chords under 2 pixels): on another renderer a ray grazing the box may
-      // miss the slab that would reach it, 1 - exp(-mu 0.8) = 0.11 at the densest box.
-      EXPECT_LE(maxErrAll, lamina_test::Bound(1e-5, 0.12)) << "alpha " << faceOn << " " << v.Name;
+      // The band too (the second bound, chords under 2 pixels): on another renderer a ray
+      // grazing the box may miss the slab that would reach it, 1 - exp(-mu 0.8) = 0.11 at the
+      // densest box.
+      CheckSlab(
+        image, s, W, H, faceOn, v, lamina_test::Bound(1e-5, 2e-3), lamina_test::Bound(1e-5, 0.12));
       // The closed form against the reference integrator (exact for a constant box): the same
       // pixels, the same bound.
       auto ref = scene.Reference();
@@ -120,31 +79,17 @@ TEST(TextureSliceMapper, SlabIsExactAtEveryAngle)
       ASSERT_TRUE(cmp->Compare(image, ref, mask));
       EXPECT_LE(cmp->GetMaxAbsError(), lamina_test::Bound(1e-5, 2e-3))
         << "vs reference, alpha " << faceOn << " " << v.Name;
-      if (faceOn == 0.5)
-      {
-        WritePNG(image, std::string("slab-") + v.Name);
-      }
     }
   }
   std::cout << "SlabIsExactAtEveryAngle: " << Seconds(start) << " s\n";
 }
 
 //==============================================================================
-// 2. Analytic optical depth (ACCURACY.md #2): OpticalDepthConverges in LaminaMapperTestScene.h.
-TEST(TextureSliceMapper, OpticalDepthConverges)
-{
-  OpticalDepthConverges(vtkTextureSliceVolumeMapper::VIEW_ALIGNED, ConvergenceKind::Smooth);
-}
-
-TEST(TextureSliceMapper, OpticalDepthConvergesPreIntegrated)
-{
-  OpticalDepthConverges(vtkTextureSliceVolumeMapper::VIEW_ALIGNED, ConvergenceKind::PreIntegrated);
-}
-
-TEST(TextureSliceMapper, OpticalDepthConvergesFirstOrderWhereTheFieldJumps)
-{
-  OpticalDepthConverges(vtkTextureSliceVolumeMapper::VIEW_ALIGNED, ConvergenceKind::Nearest);
-}
+// 2. Analytic optical depth (ACCURACY.md #2) and 4. real data against the reference: MapperMode's
+// tests in LaminaMapperTestScene.h (the bounds measured in this mode there), in the view-aligned
+// mode.
+INSTANTIATE_TEST_SUITE_P(
+  TextureSliceMapper, MapperMode, ::testing::Values(vtkTextureSliceVolumeMapper::VIEW_ALIGNED));
 
 //==============================================================================
 // 3. Precision: a slab of total (face-on) opacity 0.05 (the faint slab), 0.4, 0.5, 0.7
@@ -154,17 +99,15 @@ TEST(TextureSliceMapper, ThousandsOfSlicesStayExact)
 {
   const auto start = std::chrono::steady_clock::now();
   const int W = 64, H = 64;
-  Scene scene(W, H);
+  BoxScene scene(W, H);
   ASSERT_TRUE(scene.Window);
-  scene.SetInput(lamina_test::MakeConstantVolume(21, 1.0)); // box [0, 20]^3
   const double centre[3] = { 10, 10, 10 }, dir[3] = { 0, 0, -1 };
   // Parallel scale 16: the box covers the central 40 x 40 pixels (12..51); the 38 x 38 pixels
   // 13..50 see exactly 20 units.
   Aim(scene.Camera(), centre, dir, 100.0, true, 16.0);
   for (double total : { 0.05, 0.4, 0.5, 0.7, 0.95 })
   {
-    const double a = 1.0 - std::pow(1.0 - total, 1.0 / 20.0);
-    scene.ConstantTF(0.0, 2.0, a);
+    scene.FaceOn(total);
     for (int slices : { 64, 256, 1024, 2048 })
     {
       // Spacing 20 / (N + 0.5): exactly N lattice planes strictly inside the 20-unit depth.
@@ -195,25 +138,6 @@ TEST(TextureSliceMapper, ThousandsOfSlicesStayExact)
     }
   }
   std::cout << "ThousandsOfSlicesStayExact: " << Seconds(start) << " s\n";
-}
-
-//==============================================================================
-// 4. Real data against the reference at 2 slices per voxel: the VTK wavelet and the MRI
-// ch2.nii.gz, composite and MIP, perspective and parallel: inside the silhouette and in its band
-// within 1.1x of llvmpipe's measured RMSE ({ interior, band } per view below, measured on the
-// egl and xvfb routes alike); on other renderers RMSE <= 2e-3 over the whole image (ACCURACY.md).
-TEST(TextureSliceMapper, WaveletMatchesTheReference)
-{
-  WaveletAgainstTheReference(vtkTextureSliceVolumeMapper::VIEW_ALIGNED,
-    { { 1.13e-4, 3.47e-5 }, { 1.05e-4, 3.31e-5 }, { 4.57e-5, 2.49e-5 }, { 4.58e-5, 1.97e-5 },
-      2e-3 });
-}
-
-TEST(TextureSliceMapper, MRIMatchesTheReference)
-{
-  MRIAgainstTheReference(vtkTextureSliceVolumeMapper::VIEW_ALIGNED,
-    { { 1.116e-3, 5.98e-4 }, { 1.042e-3, 6.83e-4 }, { 1.648e-3, 6.03e-4 }, { 1.535e-3, 7.29e-4 },
-      2e-3 });
 }
 
 //==============================================================================
