@@ -256,6 +256,49 @@ void Look(Peers& p, const SceneSetup& s, bool parallel)
   Aim(p.Camera(), s.Focal, dir, s.Distance, parallel, parallel ? s.ParallelScale : 30.0);
 }
 
+// A blend mode (shaded or not) and its RMSE bound against VTK's GPU ray caster.
+struct BlendCase
+{
+  const char* Name;
+  int Blend;
+  bool Shade;
+  double Bound;
+};
+
+// Bounds. Composite 4/255 and MIP 2/255 are the issue's; MinIP holds MIP's (one extreme per
+// pixel), additive and average composite's (a sum along the ray: the ray caster's sampling
+// error adds up as in composite). What they absorb: VTK's 8-bit output (+-0.5/255 per
+// channel), its early termination at alpha > 1 - 1/255, its opacity correction only above
+// table opacity 1e-4, and above all its sampling error at 2 samples per voxel (printed: the
+// "vs the reference" values show VTK's picture 10-40x farther from the exact integral than
+// ours, so the difference to VTK is VTK's error). FullResolutionMRI takes the first three.
+const BlendCase BlendCases[] = {
+  { "composite", vtkVolumeMapper::COMPOSITE_BLEND, false, 4.0 / 255 },
+  { "shaded", vtkVolumeMapper::COMPOSITE_BLEND, true, 4.0 / 255 },
+  { "mip", vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, false, 2.0 / 255 },
+  { "minip", vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, false, 2.0 / 255 },
+  { "additive", vtkVolumeMapper::ADDITIVE_BLEND, false, 4.0 / 255 },
+  { "average", vtkVolumeMapper::AVERAGE_INTENSITY_BLEND, false, 4.0 / 255 },
+};
+
+// The cases [first, last) in turn, each from `s`'s view in perspective then parallel: `see`
+// gets the case, the projection and the scene against VTK's GPU ray caster (CompareWithGPU).
+template <class See>
+void CompareEachCase(
+  Peers& p, const SceneSetup& s, const BlendCase* first, const BlendCase* last, See see)
+{
+  for (const BlendCase* m = first; m != last; ++m)
+  {
+    p.SetBlendMode(m->Blend);
+    p.Property->SetShade(m->Shade ? 1 : 0);
+    for (bool parallel : { false, true })
+    {
+      Look(p, s, parallel);
+      see(*m, parallel, CompareWithGPU(p));
+    }
+  }
+}
+
 }
 
 //==============================================================================
@@ -265,28 +308,6 @@ void Look(Peers& p, const SceneSetup& s, bool parallel)
 // more than VTK's own 8-bit floor, the reference integrator says which is closer.
 TEST(AgainstVTK, VolumeOutput)
 {
-  struct Mode
-  {
-    const char* Name;
-    int Blend;
-    bool Shade;
-    double GPUBound; // RMSE against VTK's GPU ray caster
-  };
-  // Bounds. Composite 4/255 and MIP 2/255 are the issue's; MinIP holds MIP's (one extreme per
-  // pixel), additive and average composite's (a sum along the ray: the ray caster's sampling
-  // error adds up as in composite). What they absorb: VTK's 8-bit output (+-0.5/255 per
-  // channel), its early termination at alpha > 1 - 1/255, its opacity correction only above
-  // table opacity 1e-4, and above all its sampling error at 2 samples per voxel (printed: the
-  // "vs the reference" values show VTK's picture 10-40x farther from the exact integral than
-  // ours, so the difference to VTK is VTK's error).
-  const Mode modes[] = {
-    { "composite", vtkVolumeMapper::COMPOSITE_BLEND, false, 4.0 / 255 },
-    { "shaded", vtkVolumeMapper::COMPOSITE_BLEND, true, 4.0 / 255 },
-    { "mip", vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, false, 2.0 / 255 },
-    { "minip", vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, false, 2.0 / 255 },
-    { "additive", vtkVolumeMapper::ADDITIVE_BLEND, false, 4.0 / 255 },
-    { "average", vtkVolumeMapper::AVERAGE_INTENSITY_BLEND, false, 4.0 / 255 },
-  };
   ASSERT_TRUE(HaveMRI());
   for (const std::string scene : { "wavelet", "marschner-lobb", "mri" })
   {
@@ -294,14 +315,9 @@ TEST(AgainstVTK, VolumeOutput)
     ASSERT_TRUE(p.Window);
     const SceneSetup s = SetUpScene(p, scene);
     SetPeersPhong(p.Property.GetPointer());
-    for (const Mode& m : modes)
-    {
-      p.SetBlendMode(m.Blend);
-      p.Property->SetShade(m.Shade ? 1 : 0);
-      for (bool parallel : { false, true })
+    CompareEachCase(p, s, std::begin(BlendCases), std::end(BlendCases),
+      [&](const BlendCase& m, bool parallel, const Comparison& c)
       {
-        Look(p, s, parallel);
-        const Comparison c = CompareWithGPU(p);
         const vtkSmartPointer<vtkImageData>&gpu = c.GPU, &ours3d = c.Ours3D, &ours2d = c.Ours2D;
         const double e3 = c.E3, e2 = c.E2;
         const std::string label = scene + " " + m.Name + (parallel ? " parallel" : " perspective");
@@ -319,7 +335,7 @@ TEST(AgainstVTK, VolumeOutput)
                     << RMSE(gpu, cpu) << ")";
         }
         const Measured& measured = LlvmpipeMeasured(label);
-        double bound = m.GPUBound;
+        double bound = m.Bound;
         if (!m.Shade)
         {
           // The reference integrator (unshaded modes): ours against the exact integral, within
@@ -358,8 +374,7 @@ TEST(AgainstVTK, VolumeOutput)
           WritePNG(ours3d, scene + "-" + m.Name + "-slice3d");
           WritePNG(gpu, scene + "-" + m.Name + "-gpu");
         }
-      }
-    }
+      });
   }
 }
 
@@ -600,165 +615,178 @@ std::vector<double> OurDepths(vtkTextureSliceVolumeMapper* mapper)
 }
 }
 
-TEST(AgainstVTK, Isosurfaces)
+// One of the scenes the isosurface and lighting tests take in turn (the parameter), in 96 x 96
+// peers, and its scalar range; a test starts only when the peers have a window.
+class AgainstVTKScene : public ::testing::TestWithParam<std::string>
 {
-  for (const std::string scene : { "wavelet", "marschner-lobb" })
+protected:
+  Peers p{ 96, 96 };
+  const std::string scene = GetParam();
+  SceneSetup s;
+  double range[2];
+
+  void SetUp() override
   {
-    Peers p(96, 96);
     ASSERT_TRUE(p.Window);
-    const SceneSetup s = SetUpScene(p, scene);
-    double range[2];
+    s = SetUpScene(p, scene);
     p.Image->GetPointData()->GetScalars()->GetRange(range);
-    p.Opacity->RemoveAllPoints(); // opaque surfaces
-    p.Opacity->AddPoint(range[0], 1.0);
-    p.Opacity->AddPoint(range[1], 1.0);
-    p.Property->GetIsoSurfaceValues()->SetValue(0, s.Iso);
-    p.Property->ShadeOn();
-    SetPeersPhong(p.Property.GetPointer());
-    p.SetBlendMode(vtkVolumeMapper::ISOSURFACE_BLEND);
-    Look(p, s, false);
+  }
+};
 
-    auto ours3d = p.RenderWith("3d");
-    const std::vector<double> depth3d = OurDepths(p.Mapper);
-    auto ours2d = p.RenderWith("2d");
-    const std::vector<double> depth2d = OurDepths(p.Ours2D);
-    ASSERT_EQ(depth3d.size(), static_cast<size_t>(p.W * p.H));
-    ASSERT_EQ(depth2d.size(), static_cast<size_t>(p.W * p.H));
-    auto gpu = p.RenderWith("gpu");
-    // VTK's ray-cast depth: RenderToImage keeps the first crossing's window depth.
-    p.GPU->RenderToImageOn();
-    p.Window->Render();
-    vtkNew<vtkImageData> gpuDepthImage;
-    p.GPU->GetDepthImage(gpuDepthImage);
-    p.GPU->RenderToImageOff();
-    std::vector<double> gpuDepth(static_cast<size_t>(p.W * p.H));
-    for (size_t i = 0; i < gpuDepth.size(); ++i)
+INSTANTIATE_TEST_SUITE_P(
+  AgainstVTK, AgainstVTKScene, ::testing::Values("wavelet", "marschner-lobb"));
+
+TEST_P(AgainstVTKScene, Isosurfaces)
+{
+  p.Opacity->RemoveAllPoints(); // opaque surfaces
+  p.Opacity->AddPoint(range[0], 1.0);
+  p.Opacity->AddPoint(range[1], 1.0);
+  p.Property->GetIsoSurfaceValues()->SetValue(0, s.Iso);
+  p.Property->ShadeOn();
+  SetPeersPhong(p.Property.GetPointer());
+  p.SetBlendMode(vtkVolumeMapper::ISOSURFACE_BLEND);
+  Look(p, s, false);
+
+  auto ours3d = p.RenderWith("3d");
+  const std::vector<double> depth3d = OurDepths(p.Mapper);
+  auto ours2d = p.RenderWith("2d");
+  const std::vector<double> depth2d = OurDepths(p.Ours2D);
+  ASSERT_EQ(depth3d.size(), static_cast<size_t>(p.W * p.H));
+  ASSERT_EQ(depth2d.size(), static_cast<size_t>(p.W * p.H));
+  auto gpu = p.RenderWith("gpu");
+  // VTK's ray-cast depth: RenderToImage keeps the first crossing's window depth.
+  p.GPU->RenderToImageOn();
+  p.Window->Render();
+  vtkNew<vtkImageData> gpuDepthImage;
+  p.GPU->GetDepthImage(gpuDepthImage);
+  p.GPU->RenderToImageOff();
+  std::vector<double> gpuDepth(static_cast<size_t>(p.W * p.H));
+  for (size_t i = 0; i < gpuDepth.size(); ++i)
+  {
+    const double z =
+      gpuDepthImage->GetPointData()->GetScalars()->GetComponent(static_cast<vtkIdType>(i), 0);
+    gpuDepth[i] = z < 1.0 ? ViewDepth(p.Camera(), z) : std::numeric_limits<double>::infinity();
+  }
+
+  // The polygonal isosurface of the same value, coloured and lit alike.
+  vtkNew<vtkFlyingEdges3D> contour;
+  contour->SetInputData(p.Image);
+  contour->SetValue(0, s.Iso);
+  contour->ComputeNormalsOn();
+  vtkNew<vtkPolyDataMapper> polyMapper;
+  polyMapper->SetInputConnection(contour->GetOutputPort());
+  polyMapper->ScalarVisibilityOff();
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(polyMapper);
+  double rgb[3];
+  p.Color->GetColor(s.Iso, rgb);
+  actor->GetProperty()->SetColor(rgb);
+  SetPeersPhong(actor->GetProperty());
+  p.Renderer->RemoveVolume(p.Volume);
+  p.Renderer->AddActor(actor);
+  auto poly = lamina_test::RenderRGBA(p.Window);
+  const std::vector<double> polyDepth = WindowDepths(p);
+  p.Renderer->RemoveActor(actor);
+  p.Renderer->AddVolume(p.Volume);
+
+  int n3 = 0, n2 = 0, ng = 0;
+  const double iou3 = IoU(ours3d, poly), iou2 = IoU(ours2d, poly), iouG = IoU(gpu, poly);
+  const double dz3 = MeanDepthDifference(depth3d, polyDepth, &n3);
+  const double dz2 = MeanDepthDifference(depth2d, polyDepth, &n2);
+  const double dzG = MeanDepthDifference(gpuDepth, polyDepth, &ng);
+  std::cout << scene << " isosurface " << s.Iso << ": IoU with the polygonal surface: slice3d "
+            << iou3 << ", slice2d " << iou2 << ", GPU ray caster " << iouG
+            << "; mean depth difference to it: slice3d " << dz3 << " (" << n3 << " px), slice2d "
+            << dz2 << ", GPU " << dzG << "; shaded RMSE to it: slice3d " << RMSE(ours3d, poly)
+            << ", slice2d " << RMSE(ours2d, poly) << ", GPU " << RMSE(gpu, poly)
+            << "; slice3d vs GPU ray caster " << RMSE(ours3d, gpu) << "\n";
+  // The issue: silhouette IoU >= 0.99 against the polygonal isosurface.
+  EXPECT_GE(iou3, 0.99) << scene;
+  EXPECT_GE(iou2, 0.99) << scene;
+  // Depth within a quarter voxel of the polygonal surface on average (the polygonal one is
+  // the piecewise-linear contour of the same samples, ours the trilinear interpolant's), and
+  // closer to it than VTK's ray caster's first sample past the crossing.
+  const double voxel = p.Image->GetSpacing()[0];
+  EXPECT_LT(dz3, 0.25 * voxel) << scene;
+  EXPECT_LT(dz2, 0.25 * voxel) << scene;
+  EXPECT_LT(dz3, dzG) << scene;
+  EXPECT_LT(dz2, dzG) << scene;
+  // Shading: the same lights and coefficients; the differences are the normals (polygon
+  // vertex normals interpolated across triangles against per-sample gradients: large on
+  // Marschner-Lobb's ripples, a few voxels wide) and VTK's 8-bit output. Ours is no farther
+  // from the polygonal picture than VTK's own ray caster.
+  EXPECT_LT(RMSE(ours3d, poly), RMSE(gpu, poly)) << scene;
+  EXPECT_LT(RMSE(ours2d, poly), RMSE(gpu, poly)) << scene;
+  WritePNG(ours3d, scene + "-iso-slice3d");
+  WritePNG(ours2d, scene + "-iso-slice2d");
+  WritePNG(gpu, scene + "-iso-gpu");
+  WritePNG(poly, scene + "-iso-polygonal");
+
+  // Against the surface the slabs bracket, the trilinear interpolant's own: the median depth
+  // error (a crossing a slab misses, where the ray enters and leaves the surface inside one
+  // slab, is the sampling's; the median is the refinement's).
+  {
+    std::vector<double> exact(static_cast<size_t>(p.W * p.H));
+    for (int j = 0; j < p.H; ++j)
     {
-      const double z =
-        gpuDepthImage->GetPointData()->GetScalars()->GetComponent(static_cast<vtkIdType>(i), 0);
-      gpuDepth[i] = z < 1.0 ? ViewDepth(p.Camera(), z) : std::numeric_limits<double>::infinity();
+      for (int i = 0; i < p.W; ++i)
+      {
+        exact[j * p.W + i] = TrilinearDepth(p.Camera(), p.Image, p.W, p.H, i, j, s.Iso);
+      }
     }
+    int c3 = 0, c2 = 0;
+    const double m3 = MedianDepthDifference(depth3d, exact, &c3);
+    const double m2 = MedianDepthDifference(depth2d, exact, &c2);
+    std::cout << scene << ": median depth error against the trilinear surface: slice3d " << m3
+              << " (" << c3 << " px), slice2d " << m2 << " (" << c2 << " px); a voxel is " << voxel
+              << "\n";
+    EXPECT_GT(c3, p.W * p.H / 8) << scene;
+    EXPECT_GT(c2, p.W * p.H / 8) << scene;
+    // What llvmpipe measures (world units; reruns bit-identical): wavelet 4.69e-5 / 1.61e-4,
+    // Marschner-Lobb 7.45e-6 / 1.11e-5 (slice3d / slice2d), 1.5e-4 .. 2.2e-4 voxels, the
+    // refinement's float noise. 2x leaves room for another CPU's llvmpipe code; crossings left
+    // unrefined (one secant step, mutation X4) measure 50x these (2.5e-3 / 9.2e-3, 3.7e-4 /
+    // 5.7e-4). Another renderer's texture filtering (8-bit sub-texel weights) gets 1/100 voxel.
+    const bool wavelet = scene == "wavelet";
+    EXPECT_LE(m3, lamina_test::Bound(2.0 * (wavelet ? 4.69e-5 : 7.45e-6), 0.01 * voxel))
+      << scene << ": slice3d";
+    EXPECT_LE(m2, lamina_test::Bound(2.0 * (wavelet ? 1.61e-4 : 1.11e-5), 0.01 * voxel))
+      << scene << ": slice2d";
+  }
 
-    // The polygonal isosurface of the same value, coloured and lit alike.
-    vtkNew<vtkFlyingEdges3D> contour;
-    contour->SetInputData(p.Image);
-    contour->SetValue(0, s.Iso);
-    contour->ComputeNormalsOn();
-    vtkNew<vtkPolyDataMapper> polyMapper;
-    polyMapper->SetInputConnection(contour->GetOutputPort());
-    polyMapper->ScalarVisibilityOff();
-    vtkNew<vtkActor> actor;
-    actor->SetMapper(polyMapper);
-    double rgb[3];
-    p.Color->GetColor(s.Iso, rgb);
-    actor->GetProperty()->SetColor(rgb);
-    SetPeersPhong(actor->GetProperty());
-    p.Renderer->RemoveVolume(p.Volume);
-    p.Renderer->AddActor(actor);
-    auto poly = lamina_test::RenderRGBA(p.Window);
-    const std::vector<double> polyDepth = WindowDepths(p);
-    p.Renderer->RemoveActor(actor);
-    p.Renderer->AddVolume(p.Volume);
-
-    int n3 = 0, n2 = 0, ng = 0;
-    const double iou3 = IoU(ours3d, poly), iou2 = IoU(ours2d, poly), iouG = IoU(gpu, poly);
-    const double dz3 = MeanDepthDifference(depth3d, polyDepth, &n3);
-    const double dz2 = MeanDepthDifference(depth2d, polyDepth, &n2);
-    const double dzG = MeanDepthDifference(gpuDepth, polyDepth, &ng);
-    std::cout << scene << " isosurface " << s.Iso << ": IoU with the polygonal surface: slice3d "
-              << iou3 << ", slice2d " << iou2 << ", GPU ray caster " << iouG
-              << "; mean depth difference to it: slice3d " << dz3 << " (" << n3 << " px), slice2d "
-              << dz2 << ", GPU " << dzG << "; shaded RMSE to it: slice3d " << RMSE(ours3d, poly)
-              << ", slice2d " << RMSE(ours2d, poly) << ", GPU " << RMSE(gpu, poly)
-              << "; slice3d vs GPU ray caster " << RMSE(ours3d, gpu) << "\n";
-    // The issue: silhouette IoU >= 0.99 against the polygonal isosurface.
-    EXPECT_GE(iou3, 0.99) << scene;
-    EXPECT_GE(iou2, 0.99) << scene;
-    // Depth within a quarter voxel of the polygonal surface on average (the polygonal one is
-    // the piecewise-linear contour of the same samples, ours the trilinear interpolant's), and
-    // closer to it than VTK's ray caster's first sample past the crossing.
-    const double voxel = p.Image->GetSpacing()[0];
-    EXPECT_LT(dz3, 0.25 * voxel) << scene;
-    EXPECT_LT(dz2, 0.25 * voxel) << scene;
-    EXPECT_LT(dz3, dzG) << scene;
-    EXPECT_LT(dz2, dzG) << scene;
-    // Shading: the same lights and coefficients; the differences are the normals (polygon
-    // vertex normals interpolated across triangles against per-sample gradients: large on
-    // Marschner-Lobb's ripples, a few voxels wide) and VTK's 8-bit output. Ours is no farther
-    // from the polygonal picture than VTK's own ray caster.
-    EXPECT_LT(RMSE(ours3d, poly), RMSE(gpu, poly)) << scene;
-    EXPECT_LT(RMSE(ours2d, poly), RMSE(gpu, poly)) << scene;
-    WritePNG(ours3d, scene + "-iso-slice3d");
-    WritePNG(ours2d, scene + "-iso-slice2d");
-    WritePNG(gpu, scene + "-iso-gpu");
-    WritePNG(poly, scene + "-iso-polygonal");
-
-    // Against the surface the slabs bracket, the trilinear interpolant's own: the median depth
-    // error (a crossing a slab misses, where the ray enters and leaves the surface inside one
-    // slab, is the sampling's; the median is the refinement's).
+  if (scene == "marschner-lobb")
+  {
+    // Against the analytic surface: the mean depth error over the pixels all three find.
+    std::vector<double> truth(static_cast<size_t>(p.W * p.H));
+    for (int j = 0; j < p.H; ++j)
     {
-      std::vector<double> exact(static_cast<size_t>(p.W * p.H));
-      for (int j = 0; j < p.H; ++j)
+      for (int i = 0; i < p.W; ++i)
       {
-        for (int i = 0; i < p.W; ++i)
-        {
-          exact[j * p.W + i] = TrilinearDepth(p.Camera(), p.Image, p.W, p.H, i, j, s.Iso);
-        }
+        truth[j * p.W + i] = AnalyticDepth(p.Camera(), p.W, p.H, i, j, s.Iso);
       }
-      int c3 = 0, c2 = 0;
-      const double m3 = MedianDepthDifference(depth3d, exact, &c3);
-      const double m2 = MedianDepthDifference(depth2d, exact, &c2);
-      std::cout << scene << ": median depth error against the trilinear surface: slice3d " << m3
-                << " (" << c3 << " px), slice2d " << m2 << " (" << c2 << " px); a voxel is "
-                << voxel << "\n";
-      EXPECT_GT(c3, p.W * p.H / 8) << scene;
-      EXPECT_GT(c2, p.W * p.H / 8) << scene;
-      // What llvmpipe measures (world units; reruns bit-identical): wavelet 4.69e-5 / 1.61e-4,
-      // Marschner-Lobb 7.45e-6 / 1.11e-5 (slice3d / slice2d), 1.5e-4 .. 2.2e-4 voxels, the
-      // refinement's float noise. 2x leaves room for another CPU's llvmpipe code; crossings left
-      // unrefined (one secant step, mutation X4) measure 50x these (2.5e-3 / 9.2e-3, 3.7e-4 /
-      // 5.7e-4). Another renderer's texture filtering (8-bit sub-texel weights) gets 1/100 voxel.
-      const bool wavelet = scene == "wavelet";
-      EXPECT_LE(m3, lamina_test::Bound(2.0 * (wavelet ? 4.69e-5 : 7.45e-6), 0.01 * voxel))
-        << scene << ": slice3d";
-      EXPECT_LE(m2, lamina_test::Bound(2.0 * (wavelet ? 1.61e-4 : 1.11e-5), 0.01 * voxel))
-        << scene << ": slice2d";
     }
-
-    if (scene == "marschner-lobb")
+    std::vector<double> t3 = truth, t2 = truth, tg = truth;
+    for (size_t i = 0; i < truth.size(); ++i)
     {
-      // Against the analytic surface: the mean depth error over the pixels all three find.
-      std::vector<double> truth(static_cast<size_t>(p.W * p.H));
-      for (int j = 0; j < p.H; ++j)
+      const bool all =
+        std::isfinite(depth3d[i]) && std::isfinite(depth2d[i]) && std::isfinite(gpuDepth[i]);
+      if (!all)
       {
-        for (int i = 0; i < p.W; ++i)
-        {
-          truth[j * p.W + i] = AnalyticDepth(p.Camera(), p.W, p.H, i, j, s.Iso);
-        }
+        t3[i] = std::numeric_limits<double>::infinity();
       }
-      std::vector<double> t3 = truth, t2 = truth, tg = truth;
-      for (size_t i = 0; i < truth.size(); ++i)
-      {
-        const bool all =
-          std::isfinite(depth3d[i]) && std::isfinite(depth2d[i]) && std::isfinite(gpuDepth[i]);
-        if (!all)
-        {
-          t3[i] = std::numeric_limits<double>::infinity();
-        }
-      }
-      int count = 0;
-      const double e3 = MeanDepthDifference(depth3d, t3, &count);
-      const double e2 = MeanDepthDifference(depth2d, t3, nullptr);
-      const double eG = MeanDepthDifference(gpuDepth, t3, nullptr);
-      std::cout << "marschner-lobb: mean depth error against the analytic surface over " << count
-                << " pixels: slice3d " << e3 << ", slice2d " << e2 << ", GPU ray caster " << eG
-                << " (world units; a voxel is " << voxel << ")\n";
-      EXPECT_GT(count, p.W * p.H / 4);
-      // VTK's ray caster takes the first sample past the crossing (no refinement): ours,
-      // refined inside each slab, is closer to the true surface.
-      EXPECT_LT(e3, eG);
-      EXPECT_LT(e2, eG);
     }
+    int count = 0;
+    const double e3 = MeanDepthDifference(depth3d, t3, &count);
+    const double e2 = MeanDepthDifference(depth2d, t3, nullptr);
+    const double eG = MeanDepthDifference(gpuDepth, t3, nullptr);
+    std::cout << "marschner-lobb: mean depth error against the analytic surface over " << count
+              << " pixels: slice3d " << e3 << ", slice2d " << e2 << ", GPU ray caster " << eG
+              << " (world units; a voxel is " << voxel << ")\n";
+    EXPECT_GT(count, p.W * p.H / 4);
+    // VTK's ray caster takes the first sample past the crossing (no refinement): ours,
+    // refined inside each slab, is closer to the true surface.
+    EXPECT_LT(e3, eG);
+    EXPECT_LT(e2, eG);
   }
 }
 
@@ -768,68 +796,60 @@ TEST(AgainstVTK, Isosurfaces)
 // caster, composite, on the wavelet and Marschner-Lobb, within the composite bound 4/255. (The
 // reference integrator has neither.) Ambient is 0 here: with scene lights VTK's ray caster adds
 // the lights' ambient colours without the sample colour, a quirk of its own.
-TEST(AgainstVTK, GradientOpacityAndLights)
+TEST_P(AgainstVTKScene, GradientOpacityAndLights)
 {
-  for (const std::string scene : { "wavelet", "marschner-lobb" })
+  const double w = range[1] - range[0];
+  vtkNew<vtkPiecewiseFunction> gradientOpacity;
+  gradientOpacity->AddPoint(0.0, 0.0);
+  gradientOpacity->AddPoint(0.05 * w, 0.3);
+  gradientOpacity->AddPoint(0.2 * w, 1.0);
+  p.Property->SetAmbient(0.0);
+  p.Property->SetDiffuse(0.8);
+  p.Property->SetSpecular(0.3);
+  p.Property->SetSpecularPower(20.0);
+  p.SetBlendMode(vtkVolumeMapper::COMPOSITE_BLEND);
+  Look(p, s, false);
+  auto compare = [&](const std::string& what)
   {
-    Peers p(96, 96);
-    ASSERT_TRUE(p.Window);
-    const SceneSetup s = SetUpScene(p, scene);
-    double range[2];
-    p.Image->GetPointData()->GetScalars()->GetRange(range);
-    const double w = range[1] - range[0];
-    vtkNew<vtkPiecewiseFunction> gradientOpacity;
-    gradientOpacity->AddPoint(0.0, 0.0);
-    gradientOpacity->AddPoint(0.05 * w, 0.3);
-    gradientOpacity->AddPoint(0.2 * w, 1.0);
-    p.Property->SetAmbient(0.0);
-    p.Property->SetDiffuse(0.8);
-    p.Property->SetSpecular(0.3);
-    p.Property->SetSpecularPower(20.0);
-    p.SetBlendMode(vtkVolumeMapper::COMPOSITE_BLEND);
-    Look(p, s, false);
-    auto compare = [&](const std::string& what)
-    {
-      const Comparison c = CompareWithGPU(p);
-      const vtkSmartPointer<vtkImageData>&gpu = c.GPU, &ours3d = c.Ours3D, &ours2d = c.Ours2D;
-      const double e3 = c.E3, e2 = c.E2;
-      std::cout << scene << " " << what << ": RMSE vs GPU ray caster: slice3d " << e3
-                << ", slice2d " << e2 << "\n";
-      const Measured& measured = LlvmpipeMeasured(scene + " " + what);
-      EXPECT_LE(e3, MeasuredBound(measured.E3, 4.0 / 255)) << scene << " " << what;
-      EXPECT_LE(e2, MeasuredBound(measured.E2, 4.0 / 255)) << scene << " " << what;
-      WritePNG(ours3d, scene + "-" + what + "-slice3d");
-      WritePNG(ours2d, scene + "-" + what + "-slice2d");
-      WritePNG(gpu, scene + "-" + what + "-gpu");
-    };
-    p.Property->SetGradientOpacity(gradientOpacity);
-    compare("gradient-opacity");
-    p.Property->ShadeOn();
-    compare("gradient-opacity-shaded");
-    p.Property->DisableGradientOpacityOn();
-    // A directional scene light from the upper left, instead of the headlight.
-    vtkNew<vtkLight> sun;
-    sun->SetLightTypeToSceneLight();
-    double position[3];
-    p.Camera()->GetPosition(position);
-    sun->SetPosition(position[0] - 2.0 * s.Distance, position[1] + s.Distance, position[2]);
-    sun->SetFocalPoint(s.Focal[0], s.Focal[1], s.Focal[2]);
-    sun->PositionalOff();
-    p.Renderer->AutomaticLightCreationOff();
-    p.Renderer->RemoveAllLights();
-    p.Renderer->AddLight(sun);
-    compare("scene-light");
-    // Beside it, a positional spot light at the camera, aimed at the centre.
-    vtkNew<vtkLight> spot;
-    spot->SetLightTypeToSceneLight();
-    spot->SetPosition(position);
-    spot->SetFocalPoint(s.Focal[0], s.Focal[1], s.Focal[2]);
-    spot->PositionalOn();
-    spot->SetConeAngle(60.0);
-    spot->SetIntensity(0.6);
-    p.Renderer->AddLight(spot);
-    compare("spot-light");
-  }
+    const Comparison c = CompareWithGPU(p);
+    const vtkSmartPointer<vtkImageData>&gpu = c.GPU, &ours3d = c.Ours3D, &ours2d = c.Ours2D;
+    const double e3 = c.E3, e2 = c.E2;
+    std::cout << scene << " " << what << ": RMSE vs GPU ray caster: slice3d " << e3 << ", slice2d "
+              << e2 << "\n";
+    const Measured& measured = LlvmpipeMeasured(scene + " " + what);
+    EXPECT_LE(e3, MeasuredBound(measured.E3, 4.0 / 255)) << scene << " " << what;
+    EXPECT_LE(e2, MeasuredBound(measured.E2, 4.0 / 255)) << scene << " " << what;
+    WritePNG(ours3d, scene + "-" + what + "-slice3d");
+    WritePNG(ours2d, scene + "-" + what + "-slice2d");
+    WritePNG(gpu, scene + "-" + what + "-gpu");
+  };
+  p.Property->SetGradientOpacity(gradientOpacity);
+  compare("gradient-opacity");
+  p.Property->ShadeOn();
+  compare("gradient-opacity-shaded");
+  p.Property->DisableGradientOpacityOn();
+  // A directional scene light from the upper left, instead of the headlight.
+  vtkNew<vtkLight> sun;
+  sun->SetLightTypeToSceneLight();
+  double position[3];
+  p.Camera()->GetPosition(position);
+  sun->SetPosition(position[0] - 2.0 * s.Distance, position[1] + s.Distance, position[2]);
+  sun->SetFocalPoint(s.Focal[0], s.Focal[1], s.Focal[2]);
+  sun->PositionalOff();
+  p.Renderer->AutomaticLightCreationOff();
+  p.Renderer->RemoveAllLights();
+  p.Renderer->AddLight(sun);
+  compare("scene-light");
+  // Beside it, a positional spot light at the camera, aimed at the centre.
+  vtkNew<vtkLight> spot;
+  spot->SetLightTypeToSceneLight();
+  spot->SetPosition(position);
+  spot->SetFocalPoint(s.Focal[0], s.Focal[1], s.Focal[2]);
+  spot->PositionalOn();
+  spot->SetConeAngle(60.0);
+  spot->SetIntensity(0.6);
+  p.Renderer->AddLight(spot);
+  compare("spot-light");
 }
 
 //==============================================================================
@@ -848,25 +868,9 @@ TEST(AgainstVTK, FullResolutionMRI)
   p.Property->SetAmbient(0.1);
   p.Property->SetDiffuse(0.7);
   p.Property->SetSpecular(0.2);
-  struct Mode
-  {
-    const char* Name;
-    int Blend;
-    bool Shade;
-    double Bound;
-  } modes[] = {
-    { "composite", vtkVolumeMapper::COMPOSITE_BLEND, false, 4.0 / 255 },
-    { "shaded", vtkVolumeMapper::COMPOSITE_BLEND, true, 4.0 / 255 },
-    { "mip", vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, false, 2.0 / 255 },
-  };
-  for (const Mode& m : modes)
-  {
-    p.SetBlendMode(m.Blend);
-    p.Property->SetShade(m.Shade ? 1 : 0);
-    for (bool parallel : { false, true })
+  CompareEachCase(p, s, BlendCases, BlendCases + 3,
+    [&](const BlendCase& m, bool parallel, const Comparison& c)
     {
-      Look(p, s, parallel);
-      const Comparison c = CompareWithGPU(p);
       const double e3 = c.E3, e2 = c.E2;
       const std::string label =
         std::string("ch2 full resolution ") + m.Name + (parallel ? " parallel" : " perspective");
@@ -880,6 +884,5 @@ TEST(AgainstVTK, FullResolutionMRI)
         WritePNG(c.Ours3D, std::string("mri-full-") + m.Name + "-slice3d");
         WritePNG(c.GPU, std::string("mri-full-") + m.Name + "-gpu");
       }
-    }
-  }
+    });
 }

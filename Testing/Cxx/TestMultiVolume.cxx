@@ -128,14 +128,50 @@ double Rmse(vtkImageData* a, vtkImageData* b)
   return cmp->GetRMSE();
 }
 
+// A W x H scene and the two volumes; a test starts only when the scene has a window.
+template <int W_, int H_>
+class TwoVolumeScene : public ::testing::Test
+{
+protected:
+  static constexpr int W = W_, H = H_;
+  Scene scene{ W, H };
+  TwoVolumes two;
+
+  void SetUp() override { ASSERT_TRUE(scene.Window); }
+
+  // A copy of the scene's picture looking at both volumes (TwoVolumes::Look) along
+  // (-0.5, -0.35, -0.8).
+  vtkSmartPointer<vtkImageData> LookAndRender()
+  {
+    const double dir[3] = { -0.5, -0.35, -0.8 };
+    TwoVolumes::Look(scene, dir);
+    return scene.RenderCopy();
+  }
+};
+
+// The same with the scene's mapper on both images through `multi` (TwoVolumes::Show), the blob's
+// volume in it or not.
+template <int W_, int H_, bool WithBlob>
+class TwoVolumesShown : public TwoVolumeScene<W_, H_>
+{
+protected:
+  vtkNew<vtkTextureSliceMultiVolume> multi;
+
+  void SetUp() override
+  {
+    TwoVolumeScene<W_, H_>::SetUp();
+    this->two.Show(this->scene, multi, WithBlob);
+  }
+};
+
+using MultiVolume = TwoVolumeScene<64, 64>;
+using MultiVolumeShown = TwoVolumesShown<96, 96, true>;
+using MultiVolumeBlobMissing = TwoVolumesShown<48, 48, false>;
 }
 
 // The quadrature reference against the closed form on one volume.
-TEST(MultiVolume, ReferenceMatchesTheClosedFormForOneVolume)
+TEST_F(MultiVolume, ReferenceMatchesTheClosedFormForOneVolume)
 {
-  Scene scene(64, 64);
-  ASSERT_TRUE(scene.Window);
-  TwoVolumes two;
   scene.SetInput(two.Wave);
   scene.Volume->SetProperty(two.WaveProperty);
   const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { -0.5, -0.35, -0.8 };
@@ -163,21 +199,13 @@ TEST(MultiVolume, ReferenceMatchesTheClosedFormForOneVolume)
   EXPECT_LT(cmp->GetMaxAbsError(), 8e-7);
 }
 
-TEST(MultiVolume, TwoOverlappingVolumesMatchTheReference)
+TEST_F(MultiVolumeShown, TwoOverlappingVolumesMatchTheReference)
 {
-  const int W = 96, H = 96;
-  Scene scene(W, H);
-  ASSERT_TRUE(scene.Window);
-  TwoVolumes two;
-  vtkNew<vtkTextureSliceMultiVolume> multi;
-  two.Show(scene, multi, true);
   // The bounds: both volumes' boxes in the world.
   const double* b = multi->GetBounds();
   EXPECT_NEAR(b[0], -15.0, 1e-9);
   EXPECT_GT(b[1], 16.0) << "the moved blob reaches past the wavelet";
-  const double dir[3] = { -0.5, -0.35, -0.8 };
-  TwoVolumes::Look(scene, dir);
-  auto ours = scene.RenderCopy();
+  auto ours = LookAndRender();
   ASSERT_TRUE(scene.Stats()->GetRendered());
   EXPECT_EQ(scene.Stats()->GetNumberOfVolumes(), 2);
   auto ref = two.Reference(scene.Camera(), W, H);
@@ -272,18 +300,12 @@ TEST(MultiVolume, TwoOverlappingVolumesMatchTheReference)
 // The one-volume and the several-volume paths share no state: a mapper that draws one volume,
 // then both volumes through a vtkTextureSliceMultiVolume, then the one volume again, uploads
 // neither volume bytes nor tables for that last frame, and draws it bit for bit as the first.
-TEST(MultiVolume, OneVolumeFrameAfterSeveralUploadsNothing)
+TEST_F(MultiVolume, OneVolumeFrameAfterSeveralUploadsNothing)
 {
-  const int W = 64, H = 64;
-  Scene scene(W, H);
-  ASSERT_TRUE(scene.Window);
-  TwoVolumes two;
   scene.Volume->SetProperty(two.WaveProperty);
   scene.SetInput(two.Wave);
   scene.Mapper->SetSlicesPerVoxel(2.0);
-  const double dir[3] = { -0.5, -0.35, -0.8 };
-  TwoVolumes::Look(scene, dir);
-  auto first = scene.RenderCopy();
+  auto first = LookAndRender();
   ASSERT_TRUE(scene.Stats()->GetRendered());
   ASSERT_GT(scene.Stats()->GetVolumeBytesUploaded(), 0) << "the first frame uploads the volume";
   ASSERT_GT(scene.Stats()->GetTransferFunctionBytesUploaded(), 0);
@@ -319,20 +341,12 @@ TEST(MultiVolume, OneVolumeFrameAfterSeveralUploadsNothing)
 
 // A region of interest cuts the volume of port 0 (the wavelet, less the octant towards the
 // camera); the blob stays whole and shows through the cut.
-TEST(MultiVolume, RegionCutsTheFirstVolume)
+TEST_F(MultiVolumeShown, RegionCutsTheFirstVolume)
 {
-  const int W = 96, H = 96;
-  Scene scene(W, H);
-  ASSERT_TRUE(scene.Window);
-  TwoVolumes two;
-  vtkNew<vtkTextureSliceMultiVolume> multi;
-  two.Show(scene, multi, true);
   const double lo[3] = { -15.0, -15.0, -15.0 }, hi[3] = { 17.0, 17.0, 17.0 };
   auto cutAway = lamina_test::CutAwayTets(lo, hi);
   scene.Mapper->SetRegionOfInterest(cutAway);
-  const double dir[3] = { -0.5, -0.35, -0.8 };
-  TwoVolumes::Look(scene, dir);
-  auto ours = scene.RenderCopy();
+  auto ours = LookAndRender();
   ASSERT_TRUE(scene.Stats()->GetRendered());
   EXPECT_GE(scene.Stats()->GetRegionLayers(), 2);
   auto ref = two.Integrator(scene.Camera(), W, H);
@@ -351,14 +365,8 @@ TEST(MultiVolume, RegionCutsTheFirstVolume)
 
 // A translucent plane through both volumes, with VTK's dual depth peeling for volumes: the
 // reference of both media in front of the plane, the plane, the reference behind it.
-TEST(MultiVolume, TranslucentPlaneBetweenThem)
+TEST_F(MultiVolumeShown, TranslucentPlaneBetweenThem)
 {
-  const int W = 96, H = 96;
-  Scene scene(W, H);
-  ASSERT_TRUE(scene.Window);
-  TwoVolumes two;
-  vtkNew<vtkTextureSliceMultiVolume> multi;
-  two.Show(scene, multi, true);
   const double z0 = 4.0, alpha = 0.35, green[3] = { 0.2, 0.9, 0.3 };
   scene.Renderer->AddActor(FlatPlane(z0, alpha, green));
   const double dir[3] = { -0.35, -0.3, -0.9 };
@@ -402,13 +410,8 @@ TEST(MultiVolume, TranslucentPlaneBetweenThem)
   EXPECT_GT(wrong, 3.0 * error);
 }
 
-TEST(MultiVolume, BadInput)
+TEST_F(MultiVolumeBlobMissing, BadInput)
 {
-  Scene scene(48, 48);
-  ASSERT_TRUE(scene.Window);
-  TwoVolumes two;
-  vtkNew<vtkTextureSliceMultiVolume> multi;
-  two.Show(scene, multi, false);
   const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { -0.5, -0.35, -0.8 };
   Aim(scene.Camera(), centre, dir, 80.0, false, 30.0);
   lamina_test::ErrorObserver errors(scene.Mapper);

@@ -240,11 +240,29 @@ std::map<std::string, int> CountGLObjects()
 
 }
 
+// One slicing mode (the parameter: Modes, in their order) and a 48 x 48 scene in it; a test
+// starts only when the scene has a window.
+class StressMode : public ::testing::TestWithParam<int>
+{
+protected:
+  const int mode = GetParam();
+  const std::string m = ModeName(mode);
+  Scene scene{ 48, 48 };
+
+  void SetUp() override
+  {
+    ASSERT_TRUE(scene.Window);
+    scene.Mapper->SetSlicingMode(mode);
+  }
+};
+
+INSTANTIATE_TEST_SUITE_P(Stress, StressMode, ::testing::ValuesIn(Modes));
+
 //==============================================================================
 // 15. Every scalar type, shifted and scaled ranges: against the reference on the same data, and
 // against the float blob on [0, 1] (the same picture after normalisation, up to the integer
 // types' rounding).
-TEST(Stress, EveryScalarTypeShiftedAndScaled)
+TEST_P(StressMode, EveryScalarTypeShiftedAndScaled)
 {
   // Unit: the llvmpipe bound of the RMSE against the unit float scene, about 3x what each type
   // measures there (egl and xvfb alike, both modes' largest): the 8-bit types' rounding of the
@@ -270,258 +288,229 @@ TEST(Stress, EveryScalarTypeShiftedAndScaled)
     { VTK_DOUBLE, 1e9, 1e-3, 4e-5 },
   };
   const int n = 17;
-  for (int mode : Modes)
+  scene.Mapper->SetSlicesPerVoxel(2.0);
+  ShowBlob(scene, n);
+  // The unit scene is itself the reference's picture (UnitAgainstReference; the float types'
+  // figures below).
+  auto unit = UnitAgainstReference(scene, mode, std::string(ModeName(mode)) + " unit float");
+  for (const Type& t : types)
   {
-    Scene scene(48, 48);
-    ASSERT_TRUE(scene.Window);
-    SliceAt(scene, mode, 2.0);
-    ShowBlob(scene, n);
-    // The unit scene is itself the reference's picture (UnitAgainstReference; the float types'
-    // figures below).
-    auto unit = UnitAgainstReference(scene, mode, std::string(ModeName(mode)) + " unit float");
-    for (const Type& t : types)
-    {
-      scene.SetInput(TypedBlob(t.Id, n, t.Offset, t.Scale));
-      RampTF(scene, t.Offset, t.Offset + t.Scale);
-      const std::string label = std::string(ModeName(mode)) + " " +
-        vtkImageScalarTypeNameMacro(t.Id) + " [" + std::to_string(t.Offset) + ", +" +
-        std::to_string(t.Scale) + "]";
-      // By the type (the range's width alone would count double 1e9 + [0, 1e-3] as 8-bit).
-      const bool eightBit = vtkAbstractArray::GetDataTypeSize(t.Id) == 1;
-      // Measured: the 8-bit types 4.25e-4 (slice3d) and 4.05e-4 (slice2d), 2.4x; the others
-      // 6.4e-5 (slice3d, 3.1x) and 2.0e-4 (slice2d, 2.5x): the modes' own sampling error.
-      AgainstReference(scene, label,
-        eightBit ? lamina_test::Bound(1e-3, 2e-3) : ModeBound(mode, 2e-4, 5e-4, 2e-3));
-      auto image = RenderChecked(scene, label);
-      const double d = Difference(image, unit);
-      std::cout << label << ": RMSE against the unit float scene " << d << "\n";
-      // Elsewhere: 8-bit data rounds the blob to 1/200 of the range: up to 3e-3 in the picture.
-      EXPECT_LE(d, lamina_test::Bound(t.Unit, eightBit ? 4e-3 : 2e-4)) << label;
-    }
+    scene.SetInput(TypedBlob(t.Id, n, t.Offset, t.Scale));
+    RampTF(scene, t.Offset, t.Offset + t.Scale);
+    const std::string label = std::string(ModeName(mode)) + " " +
+      vtkImageScalarTypeNameMacro(t.Id) + " [" + std::to_string(t.Offset) + ", +" +
+      std::to_string(t.Scale) + "]";
+    // By the type (the range's width alone would count double 1e9 + [0, 1e-3] as 8-bit).
+    const bool eightBit = vtkAbstractArray::GetDataTypeSize(t.Id) == 1;
+    // Measured: the 8-bit types 4.25e-4 (slice3d) and 4.05e-4 (slice2d), 2.4x; the others
+    // 6.4e-5 (slice3d, 3.1x) and 2.0e-4 (slice2d, 2.5x): the modes' own sampling error.
+    AgainstReference(
+      scene, label, eightBit ? lamina_test::Bound(1e-3, 2e-3) : ModeBound(mode, 2e-4, 5e-4, 2e-3));
+    auto image = RenderChecked(scene, label);
+    const double d = Difference(image, unit);
+    std::cout << label << ": RMSE against the unit float scene " << d << "\n";
+    // Elsewhere: 8-bit data rounds the blob to 1/200 of the range: up to 3e-3 in the picture.
+    EXPECT_LE(d, lamina_test::Bound(t.Unit, eightBit ? 4e-3 : 2e-4)) << label;
   }
 }
 
 //==============================================================================
 // 16. NaN and +-Inf voxels are transparent, an all-NaN volume draws nothing: no NaN pixel, the
 // reference's picture (which leaves every cell touching a non-finite value transparent too).
-TEST(Stress, NonFiniteVoxels)
+TEST_P(StressMode, NonFiniteVoxels)
 {
   const int n = 17;
-  for (int mode : Modes)
+  scene.Mapper->SetSlicesPerVoxel(2.0);
+  auto image = TypedBlob(VTK_FLOAT, n, 0.0, 1.0);
+  vtkDataArray* a = image->GetPointData()->GetScalars();
+  const double specials[3] = { std::numeric_limits<double>::quiet_NaN(),
+    std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() };
+  for (vtkIdType t = 0; t < a->GetNumberOfTuples(); t += 97)
   {
-    Scene scene(48, 48);
-    ASSERT_TRUE(scene.Window);
-    SliceAt(scene, mode, 2.0);
-    auto image = TypedBlob(VTK_FLOAT, n, 0.0, 1.0);
-    vtkDataArray* a = image->GetPointData()->GetScalars();
-    const double specials[3] = { std::numeric_limits<double>::quiet_NaN(),
-      std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() };
-    for (vtkIdType t = 0; t < a->GetNumberOfTuples(); t += 97)
-    {
-      a->SetComponent(t, 0, specials[(t / 97) % 3]);
-    }
-    scene.SetInput(image);
-    RampTF(scene, 0.0, 1.0);
-    LookAtImage(scene, false);
-    // Linear interpolation makes every sample whose filter touches a non-finite voxel
-    // transparent; the reference leaves the cells touching one transparent: the same cells, up
-    // to where each samples inside them. Measured 2.30e-3 (slice3d; 2.2x) and 5.43e-3 (slice2d;
-    // the old 1e-2 kept, 1.8x: its 2D stacks sample the cells at other depths than the
-    // reference).
-    AgainstReference(
-      scene, std::string(ModeName(mode)) + " NaN/Inf voxels", ModeBound(mode, 5e-3, 1e-2, 1e-2));
-    auto nan = TypedBlob(VTK_FLOAT, n, 0.0, 1.0);
-    nan->GetPointData()->GetScalars()->Fill(std::numeric_limits<double>::quiet_NaN());
-    scene.SetInput(nan);
-    auto empty = RenderChecked(scene, std::string(ModeName(mode)) + " all NaN");
-    // Nothing drawn is only the answer when the picture is there: the window's 48 x 48 pixels,
-    // every one of them transparent.
-    int dims[3] = { 0, 0, 0 };
-    empty->GetDimensions(dims);
-    ASSERT_EQ(dims[0], 48) << ModeName(mode) << " all NaN";
-    ASSERT_EQ(dims[1], 48) << ModeName(mode) << " all NaN";
-    ASSERT_TRUE(empty->GetPointData()->GetScalars()) << ModeName(mode) << " all NaN";
-    ASSERT_EQ(empty->GetPointData()->GetScalars()->GetNumberOfTuples(), 48 * 48);
-    ASSERT_EQ(empty->GetPointData()->GetScalars()->GetNumberOfComponents(), 4);
-    double maxAlpha = 0.0;
-    for (int j = 0; j < 48; ++j)
-    {
-      for (int i = 0; i < 48; ++i)
-      {
-        maxAlpha = std::max(maxAlpha, Pixel(empty, i, j, 3));
-      }
-    }
-    std::cout << ModeName(mode) << " all NaN: largest alpha " << maxAlpha << "\n";
-    EXPECT_EQ(maxAlpha, 0.0) << ModeName(mode) << " all NaN draws nothing";
+    a->SetComponent(t, 0, specials[(t / 97) % 3]);
   }
+  scene.SetInput(image);
+  RampTF(scene, 0.0, 1.0);
+  LookAtImage(scene, false);
+  // Linear interpolation makes every sample whose filter touches a non-finite voxel
+  // transparent; the reference leaves the cells touching one transparent: the same cells, up
+  // to where each samples inside them. Measured 2.30e-3 (slice3d; 2.2x) and 5.43e-3 (slice2d;
+  // the old 1e-2 kept, 1.8x: its 2D stacks sample the cells at other depths than the
+  // reference).
+  AgainstReference(
+    scene, std::string(ModeName(mode)) + " NaN/Inf voxels", ModeBound(mode, 5e-3, 1e-2, 1e-2));
+  auto nan = TypedBlob(VTK_FLOAT, n, 0.0, 1.0);
+  nan->GetPointData()->GetScalars()->Fill(std::numeric_limits<double>::quiet_NaN());
+  scene.SetInput(nan);
+  auto empty = RenderChecked(scene, std::string(ModeName(mode)) + " all NaN");
+  // Nothing drawn is only the answer when the picture is there: the window's 48 x 48 pixels,
+  // every one of them transparent.
+  int dims[3] = { 0, 0, 0 };
+  empty->GetDimensions(dims);
+  ASSERT_EQ(dims[0], 48) << ModeName(mode) << " all NaN";
+  ASSERT_EQ(dims[1], 48) << ModeName(mode) << " all NaN";
+  ASSERT_TRUE(empty->GetPointData()->GetScalars()) << ModeName(mode) << " all NaN";
+  ASSERT_EQ(empty->GetPointData()->GetScalars()->GetNumberOfTuples(), 48 * 48);
+  ASSERT_EQ(empty->GetPointData()->GetScalars()->GetNumberOfComponents(), 4);
+  double maxAlpha = 0.0;
+  for (int j = 0; j < 48; ++j)
+  {
+    for (int i = 0; i < 48; ++i)
+    {
+      maxAlpha = std::max(maxAlpha, Pixel(empty, i, j, 3));
+    }
+  }
+  std::cout << ModeName(mode) << " all NaN: largest alpha " << maxAlpha << "\n";
+  EXPECT_EQ(maxAlpha, 0.0) << ModeName(mode) << " all NaN draws nothing";
 }
 
 //==============================================================================
 // 17. A constant field, a range of width 1e-12 and double data 1e9 + [0, 1e-3]: finite and right
 // (the reference on the same data; the two narrow ranges also against the unit scene).
-TEST(Stress, DegenerateRanges)
+TEST_P(StressMode, DegenerateRanges)
 {
   const int n = 17;
-  for (int mode : Modes)
+  scene.Mapper->SetSlicesPerVoxel(2.0);
+  scene.SetInput(lamina_test::MakeConstantVolume(n, 5.0));
+  scene.ConstantTF(4.0, 6.0, 0.05);
+  LookAtImage(scene, false);
+  // Measured 7.6e-7 (slice3d) and 6.8e-7 (slice2d): fp32 accumulation of a constant medium;
+  // 2.6x.
+  AgainstReference(scene, m + " constant field", lamina_test::Bound(2e-6, 1e-4));
+  scene.SetInput(TypedBlob(VTK_FLOAT, n, 0.0, 1.0));
+  RampTF(scene, 0.0, 1.0);
+  const auto unit = UnitAgainstReference(scene, mode, m + " unit");
+  for (double offset : { 1.0, 1e9 })
   {
-    Scene scene(48, 48);
-    ASSERT_TRUE(scene.Window);
-    SliceAt(scene, mode, 2.0);
-    const std::string m = ModeName(mode);
-    scene.SetInput(lamina_test::MakeConstantVolume(n, 5.0));
-    scene.ConstantTF(4.0, 6.0, 0.05);
-    LookAtImage(scene, false);
-    // Measured 7.6e-7 (slice3d) and 6.8e-7 (slice2d): fp32 accumulation of a constant medium;
-    // 2.6x.
-    AgainstReference(scene, m + " constant field", lamina_test::Bound(2e-6, 1e-4));
-    scene.SetInput(TypedBlob(VTK_FLOAT, n, 0.0, 1.0));
-    RampTF(scene, 0.0, 1.0);
-    const auto unit = UnitAgainstReference(scene, mode, m + " unit");
-    for (double offset : { 1.0, 1e9 })
-    {
-      const double width = offset == 1.0 ? 1e-12 : 1e-3;
-      scene.SetInput(TypedBlob(VTK_DOUBLE, n, offset, width));
-      RampTF(scene, offset, offset + width);
-      const std::string label =
-        m + " double " + std::to_string(offset) + " + [0, " + std::to_string(width) + "]";
-      auto image = RenderChecked(scene, label);
-      const double d = Difference(image, unit);
-      std::cout << label << ": RMSE against the unit scene " << d << "\n";
-      // Measured, both modes: width 1e-12 2.3e-5, 1e9 + [0, 1e-3] 1.24e-5 (the range's shift
-      // and scale in float); 2.6x, 3.2x.
-      EXPECT_LE(d, lamina_test::Bound(offset == 1.0 ? 6e-5 : 4e-5, 2e-4)) << label;
-    }
+    const double width = offset == 1.0 ? 1e-12 : 1e-3;
+    scene.SetInput(TypedBlob(VTK_DOUBLE, n, offset, width));
+    RampTF(scene, offset, offset + width);
+    const std::string label =
+      m + " double " + std::to_string(offset) + " + [0, " + std::to_string(width) + "]";
+    auto image = RenderChecked(scene, label);
+    const double d = Difference(image, unit);
+    std::cout << label << ": RMSE against the unit scene " << d << "\n";
+    // Measured, both modes: width 1e-12 2.3e-5, 1e9 + [0, 1e-3] 1.24e-5 (the range's shift
+    // and scale in float); 2.6x, 3.2x.
+    EXPECT_LE(d, lamina_test::Bound(offset == 1.0 ? 6e-5 : 4e-5, 2e-4)) << label;
   }
 }
 
 //==============================================================================
 // 18. Spacing 1e-6 ... 1e6, origin 1e9: the same picture as the unit scene (the camera scaled
 // and moved alike); anisotropic 1:1:20 and a flipped direction matrix: against the reference.
-TEST(Stress, ExtremeGeometry)
+TEST_P(StressMode, ExtremeGeometry)
 {
   const int n = 17;
-  for (int mode : Modes)
+  scene.Mapper->SetSlicesPerVoxel(2.0);
+  auto image = ShowBlob(scene, n);
+  const auto unit = UnitAgainstReference(scene, mode, m + " unit");
+  for (double s : { 1e-6, 1e-3, 1e3, 1e6 })
   {
-    Scene scene(48, 48);
-    ASSERT_TRUE(scene.Window);
-    SliceAt(scene, mode, 2.0);
-    const std::string m = ModeName(mode);
-    auto image = ShowBlob(scene, n);
-    const auto unit = UnitAgainstReference(scene, mode, m + " unit");
-    for (double s : { 1e-6, 1e-3, 1e3, 1e6 })
-    {
-      image->SetSpacing(s, s, s);
-      scene.Property->SetScalarOpacityUnitDistance(s);
-      LookAtImage(scene, false);
-      const std::string label = m + " spacing " + std::to_string(s);
-      const double d = Difference(RenderChecked(scene, label), unit);
-      std::cout << label << ": RMSE against the unit scene " << d << "\n";
-      // Measured at most 6.2e-8 (slice3d) and 5.9e-8 (slice2d; 0 at 1e-6): a few float
-      // roundings of the scaled geometry; 3.2x.
-      EXPECT_LE(d, lamina_test::Bound(2e-7, 2e-4)) << label;
-    }
-    image->SetSpacing(1, 1, 1);
-    scene.Property->SetScalarOpacityUnitDistance(1.0);
-    for (double o : { 1e6, 1e9 })
-    {
-      image->SetOrigin(o, -o, o);
-      LookAtImage(scene, false);
-      const std::string label = m + " origin " + std::to_string(o);
-      const double d = Difference(RenderChecked(scene, label), unit);
-      std::cout << label << ": RMSE against the unit scene " << d << "\n";
-      // Far from the origin the camera itself is in float on the GPU (VTK's matrices): a
-      // fraction of a pixel of shift shows at the blob's edges. Measured slice3d 9.9e-5 at 1e6
-      // (the old 2e-4 kept: 2x) and 9.9e-6 at 1e9 (3x); slice2d 0 at 1e6 and 2.2e-8 at 1e9,
-      // bounded as the spacings above (2e-7: float rounding). Elsewhere 2e-4 and 5e-3.
-      const bool nearOrigin = o < 1e7;
-      EXPECT_LE(d, ModeBound(mode, nearOrigin ? 2e-4 : 3e-5, 2e-7, nearOrigin ? 2e-4 : 5e-3))
-        << label;
-    }
-    image->SetOrigin(0, 0, 0);
-    image->SetSpacing(1.0, 1.0, 20.0);
+    image->SetSpacing(s, s, s);
+    scene.Property->SetScalarOpacityUnitDistance(s);
     LookAtImage(scene, false);
-    // Measured 8.1e-6 (slice3d, 3.1x) and 1.5e-5 (slice2d, 2.6x).
-    AgainstReference(scene, m + " anisotropic 1:1:20", ModeBound(mode, 2.5e-5, 4e-5, 2e-3));
-    image->SetSpacing(1, 1, 1);
-    const double flip[9] = { -1, 0, 0, 0, 1, 0, 0, 0, -1 };
-    image->SetDirectionMatrix(flip);
-    LookAtImage(scene, false);
-    // Measured 6.1e-5 (slice3d, 3.3x) and 2.0e-4 (slice2d, 2.5x): the unit scene's own error.
-    AgainstReference(scene, m + " flipped direction matrix", ModeBound(mode, 2e-4, 5e-4, 2e-3));
-    const double identity[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
-    image->SetDirectionMatrix(identity);
+    const std::string label = m + " spacing " + std::to_string(s);
+    const double d = Difference(RenderChecked(scene, label), unit);
+    std::cout << label << ": RMSE against the unit scene " << d << "\n";
+    // Measured at most 6.2e-8 (slice3d) and 5.9e-8 (slice2d; 0 at 1e-6): a few float
+    // roundings of the scaled geometry; 3.2x.
+    EXPECT_LE(d, lamina_test::Bound(2e-7, 2e-4)) << label;
   }
+  image->SetSpacing(1, 1, 1);
+  scene.Property->SetScalarOpacityUnitDistance(1.0);
+  for (double o : { 1e6, 1e9 })
+  {
+    image->SetOrigin(o, -o, o);
+    LookAtImage(scene, false);
+    const std::string label = m + " origin " + std::to_string(o);
+    const double d = Difference(RenderChecked(scene, label), unit);
+    std::cout << label << ": RMSE against the unit scene " << d << "\n";
+    // Far from the origin the camera itself is in float on the GPU (VTK's matrices): a
+    // fraction of a pixel of shift shows at the blob's edges. Measured slice3d 9.9e-5 at 1e6
+    // (the old 2e-4 kept: 2x) and 9.9e-6 at 1e9 (3x); slice2d 0 at 1e6 and 2.2e-8 at 1e9,
+    // bounded as the spacings above (2e-7: float rounding). Elsewhere 2e-4 and 5e-3.
+    const bool nearOrigin = o < 1e7;
+    EXPECT_LE(d, ModeBound(mode, nearOrigin ? 2e-4 : 3e-5, 2e-7, nearOrigin ? 2e-4 : 5e-3))
+      << label;
+  }
+  image->SetOrigin(0, 0, 0);
+  image->SetSpacing(1.0, 1.0, 20.0);
+  LookAtImage(scene, false);
+  // Measured 8.1e-6 (slice3d, 3.1x) and 1.5e-5 (slice2d, 2.6x).
+  AgainstReference(scene, m + " anisotropic 1:1:20", ModeBound(mode, 2.5e-5, 4e-5, 2e-3));
+  image->SetSpacing(1, 1, 1);
+  const double flip[9] = { -1, 0, 0, 0, 1, 0, 0, 0, -1 };
+  image->SetDirectionMatrix(flip);
+  LookAtImage(scene, false);
+  // Measured 6.1e-5 (slice3d, 3.3x) and 2.0e-4 (slice2d, 2.5x): the unit scene's own error.
+  AgainstReference(scene, m + " flipped direction matrix", ModeBound(mode, 2e-4, 5e-4, 2e-3));
+  const double identity[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+  image->SetDirectionMatrix(identity);
 }
 
 //==============================================================================
 // 19. Volumes 1, 2 and 3 voxels thick along each axis (cell data for 1: one cell; point data for
 // 2 and 3), face-on and edge-on: the reference's picture, face-on the exact alpha.
-TEST(Stress, ThinVolumes)
+TEST_P(StressMode, ThinVolumes)
 {
-  for (int mode : Modes)
+  for (int thick : { 1, 2, 3 })
   {
-    Scene scene(48, 48);
-    ASSERT_TRUE(scene.Window);
-    scene.Mapper->SetSlicingMode(mode);
-    const std::string m = ModeName(mode);
-    for (int thick : { 1, 2, 3 })
+    for (int axis = 0; axis < 3; ++axis)
     {
-      for (int axis = 0; axis < 3; ++axis)
+      int dims[3] = { 17, 17, 17 };
+      auto image = vtkSmartPointer<vtkImageData>::New();
+      vtkNew<vtkFloatArray> a;
+      a->SetName("one");
+      if (thick == 1)
       {
-        int dims[3] = { 17, 17, 17 };
-        auto image = vtkSmartPointer<vtkImageData>::New();
-        vtkNew<vtkFloatArray> a;
-        a->SetName("one");
-        if (thick == 1)
+        dims[axis] = 2; // one cell
+        image->SetDimensions(dims);
+        a->SetNumberOfTuples(image->GetNumberOfCells());
+        a->FillValue(1.0f);
+        image->GetCellData()->SetScalars(a);
+      }
+      else
+      {
+        dims[axis] = thick;
+        image->SetDimensions(dims);
+        a->SetNumberOfTuples(image->GetNumberOfPoints());
+        a->FillValue(1.0f);
+        image->GetPointData()->SetScalars(a);
+      }
+      scene.SetInput(image);
+      scene.ConstantTF(0.0, 2.0, 0.3);
+      for (bool faceOn : { true, false })
+      {
+        double b[6];
+        image->GetBounds(b);
+        const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
+        double dir[3] = { 0, 0, 0 };
+        dir[axis] = -1.0;
+        if (!faceOn)
         {
-          dims[axis] = 2; // one cell
-          image->SetDimensions(dims);
-          a->SetNumberOfTuples(image->GetNumberOfCells());
-          a->FillValue(1.0f);
-          image->GetCellData()->SetScalars(a);
+          dir[(axis + 1) % 3] = -1.0; // 45 degrees: through the slab's edge
         }
-        else
+        Aim(scene.Camera(), c, dir, 60.0, true, 12.0);
+        const std::string label = m + " " + std::to_string(thick) + " voxel" +
+          (thick > 1 ? "s" : "") + " thick along " + "xyz"[axis] +
+          (faceOn ? ", face-on" : ", edge-on");
+        // Measured face-on at most 7.9e-9 (slice3d) and 3.2e-8 (slice2d), edge-on 3.0e-7 and
+        // 3.2e-7: float rounding of a constant medium (edge-on: of the chords through the
+        // slab's edge); 3.1x.
+        AgainstReference(scene, label, lamina_test::Bound(faceOn ? 1e-7 : 1e-6, 2e-3));
+        if (faceOn)
         {
-          dims[axis] = thick;
-          image->SetDimensions(dims);
-          a->SetNumberOfTuples(image->GetNumberOfPoints());
-          a->FillValue(1.0f);
-          image->GetPointData()->SetScalars(a);
-        }
-        scene.SetInput(image);
-        scene.ConstantTF(0.0, 2.0, 0.3);
-        for (bool faceOn : { true, false })
-        {
-          double b[6];
-          image->GetBounds(b);
-          const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
-          double dir[3] = { 0, 0, 0 };
-          dir[axis] = -1.0;
-          if (!faceOn)
-          {
-            dir[(axis + 1) % 3] = -1.0; // 45 degrees: through the slab's edge
-          }
-          Aim(scene.Camera(), c, dir, 60.0, true, 12.0);
-          const std::string label = m + " " + std::to_string(thick) + " voxel" +
-            (thick > 1 ? "s" : "") + " thick along " + "xyz"[axis] +
-            (faceOn ? ", face-on" : ", edge-on");
-          // Measured face-on at most 7.9e-9 (slice3d) and 3.2e-8 (slice2d), edge-on 3.0e-7 and
-          // 3.2e-7: float rounding of a constant medium (edge-on: of the chords through the
-          // slab's edge); 3.1x.
-          AgainstReference(scene, label, lamina_test::Bound(faceOn ? 1e-7 : 1e-6, 2e-3));
-          if (faceOn)
-          {
-            // The centre pixel: thickness (1 for one cell, thick - 1 for points) at alpha 0.3
-            // per unit distance.
-            auto img = RenderChecked(scene, label);
-            const double L = thick == 1 ? 1.0 : thick - 1.0;
-            const double exact = 1.0 - std::pow(0.7, L);
-            std::cout << label << ": centre alpha " << Pixel(img, 24, 24, 3) << ", exact " << exact
-                      << ", error " << std::abs(Pixel(img, 24, 24, 3) - exact) << "\n";
-            // Measured at most 4.8e-8 (slice2d, one cell; slice3d 1.2e-8): the float rounding
-            // of 0.3 and 0.51; 3.1x.
-            EXPECT_NEAR(Pixel(img, 24, 24, 3), exact, lamina_test::Bound(1.5e-7, 2e-3)) << label;
-          }
+          // The centre pixel: thickness (1 for one cell, thick - 1 for points) at alpha 0.3
+          // per unit distance.
+          auto img = RenderChecked(scene, label);
+          const double L = thick == 1 ? 1.0 : thick - 1.0;
+          const double exact = 1.0 - std::pow(0.7, L);
+          std::cout << label << ": centre alpha " << Pixel(img, 24, 24, 3) << ", exact " << exact
+                    << ", error " << std::abs(Pixel(img, 24, 24, 3) - exact) << "\n";
+          // Measured at most 4.8e-8 (slice2d, one cell; slice3d 1.2e-8): the float rounding
+          // of 0.3 and 0.51; 3.1x.
+          EXPECT_NEAR(Pixel(img, 24, 24, 3), exact, lamina_test::Bound(1.5e-7, 2e-3)) << label;
         }
       }
     }
@@ -613,71 +602,64 @@ TEST(Stress, ExtremeCamerasAndWindows)
 //==============================================================================
 // Slices per voxel from 0.01 to 16 (thousands of slices), opacity near 0 and exactly 1: against
 // the reference. 23: the same frame rendered again is bit-identical.
-TEST(Stress, RatesOpacitiesAndRepeatability)
+TEST_P(StressMode, RatesOpacitiesAndRepeatability)
 {
-  for (int mode : Modes)
+  ShowBlob(scene, 129, 0.05);
+  for (double spv : { 0.01, 0.1, 16.0 })
   {
-    const std::string m = ModeName(mode);
-    Scene scene(48, 48);
-    ASSERT_TRUE(scene.Window);
-    scene.Mapper->SetSlicingMode(mode);
-    ShowBlob(scene, 129, 0.05);
-    for (double spv : { 0.01, 0.1, 16.0 })
+    scene.Mapper->SetSlicesPerVoxel(spv);
+    // 0.01 per voxel: two to five slices for 129 planes, each standing for a slab of 100
+    // voxels sampled once (first order): a coarse but finite picture; measured 0.070
+    // (slice3d) and 0.168 (slice2d), the old 0.2 kept (2.9x, 1.2x: first order, where
+    // another machine's slice positions move the picture most). 0.1 per voxel: measured
+    // 6.3e-4 (slice3d, 3.2x) and 9.0e-4 (slice2d, 2.8x); 16 per voxel (thousands of slices in
+    // float): 9.8e-6 in both modes, 3.1x.
+    double bound = lamina_test::Bound(3e-5, 2e-3);
+    if (spv < 1.0)
     {
-      scene.Mapper->SetSlicesPerVoxel(spv);
-      // 0.01 per voxel: two to five slices for 129 planes, each standing for a slab of 100
-      // voxels sampled once (first order): a coarse but finite picture; measured 0.070
-      // (slice3d) and 0.168 (slice2d), the old 0.2 kept (2.9x, 1.2x: first order, where
-      // another machine's slice positions move the picture most). 0.1 per voxel: measured
-      // 6.3e-4 (slice3d, 3.2x) and 9.0e-4 (slice2d, 2.8x); 16 per voxel (thousands of slices in
-      // float): 9.8e-6 in both modes, 3.1x.
-      double bound = lamina_test::Bound(3e-5, 2e-3);
-      if (spv < 1.0)
-      {
-        bound = spv < 0.05 ? 0.2 : ModeBound(mode, 2e-3, 2.5e-3, 1e-2);
-      }
-      AgainstReference(scene, m + " " + std::to_string(spv) + " slices per voxel", bound);
-      std::cout << "  slices drawn " << scene.Stats()->GetSlicesDrawn() << "\n";
+      bound = spv < 0.05 ? 0.2 : ModeBound(mode, 2e-3, 2.5e-3, 1e-2);
     }
-    scene.Mapper->SetSlicesPerVoxel(1.0);
-    scene.SetInput(TypedBlob(VTK_FLOAT, 17, 0.0, 1.0));
-    LookAtImage(scene, false);
-    for (double alpha : { 1e-6, 1.0 })
+    AgainstReference(scene, m + " " + std::to_string(spv) + " slices per voxel", bound);
+    std::cout << "  slices drawn " << scene.Stats()->GetSlicesDrawn() << "\n";
+  }
+  scene.Mapper->SetSlicesPerVoxel(1.0);
+  scene.SetInput(TypedBlob(VTK_FLOAT, 17, 0.0, 1.0));
+  LookAtImage(scene, false);
+  for (double alpha : { 1e-6, 1.0 })
+  {
+    RampTF(scene, 0.0, 1.0, alpha);
+    scene.Opacity->RemoveAllPoints();
+    scene.Opacity->AddPoint(0.0, alpha);
+    scene.Opacity->AddPoint(1.0, alpha);
+    const std::string label = m + " opacity " + std::to_string(alpha);
+    if (alpha < 1.0)
     {
-      RampTF(scene, 0.0, 1.0, alpha);
-      scene.Opacity->RemoveAllPoints();
-      scene.Opacity->AddPoint(0.0, alpha);
-      scene.Opacity->AddPoint(1.0, alpha);
-      const std::string label = m + " opacity " + std::to_string(alpha);
-      if (alpha < 1.0)
-      {
-        // Opacity 1e-6: the whole picture is about 2e-5, so an RMSE bound on its own would
-        // pass an empty one. Measured RMSE 3.9e-9 (slice3d, 3.1x) and 1.08e-8 (slice2d, 2.8x);
-        // and the picture must be there (FaintPictureIsThere).
-        vtkSmartPointer<vtkImageData> image, ref;
-        AgainstReference(scene, label, ModeBound(mode, 1.2e-8, 3e-8, 2e-3), &image, &ref);
-        FaintPictureIsThere(image, ref, mode, label);
-      }
-      else
-      {
-        // Opacity 1: the ray is opaque at its entry; a slab's one sample lies up to half a slab
-        // inside, so the colour there differs from the entry's by the colour gradient (5e-3).
-        // Measured 3.13e-3 (slice3d: the old 5e-3 kept, 1.6x) and 1.38e-3 (slice2d, 2.5x).
-        AgainstReference(scene, label, ModeBound(mode, 5e-3, 3.5e-3, 5e-3));
-      }
+      // Opacity 1e-6: the whole picture is about 2e-5, so an RMSE bound on its own would
+      // pass an empty one. Measured RMSE 3.9e-9 (slice3d, 3.1x) and 1.08e-8 (slice2d, 2.8x);
+      // and the picture must be there (FaintPictureIsThere).
+      vtkSmartPointer<vtkImageData> image, ref;
+      AgainstReference(scene, label, ModeBound(mode, 1.2e-8, 3e-8, 2e-3), &image, &ref);
+      FaintPictureIsThere(image, ref, mode, label);
     }
-    RampTF(scene, 0.0, 1.0);
-    // The first of the repeated frames is the reference's picture (bit-identical frames of
-    // nothing would pass otherwise): measured 2.5e-4 (slice3d, 3.2x) and 7.8e-4 (slice2d, 2.5x).
-    vtkSmartPointer<vtkImageData> first;
-    AgainstReference(scene, m + " repeat", ModeBound(mode, 8e-4, 2e-3, 2e-3), &first);
-    for (int r = 0; r < 4; ++r)
+    else
     {
-      auto again = RenderChecked(scene, m + " repeat");
-      vtkNew<vtkLaminaImageCompare> cmp;
-      ASSERT_TRUE(cmp->Compare(first, again));
-      EXPECT_EQ(cmp->GetMaxAbsError(), 0.0) << m << ": render " << r + 2 << " differs";
+      // Opacity 1: the ray is opaque at its entry; a slab's one sample lies up to half a slab
+      // inside, so the colour there differs from the entry's by the colour gradient (5e-3).
+      // Measured 3.13e-3 (slice3d: the old 5e-3 kept, 1.6x) and 1.38e-3 (slice2d, 2.5x).
+      AgainstReference(scene, label, ModeBound(mode, 5e-3, 3.5e-3, 5e-3));
     }
+  }
+  RampTF(scene, 0.0, 1.0);
+  // The first of the repeated frames is the reference's picture (bit-identical frames of
+  // nothing would pass otherwise): measured 2.5e-4 (slice3d, 3.2x) and 7.8e-4 (slice2d, 2.5x).
+  vtkSmartPointer<vtkImageData> first;
+  AgainstReference(scene, m + " repeat", ModeBound(mode, 8e-4, 2e-3, 2e-3), &first);
+  for (int r = 0; r < 4; ++r)
+  {
+    auto again = RenderChecked(scene, m + " repeat");
+    vtkNew<vtkLaminaImageCompare> cmp;
+    ASSERT_TRUE(cmp->Compare(first, again));
+    EXPECT_EQ(cmp->GetMaxAbsError(), 0.0) << m << ": render " << r + 2 << " differs";
   }
 }
 
@@ -733,88 +715,80 @@ TEST(Stress, NoLeakedGLObjects)
 // GL_MAX_3D_TEXTURE_SIZE (and the stacks' GL_MAX_ARRAY_TEXTURE_LAYERS), still render, in both
 // modes bricked (3D bricks, or per-brick stacks of 2D arrays): the image is the unbricked one,
 // close to the reference, and nothing is reported; with the limit lifted, one brick again.
-TEST(Stress, ResourceLimitsBrick)
+TEST_P(StressMode, ResourceLimitsBrick)
 {
-  for (int mode : Modes)
+  ShowBlob(scene, 65, 0.05); // 1.1 MB of float texels
+  auto whole = scene.RenderCopy();
+  ASSERT_EQ(scene.Stats()->GetNumberOfBricks(), 1);
+  scene.Mapper->SetMaxMemoryInBytes(300000);
   {
-    const std::string m = ModeName(mode);
-    Scene scene(48, 48);
-    ASSERT_TRUE(scene.Window);
-    scene.Mapper->SetSlicingMode(mode);
-    ShowBlob(scene, 65, 0.05); // 1.1 MB of float texels
-    auto whole = scene.RenderCopy();
-    ASSERT_EQ(scene.Stats()->GetNumberOfBricks(), 1);
-    scene.Mapper->SetMaxMemoryInBytes(300000);
+    lamina_test::CaptureVTKOutput output;
+    // Measured 1.43e-5 (slice3d, 2.8x) and 4.8e-5 (slice2d, 3.1x), bricked or not (below).
+    AgainstReference(scene, m + " above MaxMemoryInBytes", ModeBound(mode, 4e-5, 1.5e-4, 2e-3));
     {
-      lamina_test::CaptureVTKOutput output;
-      // Measured 1.43e-5 (slice3d, 2.8x) and 4.8e-5 (slice2d, 3.1x), bricked or not (below).
-      AgainstReference(scene, m + " above MaxMemoryInBytes", ModeBound(mode, 4e-5, 1.5e-4, 2e-3));
-      {
-        EXPECT_EQ(output.Text(), "");
-        EXPECT_GT(scene.Stats()->GetNumberOfBricks(), 4);
-        EXPECT_GT(scene.Stats()->GetBricksEvicted(), 0); // the cache swapped within the frame
-        vtkNew<vtkLaminaImageCompare> cmp;
-        ASSERT_TRUE(cmp->Compare(scene.Mapper->GetFloatResult(), whole));
-        std::cout << "  " << scene.Stats()->GetNumberOfBricks() << " bricks, "
-                  << scene.Stats()->GetBricksEvicted() << " evicted: against the unbricked "
-                  << "image RMSE " << cmp->GetRMSE() << ", max " << cmp->GetMaxAbsError() << "\n";
-        // Measured max 4.8e-7 (slice3d) and 6.3e-7 (slice2d): the bricks' ghost texels
-        // interpolate as the whole texture does, up to float rounding at brick faces; 3.2x.
-        EXPECT_LE(cmp->GetMaxAbsError(), lamina_test::Bound(2e-6, 1e-4));
-      }
-    }
-    EXPECT_LE(scene.Stats()->GetVolumeTextureBytes(), 300000);
-    {
-      lamina_test::CaptureVTKOutput output;
-      RenderChecked(scene, m + " again");
       EXPECT_EQ(output.Text(), "");
+      EXPECT_GT(scene.Stats()->GetNumberOfBricks(), 4);
+      EXPECT_GT(scene.Stats()->GetBricksEvicted(), 0); // the cache swapped within the frame
+      vtkNew<vtkLaminaImageCompare> cmp;
+      ASSERT_TRUE(cmp->Compare(scene.Mapper->GetFloatResult(), whole));
+      std::cout << "  " << scene.Stats()->GetNumberOfBricks() << " bricks, "
+                << scene.Stats()->GetBricksEvicted() << " evicted: against the unbricked "
+                << "image RMSE " << cmp->GetRMSE() << ", max " << cmp->GetMaxAbsError() << "\n";
+      // Measured max 4.8e-7 (slice3d) and 6.3e-7 (slice2d): the bricks' ghost texels
+      // interpolate as the whole texture does, up to float rounding at brick faces; 3.2x.
+      EXPECT_LE(cmp->GetMaxAbsError(), lamina_test::Bound(2e-6, 1e-4));
     }
+  }
+  EXPECT_LE(scene.Stats()->GetVolumeTextureBytes(), 300000);
+  {
+    lamina_test::CaptureVTKOutput output;
+    RenderChecked(scene, m + " again");
+    EXPECT_EQ(output.Text(), "");
+  }
+  scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
+  {
+    lamina_test::CaptureVTKOutput output;
+    // Measured as above: 1.43e-5 (slice3d, 2.8x), 4.8e-5 (slice2d, 3.1x).
+    AgainstReference(scene, m + " the limit lifted", ModeBound(mode, 4e-5, 1.5e-4, 2e-3));
+    EXPECT_EQ(output.Text(), "");
+    EXPECT_EQ(scene.Stats()->GetNumberOfBricks(), 1);
+  }
+  // A budget too small for even one brick is refused, drawing nothing.
+  {
+    scene.Mapper->SetMaxMemoryInBytes(1000);
+    lamina_test::CaptureVTKOutput output;
+    scene.Render();
+    EXPECT_FALSE(scene.Stats()->GetRendered());
+    EXPECT_NE(output.Text().find("cannot hold even one brick"), std::string::npos) << output.Text();
     scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
-    {
-      lamina_test::CaptureVTKOutput output;
-      // Measured as above: 1.43e-5 (slice3d, 2.8x), 4.8e-5 (slice2d, 3.1x).
-      AgainstReference(scene, m + " the limit lifted", ModeBound(mode, 4e-5, 1.5e-4, 2e-3));
-      EXPECT_EQ(output.Text(), "");
-      EXPECT_EQ(scene.Stats()->GetNumberOfBricks(), 1);
-    }
-    // A budget too small for even one brick is refused, drawing nothing.
-    {
-      scene.Mapper->SetMaxMemoryInBytes(1000);
-      lamina_test::CaptureVTKOutput output;
-      scene.Render();
-      EXPECT_FALSE(scene.Stats()->GetRendered());
-      EXPECT_NE(output.Text().find("cannot hold even one brick"), std::string::npos)
-        << output.Text();
-      scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
-    }
-    // Longer than any texture dimension llvmpipe (and most GPUs) allows for 3D textures and
-    // array layers: GL_MAX_3D_TEXTURE_SIZE + 1 points along x.
-    scene.Window->MakeCurrent();
-    GLint max3D = 0, maxLayers = 0;
-    glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3D);
-    glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
-    const int n = std::max(max3D, maxLayers) + 1;
-    auto longVolume = vtkSmartPointer<vtkImageData>::New();
-    longVolume->SetDimensions(n, 4, 4);
-    longVolume->SetSpacing(64.0 / n, 1.0, 1.0);
-    vtkNew<vtkFloatArray> a;
-    a->SetName("ramp");
-    a->SetNumberOfTuples(longVolume->GetNumberOfPoints());
-    for (vtkIdType t = 0; t < a->GetNumberOfTuples(); ++t)
-    {
-      a->SetValue(t, static_cast<float>((t % n) / (n - 1.0)));
-    }
-    longVolume->GetPointData()->SetScalars(a);
-    scene.SetInput(longVolume);
-    LookAtImage(scene, false);
-    {
-      lamina_test::CaptureVTKOutput output;
-      // Measured (2049 points on llvmpipe) 6.3e-7 (slice3d) and 6.2e-7 (slice2d): a smooth
-      // ramp seen through 4 x 4 points; 3.2x.
-      AgainstReference(
-        scene, m + " " + std::to_string(n) + " points long", lamina_test::Bound(2e-6, 2e-3));
-      EXPECT_EQ(output.Text(), "");
-      EXPECT_GE(scene.Stats()->GetNumberOfBricks(), 2);
-    }
+  }
+  // Longer than any texture dimension llvmpipe (and most GPUs) allows for 3D textures and
+  // array layers: GL_MAX_3D_TEXTURE_SIZE + 1 points along x.
+  scene.Window->MakeCurrent();
+  GLint max3D = 0, maxLayers = 0;
+  glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3D);
+  glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
+  const int n = std::max(max3D, maxLayers) + 1;
+  auto longVolume = vtkSmartPointer<vtkImageData>::New();
+  longVolume->SetDimensions(n, 4, 4);
+  longVolume->SetSpacing(64.0 / n, 1.0, 1.0);
+  vtkNew<vtkFloatArray> a;
+  a->SetName("ramp");
+  a->SetNumberOfTuples(longVolume->GetNumberOfPoints());
+  for (vtkIdType t = 0; t < a->GetNumberOfTuples(); ++t)
+  {
+    a->SetValue(t, static_cast<float>((t % n) / (n - 1.0)));
+  }
+  longVolume->GetPointData()->SetScalars(a);
+  scene.SetInput(longVolume);
+  LookAtImage(scene, false);
+  {
+    lamina_test::CaptureVTKOutput output;
+    // Measured (2049 points on llvmpipe) 6.3e-7 (slice3d) and 6.2e-7 (slice2d): a smooth
+    // ramp seen through 4 x 4 points; 3.2x.
+    AgainstReference(
+      scene, m + " " + std::to_string(n) + " points long", lamina_test::Bound(2e-6, 2e-3));
+    EXPECT_EQ(output.Text(), "");
+    EXPECT_GE(scene.Stats()->GetNumberOfBricks(), 2);
   }
 }
