@@ -48,8 +48,8 @@ namespace
 constexpr double kByteToFloat = 1e-7;
 
 template <class ArrayT>
-vtkSmartPointer<vtkImageData> MakeImage(int w, int h, int nc,
-                                        const std::function<double(int, int, int)>& value)
+vtkSmartPointer<vtkImageData> MakeImage(
+  int w, int h, int nc, const std::function<double(int, int, int)>& value)
 {
   vtkNew<ArrayT> a;
   a->SetNumberOfComponents(nc);
@@ -135,8 +135,8 @@ using lamina_test::ErrorObserver;
 std::vector<unsigned char> ReadBytes(const std::string& path)
 {
   std::ifstream in(path, std::ios::binary);
-  return std::vector<unsigned char>((std::istreambuf_iterator<char>(in)),
-                                    std::istreambuf_iterator<char>());
+  return std::vector<unsigned char>(
+    (std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 // The PNG header as stored: width, height, bit depth, colour type (0 gray, 2 RGB, 4 gray+alpha,
@@ -153,7 +153,7 @@ PNGHeader ReadPNGHeader(const std::string& path)
   PNGHeader h;
   static const unsigned char signature[8] = { 137, 80, 78, 71, 13, 10, 26, 10 };
   if (b.size() < 33 || !std::equal(signature, signature + 8, b.begin()) ||
-      std::string(b.begin() + 12, b.begin() + 16) != "IHDR")
+    std::string(b.begin() + 12, b.begin() + 16) != "IHDR")
   {
     return h;
   }
@@ -238,19 +238,26 @@ bool ReadRaw(const std::string& path, OIIO::TypeDesc type, void* data, OIIO::Ima
   return in->close();
 }
 #endif
+
+// The float round trips: a 37 x 23 RGBA image of FloatPattern (its scalars `src`) and the
+// reader/writer.
+class FloatImageIO : public ::testing::Test
+{
+protected:
+  const int w = 37, h = 23;
+  vtkSmartPointer<vtkImageData> image = MakeImage<vtkFloatArray>(
+    w, h, 4, [&](int x, int y, int c) { return FloatPattern(w, h, x, y, c); });
+  vtkDataArray* src = image->GetPointData()->GetScalars();
+  vtkNew<vtkLaminaImageIO> io;
+};
 } // namespace
 
 //------------------------------------------------------------------------------
 // 1. Round trips.
-TEST(ImageIO, FloatRoundTripExactThroughEXRAndTIFF)
+TEST_F(FloatImageIO, FloatRoundTripExactThroughEXRAndTIFF)
 {
-  const int w = 37, h = 23;
-  auto image = MakeImage<vtkFloatArray>(
-    w, h, 4, [&](int x, int y, int c) { return FloatPattern(w, h, x, y, c); });
-  vtkDataArray* src = image->GetPointData()->GetScalars();
-  vtkNew<vtkLaminaImageIO> io;
   for (const char* name :
-       { "TestImageIO_rgba.exr", "TestImageIO_rgba.tif", "TestImageIO_rgba.tiff" })
+    { "TestImageIO_rgba.exr", "TestImageIO_rgba.tif", "TestImageIO_rgba.tiff" })
   {
     SCOPED_TRACE(name);
     const std::string path = Out(name);
@@ -297,7 +304,7 @@ TEST(ImageIO, FloatRoundTripExactThroughEXRAndTIFF)
         for (int c = 0; c < 4; ++c)
         {
           EXPECT_EQ(raw[(static_cast<size_t>(fy) * w + x) * 4 + c],
-                    static_cast<float>(FloatPattern(w, h, x, y, c)));
+            static_cast<float>(FloatPattern(w, h, x, y, c)));
         }
       }
     }
@@ -305,13 +312,8 @@ TEST(ImageIO, FloatRoundTripExactThroughEXRAndTIFF)
   }
 }
 
-TEST(ImageIO, FloatToPNGIsRGBRoundedTo8Bits)
+TEST_F(FloatImageIO, FloatToPNGIsRGBRoundedTo8Bits)
 {
-  const int w = 37, h = 23;
-  auto image = MakeImage<vtkFloatArray>(
-    w, h, 4, [&](int x, int y, int c) { return FloatPattern(w, h, x, y, c); });
-  vtkDataArray* src = image->GetPointData()->GetScalars();
-  vtkNew<vtkLaminaImageIO> io;
   const std::string path = Out("TestImageIO_rgba.png");
   Remove(path);
   ASSERT_TRUE(io->WriteImage(image, path.c_str())) << io->GetLastErrorMessage();
@@ -330,7 +332,7 @@ TEST(ImageIO, FloatToPNGIsRGBRoundedTo8Bits)
       const double k = std::round(std::min(1.0, std::max(0.0, v)) * 255.0);
       const double got = dst->GetComponent(i, c);
       if ((std::round(got * 255.0) != k || std::fabs(got - k / 255.0) > kByteToFloat) &&
-          mismatches++ < 5)
+        mismatches++ < 5)
       {
         ADD_FAILURE() << "pixel " << i % w << "," << i / w << " channel " << c << ": wrote " << v
                       << ", expected " << k << "/255, read " << got;
@@ -354,8 +356,7 @@ TEST(ImageIO, UnsignedCharThroughPNGExactlyAndUpright)
 {
   const int w = 37, h = 23;
   // Distinct in each channel along its axis, and asymmetric: R encodes x, G encodes the VTK row.
-  auto rgb = MakeImage<vtkUnsignedCharArray>(
-    w, h, 3,
+  auto rgb = MakeImage<vtkUnsignedCharArray>(w, h, 3,
     [](int x, int y, int c)
     { return c == 0 ? 6 * x : (c == 1 ? 11 * y : (x * 7 + y * 13) % 256); });
   auto gray =
@@ -383,7 +384,7 @@ TEST(ImageIO, UnsignedCharThroughPNGExactlyAndUpright)
         const double k = src->GetComponent(i, c);
         const double got = dst->GetComponent(i, c);
         if ((std::round(got * 255.0) != k || std::fabs(got - k / 255.0) > kByteToFloat) &&
-            mismatches++ < 5)
+          mismatches++ < 5)
         {
           ADD_FAILURE() << "pixel " << i % w << "," << i / w << " channel " << c << ": wrote " << k
                         << ", read " << got * 255.0 << "/255";
@@ -412,7 +413,7 @@ TEST(ImageIO, UnsignedCharThroughPNGExactlyAndUpright)
           {
             const vtkIdType vtkIndex = static_cast<vtkIdType>(h - 1 - fy) * w + x;
             if (raw[(static_cast<size_t>(fy) * w + x) * nc + c] != src->GetComponent(vtkIndex, c) &&
-                wrong++ < 5)
+              wrong++ < 5)
             {
               ADD_FAILURE() << what << ": file row " << fy << " x " << x << " channel " << c;
             }
@@ -503,7 +504,7 @@ TEST(ImageIO, WriteErrorsLeaveNoFile)
   if (Exists("/dev/full"))
   {
     for (const char* name :
-         { "TestImageIO_full.png", "TestImageIO_full.exr", "TestImageIO_full.tif" })
+      { "TestImageIO_full.png", "TestImageIO_full.exr", "TestImageIO_full.tif" })
     {
       SCOPED_TRACE(name);
       const std::string path = Out(name);
@@ -637,8 +638,7 @@ TEST(ImageCompare, ClosedFormMetrics)
 
   // 2×2 RGBA: the largest difference in channel 2 of pixel (1, 0), alpha differs elsewhere.
   auto a = MakeImage<vtkFloatArray>(2, 2, 4, [](int, int, int) { return 0.5; });
-  auto b = MakeImage<vtkFloatArray>(
-    2, 2, 4,
+  auto b = MakeImage<vtkFloatArray>(2, 2, 4,
     [](int x, int y, int c)
     {
       if (x == 1 && y == 0 && c == 2)
@@ -728,8 +728,8 @@ TEST(ImageCompare, IdenticalAndNonFinite)
   {
     for (bool inTest : { true, false })
     {
-      SCOPED_TRACE("NaN at value " + std::to_string(where) +
-                   (inTest ? " of test" : " of reference"));
+      SCOPED_TRACE(
+        "NaN at value " + std::to_string(where) + (inTest ? " of test" : " of reference"));
       auto b = MakeImage<vtkFloatArray>(
         4, 3, 4, [](int x, int y, int c) { return 0.1 * x + 0.2 * y + 0.05 * c; });
       b->GetPointData()->GetScalars()->SetComponent(where / 4, where % 4, std::nan(""));
@@ -759,10 +759,10 @@ TEST(ImageCompare, IdenticalAndNonFinite)
       4, 3, 4, [](int x, int y, int c) { return 0.1 * x + 0.2 * y + 0.05 * c; });
     auto q = MakeImage<vtkFloatArray>(
       4, 3, 4, [](int x, int y, int c) { return 0.1 * x + 0.2 * y + 0.05 * c; });
-    p->GetPointData()->GetScalars()->SetComponent(where / 4, where % 4,
-                                                  std::numeric_limits<double>::infinity());
-    q->GetPointData()->GetScalars()->SetComponent(where / 4, where % 4,
-                                                  std::numeric_limits<double>::infinity());
+    p->GetPointData()->GetScalars()->SetComponent(
+      where / 4, where % 4, std::numeric_limits<double>::infinity());
+    q->GetPointData()->GetScalars()->SetComponent(
+      where / 4, where % 4, std::numeric_limits<double>::infinity());
     ASSERT_TRUE(cmp->Compare(p, q));
     EXPECT_FALSE(std::isnan(cmp->GetMaxAbsError())) << cmp->GetMaxAbsError();
     EXPECT_FALSE(std::isnan(cmp->GetRMSE())) << cmp->GetRMSE();

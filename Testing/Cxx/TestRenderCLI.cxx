@@ -379,14 +379,20 @@ std::string RampBytes()
 const char* const RampFloat32 = "12 x 5 x 4 points x 1 component x 4 bytes (Float32) = 960 bytes";
 const char* const RampFloat = "12 x 5 x 4 points x 1 component x 4 bytes (float) = 960 bytes";
 const char* const RampValues = "12 x 5 x 4 values x 1 component x 4 bytes (float) = 960 bytes";
+
+// The hostile-file tests: their files are named from `base`, cli-hostile in the output folder.
+class HostileFile : public ::testing::Test
+{
+protected:
+  const std::string base = lamina_test::OutputPath("cli-hostile");
+};
 }
 
 // Headers promising more data than the file holds (MetaIO read garbage, the XML and legacy
 // readers half-filled arrays, all exiting 0) or more than memory holds (std::bad_alloc, exit
 // 134): refused before the reader allocates, with the promise and what the file holds.
-TEST(RenderCLI, TruncatedOrOversizedMetaImageIsRefused)
+TEST_F(HostileFile, TruncatedOrOversizedMetaImageIsRefused)
 {
-  const std::string base = lamina_test::OutputPath("cli-hostile");
   // 64^3 floats promised, 1,000 bytes there; 3000^3 and 100000^3 bytes, 100 there.
   WriteText(
     base + "-64.mha", MetaImageHeader("64 64 64", "MET_FLOAT", false) + std::string(1000, 'x'));
@@ -439,9 +445,8 @@ TEST(RenderCLI, TruncatedOrOversizedMetaImageIsRefused)
       "its data file '" + base + "-detached.raw' holds 100 bytes" });
 }
 
-TEST(RenderCLI, TruncatedXMLImageDataIsRefused)
+TEST_F(HostileFile, TruncatedXMLImageDataIsRefused)
 {
-  const std::string base = lamina_test::OutputPath("cli-hostile");
   // Appended raw data, uncompressed (VTK's reader read half an array, silently) and compressed.
   for (const bool compressed : { false, true })
   {
@@ -500,9 +505,8 @@ TEST(RenderCLI, TruncatedXMLImageDataIsRefused)
   ExpectRefused(base + "-inline-short.vti", { RampFloat32, "base64 characters in its element" });
 }
 
-TEST(RenderCLI, TruncatedNIfTIIsRefused)
+TEST_F(HostileFile, TruncatedNIfTIIsRefused)
 {
-  const std::string base = lamina_test::OutputPath("cli-hostile");
   vtkNew<vtkNIFTIImageWriter> w;
   w->SetInputData(MakeRamp());
   w->SetFileName((base + ".nii").c_str());
@@ -529,9 +533,8 @@ TEST(RenderCLI, TruncatedNIfTIIsRefused)
   ExpectRefused(base + "-datatype.nii", { "datatype -13365 is not one VTK's reader knows" });
 }
 
-TEST(RenderCLI, TruncatedNrrdIsRefused)
+TEST_F(HostileFile, TruncatedNrrdIsRefused)
 {
-  const std::string base = lamina_test::OutputPath("cli-hostile");
   const std::string header =
     "NRRD0004\ntype: float\ndimension: 3\nsizes: 12 5 4\nendian: little\nencoding: raw\n";
   const std::string bytes = RampBytes();
@@ -550,9 +553,8 @@ TEST(RenderCLI, TruncatedNrrdIsRefused)
     { RampValues, "its data file '" + base + "-detached.raw' holds 100 bytes" });
 }
 
-TEST(RenderCLI, TruncatedLegacyVTKIsRefused)
+TEST_F(HostileFile, TruncatedLegacyVTKIsRefused)
 {
-  const std::string base = lamina_test::OutputPath("cli-hostile");
   vtkNew<vtkStructuredPointsWriter> w;
   w->SetInputData(MakeRamp());
   w->SetFileName((base + ".vtk").c_str());
