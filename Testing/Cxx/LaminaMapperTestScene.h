@@ -9,6 +9,7 @@
 #endif
 
 #include "LaminaTestUtilities.h"
+#include "LaminaVolumePipeline.h"
 #include "LaminaVolumes.h"
 #include "vtkHeadlessRenderWindowFactory.h"
 #include "vtkLaminaImageCompare.h"
@@ -192,15 +193,8 @@ inline vtkSmartPointer<vtkImageData> RenderedReference(Integrator* ref)
 }
 
 // One window, renderer and volume with the slice mapper keeping its float result.
-struct Scene
+struct Scene : lamina_test::VolumePipeline
 {
-  vtkSmartPointer<vtkRenderWindow> Window;
-  vtkNew<vtkRenderer> Renderer;
-  vtkNew<vtkVolume> Volume;
-  vtkNew<vtkTextureSliceVolumeMapper> Mapper;
-  vtkNew<vtkVolumeProperty> Property;
-  vtkNew<vtkColorTransferFunction> Color;
-  vtkNew<vtkPiecewiseFunction> Opacity;
   vtkSmartPointer<vtkImageData> Image;
   int W, H;
 
@@ -220,13 +214,9 @@ struct Scene
     this->Renderer->SetBackground(0.0, 0.0, 0.0);
     this->Renderer->SetBackgroundAlpha(0.0);
     this->Mapper->KeepFloatResultOn();
-    this->Property->SetColor(this->Color);
-    this->Property->SetScalarOpacity(this->Opacity);
     this->Property->SetInterpolationTypeToLinear();
     this->Property->SetScalarOpacityUnitDistance(1.0);
-    this->Volume->SetMapper(this->Mapper);
-    this->Volume->SetProperty(this->Property);
-    this->Renderer->AddVolume(this->Volume);
+    this->Connect();
   }
 
   void SetInput(vtkImageData* image)

@@ -5,7 +5,8 @@ add_executable(lamina-fuzz-volume FuzzVolume.cxx
   "${PROJECT_SOURCE_DIR}/Examples/Render/LaminaVolumeChecks.cxx"
   "${PROJECT_SOURCE_DIR}/Examples/Render/LaminaVolumeHeaders.cxx"
   "${PROJECT_SOURCE_DIR}/Examples/Render/LaminaVolumeXML.cxx")
-target_include_directories(lamina-fuzz-volume PRIVATE "${PROJECT_SOURCE_DIR}/Examples/Render")
+target_include_directories(lamina-fuzz-volume PRIVATE "${PROJECT_SOURCE_DIR}/Examples/Render"
+  "${PROJECT_SOURCE_DIR}/Testing/Cxx")
 target_link_libraries(lamina-fuzz-volume PRIVATE Lamina::VolumeSlicing nlohmann_json::nlohmann_json
   VTK::CommonCore VTK::IOImage VTK::IOXML VTK::IOXMLParser VTK::IOLegacy VTK::ImagingSources
   VTK::zlib VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::RenderingVolume)

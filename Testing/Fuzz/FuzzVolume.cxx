@@ -10,6 +10,7 @@
 // for a bounded time in CI on the seed corpus in Testing/Fuzz/corpus.
 #include "LaminaScene.h"
 #include "LaminaVolumeChecks.h"
+#include "LaminaVolumePipeline.h"
 #include "vtkHeadlessRenderWindowFactory.h"
 #include "vtkScalarTextureEncoder.h"
 #include "vtkTextureSliceVolumeMapper.h"
@@ -62,15 +63,8 @@ struct Reader
   }
 };
 
-struct Fixture
+struct Fixture : lamina_test::VolumePipeline
 {
-  vtkSmartPointer<vtkRenderWindow> Window;
-  vtkNew<vtkRenderer> Renderer;
-  vtkNew<vtkVolume> Volume;
-  vtkNew<vtkTextureSliceVolumeMapper> Mapper;
-  vtkNew<vtkVolumeProperty> Property;
-  vtkNew<vtkColorTransferFunction> Color;
-  vtkNew<vtkPiecewiseFunction> Opacity;
   Fixture()
   {
     vtkObject::GlobalWarningDisplayOff(); // bad input is reported: silence the reports
@@ -82,11 +76,7 @@ struct Fixture
     this->Color->AddRGBPoint(1.0, 0.2, 0.5, 1.0);
     this->Opacity->AddPoint(0.0, 0.0);
     this->Opacity->AddPoint(1.0, 0.5);
-    this->Property->SetColor(this->Color);
-    this->Property->SetScalarOpacity(this->Opacity);
-    this->Volume->SetMapper(this->Mapper);
-    this->Volume->SetProperty(this->Property);
-    this->Renderer->AddVolume(this->Volume);
+    this->Connect();
   }
 };
 
