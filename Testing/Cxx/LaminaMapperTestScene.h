@@ -654,6 +654,19 @@ private:
 };
 const auto* const KeepDisplay = ::testing::AddGlobalTestEnvironment(new KeepDisplayOpen);
 
+// The scene rendered (asserting a frame was drawn) and compared with the reference integrator's
+// picture of it; prints "label: rmse R max M" and returns the RMSE in `rmse`.
+inline void RenderAgainstReference(Scene& scene, const std::string& label, double& rmse)
+{
+  vtkImageData* image = scene.Render();
+  ASSERT_TRUE(scene.Stats()->GetRendered());
+  auto ref = scene.Reference();
+  vtkNew<vtkLaminaImageCompare> cmp;
+  ASSERT_TRUE(cmp->Compare(image, ref));
+  rmse = cmp->GetRMSE();
+  std::cout << label << ": rmse " << rmse << " max " << cmp->GetMaxAbsError() << "\n";
+}
+
 // What CompareWithReference measured on llvmpipe for one view: the RMSE over the pixels at least
 // 2 inside the reference's silhouette, and over its silhouette band (2 pixels either side of the
 // edge, where a ray's chord is shorter than a slab and the slices' placement, not the

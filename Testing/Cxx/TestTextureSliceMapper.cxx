@@ -877,14 +877,11 @@ TEST(TextureSliceMapper, MultiComponentMatchesTheReference)
   for (double spv : { 1.0, 4.0 })
   {
     scene.Mapper->SetSlicesPerVoxel(spv);
-    vtkImageData* image = scene.Render();
-    ASSERT_TRUE(scene.Stats()->GetRendered());
-    auto ref = scene.Reference();
-    vtkNew<vtkLaminaImageCompare> cmp;
-    ASSERT_TRUE(cmp->Compare(image, ref));
-    rmse.push_back(cmp->GetRMSE());
-    std::cout << "independent two components, " << spv << " slices per voxel: rmse "
-              << cmp->GetRMSE() << " max " << cmp->GetMaxAbsError() << "\n";
+    std::ostringstream label;
+    label << "independent two components, " << spv << " slices per voxel";
+    double r = 0.0;
+    ASSERT_NO_FATAL_FAILURE(RenderAgainstReference(scene, label.str(), r));
+    rmse.push_back(r);
   }
   // VTK's per-sample mix converges to its limit at first order (see IndependentComponents):
   // measured 1.789e-3 at 1 and 4.487e-4 at 4 slices per voxel on llvmpipe (1.1x each there; the
@@ -900,16 +897,12 @@ TEST(TextureSliceMapper, MultiComponentMatchesTheReference)
   scene.Opacity->AddPoint(0.0, 0.0);
   scene.Opacity->AddPoint(255.0, 0.3);
   scene.Mapper->SetSlicesPerVoxel(2.0);
-  vtkImageData* image = scene.Render();
-  ASSERT_TRUE(scene.Stats()->GetRendered());
-  auto ref = scene.Reference();
-  vtkNew<vtkLaminaImageCompare> cmp;
-  ASSERT_TRUE(cmp->Compare(image, ref));
-  std::cout << "dependent RGBA, 2 slices per voxel: rmse " << cmp->GetRMSE() << " max "
-            << cmp->GetMaxAbsError() << "\n";
+  double rgbaRmse = 0.0;
+  ASSERT_NO_FATAL_FAILURE(
+    RenderAgainstReference(scene, "dependent RGBA, 2 slices per voxel", rgbaRmse));
   // Measured 4.358e-4 on llvmpipe (1.1x); elsewhere the bound for one component at 2
   // slices per voxel.
-  EXPECT_LT(cmp->GetRMSE(), lamina_test::Bound(1.1 * 4.358e-4, 2e-3));
+  EXPECT_LT(rgbaRmse, lamina_test::Bound(1.1 * 4.358e-4, 2e-3));
 }
 
 // Cell data: values at cell centres, the volume spanning the point bounds; nearest takes the
@@ -956,18 +949,13 @@ TEST(TextureSliceMapper, CellDataMatchesTheReference)
       scene.Property->SetInterpolationTypeToNearest();
     }
     scene.Mapper->SetSlicesPerVoxel(4.0);
-    vtkImageData* result = scene.Render();
-    ASSERT_TRUE(scene.Stats()->GetRendered());
-    auto ref = scene.Reference();
-    vtkNew<vtkLaminaImageCompare> cmp;
-    ASSERT_TRUE(cmp->Compare(result, ref));
-    std::cout << "cell data, " << (linear ? "linear" : "nearest") << ", 4 slices per voxel: rmse "
-              << cmp->GetRMSE() << " max " << cmp->GetMaxAbsError() << "\n";
+    double rmse = 0.0;
+    ASSERT_NO_FATAL_FAILURE(RenderAgainstReference(scene,
+      std::string("cell data, ") + (linear ? "linear" : "nearest") + ", 4 slices per voxel", rmse));
     // Linear: second order in the slab length (measured 1.659e-5 on llvmpipe). Nearest: the
     // field jumps at cell faces, which sampling at slices meets to first order only (measured
     // 9.489e-4). 1.1x each there; elsewhere the bounds as before.
-    EXPECT_LT(cmp->GetRMSE(),
-      lamina_test::Bound(1.1 * (linear ? 1.659e-5 : 9.489e-4), linear ? 1e-4 : 2e-3));
+    EXPECT_LT(rmse, lamina_test::Bound(1.1 * (linear ? 1.659e-5 : 9.489e-4), linear ? 1e-4 : 2e-3));
   }
 }
 
