@@ -16,29 +16,18 @@ namespace lamina
 {
 namespace
 {
-// The shader's blend of the mapper's blend mode, or -1 (with an error) for one not supported.
+// The shader's blend of the mapper's blend mode (the same code), or -1 (with an error) for one
+// not supported.
 int ShaderBlendOf(vtkTextureSliceVolumeMapper* mapper)
 {
-  switch (mapper->GetBlendMode())
+  const int blend = mapper->GetBlendMode();
+  if (blend < SB_COMPOSITE || blend > SB_ISOSURFACE)
   {
-    case vtkVolumeMapper::COMPOSITE_BLEND:
-      return SB_COMPOSITE;
-    case vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND:
-      return SB_MIP;
-    case vtkVolumeMapper::MINIMUM_INTENSITY_BLEND:
-      return SB_MINIP;
-    case vtkVolumeMapper::ADDITIVE_BLEND:
-      return SB_ADDITIVE;
-    case vtkVolumeMapper::AVERAGE_INTENSITY_BLEND:
-      return SB_AVERAGE;
-    case vtkVolumeMapper::ISOSURFACE_BLEND:
-      return SB_ISOSURFACE;
-    default:
-      vtkErrorWithObjectMacro(mapper,
-        "Blend mode " << mapper->GetBlendMode()
-                      << " is not supported yet (the slice blend arrives later)");
-      return -1;
+    vtkErrorWithObjectMacro(
+      mapper, "Blend mode " << blend << " is not supported yet (the slice blend arrives later)");
+    return -1;
   }
+  return blend;
 }
 
 // The input: image data with scalars, a real extent and a usable spacing.

@@ -4,21 +4,24 @@
 #ifndef vtkTextureSliceShaders_h
 #define vtkTextureSliceShaders_h
 
+#include "vtkVolumeMapper.h" // for its blend modes
+
 #include <map>
 #include <string>
 #include <utility>
 
 namespace lamina
 {
-// Shader blend-mode codes (see vtkTextureSliceFS.glsl).
+// Shader blend-mode codes (see vtkTextureSliceFS.glsl): vtkVolumeMapper's own BlendModes, from
+// COMPOSITE_BLEND (0) to ISOSURFACE_BLEND (5).
 enum ShaderBlend
 {
-  SB_COMPOSITE = 0,
-  SB_MIP = 1,
-  SB_MINIP = 2,
-  SB_ADDITIVE = 3,
-  SB_AVERAGE = 4,
-  SB_ISOSURFACE = 5,
+  SB_COMPOSITE = vtkVolumeMapper::COMPOSITE_BLEND,
+  SB_MIP = vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND,
+  SB_MINIP = vtkVolumeMapper::MINIMUM_INTENSITY_BLEND,
+  SB_AVERAGE = vtkVolumeMapper::AVERAGE_INTENSITY_BLEND,
+  SB_ADDITIVE = vtkVolumeMapper::ADDITIVE_BLEND,
+  SB_ISOSURFACE = vtkVolumeMapper::ISOSURFACE_BLEND,
 };
 
 // Shader variants (#defines at "//LAMINA::Defines").

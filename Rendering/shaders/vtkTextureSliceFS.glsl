@@ -73,7 +73,8 @@ uniform sampler1D transferFunction2;
 uniform sampler1D transferFunction3;
 uniform sampler2D chords;       // per pixel: (lowest, highest offset, cosine, covered)
 
-// 0 composite, 1 mip, 2 minip, 3 additive, 4 average (5 isosurface): compiled in, so that a
+// 0 composite, 1 mip, 2 minip, 3 average, 4 additive, 5 isosurface (vtkVolumeMapper's codes):
+// compiled in, so that a
 // program carries no other blend mode's code (llvmpipe runs untaken branches on a uniform).
 const int blendMode = LAMINA_BLEND;
 uniform vec2 valueToTable;      // table coordinate = texel * x + y
@@ -696,7 +697,7 @@ void main()
   else
   {
     float s = v * valueToUnit.x + valueToUnit.y;
-    if (blendMode == 3)
+    if (blendMode == 4)
     {
       gl_FragData[0] = vec4(c.a * s * segment / unitDistance, 0.0, 0.0, 1.0);
     }

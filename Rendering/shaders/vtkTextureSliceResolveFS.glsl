@@ -17,7 +17,7 @@ uniform sampler2D accumulation2; // the second stack's
 uniform float secondWeight;
 #endif
 uniform sampler1D transferFunction;
-const int blendMode = LAMINA_BLEND; // 0 composite, 1 mip, 2 minip, 3 additive, 4 average
+const int blendMode = LAMINA_BLEND; // 0 composite, 1 mip, 2 minip, 3 average, 4 additive
 uniform vec2 valueToTable;
 
 // One accumulation's premultiplied picture; a pixel no slice covered is transparent.
@@ -37,7 +37,7 @@ vec4 resolve(vec4 acc)
     // premultiplied colour and opacity of the extreme value, uncorrected
     return texture(transferFunction, v * valueToTable.x + valueToTable.y);
   }
-  if (blendMode == 3)
+  if (blendMode == 4)
   {
     if (acc.a <= 0.0)
     {
