@@ -35,6 +35,26 @@ inline void AppendVertices(const double* x, const double* t, vtkIdType first, in
   }
 }
 
+/// How an output lists its polygons: their number, and polygon i's vertex offset and count.
+struct PolygonLayout
+{
+  int Polygons;
+  std::function<vtkIdType(int)> Offset;
+  std::function<int(int)> Count;
+};
+
+/// The `polygons` polygons of g, copied: Polygon(g, i) copies polygon i.
+template <class Polygon, class Geometry>
+std::vector<Polygon> CopyPolygons(Geometry* g, int polygons)
+{
+  std::vector<Polygon> out;
+  for (int i = 0; i < polygons; ++i)
+  {
+    out.emplace_back(g, i);
+  }
+  return out;
+}
+
 /// The triangle list `index` of `polygons` polygons, polygon i of count(i) vertices from
 /// offset(i): the fans (first, first + k, first + k + 1), k = 1..count-2, in polygon order.
 inline void ExpectTriangleFans(const unsigned int* index, int polygons,
@@ -51,6 +71,29 @@ inline void ExpectTriangleFans(const unsigned int* index, int polygons,
       EXPECT_EQ(index[3 * tri + 2], first + static_cast<unsigned int>(k) + 1);
     }
   }
+}
+
+/// The flat arrays and the triangle list of g against its polygons (copied, their positions
+/// the members X, `word` naming one in messages): each has >= 3 vertices, the vertex offsets run
+/// on without a gap, the totals are their sums (n and n - 2 a polygon), and the triangle list is
+/// their fans. Call inside ASSERT_NO_FATAL_FAILURE.
+template <class Geometry, class Polygon>
+void CheckPolygonLayout(Geometry* g, const PolygonLayout& layout,
+  const std::vector<Polygon>& polygons, std::vector<Vec3> Polygon::*X, const char* word)
+{
+  vtkIdType vertices = 0;
+  vtkIdType triangles = 0;
+  for (size_t i = 0; i < polygons.size(); ++i)
+  {
+    const size_t n = (polygons[i].*X).size();
+    ASSERT_GE(n, 3u) << word << " " << i;
+    EXPECT_EQ(layout.Offset(static_cast<int>(i)), vertices);
+    vertices += static_cast<vtkIdType>(n);
+    triangles += static_cast<vtkIdType>(n) - 2;
+  }
+  EXPECT_EQ(g->GetNumberOfVertices(), vertices);
+  ASSERT_EQ(g->GetNumberOfTriangles(), triangles);
+  ExpectTriangleFans(g->GetTriangleIndices(), layout.Polygons, layout.Offset, layout.Count);
 }
 
 /// The set-up a bad-input case spoils: `matrix` as the box-to-world matrix and `planes`, given
@@ -126,14 +169,35 @@ std::vector<BadInputCase<Geometry>> SharedBadInputs()
   };
 }
 
-/// Each case on a fresh geometry: SetUpSpoilable and setUp(g), then Update() must give
-/// `polygons` polygons (count(g)), then the case spoils it and ExpectRejected checks the answer,
-/// expectEmpty(g, name) what is particular to the class. Call inside ASSERT_NO_FATAL_FAILURE.
+/// The cases of an input that must be positive and finite, set by set(g, value) and named
+/// `name` in the error: 0, `negative`, NaN and infinity, in that order.
 template <class Geometry>
-void CheckBadInputs(const std::vector<BadInputCase<Geometry>>& cases,
+std::vector<BadInputCase<Geometry>> NonPositiveCases(
+  const char* name, void (*set)(Geometry*, double), double negative)
+{
+  std::vector<BadInputCase<Geometry>> cases;
+  for (double value : { 0.0, negative, std::numeric_limits<double>::quiet_NaN(),
+         std::numeric_limits<double>::infinity() })
+  {
+    cases.push_back(
+      { name, [set, value](Geometry* g, vtkMatrix4x4*, vtkPlaneCollection*) { set(g, value); } });
+  }
+  return cases;
+}
+
+/// Each of `cases`, then of SharedBadInputs, on a fresh geometry: SetUpSpoilable and setUp(g),
+/// then Update() must give `polygons` polygons (count(g)), then the case spoils it and
+/// ExpectRejected checks the answer, expectEmpty(g, name) what is particular to the class. Call
+/// inside ASSERT_NO_FATAL_FAILURE.
+template <class Geometry>
+void CheckBadInputs(std::vector<BadInputCase<Geometry>> cases,
   const std::function<void(Geometry*)>& setUp, const std::function<int(Geometry*)>& count,
   int polygons, const std::function<void(Geometry*, const char*)>& expectEmpty)
 {
+  for (const BadInputCase<Geometry>& c : SharedBadInputs<Geometry>())
+  {
+    cases.push_back(c);
+  }
   for (const BadInputCase<Geometry>& c : cases)
   {
     vtkNew<Geometry> g;

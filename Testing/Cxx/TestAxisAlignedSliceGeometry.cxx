@@ -161,6 +161,17 @@ struct Scene
   }
 };
 
+// A scene of nx x ny x nz points and s slices a voxel, the rest as default.
+Scene Grid(int nx, int ny, int nz, double s = 1.0)
+{
+  Scene scene;
+  scene.Dims[0] = nx;
+  scene.Dims[1] = ny;
+  scene.Dims[2] = nz;
+  scene.S = s;
+  return scene;
+}
+
 // Quad counts from N and S = p / q, in integer arithmetic.
 long long PointCount(long long n, long long p, long long q)
 {
@@ -174,6 +185,16 @@ long long CellCount(long long n, long long p, long long q)
 // One quad of the output, copied.
 struct QuadData
 {
+  QuadData(vtkAxisAlignedSliceGeometry* g, int i)
+    : T(g->GetQuadPosition(i))
+    , M(g->GetQuadLatticeIndex(i))
+    , P0(g->GetQuadPlane0(i))
+    , P1(g->GetQuadPlane1(i))
+    , W(g->GetQuadPlaneWeight(i))
+  {
+    AppendVertices(g->GetPositions(), g->GetTextureCoordinates(), g->GetQuadVertexOffset(i),
+      g->GetQuadNumberOfVertices(i), this->X, this->Tex);
+  }
   double T = 0;
   long long M = 0;
   int P0 = 0, P1 = 0;
@@ -184,21 +205,7 @@ struct QuadData
 
 std::vector<QuadData> Quads(vtkAxisAlignedSliceGeometry* g)
 {
-  std::vector<QuadData> out;
-  const double* x = g->GetPositions();
-  const double* t = g->GetTextureCoordinates();
-  for (int i = 0; i < g->GetNumberOfQuads(); ++i)
-  {
-    QuadData q;
-    q.T = g->GetQuadPosition(i);
-    q.M = g->GetQuadLatticeIndex(i);
-    q.P0 = g->GetQuadPlane0(i);
-    q.P1 = g->GetQuadPlane1(i);
-    q.W = g->GetQuadPlaneWeight(i);
-    AppendVertices(x, t, g->GetQuadVertexOffset(i), g->GetQuadNumberOfVertices(i), q.X, q.Tex);
-    out.push_back(q);
-  }
-  return out;
+  return CopyPolygons<QuadData>(g, g->GetNumberOfQuads());
 }
 
 // World positions to normalized device coordinates through the camera.
@@ -251,6 +258,13 @@ double EyePlaneCoordinate(const Scene& scene, vtkCamera* camera, int axis)
   return ToBox(scene.Matrix, { e[0], e[1], e[2] })[axis] - scene.Offset();
 }
 
+// How the output lists its quads.
+PolygonLayout Layout(vtkAxisAlignedSliceGeometry* g)
+{
+  return { g->GetNumberOfQuads(), [g](int i) { return g->GetQuadVertexOffset(i); },
+    [g](int i) { return g->GetQuadNumberOfVertices(i); } };
+}
+
 // Every documented property of an output, checked vertex by vertex.
 void CheckQuads(vtkAxisAlignedSliceGeometry* g, const Scene& scene, vtkCamera* camera)
 {
@@ -274,16 +288,12 @@ void CheckQuads(vtkAxisAlignedSliceGeometry* g, const Scene& scene, vtkCamera* c
   const Vec3 normal = StackNormal(scene.Matrix, a);
   const double tEye = EyePlaneCoordinate(scene, camera, a);
   const std::vector<QuadData> quads = Quads(g);
+  ASSERT_NO_FATAL_FAILURE(CheckPolygonLayout(g, Layout(g), quads, &QuadData::X, "quad"));
 
-  vtkIdType vertices = 0, triangles = 0;
   bool seenAbove = false;
   for (size_t i = 0; i < quads.size(); ++i)
   {
     const QuadData& q = quads[i];
-    ASSERT_GE(q.X.size(), 3u) << "quad " << i;
-    EXPECT_EQ(g->GetQuadVertexOffset(static_cast<int>(i)), vertices);
-    vertices += static_cast<vtkIdType>(q.X.size());
-    triangles += static_cast<vtkIdType>(q.X.size()) - 2;
 
     // On the lattice, and the plane attributes by the documented rules.
     EXPECT_EQ(q.T, g->GetQuadPosition(static_cast<int>(i)));
@@ -400,12 +410,6 @@ void CheckQuads(vtkAxisAlignedSliceGeometry* g, const Scene& scene, vtkCamera* c
       EXPECT_GT(turn, 0.0) << "quad " << i << " vertex " << k << ": not a convex CCW turn";
     }
   }
-  EXPECT_EQ(g->GetNumberOfVertices(), vertices);
-  ASSERT_EQ(g->GetNumberOfTriangles(), triangles);
-  ExpectTriangleFans(
-    g->GetTriangleIndices(), g->GetNumberOfQuads(),
-    [g](int i) { return g->GetQuadVertexOffset(i); },
-    [g](int i) { return g->GetQuadNumberOfVertices(i); });
 }
 
 using lamina_test::ErrorObserver;
@@ -441,10 +445,7 @@ Mat4 Oblique()
 // cosine 1, the others 0; the second is the lowest other axis (a tie at 0); no blend.
 TEST(AxisAlignedSliceGeometry, MajorAxisAlongIndexAxes)
 {
-  Scene scene;
-  scene.Dims[0] = 5;
-  scene.Dims[1] = 6;
-  scene.Dims[2] = 7;
+  Scene scene = Grid(5, 6, 7);
   for (int parallel = 0; parallel < 2; ++parallel)
   {
     for (int a = 0; a < 3; ++a)
@@ -477,8 +478,7 @@ TEST(AxisAlignedSliceGeometry, MajorAxisRotatedAnisotropicSheared)
 {
   // (a) The volume turned 90 degrees about z: index axis 0 runs along world y, axis 1 along -x.
   {
-    Scene scene;
-    scene.Dims[0] = scene.Dims[1] = scene.Dims[2] = 9;
+    Scene scene = Grid(9, 9, 9);
     scene.Matrix = Rotation({ 0, 0, 1 }, 0.5 * kPi);
     auto alongY = LookAlong(scene.Centre(), { 0, 1, 0 }, true);
     EXPECT_EQ(Make(scene, alongY)->GetMajorAxis(), 0);
@@ -509,10 +509,7 @@ TEST(AxisAlignedSliceGeometry, MajorAxisRotatedAnisotropicSheared)
   // (c) Rotated and anisotropic, 200 random views: the cosines are |n_a . d| with the normals
   // computed here, and the major axis is their argmax.
   {
-    Scene scene;
-    scene.Dims[0] = 7;
-    scene.Dims[1] = 9;
-    scene.Dims[2] = 5;
+    Scene scene = Grid(7, 9, 5);
     scene.Matrix = Oblique();
     std::mt19937 random(7);
     std::normal_distribution<double> gauss;
@@ -539,8 +536,7 @@ TEST(AxisAlignedSliceGeometry, MajorAxisRotatedAnisotropicSheared)
   // (d) Sheared: the third column leans along x. Stack 0's quads are the planes i = const, whose
   // normal is c1 x c2 = (1, 0, -2)/sqrt 5, not the column c0 = x; the quads lie in those planes.
   {
-    Scene scene;
-    scene.Dims[0] = scene.Dims[1] = scene.Dims[2] = 6;
+    Scene scene = Grid(6, 6, 6);
     scene.Matrix = { 1, 0, 2, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
     auto camera = LookAlong(scene.Centre(), { 1, 0, -2 }, true);
     auto g = Make(scene, camera);
@@ -564,8 +560,7 @@ TEST(AxisAlignedSliceGeometry, MajorAxisRotatedAnisotropicSheared)
   // (e) Perspective: the eye far along +x beside the box looking down -z. The direction from the
   // eye to the centre, mostly -x, picks axis 0; a parallel camera there picks z.
   {
-    Scene scene;
-    scene.Dims[0] = scene.Dims[1] = scene.Dims[2] = 11;
+    Scene scene = Grid(11, 11, 11);
     const Vec3 eye = { 105, 5, 15 };
     auto perspective = MakeCamera(eye, { 105, 5, 0 }, false);
     auto g = Make(scene, perspective);
@@ -583,8 +578,7 @@ TEST(AxisAlignedSliceGeometry, MajorAxisRotatedAnisotropicSheared)
   // along x and looking along +z: the documented blend (C - e)/R + (1 - D/R) dop picks z, where
   // the bare direction to the centre would pick x.
   {
-    Scene scene;
-    scene.Dims[0] = scene.Dims[1] = scene.Dims[2] = 11;
+    Scene scene = Grid(11, 11, 11);
     auto camera = MakeCamera({ 8, 5, 5 }, { 8, 5, 6 }, false, 0.1);
     auto g = Make(scene, camera);
     const double r = 5 * std::sqrt(3.0);
@@ -603,8 +597,7 @@ TEST(AxisAlignedSliceGeometry, MajorAxisRotatedAnisotropicSheared)
 // the major or the second axis, with the identity and with a rotated matrix.
 TEST(AxisAlignedSliceGeometry, TieStability)
 {
-  Scene scene;
-  scene.Dims[0] = scene.Dims[1] = scene.Dims[2] = 9;
+  Scene scene = Grid(9, 9, 9);
   struct Diagonal
   {
     Vec3 Direction;
@@ -657,8 +650,7 @@ TEST(AxisAlignedSliceGeometry, TieStability)
 // the stacks' weights are continuous across the switch. Band 5 and band 0.
 TEST(AxisAlignedSliceGeometry, BlendWeight)
 {
-  Scene scene;
-  scene.Dims[0] = scene.Dims[1] = scene.Dims[2] = 9;
+  Scene scene = Grid(9, 9, 9);
   auto smoothstep = [](double x) { return x * x * (3 - 2 * x); };
   vtkNew<vtkAxisAlignedSliceGeometry> g;
   scene.Apply(g);
@@ -749,10 +741,7 @@ TEST(AxisAlignedSliceGeometry, QuadCounts)
   const Rate rates[] = { { 1, 1, 1 }, { 8, 8, 1 }, { 0.5, 1, 2 }, { 3, 3, 1 }, { 0.3, 3, 10 } };
   for (int cell = 0; cell < 2; ++cell)
   {
-    Scene scene;
-    scene.Dims[0] = 5;
-    scene.Dims[1] = 8;
-    scene.Dims[2] = 13;
+    Scene scene = Grid(5, 8, 13);
     scene.Cell = cell != 0;
     for (const Rate& rate : rates)
     {
@@ -771,8 +760,7 @@ TEST(AxisAlignedSliceGeometry, QuadCounts)
     }
   }
   // The closed forms spelled out for N = 8 (point): 8, 57, 4 quads; (cell): 8, 64, 4.
-  Scene scene;
-  scene.Dims[0] = scene.Dims[1] = scene.Dims[2] = 8;
+  Scene scene = Grid(8, 8, 8);
   auto camera = LookAlong(scene.Centre(), kAxis[2], true);
   const int point[3] = { 8, 57, 4 }, cells[3] = { 8, 64, 4 };
   const double rates3[3] = { 1, 8, 0.5 };
@@ -899,10 +887,7 @@ TEST(AxisAlignedSliceGeometry, LatticePositions)
 // the planes, whose two groups are each back to front.
 TEST(AxisAlignedSliceGeometry, BackToFrontBothDirections)
 {
-  Scene scene;
-  scene.Dims[0] = 6;
-  scene.Dims[1] = 7;
-  scene.Dims[2] = 8;
+  Scene scene = Grid(6, 7, 8);
   scene.Matrix = Oblique();
   scene.S = 2;
   auto sorted = [](std::vector<Vec3> x)
@@ -1101,10 +1086,7 @@ TEST(AxisAlignedSliceGeometry, QuadSpacing)
     }
     return gaps;
   };
-  Scene scene;
-  scene.Dims[0] = 5;
-  scene.Dims[1] = 6;
-  scene.Dims[2] = 7;
+  Scene scene = Grid(5, 6, 7);
   scene.Matrix = Oblique();
   for (double S : { 1.0, 8.0, 0.5 })
   {
@@ -1149,10 +1131,7 @@ TEST(AxisAlignedSliceGeometry, WindingWithReflections)
   std::normal_distribution<double> gauss;
   for (const Mat4& m : matrices)
   {
-    Scene scene;
-    scene.Dims[0] = 4;
-    scene.Dims[1] = 5;
-    scene.Dims[2] = 6;
+    Scene scene = Grid(4, 5, 6);
     scene.Matrix = m;
     for (int trial = 0; trial < 12; ++trial)
     {
@@ -1184,9 +1163,7 @@ TEST(AxisAlignedSliceGeometry, WindingWithReflections)
 // quads cut by it, the documented order on both sides of the eye.
 TEST(AxisAlignedSliceGeometry, CameraInsideBox)
 {
-  Scene scene;
-  scene.Dims[0] = scene.Dims[1] = scene.Dims[2] = 21;
-  scene.S = 2;
+  Scene scene = Grid(21, 21, 21, 2);
   for (int parallel = 0; parallel < 2; ++parallel)
   {
     auto camera = MakeCamera({ 7, 9, 10 }, { 7.3, 9.4, 11 }, parallel != 0, 0.5);
@@ -1214,9 +1191,7 @@ TEST(AxisAlignedSliceGeometry, CameraInsideBox)
 // rectangles the cropped box, texture coordinates normalized over the whole box.
 TEST(AxisAlignedSliceGeometry, Cropping)
 {
-  Scene scene;
-  scene.Dims[0] = scene.Dims[1] = scene.Dims[2] = 11;
-  scene.S = 2;
+  Scene scene = Grid(11, 11, 11, 2);
   scene.Crop = true;
   const double crop[6] = { 2.2, 7.9, 1, 9, 3.25, 6.75 };
   std::copy(crop, crop + 6, scene.CropBox);
@@ -1260,8 +1235,7 @@ TEST(AxisAlignedSliceGeometry, Cropping)
 // texture coordinates following the vertices past [0, 1]; the lattice is unchanged.
 TEST(AxisAlignedSliceGeometry, QuadMargin)
 {
-  Scene scene;
-  scene.Dims[0] = scene.Dims[1] = scene.Dims[2] = 11;
+  Scene scene = Grid(11, 11, 11);
   scene.Crop = true;
   const double crop[6] = { 2, 8, 1, 9, 3, 7 };
   std::copy(crop, crop + 6, scene.CropBox);
@@ -1305,8 +1279,7 @@ TEST(AxisAlignedSliceGeometry, QuadMargin)
 // rectangle; an oblique one leaves triangles and pentagons on its kept side.
 TEST(AxisAlignedSliceGeometry, ClippingPlanes)
 {
-  Scene scene;
-  scene.Dims[0] = scene.Dims[1] = scene.Dims[2] = 11;
+  Scene scene = Grid(11, 11, 11);
   scene.Planes = { { { 5, 0, 0 }, { 1, 0, 0 } } };
   auto camera = LookAlong(scene.Centre(), { 0, 0, 1 }, true);
   auto g = Make(scene, camera);
@@ -1339,10 +1312,7 @@ TEST(AxisAlignedSliceGeometry, ClippingPlanes)
 // axes: nothing at all. No errors.
 TEST(AxisAlignedSliceGeometry, AxesWithOnePlane)
 {
-  Scene scene;
-  scene.Dims[0] = 16;
-  scene.Dims[1] = 12;
-  scene.Dims[2] = 1;
+  Scene scene = Grid(16, 12, 1);
   vtkNew<vtkAxisAlignedSliceGeometry> g;
   ErrorObserver errors(g);
   scene.Apply(g);
@@ -1409,41 +1379,36 @@ TEST(AxisAlignedSliceGeometry, AxesWithOnePlane)
 // reports) nothing new.
 TEST(AxisAlignedSliceGeometry, BadInputs)
 {
-  std::vector<BadInputCase<vtkAxisAlignedSliceGeometry>> cases = {
-    { "SlicesPerVoxel", [](auto g, auto, auto) { g->SetSlicesPerVoxel(0.0); } },
-    { "SlicesPerVoxel", [](auto g, auto, auto) { g->SetSlicesPerVoxel(-1.0); } },
-    { "SlicesPerVoxel", [](auto g, auto, auto) { g->SetSlicesPerVoxel(kNaN); } },
-    { "SlicesPerVoxel",
-      [](auto g, auto, auto) { g->SetSlicesPerVoxel(std::numeric_limits<double>::infinity()); } },
-    { "Dimensions", [](auto g, auto, auto) { g->SetDimensions(10, 0, 10); } },
-    { "QuadMargin", [](auto g, auto, auto) { g->SetQuadMargin(0.0, -0.5, 0.0); } },
-    { "QuadMargin", [](auto g, auto, auto) { g->SetQuadMargin(kNaN, 0.0, 0.0); } },
-    { "Dimensions", [](auto g, auto, auto) { g->SetDimensions(-3, 10, 10); } },
-    { "BlendBand", [](auto g, auto, auto) { g->SetBlendBand(-1.0); } },
-    { "BlendBand", [](auto g, auto, auto) { g->SetBlendBand(46.0); } },
-    { "BlendBand", [](auto g, auto, auto) { g->SetBlendBand(kNaN); } },
-    { "camera", [](auto g, auto, auto) { g->SetCamera(nullptr); } },
-    { "camera",
-      [](auto g, auto, auto)
-      {
-        vtkNew<vtkCamera> camera;
-        camera->SetPosition(kNaN, 0, 0);
-        g->SetCamera(camera);
-      } },
-    { "CroppingBox",
-      [](auto g, auto, auto)
-      {
-        g->CroppingOn();
-        g->SetCroppingBox(0, 9, 0, 9, 8, 2);
-      } },
-    { "MaximumNumberOfSlices", [](auto g, auto, auto) { g->SetSlicesPerVoxel(1e4); } },
-    { "MaximumNumberOfSlices", [](auto g, auto, auto) { g->SetMaximumNumberOfSlices(5); } },
-    { "MaximumNumberOfSlices", [](auto g, auto, auto) { g->SetSlicesPerVoxel(1e300); } },
-  };
-  for (const auto& c : SharedBadInputs<vtkAxisAlignedSliceGeometry>())
-  {
-    cases.push_back(c);
-  }
+  auto cases = NonPositiveCases<vtkAxisAlignedSliceGeometry>(
+    "SlicesPerVoxel", [](vtkAxisAlignedSliceGeometry* g, double s) { g->SetSlicesPerVoxel(s); },
+    -1.0);
+  cases.insert(cases.end(),
+    {
+      { "Dimensions", [](auto g, auto, auto) { g->SetDimensions(10, 0, 10); } },
+      { "QuadMargin", [](auto g, auto, auto) { g->SetQuadMargin(0.0, -0.5, 0.0); } },
+      { "QuadMargin", [](auto g, auto, auto) { g->SetQuadMargin(kNaN, 0.0, 0.0); } },
+      { "Dimensions", [](auto g, auto, auto) { g->SetDimensions(-3, 10, 10); } },
+      { "BlendBand", [](auto g, auto, auto) { g->SetBlendBand(-1.0); } },
+      { "BlendBand", [](auto g, auto, auto) { g->SetBlendBand(46.0); } },
+      { "BlendBand", [](auto g, auto, auto) { g->SetBlendBand(kNaN); } },
+      { "camera", [](auto g, auto, auto) { g->SetCamera(nullptr); } },
+      { "camera",
+        [](auto g, auto, auto)
+        {
+          vtkNew<vtkCamera> camera;
+          camera->SetPosition(kNaN, 0, 0);
+          g->SetCamera(camera);
+        } },
+      { "CroppingBox",
+        [](auto g, auto, auto)
+        {
+          g->CroppingOn();
+          g->SetCroppingBox(0, 9, 0, 9, 8, 2);
+        } },
+      { "MaximumNumberOfSlices", [](auto g, auto, auto) { g->SetSlicesPerVoxel(1e4); } },
+      { "MaximumNumberOfSlices", [](auto g, auto, auto) { g->SetMaximumNumberOfSlices(5); } },
+      { "MaximumNumberOfSlices", [](auto g, auto, auto) { g->SetSlicesPerVoxel(1e300); } },
+    });
   ASSERT_NO_FATAL_FAILURE(CheckBadInputs<vtkAxisAlignedSliceGeometry>(
     cases,
     [](vtkAxisAlignedSliceGeometry* g)
@@ -1480,9 +1445,7 @@ TEST(AxisAlignedSliceGeometry, BadInputs)
 // and the quads stay bit for bit; anything else rebuilds.
 TEST(AxisAlignedSliceGeometry, Caching)
 {
-  Scene scene;
-  scene.Dims[0] = scene.Dims[1] = scene.Dims[2] = 10;
-  scene.S = 2;
+  Scene scene = Grid(10, 10, 10, 2);
   vtkNew<vtkAxisAlignedSliceGeometry> g;
   vtkNew<vtkMatrix4x4> matrix;
   vtkNew<vtkPlaneCollection> planes;
@@ -1606,11 +1569,7 @@ TEST(AxisAlignedSliceGeometry, HugeAndSmallCoordinates)
   for (const Case& c :
     { Case{ 1e9, 1.0, 4e-15 }, Case{ 0.0, 1e-6, kRelative }, Case{ -1e9, 1e-3, 4e-15 } })
   {
-    Scene scene;
-    scene.Dims[0] = 30;
-    scene.Dims[1] = 40;
-    scene.Dims[2] = 50;
-    scene.S = 2;
+    Scene scene = Grid(30, 40, 50, 2);
     scene.Matrix = Multiply(Translation({ c.Origin, c.Origin, c.Origin }),
       Multiply(Rotation({ 1, -1, 2 }, 0.4), Diagonal(c.Spacing, c.Spacing, c.Spacing)));
     scene.Relative = c.Relative;
@@ -1633,11 +1592,7 @@ TEST(AxisAlignedSliceGeometry, HugeAndSmallCoordinates)
 // origin asked for, texture coordinates and the quad's plane attributes on every vertex.
 TEST(AxisAlignedSliceGeometry, ExpandTriangles)
 {
-  Scene scene;
-  scene.Dims[0] = 4;
-  scene.Dims[1] = 5;
-  scene.Dims[2] = 6;
-  scene.S = 1.5;
+  Scene scene = Grid(4, 5, 6, 1.5);
   scene.Matrix = Translation({ 1000, 2000, 3000 });
   auto camera = LookAlong(scene.Centre(), { 0.2, 0.1, 1 }, false);
   auto g = Make(scene, camera);
@@ -1674,11 +1629,7 @@ TEST(AxisAlignedSliceGeometry, ExpandTriangles)
 // quads, back to front and facing the camera, while the view values stay those of the view.
 TEST(AxisAlignedSliceGeometry, ForcedAxisForTheSecondStack)
 {
-  Scene scene;
-  scene.Dims[0] = 7;
-  scene.Dims[1] = 8;
-  scene.Dims[2] = 9;
-  scene.S = 2;
+  Scene scene = Grid(7, 8, 9, 2);
   const double phi = 44.0 * kPi / 180;
   auto camera = LookAlong(scene.Centre(), { std::cos(phi), std::sin(phi), 0.1 }, false, 60);
   auto major = Make(scene, camera);

@@ -76,6 +76,13 @@ WorldBox MakeWorldBox(const double b[6], const Mat4& m)
 // One slice of the output, copied.
 struct SliceData
 {
+  SliceData(vtkViewAlignedSliceGeometry* g, int i)
+    : K(g->GetSlicePlaneIndex(i))
+    , Offset(g->GetSlicePlaneOffset(i))
+  {
+    AppendVertices(g->GetPositions(), g->GetTextureCoordinates(), g->GetSliceVertexOffset(i),
+      g->GetSliceNumberOfVertices(i), this->X, this->T);
+  }
   long long K = 0;
   double Offset = 0.0;
   std::vector<Vec3> X;
@@ -84,18 +91,7 @@ struct SliceData
 
 std::vector<SliceData> Slices(vtkViewAlignedSliceGeometry* g)
 {
-  std::vector<SliceData> out;
-  const double* x = g->GetPositions();
-  const double* t = g->GetTextureCoordinates();
-  for (int i = 0; i < g->GetNumberOfSlices(); ++i)
-  {
-    SliceData s;
-    s.K = g->GetSlicePlaneIndex(i);
-    s.Offset = g->GetSlicePlaneOffset(i);
-    AppendVertices(x, t, g->GetSliceVertexOffset(i), g->GetSliceNumberOfVertices(i), s.X, s.T);
-    out.push_back(s);
-  }
-  return out;
+  return CopyPolygons<SliceData>(g, g->GetNumberOfSlices());
 }
 
 // Signed area about n, taken relative to the first vertex (no cancellation far from the origin).
@@ -149,6 +145,26 @@ struct Scene
   }
 };
 
+// g set up for `scene` (and the clipping planes, if given) and updated. Call inside
+// ASSERT_NO_FATAL_FAILURE.
+void ApplyAndUpdate(
+  const Scene& scene, vtkViewAlignedSliceGeometry* g, vtkPlaneCollection* planes = nullptr)
+{
+  scene.Apply(g);
+  if (planes)
+  {
+    g->SetClippingPlanes(planes);
+  }
+  ASSERT_TRUE(g->Update());
+}
+
+// How the output lists its slices.
+PolygonLayout Layout(vtkViewAlignedSliceGeometry* g)
+{
+  return { g->GetNumberOfSlices(), [g](int i) { return g->GetSliceVertexOffset(i); },
+    [g](int i) { return g->GetSliceNumberOfVertices(i); } };
+}
+
 // The invariants every output must satisfy, checked vertex by vertex:
 // - each slice has >= 3 vertices, and the flat arrays and the triangle list are consistent;
 // - offsets are k Δ, strictly increasing (back to front);
@@ -175,16 +191,11 @@ void CheckInvariants(vtkViewAlignedSliceGeometry* g, const Scene& scene)
   const double S = box.Size;
   const double rel = scene.Relative;
   const std::vector<SliceData> slices = Slices(g);
+  ASSERT_NO_FATAL_FAILURE(CheckPolygonLayout(g, Layout(g), slices, &SliceData::X, "slice"));
 
-  vtkIdType vertices = 0;
-  vtkIdType triangles = 0;
   for (size_t i = 0; i < slices.size(); ++i)
   {
     const SliceData& s = slices[i];
-    ASSERT_GE(s.X.size(), 3u) << "slice " << i;
-    EXPECT_EQ(g->GetSliceVertexOffset(static_cast<int>(i)), vertices);
-    vertices += static_cast<vtkIdType>(s.X.size());
-    triangles += static_cast<vtkIdType>(s.X.size()) - 2;
     EXPECT_EQ(s.Offset, static_cast<double>(s.K) * scene.Spacing) << "slice " << i;
     if (i > 0)
     {
@@ -241,14 +252,6 @@ void CheckInvariants(vtkViewAlignedSliceGeometry* g, const Scene& scene)
     }
     EXPECT_GT(SignedArea(s.X, n), 0.0) << "slice " << i << " wound clockwise";
   }
-  EXPECT_EQ(g->GetNumberOfVertices(), vertices);
-  ASSERT_EQ(g->GetNumberOfTriangles(), triangles);
-
-  // The triangle list: fans of each slice, in slice order.
-  ExpectTriangleFans(
-    g->GetTriangleIndices(), g->GetNumberOfSlices(),
-    [g](int i) { return g->GetSliceVertexOffset(i); },
-    [g](int i) { return g->GetSliceNumberOfVertices(i); });
 }
 
 // Cross-section area of the unit cube by x + y + z = s.
@@ -285,8 +288,7 @@ TEST(ViewAlignedSliceGeometry, AxisAlignedViewGivesFaceQuads)
     scene.Normal = axis;
     scene.Spacing = 0.1;
     vtkNew<vtkViewAlignedSliceGeometry> g;
-    scene.Apply(g);
-    ASSERT_TRUE(g->Update());
+    ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(scene, g));
     // x.n ranges over (0, 1) or (−1, 0): planes k = 1..9 or −9..−1, the faces excluded.
     ASSERT_EQ(g->GetNumberOfSlices(), 9);
     const long long firstK = (axis[0] + axis[1] + axis[2]) > 0 ? 1 : -9;
@@ -307,8 +309,7 @@ TEST(ViewAlignedSliceGeometry, AxisAlignedViewGivesFaceQuads)
   scene.Matrix = Multiply(Translation({ 0.25, 0, 0.25 }), Diagonal(2, 3, 4));
   scene.Spacing = 0.5;
   vtkNew<vtkViewAlignedSliceGeometry> g;
-  scene.Apply(g);
-  ASSERT_TRUE(g->Update());
+  ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(scene, g));
   ASSERT_EQ(g->GetNumberOfSlices(), 8); // z = 0.5 .. 4.0
   for (const SliceData& s : Slices(g))
   {
@@ -345,8 +346,7 @@ TEST(ViewAlignedSliceGeometry, DiagonalViewTrianglesAndHexagons)
       scene.Normal = n;
       scene.Spacing = spacing;
       vtkNew<vtkViewAlignedSliceGeometry> g;
-      scene.Apply(g);
-      ASSERT_TRUE(g->Update());
+      ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(scene, g));
       CheckInvariants(g, scene);
       const std::vector<SliceData> slices = Slices(g);
       if (spacing == kSqrt3 / 30.0)
@@ -386,8 +386,7 @@ TEST(ViewAlignedSliceGeometry, FaceDiagonalViewRectangles)
   scene.Normal = Unit({ 1, 1, 0 });
   scene.Spacing = kSqrt2 / 20.0;
   vtkNew<vtkViewAlignedSliceGeometry> g;
-  scene.Apply(g);
-  ASSERT_TRUE(g->Update());
+  ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(scene, g));
   CheckInvariants(g, scene);
   const std::vector<SliceData> slices = Slices(g);
   ASSERT_EQ(slices.size(), 19u);
@@ -422,8 +421,7 @@ TEST(ViewAlignedSliceGeometry, RandomBoxesSatisfyInvariants)
     scene.Normal = { u(rng), u(rng), u(rng) };
     scene.Spacing = 0.2 + 0.8 * (u(rng) + 1.0);
     vtkNew<vtkViewAlignedSliceGeometry> g;
-    scene.Apply(g);
-    ASSERT_TRUE(g->Update());
+    ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(scene, g));
     CheckInvariants(g, scene);
 
     const Vec3 n = Unit(scene.Normal);
@@ -470,8 +468,7 @@ TEST(ViewAlignedSliceGeometry, VolumeSumConverges)
   {
     scene.Spacing = spacing;
     vtkNew<vtkViewAlignedSliceGeometry> g;
-    scene.Apply(g);
-    ASSERT_TRUE(g->Update());
+    ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(scene, g));
     double maxArea = 0.0;
     for (const SliceData& s : Slices(g))
     {
@@ -559,15 +556,13 @@ TEST(ViewAlignedSliceGeometry, LatticeInvariance)
   EXPECT_EQ(near.second, far.second);
 
   vtkNew<vtkViewAlignedSliceGeometry> g0;
-  scene.Apply(g0);
-  ASSERT_TRUE(g0->Update());
+  ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(scene, g0));
   const std::vector<SliceData> base = Slices(g0);
 
   Scene third = scene;
   third.Matrix = Multiply(Translation(Scale(n, spacing / 3.0)), scene.Matrix);
   vtkNew<vtkViewAlignedSliceGeometry> g1;
-  third.Apply(g1);
-  ASSERT_TRUE(g1->Update());
+  ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(third, g1));
   CheckInvariants(g1, third); // every vertex on x.n = k Δ: the planes stayed on the lattice
   const std::vector<SliceData> moved = Slices(g1);
   ASSERT_FALSE(moved.empty());
@@ -579,8 +574,7 @@ TEST(ViewAlignedSliceGeometry, LatticeInvariance)
   Scene step = scene;
   step.Matrix = Multiply(Translation(Scale(n, spacing)), scene.Matrix);
   vtkNew<vtkViewAlignedSliceGeometry> g2;
-  step.Apply(g2);
-  ASSERT_TRUE(g2->Update());
+  ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(step, g2));
   const std::vector<SliceData> stepped = Slices(g2);
   ASSERT_EQ(stepped.size(), base.size());
   for (size_t i = 0; i < base.size(); ++i)
@@ -610,8 +604,7 @@ TEST(ViewAlignedSliceGeometry, TextureCoordinatesMapToWorld)
   scene.Normal = { 0.1, 0.7, 0.7 };
   scene.Spacing = 0.35;
   vtkNew<vtkViewAlignedSliceGeometry> g;
-  scene.Apply(g);
-  ASSERT_TRUE(g->Update());
+  ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(scene, g));
   ASSERT_GT(g->GetNumberOfSlices(), 100);
   CheckInvariants(g, scene);
 
@@ -680,8 +673,7 @@ TEST(ViewAlignedSliceGeometry, ReflectionKeepsCounterClockwise)
   oblique.Normal = { -0.2, 0.3, 0.9 };
   oblique.Spacing = 0.04;
   vtkNew<vtkViewAlignedSliceGeometry> g2;
-  oblique.Apply(g2);
-  ASSERT_TRUE(g2->Update());
+  ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(oblique, g2));
   ASSERT_GT(g2->GetNumberOfSlices(), 20);
   CheckInvariants(g2, oblique);
 }
@@ -701,9 +693,7 @@ TEST(ViewAlignedSliceGeometry, ClippingPlanes)
   axis.Spacing = 0.1;
   axis.Kept = { { { 0.5, 0.5, 0.5 }, { 1, 0, 0 } } };
   vtkNew<vtkViewAlignedSliceGeometry> g;
-  axis.Apply(g);
-  g->SetClippingPlanes(planes);
-  ASSERT_TRUE(g->Update());
+  ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(axis, g, planes));
   ASSERT_EQ(g->GetNumberOfSlices(), 9);
   CheckInvariants(g, axis);
   for (const SliceData& s : Slices(g))
@@ -733,8 +723,7 @@ TEST(ViewAlignedSliceGeometry, ClippingPlanes)
   diagonal.Normal = Unit({ 1, 1, 1 });
   diagonal.Spacing = kSqrt3 / 30.0;
   vtkNew<vtkViewAlignedSliceGeometry> full;
-  diagonal.Apply(full);
-  ASSERT_TRUE(full->Update());
+  ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(diagonal, full));
   const std::vector<SliceData> whole = Slices(full);
 
   vtkNew<vtkPlane> symmetry;
@@ -744,9 +733,7 @@ TEST(ViewAlignedSliceGeometry, ClippingPlanes)
   symmetryPlanes->AddItem(symmetry);
   diagonal.Kept = { { { 0.5, 0.5, 0.5 }, { 1, -1, 0 } } };
   vtkNew<vtkViewAlignedSliceGeometry> cut;
-  diagonal.Apply(cut);
-  cut->SetClippingPlanes(symmetryPlanes);
-  ASSERT_TRUE(cut->Update());
+  ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(diagonal, cut, symmetryPlanes));
   CheckInvariants(cut, diagonal);
   const std::vector<SliceData> halves = Slices(cut);
   ASSERT_EQ(halves.size(), whole.size());
@@ -765,8 +752,7 @@ TEST(ViewAlignedSliceGeometry, ClippingPlanes)
   rotated.Normal = { 0.3, -0.2, 0.9 };
   rotated.Spacing = 0.01;
   vtkNew<vtkViewAlignedSliceGeometry> unclipped;
-  rotated.Apply(unclipped);
-  ASSERT_TRUE(unclipped->Update());
+  ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(rotated, unclipped));
   vtkNew<vtkPlaneCollection> facePlanes;
   for (int a = 0; a < 3; ++a)
   {
@@ -786,9 +772,7 @@ TEST(ViewAlignedSliceGeometry, ClippingPlanes)
     }
   }
   vtkNew<vtkViewAlignedSliceGeometry> onFaces;
-  rotated.Apply(onFaces);
-  onFaces->SetClippingPlanes(facePlanes);
-  ASSERT_TRUE(onFaces->Update());
+  ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(rotated, onFaces, facePlanes));
   CheckInvariants(onFaces, rotated);
   const std::vector<SliceData> a = Slices(unclipped);
   const std::vector<SliceData> b = Slices(onFaces);
@@ -827,8 +811,7 @@ TEST(ViewAlignedSliceGeometry, CroppingBox)
   scene.Crop = true;
   scene.Spacing = 0.25;
   vtkNew<vtkViewAlignedSliceGeometry> g;
-  scene.Apply(g);
-  ASSERT_TRUE(g->Update());
+  ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(scene, g));
   CheckInvariants(g, scene);
   const std::vector<SliceData> slices = Slices(g);
   ASSERT_EQ(slices.size(), 3u); // z = 0.25, 0.5, 0.75 inside (0, 1)
@@ -847,8 +830,7 @@ TEST(ViewAlignedSliceGeometry, CroppingBox)
   // An oblique view of the cropped box: Σ area Δ = cropped volume 2 within Δ max area.
   scene.Normal = { 0.4, -0.3, 0.8 };
   scene.Spacing = 0.02;
-  scene.Apply(g);
-  ASSERT_TRUE(g->Update());
+  ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(scene, g));
   CheckInvariants(g, scene);
   double maxArea = 0.0;
   for (const SliceData& s : Slices(g))
@@ -963,8 +945,7 @@ TEST(ViewAlignedSliceGeometry, FlatAndDegenerateBoxes)
   cell.Normal = { 0, 0, 1 };
   cell.Spacing = 0.25;
   vtkNew<vtkViewAlignedSliceGeometry> g;
-  cell.Apply(g);
-  ASSERT_TRUE(g->Update());
+  ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(cell, g));
   EXPECT_EQ(g->GetNumberOfSlices(), 7); // z in (−1, 1): −0.75 .. 0.75
   CheckInvariants(g, cell);
   for (const SliceData& s : Slices(g))
@@ -990,8 +971,7 @@ TEST(ViewAlignedSliceGeometry, FlatAndDegenerateBoxes)
     scene.Normal = view;
     scene.Spacing = 0.125 / Norm(view); // planes through the lattice of box vertices
     vtkNew<vtkViewAlignedSliceGeometry> exactGeometry;
-    scene.Apply(exactGeometry);
-    ASSERT_TRUE(exactGeometry->Update());
+    ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(scene, exactGeometry));
     CheckInvariants(exactGeometry, scene);
   }
 }
@@ -1019,8 +999,7 @@ TEST(ViewAlignedSliceGeometry, HugeAndSmallCoordinates)
     scene.Spacing = c.Delta;
     scene.Relative = c.Relative;
     vtkNew<vtkViewAlignedSliceGeometry> g;
-    scene.Apply(g);
-    ASSERT_TRUE(g->Update());
+    ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(scene, g));
     CheckInvariants(g, scene);
     const double side = 100.0 * c.Spacing;
     const double lowest = kSqrt3 * c.Origin;
@@ -1054,8 +1033,7 @@ TEST(ViewAlignedSliceGeometry, HugeAndSmallCoordinates)
   far.Normal = { 0, 0, 1 };
   far.Spacing = 1e-6;
   vtkNew<vtkViewAlignedSliceGeometry> g;
-  far.Apply(g);
-  ASSERT_TRUE(g->Update());
+  ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(far, g));
   const std::vector<SliceData> slices = Slices(g);
   EXPECT_GE(slices.size(), 98u);
   EXPECT_LE(slices.size(), 100u);
@@ -1071,45 +1049,39 @@ TEST(ViewAlignedSliceGeometry, HugeAndSmallCoordinates)
 // a change computes (and reports) nothing new.
 TEST(ViewAlignedSliceGeometry, BadInputs)
 {
-  std::vector<BadInputCase<vtkViewAlignedSliceGeometry>> cases = {
-    { "SliceSpacing", [](auto g, auto, auto) { g->SetSliceSpacing(0.0); } },
-    { "SliceSpacing", [](auto g, auto, auto) { g->SetSliceSpacing(-0.1); } },
-    { "SliceSpacing", [](auto g, auto, auto) { g->SetSliceSpacing(kNaN); } },
-    { "SliceSpacing",
-      [](auto g, auto, auto) { g->SetSliceSpacing(std::numeric_limits<double>::infinity()); } },
-    { "SliceNormal", [](auto g, auto, auto) { g->SetSliceNormal(0, 0, 0); } },
-    { "SliceNormal", [](auto g, auto, auto) { g->SetSliceNormal(kNaN, 0, 1); } },
-    { "BoxBounds", [](auto g, auto, auto) { g->SetBoxBounds(0, 1, 1, 0, 0, 1); } },
-    { "BoxBounds", [](auto g, auto, auto) { g->SetBoxBounds(0, 1, 0, kNaN, 0, 1); } },
-    { "CroppingBox",
-      [](auto g, auto, auto)
-      {
-        g->CroppingOn();
-        g->SetCroppingBox(0, 1, 0, 1, 0.8, 0.2);
-      } },
-    { "near plane",
-      [](auto g, auto, auto)
-      {
-        g->NearPlaneClippingOn();
-        g->SetNearPlaneNormal(0, 0, 0);
-      } },
-    { "MaximumNumberOfSlices", [](auto g, auto, auto) { g->SetSliceSpacing(1e-5); } },
-    { "MaximumNumberOfSlices",
-      [](auto g, auto, auto)
-      {
-        g->SetMaximumNumberOfSlices(5); // 9 planes
-      } },
-    { "2^53",
-      [](auto g, auto m, auto)
-      {
-        m->SetElement(2, 3, 1e9);
-        g->SetSliceSpacing(1e-9);
-      } },
-  };
-  for (const auto& c : SharedBadInputs<vtkViewAlignedSliceGeometry>())
-  {
-    cases.push_back(c);
-  }
+  auto cases = NonPositiveCases<vtkViewAlignedSliceGeometry>(
+    "SliceSpacing", [](vtkViewAlignedSliceGeometry* g, double s) { g->SetSliceSpacing(s); }, -0.1);
+  cases.insert(cases.end(),
+    {
+      { "SliceNormal", [](auto g, auto, auto) { g->SetSliceNormal(0, 0, 0); } },
+      { "SliceNormal", [](auto g, auto, auto) { g->SetSliceNormal(kNaN, 0, 1); } },
+      { "BoxBounds", [](auto g, auto, auto) { g->SetBoxBounds(0, 1, 1, 0, 0, 1); } },
+      { "BoxBounds", [](auto g, auto, auto) { g->SetBoxBounds(0, 1, 0, kNaN, 0, 1); } },
+      { "CroppingBox",
+        [](auto g, auto, auto)
+        {
+          g->CroppingOn();
+          g->SetCroppingBox(0, 1, 0, 1, 0.8, 0.2);
+        } },
+      { "near plane",
+        [](auto g, auto, auto)
+        {
+          g->NearPlaneClippingOn();
+          g->SetNearPlaneNormal(0, 0, 0);
+        } },
+      { "MaximumNumberOfSlices", [](auto g, auto, auto) { g->SetSliceSpacing(1e-5); } },
+      { "MaximumNumberOfSlices",
+        [](auto g, auto, auto)
+        {
+          g->SetMaximumNumberOfSlices(5); // 9 planes
+        } },
+      { "2^53",
+        [](auto g, auto m, auto)
+        {
+          m->SetElement(2, 3, 1e9);
+          g->SetSliceSpacing(1e-9);
+        } },
+    });
   ASSERT_NO_FATAL_FAILURE(CheckBadInputs<vtkViewAlignedSliceGeometry>(
     cases, [](vtkViewAlignedSliceGeometry* g) { g->SetSliceSpacing(0.1); },
     [](vtkViewAlignedSliceGeometry* g) { return g->GetNumberOfSlices(); }, 9,
@@ -1205,8 +1177,7 @@ TEST(ViewAlignedSliceGeometry, TriangleList)
   scene.Normal = Unit({ 1, 1, 1 });
   scene.Spacing = kSqrt3 / 30.0;
   vtkNew<vtkViewAlignedSliceGeometry> g;
-  scene.Apply(g);
-  ASSERT_TRUE(g->Update());
+  ASSERT_NO_FATAL_FAILURE(ApplyAndUpdate(scene, g));
   EXPECT_EQ(g->GetNumberOfTriangles(), 20 * 1 + 9 * 4);
   const double origin[3] = { 1000, 2000, 3000 };
   std::vector<float> xyz, str;
