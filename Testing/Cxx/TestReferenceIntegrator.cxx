@@ -53,70 +53,101 @@ const double Pi = 3.14159265358979323846;
 //------------------------------------------------------------------------------
 // Implicit fields used by the analytic tests.
 
-// f = 1 - exp(-K * Unit * G(x)), G a Gaussian: with the identity opacity function alpha(f) = f
-// the extinction is exactly mu = -ln(1 - alpha)/Unit = K * G(x).
-class GaussianOpticalField : public vtkImplicitFunction
+// The implicit function F::Value(x), of zero gradient; F's parameters are its public members.
+template <class F>
+class FieldOf
+  : public vtkImplicitFunction
+  , public F
 {
 public:
-  static GaussianOpticalField* New();
-  vtkTypeMacro(GaussianOpticalField, vtkImplicitFunction);
+  static FieldOf* New()
+  {
+    auto result = new FieldOf;
+    result->InitializeObjectBase();
+    return result;
+  }
+  vtkTypeMacro(FieldOf, vtkImplicitFunction);
   using vtkImplicitFunction::EvaluateFunction;
-  double EvaluateFunction(double x[3]) override
+  double EvaluateFunction(double x[3]) override { return this->F::Value(x); }
+  void EvaluateGradient(double*, double g[3]) override { g[0] = g[1] = g[2] = 0.0; }
+};
+
+// f = 1 - exp(-K * Unit * D::Density(x)): with the identity opacity function alpha(f) = f the
+// extinction is exactly mu = -ln(1 - alpha)/Unit = K * D::Density(x).
+template <class D>
+struct Optical : D
+{
+  double Value(const double x[3]) const
+  {
+    return -std::expm1(-this->K * this->Unit * this->D::Density(x));
+  }
+  double K = 1.0;
+  double Unit = 1.0;
+};
+
+// G(x), a Gaussian.
+struct Gaussian
+{
+  double Density(const double x[3]) const
   {
     double r2 = 0.0;
     for (int k = 0; k < 3; ++k)
     {
       r2 += (x[k] - this->Center[k]) * (x[k] - this->Center[k]);
     }
-    return -std::expm1(-this->K * this->Unit * std::exp(-r2 / (2.0 * this->Sigma * this->Sigma)));
+    return std::exp(-r2 / (2.0 * this->Sigma * this->Sigma));
   }
-  void EvaluateGradient(double*, double g[3]) override { g[0] = g[1] = g[2] = 0.0; }
   double Center[3] = { 0.0, 0.0, 0.0 };
   double Sigma = 1.0;
-  double K = 1.0;
-  double Unit = 1.0;
 };
-vtkStandardNewMacro(GaussianOpticalField);
 
-// f = 1 - exp(-K * Unit * rho), rho = (1 - r^2/R^2)^2 inside R, 0 outside.
-class SphereOpticalField : public vtkImplicitFunction
+// rho = (1 - r^2/R^2)^2 inside R, 0 outside.
+struct SphereBump
 {
-public:
-  static SphereOpticalField* New();
-  vtkTypeMacro(SphereOpticalField, vtkImplicitFunction);
-  using vtkImplicitFunction::EvaluateFunction;
-  double EvaluateFunction(double x[3]) override
+  double Density(const double x[3]) const
   {
     const double q = 1.0 - (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) / (this->R * this->R);
-    const double rho = q > 0.0 ? q * q : 0.0;
-    return -std::expm1(-this->K * this->Unit * rho);
+    return q > 0.0 ? q * q : 0.0;
   }
-  void EvaluateGradient(double*, double g[3]) override { g[0] = g[1] = g[2] = 0.0; }
   double R = 1.0;
-  double K = 1.0;
-  double Unit = 1.0;
 };
-vtkStandardNewMacro(SphereOpticalField);
 
 // f = |x| (distance to the origin).
-class RadiusField : public vtkImplicitFunction
+struct Radius
 {
-public:
-  static RadiusField* New();
-  vtkTypeMacro(RadiusField, vtkImplicitFunction);
-  using vtkImplicitFunction::EvaluateFunction;
-  double EvaluateFunction(double x[3]) override
+  double Value(const double x[3]) const
   {
     return std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
   }
-  void EvaluateGradient(double*, double g[3]) override { g[0] = g[1] = g[2] = 0.0; }
 };
-vtkStandardNewMacro(RadiusField);
+
+using GaussianOpticalField = FieldOf<Optical<Gaussian>>;
+using SphereOpticalField = FieldOf<Optical<SphereBump>>;
+using RadiusField = FieldOf<Radius>;
+
+// The Gaussian optical field of the given centre, sigma, K and unit distance.
+vtkSmartPointer<GaussianOpticalField> MakeGaussianField(
+  const std::array<double, 3>& centre, double sigma, double k, double unit)
+{
+  auto field = vtkSmartPointer<GaussianOpticalField>::New();
+  std::copy(centre.begin(), centre.end(), field->Center);
+  field->Sigma = sigma;
+  field->K = k;
+  field->Unit = unit;
+  return field;
+}
 
 //------------------------------------------------------------------------------
 void Report(const char* name, double value)
 {
   std::cout << "[ MAXERR   ] " << name << " = " << value << std::endl;
+}
+
+// Reports the largest error `value` of `name` and expects it <= bound.
+void ReportMax(const char* name, double value, double bound)
+{
+  Report(name, value);
+  EXPECT_LE(value, bound) << name;
 }
 
 void Normalize(double v[3])
@@ -157,6 +188,15 @@ vtkSmartPointer<vtkCamera> MakeCamera(const double focal[3], const double toCame
   }
   cam->SetClippingRange(nearClip, farClip);
   return cam;
+}
+
+// The same with the vectors given by value.
+vtkSmartPointer<vtkCamera> MakeCamera(const std::array<double, 3>& focal,
+  const std::array<double, 3>& toCamera, double distance, const std::array<double, 3>& up,
+  bool parallel, double scaleOrAngle, double nearClip, double farClip)
+{
+  return MakeCamera(
+    focal.data(), toCamera.data(), distance, up.data(), parallel, scaleOrAngle, nearClip, farClip);
 }
 
 // The ray of pixel (i, j) built from the camera parameters (not from its matrices).
@@ -264,6 +304,14 @@ vtkSmartPointer<vtkImageData> MakeImage(const int dims[3], const double spacing[
   return img;
 }
 
+// The same with the grid given by value.
+vtkSmartPointer<vtkImageData> MakeImage(const std::array<int, 3>& dims,
+  const std::array<double, 3>& spacing, const std::array<double, 3>& origin,
+  const std::function<double(double, double, double)>& f)
+{
+  return MakeImage(dims.data(), spacing.data(), origin.data(), f);
+}
+
 struct RGBNode
 {
   double X;
@@ -346,10 +394,8 @@ vtkSmartPointer<vtkVolumeProperty> WaveletProperty(bool linear)
 
 vtkSmartPointer<vtkCamera> WaveletCamera(double half)
 {
-  const double focal[3] = { 0.0, 0.0, 0.0 };
-  const double toCam[3] = { 0.45, 0.35, 0.82 };
-  const double up[3] = { 0.0, 1.0, 0.0 };
-  return MakeCamera(focal, toCam, 4.0 * half, up, false, 40.0, 0.5 * half, 8.0 * half);
+  return MakeCamera({ 0.0, 0.0, 0.0 }, { 0.45, 0.35, 0.82 }, 4.0 * half, { 0.0, 1.0, 0.0 }, false,
+    40.0, 0.5 * half, 8.0 * half);
 }
 
 // Point scalars with several components, value f(comp, x, y, z), in the given array type.
@@ -584,10 +630,8 @@ std::vector<vtkSmartPointer<vtkCamera>> UnitBoxCameras()
 // Face-on camera along -z over the unit box (every ray that hits has chord 1).
 vtkSmartPointer<vtkCamera> FaceOnCamera()
 {
-  const double focal[3] = { 0.5, 0.5, 0.5 };
-  const double toCam[3] = { 0.0, 0.0, 1.0 };
-  const double up[3] = { 0.0, 1.0, 0.0 };
-  return MakeCamera(focal, toCam, 3.0, up, true, 0.4, 0.5, 6.0);
+  return MakeCamera(
+    { 0.5, 0.5, 0.5 }, { 0.0, 0.0, 1.0 }, 3.0, { 0.0, 1.0, 0.0 }, true, 0.4, 0.5, 6.0);
 }
 
 // The 6^3 grid of spacing 0.2 over the unit box.
@@ -622,34 +666,25 @@ TEST(ReferenceIntegrator, HomogeneousBoxChords)
       }
     }
   }
-  Report("HomogeneousBoxChords", maxErr);
+  ReportMax("HomogeneousBoxChords", maxErr, 1e-6);
   EXPECT_GT(missed, 0);
-  EXPECT_LE(maxErr, 1e-6);
 }
 
 //------------------------------------------------------------------------------
 // 2a. Gaussian blob, constant colour: I = c (1 - T), T = exp(-K int G) in erf form.
 TEST(ReferenceIntegrator, GaussianBlobOpticalDepth)
 {
-  vtkNew<GaussianOpticalField> field;
-  field->Center[0] = 0.1;
-  field->Center[1] = -0.05;
-  field->Center[2] = 0.0;
-  field->Sigma = 0.3;
-  field->K = 3.0;
-  field->Unit = 0.5;
+  auto field = MakeGaussianField({ 0.1, -0.05, 0.0 }, 0.3, 3.0, 0.5);
   const double box[6] = { -1.0, 1.0, -1.0, 1.0, -1.0, 1.0 };
   const double c[3] = { 0.9, 0.6, 0.3 };
   auto prop = ConstantColourProperty({ { 0.0, 0.0 }, { 1.0, 1.0 } }, c, field->Unit, true);
-  const double focal[3] = { 0.0, 0.0, 0.0 };
-  const double toCam[3] = { 0.3, 0.4, 0.866 };
-  const double up[3] = { 0.0, 1.0, 0.0 };
   const int w = 40;
   const int h = 40;
   double maxErr = 0.0;
   for (bool parallel : { true, false })
   {
-    auto cam = MakeCamera(focal, toCam, 4.0, up, parallel, parallel ? 1.2 : 30.0, 1.0, 8.0);
+    auto cam = MakeCamera({ 0.0, 0.0, 0.0 }, { 0.3, 0.4, 0.866 }, 4.0, { 0.0, 1.0, 0.0 }, parallel,
+      parallel ? 1.2 : 30.0, 1.0, 8.0);
     auto ri = MakeIntegrator(prop, cam, w, h);
     ri->SetImplicitField(field, box);
     ASSERT_EQ(ri->Render(), 1);
@@ -667,8 +702,7 @@ TEST(ReferenceIntegrator, GaussianBlobOpticalDepth)
           Premultiply(c, -std::expm1(-tau), e);
         }));
   }
-  Report("GaussianBlobOpticalDepth", maxErr);
-  EXPECT_LE(maxErr, 1e-6);
+  ReportMax("GaussianBlobOpticalDepth", maxErr, 1e-6);
 }
 
 //------------------------------------------------------------------------------
@@ -682,12 +716,10 @@ TEST(ReferenceIntegrator, SphereOpticalDepth)
   const double box[6] = { -1.0, 1.0, -1.0, 1.0, -1.0, 1.0 };
   const double c[3] = { 0.3, 0.8, 0.5 };
   auto prop = ConstantColourProperty({ { 0.0, 0.0 }, { 1.0, 1.0 } }, c, field->Unit, true);
-  const double focal[3] = { 0.0, 0.0, 0.0 };
-  const double toCam[3] = { -0.2, 0.5, 0.7 };
-  const double up[3] = { 0.0, 0.0, 1.0 };
   const int w = 40;
   const int h = 32;
-  auto cam = MakeCamera(focal, toCam, 3.0, up, true, 1.0, 1.0, 6.0);
+  auto cam =
+    MakeCamera({ 0.0, 0.0, 0.0 }, { -0.2, 0.5, 0.7 }, 3.0, { 0.0, 0.0, 1.0 }, true, 1.0, 1.0, 6.0);
   auto ri = MakeIntegrator(prop, cam, w, h);
   ri->SetImplicitField(field, box);
   ASSERT_EQ(ri->Render(), 1);
@@ -704,8 +736,7 @@ TEST(ReferenceIntegrator, SphereOpticalDepth)
       Premultiply(c, -std::expm1(-tau), e);
       return true;
     });
-  Report("SphereOpticalDepth", maxErr);
-  EXPECT_LE(maxErr, 1e-6);
+  ReportMax("SphereOpticalDepth", maxErr, 1e-6);
 }
 
 //------------------------------------------------------------------------------
@@ -713,11 +744,9 @@ TEST(ReferenceIntegrator, SphereOpticalDepth)
 // int -ln(1 - alpha(s(t))) dt = (F(w_out) - F(w_in)) / (a1 dx), F(w) = w ln w - w.
 TEST(ReferenceIntegrator, LinearRampOpticalDepth)
 {
-  const int dims[3] = { 9, 9, 9 };
-  const double sp[3] = { 0.125, 0.125, 0.125 };
-  const double org[3] = { 0.0, 0.0, 0.0 };
   const double box[6] = { 0.0, 1.0, 0.0, 1.0, 0.0, 1.0 };
-  auto img = MakeImage(dims, sp, org, [](double x, double, double) { return x; });
+  auto img = MakeImage({ 9, 9, 9 }, { 0.125, 0.125, 0.125 }, { 0.0, 0.0, 0.0 },
+    [](double x, double, double) { return x; });
   const double a0 = 0.1;
   const double a1 = 0.6;
   const double unit = 0.7;
@@ -758,8 +787,7 @@ TEST(ReferenceIntegrator, LinearRampOpticalDepth)
           Premultiply(c, -std::expm1(-tau), e);
         }));
   }
-  Report("LinearRampOpticalDepth", maxErr);
-  EXPECT_LE(maxErr, 1e-6);
+  ReportMax("LinearRampOpticalDepth", maxErr, 1e-6);
 }
 
 //------------------------------------------------------------------------------
@@ -793,24 +821,18 @@ TEST(ReferenceIntegrator, StepHalvingWavelet)
     }
     EXPECT_GT(maxAlpha, 0.3);
   }
-  Report("StepHalvingWavelet", maxDiff);
-  EXPECT_LE(maxDiff, 1e-6);
+  ReportMax("StepHalvingWavelet", maxDiff, 1e-6);
 }
 
 TEST(ReferenceIntegrator, StepHalvingGaussian)
 {
-  vtkNew<GaussianOpticalField> field;
-  field->Center[0] = 0.2;
-  field->Sigma = 0.25;
-  field->K = 5.0;
+  auto field = MakeGaussianField({ 0.2, 0.0, 0.0 }, 0.25, 5.0, 1.0);
   const double box[6] = { -1.0, 1.0, -1.0, 1.0, -1.0, 1.0 };
   // A non-trivial transfer function on top of the field: kinks and a varying colour.
   auto prop = MakeProperty({ { 0.0, 0.0 }, { 0.3, 0.2 }, { 0.7, 0.25 }, { 1.0, 0.9 } },
     { { 0.0, 0.1, 0.1, 0.9 }, { 0.5, 0.9, 0.5, 0.1 }, { 1.0, 1.0, 1.0, 1.0 } }, 0.4, true);
-  const double focal[3] = { 0.0, 0.0, 0.0 };
-  const double toCam[3] = { 0.2, -0.3, 0.9 };
-  const double up[3] = { 0.0, 1.0, 0.0 };
-  auto cam = MakeCamera(focal, toCam, 4.0, up, false, 35.0, 1.0, 8.0);
+  auto cam = MakeCamera(
+    { 0.0, 0.0, 0.0 }, { 0.2, -0.3, 0.9 }, 4.0, { 0.0, 1.0, 0.0 }, false, 35.0, 1.0, 8.0);
   auto ri = MakeIntegrator(prop, cam, 40, 40);
   ri->SetImplicitField(field, box);
   ASSERT_EQ(ri->Render(), 1);
@@ -818,8 +840,7 @@ TEST(ReferenceIntegrator, StepHalvingGaussian)
   ri->SetStepSize(0.5 * ri->GetLastStepSize());
   ASSERT_EQ(ri->Render(), 1);
   const double maxDiff = MaxAbsDiff(full, ri->GetOutput());
-  Report("StepHalvingGaussian", maxDiff);
-  EXPECT_LE(maxDiff, 1e-6);
+  ReportMax("StepHalvingGaussian", maxDiff, 1e-6);
 }
 
 //------------------------------------------------------------------------------
@@ -835,10 +856,8 @@ struct RampScene
   int H = 36;
   RampScene(const double toCam[3])
   {
-    const int dims[3] = { 5, 5, 5 };
-    const double sp[3] = { 0.25, 0.25, 0.25 };
-    const double org[3] = { 0.0, 0.0, 0.0 };
-    this->Image = MakeImage(dims, sp, org, [](double x, double, double) { return x; });
+    this->Image = MakeImage({ 5, 5, 5 }, { 0.25, 0.25, 0.25 }, { 0.0, 0.0, 0.0 },
+      [](double x, double, double) { return x; });
     const double focal[3] = { 0.5, 0.5, 0.5 };
     const double up[3] = { 0.0, 1.0, 0.0 };
     this->Camera = MakeCamera(focal, toCam, 3.0, up, true, 0.9, 0.5, 6.0);
@@ -921,8 +940,7 @@ TEST(ReferenceIntegrator, MaximumMinimumIntensityRamp)
           return true;
         }));
   }
-  Report("MaximumMinimumIntensityRamp", maxErr);
-  EXPECT_LE(maxErr, 1e-6);
+  ReportMax("MaximumMinimumIntensityRamp", maxErr, 1e-6);
 }
 
 TEST(ReferenceIntegrator, AverageAdditiveRamp)
@@ -983,9 +1001,8 @@ TEST(ReferenceIntegrator, AverageAdditiveRamp)
           return true;
         }));
   }
-  Report("AverageAdditiveRamp", maxErr);
+  ReportMax("AverageAdditiveRamp", maxErr, 1e-6);
   EXPECT_GT(transparent, 0);
-  EXPECT_LE(maxErr, 1e-6);
 }
 
 TEST(ReferenceIntegrator, IsosurfaceRamp)
@@ -1048,9 +1065,8 @@ TEST(ReferenceIntegrator, IsosurfaceRamp)
           return !skip;
         }));
   }
-  Report("IsosurfaceRamp", maxErr);
+  ReportMax("IsosurfaceRamp", maxErr, 1e-6);
   EXPECT_GT(hits, 100);
-  EXPECT_LE(maxErr, 1e-6);
 }
 
 TEST(ReferenceIntegrator, IsosurfaceSphere)
@@ -1061,12 +1077,10 @@ TEST(ReferenceIntegrator, IsosurfaceSphere)
   auto prop = MakeProperty(
     { { 0.0, 0.9 }, { 2.0, 0.1 } }, { { 0.0, 1.0, 0.2, 0.1 }, { 2.0, 0.1, 0.3, 1.0 } }, 1.0, true);
   prop->GetIsoSurfaceValues()->SetValue(0, R0);
-  const double focal[3] = { 0.0, 0.0, 0.0 };
-  const double toCam[3] = { 0.3, -0.2, 0.9 };
-  const double up[3] = { 0.0, 1.0, 0.0 };
   const int w = 40;
   const int h = 40;
-  auto cam = MakeCamera(focal, toCam, 3.0, up, true, 0.9, 0.5, 6.0);
+  auto cam =
+    MakeCamera({ 0.0, 0.0, 0.0 }, { 0.3, -0.2, 0.9 }, 3.0, { 0.0, 1.0, 0.0 }, true, 0.9, 0.5, 6.0);
   auto ri = MakeIntegrator(prop, cam, w, h);
   ri->SetImplicitField(field, box);
   ri->SetBlendMode(vtkVolumeMapper::ISOSURFACE_BLEND);
@@ -1187,12 +1201,10 @@ TEST(ReferenceIntegrator, MaximumMinimumIntensityImplicit)
   // alpha(s) = 0.1 + 0.4 s, c(s) = (s/2, 1 - s/2, 0.25) on [0, 2]
   auto prop = MakeProperty({ { 0.0, 0.1 }, { 2.0, 0.9 } },
     { { 0.0, 0.0, 1.0, 0.25 }, { 2.0, 1.0, 0.0, 0.25 } }, 1.0, true);
-  const double focal[3] = { 0.05, 0.0, 0.0 };
-  const double toCam[3] = { 0.3, -0.2, 0.9 };
-  const double up[3] = { 0.0, 1.0, 0.0 };
   const int w = 32;
   const int h = 32;
-  auto cam = MakeCamera(focal, toCam, 3.0, up, false, 40.0, 0.5, 6.0);
+  auto cam = MakeCamera(
+    { 0.05, 0.0, 0.0 }, { 0.3, -0.2, 0.9 }, 3.0, { 0.0, 1.0, 0.0 }, false, 40.0, 0.5, 6.0);
   double maxErr = 0.0;
   for (int mode :
     { vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, vtkVolumeMapper::MINIMUM_INTENSITY_BLEND })
@@ -1233,8 +1245,7 @@ TEST(ReferenceIntegrator, MaximumMinimumIntensityImplicit)
           e[3] = a;
         }));
   }
-  Report("MaximumMinimumIntensityImplicit", maxErr);
-  EXPECT_LE(maxErr, 1e-6);
+  ReportMax("MaximumMinimumIntensityImplicit", maxErr, 1e-6);
 }
 
 //------------------------------------------------------------------------------
@@ -1265,12 +1276,10 @@ TEST(ReferenceIntegrator, PointCellNearestLinear)
 
   const double unit = 0.5;
   const double c[3] = { 0.4, 0.9, 0.1 };
-  const double focal[3] = { 1.0, 0.5, 0.5 };
-  const double toCam[3] = { 0.0, 0.0, 1.0 };
-  const double up[3] = { 0.0, 1.0, 0.0 };
   const int w = 48;
   const int h = 24;
-  auto cam = MakeCamera(focal, toCam, 3.0, up, true, 0.6, 0.5, 6.0);
+  auto cam =
+    MakeCamera({ 1.0, 0.5, 0.5 }, { 0.0, 0.0, 1.0 }, 3.0, { 0.0, 1.0, 0.0 }, true, 0.6, 0.5, 6.0);
   double maxErr = 0.0;
   for (int scalarMode : { VTK_SCALAR_MODE_USE_POINT_DATA, VTK_SCALAR_MODE_USE_CELL_DATA })
   {
@@ -1312,8 +1321,7 @@ TEST(ReferenceIntegrator, PointCellNearestLinear)
           }));
     }
   }
-  Report("PointCellNearestLinear", maxErr);
-  EXPECT_LE(maxErr, 1e-6);
+  ReportMax("PointCellNearestLinear", maxErr, 1e-6);
 }
 
 // A direction matrix (90 degrees about z) with the matching origin, an origin shift with the
@@ -1429,11 +1437,9 @@ TEST(ReferenceIntegrator, DirectionOriginVolumeMatrix)
 // 6. Perspective camera close to a slab: alpha = 1 - exp(-mu L) per pixel ray.
 TEST(ReferenceIntegrator, PerspectiveSlab)
 {
-  const int dims[3] = { 5, 5, 2 };
-  const double sp[3] = { 0.25, 0.25, 0.25 };
-  const double org[3] = { 0.0, 0.0, 0.0 };
   const double box[6] = { 0.0, 1.0, 0.0, 1.0, 0.0, 0.25 };
-  auto img = MakeImage(dims, sp, org, [](double, double, double) { return 0.5; });
+  auto img = MakeImage({ 5, 5, 2 }, { 0.25, 0.25, 0.25 }, { 0.0, 0.0, 0.0 },
+    [](double, double, double) { return 0.5; });
   const double alpha0 = 0.5;
   const double unit = 0.25; // face-on alpha of the slab = alpha0
   const double mu = -std::log1p(-alpha0) / unit;
@@ -1466,8 +1472,7 @@ TEST(ReferenceIntegrator, PerspectiveSlab)
           return true;
         }));
   }
-  Report("PerspectiveSlab", maxErr);
-  EXPECT_LE(maxErr, 1e-6);
+  ReportMax("PerspectiveSlab", maxErr, 1e-6);
 }
 
 //------------------------------------------------------------------------------
@@ -1735,8 +1740,7 @@ TEST(ReferenceIntegrator, MultiIndependentZeroWeight)
       maxErr = std::max(maxErr, MaxAbsDiff(r1->GetOutput(), r2->GetOutput()));
     }
   }
-  Report("MultiIndependentZeroWeight", maxErr);
-  EXPECT_LE(maxErr, 1e-12);
+  ReportMax("MultiIndependentZeroWeight", maxErr, 1e-12);
 }
 
 // (b) Two constant components: mu_eff = sum_{w>0} mu_i^2 / sum w_j mu_j, E = sum w_i mu_i c_i,
@@ -1843,11 +1847,11 @@ double FaceOnUnitSlabError(vtkVolumeReferenceIntegrator* ri, vtkCamera* cam, int
 }
 
 // The dependent-components test of `img`: for trilinear and nearest interpolation, the property
-// makeProperty(linear) (whose component 0 has unit distance `unit`), a 40 x 32 face-on render
-// and its FaceOnUnitSlabError against `expect`, the largest returned in maxErr (call inside
-// ASSERT_NO_FATAL_FAILURE).
-void FaceOnDependentError(vtkImageData* img,
-  const std::function<vtkSmartPointer<vtkVolumeProperty>(bool)>& makeProperty, double unit,
+// MakeProperty(alpha, rgb, unit, linear) with independent components off and then given more(),
+// a 40 x 32 face-on render and its FaceOnUnitSlabError against `expect`, the largest returned in
+// maxErr (call inside ASSERT_NO_FATAL_FAILURE).
+void FaceOnDependentError(vtkImageData* img, const std::vector<std::pair<double, double>>& alpha,
+  const std::vector<RGBNode>& rgb, double unit, const std::function<void(vtkVolumeProperty*)>& more,
   const std::function<void(double, double, double[3], double&)>& expect, double& maxErr)
 {
   const int w = 40;
@@ -1855,7 +1859,9 @@ void FaceOnDependentError(vtkImageData* img,
   maxErr = 0.0;
   for (bool linear : { true, false })
   {
-    auto prop = makeProperty(linear);
+    auto prop = MakeProperty(alpha, rgb, unit, linear);
+    prop->IndependentComponentsOff();
+    more(prop);
     auto cam = FaceOnCamera();
     auto ri = MakeIntegrator(prop, cam, w, h, img);
     ASSERT_EQ(ri->Render(), 1);
@@ -1870,21 +1876,15 @@ TEST(ReferenceIntegrator, MultiDependentTwoComponents)
   vtkNew<vtkDoubleArray> a2;
   auto img = MakeMultiImage(UnitGridDims, UnitGridSpacing, ZeroOrigin, 2, a2,
     [](int c, double x, double y, double) { return c == 0 ? x : y; });
-  const double unit0 = 0.5;
   double maxErr = 0.0;
   ASSERT_NO_FATAL_FAILURE(FaceOnDependentError(
-    img,
-    [&](bool linear)
+    img, { { 0.0, 0.1 }, { 1.0, 0.9 } }, { { 0.0, 1.0, 0.0, 0.0 }, { 1.0, 0.0, 0.0, 1.0 } }, 0.5,
+    [](vtkVolumeProperty* prop)
     {
-      auto prop = MakeProperty({ { 0.0, 0.1 }, { 1.0, 0.9 } },
-        { { 0.0, 1.0, 0.0, 0.0 }, { 1.0, 0.0, 0.0, 1.0 } }, unit0, linear);
-      prop->IndependentComponentsOff();
       // Functions of property index 1 must not be used.
       const double other[3] = { 0.0, 1.0, 0.0 };
       SetComponentFunctions(prop, 1, 0.99, other, 10.0, 1.0);
-      return prop;
     },
-    unit0,
     [](double x, double y, double c[3], double& alpha)
     {
       c[0] = 1.0 - x;
@@ -1893,8 +1893,7 @@ TEST(ReferenceIntegrator, MultiDependentTwoComponents)
       alpha = 0.1 + 0.8 * y;
     },
     maxErr));
-  Report("MultiDependentTwoComponents", maxErr);
-  EXPECT_LE(maxErr, 1e-9);
+  ReportMax("MultiDependentTwoComponents", maxErr, 1e-9);
 }
 
 // (d) Dependent four unsigned char components (RGBA): colour (r, g, b)/255, opacity function
@@ -1908,19 +1907,11 @@ TEST(ReferenceIntegrator, MultiDependentRGBA)
       const double v[4] = { 250.0 * x, 200.0 * y, 200.0, 50.0 + 150.0 * y };
       return std::floor(v[c] + 0.5);
     });
-  const double unit0 = 1.0;
   double maxErr = 0.0;
   ASSERT_NO_FATAL_FAILURE(FaceOnDependentError(
-    img,
-    [&](bool linear)
-    {
-      // The colour function must not be used.
-      auto prop = MakeProperty({ { 0.0, 0.0 }, { 255.0, 0.8 } },
-        { { 0.0, 0.0, 1.0, 0.0 }, { 255.0, 0.0, 1.0, 0.0 } }, unit0, linear);
-      prop->IndependentComponentsOff();
-      return prop;
-    },
-    unit0,
+    img, { { 0.0, 0.0 }, { 255.0, 0.8 } },
+    // The colour function must not be used.
+    { { 0.0, 0.0, 1.0, 0.0 }, { 255.0, 0.0, 1.0, 0.0 } }, 1.0, [](vtkVolumeProperty*) {},
     [](double x, double y, double c[3], double& alpha)
     {
       c[0] = 250.0 * x / 255.0;
@@ -1929,8 +1920,7 @@ TEST(ReferenceIntegrator, MultiDependentRGBA)
       alpha = 0.8 * (50.0 + 150.0 * y) / 255.0;
     },
     maxErr));
-  Report("MultiDependentRGBA", maxErr);
-  EXPECT_LE(maxErr, 1e-9);
+  ReportMax("MultiDependentRGBA", maxErr, 1e-9);
 }
 
 // (e) Unsupported multi-component input is an error and leaves the output untouched.
@@ -1940,10 +1930,8 @@ TEST(ReferenceIntegrator, MultiComponentErrors)
   const double sp[3] = { 1.0, 1.0, 1.0 };
   const double org[3] = { 0.0, 0.0, 0.0 };
   auto prop = WaveletProperty(true);
-  const double focal[3] = { 1.5, 1.5, 1.5 };
-  const double toCam[3] = { 0.3, 0.2, 1.0 };
-  const double up[3] = { 0.0, 1.0, 0.0 };
-  auto cam = MakeCamera(focal, toCam, 10.0, up, true, 3.0, 1.0, 20.0);
+  auto cam =
+    MakeCamera({ 1.5, 1.5, 1.5 }, { 0.3, 0.2, 1.0 }, 10.0, { 0.0, 1.0, 0.0 }, true, 3.0, 1.0, 20.0);
   auto ri = MakeIntegrator(prop, cam, 16, 16);
   lamina_test::ErrorObserver obs(ri);
   auto value = [](int c, double x, double y, double z) { return 60.0 * (c + 1) + x + y + z; };
@@ -2140,11 +2128,8 @@ struct ShadedRamp
 
   explicit ShadedRamp(bool constant = false)
   {
-    const int dims[3] = { 9, 7, 6 };
-    const double sp[3] = { 0.125, 0.2, 0.25 };
-    const double org[3] = { 0.0, 0.0, 0.0 };
-    this->Image =
-      MakeImage(dims, sp, org, [constant](double x, double, double) { return constant ? 0.5 : x; });
+    this->Image = MakeImage({ 9, 7, 6 }, { 0.125, 0.2, 0.25 }, { 0.0, 0.0, 0.0 },
+      [constant](double x, double, double) { return constant ? 0.5 : x; });
     // Rz(30 degrees) Rx(20 degrees), then a translation.
     const double a = 30.0 * Pi / 180.0, b = 20.0 * Pi / 180.0;
     const double r[3][3] = { { std::cos(a), -std::sin(a) * std::cos(b), std::sin(a) * std::sin(b) },
@@ -2308,9 +2293,8 @@ TEST(ReferenceIntegrator, ShadedRampClosedForm)
       }
     }
   }
-  Report("ShadedRampClosedForm", maxErr);
+  ReportMax("ShadedRampClosedForm", maxErr, 1e-9);
   EXPECT_GT(lit, 1000); // the lights are seen
-  EXPECT_LE(maxErr, 1e-9);
 }
 
 // No lights given: the headlight vtkRenderer makes (white, intensity 1) at the camera. The same
@@ -2390,8 +2374,7 @@ TEST(ReferenceIntegrator, ShadedCameraLight)
     std::copy(c, c + 3, t.Is);
     maxErr = std::max(maxErr, RampShadingError(ramp, ri, cam, ph, { t }, ramp.N));
   }
-  Report("ShadedCameraLight", maxErr);
-  EXPECT_LE(maxErr, 1e-9);
+  ReportMax("ShadedCameraLight", maxErr, 1e-9);
 }
 
 // Where the gradient is 0 (a constant field: every central difference vanishes) there is no
@@ -2415,8 +2398,7 @@ TEST(ReferenceIntegrator, ShadedZeroGradient)
     const double zero[3] = { 0.0, 0.0, 0.0 };
     maxErr = std::max(maxErr, RampShadingError(ramp, ri, cam, ph, lights, zero));
   }
-  Report("ShadedZeroGradient", maxErr);
-  EXPECT_LE(maxErr, 1e-9);
+  ReportMax("ShadedZeroGradient", maxErr, 1e-9);
 }
 
 // Isosurfaces are lit where they are crossed: the ramp's plane x = v has the colour c(v)
@@ -2457,9 +2439,8 @@ TEST(ReferenceIntegrator, ShadedIsosurfaceRamp)
       }
       return true;
     });
-  Report("ShadedIsosurfaceRamp", maxErr);
+  ReportMax("ShadedIsosurfaceRamp", maxErr, 1e-9);
   EXPECT_GT(hits, 150);
-  EXPECT_LE(maxErr, 1e-9);
 }
 
 // A positional spot light (attenuation, cone, exponent) inside the ramp's x range, so that N.L
@@ -2658,8 +2639,7 @@ TEST(ReferenceIntegrator, StepHalvingShadedWavelet)
     ASSERT_EQ(ri->Render(), 1);
     EXPECT_GT(MaxAbsDiff(full, ri->GetOutput()), 1e-2);
   }
-  Report("StepHalvingShadedWavelet", maxDiff);
-  EXPECT_LE(maxDiff, 1e-6);
+  ReportMax("StepHalvingShadedWavelet", maxDiff, 1e-6);
 }
 
 // Shade is ignored where VTK does not shade (MIP: the same picture, bit for bit), and an error
@@ -2670,8 +2650,7 @@ TEST(ReferenceIntegrator, ShadedUnsupported)
   auto img = Wavelet(half);
   auto prop = WaveletProperty(true);
   auto cam = WaveletCamera(half);
-  auto ri = MakeIntegrator(prop, cam, 16, 16);
-  ri->SetInputData(img);
+  auto ri = MakeIntegrator(prop, cam, 16, 16, img);
   ri->SetBlendMode(vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND);
   ASSERT_EQ(ri->Render(), 1);
   auto unshaded = Snapshot(ri);
