@@ -20,6 +20,7 @@ namespace lamina
 {
 ChordPass::ChordPass(vtkVolumeMapper* owner)
   : Owner(owner)
+  , ChordFS(vtkTextureSliceChordFS)
 {
 }
 
@@ -110,11 +111,6 @@ bool ChordPass::Prepare(vtkOpenGLRenderWindow* win, int width, int height, bool 
   {
     return false;
   }
-  if (!this->Quad)
-  {
-    this->Quad.reset(new vtkOpenGLQuadHelper(
-      win, vtkTextureSliceResolveVS, WithDefines(vtkTextureSliceChordFS, 0).c_str(), ""));
-  }
   return true;
 }
 
@@ -133,17 +129,24 @@ vtkShaderProgram* ChordPass::Begin(vtkOpenGLRenderWindow* win, const CameraTerms
   state->vtkglDisable(GL_BLEND);
   state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
   state->vtkglClear(GL_COLOR_BUFFER_BIT);
-  win->GetShaderCache()->ReadyShaderProgram(this->Quad->Program);
-  vtkShaderProgram* chords = this->Quad->Program;
-  if (!chords || !chords->GetCompiled())
+  const int variant = (useDepth ? VARIANT_SCENE_DEPTH : 0) | (stage != 0 ? VARIANT_PEELING : 0);
+  std::unique_ptr<vtkOpenGLQuadHelper>& quad = this->Quads[variant];
+  vtkShaderProgram* chords = ReadyQuad(quad, win, this->ChordFS.Get(variant).c_str());
+  if (!chords)
   {
     return nullptr;
   }
+  this->Quad = quad.get();
   this->SceneDepth->Activate();
-  chords->SetUniformi("sceneDepth", this->SceneDepth->GetTextureUnit());
-  chords->SetUniformi("useSceneDepth", useDepth ? 1 : 0);
-  chords->SetUniformi("ddpStage", stage);
-  chords->SetUniformi("ddpSegment", segment);
+  if (useDepth)
+  {
+    chords->SetUniformi("sceneDepth", this->SceneDepth->GetTextureUnit());
+  }
+  if (stage != 0)
+  {
+    chords->SetUniformi("ddpStage", stage);
+    chords->SetUniformi("ddpSegment", segment);
+  }
   if (peeling)
   {
     peeling->SetShaderParameters(chords, this->Owner, vol);
@@ -162,7 +165,12 @@ void ChordPass::Release(vtkWindow* window)
 {
   this->SceneDepth->ReleaseGraphicsResources(window);
   this->SceneDepthFBO->ReleaseGraphicsResources(window);
-  ReleaseQuad(this->Quad, window);
+  for (auto& quad : this->Quads)
+  {
+    ReleaseQuad(quad.second, window);
+  }
+  this->Quads.clear();
+  this->Quad = nullptr;
   this->Target->ReleaseGraphicsResources(window);
   this->TargetFBO->ReleaseGraphicsResources(window);
 }

@@ -9,7 +9,9 @@
 #include "vtkNew.h"
 #include "vtkOpenGLFramebufferObject.h"
 #include "vtkTextureObject.h"
+#include "vtkTextureSliceShaders.h"
 
+#include <map>
 #include <memory>
 
 class vtkDualDepthPeelingPass;
@@ -39,7 +41,7 @@ public:
   bool CaptureSceneDepth(vtkOpenGLRenderWindow* win, int width, int height, int originX,
     int originY, bool allocateOnly = false);
 
-  /// The chord program, and (`withTarget`) the one-volume chord target of the viewport's size.
+  /// The one-volume chord target of the viewport's size (`withTarget`; else nothing to do).
   bool Prepare(vtkOpenGLRenderWindow* win, int width, int height, bool withTarget);
   vtkTextureObject* GetTarget() { return this->Target; }
   /// The one-volume chord target bound for drawing.
@@ -63,7 +65,11 @@ private:
   vtkNew<vtkOpenGLFramebufferObject> SceneDepthFBO;
   int SceneDepthFormat = -2; // what the depth texture was allocated as (see the capture)
   bool WarnedDepth = false;
-  std::unique_ptr<vtkOpenGLQuadHelper> Quad;
+  // The chord programs, one for each use of the scene depth and of dual depth peeling (compiled
+  // in: llvmpipe runs the untaken side of a branch on a uniform too), and the one Begin() chose.
+  ShaderSources ChordFS;
+  std::map<int, std::unique_ptr<vtkOpenGLQuadHelper>> Quads;
+  vtkOpenGLQuadHelper* Quad = nullptr;
   vtkNew<vtkTextureObject> Target;
   vtkNew<vtkOpenGLFramebufferObject> TargetFBO;
 };

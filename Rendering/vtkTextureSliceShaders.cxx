@@ -23,6 +23,8 @@ std::string WithDefines(const char* source, int variant, const std::string& cons
     { VARIANT_PREINTEGRATION, "#define LAMINA_PREINTEGRATION\n" },
     { VARIANT_REGION_OF_INTEREST, "#define LAMINA_REGION_OF_INTEREST\n" },
     { VARIANT_TWO_STACKS, "#define LAMINA_TWO_STACKS\n" },
+    { VARIANT_SCENE_DEPTH, "#define LAMINA_SCENE_DEPTH\n" },
+    { VARIANT_PEELING, "#define LAMINA_PEELING\n" },
   };
   std::string text;
   for (const auto& d : defines)

@@ -34,7 +34,9 @@ enum ShaderVariant
   VARIANT_REGIONS = 16,
   VARIANT_PREINTEGRATION = 32,
   VARIANT_REGION_OF_INTEREST = 64,
-  VARIANT_TWO_STACKS = 128, // the resolve: two stacks' accumulations mixed
+  VARIANT_TWO_STACKS = 128,   // the resolve: two stacks' accumulations mixed
+  VARIANT_SCENE_DEPTH = 4096, // the chords: opaque geometry's depth stops them
+  VARIANT_PEELING = 8192,     // the chords: a segment of VTK's dual depth peeling
 };
 
 // The variant bits of a blend mode (a ShaderBlend), compiled in as LAMINA_BLEND: llvmpipe runs

@@ -7,10 +7,14 @@
 // plane, beyond the near plane and in front of opaque geometry, as offsets along the slice
 // normal (from the volume centre). Output: (lowest offset, highest offset, cosine of the ray
 // with the normal, 1) or (0, 0, cosine, 0) where the ray misses.
+// The mapper defines LAMINA_SCENE_DEPTH here when opaque geometry's depth stops the chords, and
+// LAMINA_PEELING under VTK's dual depth peeling (a program without what a frame does not use).
+//LAMINA::Defines
 in vec2 texCoord; // [0,1]^2 over the viewport
 
+#ifdef LAMINA_SCENE_DEPTH
 uniform sampler2D sceneDepth;
-uniform int useSceneDepth;
+#endif
 uniform vec2 depthTerms;        // z_ndc of a view distance s: see main()
 uniform vec3 sliceNormalWC;
 uniform vec3 eyeWC;             // camera position relative to the volume centre
@@ -27,6 +31,7 @@ uniform vec3 boxHigh;
 uniform int numberOfClipPlanes; // clipping planes (model coordinates): dot(xyz, x) + w >= 0 kept
 uniform vec4 clipPlanes[8];
 
+#ifdef LAMINA_PEELING
 // VTK's dual depth peeling with volumes (translucent geometry in the scene): the part of the ray
 // this call draws, from the pass's textures (bound by vtkDualDepthPeelingPass::
 // SetShaderParameters): window depths, half-open [z0, z1), so the calls tile every ray.
@@ -100,6 +105,7 @@ bool peelSegment(out float z0, out float z1)
   z1 = be;
   return back;
 }
+#endif
 
 //LAMINA::PixelRay
 
@@ -162,7 +168,7 @@ void main()
       t = vec2(1.0, -1.0);
     }
   }
-  if (ddpStage != 0)
+#ifdef LAMINA_PEELING
   {
     float z0, z1;
     if (!peelSegment(z0, z1) || !(z0 < z1))
@@ -175,7 +181,8 @@ void main()
       t.y = min(t.y, viewDistance(z1) * stepLength);
     }
   }
-  if (useSceneDepth != 0)
+#endif
+#ifdef LAMINA_SCENE_DEPTH
   {
     float depth = texelFetch(sceneDepth, ivec2(gl_FragCoord.xy), 0).r;
     if (depth < 1.0)
@@ -183,6 +190,7 @@ void main()
       t.y = min(t.y, viewDistance(depth) * stepLength);
     }
   }
+#endif
   if (t.x < t.y)
   {
     float d = dot(origin, sliceNormalWC);
