@@ -52,7 +52,11 @@ vec4 sampleVolume(vec3 coord, bool onQuad)
     p = vec3(p0, min(p0 + 1.0, layerCount - 1.0), nearestPlanes != 0 ? 0.0 : pc - p0);
   }
   vec4 a = texture(stackTexture, vec3(coord.xy, p.x));
-  return p.z > 0.0 ? mix(a, texture(stackTexture, vec3(coord.xy, p.y)), p.z) : a;
+  if (p.z > 0.0) // a branch, not a select: on a voxel plane the second layer is not fetched
+  {
+    a = mix(a, texture(stackTexture, vec3(coord.xy, p.y)), p.z);
+  }
+  return a;
 }
 #else
 uniform sampler3D volumeTexture; // this brick's texels (the whole volume when it fits)
