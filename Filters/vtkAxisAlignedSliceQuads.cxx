@@ -336,6 +336,7 @@ void vtkAxisAlignedSliceGeometry::ExpandTriangles(std::vector<float>& positions,
   }
   assert(index == count);
 }
+
 const vtkAxisAlignedSliceGeometry::Quad& vtkAxisAlignedSliceGeometry::QuadAt(int quad) const
 {
   assert(quad >= 0 && quad < static_cast<int>(this->Quads.size()));

@@ -41,10 +41,14 @@ enum ShaderVariant
 
 // The variant bits of a blend mode (a ShaderBlend), compiled in as LAMINA_BLEND: llvmpipe runs
 // the untaken side of a branch on a uniform too, so each blend mode is a program of its own.
-inline int BlendVariant(int shaderBlend)
+// Bits 8-11 (WithDefines() reads them back), below the chord program's flags.
+constexpr int BlendVariant(int shaderBlend)
 {
   return (shaderBlend + 1) << 8;
 }
+static_assert(BlendVariant(SB_ISOSURFACE) < VARIANT_SCENE_DEPTH &&
+    BlendVariant(SB_COMPOSITE) > VARIANT_TWO_STACKS,
+  "the blend bits overlap the variant flags");
 
 // A shader with "//LAMINA::Defines" replaced by the #defines of a variant (and the shared GLSL
 // segments at "//LAMINA::PixelRay", "//LAMINA::RegionClamp" and "//LAMINA::TableLookup").
