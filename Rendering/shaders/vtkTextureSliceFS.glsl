@@ -370,9 +370,10 @@ vec3 textureStep(vec3 ray)
 // This fragment's slab along the slice normal: the half-way planes to the slice's neighbours,
 // clamped to the pixel's chord, [lower, upper] (d: the slice's own offset, snapped to its lattice
 // plane with several regions). The front-most slice a ray meets before the near plane stands
-// for the rest of the chord up to it (the slice beyond cannot be drawn). Discards a fragment
-// whose slab is empty or which the near plane clips.
-void clampSlab(vec4 chord, vec3 ray, inout float d, out float lower, out float upper)
+// for the rest of the chord up to it (the slice beyond cannot be drawn). False where the slab is
+// empty or the near plane clips the slice (the fragment, or this sub-slab of a thick slab, adds
+// nothing). quadPoint: the slice's point on the pixel's ray (axis-aligned).
+bool clampSlab(vec4 chord, vec3 ray, vec3 quadPoint, inout float d, out float lower, out float upper)
 {
   float cosine = chord.z; // < 0: the ray goes against the normal
 #ifdef LAMINA_AXIS_ALIGNED
@@ -380,7 +381,6 @@ void clampSlab(vec4 chord, vec3 ray, inout float d, out float lower, out float u
   // the first or last quad of the stack, or where the neighbour towards the eye is cut away by
   // the near plane (the slabs then still tile the chord).
 #ifdef LAMINA_REGIONS
-  findPixelRay();
   d = latticePlane(d); // the same plane, whatever the triangle's rounding
 #endif
   lower = max(d - 0.5 * sliceSpacing, chord.x);
@@ -396,14 +396,14 @@ void clampSlab(vec4 chord, vec3 ray, inout float d, out float lower, out float u
   // A quad within a ten-thousandth of a spacing of the near plane counts as clipped whether
   // or not GL clipped it, so that exactly one quad stands for the chord up to the near plane.
   float nearLimit = nearDistance + 1e-4 * sliceSpacing;
-  if (dot(positionMC - eyeWC, viewDirectionWC) < nearLimit)
+  if (dot(quadPoint - eyeWC, viewDirectionWC) < nearLimit)
   {
-    discard;
+    return false;
   }
   if (abs(cosine) > 1e-6)
   {
     float towardsEye = cosine > 0.0 ? -1.0 : 1.0;
-    float depth = dot(positionMC - eyeWC, viewDirectionWC) +
+    float depth = dot(quadPoint - eyeWC, viewDirectionWC) +
       towardsEye * sliceSpacing / cosine * dot(ray, viewDirectionWC);
     if (depth < nearLimit)
     {
@@ -419,7 +419,6 @@ void clampSlab(vec4 chord, vec3 ray, inout float d, out float lower, out float u
   }
 #else
 #ifdef LAMINA_REGIONS
-  findPixelRay();
   d = latticePlane(d); // the same plane, whatever the triangle's rounding
 #endif
   // A slice within a ten-thousandth of a spacing of the near plane counts as clipped whether or
@@ -428,7 +427,7 @@ void clampSlab(vec4 chord, vec3 ray, inout float d, out float lower, out float u
   float nearLimit = nearPlane - 1e-4 * sliceSpacing;
   if (d > nearLimit)
   {
-    discard;
+    return false;
   }
   lower = max(d - 0.5 * sliceSpacing, chord.x);
   upper = d + sliceSpacing > nearLimit ? chord.y : min(d + 0.5 * sliceSpacing, chord.y);
@@ -436,21 +435,19 @@ void clampSlab(vec4 chord, vec3 ray, inout float d, out float lower, out float u
 #ifdef LAMINA_REGION_OF_INTEREST
   if (!clampToRegion(lower, upper))
   {
-    discard; // outside the region of interest
+    return false; // outside the region of interest
   }
 #endif
-  if (!(lower < upper))
-  {
-    discard;
-  }
+  return lower < upper;
 }
 
 #ifdef LAMINA_ISOSURFACE
 #ifdef LAMINA_REGIONS
 // The slab [tFront, tBack] (as in one texture) clamped to where this brick's texture holds the
 // field (the whole chord when the volume is one brick); the caller counts only crossings inside
-// this fragment's region, so each is composited once, by the region that holds it.
-void clampToBrick(float d, float cosine, float lower, float upper, out float tFront, out float tBack)
+// this fragment's region, so each is composited once, by the region that holds it. False where
+// the brick holds none of it. (dP: the offset of the fragment's own plane, t's origin.)
+bool clampToBrick(float dP, float cosine, float lower, float upper, out float tFront, out float tBack)
 {
   vec3 p = toBox(pixelOrigin) + vec3(0.5);
   vec3 r = toBox(pixelRay);
@@ -472,12 +469,13 @@ void clampToBrick(float d, float cosine, float lower, float upper, out float tFr
   float validUpper = min(upper, max(o0, o1));
   if (!(validLower < validUpper))
   {
-    discard;
+    return false;
   }
-  float tUpper = (validUpper - d) / cosine;
-  float tLower = (validLower - d) / cosine;
+  float tUpper = (validUpper - dP) / cosine;
+  float tLower = (validLower - dP) / cosine;
   tFront = min(tUpper, tLower);
   tBack = max(tUpper, tLower);
+  return true;
 }
 #endif
 
@@ -509,22 +507,27 @@ float refineCrossing(vec3 texStep, float v, float tFront, float tBack, float fa,
 // Every crossing of an iso value inside this slab, located by root refinement between the slab's
 // ends (never snapped to a slice), composited front to back with the iso value's colour and
 // opacity (VTK's isosurface blend: no opacity correction). The slabs tile the chord, so each
-// crossing along the ray is found once; the entry point is not a crossing. The second output
-// holds the view depth of the front-most crossing (blended with MIN).
-void isosurfaceSlab(float d, float cosine, float lower, float upper, vec3 ray, vec3 texStep)
+// crossing along the ray is found once; the entry point is not a crossing. firstCrossing: the
+// ray parameter of the front-most one (its view depth goes to the second output, blended with
+// MIN). False where the slab holds no crossing.
+bool isosurfaceSlab(float dP, float cosine, float lower, float upper, vec3 ray, vec3 texStep,
+  out vec4 surfaces, out float firstCrossing)
 {
-  float tUpper = (upper - d) / cosine;
-  float tLower = (lower - d) / cosine;
+  float tUpper = (upper - dP) / cosine;
+  float tLower = (lower - dP) / cosine;
   float tFront = min(tUpper, tLower);
   float tBack = max(tUpper, tLower);
 #ifdef LAMINA_REGIONS
-  clampToBrick(d, cosine, lower, upper, tFront, tBack);
+  if (!clampToBrick(dP, cosine, lower, upper, tFront, tBack))
+  {
+    return false;
+  }
 #endif
   float sFront = sampleVolume(texCoord + texStep * tFront, false).r;
   float sBack = sampleVolume(texCoord + texStep * tBack, false).r;
   if (isnan(sFront) || isinf(sFront) || isnan(sBack) || isinf(sBack))
   {
-    discard;
+    return false;
   }
   float tCross[8];
   int crossings = 0;
@@ -536,7 +539,7 @@ void isosurfaceSlab(float d, float cosine, float lower, float upper, vec3 ray, v
     {
       float t = refineCrossing(texStep, v, tFront, tBack, sFront - v, sBack - v);
 #ifdef LAMINA_REGIONS
-      if (!inRegion(d + t * cosine))
+      if (!inRegion(dP + t * cosine))
       {
         continue; // another region's crossing
       }
@@ -547,10 +550,10 @@ void isosurfaceSlab(float d, float cosine, float lower, float upper, vec3 ray, v
   }
   if (crossings == 0)
   {
-    discard;
+    return false;
   }
-  vec4 surfaces = vec4(0.0);
-  float firstCrossing = 1e30;
+  surfaces = vec4(0.0);
+  firstCrossing = 1e30;
   for (int n = 0; n < 8 && n < crossings; ++n)
   {
     // The nearest crossing not yet composited.
@@ -571,16 +574,16 @@ void isosurfaceSlab(float d, float cosine, float lower, float upper, vec3 ray, v
     surfaces += (1.0 - surfaces.a) * c;
     firstCrossing = min(firstCrossing, t);
   }
-  gl_FragData[0] = surfaces;
-  gl_FragData[1] = vec4(dot(positionMC + ray * firstCrossing - eyeWC, viewDirectionWC), 0.0, 0.0, 1.0);
+  return true;
 }
 #endif
 
 // Maximum (sign 1) or minimum (sign -1) intensity: the extreme along the slab, from several
-// samples across it, in .r (negated for the minimum).
-void extremeSlab(float sign, float tUpper, float tLower, float upper, float lower, vec3 texStep)
+// samples across it (negated for the minimum); false where none is finite.
+bool extremeSlab(float sign, float tUpper, float tLower, float upper, float lower, vec3 texStep,
+  out float best)
 {
-  float best = -1e30;
+  best = -1e30;
   for (int i = 0; i < extremeSamples; ++i)
   {
     float t = mix(tUpper, tLower, (float(i) + 0.5) / float(extremeSamples));
@@ -596,16 +599,14 @@ void extremeSlab(float sign, float tUpper, float tLower, float upper, float lowe
       best = max(best, sign * s);
     }
   }
-  if (best <= -1e30)
-  {
-    discard;
-  }
-  gl_FragData[0] = vec4(best, 0.0, 0.0, 1.0);
+  return best > -1e30;
 }
 
 // The composite slab of colour c (the sample v's, at tHere) over its segment (world length),
-// premultiplied.
-vec4 compositeSlab(vec4 c, float v, float tHere, float tUpper, float tLower, float segment, vec3 texStep)
+// premultiplied; false where a pre-integrated end is not finite (non-finite voxels are
+// transparent).
+bool compositeSlab(vec4 c, float v, float tHere, float tUpper, float tLower, float segment,
+  vec3 texStep, out vec4 slab)
 {
 #ifdef LAMINA_PREINTEGRATION
   // The slab as two segments along which the scalar runs linearly: from its front to the
@@ -619,7 +620,7 @@ vec4 compositeSlab(vec4 c, float v, float tHere, float tUpper, float tLower, flo
   float sBack = sampleVolume(texCoord + texStep * tB, false).r;
   if (isnan(sFront) || isinf(sFront) || isnan(sBack) || isinf(sBack))
   {
-    discard; // non-finite voxels are transparent
+    return false;
   }
   float w = tB > tF ? (tHere - tF) / (tB - tF) : 0.5; // the front segment's share
   vec4 front = overSegment(
@@ -628,11 +629,115 @@ vec4 compositeSlab(vec4 c, float v, float tHere, float tUpper, float tLower, flo
   vec4 back = overSegment(
     texture(preIntegratedTable, vec2(v, sBack) * valueToPreTable.x + valueToPreTable.y),
     (1.0 - w) * segment / preIntegrationLength);
-  return front + (1.0 - front.a) * back;
+  slab = front + (1.0 - front.a) * back;
 #else
-  return overSegment(c, segment / unitDistance);
+  slab = overSegment(c, segment / unitDistance);
+#endif
+  return true;
+}
+
+// The slab [lower, upper] of the slice at offset d as the blend mode takes it, from the fragment
+// on the plane at offset dP (the ray parameter t counts from there): premultiplied colour and
+// opacity (composite, isosurface), the extreme in .r (MIP, MinIP), the sum's terms (additive in
+// .r, average in .rg). tFirst: the isosurface's front-most crossing. False where the slab adds
+// nothing (the fragment, or this sub-slab of a thick slab, is dropped).
+bool slabValue(float d, float dP, float cosine, float lower, float upper, vec3 ray, vec3 texStep,
+  out vec4 value, out float tFirst)
+{
+  value = vec4(0.0);
+  tFirst = 1e30;
+#ifdef LAMINA_ISOSURFACE
+  return isosurfaceSlab(dP, cosine, lower, upper, ray, texStep, value, tFirst);
+#else
+  float segment = (upper - lower) / max(abs(cosine), 1e-6);
+  float tUpper = (upper - dP) / cosine;
+  float tLower = (lower - dP) / cosine;
+  if (blendMode == 1 || blendMode == 2)
+  {
+    float best;
+    bool found = extremeSlab(blendMode == 1 ? 1.0 : -1.0, tUpper, tLower, upper, lower, texStep, best);
+    value = vec4(best, 0.0, 0.0, 1.0);
+    return found;
+  }
+  // The sample: at the slice when it lies inside the chord, else at the chord's nearest end
+  // (the slice is outside the volume there: its slab only reaches in).
+  float tHere = clamp((d - dP) / cosine, min(tUpper, tLower), max(tUpper, tLower));
+#ifdef LAMINA_REGIONS
+  if (!inRegion(clamp(d, lower, upper)))
+  {
+    return false; // another region's sample
+  }
+#endif
+  vec4 texel = sampleVolume(texCoord + texStep * tHere, tHere == 0.0);
+  float v = texel.r;
+#ifdef LAMINA_MULTI_COMPONENT
+  if (any(isnan(texel)) || any(isinf(texel)))
+  {
+    return false; // non-finite voxels are transparent
+  }
+  value = classifyComponents(texel, segment); // composite only
+  return true;
+#else
+  if (isnan(v) || isinf(v))
+  {
+    return false; // non-finite voxels are transparent
+  }
+  vec4 c = texture(transferFunction, v * valueToTable.x + valueToTable.y);
+
+  if (blendMode == 0)
+  {
+    vec4 slab;
+    if (!compositeSlab(c, v, tHere, tUpper, tLower, segment, texStep, slab))
+    {
+      return false;
+    }
+#ifdef LAMINA_GRADIENTS
+    float goFactor;
+    slab = shadeSample(slab, texCoord + texStep * tHere, positionMC + ray * tHere, ray, goFactor);
+    value = slab * goFactor;
+#else
+    value = slab;
+#endif
+    return true;
+  }
+  float s = v * valueToUnit.x + valueToUnit.y;
+  if (blendMode == 4)
+  {
+    value = vec4(c.a * s * segment / unitDistance, 0.0, 0.0, 1.0);
+  }
+  else
+  {
+    bool counts = s >= averageRange.x && s <= averageRange.y;
+    value = counts ? vec4(c.a * s * segment, segment, 0.0, 0.0) : vec4(0.0);
+  }
+  return true;
+#endif
 #endif
 }
+
+#ifdef LAMINA_THICK
+// A thick slab: this polygon stands for `count` consecutive slices of the lattice, at offsets
+// slabs.x + j * sliceSpacing (j < slabs.y), and lies on the plane of the back-most of them. Its
+// fragment walks their slabs front to back along its own ray, each clamped to the chord exactly
+// as a slice of its own is, and combines them as the blend would have (so the picture is the
+// one the separate slices give, within float rounding), then blends once.
+flat in vec2 slabs;
+const int thickSlabs = LAMINA_THICK; // the most slices a polygon stands for
+
+// The next slab's value combined with what the slabs in front of it gave.
+vec4 combineSlabs(vec4 front, vec4 value)
+{
+  if (blendMode == 0 || blendMode == 5)
+  {
+    return front + (1.0 - front.a) * value; // front to back
+  }
+  if (blendMode == 1 || blendMode == 2)
+  {
+    return vec4(max(front.r, value.r), 0.0, 0.0, 1.0);
+  }
+  return front + value; // additive, average
+}
+#endif
 
 void main()
 {
@@ -644,71 +749,56 @@ void main()
   float d = dot(positionMC, sliceNormalWC);
   float cosine = chord.z; // < 0: the ray goes against the normal
   vec3 ray = parallelProjection != 0 ? viewDirectionWC : normalize(positionMC - eyeWC);
-  float lower, upper;
-  clampSlab(chord, ray, d, lower, upper);
-  float segment = (upper - lower) / max(abs(cosine), 1e-6);
-  float tUpper = (upper - d) / cosine;
-  float tLower = (lower - d) / cosine;
-
   vec3 texStep = textureStep(ray);
-
-#ifdef LAMINA_ISOSURFACE
-  isosurfaceSlab(d, cosine, lower, upper, ray, texStep);
-  return;
-#endif
-
-  if (blendMode == 1 || blendMode == 2)
-  {
-    extremeSlab(blendMode == 1 ? 1.0 : -1.0, tUpper, tLower, upper, lower, texStep);
-    return;
-  }
-  // The sample: at the fragment when it lies inside the chord, else at the chord's nearest end
-  // (the slice is outside the volume there: its slab only reaches in).
-  float tHere = clamp(0.0, min(tUpper, tLower), max(tUpper, tLower));
 #ifdef LAMINA_REGIONS
-  if (!inRegion(clamp(d, lower, upper)))
-  {
-    discard; // another region's sample
-  }
+  findPixelRay();
 #endif
-  vec4 texel = sampleVolume(texCoord + texStep * tHere, tHere == 0.0);
-  float v = texel.r;
-#ifdef LAMINA_MULTI_COMPONENT
-  if (any(isnan(texel)) || any(isinf(texel)))
-  {
-    discard; // non-finite voxels are transparent
-  }
-  gl_FragData[0] = classifyComponents(texel, segment); // composite only
-  return;
-#endif
-  if (isnan(v) || isinf(v))
-  {
-    discard; // non-finite voxels are transparent
-  }
-  vec4 c = texture(transferFunction, v * valueToTable.x + valueToTable.y);
-
-  if (blendMode == 0)
-  {
-    vec4 slab = compositeSlab(c, v, tHere, tUpper, tLower, segment, texStep);
-#ifdef LAMINA_GRADIENTS
-    float goFactor;
-    slab = shadeSample(slab, texCoord + texStep * tHere, positionMC + ray * tHere, ray, goFactor);
-    gl_FragData[0] = slab * goFactor;
+  vec4 value;
+  float tFirst;
+#ifdef LAMINA_THICK
+  int count = int(slabs.y);
+#ifdef LAMINA_REGIONS
+  float dP = latticePlane(d);
 #else
-    gl_FragData[0] = slab;
+  float dP = d;
 #endif
-  }
-  else
+  bool found = false;
+  value = blendMode == 1 || blendMode == 2 ? vec4(-1e30, 0.0, 0.0, 1.0) : vec4(0.0);
+  tFirst = 1e30;
+  for (int i = 0; i < thickSlabs; ++i)
   {
-    float s = v * valueToUnit.x + valueToUnit.y;
-    if (blendMode == 4)
+    if (i >= count)
     {
-      gl_FragData[0] = vec4(c.a * s * segment / unitDistance, 0.0, 0.0, 1.0);
+      break;
     }
-    else
+    // Front to back along the ray: down the offsets when the ray goes against the normal.
+    float dj = slabs.x + float(cosine < 0.0 ? count - 1 - i : i) * sliceSpacing;
+    float t0 = (dj - dP) / cosine;
+    float lower, upper;
+    vec4 slab;
+    float tSlab;
+    if (clampSlab(chord, ray, positionMC + ray * t0, dj, lower, upper) &&
+      slabValue(dj, dP, cosine, lower, upper, ray, texStep, slab, tSlab))
     {
-      bool counts = s >= averageRange.x && s <= averageRange.y;
-      gl_FragData[0] = counts ? vec4(c.a * s * segment, segment, 0.0, 0.0) : vec4(0.0);
+      value = combineSlabs(value, slab);
+      tFirst = min(tFirst, tSlab);
+      found = true;
     }
   }
+  if (!found)
+  {
+    discard;
+  }
+#else
+  float lower, upper;
+  if (!clampSlab(chord, ray, positionMC, d, lower, upper) ||
+    !slabValue(d, d, cosine, lower, upper, ray, texStep, value, tFirst))
+  {
+    discard;
+  }
+#endif
+  gl_FragData[0] = value;
+#ifdef LAMINA_ISOSURFACE
+  gl_FragData[1] = vec4(dot(positionMC + ray * tFirst - eyeWC, viewDirectionWC), 0.0, 0.0, 1.0);
+#endif
 }
