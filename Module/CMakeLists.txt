@@ -42,6 +42,7 @@ set(lamina_rendering_private_classes
   vtkTextureSliceShading
   vtkTextureSliceTables
   vtkTextureSliceTerminationPass
+  vtkTextureSliceThickSlabs
   vtkTextureSliceVolumeInput)
 
 # Shaders are .glsl files embedded as C strings at build time (never GLSL built up in C++).

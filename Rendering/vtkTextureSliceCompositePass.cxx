@@ -183,6 +183,7 @@ void CompositePass::Release(vtkWindow* window)
   this->PlanesVBO->ReleaseGraphicsResources();
   this->RegionLowVBO->ReleaseGraphicsResources();
   this->RegionHighVBO->ReleaseGraphicsResources();
+  this->SlabsVBO->ReleaseGraphicsResources();
   this->VAO->ReleaseGraphicsResources();
   this->LastSliceProgram = nullptr;
 }
@@ -239,6 +240,7 @@ bool CompositePass::Draw(CompositeFrame& c, int run)
   }
   this->UnbindTextures(c, s);
   c.SlicesDrawn += s.Pass->Slices;
+  c.PolygonsDrawn += s.Pass->Polygons;
   c.VerticesDrawn += s.NumVertices;
   if (c.Peeling && s.P == frame.NumberOfPasses - 1)
   {
@@ -354,7 +356,7 @@ void CompositePass::BeginTarget(CompositeFrame& c, PassState& s)
 // uniform bound).
 namespace
 {
-std::string ProgramConstants(const CompositeFrame& c)
+std::string ProgramConstants(const CompositeFrame& c, const SliceFrame::Pass& pass)
 {
   const FramePlan& plan = *c.Plan;
   std::string constants =
@@ -362,6 +364,10 @@ std::string ProgramConstants(const CompositeFrame& c)
   if (plan.ShaderBlend == SB_ISOSURFACE)
   {
     constants += "#define LAMINA_ISO_VALUES " + std::to_string(plan.IsoValues.size()) + "\n";
+  }
+  if (!pass.Slabs.empty()) // thick polygons: the most slices one stands for
+  {
+    constants += "#define LAMINA_THICK " + std::to_string(pass.SlabsPerPolygon) + "\n";
   }
   return constants;
 }
@@ -380,7 +386,7 @@ bool CompositePass::ReadyProgram(CompositeFrame& c, PassState& s)
           (plan.Gradients ? VARIANT_GRADIENTS : 0) | (s.Pass->UseRegions ? VARIANT_REGIONS : 0) |
           (plan.PreIntegrate ? VARIANT_PREINTEGRATION : 0) |
           (c.Frame->Region ? VARIANT_REGION_OF_INTEREST : 0) | BlendVariant(plan.ShaderBlend),
-        ProgramConstants(c))
+        ProgramConstants(c, *s.Pass))
       .c_str(),
     "");
   return s.Program != nullptr;
@@ -559,6 +565,12 @@ void CompositePass::BindAttributes(CompositeFrame& c, PassState& s)
   if (c.Plan->AxisAligned && program->IsAttributeUsed("planes"))
   {
     attribute(this->PlanesVBO, pass.Planes, "planes");
+  }
+  if (!pass.Slabs.empty()) // thick polygons: the slices each stands for
+  {
+    this->SlabsVBO->Upload(pass.Slabs, vtkOpenGLBufferObject::ArrayBuffer);
+    this->VAO->AddAttributeArray(
+      program, this->SlabsVBO, "slabGroup", 0, 2 * sizeof(float), VTK_FLOAT, 2, false);
   }
   if (pass.UseRegions) // each vertex's region (or brick), for the membership test
   {

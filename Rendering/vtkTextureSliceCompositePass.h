@@ -89,7 +89,7 @@ struct CompositeFrame
   vtkTextureSliceRenderStatistics* Stats = nullptr;
   ResolveTerms Resolve; // the frame's resolve (under depth peeling, each segment's)
   // Counted by the passes.
-  int SlicesDrawn = 0, StacksDrawn = 0;
+  int SlicesDrawn = 0, PolygonsDrawn = 0, StacksDrawn = 0;
   vtkIdType VerticesDrawn = 0;
 };
 
@@ -173,6 +173,7 @@ private:
   vtkNew<vtkOpenGLBufferObject> PlanesVBO;
   vtkNew<vtkOpenGLBufferObject> RegionLowVBO;  // view-aligned: each vertex's region, low and
   vtkNew<vtkOpenGLBufferObject> RegionHighVBO; // high corners in box coordinates
+  vtkNew<vtkOpenGLBufferObject> SlabsVBO;      // thick polygons: (lowest offset, count)
   vtkNew<vtkOpenGLVertexArrayObject> VAO;
   vtkShaderProgram* LastSliceProgram = nullptr;
   // The slice shaders' variants (see ShaderVariant), made on first use.

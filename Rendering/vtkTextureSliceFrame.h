@@ -56,6 +56,7 @@ struct SliceFrame
     double Normal[3] = { 0, 0, 1 }; // unit normal of the slices
     double Spacing = 1.0;           // world distance between slices
     int Slices = 0;
+    int Polygons = 0;              // slice polygons (thick slabs: fewer than Slices)
     std::vector<float> Positions;  // triangle vertices relative to the centre
     std::vector<float> BoxCoords;  // their positions in the slicing box (view-aligned) or the
                                    // box, in-plane axes first (axis-aligned)
@@ -69,12 +70,15 @@ struct SliceFrame
       vtkIdType Count = 0;
     };
     std::vector<Draw> Draws;
+    std::vector<float> Slabs;      // thick polygons: each vertex's (lowest slice offset, count)
+    int SlabsPerPolygon = 1;       // thick polygons: the most slices one stands for (1: thin)
     bool UseRegions = false;       // several regions or bricks (the membership test)
     float QuadRange[2] = { 0, 0 }; // axis-aligned: offsets of the first and last quad
   };
   Pass Passes[2];
   int NumberOfPasses = 0;
   bool FrontToBack = false; // view-aligned composite: front to back, with early termination
+  int SlabsPerPolygon = 1;  // view-aligned: slices one polygon may stand for (thick slabs)
   double SecondWeight = 0.0;
 };
 

@@ -529,6 +529,7 @@ bool MultiVolumePass::DrawSlices(Frame& f)
     this->RegionOfInterest.Deactivate();
   }
   f.Stats->SetSlicesDrawn(this->Proxy.GetViewAligned()->GetNumberOfSlices());
+  f.Stats->SetPolygonsDrawn(this->Proxy.GetViewAligned()->GetNumberOfSlices());
   f.Stats->SetVerticesDrawn(static_cast<vtkIdType>(f.Positions.size() / 3));
   return true;
 }

@@ -11,10 +11,12 @@
 #include "vtkTextureSliceHelperErrors.h"
 #include "vtkTextureSliceRenderStatistics.h"
 #include "vtkTextureSliceTerminationPass.h"
+#include "vtkTextureSliceThickSlabs.h"
 #include "vtkVolumeBrickLayout.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -92,40 +94,92 @@ bool OutsideFrustum(const SliceFrame& f, const double lo[3], const double hi[3],
 }
 
 // One region's slices (`positions`, `boxCoords` as the geometry expanded them) appended to the
-// pass with the region's box for the membership test.
+// pass with the region's box for the membership test; with thick slabs, up to thick.Slabs
+// slices on consecutive lattice planes as one polygon on the back-most one's plane (offsets
+// from the volume centre, `centreOffset` = centre . normal), each vertex with its group's
+// lowest slice offset and count.
 void AppendSlices(vtkViewAlignedSliceGeometry* geometry, const std::vector<float>& positions,
   const std::vector<float>& boxCoords, const float low[3], const float high[3], int brick,
-  bool frontToBack, SliceFrame::Pass& pass)
+  bool frontToBack, const ThickSlabTerms& thick, double centreOffset, SliceFrame::Pass& pass)
 {
   // The slices' vertex ranges (a slice of n vertices is n - 2 triangles), in drawing order:
   // back to front, or front to back in draws of at most TerminationInterval slices (the
-  // termination test runs between draws).
-  std::vector<std::pair<size_t, size_t>> ranges;
-  for (int slice = 0, at = 0; slice < geometry->GetNumberOfSlices(); ++slice)
+  // termination test runs between draws). Grouped in that order, at most thick.Slabs
+  // consecutive planes each (one each for thin slices), so that with a divisor of the interval
+  // the termination tests fall between the same slices as with thin ones.
+  std::vector<int> order(static_cast<size_t>(geometry->GetNumberOfSlices()));
+  std::vector<size_t> start(order.size() + 1, 0);
+  for (int slice = 0; slice < geometry->GetNumberOfSlices(); ++slice)
   {
-    const int n = 3 * (geometry->GetSliceNumberOfVertices(slice) - 2);
-    ranges.emplace_back(at, at + n);
-    at += n;
+    order[slice] = slice;
+    start[slice + 1] = start[slice] + 3 * (geometry->GetSliceNumberOfVertices(slice) - 2);
   }
   if (frontToBack)
   {
-    std::reverse(ranges.begin(), ranges.end());
+    std::reverse(order.begin(), order.end());
+  }
+  struct Group
+  {
+    size_t First = 0, Last = 0; // vertex range
+    int Count = 0;
+    double Lowest = 0.0; // the back-most slice's offset from the centre
+  };
+  std::vector<Group> groups;
+  for (size_t i = 0; i < order.size(); ++i)
+  {
+    const int slice = order[i];
+    const bool consecutive = i > 0 &&
+      std::llabs(
+        geometry->GetSlicePlaneIndex(slice) - geometry->GetSlicePlaneIndex(order[i - 1])) == 1;
+    const double offset = geometry->GetSlicePlaneOffset(slice) - centreOffset;
+    if (groups.empty() || groups.back().Count >= thick.Slabs || !consecutive)
+    {
+      Group g;
+      g.First = start[slice];
+      g.Last = start[slice + 1];
+      g.Lowest = offset;
+      groups.push_back(g);
+    }
+    Group& g = groups.back();
+    g.First = std::min(g.First, start[slice]); // a group's slices are adjacent in the list
+    g.Last = std::max(g.Last, start[slice + 1]);
+    g.Lowest = std::min(g.Lowest, offset);
+    ++g.Count;
   }
   int inDraw = 0;
-  for (const auto& range : ranges)
+  for (const Group& g : groups)
   {
     const vtkIdType first = static_cast<vtkIdType>(pass.Positions.size() / 3);
-    pass.Positions.insert(pass.Positions.end(), positions.begin() + 3 * range.first,
-      positions.begin() + 3 * range.second);
-    pass.BoxCoords.insert(pass.BoxCoords.end(), boxCoords.begin() + 3 * range.first,
-      boxCoords.begin() + 3 * range.second);
-    for (size_t v = range.first; v < range.second; ++v)
+    size_t count = g.Last - g.First;
+    if (thick.Slabs > 1 && g.Count > 1)
+    {
+      count = AppendThickPolygon(
+        thick, positions, g.First, g.Last, g.Lowest, pass.Positions, pass.BoxCoords);
+    }
+    else
+    {
+      pass.Positions.insert(
+        pass.Positions.end(), positions.begin() + 3 * g.First, positions.begin() + 3 * g.Last);
+      pass.BoxCoords.insert(
+        pass.BoxCoords.end(), boxCoords.begin() + 3 * g.First, boxCoords.begin() + 3 * g.Last);
+    }
+    for (size_t v = 0; v < count; ++v)
     {
       pass.RegionLow.insert(pass.RegionLow.end(), low, low + 3);
       pass.RegionHigh.insert(pass.RegionHigh.end(), high, high + 3);
+      if (thick.Slabs > 1)
+      {
+        pass.Slabs.push_back(static_cast<float>(g.Lowest));
+        pass.Slabs.push_back(static_cast<float>(g.Count));
+      }
     }
+    if (count == 0)
+    {
+      continue;
+    }
+    ++pass.Polygons;
     if (pass.Draws.empty() || pass.Draws.back().Brick != brick ||
-      (frontToBack && inDraw == TerminationPass::Interval))
+      (frontToBack && inDraw >= TerminationPass::Interval))
     {
       SliceFrame::Pass::Draw draw;
       draw.Brick = brick;
@@ -133,8 +187,8 @@ void AppendSlices(vtkViewAlignedSliceGeometry* geometry, const std::vector<float
       pass.Draws.push_back(draw);
       inDraw = 0;
     }
-    pass.Draws.back().Count += static_cast<vtkIdType>(range.second - range.first);
-    ++inDraw;
+    pass.Draws.back().Count += static_cast<vtkIdType>(count);
+    inDraw += g.Count;
   }
 }
 
@@ -269,6 +323,35 @@ int ProxyGeometry::BuildSlices(vtkRenderer* ren, vtkVolumeBrickLayout* layout,
   pass.Axis = -1;
   pass.Spacing = spacingWC;
   f.NumberOfPasses = 0;
+  // Thick slabs: the pixels' rays through the eye or along the direction of projection, and the
+  // map from model positions to slicing-box coordinates (for the hull's new vertices).
+  ThickSlabTerms thick;
+  thick.Slabs = std::max(1, f.SlabsPerPolygon);
+  thick.Parallel = parallel;
+  double eyeWorld[3], dop[3];
+  camera->GetPosition(eyeWorld);
+  camera->GetDirectionOfProjection(dop);
+  geometry->GetSliceNormal(thick.Normal);
+  vtkMath::Normalize(thick.Normal);
+  for (int c = 0; c < 3; ++c)
+  {
+    thick.Eye[c] = eyeWorld[c] - f.Centre[c];
+    thick.Direction[c] = dop[c];
+  }
+  vtkNew<vtkMatrix4x4> worldToIndex;
+  vtkMatrix4x4::Invert(f.IndexToWorld, worldToIndex);
+  for (int r = 0; r < 3; ++r)
+  {
+    const double width = slicingBox[2 * r + 1] - slicingBox[2 * r];
+    double shift = worldToIndex->GetElement(r, 3) - slicingBox[2 * r];
+    for (int c = 0; c < 3; ++c)
+    {
+      thick.ModelToBox[r][c] = worldToIndex->GetElement(r, c) / width;
+      shift += worldToIndex->GetElement(r, c) * f.Centre[c];
+    }
+    thick.ModelToBox[r][3] = shift / width;
+  }
+  const double centreOffset = vtkMath::Dot(f.Centre, thick.Normal);
   std::vector<float> positions, boxCoords;
   int regionsDrawn = 0, bricksDrawn = 0;
   std::vector<char> brickDrawn(static_cast<size_t>(layout->GetNumberOfBricks()), 0);
@@ -321,13 +404,15 @@ int ProxyGeometry::BuildSlices(vtkRenderer* ren, vtkVolumeBrickLayout* layout,
           static_cast<float>((b - slicingBox[2 * a]) / (slicingBox[2 * a + 1] - slicingBox[2 * a]));
       }
     }
-    AppendSlices(geometry, positions, boxCoords, low, high, region.Brick, f.FrontToBack, pass);
+    AppendSlices(geometry, positions, boxCoords, low, high, region.Brick, f.FrontToBack, thick,
+      centreOffset, pass);
     pass.Slices += geometry->GetNumberOfSlices();
     ++regionsDrawn;
     bricksDrawn += brickDrawn[region.Brick] ? 0 : 1;
     brickDrawn[region.Brick] = 1;
   }
   pass.UseRegions = regionsDrawn > 1 || layout->GetNumberOfBricks() > 1;
+  pass.SlabsPerPolygon = thick.Slabs;
   stats->SetRegionsDrawn(regionsDrawn);
   stats->SetBricksDrawn(bricksDrawn);
   stats->SetBricksSkipped(layout->GetNumberOfBricks() - bricksDrawn);
@@ -462,6 +547,7 @@ int ProxyGeometry::BuildStacks(vtkRenderer* ren, vtkImageData* input, const int 
     geometry->GetStackNormal(pass.Axis, pass.Normal);
     pass.Spacing = geometry->GetQuadSpacing();
     pass.Slices = geometry->GetNumberOfQuads();
+    pass.Polygons = pass.Slices;
     geometry->ExpandTriangles(pass.Positions, pass.BoxCoords, pass.Planes, f.Centre);
     triangles += static_cast<int>(geometry->GetNumberOfTriangles());
     double low = std::numeric_limits<double>::max(), high = -low;

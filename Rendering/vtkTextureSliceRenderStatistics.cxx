@@ -8,6 +8,7 @@ vtkStandardNewMacro(vtkTextureSliceRenderStatistics);
 void vtkTextureSliceRenderStatistics::Reset()
 {
   this->SlicesDrawn = 0;
+  this->PolygonsDrawn = 0;
   this->VerticesDrawn = 0;
   this->BricksDrawn = 0;
   this->BricksSkipped = 0;
@@ -47,6 +48,7 @@ void vtkTextureSliceRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "SlicesDrawn: " << this->SlicesDrawn << "\n";
+  os << indent << "PolygonsDrawn: " << this->PolygonsDrawn << "\n";
   os << indent << "VerticesDrawn: " << this->VerticesDrawn << "\n";
   os << indent << "BricksDrawn: " << this->BricksDrawn << "\n";
   os << indent << "BricksSkipped: " << this->BricksSkipped << "\n";

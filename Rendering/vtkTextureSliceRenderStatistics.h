@@ -39,6 +39,16 @@ public:
 
   ///@{
   /**
+   * The slice polygons drawn: one per slice, or with thick slabs
+   * (vtkTextureSliceVolumeMapper::SetSlabsPerPolygon) one per group of up to that many
+   * consecutive slices of a region (SlicesDrawn still counts the slices they stand for).
+   */
+  vtkGetMacro(PolygonsDrawn, int);
+  vtkSetMacro(PolygonsDrawn, int);
+  ///@}
+
+  ///@{
+  /**
    * The volume's textures: the bytes resident after the render (the 3D texture, or the
    * axis-aligned stacks), and in the axis-aligned mode the stacks uploaded and drawn (bit a:
    * stack a), the major axis (-1 in the view-aligned mode) and the second stack's mix weight
@@ -161,6 +171,7 @@ protected:
   ~vtkTextureSliceRenderStatistics() override = default;
 
   int SlicesDrawn = 0;
+  int PolygonsDrawn = 0;
   vtkIdType VerticesDrawn = 0;
   int BricksDrawn = 0;
   int BricksSkipped = 0;

@@ -521,6 +521,7 @@ int vtkTextureSliceVolumeMapper::BuildFrame(vtkOpenGLRenderWindow* win, vtkRende
   // texture bytes are counted.)
   frame.FrontToBack = !axisAligned && this->EarlyTermination &&
     (plan.ShaderBlend == SB_COMPOSITE || plan.ShaderBlend == SB_ISOSURFACE);
+  frame.SlabsPerPolygon = axisAligned ? 1 : this->SlabsPerPolygon;
   if (!this->ChooseSliceCount(ren, vol, property, plan))
   {
     return SLICES_FAILED;
@@ -681,6 +682,7 @@ void vtkTextureSliceVolumeMapper::DrawFrame(vtkOpenGLRenderWindow* win, vtkRende
   {
     stats->SetGradientsUsed(plan.Gradients);
     stats->SetSlicesDrawn(c.SlicesDrawn);
+    stats->SetPolygonsDrawn(c.PolygonsDrawn);
     stats->SetVerticesDrawn(c.VerticesDrawn);
     stats->SetStacksDrawn(c.StacksDrawn);
     if (plan.AxisAligned && !c.StackBricks)
@@ -730,6 +732,7 @@ void vtkTextureSliceVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "AutoAdjustSlices: " << this->AutoAdjustSlices << "\n";
   os << indent << "EarlyTermination: " << this->EarlyTermination << " at opacity "
      << this->EarlyTerminationOpacity << "\n";
+  os << indent << "SlabsPerPolygon: " << this->SlabsPerPolygon << "\n";
   os << indent << "LastRenderStatistics:\n";
   this->Internal->Statistics->PrintSelf(os, indent.GetNextIndent());
 }

@@ -221,6 +221,18 @@ public:
 
   ///@{
   /**
+   * Thick slabs (view-aligned mode): one polygon stands for up to this many consecutive slices,
+   * and its fragment composites their slabs along its own ray in registers and blends once, so
+   * a frame rasterises, fetches the chord and blends a float pixel once per group instead of
+   * once per slice. The slabs and their samples are the ones the separate slices take, so the
+   * picture is the same within float rounding. 1: every slice a polygon of its own. Default 1.
+   */
+  vtkSetClampMacro(SlabsPerPolygon, int, 1, 16);
+  vtkGetMacro(SlabsPerPolygon, int);
+  ///@}
+
+  ///@{
+  /**
    * Empty-space skipping (view-aligned mode): blocks whose scalar range the transfer function
    * (and the blend mode, see the class comment) leaves transparent are not drawn, and bricks with
    * no visible block are neither drawn nor uploaded. The image is the same either way; off draws
@@ -311,6 +323,7 @@ protected:
   double TargetError = 2e-3;
   bool AutoAdjustSlices = true;
   bool EarlyTermination = true;
+  int SlabsPerPolygon = 1;
   double EarlyTerminationOpacity = 0.9999;
 
 private:

@@ -151,6 +151,9 @@ target_link_libraries(TestRegionOfInterest PRIVATE VTK::IOImage VTK::FiltersCore
 # Bricking, empty-space skipping, nothing-to-draw frames, no redundant uploads, interaction.
 lamina_add_gl_test(TestBricking)
 target_link_libraries(TestBricking PRIVATE VTK::IOImage)
+# Thick slabs: the picture of separate slices, every blend and path (issue 23).
+lamina_add_gl_test(TestThickSlabs)
+target_link_libraries(TestThickSlabs PRIVATE VTK::IOImage VTK::FiltersSources)
 # Shaded pictures against the fp64 reference's shading, both modes (issue 21).
 lamina_add_gl_test(TestShadedReference)
 target_link_libraries(TestShadedReference PRIVATE VTK::IOImage)

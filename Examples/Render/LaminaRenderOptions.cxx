@@ -66,6 +66,8 @@ built-in default scene (VTK's wavelet, 64^3) to an image.
   --max-memory BYTES      texture memory budget (slicing mappers: bricks above it)
   --no-skipping           slice3d: draw every block, transparent ones too (no
                           empty-space skipping; the same image, for comparisons)
+  --slabs K               slice3d: up to K slices per polygon (thick slabs, 1..16;
+                          the same image within float rounding)       [mapper's]
   --tf FILE               ParaView colour-map JSON (RGBPoints, opacity Points)
   --opacity-unit-distance D   ScalarOpacityUnitDistance                  [1]
   --background r,g,b      background colour, components in [0,1]         [0,0,0]
@@ -256,6 +258,9 @@ std::map<std::string, Handler> ValuedOptions(RenderOptions& o, std::string& erro
       Ranged(error, "--shrink", 1LL, 1024LL, "a whole number from 1 to 1024",
         [&o](long long n) { o.Shrink = static_cast<int>(n); }) },
     { "--compare", Text(error, "--compare", o.Compare) },
+    { "--slabs",
+      Ranged(error, "--slabs", 1LL, 16LL, "a whole number from 1 to 16",
+        [&o](long long n) { o.Slabs = static_cast<int>(n); }) },
   };
 }
 }

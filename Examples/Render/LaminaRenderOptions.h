@@ -33,6 +33,7 @@ struct RenderOptions
   double Background[3] = { 0.0, 0.0, 0.0 };
   int Frames = 1;
   int Shrink = 1;      // subsample the volume by this factor (averaging)
+  int Slabs = 0;       // slice3d: slices per thick polygon (0: the mapper's default)
   std::string Compare; // a reference image to compare the output with
   bool Stats = false;
   bool Help = false;

@@ -345,6 +345,10 @@ vtkSmartPointer<vtkVolumeMapper> MakeMapper(const lamina::RenderOptions& opt, do
     slicer->SetPreIntegration(opt.PreIntegration);
     slicer->KeepFloatResultOn(); // the float image, before it meets the 8-bit window
     slicer->SetEmptySpaceSkipping(!opt.NoSkipping);
+    if (opt.Slabs > 0)
+    {
+      slicer->SetSlabsPerPolygon(opt.Slabs);
+    }
     if (opt.MaxMemory > 0)
     {
       slicer->SetMaxMemoryInBytes(opt.MaxMemory);

@@ -23,6 +23,9 @@ in vec3 regionLow;
 in vec3 regionHigh;
 flat out vec3 regionLowBox;
 flat out vec3 regionHighBox;
+// Thick polygons: the slices the polygon stands for, (lowest offset, count).
+in vec2 slabGroup;
+flat out vec2 slabs;
 #ifdef LAMINA_AXIS_ALIGNED
 // Axis-aligned quads: boxCoord is (s, t, r) over the box, s and t along the stack's in-plane
 // axes, r along its slicing axis; planes are the quad's two voxel planes and their weight.
@@ -40,6 +43,7 @@ void main()
   texCoord = box * texScale + texShift;
   regionLowBox = regionLow;
   regionHighBox = regionHigh;
+  slabs = slabGroup;
   gl_Position = MCDCMatrix * vertexMC;
   if (constantDepth != 0)
   {

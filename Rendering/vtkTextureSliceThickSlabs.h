@@ -1,0 +1,35 @@
+// Private to Lamina (not installed, not wrapped).
+// Thick slabs (issue 23): one polygon standing for several consecutive slices of a pass, so that
+// a fragment composites their slabs in registers and blends once. The polygon is the convex hull
+// of the slices' polygons projected along the pixels' rays (through the eye, or along the
+// direction of projection) onto one of their planes: every pixel any of the slices covers gets
+// a fragment, and the fragment's ray meets each slice's plane where that slice's own fragment
+// would have sampled it.
+#ifndef vtkTextureSliceThickSlabs_h
+#define vtkTextureSliceThickSlabs_h
+
+#include <cstddef>
+#include <vector>
+
+namespace lamina
+{
+// The terms of a pass's thick polygons.
+struct ThickSlabTerms
+{
+  int Slabs = 1;                       // slices per polygon at most (1: thin slices)
+  bool Parallel = false;               // project along Direction, else through Eye
+  double Eye[3] = { 0, 0, 0 };         // the eye, model coordinates (relative to the centre)
+  double Direction[3] = { 0, 0, -1 };  // the direction of projection
+  double Normal[3] = { 0, 0, 1 };      // the slices' unit normal
+  double ModelToBox[3][4] = { { 0 } }; // model position -> the vertices' box coordinates
+};
+
+// One group's polygon: the hull of the triangles' vertices positions[3 * first .. 3 * last)
+// (model coordinates, several slices' polygons) projected onto the plane at offset `plane`
+// (x . Normal) along the pixels' rays, fanned into triangles appended to `positions` and
+// `boxCoords`. Returns the vertices appended (0: the hull is degenerate; nothing appended).
+size_t AppendThickPolygon(const ThickSlabTerms& t, const std::vector<float>& source, size_t first,
+  size_t last, double plane, std::vector<float>& positions, std::vector<float>& boxCoords);
+}
+
+#endif
