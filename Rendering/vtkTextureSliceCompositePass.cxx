@@ -223,7 +223,20 @@ bool CompositePass::Draw(CompositeFrame& c, int run)
   bool ok = true;
   if (plan.AxisAligned && !c.StackBricks)
   {
+    // Thick quads lie on their group's back-most plane, where the near and far planes may cut
+    // what the group's other quads would show: GL does not clip them there (the shader cuts each
+    // slab at the near plane itself; a slab beyond the far plane is still in the volume).
+    const bool clampDepth = !s.Pass->Slabs.empty();
+    const GLboolean wasClamped = glIsEnabled(GL_DEPTH_CLAMP);
+    if (clampDepth && !wasClamped)
+    {
+      glEnable(GL_DEPTH_CLAMP);
+    }
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(s.NumVertices));
+    if (clampDepth && !wasClamped)
+    {
+      glDisable(GL_DEPTH_CLAMP);
+    }
   }
   else if (plan.AxisAligned)
   {

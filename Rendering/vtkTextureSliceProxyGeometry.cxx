@@ -232,6 +232,42 @@ void StackMargin(
     out[c] = c == axis ? 0.0 : world * vtkMath::Norm(f.Inverse[c]);
   }
 }
+
+// A stack pass's quads regrouped into thick polygons of up to f.SlabsPerPolygon quads.
+void ThickenStackPass(vtkCamera* camera, const vtkAxisAlignedSliceGeometry& geometry,
+  const SliceFrame& f, SliceFrame::Pass& pass)
+{
+  ThickSlabTerms thick;
+  thick.Slabs = f.SlabsPerPolygon;
+  thick.Parallel = camera->GetParallelProjection() != 0;
+  double eye[3];
+  camera->GetPosition(eye);
+  camera->GetDirectionOfProjection(thick.Direction);
+  for (int c = 0; c < 3; ++c)
+  {
+    thick.Eye[c] = eye[c] - f.Centre[c];
+    thick.Normal[c] = pass.Normal[c];
+  }
+  vtkMath::Normalize(thick.Normal);
+  FitModelToBox(pass.Positions, pass.BoxCoords, thick.ModelToBox);
+  std::vector<StackQuad> quads(static_cast<size_t>(geometry.GetNumberOfQuads()));
+  size_t at = 0;
+  for (int q = 0; q < geometry.GetNumberOfQuads(); ++q)
+  {
+    StackQuad& quad = quads[q];
+    quad.First = at;
+    at += 3 * static_cast<size_t>(geometry.GetQuadNumberOfVertices(q) - 2);
+    quad.Last = at;
+    quad.Lattice = geometry.GetQuadLatticeIndex(q);
+    quad.Position = geometry.GetQuadPosition(q);
+    const double* x = geometry.GetPositions() + 3 * geometry.GetQuadVertexOffset(q);
+    quad.Offset = (x[0] - f.Centre[0]) * thick.Normal[0] + (x[1] - f.Centre[1]) * thick.Normal[1] +
+      (x[2] - f.Centre[2]) * thick.Normal[2];
+  }
+  pass.Polygons =
+    ThickenStack(thick, quads, pass.Positions, pass.BoxCoords, pass.Planes, pass.Slabs);
+  pass.SlabsPerPolygon = thick.Slabs;
+}
 }
 
 ProxyGeometry::ProxyGeometry(vtkObject* owner, HelperErrors& errors)
@@ -561,6 +597,10 @@ int ProxyGeometry::BuildStacks(vtkRenderer* ren, vtkImageData* input, const int 
     }
     pass.QuadRange[0] = static_cast<float>(low);
     pass.QuadRange[1] = static_cast<float>(high);
+    if (f.SlabsPerPolygon > 1 && interpolation == VTK_LINEAR_INTERPOLATION)
+    {
+      ThickenStackPass(camera, *geometry, f, pass);
+    }
   }
   if (f.NumberOfPasses == 2)
   {

@@ -4,6 +4,8 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <cstdlib>
+#include <utility>
 
 namespace lamina
 {
@@ -124,5 +126,155 @@ size_t AppendThickPolygon(const ThickSlabTerms& t, const std::vector<float>& sou
     append(hull[i + 1]->P);
   }
   return 3 * (corners - 2);
+}
+
+void FitModelToBox(
+  const std::vector<float>& positions, const std::vector<float>& boxCoords, double modelToBox[3][4])
+{
+  // Normal equations of [x y z 1] -> box, the positions taken about their mean.
+  const size_t n = positions.size() / 3;
+  double mean[3] = { 0, 0, 0 };
+  for (size_t i = 0; i < n; ++i)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      mean[c] += positions[3 * i + c] / static_cast<double>(n);
+    }
+  }
+  double a[4][4] = { { 0 } }, b[4][3] = { { 0 } };
+  for (size_t i = 0; i < n; ++i)
+  {
+    const double x[4] = { positions[3 * i] - mean[0], positions[3 * i + 1] - mean[1],
+      positions[3 * i + 2] - mean[2], 1.0 };
+    for (int r = 0; r < 4; ++r)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        a[r][c] += x[r] * x[c];
+      }
+      for (int o = 0; o < 3; ++o)
+      {
+        b[r][o] += x[r] * boxCoords[3 * i + o];
+      }
+    }
+  }
+  // Gauss-Jordan with partial pivoting (the system is symmetric positive definite for vertices
+  // of two or more quads).
+  for (int col = 0; col < 4; ++col)
+  {
+    int pivot = col;
+    for (int r = col + 1; r < 4; ++r)
+    {
+      pivot = std::fabs(a[r][col]) > std::fabs(a[pivot][col]) ? r : pivot;
+    }
+    std::swap(a[col], a[pivot]);
+    std::swap(b[col], b[pivot]);
+    const double d = a[col][col];
+    assert(d != 0.0 && "the vertices span the space");
+    for (int r = 0; r < 4; ++r)
+    {
+      if (r == col)
+      {
+        continue;
+      }
+      const double f = a[r][col] / d;
+      for (int c = 0; c < 4; ++c)
+      {
+        a[r][c] -= f * a[col][c];
+      }
+      for (int o = 0; o < 3; ++o)
+      {
+        b[r][o] -= f * b[col][o];
+      }
+    }
+  }
+  for (int o = 0; o < 3; ++o)
+  {
+    double shift = b[3][o] / a[3][3];
+    for (int c = 0; c < 3; ++c)
+    {
+      modelToBox[o][c] = b[c][o] / a[c][c];
+      shift -= modelToBox[o][c] * mean[c];
+    }
+    modelToBox[o][3] = shift;
+  }
+}
+
+int ThickenStack(const ThickSlabTerms& t, const std::vector<StackQuad>& quads,
+  std::vector<float>& positions, std::vector<float>& boxCoords, std::vector<float>& planes,
+  std::vector<float>& slabs)
+{
+  const double eyeOffset = Dot(t.Eye, t.Normal);
+  std::vector<float> outPositions, outBox, outPlanes;
+  slabs.clear();
+  int polygons = 0;
+  for (size_t first = 0; first < quads.size();)
+  {
+    // The group: consecutive lattice planes, all on one side of the eye (perspective).
+    size_t last = first + 1;
+    auto side = [&](const StackQuad& q)
+    { return t.Parallel ? 1 : (q.Offset > eyeOffset) - (q.Offset < eyeOffset); };
+    while (last < quads.size() && static_cast<int>(last - first) < t.Slabs &&
+      std::llabs(quads[last].Lattice - quads[last - 1].Lattice) == 1 &&
+      side(quads[last]) == side(quads[first]) && side(quads[first]) != 0)
+    {
+      ++last;
+    }
+    const StackQuad* lowest = &quads[first];
+    const StackQuad* highest = &quads[first];
+    for (size_t q = first; q < last; ++q)
+    {
+      lowest = quads[q].Offset < lowest->Offset ? &quads[q] : lowest;
+      highest = quads[q].Offset > highest->Offset ? &quads[q] : highest;
+    }
+    const int count = static_cast<int>(last - first);
+    size_t added = 0;
+    float groupPlanes[3] = { 0, 0, 0 };
+    if (count > 1)
+    {
+      // Onto the back-most (first drawn) quad's plane; plane coordinates from the lowest quad.
+      const size_t begin = quads[first].First, end = quads[last - 1].Last;
+      added = AppendThickPolygon(t, positions, std::min(begin, end), std::max(begin, end),
+        quads[first].Offset, outPositions, outBox);
+      groupPlanes[0] = static_cast<float>(lowest->Position);
+      groupPlanes[1] = static_cast<float>(
+        (highest->Position - lowest->Position) / (count - 1)); // per spacing up the offsets
+    }
+    if (added == 0)
+    {
+      // One quad, or a degenerate hull: the quads as they are.
+      for (size_t q = first; q < last; ++q)
+      {
+        const StackQuad& quad = quads[q];
+        outPositions.insert(outPositions.end(), positions.begin() + 3 * quad.First,
+          positions.begin() + 3 * quad.Last);
+        outBox.insert(
+          outBox.end(), boxCoords.begin() + 3 * quad.First, boxCoords.begin() + 3 * quad.Last);
+        outPlanes.insert(
+          outPlanes.end(), planes.begin() + 3 * quad.First, planes.begin() + 3 * quad.Last);
+        for (size_t v = quad.First; v < quad.Last; ++v)
+        {
+          slabs.push_back(static_cast<float>(quad.Offset));
+          slabs.push_back(-1.0f); // a quad of its own: its planes as the geometry gave them
+        }
+        ++polygons;
+      }
+    }
+    else
+    {
+      for (size_t v = 0; v < added; ++v)
+      {
+        outPlanes.insert(outPlanes.end(), groupPlanes, groupPlanes + 3);
+        slabs.push_back(static_cast<float>(lowest->Offset));
+        slabs.push_back(static_cast<float>(count));
+      }
+      ++polygons;
+    }
+    first = last;
+  }
+  positions.swap(outPositions);
+  boxCoords.swap(outBox);
+  planes.swap(outPlanes);
+  return polygons;
 }
 }

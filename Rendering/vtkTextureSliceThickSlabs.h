@@ -30,6 +30,31 @@ struct ThickSlabTerms
 // `boxCoords`. Returns the vertices appended (0: the hull is degenerate; nothing appended).
 size_t AppendThickPolygon(const ThickSlabTerms& t, const std::vector<float>& source, size_t first,
   size_t last, double plane, std::vector<float>& positions, std::vector<float>& boxCoords);
+
+// An axis-aligned stack's quad: its expanded vertices [First, Last) in the pass, its lattice
+// position, its offset along the stack normal from the centre, its plane coordinate.
+struct StackQuad
+{
+  size_t First = 0, Last = 0;
+  long long Lattice = 0;
+  double Offset = 0.0;
+  double Position = 0.0;
+};
+
+// The least-squares affine map from a pass's vertex positions to its box coordinates (exact for
+// the stacks' vertices, whose box coordinates are an affine function of their positions).
+void FitModelToBox(const std::vector<float>& positions, const std::vector<float>& boxCoords,
+  double modelToBox[3][4]);
+
+// An axis-aligned stack's quads (back to front, as `quads` lists them) regrouped in place into
+// thick polygons of up to t.Slabs quads on consecutive lattice planes, on one side of the eye,
+// each on its back-most quad's plane; every vertex gets its group's (lowest offset, count) in
+// `slabs` and, in `planes`, the plane coordinate of its lowest quad and the coordinate's change
+// per quad spacing up the offsets (with linear interpolation; a group of one quad is kept as
+// it is, its own planes). Returns the polygons.
+int ThickenStack(const ThickSlabTerms& t, const std::vector<StackQuad>& quads,
+  std::vector<float>& positions, std::vector<float>& boxCoords, std::vector<float>& planes,
+  std::vector<float>& slabs);
 }
 
 #endif

@@ -521,7 +521,8 @@ int vtkTextureSliceVolumeMapper::BuildFrame(vtkOpenGLRenderWindow* win, vtkRende
   // texture bytes are counted.)
   frame.FrontToBack = !axisAligned && this->EarlyTermination &&
     (plan.ShaderBlend == SB_COMPOSITE || plan.ShaderBlend == SB_ISOSURFACE);
-  frame.SlabsPerPolygon = axisAligned ? 1 : this->SlabsPerPolygon;
+  frame.SlabsPerPolygon =
+    stackBricks ? 1 : std::max(1, this->SlabsPerPolygon); // (not yet in stack bricks)
   if (!this->ChooseSliceCount(ren, vol, property, plan))
   {
     return SLICES_FAILED;

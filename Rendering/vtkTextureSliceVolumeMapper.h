@@ -221,11 +221,13 @@ public:
 
   ///@{
   /**
-   * Thick slabs (view-aligned mode): one polygon stands for up to this many consecutive slices,
-   * and its fragment composites their slabs along its own ray in registers and blends once, so
-   * a frame rasterises, fetches the chord and blends a float pixel once per group instead of
-   * once per slice. The slabs and their samples are the ones the separate slices take, so the
-   * picture is the same within float rounding. 1: every slice a polygon of its own. Default 1.
+   * Thick slabs: one polygon stands for up to this many consecutive slices of a region, and
+   * its fragment composites their slabs along its own ray in registers and blends once, so a
+   * frame rasterises, fetches the chord and blends a float pixel once per group instead of once
+   * per slice. The slabs and their samples are the ones the separate slices take, so the picture
+   * is the same within float rounding (not in stack bricks, nor with nearest interpolation in
+   * the axis-aligned mode: one slice per polygon there). 1: every slice a polygon of its own.
+   * Default 1.
    */
   vtkSetClampMacro(SlabsPerPolygon, int, 1, 16);
   vtkGetMacro(SlabsPerPolygon, int);

@@ -40,11 +40,15 @@ uniform vec2 quadRange;         // offsets along the normal of the first and las
 uniform float nearDistance;     // the camera's near distance
 flat in vec3 quadPlanes;        // this quad's planes p0, p1 and weight w (from the geometry)
 
+// The planes of the quad being sampled: the fragment's own quad's (quadPlanes), or with thick
+// slabs the sub-slab's.
+vec3 slicePlanes;
+
 // The volume at a texture position: bilinear in the plane, linear (or nearest) across planes,
 // from one or two layers (Rezk-Salama et al. 2000). On the quad itself its own planes are taken.
 vec4 sampleVolume(vec3 coord, bool onQuad)
 {
-  vec3 p = vec3(quadPlanes.xy - layerBase, quadPlanes.z);
+  vec3 p = vec3(slicePlanes.xy - layerBase, slicePlanes.z);
   if (!onQuad)
   {
     float pc = clamp(coord.z * layerMap.x + layerMap.y, 0.0, layerCount - 1.0);
@@ -668,7 +672,7 @@ bool slabValue(float d, float dP, float cosine, float lower, float upper, vec3 r
     return false; // another region's sample
   }
 #endif
-  vec4 texel = sampleVolume(texCoord + texStep * tHere, tHere == 0.0);
+  vec4 texel = sampleVolume(texCoord + texStep * tHere, tHere == (d - dP) / cosine);
   float v = texel.r;
 #ifdef LAMINA_MULTI_COMPONENT
   if (any(isnan(texel)) || any(isinf(texel)))
@@ -755,8 +759,17 @@ void main()
 #endif
   vec4 value;
   float tFirst;
+#ifdef LAMINA_AXIS_ALIGNED
+  slicePlanes = quadPlanes;
+#endif
 #ifdef LAMINA_THICK
   int count = int(slabs.y);
+#ifdef LAMINA_AXIS_ALIGNED
+  // A quad drawn on its own (count -1) keeps its planes; a group's quads have plane coordinate
+  // quadPlanes.x + j * quadPlanes.y (linear interpolation), j up the offsets.
+  bool ownPlanes = count < 0;
+  count = abs(count);
+#endif
 #ifdef LAMINA_REGIONS
   float dP = latticePlane(d);
 #else
@@ -772,7 +785,16 @@ void main()
       break;
     }
     // Front to back along the ray: down the offsets when the ray goes against the normal.
-    float dj = slabs.x + float(cosine < 0.0 ? count - 1 - i : i) * sliceSpacing;
+    int j = cosine < 0.0 ? count - 1 - i : i;
+    float dj = slabs.x + float(j) * sliceSpacing;
+#ifdef LAMINA_AXIS_ALIGNED
+    if (!ownPlanes)
+    {
+      float pc = clamp(quadPlanes.x + float(j) * quadPlanes.y, 0.0, layerCount - 1.0);
+      float p0 = floor(pc);
+      slicePlanes = vec3(p0, min(p0 + 1.0, layerCount - 1.0), pc - p0);
+    }
+#endif
     float t0 = (dj - dP) / cosine;
     float lower, upper;
     vec4 slab;

@@ -996,11 +996,22 @@ TEST(TextureSliceMapper, NonFiniteVoxelsAreTransparent)
   EXPECT_LT(cmp->GetMaxAbsError(), 1e-5) << "against the reference";
 
   scene.Property->SetInterpolationTypeToLinear();
+  scene.Mapper->SetSlabsPerPolygon(1);
   result = scene.Render();
   ASSERT_TRUE(AllFinite(result));
   // The samples at z = 4, 5, 6 weigh the bad plane: their slabs [3.5, 6.5] are missing, 7 units
   // are seen (the reference: cells [4, 6] missing, 8 units).
   EXPECT_NEAR(Pixel(result, 24, 24, 3), 1.0 - std::pow(0.8, 7.0), 1e-5);
+  // Thick slabs sample z = 4 and 6 from a point of the ray on another plane: a rounding off the
+  // texel centre, and the filter may not weigh the bad plane there (the reference's 8 units).
+  scene.Mapper->SetSlabsPerPolygon(8);
+  result = scene.Render();
+  ASSERT_TRUE(AllFinite(result));
+  const double seen = Pixel(result, 24, 24, 3);
+  EXPECT_TRUE(std::abs(seen - (1.0 - std::pow(0.8, 7.0))) < 1e-5 ||
+    std::abs(seen - (1.0 - std::pow(0.8, 8.0))) < 1e-5)
+    << "thick slabs: " << seen << ", neither 7 nor 8 units seen";
+  scene.Mapper->SetSlabsPerPolygon(1);
 
   // All NaN: nothing drawn, nothing non-finite.
   for (vtkIdType t = 0; t < s->GetNumberOfTuples(); ++t)

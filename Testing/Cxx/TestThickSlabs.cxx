@@ -1,4 +1,5 @@
-// Thick slabs (issue 23, item 2; vtkTextureSliceVolumeMapper::SetSlabsPerPolygon): one polygon
+// Thick slabs (issue 23, item 2; vtkTextureSliceVolumeMapper::SetSlabsPerPolygon), both slicing
+// modes: one polygon
 // standing for up to k consecutive slices, its fragment compositing their slabs in registers,
 // gives the picture of k separate slices (one slab each) within float rounding: RMSE <= 1e-6 and
 // max <= 3e-5 (one pixel's rounding in a few thousand compositing steps) in every blend mode,
@@ -28,6 +29,7 @@ struct ThickCase
   std::string Name;
   std::function<void(Scene&)> SetUp;
   bool OneRegion = true; // the slices of one region: every group but the last holds k of them
+  int Mode = vtkTextureSliceVolumeMapper::VIEW_ALIGNED;
 };
 
 // The wavelet from azimuth 30, elevation 20 (perspective, 30 degrees), the default transfer
@@ -202,6 +204,26 @@ std::vector<ThickCase> Cases()
   };
 }
 
+// Every case in the view-aligned mode, and all but bricks (stack bricks draw thin quads) in the
+// axis-aligned one.
+std::vector<ThickCase> BothModes()
+{
+  std::vector<ThickCase> cases = Cases();
+  for (ThickCase c : Cases())
+  {
+    if (c.Name == "bricks")
+    {
+      continue;
+    }
+    // A stack is one region, but a group does not straddle the eye (inside: one more).
+    c.OneRegion = c.Name != "inside";
+    c.Name = "slice2d-" + c.Name;
+    c.Mode = vtkTextureSliceVolumeMapper::AXIS_ALIGNED;
+    cases.push_back(c);
+  }
+  return cases;
+}
+
 class ThickSlabs : public ::testing::TestWithParam<ThickCase>
 {
 };
@@ -212,6 +234,7 @@ TEST_P(ThickSlabs, SamePictureAsThinSlices)
   Scene scene(96, 96);
   ASSERT_TRUE(scene.Window) << "no render window";
   tc.SetUp(scene);
+  scene.Mapper->SetSlicingMode(tc.Mode);
   scene.Mapper->SetSlabsPerPolygon(1);
   vtkNew<vtkImageData> thin;
   thin->DeepCopy(scene.Render());
@@ -262,7 +285,7 @@ TEST_P(ThickSlabs, SamePictureAsThinSlices)
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryPath, ThickSlabs, ::testing::ValuesIn(Cases()),
+INSTANTIATE_TEST_SUITE_P(EveryPath, ThickSlabs, ::testing::ValuesIn(BothModes()),
   [](const ::testing::TestParamInfo<ThickCase>& info)
   {
     std::string name = info.param.Name;
