@@ -25,21 +25,36 @@ namespace lamina
 {
 namespace
 {
-// A brick whose regions fill most of their bounding box draws the box as one region instead:
-// the few hidden blocks inside cost less than the margins of many regions (their samples have
-// zero opacity, so the image is the same).
-void MergeFilledRegions(std::vector<vtkVolumeBrickLayout::Region>& regions)
+// A brick whose regions fill most of their bounding box, or whose regions grown by a slice
+// spacing (`grow`, index units per axis; nullptr: the fill rule alone) hold more than half of the box grown alike, draws the
+// box as one region instead: the slices of a region are cut from it grown by a spacing, so the
+// grown volume is what a region costs in fragments (at a few slices per voxel the growth of
+// many small regions is most of it), and regions cost more than their fragments (a polygon per
+// region and slice, the membership test in every fragment): the MNI MRI's 237 regions at one
+// slice per voxel, 60% of the box's fragments, drew slower than the whole box (issue 23). The
+// hidden blocks inside have zero opacity, so the image is the same.
+void MergeFilledRegions(std::vector<vtkVolumeBrickLayout::Region>& regions, const double* grow)
 {
+  auto grownVolume = [grow](const vtkVolumeBrickLayout::Box& b)
+  {
+    if (!grow)
+    {
+      return 0.0; // the fill rule alone
+    }
+    return (b.Hi[0] - b.Lo[0] + 2.0 * grow[0]) * (b.Hi[1] - b.Lo[1] + 2.0 * grow[1]) *
+      (b.Hi[2] - b.Lo[2] + 2.0 * grow[2]);
+  };
   std::vector<vtkVolumeBrickLayout::Region> merged;
   for (size_t first = 0; first < regions.size();)
   {
     size_t last = first;
     vtkVolumeBrickLayout::Region hull = regions[first];
-    double filled = 0.0;
+    double filled = 0.0, partsCost = 0.0;
     while (last < regions.size() && regions[last].Brick == regions[first].Brick)
     {
       const vtkVolumeBrickLayout::Box& b = regions[last].Bounds;
       filled += double(b.Hi[0] - b.Lo[0]) * (b.Hi[1] - b.Lo[1]) * (b.Hi[2] - b.Lo[2]);
+      partsCost += grownVolume(b);
       for (int a = 0; a < 3; ++a)
       {
         hull.Bounds.Lo[a] = std::min(hull.Bounds.Lo[a], b.Lo[a]);
@@ -49,7 +64,7 @@ void MergeFilledRegions(std::vector<vtkVolumeBrickLayout::Region>& regions)
     }
     const vtkVolumeBrickLayout::Box& b = hull.Bounds;
     const double volume = double(b.Hi[0] - b.Lo[0]) * (b.Hi[1] - b.Lo[1]) * (b.Hi[2] - b.Lo[2]);
-    if (last - first > 1 && filled > 0.75 * volume)
+    if (last - first > 1 && (filled > 0.75 * volume || (grow && partsCost > 0.5 * grownVolume(b))))
     {
       merged.push_back(hull);
     }
@@ -333,10 +348,12 @@ int ProxyGeometry::BuildSlices(vtkRenderer* ren, vtkVolumeBrickLayout* layout,
   EyeInIndex(camera, f.IndexToWorld, f.Inverse, box, eyeIndex);
   std::vector<vtkVolumeBrickLayout::Region> regions;
   layout->GetOrderedRegions(parallel, eyeIndex, regions);
-  // A brick whose regions fill most of their bounding box draws the box as one region instead:
-  // the few hidden blocks inside cost less than the margins of many regions (their samples have
-  // zero opacity, so the image is the same).
-  MergeFilledRegions(regions);
+  // A brick whose regions fill most of their bounding box, or cost more fragments than half of
+  // it, draws the box as one region instead (their samples have zero opacity, so the image is
+  // the same). Not the cost rule with a region of interest: an isosurface inside one at two
+  // slices per voxel misses the crossing of 3 pixels in 2,314 drawn as one region (a tie, not
+  // yet found; docs/limitations.md), which the regions drawn apart do not.
+  MergeFilledRegions(regions, f.Region ? nullptr : grow);
   // The view frustum (planes facing inwards) culls whole regions.
   double frustum[24];
   camera->GetFrustumPlanes(ren->GetTiledAspectRatio(), frustum);

@@ -521,8 +521,13 @@ int vtkTextureSliceVolumeMapper::BuildFrame(vtkOpenGLRenderWindow* win, vtkRende
   // texture bytes are counted.)
   frame.FrontToBack = !axisAligned && this->EarlyTermination &&
     (plan.ShaderBlend == SB_COMPOSITE || plan.ShaderBlend == SB_ISOSURFACE);
+  // Thick slabs (not yet in stack bricks): the slices per polygon asked for, or where thick
+  // slabs measured faster on llvmpipe, 8.
+  const bool thickPays = !axisAligned && !plan.PreIntegrate && !plan.Gradients &&
+    (plan.ShaderBlend == SB_COMPOSITE || plan.ShaderBlend == SB_ADDITIVE ||
+      plan.ShaderBlend == SB_AVERAGE);
   frame.SlabsPerPolygon =
-    stackBricks ? 1 : std::max(1, this->SlabsPerPolygon); // (not yet in stack bricks)
+    stackBricks ? 1 : (this->SlabsPerPolygon > 0 ? this->SlabsPerPolygon : (thickPays ? 8 : 1));
   if (!this->ChooseSliceCount(ren, vol, property, plan))
   {
     return SLICES_FAILED;

@@ -227,9 +227,12 @@ public:
    * per slice. The slabs and their samples are the ones the separate slices take, so the picture
    * is the same within float rounding (not in stack bricks, nor with nearest interpolation in
    * the axis-aligned mode: one slice per polygon there). 1: every slice a polygon of its own.
-   * Default 1.
+   * 0 (the default): the mapper's choice, from what it measured on llvmpipe (docs/performance.md):
+   * 8 in the view-aligned mode for post-classified composite, additive and average frames
+   * without shading, 1 otherwise (where a fragment's longer walk costs more than the passes it
+   * saves: MIP, MinIP and isosurfaces, pre-integration, shading, the axis-aligned mode).
    */
-  vtkSetClampMacro(SlabsPerPolygon, int, 1, 16);
+  vtkSetClampMacro(SlabsPerPolygon, int, 0, 16);
   vtkGetMacro(SlabsPerPolygon, int);
   ///@}
 
@@ -325,7 +328,7 @@ protected:
   double TargetError = 2e-3;
   bool AutoAdjustSlices = true;
   bool EarlyTermination = true;
-  int SlabsPerPolygon = 1;
+  int SlabsPerPolygon = 0;
   double EarlyTerminationOpacity = 0.9999;
 
 private:

@@ -1011,7 +1011,7 @@ TEST(TextureSliceMapper, NonFiniteVoxelsAreTransparent)
   EXPECT_TRUE(std::abs(seen - (1.0 - std::pow(0.8, 7.0))) < 1e-5 ||
     std::abs(seen - (1.0 - std::pow(0.8, 8.0))) < 1e-5)
     << "thick slabs: " << seen << ", neither 7 nor 8 units seen";
-  scene.Mapper->SetSlabsPerPolygon(1);
+  scene.Mapper->SetSlabsPerPolygon(0);
 
   // All NaN: nothing drawn, nothing non-finite.
   for (vtkIdType t = 0; t < s->GetNumberOfTuples(); ++t)
