@@ -13,6 +13,8 @@
 #include "vtkVolumeMapper.h"
 #include "vtk_glew.h"
 
+#include <string>
+
 #include "vtkTextureSliceChordFS.h"
 #include "vtkTextureSliceResolveVS.h"
 
@@ -122,16 +124,21 @@ void ChordPass::BindTarget()
 
 vtkShaderProgram* ChordPass::Begin(vtkOpenGLRenderWindow* win, const CameraTerms& cam,
   bool useDepth, vtkDualDepthPeelingPass* peeling, int stage, int segment, vtkVolume* vol,
-  int width, int height)
+  int width, int height, int clipPlanes)
 {
   vtkOpenGLState* state = win->GetState();
+  this->State = state;
   state->vtkglViewport(0, 0, width, height);
   state->vtkglDisable(GL_BLEND);
   state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
   state->vtkglClear(GL_COLOR_BUFFER_BIT);
   const int variant = (useDepth ? VARIANT_SCENE_DEPTH : 0) | (stage != 0 ? VARIANT_PEELING : 0);
-  std::unique_ptr<vtkOpenGLQuadHelper>& quad = this->Quads[variant];
-  vtkShaderProgram* chords = ReadyQuad(quad, win, this->ChordFS.Get(variant).c_str());
+  // The clipping planes' count compiled in: llvmpipe runs a loop up to a uniform bound through
+  // the array's whole length (with no plane, that was half the pass's time).
+  std::unique_ptr<vtkOpenGLQuadHelper>& quad = this->Quads[variant | (clipPlanes << 16)];
+  vtkShaderProgram* chords = ReadyQuad(quad, win,
+    this->ChordFS.Get(variant, "#define LAMINA_CLIP_PLANES " + std::to_string(clipPlanes) + "\n")
+      .c_str());
   if (!chords)
   {
     return nullptr;
@@ -157,7 +164,7 @@ vtkShaderProgram* ChordPass::Begin(vtkOpenGLRenderWindow* win, const CameraTerms
 
 void ChordPass::End()
 {
-  this->Quad->Render();
+  RenderInRect(this->State, this->Quad, this->Footprint);
   this->SceneDepth->Deactivate();
 }
 

@@ -17,6 +17,7 @@
 class vtkDualDepthPeelingPass;
 class vtkOpenGLQuadHelper;
 class vtkOpenGLRenderWindow;
+class vtkOpenGLState;
 class vtkShaderProgram;
 class vtkVolume;
 class vtkVolumeMapper;
@@ -51,11 +52,22 @@ public:
   /// camera's terms, the scene depth (activated until End()) and, under dual depth peeling, the
   /// pass's stage, the call's segment and the pass's textures. nullptr when the program failed.
   /// The caller sets the box and slice uniforms, then calls End().
+  /// `clipPlanes`: how many clipping planes the program cuts with (compiled in, 0 to 8).
   vtkShaderProgram* Begin(vtkOpenGLRenderWindow* win, const CameraTerms& cam, bool useDepth,
-    vtkDualDepthPeelingPass* peeling, int stage, int segment, vtkVolume* vol, int width,
-    int height);
+    vtkDualDepthPeelingPass* peeling, int stage, int segment, vtkVolume* vol, int width, int height,
+    int clipPlanes);
   /// The chords drawn; the scene depth deactivated.
   void End();
+
+  /// The window rectangle the chords are drawn in (x, y, width, height; FootprintRect()): the
+  /// rest of the target is cleared to "no chord". The whole target until set.
+  void SetFootprint(const int rect[4])
+  {
+    for (int i = 0; i < 4; ++i)
+    {
+      this->Footprint[i] = rect[i];
+    }
+  }
 
   void Release(vtkWindow* window);
 
@@ -70,6 +82,8 @@ private:
   ShaderSources ChordFS;
   std::map<int, std::unique_ptr<vtkOpenGLQuadHelper>> Quads;
   vtkOpenGLQuadHelper* Quad = nullptr;
+  int Footprint[4] = { 0, 0, 1 << 30, 1 << 30 };
+  vtkOpenGLState* State = nullptr;
   vtkNew<vtkTextureObject> Target;
   vtkNew<vtkOpenGLFramebufferObject> TargetFBO;
 };

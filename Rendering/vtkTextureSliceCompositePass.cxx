@@ -267,7 +267,7 @@ bool CompositePass::DrawChords(CompositeFrame& c, PassState& s)
 {
   c.Chords->BindTarget();
   vtkShaderProgram* chords = c.Chords->Begin(c.Window, *c.Terms, c.UseDepth, c.Peeling, c.PeelStage,
-    c.Segments == 2 ? s.Segment : 0, c.Volume, c.Width, c.Height);
+    c.Segments == 2 ? s.Segment : 0, c.Volume, c.Width, c.Height, c.Slice.ShaderPlanes);
   if (!chords)
   {
     return false;

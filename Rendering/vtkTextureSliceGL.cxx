@@ -106,6 +106,7 @@ FrameStateGuard::FrameStateGuard(vtkOpenGLState* state)
   , Viewport(state)
   , DepthMask(state)
   , ClearColor(state)
+  , ScissorBox(state)
   , BlendEquationRGB(GL_FUNC_ADD)
   , BlendEquationAlpha(GL_FUNC_ADD)
   , DepthFunc(GL_LESS)
@@ -122,6 +123,66 @@ FrameStateGuard::~FrameStateGuard()
     static_cast<unsigned int>(this->BlendEquationAlpha));
   this->State->vtkglDepthFunc(static_cast<unsigned int>(this->DepthFunc));
   this->State->vtkglClearDepth(this->ClearDepth);
+}
+
+void FootprintRect(vtkMatrix4x4* indexToWorld, const double centre[3], const double box[6],
+  vtkMatrix4x4* mcdc, int width, int height, int rect[4])
+{
+  double lo[2] = { 1e300, 1e300 }, hi[2] = { -1e300, -1e300 };
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    const double index[4] = { box[corner & 1 ? 1 : 0], box[corner & 2 ? 3 : 2],
+      box[corner & 4 ? 5 : 4], 1.0 };
+    double world[4], clip[4];
+    indexToWorld->MultiplyPoint(index, world);
+    const double model[4] = { world[0] - centre[0], world[1] - centre[1], world[2] - centre[2],
+      1.0 };
+    // MCDC is stored for GL (transposed): clip = model * MCDC.
+    for (int r = 0; r < 4; ++r)
+    {
+      clip[r] = 0.0;
+      for (int k = 0; k < 4; ++k)
+      {
+        clip[r] += model[k] * mcdc->GetElement(k, r);
+      }
+    }
+    if (!(clip[3] > 1e-9 * std::abs(clip[2]) && clip[3] > 0.0))
+    {
+      rect[0] = rect[1] = 0; // a corner behind the eye: the whole target
+      rect[2] = width;
+      rect[3] = height;
+      return;
+    }
+    for (int a = 0; a < 2; ++a)
+    {
+      const double ndc = clip[a] / clip[3];
+      lo[a] = std::min(lo[a], ndc);
+      hi[a] = std::max(hi[a], ndc);
+    }
+  }
+  const int size[2] = { width, height };
+  int low[2], high[2];
+  for (int a = 0; a < 2; ++a)
+  {
+    const double from = std::floor((lo[a] * 0.5 + 0.5) * size[a]) - 1.0;
+    const double to = std::ceil((hi[a] * 0.5 + 0.5) * size[a]) + 1.0;
+    low[a] = static_cast<int>(std::max(0.0, std::min(from, double(size[a]))));
+    high[a] = static_cast<int>(std::max(0.0, std::min(to, double(size[a]))));
+  }
+  rect[0] = low[0];
+  rect[1] = low[1];
+  rect[2] = high[0] - low[0];
+  rect[3] = high[1] - low[1];
+}
+
+void RenderInRect(
+  vtkOpenGLState* state, vtkOpenGLQuadHelper* quad, const int rect[4], int originX, int originY)
+{
+  vtkOpenGLState::ScopedglEnableDisable scissorTest(state, GL_SCISSOR_TEST);
+  vtkOpenGLState::ScopedglScissor scissorBox(state);
+  state->vtkglEnable(GL_SCISSOR_TEST);
+  state->vtkglScissor(originX + rect[0], originY + rect[1], rect[2], rect[3]);
+  quad->Render();
 }
 
 void SetPixelRayUniforms(vtkShaderProgram* program, vtkMatrix4x4* wcvc, vtkMatrix4x4* vcdc)
@@ -178,7 +239,6 @@ void SetChordBoxUniforms(vtkShaderProgram* chords, const float boxOfOrigin[3], c
   chords->SetUniform3f("boxOfOrigin", boxOfOrigin);
   chords->SetUniform3f("boxLow", low);
   chords->SetUniform3f("boxHigh", high);
-  chords->SetUniformi("numberOfClipPlanes", planes);
   if (planes > 0)
   {
     chords->SetUniform4fv("clipPlanes", planes, clipPlanes);

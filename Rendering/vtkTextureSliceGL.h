@@ -61,6 +61,7 @@ struct FrameStateGuard
   vtkOpenGLState::ScopedglViewport Viewport;
   vtkOpenGLState::ScopedglDepthMask DepthMask;
   vtkOpenGLState::ScopedglClearColor ClearColor;
+  vtkOpenGLState::ScopedglScissor ScissorBox;
   int BlendEquationRGB, BlendEquationAlpha, DepthFunc;
   double ClearDepth = 1.0;
 
@@ -69,6 +70,18 @@ struct FrameStateGuard
   FrameStateGuard(const FrameStateGuard&) = delete;
   FrameStateGuard& operator=(const FrameStateGuard&) = delete;
 };
+
+// The window rectangle (x, y, width, height, in pixels of a width x height target) that holds the
+// projection of the index box `box` (mapped by indexToWorld, then by mcdc from model coordinates,
+// the world relative to `centre`), a pixel wider on every side; the whole target where a corner
+// lies behind the eye plane (the projection is unbounded there).
+void FootprintRect(vtkMatrix4x4* indexToWorld, const double centre[3], const double box[6],
+  vtkMatrix4x4* mcdc, int width, int height, int rect[4]);
+
+// Draws `quad` with the scissor test bounded to `rect` (offset by the viewport's origin), the
+// scissor state put back after.
+void RenderInRect(vtkOpenGLState* state, vtkOpenGLQuadHelper* quad, const int rect[4],
+  int originX = 0, int originY = 0);
 
 // The slicing passes' GL state: the framebuffer bindings pushed (OutputPass::Finish() pops them),
 // no scissor test, depth test, culling or depth writes (a FrameStateGuard puts them back).

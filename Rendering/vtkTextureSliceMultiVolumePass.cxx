@@ -410,7 +410,7 @@ bool MultiVolumePass::DrawChords(Frame& f, int segment)
       return false;
     }
     vtkShaderProgram* chords = this->Chords.Begin(win, *f.Camera, f.UseDepth, f.Peeling,
-      f.PeelStage, f.Segments == 2 ? segment : 0, f.Multi, f.Width, f.Height);
+      f.PeelStage, f.Segments == 2 ? segment : 0, f.Multi, f.Width, f.Height, 0);
     if (!chords)
     {
       return false;

@@ -71,7 +71,7 @@ bool OutputPass::Resolve(vtkOpenGLRenderWindow* win, int shaderBlend, vtkTexture
       state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
       state->vtkglClear(GL_COLOR_BUFFER_BIT);
       state->vtkglDisable(GL_BLEND);
-      quad->Render();
+      RenderInRect(state, quad.get(), this->Footprint);
     }
     if (keep && !into)
     {
@@ -92,7 +92,7 @@ bool OutputPass::Resolve(vtkOpenGLRenderWindow* win, int shaderBlend, vtkTexture
       state->vtkglEnable(GL_BLEND);
       state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
       state->vtkglDisable(GL_DEPTH_TEST);
-      quad->Render();
+      RenderInRect(state, quad.get(), this->Footprint, originX, originY);
     }
     table->Deactivate();
     if (secondWeight > 0.0)

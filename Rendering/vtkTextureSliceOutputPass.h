@@ -59,6 +59,15 @@ public:
   /// framebuffer. Called with the mapper's own framebuffer bindings pushed over VTK's: it pops
   /// them to reach VTK's framebuffer and pushes again, so the caller's final pop stays balanced.
   /// With `segment` 0 or 1 (dual depth peeling) it resolves into that segment's target only.
+  /// The window rectangle the volume covers (FootprintRect()): the resolve draws there only.
+  void SetFootprint(const int rect[4])
+  {
+    for (int i = 0; i < 4; ++i)
+    {
+      this->Footprint[i] = rect[i];
+    }
+  }
+
   bool Resolve(vtkOpenGLRenderWindow* win, int shaderBlend, vtkTextureObject* table,
     const float valueToTable[2], vtkTextureObject* accumulation, vtkTextureObject* accumulation2,
     double secondWeight, int width, int height, int originX, int originY, bool keepFloat,
@@ -88,6 +97,7 @@ public:
   void Release(vtkWindow* window);
 
 private:
+  int Footprint[4] = { 0, 0, 1 << 30, 1 << 30 }; // the resolve's rectangle
   vtkVolumeMapper* Owner;
   vtkNew<vtkImageData> FloatResult;
   vtkNew<vtkImageData> DepthResult;

@@ -1,5 +1,6 @@
 #include "vtkTextureSliceVolumeMapper.h"
 
+#include "vtkActor2D.h"
 #include "vtkCamera.h"
 #include "vtkDataArray.h"
 #include "vtkDataSet.h"
@@ -13,6 +14,7 @@
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkOpenGLState.h"
 #include "vtkPlaneCollection.h"
+#include "vtkPropCollection.h"
 #include "vtkRenderer.h"
 #include "vtkScalarTextureEncoder.h"
 #include "vtkSliceCountEstimator.h"
@@ -46,6 +48,26 @@
 vtkStandardNewMacro(vtkTextureSliceVolumeMapper);
 
 using namespace lamina;
+
+namespace
+{
+// Whether `ren` draws anything but volumes and 2D overlays (which write no depth the slices
+// stop at): a visible prop of any other kind counts.
+bool HasOpaqueGeometry(vtkRenderer* ren)
+{
+  vtkPropCollection* props = ren->GetViewProps();
+  vtkCollectionSimpleIterator it;
+  props->InitTraversal(it);
+  while (vtkProp* prop = props->GetNextProp(it))
+  {
+    if (prop->GetVisibility() && !vtkVolume::SafeDownCast(prop) && !vtkActor2D::SafeDownCast(prop))
+    {
+      return true;
+    }
+  }
+  return false;
+}
+}
 
 namespace
 {
@@ -641,10 +663,18 @@ void vtkTextureSliceVolumeMapper::DrawFrame(vtkOpenGLRenderWindow* win, vtkRende
   c.Peeling = FindPeelingPass(vol);
   c.PeelStage = PeelingStage(c.Peeling);
   c.Segments = c.PeelStage == 1 || c.PeelStage == 2 ? 2 : 1;
-  c.UseDepth = in.Chords.CaptureSceneDepth(win, width, height, originX, originY, c.PeelStage != 0);
+  // A renderer of volumes alone (and 2D overlays) has no opaque depth to read: the scene depth
+  // is left out of the chord pass (its copy and its fetch per pixel).
+  c.UseDepth = in.Chords.CaptureSceneDepth(
+    win, width, height, originX, originY, c.PeelStage != 0 || !HasOpaqueGeometry(ren));
   // The values every pass shares: camera terms, the box maps, the planes.
   const CameraTerms cam(ren, c.Camera, frame.Centre);
   c.Terms = &cam;
+  // The passes over the whole window (the chords, the resolve) bounded to the volume's footprint.
+  int footprint[4];
+  FootprintRect(frame.IndexToWorld, frame.Centre, frame.Crop, cam.MCDC, width, height, footprint);
+  in.Chords.SetFootprint(footprint);
+  in.Output.SetFootprint(footprint);
   // A perspective eye inside the region of interest starts its rays' first part (the peeled
   // crossings begin at the eye; a parallel view has the whole line).
   c.EyeInRegion = frame.Region && !c.Camera->GetParallelProjection() &&

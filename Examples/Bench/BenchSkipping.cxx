@@ -63,14 +63,30 @@ std::vector<Case> SkippingCases()
   return cases;
 }
 
-// The case's orbit through a slicing mapper (view-aligned, 1 slice per voxel, linear) with
-// skipping on or off, and what the first frame drew.
+// A slicing mode and rate (slices per voxel).
+struct Setting
+{
+  int Mode = vtkTextureSliceVolumeMapper::VIEW_ALIGNED;
+  double Rate = 1.0;
+  std::string Label() const
+  {
+    std::ostringstream label;
+    label << (Mode == vtkTextureSliceVolumeMapper::AXIS_ALIGNED ? "slice2d" : "slice3d") << " "
+          << Rate;
+    return label.str();
+  }
+};
+
+// The case's orbit through a slicing mapper (by default view-aligned, 1 slice per voxel;
+// linear) with skipping on or off, and what the first frame drew.
 Run RunCase(TimedWindow& timed, int frames, const Case& c, vtkVolumeProperty* property,
-  bool skipping, const Tweak& tweak)
+  bool skipping, const Tweak& tweak, const Setting& setting = Setting())
 {
   Run r;
   auto mapper = vtkSmartPointer<vtkTextureSliceVolumeMapper>::New();
   mapper->SetInputData(c.Image);
+  mapper->SetSlicingMode(setting.Mode);
+  mapper->SetSlicesPerVoxel(setting.Rate);
   mapper->SetEmptySpaceSkipping(skipping);
   mapper->SetMaxMemoryInBytes(c.Budget);
   mapper->AutoAdjustSlicesOff();
@@ -120,45 +136,58 @@ Run RunCase(TimedWindow& timed, int frames, const Case& c, vtkVolumeProperty* pr
   return r;
 }
 
-// Empty-space skipping off and on, every case; `normalFrame` and `normalGPU` receive the
-// wavelet's times with skipping on.
-void CompareSkipping(TimedWindow& timed, int frames, const std::vector<Case>& cases,
+// Empty-space skipping off and on, every case at every rate of the sweep in both slicing modes;
+// `normalFrame` and `normalGPU` receive the wavelet's times with skipping on (view-aligned, 1
+// slice per voxel). Returns the worst ratio of skipping on to off (wall).
+double CompareSkipping(TimedWindow& timed, int frames, const std::vector<Case>& cases,
   std::ostream& csv, std::ostream& md, double& normalFrame, double& normalGPU)
 {
+  double worst = 0.0;
   for (const Case& c : cases)
   {
     Scene scene;
     scene.Name = c.Name;
     scene.Image = c.Image;
     MakeProperties(scene, c.LowAt, c.MaxOpacity);
-    const Run off = RunCase(timed, frames, c, scene.Property[1], false, nullptr);
-    const Run on = RunCase(timed, frames, c, scene.Property[1], true, nullptr);
-    vtkNew<vtkLaminaImageCompare> cmp;
-    cmp->Compare(on.First, off.First);
-    std::cerr << c.Name << ": off " << off.Wall << " s, on " << on.Wall << " s ("
-              << off.Wall / on.Wall << "x), " << on.Visible << " of " << on.Blocks
-              << " blocks visible, image RMSE " << cmp->GetRMSE() << " max "
-              << cmp->GetMaxAbsError() << "\n";
-    for (const auto& entry : { std::make_pair("off", &off), std::make_pair("on", &on) })
+    for (int mode :
+      { vtkTextureSliceVolumeMapper::VIEW_ALIGNED, vtkTextureSliceVolumeMapper::AXIS_ALIGNED })
     {
-      const Run& r = *entry.second;
-      csv << c.Name << ",skipping " << entry.first << "," << r.Wall << "," << r.GPU << ","
-          << r.Visible << "," << r.Blocks << "," << r.Regions << "," << r.BricksDrawn << ","
-          << r.Bricks << "," << r.UploadedAfterFirst << ","
-          << (entry.second == &on ? cmp->GetRMSE() : 0.0) << ","
-          << (entry.second == &on ? cmp->GetMaxAbsError() : 0.0) << "\n";
-    }
-    md << "| " << c.Name << " | " << on.Visible << " of " << on.Blocks << " | " << on.Regions
-       << " | " << on.BricksDrawn << " of " << on.Bricks << " | " << off.Wall << " / " << off.GPU
-       << " | " << on.Wall << " / " << on.GPU << " | " << off.Wall / on.Wall << "x | "
-       << cmp->GetRMSE() << " / " << cmp->GetMaxAbsError() << " | " << on.UploadedAfterFirst
-       << " |\n";
-    if (c.Name == "wavelet-128")
-    {
-      normalFrame = on.Wall;
-      normalGPU = on.GPU;
+      for (double rate : { 0.125, 0.25, 0.5, 1.0 })
+      {
+        const Setting setting{ mode, rate };
+        const Run off = RunCase(timed, frames, c, scene.Property[1], false, nullptr, setting);
+        const Run on = RunCase(timed, frames, c, scene.Property[1], true, nullptr, setting);
+        vtkNew<vtkLaminaImageCompare> cmp;
+        cmp->Compare(on.First, off.First);
+        worst = std::max(worst, on.Wall / off.Wall);
+        std::cerr << c.Name << " " << setting.Label() << ": off " << off.Wall << " s, on "
+                  << on.Wall << " s (" << off.Wall / on.Wall << "x), " << on.Visible << " of "
+                  << on.Blocks << " blocks visible, " << on.Regions << " regions, image RMSE "
+                  << cmp->GetRMSE() << " max " << cmp->GetMaxAbsError() << "\n";
+        for (const auto& entry : { std::make_pair("off", &off), std::make_pair("on", &on) })
+        {
+          const Run& r = *entry.second;
+          csv << c.Name << ",skipping " << entry.first << " " << setting.Label() << "," << r.Wall
+              << "," << r.GPU << "," << r.Visible << "," << r.Blocks << "," << r.Regions << ","
+              << r.BricksDrawn << "," << r.Bricks << "," << r.UploadedAfterFirst << ","
+              << (entry.second == &on ? cmp->GetRMSE() : 0.0) << ","
+              << (entry.second == &on ? cmp->GetMaxAbsError() : 0.0) << "\n";
+        }
+        md << "| " << c.Name << " | " << setting.Label() << " | " << on.Visible << " of "
+           << on.Blocks << " | " << on.Regions << " | " << on.BricksDrawn << " of " << on.Bricks
+           << " | " << off.Wall << " / " << off.GPU << " | " << on.Wall << " / " << on.GPU << " | "
+           << off.Wall / on.Wall << "x | " << cmp->GetRMSE() << " / " << cmp->GetMaxAbsError()
+           << " | " << on.UploadedAfterFirst << " |\n";
+        if (c.Name == "wavelet-128" && mode == vtkTextureSliceVolumeMapper::VIEW_ALIGNED &&
+          rate == 1.0)
+        {
+          normalFrame = on.Wall;
+          normalGPU = on.GPU;
+        }
+      }
     }
   }
+  return worst;
 }
 
 // Early termination off and on: the dense scenes, and the MRI with an opaque skin.
@@ -287,13 +316,17 @@ int RunSkipping(const Options& o)
   std::ostringstream md;
   md << "# Work skipped (lamina-bench --skipping)\n\nMachine: " << timed.GLRenderer << ", " << size
      << "^2, perspective orbit of " << frames
-     << " frames after a warm-up (10 degrees apart), slice3d, 1 slice per voxel, linear. Times "
-        "are medians.\n\n"
-     << "| scene | visible blocks | regions | bricks drawn | skipping off: wall / GPU s | on: "
-        "wall / GPU s | speed-up (wall) | image on vs off: RMSE / max | bytes uploaded by camera "
-        "moves |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+     << " frames after a warm-up (10 degrees apart), linear; skipping at every rate of the "
+        "sweep in both slicing modes, the other tables slice3d at 1 slice per voxel. Times are "
+        "medians.\n\n"
+     << "| scene | mode, slices per voxel | visible blocks | regions | bricks drawn | skipping "
+        "off: wall / GPU s | on: wall / GPU s | speed-up (wall) | image on vs off: RMSE / max | "
+        "bytes uploaded by camera moves |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- "
+        "| --- |\n";
   double normalFrame = -1.0, normalGPU = -1.0;
-  CompareSkipping(timed, frames, cases, csv, md, normalFrame, normalGPU);
+  const double worst = CompareSkipping(timed, frames, cases, csv, md, normalFrame, normalGPU);
+  md << "\nSkipping on against off, the slowest row: " << worst
+     << " of the time without skipping (issue 23 asks for at most 1.05).\n";
   CompareTermination(timed, frames, cases, csv, md);
   NothingToDraw(timed, frames, cases[2], normalFrame, normalGPU, csv, md);
   CloseTimedWindow(timed);

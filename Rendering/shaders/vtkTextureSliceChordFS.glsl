@@ -28,7 +28,8 @@ uniform vec3 directionToBox2;
 uniform vec3 boxOfOrigin;       // box coordinates of the model origin (the volume centre)
 uniform vec3 boxLow;            // the kept box (cropping) in box coordinates
 uniform vec3 boxHigh;
-uniform int numberOfClipPlanes; // clipping planes (model coordinates): dot(xyz, x) + w >= 0 kept
+// Clipping planes (model coordinates): dot(xyz, x) + w >= 0 kept; their count compiled in.
+const int numberOfClipPlanes = LAMINA_CLIP_PLANES;
 uniform vec4 clipPlanes[8];
 
 #ifdef LAMINA_PEELING
