@@ -394,9 +394,9 @@ struct RenderResult
 void SlicerStatistics(vtkTextureSliceRenderStatistics* s, bool axisAligned, nlohmann::json& stats)
 {
   stats.update(nlohmann::json{ { "slices_drawn", s->GetSlicesDrawn() },
-    { "slice_spacing", s->GetSliceSpacing() }, { "slices_per_voxel", s->GetSlicesPerVoxel() },
-    { "slices_chosen", s->GetSlicesChosen() }, { "slices_estimated", s->GetSlicesEstimated() },
-    { "estimated_error", s->GetEstimatedError() },
+    { "polygons_drawn", s->GetPolygonsDrawn() }, { "slice_spacing", s->GetSliceSpacing() },
+    { "slices_per_voxel", s->GetSlicesPerVoxel() }, { "slices_chosen", s->GetSlicesChosen() },
+    { "slices_estimated", s->GetSlicesEstimated() }, { "estimated_error", s->GetEstimatedError() },
     { "accumulation_bits", s->GetAccumulationBits() }, { "gpu_time_s", s->GetGPUTimeSeconds() },
     { "texture_bytes_uploaded", s->GetTextureBytesUploaded() },
     { "volume_texture_bytes", s->GetVolumeTextureBytes() } });
