@@ -98,20 +98,14 @@ add M3 "Last slab of each chord dropped (the slab at the chord's exit discarded,
 m_M3()
 {
   mutate "$FS" \
-'  if (!(lower < upper))
-  {
-    discard;
-  }
+'  return lower < upper;
 }
 ' \
-'  if (!(lower < upper))
+'  if (cosine < 0.0 ? lower <= chord.x : upper >= chord.y)
   {
-    discard;
+    return false; // MUTATION: the slab nearest the chord exit contributes nothing
   }
-  if (cosine < 0.0 ? lower <= chord.x : upper >= chord.y)
-  {
-    discard; // MUTATION: the slab nearest the chord exit contributes nothing
-  }
+  return lower < upper;
 }
 '
 }
