@@ -606,6 +606,14 @@ bool extremeSlab(float sign, float tUpper, float tLower, float upper, float lowe
   return best > -1e30;
 }
 
+#if defined(LAMINA_PREINTEGRATION) && defined(LAMINA_THICK)
+// A thick slab's sub-slabs, front to back, share their ends: the back end of the one before (its
+// ray parameter and sample), which the next one's front end takes where the chord does not cut
+// them apart, so a pre-integrated sub-slab fetches two samples, not three.
+float sharedT = 1e30;
+float sharedS = 0.0;
+#endif
+
 // The composite slab of colour c (the sample v's, at tHere) over its segment (world length),
 // premultiplied; false where a pre-integrated end is not finite (non-finite voxels are
 // transparent).
@@ -620,8 +628,20 @@ bool compositeSlab(vec4 c, float v, float tHere, float tUpper, float tLower, flo
   // back. The middle sample costs no fetch (the slice reads it anyway) and finds the bends
   // of the field inside the slab one segment would miss (a peak crossed and left).
   float tF = min(tUpper, tLower), tB = max(tUpper, tLower);
+#ifdef LAMINA_THICK
+  float sFront = sharedS;
+  if (abs(tF - sharedT) > 1e-6 * max(abs(tF), 1.0)) // a branch: shared, no fetch
+  {
+    sFront = sampleVolume(texCoord + texStep * tF, false).r;
+  }
+#else
   float sFront = sampleVolume(texCoord + texStep * tF, false).r;
+#endif
   float sBack = sampleVolume(texCoord + texStep * tB, false).r;
+#ifdef LAMINA_THICK
+  sharedT = tB;
+  sharedS = sBack;
+#endif
   if (isnan(sFront) || isinf(sFront) || isnan(sBack) || isinf(sBack))
   {
     return false;
