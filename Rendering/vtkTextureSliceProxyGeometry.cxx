@@ -26,13 +26,13 @@ namespace lamina
 namespace
 {
 // A brick whose regions fill most of their bounding box, or whose regions grown by a slice
-// spacing (`grow`, index units per axis; nullptr: the fill rule alone) hold more than half of the box grown alike, draws the
-// box as one region instead: the slices of a region are cut from it grown by a spacing, so the
-// grown volume is what a region costs in fragments (at a few slices per voxel the growth of
-// many small regions is most of it), and regions cost more than their fragments (a polygon per
-// region and slice, the membership test in every fragment): the MNI MRI's 237 regions at one
-// slice per voxel, 60% of the box's fragments, drew slower than the whole box (issue 23). The
-// hidden blocks inside have zero opacity, so the image is the same.
+// spacing (`grow`, index units per axis; nullptr: the fill rule alone) hold more than half of the
+// box grown alike, draws the box as one region instead: the slices of a region are cut from it
+// grown by a spacing, so the grown volume is what a region costs in fragments (at a few slices per
+// voxel the growth of many small regions is most of it), and regions cost more than their fragments
+// (a polygon per region and slice, the membership test in every fragment): the MNI MRI's 237
+// regions at one slice per voxel, 60% of the box's fragments, drew slower than the whole box (issue
+// 23). The hidden blocks inside have zero opacity, so the image is the same.
 void MergeFilledRegions(std::vector<vtkVolumeBrickLayout::Region>& regions, const double* grow)
 {
   auto grownVolume = [grow](const vtkVolumeBrickLayout::Box& b)
@@ -252,18 +252,7 @@ void StackMargin(
 void ThickenStackPass(vtkCamera* camera, const vtkAxisAlignedSliceGeometry& geometry,
   const SliceFrame& f, SliceFrame::Pass& pass)
 {
-  ThickSlabTerms thick;
-  thick.Slabs = f.SlabsPerPolygon;
-  thick.Parallel = camera->GetParallelProjection() != 0;
-  double eye[3];
-  camera->GetPosition(eye);
-  camera->GetDirectionOfProjection(thick.Direction);
-  for (int c = 0; c < 3; ++c)
-  {
-    thick.Eye[c] = eye[c] - f.Centre[c];
-    thick.Normal[c] = pass.Normal[c];
-  }
-  vtkMath::Normalize(thick.Normal);
+  ThickSlabTerms thick = CameraThickSlabTerms(camera, f.Centre, pass.Normal, f.SlabsPerPolygon);
   FitModelToBox(pass.Positions, pass.BoxCoords, thick.ModelToBox);
   std::vector<StackQuad> quads(static_cast<size_t>(geometry.GetNumberOfQuads()));
   size_t at = 0;
@@ -378,19 +367,10 @@ int ProxyGeometry::BuildSlices(vtkRenderer* ren, vtkVolumeBrickLayout* layout,
   f.NumberOfPasses = 0;
   // Thick slabs: the pixels' rays through the eye or along the direction of projection, and the
   // map from model positions to slicing-box coordinates (for the hull's new vertices).
-  ThickSlabTerms thick;
-  thick.Slabs = std::max(1, f.SlabsPerPolygon);
-  thick.Parallel = parallel;
-  double eyeWorld[3], dop[3];
-  camera->GetPosition(eyeWorld);
-  camera->GetDirectionOfProjection(dop);
-  geometry->GetSliceNormal(thick.Normal);
-  vtkMath::Normalize(thick.Normal);
-  for (int c = 0; c < 3; ++c)
-  {
-    thick.Eye[c] = eyeWorld[c] - f.Centre[c];
-    thick.Direction[c] = dop[c];
-  }
+  double sliceNormal[3];
+  geometry->GetSliceNormal(sliceNormal);
+  ThickSlabTerms thick =
+    CameraThickSlabTerms(camera, f.Centre, sliceNormal, std::max(1, f.SlabsPerPolygon));
   vtkNew<vtkMatrix4x4> worldToIndex;
   vtkMatrix4x4::Invert(f.IndexToWorld, worldToIndex);
   for (int r = 0; r < 3; ++r)

@@ -1,5 +1,8 @@
 #include "vtkTextureSliceThickSlabs.h"
 
+#include "vtkCamera.h"
+#include "vtkMath.h"
+
 #include <algorithm>
 #include <array>
 #include <cassert>
@@ -13,11 +16,6 @@ namespace
 {
 using Point = std::array<double, 3>;
 
-double Dot(const double* a, const double* b)
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
 // Two unit vectors spanning the plane of normal n.
 void PlaneBasis(const double n[3], double u[3], double v[3])
 {
@@ -26,7 +24,7 @@ void PlaneBasis(const double n[3], double u[3], double v[3])
   u[0] = n[1] * other[2] - n[2] * other[1];
   u[1] = n[2] * other[0] - n[0] * other[2];
   u[2] = n[0] * other[1] - n[1] * other[0];
-  const double length = std::sqrt(Dot(u, u));
+  const double length = std::sqrt(vtkMath::Dot(u, u));
   for (int i = 0; i < 3; ++i)
   {
     u[i] /= length;
@@ -52,8 +50,8 @@ size_t AppendThickPolygon(const ThickSlabTerms& t, const std::vector<float>& sou
   };
   std::vector<Projected> points;
   points.reserve(last - first);
-  const double eyeOffset = Dot(t.Eye, n);
-  const double dopRate = Dot(t.Direction, n);
+  const double eyeOffset = vtkMath::Dot(t.Eye, n);
+  const double dopRate = vtkMath::Dot(t.Direction, n);
   for (size_t i = first; i < last; ++i)
   {
     const double q[3] = { source[3 * i], source[3 * i + 1], source[3 * i + 2] };
@@ -61,7 +59,7 @@ size_t AppendThickPolygon(const ThickSlabTerms& t, const std::vector<float>& sou
     if (t.Parallel)
     {
       // q + s * direction on the plane.
-      const double s = (plane - Dot(q, n)) / dopRate;
+      const double s = (plane - vtkMath::Dot(q, n)) / dopRate;
       for (int c = 0; c < 3; ++c)
       {
         p[c] = q[c] + s * t.Direction[c];
@@ -70,14 +68,14 @@ size_t AppendThickPolygon(const ThickSlabTerms& t, const std::vector<float>& sou
     else
     {
       // eye + s * (q - eye) on the plane (the slices lie on one side of the eye: s > 0).
-      const double s = (plane - eyeOffset) / (Dot(q, n) - eyeOffset);
+      const double s = (plane - eyeOffset) / (vtkMath::Dot(q, n) - eyeOffset);
       assert(s > 0.0 && "thick slices lie on one side of the eye");
       for (int c = 0; c < 3; ++c)
       {
         p[c] = t.Eye[c] + s * (q[c] - t.Eye[c]);
       }
     }
-    points.push_back({ Dot(p.data(), u), Dot(p.data(), v), p });
+    points.push_back({ vtkMath::Dot(p.data(), u), vtkMath::Dot(p.data(), v), p });
   }
   // Andrew's monotone chain: the hull counter-clockwise in (u, v), collinear points dropped.
   std::sort(points.begin(), points.end(),
@@ -204,7 +202,7 @@ int ThickenStack(const ThickSlabTerms& t, const std::vector<StackQuad>& quads,
   std::vector<float>& positions, std::vector<float>& boxCoords, std::vector<float>& planes,
   std::vector<float>& slabs)
 {
-  const double eyeOffset = Dot(t.Eye, t.Normal);
+  const double eyeOffset = vtkMath::Dot(t.Eye, t.Normal);
   std::vector<float> outPositions, outBox, outPlanes;
   slabs.clear();
   int polygons = 0;
@@ -276,5 +274,23 @@ int ThickenStack(const ThickSlabTerms& t, const std::vector<StackQuad>& quads,
   boxCoords.swap(outBox);
   planes.swap(outPlanes);
   return polygons;
+}
+
+ThickSlabTerms CameraThickSlabTerms(
+  vtkCamera* camera, const double centre[3], const double normal[3], int slabs)
+{
+  ThickSlabTerms t;
+  t.Slabs = slabs;
+  t.Parallel = camera->GetParallelProjection() != 0;
+  double eye[3];
+  camera->GetPosition(eye);
+  camera->GetDirectionOfProjection(t.Direction);
+  for (int c = 0; c < 3; ++c)
+  {
+    t.Eye[c] = eye[c] - centre[c];
+    t.Normal[c] = normal[c];
+  }
+  vtkMath::Normalize(t.Normal);
+  return t;
 }
 }

@@ -11,6 +11,8 @@
 #include <cstddef>
 #include <vector>
 
+class vtkCamera;
+
 namespace lamina
 {
 // The terms of a pass's thick polygons.
@@ -23,6 +25,12 @@ struct ThickSlabTerms
   double Normal[3] = { 0, 0, 1 };      // the slices' unit normal
   double ModelToBox[3][4] = { { 0 } }; // model position -> the vertices' box coordinates
 };
+
+// The terms of a camera's rays for slices of unit normal `normal` (any length) in model
+// coordinates (the world relative to `centre`), up to `slabs` slices a polygon; the caller sets
+// ModelToBox.
+ThickSlabTerms CameraThickSlabTerms(
+  vtkCamera* camera, const double centre[3], const double normal[3], int slabs);
 
 // One group's polygon: the hull of the triangles' vertices positions[3 * first .. 3 * last)
 // (model coordinates, several slices' polygons) projected onto the plane at offset `plane`

@@ -67,10 +67,7 @@ bool HasOpaqueGeometry(vtkRenderer* ren)
   }
   return false;
 }
-}
 
-namespace
-{
 // The axis-aligned mode draws stack bricks when the volume is laid out in more than one brick
 // (above the stacks' limits or the budget); else whole stacks.
 bool UsesStackBricks(VolumeInput& volume, const FramePlan& plan)
