@@ -53,6 +53,7 @@ set(lamina_shaders
   vtkTextureSliceOccluderFS
   vtkTextureSliceOccluderVS
   vtkTextureSlicePeelFS
+  vtkTextureSliceGradients
   vtkTextureSlicePixelRay
   vtkTextureSliceRegionClamp
   vtkTextureSliceRegionFS

@@ -2,6 +2,7 @@
 
 #include "vtkShaderProgram.h"
 
+#include "vtkTextureSliceGradients.h"
 #include "vtkTextureSlicePixelRay.h"
 #include "vtkTextureSliceRegionClamp.h"
 #include "vtkTextureSliceTableLookup.h"
@@ -40,6 +41,7 @@ std::string WithDefines(const char* source, int variant, const std::string& cons
   }
   std::string shader = source;
   vtkShaderProgram::Substitute(shader, "//LAMINA::Defines", text + constants);
+  vtkShaderProgram::Substitute(shader, "//LAMINA::Gradients", vtkTextureSliceGradients);
   vtkShaderProgram::Substitute(shader, "//LAMINA::PixelRay", vtkTextureSlicePixelRay);
   vtkShaderProgram::Substitute(shader, "//LAMINA::RegionClamp", vtkTextureSliceRegionClamp);
   vtkShaderProgram::Substitute(shader, "//LAMINA::TableLookup", vtkTextureSliceTableLookup);

@@ -44,6 +44,7 @@ declare -A where
 add() { ids+=("$1"); what[$1]="$2"; where[$1]="$3"; }
 
 FS=Rendering/shaders/vtkTextureSliceFS.glsl
+GRAD=Rendering/shaders/vtkTextureSliceGradients.glsl
 
 # mutate FILE OLD NEW [COUNT]: replace the exact text OLD (which must occur COUNT times, default
 # 1) by NEW in the worktree's FILE. Fails loudly when the code no longer matches.
@@ -110,8 +111,8 @@ m_M3()
 '
 }
 
-add M4 "Gradient sign flipped (gradientAt: g *= -0.5 * texelToValue)" "$FS"
-m_M4() { mutate "$FS" '  g *= 0.5 * texelToValue;' '  g *= -0.5 * texelToValue; // MUTATION'; }
+add M4 "Gradient sign flipped (gradientAt: g *= -0.5 * texelToValue)" "$GRAD"
+m_M4() { mutate "$GRAD" '  g *= 0.5 * texelToValue;' '  g *= -0.5 * texelToValue; // MUTATION'; }
 
 add M5a "Brick ghost layer one texel less on every side (GetBrickTexels)" Filters/vtkVolumeBrickLayout.cxx
 m_M5a()
@@ -170,8 +171,8 @@ m_X3() { mutate "$FS" '  float ratio = c.a > 1e-7 ? a / c.a : e;' '  float ratio
 add X4 "Isosurface crossings not refined (isoRefinements 6 -> 0: one secant step)" "$FS"
 m_X4() { mutate "$FS" 'const int isoRefinements = 6;' 'const int isoRefinements = 0; // MUTATION'; }
 
-add X5 "Gradient mirrored along the first index axis (d/di negated: a wrong direction, not only a sign)" "$FS"
-m_X5() { mutate "$FS" '  g *= 0.5 * texelToValue;' '  g.x = -g.x; // MUTATION
+add X5 "Gradient mirrored along the first index axis (d/di negated: a wrong direction, not only a sign)" "$GRAD"
+m_X5() { mutate "$GRAD" '  g *= 0.5 * texelToValue;' '  g.x = -g.x; // MUTATION
   g *= 0.5 * texelToValue;'; }
 
 # ---------------------------------------------------------------------------------------------
