@@ -93,7 +93,11 @@ bool ReadNIFTIHeader(vtkNIFTIImageReader* reader, const std::string& path, const
   {
     if (extent[2 * axis + 1] < extent[2 * axis])
     {
-      return true; // empty: ValidateVolume says so
+      // Reported here, before Update(): VTK 9.1's reader allocates the empty extent and still
+      // reads the header's rows into it (found by the fuzz harness: a write to address 0).
+      error = what + ": an empty volume (the NIfTI header's dimension " + std::to_string(axis + 1) +
+        " is " + std::to_string(header->GetDim(axis + 1)) + ")";
+      return false;
     }
     p.Shape.push_back(static_cast<uint64_t>(extent[2 * axis + 1] - extent[2 * axis]) + 1);
   }

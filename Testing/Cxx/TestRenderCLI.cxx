@@ -531,6 +531,13 @@ TEST_F(HostileFile, TruncatedNIfTIIsRefused)
   unknown[71] = '\xcb';
   WriteText(base + "-datatype.nii", unknown);
   ExpectRefused(base + "-datatype.nii", { "datatype -13365 is not one VTK's reader knows" });
+  // A dimension of 0 (dim[3], bytes 46-47): VTK's reader allocated nothing and still read the
+  // rows into it (a write to address 0, found by the fuzz harness).
+  std::string flat = FileText(base + ".nii");
+  flat[46] = '\0';
+  flat[47] = '\0';
+  WriteText(base + "-flat.nii", flat);
+  ExpectRefused(base + "-flat.nii", { "an empty volume (the NIfTI header's dimension 3 is 0)" });
 }
 
 TEST_F(HostileFile, TruncatedNrrdIsRefused)
