@@ -215,6 +215,26 @@ bool ReadXMLImageHeader(vtkXMLImageDataReader* reader, const std::string& path,
     {
       continue; // no data: ValidateVolume says what is wrong
     }
+    // A piece reaching outside the whole extent: VTK 9.1's reader leaks the arrays it read for
+    // it (found by the fuzz harness), and no data of the volume lies there.
+    int whole[6];
+    if (image->GetVectorAttribute("WholeExtent", 6, whole) == 6 &&
+      (extent[0] < whole[0] || extent[1] > whole[1] || extent[2] < whole[2] ||
+        extent[3] > whole[3] || extent[4] < whole[4] || extent[5] > whole[5]))
+    {
+      auto text = [](const int* e)
+      {
+        std::string t;
+        for (int a = 0; a < 6; ++a)
+        {
+          t += (a ? " " : "") + std::to_string(e[a]);
+        }
+        return t;
+      };
+      error = what + ": piece " + std::to_string(i) + "'s extent " + text(extent) +
+        " is not inside the whole extent " + text(whole);
+      return false;
+    }
     for (int j = 0; j < piece->GetNumberOfNestedElements(); ++j)
     {
       vtkXMLDataElement* data = piece->GetNestedElement(j);

@@ -503,6 +503,15 @@ TEST_F(HostileFile, TruncatedXMLImageDataIsRefused)
   inlined.erase(from + (to - from) / 2, (to - from) / 2 / 4 * 4);
   WriteText(base + "-inline-short.vti", inlined);
   ExpectRefused(base + "-inline-short.vti", { RampFloat32, "base64 characters in its element" });
+  // A piece reaching outside the whole extent, its data all there (VTK's reader rendered the
+  // whole extent's part and leaked the arrays it read, found by the fuzz harness).
+  std::string outside = FileText(base + "-inline.vti");
+  const size_t whole = outside.find("WholeExtent=\"0 11 0 4 0 3\"");
+  ASSERT_NE(whole, std::string::npos);
+  outside.replace(whole, 26, "WholeExtent=\"0 11 0 2 0 3\"");
+  WriteText(base + "-outside.vti", outside);
+  ExpectRefused(base + "-outside.vti",
+    { "piece 0's extent 0 11 0 4 0 3 is not inside the whole extent 0 11 0 2 0 3" });
 }
 
 TEST_F(HostileFile, TruncatedNIfTIIsRefused)
