@@ -107,8 +107,10 @@ bool CompositePass::DrawStackBricks(CompositeFrame& c, PassState& s)
 void CompositePass::RunTermination(CompositeFrame& c, PassState& s, bool count)
 {
   this->VAO->Release();
+  c.Mark(vtkTextureSliceRenderStatistics::PART_SLICES);
   c.Termination->Run(
     c.Window, this->AccumulationTexture, c.Mapper->GetEarlyTerminationOpacity(), count, c.Stats);
+  c.Mark(vtkTextureSliceRenderStatistics::PART_TERMINATION);
   s.Target->Bind(GL_FRAMEBUFFER);
   if (s.DepthTarget)
   {
@@ -148,8 +150,10 @@ bool CompositePass::DrawBricks(CompositeFrame& c, PassState& s)
     if (testTermination && &draw != &pass.Draws.front() && draw.Brick != (&draw - 1)->Brick)
     {
       this->VAO->Release();
+      c.Mark(vtkTextureSliceRenderStatistics::PART_SLICES);
       const bool visible = c.Termination->BrickVisible(
         c.Window, c.Input->GetLayout()->GetBrickBox(draw.Brick), *c.Frame, c.Terms->MCDC);
+      c.Mark(vtkTextureSliceRenderStatistics::PART_TERMINATION);
       c.Window->GetShaderCache()->ReadyShaderProgram(s.Program);
       this->VAO->Bind();
       if (!visible)

@@ -142,6 +142,15 @@ void ComputeSliceTerms(vtkTextureSliceVolumeMapper* owner, vtkPlaneCollection* c
 }
 
 //------------------------------------------------------------------------------
+void CompositeFrame::Mark(int part)
+{
+  if (this->Clock)
+  {
+    this->Clock->Mark(part);
+  }
+}
+
+//------------------------------------------------------------------------------
 CompositePass::CompositePass()
   : SliceFS(vtkTextureSliceFS)
   , SliceVS(vtkTextureSliceVS)
@@ -203,9 +212,19 @@ bool CompositePass::Draw(CompositeFrame& c, int run)
   }
   // Pass 1: every pixel's chord through the volume, along this pass's slice normal; pass 1b: the
   // region of interest's crossings at every pixel, along it.
-  if (!this->DrawChords(c, s) || !this->PeelRegion(c, s))
+  using Stats = vtkTextureSliceRenderStatistics;
+  if (!this->DrawChords(c, s))
   {
     return false;
+  }
+  c.Mark(Stats::PART_CHORDS);
+  if (!this->PeelRegion(c, s))
+  {
+    return false;
+  }
+  if (frame.Region)
+  {
+    c.Mark(Stats::PART_REGION);
   }
   // Pass 2: the slices, back to front, into this pass's float accumulation target.
   this->BeginTarget(c, s);
@@ -255,9 +274,11 @@ bool CompositePass::Draw(CompositeFrame& c, int run)
   c.SlicesDrawn += s.Pass->Slices;
   c.PolygonsDrawn += s.Pass->Polygons;
   c.VerticesDrawn += s.NumVertices;
+  c.Mark(Stats::PART_SLICES);
   if (c.Peeling && s.P == frame.NumberOfPasses - 1)
   {
     ok = ok && c.Output->ResolveSegment(c.Window, c.Resolve, s.Segment);
+    c.Mark(Stats::PART_OUTPUT);
   }
   return ok;
 }
@@ -320,19 +341,23 @@ void CompositePass::BeginTarget(CompositeFrame& c, PassState& s)
   }
   state->vtkglClear(GL_COLOR_BUFFER_BIT);
   state->vtkglEnable(GL_BLEND);
-  if (c.Terminate)
+  if (c.FrontToBack)
   {
     // Front to back: premultiplied UNDER (the same picture as OVER back to front), tested
-    // against the termination depth (cleared to far; the slices lie at 0.5).
+    // against the termination depth (cleared to far; the slices lie at 0.5) where there are
+    // draws to stop between.
     state->vtkglBlendEquation(GL_FUNC_ADD);
     state->vtkglBlendFuncSeparate(GL_ONE_MINUS_DST_ALPHA, GL_ONE, GL_ONE_MINUS_DST_ALPHA, GL_ONE);
-    target->AddDepthAttachment(c.Termination->GetDepth());
-    state->vtkglDepthMask(GL_TRUE);
-    state->vtkglClearDepth(1.0);
-    state->vtkglClear(GL_DEPTH_BUFFER_BIT);
-    state->vtkglDepthMask(GL_FALSE);
-    state->vtkglEnable(GL_DEPTH_TEST);
-    state->vtkglDepthFunc(GL_LESS);
+    if (c.Terminate)
+    {
+      target->AddDepthAttachment(c.Termination->GetDepth());
+      state->vtkglDepthMask(GL_TRUE);
+      state->vtkglClearDepth(1.0);
+      state->vtkglClear(GL_DEPTH_BUFFER_BIT);
+      state->vtkglDepthMask(GL_FALSE);
+      state->vtkglEnable(GL_DEPTH_TEST);
+      state->vtkglDepthFunc(GL_LESS);
+    }
   }
   else if (shaderBlend == SB_COMPOSITE || shaderBlend == SB_ISOSURFACE)
   {
@@ -414,7 +439,7 @@ void CompositePass::SetGeometryUniforms(CompositeFrame& c, PassState& s)
   const SliceTerms& t = c.Slice;
   vtkShaderProgram* program = s.Program;
   program->SetUniformMatrix("MCDCMatrix", c.Terms->MCDC);
-  program->SetUniformi("constantDepth", c.Terminate ? 1 : 0);
+  program->SetUniformi("constantDepth", c.FrontToBack ? 1 : 0);
   SetPassFrameUniforms(program, c, pass, s.NormalF, plan.AxisAligned);
   if (plan.AxisAligned)
   {
@@ -615,7 +640,7 @@ void CompositePass::ReadDepth(CompositeFrame& c, PassState& s)
   c.Output->GetDepthResult()->SetDimensions(width, height, 1);
   c.Output->GetDepthResult()->GetPointData()->SetScalars(depths);
   glBlendEquationi(1, GL_FUNC_ADD);
-  if (c.Terminate)
+  if (c.FrontToBack)
   {
     glBlendFuncSeparatei(1, GL_ONE_MINUS_DST_ALPHA, GL_ONE, GL_ONE_MINUS_DST_ALPHA, GL_ONE);
   }

@@ -35,6 +35,7 @@ namespace lamina
 struct CameraTerms;
 struct FramePlan;
 class ChordPass;
+class PartClock;
 class RegionPass;
 class TerminationPass;
 class TransferTables;
@@ -73,7 +74,8 @@ struct CompositeFrame
   int Width = 0, Height = 0;
   bool StackBricks = false; // axis-aligned stacks in bricks
   bool KeepDepth = false;   // isosurfaces kept as float results keep their depth too
-  bool Terminate = false;   // front to back with early termination
+  bool FrontToBack = false; // view-aligned composite front to back (UNDER)
+  bool Terminate = false;   // ... with termination tests (more than one draw to stop)
   bool UseDepth = false;    // the chords stop at the scene's depth
   bool EyeInRegion = false;
   vtkDualDepthPeelingPass* Peeling = nullptr;
@@ -87,10 +89,14 @@ struct CompositeFrame
   TerminationPass* Termination = nullptr;
   OutputPass* Output = nullptr;
   vtkTextureSliceRenderStatistics* Stats = nullptr;
-  ResolveTerms Resolve; // the frame's resolve (under depth peeling, each segment's)
+  PartClock* Clock = nullptr; // the frame's parts timed (SetProfileFrameParts), or nullptr
+  ResolveTerms Resolve;       // the frame's resolve (under depth peeling, each segment's)
   // Counted by the passes.
   int SlicesDrawn = 0, PolygonsDrawn = 0, StacksDrawn = 0;
   vtkIdType VerticesDrawn = 0;
+
+  /// The time since the last mark charged to `part` (a vtkTextureSliceRenderStatistics part).
+  void Mark(int part);
 };
 
 /// The frame's slice terms (`owner` warns once, through `warnedPlanes`, of planes beyond 8).

@@ -15,6 +15,7 @@
 #include "vtkRenderer.h"
 #include "vtkShaderProgram.h"
 #include "vtkTextureObject.h"
+#include "vtkTextureSliceRenderStatistics.h"
 #include "vtkVolumeProperty.h"
 #include "vtk_glew.h"
 
@@ -22,6 +23,30 @@
 
 namespace lamina
 {
+//------------------------------------------------------------------------------
+void PartClock::Start(vtkTextureSliceRenderStatistics* stats)
+{
+  this->Stats = stats;
+  if (stats)
+  {
+    glFinish(); // what VTK drew before the mapper is not charged to it
+    stats->SetPartsProfiled(true);
+    this->Last = std::chrono::steady_clock::now();
+  }
+}
+
+void PartClock::Mark(int part)
+{
+  if (!this->Stats)
+  {
+    return;
+  }
+  glFinish();
+  const auto now = std::chrono::steady_clock::now();
+  this->Stats->AddPartSeconds(part, std::chrono::duration<double>(now - this->Last).count());
+  this->Last = now;
+}
+
 const unsigned int kInternalFormats[3][4] = { { GL_R8, GL_RG8, GL_RGB8, GL_RGBA8 },
   { GL_R16, GL_RG16, GL_RGB16, GL_RGBA16 }, { GL_R32F, GL_RG32F, GL_RGB32F, GL_RGBA32F } };
 const unsigned int kPixelFormats[4] = { GL_RED, GL_RG, GL_RGB, GL_RGBA };

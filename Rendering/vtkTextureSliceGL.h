@@ -9,6 +9,7 @@
 #include "vtkNew.h"
 #include "vtkOpenGLState.h"
 
+#include <chrono>
 #include <memory>
 
 class vtkCamera;
@@ -20,6 +21,7 @@ class vtkProp;
 class vtkRenderer;
 class vtkShaderProgram;
 class vtkTextureObject;
+class vtkTextureSliceRenderStatistics;
 class vtkVolumeProperty;
 class vtkWindow;
 
@@ -50,6 +52,22 @@ struct CameraTerms
   double Near, Far;
 
   CameraTerms(vtkRenderer* ren, vtkCamera* camera, const double centre[3]);
+};
+
+// The frame's parts timed one after another (vtkTextureSliceVolumeMapper::SetProfileFrameParts):
+// Mark(part) finishes the GL work so far (glFinish) and charges the wall time since the last
+// mark to `part` in the statistics. Not started (or started with no statistics), a mark does
+// nothing and costs nothing.
+class PartClock
+{
+public:
+  void Start(vtkTextureSliceRenderStatistics* stats);
+  void Mark(int part);
+  bool On() const { return this->Stats != nullptr; }
+
+private:
+  vtkTextureSliceRenderStatistics* Stats = nullptr;
+  std::chrono::steady_clock::time_point Last;
 };
 
 // The GL state a frame changes, restored when it goes out of scope (every return path).

@@ -2,6 +2,10 @@
 
 #include "vtkObjectFactory.h"
 
+#include <algorithm>
+#include <cassert>
+#include <iterator>
+
 vtkStandardNewMacro(vtkTextureSliceRenderStatistics);
 
 //------------------------------------------------------------------------------
@@ -17,6 +21,8 @@ void vtkTextureSliceRenderStatistics::Reset()
   this->SliceSpacing = 0.0;
   this->GPUTimeSeconds = -1.0;
   this->Rendered = false;
+  std::fill(std::begin(this->PartSeconds), std::end(this->PartSeconds), 0.0);
+  this->PartsProfiled = false;
   this->VolumeTextureBytes = 0;
   this->StacksUploaded = 0;
   this->StacksDrawn = 0;
@@ -79,4 +85,19 @@ void vtkTextureSliceRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "GradientsUsed: " << this->GradientsUsed << "\n";
   os << indent << "TerminatedPixels: " << this->TerminatedPixels << "\n";
   os << indent << "BricksOccluded: " << this->BricksOccluded << "\n";
+}
+
+//------------------------------------------------------------------------------
+void vtkTextureSliceRenderStatistics::AddPartSeconds(int part, double seconds)
+{
+  assert(part >= 0 && part < NUMBER_OF_PARTS);
+  this->PartSeconds[part] += seconds;
+}
+
+//------------------------------------------------------------------------------
+const char* vtkTextureSliceRenderStatistics::GetPartName(int part)
+{
+  static const char* const names[NUMBER_OF_PARTS] = { "setup", "scene_depth", "chords", "region",
+    "slices", "termination", "output" };
+  return part >= 0 && part < NUMBER_OF_PARTS ? names[part] : "";
 }

@@ -76,8 +76,10 @@ public:
    * a still frame, see vtkTextureSliceVolumeMapper::SetAutoAdjustSlices()).
    * GradientsUsed: whether the frame's shader computed gradients (shading or gradient opacity).
    * TerminatedPixels: pixels whose opacity reached the early-termination threshold (composited
-   * front to back; 0 when early termination was not used). BricksOccluded: bricks skipped (not
-   * uploaded, not drawn) because every pixel they cover had terminated (an occlusion query).
+   * front to back; 0 when early termination was not used, or when the frame was one draw of at
+   * most 16 slices, where there is nothing to stop between draws and no test runs). BricksOccluded:
+   * bricks skipped (not uploaded, not drawn) because every pixel they cover had terminated (an
+   * occlusion query).
    */
   vtkGetMacro(NumberOfBricks, int);
   vtkGetMacro(BricksUploaded, int);
@@ -148,6 +150,40 @@ public:
   ///@}
 
   ///@{
+  /**
+   * Where a frame's time went, part by part (vtkTextureSliceVolumeMapper::SetProfileFrameParts;
+   * one volume, not a vtkMultiVolume): each part's wall-clock seconds, its GL work finished
+   * (glFinish) before the next part begins. PART_SETUP is the mapper's own CPU work and the
+   * driver's before the first pass (the plan, uploads, the slices' geometry, the targets);
+   * PART_SCENE_DEPTH the opaque scene's depth copied; PART_CHORDS the chord pass;
+   * PART_REGION the region of interest's crossings; PART_SLICES the slices themselves (their
+   * state, uniforms and draws); PART_TERMINATION the early-termination passes and occlusion
+   * queries; PART_OUTPUT the resolve into VTK's framebuffer and the float read-back. All 0 (and
+   * GetPartsProfiled() false) when the frame was not profiled.
+   */
+  enum FramePart
+  {
+    PART_SETUP,
+    PART_SCENE_DEPTH,
+    PART_CHORDS,
+    PART_REGION,
+    PART_SLICES,
+    PART_TERMINATION,
+    PART_OUTPUT,
+    NUMBER_OF_PARTS
+  };
+  double GetPartSeconds(int part) const
+  {
+    return part >= 0 && part < NUMBER_OF_PARTS ? this->PartSeconds[part] : 0.0;
+  }
+  void AddPartSeconds(int part, double seconds);
+  /// The part's name as `--stats` prints it: "setup", "scene_depth", ..., "output".
+  static const char* GetPartName(int part);
+  vtkGetMacro(PartsProfiled, bool);
+  vtkSetMacro(PartsProfiled, bool);
+  ///@}
+
+  ///@{
   /// Set by the mapper.
   vtkSetMacro(SlicesDrawn, int);
   vtkSetMacro(VerticesDrawn, vtkIdType);
@@ -180,6 +216,8 @@ protected:
   double SliceSpacing = 0.0;
   double GPUTimeSeconds = -1.0;
   bool Rendered = false;
+  double PartSeconds[NUMBER_OF_PARTS] = {};
+  bool PartsProfiled = false;
   vtkIdType VolumeTextureBytes = 0;
   int StacksUploaded = 0;
   int StacksDrawn = 0;

@@ -81,6 +81,7 @@ struct vtkTextureSliceVolumeMapper::Internals
   static constexpr int MaxVolumes = MultiVolumePass::MaxVolumes;
   vtkNew<vtkTextureSliceRenderStatistics> Statistics;
   unsigned int TimerQuery = 0;
+  lamina::PartClock Clock; // SetProfileFrameParts: the frame timed part by part
   // The window the GL objects above live in. Weak: a window deleted before the mapper (ParaView
   // deletes its views before their representations) takes its objects with it, and the mapper
   // must not make a dead context current.
@@ -401,6 +402,11 @@ void vtkTextureSliceVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     vtkErrorMacro("Render needs an OpenGL render window and a volume with a property");
     return;
   }
+  if (this->ProfileFrameParts)
+  {
+    win->MakeCurrent();
+  }
+  in.Clock.Start(this->ProfileFrameParts ? stats : nullptr);
   FramePlan plan;
   const int planned = MakeFramePlan(this, property, in.Warned, plan);
   if (planned == PLAN_EMPTY)
@@ -654,6 +660,8 @@ void vtkTextureSliceVolumeMapper::DrawFrame(vtkOpenGLRenderWindow* win, vtkRende
   vtkOpenGLState* state = win->GetState();
   FrameStateGuard stateGuard(state);
   const bool timing = in.BeginTiming();
+  c.Clock = &in.Clock;
+  c.Mark(vtkTextureSliceRenderStatistics::PART_SETUP);
   // The opaque pass's depth, for occlusion by geometry. Under dual depth peeling the pass's
   // depths bound every ray (opaque geometry included); each segment a call draws is sliced and
   // resolved into a target of its own, then written the way the pass takes it.
@@ -664,6 +672,7 @@ void vtkTextureSliceVolumeMapper::DrawFrame(vtkOpenGLRenderWindow* win, vtkRende
   // is left out of the chord pass (its copy and its fetch per pixel).
   c.UseDepth = in.Chords.CaptureSceneDepth(
     win, width, height, originX, originY, c.PeelStage != 0 || !HasOpaqueGeometry(ren));
+  c.Mark(vtkTextureSliceRenderStatistics::PART_SCENE_DEPTH);
   // The values every pass shares: camera terms, the box maps, the planes.
   const CameraTerms cam(ren, c.Camera, frame.Centre);
   c.Terms = &cam;
@@ -678,7 +687,15 @@ void vtkTextureSliceVolumeMapper::DrawFrame(vtkOpenGLRenderWindow* win, vtkRende
     in.RegionOfInterest.EyeInside(frame.PropMatrix, cam.Eye);
   c.StackBricks = UsesStackBricks(in.Volume, plan);
   c.KeepDepth = plan.ShaderBlend == SB_ISOSURFACE && this->KeepFloatResult;
-  c.Terminate = frame.FrontToBack;
+  // Front to back, termination tests stop pixels between draws: with one draw (one brick, one
+  // region) there is nothing to stop, and the tests (a full pass and a synchronous query) are
+  // left out; the draw is the same.
+  c.FrontToBack = frame.FrontToBack;
+  c.Terminate = false;
+  for (int p = 0; p < frame.NumberOfPasses; ++p)
+  {
+    c.Terminate = c.Terminate || (frame.FrontToBack && frame.Passes[p].Draws.size() > 1);
+  }
   c.FirstTable = plan.ComponentMode == COMPONENTS_DEPENDENT_RGBA ? 3 : 0;
   c.UnitDistance = property->GetScalarOpacityUnitDistance(0);
   c.Input = &in.Volume;
@@ -706,6 +723,7 @@ void vtkTextureSliceVolumeMapper::DrawFrame(vtkOpenGLRenderWindow* win, vtkRende
   bool ok = in.Chords.Prepare(win, width, height, true) &&
     in.Composite.PrepareTargets(win, width, height, twoStacks, c.KeepDepth) &&
     (!c.Terminate || in.Termination.Prepare(win, width, height));
+  c.Mark(vtkTextureSliceRenderStatistics::PART_SETUP);
   // Every pass (stack) of every segment of the rays (one, or under depth peeling two).
   for (int run = 0; run < c.Segments * frame.NumberOfPasses && ok; ++run)
   {
@@ -728,6 +746,7 @@ void vtkTextureSliceVolumeMapper::DrawFrame(vtkOpenGLRenderWindow* win, vtkRende
   // peeling, the segments into the pass's targets.
   ok =
     in.Output.Finish(win, resolve, c.Peeling, vol, c.PeelStage, c.Segments, originX, originY, ok);
+  c.Mark(vtkTextureSliceRenderStatistics::PART_OUTPUT);
   stats->SetPeelingStage(c.PeelStage);
   if (timing)
   {
@@ -761,6 +780,7 @@ void vtkTextureSliceVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TargetError: " << this->TargetError << "\n";
   os << indent << "MaxMemoryInBytes: " << this->MaxMemoryInBytes << "\n";
   os << indent << "KeepFloatResult: " << this->KeepFloatResult << "\n";
+  os << indent << "ProfileFrameParts: " << this->ProfileFrameParts << "\n";
   os << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n";
   os << indent << "AutoAdjustSlices: " << this->AutoAdjustSlices << "\n";
   os << indent << "EarlyTermination: " << this->EarlyTermination << " at opacity "

@@ -261,6 +261,21 @@ public:
 
   ///@{
   /**
+   * Time every part of a frame (vtkTextureSliceRenderStatistics::GetPartSeconds): the set-up,
+   * the scene depth, the chords, the region's crossings, the slices, the termination tests and
+   * the output, each finished (glFinish) before the next begins, by the wall clock (the CPU
+   * work of the mapper and the driver counts: on llvmpipe the GPU is the CPU). It drains the
+   * pipeline between passes, so a profiled frame is a little slower than one not profiled; for
+   * benchmarks (lamina-bench's fixed-cost table, `lamina-render --profile`). One volume (not a
+   * vtkMultiVolume). Default off.
+   */
+  vtkSetMacro(ProfileFrameParts, bool);
+  vtkGetMacro(ProfileFrameParts, bool);
+  vtkBooleanMacro(ProfileFrameParts, bool);
+  ///@}
+
+  ///@{
+  /**
    * The image of input port `port` (0 to 3): several volumes in one scene, each drawn with the
    * vtkVolume a vtkTextureSliceMultiVolume holds for that port (VTK's vtkMultiVolume
    * convention; SetInputConnection(port, output) works as well). Port 0 is SetInputData(image)'s.
@@ -324,6 +339,7 @@ protected:
   bool PreIntegration = false;
   vtkIdType MaxMemoryInBytes = vtkIdType(1) << 30;
   bool KeepFloatResult = false;
+  bool ProfileFrameParts = false;
   bool EmptySpaceSkipping = true;
   double TargetError = 2e-3;
   bool AutoAdjustSlices = true;

@@ -76,6 +76,9 @@ built-in default scene (VTK's wavelet, 64^3) to an image.
   --compare REF           compare the picture (float, before a .png's rounding) with the
                           image REF: RMSE and max error, printed or in --stats
   --stats                 print the render statistics as JSON on stdout
+  --profile               slicing mappers: time each part of every frame (set-up,
+                          scene depth, chords, region, slices, termination, output;
+                          glFinish between): part_seconds of the last frame in --stats
   -h, --help              this text
 
 Exit codes: 0 success, 2 bad input (the message names it), 1 a rendering failure.
@@ -270,7 +273,8 @@ bool ParseRenderOptions(int argc, char* argv[], RenderOptions& o, std::string& e
   const std::map<std::string, Handler> valued = ValuedOptions(o, error);
   const std::map<std::string, bool*> flags = { { "--parallel", &o.Parallel },
     { "--shade", &o.Shade }, { "--preintegration", &o.PreIntegration }, { "--stats", &o.Stats },
-    { "--help", &o.Help }, { "--no-skipping", &o.NoSkipping }, { "-h", &o.Help } };
+    { "--profile", &o.Profile }, { "--help", &o.Help }, { "--no-skipping", &o.NoSkipping },
+    { "-h", &o.Help } };
 
   for (int i = 1; i < argc; ++i)
   {

@@ -349,6 +349,7 @@ vtkSmartPointer<vtkVolumeMapper> MakeMapper(const lamina::RenderOptions& opt, do
     {
       slicer->SetSlabsPerPolygon(opt.Slabs);
     }
+    slicer->SetProfileFrameParts(opt.Profile);
     if (opt.MaxMemory > 0)
     {
       slicer->SetMaxMemoryInBytes(opt.MaxMemory);
@@ -400,6 +401,15 @@ void SlicerStatistics(vtkTextureSliceRenderStatistics* s, bool axisAligned, nloh
     { "accumulation_bits", s->GetAccumulationBits() }, { "gpu_time_s", s->GetGPUTimeSeconds() },
     { "texture_bytes_uploaded", s->GetTextureBytesUploaded() },
     { "volume_texture_bytes", s->GetVolumeTextureBytes() } });
+  if (s->GetPartsProfiled())
+  {
+    nlohmann::json parts;
+    for (int p = 0; p < vtkTextureSliceRenderStatistics::NUMBER_OF_PARTS; ++p)
+    {
+      parts[vtkTextureSliceRenderStatistics::GetPartName(p)] = s->GetPartSeconds(p);
+    }
+    stats["part_seconds"] = parts;
+  }
   if (axisAligned)
   {
     stats.update(nlohmann::json{ { "major_axis", s->GetMajorAxis() },

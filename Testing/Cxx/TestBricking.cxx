@@ -653,3 +653,67 @@ TEST(Bricking, OccludedBricksAreSkipped)
   std::cout << "against no termination: RMSE " << d.RMSE << ", max " << d.Max << "\n";
   EXPECT_LE(d.Max, 1e-4 + 2e-5);
 }
+
+// A frame drawn in one draw (one brick, one region, at most 16 slices) has nothing to stop between draws: no
+// termination pass, no query (TerminatedPixels 0, no time in the profiled termination part), and
+// the same image as with the tests; split into bricks, the tests run and pixels terminate. The
+// frame's parts (SetProfileFrameParts) are timed only when asked, every one that ran positive.
+TEST(Bricking, OneDrawRunsNoTerminationTests)
+{
+  Scene scene(64, 64);
+  ASSERT_TRUE(scene.Window);
+  const int n = 64;
+  scene.SetInput(lamina_test::MakeField(n, "front",
+    [](int i, int j, int k)
+    { return k > n / 2 ? 1.0f : static_cast<float>(0.3 + 0.2 * std::sin(0.3 * i + 0.2 * j)); }));
+  scene.Color->AddRGBPoint(0.0, 0.9, 0.5, 0.2);
+  scene.Color->AddRGBPoint(1.0, 0.2, 0.5, 0.9);
+  scene.Opacity->AddPoint(0.0, 0.05);
+  scene.Opacity->AddPoint(1.0, 0.9);
+  const double focal[3] = { 31.5, 31.5, 31.5 }, direction[3] = { 0.05, 0.04, -1.0 };
+  Aim(scene.Camera(), focal, direction, 200.0, true, 30.0);
+  // Few slices: one draw of at most TerminationPass::Interval (16) of them.
+  scene.Mapper->SetSlicesPerVoxel(0.2);
+  vtkTextureSliceRenderStatistics* s = scene.Stats();
+  using Stats = vtkTextureSliceRenderStatistics;
+  // Not profiled: no part timed.
+  scene.Render();
+  EXPECT_FALSE(s->GetPartsProfiled());
+  for (int p = 0; p < Stats::NUMBER_OF_PARTS; ++p)
+  {
+    EXPECT_EQ(s->GetPartSeconds(p), 0.0) << Stats::GetPartName(p);
+  }
+  scene.Mapper->ProfileFramePartsOn();
+  auto one = scene.RenderCopy();
+  ASSERT_EQ(s->GetNumberOfBricks(), 1);
+  ASSERT_EQ(s->GetRegionsDrawn(), 1);
+  ASSERT_LE(s->GetSlicesDrawn(), 16);
+  EXPECT_TRUE(s->GetPartsProfiled());
+  EXPECT_EQ(s->GetTerminatedPixels(), 0);
+  EXPECT_EQ(s->GetPartSeconds(Stats::PART_TERMINATION), 0.0);
+  for (int p : { Stats::PART_SETUP, Stats::PART_CHORDS, Stats::PART_SLICES, Stats::PART_OUTPUT })
+  {
+    EXPECT_GT(s->GetPartSeconds(p), 0.0) << Stats::GetPartName(p);
+  }
+  EXPECT_EQ(s->GetPartSeconds(Stats::PART_REGION), 0.0); // no region of interest
+  std::cout << "one draw:";
+  for (int p = 0; p < Stats::NUMBER_OF_PARTS; ++p)
+  {
+    std::cout << " " << Stats::GetPartName(p) << " " << s->GetPartSeconds(p) * 1e3 << " ms";
+  }
+  std::cout << "\n";
+  // Bricks: draws to stop between, the tests run (the second frame between draws too).
+  scene.Mapper->SetMaxMemoryInBytes(300 << 10);
+  scene.Render();
+  auto bricked = scene.RenderCopy();
+  std::cout << s->GetNumberOfBricks() << " bricks: " << s->GetTerminatedPixels()
+            << " pixels terminated, termination "
+            << s->GetPartSeconds(Stats::PART_TERMINATION) * 1e3 << " ms\n";
+  EXPECT_GT(s->GetNumberOfBricks(), 1);
+  EXPECT_GT(s->GetTerminatedPixels(), 64 * 64 / 2);
+  EXPECT_GT(s->GetPartSeconds(Stats::PART_TERMINATION), 0.0);
+  const Difference d = Compare(bricked, one);
+  std::cout << "bricked with termination against one draw: RMSE " << d.RMSE << ", max " << d.Max
+            << "\n";
+  EXPECT_LE(d.Max, 1e-4 + 2e-5);
+}
