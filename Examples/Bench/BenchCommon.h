@@ -55,6 +55,7 @@ struct Point
   Setting S;
   double MedianWall = 0, MinWall = 0, MaxWall = 0, MedianGPU = -1;
   double RMSE = 0, MaxError = 0;
+  double RMSE8 = 0; // the 8-bit window picture's (VTK's: its RMSE; Lamina's: beside its float)
   double PeakRSSMiB = 0, TextureMiB = -1;
   int Slices = -1;
   double CoveredPixels = 0;
@@ -63,6 +64,10 @@ struct Point
   // own reference, and (automatic count) its choice, estimate and whether it estimated.
   std::vector<double> FrameWall, FrameCoveredRMSE, FrameChosen, FrameEstimate;
   std::vector<int> FrameEstimated;
+  // Slicing: each part of a frame in milliseconds (SetProfileFrameParts; the median over the
+  // orbit frames, rendered again after the timing), the part past them (VTK's own work and the
+  // mapper's outside its passes) last; empty for VTK's mappers.
+  std::vector<double> PartMs;
   // The RMSE over the pixels the reference covers (the automatic slice count's target metric).
   double CoveredRMSE(int size) const;
 };

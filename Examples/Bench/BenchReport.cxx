@@ -2,6 +2,7 @@
 #include "BenchPlot.h"
 #include "BenchSweep.h"
 
+#include "vtkTextureSliceRenderStatistics.h"
 #include "vtkTextureSliceVolumeMapper.h"
 
 #include "vtkNew.h"
@@ -25,7 +26,7 @@ void WriteTables(const Options& o, Sweep& sweep)
       << ", " << sweep.Meta["gl_renderer"].get<std::string>() << "\n";
   csv << "scene,size,mapper,per_voxel,interpolation,median_wall_s,min_wall_s,max_wall_s,"
          "median_gpu_s,rmse,max_abs_error,peak_rss_mib,texture_mib,slices,covered_pixels,"
-         "seconds_per_fragment\n";
+         "seconds_per_fragment,rmse_8bit\n";
   nlohmann::json json;
   json["meta"] = sweep.Meta;
   json["roofline_s_per_fragment"] = nlohmann::json::object();
@@ -42,25 +43,29 @@ void WriteTables(const Options& o, Sweep& sweep)
     csv << p.Scene << "," << p.Size << "," << p.S.Mapper << "," << p.S.PerVoxel << ","
         << p.S.Interpolation << "," << p.MedianWall << "," << p.MinWall << "," << p.MaxWall << ","
         << p.MedianGPU << "," << p.RMSE << "," << p.MaxError << "," << p.PeakRSSMiB << ","
-        << p.TextureMiB << "," << p.Slices << "," << p.CoveredPixels << "," << perFragment << "\n";
+        << p.TextureMiB << "," << p.Slices << "," << p.CoveredPixels << "," << perFragment << ","
+        << p.RMSE8 << "\n";
     json["points"].push_back({ { "scene", p.Scene }, { "size", p.Size }, { "mapper", p.S.Mapper },
       { "per_voxel", p.S.PerVoxel }, { "interpolation", p.S.Interpolation },
       { "median_wall_s", p.MedianWall }, { "min_wall_s", p.MinWall }, { "max_wall_s", p.MaxWall },
       { "median_gpu_s", p.MedianGPU }, { "rmse", p.RMSE }, { "max_abs_error", p.MaxError },
       { "peak_rss_mib", p.PeakRSSMiB }, { "texture_mib", p.TextureMiB }, { "slices", p.Slices },
       { "covered_pixels", p.CoveredPixels }, { "seconds_per_fragment", perFragment },
-      { "chosen_per_voxel", p.ChosenPerVoxel }, { "estimated_error", p.EstimatedError } });
+      { "chosen_per_voxel", p.ChosenPerVoxel }, { "estimated_error", p.EstimatedError },
+      { "rmse_8bit", p.RMSE8 }, { "part_ms", p.PartMs } });
   }
   std::ofstream(o.Out + "/bench.json") << json.dump(2) << "\n";
 }
 
-// Per VTK setting, the fastest Lamina setting at least as accurate.
+// Per VTK setting, the fastest Lamina setting at least as accurate, both errors those of the
+// 8-bit window picture (Lamina's float picture's beside it).
 void CompareWithVTK(std::ostream& md, const Scene& scene, int size, const std::vector<Point>& mine)
 {
   md << "### " << scene.Name << ", " << size << "²\n\n"
-     << "| VTK setting | its time s | its RMSE | fastest Lamina setting at least as accurate "
-        "| its time s | its RMSE | VTK time / Lamina time |\n"
-     << "| --- | --- | --- | --- | --- | --- | --- |\n";
+     << "| VTK setting | its time s | its RMSE (8-bit) | fastest Lamina setting at least as "
+        "accurate (8-bit) | its time s | its RMSE (8-bit) | its RMSE (float) | VTK time / Lamina "
+        "time |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const Point& v : mine)
   {
     if (v.S.Mapper.rfind("slice", 0) == 0)
@@ -70,22 +75,23 @@ void CompareWithVTK(std::ostream& md, const Scene& scene, int size, const std::v
     const Point* best = nullptr;
     for (const Point& l : mine)
     {
-      if (l.S.Mapper.rfind("slice", 0) == 0 && l.RMSE <= v.RMSE &&
+      if (l.S.Mapper.rfind("slice", 0) == 0 && l.RMSE8 <= v.RMSE8 &&
         (!best || l.MedianWall < best->MedianWall))
       {
         best = &l;
       }
     }
-    md << "| " << v.S.Label() << " | " << std::setprecision(3) << v.MedianWall << " | " << v.RMSE
+    md << "| " << v.S.Label() << " | " << std::setprecision(3) << v.MedianWall << " | " << v.RMSE8
        << " | ";
     if (best)
     {
-      md << best->S.Label() << " | " << best->MedianWall << " | " << best->RMSE << " | "
-         << std::setprecision(2) << v.MedianWall / best->MedianWall << " |\n";
+      md << best->S.Label() << " | " << best->MedianWall << " | " << best->RMSE8 << " | "
+         << best->RMSE << " | " << std::setprecision(2) << v.MedianWall / best->MedianWall
+         << " |\n";
     }
     else
     {
-      md << "none | | | |\n";
+      md << "none | | | | |\n";
     }
   }
 }
@@ -114,6 +120,42 @@ void CompareWithRoofline(std::ostream& md, int size, const std::vector<Point>& m
      << " ns a 2D array; Lamina's best time per fragment (GPU time / (slices × covered "
         "pixels)) is "
      << bestRatio << "× it (" << bestLabel << ").\n\n";
+}
+
+// Where a frame's time goes, part by part (the profiled frames), for the slicing settings at
+// 1/16 and 1 slice per voxel: the fixed cost is what does not grow with the slices.
+void FramePartsTable(std::ostream& md, const std::vector<Point>& mine)
+{
+  using Stats = vtkTextureSliceRenderStatistics;
+  md << "Frame parts, ms (median of the orbit frames, profiled: glFinish after each part; "
+        "\"rest\" is the frame's wall time past the mapper's parts, VTK's own work):\n\n"
+        "| setting | slices |";
+  for (int k = 0; k < Stats::NUMBER_OF_PARTS; ++k)
+  {
+    md << " " << Stats::GetPartName(k) << " |";
+  }
+  md << " rest | all but slices |\n|";
+  for (int k = 0; k < Stats::NUMBER_OF_PARTS + 4; ++k)
+  {
+    md << " --- |";
+  }
+  md << "\n";
+  for (const Point& l : mine)
+  {
+    if (l.PartMs.empty() || !(l.S.PerVoxel == 0.0625 || l.S.PerVoxel == 1.0))
+    {
+      continue;
+    }
+    double fixed = 0.0;
+    md << "| " << l.S.Label() << " | " << l.Slices << " |";
+    for (size_t k = 0; k < l.PartMs.size(); ++k)
+    {
+      md << " " << std::setprecision(2) << std::fixed << l.PartMs[k] << " |";
+      fixed += static_cast<int>(k) == Stats::PART_SLICES ? 0.0 : l.PartMs[k];
+    }
+    md << " " << fixed << " |\n" << std::defaultfloat;
+  }
+  md << "\n";
 }
 
 void CompareAutomatic(std::ostream& md, int size, const std::vector<Point>& mine, double target)
@@ -243,6 +285,7 @@ bool Summarize(const Options& o, Sweep& sweep, const Scene& scene, int size, std
   }
   CompareWithVTK(md, scene, size, mine);
   CompareWithRoofline(md, size, mine, sweep);
+  FramePartsTable(md, mine);
   const double target = vtkNew<vtkTextureSliceVolumeMapper>()->GetTargetError();
   CompareAutomatic(md, size, mine, target);
   CompareFrameByFrame(md, mine, target);

@@ -121,6 +121,15 @@ std::vector<Setting> MakeSettings(const std::string& level)
     // slower in the same window, whatever the setting.
     for (const char* mapper : { "slice2d", "slice3d" })
     {
+      // Lamina's coarser settings too: a slice every 16 or 32 voxels (no ray-caster rate of
+      // VTK's is that coarse; at equal error Lamina's coarse settings stand against VTK's).
+      if (level != "tiny")
+      {
+        for (double r : { 0.03125, 0.0625 })
+        {
+          settings.push_back({ mapper, r, interpolation });
+        }
+      }
       for (double r : rates)
       {
         settings.push_back({ mapper, r, interpolation });

@@ -277,6 +277,34 @@ bool FrameErrors(Stage& st, vtkTextureSliceVolumeMapper* ours, const Setting& s,
   return true;
 }
 
+// Each part of the orbit frames (the mapper's profile, glFinish between its parts), rendered
+// again after the timing: the median of each part, and of the frame's wall time past them.
+void FrameParts(Stage& st, vtkTextureSliceVolumeMapper* ours, Point& p)
+{
+  using Stats = vtkTextureSliceRenderStatistics;
+  std::vector<std::vector<double>> parts(Stats::NUMBER_OF_PARTS + 1);
+  ours->ProfileFramePartsOn();
+  for (int f = 1; f <= st.Frames; ++f)
+  {
+    Place(st.Renderer->GetActiveCamera(), st.S->Image, f);
+    double wall = 0, gpu = 0;
+    TimedFrame(st.Window, st.Query, wall, gpu);
+    double rest = wall;
+    for (int k = 0; k < Stats::NUMBER_OF_PARTS; ++k)
+    {
+      const double ms = ours->GetLastRenderStatistics()->GetPartSeconds(k);
+      parts[k].push_back(1e3 * ms);
+      rest -= ms;
+    }
+    parts.back().push_back(1e3 * rest);
+  }
+  ours->ProfileFramePartsOff();
+  for (const std::vector<double>& part : parts)
+  {
+    p.PartMs.push_back(Median(part));
+  }
+}
+
 // The error frame (the orbit's first) against the reference; false where it fails.
 bool ErrorFrame(Stage& st, vtkTextureSliceVolumeMapper* ours, const Setting& s, int k, Point& p)
 {
@@ -294,6 +322,15 @@ bool ErrorFrame(Stage& st, vtkTextureSliceVolumeMapper* ours, const Setting& s, 
     }
     picture = vtkSmartPointer<vtkImageData>::New();
     picture->DeepCopy(ours->GetFloatResult());
+    // The same frame as the window shows it, 8 bits a channel, as VTK's error is measured.
+    vtkSmartPointer<vtkImageData> window8 = vtkHeadlessRenderWindowFactory::CaptureRGBA(st.Window);
+    vtkNew<vtkLaminaImageCompare> cmp8;
+    if (!st.Reference[k] || !cmp8->Compare(window8, st.Reference[k]))
+    {
+      std::cerr << "lamina-bench: " << s.Label() << ": the 8-bit picture cannot be compared\n";
+      return false;
+    }
+    p.RMSE8 = cmp8->GetRMSE();
     p.Slices = ours->GetLastRenderStatistics()->GetSlicesDrawn();
     p.ChosenPerVoxel = ours->GetLastRenderStatistics()->GetSlicesPerVoxel();
     p.EstimatedError = ours->GetLastRenderStatistics()->GetEstimatedError();
@@ -314,6 +351,10 @@ bool ErrorFrame(Stage& st, vtkTextureSliceVolumeMapper* ours, const Setting& s, 
   }
   p.RMSE = cmp->GetRMSE();
   p.MaxError = cmp->GetMaxAbsError();
+  if (!ours)
+  {
+    p.RMSE8 = p.RMSE;
+  }
   p.CoveredPixels = st.ReferenceCovered[k];
   return true;
 }
@@ -336,6 +377,10 @@ bool MeasureSetting(Stage& st, const Setting& s, Point& p)
   if (ours && k == 1 && !st.FrameReference.empty() && !FrameErrors(st, ours, s, p))
   {
     return false;
+  }
+  if (ours)
+  {
+    FrameParts(st, ours, p);
   }
   p.MedianWall = Median(walls);
   p.MinWall = *std::min_element(walls.begin(), walls.end());

@@ -46,7 +46,7 @@ TEST(BenchOutputs, TinySweepIsWellFormed)
     {
       fields.push_back(f);
     }
-    ASSERT_EQ(fields.size(), 16u) << line;
+    ASSERT_EQ(fields.size(), 17u) << line;
     for (size_t i = 5; i < fields.size(); ++i)
     {
       EXPECT_TRUE(std::isfinite(std::stod(fields[i]))) << line;
@@ -54,6 +54,10 @@ TEST(BenchOutputs, TinySweepIsWellFormed)
     EXPECT_GT(std::stod(fields[5]), 0.0) << line;  // median wall time
     EXPECT_GE(std::stod(fields[9]), 0.0) << line;  // RMSE
     EXPECT_LT(std::stod(fields[9]), 0.05) << line; // a sane picture, not a blank one
+    // The 8-bit window picture's error: VTK's own RMSE, Lamina's at least its float one's less
+    // the rounding (1/255 at most per channel), and sane.
+    EXPECT_GE(std::stod(fields[16]), std::stod(fields[9]) - 1.0 / 255.0) << line;
+    EXPECT_LT(std::stod(fields[16]), 0.05) << line;
     ++rows;
   }
   EXPECT_EQ(rows, 4);
