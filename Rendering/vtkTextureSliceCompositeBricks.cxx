@@ -91,7 +91,9 @@ bool CompositePass::DrawStackBricks(CompositeFrame& c, PassState& s)
       SetGradientUniforms(program, c.Renderer, c.Property, *c.Frame, a, gradientDims, cellData,
         plan.Shading, c.Input->GetEncoder(0));
     }
+    c.BeginFragments();
     glDrawArrays(GL_TRIANGLES, static_cast<GLint>(draw.First), static_cast<GLsizei>(draw.Count));
+    c.EndFragments();
   }
   vtkTextureSliceRenderStatistics* stats = c.Stats;
   stats->SetVolumeBytesUploaded(stats->GetVolumeBytesUploaded() + uploaded);
@@ -251,7 +253,9 @@ bool CompositePass::DrawBrick(CompositeFrame& c, PassState& s, int brickIndex,
   glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, filter);
   glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, filter);
   program->SetUniformi("volumeTexture", brickUnit);
+  c.BeginFragments();
   glDrawArrays(GL_TRIANGLES, static_cast<GLint>(firstVertex), static_cast<GLsizei>(count));
+  c.EndFragments();
   state->vtkglActiveTexture(GL_TEXTURE0 + brickUnit);
   glBindTexture(GL_TEXTURE_3D, static_cast<GLuint>(previousBrick));
   state->GetTextureUnitManager()->Free(brickUnit);

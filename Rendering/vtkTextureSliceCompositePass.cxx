@@ -150,6 +150,22 @@ void CompositeFrame::Mark(int part)
   }
 }
 
+void CompositeFrame::BeginFragments()
+{
+  if (this->Clock)
+  {
+    this->Clock->BeginFragments();
+  }
+}
+
+void CompositeFrame::EndFragments()
+{
+  if (this->Clock)
+  {
+    this->Clock->EndFragments();
+  }
+}
+
 //------------------------------------------------------------------------------
 CompositePass::CompositePass()
   : SliceFS(vtkTextureSliceFS)
@@ -251,7 +267,9 @@ bool CompositePass::Draw(CompositeFrame& c, int run)
     {
       glEnable(GL_DEPTH_CLAMP);
     }
+    c.BeginFragments();
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(s.NumVertices));
+    c.EndFragments();
     if (clampDepth && !wasClamped)
     {
       glDisable(GL_DEPTH_CLAMP);

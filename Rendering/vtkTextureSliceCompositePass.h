@@ -97,6 +97,9 @@ struct CompositeFrame
 
   /// The time since the last mark charged to `part` (a vtkTextureSliceRenderStatistics part).
   void Mark(int part);
+  /// Around a slice draw: its fragments counted in a profiled frame.
+  void BeginFragments();
+  void EndFragments();
 };
 
 /// The frame's slice terms (`owner` warns once, through `warnedPlanes`, of planes beyond 8).

@@ -21,6 +21,8 @@
 
 #include "vtkTextureSliceResolveVS.h"
 
+#include <cassert>
+
 namespace lamina
 {
 //------------------------------------------------------------------------------
@@ -33,6 +35,36 @@ void PartClock::Start(vtkTextureSliceRenderStatistics* stats)
     stats->SetPartsProfiled(true);
     this->Last = std::chrono::steady_clock::now();
   }
+}
+
+void PartClock::BeginFragments()
+{
+  if (!this->Stats || !(GLEW_ARB_pipeline_statistics_query || GLEW_VERSION_4_6))
+  {
+    return;
+  }
+  if (this->Stats->GetFragmentsShaded() < 0)
+  {
+    this->Stats->SetFragmentsShaded(0);
+  }
+  assert(this->FragmentQuery == 0);
+  glGenQueries(1, &this->FragmentQuery);
+  glBeginQuery(GL_FRAGMENT_SHADER_INVOCATIONS, this->FragmentQuery);
+}
+
+void PartClock::EndFragments()
+{
+  if (this->FragmentQuery == 0)
+  {
+    return;
+  }
+  glEndQuery(GL_FRAGMENT_SHADER_INVOCATIONS);
+  GLuint64 invocations = 0;
+  glGetQueryObjectui64v(this->FragmentQuery, GL_QUERY_RESULT, &invocations);
+  glDeleteQueries(1, &this->FragmentQuery);
+  this->FragmentQuery = 0;
+  this->Stats->SetFragmentsShaded(
+    this->Stats->GetFragmentsShaded() + static_cast<vtkIdType>(invocations));
 }
 
 void PartClock::Mark(int part)

@@ -64,9 +64,14 @@ public:
   void Start(vtkTextureSliceRenderStatistics* stats);
   void Mark(int part);
   bool On() const { return this->Stats != nullptr; }
+  /// Around a slice draw: its fragment shader invocations added to the statistics'
+  /// FragmentsShaded (GL_ARB_pipeline_statistics_query; nothing where GL lacks it).
+  void BeginFragments();
+  void EndFragments();
 
 private:
   vtkTextureSliceRenderStatistics* Stats = nullptr;
+  unsigned int FragmentQuery = 0; // the query of the draw being counted, 0 outside one
   std::chrono::steady_clock::time_point Last;
 };
 

@@ -23,6 +23,7 @@ void vtkTextureSliceRenderStatistics::Reset()
   this->Rendered = false;
   std::fill(std::begin(this->PartSeconds), std::end(this->PartSeconds), 0.0);
   this->PartsProfiled = false;
+  this->FragmentsShaded = -1;
   this->VolumeTextureBytes = 0;
   this->StacksUploaded = 0;
   this->StacksDrawn = 0;
@@ -85,6 +86,7 @@ void vtkTextureSliceRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "GradientsUsed: " << this->GradientsUsed << "\n";
   os << indent << "TerminatedPixels: " << this->TerminatedPixels << "\n";
   os << indent << "BricksOccluded: " << this->BricksOccluded << "\n";
+  os << indent << "FragmentsShaded: " << this->FragmentsShaded << "\n";
 }
 
 //------------------------------------------------------------------------------

@@ -181,6 +181,11 @@ public:
   static const char* GetPartName(int part);
   vtkGetMacro(PartsProfiled, bool);
   vtkSetMacro(PartsProfiled, bool);
+  /// A profiled frame's fragment shader invocations in the slices' draws (what was rasterised
+  /// and shaded, discarded fragments included; GL_ARB_pipeline_statistics_query), -1 when not
+  /// counted (not profiled, or GL lacks the query).
+  vtkGetMacro(FragmentsShaded, vtkIdType);
+  vtkSetMacro(FragmentsShaded, vtkIdType);
   ///@}
 
   ///@{
@@ -218,6 +223,7 @@ protected:
   bool Rendered = false;
   double PartSeconds[NUMBER_OF_PARTS] = {};
   bool PartsProfiled = false;
+  vtkIdType FragmentsShaded = -1;
   vtkIdType VolumeTextureBytes = 0;
   int StacksUploaded = 0;
   int StacksDrawn = 0;

@@ -68,6 +68,7 @@ struct Point
   // orbit frames, rendered again after the timing), the part past them (VTK's own work and the
   // mapper's outside its passes) last; empty for VTK's mappers.
   std::vector<double> PartMs;
+  double FragmentsShaded = -1; // the profiled frames' median (pipeline statistics), or -1
   // The RMSE over the pixels the reference covers (the automatic slice count's target metric).
   double CoveredRMSE(int size) const;
 };

@@ -52,7 +52,8 @@ void WriteTables(const Options& o, Sweep& sweep)
       { "peak_rss_mib", p.PeakRSSMiB }, { "texture_mib", p.TextureMiB }, { "slices", p.Slices },
       { "covered_pixels", p.CoveredPixels }, { "seconds_per_fragment", perFragment },
       { "chosen_per_voxel", p.ChosenPerVoxel }, { "estimated_error", p.EstimatedError },
-      { "rmse_8bit", p.RMSE8 }, { "part_ms", p.PartMs } });
+      { "rmse_8bit", p.RMSE8 }, { "part_ms", p.PartMs },
+      { "fragments_shaded", p.FragmentsShaded } });
   }
   std::ofstream(o.Out + "/bench.json") << json.dump(2) << "\n";
 }
@@ -134,8 +135,8 @@ void FramePartsTable(std::ostream& md, const std::vector<Point>& mine)
   {
     md << " " << Stats::GetPartName(k) << " |";
   }
-  md << " rest | all but slices |\n|";
-  for (int k = 0; k < Stats::NUMBER_OF_PARTS + 4; ++k)
+  md << " rest | all but slices | fragments shaded | slices ns per fragment |\n|";
+  for (int k = 0; k < Stats::NUMBER_OF_PARTS + 6; ++k)
   {
     md << " --- |";
   }
@@ -153,7 +154,13 @@ void FramePartsTable(std::ostream& md, const std::vector<Point>& mine)
       md << " " << std::setprecision(2) << std::fixed << l.PartMs[k] << " |";
       fixed += static_cast<int>(k) == Stats::PART_SLICES ? 0.0 : l.PartMs[k];
     }
-    md << " " << fixed << " |\n" << std::defaultfloat;
+    md << " " << fixed << " | " << std::defaultfloat << std::setprecision(3) << l.FragmentsShaded
+       << " | ";
+    if (l.FragmentsShaded > 0)
+    {
+      md << std::setprecision(3) << 1e6 * l.PartMs[Stats::PART_SLICES] / l.FragmentsShaded;
+    }
+    md << " |\n";
   }
   md << "\n";
 }

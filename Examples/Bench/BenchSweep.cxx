@@ -283,6 +283,7 @@ void FrameParts(Stage& st, vtkTextureSliceVolumeMapper* ours, Point& p)
 {
   using Stats = vtkTextureSliceRenderStatistics;
   std::vector<std::vector<double>> parts(Stats::NUMBER_OF_PARTS + 1);
+  std::vector<double> fragments;
   ours->ProfileFramePartsOn();
   for (int f = 1; f <= st.Frames; ++f)
   {
@@ -297,7 +298,9 @@ void FrameParts(Stage& st, vtkTextureSliceVolumeMapper* ours, Point& p)
       rest -= ms;
     }
     parts.back().push_back(1e3 * rest);
+    fragments.push_back(static_cast<double>(ours->GetLastRenderStatistics()->GetFragmentsShaded()));
   }
+  p.FragmentsShaded = Median(fragments);
   ours->ProfileFramePartsOff();
   for (const std::vector<double>& part : parts)
   {

@@ -409,6 +409,7 @@ void SlicerStatistics(vtkTextureSliceRenderStatistics* s, bool axisAligned, nloh
       parts[vtkTextureSliceRenderStatistics::GetPartName(p)] = s->GetPartSeconds(p);
     }
     stats["part_seconds"] = parts;
+    stats["fragments_shaded"] = s->GetFragmentsShaded();
   }
   if (axisAligned)
   {

@@ -654,10 +654,11 @@ TEST(Bricking, OccludedBricksAreSkipped)
   EXPECT_LE(d.Max, 1e-4 + 2e-5);
 }
 
-// A frame drawn in one draw (one brick, one region, at most 16 slices) has nothing to stop between draws: no
-// termination pass, no query (TerminatedPixels 0, no time in the profiled termination part), and
-// the same image as with the tests; split into bricks, the tests run and pixels terminate. The
-// frame's parts (SetProfileFrameParts) are timed only when asked, every one that ran positive.
+// A frame drawn in one draw (one brick, one region, at most 16 slices) has nothing to stop between
+// draws: no termination pass, no query (TerminatedPixels 0, no time in the profiled termination
+// part), and the same image as with the tests; split into bricks, the tests run and pixels
+// terminate. The frame's parts (SetProfileFrameParts) are timed only when asked, every one that ran
+// positive.
 TEST(Bricking, OneDrawRunsNoTerminationTests)
 {
   Scene scene(64, 64);
@@ -676,9 +677,10 @@ TEST(Bricking, OneDrawRunsNoTerminationTests)
   scene.Mapper->SetSlicesPerVoxel(0.2);
   vtkTextureSliceRenderStatistics* s = scene.Stats();
   using Stats = vtkTextureSliceRenderStatistics;
-  // Not profiled: no part timed.
+  // Not profiled: no part timed, no fragment counted.
   scene.Render();
   EXPECT_FALSE(s->GetPartsProfiled());
+  EXPECT_EQ(s->GetFragmentsShaded(), -1);
   for (int p = 0; p < Stats::NUMBER_OF_PARTS; ++p)
   {
     EXPECT_EQ(s->GetPartSeconds(p), 0.0) << Stats::GetPartName(p);
@@ -696,6 +698,22 @@ TEST(Bricking, OneDrawRunsNoTerminationTests)
     EXPECT_GT(s->GetPartSeconds(p), 0.0) << Stats::GetPartName(p);
   }
   EXPECT_EQ(s->GetPartSeconds(Stats::PART_REGION), 0.0); // no region of interest
+  // The fragments shaded (where GL counts them): at least the covered pixels' (every covered
+  // pixel has a fragment of at least one slice), and at most every slice over the window.
+  if (s->GetFragmentsShaded() >= 0)
+  {
+    vtkIdType covered = 0;
+    vtkDataArray* rgba = one->GetPointData()->GetScalars();
+    for (vtkIdType i = 0; i < rgba->GetNumberOfTuples(); ++i)
+    {
+      covered += rgba->GetComponent(i, 3) > 0.0 ? 1 : 0;
+    }
+    std::cout << s->GetFragmentsShaded() << " fragments shaded, " << covered << " pixels covered, "
+              << s->GetSlicesDrawn() << " slices\n";
+    EXPECT_GT(covered, 1000);
+    EXPECT_GE(s->GetFragmentsShaded(), covered);
+    EXPECT_LE(s->GetFragmentsShaded(), static_cast<vtkIdType>(s->GetSlicesDrawn()) * 64 * 64);
+  }
   std::cout << "one draw:";
   for (int p = 0; p < Stats::NUMBER_OF_PARTS; ++p)
   {
