@@ -304,6 +304,7 @@ bool vtkAxisAlignedSliceGeometry::SetUpHalfSpaces(Setup& s)
   inputs.insert(inputs.end(), m, m + 16);
   inputs.insert(inputs.end(), this->CroppingBox, this->CroppingBox + 6);
   inputs.insert(inputs.end(), this->QuadMargin, this->QuadMargin + 3);
+  inputs.push_back(this->FitQuadsToSlabs ? 1.0 : 0.0);
   return AppendClippingHalfSpaces(
     this, this->ClippingPlanes, s.Map, s.Size, kOnPlaneTolerance, s.HalfSpaces, &inputs);
 }
@@ -332,6 +333,7 @@ void vtkAxisAlignedSliceGeometry::PrintSelf(ostream& os, vtkIndent indent)
   }
   os << indent << "QuadMargin: " << this->QuadMargin[0] << ", " << this->QuadMargin[1] << ", "
      << this->QuadMargin[2] << "\n";
+  os << indent << "FitQuadsToSlabs: " << this->FitQuadsToSlabs << "\n";
   os << indent << "MajorAxis: " << this->MajorAxis << "\n";
   os << indent << "SecondAxis: " << this->SecondAxis << "\n";
   os << indent << "BlendWeight: " << this->BlendWeight << "\n";

@@ -233,6 +233,23 @@ public:
   ///@}
 
   ///@{
+  /**
+   * Fit each quad's margin to its slab (default off): a quad then reaches beyond the box only
+   * as far as the part of the (cropped) box between the half-way planes to its neighbours (out
+   * to the box's face for the first and the last quad) projects onto the quad's plane from the
+   * camera (along the direction of projection for a parallel one), and never beyond QuadMargin:
+   * every pixel whose ray crosses that slab still meets the quad, and none other does. The
+   * margin is QuadMargin as without it where the camera's plane along the slicing axis, or the
+   * near plane, meets the box, or with clipping planes (their grown half-spaces would take the
+   * first or last quad away). A mapper that clamps each slab to the pixel's chord draws the same
+   * picture from fewer fragments; coarse stacks (few quads, wide slabs) shed the most.
+   */
+  vtkSetMacro(FitQuadsToSlabs, bool);
+  vtkGetMacro(FitQuadsToSlabs, bool);
+  vtkBooleanMacro(FitQuadsToSlabs, bool);
+  ///@}
+
+  ///@{
   /// How many times Update() rebuilt the quads (GetUpdateCount(): how many times it computed).
   vtkGetMacro(QuadUpdateCount, int);
   ///@}
@@ -324,6 +341,9 @@ protected:
   void SelectAxes(Setup& s);
   bool PlaceQuads(Setup& s);
   void BuildQuads(Setup& s);
+  void PrepareFit(Setup& s);
+  void QuadRectangle(
+    const Setup& s, double b, double a0, double a1, double us[2], double vs[2]) const;
   void EmitQuad(Setup& s, long long index, double facing);
 
   // Inputs.
@@ -339,6 +359,7 @@ protected:
   double EyePosition[3] = { 0.0, 0.0, 1.0 };
   double NearDistance = 0.0;
   double QuadMargin[3] = { 0.0, 0.0, 0.0 };
+  bool FitQuadsToSlabs = false;
 
   // View outputs.
   int MajorAxis = -1;

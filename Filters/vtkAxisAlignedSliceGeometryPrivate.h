@@ -144,6 +144,11 @@ struct vtkAxisAlignedSliceGeometry::Setup
   int U = 0, V = 0;
   double BaseTurn = 1.0;
   double MergeTolerance = 0.0;
+  // FitQuadsToSlabs: whether this frame's quads are fitted, and the camera in box coordinates
+  // (the eye, or the direction of projection for a parallel camera).
+  bool Fit = false;
+  Vec3 EyeBox;
+  Vec3 DopBox;
   std::vector<vtkSliceGeometryPrivate::Vertex> Polygon;
   std::vector<vtkSliceGeometryPrivate::Vertex> Scratch;
 };

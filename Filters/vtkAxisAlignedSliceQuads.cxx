@@ -5,6 +5,7 @@
 #include "vtkAxisAlignedSliceGeometry.h"
 
 #include "vtkAxisAlignedSliceGeometryPrivate.h" // the tolerances, Lattice, Setup
+#include "vtkMath.h"
 
 #include <algorithm>
 #include <cassert>
@@ -178,8 +179,8 @@ bool vtkAxisAlignedSliceGeometry::PlaceQuads(Setup& s)
 
   this->SlicingAxis = axis;
   this->QuadSpacing = planeDistance[axis] / s.S;
-  if (this->QuadsValid && nearState != 2 && s.Inputs == this->QuadInputs &&
-    std::equal(key, key + 5, this->QuadViewKey))
+  if (this->QuadsValid && nearState != 2 && !this->FitQuadsToSlabs &&
+    s.Inputs == this->QuadInputs && std::equal(key, key + 5, this->QuadViewKey))
   {
     return false; // the quads would come out the same: keep them
   }
@@ -217,6 +218,7 @@ void vtkAxisAlignedSliceGeometry::BuildQuads(Setup& s)
   // where e_u x e_v = e0 x e2 = -e1).
   s.BaseTurn = (s.Det > 0.0 ? 1.0 : -1.0) * (axis == 1 ? -1.0 : 1.0);
   s.MergeTolerance = kMergeTolerance * s.Size;
+  this->PrepareFit(s);
   s.Polygon.reserve(12);
   s.Scratch.reserve(12);
   // Below the eye (seen from +n): increasing t; then above it (seen from -n): decreasing t.
@@ -228,6 +230,98 @@ void vtkAxisAlignedSliceGeometry::BuildQuads(Setup& s)
   {
     this->EmitQuad(s, i, -1.0);
   }
+}
+
+//------------------------------------------------------------------------------
+// FitQuadsToSlabs: the camera in box coordinates, where the fit holds (see the header).
+void vtkAxisAlignedSliceGeometry::PrepareFit(Setup& s)
+{
+  s.Fit = false;
+  if (!this->FitQuadsToSlabs || s.NearState != 0 || !s.HalfSpaces.empty())
+  {
+    return;
+  }
+  const Frame& frame = s.Map;
+  double l[3][3], inverse[3][3];
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      l[i][j] = frame.L[i][j];
+    }
+  }
+  vtkMath::Invert3x3(l, inverse);
+  auto toBox = [&inverse](const Vec3& d)
+  {
+    Vec3 r;
+    for (int i = 0; i < 3; ++i)
+    {
+      r[i] = inverse[i][0] * d[0] + inverse[i][1] * d[1] + inverse[i][2] * d[2];
+    }
+    return r;
+  };
+  const int axis = s.Axis;
+  if (this->ParallelProjection)
+  {
+    s.DopBox = toBox(s.Dop);
+    s.Fit = std::fabs(s.DopBox[axis]) > 1e-9 * Norm(s.DopBox);
+  }
+  else
+  {
+    const Vec3 d = toBox(Sub(s.Eye, frame.CentreWorld));
+    s.EyeBox = { frame.CentreBox[0] + d[0], frame.CentreBox[1] + d[1], frame.CentreBox[2] + d[2] };
+    const double tolerance = 1e-6 * std::max(1.0, s.Hi[axis] - s.Lo[axis]);
+    s.Fit = s.EyeBox[axis] < s.Lo[axis] - tolerance || s.EyeBox[axis] > s.Hi[axis] + tolerance;
+  }
+}
+
+//------------------------------------------------------------------------------
+// The in-plane rectangle of the quad at box coordinate b on the slicing axis: the box's (the
+// cropped one's) grown by QuadMargin, or fitted to what its slab [a0, a1] of the box projects to.
+void vtkAxisAlignedSliceGeometry::QuadRectangle(
+  const Setup& s, double b, double a0, double a1, double us[2], double vs[2]) const
+{
+  const int axis = s.Axis, u = s.U, v = s.V;
+  const double* g = this->QuadMargin;
+  us[0] = s.Lo[u] - g[u];
+  us[1] = s.Hi[u] + g[u];
+  vs[0] = s.Lo[v] - g[v];
+  vs[1] = s.Hi[v] + g[v];
+  if (!s.Fit)
+  {
+    return;
+  }
+  double lowU = s.Lo[u], highU = s.Hi[u], lowV = s.Lo[v], highV = s.Hi[v];
+  for (int i = 0; i < 8; ++i)
+  {
+    Vec3 p;
+    p[u] = (i & 1) ? s.Hi[u] : s.Lo[u];
+    p[v] = (i & 2) ? s.Hi[v] : s.Lo[v];
+    p[axis] = (i & 4) ? a1 : a0;
+    // Where the pixel's ray through corner p meets the quad's plane.
+    Vec3 x;
+    if (this->ParallelProjection)
+    {
+      const double k = (b - p[axis]) / s.DopBox[axis];
+      x = { p[0] + k * s.DopBox[0], p[1] + k * s.DopBox[1], p[2] + k * s.DopBox[2] };
+    }
+    else
+    {
+      const Vec3& e = s.EyeBox;
+      const double k = (b - e[axis]) / (p[axis] - e[axis]);
+      x = { e[0] + k * (p[0] - e[0]), e[1] + k * (p[1] - e[1]), e[2] + k * (p[2] - e[2]) };
+    }
+    lowU = std::min(lowU, x[u]);
+    highU = std::max(highU, x[u]);
+    lowV = std::min(lowV, x[v]);
+    highV = std::max(highV, x[v]);
+  }
+  // A twentieth of a voxel more, for the rasteriser's rounding at the rectangle's edges.
+  const double slack = 0.05;
+  us[0] = std::max(us[0], lowU - slack);
+  us[1] = std::min(us[1], highU + slack);
+  vs[0] = std::max(vs[0], lowV - slack);
+  vs[1] = std::min(vs[1], highV + slack);
 }
 
 //------------------------------------------------------------------------------
@@ -247,9 +341,15 @@ void vtkAxisAlignedSliceGeometry::EmitQuad(Setup& s, long long index, double fac
   std::vector<Vertex>& polygon = s.Polygon;
   const double t = lat.Position(index);
   const double b = t + offset;
-  const double* g = this->QuadMargin;
-  const double us[4] = { lo[u] - g[u], hi[u] + g[u], hi[u] + g[u], lo[u] - g[u] };
-  const double vs[4] = { lo[v] - g[v], lo[v] - g[v], hi[v] + g[v], hi[v] + g[v] };
+  // The quad's slab: half-way to its neighbours, out to the box's faces past the first and the
+  // last quad of the lattice.
+  const double half = 0.5 / lat.SlicesPerVoxel;
+  const double a0 = index == s.First[axis] ? lo[axis] : std::max(lo[axis], b - half);
+  const double a1 = index == s.Last[axis] ? hi[axis] : std::min(hi[axis], b + half);
+  double ur[2], vr[2];
+  this->QuadRectangle(s, b, a0, a1, ur, vr);
+  const double us[4] = { ur[0], ur[1], ur[1], ur[0] };
+  const double vs[4] = { vr[0], vr[0], vr[1], vr[1] };
   polygon.resize(4);
   for (int i = 0; i < 4; ++i)
   {

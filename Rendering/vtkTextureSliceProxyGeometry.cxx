@@ -462,7 +462,7 @@ int ProxyGeometry::BuildSlices(vtkRenderer* ren, vtkVolumeBrickLayout* layout,
 
 int ProxyGeometry::BuildStacks(vtkRenderer* ren, vtkImageData* input, const int texDims[3],
   bool cellData, int interpolation, double slicesPerVoxel, double stillSlicesPerVoxel,
-  double blendBand, vtkPlaneCollection* clippingPlanes, SliceFrame& f,
+  double blendBand, vtkPlaneCollection* clippingPlanes, bool fitQuads, SliceFrame& f,
   vtkTextureSliceRenderStatistics* stats)
 {
   vtkCamera* camera = ren->GetActiveCamera();
@@ -517,6 +517,9 @@ int ProxyGeometry::BuildStacks(vtkRenderer* ren, vtkImageData* input, const int 
     geometry->SetClippingPlanes(f.NumberOfPlanes > 0 ? this->GrownPlanes.GetPointer() : nullptr);
     geometry->SetCropping(f.Cropped);
     geometry->SetCroppingBox(const_cast<double*>(cropBox));
+    // Each quad no larger than the pixels its slab reaches need (the same picture, fewer
+    // fragments).
+    geometry->SetFitQuadsToSlabs(fitQuads);
   }
   // At most as many quads per stack as the view-aligned mode allows slices.
   const double maximumQuads = this->ViewAligned->GetMaximumNumberOfSlices();

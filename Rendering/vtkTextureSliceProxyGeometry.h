@@ -42,10 +42,13 @@ public:
   /// the major axis's stack, and near a stack switch (`blendBand`) the second stack too (mixed
   /// in the resolve). Each quad reaches beyond the box by the margin a ray of this view needs to
   /// meet it within its slab, and the clipping planes are grown by a quad spacing: the shader
-  /// clamps every slab to the pixel's chord. Returns a SliceResults.
+  /// clamps every slab to the pixel's chord. `fitQuads`: each quad fitted to its slab
+  /// (vtkAxisAlignedSliceGeometry::SetFitQuadsToSlabs; not for stack bricks). Returns a
+  /// SliceResults.
   int BuildStacks(vtkRenderer* ren, vtkImageData* input, const int texDims[3], bool cellData,
     int interpolation, double slicesPerVoxel, double stillSlicesPerVoxel, double blendBand,
-    vtkPlaneCollection* clippingPlanes, SliceFrame& f, vtkTextureSliceRenderStatistics* stats);
+    vtkPlaneCollection* clippingPlanes, bool fitQuads, SliceFrame& f,
+    vtkTextureSliceRenderStatistics* stats);
 
   /// The axis-aligned mode above the stacks' limits or the budget: each pass's quads drawn brick
   /// by brick (bricks with a visible block, back to front), a brick taking the quads whose plane

@@ -562,7 +562,8 @@ int vtkTextureSliceVolumeMapper::BuildFrame(vtkOpenGLRenderWindow* win, vtkRende
     slices = axisAligned
       ? in.Proxy.BuildStacks(ren, plan.Input, plan.TexDims, plan.CellData,
           property->GetInterpolationType(), in.StillSlicesPerVoxel * in.Reduction,
-          in.StillSlicesPerVoxel, this->StackBlendBand, this->ClippingPlanes, frame, stats)
+          in.StillSlicesPerVoxel, this->StackBlendBand, this->ClippingPlanes, !stackBricks, frame,
+          stats)
       : in.Proxy.BuildSlices(ren, in.Volume.GetLayout(), this->ClippingPlanes, frame, stats);
   }
   // The pre-integrated table holds segments of the full-quality slice spacing (interactive

@@ -1275,6 +1275,73 @@ TEST(AxisAlignedSliceGeometry, QuadMargin)
 }
 
 //------------------------------------------------------------------------------
+// 13c. FitQuadsToSlabs: each rectangle is what its slab of the box (half-way to the neighbours,
+// out to the box's faces for the first and last quad) projects onto its plane along the view,
+// plus a twentieth of a voxel, never beyond QuadMargin; with clipping planes it is QuadMargin's.
+TEST(AxisAlignedSliceGeometry, FitQuadsToSlabs)
+{
+  Scene scene = Grid(11, 11, 11, 0.25); // quads at z = 1, 5, 9; slabs [0, 3], [3, 7], [7, 10]
+  auto camera = LookAlong(scene.Centre(), { 0.5, 0, 1 }, true);
+  auto g = Prepare(scene, camera);
+  g->SetQuadMargin(100, 100, 0);
+  g->FitQuadsToSlabsOn();
+  ASSERT_TRUE(g->Update());
+  ASSERT_EQ(g->GetSlicingAxis(), 2);
+  std::vector<QuadData> q = Quads(g);
+  ASSERT_EQ(q.size(), 3u);
+  // Along the view a point at z reaches the plane z = t at x + 0.5 (t - z).
+  auto expectRectangle = [](const QuadData& quad, double x0, double x1, double y0, double y1)
+  {
+    ASSERT_EQ(quad.X.size(), 4u);
+    for (const Vec3& x : quad.X)
+    {
+      EXPECT_TRUE(std::fabs(x[0] - x0) < 1e-12 || std::fabs(x[0] - x1) < 1e-12)
+        << "t " << quad.T << ": x " << x[0] << ", expected " << x0 << " or " << x1;
+      EXPECT_TRUE(std::fabs(x[1] - y0) < 1e-12 || std::fabs(x[1] - y1) < 1e-12)
+        << "t " << quad.T << ": y " << x[1];
+      EXPECT_EQ(x[2], quad.T);
+    }
+  };
+  for (const QuadData& quad : q)
+  {
+    if (quad.T == 1.0)
+    {
+      expectRectangle(quad, -1.05, 10.55, -0.05, 10.05); // z in [0, 3]: shifts 0.5, -1
+    }
+    else if (quad.T == 5.0)
+    {
+      expectRectangle(quad, -1.05, 11.05, -0.05, 10.05); // z in [3, 7]: shifts 1, -1
+    }
+    else
+    {
+      EXPECT_EQ(quad.T, 9.0);
+      expectRectangle(quad, -0.55, 11.05, -0.05, 10.05); // z in [7, 10]: shifts 1, -0.5
+    }
+  }
+  // Never beyond QuadMargin.
+  g->SetQuadMargin(0.3, 0.3, 0);
+  ASSERT_TRUE(g->Update());
+  for (const QuadData& quad : Quads(g))
+  {
+    expectRectangle(quad, -0.3, 10.3, -0.05, 10.05);
+  }
+  // A clipping plane that keeps everything: the quads are QuadMargin's (its grown half-space
+  // could take a first or last quad away, whose neighbour's slab then reaches the face).
+  g->SetQuadMargin(100, 100, 0);
+  vtkNew<vtkPlaneCollection> planes;
+  vtkNew<vtkPlane> plane;
+  plane->SetOrigin(-50, 0, 0);
+  plane->SetNormal(1, 0, 0);
+  planes->AddItem(plane);
+  g->SetClippingPlanes(planes);
+  ASSERT_TRUE(g->Update());
+  for (const QuadData& quad : Quads(g))
+  {
+    expectRectangle(quad, -50, 110, -100, 110);
+  }
+}
+
+//------------------------------------------------------------------------------
 // 14. Clipping planes cut the quads with Sutherland-Hodgman: a plane x >= 5 halves each
 // rectangle; an oblique one leaves triangles and pentagons on its kept side.
 TEST(AxisAlignedSliceGeometry, ClippingPlanes)
