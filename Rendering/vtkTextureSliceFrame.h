@@ -79,6 +79,7 @@ struct SliceFrame
   int NumberOfPasses = 0;
   bool FrontToBack = false; // view-aligned composite: front to back, with early termination
   int SlabsPerPolygon = 1;  // view-aligned: slices one polygon may stand for (thick slabs)
+  bool FitSlices = true;    // view-aligned: each slice fitted to its slab (not isosurfaces)
   double SecondWeight = 0.0;
 };
 

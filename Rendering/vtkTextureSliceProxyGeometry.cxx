@@ -113,9 +113,57 @@ bool OutsideFrustum(const SliceFrame& f, const double lo[3], const double hi[3],
 // slices on consecutive lattice planes as one polygon on the back-most one's plane (offsets
 // from the volume centre, `centreOffset` = centre . normal), each vertex with its group's
 // lowest slice offset and count.
+// Where each slice's triangles begin in the geometry's expanded vertices (one past the last
+// slice: their end).
+std::vector<size_t> SliceStarts(vtkViewAlignedSliceGeometry* geometry)
+{
+  std::vector<size_t> start(static_cast<size_t>(geometry->GetNumberOfSlices()) + 1, 0);
+  for (int slice = 0; slice < geometry->GetNumberOfSlices(); ++slice)
+  {
+    start[slice + 1] = start[slice] + 3 * (geometry->GetSliceNumberOfVertices(slice) - 2);
+  }
+  return start;
+}
+
+// Each slice's triangles replaced by its polygon fitted to its slab of the box `corners` (model
+// coordinates), the near plane's rule included: the slice that has no slice beyond it before
+// the near plane stands for the chord up to it (the shader's clampSlab). `start` follows.
+void FitSlicesToSlabs(vtkViewAlignedSliceGeometry* geometry, const ThickSlabTerms& thick,
+  const double corners[8][3], double centreOffset, double spacing, double nearOffset,
+  std::vector<float>& positions, std::vector<float>& boxCoords, std::vector<size_t>& start)
+{
+  std::vector<float> fittedPositions, fittedBox;
+  std::vector<size_t> fittedStart(start.size(), 0);
+  const double nearLimit = nearOffset - 1e-4 * spacing;
+  for (int slice = 0; slice < geometry->GetNumberOfSlices(); ++slice)
+  {
+    const double d = geometry->GetSlicePlaneOffset(slice) - centreOffset;
+    if (d > nearLimit)
+    {
+      // Cut by the near plane: kept as it was (the shader drops its fragments).
+      fittedPositions.insert(fittedPositions.end(), positions.begin() + 3 * start[slice],
+        positions.begin() + 3 * start[slice + 1]);
+      fittedBox.insert(fittedBox.end(), boxCoords.begin() + 3 * start[slice],
+        boxCoords.begin() + 3 * start[slice + 1]);
+    }
+    else
+    {
+      const double lower = d - 0.5 * spacing;
+      const double upper =
+        d + spacing > nearLimit ? std::numeric_limits<double>::infinity() : d + 0.5 * spacing;
+      AppendSlabHull(thick, corners, lower, upper, d, fittedPositions, fittedBox);
+    }
+    fittedStart[slice + 1] = fittedPositions.size() / 3;
+  }
+  positions.swap(fittedPositions);
+  boxCoords.swap(fittedBox);
+  start.swap(fittedStart);
+}
+
 void AppendSlices(vtkViewAlignedSliceGeometry* geometry, const std::vector<float>& positions,
-  const std::vector<float>& boxCoords, const float low[3], const float high[3], int brick,
-  bool frontToBack, const ThickSlabTerms& thick, double centreOffset, SliceFrame::Pass& pass)
+  const std::vector<float>& boxCoords, const std::vector<size_t>& start, const float low[3],
+  const float high[3], int brick, bool frontToBack, const ThickSlabTerms& thick,
+  double centreOffset, SliceFrame::Pass& pass)
 {
   // The slices' vertex ranges (a slice of n vertices is n - 2 triangles), in drawing order:
   // back to front, or front to back in draws of at most TerminationInterval slices (the
@@ -123,11 +171,9 @@ void AppendSlices(vtkViewAlignedSliceGeometry* geometry, const std::vector<float
   // consecutive planes each (one each for thin slices), so that with a divisor of the interval
   // the termination tests fall between the same slices as with thin ones.
   std::vector<int> order(static_cast<size_t>(geometry->GetNumberOfSlices()));
-  std::vector<size_t> start(order.size() + 1, 0);
   for (int slice = 0; slice < geometry->GetNumberOfSlices(); ++slice)
   {
     order[slice] = slice;
-    start[slice + 1] = start[slice] + 3 * (geometry->GetSliceNumberOfVertices(slice) - 2);
   }
   if (frontToBack)
   {
@@ -140,12 +186,18 @@ void AppendSlices(vtkViewAlignedSliceGeometry* geometry, const std::vector<float
     double Lowest = 0.0; // the back-most slice's offset from the centre
   };
   std::vector<Group> groups;
+  int previous = -1; // the last slice with a polygon (a slice fitted to a slab that misses the
+                     // box has none, and no group)
   for (size_t i = 0; i < order.size(); ++i)
   {
     const int slice = order[i];
-    const bool consecutive = i > 0 &&
-      std::llabs(
-        geometry->GetSlicePlaneIndex(slice) - geometry->GetSlicePlaneIndex(order[i - 1])) == 1;
+    if (start[slice + 1] == start[slice])
+    {
+      continue;
+    }
+    const bool consecutive = previous >= 0 &&
+      std::llabs(geometry->GetSlicePlaneIndex(slice) - geometry->GetSlicePlaneIndex(previous)) == 1;
+    previous = slice;
     const double offset = geometry->GetSlicePlaneOffset(slice) - centreOffset;
     if (groups.empty() || groups.back().Count >= thick.Slabs || !consecutive)
     {
@@ -385,6 +437,29 @@ int ProxyGeometry::BuildSlices(vtkRenderer* ren, vtkVolumeBrickLayout* layout,
     thick.ModelToBox[r][3] = shift / width;
   }
   const double centreOffset = vtkMath::Dot(f.Centre, thick.Normal);
+  // Each slice fitted to its slab (not grown by a spacing on every side), where no clipping
+  // plane cuts the slices and the near plane is clear of the kept box (the slices' own rule at
+  // the near plane is kept: FitSlicesToSlabs); not for isosurfaces (SliceFrame::FitSlices).
+  double nearPoint[3], eyePosition[3], dop[3];
+  camera->GetPosition(eyePosition);
+  camera->GetDirectionOfProjection(dop);
+  for (int c = 0; c < 3; ++c)
+  {
+    nearPoint[c] = eyePosition[c] + camera->GetClippingRange()[0] * dop[c] - f.Centre[c];
+  }
+  const double nearOffset = vtkMath::Dot(nearPoint, thick.Normal);
+  bool fitSlices = f.FitSlices && f.NumberOfPlanes == 0;
+  for (int c = 0; c < 8 && fitSlices; ++c)
+  {
+    const double p[4] = { crop[(c & 1) ? 1 : 0] + ((c & 1) ? 0.1 : -0.1),
+      crop[(c & 2) ? 3 : 2] + ((c & 2) ? 0.1 : -0.1),
+      crop[(c & 4) ? 5 : 4] + ((c & 4) ? 0.1 : -0.1), 1.0 };
+    double w[4];
+    f.IndexToWorld->MultiplyPoint(p, w);
+    const double offset = (w[0] - f.Centre[0]) * thick.Normal[0] +
+      (w[1] - f.Centre[1]) * thick.Normal[1] + (w[2] - f.Centre[2]) * thick.Normal[2];
+    fitSlices = offset < nearOffset - 1e-4 * spacingWC;
+  }
   std::vector<float> positions, boxCoords;
   int regionsDrawn = 0, bricksDrawn = 0;
   std::vector<char> brickDrawn(static_cast<size_t>(layout->GetNumberOfBricks()), 0);
@@ -437,8 +512,32 @@ int ProxyGeometry::BuildSlices(vtkRenderer* ren, vtkVolumeBrickLayout* layout,
           static_cast<float>((b - slicingBox[2 * a]) / (slicingBox[2 * a + 1] - slicingBox[2 * a]));
       }
     }
-    AppendSlices(geometry, positions, boxCoords, low, high, region.Brick, f.FrontToBack, thick,
-      centreOffset, pass);
+    std::vector<size_t> start = SliceStarts(geometry);
+    if (fitSlices)
+    {
+      // The region's part of the kept box, a twentieth of a voxel larger (the rasteriser's
+      // rounding at the polygons' edges), in model coordinates.
+      double corners[8][3];
+      for (int c = 0; c < 8; ++c)
+      {
+        double p[4] = { 0, 0, 0, 1 };
+        for (int a = 0; a < 3; ++a)
+        {
+          p[a] = (c >> a) & 1 ? std::min(hi[a], crop[2 * a + 1]) + 0.05
+                              : std::max(lo[a], crop[2 * a]) - 0.05;
+        }
+        double w[4];
+        f.IndexToWorld->MultiplyPoint(p, w);
+        for (int a = 0; a < 3; ++a)
+        {
+          corners[c][a] = w[a] - f.Centre[a];
+        }
+      }
+      FitSlicesToSlabs(
+        geometry, thick, corners, centreOffset, spacingWC, nearOffset, positions, boxCoords, start);
+    }
+    AppendSlices(geometry, positions, boxCoords, start, low, high, region.Brick, f.FrontToBack,
+      thick, centreOffset, pass);
     pass.Slices += geometry->GetNumberOfSlices();
     ++regionsDrawn;
     bricksDrawn += brickDrawn[region.Brick] ? 0 : 1;

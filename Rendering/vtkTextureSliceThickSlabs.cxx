@@ -35,31 +35,34 @@ void PlaneBasis(const double n[3], double u[3], double v[3])
 }
 }
 
-size_t AppendThickPolygon(const ThickSlabTerms& t, const std::vector<float>& source, size_t first,
-  size_t last, double plane, std::vector<float>& positions, std::vector<float>& boxCoords)
+namespace
 {
-  assert(first <= last && 3 * last <= source.size());
+// The hull of `points` (model coordinates) projected along the pixels' rays onto the plane at
+// offset `plane` (x . Normal), fanned into triangles appended to `positions` and `boxCoords`;
+// the vertices appended (0: a degenerate hull, nothing appended).
+size_t AppendProjectedHull(const ThickSlabTerms& t, const std::vector<Point>& source, double plane,
+  std::vector<float>& positions, std::vector<float>& boxCoords)
+{
   const double* n = t.Normal;
   double u[3], v[3];
   PlaneBasis(n, u, v);
-  // Each vertex moved along its pixel's ray onto the plane.
+  // Each point moved along its pixel's ray onto the plane.
   struct Projected
   {
     double X, Y;
     Point P;
   };
   std::vector<Projected> points;
-  points.reserve(last - first);
+  points.reserve(source.size());
   const double eyeOffset = vtkMath::Dot(t.Eye, n);
   const double dopRate = vtkMath::Dot(t.Direction, n);
-  for (size_t i = first; i < last; ++i)
+  for (const Point& q : source)
   {
-    const double q[3] = { source[3 * i], source[3 * i + 1], source[3 * i + 2] };
     Point p;
     if (t.Parallel)
     {
       // q + s * direction on the plane.
-      const double s = (plane - vtkMath::Dot(q, n)) / dopRate;
+      const double s = (plane - vtkMath::Dot(q.data(), n)) / dopRate;
       for (int c = 0; c < 3; ++c)
       {
         p[c] = q[c] + s * t.Direction[c];
@@ -67,15 +70,19 @@ size_t AppendThickPolygon(const ThickSlabTerms& t, const std::vector<float>& sou
     }
     else
     {
-      // eye + s * (q - eye) on the plane (the slices lie on one side of the eye: s > 0).
-      const double s = (plane - eyeOffset) / (vtkMath::Dot(q, n) - eyeOffset);
-      assert(s > 0.0 && "thick slices lie on one side of the eye");
+      // eye + s * (q - eye) on the plane (the points lie on the plane's side of the eye: s > 0).
+      const double s = (plane - eyeOffset) / (vtkMath::Dot(q.data(), n) - eyeOffset);
+      assert(s > 0.0 && "the points lie on one side of the eye");
       for (int c = 0; c < 3; ++c)
       {
         p[c] = t.Eye[c] + s * (q[c] - t.Eye[c]);
       }
     }
     points.push_back({ vtkMath::Dot(p.data(), u), vtkMath::Dot(p.data(), v), p });
+  }
+  if (points.size() < 3)
+  {
+    return 0;
   }
   // Andrew's monotone chain: the hull counter-clockwise in (u, v), collinear points dropped.
   std::sort(points.begin(), points.end(),
@@ -124,6 +131,59 @@ size_t AppendThickPolygon(const ThickSlabTerms& t, const std::vector<float>& sou
     append(hull[i + 1]->P);
   }
   return 3 * (corners - 2);
+}
+}
+
+size_t AppendThickPolygon(const ThickSlabTerms& t, const std::vector<float>& source, size_t first,
+  size_t last, double plane, std::vector<float>& positions, std::vector<float>& boxCoords)
+{
+  assert(first <= last && 3 * last <= source.size());
+  std::vector<Point> points;
+  points.reserve(last - first);
+  for (size_t i = first; i < last; ++i)
+  {
+    points.push_back({ source[3 * i], source[3 * i + 1], source[3 * i + 2] });
+  }
+  return AppendProjectedHull(t, points, plane, positions, boxCoords);
+}
+
+size_t AppendSlabHull(const ThickSlabTerms& t, const double corners[8][3], double lower,
+  double upper, double plane, std::vector<float>& positions, std::vector<float>& boxCoords)
+{
+  const double* n = t.Normal;
+  double offset[8];
+  std::vector<Point> points;
+  for (int i = 0; i < 8; ++i)
+  {
+    offset[i] = vtkMath::Dot(corners[i], n);
+    if (offset[i] >= lower && offset[i] <= upper)
+    {
+      points.push_back({ corners[i][0], corners[i][1], corners[i][2] });
+    }
+  }
+  // Where the box's 12 edges cross the slab's two planes.
+  for (int a = 0; a < 8; ++a)
+  {
+    for (int bit : { 1, 2, 4 })
+    {
+      const int b = a | bit;
+      if (b == a)
+      {
+        continue;
+      }
+      for (double level : { lower, upper })
+      {
+        if (std::isfinite(level) && (offset[a] - level) * (offset[b] - level) < 0.0)
+        {
+          const double s = (level - offset[a]) / (offset[b] - offset[a]);
+          points.push_back({ corners[a][0] + s * (corners[b][0] - corners[a][0]),
+            corners[a][1] + s * (corners[b][1] - corners[a][1]),
+            corners[a][2] + s * (corners[b][2] - corners[a][2]) });
+        }
+      }
+    }
+  }
+  return AppendProjectedHull(t, points, plane, positions, boxCoords);
 }
 
 void FitModelToBox(

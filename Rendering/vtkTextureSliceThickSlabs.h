@@ -39,6 +39,15 @@ ThickSlabTerms CameraThickSlabTerms(
 size_t AppendThickPolygon(const ThickSlabTerms& t, const std::vector<float>& source, size_t first,
   size_t last, double plane, std::vector<float>& positions, std::vector<float>& boxCoords);
 
+// A view-aligned slice fitted to its slab (the slices' margin grows with their spacing; this
+// does not): the hull of what the box of `corners` (model coordinates; corner i has the high
+// end of axis a where bit a of i is set) holds between the offsets `lower` and `upper` along
+// t.Normal (upper may be infinite), projected along the pixels' rays onto the plane at `plane`,
+// fanned into triangles appended to `positions` and `boxCoords`: every pixel whose ray crosses
+// that part of the box, and no other. Returns the vertices appended (0: the slab misses the box).
+size_t AppendSlabHull(const ThickSlabTerms& t, const double corners[8][3], double lower,
+  double upper, double plane, std::vector<float>& positions, std::vector<float>& boxCoords);
+
 // An axis-aligned stack's quad: its expanded vertices [First, Last) in the pass, its lattice
 // position, its offset along the stack normal from the centre, its plane coordinate.
 struct StackQuad

@@ -553,6 +553,10 @@ int vtkTextureSliceVolumeMapper::BuildFrame(vtkOpenGLRenderWindow* win, vtkRende
       plan.ShaderBlend == SB_AVERAGE);
   frame.SlabsPerPolygon =
     stackBricks ? 1 : (this->SlabsPerPolygon > 0 ? this->SlabsPerPolygon : (thickPays ? 8 : 1));
+  // Isosurfaces keep the slices cut from the grown box: with slices fitted to their slabs a
+  // crossing on a slab's boundary was missed in a few pixels (TestThickSlabs' isosurface, the
+  // region of interest's), a tie not yet found.
+  frame.FitSlices = plan.ShaderBlend != SB_ISOSURFACE;
   if (!this->ChooseSliceCount(ren, vol, property, plan))
   {
     return SLICES_FAILED;

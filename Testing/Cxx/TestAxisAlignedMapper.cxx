@@ -437,52 +437,61 @@ TEST(AxisAlignedMapper, LeavesGLStateAsFound)
 }
 
 //==============================================================================
-// 7. A coarse stack shades only the pixels its slabs reach: each quad is fitted to what its slab
-// of the box projects to (vtkAxisAlignedSliceGeometry::SetFitQuadsToSlabs), not grown by a
-// margin that scales with the quad spacing. One quad for the whole box shades little more than
-// the box's footprint (it covered the whole window before), and the picture of a homogeneous
+// 7. Coarse slices shade only the pixels their slabs reach: each axis-aligned quad is fitted to
+// what its slab of the box projects to (vtkAxisAlignedSliceGeometry::SetFitQuadsToSlabs), and
+// so is each view-aligned slice (not cut from the box grown by a spacing): no margin that
+// scales with the spacing. One slice for the whole box shades little more than the box's
+// footprint (both modes covered the whole window before), and the picture of a homogeneous
 // box, one exact slab per pixel, still matches the reference at every pixel.
-TEST(AxisAlignedMapper, CoarseQuadsShadeOnlyTheirSlabsPixels)
+TEST(AxisAlignedMapper, CoarseSlicesShadeOnlyTheirSlabsPixels)
 {
   Scene scene(96, 96);
   ASSERT_TRUE(scene.Window);
-  AxisAligned(scene);
   scene.SetInput(Field(33, [](double, double, double) { return 0.5; }));
   scene.Color->AddRGBPoint(0.0, 0.9, 0.6, 0.2);
   scene.Color->AddRGBPoint(1.0, 0.9, 0.6, 0.2);
   scene.Opacity->AddPoint(0.0, 0.03);
   scene.Opacity->AddPoint(1.0, 0.03);
   scene.Mapper->ProfileFramePartsOn();
+  scene.Mapper->SetSlabsPerPolygon(1);
   const double focal[3] = { 16, 16, 16 }, dir[3] = { -0.45, -0.3, -1.0 };
-  for (bool parallel : { false, true })
+  for (int mode :
+    { vtkTextureSliceVolumeMapper::AXIS_ALIGNED, vtkTextureSliceVolumeMapper::VIEW_ALIGNED })
   {
-    Aim(scene.Camera(), focal, dir, 110.0, parallel, parallel ? 30.0 : 30.0);
-    scene.Mapper->SetSlicesPerVoxel(0.02); // one quad
-    vtkImageData* image = scene.Render();
-    vtkTextureSliceRenderStatistics* s = scene.Stats();
-    ASSERT_TRUE(s->GetRendered());
-    ASSERT_EQ(s->GetSlicesDrawn(), 1);
-    vtkIdType covered = 0;
-    vtkDataArray* rgba = image->GetPointData()->GetScalars();
-    for (vtkIdType i = 0; i < rgba->GetNumberOfTuples(); ++i)
+    scene.Mapper->SetSlicingMode(mode);
+    for (bool parallel : { false, true })
     {
-      covered += rgba->GetComponent(i, 3) > 0.0 ? 1 : 0;
+      const std::string name =
+        std::string(mode == vtkTextureSliceVolumeMapper::AXIS_ALIGNED ? "slice2d " : "slice3d ") +
+        (parallel ? "parallel" : "perspective");
+      Aim(scene.Camera(), focal, dir, 110.0, parallel, 30.0);
+      scene.Mapper->SetSlicesPerVoxel(0.02); // one quad, or a few slices
+      vtkImageData* image = scene.Render();
+      vtkTextureSliceRenderStatistics* s = scene.Stats();
+      ASSERT_TRUE(s->GetRendered()) << name;
+      ASSERT_LE(s->GetSlicesDrawn(), 4) << name;
+      vtkIdType covered = 0;
+      vtkDataArray* rgba = image->GetPointData()->GetScalars();
+      for (vtkIdType i = 0; i < rgba->GetNumberOfTuples(); ++i)
+      {
+        covered += rgba->GetComponent(i, 3) > 0.0 ? 1 : 0;
+      }
+      auto ref = scene.Reference();
+      vtkNew<vtkLaminaImageCompare> cmp;
+      ASSERT_TRUE(cmp->Compare(image, ref));
+      std::cout << name << ": " << s->GetSlicesDrawn() << " slices, " << s->GetPolygonsDrawn()
+                << " polygons, " << s->GetFragmentsShaded() << " fragments for " << covered
+                << " covered pixels of " << 96 * 96 << "; against the reference RMSE "
+                << cmp->GetRMSE() << ", max " << cmp->GetMaxAbsError() << "\n";
+      EXPECT_GT(covered, 96 * 96 / 8) << name;
+      EXPECT_LT(covered, 96 * 96 * 3 / 4) << name;
+      if (s->GetFragmentsShaded() >= 0)
+      {
+        // Each slice's fitted polygon: a little more than the footprint.
+        EXPECT_GE(s->GetFragmentsShaded(), covered) << name;
+        EXPECT_LE(s->GetFragmentsShaded(), covered * 3 / 2 * s->GetPolygonsDrawn()) << name;
+      }
+      EXPECT_LE(cmp->GetMaxAbsError(), 2e-5) << name;
     }
-    auto ref = scene.Reference();
-    vtkNew<vtkLaminaImageCompare> cmp;
-    ASSERT_TRUE(cmp->Compare(image, ref));
-    std::cout << (parallel ? "parallel" : "perspective") << ": " << s->GetFragmentsShaded()
-              << " fragments for " << covered << " covered pixels of " << 96 * 96
-              << "; against the reference RMSE " << cmp->GetRMSE() << ", max "
-              << cmp->GetMaxAbsError() << "\n";
-    EXPECT_GT(covered, 96 * 96 / 8);
-    EXPECT_LT(covered, 96 * 96 * 3 / 4);
-    if (s->GetFragmentsShaded() >= 0)
-    {
-      // The footprint's rectangle in the quad's plane: a little more than the footprint.
-      EXPECT_GE(s->GetFragmentsShaded(), covered);
-      EXPECT_LE(s->GetFragmentsShaded(), covered * 3 / 2);
-    }
-    EXPECT_LE(cmp->GetMaxAbsError(), 2e-5);
   }
 }

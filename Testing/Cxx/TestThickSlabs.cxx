@@ -254,7 +254,15 @@ TEST_P(ThickSlabs, SamePictureAsThinSlices)
   }
   ASSERT_GT(covered, rgba->GetNumberOfTuples() / 10) << tc.Name << ": an empty picture";
   ASSERT_GT(slices, 16);
-  EXPECT_EQ(scene.Stats()->GetPolygonsDrawn(), slices) << tc.Name << ": thin slices";
+  // Thin: a polygon per slice, but for a slice whose slab misses the box (fitted to its slab,
+  // it has none; the slicing box is the box grown by a spacing along each axis, so at most two
+  // beyond each end along the normal, per region).
+  const int thinPolygons = scene.Stats()->GetPolygonsDrawn();
+  EXPECT_LE(thinPolygons, slices) << tc.Name << ": thin slices";
+  if (tc.OneRegion)
+  {
+    EXPECT_GE(thinPolygons, slices - 4) << tc.Name << ": thin slices";
+  }
   WritePNG(thin, tc.Name + "-thin");
   for (int k : { 2, 4, 8, 16 })
   {
@@ -268,15 +276,16 @@ TEST_P(ThickSlabs, SamePictureAsThinSlices)
               << scene.Stats()->GetVerticesDrawn() << " (thin " << thinVertices << ")\n";
     EXPECT_LE(cmp->GetRMSE(), 1e-6) << tc.Name << " k=" << k;
     EXPECT_LE(cmp->GetMaxAbsError(), 3e-5) << tc.Name << " k=" << k;
-    // The same slices, in fewer polygons: one per k consecutive slices of a region (exactly
-    // ceil(slices / k) for one region), more where regions and bricks cut the groups short.
+    // The same slices, in fewer polygons: one per k consecutive slices with a polygon of a
+    // region (exactly ceil(thin polygons / k) for one region), more where regions and bricks
+    // cut the groups short.
     const int polygons = scene.Stats()->GetPolygonsDrawn();
     EXPECT_EQ(scene.Stats()->GetSlicesDrawn(), slices) << tc.Name << " k=" << k;
-    EXPECT_GE(polygons, (slices + k - 1) / k) << tc.Name << " k=" << k;
-    EXPECT_LT(polygons, slices) << tc.Name << " k=" << k;
+    EXPECT_GE(polygons, (thinPolygons + k - 1) / k) << tc.Name << " k=" << k;
+    EXPECT_LT(polygons, thinPolygons) << tc.Name << " k=" << k;
     if (tc.OneRegion)
     {
-      EXPECT_EQ(polygons, (slices + k - 1) / k) << tc.Name << " k=" << k;
+      EXPECT_EQ(polygons, (thinPolygons + k - 1) / k) << tc.Name << " k=" << k;
     }
     if (k == 4)
     {
