@@ -611,6 +611,25 @@ TEST(Bricking, BricksUnderClippingCroppingAndANearCamera)
   }
 }
 
+namespace
+{
+// A 64^3 field opaque in its front half (z high, towards the camera) and translucent behind,
+// seen face-on from +z in parallel: every ray crosses the opaque half first.
+void OpaqueFront(Scene& scene)
+{
+  const int n = 64;
+  scene.SetInput(lamina_test::MakeField(n, "front",
+    [](int i, int j, int k)
+    { return k > n / 2 ? 1.0f : static_cast<float>(0.3 + 0.2 * std::sin(0.3 * i + 0.2 * j)); }));
+  scene.Color->AddRGBPoint(0.0, 0.9, 0.5, 0.2);
+  scene.Color->AddRGBPoint(1.0, 0.2, 0.5, 0.9);
+  scene.Opacity->AddPoint(0.0, 0.05);
+  scene.Opacity->AddPoint(1.0, 0.9);
+  const double focal[3] = { 31.5, 31.5, 31.5 }, direction[3] = { 0.05, 0.04, -1.0 };
+  Aim(scene.Camera(), focal, direction, 200.0, true, 30.0);
+}
+}
+
 // Occlusion queries per brick: behind an opaque front the bricks whose every pixel has
 // terminated are neither uploaded nor drawn, and the image is within the threshold of the image
 // drawn without early termination.
@@ -618,19 +637,7 @@ TEST(Bricking, OccludedBricksAreSkipped)
 {
   Scene scene(64, 64);
   ASSERT_TRUE(scene.Window);
-  // A field that is opaque in its front half (z high, towards the camera) and translucent behind.
-  const int n = 64;
-  auto image = lamina_test::MakeField(n, "front",
-    [](int i, int j, int k)
-    { return k > n / 2 ? 1.0f : static_cast<float>(0.3 + 0.2 * std::sin(0.3 * i + 0.2 * j)); });
-  scene.SetInput(image);
-  scene.Color->AddRGBPoint(0.0, 0.9, 0.5, 0.2);
-  scene.Color->AddRGBPoint(1.0, 0.2, 0.5, 0.9);
-  scene.Opacity->AddPoint(0.0, 0.05);
-  scene.Opacity->AddPoint(1.0, 0.9);
-  // Face-on from +z, parallel: every ray crosses the opaque half first.
-  const double focal[3] = { 31.5, 31.5, 31.5 }, direction[3] = { 0.05, 0.04, -1.0 };
-  Aim(scene.Camera(), focal, direction, 200.0, true, 30.0);
+  OpaqueFront(scene);
   scene.Mapper->SetMaxMemoryInBytes(300 << 10); // 1 MB of texels: bricks
   scene.Mapper->EarlyTerminationOff();
   auto all = scene.RenderCopy();
@@ -663,16 +670,7 @@ TEST(Bricking, OneDrawRunsNoTerminationTests)
 {
   Scene scene(64, 64);
   ASSERT_TRUE(scene.Window);
-  const int n = 64;
-  scene.SetInput(lamina_test::MakeField(n, "front",
-    [](int i, int j, int k)
-    { return k > n / 2 ? 1.0f : static_cast<float>(0.3 + 0.2 * std::sin(0.3 * i + 0.2 * j)); }));
-  scene.Color->AddRGBPoint(0.0, 0.9, 0.5, 0.2);
-  scene.Color->AddRGBPoint(1.0, 0.2, 0.5, 0.9);
-  scene.Opacity->AddPoint(0.0, 0.05);
-  scene.Opacity->AddPoint(1.0, 0.9);
-  const double focal[3] = { 31.5, 31.5, 31.5 }, direction[3] = { 0.05, 0.04, -1.0 };
-  Aim(scene.Camera(), focal, direction, 200.0, true, 30.0);
+  OpaqueFront(scene);
   // Few slices: one draw of at most TerminationPass::Interval (16) of them.
   scene.Mapper->SetSlicesPerVoxel(0.2);
   vtkTextureSliceRenderStatistics* s = scene.Stats();
