@@ -108,58 +108,95 @@ bool OutsideFrustum(const SliceFrame& f, const double lo[3], const double hi[3],
   return false;
 }
 
-// One region's slices (`positions`, `boxCoords` as the geometry expanded them) appended to the
+// Box coordinates of a region's slices (over `regionBox`) re-expressed over `slicingBox`.
+void RegionToSlicingBox(
+  const double regionBox[6], const double slicingBox[6], std::vector<float>& boxCoords)
+{
+  for (size_t v = 0; v < boxCoords.size() / 3; ++v)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      const double b =
+        regionBox[2 * a] + boxCoords[3 * v + a] * (regionBox[2 * a + 1] - regionBox[2 * a]);
+      boxCoords[3 * v + a] =
+        static_cast<float>((b - slicingBox[2 * a]) / (slicingBox[2 * a + 1] - slicingBox[2 * a]));
+    }
+  }
+}
+
+// The view-aligned slices' thick-slab terms: the camera's rays, up to f.SlabsPerPolygon slices a
+// polygon, and the map from model positions to the slicing box's coordinates.
+ThickSlabTerms SlicingThickTerms(vtkCamera* camera, const SliceFrame& f, const double normal[3])
+{
+  ThickSlabTerms thick =
+    CameraThickSlabTerms(camera, f.Centre, normal, std::max(1, f.SlabsPerPolygon));
+  vtkNew<vtkMatrix4x4> worldToIndex;
+  vtkMatrix4x4::Invert(f.IndexToWorld, worldToIndex);
+  const double* slicingBox = f.SlicingBox;
+  for (int r = 0; r < 3; ++r)
+  {
+    const double width = slicingBox[2 * r + 1] - slicingBox[2 * r];
+    double shift = worldToIndex->GetElement(r, 3) - slicingBox[2 * r];
+    for (int c = 0; c < 3; ++c)
+    {
+      thick.ModelToBox[r][c] = worldToIndex->GetElement(r, c) / width;
+      shift += worldToIndex->GetElement(r, c) * f.Centre[c];
+    }
+    thick.ModelToBox[r][3] = shift / width;
+  }
+  return thick;
+}
+
+// The corners of the box lo..hi (index coordinates) grown by `margin`, in model coordinates
+// (world relative to the frame's centre); corner c has the high end of axis a where bit a is set.
+void ModelCorners(
+  const SliceFrame& f, const double lo[3], const double hi[3], double margin, double corners[8][3])
+{
+  for (int c = 0; c < 8; ++c)
+  {
+    double p[4] = { 0, 0, 0, 1 }, w[4];
+    for (int a = 0; a < 3; ++a)
+    {
+      p[a] = (c >> a) & 1 ? hi[a] + margin : lo[a] - margin;
+    }
+    f.IndexToWorld->MultiplyPoint(p, w);
+    for (int a = 0; a < 3; ++a)
+    {
+      corners[c][a] = w[a] - f.Centre[a];
+    }
+  }
+}
+
+// Whether the frame's view-aligned slices are fitted to their slabs (FitSlicesToSlabs): not for
+// isosurfaces (SliceFrame::FitSlices), not with clipping planes, and only where the near plane
+// (at `nearOffset` along thick.Normal) is clear of the kept box (the slices' own rule at the
+// near plane is kept there).
+bool SlicesFitTheirSlabs(const SliceFrame& f, const ThickSlabTerms& thick, double nearOffset)
+{
+  if (!f.FitSlices || f.NumberOfPlanes > 0)
+  {
+    return false;
+  }
+  const double* crop = f.Crop;
+  const double lo[3] = { crop[0], crop[2], crop[4] }, hi[3] = { crop[1], crop[3], crop[5] };
+  double kept[8][3];
+  ModelCorners(f, lo, hi, 0.1, kept);
+  for (const double* corner : kept)
+  {
+    if (!(vtkMath::Dot(corner, thick.Normal) < nearOffset - 1e-4 * f.Spacing))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+// One region's slices (`positions`, `boxCoords` as the geometry expanded them, or fitted;
+// `start`: each slice's first vertex, a slice without vertices left out) appended to the
 // pass with the region's box for the membership test; with thick slabs, up to thick.Slabs
 // slices on consecutive lattice planes as one polygon on the back-most one's plane (offsets
 // from the volume centre, `centreOffset` = centre . normal), each vertex with its group's
 // lowest slice offset and count.
-// Where each slice's triangles begin in the geometry's expanded vertices (one past the last
-// slice: their end).
-std::vector<size_t> SliceStarts(vtkViewAlignedSliceGeometry* geometry)
-{
-  std::vector<size_t> start(static_cast<size_t>(geometry->GetNumberOfSlices()) + 1, 0);
-  for (int slice = 0; slice < geometry->GetNumberOfSlices(); ++slice)
-  {
-    start[slice + 1] = start[slice] + 3 * (geometry->GetSliceNumberOfVertices(slice) - 2);
-  }
-  return start;
-}
-
-// Each slice's triangles replaced by its polygon fitted to its slab of the box `corners` (model
-// coordinates), the near plane's rule included: the slice that has no slice beyond it before
-// the near plane stands for the chord up to it (the shader's clampSlab). `start` follows.
-void FitSlicesToSlabs(vtkViewAlignedSliceGeometry* geometry, const ThickSlabTerms& thick,
-  const double corners[8][3], double centreOffset, double spacing, double nearOffset,
-  std::vector<float>& positions, std::vector<float>& boxCoords, std::vector<size_t>& start)
-{
-  std::vector<float> fittedPositions, fittedBox;
-  std::vector<size_t> fittedStart(start.size(), 0);
-  const double nearLimit = nearOffset - 1e-4 * spacing;
-  for (int slice = 0; slice < geometry->GetNumberOfSlices(); ++slice)
-  {
-    const double d = geometry->GetSlicePlaneOffset(slice) - centreOffset;
-    if (d > nearLimit)
-    {
-      // Cut by the near plane: kept as it was (the shader drops its fragments).
-      fittedPositions.insert(fittedPositions.end(), positions.begin() + 3 * start[slice],
-        positions.begin() + 3 * start[slice + 1]);
-      fittedBox.insert(fittedBox.end(), boxCoords.begin() + 3 * start[slice],
-        boxCoords.begin() + 3 * start[slice + 1]);
-    }
-    else
-    {
-      const double lower = d - 0.5 * spacing;
-      const double upper =
-        d + spacing > nearLimit ? std::numeric_limits<double>::infinity() : d + 0.5 * spacing;
-      AppendSlabHull(thick, corners, lower, upper, d, fittedPositions, fittedBox);
-    }
-    fittedStart[slice + 1] = fittedPositions.size() / 3;
-  }
-  positions.swap(fittedPositions);
-  boxCoords.swap(fittedBox);
-  start.swap(fittedStart);
-}
-
 void AppendSlices(vtkViewAlignedSliceGeometry* geometry, const std::vector<float>& positions,
   const std::vector<float>& boxCoords, const std::vector<size_t>& start, const float low[3],
   const float high[3], int brick, bool frontToBack, const ThickSlabTerms& thick,
@@ -421,45 +458,14 @@ int ProxyGeometry::BuildSlices(vtkRenderer* ren, vtkVolumeBrickLayout* layout,
   // map from model positions to slicing-box coordinates (for the hull's new vertices).
   double sliceNormal[3];
   geometry->GetSliceNormal(sliceNormal);
-  ThickSlabTerms thick =
-    CameraThickSlabTerms(camera, f.Centre, sliceNormal, std::max(1, f.SlabsPerPolygon));
-  vtkNew<vtkMatrix4x4> worldToIndex;
-  vtkMatrix4x4::Invert(f.IndexToWorld, worldToIndex);
-  for (int r = 0; r < 3; ++r)
-  {
-    const double width = slicingBox[2 * r + 1] - slicingBox[2 * r];
-    double shift = worldToIndex->GetElement(r, 3) - slicingBox[2 * r];
-    for (int c = 0; c < 3; ++c)
-    {
-      thick.ModelToBox[r][c] = worldToIndex->GetElement(r, c) / width;
-      shift += worldToIndex->GetElement(r, c) * f.Centre[c];
-    }
-    thick.ModelToBox[r][3] = shift / width;
-  }
+  const ThickSlabTerms thick = SlicingThickTerms(camera, f, sliceNormal);
   const double centreOffset = vtkMath::Dot(f.Centre, thick.Normal);
   // Each slice fitted to its slab (not grown by a spacing on every side), where no clipping
   // plane cuts the slices and the near plane is clear of the kept box (the slices' own rule at
   // the near plane is kept: FitSlicesToSlabs); not for isosurfaces (SliceFrame::FitSlices).
-  double nearPoint[3], eyePosition[3], dop[3];
-  camera->GetPosition(eyePosition);
-  camera->GetDirectionOfProjection(dop);
-  for (int c = 0; c < 3; ++c)
-  {
-    nearPoint[c] = eyePosition[c] + camera->GetClippingRange()[0] * dop[c] - f.Centre[c];
-  }
-  const double nearOffset = vtkMath::Dot(nearPoint, thick.Normal);
-  bool fitSlices = f.FitSlices && f.NumberOfPlanes == 0;
-  for (int c = 0; c < 8 && fitSlices; ++c)
-  {
-    const double p[4] = { crop[(c & 1) ? 1 : 0] + ((c & 1) ? 0.1 : -0.1),
-      crop[(c & 2) ? 3 : 2] + ((c & 2) ? 0.1 : -0.1),
-      crop[(c & 4) ? 5 : 4] + ((c & 4) ? 0.1 : -0.1), 1.0 };
-    double w[4];
-    f.IndexToWorld->MultiplyPoint(p, w);
-    const double offset = (w[0] - f.Centre[0]) * thick.Normal[0] +
-      (w[1] - f.Centre[1]) * thick.Normal[1] + (w[2] - f.Centre[2]) * thick.Normal[2];
-    fitSlices = offset < nearOffset - 1e-4 * spacingWC;
-  }
+  const double nearOffset = vtkMath::Dot(thick.Eye, thick.Normal) +
+    camera->GetClippingRange()[0] * vtkMath::Dot(thick.Direction, thick.Normal);
+  const bool fitSlices = SlicesFitTheirSlabs(f, thick, nearOffset);
   std::vector<float> positions, boxCoords;
   int regionsDrawn = 0, bricksDrawn = 0;
   std::vector<char> brickDrawn(static_cast<size_t>(layout->GetNumberOfBricks()), 0);
@@ -498,41 +504,22 @@ int ProxyGeometry::BuildSlices(vtkRenderer* ren, vtkVolumeBrickLayout* layout,
     geometry->GetSliceNormal(pass.Normal);
     geometry->ExpandTriangles(positions, boxCoords, f.Centre);
     // Region box coordinates -> the slicing box's; the region for the membership test.
-    const size_t vertices = positions.size() / 3;
+    RegionToSlicingBox(regionBox, slicingBox, boxCoords);
     float low[3], high[3];
     const int xyz[3] = { 0, 1, 2 };
     MembershipBox(region.Bounds, box, xyz, low, high);
-    for (size_t v = 0; v < vertices; ++v)
-    {
-      for (int a = 0; a < 3; ++a)
-      {
-        const double b =
-          regionBox[2 * a] + boxCoords[3 * v + a] * (regionBox[2 * a + 1] - regionBox[2 * a]);
-        boxCoords[3 * v + a] =
-          static_cast<float>((b - slicingBox[2 * a]) / (slicingBox[2 * a + 1] - slicingBox[2 * a]));
-      }
-    }
     std::vector<size_t> start = SliceStarts(geometry);
     if (fitSlices)
     {
       // The region's part of the kept box, a twentieth of a voxel larger (the rasteriser's
       // rounding at the polygons' edges), in model coordinates.
-      double corners[8][3];
-      for (int c = 0; c < 8; ++c)
+      double partLo[3], partHi[3], corners[8][3];
+      for (int a = 0; a < 3; ++a)
       {
-        double p[4] = { 0, 0, 0, 1 };
-        for (int a = 0; a < 3; ++a)
-        {
-          p[a] = (c >> a) & 1 ? std::min(hi[a], crop[2 * a + 1]) + 0.05
-                              : std::max(lo[a], crop[2 * a]) - 0.05;
-        }
-        double w[4];
-        f.IndexToWorld->MultiplyPoint(p, w);
-        for (int a = 0; a < 3; ++a)
-        {
-          corners[c][a] = w[a] - f.Centre[a];
-        }
+        partLo[a] = std::max(lo[a], crop[2 * a]);
+        partHi[a] = std::min(hi[a], crop[2 * a + 1]);
       }
+      ModelCorners(f, partLo, partHi, 0.05, corners);
       FitSlicesToSlabs(
         geometry, thick, corners, centreOffset, spacingWC, nearOffset, positions, boxCoords, start);
     }

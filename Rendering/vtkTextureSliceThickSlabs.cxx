@@ -2,12 +2,14 @@
 
 #include "vtkCamera.h"
 #include "vtkMath.h"
+#include "vtkViewAlignedSliceGeometry.h"
 
 #include <algorithm>
 #include <array>
 #include <cassert>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <utility>
 
 namespace lamina
@@ -33,10 +35,7 @@ void PlaneBasis(const double n[3], double u[3], double v[3])
   v[1] = n[2] * u[0] - n[0] * u[2];
   v[2] = n[0] * u[1] - n[1] * u[0];
 }
-}
 
-namespace
-{
 // The hull of `points` (model coordinates) projected along the pixels' rays onto the plane at
 // offset `plane` (x . Normal), fanned into triangles appended to `positions` and `boxCoords`;
 // the vertices appended (0: a degenerate hull, nothing appended).
@@ -184,6 +183,48 @@ size_t AppendSlabHull(const ThickSlabTerms& t, const double corners[8][3], doubl
     }
   }
   return AppendProjectedHull(t, points, plane, positions, boxCoords);
+}
+
+std::vector<size_t> SliceStarts(vtkViewAlignedSliceGeometry* geometry)
+{
+  std::vector<size_t> start(static_cast<size_t>(geometry->GetNumberOfSlices()) + 1, 0);
+  for (int slice = 0; slice < geometry->GetNumberOfSlices(); ++slice)
+  {
+    start[slice + 1] = start[slice] + 3 * (geometry->GetSliceNumberOfVertices(slice) - 2);
+  }
+  return start;
+}
+
+void FitSlicesToSlabs(vtkViewAlignedSliceGeometry* geometry, const ThickSlabTerms& thick,
+  const double corners[8][3], double centreOffset, double spacing, double nearOffset,
+  std::vector<float>& positions, std::vector<float>& boxCoords, std::vector<size_t>& start)
+{
+  std::vector<float> fittedPositions, fittedBox;
+  std::vector<size_t> fittedStart(start.size(), 0);
+  const double nearLimit = nearOffset - 1e-4 * spacing;
+  for (int slice = 0; slice < geometry->GetNumberOfSlices(); ++slice)
+  {
+    const double d = geometry->GetSlicePlaneOffset(slice) - centreOffset;
+    if (d > nearLimit)
+    {
+      // Cut by the near plane: kept as it was (the shader drops its fragments).
+      fittedPositions.insert(fittedPositions.end(), positions.begin() + 3 * start[slice],
+        positions.begin() + 3 * start[slice + 1]);
+      fittedBox.insert(fittedBox.end(), boxCoords.begin() + 3 * start[slice],
+        boxCoords.begin() + 3 * start[slice + 1]);
+    }
+    else
+    {
+      const double lower = d - 0.5 * spacing;
+      const double upper =
+        d + spacing > nearLimit ? std::numeric_limits<double>::infinity() : d + 0.5 * spacing;
+      AppendSlabHull(thick, corners, lower, upper, d, fittedPositions, fittedBox);
+    }
+    fittedStart[slice + 1] = fittedPositions.size() / 3;
+  }
+  positions.swap(fittedPositions);
+  boxCoords.swap(fittedBox);
+  start.swap(fittedStart);
 }
 
 void FitModelToBox(

@@ -12,6 +12,7 @@
 #include <vector>
 
 class vtkCamera;
+class vtkViewAlignedSliceGeometry;
 
 namespace lamina
 {
@@ -47,6 +48,20 @@ size_t AppendThickPolygon(const ThickSlabTerms& t, const std::vector<float>& sou
 // that part of the box, and no other. Returns the vertices appended (0: the slab misses the box).
 size_t AppendSlabHull(const ThickSlabTerms& t, const double corners[8][3], double lower,
   double upper, double plane, std::vector<float>& positions, std::vector<float>& boxCoords);
+
+// Where each slice's triangles begin in `geometry`'s expanded vertices (one past the last slice:
+// their end).
+std::vector<size_t> SliceStarts(vtkViewAlignedSliceGeometry* geometry);
+
+// Each slice of `geometry` (its triangles in `positions`, `boxCoords`, from `start`) replaced by
+// its polygon fitted to its slab of the box `corners` (AppendSlabHull; offsets along t.Normal
+// from the centre, `centreOffset` = centre . normal), the near plane's rule included: the slice
+// that has no slice beyond it before the near plane (at `nearOffset`) stands for the chord up to
+// it (the shader's clampSlab), and a slice beyond the near plane is kept as it was. `start`
+// follows; a slice whose slab misses the box is left without vertices.
+void FitSlicesToSlabs(vtkViewAlignedSliceGeometry* geometry, const ThickSlabTerms& t,
+  const double corners[8][3], double centreOffset, double spacing, double nearOffset,
+  std::vector<float>& positions, std::vector<float>& boxCoords, std::vector<size_t>& start);
 
 // An axis-aligned stack's quad: its expanded vertices [First, Last) in the pass, its lattice
 // position, its offset along the stack normal from the centre, its plane coordinate.
