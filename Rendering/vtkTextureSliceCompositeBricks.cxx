@@ -91,9 +91,9 @@ bool CompositePass::DrawStackBricks(CompositeFrame& c, PassState& s)
       SetGradientUniforms(program, c.Renderer, c.Property, *c.Frame, a, gradientDims, cellData,
         plan.Shading, c.Input->GetEncoder(0));
     }
-    c.BeginFragments();
+    c.Clock->BeginFragments();
     glDrawArrays(GL_TRIANGLES, static_cast<GLint>(draw.First), static_cast<GLsizei>(draw.Count));
-    c.EndFragments();
+    c.Clock->EndFragments();
   }
   vtkTextureSliceRenderStatistics* stats = c.Stats;
   stats->SetVolumeBytesUploaded(stats->GetVolumeBytesUploaded() + uploaded);
@@ -109,10 +109,10 @@ bool CompositePass::DrawStackBricks(CompositeFrame& c, PassState& s)
 void CompositePass::RunTermination(CompositeFrame& c, PassState& s, bool count)
 {
   this->VAO->Release();
-  c.Mark(vtkTextureSliceRenderStatistics::PART_SLICES);
+  c.Clock->Mark(vtkTextureSliceRenderStatistics::PART_SLICES);
   c.Termination->Run(
     c.Window, this->AccumulationTexture, c.Mapper->GetEarlyTerminationOpacity(), count, c.Stats);
-  c.Mark(vtkTextureSliceRenderStatistics::PART_TERMINATION);
+  c.Clock->Mark(vtkTextureSliceRenderStatistics::PART_TERMINATION);
   s.Target->Bind(GL_FRAMEBUFFER);
   if (s.DepthTarget)
   {
@@ -152,10 +152,10 @@ bool CompositePass::DrawBricks(CompositeFrame& c, PassState& s)
     if (testTermination && &draw != &pass.Draws.front() && draw.Brick != (&draw - 1)->Brick)
     {
       this->VAO->Release();
-      c.Mark(vtkTextureSliceRenderStatistics::PART_SLICES);
+      c.Clock->Mark(vtkTextureSliceRenderStatistics::PART_SLICES);
       const bool visible = c.Termination->BrickVisible(
         c.Window, c.Input->GetLayout()->GetBrickBox(draw.Brick), *c.Frame, c.Terms->MCDC);
-      c.Mark(vtkTextureSliceRenderStatistics::PART_TERMINATION);
+      c.Clock->Mark(vtkTextureSliceRenderStatistics::PART_TERMINATION);
       c.Window->GetShaderCache()->ReadyShaderProgram(s.Program);
       this->VAO->Bind();
       if (!visible)
@@ -253,9 +253,9 @@ bool CompositePass::DrawBrick(CompositeFrame& c, PassState& s, int brickIndex,
   glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, filter);
   glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, filter);
   program->SetUniformi("volumeTexture", brickUnit);
-  c.BeginFragments();
+  c.Clock->BeginFragments();
   glDrawArrays(GL_TRIANGLES, static_cast<GLint>(firstVertex), static_cast<GLsizei>(count));
-  c.EndFragments();
+  c.Clock->EndFragments();
   state->vtkglActiveTexture(GL_TEXTURE0 + brickUnit);
   glBindTexture(GL_TEXTURE_3D, static_cast<GLuint>(previousBrick));
   state->GetTextureUnitManager()->Free(brickUnit);

@@ -142,31 +142,6 @@ void ComputeSliceTerms(vtkTextureSliceVolumeMapper* owner, vtkPlaneCollection* c
 }
 
 //------------------------------------------------------------------------------
-void CompositeFrame::Mark(int part)
-{
-  if (this->Clock)
-  {
-    this->Clock->Mark(part);
-  }
-}
-
-void CompositeFrame::BeginFragments()
-{
-  if (this->Clock)
-  {
-    this->Clock->BeginFragments();
-  }
-}
-
-void CompositeFrame::EndFragments()
-{
-  if (this->Clock)
-  {
-    this->Clock->EndFragments();
-  }
-}
-
-//------------------------------------------------------------------------------
 CompositePass::CompositePass()
   : SliceFS(vtkTextureSliceFS)
   , SliceVS(vtkTextureSliceVS)
@@ -216,6 +191,7 @@ void CompositePass::Release(vtkWindow* window)
 //------------------------------------------------------------------------------
 bool CompositePass::Draw(CompositeFrame& c, int run)
 {
+  assert(c.Clock && "the frame's clock is set (a no-op one when not profiling)");
   const SliceFrame& frame = *c.Frame;
   const FramePlan& plan = *c.Plan;
   PassState s;
@@ -233,14 +209,14 @@ bool CompositePass::Draw(CompositeFrame& c, int run)
   {
     return false;
   }
-  c.Mark(Stats::PART_CHORDS);
+  c.Clock->Mark(Stats::PART_CHORDS);
   if (!this->PeelRegion(c, s))
   {
     return false;
   }
   if (frame.Region)
   {
-    c.Mark(Stats::PART_REGION);
+    c.Clock->Mark(Stats::PART_REGION);
   }
   // Pass 2: the slices, back to front, into this pass's float accumulation target.
   this->BeginTarget(c, s);
@@ -267,9 +243,9 @@ bool CompositePass::Draw(CompositeFrame& c, int run)
     {
       glEnable(GL_DEPTH_CLAMP);
     }
-    c.BeginFragments();
+    c.Clock->BeginFragments();
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(s.NumVertices));
-    c.EndFragments();
+    c.Clock->EndFragments();
     if (clampDepth && !wasClamped)
     {
       glDisable(GL_DEPTH_CLAMP);
@@ -292,11 +268,11 @@ bool CompositePass::Draw(CompositeFrame& c, int run)
   c.SlicesDrawn += s.Pass->Slices;
   c.PolygonsDrawn += s.Pass->Polygons;
   c.VerticesDrawn += s.NumVertices;
-  c.Mark(Stats::PART_SLICES);
+  c.Clock->Mark(Stats::PART_SLICES);
   if (c.Peeling && s.P == frame.NumberOfPasses - 1)
   {
     ok = ok && c.Output->ResolveSegment(c.Window, c.Resolve, s.Segment);
-    c.Mark(Stats::PART_OUTPUT);
+    c.Clock->Mark(Stats::PART_OUTPUT);
   }
   return ok;
 }

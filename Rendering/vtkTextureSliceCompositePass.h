@@ -89,17 +89,11 @@ struct CompositeFrame
   TerminationPass* Termination = nullptr;
   OutputPass* Output = nullptr;
   vtkTextureSliceRenderStatistics* Stats = nullptr;
-  PartClock* Clock = nullptr; // the frame's parts timed (SetProfileFrameParts), or nullptr
+  PartClock* Clock = nullptr; // the frame's parts (SetProfileFrameParts; a no-op when off)
   ResolveTerms Resolve;       // the frame's resolve (under depth peeling, each segment's)
   // Counted by the passes.
   int SlicesDrawn = 0, PolygonsDrawn = 0, StacksDrawn = 0;
   vtkIdType VerticesDrawn = 0;
-
-  /// The time since the last mark charged to `part` (a vtkTextureSliceRenderStatistics part).
-  void Mark(int part);
-  /// Around a slice draw: its fragments counted in a profiled frame.
-  void BeginFragments();
-  void EndFragments();
 };
 
 /// The frame's slice terms (`owner` warns once, through `warnedPlanes`, of planes beyond 8).

@@ -666,7 +666,7 @@ void vtkTextureSliceVolumeMapper::DrawFrame(vtkOpenGLRenderWindow* win, vtkRende
   FrameStateGuard stateGuard(state);
   const bool timing = in.BeginTiming();
   c.Clock = &in.Clock;
-  c.Mark(vtkTextureSliceRenderStatistics::PART_SETUP);
+  c.Clock->Mark(vtkTextureSliceRenderStatistics::PART_SETUP);
   // The opaque pass's depth, for occlusion by geometry. Under dual depth peeling the pass's
   // depths bound every ray (opaque geometry included); each segment a call draws is sliced and
   // resolved into a target of its own, then written the way the pass takes it.
@@ -677,7 +677,7 @@ void vtkTextureSliceVolumeMapper::DrawFrame(vtkOpenGLRenderWindow* win, vtkRende
   // is left out of the chord pass (its copy and its fetch per pixel).
   c.UseDepth = in.Chords.CaptureSceneDepth(
     win, width, height, originX, originY, c.PeelStage != 0 || !HasOpaqueGeometry(ren));
-  c.Mark(vtkTextureSliceRenderStatistics::PART_SCENE_DEPTH);
+  c.Clock->Mark(vtkTextureSliceRenderStatistics::PART_SCENE_DEPTH);
   // The values every pass shares: camera terms, the box maps, the planes.
   const CameraTerms cam(ren, c.Camera, frame.Centre);
   c.Terms = &cam;
@@ -728,7 +728,7 @@ void vtkTextureSliceVolumeMapper::DrawFrame(vtkOpenGLRenderWindow* win, vtkRende
   bool ok = in.Chords.Prepare(win, width, height, true) &&
     in.Composite.PrepareTargets(win, width, height, twoStacks, c.KeepDepth) &&
     (!c.Terminate || in.Termination.Prepare(win, width, height));
-  c.Mark(vtkTextureSliceRenderStatistics::PART_SETUP);
+  c.Clock->Mark(vtkTextureSliceRenderStatistics::PART_SETUP);
   // Every pass (stack) of every segment of the rays (one, or under depth peeling two).
   for (int run = 0; run < c.Segments * frame.NumberOfPasses && ok; ++run)
   {
@@ -751,7 +751,7 @@ void vtkTextureSliceVolumeMapper::DrawFrame(vtkOpenGLRenderWindow* win, vtkRende
   // peeling, the segments into the pass's targets.
   ok =
     in.Output.Finish(win, resolve, c.Peeling, vol, c.PeelStage, c.Segments, originX, originY, ok);
-  c.Mark(vtkTextureSliceRenderStatistics::PART_OUTPUT);
+  c.Clock->Mark(vtkTextureSliceRenderStatistics::PART_OUTPUT);
   stats->SetPeelingStage(c.PeelStage);
   if (timing)
   {
