@@ -242,15 +242,8 @@ void vtkAxisAlignedSliceGeometry::PrepareFit(Setup& s)
     return;
   }
   const Frame& frame = s.Map;
-  double l[3][3], inverse[3][3];
-  for (int i = 0; i < 3; ++i)
-  {
-    for (int j = 0; j < 3; ++j)
-    {
-      l[i][j] = frame.L[i][j];
-    }
-  }
-  vtkMath::Invert3x3(l, inverse);
+  double inverse[3][3];
+  vtkMath::Invert3x3(frame.L, inverse);
   auto toBox = [&inverse](const Vec3& d)
   {
     Vec3 r;
