@@ -293,9 +293,9 @@ void FrameParts(Stage& st, vtkTextureSliceVolumeMapper* ours, Point& p)
     double rest = wall;
     for (int k = 0; k < Stats::NUMBER_OF_PARTS; ++k)
     {
-      const double ms = ours->GetLastRenderStatistics()->GetPartSeconds(k);
-      parts[k].push_back(1e3 * ms);
-      rest -= ms;
+      const double seconds = ours->GetLastRenderStatistics()->GetPartSeconds(k);
+      parts[k].push_back(1e3 * seconds);
+      rest -= seconds;
     }
     parts.back().push_back(1e3 * rest);
     fragments.push_back(static_cast<double>(ours->GetLastRenderStatistics()->GetFragmentsShaded()));
