@@ -4,6 +4,13 @@
 # Testing/Fuzz/corpus, through EGL. A crash, a sanitizer report or a leak fails the run and
 # leaves the input in build-fuzz/artifacts/; so does a read that renders data the file does not
 # hold (the harness's CheckRead).
+#
+# LAMINA_FUZZ_SEED=N is what CI runs: libFuzzer's seed N, at most LAMINA_FUZZ_RUNS inputs
+# (default 30000), from the seed corpus alone in a fresh folder, the same start on every machine
+# (not bit-reproducible: the coverage an input reaches varies a little run to run, so later
+# mutations drift). Without it the run explores: a random seed, and the corpus build-fuzz/corpus
+# grown by earlier runs. What a run finds goes into Testing/Fuzz/corpus with its fix, so that
+# every later run replays it first.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # shellcheck source=scripts/mesa-driver.sh
@@ -15,7 +22,14 @@ if [ ! -f "$build/build.ninja" ]; then
     -DLAMINA_FUZZ=ON -DBUILD_TESTING=OFF -DLAMINA_BUILD_EXAMPLES=OFF -DLAMINA_WRAP_PYTHON=OFF
 fi
 cmake --build "$build" -j "$(nproc)" --target lamina-fuzz-volume
-corpus="$build/corpus"
+args=(-max_total_time="${LAMINA_FUZZ_SECONDS:-60}")
+if [ -n "${LAMINA_FUZZ_SEED:-}" ]; then
+  corpus="$(mktemp -d)"
+  trap 'rm -rf "$corpus"' EXIT
+  args+=(-seed="$LAMINA_FUZZ_SEED" -runs="${LAMINA_FUZZ_RUNS:-30000}")
+else
+  corpus="$build/corpus"
+fi
 mkdir -p "$corpus" "$build/artifacts"
 cp -n "$root"/Testing/Fuzz/corpus/* "$corpus"/ 2>/dev/null || true
 # Leak detection on (libFuzzer checks every input that allocated more than it freed), with
@@ -27,5 +41,5 @@ driver="$(lamina_mesa_driver)"
 export LD_PRELOAD="$driver"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 env -u DISPLAY LAMINA_WINDOW=egl "$build/bin/lamina-fuzz-volume" \
-  -max_total_time="${LAMINA_FUZZ_SECONDS:-60}" -timeout=30 -max_len=65536 -rss_limit_mb=4096 \
+  "${args[@]}" -timeout=30 -max_len=65536 -rss_limit_mb=4096 \
   -artifact_prefix="$build/artifacts/" "$corpus"

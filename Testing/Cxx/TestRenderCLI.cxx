@@ -512,6 +512,23 @@ TEST_F(HostileFile, TruncatedXMLImageDataIsRefused)
   WriteText(base + "-outside.vti", outside);
   ExpectRefused(base + "-outside.vti",
     { "piece 0's extent 0 11 0 4 0 3 is not inside the whole extent 0 11 0 2 0 3" });
+  // Two pieces side by side along x, ascii: both whole, the volume renders; the second cut short,
+  // VTK's reader reads it a slice at a time and fails (and leaks its array iterators, found by the
+  // fuzz harness: Testing/Sanitizers/lsan.supp), and the file is refused naming the piece.
+  auto twoPieces = [](const std::string& second)
+  {
+    const std::string array = "<PointData Scalars=\"s\"><DataArray type=\"Float32\" Name=\"s\" "
+                              "format=\"ascii\">";
+    return "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\">"
+           "<ImageData WholeExtent=\"0 3 0 1 0 1\" Origin=\"0 0 0\" Spacing=\"1 1 1\">"
+           "<Piece Extent=\"0 1 0 1 0 1\">" +
+      array + "0 1 2 3 4 5 6 7</DataArray></PointData></Piece><Piece Extent=\"1 3 0 1 0 1\">" +
+      array + second + "</DataArray></PointData></Piece></ImageData></VTKFile>\n";
+  };
+  WriteText(base + "-pieces.vti", twoPieces("0 1 2 3 4 5 6 7 8 9 10 11"));
+  ExpectRendered(base + "-pieces.vti");
+  WriteText(base + "-pieces-short.vti", twoPieces("0 1 2"));
+  ExpectRefused(base + "-pieces-short.vti", { "Error reading extent 1 3 0 1 0 1 from piece 1" });
 }
 
 TEST_F(HostileFile, TruncatedNIfTIIsRefused)
