@@ -458,9 +458,14 @@ void vtkTransferFunctionAdaptor::MapScalar(double s, double rgba[4]) const
 }
 
 //------------------------------------------------------------------------------
-void vtkTransferFunctionAdaptor::SampleTable(int size, std::vector<float>& values) const
+void vtkTransferFunctionAdaptor::SampleTable(
+  int size, std::vector<float>& values, std::vector<float>* extinction) const
 {
   values.resize(4 * static_cast<size_t>(size));
+  if (extinction)
+  {
+    extinction->resize(values.size());
+  }
   const double r0 = this->TableRange[0], width = this->TableRange[1] - this->TableRange[0];
   for (int i = 0; i < size; ++i)
   {
@@ -469,12 +474,48 @@ void vtkTransferFunctionAdaptor::SampleTable(int size, std::vector<float>& value
     double rgba[4];
     this->EvaluateExact(s, rgba);
     std::copy(rgba, rgba + 4, values.begin() + 4 * i);
+    if (extinction)
+    {
+      double rgb[3], alpha, unit;
+      this->EvaluateFunctions(s, rgb, alpha, unit);
+      std::copy(rgb, rgb + 3, extinction->begin() + 4 * i);
+      (*extinction)[4 * i + 3] =
+        static_cast<float>(alpha >= 1.0 ? 1e30 : OpticalDepth(alpha) * this->SampleDistance / unit);
+    }
   }
 }
 
-//------------------------------------------------------------------------------
-double vtkTransferFunctionAdaptor::MeasureError(const std::vector<float>& values) const
+namespace
 {
+// An interpolated extinction-table entry (r, g, b, tau) as the shader turns it into
+// premultiplied colour and opacity.
+void ExtinctionToPremultiplied(double rgba[4])
+{
+  const double a = -std::expm1(-rgba[3]);
+  for (int c = 0; c < 3; ++c)
+  {
+    rgba[c] *= a;
+  }
+  rgba[3] = a;
+}
+}
+
+//------------------------------------------------------------------------------
+double vtkTransferFunctionAdaptor::MeasureError(
+  const std::vector<float>& values, bool extinction) const
+{
+  // Interpolation between nodes i and i + 1 at fraction f, as the shader takes it.
+  auto lookup = [&](int i, double f, double table[4])
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      table[c] = (1.0 - f) * values[4 * i + c] + f * values[4 * (i + 1) + c];
+    }
+    if (extinction)
+    {
+      ExtinctionToPremultiplied(table);
+    }
+  };
   // Linear interpolation between table nodes against the exact functions at 0, 1/4, 1/2, 3/4 of
   // each interval (float rounding at the nodes, the curvature between them).
   const int n = static_cast<int>(values.size() / 4);
@@ -486,12 +527,12 @@ double vtkTransferFunctionAdaptor::MeasureError(const std::vector<float>& values
     {
       const double f = 0.25 * q;
       const double s = r0 + width * (i + f) / (n - 1.0);
-      double exact[4];
+      double exact[4], table[4];
       this->EvaluateExact(s, exact);
+      lookup(i, f, table);
       for (int c = 0; c < 4; ++c)
       {
-        const double table = (1.0 - f) * values[4 * i + c] + f * values[4 * (i + 1) + c];
-        worst = std::max(worst, std::fabs(table - exact[c]));
+        worst = std::max(worst, std::fabs(table[c] - exact[c]));
       }
     }
   }
@@ -524,12 +565,12 @@ double vtkTransferFunctionAdaptor::MeasureError(const std::vector<float>& values
     const double x = (s - r0) / width * (n - 1.0);
     const int i = std::max(0, std::min(n - 2, static_cast<int>(std::floor(x))));
     const double f = x - i;
-    double exact[4];
+    double exact[4], table[4];
     this->EvaluateExact(s, exact);
+    lookup(i, f, table);
     for (int c = 0; c < 4; ++c)
     {
-      const double table = (1.0 - f) * values[4 * i + c] + f * values[4 * (i + 1) + c];
-      worst = std::max(worst, std::fabs(table - exact[c]));
+      worst = std::max(worst, std::fabs(table[c] - exact[c]));
     }
   }
   return worst;
@@ -578,14 +619,16 @@ bool vtkTransferFunctionAdaptor::InternalUpdate()
   this->TableRange[0] = range[0];
   this->TableRange[1] = range[1];
 
-  std::vector<float> values;
+  std::vector<float> values, extinction;
   if (this->Table)
   {
     this->Table->Build();
     this->Interpolate = false;
     this->SampleTable(
-      static_cast<int>(std::max<vtkIdType>(1, this->Table->GetNumberOfTableValues())), values);
+      static_cast<int>(std::max<vtkIdType>(1, this->Table->GetNumberOfTableValues())), values,
+      nullptr);
     this->MaximumError = 0.0; // copied entry for entry: exact up to float rounding
+    this->ExtinctionError = 0.0;
   }
   else
   {
@@ -593,7 +636,7 @@ bool vtkTransferFunctionAdaptor::InternalUpdate()
     int size = std::min(MinimumTableSize, this->MaximumTableSize);
     for (;;)
     {
-      this->SampleTable(size, values);
+      this->SampleTable(size, values, &extinction);
       this->MaximumError = this->MeasureError(values);
       if (this->MaximumError <= this->Tolerance || size >= this->MaximumTableSize)
       {
@@ -601,8 +644,10 @@ bool vtkTransferFunctionAdaptor::InternalUpdate()
       }
       size = std::min(2 * size, this->MaximumTableSize);
     }
+    this->ExtinctionError = this->MeasureError(extinction, true);
   }
   this->Values.swap(values);
+  this->ExtinctionValues.swap(extinction);
   if (this->PreIntegration)
   {
     this->BuildPreIntegratedTable(this->PreIntegrationTableSize, this->PreIntegrated);
@@ -648,5 +693,6 @@ void vtkTransferFunctionAdaptor::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TableRange: " << this->TableRange[0] << ", " << this->TableRange[1] << "\n";
   os << indent << "Interpolate: " << this->Interpolate << "\n";
   os << indent << "MaximumError: " << this->MaximumError << "\n";
+  os << indent << "ExtinctionError: " << this->ExtinctionError << "\n";
   os << indent << "BuildCount: " << this->BuildCount << "\n";
 }

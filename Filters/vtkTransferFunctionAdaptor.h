@@ -22,6 +22,13 @@
  * - a vtkLookupTable is copied entry for entry and meant for nearest filtering
  *   (GetInterpolate() is false), which is exactly how VTK maps through it.
  *
+ * With functions as input a second table of the same nodes holds the colour unpremultiplied
+ * and the optical depth over SampleDistance, tau = -ln(1 - alpha') (GetExtinctionTable(); 1e30
+ * where opaque): an opacity for e times that distance is then 1 - exp(-tau * e) with no logarithm
+ * per sample, and the colour is that opacity times the table's. Its interpolation is checked at
+ * the same points as the table's (GetExtinctionError()): linear in tau is not linear in alpha, so
+ * where the opacity runs steeply towards 1 it is the coarser of the two.
+ *
  * Update() rebuilds only when an input or parameter changed since the last build (the model is
  * VTK's vtkOpenGLVolumeLookupTable: NeedsUpdate() before InternalUpdate()); GetBuildCount()
  * counts the rebuilds, so tests and the mapper can tell a table upload is due.
@@ -134,6 +141,22 @@ public:
   vtkGetVector2Macro(TableRange, double);
   ///@}
 
+  ///@{
+  /**
+   * The extinction table of the last successful Update() (see the class comment): GetTableSize()
+   * quadruples (r, g, b, tau) at the same nodes and coordinates as GetTable(), for linear
+   * filtering; empty for a lookup table. GetExtinctionError() is the largest deviation of its
+   * interpolation, turned into premultiplied colour and opacity, from the exact functions (the
+   * measure of GetMaximumError()).
+   */
+  const float* GetExtinctionTable() const VTK_SIZEHINT(4 * GetTableSize())
+  {
+    return this->ExtinctionValues.data();
+  }
+  bool HasExtinctionTable() const { return !this->ExtinctionValues.empty(); }
+  vtkGetMacro(ExtinctionError, double);
+  ///@}
+
   /// True when the table is meant for linear filtering (functions), false for nearest (LUTs).
   bool GetInterpolate() const { return this->Interpolate; }
 
@@ -203,8 +226,11 @@ protected:
   vtkMTimeType GetInputsMTime();
   void ClearInputs();
   bool ResolveRange(double range[2]) const;
-  void SampleTable(int size, std::vector<float>& values) const;
-  double MeasureError(const std::vector<float>& values) const;
+  // The table at `size` nodes, and the extinction table beside it (when non-null).
+  void SampleTable(int size, std::vector<float>& values, std::vector<float>* extinction) const;
+  // The largest deviation of the interpolated table (an extinction table when `extinction`)
+  // from the exact premultiplied functions.
+  double MeasureError(const std::vector<float>& values, bool extinction = false) const;
   void EvaluateFunctions(double s, double rgb[3], double& alpha, double& unit) const;
   // The colour and the extinction per world unit of scalar s (pre-integration's integrand).
   void EvaluateOptics(double s, double colour[3], double& tau) const;
@@ -226,9 +252,11 @@ protected:
 
   std::vector<float> Values;
   std::vector<float> PreIntegrated;
+  std::vector<float> ExtinctionValues;
   double TableRange[2] = { 0.0, 1.0 };
   bool Interpolate = true;
   double MaximumError = 0.0;
+  double ExtinctionError = 0.0;
   int BuildCount = 0;
   vtkMTimeType BuildMTime = 0; // the inputs' MTime the table was built from
 

@@ -417,6 +417,7 @@ bool CompositePass::ReadyProgram(CompositeFrame& c, PassState& s)
           (plan.ShaderBlend == SB_ISOSURFACE ? VARIANT_ISOSURFACE : 0) |
           (plan.Gradients ? VARIANT_GRADIENTS : 0) | (s.Pass->UseRegions ? VARIANT_REGIONS : 0) |
           (plan.PreIntegrate ? VARIANT_PREINTEGRATION : 0) |
+          (c.Extinction ? VARIANT_EXTINCTION : 0) |
           (c.Frame->Region ? VARIANT_REGION_OF_INTEREST : 0) | BlendVariant(plan.ShaderBlend),
         ProgramConstants(c, *s.Pass))
       .c_str(),
@@ -572,7 +573,7 @@ bool CompositePass::BindTextures(CompositeFrame& c, PassState& s)
     c.Tables->GetPreIntegratedTable()->Activate();
     program->SetUniformi("preIntegratedTable", c.Tables->GetPreIntegratedTable()->GetTextureUnit());
   }
-  c.Tables->Activate(program, c.Window, c.FirstTable, plan.Components);
+  c.Tables->Activate(program, c.Window, c.FirstTable, plan.Components, c.Extinction);
   return true;
 }
 

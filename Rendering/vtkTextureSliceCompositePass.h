@@ -81,6 +81,7 @@ struct CompositeFrame
   vtkDualDepthPeelingPass* Peeling = nullptr;
   int PeelStage = 0, Segments = 1;
   int FirstTable = 0;
+  bool Extinction = false; // composite slabs' opacity from the extinction table (no logarithm)
   double UnitDistance = 1.0;
   VolumeInput* Input = nullptr;
   TransferTables* Tables = nullptr;

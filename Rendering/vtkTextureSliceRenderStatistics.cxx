@@ -45,6 +45,7 @@ void vtkTextureSliceRenderStatistics::Reset()
   this->SlicesEstimated = false;
   this->AccumulationBits = 32;
   this->GradientsUsed = false;
+  this->ExtinctionTableUsed = false;
   this->TerminatedPixels = 0;
   this->BricksOccluded = 0;
   this->Modified();
@@ -84,6 +85,7 @@ void vtkTextureSliceRenderStatistics::PrintSelf(ostream& os, vtkIndent indent)
      << ", estimated error " << this->EstimatedError << ", accumulation bits "
      << this->AccumulationBits << "\n";
   os << indent << "GradientsUsed: " << this->GradientsUsed << "\n";
+  os << indent << "ExtinctionTableUsed: " << this->ExtinctionTableUsed << "\n";
   os << indent << "TerminatedPixels: " << this->TerminatedPixels << "\n";
   os << indent << "BricksOccluded: " << this->BricksOccluded << "\n";
   os << indent << "FragmentsShaded: " << this->FragmentsShaded << "\n";

@@ -75,6 +75,9 @@ public:
    * SliceReduction: the factor the slice count was multiplied by for an interactive frame (1 for
    * a still frame, see vtkTextureSliceVolumeMapper::SetAutoAdjustSlices()).
    * GradientsUsed: whether the frame's shader computed gradients (shading or gradient opacity).
+   * ExtinctionTableUsed: whether its slabs took their opacity from the extinction table,
+   * 1 - exp(-tau e) with no logarithm (composite, one component, not pre-integrated, where that
+   * table interpolates as closely as the opacity table: vtkTransferFunctionAdaptor).
    * TerminatedPixels: pixels whose opacity reached the early-termination threshold (composited
    * front to back; 0 when early termination was not used, or when the frame was one draw of at
    * most 16 slices, where there is nothing to stop between draws and no test runs). BricksOccluded:
@@ -90,6 +93,8 @@ public:
   vtkGetMacro(SliceReduction, double);
   vtkGetMacro(GradientsUsed, bool);
   vtkSetMacro(GradientsUsed, bool);
+  vtkGetMacro(ExtinctionTableUsed, bool);
+  vtkSetMacro(ExtinctionTableUsed, bool);
   vtkGetMacro(TerminatedPixels, vtkIdType);
   vtkSetMacro(TerminatedPixels, vtkIdType);
   vtkGetMacro(BricksOccluded, int);
@@ -245,6 +250,7 @@ protected:
   bool SlicesEstimated = false;
   int AccumulationBits = 32;
   bool GradientsUsed = false;
+  bool ExtinctionTableUsed = false;
   vtkIdType TerminatedPixels = 0;
   int BricksOccluded = 0;
 

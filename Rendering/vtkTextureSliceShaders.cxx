@@ -26,6 +26,7 @@ std::string WithDefines(const char* source, int variant, const std::string& cons
     { VARIANT_TWO_STACKS, "#define LAMINA_TWO_STACKS\n" },
     { VARIANT_SCENE_DEPTH, "#define LAMINA_SCENE_DEPTH\n" },
     { VARIANT_PEELING, "#define LAMINA_PEELING\n" },
+    { VARIANT_EXTINCTION, "#define LAMINA_EXTINCTION\n" },
   };
   std::string text;
   for (const auto& d : defines)

@@ -11,11 +11,12 @@
 #include "vtk_glew.h"
 
 #include <algorithm>
+#include <cassert>
 
 namespace lamina
 {
-bool UploadTable1D(
-  vtkOpenGLRenderWindow* win, vtkTextureObject* tex, vtkTransferFunctionAdaptor* adaptor)
+bool UploadTable1D(vtkOpenGLRenderWindow* win, vtkTextureObject* tex,
+  vtkTransferFunctionAdaptor* adaptor, bool extinction)
 {
   tex->ReleaseGraphicsResources(win);
   tex->SetContext(win);
@@ -25,8 +26,8 @@ bool UploadTable1D(
     adaptor->GetInterpolate() ? vtkTextureObject::Linear : vtkTextureObject::Nearest;
   tex->SetMinificationFilter(filter);
   tex->SetMagnificationFilter(filter);
-  return tex->Create1DFromRaw(
-    adaptor->GetTableSize(), 4, VTK_FLOAT, const_cast<float*>(adaptor->GetTable()));
+  return tex->Create1DFromRaw(adaptor->GetTableSize(), 4, VTK_FLOAT,
+    const_cast<float*>(extinction ? adaptor->GetExtinctionTable() : adaptor->GetTable()));
 }
 
 TransferTables::TransferTables(vtkObject* owner, HelperErrors& errors)
@@ -108,6 +109,42 @@ bool TransferTables::Upload(vtkOpenGLRenderWindow* win, vtkVolumeProperty* prope
     }
   }
   stats->SetTransferFunctionBytesUploaded(bytes);
+  return true;
+}
+
+bool TransferTables::ExtinctionExact()
+{
+
+  vtkTransferFunctionAdaptor* adaptor = this->Adaptors[0];
+  return adaptor->HasExtinctionTable() &&
+    adaptor->GetExtinctionError() <= std::max(adaptor->GetTolerance(), adaptor->GetMaximumError());
+}
+
+bool TransferTables::UploadExtinction(
+  vtkOpenGLRenderWindow* win, vtkTextureSliceRenderStatistics* stats)
+{
+  vtkTransferFunctionAdaptor* adaptor = this->Adaptors[0];
+  vtkTextureObject* tex = this->ExtinctionTexture;
+  TableState& table = this->ExtinctionState;
+  const float* values = adaptor->GetExtinctionTable();
+  const size_t tableFloats = static_cast<size_t>(adaptor->GetTableSize()) * 4;
+  const bool changed = table.Build != adaptor->GetBuildCount() &&
+    (table.Values.size() != tableFloats ||
+      !std::equal(table.Values.begin(), table.Values.end(), values));
+  table.Build = adaptor->GetBuildCount();
+  if (!changed && tex->GetHandle() && tex->GetContext() == win)
+  {
+    return true;
+  }
+  if (!UploadTable1D(win, tex, adaptor, true))
+  {
+    vtkErrorWithObjectMacro(this->Owner, "Uploading the extinction table failed");
+    table = TableState();
+    return false;
+  }
+  table.Values.assign(values, values + tableFloats);
+  stats->SetTransferFunctionBytesUploaded(stats->GetTransferFunctionBytesUploaded() +
+    static_cast<vtkIdType>(tableFloats * sizeof(float)));
   return true;
 }
 
@@ -215,10 +252,20 @@ bool TransferTables::HasTable(int i, vtkOpenGLRenderWindow* win)
 }
 
 void TransferTables::Activate(
-  vtkShaderProgram* program, vtkOpenGLRenderWindow* win, int first, int components)
+  vtkShaderProgram* program, vtkOpenGLRenderWindow* win, int first, int components, bool extinction)
 {
   const char* samplers[4] = { "transferFunction", "transferFunction1", "transferFunction2",
     "transferFunction3" };
+  if (extinction)
+  {
+    assert(first == 0 && components == 1 && "the extinction table is one component's");
+    this->ExtinctionTexture->Activate();
+    for (const char* sampler : samplers)
+    {
+      program->SetUniformi(sampler, this->ExtinctionTexture->GetTextureUnit());
+    }
+    return;
+  }
   this->Textures[first]->Activate();
   for (int i = 0; i < 4; ++i)
   {
@@ -242,6 +289,10 @@ void TransferTables::Deactivate()
       table->Deactivate();
     }
   }
+  if (this->ExtinctionTexture->GetHandle() && this->ExtinctionTexture->GetTextureUnit() >= 0)
+  {
+    this->ExtinctionTexture->Deactivate();
+  }
 }
 
 void TransferTables::Release(vtkWindow* window)
@@ -254,6 +305,8 @@ void TransferTables::Release(vtkWindow* window)
   {
     state = TableState();
   }
+  this->ExtinctionTexture->ReleaseGraphicsResources(window);
+  this->ExtinctionState = TableState();
   this->GradientTexture->ReleaseGraphicsResources(window);
   this->GradientValues.clear();
   this->PreIntegratedTexture->ReleaseGraphicsResources(window);

@@ -23,9 +23,10 @@ class vtkWindow;
 
 namespace lamina
 {
-// The 1D table of `adaptor` (RGBA float, clamped, interpolated as the adaptor says) into `tex`.
-bool UploadTable1D(
-  vtkOpenGLRenderWindow* win, vtkTextureObject* tex, vtkTransferFunctionAdaptor* adaptor);
+// The 1D table of `adaptor` (RGBA float, clamped, interpolated as the adaptor says) into `tex`:
+// its opacity table, or its extinction table.
+bool UploadTable1D(vtkOpenGLRenderWindow* win, vtkTextureObject* tex,
+  vtkTransferFunctionAdaptor* adaptor, bool extinction = false);
 
 class TransferTables : public MapperPart
 {
@@ -40,6 +41,12 @@ public:
   /// statistic to the bytes uploaded.
   bool Upload(vtkOpenGLRenderWindow* win, vtkVolumeProperty* property, int components, int mode,
     vtkTextureSliceRenderStatistics* stats);
+
+  /// Whether component 0's extinction table (vtkTransferFunctionAdaptor) interpolates at least
+  /// as closely as its opacity table (or within the adaptor's tolerance), after Upload().
+  bool ExtinctionExact();
+  /// Component 0's extinction table, uploaded when what it holds changed (adds its bytes).
+  bool UploadExtinction(vtkOpenGLRenderWindow* win, vtkTextureSliceRenderStatistics* stats);
 
   /// The pre-integrated table of component 0 for slabs of `segmentLength` (world units), a 2D
   /// float texture (bilinear, clamped), uploaded when the transfer function or the length
@@ -61,8 +68,10 @@ public:
   bool HasTable(int i, vtkOpenGLRenderWindow* win);
 
   /// The slice program's samplers "transferFunction", "transferFunction1..3": the tables of this
-  /// render, activated; a sampler without one shares table `first`'s unit. Deactivate() after.
-  void Activate(vtkShaderProgram* program, vtkOpenGLRenderWindow* win, int first, int components);
+  /// render, activated; a sampler without one shares table `first`'s unit. With `extinction`
+  /// (one component) "transferFunction" is the extinction table. Deactivate() after.
+  void Activate(vtkShaderProgram* program, vtkOpenGLRenderWindow* win, int first, int components,
+    bool extinction = false);
   void Deactivate();
 
   vtkTextureObject* GetGradientTable() { return this->GradientTexture; }
@@ -84,6 +93,8 @@ private:
     bool Interpolate = true;
   };
   TableState States[4];
+  vtkNew<vtkTextureObject> ExtinctionTexture; // component 0's, when a frame uses it
+  TableState ExtinctionState;
   vtkNew<vtkTextureObject> GradientTexture;
   std::vector<float> GradientValues;
   // Pre-integration: the adaptors of component 0 for segments of the full-quality slice spacing

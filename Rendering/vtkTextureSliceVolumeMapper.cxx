@@ -702,6 +702,10 @@ void vtkTextureSliceVolumeMapper::DrawFrame(vtkOpenGLRenderWindow* win, vtkRende
     c.Terminate = c.Terminate || (frame.FrontToBack && frame.Passes[p].Draws.size() > 1);
   }
   c.FirstTable = plan.ComponentMode == COMPONENTS_DEPENDENT_RGBA ? 3 : 0;
+  // Composite slabs of one component, post-classified, take their opacity as 1 - exp(-tau e)
+  // from the extinction table where it interpolates as closely as the opacity table.
+  c.Extinction = plan.ShaderBlend == SB_COMPOSITE && plan.Components == 1 && !plan.PreIntegrate &&
+    in.Tables.ExtinctionExact();
   c.UnitDistance = property->GetScalarOpacityUnitDistance(0);
   c.Input = &in.Volume;
   c.Tables = &in.Tables;
@@ -727,7 +731,8 @@ void vtkTextureSliceVolumeMapper::DrawFrame(vtkOpenGLRenderWindow* win, vtkRende
   // Every target before any texture is activated (allocating binds on the active unit).
   bool ok = in.Chords.Prepare(win, width, height, true) &&
     in.Composite.PrepareTargets(win, width, height, twoStacks, c.KeepDepth) &&
-    (!c.Terminate || in.Termination.Prepare(win, width, height));
+    (!c.Terminate || in.Termination.Prepare(win, width, height)) &&
+    (!c.Extinction || in.Tables.UploadExtinction(win, stats));
   c.Clock->Mark(vtkTextureSliceRenderStatistics::PART_SETUP);
   // Every pass (stack) of every segment of the rays (one, or under depth peeling two).
   for (int run = 0; run < c.Segments * frame.NumberOfPasses && ok; ++run)
@@ -737,6 +742,7 @@ void vtkTextureSliceVolumeMapper::DrawFrame(vtkOpenGLRenderWindow* win, vtkRende
   if (ok)
   {
     stats->SetGradientsUsed(plan.Gradients);
+    stats->SetExtinctionTableUsed(c.Extinction);
     stats->SetSlicesDrawn(c.SlicesDrawn);
     stats->SetPolygonsDrawn(c.PolygonsDrawn);
     stats->SetVerticesDrawn(c.VerticesDrawn);

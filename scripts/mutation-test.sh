@@ -175,6 +175,9 @@ add X5 "Gradient mirrored along the first index axis (d/di negated: a wrong dire
 m_X5() { mutate "$GRAD" '  g *= 0.5 * texelToValue;' '  g.x = -g.x; // MUTATION
   g *= 0.5 * texelToValue;'; }
 
+add X6 "Extinction-table optical depth scaled by 1.002 (composite slabs of one component, both modes)" "$FS"
+m_X6() { mutate "$FS" 'float x = -c.a * (segment / unitDistance);' 'float x = -1.002 * c.a * (segment / unitDistance); // MUTATION'; }
+
 # ---------------------------------------------------------------------------------------------
 selected=("$@")
 if [ ${#selected[@]} -eq 0 ]; then selected=("${ids[@]}"); fi

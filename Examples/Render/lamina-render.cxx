@@ -399,6 +399,7 @@ void SlicerStatistics(vtkTextureSliceRenderStatistics* s, bool axisAligned, nloh
     { "slices_per_voxel", s->GetSlicesPerVoxel() }, { "slices_chosen", s->GetSlicesChosen() },
     { "slices_estimated", s->GetSlicesEstimated() }, { "estimated_error", s->GetEstimatedError() },
     { "accumulation_bits", s->GetAccumulationBits() }, { "gpu_time_s", s->GetGPUTimeSeconds() },
+    { "extinction_table_used", s->GetExtinctionTableUsed() },
     { "texture_bytes_uploaded", s->GetTextureBytesUploaded() },
     { "volume_texture_bytes", s->GetVolumeTextureBytes() } });
   if (s->GetPartsProfiled())

@@ -532,6 +532,12 @@ bool compositeSlab(vec4 c, float v, float tHere, float tUpper, float tLower, flo
     texture(preIntegratedTable, vec2(v, sBack) * valueToPreTable.x + valueToPreTable.y),
     (1.0 - w) * segment / preIntegrationLength);
   slab = front + (1.0 - front.a) * back;
+#elif defined(LAMINA_EXTINCTION)
+  // The extinction table: colour (not premultiplied) and the optical depth over the unit
+  // distance; 1 - exp(x) without its cancellation for faint slabs.
+  float x = -c.a * (segment / unitDistance);
+  float a = x > -1e-3 ? -x * (1.0 + x * (0.5 + x / 6.0)) : 1.0 - exp(x);
+  slab = vec4(c.rgb * a, a);
 #else
   slab = overSegment(c, segment / unitDistance);
 #endif

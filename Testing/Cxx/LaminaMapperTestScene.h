@@ -1120,6 +1120,59 @@ TEST_P(MapperMode, MRIMatchesTheReference)
 {
   MRIAgainstTheReference(GetParam(), RealDataBounds(GetParam(), "mri"));
 }
+
+// Which table a composite slab's opacity comes from: the extinction table (1 - exp(-tau e), no
+// logarithm) for the wavelet's ramp to 0.15, which it interpolates as closely as the opacity
+// table; the opacity table (1 - (1 - a)^e) for a ramp up to 1, where linear tau misses the last
+// interval (vtkTransferFunctionAdaptor's ExtinctionTableHoldsColourAndOpticalDepth), and for
+// MIP. Either way the picture is the reference's, within 1.1x of llvmpipe's measured RMSE.
+TEST_P(MapperMode, OpacityFromTheCloserTable)
+{
+  const int mode = GetParam();
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  scene.Mapper->SetSlicingMode(mode);
+  scene.Mapper->SetSlicesPerVoxel(2.0);
+  double range[2];
+  WaveletInput(scene, range);
+  const double focal[3] = { 0.5, 0.5, 0.5 };
+  const double dir[3] = { -0.47, -0.34, -0.81 };
+  Aim(scene.Camera(), focal, dir, 90.0, true, 28.0);
+  const bool axisAligned = mode == vtkTextureSliceVolumeMapper::AXIS_ALIGNED;
+  const struct
+  {
+    double Top;
+    int Blend;
+    bool Extinction;
+    double Measured; // llvmpipe's RMSE against the reference inside the silhouette, by mode
+  } cases[] = {
+    { 0.15, vtkVolumeMapper::COMPOSITE_BLEND, true, axisAligned ? 1.61e-4 : 9.73e-5 },
+    { 1.0, vtkVolumeMapper::COMPOSITE_BLEND, false, axisAligned ? 6.41e-4 : 3.35e-4 },
+    { 0.15, vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, false, axisAligned ? 5.58e-5 : 4.51e-5 },
+  };
+  for (const auto& c : cases)
+  {
+    scene.Color->RemoveAllPoints();
+    scene.Opacity->RemoveAllPoints();
+    BlueYellowRed(scene, range, 0.01, c.Top);
+    scene.Mapper->SetBlendMode(c.Blend);
+    vtkImageData* image = scene.Render();
+    ASSERT_TRUE(scene.Stats()->GetRendered());
+    const std::string label =
+      std::string(c.Blend == vtkVolumeMapper::COMPOSITE_BLEND ? "composite" : "mip") +
+      ", opacity up to " + std::to_string(c.Top);
+    EXPECT_EQ(scene.Stats()->GetExtinctionTableUsed(), c.Extinction) << label;
+    auto ref = scene.Reference();
+    int kept = 0, covered = 0;
+    auto interior = InteriorMask(ref, 2, &kept, &covered);
+    vtkNew<vtkLaminaImageCompare> cmp;
+    ASSERT_TRUE(cmp->Compare(image, ref, interior));
+    std::cout << label << ": extinction table " << scene.Stats()->GetExtinctionTableUsed()
+              << ", rmse inside the silhouette " << cmp->GetRMSE() << " (" << kept << " pixels)\n";
+    EXPECT_GT(kept, scene.W * scene.H / 4) << label;
+    EXPECT_LE(cmp->GetRMSE(), lamina_test::Bound(1.1 * c.Measured, 2e-3)) << label;
+  }
+}
 }
 
 #endif

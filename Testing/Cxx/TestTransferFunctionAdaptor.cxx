@@ -243,6 +243,95 @@ TEST(TransferFunctionAdaptor, TableMatchesExactFunctions)
   }
 }
 
+// The extinction table: at node i (scalar r0 + (r1 − r0)·i/(n − 1)) the colour itself and the
+// optical depth over the sample distance, τ = −ln(1 − α)·Δs/Δs₀; looked up as the GPU does (linear
+// in τ) and turned into (rgb·α′, α′) with α′ = 1 − e^(−τ), it deviates from the closed form by at
+// most what GetExtinctionError() reports. Where the opacity runs up to 1 (τ = ∞ at the end) linear
+// τ misses α badly and the error says so: there the mapper keeps the opacity table.
+TEST(TransferFunctionAdaptor, ExtinctionTableHoldsColourAndOpticalDepth)
+{
+  auto ctf = MakeColor();
+  auto pwf = MakeOpacity();
+  const double sd = 1.0, unit = 2.5;
+  vtkNew<vtkTransferFunctionAdaptor> tf;
+  tf->SetFunctions(ctf, pwf);
+  tf->SetSampleDistance(sd);
+  tf->SetUnitDistance(unit);
+  ASSERT_TRUE(tf->Update());
+  ASSERT_TRUE(tf->HasExtinctionTable());
+  const int n = tf->GetTableSize();
+  const float* ext = tf->GetExtinctionTable();
+  const double r0 = tf->GetTableRange()[0], r1 = tf->GetTableRange()[1];
+  for (int i = 0; i < n; ++i)
+  {
+    const double s = r0 + (r1 - r0) * i / (n - 1.0);
+    double rgb[3];
+    ctf->GetColor(s, rgb);
+    const double tau = -std::log(1.0 - pwf->GetValue(s)) * sd / unit;
+    for (int c = 0; c < 3; ++c)
+    {
+      ASSERT_NEAR(ext[4 * i + c], rgb[c], kFloatStorage) << "node " << i;
+    }
+    ASSERT_NEAR(ext[4 * i + 3], tau, kFloatStorage * std::max(1.0, tau)) << "node " << i;
+  }
+  // The GPU's lookup: linear filtering at t = s·scale + shift over n texels, clamped.
+  double scale, shift;
+  tf->GetTextureCoordinateTransform(scale, shift);
+  auto lookup = [&](const float* table, double s, double rgba[4])
+  {
+    const double x =
+      std::min(n - 1.0, std::max(0.0, std::min(1.0, std::max(0.0, s * scale + shift)) * n - 0.5));
+    const int i0 = std::min(n - 2, static_cast<int>(std::floor(x)));
+    const double f = x - i0;
+    for (int c = 0; c < 4; ++c)
+    {
+      rgba[c] = (1.0 - f) * table[4 * i0 + c] + f * table[4 * (i0 + 1) + c];
+    }
+    const double a = -std::expm1(-rgba[3]);
+    for (int c = 0; c < 3; ++c)
+    {
+      rgba[c] *= a;
+    }
+    rgba[3] = a;
+  };
+  double worst = 0.0;
+  for (double s : DenseScalars(tf, Nodes(ctf, pwf), 16, 10000))
+  {
+    double rgb[3], expected[4], got[4];
+    ctf->GetColor(s, rgb);
+    Premultiplied(rgb, pwf->GetValue(s), sd, unit, expected);
+    lookup(ext, s, got);
+    worst = std::max(worst, MaxDiff(got, expected));
+  }
+  EXPECT_LE(worst, tf->GetExtinctionError() + kFloatStorage);
+  EXPECT_LE(tf->GetExtinctionError(), kTolerance); // smooth functions: as close as the contract
+  std::cout << "[ measured ] extinction table of " << n << " entries: ExtinctionError "
+            << tf->GetExtinctionError() << " (MaximumError " << tf->GetMaximumError()
+            << "), dense lookup error " << worst << "\n";
+
+  // Opacity rising linearly to 1 over [0, 1]: the last interval runs from τ = ln(n − 1) to ∞, so
+  // a lookup half-way is opaque where α = 1 − 1/(2(n − 1)). The opacity table interpolates α
+  // exactly there.
+  vtkNew<vtkPiecewiseFunction> ramp;
+  ramp->AddPoint(0.0, 0.0);
+  ramp->AddPoint(1.0, 1.0);
+  tf->SetFunctions(nullptr, ramp);
+  tf->SetUnitDistance(1.0);
+  ASSERT_TRUE(tf->Update());
+  const int m = tf->GetTableSize();
+  EXPECT_LE(tf->GetMaximumError(), kTolerance);
+  EXPECT_GE(tf->GetExtinctionError(), 0.99 / (2.0 * (m - 1.0)));
+  EXPECT_GT(tf->GetExtinctionError(), tf->GetMaximumError());
+
+  // A lookup table is nearest-filtered entry for entry: no extinction table.
+  vtkNew<vtkLookupTable> lut;
+  lut->SetNumberOfTableValues(16);
+  lut->Build();
+  tf->SetLookupTable(lut);
+  ASSERT_TRUE(tf->Update());
+  EXPECT_FALSE(tf->HasExtinctionTable());
+}
+
 // α = 1 stays 1 for every sample distance, α = 0 gives (0, 0, 0, 0); no colour function means
 // white, no opacity function means opaque.
 TEST(TransferFunctionAdaptor, OpacityCorrectionLimits)
