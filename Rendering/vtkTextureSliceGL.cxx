@@ -331,7 +331,10 @@ bool Upload3D(vtkOpenGLRenderWindow* win, vtkTextureObject* tex, int format, int
   glGetIntegerv(GL_TEXTURE_BINDING_3D, &binding);
   const bool ok = tex->Create3DFromRaw(
     dims[0], dims[1], dims[2], components, types[format], const_cast<void*>(texels));
-  glPixelStorei(GL_UNPACK_ALIGNMENT, alignment);
+  // Put back through VTK's state cache, which Create3DFromRaw set to 1: behind its back the
+  // cache would still say 1, and the next upload's own request for 1 would be skipped (bricks of
+  // one-byte texels in rows of a width not a multiple of 4 then read skewed).
+  win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, alignment);
   glBindTexture(GL_TEXTURE_3D, static_cast<GLuint>(binding));
   return ok;
 }

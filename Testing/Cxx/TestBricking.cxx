@@ -13,6 +13,7 @@
 
 #include "vtkContourValues.h"
 #include "vtkCullerCollection.h"
+#include "vtkImageShiftScale.h"
 #include "vtkPlane.h"
 #include "vtkPlaneCollection.h"
 #include "vtkVolumeBrickLayout.h"
@@ -181,6 +182,57 @@ TEST(Bricking, BrickedMatchesUnbricked)
         EXPECT_LE(d.Max, SameSamplesMax()) << c.Name;
       }
     }
+}
+
+// One-byte texels in bricks whose rows are not a multiple of 4 bytes wide (unsigned char, 45 x 55
+// x 45 points), in both modes: the same picture as one texture, within the filtering's rounding.
+// Each brick upload asks for an unpack alignment of 1 through VTK's state cache: put back behind
+// the cache's back after the first, the later requests were skipped and the bricks read skewed
+// (RMSE 0.03 here, 0.13 on the MRI, found by TestAgainstVTK's CroppingRegionFlags).
+TEST(Bricking, OneByteTexelsInBricksOfAnyWidth)
+{
+  Scene scene(96, 96);
+  ASSERT_TRUE(scene.Window);
+  vtkNew<vtkRTAnalyticSource> source;
+  source->SetWholeExtent(-22, 22, -27, 27, -22, 22);
+  vtkNew<vtkImageShiftScale> bytes;
+  bytes->SetInputConnection(source->GetOutputPort());
+  bytes->SetShift(-37.0);
+  bytes->SetOutputScalarTypeToUnsignedChar();
+  bytes->ClampOverflowOn();
+  bytes->Update();
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->DeepCopy(bytes->GetOutput());
+  scene.SetInput(image);
+  const double range[2] = { 0.0, 255.0 };
+  BlueYellowRed(scene, range, 0.0, 0.3);
+  for (int mode :
+    { vtkTextureSliceVolumeMapper::VIEW_ALIGNED, vtkTextureSliceVolumeMapper::AXIS_ALIGNED })
+  {
+    scene.Mapper->SetSlicingMode(mode);
+    Look(scene, false);
+    scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
+    auto whole = scene.RenderCopy();
+    ASSERT_EQ(scene.Stats()->GetNumberOfBricks(), 1);
+    // Under a budget of a third of the volume (axis-aligned: of one stack).
+    scene.Mapper->SetMaxMemoryInBytes(30000);
+    vtkImageData* bricked = scene.Render();
+    ASSERT_TRUE(scene.Stats()->GetRendered());
+    const Difference d = Compare(bricked, whole);
+    std::cout << (mode == vtkTextureSliceVolumeMapper::AXIS_ALIGNED ? "slice2d" : "slice3d") << ": "
+              << scene.Stats()->GetNumberOfBricks() << " bricks; against one texture: RMSE "
+              << d.RMSE << ", max " << d.Max << "\n";
+    if (mode == vtkTextureSliceVolumeMapper::VIEW_ALIGNED)
+    {
+      EXPECT_GT(scene.Stats()->GetNumberOfBricks(), 16);
+    }
+    // Not bit-identical: llvmpipe filters one-byte texels with 8-bit weights, and a brick puts a
+    // sample at other texture coordinates than the whole volume does (in the axis-aligned mode
+    // the bilinear fetch within a layer): measured RMSE 1.07e-6 (slice3d) and 1.47e-5 (slice2d),
+    // bounded at twice that; skewed rows measured 0.03.
+    const bool axisAligned = mode == vtkTextureSliceVolumeMapper::AXIS_ALIGNED;
+    EXPECT_LE(d.RMSE, lamina_test::Bound(axisAligned ? 3e-5 : 2.2e-6, 1e-3));
+  }
 }
 
 // Sparse data: empty-space skipping leaves the image as it is and skips most of the work; with
