@@ -53,6 +53,67 @@ void RayWalker::Reset()
 }
 
 //------------------------------------------------------------------------------
+// Each part split where the ray crosses a cropping plane (field space), the pieces whose middle
+// lies in a kept region kept, touching pieces merged.
+void RayWalker::CropParts(const double p0[3], const double d[3], std::vector<double>& parts)
+{
+  std::vector<double>& kept = this->Kept;
+  kept.clear();
+  const double* planes = this->Sc.CropPlanes;
+  for (size_t k = 0; k + 1 < parts.size(); k += 2)
+  {
+    const double a = parts[k], b = parts[k + 1];
+    double cuts[8] = { a, b, b, b, b, b, b, b };
+    int n = 1;
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      for (int side = 0; side < 2; ++side)
+      {
+        if (d[axis] != 0.0)
+        {
+          const double t = (planes[2 * axis + side] - p0[axis]) / d[axis];
+          if (t > a && t < b)
+          {
+            cuts[n++] = t;
+          }
+        }
+      }
+    }
+    cuts[n++] = b;
+    std::sort(cuts, cuts + n);
+    for (int i = 0; i + 1 < n; ++i)
+    {
+      const double lo = cuts[i], hi = cuts[i + 1];
+      if (!(hi > lo))
+      {
+        continue;
+      }
+      const double mid = 0.5 * (lo + hi);
+      int region = 0, weight = 1;
+      for (int axis = 0; axis < 3; ++axis, weight *= 3)
+      {
+        const double x = p0[axis] + mid * d[axis];
+        region += weight * ((x < planes[2 * axis] ? 0 : 1) + (x > planes[2 * axis + 1] ? 1 : 0));
+      }
+      if (!(this->Sc.CropFlags & (1 << region)))
+      {
+        continue;
+      }
+      if (!kept.empty() && kept.back() == lo)
+      {
+        kept.back() = hi; // continues the piece before
+      }
+      else
+      {
+        kept.push_back(lo);
+        kept.push_back(hi);
+      }
+    }
+  }
+  parts.swap(kept);
+}
+
+//------------------------------------------------------------------------------
 void RayWalker::Trace(const double origin[3], const double dir[3], double tmax, double rgba[4])
 {
   this->Reset();
@@ -116,6 +177,14 @@ void RayWalker::Trace(const double origin[3], const double dir[3], double tmax, 
       dm[k] = w[4 * k] * dir[0] + w[4 * k + 1] * dir[1] + w[4 * k + 2] * dir[2];
     }
     this->Sc.Region->GetIntervals(om, dm, tin, tout, parts);
+  }
+  if (this->Sc.Crop)
+  {
+    this->CropParts(p0, d, parts);
+  }
+  if (parts.empty())
+  {
+    return; // the ray meets no kept part of the volume: transparent in every blend mode
   }
   for (size_t k = 0; k + 1 < parts.size() && !this->Done; k += 2)
   {

@@ -56,6 +56,9 @@ private:
   double C[3];
   bool PrevValid;
   std::vector<double> Parts; // the ray's parts inside the region of interest
+  std::vector<double> Kept;  // scratch of CropParts
+  // Parts (pairs of ray parameters, front to back) cut to the kept cropping regions.
+  void CropParts(const double p0[3], const double d[3], std::vector<double>& parts);
   double PrevS;
 
   std::vector<double> Cuts;    // piece ends along the ray (TraceImage)

@@ -56,6 +56,9 @@ struct Scene
   double W2F[16]; // world -> field space
   const vtkRegionOfInterestSurface* Region = nullptr; // the region of interest, or none
   double W2M[16];                                     // world -> model (the region's space)
+  bool Crop = false;    // cropping: the parts of a ray in kept regions only
+  double CropPlanes[6]; // ... its planes in field (index) space, x0 x1 y0 y1 z0 z1
+  int CropFlags = 0;    // ... VTK's region flags
 
   const double* Values = nullptr; // NComp interleaved values per point / cell
   int NComp = 1;

@@ -644,6 +644,32 @@ bool SetUpScene(const Settings& s, vtkSmartPointer<vtkRegionOfInterestSurface>& 
   }
   vtkMatrix4x4::Invert(f2w, sc.W2F);
   vtkMatrix4x4::Invert(mv, sc.W2M);
+  if (s.Cropping)
+  {
+    if (s.ImplicitField)
+    {
+      error << "cropping applies to image input, not to an implicit field.";
+      return false;
+    }
+    const double* p = s.CroppingRegionPlanes;
+    if (!AllFinite(p, 6))
+    {
+      error << "the cropping planes must be finite.";
+      return false;
+    }
+    double lo[3] = { p[0], p[2], p[4] }, hi[3] = { p[1], p[3], p[5] }, ilo[3], ihi[3];
+    s.Input->TransformPhysicalPointToContinuousIndex(lo, ilo);
+    s.Input->TransformPhysicalPointToContinuousIndex(hi, ihi);
+    // Field space counts from the extent's first point.
+    const int* extent = s.Input->GetExtent();
+    for (int k = 0; k < 3; ++k)
+    {
+      sc.CropPlanes[2 * k] = std::min(ilo[k], ihi[k]) - extent[2 * k];
+      sc.CropPlanes[2 * k + 1] = std::max(ilo[k], ihi[k]) - extent[2 * k];
+    }
+    sc.Crop = true;
+    sc.CropFlags = s.CroppingRegionFlags;
+  }
   if (!SetUpRegion(s, regionSurface, sc, error) || !SetUpNormalisation(s, dataRange, sc, error) ||
     !SetUpCamera(s, su.Pixels, error) || !SetUpFunctions(s, ncomp, su, error))
   {

@@ -36,6 +36,9 @@ struct Settings
   vtkMatrix4x4* VolumeMatrix = nullptr;
   vtkCamera* Camera = nullptr;
   vtkDataSet* RegionOfInterest = nullptr;
+  bool Cropping = false;
+  const double* CroppingRegionPlanes = nullptr;
+  int CroppingRegionFlags = 0;
   vtkLightCollection* Lights = nullptr;
   bool TwoSidedLighting = true;
   double AverageIPScalarRange[2] = { 0.0, 0.0 };

@@ -148,6 +148,9 @@ int vtkVolumeReferenceIntegrator::Render()
   settings.VolumeMatrix = this->VolumeMatrix;
   settings.Camera = this->Camera;
   settings.RegionOfInterest = this->RegionOfInterest;
+  settings.Cropping = this->Cropping != 0;
+  settings.CroppingRegionPlanes = this->CroppingRegionPlanes;
+  settings.CroppingRegionFlags = this->CroppingRegionFlags;
   settings.Lights = this->Lights;
   settings.TwoSidedLighting = this->TwoSidedLighting != 0;
   std::copy(
@@ -238,6 +241,11 @@ void vtkVolumeReferenceIntegrator::PrintSelf(ostream& os, vtkIndent indent)
      << this->AverageIPScalarRange[1] << ")\n";
   os << indent << "ScalarRange: (" << this->ScalarRange[0] << ", " << this->ScalarRange[1] << ")"
      << (this->ScalarRange[0] > this->ScalarRange[1] ? " (automatic)" : "") << "\n";
+  os << indent << "Cropping: " << this->Cropping << " (planes " << this->CroppingRegionPlanes[0]
+     << " " << this->CroppingRegionPlanes[1] << " " << this->CroppingRegionPlanes[2] << " "
+     << this->CroppingRegionPlanes[3] << " " << this->CroppingRegionPlanes[4] << " "
+     << this->CroppingRegionPlanes[5] << ", flags 0x" << std::hex << this->CroppingRegionFlags
+     << std::dec << ")\n";
   os << indent << "NumberOfSamples: " << this->NumberOfSamples << "\n";
   os << indent << "Output: " << static_cast<void*>(this->Output.GetPointer()) << "\n";
 }

@@ -64,7 +64,9 @@
  * - ADDITIVE_BLEND: v = (1/u) int alpha(s) s^ dt over the ray inside the volume, i.e. the GPU
  *   mapper's sum of alpha*s^ over samples spaced u apart (its opacity-corrected sum
  *   sum alpha*(d/u)*s^ for any sample distance d); output (v, v, v, 1) with v clamped to [0, 1]
- *   wherever the ray meets the volume, transparent elsewhere.
+ *   wherever the ray meets the volume (its kept part under a region of interest or cropping),
+ *   transparent elsewhere. (VTK's GPU ray caster, cropping, leaves alpha 1 over the whole
+ *   volume's footprint: it only skips the cropped samples.)
  * - ISOSURFACE_BLEND: iso values from vtkVolumeProperty::GetIsoSurfaceValues() (sorted). Each
  *   crossing of an iso value v along the ray (a change of s >= v; located by root refinement
  *   on the cubic or by bisection, never by snapping to samples) is composited front to back
@@ -136,7 +138,7 @@
  * Does not support: shading of multi-component data or of an implicit field (an error),
  * gradient opacity, 2D transfer functions, multi-component data in other blend modes, label
  * maps and masks,
- * cropping and clipping planes, depth buffers or opaque geometry, jittering, SLICE_BLEND,
+ * clipping planes, depth buffers or opaque geometry, jittering, SLICE_BLEND,
  * vtkColorTransferFunction::Discretize (the result stays exact but the step-halving accuracy
  * criterion assumes continuous transfer functions).
  *
@@ -234,6 +236,27 @@ public:
    */
   vtkSetSmartPointerMacro(RegionOfInterest, vtkDataSet);
   vtkGetSmartPointerMacro(RegionOfInterest, vtkDataSet);
+  ///@}
+
+  ///@{
+  /**
+   * Cropping as vtkVolumeMapper defines it: the planes x0 x1 y0 y1 z0 z1 (the data's physical
+   * coordinates) split the volume into 27 regions, region i + 3j + 9k (i, j, k along x, y, z: 0
+   * below the lower plane, 1 between the planes, 2 above) kept where bit i + 3j + 9k of the flags
+   * is set (VTK_CROP_SUBVOLUME, FENCE, CROSS and their inverses, or any mask). Each ray is
+   * integrated over its parts in kept regions only (split exactly at the planes, one after the
+   * other in depth, as a region of interest's parts; with a region of interest, the parts in
+   * both). The planes go to index space through the input's physical-to-index map (for a
+   * direction matrix that is not axis-aligned, the index box of the two corners). Not for an
+   * implicit field (an error). Default: off; planes 0 1 0 1 0 1; flags VTK_CROP_SUBVOLUME.
+   */
+  vtkSetMacro(Cropping, vtkTypeBool);
+  vtkGetMacro(Cropping, vtkTypeBool);
+  vtkBooleanMacro(Cropping, vtkTypeBool);
+  vtkSetVector6Macro(CroppingRegionPlanes, double);
+  vtkGetVector6Macro(CroppingRegionPlanes, double);
+  vtkSetMacro(CroppingRegionFlags, int);
+  vtkGetMacro(CroppingRegionFlags, int);
   ///@}
 
   ///@{
@@ -373,6 +396,9 @@ protected:
   vtkSmartPointer<vtkCamera> Camera;
   vtkSmartPointer<vtkDataSet> RegionOfInterest;
   vtkSmartPointer<vtkRegionOfInterestSurface> RegionSurface;
+  vtkTypeBool Cropping = 0;
+  double CroppingRegionPlanes[6] = { 0, 1, 0, 1, 0, 1 };
+  int CroppingRegionFlags = 0x2000; // VTK_CROP_SUBVOLUME
   vtkSmartPointer<vtkLightCollection> Lights;
   vtkTypeBool TwoSidedLighting;
   double GradientStep;

@@ -59,6 +59,22 @@ void SetPassFrameUniforms(vtkShaderProgram* program, const CompositeFrame& c,
   }
   SetSliceFrameUniforms(program, c.Slice.Rows, order, normalF, c.Terms->EyeF, c.Terms->DopF,
     c.Camera->GetParallelProjection() ? 1 : 0);
+  if (c.Frame->CropFlags >= 0)
+  {
+    // The cropping planes and each box coordinate's weight in a region's index (1, 3, 9 for x,
+    // y, z), in the order the shader's box coordinates come.
+    float low[3], high[3], weights[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      low[k] = c.Slice.CropLow[order[k]];
+      high[k] = c.Slice.CropHigh[order[k]];
+      weights[k] = order[k] == 0 ? 1.0f : (order[k] == 1 ? 3.0f : 9.0f);
+    }
+    program->SetUniform3f("cropLow", low);
+    program->SetUniform3f("cropHigh", high);
+    program->SetUniform3f("cropWeights", weights);
+    program->SetUniformi("cropFlags", c.Frame->CropFlags);
+  }
 }
 
 }
@@ -82,6 +98,11 @@ void ComputeSliceTerms(vtkTextureSliceVolumeMapper* owner, vtkPlaneCollection* c
     }
     t.Low[r] = static_cast<float>((frame.Crop[2 * r] - box[2 * r]) / extentWidth);
     t.High[r] = static_cast<float>((frame.Crop[2 * r + 1] - box[2 * r]) / extentWidth);
+    if (frame.CropFlags >= 0)
+    {
+      t.CropLow[r] = static_cast<float>((frame.CropPlanes[2 * r] - box[2 * r]) / extentWidth);
+      t.CropHigh[r] = static_cast<float>((frame.CropPlanes[2 * r + 1] - box[2 * r]) / extentWidth);
+    }
     for (int col = 0; col < 3; ++col)
     {
       t.Rows[r][col] = static_cast<float>(frame.Inverse[r][col] / extentWidth);
@@ -418,6 +439,7 @@ bool CompositePass::ReadyProgram(CompositeFrame& c, PassState& s)
           (plan.Gradients ? VARIANT_GRADIENTS : 0) | (s.Pass->UseRegions ? VARIANT_REGIONS : 0) |
           (plan.PreIntegrate ? VARIANT_PREINTEGRATION : 0) |
           (c.Extinction ? VARIANT_EXTINCTION : 0) |
+          (c.Frame->CropFlags >= 0 ? VARIANT_CROPPING : 0) |
           (c.Frame->Region ? VARIANT_REGION_OF_INTEREST : 0) | BlendVariant(plan.ShaderBlend),
         ProgramConstants(c, *s.Pass))
       .c_str(),

@@ -50,6 +50,7 @@ struct SliceTerms
 {
   float BoxScale[3] = { 1, 1, 1 }, BoxShift[3] = { 0, 0, 0 }, Low[3], High[3], Rows[3][3],
         TexScale[3], TexShift[3];
+  float CropLow[3] = { 0, 0, 0 }, CropHigh[3] = { 1, 1, 1 }; // cropping planes, box coordinates
   float Planes[8][4];
   int ShaderPlanes = 0;
   float ValueToTables[4][2] = { { 0, 0 }, { 0, 0 }, { 0, 0 }, { 0, 0 } };

@@ -44,10 +44,16 @@ struct SliceFrame
   double SlicingBox[6];              // view-aligned: the volume grown by one spacing
   double Crop[6];                    // the kept box (cropping) in index coordinates
   bool Cropped = false;              // Crop is smaller than Box (cropping, a region's bounds)
-  bool Region = false;               // a region of interest is drawn
-  double Inverse[3][3];              // world directions -> index directions
-  double Centre[3];                  // the volume centre (world): the model origin
-  int NumberOfPlanes = 0;            // clipping planes
+  // Cropping with region flags other than the sub-volume alone: VTK's flags (bit i + 3j + 9k for
+  // the region i, j, k along x, y, z, 0 below the first plane, 1 between, 2 above) and the planes
+  // in index coordinates (x0 x1 y0 y1 z0 z1, within the box); Crop is then the bounds of the
+  // regions kept. -1: no such cropping.
+  int CropFlags = -1;
+  double CropPlanes[6];
+  bool Region = false;    // a region of interest is drawn
+  double Inverse[3][3];   // world directions -> index directions
+  double Centre[3];       // the volume centre (world): the model origin
+  int NumberOfPlanes = 0; // clipping planes
   // One pass per stack drawn (axis-aligned: the major axis's, and the second one's near a
   // switch, mixed with weight SecondWeight), or the one pass of the view-aligned slices.
   struct Pass

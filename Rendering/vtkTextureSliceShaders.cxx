@@ -27,6 +27,7 @@ std::string WithDefines(const char* source, int variant, const std::string& cons
     { VARIANT_SCENE_DEPTH, "#define LAMINA_SCENE_DEPTH\n" },
     { VARIANT_PEELING, "#define LAMINA_PEELING\n" },
     { VARIANT_EXTINCTION, "#define LAMINA_EXTINCTION\n" },
+    { VARIANT_CROPPING, "#define LAMINA_CROPPING\n" },
   };
   std::string text;
   for (const auto& d : defines)

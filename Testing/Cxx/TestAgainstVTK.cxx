@@ -173,6 +173,60 @@ const Measured& LlvmpipeMeasured(const std::string& label)
   return it == table.end() ? none : it->second;
 }
 
+// What llvmpipe measures with cropping region flags (TEST CroppingRegionFlags), as Measured.
+using CroppingMeasured = Measured;
+const CroppingMeasured& CroppingLlvmpipe(const std::string& label)
+{
+  static const std::map<std::string, CroppingMeasured> table = {
+    { "wavelet subvolume composite", { 0.007859, 0.007859, 1.786e-05, 2.717e-05 } },
+    { "wavelet subvolume mip", { 0.004007, 0.004007, 1.435e-05, 2.112e-05 } },
+    { "wavelet fence composite", { 0.004781, 0.004791, 0.0001068, 0.0001672 } },
+    { "wavelet fence mip", { 0.001413, 0.001412, 3.817e-05, 5.223e-05 } },
+    { "wavelet inverted-fence composite", { 0.01078, 0.0108, 9.065e-05, 0.0001571 } },
+    { "wavelet inverted-fence mip", { 0.005521, 0.005517, 5.363e-05, 6.763e-05 } },
+    { "wavelet cross composite", { 0.009404, 0.009417, 9.174e-05, 0.0001648 } },
+    { "wavelet cross mip", { 0.002923, 0.002922, 3.317e-05, 4.779e-05 } },
+    { "wavelet inverted-cross composite", { 0.008033, 0.008038, 0.0001169, 0.0002098 } },
+    { "wavelet inverted-cross mip", { 0.001716, 0.001712, 4.116e-05, 5.522e-05 } },
+    { "wavelet corners composite", { 0.008461, 0.008475, 6.093e-05, 0.000101 } },
+    { "wavelet corners mip", { 0.004686, 0.004686, 3.793e-05, 4.423e-05 } },
+    { "wavelet below-x0 composite", { 0.004882, 0.004883, 7.211e-05, 0.0001388 } },
+    { "wavelet below-x0 mip", { 0.001986, 0.001979, 3.952e-05, 5.315e-05 } },
+    { "mri subvolume composite", { 0.006395, 0.006346, 0.0001633, 0.0002527 } },
+    { "mri subvolume mip", { 0.002448, 0.002447, 0.0001129, 9.538e-05 } },
+    { "mri fence composite", { 0.006535, 0.006252, 0.0007498, 0.002496 } },
+    { "mri fence mip", { 0.007188, 0.006649, 0.0009996, 0.001561 } },
+    { "mri inverted-fence composite", { 0.009687, 0.01013, 0.0006669, 0.001654 } },
+    { "mri inverted-fence mip", { 0.008118, 0.007997, 0.0005698, 0.0006987 } },
+    { "mri cross composite", { 0.008325, 0.00803, 0.0006158, 0.001787 } },
+    { "mri cross mip", { 0.005311, 0.004948, 0.0006762, 0.001081 } },
+    { "mri inverted-cross composite", { 0.006609, 0.007503, 0.0008269, 0.002595 } },
+    { "mri inverted-cross mip", { 0.007616, 0.007258, 0.0009219, 0.001307 } },
+    { "mri corners composite", { 0.008453, 0.008539, 0.0005358, 0.001228 } },
+    { "mri corners mip", { 0.006106, 0.00602, 0.0004647, 0.0005607 } },
+    { "mri below-x0 composite", { 0.004485, 0.004914, 0.0004825, 0.001403 } },
+    { "mri below-x0 mip", { 0.004242, 0.004086, 0.0004856, 0.0006182 } },
+    { "wavelet subvolume additive", { 0, 0, 4.43e-05, 6.723e-05 } },
+    { "wavelet subvolume average", { 0, 0, 2.499e-05, 3.074e-05 } },
+    { "wavelet fence additive", { 0, 0, 0.0001377, 0.0001844 } },
+    { "wavelet fence average", { 0, 0, 1.483e-05, 2.421e-05 } },
+    { "wavelet inverted-fence additive", { 0, 0, 7.843e-05, 0.0001336 } },
+    { "wavelet inverted-fence average", { 0, 0, 2.759e-05, 3.762e-05 } },
+    { "wavelet cross additive", { 0, 0, 0.0001518, 0.0003677 } },
+    { "wavelet cross average", { 0, 0, 2.816e-05, 3.642e-05 } },
+    { "wavelet inverted-cross additive", { 0, 0, 0.0001844, 0.0003619 } },
+    { "wavelet inverted-cross average", { 0, 0, 9.814e-06, 1.93e-05 } },
+    { "wavelet corners additive", { 0, 0, 6.323e-05, 0.0001 } },
+    { "wavelet corners average", { 0, 0, 2.066e-05, 3.037e-05 } },
+    { "wavelet below-x0 additive", { 0, 0, 9.338e-05, 0.0001572 } },
+    { "wavelet below-x0 average", { 0, 0, 1.108e-05, 2.115e-05 } },
+  };
+  static const CroppingMeasured none = { 1.0, 1.0, 1.0, 1.0 };
+  const auto it = table.find(label);
+  EXPECT_NE(it, table.end()) << label << ": no llvmpipe measurement to bound it by";
+  return it == table.end() ? none : it->second;
+}
+
 // The llvmpipe bound of a measured RMSE (1.1x), `other` on any other renderer.
 double MeasuredBound(double measured, double other)
 {
@@ -885,4 +939,144 @@ TEST(AgainstVTK, FullResolutionMRI)
         WritePNG(c.GPU, std::string("mri-full-") + m.Name + "-gpu");
       }
     });
+}
+
+//==============================================================================
+// Cropping region flags (vtkVolumeMapper::SetCroppingRegionFlags): the five presets and two
+// masks of our own, on the wavelet and the MRI, composite and MIP, both modes, against VTK's GPU
+// ray caster and against the reference integrator cropped the same way. The planes cut each
+// axis at different fractions, so no region is a mirror of another.
+namespace
+{
+struct CropCase
+{
+  const char* Name;
+  int Flags;
+};
+
+const CropCase CropCases[] = {
+  { "subvolume", VTK_CROP_SUBVOLUME }, { "fence", VTK_CROP_FENCE },
+  { "inverted-fence", VTK_CROP_INVERTED_FENCE }, { "cross", VTK_CROP_CROSS },
+  { "inverted-cross", VTK_CROP_INVERTED_CROSS },
+  { "corners", (1 << 0) | (1 << 8) | (1 << 20) | (1 << 26) | (1 << 13) }, // four corners, centre
+  { "below-x0", 0x1249249 },                                              // every region i = 0
+};
+}
+
+TEST(AgainstVTK, CroppingRegionFlags)
+{
+  ASSERT_TRUE(HaveMRI());
+  for (const std::string scene : { "wavelet", "mri" })
+  {
+    Peers p(96, 96);
+    ASSERT_TRUE(p.Window);
+    const SceneSetup s = SetUpScene(p, scene);
+    const double* b = p.Image->GetBounds();
+    const double f0[3] = { 0.3, 0.4, 0.35 }, f1[3] = { 0.65, 0.7, 0.6 };
+    double planes[6];
+    for (int a = 0; a < 3; ++a)
+    {
+      planes[2 * a] = b[2 * a] + f0[a] * (b[2 * a + 1] - b[2 * a]);
+      planes[2 * a + 1] = b[2 * a] + f1[a] * (b[2 * a + 1] - b[2 * a]);
+    }
+    for (vtkVolumeMapper* m : std::initializer_list<vtkVolumeMapper*>{
+           p.Mapper.GetPointer(), p.Ours2D.GetPointer(), p.GPU.GetPointer() })
+    {
+      m->CroppingOn();
+      m->SetCroppingRegionPlanes(planes);
+    }
+    for (const CropCase& crop : CropCases)
+    {
+      for (int blend :
+        { vtkVolumeMapper::COMPOSITE_BLEND, vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND })
+      {
+        for (vtkVolumeMapper* m : std::initializer_list<vtkVolumeMapper*>{
+               p.Mapper.GetPointer(), p.Ours2D.GetPointer(), p.GPU.GetPointer() })
+        {
+          m->SetCroppingRegionFlags(crop.Flags);
+        }
+        p.SetBlendMode(blend);
+        Look(p, s, false);
+        const Comparison c = CompareWithGPU(p);
+        p.Volume->SetMapper(p.Mapper);
+        auto integrator = p.ReferenceIntegrator();
+        integrator->CroppingOn();
+        integrator->SetCroppingRegionPlanes(planes);
+        integrator->SetCroppingRegionFlags(crop.Flags);
+        auto ref = RenderedReference(integrator.GetPointer());
+        const double r3 = RMSE(c.Ours3D, ref), r2 = RMSE(c.Ours2D, ref), rg = RMSE(c.GPU, ref);
+        const bool mip = blend == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND;
+        const std::string label = scene + " " + crop.Name + (mip ? " mip" : " composite");
+        std::cout << label << ": RMSE vs GPU ray caster: slice3d " << c.E3 << ", slice2d " << c.E2
+                  << "; vs the reference: slice3d " << r3 << ", slice2d " << r2 << ", GPU " << rg
+                  << "\n";
+        const CroppingMeasured& measured = CroppingLlvmpipe(label);
+        // The MRI's MIP: VTK's own error exceeds 2/255 (VolumeOutput), so 1.25x it elsewhere.
+        const double bound =
+          mip ? (scene == "mri" ? std::max(2.0 / 255, 1.25 * rg) : 2.0 / 255) : 4.0 / 255;
+        EXPECT_LE(c.E3, MeasuredBound(measured.E3, bound)) << label;
+        EXPECT_LE(c.E2, MeasuredBound(measured.E2, bound)) << label;
+        EXPECT_LE(r3, MeasuredBound(measured.R3, rg)) << label << ": slice3d vs the exact integral";
+        EXPECT_LE(r2, MeasuredBound(measured.R2, rg)) << label << ": slice2d vs the exact integral";
+        const std::string name = crop.Name;
+        if (scene == "mri" && !mip &&
+          (name == "subvolume" || name == "inverted-fence" || name == "corners"))
+        {
+          // Bricks (both modes), and without empty-space skipping (view-aligned; early
+          // termination is on in both): the same picture within the rounding of llvmpipe's
+          // 8-bit filter weights, which bricks meet at other texture coordinates (measured up
+          // to RMSE 1.5e-5; the unbricked MRI alone, Bricking.OneByteTexelsInBricksOfAnyWidth).
+          for (vtkTextureSliceVolumeMapper* m : { p.Mapper.GetPointer(), p.Ours2D.GetPointer() })
+          {
+            m->SetMaxMemoryInBytes(60000);
+          }
+          const Comparison bricked = CompareWithGPU(p);
+          const int bricks = p.Mapper->GetLastRenderStatistics()->GetNumberOfBricks();
+          EXPECT_GT(bricks, 8) << label;
+          const double b3 = RMSE(bricked.Ours3D, c.Ours3D), b2 = RMSE(bricked.Ours2D, c.Ours2D);
+          EXPECT_LE(b3, lamina_test::Bound(3e-5, 1e-3)) << label << ": slice3d in bricks";
+          EXPECT_LE(b2, lamina_test::Bound(3e-5, 1e-3)) << label << ": slice2d in bricks";
+          for (vtkTextureSliceVolumeMapper* m : { p.Mapper.GetPointer(), p.Ours2D.GetPointer() })
+          {
+            m->SetMaxMemoryInBytes(vtkIdType(1) << 30);
+          }
+          p.Mapper->SetEmptySpaceSkipping(false);
+          const double unskipped = RMSE(p.RenderWith("3d"), c.Ours3D);
+          EXPECT_LE(unskipped, lamina_test::Bound(1e-6, 1e-4)) << label << ": without skipping";
+          p.Mapper->SetEmptySpaceSkipping(true);
+          std::cout << label << ": in " << bricks << " bricks, RMSE " << b3 << " (slice3d), " << b2
+                    << " (slice2d) from one brick; without skipping " << unskipped << "\n";
+        }
+        if (scene == "wavelet" && mip)
+        {
+          // The sums, against the reference only: VTK's ray caster leaves the cropped part of the
+          // volume's footprint opaque in these modes (alpha 1 where nothing is kept; the average
+          // also differs in value, 0.026-0.064 RMSE).
+          for (int sum :
+            { vtkVolumeMapper::ADDITIVE_BLEND, vtkVolumeMapper::AVERAGE_INTENSITY_BLEND })
+          {
+            p.SetBlendMode(sum);
+            auto ours3d = p.RenderWith("3d"), ours2d = p.RenderWith("2d");
+            p.Volume->SetMapper(p.Mapper);
+            auto sumIntegrator = p.ReferenceIntegrator();
+            sumIntegrator->CroppingOn();
+            sumIntegrator->SetCroppingRegionPlanes(planes);
+            sumIntegrator->SetCroppingRegionFlags(crop.Flags);
+            auto sumRef = RenderedReference(sumIntegrator.GetPointer());
+            const double s3 = RMSE(ours3d, sumRef), s2 = RMSE(ours2d, sumRef);
+            const std::string sumLabel = scene + " " + crop.Name +
+              (sum == vtkVolumeMapper::ADDITIVE_BLEND ? " additive" : " average");
+            std::cout << sumLabel << ": RMSE vs the reference: slice3d " << s3 << ", slice2d " << s2
+                      << "\n";
+            const CroppingMeasured& m = CroppingLlvmpipe(sumLabel);
+            EXPECT_LE(s3, MeasuredBound(m.R3, 2e-3)) << sumLabel;
+            EXPECT_LE(s2, MeasuredBound(m.R2, 4e-3)) << sumLabel;
+          }
+        }
+        WritePNG(c.Ours3D, scene + "-crop-" + crop.Name + (mip ? "-mip" : "") + "-slice3d");
+        WritePNG(c.GPU, scene + "-crop-" + crop.Name + (mip ? "-mip" : "") + "-gpu");
+        WritePNG(ref, scene + "-crop-" + crop.Name + (mip ? "-mip" : "") + "-reference");
+      }
+    }
+  }
 }

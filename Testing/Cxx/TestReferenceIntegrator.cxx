@@ -671,6 +671,77 @@ TEST(ReferenceIntegrator, HomogeneousBoxChords)
 }
 
 //------------------------------------------------------------------------------
+// 1b. Cropping region flags: the homogeneous unit box cut by three pairs of planes into 27
+// regions; each pixel's alpha is 1 - exp(-mu L) with L the length of its chord inside the regions
+// kept, computed here by splitting the chord at the planes (every view of UnitBoxCameras, flags
+// VTK_CROP_FENCE, VTK_CROP_INVERTED_CROSS, four corners and the centre, and none: transparent).
+TEST(ReferenceIntegrator, CroppingRegionFlags)
+{
+  auto img = MakeImage(
+    UnitGridDims, UnitGridSpacing, ZeroOrigin, [](double, double, double) { return 1.0; });
+  const double color[3] = { 0.2, 0.5, 0.8 };
+  const double planes[6] = { 0.3, 0.7, 0.2, 0.6, 0.25, 0.55 };
+  const double mu = -std::log1p(-0.5);
+  auto prop = ConstantColourProperty({ { 0.0, 0.5 }, { 2.0, 0.5 } }, color, 1.0, true);
+  const int w = 48, h = 40;
+  double maxErr = 0.0;
+  int partial = 0; // pixels whose chord is partly kept
+  for (int flags : { VTK_CROP_FENCE, VTK_CROP_INVERTED_CROSS,
+         (1 << 0) | (1 << 8) | (1 << 20) | (1 << 26) | (1 << 13), 0 })
+  {
+    for (const auto& cam : UnitBoxCameras())
+    {
+      auto ri = MakeIntegrator(prop, cam, w, h, img);
+      ri->CroppingOn();
+      ri->SetCroppingRegionPlanes(planes);
+      ri->SetCroppingRegionFlags(flags);
+      ASSERT_EQ(ri->Render(), 1);
+      for (int j = 0; j < h; ++j)
+      {
+        for (int i = 0; i < w; ++i)
+        {
+          const Ray r = PixelRay(cam, i, j, w, h);
+          double tin, tout, kept = 0.0;
+          if (BoxChord(r, UnitBox, tin, tout))
+          {
+            std::vector<double> cuts = { tin, tout };
+            for (int k = 0; k < 6; ++k)
+            {
+              if (r.D[k / 2] != 0.0)
+              {
+                const double t = (planes[k] - r.O[k / 2]) / r.D[k / 2];
+                if (t > tin && t < tout)
+                {
+                  cuts.push_back(t);
+                }
+              }
+            }
+            std::sort(cuts.begin(), cuts.end());
+            for (size_t c = 0; c + 1 < cuts.size(); ++c)
+            {
+              const double mid = 0.5 * (cuts[c] + cuts[c + 1]);
+              int region = 0;
+              for (int k = 0, weight = 1; k < 3; ++k, weight *= 3)
+              {
+                const double x = r.O[k] + mid * r.D[k];
+                region += weight * (x < planes[2 * k] ? 0 : (x > planes[2 * k + 1] ? 2 : 1));
+              }
+              kept += (flags >> region) & 1 ? cuts[c + 1] - cuts[c] : 0.0;
+            }
+            partial += kept > 1e-9 && kept < tout - tin - 1e-9 ? 1 : 0;
+          }
+          const double a = -std::expm1(-mu * kept);
+          const double e[4] = { color[0] * a, color[1] * a, color[2] * a, a };
+          maxErr = std::max(maxErr, PixelError(Pixel(ri->GetOutput(), i, j), e));
+        }
+      }
+    }
+  }
+  ReportMax("CroppingRegionFlags", maxErr, 1e-6);
+  EXPECT_GT(partial, 1000); // the cuts are inside the picture
+}
+
+//------------------------------------------------------------------------------
 // 2a. Gaussian blob, constant colour: I = c (1 - T), T = exp(-K int G) in erf form.
 TEST(ReferenceIntegrator, GaussianBlobOpticalDepth)
 {
@@ -722,6 +793,14 @@ TEST(ReferenceIntegrator, SphereOpticalDepth)
     MakeCamera({ 0.0, 0.0, 0.0 }, { -0.2, 0.5, 0.7 }, 3.0, { 0.0, 0.0, 1.0 }, true, 1.0, 1.0, 6.0);
   auto ri = MakeIntegrator(prop, cam, w, h);
   ri->SetImplicitField(field, box);
+  {
+    // Cropping is for image input: with an implicit field, an error naming it.
+    lamina_test::ErrorObserver obs(ri);
+    ri->CroppingOn();
+    EXPECT_EQ(ri->Render(), 0);
+    EXPECT_NE(obs.Message.find("implicit field"), std::string::npos) << obs.Message;
+    ri->CroppingOff();
+  }
   ASSERT_EQ(ri->Render(), 1);
   const double maxErr = PictureError(ri->GetOutput(), w, h,
     [&](int i, int j, double e[4])
@@ -1531,6 +1610,12 @@ TEST(ReferenceIntegrator, BadInputs)
   ri->SetCamera(nullptr);
   expectError("no camera", "Camera");
   ri->SetCamera(cam);
+
+  ri->CroppingOn();
+  ri->SetCroppingRegionPlanes(0.0, 1.0, 0.0, std::nan(""), 0.0, 1.0);
+  expectError("NaN cropping plane", "cropping planes");
+  ri->SetCroppingRegionPlanes(0.0, 1.0, 0.0, 1.0, 0.0, 1.0);
+  ri->CroppingOff();
 
   ri->SetImageSize(0, 16);
   expectError("zero width", "ImageSize");
