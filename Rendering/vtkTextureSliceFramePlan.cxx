@@ -4,6 +4,7 @@
 #include "vtkContourValues.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
+#include "vtkPlaneCollection.h"
 #include "vtkTextureSliceFrame.h"
 #include "vtkTextureSliceShaders.h"
 #include "vtkTextureSliceVolumeMapper.h"
@@ -201,6 +202,29 @@ bool PlanIsoValues(
   }
   return true;
 }
+
+// What VTK's GPU ray caster honours and this mapper does not yet, named once each (the frame is
+// drawn without it).
+void WarnUnsupported(
+  vtkTextureSliceVolumeMapper* mapper, vtkVolumeProperty* property, PlanWarnings& warned)
+{
+  if (property->GetTransferFunctionMode() == vtkVolumeProperty::TF_2D && !warned.TransferFunction2D)
+  {
+    warned.TransferFunction2D = true;
+    vtkWarningWithObjectMacro(mapper,
+      "The volume property's 2D transfer function (TransferFunctionMode TF_2D) is not "
+      "supported yet: the 1D colour and opacity functions are drawn");
+  }
+  vtkPlaneCollection* planes = mapper->GetClippingPlanes();
+  if (property->GetUseClippedVoxelIntensity() && planes && planes->GetNumberOfItems() > 0 &&
+    !warned.ClippedVoxelIntensity)
+  {
+    warned.ClippedVoxelIntensity = true;
+    vtkWarningWithObjectMacro(mapper,
+      "The volume property's UseClippedVoxelIntensity is not supported yet: the clipped "
+      "voxels are cut away");
+  }
+}
 }
 
 //------------------------------------------------------------------------------
@@ -213,6 +237,7 @@ int MakeFramePlan(vtkTextureSliceVolumeMapper* mapper, vtkVolumeProperty* proper
     return PLAN_FAILED;
   }
   plan.AxisAligned = mapper->GetSlicingMode() == vtkTextureSliceVolumeMapper::AXIS_ALIGNED;
+  WarnUnsupported(mapper, property, warned);
   if (!PlanComponents(mapper, property, warned, plan))
   {
     return PLAN_FAILED;

@@ -42,6 +42,8 @@ struct PlanWarnings
 {
   bool Gradients = false;
   bool PreIntegration = false;
+  bool TransferFunction2D = false;
+  bool ClippedVoxelIntensity = false;
 };
 
 enum PlanResults

@@ -10,6 +10,8 @@
 #define LAMINA_TEST_PREFIX "TextureSliceMapper"
 #include "LaminaMapperTestScene.h"
 
+#include "vtkPlane.h"
+
 //==============================================================================
 // 1. Slab, exact: a homogeneous box, face-on opacity 0.05 / 0.5 / 0.95, orthographic at 0°,
 // 22.5°, 45° azimuth and along the cube diagonal, one slice per voxel: every RGBA channel of
@@ -809,6 +811,57 @@ TEST(TextureSliceMapper, UnsupportedComponentsAreRefused)
   EXPECT_EQ(errors.Count, 3);
   EXPECT_NE(errors.Message.find("composite"), std::string::npos) << errors.Message;
   EXPECT_FALSE(scene.Stats()->GetRendered());
+}
+
+// What VTK's GPU ray caster honours and Lamina does not yet is named in a warning, once (the
+// frame is still drawn, without it): a 2D transfer function, UseClippedVoxelIntensity with
+// clipping planes. Without either nothing is reported.
+TEST(TextureSliceMapper, UnsupportedPropertiesAreNamedOnce)
+{
+  Scene scene(32, 32);
+  ASSERT_TRUE(scene.Window);
+  scene.SetInput(MakeComponentBox(VTK_FLOAT, { 1 }));
+  scene.Color->AddRGBPoint(0.0, 1.0, 0.5, 0.2);
+  scene.Color->AddRGBPoint(2.0, 1.0, 0.5, 0.2);
+  scene.Opacity->AddPoint(0.0, 0.1);
+  scene.Opacity->AddPoint(2.0, 0.1);
+  {
+    lamina_test::CaptureVTKOutput output;
+    RenderBoxFaceOn(scene, 0.5);
+    EXPECT_TRUE(scene.Stats()->GetRendered());
+    EXPECT_EQ(output.Text(), "");
+  }
+  scene.Property->SetTransferFunctionMode(vtkVolumeProperty::TF_2D);
+  {
+    lamina_test::CaptureVTKOutput output;
+    RenderBoxFaceOn(scene, 0.5);
+    RenderBoxFaceOn(scene, 0.5);
+    EXPECT_TRUE(scene.Stats()->GetRendered());
+    const std::string text = output.Text();
+    const size_t first = text.find("2D transfer function (TransferFunctionMode TF_2D)");
+    EXPECT_NE(first, std::string::npos) << text;
+    EXPECT_EQ(text.find("TF_2D", first + 60), std::string::npos) << "warned twice: " << text;
+  }
+  scene.Property->SetTransferFunctionMode(vtkVolumeProperty::TF_1D);
+  scene.Property->UseClippedVoxelIntensityOn();
+  {
+    lamina_test::CaptureVTKOutput output;
+    RenderBoxFaceOn(scene, 0.5);
+    EXPECT_EQ(output.Text(), ""); // no clipping planes: nothing is clipped
+    vtkNew<vtkPlane> plane;
+    plane->SetOrigin(0.0, 0.0, 5.0);
+    plane->SetNormal(0.0, 0.0, 1.0);
+    scene.Mapper->AddClippingPlane(plane);
+    RenderBoxFaceOn(scene, 0.5);
+    RenderBoxFaceOn(scene, 0.5);
+    EXPECT_TRUE(scene.Stats()->GetRendered());
+    const std::string text = output.Text();
+    const size_t first = text.find("UseClippedVoxelIntensity is not supported yet");
+    EXPECT_NE(first, std::string::npos) << text;
+    EXPECT_EQ(text.find("UseClippedVoxelIntensity", first + 30), std::string::npos)
+      << "warned twice: " << text;
+    scene.Mapper->RemoveAllClippingPlanes();
+  }
 }
 
 // Multi-component data against the fp64 reference, which integrates the continuous limit of
