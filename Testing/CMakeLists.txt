@@ -80,14 +80,15 @@ endif ()
 # lamina-render end to end (reference mapper: no GL context needed).
 lamina_add_cpu_test(TestRenderCLI)
 target_link_libraries(TestRenderCLI PRIVATE nlohmann_json::nlohmann_json VTK::IOImage VTK::IOXML
-  VTK::IOLegacy)
+  VTK::FiltersSources VTK::IOLegacy)
 set_property(TEST cpu.TestRenderCLI APPEND PROPERTY ENVIRONMENT
   "LAMINA_RENDER=$<TARGET_FILE:lamina-render>")
 
 # lamina-render's GL mappers against its reference mapper, through both headless routes.
 lamina_test_executable(TestRenderPeers)
 lamina_add_gl_test(TestRenderPeers)
-target_link_libraries(TestRenderPeers PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(TestRenderPeers PRIVATE nlohmann_json::nlohmann_json VTK::FiltersGeneral
+  VTK::FiltersSources VTK::IOXML)
 foreach (route IN ITEMS egl xvfb)
   set_property(TEST gl.TestRenderPeers.${route} APPEND PROPERTY ENVIRONMENT
     "LAMINA_RENDER=$<TARGET_FILE:lamina-render>")

@@ -69,6 +69,9 @@ built-in default scene (VTK's wavelet, 64^3) to an image.
   --slabs K               slice3d: up to K slices per polygon (thick slabs, 1..16;
                           the same image within float rounding)       [mapper's]
   --tf FILE               ParaView colour-map JSON (RGBPoints, opacity Points)
+  --region FILE           a region of interest: only its inside is drawn (a .vtu of
+                          tetrahedra or a closed .vtp surface, in the volume's data
+                          coordinates; slicing mappers and the reference)
   --opacity-unit-distance D   ScalarOpacityUnitDistance                  [1]
   --background r,g,b      background colour, components in [0,1]         [0,0,0]
   --frames N              render N frames (timed)                        [1]
@@ -251,6 +254,7 @@ std::map<std::string, Handler> ValuedOptions(RenderOptions& o, std::string& erro
       Ranged(error, "--max-memory", 1LL, std::numeric_limits<long long>::max(),
         "a positive number of bytes", [&o](long long b) { o.MaxMemory = b; }) },
     { "--tf", Text(error, "--tf", o.TransferFunction) },
+    { "--region", Text(error, "--region", o.Region) },
     { "--opacity-unit-distance",
       Number(error, "--opacity-unit-distance", o.OpacityUnitDistance, 0.0, true) },
     { "--background", Background(error, o) },

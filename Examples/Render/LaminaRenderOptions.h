@@ -35,6 +35,7 @@ struct RenderOptions
   int Shrink = 1;      // subsample the volume by this factor (averaging)
   int Slabs = 0;       // slice3d: slices per thick polygon (0: the mapper's default)
   std::string Compare; // a reference image to compare the output with
+  std::string Region;  // a region of interest (.vtu of tetrahedra, closed .vtp)
   bool Stats = false;
   bool Profile = false; // slicing: each part of a frame timed (part_seconds in --stats)
   bool Help = false;

@@ -15,9 +15,14 @@
 #include "vtkNrrdReader.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
+#include "vtkPolyData.h"
+#include "vtkRegionOfInterestSurface.h"
 #include "vtkStringOutputWindow.h"
+#include "vtkUnstructuredGrid.h"
 #include "vtkVolumeProperty.h"
 #include "vtkXMLImageDataReader.h"
+#include "vtkXMLPolyDataReader.h"
+#include "vtkXMLUnstructuredGridReader.h"
 
 #include <nlohmann/json.hpp>
 
@@ -125,6 +130,61 @@ vtkDataArray* ScalarsOrFirstArray(vtkDataSetAttributes* attributes)
   }
   return scalars;
 }
+}
+
+//------------------------------------------------------------------------------
+vtkSmartPointer<vtkDataSet> ReadRegion(const std::string& path, std::string& error)
+{
+  const std::string what = "--region '" + path + "'";
+  const bool grid = EndsWith(path, ".vtu"), surface = EndsWith(path, ".vtp");
+  if (!grid && !surface)
+  {
+    error = what + ": expected a .vtu (tetrahedra) or a .vtp (a closed surface)";
+    return nullptr;
+  }
+  if (!std::ifstream(path).good())
+  {
+    error = what + ": cannot open the file";
+    return nullptr;
+  }
+  CaptureOutput capture;
+  vtkSmartPointer<vtkDataSet> region;
+  unsigned long code = 0;
+  if (grid)
+  {
+    vtkNew<vtkXMLUnstructuredGridReader> reader;
+    reader->SetFileName(path.c_str());
+    reader->Update();
+    code = reader->GetErrorCode();
+    region = reader->GetOutput();
+  }
+  else
+  {
+    vtkNew<vtkXMLPolyDataReader> reader;
+    reader->SetFileName(path.c_str());
+    reader->Update();
+    code = reader->GetErrorCode();
+    region = reader->GetOutput();
+  }
+  const std::string reported = FirstLine(capture.Text());
+  if (code != 0 || !reported.empty())
+  {
+    error = what + ": cannot be read" + (reported.empty() ? "" : ": " + reported);
+    return nullptr;
+  }
+  if (region->GetNumberOfCells() == 0)
+  {
+    error = what + ": holds no cells";
+    return nullptr;
+  }
+  vtkNew<vtkRegionOfInterestSurface> boundary;
+  boundary->SetRegion(region);
+  if (!boundary->Update())
+  {
+    error = what + ": not a region of interest: " + FirstLine(capture.Text());
+    return nullptr;
+  }
+  return region;
 }
 
 //------------------------------------------------------------------------------

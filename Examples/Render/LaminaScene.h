@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+class vtkDataSet;
 class vtkImageData;
 class vtkVolumeProperty;
 
@@ -25,6 +26,15 @@ namespace lamina
  */
 vtkSmartPointer<vtkImageData> ReadVolume(
   const std::string& path, std::string& error, std::vector<DataPromise>* promised = nullptr);
+
+/**
+ * Reads a region of interest for vtkTextureSliceVolumeMapper::SetRegionOfInterest (and the
+ * reference integrator): a .vtu of tetrahedra or a .vtp closed surface, in the volume's data
+ * coordinates. Returns nullptr with a message naming the file (as `--region 'path'`) and the
+ * problem: missing, another extension, unreadable, or a region vtkRegionOfInterestSurface
+ * rejects (a cell that is not a tetrahedron, a surface that is not closed, no cells, ...).
+ */
+vtkSmartPointer<vtkDataSet> ReadRegion(const std::string& path, std::string& error);
 
 /// The default scene's volume: VTK's wavelet (vtkRTAnalyticSource) on 64^3 points, spacing 1.
 vtkSmartPointer<vtkImageData> MakeDefaultVolume();

@@ -158,6 +158,13 @@ int CheckOptions(const lamina::RenderOptions& opt, int blend)
       "--blend " + opt.Blend +
         ": vtkFixedPointVolumeRayCastMapper does not support it (use gpu-raycast or reference)");
   }
+  if (!opt.Region.empty() && (opt.Mapper == "gpu-raycast" || opt.Mapper == "cpu-raycast"))
+  {
+    return Fail(ExitBadInput,
+      "--region: VTK's ray casters take no region of interest (use slice3d, slice2d or "
+      "reference), not " +
+        opt.Mapper);
+  }
   if (opt.PreIntegration && opt.Mapper != "slice3d" && opt.Mapper != "slice2d")
   {
     return Fail(ExitBadInput,
@@ -171,6 +178,7 @@ int CheckOptions(const lamina::RenderOptions& opt, int blend)
 struct InputVolume
 {
   vtkSmartPointer<vtkImageData> Image;
+  vtkSmartPointer<vtkDataSet> Region; // --region, or none
   std::string Name;
   double Range[2];
 };
@@ -215,6 +223,10 @@ int ReadInput(const lamina::RenderOptions& opt, InputVolume& in)
     {
       return code;
     }
+  }
+  if (!opt.Region.empty() && !(in.Region = lamina::ReadRegion(opt.Region, error)))
+  {
+    return Fail(ExitBadInput, error);
   }
   vtkDataArray* scalars = in.Image->GetPointData()->GetScalars();
   if (!scalars)
@@ -480,7 +492,7 @@ int RenderGL(const lamina::RenderOptions& opt, vtkRenderWindow* window, vtkVolum
 }
 
 // --frames renders of the fp64 reference integrator from the renderer's camera.
-int RenderReference(const lamina::RenderOptions& opt, vtkImageData* image,
+int RenderReference(const lamina::RenderOptions& opt, vtkImageData* image, vtkDataSet* region,
   vtkVolumeProperty* property, vtkVolume* volume, vtkCamera* camera, int blend, RenderResult& out)
 {
   vtkNew<vtkVolumeReferenceIntegrator> reference;
@@ -490,6 +502,7 @@ int RenderReference(const lamina::RenderOptions& opt, vtkImageData* image,
   reference->SetCamera(camera);
   reference->SetImageSize(opt.Width, opt.Height);
   reference->SetBlendMode(blend);
+  reference->SetRegionOfInterest(region);
   for (int f = 0; f < opt.Frames; ++f)
   {
     const auto t0 = std::chrono::steady_clock::now();
@@ -559,6 +572,10 @@ void PrintStatistics(const lamina::RenderOptions& opt, const InputVolume& in, do
   nlohmann::json& stats = result.Stats;
   stats["mapper"] = opt.Mapper;
   stats["input"] = in.Name;
+  if (!opt.Region.empty())
+  {
+    stats["region"] = opt.Region;
+  }
   stats["output"] = opt.Output;
   stats["dimensions"] = { dims[0], dims[1], dims[2] };
   stats["scalar_range"] = { in.Range[0], in.Range[1] };
@@ -616,14 +633,18 @@ int main(int argc, char* argv[])
   vtkSmartPointer<vtkVolumeMapper> mapper = MakeMapper(opt, sampleDistance);
   mapper->SetInputData(in.Image);
   mapper->SetBlendMode(blend);
+  if (auto* slicer = vtkTextureSliceVolumeMapper::SafeDownCast(mapper))
+  {
+    slicer->SetRegionOfInterest(in.Region);
+  }
   volume->SetMapper(mapper);
   renderer->AddVolume(volume);
   PlaceCamera(opt, renderer);
 
   RenderResult result;
-  const int rendered = useGL
-    ? RenderGL(opt, window, mapper, result)
-    : RenderReference(opt, in.Image, property, volume, renderer->GetActiveCamera(), blend, result);
+  const int rendered = useGL ? RenderGL(opt, window, mapper, result)
+                             : RenderReference(opt, in.Image, in.Region, property, volume,
+                                 renderer->GetActiveCamera(), blend, result);
   if (rendered != 0)
   {
     return rendered;

@@ -10,9 +10,11 @@
 #include "vtkMetaImageWriter.h"
 #include "vtkNIFTIImageWriter.h"
 #include "vtkNew.h"
+#include "vtkPlaneSource.h"
 #include "vtkPointData.h"
 #include "vtkStructuredPointsWriter.h"
 #include "vtkXMLImageDataWriter.h"
+#include "vtkXMLPolyDataWriter.h"
 
 #include <nlohmann/json.hpp>
 
@@ -214,6 +216,33 @@ TEST(RenderCLI, ParaViewColorMap)
     EXPECT_NEAR(px->GetComponent(i, 1), 0.0, 1e-6);
   }
   EXPECT_GT(maxAlpha, 0.5);
+}
+
+// --region: refused with exit code 2 and the file named when it is missing, of another kind, not
+// XML, or not a closed region; VTK's ray casters take none. (The pictures: RenderPeers.)
+TEST(RenderCLI, BadRegionExitsWithTwoAndNamesIt)
+{
+  const std::string png = " -o " + lamina_test::OutputPath("cli-region.png");
+  vtkNew<vtkPlaneSource> plane; // an open surface
+  plane->Update();
+  const std::string open = lamina_test::OutputPath("cli-region-open.vtp");
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  writer->SetInputData(plane->GetOutput());
+  writer->SetFileName(open.c_str());
+  ASSERT_EQ(writer->Write(), 1);
+  const std::string garbage = lamina_test::OutputPath("cli-region-garbage.vtu");
+  std::ofstream(garbage) << "not XML\n";
+  const std::string base = "--mapper reference --size 8x8" + png + " --region ";
+  ExpectBadInput(base + open,
+    "--region '" + open +
+      "': not a region of interest: The region's "
+      "boundary is not closed");
+  ExpectBadInput(base + garbage, "--region '" + garbage + "': cannot be read");
+  ExpectBadInput(
+    base + "/nonexistent/region.vtp", "--region '/nonexistent/region.vtp': cannot open");
+  ExpectBadInput(base + "region.stl", "expected a .vtu (tetrahedra) or a .vtp (a closed surface)");
+  ExpectBadInput("--mapper gpu-raycast" + png + " --region " + open,
+    "--region: VTK's ray casters take no region of interest");
 }
 
 TEST(RenderCLI, BadInputExitsWithTwoAndNamesIt)

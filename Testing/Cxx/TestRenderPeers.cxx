@@ -6,8 +6,13 @@
 #include "vtkLaminaImageCompare.h"
 #include "vtkLaminaImageIO.h"
 
+#include "vtkDataSetTriangleFilter.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
+#include "vtkSphereSource.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkXMLPolyDataWriter.h"
+#include "vtkXMLUnstructuredGridWriter.h"
 
 #include <nlohmann/json.hpp>
 
@@ -120,4 +125,71 @@ TEST(RenderPeers, SlicingMappersThroughTheCLI)
     "--mapper slice2d --size 64x64 -o " + Out("mismatch.png") + " --compare " + ref);
   EXPECT_EQ(r.Code, 2);
   EXPECT_NE(r.Err.find(ref), std::string::npos) << r.Err;
+}
+
+// --region: a closed surface (a sphere inside the default scene's wavelet, off its centre) and a
+// grid of tetrahedra (a cube, five tetrahedra), through the slicing mappers against the
+// reference integrator given the same region, through the CLI's --compare; the region is in the
+// stats, and the picture is the region's (far from the uncut volume's).
+TEST(RenderPeers, RegionOfInterestThroughTheCLI)
+{
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetCenter(5.0, 0.0, 0.0);
+  sphere->SetRadius(20.0);
+  sphere->SetThetaResolution(24);
+  sphere->SetPhiResolution(16);
+  sphere->Update();
+  const std::string vtp = Out("region-sphere.vtp");
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  writer->SetInputData(sphere->GetOutput());
+  writer->SetFileName(vtp.c_str());
+  ASSERT_EQ(writer->Write(), 1);
+  vtkNew<vtkImageData> cube;
+  cube->SetDimensions(2, 2, 2);
+  cube->SetOrigin(-12.0, -10.0, -8.0);
+  cube->SetSpacing(22.0, 20.0, 18.0);
+  vtkNew<vtkDataSetTriangleFilter> tetrahedra;
+  tetrahedra->SetInputData(cube);
+  tetrahedra->Update();
+  const std::string vtu = Out("region-cube.vtu");
+  vtkNew<vtkXMLUnstructuredGridWriter> gridWriter;
+  gridWriter->SetInputData(tetrahedra->GetOutput());
+  gridWriter->SetFileName(vtu.c_str());
+  ASSERT_EQ(gridWriter->Write(), 1);
+
+  const std::string view = " --size 96x96 --azimuth 30 --elevation 20 --slices-per-voxel 2";
+  const std::string whole = Out("region-whole.exr");
+  ASSERT_EQ(lamina_test::RenderCLI("--mapper reference" + view + " -o " + whole).Code, 0);
+  // Measured on llvmpipe (slice3d / slice2d against the reference, RMSE): sphere 1.182e-5 /
+  // 2.143e-5, cube 1.293e-5 / 2.409e-5; 1.1x there, ACCURACY.md's 2e-3 / 4e-3 elsewhere.
+  const struct
+  {
+    std::string Name, File;
+    double Slice3D, Slice2D;
+  } regions[] = { { "sphere", vtp, 1.182e-5, 2.143e-5 }, { "cube", vtu, 1.293e-5, 2.409e-5 } };
+  for (const auto& region : regions)
+  {
+    const std::string ref = Out("region-" + region.Name + "-reference.exr");
+    const lamina_test::CommandResult r = lamina_test::RenderCLI("--mapper reference" + view +
+      " --region " + region.File + " --stats --compare " + whole + " -o " + ref);
+    ASSERT_EQ(r.Code, 0) << r.Err;
+    const auto refStats = nlohmann::json::parse(r.Out);
+    EXPECT_EQ(refStats["region"], region.File);
+    const double cut = refStats["compare"]["rmse"];
+    EXPECT_GT(cut, 0.01) << region.Name << ": the region cut nothing";
+    for (const std::string mapper : { "slice3d", "slice2d" })
+    {
+      const lamina_test::CommandResult s = lamina_test::RenderCLI("--mapper " + mapper + view +
+        " --region " + region.File + " --stats --compare " + ref + " -o " +
+        Out("region-" + region.Name + "-" + mapper + ".png"));
+      ASSERT_EQ(s.Code, 0) << s.Err;
+      const double rmse = nlohmann::json::parse(s.Out)["compare"]["rmse"];
+      std::cout << region.Name << " " << mapper << " vs the reference: rmse " << rmse
+                << " (the region against the whole volume: " << cut << ")\n";
+      const bool stacks = mapper == "slice2d";
+      EXPECT_LT(rmse,
+        lamina_test::Bound(1.1 * (stacks ? region.Slice2D : region.Slice3D), stacks ? 4e-3 : 2e-3))
+        << region.Name << " " << mapper;
+    }
+  }
 }
