@@ -522,6 +522,18 @@ void CompositePass::SetValueUniforms(CompositeFrame& c, PassState& s)
   const float averageRange[2] = { static_cast<float>(std::max(-1e30, (avg[0] - range[0]) / w)),
     static_cast<float>(std::min(1e30, (avg[1] - range[0]) / w)) };
   program->SetUniform2f("averageRange", averageRange);
+  if (plan.ShaderBlend == SB_SLICE)
+  {
+    // The slice plane through the model origin's frame (the volume centre) and its normal.
+    float origin[3], normal[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      origin[k] = static_cast<float>(plan.SliceOrigin[k] - c.Frame->Centre[k]);
+      normal[k] = static_cast<float>(plan.SliceNormal[k]);
+    }
+    program->SetUniform3f("slicePlaneOrigin", origin);
+    program->SetUniform3f("slicePlaneNormal", normal);
+  }
   if (plan.ShaderBlend == SB_ISOSURFACE)
   {
     float isoTexels[8] = { 0, 0, 0, 0, 0, 0, 0, 0 };

@@ -4,6 +4,8 @@
 #include "vtkContourValues.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
+#include "vtkMath.h"
+#include "vtkPlane.h"
 #include "vtkPlaneCollection.h"
 #include "vtkTextureSliceFrame.h"
 #include "vtkTextureSliceShaders.h"
@@ -22,13 +24,45 @@ namespace
 int ShaderBlendOf(vtkTextureSliceVolumeMapper* mapper)
 {
   const int blend = mapper->GetBlendMode();
-  if (blend < SB_COMPOSITE || blend > SB_ISOSURFACE)
+  if (blend < SB_COMPOSITE || blend > SB_SLICE)
   {
     vtkErrorWithObjectMacro(
-      mapper, "Blend mode " << blend << " is not supported yet (the slice blend arrives later)");
+      mapper, "Blend mode " << blend << " is not a vtkVolumeMapper blend mode");
     return -1;
   }
   return blend;
+}
+
+// The slice blend mode: the volume property's SliceFunction, a vtkPlane (world coordinates, as
+// VTK's GPU ray caster takes it), with a normal that is not zero.
+bool PlanSlice(vtkTextureSliceVolumeMapper* mapper, vtkVolumeProperty* property,
+  PlanWarnings& warned, FramePlan& plan)
+{
+  vtkPlane* plane = vtkPlane::SafeDownCast(property->GetSliceFunction());
+  if (!plane)
+  {
+    vtkErrorWithObjectMacro(mapper,
+      "The slice blend mode needs the volume property's SliceFunction, a vtkPlane; it is "
+        << (property->GetSliceFunction() ? property->GetSliceFunction()->GetClassName()
+                                         : "not set"));
+    return false;
+  }
+  plane->GetOrigin(plan.SliceOrigin);
+  plane->GetNormal(plan.SliceNormal);
+  if (!(vtkMath::Normalize(plan.SliceNormal) > 0.0) || !std::isfinite(plan.SliceOrigin[0]) ||
+    !std::isfinite(plan.SliceOrigin[1]) || !std::isfinite(plan.SliceOrigin[2]))
+  {
+    vtkErrorWithObjectMacro(
+      mapper, "The slice plane needs a finite origin and a normal that is not 0");
+    return false;
+  }
+  if (property->GetShade(0) && !warned.SliceShading)
+  {
+    warned.SliceShading = true;
+    vtkWarningWithObjectMacro(
+      mapper, "The slice blend mode is drawn unshaded (shading it is not supported yet)");
+  }
+  return true;
 }
 
 // The input: image data with scalars, a real extent and a usable spacing.
@@ -238,6 +272,10 @@ int MakeFramePlan(vtkTextureSliceVolumeMapper* mapper, vtkVolumeProperty* proper
   }
   plan.AxisAligned = mapper->GetSlicingMode() == vtkTextureSliceVolumeMapper::AXIS_ALIGNED;
   WarnUnsupported(mapper, property, warned);
+  if (plan.ShaderBlend == SB_SLICE && !PlanSlice(mapper, property, warned, plan))
+  {
+    return PLAN_FAILED;
+  }
   if (!PlanComponents(mapper, property, warned, plan))
   {
     return PLAN_FAILED;

@@ -17,7 +17,9 @@ namespace lamina
 {
 struct FramePlan
 {
-  int ShaderBlend = 0; // a ShaderBlend
+  int ShaderBlend = 0;                 // a ShaderBlend
+  double SliceOrigin[3] = { 0, 0, 0 }; // SB_SLICE: the property's slice plane (world)
+  double SliceNormal[3] = { 0, 0, 1 }; // ... its unit normal
   vtkImageData* Input = nullptr;
   vtkDataArray* Scalars = nullptr;
   int Dims[3] = { 0, 0, 0 };    // the image's point dimensions
@@ -43,6 +45,7 @@ struct PlanWarnings
   bool Gradients = false;
   bool PreIntegration = false;
   bool TransferFunction2D = false;
+  bool SliceShading = false;
   bool ClippedVoxelIntensity = false;
 };
 

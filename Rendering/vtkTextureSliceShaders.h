@@ -13,7 +13,7 @@
 namespace lamina
 {
 // Shader blend-mode codes (see vtkTextureSliceFS.glsl): vtkVolumeMapper's own BlendModes, from
-// COMPOSITE_BLEND (0) to ISOSURFACE_BLEND (5).
+// COMPOSITE_BLEND (0) to SLICE_BLEND (6).
 enum ShaderBlend
 {
   SB_COMPOSITE = vtkVolumeMapper::COMPOSITE_BLEND,
@@ -22,6 +22,7 @@ enum ShaderBlend
   SB_AVERAGE = vtkVolumeMapper::AVERAGE_INTENSITY_BLEND,
   SB_ADDITIVE = vtkVolumeMapper::ADDITIVE_BLEND,
   SB_ISOSURFACE = vtkVolumeMapper::ISOSURFACE_BLEND,
+  SB_SLICE = vtkVolumeMapper::SLICE_BLEND,
 };
 
 // Shader variants (#defines at "//LAMINA::Defines").
@@ -48,8 +49,8 @@ constexpr int BlendVariant(int shaderBlend)
 {
   return (shaderBlend + 1) << 8;
 }
-static_assert(BlendVariant(SB_ISOSURFACE) < VARIANT_SCENE_DEPTH &&
-    BlendVariant(SB_COMPOSITE) > VARIANT_TWO_STACKS,
+static_assert(
+  BlendVariant(SB_SLICE) < VARIANT_SCENE_DEPTH && BlendVariant(SB_COMPOSITE) > VARIANT_TWO_STACKS,
   "the blend bits overlap the variant flags");
 
 // A shader with "//LAMINA::Defines" replaced by the #defines of a variant (and the shared GLSL

@@ -748,7 +748,10 @@ void vtkTextureSliceVolumeMapper::DrawFrame(vtkOpenGLRenderWindow* win, vtkRende
   ComputeSliceTerms(this, this->ClippingPlanes, in.WarnedPlanes, c);
   const bool twoStacks = frame.NumberOfPasses == 2;
   ResolveTerms& resolve = c.Resolve;
-  resolve.ShaderBlend = plan.ShaderBlend == SB_ISOSURFACE ? SB_COMPOSITE : plan.ShaderBlend;
+  // Isosurfaces and the slice blend accumulate premultiplied colour and opacity.
+  resolve.ShaderBlend = plan.ShaderBlend == SB_ISOSURFACE || plan.ShaderBlend == SB_SLICE
+    ? SB_COMPOSITE
+    : plan.ShaderBlend;
   resolve.Table = in.Tables.GetTable(c.FirstTable);
   resolve.ValueToTable = c.Slice.ValueToTables[0];
   resolve.Accumulation = in.Composite.GetAccumulation(0);

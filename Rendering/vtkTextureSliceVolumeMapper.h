@@ -66,7 +66,8 @@
  * and skipping leave the image as one texture gives it.
  *
  * Supports: view-aligned and axis-aligned slicing, SlicesPerVoxel over- and subsampling, parallel
- * and perspective cameras (inside the volume too), clipping planes, cropping, opaque geometry
+ * and perspective cameras (inside the volume too), clipping planes, cropping (every region flag of
+ * SetCroppingRegionFlags), opaque geometry
  * (multisampled framebuffers too), the blend modes above, GetLastRenderStatistics(), a float copy
  * of the last image (SetKeepFloatResult), shading, gradient opacity, isosurfaces, pre-integration
  * (composite, both modes), regions of interest (SetRegionOfInterest), several volumes in one scene
@@ -74,8 +75,10 @@
  * in depth through VTK's dual depth peeling for volumes (vtkRenderer::UseDepthPeelingForVolumes:
  * each call draws the parts of the rays the pass's stage asks for). Does not support yet: blend
  * modes other than composite, shading, gradient opacity and pre-integration for multi-component
- * data; more than 8 iso values; the slice blend mode; point data one sample thick along an axis
- * (nothing is drawn).
+ * data; more than 8 iso values; a shaded slice blend (SLICE_BLEND draws the volume property's
+ * SliceFunction plane unshaded: each pixel the transfer function at the ray's crossing of it);
+ * point data one sample thick along an axis (nothing is drawn); a 2D transfer function and
+ * UseClippedVoxelIntensity (each named in a warning).
  */
 #ifndef vtkTextureSliceVolumeMapper_h
 #define vtkTextureSliceVolumeMapper_h

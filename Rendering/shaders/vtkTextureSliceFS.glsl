@@ -126,6 +126,11 @@ const int isoRefinements = 6;   // regula falsi (Illinois) steps per crossing
 
 const int extremeSamples = 8;   // samples per slab for mip/minip
 
+#if LAMINA_BLEND == 6
+uniform vec3 slicePlaneOrigin;  // the slice blend's plane (model frame: the volume centre)
+uniform vec3 slicePlaneNormal;
+#endif
+
 // 1 - (1 - a)^e without the cancellation of the direct formula for faint samples.
 float correctOpacity(float a, float e)
 {
@@ -646,6 +651,35 @@ bool slabValue(float d, float dP, float cosine, float lower, float upper, vec3 r
 #ifdef LAMINA_ISOSURFACE
   return isosurfaceSlab(dP, cosine, lower, upper, ray, texStep, value, tFirst);
 #else
+#if LAMINA_BLEND == 6
+  // The slice blend (VTK's SLICE_BLEND): the ray's crossing of the plane, drawn by the one slab
+  // that holds it, its colour and opacity straight from the table (premultiplied, the unit
+  // distance's: no opacity correction, as VTK's ray caster takes it).
+  float rate = dot(ray, slicePlaneNormal);
+  if (abs(rate) < 1e-9)
+  {
+    return false; // the ray runs along the plane
+  }
+  float tPlane = dot(slicePlaneOrigin - positionMC, slicePlaneNormal) / rate;
+  float oPlane = dP + tPlane * cosine;
+  if (oPlane < min(lower, upper) || oPlane >= max(lower, upper))
+  {
+    return false; // another slab's, or outside the chord
+  }
+#ifdef LAMINA_REGIONS
+  if (!inRegion(oPlane))
+  {
+    return false; // another region's sample
+  }
+#endif
+  float sv = sampleVolume(texCoord + texStep * tPlane, false).r;
+  if (isnan(sv) || isinf(sv))
+  {
+    return false;
+  }
+  value = texture(transferFunction, sv * valueToTable.x + valueToTable.y);
+  return value.a > 0.0;
+#endif
   float segment = (upper - lower) / max(abs(cosine), 1e-6);
   float tUpper = (upper - dP) / cosine;
   float tLower = (lower - dP) / cosine;

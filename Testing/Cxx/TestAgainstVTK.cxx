@@ -13,10 +13,12 @@
 #include "vtkFixedPointVolumeRayCastMapper.h"
 #include "vtkFlyingEdges3D.h"
 #include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkImageInterpolator.h"
 #include "vtkImplicitFunction.h"
 #include "vtkLight.h"
 #include "vtkMarschnerLobbSource.h"
 #include "vtkMath.h"
+#include "vtkPlane.h"
 
 #include <map>
 
@@ -166,6 +168,10 @@ const Measured& LlvmpipeMeasured(const std::string& label)
     { "ch2 full resolution shaded parallel", { 0.006225, 0.006952, 0, 0 } },
     { "ch2 full resolution mip perspective", { 0.001978, 0.001831, 0, 0 } },
     { "ch2 full resolution mip parallel", { 0.002325, 0.002161, 0, 0 } },
+    { "wavelet slice oblique", { 0.002668, 0.002668, 1.606e-06, 1.606e-06 } },
+    { "wavelet slice voxel-plane", { 0.002097, 0.002097, 1.067e-06, 1.067e-06 } },
+    { "mri slice oblique", { 0.007618, 0.007617, 0.0002434, 0.0001788 } },
+    { "mri slice voxel-plane", { 0.006679, 0.006652, 0.0002309, 0.0001372 } },
   };
   static const Measured none = { 0.0, 0.0, 0.0, 0.0 };
   const auto it = table.find(label);
@@ -1077,6 +1083,102 @@ TEST(AgainstVTK, CroppingRegionFlags)
         WritePNG(c.GPU, scene + "-crop-" + crop.Name + (mip ? "-mip" : "") + "-gpu");
         WritePNG(ref, scene + "-crop-" + crop.Name + (mip ? "-mip" : "") + "-reference");
       }
+    }
+  }
+}
+
+//==============================================================================
+// The slice blend mode (SLICE_BLEND with the property's SliceFunction, a vtkPlane): each pixel is
+// the transfer function at the ray's crossing of the plane, premultiplied, without opacity
+// correction. Against that closed form (the crossing computed here, the field interpolated
+// trilinearly by vtkImageInterpolator) and against VTK's GPU ray caster, both modes, on the
+// wavelet and the MRI, an oblique plane and one along a voxel plane.
+TEST(AgainstVTK, SliceBlend)
+{
+  ASSERT_TRUE(HaveMRI());
+  for (const std::string scene : { "wavelet", "mri" })
+  {
+    Peers p(96, 96);
+    ASSERT_TRUE(p.Window);
+    const SceneSetup s = SetUpScene(p, scene);
+    double c[3];
+    p.Image->GetCenter(c);
+    const double* sp = p.Image->GetSpacing();
+    const struct
+    {
+      const char* Name;
+      double Origin[3], Normal[3];
+    } planes[] = {
+      { "oblique", { c[0] + 2.3 * sp[0], c[1] - 1.1 * sp[1], c[2] + 3.7 * sp[2] },
+        { 0.3, 0.5, 0.8 } },
+      { "voxel-plane", { c[0], c[1], c[2] + 0.0 }, { 0.0, 0.0, 1.0 } },
+    };
+    vtkNew<vtkImageInterpolator> field;
+    field->SetInterpolationModeToLinear();
+    field->Initialize(p.Image);
+    vtkColorTransferFunction* colour = p.Property->GetRGBTransferFunction(0);
+    vtkPiecewiseFunction* opacity = p.Property->GetScalarOpacity(0);
+    for (const auto& plane : planes)
+    {
+      vtkNew<vtkPlane> function;
+      function->SetOrigin(plane.Origin);
+      function->SetNormal(plane.Normal);
+      p.Property->SetSliceFunction(function);
+      p.SetBlendMode(vtkVolumeMapper::SLICE_BLEND);
+      Look(p, s, false);
+      const Comparison cmp = CompareWithGPU(p);
+      // The closed form, pixel by pixel.
+      auto exact = vtkSmartPointer<vtkImageData>::New();
+      exact->DeepCopy(cmp.Ours3D);
+      vtkDataArray* out = exact->GetPointData()->GetScalars();
+      double n[3] = { plane.Normal[0], plane.Normal[1], plane.Normal[2] };
+      vtkMath::Normalize(n);
+      const double* b = p.Image->GetBounds();
+      int inside = 0;
+      for (int j = 0; j < p.H; ++j)
+      {
+        for (int i = 0; i < p.W; ++i)
+        {
+          double o[3], d[3], x[3], rgba[4] = { 0, 0, 0, 0 };
+          PixelRay(p.Camera(), p.W, p.H, i, j, o, d);
+          const double t =
+            (vtkMath::Dot(plane.Origin, n) - vtkMath::Dot(o, n)) / vtkMath::Dot(d, n);
+          for (int k = 0; k < 3; ++k)
+          {
+            x[k] = o[k] + t * d[k];
+          }
+          if (x[0] >= b[0] && x[0] <= b[1] && x[1] >= b[2] && x[1] <= b[3] && x[2] >= b[4] &&
+            x[2] <= b[5])
+          {
+            const double v = field->Interpolate(x[0], x[1], x[2], 0);
+            colour->GetColor(v, rgba);
+            rgba[3] = opacity->GetValue(v);
+            for (int k = 0; k < 3; ++k)
+            {
+              rgba[k] *= rgba[3];
+            }
+            ++inside;
+          }
+          out->SetTuple(j * p.W + i, rgba);
+        }
+      }
+      const double x3 = RMSE(cmp.Ours3D, exact), x2 = RMSE(cmp.Ours2D, exact),
+                   xg = RMSE(cmp.GPU, exact);
+      const std::string label = scene + " slice " + plane.Name;
+      std::cout << label << ": RMSE vs GPU ray caster: slice3d " << cmp.E3 << ", slice2d " << cmp.E2
+                << "; vs the closed form: slice3d " << x3 << ", slice2d " << x2 << ", GPU " << xg
+                << " (" << inside << " pixels on the plane)\n";
+      EXPECT_GT(inside, p.W * p.H / 8) << label;
+      const Measured& measured = LlvmpipeMeasured(label);
+      // VTK's own slice is farther from the closed form than 4/255 on the wavelet's interior (a
+      // bias, red and opacity low): the bound is then 1.25x VTK's own distance to it.
+      const double bound = std::max(4.0 / 255, 1.25 * xg);
+      EXPECT_LE(cmp.E3, MeasuredBound(measured.E3, bound)) << label;
+      EXPECT_LE(cmp.E2, MeasuredBound(measured.E2, bound)) << label;
+      EXPECT_LE(x3, MeasuredBound(measured.R3, 1e-3)) << label << ": slice3d vs the closed form";
+      EXPECT_LE(x2, MeasuredBound(measured.R2, 1e-3)) << label << ": slice2d vs the closed form";
+      WritePNG(cmp.Ours3D, scene + "-slice-" + plane.Name + "-slice3d");
+      WritePNG(cmp.GPU, scene + "-slice-" + plane.Name + "-gpu");
     }
   }
 }

@@ -391,8 +391,8 @@ TEST(AxisAlignedMapper, LeavesGLStateAsFound)
       vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, true },
     { "isosurface bricked", vtkTextureSliceVolumeMapper::VIEW_ALIGNED, 30, 20000,
       vtkVolumeMapper::ISOSURFACE_BLEND, true },
-    { "refused (slice blend)", vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 30, vtkIdType(1) << 30,
-      vtkVolumeMapper::SLICE_BLEND, false },
+    { "refused (slice blend without a plane)", vtkTextureSliceVolumeMapper::AXIS_ALIGNED, 30,
+      vtkIdType(1) << 30, vtkVolumeMapper::SLICE_BLEND, false },
   };
   scene.Property->GetIsoSurfaceValues()->SetValue(0, 150.0);
   lamina_test::ErrorObserver errors(scene.Mapper);
@@ -431,7 +431,8 @@ TEST(AxisAlignedMapper, LeavesGLStateAsFound)
     }
     window->GetState()->PopFramebufferBindings();
   }
-  EXPECT_EQ(errors.Count, 2); // the slice blend: the window's render and the direct one
+  EXPECT_EQ(
+    errors.Count, 2); // the slice blend without a plane: the window's render and the direct one
   // Nothing else was reported (a warning, e.g. of an unreadable depth buffer, fails the test).
   EXPECT_EQ(output.Text().find("Warning"), std::string::npos) << output.Text();
 }

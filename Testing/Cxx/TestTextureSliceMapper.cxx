@@ -381,11 +381,17 @@ TEST(TextureSliceMapper, BadInputIsReportedAndDrawsNothing)
     { "empty volume", "empty", [&] { scene.SetInput(emptyImage); } },
     { "zero spacing", "spacing", [&] { scene.SetInput(zeroSpacing); } },
     { "no scalars", "scalars", [&] { scene.SetInput(noScalars); } },
-    { "slice blend", "blend mode",
+    { "slice blend without a plane", "slicefunction, a vtkplane; it is not set",
       [&]
       {
         scene.SetInput(good);
         scene.Mapper->SetBlendMode(vtkVolumeMapper::SLICE_BLEND);
+      } },
+    { "no such blend mode", "blend mode 42 is not a vtkvolumemapper blend mode",
+      [&]
+      {
+        scene.SetInput(good);
+        scene.Mapper->SetBlendMode(42);
       } },
   };
   lamina_test::ErrorObserver errors(scene.Mapper); // for the scene's lifetime
