@@ -440,6 +440,7 @@ bool CompositePass::ReadyProgram(CompositeFrame& c, PassState& s)
           (plan.PreIntegrate ? VARIANT_PREINTEGRATION : 0) |
           (c.Extinction ? VARIANT_EXTINCTION : 0) |
           (c.Frame->CropFlags >= 0 ? VARIANT_CROPPING : 0) |
+          (c.Frame->ThinAxis >= 0 ? VARIANT_THIN : 0) |
           (c.Frame->Region ? VARIANT_REGION_OF_INTEREST : 0) | BlendVariant(plan.ShaderBlend),
         ProgramConstants(c, *s.Pass))
       .c_str(),
@@ -522,14 +523,18 @@ void CompositePass::SetValueUniforms(CompositeFrame& c, PassState& s)
   const float averageRange[2] = { static_cast<float>(std::max(-1e30, (avg[0] - range[0]) / w)),
     static_cast<float>(std::min(1e30, (avg[1] - range[0]) / w)) };
   program->SetUniform2f("averageRange", averageRange);
-  if (plan.ShaderBlend == SB_SLICE)
+  if (plan.ShaderBlend == SB_SLICE || c.Frame->ThinAxis >= 0)
   {
-    // The slice plane through the model origin's frame (the volume centre) and its normal.
+    // The slice plane (or a volume one sample thick's own) in the model frame (from the volume
+    // centre) and its normal.
+    const bool thin = plan.ShaderBlend != SB_SLICE;
+    const double* o = thin ? c.Frame->ThinOrigin : plan.SliceOrigin;
+    const double* n = thin ? c.Frame->ThinNormal : plan.SliceNormal;
     float origin[3], normal[3];
     for (int k = 0; k < 3; ++k)
     {
-      origin[k] = static_cast<float>(plan.SliceOrigin[k] - c.Frame->Centre[k]);
-      normal[k] = static_cast<float>(plan.SliceNormal[k]);
+      origin[k] = static_cast<float>(o[k] - c.Frame->Centre[k]);
+      normal[k] = static_cast<float>(n[k]);
     }
     program->SetUniform3f("slicePlaneOrigin", origin);
     program->SetUniform3f("slicePlaneNormal", normal);

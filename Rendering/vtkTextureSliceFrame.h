@@ -50,6 +50,11 @@ struct SliceFrame
   // regions kept. -1: no such cropping.
   int CropFlags = -1;
   double CropPlanes[6];
+  // A point-data volume one sample thick along ThinAxis (else -1): drawn as VTK's ray caster
+  // draws it, one sample per ray where the ray crosses its plane (world origin and unit normal),
+  // the box grown by half a voxel either side so that the slices reach it.
+  int ThinAxis = -1;
+  double ThinOrigin[3] = { 0, 0, 0 }, ThinNormal[3] = { 0, 0, 1 };
   bool Region = false;    // a region of interest is drawn
   double Inverse[3][3];   // world directions -> index directions
   double Centre[3];       // the volume centre (world): the model origin

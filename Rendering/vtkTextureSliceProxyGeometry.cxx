@@ -481,6 +481,12 @@ int ProxyGeometry::BuildSlices(vtkRenderer* ren, vtkVolumeBrickLayout* layout,
     {
       lo[a] = box[2 * a] + region.Bounds.Lo[a];
       hi[a] = box[2 * a] + region.Bounds.Hi[a];
+      if (a == f.ThinAxis)
+      {
+        // A volume one sample thick: its regions span the grown box across the plane.
+        lo[a] = box[2 * a];
+        hi[a] = box[2 * a + 1];
+      }
       empty = empty || std::min(hi[a], crop[2 * a + 1]) < std::max(lo[a], crop[2 * a]);
     }
     empty = empty || OutsideFrustum(f, lo, hi, frustum, spacingWC);
@@ -508,6 +514,11 @@ int ProxyGeometry::BuildSlices(vtkRenderer* ren, vtkVolumeBrickLayout* layout,
     float low[3], high[3];
     const int xyz[3] = { 0, 1, 2 };
     MembershipBox(region.Bounds, box, xyz, low, high);
+    if (f.ThinAxis >= 0)
+    {
+      low[f.ThinAxis] = 0.0f; // the whole grown box (the sample lies on the plane, at 0.5)
+      high[f.ThinAxis] = 1.0f;
+    }
     std::vector<size_t> start = SliceStarts(geometry);
     if (fitSlices)
     {

@@ -28,6 +28,7 @@ std::string WithDefines(const char* source, int variant, const std::string& cons
     { VARIANT_PEELING, "#define LAMINA_PEELING\n" },
     { VARIANT_EXTINCTION, "#define LAMINA_EXTINCTION\n" },
     { VARIANT_CROPPING, "#define LAMINA_CROPPING\n" },
+    { VARIANT_THIN, "#define LAMINA_THIN\n" },
   };
   std::string text;
   for (const auto& d : defines)

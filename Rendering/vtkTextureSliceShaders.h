@@ -40,6 +40,7 @@ enum ShaderVariant
   VARIANT_PEELING = 8192,     // the chords: a segment of VTK's dual depth peeling
   VARIANT_EXTINCTION = 16384, // the slices: composite opacity from the extinction table
   VARIANT_CROPPING = 32768,   // the slices: cropping region flags (slabs clamped to the kept)
+  VARIANT_THIN = 65536,       // the slices: a volume one sample thick (its plane's crossing)
 };
 
 // The variant bits of a blend mode (a ShaderBlend), compiled in as LAMINA_BLEND: llvmpipe runs

@@ -260,8 +260,9 @@ void vtkTextureSliceVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
 
 //------------------------------------------------------------------------------
 // What both modes share: the index-to-world matrix, the box in index coordinates, the inverse
-// directions, the kept (cropped) box and the model origin. Returns false for a point-data volume
-// one sample thick (it encloses nothing, as for VTK's ray casters).
+// directions, the kept (cropped) box and the model origin. A point-data volume one sample thick
+// along one axis is its plane: the box grown either side of it (ThinAxis).
+// Returns false for one flat along two axes or more (it has no area).
 bool vtkTextureSliceVolumeMapper::PrepareFrame(
   vtkVolume* vol, vtkImageData* input, const int dims[3], SliceFrame& f)
 {
@@ -289,9 +290,34 @@ bool vtkTextureSliceVolumeMapper::PrepareFrame(
   {
     box[i] = static_cast<double>(extent[i]);
   }
-  if (box[0] == box[1] || box[2] == box[3] || box[4] == box[5])
+  int flat = 0;
+  f.ThinAxis = -1;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (box[2 * a] == box[2 * a + 1])
+    {
+      ++flat;
+      f.ThinAxis = a;
+    }
+  }
+  if (flat > 1)
   {
     return false;
+  }
+  if (f.ThinAxis >= 0)
+  {
+    // The plane (world): through the index plane's point, normal to it (M^-T e_a).
+    const int a = f.ThinAxis;
+    double index[4] = { 0.5 * (box[0] + box[1]), 0.5 * (box[2] + box[3]), 0.5 * (box[4] + box[5]),
+      1.0 };
+    double world[4];
+    indexToWorld->MultiplyPoint(index, world);
+    std::copy(world, world + 3, f.ThinOrigin);
+    // Half a voxel (the texture's one texel) and a slice spacing either side: every ray that
+    // crosses the plane then has a chord longer than two spacings, which a slice always meets.
+    const double grow = 0.5 + f.Spacing / ColumnNorm(indexToWorld, a);
+    box[2 * a] -= grow;
+    box[2 * a + 1] += grow;
   }
   // World directions to index coordinates: the inverse of index-to-world's linear part.
   double linear[3][3];
@@ -303,6 +329,14 @@ bool vtkTextureSliceVolumeMapper::PrepareFrame(
     }
   }
   vtkMath::Invert3x3(linear, f.Inverse);
+  if (f.ThinAxis >= 0)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      f.ThinNormal[k] = f.Inverse[f.ThinAxis][k]; // row a of M^-1: the index plane's normal
+    }
+    vtkMath::Normalize(f.ThinNormal);
+  }
   f.NumberOfPlanes = this->ClippingPlanes ? this->ClippingPlanes->GetNumberOfItems() : 0;
   double* crop = f.Crop;
   std::copy(box, box + 6, crop);
@@ -736,7 +770,7 @@ void vtkTextureSliceVolumeMapper::DrawFrame(vtkOpenGLRenderWindow* win, vtkRende
   // Composite slabs of one component, post-classified, take their opacity as 1 - exp(-tau e)
   // from the extinction table where it interpolates as closely as the opacity table.
   c.Extinction = plan.ShaderBlend == SB_COMPOSITE && plan.Components == 1 && !plan.PreIntegrate &&
-    in.Tables.ExtinctionExact();
+    frame.ThinAxis < 0 && in.Tables.ExtinctionExact();
   c.UnitDistance = property->GetScalarOpacityUnitDistance(0);
   c.Input = &in.Volume;
   c.Tables = &in.Tables;

@@ -77,7 +77,9 @@
  * modes other than composite, shading, gradient opacity and pre-integration for multi-component
  * data; more than 8 iso values; a shaded slice blend (SLICE_BLEND draws the volume property's
  * SliceFunction plane unshaded: each pixel the transfer function at the ray's crossing of it);
- * point data one sample thick along an axis (nothing is drawn); a 2D transfer function and
+ * shading and isosurfaces of point data one sample thick along an axis (drawn as VTK's ray
+ * caster draws it: one sample per ray at its plane, the opacity of one sample distance, the
+ * slice spacing); flat along two axes (nothing is drawn); a 2D transfer function and
  * UseClippedVoxelIntensity (each named in a warning).
  */
 #ifndef vtkTextureSliceVolumeMapper_h

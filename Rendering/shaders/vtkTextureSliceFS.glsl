@@ -126,9 +126,26 @@ const int isoRefinements = 6;   // regula falsi (Illinois) steps per crossing
 
 const int extremeSamples = 8;   // samples per slab for mip/minip
 
-#if LAMINA_BLEND == 6
-uniform vec3 slicePlaneOrigin;  // the slice blend's plane (model frame: the volume centre)
+#if LAMINA_BLEND == 6 || defined(LAMINA_THIN)
+uniform vec3 slicePlaneOrigin;  // the slice blend's plane, or a thin volume's own (model frame)
 uniform vec3 slicePlaneNormal;
+
+// The ray parameter (from the fragment at offset dP) and the offset of the ray's crossing of the
+// plane, and whether the slab [lower, upper] holds it (false where the ray runs along it).
+bool planeCrossing(vec3 ray, float dP, float cosine, float lower, float upper, out float tPlane,
+  out float oPlane)
+{
+  float rate = dot(ray, slicePlaneNormal);
+  tPlane = 0.0;
+  oPlane = 0.0;
+  if (abs(rate) < 1e-9)
+  {
+    return false;
+  }
+  tPlane = dot(slicePlaneOrigin - positionMC, slicePlaneNormal) / rate;
+  oPlane = dP + tPlane * cosine;
+  return oPlane >= min(lower, upper) && oPlane < max(lower, upper);
+}
 #endif
 
 // 1 - (1 - a)^e without the cancellation of the direct formula for faint samples.
@@ -655,16 +672,10 @@ bool slabValue(float d, float dP, float cosine, float lower, float upper, vec3 r
   // The slice blend (VTK's SLICE_BLEND): the ray's crossing of the plane, drawn by the one slab
   // that holds it, its colour and opacity straight from the table (premultiplied, the unit
   // distance's: no opacity correction, as VTK's ray caster takes it).
-  float rate = dot(ray, slicePlaneNormal);
-  if (abs(rate) < 1e-9)
+  float tPlane, oPlane;
+  if (!planeCrossing(ray, dP, cosine, lower, upper, tPlane, oPlane))
   {
-    return false; // the ray runs along the plane
-  }
-  float tPlane = dot(slicePlaneOrigin - positionMC, slicePlaneNormal) / rate;
-  float oPlane = dP + tPlane * cosine;
-  if (oPlane < min(lower, upper) || oPlane >= max(lower, upper))
-  {
-    return false; // another slab's, or outside the chord
+    return false; // another slab's, outside the chord, or the ray runs along the plane
   }
 #ifdef LAMINA_REGIONS
   if (!inRegion(oPlane))
@@ -680,6 +691,61 @@ bool slabValue(float d, float dP, float cosine, float lower, float upper, vec3 r
   value = texture(transferFunction, sv * valueToTable.x + valueToTable.y);
   return value.a > 0.0;
 #endif
+#ifdef LAMINA_THIN
+  // A volume one sample thick, as VTK's ray caster draws it: one sample per ray, where the ray
+  // crosses the volume's plane (drawn by the slab that holds the crossing), standing for one
+  // slice spacing (VTK's: one sample distance) whatever the ray's angle.
+  float tPlane, oPlane;
+  if (!planeCrossing(ray, dP, cosine, lower, upper, tPlane, oPlane))
+  {
+    return false;
+  }
+#ifdef LAMINA_REGIONS
+  if (!inRegion(oPlane))
+  {
+    return false;
+  }
+#endif
+  float segment = sliceSpacing;
+  float tHere = tPlane;
+  vec4 texel = sampleVolume(texCoord + texStep * tHere, false);
+  float v = texel.r;
+#ifdef LAMINA_MULTI_COMPONENT
+  if (any(isnan(texel)) || any(isinf(texel)))
+  {
+    return false;
+  }
+  value = classifyComponents(texel, segment);
+  return true;
+#else
+  if (isnan(v) || isinf(v))
+  {
+    return false;
+  }
+  if (blendMode == 1 || blendMode == 2)
+  {
+    value = vec4(blendMode == 1 ? v : -v, 0.0, 0.0, 1.0);
+    return true;
+  }
+  vec4 c = texture(transferFunction, v * valueToTable.x + valueToTable.y);
+  if (blendMode == 0)
+  {
+    value = overSegment(c, segment / unitDistance);
+    return true;
+  }
+  float s = v * valueToUnit.x + valueToUnit.y;
+  if (blendMode == 4)
+  {
+    value = vec4(c.a * s * segment / unitDistance, 0.0, 0.0, 1.0);
+  }
+  else
+  {
+    bool counts = s >= averageRange.x && s <= averageRange.y;
+    value = counts ? vec4(c.a * s * segment, segment, 0.0, 0.0) : vec4(0.0);
+  }
+  return true;
+#endif
+#else
   float segment = (upper - lower) / max(abs(cosine), 1e-6);
   float tUpper = (upper - dP) / cosine;
   float tLower = (lower - dP) / cosine;
@@ -743,6 +809,7 @@ bool slabValue(float d, float dP, float cosine, float lower, float upper, vec3 r
   }
   return true;
 #endif
+#endif // LAMINA_THIN
 #endif
 }
 

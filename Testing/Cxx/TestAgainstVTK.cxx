@@ -19,6 +19,7 @@
 #include "vtkMarschnerLobbSource.h"
 #include "vtkMath.h"
 #include "vtkPlane.h"
+#include "vtkRTAnalyticSource.h"
 
 #include <map>
 
@@ -1179,6 +1180,116 @@ TEST(AgainstVTK, SliceBlend)
       EXPECT_LE(x2, MeasuredBound(measured.R2, 1e-3)) << label << ": slice2d vs the closed form";
       WritePNG(cmp.Ours3D, scene + "-slice-" + plane.Name + "-slice3d");
       WritePNG(cmp.GPU, scene + "-slice-" + plane.Name + "-gpu");
+    }
+  }
+}
+
+//==============================================================================
+// A volume one sample thick (point data with a dimension of 1): drawn as VTK's ray caster draws
+// it, one sample per ray where the ray crosses the volume's plane, its opacity for one sample
+// distance (the slice spacing) whatever the angle. Against that closed form (the crossing, the
+// field interpolated in the plane by vtkImageInterpolator), composite and MIP, both modes, thin
+// along z and along x, two views; and against VTK's GPU ray caster at the same sample distance.
+TEST(AgainstVTK, OneSampleThick)
+{
+  for (int thin : { 2, 0 })
+  {
+    Peers p(64, 64);
+    ASSERT_TRUE(p.Window);
+    vtkNew<vtkRTAnalyticSource> source;
+    source->SetWholeExtent(
+      thin == 0 ? 0 : -15, thin == 0 ? 0 : 16, -15, 16, thin == 2 ? 0 : -15, thin == 2 ? 0 : 16);
+    source->Update();
+    auto image = vtkSmartPointer<vtkImageData>::New();
+    image->DeepCopy(source->GetOutput());
+    p.SetInput(image);
+    double range[2];
+    image->GetPointData()->GetScalars()->GetRange(range);
+    p.Color->AddRGBPoint(range[0], 0.1, 0.2, 0.9);
+    p.Color->AddRGBPoint(range[1], 0.9, 0.1, 0.1);
+    p.Opacity->AddPoint(range[0], 0.1);
+    p.Opacity->AddPoint(range[1], 0.9);
+    p.Property->SetScalarOpacityUnitDistance(1.0);
+    const double e = 0.5; // the slice spacing (2 per voxel) over the unit distance
+    vtkNew<vtkImageInterpolator> field;
+    field->SetInterpolationModeToLinear();
+    field->Initialize(image);
+    const double* b = image->GetBounds();
+    double c[3];
+    image->GetCenter(c);
+    for (int blend : { vtkVolumeMapper::COMPOSITE_BLEND, vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND })
+    {
+      p.SetBlendMode(blend);
+      for (double elevation : { 10.0, 50.0 })
+      {
+        const double el = elevation * Pi / 180, az = 20 * Pi / 180;
+        double dir[3] = { -std::sin(az) * std::cos(el), -std::sin(el),
+          -std::cos(az) * std::cos(el) };
+        if (thin == 0)
+        {
+          std::swap(dir[0], dir[2]); // look at the plane x = 0 from its side
+        }
+        Aim(p.Camera(), c, dir, 90.0, false, 30.0);
+        const Comparison cmp = CompareWithGPU(p);
+        auto exact = vtkSmartPointer<vtkImageData>::New();
+        exact->DeepCopy(cmp.Ours3D);
+        vtkDataArray* out = exact->GetPointData()->GetScalars();
+        int inside = 0;
+        for (int j = 0; j < p.H; ++j)
+        {
+          for (int i = 0; i < p.W; ++i)
+          {
+            double o[3], d[3], x[3], rgba[4] = { 0, 0, 0, 0 };
+            PixelRay(p.Camera(), p.W, p.H, i, j, o, d);
+            const double t = (b[2 * thin] - o[thin]) / d[thin];
+            bool in = true;
+            for (int k = 0; k < 3; ++k)
+            {
+              x[k] = k == thin ? b[2 * thin] : o[k] + t * d[k];
+              in = in && x[k] >= b[2 * k] && x[k] <= b[2 * k + 1];
+            }
+            if (in)
+            {
+              const double v = field->Interpolate(x[0], x[1], x[2], 0);
+              const double alpha = p.Opacity->GetValue(v);
+              const double a =
+                blend == vtkVolumeMapper::COMPOSITE_BLEND ? 1.0 - std::pow(1.0 - alpha, e) : alpha;
+              p.Color->GetColor(v, rgba);
+              for (int k = 0; k < 3; ++k)
+              {
+                rgba[k] *= a;
+              }
+              rgba[3] = a;
+              ++inside;
+            }
+            out->SetTuple(j * p.W + i, rgba);
+          }
+        }
+        const double x3 = RMSE(cmp.Ours3D, exact), x2 = RMSE(cmp.Ours2D, exact),
+                     xg = RMSE(cmp.GPU, exact);
+        const std::string label = std::string(thin == 2 ? "thin z " : "thin x ") +
+          (blend == vtkVolumeMapper::COMPOSITE_BLEND ? "composite" : "mip") + " elevation " +
+          std::to_string(static_cast<int>(elevation));
+        std::cout << label << ": RMSE vs the closed form: slice3d " << x3 << ", slice2d " << x2
+                  << ", GPU " << xg << "; vs GPU ray caster: slice3d " << cmp.E3 << ", slice2d "
+                  << cmp.E2 << " (" << inside << " pixels on the plane)\n";
+        EXPECT_GT(inside, p.W * p.H / 8) << label;
+        // Float rounding (measured up to 9e-7): 1e-5 on llvmpipe, 1e-3 elsewhere.
+        EXPECT_LE(x3, lamina_test::Bound(1e-5, 1e-3)) << label;
+        EXPECT_LE(x2, lamina_test::Bound(1e-5, 1e-3)) << label;
+        // VTK's own picture of a volume one sample thick is farther from the closed form than
+        // the suite's 4/255 (2/255 MIP): the bound is then 1.25x VTK's own distance to it.
+        const double bound =
+          std::max(blend == vtkVolumeMapper::COMPOSITE_BLEND ? 4.0 / 255 : 2.0 / 255, 1.25 * xg);
+        EXPECT_LE(cmp.E3, bound) << label;
+        EXPECT_LE(cmp.E2, bound) << label;
+        WritePNG(cmp.Ours3D,
+          "thin-" + std::to_string(thin) + "-" + std::to_string(blend) + "-" +
+            std::to_string(static_cast<int>(elevation)) + "-slice3d");
+        WritePNG(cmp.GPU,
+          "thin-" + std::to_string(thin) + "-" + std::to_string(blend) + "-" +
+            std::to_string(static_cast<int>(elevation)) + "-gpu");
+      }
     }
   }
 }
