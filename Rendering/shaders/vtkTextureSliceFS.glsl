@@ -655,6 +655,19 @@ bool compositeSlab(vec4 c, float v, float tHere, float tUpper, float tLower, flo
   return true;
 }
 
+// The additive (.r) and average (.rg) blends' terms of a sample of texel value v and colour c
+// over a segment (world length).
+vec4 sumTerms(vec4 c, float v, float segment)
+{
+  float s = v * valueToUnit.x + valueToUnit.y;
+  if (blendMode == 4)
+  {
+    return vec4(c.a * s * segment / unitDistance, 0.0, 0.0, 1.0);
+  }
+  bool counts = s >= averageRange.x && s <= averageRange.y;
+  return counts ? vec4(c.a * s * segment, segment, 0.0, 0.0) : vec4(0.0);
+}
+
 // The slab [lower, upper] of the slice at offset d as the blend mode takes it, from the fragment
 // on the plane at offset dP (the ray parameter t counts from there): premultiplied colour and
 // opacity (composite, isosurface), the extreme in .r (MIP, MinIP), the sum's terms (additive in
@@ -733,16 +746,7 @@ bool slabValue(float d, float dP, float cosine, float lower, float upper, vec3 r
     value = overSegment(c, segment / unitDistance);
     return true;
   }
-  float s = v * valueToUnit.x + valueToUnit.y;
-  if (blendMode == 4)
-  {
-    value = vec4(c.a * s * segment / unitDistance, 0.0, 0.0, 1.0);
-  }
-  else
-  {
-    bool counts = s >= averageRange.x && s <= averageRange.y;
-    value = counts ? vec4(c.a * s * segment, segment, 0.0, 0.0) : vec4(0.0);
-  }
+  value = sumTerms(c, v, segment);
   return true;
 #endif
 #else
@@ -797,16 +801,7 @@ bool slabValue(float d, float dP, float cosine, float lower, float upper, vec3 r
 #endif
     return true;
   }
-  float s = v * valueToUnit.x + valueToUnit.y;
-  if (blendMode == 4)
-  {
-    value = vec4(c.a * s * segment / unitDistance, 0.0, 0.0, 1.0);
-  }
-  else
-  {
-    bool counts = s >= averageRange.x && s <= averageRange.y;
-    value = counts ? vec4(c.a * s * segment, segment, 0.0, 0.0) : vec4(0.0);
-  }
+  value = sumTerms(c, v, segment);
   return true;
 #endif
 #endif // LAMINA_THIN
