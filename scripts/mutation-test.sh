@@ -178,6 +178,12 @@ m_X5() { mutate "$GRAD" '  g *= 0.5 * texelToValue;' '  g.x = -g.x; // MUTATION
 add X6 "Extinction-table optical depth scaled by 1.002 (composite slabs of one component, both modes)" "$FS"
 m_X6() { mutate "$FS" 'float x = -c.a * (segment / unitDistance);' 'float x = -1.002 * c.a * (segment / unitDistance); // MUTATION'; }
 
+add X7 "Cropping regions indexed with x and z swapped (cropWeights reversed in the cropping variant)" "$FS"
+m_X7() { mutate "$FS" 'int region = int(dot(index, cropWeights) + 0.5);' 'int region = int(dot(index.zyx, cropWeights) + 0.5); // MUTATION'; }
+
+add X8 "Slice blend sampled half a slice spacing off the plane (the crossing moved along the ray)" "$FS"
+m_X8() { mutate "$FS" '  tPlane = dot(slicePlaneOrigin - positionMC, slicePlaneNormal) / rate;' '  tPlane = dot(slicePlaneOrigin - positionMC, slicePlaneNormal) / rate + 0.5 * sliceSpacing; // MUTATION'; }
+
 # ---------------------------------------------------------------------------------------------
 selected=("$@")
 if [ ${#selected[@]} -eq 0 ]; then selected=("${ids[@]}"); fi
