@@ -5,6 +5,7 @@
 #include "vtkDataSet.h"
 #include "vtkDoubleArray.h"
 #include "vtkIdList.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
@@ -114,6 +115,133 @@ bool TetrahedraBoundary(vtkObject* self, vtkUnstructuredGrid* grid,
     if (f.second.first == 1)
     {
       triangles.push_back(f.second.second);
+    }
+  }
+  return true;
+}
+
+// Whether point q lies strictly inside the tetrahedron of corners p (barycentric coordinates all
+// above a relative slack).
+bool InsideTetrahedron(const double* const p[4], const double q[3])
+{
+  double e[3][3], r[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      e[k][a] = p[k + 1][a] - p[0][a];
+    }
+    r[a] = q[a] - p[0][a];
+  }
+  const double det = Det3(e[0], e[1], e[2]);
+  if (det == 0.0)
+  {
+    return false;
+  }
+  const double l1 = Det3(r, e[1], e[2]) / det, l2 = Det3(e[0], r, e[2]) / det,
+               l3 = Det3(e[0], e[1], r) / det;
+  const double slack = 1e-9;
+  return l1 > slack && l2 > slack && l3 > slack && 1.0 - l1 - l2 - l3 > slack;
+}
+
+// The region is the union of the tetrahedra, and a line's crossings of the boundary bound it
+// only if the tetrahedra conform: a boundary face with another tetrahedron just beyond it (two
+// blocks tetrahedralized apart, meeting at a face split two ways: a T-junction; or tetrahedra
+// that overlap) would count a crossing inside the union. Each boundary face is probed a
+// millionth of its size outside its centre; false (with an error naming the face and the
+// tetrahedron) where that point lies inside one. Tetrahedra are binned on a grid by their
+// bounds, so a probe meets only those near it.
+bool TetrahedraConform(vtkObject* self, vtkUnstructuredGrid* grid,
+  const std::vector<vtkIdType>& merged, const std::vector<std::array<double, 3>>& unique,
+  const std::vector<std::array<vtkIdType, 3>>& triangles)
+{
+  const vtkIdType cells = grid->GetNumberOfCells();
+  std::vector<std::array<vtkIdType, 4>> tets(static_cast<size_t>(cells));
+  double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  double hi[3] = { -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < cells; ++c)
+  {
+    grid->GetCellPoints(c, ids);
+    for (int k = 0; k < 4; ++k)
+    {
+      tets[c][k] = merged[static_cast<size_t>(ids->GetId(k))];
+      for (int a = 0; a < 3; ++a)
+      {
+        lo[a] = std::min(lo[a], unique[tets[c][k]][a]);
+        hi[a] = std::max(hi[a], unique[tets[c][k]][a]);
+      }
+    }
+  }
+  const int n = std::max(1, std::min(64, static_cast<int>(std::cbrt(static_cast<double>(cells)))));
+  auto bin = [&](double x, int a)
+  {
+    const double w = hi[a] - lo[a];
+    const int i = w > 0.0 ? static_cast<int>((x - lo[a]) / w * n) : 0;
+    return std::max(0, std::min(n - 1, i));
+  };
+  std::vector<std::vector<vtkIdType>> bins(static_cast<size_t>(n) * n * n);
+  for (vtkIdType c = 0; c < cells; ++c)
+  {
+    int b0[3], b1[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      double tl = VTK_DOUBLE_MAX, th = -VTK_DOUBLE_MAX;
+      for (int k = 0; k < 4; ++k)
+      {
+        tl = std::min(tl, unique[tets[c][k]][a]);
+        th = std::max(th, unique[tets[c][k]][a]);
+      }
+      b0[a] = bin(tl, a);
+      b1[a] = bin(th, a);
+    }
+    for (int i = b0[0]; i <= b1[0]; ++i)
+      for (int j = b0[1]; j <= b1[1]; ++j)
+        for (int k = b0[2]; k <= b1[2]; ++k)
+          bins[(static_cast<size_t>(k) * n + j) * n + i].push_back(c);
+  }
+  for (const auto& t : triangles)
+  {
+    const double* a = unique[t[0]].data();
+    const double* b = unique[t[1]].data();
+    const double* c = unique[t[2]].data();
+    double u[3], v[3], normal[3], q[3];
+    double size = 0.0;
+    for (int k = 0; k < 3; ++k)
+    {
+      u[k] = b[k] - a[k];
+      v[k] = c[k] - a[k];
+      size = std::max(size, std::max(std::abs(u[k]), std::abs(v[k])));
+    }
+    normal[0] = u[1] * v[2] - u[2] * v[1];
+    normal[1] = u[2] * v[0] - u[0] * v[2];
+    normal[2] = u[0] * v[1] - u[1] * v[0];
+    const double length =
+      std::sqrt(normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]);
+    if (!(length > 0.0))
+    {
+      continue; // a flat face: a flat tetrahedron adds nothing
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+      q[k] = (a[k] + b[k] + c[k]) / 3.0 + 1e-6 * size * normal[k] / length;
+    }
+    for (vtkIdType other :
+      bins[(static_cast<size_t>(bin(q[2], 2)) * n + bin(q[1], 1)) * n + bin(q[0], 0)])
+    {
+      const double* p[4] = { unique[tets[other][0]].data(), unique[tets[other][1]].data(),
+        unique[tets[other][2]].data(), unique[tets[other][3]].data() };
+      if (InsideTetrahedron(p, q))
+      {
+        vtkErrorWithObjectMacro(self,
+          "The region's tetrahedra do not conform: the boundary face ("
+            << a[0] << ", " << a[1] << ", " << a[2] << ") (" << b[0] << ", " << b[1] << ", " << b[2]
+            << ") (" << c[0] << ", " << c[1] << ", " << c[2] << ") has tetrahedron " << other
+            << " just beyond it, as where blocks tetrahedralized apart meet at faces split "
+            << "differently, or where tetrahedra overlap; tetrahedralize the region as one "
+            << "(vtkDataSetTriangleFilter on the whole) or give it as a closed surface");
+        return false;
+      }
     }
   }
   return true;
@@ -297,7 +425,8 @@ bool vtkRegionOfInterestSurface::Build()
   {
     return false;
   }
-  if (!IsClosed(this, triangles, unique))
+  if (!IsClosed(this, triangles, unique) ||
+    (grid && !TetrahedraConform(this, grid, merged, unique, triangles)))
   {
     return false;
   }

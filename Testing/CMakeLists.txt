@@ -60,7 +60,7 @@ lamina_add_cpu_test(TestVolumeBrickLayout)
 lamina_add_cpu_test(TestSliceCountEstimator)
 lamina_add_cpu_test(TestTetrahedralSliceGeometry)
 lamina_add_cpu_test(TestRegionOfInterestSurface)
-target_link_libraries(TestRegionOfInterestSurface PRIVATE VTK::FiltersCore)
+target_link_libraries(TestRegionOfInterestSurface PRIVATE VTK::FiltersCore VTK::FiltersGeneral)
 lamina_add_cpu_test(TestImageIO)
 # Reads PNGs with OpenImageIO directly, to check orientation independently of vtkLaminaImageIO.
 target_link_libraries(TestImageIO PRIVATE PkgConfig::LaminaOIIO)

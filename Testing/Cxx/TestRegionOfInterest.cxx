@@ -6,7 +6,9 @@
 #define LAMINA_TEST_PREFIX "region"
 #include "LaminaMapperTestScene.h"
 #include "LaminaTestRegions.h"
+#include "vtkAppendFilter.h"
 #include "vtkContourValues.h"
+#include "vtkDataSetTriangleFilter.h"
 #include "vtkDiscreteFlyingEdges3D.h"
 #include "vtkRegionOfInterestSurface.h"
 
@@ -228,6 +230,86 @@ TEST(RegionOfInterest, BadRegionDrawsNothing)
   EXPECT_GT(scene.Stats()->GetSlicesDrawn(), 0);
   EXPECT_EQ(scene.Stats()->GetRegionLayers(), 0);
   EXPECT_EQ(errors.Count, 1);
+}
+
+// Two blocks of tetrahedra tetrahedralized apart, meeting at a face split two ways (a
+// T-junction): the mapper in both modes and the reference integrator refuse the region, naming
+// it, where they drew two different pictures (0.038 RMSE apart) without a word; the same two
+// blocks tetrahedralized as one are drawn by both, as the reference draws them.
+TEST(RegionOfInterest, NonConformingTetrahedraAreRefused)
+{
+  Scene scene(64, 64);
+  ASSERT_TRUE(scene.Window);
+  const double dir[3] = { -0.5, -0.35, -0.8 };
+  WaveletScene(scene, dir);
+  const double* b = scene.Image->GetBounds();
+  auto block = [&](double x0, double x1, int cells)
+  {
+    vtkNew<vtkImageData> box;
+    box->SetDimensions(cells + 1, 3, 3);
+    box->SetOrigin(x0, b[2] + 0.2 * (b[3] - b[2]), b[4] + 0.2 * (b[5] - b[4]));
+    box->SetSpacing((x1 - x0) / cells, 0.3 * (b[3] - b[2]), 0.3 * (b[5] - b[4]));
+    vtkNew<vtkDataSetTriangleFilter> tets;
+    tets->SetInputData(box);
+    tets->Update();
+    return vtkSmartPointer<vtkUnstructuredGrid>(tets->GetOutput());
+  };
+  const double x0 = b[0] + 0.2 * (b[1] - b[0]), xm = b[0] + 0.5 * (b[1] - b[0]),
+               x1 = b[0] + 0.8 * (b[1] - b[0]);
+  vtkNew<vtkAppendFilter> apart;
+  apart->AddInputData(block(x0, xm, 1));
+  apart->AddInputData(block(xm, x1, 1));
+  apart->Update();
+  lamina_test::ErrorObserver errors(scene.Mapper);
+  for (int mode :
+    { vtkTextureSliceVolumeMapper::VIEW_ALIGNED, vtkTextureSliceVolumeMapper::AXIS_ALIGNED })
+  {
+    scene.Mapper->SetSlicingMode(mode);
+    scene.Mapper->SetRegionOfInterest(apart->GetOutput());
+    errors.Count = 0;
+    errors.Message.clear();
+    scene.Render();
+    EXPECT_EQ(errors.Count, 1);
+    EXPECT_NE(errors.Message.find("The region of interest cannot be used: The region's tetrahedra "
+                                  "do not conform"),
+      std::string::npos)
+      << errors.Message;
+    EXPECT_FALSE(scene.Stats()->GetRendered());
+  }
+  auto reference = scene.ReferenceIntegrator();
+  reference->SetRegionOfInterest(apart->GetOutput());
+  {
+    lamina_test::CaptureVTKOutput output; // the region's error, then the integrator's
+    EXPECT_EQ(reference->Render(), 0);
+    EXPECT_NE(output.Text().find("The region's tetrahedra do not conform"), std::string::npos)
+      << output.Text();
+    EXPECT_NE(output.Text().find("the region of interest cannot be used"), std::string::npos)
+      << output.Text();
+  }
+  // Tetrahedralized as one: conforming, drawn as the reference draws it (both modes), silently.
+  errors.Count = 0;
+  vtkSmartPointer<vtkUnstructuredGrid> whole = block(x0, x1, 2);
+  for (int mode :
+    { vtkTextureSliceVolumeMapper::VIEW_ALIGNED, vtkTextureSliceVolumeMapper::AXIS_ALIGNED })
+  {
+    scene.Mapper->SetSlicingMode(mode);
+    scene.Mapper->SetRegionOfInterest(whole);
+    vtkImageData* image = scene.Render();
+    ASSERT_TRUE(scene.Stats()->GetRendered());
+    auto ref = scene.ReferenceIntegrator();
+    ref->SetRegionOfInterest(whole);
+    auto expected = RenderedReference(ref.GetPointer());
+    vtkNew<vtkLaminaImageCompare> cmp;
+    ASSERT_TRUE(cmp->Compare(image, expected));
+    std::cout << (mode == vtkTextureSliceVolumeMapper::AXIS_ALIGNED ? "slice2d" : "slice3d")
+              << " conforming blocks against the reference: RMSE " << cmp->GetRMSE() << "\n";
+    // Measured 7.60e-5 (slice3d) and 1.80e-4 (slice2d); 1.1x there, ACCURACY.md's 2e-3 / 4e-3
+    // elsewhere.
+    const bool stacks = mode == vtkTextureSliceVolumeMapper::AXIS_ALIGNED;
+    EXPECT_LE(
+      cmp->GetRMSE(), lamina_test::Bound(1.1 * (stacks ? 1.80e-4 : 7.61e-5), stacks ? 4e-3 : 2e-3));
+  }
+  EXPECT_EQ(errors.Count, 0) << errors.Message;
 }
 
 // An organ-mask route: a label map's surface (vtkDiscreteFlyingEdges3D around label 1, two

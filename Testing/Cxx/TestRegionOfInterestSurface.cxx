@@ -5,7 +5,9 @@
 #include "LaminaTestUtilities.h"
 #include "vtkRegionOfInterestSurface.h"
 
+#include "vtkAppendFilter.h"
 #include "vtkCellArray.h"
+#include "vtkDataSetTriangleFilter.h"
 #include "vtkDoubleArray.h"
 #include "vtkImageData.h"
 #include "vtkPlaneSource.h"
@@ -128,13 +130,58 @@ TEST(RegionOfInterestSurface, SeparateTetrahedraAreMerged)
   const int builds = s->GetBuildCount();
   EXPECT_TRUE(s->Update());
   EXPECT_EQ(s->GetBuildCount(), builds) << "an unchanged region is not rebuilt";
-  // A corner of one tetrahedron moved: rebuilt (its faces no longer meet its neighbours', so
-  // they join the boundary, which stays closed).
+  // A corner of one tetrahedron moved out of the box: rebuilt, and refused: the moved
+  // tetrahedron now overlaps its neighbours, so its faces that no longer meet theirs have a
+  // tetrahedron just beyond them (the boundary stays closed, but a line would count crossings
+  // inside the union).
   points->SetPoint(0, -1.0, 0.0, 0.0);
   points->Modified();
-  EXPECT_TRUE(s->Update());
-  EXPECT_GT(s->GetBuildCount(), builds);
-  EXPECT_GT(s->GetNumberOfTriangles(), 48);
+  lamina_test::ErrorObserver errors(s);
+  EXPECT_FALSE(s->Update());
+  EXPECT_NE(errors.Message.find("tetrahedra do not conform"), std::string::npos) << errors.Message;
+  EXPECT_EQ(s->GetNumberOfTriangles(), 0);
+}
+
+// Two blocks tetrahedralized apart (each a unit cube in five tetrahedra, the same pattern, so
+// the face where they meet is split along crossing diagonals: a T-junction of the kind the issue
+// names) are refused, naming the face; the same two cubes tetrahedralized as one (conforming:
+// the filter alternates the pattern) are the 2 x 1 x 1 box, 20 boundary triangles.
+TEST(RegionOfInterestSurface, NonConformingTetrahedraAreRefused)
+{
+  auto cube = [](double x0)
+  {
+    vtkNew<vtkImageData> box;
+    box->SetDimensions(2, 2, 2);
+    box->SetOrigin(x0, 0.0, 0.0);
+    vtkNew<vtkDataSetTriangleFilter> tets;
+    tets->SetInputData(box);
+    tets->Update();
+    return vtkSmartPointer<vtkUnstructuredGrid>(tets->GetOutput());
+  };
+  vtkNew<vtkAppendFilter> apart;
+  apart->AddInputData(cube(0.0));
+  apart->AddInputData(cube(1.0));
+  apart->Update();
+  vtkNew<vtkRegionOfInterestSurface> s;
+  s->SetRegion(apart->GetOutput());
+  {
+    lamina_test::ErrorObserver errors(s);
+    EXPECT_FALSE(s->Update());
+    EXPECT_NE(
+      errors.Message.find("tetrahedra do not conform: the boundary face"), std::string::npos)
+      << errors.Message;
+    EXPECT_NE(errors.Message.find("(1, "), std::string::npos)
+      << "the face at x = 1: " << errors.Message;
+  }
+  vtkNew<vtkImageData> both;
+  both->SetDimensions(3, 2, 2);
+  vtkNew<vtkDataSetTriangleFilter> together;
+  together->SetInputData(both);
+  together->Update();
+  s->SetRegion(together->GetOutput());
+  ASSERT_TRUE(s->Update());
+  EXPECT_NEAR(s->GetEnclosedVolume(), 2.0, 1e-12);
+  EXPECT_EQ(s->GetNumberOfTriangles(), 20); // 2 x 2 on each of the ends, 2 x 4 on the four sides
 }
 
 TEST(RegionOfInterestSurface, CylinderAndSphere)
