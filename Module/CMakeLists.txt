@@ -48,6 +48,7 @@ set(lamina_rendering_private_classes
 # Shaders are .glsl files embedded as C strings at build time (never GLSL built up in C++).
 set(lamina_shaders
   vtkTextureSliceChordFS
+  vtkTextureSliceCropClamp
   vtkTextureSliceFS
   vtkTextureSliceMultiFS
   vtkTextureSliceOccluderFS

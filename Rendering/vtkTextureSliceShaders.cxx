@@ -4,6 +4,7 @@
 
 #include "vtkTextureSliceGradients.h"
 #include "vtkTextureSlicePixelRay.h"
+#include "vtkTextureSliceCropClamp.h"
 #include "vtkTextureSliceRegionClamp.h"
 #include "vtkTextureSliceTableLookup.h"
 
@@ -47,6 +48,7 @@ std::string WithDefines(const char* source, int variant, const std::string& cons
   vtkShaderProgram::Substitute(shader, "//LAMINA::Gradients", vtkTextureSliceGradients);
   vtkShaderProgram::Substitute(shader, "//LAMINA::PixelRay", vtkTextureSlicePixelRay);
   vtkShaderProgram::Substitute(shader, "//LAMINA::RegionClamp", vtkTextureSliceRegionClamp);
+  vtkShaderProgram::Substitute(shader, "//LAMINA::CropClamp", vtkTextureSliceCropClamp);
   vtkShaderProgram::Substitute(shader, "//LAMINA::TableLookup", vtkTextureSliceTableLookup);
   return shader;
 }

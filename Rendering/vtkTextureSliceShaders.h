@@ -55,8 +55,8 @@ static_assert(
   "the blend bits overlap the variant flags");
 
 // A shader with "//LAMINA::Defines" replaced by the #defines of a variant (and the shared GLSL
-// segments at "//LAMINA::Gradients", "//LAMINA::PixelRay", "//LAMINA::RegionClamp" and
-// "//LAMINA::TableLookup").
+// segments at "//LAMINA::Gradients", "//LAMINA::PixelRay", "//LAMINA::RegionClamp",
+// "//LAMINA::CropClamp" and "//LAMINA::TableLookup").
 // `constants`: more #define lines (a program's compiled-in constants) after the variant's.
 std::string WithDefines(const char* source, int variant, const std::string& constants = {});
 

@@ -88,33 +88,43 @@ bool TransferTables::Upload(vtkOpenGLRenderWindow* win, vtkVolumeProperty* prope
                                               << " cannot be tabulated: " << this->Errors.Take());
       return false;
     }
-    const size_t tableFloats = static_cast<size_t>(adaptor->GetTableSize()) * 4;
-    const bool changed = table.Build != adaptor->GetBuildCount() &&
-      (table.Values.size() != tableFloats || table.Interpolate != adaptor->GetInterpolate() ||
-        !std::equal(table.Values.begin(), table.Values.end(), adaptor->GetTable()));
-    table.Build = adaptor->GetBuildCount();
-    vtkTextureObject* tex = this->Textures[i];
-    if (changed || !tex->GetHandle() || tex->GetContext() != win)
+    if (!RefreshTable(win, this->Textures[i], adaptor, false, table, bytes))
     {
-      if (!UploadTable1D(win, tex, adaptor))
-      {
-        vtkErrorWithObjectMacro(
-          this->Owner, "Uploading the transfer-function table of component " << i << " failed");
-        table = TableState();
-        return false;
-      }
-      table.Values.assign(adaptor->GetTable(), adaptor->GetTable() + tableFloats);
-      table.Interpolate = adaptor->GetInterpolate();
-      bytes += static_cast<vtkIdType>(tableFloats * sizeof(float));
+      vtkErrorWithObjectMacro(
+        this->Owner, "Uploading the transfer-function table of component " << i << " failed");
+      return false;
     }
   }
   stats->SetTransferFunctionBytesUploaded(bytes);
   return true;
 }
 
+bool TransferTables::RefreshTable(vtkOpenGLRenderWindow* win, vtkTextureObject* tex,
+  vtkTransferFunctionAdaptor* adaptor, bool extinction, TableState& table, vtkIdType& bytes)
+{
+  const float* values = extinction ? adaptor->GetExtinctionTable() : adaptor->GetTable();
+  const size_t tableFloats = static_cast<size_t>(adaptor->GetTableSize()) * 4;
+  const bool changed = table.Build != adaptor->GetBuildCount() &&
+    (table.Values.size() != tableFloats || table.Interpolate != adaptor->GetInterpolate() ||
+      !std::equal(table.Values.begin(), table.Values.end(), values));
+  table.Build = adaptor->GetBuildCount();
+  if (!changed && tex->GetHandle() && tex->GetContext() == win)
+  {
+    return true;
+  }
+  if (!UploadTable1D(win, tex, adaptor, extinction))
+  {
+    table = TableState();
+    return false;
+  }
+  table.Values.assign(values, values + tableFloats);
+  table.Interpolate = adaptor->GetInterpolate();
+  bytes += static_cast<vtkIdType>(tableFloats * sizeof(float));
+  return true;
+}
+
 bool TransferTables::ExtinctionExact()
 {
-
   vtkTransferFunctionAdaptor* adaptor = this->Adaptors[0];
   return adaptor->HasExtinctionTable() &&
     adaptor->GetExtinctionError() <= std::max(adaptor->GetTolerance(), adaptor->GetMaximumError());
@@ -123,28 +133,14 @@ bool TransferTables::ExtinctionExact()
 bool TransferTables::UploadExtinction(
   vtkOpenGLRenderWindow* win, vtkTextureSliceRenderStatistics* stats)
 {
-  vtkTransferFunctionAdaptor* adaptor = this->Adaptors[0];
-  vtkTextureObject* tex = this->ExtinctionTexture;
-  TableState& table = this->ExtinctionState;
-  const float* values = adaptor->GetExtinctionTable();
-  const size_t tableFloats = static_cast<size_t>(adaptor->GetTableSize()) * 4;
-  const bool changed = table.Build != adaptor->GetBuildCount() &&
-    (table.Values.size() != tableFloats ||
-      !std::equal(table.Values.begin(), table.Values.end(), values));
-  table.Build = adaptor->GetBuildCount();
-  if (!changed && tex->GetHandle() && tex->GetContext() == win)
-  {
-    return true;
-  }
-  if (!UploadTable1D(win, tex, adaptor, true))
+  vtkIdType bytes = 0;
+  if (!RefreshTable(
+        win, this->ExtinctionTexture, this->Adaptors[0], true, this->ExtinctionState, bytes))
   {
     vtkErrorWithObjectMacro(this->Owner, "Uploading the extinction table failed");
-    table = TableState();
     return false;
   }
-  table.Values.assign(values, values + tableFloats);
-  stats->SetTransferFunctionBytesUploaded(stats->GetTransferFunctionBytesUploaded() +
-    static_cast<vtkIdType>(tableFloats * sizeof(float)));
+  stats->SetTransferFunctionBytesUploaded(stats->GetTransferFunctionBytesUploaded() + bytes);
   return true;
 }
 

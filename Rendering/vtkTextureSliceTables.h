@@ -93,6 +93,11 @@ private:
     bool Interpolate = true;
   };
   TableState States[4];
+  // `adaptor`'s table (or its extinction table) into `tex` where what it holds changed since
+  // `table` recorded it, or `tex` is not on `win`; adds the bytes uploaded. False (and `table`
+  // forgotten) where the upload failed.
+  static bool RefreshTable(vtkOpenGLRenderWindow* win, vtkTextureObject* tex,
+    vtkTransferFunctionAdaptor* adaptor, bool extinction, TableState& table, vtkIdType& bytes);
   vtkNew<vtkTextureObject> ExtinctionTexture; // component 0's, when a frame uses it
   TableState ExtinctionState;
   vtkNew<vtkTextureObject> GradientTexture;

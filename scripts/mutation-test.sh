@@ -45,6 +45,7 @@ add() { ids+=("$1"); what[$1]="$2"; where[$1]="$3"; }
 
 FS=Rendering/shaders/vtkTextureSliceFS.glsl
 GRAD=Rendering/shaders/vtkTextureSliceGradients.glsl
+CROP=Rendering/shaders/vtkTextureSliceCropClamp.glsl
 
 # mutate FILE OLD NEW [COUNT]: replace the exact text OLD (which must occur COUNT times, default
 # 1) by NEW in the worktree's FILE. Fails loudly when the code no longer matches.
@@ -178,8 +179,8 @@ m_X5() { mutate "$GRAD" '  g *= 0.5 * texelToValue;' '  g.x = -g.x; // MUTATION
 add X6 "Extinction-table optical depth scaled by 1.002 (composite slabs of one component, both modes)" "$FS"
 m_X6() { mutate "$FS" 'float x = -c.a * (segment / unitDistance);' 'float x = -1.002 * c.a * (segment / unitDistance); // MUTATION'; }
 
-add X7 "Cropping regions indexed with x and z swapped (cropWeights reversed in the cropping variant)" "$FS"
-m_X7() { mutate "$FS" 'int region = int(dot(index, cropWeights) + 0.5);' 'int region = int(dot(index.zyx, cropWeights) + 0.5); // MUTATION'; }
+add X7 "Cropping regions indexed with x and z swapped (cropWeights reversed in the cropping variant)" "$CROP"
+m_X7() { mutate "$CROP" 'int region = int(dot(index, cropWeights) + 0.5);' 'int region = int(dot(index.zyx, cropWeights) + 0.5); // MUTATION'; }
 
 add X8 "Slice blend sampled half a slice spacing off the plane (the crossing moved along the ray)" "$FS"
 m_X8() { mutate "$FS" '  tPlane = dot(slicePlaneOrigin - positionMC, slicePlaneNormal) / rate;' '  tPlane = dot(slicePlaneOrigin - positionMC, slicePlaneNormal) / rate + 0.5 * sliceSpacing; // MUTATION'; }
