@@ -18,7 +18,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <sstream>
+#include <vector>
 
 vtkStandardNewMacro(vtkMultiVolumeReferenceIntegrator);
 
@@ -468,19 +470,22 @@ int vtkMultiVolumeReferenceIntegrator::Render()
   grid.Width = w;
   grid.Height = h;
   const MultiTracer::Shared shared{ &fields, finest / this->StepsPerVoxel };
-  ClassifierCopy functions[vtkReferenceIntegratorPrivate::MaxCopies];
+  std::vector<std::unique_ptr<ClassifierCopy>> functions;
+  std::vector<ClassifierCopy*> copies;
   for (size_t v = 0; v < fields.size(); ++v)
   {
-    functions[v].Opacity = fields[v].Opacity;
-    functions[v].Color = fields[v].Color;
-    functions[v].Gray = fields[v].Gray;
+    functions.emplace_back(new ClassifierCopy);
+    functions[v]->Opacity = fields[v].Opacity;
+    functions[v]->Color = fields[v].Color;
+    functions[v]->Gray = fields[v].Gray;
+    copies.push_back(functions[v].get());
   }
   vtkNew<vtkDoubleArray> rgba;
   rgba->SetName("RGBA");
   rgba->SetNumberOfComponents(4);
   rgba->SetNumberOfTuples(static_cast<vtkIdType>(w) * h);
   vtkReferenceIntegratorPrivate::TraceRows<MultiTracer>(
-    grid, rgba->GetPointer(0), shared, functions, static_cast<int>(fields.size()));
+    grid, rgba->GetPointer(0), shared, copies.data(), static_cast<int>(copies.size()));
   this->Output->Initialize();
   this->Output->SetDimensions(w, h, 1);
   this->Output->GetPointData()->SetScalars(rgba);

@@ -24,14 +24,40 @@ struct Classifier
   vtkPiecewiseFunction* Opacity = nullptr;
   vtkColorTransferFunction* Color = nullptr; // 3 colour channels
   vtkPiecewiseFunction* Gray = nullptr;      // 1 colour channel
+  // A label-map label's functions mixed with the property's (Base) by the mask blend factor,
+  // as VTK's ray caster mixes them: opacity (1 - f) a0 + f a, colour (1 - f) c0 + f c with c0
+  // black where a0 is 0 (vtkLabelMapTransferTable). No Base: these functions alone.
+  const Classifier* Base = nullptr;
+  double Factor = 1.0;
 
   double Alpha(double s) const
+  {
+    const double a = this->OwnAlpha(s);
+    return this->Base ? (1.0 - this->Factor) * this->Base->OwnAlpha(s) + this->Factor * a : a;
+  }
+
+  void Rgb(double s, double c[3]) const
+  {
+    this->OwnRgb(s, c);
+    if (this->Base)
+    {
+      double c0[3];
+      this->Base->OwnRgb(s, c0);
+      const double k0 = this->Base->OwnAlpha(s) > 0.0 ? 1.0 - this->Factor : 0.0;
+      for (int k = 0; k < 3; ++k)
+      {
+        c[k] = k0 * c0[k] + this->Factor * c[k];
+      }
+    }
+  }
+
+  double OwnAlpha(double s) const
   {
     const double a = this->Opacity->GetValue(s);
     return a > 0.0 ? (a < 1.0 ? a : 1.0) : 0.0; // NaN -> 0
   }
 
-  void Rgb(double s, double c[3]) const
+  void OwnRgb(double s, double c[3]) const
   {
     if (this->Color)
     {

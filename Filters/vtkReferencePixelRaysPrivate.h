@@ -7,6 +7,8 @@
 #include "vtkReferenceClassifierPrivate.h" // For Classifier, ClassifierCopy
 #include "vtkSMPTools.h"                   // For vtkSMPTools::For
 
+#include <vector>
+
 #pragma GCC visibility push(hidden) // private to the library: none of it exported
 namespace vtkReferenceIntegratorPrivate
 {
@@ -45,9 +47,6 @@ void TraceRow(const PixelGrid& grid, vtkIdType j, Tracer& tracer, double* image)
   }
 }
 
-/// The most transfer-function copies a RowWorker holds (one a volume or component).
-constexpr int MaxCopies = 8;
-
 /// The vtkSMPTools functor over image rows: every thread copies the functions of `copies`
 /// (Initialize) and builds a Tracer(shared, classifiers) of its own from its copies, which traces
 /// the rows it is given (BeginRow(j) and EndRow(j) around each).
@@ -56,7 +55,7 @@ class RowWorker
 {
 public:
   RowWorker(const PixelGrid& grid, double* image, const typename Tracer::Shared& shared,
-    ClassifierCopy* copies, int ncopies)
+    ClassifierCopy* const* copies, int ncopies)
     : Grid(grid)
     , Image(image)
     , Shared(shared)
@@ -69,18 +68,18 @@ public:
   {
     for (int c = 0; c < this->NumCopies; ++c)
     {
-      this->Copies[c].Initialize();
+      this->Copies[c]->Initialize();
     }
   }
 
   void operator()(vtkIdType rowBegin, vtkIdType rowEnd)
   {
-    Classifier cl[MaxCopies];
+    std::vector<Classifier> cl(static_cast<size_t>(this->NumCopies));
     for (int c = 0; c < this->NumCopies; ++c)
     {
-      cl[c] = this->Copies[c].Local();
+      cl[c] = this->Copies[c]->Local();
     }
-    Tracer tracer(this->Shared, cl);
+    Tracer tracer(this->Shared, cl.data());
     for (vtkIdType j = rowBegin; j < rowEnd; ++j)
     {
       tracer.BeginRow(j);
@@ -95,7 +94,7 @@ private:
   const PixelGrid& Grid;
   double* Image;
   const typename Tracer::Shared& Shared;
-  ClassifierCopy* Copies;
+  ClassifierCopy* const* Copies;
   int NumCopies;
 };
 
@@ -103,7 +102,7 @@ private:
 /// each pixel depends on nothing but its ray, so the image is the same for any number of threads.
 template <class Tracer>
 void TraceRows(const PixelGrid& grid, double* image, const typename Tracer::Shared& shared,
-  ClassifierCopy* copies, int ncopies)
+  ClassifierCopy* const* copies, int ncopies)
 {
   RowWorker<Tracer> worker(grid, image, shared, copies, ncopies);
   vtkSMPTools::For(0, grid.Height, 1, worker);

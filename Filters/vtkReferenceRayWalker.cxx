@@ -114,6 +114,54 @@ void RayWalker::CropParts(const double p0[3], const double d[3], std::vector<dou
 }
 
 //------------------------------------------------------------------------------
+// Each part split where the ray crosses a face of the mask's nearest-sample cells, the pieces
+// whose middle lies where the mask is not 0 kept, touching pieces merged.
+void RayWalker::MaskParts(const double p0[3], const double d[3], std::vector<double>& parts)
+{
+  std::vector<double>& kept = this->Kept;
+  kept.clear();
+  std::vector<double>& cuts = this->Cuts;
+  for (size_t k = 0; k + 1 < parts.size(); k += 2)
+  {
+    const double a = parts[k], b = parts[k + 1];
+    cuts.assign({ a });
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      if (d[axis] != 0.0)
+      {
+        AppendPlaneCuts(p0, d, a, b, axis, this->Sc.MaskOffset, cuts);
+      }
+    }
+    std::sort(cuts.begin() + 1, cuts.end());
+    cuts.push_back(b);
+    for (size_t i = 0; i + 1 < cuts.size(); ++i)
+    {
+      const double lo = cuts[i], hi = cuts[i + 1];
+      if (!(hi > lo))
+      {
+        continue;
+      }
+      const double mid = 0.5 * (lo + hi);
+      const double x[3] = { p0[0] + mid * d[0], p0[1] + mid * d[1], p0[2] + mid * d[2] };
+      if (this->Sc.MaskAt(x) == 0)
+      {
+        continue;
+      }
+      if (!kept.empty() && kept.back() == lo)
+      {
+        kept.back() = hi;
+      }
+      else
+      {
+        kept.push_back(lo);
+        kept.push_back(hi);
+      }
+    }
+  }
+  parts.swap(kept);
+}
+
+//------------------------------------------------------------------------------
 void RayWalker::Trace(const double origin[3], const double dir[3], double tmax, double rgba[4])
 {
   this->Reset();
@@ -182,6 +230,11 @@ void RayWalker::Trace(const double origin[3], const double dir[3], double tmax, 
   {
     this->CropParts(p0, d, parts);
   }
+  if (this->Sc.Mask && !this->Sc.LabelMap)
+  {
+    this->MaskParts(p0, d, parts);
+  }
+  this->Cl = this->Base;
   if (parts.empty())
   {
     return; // the ray meets no kept part of the volume: transparent in every blend mode
@@ -206,8 +259,8 @@ void RayWalker::Trace(const double origin[3], const double dir[3], double tmax, 
       if (this->HasExt)
       {
         double c[3];
-        const double a = this->Cl.Alpha(this->Ext);
-        this->Cl.Rgb(this->Ext, c);
+        const double a = this->Cl->Alpha(this->Ext);
+        this->Cl->Rgb(this->Ext, c);
         ++this->Samples;
         rgba[0] = c[0] * a;
         rgba[1] = c[1] * a;
@@ -270,6 +323,10 @@ void RayWalker::TraceImage(const double p0[3], const double d[3], double tin, do
         AppendPlaneCuts(p0, d, tin, tout, k, offset + sc.Sh.H[k], cuts);
         AppendPlaneCuts(p0, d, tin, tout, k, offset - sc.Sh.H[k], cuts);
       }
+      if (sc.LabelMap)
+      {
+        AppendPlaneCuts(p0, d, tin, tout, k, sc.MaskOffset, cuts); // where the label changes
+      }
     }
   }
   std::sort(cuts.begin() + 1, cuts.end());
@@ -290,6 +347,12 @@ void RayWalker::TraceImage(const double p0[3], const double d[3], double tin, do
     }
     const double len = t1 - t0;
     const double tm = 0.5 * (t0 + t1);
+    if (sc.LabelMap)
+    {
+      const double x[3] = { p0[0] + d[0] * tm, p0[1] + d[1] * tm, p0[2] + d[2] * tm };
+      const int label = sc.MaskAt(x);
+      this->Cl = label < static_cast<int>(sc.LabelCopy.size()) ? this->Labels + label : this->Base;
+    }
     if (!sc.Linear)
     {
       vtkIdType id = 0;
@@ -417,11 +480,11 @@ void RayWalker::ConstantPiece(double s, double len, double t0)
       if (s >= sc.AvgRange[0] && s <= sc.AvgRange[1])
       {
         this->Len += len;
-        this->Sum += len * this->Cl.Alpha(s) * sc.Norm(s);
+        this->Sum += len * this->Cl->Alpha(s) * sc.Norm(s);
       }
       break;
     case vtkVolumeMapper::ADDITIVE_BLEND:
-      this->Sum += len * this->Cl.Alpha(s) * sc.Norm(s);
+      this->Sum += len * this->Cl->Alpha(s) * sc.Norm(s);
       break;
     case vtkVolumeMapper::ISOSURFACE_BLEND:
     {
@@ -455,13 +518,13 @@ void RayWalker::ConstantPiece(double s, double len, double t0)
     }
     default:
     {
-      const double a = this->Cl.Alpha(s);
+      const double a = this->Cl->Alpha(s);
       if (a <= 0.0)
       {
         break;
       }
       double c[3];
-      this->Cl.Rgb(s, c);
+      this->Cl->Rgb(s, c);
       if (a >= 1.0)
       {
         this->DepositOpaque(c);
@@ -643,14 +706,14 @@ void RayWalker::CubicPiece(const CubicSegment& seg, double len, double t0)
 //------------------------------------------------------------------------------
 void RayWalker::IsoComposite(double v, double t)
 {
-  const double a = this->Cl.Alpha(v);
+  const double a = this->Cl->Alpha(v);
   ++this->Samples;
   if (a <= 0.0)
   {
     return;
   }
   double c[3];
-  this->Cl.Rgb(v, c);
+  this->Cl->Rgb(v, c);
   if (this->Sc.Sh.On)
   {
     this->ShadeAt(t, c); // lit at the crossing itself

@@ -25,10 +25,14 @@ constexpr int KinkScan = 8;
 class RayWalker
 {
 public:
-  RayWalker(const Scene& scene, const Classifier& cl, const MultiClassifier* mcl)
+  // labels: a label map's classifier of every label below scene.LabelCopy.size() (else null).
+  RayWalker(const Scene& scene, const Classifier& cl, const MultiClassifier* mcl,
+    const Classifier* labels = nullptr)
     : Sc(scene)
-    , Cl(cl)
+    , Base(&cl)
+    , Cl(&cl)
     , MCl(mcl)
+    , Labels(labels)
   {
   }
 
@@ -38,8 +42,10 @@ public:
 
 private:
   const Scene& Sc;
-  const Classifier& Cl;
+  const Classifier* Base;     // the property's functions (label 0's)
+  const Classifier* Cl;       // the functions of the piece being integrated
   const MultiClassifier* MCl; // multi-component data only
+  const Classifier* Labels;   // label maps: each label's
 
   // composite
   double I[3];
@@ -59,6 +65,8 @@ private:
   std::vector<double> Kept;  // scratch of CropParts
   // Parts (pairs of ray parameters, front to back) cut to the kept cropping regions.
   void CropParts(const double p0[3], const double d[3], std::vector<double>& parts);
+  // Parts cut to where a binary mask is not 0.
+  void MaskParts(const double p0[3], const double d[3], std::vector<double>& parts);
   double PrevS;
 
   std::vector<double> Cuts;    // piece ends along the ray (TraceImage)

@@ -45,7 +45,7 @@ void RayWalker::KinkValues(const ShadedSegment& seg, double u, std::vector<doubl
     double c[3] = { 0.0, 0.0, 0.0 };
     if (IsFinite(s))
     {
-      this->Cl.Rgb(s, c);
+      this->Cl->Rgb(s, c);
     }
     const bool hasG = g[0] != 0.0 || g[1] != 0.0 || g[2] != 0.0;
     double raw[3];

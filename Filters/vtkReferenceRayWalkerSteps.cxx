@@ -29,7 +29,7 @@ bool RayWalker::OpaqueAt(const Seg& seg, double u)
   else
   {
     const double s = seg.Eval(u);
-    return IsFinite(s) && this->Cl.Alpha(s) >= 1.0;
+    return IsFinite(s) && this->Cl->Alpha(s) >= 1.0;
   }
 }
 
@@ -45,7 +45,7 @@ void RayWalker::OpaqueColorAt(const Seg& seg, double u, double c[3])
   }
   else
   {
-    this->Cl.Rgb(seg.Eval(u), c);
+    this->Cl->Rgb(seg.Eval(u), c);
     ShadeNode(seg, u, c);
   }
 }
@@ -111,7 +111,7 @@ int RayWalker::ClassifyNodes(
       {
         continue;
       }
-      double a = this->Cl.Alpha(s);
+      double a = this->Cl->Alpha(s);
       if (a <= 0.0)
       {
         continue;
@@ -125,7 +125,7 @@ int RayWalker::ClassifyNodes(
         a = AlmostOne;
       }
       mu[i] = OpticalDepth(a) * this->Sc.InvUnit;
-      this->Cl.Rgb(s, c[i]);
+      this->Cl->Rgb(s, c[i]);
       ShadeNode(seg, ua + du * R.X[i], c[i]);
     }
   }
@@ -314,7 +314,7 @@ void RayWalker::IntensityStep(const Seg& seg, double ua, double ub, double len)
     }
     const double wl = l * R.W[i];
     this->Len += wl;
-    this->Sum += wl * this->Cl.Alpha(s) * sc.Norm(s);
+    this->Sum += wl * this->Cl->Alpha(s) * sc.Norm(s);
   }
 }
 

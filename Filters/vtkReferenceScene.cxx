@@ -1,5 +1,6 @@
 #include "vtkReferenceScenePrivate.h"
 
+#include <cmath>
 #include <limits>
 
 namespace vtkReferenceIntegratorPrivate
@@ -188,5 +189,22 @@ void BuildCubic(const double fa[3], const double fd[3], const double v[8], Cubic
   seg.C[1] = gy[0][1] + d1 * w0 + d0 * w1;
   seg.C[2] = gy[0][2] + d2 * w0 + d1 * w1;
   seg.C[3] = d2 * w1;
+}
+}
+
+namespace vtkReferenceIntegratorPrivate
+{
+//------------------------------------------------------------------------------
+int Scene::MaskAt(const double p[3]) const
+{
+  vtkIdType id = 0, stride = 1;
+  for (int k = 0; k < 3; ++k)
+  {
+    const double n = this->MaskDims[k];
+    const double i = FiniteClamp(std::floor(p[k] + this->MaskOffset), n - 1.0);
+    id += static_cast<vtkIdType>(i) * stride;
+    stride *= this->MaskDims[k];
+  }
+  return this->Mask[id];
 }
 }

@@ -59,6 +59,18 @@ struct Scene
   bool Crop = false;    // cropping: the parts of a ray in kept regions only
   double CropPlanes[6]; // ... its planes in field (index) space, x0 x1 y0 y1 z0 z1
   int CropFlags = 0;    // ... VTK's region flags
+  // A mask (one label per texel, x fastest, Dims or cell dims): binary, the parts of a ray where
+  // it is not 0; a label map, the functions of each sample's label. MaskOffset: the planes where
+  // the nearest mask sample changes are index + MaskOffset integer.
+  const unsigned short* Mask = nullptr;
+  bool LabelMap = false;
+  int MaskDims[3] = { 0, 0, 0 };
+  double MaskOffset = 0.5;
+  // Label map: label l < LabelRows with functions of its own is classified by the thread's copy
+  // LabelCopy[l] (an index into the copies after the five of SetUp::Functions; -1: label 0's).
+  std::vector<int> LabelCopy;
+  double LabelBlend = 1.0;             // MaskBlendFactor
+  int MaskAt(const double p[3]) const; // the label of the texel nearest field-space point p
 
   const double* Values = nullptr; // NComp interleaved values per point / cell
   int NComp = 1;

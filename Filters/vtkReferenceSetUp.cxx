@@ -610,6 +610,92 @@ bool SetUpFunctions(const Settings& s, int ncomp, SetUp& su, std::ostream& error
   }
   return true;
 }
+
+//------------------------------------------------------------------------------
+// The mask (image input only): its labels, and for a label map (one component, COMPOSITE_BLEND)
+// the functions of every label with functions of its own, their break values added to the
+// scene's.
+bool SetUpMask(const Settings& s, int ncomp, SetUp& su, std::ostream& error)
+{
+  Scene& sc = su.Sc;
+  if (s.ImplicitField)
+  {
+    error << "a mask applies to image input, not to an implicit field.";
+    return false;
+  }
+  const bool labelMap = s.MaskType == lamina::MASK_LABEL_MAP;
+  if (labelMap && (ncomp > 1 || s.BlendMode != vtkVolumeMapper::COMPOSITE_BLEND))
+  {
+    error << "a label-map mask applies to COMPOSITE_BLEND of one-component data (as VTK's ray "
+             "caster draws it).";
+    return false;
+  }
+  int texDims[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    texDims[k] = sc.CellData ? std::max(sc.Dims[k] - 1, 1) : sc.Dims[k];
+  }
+  std::string why;
+  if (!lamina::ReadVolumeMask(s.MaskInput, texDims, sc.CellData, s.MaskType, su.Mask, why))
+  {
+    error << why;
+    return false;
+  }
+  sc.Mask = su.Mask.Labels.data();
+  std::copy(su.Mask.Dims, su.Mask.Dims + 3, sc.MaskDims);
+  sc.MaskOffset = sc.CellData ? 0.0 : 0.5;
+  sc.LabelMap = labelMap;
+  sc.LabelBlend = s.MaskBlendFactor;
+  if (!labelMap)
+  {
+    return true;
+  }
+  vtkVolumeProperty* prop = s.Property;
+  int rows = 1;
+  for (int l : prop->GetLabelMapLabels())
+  {
+    if (l > 0 && (prop->GetLabelColor(l) || prop->GetLabelScalarOpacity(l)))
+    {
+      rows = std::max(rows, l + 1);
+    }
+  }
+  sc.LabelCopy.assign(static_cast<size_t>(rows), -1);
+  for (int l = 1; l < rows; ++l)
+  {
+    vtkColorTransferFunction* color = prop->GetLabelColor(l);
+    vtkPiecewiseFunction* opacity = prop->GetLabelScalarOpacity(l);
+    if (!color && !opacity)
+    {
+      continue;
+    }
+    std::unique_ptr<ClassifierCopy> copy(new ClassifierCopy);
+    copy->Opacity = opacity ? opacity : su.Functions[0].Opacity;
+    copy->Color = color ? color : su.Functions[0].Color;
+    copy->Gray = color ? nullptr : su.Functions[0].Gray;
+    AddOpacityBreaks(copy->Opacity, sc.Breaks);
+    AddOpacityBreaks(copy->Gray, sc.Breaks);
+    AddColorBreaks(copy->Color, sc.Breaks);
+    sc.LabelCopy[static_cast<size_t>(l)] = static_cast<int>(su.LabelFunctions.size());
+    su.LabelFunctions.push_back(std::move(copy));
+  }
+  FinishBreaks(sc.Breaks);
+  return true;
+}
+}
+
+//------------------------------------------------------------------------------
+std::vector<ClassifierCopy*> SetUp::Copies() const
+{
+  std::vector<ClassifierCopy*> copies;
+  for (const ClassifierCopy& f : this->Functions)
+  {
+    copies.push_back(const_cast<ClassifierCopy*>(&f));
+  }
+  for (const auto& f : this->LabelFunctions)
+  {
+    copies.push_back(f.get());
+  }
+  return copies;
 }
 
 //------------------------------------------------------------------------------
@@ -671,7 +757,8 @@ bool SetUpScene(const Settings& s, vtkSmartPointer<vtkRegionOfInterestSurface>& 
     sc.CropFlags = s.CroppingRegionFlags;
   }
   if (!SetUpRegion(s, regionSurface, sc, error) || !SetUpNormalisation(s, dataRange, sc, error) ||
-    !SetUpCamera(s, su.Pixels, error) || !SetUpFunctions(s, ncomp, su, error))
+    !SetUpCamera(s, su.Pixels, error) || !SetUpFunctions(s, ncomp, su, error) ||
+    (s.MaskInput && !SetUpMask(s, ncomp, su, error)))
   {
     return false;
   }

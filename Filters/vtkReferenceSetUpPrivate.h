@@ -8,6 +8,9 @@
 #include "vtkReferencePixelRaysPrivate.h"  // For PixelGrid
 #include "vtkReferenceScenePrivate.h"      // For Scene
 #include "vtkSmartPointer.h"               // For the region's surface
+#include "vtkVolumeMaskPrivate.h"          // For VolumeMaskLabels
+
+#include <memory>
 
 #include <ostream>
 #include <vector>
@@ -39,6 +42,9 @@ struct Settings
   bool Cropping = false;
   const double* CroppingRegionPlanes = nullptr;
   int CroppingRegionFlags = 0;
+  vtkImageData* MaskInput = nullptr;
+  int MaskType = 0;
+  double MaskBlendFactor = 1.0;
   vtkLightCollection* Lights = nullptr;
   bool TwoSidedLighting = true;
   double AverageIPScalarRange[2] = { 0.0, 0.0 };
@@ -59,6 +65,12 @@ struct SetUp
   // The transfer functions each thread copies: [0] component 0's, [1 + c] component c's for
   // multi-component data.
   ClassifierCopy Functions[5];
+  // A mask: its labels (Sc.Mask points here) and, for a label map, the functions of each label
+  // with functions of its own, in the order of Sc.LabelCopy.
+  lamina::VolumeMaskLabels Mask;
+  std::vector<std::unique_ptr<ClassifierCopy>> LabelFunctions;
+  // Every copy a thread makes: Functions, then LabelFunctions.
+  std::vector<ClassifierCopy*> Copies() const;
 };
 
 /// Checks the settings and builds `setup` from them (`regionSurface` keeps the region of

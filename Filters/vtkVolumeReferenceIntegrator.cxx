@@ -38,16 +38,35 @@ public:
     vtkIdType* RowSamples;
   };
 
-  // cl: component 0's classifier, then those of components 0 to 3 of multi-component data.
+  // cl: component 0's classifier, then those of components 0 to 3 of multi-component data, then
+  // a label map's labels' (SetUp::Copies()).
   SceneTracer(const Shared& shared, const Classifier* cl)
     : RowSamples(shared.RowSamples)
     , Multi(*shared.Multi)
-    , Walker(*shared.Sc, cl[0], shared.Multi->N > 1 ? &this->Multi : nullptr)
+    , Labels(LabelClassifiers(*shared.Sc, cl))
+    , Walker(*shared.Sc, cl[0], shared.Multi->N > 1 ? &this->Multi : nullptr, this->Labels.data())
   {
     for (int c = 0; c < 4; ++c)
     {
       this->Multi.Comp[c] = cl[1 + c];
     }
+  }
+
+  // Each label's classifier: its own functions mixed with the property's (cl[0]) by the blend
+  // factor, or the property's.
+  static std::vector<Classifier> LabelClassifiers(const Scene& sc, const Classifier* cl)
+  {
+    std::vector<Classifier> labels;
+    for (int copy : sc.LabelCopy)
+    {
+      labels.push_back(copy < 0 ? cl[0] : cl[5 + copy]);
+      if (copy >= 0 && sc.LabelBlend < 1.0)
+      {
+        labels.back().Base = cl;
+        labels.back().Factor = sc.LabelBlend;
+      }
+    }
+    return labels;
   }
 
   void BeginRow(vtkIdType) { this->Walker.Samples = 0; }
@@ -60,6 +79,7 @@ public:
 private:
   vtkIdType* RowSamples;
   MultiClassifier Multi;
+  std::vector<Classifier> Labels;
   RayWalker Walker;
 };
 } // anonymous namespace
@@ -151,6 +171,9 @@ int vtkVolumeReferenceIntegrator::Render()
   settings.Cropping = this->Cropping != 0;
   settings.CroppingRegionPlanes = this->CroppingRegionPlanes;
   settings.CroppingRegionFlags = this->CroppingRegionFlags;
+  settings.MaskInput = this->MaskInput;
+  settings.MaskType = this->MaskType;
+  settings.MaskBlendFactor = this->MaskBlendFactor;
   settings.Lights = this->Lights;
   settings.TwoSidedLighting = this->TwoSidedLighting != 0;
   std::copy(
@@ -183,7 +206,8 @@ int vtkVolumeReferenceIntegrator::Render()
   {
     (void)Rule(); // build the static rule before the threads start
     const SceneTracer::Shared shared{ &sc, &su.Multi, rowSamples.data() };
-    TraceRows<SceneTracer>(su.Pixels, out, shared, su.Functions, 5);
+    const std::vector<ClassifierCopy*> copies = su.Copies();
+    TraceRows<SceneTracer>(su.Pixels, out, shared, copies.data(), static_cast<int>(copies.size()));
   }
 
   vtkIdType samples = 0;
@@ -226,6 +250,8 @@ void vtkVolumeReferenceIntegrator::PrintSelf(ostream& os, vtkIndent indent)
   {
     os << "(none: identity)\n";
   }
+  os << indent << "MaskInput: " << static_cast<void*>(this->MaskInput.GetPointer()) << " (type "
+     << this->MaskType << ", blend factor " << this->MaskBlendFactor << ")\n";
   os << indent << "Camera: " << static_cast<void*>(this->Camera.GetPointer()) << "\n";
   os << indent << "Lights: " << static_cast<void*>(this->Lights.GetPointer())
      << (this->Lights ? "" : " (none: a white headlight)") << "\n";

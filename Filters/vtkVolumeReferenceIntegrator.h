@@ -137,7 +137,7 @@
  * lights, directional or positional (spot).
  * Does not support: shading of multi-component data or of an implicit field (an error),
  * gradient opacity, 2D transfer functions, multi-component data in other blend modes, label
- * maps and masks,
+ * maps of multi-component data or in blend modes other than COMPOSITE_BLEND (an error),
  * clipping planes, depth buffers or opaque geometry, jittering, SLICE_BLEND,
  * vtkColorTransferFunction::Discretize (the result stays exact but the step-halving accuracy
  * criterion assumes continuous transfer functions).
@@ -154,6 +154,7 @@
 #include "LaminaVolumeSlicingModule.h" // For export macro
 #include "vtkCamera.h"                 // for the smart-pointer Set/Get macros
 #include "vtkDataSet.h"                // for the smart-pointer Set/Get macros
+#include "vtkImageData.h"              // for the smart-pointer Set/Get macros
 #include "vtkLightCollection.h"        // for the smart-pointer Set/Get macros
 #include "vtkMatrix4x4.h"              // for the smart-pointer Set/Get macros
 #include "vtkNew.h"                    // For vtkNew
@@ -162,7 +163,6 @@
 #include "vtkVolumeProperty.h" // for the smart-pointer Set/Get macros
 
 class vtkRegionOfInterestSurface;
-class vtkImageData;
 class vtkImplicitFunction;
 
 class LAMINAVOLUMESLICING_EXPORT vtkVolumeReferenceIntegrator : public vtkObject
@@ -257,6 +257,28 @@ public:
   vtkGetVector6Macro(CroppingRegionPlanes, double);
   vtkSetMacro(CroppingRegionFlags, int);
   vtkGetMacro(CroppingRegionFlags, int);
+  ///@}
+
+  ///@{
+  /**
+   * A mask as vtkGPUVolumeRayCastMapper takes one (SetMaskInput): a vtkImageData of one value
+   * per volume sample (point scalars for point data, cell scalars for cell data, one component,
+   * the same dimensions; taken sample for sample, its origin and spacing unused), each value
+   * holding over its nearest-sample cell. Binary (MaskType 0, the default): each ray is
+   * integrated over its parts where the mask is > 0 only (split exactly where it crosses a cell
+   * face, as cropping's parts; every blend mode). Label map (MaskType 1, COMPOSITE_BLEND of one
+   * component): the values are labels (integers 0 to 65535), and a sample takes its label's
+   * functions (vtkLabelMapTransferTable: label 0 the property's, label l its
+   * GetLabelColor(l) / GetLabelScalarOpacity(l), mixed with the property's by MaskBlendFactor),
+   * its opacity corrected for the step as any other (VTK 9.1's ray caster leaves it
+   * uncorrected). Default: no mask.
+   */
+  vtkSetSmartPointerMacro(MaskInput, vtkImageData);
+  vtkGetSmartPointerMacro(MaskInput, vtkImageData);
+  vtkSetClampMacro(MaskType, int, 0, 1);
+  vtkGetMacro(MaskType, int);
+  vtkSetClampMacro(MaskBlendFactor, double, 0.0, 1.0);
+  vtkGetMacro(MaskBlendFactor, double);
   ///@}
 
   ///@{
@@ -399,6 +421,9 @@ protected:
   vtkTypeBool Cropping = 0;
   double CroppingRegionPlanes[6] = { 0, 1, 0, 1, 0, 1 };
   int CroppingRegionFlags = 0x2000; // VTK_CROP_SUBVOLUME
+  vtkSmartPointer<vtkImageData> MaskInput;
+  int MaskType = 0;
+  double MaskBlendFactor = 1.0;
   vtkSmartPointer<vtkLightCollection> Lights;
   vtkTypeBool TwoSidedLighting;
   double GradientStep;

@@ -4,6 +4,7 @@
 set(lamina_filters_classes
   vtkAxisAlignedSliceGeometry
   vtkBoxSliceGeometry
+  vtkLabelMapTransferTable
   vtkLaminaImageCompare
   vtkLaminaImageIO
   vtkMarschnerLobbSource
@@ -92,7 +93,8 @@ list(APPEND lamina_sources
   "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceScene.cxx"
   "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceSetUp.cxx"
   "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceShading.cxx"
-  "${PROJECT_SOURCE_DIR}/Filters/vtkSliceCountEstimatorRays.cxx")
+  "${PROJECT_SOURCE_DIR}/Filters/vtkSliceCountEstimatorRays.cxx"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkVolumeMaskPrivate.cxx")
 
 set(lamina_private_headers
   "${PROJECT_SOURCE_DIR}/Filters/vtkAxisAlignedSliceGeometryPrivate.h"
@@ -105,7 +107,8 @@ set(lamina_private_headers
   "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceSetUpPrivate.h"
   "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceShadingPrivate.h"
   "${PROJECT_SOURCE_DIR}/Filters/vtkSliceCountEstimatorPrivate.h"
-  "${PROJECT_SOURCE_DIR}/Filters/vtkSliceGeometryPrivate.h")
+  "${PROJECT_SOURCE_DIR}/Filters/vtkSliceGeometryPrivate.h"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkVolumeMaskPrivate.h")
 foreach (class IN LISTS lamina_rendering_private_classes)
   list(APPEND lamina_sources "${PROJECT_SOURCE_DIR}/Rendering/${class}.cxx")
   list(APPEND lamina_private_headers "${PROJECT_SOURCE_DIR}/Rendering/${class}.h")

@@ -742,6 +742,200 @@ TEST(ReferenceIntegrator, CroppingRegionFlags)
 }
 
 //------------------------------------------------------------------------------
+// 1c. Masks (vtkGPUVolumeRayCastMapper's SetMaskInput): the homogeneous unit box with a mask of
+// one value per point, each holding over its nearest-point cell (faces half-way between the
+// points). Binary: each pixel's alpha is 1 - exp(-mu L), L the length of its chord where the
+// mask is not 0; a label map: the chord's pieces composited front to back, each with its
+// label's colour and opacity (label 1 its own colour and opacity, label 2 its own opacity, label
+// 0 and label 3, which has no functions, the property's), mixed with the property's by the blend
+// factor as VTK's ray caster mixes them. The chord is split at the cell faces here; every view of
+// UnitBoxCameras. Errors name a mask of the wrong size and a label that is not an integer.
+namespace
+{
+// The label of the nearest point of UnitGridDims's grid to x.
+int NearestLabel(const std::vector<int>& labels, const double x[3])
+{
+  int id = 0;
+  for (int k = 2; k >= 0; --k)
+  {
+    const int i = std::max(0,
+      std::min(UnitGridDims[k] - 1, static_cast<int>(std::floor(x[k] / UnitGridSpacing[k] + 0.5))));
+    id = id * UnitGridDims[k] + i;
+  }
+  return labels[static_cast<size_t>(id)];
+}
+
+// The ray's chord through the unit box split at the mask's cell faces: (t0, t1, label) pieces.
+std::vector<std::array<double, 3>> MaskPieces(const Ray& r, const std::vector<int>& labels)
+{
+  std::vector<std::array<double, 3>> pieces;
+  double tin, tout;
+  if (!BoxChord(r, UnitBox, tin, tout))
+  {
+    return pieces;
+  }
+  std::vector<double> cuts = { tin, tout };
+  for (int k = 0; k < 3; ++k)
+  {
+    for (int i = 0; i + 1 < UnitGridDims[k] && r.D[k] != 0.0; ++i)
+    {
+      const double t = ((i + 0.5) * UnitGridSpacing[k] - r.O[k]) / r.D[k];
+      if (t > tin && t < tout)
+      {
+        cuts.push_back(t);
+      }
+    }
+  }
+  std::sort(cuts.begin(), cuts.end());
+  for (size_t c = 0; c + 1 < cuts.size(); ++c)
+  {
+    const double mid = 0.5 * (cuts[c] + cuts[c + 1]);
+    const double x[3] = { r.O[0] + mid * r.D[0], r.O[1] + mid * r.D[1], r.O[2] + mid * r.D[2] };
+    pieces.push_back({ cuts[c], cuts[c + 1], static_cast<double>(NearestLabel(labels, x)) });
+  }
+  return pieces;
+}
+
+vtkSmartPointer<vtkImageData> LabelImage(const std::vector<int>& labels)
+{
+  size_t n = 0;
+  return MakeImage(UnitGridDims, UnitGridSpacing, ZeroOrigin,
+    [&](double, double, double) { return static_cast<double>(labels[n++]); });
+}
+}
+
+TEST(ReferenceIntegrator, Masks)
+{
+  auto img = MakeImage(
+    UnitGridDims, UnitGridSpacing, ZeroOrigin, [](double, double, double) { return 1.0; });
+  std::vector<int> binary, labels;
+  for (int k = 0; k < UnitGridDims[2]; ++k)
+  {
+    for (int j = 0; j < UnitGridDims[1]; ++j)
+    {
+      for (int i = 0; i < UnitGridDims[0]; ++i)
+      {
+        binary.push_back((i + j + k) % 3 == 0 ? 0 : 1);
+        labels.push_back((i + 2 * j + k) % 4);
+      }
+    }
+  }
+  const double c0[3] = { 0.2, 0.5, 0.8 }, c1[3] = { 0.9, 0.3, 0.1 };
+  const double a0 = 0.5, a1 = 0.8, a2 = 0.2, unit = 1.0;
+  auto prop = ConstantColourProperty({ { 0.0, a0 }, { 2.0, a0 } }, c0, unit, true);
+  vtkNew<vtkColorTransferFunction> color1;
+  color1->AddRGBPoint(0.0, c1[0], c1[1], c1[2]);
+  color1->AddRGBPoint(2.0, c1[0], c1[1], c1[2]);
+  vtkNew<vtkPiecewiseFunction> opacity1, opacity2;
+  opacity1->AddPoint(0.0, a1);
+  opacity1->AddPoint(2.0, a1);
+  opacity2->AddPoint(0.0, a2);
+  opacity2->AddPoint(2.0, a2);
+  prop->SetLabelColor(1, color1);
+  prop->SetLabelScalarOpacity(1, opacity1);
+  prop->SetLabelScalarOpacity(2, opacity2);
+  auto binaryMask = LabelImage(binary), labelMask = LabelImage(labels);
+  const int w = 48, h = 40;
+  double maxBinary = 0.0, maxLabel = 0.0;
+  int partial = 0;
+  for (const auto& cam : UnitBoxCameras())
+  {
+    auto ri = MakeIntegrator(prop, cam, w, h, img);
+    ri->SetMaskInput(binaryMask);
+    ASSERT_EQ(ri->Render(), 1);
+    for (int j = 0; j < h; ++j)
+    {
+      for (int i = 0; i < w; ++i)
+      {
+        double kept = 0.0, whole = 0.0;
+        for (const auto& p : MaskPieces(PixelRay(cam, i, j, w, h), binary))
+        {
+          kept += p[2] != 0.0 ? p[1] - p[0] : 0.0;
+          whole += p[1] - p[0];
+        }
+        partial += kept > 1e-9 && kept < whole - 1e-9 ? 1 : 0;
+        double e[4];
+        Premultiply(c0, -std::expm1(std::log1p(-a0) / unit * kept), e);
+        maxBinary = std::max(maxBinary, PixelError(Pixel(ri->GetOutput(), i, j), e));
+      }
+    }
+    for (double f : { 1.0, 0.6 })
+    {
+      ri->SetMaskInput(labelMask);
+      ri->SetMaskType(1);
+      ri->SetMaskBlendFactor(f);
+      ASSERT_EQ(ri->Render(), 1);
+      for (int j = 0; j < h; ++j)
+      {
+        for (int i = 0; i < w; ++i)
+        {
+          double rgb[3] = { 0, 0, 0 }, T = 1.0;
+          for (const auto& p : MaskPieces(PixelRay(cam, i, j, w, h), labels))
+          {
+            const int l = static_cast<int>(p[2]);
+            double a = a0, c[3] = { c0[0], c0[1], c0[2] };
+            if (l == 1 || l == 2)
+            {
+              const double* cl = l == 1 ? c1 : c0;
+              a = (1.0 - f) * a0 + f * (l == 1 ? a1 : a2);
+              for (int k = 0; k < 3; ++k)
+              {
+                c[k] = (1.0 - f) * c0[k] + f * cl[k];
+              }
+            }
+            const double alpha = -std::expm1(std::log1p(-a) / unit * (p[1] - p[0]));
+            for (int k = 0; k < 3; ++k)
+            {
+              rgb[k] += T * alpha * c[k];
+            }
+            T *= 1.0 - alpha;
+          }
+          const double e[4] = { rgb[0], rgb[1], rgb[2], 1.0 - T };
+          maxLabel = std::max(maxLabel, PixelError(Pixel(ri->GetOutput(), i, j), e));
+        }
+      }
+      ri->SetMaskType(0);
+    }
+  }
+  ReportMax("Masks binary", maxBinary, 1e-6);
+  ReportMax("Masks label map", maxLabel, 1e-6);
+  EXPECT_GT(partial, 1000); // the mask cuts chords inside the picture
+
+  // A mask of other dimensions, and a label map value that is not a label: errors naming them.
+  auto cam = UnitBoxCameras().front();
+  auto ri = MakeIntegrator(prop, cam, w, h, img);
+  vtkNew<vtkImageData> small;
+  small->SetDimensions(3, 3, 3);
+  small->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  ri->SetMaskInput(small);
+  {
+    lamina_test::ErrorObserver obs(ri);
+    EXPECT_EQ(ri->Render(), 0);
+    EXPECT_NE(obs.Message.find("the mask input is 3 x 3 x 3 points, the volume 6 x 6 x 6"),
+      std::string::npos)
+      << obs.Message;
+  }
+  auto half = MakeImage(
+    UnitGridDims, UnitGridSpacing, ZeroOrigin, [](double x, double, double) { return x + 0.5; });
+  ri->SetMaskInput(half);
+  ri->SetMaskType(1);
+  {
+    lamina_test::ErrorObserver obs(ri);
+    EXPECT_EQ(ri->Render(), 0);
+    EXPECT_NE(obs.Message.find("value 0.5 at sample (0, 0, 0) is not a label"), std::string::npos)
+      << obs.Message;
+  }
+  ri->SetMaskInput(labelMask);
+  ri->SetBlendMode(vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND);
+  {
+    lamina_test::ErrorObserver obs(ri);
+    EXPECT_EQ(ri->Render(), 0);
+    EXPECT_NE(obs.Message.find("label-map mask applies to COMPOSITE_BLEND"), std::string::npos)
+      << obs.Message;
+  }
+}
+
+//------------------------------------------------------------------------------
 // 2a. Gaussian blob, constant colour: I = c (1 - T), T = exp(-K int G) in erf form.
 TEST(ReferenceIntegrator, GaussianBlobOpticalDepth)
 {

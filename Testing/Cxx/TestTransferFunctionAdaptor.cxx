@@ -4,6 +4,8 @@
 //   α′ = 1 − (1 − α)^(Δs/Δs₀),  rgba = (rgb·α′, α′).
 #include "vtkTransferFunctionAdaptor.h"
 
+#include "vtkLabelMapTransferTable.h"
+
 #include "LaminaTestUtilities.h"
 
 #include "vtkCallbackCommand.h"
@@ -1126,4 +1128,92 @@ TEST(TransferFunctionAdaptor, PreIntegratedTableRebuildsOnlyOnChange)
   tf->PreIntegrationOff();
   ASSERT_TRUE(tf->Update());
   EXPECT_EQ(tf->GetPreIntegratedTableSize(), 0);
+}
+
+//------------------------------------------------------------------------------
+// vtkLabelMapTransferTable: one row per label up to the largest with functions of its own, each
+// row the label's functions (the property's where it has none) mixed with the property's by the
+// blend factor, VTK's way (the base colour black where its opacity is 0), at nodes spanning the
+// range; the node count a 1D table of the most demanding row's functions would need; rebuilt
+// only on change; an error without a property.
+TEST(LabelMapTransferTable, RowsHoldEachLabelsFunctions)
+{
+  vtkNew<vtkVolumeProperty> prop;
+  vtkNew<vtkColorTransferFunction> c0, c2;
+  vtkNew<vtkPiecewiseFunction> o0, o3;
+  c0->AddRGBPoint(0.0, 0.1, 0.2, 0.9);
+  c0->AddRGBPoint(100.0, 0.9, 0.8, 0.1);
+  o0->AddPoint(0.0, 0.0);
+  o0->AddPoint(40.0, 0.0);
+  o0->AddPoint(100.0, 0.6);
+  c2->AddRGBPoint(0.0, 1.0, 0.0, 0.0);
+  c2->AddRGBPoint(100.0, 0.0, 1.0, 0.0);
+  for (int i = 0; i <= 64; ++i) // wiggly: needs more nodes than the base functions
+  {
+    o3->AddPoint(100.0 * i / 64.0, i % 2 ? 0.9 : 0.1);
+  }
+  prop->SetColor(c0);
+  prop->SetScalarOpacity(o0);
+  prop->SetLabelColor(2, c2);
+  prop->SetLabelScalarOpacity(3, o3);
+  vtkNew<vtkLabelMapTransferTable> table;
+  {
+    lamina_test::ErrorObserver obs(table);
+    EXPECT_FALSE(table->Update());
+    EXPECT_NE(obs.Message.find("No VolumeProperty"), std::string::npos) << obs.Message;
+  }
+  table->SetVolumeProperty(prop);
+  table->SetScalarRange(0.0, 100.0);
+  for (double f : { 1.0, 0.3 })
+  {
+    table->SetBlendFactor(f);
+    ASSERT_TRUE(table->Update());
+    EXPECT_EQ(table->GetNumberOfRows(), 4);
+    const int n = table->GetTableSize();
+    vtkNew<vtkTransferFunctionAdaptor> own;
+    own->SetFunctions(c0, o3);
+    own->SetScalarRange(0.0, 100.0);
+    ASSERT_TRUE(own->Update());
+    EXPECT_EQ(n, own->GetTableSize()); // label 3's functions set the node count
+    double worst = 0.0;
+    for (int l = 0; l < 4; ++l)
+    {
+      for (int i = 0; i < n; ++i)
+      {
+        const double s = 100.0 * i / (n - 1.0);
+        double a0 = o0->GetValue(s), cb[3], cl[3];
+        c0->GetColor(s, cb);
+        double a = a0, c[3] = { cb[0], cb[1], cb[2] };
+        if (l >= 2)
+        {
+          const double al = l == 3 ? o3->GetValue(s) : a0;
+          (l == 2 ? c2.GetPointer() : c0.GetPointer())->GetColor(s, cl);
+          a = (1.0 - f) * a0 + f * al;
+          for (int k = 0; k < 3; ++k)
+          {
+            c[k] = (a0 > 0.0 ? 1.0 - f : 0.0) * cb[k] + f * cl[k];
+          }
+        }
+        const float* e = table->GetTable() + 4 * (static_cast<size_t>(l) * n + i);
+        double exact[4];
+        table->EvaluateExact(l, s, exact);
+        for (int k = 0; k < 4; ++k)
+        {
+          const double want = k < 3 ? c[k] * a : a;
+          worst = std::max({ worst, std::abs(e[k] - want), std::abs(exact[k] - want) });
+        }
+      }
+    }
+    EXPECT_LT(worst, 1e-6) << "blend factor " << f;
+    double scale, shift;
+    table->GetTextureCoordinateTransform(scale, shift);
+    EXPECT_NEAR(0.0 * scale + shift, 0.5 / n, 1e-12);
+    EXPECT_NEAR(100.0 * scale + shift, 1.0 - 0.5 / n, 1e-12);
+  }
+  const int builds = table->GetBuildCount();
+  ASSERT_TRUE(table->Update());
+  EXPECT_EQ(table->GetBuildCount(), builds); // nothing changed
+  o3->AddPoint(50.0, 0.5);
+  ASSERT_TRUE(table->Update());
+  EXPECT_EQ(table->GetBuildCount(), builds + 1); // a label's function changed
 }
