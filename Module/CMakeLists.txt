@@ -35,6 +35,7 @@ set(lamina_rendering_private_classes
   vtkTextureSliceFramePlan
   vtkTextureSliceGL
   vtkTextureSliceHelperErrors
+  vtkTextureSliceMask
   vtkTextureSliceMultiVolumePass
   vtkTextureSliceOutputPass
   vtkTextureSliceProxyGeometry
@@ -56,6 +57,7 @@ set(lamina_shaders
   vtkTextureSliceOccluderVS
   vtkTextureSlicePeelFS
   vtkTextureSliceGradients
+  vtkTextureSliceMaskPieces
   vtkTextureSlicePixelRay
   vtkTextureSliceRegionClamp
   vtkTextureSliceRegionFS

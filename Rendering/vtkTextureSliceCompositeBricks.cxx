@@ -182,7 +182,7 @@ bool CompositePass::DrawBricks(CompositeFrame& c, PassState& s)
     this->RunTermination(c, s, true); // the last brick was occluded: count all the same
   }
   vtkTextureSliceRenderStatistics* stats = c.Stats;
-  stats->SetVolumeBytesUploaded(uploaded);
+  stats->SetVolumeBytesUploaded(stats->GetVolumeBytesUploaded() + uploaded);
   stats->SetBricksUploaded(uploads);
   stats->SetBricksEvicted(evicted);
   stats->SetBricksOccluded(occluded);

@@ -18,6 +18,7 @@
 #include "vtkTextureSliceFrame.h"
 #include "vtkTextureSliceFramePlan.h"
 #include "vtkTextureSliceGL.h"
+#include "vtkTextureSliceMask.h"
 #include "vtkTextureSliceOutputPass.h"
 #include "vtkTextureSliceRegionPass.h"
 #include "vtkTextureSliceRenderStatistics.h"
@@ -441,7 +442,8 @@ bool CompositePass::ReadyProgram(CompositeFrame& c, PassState& s)
           (c.Extinction ? VARIANT_EXTINCTION : 0) |
           (c.Frame->CropFlags >= 0 ? VARIANT_CROPPING : 0) |
           (c.Frame->ThinAxis >= 0 ? VARIANT_THIN : 0) |
-          (c.Frame->Region ? VARIANT_REGION_OF_INTEREST : 0) | BlendVariant(plan.ShaderBlend),
+          (c.Frame->Region ? VARIANT_REGION_OF_INTEREST : 0) | (c.Mask ? VARIANT_MASK : 0) |
+          (c.Mask && plan.LabelMap ? VARIANT_LABEL_MAP : 0) | BlendVariant(plan.ShaderBlend),
         ProgramConstants(c, *s.Pass))
       .c_str(),
     "");
@@ -613,6 +615,16 @@ bool CompositePass::BindTextures(CompositeFrame& c, PassState& s)
     program->SetUniformi("preIntegratedTable", c.Tables->GetPreIntegratedTable()->GetTextureUnit());
   }
   c.Tables->Activate(program, c.Window, c.FirstTable, plan.Components, c.Extinction);
+  if (c.Mask)
+  {
+    int order[3] = { 0, 1, 2 }; // the shader's box coordinates (axis-aligned: the stack's order)
+    if (plan.AxisAligned)
+    {
+      vtkAxisAlignedSliceGeometry::GetInPlaneAxes(s.Pass->Axis, order[0], order[1]);
+      order[2] = s.Pass->Axis;
+    }
+    c.Mask->Activate(program, plan, *c.Frame, order, c.Slice.VScale, c.Slice.VShift);
+  }
   return true;
 }
 
@@ -705,6 +717,10 @@ void CompositePass::UnbindTextures(CompositeFrame& c, PassState& s)
     c.Tables->GetPreIntegratedTable()->Deactivate();
   }
   c.Tables->Deactivate();
+  if (c.Mask)
+  {
+    c.Mask->Deactivate();
+  }
   if (plan.AxisAligned)
   {
     vtkOpenGLState* state = c.Window->GetState();

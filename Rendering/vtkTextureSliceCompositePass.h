@@ -36,6 +36,7 @@ struct CameraTerms;
 struct FramePlan;
 class ChordPass;
 class PartClock;
+class MaskTextures;
 class RegionPass;
 class TerminationPass;
 class TransferTables;
@@ -88,6 +89,7 @@ struct CompositeFrame
   TransferTables* Tables = nullptr;
   ChordPass* Chords = nullptr;
   RegionPass* Region = nullptr;
+  MaskTextures* Mask = nullptr; // a mask input's (else null)
   TerminationPass* Termination = nullptr;
   OutputPass* Output = nullptr;
   vtkTextureSliceRenderStatistics* Stats = nullptr;

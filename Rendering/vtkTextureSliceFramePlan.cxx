@@ -237,6 +237,52 @@ bool PlanIsoValues(
   return true;
 }
 
+// The mask: binary in every blend mode; a label map for composite blending of one component
+// (VTK's ray caster draws it nowhere else), post-classified.
+void PlanMask(vtkTextureSliceVolumeMapper* mapper, vtkVolumeProperty* property,
+  PlanWarnings& warned, FramePlan& plan)
+{
+  plan.MaskInput = mapper->GetMaskInput();
+  plan.LabelMap =
+    plan.MaskInput && mapper->GetMaskType() == vtkTextureSliceVolumeMapper::LabelMapMaskType;
+  if (!plan.LabelMap)
+  {
+    return;
+  }
+  if (plan.Components > 1 || plan.ShaderBlend != SB_COMPOSITE)
+  {
+    if (!warned.LabelMapIgnored)
+    {
+      warned.LabelMapIgnored = true;
+      vtkWarningWithObjectMacro(mapper,
+        "A label-map mask applies to composite blending of one-component data (as VTK's ray "
+        "caster draws it): the volume is drawn without the mask");
+    }
+    plan.MaskInput = nullptr;
+    plan.LabelMap = false;
+    return;
+  }
+  if (plan.PreIntegrate)
+  {
+    if (!warned.LabelMapPreIntegration)
+    {
+      warned.LabelMapPreIntegration = true;
+      vtkWarningWithObjectMacro(mapper,
+        "Pre-integration is not supported yet with a label-map mask: the volume is drawn "
+        "post-classified");
+    }
+    plan.PreIntegrate = false;
+    plan.GhostTexels = 1;
+  }
+  if (property->HasLabelGradientOpacity() && !warned.LabelGradientOpacity)
+  {
+    warned.LabelGradientOpacity = true;
+    vtkWarningWithObjectMacro(mapper,
+      "The label map's gradient opacity (vtkVolumeProperty::SetLabelGradientOpacity) is not "
+      "supported yet: labelled samples are drawn without gradient opacity");
+  }
+}
+
 // What VTK's GPU ray caster honours and this mapper does not yet, named once each (the frame is
 // drawn without it).
 void WarnUnsupported(
@@ -280,6 +326,7 @@ int MakeFramePlan(vtkTextureSliceVolumeMapper* mapper, vtkVolumeProperty* proper
   {
     return PLAN_FAILED;
   }
+  PlanMask(mapper, property, warned, plan);
   // None draws nothing, uploads nothing.
   if (plan.ShaderBlend == SB_ISOSURFACE && !PlanIsoValues(mapper, property, plan))
   {

@@ -37,6 +37,10 @@ struct FramePlan
   // pre-integration, which samples the slab's two ends.
   int GhostTexels = 1;
   std::vector<double> IsoValues; // ascending, at most 8
+  // A mask input (vtkTextureSliceVolumeMapper::SetMaskInput): binary, or a label map (composite
+  // blending of one component only, as VTK's ray caster; elsewhere drawn without it, warned).
+  vtkImageData* MaskInput = nullptr;
+  bool LabelMap = false;
 };
 
 // Warnings given once per mapper.
@@ -47,6 +51,9 @@ struct PlanWarnings
   bool TransferFunction2D = false;
   bool SliceShading = false;
   bool ClippedVoxelIntensity = false;
+  bool LabelMapIgnored = false;
+  bool LabelMapPreIntegration = false;
+  bool LabelGradientOpacity = false;
 };
 
 enum PlanResults

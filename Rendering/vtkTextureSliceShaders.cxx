@@ -2,9 +2,10 @@
 
 #include "vtkShaderProgram.h"
 
-#include "vtkTextureSliceGradients.h"
-#include "vtkTextureSlicePixelRay.h"
 #include "vtkTextureSliceCropClamp.h"
+#include "vtkTextureSliceGradients.h"
+#include "vtkTextureSliceMaskPieces.h"
+#include "vtkTextureSlicePixelRay.h"
 #include "vtkTextureSliceRegionClamp.h"
 #include "vtkTextureSliceTableLookup.h"
 
@@ -30,6 +31,8 @@ std::string WithDefines(const char* source, int variant, const std::string& cons
     { VARIANT_EXTINCTION, "#define LAMINA_EXTINCTION\n" },
     { VARIANT_CROPPING, "#define LAMINA_CROPPING\n" },
     { VARIANT_THIN, "#define LAMINA_THIN\n" },
+    { VARIANT_MASK, "#define LAMINA_MASK\n" },
+    { VARIANT_LABEL_MAP, "#define LAMINA_LABEL_MAP\n" },
   };
   std::string text;
   for (const auto& d : defines)
@@ -49,6 +52,7 @@ std::string WithDefines(const char* source, int variant, const std::string& cons
   vtkShaderProgram::Substitute(shader, "//LAMINA::PixelRay", vtkTextureSlicePixelRay);
   vtkShaderProgram::Substitute(shader, "//LAMINA::RegionClamp", vtkTextureSliceRegionClamp);
   vtkShaderProgram::Substitute(shader, "//LAMINA::CropClamp", vtkTextureSliceCropClamp);
+  vtkShaderProgram::Substitute(shader, "//LAMINA::Mask", vtkTextureSliceMaskPieces);
   vtkShaderProgram::Substitute(shader, "//LAMINA::TableLookup", vtkTextureSliceTableLookup);
   return shader;
 }

@@ -41,6 +41,8 @@ enum ShaderVariant
   VARIANT_EXTINCTION = 16384, // the slices: composite opacity from the extinction table
   VARIANT_CROPPING = 32768,   // the slices: cropping region flags (slabs clamped to the kept)
   VARIANT_THIN = 65536,       // the slices: a volume one sample thick (its plane's crossing)
+  VARIANT_MASK = 131072,      // the slices: a mask input (binary: slabs clamped to it)
+  VARIANT_LABEL_MAP = 262144, // the slices, with VARIANT_MASK: the mask is a label map
 };
 
 // The variant bits of a blend mode (a ShaderBlend), compiled in as LAMINA_BLEND: llvmpipe runs
@@ -56,7 +58,7 @@ static_assert(
 
 // A shader with "//LAMINA::Defines" replaced by the #defines of a variant (and the shared GLSL
 // segments at "//LAMINA::Gradients", "//LAMINA::PixelRay", "//LAMINA::RegionClamp",
-// "//LAMINA::CropClamp" and "//LAMINA::TableLookup").
+// "//LAMINA::CropClamp", "//LAMINA::Mask" and "//LAMINA::TableLookup").
 // `constants`: more #define lines (a program's compiled-in constants) after the variant's.
 std::string WithDefines(const char* source, int variant, const std::string& constants = {});
 

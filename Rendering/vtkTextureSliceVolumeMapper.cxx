@@ -25,6 +25,7 @@
 #include "vtkTextureSliceFramePlan.h"
 #include "vtkTextureSliceGL.h"
 #include "vtkTextureSliceHelperErrors.h"
+#include "vtkTextureSliceMask.h"
 #include "vtkTextureSliceMultiVolumePass.h"
 #include "vtkTextureSliceOutputPass.h"
 #include "vtkTextureSliceProxyGeometry.h"
@@ -117,6 +118,9 @@ struct vtkTextureSliceVolumeMapper::Internals
   RegionPass RegionOfInterest;
   // Several volumes (vtkMultiVolume).
   MultiVolumePass MultiVolume;
+  // The mask input and its textures.
+  vtkSmartPointer<vtkImageData> MaskInput;
+  MaskTextures Mask;
 
   explicit Internals(vtkTextureSliceVolumeMapper* owner)
     : Volume(owner, Errors)
@@ -126,6 +130,7 @@ struct vtkTextureSliceVolumeMapper::Internals
     , Output(owner)
     , RegionOfInterest(owner, Errors)
     , MultiVolume(owner, Errors, Composite, Chords, RegionOfInterest, Output, Proxy)
+    , Mask(owner, Errors)
   {
     this->Errors.Watch(this->SliceCount);
   }
@@ -170,6 +175,7 @@ struct vtkTextureSliceVolumeMapper::Internals
     }
     this->RegionOfInterest.Release(window);
     this->MultiVolume.Release(window);
+    this->Mask.Release(window);
     this->Output.Release(window);
     this->Context = nullptr;
   }
@@ -229,11 +235,27 @@ vtkDataSet* vtkTextureSliceVolumeMapper::GetRegionOfInterest()
   return this->Internal->RegionOfInterest.GetRegion();
 }
 
+void vtkTextureSliceVolumeMapper::SetMaskInput(vtkImageData* mask)
+{
+  if (this->Internal->MaskInput != mask)
+  {
+    this->Internal->MaskInput = mask;
+    this->Modified();
+  }
+}
+
+vtkImageData* vtkTextureSliceVolumeMapper::GetMaskInput()
+{
+  return this->Internal->MaskInput;
+}
+
 vtkMTimeType vtkTextureSliceVolumeMapper::GetMTime()
 {
-  const vtkMTimeType own = this->Superclass::GetMTime();
+  vtkMTimeType own = this->Superclass::GetMTime();
   vtkDataSet* region = this->Internal->RegionOfInterest.GetRegion();
-  return region ? std::max(own, region->GetMTime()) : own;
+  own = region ? std::max(own, region->GetMTime()) : own;
+  vtkImageData* mask = this->Internal->MaskInput;
+  return mask ? std::max(own, mask->GetMTime()) : own;
 }
 
 vtkImageData* vtkTextureSliceVolumeMapper::GetFloatResult()
@@ -537,10 +559,18 @@ bool vtkTextureSliceVolumeMapper::PrepareVolume(
   {
     in.Volume.GetBrickCache()->ReleaseGraphicsResources(win);
   }
+  // The mask; a label map's labels have functions of their own, which the blocks' classification
+  // by the 1D table does not see: every block is drawn.
+  if (plan.MaskInput &&
+    !in.Mask.Update(win, plan, property, in.Tables.GetAdaptor(0)->GetTableRange(),
+      this->MaskBlendFactor, in.Statistics))
+  {
+    return false;
+  }
   in.Volume.ClassifyBlocks(plan.ShaderBlend, plan.IsoValues.data(),
     static_cast<int>(plan.IsoValues.size()),
     plan.ComponentMode == COMPONENTS_INDEPENDENT ? plan.Components : 2, plan.PreIntegrate,
-    this->EmptySpaceSkipping, in.Tables.GetAdaptor(0));
+    this->EmptySpaceSkipping && !plan.LabelMap, in.Tables.GetAdaptor(0));
   return true;
 }
 
@@ -770,12 +800,13 @@ void vtkTextureSliceVolumeMapper::DrawFrame(vtkOpenGLRenderWindow* win, vtkRende
   // Composite slabs of one component, post-classified, take their opacity as 1 - exp(-tau e)
   // from the extinction table where it interpolates as closely as the opacity table.
   c.Extinction = plan.ShaderBlend == SB_COMPOSITE && plan.Components == 1 && !plan.PreIntegrate &&
-    frame.ThinAxis < 0 && in.Tables.ExtinctionExact();
+    frame.ThinAxis < 0 && !plan.LabelMap && in.Tables.ExtinctionExact();
   c.UnitDistance = property->GetScalarOpacityUnitDistance(0);
   c.Input = &in.Volume;
   c.Tables = &in.Tables;
   c.Chords = &in.Chords;
   c.Region = &in.RegionOfInterest;
+  c.Mask = plan.MaskInput ? &in.Mask : nullptr;
   c.Termination = &in.Termination;
   c.Output = &in.Output;
   c.Stats = stats;

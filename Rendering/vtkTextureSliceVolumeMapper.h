@@ -313,6 +313,43 @@ public:
   vtkDataSet* GetRegionOfInterest();
   ///@}
 
+  /// The mask types (SetMaskType), as vtkGPUVolumeRayCastMapper numbers them.
+  enum MaskTypes
+  {
+    BinaryMaskType = 0,  ///< drawn only where the mask is > 0
+    LabelMapMaskType = 1 ///< the mask's labels select the transfer functions
+  };
+
+  ///@{
+  /**
+   * A mask, as vtkGPUVolumeRayCastMapper takes one: a vtkImageData of one value per volume
+   * sample (point scalars for point data, cell scalars for cell data, one component, the same
+   * dimensions; taken sample for sample, its origin and spacing unused), each value holding over
+   * its nearest sample's cell. BinaryMaskType (the default): the volume is drawn only where the
+   * mask is > 0 (every blend mode; each slab clamped along its own ray to the cells it keeps).
+   * LabelMapMaskType (composite blending of one component, as VTK's ray caster draws it): the
+   * values are labels (integers 0 to 65535) and a sample takes its label's functions, label 0
+   * the property's own, label l the property's GetLabelColor(l) and GetLabelScalarOpacity(l)
+   * (the property's where it has none), mixed with the property's by MaskBlendFactor (1, the
+   * default: the label's alone; 0: the property's); each slab composited piece by piece, cut
+   * where its ray crosses a label's cell. Label opacities are corrected for each slab's length
+   * as 1D ones are; VTK 9.1's ray caster does not correct them, so the two agree at a sample
+   * distance of one ScalarOpacityUnitDistance. Not supported yet: label gradient opacity, a
+   * mask beyond GL_MAX_3D_TEXTURE_SIZE (the mask is one texture, also when the volume is drawn
+   * in bricks), pre-integration with a label map (post-classified; each named in a warning).
+   * A mask that cannot be used is an error naming what is wrong; nothing is drawn. Held, not
+   * copied; its changes are seen. Default nullptr.
+   */
+  void SetMaskInput(vtkImageData* mask);
+  vtkImageData* GetMaskInput();
+  vtkSetClampMacro(MaskType, int, BinaryMaskType, LabelMapMaskType);
+  vtkGetMacro(MaskType, int);
+  void SetMaskTypeToBinary() { this->SetMaskType(BinaryMaskType); }
+  void SetMaskTypeToLabelMap() { this->SetMaskType(LabelMapMaskType); }
+  vtkSetClampMacro(MaskBlendFactor, float, 0.0f, 1.0f);
+  vtkGetMacro(MaskBlendFactor, float);
+  ///@}
+
   /// The float copy of the last image (empty unless KeepFloatResult is on and a render drew).
   vtkImageData* GetFloatResult();
 
@@ -351,6 +388,8 @@ protected:
   bool EarlyTermination = true;
   int SlabsPerPolygon = 0;
   double EarlyTerminationOpacity = 0.9999;
+  int MaskType = BinaryMaskType;
+  float MaskBlendFactor = 1.0f;
 
 private:
   vtkTextureSliceVolumeMapper(const vtkTextureSliceVolumeMapper&) = delete;

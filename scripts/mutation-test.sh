@@ -46,6 +46,8 @@ add() { ids+=("$1"); what[$1]="$2"; where[$1]="$3"; }
 FS=Rendering/shaders/vtkTextureSliceFS.glsl
 GRAD=Rendering/shaders/vtkTextureSliceGradients.glsl
 CROP=Rendering/shaders/vtkTextureSliceCropClamp.glsl
+MASK=Rendering/vtkTextureSliceMask.cxx
+MASKGLSL=Rendering/shaders/vtkTextureSliceMaskPieces.glsl
 
 # mutate FILE OLD NEW [COUNT]: replace the exact text OLD (which must occur COUNT times, default
 # 1) by NEW in the worktree's FILE. Fails loudly when the code no longer matches.
@@ -184,6 +186,12 @@ m_X7() { mutate "$CROP" 'int region = int(dot(index, cropWeights) + 0.5);' 'int 
 
 add X8 "Slice blend sampled half a slice spacing off the plane (the crossing moved along the ray)" "$FS"
 m_X8() { mutate "$FS" '  tPlane = dot(slicePlaneOrigin - positionMC, slicePlaneNormal) / rate;' '  tPlane = dot(slicePlaneOrigin - positionMC, slicePlaneNormal) / rate + 0.5 * sliceSpacing; // MUTATION'; }
+
+add X9 "Mask cells half a voxel off (the mask's texel coordinates without the nearest sample's half)" "$MASK"
+m_X9() { mutate "$MASK" '    shift[a] = static_cast<float>(frame.Box[2 * a] - extent[2 * a] + (plan.CellData ? 0.0 : 0.5));' '    shift[a] = static_cast<float>(frame.Box[2 * a] - extent[2 * a]); // MUTATION'; }
+
+add X10 "Label-map pieces composited back to front (the slab's pieces in the wrong order)" "$MASKGLSL"
+m_X10() { mutate "$MASKGLSL" '    int p = cosine > 0.0 ? i : n - 1 - i; // front to back along the ray' '    int p = cosine > 0.0 ? n - 1 - i : i; // MUTATION'; }
 
 # ---------------------------------------------------------------------------------------------
 selected=("$@")

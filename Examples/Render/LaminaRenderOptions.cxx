@@ -72,6 +72,9 @@ built-in default scene (VTK's wavelet, 64^3) to an image.
   --region FILE           a region of interest: only its inside is drawn (a .vtu of
                           tetrahedra or a closed .vtp surface, in the volume's data
                           coordinates; slicing mappers and the reference)
+  --mask FILE             a binary mask: the volume is drawn only where it is > 0 (a
+                          volume file of the input's dimensions, shrunk as the input;
+                          slicing mappers, gpu-raycast and the reference)
   --opacity-unit-distance D   ScalarOpacityUnitDistance                  [1]
   --background r,g,b      background colour, components in [0,1]         [0,0,0]
   --frames N              render N frames (timed)                        [1]
@@ -255,6 +258,7 @@ std::map<std::string, Handler> ValuedOptions(RenderOptions& o, std::string& erro
         "a positive number of bytes", [&o](long long b) { o.MaxMemory = b; }) },
     { "--tf", Text(error, "--tf", o.TransferFunction) },
     { "--region", Text(error, "--region", o.Region) },
+    { "--mask", Text(error, "--mask", o.Mask) },
     { "--opacity-unit-distance",
       Number(error, "--opacity-unit-distance", o.OpacityUnitDistance, 0.0, true) },
     { "--background", Background(error, o) },

@@ -36,6 +36,7 @@ struct RenderOptions
   int Slabs = 0;       // slice3d: slices per thick polygon (0: the mapper's default)
   std::string Compare; // a reference image to compare the output with
   std::string Region;  // a region of interest (.vtu of tetrahedra, closed .vtp)
+  std::string Mask;    // a binary mask, a volume file of the input's dimensions
   bool Stats = false;
   bool Profile = false; // slicing: each part of a frame timed (part_seconds in --stats)
   bool Help = false;

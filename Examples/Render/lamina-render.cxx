@@ -165,6 +165,12 @@ int CheckOptions(const lamina::RenderOptions& opt, int blend)
       "reference), not " +
         opt.Mapper);
   }
+  if (!opt.Mask.empty() && opt.Mapper == "cpu-raycast")
+  {
+    return Fail(ExitBadInput,
+      "--mask: vtkFixedPointVolumeRayCastMapper takes no mask (use "
+      "slice3d, slice2d, gpu-raycast or reference)");
+  }
   if (opt.PreIntegration && opt.Mapper != "slice3d" && opt.Mapper != "slice2d")
   {
     return Fail(ExitBadInput,
@@ -179,6 +185,7 @@ struct InputVolume
 {
   vtkSmartPointer<vtkImageData> Image;
   vtkSmartPointer<vtkDataSet> Region; // --region, or none
+  vtkSmartPointer<vtkImageData> Mask; // --mask, or none
   std::string Name;
   double Range[2];
 };
@@ -201,6 +208,41 @@ int ShrinkVolume(const lamina::RenderOptions& opt, InputVolume& in)
   shrink->Update();
   in.Image = vtkSmartPointer<vtkImageData>::New();
   in.Image->ShallowCopy(shrink->GetOutput());
+  return 0;
+}
+
+// --mask: a volume file of the input's dimensions (after --shrink, which takes every Nth
+// sample of the mask), its first component's point scalars.
+int ReadMask(const lamina::RenderOptions& opt, InputVolume& in)
+{
+  std::string error;
+  vtkSmartPointer<vtkImageData> mask = lamina::ReadVolume(opt.Mask, error);
+  if (!mask)
+  {
+    return Fail(ExitBadInput, "--mask: " + error);
+  }
+  if (opt.Shrink > 1)
+  {
+    vtkNew<vtkImageShrink3D> shrink;
+    shrink->SetInputData(mask);
+    shrink->SetShrinkFactors(opt.Shrink, opt.Shrink, opt.Shrink);
+    shrink->AveragingOff();
+    shrink->Update();
+    mask = vtkSmartPointer<vtkImageData>::New();
+    mask->ShallowCopy(shrink->GetOutput());
+  }
+  int md[3], vd[3];
+  mask->GetDimensions(md);
+  in.Image->GetDimensions(vd);
+  if (md[0] != vd[0] || md[1] != vd[1] || md[2] != vd[2] || !mask->GetPointData()->GetScalars())
+  {
+    return Fail(ExitBadInput,
+      "--mask '" + opt.Mask + "': " + std::to_string(md[0]) + " x " + std::to_string(md[1]) +
+        " x " + std::to_string(md[2]) + " point samples, the volume has " + std::to_string(vd[0]) +
+        " x " + std::to_string(vd[1]) + " x " + std::to_string(vd[2]) +
+        " (a mask has one value per volume sample)");
+  }
+  in.Mask = mask;
   return 0;
 }
 
@@ -227,6 +269,13 @@ int ReadInput(const lamina::RenderOptions& opt, InputVolume& in)
   if (!opt.Region.empty() && !(in.Region = lamina::ReadRegion(opt.Region, error)))
   {
     return Fail(ExitBadInput, error);
+  }
+  if (!opt.Mask.empty())
+  {
+    if (const int code = ReadMask(opt, in))
+    {
+      return code;
+    }
   }
   vtkDataArray* scalars = in.Image->GetPointData()->GetScalars();
   if (!scalars)
@@ -493,7 +542,8 @@ int RenderGL(const lamina::RenderOptions& opt, vtkRenderWindow* window, vtkVolum
 
 // --frames renders of the fp64 reference integrator from the renderer's camera.
 int RenderReference(const lamina::RenderOptions& opt, vtkImageData* image, vtkDataSet* region,
-  vtkVolumeProperty* property, vtkVolume* volume, vtkCamera* camera, int blend, RenderResult& out)
+  vtkImageData* mask, vtkVolumeProperty* property, vtkVolume* volume, vtkCamera* camera, int blend,
+  RenderResult& out)
 {
   vtkNew<vtkVolumeReferenceIntegrator> reference;
   reference->SetInputData(image);
@@ -503,6 +553,7 @@ int RenderReference(const lamina::RenderOptions& opt, vtkImageData* image, vtkDa
   reference->SetImageSize(opt.Width, opt.Height);
   reference->SetBlendMode(blend);
   reference->SetRegionOfInterest(region);
+  reference->SetMaskInput(mask);
   for (int f = 0; f < opt.Frames; ++f)
   {
     const auto t0 = std::chrono::steady_clock::now();
@@ -572,6 +623,10 @@ void PrintStatistics(const lamina::RenderOptions& opt, const InputVolume& in, do
   nlohmann::json& stats = result.Stats;
   stats["mapper"] = opt.Mapper;
   stats["input"] = in.Name;
+  if (!opt.Mask.empty())
+  {
+    stats["mask"] = opt.Mask;
+  }
   if (!opt.Region.empty())
   {
     stats["region"] = opt.Region;
@@ -636,6 +691,11 @@ int main(int argc, char* argv[])
   if (auto* slicer = vtkTextureSliceVolumeMapper::SafeDownCast(mapper))
   {
     slicer->SetRegionOfInterest(in.Region);
+    slicer->SetMaskInput(in.Mask);
+  }
+  if (auto* gpu = vtkGPUVolumeRayCastMapper::SafeDownCast(mapper))
+  {
+    gpu->SetMaskInput(in.Mask);
   }
   volume->SetMapper(mapper);
   renderer->AddVolume(volume);
@@ -643,7 +703,7 @@ int main(int argc, char* argv[])
 
   RenderResult result;
   const int rendered = useGL ? RenderGL(opt, window, mapper, result)
-                             : RenderReference(opt, in.Image, in.Region, property, volume,
+                             : RenderReference(opt, in.Image, in.Region, in.Mask, property, volume,
                                  renderer->GetActiveCamera(), blend, result);
   if (rendered != 0)
   {

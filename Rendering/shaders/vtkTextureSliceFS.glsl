@@ -10,7 +10,8 @@
 // blend mode (and LAMINA_BLEND, the blend mode's code, always), LAMINA_GRADIENTS where the samples need the field's gradient (shading, gradient
 // opacity), LAMINA_PREINTEGRATION for pre-integrated composite slabs, LAMINA_REGION_OF_INTEREST
 // when only a region's inside is drawn, LAMINA_CROPPING for cropping region flags other than the
-// sub-volume, LAMINA_EXTINCTION where composite opacity comes from the extinction table.
+// sub-volume, LAMINA_EXTINCTION where composite opacity comes from the extinction table,
+// LAMINA_MASK with a mask input (and LAMINA_LABEL_MAP for a label map).
 //LAMINA::Defines
 
 // One slab of the emission-absorption integral per slice, post-classified (or, composite,
@@ -223,6 +224,10 @@ vec4 overSegment(vec4 c, float e)
   return vec4(c.rgb * ratio, a);
 }
 
+#ifdef LAMINA_MASK
+//LAMINA::Mask
+#endif
+
 #ifdef LAMINA_MULTI_COMPONENT
 //LAMINA::TableLookup
 
@@ -352,6 +357,12 @@ bool clampSlab(vec4 chord, vec3 ray, vec3 quadPoint, inout float d, out float lo
     !clampToCropping(ray, dot(positionMC, sliceNormalWC), cosine, lower, upper))
   {
     return false; // in cropped regions only
+  }
+#endif
+#if defined(LAMINA_MASK) && !defined(LAMINA_LABEL_MAP)
+  if (!(lower < upper) || !clampToMask(ray, dot(positionMC, sliceNormalWC), cosine, lower, upper))
+  {
+    return false; // where the binary mask keeps the volume only
   }
 #endif
   return lower < upper;
@@ -686,6 +697,12 @@ bool slabValue(float d, float dP, float cosine, float lower, float upper, vec3 r
   // The sample: at the slice when it lies inside the chord, else at the chord's nearest end
   // (the slice is outside the volume there: its slab only reaches in).
   float tHere = clamp((d - dP) / cosine, min(tUpper, tLower), max(tUpper, tLower));
+#if defined(LAMINA_MASK) && !defined(LAMINA_LABEL_MAP)
+  if (maskCutSlab)
+  {
+    tHere = 0.5 * (tUpper + tLower); // the middle of the part the mask keeps
+  }
+#endif
 #ifdef LAMINA_REGIONS
   if (!inRegion(clamp(d, lower, upper)))
   {
@@ -711,6 +728,20 @@ bool slabValue(float d, float dP, float cosine, float lower, float upper, vec3 r
   if (blendMode == 0)
   {
     vec4 slab;
+#ifdef LAMINA_LABEL_MAP
+    // Each piece of the slab with its label's functions (a variant of its own: no extinction
+    // table, no pre-integration).
+    float goFactor = 1.0;
+#ifdef LAMINA_GRADIENTS
+    vec3 g = gradientAt(texCoord + texStep * tHere);
+    goFactor = gradientOpacityOf(g);
+#endif
+    value = labelSlab(v, ray, dot(positionMC, sliceNormalWC), cosine, lower, upper, goFactor);
+#ifdef LAMINA_GRADIENTS
+    value = shadeWithGradient(value, g, positionMC + ray * tHere, ray);
+#endif
+    return value.a > 0.0;
+#endif
     if (!compositeSlab(c, v, tHere, tUpper, tLower, segment, texStep, slab))
     {
       return false;

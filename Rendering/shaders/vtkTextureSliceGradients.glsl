@@ -106,21 +106,31 @@ vec3 shadeColour(vec3 colour, vec3 gradient, vec3 p, vec3 ray)
   return clamp(result, 0.0, 1.0);
 }
 
+// The gradient opacity of a gradient g (1 without gradient opacity).
+float gradientOpacityOf(vec3 g)
+{
+  return gradientOpacity != 0
+    ? texture(gradientOpacityTable, length(g) * gradientToTable.x + gradientToTable.y).r
+    : 1.0;
+}
+
+// A premultiplied colour lit with the gradient g at model position p: the colour is shaded
+// before it is premultiplied again.
+vec4 shadeWithGradient(vec4 c, vec3 g, vec3 p, vec3 ray)
+{
+  if (shade == 0 || c.a <= 0.0)
+  {
+    return c;
+  }
+  return vec4(shadeColour(c.rgb / c.a, g, p, ray) * c.a, c.a);
+}
+
 // A premultiplied table entry (opacity for the unit distance) lit and weighted by gradient
 // opacity at texture position coord, model position p: the colour is shaded before it is
 // premultiplied again; gradient opacity multiplies the opacity (it is not distance-corrected).
 vec4 shadeSample(vec4 c, vec3 coord, vec3 p, vec3 ray, out float opacityFactor)
 {
   vec3 g = gradientAt(coord);
-  opacityFactor = 1.0;
-  if (gradientOpacity != 0)
-  {
-    opacityFactor =
-      texture(gradientOpacityTable, length(g) * gradientToTable.x + gradientToTable.y).r;
-  }
-  if (shade == 0 || c.a <= 0.0)
-  {
-    return c;
-  }
-  return vec4(shadeColour(c.rgb / c.a, g, p, ray) * c.a, c.a);
+  opacityFactor = gradientOpacityOf(g);
+  return shadeWithGradient(c, g, p, ray);
 }

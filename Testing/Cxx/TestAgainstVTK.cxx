@@ -20,6 +20,9 @@
 #include "vtkMath.h"
 #include "vtkPlane.h"
 #include "vtkRTAnalyticSource.h"
+#include "vtkUnsignedCharArray.h"
+
+#include <functional>
 
 #include <map>
 
@@ -1291,5 +1294,164 @@ TEST(AgainstVTK, OneSampleThick)
             std::to_string(static_cast<int>(elevation)) + "-gpu");
       }
     }
+  }
+}
+
+//==============================================================================
+// Masks (vtkGPUVolumeRayCastMapper's SetMaskInput): a binary mask (a ball off the volume's
+// centre: composite and MIP) and a label map (labels 0-3 by the sample's place: label 1 its own
+// colour, label 2 its own opacity, label 3 both; blend factors 1 and 0.5, composite), on the
+// wavelet and the MRI, both modes, against VTK's GPU ray caster with the same mask and against
+// the reference integrator with it. VTK 9.1 does not correct label opacities for its sample
+// distance: the label maps are compared with it at a sample distance of one unit distance.
+namespace
+{
+vtkSmartPointer<vtkImageData> MaskLike(
+  vtkImageData* image, const std::function<int(int, int, int, const int*)>& label)
+{
+  int dims[3];
+  image->GetDimensions(dims);
+  auto mask = vtkSmartPointer<vtkImageData>::New();
+  mask->SetDimensions(dims);
+  vtkNew<vtkUnsignedCharArray> values;
+  values->SetNumberOfTuples(static_cast<vtkIdType>(dims[0]) * dims[1] * dims[2]);
+  vtkIdType n = 0;
+  for (int k = 0; k < dims[2]; ++k)
+  {
+    for (int j = 0; j < dims[1]; ++j)
+    {
+      for (int i = 0; i < dims[0]; ++i)
+      {
+        values->SetValue(n++, static_cast<unsigned char>(label(i, j, k, dims)));
+      }
+    }
+  }
+  mask->GetPointData()->SetScalars(values);
+  return mask;
+}
+
+// What llvmpipe measures (TEST Masks), as Measured.
+const Measured& MaskLlvmpipe(const std::string& label)
+{
+  static const std::map<std::string, Measured> table = {
+    { "wavelet binary composite", { 0.00312, 0.00323, 0.0004783, 0.0008939 } },
+    { "wavelet binary mip", { 0.003272, 0.003272, 1.948e-05, 2.443e-05 } },
+    { "wavelet label-map 1 composite", { 0.005468, 0.005472, 0.0001272, 0.0002006 } },
+    { "wavelet label-map 0.5 composite", { 0.004564, 0.004572, 9.394e-05, 0.0001568 } },
+    { "mri binary composite", { 0.002672, 0.003062, 0.0006002, 0.00187 } },
+    { "mri binary mip", { 0.004041, 0.003786, 0.0005241, 0.0008472 } },
+    { "mri label-map 1 composite", { 0.007324, 0.007557, 0.001114, 0.003116 } },
+    { "mri label-map 0.5 composite", { 0.005577, 0.005775, 0.0007588, 0.002492 } },
+  };
+  static const Measured none = { 1.0, 1.0, 1.0, 1.0 };
+  const auto it = table.find(label);
+  EXPECT_NE(it, table.end()) << label << ": no llvmpipe measurement to bound it by";
+  return it == table.end() ? none : it->second;
+}
+}
+
+TEST(AgainstVTK, Masks)
+{
+  ASSERT_TRUE(HaveMRI());
+  for (const std::string scene : { "wavelet", "mri" })
+  {
+    Peers p(96, 96);
+    ASSERT_TRUE(p.Window);
+    const SceneSetup s = SetUpScene(p, scene);
+    auto ball = MaskLike(p.Image,
+      [](int i, int j, int k, const int* n)
+      {
+        const double x = (i - 0.4 * n[0]) / n[0], y = (j - 0.5 * n[1]) / n[1],
+                     z = (k - 0.55 * n[2]) / n[2];
+        return x * x + y * y + z * z < 0.12 ? 1 : 0;
+      });
+    auto labels = MaskLike(p.Image,
+      [](int i, int j, int, const int* n)
+      { return (i > n[0] / 2 ? 1 : 0) + (j > 0.6 * n[1] ? 2 : 0); });
+    const double* range = p.Image->GetScalarRange();
+    const double r0 = range[0], w = range[1] - range[0];
+    vtkNew<vtkColorTransferFunction> red, green;
+    red->AddRGBPoint(r0, 0.9, 0.1, 0.1);
+    red->AddRGBPoint(r0 + w, 1.0, 0.9, 0.2);
+    green->AddRGBPoint(r0, 0.1, 0.8, 0.2);
+    green->AddRGBPoint(r0 + w, 0.6, 1.0, 0.6);
+    vtkNew<vtkPiecewiseFunction> faint, dense;
+    faint->AddPoint(r0, 0.02);
+    faint->AddPoint(r0 + w, 0.02);
+    dense->AddPoint(r0, 0.0);
+    dense->AddPoint(r0 + 0.4 * w, 0.0);
+    dense->AddPoint(r0 + w, 0.6);
+    p.Property->SetLabelColor(1, red);
+    p.Property->SetLabelScalarOpacity(2, faint);
+    p.Property->SetLabelColor(3, green);
+    p.Property->SetLabelScalarOpacity(3, dense);
+    const float fine = p.GPU->GetSampleDistance();
+    struct MaskCase
+    {
+      const char* Name;
+      vtkImageData* Mask;
+      int Type;
+      double Factor;
+      int Blend;
+    };
+    const MaskCase cases[] = {
+      { "binary", ball, 0, 1.0, vtkVolumeMapper::COMPOSITE_BLEND },
+      { "binary", ball, 0, 1.0, vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND },
+      { "label-map 1", labels, 1, 1.0, vtkVolumeMapper::COMPOSITE_BLEND },
+      { "label-map 0.5", labels, 1, 0.5, vtkVolumeMapper::COMPOSITE_BLEND },
+    };
+    for (const MaskCase& mc : cases)
+    {
+      for (vtkTextureSliceVolumeMapper* m : { p.Mapper.GetPointer(), p.Ours2D.GetPointer() })
+      {
+        m->SetMaskInput(mc.Mask);
+        m->SetMaskType(mc.Type);
+        m->SetMaskBlendFactor(static_cast<float>(mc.Factor));
+      }
+      p.GPU->SetMaskInput(mc.Mask);
+      p.GPU->SetMaskType(mc.Type);
+      p.GPU->SetMaskBlendFactor(static_cast<float>(mc.Factor));
+      // VTK 9.1's ray caster makes its label tables only when the property changed since its
+      // last set-up: switched from a binary mask to a label map it would read a null table.
+      p.Property->Modified();
+      p.GPU->SetSampleDistance(
+        mc.Type == 1 ? static_cast<float>(p.Property->GetScalarOpacityUnitDistance()) : fine);
+      p.SetBlendMode(mc.Blend);
+      Look(p, s, false);
+      const Comparison c = CompareWithGPU(p);
+      p.Volume->SetMapper(p.Mapper);
+      auto integrator = p.ReferenceIntegrator();
+      integrator->SetMaskInput(mc.Mask);
+      integrator->SetMaskType(mc.Type);
+      integrator->SetMaskBlendFactor(mc.Factor);
+      auto ref = RenderedReference(integrator.GetPointer());
+      p.Mapper->SetMaskInput(nullptr);
+      const double unmasked = RMSE(p.RenderWith("3d"), c.Ours3D);
+      p.Mapper->SetMaskInput(mc.Mask);
+      const double r3 = RMSE(c.Ours3D, ref), r2 = RMSE(c.Ours2D, ref), rg = RMSE(c.GPU, ref);
+      const bool mip = mc.Blend == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND;
+      const std::string label = scene + " " + mc.Name + (mip ? " mip" : " composite");
+      std::cout << label << ": RMSE vs GPU ray caster: slice3d " << c.E3 << ", slice2d " << c.E2
+                << "; vs the reference: slice3d " << r3 << ", slice2d " << r2 << ", GPU " << rg
+                << "; the mask moves slice3d by " << unmasked << "\n";
+      const Measured& measured = MaskLlvmpipe(label);
+      const double bound =
+        mip ? (scene == "mri" ? std::max(2.0 / 255, 1.25 * rg) : 2.0 / 255) : 4.0 / 255;
+      EXPECT_LE(c.E3, MeasuredBound(measured.E3, bound)) << label;
+      EXPECT_LE(c.E2, MeasuredBound(measured.E2, bound)) << label;
+      EXPECT_LE(r3, MeasuredBound(measured.R3, rg)) << label << ": slice3d vs the exact integral";
+      EXPECT_LE(r2, MeasuredBound(measured.R2, rg)) << label << ": slice2d vs the exact integral";
+      EXPECT_GT(unmasked, 10.0 * r3) << label << ": the mask changes the picture";
+      std::string file = scene + "-mask-" + mc.Name + (mip ? "-mip" : "");
+      std::replace(file.begin(), file.end(), ' ', '-');
+      WritePNG(c.Ours3D, file + "-slice3d");
+      WritePNG(c.GPU, file + "-gpu");
+      WritePNG(ref, file + "-reference");
+    }
+    for (vtkTextureSliceVolumeMapper* m : { p.Mapper.GetPointer(), p.Ours2D.GetPointer() })
+    {
+      m->SetMaskInput(nullptr);
+    }
+    p.GPU->SetMaskInput(nullptr);
   }
 }

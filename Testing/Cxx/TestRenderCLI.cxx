@@ -245,6 +245,27 @@ TEST(RenderCLI, BadRegionExitsWithTwoAndNamesIt)
     "--region: VTK's ray casters take no region of interest");
 }
 
+TEST(RenderCLI, BadMaskExitsWithTwoAndNamesIt)
+{
+  const std::string png = " -o " + lamina_test::OutputPath("cli-mask.png");
+  vtkNew<vtkImageData> small; // the default volume is 64^3
+  small->SetDimensions(10, 10, 10);
+  small->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  const std::string vti = lamina_test::OutputPath("cli-mask-small.vti");
+  vtkNew<vtkXMLImageDataWriter> writer;
+  writer->SetInputData(small);
+  writer->SetFileName(vti.c_str());
+  ASSERT_EQ(writer->Write(), 1);
+  const std::string base = "--mapper reference --size 8x8" + png + " --mask ";
+  ExpectBadInput(base + vti,
+    "--mask '" + vti +
+      "': 10 x 10 x 10 point samples, the volume has 64 x 64 x 64 (a mask has one value per "
+      "volume sample)");
+  ExpectBadInput(base + "/nonexistent/mask.vti", "/nonexistent/mask.vti");
+  ExpectBadInput("--mapper cpu-raycast" + png + " --mask " + vti,
+    "--mask: vtkFixedPointVolumeRayCastMapper takes no mask");
+}
+
 TEST(RenderCLI, BadInputExitsWithTwoAndNamesIt)
 {
   const std::string out = " -o " + lamina_test::OutputPath("cli-bad.png");

@@ -11,6 +11,7 @@
 #include "vtkNew.h"
 #include "vtkSphereSource.h"
 #include "vtkUnstructuredGrid.h"
+#include "vtkXMLImageDataWriter.h"
 #include "vtkXMLPolyDataWriter.h"
 #include "vtkXMLUnstructuredGridWriter.h"
 
@@ -191,5 +192,55 @@ TEST(RenderPeers, RegionOfInterestThroughTheCLI)
         lamina_test::Bound(1.1 * (stacks ? region.Slice2D : region.Slice3D), stacks ? 4e-3 : 2e-3))
         << region.Name << " " << mapper;
     }
+  }
+}
+
+// A binary mask through the CLI (--mask): a ball off the default volume's centre, as a .vti of
+// its 64^3 points; the slicing mappers against the reference with the same mask.
+TEST(RenderPeers, MaskThroughTheCLI)
+{
+  vtkNew<vtkImageData> mask;
+  mask->SetDimensions(64, 64, 64);
+  mask->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  auto* values = static_cast<unsigned char*>(mask->GetScalarPointer());
+  for (int k = 0, n = 0; k < 64; ++k)
+  {
+    for (int j = 0; j < 64; ++j)
+    {
+      for (int i = 0; i < 64; ++i, ++n)
+      {
+        const double x = i - 26.0, y = j - 32.0, z = k - 35.0;
+        values[n] = x * x + y * y + z * z < 22.0 * 22.0 ? 1 : 0;
+      }
+    }
+  }
+  const std::string vti = Out("mask-ball.vti");
+  vtkNew<vtkXMLImageDataWriter> writer;
+  writer->SetInputData(mask);
+  writer->SetFileName(vti.c_str());
+  ASSERT_EQ(writer->Write(), 1);
+  const std::string view = " --size 96x96 --azimuth 30 --elevation 20 --slices-per-voxel 2";
+  const std::string whole = Out("mask-whole.exr"), ref = Out("mask-reference.exr");
+  ASSERT_EQ(lamina_test::RenderCLI("--mapper reference" + view + " -o " + whole).Code, 0);
+  const lamina_test::CommandResult r = lamina_test::RenderCLI(
+    "--mapper reference" + view + " --mask " + vti + " --stats --compare " + whole + " -o " + ref);
+  ASSERT_EQ(r.Code, 0) << r.Err;
+  const auto refStats = nlohmann::json::parse(r.Out);
+  EXPECT_EQ(refStats["mask"], vti);
+  const double cut = refStats["compare"]["rmse"];
+  EXPECT_GT(cut, 0.01) << "the mask cut nothing";
+  // Measured on llvmpipe (RMSE against the reference): slice3d 3.320e-4, slice2d 6.391e-4; 1.1x
+  // there, ACCURACY.md's 2e-3 / 4e-3 elsewhere.
+  for (const std::string mapper : { "slice3d", "slice2d" })
+  {
+    const lamina_test::CommandResult s = lamina_test::RenderCLI("--mapper " + mapper + view +
+      " --mask " + vti + " --stats --compare " + ref + " -o " + Out("mask-" + mapper + ".png"));
+    ASSERT_EQ(s.Code, 0) << s.Err;
+    const double rmse = nlohmann::json::parse(s.Out)["compare"]["rmse"];
+    std::cout << mapper << " with the mask vs the reference: rmse " << rmse
+              << " (the mask against the whole volume: " << cut << ")\n";
+    const bool stacks = mapper == "slice2d";
+    EXPECT_LT(rmse, lamina_test::Bound(1.1 * (stacks ? 6.391e-4 : 3.320e-4), stacks ? 4e-3 : 2e-3))
+      << mapper;
   }
 }

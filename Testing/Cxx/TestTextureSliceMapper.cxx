@@ -375,7 +375,28 @@ TEST(TextureSliceMapper, BadInputIsReportedAndDrawsNothing)
     }
     bits->GetPointData()->SetScalars(s);
   }
+  auto smallMask = lamina_test::MakeConstantVolume(5, 1.0);
+  auto halfLabels = lamina_test::MakeConstantVolume(21, 0.5);
   Bad cases[] = {
+    { "mask of other dimensions", "the mask input is 5 x 5 x 5 points, the volume 21 x 21 x 21",
+      [&]
+      {
+        scene.SetInput(good);
+        scene.Mapper->SetMaskInput(smallMask);
+      } },
+    { "label map of a value that is no label", "value 0.5 at sample (0, 0, 0) is not a label",
+      [&]
+      {
+        scene.SetInput(good);
+        scene.Mapper->SetMaskInput(halfLabels);
+        scene.Mapper->SetMaskTypeToLabelMap();
+      } },
+    { "mask without scalars", "the mask input has no point scalars",
+      [&]
+      {
+        scene.SetInput(good);
+        scene.Mapper->SetMaskInput(noScalars);
+      } },
     { "wrong scalar count", "tuples", [&] { scene.SetInput(wrongCount); } },
     { "bit array", "bit", [&] { scene.SetInput(bits); } },
     { "empty volume", "empty", [&] { scene.SetInput(emptyImage); } },
@@ -435,6 +456,8 @@ TEST(TextureSliceMapper, BadInputIsReportedAndDrawsNothing)
 
     // And the next good render is right again, quietly.
     errors.Count = 0;
+    scene.Mapper->SetMaskInput(nullptr);
+    scene.Mapper->SetMaskTypeToBinary();
     scene.SetInput(good);
     scene.Mapper->SetBlendMode(vtkVolumeMapper::COMPOSITE_BLEND);
     vtkImageData* image = scene.Render();
@@ -868,6 +891,24 @@ TEST(TextureSliceMapper, UnsupportedPropertiesAreNamedOnce)
       << "warned twice: " << text;
     scene.Mapper->RemoveAllClippingPlanes();
   }
+  scene.Property->UseClippedVoxelIntensityOff();
+  // A label map where VTK's ray caster draws none (MIP): drawn without it, named once.
+  auto labels = MakeComponentBox(VTK_UNSIGNED_CHAR, { 1 });
+  scene.Mapper->SetMaskInput(labels);
+  scene.Mapper->SetMaskTypeToLabelMap();
+  scene.Mapper->SetBlendModeToMaximumIntensity();
+  {
+    lamina_test::CaptureVTKOutput output;
+    RenderBoxFaceOn(scene, 0.5);
+    RenderBoxFaceOn(scene, 0.5);
+    EXPECT_TRUE(scene.Stats()->GetRendered());
+    const std::string text = output.Text();
+    const size_t first = text.find("A label-map mask applies to composite blending");
+    EXPECT_NE(first, std::string::npos) << text;
+    EXPECT_EQ(text.find("label-map mask", first + 30), std::string::npos)
+      << "warned twice: " << text;
+  }
+  scene.Mapper->SetMaskInput(nullptr);
 }
 
 // Multi-component data against the fp64 reference, which integrates the continuous limit of
