@@ -44,6 +44,11 @@ bool CheckSettings(const Settings& s, std::ostream& error)
     error << "no Camera set.";
     return false;
   }
+  if (prop->GetTransferFunctionMode() == vtkVolumeProperty::TF_2D)
+  {
+    error << "a 2D transfer function (TransferFunctionMode TF_2D) is not integrated (yet).";
+    return false;
+  }
   const int w = s.ImageSize[0];
   const int h = s.ImageSize[1];
   if (w <= 0 || h <= 0)

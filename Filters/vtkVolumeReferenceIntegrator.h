@@ -136,8 +136,8 @@
  * image data (COMPOSITE_BLEND, ISOSURFACE_BLEND) with headlights, camera lights and scene
  * lights, directional or positional (spot).
  * Does not support: shading of multi-component data or of an implicit field (an error),
- * gradient opacity, 2D transfer functions, multi-component data in other blend modes, label
- * maps of multi-component data or in blend modes other than COMPOSITE_BLEND (an error),
+ * gradient opacity, 2D transfer functions (an error), multi-component data in other blend modes,
+ * label maps of multi-component data or in blend modes other than COMPOSITE_BLEND (an error),
  * clipping planes, depth buffers or opaque geometry, jittering, SLICE_BLEND,
  * vtkColorTransferFunction::Discretize (the result stays exact but the step-halving accuracy
  * criterion assumes continuous transfer functions).

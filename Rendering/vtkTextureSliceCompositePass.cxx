@@ -443,7 +443,8 @@ bool CompositePass::ReadyProgram(CompositeFrame& c, PassState& s)
           (c.Frame->CropFlags >= 0 ? VARIANT_CROPPING : 0) |
           (c.Frame->ThinAxis >= 0 ? VARIANT_THIN : 0) |
           (c.Frame->Region ? VARIANT_REGION_OF_INTEREST : 0) | (c.Mask ? VARIANT_MASK : 0) |
-          (c.Mask && plan.LabelMap ? VARIANT_LABEL_MAP : 0) | BlendVariant(plan.ShaderBlend),
+          (c.Mask && plan.LabelMap ? VARIANT_LABEL_MAP : 0) |
+          (plan.Transfer2D ? VARIANT_TRANSFER_2D : 0) | BlendVariant(plan.ShaderBlend),
         ProgramConstants(c, *s.Pass))
       .c_str(),
     "");
@@ -609,6 +610,11 @@ bool CompositePass::BindTextures(CompositeFrame& c, PassState& s)
     c.Tables->GetGradientTable()->Activate();
     program->SetUniformi("gradientOpacityTable", c.Tables->GetGradientTable()->GetTextureUnit());
   }
+  if (plan.Transfer2D)
+  {
+    c.Tables->GetTransfer2D()->Activate();
+    program->SetUniformi("transfer2D", c.Tables->GetTransfer2D()->GetTextureUnit());
+  }
   if (plan.PreIntegrate)
   {
     c.Tables->GetPreIntegratedTable()->Activate();
@@ -715,6 +721,10 @@ void CompositePass::UnbindTextures(CompositeFrame& c, PassState& s)
   if (plan.PreIntegrate)
   {
     c.Tables->GetPreIntegratedTable()->Deactivate();
+  }
+  if (plan.Transfer2D)
+  {
+    c.Tables->GetTransfer2D()->Deactivate();
   }
   c.Tables->Deactivate();
   if (c.Mask)

@@ -7,6 +7,7 @@
 #include "vtkMath.h"
 #include "vtkPlane.h"
 #include "vtkPlaneCollection.h"
+#include "vtkPointData.h"
 #include "vtkTextureSliceFrame.h"
 #include "vtkTextureSliceShaders.h"
 #include "vtkTextureSliceVolumeMapper.h"
@@ -14,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace lamina
 {
@@ -283,18 +285,88 @@ void PlanMask(vtkTextureSliceVolumeMapper* mapper, vtkVolumeProperty* property,
   }
 }
 
+// A 2D transfer function (TF_2D): the property's RGBA float image over the scalar range (x) and
+// gradient magnitude (y, [0, a quarter of the range] per mean voxel spacing), as VTK's ray caster
+// takes it; composite blending of one component (elsewhere the 1D functions are drawn, warned),
+// post-classified, without a label map. False (an error named) for a missing or malformed image.
+bool PlanTransfer2D(vtkTextureSliceVolumeMapper* mapper, vtkVolumeProperty* property,
+  PlanWarnings& warned, FramePlan& plan)
+{
+  if (property->GetTransferFunctionMode() != vtkVolumeProperty::TF_2D)
+  {
+    return true;
+  }
+  if (plan.Components > 1 || plan.ShaderBlend != SB_COMPOSITE)
+  {
+    if (!warned.Transfer2DIgnored)
+    {
+      warned.Transfer2DIgnored = true;
+      vtkWarningWithObjectMacro(mapper,
+        "The volume property's 2D transfer function (TransferFunctionMode TF_2D) is drawn in "
+        "composite blending of one-component data only (yet): the 1D colour and opacity "
+        "functions are drawn");
+    }
+    return true;
+  }
+  vtkImageData* image = property->GetTransferFunction2D(0);
+  if (!image)
+  {
+    vtkErrorWithObjectMacro(mapper,
+      "The volume property's TransferFunctionMode is TF_2D but it has no 2D transfer function "
+      "(vtkVolumeProperty::SetTransferFunction2D)");
+    return false;
+  }
+  int dims[3];
+  image->GetDimensions(dims);
+  vtkDataArray* rgba = image->GetPointData()->GetScalars();
+  if (dims[2] != 1 || dims[0] < 1 || dims[1] < 1 || !rgba || rgba->GetDataType() != VTK_FLOAT ||
+    rgba->GetNumberOfComponents() != 4 ||
+    rgba->GetNumberOfTuples() != static_cast<vtkIdType>(dims[0]) * dims[1])
+  {
+    vtkErrorWithObjectMacro(mapper,
+      "The volume property's 2D transfer function must be a W x H x 1 image of 4-component "
+      "float point scalars (RGBA), as VTK's ray caster takes it; it is "
+        << dims[0] << " x " << dims[1] << " x " << dims[2] << " with "
+        << (rgba ? std::to_string(rgba->GetNumberOfComponents()) + "-component " +
+                 rgba->GetDataTypeAsString() + " scalars"
+                 : std::string("no point scalars")));
+    return false;
+  }
+  plan.Transfer2D = image;
+  plan.GradientOpacity = false; // the 2D function holds it
+  plan.Gradients = true;
+  if (plan.PreIntegrate)
+  {
+    if (!warned.Transfer2DPreIntegration)
+    {
+      warned.Transfer2DPreIntegration = true;
+      vtkWarningWithObjectMacro(mapper,
+        "Pre-integration is not supported yet with a 2D transfer function: the volume is drawn "
+        "post-classified");
+    }
+    plan.PreIntegrate = false;
+    plan.GhostTexels = 1;
+  }
+  if (plan.LabelMap)
+  {
+    if (!warned.Transfer2DLabelMap)
+    {
+      warned.Transfer2DLabelMap = true;
+      vtkWarningWithObjectMacro(mapper,
+        "A label-map mask is not drawn with a 2D transfer function (yet): the volume is drawn "
+        "through the 2D function without the mask");
+    }
+    plan.MaskInput = nullptr;
+    plan.LabelMap = false;
+  }
+  return true;
+}
+
 // What VTK's GPU ray caster honours and this mapper does not yet, named once each (the frame is
 // drawn without it).
 void WarnUnsupported(
   vtkTextureSliceVolumeMapper* mapper, vtkVolumeProperty* property, PlanWarnings& warned)
 {
-  if (property->GetTransferFunctionMode() == vtkVolumeProperty::TF_2D && !warned.TransferFunction2D)
-  {
-    warned.TransferFunction2D = true;
-    vtkWarningWithObjectMacro(mapper,
-      "The volume property's 2D transfer function (TransferFunctionMode TF_2D) is not "
-      "supported yet: the 1D colour and opacity functions are drawn");
-  }
   vtkPlaneCollection* planes = mapper->GetClippingPlanes();
   if (property->GetUseClippedVoxelIntensity() && planes && planes->GetNumberOfItems() > 0 &&
     !warned.ClippedVoxelIntensity)
@@ -327,6 +399,10 @@ int MakeFramePlan(vtkTextureSliceVolumeMapper* mapper, vtkVolumeProperty* proper
     return PLAN_FAILED;
   }
   PlanMask(mapper, property, warned, plan);
+  if (!PlanTransfer2D(mapper, property, warned, plan))
+  {
+    return PLAN_FAILED;
+  }
   // None draws nothing, uploads nothing.
   if (plan.ShaderBlend == SB_ISOSURFACE && !PlanIsoValues(mapper, property, plan))
   {

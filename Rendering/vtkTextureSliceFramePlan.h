@@ -41,6 +41,9 @@ struct FramePlan
   // blending of one component only, as VTK's ray caster; elsewhere drawn without it, warned).
   vtkImageData* MaskInput = nullptr;
   bool LabelMap = false;
+  // The property's 2D transfer function (TransferFunctionMode TF_2D: scalar x gradient
+  // magnitude, RGBA float), drawn in composite blending of one component (else null).
+  vtkImageData* Transfer2D = nullptr;
 };
 
 // Warnings given once per mapper.
@@ -48,12 +51,14 @@ struct PlanWarnings
 {
   bool Gradients = false;
   bool PreIntegration = false;
-  bool TransferFunction2D = false;
   bool SliceShading = false;
   bool ClippedVoxelIntensity = false;
   bool LabelMapIgnored = false;
   bool LabelMapPreIntegration = false;
   bool LabelGradientOpacity = false;
+  bool Transfer2DIgnored = false;
+  bool Transfer2DPreIntegration = false;
+  bool Transfer2DLabelMap = false;
 };
 
 enum PlanResults

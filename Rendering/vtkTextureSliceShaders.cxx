@@ -33,6 +33,7 @@ std::string WithDefines(const char* source, int variant, const std::string& cons
     { VARIANT_THIN, "#define LAMINA_THIN\n" },
     { VARIANT_MASK, "#define LAMINA_MASK\n" },
     { VARIANT_LABEL_MAP, "#define LAMINA_LABEL_MAP\n" },
+    { VARIANT_TRANSFER_2D, "#define LAMINA_TRANSFER_2D\n" },
   };
   std::string text;
   for (const auto& d : defines)

@@ -56,6 +56,7 @@ void SetGradientUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeP
     const float toTable[2] = { static_cast<float>(meanSpacing / (0.25 * width) * (n - 1) / n),
       static_cast<float>(0.5 / n) };
     program->SetUniform2f("gradientToTable", toTable);
+    program->SetUniformf("gradientToUnit", static_cast<float>(meanSpacing / (0.25 * width)));
   }
   SetShadingUniforms(program, ren, property, f.Centre, shading);
 }

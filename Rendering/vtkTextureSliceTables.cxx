@@ -1,8 +1,11 @@
 #include "vtkTextureSliceTables.h"
 
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
 #include "vtkObject.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
 #include "vtkShaderProgram.h"
 #include "vtkTextureSliceFrame.h"
 #include "vtkTextureSliceHelperErrors.h"
@@ -303,10 +306,49 @@ void TransferTables::Release(vtkWindow* window)
   }
   this->ExtinctionTexture->ReleaseGraphicsResources(window);
   this->ExtinctionState = TableState();
+  this->Transfer2DTexture->ReleaseGraphicsResources(window);
+  this->Transfer2DKey.clear();
   this->GradientTexture->ReleaseGraphicsResources(window);
   this->GradientValues.clear();
   this->PreIntegratedTexture->ReleaseGraphicsResources(window);
   this->PreIntegratedBuild = -1;
   this->PreIntegratedResident = nullptr;
+}
+
+bool TransferTables::UploadTransfer2D(
+  vtkOpenGLRenderWindow* win, vtkImageData* image, vtkTextureSliceRenderStatistics* stats)
+{
+  vtkDataArray* rgba = image->GetPointData()->GetScalars();
+  const std::vector<double> key = { static_cast<double>(reinterpret_cast<uintptr_t>(image)),
+    static_cast<double>(image->GetMTime()), static_cast<double>(rgba->GetMTime()) };
+  vtkTextureObject* tex = this->Transfer2DTexture;
+  if (key == this->Transfer2DKey && tex->GetHandle() && tex->GetContext() == win)
+  {
+    return true;
+  }
+  this->Transfer2DKey.clear();
+  int dims[3];
+  image->GetDimensions(dims);
+  GLint limit = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &limit);
+  tex->ReleaseGraphicsResources(win);
+  tex->SetContext(win);
+  tex->SetInternalFormat(GL_RGBA32F);
+  tex->SetWrapS(vtkTextureObject::ClampToEdge);
+  tex->SetWrapT(vtkTextureObject::ClampToEdge);
+  tex->SetMinificationFilter(vtkTextureObject::Linear);
+  tex->SetMagnificationFilter(vtkTextureObject::Linear);
+  if (dims[0] > limit || dims[1] > limit ||
+    !tex->Create2DFromRaw(dims[0], dims[1], 4, VTK_FLOAT, rgba->GetVoidPointer(0)))
+  {
+    vtkErrorWithObjectMacro(this->Owner,
+      "Uploading the 2D transfer function (" << dims[0] << " x " << dims[1]
+                                             << ") failed (GL_MAX_TEXTURE_SIZE " << limit << ")");
+    return false;
+  }
+  this->Transfer2DKey = key;
+  stats->SetTransferFunctionBytesUploaded(stats->GetTransferFunctionBytesUploaded() +
+    static_cast<vtkIdType>(dims[0]) * dims[1] * 4 * static_cast<vtkIdType>(sizeof(float)));
+  return true;
 }
 }

@@ -14,6 +14,7 @@
 
 #include <vector>
 
+class vtkImageData;
 class vtkObject;
 class vtkOpenGLRenderWindow;
 class vtkShaderProgram;
@@ -61,6 +62,13 @@ public:
   bool UploadGradient(vtkOpenGLRenderWindow* win, vtkVolumeProperty* property, bool gradientOpacity,
     const double range[2], vtkTextureSliceRenderStatistics* stats);
 
+  /// A 2D transfer function (vtkVolumeProperty TF_2D: a W x H image of RGBA float, x the scalar
+  /// over its range, y the gradient magnitude) into a 2D float texture (bilinear, clamped),
+  /// uploaded when the image or its scalars changed. Adds its bytes to the statistic.
+  bool UploadTransfer2D(
+    vtkOpenGLRenderWindow* win, vtkImageData* image, vtkTextureSliceRenderStatistics* stats);
+  vtkTextureObject* GetTransfer2D() { return this->Transfer2DTexture; }
+
   /// Component i's adaptor and table texture (i < 4).
   vtkTransferFunctionAdaptor* GetAdaptor(int i) { return this->Adaptors[i]; }
   vtkTextureObject* GetTable(int i) { return this->Textures[i]; }
@@ -102,6 +110,8 @@ private:
   TableState ExtinctionState;
   vtkNew<vtkTextureObject> GradientTexture;
   std::vector<float> GradientValues;
+  vtkNew<vtkTextureObject> Transfer2DTexture;
+  std::vector<double> Transfer2DKey; // the image and the times it was uploaded for
   // Pre-integration: the adaptors of component 0 for segments of the full-quality slice spacing
   // (the last few spacings, so that an automatic slice count changing with the view does not
   // rebuild its tables), the one in use, its 2D table on the GPU and the build and adaptor that

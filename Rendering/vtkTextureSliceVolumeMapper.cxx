@@ -561,6 +561,10 @@ bool vtkTextureSliceVolumeMapper::PrepareVolume(
   }
   // The mask; a label map's labels have functions of their own, which the blocks' classification
   // by the 1D table does not see: every block is drawn.
+  if (plan.Transfer2D && !in.Tables.UploadTransfer2D(win, plan.Transfer2D, in.Statistics))
+  {
+    return false;
+  }
   if (plan.MaskInput &&
     !in.Mask.Update(win, plan, property, in.Tables.GetAdaptor(0)->GetTableRange(),
       this->MaskBlendFactor, in.Statistics))
@@ -570,7 +574,7 @@ bool vtkTextureSliceVolumeMapper::PrepareVolume(
   in.Volume.ClassifyBlocks(plan.ShaderBlend, plan.IsoValues.data(),
     static_cast<int>(plan.IsoValues.size()),
     plan.ComponentMode == COMPONENTS_INDEPENDENT ? plan.Components : 2, plan.PreIntegrate,
-    this->EmptySpaceSkipping && !plan.LabelMap, in.Tables.GetAdaptor(0));
+    this->EmptySpaceSkipping && !plan.LabelMap && !plan.Transfer2D, in.Tables.GetAdaptor(0));
   return true;
 }
 
@@ -800,7 +804,7 @@ void vtkTextureSliceVolumeMapper::DrawFrame(vtkOpenGLRenderWindow* win, vtkRende
   // Composite slabs of one component, post-classified, take their opacity as 1 - exp(-tau e)
   // from the extinction table where it interpolates as closely as the opacity table.
   c.Extinction = plan.ShaderBlend == SB_COMPOSITE && plan.Components == 1 && !plan.PreIntegrate &&
-    frame.ThinAxis < 0 && !plan.LabelMap && in.Tables.ExtinctionExact();
+    frame.ThinAxis < 0 && !plan.LabelMap && !plan.Transfer2D && in.Tables.ExtinctionExact();
   c.UnitDistance = property->GetScalarOpacityUnitDistance(0);
   c.Input = &in.Volume;
   c.Tables = &in.Tables;

@@ -11,7 +11,8 @@
 // opacity), LAMINA_PREINTEGRATION for pre-integrated composite slabs, LAMINA_REGION_OF_INTEREST
 // when only a region's inside is drawn, LAMINA_CROPPING for cropping region flags other than the
 // sub-volume, LAMINA_EXTINCTION where composite opacity comes from the extinction table,
-// LAMINA_MASK with a mask input (and LAMINA_LABEL_MAP for a label map).
+// LAMINA_MASK with a mask input (and LAMINA_LABEL_MAP for a label map), LAMINA_TRANSFER_2D for a
+// 2D transfer function (with LAMINA_GRADIENTS).
 //LAMINA::Defines
 
 // One slab of the emission-absorption integral per slice, post-classified (or, composite,
@@ -117,6 +118,14 @@ uniform vec3 texScale;          // box coordinates -> texture coordinates
 uniform sampler2D preIntegratedTable;
 uniform vec2 valueToPreTable;      // table coordinate = texel * x + y (both axes)
 uniform float preIntegrationLength; // the segment length the table holds
+#endif
+
+#ifdef LAMINA_TRANSFER_2D
+// vtkVolumeProperty's 2D transfer function as VTK's ray caster reads it: RGBA (not premultiplied)
+// at (the scalar normalized over its range, the gradient magnitude times the mean voxel spacing
+// over a quarter of the range, clamped to 1), for the unit distance.
+uniform sampler2D transfer2D;
+uniform float gradientToUnit;
 #endif
 
 #ifdef LAMINA_ISOSURFACE
@@ -728,6 +737,16 @@ bool slabValue(float d, float dP, float cosine, float lower, float upper, vec3 r
   if (blendMode == 0)
   {
     vec4 slab;
+#ifdef LAMINA_TRANSFER_2D
+    // The 2D transfer function at the sample's scalar and gradient magnitude (no extinction
+    // table, no pre-integration: a variant of its own); shaded with the same gradient.
+    vec3 g2 = gradientAt(texCoord + texStep * tHere);
+    vec4 t2 = texture(transfer2D,
+      vec2(v * valueToUnit.x + valueToUnit.y, min(length(g2) * gradientToUnit, 1.0)));
+    value = overSegment(vec4(t2.rgb * t2.a, t2.a), segment / unitDistance);
+    value = shadeWithGradient(value, g2, positionMC + ray * tHere, ray);
+    return value.a > 0.0;
+#endif
 #ifdef LAMINA_LABEL_MAP
     // Each piece of the slab with its label's functions (a variant of its own: no extinction
     // table, no pre-integration).

@@ -1455,3 +1455,79 @@ TEST(AgainstVTK, Masks)
     p.GPU->SetMaskInput(nullptr);
   }
 }
+
+//==============================================================================
+// A 2D transfer function (vtkVolumeProperty TF_2D: RGBA over the scalar and the gradient
+// magnitude, as VTK's ray caster reads it): opacity rising with both, colour turning with the
+// gradient, on the wavelet and the MRI, unshaded and shaded, both modes, against VTK's GPU ray
+// caster at a sample distance of one unit distance (VTK 9.1 does not correct 2D opacities for
+// its sample distance; Lamina does, as for 1D functions). The reference integrator takes no 2D
+// function.
+namespace
+{
+const Measured& Transfer2DLlvmpipe(const std::string& label)
+{
+  static const std::map<std::string, Measured> table = {
+    { "wavelet 2d", { 0.003583, 0.00348, 0, 0 } },
+    { "wavelet 2d shaded", { 0.003055, 0.003027, 0, 0 } },
+    { "mri 2d", { 0.01167, 0.01145, 0, 0 } },
+    { "mri 2d shaded", { 0.01103, 0.0109, 0, 0 } },
+  };
+  static const Measured none = { 1.0, 1.0, 1.0, 1.0 };
+  const auto it = table.find(label);
+  EXPECT_NE(it, table.end()) << label << ": no llvmpipe measurement to bound it by";
+  return it == table.end() ? none : it->second;
+}
+}
+
+TEST(AgainstVTK, TransferFunction2D)
+{
+  ASSERT_TRUE(HaveMRI());
+  for (const std::string scene : { "wavelet", "mri" })
+  {
+    Peers p(96, 96);
+    ASSERT_TRUE(p.Window);
+    const SceneSetup s = SetUpScene(p, scene);
+    const int w = 128, h = 64;
+    vtkNew<vtkImageData> tf;
+    tf->SetDimensions(w, h, 1);
+    vtkNew<vtkFloatArray> rgba;
+    rgba->SetNumberOfComponents(4);
+    rgba->SetNumberOfTuples(w * h);
+    for (int j = 0; j < h; ++j)
+    {
+      for (int i = 0; i < w; ++i)
+      {
+        const double x = (i + 0.5) / w, y = (j + 0.5) / h;
+        const double a = std::max(0.0, x - 0.3) / 0.7 * (0.15 + 0.85 * y) * 0.5;
+        const float v[4] = { static_cast<float>(0.2 + 0.7 * y), static_cast<float>(0.3 + 0.4 * x),
+          static_cast<float>(0.9 - 0.6 * y), static_cast<float>(a) };
+        rgba->SetTypedTuple(j * w + i, v);
+      }
+    }
+    tf->GetPointData()->SetScalars(rgba);
+    p.Property->SetTransferFunction2D(tf);
+    p.Property->SetTransferFunctionMode(vtkVolumeProperty::TF_2D);
+    p.GPU->SetSampleDistance(static_cast<float>(p.Property->GetScalarOpacityUnitDistance()));
+    for (bool shade : { false, true })
+    {
+      p.Property->SetShade(shade ? 1 : 0);
+      Look(p, s, false);
+      const Comparison c = CompareWithGPU(p);
+      p.Property->SetTransferFunctionMode(vtkVolumeProperty::TF_1D);
+      const double oneD = RMSE(p.RenderWith("3d"), c.Ours3D);
+      p.Property->SetTransferFunctionMode(vtkVolumeProperty::TF_2D);
+      const std::string label = scene + " 2d" + (shade ? " shaded" : "");
+      std::cout << label << ": RMSE vs GPU ray caster: slice3d " << c.E3 << ", slice2d " << c.E2
+                << "; the 1D functions' picture is " << oneD << " from it\n";
+      const Measured& measured = Transfer2DLlvmpipe(label);
+      EXPECT_LE(c.E3, MeasuredBound(measured.E3, 4.0 / 255)) << label;
+      EXPECT_LE(c.E2, MeasuredBound(measured.E2, 4.0 / 255)) << label;
+      EXPECT_GT(oneD, 10.0 * std::max(c.E3, c.E2)) << label << ": the 2D function is drawn";
+      std::string file = scene + "-transfer2d" + (shade ? "-shaded" : "");
+      WritePNG(c.Ours3D, file + "-slice3d");
+      WritePNG(c.Ours2D, file + "-slice2d");
+      WritePNG(c.GPU, file + "-gpu");
+    }
+  }
+}

@@ -376,6 +376,8 @@ TEST(TextureSliceMapper, BadInputIsReportedAndDrawsNothing)
     bits->GetPointData()->SetScalars(s);
   }
   auto smallMask = lamina_test::MakeConstantVolume(5, 1.0);
+  vtkNew<vtkImageData> grayTransfer2D;
+  grayTransfer2D->SetDimensions(4, 3, 1);
   auto halfLabels = lamina_test::MakeConstantVolume(21, 0.5);
   Bad cases[] = {
     { "mask of other dimensions", "the mask input is 5 x 5 x 5 points, the volume 21 x 21 x 21",
@@ -396,6 +398,24 @@ TEST(TextureSliceMapper, BadInputIsReportedAndDrawsNothing)
       {
         scene.SetInput(good);
         scene.Mapper->SetMaskInput(noScalars);
+      } },
+    { "2D transfer function missing", "tf_2d but it has no 2d transfer function",
+      [&]
+      {
+        scene.SetInput(good);
+        scene.Property->SetTransferFunctionMode(vtkVolumeProperty::TF_2D);
+      } },
+    { "2D transfer function of one component",
+      "must be a w x h x 1 image of 4-component float point scalars (rgba), as vtk's ray caster "
+      "takes it; it is 4 x 3 x 1 with 1-component float scalars",
+      [&]
+      {
+        // vtkVolumeProperty refuses such an image when it is set: its scalars change after.
+        scene.SetInput(good);
+        grayTransfer2D->AllocateScalars(VTK_FLOAT, 4);
+        scene.Property->SetTransferFunction2D(grayTransfer2D);
+        grayTransfer2D->AllocateScalars(VTK_FLOAT, 1);
+        scene.Property->SetTransferFunctionMode(vtkVolumeProperty::TF_2D);
       } },
     { "wrong scalar count", "tuples", [&] { scene.SetInput(wrongCount); } },
     { "bit array", "bit", [&] { scene.SetInput(bits); } },
@@ -458,6 +478,7 @@ TEST(TextureSliceMapper, BadInputIsReportedAndDrawsNothing)
     errors.Count = 0;
     scene.Mapper->SetMaskInput(nullptr);
     scene.Mapper->SetMaskTypeToBinary();
+    scene.Property->SetTransferFunctionMode(vtkVolumeProperty::TF_1D);
     scene.SetInput(good);
     scene.Mapper->SetBlendMode(vtkVolumeMapper::COMPOSITE_BLEND);
     vtkImageData* image = scene.Render();
@@ -860,7 +881,9 @@ TEST(TextureSliceMapper, UnsupportedPropertiesAreNamedOnce)
     EXPECT_TRUE(scene.Stats()->GetRendered());
     EXPECT_EQ(output.Text(), "");
   }
+  // A 2D transfer function where Lamina draws none yet (MIP): the 1D functions, named once.
   scene.Property->SetTransferFunctionMode(vtkVolumeProperty::TF_2D);
+  scene.Mapper->SetBlendModeToMaximumIntensity();
   {
     lamina_test::CaptureVTKOutput output;
     RenderBoxFaceOn(scene, 0.5);
@@ -872,6 +895,7 @@ TEST(TextureSliceMapper, UnsupportedPropertiesAreNamedOnce)
     EXPECT_EQ(text.find("TF_2D", first + 60), std::string::npos) << "warned twice: " << text;
   }
   scene.Property->SetTransferFunctionMode(vtkVolumeProperty::TF_1D);
+  scene.Mapper->SetBlendModeToComposite();
   scene.Property->UseClippedVoxelIntensityOn();
   {
     lamina_test::CaptureVTKOutput output;
