@@ -89,7 +89,7 @@ bool CompositePass::DrawStackBricks(CompositeFrame& c, PassState& s)
     if (plan.Gradients)
     {
       SetGradientUniforms(program, c.Renderer, c.Property, *c.Frame, a, gradientDims, cellData,
-        plan.Shading, c.Input->GetEncoder(0));
+        plan.Shading, ComponentEncoders(c).data(), plan.Components);
     }
     c.Clock->BeginFragments();
     glDrawArrays(GL_TRIANGLES, static_cast<GLint>(draw.First), static_cast<GLsizei>(draw.Count));
@@ -238,7 +238,7 @@ bool CompositePass::DrawBrick(CompositeFrame& c, PassState& s, int brickIndex,
   if (plan.Gradients)
   {
     SetGradientUniforms(program, c.Renderer, c.Property, *c.Frame, -1, brickDims, cellData,
-      plan.Shading, c.Input->GetEncoder(0));
+      plan.Shading, ComponentEncoders(c).data(), plan.Components);
   }
   const int brickUnit = state->GetTextureUnitManager()->Allocate();
   if (brickUnit < 0)

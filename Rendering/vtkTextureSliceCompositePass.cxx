@@ -81,6 +81,13 @@ void SetPassFrameUniforms(vtkShaderProgram* program, const CompositeFrame& c,
 }
 
 //------------------------------------------------------------------------------
+std::array<vtkScalarTextureEncoder*, 4> ComponentEncoders(CompositeFrame& c)
+{
+  return { c.Input->GetEncoder(0), c.Input->GetEncoder(1), c.Input->GetEncoder(2),
+    c.Input->GetEncoder(3) };
+}
+
+//------------------------------------------------------------------------------
 void ComputeSliceTerms(vtkTextureSliceVolumeMapper* owner, vtkPlaneCollection* clippingPlanes,
   bool& warnedPlanes, CompositeFrame& c)
 {
@@ -569,7 +576,7 @@ void CompositePass::SetValueUniforms(CompositeFrame& c, PassState& s)
   if (plan.Gradients && plan.AxisAligned) // view-aligned: per brick
   {
     SetGradientUniforms(program, c.Renderer, c.Property, *c.Frame, s.Pass->Axis, plan.TexDims,
-      plan.CellData, plan.Shading, c.Input->GetEncoder(0));
+      plan.CellData, plan.Shading, ComponentEncoders(c).data(), plan.Components);
   }
 }
 
@@ -607,8 +614,19 @@ bool CompositePass::BindTextures(CompositeFrame& c, PassState& s)
   }
   if (plan.Gradients)
   {
-    c.Tables->GetGradientTable()->Activate();
-    program->SetUniformi("gradientOpacityTable", c.Tables->GetGradientTable()->GetTextureUnit());
+    // Multi-component data: components 1..3 share component 0's table where they have none.
+    const char* names[4] = { "gradientOpacityTable", "gradientOpacityTable1",
+      "gradientOpacityTable2", "gradientOpacityTable3" };
+    const int tables = plan.ComponentMode == COMPONENTS_INDEPENDENT ? plan.Components : 1;
+    for (int i = 0; i < tables; ++i)
+    {
+      c.Tables->GetGradientTable(i)->Activate();
+    }
+    for (int i = 0; i < (plan.Components > 1 ? 4 : 1); ++i)
+    {
+      program->SetUniformi(
+        names[i], c.Tables->GetGradientTable(i < tables ? i : 0)->GetTextureUnit());
+    }
   }
   if (plan.Transfer2D)
   {
@@ -716,7 +734,10 @@ void CompositePass::UnbindTextures(CompositeFrame& c, PassState& s)
   }
   if (plan.Gradients)
   {
-    c.Tables->GetGradientTable()->Deactivate();
+    for (int i = 0; i < (plan.ComponentMode == COMPONENTS_INDEPENDENT ? plan.Components : 1); ++i)
+    {
+      c.Tables->GetGradientTable(i)->Deactivate();
+    }
   }
   if (plan.PreIntegrate)
   {

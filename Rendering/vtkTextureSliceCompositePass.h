@@ -18,11 +18,14 @@
 #include "vtkTextureSliceShaders.h"
 #include "vtkType.h"
 
+#include <array>
+
 class vtkCamera;
 class vtkDualDepthPeelingPass;
 class vtkOpenGLRenderWindow;
 class vtkPlaneCollection;
 class vtkRenderer;
+class vtkScalarTextureEncoder;
 class vtkShaderProgram;
 class vtkTextureSliceRenderStatistics;
 class vtkTextureSliceVolumeMapper;
@@ -99,6 +102,9 @@ struct CompositeFrame
   int SlicesDrawn = 0, PolygonsDrawn = 0, StacksDrawn = 0;
   vtkIdType VerticesDrawn = 0;
 };
+
+/// The volume's encoders, one a component.
+std::array<vtkScalarTextureEncoder*, 4> ComponentEncoders(CompositeFrame& c);
 
 /// The frame's slice terms (`owner` warns once, through `warnedPlanes`, of planes beyond 8).
 void ComputeSliceTerms(vtkTextureSliceVolumeMapper* owner, vtkPlaneCollection* clippingPlanes,

@@ -180,17 +180,6 @@ bool PlanComponents(vtkTextureSliceVolumeMapper* mapper, vtkVolumeProperty* prop
   plan.GradientOpacity =
     property->HasGradientOpacity(0) && !property->GetDisableGradientOpacity(0) && surfaceBlend;
   plan.Gradients = plan.Shading || plan.GradientOpacity;
-  if (plan.Gradients && components > 1)
-  {
-    if (!warned.Gradients)
-    {
-      warned.Gradients = true;
-      vtkWarningWithObjectMacro(mapper,
-        "Shading and gradient opacity of multi-component data are not supported "
-        "yet: the volume is drawn without them");
-    }
-    plan.Gradients = false;
-  }
   if (components > 1 && shaderBlend != SB_COMPOSITE)
   {
     vtkErrorWithObjectMacro(

@@ -19,8 +19,9 @@ namespace lamina
 {
 void SetGradientUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeProperty* property,
   const SliceFrame& f, int axis, const int texDims[3], bool cellData, bool shading,
-  vtkScalarTextureEncoder* encoder)
+  vtkScalarTextureEncoder* const* encoders, int components)
 {
+  vtkScalarTextureEncoder* encoder = encoders[0];
   int order[3] = { 0, 1, 2 };
   if (axis >= 0)
   {
@@ -57,6 +58,25 @@ void SetGradientUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeP
       static_cast<float>(0.5 / n) };
     program->SetUniform2f("gradientToTable", toTable);
     program->SetUniformf("gradientToUnit", static_cast<float>(meanSpacing / (0.25 * width)));
+    if (components > 1)
+    {
+      float texelToValues[4] = { 1, 1, 1, 1 }, toUnits[4] = { 0, 0, 0, 0 }, lighting[4][4];
+      for (int i = 0; i < 4; ++i)
+      {
+        const int c = i < components ? i : 0;
+        const double* r = encoders[c]->GetFiniteRange();
+        const double w = r[1] > r[0] ? r[1] - r[0] : 1.0;
+        texelToValues[i] = static_cast<float>(encoders[c]->GetValueScale());
+        toUnits[i] = static_cast<float>(meanSpacing / (0.25 * w));
+        lighting[i][0] = static_cast<float>(property->GetAmbient(c));
+        lighting[i][1] = static_cast<float>(property->GetDiffuse(c));
+        lighting[i][2] = static_cast<float>(property->GetSpecular(c));
+        lighting[i][3] = static_cast<float>(property->GetSpecularPower(c));
+      }
+      program->SetUniform1fv("texelToValues", 4, texelToValues);
+      program->SetUniform1fv("gradientToUnits", 4, toUnits);
+      program->SetUniform4fv("componentLighting", 4, lighting);
+    }
   }
   SetShadingUniforms(program, ren, property, f.Centre, shading);
 }

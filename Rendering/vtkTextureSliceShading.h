@@ -19,10 +19,11 @@ struct SliceFrame;
 /// The gradient uniforms for one pass (or brick) of `texDims` texels: one-voxel steps and the
 /// map from index differences to world gradients (in the pass's texture order: in-plane axes,
 /// then the slicing axis, for stack `axis`; -1: a 3D texture), the gradient-opacity table's
-/// scale, then the shading uniforms (SetShadingUniforms()). `encoder`: component 0's.
+/// scale, then the shading uniforms (SetShadingUniforms()). `encoders`: each component's (the
+/// first `components`; for multi-component data each component's terms and coefficients too).
 void SetGradientUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeProperty* property,
   const SliceFrame& f, int axis, const int texDims[3], bool cellData, bool shading,
-  vtkScalarTextureEncoder* encoder);
+  vtkScalarTextureEncoder* const* encoders, int components);
 
 /// The #defines the slice shader compiles in for shading: whether it shades and weights by
 /// gradient opacity, and how many lights of which kinds (the renderer's that are on, at most 6),

@@ -214,16 +214,20 @@ bool TransferTables::UploadPreIntegrated(vtkOpenGLRenderWindow* win, vtkVolumePr
 }
 
 bool TransferTables::UploadGradient(vtkOpenGLRenderWindow* win, vtkVolumeProperty* property,
-  bool gradientOpacity, const double range[2], vtkTextureSliceRenderStatistics* stats)
+  bool gradientOpacity, const double range[2], vtkTextureSliceRenderStatistics* stats,
+  int component)
 {
+  assert(component >= 0 && component < 4);
   std::vector<float> values(gradientOpacity ? GradientTableSize : 1, 1.0f);
   if (gradientOpacity)
   {
     const double width = range[1] > range[0] ? range[1] - range[0] : 1.0;
-    property->GetGradientOpacity(0)->GetTable(0.0, 0.25 * width, GradientTableSize, values.data());
+    property->GetGradientOpacity(component)->GetTable(
+      0.0, 0.25 * width, GradientTableSize, values.data());
   }
-  vtkTextureObject* tex = this->GradientTexture;
-  if (values == this->GradientValues && tex->GetHandle() && tex->GetContext() == win)
+  vtkTextureObject* tex = this->GradientTexture[component];
+  std::vector<float>& resident = this->GradientValues[component];
+  if (values == resident && tex->GetHandle() && tex->GetContext() == win)
   {
     return true;
   }
@@ -236,10 +240,10 @@ bool TransferTables::UploadGradient(vtkOpenGLRenderWindow* win, vtkVolumePropert
   if (!tex->Create1DFromRaw(static_cast<unsigned int>(values.size()), 1, VTK_FLOAT, values.data()))
   {
     vtkErrorWithObjectMacro(this->Owner, "Uploading the gradient-opacity table failed");
-    this->GradientValues.clear();
+    resident.clear();
     return false;
   }
-  this->GradientValues = values;
+  resident = values;
   stats->SetTransferFunctionBytesUploaded(stats->GetTransferFunctionBytesUploaded() +
     static_cast<vtkIdType>(values.size() * sizeof(float)));
   return true;
@@ -308,8 +312,11 @@ void TransferTables::Release(vtkWindow* window)
   this->ExtinctionState = TableState();
   this->Transfer2DTexture->ReleaseGraphicsResources(window);
   this->Transfer2DKey.clear();
-  this->GradientTexture->ReleaseGraphicsResources(window);
-  this->GradientValues.clear();
+  for (int i = 0; i < 4; ++i)
+  {
+    this->GradientTexture[i]->ReleaseGraphicsResources(window);
+    this->GradientValues[i].clear();
+  }
   this->PreIntegratedTexture->ReleaseGraphicsResources(window);
   this->PreIntegratedBuild = -1;
   this->PreIntegratedResident = nullptr;

@@ -60,7 +60,7 @@ public:
   /// magnitudes take the last entry), uploaded when it changes. Without gradient opacity it is
   /// one entry of 1 (the shader's sampler must still point at a 1D texture). Adds its bytes.
   bool UploadGradient(vtkOpenGLRenderWindow* win, vtkVolumeProperty* property, bool gradientOpacity,
-    const double range[2], vtkTextureSliceRenderStatistics* stats);
+    const double range[2], vtkTextureSliceRenderStatistics* stats, int component = 0);
 
   /// A 2D transfer function (vtkVolumeProperty TF_2D: a W x H image of RGBA float, x the scalar
   /// over its range, y the gradient magnitude) into a 2D float texture (bilinear, clamped),
@@ -82,7 +82,7 @@ public:
     bool extinction = false);
   void Deactivate();
 
-  vtkTextureObject* GetGradientTable() { return this->GradientTexture; }
+  vtkTextureObject* GetGradientTable(int component = 0) { return this->GradientTexture[component]; }
   vtkTextureObject* GetPreIntegratedTable() { return this->PreIntegratedTexture; }
   /// The adaptor of the pre-integrated table uploaded last (nullptr before the first).
   vtkTransferFunctionAdaptor* GetPreIntegratedAdaptor() { return this->PreAdaptor; }
@@ -108,8 +108,8 @@ private:
     vtkTransferFunctionAdaptor* adaptor, bool extinction, TableState& table, vtkIdType& bytes);
   vtkNew<vtkTextureObject> ExtinctionTexture; // component 0's, when a frame uses it
   TableState ExtinctionState;
-  vtkNew<vtkTextureObject> GradientTexture;
-  std::vector<float> GradientValues;
+  vtkNew<vtkTextureObject> GradientTexture[4]; // component i's
+  std::vector<float> GradientValues[4];
   vtkNew<vtkTextureObject> Transfer2DTexture;
   std::vector<double> Transfer2DKey; // the image and the times it was uploaded for
   // Pre-integration: the adaptors of component 0 for segments of the full-quality slice spacing

@@ -699,12 +699,16 @@ int vtkTextureSliceVolumeMapper::BuildFrame(vtkOpenGLRenderWindow* win, vtkRende
       slices = SLICES_FAILED;
     }
   }
-  // The gradient-opacity table spans the encoded data's range: made once the encoders hold it.
-  if (slices == SLICES_READY && plan.Gradients &&
-    !in.Tables.UploadGradient(
-      win, property, plan.GradientOpacity, in.Volume.GetEncoder(0)->GetFiniteRange(), stats))
+  // The gradient-opacity tables span the encoded data's range: made once the encoders hold it
+  // (one a component for independent components, as VTK's ray caster weighs them).
+  const int goTables = plan.ComponentMode == COMPONENTS_INDEPENDENT ? plan.Components : 1;
+  for (int i = 0; i < goTables && slices == SLICES_READY && plan.Gradients; ++i)
   {
-    slices = SLICES_FAILED;
+    if (!in.Tables.UploadGradient(
+          win, property, plan.GradientOpacity, in.Volume.GetEncoder(i)->GetFiniteRange(), stats, i))
+    {
+      slices = SLICES_FAILED;
+    }
   }
   stats->SetVolumeTextureBytes(axisAligned && !stackBricks
       ? in.Volume.ResidentStackBytes()

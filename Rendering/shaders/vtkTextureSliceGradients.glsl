@@ -45,15 +45,16 @@ vec3 gradientAt(vec3 coord)
 }
 
 // The colour a surface of normal direction `gradient` (any length; none: ambient only) at model
-// position p shows towards the eye along `ray`, for the unshaded colour `colour`.
-vec3 shadeColour(vec3 colour, vec3 gradient, vec3 p, vec3 ray)
+// position p shows towards the eye along `ray`, for the unshaded colour `colour`, with the
+// coefficients k (ambient, diffuse, specular, specular power).
+vec3 shadeColourWith(vec3 colour, vec3 gradient, vec3 p, vec3 ray, vec4 k)
 {
   float length2 = dot(gradient, gradient);
   vec3 n = length2 > 0.0 ? gradient * inversesqrt(length2) : vec3(0.0);
   vec3 toEye = -ray;
   // Ambient as VTK's mappers (polygonal and ray-cast) light it: the property's coefficient times
   // the colour, once, whatever the lights' ambient colours.
-  vec3 result = ambient * colour;
+  vec3 result = k.x * colour;
   for (int i = 0; i < 6; ++i)
   {
     if (i >= numberOfLights)
@@ -96,15 +97,72 @@ vec3 shadeColour(vec3 colour, vec3 gradient, vec3 p, vec3 ray)
     }
     if (nDotL > 0.0)
     {
-      result += attenuation * diffuse * nDotL * lightDiffuseColour[i] * colour;
+      result += attenuation * k.y * nDotL * lightDiffuseColour[i] * colour;
     }
     if (nDotH > 0.0 && nDotL > 0.0)
     {
-      result += attenuation * specular * pow(nDotH, specularPower) * lightSpecularColour[i];
+      result += attenuation * k.z * pow(nDotH, k.w) * lightSpecularColour[i];
     }
   }
   return clamp(result, 0.0, 1.0);
 }
+
+// The same with the property's coefficients of component 0.
+vec3 shadeColour(vec3 colour, vec3 gradient, vec3 p, vec3 ray)
+{
+  return shadeColourWith(colour, gradient, p, ray, vec4(ambient, diffuse, specular, specularPower));
+}
+
+#ifdef LAMINA_MULTI_COMPONENT
+// Multi-component data: each component's coefficients, texel -> data value, and gradient
+// magnitude (times the mean voxel spacing) over a quarter of its range; the gradient-opacity
+// tables of components 1 to 3 (component 0's is gradientOpacityTable).
+uniform vec4 componentLighting[4];
+uniform float texelToValues[4];
+uniform float gradientToUnits[4];
+uniform sampler1D gradientOpacityTable1;
+uniform sampler1D gradientOpacityTable2;
+uniform sampler1D gradientOpacityTable3;
+
+// The world-space gradients of the four channels at a texture position, one a column.
+mat4x3 gradientsAt(vec3 coord)
+{
+  vec4 d[3];
+  for (int i = 0; i < 3; ++i)
+  {
+    vec3 e = vec3(0.0);
+    e[i] = gradientStep[i];
+    d[i] = sampleVolume(coord + e, false) - sampleVolume(coord - e, false);
+  }
+  mat4x3 g;
+  for (int c = 0; c < 4; ++c)
+  {
+    vec3 gc = vec3(d[0][c], d[1][c], d[2][c]) * (0.5 * texelToValues[c]);
+    g[c] = vec3(dot(gradientToWorld0, gc), dot(gradientToWorld1, gc), dot(gradientToWorld2, gc));
+  }
+  return g;
+}
+
+// Gradient-opacity table i at the normalized gradient magnitude x (0..1).
+float gradientOpacityTableAt(int i, float x)
+{
+  const float n = 1024.0; // TransferTables::GradientTableSize
+  float t = clamp(x, 0.0, 1.0) * (n - 1.0) / n + 0.5 / n;
+  if (i == 0)
+  {
+    return texture(gradientOpacityTable, t).r;
+  }
+  if (i == 1)
+  {
+    return texture(gradientOpacityTable1, t).r;
+  }
+  if (i == 2)
+  {
+    return texture(gradientOpacityTable2, t).r;
+  }
+  return texture(gradientOpacityTable3, t).r;
+}
+#endif
 
 // The gradient opacity of a gradient g (1 without gradient opacity).
 float gradientOpacityOf(vec3 g)

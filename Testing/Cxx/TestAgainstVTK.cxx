@@ -1531,3 +1531,171 @@ TEST(AgainstVTK, TransferFunction2D)
     }
   }
 }
+
+//==============================================================================
+// Shading and gradient opacity of multi-component data, as VTK 9.1's GPU ray caster does them:
+// two independent components (the wavelet and a blob field), each with its own colour, opacity
+// and lighting coefficients, shaded, then with gradient opacity on component 0 (VTK weighs each
+// component's opacity by every component's gradient-opacity table at its own gradient); two
+// dependent components (colour of the wavelet, opacity of the blobs) and unsigned char RGBA,
+// shaded with component 0's gradient and coefficients. Both modes against VTK's GPU ray caster
+// at 2 samples per voxel (no reference: it does not shade multi-component data).
+namespace
+{
+const Measured& MultiShadingLlvmpipe(const std::string& label)
+{
+  static const std::map<std::string, Measured> table = {
+    { "independent shaded", { 0.004112, 0.004162, 0, 0 } },
+    { "independent shaded gradient-opacity", { 0.002785, 0.002813, 0, 0 } },
+    { "dependent-two shaded gradient-opacity", { 0.001667, 0.00164, 0, 0 } },
+    // Unsigned char RGBA: VTK's picture is 0.042 from ours unshaded too (not the shading; not
+    // yet explained, docs/limitations.md): bounded at what is measured, not at 4/255.
+    { "dependent-rgba shaded", { 0.0339, 0.03397, 0, 0 } },
+  };
+  static const Measured none = { 1.0, 1.0, 1.0, 1.0 };
+  const auto it = table.find(label);
+  EXPECT_NE(it, table.end()) << label << ": no llvmpipe measurement to bound it by";
+  return it == table.end() ? none : it->second;
+}
+}
+
+TEST(AgainstVTK, MultiComponentShading)
+{
+  Peers p(96, 96);
+  ASSERT_TRUE(p.Window);
+  const int n = 32;
+  auto field = [&](int type, int comps, const std::function<void(int, int, int, double*)>& f)
+  {
+    auto image = vtkSmartPointer<vtkImageData>::New();
+    image->SetDimensions(n, n, n);
+    vtkSmartPointer<vtkDataArray> a;
+    a.TakeReference(vtkDataArray::CreateDataArray(type));
+    a->SetNumberOfComponents(comps);
+    a->SetNumberOfTuples(n * n * n);
+    double v[4];
+    for (int k = 0, id = 0; k < n; ++k)
+    {
+      for (int j = 0; j < n; ++j)
+      {
+        for (int i = 0; i < n; ++i, ++id)
+        {
+          f(i, j, k, v);
+          a->SetTuple(id, v);
+        }
+      }
+    }
+    image->GetPointData()->SetScalars(a);
+    return image;
+  };
+  auto wavelet = [&](int i, int j, int k)
+  {
+    const double x = (i - 15.5) / 6.0, y = (j - 15.5) / 7.0, z = (k - 15.5) / 5.0;
+    return 0.5 +
+      0.5 * std::sin(1.3 * x + 0.4 * y) * std::cos(0.9 * y - 0.7 * z) *
+      std::exp(-0.05 * (x * x + y * y + z * z));
+  };
+  auto blobs = [&](int i, int j, int k)
+  {
+    auto g = [&](double cx, double cy, double cz, double s)
+    {
+      const double dx = i - cx, dy = j - cy, dz = k - cz;
+      return std::exp(-(dx * dx + dy * dy + dz * dz) / (2 * s * s));
+    };
+    return g(11, 13, 15, 5) + 0.8 * g(21, 18, 16, 4);
+  };
+  vtkNew<vtkColorTransferFunction> c0, c1;
+  c0->AddRGBPoint(0.0, 0.1, 0.2, 0.9);
+  c0->AddRGBPoint(1.0, 0.9, 0.9, 0.3);
+  c1->AddRGBPoint(0.0, 0.9, 0.3, 0.1);
+  c1->AddRGBPoint(1.0, 1.0, 1.0, 0.8);
+  vtkNew<vtkPiecewiseFunction> o0, o1, go;
+  o0->AddPoint(0.0, 0.0);
+  o0->AddPoint(0.45, 0.0);
+  o0->AddPoint(1.0, 0.3);
+  o1->AddPoint(0.0, 0.0);
+  o1->AddPoint(0.3, 0.0);
+  o1->AddPoint(1.0, 0.4);
+  go->AddPoint(0.0, 0.1);
+  go->AddPoint(0.05, 1.0);
+  go->AddPoint(1.0, 1.0);
+  vtkVolumeProperty* prop = p.Property;
+  prop->SetInterpolationTypeToLinear();
+  prop->ShadeOn();
+  const double k0[4] = { 0.2, 0.7, 0.3, 12.0 }, k1[4] = { 0.4, 0.5, 0.6, 30.0 };
+  for (int c = 0; c < 2; ++c)
+  {
+    const double* k = c == 0 ? k0 : k1;
+    prop->SetColor(c, c == 0 ? c0.GetPointer() : c1.GetPointer());
+    prop->SetScalarOpacity(c, c == 0 ? o0.GetPointer() : o1.GetPointer());
+    prop->SetScalarOpacityUnitDistance(c, 1.0);
+    prop->SetAmbient(c, k[0]);
+    prop->SetDiffuse(c, k[1]);
+    prop->SetSpecular(c, k[2]);
+    prop->SetSpecularPower(c, k[3]);
+    prop->SetShade(c, 1);
+  }
+  const double focal[3] = { 15.5, 15.5, 15.5 };
+  const double dir[3] = { -std::sin(30 * Pi / 180) * std::cos(20 * Pi / 180),
+    -std::sin(20 * Pi / 180), -std::cos(30 * Pi / 180) * std::cos(20 * Pi / 180) };
+  auto two = field(VTK_FLOAT, 2,
+    [&](int i, int j, int k, double* v)
+    {
+      v[0] = wavelet(i, j, k);
+      v[1] = blobs(i, j, k);
+    });
+  auto rgba = field(VTK_UNSIGNED_CHAR, 4,
+    [&](int i, int j, int k, double* v)
+    {
+      v[0] = 255 * wavelet(i, j, k);
+      v[1] = 128 + 100 * std::sin(0.2 * i);
+      v[2] = 255 * (1.0 - wavelet(i, j, k));
+      v[3] = std::min(255.0, 200 * blobs(i, j, k));
+    });
+  struct Case
+  {
+    const char* Name;
+    vtkImageData* Image;
+    bool Independent, GradientOpacity;
+  };
+  const Case cases[] = {
+    { "independent shaded", two, true, false },
+    { "independent shaded gradient-opacity", two, true, true },
+    { "dependent-two shaded gradient-opacity", two, false, true },
+    { "dependent-rgba shaded", rgba, false, false },
+  };
+  for (const Case& mc : cases)
+  {
+    p.SetInput(mc.Image);
+    prop->SetIndependentComponents(mc.Independent ? 1 : 0);
+    if (mc.Image == rgba)
+    {
+      o0->RemoveAllPoints();
+      o0->AddPoint(0.0, 0.0);
+      o0->AddPoint(60.0, 0.0);
+      o0->AddPoint(255.0, 0.35);
+      prop->SetScalarOpacity(3, o0);
+      prop->SetScalarOpacityUnitDistance(3, 1.0);
+    }
+    prop->SetGradientOpacity(0, mc.GradientOpacity ? go.GetPointer() : nullptr);
+    prop->SetDisableGradientOpacity(0, mc.GradientOpacity ? 0 : 1);
+    Aim(p.Camera(), focal, dir, 90.0, false, 30.0);
+    const Comparison c = CompareWithGPU(p);
+    // Unshaded, the same scene is another picture.
+    prop->ShadeOff();
+    prop->SetDisableGradientOpacity(0, 1);
+    const double flat = RMSE(p.RenderWith("3d"), c.Ours3D);
+    prop->ShadeOn();
+    prop->SetDisableGradientOpacity(0, mc.GradientOpacity ? 0 : 1);
+    const std::string label = mc.Name;
+    std::cout << label << ": RMSE vs GPU ray caster: slice3d " << c.E3 << ", slice2d " << c.E2
+              << "; unshaded it is " << flat << " from it\n";
+    const Measured& measured = MultiShadingLlvmpipe(label);
+    EXPECT_LE(c.E3, MeasuredBound(measured.E3, 4.0 / 255)) << label;
+    EXPECT_LE(c.E2, MeasuredBound(measured.E2, 4.0 / 255)) << label;
+    EXPECT_GT(flat, 0.01) << label << ": the shading is drawn";
+    std::string file = std::string("multi-") + mc.Name;
+    std::replace(file.begin(), file.end(), ' ', '-');
+    WritePNG(c.Ours3D, file + "-slice3d");
+    WritePNG(c.GPU, file + "-gpu");
+  }
+}
