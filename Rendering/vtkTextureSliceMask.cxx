@@ -10,6 +10,7 @@
 #include "vtkTextureSliceFramePlan.h"
 #include "vtkTextureSliceGL.h"
 #include "vtkTextureSliceRenderStatistics.h"
+#include "vtkTextureSliceTables.h"
 #include "vtkVolumeMaskPrivate.h"
 #include "vtkVolumeProperty.h"
 #include "vtk_glew.h"
@@ -102,18 +103,10 @@ bool MaskTextures::Update(vtkOpenGLRenderWindow* win, const FramePlan& plan,
   {
     return true;
   }
-  tex->ReleaseGraphicsResources(win);
-  tex->SetContext(win);
-  tex->SetInternalFormat(GL_RGBA32F);
-  tex->SetWrapS(vtkTextureObject::ClampToEdge);
-  tex->SetWrapT(vtkTextureObject::ClampToEdge);
-  tex->SetMinificationFilter(vtkTextureObject::Linear);
-  tex->SetMagnificationFilter(vtkTextureObject::Linear);
   GLint limit = 0;
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &limit);
   if (table->GetNumberOfRows() > limit || table->GetTableSize() > limit ||
-    !tex->Create2DFromRaw(table->GetTableSize(), table->GetNumberOfRows(), 4, VTK_FLOAT,
-      const_cast<float*>(table->GetTable())))
+    !UploadTable2D(win, tex, table->GetTableSize(), table->GetNumberOfRows(), table->GetTable()))
   {
     vtkErrorWithObjectMacro(this->Owner,
       "Uploading the label map's table (" << table->GetTableSize() << " x "

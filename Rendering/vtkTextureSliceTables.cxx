@@ -33,6 +33,19 @@ bool UploadTable1D(vtkOpenGLRenderWindow* win, vtkTextureObject* tex,
     const_cast<float*>(extinction ? adaptor->GetExtinctionTable() : adaptor->GetTable()));
 }
 
+bool UploadTable2D(
+  vtkOpenGLRenderWindow* win, vtkTextureObject* tex, int w, int h, const float* rgba)
+{
+  tex->ReleaseGraphicsResources(win);
+  tex->SetContext(win);
+  tex->SetInternalFormat(GL_RGBA32F);
+  tex->SetWrapS(vtkTextureObject::ClampToEdge);
+  tex->SetWrapT(vtkTextureObject::ClampToEdge);
+  tex->SetMinificationFilter(vtkTextureObject::Linear);
+  tex->SetMagnificationFilter(vtkTextureObject::Linear);
+  return tex->Create2DFromRaw(w, h, 4, VTK_FLOAT, const_cast<float*>(rgba));
+}
+
 TransferTables::TransferTables(vtkObject* owner, HelperErrors& errors)
   : MapperPart(owner, errors)
 {
@@ -190,15 +203,7 @@ bool TransferTables::UploadPreIntegrated(vtkOpenGLRenderWindow* win, vtkVolumePr
     return true;
   }
   const int n = adaptor->GetPreIntegratedTableSize();
-  tex->ReleaseGraphicsResources(win);
-  tex->SetContext(win);
-  tex->SetInternalFormat(GL_RGBA32F);
-  tex->SetWrapS(vtkTextureObject::ClampToEdge);
-  tex->SetWrapT(vtkTextureObject::ClampToEdge);
-  tex->SetMinificationFilter(vtkTextureObject::Linear);
-  tex->SetMagnificationFilter(vtkTextureObject::Linear);
-  if (!tex->Create2DFromRaw(
-        n, n, 4, VTK_FLOAT, const_cast<float*>(adaptor->GetPreIntegratedTable())))
+  if (!UploadTable2D(win, tex, n, n, adaptor->GetPreIntegratedTable()))
   {
     vtkErrorWithObjectMacro(
       this->Owner, "Uploading the pre-integrated table (" << n << "x" << n << ") failed");
@@ -338,15 +343,8 @@ bool TransferTables::UploadTransfer2D(
   image->GetDimensions(dims);
   GLint limit = 0;
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &limit);
-  tex->ReleaseGraphicsResources(win);
-  tex->SetContext(win);
-  tex->SetInternalFormat(GL_RGBA32F);
-  tex->SetWrapS(vtkTextureObject::ClampToEdge);
-  tex->SetWrapT(vtkTextureObject::ClampToEdge);
-  tex->SetMinificationFilter(vtkTextureObject::Linear);
-  tex->SetMagnificationFilter(vtkTextureObject::Linear);
   if (dims[0] > limit || dims[1] > limit ||
-    !tex->Create2DFromRaw(dims[0], dims[1], 4, VTK_FLOAT, rgba->GetVoidPointer(0)))
+    !UploadTable2D(win, tex, dims[0], dims[1], static_cast<const float*>(rgba->GetVoidPointer(0))))
   {
     vtkErrorWithObjectMacro(this->Owner,
       "Uploading the 2D transfer function (" << dims[0] << " x " << dims[1]

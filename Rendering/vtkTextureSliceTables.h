@@ -29,6 +29,10 @@ namespace lamina
 bool UploadTable1D(vtkOpenGLRenderWindow* win, vtkTextureObject* tex,
   vtkTransferFunctionAdaptor* adaptor, bool extinction = false);
 
+// A w x h table of RGBA float (bilinear, clamped at its edges) into `tex`.
+bool UploadTable2D(
+  vtkOpenGLRenderWindow* win, vtkTextureObject* tex, int w, int h, const float* rgba);
+
 class TransferTables : public MapperPart
 {
 public:

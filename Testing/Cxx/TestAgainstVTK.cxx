@@ -119,6 +119,16 @@ struct Measured
   double E3, E2, R3, R2;
 };
 
+// The entry of `label` in a table of llvmpipe measurements; a failure naming it where there is
+// none (then 1 everywhere, which no bound below 1 lets pass).
+const Measured& FindMeasured(const std::map<std::string, Measured>& table, const std::string& label)
+{
+  static const Measured none = { 1.0, 1.0, 1.0, 1.0 };
+  const auto it = table.find(label);
+  EXPECT_NE(it, table.end()) << label << ": no llvmpipe measurement to bound it by";
+  return it == table.end() ? none : it->second;
+}
+
 const Measured& LlvmpipeMeasured(const std::string& label)
 {
   static const std::map<std::string, Measured> table = {
@@ -177,10 +187,7 @@ const Measured& LlvmpipeMeasured(const std::string& label)
     { "mri slice oblique", { 0.007618, 0.007617, 0.0002434, 0.0001788 } },
     { "mri slice voxel-plane", { 0.006679, 0.006652, 0.0002309, 0.0001372 } },
   };
-  static const Measured none = { 0.0, 0.0, 0.0, 0.0 };
-  const auto it = table.find(label);
-  EXPECT_NE(it, table.end()) << label << ": no llvmpipe measurement to bound it by";
-  return it == table.end() ? none : it->second;
+  return FindMeasured(table, label);
 }
 
 // What llvmpipe measures with cropping region flags (TEST CroppingRegionFlags), as Measured.
@@ -231,10 +238,7 @@ const CroppingMeasured& CroppingLlvmpipe(const std::string& label)
     { "wavelet below-x0 additive", { 0, 0, 9.338e-05, 0.0001572 } },
     { "wavelet below-x0 average", { 0, 0, 1.108e-05, 2.115e-05 } },
   };
-  static const CroppingMeasured none = { 1.0, 1.0, 1.0, 1.0 };
-  const auto it = table.find(label);
-  EXPECT_NE(it, table.end()) << label << ": no llvmpipe measurement to bound it by";
-  return it == table.end() ? none : it->second;
+  return FindMeasured(table, label);
 }
 
 // The llvmpipe bound of a measured RMSE (1.1x), `other` on any other renderer.
@@ -1343,10 +1347,7 @@ const Measured& MaskLlvmpipe(const std::string& label)
     { "mri label-map 1 composite", { 0.007324, 0.007557, 0.001114, 0.003116 } },
     { "mri label-map 0.5 composite", { 0.005577, 0.005775, 0.0007588, 0.002492 } },
   };
-  static const Measured none = { 1.0, 1.0, 1.0, 1.0 };
-  const auto it = table.find(label);
-  EXPECT_NE(it, table.end()) << label << ": no llvmpipe measurement to bound it by";
-  return it == table.end() ? none : it->second;
+  return FindMeasured(table, label);
 }
 }
 
@@ -1473,10 +1474,7 @@ const Measured& Transfer2DLlvmpipe(const std::string& label)
     { "mri 2d", { 0.01167, 0.01145, 0, 0 } },
     { "mri 2d shaded", { 0.01103, 0.0109, 0, 0 } },
   };
-  static const Measured none = { 1.0, 1.0, 1.0, 1.0 };
-  const auto it = table.find(label);
-  EXPECT_NE(it, table.end()) << label << ": no llvmpipe measurement to bound it by";
-  return it == table.end() ? none : it->second;
+  return FindMeasured(table, label);
 }
 }
 
@@ -1552,10 +1550,7 @@ const Measured& MultiShadingLlvmpipe(const std::string& label)
     // yet explained, docs/limitations.md): bounded at what is measured, not at 4/255.
     { "dependent-rgba shaded", { 0.0339, 0.03397, 0, 0 } },
   };
-  static const Measured none = { 1.0, 1.0, 1.0, 1.0 };
-  const auto it = table.find(label);
-  EXPECT_NE(it, table.end()) << label << ": no llvmpipe measurement to bound it by";
-  return it == table.end() ? none : it->second;
+  return FindMeasured(table, label);
 }
 }
 
