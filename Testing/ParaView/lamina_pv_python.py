@@ -131,6 +131,27 @@ seen["settings"] = {
     "stacks_drawn": rep_stats.GetStacksDrawn(),
     "slice_reduction": rep_stats.GetSliceReduction(),
 }
+# 4. ParaView's 2D transfer function (UseTransfer2D, shared with the Volume representation):
+# the representation's superclass hands it to the volume property as TF_2D, which the mapper
+# draws in composite blending (AgainstVTK.TransferFunction2D measures that picture).
+display.SliceBlendMode = "Composite"
+display.SlicingMode = 1
+tf2d = GetTransferFunction2D("RTData")
+tf2d.Boxes = [40.0, 0.0, 230.0, 60.0, 1.0, 0.6, 0.2, 0.7]  # x, y, width, height, RGBA
+display.TransferFunction2D = tf2d
+display.UseTransfer2D = 1
+Render(view)
+image2d = volume_property.GetTransferFunction2D()
+rep_stats = slice_mapper.GetLastRenderStatistics()
+seen["transfer2d"] = {
+    "mode": volume_property.GetTransferFunctionMode(),
+    "image": image2d is not None and image2d.GetNumberOfPoints() > 0,
+    "rendered": bool(rep_stats.GetRendered()),
+    "slices": rep_stats.GetSlicesDrawn(),
+}
+display.UseTransfer2D = 0
+Render(view)
+seen["transfer2d"]["mode_after_off"] = volume_property.GetTransferFunctionMode()
 with open(out + ".part", "w") as f:
     json.dump(seen, f, indent=1)
 os.replace(out + ".part", out)  # the caller sees the whole file or none
