@@ -149,6 +149,23 @@ seen["transfer2d"] = {
     "rendered": bool(rep_stats.GetRendered()),
     "slices": rep_stats.GetSlicesDrawn(),
 }
+# Over a second array instead of the gradient: not drawn so, and said so.
+from vtkmodules.util.misc import calldata_type  # noqa: E402
+from vtkmodules.util.vtkConstants import VTK_STRING  # noqa: E402
+from vtkmodules.vtkCommonCore import vtkCommand  # noqa: E402
+warnings = []
+
+
+@calldata_type(VTK_STRING)
+def on_warning(obj, event, data):
+    warnings.append(str(data))
+
+
+rep.AddObserver(vtkCommand.WarningEvent, on_warning)
+display.UseGradientForTransfer2D = 0
+Render(view)
+seen["transfer2d"]["second_array_warning"] = " ".join(w for w in warnings if w)
+display.UseGradientForTransfer2D = 1
 display.UseTransfer2D = 0
 Render(view)
 seen["transfer2d"]["mode_after_off"] = volume_property.GetTransferFunctionMode()

@@ -328,7 +328,8 @@ def test_python(args, env, work):
         t2 = seen.get("transfer2d")
         print("  UseTransfer2D: %s" % t2)
         if not t2 or t2["mode"] != 1 or not t2["image"] or not t2["rendered"] or \
-                t2["slices"] < 1 or t2["mode_after_off"] != 0:
+                t2["slices"] < 1 or t2["mode_after_off"] != 0 or \
+                "UseGradientForTransfer2D off" not in t2["second_array_warning"]:
             failures.append("%s: UseTransfer2D did not reach the mapper's property as a 2D "
                             "transfer function drawn, and back off (%s)" % (name, t2))
     return failures

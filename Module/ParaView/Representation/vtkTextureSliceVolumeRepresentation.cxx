@@ -58,6 +58,17 @@ void vtkTextureSliceVolumeRepresentation::SetBlendMode(int mode)
   }
 }
 
+void vtkTextureSliceVolumeRepresentation::SetUseGradientForTransfer2D(bool use)
+{
+  this->Superclass::SetUseGradientForTransfer2D(use);
+  if (!use)
+  {
+    vtkWarningMacro("UseGradientForTransfer2D off (a 2D transfer function over a second array) is "
+                    "not supported yet by the Slice Volume representation: the 2D transfer "
+                    "function is drawn over the gradient magnitude");
+  }
+}
+
 void vtkTextureSliceVolumeRepresentation::SetSlicesPerVoxel(double slicesPerVoxel)
 {
   if (!(slicesPerVoxel >= 0.0 && slicesPerVoxel <= 1024.0))

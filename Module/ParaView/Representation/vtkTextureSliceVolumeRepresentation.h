@@ -54,6 +54,13 @@ public:
    */
   void SetBlendMode(int mode);
 
+  /**
+   * ParaView's 2D transfer function over the gradient magnitude (on, the default) or over a
+   * second array (off): the mapper draws the gradient magnitude's only, so turning it off warns
+   * (the 2D function is still drawn over the gradient magnitude).
+   */
+  void SetUseGradientForTransfer2D(bool use);
+
   /// The mapper this representation renders with.
   vtkTextureSliceVolumeMapper* GetSliceMapper();
 
