@@ -6,6 +6,7 @@
 #include "vtkCommand.h"
 #include "vtkNew.h"
 #include "vtkSmartPointer.h"
+#include "vtkWeakPointer.h"
 
 #include <functional>
 #include <string>
@@ -63,8 +64,22 @@ struct ErrorObserver
   int Count = 0;
   std::string Message;
   vtkNew<vtkCallbackCommand> Command;
+  vtkWeakPointer<vtkObject> Observed;
+  unsigned long Tag = 0;
+
+  ErrorObserver(const ErrorObserver&) = delete;
+  ErrorObserver& operator=(const ErrorObserver&) = delete;
+  // Detached when it goes (the observed object may outlive it: its callback points here).
+  ~ErrorObserver()
+  {
+    if (this->Observed)
+    {
+      this->Observed->RemoveObserver(this->Tag);
+    }
+  }
 
   explicit ErrorObserver(vtkObject* observed)
+    : Observed(observed)
   {
     this->Command->SetClientData(this);
     this->Command->SetCallback(
@@ -74,7 +89,7 @@ struct ErrorObserver
         ++self->Count;
         self->Message = callData ? static_cast<const char*>(callData) : "";
       });
-    observed->AddObserver(vtkCommand::ErrorEvent, this->Command);
+    this->Tag = observed->AddObserver(vtkCommand::ErrorEvent, this->Command);
   }
 };
 
