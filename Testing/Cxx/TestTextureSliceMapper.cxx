@@ -1249,3 +1249,64 @@ TEST(TextureSliceMapper, NearPlaneOnASlicePlane)
     }
   }
 }
+
+// A label map's pieces composited in depth order: a homogeneous box whose label turns from 2
+// (green, in front) to 1 (red, behind) half-way through, seen face-on through slabs two voxels
+// long (half a slice per voxel), so that the slab holding the turn is cut in two pieces of
+// different colour: both modes against the reference integrator with the same label map
+// (exact at the cell faces). Composited in the wrong order that slab would show red over green.
+TEST(TextureSliceMapper, LabelMapPiecesInDepthOrder)
+{
+  Scene scene(32, 32);
+  ASSERT_TRUE(scene.Window);
+  scene.SetInput(MakeComponentBox(VTK_FLOAT, { 1 }));
+  scene.ConstantTF(0.0, 2.0, 0.05);
+  vtkNew<vtkImageData> labels;
+  labels->SetDimensions(11, 11, 11);
+  labels->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  auto* l = static_cast<unsigned char*>(labels->GetScalarPointer());
+  for (int k = 0, n = 0; k < 11; ++k)
+  {
+    for (int p = 0; p < 121; ++p, ++n)
+    {
+      l[n] = k < 5 ? 1 : 2;
+    }
+  }
+  vtkNew<vtkColorTransferFunction> red, green;
+  red->AddRGBPoint(0.0, 1.0, 0.0, 0.0);
+  red->AddRGBPoint(2.0, 1.0, 0.0, 0.0);
+  green->AddRGBPoint(0.0, 0.0, 1.0, 0.0);
+  green->AddRGBPoint(2.0, 0.0, 1.0, 0.0);
+  vtkNew<vtkPiecewiseFunction> dense;
+  dense->AddPoint(0.0, 0.3);
+  dense->AddPoint(2.0, 0.3);
+  scene.Property->SetLabelColor(1, red);
+  scene.Property->SetLabelScalarOpacity(1, dense);
+  scene.Property->SetLabelColor(2, green);
+  scene.Property->SetLabelScalarOpacity(2, dense);
+  scene.Mapper->SetMaskInput(labels);
+  scene.Mapper->SetMaskTypeToLabelMap();
+  for (int mode :
+    { vtkTextureSliceVolumeMapper::VIEW_ALIGNED, vtkTextureSliceVolumeMapper::AXIS_ALIGNED })
+  {
+    scene.Mapper->SetSlicingMode(mode);
+    vtkImageData* image = RenderBoxFaceOn(scene, 0.5);
+    ASSERT_TRUE(scene.Stats()->GetRendered());
+    auto integrator = scene.ReferenceIntegrator();
+    integrator->SetMaskInput(labels);
+    integrator->SetMaskType(1);
+    auto ref = RenderedReference(integrator.GetPointer());
+    vtkNew<vtkLaminaImageCompare> cmp;
+    ASSERT_TRUE(cmp->Compare(image, ref));
+    const double red0 = Pixel(ref, 16, 16, 0), green0 = Pixel(ref, 16, 16, 1);
+    std::cout << (mode == vtkTextureSliceVolumeMapper::AXIS_ALIGNED ? "slice2d" : "slice3d")
+              << ": RMSE " << cmp->GetRMSE() << " from the reference (centre: red " << red0
+              << ", green " << green0 << ")\n";
+    EXPECT_GT(red0, 0.02);   // the red behind shows through
+    EXPECT_GT(green0, red0); // in front
+    // Measured on llvmpipe: 1.3e-8 (slice3d), 7.2e-9 (slice2d); the pieces in the wrong order,
+    // 5.0e-3.
+    EXPECT_LE(cmp->GetRMSE(), lamina_test::Bound(1e-6, 2e-3)) << mode;
+  }
+  scene.Mapper->SetMaskInput(nullptr);
+}
