@@ -52,12 +52,8 @@ namespace
 void SetPassFrameUniforms(vtkShaderProgram* program, const CompositeFrame& c,
   const SliceFrame::Pass& pass, const float normalF[3], bool inPlaneOrder)
 {
-  int order[3] = { 0, 1, 2 };
-  if (inPlaneOrder)
-  {
-    vtkAxisAlignedSliceGeometry::GetInPlaneAxes(pass.Axis, order[0], order[1]);
-    order[2] = pass.Axis;
-  }
+  int order[3];
+  BoxAxisOrder(inPlaneOrder ? pass.Axis : -1, order);
   SetSliceFrameUniforms(program, c.Slice.Rows, order, normalF, c.Terms->EyeF, c.Terms->DopF,
     c.Camera->GetParallelProjection() ? 1 : 0);
   if (c.Frame->CropFlags >= 0)
@@ -617,7 +613,7 @@ bool CompositePass::BindTextures(CompositeFrame& c, PassState& s)
     // Multi-component data: components 1..3 share component 0's table where they have none.
     const char* names[4] = { "gradientOpacityTable", "gradientOpacityTable1",
       "gradientOpacityTable2", "gradientOpacityTable3" };
-    const int tables = plan.ComponentMode == COMPONENTS_INDEPENDENT ? plan.Components : 1;
+    const int tables = GradientTables(plan);
     for (int i = 0; i < tables; ++i)
     {
       c.Tables->GetGradientTable(i)->Activate();
@@ -641,12 +637,8 @@ bool CompositePass::BindTextures(CompositeFrame& c, PassState& s)
   c.Tables->Activate(program, c.Window, c.FirstTable, plan.Components, c.Extinction);
   if (c.Mask)
   {
-    int order[3] = { 0, 1, 2 }; // the shader's box coordinates (axis-aligned: the stack's order)
-    if (plan.AxisAligned)
-    {
-      vtkAxisAlignedSliceGeometry::GetInPlaneAxes(s.Pass->Axis, order[0], order[1]);
-      order[2] = s.Pass->Axis;
-    }
+    int order[3]; // the shader's box coordinates (axis-aligned: the stack's order)
+    BoxAxisOrder(plan.AxisAligned ? s.Pass->Axis : -1, order);
     c.Mask->Activate(program, plan, *c.Frame, order, c.Slice.VScale, c.Slice.VShift);
   }
   return true;
@@ -734,7 +726,7 @@ void CompositePass::UnbindTextures(CompositeFrame& c, PassState& s)
   }
   if (plan.Gradients)
   {
-    for (int i = 0; i < (plan.ComponentMode == COMPONENTS_INDEPENDENT ? plan.Components : 1); ++i)
+    for (int i = 0; i < GradientTables(plan); ++i)
     {
       c.Tables->GetGradientTable(i)->Deactivate();
     }

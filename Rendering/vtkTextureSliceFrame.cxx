@@ -1,5 +1,6 @@
 #include "vtkTextureSliceFrame.h"
 
+#include "vtkAxisAlignedSliceGeometry.h"
 #include "vtkCamera.h"
 #include "vtkImageData.h"
 #include "vtkMatrix4x4.h"
@@ -11,6 +12,18 @@
 
 namespace lamina
 {
+void BoxAxisOrder(int axis, int order[3])
+{
+  order[0] = 0;
+  order[1] = 1;
+  order[2] = 2;
+  if (axis >= 0)
+  {
+    vtkAxisAlignedSliceGeometry::GetInPlaneAxes(axis, order[0], order[1]);
+    order[2] = axis;
+  }
+}
+
 double ColumnNorm(vtkMatrix4x4* m, int c)
 {
   return std::sqrt(m->GetElement(0, c) * m->GetElement(0, c) +

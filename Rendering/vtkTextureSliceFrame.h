@@ -97,6 +97,10 @@ struct SliceFrame
 // The length of column c of m's linear part.
 double ColumnNorm(vtkMatrix4x4* m, int c);
 
+// The index axes in the order the slice shader's box coordinates come: a stack's in-plane axes
+// then its slicing axis `axis` (axis-aligned), or x, y, z (`axis` -1: view-aligned).
+void BoxAxisOrder(int axis, int order[3]);
+
 // The eye (perspective) or the direction of projection (parallel) in a volume's index coordinates
 // counted from the first point of its extent `box`, for vtkVolumeBrickLayout's region order.
 void EyeInIndex(vtkCamera* camera, vtkMatrix4x4* indexToWorld, const double (&inverse)[3][3],

@@ -46,6 +46,13 @@ struct FramePlan
   vtkImageData* Transfer2D = nullptr;
 };
 
+// The gradient-opacity tables a plan's gradients read: one a component for independent
+// components (VTK's ray caster weighs each by every component's), else component 0's.
+inline int GradientTables(const FramePlan& plan)
+{
+  return plan.ComponentMode == 0 && plan.Components > 1 ? plan.Components : 1;
+}
+
 // Warnings given once per mapper.
 struct PlanWarnings
 {

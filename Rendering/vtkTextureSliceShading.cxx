@@ -1,6 +1,5 @@
 #include "vtkTextureSliceShading.h"
 
-#include "vtkAxisAlignedSliceGeometry.h"
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
 #include "vtkMath.h"
@@ -22,12 +21,8 @@ void SetGradientUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeP
   vtkScalarTextureEncoder* const* encoders, int components)
 {
   vtkScalarTextureEncoder* encoder = encoders[0];
-  int order[3] = { 0, 1, 2 };
-  if (axis >= 0)
-  {
-    vtkAxisAlignedSliceGeometry::GetInPlaneAxes(axis, order[0], order[1]);
-    order[2] = axis;
-  }
+  int order[3];
+  BoxAxisOrder(axis, order);
   float step[3];
   for (int k = 0; k < 3; ++k)
   {

@@ -559,8 +559,8 @@ bool vtkTextureSliceVolumeMapper::PrepareVolume(
   {
     in.Volume.GetBrickCache()->ReleaseGraphicsResources(win);
   }
-  // The mask; a label map's labels have functions of their own, which the blocks' classification
-  // by the 1D table does not see: every block is drawn.
+  // The 2D transfer function and the mask. A 2D function and a label map classify samples in ways
+  // the blocks' classification by the 1D table does not see: every block is drawn.
   if (plan.Transfer2D && !in.Tables.UploadTransfer2D(win, plan.Transfer2D, in.Statistics))
   {
     return false;
@@ -701,8 +701,7 @@ int vtkTextureSliceVolumeMapper::BuildFrame(vtkOpenGLRenderWindow* win, vtkRende
   }
   // The gradient-opacity tables span the encoded data's range: made once the encoders hold it
   // (one a component for independent components, as VTK's ray caster weighs them).
-  const int goTables = plan.ComponentMode == COMPONENTS_INDEPENDENT ? plan.Components : 1;
-  for (int i = 0; i < goTables && slices == SLICES_READY && plan.Gradients; ++i)
+  for (int i = 0; i < GradientTables(plan) && slices == SLICES_READY && plan.Gradients; ++i)
   {
     if (!in.Tables.UploadGradient(
           win, property, plan.GradientOpacity, in.Volume.GetEncoder(i)->GetFiniteRange(), stats, i))

@@ -780,11 +780,11 @@ bool slabValue(float d, float dP, float cosine, float lower, float upper, vec3 r
   {
     return false; // non-finite voxels are transparent
   }
-  vec4 c = texture(transferFunction, v * valueToTable.x + valueToTable.y);
-
+#if defined(LAMINA_TRANSFER_2D) || defined(LAMINA_LABEL_MAP)
+  // Composite slabs of a variant of their own (no extinction table, no pre-integration, no
+  // lookup in the 1D table).
   if (blendMode == 0)
   {
-    vec4 slab;
 #ifdef LAMINA_TRANSFER_2D
     // The 2D transfer function at the sample's scalar and gradient magnitude (no extinction
     // table, no pre-integration: a variant of its own); shaded with the same gradient.
@@ -794,8 +794,7 @@ bool slabValue(float d, float dP, float cosine, float lower, float upper, vec3 r
     value = overSegment(vec4(t2.rgb * t2.a, t2.a), segment / unitDistance);
     value = shadeWithGradient(value, g2, positionMC + ray * tHere, ray);
     return value.a > 0.0;
-#endif
-#ifdef LAMINA_LABEL_MAP
+#elif defined(LAMINA_LABEL_MAP)
     // Each piece of the slab with its label's functions (a variant of its own: no extinction
     // table, no pre-integration).
     float goFactor = 1.0;
@@ -809,6 +808,13 @@ bool slabValue(float d, float dP, float cosine, float lower, float upper, vec3 r
 #endif
     return value.a > 0.0;
 #endif
+  }
+#endif
+  vec4 c = texture(transferFunction, v * valueToTable.x + valueToTable.y);
+
+  if (blendMode == 0)
+  {
+    vec4 slab;
     if (!compositeSlab(c, v, tHere, tUpper, tLower, segment, texStep, slab))
     {
       return false;
