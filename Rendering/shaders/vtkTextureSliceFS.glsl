@@ -659,6 +659,38 @@ vec4 sumTerms(vec4 c, float v, float segment)
   return counts ? vec4(c.a * s * segment, segment, 0.0, 0.0) : vec4(0.0);
 }
 
+#if defined(LAMINA_TRANSFER_2D) || defined(LAMINA_LABEL_MAP)
+// The composite slab [lower, upper] of the sample v (texel value) at tHere through a 2D transfer
+// function or a label map: variants of their own (no extinction table, no pre-integration, no
+// lookup in the 1D table). False where it adds nothing.
+bool variantCompositeSlab(float v, float tHere, float segment, float cosine, float lower,
+  float upper, vec3 ray, vec3 texStep, out vec4 value)
+{
+#ifdef LAMINA_TRANSFER_2D
+  // The 2D transfer function at the sample's scalar and gradient magnitude, shaded with the
+  // same gradient.
+  vec3 g2 = gradientAt(texCoord + texStep * tHere);
+  vec4 t2 = texture(transfer2D,
+    vec2(v * valueToUnit.x + valueToUnit.y, min(length(g2) * gradientToUnit, 1.0)));
+  value = overSegment(vec4(t2.rgb * t2.a, t2.a), segment / unitDistance);
+  value = shadeWithGradient(value, g2, positionMC + ray * tHere, ray);
+  return value.a > 0.0;
+#elif defined(LAMINA_LABEL_MAP)
+  // Each piece of the slab with its label's functions.
+  float goFactor = 1.0;
+#ifdef LAMINA_GRADIENTS
+  vec3 g = gradientAt(texCoord + texStep * tHere);
+  goFactor = gradientOpacityOf(g);
+#endif
+  value = labelSlab(v, ray, dot(positionMC, sliceNormalWC), cosine, lower, upper, goFactor);
+#ifdef LAMINA_GRADIENTS
+  value = shadeWithGradient(value, g, positionMC + ray * tHere, ray);
+#endif
+  return value.a > 0.0;
+#endif
+}
+#endif
+
 // The slab [lower, upper] of the slice at offset d as the blend mode takes it, from the fragment
 // on the plane at offset dP (the ray parameter t counts from there): premultiplied colour and
 // opacity (composite, isosurface), the extreme in .r (MIP, MinIP), the sum's terms (additive in
@@ -781,33 +813,9 @@ bool slabValue(float d, float dP, float cosine, float lower, float upper, vec3 r
     return false; // non-finite voxels are transparent
   }
 #if defined(LAMINA_TRANSFER_2D) || defined(LAMINA_LABEL_MAP)
-  // Composite slabs of a variant of their own (no extinction table, no pre-integration, no
-  // lookup in the 1D table).
   if (blendMode == 0)
   {
-#ifdef LAMINA_TRANSFER_2D
-    // The 2D transfer function at the sample's scalar and gradient magnitude (no extinction
-    // table, no pre-integration: a variant of its own); shaded with the same gradient.
-    vec3 g2 = gradientAt(texCoord + texStep * tHere);
-    vec4 t2 = texture(transfer2D,
-      vec2(v * valueToUnit.x + valueToUnit.y, min(length(g2) * gradientToUnit, 1.0)));
-    value = overSegment(vec4(t2.rgb * t2.a, t2.a), segment / unitDistance);
-    value = shadeWithGradient(value, g2, positionMC + ray * tHere, ray);
-    return value.a > 0.0;
-#elif defined(LAMINA_LABEL_MAP)
-    // Each piece of the slab with its label's functions (a variant of its own: no extinction
-    // table, no pre-integration).
-    float goFactor = 1.0;
-#ifdef LAMINA_GRADIENTS
-    vec3 g = gradientAt(texCoord + texStep * tHere);
-    goFactor = gradientOpacityOf(g);
-#endif
-    value = labelSlab(v, ray, dot(positionMC, sliceNormalWC), cosine, lower, upper, goFactor);
-#ifdef LAMINA_GRADIENTS
-    value = shadeWithGradient(value, g, positionMC + ray * tHere, ray);
-#endif
-    return value.a > 0.0;
-#endif
+    return variantCompositeSlab(v, tHere, segment, cosine, lower, upper, ray, texStep, value);
   }
 #endif
   vec4 c = texture(transferFunction, v * valueToTable.x + valueToTable.y);
