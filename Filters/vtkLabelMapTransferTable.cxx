@@ -57,6 +57,32 @@ struct LabelFunctions
   }
 };
 
+// Premultiplied RGBA at s: the property's functions (base), or a label's own mixed with them by
+// the blend factor f as VTK's ray caster mixes them (the base colour black where its opacity
+// is 0).
+void Mixed(
+  const LabelFunctions& base, const LabelFunctions* own, double f, double s, double rgba[4])
+{
+  double c[3], a;
+  base.At(s, c, a);
+  if (own)
+  {
+    double cl[3], al;
+    own->At(s, cl, al);
+    const double k0 = a > 0.0 ? 1.0 - f : 0.0;
+    for (int k = 0; k < 3; ++k)
+    {
+      c[k] = k0 * c[k] + f * cl[k];
+    }
+    a = (1.0 - f) * a + f * al;
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    rgba[k] = std::min(1.0, std::max(0.0, c[k])) * a;
+  }
+  rgba[3] = a;
+}
+
 // The labels above 0 with functions of their own.
 std::set<int> OwnLabels(vtkVolumeProperty* p)
 {
@@ -188,26 +214,9 @@ bool vtkLabelMapTransferTable::Update()
     float* row = values.data() + static_cast<size_t>(4) * size * l;
     for (int i = 0; i < size; ++i)
     {
-      const double s = r0 + (r1 - r0) * i / (size - 1.0);
-      double c0[3], a0;
-      base.At(s, c0, a0);
-      double c[3] = { c0[0], c0[1], c0[2] }, a = a0;
-      if (own)
-      {
-        double cl[3], al;
-        fl.At(s, cl, al);
-        const double k0 = a0 > 0.0 ? 1.0 - f : 0.0; // VTK: the base colour black where a0 is 0
-        for (int k = 0; k < 3; ++k)
-        {
-          c[k] = k0 * c0[k] + f * cl[k];
-        }
-        a = (1.0 - f) * a0 + f * al;
-      }
-      for (int k = 0; k < 3; ++k)
-      {
-        row[4 * i + k] = static_cast<float>(std::min(1.0, std::max(0.0, c[k])) * a);
-      }
-      row[4 * i + 3] = static_cast<float>(a);
+      double rgba[4];
+      Mixed(base, own ? &fl : nullptr, f, r0 + (r1 - r0) * i / (size - 1.0), rgba);
+      std::copy(rgba, rgba + 4, row + 4 * i);
     }
   }
   this->Values.swap(values);
@@ -228,27 +237,8 @@ void vtkLabelMapTransferTable::GetTextureCoordinateTransform(double& scale, doub
 void vtkLabelMapTransferTable::EvaluateExact(int label, double s, double rgba[4]) const
 {
   vtkVolumeProperty* p = this->VolumeProperty;
-  const std::set<int> labels = OwnLabels(p);
-  const LabelFunctions base(p, 0);
-  double c[3], a;
-  base.At(s, c, a);
-  if (labels.count(label))
-  {
-    const LabelFunctions fl(p, label);
-    double cl[3], al;
-    fl.At(s, cl, al);
-    const double f = this->BlendFactor, k0 = a > 0.0 ? 1.0 - f : 0.0;
-    for (int k = 0; k < 3; ++k)
-    {
-      c[k] = k0 * c[k] + f * cl[k];
-    }
-    a = (1.0 - f) * a + f * al;
-  }
-  for (int k = 0; k < 3; ++k)
-  {
-    rgba[k] = std::min(1.0, std::max(0.0, c[k])) * a;
-  }
-  rgba[3] = a;
+  const LabelFunctions base(p, 0), fl(p, label);
+  Mixed(base, OwnLabels(p).count(label) ? &fl : nullptr, this->BlendFactor, s, rgba);
 }
 
 void vtkLabelMapTransferTable::PrintSelf(ostream& os, vtkIndent indent)
