@@ -34,11 +34,16 @@ void OutputPass::ClearResults()
   this->DepthResult->Initialize();
 }
 
-bool OutputPass::Resolve(vtkOpenGLRenderWindow* win, int shaderBlend, vtkTextureObject* table,
-  const float valueToTable[2], vtkTextureObject* accumulation, vtkTextureObject* accumulation2,
-  double secondWeight, int width, int height, int originX, int originY, bool keepFloat, int segment)
+bool OutputPass::Resolve(
+  vtkOpenGLRenderWindow* win, const ResolveTerms& t, int originX, int originY, int segment)
 {
   vtkOpenGLState* state = win->GetState();
+  const int shaderBlend = t.ShaderBlend, width = t.Width, height = t.Height;
+  vtkTextureObject* table = t.Table;
+  vtkTextureObject* accumulation = t.Accumulation;
+  vtkTextureObject* accumulation2 = t.Accumulation2;
+  const double secondWeight = t.SecondWeight;
+  const bool keepFloat = t.KeepFloat;
   const int variant = BlendVariant(shaderBlend) | (secondWeight > 0.0 ? VARIANT_TWO_STACKS : 0);
   std::unique_ptr<vtkOpenGLQuadHelper>& quad = this->ResolveQuads[variant];
   vtkShaderProgram* resolve = ReadyQuad(quad, win, this->ResolveFS.Get(variant).c_str());
@@ -63,7 +68,7 @@ bool OutputPass::Resolve(vtkOpenGLRenderWindow* win, int shaderBlend, vtkTexture
     table->Activate();
     resolve->SetUniformi("accumulation", accumulation->GetTextureUnit());
     resolve->SetUniformi("transferFunction", table->GetTextureUnit());
-    resolve->SetUniform2f("valueToTable", valueToTable);
+    resolve->SetUniform2f("valueToTable", t.ValueToTable);
     state->vtkglBlendEquation(GL_FUNC_ADD);
     if (keep)
     {
@@ -106,8 +111,7 @@ bool OutputPass::Resolve(vtkOpenGLRenderWindow* win, int shaderBlend, vtkTexture
 
 bool OutputPass::ResolveSegment(vtkOpenGLRenderWindow* win, const ResolveTerms& t, int segment)
 {
-  return this->Resolve(win, t.ShaderBlend, t.Table, t.ValueToTable, t.Accumulation, t.Accumulation2,
-    t.SecondWeight, t.Width, t.Height, 0, 0, t.KeepFloat, segment);
+  return this->Resolve(win, t, 0, 0, segment);
 }
 
 //------------------------------------------------------------------------------
@@ -121,9 +125,7 @@ bool OutputPass::Finish(vtkOpenGLRenderWindow* win, const ResolveTerms& t,
     state->PopFramebufferBindings();
     return ok && this->WritePeelSegments(win, peeling, vol, stage, segments, t.Width, t.Height);
   }
-  ok = ok &&
-    this->Resolve(win, t.ShaderBlend, t.Table, t.ValueToTable, t.Accumulation, t.Accumulation2,
-      t.SecondWeight, t.Width, t.Height, originX, originY, t.KeepFloat);
+  ok = ok && this->Resolve(win, t, originX, originY, -1);
   state->PopFramebufferBindings();
   return ok;
 }

@@ -53,12 +53,6 @@ public:
   /// Both results emptied (at the start of every frame).
   void ClearResults();
 
-  /// The resolve pass: `accumulation` (mixed with `accumulation2` at `secondWeight` > 0) to
-  /// premultiplied RGBA through `table` (MIP and MinIP look their value up there), written to the
-  /// float result target (when `keepFloat`) and read back, then blended once into VTK's
-  /// framebuffer. Called with the mapper's own framebuffer bindings pushed over VTK's: it pops
-  /// them to reach VTK's framebuffer and pushes again, so the caller's final pop stays balanced.
-  /// With `segment` 0 or 1 (dual depth peeling) it resolves into that segment's target only.
   /// The window rectangle the volume covers (FootprintRect()): the resolve draws there only.
   void SetFootprint(const int rect[4])
   {
@@ -67,11 +61,6 @@ public:
       this->Footprint[i] = rect[i];
     }
   }
-
-  bool Resolve(vtkOpenGLRenderWindow* win, int shaderBlend, vtkTextureObject* table,
-    const float valueToTable[2], vtkTextureObject* accumulation, vtkTextureObject* accumulation2,
-    double secondWeight, int width, int height, int originX, int originY, bool keepFloat,
-    int segment = -1);
 
   /// Under dual depth peeling: the call's resolved segments written into the pass's targets,
   /// with the pass's blending (maximum while initializing and peeling, OVER while alpha
@@ -97,6 +86,15 @@ public:
   void Release(vtkWindow* window);
 
 private:
+  /// The resolve pass: the accumulation (mixed with the second at SecondWeight > 0) to
+  /// premultiplied RGBA through the table (MIP and MinIP look their value up there), written to
+  /// the float result target (when KeepFloat) and read back, then blended once into VTK's
+  /// framebuffer. Called with the mapper's own framebuffer bindings pushed over VTK's: it pops
+  /// them to reach VTK's framebuffer and pushes again, so the caller's final pop stays balanced.
+  /// With `segment` 0 or 1 (dual depth peeling) it resolves into that segment's target only.
+  bool Resolve(
+    vtkOpenGLRenderWindow* win, const ResolveTerms& t, int originX, int originY, int segment);
+
   int Footprint[4] = { 0, 0, 1 << 30, 1 << 30 }; // the resolve's rectangle
   vtkVolumeMapper* Owner;
   vtkNew<vtkImageData> FloatResult;
