@@ -13,7 +13,9 @@
 #include "vtkPointData.h"
 #include "vtkReferencePixelRaysPrivate.h" // For TraceRows, Classifier
 #include "vtkRegionOfInterestSurface.h"
+#include "vtkVolumeMapper.h"
 #include "vtkVolumeProperty.h"
+#include "vtkVolumeReferenceIntegrator.h"
 
 #include <algorithm>
 #include <cmath>
@@ -452,6 +454,10 @@ int vtkMultiVolumeReferenceIntegrator::Render()
     vtkErrorMacro("Render: ImageSize " << w << " x " << h << " must be positive");
     return 0;
   }
+  if (this->BlendMode != vtkVolumeMapper::COMPOSITE_BLEND)
+  {
+    return this->RenderEachAlone();
+  }
   std::vector<Field> fields(this->Volumes.size());
   double finest = std::numeric_limits<double>::max();
   for (size_t v = 0; v < this->Volumes.size(); ++v)
@@ -493,10 +499,70 @@ int vtkMultiVolumeReferenceIntegrator::Render()
 }
 
 //------------------------------------------------------------------------------
+int vtkMultiVolumeReferenceIntegrator::RenderEachAlone()
+{
+  const int mode = this->BlendMode;
+  if (mode != vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND &&
+    mode != vtkVolumeMapper::MINIMUM_INTENSITY_BLEND &&
+    mode != vtkVolumeMapper::AVERAGE_INTENSITY_BLEND && mode != vtkVolumeMapper::ADDITIVE_BLEND)
+  {
+    vtkErrorMacro("Render: BlendMode " << mode
+                                       << " is not one several volumes take (composite, maximum, "
+                                          "minimum, average or additive intensity)");
+    return 0;
+  }
+  const int w = this->ImageSize[0], h = this->ImageSize[1];
+  const vtkIdType values = 4 * static_cast<vtkIdType>(w) * h;
+  vtkNew<vtkDoubleArray> rgba;
+  rgba->SetName("RGBA");
+  rgba->SetNumberOfComponents(4);
+  rgba->SetNumberOfTuples(static_cast<vtkIdType>(w) * h);
+  rgba->Fill(0.0);
+  double* sum = rgba->GetPointer(0);
+  for (size_t v = 0; v < this->Volumes.size(); ++v)
+  {
+    const Input& in = this->Volumes[v];
+    vtkNew<vtkVolumeReferenceIntegrator> alone;
+    alone->SetInputData(in.Image);
+    alone->SetVolumeProperty(in.Property);
+    alone->SetVolumeMatrix(in.Matrix);
+    alone->SetRegionOfInterest(in.Region);
+    alone->SetCamera(this->Camera);
+    alone->SetImageSize(w, h);
+    alone->SetBlendMode(mode);
+    alone->SetAverageIPScalarRange(this->AverageIPScalarRange);
+    if (!in.Image || !in.Property || !alone->Render())
+    {
+      vtkErrorMacro("Render: volume " << v
+                                      << " cannot be integrated (an image, a property and "
+                                         "one-component point scalars are needed)");
+      return 0;
+    }
+    const double* picture =
+      vtkDoubleArray::SafeDownCast(alone->GetOutput()->GetPointData()->GetScalars())->GetPointer(0);
+    for (vtkIdType i = 0; i < values; ++i)
+    {
+      sum[i] += picture[i];
+    }
+  }
+  for (vtkIdType i = 0; i < values; ++i)
+  {
+    sum[i] = std::min(1.0, std::max(0.0, sum[i]));
+  }
+  this->Output->Initialize();
+  this->Output->SetDimensions(w, h, 1);
+  this->Output->GetPointData()->SetScalars(rgba);
+  return 1;
+}
+
+//------------------------------------------------------------------------------
 void vtkMultiVolumeReferenceIntegrator::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Volumes: " << this->Volumes.size() << "\n";
   os << indent << "ImageSize: " << this->ImageSize[0] << " x " << this->ImageSize[1] << "\n";
   os << indent << "StepsPerVoxel: " << this->StepsPerVoxel << "\n";
+  os << indent << "BlendMode: " << this->BlendMode << "\n";
+  os << indent << "AverageIPScalarRange: (" << this->AverageIPScalarRange[0] << ", "
+     << this->AverageIPScalarRange[1] << ")\n";
 }

@@ -12,12 +12,20 @@
  * faces (where a trilinear field changes its polynomial form), each piece in equal sub-steps of at
  * most 1/StepsPerVoxel of the finest voxel spacing, integrated by the midpoint rule with the exact
  * exponential of each sub-step (second order: at the default 32 steps per voxel within 1e-5 of
- * vtkVolumeReferenceIntegrator's closed form for one volume, see the tests). Composite only;
- * one-component point data; a volume may be restricted to a region of interest (its parts of each
- * ray, vtkRegionOfInterestSurface::GetIntervals, cut the ray too). Output: ImageSize[0] x
- * ImageSize[1] x 1, "RGBA" doubles, premultiplied, row 0 at the bottom. Threads over rows
- * (vtkSMPTools; each thread copies the transfer functions); results do not depend on the thread
- * count.
+ * vtkVolumeReferenceIntegrator's closed form for one volume, see the tests). One-component point
+ * data; a volume may be restricted to a region of interest (its parts of each ray,
+ * vtkRegionOfInterestSurface::GetIntervals, cut the ray too).
+ *
+ * The other blend modes (BlendMode: maximum, minimum, average and additive intensity) have no
+ * shared medium: each volume is integrated alone, exactly, by vtkVolumeReferenceIntegrator in
+ * that blend mode (its own matrix, region, AverageIPScalarRange, its scalars normalized over
+ * their own finite range), and the pictures add, each channel clamped to [0, 1]: as VTK's GPU
+ * ray caster combines independent components in these modes (each component's maximum or
+ * minimum classified by its own functions, premultiplied, summed; the average and additive
+ * values summed), with every weight 1. A pixel no volume covers stays transparent. Output:
+ * ImageSize[0] x ImageSize[1] x 1, "RGBA" doubles, premultiplied, row 0 at the bottom. Threads over
+ * rows (vtkSMPTools; each thread copies the transfer functions); results do not depend on the
+ * thread count.
  *
  * Bad input (no volume, an image without one-component point scalars, no camera, a singular
  * matrix, a unit distance <= 0) is reported with vtkErrorMacro; Render() then returns 0.
@@ -75,6 +83,21 @@ public:
   vtkGetMacro(StepsPerVoxel, int);
   ///@}
 
+  ///@{
+  /// vtkVolumeMapper's blend mode: COMPOSITE_BLEND (the default), MAXIMUM_INTENSITY_BLEND,
+  /// MINIMUM_INTENSITY_BLEND, AVERAGE_INTENSITY_BLEND or ADDITIVE_BLEND (others: Render()
+  /// reports an error).
+  vtkSetMacro(BlendMode, int);
+  vtkGetMacro(BlendMode, int);
+  ///@}
+
+  ///@{
+  /// The average mode's scalar range (data units, every volume's), as vtkVolumeMapper's.
+  /// Default: everything.
+  vtkSetVector2Macro(AverageIPScalarRange, double);
+  vtkGetVector2Macro(AverageIPScalarRange, double);
+  ///@}
+
   /// Integrates every pixel's ray. Returns 1 on success, 0 (with an error) on bad input.
   int Render();
 
@@ -96,7 +119,12 @@ protected:
   vtkSmartPointer<vtkCamera> Camera;
   int ImageSize[2] = { 64, 64 };
   int StepsPerVoxel = 32;
+  int BlendMode = 0; // vtkVolumeMapper::COMPOSITE_BLEND
+  double AverageIPScalarRange[2] = { -1e300, 1e300 };
   vtkNew<vtkImageData> Output;
+
+  /// The blend modes other than composite: each volume alone, the pictures added.
+  int RenderEachAlone();
 
 private:
   vtkMultiVolumeReferenceIntegrator(const vtkMultiVolumeReferenceIntegrator&) = delete;

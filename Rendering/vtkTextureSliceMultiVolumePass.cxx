@@ -79,8 +79,9 @@ void MultiVolumePass::Release(vtkWindow* window)
 }
 
 //------------------------------------------------------------------------------
-// The mapper's settings several volumes take: composite, view-aligned; cropping, clipping planes
-// and pre-integration not applied (a warning, once).
+// The mapper's settings several volumes take: composite, maximum, minimum, average or additive
+// blending, view-aligned; cropping, clipping planes and pre-integration not applied (a warning,
+// once).
 bool MultiVolumePass::CheckSettings(vtkMultiVolume* multi)
 {
   vtkTextureSliceVolumeMapper* mapper = this->Owner;
@@ -91,11 +92,14 @@ bool MultiVolumePass::CheckSettings(vtkMultiVolume* multi)
       "A plain vtkMultiVolume asks vtkGPUVolumeRayCastMapper for its bounds; use "
       "vtkTextureSliceMultiVolume with this mapper (same API)");
   }
-  if (mapper->GetBlendMode() != vtkVolumeMapper::COMPOSITE_BLEND)
+  const int blend = mapper->GetBlendMode();
+  if (blend != SB_COMPOSITE && blend != SB_MIP && blend != SB_MINIP && blend != SB_AVERAGE &&
+    blend != SB_ADDITIVE)
   {
     vtkErrorWithObjectMacro(mapper,
-      "Several volumes are drawn in composite blend mode only (blend mode "
-        << mapper->GetBlendMode() << ")");
+      "Several volumes are drawn in composite, maximum, minimum, average or additive blending "
+      "(not in blend mode "
+        << blend << ")");
     return false;
   }
   if (mapper->GetSlicingMode() != vtkTextureSliceVolumeMapper::VIEW_ALIGNED)
@@ -425,6 +429,16 @@ bool MultiVolumePass::DrawChords(Frame& f, int segment)
 }
 
 //------------------------------------------------------------------------------
+// A slot's map from texel values to its table's coordinate.
+void MultiVolumePass::ValueToTable(const Slot& slot, float map[2])
+{
+  double tScale, tShift;
+  slot.Adaptor->GetTextureCoordinateTransform(tScale, tShift);
+  map[0] = static_cast<float>(slot.Encoder->GetValueScale() * tScale);
+  map[1] = static_cast<float>(slot.Encoder->GetValueShift() * tScale + tShift);
+}
+
+//------------------------------------------------------------------------------
 // The slice program's terms: the model -> clip matrix, each volume's texture map, table map and
 // unit distance, the camera and the slices.
 void MultiVolumePass::SetSliceUniforms(Frame& f, vtkShaderProgram* program)
@@ -443,16 +457,30 @@ void MultiVolumePass::SetSliceUniforms(Frame& f, vtkShaderProgram* program)
   float units[MaxVolumes] = { 1, 1, 1, 1 };
   for (size_t v = 0; v < f.Volumes.size(); ++v)
   {
-    const Slot& slot = this->Slots[f.Volumes[v]->Port];
-    double tScale, tShift;
-    slot.Adaptor->GetTextureCoordinateTransform(tScale, tShift);
-    valueToTables[v][0] = static_cast<float>(slot.Encoder->GetValueScale() * tScale);
-    valueToTables[v][1] = static_cast<float>(slot.Encoder->GetValueShift() * tScale + tShift);
+    ValueToTable(this->Slots[f.Volumes[v]->Port], valueToTables[v]);
     units[v] =
       static_cast<float>(f.Volumes[v]->Volume->GetProperty()->GetScalarOpacityUnitDistance(0));
   }
   program->SetUniform2fv("valueToTable", MaxVolumes, valueToTables);
   program->SetUniform1fv("unitDistance", MaxVolumes, units);
+  if (f.ShaderBlend != SB_COMPOSITE)
+  {
+    // Each volume's texels normalized over its own finite range, and the average's range there.
+    float valueToUnit[MaxVolumes][2] = {}, averageRange[MaxVolumes][2] = {};
+    const double* avg = this->Owner->GetAverageIPScalarRange();
+    for (size_t v = 0; v < f.Volumes.size(); ++v)
+    {
+      vtkScalarTextureEncoder* encoder = this->Slots[f.Volumes[v]->Port].Encoder;
+      const double* range = encoder->GetFiniteRange();
+      const double w = range[1] > range[0] ? range[1] - range[0] : 1.0;
+      valueToUnit[v][0] = static_cast<float>(encoder->GetValueScale() / w);
+      valueToUnit[v][1] = static_cast<float>((encoder->GetValueShift() - range[0]) / w);
+      averageRange[v][0] = static_cast<float>(std::max(-1e30, (avg[0] - range[0]) / w));
+      averageRange[v][1] = static_cast<float>(std::min(1e30, (avg[1] - range[0]) / w));
+    }
+    program->SetUniform2fv("valueToUnit", MaxVolumes, valueToUnit);
+    program->SetUniform2fv("averageRange", MaxVolumes, averageRange);
+  }
   program->SetUniform3f("eyeWC", f.Camera->EyeF);
   program->SetUniform3f("viewDirectionWC", f.Camera->DopF);
   program->SetUniformi("parallelProjection", f.Parallel);
@@ -462,27 +490,61 @@ void MultiVolumePass::SetSliceUniforms(Frame& f, vtkShaderProgram* program)
 }
 
 //------------------------------------------------------------------------------
-// The slices, back to front, OVER into the accumulation target; volume v on its own units (the
-// samplers of absent volumes share volume 0's).
+// The accumulation target cleared and its blending set: composite OVER (premultiplied, back to
+// front); the other blend modes a second target beside it (the second accumulation texture: the
+// volumes' coverage or lengths), both MAX-blended (mip, minip, from the lowest float) or summed.
+void MultiVolumePass::BeginBlending(Frame& f)
+{
+  vtkOpenGLState* state = f.Window->GetState();
+  vtkOpenGLFramebufferObject* target = this->Composite.GetAccumulationFBO();
+  target->Bind(GL_FRAMEBUFFER);
+  state->vtkglEnable(GL_BLEND);
+  if (f.ShaderBlend == SB_COMPOSITE)
+  {
+    target->ActivateDrawBuffer(0);
+    state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+    state->vtkglClear(GL_COLOR_BUFFER_BIT);
+    state->vtkglBlendEquation(GL_FUNC_ADD);
+    state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    return;
+  }
+  target->AddColorAttachment(1, this->Composite.GetAccumulation(1));
+  target->ActivateDrawBuffers(2);
+  const bool extreme = f.ShaderBlend == SB_MIP || f.ShaderBlend == SB_MINIP;
+  const float lowest = -1e30f, none[4] = { 0.0f, 0.0f, 0.0f, 0.0f };
+  const float start[4] = { lowest, lowest, lowest, lowest };
+  glClearBufferfv(GL_COLOR, 0, extreme ? start : none);
+  glClearBufferfv(GL_COLOR, 1, none);
+  state->vtkglBlendEquation(extreme ? GL_MAX : GL_FUNC_ADD);
+  state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE, GL_ONE, GL_ONE);
+}
+
+// The second target detached again (the accumulation FBO draws to one target elsewhere).
+void MultiVolumePass::EndBlending(Frame& f)
+{
+  if (f.ShaderBlend == SB_COMPOSITE)
+  {
+    return;
+  }
+  vtkOpenGLFramebufferObject* target = this->Composite.GetAccumulationFBO();
+  target->ActivateDrawBuffer(0);
+  target->RemoveColorAttachment(1);
+}
+
+//------------------------------------------------------------------------------
+// The slices, back to front, into the accumulation target(s) (BeginBlending); volume v on its
+// own units (the samplers of absent volumes share volume 0's).
 bool MultiVolumePass::DrawSlices(Frame& f)
 {
   vtkOpenGLRenderWindow* win = f.Window;
-  vtkOpenGLState* state = win->GetState();
-  vtkOpenGLFramebufferObject* target = this->Composite.GetAccumulationFBO();
-  target->Bind(GL_FRAMEBUFFER);
-  target->ActivateDrawBuffer(0);
-  state->vtkglClearColor(0.0f, 0.0f, 0.0f, 0.0f);
-  state->vtkglClear(GL_COLOR_BUFFER_BIT);
-  state->vtkglEnable(GL_BLEND);
-  state->vtkglBlendEquation(GL_FUNC_ADD);
-  state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-  vtkShaderProgram* program =
-    win->GetShaderCache()->ReadyShaderProgram(this->Composite.GetSliceVS().Get(0).c_str(),
-      this->MultiFS.Get(f.Region ? VARIANT_REGION_OF_INTEREST : 0).c_str(), "");
+  const int variant = (f.Region ? VARIANT_REGION_OF_INTEREST : 0) | BlendVariant(f.ShaderBlend);
+  vtkShaderProgram* program = win->GetShaderCache()->ReadyShaderProgram(
+    this->Composite.GetSliceVS().Get(0).c_str(), this->MultiFS.Get(variant).c_str(), "");
   if (!program)
   {
     return false;
   }
+  this->BeginBlending(f);
   this->SetSliceUniforms(f, program);
   const char* volumes[4] = { "volume0", "volume1", "volume2", "volume3" };
   const char* tables[4] = { "transferFunction", "transferFunction1", "transferFunction2",
@@ -518,6 +580,7 @@ bool MultiVolumePass::DrawSlices(Frame& f)
     3 * sizeof(float), VTK_FLOAT, 3, false);
   glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(f.Positions.size() / 3));
   vao->Release();
+  this->EndBlending(f);
   for (const auto& item : f.Volumes)
   {
     this->Slots[item->Port].Texture->Deactivate();
@@ -549,6 +612,7 @@ void MultiVolumePass::Render(
   f.Window = win;
   f.Multi = multi;
   f.Stats = stats;
+  f.ShaderBlend = mapper->GetBlendMode();
   double minEdge = VTK_DOUBLE_MAX;
   if (!this->CheckSettings(multi))
   {
@@ -595,7 +659,8 @@ void MultiVolumePass::Render(
   f.Camera = &cam;
   f.Parallel = camera->GetParallelProjection() ? 1 : 0;
   BeginSlicingState(state);
-  bool ok = this->Composite.PrepareTargets(win, f.Width, f.Height, false, false);
+  bool ok =
+    this->Composite.PrepareTargets(win, f.Width, f.Height, f.ShaderBlend != SB_COMPOSITE, false);
   for (const auto& item : f.Volumes)
   {
     ok = ok && AllocateTarget(win, this->Slots[item->Port].Chord, f.Width, f.Height);
@@ -618,9 +683,20 @@ void MultiVolumePass::Render(
   // slices.
   const float zeros[2] = { 0.0f, 0.0f };
   ResolveTerms resolve;
-  resolve.ShaderBlend = SB_COMPOSITE;
+  resolve.ShaderBlend = f.ShaderBlend;
   resolve.Table = this->Slots[f.Volumes[0]->Port].Table;
   resolve.ValueToTable = zeros;
+  if (f.ShaderBlend != SB_COMPOSITE)
+  {
+    resolve.Volumes = static_cast<int>(f.Volumes.size());
+    resolve.Lengths = this->Composite.GetAccumulation(1);
+    for (size_t v = 0; v < f.Volumes.size(); ++v)
+    {
+      const Slot& slot = this->Slots[f.Volumes[v]->Port];
+      resolve.Tables[v] = slot.Table;
+      ValueToTable(slot, resolve.ValueToTables[v]);
+    }
+  }
   resolve.Accumulation = resolve.Accumulation2 = this->Composite.GetAccumulation(0);
   resolve.Width = f.Width;
   resolve.Height = f.Height;

@@ -110,8 +110,10 @@ private:
     bool Region = false;
     int RegionLayers = 0;
     float TextureRows[4 * MaxVolumes * 3] = {};
+    int ShaderBlend = 0; // the mapper's blend mode (composite, mip, minip, average, additive)
   };
 
+  static void ValueToTable(const Slot& slot, float map[2]);
   bool CheckSettings(vtkMultiVolume* multi);
   bool CollectInputs(vtkMultiVolume* multi, Items& items);
   bool Upload(vtkOpenGLRenderWindow* win, const Items& items,
@@ -120,6 +122,8 @@ private:
   int Slice(vtkRenderer* ren, double minEdge, Frame& f);
   bool DrawChords(Frame& f, int segment);
   bool DrawSlices(Frame& f);
+  void BeginBlending(Frame& f);
+  void EndBlending(Frame& f);
   void SetSliceUniforms(Frame& f, vtkShaderProgram* program);
 
   vtkTextureSliceVolumeMapper* Owner;

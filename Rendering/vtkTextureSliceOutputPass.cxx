@@ -44,7 +44,8 @@ bool OutputPass::Resolve(
   vtkTextureObject* accumulation2 = t.Accumulation2;
   const double secondWeight = t.SecondWeight;
   const bool keepFloat = t.KeepFloat;
-  const int variant = BlendVariant(shaderBlend) | (secondWeight > 0.0 ? VARIANT_TWO_STACKS : 0);
+  const int variant = BlendVariant(shaderBlend) | (secondWeight > 0.0 ? VARIANT_TWO_STACKS : 0) |
+    (t.Volumes > 0 ? VARIANT_MULTI_VOLUME : 0);
   std::unique_ptr<vtkOpenGLQuadHelper>& quad = this->ResolveQuads[variant];
   vtkShaderProgram* resolve = ReadyQuad(quad, win, this->ResolveFS.Get(variant).c_str());
   const bool ok = resolve != nullptr;
@@ -65,10 +66,17 @@ bool OutputPass::Resolve(
       resolve->SetUniformi("accumulation2", accumulation2->GetTextureUnit());
       resolve->SetUniformf("secondWeight", static_cast<float>(secondWeight));
     }
-    table->Activate();
+    if (t.Volumes > 0)
+    {
+      this->ActivateVolumes(resolve, t, true);
+    }
+    else
+    {
+      table->Activate();
+      resolve->SetUniformi("transferFunction", table->GetTextureUnit());
+      resolve->SetUniform2f("valueToTable", t.ValueToTable);
+    }
     resolve->SetUniformi("accumulation", accumulation->GetTextureUnit());
-    resolve->SetUniformi("transferFunction", table->GetTextureUnit());
-    resolve->SetUniform2f("valueToTable", t.ValueToTable);
     state->vtkglBlendEquation(GL_FUNC_ADD);
     if (keep)
     {
@@ -99,7 +107,14 @@ bool OutputPass::Resolve(
       state->vtkglDisable(GL_DEPTH_TEST);
       RenderInRect(state, quad.get(), this->Footprint, originX, originY);
     }
-    table->Deactivate();
+    if (t.Volumes > 0)
+    {
+      this->ActivateVolumes(resolve, t, false);
+    }
+    else
+    {
+      table->Deactivate();
+    }
     if (secondWeight > 0.0)
     {
       accumulation2->Deactivate();
@@ -107,6 +122,38 @@ bool OutputPass::Resolve(
     accumulation->Deactivate();
   }
   return ok;
+}
+
+// Several volumes' resolve terms: each volume's table (the samplers of absent volumes share
+// volume 0's) and the lengths target, activated (or, `on` false, deactivated).
+void OutputPass::ActivateVolumes(vtkShaderProgram* resolve, const ResolveTerms& t, bool on)
+{
+  const char* tables[4] = { "transferFunction", "transferFunction1", "transferFunction2",
+    "transferFunction3" };
+  for (int v = 0; v < t.Volumes; ++v)
+  {
+    if (on)
+    {
+      t.Tables[v]->Activate();
+    }
+    else
+    {
+      t.Tables[v]->Deactivate();
+    }
+  }
+  if (!on)
+  {
+    t.Lengths->Deactivate();
+    return;
+  }
+  t.Lengths->Activate();
+  for (int v = 0; v < 4; ++v)
+  {
+    resolve->SetUniformi(tables[v], t.Tables[v < t.Volumes ? v : 0]->GetTextureUnit());
+  }
+  resolve->SetUniform2fv("valueToTables", 4, t.ValueToTables);
+  resolve->SetUniformi("numberOfVolumes", t.Volumes);
+  resolve->SetUniformi("lengths", t.Lengths->GetTextureUnit());
 }
 
 bool OutputPass::ResolveSegment(vtkOpenGLRenderWindow* win, const ResolveTerms& t, int segment)

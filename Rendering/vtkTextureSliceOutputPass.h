@@ -19,6 +19,7 @@ class vtkDualDepthPeelingPass;
 class vtkOpenGLQuadHelper;
 class vtkOpenGLRenderWindow;
 class vtkRenderer;
+class vtkShaderProgram;
 class vtkVolume;
 class vtkVolumeMapper;
 class vtkWindow;
@@ -36,6 +37,13 @@ struct ResolveTerms
   double SecondWeight = 0.0;
   int Width = 0, Height = 0;
   bool KeepFloat = false;
+  // Several volumes in a blend mode other than composite (Volumes > 0): volume i's term in
+  // channel i of Accumulation, its coverage or length in channel i of Lengths, its table
+  // Tables[i] at ValueToTables[i] (Table and ValueToTable unused).
+  int Volumes = 0;
+  vtkTextureObject* Lengths = nullptr;
+  vtkTextureObject* Tables[4] = {};
+  float ValueToTables[4][2] = {};
 };
 
 class OutputPass
@@ -94,6 +102,8 @@ private:
   /// With `segment` 0 or 1 (dual depth peeling) it resolves into that segment's target only.
   bool Resolve(
     vtkOpenGLRenderWindow* win, const ResolveTerms& t, int originX, int originY, int segment);
+
+  void ActivateVolumes(vtkShaderProgram* resolve, const ResolveTerms& t, bool on);
 
   int Footprint[4] = { 0, 0, 1 << 30, 1 << 30 }; // the resolve's rectangle
   vtkVolumeMapper* Owner;

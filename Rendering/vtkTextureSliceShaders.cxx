@@ -34,6 +34,7 @@ std::string WithDefines(const char* source, int variant, const std::string& cons
     { VARIANT_MASK, "#define LAMINA_MASK\n" },
     { VARIANT_LABEL_MAP, "#define LAMINA_LABEL_MAP\n" },
     { VARIANT_TRANSFER_2D, "#define LAMINA_TRANSFER_2D\n" },
+    { VARIANT_MULTI_VOLUME, "#define LAMINA_MULTI_VOLUME\n" },
   };
   std::string text;
   for (const auto& d : defines)

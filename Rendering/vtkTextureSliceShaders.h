@@ -35,15 +35,16 @@ enum ShaderVariant
   VARIANT_REGIONS = 16,
   VARIANT_PREINTEGRATION = 32,
   VARIANT_REGION_OF_INTEREST = 64,
-  VARIANT_TWO_STACKS = 128,     // the resolve: two stacks' accumulations mixed
-  VARIANT_SCENE_DEPTH = 4096,   // the chords: opaque geometry's depth stops them
-  VARIANT_PEELING = 8192,       // the chords: a segment of VTK's dual depth peeling
-  VARIANT_EXTINCTION = 16384,   // the slices: composite opacity from the extinction table
-  VARIANT_CROPPING = 32768,     // the slices: cropping region flags (slabs clamped to the kept)
-  VARIANT_THIN = 65536,         // the slices: a volume one sample thick (its plane's crossing)
-  VARIANT_MASK = 131072,        // the slices: a mask input (binary: slabs clamped to it)
-  VARIANT_LABEL_MAP = 262144,   // the slices, with VARIANT_MASK: the mask is a label map
-  VARIANT_TRANSFER_2D = 524288, // the slices: a 2D transfer function (scalar x gradient)
+  VARIANT_TWO_STACKS = 128,       // the resolve: two stacks' accumulations mixed
+  VARIANT_SCENE_DEPTH = 4096,     // the chords: opaque geometry's depth stops them
+  VARIANT_PEELING = 8192,         // the chords: a segment of VTK's dual depth peeling
+  VARIANT_EXTINCTION = 16384,     // the slices: composite opacity from the extinction table
+  VARIANT_CROPPING = 32768,       // the slices: cropping region flags (slabs clamped to the kept)
+  VARIANT_THIN = 65536,           // the slices: a volume one sample thick (its plane's crossing)
+  VARIANT_MASK = 131072,          // the slices: a mask input (binary: slabs clamped to it)
+  VARIANT_LABEL_MAP = 262144,     // the slices, with VARIANT_MASK: the mask is a label map
+  VARIANT_TRANSFER_2D = 524288,   // the slices: a 2D transfer function (scalar x gradient)
+  VARIANT_MULTI_VOLUME = 1048576, // the resolve: several volumes' terms, a channel each
 };
 
 // The variant bits of a blend mode (a ShaderBlend), compiled in as LAMINA_BLEND: llvmpipe runs

@@ -285,8 +285,10 @@ public:
    * vtkVolume a vtkTextureSliceMultiVolume holds for that port (VTK's vtkMultiVolume
    * convention; SetInputConnection(port, output) works as well). Port 0 is SetInputData(image)'s.
    * Several volumes are composited together, each clamped to its own box and sampled through
-   * its own matrix and property, their media adding up where they overlap: view-aligned
-   * composite, one-component point data, each volume in one 3D texture (not bricked); cropping,
+   * its own matrix and property, their media adding up where they overlap (view-aligned
+   * composite); in maximum, minimum, average and additive blending each volume's picture as if
+   * drawn alone, the pictures added (VTK's independent components in those modes). One-component
+   * point data, each volume in one 3D texture (not bricked); cropping,
    * clipping planes and pre-integration are not applied to them yet (a warning says so); a
    * region of interest (SetRegionOfInterest) cuts the volume of port 0.
    */

@@ -2,7 +2,8 @@
 // VTK declares the fragment output here and turns gl_FragData[0] into it.
 //VTK::Output::Dec
 
-// The mapper defines LAMINA_REGION_OF_INTEREST here when a region of interest cuts volume 0.
+// The mapper defines LAMINA_REGION_OF_INTEREST here when a region of interest cuts volume 0,
+// and LAMINA_BLEND, the blend mode's code (0 composite, 1 mip, 2 minip, 3 average, 4 additive).
 //LAMINA::Defines
 
 // Several volumes in one scene (vtkMultiVolume), for vtkTextureSliceVolumeMapper: one set of
@@ -13,6 +14,16 @@
 // tau = sum tau_i, colour the tau-weighted mean of the volumes' colours, opacity 1 - exp(-tau)
 // (exact for media constant over the slab). Composited back to front (premultiplied OVER) into
 // a float target.
+//
+// The other blend modes share no medium: each volume keeps its own term in its own channel i of
+// two float targets, as one volume's slab keeps it (vtkTextureSliceFS.glsl), and the resolve
+// (vtkTextureSliceResolveFS.glsl, LAMINA_MULTI_VOLUME) adds the volumes' pictures:
+//   mip/minip: target 0 the slab's extreme texel value (negated for minip), target 1 coverage
+//              (1), glBlendEquation MAX;
+//   additive:  target 0 alpha * normalized scalar * segment / unit distance, target 1 the
+//              segment, summed;
+//   average:   target 0 alpha * normalized scalar * segment, target 1 the segment, where the
+//              scalar counts, summed.
 in vec3 texCoord; // unused: each volume has its own map
 in vec3 positionMC;
 
@@ -32,6 +43,11 @@ uniform sampler2D chords3;
 uniform vec4 textureRows[12];   // model position -> volume i's texture coordinates: rows 3i..3i+2
 uniform vec2 valueToTable[4];   // texel -> table coordinate
 uniform float unitDistance[4];  // ScalarOpacityUnitDistance of each volume
+#if LAMINA_BLEND != 0
+uniform vec2 valueToUnit[4];    // texel -> normalized scalar (0..1 over volume i's range)
+uniform vec2 averageRange[4];   // average: the normalized scalars that count, volume i's
+const int extremeSamples = 8;   // samples per slab for mip/minip, as for one volume
+#endif
 
 uniform vec3 eyeWC;             // camera position relative to the model origin
 uniform vec3 viewDirectionWC;
@@ -64,31 +80,86 @@ vec4 chordOf(int i)
   return texelFetch(chords3, pixel, 0);
 }
 
-vec4 classify(int i, vec3 coord)
+// Volume i's texel value at model position p.
+float fetch(int i, vec3 p)
 {
-  float v;
+  vec4 p4 = vec4(p, 1.0);
+  vec3 coord = vec3(dot(textureRows[3 * i], p4), dot(textureRows[3 * i + 1], p4),
+    dot(textureRows[3 * i + 2], p4));
   if (i == 0)
   {
-    v = texture(volume0, coord).r;
+    return texture(volume0, coord).r;
   }
-  else if (i == 1)
+  if (i == 1)
   {
-    v = texture(volume1, coord).r;
+    return texture(volume1, coord).r;
   }
-  else if (i == 2)
+  if (i == 2)
   {
-    v = texture(volume2, coord).r;
+    return texture(volume2, coord).r;
   }
-  else
-  {
-    v = texture(volume3, coord).r;
-  }
+  return texture(volume3, coord).r;
+}
+
+vec4 classify(int i, vec3 p)
+{
+  float v = fetch(i, p);
   if (isnan(v) || isinf(v))
   {
     return vec4(0.0); // non-finite voxels are transparent
   }
   return lookupTable(i, v * valueToTable[i].x + valueToTable[i].y);
 }
+
+#if LAMINA_BLEND != 0
+// Volume i's term of the slab [lower, upper] (offsets along the normal; d the fragment's) into
+// channel i of values and lengths; false where it adds nothing.
+bool blendTerms(int i, float d, float lower, float upper, float cosine, float segment, vec3 ray,
+  inout vec4 values, inout vec4 lengths)
+{
+#if LAMINA_BLEND == 1 || LAMINA_BLEND == 2
+  float sign = LAMINA_BLEND == 1 ? 1.0 : -1.0;
+  float tUpper = (upper - d) / cosine, tLower = (lower - d) / cosine;
+  float best = -1e30;
+  for (int k = 0; k < extremeSamples; ++k)
+  {
+    float v = fetch(i, positionMC + ray * mix(tUpper, tLower, (float(k) + 0.5) / float(extremeSamples)));
+    if (!(isnan(v) || isinf(v)))
+    {
+      best = max(best, sign * v);
+    }
+  }
+  if (!(best > -1e30))
+  {
+    return false;
+  }
+  values[i] = best;
+  lengths[i] = 1.0;
+  return true;
+#else
+  float v = fetch(i, positionMC + ray * ((clamp(d, lower, upper) - d) / cosine));
+  if (isnan(v) || isinf(v))
+  {
+    return false; // non-finite voxels are transparent
+  }
+  vec4 c = lookupTable(i, v * valueToTable[i].x + valueToTable[i].y);
+  float s = v * valueToUnit[i].x + valueToUnit[i].y;
+#if LAMINA_BLEND == 4
+  values[i] = c.a * s * segment / unitDistance[i];
+  lengths[i] = segment;
+  return true;
+#else
+  if (!(s >= averageRange[i].x && s <= averageRange[i].y))
+  {
+    return false;
+  }
+  values[i] = c.a * s * segment;
+  lengths[i] = segment;
+  return true;
+#endif
+#endif
+}
+#endif
 
 void main()
 {
@@ -101,6 +172,11 @@ void main()
     discard;
   }
   vec3 ray = parallelProjection != 0 ? viewDirectionWC : normalize(positionMC - eyeWC);
+#if LAMINA_BLEND != 0
+  vec4 values = LAMINA_BLEND == 1 || LAMINA_BLEND == 2 ? vec4(-1e30) : vec4(0.0);
+  vec4 lengths = vec4(0.0);
+  bool found = false;
+#endif
   float tau = 0.0;
   vec3 colour = vec3(0.0); // sum of tau_i * colour_i
   for (int i = 0; i < 4; ++i)
@@ -128,12 +204,16 @@ void main()
     }
     float cosine = chord.z;
     float segment = (upper - lower) / max(abs(cosine), 1e-6);
+#if LAMINA_BLEND != 0
+    if (blendTerms(i, d, lower, upper, cosine, segment, ray, values, lengths))
+    {
+      found = true;
+    }
+    continue;
+#endif
     // The sample: at the fragment inside the chord, else at the chord's nearest end.
     float t = (clamp(d, lower, upper) - d) / cosine;
-    vec4 p = vec4(positionMC + ray * t, 1.0);
-    vec3 coord = vec3(dot(textureRows[3 * i], p), dot(textureRows[3 * i + 1], p),
-      dot(textureRows[3 * i + 2], p));
-    vec4 c = classify(i, coord);
+    vec4 c = classify(i, positionMC + ray * t);
     if (c.a <= 0.0)
     {
       continue;
@@ -142,6 +222,15 @@ void main()
     tau += tauI;
     colour += tauI * c.rgb / c.a;
   }
+#if LAMINA_BLEND != 0
+  if (!found)
+  {
+    discard;
+  }
+  gl_FragData[0] = values;
+  gl_FragData[1] = lengths;
+  return;
+#endif
   if (!(tau > 0.0))
   {
     discard;

@@ -1,8 +1,9 @@
 //VTK::System::Dec
 // VTK declares the fragment output here and turns gl_FragData[0] into it.
 //VTK::Output::Dec
-// The mapper defines LAMINA_BLEND (the blend mode's code) here, and LAMINA_TWO_STACKS when the
-// axis-aligned mode mixes two stacks.
+// The mapper defines LAMINA_BLEND (the blend mode's code) here, LAMINA_TWO_STACKS when the
+// axis-aligned mode mixes two stacks, and LAMINA_MULTI_VOLUME for several volumes in a blend
+// mode other than composite.
 //LAMINA::Defines
 
 // Resolves vtkTextureSliceVolumeMapper's float accumulation into premultiplied RGBA: written to
@@ -19,6 +20,61 @@ uniform float secondWeight;
 uniform sampler1D transferFunction;
 const int blendMode = LAMINA_BLEND; // 0 composite, 1 mip, 2 minip, 3 average, 4 additive
 uniform vec2 valueToTable;
+
+#ifdef LAMINA_MULTI_VOLUME
+// Several volumes (vtkTextureSliceMultiFS.glsl): volume i's term in channel i of the
+// accumulation, its coverage (mip, minip) or length (average, additive) in channel i of
+// `lengths`. Each volume's picture as one volume's resolve makes it, the pictures added, each
+// channel clamped to [0, 1] (VTK's independent components in these blend modes, weights 1).
+uniform sampler2D lengths;
+uniform sampler1D transferFunction1;
+uniform sampler1D transferFunction2;
+uniform sampler1D transferFunction3;
+uniform vec2 valueToTables[4];
+uniform int numberOfVolumes;
+
+//LAMINA::TableLookup
+
+vec4 resolveVolumes(vec4 values, vec4 length4)
+{
+  vec4 sum = vec4(0.0);
+  bool covered = false;
+  for (int i = 0; i < 4; ++i)
+  {
+    if (i >= numberOfVolumes)
+    {
+      break;
+    }
+    if (!(length4[i] > 0.0))
+    {
+      continue; // volume i is not on this pixel's ray
+    }
+    covered = true;
+    if (blendMode == 1 || blendMode == 2)
+    {
+      float v = blendMode == 1 ? values[i] : -values[i];
+      sum += lookupTable(i, v * valueToTables[i].x + valueToTables[i].y);
+    }
+    else if (blendMode == 4)
+    {
+      sum.rgb += vec3(clamp(values[i], 0.0, 1.0));
+    }
+    else
+    {
+      sum.rgb += vec3(clamp(values[i] / length4[i], 0.0, 1.0));
+    }
+  }
+  if (!covered)
+  {
+    return vec4(0.0);
+  }
+  if (blendMode == 3 || blendMode == 4)
+  {
+    sum.a = 1.0;
+  }
+  return clamp(sum, 0.0, 1.0);
+}
+#endif
 
 // One accumulation's premultiplied picture; a pixel no slice covered is transparent.
 vec4 resolve(vec4 acc)
@@ -56,7 +112,11 @@ vec4 resolve(vec4 acc)
 
 void main()
 {
+#ifdef LAMINA_MULTI_VOLUME
+  vec4 c = resolveVolumes(texture(accumulation, texCoord), texture(lengths, texCoord));
+#else
   vec4 c = resolve(texture(accumulation, texCoord));
+#endif
 #ifdef LAMINA_TWO_STACKS
   c = mix(c, resolve(texture(accumulation2, texCoord)), secondWeight);
 #endif

@@ -297,6 +297,113 @@ TEST_F(MultiVolumeShown, TwoOverlappingVolumesMatchTheReference)
   EXPECT_GT(ownSeparate, 3.0 * error);
 }
 
+// Several volumes in the other blend modes share no medium: each volume's picture as drawn
+// alone, the pictures added (VTK's independent components in these modes, every weight 1),
+// against the reference (each volume integrated exactly alone, added) and against VTK's GPU ray
+// caster drawing each volume alone in the same mode, its pictures added (VTK 9.1's own
+// vtkMultiVolume composites whatever the blend mode). Opacities chosen per mode so that each
+// picture carries both volumes: peaks of 0.9 (minimum intensity: falling with the scalar),
+// additive 0.03 so that its sums stay under 1.
+TEST_F(MultiVolumeShown, OtherBlendModesAddEachVolumesPicture)
+{
+  struct Mode
+  {
+    int Blend;
+    const char* Name;
+    double Peak;
+    bool Falling;
+    double RefMeasured, VTKMeasured; // RMSE on llvmpipe
+  };
+  const Mode modes[] = {
+    { vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, "mip", 0.9, false, 2.42e-4, 2.15e-3 },
+    { vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, "minip", 0.9, true, 3.67e-4, 3.73e-3 },
+    { vtkVolumeMapper::AVERAGE_INTENSITY_BLEND, "average", 0.9, false, 7.39e-5, 1.30e-3 },
+    { vtkVolumeMapper::ADDITIVE_BLEND, "additive", 0.03, false, 3.87e-5, 1.17e-3 },
+  };
+  vtkNew<vtkGPUVolumeRayCastMapper> gpu0, gpu1;
+  vtkNew<vtkVolume> v0, v1;
+  gpu0->SetInputData(two.Wave);
+  gpu1->SetInputData(two.Blob);
+  v0->SetMapper(gpu0);
+  v1->SetMapper(gpu1);
+  v0->SetProperty(two.WaveProperty);
+  v1->SetProperty(two.BlobProperty);
+  v1->SetUserTransform(two.BlobPlace);
+  for (const Mode& mode : modes)
+  {
+    SCOPED_TRACE(mode.Name);
+    auto ramp = [&](vtkVolumeProperty* p, double x0, double x1)
+    {
+      vtkPiecewiseFunction* o = p->GetScalarOpacity();
+      o->RemoveAllPoints();
+      o->AddPoint(x0, mode.Falling ? mode.Peak : 0.0);
+      o->AddPoint(x1, mode.Falling ? 0.0 : mode.Peak);
+    };
+    ramp(two.WaveProperty, 37.0, 277.0);
+    ramp(two.BlobProperty, 0.0, 1.0);
+    scene.Mapper->SetBlendMode(mode.Blend);
+    auto ours = LookAndRender();
+    ASSERT_TRUE(scene.Stats()->GetRendered());
+    EXPECT_EQ(scene.Stats()->GetNumberOfVolumes(), 2);
+    auto integrator = two.Integrator(scene.Camera(), W, H);
+    integrator->SetBlendMode(mode.Blend);
+    integrator->SetAverageIPScalarRange(scene.Mapper->GetAverageIPScalarRange());
+    auto ref = RenderedReference(integrator.GetPointer());
+    vtkNew<vtkMultiVolumeReferenceIntegrator> waveOnly;
+    waveOnly->AddVolume(two.Wave, two.WaveProperty, nullptr);
+    waveOnly->SetCamera(scene.Camera());
+    waveOnly->SetImageSize(W, H);
+    waveOnly->SetBlendMode(mode.Blend);
+    auto waveRef = RenderedReference(waveOnly.GetPointer());
+
+    // VTK's GPU ray caster, each volume alone at a quarter-voxel sample distance, added.
+    scene.Renderer->RemoveVolume(multi);
+    vtkSmartPointer<vtkImageData> pictures[2];
+    vtkVolume* alone[2] = { v0, v1 };
+    vtkGPUVolumeRayCastMapper* gpus[2] = { gpu0, gpu1 };
+    for (int i = 0; i < 2; ++i)
+    {
+      FixedSampling(gpus[i]);
+      gpus[i]->SetSampleDistance(0.25f);
+      gpus[i]->SetBlendMode(mode.Blend);
+      scene.Renderer->AddVolume(alone[i]);
+      pictures[i] = lamina_test::RenderRGBA(scene.Window);
+      scene.Renderer->RemoveVolume(alone[i]);
+    }
+    scene.Renderer->AddVolume(multi);
+    vtkDataArray* sum = pictures[0]->GetPointData()->GetScalars();
+    vtkDataArray* other = pictures[1]->GetPointData()->GetScalars();
+    for (vtkIdType t = 0; t < sum->GetNumberOfTuples(); ++t)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        sum->SetComponent(t, c, std::min(1.0, sum->GetComponent(t, c) + other->GetComponent(t, c)));
+      }
+    }
+    const std::string name = std::string("two-") + mode.Name;
+    WritePNG(ours, name);
+    WritePNG(ref, name + "-ref");
+    WritePNG(pictures[0], name + "-gpu");
+    const double error = Rmse(ours, ref), vsVTK = Rmse(ours, pictures[0]);
+    const double vtkError = Rmse(pictures[0], ref), withoutBlob = Rmse(waveRef, ref);
+    std::cout << mode.Name << ", two volumes: RMSE against the reference " << error
+              << ", against VTK's pictures added " << vsVTK << " (VTK's against the reference "
+              << vtkError << "; the wavelet alone " << withoutBlob << ")\n";
+    // Bounded at 1.1x as measured on llvmpipe (egl and xvfb alike); elsewhere by the suite's
+    // bounds against VTK (maximum and minimum intensity 2/255, the others 4/255) and 3e-3
+    // against the reference. The view-aligned mode's own error at 2 slices per voxel against
+    // the reference; VTK's 8-bit pictures and its own sampling against VTK.
+    const double vtkBound = mode.Blend == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND ||
+        mode.Blend == vtkVolumeMapper::MINIMUM_INTENSITY_BLEND
+      ? 2.0 / 255.0
+      : 4.0 / 255.0;
+    EXPECT_LE(error, lamina_test::Bound(1.1 * mode.RefMeasured, 3e-3)) << "the reference";
+    EXPECT_LE(vsVTK, lamina_test::Bound(1.1 * mode.VTKMeasured, vtkBound)) << "VTK's pictures";
+    EXPECT_LE(vsVTK, vtkBound);
+    EXPECT_GT(withoutBlob, 10.0 * error) << "the blob matters";
+  }
+}
+
 // The one-volume and the several-volume paths share no state: a mapper that draws one volume,
 // then both volumes through a vtkTextureSliceMultiVolume, then the one volume again, uploads
 // neither volume bytes nor tables for that last frame, and draws it bit for bit as the first.
@@ -421,9 +528,10 @@ TEST_F(MultiVolumeBlobMissing, BadInput)
     << errors.Message;
   EXPECT_FALSE(scene.Stats()->GetRendered());
   multi->SetVolume(two.BlobVolume, 1);
-  scene.Mapper->SetBlendModeToMaximumIntensity();
+  scene.Mapper->SetBlendModeToIsoSurface();
   scene.Render();
-  EXPECT_NE(errors.Message.find("composite blend mode only"), std::string::npos) << errors.Message;
+  EXPECT_NE(errors.Message.find("not in blend mode 5"), std::string::npos) << errors.Message;
+  EXPECT_FALSE(scene.Stats()->GetRendered());
   scene.Mapper->SetBlendModeToComposite();
   scene.Mapper->SetSlicingModeToAxisAligned();
   scene.Render();
