@@ -123,28 +123,8 @@ void ComputeSliceTerms(vtkTextureSliceVolumeMapper* owner, vtkPlaneCollection* c
     vtkWarningWithObjectMacro(owner, << numberOfPlanes << " clipping planes: the slabs at the cut "
                                      << "are sized for the first 8 only");
   }
-  const double* centre = frame.Centre;
-  for (int i = 0; i < numberOfPlanes && t.ShaderPlanes < 8; ++i)
-  {
-    vtkPlane* plane = clippingPlanes->GetItem(i);
-    double normal[3], origin[3];
-    plane->GetNormal(normal);
-    plane->GetOrigin(origin);
-    const double length = vtkMath::Norm(normal);
-    if (!(length > 0.0))
-    {
-      continue;
-    }
-    for (int col = 0; col < 3; ++col)
-    {
-      t.Planes[t.ShaderPlanes][col] = static_cast<float>(normal[col] / length);
-    }
-    t.Planes[t.ShaderPlanes][3] = static_cast<float>(
-      -((origin[0] - centre[0]) * normal[0] + (origin[1] - centre[1]) * normal[1] +
-        (origin[2] - centre[2]) * normal[2]) /
-      length);
-    ++t.ShaderPlanes;
-  }
+  t.ShaderPlanes =
+    ShaderClipPlanes(numberOfPlanes > 0 ? clippingPlanes : nullptr, frame.Centre, t.Planes);
   // Texel value -> data value (the encoder) -> transfer-function table coordinate (adaptor), for
   // every component that is looked up; per component unit distance and weight.
   for (int i = 0; i < 4; ++i)

@@ -6,6 +6,7 @@
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkVolume.h"
+#include "vtkVolumeMapper.h"
 
 #include <algorithm>
 #include <cmath>
@@ -107,5 +108,52 @@ void TexelBox(const int first[3], const int last[3], const int texDims[3], bool 
     low[k] = first[c] == 0 ? -1e30f : static_cast<float>((first[c] + shift) / extent);
     high[k] = last[c] == texDims[c] - 1 ? 1e30f : static_cast<float>((last[c] + shift) / extent);
   }
+}
+//------------------------------------------------------------------------------
+void CroppingInIndex(vtkImageData* input, const double box[6], const double planes[6], int flags,
+  double crop[6], double cropPlanes[6], int& cropFlags)
+{
+  const double lo[3] = { planes[0], planes[2], planes[4] },
+               hi[3] = { planes[1], planes[3], planes[5] };
+  double ilo[3], ihi[3];
+  input->TransformPhysicalPointToContinuousIndex(lo, ilo);
+  input->TransformPhysicalPointToContinuousIndex(hi, ihi);
+  for (int a = 0; a < 3; ++a)
+  {
+    crop[2 * a] = std::max(box[2 * a], std::min(ilo[a], ihi[a]));
+    crop[2 * a + 1] = std::min(box[2 * a + 1], std::max(ilo[a], ihi[a]));
+  }
+  cropFlags = -1;
+  if (flags == VTK_CROP_SUBVOLUME)
+  {
+    return;
+  }
+  // Other regions than the central one: the slabs are clamped to the regions kept (the
+  // shader's cropping variant), the slicing box is their bounds.
+  cropFlags = flags & ((1 << 27) - 1);
+  std::copy(crop, crop + 6, cropPlanes);
+  double kept[6] = { VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX,
+    VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
+  for (int r = 0; r < 27; ++r)
+  {
+    if (!(cropFlags & (1 << r)))
+    {
+      continue;
+    }
+    const int index[3] = { r % 3, (r / 3) % 3, r / 9 };
+    for (int a = 0; a < 3; ++a)
+    {
+      // Region 0 from the box's face to the first plane, 1 between the planes, 2 beyond.
+      const double from = index[a] == 0 ? box[2 * a] : cropPlanes[2 * a + index[a] - 1];
+      const double to = index[a] == 2 ? box[2 * a + 1] : cropPlanes[2 * a + index[a]];
+      kept[2 * a] = std::min(kept[2 * a], from);
+      kept[2 * a + 1] = std::max(kept[2 * a + 1], to);
+    }
+  }
+  if (cropFlags == 0)
+  {
+    std::fill(kept, kept + 6, box[0]); // nothing kept: an empty box
+  }
+  std::copy(kept, kept + 6, crop);
 }
 }

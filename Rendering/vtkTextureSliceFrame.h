@@ -123,6 +123,15 @@ void MembershipBox(const vtkVolumeBrickLayout::Box& b, const double* box, const 
 // volume's faces where the volume itself ends.
 void TexelBox(const int first[3], const int last[3], const int texDims[3], bool cellData,
   const double* box, const int order[3], float low[3], float high[3]);
+
+// VTK's cropping of `input` (its planes, data's physical coordinates, x0 x1 y0 y1 z0 z1, and its
+// region flags) in index coordinates within `box` (the point extent): `crop` the kept box (the
+// sub-volume, or the bounds of the regions kept; empty when none is), and for flags other than
+// VTK_CROP_SUBVOLUME `cropFlags` (27 bits) and `cropPlanes` the planes clamped into the box
+// (else `cropFlags` -1). Exact for axis-aligned direction matrices, the bounding sub-box
+// otherwise.
+void CroppingInIndex(vtkImageData* input, const double box[6], const double planes[6], int flags,
+  double crop[6], double cropPlanes[6], int& cropFlags);
 }
 
 #endif

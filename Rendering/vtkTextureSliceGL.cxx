@@ -11,6 +11,8 @@
 #include "vtkOpenGLRenderPass.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkOpenGLShaderCache.h"
+#include "vtkPlane.h"
+#include "vtkPlaneCollection.h"
 #include "vtkProp.h"
 #include "vtkRenderer.h"
 #include "vtkShaderProgram.h"
@@ -310,6 +312,34 @@ float NearPlaneOffset(const CameraTerms& cam, const double normal[3], const doub
     nearPoint[c] = cam.Eye[c] + cam.Near * cam.Dop[c] - centre[c];
   }
   return static_cast<float>(vtkMath::Dot(normal, nearPoint));
+}
+
+int ShaderClipPlanes(vtkPlaneCollection* planes, const double centre[3], float out[8][4])
+{
+  int written = 0;
+  const int count = planes ? planes->GetNumberOfItems() : 0;
+  for (int i = 0; i < count && written < 8; ++i)
+  {
+    vtkPlane* plane = planes->GetItem(i);
+    double normal[3], origin[3];
+    plane->GetNormal(normal);
+    plane->GetOrigin(origin);
+    const double length = vtkMath::Norm(normal);
+    if (!(length > 0.0))
+    {
+      continue;
+    }
+    for (int col = 0; col < 3; ++col)
+    {
+      out[written][col] = static_cast<float>(normal[col] / length);
+    }
+    out[written][3] = static_cast<float>(
+      -((origin[0] - centre[0]) * normal[0] + (origin[1] - centre[1]) * normal[1] +
+        (origin[2] - centre[2]) * normal[2]) /
+      length);
+    ++written;
+  }
+  return written;
 }
 
 int TextureFilter(vtkVolumeProperty* property)

@@ -17,6 +17,7 @@ class vtkDualDepthPeelingPass;
 class vtkOpenGLFramebufferObject;
 class vtkOpenGLQuadHelper;
 class vtkOpenGLRenderWindow;
+class vtkPlaneCollection;
 class vtkProp;
 class vtkRenderer;
 class vtkShaderProgram;
@@ -133,6 +134,11 @@ void SetChordBoxUniforms(vtkShaderProgram* chords, const float boxOfOrigin[3], c
 
 // The near plane's offset along a slice normal from the model origin `centre`.
 float NearPlaneOffset(const CameraTerms& cam, const double normal[3], const double centre[3]);
+
+/// The first 8 of `planes` (world coordinates; planes with a zero normal skipped) as the chord
+/// program takes them: unit normal and offset from `centre` (the model origin), kept where
+/// dot(xyz, x) + w >= 0. Returns how many were written; `planes` may be nullptr.
+int ShaderClipPlanes(vtkPlaneCollection* planes, const double centre[3], float out[8][4]);
 
 // A full-screen quad program (the resolve vertex shader, fragment shader `fs`): made on first use,
 // else made current again; null when it does not compile.

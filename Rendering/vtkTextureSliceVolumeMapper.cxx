@@ -365,48 +365,8 @@ bool vtkTextureSliceVolumeMapper::PrepareFrame(
   f.CropFlags = -1;
   if (this->Cropping)
   {
-    // VTK's cropping planes are in the data's physical coordinates: take them to index space
-    // (exact for axis-aligned direction matrices, the bounding sub-box otherwise).
-    const double* p = this->CroppingRegionPlanes;
-    double lo[3] = { p[0], p[2], p[4] }, hi[3] = { p[1], p[3], p[5] };
-    double ilo[3], ihi[3];
-    input->TransformPhysicalPointToContinuousIndex(lo, ilo);
-    input->TransformPhysicalPointToContinuousIndex(hi, ihi);
-    for (int a = 0; a < 3; ++a)
-    {
-      crop[2 * a] = std::max(box[2 * a], std::min(ilo[a], ihi[a]));
-      crop[2 * a + 1] = std::min(box[2 * a + 1], std::max(ilo[a], ihi[a]));
-    }
-    if (this->CroppingRegionFlags != VTK_CROP_SUBVOLUME)
-    {
-      // Other regions than the central one: the slabs are clamped to the regions kept (the
-      // shader's cropping variant), the slicing box is their bounds.
-      f.CropFlags = this->CroppingRegionFlags & ((1 << 27) - 1);
-      std::copy(crop, crop + 6, f.CropPlanes);
-      double kept[6] = { VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX,
-        VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
-      for (int r = 0; r < 27; ++r)
-      {
-        if (!(f.CropFlags & (1 << r)))
-        {
-          continue;
-        }
-        const int index[3] = { r % 3, (r / 3) % 3, r / 9 };
-        for (int a = 0; a < 3; ++a)
-        {
-          // Region 0 from the box's face to the first plane, 1 between the planes, 2 beyond.
-          const double lo = index[a] == 0 ? box[2 * a] : crop[2 * a + index[a] - 1];
-          const double hi = index[a] == 2 ? box[2 * a + 1] : crop[2 * a + index[a]];
-          kept[2 * a] = std::min(kept[2 * a], lo);
-          kept[2 * a + 1] = std::max(kept[2 * a + 1], hi);
-        }
-      }
-      if (f.CropFlags == 0)
-      {
-        std::fill(kept, kept + 6, box[0]); // nothing kept: an empty box
-      }
-      std::copy(kept, kept + 6, crop);
-    }
+    CroppingInIndex(input, box, this->CroppingRegionPlanes, this->CroppingRegionFlags, crop,
+      f.CropPlanes, f.CropFlags);
   }
   f.Cropped = this->Cropping != 0;
   f.Region = this->Internal->RegionOfInterest.GetRegion() != nullptr;
