@@ -4,6 +4,7 @@
 #include "vtkReferenceRayWalkerPrivate.h"
 
 #include "vtkEmissionAbsorptionPrivate.h" // For OpticalDepth
+#include "vtkImageData.h"
 #include "vtkRegionOfInterestSurface.h"
 
 #include <algorithm>
@@ -55,11 +56,10 @@ void RayWalker::Reset()
 //------------------------------------------------------------------------------
 // Each part split where the ray crosses a cropping plane (field space), the pieces whose middle
 // lies in a kept region kept, touching pieces merged.
-void RayWalker::CropParts(const double p0[3], const double d[3], std::vector<double>& parts)
+void CropIntervals(const double planes[6], int flags, const double p0[3], const double d[3],
+  std::vector<double>& parts, std::vector<double>& kept)
 {
-  std::vector<double>& kept = this->Kept;
   kept.clear();
-  const double* planes = this->Sc.CropPlanes;
   for (size_t k = 0; k + 1 < parts.size(); k += 2)
   {
     const double a = parts[k], b = parts[k + 1];
@@ -95,7 +95,7 @@ void RayWalker::CropParts(const double p0[3], const double d[3], std::vector<dou
         const double x = p0[axis] + mid * d[axis];
         region += weight * ((x < planes[2 * axis] ? 0 : 1) + (x > planes[2 * axis + 1] ? 1 : 0));
       }
-      if (!(this->Sc.CropFlags & (1 << region)))
+      if (!(flags & (1 << region)))
       {
         continue;
       }
@@ -111,6 +111,26 @@ void RayWalker::CropParts(const double p0[3], const double d[3], std::vector<dou
     }
   }
   parts.swap(kept);
+}
+
+void CroppingPlanesInField(vtkImageData* input, const double planes[6], double field[6])
+{
+  const double* p = planes;
+  double lo[3] = { p[0], p[2], p[4] }, hi[3] = { p[1], p[3], p[5] }, ilo[3], ihi[3];
+  input->TransformPhysicalPointToContinuousIndex(lo, ilo);
+  input->TransformPhysicalPointToContinuousIndex(hi, ihi);
+  // Field space counts from the extent's first point.
+  const int* extent = input->GetExtent();
+  for (int k = 0; k < 3; ++k)
+  {
+    field[2 * k] = std::min(ilo[k], ihi[k]) - extent[2 * k];
+    field[2 * k + 1] = std::max(ilo[k], ihi[k]) - extent[2 * k];
+  }
+}
+
+void RayWalker::CropParts(const double p0[3], const double d[3], std::vector<double>& parts)
+{
+  CropIntervals(this->Sc.CropPlanes, this->Sc.CropFlags, p0, d, parts, this->Kept);
 }
 
 //------------------------------------------------------------------------------

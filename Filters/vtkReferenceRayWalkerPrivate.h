@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+class vtkImageData;
+
 #pragma GCC visibility push(hidden) // private to the library: none of it exported
 namespace vtkReferenceIntegratorPrivate
 {
@@ -19,6 +21,18 @@ constexpr double TransmittanceCutoff = 1e-15;
 constexpr double ShadingTurnLimit = 0.5;
 // Points per shaded sub-step where the kinks that are not located exactly are looked for.
 constexpr int KinkScan = 8;
+
+//------------------------------------------------------------------------------
+// Parts of a ray p0 + t d (pairs of ray parameters, front to back, in field space) cut to the
+// cropping regions kept: VTK's region flags over the planes x0 x1 y0 y1 z0 z1 (field space),
+// split exactly at the planes, touching pieces merged. `kept`: scratch.
+void CropIntervals(const double planes[6], int flags, const double p0[3], const double d[3],
+  std::vector<double>& parts, std::vector<double>& kept);
+
+// VTK's cropping planes (physical coordinates, x0 x1 y0 y1 z0 z1) in `input`'s field space (its
+// continuous index from the extent's first point; for a direction matrix that is not
+// axis-aligned, the index box of the two corners).
+void CroppingPlanesInField(vtkImageData* input, const double planes[6], double field[6]);
 
 //------------------------------------------------------------------------------
 // Integrates one ray; holds the per-ray accumulators of every blend mode.

@@ -15,7 +15,8 @@
 #include "vtkMatrix4x4.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
-#include "vtkReferenceShadingPrivate.h" // For SetUpShading
+#include "vtkReferenceRayWalkerPrivate.h" // For CroppingPlanesInField
+#include "vtkReferenceShadingPrivate.h"   // For SetUpShading
 #include "vtkRegionOfInterestSurface.h"
 #include "vtkVolumeProperty.h"
 
@@ -748,16 +749,7 @@ bool SetUpScene(const Settings& s, vtkSmartPointer<vtkRegionOfInterestSurface>& 
       error << "the cropping planes must be finite.";
       return false;
     }
-    double lo[3] = { p[0], p[2], p[4] }, hi[3] = { p[1], p[3], p[5] }, ilo[3], ihi[3];
-    s.Input->TransformPhysicalPointToContinuousIndex(lo, ilo);
-    s.Input->TransformPhysicalPointToContinuousIndex(hi, ihi);
-    // Field space counts from the extent's first point.
-    const int* extent = s.Input->GetExtent();
-    for (int k = 0; k < 3; ++k)
-    {
-      sc.CropPlanes[2 * k] = std::min(ilo[k], ihi[k]) - extent[2 * k];
-      sc.CropPlanes[2 * k + 1] = std::max(ilo[k], ihi[k]) - extent[2 * k];
-    }
+    CroppingPlanesInField(s.Input, p, sc.CropPlanes);
     sc.Crop = true;
     sc.CropFlags = s.CroppingRegionFlags;
   }
