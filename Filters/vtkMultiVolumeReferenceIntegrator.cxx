@@ -12,6 +12,7 @@
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
 #include "vtkReferencePixelRaysPrivate.h" // For TraceRows, Classifier
+#include "vtkReferenceRayWalkerPrivate.h" // For CropIntervals, CroppingPlanesInField
 #include "vtkRegionOfInterestSurface.h"
 #include "vtkVolumeMapper.h"
 #include "vtkVolumeProperty.h"
@@ -46,6 +47,9 @@ struct Field
   vtkPiecewiseFunction* Gray = nullptr;
   vtkSmartPointer<vtkRegionOfInterestSurface> Region; // or none
   double W2D[12];                                     // world -> data (the region's space)
+  bool Crop = false;                                  // cropping: kept regions only
+  double CropPlanes[6];                               // ... its planes in index space
+  int CropFlags = 0;
 
   double Sample(const double p[3]) const
   {
@@ -120,7 +124,8 @@ private:
   const double Step;
   const Classifier* Cl; // one a volume
   std::vector<double> Cuts, Tin, Tout, O, D;
-  std::vector<std::vector<double>> Parts; // each volume's parts of the ray (regions)
+  std::vector<std::vector<double>> Parts; // each volume's parts of the ray (regions, cropping)
+  std::vector<double> Kept;               // scratch of the cropping's cut
 };
 
 // Each volume's chord and cell faces along the ray, sorted in Cuts; false where there are none.
@@ -178,6 +183,11 @@ bool MultiTracer::Cut(const double origin[3], const double dir[3], double tmax)
         dd[k] = r[0] * dir[0] + r[1] * dir[1] + r[2] * dir[2];
       }
       f.Region->GetIntervals(od, dd, a, b, parts[v]);
+    }
+    if (f.Crop)
+    {
+      vtkReferenceIntegratorPrivate::CropIntervals(
+        f.CropPlanes, f.CropFlags, &o[3 * v], &d[3 * v], parts[v], this->Kept);
     }
     cuts.insert(cuts.end(), parts[v].begin(), parts[v].end());
     const double offset = f.Linear ? 0.0 : 0.5;
@@ -469,6 +479,14 @@ int vtkMultiVolumeReferenceIntegrator::Render()
       return 0;
     }
   }
+  if (this->Cropping)
+  {
+    Field& f = fields[0];
+    f.Crop = true;
+    f.CropFlags = this->CroppingRegionFlags;
+    vtkReferenceIntegratorPrivate::CroppingPlanesInField(
+      this->Volumes[0].Image, this->CroppingRegionPlanes, f.CropPlanes);
+  }
   vtkReferenceIntegratorPrivate::PixelGrid grid;
   vtkMatrix4x4::DeepCopy(grid.InvProj,
     this->Camera->GetCompositeProjectionTransformMatrix(static_cast<double>(w) / h, -1, 1));
@@ -531,6 +549,12 @@ int vtkMultiVolumeReferenceIntegrator::RenderEachAlone()
     alone->SetImageSize(w, h);
     alone->SetBlendMode(mode);
     alone->SetAverageIPScalarRange(this->AverageIPScalarRange);
+    if (v == 0 && this->Cropping)
+    {
+      alone->CroppingOn();
+      alone->SetCroppingRegionPlanes(this->CroppingRegionPlanes);
+      alone->SetCroppingRegionFlags(this->CroppingRegionFlags);
+    }
     if (!in.Image || !in.Property || !alone->Render())
     {
       vtkErrorMacro("Render: volume " << v
@@ -563,6 +587,8 @@ void vtkMultiVolumeReferenceIntegrator::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ImageSize: " << this->ImageSize[0] << " x " << this->ImageSize[1] << "\n";
   os << indent << "StepsPerVoxel: " << this->StepsPerVoxel << "\n";
   os << indent << "BlendMode: " << this->BlendMode << "\n";
+  os << indent << "Cropping: " << this->Cropping << " (flags " << this->CroppingRegionFlags
+     << ")\n";
   os << indent << "AverageIPScalarRange: (" << this->AverageIPScalarRange[0] << ", "
      << this->AverageIPScalarRange[1] << ")\n";
 }

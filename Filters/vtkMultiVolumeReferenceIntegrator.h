@@ -84,6 +84,19 @@ public:
   ///@}
 
   ///@{
+  /// Cropping, as vtkVolumeMapper's (planes in physical coordinates, x0 x1 y0 y1 z0 z1, and region
+  /// flags), of volume 0 (the first added), in its data coordinates: as
+  /// vtkTextureSliceVolumeMapper crops the volume of its input port 0. Default: off.
+  vtkSetMacro(Cropping, vtkTypeBool);
+  vtkGetMacro(Cropping, vtkTypeBool);
+  vtkBooleanMacro(Cropping, vtkTypeBool);
+  vtkSetVector6Macro(CroppingRegionPlanes, double);
+  vtkGetVector6Macro(CroppingRegionPlanes, double);
+  vtkSetMacro(CroppingRegionFlags, int);
+  vtkGetMacro(CroppingRegionFlags, int);
+  ///@}
+
+  ///@{
   /// vtkVolumeMapper's blend mode: COMPOSITE_BLEND (the default), MAXIMUM_INTENSITY_BLEND,
   /// MINIMUM_INTENSITY_BLEND, AVERAGE_INTENSITY_BLEND or ADDITIVE_BLEND (others: Render()
   /// reports an error).
@@ -120,6 +133,9 @@ protected:
   int ImageSize[2] = { 64, 64 };
   int StepsPerVoxel = 32;
   int BlendMode = 0; // vtkVolumeMapper::COMPOSITE_BLEND
+  vtkTypeBool Cropping = 0;
+  double CroppingRegionPlanes[6] = { 0, 1, 0, 1, 0, 1 };
+  int CroppingRegionFlags = 0x2000; // VTK_CROP_SUBVOLUME
   double AverageIPScalarRange[2] = { -1e300, 1e300 };
   vtkNew<vtkImageData> Output;
 

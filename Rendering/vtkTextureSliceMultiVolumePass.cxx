@@ -80,8 +80,7 @@ void MultiVolumePass::Release(vtkWindow* window)
 
 //------------------------------------------------------------------------------
 // The mapper's settings several volumes take: composite, maximum, minimum, average or additive
-// blending, view-aligned; cropping, clipping planes and pre-integration not applied (a warning,
-// once).
+// blending, view-aligned; pre-integration not applied (a warning, once).
 bool MultiVolumePass::CheckSettings(vtkMultiVolume* multi)
 {
   vtkTextureSliceVolumeMapper* mapper = this->Owner;
@@ -108,14 +107,18 @@ bool MultiVolumePass::CheckSettings(vtkMultiVolume* multi)
     return false;
   }
   vtkPlaneCollection* planes = mapper->GetClippingPlanes();
-  if ((mapper->GetCropping() || (planes && planes->GetNumberOfItems() > 0) ||
-        mapper->GetPreIntegration()) &&
-    !this->WarnedUnsupported)
+  if (planes && planes->GetNumberOfItems() > 8 && !this->WarnedPlanes)
+  {
+    this->WarnedPlanes = true;
+    vtkWarningWithObjectMacro(mapper, << planes->GetNumberOfItems()
+                                      << " clipping planes: several volumes are cut by the "
+                                         "first 8 only");
+  }
+  if (mapper->GetPreIntegration() && !this->WarnedUnsupported)
   {
     this->WarnedUnsupported = true;
     vtkWarningWithObjectMacro(mapper,
-      "Cropping, clipping planes and pre-integration are not applied to several "
-      "volumes yet: they are drawn whole, post-classified");
+      "Pre-integration is not applied to several volumes yet: they are drawn post-classified");
   }
   return true;
 }
@@ -367,6 +370,51 @@ int MultiVolumePass::Slice(vtkRenderer* ren, double minEdge, Frame& f)
 }
 
 //------------------------------------------------------------------------------
+// Cropping (the mapper's planes and flags) of volume 0 when it is port 0's, in its box
+// coordinates (0..1 over its point extent).
+void MultiVolumePass::CroppingTerms(Frame& f)
+{
+  vtkTextureSliceVolumeMapper* mapper = this->Owner;
+  f.Cropped = mapper->GetCropping() && f.Volumes[0]->Port == 0;
+  if (!f.Cropped)
+  {
+    return;
+  }
+  vtkImageData* image = f.Volumes[0]->Image;
+  int extent[6];
+  image->GetExtent(extent);
+  double box[6], crop[6], planes[6];
+  std::copy(extent, extent + 6, box);
+  CroppingInIndex(image, box, mapper->GetCroppingRegionPlanes(), mapper->GetCroppingRegionFlags(),
+    crop, planes, f.CropFlags);
+  for (int a = 0; a < 3; ++a)
+  {
+    const double width = box[2 * a + 1] - box[2 * a];
+    f.KeptLow[a] = static_cast<float>((crop[2 * a] - box[2 * a]) / width);
+    f.KeptHigh[a] = static_cast<float>((crop[2 * a + 1] - box[2 * a]) / width);
+    if (f.CropFlags >= 0)
+    {
+      f.CropLow[a] = static_cast<float>((planes[2 * a] - box[2 * a]) / width);
+      f.CropHigh[a] = static_cast<float>((planes[2 * a + 1] - box[2 * a]) / width);
+    }
+  }
+}
+
+// The slice program's cropping terms (its cropping variant): volume 0's box map and planes.
+void MultiVolumePass::SetCroppingUniforms(Frame& f, vtkShaderProgram* program)
+{
+  const float weights[3] = { 1.0f, 3.0f, 9.0f };
+  program->SetUniform3f("cropLow", f.CropLow);
+  program->SetUniform3f("cropHigh", f.CropHigh);
+  program->SetUniform3f("cropWeights", weights);
+  program->SetUniformi("cropFlags", f.CropFlags);
+  program->SetUniform3f("directionToBox0", f.BoxRows0[0]);
+  program->SetUniform3f("directionToBox1", f.BoxRows0[1]);
+  program->SetUniform3f("directionToBox2", f.BoxRows0[2]);
+  program->SetUniform3f("boxOfOrigin0", f.BoxOfOrigin0);
+}
+
+//------------------------------------------------------------------------------
 // Each volume's chord (its box through its own matrix) into its chord target, and its map from
 // model positions to texture coordinates.
 bool MultiVolumePass::DrawChords(Frame& f, int segment)
@@ -414,7 +462,7 @@ bool MultiVolumePass::DrawChords(Frame& f, int segment)
       return false;
     }
     vtkShaderProgram* chords = this->Chords.Begin(win, *f.Camera, f.UseDepth, f.Peeling,
-      f.PeelStage, f.Segments == 2 ? segment : 0, f.Multi, f.Width, f.Height, 0);
+      f.PeelStage, f.Segments == 2 ? segment : 0, f.Multi, f.Width, f.Height, f.ShaderPlanes);
     if (!chords)
     {
       return false;
@@ -422,7 +470,14 @@ bool MultiVolumePass::DrawChords(Frame& f, int segment)
     const int xyz[3] = { 0, 1, 2 };
     SetSliceFrameUniforms(chords, rows, xyz, f.NormalF, f.Camera->EyeF, f.Camera->DopF, f.Parallel);
     const float low[3] = { 0.0f, 0.0f, 0.0f }, high[3] = { 1.0f, 1.0f, 1.0f };
-    SetChordBoxUniforms(chords, boxOfOrigin, low, high, 0, nullptr);
+    const bool cut = v == 0 && f.Cropped; // the kept box of volume 0
+    SetChordBoxUniforms(chords, boxOfOrigin, cut ? f.KeptLow : low, cut ? f.KeptHigh : high,
+      f.ShaderPlanes, f.Planes);
+    if (v == 0)
+    {
+      std::copy(&rows[0][0], &rows[0][0] + 9, &f.BoxRows0[0][0]);
+      std::copy(boxOfOrigin, boxOfOrigin + 3, f.BoxOfOrigin0);
+    }
     this->Chords.End();
   }
   return true;
@@ -537,7 +592,8 @@ void MultiVolumePass::EndBlending(Frame& f)
 bool MultiVolumePass::DrawSlices(Frame& f)
 {
   vtkOpenGLRenderWindow* win = f.Window;
-  const int variant = (f.Region ? VARIANT_REGION_OF_INTEREST : 0) | BlendVariant(f.ShaderBlend);
+  const int variant = (f.Region ? VARIANT_REGION_OF_INTEREST : 0) |
+    (f.CropFlags >= 0 ? VARIANT_CROPPING : 0) | BlendVariant(f.ShaderBlend);
   vtkShaderProgram* program = win->GetShaderCache()->ReadyShaderProgram(
     this->Composite.GetSliceVS().Get(0).c_str(), this->MultiFS.Get(variant).c_str(), "");
   if (!program)
@@ -546,6 +602,10 @@ bool MultiVolumePass::DrawSlices(Frame& f)
   }
   this->BeginBlending(f);
   this->SetSliceUniforms(f, program);
+  if (f.CropFlags >= 0)
+  {
+    this->SetCroppingUniforms(f, program);
+  }
   const char* volumes[4] = { "volume0", "volume1", "volume2", "volume3" };
   const char* tables[4] = { "transferFunction", "transferFunction1", "transferFunction2",
     "transferFunction3" };
@@ -657,6 +717,8 @@ void MultiVolumePass::Render(
   vtkCamera* camera = ren->GetActiveCamera();
   const CameraTerms cam(ren, camera, f.Centre);
   f.Camera = &cam;
+  f.ShaderPlanes = ShaderClipPlanes(mapper->GetClippingPlanes(), f.Centre, f.Planes);
+  this->CroppingTerms(f);
   f.Parallel = camera->GetParallelProjection() ? 1 : 0;
   BeginSlicingState(state);
   bool ok =

@@ -110,7 +110,17 @@ private:
     bool Region = false;
     int RegionLayers = 0;
     float TextureRows[4 * MaxVolumes * 3] = {};
-    int ShaderBlend = 0; // the mapper's blend mode (composite, mip, minip, average, additive)
+    int ShaderBlend = 0;     // the mapper's blend mode (composite, mip, minip, average, additive)
+    float Planes[8][4] = {}; // the clipping planes (model coordinates), ShaderPlanes of them
+    int ShaderPlanes = 0;
+    // Cropping cuts volume 0 (port 0's): its kept box (box coordinates; the chord's) and, for
+    // region flags other than the sub-volume (CropFlags >= 0), the planes (box coordinates).
+    bool Cropped = false;
+    float KeptLow[3] = { 0, 0, 0 }, KeptHigh[3] = { 1, 1, 1 };
+    int CropFlags = -1;
+    float CropLow[3] = {}, CropHigh[3] = {};
+    float BoxRows0[3][3] = {}; // volume 0's map from model directions to its box (the chords')
+    float BoxOfOrigin0[3] = {};
   };
 
   static void ValueToTable(const Slot& slot, float map[2]);
@@ -120,6 +130,8 @@ private:
     vtkTextureSliceRenderStatistics* stats, double& minEdge);
   bool UploadVolume(vtkOpenGLRenderWindow* win, const Item& item, vtkIdType& uploaded);
   int Slice(vtkRenderer* ren, double minEdge, Frame& f);
+  void CroppingTerms(Frame& f);
+  void SetCroppingUniforms(Frame& f, vtkShaderProgram* program);
   bool DrawChords(Frame& f, int segment);
   bool DrawSlices(Frame& f);
   void BeginBlending(Frame& f);
@@ -138,6 +150,7 @@ private:
   ShaderSources MultiFS;
   bool WarnedClass = false;
   bool WarnedUnsupported = false;
+  bool WarnedPlanes = false;
   bool WarnedSliceCount = false;
 };
 }

@@ -1,4 +1,6 @@
-// Inserted at "//LAMINA::CropClamp" of vtkTextureSliceFS.glsl (its cropping variant): cropping
+// Inserted at "//LAMINA::CropClamp" of vtkTextureSliceFS.glsl and vtkTextureSliceMultiFS.glsl
+// (their cropping variants; the including shader defines toBox(direction) and
+// boxOfModel(position), the maps from model to box coordinates): cropping
 // with region flags (vtkVolumeMapper::SetCroppingRegionFlags): the planes split the box
 // into 27 regions, region i + 3j + 9k (i, j, k: 0 below the first plane of x, y, z, 1 between
 // the two, 2 above) is kept where its bit is set. A slab is clamped to the run of kept regions
@@ -20,7 +22,7 @@ bool cropKeeps(vec3 p)
 // through positionMC (at offset d) with `cosine` = ray . normal; false where it keeps nothing.
 bool clampToCropping(vec3 ray, float d, float cosine, inout float lower, inout float upper)
 {
-  vec3 base = toBox(positionMC) + vec3(0.5);
+  vec3 base = boxOfModel(positionMC);
   if (abs(cosine) < 1e-6)
   {
     return cropKeeps(base); // the ray runs along the slab: one point stands for it

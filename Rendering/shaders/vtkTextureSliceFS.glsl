@@ -175,6 +175,12 @@ vec3 toBox(vec3 direction)
     dot(directionToBox2, direction));
 }
 
+// A model position's box coordinates (the model origin is the box centre).
+vec3 boxOfModel(vec3 p)
+{
+  return toBox(p) + vec3(0.5);
+}
+
 #ifdef LAMINA_REGIONS
 // The fragment's region (or brick) in box coordinates (in the stack's texture order in the
 // axis-aligned mode), and where this brick's texture holds the field.

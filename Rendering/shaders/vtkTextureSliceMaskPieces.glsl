@@ -33,7 +33,7 @@ int maskLabels[maskPieceCount];
 // labels in maskEnds and maskLabels.
 int cutAtMask(vec3 ray, float d, float cosine, float lower, float upper)
 {
-  vec3 base = toBox(positionMC) + vec3(0.5);
+  vec3 base = boxOfModel(positionMC);
   maskEnds[0] = lower;
   if (abs(cosine) < 1e-6)
   {

@@ -3,7 +3,8 @@
 //VTK::Output::Dec
 
 // The mapper defines LAMINA_REGION_OF_INTEREST here when a region of interest cuts volume 0,
-// and LAMINA_BLEND, the blend mode's code (0 composite, 1 mip, 2 minip, 3 average, 4 additive).
+// LAMINA_CROPPING when cropping region flags other than the sub-volume do, and LAMINA_BLEND,
+// the blend mode's code (0 composite, 1 mip, 2 minip, 3 average, 4 additive).
 //LAMINA::Defines
 
 // Several volumes in one scene (vtkMultiVolume), for vtkTextureSliceVolumeMapper: one set of
@@ -58,6 +59,28 @@ uniform float nearPlane;        // offset of the near plane along the normal
 
 #ifdef LAMINA_REGION_OF_INTEREST
 //LAMINA::RegionClamp
+#endif
+
+#ifdef LAMINA_CROPPING
+// Cropping region flags cut volume 0 (the mapper's input, in whose data coordinates VTK's
+// cropping planes are given): its box coordinates.
+uniform vec3 directionToBox0;   // rows of the map from world directions to volume 0's box
+uniform vec3 directionToBox1;
+uniform vec3 directionToBox2;
+uniform vec3 boxOfOrigin0;      // volume 0's box coordinates of the model origin
+
+vec3 toBox(vec3 direction)
+{
+  return vec3(dot(directionToBox0, direction), dot(directionToBox1, direction),
+    dot(directionToBox2, direction));
+}
+
+vec3 boxOfModel(vec3 p)
+{
+  return toBox(p) + boxOfOrigin0;
+}
+
+//LAMINA::CropClamp
 #endif
 
 //LAMINA::TableLookup
@@ -196,6 +219,12 @@ void main()
     if (i == 0 && !clampToRegion(lower, upper))
     {
       continue; // volume 0 is drawn inside the region only
+    }
+#endif
+#ifdef LAMINA_CROPPING
+    if (i == 0 && (!(lower < upper) || !clampToCropping(ray, d, chord.z, lower, upper)))
+    {
+      continue; // volume 0 in its kept regions only
     }
 #endif
     if (!(lower < upper))

@@ -10,9 +10,13 @@
 #include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkMultiVolume.h"
 #include "vtkMultiVolumeReferenceIntegrator.h"
+#include "vtkPlane.h"
+#include "vtkPlaneCollection.h"
 #include "vtkTextureSliceMultiVolume.h"
 #include "vtkTransform.h"
 #include "vtkTransformPolyDataFilter.h"
+
+#include <functional>
 
 namespace
 {
@@ -119,6 +123,79 @@ void FixedSampling(vtkGPUVolumeRayCastMapper* g)
   g->SetLockSampleDistanceToInputSpacing(0);
   g->SetUseJittering(0);
   g->SetSampleDistance(0.5f);
+}
+
+// VTK's GPU ray caster drawing each of the two volumes alone in `blend` (unjittered, a
+// quarter-voxel sample distance; `setUp` then sees mapper i, 0 the wavelet's, 1 the blob's), the
+// pictures added, each channel clamped to 1; `shown` (the several-volume prop) is out of the
+// renderer meanwhile.
+vtkSmartPointer<vtkImageData> VTKEachAloneAdded(Scene& scene, TwoVolumes& two, vtkVolume* shown,
+  int blend, const std::function<void(int, vtkGPUVolumeRayCastMapper*)>& setUp = {})
+{
+  scene.Renderer->RemoveVolume(shown);
+  vtkSmartPointer<vtkImageData> pictures[2];
+  vtkImageData* images[2] = { two.Wave, two.Blob };
+  vtkVolumeProperty* properties[2] = { two.WaveProperty, two.BlobProperty };
+  for (int i = 0; i < 2; ++i)
+  {
+    vtkNew<vtkGPUVolumeRayCastMapper> gpu;
+    vtkNew<vtkVolume> alone;
+    FixedSampling(gpu);
+    gpu->SetSampleDistance(0.25f);
+    gpu->SetBlendMode(blend);
+    gpu->SetInputData(images[i]);
+    if (setUp)
+    {
+      setUp(i, gpu);
+    }
+    alone->SetMapper(gpu);
+    alone->SetProperty(properties[i]);
+    if (i == 1)
+    {
+      alone->SetUserTransform(two.BlobPlace);
+    }
+    scene.Renderer->AddVolume(alone);
+    pictures[i] = lamina_test::RenderRGBA(scene.Window);
+    scene.Renderer->RemoveVolume(alone);
+  }
+  scene.Renderer->AddVolume(shown);
+  vtkDataArray* sum = pictures[0]->GetPointData()->GetScalars();
+  vtkDataArray* other = pictures[1]->GetPointData()->GetScalars();
+  for (vtkIdType t = 0; t < sum->GetNumberOfTuples(); ++t)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      sum->SetComponent(t, c, std::min(1.0, sum->GetComponent(t, c) + other->GetComponent(t, c)));
+    }
+  }
+  return pictures[0];
+}
+
+// VTK's own several-volume path: a vtkMultiVolume with the GPU ray caster on both inputs
+// (unjittered, half-voxel sample distance), cut by `planes` (or none); `shown` out of the
+// renderer meanwhile.
+vtkSmartPointer<vtkImageData> VTKMultiVolume(
+  Scene& scene, TwoVolumes& two, vtkVolume* shown, vtkPlaneCollection* planes)
+{
+  scene.Renderer->RemoveVolume(shown);
+  vtkNew<vtkGPUVolumeRayCastMapper> gpuMulti;
+  FixedSampling(gpuMulti);
+  gpuMulti->SetInputDataObject(0, two.Wave);
+  gpuMulti->SetInputDataObject(1, two.Blob);
+  gpuMulti->SetClippingPlanes(planes);
+  vtkNew<vtkMultiVolume> vtkMulti;
+  vtkMulti->SetMapper(gpuMulti);
+  vtkNew<vtkVolume> m0, m1;
+  m0->SetProperty(two.WaveProperty);
+  m1->SetProperty(two.BlobProperty);
+  m1->SetUserTransform(two.BlobPlace);
+  vtkMulti->SetVolume(m0, 0);
+  vtkMulti->SetVolume(m1, 1);
+  scene.Renderer->AddVolume(vtkMulti);
+  auto picture = lamina_test::RenderRGBA(scene.Window);
+  scene.Renderer->RemoveVolume(vtkMulti);
+  scene.Renderer->AddVolume(shown);
+  return picture;
 }
 
 double Rmse(vtkImageData* a, vtkImageData* b)
@@ -256,23 +333,9 @@ TEST_F(MultiVolumeShown, TwoOverlappingVolumesMatchTheReference)
   // sample as the reference does, at 2 samples per voxel (8-bit window, its own sampling).
   scene.Renderer->RemoveVolume(v0);
   scene.Renderer->RemoveVolume(v1);
-  vtkNew<vtkGPUVolumeRayCastMapper> gpuMulti;
-  FixedSampling(gpuMulti);
-  gpuMulti->SetInputDataObject(0, two.Wave);
-  gpuMulti->SetInputDataObject(1, two.Blob);
-  vtkNew<vtkMultiVolume> vtkMulti;
-  vtkMulti->SetMapper(gpuMulti);
-  vtkNew<vtkVolume> m0, m1;
-  m0->SetProperty(two.WaveProperty);
-  m1->SetProperty(two.BlobProperty);
-  m1->SetUserTransform(two.BlobPlace);
-  vtkMulti->SetVolume(m0, 0);
-  vtkMulti->SetVolume(m1, 1);
-  scene.Renderer->AddVolume(vtkMulti);
-  auto vtkPicture = lamina_test::RenderRGBA(scene.Window);
+  auto vtkPicture = VTKMultiVolume(scene, two, multi, nullptr);
   WritePNG(vtkPicture, "two-gpu-multivolume");
   const double gpuMultiError = Rmse(vtkPicture, ref), oursVsVTK = Rmse(ours, vtkPicture);
-  scene.Renderer->RemoveVolume(vtkMulti);
   std::cout << "vtkMultiVolume with VTK's GPU ray caster: RMSE against the reference "
             << gpuMultiError << ", against this mapper's picture " << oursVsVTK << "\n";
   // Measured on llvmpipe: VTK's several-volume picture is 0.0252 from the reference of both and
@@ -320,15 +383,6 @@ TEST_F(MultiVolumeShown, OtherBlendModesAddEachVolumesPicture)
     { vtkVolumeMapper::AVERAGE_INTENSITY_BLEND, "average", 0.9, false, 7.39e-5, 1.30e-3 },
     { vtkVolumeMapper::ADDITIVE_BLEND, "additive", 0.03, false, 3.87e-5, 1.17e-3 },
   };
-  vtkNew<vtkGPUVolumeRayCastMapper> gpu0, gpu1;
-  vtkNew<vtkVolume> v0, v1;
-  gpu0->SetInputData(two.Wave);
-  gpu1->SetInputData(two.Blob);
-  v0->SetMapper(gpu0);
-  v1->SetMapper(gpu1);
-  v0->SetProperty(two.WaveProperty);
-  v1->SetProperty(two.BlobProperty);
-  v1->SetUserTransform(two.BlobPlace);
   for (const Mode& mode : modes)
   {
     SCOPED_TRACE(mode.Name);
@@ -356,36 +410,13 @@ TEST_F(MultiVolumeShown, OtherBlendModesAddEachVolumesPicture)
     waveOnly->SetBlendMode(mode.Blend);
     auto waveRef = RenderedReference(waveOnly.GetPointer());
 
-    // VTK's GPU ray caster, each volume alone at a quarter-voxel sample distance, added.
-    scene.Renderer->RemoveVolume(multi);
-    vtkSmartPointer<vtkImageData> pictures[2];
-    vtkVolume* alone[2] = { v0, v1 };
-    vtkGPUVolumeRayCastMapper* gpus[2] = { gpu0, gpu1 };
-    for (int i = 0; i < 2; ++i)
-    {
-      FixedSampling(gpus[i]);
-      gpus[i]->SetSampleDistance(0.25f);
-      gpus[i]->SetBlendMode(mode.Blend);
-      scene.Renderer->AddVolume(alone[i]);
-      pictures[i] = lamina_test::RenderRGBA(scene.Window);
-      scene.Renderer->RemoveVolume(alone[i]);
-    }
-    scene.Renderer->AddVolume(multi);
-    vtkDataArray* sum = pictures[0]->GetPointData()->GetScalars();
-    vtkDataArray* other = pictures[1]->GetPointData()->GetScalars();
-    for (vtkIdType t = 0; t < sum->GetNumberOfTuples(); ++t)
-    {
-      for (int c = 0; c < 4; ++c)
-      {
-        sum->SetComponent(t, c, std::min(1.0, sum->GetComponent(t, c) + other->GetComponent(t, c)));
-      }
-    }
+    auto vtkPicture = VTKEachAloneAdded(scene, two, multi, mode.Blend);
     const std::string name = std::string("two-") + mode.Name;
     WritePNG(ours, name);
     WritePNG(ref, name + "-ref");
-    WritePNG(pictures[0], name + "-gpu");
-    const double error = Rmse(ours, ref), vsVTK = Rmse(ours, pictures[0]);
-    const double vtkError = Rmse(pictures[0], ref), withoutBlob = Rmse(waveRef, ref);
+    WritePNG(vtkPicture, name + "-gpu");
+    const double error = Rmse(ours, ref), vsVTK = Rmse(ours, vtkPicture);
+    const double vtkError = Rmse(vtkPicture, ref), withoutBlob = Rmse(waveRef, ref);
     std::cout << mode.Name << ", two volumes: RMSE against the reference " << error
               << ", against VTK's pictures added " << vsVTK << " (VTK's against the reference "
               << vtkError << "; the wavelet alone " << withoutBlob << ")\n";
@@ -402,6 +433,161 @@ TEST_F(MultiVolumeShown, OtherBlendModesAddEachVolumesPicture)
     EXPECT_LE(vsVTK, vtkBound);
     EXPECT_GT(withoutBlob, 10.0 * error) << "the blob matters";
   }
+}
+
+// The several-volume reference crops volume 0 as the one-volume reference's closed form does.
+TEST_F(MultiVolume, ReferenceCropsAsTheClosedForm)
+{
+  const double centre[3] = { 0.5, 0.5, 0.5 }, dir[3] = { -0.5, -0.35, -0.8 };
+  Aim(scene.Camera(), centre, dir, 70.0, false, 30.0);
+  scene.Renderer->ResetCameraClippingRange();
+  const double planes[6] = { -4.0, 6.0, -5.0, 5.0, -3.0, 7.0 };
+  vtkNew<vtkVolumeReferenceIntegrator> exact;
+  exact->SetInputData(two.Wave);
+  exact->SetVolumeProperty(two.WaveProperty);
+  exact->SetCamera(scene.Camera());
+  exact->SetImageSize(64, 64);
+  exact->CroppingOn();
+  exact->SetCroppingRegionPlanes(planes);
+  exact->SetCroppingRegionFlags(VTK_CROP_FENCE);
+  ASSERT_EQ(exact->Render(), 1);
+  vtkNew<vtkMultiVolumeReferenceIntegrator> quadrature;
+  quadrature->AddVolume(two.Wave, two.WaveProperty, nullptr);
+  quadrature->SetCamera(scene.Camera());
+  quadrature->SetImageSize(64, 64);
+  quadrature->CroppingOn();
+  quadrature->SetCroppingRegionPlanes(planes);
+  quadrature->SetCroppingRegionFlags(VTK_CROP_FENCE);
+  ASSERT_EQ(quadrature->Render(), 1);
+  vtkNew<vtkMultiVolumeReferenceIntegrator> uncropped;
+  uncropped->AddVolume(two.Wave, two.WaveProperty, nullptr);
+  uncropped->SetCamera(scene.Camera());
+  uncropped->SetImageSize(64, 64);
+  ASSERT_EQ(uncropped->Render(), 1);
+  const double error = Rmse(quadrature->GetOutput(), exact->GetOutput());
+  const double whole = Rmse(uncropped->GetOutput(), exact->GetOutput());
+  std::cout << "cropped quadrature vs closed form: RMSE " << error << " (uncropped " << whole
+            << ")\n";
+  // Two CPU integrators in double, as the uncropped comparison above (4.7e-8 there).
+  EXPECT_LT(error, 1.5e-7);
+  EXPECT_GT(whole, 0.01);
+}
+
+// Clipping planes cut every volume (world coordinates); cropping cuts the volume of port 0 (in
+// its data coordinates, as for one volume). Against the reference (the clipping planes as a
+// region of interest of each volume: the kept box in its own data coordinates; the cropping
+// through its own) and VTK's GPU ray caster (maximum intensity: each volume alone, added;
+// composite with the planes: VTK's own vtkMultiVolume, which takes clipping planes and not
+// cropping).
+TEST_F(MultiVolumeShown, ClippingPlanesAndCroppingCutThem)
+{
+  // Kept: x <= 8 and z <= 4 (world).
+  vtkNew<vtkPlane> px, pz;
+  px->SetOrigin(8.0, 0.0, 0.0);
+  px->SetNormal(-1.0, 0.0, 0.0);
+  pz->SetOrigin(0.0, 0.0, 4.0);
+  pz->SetNormal(0.0, 0.0, -1.0);
+  vtkNew<vtkPlaneCollection> planes;
+  planes->AddItem(px);
+  planes->AddItem(pz);
+  auto keptBox = [&](vtkVolume* volume)
+  {
+    vtkNew<vtkCubeSource> box;
+    box->SetBounds(-100, 8, -100, 100, -100, 4);
+    vtkNew<vtkTransformPolyDataFilter> toData;
+    vtkNew<vtkTransform> inverse;
+    inverse->SetMatrix(volume->GetMatrix());
+    inverse->Inverse();
+    toData->SetTransform(inverse);
+    toData->SetInputConnection(box->GetOutputPort());
+    toData->Update();
+    return vtkSmartPointer<vtkPolyData>(toData->GetOutput());
+  };
+  auto waveBox = keptBox(two.WaveVolume);
+  auto blobBox = keptBox(two.BlobVolume);
+  const double cropPlanes[6] = { -4.0, 6.0, -5.0, 5.0, -3.0, 7.0 };
+  struct Case
+  {
+    const char* Name;
+    int Blend;
+    bool Clip, Crop;
+    double RefMeasured, VTKMeasured; // RMSE on llvmpipe; VTK's 0: not compared
+  };
+  const Case cases[] = {
+    { "clip", vtkVolumeMapper::COMPOSITE_BLEND, true, false, 7.24e-5, 1.571e-2 },
+    { "clip-mip", vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, true, false, 1.10e-4, 2.34e-3 },
+    { "crop", vtkVolumeMapper::COMPOSITE_BLEND, false, true, 8.19e-5, 0 },
+    { "crop-mip", vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, false, true, 3.97e-5, 3.43e-3 },
+    { "clip-crop", vtkVolumeMapper::COMPOSITE_BLEND, true, true, 7.89e-5, 0 },
+  };
+  for (const Case& c : cases)
+  {
+    SCOPED_TRACE(c.Name);
+    scene.Mapper->SetBlendMode(c.Blend);
+    scene.Mapper->SetClippingPlanes(
+      c.Clip ? planes.GetPointer() : static_cast<vtkPlaneCollection*>(nullptr));
+    scene.Mapper->SetCropping(c.Crop);
+    scene.Mapper->SetCroppingRegionPlanes(cropPlanes);
+    scene.Mapper->SetCroppingRegionFlags(VTK_CROP_CROSS);
+    auto ours = LookAndRender();
+    ASSERT_TRUE(scene.Stats()->GetRendered());
+    auto integrator = two.Integrator(scene.Camera(), W, H);
+    integrator->SetBlendMode(c.Blend);
+    if (c.Clip)
+    {
+      integrator->SetRegionOfInterest(0, waveBox);
+      integrator->SetRegionOfInterest(1, blobBox);
+    }
+    integrator->SetCropping(c.Crop);
+    integrator->SetCroppingRegionPlanes(cropPlanes);
+    integrator->SetCroppingRegionFlags(VTK_CROP_CROSS);
+    auto ref = RenderedReference(integrator.GetPointer());
+    auto whole = two.Integrator(scene.Camera(), W, H);
+    whole->SetBlendMode(c.Blend);
+    auto uncut = RenderedReference(whole.GetPointer());
+    const std::string name = std::string("two-") + c.Name;
+    WritePNG(ours, name);
+    WritePNG(ref, name + "-ref");
+    const double error = Rmse(ours, ref), cut = Rmse(uncut, ref);
+    double vsVTK = -1.0, vtkError = -1.0;
+    if (c.Blend == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND)
+    {
+      auto vtkPicture = VTKEachAloneAdded(scene, two, multi, c.Blend,
+        [&](int i, vtkGPUVolumeRayCastMapper* gpu)
+        {
+          gpu->SetClippingPlanes(c.Clip ? planes.GetPointer() : nullptr);
+          gpu->SetCropping(c.Crop && i == 0);
+          gpu->SetCroppingRegionPlanes(cropPlanes);
+          gpu->SetCroppingRegionFlags(VTK_CROP_CROSS);
+        });
+      WritePNG(vtkPicture, name + "-gpu");
+      vsVTK = Rmse(ours, vtkPicture);
+      vtkError = Rmse(vtkPicture, ref);
+    }
+    else if (!c.Crop)
+    {
+      // VTK's own several-volume path takes the clipping planes (not cropping).
+      auto vtkPicture = VTKMultiVolume(scene, two, multi, planes);
+      WritePNG(vtkPicture, name + "-gpu");
+      vsVTK = Rmse(ours, vtkPicture);
+      vtkError = Rmse(vtkPicture, ref);
+    }
+    std::cout << c.Name << ", two volumes: RMSE against the reference " << error
+              << " (the uncut reference " << cut << "); against VTK " << vsVTK
+              << " (VTK's against the reference " << vtkError << ")\n";
+    EXPECT_GT(cut, 10.0 * error) << "the cut matters";
+    // Bounded at 1.1x as measured on llvmpipe (egl and xvfb alike), 3e-3 elsewhere.
+    EXPECT_LE(error, lamina_test::Bound(1.1 * c.RefMeasured, 3e-3)) << "the reference";
+    if (vsVTK >= 0.0)
+    {
+      // Maximum intensity within the suite's 2/255 of VTK; composite as VTK 9.1's several-volume
+      // path measured (0.025 from the reference without planes, TwoOverlappingVolumes...).
+      EXPECT_LE(vsVTK, lamina_test::Bound(1.1 * c.VTKMeasured, c.Blend ? 2.0 / 255.0 : 0.04));
+      EXPECT_LE(vsVTK, c.Blend ? 2.0 / 255.0 : 0.04);
+    }
+  }
+  scene.Mapper->SetClippingPlanes(static_cast<vtkPlaneCollection*>(nullptr));
+  scene.Mapper->SetCropping(false);
 }
 
 // The one-volume and the several-volume paths share no state: a mapper that draws one volume,
