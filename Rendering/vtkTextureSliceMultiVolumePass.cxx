@@ -15,6 +15,7 @@
 #include "vtkRenderer.h"
 #include "vtkScalarTextureEncoder.h"
 #include "vtkShaderProgram.h"
+#include "vtkSliceCountEstimator.h"
 #include "vtkTextureSliceChordPass.h"
 #include "vtkTextureSliceCompositePass.h"
 #include "vtkTextureSliceFrame.h"
@@ -59,6 +60,7 @@ MultiVolumePass::MultiVolumePass(vtkTextureSliceVolumeMapper* owner, HelperError
   {
     this->Errors.Watch(slot.Encoder);
     this->Errors.Watch(slot.Adaptor);
+    this->Errors.Watch(slot.SliceCount);
   }
 }
 
@@ -296,6 +298,65 @@ bool MultiVolumePass::Upload(vtkOpenGLRenderWindow* win, const Items& items,
 }
 
 //------------------------------------------------------------------------------
+// The automatic slice count (SetSlicesPerVoxel(0), composite): each volume's estimator
+// (vtkSliceCountEstimator, the volume alone, its own view direction) chooses its slices per
+// voxel for the target error, and the world spacing is the finest of the volumes' choices (each
+// volume's finest edge over its slices per voxel); other blend modes keep `spacing` (one slice
+// per voxel). False, with an error, where an estimate fails.
+bool MultiVolumePass::ChooseSpacing(vtkRenderer* ren, Frame& f, double& spacing)
+{
+  vtkTextureSliceVolumeMapper* mapper = this->Owner;
+  vtkTextureSliceRenderStatistics* stats = f.Stats;
+  stats->SetSlicesChosen(false);
+  if (mapper->GetSlicesPerVoxel() > 0.0 || f.ShaderBlend != SB_COMPOSITE)
+  {
+    return true;
+  }
+  double chosen = VTK_DOUBLE_MAX, worst = 0.0;
+  bool estimated = false;
+  for (const auto& item : f.Volumes)
+  {
+    vtkSliceCountEstimator* estimator = this->Slots[item->Port].SliceCount;
+    estimator->SetInput(item->Image, item->Scalars, false);
+    estimator->SetVolumeProperty(item->Volume->GetProperty());
+    estimator->SetTargetError(mapper->GetTargetError());
+    estimator->SetPreIntegration(false);
+    estimator->SetAxisAligned(false);
+    double view[3];
+    EstimatorViewDirection(ren->GetActiveCamera(), item->Volume, item->Image, view);
+    if (vtkMath::Norm(view) > 0.0)
+    {
+      estimator->SetViewDirection(view);
+    }
+    else
+    {
+      estimator->ClearViewDirection(); // the eye at the volume's centre
+    }
+    const int builds = estimator->GetBuildCount();
+    if (!estimator->Update())
+    {
+      vtkErrorWithObjectMacro(mapper,
+        "The slice count of input port " << item->Port
+                                         << " cannot be chosen: " << this->Errors.Take());
+      return false;
+    }
+    estimated = estimated || estimator->GetBuildCount() != builds;
+    double edge = VTK_DOUBLE_MAX;
+    for (int a = 0; a < 3; ++a)
+    {
+      edge = std::min(edge, ColumnNorm(item->IndexToWorld, a));
+    }
+    chosen = std::min(chosen, edge / estimator->GetSlicesPerVoxel());
+    worst = std::max(worst, estimator->GetEstimatedError());
+  }
+  spacing = chosen;
+  stats->SetSlicesChosen(true);
+  stats->SetSlicesEstimated(estimated);
+  stats->SetEstimatedError(worst);
+  return true;
+}
+
+//------------------------------------------------------------------------------
 // The world box around every volume, its centre the model origin; the slices. Returns a
 // SliceResults.
 int MultiVolumePass::Slice(vtkRenderer* ren, double minEdge, Frame& f)
@@ -321,15 +382,13 @@ int MultiVolumePass::Slice(vtkRenderer* ren, double minEdge, Frame& f)
       }
     }
   }
-  if (mapper->GetSlicesPerVoxel() <= 0.0 && !this->WarnedSliceCount)
+  double spacing =
+    minEdge / (mapper->GetSlicesPerVoxel() > 0.0 ? mapper->GetSlicesPerVoxel() : 1.0);
+  if (!this->ChooseSpacing(ren, f, spacing))
   {
-    this->WarnedSliceCount = true;
-    vtkWarningWithObjectMacro(mapper,
-      "The automatic slice count is for one volume: several are drawn at one slice per voxel");
+    return SLICES_FAILED;
   }
-  const double slicesPerVoxel =
-    mapper->GetSlicesPerVoxel() > 0.0 ? mapper->GetSlicesPerVoxel() : 1.0;
-  const double spacing = minEdge / slicesPerVoxel;
+  const double slicesPerVoxel = minEdge / spacing;
   f.Spacing = spacing;
   for (int a = 0; a < 3; ++a)
   {

@@ -28,6 +28,7 @@ class vtkMultiVolume;
 class vtkOpenGLRenderWindow;
 class vtkRenderer;
 class vtkScalarTextureEncoder;
+class vtkSliceCountEstimator;
 class vtkShaderProgram;
 class vtkTextureSliceRenderStatistics;
 class vtkTextureSliceVolumeMapper;
@@ -73,7 +74,8 @@ private:
     vtkNew<vtkTextureObject> Texture;
     vtkNew<vtkTextureObject> Table;
     vtkNew<vtkTextureObject> Chord;
-    vtkDataArray* Array = nullptr; // what Texture was made from
+    vtkNew<vtkSliceCountEstimator> SliceCount; // the automatic slice count's, for this volume
+    vtkDataArray* Array = nullptr;             // what Texture was made from
     vtkMTimeType ArrayMTime = 0;
     int TableBuild = -1; // the adaptor build Table holds
   };
@@ -129,6 +131,7 @@ private:
   bool Upload(vtkOpenGLRenderWindow* win, const Items& items,
     vtkTextureSliceRenderStatistics* stats, double& minEdge);
   bool UploadVolume(vtkOpenGLRenderWindow* win, const Item& item, vtkIdType& uploaded);
+  bool ChooseSpacing(vtkRenderer* ren, Frame& f, double& spacing);
   int Slice(vtkRenderer* ren, double minEdge, Frame& f);
   void CroppingTerms(Frame& f);
   void SetCroppingUniforms(Frame& f, vtkShaderProgram* program);
@@ -151,7 +154,6 @@ private:
   bool WarnedClass = false;
   bool WarnedUnsupported = false;
   bool WarnedPlanes = false;
-  bool WarnedSliceCount = false;
 };
 }
 

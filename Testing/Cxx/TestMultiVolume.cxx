@@ -590,6 +590,38 @@ TEST_F(MultiVolumeShown, ClippingPlanesAndCroppingCutThem)
   scene.Mapper->SetCropping(false);
 }
 
+// The automatic slice count (SetSlicesPerVoxel(0)): each volume's estimate for the target,
+// the finest of them drawn; the picture against the reference of both within the target.
+TEST_F(MultiVolumeShown, AutomaticSliceCountMeetsTheTarget)
+{
+  scene.Mapper->SetSlicesPerVoxel(0.0);
+  // Measured on llvmpipe: 0.417 and 0.833 slices per voxel (of the wavelet's finest edge),
+  // RMSE 1.68e-3 and 3.92e-4.
+  const double targets[2] = { 4e-3, 1e-3 }, measured[2] = { 1.68e-3, 3.92e-4 };
+  double slices[2] = { 0.0, 0.0 };
+  for (int k = 0; k < 2; ++k)
+  {
+    const double target = targets[k];
+    scene.Mapper->SetTargetError(target);
+    auto ours = LookAndRender();
+    ASSERT_TRUE(scene.Stats()->GetRendered());
+    EXPECT_TRUE(scene.Stats()->GetSlicesChosen());
+    const double chosen = scene.Stats()->GetSlicesPerVoxel();
+    const double error = Rmse(ours, two.Reference(scene.Camera(), W, H));
+    std::cout << "target " << target << ": " << chosen << " slices per voxel, estimated "
+              << scene.Stats()->GetEstimatedError() << ", RMSE against the reference " << error
+              << "\n";
+    EXPECT_LE(error, target);
+    EXPECT_LE(error, lamina_test::Bound(1.1 * measured[k], target));
+    slices[k] = chosen;
+  }
+  EXPECT_GT(slices[1], slices[0]) << "the finer target takes more slices";
+  scene.Mapper->SetBlendModeToMaximumIntensity();
+  LookAndRender();
+  EXPECT_FALSE(scene.Stats()->GetSlicesChosen()) << "composite only";
+  EXPECT_EQ(scene.Stats()->GetSlicesPerVoxel(), 1.0);
+}
+
 // The one-volume and the several-volume paths share no state: a mapper that draws one volume,
 // then both volumes through a vtkTextureSliceMultiVolume, then the one volume again, uploads
 // neither volume bytes nor tables for that last frame, and draws it bit for bit as the first.
