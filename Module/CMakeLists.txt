@@ -55,6 +55,7 @@ set(lamina_shaders
   vtkTextureSliceMultiFS
   vtkTextureSliceOccluderFS
   vtkTextureSliceOccluderVS
+  vtkTextureSliceOpacity
   vtkTextureSlicePeelFS
   vtkTextureSliceGradients
   vtkTextureSliceMaskPieces

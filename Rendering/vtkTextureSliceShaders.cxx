@@ -5,6 +5,7 @@
 #include "vtkTextureSliceCropClamp.h"
 #include "vtkTextureSliceGradients.h"
 #include "vtkTextureSliceMaskPieces.h"
+#include "vtkTextureSliceOpacity.h"
 #include "vtkTextureSlicePixelRay.h"
 #include "vtkTextureSliceRegionClamp.h"
 #include "vtkTextureSliceTableLookup.h"
@@ -56,6 +57,7 @@ std::string WithDefines(const char* source, int variant, const std::string& cons
   vtkShaderProgram::Substitute(shader, "//LAMINA::CropClamp", vtkTextureSliceCropClamp);
   vtkShaderProgram::Substitute(shader, "//LAMINA::Mask", vtkTextureSliceMaskPieces);
   vtkShaderProgram::Substitute(shader, "//LAMINA::TableLookup", vtkTextureSliceTableLookup);
+  vtkShaderProgram::Substitute(shader, "//LAMINA::Opacity", vtkTextureSliceOpacity);
   return shader;
 }
 
