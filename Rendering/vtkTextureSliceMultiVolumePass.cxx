@@ -61,6 +61,8 @@ MultiVolumePass::MultiVolumePass(vtkTextureSliceVolumeMapper* owner, HelperError
     this->Errors.Watch(slot.Encoder);
     this->Errors.Watch(slot.Adaptor);
     this->Errors.Watch(slot.SliceCount);
+    this->Errors.Watch(slot.PreAdaptor);
+    slot.PreAdaptor->PreIntegrationOn();
   }
 }
 
@@ -74,6 +76,8 @@ void MultiVolumePass::Release(vtkWindow* window)
     slot.Texture->ReleaseGraphicsResources(window);
     slot.Table->ReleaseGraphicsResources(window);
     slot.Chord->ReleaseGraphicsResources(window);
+    slot.PreTable->ReleaseGraphicsResources(window);
+    slot.PreBuild = -1;
     slot.Array = nullptr;
     slot.TableBuild = -1;
   }
@@ -82,7 +86,7 @@ void MultiVolumePass::Release(vtkWindow* window)
 
 //------------------------------------------------------------------------------
 // The mapper's settings several volumes take: composite, maximum, minimum, average or additive
-// blending, view-aligned; pre-integration not applied (a warning, once).
+// blending, view-aligned.
 bool MultiVolumePass::CheckSettings(vtkMultiVolume* multi)
 {
   vtkTextureSliceVolumeMapper* mapper = this->Owner;
@@ -115,12 +119,6 @@ bool MultiVolumePass::CheckSettings(vtkMultiVolume* multi)
     vtkWarningWithObjectMacro(mapper, << planes->GetNumberOfItems()
                                       << " clipping planes: several volumes are cut by the "
                                          "first 8 only");
-  }
-  if (mapper->GetPreIntegration() && !this->WarnedUnsupported)
-  {
-    this->WarnedUnsupported = true;
-    vtkWarningWithObjectMacro(mapper,
-      "Pre-integration is not applied to several volumes yet: they are drawn post-classified");
   }
   return true;
 }
@@ -429,6 +427,46 @@ int MultiVolumePass::Slice(vtkRenderer* ren, double minEdge, Frame& f)
 }
 
 //------------------------------------------------------------------------------
+// Pre-integration: each volume's pre-integrated table for segments of the slice spacing, built
+// and uploaded when its transfer function or the spacing changed.
+bool MultiVolumePass::UploadPreIntegrated(Frame& f)
+{
+  vtkTextureSliceVolumeMapper* mapper = this->Owner;
+  for (const auto& item : f.Volumes)
+  {
+    Slot& slot = this->Slots[item->Port];
+    vtkTransferFunctionAdaptor* adaptor = slot.PreAdaptor;
+    adaptor->SetVolumeProperty(item->Volume->GetProperty(), 0);
+    adaptor->SetSampleDistance(f.Spacing);
+    if (!adaptor->Update())
+    {
+      vtkErrorWithObjectMacro(mapper,
+        "The transfer function of input port "
+          << item->Port << " cannot be pre-integrated: " << this->Errors.Take());
+      return false;
+    }
+    vtkTextureObject* table = slot.PreTable;
+    if (slot.PreBuild == adaptor->GetBuildCount() && table->GetHandle() &&
+      table->GetContext() == f.Window)
+    {
+      continue;
+    }
+    const int n = adaptor->GetPreIntegratedTableSize();
+    slot.PreBuild = -1;
+    if (!UploadTable2D(f.Window, table, n, n, adaptor->GetPreIntegratedTable()))
+    {
+      vtkErrorWithObjectMacro(
+        mapper, "Uploading the pre-integrated table of input port " << item->Port << " failed");
+      return false;
+    }
+    slot.PreBuild = adaptor->GetBuildCount();
+    f.Stats->SetTransferFunctionBytesUploaded(f.Stats->GetTransferFunctionBytesUploaded() +
+      static_cast<vtkIdType>(n) * n * 4 * static_cast<vtkIdType>(sizeof(float)));
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
 // Cropping (the mapper's planes and flags) of volume 0 when it is port 0's, in its box
 // coordinates (0..1 over its point extent).
 void MultiVolumePass::CroppingTerms(Frame& f)
@@ -604,6 +642,23 @@ void MultiVolumePass::SetSliceUniforms(Frame& f, vtkShaderProgram* program)
 }
 
 //------------------------------------------------------------------------------
+// Each volume's map from texel values to its pre-integrated table, and the table's length.
+void MultiVolumePass::SetPreIntegrationUniforms(Frame& f, vtkShaderProgram* program)
+{
+  float valueToPre[MaxVolumes][2] = {};
+  for (size_t v = 0; v < f.Volumes.size(); ++v)
+  {
+    const Slot& slot = this->Slots[f.Volumes[v]->Port];
+    double scale, shift;
+    slot.PreAdaptor->GetPreIntegratedCoordinateTransform(scale, shift);
+    valueToPre[v][0] = static_cast<float>(slot.Encoder->GetValueScale() * scale);
+    valueToPre[v][1] = static_cast<float>(slot.Encoder->GetValueShift() * scale + shift);
+  }
+  program->SetUniform2fv("valueToPreTable", MaxVolumes, valueToPre);
+  program->SetUniformf("preIntegrationLength", static_cast<float>(f.Spacing));
+}
+
+//------------------------------------------------------------------------------
 // The accumulation target cleared and its blending set: composite OVER (premultiplied, back to
 // front); the other blend modes a second target beside it (the second accumulation texture: the
 // volumes' coverage or lengths), both MAX-blended (mip, minip, from the lowest float) or summed.
@@ -652,7 +707,8 @@ bool MultiVolumePass::DrawSlices(Frame& f)
 {
   vtkOpenGLRenderWindow* win = f.Window;
   const int variant = (f.Region ? VARIANT_REGION_OF_INTEREST : 0) |
-    (f.CropFlags >= 0 ? VARIANT_CROPPING : 0) | BlendVariant(f.ShaderBlend);
+    (f.CropFlags >= 0 ? VARIANT_CROPPING : 0) | (f.PreIntegrate ? VARIANT_PREINTEGRATION : 0) |
+    BlendVariant(f.ShaderBlend);
   vtkShaderProgram* program = win->GetShaderCache()->ReadyShaderProgram(
     this->Composite.GetSliceVS().Get(0).c_str(), this->MultiFS.Get(variant).c_str(), "");
   if (!program)
@@ -669,9 +725,15 @@ bool MultiVolumePass::DrawSlices(Frame& f)
   const char* tables[4] = { "transferFunction", "transferFunction1", "transferFunction2",
     "transferFunction3" };
   const char* chordNames[4] = { "chords0", "chords1", "chords2", "chords3" };
+  const char* preTables[4] = { "preIntegrated0", "preIntegrated1", "preIntegrated2",
+    "preIntegrated3" };
   for (const auto& item : f.Volumes)
   {
     Slot& slot = this->Slots[item->Port];
+    if (f.PreIntegrate)
+    {
+      slot.PreTable->Activate();
+    }
     slot.Texture->Activate();
     const GLint filter = TextureFilter(item->Volume->GetProperty());
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, filter);
@@ -686,6 +748,14 @@ bool MultiVolumePass::DrawSlices(Frame& f)
     program->SetUniformi(volumes[v], slot.Texture->GetTextureUnit());
     program->SetUniformi(tables[v], slot.Table->GetTextureUnit());
     program->SetUniformi(chordNames[v], slot.Chord->GetTextureUnit());
+    if (f.PreIntegrate)
+    {
+      program->SetUniformi(preTables[v], slot.PreTable->GetTextureUnit());
+    }
+  }
+  if (f.PreIntegrate)
+  {
+    this->SetPreIntegrationUniforms(f, program);
   }
   if (f.Region)
   {
@@ -705,6 +775,10 @@ bool MultiVolumePass::DrawSlices(Frame& f)
     this->Slots[item->Port].Texture->Deactivate();
     this->Slots[item->Port].Table->Deactivate();
     this->Slots[item->Port].Chord->Deactivate();
+    if (f.PreIntegrate)
+    {
+      this->Slots[item->Port].PreTable->Deactivate();
+    }
   }
   if (f.Region)
   {
@@ -732,6 +806,7 @@ void MultiVolumePass::Render(
   f.Multi = multi;
   f.Stats = stats;
   f.ShaderBlend = mapper->GetBlendMode();
+  f.PreIntegrate = mapper->GetPreIntegration() && f.ShaderBlend == SB_COMPOSITE;
   double minEdge = VTK_DOUBLE_MAX;
   if (!this->CheckSettings(multi))
   {
@@ -749,6 +824,10 @@ void MultiVolumePass::Render(
     return;
   }
   const int slices = this->Slice(ren, minEdge, f);
+  if (slices == SLICES_READY && f.PreIntegrate && !this->UploadPreIntegrated(f))
+  {
+    return;
+  }
   if (slices != SLICES_READY)
   {
     if (slices == SLICES_NONE)

@@ -74,8 +74,11 @@ private:
     vtkNew<vtkTextureObject> Texture;
     vtkNew<vtkTextureObject> Table;
     vtkNew<vtkTextureObject> Chord;
-    vtkNew<vtkSliceCountEstimator> SliceCount; // the automatic slice count's, for this volume
-    vtkDataArray* Array = nullptr;             // what Texture was made from
+    vtkNew<vtkSliceCountEstimator> SliceCount;     // the automatic slice count's, for this volume
+    vtkNew<vtkTransferFunctionAdaptor> PreAdaptor; // pre-integration: the table of the spacing
+    vtkNew<vtkTextureObject> PreTable;
+    int PreBuild = -1;             // the adaptor build PreTable holds
+    vtkDataArray* Array = nullptr; // what Texture was made from
     vtkMTimeType ArrayMTime = 0;
     int TableBuild = -1; // the adaptor build Table holds
   };
@@ -112,8 +115,9 @@ private:
     bool Region = false;
     int RegionLayers = 0;
     float TextureRows[4 * MaxVolumes * 3] = {};
-    int ShaderBlend = 0;     // the mapper's blend mode (composite, mip, minip, average, additive)
-    float Planes[8][4] = {}; // the clipping planes (model coordinates), ShaderPlanes of them
+    int ShaderBlend = 0;       // the mapper's blend mode (composite, mip, minip, average, additive)
+    bool PreIntegrate = false; // composite slabs pre-integrated
+    float Planes[8][4] = {};   // the clipping planes (model coordinates), ShaderPlanes of them
     int ShaderPlanes = 0;
     // Cropping cuts volume 0 (port 0's): its kept box (box coordinates; the chord's) and, for
     // region flags other than the sub-volume (CropFlags >= 0), the planes (box coordinates).
@@ -133,6 +137,7 @@ private:
   bool UploadVolume(vtkOpenGLRenderWindow* win, const Item& item, vtkIdType& uploaded);
   bool ChooseSpacing(vtkRenderer* ren, Frame& f, double& spacing);
   int Slice(vtkRenderer* ren, double minEdge, Frame& f);
+  bool UploadPreIntegrated(Frame& f);
   void CroppingTerms(Frame& f);
   void SetCroppingUniforms(Frame& f, vtkShaderProgram* program);
   bool DrawChords(Frame& f, int segment);
@@ -140,6 +145,7 @@ private:
   void BeginBlending(Frame& f);
   void EndBlending(Frame& f);
   void SetSliceUniforms(Frame& f, vtkShaderProgram* program);
+  void SetPreIntegrationUniforms(Frame& f, vtkShaderProgram* program);
 
   vtkTextureSliceVolumeMapper* Owner;
   HelperErrors& Errors;
@@ -152,7 +158,6 @@ private:
   vtkNew<vtkOpenGLFramebufferObject> ChordFBO;
   ShaderSources MultiFS;
   bool WarnedClass = false;
-  bool WarnedUnsupported = false;
   bool WarnedPlanes = false;
 };
 }

@@ -288,9 +288,9 @@ public:
    * its own matrix and property, their media adding up where they overlap (view-aligned
    * composite); in maximum, minimum, average and additive blending each volume's picture as if
    * drawn alone, the pictures added (VTK's independent components in those modes). One-component
-   * point data, each volume in one 3D texture (not bricked); pre-integration is not applied to
-   * them yet (a warning says so); clipping planes cut every volume, cropping and a region of
-   * interest (SetRegionOfInterest) the volume of port 0.
+   * point data, each volume in one 3D texture (not bricked); pre-integration and the automatic
+   * slice count per volume; clipping planes cut every volume, cropping and a region of interest
+   * (SetRegionOfInterest) the volume of port 0.
    */
   using vtkVolumeMapper::SetInputData;
   void SetInputData(int port, vtkImageData* image);

@@ -3,7 +3,8 @@
 //VTK::Output::Dec
 
 // The mapper defines LAMINA_REGION_OF_INTEREST here when a region of interest cuts volume 0,
-// LAMINA_CROPPING when cropping region flags other than the sub-volume do, and LAMINA_BLEND,
+// LAMINA_CROPPING when cropping region flags other than the sub-volume do,
+// LAMINA_PREINTEGRATION for pre-integrated composite slabs, and LAMINA_BLEND,
 // the blend mode's code (0 composite, 1 mip, 2 minip, 3 average, 4 additive).
 //LAMINA::Defines
 
@@ -85,6 +86,8 @@ vec3 boxOfModel(vec3 p)
 
 //LAMINA::TableLookup
 
+//LAMINA::Opacity
+
 vec4 chordOf(int i)
 {
   ivec2 pixel = ivec2(gl_FragCoord.xy);
@@ -133,6 +136,60 @@ vec4 classify(int i, vec3 p)
   }
   return lookupTable(i, v * valueToTable[i].x + valueToTable[i].y);
 }
+
+#ifdef LAMINA_PREINTEGRATION
+// Each volume's pre-integrated table (vtkTransferFunctionAdaptor): the premultiplied colour and
+// opacity of a segment of preIntegrationLength along which its scalar runs linearly from the
+// front value (x) to the back value (y).
+uniform sampler2D preIntegrated0;
+uniform sampler2D preIntegrated1;
+uniform sampler2D preIntegrated2;
+uniform sampler2D preIntegrated3;
+uniform vec2 valueToPreTable[4]; // texel -> volume i's table coordinate (both axes)
+uniform float preIntegrationLength;
+
+vec4 preIntegratedEntry(int i, vec2 ends)
+{
+  vec2 st = ends * valueToPreTable[i].x + valueToPreTable[i].y;
+  if (i == 0)
+  {
+    return texture(preIntegrated0, st);
+  }
+  if (i == 1)
+  {
+    return texture(preIntegrated1, st);
+  }
+  if (i == 2)
+  {
+    return texture(preIntegrated2, st);
+  }
+  return texture(preIntegrated3, st);
+}
+
+// Volume i's slab [lower, upper] pre-integrated as one volume's is (vtkTextureSliceFS.glsl): two
+// segments, from its front to its sample and from there to its back, each looked up in the table,
+// taken from the table's length to its own and composited front to back. False where an end is
+// not finite (non-finite voxels are transparent).
+bool preIntegratedSlab(int i, float d, float lower, float upper, float cosine, float segment,
+  vec3 ray, out vec4 slab)
+{
+  float tUpper = (upper - d) / cosine, tLower = (lower - d) / cosine;
+  float tF = min(tUpper, tLower), tB = max(tUpper, tLower);
+  float tHere = (clamp(d, lower, upper) - d) / cosine;
+  float sFront = fetch(i, positionMC + ray * tF);
+  float sBack = fetch(i, positionMC + ray * tB);
+  float v = fetch(i, positionMC + ray * tHere);
+  if (isnan(sFront) || isinf(sFront) || isnan(sBack) || isinf(sBack) || isnan(v) || isinf(v))
+  {
+    return false;
+  }
+  float w = tB > tF ? (tHere - tF) / (tB - tF) : 0.5; // the front segment's share
+  vec4 front = overSegment(preIntegratedEntry(i, vec2(sFront, v)), w * segment / preIntegrationLength);
+  vec4 back = overSegment(preIntegratedEntry(i, vec2(v, sBack)), (1.0 - w) * segment / preIntegrationLength);
+  slab = front + (1.0 - front.a) * back;
+  return true;
+}
+#endif
 
 #if LAMINA_BLEND != 0
 // Volume i's term of the slab [lower, upper] (offsets along the normal; d the fragment's) into
@@ -240,6 +297,14 @@ void main()
     }
     continue;
 #endif
+#ifdef LAMINA_PREINTEGRATION
+    vec4 c;
+    if (!preIntegratedSlab(i, d, lower, upper, cosine, segment, ray, c) || c.a <= 0.0)
+    {
+      continue;
+    }
+    float tauI = c.a >= 1.0 ? 80.0 : -log(1.0 - c.a); // the slab's own optical depth
+#else
     // The sample: at the fragment inside the chord, else at the chord's nearest end.
     float t = (clamp(d, lower, upper) - d) / cosine;
     vec4 c = classify(i, positionMC + ray * t);
@@ -248,6 +313,7 @@ void main()
       continue;
     }
     float tauI = (c.a >= 1.0 ? 80.0 : -log(1.0 - c.a)) * segment / unitDistance[i];
+#endif
     tau += tauI;
     colour += tauI * c.rgb / c.a;
   }

@@ -590,6 +590,47 @@ TEST_F(MultiVolumeShown, ClippingPlanesAndCroppingCutThem)
   scene.Mapper->SetCropping(false);
 }
 
+// Pre-integration (composite): each volume's slab pre-integrated as one volume's is, the media
+// adding up as without it. With a narrow opacity peak on each volume (where post-classified
+// slabs miss what lies between their samples), at half a slice and one slice per voxel: against
+// the reference of both, and better than post-classification at the same slices.
+TEST_F(MultiVolumeShown, PreIntegrationOfEachVolume)
+{
+  auto peak = [](vtkVolumeProperty* p, double at, double width, double height)
+  {
+    vtkPiecewiseFunction* o = p->GetScalarOpacity();
+    o->RemoveAllPoints();
+    o->AddPoint(at - width, 0.0);
+    o->AddPoint(at, height);
+    o->AddPoint(at + width, 0.0);
+  };
+  peak(two.WaveProperty, 200.0, 8.0, 0.6);
+  peak(two.BlobProperty, 0.5, 0.03, 0.8);
+  // Measured on llvmpipe (egl and xvfb alike): pre-integrated 1.60e-2 and 4.97e-3,
+  // post-classified 0.101 and 0.047.
+  const double rates[2] = { 0.5, 1.0 }, measured[2] = { 1.60e-2, 4.97e-3 };
+  vtkSmartPointer<vtkImageData> ref;
+  for (int k = 0; k < 2; ++k)
+  {
+    const double slices = rates[k];
+    scene.Mapper->SetSlicesPerVoxel(slices);
+    scene.Mapper->SetPreIntegration(false);
+    auto post = LookAndRender();
+    ref = two.Reference(scene.Camera(), W, H);
+    scene.Mapper->SetPreIntegration(true);
+    auto pre = LookAndRender();
+    ASSERT_TRUE(scene.Stats()->GetRendered());
+    const double preError = Rmse(pre, ref), postError = Rmse(post, ref);
+    WritePNG(pre, "two-preintegrated");
+    WritePNG(ref, "two-peaks-ref");
+    std::cout << slices << " slices per voxel, narrow peaks: pre-integrated " << preError
+              << ", post-classified " << postError << " from the reference\n";
+    EXPECT_LE(preError, lamina_test::Bound(1.1 * measured[k], 2.0 * measured[k]));
+    EXPECT_LT(3.0 * preError, postError) << "pre-integration finds the peaks between samples";
+  }
+  scene.Mapper->SetPreIntegration(false);
+}
+
 // The automatic slice count (SetSlicesPerVoxel(0)): each volume's estimate for the target,
 // the finest of them drawn; the picture against the reference of both within the target.
 TEST_F(MultiVolumeShown, AutomaticSliceCountMeetsTheTarget)
