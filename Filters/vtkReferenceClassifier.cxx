@@ -96,7 +96,7 @@ int MultiClassifier::Classify(const double* s, bool allowOpaque, double& mu, dou
       return 0;
     }
   }
-  double a = this->Comp[0].Alpha(s[ia]);
+  double a = this->Comp[0].Alpha(this->OpacityArgument(s[ia]));
   if (a <= 0.0)
   {
     return 0;
@@ -136,7 +136,7 @@ bool MultiClassifier::Opaque(const double* s) const
       return false;
     }
   }
-  return this->Comp[0].Alpha(s[ia]) >= 1.0;
+  return this->Comp[0].Alpha(this->OpacityArgument(s[ia])) >= 1.0;
 }
 
 //------------------------------------------------------------------------------

@@ -97,7 +97,7 @@ enum MultiKind
 {
   MultiIndependent = 0,
   MultiDependent2 = 1, // colour function 0 at s0, opacity function 0 at s1
-  MultiDependent4 = 2  // colour (s0, s1, s2)/255, opacity function 0 at s3
+  MultiDependent4 = 2  // colour (s0, s1, s2)/255, opacity function 0 at r0 + (r1 - r0) s3/255
 };
 
 struct MultiClassifier
@@ -107,6 +107,14 @@ struct MultiClassifier
   Classifier Comp[4];
   double Weight[4] = { 1.0, 1.0, 1.0, 1.0 };
   double InvUnit[4] = { 1.0, 1.0, 1.0, 1.0 };
+  // Dependent RGBA: the opacity function's argument AlphaShift + AlphaScale * s3. VTK 9.1's GPU
+  // ray caster reads s3/255 (the texture's normalized value, not rescaled for dependent RGBA) in
+  // an opacity table spanning s3's finite range [r0, r1]: shift r0, scale (r1 - r0)/255.
+  double AlphaShift = 0.0, AlphaScale = 1.0;
+  double OpacityArgument(double s) const
+  {
+    return this->Kind == MultiDependent4 ? this->AlphaShift + this->AlphaScale * s : s;
+  }
 
   int Classify(const double* s, bool allowOpaque, double& mu, double c[3]) const;
 

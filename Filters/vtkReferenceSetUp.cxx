@@ -477,12 +477,13 @@ bool SetUpCamera(const Settings& s, PixelGrid& pixels, std::ostream& error)
 }
 
 //------------------------------------------------------------------------------
-// The multi-component classification (ncomp > 1, COMPOSITE_BLEND): kind, weights, unit distances
-// and the functions of each used component, their break values in sc.CompBreaks. False, with
-// the component in `bad`, when one has no scalar opacity or colour function.
-bool SetUpMulti(Scene& sc, vtkVolumeProperty* prop, int ncomp, vtkPiecewiseFunction* opacity,
-  vtkColorTransferFunction* color, vtkPiecewiseFunction* gray, MultiClassifier& multi,
-  ClassifierCopy comp[4], int& bad)
+// The multi-component classification (ncomp > 1, COMPOSITE_BLEND; `values` the samples,
+// interleaved): kind, weights, unit distances and the functions of each used component, their break
+// values in sc.CompBreaks. False, with the component in `bad`, when one has no scalar opacity or
+// colour function.
+bool SetUpMulti(Scene& sc, vtkVolumeProperty* prop, int ncomp, const std::vector<double>& values,
+  vtkPiecewiseFunction* opacity, vtkColorTransferFunction* color, vtkPiecewiseFunction* gray,
+  MultiClassifier& multi, ClassifierCopy comp[4], int& bad)
 {
   multi.N = ncomp;
   if (prop->GetIndependentComponents())
@@ -530,7 +531,31 @@ bool SetUpMulti(Scene& sc, vtkVolumeProperty* prop, int ncomp, vtkPiecewiseFunct
     }
     else
     {
-      AddOpacityBreaks(opacity, sc.CompBreaks[3]);
+      // VTK 9.1's reading of the opacity channel (MultiClassifier::AlphaShift): s3's finite
+      // range, the function's breaks taken back to s3.
+      double r0 = std::numeric_limits<double>::max(), r1 = -r0;
+      for (size_t i = 3; i < values.size(); i += 4)
+      {
+        if (IsFinite(values[i]))
+        {
+          r0 = std::min(r0, values[i]);
+          r1 = std::max(r1, values[i]);
+        }
+      }
+      if (r1 >= r0)
+      {
+        multi.AlphaShift = r0;
+        multi.AlphaScale = (r1 - r0) / 255.0;
+      }
+      std::vector<double> breaks;
+      AddOpacityBreaks(opacity, breaks);
+      for (const double x : breaks)
+      {
+        if (multi.AlphaScale > 0.0)
+        {
+          sc.CompBreaks[3].push_back((x - multi.AlphaShift) / multi.AlphaScale);
+        }
+      }
     }
   }
   for (int c = 0; c < ncomp; ++c)
@@ -607,7 +632,7 @@ bool SetUpFunctions(const Settings& s, int ncomp, SetUp& su, std::ostream& error
   // Multi-component classification (COMPOSITE_BLEND only, checked with the components).
   int bad = -1;
   if (ncomp > 1 &&
-    !SetUpMulti(sc, prop, ncomp, opacity, color, gray, su.Multi, su.Functions + 1, bad))
+    !SetUpMulti(sc, prop, ncomp, su.Values, opacity, color, gray, su.Multi, su.Functions + 1, bad))
   {
     error << "VolumeProperty has no scalar opacity or colour function for "
              "component "

@@ -85,7 +85,9 @@
  *   sum_opaque w_i c_i * sum_opaque w_i / (number of opaque components).
  * - dependent components (IndependentComponents off): 2 components: colour function 0 at s0,
  *   opacity function 0 at s1, unit distance u_0; 4 components (unsigned char only): colour
- *   (s0, s1, s2)/255, opacity function 0 at s3, unit distance u_0. 3 dependent components, or
+ *   (s0, s1, s2)/255, opacity function 0 at r0 + (r1 - r0) s3/255 ([r0, r1]
+ *   the finite range of s3: VTK 9.1's GPU ray caster reads the opacity channel's s3/255 in a
+ *   table spanning that range), unit distance u_0. 3 dependent components, or
  *   4 of another type, are an error. Non-finite values make a dependent sample transparent;
  *   for independent data only the non-finite component is transparent.
  * Shading (vtkVolumeProperty::ShadeOn, COMPOSITE_BLEND and ISOSURFACE_BLEND, one-component image

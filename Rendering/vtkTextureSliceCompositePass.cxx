@@ -137,8 +137,17 @@ void ComputeSliceTerms(vtkTextureSliceVolumeMapper* owner, vtkPlaneCollection* c
     const double vShift = c.Input->GetEncoder(i)->GetValueShift();
     double tScale, tShift;
     c.Tables->GetAdaptor(i)->GetTextureCoordinateTransform(tScale, tShift);
-    t.ValueToTables[i][0] = static_cast<float>(vScale * tScale);
-    t.ValueToTables[i][1] = static_cast<float>(vShift * tScale + tShift);
+    double aScale = 1.0, aShift = 0.0; // data value -> the opacity function's argument
+    if (plan.ComponentMode == COMPONENTS_DEPENDENT_RGBA && i == 3)
+    {
+      // As VTK 9.1's GPU ray caster reads dependent RGBA: the opacity channel's s/255 in a table
+      // spanning its finite range [r0, r1] (the argument r0 + (r1 - r0) s/255).
+      const double* r = c.Input->GetEncoder(3)->GetFiniteRange();
+      aScale = (r[1] - r[0]) / 255.0;
+      aShift = r[0];
+    }
+    t.ValueToTables[i][0] = static_cast<float>(vScale * aScale * tScale);
+    t.ValueToTables[i][1] = static_cast<float>((vShift * aScale + aShift) * tScale + tShift);
     t.UnitDistances[i] = static_cast<float>(c.Property->GetScalarOpacityUnitDistance(i));
     t.Weights[i] = static_cast<float>(c.Property->GetComponentWeight(i));
   }

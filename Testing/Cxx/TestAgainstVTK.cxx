@@ -1546,9 +1546,10 @@ const Measured& MultiShadingLlvmpipe(const std::string& label)
     { "independent shaded", { 0.004112, 0.004162, 0, 0 } },
     { "independent shaded gradient-opacity", { 0.002785, 0.002813, 0, 0 } },
     { "dependent-two shaded gradient-opacity", { 0.001667, 0.00164, 0, 0 } },
-    // Unsigned char RGBA: VTK's picture is 0.042 from ours unshaded too (not the shading; not
-    // yet explained, docs/limitations.md): bounded at what is measured, not at 4/255.
-    { "dependent-rgba shaded", { 0.0339, 0.03397, 0, 0 } },
+    // Unsigned char RGBA: VTK 9.1 reads the opacity channel's s/255 in a table over its finite
+    // range, as ours does now (0.034 before, without it).
+    { "dependent-rgba shaded", { 6.15e-4, 6.51e-4, 0, 0 } },
+    { "dependent-rgba unshaded", { 4.25e-4, 4.54e-4, 0, 0 } },
   };
   return FindMeasured(table, label);
 }
@@ -1651,12 +1652,14 @@ TEST(AgainstVTK, MultiComponentShading)
     const char* Name;
     vtkImageData* Image;
     bool Independent, GradientOpacity;
+    bool Shaded = true;
   };
   const Case cases[] = {
     { "independent shaded", two, true, false },
     { "independent shaded gradient-opacity", two, true, true },
     { "dependent-two shaded gradient-opacity", two, false, true },
     { "dependent-rgba shaded", rgba, false, false },
+    { "dependent-rgba unshaded", rgba, false, false, false },
   };
   for (const Case& mc : cases)
   {
@@ -1673,13 +1676,14 @@ TEST(AgainstVTK, MultiComponentShading)
     }
     prop->SetGradientOpacity(0, mc.GradientOpacity ? go.GetPointer() : nullptr);
     prop->SetDisableGradientOpacity(0, mc.GradientOpacity ? 0 : 1);
+    prop->SetShade(mc.Shaded ? 1 : 0);
     Aim(p.Camera(), focal, dir, 90.0, false, 30.0);
     const Comparison c = CompareWithGPU(p);
     // Unshaded, the same scene is another picture.
     prop->ShadeOff();
     prop->SetDisableGradientOpacity(0, 1);
     const double flat = RMSE(p.RenderWith("3d"), c.Ours3D);
-    prop->ShadeOn();
+    prop->SetShade(mc.Shaded ? 1 : 0);
     prop->SetDisableGradientOpacity(0, mc.GradientOpacity ? 0 : 1);
     const std::string label = mc.Name;
     std::cout << label << ": RMSE vs GPU ray caster: slice3d " << c.E3 << ", slice2d " << c.E2
@@ -1687,7 +1691,10 @@ TEST(AgainstVTK, MultiComponentShading)
     const Measured& measured = MultiShadingLlvmpipe(label);
     EXPECT_LE(c.E3, MeasuredBound(measured.E3, 4.0 / 255)) << label;
     EXPECT_LE(c.E2, MeasuredBound(measured.E2, 4.0 / 255)) << label;
-    EXPECT_GT(flat, 0.01) << label << ": the shading is drawn";
+    if (mc.Shaded)
+    {
+      EXPECT_GT(flat, 0.01) << label << ": the shading is drawn";
+    }
     std::string file = std::string("multi-") + mc.Name;
     std::replace(file.begin(), file.end(), ' ', '-');
     WritePNG(c.Ours3D, file + "-slice3d");

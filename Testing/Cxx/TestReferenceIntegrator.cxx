@@ -2196,7 +2196,9 @@ TEST(ReferenceIntegrator, MultiDependentRGBA)
       c[0] = 250.0 * x / 255.0;
       c[1] = 200.0 * y / 255.0;
       c[2] = 200.0 / 255.0;
-      alpha = 0.8 * (50.0 + 150.0 * y) / 255.0;
+      // The opacity function at r0 + (r1 - r0) s3/255, [r0, r1] = [50, 200] the opacity
+      // channel's range (VTK 9.1's reading of dependent RGBA).
+      alpha = 0.8 * (50.0 + 150.0 * (50.0 + 150.0 * y) / 255.0) / 255.0;
     },
     maxErr));
   ReportMax("MultiDependentRGBA", maxErr, 1e-9);
