@@ -68,7 +68,12 @@ built-in default scene (VTK's wavelet, 64^3) to an image.
                           empty-space skipping; the same image, for comparisons)
   --slabs K               slice3d: up to K slices per polygon (thick slabs, 1..16;
                           the same image within float rounding)       [mapper's]
-  --tf FILE               ParaView colour-map JSON (RGBPoints, opacity Points)
+  --tf FILE               ParaView colour-map JSON (RGBPoints, opacity Points); a list
+                          of colour maps gives component i the i-th (else the first)
+  --components C          multi-component data: independent (each component its own
+                          functions, weight 1) | dependent (2 components: colour of
+                          the first, opacity of the second; 4 unsigned char: RGBA)
+                                                                          [independent]
   --region FILE           a region of interest: only its inside is drawn (a .vtu of
                           tetrahedra or a closed .vtp surface, in the volume's data
                           coordinates; slicing mappers and the reference)
@@ -257,6 +262,7 @@ std::map<std::string, Handler> ValuedOptions(RenderOptions& o, std::string& erro
       Ranged(error, "--max-memory", 1LL, std::numeric_limits<long long>::max(),
         "a positive number of bytes", [&o](long long b) { o.MaxMemory = b; }) },
     { "--tf", Text(error, "--tf", o.TransferFunction) },
+    { "--components", Choice(error, "--components", o.Components, { "independent", "dependent" }) },
     { "--region", Text(error, "--region", o.Region) },
     { "--mask", Text(error, "--mask", o.Mask) },
     { "--opacity-unit-distance",

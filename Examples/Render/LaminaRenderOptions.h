@@ -26,9 +26,10 @@ struct RenderOptions
   std::vector<double> IsoValues;
   bool Shade = false;
   bool PreIntegration = false;
-  bool NoSkipping = false;      // slicing: no empty-space skipping
-  long long MaxMemory = 0;      // 0 = the mapper's default
-  std::string TransferFunction; // ParaView colour-map JSON
+  bool NoSkipping = false;                // slicing: no empty-space skipping
+  long long MaxMemory = 0;                // 0 = the mapper's default
+  std::string TransferFunction;           // ParaView colour-map JSON
+  std::string Components = "independent"; // multi-component data: independent|dependent
   double OpacityUnitDistance = 1.0;
   double Background[3] = { 0.0, 0.0, 0.0 };
   int Frames = 1;

@@ -424,7 +424,7 @@ vtkSmartPointer<vtkImageData> MakeDefaultVolume()
 }
 
 //------------------------------------------------------------------------------
-void SetDefaultTransferFunction(vtkVolumeProperty* property, const double range[2])
+void SetDefaultTransferFunction(vtkVolumeProperty* property, const double range[2], int component)
 {
   const double r0 = range[0], r1 = range[1], w = r1 - r0;
   vtkNew<vtkColorTransferFunction> color;
@@ -436,12 +436,13 @@ void SetDefaultTransferFunction(vtkVolumeProperty* property, const double range[
   opacity->AddPoint(r0, 0.0);
   opacity->AddPoint(r0 + 0.35 * w, 0.0);
   opacity->AddPoint(r1, 0.25);
-  property->SetColor(color);
-  property->SetScalarOpacity(opacity);
+  property->SetColor(component, color);
+  property->SetScalarOpacity(component, opacity);
 }
 
 //------------------------------------------------------------------------------
-bool ReadParaViewColorMap(const std::string& path, vtkVolumeProperty* property, std::string& error)
+bool ReadParaViewColorMap(
+  const std::string& path, vtkVolumeProperty* property, std::string& error, int component)
 {
   const std::string what = "--tf '" + path + "'";
   std::ifstream in(path);
@@ -467,7 +468,7 @@ bool ReadParaViewColorMap(const std::string& path, vtkVolumeProperty* property, 
       error = what + ": an empty list, expected a colour map object";
       return false;
     }
-    doc = doc[0];
+    doc = doc.size() > static_cast<size_t>(component) ? doc[component] : doc[0];
   }
   if (!doc.is_object())
   {
@@ -543,7 +544,7 @@ bool ReadParaViewColorMap(const std::string& path, vtkVolumeProperty* property, 
     }
     color->AddRGBPoint(rgb[i], rgb[i + 1], rgb[i + 2], rgb[i + 3]);
   }
-  property->SetColor(color);
+  property->SetColor(component, color);
   if (points.empty())
   {
     double range[2];
@@ -554,8 +555,8 @@ bool ReadParaViewColorMap(const std::string& path, vtkVolumeProperty* property, 
     }
     vtkNew<vtkColorTransferFunction> keep;
     keep->DeepCopy(color);
-    SetDefaultTransferFunction(property, range);
-    property->SetColor(keep); // the file's colours, the default opacity ramp
+    SetDefaultTransferFunction(property, range, component);
+    property->SetColor(component, keep); // the file's colours, the default opacity ramp
     return true;
   }
   vtkNew<vtkPiecewiseFunction> opacity;
@@ -570,7 +571,7 @@ bool ReadParaViewColorMap(const std::string& path, vtkVolumeProperty* property, 
     }
     opacity->AddPoint(points[i], y, mid, sharp);
   }
-  property->SetScalarOpacity(opacity);
+  property->SetScalarOpacity(component, opacity);
   return true;
 }
 }

@@ -43,17 +43,21 @@ vtkSmartPointer<vtkImageData> MakeDefaultVolume();
 /// spacing > 0); the message names `what` and the problem.
 bool ValidateVolume(vtkImageData* image, const std::string& what, std::string& error);
 
-/// A cool-to-warm colour map and an opacity ramp over `range`: the default transfer function.
-void SetDefaultTransferFunction(vtkVolumeProperty* property, const double range[2]);
+/// A cool-to-warm colour map and an opacity ramp over `range`: the default transfer function,
+/// of the property's component `component`.
+void SetDefaultTransferFunction(
+  vtkVolumeProperty* property, const double range[2], int component = 0);
 
 /**
- * Reads a ParaView colour-map JSON file (an object, or a list whose first entry is one) with
- * "RGBPoints" [x, r, g, b, ...], optional "Points" [x, opacity, midpoint, sharpness, ...] and
- * optional "ColorSpace" (RGB, HSV, Lab, Diverging), values in data units, into the property's
- * colour and scalar-opacity functions. Without "Points" the opacity is the default ramp over
- * the RGBPoints range. Returns false with a message naming the file and the problem.
+ * Reads a ParaView colour-map JSON file (an object, or a list of them: entry `component` when
+ * the list has one, else its first) with "RGBPoints" [x, r, g, b, ...], optional "Points"
+ * [x, opacity, midpoint, sharpness, ...] and optional "ColorSpace" (RGB, HSV, Lab, Diverging),
+ * values in data units, into the colour and scalar-opacity functions of the property's component
+ * `component`. Without "Points" the opacity is the default ramp over the RGBPoints range.
+ * Returns false with a message naming the file and the problem.
  */
-bool ReadParaViewColorMap(const std::string& path, vtkVolumeProperty* property, std::string& error);
+bool ReadParaViewColorMap(
+  const std::string& path, vtkVolumeProperty* property, std::string& error, int component = 0);
 }
 
 #endif

@@ -187,7 +187,10 @@ struct InputVolume
   vtkSmartPointer<vtkDataSet> Region; // --region, or none
   vtkSmartPointer<vtkImageData> Mask; // --mask, or none
   std::string Name;
-  double Range[2];
+  double Range[2];          // component 0's finite range
+  int Components = 1;       // of the scalars
+  double Ranges[4][2] = {}; // each component's finite range
+  bool Dependent = false;   // --components dependent, of multi-component data
 };
 
 int ShrinkVolume(const lamina::RenderOptions& opt, InputVolume& in)
@@ -246,6 +249,43 @@ int ReadMask(const lamina::RenderOptions& opt, InputVolume& in)
   return 0;
 }
 
+// Multi-component data: what --components and the other options ask of it.
+int CheckComponents(const lamina::RenderOptions& opt, vtkDataArray* scalars, InputVolume& in)
+{
+  if (in.Components == 1)
+  {
+    return 0;
+  }
+  const std::string what = "input '" + in.Name + "' (" + std::to_string(in.Components) + " " +
+    scalars->GetDataTypeAsString() + " components)";
+  in.Dependent = opt.Components == "dependent";
+  if (in.Dependent && in.Components != 2 &&
+    !(in.Components == 4 && scalars->GetDataType() == VTK_UNSIGNED_CHAR))
+  {
+    return Fail(ExitBadInput,
+      "--components dependent: " + what +
+        ": dependent components are 2 (colour of the first, opacity of the second) or 4 "
+        "unsigned char (RGBA)");
+  }
+  const bool slicesOrReference = opt.Mapper != "gpu-raycast" && opt.Mapper != "cpu-raycast";
+  if (opt.Blend != "composite" && slicesOrReference)
+  {
+    return Fail(ExitBadInput,
+      "--blend " + opt.Blend + ": " + what + " is drawn in composite blending only by " +
+        opt.Mapper + " (VTK's ray casters take it in other blend modes)");
+  }
+  if (opt.Shade && opt.Mapper == "reference")
+  {
+    return Fail(ExitBadInput,
+      "--shade: the reference integrator does not shade multi-component data (" + what + ")");
+  }
+  if (opt.PreIntegration)
+  {
+    return Fail(ExitBadInput, "--preintegration: " + what + " is not pre-integrated");
+  }
+  return 0;
+}
+
 int ReadInput(const lamina::RenderOptions& opt, InputVolume& in)
 {
   std::string error;
@@ -282,30 +322,62 @@ int ReadInput(const lamina::RenderOptions& opt, InputVolume& in)
   {
     scalars = in.Image->GetCellData()->GetScalars();
   }
-  scalars->GetFiniteRange(in.Range, 0);
-  if (!(in.Range[0] <= in.Range[1]))
+  in.Components = scalars->GetNumberOfComponents();
+  if (in.Components > 4)
   {
-    return Fail(ExitBadInput, "input '" + in.Name + "': no finite scalar value");
+    return Fail(ExitBadInput,
+      "input '" + in.Name + "': " + std::to_string(in.Components) +
+        " scalar components; at most 4 are rendered");
   }
-  if (in.Range[0] == in.Range[1])
+  for (int c = 0; c < in.Components; ++c)
   {
-    in.Range[1] = in.Range[0] + 1.0;
+    double* range = in.Ranges[c];
+    scalars->GetFiniteRange(range, c);
+    if (!(range[0] <= range[1]))
+    {
+      return Fail(ExitBadInput,
+        "input '" + in.Name + "': no finite scalar value" +
+          (in.Components > 1 ? " in component " + std::to_string(c) : std::string()));
+    }
+    if (range[0] == range[1])
+    {
+      range[1] = range[0] + 1.0;
+    }
   }
-  return 0;
+  std::copy(in.Ranges[0], in.Ranges[0] + 2, in.Range);
+  return CheckComponents(opt, scalars, in);
 }
 
-// The appearance: the transfer function (--tf or the default), interpolation, shading, iso values.
+// The appearance: the transfer functions (--tf or the default, each component's over its own
+// range), interpolation, shading, the unit distance, iso values. Multi-component data:
+// independent components each with their own functions (the colour map's i-th or its first),
+// weight 1; dependent ones through component 0's functions (2 components: colour at the first,
+// opacity at the second, the default over their own ranges; RGBA: the opacity at the fourth).
 int SetUpProperty(
-  const lamina::RenderOptions& opt, const double range[2], vtkVolumeProperty* property)
+  const lamina::RenderOptions& opt, const InputVolume& in, vtkVolumeProperty* property)
 {
-  std::string error;
-  if (opt.TransferFunction.empty())
+  property->SetIndependentComponents(in.Dependent ? 0 : 1);
+  const int functions = in.Dependent ? 1 : in.Components;
+  for (int c = 0; c < functions; ++c)
   {
-    lamina::SetDefaultTransferFunction(property, range);
-  }
-  else if (!lamina::ReadParaViewColorMap(opt.TransferFunction, property, error))
-  {
-    return Fail(ExitBadInput, error);
+    std::string error;
+    if (opt.TransferFunction.empty())
+    {
+      // Dependent data: colour over the first component's range, opacity over the last's.
+      lamina::SetDefaultTransferFunction(property, in.Ranges[c], c);
+      if (in.Dependent)
+      {
+        vtkNew<vtkVolumeProperty> last;
+        lamina::SetDefaultTransferFunction(last, in.Ranges[in.Components - 1], 0);
+        property->SetScalarOpacity(0, last->GetScalarOpacity(0));
+      }
+    }
+    else if (!lamina::ReadParaViewColorMap(opt.TransferFunction, property, error, c))
+    {
+      return Fail(ExitBadInput, error);
+    }
+    property->SetShade(c, opt.Shade ? 1 : 0);
+    property->SetScalarOpacityUnitDistance(c, opt.OpacityUnitDistance);
   }
   if (opt.Interpolation == "nearest")
   {
@@ -315,13 +387,6 @@ int SetUpProperty(
   {
     property->SetInterpolationTypeToLinear();
   }
-  property->SetShade(opt.Shade ? 1 : 0);
-  // The transfer function is the first component's: the others get no weight.
-  for (int c = 1; c < VTK_MAX_VRCOMP; ++c)
-  {
-    property->SetComponentWeight(c, 0.0);
-  }
-  property->SetScalarOpacityUnitDistance(opt.OpacityUnitDistance);
   for (size_t i = 0; i < opt.IsoValues.size(); ++i)
   {
     property->GetIsoSurfaceValues()->SetValue(static_cast<int>(i), opt.IsoValues[i]);
@@ -634,6 +699,11 @@ void PrintStatistics(const lamina::RenderOptions& opt, const InputVolume& in, do
   stats["output"] = opt.Output;
   stats["dimensions"] = { dims[0], dims[1], dims[2] };
   stats["scalar_range"] = { in.Range[0], in.Range[1] };
+  stats["components"] = in.Components;
+  if (in.Components > 1)
+  {
+    stats["independent_components"] = !in.Dependent;
+  }
   stats["image_size"] = { opt.Width, opt.Height };
   stats["blend"] = opt.Blend;
   stats["interpolation"] = opt.Interpolation;
@@ -669,7 +739,7 @@ int main(int argc, char* argv[])
     return code;
   }
   vtkNew<vtkVolumeProperty> property;
-  if (const int code = SetUpProperty(opt, in.Range, property))
+  if (const int code = SetUpProperty(opt, in, property))
   {
     return code;
   }

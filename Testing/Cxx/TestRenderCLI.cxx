@@ -266,6 +266,32 @@ TEST(RenderCLI, BadMaskExitsWithTwoAndNamesIt)
     "--mask: vtkFixedPointVolumeRayCastMapper takes no mask");
 }
 
+TEST(RenderCLI, BadComponentsExitWithTwoAndNameThem)
+{
+  const std::string png = " -o " + lamina_test::OutputPath("cli-components.png");
+  vtkNew<vtkImageData> three;
+  three->SetDimensions(6, 6, 6);
+  three->AllocateScalars(VTK_FLOAT, 3);
+  auto* values = static_cast<float*>(three->GetScalarPointer());
+  for (int i = 0; i < 6 * 6 * 6 * 3; ++i)
+  {
+    values[i] = static_cast<float>(i % 7);
+  }
+  const std::string vti = lamina_test::OutputPath("cli-three-components.vti");
+  vtkNew<vtkXMLImageDataWriter> writer;
+  writer->SetInputData(three);
+  writer->SetFileName(vti.c_str());
+  ASSERT_EQ(writer->Write(), 1);
+  const std::string base = " --size 8x8" + png + " " + vti;
+  ExpectBadInput("--components some" + base, "--components 'some'");
+  ExpectBadInput("--mapper reference --components dependent" + base,
+    "--components dependent: input '" + vti + "' (3 float components)");
+  ExpectBadInput("--mapper slice3d --blend mip" + base, "is drawn in composite blending only");
+  ExpectBadInput("--mapper reference --shade" + base,
+    "--shade: the reference integrator does not shade multi-component data");
+  ExpectBadInput("--mapper slice3d --preintegration" + base, "is not pre-integrated");
+}
+
 TEST(RenderCLI, BadInputExitsWithTwoAndNamesIt)
 {
   const std::string out = " -o " + lamina_test::OutputPath("cli-bad.png");

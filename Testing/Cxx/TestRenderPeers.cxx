@@ -7,9 +7,12 @@
 #include "vtkLaminaImageIO.h"
 
 #include "vtkDataSetTriangleFilter.h"
+#include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
+#include "vtkPointData.h"
 #include "vtkSphereSource.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkXMLImageDataWriter.h"
 #include "vtkXMLPolyDataWriter.h"
@@ -242,5 +245,90 @@ TEST(RenderPeers, MaskThroughTheCLI)
     const bool stacks = mapper == "slice2d";
     EXPECT_LT(rmse, lamina_test::Bound(1.1 * (stacks ? 6.391e-4 : 3.320e-4), stacks ? 4e-3 : 2e-3))
       << mapper;
+  }
+}
+
+// Multi-component data through the CLI: every component drawn (independent, each with its own
+// default functions over its own range; dependent two; unsigned char RGBA), slice3d and slice2d
+// against the reference, and each picture far from the first component's alone.
+TEST(RenderPeers, ComponentsThroughTheCLI)
+{
+  const int n = 40;
+  auto blob = [](double x, double y, double z, double cx, double cy, double cz, double w)
+  { return std::exp(-((x - cx) * (x - cx) + (y - cy) * (y - cy) + (z - cz) * (z - cz)) / w); };
+  vtkNew<vtkFloatArray> two, first;
+  two->SetNumberOfComponents(2);
+  vtkNew<vtkUnsignedCharArray> rgba;
+  rgba->SetNumberOfComponents(4);
+  for (int k = 0; k < n; ++k)
+  {
+    for (int j = 0; j < n; ++j)
+    {
+      for (int i = 0; i < n; ++i)
+      {
+        const double a = blob(i, j, k, 15, 20, 20, 90.0), b = blob(i, j, k, 25, 20, 18, 70.0);
+        two->InsertNextTuple2(a, b);
+        first->InsertNextValue(static_cast<float>(a));
+        rgba->InsertNextTuple4(std::floor(255 * a), std::floor(128 + 100 * std::sin(0.2 * i)),
+          std::floor(255 * (1 - b)), std::floor(230 * std::max(a, b)));
+      }
+    }
+  }
+  auto write = [&](vtkDataArray* scalars, const std::string& name)
+  {
+    vtkNew<vtkImageData> image;
+    image->SetDimensions(n, n, n);
+    image->GetPointData()->SetScalars(scalars);
+    const std::string vti = Out(name + ".vti");
+    vtkNew<vtkXMLImageDataWriter> writer;
+    writer->SetInputData(image);
+    writer->SetFileName(vti.c_str());
+    EXPECT_EQ(writer->Write(), 1);
+    return vti;
+  };
+  const std::string twoVti = write(two, "two-components"), firstVti = write(first, "first");
+  const std::string rgbaVti = write(rgba, "rgba");
+  const std::string view = " --size 96x96 --azimuth 30 --elevation 20 --slices-per-voxel 2";
+  struct Case
+  {
+    const char* Name;
+    std::string Volume, Components;
+    double Slice3D, Slice2D; // RMSE against the reference, measured on llvmpipe (1.1x there,
+                             // ACCURACY.md's 2e-3 / 4e-3 elsewhere)
+  };
+  const Case cases[] = {
+    { "independent", twoVti, "independent", 2.797e-4, 3.528e-4 },
+    { "dependent", twoVti, "dependent", 2.117e-5, 7.420e-5 },
+    { "rgba", rgbaVti, "dependent", 1.810e-4, 1.803e-4 },
+  };
+  const std::string firstRef = Out("components-first-ref.exr");
+  ASSERT_EQ(
+    lamina_test::RenderCLI("--mapper reference" + view + " " + firstVti + " -o " + firstRef).Code,
+    0);
+  for (const Case& c : cases)
+  {
+    const std::string ref = Out(std::string("components-") + c.Name + "-ref.exr");
+    const lamina_test::CommandResult r = lamina_test::RenderCLI("--mapper reference" + view + " " +
+      c.Volume + " --components " + c.Components + " --stats --compare " + firstRef + " -o " + ref);
+    ASSERT_EQ(r.Code, 0) << r.Err;
+    const auto refStats = nlohmann::json::parse(r.Out);
+    EXPECT_EQ(refStats["components"], c.Volume == rgbaVti ? 4 : 2);
+    EXPECT_EQ(refStats["independent_components"], c.Components == "independent");
+    const double alone = refStats["compare"]["rmse"];
+    for (const std::string mapper : { "slice3d", "slice2d" })
+    {
+      const lamina_test::CommandResult s = lamina_test::RenderCLI("--mapper " + mapper + view +
+        " " + c.Volume + " --components " + c.Components + " --stats --compare " + ref + " -o " +
+        Out(std::string("components-") + c.Name + "-" + mapper + ".png"));
+      ASSERT_EQ(s.Code, 0) << s.Err;
+      const double rmse = nlohmann::json::parse(s.Out)["compare"]["rmse"];
+      std::cout << c.Name << " components, " << mapper << " vs the reference: rmse " << rmse
+                << " (the first component alone: " << alone << ")\n";
+      const bool stacks = mapper == "slice2d";
+      EXPECT_LT(
+        rmse, lamina_test::Bound(1.1 * (stacks ? c.Slice2D : c.Slice3D), stacks ? 4e-3 : 2e-3))
+        << c.Name << " " << mapper;
+      EXPECT_GT(alone, 10.0 * rmse) << c.Name << ": every component is drawn";
+    }
   }
 }
