@@ -407,6 +407,10 @@ std::string ProgramConstants(const CompositeFrame& c, const SliceFrame::Pass& pa
   const FramePlan& plan = *c.Plan;
   std::string constants =
     plan.Gradients ? ShadingDefines(c.Renderer, plan.Shading, plan.GradientOpacity) : "";
+  if (plan.LabelMap && plan.LabelGradientOpacity)
+  {
+    constants += "#define LAMINA_LABEL_GRADIENT_OPACITY\n";
+  }
   if (plan.ShaderBlend == SB_ISOSURFACE)
   {
     constants += "#define LAMINA_ISO_VALUES " + std::to_string(plan.IsoValues.size()) + "\n";

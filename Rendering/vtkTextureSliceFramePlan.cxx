@@ -265,13 +265,10 @@ void PlanMask(vtkTextureSliceVolumeMapper* mapper, vtkVolumeProperty* property,
     plan.PreIntegrate = false;
     plan.GhostTexels = 1;
   }
-  if (property->HasLabelGradientOpacity() && !warned.LabelGradientOpacity)
-  {
-    warned.LabelGradientOpacity = true;
-    vtkWarningWithObjectMacro(mapper,
-      "The label map's gradient opacity (vtkVolumeProperty::SetLabelGradientOpacity) is not "
-      "supported yet: labelled samples are drawn without gradient opacity");
-  }
+  // The labels' gradient opacity (as VTK's ray caster: on labelled samples, the 1D table's on
+  // the others) needs the gradients.
+  plan.LabelGradientOpacity = property->HasLabelGradientOpacity();
+  plan.Gradients = plan.Gradients || plan.LabelGradientOpacity;
 }
 
 // A 2D transfer function (TF_2D): the property's RGBA float image over the scalar range (x) and

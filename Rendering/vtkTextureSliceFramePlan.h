@@ -30,7 +30,8 @@ struct FramePlan
   int ComponentMode = 0; // a ComponentModes
   bool Shading = false;
   bool GradientOpacity = false;
-  bool Gradients = false; // shading or gradient opacity, drawn
+  bool LabelGradientOpacity = false; // a label map's labels with gradient opacity
+  bool Gradients = false;            // shading or gradient opacity, drawn
   bool PreIntegrate = false;
   // Ghost texels of a brick beyond the samples' support: one for gradients; three for
   // isosurfaces, whose crossing search spans a slab that may reach past the brick, and for
@@ -62,7 +63,6 @@ struct PlanWarnings
   bool ClippedVoxelIntensity = false;
   bool LabelMapIgnored = false;
   bool LabelMapPreIntegration = false;
-  bool LabelGradientOpacity = false;
   bool Transfer2DIgnored = false;
   bool Transfer2DPreIntegration = false;
   bool Transfer2DLabelMap = false;

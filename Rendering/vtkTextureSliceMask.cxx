@@ -4,6 +4,7 @@
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
 #include "vtkOpenGLRenderWindow.h"
+#include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
 #include "vtkShaderProgram.h"
 #include "vtkTextureSliceFrame.h"
@@ -30,6 +31,7 @@ bool MaskTextures::Update(vtkOpenGLRenderWindow* win, const FramePlan& plan,
   vtkVolumeProperty* property, const double range[2], double blendFactor,
   vtkTextureSliceRenderStatistics* stats)
 {
+  this->LabelGradients = false; // until UpdateLabelGradients()
   vtkImageData* mask = plan.MaskInput;
   vtkDataArray* scalars =
     plan.CellData ? mask->GetCellData()->GetScalars() : mask->GetPointData()->GetScalars();
@@ -121,6 +123,53 @@ bool MaskTextures::Update(vtkOpenGLRenderWindow* win, const FramePlan& plan,
   return true;
 }
 
+bool MaskTextures::UpdateLabelGradients(vtkOpenGLRenderWindow* win, vtkVolumeProperty* property,
+  const double range[2], vtkTextureSliceRenderStatistics* stats)
+{
+  this->LabelGradients = true;
+  const int rows = this->Labels->GetNumberOfRows();
+  const double width = range[1] > range[0] ? range[1] - range[0] : 1.0;
+  // The key: the rows, the range and each label function's modification time.
+  std::vector<double> key = { static_cast<double>(rows), range[0], range[1] };
+  for (int r = 1; r < rows; ++r)
+  {
+    vtkPiecewiseFunction* f = property->GetLabelGradientOpacity(r);
+    key.push_back(f ? static_cast<double>(f->GetMTime()) : -1.0);
+  }
+  vtkTextureObject* tex = this->LabelGradientTexture;
+  if (key == this->LabelGradientKey && tex->GetHandle() && tex->GetContext() == win)
+  {
+    return true;
+  }
+  const int n = TransferTables::GradientTableSize;
+  std::vector<float> table(static_cast<size_t>(4) * n * rows, 1.0f);
+  std::vector<double> values(static_cast<size_t>(n));
+  for (int r = 1; r < rows; ++r)
+  {
+    vtkPiecewiseFunction* f = property->GetLabelGradientOpacity(r);
+    if (!f)
+    {
+      continue;
+    }
+    f->GetTable(0.0, 0.25 * width, n, values.data());
+    for (int i = 0; i < n; ++i)
+    {
+      table[4 * (static_cast<size_t>(r) * n + i)] = static_cast<float>(values[i]);
+    }
+  }
+  this->LabelGradientKey.clear();
+  if (!UploadTable2D(win, tex, n, rows, table.data()))
+  {
+    vtkErrorWithObjectMacro(this->Owner,
+      "Uploading the label map's gradient-opacity table (" << n << " x " << rows << ") failed");
+    return false;
+  }
+  this->LabelGradientKey = key;
+  stats->SetTransferFunctionBytesUploaded(stats->GetTransferFunctionBytesUploaded() +
+    static_cast<vtkIdType>(table.size() * sizeof(float)));
+  return true;
+}
+
 void MaskTextures::Activate(vtkShaderProgram* program, const FramePlan& plan,
   const SliceFrame& frame, const int order[3], double vScale, double vShift)
 {
@@ -155,6 +204,11 @@ void MaskTextures::Activate(vtkShaderProgram* program, const FramePlan& plan,
       static_cast<float>(vShift * scale + shift0) };
     program->SetUniform2f("valueToLabelTable", valueToLabelTable);
     program->SetUniformi("labelRows", this->Labels->GetNumberOfRows());
+    if (this->LabelGradients)
+    {
+      this->LabelGradientTexture->Activate();
+      program->SetUniformi("labelGradientTable", this->LabelGradientTexture->GetTextureUnit());
+    }
   }
 }
 
@@ -164,6 +218,10 @@ void MaskTextures::Deactivate()
   if (this->LabelMap)
   {
     this->LabelTexture->Deactivate();
+    if (this->LabelGradients)
+    {
+      this->LabelGradientTexture->Deactivate();
+    }
   }
 }
 
@@ -171,6 +229,8 @@ void MaskTextures::Release(vtkWindow* window)
 {
   this->MaskTexture->ReleaseGraphicsResources(window);
   this->LabelTexture->ReleaseGraphicsResources(window);
+  this->LabelGradientTexture->ReleaseGraphicsResources(window);
+  this->LabelGradientKey.clear();
   this->MaskKey.clear();
   this->LabelBuild = -1;
 }

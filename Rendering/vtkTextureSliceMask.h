@@ -40,6 +40,14 @@ public:
   bool Update(vtkOpenGLRenderWindow* win, const FramePlan& plan, vtkVolumeProperty* property,
     const double range[2], double blendFactor, vtkTextureSliceRenderStatistics* stats);
 
+  /// A label map's gradient-opacity table (vtkVolumeProperty::SetLabelGradientOpacity): a row
+  /// per label row of the label table, each label's function over [0, a quarter of `range`]
+  /// (the encoded data's range, as the 1D gradient-opacity table; 1 for a label without one),
+  /// at TransferTables::GradientTableSize nodes. Uploaded when the functions or the rows
+  /// changed. False, with an error, where it cannot be uploaded.
+  bool UpdateLabelGradients(vtkOpenGLRenderWindow* win, vtkVolumeProperty* property,
+    const double range[2], vtkTextureSliceRenderStatistics* stats);
+
   /// The slice program's mask samplers and terms: box coordinates (axes in `order`, the shader's)
   /// of the frame's box to mask texels; texel value -> data value is v * vScale + vShift.
   void Activate(vtkShaderProgram* program, const FramePlan& plan, const SliceFrame& frame,
@@ -51,6 +59,9 @@ public:
 private:
   vtkNew<vtkTextureObject> MaskTexture;
   vtkNew<vtkTextureObject> LabelTexture;
+  vtkNew<vtkTextureObject> LabelGradientTexture;
+  std::vector<double> LabelGradientKey; // what the label gradient texture holds
+  bool LabelGradients = false;          // the frame has it
   vtkNew<vtkLabelMapTransferTable> Labels;
   std::vector<double> MaskKey; // what the mask texture holds
   int LabelBuild = -1;         // the label table build the label texture holds

@@ -669,6 +669,11 @@ int vtkTextureSliceVolumeMapper::BuildFrame(vtkOpenGLRenderWindow* win, vtkRende
       slices = SLICES_FAILED;
     }
   }
+  if (plan.LabelGradientOpacity && slices == SLICES_READY &&
+    !in.Mask.UpdateLabelGradients(win, property, in.Volume.GetEncoder(0)->GetFiniteRange(), stats))
+  {
+    slices = SLICES_FAILED;
+  }
   stats->SetVolumeTextureBytes(axisAligned && !stackBricks
       ? in.Volume.ResidentStackBytes()
       : in.Volume.GetBrickCache()->GetResidentBytes());

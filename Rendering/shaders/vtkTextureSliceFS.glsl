@@ -665,12 +665,13 @@ bool variantCompositeSlab(float v, float tHere, float segment, float cosine, flo
   return value.a > 0.0;
 #elif defined(LAMINA_LABEL_MAP)
   // Each piece of the slab with its label's functions.
-  float goFactor = 1.0;
+  float goFactor = 1.0, goCoord = 0.0;
 #ifdef LAMINA_GRADIENTS
   vec3 g = gradientAt(texCoord + texStep * tHere);
   goFactor = gradientOpacityOf(g);
+  goCoord = length(g) * gradientToTable.x + gradientToTable.y;
 #endif
-  value = labelSlab(v, ray, dot(positionMC, sliceNormalWC), cosine, lower, upper, goFactor);
+  value = labelSlab(v, ray, dot(positionMC, sliceNormalWC), cosine, lower, upper, goFactor, goCoord);
 #ifdef LAMINA_GRADIENTS
   value = shadeWithGradient(value, g, positionMC + ray * tHere, ray);
 #endif

@@ -126,11 +126,17 @@ bool clampToMask(vec3 ray, float d, float cosine, inout float lower, inout float
 uniform sampler2D labelTable;   // row l: label l's premultiplied colour and opacity (unit distance)
 uniform vec2 valueToLabelTable; // texel value -> the table's coordinate along a row
 uniform int labelRows;          // labels from labelRows up take row 0 (the property's functions)
+#ifdef LAMINA_LABEL_GRADIENT_OPACITY
+uniform sampler2D labelGradientTable; // row l: label l's gradient opacity (1D table's coordinate)
+#endif
 
 // The composite slab [lower, upper] of the sample v (texel value) from the label map: each piece
 // with its label's colour and opacity over its own length, front to back; gradient opacity
-// (goFactor) weights the unlabelled pieces only, as VTK's ray caster weights them.
-vec4 labelSlab(float v, vec3 ray, float d, float cosine, float lower, float upper, float goFactor)
+// (goFactor, the 1D table's) weights the unlabelled pieces, each label's own (at goCoord, the
+// gradient magnitude's coordinate in the tables) the labelled ones, as VTK's ray caster weights
+// them.
+vec4 labelSlab(float v, vec3 ray, float d, float cosine, float lower, float upper, float goFactor,
+  float goCoord)
 {
   int n = cutAtMask(ray, d, cosine, lower, upper);
   float x = v * valueToLabelTable.x + valueToLabelTable.y;
@@ -147,7 +153,13 @@ vec4 labelSlab(float v, vec3 ray, float d, float cosine, float lower, float uppe
     int row = label < labelRows ? label : 0;
     vec4 c = texture(labelTable, vec2(x, (float(row) + 0.5) / float(labelRows)));
     vec4 piece = overSegment(c, (maskEnds[p + 1] - maskEnds[p]) * perOffset);
+#ifdef LAMINA_LABEL_GRADIENT_OPACITY
+    // A labelled piece takes its label's gradient opacity, an unlabelled one the 1D table's.
+    piece *= label == 0 ? goFactor
+                        : texture(labelGradientTable, vec2(goCoord, (float(row) + 0.5) / float(labelRows))).r;
+#else
     piece *= label == 0 ? goFactor : 1.0;
+#endif
     slab += (1.0 - slab.a) * piece;
   }
   return slab;

@@ -1334,6 +1334,37 @@ vtkSmartPointer<vtkImageData> MaskLike(
   return mask;
 }
 
+// A label map of the image's samples: label 1 on its upper half along x, 2 above 0.6 along y,
+// 3 where both.
+vtkSmartPointer<vtkImageData> FourLabels(vtkImageData* image)
+{
+  return MaskLike(image,
+    [](int i, int j, int, const int* n)
+    { return (i > n[0] / 2 ? 1 : 0) + (j > 0.6 * n[1] ? 2 : 0); });
+}
+
+// The labels' functions over the data's range: label 1 red (the property's opacity), 2 faint
+// (the property's colour), 3 green and dense.
+void SetLabelFunctions(vtkVolumeProperty* property, const double range[2])
+{
+  const double r0 = range[0], w = range[1] - range[0];
+  vtkNew<vtkColorTransferFunction> red, green;
+  red->AddRGBPoint(r0, 0.9, 0.1, 0.1);
+  red->AddRGBPoint(r0 + w, 1.0, 0.9, 0.2);
+  green->AddRGBPoint(r0, 0.1, 0.8, 0.2);
+  green->AddRGBPoint(r0 + w, 0.6, 1.0, 0.6);
+  vtkNew<vtkPiecewiseFunction> faint, dense;
+  faint->AddPoint(r0, 0.02);
+  faint->AddPoint(r0 + w, 0.02);
+  dense->AddPoint(r0, 0.0);
+  dense->AddPoint(r0 + 0.4 * w, 0.0);
+  dense->AddPoint(r0 + w, 0.6);
+  property->SetLabelColor(1, red);
+  property->SetLabelScalarOpacity(2, faint);
+  property->SetLabelColor(3, green);
+  property->SetLabelScalarOpacity(3, dense);
+}
+
 // What llvmpipe measures (TEST Masks), as Measured.
 const Measured& MaskLlvmpipe(const std::string& label)
 {
@@ -1366,26 +1397,8 @@ TEST(AgainstVTK, Masks)
                      z = (k - 0.55 * n[2]) / n[2];
         return x * x + y * y + z * z < 0.12 ? 1 : 0;
       });
-    auto labels = MaskLike(p.Image,
-      [](int i, int j, int, const int* n)
-      { return (i > n[0] / 2 ? 1 : 0) + (j > 0.6 * n[1] ? 2 : 0); });
-    const double* range = p.Image->GetScalarRange();
-    const double r0 = range[0], w = range[1] - range[0];
-    vtkNew<vtkColorTransferFunction> red, green;
-    red->AddRGBPoint(r0, 0.9, 0.1, 0.1);
-    red->AddRGBPoint(r0 + w, 1.0, 0.9, 0.2);
-    green->AddRGBPoint(r0, 0.1, 0.8, 0.2);
-    green->AddRGBPoint(r0 + w, 0.6, 1.0, 0.6);
-    vtkNew<vtkPiecewiseFunction> faint, dense;
-    faint->AddPoint(r0, 0.02);
-    faint->AddPoint(r0 + w, 0.02);
-    dense->AddPoint(r0, 0.0);
-    dense->AddPoint(r0 + 0.4 * w, 0.0);
-    dense->AddPoint(r0 + w, 0.6);
-    p.Property->SetLabelColor(1, red);
-    p.Property->SetLabelScalarOpacity(2, faint);
-    p.Property->SetLabelColor(3, green);
-    p.Property->SetLabelScalarOpacity(3, dense);
+    auto labels = FourLabels(p.Image);
+    SetLabelFunctions(p.Property, p.Image->GetScalarRange());
     const float fine = p.GPU->GetSampleDistance();
     struct MaskCase
     {
@@ -1454,6 +1467,64 @@ TEST(AgainstVTK, Masks)
       m->SetMaskInput(nullptr);
     }
     p.GPU->SetMaskInput(nullptr);
+  }
+}
+
+// A label map's gradient opacity (vtkVolumeProperty::SetLabelGradientOpacity): labelled samples
+// weighted by their label's function of the gradient magnitude, the unlabelled ones by the 1D
+// table's, as VTK's ray caster weighs them; against it at a sample distance of one unit
+// distance (its label opacities are not corrected for the sample distance). The reference
+// integrator takes no gradient opacity.
+TEST(AgainstVTK, LabelGradientOpacity)
+{
+  ASSERT_TRUE(HaveMRI());
+  // Measured on llvmpipe (slice3d, slice2d).
+  const std::map<std::string, std::pair<double, double>> measured = {
+    { "wavelet", { 0.006292, 0.006232 } },
+    { "mri", { 0.007079, 0.007315 } },
+  };
+  for (const std::string scene : { "wavelet", "mri" })
+  {
+    Peers p(96, 96);
+    ASSERT_TRUE(p.Window);
+    const SceneSetup s = SetUpScene(p, scene);
+    auto labels = FourLabels(p.Image);
+    const double* range = p.Image->GetScalarRange();
+    SetLabelFunctions(p.Property, range);
+    for (vtkTextureSliceVolumeMapper* m : { p.Mapper.GetPointer(), p.Ours2D.GetPointer() })
+    {
+      m->SetMaskInput(labels);
+      m->SetMaskTypeToLabelMap();
+    }
+    p.GPU->SetMaskInput(labels);
+    p.GPU->SetMaskTypeToLabelMap();
+    p.GPU->SetSampleDistance(static_cast<float>(p.Property->GetScalarOpacityUnitDistance()));
+    Look(p, s, false);
+    p.Volume->SetMapper(p.Mapper);
+    auto without = p.RenderWith("3d");
+    // Label 1 seen where its gradient is steep, label 3 where it is gentle (gradient magnitude
+    // per mean spacing over a quarter of the range, as VTK's table spans it).
+    const double q = 0.25 * (range[1] - range[0]);
+    vtkNew<vtkPiecewiseFunction> steep, gentle;
+    steep->AddPoint(0.0, 0.0);
+    steep->AddPoint(0.2 * q, 1.0);
+    gentle->AddPoint(0.0, 1.0);
+    gentle->AddPoint(0.3 * q, 0.1);
+    p.Property->SetLabelGradientOpacity(1, steep);
+    p.Property->SetLabelGradientOpacity(3, gentle);
+    p.Property->Modified();
+    const Comparison c = CompareWithGPU(p);
+    p.Volume->SetMapper(p.Mapper);
+    const double moved = RMSE(without, c.Ours3D);
+    std::cout << scene << " label gradient opacity: RMSE vs GPU ray caster: slice3d " << c.E3
+              << ", slice2d " << c.E2 << "; the labels' gradient opacity moves slice3d by " << moved
+              << "\n";
+    const auto& m = measured.at(scene);
+    EXPECT_LE(c.E3, MeasuredBound(m.first, 4.0 / 255)) << scene;
+    EXPECT_LE(c.E2, MeasuredBound(m.second, 4.0 / 255)) << scene;
+    EXPECT_GT(moved, 3.0 * c.E3) << scene << ": the labels' gradient opacity is drawn";
+    WritePNG(c.Ours3D, scene + "-label-gradient-opacity-slice3d");
+    WritePNG(c.GPU, scene + "-label-gradient-opacity-gpu");
   }
 }
 
