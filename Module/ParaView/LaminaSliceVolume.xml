@@ -81,6 +81,26 @@
           Empty-space skipping is off while it is on.
         </Documentation>
       </IntVectorProperty>
+      <InputProperty name="RegionOfInterest"
+                     command="SetInputConnection"
+                     clean_command="RemoveRegionOfInterest"
+                     port_index="1">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkUnstructuredGrid" />
+          <DataType value="vtkPolyData" />
+        </DataTypeDomain>
+        <Documentation>
+          A region of interest: only the inside of it is drawn. A pipeline object whose output is
+          an unstructured grid of tetrahedra or a closed polygonal surface, in the image's data
+          coordinates (e.g. a reader of a .vtu or .vtp file, a Sphere source, a Delaunay 3D).
+          Under MPI every rank cuts its piece of the image by the whole region (the ranks' pieces
+          of the region are gathered). None: the whole volume.
+        </Documentation>
+      </InputProperty>
       <DoubleVectorProperty name="StackBlendBand"
                             command="SetStackBlendBand"
                             number_of_elements="1"
@@ -163,6 +183,7 @@
             <Property name="SlicesPerVoxel" />
             <Property name="BlendMode" exposed_name="SliceBlendMode" />
             <Property name="PreIntegration" />
+            <Property name="RegionOfInterest" />
             <Property name="StackBlendBand" panel_visibility="advanced" />
             <Property name="MaxTextureMemoryMB" panel_visibility="advanced" />
             <Property name="EmptySpaceSkipping" panel_visibility="advanced" />

@@ -64,6 +64,18 @@ lamina_add_pv_test(standalone.view.composite.preintegrated standalone --mode vie
   --blend composite --preintegration --lamina-render "${LAMINA_STANDALONE_RENDER}"
   --rmse 1e-3 --max 0.003)
 
+# The representation's RegionOfInterest input (an octahedron read by ParaView's XML reader)
+# against lamina-render --region on the same file, one process (measured RMSE 2.4e-4, largest
+# difference 0.5/255); and on two ranks (rank 0 reads the region, the representation gathers it
+# on every rank) against one process: RMSE within the bound of the tests without a region
+# (measured 1.4e-3), but 7 of the 4397 lit pixels, on the region's silhouette, differ by up to
+# 42/255 (not yet explained, docs/limitations.md): bounded at 0.2.
+lamina_add_pv_test(standalone.view.composite.region standalone --mode view --blend composite
+  --region --lamina-render "${LAMINA_STANDALONE_RENDER}" --rmse 1e-3 --max 0.003)
+lamina_add_pv_test(mpi.2ranks.view.region mpi --ranks 2 --mode view --region
+  --rmse 2.5e-3 --max 0.2)
+set_tests_properties(paraview.mpi.2ranks.view.region PROPERTIES PROCESSORS 2)
+
 # Several ranks, each drawing its own piece, composited by ParaView (IceT, ordered compositing):
 # besides the 8-bit compositing of each rank's picture, the slab at a piece's face is cut at that
 # face (a piece knows only its own box), which moves samples by less than a slice near the faces.

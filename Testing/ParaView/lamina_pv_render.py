@@ -52,6 +52,8 @@ def main():
     parser.add_argument("--log-dir", help="each rank writes rank-<r>.json (what it rendered) here")
     parser.add_argument("--connect", metavar="HOST:PORT",
                         help="run as a pvpython client of a pvserver (its ranks render)")
+    parser.add_argument("--region", help="a region of interest (.vtp or .vtu) for the "
+                        "representation's RegionOfInterest input")
     parser.add_argument("--representation", default="Slice Volume",
                         help="'Volume' draws ParaView's own volume representation instead")
     args = parser.parse_args()
@@ -86,6 +88,13 @@ def main():
         display.SlicingMode = MODES[args.mode]
         display.SliceBlendMode = BLENDS[args.blend]
         display.PreIntegration = 1 if args.preintegration else 0
+    region = None
+    if args.region:
+        # A reader in the pipeline, the representation's second input: under MPI each rank reads
+        # its piece of the file (here rank 0 all of it) and the representation gathers them.
+        reader = XMLPolyDataReader if args.region.endswith(".vtp") else XMLUnstructuredGridReader
+        region = reader(FileName=[args.region])
+        display.RegionOfInterest = region
     display.SlicesPerVoxel = 1.0
     display.ScalarOpacityUnitDistance = 1.0
     display.InterpolationType = "Linear"
@@ -136,6 +145,8 @@ def main():
     # that exits pvbatch with 1).
     Delete(display)
     Delete(view)
+    if region is not None:
+        Delete(region)
     Delete(wavelet)
     if args.connect:
         Disconnect()

@@ -119,11 +119,40 @@ def check_mapper(rank_lines, ranks, failures):
                 line["rank"], line["representation"], line["mapper"]))
 
 
+def write_region(work):
+    """An octahedron (a closed surface, outward triangles) inside the wavelet, as ASCII .vtp."""
+    c, r = (4.0, -3.0, 2.0), 22.0
+    points = [(c[0] + r, c[1], c[2]), (c[0] - r, c[1], c[2]), (c[0], c[1] + r, c[2]),
+              (c[0], c[1] - r, c[2]), (c[0], c[1], c[2] + r), (c[0], c[1], c[2] - r)]
+    faces = [(0, 2, 4), (2, 1, 4), (1, 3, 4), (3, 0, 4), (2, 0, 5), (1, 2, 5), (3, 1, 5),
+             (0, 3, 5)]
+    path = os.path.join(work, "region-octahedron.vtp")
+    with open(path, "w") as f:
+        f.write('<?xml version="1.0"?>\n<VTKFile type="PolyData" version="0.1" '
+                'byte_order="LittleEndian">\n<PolyData>\n<Piece NumberOfPoints="6" '
+                'NumberOfVerts="0" NumberOfLines="0" NumberOfStrips="0" NumberOfPolys="8">\n'
+                '<Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">\n')
+        f.write(" ".join("%g %g %g" % p for p in points))
+        f.write('\n</DataArray></Points>\n<Polys>\n<DataArray type="Int64" '
+                'Name="connectivity" format="ascii">\n')
+        f.write(" ".join("%d %d %d" % t for t in faces))
+        f.write('\n</DataArray>\n<DataArray type="Int64" Name="offsets" format="ascii">\n')
+        f.write(" ".join(str(3 * (i + 1)) for i in range(len(faces))))
+        f.write("\n</DataArray>\n</Polys>\n</Piece>\n</PolyData>\n</VTKFile>\n")
+    return path
+
+
+def region_args(args, work):
+    """pvbatch's (and lamina-render's) --region FILE when the test asks for a region."""
+    return ["--region", write_region(work)] if args.region else []
+
+
 def test_standalone(args, env, work):
     failures = []
     pv_png = os.path.join(work, "pvbatch-1.png")
     scene = os.path.join(work, "scene")
-    rank_lines, _ = pvbatch(args, 1, pv_png, ["--scene-dir", scene], env)
+    region = region_args(args, work)
+    rank_lines, _ = pvbatch(args, 1, pv_png, ["--scene-dir", scene] + region, env)
     check_mapper(rank_lines, 1, failures)
     mapper = {"view": "slice3d", "axis": "slice2d"}[args.mode]
     blend = {"composite": "composite", "mip": "mip", "minip": "minip"}[args.blend]
@@ -131,7 +160,8 @@ def test_standalone(args, env, work):
            os.path.join(work, "standalone.png"), "--mapper", mapper, "--blend", blend,
            "--size", "256x256", "--azimuth", "30", "--elevation", "20",
            "--tf", os.path.join(scene, "tf.json"), "--opacity-unit-distance", "1",
-           "--compare", pv_png, "--stats"] + (["--preintegration"] if args.preintegration else [])
+           "--compare", pv_png, "--stats"] + (["--preintegration"] if args.preintegration else []) + \
+        region
     # lamina-render through Lamina's own headless route (EGL, no X server).
     egl_env = {k: v for k, v in env.items() if k != "DISPLAY"}
     egl_env["LAMINA_WINDOW"] = "egl"
@@ -148,9 +178,10 @@ def test_mpi(args, env, work):
     failures = []
     one = os.path.join(work, "pvbatch-1.png")
     many = os.path.join(work, "pvbatch-%d.png" % args.ranks)
-    lines_one, _ = pvbatch(args, 1, one, [], env)
+    region = region_args(args, work)
+    lines_one, _ = pvbatch(args, 1, one, region, env)
     check_mapper(lines_one, 1, failures)
-    lines, summary = pvbatch(args, args.ranks, many, ["--compare", one], env)
+    lines, summary = pvbatch(args, args.ranks, many, ["--compare", one] + region, env)
     check_mapper(lines, args.ranks, failures)
     # The pieces: as many different extents as ranks, none of them the whole extent, together
     # covering every point of it (pieces share their boundary points).
@@ -350,6 +381,8 @@ def main():
     parser.add_argument("--blend", choices=["composite", "mip", "minip"], default="composite")
     parser.add_argument("--preintegration", action="store_true",
                         help="pre-integrated transfer function on both sides")
+    parser.add_argument("--region", action="store_true",
+                        help="standalone, mpi: an octahedron as the region of interest")
     parser.add_argument("--ranks", type=int, default=2)
     parser.add_argument("--rmse", type=float, default=0.0, help="bound on the RMSE")
     parser.add_argument("--max", type=float, default=0.0, help="bound on the largest difference")

@@ -1,10 +1,18 @@
 #include "vtkTextureSliceVolumeRepresentation.h"
 
+#include "vtkAppendFilter.h"
+#include "vtkAppendPolyData.h"
+#include "vtkCleanPolyData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
+#include "vtkPolyData.h"
 #include "vtkTextureSliceVolumeMapper.h"
+#include "vtkUnstructuredGrid.h"
 
 #include <cassert>
+#include <vector>
 
 vtkStandardNewMacro(vtkTextureSliceVolumeRepresentation);
 
@@ -13,6 +21,7 @@ vtkTextureSliceVolumeRepresentation::vtkTextureSliceVolumeRepresentation()
   // The superclass made its own mapper and connects whatever VolumeMapper holds at render time
   // (input, scalar array, cropping planes, the actor's mapper): replacing it here is all it takes.
   this->VolumeMapper = vtkSmartPointer<vtkTextureSliceVolumeMapper>::New();
+  this->SetNumberOfInputPorts(2);
 }
 
 vtkTextureSliceVolumeRepresentation::~vtkTextureSliceVolumeRepresentation() = default;
@@ -22,6 +31,108 @@ vtkTextureSliceVolumeMapper* vtkTextureSliceVolumeRepresentation::GetSliceMapper
   auto* mapper = vtkTextureSliceVolumeMapper::SafeDownCast(this->VolumeMapper);
   assert(mapper && "the representation's mapper is always a vtkTextureSliceVolumeMapper");
   return mapper;
+}
+
+int vtkTextureSliceVolumeRepresentation::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (port == 1)
+  {
+    info->Remove(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE());
+    info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkUnstructuredGrid");
+    info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+    return 1;
+  }
+  return this->Superclass::FillInputPortInformation(port, info);
+}
+
+namespace
+{
+// Every rank's piece of the region appended into one dataset of the same type (points merged,
+// so that faces between pieces are shared again); nullptr where no rank has a cell.
+vtkSmartPointer<vtkDataSet> GatherRegion(vtkDataSet* piece)
+{
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  std::vector<vtkSmartPointer<vtkDataObject>> pieces;
+  if (controller && controller->GetNumberOfProcesses() > 1)
+  {
+    controller->AllGather(piece, pieces);
+  }
+  else
+  {
+    pieces.emplace_back(piece);
+  }
+  // A surface where the pieces that hold cells are surfaces (a rank without a piece sent an
+  // empty grid).
+  bool polyData = false;
+  for (const auto& object : pieces)
+  {
+    auto* dataSet = vtkDataSet::SafeDownCast(object);
+    if (dataSet && dataSet->GetNumberOfCells() > 0)
+    {
+      polyData = vtkPolyData::SafeDownCast(dataSet) != nullptr;
+      break;
+    }
+  }
+  vtkIdType cells = 0;
+  vtkNew<vtkAppendFilter> grids;
+  grids->MergePointsOn();
+  vtkNew<vtkAppendPolyData> surfaces;
+  for (const auto& object : pieces)
+  {
+    auto* dataSet = vtkDataSet::SafeDownCast(object);
+    if (!dataSet || dataSet->GetNumberOfCells() == 0)
+    {
+      continue;
+    }
+    cells += dataSet->GetNumberOfCells();
+    if (polyData)
+    {
+      surfaces->AddInputData(vtkPolyData::SafeDownCast(dataSet));
+    }
+    else
+    {
+      grids->AddInputData(dataSet);
+    }
+  }
+  if (cells == 0)
+  {
+    return nullptr;
+  }
+  if (polyData)
+  {
+    vtkNew<vtkCleanPolyData> clean; // the pieces' shared points merged
+    clean->SetInputConnection(surfaces->GetOutputPort());
+    clean->PointMergingOn();
+    clean->SetTolerance(0.0);
+    clean->Update();
+    return clean->GetOutput();
+  }
+  grids->Update();
+  return grids->GetOutput();
+}
+}
+
+int vtkTextureSliceVolumeRepresentation::RequestData(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkDataSet* piece =
+    this->GetNumberOfInputConnections(1) > 0 ? vtkDataSet::GetData(inputVector[1], 0) : nullptr;
+  // Every rank takes part in the gather when one has a region: the connection is the same on
+  // all of them (the proxy's), so they agree on whether to gather.
+  vtkSmartPointer<vtkDataSet> region;
+  if (this->GetNumberOfInputConnections(1) > 0)
+  {
+    vtkSmartPointer<vtkDataSet> empty;
+    if (!piece)
+    {
+      empty = vtkSmartPointer<vtkUnstructuredGrid>::New();
+      piece = empty;
+    }
+    region = GatherRegion(piece);
+  }
+  this->GetSliceMapper()->SetRegionOfInterest(region);
+  return this->Superclass::RequestData(request, inputVector, outputVector);
 }
 
 void vtkTextureSliceVolumeRepresentation::SetSlicingMode(int mode)

@@ -16,6 +16,12 @@
  * holds and ParaView composites the ranks' pictures in visibility order (IceT, ordered
  * compositing by the pieces' bounds). The view-aligned slices lie on one world-anchored lattice,
  * so the pieces' slices continue one another across their shared faces.
+ *
+ * A region of interest (the RegionOfInterest input, port 1: a vtkUnstructuredGrid of tetrahedra
+ * or a closed vtkPolyData surface, in the image's data coordinates, e.g. a reader of a .vtu or
+ * .vtp file or any source in the pipeline) restricts the volume to its inside
+ * (vtkTextureSliceVolumeMapper::SetRegionOfInterest). Under MPI the ranks' pieces of the region
+ * are gathered first, so that every rank cuts its piece of the image by the whole region.
  */
 #ifndef vtkTextureSliceVolumeRepresentation_h
 #define vtkTextureSliceVolumeRepresentation_h
@@ -61,12 +67,22 @@ public:
    */
   void SetUseGradientForTransfer2D(bool use);
 
+  /// The region of interest's connection (port 1) removed: the whole volume is drawn.
+  void RemoveRegionOfInterest() { this->SetInputConnection(1, nullptr); }
+
   /// The mapper this representation renders with.
   vtkTextureSliceVolumeMapper* GetSliceMapper();
 
 protected:
   vtkTextureSliceVolumeRepresentation();
   ~vtkTextureSliceVolumeRepresentation() override;
+
+  /// Port 1: the region of interest (optional, vtkUnstructuredGrid or vtkPolyData).
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  /// The region of interest gathered (every rank's piece) and given to the mapper, then the
+  /// superclass's.
+  int RequestData(vtkInformation* request, vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override;
 
 private:
   vtkTextureSliceVolumeRepresentation(const vtkTextureSliceVolumeRepresentation&) = delete;
