@@ -118,6 +118,7 @@ foreach (class IN LISTS lamina_rendering_private_classes)
 endforeach ()
 # The composite pass's brick loops (vtkTextureSliceCompositePass.h declares them).
 list(APPEND lamina_sources "${PROJECT_SOURCE_DIR}/Rendering/vtkTextureSliceCompositeBricks.cxx")
+list(APPEND lamina_sources "${PROJECT_SOURCE_DIR}/Rendering/vtkTextureSliceMultiVolumeTerms.cxx")
 foreach (shader IN LISTS lamina_shaders)
   vtk_encode_string(
     INPUT         "${PROJECT_SOURCE_DIR}/Rendering/shaders/${shader}.glsl"
