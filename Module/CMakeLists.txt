@@ -51,6 +51,7 @@ set(lamina_rendering_private_classes
 set(lamina_shaders
   vtkTextureSliceChordFS
   vtkTextureSliceCropClamp
+  vtkTextureSliceCutSort
   vtkTextureSliceFS
   vtkTextureSliceMultiFS
   vtkTextureSliceOccluderFS

@@ -3,6 +3,7 @@
 #include "vtkShaderProgram.h"
 
 #include "vtkTextureSliceCropClamp.h"
+#include "vtkTextureSliceCutSort.h"
 #include "vtkTextureSliceGradients.h"
 #include "vtkTextureSliceMaskPieces.h"
 #include "vtkTextureSliceOpacity.h"
@@ -54,6 +55,7 @@ std::string WithDefines(const char* source, int variant, const std::string& cons
   vtkShaderProgram::Substitute(shader, "//LAMINA::Gradients", vtkTextureSliceGradients);
   vtkShaderProgram::Substitute(shader, "//LAMINA::PixelRay", vtkTextureSlicePixelRay);
   vtkShaderProgram::Substitute(shader, "//LAMINA::RegionClamp", vtkTextureSliceRegionClamp);
+  vtkShaderProgram::Substitute(shader, "//LAMINA::CutSort", vtkTextureSliceCutSort);
   vtkShaderProgram::Substitute(shader, "//LAMINA::CropClamp", vtkTextureSliceCropClamp);
   vtkShaderProgram::Substitute(shader, "//LAMINA::Mask", vtkTextureSliceMaskPieces);
   vtkShaderProgram::Substitute(shader, "//LAMINA::TableLookup", vtkTextureSliceTableLookup);

@@ -38,16 +38,7 @@ bool clampToCropping(vec3 ray, float d, float cosine, inout float lower, inout f
     o[1 + 2 * k] = clamp(d + (cropLow[k] - base[k]) / r, lower, upper);
     o[2 + 2 * k] = clamp(d + (cropHigh[k] - base[k]) / r, lower, upper);
   }
-  for (int i = 2; i < 7; ++i) // insertion sort of o[1..6]
-  {
-    for (int j = i; j > 1; --j)
-    {
-      float a = min(o[j - 1], o[j]);
-      float b = max(o[j - 1], o[j]);
-      o[j - 1] = a;
-      o[j] = b;
-    }
-  }
+  sortCuts(o);
   // The longest run of kept pieces (an empty piece neither starts nor ends one).
   vec2 best = vec2(0.0, -1.0);
   float runStart = lower;

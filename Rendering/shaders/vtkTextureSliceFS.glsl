@@ -217,6 +217,10 @@ bool inRegion(float offset)
 //LAMINA::RegionClamp
 #endif
 
+#if defined(LAMINA_CROPPING) || defined(LAMINA_MASK)
+//LAMINA::CutSort
+#endif
+
 #ifdef LAMINA_CROPPING
 //LAMINA::CropClamp
 #endif

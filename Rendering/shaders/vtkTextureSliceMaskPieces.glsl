@@ -63,16 +63,7 @@ int cutAtMask(vec3 ray, float d, float cosine, float lower, float upper)
   {
     maskEnds[i] = upper; // the unused ends sort to the back
   }
-  for (int i = 2; i < maskPieceCount; ++i) // insertion sort of maskEnds[1..6], without branches
-  {
-    for (int j = i; j > 1; --j)
-    {
-      float a = min(maskEnds[j - 1], maskEnds[j]);
-      float b = max(maskEnds[j - 1], maskEnds[j]);
-      maskEnds[j - 1] = a;
-      maskEnds[j] = b;
-    }
-  }
+  sortCuts(maskEnds);
   for (int i = 0; i < maskPieceCount; ++i)
   {
     if (i < n)

@@ -81,6 +81,8 @@ vec3 boxOfModel(vec3 p)
   return toBox(p) + boxOfOrigin0;
 }
 
+//LAMINA::CutSort
+
 //LAMINA::CropClamp
 #endif
 
