@@ -193,6 +193,24 @@ m_X9() { mutate "$MASK" '    shift[a] = static_cast<float>(frame.Box[2 * a] - ex
 add X10 "Label-map pieces composited back to front (the slab's pieces in the wrong order)" "$MASKGLSL"
 m_X10() { mutate "$MASKGLSL" '    int p = cosine > 0.0 ? i : n - 1 - i; // front to back along the ray' '    int p = cosine > 0.0 ? n - 1 - i : i; // MUTATION'; }
 
+RESOLVE=Rendering/shaders/vtkTextureSliceResolveFS.glsl
+COMPOSITE=Rendering/vtkTextureSliceCompositePass.cxx
+MULTITERMS=Rendering/vtkTextureSliceMultiVolumeTerms.cxx
+
+add X11 "Several volumes in the other blend modes: only volume 0's picture resolved" "$RESOLVE"
+m_X11() { mutate "$RESOLVE" '    if (i >= numberOfVolumes)' '    if (i >= 1) // MUTATION'; }
+
+add X12 "Dependent RGBA's opacity read at s (VTK 9.1's reading over the channel's range dropped)" "$COMPOSITE"
+m_X12() { mutate "$COMPOSITE" '      aShift = r[0];' '      aShift = 0.0; aScale = 1.0; // MUTATION'; }
+
+add X13 "A label map's gradient opacity not applied (labelled pieces weighted 1)" "$MASKGLSL"
+m_X13() { mutate "$MASKGLSL" '    piece *= label == 0 ? goFactor
+                        :' '    piece *= label == 0 ? goFactor : 1.0 + 0.0 * // MUTATION
+                        '; }
+
+add X14 "Several volumes: the cropping of volume 0 ignored" "$MULTITERMS"
+m_X14() { mutate "$MULTITERMS" '  f.Cropped = mapper->GetCropping() && f.Volumes[0]->Port == 0;' '  f.Cropped = false; // MUTATION'; }
+
 # ---------------------------------------------------------------------------------------------
 selected=("$@")
 if [ ${#selected[@]} -eq 0 ]; then selected=("${ids[@]}"); fi
