@@ -50,6 +50,7 @@ set(lamina_rendering_private_classes
 # Shaders are .glsl files embedded as C strings at build time (never GLSL built up in C++).
 set(lamina_shaders
   vtkTextureSliceChordFS
+  vtkTextureSliceComponents
   vtkTextureSliceCropClamp
   vtkTextureSliceCutSort
   vtkTextureSliceFS
@@ -59,6 +60,7 @@ set(lamina_shaders
   vtkTextureSliceOpacity
   vtkTextureSlicePeelFS
   vtkTextureSliceGradients
+  vtkTextureSliceIsosurface
   vtkTextureSliceMaskPieces
   vtkTextureSlicePixelRay
   vtkTextureSliceRegionClamp

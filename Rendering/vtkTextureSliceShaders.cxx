@@ -2,9 +2,11 @@
 
 #include "vtkShaderProgram.h"
 
+#include "vtkTextureSliceComponents.h"
 #include "vtkTextureSliceCropClamp.h"
 #include "vtkTextureSliceCutSort.h"
 #include "vtkTextureSliceGradients.h"
+#include "vtkTextureSliceIsosurface.h"
 #include "vtkTextureSliceMaskPieces.h"
 #include "vtkTextureSliceOpacity.h"
 #include "vtkTextureSlicePixelRay.h"
@@ -58,6 +60,8 @@ std::string WithDefines(const char* source, int variant, const std::string& cons
   vtkShaderProgram::Substitute(shader, "//LAMINA::CutSort", vtkTextureSliceCutSort);
   vtkShaderProgram::Substitute(shader, "//LAMINA::CropClamp", vtkTextureSliceCropClamp);
   vtkShaderProgram::Substitute(shader, "//LAMINA::Mask", vtkTextureSliceMaskPieces);
+  vtkShaderProgram::Substitute(shader, "//LAMINA::Components", vtkTextureSliceComponents);
+  vtkShaderProgram::Substitute(shader, "//LAMINA::Isosurface", vtkTextureSliceIsosurface);
   vtkShaderProgram::Substitute(shader, "//LAMINA::TableLookup", vtkTextureSliceTableLookup);
   vtkShaderProgram::Substitute(shader, "//LAMINA::Opacity", vtkTextureSliceOpacity);
   return shader;

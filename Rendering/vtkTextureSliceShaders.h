@@ -60,8 +60,8 @@ static_assert(
 
 // A shader with "//LAMINA::Defines" replaced by the #defines of a variant (and the shared GLSL
 // segments at "//LAMINA::Gradients", "//LAMINA::PixelRay", "//LAMINA::RegionClamp",
-// "//LAMINA::CutSort", "//LAMINA::CropClamp", "//LAMINA::Mask", "//LAMINA::TableLookup" and
-// "//LAMINA::Opacity").
+// "//LAMINA::CutSort", "//LAMINA::CropClamp", "//LAMINA::Mask", "//LAMINA::Components",
+// "//LAMINA::Isosurface", "//LAMINA::TableLookup" and "//LAMINA::Opacity").
 // `constants`: more #define lines (a program's compiled-in constants) after the variant's.
 std::string WithDefines(const char* source, int variant, const std::string& constants = {});
 
