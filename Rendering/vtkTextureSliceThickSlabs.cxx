@@ -1,7 +1,10 @@
 #include "vtkTextureSliceThickSlabs.h"
 
+#include "vtkAxisAlignedSliceGeometry.h"
 #include "vtkCamera.h"
 #include "vtkMath.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
 #include "vtkViewAlignedSliceGeometry.h"
 
 #include <algorithm>
@@ -393,5 +396,55 @@ ThickSlabTerms CameraThickSlabTerms(
   }
   vtkMath::Normalize(t.Normal);
   return t;
+}
+
+//------------------------------------------------------------------------------
+// The view-aligned slices' thick-slab terms: the camera's rays, up to f.SlabsPerPolygon slices a
+// polygon, and the map from model positions to the slicing box's coordinates.
+ThickSlabTerms SlicingThickTerms(vtkCamera* camera, const SliceFrame& f, const double normal[3])
+{
+  ThickSlabTerms thick =
+    CameraThickSlabTerms(camera, f.Centre, normal, std::max(1, f.SlabsPerPolygon));
+  vtkNew<vtkMatrix4x4> worldToIndex;
+  vtkMatrix4x4::Invert(f.IndexToWorld, worldToIndex);
+  const double* slicingBox = f.SlicingBox;
+  for (int r = 0; r < 3; ++r)
+  {
+    const double width = slicingBox[2 * r + 1] - slicingBox[2 * r];
+    double shift = worldToIndex->GetElement(r, 3) - slicingBox[2 * r];
+    for (int c = 0; c < 3; ++c)
+    {
+      thick.ModelToBox[r][c] = worldToIndex->GetElement(r, c) / width;
+      shift += worldToIndex->GetElement(r, c) * f.Centre[c];
+    }
+    thick.ModelToBox[r][3] = shift / width;
+  }
+  return thick;
+}
+
+//------------------------------------------------------------------------------
+// A stack pass's quads regrouped into thick polygons of up to f.SlabsPerPolygon quads.
+void ThickenStackPass(vtkCamera* camera, const vtkAxisAlignedSliceGeometry& geometry,
+  const SliceFrame& f, SliceFrame::Pass& pass)
+{
+  ThickSlabTerms thick = CameraThickSlabTerms(camera, f.Centre, pass.Normal, f.SlabsPerPolygon);
+  FitModelToBox(pass.Positions, pass.BoxCoords, thick.ModelToBox);
+  std::vector<StackQuad> quads(static_cast<size_t>(geometry.GetNumberOfQuads()));
+  size_t at = 0;
+  for (int q = 0; q < geometry.GetNumberOfQuads(); ++q)
+  {
+    StackQuad& quad = quads[q];
+    quad.First = at;
+    at += 3 * static_cast<size_t>(geometry.GetQuadNumberOfVertices(q) - 2);
+    quad.Last = at;
+    quad.Lattice = geometry.GetQuadLatticeIndex(q);
+    quad.Position = geometry.GetQuadPosition(q);
+    const double* x = geometry.GetPositions() + 3 * geometry.GetQuadVertexOffset(q);
+    quad.Offset = (x[0] - f.Centre[0]) * thick.Normal[0] + (x[1] - f.Centre[1]) * thick.Normal[1] +
+      (x[2] - f.Centre[2]) * thick.Normal[2];
+  }
+  pass.Polygons =
+    ThickenStack(thick, quads, pass.Positions, pass.BoxCoords, pass.Planes, pass.Slabs);
+  pass.SlabsPerPolygon = thick.Slabs;
 }
 }

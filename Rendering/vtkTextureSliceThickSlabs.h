@@ -8,9 +8,12 @@
 #ifndef vtkTextureSliceThickSlabs_h
 #define vtkTextureSliceThickSlabs_h
 
+#include "vtkTextureSliceFrame.h" // for SliceFrame
+
 #include <cstddef>
 #include <vector>
 
+class vtkAxisAlignedSliceGeometry;
 class vtkCamera;
 class vtkViewAlignedSliceGeometry;
 
@@ -87,6 +90,14 @@ void FitModelToBox(const std::vector<float>& positions, const std::vector<float>
 int ThickenStack(const ThickSlabTerms& t, const std::vector<StackQuad>& quads,
   std::vector<float>& positions, std::vector<float>& boxCoords, std::vector<float>& planes,
   std::vector<float>& slabs);
+
+/// The view-aligned slices' thick-slab terms: the camera's rays, up to f.SlabsPerPolygon slices
+/// a polygon, and the map from model positions to the slicing box's coordinates.
+ThickSlabTerms SlicingThickTerms(vtkCamera* camera, const SliceFrame& f, const double normal[3]);
+
+/// A stack pass's quads regrouped into thick polygons of up to f.SlabsPerPolygon quads.
+void ThickenStackPass(vtkCamera* camera, const vtkAxisAlignedSliceGeometry& geometry,
+  const SliceFrame& f, SliceFrame::Pass& pass);
 }
 
 #endif
