@@ -128,7 +128,6 @@ bool MaskTextures::UpdateLabelGradients(vtkOpenGLRenderWindow* win, vtkVolumePro
 {
   this->LabelGradients = true;
   const int rows = this->Labels->GetNumberOfRows();
-  const double width = range[1] > range[0] ? range[1] - range[0] : 1.0;
   // The key: the rows, the range and each label function's modification time.
   std::vector<double> key = { static_cast<double>(rows), range[0], range[1] };
   for (int r = 1; r < rows; ++r)
@@ -143,7 +142,7 @@ bool MaskTextures::UpdateLabelGradients(vtkOpenGLRenderWindow* win, vtkVolumePro
   }
   const int n = TransferTables::GradientTableSize;
   std::vector<float> table(static_cast<size_t>(4) * n * rows, 1.0f);
-  std::vector<double> values(static_cast<size_t>(n));
+  std::vector<float> values(static_cast<size_t>(n));
   for (int r = 1; r < rows; ++r)
   {
     vtkPiecewiseFunction* f = property->GetLabelGradientOpacity(r);
@@ -151,10 +150,10 @@ bool MaskTextures::UpdateLabelGradients(vtkOpenGLRenderWindow* win, vtkVolumePro
     {
       continue;
     }
-    f->GetTable(0.0, 0.25 * width, n, values.data());
+    TransferTables::TabulateGradientOpacity(f, range, values.data());
     for (int i = 0; i < n; ++i)
     {
-      table[4 * (static_cast<size_t>(r) * n + i)] = static_cast<float>(values[i]);
+      table[4 * (static_cast<size_t>(r) * n + i)] = values[i];
     }
   }
   this->LabelGradientKey.clear();

@@ -402,8 +402,6 @@ bool MultiVolumePass::DrawSlices(Frame& f)
     this->SetCroppingUniforms(f, program);
   }
   const char* volumes[4] = { "volume0", "volume1", "volume2", "volume3" };
-  const char* tables[4] = { "transferFunction", "transferFunction1", "transferFunction2",
-    "transferFunction3" };
   const char* chordNames[4] = { "chords0", "chords1", "chords2", "chords3" };
   const char* preTables[4] = { "preIntegrated0", "preIntegrated1", "preIntegrated2",
     "preIntegrated3" };
@@ -426,7 +424,7 @@ bool MultiVolumePass::DrawSlices(Frame& f)
     const Slot& slot =
       this->Slots[f.Volumes[static_cast<size_t>(v) < f.Volumes.size() ? v : 0]->Port];
     program->SetUniformi(volumes[v], slot.Texture->GetTextureUnit());
-    program->SetUniformi(tables[v], slot.Table->GetTextureUnit());
+    program->SetUniformi(TableSamplers[v], slot.Table->GetTextureUnit());
     program->SetUniformi(chordNames[v], slot.Chord->GetTextureUnit());
     if (f.PreIntegrate)
     {

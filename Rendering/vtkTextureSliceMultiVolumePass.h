@@ -130,6 +130,7 @@ private:
   };
 
   static void ValueToTable(const Slot& slot, float map[2]);
+  static double FinestEdge(const Item& item);
   bool CheckSettings(vtkMultiVolume* multi);
   bool CollectInputs(vtkMultiVolume* multi, Items& items);
   bool Upload(vtkOpenGLRenderWindow* win, const Items& items,

@@ -27,6 +27,18 @@
 namespace lamina
 {
 //------------------------------------------------------------------------------
+// A volume's shortest voxel edge in world units.
+double MultiVolumePass::FinestEdge(const Item& item)
+{
+  double edge = VTK_DOUBLE_MAX;
+  for (int a = 0; a < 3; ++a)
+  {
+    edge = std::min(edge, ColumnNorm(item.IndexToWorld, a));
+  }
+  return edge;
+}
+
+//------------------------------------------------------------------------------
 // One port's volume texture, encoded and uploaded when the data changed.
 bool MultiVolumePass::UploadVolume(
   vtkOpenGLRenderWindow* win, const Item& item, vtkIdType& uploaded)
@@ -114,10 +126,7 @@ bool MultiVolumePass::Upload(vtkOpenGLRenderWindow* win, const Items& items,
       }
       slot.TableBuild = adaptor->GetBuildCount();
     }
-    for (int a = 0; a < 3; ++a)
-    {
-      minEdge = std::min(minEdge, ColumnNorm(item->IndexToWorld, a));
-    }
+    minEdge = std::min(minEdge, FinestEdge(*item));
   }
   stats->SetVolumeBytesUploaded(uploaded);
   stats->SetVolumeTextureBytes(textureBytes);
@@ -168,12 +177,7 @@ bool MultiVolumePass::ChooseSpacing(vtkRenderer* ren, Frame& f, double& spacing)
       return false;
     }
     estimated = estimated || estimator->GetBuildCount() != builds;
-    double edge = VTK_DOUBLE_MAX;
-    for (int a = 0; a < 3; ++a)
-    {
-      edge = std::min(edge, ColumnNorm(item->IndexToWorld, a));
-    }
-    chosen = std::min(chosen, edge / estimator->GetSlicesPerVoxel());
+    chosen = std::min(chosen, FinestEdge(*item) / estimator->GetSlicesPerVoxel());
     worst = std::max(worst, estimator->GetEstimatedError());
   }
   spacing = chosen;

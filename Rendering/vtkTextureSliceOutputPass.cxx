@@ -128,8 +128,6 @@ bool OutputPass::Resolve(
 // volume 0's) and the lengths target, activated (or, `on` false, deactivated).
 void OutputPass::ActivateVolumes(vtkShaderProgram* resolve, const ResolveTerms& t, bool on)
 {
-  const char* tables[4] = { "transferFunction", "transferFunction1", "transferFunction2",
-    "transferFunction3" };
   for (int v = 0; v < t.Volumes; ++v)
   {
     if (on)
@@ -149,7 +147,7 @@ void OutputPass::ActivateVolumes(vtkShaderProgram* resolve, const ResolveTerms& 
   t.Lengths->Activate();
   for (int v = 0; v < 4; ++v)
   {
-    resolve->SetUniformi(tables[v], t.Tables[v < t.Volumes ? v : 0]->GetTextureUnit());
+    resolve->SetUniformi(TableSamplers[v], t.Tables[v < t.Volumes ? v : 0]->GetTextureUnit());
   }
   resolve->SetUniform2fv("valueToTables", 4, t.ValueToTables);
   resolve->SetUniformi("numberOfVolumes", t.Volumes);

@@ -25,6 +25,11 @@ enum ShaderBlend
   SB_SLICE = vtkVolumeMapper::SLICE_BLEND,
 };
 
+// The four 1D tables' samplers as vtkTextureSliceTableLookup.glsl names them (a component's or a
+// volume's table i).
+constexpr const char* TableSamplers[4] = { "transferFunction", "transferFunction1",
+  "transferFunction2", "transferFunction3" };
+
 // Shader variants (#defines at "//LAMINA::Defines").
 enum ShaderVariant
 {

@@ -10,6 +10,7 @@
 #include "vtkTextureSliceFrame.h"
 #include "vtkTextureSliceHelperErrors.h"
 #include "vtkTextureSliceRenderStatistics.h"
+#include "vtkTextureSliceShaders.h"
 #include "vtkVolumeProperty.h"
 #include "vtk_glew.h"
 
@@ -218,6 +219,13 @@ bool TransferTables::UploadPreIntegrated(vtkOpenGLRenderWindow* win, vtkVolumePr
   return true;
 }
 
+void TransferTables::TabulateGradientOpacity(
+  vtkPiecewiseFunction* f, const double range[2], float* values)
+{
+  const double width = range[1] > range[0] ? range[1] - range[0] : 1.0;
+  f->GetTable(0.0, 0.25 * width, GradientTableSize, values);
+}
+
 bool TransferTables::UploadGradient(vtkOpenGLRenderWindow* win, vtkVolumeProperty* property,
   bool gradientOpacity, const double range[2], vtkTextureSliceRenderStatistics* stats,
   int component)
@@ -226,9 +234,7 @@ bool TransferTables::UploadGradient(vtkOpenGLRenderWindow* win, vtkVolumePropert
   std::vector<float> values(gradientOpacity ? GradientTableSize : 1, 1.0f);
   if (gradientOpacity)
   {
-    const double width = range[1] > range[0] ? range[1] - range[0] : 1.0;
-    property->GetGradientOpacity(component)->GetTable(
-      0.0, 0.25 * width, GradientTableSize, values.data());
+    TabulateGradientOpacity(property->GetGradientOpacity(component), range, values.data());
   }
   vtkTextureObject* tex = this->GradientTexture[component];
   std::vector<float>& resident = this->GradientValues[component];
@@ -262,13 +268,11 @@ bool TransferTables::HasTable(int i, vtkOpenGLRenderWindow* win)
 void TransferTables::Activate(
   vtkShaderProgram* program, vtkOpenGLRenderWindow* win, int first, int components, bool extinction)
 {
-  const char* samplers[4] = { "transferFunction", "transferFunction1", "transferFunction2",
-    "transferFunction3" };
   if (extinction)
   {
     assert(first == 0 && components == 1 && "the extinction table is one component's");
     this->ExtinctionTexture->Activate();
-    for (const char* sampler : samplers)
+    for (const char* sampler : TableSamplers)
     {
       program->SetUniformi(sampler, this->ExtinctionTexture->GetTextureUnit());
     }
@@ -283,7 +287,7 @@ void TransferTables::Activate(
     {
       this->Textures[i]->Activate();
     }
-    program->SetUniformi(samplers[i],
+    program->SetUniformi(TableSamplers[i],
       (own || i == first ? this->Textures[i] : this->Textures[first])->GetTextureUnit());
   }
 }

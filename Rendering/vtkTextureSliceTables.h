@@ -17,6 +17,7 @@
 class vtkImageData;
 class vtkObject;
 class vtkOpenGLRenderWindow;
+class vtkPiecewiseFunction;
 class vtkShaderProgram;
 class vtkTextureSliceRenderStatistics;
 class vtkVolumeProperty;
@@ -92,6 +93,11 @@ public:
   vtkTransferFunctionAdaptor* GetPreIntegratedAdaptor() { return this->PreAdaptor; }
 
   static constexpr int GradientTableSize = 1024;
+  /// A gradient-opacity function at GradientTableSize nodes over [0, a quarter of `range`] (the
+  /// encoded data's range: VTK's ray caster reads the table at the gradient magnitude times the
+  /// mean spacing), into `values`.
+  static void TabulateGradientOpacity(
+    vtkPiecewiseFunction* f, const double range[2], float* values);
 
   void Release(vtkWindow* window);
 
