@@ -432,12 +432,19 @@ void SetDefaultTransferFunction(vtkVolumeProperty* property, const double range[
   color->AddRGBPoint(r0, 0.231, 0.298, 0.753);
   color->AddRGBPoint(r0 + 0.5 * w, 0.865, 0.865, 0.865);
   color->AddRGBPoint(r1, 0.706, 0.016, 0.150);
-  vtkNew<vtkPiecewiseFunction> opacity;
+  property->SetColor(component, color);
+  property->SetScalarOpacity(component, DefaultOpacity(range));
+}
+
+//------------------------------------------------------------------------------
+vtkSmartPointer<vtkPiecewiseFunction> DefaultOpacity(const double range[2])
+{
+  const double r0 = range[0], r1 = range[1], w = r1 - r0;
+  auto opacity = vtkSmartPointer<vtkPiecewiseFunction>::New();
   opacity->AddPoint(r0, 0.0);
   opacity->AddPoint(r0 + 0.35 * w, 0.0);
   opacity->AddPoint(r1, 0.25);
-  property->SetColor(component, color);
-  property->SetScalarOpacity(component, opacity);
+  return opacity;
 }
 
 //------------------------------------------------------------------------------

@@ -4,6 +4,7 @@
 #define LaminaScene_h
 
 #include "LaminaVolumeChecks.h"
+#include "vtkPiecewiseFunction.h" // for DefaultOpacity
 #include "vtkSmartPointer.h"
 
 #include <string>
@@ -43,8 +44,11 @@ vtkSmartPointer<vtkImageData> MakeDefaultVolume();
 /// spacing > 0); the message names `what` and the problem.
 bool ValidateVolume(vtkImageData* image, const std::string& what, std::string& error);
 
-/// A cool-to-warm colour map and an opacity ramp over `range`: the default transfer function,
-/// of the property's component `component`.
+/// The default opacity ramp over `range` (0 up to 35% of it, then up to 0.25).
+vtkSmartPointer<vtkPiecewiseFunction> DefaultOpacity(const double range[2]);
+
+/// A cool-to-warm colour map and the default opacity ramp over `range`: the default transfer
+/// function, of the property's component `component`.
 void SetDefaultTransferFunction(
   vtkVolumeProperty* property, const double range[2], int component = 0);
 

@@ -367,9 +367,7 @@ int SetUpProperty(
       lamina::SetDefaultTransferFunction(property, in.Ranges[c], c);
       if (in.Dependent)
       {
-        vtkNew<vtkVolumeProperty> last;
-        lamina::SetDefaultTransferFunction(last, in.Ranges[in.Components - 1], 0);
-        property->SetScalarOpacity(0, last->GetScalarOpacity(0));
+        property->SetScalarOpacity(0, lamina::DefaultOpacity(in.Ranges[in.Components - 1]));
       }
     }
     else if (!lamina::ReadParaViewColorMap(opt.TransferFunction, property, error, c))

@@ -116,20 +116,15 @@ vtkSmartPointer<vtkDataSet> GatherRegion(vtkDataSet* piece)
 int vtkTextureSliceVolumeRepresentation::RequestData(
   vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  vtkDataSet* piece =
-    this->GetNumberOfInputConnections(1) > 0 ? vtkDataSet::GetData(inputVector[1], 0) : nullptr;
   // Every rank takes part in the gather when one has a region: the connection is the same on
-  // all of them (the proxy's), so they agree on whether to gather.
+  // all of them (the proxy's), so they agree on whether to gather; a rank without a piece sends
+  // an empty grid.
   vtkSmartPointer<vtkDataSet> region;
   if (this->GetNumberOfInputConnections(1) > 0)
   {
-    vtkSmartPointer<vtkDataSet> empty;
-    if (!piece)
-    {
-      empty = vtkSmartPointer<vtkUnstructuredGrid>::New();
-      piece = empty;
-    }
-    region = GatherRegion(piece);
+    vtkDataSet* piece = vtkDataSet::GetData(inputVector[1], 0);
+    vtkNew<vtkUnstructuredGrid> none;
+    region = GatherRegion(piece ? piece : none.GetPointer());
   }
   this->GetSliceMapper()->SetRegionOfInterest(region);
   return this->Superclass::RequestData(request, inputVector, outputVector);
