@@ -451,21 +451,21 @@ TEST_F(MultiVolume, ReferenceCropsAsTheClosedForm)
   exact->SetCroppingRegionPlanes(planes);
   exact->SetCroppingRegionFlags(VTK_CROP_FENCE);
   ASSERT_EQ(exact->Render(), 1);
-  vtkNew<vtkMultiVolumeReferenceIntegrator> quadrature;
-  quadrature->AddVolume(two.Wave, two.WaveProperty, nullptr);
-  quadrature->SetCamera(scene.Camera());
-  quadrature->SetImageSize(64, 64);
-  quadrature->CroppingOn();
-  quadrature->SetCroppingRegionPlanes(planes);
-  quadrature->SetCroppingRegionFlags(VTK_CROP_FENCE);
-  ASSERT_EQ(quadrature->Render(), 1);
-  vtkNew<vtkMultiVolumeReferenceIntegrator> uncropped;
-  uncropped->AddVolume(two.Wave, two.WaveProperty, nullptr);
-  uncropped->SetCamera(scene.Camera());
-  uncropped->SetImageSize(64, 64);
-  ASSERT_EQ(uncropped->Render(), 1);
-  const double error = Rmse(quadrature->GetOutput(), exact->GetOutput());
-  const double whole = Rmse(uncropped->GetOutput(), exact->GetOutput());
+  // The quadrature of the wavelet alone, cropped as the closed form or not.
+  auto quadrature = [&](bool crop)
+  {
+    vtkNew<vtkMultiVolumeReferenceIntegrator> q;
+    q->AddVolume(two.Wave, two.WaveProperty, nullptr);
+    q->SetCamera(scene.Camera());
+    q->SetImageSize(64, 64);
+    q->SetCropping(crop);
+    q->SetCroppingRegionPlanes(planes);
+    q->SetCroppingRegionFlags(VTK_CROP_FENCE);
+    return RenderedReference(q.GetPointer());
+  };
+  auto cropped = quadrature(true), uncropped = quadrature(false);
+  const double error = Rmse(cropped, exact->GetOutput());
+  const double whole = Rmse(uncropped, exact->GetOutput());
   std::cout << "cropped quadrature vs closed form: RMSE " << error << " (uncropped " << whole
             << ")\n";
   // Two CPU integrators in double, as the uncropped comparison above (4.7e-8 there).
