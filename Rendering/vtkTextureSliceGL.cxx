@@ -1,5 +1,6 @@
 #include "vtkTextureSliceGL.h"
 
+#include "vtkAxisAlignedSliceGeometry.h"
 #include "vtkCamera.h"
 #include "vtkDualDepthPeelingPass.h"
 #include "vtkInformation.h"
@@ -24,6 +25,7 @@
 #include "vtkTextureSliceResolveVS.h"
 
 #include <cassert>
+#include <cstring>
 
 namespace lamina
 {
@@ -367,6 +369,55 @@ bool Upload3D(vtkOpenGLRenderWindow* win, vtkTextureObject* tex, int format, int
   win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, alignment);
   glBindTexture(GL_TEXTURE_3D, static_cast<GLuint>(binding));
   return ok;
+}
+
+unsigned int UploadStackArray(const std::uint8_t* const texels[], int components, int texelBytes,
+  int format, const int dims[3], int a, std::vector<std::uint8_t>& scratch, unsigned int& error)
+{
+  int u, v;
+  vtkAxisAlignedSliceGeometry::GetInPlaneAxes(a, u, v);
+  scratch.resize(static_cast<size_t>(dims[0]) * dims[1] * dims[2] * components * texelBytes);
+  const vtkIdType stride[3] = { 1, dims[0], static_cast<vtkIdType>(dims[0]) * dims[1] };
+  std::uint8_t* out = scratch.data();
+  for (int p = 0; p < dims[a]; ++p)
+  {
+    for (int j = 0; j < dims[v]; ++j)
+    {
+      const vtkIdType row = p * stride[a] + j * stride[v];
+      for (int i = 0; i < dims[u]; ++i)
+      {
+        const vtkIdType id = row + i * stride[u];
+        for (int c = 0; c < components; ++c)
+        {
+          std::memcpy(out, texels[c] + id * texelBytes, static_cast<size_t>(texelBytes));
+          out += texelBytes;
+        }
+      }
+    }
+  }
+  while (glGetError() != GL_NO_ERROR)
+  {
+  }
+  GLuint handle = 0;
+  glGenTextures(1, &handle);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, handle);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, static_cast<GLint>(kInternalFormats[format][components - 1]),
+    dims[u], dims[v], dims[a], 0, kPixelFormats[components - 1], kPixelTypes[format],
+    scratch.data());
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_BASE_LEVEL, 0);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_LEVEL, 0);
+  error = glGetError();
+  if (error != GL_NO_ERROR)
+  {
+    glDeleteTextures(1, &handle);
+    return 0;
+  }
+  return handle;
 }
 
 vtkShaderProgram* ReadyQuad(

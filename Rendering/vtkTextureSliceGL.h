@@ -10,7 +10,9 @@
 #include "vtkOpenGLState.h"
 
 #include <chrono>
+#include <cstdint>
 #include <memory>
+#include <vector>
 
 class vtkCamera;
 class vtkDualDepthPeelingPass;
@@ -156,6 +158,16 @@ int TextureFilter(vtkVolumeProperty* property);
 // and binds the texture: the caller's alignment and the active unit's 3D binding are put back.
 bool Upload3D(vtkOpenGLRenderWindow* win, vtkTextureObject* tex, int format, int components,
   const int dims[3], const void* texels);
+
+// Stack `a` of a volume's texels (component c's in texels[c], x fastest, `texelBytes` each, `dims`
+// texels) as a 2D texture array in the encoder's `format`: layer p the voxel plane p along axis a,
+// texels along its in-plane axes (vtkAxisAlignedSliceGeometry::GetInPlaneAxes: lower index
+// first), components interleaved; clamped at its edges, nearest filtering. `scratch` holds the
+// interleaved texels for the upload. Returns the texture, or 0 with GL's error in `error`; the
+// texture is left bound to the active unit's 2D array and the unpack alignment at 1 (the caller
+// puts both back).
+unsigned int UploadStackArray(const std::uint8_t* const texels[], int components, int texelBytes,
+  int format, const int dims[3], int a, std::vector<std::uint8_t>& scratch, unsigned int& error);
 
 // A float RGBA texture of the viewport's size (kept while the size holds).
 bool AllocateTarget(vtkOpenGLRenderWindow* win, vtkTextureObject* tex, int w, int h);

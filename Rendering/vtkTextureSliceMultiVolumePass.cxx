@@ -1,5 +1,6 @@
 #include "vtkTextureSliceMultiVolumePass.h"
 
+#include "vtkAxisAlignedSliceGeometry.h"
 #include "vtkCamera.h"
 #include "vtkDataArray.h"
 #include "vtkDualDepthPeelingPass.h"
@@ -27,6 +28,7 @@
 #include "vtkTextureSliceRenderStatistics.h"
 #include "vtkTextureSliceTables.h"
 #include "vtkTextureSliceVolumeMapper.h"
+#include "vtkTextureUnitManager.h"
 #include "vtkTransferFunctionAdaptor.h"
 #include "vtkViewAlignedSliceGeometry.h"
 #include "vtkVolume.h"
@@ -69,10 +71,16 @@ MultiVolumePass::MultiVolumePass(vtkTextureSliceVolumeMapper* owner, HelperError
 MultiVolumePass::~MultiVolumePass() = default;
 
 //------------------------------------------------------------------------------
-void MultiVolumePass::Release(vtkWindow* window)
+void MultiVolumePass::Release(vtkWindow* window, bool current)
 {
   for (Slot& slot : this->Slots)
   {
+    if (current)
+    {
+      ReleaseStack(slot);
+    }
+    slot.Stack = 0;
+    slot.StackAxis = -1;
     slot.Texture->ReleaseGraphicsResources(window);
     slot.Table->ReleaseGraphicsResources(window);
     slot.Chord->ReleaseGraphicsResources(window);
@@ -86,7 +94,7 @@ void MultiVolumePass::Release(vtkWindow* window)
 
 //------------------------------------------------------------------------------
 // The mapper's settings several volumes take: composite, maximum, minimum, average or additive
-// blending, view-aligned.
+// blending.
 bool MultiVolumePass::CheckSettings(vtkMultiVolume* multi)
 {
   vtkTextureSliceVolumeMapper* mapper = this->Owner;
@@ -105,11 +113,6 @@ bool MultiVolumePass::CheckSettings(vtkMultiVolume* multi)
       "Several volumes are drawn in composite, maximum, minimum, average or additive blending "
       "(not in blend mode "
         << blend << ")");
-    return false;
-  }
-  if (mapper->GetSlicingMode() != vtkTextureSliceVolumeMapper::VIEW_ALIGNED)
-  {
-    vtkErrorWithObjectMacro(mapper, "Several volumes need the view-aligned slicing mode");
     return false;
   }
   vtkPlaneCollection* planes = mapper->GetClippingPlanes();
@@ -238,7 +241,32 @@ int MultiVolumePass::Slice(vtkRenderer* ren, double minEdge, Frame& f)
   vtkViewAlignedSliceGeometry* geometry = this->Proxy.GetViewAligned();
   vtkNew<vtkMatrix4x4> identity;
   geometry->SetBoxToWorldMatrix(identity);
-  geometry->SetCamera(ren->GetActiveCamera());
+  vtkCamera* camera = ren->GetActiveCamera();
+  geometry->SetCamera(camera);
+  f.Axis = -1;
+  if (mapper->GetSlicingMode() == vtkTextureSliceVolumeMapper::AXIS_ALIGNED)
+  {
+    // Normal to the world axis nearest the view direction (in perspective the direction from
+    // the eye to the world centre), towards the camera.
+    double dir[3];
+    camera->GetDirectionOfProjection(dir);
+    if (!camera->GetParallelProjection())
+    {
+      const double* eye = camera->GetPosition();
+      for (int a = 0; a < 3; ++a)
+      {
+        dir[a] = f.Centre[a] - eye[a];
+      }
+    }
+    f.Axis = 0;
+    for (int a = 1; a < 3; ++a)
+    {
+      f.Axis = std::abs(dir[a]) > std::abs(dir[f.Axis]) ? a : f.Axis;
+    }
+    double normal[3] = { 0.0, 0.0, 0.0 };
+    normal[f.Axis] = dir[f.Axis] > 0.0 ? -1.0 : 1.0;
+    geometry->SetSliceNormal(normal);
+  }
   geometry->SetSliceSpacing(spacing);
   geometry->SetClippingPlanes(nullptr);
   geometry->SetCropping(false);
@@ -255,6 +283,7 @@ int MultiVolumePass::Slice(vtkRenderer* ren, double minEdge, Frame& f)
   stats->SetSliceSpacing(spacing);
   stats->SetSlicesPerVoxel(slicesPerVoxel);
   stats->SetNumberOfVolumes(static_cast<int>(f.Volumes.size()));
+  stats->SetMajorAxis(f.Axis);
   if (geometry->GetNumberOfTriangles() == 0)
   {
     return SLICES_NONE;
@@ -299,14 +328,27 @@ bool MultiVolumePass::DrawChords(Frame& f, int segment)
       {
         rows[r][c] = static_cast<float>(item.Inverse[r][c] / width3[r]);
       }
-      // Texture coordinate r = (index - extent low + 1/2) / points: index = origin + inverse * p.
-      const double points = item.Dims[r];
-      float* row = f.TextureRows + 4 * (3 * v + r);
+    }
+    // Texture coordinate r = (index - extent low + 1/2) / points: index = origin + inverse * p.
+    // A stack (axis-aligned): rows (u, v, a), its in-plane axes' texture coordinates and the
+    // plane coordinate along its axis a (index - extent low, 0 .. points - 1).
+    int order[3] = { 0, 1, 2 };
+    if (item.StackAxis >= 0)
+    {
+      vtkAxisAlignedSliceGeometry::GetInPlaneAxes(item.StackAxis, order[0], order[1]);
+      order[2] = item.StackAxis;
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+      const int r = order[k];
+      const bool plane = k == 2 && item.StackAxis >= 0;
+      const double points = plane ? 1.0 : item.Dims[r];
+      float* row = f.TextureRows + 4 * (3 * v + k);
       for (int c = 0; c < 3; ++c)
       {
         row[c] = static_cast<float>(item.Inverse[r][c] / points);
       }
-      row[3] = static_cast<float>((origin[r] - extent[2 * r] + 0.5) / points);
+      row[3] = static_cast<float>((origin[r] - extent[2 * r] + (plane ? 0.0 : 0.5)) / points);
     }
     this->ChordFBO->SetContext(win);
     this->ChordFBO->Bind(GL_FRAMEBUFFER);
@@ -381,14 +423,57 @@ void MultiVolumePass::EndBlending(Frame& f)
 }
 
 //------------------------------------------------------------------------------
+// The axis-aligned mode's stacks, each on a texture unit of its own (units[v], -1 where none
+// was had), filtered as its property says; the layer counts and interpolation for the shader.
+bool MultiVolumePass::BindStacks(Frame& f, vtkShaderProgram* program, int units[MaxVolumes])
+{
+  vtkOpenGLState* state = f.Window->GetState();
+  float layers[MaxVolumes][2] = {};
+  for (size_t v = 0; v < f.Volumes.size(); ++v)
+  {
+    const Item& item = *f.Volumes[v];
+    units[v] = state->GetTextureUnitManager()->Allocate();
+    if (units[v] < 0)
+    {
+      return false;
+    }
+    state->vtkglActiveTexture(GL_TEXTURE0 + units[v]);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, this->Slots[item.Port].Stack);
+    const GLint filter = TextureFilter(item.Volume->GetProperty());
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, filter);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, filter);
+    layers[v][0] = static_cast<float>(item.Dims[item.StackAxis]);
+    layers[v][1] = filter == GL_NEAREST ? 1.0f : 0.0f;
+  }
+  program->SetUniform2fv("layerCount", MaxVolumes, layers);
+  program->SetUniformf("nearDistance", static_cast<float>(f.Camera->Near));
+  return true;
+}
+
+// The units BindStacks had, their 2D-array binding cleared and given back.
+void MultiVolumePass::UnbindStacks(Frame& f, const int units[MaxVolumes])
+{
+  vtkOpenGLState* state = f.Window->GetState();
+  for (int v = 0; v < MaxVolumes; ++v)
+  {
+    if (units[v] >= 0)
+    {
+      state->vtkglActiveTexture(GL_TEXTURE0 + units[v]);
+      glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
+      state->GetTextureUnitManager()->Free(units[v]);
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
 // The slices, back to front, into the accumulation target(s) (BeginBlending); volume v on its
 // own units (the samplers of absent volumes share volume 0's).
 bool MultiVolumePass::DrawSlices(Frame& f)
 {
   vtkOpenGLRenderWindow* win = f.Window;
-  const int variant = (f.Region ? VARIANT_REGION_OF_INTEREST : 0) |
-    (f.CropFlags >= 0 ? VARIANT_CROPPING : 0) | (f.PreIntegrate ? VARIANT_PREINTEGRATION : 0) |
-    BlendVariant(f.ShaderBlend);
+  const int variant = (f.Axis >= 0 ? VARIANT_AXIS_ALIGNED : 0) |
+    (f.Region ? VARIANT_REGION_OF_INTEREST : 0) | (f.CropFlags >= 0 ? VARIANT_CROPPING : 0) |
+    (f.PreIntegrate ? VARIANT_PREINTEGRATION : 0) | BlendVariant(f.ShaderBlend);
   vtkShaderProgram* program = win->GetShaderCache()->ReadyShaderProgram(
     this->Composite.GetSliceVS().Get(0).c_str(), this->MultiFS.Get(variant).c_str(), "");
   if (!program)
@@ -405,6 +490,13 @@ bool MultiVolumePass::DrawSlices(Frame& f)
   const char* chordNames[4] = { "chords0", "chords1", "chords2", "chords3" };
   const char* preTables[4] = { "preIntegrated0", "preIntegrated1", "preIntegrated2",
     "preIntegrated3" };
+  int stackUnits[MaxVolumes] = { -1, -1, -1, -1 };
+  if (f.Axis >= 0 && !this->BindStacks(f, program, stackUnits))
+  {
+    this->UnbindStacks(f, stackUnits);
+    this->EndBlending(f);
+    return false;
+  }
   for (const auto& item : f.Volumes)
   {
     Slot& slot = this->Slots[item->Port];
@@ -412,18 +504,22 @@ bool MultiVolumePass::DrawSlices(Frame& f)
     {
       slot.PreTable->Activate();
     }
-    slot.Texture->Activate();
-    const GLint filter = TextureFilter(item->Volume->GetProperty());
-    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, filter);
-    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, filter);
+    if (f.Axis < 0)
+    {
+      slot.Texture->Activate();
+      const GLint filter = TextureFilter(item->Volume->GetProperty());
+      glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, filter);
+      glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, filter);
+    }
     slot.Table->Activate();
     slot.Chord->Activate();
   }
   for (int v = 0; v < MaxVolumes; ++v)
   {
-    const Slot& slot =
-      this->Slots[f.Volumes[static_cast<size_t>(v) < f.Volumes.size() ? v : 0]->Port];
-    program->SetUniformi(volumes[v], slot.Texture->GetTextureUnit());
+    const int shown = static_cast<size_t>(v) < f.Volumes.size() ? v : 0;
+    const Slot& slot = this->Slots[f.Volumes[shown]->Port];
+    program->SetUniformi(
+      volumes[v], f.Axis < 0 ? slot.Texture->GetTextureUnit() : stackUnits[shown]);
     program->SetUniformi(TableSamplers[v], slot.Table->GetTextureUnit());
     program->SetUniformi(chordNames[v], slot.Chord->GetTextureUnit());
     if (f.PreIntegrate)
@@ -448,9 +544,13 @@ bool MultiVolumePass::DrawSlices(Frame& f)
   glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(f.Positions.size() / 3));
   vao->Release();
   this->EndBlending(f);
+  this->UnbindStacks(f, stackUnits);
   for (const auto& item : f.Volumes)
   {
-    this->Slots[item->Port].Texture->Deactivate();
+    if (f.Axis < 0)
+    {
+      this->Slots[item->Port].Texture->Deactivate();
+    }
     this->Slots[item->Port].Table->Deactivate();
     this->Slots[item->Port].Chord->Deactivate();
     if (f.PreIntegrate)
@@ -502,7 +602,8 @@ void MultiVolumePass::Render(
     return;
   }
   const int slices = this->Slice(ren, minEdge, f);
-  if (slices == SLICES_READY && f.PreIntegrate && !this->UploadPreIntegrated(f))
+  if (slices == SLICES_READY &&
+    (!this->UploadTextures(f) || (f.PreIntegrate && !this->UploadPreIntegrated(f))))
   {
     return;
   }

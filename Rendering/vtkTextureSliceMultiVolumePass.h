@@ -3,10 +3,13 @@
 // i, its property and its matrix). One set of view-aligned slices through the world box around
 // them all, on the world lattice at the finest volume's spacing; every slab holds each volume
 // that reaches into it, clamped to that volume's own chord, and the media add up in it
-// (vtkTextureSliceMultiFS.glsl), so overlapping volumes interleave exactly in depth. Composite,
-// one-component point data, each volume in one 3D texture.
-// Owns each port's encoder, adaptor, 3D texture, table and chord target (none shared with the
-// one-volume path); draws with the one-volume path's chord program, region of interest,
+// (vtkTextureSliceMultiFS.glsl), so overlapping volumes interleave exactly in depth. One-component
+// point data, each volume in one 3D texture; in the axis-aligned mode the slices are normal to
+// the world axis nearest the view instead and each volume is sampled from one stack of 2D
+// textures (a 2D texture array, the planes of its own index axis nearest that axis), bilinear in
+// a plane and linear (or nearest) between planes.
+// Owns each port's encoder, adaptor, 3D texture or stack, table and chord target (none shared
+// with the one-volume path); draws with the one-volume path's chord program, region of interest,
 // accumulation target, vertex array and resolve.
 #ifndef vtkTextureSliceMultiVolumePass_h
 #define vtkTextureSliceMultiVolumePass_h
@@ -61,7 +64,8 @@ public:
   /// Draws `multi`'s volumes (the mapper's input ports) into `ren`, counting into `stats`.
   void Render(vtkRenderer* ren, vtkMultiVolume* multi, vtkTextureSliceRenderStatistics* stats);
 
-  void Release(vtkWindow* window);
+  /// `current`: the context is current (the stacks, raw GL textures, can be deleted).
+  void Release(vtkWindow* window, bool current);
 
 private:
   // Per input port: its encoder, adaptor, 3D texture, table and chord target.
@@ -80,7 +84,9 @@ private:
     int PreBuild = -1;             // the adaptor build PreTable holds
     vtkDataArray* Array = nullptr; // what Texture was made from
     vtkMTimeType ArrayMTime = 0;
-    int TableBuild = -1; // the adaptor build Table holds
+    int TableBuild = -1;    // the adaptor build Table holds
+    unsigned int Stack = 0; // axis-aligned: the 2D texture array of one stack (0: none)
+    int StackAxis = -1;     // its index axis
   };
   // A volume of the frame.
   struct Item
@@ -92,6 +98,7 @@ private:
     int Dims[3];
     vtkNew<vtkMatrix4x4> IndexToWorld;
     double Inverse[3][3];
+    int StackAxis = -1; // axis-aligned: the index axis whose planes the frame samples
   };
   using Items = std::vector<std::unique_ptr<Item>>;
   // What the frame's passes share.
@@ -102,6 +109,7 @@ private:
     vtkTextureSliceRenderStatistics* Stats = nullptr;
     Items Volumes;
     double Spacing = 1.0;
+    int Axis = -1; // axis-aligned: the world axis the slices are normal to (-1: view-aligned)
     double Centre[3];
     double Normal[3];
     float NormalF[3];
@@ -135,7 +143,11 @@ private:
   bool CollectInputs(vtkMultiVolume* multi, Items& items);
   bool Upload(vtkOpenGLRenderWindow* win, const Items& items,
     vtkTextureSliceRenderStatistics* stats, double& minEdge);
-  bool UploadVolume(vtkOpenGLRenderWindow* win, const Item& item, vtkIdType& uploaded);
+  bool UploadVolume(vtkOpenGLRenderWindow* win, Item& item, int axis, vtkIdType& uploaded);
+  bool UploadTextures(Frame& f);
+  static void ReleaseStack(Slot& slot);
+  bool BindStacks(Frame& f, vtkShaderProgram* program, int units[MaxVolumes]);
+  void UnbindStacks(Frame& f, const int units[MaxVolumes]);
   bool ChooseSpacing(vtkRenderer* ren, Frame& f, double& spacing);
   int Slice(vtkRenderer* ren, double minEdge, Frame& f);
   bool UploadPreIntegrated(Frame& f);

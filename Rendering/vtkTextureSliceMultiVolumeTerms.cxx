@@ -23,6 +23,9 @@
 #include "vtk_glew.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
 
 namespace lamina
 {
@@ -39,48 +42,128 @@ double MultiVolumePass::FinestEdge(const Item& item)
 }
 
 //------------------------------------------------------------------------------
-// One port's volume texture, encoded and uploaded when the data changed.
+// One port's volume texture, encoded when the data changed: its 3D texture (`axis` -1), else the
+// stack of its index axis whose planes are nearest normal to world axis `axis` (item.StackAxis),
+// each uploaded when missing (the other released).
 bool MultiVolumePass::UploadVolume(
-  vtkOpenGLRenderWindow* win, const Item& item, vtkIdType& uploaded)
+  vtkOpenGLRenderWindow* win, Item& item, int axis, vtkIdType& uploaded)
 {
   Slot& slot = this->Slots[item.Port];
-  if (slot.Array == item.Scalars && slot.ArrayMTime == item.Scalars->GetMTime() &&
-    slot.Texture->GetHandle() && slot.Texture->GetContext() == win)
+  if (slot.Array != item.Scalars || slot.ArrayMTime != item.Scalars->GetMTime())
   {
-    return true;
+    slot.Array = nullptr;
+    if (!slot.Encoder->Encode(item.Scalars, 0))
+    {
+      vtkErrorWithObjectMacro(this->Owner,
+        "The scalars of input port " << item.Port
+                                     << " cannot be uploaded: " << this->Errors.Take());
+      return false;
+    }
+    slot.Texture->ReleaseGraphicsResources(win);
+    ReleaseStack(slot);
+    slot.Array = item.Scalars;
+    slot.ArrayMTime = item.Scalars->GetMTime();
   }
-  slot.Array = nullptr;
-  if (!slot.Encoder->Encode(item.Scalars, 0))
+  const std::uint8_t* texels = slot.Encoder->GetTexels().data();
+  if (axis < 0)
   {
-    vtkErrorWithObjectMacro(this->Owner,
-      "The scalars of input port " << item.Port << " cannot be uploaded: " << this->Errors.Take());
-    return false;
+    ReleaseStack(slot);
+    if (slot.Texture->GetHandle() && slot.Texture->GetContext() == win)
+    {
+      return true;
+    }
+    slot.Texture->ReleaseGraphicsResources(win);
+    if (!Upload3D(win, slot.Texture, slot.Encoder->GetFormat(), 1, item.Dims, texels))
+    {
+      vtkErrorWithObjectMacro(
+        this->Owner, "Uploading the volume of input port " << item.Port << " failed");
+      return false;
+    }
   }
-  slot.Texture->ReleaseGraphicsResources(win);
-  if (!Upload3D(win, slot.Texture, slot.Encoder->GetFormat(), 1, item.Dims,
-        slot.Encoder->GetTexels().data()))
+  else
   {
-    vtkErrorWithObjectMacro(
-      this->Owner, "Uploading the volume of input port " << item.Port << " failed");
-    return false;
+    // The index axis whose planes are nearest the slices: the largest share of world axis
+    // `axis` in the plane normal (a row of the inverse matrix).
+    double best = -1.0;
+    for (int b = 0; b < 3; ++b)
+    {
+      const double* row = item.Inverse[b];
+      const double share = std::abs(row[axis]) / std::max(vtkMath::Norm(row), 1e-300);
+      if (share > best)
+      {
+        best = share;
+        item.StackAxis = b;
+      }
+    }
+    slot.Texture->ReleaseGraphicsResources(win);
+    if (slot.Stack && slot.StackAxis == item.StackAxis)
+    {
+      return true;
+    }
+    ReleaseStack(slot);
+    GLint binding = 0, alignment = 4;
+    glGetIntegerv(GL_TEXTURE_BINDING_2D_ARRAY, &binding);
+    glGetIntegerv(GL_UNPACK_ALIGNMENT, &alignment);
+    GLenum error = GL_NO_ERROR;
+    std::vector<std::uint8_t> scratch;
+    slot.Stack = UploadStackArray(&texels, 1, slot.Encoder->GetBytesPerTexel(),
+      slot.Encoder->GetFormat(), item.Dims, item.StackAxis, scratch, error);
+    win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, alignment);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, static_cast<GLuint>(binding));
+    if (!slot.Stack)
+    {
+      vtkErrorWithObjectMacro(this->Owner,
+        "Uploading stack " << item.StackAxis << " of input port " << item.Port
+                           << " failed: GL error " << error);
+      return false;
+    }
+    slot.StackAxis = item.StackAxis;
   }
-  slot.Array = item.Scalars;
-  slot.ArrayMTime = item.Scalars->GetMTime();
   uploaded += static_cast<vtkIdType>(slot.Encoder->GetTexels().size());
   return true;
 }
 
+// A slot's stack deleted (the context is current).
+void MultiVolumePass::ReleaseStack(Slot& slot)
+{
+  if (slot.Stack)
+  {
+    glDeleteTextures(1, &slot.Stack);
+  }
+  slot.Stack = 0;
+  slot.StackAxis = -1;
+}
+
+// Every volume's texture for the frame's slices (Frame::Axis: 3D textures or stacks).
+bool MultiVolumePass::UploadTextures(Frame& f)
+{
+  vtkIdType uploaded = 0;
+  for (auto& item : f.Volumes)
+  {
+    if (!this->UploadVolume(f.Window, *item, f.Axis, uploaded))
+    {
+      return false;
+    }
+  }
+  f.Stats->SetVolumeBytesUploaded(uploaded);
+  return true;
+}
+
 //------------------------------------------------------------------------------
-// Textures and tables (uploaded when the data or the transfer function changed); the finest
-// voxel edge of them all.
+// Each volume checked against GL's texture limits and the budget (its texture is uploaded once
+// the slices say which, UploadTextures), its table (uploaded when the transfer function
+// changed); the finest voxel edge of them all.
 bool MultiVolumePass::Upload(vtkOpenGLRenderWindow* win, const Items& items,
   vtkTextureSliceRenderStatistics* stats, double& minEdge)
 {
   vtkTextureSliceVolumeMapper* mapper = this->Owner;
-  GLint maxSize = 0;
-  glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &maxSize);
+  // The axis-aligned mode's stacks: any axis's (the view chooses), layers and planes.
+  const bool stacks = mapper->GetSlicingMode() == vtkTextureSliceVolumeMapper::AXIS_ALIGNED;
+  GLint maxSize = 0, maxLayers = 0;
+  glGetIntegerv(stacks ? GL_MAX_TEXTURE_SIZE : GL_MAX_3D_TEXTURE_SIZE, &maxSize);
+  glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
+  maxSize = stacks ? std::min(maxSize, maxLayers) : maxSize;
   long long textureBytes = 0;
-  vtkIdType uploaded = 0;
   minEdge = VTK_DOUBLE_MAX;
   for (const auto& item : items)
   {
@@ -95,12 +178,9 @@ bool MultiVolumePass::Upload(vtkOpenGLRenderWindow* win, const Items& items,
         "Input port " << item->Port << " (" << item->Dims[0] << " x " << item->Dims[1] << " x "
                       << item->Dims[2] << ") does not fit "
                       << (textureBytes > budget ? "MaxMemoryInBytes beside the other volumes"
+                             : stacks           ? "one stack of 2D textures"
                                                 : "one 3D texture")
                       << " (several volumes are not bricked yet)");
-      return false;
-    }
-    if (!this->UploadVolume(win, *item, uploaded))
-    {
       return false;
     }
     vtkVolumeProperty* property = item->Volume->GetProperty();
@@ -128,7 +208,6 @@ bool MultiVolumePass::Upload(vtkOpenGLRenderWindow* win, const Items& items,
     }
     minEdge = std::min(minEdge, FinestEdge(*item));
   }
-  stats->SetVolumeBytesUploaded(uploaded);
   stats->SetVolumeTextureBytes(textureBytes);
   return true;
 }
@@ -157,7 +236,11 @@ bool MultiVolumePass::ChooseSpacing(vtkRenderer* ren, Frame& f, double& spacing)
     estimator->SetVolumeProperty(item->Volume->GetProperty());
     estimator->SetTargetError(mapper->GetTargetError());
     estimator->SetPreIntegration(false);
-    estimator->SetAxisAligned(false);
+    // Axis-aligned: the estimate's slabs normal to the volume's index axis nearest the view
+    // (the world axis for a volume not turned), one stack (no blend band).
+    estimator->SetAxisAligned(
+      mapper->GetSlicingMode() == vtkTextureSliceVolumeMapper::AXIS_ALIGNED);
+    estimator->SetStackBlendBand(0.0);
     double view[3];
     EstimatorViewDirection(ren->GetActiveCamera(), item->Volume, item->Image, view);
     if (vtkMath::Norm(view) > 0.0)

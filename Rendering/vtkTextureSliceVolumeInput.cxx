@@ -14,7 +14,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 namespace lamina
 {
@@ -341,27 +340,16 @@ bool VolumeInput::UploadStack(int a, const int texDims[3], int components, int t
       this->Stacks[b] = Stack();
     }
   }
-  this->InterleaveStack(a, u, v, texDims, components, texelBytes, stackBytes);
-  while (glGetError() != GL_NO_ERROR)
+  const std::uint8_t* texels[4] = {};
+  for (int c = 0; c < components; ++c)
   {
+    texels[c] = this->Encoders[c]->GetTexels().data();
   }
-  GLuint handle = 0;
-  glGenTextures(1, &handle);
-  glBindTexture(GL_TEXTURE_2D_ARRAY, handle);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, static_cast<GLint>(kInternalFormats[format][components - 1]),
-    texDims[u], texDims[v], texDims[a], 0, kPixelFormats[components - 1], kPixelTypes[format],
-    this->Interleaved.data());
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_BASE_LEVEL, 0);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_LEVEL, 0);
-  const GLenum error = glGetError();
-  if (error != GL_NO_ERROR)
+  GLenum error = GL_NO_ERROR;
+  const unsigned int handle =
+    UploadStackArray(texels, components, texelBytes, format, texDims, a, this->Interleaved, error);
+  if (!handle)
   {
-    glDeleteTextures(1, &handle);
     vtkErrorWithObjectMacro(this->Owner,
       "Uploading stack " << a << " (" << texDims[a] << " layers of " << texDims[u] << " x "
                          << texDims[v] << ") failed: GL error " << error);
@@ -372,32 +360,6 @@ bool VolumeInput::UploadStack(int a, const int texDims[3], int components, int t
   stats->SetStacksUploaded(stats->GetStacksUploaded() | (1 << a));
   stats->SetVolumeBytesUploaded(stats->GetVolumeBytesUploaded() + stackBytes);
   return true;
-}
-
-void VolumeInput::InterleaveStack(
-  int a, int u, int v, const int texDims[3], int components, int texelBytes, vtkIdType stackBytes)
-{
-  // The planes normal to axis a, texels along u then v, components interleaved.
-  this->Interleaved.resize(static_cast<size_t>(stackBytes));
-  const vtkIdType stride[3] = { 1, texDims[0], static_cast<vtkIdType>(texDims[0]) * texDims[1] };
-  std::uint8_t* out = this->Interleaved.data();
-  for (int p = 0; p < texDims[a]; ++p)
-  {
-    for (int j = 0; j < texDims[v]; ++j)
-    {
-      const vtkIdType row = p * stride[a] + j * stride[v];
-      for (int i = 0; i < texDims[u]; ++i)
-      {
-        const vtkIdType id = row + i * stride[u];
-        for (int c = 0; c < components; ++c)
-        {
-          std::memcpy(out, this->Encoders[c]->GetTexels().data() + id * texelBytes,
-            static_cast<size_t>(texelBytes));
-          out += texelBytes;
-        }
-      }
-    }
-  }
 }
 
 vtkIdType VolumeInput::ResidentStackBytes() const

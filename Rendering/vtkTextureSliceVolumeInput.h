@@ -84,9 +84,6 @@ private:
   bool UploadStack(int a, const int texDims[3], int components, int texelBytes, int format,
     vtkIdType stackBytes, int required, vtkIdType budget, int maxSize, int maxLayers,
     vtkTextureSliceRenderStatistics* stats);
-  /// Stack a's planes into Interleaved: texels along u then v, components interleaved.
-  void InterleaveStack(int a, int u, int v, const int texDims[3], int components, int texelBytes,
-    vtkIdType stackBytes);
 
   // One encoder per component (at most 4).
   vtkNew<vtkScalarTextureEncoder> Encoders[4];

@@ -174,7 +174,7 @@ struct vtkTextureSliceVolumeMapper::Internals
       this->TimerQuery = 0;
     }
     this->RegionOfInterest.Release(window);
-    this->MultiVolume.Release(window);
+    this->MultiVolume.Release(window, this->Context != nullptr);
     this->Mask.Release(window);
     this->Output.Release(window);
     this->Context = nullptr;

@@ -4,12 +4,15 @@
 
 // The mapper defines LAMINA_REGION_OF_INTEREST here when a region of interest cuts volume 0,
 // LAMINA_CROPPING when cropping region flags other than the sub-volume do,
-// LAMINA_PREINTEGRATION for pre-integrated composite slabs, and LAMINA_BLEND,
-// the blend mode's code (0 composite, 1 mip, 2 minip, 3 average, 4 additive).
+// LAMINA_PREINTEGRATION for pre-integrated composite slabs, LAMINA_AXIS_ALIGNED for the
+// axis-aligned mode (slices normal to a world axis, each volume sampled from a stack of 2D
+// textures), and LAMINA_BLEND, the blend mode's code (0 composite, 1 mip, 2 minip, 3 average,
+// 4 additive).
 //LAMINA::Defines
 
 // Several volumes in one scene (vtkMultiVolume), for vtkTextureSliceVolumeMapper: one set of
-// view-aligned slices through the box around them all, on the world lattice; each fragment's slab
+// view-aligned slices (axis-aligned: normal to the world axis nearest the view) through the box
+// around them all, on the world lattice; each fragment's slab
 // (the half-way planes to its neighbours) holds every volume that reaches into it, each clamped
 // to that volume's own per-pixel chord, sampled from its own 3D texture through its own
 // transform and classified through its own table. The media add up in the slab: optical depth
@@ -30,10 +33,21 @@ in vec3 texCoord; // unused: each volume has its own map
 in vec3 positionMC;
 
 uniform int numberOfVolumes;   // at most 4
+#ifdef LAMINA_AXIS_ALIGNED
+// Volume i's stack: layer p its voxel plane p along its stack axis, texels along its in-plane
+// axes; textureRows map a model position to (s, t) in the plane and the plane coordinate.
+uniform sampler2DArray volume0;
+uniform sampler2DArray volume1;
+uniform sampler2DArray volume2;
+uniform sampler2DArray volume3;
+uniform vec2 layerCount[4];     // volume i's planes, and 1 for nearest interpolation (else 0)
+uniform float nearDistance;     // the camera's near distance
+#else
 uniform sampler3D volume0;
 uniform sampler3D volume1;
 uniform sampler3D volume2;
 uniform sampler3D volume3;
+#endif
 uniform sampler1D transferFunction;  // volume i's table: premultiplied colour and opacity per
 uniform sampler1D transferFunction1; // unit distance
 uniform sampler1D transferFunction2;
@@ -108,12 +122,10 @@ vec4 chordOf(int i)
   return texelFetch(chords3, pixel, 0);
 }
 
-// Volume i's texel value at model position p.
-float fetch(int i, vec3 p)
+#ifdef LAMINA_AXIS_ALIGNED
+// Volume i's stack at (s, t, layer).
+float layerTexel(int i, vec3 coord)
 {
-  vec4 p4 = vec4(p, 1.0);
-  vec3 coord = vec3(dot(textureRows[3 * i], p4), dot(textureRows[3 * i + 1], p4),
-    dot(textureRows[3 * i + 2], p4));
   if (i == 0)
   {
     return texture(volume0, coord).r;
@@ -127,6 +139,41 @@ float fetch(int i, vec3 p)
     return texture(volume2, coord).r;
   }
   return texture(volume3, coord).r;
+}
+#endif
+
+// Volume i's texel value at model position p (axis-aligned: bilinear in its two nearest planes,
+// linear between them, or the nearest plane's, as Rezk-Salama et al. 2000).
+float fetch(int i, vec3 p)
+{
+  vec4 p4 = vec4(p, 1.0);
+  vec3 coord = vec3(dot(textureRows[3 * i], p4), dot(textureRows[3 * i + 1], p4),
+    dot(textureRows[3 * i + 2], p4));
+#ifdef LAMINA_AXIS_ALIGNED
+  float last = layerCount[i].x - 1.0;
+  float pc = clamp(coord.z, 0.0, last);
+  float p0 = layerCount[i].y != 0.0 ? floor(pc + 0.5) : floor(pc);
+  float near0 = layerTexel(i, vec3(coord.xy, p0));
+  if (layerCount[i].y != 0.0)
+  {
+    return near0;
+  }
+  return mix(near0, layerTexel(i, vec3(coord.xy, min(p0 + 1.0, last))), pc - p0);
+#else
+  if (i == 0)
+  {
+    return texture(volume0, coord).r;
+  }
+  if (i == 1)
+  {
+    return texture(volume1, coord).r;
+  }
+  if (i == 2)
+  {
+    return texture(volume2, coord).r;
+  }
+  return texture(volume3, coord).r;
+#endif
 }
 
 vec4 classify(int i, vec3 p)
@@ -246,14 +293,24 @@ bool blendTerms(int i, float d, float lower, float upper, float cosine, float se
 void main()
 {
   float d = dot(positionMC, sliceNormalWC);
+  vec3 ray = parallelProjection != 0 ? viewDirectionWC : normalize(positionMC - eyeWC);
   // A slice within a ten-thousandth of a spacing of the near plane counts as clipped; the
-  // front-most one behind it stands for every chord up to the near plane.
+  // front-most one behind it on a ray stands for the chord up to the near plane.
+#ifdef LAMINA_AXIS_ALIGNED
+  // The slices are not parallel to the near plane: per ray, as one volume's axis-aligned quads.
+  float nearLimit = nearDistance + 1e-4 * sliceSpacing;
+  float depth = dot(positionMC - eyeWC, viewDirectionWC);
+  if (depth < nearLimit)
+  {
+    discard;
+  }
+#else
   float nearLimit = nearPlane - 1e-4 * sliceSpacing;
   if (d > nearLimit)
   {
     discard;
   }
-  vec3 ray = parallelProjection != 0 ? viewDirectionWC : normalize(positionMC - eyeWC);
+#endif
 #if LAMINA_BLEND != 0
   vec4 values = LAMINA_BLEND == 1 || LAMINA_BLEND == 2 ? vec4(-1e30) : vec4(0.0);
   vec4 lengths = vec4(0.0);
@@ -273,7 +330,28 @@ void main()
       continue; // the ray misses this volume here
     }
     float lower = max(d - 0.5 * sliceSpacing, chord.x);
+#ifdef LAMINA_AXIS_ALIGNED
+    float upper = min(d + 0.5 * sliceSpacing, chord.y);
+    // Where the neighbour towards the eye on this ray lies before the near plane, this slab
+    // reaches to the chord's end on that side.
+    if (abs(chord.z) > 1e-6)
+    {
+      float towardsEye = chord.z > 0.0 ? -1.0 : 1.0;
+      if (depth + towardsEye * sliceSpacing / chord.z * dot(ray, viewDirectionWC) < nearLimit)
+      {
+        if (towardsEye > 0.0)
+        {
+          upper = chord.y;
+        }
+        else
+        {
+          lower = chord.x;
+        }
+      }
+    }
+#else
     float upper = d + sliceSpacing > nearLimit ? chord.y : min(d + 0.5 * sliceSpacing, chord.y);
+#endif
 #ifdef LAMINA_REGION_OF_INTEREST
     if (i == 0 && !clampToRegion(lower, upper))
     {

@@ -198,6 +198,11 @@ vtkSmartPointer<vtkImageData> VTKMultiVolume(
   return picture;
 }
 
+// The two slicing modes, in the order the tests' measured pairs give them.
+const int SlicingModes[2] = { vtkTextureSliceVolumeMapper::VIEW_ALIGNED,
+  vtkTextureSliceVolumeMapper::AXIS_ALIGNED };
+const char* const ModeNames[2] = { "view-aligned", "axis-aligned" };
+
 double Rmse(vtkImageData* a, vtkImageData* b)
 {
   vtkNew<vtkLaminaImageCompare> cmp;
@@ -358,6 +363,22 @@ TEST_F(MultiVolumeShown, TwoOverlappingVolumesMatchTheReference)
   EXPECT_GT(withoutBlob, 10.0 * error);
   EXPECT_GT(gpuSeparate, 3.0 * error) << "separate volumes paste one over the other";
   EXPECT_GT(ownSeparate, 3.0 * error);
+
+  // The axis-aligned mode: slices normal to the world axis nearest the view (z here), each
+  // volume from its own stack (the blob's turned: its planes cross the slices).
+  scene.Mapper->SetSlicingModeToAxisAligned();
+  auto stacked = LookAndRender();
+  ASSERT_TRUE(scene.Stats()->GetRendered());
+  EXPECT_EQ(scene.Stats()->GetMajorAxis(), 2);
+  WritePNG(stacked, "two-axis");
+  const double stackedError = Rmse(stacked, ref), stackedVsVTK = Rmse(stacked, vtkPicture);
+  std::cout << "axis-aligned: RMSE against the reference " << stackedError << ", against VTK's "
+            << "vtkMultiVolume " << stackedVsVTK << "\n";
+  // Measured on llvmpipe (egl and xvfb alike) 1.20e-4 (a ray crosses the slices up to 1/cos
+  // apart: longer slabs than the view-aligned mode's) and 0.0252; 1.1x, elsewhere as above.
+  EXPECT_LE(stackedError, lamina_test::Bound(1.1 * 1.20e-4, 3e-3)) << "the reference of both";
+  EXPECT_LE(stackedVsVTK, lamina_test::Bound(1.1 * 0.02520, 0.04));
+  EXPECT_GT(withoutBlob, 10.0 * stackedError);
 }
 
 // Several volumes in the other blend modes share no medium: each volume's picture as drawn
@@ -375,13 +396,18 @@ TEST_F(MultiVolumeShown, OtherBlendModesAddEachVolumesPicture)
     const char* Name;
     double Peak;
     bool Falling;
-    double RefMeasured, VTKMeasured; // RMSE on llvmpipe
+    // RMSE on llvmpipe against the reference and VTK, view-aligned then axis-aligned.
+    double RefMeasured[2], VTKMeasured[2];
   };
   const Mode modes[] = {
-    { vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, "mip", 0.9, false, 2.42e-4, 2.15e-3 },
-    { vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, "minip", 0.9, true, 3.67e-4, 3.73e-3 },
-    { vtkVolumeMapper::AVERAGE_INTENSITY_BLEND, "average", 0.9, false, 7.39e-5, 1.30e-3 },
-    { vtkVolumeMapper::ADDITIVE_BLEND, "additive", 0.03, false, 3.87e-5, 1.17e-3 },
+    { vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, "mip", 0.9, false, { 2.42e-4, 3.23e-4 },
+      { 2.15e-3, 2.12e-3 } },
+    { vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, "minip", 0.9, true, { 3.67e-4, 4.70e-4 },
+      { 3.73e-3, 3.64e-3 } },
+    { vtkVolumeMapper::AVERAGE_INTENSITY_BLEND, "average", 0.9, false, { 7.39e-5, 1.63e-4 },
+      { 1.30e-3, 1.30e-3 } },
+    { vtkVolumeMapper::ADDITIVE_BLEND, "additive", 0.03, false, { 3.87e-5, 6.54e-5 },
+      { 1.17e-3, 1.18e-3 } },
   };
   for (const Mode& mode : modes)
   {
@@ -396,9 +422,15 @@ TEST_F(MultiVolumeShown, OtherBlendModesAddEachVolumesPicture)
     ramp(two.WaveProperty, 37.0, 277.0);
     ramp(two.BlobProperty, 0.0, 1.0);
     scene.Mapper->SetBlendMode(mode.Blend);
-    auto ours = LookAndRender();
-    ASSERT_TRUE(scene.Stats()->GetRendered());
-    EXPECT_EQ(scene.Stats()->GetNumberOfVolumes(), 2);
+    vtkSmartPointer<vtkImageData> ours[2];
+    for (int m = 0; m < 2; ++m)
+    {
+      scene.Mapper->SetSlicingMode(SlicingModes[m]);
+      ours[m] = LookAndRender();
+      ASSERT_TRUE(scene.Stats()->GetRendered());
+      EXPECT_EQ(scene.Stats()->GetNumberOfVolumes(), 2);
+    }
+    scene.Mapper->SetSlicingModeToViewAligned();
     auto integrator = two.Integrator(scene.Camera(), W, H);
     integrator->SetBlendMode(mode.Blend);
     integrator->SetAverageIPScalarRange(scene.Mapper->GetAverageIPScalarRange());
@@ -412,27 +444,85 @@ TEST_F(MultiVolumeShown, OtherBlendModesAddEachVolumesPicture)
 
     auto vtkPicture = VTKEachAloneAdded(scene, two, multi, mode.Blend);
     const std::string name = std::string("two-") + mode.Name;
-    WritePNG(ours, name);
     WritePNG(ref, name + "-ref");
     WritePNG(vtkPicture, name + "-gpu");
-    const double error = Rmse(ours, ref), vsVTK = Rmse(ours, vtkPicture);
     const double vtkError = Rmse(vtkPicture, ref), withoutBlob = Rmse(waveRef, ref);
-    std::cout << mode.Name << ", two volumes: RMSE against the reference " << error
-              << ", against VTK's pictures added " << vsVTK << " (VTK's against the reference "
-              << vtkError << "; the wavelet alone " << withoutBlob << ")\n";
-    // Bounded at 1.1x as measured on llvmpipe (egl and xvfb alike); elsewhere by the suite's
-    // bounds against VTK (maximum and minimum intensity 2/255, the others 4/255) and 3e-3
-    // against the reference. The view-aligned mode's own error at 2 slices per voxel against
-    // the reference; VTK's 8-bit pictures and its own sampling against VTK.
-    const double vtkBound = mode.Blend == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND ||
-        mode.Blend == vtkVolumeMapper::MINIMUM_INTENSITY_BLEND
-      ? 2.0 / 255.0
-      : 4.0 / 255.0;
-    EXPECT_LE(error, lamina_test::Bound(1.1 * mode.RefMeasured, 3e-3)) << "the reference";
-    EXPECT_LE(vsVTK, lamina_test::Bound(1.1 * mode.VTKMeasured, vtkBound)) << "VTK's pictures";
-    EXPECT_LE(vsVTK, vtkBound);
-    EXPECT_GT(withoutBlob, 10.0 * error) << "the blob matters";
+    for (int m = 0; m < 2; ++m)
+    {
+      SCOPED_TRACE(ModeNames[m]);
+      WritePNG(ours[m], name + (m ? "-axis" : ""));
+      const double error = Rmse(ours[m], ref), vsVTK = Rmse(ours[m], vtkPicture);
+      std::cout << mode.Name << ", two volumes, " << ModeNames[m] << ": RMSE against the reference "
+                << error << ", against VTK's pictures added " << vsVTK
+                << " (VTK's against the reference " << vtkError << "; the wavelet alone "
+                << withoutBlob << ")\n";
+      // Bounded at 1.1x as measured on llvmpipe (egl and xvfb alike); elsewhere by the suite's
+      // bounds against VTK (maximum and minimum intensity 2/255, the others 4/255) and 3e-3
+      // against the reference. Each mode's own error at 2 slices per voxel against the
+      // reference; VTK's 8-bit pictures and its own sampling against VTK.
+      const double vtkBound = mode.Blend == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND ||
+          mode.Blend == vtkVolumeMapper::MINIMUM_INTENSITY_BLEND
+        ? 2.0 / 255.0
+        : 4.0 / 255.0;
+      EXPECT_LE(error, lamina_test::Bound(1.1 * mode.RefMeasured[m], 3e-3)) << "the reference";
+      EXPECT_LE(vsVTK, lamina_test::Bound(1.1 * mode.VTKMeasured[m], vtkBound)) << "VTK's pictures";
+      EXPECT_LE(vsVTK, vtkBound);
+      EXPECT_GT(withoutBlob, 10.0 * error) << "the blob matters";
+    }
   }
+}
+
+// The axis-aligned mode's slices are normal to the world axis nearest the view, whichever it is
+// (the blob's stack then holds the planes of its own index axis nearest that axis), in
+// perspective and parallel projection, with linear and nearest interpolation: against the
+// reference of both.
+TEST_F(MultiVolumeShown, AxisAlignedSlicesFollowTheView)
+{
+  scene.Mapper->SetSlicingModeToAxisAligned();
+  struct View
+  {
+    double Dir[3];
+    bool Parallel, Nearest;
+    int Axis;
+    double Measured; // RMSE on llvmpipe
+  };
+  const View views[] = {
+    { { -0.9, -0.3, -0.3 }, false, false, 0, 8.83e-5 },
+    { { -0.3, -0.9, -0.35 }, false, false, 1, 9.55e-5 },
+    { { 0.35, 0.3, 0.9 }, false, false, 2, 6.60e-5 },
+    { { -0.5, -0.35, -0.8 }, true, false, 2, 8.35e-5 },
+    { { -0.3, -0.9, -0.35 }, false, true, 1, 3.19e-3 },
+  };
+  for (const View& view : views)
+  {
+    SCOPED_TRACE(std::to_string(view.Axis) + (view.Parallel ? " parallel" : "") +
+      (view.Nearest ? " nearest" : ""));
+    for (vtkVolumeProperty* p : { two.WaveProperty.GetPointer(), two.BlobProperty.GetPointer() })
+    {
+      p->SetInterpolationType(view.Nearest ? VTK_NEAREST_INTERPOLATION : VTK_LINEAR_INTERPOLATION);
+    }
+    TwoVolumes::Look(scene, view.Dir);
+    if (view.Parallel)
+    {
+      scene.Camera()->SetParallelProjection(true);
+      scene.Camera()->SetParallelScale(22.0);
+    }
+    auto ours = scene.RenderCopy();
+    ASSERT_TRUE(scene.Stats()->GetRendered());
+    EXPECT_EQ(scene.Stats()->GetMajorAxis(), view.Axis);
+    auto ref = two.Reference(scene.Camera(), W, H);
+    const double error = Rmse(ours, ref);
+    WritePNG(ours, "two-view-axis" + std::to_string(view.Axis));
+    std::cout << "axis-aligned, slices normal to axis " << view.Axis
+              << (view.Parallel ? ", parallel" : "") << (view.Nearest ? ", nearest" : "")
+              << ": RMSE against the reference " << error << "\n";
+    // Bounded at 1.1x as measured on llvmpipe (egl and xvfb alike), elsewhere 3e-3 (linear) or
+    // twice as measured (nearest: each slab holds its sample's cell over cell faces, an error of
+    // first order in the spacing, 1.5e-3 at 4 slices per voxel; view-aligned 1.7e-3 here).
+    EXPECT_LE(
+      error, lamina_test::Bound(1.1 * view.Measured, view.Nearest ? 2.0 * view.Measured : 3e-3));
+  }
+  scene.Camera()->SetParallelProjection(false);
 }
 
 // The several-volume reference crops volume 0 as the one-volume reference's closed form does.
@@ -511,14 +601,18 @@ TEST_F(MultiVolumeShown, ClippingPlanesAndCroppingCutThem)
     const char* Name;
     int Blend;
     bool Clip, Crop;
-    double RefMeasured, VTKMeasured; // RMSE on llvmpipe; VTK's 0: not compared
+    // RMSE on llvmpipe, view-aligned then axis-aligned; VTK's 0: not compared.
+    double RefMeasured[2], VTKMeasured[2];
   };
   const Case cases[] = {
-    { "clip", vtkVolumeMapper::COMPOSITE_BLEND, true, false, 7.24e-5, 1.571e-2 },
-    { "clip-mip", vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, true, false, 1.10e-4, 2.34e-3 },
-    { "crop", vtkVolumeMapper::COMPOSITE_BLEND, false, true, 8.19e-5, 0 },
-    { "crop-mip", vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, false, true, 3.97e-5, 3.43e-3 },
-    { "clip-crop", vtkVolumeMapper::COMPOSITE_BLEND, true, true, 7.89e-5, 0 },
+    { "clip", vtkVolumeMapper::COMPOSITE_BLEND, true, false, { 7.24e-5, 1.37e-4 },
+      { 1.571e-2, 1.572e-2 } },
+    { "clip-mip", vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, true, false, { 1.10e-4, 1.28e-4 },
+      { 2.34e-3, 2.34e-3 } },
+    { "crop", vtkVolumeMapper::COMPOSITE_BLEND, false, true, { 8.19e-5, 1.72e-4 }, { 0, 0 } },
+    { "crop-mip", vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, false, true, { 3.97e-5, 5.03e-5 },
+      { 3.43e-3, 3.43e-3 } },
+    { "clip-crop", vtkVolumeMapper::COMPOSITE_BLEND, true, true, { 7.89e-5, 1.49e-4 }, { 0, 0 } },
   };
   for (const Case& c : cases)
   {
@@ -529,8 +623,14 @@ TEST_F(MultiVolumeShown, ClippingPlanesAndCroppingCutThem)
     scene.Mapper->SetCropping(c.Crop);
     scene.Mapper->SetCroppingRegionPlanes(cropPlanes);
     scene.Mapper->SetCroppingRegionFlags(VTK_CROP_CROSS);
-    auto ours = LookAndRender();
-    ASSERT_TRUE(scene.Stats()->GetRendered());
+    vtkSmartPointer<vtkImageData> ours[2];
+    for (int m = 0; m < 2; ++m)
+    {
+      scene.Mapper->SetSlicingMode(SlicingModes[m]);
+      ours[m] = LookAndRender();
+      ASSERT_TRUE(scene.Stats()->GetRendered());
+    }
+    scene.Mapper->SetSlicingModeToViewAligned();
     auto integrator = two.Integrator(scene.Camera(), W, H);
     integrator->SetBlendMode(c.Blend);
     if (c.Clip)
@@ -546,13 +646,13 @@ TEST_F(MultiVolumeShown, ClippingPlanesAndCroppingCutThem)
     whole->SetBlendMode(c.Blend);
     auto uncut = RenderedReference(whole.GetPointer());
     const std::string name = std::string("two-") + c.Name;
-    WritePNG(ours, name);
     WritePNG(ref, name + "-ref");
-    const double error = Rmse(ours, ref), cut = Rmse(uncut, ref);
-    double vsVTK = -1.0, vtkError = -1.0;
+    const double cut = Rmse(uncut, ref);
+    vtkSmartPointer<vtkImageData> vtkPicture;
+    double vtkError = -1.0;
     if (c.Blend == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND)
     {
-      auto vtkPicture = VTKEachAloneAdded(scene, two, multi, c.Blend,
+      vtkPicture = VTKEachAloneAdded(scene, two, multi, c.Blend,
         [&](int i, vtkGPUVolumeRayCastMapper* gpu)
         {
           gpu->SetClippingPlanes(c.Clip ? planes.GetPointer() : nullptr);
@@ -561,29 +661,35 @@ TEST_F(MultiVolumeShown, ClippingPlanesAndCroppingCutThem)
           gpu->SetCroppingRegionFlags(VTK_CROP_CROSS);
         });
       WritePNG(vtkPicture, name + "-gpu");
-      vsVTK = Rmse(ours, vtkPicture);
       vtkError = Rmse(vtkPicture, ref);
     }
     else if (!c.Crop)
     {
       // VTK's own several-volume path takes the clipping planes (not cropping).
-      auto vtkPicture = VTKMultiVolume(scene, two, multi, planes);
+      vtkPicture = VTKMultiVolume(scene, two, multi, planes);
       WritePNG(vtkPicture, name + "-gpu");
-      vsVTK = Rmse(ours, vtkPicture);
       vtkError = Rmse(vtkPicture, ref);
     }
-    std::cout << c.Name << ", two volumes: RMSE against the reference " << error
-              << " (the uncut reference " << cut << "); against VTK " << vsVTK
-              << " (VTK's against the reference " << vtkError << ")\n";
-    EXPECT_GT(cut, 10.0 * error) << "the cut matters";
-    // Bounded at 1.1x as measured on llvmpipe (egl and xvfb alike), 3e-3 elsewhere.
-    EXPECT_LE(error, lamina_test::Bound(1.1 * c.RefMeasured, 3e-3)) << "the reference";
-    if (vsVTK >= 0.0)
+    for (int m = 0; m < 2; ++m)
     {
-      // Maximum intensity within the suite's 2/255 of VTK; composite as VTK 9.1's several-volume
-      // path measured (0.025 from the reference without planes, TwoOverlappingVolumes...).
-      EXPECT_LE(vsVTK, lamina_test::Bound(1.1 * c.VTKMeasured, c.Blend ? 2.0 / 255.0 : 0.04));
-      EXPECT_LE(vsVTK, c.Blend ? 2.0 / 255.0 : 0.04);
+      SCOPED_TRACE(ModeNames[m]);
+      WritePNG(ours[m], name + (m ? "-axis" : ""));
+      const double error = Rmse(ours[m], ref);
+      const double vsVTK = vtkPicture ? Rmse(ours[m], vtkPicture) : -1.0;
+      std::cout << c.Name << ", two volumes, " << ModeNames[m] << ": RMSE against the reference "
+                << error << " (the uncut reference " << cut << "); against VTK " << vsVTK
+                << " (VTK's against the reference " << vtkError << ")\n";
+      EXPECT_GT(cut, 10.0 * error) << "the cut matters";
+      // Bounded at 1.1x as measured on llvmpipe (egl and xvfb alike), 3e-3 elsewhere.
+      EXPECT_LE(error, lamina_test::Bound(1.1 * c.RefMeasured[m], 3e-3)) << "the reference";
+      if (vsVTK >= 0.0)
+      {
+        // Maximum intensity within the suite's 2/255 of VTK; composite as VTK 9.1's
+        // several-volume path measured (0.025 from the reference without planes,
+        // TwoOverlappingVolumes...).
+        EXPECT_LE(vsVTK, lamina_test::Bound(1.1 * c.VTKMeasured[m], c.Blend ? 2.0 / 255.0 : 0.04));
+        EXPECT_LE(vsVTK, c.Blend ? 2.0 / 255.0 : 0.04);
+      }
     }
   }
   scene.Mapper->SetClippingPlanes(static_cast<vtkPlaneCollection*>(nullptr));
@@ -606,28 +712,36 @@ TEST_F(MultiVolumeShown, PreIntegrationOfEachVolume)
   };
   peak(two.WaveProperty, 200.0, 8.0, 0.6);
   peak(two.BlobProperty, 0.5, 0.03, 0.8);
-  // Measured on llvmpipe (egl and xvfb alike): pre-integrated 1.60e-2 and 4.97e-3,
-  // post-classified 0.101 and 0.047.
-  const double rates[2] = { 0.5, 1.0 }, measured[2] = { 1.60e-2, 4.97e-3 };
-  vtkSmartPointer<vtkImageData> ref;
-  for (int k = 0; k < 2; ++k)
+  // Measured on llvmpipe (egl and xvfb alike): view-aligned pre-integrated 1.60e-2 and 4.97e-3,
+  // post-classified 0.101 and 0.047; axis-aligned pre-integrated 2.12e-2 and 7.21e-3,
+  // post-classified 0.118 and 0.063.
+  const double rates[2] = { 0.5, 1.0 };
+  const double measured[2][2] = { { 1.60e-2, 4.97e-3 }, { 2.12e-2, 7.21e-3 } };
+  for (int m = 0; m < 2; ++m)
   {
-    const double slices = rates[k];
-    scene.Mapper->SetSlicesPerVoxel(slices);
-    scene.Mapper->SetPreIntegration(false);
-    auto post = LookAndRender();
-    ref = two.Reference(scene.Camera(), W, H);
-    scene.Mapper->SetPreIntegration(true);
-    auto pre = LookAndRender();
-    ASSERT_TRUE(scene.Stats()->GetRendered());
-    const double preError = Rmse(pre, ref), postError = Rmse(post, ref);
-    WritePNG(pre, "two-preintegrated");
-    WritePNG(ref, "two-peaks-ref");
-    std::cout << slices << " slices per voxel, narrow peaks: pre-integrated " << preError
-              << ", post-classified " << postError << " from the reference\n";
-    EXPECT_LE(preError, lamina_test::Bound(1.1 * measured[k], 2.0 * measured[k]));
-    EXPECT_LT(3.0 * preError, postError) << "pre-integration finds the peaks between samples";
+    SCOPED_TRACE(ModeNames[m]);
+    scene.Mapper->SetSlicingMode(SlicingModes[m]);
+    for (int k = 0; k < 2; ++k)
+    {
+      const double slices = rates[k];
+      scene.Mapper->SetSlicesPerVoxel(slices);
+      scene.Mapper->SetPreIntegration(false);
+      auto post = LookAndRender();
+      auto ref = two.Reference(scene.Camera(), W, H);
+      scene.Mapper->SetPreIntegration(true);
+      auto pre = LookAndRender();
+      ASSERT_TRUE(scene.Stats()->GetRendered());
+      const double preError = Rmse(pre, ref), postError = Rmse(post, ref);
+      WritePNG(pre, std::string("two-preintegrated") + (m ? "-axis" : ""));
+      WritePNG(ref, "two-peaks-ref");
+      std::cout << ModeNames[m] << ", " << slices << " slices per voxel, narrow peaks: "
+                << "pre-integrated " << preError << ", post-classified " << postError
+                << " from the reference\n";
+      EXPECT_LE(preError, lamina_test::Bound(1.1 * measured[m][k], 2.0 * measured[m][k]));
+      EXPECT_LT(3.0 * preError, postError) << "pre-integration finds the peaks between samples";
+    }
   }
+  scene.Mapper->SetSlicingModeToViewAligned();
   scene.Mapper->SetPreIntegration(false);
 }
 
@@ -636,27 +750,34 @@ TEST_F(MultiVolumeShown, PreIntegrationOfEachVolume)
 TEST_F(MultiVolumeShown, AutomaticSliceCountMeetsTheTarget)
 {
   scene.Mapper->SetSlicesPerVoxel(0.0);
-  // Measured on llvmpipe: 0.417 and 0.833 slices per voxel (of the wavelet's finest edge),
-  // RMSE 1.68e-3 and 3.92e-4.
-  const double targets[2] = { 4e-3, 1e-3 }, measured[2] = { 1.68e-3, 3.92e-4 };
-  double slices[2] = { 0.0, 0.0 };
-  for (int k = 0; k < 2; ++k)
+  // Measured on llvmpipe: view-aligned 0.417 and 0.833 slices per voxel (of the wavelet's finest
+  // edge), RMSE 1.68e-3 and 3.92e-4; axis-aligned 0.417 and 1.25, RMSE 2.51e-3 and 4.39e-4.
+  const double targets[2] = { 4e-3, 1e-3 };
+  const double measured[2][2] = { { 1.68e-3, 3.92e-4 }, { 2.51e-3, 4.39e-4 } };
+  for (int m = 0; m < 2; ++m)
   {
-    const double target = targets[k];
-    scene.Mapper->SetTargetError(target);
-    auto ours = LookAndRender();
-    ASSERT_TRUE(scene.Stats()->GetRendered());
-    EXPECT_TRUE(scene.Stats()->GetSlicesChosen());
-    const double chosen = scene.Stats()->GetSlicesPerVoxel();
-    const double error = Rmse(ours, two.Reference(scene.Camera(), W, H));
-    std::cout << "target " << target << ": " << chosen << " slices per voxel, estimated "
-              << scene.Stats()->GetEstimatedError() << ", RMSE against the reference " << error
-              << "\n";
-    EXPECT_LE(error, target);
-    EXPECT_LE(error, lamina_test::Bound(1.1 * measured[k], target));
-    slices[k] = chosen;
+    SCOPED_TRACE(ModeNames[m]);
+    scene.Mapper->SetSlicingMode(SlicingModes[m]);
+    double slices[2] = { 0.0, 0.0 };
+    for (int k = 0; k < 2; ++k)
+    {
+      const double target = targets[k];
+      scene.Mapper->SetTargetError(target);
+      auto ours = LookAndRender();
+      ASSERT_TRUE(scene.Stats()->GetRendered());
+      EXPECT_TRUE(scene.Stats()->GetSlicesChosen());
+      const double chosen = scene.Stats()->GetSlicesPerVoxel();
+      const double error = Rmse(ours, two.Reference(scene.Camera(), W, H));
+      std::cout << ModeNames[m] << ", target " << target << ": " << chosen
+                << " slices per voxel, estimated " << scene.Stats()->GetEstimatedError()
+                << ", RMSE against the reference " << error << "\n";
+      EXPECT_LE(error, target);
+      EXPECT_LE(error, lamina_test::Bound(1.1 * measured[m][k], target));
+      slices[k] = chosen;
+    }
+    EXPECT_GT(slices[1], slices[0]) << "the finer target takes more slices";
   }
-  EXPECT_GT(slices[1], slices[0]) << "the finer target takes more slices";
+  scene.Mapper->SetSlicingModeToViewAligned();
   scene.Mapper->SetBlendModeToMaximumIntensity();
   LookAndRender();
   EXPECT_FALSE(scene.Stats()->GetSlicesChosen()) << "composite only";
@@ -792,12 +913,13 @@ TEST_F(MultiVolumeBlobMissing, BadInput)
   EXPECT_NE(errors.Message.find("not in blend mode 5"), std::string::npos) << errors.Message;
   EXPECT_FALSE(scene.Stats()->GetRendered());
   scene.Mapper->SetBlendModeToComposite();
-  scene.Mapper->SetSlicingModeToAxisAligned();
-  scene.Render();
-  EXPECT_NE(errors.Message.find("view-aligned"), std::string::npos) << errors.Message;
-  scene.Mapper->SetSlicingModeToViewAligned();
   const int before = errors.Count;
-  scene.Render();
-  EXPECT_TRUE(scene.Stats()->GetRendered());
-  EXPECT_EQ(errors.Count, before);
+  for (int mode = 0; mode < 2; ++mode)
+  {
+    scene.Mapper->SetSlicingMode(mode == 0 ? vtkTextureSliceVolumeMapper::VIEW_ALIGNED
+                                           : vtkTextureSliceVolumeMapper::AXIS_ALIGNED);
+    scene.Render();
+    EXPECT_TRUE(scene.Stats()->GetRendered());
+    EXPECT_EQ(errors.Count, before);
+  }
 }
