@@ -7,7 +7,10 @@
 // point data, each volume in one 3D texture; in the axis-aligned mode the slices are normal to
 // the world axis nearest the view instead and each volume is sampled from one stack of 2D
 // textures (a 2D texture array, the planes of its own index axis nearest that axis), bilinear in
-// a plane and linear (or nearest) between planes.
+// a plane and linear (or nearest) between planes. A volume beyond GL's texture size, or volumes
+// beyond MaxMemoryInBytes together, are drawn in bricks (vtkVolumeBrickLayout, resident in an LRU
+// brick cache, as one volume's): each slice is cut into pieces, one per brick of each bricked
+// volume, drawn with those bricks bound.
 // Owns each port's encoder, adaptor, 3D texture or stack, table and chord target (none shared
 // with the one-volume path); draws with the one-volume path's chord program, region of interest,
 // accumulation target, vertex array and resolve.
@@ -48,6 +51,7 @@ class HelperErrors;
 class OutputPass;
 class ProxyGeometry;
 class RegionPass;
+class VolumeInput;
 
 class MultiVolumePass
 {
@@ -87,6 +91,9 @@ private:
     int TableBuild = -1;    // the adaptor build Table holds
     unsigned int Stack = 0; // axis-aligned: the 2D texture array of one stack (0: none)
     int StackAxis = -1;     // its index axis
+    // A volume in bricks: its own encoder, layout and brick cache (Bricked: this frame's).
+    std::unique_ptr<VolumeInput> Bricks;
+    bool Bricked = false;
   };
   // A volume of the frame.
   struct Item
@@ -99,6 +106,14 @@ private:
     vtkNew<vtkMatrix4x4> IndexToWorld;
     double Inverse[3][3];
     int StackAxis = -1; // axis-aligned: the index axis whose planes the frame samples
+    double Origin[3] = { 0.0, 0.0, 0.0 }; // the model origin in index coordinates (from the
+                                          // extent's first point)
+  };
+  // A piece of a slice (bricks): its vertices and each volume's brick (-1: not bricked).
+  struct Piece
+  {
+    int First = 0, Count = 0;
+    int Brick[MaxVolumes] = { -1, -1, -1, -1 };
   };
   using Items = std::vector<std::unique_ptr<Item>>;
   // What the frame's passes share.
@@ -114,6 +129,10 @@ private:
     double Normal[3];
     float NormalF[3];
     std::vector<float> Positions;
+    std::vector<Piece> Pieces; // bricks: every slice's pieces, back to front (else empty)
+    bool Bricked = false;
+    int Ghost = 1; // bricks: ghost texels
+    float LatticePhase = 0.0f;
     const CameraTerms* Camera = nullptr;
     int Parallel = 0;
     int Width = 0, Height = 0;
@@ -138,12 +157,17 @@ private:
   };
 
   static void ValueToTable(const Slot& slot, float map[2]);
+  static vtkScalarTextureEncoder* Values(const Slot& slot);
+  void CutIntoBricks(Frame& f);
+  bool DrawPieces(Frame& f, vtkShaderProgram* program, const int stackUnits[MaxVolumes]);
+  static void TextureRowsOf(
+    const Item& item, const int first[3], const int last[3], float rows[12]);
   static double FinestEdge(const Item& item);
   bool CheckSettings(vtkMultiVolume* multi);
   bool CollectInputs(vtkMultiVolume* multi, Items& items);
   bool Upload(vtkOpenGLRenderWindow* win, const Items& items,
     vtkTextureSliceRenderStatistics* stats, double& minEdge);
-  bool UploadVolume(vtkOpenGLRenderWindow* win, Item& item, int axis, vtkIdType& uploaded);
+  bool UploadVolume(vtkOpenGLRenderWindow* win, const Item& item, int axis, vtkIdType& uploaded);
   bool UploadTextures(Frame& f);
   static void ReleaseStack(Slot& slot);
   bool BindStacks(Frame& f, vtkShaderProgram* program, int units[MaxVolumes]);

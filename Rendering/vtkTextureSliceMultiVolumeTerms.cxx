@@ -16,6 +16,7 @@
 #include "vtkTextureSliceHelperErrors.h"
 #include "vtkTextureSliceRenderStatistics.h"
 #include "vtkTextureSliceTables.h"
+#include "vtkTextureSliceVolumeInput.h"
 #include "vtkTextureSliceVolumeMapper.h"
 #include "vtkTransferFunctionAdaptor.h"
 #include "vtkVolume.h"
@@ -46,7 +47,7 @@ double MultiVolumePass::FinestEdge(const Item& item)
 // stack of its index axis whose planes are nearest normal to world axis `axis` (item.StackAxis),
 // each uploaded when missing (the other released).
 bool MultiVolumePass::UploadVolume(
-  vtkOpenGLRenderWindow* win, Item& item, int axis, vtkIdType& uploaded)
+  vtkOpenGLRenderWindow* win, const Item& item, int axis, vtkIdType& uploaded)
 {
   Slot& slot = this->Slots[item.Port];
   if (slot.Array != item.Scalars || slot.ArrayMTime != item.Scalars->GetMTime())
@@ -82,19 +83,6 @@ bool MultiVolumePass::UploadVolume(
   }
   else
   {
-    // The index axis whose planes are nearest the slices: the largest share of world axis
-    // `axis` in the plane normal (a row of the inverse matrix).
-    double best = -1.0;
-    for (int b = 0; b < 3; ++b)
-    {
-      const double* row = item.Inverse[b];
-      const double share = std::abs(row[axis]) / std::max(vtkMath::Norm(row), 1e-300);
-      if (share > best)
-      {
-        best = share;
-        item.StackAxis = b;
-      }
-    }
     slot.Texture->ReleaseGraphicsResources(win);
     if (slot.Stack && slot.StackAxis == item.StackAxis)
     {
@@ -140,7 +128,23 @@ bool MultiVolumePass::UploadTextures(Frame& f)
   vtkIdType uploaded = 0;
   for (auto& item : f.Volumes)
   {
-    if (!this->UploadVolume(f.Window, *item, f.Axis, uploaded))
+    if (f.Axis >= 0)
+    {
+      // The index axis whose planes are nearest the slices: the largest share of world axis
+      // f.Axis in the plane normal (a row of the inverse matrix).
+      double best = -1.0;
+      for (int b = 0; b < 3; ++b)
+      {
+        const double* row = item->Inverse[b];
+        const double share = std::abs(row[f.Axis]) / std::max(vtkMath::Norm(row), 1e-300);
+        if (share > best)
+        {
+          best = share;
+          item->StackAxis = b;
+        }
+      }
+    }
+    if (!this->Slots[item->Port].Bricked && !this->UploadVolume(f.Window, *item, f.Axis, uploaded))
     {
       return false;
     }
@@ -150,9 +154,11 @@ bool MultiVolumePass::UploadTextures(Frame& f)
 }
 
 //------------------------------------------------------------------------------
-// Each volume checked against GL's texture limits and the budget (its texture is uploaded once
-// the slices say which, UploadTextures), its table (uploaded when the transfer function
-// changed); the finest voxel edge of them all.
+// Each volume in one texture, or in bricks (beyond GL's texture size, or every volume when they
+// do not fit MaxMemoryInBytes together: each bricked volume's cache then takes an equal share of
+// what the others leave), its texture or bricks uploaded once the slices say which
+// (UploadTextures, DrawPieces); its table (uploaded when the transfer function changed); the
+// finest voxel edge of them all.
 bool MultiVolumePass::Upload(vtkOpenGLRenderWindow* win, const Items& items,
   vtkTextureSliceRenderStatistics* stats, double& minEdge)
 {
@@ -163,25 +169,43 @@ bool MultiVolumePass::Upload(vtkOpenGLRenderWindow* win, const Items& items,
   glGetIntegerv(stacks ? GL_MAX_TEXTURE_SIZE : GL_MAX_3D_TEXTURE_SIZE, &maxSize);
   glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
   maxSize = stacks ? std::min(maxSize, maxLayers) : maxSize;
-  long long textureBytes = 0;
+  const long long budget = mapper->GetMaxMemoryInBytes();
+  long long textureBytes = 0, wholeBytes = 0;
+  std::vector<long long> bytes;
+  for (const auto& item : items)
+  {
+    bytes.push_back(static_cast<long long>(item->Scalars->GetNumberOfTuples()) *
+      vtkScalarTextureEncoder::BytesPerTexelForType(item->Scalars->GetDataType()));
+    textureBytes += bytes.back();
+  }
+  int bricked = 0;
+  for (size_t v = 0; v < items.size(); ++v)
+  {
+    const Item& item = *items[v];
+    Slot& slot = this->Slots[item.Port];
+    slot.Bricked = textureBytes > budget || item.Dims[0] > maxSize || item.Dims[1] > maxSize ||
+      item.Dims[2] > maxSize;
+    bricked += slot.Bricked ? 1 : 0;
+    wholeBytes += slot.Bricked ? 0 : bytes[v];
+  }
   minEdge = VTK_DOUBLE_MAX;
   for (const auto& item : items)
   {
     Slot& slot = this->Slots[item->Port];
-    textureBytes += static_cast<long long>(item->Scalars->GetNumberOfTuples()) *
-      vtkScalarTextureEncoder::BytesPerTexelForType(item->Scalars->GetDataType());
-    const vtkIdType budget = mapper->GetMaxMemoryInBytes();
-    if (item->Dims[0] > maxSize || item->Dims[1] > maxSize || item->Dims[2] > maxSize ||
-      textureBytes > budget)
+    if (slot.Bricked)
     {
-      vtkErrorWithObjectMacro(mapper,
-        "Input port " << item->Port << " (" << item->Dims[0] << " x " << item->Dims[1] << " x "
-                      << item->Dims[2] << ") does not fit "
-                      << (textureBytes > budget ? "MaxMemoryInBytes beside the other volumes"
-                             : stacks           ? "one stack of 2D textures"
-                                                : "one 3D texture")
-                      << " (several volumes are not bricked yet)");
-      return false;
+      slot.Texture->ReleaseGraphicsResources(win);
+      ReleaseStack(slot);
+      const vtkIdType share = static_cast<vtkIdType>((budget - wholeBytes) / bricked);
+      if (!slot.Bricks->PrepareBricks(win, item->Scalars, false, item->Dims, stacks, share))
+      {
+        vtkErrorWithObjectMacro(mapper,
+          "Input port " << item->Port << " (" << item->Dims[0] << " x " << item->Dims[1] << " x "
+                        << item->Dims[2] << ") cannot be drawn in bricks of " << share
+                        << " bytes of texture memory (MaxMemoryInBytes " << budget
+                        << " shared by the volumes): " << this->Errors.Take());
+        return false;
+      }
     }
     vtkVolumeProperty* property = item->Volume->GetProperty();
     vtkTransferFunctionAdaptor* adaptor = slot.Adaptor;
@@ -357,13 +381,20 @@ void MultiVolumePass::SetCroppingUniforms(Frame& f, vtkShaderProgram* program)
 }
 
 //------------------------------------------------------------------------------
+// The encoder whose texels a slot's volume is drawn from: its bricks' or its own.
+vtkScalarTextureEncoder* MultiVolumePass::Values(const Slot& slot)
+{
+  return slot.Bricked ? slot.Bricks->GetEncoder(0) : slot.Encoder.GetPointer();
+}
+
+//------------------------------------------------------------------------------
 // A slot's map from texel values to its table's coordinate.
 void MultiVolumePass::ValueToTable(const Slot& slot, float map[2])
 {
   double tScale, tShift;
   slot.Adaptor->GetTextureCoordinateTransform(tScale, tShift);
-  map[0] = static_cast<float>(slot.Encoder->GetValueScale() * tScale);
-  map[1] = static_cast<float>(slot.Encoder->GetValueShift() * tScale + tShift);
+  map[0] = static_cast<float>(Values(slot)->GetValueScale() * tScale);
+  map[1] = static_cast<float>(Values(slot)->GetValueShift() * tScale + tShift);
 }
 
 //------------------------------------------------------------------------------
@@ -398,7 +429,7 @@ void MultiVolumePass::SetSliceUniforms(Frame& f, vtkShaderProgram* program)
     const double* avg = this->Owner->GetAverageIPScalarRange();
     for (size_t v = 0; v < f.Volumes.size(); ++v)
     {
-      vtkScalarTextureEncoder* encoder = this->Slots[f.Volumes[v]->Port].Encoder;
+      vtkScalarTextureEncoder* encoder = Values(this->Slots[f.Volumes[v]->Port]);
       const double* range = encoder->GetFiniteRange();
       const double w = range[1] > range[0] ? range[1] - range[0] : 1.0;
       valueToUnit[v][0] = static_cast<float>(encoder->GetValueScale() / w);
@@ -427,8 +458,8 @@ void MultiVolumePass::SetPreIntegrationUniforms(Frame& f, vtkShaderProgram* prog
     const Slot& slot = this->Slots[f.Volumes[v]->Port];
     double scale, shift;
     slot.PreAdaptor->GetPreIntegratedCoordinateTransform(scale, shift);
-    valueToPre[v][0] = static_cast<float>(slot.Encoder->GetValueScale() * scale);
-    valueToPre[v][1] = static_cast<float>(slot.Encoder->GetValueShift() * scale + shift);
+    valueToPre[v][0] = static_cast<float>(Values(slot)->GetValueScale() * scale);
+    valueToPre[v][1] = static_cast<float>(Values(slot)->GetValueShift() * scale + shift);
   }
   program->SetUniform2fv("valueToPreTable", MaxVolumes, valueToPre);
   program->SetUniformf("preIntegrationLength", static_cast<float>(f.Spacing));

@@ -285,11 +285,13 @@ public:
    * vtkVolume a vtkTextureSliceMultiVolume holds for that port (VTK's vtkMultiVolume
    * convention; SetInputConnection(port, output) works as well). Port 0 is SetInputData(image)'s.
    * Several volumes are composited together, each clamped to its own box and sampled through
-   * its own matrix and property, their media adding up where they overlap (view-aligned
-   * composite); in maximum, minimum, average and additive blending each volume's picture as if
-   * drawn alone, the pictures added (VTK's independent components in those modes). One-component
-   * point data, each volume in one 3D texture (not bricked); pre-integration and the automatic
-   * slice count per volume; clipping planes cut every volume, cropping and a region of interest
+   * its own matrix and property, their media adding up where they overlap (composite); in
+   * maximum, minimum, average and additive blending each volume's picture as if drawn alone, the
+   * pictures added (VTK's independent components in those modes). Both slicing modes (the
+   * axis-aligned mode's slices normal to the world axis nearest the view). One-component point
+   * data, each volume in one texture, or in bricks beyond GL's texture size or where the volumes
+   * do not fit MaxMemoryInBytes together; pre-integration and the automatic slice count per
+   * volume; clipping planes cut every volume, cropping and a region of interest
    * (SetRegionOfInterest) the volume of port 0.
    */
   using vtkVolumeMapper::SetInputData;

@@ -6,7 +6,9 @@
 // LAMINA_CROPPING when cropping region flags other than the sub-volume do,
 // LAMINA_PREINTEGRATION for pre-integrated composite slabs, LAMINA_AXIS_ALIGNED for the
 // axis-aligned mode (slices normal to a world axis, each volume sampled from a stack of 2D
-// textures), and LAMINA_BLEND, the blend mode's code (0 composite, 1 mip, 2 minip, 3 average,
+// textures), LAMINA_REGIONS when a volume is drawn in bricks (each slice in pieces, one per
+// brick of each bricked volume, every fragment kept by the piece whose bricks hold its pixel's
+// point on the slice's lattice plane), and LAMINA_BLEND, the blend mode's code (0 composite, 1 mip, 2 minip, 3 average,
 // 4 additive).
 //LAMINA::Defines
 
@@ -74,6 +76,44 @@ uniform float nearPlane;        // offset of the near plane along the normal
 
 #ifdef LAMINA_REGION_OF_INTEREST
 //LAMINA::RegionClamp
+#endif
+
+#ifdef LAMINA_REGIONS
+// Bricks: the piece's brick of each volume, as a box of its index coordinates (counted from its
+// extent's first point; -1e30 .. 1e30 where the volume is not bricked or the brick is at the
+// volume's side), half-open so that the pieces of one slice own each pixel once. The point
+// tested is the pixel's ray at the slice's lattice plane, the same for every piece of the slice
+// whatever the triangles' rounding.
+uniform vec4 indexRows[12];     // model position -> volume i's index coordinates: rows 3i..3i+2
+uniform vec3 brickLow[4];
+uniform vec3 brickHigh[4];
+uniform vec2 viewportSize;
+uniform float latticePhase;     // slice planes at offsets k * sliceSpacing + latticePhase
+
+//LAMINA::PixelRay
+
+bool ownsPixel(float d)
+{
+  vec3 origin, step;
+  pixelRayAt(2.0 * gl_FragCoord.xy / viewportSize - 1.0, origin, step);
+  float plane = floor((d - latticePhase) / sliceSpacing + 0.5) * sliceSpacing + latticePhase;
+  vec4 p = vec4(origin + step * ((plane - dot(origin, sliceNormalWC)) / dot(step, sliceNormalWC)),
+    1.0);
+  for (int i = 0; i < 4; ++i)
+  {
+    if (i >= numberOfVolumes)
+    {
+      break;
+    }
+    vec3 index = vec3(dot(indexRows[3 * i], p), dot(indexRows[3 * i + 1], p),
+      dot(indexRows[3 * i + 2], p));
+    if (any(lessThan(index, brickLow[i])) || any(greaterThanEqual(index, brickHigh[i])))
+    {
+      return false;
+    }
+  }
+  return true;
+}
 #endif
 
 #ifdef LAMINA_CROPPING
@@ -293,6 +333,12 @@ bool blendTerms(int i, float d, float lower, float upper, float cosine, float se
 void main()
 {
   float d = dot(positionMC, sliceNormalWC);
+#ifdef LAMINA_REGIONS
+  if (!ownsPixel(d))
+  {
+    discard; // another piece of this slice holds the pixel
+  }
+#endif
   vec3 ray = parallelProjection != 0 ? viewDirectionWC : normalize(positionMC - eyeWC);
   // A slice within a ten-thousandth of a spacing of the near plane counts as clipped; the
   // front-most one behind it on a ray stands for the chord up to the near plane.

@@ -6,15 +6,22 @@
 #define LAMINA_TEST_PREFIX "multivolume"
 #include "LaminaMapperTestScene.h"
 #include "LaminaTestRegions.h"
+#include "vtkColorTransferFunction.h"
 #include "vtkCubeSource.h"
+#include "vtkFloatArray.h"
 #include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkMultiVolume.h"
 #include "vtkMultiVolumeReferenceIntegrator.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkPiecewiseFunction.h"
 #include "vtkPlane.h"
 #include "vtkPlaneCollection.h"
+#include "vtkPointData.h"
+#include "vtkTextureObject.h"
 #include "vtkTextureSliceMultiVolume.h"
 #include "vtkTransform.h"
 #include "vtkTransformPolyDataFilter.h"
+#include "vtkVolumeProperty.h"
 
 #include <functional>
 
@@ -525,6 +532,154 @@ TEST_F(MultiVolumeShown, AxisAlignedSlicesFollowTheView)
   scene.Camera()->SetParallelProjection(false);
 }
 
+// Bricks: volumes that do not fit MaxMemoryInBytes together are each drawn in bricks (a cache of
+// an equal share of the budget, too small for the frame's bricks: the LRU cache evicts and
+// uploads again within the frame), each slice cut into pieces by the bricks of both volumes.
+// The picture against the one-texture picture and the reference of both, both slicing modes,
+// composite, maximum intensity and pre-integrated.
+TEST_F(MultiVolumeShown, BricksDrawAsOneTexture)
+{
+  const vtkIdType whole = 4 * (two.Wave->GetNumberOfPoints() + two.Blob->GetNumberOfPoints());
+  struct Case
+  {
+    const char* Name;
+    int Blend;
+    bool Pre;
+    double SameMeasured[2], RefMeasured[2]; // RMSE on llvmpipe, view- then axis-aligned
+  };
+  const Case cases[] = {
+    { "composite", vtkVolumeMapper::COMPOSITE_BLEND, false, { 7.39e-8, 7.26e-8 },
+      { 6.71e-5, 1.20e-4 } },
+    { "mip", vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, false, { 4.31e-8, 5.39e-8 },
+      { 3.83e-5, 5.01e-5 } },
+    { "pre", vtkVolumeMapper::COMPOSITE_BLEND, true, { 8.21e-8, 8.07e-8 }, { 4.03e-5, 6.15e-5 } },
+  };
+  for (const Case& c : cases)
+  {
+    scene.Mapper->SetBlendMode(c.Blend);
+    scene.Mapper->SetPreIntegration(c.Pre);
+    for (int m = 0; m < 2; ++m)
+    {
+      SCOPED_TRACE(std::string(c.Name) + ", " + ModeNames[m]);
+      scene.Mapper->SetSlicingMode(SlicingModes[m]);
+      scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
+      auto one = LookAndRender();
+      ASSERT_TRUE(scene.Stats()->GetRendered());
+      EXPECT_EQ(scene.Stats()->GetNumberOfBricks(), 0);
+      scene.Mapper->SetMaxMemoryInBytes(whole / 2);
+      auto bricked = LookAndRender();
+      ASSERT_TRUE(scene.Stats()->GetRendered());
+      const int bricks = scene.Stats()->GetNumberOfBricks();
+      EXPECT_GT(bricks, 4) << "both volumes in bricks";
+      EXPECT_GT(scene.Stats()->GetPolygonsDrawn(), scene.Stats()->GetSlicesDrawn())
+        << "slices in pieces";
+      EXPECT_GT(scene.Stats()->GetBricksEvicted(), 0) << "the budget holds less than the frame";
+      auto integrator = two.Integrator(scene.Camera(), W, H);
+      integrator->SetBlendMode(c.Blend);
+      auto ref = RenderedReference(integrator.GetPointer());
+      const double same = Rmse(bricked, one), error = Rmse(bricked, ref);
+      const double oneError = Rmse(one, ref);
+      WritePNG(bricked, std::string("two-bricks-") + c.Name + (m ? "-axis" : ""));
+      std::cout << c.Name << ", " << ModeNames[m] << ", " << bricks << " bricks, "
+                << scene.Stats()->GetPolygonsDrawn() << " pieces of "
+                << scene.Stats()->GetSlicesDrawn() << " slices, "
+                << scene.Stats()->GetBricksUploaded() << " uploads: RMSE against one texture "
+                << same << ", against the reference " << error << " (one texture " << oneError
+                << ")\n";
+      // Bounded at 1.1x as measured on llvmpipe (egl and xvfb alike); elsewhere the bricks'
+      // float rounding (1e-5) and 3e-3 against the reference. The bricks hold the same texels and
+      // each pixel's slab is drawn once, so the pictures differ by rounding only.
+      EXPECT_LE(same, lamina_test::Bound(1.1 * c.SameMeasured[m], 1e-5));
+      EXPECT_LE(error, lamina_test::Bound(1.1 * c.RefMeasured[m], 3e-3));
+    }
+  }
+  scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
+  scene.Mapper->SetPreIntegration(false);
+  scene.Mapper->SetSlicingModeToViewAligned();
+}
+
+// A volume beyond GL's texture size: a rod of 2100 x 4 x 4 points (above llvmpipe's 2048, a 3D
+// texture's edge and a stack's layers) through the wavelet, drawn in bricks beside the wavelet's
+// one texture within the default budget (nothing evicted), both slicing modes, against the
+// reference of both.
+TEST_F(MultiVolumeShown, AVolumeBeyondOneTextureIsBricked)
+{
+  scene.Render();
+  const int limit =
+    vtkTextureObject::GetMaximumTextureSize3D(vtkOpenGLRenderWindow::SafeDownCast(scene.Window));
+  const int length = 2100;
+  if (limit >= length)
+  {
+    GTEST_SKIP() << "GL_MAX_3D_TEXTURE_SIZE " << limit << " holds the rod in one texture";
+  }
+  vtkNew<vtkImageData> rod;
+  rod->SetDimensions(length, 4, 4);
+  rod->SetSpacing(0.02, 1.0, 1.0);
+  rod->SetOrigin(-20.0, -2.0, 2.5);
+  vtkNew<vtkFloatArray> values;
+  values->SetName("rod");
+  values->SetNumberOfTuples(rod->GetNumberOfPoints());
+  for (vtkIdType id = 0; id < rod->GetNumberOfPoints(); ++id)
+  {
+    const int i = static_cast<int>(id % length), j = static_cast<int>(id / length % 4);
+    values->SetValue(id, static_cast<float>(0.5 + 0.5 * std::sin(i / 90.0) * (j + 1) / 4.0));
+  }
+  rod->GetPointData()->SetScalars(values);
+  vtkNew<vtkVolumeProperty> rodProperty;
+  vtkNew<vtkColorTransferFunction> colour;
+  colour->AddRGBPoint(0.0, 0.1, 0.9, 0.2);
+  colour->AddRGBPoint(1.0, 0.9, 0.9, 0.1);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(0.0, 0.0);
+  opacity->AddPoint(1.0, 0.5);
+  rodProperty->SetColor(colour);
+  rodProperty->SetScalarOpacity(opacity);
+  rodProperty->SetInterpolationTypeToLinear();
+  vtkNew<vtkVolume> rodVolume;
+  rodVolume->SetProperty(rodProperty);
+  scene.Mapper->SetInputData(1, rod);
+  multi->SetVolume(rodVolume, 1);
+  // The slices 0.25 apart (the rod's finest edge, 0.02, over 0.08): 4 per wavelet voxel.
+  scene.Mapper->SetSlicesPerVoxel(0.08);
+  // The reference of both, and of the wavelet alone (the rod must matter), for the tests' view.
+  const double dir[3] = { -0.5, -0.35, -0.8 };
+  TwoVolumes::Look(scene, dir);
+  vtkNew<vtkMultiVolumeReferenceIntegrator> ref;
+  ref->AddVolume(two.Wave, two.WaveProperty, two.WaveVolume->GetMatrix());
+  ref->AddVolume(rod, rodProperty, rodVolume->GetMatrix());
+  ref->SetCamera(scene.Camera());
+  ref->SetImageSize(W, H);
+  auto exact = RenderedReference(ref.GetPointer());
+  WritePNG(exact, "rod-ref");
+  vtkNew<vtkMultiVolumeReferenceIntegrator> waveOnly;
+  waveOnly->AddVolume(two.Wave, two.WaveProperty, nullptr);
+  waveOnly->SetCamera(scene.Camera());
+  waveOnly->SetImageSize(W, H);
+  const double rodMatters = Rmse(RenderedReference(waveOnly.GetPointer()), exact);
+  // Measured on llvmpipe (egl and xvfb alike), view- then axis-aligned: 2.27e-5 and 4.57e-5 (4
+  // slices per wavelet voxel); 1.1x, elsewhere 3e-3.
+  const double measured[2] = { 2.27e-5, 4.57e-5 };
+  for (int m = 0; m < 2; ++m)
+  {
+    SCOPED_TRACE(ModeNames[m]);
+    scene.Mapper->SetSlicingMode(SlicingModes[m]);
+    auto ours = LookAndRender();
+    ASSERT_TRUE(scene.Stats()->GetRendered());
+    const int bricks = scene.Stats()->GetNumberOfBricks();
+    EXPECT_GE(bricks, 2) << "the rod in bricks";
+    EXPECT_EQ(scene.Stats()->GetBricksEvicted(), 0) << "the budget holds them all";
+    const double error = Rmse(ours, exact);
+    WritePNG(ours, std::string("rod") + (m ? "-axis" : ""));
+    std::cout << ModeNames[m] << ": the rod in " << bricks << " bricks, "
+              << scene.Stats()->GetPolygonsDrawn() << " pieces of "
+              << scene.Stats()->GetSlicesDrawn() << " slices: RMSE against the reference " << error
+              << " (without the rod " << rodMatters << ")\n";
+    EXPECT_LE(error, lamina_test::Bound(1.1 * measured[m], 3e-3));
+    EXPECT_GT(rodMatters, 10.0 * error) << "the rod matters";
+  }
+  scene.Mapper->SetSlicingModeToViewAligned();
+}
+
 // The several-volume reference crops volume 0 as the one-volume reference's closed form does.
 TEST_F(MultiVolume, ReferenceCropsAsTheClosedForm)
 {
@@ -913,6 +1068,13 @@ TEST_F(MultiVolumeBlobMissing, BadInput)
   EXPECT_NE(errors.Message.find("not in blend mode 5"), std::string::npos) << errors.Message;
   EXPECT_FALSE(scene.Stats()->GetRendered());
   scene.Mapper->SetBlendModeToComposite();
+  scene.Mapper->SetMaxMemoryInBytes(2000);
+  scene.Render();
+  EXPECT_NE(errors.Message.find("Input port 0 (32 x 32 x 32) cannot be drawn in bricks of 1000"),
+    std::string::npos)
+    << errors.Message;
+  EXPECT_FALSE(scene.Stats()->GetRendered());
+  scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
   const int before = errors.Count;
   for (int mode = 0; mode < 2; ++mode)
   {
