@@ -211,6 +211,14 @@ m_X13() { mutate "$MASKGLSL" '    piece *= label == 0 ? goFactor
 add X14 "Several volumes: the cropping of volume 0 ignored" "$MULTITERMS"
 m_X14() { mutate "$MULTITERMS" '  f.Cropped = mapper->GetCropping() && f.Volumes[0]->Port == 0;' '  f.Cropped = false; // MUTATION'; }
 
+MULTIFS=Rendering/shaders/vtkTextureSliceMultiFS.glsl
+
+add X15 "Several volumes, axis-aligned: a stack sampled at its lower plane (no interpolation between planes)" "$MULTIFS"
+m_X15() { mutate "$MULTIFS" '  return mix(near0, layerTexel(i, vec3(coord.xy, min(p0 + 1.0, last))), pc - p0);' '  return near0; // MUTATION'; }
+
+add X16 "Several volumes in bricks: a pixel kept by every piece that covers it (the ownership test dropped)" "$MULTIFS"
+m_X16() { mutate "$MULTIFS" '  if (!ownsPixel(d))' '  if (false && !ownsPixel(d)) // MUTATION'; }
+
 # ---------------------------------------------------------------------------------------------
 selected=("$@")
 if [ ${#selected[@]} -eq 0 ]; then selected=("${ids[@]}"); fi

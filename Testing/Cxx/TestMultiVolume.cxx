@@ -388,6 +388,48 @@ TEST_F(MultiVolumeShown, TwoOverlappingVolumesMatchTheReference)
   EXPECT_GT(withoutBlob, 10.0 * stackedError);
 }
 
+// Composite against VTK's GPU ray caster within the suite's 4/255: VTK 9.1's own vtkMultiVolume
+// is itself 0.025 from the exact integral (TwoOverlappingVolumesMatchTheReference), so the
+// volumes are set apart, the blob beside the wavelet with no pixel of the one's picture over the
+// other's, where the composite of both is each volume's picture alone, added: VTK draws each
+// alone. Both slicing modes; the reference of both as well.
+TEST_F(MultiVolumeShown, CompositeApartAgainstVTKEachAlone)
+{
+  // The view direction d and u, perpendicular to it; the blob 58 units along u from the wavelet.
+  const double dir[3] = { -0.5, -0.35, -0.8 }, u[3] = { 0.848, 0.0, -0.53 };
+  two.BlobPlace->Identity();
+  two.BlobPlace->Translate(58.0 * u[0], 58.0 * u[1], 58.0 * u[2]);
+  two.BlobPlace->RotateZ(25.0);
+  two.BlobPlace->RotateX(-15.0);
+  const double centre[3] = { 29.0 * u[0], 29.0 * u[1], 29.0 * u[2] };
+  Aim(scene.Camera(), centre, dir, 220.0, false, 30.0);
+  scene.Renderer->ResetCameraClippingRange();
+  auto ref = two.Reference(scene.Camera(), W, H);
+  auto vtkPicture = VTKEachAloneAdded(scene, two, multi, vtkVolumeMapper::COMPOSITE_BLEND);
+  WritePNG(vtkPicture, "apart-gpu");
+  WritePNG(ref, "apart-ref");
+  const double vtkError = Rmse(vtkPicture, ref);
+  // Measured on llvmpipe (egl and xvfb alike), view- then axis-aligned: against the reference
+  // 2.49e-5 / 5.07e-5, against VTK 8.30e-4 / 8.28e-4 (VTK's against the reference 8.32e-4).
+  const double refMeasured[2] = { 2.49e-5, 5.07e-5 }, vtkMeasured[2] = { 8.30e-4, 8.28e-4 };
+  for (int m = 0; m < 2; ++m)
+  {
+    SCOPED_TRACE(ModeNames[m]);
+    scene.Mapper->SetSlicingMode(SlicingModes[m]);
+    auto ours = scene.RenderCopy();
+    ASSERT_TRUE(scene.Stats()->GetRendered());
+    WritePNG(ours, std::string("apart") + (m ? "-axis" : ""));
+    const double error = Rmse(ours, ref), vsVTK = Rmse(ours, vtkPicture);
+    std::cout << "two volumes apart, composite, " << ModeNames[m] << ": RMSE against the reference "
+              << error << ", against VTK's pictures of each alone " << vsVTK
+              << " (VTK's against the reference " << vtkError << ")\n";
+    EXPECT_LE(error, lamina_test::Bound(1.1 * refMeasured[m], 3e-3));
+    EXPECT_LE(vsVTK, lamina_test::Bound(1.1 * vtkMeasured[m], 4.0 / 255.0));
+    EXPECT_LE(vsVTK, 4.0 / 255.0);
+  }
+  scene.Mapper->SetSlicingModeToViewAligned();
+}
+
 // Several volumes in the other blend modes share no medium: each volume's picture as drawn
 // alone, the pictures added (VTK's independent components in these modes, every weight 1),
 // against the reference (each volume integrated exactly alone, added) and against VTK's GPU ray
