@@ -37,7 +37,17 @@ endif ()
 option(LAMINA_PARAVIEW
   "Build the ParaView plugin flavour: the same module, against ParaView 5.11's own VTK 9.2, with the Slice Volume representation"
   OFF)
-# Python: the module wrapped by VTK's own wrapper as the package `lamina` (Wrapping/Python).
+option(LAMINA_OSMESA
+  "Build against a VTK 9.3 built with OSMesa (scripts/setup-osmesa.sh): the module, examples and tests, rendering through vtkOSOpenGLRenderWindow"
+  OFF)
+if (LAMINA_OSMESA AND LAMINA_PARAVIEW)
+  message(FATAL_ERROR "LAMINA_OSMESA and LAMINA_PARAVIEW are two flavours: choose one")
+endif ()
+# Python: the module wrapped by VTK's own wrapper as the package `lamina` (Wrapping/Python); the
+# OSMesa flavour's VTK is built without Python.
+if (LAMINA_OSMESA)
+  set(LAMINA_WRAP_PYTHON OFF CACHE BOOL "Wrap the module for the VTK's Python (import lamina)")
+endif ()
 option(LAMINA_WRAP_PYTHON "Wrap the module for the VTK's Python (import lamina)" ON)
 include(cmake/LaminaFlavour.cmake)
 find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)

@@ -8,7 +8,12 @@
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkRenderWindow.h"
+#include "vtkRenderingOpenGLConfigure.h" // VTK_OPENGL_HAS_OSMESA, VTK_USE_X
+#include "vtkVersionMacros.h"
 #include "vtkWindowToImageFilter.h"
+#ifdef VTK_OPENGL_HAS_OSMESA
+#include "vtkOSOpenGLRenderWindow.h"
+#endif
 
 #include <X11/Xlib.h> // to ask whether DISPLAY answers before VTK's X window aborts on it
 
@@ -35,11 +40,26 @@ bool vtkHeadlessRenderWindowFactory::IsXDisplayAvailable()
 }
 
 //------------------------------------------------------------------------------
+bool vtkHeadlessRenderWindowFactory::HasOSMesa()
+{
+#ifdef VTK_OPENGL_HAS_OSMESA
+  return true;
+#else
+  return false;
+#endif
+}
+
+//------------------------------------------------------------------------------
 int vtkHeadlessRenderWindowFactory::ResolveRoute()
 {
   const char* env = std::getenv("LAMINA_WINDOW");
   if (!env || !*env || std::strcmp(env, "auto") == 0)
   {
+    // A VTK built with OSMesa takes its GL entry points from OSMesa: its own window only.
+    if (HasOSMesa())
+    {
+      return ROUTE_OSMESA;
+    }
     return IsXDisplayAvailable() ? ROUTE_X : ROUTE_EGL;
   }
   if (std::strcmp(env, "x") == 0)
@@ -50,8 +70,13 @@ int vtkHeadlessRenderWindowFactory::ResolveRoute()
   {
     return ROUTE_EGL;
   }
-  vtkGenericWarningMacro(
-    "LAMINA_WINDOW='" << env << "' is not one of auto, x, egl: cannot choose a render window");
+  if (std::strcmp(env, "osmesa") == 0)
+  {
+    return ROUTE_OSMESA;
+  }
+  vtkGenericWarningMacro("LAMINA_WINDOW='" << env
+                                           << "' is not one of auto, x, egl, osmesa: cannot "
+                                              "choose a render window");
   return -1;
 }
 
@@ -64,6 +89,8 @@ const char* vtkHeadlessRenderWindowFactory::GetRouteName(int route)
       return "x";
     case ROUTE_EGL:
       return "egl";
+    case ROUTE_OSMESA:
+      return "osmesa";
     case ROUTE_AUTO:
       return "auto";
     default:
@@ -75,6 +102,30 @@ const char* vtkHeadlessRenderWindowFactory::GetRouteName(int route)
 vtkSmartPointer<vtkRenderWindow> vtkHeadlessRenderWindowFactory::CreateRenderWindow()
 {
   const int route = ResolveRoute();
+  if (route == ROUTE_OSMESA)
+  {
+#ifdef VTK_OPENGL_HAS_OSMESA
+    vtkSmartPointer<vtkRenderWindow> window = vtkSmartPointer<vtkOSOpenGLRenderWindow>::New();
+    window->SetOffScreenRendering(1);
+    return window;
+#else
+    vtkGenericWarningMacro("LAMINA_WINDOW=osmesa but this VTK " << VTK_VERSION
+                                                                << " was built without OSMesa "
+                                                                   "(VTK_OPENGL_HAS_OSMESA): use "
+                                                                   "egl or x");
+    return nullptr;
+#endif
+  }
+  if (HasOSMesa())
+  {
+    // GLEW in such a VTK loads GL through OSMesaGetProcAddress: an EGL or X context would get
+    // OSMesa's entry points.
+    vtkGenericWarningMacro("LAMINA_WINDOW=" << GetRouteName(route)
+                                            << " but this VTK was built with OSMesa, whose GL "
+                                               "entry points only an OSMesa context takes: use "
+                                               "osmesa");
+    return nullptr;
+  }
   if (route == ROUTE_EGL)
   {
     return vtkSmartPointer<vtkEGLHeadlessRenderWindow>::New();
@@ -118,6 +169,10 @@ const char* vtkHeadlessRenderWindowFactory::DescribeRenderWindow(vtkRenderWindow
   if (window->IsA("vtkXOpenGLRenderWindow"))
   {
     return "x";
+  }
+  if (window->IsA("vtkOSOpenGLRenderWindow"))
+  {
+    return "osmesa";
   }
   return window->GetClassName();
 }

@@ -1,7 +1,7 @@
 /**
  * @class   vtkHeadlessRenderWindowFactory
  * @brief   Makes the render window that works on this machine: X when there is a display, EGL
- *          when there is none.
+ *          when there is none, OSMesa where VTK was built with it.
  *
  * Offscreen VTK programs (regression tests, batch renderers, the lamina-render CLI) call
  * CreateRenderWindow() instead of vtkRenderWindow::New(). The route is chosen by the
@@ -10,10 +10,15 @@
  * - `x`: VTK's own window from the object factory (vtkXOpenGLRenderWindow on Debian), rendering
  *   offscreen; needs a reachable X server (a desktop or Xvfb);
  * - `egl`: vtkEGLHeadlessRenderWindow, no X server needed;
- * - unset or `auto`: `x` when `DISPLAY` names an X server that accepts a connection, else `egl`.
+ * - `osmesa`: VTK's own vtkOSOpenGLRenderWindow, where VTK was built with OSMesa
+ *   (`VTK_OPENGL_HAS_OSMESA`: Lamina's third flavour, scripts/setup-osmesa.sh);
+ * - unset or `auto`: `osmesa` where VTK was built with OSMesa; else `x` when `DISPLAY` names an
+ *   X server that accepts a connection, else `egl`.
  *
- * Supports: the two routes above, forced or automatic. Does not support: OSMesa windows (a VTK
- * built with OSMesa gives one from vtkRenderWindow::New(), which the `x` route returns as is).
+ * A VTK built with OSMesa loads its GL entry points through OSMesa (its GLEW): there `x` and
+ * `egl` are refused with an error, as `osmesa` is in a VTK without it.
+ *
+ * Supports: the three routes above, forced or automatic.
  */
 #ifndef vtkHeadlessRenderWindowFactory_h
 #define vtkHeadlessRenderWindowFactory_h
@@ -36,10 +41,14 @@ public:
   /// Window routes.
   enum Route
   {
-    ROUTE_AUTO = 0, ///< X if a display answers, else EGL
-    ROUTE_X = 1,    ///< VTK's own (X) window, offscreen
-    ROUTE_EGL = 2,  ///< vtkEGLHeadlessRenderWindow
+    ROUTE_AUTO = 0,   ///< X if a display answers, else EGL
+    ROUTE_X = 1,      ///< VTK's own (X) window, offscreen
+    ROUTE_EGL = 2,    ///< vtkEGLHeadlessRenderWindow
+    ROUTE_OSMESA = 3, ///< VTK's vtkOSOpenGLRenderWindow (a VTK built with OSMesa)
   };
+
+  /// Whether this VTK was built with OSMesa (VTK_OPENGL_HAS_OSMESA).
+  static bool HasOSMesa();
 
   /**
    * The route that CreateRenderWindow() takes now: LAMINA_WINDOW forced, or ROUTE_AUTO resolved
@@ -48,7 +57,7 @@ public:
    */
   static int ResolveRoute();
 
-  /// Name of a route: "x", "egl", "auto".
+  /// Name of a route: "x", "egl", "osmesa", "auto".
   static const char* GetRouteName(int route);
 
   /**
@@ -64,8 +73,9 @@ public:
   VTK_NEWINSTANCE static vtkRenderWindow* NewRenderWindow();
 
   /**
-   * A description of the window's route: "egl-device", "egl-surfaceless", "x", or the class name
-   * for any other window. For EGL windows the platform is known once the window has rendered.
+   * A description of the window's route: "egl-device", "egl-surfaceless", "x", "osmesa", or the
+   * class name for any other window. For EGL windows the platform is known once the window has
+   * rendered.
    */
   static const char* DescribeRenderWindow(vtkRenderWindow* window);
 

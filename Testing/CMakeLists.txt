@@ -1,8 +1,38 @@
-# Lamina's tests. Labels: `cpu` (no GL context needed), `gl` (renders; registered twice, once per
-# headless route: `egl` with no DISPLAY at all, `xvfb` under a private Xvfb server), `install`
-# (the installed package consumed from outside).
+# Lamina's tests. Labels: `cpu` (no GL context needed), `gl` (renders; registered once per
+# headless route of the flavour, lamina_gl_routes: `egl` with no DISPLAY at all and `xvfb` under
+# a private Xvfb server, or in the OSMesa flavour `osmesa`), `install` (the installed package
+# consumed from outside).
 find_package(GTest REQUIRED)
-find_program(LAMINA_XVFB_RUN xvfb-run REQUIRED)
+if ("xvfb" IN_LIST lamina_gl_routes)
+  find_program(LAMINA_XVFB_RUN xvfb-run REQUIRED)
+endif ()
+# The headless route of the tests that run through one only: EGL, or the OSMesa flavour's.
+list(GET lamina_gl_routes 0 lamina_headless_route)
+
+# lamina_route_command(ROUTE VAR): in VAR the command prefix that runs a program on ROUTE.
+function (lamina_route_command route var)
+  if (route STREQUAL "egl")
+    set(command env -u DISPLAY LAMINA_WINDOW=egl)
+  elseif (route STREQUAL "osmesa")
+    set(command env -u DISPLAY LAMINA_WINDOW=osmesa "LD_LIBRARY_PATH=${LAMINA_OSMESA_LIBRARY_PATH}")
+  elseif (route STREQUAL "xvfb")
+    set(command ${LAMINA_XVFB_RUN} -a -s "-screen 0 1280x1024x24 -noreset" env LAMINA_WINDOW=x)
+  else ()
+    message(FATAL_ERROR "unknown route ${route}")
+  endif ()
+  set(${var} ${command} PARENT_SCOPE)
+endfunction ()
+
+# lamina_add_route_test(NAME ROUTE COMMAND...): test gl.NAME.ROUTE, labelled gl and ROUTE.
+function (lamina_add_route_test name route)
+  lamina_route_command(${route} prefix)
+  add_test(NAME gl.${name}.${route} COMMAND ${prefix} ${ARGN})
+  set_tests_properties(gl.${name}.${route} PROPERTIES LABELS "gl;${route}")
+  if (route STREQUAL "xvfb")
+    # xvfb-run -a races for a free display number: one Xvfb test at a time.
+    set_tests_properties(gl.${name}.${route} PROPERTIES RESOURCE_LOCK xvfb)
+  endif ()
+endfunction ()
 
 set(lamina_test_output "${CMAKE_CURRENT_BINARY_DIR}/Output")
 file(MAKE_DIRECTORY "${lamina_test_output}")
@@ -31,21 +61,16 @@ function (lamina_add_cpu_test name)
     ENVIRONMENT "LAMINA_TEST_OUTPUT=${lamina_test_output}")
 endfunction ()
 
-# A test that renders: once through EGL with DISPLAY removed, once under its own Xvfb (which
-# must not reset when its last client leaves: the window factory's probe is a client too).
+# A test that renders: once per route (EGL with DISPLAY removed; under its own Xvfb, which must
+# not reset when its last client leaves: the window factory's probe is a client too; OSMesa).
 function (lamina_add_gl_test name)
   if (NOT TARGET ${name})
     lamina_test_executable(${name})
   endif ()
-  add_test(NAME gl.${name}.egl
-    COMMAND env -u DISPLAY LAMINA_WINDOW=egl LAMINA_TEST_OUTPUT=${lamina_test_output}
+  foreach (route IN LISTS lamina_gl_routes)
+    lamina_add_route_test(${name} ${route} env LAMINA_TEST_OUTPUT=${lamina_test_output}
       $<TARGET_FILE:${name}> ${ARGN})
-  add_test(NAME gl.${name}.xvfb
-    COMMAND ${LAMINA_XVFB_RUN} -a -s "-screen 0 1280x1024x24 -noreset"
-      env LAMINA_WINDOW=x LAMINA_TEST_OUTPUT=${lamina_test_output} $<TARGET_FILE:${name}> ${ARGN})
-  set_tests_properties(gl.${name}.egl PROPERTIES LABELS "gl;egl")
-  # xvfb-run -a races for a free display number: one Xvfb test at a time.
-  set_tests_properties(gl.${name}.xvfb PROPERTIES LABELS "gl;xvfb" RESOURCE_LOCK xvfb)
+  endforeach ()
 endfunction ()
 
 lamina_add_gl_test(TestHeadlessWindow)
@@ -66,11 +91,14 @@ lamina_add_cpu_test(TestImageIO)
 target_link_libraries(TestImageIO PRIVATE PkgConfig::LaminaOIIO)
 target_compile_definitions(TestImageIO PRIVATE LAMINA_TEST_WITH_OIIO)
 
-# The installed package consumed by an out-of-tree project (Examples/Embedding).
-add_test(NAME install.EmbeddingConsumer
-  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/install-consumer.sh" "${PROJECT_BINARY_DIR}"
-    "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/install-consumer")
-set_tests_properties(install.EmbeddingConsumer PROPERTIES LABELS "install;gl" TIMEOUT 600)
+# The installed package consumed by an out-of-tree project (Examples/Embedding), through EGL
+# (and Python): the standalone flavour's.
+if (lamina_headless_route STREQUAL "egl")
+  add_test(NAME install.EmbeddingConsumer
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/install-consumer.sh" "${PROJECT_BINARY_DIR}"
+      "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/install-consumer")
+  set_tests_properties(install.EmbeddingConsumer PROPERTIES LABELS "install;gl" TIMEOUT 600)
+endif ()
 
 # The Python package (Wrapping/Python), tested from Debian's python3 with unittest.
 if (LAMINA_WRAP_PYTHON)
@@ -89,7 +117,7 @@ lamina_test_executable(TestRenderPeers)
 lamina_add_gl_test(TestRenderPeers)
 target_link_libraries(TestRenderPeers PRIVATE nlohmann_json::nlohmann_json VTK::FiltersGeneral
   VTK::FiltersSources VTK::IOXML)
-foreach (route IN ITEMS egl xvfb)
+foreach (route IN LISTS lamina_gl_routes)
   set_property(TEST gl.TestRenderPeers.${route} APPEND PROPERTY ENVIRONMENT
     "LAMINA_RENDER=$<TARGET_FILE:lamina-render>")
 endforeach ()
@@ -111,31 +139,29 @@ lamina_add_gl_test(TestBaselines)
 target_link_libraries(TestBaselines PRIVATE VTK::IOImage VTK::opengl)
 target_compile_definitions(TestBaselines PRIVATE
   "LAMINA_BASELINE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/Baseline\"")
-# Rewrites Testing/Baseline from this build (EGL): an explicit command, never part of a test run.
+# Rewrites Testing/Baseline from this build (EGL, or OSMesa): an explicit command, never part of a test run.
+lamina_route_command(${lamina_headless_route} lamina_baseline_route)
 add_custom_target(lamina-update-baselines
-  COMMAND env -u DISPLAY LAMINA_WINDOW=egl LAMINA_TEST_OUTPUT=${lamina_test_output}
+  COMMAND ${lamina_baseline_route} LAMINA_TEST_OUTPUT=${lamina_test_output}
     $<TARGET_FILE:TestBaselines> --update-baselines
   DEPENDS TestBaselines USES_TERMINAL)
 # The side-by-side example renders every mapper in one window (exit code 1 if one fails).
-add_test(NAME gl.example.SideBySide.egl
-  COMMAND env -u DISPLAY LAMINA_WINDOW=egl $<TARGET_FILE:lamina-side-by-side>
-    -o ${lamina_test_output}/side-by-side.png --size 128)
-set_tests_properties(gl.example.SideBySide.egl PROPERTIES LABELS "gl;egl")
+lamina_add_route_test(example.SideBySide ${lamina_headless_route}
+  $<TARGET_FILE:lamina-side-by-side> -o ${lamina_test_output}/side-by-side.png --size 128)
 # Volumizer's scene (issue 11): the MRI cut by a tetrahedral region with a second volume.
-add_test(NAME gl.example.Scene.egl
-  COMMAND env -u DISPLAY LAMINA_WINDOW=egl $<TARGET_FILE:lamina-scene>
-    -o ${lamina_test_output}/scene.png --size 128)
-set_tests_properties(gl.example.Scene.egl PROPERTIES LABELS "gl;egl")
+lamina_add_route_test(example.Scene ${lamina_headless_route}
+  $<TARGET_FILE:lamina-scene> -o ${lamina_test_output}/scene.png --size 128)
 lamina_test_executable(TestBenchOutputs)
 target_link_libraries(TestBenchOutputs PRIVATE nlohmann_json::nlohmann_json)
-add_test(NAME gl.TestBenchOutputs.egl
-  COMMAND env -u DISPLAY LAMINA_WINDOW=egl LAMINA_TEST_OUTPUT=${lamina_test_output}
-    LAMINA_BENCH=$<TARGET_FILE:lamina-bench> $<TARGET_FILE:TestBenchOutputs>)
-set_tests_properties(gl.TestBenchOutputs.egl PROPERTIES LABELS "gl;egl")
+lamina_add_route_test(TestBenchOutputs ${lamina_headless_route}
+  env LAMINA_TEST_OUTPUT=${lamina_test_output} LAMINA_BENCH=$<TARGET_FILE:lamina-bench>
+    $<TARGET_FILE:TestBenchOutputs>)
 # The stress suite (ACCURACY.md 15-23): its own label, run in CI with the rest.
 lamina_add_gl_test(TestStress)
 target_link_libraries(TestStress PRIVATE VTK::IOImage VTK::opengl)
-set_property(TEST gl.TestStress.egl gl.TestStress.xvfb APPEND PROPERTY LABELS stress)
+foreach (route IN LISTS lamina_gl_routes)
+  set_property(TEST gl.TestStress.${route} APPEND PROPERTY LABELS stress)
+endforeach ()
 # Pre-integration: order of convergence, Marschner-Lobb with a narrow peak.
 lamina_add_gl_test(TestPreIntegration)
 target_link_libraries(TestPreIntegration PRIVATE VTK::IOImage VTK::opengl)

@@ -1,14 +1,19 @@
-# The one place where Lamina's two flavours differ.
+# The one place where Lamina's three flavours differ.
 #
 #   standalone (default)      Debian's VTK 9.1 (libvtk9-dev): the module, lamina-render, the
 #                             benchmark, the C++ tests and the installed package.
 #   LAMINA_PARAVIEW=ON        ParaView 5.11 (found through ParaView_DIR) and the VTK 9.2 it bundles:
 #                             the same module from the same vtk.module and sources, in a plugin
 #                             with the vtkTextureSliceVolumeRepresentation; pvbatch tests.
+#   LAMINA_OSMESA=ON          VTK 9.3 built with OSMesa and without X (found through VTK_DIR;
+#                             scripts/setup-osmesa.sh builds it): the standalone flavour's module,
+#                             examples and C++ tests, rendering through vtkOSOpenGLRenderWindow
+#                             (the tests' `osmesa` route); no Python wrapping.
 #
-# Both VTKs take the same vtk.module keys and the module's sources compile unchanged against
-# both, so what differs is only which packages are found and which components are asked for.
-# Sets lamina_vtk_components (the components find_package(VTK) was asked for).
+# The VTKs take the same vtk.module keys and the module's sources compile unchanged against
+# all three, so what differs is only which packages are found and which components are asked
+# for. Sets lamina_vtk_components (the components find_package(VTK) was asked for) and
+# lamina_gl_routes (the window routes the GL tests run through).
 
 # Debian's VTK 9.1 and ParaView's VTK both export VTK::mpi: MPI must be found before VTK or
 # configuration fails.
@@ -42,6 +47,7 @@ if (LAMINA_PARAVIEW)
     set(PARAVIEW_PLUGIN_SUBDIR "paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins")
   endif ()
   message(STATUS "Lamina: ParaView plugin flavour, ParaView ${ParaView_VERSION}, VTK ${VTK_VERSION}")
+  set(lamina_gl_routes xvfb)
 else ()
   # The examples and tests need readers, sources and the context-2D stack besides (zlib and
   # IOXMLParser: lamina-render checks compressed data and XML headers itself).
@@ -51,6 +57,28 @@ else ()
     FiltersSources
     ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2 RenderingFreeType
     InteractionStyle ${lamina_python_vtk_components})
-  find_package(VTK 9.1 REQUIRED COMPONENTS ${lamina_vtk_components})
-  message(STATUS "Lamina: VTK module flavour, VTK ${VTK_VERSION}")
+  if (LAMINA_OSMESA)
+    find_package(VTK 9.3 REQUIRED COMPONENTS ${lamina_vtk_components})
+    # The configure header says how that VTK was built (VTK's CMake package does not).
+    find_file(lamina_vtk_gl_configure vtkRenderingOpenGLConfigure.h
+      PATHS ${VTK_PREFIX_PATH}/include PATH_SUFFIXES vtk-${VTK_MAJOR_VERSION}.${VTK_MINOR_VERSION}
+      NO_DEFAULT_PATH)
+    if (NOT lamina_vtk_gl_configure)
+      message(FATAL_ERROR "LAMINA_OSMESA: vtkRenderingOpenGLConfigure.h not found under ${VTK_PREFIX_PATH}")
+    endif ()
+    file(STRINGS "${lamina_vtk_gl_configure}" lamina_vtk_osmesa REGEX "^#define VTK_OPENGL_HAS_OSMESA")
+    if (NOT lamina_vtk_osmesa)
+      message(FATAL_ERROR "LAMINA_OSMESA: the VTK at ${VTK_DIR} was built without OSMesa")
+    endif ()
+    # Where the OSMesa flavour's tests find OSMesa and its GLEW (setup-osmesa.sh's private
+    # prefixes; LD_LIBRARY_PATH in each osmesa test).
+    set(LAMINA_OSMESA_LIBRARY_PATH "" CACHE STRING
+      "Folders (colon-separated) holding libOSMesa and the GLEW built for it")
+    set(lamina_gl_routes osmesa)
+    message(STATUS "Lamina: VTK module flavour with OSMesa, VTK ${VTK_VERSION}")
+  else ()
+    find_package(VTK 9.1 REQUIRED COMPONENTS ${lamina_vtk_components})
+    set(lamina_gl_routes egl xvfb)
+    message(STATUS "Lamina: VTK module flavour, VTK ${VTK_VERSION}")
+  endif ()
 endif ()

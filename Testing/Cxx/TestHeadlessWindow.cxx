@@ -41,7 +41,7 @@ struct BoxScene
   vtkNew<vtkVolume> Volume;
   vtkNew<vtkGPUVolumeRayCastMapper> Mapper;
   vtkNew<vtkVolumeProperty> Property;
-  double Alpha = 0.1; // opacity per unit distance
+  double Alpha = 0.1;   // opacity per unit distance
   double Length = 10.0; // 11 points with unit spacing: a box 10 units deep
 
   explicit BoxScene(vtkRenderWindow* window)
@@ -79,13 +79,21 @@ struct BoxScene
 TEST(HeadlessWindow, FactoryTakesTheRouteAskedFor)
 {
   const std::string route = ExpectedRoute();
-  ASSERT_TRUE(route == "egl" || route == "x") << "run with LAMINA_WINDOW=egl or x";
+  ASSERT_TRUE(route == "egl" || route == "x" || route == "osmesa")
+    << "run with LAMINA_WINDOW=egl, x or osmesa";
+  EXPECT_EQ(route == "osmesa", vtkHeadlessRenderWindowFactory::HasOSMesa())
+    << "the osmesa route is the one of a VTK built with OSMesa";
   auto window = vtkHeadlessRenderWindowFactory::CreateRenderWindow();
   ASSERT_NE(window, nullptr);
   if (route == "egl")
   {
     EXPECT_NE(vtkEGLHeadlessRenderWindow::SafeDownCast(window), nullptr);
     EXPECT_EQ(std::getenv("DISPLAY"), nullptr) << "the EGL route must not lean on an X server";
+  }
+  else if (route == "osmesa")
+  {
+    EXPECT_TRUE(window->IsA("vtkOSOpenGLRenderWindow")) << window->GetClassName();
+    EXPECT_STREQ(vtkHeadlessRenderWindowFactory::DescribeRenderWindow(window), "osmesa");
   }
   else
   {
@@ -109,7 +117,8 @@ TEST(HeadlessWindow, RendersAHomogeneousBoxExactlyAndQuietly)
   EXPECT_EQ(capture.Text(), "") << "VTK reported errors or warnings";
 
   vtkNew<vtkLaminaImageIO> io;
-  io->WriteImage(image, lamina_test::OutputPath("HeadlessWindow-" + ExpectedRoute() + ".png").c_str());
+  io->WriteImage(
+    image, lamina_test::OutputPath("HeadlessWindow-" + ExpectedRoute() + ".png").c_str());
 
   vtkDataArray* px = image->GetPointData()->GetScalars();
   const double exact = 1.0 - std::pow(1.0 - scene.Alpha, scene.Length / 1.0);
@@ -191,21 +200,48 @@ TEST(HeadlessWindow, AutomaticRouteFollowsTheDisplay)
 {
   lamina_test::CaptureVTKOutput capture; // the invalid value below warns on purpose
   ScopedEnv route("LAMINA_WINDOW", "auto");
+  if (vtkHeadlessRenderWindowFactory::HasOSMesa())
+  {
+    // A VTK built with OSMesa: OSMesa whatever the display; EGL and X refused, naming why.
+    ScopedEnv display("DISPLAY", ":4711");
+    EXPECT_EQ(
+      vtkHeadlessRenderWindowFactory::ResolveRoute(), vtkHeadlessRenderWindowFactory::ROUTE_OSMESA);
+    for (const char* other : { "egl", "x" })
+    {
+      ScopedEnv forced("LAMINA_WINDOW", other);
+      EXPECT_EQ(vtkHeadlessRenderWindowFactory::CreateRenderWindow(), nullptr) << other;
+    }
+    EXPECT_NE(capture.Text().find("built with OSMesa"), std::string::npos) << capture.Text();
+    ScopedEnv bogus("LAMINA_WINDOW", "wayland");
+    EXPECT_EQ(vtkHeadlessRenderWindowFactory::ResolveRoute(), -1);
+    return;
+  }
+  {
+    // A VTK without OSMesa refuses the osmesa route, naming what is missing.
+    ScopedEnv forced("LAMINA_WINDOW", "osmesa");
+    EXPECT_EQ(
+      vtkHeadlessRenderWindowFactory::ResolveRoute(), vtkHeadlessRenderWindowFactory::ROUTE_OSMESA);
+    EXPECT_EQ(vtkHeadlessRenderWindowFactory::CreateRenderWindow(), nullptr);
+    EXPECT_NE(capture.Text().find("without OSMesa"), std::string::npos) << capture.Text();
+  }
   {
     ScopedEnv display("DISPLAY", nullptr);
-    EXPECT_EQ(vtkHeadlessRenderWindowFactory::ResolveRoute(), vtkHeadlessRenderWindowFactory::ROUTE_EGL);
+    EXPECT_EQ(
+      vtkHeadlessRenderWindowFactory::ResolveRoute(), vtkHeadlessRenderWindowFactory::ROUTE_EGL);
   }
   {
     // A display no server answers: EGL, not VTK's X window (which would abort on it).
     ScopedEnv display("DISPLAY", ":4711");
-    EXPECT_EQ(vtkHeadlessRenderWindowFactory::ResolveRoute(), vtkHeadlessRenderWindowFactory::ROUTE_EGL);
+    EXPECT_EQ(
+      vtkHeadlessRenderWindowFactory::ResolveRoute(), vtkHeadlessRenderWindowFactory::ROUTE_EGL);
     ScopedEnv forced("LAMINA_WINDOW", "x");
     EXPECT_EQ(vtkHeadlessRenderWindowFactory::CreateRenderWindow(), nullptr);
   }
   if (ExpectedRoute() == "x")
   {
     // Under Xvfb the display answers, so auto picks X.
-    EXPECT_EQ(vtkHeadlessRenderWindowFactory::ResolveRoute(), vtkHeadlessRenderWindowFactory::ROUTE_X);
+    EXPECT_EQ(
+      vtkHeadlessRenderWindowFactory::ResolveRoute(), vtkHeadlessRenderWindowFactory::ROUTE_X);
   }
   ScopedEnv bogus("LAMINA_WINDOW", "wayland");
   EXPECT_EQ(vtkHeadlessRenderWindowFactory::ResolveRoute(), -1);
