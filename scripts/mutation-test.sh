@@ -214,7 +214,7 @@ m_X14() { mutate "$MULTITERMS" '  f.Cropped = mapper->GetCropping() && f.Volumes
 MULTIFS=Rendering/shaders/vtkTextureSliceMultiFS.glsl
 
 add X15 "Several volumes, axis-aligned: a stack sampled at its lower plane (no interpolation between planes)" "$MULTIFS"
-m_X15() { mutate "$MULTIFS" '  return mix(near0, layerTexel(i, vec3(coord.xy, min(p0 + 1.0, last))), pc - p0);' '  return near0; // MUTATION'; }
+m_X15() { mutate "$MULTIFS" '  return mix(near0, volumeTexel(i, vec3(coord.xy, min(p0 + 1.0, last))), pc - p0);' '  return near0; // MUTATION'; }
 
 add X16 "Several volumes in bricks: a pixel kept by every piece that covers it (the ownership test dropped)" "$MULTIFS"
 m_X16() { mutate "$MULTIFS" '  if (!ownsPixel(d))' '  if (false && !ownsPixel(d)) // MUTATION'; }

@@ -162,9 +162,8 @@ vec4 chordOf(int i)
   return texelFetch(chords3, pixel, 0);
 }
 
-#ifdef LAMINA_AXIS_ALIGNED
-// Volume i's stack at (s, t, layer).
-float layerTexel(int i, vec3 coord)
+// Volume i's texture at `coord`: a 3D texture's (x, y, z), or a stack's (s, t, layer).
+float volumeTexel(int i, vec3 coord)
 {
   if (i == 0)
   {
@@ -180,7 +179,6 @@ float layerTexel(int i, vec3 coord)
   }
   return texture(volume3, coord).r;
 }
-#endif
 
 // Volume i's texel value at model position p (axis-aligned: bilinear in its two nearest planes,
 // linear between them, or the nearest plane's, as Rezk-Salama et al. 2000).
@@ -193,26 +191,14 @@ float fetch(int i, vec3 p)
   float last = layerCount[i].x - 1.0;
   float pc = clamp(coord.z, 0.0, last);
   float p0 = layerCount[i].y != 0.0 ? floor(pc + 0.5) : floor(pc);
-  float near0 = layerTexel(i, vec3(coord.xy, p0));
+  float near0 = volumeTexel(i, vec3(coord.xy, p0));
   if (layerCount[i].y != 0.0)
   {
     return near0;
   }
-  return mix(near0, layerTexel(i, vec3(coord.xy, min(p0 + 1.0, last))), pc - p0);
+  return mix(near0, volumeTexel(i, vec3(coord.xy, min(p0 + 1.0, last))), pc - p0);
 #else
-  if (i == 0)
-  {
-    return texture(volume0, coord).r;
-  }
-  if (i == 1)
-  {
-    return texture(volume1, coord).r;
-  }
-  if (i == 2)
-  {
-    return texture(volume2, coord).r;
-  }
-  return texture(volume3, coord).r;
+  return volumeTexel(i, coord);
 #endif
 }
 
