@@ -122,6 +122,13 @@ bool MultiVolumePass::CheckSettings(vtkMultiVolume* multi)
         << blend << ")");
     return false;
   }
+  if (mapper->GetMaskInput() && !this->WarnedMask)
+  {
+    this->WarnedMask = true;
+    vtkWarningWithObjectMacro(mapper,
+      "The mask input is not applied to several volumes (a vtkMultiVolume): they are drawn "
+      "unmasked");
+  }
   vtkPlaneCollection* planes = mapper->GetClippingPlanes();
   if (planes && planes->GetNumberOfItems() > 8 && !this->WarnedPlanes)
   {

@@ -196,6 +196,7 @@ private:
   ShaderSources MultiFS;
   bool WarnedClass = false;
   bool WarnedPlanes = false;
+  bool WarnedMask = false;
 };
 }
 

@@ -1117,6 +1117,19 @@ TEST_F(MultiVolumeBlobMissing, BadInput)
     << errors.Message;
   EXPECT_FALSE(scene.Stats()->GetRendered());
   scene.Mapper->SetMaxMemoryInBytes(vtkIdType(1) << 30);
+  {
+    // A mask is not applied to several volumes: said once, and the volumes drawn.
+    lamina_test::CaptureVTKOutput capture;
+    scene.Mapper->SetMaskInput(two.Wave);
+    scene.Render();
+    scene.Render();
+    EXPECT_TRUE(scene.Stats()->GetRendered());
+    const std::string text = capture.Text();
+    const size_t first = text.find("not applied to several volumes");
+    EXPECT_NE(first, std::string::npos) << text;
+    EXPECT_EQ(text.find("not applied to several volumes", first + 1), std::string::npos) << "once";
+    scene.Mapper->SetMaskInput(nullptr);
+  }
   const int before = errors.Count;
   for (int mode = 0; mode < 2; ++mode)
   {
