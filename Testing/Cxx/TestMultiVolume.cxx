@@ -722,6 +722,34 @@ TEST_F(MultiVolumeShown, AVolumeBeyondOneTextureIsBricked)
   scene.Mapper->SetSlicingModeToViewAligned();
 }
 
+// The camera inside both volumes (a 60-degree view from 12 units off their overlap, the near
+// plane 0.5 away): the near plane cuts the slices (view-aligned: parallel to them; axis-aligned:
+// across them, each ray's slab before it reaching to the chord's end), both modes against the
+// reference of both.
+TEST_F(MultiVolumeShown, CameraInsideBothVolumes)
+{
+  // Measured on llvmpipe (egl and xvfb alike), view- then axis-aligned; 1.1x, elsewhere 3e-3.
+  const double measured[2] = { 3.30e-4, 6.54e-4 };
+  const double focal[3] = { 2.0, 1.5, 1.0 }, dir[3] = { -0.5, -0.35, -0.8 };
+  Aim(scene.Camera(), focal, dir, 12.0, false, 60.0);
+  scene.Camera()->SetClippingRange(0.5, 200.0);
+  auto ref = two.Reference(scene.Camera(), W, H);
+  WritePNG(ref, "inside-ref");
+  for (int m = 0; m < 2; ++m)
+  {
+    SCOPED_TRACE(ModeNames[m]);
+    scene.Mapper->SetSlicingMode(SlicingModes[m]);
+    auto ours = scene.RenderCopy();
+    ASSERT_TRUE(scene.Stats()->GetRendered());
+    const double error = Rmse(ours, ref);
+    WritePNG(ours, std::string("inside") + (m ? "-axis" : ""));
+    std::cout << "the camera inside both volumes, " << ModeNames[m]
+              << ": RMSE against the reference " << error << "\n";
+    EXPECT_LE(error, lamina_test::Bound(1.1 * measured[m], 3e-3));
+  }
+  scene.Mapper->SetSlicingModeToViewAligned();
+}
+
 // The several-volume reference crops volume 0 as the one-volume reference's closed form does.
 TEST_F(MultiVolume, ReferenceCropsAsTheClosedForm)
 {
