@@ -61,8 +61,8 @@ else ()
     find_package(VTK 9.3 REQUIRED COMPONENTS ${lamina_vtk_components})
     # The configure header says how that VTK was built (VTK's CMake package does not).
     find_file(lamina_vtk_gl_configure vtkRenderingOpenGLConfigure.h
-      PATHS ${VTK_PREFIX_PATH}/include PATH_SUFFIXES vtk-${VTK_MAJOR_VERSION}.${VTK_MINOR_VERSION}
-      NO_DEFAULT_PATH)
+      PATHS "${VTK_PREFIX_PATH}/include" "${VTK_DIR}/../../../include"
+      PATH_SUFFIXES vtk-${VTK_MAJOR_VERSION}.${VTK_MINOR_VERSION} NO_DEFAULT_PATH)
     if (NOT lamina_vtk_gl_configure)
       message(FATAL_ERROR "LAMINA_OSMESA: vtkRenderingOpenGLConfigure.h not found under ${VTK_PREFIX_PATH}")
     endif ()

@@ -160,6 +160,8 @@ vtk_dir="$(dirname "$(find "$vtk_prefix" -name vtk-config.cmake -print -quit)")"
 if [ ! -f "$os_build/build.ninja" ]; then
   cmake -S "$root" -B "$os_build" -G Ninja -DCMAKE_BUILD_TYPE="${LAMINA_BUILD_TYPE:-Release}" \
     -DLAMINA_OSMESA=ON -DVTK_DIR="$vtk_dir" -DPython3_EXECUTABLE=/usr/bin/python3 \
+    -DOSMESA_INCLUDE_DIR="$mesa/usr/include" -DOSMESA_LIBRARY="$osmesa_lib" \
+    -DGLEW_INCLUDE_DIR="$glew/src/include" -DGLEW_LIBRARY="$glew_lib" \
     -DLAMINA_OSMESA_LIBRARY_PATH="$mesa$arch_dir:$glew/lib"
 fi
 cmake --build "$os_build" -j "$jobs"
