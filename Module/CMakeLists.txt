@@ -122,6 +122,7 @@ endforeach ()
 # The composite pass's brick loops (vtkTextureSliceCompositePass.h declares them).
 list(APPEND lamina_sources "${PROJECT_SOURCE_DIR}/Rendering/vtkTextureSliceCompositeBricks.cxx")
 list(APPEND lamina_sources "${PROJECT_SOURCE_DIR}/Rendering/vtkTextureSliceMultiVolumeTerms.cxx")
+list(APPEND lamina_sources "${PROJECT_SOURCE_DIR}/Rendering/vtkTextureSliceMultiVolumeBricks.cxx")
 foreach (shader IN LISTS lamina_shaders)
   vtk_encode_string(
     INPUT         "${PROJECT_SOURCE_DIR}/Rendering/shaders/${shader}.glsl"
