@@ -6,7 +6,8 @@
 # OSMesa context), so VTK 9.3 is built here:
 #   1. the sources: vtk9 9.3.0+dfsg1 and glew 2.2.0 from Debian trixie's source index, read
 #      through a private apt list (the system's apt sources and lists are left as they are),
-#      each tarball checked against the SHA-256 the .dsc gives;
+#      each tarball checked against the SHA-256 the .dsc gives, and Debian's own patch series
+#      for VTK applied as its package build applies it;
 #   2. OSMesa: Debian 12's libosmesa6 and libosmesa6-dev (and the libglapi-mesa of the same
 #      version, which libOSMesa needs) unpacked with dpkg -x into a private prefix, so that the
 #      system's Mesa (the EGL and X flavours' llvmpipe, whose pictures the baselines hold) is not
@@ -49,9 +50,10 @@ apt_opts=(-o "Dir::Etc::SourceList=$apt_dir/sources.list" -o "Dir::Etc::SourcePa
   -o "Dir::State::Lists=$apt_dir/lists" -o "APT::Get::List-Cleanup=0")
 # apt's downloads into folders its _apt user cannot enter: as the caller (apt warns otherwise).
 apt_as_caller=(-o "APT::Sandbox::User=$(id -un)")
-# The tarball of `package` at `version`, checked against the .dsc's SHA-256; prints its path.
+# The tarball of `package` at `version` whose name matches `kind` (\.orig\.tar: the upstream
+# sources; \.debian\.tar: Debian's patches), checked against the .dsc's SHA-256; prints its path.
 fetch_source() {
-  local package=$1 version=$2 dsc tarball sum
+  local package=$1 version=$2 kind=${3:-'\.orig\.tar'} dsc tarball sum
   dsc="$src/${package}_${version}.dsc"
   if [ ! -f "$dsc" ]; then
     if ! ls "$apt_dir"/lists/*trixie*Sources* >/dev/null 2>&1; then
@@ -62,15 +64,18 @@ fetch_source() {
       "$package=$version" >/dev/null) ||
       [ -f "$dsc" ] || die "apt could not fetch the source of $package $version"
   fi
-  # The .orig tarball's line in the .dsc's Checksums-Sha256 section.
-  read -r sum _ tarball < <(sed -n '/^Checksums-Sha256:/,/^[A-Z]/p' "$dsc" | grep '\.orig\.tar' | head -n 1)
-  [ -n "${tarball:-}" ] || die "$dsc names no .orig tarball"
+  # The tarball's line in the .dsc's Checksums-Sha256 section.
+  read -r sum _ tarball < <(sed -n '/^Checksums-Sha256:/,/^[A-Z]/p' "$dsc" | grep "$kind" | head -n 1)
+  [ -n "${tarball:-}" ] || die "$dsc names no tarball matching $kind"
   [ -f "$src/$tarball" ] || die "$src/$tarball is missing (apt fetched the .dsc only)"
   echo "$sum  $src/$tarball" | sha256sum --check --quiet - >&2 ||
     die "$src/$tarball does not match the SHA-256 in $dsc"
   echo "$src/$tarball"
 }
 vtk_tarball="$(fetch_source vtk9 "$vtk_version")"
+# Debian's patch series for it (among them the fix for Debian 12's expat, which since its
+# security update refuses the raw appended data of VTK's own XML files: bugs.debian.org/1064762).
+vtk_debian_tarball="$(fetch_source vtk9 "$vtk_version" '\.debian\.tar')"
 glew_tarball="$(fetch_source glew "$glew_version")"
 
 # 2. OSMesa, unpacked privately (the candidate version of Debian 12's Mesa).
@@ -126,12 +131,13 @@ vtk_options=(-DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=ON -DVTK_BUILD_TESTI
   -DVTK_GROUP_ENABLE_Imaging=DONT_WANT -DVTK_GROUP_ENABLE_MPI=DONT_WANT
   -DVTK_GROUP_ENABLE_Qt=DONT_WANT -DVTK_GROUP_ENABLE_Rendering=DONT_WANT
   -DVTK_GROUP_ENABLE_StandAlone=DONT_WANT -DVTK_GROUP_ENABLE_Views=DONT_WANT
-  -DVTK_GROUP_ENABLE_Web=DONT_WANT -DVTK_SMP_IMPLEMENTATION_TYPE=Sequential
+  -DVTK_SMP_IMPLEMENTATION_TYPE=Sequential
   -DVTK_USE_X=OFF -DVTK_OPENGL_HAS_OSMESA=ON -DVTK_OPENGL_HAS_EGL=OFF
   -DVTK_DEFAULT_RENDER_WINDOW_OFFSCREEN=ON)
 for m in "${vtk_modules[@]}"; do vtk_options+=("-DVTK_MODULE_ENABLE_VTK_$m=YES"); done
 for e in "${external[@]}"; do vtk_options+=("-DVTK_MODULE_USE_EXTERNAL_VTK_$e=ON"); done
-key="$(printf '%s\n' "$(sha256sum "$vtk_tarball" | cut -d' ' -f1)" "$mesa_version" "$glew_version" \
+key="$(printf '%s\n' "$(sha256sum "$vtk_tarball" | cut -d' ' -f1)" \
+  "$(sha256sum "$vtk_debian_tarball" | cut -d' ' -f1)" "$mesa_version" "$glew_version" \
   "${vtk_options[@]}" | sha256sum | cut -c1-12)"
 vtk_prefix="$cache/vtk-9.3.0-osmesa-$key"
 if [ ! -f "$vtk_prefix/.lamina-complete" ]; then
@@ -140,6 +146,14 @@ if [ ! -f "$vtk_prefix/.lamina-complete" ]; then
   rm -rf "$work" "$vtk_prefix"
   mkdir -p "$work"
   tar -xJf "$vtk_tarball" -C "$work"
+  # Debian's patches, in its series' order, as its own package build applies them.
+  mkdir -p "$work/debian-src"
+  tar -xJf "$vtk_debian_tarball" -C "$work/debian-src"
+  while read -r patch_name _; do
+    case "$patch_name" in '' | '#'*) continue ;; esac
+    patch -d "$work/VTK-9.3.0" -p1 -s <"$work/debian-src/debian/patches/$patch_name" ||
+      die "Debian's patch $patch_name does not apply"
+  done <"$work/debian-src/debian/patches/series"
   t0=$(date +%s)
   cmake -S "$work/VTK-9.3.0" -B "$work/build" -G Ninja -Wno-dev \
     -DCMAKE_INSTALL_PREFIX="$vtk_prefix" "${vtk_options[@]}" \
@@ -151,6 +165,8 @@ if [ ! -f "$vtk_prefix/.lamina-complete" ]; then
     die "VTK's build failed (see $work/build.log)"
   cmake --install "$work/build" >/dev/null
   log "VTK 9.3 built in $(($(date +%s) - t0)) s"
+  # The build's step times, kept for measuring what the build spends its time on.
+  cp "$work/build/.ninja_log" "$vtk_prefix/lamina-vtk-build.ninja_log"
   rm -rf "$work"
   touch "$vtk_prefix/.lamina-complete"
 fi
