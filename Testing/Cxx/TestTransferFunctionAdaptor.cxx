@@ -852,27 +852,52 @@ TEST(TransferFunctionAdaptor, TableSizeAdapts)
     EXPECT_GT(smaller->GetMaximumError(), kTolerance);
   }
 
-  // A jump (sharpness 1: a step from 0 to 1 at 0.5) cannot be reached by any table: the maximum
-  // size, and an honest error. With n even the jump sits at the centre of the middle interval,
-  // where the interpolated table is 0.5 and the function 0 or 1: the error is exactly 0.5.
+  // A jump cannot be reached by any table: the maximum size, and an honest error. With n even
+  // the jump sits at the centre of the middle interval, where the interpolated table is 0.5 and
+  // the function 0 or 1: the error is 0.5 (less the cliff's width times n). Two jumps: a linear
+  // cliff 2e-12 wide at 0.5 (in every VTK), and a node of sharpness 1, which VTK 9.1 and 9.2 make
+  // a step from 0 to 1 at its midpoint 0.5. VTK 9.3's vtkPiecewiseFunction::GetTable lost the
+  // `continue` after its step, so its sharpness 1 is the smooth curve of its other sharpnesses
+  // (the compressed Hermite curve, here s^11 steep): there the adaptor must meet its tolerance.
+  vtkNew<vtkPiecewiseFunction> cliff;
+  cliff->AddPoint(0.0, 0.0);
+  cliff->AddPoint(0.5 - 1e-12, 0.0);
+  cliff->AddPoint(0.5 + 1e-12, 1.0);
+  cliff->AddPoint(1.0, 1.0);
   vtkNew<vtkPiecewiseFunction> step;
   step->AddPoint(0.0, 0.0, 0.5, 1.0);
   step->AddPoint(1.0, 1.0);
-  for (int maxSize : { 16384, 1024 })
+  const bool sharpnessStep = step->GetValue(0.499) == 0.0 && step->GetValue(0.501) == 1.0;
+  for (vtkPiecewiseFunction* jumpFunction : { cliff.GetPointer(), step.GetPointer() })
   {
-    SCOPED_TRACE("MaximumTableSize " + std::to_string(maxSize));
-    vtkNew<vtkTransferFunctionAdaptor> jump;
-    jump->SetFunctions(nullptr, step);
-    jump->SetMaximumTableSize(maxSize);
-    ASSERT_TRUE(jump->Update());
-    EXPECT_EQ(jump->GetTableSize(), maxSize);
-    EXPECT_GT(jump->GetMaximumError(), kTolerance);
-    EXPECT_NEAR(jump->GetMaximumError(), 0.5, kFloatStorage);
-    // What a user measures never exceeds what the adaptor reported.
-    const double found = LookupError(jump, DenseScalars(jump, Nodes(nullptr, step), 16, 100000));
-    EXPECT_LE(found, jump->GetMaximumError() + kFloatStorage);
-    std::cout << "[ measured ] jump: table " << jump->GetTableSize() << ", MaximumError "
-              << jump->GetMaximumError() << ", dense error " << found << "\n";
+    const bool isStep = jumpFunction == cliff.GetPointer() || sharpnessStep;
+    const std::string what = jumpFunction == cliff.GetPointer() ? "cliff" : "sharpness 1";
+    for (int maxSize : { 16384, 1024 })
+    {
+      SCOPED_TRACE(what + ", MaximumTableSize " + std::to_string(maxSize));
+      vtkNew<vtkTransferFunctionAdaptor> jump;
+      jump->SetFunctions(nullptr, jumpFunction);
+      jump->SetMaximumTableSize(maxSize);
+      ASSERT_TRUE(jump->Update());
+      // What a user measures never exceeds what the adaptor reported.
+      const double found =
+        LookupError(jump, DenseScalars(jump, Nodes(nullptr, jumpFunction), 16, 100000));
+      EXPECT_LE(found, jump->GetMaximumError() + kFloatStorage);
+      if (isStep)
+      {
+        EXPECT_EQ(jump->GetTableSize(), maxSize);
+        EXPECT_GT(jump->GetMaximumError(), kTolerance);
+        EXPECT_NEAR(jump->GetMaximumError(), 0.5, kFloatStorage);
+      }
+      else
+      {
+        EXPECT_LE(jump->GetMaximumError(), kTolerance);
+        EXPECT_LE(found, kTolerance + kFloatStorage);
+      }
+      std::cout << "[ measured ] " << what << (isStep ? " (a step)" : " (this VTK: a smooth curve)")
+                << ": table " << jump->GetTableSize() << ", MaximumError "
+                << jump->GetMaximumError() << ", dense error " << found << "\n";
+    }
   }
 }
 
