@@ -10,8 +10,8 @@
 namespace vtkReferenceIntegratorPrivate
 {
 // The functions whose sign changes are the shaded colour's kinks that are not located exactly
-// (AppendLightRoots): N.L and N.H of the positional lights and the edges of their cones, and
-// c' - 1 per channel where the clamp may act.
+// (AppendLightRoots): N.L and N.H (Phong: R.V) of the positional lights and the edges of their
+// cones, Phong's R.V of every other light, and c' - 1 per channel where the clamp may act.
 void RayWalker::KinkValues(const ShadedSegment& seg, double u, std::vector<double>& k) const
 {
   const Shading& sh = this->Sc.Sh;
@@ -24,19 +24,34 @@ void RayWalker::KinkValues(const ShadedSegment& seg, double u, std::vector<doubl
   {
     g[0] = g[1] = g[2] = 0.0;
   }
+  const double* v = seg.V;
   for (const ShadeLight& l : sh.Lights)
   {
+    if (l.Kind != 2 && !sh.Phong)
+    {
+      continue;
+    }
+    double L[3];
+    double a;
+    LightVector(l, x, v, L, a);
+    const double gl = g[0] * L[0] + g[1] * L[1] + g[2] * L[2];
     if (l.Kind == 2)
     {
-      double L[3];
-      double a;
-      LightVector(l, x, seg.V, L, a);
-      k.push_back(g[0] * L[0] + g[1] * L[1] + g[2] * L[2]);
-      k.push_back(g[0] * (L[0] + seg.V[0]) + g[1] * (L[1] + seg.V[1]) + g[2] * (L[2] + seg.V[2]));
-      if (l.Cone) // the spot factor jumps to 0 at the cone's edge
-      {
-        k.push_back(-(L[0] * l.Spot[0] + L[1] * l.Spot[1] + L[2] * l.Spot[2]) - l.ConeCos);
-      }
+      k.push_back(gl);
+    }
+    if (sh.Phong)
+    {
+      // R.V |g|^2 = 2 (g.L)(g.V) - (L.V) |g|^2: R.V's sign.
+      k.push_back(2.0 * gl * (g[0] * v[0] + g[1] * v[1] + g[2] * v[2]) -
+        (L[0] * v[0] + L[1] * v[1] + L[2] * v[2]) * (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
+    }
+    else
+    {
+      k.push_back(g[0] * (L[0] + v[0]) + g[1] * (L[1] + v[1]) + g[2] * (L[2] + v[2]));
+    }
+    if (l.Kind == 2 && l.Cone) // the spot factor jumps to 0 at the cone's edge
+    {
+      k.push_back(-(L[0] * l.Spot[0] + L[1] * l.Spot[1] + L[2] * l.Spot[2]) - l.ConeCos);
     }
   }
   if (sh.MayClamp)
@@ -105,7 +120,7 @@ void RayWalker::ShadedSpan(const ShadedSegment& seg, double ua, double ub, doubl
   double steps = std::ceil(length / this->Sc.Step - 1e-9);
   steps = std::max(1.0, std::min(steps, 1e6));
   const int m = static_cast<int>(steps);
-  const bool sampled = sh.Positional || sh.MayClamp;
+  const bool sampled = sh.Positional || sh.MayClamp || sh.Phong;
   std::vector<double>& ka = this->KinkA;
   std::vector<double>& r = this->KinkCuts;
   if (sampled)

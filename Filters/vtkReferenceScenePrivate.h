@@ -39,6 +39,7 @@ struct Shading
   double Ks = 0.0;
   double Power = 1.0;
   bool TwoSided = true;
+  bool Phong = false; // the specular term: Phong's R.V, else Blinn-Phong's N.H
   std::vector<ShadeLight> Lights;
   double H[3] = { 1.0, 1.0, 1.0 }; // central-difference half-widths, index units
   double G2W[9];                   // world gradient = G2W (row-major) * index gradient

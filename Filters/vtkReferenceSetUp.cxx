@@ -595,8 +595,8 @@ bool SetUpFunctions(const Settings& s, int ncomp, SetUp& su, std::ostream& error
     (mode == vtkVolumeMapper::COMPOSITE_BLEND || mode == vtkVolumeMapper::ISOSURFACE_BLEND))
   {
     std::string reason;
-    if (!SetUpShading(sc, prop, s.Lights, s.Camera, s.TwoSidedLighting, s.GradientStep, ncomp,
-          color, gray, reason))
+    if (!SetUpShading(sc, prop, s.Lights, s.Camera, s.TwoSidedLighting, s.SpecularModel,
+          s.GradientStep, ncomp, color, gray, reason))
     {
       error << reason;
       return false;

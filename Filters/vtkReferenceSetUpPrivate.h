@@ -47,6 +47,7 @@ struct Settings
   double MaskBlendFactor = 1.0;
   vtkLightCollection* Lights = nullptr;
   bool TwoSidedLighting = true;
+  int SpecularModel = 0; // vtkVolumeReferenceIntegrator::SpecularModels
   double AverageIPScalarRange[2] = { 0.0, 0.0 };
   double GradientStep = 0.0;
   int BlendMode = 0;

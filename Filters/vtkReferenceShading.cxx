@@ -101,7 +101,7 @@ void GatherLights(vtkLightCollection* lights, vtkCamera* camera, std::vector<Sha
 
 //------------------------------------------------------------------------------
 bool SetUpShading(Scene& sc, vtkVolumeProperty* prop, vtkLightCollection* lights, vtkCamera* camera,
-  bool twoSided, double gradientStep, int ncomp, vtkColorTransferFunction* color,
+  bool twoSided, int specularModel, double gradientStep, int ncomp, vtkColorTransferFunction* color,
   vtkPiecewiseFunction* gray, std::string& error)
 {
   if (sc.Implicit || ncomp > 1)
@@ -122,6 +122,7 @@ bool SetUpShading(Scene& sc, vtkVolumeProperty* prop, vtkLightCollection* lights
   sh.Ks = prop->GetSpecular(0);
   sh.Power = prop->GetSpecularPower(0);
   sh.TwoSided = twoSided;
+  sh.Phong = specularModel == 1;
   for (int i = 0; i < 3; ++i)
   {
     // VTK 9.1: in_cellStep = 1 / (n - 1) texture units for n samples, i.e. n / (n - 1) samples.
@@ -213,17 +214,29 @@ void ShadeRaw(const Shading& sh, bool hasG, const double g[3], const double x[3]
     double L[3];
     double a;
     LightVector(l, x, v, L, a);
-    double h[3] = { L[0] + v[0], L[1] + v[1], L[2] + v[2] };
-    const double hl = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
     double nl = n[0] * L[0] + n[1] * L[1] + n[2] * L[2];
-    double nh = hl > 0.0 ? (n[0] * h[0] + n[1] * h[1] + n[2] * h[2]) / hl : 0.0;
+    double fs = 0.0;
+    if (sh.Phong)
+    {
+      // R.V, R = 2 (N.L) N - L: the same for N and -N.
+      const double rv = 2.0 * nl * (n[0] * v[0] + n[1] * v[1] + n[2] * v[2]) -
+        (L[0] * v[0] + L[1] * v[1] + L[2] * v[2]);
+      const double lit = sh.TwoSided ? std::fabs(nl) : nl;
+      fs = lit > 0.0 && rv > 0.0 ? a * std::pow(rv, sh.Power) : 0.0;
+    }
+    else
+    {
+      double h[3] = { L[0] + v[0], L[1] + v[1], L[2] + v[2] };
+      const double hl = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+      double nh = hl > 0.0 ? (n[0] * h[0] + n[1] * h[1] + n[2] * h[2]) / hl : 0.0;
+      nh = sh.TwoSided ? std::fabs(nh) : nh;
+      fs = nh > 0.0 ? a * std::pow(nh, sh.Power) : 0.0;
+    }
     if (sh.TwoSided)
     {
       nl = std::fabs(nl);
-      nh = std::fabs(nh);
     }
     const double fd = nl > 0.0 ? a * nl : 0.0;
-    const double fs = nh > 0.0 ? a * std::pow(nh, sh.Power) : 0.0;
     for (int k = 0; k < 3; ++k)
     {
       diff[k] += fd * l.Diffuse[k];
@@ -279,9 +292,9 @@ void AppendLightRoots(const ShadedSegment& seg, std::vector<double>& cuts)
         kink.C[i] = w[0] * gc[0][i] + w[1] * gc[1][i] + w[2] * gc[2][i];
       }
       AppendBreakRoots(kink, zero, cuts);
-      if (l.Kind == 0)
+      if (l.Kind == 0 || seg.Sc->Sh.Phong)
       {
-        break; // H = L
+        break; // H = L; Phong's R.V is quadratic in N (KinkValues samples it)
       }
     }
   }

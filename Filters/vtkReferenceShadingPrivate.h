@@ -26,7 +26,7 @@ void GatherLights(vtkLightCollection* lights, vtkCamera* camera, std::vector<Sha
 // stencil and its map to world space (sc.W2F and the field must be set). False, with the
 // reason, on input that cannot be shaded.
 bool SetUpShading(Scene& sc, vtkVolumeProperty* prop, vtkLightCollection* lights, vtkCamera* camera,
-  bool twoSided, double gradientStep, int ncomp, vtkColorTransferFunction* color,
+  bool twoSided, int specularModel, double gradientStep, int ncomp, vtkColorTransferFunction* color,
   vtkPiecewiseFunction* gray, std::string& error);
 
 // The unit vector from world point x towards light l (v: towards the eye) and the light's

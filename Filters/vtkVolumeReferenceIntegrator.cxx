@@ -13,6 +13,7 @@
 #include "vtkReferenceRayWalkerPrivate.h" // For RayWalker
 #include "vtkReferenceSetUpPrivate.h"     // For SetUpScene
 #include "vtkRegionOfInterestSurface.h"
+#include "vtkSpecularModelPrivate.h"
 #include "vtkVolumeMapper.h"
 #include "vtkVolumeProperty.h"
 
@@ -93,6 +94,7 @@ vtkVolumeReferenceIntegrator::vtkVolumeReferenceIntegrator()
   }
   this->ScalarMode = VTK_SCALAR_MODE_DEFAULT;
   this->TwoSidedLighting = 1;
+  this->SpecularModel = lamina::VTKSpecularModel();
   this->GradientStep = 0.0;
   this->ImageSize[0] = 64;
   this->ImageSize[1] = 64;
@@ -176,6 +178,7 @@ int vtkVolumeReferenceIntegrator::Render()
   settings.MaskBlendFactor = this->MaskBlendFactor;
   settings.Lights = this->Lights;
   settings.TwoSidedLighting = this->TwoSidedLighting != 0;
+  settings.SpecularModel = this->SpecularModel;
   std::copy(
     this->AverageIPScalarRange, this->AverageIPScalarRange + 2, settings.AverageIPScalarRange);
   settings.GradientStep = this->GradientStep;
@@ -256,6 +259,9 @@ void vtkVolumeReferenceIntegrator::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Lights: " << static_cast<void*>(this->Lights.GetPointer())
      << (this->Lights ? "" : " (none: a white headlight)") << "\n";
   os << indent << "TwoSidedLighting: " << this->TwoSidedLighting << "\n";
+  os << indent
+     << "SpecularModel: " << (this->SpecularModel == SPECULAR_PHONG ? "Phong" : "Blinn-Phong")
+     << "\n";
   os << indent << "GradientStep: " << this->GradientStep
      << (this->GradientStep == 0.0 ? " (VTK's: n / (n - 1) samples)" : "") << "\n";
   os << indent << "ImageSize: " << this->ImageSize[0] << " x " << this->ImageSize[1] << "\n";

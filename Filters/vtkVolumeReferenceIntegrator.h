@@ -92,9 +92,13 @@
  *   for independent data only the non-finite component is transparent.
  * Shading (vtkVolumeProperty::ShadeOn, COMPOSITE_BLEND and ISOSURFACE_BLEND, one-component image
  * data; VTK 9.1's GPU ray caster shades no other blend mode and neither does this class):
- * Blinn-Phong in world space with the lights of SetLights(), applied per sample to the colour
- * c(s) of the transfer function before it is weighted by opacity (the opacity is unchanged):
+ * Blinn-Phong (or Phong: SetSpecularModel) in world space with the lights of SetLights(), applied
+ * per sample to the colour c(s) of the transfer function before it is weighted by opacity (the
+ * opacity is unchanged):
  *   c' = clamp(ka c + kd c sum_l a_l Id_l (N.L_l)+ + ks sum_l a_l Is_l ((N.H_l)+)^p, 0, 1)
+ * or, Phong, with ((N.H_l)+)^p replaced by (max(R_l.V, 0))^p where (N.L_l)+ > 0 (0 elsewhere),
+ * R_l = 2 (N.L_l) N - L_l the direction to the light mirrored about N (VTK 9.2's and 9.3's
+ * headlight term; their other lights' differ where two-sided lighting flips N.L),
  * with ka, kd, ks, p = GetAmbient/Diffuse/Specular/SpecularPower(0), Id_l and Is_l the light's
  * diffuse and specular colours times its intensity, H_l = normalize(L_l + V), V the unit vector
  * from the sample back along the ray (towards the eye), L_l the unit vector towards the light:
@@ -315,6 +319,25 @@ public:
   vtkBooleanMacro(TwoSidedLighting, vtkTypeBool);
   ///@}
 
+  /// The specular term of shading (vtkTextureSliceVolumeMapper::SpecularModels' values).
+  enum SpecularModels
+  {
+    SPECULAR_BLINN_PHONG = 0, ///< ((N.H)+)^p
+    SPECULAR_PHONG = 1,       ///< (max(R.V, 0))^p where (N.L)+ > 0
+  };
+
+  ///@{
+  /**
+   * Set/Get the specular term (see the class description). Default: that of the GPU ray caster
+   * of the VTK Lamina was built against, as vtkTextureSliceVolumeMapper's default: Blinn-Phong
+   * in VTK 9.1, Phong in ParaView 5.11's VTK 9.2 and in VTK 9.3.
+   */
+  vtkSetClampMacro(SpecularModel, int, SPECULAR_BLINN_PHONG, SPECULAR_PHONG);
+  vtkGetMacro(SpecularModel, int);
+  void SetSpecularModelToBlinnPhong() { this->SetSpecularModel(SPECULAR_BLINN_PHONG); }
+  void SetSpecularModelToPhong() { this->SetSpecularModel(SPECULAR_PHONG); }
+  ///@}
+
   ///@{
   /**
    * Set/Get the half-width of the gradient's central differences, in samples (voxels) along
@@ -428,6 +451,7 @@ protected:
   double MaskBlendFactor = 1.0;
   vtkSmartPointer<vtkLightCollection> Lights;
   vtkTypeBool TwoSidedLighting;
+  int SpecularModel;
   double GradientStep;
   int ImageSize[2];
   int BlendMode;

@@ -114,6 +114,7 @@ set(lamina_private_headers
   "${PROJECT_SOURCE_DIR}/Filters/vtkReferenceShadingPrivate.h"
   "${PROJECT_SOURCE_DIR}/Filters/vtkSliceCountEstimatorPrivate.h"
   "${PROJECT_SOURCE_DIR}/Filters/vtkSliceGeometryPrivate.h"
+  "${PROJECT_SOURCE_DIR}/Filters/vtkSpecularModelPrivate.h"
   "${PROJECT_SOURCE_DIR}/Filters/vtkVolumeMaskPrivate.h")
 foreach (class IN LISTS lamina_rendering_private_classes)
   list(APPEND lamina_sources "${PROJECT_SOURCE_DIR}/Rendering/${class}.cxx")
@@ -143,6 +144,8 @@ vtk_module_include(Lamina::VolumeSlicing
     "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/Filters>"
     "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/Rendering>")
 vtk_module_compile_options(Lamina::VolumeSlicing PRIVATE ${lamina_warning_flags})
+vtk_module_definitions(Lamina::VolumeSlicing PRIVATE
+  LAMINA_VTK_SPECULAR_MODEL=${lamina_vtk_specular_model})
 # EGL for the headless window; Xlib to ask whether DISPLAY answers; OpenImageIO for image files (both private: no public header
 # includes them, so consumers of the installed package need neither).
 vtk_module_link(Lamina::VolumeSlicing PRIVATE OpenGL::EGL X11::X11 PkgConfig::LaminaOIIO)

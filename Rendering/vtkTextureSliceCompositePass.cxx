@@ -405,8 +405,9 @@ namespace
 std::string ProgramConstants(const CompositeFrame& c, const SliceFrame::Pass& pass)
 {
   const FramePlan& plan = *c.Plan;
-  std::string constants =
-    plan.Gradients ? ShadingDefines(c.Renderer, plan.Shading, plan.GradientOpacity) : "";
+  std::string constants = plan.Gradients
+    ? ShadingDefines(c.Renderer, plan.Shading, plan.GradientOpacity, plan.SpecularModel)
+    : "";
   if (plan.LabelMap && plan.LabelGradientOpacity)
   {
     constants += "#define LAMINA_LABEL_GRADIENT_OPACITY\n";

@@ -177,6 +177,7 @@ bool PlanComponents(vtkTextureSliceVolumeMapper* mapper, vtkVolumeProperty* prop
   const int shaderBlend = plan.ShaderBlend;
   const bool surfaceBlend = shaderBlend == SB_COMPOSITE || shaderBlend == SB_ISOSURFACE;
   plan.Shading = property->GetShade(0) && surfaceBlend;
+  plan.SpecularModel = mapper->GetSpecularModel();
   plan.GradientOpacity =
     property->HasGradientOpacity(0) && !property->GetDisableGradientOpacity(0) && surfaceBlend;
   plan.Gradients = plan.Shading || plan.GradientOpacity;

@@ -29,6 +29,7 @@ struct FramePlan
   int Components = 1;
   int ComponentMode = 0; // a ComponentModes
   bool Shading = false;
+  int SpecularModel = 0; // vtkTextureSliceVolumeMapper::SpecularModels
   bool GradientOpacity = false;
   bool LabelGradientOpacity = false; // a label map's labels with gradient opacity
   bool Gradients = false;            // shading or gradient opacity, drawn

@@ -6,8 +6,10 @@
 #include "vtkRenderer.h"
 #include "vtkScalarTextureEncoder.h"
 #include "vtkShaderProgram.h"
+#include "vtkSpecularModelPrivate.h"
 #include "vtkTextureSliceFrame.h"
 #include "vtkTextureSliceTables.h"
+#include "vtkTextureSliceVolumeMapper.h"
 #include "vtkVolumeProperty.h"
 
 #include <algorithm>
@@ -124,7 +126,7 @@ void CollectLights(vtkRenderer* ren, const double centre[3], Lights& l)
 }
 }
 
-std::string ShadingDefines(vtkRenderer* ren, bool shading, bool gradientOpacity)
+std::string ShadingDefines(vtkRenderer* ren, bool shading, bool gradientOpacity, int specularModel)
 {
   const double origin[3] = { 0.0, 0.0, 0.0 };
   Lights l;
@@ -134,6 +136,7 @@ std::string ShadingDefines(vtkRenderer* ren, bool shading, bool gradientOpacity)
   }
   std::string text = std::string("#define LAMINA_SHADE ") + (shading ? "1" : "0") +
     "\n#define LAMINA_GRADIENT_OPACITY " + (gradientOpacity ? "1" : "0") +
+    "\n#define LAMINA_SPECULAR_MODEL " + std::to_string(specularModel) +
     "\n#define LAMINA_LIGHTS " + std::to_string(l.Count) + "\n#define LAMINA_LIGHT_KINDS ";
   for (int i = 0; i < 6; ++i)
   {
@@ -167,4 +170,10 @@ void SetShadingUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumePr
     program->SetUniform1fv("lightExponent", l.Count, l.Exponents);
   }
 }
+}
+
+//------------------------------------------------------------------------------
+int vtkTextureSliceVolumeMapper::GetVTKSpecularModel()
+{
+  return lamina::VTKSpecularModel() == 1 ? SPECULAR_PHONG : SPECULAR_BLINN_PHONG;
 }

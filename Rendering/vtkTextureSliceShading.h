@@ -28,7 +28,9 @@ void SetGradientUniforms(vtkShaderProgram* program, vtkRenderer* ren, vtkVolumeP
 /// The #defines the slice shader compiles in for shading: whether it shades and weights by
 /// gradient opacity, and how many lights of which kinds (the renderer's that are on, at most 6),
 /// so that a program carries the code of those lights only.
-std::string ShadingDefines(vtkRenderer* ren, bool shading, bool gradientOpacity);
+// The shader's compile-time constants: shading on or off, gradient opacity, the lights' count
+// and kinds, the specular model (vtkTextureSliceVolumeMapper::SpecularModels).
+std::string ShadingDefines(vtkRenderer* ren, bool shading, bool gradientOpacity, int specularModel);
 
 /// The property's Phong coefficients, two-sided lighting and the renderer's
 /// lights that are on (at most 6; positions relative to the model origin `centre`).

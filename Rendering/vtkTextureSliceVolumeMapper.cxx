@@ -859,6 +859,9 @@ void vtkTextureSliceVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SlicesPerVoxel: " << this->SlicesPerVoxel << "\n";
   os << indent << "StackBlendBand: " << this->StackBlendBand << "\n";
   os << indent << "PreIntegration: " << this->PreIntegration << "\n";
+  os << indent
+     << "SpecularModel: " << (this->SpecularModel == SPECULAR_PHONG ? "Phong" : "Blinn-Phong")
+     << "\n";
   os << indent << "TargetError: " << this->TargetError << "\n";
   os << indent << "MaxMemoryInBytes: " << this->MaxMemoryInBytes << "\n";
   os << indent << "KeepFloatResult: " << this->KeepFloatResult << "\n";

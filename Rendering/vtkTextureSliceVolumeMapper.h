@@ -178,6 +178,29 @@ public:
   vtkBooleanMacro(PreIntegration, bool);
   ///@}
 
+  /// The specular term of gradient shading.
+  enum SpecularModels
+  {
+    SPECULAR_BLINN_PHONG = 0, ///< (N.H)^p, H halfway between the light and the viewer
+    SPECULAR_PHONG = 1,       ///< (R.V)^p, R the direction to the light mirrored about N
+  };
+
+  ///@{
+  /**
+   * The specular term of gradient shading (composite and isosurfaces, both modes), with the
+   * property's Specular and SpecularPower. Default: GetVTKSpecularModel(), the term of the GPU ray
+   * caster of the VTK Lamina was built against: Blinn-Phong in VTK 9.1, Phong in ParaView 5.11's
+   * VTK 9.2 and in VTK 9.3. With a headlight N.H is the cosine of the angle between N and the view
+   * and R.V the cosine of twice it, so Phong's highlight is the narrower.
+   * vtkVolumeReferenceIntegrator has the same setting.
+   */
+  vtkSetClampMacro(SpecularModel, int, SPECULAR_BLINN_PHONG, SPECULAR_PHONG);
+  vtkGetMacro(SpecularModel, int);
+  void SetSpecularModelToBlinnPhong() { this->SetSpecularModel(SPECULAR_BLINN_PHONG); }
+  void SetSpecularModelToPhong() { this->SetSpecularModel(SPECULAR_PHONG); }
+  static int GetVTKSpecularModel();
+  ///@}
+
   ///@{
   /**
    * Texture memory budget in bytes for the volume: the 3D texture or the resident 3D bricks
@@ -383,6 +406,7 @@ protected:
   double SlicesPerVoxel = 1.0;
   double StackBlendBand = 2.0;
   bool PreIntegration = false;
+  int SpecularModel = GetVTKSpecularModel();
   vtkIdType MaxMemoryInBytes = vtkIdType(1) << 30;
   bool KeepFloatResult = false;
   bool ProfileFrameParts = false;

@@ -82,3 +82,12 @@ else ()
     message(STATUS "Lamina: VTK module flavour, VTK ${VTK_VERSION}")
   endif ()
 endif ()
+
+# VTK's GPU ray caster's specular term (vtkVolumeShaderComposer.h), which Lamina's mappers and
+# reference integrators take by default (vtkSpecularModelPrivate.h): Blinn-Phong's N.H in VTK
+# 9.1, Phong's R.V in ParaView 5.11's VTK 9.2 and in VTK 9.3 (read in their shader source).
+if (VTK_VERSION VERSION_LESS 9.2)
+  set(lamina_vtk_specular_model 0)
+else ()
+  set(lamina_vtk_specular_model 1)
+endif ()

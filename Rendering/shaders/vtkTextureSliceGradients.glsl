@@ -1,6 +1,6 @@
 // A piece of vtkTextureSliceFS.glsl (inserted at "//LAMINA::Gradients" where LAMINA_GRADIENTS is
 // defined; it uses sampleVolume() and the shader's eyeWC): the field's gradient, Phong shading
-// with the renderer's lights, gradient-magnitude opacity.
+// with the renderer's lights (Blinn-Phong or Phong's specular), gradient-magnitude opacity.
 // Gradients by central differences one voxel either side along each index axis (texture-space
 // offsets), taken to world space with the inverse index-to-world matrix (spacing and direction
 // matrix applied). Phong shading with the volume property's coefficients and the renderer's
@@ -16,6 +16,9 @@ uniform float diffuse;
 uniform float specular;
 uniform float specularPower;
 uniform int twoSidedLighting;
+// The specular term, compiled in: 0 Blinn-Phong (N.H, VTK 9.1's ray caster), 1 Phong's reflection
+// vector (R.V, R the direction to the light mirrored about N: VTK 9.2's and later).
+const int specularModel = LAMINA_SPECULAR_MODEL;
 const int numberOfLights = LAMINA_LIGHTS; // at most 6
 // 0 headlight (at the eye), 1 directional, 2 positional
 const int lightKind[6] = int[6](LAMINA_LIGHT_KINDS);
@@ -87,21 +90,23 @@ vec3 shadeColourWith(vec3 colour, vec3 gradient, vec3 p, vec3 ray, vec4 k)
         attenuation *= coneDot >= lightConeCosine[i] ? pow(max(coneDot, 0.0), lightExponent[i]) : 0.0;
       }
     }
-    vec3 h = normalize(toLight + viewer);
     float nDotL = dot(n, toLight);
-    float nDotH = dot(n, h);
+    // Blinn-Phong: N.H, H halfway between the light and the viewer; Phong: R.V, which does not
+    // depend on N's sign (two-sided lighting changes only N.L's).
+    float highlight = specularModel == 0 ? dot(n, normalize(toLight + viewer))
+                                         : dot(2.0 * nDotL * n - toLight, viewer);
     if (twoSidedLighting != 0)
     {
       nDotL = abs(nDotL);
-      nDotH = abs(nDotH);
+      highlight = specularModel == 0 ? abs(highlight) : highlight;
     }
     if (nDotL > 0.0)
     {
       result += attenuation * k.y * nDotL * lightDiffuseColour[i] * colour;
     }
-    if (nDotH > 0.0 && nDotL > 0.0)
+    if (highlight > 0.0 && nDotL > 0.0)
     {
-      result += attenuation * k.z * pow(nDotH, k.w) * lightSpecularColour[i];
+      result += attenuation * k.z * pow(highlight, k.w) * lightSpecularColour[i];
     }
   }
   return clamp(result, 0.0, 1.0);

@@ -176,6 +176,12 @@ const Measured& LlvmpipeMeasured(const std::string& label)
     { "marschner-lobb gradient-opacity-shaded", { 0.003509, 0.003559, 0, 0 } },
     { "marschner-lobb scene-light", { 0.007024, 0.007098, 0, 0 } },
     { "marschner-lobb spot-light", { 0.0138, 0.01384, 0, 0 } },
+    // VTK 9.2's and 9.3's ray caster (Phong's R.V) lights a positional light two-sided with
+    // |R.V|^p, R built from |N.L|: highlights where R points away from the eye, which Lamina's
+    // mirror reflection does not have (read in its shader source; measured through OSMesa, VTK
+    // 9.3, not shown to be the whole of the difference).
+    { "wavelet spot-light, VTK's Phong", { 0.01522, 0.01519, 0, 0 } },
+    { "marschner-lobb spot-light, VTK's Phong", { 0.01592, 0.016, 0, 0 } },
     { "ch2 full resolution composite perspective", { 0.001691, 0.001732, 0, 0 } },
     { "ch2 full resolution composite parallel", { 0.002028, 0.00208, 0, 0 } },
     { "ch2 full resolution shaded perspective", { 0.00538, 0.005902, 0, 0 } },
@@ -884,7 +890,11 @@ TEST_P(AgainstVTKScene, GradientOpacityAndLights)
     const double e3 = c.E3, e2 = c.E2;
     std::cout << scene << " " << what << ": RMSE vs GPU ray caster: slice3d " << e3 << ", slice2d "
               << e2 << "\n";
-    const Measured& measured = LlvmpipeMeasured(scene + " " + what);
+    const bool vtkPhongSpot = what == "spot-light" &&
+      vtkTextureSliceVolumeMapper::GetVTKSpecularModel() ==
+        vtkTextureSliceVolumeMapper::SPECULAR_PHONG;
+    const Measured& measured =
+      LlvmpipeMeasured(scene + " " + what + (vtkPhongSpot ? ", VTK's Phong" : ""));
     EXPECT_LE(e3, MeasuredBound(measured.E3, 4.0 / 255)) << scene << " " << what;
     EXPECT_LE(e2, MeasuredBound(measured.E2, 4.0 / 255)) << scene << " " << what;
     WritePNG(ours3d, scene + "-" + what + "-slice3d");

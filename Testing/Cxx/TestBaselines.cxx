@@ -92,6 +92,9 @@ TEST(Baselines, MainScenes)
       CheckBaseline(scene, m + "-wavelet-mip");
       scene.Mapper->SetBlendMode(vtkVolumeMapper::COMPOSITE_BLEND);
       scene.Property->ShadeOn();
+      // The baselines' specular term in every flavour (the default follows the VTK built
+      // against); TestShadedReference checks Phong's.
+      scene.Mapper->SetSpecularModelToBlinnPhong();
       scene.Property->SetAmbient(0.1);
       scene.Property->SetDiffuse(0.7);
       scene.Property->SetSpecular(0.2);

@@ -455,6 +455,9 @@ vtkSmartPointer<vtkVolumeReferenceIntegrator> MakeIntegrator(
   ri->SetVolumeProperty(prop);
   ri->SetCamera(cam);
   ri->SetImageSize(w, h);
+  // The shaded closed forms below are Blinn-Phong's unless a test says otherwise (the default
+  // follows the VTK built against).
+  ri->SetSpecularModelToBlinnPhong();
   return ri;
 }
 
@@ -2290,6 +2293,7 @@ struct Phong
 {
   double Ka = 0.15, Kd = 0.6, Ks = 0.35, Power = 12.0;
   bool TwoSided = true;
+  bool Reflection = false; // the specular term: Phong's R.V, else Blinn-Phong's N.H
 };
 
 // The positional light's unit vector towards it and its attenuation at x.
@@ -2341,8 +2345,15 @@ void ExpectedShade(const Phong& ph, const std::vector<TestLight>& lights, const 
     Normalize(h);
     double nl = n[0] * L[0] + n[1] * L[1] + n[2] * L[2];
     double nh = n[0] * h[0] + n[1] * h[1] + n[2] * h[2];
+    // R = 2 (N.L) N - L, the direction to the light mirrored about N.
+    const double rv = 2.0 * nl * (n[0] * v[0] + n[1] * v[1] + n[2] * v[2]) -
+      (L[0] * v[0] + L[1] * v[1] + L[2] * v[2]);
     nl = ph.TwoSided ? std::fabs(nl) : std::max(nl, 0.0);
     nh = ph.TwoSided ? std::fabs(nh) : std::max(nh, 0.0);
+    if (ph.Reflection)
+    {
+      nh = nl > 0.0 ? std::max(rv, 0.0) : 0.0;
+    }
     for (int k = 0; k < 3; ++k)
     {
       raw[k] += a * (ph.Kd * c[k] * l.Id[k] * nl + ph.Ks * l.Is[k] * std::pow(nh, ph.Power));
@@ -2544,7 +2555,8 @@ std::vector<TestLight> RampLights(double scale)
 
 // A constant gradient: the picture is the unshaded one's colour times the shading factor, to
 // 1e-9, for a headlight and a directional scene light (two-sided or not, perspective and
-// parallel, trilinear and nearest) and with the colour clamped at 1 (brighter lights).
+// parallel, trilinear and nearest, Blinn-Phong's specular and Phong's) and with the colour
+// clamped at 1 (brighter lights).
 TEST(ReferenceIntegrator, ShadedRampClosedForm)
 {
   ShadedRamp ramp;
@@ -2554,10 +2566,12 @@ TEST(ReferenceIntegrator, ShadedRampClosedForm)
   {
     const std::vector<TestLight> lights = RampLights(scale);
     auto lc = MakeLights(lights);
-    for (bool twoSided : { true, false })
+    for (int variant = 0; variant < 4; ++variant)
     {
       Phong ph;
+      const bool twoSided = variant % 2 == 0;
       ph.TwoSided = twoSided;
+      ph.Reflection = variant >= 2;
       for (bool linear : { true, false })
       {
         auto prop = ramp.Property(ph);
@@ -2568,6 +2582,8 @@ TEST(ReferenceIntegrator, ShadedRampClosedForm)
           auto ri = ramp.Integrator(prop, cam);
           ri->SetLights(lc);
           ri->SetTwoSidedLighting(twoSided);
+          ri->SetSpecularModel(ph.Reflection ? vtkVolumeReferenceIntegrator::SPECULAR_PHONG
+                                             : vtkVolumeReferenceIntegrator::SPECULAR_BLINN_PHONG);
           ASSERT_EQ(ri->Render(), 1);
           maxErr = std::max(maxErr, RampShadingError(ramp, ri, cam, ph, lights, ramp.N, &lit));
         }

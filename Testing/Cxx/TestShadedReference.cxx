@@ -1,6 +1,7 @@
 // Shaded pictures (vtkVolumeProperty::ShadeOn) against the fp64 reference's shading (issue 21,
 // item 3): the wavelet and the Marschner-Lobb signal, lit by the renderer's own headlight (made
-// at the first render) or by one directional scene light, drawn by vtkTextureSliceVolumeMapper in
+// at the first render) or by one directional scene light, with Blinn-Phong's specular term and
+// with Phong's, drawn by vtkTextureSliceVolumeMapper in
 // both slicing modes at 2 and 4 slices per voxel, against vtkVolumeReferenceIntegrator given the
 // same property, camera and lights (VTK 9.1's gradient: central differences n / (n - 1) voxels
 // either side). The RMSE inside the silhouette stays within 1.1x of what llvmpipe measures and
@@ -72,6 +73,7 @@ vtkSmartPointer<vtkImageData> ShadedReference(Scene& scene, double gradientStep 
   auto ref = scene.ReferenceIntegrator();
   ref->SetLights(scene.Renderer->GetLights());
   ref->SetTwoSidedLighting(scene.Renderer->GetTwoSidedLighting());
+  ref->SetSpecularModel(scene.Mapper->GetSpecularModel()); // the same values
   ref->SetGradientStep(gradientStep);
   return RenderedReference(ref.GetPointer());
 }
@@ -116,6 +118,31 @@ const std::map<std::string, std::pair<double, double>> Measured = {
   { "marschner-lobb one-sided scene light view-aligned 4", { 0.001688, 9.338e-05 } },
   { "marschner-lobb one-sided scene light axis-aligned 2", { 0.001776, 0.0005706 } },
   { "marschner-lobb one-sided scene light axis-aligned 4", { 0.00169, 0.0001427 } },
+  // Phong's specular term (measured through OSMesa, VTK 9.3: the same llvmpipe as EGL's).
+  { "wavelet headlight phong view-aligned 2", { 0.001247, 0.0005382 } },
+  { "wavelet headlight phong view-aligned 4", { 0.001132, 0.0001348 } },
+  { "wavelet headlight phong axis-aligned 2", { 0.001584, 0.0009544 } },
+  { "wavelet headlight phong axis-aligned 4", { 0.001182, 0.0002457 } },
+  { "wavelet scene light phong view-aligned 2", { 0.0008741, 0.0004862 } },
+  { "wavelet scene light phong view-aligned 4", { 0.000729, 0.0001297 } },
+  { "wavelet scene light phong axis-aligned 2", { 0.001119, 0.00083 } },
+  { "wavelet scene light phong axis-aligned 4", { 0.0007593, 0.0002126 } },
+  { "wavelet one-sided scene light phong view-aligned 2", { 0.000683, 0.0002819 } },
+  { "wavelet one-sided scene light phong view-aligned 4", { 0.0006359, 7.959e-05 } },
+  { "wavelet one-sided scene light phong axis-aligned 2", { 0.0008574, 0.000463 } },
+  { "wavelet one-sided scene light phong axis-aligned 4", { 0.0006623, 0.0001215 } },
+  { "marschner-lobb headlight phong view-aligned 2", { 0.003338, 0.001751 } },
+  { "marschner-lobb headlight phong view-aligned 4", { 0.002932, 0.0004923 } },
+  { "marschner-lobb headlight phong axis-aligned 2", { 0.003856, 0.002577 } },
+  { "marschner-lobb headlight phong axis-aligned 4", { 0.002998, 0.0007421 } },
+  { "marschner-lobb scene light phong view-aligned 2", { 0.003264, 0.0008059 } },
+  { "marschner-lobb scene light phong view-aligned 4", { 0.00314, 0.0001899 } },
+  { "marschner-lobb scene light phong axis-aligned 2", { 0.00333, 0.001194 } },
+  { "marschner-lobb scene light phong axis-aligned 4", { 0.003144, 0.0002738 } },
+  { "marschner-lobb one-sided scene light phong view-aligned 2", { 0.001748, 0.0003678 } },
+  { "marschner-lobb one-sided scene light phong view-aligned 4", { 0.001687, 9.337e-05 } },
+  { "marschner-lobb one-sided scene light phong axis-aligned 2", { 0.001776, 0.0005706 } },
+  { "marschner-lobb one-sided scene light phong axis-aligned 4", { 0.00169, 0.0001426 } },
 };
 
 void AgainstTheShadedReference(const std::string& name)
@@ -127,8 +154,15 @@ void AgainstTheShadedReference(const std::string& name)
   SetUpShadedScene(scene, name, focal, distance);
   const double dir[3] = { -std::sin(30 * Pi / 180) * std::cos(20 * Pi / 180),
     -std::sin(20 * Pi / 180), -std::cos(30 * Pi / 180) * std::cos(20 * Pi / 180) };
-  for (const std::string light : { "headlight", "scene light", "one-sided scene light" })
+  for (const std::string lightName : { "headlight", "scene light", "one-sided scene light",
+         "headlight phong", "scene light phong", "one-sided scene light phong" })
   {
+    // Blinn-Phong's specular term (VTK 9.1's ray caster's), then Phong's (VTK 9.2's and 9.3's):
+    // each set explicitly, so that every VTK's flavour checks both against the same bounds.
+    const bool phong = lightName.size() > 6 && lightName.substr(lightName.size() - 6) == " phong";
+    const std::string light = phong ? lightName.substr(0, lightName.size() - 6) : lightName;
+    scene.Mapper->SetSpecularModel(phong ? vtkTextureSliceVolumeMapper::SPECULAR_PHONG
+                                         : vtkTextureSliceVolumeMapper::SPECULAR_BLINN_PHONG);
     UseLights(scene, light, focal);
     Aim(scene.Camera(), focal, dir, distance, false, 30.0);
     scene.Mapper->SetBlendMode(vtkVolumeMapper::COMPOSITE_BLEND);
@@ -146,12 +180,13 @@ void AgainstTheShadedReference(const std::string& name)
     auto interior = InteriorMask(ref, 2, &kept, &covered);
     EXPECT_GT(kept, scene.W * scene.H / 8) << name << ": the volume is there";
     const std::string file =
-      light == "headlight" ? "headlight" : (light == "scene light" ? "scenelight" : "onesided");
+      (light == "headlight" ? "headlight" : (light == "scene light" ? "scenelight" : "onesided")) +
+      std::string(phong ? "-phong" : "");
     WritePNG(ref, name + "-" + file + "-reference");
     // (VTK 9.1's ray caster lights one scene light through its multi-light path, whose ambient
     // term is ka times the lights' ambient colours, black by default: measured, that alone
     // moves the picture by 0.036 (wavelet) and 0.047 (Marschner-Lobb) from the reference.)
-    std::cout << name << ", " << light << ": reference " << refSeconds << " s, " << kept
+    std::cout << name << ", " << lightName << ": reference " << refSeconds << " s, " << kept
               << " pixels 2 inside its silhouette (of " << covered << ")\n";
     for (int mode :
       { vtkTextureSliceVolumeMapper::VIEW_ALIGNED, vtkTextureSliceVolumeMapper::AXIS_ALIGNED })
@@ -167,7 +202,7 @@ void AgainstTheShadedReference(const std::string& name)
         ASSERT_TRUE(scene.Stats()->GetRendered());
         ASSERT_TRUE(AllFinite(image));
         EXPECT_TRUE(scene.Stats()->GetGradientsUsed());
-        const std::string label = name + " " + light + " " + m + " " + std::to_string(int(spv));
+        const std::string label = name + " " + lightName + " " + m + " " + std::to_string(int(spv));
         const double e = InteriorRMSE(image, ref, interior);
         const double e1 = InteriorRMSE(image, oneVoxel, interior);
         std::cout << "  " << m << " " << spv << " slices per voxel: RMSE " << e
