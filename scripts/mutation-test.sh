@@ -219,6 +219,9 @@ m_X15() { mutate "$MULTIFS" '  return mix(near0, volumeTexel(i, vec3(coord.xy, m
 add X16 "Several volumes in bricks: a pixel kept by every piece that covers it (the ownership test dropped)" "$MULTIFS"
 m_X16() { mutate "$MULTIFS" '  if (!ownsPixel(d))' '  if (false && !ownsPixel(d)) // MUTATION'; }
 
+add X17 "Phong's specular: R built from |N.L| (as VTK 9.3's scene lights build it), not mirrored about N" "$GRAD"
+m_X17() { mutate "$GRAD" '                                         : dot(2.0 * nDotL * n - toLight, viewer);' '                                         : dot(2.0 * abs(nDotL) * n - toLight, viewer); // MUTATION'; }
+
 # ---------------------------------------------------------------------------------------------
 selected=("$@")
 if [ ${#selected[@]} -eq 0 ]; then selected=("${ids[@]}"); fi
