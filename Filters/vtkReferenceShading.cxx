@@ -215,14 +215,19 @@ void ShadeRaw(const Shading& sh, bool hasG, const double g[3], const double x[3]
     double a;
     LightVector(l, x, v, L, a);
     double nl = n[0] * L[0] + n[1] * L[1] + n[2] * L[2];
+    // Phong's R.V, R = 2 (N.L) N - L: the same for N and -N, so taken before two-sided
+    // lighting flips N.L.
+    const double rv = sh.Phong ? 2.0 * nl * (n[0] * v[0] + n[1] * v[1] + n[2] * v[2]) -
+        (L[0] * v[0] + L[1] * v[1] + L[2] * v[2])
+                               : 0.0;
+    if (sh.TwoSided)
+    {
+      nl = std::fabs(nl);
+    }
     double fs = 0.0;
     if (sh.Phong)
     {
-      // R.V, R = 2 (N.L) N - L: the same for N and -N.
-      const double rv = 2.0 * nl * (n[0] * v[0] + n[1] * v[1] + n[2] * v[2]) -
-        (L[0] * v[0] + L[1] * v[1] + L[2] * v[2]);
-      const double lit = sh.TwoSided ? std::fabs(nl) : nl;
-      fs = lit > 0.0 && rv > 0.0 ? a * std::pow(rv, sh.Power) : 0.0;
+      fs = nl > 0.0 && rv > 0.0 ? a * std::pow(rv, sh.Power) : 0.0;
     }
     else
     {
@@ -231,10 +236,6 @@ void ShadeRaw(const Shading& sh, bool hasG, const double g[3], const double x[3]
       double nh = hl > 0.0 ? (n[0] * h[0] + n[1] * h[1] + n[2] * h[2]) / hl : 0.0;
       nh = sh.TwoSided ? std::fabs(nh) : nh;
       fs = nh > 0.0 ? a * std::pow(nh, sh.Power) : 0.0;
-    }
-    if (sh.TwoSided)
-    {
-      nl = std::fabs(nl);
     }
     const double fd = nl > 0.0 ? a * nl : 0.0;
     for (int k = 0; k < 3; ++k)

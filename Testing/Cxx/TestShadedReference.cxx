@@ -154,13 +154,14 @@ void AgainstTheShadedReference(const std::string& name)
   SetUpShadedScene(scene, name, focal, distance);
   const double dir[3] = { -std::sin(30 * Pi / 180) * std::cos(20 * Pi / 180),
     -std::sin(20 * Pi / 180), -std::cos(30 * Pi / 180) * std::cos(20 * Pi / 180) };
-  for (const std::string lightName : { "headlight", "scene light", "one-sided scene light",
-         "headlight phong", "scene light phong", "one-sided scene light phong" })
+  const std::string lights[3] = { "headlight", "scene light", "one-sided scene light" };
+  for (int run = 0; run < 6; ++run)
   {
     // Blinn-Phong's specular term (VTK 9.1's ray caster's), then Phong's (VTK 9.2's and 9.3's):
     // each set explicitly, so that every VTK's flavour checks both against the same bounds.
-    const bool phong = lightName.size() > 6 && lightName.substr(lightName.size() - 6) == " phong";
-    const std::string light = phong ? lightName.substr(0, lightName.size() - 6) : lightName;
+    const bool phong = run >= 3;
+    const std::string& light = lights[run % 3];
+    const std::string lightName = light + (phong ? " phong" : "");
     scene.Mapper->SetSpecularModel(phong ? vtkTextureSliceVolumeMapper::SPECULAR_PHONG
                                          : vtkTextureSliceVolumeMapper::SPECULAR_BLINN_PHONG);
     UseLights(scene, light, focal);
